@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Stop the daemons started by .ci/slurm/setup.sh, by their recorded PIDs
+# (TERM, then KILL after a bounded wait).  Idempotent: with nothing running
+# and no PID file it just says so.  Never kills by name.
+set -euo pipefail
+
+RUN_DIR=${STICKSLIP_SLURM_RUN:-/run/stickslip-slurm}
+PIDS_FILE=$RUN_DIR/pids
+GRACE_S=${STICKSLIP_SLURM_GRACE:-10}
+
+log() { printf '[slurm-teardown] %s\n' "$*" >&2; }
+
+pid_alive() { # PID NAME -- alive and really NAME (not a reused PID)
+	local pid=$1 name=$2
+	[[ $pid =~ ^[0-9]+$ ]] || return 1
+	[[ $(cat "/proc/$pid/comm" 2>/dev/null) == "$name" ]] || return 1
+	# A zombie (exited, not yet reaped) is dead.
+	local st
+	st=$(sed 's/.*) //' "/proc/$pid/stat" 2>/dev/null | cut -d' ' -f1)
+	[[ -n $st && $st != Z ]]
+}
+
+# Collect "name pid" pairs: the PID file first; the daemons' own PID files as
+# a fallback (PID file lost, or setup died between start and recording).
+declare -A want=()
+if [[ -f $PIDS_FILE ]]; then
+	while read -r name pid _; do
+		[[ -n ${name:-} && ${pid:-} != - ]] && want[$name]=$pid
+	done <"$PIDS_FILE"
+fi
+for name in slurmctld slurmd; do
+	if [[ -z ${want[$name]:-} && -f $RUN_DIR/$name.pid ]]; then
+		want[$name]=$(cat "$RUN_DIR/$name.pid" 2>/dev/null || true)
+	fi
+done
+
+# Job steps (slurmstepd) outlive slurmd by design: cancel every job first and
+# wait (bounded) until none is running, so nothing is left behind.
+if [[ -n ${want[slurmctld]:-} ]] && pid_alive "${want[slurmctld]}" slurmctld; then
+	unset SLURM_CONF
+	jobs=$(timeout 10 squeue -h -t RUNNING,PENDING,COMPLETING,SUSPENDED -o %i 2>/dev/null || true)
+	if [[ -n $jobs ]]; then
+		log "cancelling jobs: $(echo $jobs)"
+		timeout 10 scancel --full $jobs 2>/dev/null || true
+		for _ in $(seq 1 $((GRACE_S * 2))); do
+			[[ -z $(timeout 10 squeue -h -t RUNNING,COMPLETING,SUSPENDED -o %i 2>/dev/null || true) ]] && break
+			sleep 0.5
+		done
+	fi
+fi
+
+# slurmd first, then the controller, then munge.
+stopped=0
+for name in slurmd slurmctld munged; do
+	pid=${want[$name]:-}
+	[[ -n $pid ]] || continue
+	if ! pid_alive "$pid" "$name"; then
+		log "$name ($pid) not running"
+		continue
+	fi
+	kill -TERM "$pid" 2>/dev/null || true
+	for _ in $(seq 1 $((GRACE_S * 10))); do
+		pid_alive "$pid" "$name" || break
+		sleep 0.1
+	done
+	if pid_alive "$pid" "$name"; then
+		log "$name ($pid) ignored TERM for ${GRACE_S}s; KILL"
+		kill -KILL "$pid" 2>/dev/null || true
+		for _ in $(seq 1 20); do
+			pid_alive "$pid" "$name" || break
+			sleep 0.1
+		done
+	fi
+	if pid_alive "$pid" "$name"; then
+		log "WARNING: $name ($pid) still alive"
+	else
+		stopped=$((stopped + 1))
+	fi
+done
+
+rm -f "$PIDS_FILE" "$RUN_DIR/slurmctld.pid" "$RUN_DIR/slurmd.pid"
+log "stopped $stopped daemon(s)"

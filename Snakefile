@@ -1,0 +1,65 @@
+# stickslip: reproduce and extend Artoni, Canu & Santomaso,
+# "Effective boundary conditions for dense granular flows".
+#
+#   snakemake                               the paper's run (config/config.yaml)
+#   snakemake --config scan=NAME            a scan, config/scans/NAME.yaml (scan=all: every scan)
+#   snakemake --report results/report.html  the HTML report of the last run
+#
+# force sampling -> one simulation per parameter point -> run dataset -> fits
+# -> figures, comparison with the paper, scan summary. Products: results/README.md.
+
+from pathlib import Path
+
+from snakemake.utils import min_version
+
+from stickslip.configuration import check_runs
+from stickslip.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS
+from stickslip.provenance import code_digest
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
+POINT = "results/" + POINT_PATTERN
+SPEC_OF_ID = {ident: grid.spec_of(ident) for _, grid in RUNS.values() for ident in grid.distribution_ids.values()}
+FIGURES = ["fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces"]
+
+
+wildcard_constraints:
+    run="[a-z0-9][a-z0-9_-]*",
+    label="[A-Za-z0-9_.+-]+",
+    **WILDCARD_CONSTRAINTS,
+
+
+localrules:
+    all,
+
+
+def run_config(wildcards):
+    return RUNS[wildcards.run][0]
+
+
+def run_grid(wildcards):
+    return RUNS[wildcards.run][1]
+
+
+def run_products(name):
+    config_, grid = RUNS[name]
+    products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md")]
+    products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
+    if grid.curve_dims or config_["summary"]["coulomb_limit"]:
+        products.append(f"results/{name}/summary.md")
+    return products
+
+
+rule all:
+    input:
+        [product for name in RUNS for product in run_products(name)],
+
+
+include: "rules/simulation.smk"
+include: "rules/analysis.smk"
+include: "rules/figures.smk"

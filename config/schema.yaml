@@ -1,0 +1,172 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: stickslip run (the paper's setup or a scan)
+description: >
+  One run of the pipeline. config/config.yaml is the paper's run; every file
+  under config/scans/ is a scan with the same schema. config/README.md
+  documents each key.
+type: object
+additionalProperties: false
+properties:
+  scan:
+    description: >
+      Run config/scans/<scan>.yaml instead of this file ("all": every shipped
+      scan). Given on the command line: snakemake --config scan=NAME.
+    type: string
+  name:
+    description: Name of the run; its products go to results/<name>/.
+    type: string
+    pattern: "^[a-z0-9][a-z0-9_-]*$"
+    default: paper
+  description:
+    description: One line on what the run is for (shown in its summary).
+    type: string
+    default: ""
+  grid:
+    description: Values along each axis; every combination is a simulated point.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      T:
+        description: Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0, exclusiveMaximum: 1}
+        default: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
+      mu:
+        description: Particle-wall friction coefficients.
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.6438]
+      distribution:
+        description: >
+          Force distributions by label; each is a spec {family, parameters...,
+          truncate: [f_min, f_max]} checked by stickslip.forces.make_distribution.
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: object
+          required: [family]
+          properties:
+            family:
+              type: string
+              enum: [mueth, exponential, uniform, gamma, halfnormal, constant]
+            truncate:
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: [number, "null"]}
+          additionalProperties: {type: number}
+        default:
+          mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
+      fluctuating:
+        description: Which force fluctuates, P (normal, the paper) or T (tangential).
+        type: array
+        minItems: 1
+        items: {type: string, enum: [P, T]}
+        default: [P]
+      tau:
+        description: Rearrangement time between force nodes, in units of the relaxation time.
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: [1.0]
+      intervals:
+        description: Rearrangement intervals averaged over per replica (after the burn-in).
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 1}
+        default: [4000000]
+      burn_in:
+        description: Leading intervals discarded per replica (the run starts at rest).
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+        default: [1000]
+      replicas:
+        description: Independent replicas per point (standard errors come from their spread).
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 2}
+        default: [16]
+      seed:
+        description: Base seeds; replica streams derive from (seed, distribution, replica).
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+        default: [20080101]
+  fit:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      T_min:
+        description: Smallest T' used by the fits.
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+      T_max:
+        description: Largest T' used by the fits.
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.999
+      bootstrap:
+        description: Bootstrap resamples of the replicas for the 95 % intervals.
+        type: integer
+        minimum: 20
+        default: 1000
+      seed:
+        description: Seed of the bootstrap.
+        type: integer
+        minimum: 0
+        default: 0
+      mu_s:
+        description: >
+          mu_s of mu(I); T'_Y = mu_s/mu in the fixed-yield Navier fit and in
+          figure 4. null: Jop et al. glass beads, tan 20.9 deg.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+      mu_2:
+        description: "mu_2 of mu(I), for figure 4. null: Jop et al. glass beads, tan 32.76 deg."
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+  trace:
+    description: The short trajectory of figure 2, for the first value of every other axis.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      T:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.5
+      intervals: {type: integer, minimum: 1, maximum: 1000, default: 12}
+      burn_in: {type: integer, minimum: 0, default: 1000}
+      replica: {type: integer, minimum: 0, default: 0}
+      samples_per_interval: {type: integer, minimum: 2, maximum: 10000, default: 400}
+  forces:
+    description: The tabulated distributions and their sample histograms.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sample_size: {type: integer, minimum: 1000, default: 1000000}
+      bins: {type: integer, minimum: 10, maximum: 1000, default: 80}
+      f_max: {description: "Upper end of the tabulation, in units of <P>.", type: number, exclusiveMinimum: 0, default: 5.0}
+      seed: {type: integer, minimum: 0, default: 0}
+  summary:
+    description: Scan checks beyond the per-curve fits.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      coulomb_limit:
+        description: Compare <V'>(1 - T') with its T' -> 1 limit mu sigma^2 / 2.
+        type: boolean
+        default: false

@@ -1,0 +1,27 @@
+# A tiny run for the integration tests: same products as the paper's, in seconds.
+name: test
+description: Tiny run for the tests.
+grid:
+  T: [0.2, 0.4, 0.6, 0.8]
+  mu: [0.6438]
+  distribution:
+    mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
+  fluctuating: [P]
+  tau: [1.0]
+  intervals: [20000]
+  burn_in: [100]
+  replicas: [4]
+  seed: [1]
+fit:
+  T_min: 0.05
+  T_max: 0.95
+  bootstrap: 50
+  seed: 0
+trace:
+  T: 0.5
+  intervals: 6
+  burn_in: 50
+  samples_per_interval: 50
+forces:
+  sample_size: 20000
+  bins: 30

@@ -1,0 +1,86 @@
+# The paper's figures 1-4 and the force distributions, each as PDF and PNG.
+
+PLOT_CODE = code_digest("plotting", "laws", "analysis")
+
+
+def figure_outputs(name, caption):
+    return {
+        "pdf": f"results/{{run}}/figures/{name}.pdf",
+        "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
+    }
+
+
+rule figure_schematic:
+    """Figure 1: the particle on the plane with P, T, V and the friction F."""
+    output:
+        **figure_outputs("fig1_schematic", "../report/fig1.rst"),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_schematic.log",
+    threads: 1
+    script:
+        "../scripts/figure_schematic.py"
+
+
+rule figure_dynamics:
+    """Figure 2: P'(t) against the threshold T', and V'(t), with the stuck periods."""
+    input:
+        "results/{run}/trace.nc",
+    output:
+        **figure_outputs("fig2_dynamics", "../report/fig2.rst"),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_dynamics.log",
+    threads: 1
+    script:
+        "../scripts/figure_dynamics.py"
+
+
+rule figure_velocity_temperature:
+    """Figure 3: <V'> against T' with the eq1 fit; theta' against <V'> with the eq2 fit."""
+    input:
+        dataset="results/{run}/dataset.nc",
+        fits="results/{run}/fits.json",
+    output:
+        **figure_outputs("fig3_velocity_temperature", "../report/fig3.rst"),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_velocity_temperature.log",
+    threads: 1
+    script:
+        "../scripts/figure_velocity_temperature.py"
+
+
+rule figure_boundary_conditions:
+    """Figure 4: V' against T' for no-slip, Coulomb, the Navier laws and the simulation."""
+    input:
+        dataset="results/{run}/dataset.nc",
+        fits="results/{run}/fits.json",
+    output:
+        **figure_outputs("fig4_boundary_conditions", "../report/fig4.rst"),
+    params:
+        settings=lambda w: run_config(w)["fit"],
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_boundary_conditions.log",
+    threads: 1
+    script:
+        "../scripts/figure_boundary_conditions.py"
+
+
+rule figure_forces:
+    """The run's force distributions and the histograms of their samples."""
+    input:
+        lambda w: expand("results/{run}/forces/{label}.nc", run=w.run, label=run_grid(w).axes["distribution"]),
+    output:
+        **figure_outputs("forces", "../report/forces.rst"),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_forces.log",
+    threads: 1
+    script:
+        "../scripts/figure_forces.py"

@@ -1,0 +1,11 @@
+"""Rule aggregate: every point of a run into one self-describing dataset."""
+
+from stickslip.datasets import combine_points
+from stickslip.grid import RunGrid
+from stickslip.io import read_dataset, start_log, write_dataset
+
+log = start_log(snakemake.log[0])
+config = snakemake.params.config
+ds = combine_points([read_dataset(path) for path in snakemake.input], RunGrid(config), config)
+log.info("dataset %s", dict(ds.sizes))
+write_dataset(ds, snakemake.output[0])

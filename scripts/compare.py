@@ -1,0 +1,13 @@
+"""Rule compare: the paper's fitted constants beside this run's."""
+
+import json
+
+from stickslip.analysis import compare_with_paper, comparison_html, comparison_markdown
+from stickslip.io import read_dataset, start_log, write_json, write_text
+
+log = start_log(snakemake.log[0])
+comparison = compare_with_paper(json.loads(open(snakemake.input.fits).read()), read_dataset(snakemake.input.dataset))
+write_json(comparison, snakemake.output.json)
+write_text(comparison_markdown(comparison), snakemake.output.markdown)
+write_text(comparison_html(comparison), snakemake.output.html)
+log.info("precision %s", comparison["precision"])

@@ -1,0 +1,16 @@
+"""Rule fit: the wall laws fitted to every curve of a run."""
+
+from stickslip import provenance
+from stickslip.analysis import fit_run, fits_dataset
+from stickslip.io import read_dataset, start_log, write_dataset, write_json
+
+log = start_log(snakemake.log[0])
+ds = read_dataset(snakemake.input[0])
+fits = fit_run(ds, snakemake.params.settings)
+for curve in fits["curves"]:
+    constants = curve["result"]["constants"]
+    log.info("%s: %s", curve["label"], {name: round(c["estimate"], 4) for name, c in constants.items()})
+write_json(fits | {"provenance": provenance.attributes()}, snakemake.output.json)
+table = fits_dataset(fits, ds)
+table.attrs.update(provenance.attributes())
+write_dataset(table, snakemake.output.netcdf)

@@ -1,0 +1,21 @@
+"""Rule forces: a run's force distribution tabulated, with the histogram of a large sample."""
+
+from stickslip import provenance
+from stickslip.datasets import tabulate_distribution
+from stickslip.forces import make_distribution
+from stickslip.io import start_log, write_dataset
+
+log = start_log(snakemake.log[0])
+settings = snakemake.params.settings
+table = tabulate_distribution(
+    make_distribution(snakemake.params.spec),
+    label=snakemake.wildcards.label,
+    sample_size=settings["sample_size"],
+    bins=settings["bins"],
+    f_max=settings["f_max"],
+    seed=settings["seed"],
+)
+log.info("%s: mean %.6f variance %.6f; sample mean %.6f variance %.6f", table.attrs["distribution_label"],
+         table.attrs["mean"], table.attrs["variance"], table.attrs["sample_mean"], table.attrs["sample_variance"])
+table.attrs.update(provenance.attributes())
+write_dataset(table, snakemake.output[0])

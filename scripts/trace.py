@@ -1,0 +1,23 @@
+"""Rule trace: a short recorded trajectory (figure 2)."""
+
+from stickslip import provenance
+from stickslip.io import start_log, write_dataset
+from stickslip.simulation import trajectory
+
+log = start_log(snakemake.log[0])
+s = snakemake.params.settings
+trace = trajectory(
+    s["T"],
+    mu=s["mu"],
+    distribution=s["spec"],
+    intervals=s["intervals"],
+    burn_in=s["burn_in"],
+    seed=s["seed"],
+    replica=s["replica"],
+    tau=s["tau"],
+    fluctuating=s["fluctuating"],
+    samples_per_interval=s["samples_per_interval"],
+)
+log.info("%d samples, %d events", trace.sizes["time"], trace.sizes["event"])
+trace.attrs.update(provenance.attributes())
+write_dataset(trace, snakemake.output[0])

@@ -1,0 +1,107 @@
+"""Reading and checking the runs a pipeline invocation asks for.
+
+``config/config.yaml`` is the paper's run; ``--config scan=NAME`` swaps it
+for ``config/scans/NAME.yaml`` (``scan=all``: every shipped scan). Each run is
+checked against ``config/schema.yaml`` (defaults filled in) and then by the
+package itself (force distributions, T' ranges), so that bad input stops the
+pipeline before any job runs, with a message naming the key.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from .grid import RunGrid
+
+
+class ConfigError(ValueError):
+    """A run's config is invalid; the message names the file, the key and the reason."""
+
+
+def _describe_schema_error(error: Exception) -> str:
+    """'key.path = value: reason' from the jsonschema error inside Snakemake's wrapper."""
+    import jsonschema
+
+    found = [error, *getattr(error, "args", ())]
+    while found:
+        candidate = found.pop(0)
+        if isinstance(candidate, jsonschema.ValidationError):
+            path = ".".join(str(p) for p in candidate.absolute_path) or "(top level)"
+            if candidate.validator == "additionalProperties":
+                return f"{path}: {candidate.message}"
+            return f"{path} = {candidate.instance!r}: {candidate.message}"
+        found.extend(a for a in getattr(candidate, "args", ()) if isinstance(a, Exception))
+    return str(error)
+
+
+def selected_runs(config: dict, config_dir) -> list[tuple[str, dict]]:
+    """(source, raw config) of every run this invocation asks for."""
+    config_dir = Path(config_dir)
+    scan = config.get("scan")
+    if not scan:
+        return [("config", dict(config))]
+    scans = sorted((config_dir / "scans").glob("*.yaml"))
+    if scan == "all":
+        paths = scans
+    else:
+        path = config_dir / "scans" / f"{scan}.yaml"
+        if not path.is_file():
+            raise ConfigError(
+                f"scan = {scan!r}: there is no config/scans/{scan}.yaml; shipped scans: "
+                + ", ".join(p.stem for p in scans)
+            )
+        paths = [path]
+    runs = []
+    for path in paths:
+        raw = yaml.safe_load(path.read_text()) or {}
+        if not isinstance(raw, dict):
+            raise ConfigError(f"{path}: must be a mapping of config keys")
+        runs.append((f"config/scans/{path.name}", raw))
+    return runs
+
+
+def check_run(config: dict, schema, source: str) -> RunGrid:
+    """Validate one run (filling defaults in place) and return its grid.
+
+    Parameters
+    ----------
+    config : dict
+        The run's config; defaults from the schema are added to it.
+    schema : path
+        ``config/schema.yaml``.
+    source : str
+        Where the config came from, for messages.
+    """
+    from snakemake.utils import validate
+
+    try:
+        validate(config, str(schema))
+    except Exception as error:  # Snakemake wraps jsonschema's error in its own
+        raise ConfigError(f"{source}: {_describe_schema_error(error)}") from None
+    try:
+        grid = RunGrid(config, key=source)
+    except ValueError as error:
+        raise ConfigError(str(error)) from None
+    fit = config["fit"]
+    if fit["T_min"] >= fit["T_max"]:
+        raise ConfigError(f"{source}: fit.T_min = {fit['T_min']} must be below fit.T_max = {fit['T_max']}")
+    used = [T for T in grid.axes["T"] if fit["T_min"] <= T <= fit["T_max"]]
+    if len(used) < 3:
+        raise ConfigError(
+            f"{source}: fit.T_min/T_max = [{fit['T_min']}, {fit['T_max']}] keep {len(used)} of grid.T; the fits need at least 3"
+        )
+    return grid
+
+
+def check_runs(config: dict, config_dir, schema) -> dict[str, tuple[dict, RunGrid]]:
+    """Every selected run by name, validated; two runs may not share a name."""
+    runs: dict[str, tuple[dict, RunGrid]] = {}
+    for source, raw in selected_runs(config, config_dir):
+        raw.pop("scan", None)
+        grid = check_run(raw, schema, source)
+        if grid.name in runs:
+            raise ConfigError(f"{source}: name = {grid.name!r} is already the name of another run")
+        runs[grid.name] = (raw, grid)
+    return runs

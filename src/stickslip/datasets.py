@@ -1,0 +1,172 @@
+"""Assembling the pipeline's datasets: force tables and the run dataset.
+
+The run dataset puts all points of a run on named dimensions: one per grid
+axis that has more than one value (in the order of :data:`grid.AXES`), then
+``T`` and ``replica``; axes with a single value are scalar coordinates. It
+holds the per-replica statistics of every point and their pooling over
+replicas (:func:`stickslip.fitting.pooled_statistics`).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+from . import provenance
+from .fitting import pooled_statistics
+from .forces import ForceDistribution
+from .grid import AXES, RunGrid
+
+_ONE = "1"
+
+_AXIS_ATTRS = {
+    "distribution": {"long_name": "force distribution (label in the run's config)"},
+    "fluctuating": {"long_name": "fluctuating force (P normal, T tangential)"},
+    "tau": {"long_name": "rearrangement time between force nodes, t'", "units": _ONE},
+    "mu": {"long_name": "particle-wall friction coefficient mu", "units": _ONE},
+    "intervals": {"long_name": "rearrangement intervals averaged per replica", "units": _ONE},
+    "burn_in": {"long_name": "intervals discarded per replica", "units": _ONE},
+    "replicas": {"long_name": "replicas simulated per point", "units": _ONE},
+    "seed": {"long_name": "base seed of the replica streams", "units": _ONE},
+    "T": {"long_name": "rescaled tangential force T' = T/(mu <P>)", "units": _ONE},
+}
+
+_POOLED = {
+    "V": ("velocity_mean_pooled", "mean slip velocity <V'> over all replicas"),
+    "V_se": ("velocity_mean_se", "standard error of <V'> from the replica spread"),
+    "theta": ("temperature_pooled", "wall granular temperature theta' over all replicas"),
+    "theta_se": ("temperature_se", "standard error of theta' from the replica spread"),
+}
+
+
+def tabulate_distribution(
+    distribution: ForceDistribution, *, label: str, sample_size: int, bins: int, f_max: float, seed: int
+) -> xr.Dataset:
+    """pdf and cdf on a grid, and the histogram and moments of an exact sample.
+
+    Parameters
+    ----------
+    distribution : ForceDistribution
+        Unit-mean distribution of the fluctuating force.
+    label : str
+        The distribution's label in the run's config.
+    sample_size : int
+        Number of forces drawn with the pipeline's sampler.
+    bins : int
+        Histogram bins on [0, f_max].
+    f_max : float
+        Upper end of the table, in units of the mean force.
+    seed : int
+        Seed of the sample.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``f`` (pdf, cdf) and ``bin`` (bin_low, bin_high, histogram as a
+        density); exact and sample moments in the attributes.
+    """
+    f = np.linspace(0.0, f_max, 1001)
+    sample = distribution.sample(np.random.default_rng(seed), sample_size)
+    edges = np.linspace(0.0, f_max, bins + 1)
+    counts, _ = np.histogram(sample, bins=edges)
+    density = counts / (sample_size * np.diff(edges))
+    return xr.Dataset(
+        {
+            "pdf": ("f", distribution.pdf(f), {"long_name": "probability density of P'", "units": _ONE}),
+            "cdf": ("f", distribution.cdf(f), {"long_name": "cumulative distribution of P'", "units": _ONE}),
+            "bin_low": ("bin", edges[:-1], {"long_name": "lower edge of the histogram bin", "units": _ONE}),
+            "bin_high": ("bin", edges[1:], {"long_name": "upper edge of the histogram bin", "units": _ONE}),
+            "histogram": ("bin", density, {"long_name": "sample density (counts / (n bin width))", "units": _ONE}),
+        },
+        coords={"f": ("f", f, {"long_name": "force over its mean P'", "units": _ONE})},
+        attrs={
+            "label": label,
+            "distribution": json.dumps(distribution.spec, sort_keys=True),
+            "distribution_label": distribution.label,
+            "mean": distribution.mean,
+            "variance": distribution.variance,
+            "sample_size": sample_size,
+            "sample_mean": float(sample.mean()),
+            "sample_variance": float(sample.var(ddof=1)),
+            "sample_above_f_max": int((sample > f_max).sum()),
+            "seed": seed,
+        },
+    )
+
+
+def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict) -> xr.Dataset:
+    """The run dataset from its points, given in the order of ``grid.points()``.
+
+    Points with fewer replicas than the largest replica count of the run are
+    padded with NaN along ``replica`` (so ``stick_count`` is stored as float).
+    """
+    points = grid.points()
+    if len(points) != len(point_datasets):
+        raise ValueError(f"{len(point_datasets)} point datasets for {len(points)} points of run {grid.name!r}")
+    dims = [*grid.curve_dims, "T", "replica"]
+    shape = [len(grid.axes[a]) for a in grid.curve_dims] + [len(grid.axes["T"]), max(grid.axes["replicas"])]
+    names = list(point_datasets[0].data_vars)
+    arrays = {name: np.full(shape, np.nan) for name in names}
+    index_of = {a: {v: i for i, v in enumerate(grid.axes[a])} for a in AXES}
+    label_of = {ident: label for label, ident in grid.distribution_ids.items()}
+    commits = set()
+    for point, ds in zip(points, point_datasets):
+        if float(ds["T"].values[0]) != point.T or float(ds["mu"]) != point.mu:
+            raise ValueError(f"point dataset does not match {point.path}")
+        values = {a: getattr(point, a) for a in AXES} | {"distribution": label_of[point.distribution]}
+        where = tuple(index_of[a][values[a]] for a in grid.curve_dims) + (index_of["T"][point.T],)
+        for name in names:
+            arrays[name][where + (slice(0, ds.sizes["replica"]),)] = ds[name].values[0]
+        commits.add(ds.attrs.get("git_commit", "unknown"))
+
+    data_vars = {name: (dims, arrays[name], dict(point_datasets[0][name].attrs)) for name in names}
+    coords = {a: (a, _coordinate(grid, a), _AXIS_ATTRS[a]) for a in grid.curve_dims + ["T"]}
+    coords["replica"] = ("replica", np.arange(shape[-1]), {"long_name": "replica index", "units": _ONE})
+    for a in AXES:
+        if a not in grid.curve_dims and a != "T":
+            coords[a] = ((), _coordinate(grid, a)[0], _AXIS_ATTRS[a])
+    specs = [json.dumps(grid.distributions[label].spec, sort_keys=True) for label in grid.axes["distribution"]]
+    variances = [grid.distributions[label].variance for label in grid.axes["distribution"]]
+    if "distribution" in grid.curve_dims:
+        coords["distribution_spec"] = ("distribution", specs, {"long_name": "canonical spec of the distribution (JSON)"})
+        coords["distribution_variance"] = ("distribution", variances, {"long_name": "variance of the unit-mean force", "units": _ONE})
+    else:
+        coords["distribution_spec"] = ((), specs[0], {"long_name": "canonical spec of the distribution (JSON)"})
+        coords["distribution_variance"] = ((), variances[0], {"long_name": "variance of the unit-mean force", "units": _ONE})
+    ds = xr.Dataset(data_vars, coords=coords)
+    ds = add_pooled_statistics(ds)
+    ds.attrs = {
+        "title": f"stickslip run {grid.name!r}: stick-slip statistics per point and replica",
+        "run": grid.name,
+        "description": config.get("description", ""),
+        "seed_derivation": point_datasets[0].attrs["seed_derivation"],
+        "point_git_commits": ",".join(sorted(commits)),
+        **provenance.attributes(config),
+    }
+    return ds
+
+
+def _coordinate(grid: RunGrid, axis: str) -> np.ndarray:
+    values = grid.axes[axis]
+    return np.asarray(values, dtype=str if axis in ("distribution", "fluctuating") else None)
+
+
+def add_pooled_statistics(ds: xr.Dataset) -> xr.Dataset:
+    """Add the pooled <V'> and theta' (and their standard errors) along ``replica``.
+
+    Replicas that are NaN (padding) are left out of each point's pooling.
+    """
+    velocity_mean = ds["velocity_mean"].values  # (*curve dims, T, replica)
+    velocity_square_mean = ds["velocity_square_mean"].values
+    out = {key: np.full(velocity_mean.shape[:-1], np.nan) for key in _POOLED}
+    for curve in np.ndindex(velocity_mean.shape[:-2]):
+        present = np.isfinite(velocity_mean[curve]).all(axis=0)
+        pooled = pooled_statistics(velocity_mean[curve][:, present], velocity_square_mean[curve][:, present])
+        for key in out:
+            out[key][curve] = pooled[key]
+    dims = ds["velocity_mean"].dims[:-1]
+    for key, (name, long_name) in _POOLED.items():
+        ds[name] = (dims, out[key], {"long_name": long_name, "units": _ONE})
+    return ds

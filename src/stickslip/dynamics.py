@@ -1,0 +1,313 @@
+"""Exact, event-driven integration of the stick-slip equation of motion.
+
+In the paper's reduced units the particle obeys
+
+    dV'/dt' = alpha mu (T'(t') - P'(t')),   alpha = 0 while stuck,
+
+where the fluctuating force is piecewise linear between nodes spaced by the
+rearrangement time ``tau`` (1 in the paper). Write g(s) = T' - P' = g0 + g1 s
+on one interval, s in [0, tau]. While sliding V' is then a quadratic in s, so
+a stick is the first positive root of that quadratic and a restart is the
+zero of the linear g. An interval holds at most three phases
+(slide, stuck, slide), and the time integrals of V' and V'^2 over each phase
+are exact polynomial integrals: there is no time step and no discretisation
+error, only rounding.
+
+The kernels are compiled with numba (``cache=True``) and allocate nothing in
+their loops. :func:`euler_reference` is a fixed-step integrator on the same
+force nodes, kept as an independent check for the tests and the benchmark.
+
+Accumulator layout
+------------------
+The kernels add into ``acc``, a float64 array of shape (n_T, N_ACC) whose
+columns are named by the ``ACC_*`` constants: elapsed time, integral of V',
+integral of V'^2, time spent sliding, stick events, integral of P' while
+sliding, and integral of alpha (T' - P') (whose product with mu equals the
+change of V', an exact invariant the tests check).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+ACC_TIME = 0
+ACC_V = 1
+ACC_V2 = 2
+ACC_SLIDE_TIME = 3
+ACC_STICKS = 4
+ACC_P_SLIDING = 5
+ACC_DRIVE = 6
+N_ACC = 7
+
+#: Which force carries the fluctuation: the normal force P' (the paper) or the
+#: tangential force T' (then P' = 1 and T'(t) = T' times the node value).
+FLUCTUATING_FORCES = ("P", "T")
+
+_INF = math.inf
+
+
+@numba.njit(cache=True, inline="always")
+def _stick_time(c, b, a):
+    """First x > 0 where c + b x + a x**2 reaches 0, for a particle sliding at x = 0.
+
+    ``c`` >= 0 is the velocity, ``b`` = mu g, ``a`` = mu g1 / 2. Written so
+    that no root is the difference of two close numbers: the smaller-magnitude
+    root comes from 2c/(sqrt(disc) - b), which adds two positive terms.
+    """
+    if b < 0.0:
+        disc = b * b - 4.0 * a * c
+        if disc < 0.0:
+            return _INF  # accelerates again before reaching zero
+        return 2.0 * c / (math.sqrt(disc) - b)
+    if a < 0.0:
+        disc = b * b - 4.0 * a * c
+        return (b + math.sqrt(disc)) / (-2.0 * a)
+    return _INF
+
+
+@numba.njit(cache=True, inline="always")
+def _slide_integrals(c, b, a, x):
+    """Integrals over [0, x] of v = c + b s + a s**2 and of v**2."""
+    x2 = x * x
+    x3 = x2 * x
+    int_v = c * x + 0.5 * b * x2 + a * x3 / 3.0
+    int_v2 = (
+        c * c * x
+        + c * b * x2
+        + (b * b + 2.0 * a * c) * x3 / 3.0
+        + 0.5 * a * b * x3 * x
+        + a * a * x3 * x2 / 5.0
+    )
+    return int_v, int_v2
+
+
+@numba.njit(cache=True, inline="always")
+def interval_step(v0, g0, g1, p0, dp, h, mu):
+    """Advance one interval of length ``h`` exactly.
+
+    Parameters
+    ----------
+    v0 : float
+        Velocity V' >= 0 at the start of the interval.
+    g0, g1 : float
+        Net driving force T' - P' at the start and its slope in time (per unit t').
+    p0, dp : float
+        Normal force P' at the start and its slope (for the mean P' while sliding).
+    h : float
+        Interval length in t'.
+    mu : float
+        Friction coefficient.
+
+    Returns
+    -------
+    tuple
+        (v_end, int_v, int_v2, slide_time, sticks, int_p_sliding, int_drive,
+        sliding_at_start, t_stick, t_restart): the velocity at the end, the
+        integrals over the interval (int_drive is the integral of
+        alpha (T' - P')), whether the particle slides from s = 0, and the
+        times within the interval of a stick and of a restart (-1 if none).
+    """
+    int_v = 0.0
+    int_v2 = 0.0
+    slide = 0.0
+    sticks = 0.0
+    int_p = 0.0
+    drive = 0.0
+    t_stick = -1.0
+    t_restart = -1.0
+    sliding = v0 > 0.0 or g0 > 0.0 or (g0 == 0.0 and g1 > 0.0)
+    v = v0
+    s_rest = 0.0  # time from which the particle is at rest, if it is
+    if sliding:
+        b = mu * g0
+        a = 0.5 * mu * g1
+        x = _stick_time(v0, b, a)
+        if x < h:
+            iv, iv2 = _slide_integrals(v0, b, a, x)
+            int_v += iv
+            int_v2 += iv2
+            slide += x
+            int_p += p0 * x + 0.5 * dp * x * x
+            drive += g0 * x + 0.5 * g1 * x * x
+            sticks += 1.0
+            t_stick = x
+            v = 0.0
+            s_rest = x
+        else:
+            iv, iv2 = _slide_integrals(v0, b, a, h)
+            int_v += iv
+            int_v2 += iv2
+            slide += h
+            int_p += p0 * h + 0.5 * dp * h * h
+            drive += g0 * h + 0.5 * g1 * h * h
+            v = v0 + b * h + a * h * h
+            if v <= 0.0:
+                # The root sits at h to rounding: the particle sticks at the node.
+                v = 0.0
+                sticks += 1.0
+                t_stick = h
+            return v, int_v, int_v2, slide, sticks, int_p, drive, sliding, t_stick, t_restart
+    # At rest from s_rest on, where g <= 0. It restarts where g crosses zero
+    # upwards; there g is exactly 0, so the restart phase starts with b = 0
+    # rather than with a rounded g that could stop it again at once.
+    if g1 > 0.0:
+        s_r = max(-g0 / g1, s_rest)
+        if s_r < h:
+            x = h - s_r
+            a = 0.5 * mu * g1
+            iv, iv2 = _slide_integrals(0.0, 0.0, a, x)
+            int_v += iv
+            int_v2 += iv2
+            slide += x
+            int_p += (p0 + dp * s_r) * x + 0.5 * dp * x * x
+            drive += 0.5 * g1 * x * x
+            t_restart = s_r
+            v = a * x * x
+    return v, int_v, int_v2, slide, sticks, int_p, drive, sliding, t_stick, t_restart
+
+
+@numba.njit(cache=True, inline="always")
+def drive_coefficients(n0, n1, T, tau, tangential):
+    """g0, g1, p0, dp of one interval whose fluctuating force has node values n0, n1."""
+    if tangential:
+        return T * n0 - 1.0, T * (n1 - n0) / tau, 1.0, 0.0
+    return T - n0, (n0 - n1) / tau, n0, (n1 - n0) / tau
+
+
+@numba.njit(cache=True)
+def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
+    """Integrate every T' over the intervals between consecutive ``nodes``.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (n + 1,)
+        Node values of the fluctuating force (unit mean); interval i runs
+        from node i to node i + 1.
+    T_values : ndarray, shape (n_T,)
+        Mean rescaled tangential forces T'.
+    mu : float
+        Friction coefficient.
+    tau : float
+        Rearrangement time (interval length) in t'.
+    tangential : bool
+        True if T' fluctuates (P' = 1), False if P' does (the paper).
+    n_skip : int
+        Number of leading intervals integrated but not accumulated (burn-in).
+    velocity : ndarray, shape (n_T,)
+        Velocities V' at the first node; updated in place to those at the last.
+    acc : ndarray, shape (n_T, N_ACC)
+        Accumulators (see the module docstring), added to in place.
+    """
+    n = nodes.shape[0] - 1
+    for j in range(T_values.shape[0]):
+        T = T_values[j]
+        v = velocity[j]
+        t_acc = 0.0
+        s_v = 0.0
+        s_v2 = 0.0
+        s_slide = 0.0
+        s_sticks = 0.0
+        s_p = 0.0
+        s_drive = 0.0
+        for i in range(n):
+            g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
+            v, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v, g0, g1, p0, dp, tau, mu)
+            if i >= n_skip:
+                t_acc += tau
+                s_v += iv
+                s_v2 += iv2
+                s_slide += sl
+                s_sticks += st
+                s_p += ip
+                s_drive += dr
+        velocity[j] = v
+        acc[j, ACC_TIME] += t_acc
+        acc[j, ACC_V] += s_v
+        acc[j, ACC_V2] += s_v2
+        acc[j, ACC_SLIDE_TIME] += s_slide
+        acc[j, ACC_STICKS] += s_sticks
+        acc[j, ACC_P_SLIDING] += s_p
+        acc[j, ACC_DRIVE] += s_drive
+
+
+@numba.njit(cache=True)
+def record(nodes, T, mu, tau, tangential, v0):
+    """Run one T' over the nodes and keep, per interval, what a trajectory needs.
+
+    Returns
+    -------
+    tuple of ndarray, each of shape (n,)
+        Velocity at the start of each interval, whether it slides from the
+        start, and the stick and restart times within it (-1 if none).
+    """
+    n = nodes.shape[0] - 1
+    v_start = np.empty(n)
+    slides = np.empty(n, dtype=np.bool_)
+    t_stick = np.empty(n)
+    t_restart = np.empty(n)
+    v = v0
+    for i in range(n):
+        g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
+        v_start[i] = v
+        v, _, _, _, _, _, _, sl0, ts, tr = interval_step(v, g0, g1, p0, dp, tau, mu)
+        slides[i] = sl0
+        t_stick[i] = ts
+        t_restart[i] = tr
+    return v_start, slides, t_stick, t_restart
+
+
+@numba.njit(cache=True)
+def euler_reference(nodes, T, mu, tau, tangential, n_skip, dt):
+    """Fixed-step forward Euler on the same nodes: the tests' independent check.
+
+    Each step takes the force at the start of the step. The particle is stuck
+    while V' = 0 and the force does not drive it; a step that would make V'
+    negative ends at V' = 0 as a stick. Integrals use the trapezoidal rule.
+    It shares only the node-to-force mapping with the exact kernel.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (n + 1,)
+    T, mu, tau : float
+    tangential : bool
+    n_skip : int
+        Leading intervals not accumulated.
+    dt : float
+        Requested step; the step used is tau / round(tau / dt).
+
+    Returns
+    -------
+    ndarray, shape (N_ACC,)
+        Accumulators as in :func:`advance`, for this one T'.
+    """
+    acc = np.zeros(N_ACC)
+    m = max(1, int(round(tau / dt)))
+    step = tau / m
+    v = 0.0
+    for i in range(nodes.shape[0] - 1):
+        g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
+        keep = i >= n_skip
+        for k in range(m):
+            s = k * step
+            g = g0 + g1 * s
+            if v == 0.0 and g <= 0.0:
+                continue
+            v_new = v + mu * g * step
+            stuck = v_new < 0.0
+            if stuck:
+                v_new = 0.0
+            if keep:
+                acc[ACC_V] += 0.5 * (v + v_new) * step
+                acc[ACC_V2] += 0.5 * (v * v + v_new * v_new) * step
+                acc[ACC_SLIDE_TIME] += step
+                acc[ACC_P_SLIDING] += (p0 + dp * s) * step
+                acc[ACC_DRIVE] += g * step
+                if stuck:
+                    acc[ACC_STICKS] += 1.0
+            v = v_new
+        if keep:
+            acc[ACC_TIME] += tau
+    return acc

@@ -1,0 +1,820 @@
+"""Fits of the paper's wall laws to simulated curves, with replica bootstrap.
+
+The simulation gives, for ``nT`` values of T' and ``R`` independent replicas,
+per-replica time averages <V'>_r and <V'^2>_r. All T' of one replica share the
+same random forces (common random numbers), so a replica is a whole curve and
+its errors are correlated along T'. Uncertainties therefore come from a
+bootstrap that resamples whole replicas (columns), never single points.
+
+Laws fitted (formulas live in :mod:`stickslip.laws`, imported, not re-written):
+
+* eq1, T' = (V'/(V' + c1))**alpha  -> constants ``alpha``, ``c1``;
+* eq2, theta' = c2 V'**beta        -> constants ``c2``, ``beta``;
+* modified Navier slip (mu_2 = mu), V' = k (T' - T'_Y)/(1 - T')
+  -> constants ``slip_length`` (k = lambda/d) and ``T_yield``.
+
+Each law can be fitted under several *conventions* (residual space and
+weights), listed in :data:`CONVENTIONS`; :data:`PRIMARY_CONVENTION` names the
+one reported as "the" estimate of each constant.
+
+Everything is dimensionless (reduced units of the paper, units "1").
+
+Result of :func:`fit_all` (plain Python, JSON-serialisable; missing values
+are ``float('nan')``, which :mod:`json` writes as ``NaN``)::
+
+    {
+      "constants": {
+        "alpha": {                          # one entry per constant
+          "convention": "velocity-weighted",  # the primary convention
+          "estimate": float, "ci_low": float, "ci_high": float,
+          "boot_std": float, "n_points": int,
+          "n_boot_ok": int, "n_boot_failed": int,
+          "success": bool, "reason": str,
+          "conventions": {                  # every convention fitting it
+            "velocity-weighted": {same flat keys as above},
+            "tangential-unweighted": {...},
+          },
+        },
+        "c1": ..., "c2": ..., "beta": ..., "slip_length": ..., "T_yield": ...,
+      },
+      "fits": {convention: point-estimate dict of fit_eq1/fit_eq2/fit_navier},
+      "primary": {constant: convention},
+      "conventions": {convention: one-line description},
+      "settings": {"T_range": [lo, hi], "T_yield_fixed": ..., "n_boot": ...,
+                   "seed": ..., "ci_level": 0.95, "n_T": ..., "n_replicas": ...},
+      "pooled": {"T": [...], "V": [...], "V_se": [...], "theta": [...],
+                 "theta_se": [...]},
+    }
+
+so ``result["constants"]["alpha"]["estimate"]`` is the primary estimate and
+``result["constants"]["alpha"]["conventions"]`` holds all of them.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from stickslip import laws
+
+#: Convention name -> one-line description (residual space and weights).
+CONVENTIONS: dict[str, str] = {
+    "velocity-weighted": (
+        "eq1 in V' space: residuals (V'_model(T') - V')/V'_se, "
+        "V'_model = c1 x/(1-x), x = T'^(1/alpha); weights 1/V'_se"
+    ),
+    "tangential-unweighted": (
+        "eq1 as the paper writes it: residuals T'_model(V') - T', "
+        "T'_model = (V'/(V'+c1))^alpha; unweighted"
+    ),
+    "temperature-weighted": (
+        "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; "
+        "weights 1/theta'_se"
+    ),
+    "loglog-unweighted": (
+        "eq2 as a straight line: unweighted least squares of log theta' on log V'"
+    ),
+    "navier-free-yield": (
+        "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
+        "residuals in V' space weighted 1/V'_se, all points"
+    ),
+    "navier-fixed-yield": (
+        "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
+        "weighted 1/V'_se, points with T' > T'_Y only"
+    ),
+}
+
+#: Constants fitted by each convention, in the order of their parameters.
+CONVENTION_CONSTANTS: dict[str, tuple[str, ...]] = {
+    "velocity-weighted": ("alpha", "c1"),
+    "tangential-unweighted": ("alpha", "c1"),
+    "temperature-weighted": ("c2", "beta"),
+    "loglog-unweighted": ("c2", "beta"),
+    "navier-free-yield": ("slip_length", "T_yield"),
+    "navier-fixed-yield": ("slip_length",),
+}
+
+#: Constant -> convention whose value is reported as the primary estimate.
+PRIMARY_CONVENTION: dict[str, str] = {
+    "alpha": "velocity-weighted",
+    "c1": "velocity-weighted",
+    "c2": "temperature-weighted",
+    "beta": "temperature-weighted",
+    "slip_length": "navier-free-yield",
+    "T_yield": "navier-free-yield",
+}
+
+#: Constant -> long name, for reports and :func:`fits_to_dataset`.
+CONSTANT_LONG_NAMES: dict[str, str] = {
+    "alpha": "eq1 exponent alpha",
+    "c1": "eq1 velocity scale c1",
+    "c2": "eq2 prefactor c2",
+    "beta": "eq2 exponent beta",
+    "slip_length": "Navier slip length k = lambda/d (particle diameters)",
+    "T_yield": "Navier rescaled yield stress T'_Y",
+}
+
+CI_LEVEL = 0.95
+_CI_PERCENTILES = (100 * (1 - CI_LEVEL) / 2, 100 * (1 + CI_LEVEL) / 2)
+
+_EQ1 = ("velocity-weighted", "tangential-unweighted")
+_EQ2 = ("temperature-weighted", "loglog-unweighted")
+_NAVIER = ("navier-free-yield", "navier-fixed-yield")
+
+# Residuals that overflow while the optimiser explores far from the data are
+# replaced by a large finite penalty: MINPACK cannot recover from inf/nan.
+_PENALTY = 1e10
+
+
+# --------------------------------------------------------------------------
+# pooled statistics
+# --------------------------------------------------------------------------
+def pooled_statistics(velocity_mean, velocity_square_mean):
+    """Pool per-replica time averages over replicas (equal durations).
+
+    Parameters
+    ----------
+    velocity_mean : array_like, shape (..., R)
+        Per-replica time averages <V'>_r; the last axis is the replica axis
+        (typically shape (nT, R)).
+    velocity_square_mean : array_like, shape (..., R)
+        Per-replica time averages <V'^2>_r, same shape.
+
+    Returns
+    -------
+    dict of ndarray, each of shape (...)
+        ``V`` = mean_r <V'>_r; ``V_se`` = std_r(<V'>_r, ddof=1)/sqrt(R);
+        ``theta`` = mean_r <V'^2>_r - V**2, the pooled time variance (it
+        includes the spread of <V'>_r between replicas, as one long run
+        would); ``theta_se`` = std_r(theta_r, ddof=1)/sqrt(R) with
+        theta_r = <V'^2>_r - <V'>_r**2. All dimensionless. With R = 1 the
+        standard errors are NaN.
+    """
+    vm = np.asarray(velocity_mean, dtype=float)
+    vsq = np.asarray(velocity_square_mean, dtype=float)
+    if vm.shape != vsq.shape:
+        raise ValueError(f"shape mismatch: {vm.shape} vs {vsq.shape}")
+    if vm.ndim == 0:
+        raise ValueError("need a replica axis (last axis)")
+    R = vm.shape[-1]
+    V = vm.mean(axis=-1)
+    theta = vsq.mean(axis=-1) - V**2
+    theta_r = vsq - vm**2
+    if R > 1:
+        V_se = vm.std(axis=-1, ddof=1) / math.sqrt(R)
+        theta_se = theta_r.std(axis=-1, ddof=1) / math.sqrt(R)
+    else:
+        V_se = np.full(V.shape, np.nan)
+        theta_se = np.full(V.shape, np.nan)
+    return {"V": V, "V_se": V_se, "theta": theta, "theta_se": theta_se}
+
+
+# --------------------------------------------------------------------------
+# helpers
+# --------------------------------------------------------------------------
+def _range_mask(T, T_range):
+    T = np.asarray(T, dtype=float)
+    if T_range is None:
+        return np.ones(T.shape, dtype=bool)
+    lo, hi = T_range
+    mask = np.ones(T.shape, dtype=bool)
+    if lo is not None:
+        mask &= T >= lo
+    if hi is not None:
+        mask &= T <= hi
+    return mask
+
+
+def _finite_positive(x):
+    x = np.asarray(x, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(x) & (x > 0)
+
+
+def _failed(convention, names, n_points, n_input, reason):
+    out = {"convention": convention}
+    out.update({name: math.nan for name in names})
+    out.update(
+        n_points=int(n_points), n_input=int(n_input), chi2=math.nan,
+        dof=int(n_points - len(names)), success=False, reason=reason,
+    )
+    return out
+
+
+def _ok(convention, values, n_points, n_input, chi2):
+    out = {"convention": convention}
+    out.update({k: float(v) for k, v in values.items()})
+    out.update(
+        n_points=int(n_points), n_input=int(n_input), chi2=float(chi2),
+        dof=int(n_points - len(values)), success=True, reason="",
+    )
+    return out
+
+
+def _run_lm(fun, p0):
+    """Levenberg-Marquardt (MINPACK) from p0; returns (params, cost) or a reason str."""
+
+    def safe(p):
+        with np.errstate(all="ignore"):
+            r = fun(p)
+        if np.isfinite(r).all():
+            return r
+        return np.nan_to_num(r, nan=_PENALTY, posinf=_PENALTY, neginf=-_PENALTY)
+
+    p0 = np.asarray(p0, dtype=float)
+    if not np.all(np.isfinite(p0)):
+        return "non-finite starting point"
+    try:
+        res = least_squares(safe, p0, method="lm", x_scale="jac")
+    except (ValueError, np.linalg.LinAlgError) as exc:  # e.g. too few residuals
+        return f"least_squares error: {exc}"
+    if res.status <= 0:
+        return f"least_squares did not converge: {res.message}"
+    if not np.all(np.isfinite(res.x)):
+        return "non-finite parameters"
+    return res.x, 2.0 * res.cost
+
+
+def _linear_scale(g, y, w):
+    """Weighted least-squares s minimising sum (w (s g - y))^2; closed form."""
+    wg = w * g
+    den = np.dot(wg, wg)
+    if not den > 0:
+        return math.nan
+    return float(np.dot(wg, w * y) / den)
+
+
+# --------------------------------------------------------------------------
+# eq1
+# --------------------------------------------------------------------------
+def _eq1_start(T, V, w):
+    # V_model is linear in c1 for fixed alpha, so a 1-D grid over alpha with
+    # c1 in closed form gives a global start that needs no prior guess.
+    best = (math.inf, math.nan, math.nan)
+    for alpha in np.geomspace(0.02, 5.0, 48):
+        g = laws.velocity_from_eq1(T, alpha, 1.0)
+        if not np.all(np.isfinite(g)):
+            continue
+        c1 = _linear_scale(g, V, w)
+        if not c1 > 0:
+            continue
+        chi2 = float(np.sum((w * (c1 * g - V)) ** 2))
+        if chi2 < best[0]:
+            best = (chi2, alpha, c1)
+    return best[1], best[2]
+
+
+def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, start=None):
+    """Fit eq1, T' = (V'/(V'+c1))**alpha.
+
+    Parameters
+    ----------
+    T : array_like, shape (nT,)
+        Rescaled tangential forces T', 0 < T' < 1.
+    V : array_like, shape (nT,)
+        Pooled mean slip velocities V'.
+    V_se : array_like, shape (nT,), optional
+        Standard errors of V'; required by ``"velocity-weighted"``, ignored by
+        ``"tangential-unweighted"``.
+    convention : {"velocity-weighted", "tangential-unweighted"}
+        ``"velocity-weighted"`` (primary): residuals
+        (laws.velocity_from_eq1(T') - V')/V'_se. ``"tangential-unweighted"``:
+        residuals laws.tangential_from_eq1(V') - T', unweighted.
+    T_range : (float or None, float or None), optional
+        Inclusive bounds on T' of the points used; None = unbounded.
+    start : (alpha, c1), optional
+        Starting point (e.g. the point estimate, in the bootstrap); default
+        from a grid search.
+
+    Returns
+    -------
+    dict
+        ``convention``, ``alpha``, ``c1`` (floats, NaN on failure),
+        ``n_points`` (points used: finite, 0 < T' < 1, V' > 0, and for the
+        weighted convention finite V'_se > 0, within ``T_range``),
+        ``n_input`` (points given), ``chi2`` (sum of squared residuals),
+        ``dof``, ``success`` (bool), ``reason`` ("" on success).
+    """
+    if convention not in _EQ1:
+        raise ValueError(f"unknown eq1 convention {convention!r}; choose from {_EQ1}")
+    T = np.asarray(T, dtype=float)
+    V = np.asarray(V, dtype=float)
+    names = CONVENTION_CONSTANTS[convention]
+    mask = _range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V)
+    if convention == "velocity-weighted":
+        if V_se is None:
+            raise ValueError("velocity-weighted eq1 fit needs V_se")
+        V_se = np.asarray(V_se, dtype=float)
+        mask &= _finite_positive(V_se)
+    n = int(mask.sum())
+    if n < len(names) + 1:
+        return _failed(convention, names, n, T.size, f"only {n} usable points")
+    Tm, Vm = T[mask], V[mask]
+
+    if start is None or not np.all(np.isfinite(start)):
+        # relative weights give a sensible start for the unweighted fit too
+        w0 = 1.0 / V_se[mask] if convention == "velocity-weighted" else 1.0 / Vm
+        start = _eq1_start(Tm, Vm, w0)
+    p0 = np.log(np.asarray(start, dtype=float))
+
+    # log-parameters keep alpha, c1 > 0 without bounds, so fast MINPACK LM applies
+    if convention == "velocity-weighted":
+        wm = 1.0 / V_se[mask]
+
+        def fun(p):
+            return (laws.velocity_from_eq1(Tm, math.exp(p[0]), math.exp(p[1])) - Vm) * wm
+    else:
+
+        def fun(p):
+            return laws.tangential_from_eq1(Vm, math.exp(p[0]), math.exp(p[1])) - Tm
+
+    out = _run_lm(fun, p0)
+    if isinstance(out, str):
+        return _failed(convention, names, n, T.size, out)
+    p, chi2 = out
+    return _ok(convention, {"alpha": math.exp(p[0]), "c1": math.exp(p[1])}, n, T.size, chi2)
+
+
+# --------------------------------------------------------------------------
+# eq2
+# --------------------------------------------------------------------------
+def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=None,
+            T_range=None, start=None):
+    """Fit eq2, theta' = c2 V'**beta.
+
+    Parameters
+    ----------
+    V : array_like, shape (nT,)
+        Pooled mean slip velocities V'.
+    theta : array_like, shape (nT,)
+        Pooled granular temperatures theta'.
+    theta_se : array_like, shape (nT,), optional
+        Standard errors of theta'; required by ``"temperature-weighted"``.
+    convention : {"temperature-weighted", "loglog-unweighted"}
+        ``"temperature-weighted"`` (primary): residuals
+        (laws.temperature_from_eq2(V') - theta')/theta'_se, linear space.
+        ``"loglog-unweighted"``: ordinary least squares of log theta' on
+        log V' (a straight line, solved in closed form).
+    T : array_like, shape (nT,), optional
+        T' of the points, only needed with ``T_range``.
+    T_range : (float or None, float or None), optional
+        Inclusive bounds on T' of the points used.
+    start : (c2, beta), optional
+        Starting point of the weighted fit; default from the log-log line.
+
+    Returns
+    -------
+    dict
+        ``convention``, ``c2``, ``beta``, ``n_points`` (finite V' > 0,
+        theta' > 0, and for the weighted convention finite theta'_se > 0),
+        ``n_input``, ``chi2``, ``dof``, ``success``, ``reason``.
+    """
+    if convention not in _EQ2:
+        raise ValueError(f"unknown eq2 convention {convention!r}; choose from {_EQ2}")
+    V = np.asarray(V, dtype=float)
+    theta = np.asarray(theta, dtype=float)
+    names = CONVENTION_CONSTANTS[convention]
+    mask = _finite_positive(V) & _finite_positive(theta)
+    if T_range is not None:
+        if T is None:
+            raise ValueError("T_range needs T")
+        mask &= _range_mask(T, T_range)
+    if convention == "temperature-weighted":
+        if theta_se is None:
+            raise ValueError("temperature-weighted eq2 fit needs theta_se")
+        theta_se = np.asarray(theta_se, dtype=float)
+        mask &= _finite_positive(theta_se)
+    n = int(mask.sum())
+    if n < len(names) + 1:
+        return _failed(convention, names, n, V.size, f"only {n} usable points")
+    Vm, thm = V[mask], theta[mask]
+    x, y = np.log(Vm), np.log(thm)
+
+    if convention == "loglog-unweighted" or start is None or not np.all(np.isfinite(start)):
+        if np.ptp(x) == 0:
+            return _failed(convention, names, n, V.size, "all V' equal")
+        beta, logc2 = np.polyfit(x, y, 1)
+        if convention == "loglog-unweighted":
+            chi2 = float(np.sum((logc2 + beta * x - y) ** 2))
+            return _ok(convention, {"c2": math.exp(logc2), "beta": beta}, n, V.size, chi2)
+        start = (math.exp(logc2), beta)
+
+    wm = 1.0 / theta_se[mask]
+
+    def fun(p):
+        return (laws.temperature_from_eq2(Vm, math.exp(p[0]), p[1]) - thm) * wm
+
+    out = _run_lm(fun, (math.log(start[0]), start[1]))
+    if isinstance(out, str):
+        return _failed(convention, names, n, V.size, out)
+    p, chi2 = out
+    return _ok(convention, {"c2": math.exp(p[0]), "beta": p[1]}, n, V.size, chi2)
+
+
+# --------------------------------------------------------------------------
+# Navier slip
+# --------------------------------------------------------------------------
+def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
+    """Fit the modified Navier slip law V' = k (T' - T'_Y)/(1 - T') (mu_2 = mu).
+
+    Parameters
+    ----------
+    T : array_like, shape (nT,)
+        Rescaled tangential forces T', 0 < T' < 1.
+    V : array_like, shape (nT,)
+        Pooled mean slip velocities V'.
+    V_se : array_like, shape (nT,)
+        Standard errors of V' (weights 1/V'_se).
+    T_yield : float, optional
+        None -> convention ``"navier-free-yield"``: k and T'_Y fitted together
+        on all usable points (points below T'_Y then count with model 0).
+        A float -> ``"navier-fixed-yield"``: T'_Y fixed (the pipeline passes
+        mu_s/mu), k fitted in closed form (the model is linear in k) on the
+        usable points with T' > T'_Y; fewer than 2 such points gives NaN.
+    T_range : (float or None, float or None), optional
+        Inclusive bounds on T' of the points used.
+    start : (k, T_yield) or (k,), optional
+        Starting point of the free-yield fit; default from a grid over T'_Y.
+
+    Returns
+    -------
+    dict
+        ``convention``, ``slip_length`` (k = lambda/d), ``T_yield`` (fitted or
+        the fixed value), ``T_yield_fixed`` (bool), ``n_points`` (finite,
+        0 < T' < 1, V' > 0, finite V'_se > 0, in range, and above T'_Y for
+        the fixed-yield convention), ``n_input``, ``chi2``, ``dof``,
+        ``success``, ``reason``. The model is ``laws.velocity_navier_modified``.
+    """
+    T = np.asarray(T, dtype=float)
+    V = np.asarray(V, dtype=float)
+    V_se = np.asarray(V_se, dtype=float)
+    fixed = T_yield is not None
+    convention = "navier-fixed-yield" if fixed else "navier-free-yield"
+    names = CONVENTION_CONSTANTS[convention]
+    mask = (_range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1)
+            & _finite_positive(V) & _finite_positive(V_se))
+
+    def failed(n, reason):
+        out = _failed(convention, names, n, T.size, reason)
+        out["T_yield"] = float(T_yield) if fixed else math.nan
+        out["T_yield_fixed"] = fixed
+        return out
+
+    if fixed:
+        T_yield = float(T_yield)
+        if not math.isfinite(T_yield):
+            return failed(0, "fixed T_yield is not finite")
+        mask &= T > T_yield
+        n = int(mask.sum())
+        if n < 2:
+            return failed(n, f"only {n} usable points above T_yield={T_yield:.4g}")
+        Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
+        g = laws.velocity_navier_modified(Tm, 1.0, T_yield)
+        k = _linear_scale(g, Vm, wm)
+        if not k > 0:
+            return failed(n, "non-positive slip length")
+        chi2 = float(np.sum((wm * (laws.velocity_navier_modified(Tm, k, T_yield) - Vm)) ** 2))
+        out = _ok(convention, {"slip_length": k}, n, T.size, chi2)
+        out["T_yield"] = T_yield
+        out["T_yield_fixed"] = True
+        return out
+
+    n = int(mask.sum())
+    if n < 3:
+        return failed(n, f"only {n} usable points")
+    Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
+    T_top = float(Tm.max())
+
+    if start is None or not np.all(np.isfinite(start)):
+        # linear in k at fixed T_Y: scan T_Y with k in closed form (global start)
+        best = (math.inf, math.nan, math.nan)
+        for ty in np.linspace(-1.0, T_top, 221)[:-1]:
+            g = laws.velocity_navier_modified(Tm, 1.0, ty)
+            k = _linear_scale(g, Vm, wm)
+            if not k > 0:
+                continue
+            chi2 = float(np.sum((wm * (k * g - Vm)) ** 2))
+            if chi2 < best[0]:
+                best = (chi2, k, ty)
+        start = (best[1], best[2])
+
+    def fun(p):
+        return (laws.velocity_navier_modified(Tm, math.exp(p[0]), p[1]) - Vm) * wm
+
+    out = _run_lm(fun, (math.log(start[0]), start[1]))
+    if isinstance(out, str):
+        return failed(n, out)
+    p, chi2 = out
+    if not p[1] < T_top:
+        # every point below T_Y: model identically 0, the optimiser got lost
+        return failed(n, "T_yield above all points")
+    out = _ok(convention, {"slip_length": math.exp(p[0]), "T_yield": p[1]}, n, T.size, chi2)
+    out["T_yield_fixed"] = False
+    return out
+
+
+# --------------------------------------------------------------------------
+# dispatch, bootstrap, all fits
+# --------------------------------------------------------------------------
+def _fit_one(convention, T, pooled, T_yield_fixed, T_range, start=None):
+    if convention in _EQ1:
+        return fit_eq1(T, pooled["V"], pooled["V_se"], convention, T_range=T_range, start=start)
+    if convention in _EQ2:
+        return fit_eq2(pooled["V"], pooled["theta"], pooled["theta_se"], convention,
+                       T=T, T_range=T_range, start=start)
+    if convention == "navier-free-yield":
+        return fit_navier(T, pooled["V"], pooled["V_se"], None, T_range=T_range, start=start)
+    if convention == "navier-fixed-yield":
+        if T_yield_fixed is None:
+            out = _failed(convention, CONVENTION_CONSTANTS[convention], 0, len(T),
+                          "no fixed T_yield given")
+            out.update(T_yield=math.nan, T_yield_fixed=True)
+            return out
+        return fit_navier(T, pooled["V"], pooled["V_se"], T_yield_fixed, T_range=T_range)
+    raise ValueError(f"unknown convention {convention!r}; choose from {tuple(CONVENTIONS)}")
+
+
+def _check_inputs(T, velocity_mean, velocity_square_mean):
+    T = np.asarray(T, dtype=float)
+    vm = np.asarray(velocity_mean, dtype=float)
+    vsq = np.asarray(velocity_square_mean, dtype=float)
+    if T.ndim != 1 or vm.ndim != 2 or vm.shape != vsq.shape or vm.shape[0] != T.size:
+        raise ValueError(
+            f"expected T (nT,) and velocity arrays (nT, R); got {T.shape}, {vm.shape}, {vsq.shape}"
+        )
+    return T, vm, vsq
+
+
+def _conventions(conventions):
+    if conventions is None:
+        return tuple(CONVENTIONS)
+    conventions = tuple(conventions)
+    for c in conventions:
+        if c not in CONVENTIONS:
+            raise ValueError(f"unknown convention {c!r}; choose from {tuple(CONVENTIONS)}")
+    return conventions
+
+
+def bootstrap(T, velocity_mean, velocity_square_mean, *, T_yield_fixed=None, T_range=None,
+              n_boot=1000, seed=0, conventions=None, start=None):
+    """Bootstrap the fits over replicas (whole curves resampled with replacement).
+
+    Parameters
+    ----------
+    T : array_like, shape (nT,)
+        Rescaled tangential forces T'.
+    velocity_mean, velocity_square_mean : array_like, shape (nT, R)
+        Per-replica <V'>_r and <V'^2>_r. Columns (replicas) are resampled,
+        never single points, because the common random numbers make the
+        errors of one replica correlated along T'.
+    T_yield_fixed : float, optional
+        T'_Y of ``"navier-fixed-yield"`` (None: that convention fails).
+    T_range : (float or None, float or None), optional
+        Inclusive T' bounds of the points used by every fit.
+    n_boot : int
+        Number of resamples B.
+    seed : int
+        Seed of the :func:`numpy.random.default_rng` generator drawing the
+        replica indices.
+    conventions : iterable of str, optional
+        Subset of :data:`CONVENTIONS` (default all).
+    start : dict, optional
+        convention -> starting parameters (in the order of
+        :data:`CONVENTION_CONSTANTS`), typically the point estimate; refits
+        start there for speed. Missing -> each fit's default start.
+
+    Returns
+    -------
+    dict
+        ``estimates``: convention -> constant -> ndarray shape (B,) (NaN where
+        the fit failed); ``n_failed``: convention -> int; ``n_boot``, ``seed``.
+        Arrays, not JSON; :func:`fit_all` summarises them.
+    """
+    T, vm, vsq = _check_inputs(T, velocity_mean, velocity_square_mean)
+    conventions = _conventions(conventions)
+    start = start or {}
+    R = vm.shape[1]
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, R, size=(n_boot, R))
+    # all resamples pooled at once: arrays (nT, B, R) -> (nT, B)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        pooled = pooled_statistics(vm[:, idx], vsq[:, idx])
+    estimates = {c: {k: np.full(n_boot, np.nan) for k in CONVENTION_CONSTANTS[c]}
+                 for c in conventions}
+    n_failed = {c: 0 for c in conventions}
+    for b in range(n_boot):
+        pb = {k: v[:, b] for k, v in pooled.items()}
+        for c in conventions:
+            fit = _fit_one(c, T, pb, T_yield_fixed, T_range, start.get(c))
+            if fit["success"]:
+                for k in CONVENTION_CONSTANTS[c]:
+                    estimates[c][k][b] = fit[k]
+            else:
+                n_failed[c] += 1
+    return {"estimates": estimates, "n_failed": n_failed, "n_boot": int(n_boot), "seed": int(seed)}
+
+
+def _summary(fit, name, boot, n_failed, n_attempted):
+    est = fit[name]
+    entry = {
+        "convention": fit["convention"],
+        "estimate": float(est),
+        "ci_low": math.nan, "ci_high": math.nan, "boot_std": math.nan,
+        "n_points": int(fit["n_points"]),
+        "n_boot_ok": 0, "n_boot_failed": int(n_failed),
+        "success": bool(fit["success"]), "reason": fit["reason"],
+    }
+    if boot is not None:
+        ok = boot[np.isfinite(boot)]
+        entry["n_boot_ok"] = int(ok.size)
+        entry["n_boot_failed"] = int(n_attempted - ok.size)
+        if ok.size >= 2:
+            lo, hi = np.percentile(ok, _CI_PERCENTILES)
+            entry.update(ci_low=float(lo), ci_high=float(hi), boot_std=float(ok.std(ddof=1)))
+    return entry
+
+
+def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=None,
+            n_boot=1000, seed=0, conventions=None):
+    """All fits (point estimates on pooled data) with replica-bootstrap 95 % CIs.
+
+    Parameters
+    ----------
+    T : array_like, shape (nT,)
+        Rescaled tangential forces T', 0 < T' < 1.
+    velocity_mean, velocity_square_mean : array_like, shape (nT, R)
+        Per-replica time averages <V'>_r and <V'^2>_r (dimensionless).
+    T_yield_fixed : float or None
+        T'_Y of the ``"navier-fixed-yield"`` convention (the pipeline passes
+        ``laws.JOP_MU_S / mu``). None: that convention is reported as failed.
+    T_range : (float or None, float or None), optional
+        Inclusive bounds (T_min, T_max) of the T' used by every fit
+        (default all points).
+    n_boot : int
+        Bootstrap resamples B (0: no bootstrap, CIs NaN).
+    seed : int
+        Seed of the bootstrap generator.
+    conventions : iterable of str, optional
+        Subset of :data:`CONVENTIONS` to fit (default all); constants fitted
+        by none of them are absent from the result.
+
+    Returns
+    -------
+    dict
+        See the module docstring: ``constants`` (primary entry per constant
+        plus ``conventions`` sub-dict), ``fits``, ``primary``,
+        ``conventions``, ``settings``, ``pooled``. CI = percentiles 2.5/97.5
+        of the successful bootstrap estimates, ``boot_std`` their standard
+        deviation (ddof=1); failed bootstrap fits are dropped and counted in
+        ``n_boot_failed``. Conventions whose point fit fails are not
+        bootstrapped.
+    """
+    T, vm, vsq = _check_inputs(T, velocity_mean, velocity_square_mean)
+    conventions = _conventions(conventions)
+    if T_range is not None:
+        T_range = (None if T_range[0] is None else float(T_range[0]),
+                   None if T_range[1] is None else float(T_range[1]))
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        pooled = pooled_statistics(vm, vsq)
+    fits = {c: _fit_one(c, T, pooled, T_yield_fixed, T_range) for c in conventions}
+
+    to_boot = [c for c in conventions if fits[c]["success"]]
+    boot = None
+    R = vm.shape[1]
+    if n_boot > 0 and R > 1 and to_boot:
+        start = {c: tuple(fits[c][k] for k in CONVENTION_CONSTANTS[c]) for c in to_boot}
+        boot = bootstrap(T, vm, vsq, T_yield_fixed=T_yield_fixed, T_range=T_range,
+                         n_boot=n_boot, seed=seed, conventions=to_boot, start=start)
+
+    constants: dict[str, dict] = {}
+    for name, primary in PRIMARY_CONVENTION.items():
+        by_conv = {}
+        for c in conventions:
+            if name not in CONVENTION_CONSTANTS[c]:
+                continue
+            samples = None
+            if boot is not None and c in boot["estimates"]:
+                samples = boot["estimates"][c][name]
+            by_conv[c] = _summary(fits[c], name, samples, 0, n_boot)
+        if not by_conv:
+            continue
+        head = primary if primary in by_conv else next(iter(by_conv))
+        constants[name] = dict(by_conv[head])
+        constants[name]["conventions"] = by_conv
+
+    return {
+        "constants": constants,
+        "fits": fits,
+        "primary": {k: v["convention"] for k, v in constants.items()},
+        "conventions": {c: CONVENTIONS[c] for c in conventions},
+        "settings": {
+            "T_range": None if T_range is None else list(T_range),
+            "T_yield_fixed": None if T_yield_fixed is None else float(T_yield_fixed),
+            "n_boot": int(n_boot), "seed": int(seed), "ci_level": CI_LEVEL,
+            "n_T": int(T.size), "n_replicas": int(R),
+        },
+        "pooled": {"T": T.tolist(), **{k: v.tolist() for k, v in pooled.items()}},
+    }
+
+
+# --------------------------------------------------------------------------
+# xarray form
+# --------------------------------------------------------------------------
+def fits_to_dataset(result):
+    """Tabulate a :func:`fit_all` result as an :class:`xarray.Dataset`.
+
+    Parameters
+    ----------
+    result : dict
+        Output of :func:`fit_all`.
+
+    Returns
+    -------
+    xarray.Dataset
+        dims ``constant`` (alpha, c1, c2, beta, slip_length, T_yield as
+        present) and ``convention``; float variables ``estimate``,
+        ``ci_low``, ``ci_high``, ``boot_std`` (NaN where a convention does not
+        fit a constant), int64 ``n_points``, ``n_boot_ok``, ``n_boot_failed``
+        (0 there), bool ``applicable``, ``is_primary``, ``success``; string
+        ``primary_convention`` (constant) and ``description`` (convention).
+        All numeric quantities dimensionless, units "1". Attributes:
+        ``n_boot``, ``seed``, ``ci_level``, ``n_T``, ``n_replicas``, ``T_min``,
+        ``T_max``, ``T_yield_fixed`` (NaN when unset).
+    """
+    import xarray as xr
+
+    constants = list(result["constants"])
+    conventions = list(result["conventions"])
+    shape = (len(constants), len(conventions))
+    fvars = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high", "boot_std")}
+    ivars = {k: np.zeros(shape, dtype=np.int64) for k in ("n_points", "n_boot_ok", "n_boot_failed")}
+    applicable = np.zeros(shape, dtype=bool)
+    is_primary = np.zeros(shape, dtype=bool)
+    success = np.zeros(shape, dtype=bool)
+    for i, name in enumerate(constants):
+        entry = result["constants"][name]
+        for j, conv in enumerate(conventions):
+            sub = entry["conventions"].get(conv)
+            if sub is None:
+                continue
+            applicable[i, j] = True
+            is_primary[i, j] = conv == entry["convention"]
+            success[i, j] = sub["success"]
+            for k in fvars:
+                fvars[k][i, j] = sub[k]
+            for k in ivars:
+                ivars[k][i, j] = sub[k]
+
+    dims = ("constant", "convention")
+    level = f"{100 * result['settings']['ci_level']:g} %"
+    meta = {
+        "estimate": "point estimate (fit to replica-pooled data)",
+        "ci_low": f"lower bound of the {level} replica-bootstrap percentile interval",
+        "ci_high": f"upper bound of the {level} replica-bootstrap percentile interval",
+        "boot_std": "standard deviation of the replica-bootstrap estimates",
+        "n_points": "number of T' points used by the point fit",
+        "n_boot_ok": "number of successful bootstrap fits",
+        "n_boot_failed": "number of failed (dropped) bootstrap fits",
+    }
+    data_vars = {}
+    for k, arr in {**fvars, **ivars}.items():
+        data_vars[k] = (dims, arr, {"long_name": meta[k], "units": "1"})
+    data_vars["applicable"] = (dims, applicable, {
+        "long_name": "convention fits this constant", "units": "1"})
+    data_vars["is_primary"] = (dims, is_primary, {
+        "long_name": "convention is the primary one for this constant", "units": "1"})
+    data_vars["success"] = (dims, success, {
+        "long_name": "point fit succeeded", "units": "1"})
+    data_vars["primary_convention"] = (
+        ("constant",), np.array([result["constants"][c]["convention"] for c in constants]),
+        {"long_name": "primary convention of the constant", "units": "1"})
+    data_vars["description"] = (
+        ("convention",), np.array([result["conventions"][c] for c in conventions]),
+        {"long_name": "residual space and weights of the convention", "units": "1"})
+
+    settings = result["settings"]
+    T_range = settings["T_range"] or [None, None]
+    attrs = {
+        "title": "fits of the wall laws eq1, eq2 and modified Navier slip",
+        "n_boot": settings["n_boot"], "seed": settings["seed"],
+        "ci_level": settings["ci_level"], "n_T": settings["n_T"],
+        "n_replicas": settings["n_replicas"],
+        "T_min": math.nan if T_range[0] is None else float(T_range[0]),
+        "T_max": math.nan if T_range[1] is None else float(T_range[1]),
+        "T_yield_fixed": (math.nan if settings["T_yield_fixed"] is None
+                          else float(settings["T_yield_fixed"])),
+    }
+    coords = {
+        "constant": ("constant", np.array(constants), {
+            "long_name": "fitted constant", "units": "1",
+            "description": "; ".join(f"{c}: {CONSTANT_LONG_NAMES.get(c, c)}" for c in constants),
+        }),
+        "convention": ("convention", np.array(conventions), {
+            "long_name": "fitting convention", "units": "1"}),
+    }
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)

@@ -1,0 +1,142 @@
+"""The parameter grid of a run: its points, their file names, and its curves.
+
+A run (the paper's setup, or a scan) declares a grid: lists of values along
+the axes of :data:`AXES`. Every combination is a *point*, simulated once and
+stored under a name made of its parameters only, so that a point two runs
+share is one file. All points that differ only in T' form a *curve*, the unit
+of fitting.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import asdict, dataclass, fields
+
+from .forces import ForceDistribution, make_distribution
+
+#: Grid axes in the order of the dataset dimensions (``replica`` comes last).
+AXES = ("distribution", "fluctuating", "tau", "mu", "intervals", "burn_in", "replicas", "seed", "T")
+#: Axes that name a curve: all but T'.
+CURVE_AXES = AXES[:-1]
+
+#: Where a point is stored, relative to the results folder; the fields are
+#: those of :class:`Point`, formatted by :func:`format_value`.
+POINT_PATTERN = (
+    "points/{distribution}/{fluctuating}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}/T{T}.nc"
+)
+
+#: Regular expressions for the wildcards of ``POINT_PATTERN`` (Snakemake's wildcard_constraints).
+WILDCARD_CONSTRAINTS = {
+    "distribution": r"[A-Za-z0-9.+\-=_]+",
+    "fluctuating": r"[PT]",
+    "tau": r"[0-9.e+\-]+",
+    "mu": r"[0-9.e+\-]+",
+    "intervals": r"[0-9]+",
+    "burn_in": r"[0-9]+",
+    "replicas": r"[0-9]+",
+    "seed": r"[0-9]+",
+    "T": r"[0-9.e+\-]+",
+}
+
+
+def format_value(value) -> str:
+    """Shortest text that reads back to the same value (``repr`` of floats round-trips)."""
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return {math.inf: "inf", -math.inf: "-inf"}.get(value, "nan")
+        return repr(value)
+    return str(value)
+
+
+def distribution_id(distribution: ForceDistribution) -> str:
+    """File-name-safe identifier made of the distribution's canonical spec only."""
+    spec = distribution.spec
+    parts = [spec["family"]]
+    parts += [f"{k}={format_value(float(v))}" for k, v in sorted(spec.items()) if k not in ("family", "truncate")]
+    if spec.get("truncate") is not None:
+        low, high = spec["truncate"]
+        parts.append(f"cut={format_value(float(0.0 if low is None else low))}-{format_value(float(math.inf if high is None else high))}")
+    return "_".join(parts)
+
+
+@dataclass(frozen=True)
+class Point:
+    """One simulation: a distribution (by id) and one value on each other axis."""
+
+    distribution: str
+    fluctuating: str
+    tau: float
+    mu: float
+    intervals: int
+    burn_in: int
+    replicas: int
+    seed: int
+    T: float
+
+    @property
+    def path(self) -> str:
+        return POINT_PATTERN.format(**{k: format_value(v) for k, v in asdict(self).items()})
+
+    @classmethod
+    def from_wildcards(cls, wildcards) -> Point:
+        """Rebuild a point from the wildcards of ``POINT_PATTERN`` (strings)."""
+        types = {f.name: f.type for f in fields(cls)}
+        convert = {"str": str, "float": float, "int": int}
+        return cls(**{name: convert[types[name]](wildcards[name]) for name in types})
+
+
+class RunGrid:
+    """The validated grid of one run.
+
+    Parameters
+    ----------
+    config : dict
+        The run's config, already checked against ``config/schema.yaml`` and
+        with defaults filled in (keys ``name`` and ``grid``).
+    key : str
+        Prefix for error messages (the file the config came from).
+    """
+
+    def __init__(self, config: dict, key: str = "config"):
+        self.name = config["name"]
+        grid = config["grid"]
+        self.distributions: dict[str, ForceDistribution] = {
+            label: make_distribution(spec, key=f"{key}: grid.distribution.{label}")
+            for label, spec in grid["distribution"].items()
+        }
+        self.distribution_ids = {label: distribution_id(d) for label, d in self.distributions.items()}
+        seen: dict[str, str] = {}
+        for label, ident in self.distribution_ids.items():
+            if ident in seen:
+                raise ValueError(f"{key}: grid.distribution.{label}: the same distribution as grid.distribution.{seen[ident]}")
+            seen[ident] = label
+        self.axes: dict[str, list] = {"distribution": list(self.distributions)}
+        for axis in AXES[1:]:
+            values = list(grid[axis])
+            if len(set(values)) != len(values):
+                raise ValueError(f"{key}: grid.{axis} = {values}: values must be distinct")
+            kind = float if axis in ("tau", "mu", "T") else (int if axis != "fluctuating" else str)
+            self.axes[axis] = sorted(kind(v) for v in values) if axis != "fluctuating" else values
+        self.curve_dims = [a for a in CURVE_AXES if len(self.axes[a]) > 1]
+
+    def point(self, values: dict) -> Point:
+        """The point at the given axis values (``distribution`` given by its label)."""
+        values = dict(values)
+        values["distribution"] = self.distribution_ids[values["distribution"]]
+        return Point(**values)
+
+    def curves(self) -> list[dict]:
+        """Every combination of the curve axes, as {axis: value} (distribution by label)."""
+        return [dict(zip(CURVE_AXES, combo)) for combo in itertools.product(*(self.axes[a] for a in CURVE_AXES))]
+
+    def points(self) -> list[Point]:
+        """Every point of the grid, curves in order and T' ascending within a curve."""
+        return [self.point(curve | {"T": T}) for curve in self.curves() for T in self.axes["T"]]
+
+    def spec_of(self, distribution_id_: str) -> dict:
+        """The canonical spec of a distribution of this run, by its id."""
+        for label, ident in self.distribution_ids.items():
+            if ident == distribution_id_:
+                return self.distributions[label].spec
+        raise KeyError(distribution_id_)

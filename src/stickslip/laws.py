@@ -1,0 +1,142 @@
+"""Wall laws of the paper, in its reduced units.
+
+Every function here is a closed-form boundary condition or constitutive law
+that the paper writes down; the fits (:mod:`stickslip.fitting`) and the
+figures (:mod:`stickslip.plotting`) import them from here so that each
+formula exists once.
+
+All arguments and results are dimensionless: ``T`` is T' = T/(mu <P>),
+``V`` is V' = V sqrt(m/(<P> d)), ``theta`` is theta' = theta m/(<P> d).
+Array arguments broadcast with numpy rules.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: mu(I) of glass beads, Jop, Forterre & Pouliquen (2006): mu_s = tan 20.9 deg,
+#: mu_2 = tan 32.76 deg, I_0 = 0.279.
+JOP_MU_S = math.tan(math.radians(20.9))
+JOP_MU_2 = math.tan(math.radians(32.76))
+JOP_I0 = 0.279
+
+#: Constants of the paper, as printed (eq1, eq2 and the Navier slip length).
+PAPER_CONSTANTS = {"alpha": 0.28, "beta": 1.5, "c1": 0.51, "c2": 1.8, "slip_length": 0.2}
+
+
+def tangential_from_eq1(V, alpha, c1):
+    """Eq. (eq1) of the paper, T' = (V'/(V' + c1))**alpha.
+
+    Parameters
+    ----------
+    V : array_like
+        Mean slip velocity V' >= 0.
+    alpha, c1 : float
+        Exponent (dimensionless) and velocity scale (same units as V').
+
+    Returns
+    -------
+    ndarray
+        T', in [0, 1).
+    """
+    V = np.asarray(V, dtype=float)
+    return (V / (V + c1)) ** alpha
+
+
+def velocity_from_eq1(T, alpha, c1):
+    """Eq. (eq1) solved for the slip velocity: V' = c1 x/(1 - x), x = T'**(1/alpha).
+
+    Parameters
+    ----------
+    T : array_like
+        Rescaled tangential force T' in [0, 1).
+    alpha, c1 : float
+        As in :func:`tangential_from_eq1`.
+
+    Returns
+    -------
+    ndarray
+        V' >= 0; +inf at T' = 1.
+    """
+    x = np.asarray(T, dtype=float) ** (1.0 / alpha)
+    with np.errstate(divide="ignore"):
+        return c1 * x / (1.0 - x)
+
+
+def temperature_from_eq2(V, c2, beta):
+    """Eq. (eq2) of the paper, theta' = c2 V'**beta.
+
+    Parameters
+    ----------
+    V : array_like
+        Mean slip velocity V' >= 0.
+    c2, beta : float
+        Prefactor and exponent.
+
+    Returns
+    -------
+    ndarray
+        Granular temperature at the wall theta' (variance of V' in time).
+    """
+    return c2 * np.asarray(V, dtype=float) ** beta
+
+
+def velocity_navier_newtonian(T, slope):
+    """Navier slip for a Newtonian fluid: V' = slope * T'.
+
+    ``slope`` is lambda (mu/eta) sqrt(m <P>/d), the parameter the paper leaves free.
+    """
+    return slope * np.asarray(T, dtype=float)
+
+
+def velocity_navier_bingham(T, slope, T_yield):
+    """Navier slip for a Bingham fluid: V' = slope (T' - T'_Y) above T'_Y, else 0."""
+    T = np.asarray(T, dtype=float)
+    return np.where(T > T_yield, slope * (T - T_yield), 0.0)
+
+
+def velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio):
+    """Eq. (ciao): Navier slip under mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1).
+
+    V' = (lambda/d) (T' - mu_s/mu)/(mu_2/mu - T') for mu_s/mu < T' < mu_2/mu,
+    0 below mu_s/mu and +inf from mu_2/mu on (the asymptote).
+
+    Parameters
+    ----------
+    T : array_like
+        Rescaled tangential force T'.
+    slip_length : float
+        lambda/d, slip length in particle diameters.
+    mu_s_ratio, mu_2_ratio : float
+        mu_s/mu and mu_2/mu, the bounds of mu(I) over the wall friction coefficient.
+    """
+    T = np.asarray(T, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        V = slip_length * (T - mu_s_ratio) / (mu_2_ratio - T)
+    return np.where(T <= mu_s_ratio, 0.0, np.where(T >= mu_2_ratio, np.inf, V))
+
+
+def slip_length_factor(T, mu_2_ratio):
+    """zeta(T') = (mu_2/mu - T')/(1 - T'): lambda = k d zeta moves the asymptote to T' = 1."""
+    T = np.asarray(T, dtype=float)
+    return (mu_2_ratio - T) / (1.0 - T)
+
+
+def velocity_navier_modified(T, k, T_yield):
+    """Modified Navier slip, lambda = k d zeta(T'), i.e. eq. (ciao) with mu_2 = mu.
+
+    V' = k (T' - T'_Y)/(1 - T') for T'_Y < T' < 1, 0 below T'_Y. This is the
+    law whose constant ``k`` the paper calls lambda/d ~ 0.2.
+
+    Parameters
+    ----------
+    T : array_like
+        Rescaled tangential force T' < 1.
+    k : float
+        Slip length in particle diameters, lambda/d.
+    T_yield : float
+        Rescaled yield stress T'_Y (mu_s/mu under mu(I)).
+    """
+    return velocity_navier_mu_of_I(T, k, T_yield, 1.0)

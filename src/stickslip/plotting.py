@@ -1,0 +1,709 @@
+"""Figures of the paper (and of its extensions), sized for one journal column.
+
+Every function builds and returns a :class:`matplotlib.figure.Figure` without
+touching pyplot's global state, so the module works headless and in parallel
+workers; :func:`save_figure` writes it as PDF and PNG. Every wall law drawn
+here comes from :mod:`stickslip.laws`: this module only decides how it looks.
+
+The figures are built as bare :class:`~matplotlib.figure.Figure` objects (not
+through pyplot), so no backend or screen is involved and nothing accumulates in
+pyplot's figure registry.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import os
+import pathlib
+import tempfile
+import textwrap
+
+import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
+
+from . import laws
+
+#: One journal column, in inches, and the height of one panel.
+COLUMN_WIDTH = 3.4
+PANEL_HEIGHT = 2.6
+PNG_DPI = 300
+
+_FONT_SIZE = 8
+_SMALL_FONT_SIZE = 7
+
+_RC = {
+    "font.size": _FONT_SIZE,
+    "axes.labelsize": _FONT_SIZE,
+    "axes.titlesize": _FONT_SIZE,
+    "xtick.labelsize": _SMALL_FONT_SIZE,
+    "ytick.labelsize": _SMALL_FONT_SIZE,
+    "legend.fontsize": _SMALL_FONT_SIZE,
+    "legend.frameon": False,
+    "legend.handlelength": 1.6,
+    "legend.borderaxespad": 0.3,
+    "axes.linewidth": 0.6,
+    "lines.linewidth": 1.0,
+    "lines.markersize": 3.5,
+    "errorbar.capsize": 1.5,
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "xtick.minor.width": 0.4,
+    "ytick.minor.width": 0.4,
+    "xtick.direction": "in",
+    "ytick.direction": "in",
+    "xtick.top": True,
+    "ytick.right": True,
+    "mathtext.fontset": "dejavusans",
+    "hatch.linewidth": 0.6,
+}
+
+_COLORS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
+_MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
+
+#: Symbols of the fitted constants, for axis labels.
+_CONSTANT_SYMBOLS = {
+    "alpha": r"$\alpha$",
+    "beta": r"$\beta$",
+    "c1": r"$c_1$",
+    "c2": r"$c_2$",
+    "slip_length": r"$\lambda/d$",
+}
+
+#: Labels of the scan axes the pipeline knows about; others use long_name or the name.
+_AXIS_LABELS = {
+    "mu": r"friction coefficient $\mu$",
+    "tau": r"rearrangement time $\tau'$",
+    "distribution": "force distribution",
+    "variance": r"force variance $\sigma^2$",
+}
+
+
+def _styled(function):
+    """Build the figure inside the package's rc style.
+
+    Text objects read the rc parameters when they are created, so the whole
+    body of a figure function has to run inside the context.
+    """
+
+    @functools.wraps(function)
+    def wrapper(*args, **kwargs):
+        with matplotlib.rc_context(_RC):
+            return function(*args, **kwargs)
+
+    return wrapper
+
+
+def _new_figure(n_rows: int = 1, *, height: float | None = None, sharex: bool = False, **subplot_kw):
+    """A constrained-layout figure one column wide with ``n_rows`` stacked panels."""
+    height = PANEL_HEIGHT * n_rows if height is None else height
+    fig = Figure(figsize=(COLUMN_WIDTH, height), layout="constrained")
+    axes = fig.subplots(n_rows, 1, sharex=sharex, squeeze=False, subplot_kw=subplot_kw)[:, 0]
+    for ax in axes:
+        # Ticks are created lazily at draw time, possibly outside the rc
+        # context; storing their style on the axis makes it stick.
+        ax.tick_params(which="both", labelsize=_SMALL_FONT_SIZE, direction="in", top=True, right=True)
+    return fig, list(axes)
+
+
+def _panel_label(ax, index: int) -> None:
+    ax.set_title(f"({'abcdefghijklmnopqrstuvwxyz'[index]})", loc="left", fontsize=_FONT_SIZE, pad=3)
+
+
+def _style(index: int) -> tuple[str, str]:
+    """Colour and marker of the ``index``-th curve of a figure."""
+    return _COLORS[index % len(_COLORS)], _MARKERS[index % len(_MARKERS)]
+
+
+def _array(values) -> np.ndarray:
+    return np.asarray(values, dtype=float).ravel()
+
+
+def _optional_array(values, like: np.ndarray) -> np.ndarray:
+    """Error bars may be missing: None becomes NaN (no bar)."""
+    if values is None:
+        return np.full_like(like, np.nan)
+    return _array(values)
+
+
+def _errors(se: np.ndarray):
+    """Error-bar argument of ``errorbar``: None if there is nothing to draw."""
+    return None if not np.any(np.isfinite(se)) else np.where(np.isfinite(se), se, 0.0)
+
+
+# -- saving -------------------------------------------------------------------
+
+_METADATA = {
+    # Dates (and the version string in the PNG) would make every save differ.
+    "pdf": {"CreationDate": None, "ModDate": None},
+    "png": {"Software": None},
+}
+
+
+def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
+    """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (300 dpi), atomically, then close it.
+
+    Each file is first written to a temporary file in the destination folder
+    and moved into place with :func:`os.replace`, so that a reader (or an
+    interrupted pipeline) never sees a half-written figure. The output carries
+    no dates, so the same figure gives the same bytes on every save.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure; it is closed afterwards.
+    stem : str or path-like
+        Output path without extension; the folder is created if needed. A dot
+        in the name is kept (``fig3_mu0.5`` gives ``fig3_mu0.5.pdf``).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PDF and PNG paths, in that order.
+    """
+    stem = pathlib.Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    umask = os.umask(0)
+    os.umask(umask)
+    paths = []
+    try:
+        for fmt in ("pdf", "png"):
+            target = stem.parent / f"{stem.name}.{fmt}"
+            # The suffix keeps the extension so the format is obvious to any
+            # tool looking at the temporary file.
+            handle, temporary = tempfile.mkstemp(prefix=f"{stem.name}.tmp-", suffix=f".{fmt}", dir=stem.parent)
+            os.close(handle)
+            try:
+                with matplotlib.rc_context(_RC):
+                    fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
+                # mkstemp creates the file private (0600); published figures
+                # get the usual permissions.
+                os.chmod(temporary, 0o666 & ~umask)
+                os.replace(temporary, target)
+            except BaseException:
+                if os.path.exists(temporary):
+                    os.unlink(temporary)
+                raise
+            paths.append(target)
+    finally:
+        _close(fig)
+    return paths
+
+
+def _close(fig: Figure) -> None:
+    """Close ``fig`` in pyplot if it lives there (figures of this module do not)."""
+    import matplotlib.pyplot as plt  # only to unregister figures made through pyplot
+
+    plt.close(fig)
+
+
+# -- figure 1 -----------------------------------------------------------------
+
+
+@_styled
+def figure_schematic() -> Figure:
+    """Schematic of the model (paper fig. 1).
+
+    A particle of diameter d rests on a plane; the normal force P presses it
+    down, the tangential force T pulls it to the right, it moves with velocity
+    V and the friction force F acts at the contact, against the motion.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = Figure(figsize=(COLUMN_WIDTH, 1.7), layout="constrained")
+    ax = fig.add_subplot()
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    radius = 0.5
+    center = (0.0, radius)
+
+    # Ground: a line with hatching under it, the usual sign for a fixed wall.
+    ax.add_patch(Rectangle((-1.9, -0.18), 3.8, 0.18, facecolor="none", edgecolor="none", hatch="////", linewidth=0))
+    ax.plot([-1.9, 1.9], [0.0, 0.0], color="black", linewidth=1.0)
+    ax.add_patch(Circle(center, radius, facecolor="#d9d9d9", edgecolor="black", linewidth=1.0, zorder=2))
+
+    def arrow(start, end, color="black", **kw):
+        ax.add_patch(
+            FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=9, color=color, linewidth=1.2,
+                            shrinkA=0, shrinkB=0, zorder=3, **kw)
+        )
+
+    # Normal force: pushes down on the top of the particle.
+    arrow((0.0, 1.75), (0.0, 2 * radius))
+    ax.text(0.1, 1.45, "$P$", ha="left", va="center")
+    # Tangential pull applied at the centre.
+    arrow(center, (1.35, radius))
+    ax.text(1.4, radius, "$T$", ha="left", va="center")
+    # Velocity: a hollow, dashed arrow above the pull so it reads as a kinematic quantity, not a force.
+    ax.add_patch(
+        FancyArrowPatch((0.55, 1.05), (1.35, 1.05), arrowstyle="-|>,head_width=0.25,head_length=0.5",
+                        mutation_scale=12, facecolor="white", edgecolor="#0072B2", linewidth=1.0,
+                        linestyle=(0, (3, 1.5)), shrinkA=0, shrinkB=0, zorder=3)
+    )
+    ax.text(1.4, 1.05, "$V$", ha="left", va="center", color="#0072B2")
+    # Friction at the contact, along the plane, against the motion.
+    arrow((0.0, 0.04), (-1.0, 0.04), color="#D55E00")
+    ax.text(-0.95, 0.2, "$F$", ha="left", va="center", color="#D55E00")
+    # Diameter as a dimension line on the left.
+    ax.add_patch(
+        FancyArrowPatch((-1.45, 0.0), (-1.45, 2 * radius), arrowstyle="<|-|>", mutation_scale=6, color="0.35",
+                        linewidth=0.7, shrinkA=0, shrinkB=0)
+    )
+    # The bottom of the particle is on the ground line, so only the top needs an extension line.
+    ax.plot([-1.55, 0.0], [2 * radius, 2 * radius], color="0.35", linewidth=0.4, linestyle=":")
+    ax.text(-1.52, radius, "$d$", ha="right", va="center", color="0.35")
+
+    ax.set_xlim(-1.9, 1.9)
+    ax.set_ylim(-0.2, 1.8)
+    return fig
+
+
+# -- figure 2 -----------------------------------------------------------------
+
+
+def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Start and end (exclusive) indices of the runs of True in ``mask``."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
+    return edges[::2], edges[1::2]
+
+
+@_styled
+def figure_dynamics(trace) -> Figure:
+    """Example of the local dynamics (paper fig. 2).
+
+    Parameters
+    ----------
+    trace : xarray.Dataset
+        A recorded trajectory (:func:`stickslip.simulation.trajectory`):
+        ``normal_force``, ``tangential_force``, ``velocity``, ``sliding`` over
+        ``time``, events ``event_time``/``event_kind``, attributes ``T`` and
+        ``fluctuating_force``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Top: the fluctuating force against the sliding threshold, the area
+        where it opposes motion and where it promotes it filled in two
+        colours. Bottom: V'(t'). Stuck periods are shaded and stick and
+        restart events marked in both panels.
+    """
+    fig, (ax_force, ax_velocity) = _new_figure(2, height=4.6, sharex=True)
+    t = _array(trace["time"].values)
+    velocity = _array(trace["velocity"].values)
+    stuck = np.asarray(trace["sliding"].values) == 0
+    T = float(trace.attrs["T"])
+
+    # The particle slides while the drive T' - P' is positive: with P'
+    # fluctuating, P' above T' opposes motion; with T' fluctuating (P' = 1),
+    # T' above 1 promotes it.
+    if trace.attrs.get("fluctuating_force", "P") == "T":
+        force = _array(trace["tangential_force"].values)
+        threshold, force_label, threshold_label, symbol = 1.0, r"$T'(t')$", r"threshold $P' = 1$", r"$T'$"
+        opposes = force < threshold
+    else:
+        force = _array(trace["normal_force"].values)
+        threshold, force_label, threshold_label, symbol = T, r"$P'(t')$", rf"threshold $T' = {T:g}$", r"$P'$"
+        opposes = force > threshold
+
+    starts, ends = _runs(stuck)
+    for ax in (ax_force, ax_velocity):
+        for k, (i, j) in enumerate(zip(starts, ends)):
+            ax.axvspan(t[i], t[min(j, t.size - 1)], color="0.88", linewidth=0, zorder=0,
+                       label="stuck" if k == 0 and ax is ax_force else None)
+
+    ax_force.fill_between(t, force, threshold, where=opposes, interpolate=True, color="#D55E00", alpha=0.35,
+                          linewidth=0, label="opposes motion")
+    ax_force.fill_between(t, force, threshold, where=~opposes, interpolate=True, color="#0072B2", alpha=0.35,
+                          linewidth=0, label="promotes motion")
+    ax_force.plot(t, force, color="black", linewidth=0.8, label=force_label)
+    ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=threshold_label)
+    ax_velocity.plot(t, velocity, color="black", linewidth=0.8)
+
+    event_time = _array(trace["event_time"].values) if "event_time" in trace else np.empty(0)
+    event_kind = np.asarray(trace["event_kind"].values).astype(str) if "event_kind" in trace else np.empty(0, str)
+    marker_style = {
+        "stick": dict(marker="v", color="#D55E00", markerfacecolor="#D55E00"),
+        "restart": dict(marker="^", color="#0072B2", markerfacecolor="white"),
+    }
+    for kind, style in marker_style.items():
+        times = event_time[event_kind == kind]
+        common = dict(linestyle="none", markersize=4.5, markeredgewidth=0.9, zorder=4, clip_on=False, **style)
+        ax_force.plot(times, np.interp(times, t, force), label=kind, **common)
+        ax_velocity.plot(times, np.zeros_like(times), **common)
+
+    ax_force.set_ylabel(symbol)
+    ax_velocity.set_ylabel(r"$V'$")
+    ax_velocity.set_xlabel(r"$t'$")
+    ax_velocity.set_xlim(t[0], t[-1])
+    v_top = float(np.nanmax(velocity)) if np.any(velocity > 0) else 1.0
+    # Leave a margin under V' = 0 so the stuck stretches and event markers are not hidden by the spine.
+    ax_velocity.set_ylim(-0.06 * v_top, 1.1 * v_top)
+    ax_force.set_ylim(bottom=min(0.0, float(np.nanmin(force))))
+    # One legend above both panels: the traces fill the panels and leave no free corner.
+    handles, labels = ax_force.get_legend_handles_labels()
+    more_handles, more_labels = ax_velocity.get_legend_handles_labels()
+    order = [force_label, threshold_label, "opposes motion", "promotes motion", "stuck", "stick", "restart"]
+    by_label = dict(zip(more_labels + labels, more_handles + handles))
+    fig.legend([by_label[k] for k in order if k in by_label], [k for k in order if k in by_label],
+               loc="outside upper center", ncol=2, columnspacing=1.2, handlelength=1.4)
+    _panel_label(ax_force, 0)
+    _panel_label(ax_velocity, 1)
+    return fig
+
+
+# -- figure 3 -----------------------------------------------------------------
+
+#: T' grid of the fitted lines; stops short of 1, where eq. (1) diverges.
+_T_GRID = np.linspace(0.0, 0.998, 1000)
+
+
+def _positive(*arrays) -> np.ndarray:
+    """Mask of points that can be shown on log axes (all finite and > 0)."""
+    mask = np.ones(arrays[0].shape, dtype=bool)
+    for a in arrays:
+        mask &= np.isfinite(a) & (a > 0)
+    return mask
+
+
+@_styled
+def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True) -> Figure:
+    """Statistics of the particle velocity against the force (paper fig. 3).
+
+    Parameters
+    ----------
+    curves : list of dict
+        One dict per curve with keys ``label`` (str); ``T``, ``V``, ``V_se``,
+        ``theta``, ``theta_se`` (1-D arrays over T'); ``eq1`` (dict with
+        ``alpha``, ``c1``, or None) and ``eq2`` (dict with ``c2``, ``beta``, or
+        None).
+    log_velocity : bool
+        Log scale for <V'> in the top panel. <V'> spans decades between small
+        T' and T' -> 1, so the approach to no-slip is only visible on a log
+        axis; the paper plots it linear.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Top: <V'> against T' with error bars and the eq. (1) fit. Bottom:
+        theta' against <V'> (log-log) with error bars and the eq. (2) fit.
+        Non-positive points are left out of log axes.
+    """
+    fig, (ax_v, ax_theta) = _new_figure(2)
+    v_low, v_high = [], []
+    for index, curve in enumerate(curves):
+        color, marker = _style(index)
+        T = _array(curve["T"])
+        V = _array(curve["V"])
+        V_se = _optional_array(curve.get("V_se"), V)
+        theta = _array(curve["theta"])
+        theta_se = _optional_array(curve.get("theta_se"), theta)
+        point_style = dict(color=color, marker=marker, linestyle="none", markerfacecolor="white",
+                           markeredgewidth=0.8, elinewidth=0.6)
+
+        shown = _positive(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
+        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"], **point_style)
+        if shown.any():
+            v_low.append(np.min(V[shown]))
+            v_high.append(np.max((V + np.nan_to_num(V_se))[shown]))
+        if curve.get("eq1") is not None:
+            fit = laws.velocity_from_eq1(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
+            ax_v.plot(_T_GRID, fit, color=color, linewidth=1.0, zorder=1)
+
+        shown = _positive(V, theta)
+        ax_theta.errorbar(V[shown], theta[shown], xerr=_errors(V_se[shown]), yerr=_errors(theta_se[shown]),
+                          **point_style)
+        if curve.get("eq2") is not None and shown.any():
+            grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
+            ax_theta.plot(grid, laws.temperature_from_eq2(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
+                          color=color, linewidth=1.0, zorder=1)
+
+    # Limits from the data: the fitted lines run to 0 and to infinity.
+    if log_velocity:
+        ax_v.set_yscale("log")
+        if v_low:
+            ax_v.set_ylim(min(v_low) / 3, max(v_high) * 3)
+    elif v_high:
+        ax_v.set_ylim(0, max(v_high) * 1.1)
+    ax_v.set_xlim(0, 1)
+    ax_theta.set_xscale("log")
+    ax_theta.set_yscale("log")
+
+    ax_v.set_xlabel(r"$T'$")
+    ax_v.set_ylabel(r"$\langle V'\rangle$")
+    ax_theta.set_xlabel(r"$\langle V'\rangle$")
+    ax_theta.set_ylabel(r"$\theta'$")
+    handles, labels = ax_v.get_legend_handles_labels()
+    if any(c.get("eq1") is not None or c.get("eq2") is not None for c in curves):
+        handles.append(Line2D([], [], color="0.3", linewidth=1.0))
+        labels.append("fits, eqs. (1) and (2)")
+    # On a log axis the data rise from the lower left; on a linear one they hug the bottom until T' ~ 0.8.
+    ax_v.legend(handles, labels, loc="lower right" if log_velocity else "upper left")
+    _panel_label(ax_v, 0)
+    _panel_label(ax_theta, 1)
+    return fig
+
+
+# -- figure 4 -----------------------------------------------------------------
+
+
+@_styled
+def figure_boundary_conditions(
+    curve: dict,
+    *,
+    mu_s_ratio: float,
+    mu_2_ratio: float,
+    slip_length: float,
+    T_yield: float,
+    navier_slope: float = 1.0,
+    V_max: float = 3.0,
+) -> Figure:
+    """<V'> against T' for the boundary conditions of the paper (paper fig. 4).
+
+    Parameters
+    ----------
+    curve : dict
+        The simulation: ``label``, ``T``, ``V``, ``V_se`` and ``eq1`` (dict with
+        ``alpha``, ``c1``, or None), as in :func:`figure_velocity_temperature`.
+    mu_s_ratio, mu_2_ratio : float
+        mu_s/mu and mu_2/mu of mu(I); mu_s/mu is also the Bingham yield stress.
+    slip_length : float
+        lambda/d of the Navier condition under mu(I), and k of the modified
+        Navier condition lambda = k d zeta(T').
+    T_yield : float
+        Yield stress T'_Y of the modified Navier condition.
+    navier_slope : float
+        Slope of the Newtonian and Bingham Navier lines, lambda (mu/eta) sqrt(m P/d),
+        which the paper leaves free.
+    V_max : float
+        Top of the V' axis; the curves with an asymptote are cut there.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Linear axes, T' in [0, 1.05]. When mu_2/mu = 1 the mu(I) and modified
+        Navier curves coincide; the modified one is drawn dashed on top.
+    """
+    fig, (ax,) = _new_figure(1, height=2.8)
+    # Dense enough that the last point before an asymptote is far above V_max.
+    T = np.linspace(0.0, 1.05, 4201)
+
+    def finite(V):
+        return np.where(np.isfinite(V), V, np.nan)
+
+    ax.plot([0, 1.05], [0, 0], color="0.6", linewidth=3.5, solid_capstyle="butt", label="no slip", zorder=1)
+    ax.plot([0, 1, 1], [0, 0, 10 * V_max], color="black", linewidth=1.0, linestyle=(0, (4, 2)),
+            label="Coulomb", zorder=2)
+    ax.plot(T, laws.velocity_navier_newtonian(T, navier_slope), color="#56B4E9", label="Navier, Newtonian")
+    ax.plot(T, laws.velocity_navier_bingham(T, navier_slope, mu_s_ratio), color="#009E73",
+            label=rf"Navier, Bingham ($T'_Y = {mu_s_ratio:.2g}$)")
+    ax.plot(T, finite(laws.velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio)), color="#CC79A7",
+            linewidth=1.6, label=rf"Navier, $\mu(I)$ ($\lambda/d = {slip_length:.2g}$, $\mu_2/\mu = {mu_2_ratio:.2g}$)")
+    if mu_2_ratio < 1.05:
+        ax.axvline(mu_2_ratio, color="#CC79A7", linewidth=0.6, linestyle=":", zorder=0)
+    T_mod = T[T < 1.0]
+    ax.plot(T_mod, finite(laws.velocity_navier_modified(T_mod, slip_length, T_yield)), color="#E69F00",
+            linestyle=(0, (3, 1.5)), label=rf"modified Navier, $\lambda = k\,d\,\zeta(T')$, $k = {slip_length:.2g}$")
+
+    T_sim = _array(curve["T"])
+    V_sim = _array(curve["V"])
+    V_se = _optional_array(curve.get("V_se"), V_sim)
+    label = curve.get("label")
+    ax.errorbar(T_sim, V_sim, yerr=_errors(V_se), color="black", marker="o", linestyle="none",
+                markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6, zorder=5,
+                label=f"simulation ({label})" if label else "simulation")
+    if curve.get("eq1") is not None:
+        fit_T = T[T < 1.0]
+        ax.plot(fit_T, laws.velocity_from_eq1(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]), color="black",
+                zorder=4, label="eq. (1) fit")
+
+    ax.set_xlim(0, 1.05)
+    # A small margin under 0 keeps the no-slip and Coulomb lines off the spine.
+    ax.set_ylim(-0.03 * V_max, V_max)
+    ax.set_xlabel(r"$T'$")
+    ax.set_ylabel(r"$\langle V'\rangle$")
+    ax.legend(loc="upper left", handlelength=2.2)
+    return fig
+
+
+# -- force distributions ------------------------------------------------------
+
+
+def _steps(ax, table, values, **kw):
+    """``values`` over the bins of ``table`` as a step outline.
+
+    Drawn as a plain line rather than with ``stairs`` so that NaN values (and
+    gaps between bins) break the outline instead of dropping to the axis.
+    """
+    low = _array(table["bin_low"].values)
+    high = _array(table["bin_high"].values)
+    x = np.column_stack((low, high)).ravel()
+    y = np.repeat(values, 2)
+    gaps = 2 * (np.flatnonzero(~np.isclose(low[1:], high[:-1])) + 1)
+    return ax.plot(np.insert(x, gaps, np.nan), np.insert(y, gaps, np.nan), **kw)
+
+
+@_styled
+def figure_forces(tables: list) -> Figure:
+    """Force distribution(s): density and sample histogram, linear and log scale.
+
+    Parameters
+    ----------
+    tables : list of xarray.Dataset
+        Each with ``pdf(f)`` over the coordinate ``f`` (force over its mean),
+        ``histogram(bin)`` with edges ``bin_low(bin)``, ``bin_high(bin)``
+        (a density), and the attribute ``label``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Top: linear density. Bottom: the same on a log scale, to show the tail.
+    """
+    fig, (ax_lin, ax_log) = _new_figure(2, sharex=True)
+    tops, bottoms, f_max = [], [], []
+    for index, table in enumerate(tables):
+        color, _ = _style(index)
+        f = _array(table["f"].values)
+        pdf = _array(table["pdf"].values)
+        hist = _array(table["histogram"].values)
+        label = table.attrs.get("label", f"table {index}")
+        _steps(ax_lin, table, hist, color=color, linewidth=0.6, alpha=0.7)
+        # Empty bins would drop to the bottom of a log axis; leave gaps instead.
+        _steps(ax_log, table, np.where(hist > 0, hist, np.nan), color=color, linewidth=0.6, alpha=0.7)
+        for ax in (ax_lin, ax_log):
+            ax.plot(f, pdf, color=color, linewidth=1.2, label=label)
+        positive = np.concatenate((pdf[_positive(pdf)], hist[_positive(hist)]))
+        if positive.size:
+            tops.append(positive.max())
+        # The histogram sets how far down the tail is worth showing; the pdf alone may go to 1e-300.
+        resolved = hist[_positive(hist)] if _positive(hist).any() else pdf[_positive(pdf)]
+        if resolved.size:
+            bottoms.append(resolved.min())
+        f_max.append(float(np.nanmax(np.append(f, _array(table["bin_high"].values)))))
+
+    ax_log.set_yscale("log")
+    if tops:
+        # Not below six decades under the peak, whatever the sample resolves.
+        bottom = min(bottoms) / 5 if bottoms else max(tops) * 1e-6
+        ax_log.set_ylim(max(bottom, max(tops) * 1e-6), max(tops) * 2)
+        ax_lin.set_ylim(0, max(tops) * 1.08)
+    if f_max:
+        ax_log.set_xlim(0, max(f_max))
+    ax_lin.set_ylabel(r"probability density $p(P')$")
+    ax_log.set_ylabel(r"$p(P')$")
+    ax_lin.set_xlabel(r"$P'$")
+    ax_log.set_xlabel(r"$P'$ (force over its mean)")
+    ax_lin.tick_params(labelbottom=True)
+    handles, labels = ax_lin.get_legend_handles_labels()
+    handles += [Line2D([], [], color="0.3", linewidth=1.2), Line2D([], [], color="0.3", linewidth=0.6,
+                                                                   drawstyle="steps-mid")]
+    labels += ["density", "sample histogram"]
+    ax_lin.legend(handles, labels, loc="upper right")
+    _panel_label(ax_lin, 0)
+    _panel_label(ax_log, 1)
+    return fig
+
+
+# -- fitted constants along a scan ---------------------------------------------
+
+
+@_styled
+def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure:
+    """How each fitted constant moves along one scan axis.
+
+    Parameters
+    ----------
+    summary : xarray.Dataset
+        Dims (``axis``, ``constant``); variables ``estimate``, ``ci_low``,
+        ``ci_high``; coordinate ``constant`` (alpha, beta, c1, c2,
+        slip_length).
+    axis : str
+        The scan dimension. String coordinates (e.g. distribution labels) are
+        plotted as categories.
+    paper_values : bool
+        Draw the paper's value of each constant (``laws.PAPER_CONSTANTS``) as
+        a dashed line.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per constant, stacked, sharing the x axis; error bars are
+        the confidence intervals.
+    """
+    constants = [str(c) for c in np.asarray(summary["constant"].values)]
+    n = len(constants)
+    fig, axes = _new_figure(n, height=0.75 + 1.05 * n, sharex=True)
+    coordinate = summary[axis]
+    categorical = coordinate.dtype.kind in "OUS"
+    x = np.arange(coordinate.size, dtype=float) if categorical else _array(coordinate.values)
+    for index, (ax, name) in enumerate(zip(axes, constants)):
+        color, marker = _style(index)
+        estimate = _array(summary["estimate"].sel(constant=name).transpose(axis).values)
+        low = _array(summary["ci_low"].sel(constant=name).transpose(axis).values)
+        high = _array(summary["ci_high"].sel(constant=name).transpose(axis).values)
+        yerr = np.vstack((np.clip(estimate - low, 0, None), np.clip(high - estimate, 0, None)))
+        ax.errorbar(x, estimate, yerr=np.nan_to_num(yerr), color=color, marker=marker, markersize=3.5,
+                    linestyle="-" if not categorical else "none", linewidth=0.5, elinewidth=0.7,
+                    label="fit (CI)")
+        if paper_values and name in laws.PAPER_CONSTANTS:
+            ax.axhline(laws.PAPER_CONSTANTS[name], color="0.4", linewidth=0.8, linestyle="--", label="paper")
+        ax.set_ylabel(_CONSTANT_SYMBOLS.get(name, name))
+        ax.margins(x=0.08, y=0.25)
+    if categorical:
+        # Wrapped rather than rotated: distribution labels are long and a
+        # slanted label steals width from every panel above it.
+        width = max(8, 42 // max(x.size, 1))
+        labels = [textwrap.fill(str(v), width, break_on_hyphens=False) for v in coordinate.values]
+        axes[-1].set_xticks(x, labels, rotation=90 if x.size > 6 else 0)
+    axes[-1].set_xlabel(_AXIS_LABELS.get(axis, coordinate.attrs.get("long_name", axis)))
+    if axes:
+        axes[0].legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, borderaxespad=0.1)
+    return fig
+
+
+# -- Coulomb limit ---------------------------------------------------------------
+
+
+@_styled
+def figure_coulomb_limit(curves: list[dict]) -> Figure:
+    """Approach to the Coulomb limit: <V'>(1 - T') against 1 - T'.
+
+    Near T' = 1 the mean drive vanishes and <V'> diverges as limit/(1 - T');
+    the product tends to the exact constant mu sigma^2/2.
+
+    Parameters
+    ----------
+    curves : list of dict
+        Each with ``label``, ``T``, ``V``, ``V_se`` (arrays over T') and
+        ``limit`` (float, mu sigma^2/2).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Log x axis; the limit of each curve as a dashed line in its colour.
+    """
+    fig, (ax,) = _new_figure(1)
+    for index, curve in enumerate(curves):
+        color, marker = _style(index)
+        gap = 1.0 - _array(curve["T"])
+        V = _array(curve["V"])
+        V_se = _optional_array(curve.get("V_se"), V)
+        shown = _positive(gap) & np.isfinite(V)
+        ax.errorbar(gap[shown], (V * gap)[shown], yerr=_errors((V_se * gap)[shown]), color=color, marker=marker,
+                    linestyle="-", linewidth=0.5, markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6,
+                    label=curve["label"])
+        limit = curve.get("limit")
+        if limit is not None and math.isfinite(limit):
+            ax.axhline(limit, color=color, linewidth=0.8, linestyle="--", zorder=0)
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$1 - T'$")
+    ax.set_ylabel(r"$\langle V'\rangle\,(1 - T')$")
+    handles, labels = ax.get_legend_handles_labels()
+    handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle="--"))
+    labels.append(r"exact limit $\mu\sigma^2/2$")
+    ax.legend(handles, labels, loc="best")
+    return fig

@@ -1,0 +1,312 @@
+"""Replicated stick-slip simulations, returned as self-describing xarray datasets.
+
+A replica is one long run of the fluctuating force, drawn from its own random
+stream. The stream is derived from (base seed, force distribution, replica
+index) and from nothing else, so every T' and every mu of a replica sees the
+same forces (common random numbers): V'(T') is then smooth and monotone within
+a replica, and a point of a parameter scan is the same number whichever scan
+asks for it. Standard errors come from the spread across replicas.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Mapping
+
+import numpy as np
+import xarray as xr
+
+from . import dynamics
+from .forces import DEFAULT_SPEC, ForceDistribution, make_distribution
+
+#: Intervals drawn per batch. Part of the definition of a replica's force
+#: sequence (a rejection sampler's output can depend on the batch size), so it
+#: is fixed here rather than a parameter.
+CHUNK_INTERVALS = 1 << 16
+
+SEED_DERIVATION = (
+    "numpy.random.SeedSequence(entropy=seed, spawn_key=(w0, w1, w2, w3, replica)) with "
+    "w0..w3 the first 16 bytes (little-endian uint32) of sha256 of the distribution spec "
+    "as JSON with sorted keys; PCG64 bit generator"
+)
+
+_ONE = "1"
+
+
+def as_distribution(distribution) -> ForceDistribution:
+    """Accept a :class:`ForceDistribution`, a spec mapping, or None for the default."""
+    if distribution is None:
+        return make_distribution(DEFAULT_SPEC)
+    if isinstance(distribution, ForceDistribution):
+        return distribution
+    if isinstance(distribution, Mapping):
+        return make_distribution(dict(distribution))
+    raise TypeError(f"distribution must be a spec mapping or a ForceDistribution, not {type(distribution).__name__}")
+
+
+def replica_generator(seed: int, distribution: ForceDistribution, replica: int) -> np.random.Generator:
+    """The random generator of one replica (see ``SEED_DERIVATION``)."""
+    digest = hashlib.sha256(json.dumps(distribution.spec, sort_keys=True).encode()).digest()
+    words = [int(w) for w in np.frombuffer(digest[:16], dtype="<u4")]
+    sequence = np.random.SeedSequence(entropy=int(seed), spawn_key=(*words, int(replica)))
+    return np.random.Generator(np.random.PCG64(sequence))
+
+
+def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating):
+    T = np.atleast_1d(np.asarray(T, dtype=float))
+    if T.ndim != 1 or T.size == 0:
+        raise ValueError(f"T = {T!r}: must be a non-empty 1-D array of T' values")
+    bad = T[~np.isfinite(T) | (T < 0) | (T >= 1)]
+    if bad.size:
+        raise ValueError(
+            f"T = {bad[0]!r}: T' must be in [0, 1); at T' >= 1 the mean force drives "
+            "the particle and it accelerates without bound (no steady state)"
+        )
+    if not (np.isfinite(mu) and mu > 0):
+        raise ValueError(f"mu = {mu!r}: the friction coefficient must be > 0")
+    for name, value, low in (("intervals", intervals, 1), ("burn_in", burn_in, 0), ("replicas", replicas, 1)):
+        if int(value) != value or value < low:
+            raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
+    if not (np.isfinite(tau) and tau > 0):
+        raise ValueError(f"tau = {tau!r}: the rearrangement time must be > 0")
+    if fluctuating not in dynamics.FLUCTUATING_FORCES:
+        raise ValueError(f"fluctuating = {fluctuating!r}: choose one of {dynamics.FLUCTUATING_FORCES}")
+    return T
+
+
+def _force_batches(rng, distribution, n_intervals):
+    """Node arrays of consecutive batches; each shares its first node with the last of the one before."""
+    previous = distribution.sample(rng, 1)
+    remaining = n_intervals
+    while remaining > 0:
+        fresh = distribution.sample(rng, CHUNK_INTERVALS)[: min(remaining, CHUNK_INTERVALS)]
+        nodes = np.concatenate((previous, fresh))
+        yield nodes
+        previous = nodes[-1:]
+        remaining -= fresh.size
+
+
+def draw_nodes(rng, distribution, n_intervals):
+    """The ``n_intervals + 1`` first nodes of a stream, exactly as :func:`run_replica` sees them."""
+    batches = list(_force_batches(rng, distribution, n_intervals))
+    return np.concatenate([batches[0]] + [b[1:] for b in batches[1:]])
+
+
+def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0, fluctuating="P"):
+    """Accumulators of one replica for every T'.
+
+    Returns
+    -------
+    ndarray, shape (n_T, dynamics.N_ACC)
+        Time integrals after the burn-in, columns as in :mod:`stickslip.dynamics`.
+    """
+    T = np.asarray(T, dtype=float)
+    rng = replica_generator(seed, distribution, replica)
+    velocity = np.zeros(T.size)
+    acc = np.zeros((T.size, dynamics.N_ACC))
+    done = 0
+    for nodes in _force_batches(rng, distribution, burn_in + intervals):
+        n_skip = min(max(burn_in - done, 0), nodes.size - 1)
+        dynamics.advance(nodes, T, float(mu), float(tau), fluctuating == "T", n_skip, velocity, acc)
+        done += nodes.size - 1
+    return acc
+
+
+_VARIABLES = {
+    "velocity_mean": ("time-averaged slip velocity <V'>", _ONE),
+    "velocity_square_mean": ("time average of the squared velocity <V'^2>", _ONE),
+    "temperature": ("wall granular temperature theta' = <V'^2> - <V'>^2", _ONE),
+    "sliding_fraction": ("fraction of time sliding", _ONE),
+    "stick_count": ("number of stick events", _ONE),
+    "stick_rate": ("stick events per unit rescaled time", _ONE),
+    "normal_force_sliding_mean": ("mean normal force P' while sliding", _ONE),
+    "duration": ("averaging time after burn-in, t'", _ONE),
+}
+
+
+def statistics_from_accumulators(acc):
+    """Per-replica statistics from accumulators of shape (..., N_ACC), as a dict of arrays."""
+    time = acc[..., dynamics.ACC_TIME]
+    slide = acc[..., dynamics.ACC_SLIDE_TIME]
+    velocity_mean = acc[..., dynamics.ACC_V] / time
+    velocity_square_mean = acc[..., dynamics.ACC_V2] / time
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p_sliding = np.where(slide > 0, acc[..., dynamics.ACC_P_SLIDING] / slide, np.nan)
+    return {
+        "velocity_mean": velocity_mean,
+        "velocity_square_mean": velocity_square_mean,
+        "temperature": velocity_square_mean - velocity_mean**2,
+        "sliding_fraction": slide / time,
+        "stick_count": acc[..., dynamics.ACC_STICKS].astype(np.int64),
+        "stick_rate": acc[..., dynamics.ACC_STICKS] / time,
+        "normal_force_sliding_mean": p_sliding,
+        "duration": time,
+    }
+
+
+def simulate(
+    T,
+    *,
+    mu: float,
+    distribution=None,
+    intervals: int = 100_000,
+    burn_in: int = 1_000,
+    replicas: int = 8,
+    seed: int = 0,
+    tau: float = 1.0,
+    fluctuating: str = "P",
+) -> xr.Dataset:
+    """Simulate every T' for every replica and return per-replica time averages.
+
+    Parameters
+    ----------
+    T : array_like, shape (n_T,)
+        Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
+    mu : float
+        Particle-wall friction coefficient (> 0).
+    distribution : mapping or ForceDistribution, optional
+        Distribution of the fluctuating force's nodes (unit mean); a spec such
+        as ``{"family": "mueth", "b": 0.75}``; default: Mueth et al.
+    intervals : int
+        Rearrangement intervals averaged over per replica, after the burn-in.
+    burn_in : int
+        Leading intervals discarded (the run starts at rest).
+    replicas : int
+        Independent replicas.
+    seed : int
+        Base seed; replica streams derive from it (``SEED_DERIVATION``).
+    tau : float
+        Rearrangement time in t' (1 in the paper).
+    fluctuating : {"P", "T"}
+        Which force fluctuates: the normal force (the paper) or the
+        tangential force, whose mean is then T' while P' = 1.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (T, replica); the variables of ``_VARIABLES``, each with
+        ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
+        parameters in the attributes.
+    """
+    distribution = as_distribution(distribution)
+    T = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating)
+    acc = np.stack(
+        [
+            run_replica(T, mu, distribution, int(intervals), int(burn_in), seed, r, tau, fluctuating)
+            for r in range(int(replicas))
+        ],
+        axis=1,
+    )
+    stats = statistics_from_accumulators(acc)
+    data_vars = {
+        name: (("T", "replica"), values, {"long_name": _VARIABLES[name][0], "units": _VARIABLES[name][1]})
+        for name, values in stats.items()
+    }
+    return xr.Dataset(
+        data_vars,
+        coords={
+            "T": ("T", T, {"long_name": "rescaled tangential force T' = T/(mu <P>)", "units": _ONE}),
+            "replica": ("replica", np.arange(int(replicas)), {"long_name": "replica index", "units": _ONE}),
+            "mu": ((), float(mu), {"long_name": "particle-wall friction coefficient mu", "units": _ONE}),
+        },
+        attrs={
+            "title": "Stick-slip of one particle under a fluctuating force: per-replica time averages",
+            "distribution": json.dumps(distribution.spec, sort_keys=True),
+            "distribution_label": distribution.label,
+            "distribution_variance": distribution.variance,
+            "fluctuating_force": fluctuating,
+            "tau": float(tau),
+            "intervals": int(intervals),
+            "burn_in": int(burn_in),
+            "replicas": int(replicas),
+            "seed": int(seed),
+            "seed_derivation": SEED_DERIVATION,
+            "chunk_intervals": CHUNK_INTERVALS,
+        },
+    )
+
+
+def trajectory(
+    T: float,
+    *,
+    mu: float,
+    distribution=None,
+    intervals: int = 20,
+    burn_in: int = 100,
+    seed: int = 0,
+    replica: int = 0,
+    tau: float = 1.0,
+    fluctuating: str = "P",
+    samples_per_interval: int = 200,
+) -> xr.Dataset:
+    """A short recorded trajectory: P'(t), V'(t), the sliding flag and the exact events.
+
+    The forces are those of ``replica``'s stream; ``burn_in`` intervals are run
+    first so that the record starts in the steady state. V'(t) is evaluated
+    from the exact piecewise-quadratic solution on a uniform grid of
+    ``samples_per_interval`` points per interval, with the stick and restart
+    times added to the grid so that no kink is cut.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``time``, ``event`` and ``node`` as described in the data contract.
+    """
+    distribution = as_distribution(distribution)
+    T_arr = _check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating)
+    T = float(T_arr[0])
+    nodes = draw_nodes(replica_generator(seed, distribution, replica), distribution, burn_in + intervals)
+    tangential = fluctuating == "T"
+    velocity = np.zeros(1)
+    acc = np.zeros((1, dynamics.N_ACC))
+    dynamics.advance(nodes[: burn_in + 1], np.array([T]), float(mu), float(tau), tangential, burn_in, velocity, acc)
+    recorded = nodes[burn_in:]
+    v_start, slides, t_stick, t_restart = dynamics.record(recorded, T, float(mu), float(tau), tangential, velocity[0])
+
+    grid = np.linspace(0.0, tau, samples_per_interval, endpoint=False)
+    times, fluctuating_values, velocities, sliding = [], [], [], []
+    event_time, event_kind = [], []
+    for i in range(intervals):
+        g0, g1, _, _ = dynamics.drive_coefficients(recorded[i], recorded[i + 1], T, tau, tangential)
+        s = np.union1d(grid, [x for x in (t_stick[i], t_restart[i]) if 0.0 <= x < tau])
+        first_phase = slides[i] & (s <= (t_stick[i] if t_stick[i] >= 0 else np.inf))
+        after_restart = (s >= t_restart[i]) if t_restart[i] >= 0 else np.zeros(s.size, dtype=bool)
+        v = np.zeros_like(s)
+        v[first_phase] = np.maximum(v_start[i] + mu * (g0 * s[first_phase] + 0.5 * g1 * s[first_phase] ** 2), 0.0)
+        v[after_restart] = 0.5 * mu * g1 * (s[after_restart] - t_restart[i]) ** 2
+        times.append(i * tau + s)
+        fluctuating_values.append(recorded[i] + (recorded[i + 1] - recorded[i]) * s / tau)
+        velocities.append(v)
+        sliding.append(first_phase | after_restart)
+        for x, kind in ((t_stick[i], "stick"), (t_restart[i], "restart")):
+            if x >= 0:
+                event_time.append(i * tau + x)
+                event_kind.append(kind)
+    fluctuating_values = np.concatenate(fluctuating_values)
+    normal = np.ones_like(fluctuating_values) if tangential else fluctuating_values
+    tangential_force = T * fluctuating_values if tangential else np.full_like(fluctuating_values, T)
+    return xr.Dataset(
+        {
+            "normal_force": ("time", normal, {"long_name": "normal force P'", "units": _ONE}),
+            "tangential_force": ("time", tangential_force, {"long_name": "tangential force T'", "units": _ONE}),
+            "velocity": ("time", np.concatenate(velocities), {"long_name": "slip velocity V'", "units": _ONE}),
+            "sliding": ("time", np.concatenate(sliding).astype(np.int8), {"long_name": "1 while sliding, 0 while stuck", "units": _ONE}),
+            "event_time": ("event", np.asarray(event_time, dtype=float), {"long_name": "time of a stick or restart, t'", "units": _ONE}),
+            "event_kind": ("event", np.asarray(event_kind, dtype=str), {"long_name": "event kind (stick or restart)"}),
+            "node_time": ("node", np.arange(intervals + 1) * tau, {"long_name": "node time of the fluctuating force, t'", "units": _ONE}),
+            "node_force": ("node", recorded, {"long_name": f"fluctuating force {fluctuating}' at the nodes (over its mean for T)", "units": _ONE}),
+        },
+        coords={"time": ("time", np.concatenate(times), {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE})},
+        attrs={
+            "T": T,
+            "mu": float(mu),
+            "tau": float(tau),
+            "fluctuating_force": fluctuating,
+            "distribution": json.dumps(distribution.spec, sort_keys=True),
+            "distribution_label": distribution.label,
+            "seed": int(seed),
+            "replica": int(replica),
+            "burn_in": int(burn_in),
+        },
+    )

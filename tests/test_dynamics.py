@@ -1,0 +1,222 @@
+"""The exact stick-slip kernel against invariants, limits and independent integrators."""
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from scipy.integrate import solve_ivp
+
+from stickslip import dynamics
+from stickslip.forces import DEFAULT_SPEC, make_distribution
+from stickslip.simulation import draw_nodes, replica_generator, simulate, trajectory
+
+EPS = np.finfo(float).eps
+
+
+def default_nodes(n, seed=0):
+    distribution = make_distribution(DEFAULT_SPEC)
+    return draw_nodes(replica_generator(seed, distribution, 0), distribution, n)
+
+
+def run(nodes, T, mu=1.0, tau=1.0, tangential=False, n_skip=0):
+    T = np.atleast_1d(np.asarray(T, dtype=float))
+    velocity = np.zeros(T.size)
+    acc = np.zeros((T.size, dynamics.N_ACC))
+    dynamics.advance(nodes, T, mu, tau, tangential, n_skip, velocity, acc)
+    return velocity, acc
+
+
+@pytest.mark.parametrize("tangential", [False, True])
+@pytest.mark.parametrize("mu", [0.3, 1.0])
+def test_drive_integral_equals_velocity_change(tangential, mu):
+    # mu * integral of alpha (T' - P') is V'(end) - V'(start) = V'(end): each
+    # interval adds a few roundings of O(1) terms, hence the n * 16 eps bound.
+    n = 20_000
+    nodes = default_nodes(n, seed=3)
+    T = np.array([0.05, 0.3, 0.6, 0.9, 0.99])
+    velocity, acc = run(nodes, T, mu=mu, tangential=tangential)
+    scale = np.maximum(1.0, velocity)
+    assert np.all(np.abs(mu * acc[:, dynamics.ACC_DRIVE] - velocity) <= n * 16 * EPS * scale)
+    assert (acc[:, dynamics.ACC_STICKS] > 0).sum() >= 3  # the runs exercise sticks and restarts
+
+
+def _reference_interval(v0, p0, p1, T, mu, h):
+    """The same interval by scipy's adaptive RK with event location (no shared code)."""
+    g = lambda s: T - (p0 + (p1 - p0) * s / h)  # noqa: E731
+
+    def sliding_rhs(s, y):
+        return [mu * g(s), y[0], y[0] ** 2, 1.0]
+
+    def stops(s, y):
+        return y[0]
+
+    stops.terminal, stops.direction = True, -1
+
+    def restarts(s, y):
+        return g(s)
+
+    restarts.terminal, restarts.direction = True, 1
+    opts = dict(rtol=1e-12, atol=1e-14, dense_output=False)
+    s, y = 0.0, np.array([v0, 0.0, 0.0, 0.0])
+    slides = v0 > 0 or g(0.0) > 0 or (g(0.0) == 0 and p1 < p0)
+    while s < h:
+        if slides:
+            sol = solve_ivp(sliding_rhs, (s, h), y, events=stops, **opts)
+            y = sol.y[:, -1].copy()
+            if sol.status == 1:
+                s, y[0] = sol.t_events[0][0], 0.0
+                slides = False
+                continue
+            return y
+        if p1 >= p0:  # at rest and the force does not fall: stuck to the end
+            return y
+        sol = solve_ivp(lambda s, y: [0.0] * 4, (s, h), y, events=restarts, **opts)
+        if sol.status != 1:
+            return y
+        s, slides = sol.t_events[0][0], True
+    return y
+
+
+forces = st.floats(0.0, 4.0)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    p0=forces,
+    p1=forces,
+    v0=st.one_of(st.just(0.0), st.floats(0.0, 3.0)),
+    T=st.floats(0.0, 0.999),
+    mu=st.floats(0.1, 2.0),
+    tie=st.sampled_from(["none", "T=P0", "P0=P1"]),
+)
+def test_single_interval_matches_solve_ivp(p0, p1, v0, T, mu, tie):
+    if tie == "T=P0":
+        p0 = T
+    elif tie == "P0=P1":
+        p1 = p0
+    h = 1.0
+    g0, g1 = T - p0, (p0 - p1) / h
+    # A velocity that only grazes zero is ill-conditioned for any integrator:
+    # keep the minimum of the sliding quadratic clear of 0.
+    if g1 > 0 and g0 < 0 and v0 > 0:
+        s_min = -g0 / g1
+        if s_min < h:
+            assume(abs(v0 + mu * (g0 * s_min + 0.5 * g1 * s_min**2)) > 1e-6)
+    v_end, int_v, int_v2, slide, *_ = dynamics.interval_step(v0, g0, g1, p0, (p1 - p0) / h, h, mu)
+    ref = _reference_interval(v0, p0, p1, T, mu, h)
+    assert v_end >= 0.0
+    np.testing.assert_allclose([v_end, int_v, int_v2, slide], ref, rtol=1e-8, atol=1e-10)
+
+
+def test_euler_converges_to_exact_kernel():
+    nodes = default_nodes(2_000, seed=5)
+    for T in (0.3, 0.6, 0.9):
+        _, acc = run(nodes, T)
+        exact = acc[0, dynamics.ACC_V] / acc[0, dynamics.ACC_TIME]
+        errors = []
+        for dt in (1e-3, 1e-4):
+            euler = dynamics.euler_reference(nodes, T, 1.0, 1.0, False, 0, dt)
+            errors.append(abs(euler[dynamics.ACC_V] / euler[dynamics.ACC_TIME] / exact - 1))
+        assert errors[0] < 1e-5
+        # It converges rather than happening to agree: a tenfold smaller step
+        # cuts the error at least threefold (even first order would give ten).
+        assert errors[1] < errors[0] / 3
+
+
+def test_constant_force_limits():
+    nodes = np.ones(1_001)
+    velocity, acc = run(nodes, [0.2, 0.999])
+    assert np.all(velocity == 0) and np.all(acc[:, dynamics.ACC_V] == 0)
+    # Above the Coulomb threshold the particle accelerates uniformly: V' = mu (T' - 1) t'.
+    mu, T, n = 0.7, 1.5, 1_000
+    velocity, acc = run(nodes, T, mu=mu)
+    np.testing.assert_allclose(velocity[0] / n, mu * (T - 1), rtol=1e-12)
+    np.testing.assert_allclose(acc[0, dynamics.ACC_V] / acc[0, dynamics.ACC_TIME], mu * (T - 1) * n / 2, rtol=1e-12)
+
+
+def test_velocity_nonnegative_and_finite_along_a_long_record():
+    nodes = default_nodes(100_000, seed=11)
+    for T in (0.1, 0.5, 0.95):
+        v_start, slides, t_stick, t_restart = dynamics.record(nodes, T, 1.0, 1.0, False, 0.0)
+        assert np.all(np.isfinite(v_start)) and np.all(v_start >= 0)
+        assert np.all((t_stick == -1) | ((t_stick > 0) & (t_stick <= 1)))
+        assert np.all((t_restart == -1) | ((t_restart >= 0) & (t_restart < 1)))
+
+
+def test_mean_velocity_increases_with_T_within_each_replica():
+    ds = simulate(np.linspace(0.05, 0.95, 19), mu=0.6, intervals=20_000, burn_in=100, replicas=4, seed=1)
+    v = ds.velocity_mean.values
+    for name in ds.data_vars:
+        finite = np.isfinite(ds[name].values)
+        if name == "normal_force_sliding_mean":  # undefined only if it never slid
+            finite |= ds.sliding_fraction.values == 0
+        assert finite.all(), name
+    assert np.all(v >= 0)
+    assert np.all(np.diff(v, axis=0) > 0)
+
+
+@pytest.mark.parametrize("fluctuating", ["P", "T"])
+def test_velocity_over_mu_does_not_depend_on_mu(fluctuating):
+    T = [0.2, 0.5, 0.8]
+    kw = dict(intervals=20_000, burn_in=50, replicas=2, seed=4, fluctuating=fluctuating)
+    a = simulate(T, mu=0.25, **kw)
+    b = simulate(T, mu=1.7, **kw)
+    np.testing.assert_allclose(a.velocity_mean / 0.25, b.velocity_mean / 1.7, rtol=1e-11)
+    np.testing.assert_allclose(a.temperature / 0.25**2, b.temperature / 1.7**2, rtol=1e-9)
+    np.testing.assert_allclose(a.sliding_fraction, b.sliding_fraction, rtol=1e-11)
+    np.testing.assert_array_equal(a.stick_count, b.stick_count)
+
+
+def test_results_are_bit_reproducible_and_common_across_T_sets():
+    kw = dict(mu=0.6, intervals=5_000, burn_in=100, replicas=3, seed=9)
+    a = simulate([0.3, 0.5, 0.7], **kw)
+    b = simulate([0.5], **kw)
+    c = simulate([0.3, 0.5, 0.7], **kw)
+    for name in a.data_vars:
+        np.testing.assert_array_equal(a[name].values, c[name].values)
+        np.testing.assert_array_equal(a[name].sel(T=[0.5]).values, b[name].values)
+    assert not np.array_equal(a.velocity_mean.isel(replica=0), a.velocity_mean.isel(replica=1))
+
+
+def test_batches_join_without_a_seam():
+    # Runs longer than one batch must see a continuous force: the same result
+    # as integrating one long node array.
+    from stickslip.simulation import CHUNK_INTERVALS, run_replica
+
+    distribution = make_distribution(DEFAULT_SPEC)
+    n = 2 * CHUNK_INTERVALS + 123
+    acc = run_replica([0.4], 1.0, distribution, n - 10, 10, seed=2, replica=1)
+    nodes = draw_nodes(replica_generator(2, distribution, 1), distribution, n)
+    _, whole = run(nodes, 0.4, n_skip=10)
+    np.testing.assert_allclose(acc, whole, rtol=1e-13)
+
+
+def test_trajectory_is_consistent_with_its_events():
+    tr = trajectory(0.5, mu=0.6, intervals=15, burn_in=20, seed=0)
+    v, sliding = tr.velocity.values, tr.sliding.values.astype(bool)
+    assert np.all(v >= 0) and np.all(np.isfinite(v))
+    assert np.all(sliding[v > 0])
+    assert np.all(np.diff(tr.time.values) > 0)
+    assert set(tr.event_kind.values) <= {"stick", "restart"} and tr.event.size > 0
+    stuck = ~sliding
+    # stuck only where the particle cannot be driven: P' >= T' (to rounding)
+    assert np.all(tr.normal_force.values[stuck] >= 0.5 - 1e-9)
+    for name in tr.data_vars:
+        assert "long_name" in tr[name].attrs
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(T=[0.5, 1.0]), "T' must be in"),
+        (dict(T=[-0.1]), "T' must be in"),
+        (dict(mu=0.0), "mu = 0.0"),
+        (dict(replicas=0), "replicas = 0"),
+        (dict(tau=-1.0), "tau = -1.0"),
+        (dict(fluctuating="Q"), "fluctuating = 'Q'"),
+    ],
+)
+def test_bad_parameters_are_refused_by_name(kwargs, match):
+    args = dict(T=[0.5], mu=0.5, intervals=10, burn_in=0, replicas=2, seed=0) | kwargs
+    with pytest.raises(ValueError, match=match):
+        simulate(**args)

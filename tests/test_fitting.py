@@ -1,0 +1,341 @@
+"""Tests of stickslip.fitting: point fits, replica bootstrap, coverage.
+
+Synthetic replicas mimic the simulation's error structure: every replica is a
+whole curve whose log-error has a replica-level part common to all T' (a level
+and a tilt along T', as common random numbers produce) plus independent point
+noise. The level factor alone would be absorbed entirely by c1 (or c2, k), so
+the tilt is what makes the correlation along T' matter for alpha and beta.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.stats import binom
+
+from stickslip import fitting, laws
+
+TRUE_EQ1 = {"alpha": 0.28, "c1": 0.51}
+TRUE_EQ2 = {"c2": 1.8, "beta": 1.5}
+TRUE_NAVIER = {"slip_length": 0.2, "T_yield": 0.3}
+T_GRID = np.linspace(0.05, 0.95, 20)
+
+
+def lognormal_unit_mean(log_sd, z):
+    """exp(s z - s^2/2): mean exactly 1, so replica means are unbiased for the truth."""
+    return np.exp(log_sd * z - 0.5 * log_sd**2)
+
+
+def synthetic(T, R, rng, *, law="eq1", level_sd=0.05, tilt_sd=0.08, point_sd=0.02):
+    """Per-replica <V'>_r, <V'^2>_r (nT, R) with replica-correlated noise.
+
+    V'_r(T') = V'_true(T') * f_r(T'), log f_r = a_r + b_r u(T') + e_{r,T'} with
+    u in [-1, 1] across the grid; the same for theta'_r with independent draws.
+    """
+    T = np.asarray(T, dtype=float)
+    if law == "eq1":
+        V_true = laws.velocity_from_eq1(T, **TRUE_EQ1)
+    else:
+        V_true = laws.velocity_navier_modified(T, TRUE_NAVIER["slip_length"], TRUE_NAVIER["T_yield"])
+    theta_true = laws.temperature_from_eq2(V_true, **TRUE_EQ2)
+    u = (T - T.mean()) / (np.ptp(T) / 2)
+
+    def factor():
+        a = rng.standard_normal(R)[None, :]
+        b = rng.standard_normal(R)[None, :]
+        e = rng.standard_normal((T.size, R))
+        var = level_sd**2 + (tilt_sd * u[:, None]) ** 2 + point_sd**2
+        return np.exp(level_sd * a + tilt_sd * u[:, None] * b + point_sd * e - 0.5 * var)
+
+    V = V_true[:, None] * factor()
+    theta = theta_true[:, None] * factor()
+    return V, theta + V**2
+
+
+def in_ci(entry, truth):
+    return entry["ci_low"] <= truth <= entry["ci_high"]
+
+
+# --------------------------------------------------------------------------
+# pooled statistics
+# --------------------------------------------------------------------------
+def test_pooled_statistics_matches_definitions():
+    rng = np.random.default_rng(1)
+    vm = rng.uniform(0.1, 1.0, size=(5, 7))
+    vsq = vm**2 + rng.uniform(0.01, 0.1, size=(5, 7))
+    p = fitting.pooled_statistics(vm, vsq)
+    assert all(p[k].shape == (5,) for k in ("V", "V_se", "theta", "theta_se"))
+    np.testing.assert_allclose(p["V"], vm.mean(axis=1))
+    np.testing.assert_allclose(p["V_se"], vm.std(axis=1, ddof=1) / math.sqrt(7))
+    np.testing.assert_allclose(p["theta"], vsq.mean(axis=1) - vm.mean(axis=1) ** 2)
+    np.testing.assert_allclose(p["theta_se"], (vsq - vm**2).std(axis=1, ddof=1) / math.sqrt(7))
+
+
+def test_pooled_statistics_single_replica_gives_nan_se():
+    p = fitting.pooled_statistics(np.ones((3, 1)), 2 * np.ones((3, 1)))
+    assert np.all(np.isnan(p["V_se"])) and np.all(np.isnan(p["theta_se"]))
+    np.testing.assert_allclose(p["theta"], 1.0)
+
+
+# --------------------------------------------------------------------------
+# noise-free recovery
+# --------------------------------------------------------------------------
+def test_noise_free_point_estimates_recover_parameters():
+    T = T_GRID
+    V = laws.velocity_from_eq1(T, **TRUE_EQ1)
+    V_se = 0.02 * V  # any positive weights: exact data has zero residual
+    theta = laws.temperature_from_eq2(V, **TRUE_EQ2)
+    for conv in ("velocity-weighted", "tangential-unweighted"):
+        fit = fitting.fit_eq1(T, V, V_se, conv)
+        assert fit["success"], fit
+        for k, v in TRUE_EQ1.items():
+            assert fit[k] == pytest.approx(v, rel=1e-6), (conv, k)
+    for conv in ("temperature-weighted", "loglog-unweighted"):
+        fit = fitting.fit_eq2(V, theta, 0.03 * theta, conv)
+        assert fit["success"], fit
+        for k, v in TRUE_EQ2.items():
+            assert fit[k] == pytest.approx(v, rel=1e-6), (conv, k)
+
+    Vn = laws.velocity_navier_modified(T, TRUE_NAVIER["slip_length"], TRUE_NAVIER["T_yield"])
+    free = fitting.fit_navier(T, Vn, 0.02 * np.maximum(Vn, 1e-3))
+    assert free["convention"] == "navier-free-yield" and free["success"], free
+    assert free["slip_length"] == pytest.approx(0.2, rel=1e-6)
+    assert free["T_yield"] == pytest.approx(0.3, rel=1e-6)
+    fixed = fitting.fit_navier(T, Vn, 0.02 * np.maximum(Vn, 1e-3), T_yield=0.3)
+    assert fixed["convention"] == "navier-fixed-yield" and fixed["success"], fixed
+    assert fixed["slip_length"] == pytest.approx(0.2, rel=1e-10)
+    assert fixed["n_points"] == int(np.sum(T > 0.3))
+
+
+@settings(max_examples=25, deadline=None)
+@given(alpha=st.floats(0.12, 1.5), c1=st.floats(0.05, 3.0))
+def test_eq1_noise_free_recovery_over_parameter_space(alpha, c1):
+    # the grid start must not depend on the paper's values
+    V = laws.velocity_from_eq1(T_GRID, alpha, c1)
+    fit = fitting.fit_eq1(T_GRID, V, 0.02 * V)
+    assert fit["success"], fit
+    assert fit["alpha"] == pytest.approx(alpha, rel=1e-6)
+    assert fit["c1"] == pytest.approx(c1, rel=1e-6)
+
+
+# --------------------------------------------------------------------------
+# bootstrap CIs on noisy data (fixed seeds)
+# --------------------------------------------------------------------------
+def test_fit_all_eq1_truth_within_bootstrap_ci():
+    rng = np.random.default_rng(20240601)
+    vm, vsq = synthetic(T_GRID, 30, rng)
+    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=laws.JOP_MU_S / 0.5, seed=7)
+    json.dumps(res)  # plain Python all the way down
+    consts = res["constants"]
+    assert set(consts) == {"alpha", "c1", "c2", "beta", "slip_length", "T_yield"}
+    assert consts["alpha"]["convention"] == "velocity-weighted"
+    assert set(consts["alpha"]["conventions"]) == {"velocity-weighted", "tangential-unweighted"}
+    assert set(consts["slip_length"]["conventions"]) == {"navier-free-yield", "navier-fixed-yield"}
+    assert res["settings"]["n_boot"] == 1000
+    # primary of every constant: the truth inside the 95 % CI (a 5 % miss per
+    # constant at a fixed seed is possible; the coverage test is the real check)
+    for name, truth in {**TRUE_EQ1, **TRUE_EQ2}.items():
+        entry = consts[name]
+        assert entry["n_points"] == 20 and entry["n_boot_failed"] == 0
+        assert in_ci(entry, truth), (name, entry)
+        # every convention: within 4 bootstrap standard deviations (p ~ 6e-5)
+        for conv, sub in entry["conventions"].items():
+            assert abs(sub["estimate"] - truth) < 4 * sub["boot_std"], (name, conv, sub)
+            assert sub["ci_low"] < sub["estimate"] < sub["ci_high"]
+
+
+def test_fit_all_navier_truth_within_bootstrap_ci():
+    rng = np.random.default_rng(11)
+    vm, vsq = synthetic(T_GRID, 30, rng, law="navier")
+    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=TRUE_NAVIER["T_yield"], seed=3)
+    consts = res["constants"]
+    n_above = int(np.sum(T_GRID > TRUE_NAVIER["T_yield"]))
+    # V' = 0 exactly below T'_Y: those points are excluded from every fit
+    for name in ("slip_length", "T_yield"):
+        assert in_ci(consts[name], TRUE_NAVIER[name]), (name, consts[name])
+        assert consts[name]["n_points"] == n_above
+    fixed = consts["slip_length"]["conventions"]["navier-fixed-yield"]
+    assert in_ci(fixed, TRUE_NAVIER["slip_length"]), fixed
+    assert fixed["n_points"] == n_above
+    for name, truth in TRUE_EQ2.items():
+        assert in_ci(consts[name], truth), (name, consts[name])
+        assert consts[name]["n_points"] == n_above
+
+
+def test_bootstrap_resamples_whole_replicas():
+    # each replica is an exact eq1 curve with its own c1: any mixture of whole
+    # curves is again eq1 with alpha = 0.28, so the bootstrap spread of alpha
+    # vanishes; resampling single points would mix curves and spread alpha.
+    rng = np.random.default_rng(5)
+    c1_r = TRUE_EQ1["c1"] * rng.lognormal(0.0, 0.1, size=12)
+    vm = laws.velocity_from_eq1(T_GRID[:, None], TRUE_EQ1["alpha"], c1_r[None, :])
+    vsq = vm**2 + laws.temperature_from_eq2(vm, **TRUE_EQ2)
+    boot = fitting.bootstrap(T_GRID, vm, vsq, n_boot=50, seed=1, conventions=["velocity-weighted"])
+    alphas = boot["estimates"]["velocity-weighted"]["alpha"]
+    assert boot["n_failed"]["velocity-weighted"] == 0
+    np.testing.assert_allclose(alphas, TRUE_EQ1["alpha"], rtol=1e-6)
+    assert np.std(boot["estimates"]["velocity-weighted"]["c1"]) > 1e-3
+
+
+def test_bootstrap_is_reproducible_from_seed():
+    rng = np.random.default_rng(2)
+    vm, vsq = synthetic(T_GRID, 10, rng)
+    a = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
+    b = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
+    c = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=5, conventions=["loglog-unweighted"])
+    np.testing.assert_array_equal(a["estimates"]["loglog-unweighted"]["beta"],
+                                  b["estimates"]["loglog-unweighted"]["beta"])
+    assert not np.array_equal(a["estimates"]["loglog-unweighted"]["beta"],
+                              c["estimates"]["loglog-unweighted"]["beta"])
+
+
+N_COVERAGE = 50
+MIN_COVERED = 40
+
+
+def test_alpha_ci_coverage():
+    """95 % CI of alpha (primary convention) covers the truth at the nominal rate.
+
+    50 independent seeded datasets (R = 30 replicas), B = 200 each. If the
+    coverage were 0.95 the number covering is Binomial(50, 0.95) and
+    P(X < 40) = binom.cdf(39, 50, 0.95) ~ 3e-5, so a correct interval passes;
+    a 1-sigma interval (coverage 0.68) fails with probability 0.96. With this
+    noise model, resampling single points instead of whole replicas gave a
+    measured coverage of 0.57 over 100 datasets (whole replicas: 0.95), which
+    fails here with probability > 0.999.
+    """
+    assert binom.cdf(MIN_COVERED - 1, N_COVERAGE, 0.95) < 1e-4
+    assert binom.sf(MIN_COVERED - 1, N_COVERAGE, 0.68) < 0.05
+    assert binom.sf(MIN_COVERED - 1, N_COVERAGE, 0.57) < 1e-3
+    covered = 0
+    for i in range(N_COVERAGE):
+        rng = np.random.default_rng(10_000 + i)
+        vm, vsq = synthetic(T_GRID, 30, rng)
+        res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=200, seed=i,
+                              conventions=["velocity-weighted"])
+        entry = res["constants"]["alpha"]
+        assert entry["n_boot_failed"] == 0
+        covered += in_ci(entry, TRUE_EQ1["alpha"])
+    assert covered >= MIN_COVERED, f"alpha CI covered truth in {covered}/{N_COVERAGE}"
+
+
+# --------------------------------------------------------------------------
+# exclusions and degenerate cases
+# --------------------------------------------------------------------------
+def test_non_positive_and_nan_points_are_excluded():
+    T = T_GRID.copy()
+    V = laws.velocity_from_eq1(T, **TRUE_EQ1)
+    theta = laws.temperature_from_eq2(V, **TRUE_EQ2)
+    V_se, theta_se = 0.02 * V, 0.03 * theta
+    V[0] = 0.0           # never slid
+    V[1] = np.nan
+    theta[2] = -1e-3     # pooled variance can round below zero
+    V_se[3] = 0.0        # identical replicas: no weight
+    theta_se[4] = np.inf
+    fit = fitting.fit_eq1(T, V, V_se)
+    assert fit["n_points"] == 17 and fit["n_input"] == 20
+    assert fit["alpha"] == pytest.approx(TRUE_EQ1["alpha"], rel=1e-6)
+    assert fitting.fit_eq1(T, V, None, "tangential-unweighted")["n_points"] == 18
+    w = fitting.fit_eq2(V, theta, theta_se)
+    assert w["n_points"] == 16 and w["beta"] == pytest.approx(1.5, rel=1e-6)
+    u = fitting.fit_eq2(V, theta, None, "loglog-unweighted")
+    assert u["n_points"] == 17 and u["beta"] == pytest.approx(1.5, rel=1e-6)
+
+
+def test_fit_all_with_nan_and_zero_replica_data_does_not_crash():
+    rng = np.random.default_rng(3)
+    vm, vsq = synthetic(T_GRID, 8, rng)
+    vm[0, :] = 0.0
+    vsq[0, :] = 0.0
+    vm[1, 2] = np.nan
+    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.5, n_boot=30, seed=0)
+    for name in ("alpha", "c1", "c2", "beta"):
+        for sub in res["constants"][name]["conventions"].values():
+            assert sub["n_points"] == 18 and sub["success"]
+            assert np.isfinite(sub["ci_low"])
+
+
+def test_navier_fixed_yield_with_too_few_points_is_nan():
+    V = laws.velocity_from_eq1(T_GRID, **TRUE_EQ1)
+    fit = fitting.fit_navier(T_GRID, V, 0.02 * V, T_yield=0.94)
+    assert not fit["success"] and math.isnan(fit["slip_length"])
+    assert fit["n_points"] == 1 and "above T_yield" in fit["reason"]
+    assert fit["T_yield"] == 0.94
+
+    rng = np.random.default_rng(0)
+    vm, vsq = synthetic(T_GRID, 10, rng)
+    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.99, n_boot=20)
+    sub = res["constants"]["slip_length"]["conventions"]["navier-fixed-yield"]
+    assert not sub["success"] and sub["n_points"] == 0 and sub["reason"]
+    assert all(math.isnan(sub[k]) for k in ("estimate", "ci_low", "ci_high", "boot_std"))
+    assert res["constants"]["slip_length"]["success"]  # the free-yield primary is unaffected
+    json.dumps(res)
+
+    none = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=0)
+    sub = none["constants"]["slip_length"]["conventions"]["navier-fixed-yield"]
+    assert not sub["success"] and "no fixed T_yield" in sub["reason"]
+
+
+def test_single_replica_has_no_bootstrap_and_no_crash():
+    vm, vsq = synthetic(T_GRID, 1, np.random.default_rng(0))
+    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=10)
+    assert not res["constants"]["alpha"]["success"]           # weighted: no V_se
+    unweighted = res["constants"]["alpha"]["conventions"]["tangential-unweighted"]
+    assert unweighted["success"] and math.isnan(unweighted["ci_low"])
+
+
+def test_T_range_restricts_every_fit():
+    rng = np.random.default_rng(8)
+    vm, vsq = synthetic(T_GRID, 10, rng)
+    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, T_range=(0.2, 0.8), n_boot=0)
+    n_in = int(np.sum((T_GRID >= 0.2) & (T_GRID <= 0.8)))
+    for conv, fit in res["fits"].items():
+        expect = int(np.sum((T_GRID >= 0.3) & (T_GRID <= 0.8))) if conv == "navier-fixed-yield" else n_in
+        assert fit["n_points"] == expect, conv
+    assert res["settings"]["T_range"] == [0.2, 0.8]
+
+
+def test_unknown_convention_and_bad_shapes_raise():
+    with pytest.raises(ValueError):
+        fitting.fit_eq1(T_GRID, T_GRID, T_GRID, "nope")
+    with pytest.raises(ValueError):
+        fitting.fit_all(T_GRID, np.ones((3, 2)), np.ones((3, 2)), T_yield_fixed=None)
+    with pytest.raises(ValueError):
+        fitting.fit_all(T_GRID, np.ones((20, 2)), np.ones((20, 2)), T_yield_fixed=None,
+                        conventions=["nope"])
+
+
+# --------------------------------------------------------------------------
+# xarray form
+# --------------------------------------------------------------------------
+def test_fits_to_dataset(tmp_path):
+    rng = np.random.default_rng(9)
+    vm, vsq = synthetic(T_GRID, 10, rng)
+    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=30, seed=1)
+    ds = fitting.fits_to_dataset(res)
+    assert ds["estimate"].dims == ("constant", "convention")
+    assert list(ds["convention"].values) == list(fitting.CONVENTIONS)
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert "long_name" in ds[name].attrs and "units" in ds[name].attrs, name
+    for name, entry in res["constants"].items():
+        primary = entry["convention"]
+        assert ds["primary_convention"].sel(constant=name).item() == primary
+        assert bool(ds["is_primary"].sel(constant=name, convention=primary))
+        for conv, sub in entry["conventions"].items():
+            cell = ds.sel(constant=name, convention=conv)
+            assert bool(cell["applicable"])
+            np.testing.assert_equal(cell["estimate"].item(), sub["estimate"])
+            np.testing.assert_equal(cell["ci_high"].item(), sub["ci_high"])
+            assert cell["n_points"].item() == sub["n_points"]
+    assert not bool(ds["applicable"].sel(constant="alpha", convention="loglog-unweighted"))
+    assert np.isnan(ds["estimate"].sel(constant="alpha", convention="loglog-unweighted"))
+    path = tmp_path / "fits.nc"
+    ds.to_netcdf(path)
+    with xr.open_dataset(path) as back:
+        np.testing.assert_array_equal(back["estimate"].values, ds["estimate"].values)
