@@ -1,6 +1,6 @@
 # Fits, the comparison with the paper, and the summary of a scan.
 
-FIT_CODE = code_digest("analysis", "fitting", "laws")
+FIT_CODE = code_digest("analysis", "fitting", "statistics", "laws")
 
 
 rule fit:

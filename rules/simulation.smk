@@ -67,7 +67,7 @@ rule aggregate:
         "results/{run}/dataset.nc",
     params:
         config=dataset_config,
-        code=code_digest("datasets", "grid", "fitting", "provenance"),
+        code=code_digest("datasets", "grid", "statistics", "provenance"),
     log:
         "results/logs/{run}/aggregate.log",
     benchmark:

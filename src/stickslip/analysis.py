@@ -45,8 +45,8 @@ def curve_parameters(ds: xr.Dataset, selection: dict) -> dict:
 
 
 def curve_label(selection: dict) -> str:
-    """Short legend label of a curve, made of the values that vary in its run."""
-    return ", ".join(f"{k}={v}" for k, v in selection.items()) or "simulation"
+    """Short legend label of a curve, made of the values that vary in its run ("" for a single curve)."""
+    return ", ".join(f"{k}={v}" for k, v in selection.items())
 
 
 def mu_s_of(fit_settings: dict) -> float:

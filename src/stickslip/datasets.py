@@ -4,7 +4,7 @@ The run dataset puts all points of a run on named dimensions: one per grid
 axis that has more than one value (in the order of :data:`grid.AXES`), then
 ``T`` and ``replica``; axes with a single value are scalar coordinates. It
 holds the per-replica statistics of every point and their pooling over
-replicas (:func:`stickslip.fitting.pooled_statistics`).
+replicas (:func:`stickslip.statistics.pooled_statistics`).
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 
 from . import provenance
-from .fitting import pooled_statistics
+from .statistics import pooled_statistics
 from .forces import ForceDistribution
 from .grid import AXES, RunGrid
 

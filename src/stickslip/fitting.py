@@ -59,6 +59,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from stickslip import laws
+from stickslip.statistics import pooled_statistics
 
 #: Convention name -> one-line description (residual space and weights).
 CONVENTIONS: dict[str, str] = {
@@ -127,49 +128,6 @@ _NAVIER = ("navier-free-yield", "navier-fixed-yield")
 # Residuals that overflow while the optimiser explores far from the data are
 # replaced by a large finite penalty: MINPACK cannot recover from inf/nan.
 _PENALTY = 1e10
-
-
-# --------------------------------------------------------------------------
-# pooled statistics
-# --------------------------------------------------------------------------
-def pooled_statistics(velocity_mean, velocity_square_mean):
-    """Pool per-replica time averages over replicas (equal durations).
-
-    Parameters
-    ----------
-    velocity_mean : array_like, shape (..., R)
-        Per-replica time averages <V'>_r; the last axis is the replica axis
-        (typically shape (nT, R)).
-    velocity_square_mean : array_like, shape (..., R)
-        Per-replica time averages <V'^2>_r, same shape.
-
-    Returns
-    -------
-    dict of ndarray, each of shape (...)
-        ``V`` = mean_r <V'>_r; ``V_se`` = std_r(<V'>_r, ddof=1)/sqrt(R);
-        ``theta`` = mean_r <V'^2>_r - V**2, the pooled time variance (it
-        includes the spread of <V'>_r between replicas, as one long run
-        would); ``theta_se`` = std_r(theta_r, ddof=1)/sqrt(R) with
-        theta_r = <V'^2>_r - <V'>_r**2. All dimensionless. With R = 1 the
-        standard errors are NaN.
-    """
-    vm = np.asarray(velocity_mean, dtype=float)
-    vsq = np.asarray(velocity_square_mean, dtype=float)
-    if vm.shape != vsq.shape:
-        raise ValueError(f"shape mismatch: {vm.shape} vs {vsq.shape}")
-    if vm.ndim == 0:
-        raise ValueError("need a replica axis (last axis)")
-    R = vm.shape[-1]
-    V = vm.mean(axis=-1)
-    theta = vsq.mean(axis=-1) - V**2
-    theta_r = vsq - vm**2
-    if R > 1:
-        V_se = vm.std(axis=-1, ddof=1) / math.sqrt(R)
-        theta_se = theta_r.std(axis=-1, ddof=1) / math.sqrt(R)
-    else:
-        V_se = np.full(V.shape, np.nan)
-        theta_se = np.full(V.shape, np.nan)
-    return {"V": V, "V_se": V_se, "theta": theta, "theta_se": theta_se}
 
 
 # --------------------------------------------------------------------------

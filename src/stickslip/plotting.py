@@ -1,13 +1,11 @@
 """Figures of the paper (and of its extensions), sized for one journal column.
 
-Every function builds and returns a :class:`matplotlib.figure.Figure` without
-touching pyplot's global state, so the module works headless and in parallel
-workers; :func:`save_figure` writes it as PDF and PNG. Every wall law drawn
-here comes from :mod:`stickslip.laws`: this module only decides how it looks.
-
-The figures are built as bare :class:`~matplotlib.figure.Figure` objects (not
-through pyplot), so no backend or screen is involved and nothing accumulates in
-pyplot's figure registry.
+Every function builds and returns a bare :class:`matplotlib.figure.Figure`
+(not made through pyplot), so no backend or screen is involved, nothing
+accumulates in pyplot's figure registry, and the module works headless and in
+parallel workers; :func:`save_figure` writes a figure as PDF and PNG. Every
+wall law drawn here comes from :mod:`stickslip.laws`: this module only decides
+how it looks.
 """
 
 from __future__ import annotations
@@ -166,8 +164,6 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     """
     stem = pathlib.Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
-    umask = os.umask(0)
-    os.umask(umask)
     paths = []
     try:
         for fmt in ("pdf", "png"):
@@ -179,9 +175,10 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
             try:
                 with matplotlib.rc_context(_RC):
                     fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
-                # mkstemp creates the file private (0600); published figures
-                # get the usual permissions.
-                os.chmod(temporary, 0o666 & ~umask)
+                # mkstemp creates the file private (0600); figures are meant to
+                # be shared. (Reading the umask would mean setting it, which
+                # races with other threads.)
+                os.chmod(temporary, 0o644)
                 os.replace(temporary, target)
             except BaseException:
                 if os.path.exists(temporary):
@@ -194,10 +191,11 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
 
 
 def _close(fig: Figure) -> None:
-    """Close ``fig`` in pyplot if it lives there (figures of this module do not)."""
-    import matplotlib.pyplot as plt  # only to unregister figures made through pyplot
+    """Release ``fig``: unregister it from pyplot if it was made there (figures of this module are not)."""
+    if getattr(fig.canvas, "manager", None) is not None:
+        import matplotlib.pyplot as plt  # only needed for figures pyplot knows about
 
-    plt.close(fig)
+        plt.close(fig)
 
 
 # -- figure 1 -----------------------------------------------------------------
@@ -298,7 +296,7 @@ def figure_dynamics(trace) -> Figure:
     stuck = np.asarray(trace["sliding"].values) == 0
     T = float(trace.attrs["T"])
 
-    # The particle slides while the drive T' - P' is positive: with P'
+    # The particle accelerates where the drive T' - P' is positive: with P'
     # fluctuating, P' above T' opposes motion; with T' fluctuating (P' = 1),
     # T' above 1 promotes it.
     if trace.attrs.get("fluctuating_force", "P") == "T":
@@ -406,7 +404,7 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
                            markeredgewidth=0.8, elinewidth=0.6)
 
         shown = _positive(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
-        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"], **point_style)
+        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"] or "simulation", **point_style)
         if shown.any():
             v_low.append(np.min(V[shown]))
             v_high.append(np.max((V + np.nan_to_num(V_se))[shown]))

@@ -1,0 +1,85 @@
+"""Speed of the exact kernel against drawing the forces alone and the Euler reference.
+
+Run ``python -m stickslip.benchmark`` (``--help`` for options). Everything runs
+on one core in one process; each rate is the best of ``--repeat`` timings, so
+that a busy machine's noise shows as spread, not as a lower figure.
+
+Goals (issue "Simulation core"): the exact kernel at >= 20 million intervals
+per second; a whole simulation (drawing + kernel) at >= 50 % of the rate of
+drawing the forces alone; the kernel >= 30 times the Euler reference at
+dt = 1e-3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from . import dynamics
+from .forces import DEFAULT_SPEC, make_distribution
+from .simulation import _force_batches, draw_nodes, replica_generator, run_replica
+
+
+def _best_rate(work, n_intervals, repeat):
+    best = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        work()
+        best = min(best, time.perf_counter() - start)
+    return n_intervals / best
+
+
+def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: float = 0.5, mu: float = 0.6438,
+            repeat: int = 3, spec: dict | None = None) -> dict:
+    """Intervals per second of each way of running the model, measured in this process."""
+    distribution = make_distribution(spec or DEFAULT_SPEC)
+    T_values = np.array([T])
+    nodes = draw_nodes(replica_generator(0, distribution, 0), distribution, n_intervals)
+
+    def forces_alone():
+        for _ in _force_batches(replica_generator(0, distribution, 0), distribution, n_intervals):
+            pass
+
+    def kernel_alone():
+        dynamics.advance(nodes, T_values, mu, 1.0, False, 0, np.zeros(1), np.zeros((1, dynamics.N_ACC)))
+
+    def simulation():
+        run_replica(T_values, mu, distribution, n_intervals, 0, seed=0, replica=0)
+
+    def euler():
+        dynamics.euler_reference(nodes[: euler_intervals + 1], T, mu, 1.0, False, 0, 1e-3)
+
+    # compile (or load from numba's cache) before timing
+    dynamics.advance(nodes[:10], T_values, mu, 1.0, False, 0, np.zeros(1), np.zeros((1, dynamics.N_ACC)))
+    dynamics.euler_reference(nodes[:10], T, mu, 1.0, False, 0, 1e-3)
+    rates = {
+        "forces alone": _best_rate(forces_alone, n_intervals, repeat),
+        "exact kernel alone": _best_rate(kernel_alone, n_intervals, repeat),
+        "simulation (forces + kernel)": _best_rate(simulation, n_intervals, repeat),
+        "Euler reference, dt = 1e-3": _best_rate(euler, euler_intervals, repeat),
+    }
+    return rates
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--intervals", type=int, default=20_000_000, help="intervals per timing (default 2e7)")
+    parser.add_argument("--euler-intervals", type=int, default=20_000, help="intervals for the Euler reference")
+    parser.add_argument("--T", type=float, default=0.5, help="T' of the run (default 0.5)")
+    parser.add_argument("--repeat", type=int, default=3, help="timings per figure; the best is kept")
+    args = parser.parse_args(argv)
+    rates = measure(args.intervals, args.euler_intervals, args.T, repeat=args.repeat)
+    print(f"stickslip benchmark: default force distribution, T' = {args.T}, one core, best of {args.repeat}")
+    for name, rate in rates.items():
+        print(f"  {name:<32s} {rate / 1e6:10.3f} million intervals/s")
+    kernel = rates["exact kernel alone"]
+    print("ratios:")
+    print(f"  exact kernel alone                 {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
+    print(f"  simulation / forces alone          {rates['simulation (forces + kernel)'] / rates['forces alone']:8.2f}          (goal >= 0.50)")
+    print(f"  exact kernel / Euler (dt = 1e-3)   {kernel / rates['Euler reference, dt = 1e-3']:8.0f} x        (goal >= 30 x)")
+
+
+if __name__ == "__main__":
+    main()

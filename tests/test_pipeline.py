@@ -1,0 +1,159 @@
+"""The whole pipeline on a tiny config, bad configs, and an interrupted run."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from conftest import copy_workflow, jobs_planned, snakemake
+
+pytestmark = pytest.mark.slow
+
+FIGURES = ["fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces"]
+
+
+def test_datasets_are_self_describing(tiny_run):
+    ds = xr.open_dataset(tiny_run / "results/test/dataset.nc")
+    assert ds["velocity_mean"].dims == ("T", "replica")
+    assert ds.sizes == {"T": 4, "replica": 4}
+    np.testing.assert_array_equal(ds["T"].values, [0.2, 0.4, 0.6, 0.8])
+    for name, var in ds.variables.items():
+        if var.dtype.kind in "fiu":
+            assert var.attrs.get("units") == "1", name
+        assert "long_name" in var.attrs, name
+    for key in ("stickslip_version", "git_commit", "git_dirty", "numpy_version", "snakemake_version", "config", "seed_derivation"):
+        assert ds.attrs.get(key), key
+    assert json.loads(ds.attrs["config"])["grid"]["seed"] == [1]
+    assert float(ds["mu"]) == 0.6438 and int(ds["seed"]) == 1
+    assert np.all(np.diff(ds["velocity_mean_pooled"].values) > 0)
+
+    point = next((tiny_run / "results/points").rglob("T0.4.nc"))
+    with xr.open_dataset(point) as p:
+        np.testing.assert_array_equal(p["velocity_mean"].values[0], ds["velocity_mean"].sel(T=0.4).values)
+
+    trace = xr.open_dataset(tiny_run / "results/test/trace.nc")
+    assert trace["velocity"].dims == ("time",) and trace.attrs["T"] == 0.5
+    forces = xr.open_dataset(tiny_run / "results/test/forces/mueth.nc")
+    assert abs(forces.attrs["mean"] - 1) < 1e-10 and forces["pdf"].attrs["units"] == "1"
+
+
+def test_fits_are_finite_and_compared_with_the_paper(tiny_run):
+    fits = json.loads((tiny_run / "results/test/fits.json").read_text())
+    constants = fits["curves"][0]["result"]["constants"]
+    for name in ("alpha", "beta", "c1", "c2", "slip_length"):
+        entry = constants[name]
+        assert np.isfinite(entry["estimate"]) and entry["ci_low"] <= entry["estimate"] <= entry["ci_high"], name
+    table = xr.open_dataset(tiny_run / "results/test/fits.nc")
+    assert set(table["constant"].values) >= {"alpha", "beta", "c1", "c2", "slip_length"}
+    comparison = json.loads((tiny_run / "results/test/comparison.json").read_text())
+    primary = {r["constant"]: r for r in comparison["rows"] if r["primary"]}
+    assert primary["alpha"]["paper"] == 0.28 and np.isfinite(primary["c1"]["mu_matching_paper"])
+    text = (tiny_run / "results/test/comparison.md").read_text()
+    assert "| α | 0.28 |" in text and "velocity-weighted" in text
+
+
+def test_every_figure_exists_as_pdf_and_png(tiny_run):
+    for name in FIGURES:
+        pdf = tiny_run / f"results/test/figures/{name}.pdf"
+        png = tiny_run / f"results/test/figures/{name}.png"
+        assert pdf.read_bytes()[:4] == b"%PDF", name
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
+def test_report_and_a_second_run_with_nothing_to_do(tiny_run):
+    assert jobs_planned(tiny_run, "--configfile", "config/test.yaml") == {}
+    snakemake(tiny_run, "--configfile", "config/test.yaml", "--report", "report.html")
+    report = (tiny_run / "report.html").read_text(errors="replace")
+    for name in ("fig3_velocity_temperature.png", "comparison.html"):
+        assert name in report
+
+
+def _bad(tmp_path, edit):
+    workdir = copy_workflow(tmp_path)
+    config = yaml.safe_load((workdir / "config/test.yaml").read_text())
+    edit(config)
+    (workdir / "config/bad.yaml").write_text(yaml.safe_dump(config))
+    result = snakemake(workdir, "-n", "--configfile", "config/bad.yaml", check=False)
+    assert result.returncode != 0
+    assert not (workdir / "results").exists()
+    return result.stdout + result.stderr
+
+
+def _set(path, value):
+    def edit(config):
+        node = config
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value
+
+    return edit
+
+
+@pytest.mark.parametrize(
+    "edit, expected",
+    [
+        (_set(["grid", "colour"], [1]), "grid: Additional properties are not allowed ('colour' was unexpected)"),
+        (_set(["grid", "T"], [0.5, 1.0]), "grid.T.1 = 1.0: 1.0 is greater than or equal to the maximum of 1"),
+        (_set(["grid", "T"], [-0.1, 0.5]), "grid.T.0 = -0.1: -0.1 is less than the minimum of 0"),
+        (_set(["grid", "mu"], [0]), "grid.mu.0 = 0: 0 is less than or equal to the minimum of 0"),
+        (_set(["grid", "replicas"], [1]), "grid.replicas.0 = 1: 1 is less than the minimum of 2"),
+        (_set(["grid", "intervals"], ["many"]), "grid.intervals.0 = 'many': 'many' is not of type 'integer'"),
+        (_set(["grid", "distribution"], {"mueth": {"family": "mueth", "b": 1.5}}), "grid.distribution.mueth.b = 1.5"),
+        (_set(["grid", "distribution"], {"cut": {"family": "exponential", "truncate": [40, 50]}}), "no probability mass"),
+        (_set(["fit", "T_min"], 0.9), "fit.T_min/T_max"),
+    ],
+)
+def test_bad_config_stops_before_any_job_and_names_the_key(tmp_path, edit, expected):
+    assert expected in _bad(tmp_path, edit)
+
+
+def test_unknown_scan_is_named(tmp_path):
+    workdir = copy_workflow(tmp_path)
+    result = snakemake(workdir, "-n", "--config", "scan=nonesuch", check=False)
+    assert result.returncode != 0 and "scan = 'nonesuch'" in result.stderr + result.stdout
+
+
+def test_interrupted_run_resumes_and_leaves_no_half_written_file(tmp_path):
+    config = yaml.safe_load((copy_workflow(tmp_path / "clean") / "config/test.yaml").read_text())
+    config["grid"]["intervals"] = [3_000_000]  # a few seconds per simulate job
+    config["grid"]["T"] = [0.2, 0.4, 0.6]
+    for name in ("clean", "killed"):
+        workdir = copy_workflow(tmp_path / name)
+        (workdir / "config/slow.yaml").write_text(yaml.safe_dump(config))
+    target = "results/test/dataset.nc"
+    snakemake(tmp_path / "clean", target, "--cores", "2", "--configfile", "config/slow.yaml")
+
+    killed = tmp_path / "killed"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "snakemake", target, "--cores", "2", "--configfile", "config/slow.yaml"],
+        cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+    )
+    logs = killed / "results/logs/points"
+    deadline = time.monotonic() + 120
+    while not (logs.exists() and any(logs.rglob("*.log"))):
+        assert time.monotonic() < deadline and process.poll() is None, "simulate never started"
+        time.sleep(0.1)
+    time.sleep(1.0)  # well inside the first simulate jobs
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    assert not (killed / target).exists()
+    for path in (killed / "results").rglob("*.nc"):
+        if not path.name.startswith("."):  # a finished file must open
+            xr.open_dataset(path).close()
+
+    # A killed Snakemake leaves its lock behind; --unlock is the documented way on.
+    snakemake(killed, "--unlock", "--configfile", "config/slow.yaml")
+    snakemake(killed, target, "--cores", "2", "--configfile", "config/slow.yaml")
+    with xr.open_dataset(tmp_path / "clean" / target) as a, xr.open_dataset(killed / target) as b:
+        for name in a.data_vars:
+            np.testing.assert_array_equal(a[name].values, b[name].values)

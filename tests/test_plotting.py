@@ -1,0 +1,339 @@
+"""The figures: they build from realistic inputs, save atomically and reproducibly, and are labelled."""
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+import xarray as xr
+from scipy import stats
+
+from stickslip import laws, plotting
+
+# -- inputs ---------------------------------------------------------------------
+
+
+def _synthetic_trace(T=0.6, fluctuating="P"):
+    """A trace with the layout of the contract, for when the simulation is unavailable."""
+    rng = np.random.default_rng(3)
+    nodes = rng.exponential(1.0, 21)
+    time = np.linspace(0.0, 20.0, 2001)
+    force = np.interp(time, np.arange(21.0), nodes)
+    drive = (force - 1.0) * T if fluctuating == "T" else T - force
+    velocity = np.zeros_like(time)
+    for i in range(1, time.size):
+        velocity[i] = max(velocity[i - 1] + 0.5 * drive[i] * (time[i] - time[i - 1]), 0.0)
+    sliding = (velocity > 0).astype(np.int8)
+    change = np.flatnonzero(np.diff(sliding))
+    kinds = np.where(sliding[change + 1] == 1, "restart", "stick")
+    return xr.Dataset(
+        {
+            "normal_force": ("time", np.ones_like(force) if fluctuating == "T" else force),
+            "tangential_force": ("time", T * force if fluctuating == "T" else np.full_like(force, T)),
+            "velocity": ("time", velocity),
+            "sliding": ("time", sliding),
+            "event_time": ("event", time[change + 1]),
+            "event_kind": ("event", kinds.astype(str)),
+            "node_time": ("node", np.arange(21.0)),
+            "node_force": ("node", nodes),
+        },
+        coords={"time": time},
+        attrs={"T": T, "mu": 0.5, "fluctuating_force": fluctuating},
+    )
+
+
+def _trace(fluctuating="P"):
+    try:
+        from stickslip.simulation import trajectory
+    except ImportError:  # the simulation module is someone else's and may be mid-edit
+        return _synthetic_trace(fluctuating=fluctuating)
+    return trajectory(0.6, mu=0.5, intervals=20, burn_in=100, seed=1, fluctuating=fluctuating)
+
+
+@pytest.fixture(scope="module")
+def trace():
+    return _trace("P")
+
+
+@pytest.fixture(scope="module")
+def trace_T():
+    return _trace("T")
+
+
+def _curve(label, alpha, c1, c2, beta, seed):
+    rng = np.random.default_rng(seed)
+    T = np.linspace(0.05, 0.95, 19)
+    V = laws.velocity_from_eq1(T, alpha, c1) * (1 + 0.05 * rng.standard_normal(T.size))
+    theta = laws.temperature_from_eq2(V, c2, beta) * (1 + 0.05 * rng.standard_normal(T.size))
+    return {
+        "label": label,
+        "T": T,
+        "V": V,
+        "V_se": 0.05 * V,
+        "theta": theta,
+        "theta_se": 0.08 * theta,
+        "eq1": {"alpha": alpha, "c1": c1},
+        "eq2": {"c2": c2, "beta": beta},
+    }
+
+
+@pytest.fixture
+def curves():
+    return [
+        _curve(r"$\mu = 0.5$", 0.28, 0.51, 1.8, 1.5, 0),
+        _curve(r"$\mu = 1$", 0.35, 0.8, 1.2, 1.4, 1),
+        _curve("exponential", 0.22, 0.3, 2.5, 1.6, 2),
+    ]
+
+
+def _table(label, k, seed):
+    distribution = stats.gamma(k, scale=1.0 / k)  # unit mean
+    sample = distribution.rvs(20_000, random_state=np.random.default_rng(seed))
+    f = np.linspace(0.0, 8.0, 400)
+    histogram, edges = np.histogram(sample, bins=np.linspace(0.0, 8.0, 61), density=True)
+    return xr.Dataset(
+        {
+            "pdf": ("f", distribution.pdf(f)),
+            "cdf": ("f", distribution.cdf(f)),
+            "bin_low": ("bin", edges[:-1]),
+            "bin_high": ("bin", edges[1:]),
+            "histogram": ("bin", histogram),
+        },
+        coords={"f": f},
+        attrs={"label": label, "mean": 1.0, "variance": 1.0 / k, "sample_mean": sample.mean(),
+               "sample_variance": sample.var()},
+    )
+
+
+@pytest.fixture(scope="module")
+def tables():
+    return [_table("exponential", 1.0, 0), _table("gamma, k = 3", 3.0, 1)]
+
+
+CONSTANTS = ["alpha", "beta", "c1", "c2", "slip_length"]
+
+
+def _summary(axis, values, seed=0):
+    rng = np.random.default_rng(seed)
+    paper = np.array([laws.PAPER_CONSTANTS[c] for c in CONSTANTS])
+    estimate = paper * (1 + 0.1 * rng.standard_normal((len(values), len(CONSTANTS))))
+    dims = (axis, "constant")
+    return xr.Dataset(
+        {"estimate": (dims, estimate), "ci_low": (dims, 0.9 * estimate), "ci_high": (dims, 1.12 * estimate)},
+        coords={axis: values, "constant": CONSTANTS},
+    )
+
+
+def _coulomb_curves():
+    curves = []
+    for mu, variance in ((0.5, 0.6), (1.0, 0.6)):
+        limit = mu * variance / 2
+        gap = np.geomspace(1e-3, 0.5, 12)
+        V = limit / gap * (1 - 0.5 * gap)
+        curves.append({"label": rf"$\mu = {mu}$", "T": 1 - gap, "V": V, "V_se": 0.01 * V, "limit": limit})
+    return curves
+
+
+# -- checks ----------------------------------------------------------------------
+
+
+def check_saved(fig, stem):
+    """Save ``fig`` and check both files; returns the paths."""
+    width, height = fig.get_size_inches()
+    paths = plotting.save_figure(fig, stem)
+    pdf, png = paths
+    assert [p.name for p in paths] == [f"{os.path.basename(stem)}.pdf", f"{os.path.basename(stem)}.png"]
+    for path in paths:
+        assert path.is_file() and path.stat().st_size > 0
+    assert pdf.read_bytes().startswith(b"%PDF")
+    image = mpimg.imread(png)
+    assert image.ndim == 3 and image.shape[2] in (3, 4)
+    assert abs(image.shape[0] - height * plotting.PNG_DPI) <= 1
+    assert abs(image.shape[1] - width * plotting.PNG_DPI) <= 1
+    # Not blank: a figure with content has dark pixels.
+    assert image[..., :3].min() < 0.5
+    assert not [p for p in pdf.parent.iterdir() if ".tmp-" in p.name]
+    return paths
+
+
+def check_deterministic(make, tmp_path):
+    first = plotting.save_figure(make(), tmp_path / "first")
+    second = plotting.save_figure(make(), tmp_path / "second")
+    for a, b in zip(first, second):
+        assert a.read_bytes() == b.read_bytes(), a.suffix
+
+
+def check_labels(fig, axes=None):
+    for ax in fig.axes if axes is None else axes:
+        assert ax.get_xlabel(), ax
+        assert ax.get_ylabel(), ax
+
+
+def legend_texts(fig):
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None] + list(fig.legends)
+    return [t.get_text() for legend in legends for t in legend.get_texts()]
+
+
+# -- save_figure -------------------------------------------------------------------
+
+
+def test_save_figure_writes_both_formats_atomically(tmp_path):
+    stem = tmp_path / "sub" / "fig1_mu0.5"  # missing folder, dot in the name
+    paths = check_saved(plotting.figure_schematic(), stem)
+    assert paths[0].parent == tmp_path / "sub"
+    # Overwriting an existing figure goes through the same path.
+    check_saved(plotting.figure_schematic(), str(stem))
+    assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["fig1_mu0.5.pdf", "fig1_mu0.5.png"]
+
+
+def test_save_figure_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
+    fig = plotting.figure_schematic()
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(fig, "savefig", broken)
+    with pytest.raises(RuntimeError, match="disk full"):
+        plotting.save_figure(fig, tmp_path / "broken")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_save_figure_is_deterministic(tmp_path, curves):
+    check_deterministic(lambda: plotting.figure_velocity_temperature(curves), tmp_path)
+
+
+# -- the figures ---------------------------------------------------------------------
+
+
+def test_schematic(tmp_path):
+    fig = plotting.figure_schematic()
+    texts = {t.get_text() for t in fig.axes[0].texts}
+    assert {"$P$", "$T$", "$V$", "$F$", "$d$"} <= texts
+    check_saved(fig, tmp_path / "schematic")
+    check_deterministic(plotting.figure_schematic, tmp_path)
+
+
+@pytest.mark.parametrize("which", ["P", "T"])
+def test_dynamics(tmp_path, trace, trace_T, which):
+    data = trace if which == "P" else trace_T
+    fig = plotting.figure_dynamics(data)
+    top, bottom = fig.axes
+    assert bottom.get_xlabel() == "$t'$"
+    assert top.get_ylabel() and bottom.get_ylabel()
+    texts = legend_texts(fig)
+    for expected in ("opposes motion", "promotes motion", "stuck", "stick", "restart"):
+        assert expected in texts
+    threshold = data.attrs["T"] if which == "P" else 1.0
+    assert any(np.allclose(line.get_ydata(), threshold) for line in top.get_lines())
+    check_saved(fig, tmp_path / f"dynamics_{which}")
+    check_deterministic(lambda: plotting.figure_dynamics(data), tmp_path)
+
+
+def test_dynamics_synthetic_trace(tmp_path):
+    check_saved(plotting.figure_dynamics(_synthetic_trace()), tmp_path / "dynamics_synthetic")
+
+
+@pytest.mark.parametrize("log_velocity", [True, False])
+def test_velocity_temperature(tmp_path, curves, log_velocity):
+    fig = plotting.figure_velocity_temperature(curves, log_velocity=log_velocity)
+    top, bottom = fig.axes
+    check_labels(fig)
+    assert top.get_yscale() == ("log" if log_velocity else "linear")
+    assert bottom.get_xscale() == bottom.get_yscale() == "log"
+    texts = legend_texts(fig)
+    assert all(c["label"] in texts for c in curves)
+    # The fitted lines are the laws of stickslip.laws, not a copy.
+    eq1 = curves[0]["eq1"]
+    fit = [line for line in top.get_lines() if len(line.get_xdata()) > 100][0]
+    np.testing.assert_allclose(fit.get_ydata(), laws.velocity_from_eq1(fit.get_xdata(), eq1["alpha"], eq1["c1"]))
+    eq2 = curves[0]["eq2"]
+    fit = [line for line in bottom.get_lines() if len(line.get_xdata()) > 100][0]
+    np.testing.assert_allclose(fit.get_ydata(), laws.temperature_from_eq2(fit.get_xdata(), eq2["c2"], eq2["beta"]))
+    check_saved(fig, tmp_path / "velocity_temperature")
+
+
+def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves):
+    curve = dict(curves[0], eq1=None, eq2=None)
+    curve["V"] = curve["V"].copy()
+    curve["V"][:3] = [0.0, -1e-6, np.nan]
+    curve["theta_se"] = None
+    fig = plotting.figure_velocity_temperature([curve])
+    top, _ = fig.axes
+    assert all(len(line.get_xdata()) < 100 for line in top.get_lines())
+    points = top.get_lines()[0]
+    assert np.all(np.asarray(points.get_ydata()) > 0)
+    check_saved(fig, tmp_path / "velocity_temperature_bad")
+
+
+@pytest.mark.parametrize("mu_2_ratio", [1.0, 0.9])
+def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
+    kwargs = dict(mu_s_ratio=0.4, mu_2_ratio=mu_2_ratio, slip_length=0.2, T_yield=0.4, navier_slope=1.5)
+    fig = plotting.figure_boundary_conditions(curves[0], **kwargs)
+    (ax,) = fig.axes
+    check_labels(fig)
+    assert ax.get_xlim() == pytest.approx((0.0, 1.05))
+    texts = legend_texts(fig)
+    assert len(texts) == 8
+    assert "no slip" in texts and "Coulomb" in texts
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    newton = lines["Navier, Newtonian"]
+    np.testing.assert_allclose(newton.get_ydata(), laws.velocity_navier_newtonian(newton.get_xdata(), 1.5))
+    modified = next(line for label, line in lines.items() if label.startswith("modified Navier"))
+    expected = laws.velocity_navier_modified(modified.get_xdata(), 0.2, 0.4)
+    np.testing.assert_allclose(modified.get_ydata(), np.where(np.isfinite(expected), expected, np.nan))
+    check_saved(fig, tmp_path / f"boundary_conditions_{mu_2_ratio}")
+
+
+def test_forces(tmp_path, tables):
+    fig = plotting.figure_forces(tables)
+    check_labels(fig)
+    assert fig.axes[1].get_yscale() == "log"
+    texts = legend_texts(fig)
+    assert all(t.attrs["label"] in texts for t in tables)
+    check_saved(fig, tmp_path / "forces")
+    check_deterministic(lambda: plotting.figure_forces(tables), tmp_path)
+
+
+def test_forces_single_table_with_empty_bins(tmp_path):
+    table = _table("coarse", 2.0, 5).isel(bin=slice(0, 40))
+    fig = plotting.figure_forces([table])
+    check_saved(fig, tmp_path / "forces_single")
+
+
+@pytest.mark.parametrize(
+    "axis, values",
+    [("mu", [0.2, 0.5, 1.0, 2.0]), ("distribution", ["mueth(a=3, b=0.75, beta=1.5)", "exponential", "gamma(k=3)"])],
+)
+def test_constants(tmp_path, axis, values):
+    summary = _summary(axis, values)
+    fig = plotting.figure_constants(summary, axis)
+    assert len(fig.axes) == len(CONSTANTS)
+    assert all(ax.get_ylabel() for ax in fig.axes)
+    assert fig.axes[-1].get_xlabel()
+    assert "paper" in legend_texts(fig)
+    for ax, name in zip(fig.axes, CONSTANTS):
+        assert any(np.allclose(line.get_ydata(), laws.PAPER_CONSTANTS[name]) for line in ax.get_lines())
+    check_saved(fig, tmp_path / f"constants_{axis}")
+
+
+def test_constants_without_paper_values(tmp_path):
+    fig = plotting.figure_constants(_summary("mu", [0.5, 1.0]), "mu", paper_values=False)
+    assert "paper" not in legend_texts(fig)
+    check_saved(fig, tmp_path / "constants_plain")
+
+
+def test_coulomb_limit(tmp_path):
+    curves = _coulomb_curves()
+    fig = plotting.figure_coulomb_limit(curves)
+    (ax,) = fig.axes
+    check_labels(fig)
+    assert ax.get_xscale() == "log"
+    texts = legend_texts(fig)
+    assert all(c["label"] in texts for c in curves)
+    for c in curves:
+        assert any(np.allclose(line.get_ydata(), c["limit"]) for line in ax.get_lines())
+    check_saved(fig, tmp_path / "coulomb_limit")
