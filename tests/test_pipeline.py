@@ -15,7 +15,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from conftest import copy_workflow, jobs_planned, snakemake
+from conftest import REPO, copy_workflow, jobs_planned, snakemake
 
 pytestmark = pytest.mark.slow
 
@@ -124,7 +124,7 @@ def test_unknown_scan_is_named(tmp_path):
 
 
 def test_interrupted_run_resumes_and_leaves_no_half_written_file(tmp_path):
-    config = yaml.safe_load((copy_workflow(tmp_path / "clean") / "config/test.yaml").read_text())
+    config = yaml.safe_load((REPO / "config/test.yaml").read_text())
     config["grid"]["intervals"] = [3_000_000]  # a few seconds per simulate job
     config["grid"]["T"] = [0.2, 0.4, 0.6]
     for name in ("clean", "killed"):

@@ -1,14 +1,19 @@
 # Snakemake 9 profile for snakemake-executor-plugin-slurm 2.8.
 #
-#   snakemake --profile profiles/slurm ...
+#   PATH=$PWD/.venv/bin:$PATH snakemake --profile profiles/slurm ...
 #
 # Works as is on the single-node CI cluster of .ci/slurm/setup.sh
 # (partition "debug", no accounting database).  On a real cluster copy this
 # directory and edit the lines marked EDIT.
 #
-# Option names were checked against the plugin's own source
-# (snakemake_executor_plugin_slurm/__init__.py, class ExecutorSettings):
-# executor settings become "slurm-<field name with - for _>".
+# Executor settings are the fields of ExecutorSettings in
+# snakemake_executor_plugin_slurm/__init__.py, spelled "slurm-<field with - for _>".
+#
+# Environment of the jobs: sbatch is called with --export=ALL, and each job
+# runs `<the submitting python (sys.executable)> -m snakemake`, so Snakemake
+# itself is the venv's.  But a `shell:` rule that calls plain `python` gets
+# whatever is first on the submitting PATH: run Snakemake with the venv's bin
+# directory on PATH (activate it), as in the line above.
 
 executor: slurm
 
@@ -21,15 +26,19 @@ default-resources:
   slurm_partition: debug
   # EDIT: if your cluster has accounting (slurmdbd) and wants an account:
   # slurm_account: my_project
-  # Never set slurm_account where there is no accounting (as in CI): the
-  # plugin validates it with sacctmgr/sshare and aborts when that fails.
-  # Left unset, the plugin tries to guess one with sacct, warns, and goes on
-  # without -A.
-  runtime: 30          # wall time in minutes (sbatch -t)
-  mem_mb: 1000         # sbatch --mem, per job
+  # Never set slurm_account where there is no accounting (as in CI): there
+  # it means nothing and cannot be checked (sacctmgr needs slurmdbd; the
+  # plugin warns "Proceeding without account validation" and passes -A as
+  # is).  Left unset, the plugin tries to guess one with sacct, warns
+  # ("Unable to guess SLURM account. Trying to proceed without.") and
+  # submits without -A.
+  # (slurm-no-account exists as an option in 2.8 but is not used by it.)
+  runtime: 30          # EDIT: wall time in minutes (sbatch -t)
+  mem_mb: 1000         # EDIT: sbatch --mem, per job
   cpus_per_task: 1     # sbatch --cpus-per-task
 
-# Per-rule overrides (EDIT and uncomment; rules of the stickslip workflow):
+# Per-rule overrides (EDIT and uncomment; rules of the stickslip workflow are
+# forces, simulate, aggregate, fit, trace, figures, compare):
 # set-resources:
 #   simulate:
 #     runtime: 120
@@ -41,31 +50,29 @@ default-resources:
 #   figures:
 #     runtime: 10
 #   # forces, aggregate, trace, compare: the defaults above are usually enough.
-# set-threads:
-#   simulate: 1
 
 # Job status polling.  There is no slurmdbd in CI, so `sacct` fails
-# ("Slurm accounting storage is disabled") and the plugin's default (sacct,
-# whenever the sacct binary exists) would not work: poll with squeue.  squeue
-# only sees a job for MinJobAge seconds after it ends, so this is valid while
+# ("Slurm accounting storage is disabled"), yet the plugin defaults to sacct
+# whenever the sacct binary exists: poll with squeue.  squeue only sees a job
+# for MinJobAge seconds after it ended, so this is valid while
 # MinJobAge >= 3 x slurm-init-seconds-before-status-checks (CI: MinJobAge=600).
 # EDIT: on a cluster with accounting, `sacct` is the more robust choice.
 slurm-status-command: squeue
-# Seconds before the first status check *and* the interval the plugin falls
-# back to after a check in which some job finished; after checks in which
-# nothing finished it adds 10 s each time, up to 180 s (fixed in the plugin).
-slurm-init-seconds-before-status-checks: 5
-# Snakemake's own status-check interval: only the starting point of that
-# growing interval.
-seconds-between-status-checks: 5
+# The plugin's polling interval: used after every status check in which some
+# job finished (and while no job is active); after a check in which nothing
+# finished the plugin adds 10 s to the interval, up to 180 s (both fixed in
+# the plugin), so a long job may be noticed up to 3 minutes late.
+slurm-init-seconds-before-status-checks: 10
+# Snakemake's own interval: here only the value the first +10 s starts from.
+seconds-between-status-checks: 10
 # slurm-status-attempts: 5
 
-# Logs of SLURM jobs go to .snakemake/slurm_logs/ (kept only for failed jobs).
+# SLURM job logs: .snakemake/slurm_logs/rule_<rule>/<wildcards>/<jobid>.log,
+# deleted for successful jobs unless:
 # slurm-keep-successful-logs: true
 
 # Same machine / shared file system: the jobs see the working directory and
-# run the submitting interpreter (sys.executable) for `python -m snakemake`,
-# which needs the default --shared-fs-usage (all); keep it that way.
+# the submitting interpreter; keep the default --shared-fs-usage (all).
 latency-wait: 10
 retries: 0
 printshellcmds: true

@@ -24,15 +24,17 @@ def _describe_schema_error(error: Exception) -> str:
     """'key.path = value: reason' from the jsonschema error inside Snakemake's wrapper."""
     import jsonschema
 
-    found = [error, *getattr(error, "args", ())]
+    # Snakemake formats the jsonschema error into its own message; the
+    # original survives as the exception's context.
+    found = [error]
     while found:
         candidate = found.pop(0)
+        found.extend(e for e in (candidate.__cause__, candidate.__context__) if e is not None)
         if isinstance(candidate, jsonschema.ValidationError):
             path = ".".join(str(p) for p in candidate.absolute_path) or "(top level)"
             if candidate.validator == "additionalProperties":
                 return f"{path}: {candidate.message}"
             return f"{path} = {candidate.instance!r}: {candidate.message}"
-        found.extend(a for a in getattr(candidate, "args", ()) if isinstance(a, Exception))
     return str(error)
 
 
