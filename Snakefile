@@ -51,7 +51,10 @@ def run_products(name):
     products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md")]
     products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
     if grid.curve_dims or config_["summary"]["coulomb_limit"]:
-        products.append(f"results/{name}/summary.md")
+        products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
+        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=grid.curve_dims, ext=["pdf", "png"])
+        if config_["summary"]["coulomb_limit"]:
+            products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
     return products
 
 
@@ -63,3 +66,4 @@ rule all:
 include: "rules/simulation.smk"
 include: "rules/analysis.smk"
 include: "rules/figures.smk"
+include: "rules/summary.smk"

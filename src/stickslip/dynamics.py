@@ -124,32 +124,24 @@ def interval_step(v0, g0, g1, p0, dp, h, mu):
     if sliding:
         b = mu * g0
         a = 0.5 * mu * g1
-        x = _stick_time(v0, b, a)
-        if x < h:
-            iv, iv2 = _slide_integrals(v0, b, a, x)
-            int_v += iv
-            int_v2 += iv2
-            slide += x
-            int_p += p0 * x + 0.5 * dp * x * x
-            drive += g0 * x + 0.5 * g1 * x * x
-            sticks += 1.0
-            t_stick = x
-            v = 0.0
-            s_rest = x
-        else:
-            iv, iv2 = _slide_integrals(v0, b, a, h)
-            int_v += iv
-            int_v2 += iv2
-            slide += h
-            int_p += p0 * h + 0.5 * dp * h * h
-            drive += g0 * h + 0.5 * g1 * h * h
+        x_stick = _stick_time(v0, b, a)
+        x = min(x_stick, h)
+        int_v, int_v2 = _slide_integrals(v0, b, a, x)
+        slide = x
+        int_p = p0 * x + 0.5 * dp * x * x
+        drive = g0 * x + 0.5 * g1 * x * x
+        if x_stick >= h:
             v = v0 + b * h + a * h * h
             if v <= 0.0:
                 # The root sits at h to rounding: the particle sticks at the node.
                 v = 0.0
-                sticks += 1.0
+                sticks = 1.0
                 t_stick = h
             return v, int_v, int_v2, slide, sticks, int_p, drive, sliding, t_stick, t_restart
+        sticks = 1.0
+        t_stick = x
+        v = 0.0
+        s_rest = x
     # At rest from s_rest on, where g <= 0. It restarts where g crosses zero
     # upwards; there g is exactly 0, so the restart phase starts with b = 0
     # rather than with a rounded g that could stop it again at once.

@@ -11,6 +11,7 @@ how it looks.
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 import os
 import pathlib
@@ -69,6 +70,7 @@ _CONSTANT_SYMBOLS = {
     "c1": r"$c_1$",
     "c2": r"$c_2$",
     "slip_length": r"$\lambda/d$",
+    "T_yield": r"$T'_Y$",
 }
 
 #: Labels of the scan axes the pipeline knows about; others use long_name or the name.
@@ -616,9 +618,11 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
     Parameters
     ----------
     summary : xarray.Dataset
-        Dims (``axis``, ``constant``); variables ``estimate``, ``ci_low``,
-        ``ci_high``; coordinate ``constant`` (alpha, beta, c1, c2,
-        slip_length).
+        Dims (``axis``, ``constant``) and possibly further scan dimensions;
+        variables ``estimate``, ``ci_low``, ``ci_high``; coordinate
+        ``constant`` (alpha, beta, c1, c2, slip_length, ...). Every
+        combination of the further dimensions is drawn as its own series,
+        one colour each, with a legend.
     axis : str
         The scan dimension. String coordinates (e.g. distribution labels) are
         plotted as categories.
@@ -638,15 +642,24 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
     coordinate = summary[axis]
     categorical = coordinate.dtype.kind in "OUS"
     x = np.arange(coordinate.size, dtype=float) if categorical else _array(coordinate.values)
+    others = [d for d in summary["estimate"].dims if d not in (axis, "constant")]
+    series = [
+        dict(zip(others, combo)) for combo in itertools.product(*(summary[d].values.tolist() for d in others))
+    ]
+    # Side by side on a category axis, so that the error bars of series do not hide each other.
+    shift = 0.25 / max(len(series) - 1, 1) if categorical and len(series) > 1 else 0.0
     for index, (ax, name) in enumerate(zip(axes, constants)):
-        color, marker = _style(index)
-        estimate = _array(summary["estimate"].sel(constant=name).transpose(axis).values)
-        low = _array(summary["ci_low"].sel(constant=name).transpose(axis).values)
-        high = _array(summary["ci_high"].sel(constant=name).transpose(axis).values)
-        yerr = np.vstack((np.clip(estimate - low, 0, None), np.clip(high - estimate, 0, None)))
-        ax.errorbar(x, estimate, yerr=np.nan_to_num(yerr), color=color, marker=marker, markersize=3.5,
-                    linestyle="-" if not categorical else "none", linewidth=0.5, elinewidth=0.7,
-                    label="fit (CI)")
+        for k, selection in enumerate(series):
+            color, marker = _style(k if others else index)
+            sub = summary.sel(selection).sel(constant=name).transpose(axis)
+            estimate = _array(sub["estimate"].values)
+            low = _array(sub["ci_low"].values)
+            high = _array(sub["ci_high"].values)
+            yerr = np.vstack((np.clip(estimate - low, 0, None), np.clip(high - estimate, 0, None)))
+            label = ", ".join(f"{d}={v}" for d, v in selection.items()) if others else "fit (CI)"
+            ax.errorbar(x + (k - (len(series) - 1) / 2) * shift, estimate, yerr=np.nan_to_num(yerr), color=color,
+                        marker=marker, markersize=3.5, linestyle="-" if not categorical else "none", linewidth=0.5,
+                        elinewidth=0.7, label=label)
         if paper_values and name in laws.PAPER_CONSTANTS:
             ax.axhline(laws.PAPER_CONSTANTS[name], color="0.4", linewidth=0.8, linestyle="--", label="paper")
         ax.set_ylabel(_CONSTANT_SYMBOLS.get(name, name))

@@ -1,0 +1,87 @@
+# The summary of a scan: how the fitted constants move along its axes, the
+# checks of the paper's claims (mu scaling, yield stress, Coulomb limit), and
+# its figures.
+
+from stickslip.grid import CURVE_AXES
+
+SUMMARY_CODE = code_digest("summary", "analysis", "forces")
+
+
+rule summary:
+    """Constants along the scan's axes with intervals, and the checks the scan can make."""
+    input:
+        dataset="results/{run}/dataset.nc",
+        fits="results/{run}/fits.json",
+    output:
+        markdown="results/{run}/summary.md",
+        json="results/{run}/summary.json",
+        netcdf="results/{run}/summary.nc",
+        html=report(
+            "results/{run}/summary.html",
+            caption="../report/summary.rst",
+            category="{run}",
+            subcategory="scan summary",
+        ),
+    params:
+        coulomb=lambda w: run_config(w)["summary"]["coulomb_limit"],
+        code=SUMMARY_CODE,
+    log:
+        "results/logs/{run}/summary.log",
+    benchmark:
+        "results/benchmarks/{run}/summary.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/summary.py"
+
+
+rule figure_constants:
+    """Each fitted constant along one scan axis, one series per value of the other axes."""
+    input:
+        "results/{run}/summary.nc",
+    output:
+        pdf="results/{run}/figures/constants_{axis}.pdf",
+        png=report(
+            "results/{run}/figures/constants_{axis}.png",
+            caption="../report/constants.rst",
+            category="{run}",
+            subcategory="scan summary",
+        ),
+    wildcard_constraints:
+        axis="|".join(CURVE_AXES),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_constants_{axis}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/figure_constants.py"
+
+
+rule figure_coulomb_limit:
+    """<V'>(1 - T') against 1 - T' with the exact limit mu sigma^2/2."""
+    input:
+        "results/{run}/summary.json",
+    output:
+        pdf="results/{run}/figures/coulomb_limit.pdf",
+        png=report(
+            "results/{run}/figures/coulomb_limit.png",
+            caption="../report/coulomb_limit.rst",
+            category="{run}",
+            subcategory="scan summary",
+        ),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_coulomb_limit.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/figure_coulomb_limit.py"

@@ -1,0 +1,10 @@
+"""Rule figure_constants: the fitted constants along one scan axis."""
+
+from pathlib import Path
+
+from stickslip.io import read_dataset, start_log
+from stickslip.plotting import figure_constants, save_figure
+
+start_log(snakemake.log[0])
+figure = figure_constants(read_dataset(snakemake.input[0]), snakemake.wildcards.axis)
+save_figure(figure, Path(snakemake.output.pdf).with_suffix(""))

@@ -1,0 +1,11 @@
+"""Rule figure_coulomb_limit: the approach of <V'>(1 - T') to its T' -> 1 limit."""
+
+import json
+from pathlib import Path
+
+from stickslip.io import start_log
+from stickslip.plotting import figure_coulomb_limit, save_figure
+
+start_log(snakemake.log[0])
+curves = json.loads(Path(snakemake.input[0]).read_text())["coulomb_limit"]
+save_figure(figure_coulomb_limit(curves), Path(snakemake.output.pdf).with_suffix(""))

@@ -1,0 +1,654 @@
+"""Scan summaries: how the fitted constants move along a run's axes, and the
+checks of the paper's claims that a scan can test.
+
+A run (:mod:`stickslip.grid`) with several curves is a scan. Its summary holds
+
+* the primary estimate and 95 % interval of every constant of every curve
+  (:func:`constants_table`), and how each moves along each scan axis
+  (:func:`axis_trends`);
+* along ``mu``: the scaling check (:func:`mu_scaling`). V'/mu does not depend
+  on mu, so alpha and beta stay, c1 and lambda/d (free yield) scale as mu and
+  c2 as mu^(2 - beta);
+* for truncated forces: the yield stress (:func:`yield_check`), the measured
+  largest T' without any sliding against the cut-off's prediction;
+* near T' = 1: the Coulomb limit (:func:`coulomb_limit`),
+  <V'>(1 - T') -> mu tau sigma^2 / 2.
+
+Everything is in the paper's reduced units (dimensionless, units "1").
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+
+import numpy as np
+import xarray as xr
+from scipy import stats
+
+from . import analysis
+from .forces import make_distribution
+
+#: Constants summarised, in the order of the paper's text; T_yield is the
+#: yield stress of the free-yield Navier fit.
+CONSTANTS = ("alpha", "beta", "c1", "c2", "slip_length", "T_yield")
+
+#: Power of mu by which each constant scales ("2-beta": mu^(2 - beta) with
+#: the curve's own beta). T_yield of the free-yield fit does not scale.
+MU_SCALING = {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1}
+
+#: T' range, as 1 - T' <= COULOMB_WINDOW, of the line extrapolated to T' = 1.
+COULOMB_WINDOW = 0.05
+
+#: A point counts as "should slide" when the expected number of force nodes
+#: able to start a slide is at least this (the chance of none is e^-10).
+MIN_EXPECTED_TRIGGERS = 10.0
+
+_LEVEL = 0.95
+
+
+def _num(x) -> float:
+    return math.nan if x is None else float(x)
+
+
+def _combinations(ds, dims: list[str]) -> list[dict]:
+    """Every combination of the coordinate values of ``dims`` ([{}] when there are none)."""
+    return [dict(zip(dims, combo)) for combo in itertools.product(*(ds[d].values.tolist() for d in dims))]
+
+
+def _label(selection: dict) -> str:
+    return analysis.curve_label(selection) or "all"
+
+
+# -- constants along the scan ---------------------------------------------------
+
+
+def constants_table(ds: xr.Dataset, fits: dict) -> xr.Dataset:
+    """Primary estimate and 95 % interval of every constant, on the run's curve dimensions.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset (:func:`stickslip.datasets.combine_points`).
+    fits : dict
+        The run's fits (:func:`stickslip.analysis.fit_run`, as in fits.json).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (curve dimensions of ``ds`` in its order, ``constant``);
+        variables ``estimate``, ``ci_low``, ``ci_high`` (dimensionless, NaN
+        where a fit failed); the curve coordinates with their attributes, and
+        ``distribution_variance`` when ``distribution`` is a dimension.
+    """
+    dims = analysis.curve_dims(ds)
+    index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
+    shape = [ds.sizes[d] for d in dims] + [len(CONSTANTS)]
+    arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
+    for curve in fits["curves"]:
+        where = tuple(index[d][curve["selection"][d]] for d in dims)
+        for j, name in enumerate(CONSTANTS):
+            entry = curve["result"]["constants"][name]
+            for key, array in arrays.items():
+                array[where + (j,)] = _num(entry[key])
+    conventions = {name: fits["curves"][0]["result"]["constants"][name]["convention"] for name in CONSTANTS}
+    long_names = {
+        "estimate": "primary point estimate of the constant",
+        "ci_low": "lower bound of the 95 % replica-bootstrap interval",
+        "ci_high": "upper bound of the 95 % replica-bootstrap interval",
+    }
+    all_dims = [*dims, "constant"]
+    coords = {d: (d, ds[d].values, dict(ds[d].attrs)) for d in dims}
+    coords["constant"] = ("constant", np.array(CONSTANTS), {"long_name": "fitted constant"})
+    if "distribution" in dims:
+        coords["distribution_variance"] = ("distribution", ds["distribution_variance"].values,
+                                           dict(ds["distribution_variance"].attrs))
+    return xr.Dataset(
+        {k: (all_dims, v, {"long_name": long_names[k], "units": "1"}) for k, v in arrays.items()},
+        coords=coords,
+        attrs={
+            "title": f"fitted constants along the scan {ds.attrs.get('run', '')!r}",
+            "run": ds.attrs.get("run", ""),
+            "conventions": json.dumps(conventions),
+        },
+    )
+
+
+def _spread(estimate, low, high) -> dict:
+    """Range of estimates and whether all their intervals share a value."""
+    ok = np.isfinite(estimate)
+    if not ok.any():
+        return {"min": math.nan, "max": math.nan, "relative_spread": math.nan, "intervals_overlap": None, "n": 0}
+    e = estimate[ok]
+    lo, hi = low[ok], high[ok]
+    overlap = bool(np.max(lo) <= np.min(hi)) if np.all(np.isfinite(lo) & np.isfinite(hi)) else None
+    mean = float(np.mean(e))
+    return {
+        "min": float(e.min()),
+        "max": float(e.max()),
+        "relative_spread": float((e.max() - e.min()) / abs(mean)) if mean != 0 else math.nan,
+        "intervals_overlap": overlap,
+        "n": int(ok.sum()),
+    }
+
+
+def axis_trends(table: xr.Dataset) -> list[dict]:
+    """How each constant moves along each scan axis, the other axes held.
+
+    Parameters
+    ----------
+    table : xarray.Dataset
+        :func:`constants_table`.
+
+    Returns
+    -------
+    list of dict
+        One per (axis, values of the other axes, constant): ``axis``, ``at``
+        (the other axes' values), ``constant``, ``values`` (estimates along
+        the axis), ``min``, ``max``, ``relative_spread`` ((max - min)/|mean|),
+        ``intervals_overlap`` (all 95 % intervals share a value: the constant
+        is constant along the axis within its intervals; None if an interval
+        is missing) and ``n`` (finite estimates).
+    """
+    dims = [d for d in table["estimate"].dims if d != "constant"]
+    rows = []
+    for axis in dims:
+        others = [d for d in dims if d != axis]
+        for at in _combinations(table, others):
+            sub = table.sel(at)
+            for name in CONSTANTS:
+                one = sub.sel(constant=name).transpose(axis)
+                estimate, low, high = (one[k].values for k in ("estimate", "ci_low", "ci_high"))
+                rows.append({"axis": axis, "at": at, "constant": name, "values": estimate.tolist(),
+                             **_spread(estimate, low, high)})
+    return rows
+
+
+# -- mu scaling -----------------------------------------------------------------
+
+
+def mu_scaling(table: xr.Dataset) -> dict | None:
+    """Check that alpha, beta, c1/mu, c2/mu^(2-beta) and (lambda/d)/mu do not depend on mu.
+
+    Parameters
+    ----------
+    table : xarray.Dataset
+        :func:`constants_table` of a run with ``mu`` among its dimensions.
+
+    Returns
+    -------
+    dict or None
+        None without a ``mu`` dimension. Otherwise ``groups``: one per
+        combination of the other axes, with ``at``, ``mu`` and per constant
+        the ``scaling`` power, the ``scaled`` estimates and intervals (each
+        divided by mu to its power, c2 by mu^(2 - beta) with the curve's
+        beta), their ``relative_spread`` and ``intervals_overlap``, and
+        ``holds`` (every scaled constant's intervals overlap); ``holds`` of
+        all groups; ``max_relative_spread`` over all.
+    """
+    if "mu" not in table["estimate"].dims:
+        return None
+    others = [d for d in table["estimate"].dims if d not in ("mu", "constant")]
+    groups = []
+    for at in _combinations(table, others):
+        sub = table.sel(at).transpose("mu", "constant")
+        mu = sub["mu"].values.astype(float)
+        beta = sub["estimate"].sel(constant="beta").values
+        quantities = {}
+        for name, power in MU_SCALING.items():
+            exponent = 2.0 - beta if power == "2-beta" else np.full(mu.shape, float(power))
+            factor = mu**exponent
+            scaled = {k: sub[k].sel(constant=name).values / factor for k in ("estimate", "ci_low", "ci_high")}
+            quantities[name] = {
+                "scaling": "mu^(2-beta)" if power == "2-beta" else f"mu^{power}",
+                "scaled": scaled["estimate"].tolist(),
+                "ci_low": scaled["ci_low"].tolist(),
+                "ci_high": scaled["ci_high"].tolist(),
+                **_spread(scaled["estimate"], scaled["ci_low"], scaled["ci_high"]),
+            }
+        holds = all(q["intervals_overlap"] is True for q in quantities.values())
+        groups.append({"at": at, "mu": mu.tolist(), "quantities": quantities, "holds": holds})
+    spreads = [q["relative_spread"] for g in groups for q in g["quantities"].values()]
+    return {
+        "groups": groups,
+        "holds": all(g["holds"] for g in groups),
+        "max_relative_spread": float(np.nanmax(spreads)) if np.any(np.isfinite(spreads)) else math.nan,
+    }
+
+
+# -- yield stress from a cut-off ---------------------------------------------------
+
+
+def _curve_distribution(sub: xr.Dataset):
+    return make_distribution(json.loads(str(sub["distribution_spec"].values)))
+
+
+def trigger_probability(distribution, T, fluctuating: str) -> np.ndarray:
+    """Probability that one force node can start a slide at mean tangential force T'.
+
+    The force is linear between nodes, so the drive T' - P' (or T' X - 1)
+    is largest at a node: a stuck particle restarts in an interval if and
+    only if one of its nodes has P' < T' (P fluctuating) or X > 1/T' (T
+    fluctuating).
+
+    Parameters
+    ----------
+    distribution : ForceDistribution
+        Unit-mean distribution of the nodes.
+    T : array_like
+        Rescaled mean tangential force(s) T'.
+    fluctuating : {"P", "T"}
+        Which force fluctuates.
+
+    Returns
+    -------
+    ndarray
+        Probability per node, same shape as ``T``.
+    """
+    T = np.asarray(T, dtype=float)
+    if fluctuating == "P":
+        return distribution.cdf(T)
+    with np.errstate(divide="ignore"):
+        return distribution.sf(1.0 / T)
+
+
+def predicted_yield(distribution, fluctuating: str) -> float:
+    """Largest T' below which no node can start a slide: the yield stress of a cut-off.
+
+    P fluctuating: the lower end of the support of P' (no slide while
+    T' < P'_min); T fluctuating: 1 over the upper end of the support of X
+    (no slide while T' X_max < 1). 0 when that end is 0 or infinite.
+    """
+    low, high = distribution.support
+    if fluctuating == "P":
+        return float(low)
+    return 0.0 if math.isinf(high) else float(1.0 / high)
+
+
+def yield_check(ds: xr.Dataset) -> list[dict]:
+    """Measured against predicted yield T' for every curve of a run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset (needs ``sliding_fraction`` and ``distribution_spec``).
+
+    Returns
+    -------
+    list of dict
+        One per curve: ``label``, ``selection``, ``fluctuating``, ``support``
+        (of the node force, final units), ``predicted_yield``,
+        ``measured_yield`` (largest T' of the grid at which no replica ever
+        slid, i.e. V' = 0 exactly; None if it slid at every T'),
+        ``first_sliding`` (smallest T' above it that slid; None if none),
+        ``agrees`` (measured_yield <= predicted < first_sliding, with
+        measured_yield = 0 when None), ``stuck_below_prediction`` (no
+        sliding at any T' < predicted: the exact claim),
+        ``expected_triggers`` (per T': nodes able to start a slide expected
+        in the averaged intervals of all replicas), ``T`` and ``stuck``
+        (per T').
+    """
+    rows = []
+    for selection in analysis.curves(ds):
+        sub = analysis.curve_data(ds, selection)
+        parameters = analysis.curve_parameters(ds, selection)
+        distribution = _curve_distribution(sub)
+        fluctuating = parameters["fluctuating"]
+        T = sub["T"].values.astype(float)
+        stuck = np.all(sub["sliding_fraction"].values == 0, axis=1)
+        expected = trigger_probability(distribution, T, fluctuating) * parameters["intervals"] * sub.sizes["replica"]
+        predicted = predicted_yield(distribution, fluctuating)
+        measured = float(T[stuck].max()) if stuck.any() else None
+        above = T[~stuck & (T > (measured if measured is not None else -1.0))]
+        first_sliding = float(above.min()) if above.size else None
+        lower = 0.0 if measured is None else measured
+        upper = math.inf if first_sliding is None else first_sliding
+        rows.append({
+            "label": _label(selection),
+            "selection": selection,
+            "fluctuating": fluctuating,
+            "support": [float(v) for v in distribution.support],
+            "predicted_yield": predicted,
+            "measured_yield": measured,
+            "first_sliding": first_sliding,
+            "agrees": bool(lower <= predicted < upper),
+            "stuck_below_prediction": bool(np.all(stuck[T < predicted])),
+            "should_slide_but_stuck": [float(t) for t in T[stuck & (expected >= MIN_EXPECTED_TRIGGERS)]],
+            "expected_triggers": expected.tolist(),
+            "T": T.tolist(),
+            "stuck": stuck.tolist(),
+        })
+    return rows
+
+
+# -- Coulomb limit ------------------------------------------------------------------
+
+
+def coulomb_limit_value(mu: float, variance: float, tau: float = 1.0) -> float:
+    """Exact T' -> 1 limit of <V'>(1 - T'), mu tau sigma^2 / 2.
+
+    Near T' = 1 the particle hardly sticks and V' is a random walk with
+    drift -mu (1 - T') per unit time, reflected at 0. Its increments are
+    mu times integrals of the piecewise-linear force, whose variance per
+    unit time is tau sigma^2 for nodes of variance sigma^2 every tau (the
+    same whichever force fluctuates, up to a factor T'^2 -> 1). A reflected
+    Brownian motion with drift -m and diffusion D has mean D/(2m).
+
+    Parameters
+    ----------
+    mu : float
+        Friction coefficient.
+    variance : float
+        Variance sigma^2 of the unit-mean node force.
+    tau : float
+        Rearrangement time between nodes, t'.
+
+    Returns
+    -------
+    float
+        The limit, dimensionless (0.3194 mu for the default distribution).
+    """
+    return 0.5 * mu * tau * variance
+
+
+def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
+    """<V'>(1 - T') of every curve against its exact T' -> 1 limit.
+
+    Besides the value at the largest T', the curve is extrapolated to T' = 1
+    by a straight line in 1 - T' through the points with 1 - T' <= window
+    (the leading correction to the limit is linear in 1 - T'). The line is
+    fitted to each replica (a replica is a whole curve: its points share the
+    forces), so the pooled intercept is the mean of the replicas' and its
+    interval comes from their spread (Student t, 95 %).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset (needs ``distribution_variance``).
+    window : float
+        Largest 1 - T' used by the extrapolation.
+
+    Returns
+    -------
+    list of dict
+        One per curve, with the keys :func:`stickslip.plotting.figure_coulomb_limit`
+        takes (``label``, ``T``, ``V``, ``V_se``, ``limit``) and
+        ``selection``, ``variance``, ``product`` and ``product_se``
+        (<V'>(1 - T') per T'), ``T_max``, ``product_at_T_max``,
+        ``product_se_at_T_max``, ``relative_deviation_at_T_max``
+        ((product - limit)/limit), ``extrapolated`` (``estimate``,
+        ``ci_low``, ``ci_high``, ``slope``, ``n_points``, ``window``; NaN with
+        fewer than two points) and ``limit_inside_ci``.
+    """
+    out = []
+    for selection in analysis.curves(ds):
+        sub = analysis.curve_data(ds, selection)
+        parameters = analysis.curve_parameters(ds, selection)
+        variance = float(sub["distribution_variance"])
+        limit = coulomb_limit_value(parameters["mu"], variance, parameters["tau"])
+        T = sub["T"].values.astype(float)
+        gap = 1.0 - T
+        V = sub["velocity_mean_pooled"].values
+        V_se = sub["velocity_mean_se"].values
+        near = gap <= window + 1e-12
+        extrapolated = {"estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "slope": math.nan,
+                        "n_points": int(near.sum()), "window": window}
+        if near.sum() >= 2:
+            per_replica = sub["velocity_mean"].values[near] * gap[near, None]  # (T, replica)
+            design = np.column_stack((np.ones(near.sum()), gap[near]))
+            (intercepts, slopes), *_ = np.linalg.lstsq(design, per_replica, rcond=None)
+            R = intercepts.size
+            estimate = float(intercepts.mean())
+            half = float(stats.t.ppf(0.5 + _LEVEL / 2, R - 1) * intercepts.std(ddof=1) / math.sqrt(R))
+            extrapolated.update(estimate=estimate, ci_low=estimate - half, ci_high=estimate + half,
+                                slope=float(slopes.mean()))
+        last = int(np.argmax(T))
+        out.append({
+            "label": _label(selection),
+            "selection": selection,
+            "T": T.tolist(),
+            "V": V.tolist(),
+            "V_se": V_se.tolist(),
+            "limit": limit,
+            "variance": variance,
+            "product": (V * gap).tolist(),
+            "product_se": (V_se * gap).tolist(),
+            "T_max": float(T[last]),
+            "product_at_T_max": float(V[last] * gap[last]),
+            "product_se_at_T_max": float(V_se[last] * gap[last]),
+            "relative_deviation_at_T_max": float((V[last] * gap[last] - limit) / limit),
+            "extrapolated": extrapolated,
+            "limit_inside_ci": bool(extrapolated["ci_low"] <= limit <= extrapolated["ci_high"]),
+        })
+    return out
+
+
+# -- the whole summary ------------------------------------------------------------------
+
+
+def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -> dict:
+    """Everything the summary of a run reports, JSON-serialisable.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset.
+    fits : dict
+        The run's fits (fits.json).
+    table : xarray.Dataset
+        :func:`constants_table` of the run.
+    coulomb : bool
+        Include the Coulomb-limit comparison (config ``summary.coulomb_limit``).
+
+    Returns
+    -------
+    dict
+        ``run``, ``description``, ``curve_dims``, ``constants`` (names,
+        primary conventions and, per curve, estimate and interval of each),
+        ``trends`` (:func:`axis_trends`), ``mu_scaling`` (:func:`mu_scaling`
+        or None), ``yield`` (:func:`yield_check`; None when no curve has a
+        predicted yield or a T' without sliding) and ``coulomb_limit``
+        (:func:`coulomb_limit` or None).
+    """
+    curves = []
+    for curve in fits["curves"]:
+        constants = curve["result"]["constants"]
+        curves.append({
+            "label": _label(curve["selection"]),
+            "selection": curve["selection"],
+            "values": {name: {k: _num(constants[name][k]) for k in ("estimate", "ci_low", "ci_high")}
+                       for name in CONSTANTS},
+        })
+    yields = yield_check(ds)
+    if not any(r["predicted_yield"] > 0 or r["measured_yield"] is not None for r in yields):
+        yields = None
+    return {
+        "run": ds.attrs.get("run", ""),
+        "description": ds.attrs.get("description", ""),
+        "curve_dims": analysis.curve_dims(ds),
+        "constants": {
+            "names": list(CONSTANTS),
+            "conventions": json.loads(table.attrs["conventions"]),
+            "curves": curves,
+        },
+        "trends": axis_trends(table),
+        "mu_scaling": mu_scaling(table),
+        "yield": yields,
+        "coulomb_limit": coulomb_limit(ds) if coulomb else None,
+    }
+
+
+# -- Markdown and HTML ----------------------------------------------------------------
+
+_SYMBOLS = analysis.SYMBOLS
+_SCALED_SYMBOLS = {"alpha": "α", "beta": "β", "c1": "c1/μ", "c2": "c2/μ^(2−β)", "slip_length": "(λ/d)/μ"}
+
+
+def _fmt(x, digits: int = 4) -> str:
+    return "–" if x is None or not np.isfinite(x) else f"{x:.{digits}g}"
+
+
+def _interval(estimate, low, high, digits: int = 4) -> str:
+    return f"{_fmt(estimate, digits)} [{_fmt(low, digits)}, {_fmt(high, digits)}]"
+
+
+def _yes(flag) -> str:
+    return "–" if flag is None else ("yes" if flag else "**no**")
+
+
+def summary_sections(summary: dict) -> list[dict]:
+    """The summary as sections of text and tables, for :func:`summary_markdown` and :func:`summary_html`.
+
+    Returns
+    -------
+    list of dict
+        Each with ``title``, ``text`` (list of paragraphs), ``header`` and
+        ``rows`` (lists of cell strings; empty for text only).
+    """
+    names = summary["constants"]["names"]
+    conventions = summary["constants"]["conventions"]
+    dims = summary["curve_dims"]
+    sections = [{
+        "title": "Fitted constants along the scan",
+        "text": [
+            "Primary estimate of each constant with its 95 % replica-bootstrap interval, one row per curve. "
+            "Conventions: " + "; ".join(f"{_SYMBOLS[n]}: {conventions[n]}" for n in names)
+            + ". T'_Y is the yield stress of the free-yield Navier fit.",
+        ],
+        "header": [*(dims or ["curve"]), *(_SYMBOLS[n] for n in names)],
+        "rows": [
+            [*(str(c["selection"][d]) for d in dims), *([] if dims else [c["label"]]),
+             *(_interval(c["values"][n]["estimate"], c["values"][n]["ci_low"], c["values"][n]["ci_high"])
+               for n in names)]
+            for c in summary["constants"]["curves"]
+        ],
+    }]
+    if summary["trends"]:
+        sections.append({
+            "title": "How each constant moves along each axis",
+            "text": [
+                "Range of the estimates along one axis with the others held; relative spread = (max − min)/|mean|. "
+                "**no** in the last column: the 95 % intervals do not all share a value, so the constant changes "
+                "along the axis beyond its uncertainty.",
+            ],
+            "header": ["axis", "at", "constant", "min", "max", "relative spread", "constant within intervals?"],
+            "rows": [
+                [t["axis"], _label(t["at"]), _SYMBOLS[t["constant"]], _fmt(t["min"]), _fmt(t["max"]),
+                 _fmt(t["relative_spread"], 3), _yes(t["intervals_overlap"])]
+                for t in summary["trends"]
+            ],
+        })
+    scaling = summary["mu_scaling"]
+    if scaling is not None:
+        rows = []
+        for group in scaling["groups"]:
+            for name, q in group["quantities"].items():
+                rows.append([_label(group["at"]), _SCALED_SYMBOLS[name],
+                             *(_interval(e, lo, hi) for e, lo, hi in zip(q["scaled"], q["ci_low"], q["ci_high"])),
+                             _fmt(q["relative_spread"], 3), _yes(q["intervals_overlap"])])
+        mus = scaling["groups"][0]["mu"]
+        sections.append({
+            "title": "Scaling with μ",
+            "text": [
+                "V'/μ does not depend on μ (and a replica's forces do not either), so α and β should stay and "
+                "c1, λ/d (free yield) and c2 scale as μ, μ and μ^(2−β). Each constant divided by its power of μ, "
+                "with its interval: the check holds when the intervals overlap along μ.",
+                f"**Scaling {'holds' if scaling['holds'] else 'FAILS'}**; largest relative spread of a scaled "
+                f"constant along μ: {_fmt(scaling['max_relative_spread'], 3)}.",
+            ],
+            "header": ["at", "scaled constant", *(f"μ = {m:g}" for m in mus), "relative spread", "constant?"],
+            "rows": rows,
+        })
+    yields = summary["yield"]
+    if yields is not None:
+        rows = []
+        for r in yields:
+            measured_index = r["T"].index(r["measured_yield"]) if r["measured_yield"] is not None else None
+            expected = r["expected_triggers"][measured_index] if measured_index is not None else None
+            rows.append([
+                r["label"], f"[{_fmt(r['support'][0])}, {_fmt(r['support'][1])}]", _fmt(r["predicted_yield"]),
+                _fmt(r["measured_yield"]), _fmt(r["first_sliding"]), _yes(r["agrees"]),
+                _yes(r["stuck_below_prediction"]), _fmt(expected, 3),
+            ])
+        sections.append({
+            "title": "Yield stress from a cut-off",
+            "text": [
+                "A stuck particle restarts only when a force node has P' < T' (P fluctuating) or X > 1/T' "
+                "(T fluctuating, T'(t) = T' X): the force is linear between nodes. A lower cut-off of P' (or an "
+                "upper one of X) therefore gives V' = 0 exactly for T' below the predicted yield (support in final "
+                "units). Measured yield: the largest T' of the grid at which no replica slid at all; first sliding: "
+                "the next T' that slid. The prediction agrees when it lies between the two.",
+                "Expected trigger nodes: how many nodes able to start a slide the averaged intervals of all "
+                "replicas should hold at the measured yield; far below 1, the particle stays stuck by chance of "
+                "the finite sample (a pseudo-yield from the fast-decaying tail), not because of a cut-off.",
+            ],
+            "header": ["curve", "support of the node force", "predicted yield T'", "measured yield T'",
+                       "first sliding T'", "agrees?", "V' = 0 below prediction?", "expected trigger nodes"],
+            "rows": rows,
+        })
+    coulomb = summary["coulomb_limit"]
+    if coulomb is not None:
+        window = coulomb[0]["extrapolated"]["window"] if coulomb else COULOMB_WINDOW
+        sections.append({
+            "title": "Coulomb limit",
+            "text": [
+                "For T' → 1, ⟨V'⟩(1 − T') → μτσ²/2 (a reflected random walk; σ² the variance of the node force). "
+                f"Extrapolated: a straight line in 1 − T' through the points with 1 − T' ≤ {window:g}, fitted per "
+                "replica, its intercept with a 95 % interval from the replicas' spread.",
+            ],
+            "header": ["curve", "σ²", "limit μτσ²/2", "T' max", "⟨V'⟩(1 − T') at T' max", "deviation",
+                       "extrapolated to T' = 1", "limit inside?"],
+            "rows": [
+                [c["label"], _fmt(c["variance"]), _fmt(c["limit"]), _fmt(c["T_max"]),
+                 f"{_fmt(c['product_at_T_max'])} ± {_fmt(c['product_se_at_T_max'], 2)}",
+                 f"{c['relative_deviation_at_T_max']:+.2%}",
+                 _interval(c["extrapolated"]["estimate"], c["extrapolated"]["ci_low"], c["extrapolated"]["ci_high"]),
+                 _yes(c["limit_inside_ci"])]
+                for c in coulomb
+            ],
+        })
+    return sections
+
+
+def summary_markdown(summary: dict) -> str:
+    """The summary as a Markdown document."""
+    lines = [f"# Scan summary: {summary['run']}", ""]
+    if summary["description"]:
+        lines += [summary["description"].strip(), ""]
+    lines += [f"Curves: {len(summary['constants']['curves'])}; scan axes: {', '.join(summary['curve_dims']) or 'none'}.",
+              ""]
+    for section in summary_sections(summary):
+        lines += [f"## {section['title']}", ""]
+        for paragraph in section["text"]:
+            lines += [paragraph, ""]
+        if section["rows"]:
+            lines.append("| " + " | ".join(section["header"]) + " |")
+            lines.append("|" + "---|" * len(section["header"]))
+            lines += ["| " + " | ".join(row) + " |" for row in section["rows"]]
+            lines.append("")
+    return "\n".join(lines)
+
+
+def summary_html(summary: dict) -> str:
+    """The summary as a small standalone HTML page (for the Snakemake report)."""
+    import html
+
+    def text(s):
+        # Markdown bold is the only markup the sections use.
+        parts = html.escape(s).split("**")
+        return "".join(f"<b>{p}</b>" if i % 2 else p for i, p in enumerate(parts))
+
+    body = [f"<h1>Scan summary: {html.escape(summary['run'])}</h1>", f"<p>{text(summary['description'])}</p>"]
+    for section in summary_sections(summary):
+        body.append(f"<h2>{html.escape(section['title'])}</h2>")
+        body += [f"<p>{text(p)}</p>" for p in section["text"]]
+        if section["rows"]:
+            head = "".join(f"<th>{html.escape(h)}</th>" for h in section["header"])
+            rows = "".join("<tr>" + "".join(f"<td>{text(c)}</td>" for c in row) + "</tr>" for row in section["rows"])
+            body.append(f"<table><tr>{head}</tr>{rows}</table>")
+    return (
+        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Scan summary</title>"
+        "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px}</style></head><body>"
+        + "".join(body) + "</body></html>\n"
+    )
