@@ -174,9 +174,10 @@ if command -v slurmctld >/dev/null 2>&1 && healthy; then
 	exit 0
 fi
 
-# Half-up (some daemon dead, stale PID file, ...): stop what we recorded.
-if [[ -f $PIDS_FILE ]]; then
-	log "found $PIDS_FILE but cluster is not healthy: tearing down first"
+# Half-up (some daemon dead, stale PID file, changed config, ...): stop what
+# we recorded (a no-op when there is nothing).
+if [[ -f $PIDS_FILE || -f $RUN_DIR/slurmctld.pid || -f $RUN_DIR/slurmd.pid ]]; then
+	log "cluster is not (fully) up or not healthy: tearing down what is left first"
 	bash "$HERE/teardown.sh"
 fi
 
@@ -211,6 +212,16 @@ if ((need_install)); then
 fi
 
 id munge >/dev/null 2>&1 || die "user 'munge' missing after install"
+
+# Daemons we did not start (or whose PID files are lost) would hold the ports.
+for name in slurmctld slurmd; do
+	for p in $(pgrep -x "$name" || true); do
+		# zombies awaiting reaping by PID 1 do not count
+		if pid_alive "$p" "$name"; then
+			die "a $name not started by this script is running (pid $p); stop it first"
+		fi
+	done
+done
 mkdir -p "$STATE_DIR/slurmctld" "$STATE_DIR/slurmd" "$LOG_DIR" "$RUN_DIR" /etc/slurm
 chmod 0755 "$STATE_DIR" "$RUN_DIR"
 
@@ -233,9 +244,7 @@ munged_pid=-
 if munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
 	# A working munged we did not start (e.g. a package postinst started it
 	# where policy-rc.d allows that).  Use it, but do not own it.
-	p=$(cat "$MUNGE_PIDFILE" 2>/dev/null || true)
-	log "munged already running (pid ${p:-?}); reusing it"
-	if [[ -n $p ]] && pid_alive "$p" munged; then munged_pid=$p; fi
+	log "munged already running (pid $(cat "$MUNGE_PIDFILE" 2>/dev/null || echo '?')), not ours; reusing it, teardown will leave it"
 else
 	rm -f "$MUNGE_PIDFILE"
 	# Run as the munge user (munged refuses root-owned setups unless --force);
@@ -260,11 +269,6 @@ if [[ ! -f $CONF ]] || [[ "$(cat "$CONF")" != "$new_conf" ]]; then
 fi
 
 # ------------------------------------------------------------ slurm daemons
-for name in slurmctld slurmd; do
-	if pgrep -x "$name" >/dev/null; then
-		die "a $name not started by this script is running (pids: $(pgrep -x "$name" | tr '\n' ' ')); stop it first"
-	fi
-done
 
 rm -f "$RUN_DIR/slurmctld.pid" "$RUN_DIR/slurmd.pid"
 # -c: start from a clean state (no jobs or node states left from a previous
@@ -309,6 +313,7 @@ while :; do
 done
 log "node $NODE is idle ($(elapsed) s); running test job"
 ok=0
+out="no time left before the ${WAIT_S}s deadline"
 while (($(date +%s) < deadline)); do
 	if out=$(test_job 2>&1); then
 		ok=1

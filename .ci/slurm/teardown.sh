@@ -38,10 +38,10 @@ done
 # wait (bounded) until none is running, so nothing is left behind.
 if [[ -n ${want[slurmctld]:-} ]] && pid_alive "${want[slurmctld]}" slurmctld; then
 	unset SLURM_CONF
-	jobs=$(timeout 10 squeue -h -t RUNNING,PENDING,COMPLETING,SUSPENDED -o %i 2>/dev/null || true)
-	if [[ -n $jobs ]]; then
-		log "cancelling jobs: $(echo $jobs)"
-		timeout 10 scancel --full $jobs 2>/dev/null || true
+	mapfile -t jobs < <(timeout 10 squeue -h -t RUNNING,PENDING,COMPLETING,SUSPENDED -o %i 2>/dev/null || true)
+	if ((${#jobs[@]})); then
+		log "cancelling jobs: ${jobs[*]}"
+		timeout 10 scancel --full "${jobs[@]}" 2>/dev/null || true
 		for _ in $(seq 1 $((GRACE_S * 2))); do
 			[[ -z $(timeout 10 squeue -h -t RUNNING,COMPLETING,SUSPENDED -o %i 2>/dev/null || true) ]] && break
 			sleep 0.5
@@ -77,6 +77,20 @@ for name in slurmd slurmctld munged; do
 		stopped=$((stopped + 1))
 	fi
 done
+
+# The daemons are children of PID 1, which may reap them only a few seconds
+# later; until then they show as <defunct> in `pgrep -a slurm`.  Give it a
+# bounded moment so that "nothing left" holds when we return.
+for _ in $(seq 1 $((GRACE_S * 10))); do
+	left=0
+	for name in slurmd slurmctld munged; do
+		pid=${want[$name]:-}
+		[[ -n $pid && -e /proc/$pid ]] && left=1
+	done
+	((left)) || break
+	sleep 0.1
+done
+if ((left)); then log "note: exited daemon(s) not yet reaped by PID 1 (zombies), harmless"; fi
 
 rm -f "$PIDS_FILE" "$RUN_DIR/slurmctld.pid" "$RUN_DIR/slurmd.pid"
 log "stopped $stopped daemon(s)"
