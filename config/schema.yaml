@@ -28,13 +28,15 @@ properties:
     default: {}
     properties:
       T:
-        description: Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
+        description: >-
+          mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1):
+          at T' >= 1 the particle accelerates without bound (no steady state)
         type: array
         minItems: 1
         items: {type: number, minimum: 0, exclusiveMaximum: 1}
         default: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
       mu:
-        description: Particle-wall friction coefficients.
+        description: particle-wall friction coefficients, each > 0
         type: array
         minItems: 1
         items: {type: number, exclusiveMinimum: 0}
@@ -85,7 +87,7 @@ properties:
         items: {type: integer, minimum: 0}
         default: [1000]
       replicas:
-        description: Independent replicas per point (standard errors come from their spread).
+        description: independent replicas per point, at least 2 (standard errors come from their spread)
         type: array
         minItems: 1
         items: {type: integer, minimum: 2}

@@ -20,8 +20,20 @@ class ConfigError(ValueError):
     """A run's config is invalid; the message names the file, the key and the reason."""
 
 
-def _describe_schema_error(error: Exception) -> str:
-    """'key.path = value: reason' from the jsonschema error inside Snakemake's wrapper."""
+def _description_along(schema: dict, schema_path) -> str:
+    """The innermost ``description`` on the way down the schema to the failing keyword."""
+    found, node = "", schema
+    for step in schema_path:
+        if not isinstance(node, (dict, list)):
+            break
+        node = node[step] if isinstance(node, list) else node.get(step, {})
+        if isinstance(node, dict) and isinstance(node.get("description"), str):
+            found = node["description"].strip()
+    return found
+
+
+def _describe_schema_error(error: Exception, schema: dict) -> str:
+    """'key.path = value: reason (what the key is)' from the jsonschema error in Snakemake's wrapper."""
     import jsonschema
 
     # Snakemake formats the jsonschema error into its own message; the
@@ -32,9 +44,11 @@ def _describe_schema_error(error: Exception) -> str:
         found.extend(e for e in (candidate.__cause__, candidate.__context__) if e is not None)
         if isinstance(candidate, jsonschema.ValidationError):
             path = ".".join(str(p) for p in candidate.absolute_path) or "(top level)"
+            about = _description_along(schema, candidate.absolute_schema_path)
+            about = f" ({about})" if about else ""
             if candidate.validator == "additionalProperties":
-                return f"{path}: {candidate.message}"
-            return f"{path} = {candidate.instance!r}: {candidate.message}"
+                return f"{path}: {candidate.message}{about}"
+            return f"{path} = {candidate.instance!r}: {candidate.message}{about}"
     return str(error)
 
 
@@ -81,7 +95,8 @@ def check_run(config: dict, schema, source: str) -> RunGrid:
     try:
         validate(config, str(schema))
     except Exception as error:  # Snakemake wraps jsonschema's error in its own
-        raise ConfigError(f"{source}: {_describe_schema_error(error)}") from None
+        described = _describe_schema_error(error, yaml.safe_load(Path(schema).read_text()))
+        raise ConfigError(f"{source}: {described}") from None
     try:
         grid = RunGrid(config, key=source)
     except ValueError as error:
