@@ -34,8 +34,19 @@ wildcard_constraints:
     **WILDCARD_CONSTRAINTS,
 
 
+# Light rules run where Snakemake runs, also on a cluster.
 localrules:
     all,
+    aggregate,
+    compare,
+    figure_schematic,
+    figure_dynamics,
+    figure_velocity_temperature,
+    figure_boundary_conditions,
+    figure_forces,
+    summary,
+    figure_constants,
+    figure_coulomb_limit,
 
 
 def run_config(wildcards):
@@ -52,7 +63,9 @@ def run_products(name):
     products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
     if grid.curve_dims or config_["summary"]["coulomb_limit"]:
         products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
-        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=grid.curve_dims, ext=["pdf", "png"])
+        # Against the variance too when only the distribution changes (several axes would mix up the series).
+        axes = grid.curve_dims + (["distribution_variance"] if grid.curve_dims == ["distribution"] else [])
+        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
         if config_["summary"]["coulomb_limit"]:
             products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
     return products

@@ -50,7 +50,8 @@ rule figure_constants:
             subcategory="scan summary",
         ),
     wildcard_constraints:
-        axis="|".join(CURVE_AXES),
+        # A scan axis, or the variance of each distribution along the distribution axis.
+        axis="|".join((*CURVE_AXES, "distribution_variance")),
     params:
         code=PLOT_CODE,
     log:

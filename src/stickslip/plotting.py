@@ -79,6 +79,7 @@ _AXIS_LABELS = {
     "tau": r"rearrangement time $\tau'$",
     "distribution": "force distribution",
     "variance": r"force variance $\sigma^2$",
+    "distribution_variance": r"force variance $\sigma^2$",
 }
 
 
@@ -114,8 +115,12 @@ def _panel_label(ax, index: int) -> None:
 
 
 def _style(index: int) -> tuple[str, str]:
-    """Colour and marker of the ``index``-th curve of a figure."""
-    return _COLORS[index % len(_COLORS)], _MARKERS[index % len(_MARKERS)]
+    """Colour and marker of the ``index``-th curve of a figure.
+
+    The marker moves on by one every time the colours come round again, so
+    no two of the first 49 curves look the same.
+    """
+    return _COLORS[index % len(_COLORS)], _MARKERS[(index + index // len(_COLORS)) % len(_MARKERS)]
 
 
 def _array(values) -> np.ndarray:
@@ -358,6 +363,11 @@ def figure_dynamics(trace) -> Figure:
 
 # -- figure 3 -----------------------------------------------------------------
 
+#: Most curves whose legend fits inside the top panel of figure 3, and the
+#: height (in) of a legend row above the panels when there are more.
+_LEGEND_INSIDE_MAX = 5
+_LEGEND_ROW_HEIGHT = 0.15
+
 #: T' grid of the fitted lines; stops short of 1, where eq. (1) diverges.
 _T_GRID = np.linspace(0.0, 0.998, 1000)
 
@@ -391,9 +401,13 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     matplotlib.figure.Figure
         Top: <V'> against T' with error bars and the eq. (1) fit. Bottom:
         theta' against <V'> (log-log) with error bars and the eq. (2) fit.
-        Non-positive points are left out of log axes.
+        Non-positive points are left out of log axes. With more than five
+        curves the legend goes above the panels (the figure grows to hold it).
     """
-    fig, (ax_v, ax_theta) = _new_figure(2)
+    # Past a few curves a legend inside the panel hides the data: it goes above the panels instead.
+    legend_outside = len(curves) > _LEGEND_INSIDE_MAX
+    extra = _LEGEND_ROW_HEIGHT * (len(curves) + 1) if legend_outside else 0.0
+    fig, (ax_v, ax_theta) = _new_figure(2, height=2 * PANEL_HEIGHT + extra)
     v_low, v_high = [], []
     for index, curve in enumerate(curves):
         color, marker = _style(index)
@@ -441,8 +455,11 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     if any(c.get("eq1") is not None or c.get("eq2") is not None for c in curves):
         handles.append(Line2D([], [], color="0.3", linewidth=1.0))
         labels.append("fits, eqs. (1) and (2)")
-    # On a log axis the data rise from the lower left; on a linear one they hug the bottom until T' ~ 0.8.
-    ax_v.legend(handles, labels, loc="lower right" if log_velocity else "upper left")
+    if legend_outside:
+        fig.legend(handles, labels, loc="outside upper center", ncol=1)
+    else:
+        # On a log axis the data rise from the lower left; on a linear one they hug the bottom until T' ~ 0.8.
+        ax_v.legend(handles, labels, loc="lower right" if log_velocity else "upper left")
     _panel_label(ax_v, 0)
     _panel_label(ax_theta, 1)
     return fig
@@ -624,8 +641,10 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
         combination of the further dimensions is drawn as its own series,
         one colour each, with a legend.
     axis : str
-        The scan dimension. String coordinates (e.g. distribution labels) are
-        plotted as categories.
+        The scan dimension, or a coordinate along one (e.g. the variance of
+        each distribution), which then replaces that dimension, sorted.
+        String coordinates (e.g. distribution labels) are plotted as
+        categories.
     paper_values : bool
         Draw the paper's value of each constant (``laws.PAPER_CONSTANTS``) as
         a dashed line.
@@ -636,6 +655,9 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
         One panel per constant, stacked, sharing the x axis; error bars are
         the confidence intervals.
     """
+    if axis not in summary.dims:
+        (dimension,) = summary[axis].dims
+        summary = summary.swap_dims({dimension: axis}).sortby(axis)
     constants = [str(c) for c in np.asarray(summary["constant"].values)]
     n = len(constants)
     fig, axes = _new_figure(n, height=0.75 + 1.05 * n, sharex=True)
@@ -647,7 +669,7 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
         dict(zip(others, combo)) for combo in itertools.product(*(summary[d].values.tolist() for d in others))
     ]
     # Side by side on a category axis, so that the error bars of series do not hide each other.
-    shift = 0.25 / max(len(series) - 1, 1) if categorical and len(series) > 1 else 0.0
+    shift = 0.2 / (len(series) - 1) if categorical and len(series) > 1 else 0.0
     for index, (ax, name) in enumerate(zip(axes, constants)):
         for k, selection in enumerate(series):
             color, marker = _style(k if others else index)
@@ -668,7 +690,8 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
         # Wrapped rather than rotated: distribution labels are long and a
         # slanted label steals width from every panel above it.
         width = max(8, 42 // max(x.size, 1))
-        labels = [textwrap.fill(str(v), width, break_on_hyphens=False) for v in coordinate.values]
+        labels = [textwrap.fill(str(v), width, break_on_hyphens=False, break_long_words=False)
+                  for v in coordinate.values]
         axes[-1].set_xticks(x, labels, rotation=90 if x.size > 6 else 0)
     axes[-1].set_xlabel(_AXIS_LABELS.get(axis, coordinate.attrs.get("long_name", axis)))
     if axes:

@@ -286,8 +286,12 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         measured_yield = 0 when None), ``stuck_below_prediction`` (no
         sliding at any T' < predicted: the exact claim),
         ``expected_triggers`` (per T': nodes able to start a slide expected
-        in the averaged intervals of all replicas), ``T`` and ``stuck``
-        (per T').
+        in the averaged intervals of all replicas), ``should_slide_but_stuck``
+        (T' without sliding although at least MIN_EXPECTED_TRIGGERS such
+        nodes were expected), ``verdict`` ("agrees"; "pseudo-yield (finite
+        sample)" when the particle stayed stuck above the prediction only
+        where hardly any node could start a slide; "disagrees"), ``T`` and
+        ``stuck`` (per T').
     """
     rows = []
     for selection in analysis.curves(ds):
@@ -304,6 +308,15 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         first_sliding = float(above.min()) if above.size else None
         lower = 0.0 if measured is None else measured
         upper = math.inf if first_sliding is None else first_sliding
+        agrees = lower <= predicted < upper
+        stuck_below = bool(np.all(stuck[T < predicted]))
+        should_slide = T[stuck & (expected >= MIN_EXPECTED_TRIGGERS)]
+        if agrees:
+            verdict = "agrees"
+        elif stuck_below and should_slide.size == 0:
+            verdict = "pseudo-yield (finite sample)"
+        else:
+            verdict = "disagrees"
         rows.append({
             "label": _label(selection),
             "selection": selection,
@@ -312,9 +325,10 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
             "predicted_yield": predicted,
             "measured_yield": measured,
             "first_sliding": first_sliding,
-            "agrees": bool(lower <= predicted < upper),
-            "stuck_below_prediction": bool(np.all(stuck[T < predicted])),
-            "should_slide_but_stuck": [float(t) for t in T[stuck & (expected >= MIN_EXPECTED_TRIGGERS)]],
+            "agrees": bool(agrees),
+            "verdict": verdict,
+            "stuck_below_prediction": stuck_below,
+            "should_slide_but_stuck": [float(t) for t in should_slide],
             "expected_triggers": expected.tolist(),
             "T": T.tolist(),
             "stuck": stuck.tolist(),
@@ -486,7 +500,9 @@ _SCALED_SYMBOLS = {"alpha": "α", "beta": "β", "c1": "c1/μ", "c2": "c2/μ^(2�
 
 
 def _fmt(x, digits: int = 4) -> str:
-    return "–" if x is None or not np.isfinite(x) else f"{x:.{digits}g}"
+    if x is None or np.isnan(x):
+        return "–"
+    return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
 
 
 def _interval(estimate, low, high, digits: int = 4) -> str:
@@ -568,7 +584,8 @@ def summary_sections(summary: dict) -> list[dict]:
             expected = r["expected_triggers"][measured_index] if measured_index is not None else None
             rows.append([
                 r["label"], f"[{_fmt(r['support'][0])}, {_fmt(r['support'][1])}]", _fmt(r["predicted_yield"]),
-                _fmt(r["measured_yield"]), _fmt(r["first_sliding"]), _yes(r["agrees"]),
+                _fmt(r["measured_yield"]), _fmt(r["first_sliding"]),
+                r["verdict"] if r["verdict"] != "disagrees" else "**disagrees**",
                 _yes(r["stuck_below_prediction"]), _fmt(expected, 3),
             ])
         sections.append({
@@ -578,13 +595,15 @@ def summary_sections(summary: dict) -> list[dict]:
                 "(T fluctuating, T'(t) = T' X): the force is linear between nodes. A lower cut-off of P' (or an "
                 "upper one of X) therefore gives V' = 0 exactly for T' below the predicted yield (support in final "
                 "units). Measured yield: the largest T' of the grid at which no replica slid at all; first sliding: "
-                "the next T' that slid. The prediction agrees when it lies between the two.",
+                "the next T' that slid. The prediction agrees when it lies between the two; a pseudo-yield is a "
+                "measured yield above the prediction where the sample held hardly any node able to start a slide.",
                 "Expected trigger nodes: how many nodes able to start a slide the averaged intervals of all "
                 "replicas should hold at the measured yield; far below 1, the particle stays stuck by chance of "
                 "the finite sample (a pseudo-yield from the fast-decaying tail), not because of a cut-off.",
             ],
             "header": ["curve", "support of the node force", "predicted yield T'", "measured yield T'",
-                       "first sliding T'", "agrees?", "V' = 0 below prediction?", "expected trigger nodes"],
+                       "first sliding T'", "verdict", "V' = 0 below prediction?",
+                       "expected trigger nodes at the measured yield"],
             "rows": rows,
         })
     coulomb = summary["coulomb_limit"]

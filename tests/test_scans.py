@@ -1,0 +1,252 @@
+"""Scans: points shared and cached, only what changed reruns, bit-identical reruns, and the summary's checks.
+
+Every test asks Snakemake, by a dry run, what it would run (``jobs_planned``)
+or compares the files two runs wrote. The scans are tiny (four T', 2e4
+intervals, three replicas), written by the tests into temporary copies of the
+workflow.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from conftest import REPO, copy_workflow, jobs_planned, snakemake
+
+pytestmark = pytest.mark.slow
+
+T_VALUES = [0.2, 0.4, 0.6, 0.8]
+
+#: Two force distributions: the default, and the default cut below at 0.5
+#: (yield T' = 0.3725 with P fluctuating).
+SCAN_A = {
+    "name": "tiny-a",
+    "description": "Tiny scan for the tests: two distributions.",
+    "grid": {
+        "T": T_VALUES,
+        "mu": [0.6438],
+        "distribution": {
+            "mueth": {"family": "mueth"},
+            "cut": {"family": "mueth", "truncate": [0.5, None]},
+        },
+        "fluctuating": ["P"],
+        "intervals": [20000],
+        "burn_in": [100],
+        "replicas": [3],
+        "seed": [1],
+    },
+    "fit": {"bootstrap": 20},
+    "trace": {"intervals": 6, "burn_in": 50, "samples_per_interval": 50},
+    "forces": {"sample_size": 20000, "bins": 30},
+    "summary": {"coulomb_limit": True},
+}
+
+#: The default distribution at two mu; its mu = 0.6438 curve is tiny-a's first.
+SCAN_B = copy.deepcopy(SCAN_A) | {"name": "tiny-b", "description": "Tiny mu scan for the tests.", "summary": {}}
+SCAN_B["grid"] = SCAN_A["grid"] | {"mu": [0.5, 0.6438], "distribution": {"mueth": {"family": "mueth"}}}
+
+SIMULATION_RULES = {"simulate", "trace", "forces", "aggregate"}
+FIGURE_RULES = {
+    "figure_schematic", "figure_dynamics", "figure_velocity_temperature", "figure_boundary_conditions",
+    "figure_forces", "figure_constants", "figure_coulomb_limit",
+}
+
+
+def write_scan(workdir: Path, config: dict) -> None:
+    (workdir / "config/scans" / f"{config['name']}.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+
+
+def with_grid(config: dict, **grid) -> dict:
+    out = copy.deepcopy(config)
+    out["grid"].update(grid)
+    return out
+
+
+def run(workdir: Path, name: str, *targets: str, cores: int = 2) -> None:
+    snakemake(workdir, *targets, "--cores", str(cores), "--config", f"scan={name}")
+
+
+def plan(workdir: Path, name: str, *targets: str) -> dict[str, int]:
+    # Targets last, after an option with one value: --quiet and --config would take them as theirs.
+    return jobs_planned(workdir, "--config", f"scan={name}", "--cores", "1", *targets)
+
+
+def points(workdir: Path) -> dict[str, int]:
+    """Every stored point, relative path -> modification time (ns)."""
+    root = workdir / "results/points"
+    return {str(p.relative_to(root)): p.stat().st_mtime_ns for p in root.rglob("*.nc") if not p.name.startswith(".")}
+
+
+def assert_same_data(path_a: Path, path_b: Path) -> None:
+    """Data variables and coordinates bit-identical (attributes hold provenance and may differ)."""
+    with xr.open_dataset(path_a) as a, xr.open_dataset(path_b) as b:
+        assert set(a.variables) == set(b.variables), path_a.name
+        for name in a.variables:
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=f"{path_a.name}: {name}")
+
+
+@pytest.fixture(scope="module")
+def scanned(tmp_path_factory):
+    """tiny-a run whole (--cores 2), then tiny-b up to its summary; with what tiny-b planned first."""
+    workdir = copy_workflow(tmp_path_factory.mktemp("scans"))
+    write_scan(workdir, SCAN_A)
+    write_scan(workdir, SCAN_B)
+    run(workdir, "tiny-a")
+    before = points(workdir)
+    planned_b = plan(workdir, "tiny-b")
+    run(workdir, "tiny-b", "results/tiny-b/summary.json")
+    return {"workdir": workdir, "points_after_a": before, "planned_b": planned_b}
+
+
+def test_a_scan_writes_the_paper_products_and_its_summary(scanned):
+    results = scanned["workdir"] / "results/tiny-a"
+    for name in ("dataset.nc", "fits.json", "comparison.md", "summary.md", "summary.json", "summary.nc", "summary.html"):
+        assert (results / name).is_file(), name
+    for name in ("fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces",
+                 "constants_distribution", "constants_distribution_variance", "coulomb_limit"):
+        assert (results / f"figures/{name}.png").read_bytes()[:4] == b"\x89PNG", name
+    table = xr.open_dataset(results / "summary.nc")
+    assert table["estimate"].dims == ("distribution", "constant")
+    assert list(table["distribution"].values) == ["mueth", "cut"]
+    fits = json.loads((results / "fits.json").read_text())
+    cut = next(c for c in fits["curves"] if c["selection"] == {"distribution": "cut"})
+    assert table["estimate"].sel(distribution="cut", constant="c1") == cut["result"]["constants"]["c1"]["estimate"]
+    text = (results / "summary.md").read_text()
+    for section in ("Fitted constants along the scan", "How each constant moves along each axis",
+                    "Yield stress from a cut-off", "Coulomb limit"):
+        assert f"## {section}" in text, section
+
+
+def test_a_lower_cut_off_gives_the_predicted_yield(scanned):
+    summary = json.loads((scanned["workdir"] / "results/tiny-a/summary.json").read_text())
+    by_label = {row["label"]: row for row in summary["yield"]}
+    cut, default = by_label["distribution=cut"], by_label["distribution=mueth"]
+    assert cut["predicted_yield"] == pytest.approx(0.3725, abs=1e-4)
+    assert cut["measured_yield"] == 0.2 and cut["first_sliding"] == 0.4 and cut["agrees"]
+    assert default["predicted_yield"] == 0 and default["measured_yield"] is None and default["agrees"]
+    limits = {c["label"]: c["limit"] for c in summary["coulomb_limit"]}
+    assert limits["distribution=mueth"] == pytest.approx(0.6438 * 0.63882 / 2, rel=1e-4)
+
+
+def test_a_run_with_nothing_changed_does_nothing(scanned):
+    assert plan(scanned["workdir"], "tiny-a") == {}
+    assert plan(scanned["workdir"], "tiny-b", "results/tiny-b/summary.json") == {}
+
+
+def test_points_two_scans_share_are_simulated_once(scanned):
+    # tiny-b's mu = 0.6438 curve is tiny-a's default curve: only mu = 0.5 is new.
+    assert scanned["planned_b"]["simulate"] == len(T_VALUES)
+    after = points(scanned["workdir"])
+    assert len(after) == len(scanned["points_after_a"]) + len(T_VALUES)
+    assert all(after[path] == mtime for path, mtime in scanned["points_after_a"].items())
+
+
+def test_the_summary_checks_the_mu_scaling(scanned):
+    summary = json.loads((scanned["workdir"] / "results/tiny-b/summary.json").read_text())
+    scaling = summary["mu_scaling"]
+    assert scaling["holds"] and scaling["max_relative_spread"] < 1e-4
+    (group,) = scaling["groups"]
+    assert group["mu"] == [0.5, 0.6438]
+    # Independently of the summary: V'/mu does not depend on mu, with the same forces.
+    curves = {c["parameters"]["mu"]: c["result"]["constants"] for c in
+              json.loads((scanned["workdir"] / "results/tiny-b/fits.json").read_text())["curves"]}
+    beta = curves[0.5]["beta"]["estimate"]
+    for name, power in (("alpha", 0), ("beta", 0), ("c1", 1), ("slip_length", 1), ("c2", 2 - beta)):
+        ratio = [curves[mu][name]["estimate"] / mu**power for mu in (0.5, 0.6438)]
+        assert ratio[0] == pytest.approx(ratio[1], rel=1e-4), name
+        assert group["quantities"][name]["scaled"] == pytest.approx(ratio, rel=1e-9), name
+    assert "Scaling holds" in (scanned["workdir"] / "results/tiny-b/summary.md").read_text()
+
+
+def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned):
+    workdir = scanned["workdir"]
+    try:
+        # The cut-off of one distribution: its points and its force table, not the other curve's.
+        distributions = copy.deepcopy(SCAN_A["grid"]["distribution"])
+        distributions["cut"]["truncate"] = [0.6, None]
+        write_scan(workdir, with_grid(SCAN_A, distribution=distributions))
+        planned = plan(workdir, "tiny-a")
+        assert planned["simulate"] == len(T_VALUES) and planned["forces"] == 1
+        assert "trace" not in planned and "figure_schematic" not in planned
+
+        # One T' replaced: one new point per distribution.
+        write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
+        planned = plan(workdir, "tiny-a")
+        assert planned["simulate"] == 2 and "forces" not in planned and "trace" not in planned
+        assert planned["aggregate"] == 1 and planned["fit"] == 1 and planned["summary"] == 1
+    finally:
+        write_scan(workdir, SCAN_A)
+    assert plan(workdir, "tiny-a") == {}
+
+
+def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(scanned, tmp_path):
+    # Here incrementally and on one core; the fixture ran tiny-a at once on two.
+    workdir = copy_workflow(tmp_path / "incremental")
+    target = "results/tiny-a/summary.json"
+    write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.6, 0.8]))  # the fits need three
+    run(workdir, "tiny-a", target, cores=1)
+    write_scan(workdir, SCAN_A)
+    planned = plan(workdir, "tiny-a", target)
+    assert planned["simulate"] == 2  # T' = 0.4 for each of the two distributions
+    run(workdir, "tiny-a", target, cores=1)
+
+    at_once = scanned["workdir"]
+    for name in ("dataset.nc", "fits.nc", "summary.nc"):
+        assert_same_data(at_once / "results/tiny-a" / name, workdir / "results/tiny-a" / name)
+    for path in points(workdir):
+        assert_same_data(at_once / "results/points" / path, workdir / "results/points" / path)
+    fits = [json.loads((w / "results/tiny-a/fits.json").read_text()) for w in (at_once, workdir)]
+    assert [c["result"] for c in fits[0]["curves"]] == [c["result"] for c in fits[1]["curves"]]
+
+
+@pytest.fixture
+def with_sources(scanned, tmp_path):
+    """A copy of the finished tiny-a run whose package sources a test may edit."""
+    workdir = tmp_path / "edited"
+    shutil.copytree(scanned["workdir"], workdir, symlinks=True)
+    # Same bytes as the installed package, so the code digests, and with them the plan, do not change.
+    shutil.copytree(REPO / "src", workdir / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    assert plan(workdir, "tiny-a") == {}
+    return workdir
+
+
+def _edited(workdir: Path, module: str) -> dict[str, int]:
+    """What tiny-a would rerun after an edit of ``stickslip/<module>.py`` (restored afterwards)."""
+    path = workdir / f"src/stickslip/{module}.py"
+    original = path.read_text()
+    path.write_text(original + "\n# an edit\n")
+    try:
+        return plan(workdir, "tiny-a")
+    finally:
+        path.write_text(original)
+
+
+def test_code_changes_rerun_only_what_depends_on_them(with_sources):
+    n_points = len(T_VALUES) * len(SCAN_A["grid"]["distribution"])
+
+    planned = _edited(with_sources, "plotting")
+    assert set(planned) - {"all"} == FIGURE_RULES
+
+    planned = _edited(with_sources, "summary")
+    assert set(planned) - {"all"} == {"summary", "figure_constants", "figure_coulomb_limit"}
+
+    planned = _edited(with_sources, "fitting")
+    assert set(planned) - {"all"} == {
+        "fit", "compare", "summary",
+        "figure_velocity_temperature", "figure_boundary_conditions", "figure_constants", "figure_coulomb_limit",
+    }
+
+    planned = _edited(with_sources, "dynamics")
+    assert planned["simulate"] == n_points and planned["trace"] == 1 and "forces" not in planned
+
+    planned = _edited(with_sources, "forces")
+    assert planned["simulate"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
+
+    assert plan(with_sources, "tiny-a") == {}
