@@ -27,15 +27,15 @@ export LC_ALL=C
 unset SLURM_CONF
 
 STATE_DIR=${STICKSLIP_SLURM_STATE:-/var/lib/stickslip-slurm}
-RUN_DIR=${STICKSLIP_SLURM_RUN:-/run/stickslip-slurm}
 WAIT_S=${STICKSLIP_SLURM_WAIT:-60}
-PIDS_FILE=$RUN_DIR/pids
 LOG_DIR=$STATE_DIR/log
 CONF=/etc/slurm/slurm.conf
 MUNGE_KEY=/etc/munge/munge.key
 MUNGE_PIDFILE=/run/munge/munged.pid
 MIN_JOB_AGE=600 # >= 3 x slurm-init-seconds-before-status-checks in the profile
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+# shellcheck source=common.sh
+source "$HERE/common.sh"
 
 log() { printf '[slurm-setup] %s\n' "$*" >&2; }
 elapsed() { awk -v a="$T0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}'; }
@@ -73,18 +73,6 @@ node_name() {
 	echo "$n"
 }
 NODE=$(node_name)
-
-# pid_alive PID NAME: true if PID is alive and really is NAME (guards
-# against PID reuse after a machine restore).
-pid_alive() {
-	local pid=$1 name=$2
-	[[ $pid =~ ^[0-9]+$ ]] || return 1
-	[[ $(cat "/proc/$pid/comm" 2>/dev/null) == "$name" ]] || return 1
-	# A zombie (exited, not yet reaped) is dead.
-	local st
-	st=$(sed 's/.*) //' "/proc/$pid/stat" 2>/dev/null | cut -d' ' -f1)
-	[[ -n $st && $st != Z ]]
-}
 
 # gen_conf: print the slurm.conf for this machine (deterministic).
 gen_conf() {

@@ -4,21 +4,12 @@
 # and no PID file it just says so.  Never kills by name.
 set -euo pipefail
 
-RUN_DIR=${STICKSLIP_SLURM_RUN:-/run/stickslip-slurm}
-PIDS_FILE=$RUN_DIR/pids
+# shellcheck source=common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 GRACE_S=${STICKSLIP_SLURM_GRACE:-10}
 
 log() { printf '[slurm-teardown] %s\n' "$*" >&2; }
 
-pid_alive() { # PID NAME -- alive and really NAME (not a reused PID)
-	local pid=$1 name=$2
-	[[ $pid =~ ^[0-9]+$ ]] || return 1
-	[[ $(cat "/proc/$pid/comm" 2>/dev/null) == "$name" ]] || return 1
-	# A zombie (exited, not yet reaped) is dead.
-	local st
-	st=$(sed 's/.*) //' "/proc/$pid/stat" 2>/dev/null | cut -d' ' -f1)
-	[[ -n $st && $st != Z ]]
-}
 
 # Collect "name pid" pairs: the PID file first; the daemons' own PID files as
 # a fallback (PID file lost, or setup died between start and recording).

@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Mapping
 
 import numpy as np
 import xarray as xr
 
 from . import dynamics
-from .forces import DEFAULT_SPEC, ForceDistribution, make_distribution
+from .forces import ForceDistribution, make_distribution
 
 #: Intervals drawn per batch. Part of the definition of a replica's force
 #: sequence (a rejection sampler's output can depend on the batch size), so it
@@ -32,17 +31,6 @@ SEED_DERIVATION = (
 )
 
 _ONE = "1"
-
-
-def as_distribution(distribution) -> ForceDistribution:
-    """Accept a :class:`ForceDistribution`, a spec mapping, or None for the default."""
-    if distribution is None:
-        return make_distribution(DEFAULT_SPEC)
-    if isinstance(distribution, ForceDistribution):
-        return distribution
-    if isinstance(distribution, Mapping):
-        return make_distribution(dict(distribution))
-    raise TypeError(f"distribution must be a spec mapping or a ForceDistribution, not {type(distribution).__name__}")
 
 
 def replica_generator(seed: int, distribution: ForceDistribution, replica: int) -> np.random.Generator:
@@ -189,7 +177,7 @@ def simulate(
         ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
         parameters in the attributes.
     """
-    distribution = as_distribution(distribution)
+    distribution = make_distribution(distribution)
     T = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating)
     acc = np.stack(
         [
@@ -253,7 +241,7 @@ def trajectory(
     xarray.Dataset
         Dims ``time``, ``event`` and ``node`` as described in the data contract.
     """
-    distribution = as_distribution(distribution)
+    distribution = make_distribution(distribution)
     T_arr = _check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating)
     T = float(T_arr[0])
     nodes = draw_nodes(replica_generator(seed, distribution, replica), distribution, burn_in + intervals)
