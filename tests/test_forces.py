@@ -340,3 +340,17 @@ def test_key_prefix_in_messages():
         make_distribution({"b": 2}, key="scans.cutoff.distribution")
     with pytest.raises(ValueError, match=re.escape("scans.cutoff.distribution.truncate = [5, 6]")):
         make_distribution({"family": "uniform", "truncate": [5, 6]}, key="scans.cutoff.distribution")
+
+
+@pytest.mark.parametrize("truncate", [None, [0.5, None]])
+def test_survival_function_keeps_precision_in_the_far_tail(truncate):
+    # Where 1 - cdf has rounded to 0, sf must still equal the integral of the pdf.
+    from scipy.integrate import quad
+
+    spec = dict(DEFAULT_SPEC) | ({"truncate": truncate} if truncate else {})
+    d = make_distribution(spec)
+    hi = d.support[1]
+    for x in (30.0, 40.0):
+        expected, _ = quad(d.pdf, x, min(hi, x + 40.0), epsabs=0.0, epsrel=1e-10, limit=200)
+        assert 1.0 - d.cdf(x) == 0.0 and expected > 0.0
+        np.testing.assert_allclose(d.sf(x), expected, rtol=1e-7)

@@ -504,9 +504,9 @@ class ForceDistribution:
         # Work from the survival side when the window sits in the upper tail:
         # F(lo) ~ 1 there and F(hi) - F(lo) would be all rounding error.
         self._s_lo = float(raw.sf(lo))
+        self._s_hi = float(raw.sf(hi))  # sf() always works from this side
         self._upper = self._s_lo < 0.5
         if self._upper:
-            self._s_hi = float(raw.sf(hi))
             return self._s_lo - self._s_hi
         self._f_lo = float(raw.cdf(lo))
         return float(raw.cdf(hi)) - self._f_lo
@@ -659,8 +659,8 @@ class ForceDistribution:
         x = np.asarray(x, dtype=float)
         if self._raw is None:
             return np.where(x >= 1.0, 0.0, 1.0)
-        if not self._upper:
-            return 1.0 - self.cdf(x)
+        # From the survival side for every window, so that a far tail keeps
+        # its relative precision instead of rounding 1 - cdf to 0.
         y = np.clip(x * self.scale, self._lo, self._hi)
         return np.clip((self._raw.sf(y) - self._s_hi) / self.mass, 0.0, 1.0)
 
