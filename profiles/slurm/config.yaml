@@ -37,19 +37,27 @@ default-resources:
   mem_mb: 1000         # EDIT: sbatch --mem, per job
   cpus_per_task: 1     # sbatch --cpus-per-task
 
-# Per-rule overrides (EDIT and uncomment; rules of the stickslip workflow are
-# forces, simulate, aggregate, fit, trace, figures, compare):
-# set-resources:
-#   simulate:
-#     runtime: 120
-#     mem_mb: 4000
-#     cpus_per_task: 1
-#   fit:
-#     runtime: 60
-#     mem_mb: 2000
-#   figures:
-#     runtime: 10
-#   # forces, aggregate, trace, compare: the defaults above are usually enough.
+# Per-rule sizes, from the benchmark files the rules write
+# (results/benchmarks/, max_rss in MB, measured on the development machine):
+# simulate 240 MB and 10 s for a paper point (16 replicas x 4e6 intervals),
+# forces and trace 240 MB, fit 140 MB and 5 s. Memory here is about twice
+# that. simulate's runtime comes from the rule (3x its work at 1e7
+# intervals/s, at least 5 min), so it is not set here. aggregate, compare,
+# the figures and the summary run where Snakemake runs (localrules).
+# EDIT: more memory / time if your scans run far longer points.
+set-resources:
+  simulate:
+    mem_mb: 500
+    cpus_per_task: 1
+  forces:
+    mem_mb: 500
+    runtime: 5
+  trace:
+    mem_mb: 500
+    runtime: 5
+  fit:
+    mem_mb: 1000
+    runtime: 30
 
 # Job status polling.  There is no slurmdbd in CI, so `sacct` fails
 # ("Slurm accounting storage is disabled"), yet the plugin defaults to sacct
