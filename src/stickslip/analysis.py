@@ -114,7 +114,7 @@ def fits_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
-def _num(x) -> float:
+def as_float(x) -> float:
     """A float from a fit entry (JSON writes NaN as null)."""
     return math.nan if x is None else float(x)
 
@@ -151,12 +151,12 @@ def compare_with_paper(fits: dict, ds: xr.Dataset) -> dict:
     curve = fits["curves"][0]
     constants = curve["result"]["constants"]
     mu = curve["parameters"]["mu"]
-    beta = _num(constants["beta"]["estimate"])
+    beta = as_float(constants["beta"]["estimate"])
     rows = []
     for name in COMPARED:
-        entry = {k: _num(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in constants[name].items()}
+        entry = {k: as_float(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in constants[name].items()}
         for convention, sub in entry["conventions"].items():
-            sub = {k: _num(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in sub.items()}
+            sub = {k: as_float(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in sub.items()}
             primary = convention == entry["convention"]
             if name == "slip_length" and convention == "navier-fixed-yield":
                 matching = math.nan  # T'_Y = mu_s/mu moves with mu: no scaling law
@@ -182,7 +182,7 @@ def compare_with_paper(fits: dict, ds: xr.Dataset) -> dict:
             )
     sub = curve_data(ds, curve["selection"])
     relative_se = (sub["velocity_mean_se"] / sub["velocity_mean_pooled"]).values
-    half = {n: (_num(constants[n]["ci_high"]) - _num(constants[n]["ci_low"])) / 2 for n in ("alpha", "beta")}
+    half = {n: (as_float(constants[n]["ci_high"]) - as_float(constants[n]["ci_low"])) / 2 for n in ("alpha", "beta")}
     return {
         "curve": curve["parameters"],
         "T_yield_fixed": curve["result"]["settings"]["T_yield_fixed"],
@@ -203,8 +203,11 @@ def compare_with_paper(fits: dict, ds: xr.Dataset) -> dict:
     }
 
 
-def _fmt(x, digits=3) -> str:
-    return "–" if x is None or not np.isfinite(x) else f"{x:.{digits}g}"
+def format_number(x, digits: int = 3) -> str:
+    """x to ``digits`` significant digits for a table; "–" for a missing value."""
+    if x is None or np.isnan(x):
+        return "–"
+    return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
 
 
 def comparison_markdown(comparison: dict) -> str:
@@ -222,9 +225,9 @@ def comparison_markdown(comparison: dict) -> str:
     ]
     for row in (r for r in comparison["rows"] if r["primary"]):
         lines.append(
-            f"| {row['symbol']} | {row['paper']:g} | {_fmt(row['estimate'], 4)} | "
-            f"[{_fmt(row['ci_low'], 4)}, {_fmt(row['ci_high'], 4)}] | {'yes' if row['paper_inside_ci'] else 'no'} | "
-            f"{_fmt(row['mu_matching_paper'])} |"
+            f"| {row['symbol']} | {row['paper']:g} | {format_number(row['estimate'], 4)} | "
+            f"[{format_number(row['ci_low'], 4)}, {format_number(row['ci_high'], 4)}] | {'yes' if row['paper_inside_ci'] else 'no'} | "
+            f"{format_number(row['mu_matching_paper'])} |"
         )
     lines += [
         "",
@@ -238,9 +241,9 @@ def comparison_markdown(comparison: dict) -> str:
     ]
     for row in comparison["rows"]:
         lines.append(
-            f"| {row['symbol']} | {row['convention']}{' (primary)' if row['primary'] else ''} | {_fmt(row['estimate'], 4)} | "
-            f"[{_fmt(row['ci_low'], 4)}, {_fmt(row['ci_high'], 4)}] | {row['n_points']} | "
-            f"{'**moves**' if row['outside_primary_ci'] else ''} | {_fmt(row['mu_matching_paper'])} |"
+            f"| {row['symbol']} | {row['convention']}{' (primary)' if row['primary'] else ''} | {format_number(row['estimate'], 4)} | "
+            f"[{format_number(row['ci_low'], 4)}, {format_number(row['ci_high'], 4)}] | {row['n_points']} | "
+            f"{'**moves**' if row['outside_primary_ci'] else ''} | {format_number(row['mu_matching_paper'])} |"
         )
     lo, hi = comparison["T_range"]
     lines += [
@@ -248,7 +251,7 @@ def comparison_markdown(comparison: dict) -> str:
         "## Conventions",
         "",
         f"All fits use the T' points in [{lo}, {hi}]; λ/d is the modified Navier law V' = (λ/d)(T' − T'_Y)/(1 − T') "
-        f"(μ2 = μ), with T'_Y fitted (navier-free-yield) or fixed to μs/μ = {_fmt(comparison['T_yield_fixed'], 4)} "
+        f"(μ2 = μ), with T'_Y fitted (navier-free-yield) or fixed to μs/μ = {format_number(comparison['T_yield_fixed'], 4)} "
         "(navier-fixed-yield, Jop et al. glass beads, only T' > T'_Y). Intervals: 95 % percentile bootstrap over "
         "replicas (a replica is a whole curve: its T' points share the forces).",
         "",
@@ -263,7 +266,7 @@ def comparison_markdown(comparison: dict) -> str:
         "",
         f"- largest relative standard error of ⟨V'⟩: {p['max_relative_se_velocity']:.2%} (at T' = {p['T_at_max_relative_se']:g}), "
         f"over {p['n_T']} values of T' from {p['T_min']:g} to {p['T_max']:g}",
-        f"- 95 % half-width of α: {_fmt(p['alpha_half_width'], 2)}; of β: {_fmt(p['beta_half_width'], 2)}",
+        f"- 95 % half-width of α: {format_number(p['alpha_half_width'], 2)}; of β: {format_number(p['beta_half_width'], 2)}",
         "",
     ]
     return "\n".join(lines)
@@ -272,9 +275,9 @@ def comparison_markdown(comparison: dict) -> str:
 def comparison_html(comparison: dict) -> str:
     """The primary-convention table as a small standalone HTML page (for the Snakemake report)."""
     rows = "".join(
-        f"<tr><td>{r['symbol']}</td><td>{r['convention']}</td><td>{r['paper']:g}</td><td>{_fmt(r['estimate'], 4)}</td>"
-        f"<td>[{_fmt(r['ci_low'], 4)}, {_fmt(r['ci_high'], 4)}]</td><td>{'yes' if r['paper_inside_ci'] else 'no'}</td>"
-        f"<td>{_fmt(r['mu_matching_paper'])}</td></tr>"
+        f"<tr><td>{r['symbol']}</td><td>{r['convention']}</td><td>{r['paper']:g}</td><td>{format_number(r['estimate'], 4)}</td>"
+        f"<td>[{format_number(r['ci_low'], 4)}, {format_number(r['ci_high'], 4)}]</td><td>{'yes' if r['paper_inside_ci'] else 'no'}</td>"
+        f"<td>{format_number(r['mu_matching_paper'])}</td></tr>"
         for r in comparison["rows"]
     )
     return (
@@ -292,7 +295,7 @@ def plot_curves(ds: xr.Dataset, fits: dict) -> list[dict]:
     for curve in fits["curves"]:
         sub = curve_data(ds, curve["selection"])
         constants = curve["result"]["constants"]
-        value = {name: _num(constants[name]["estimate"]) for name in constants}
+        value = {name: as_float(constants[name]["estimate"]) for name in constants}
         out.append(
             {
                 "label": curve["label"],

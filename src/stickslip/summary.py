@@ -48,10 +48,6 @@ MIN_EXPECTED_TRIGGERS = 10.0
 _LEVEL = 0.95
 
 
-def _num(x) -> float:
-    return math.nan if x is None else float(x)
-
-
 def _combinations(ds, dims: list[str]) -> list[dict]:
     """Every combination of the coordinate values of ``dims`` ([{}] when there are none)."""
     return [dict(zip(dims, combo)) for combo in itertools.product(*(ds[d].values.tolist() for d in dims))]
@@ -91,7 +87,7 @@ def constants_table(ds: xr.Dataset, fits: dict) -> xr.Dataset:
         for j, name in enumerate(CONSTANTS):
             entry = curve["result"]["constants"][name]
             for key, array in arrays.items():
-                array[where + (j,)] = _num(entry[key])
+                array[where + (j,)] = analysis.as_float(entry[key])
     conventions = {name: fits["curves"][0]["result"]["constants"][name]["convention"] for name in CONSTANTS}
     long_names = {
         "estimate": "primary point estimate of the constant",
@@ -471,7 +467,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         curves.append({
             "label": _label(curve["selection"]),
             "selection": curve["selection"],
-            "values": {name: {k: _num(constants[name][k]) for k in ("estimate", "ci_low", "ci_high")}
+            "values": {name: {k: analysis.as_float(constants[name][k]) for k in ("estimate", "ci_low", "ci_high")}
                        for name in CONSTANTS},
         })
     yields = yield_check(ds)
@@ -500,9 +496,7 @@ _SCALED_SYMBOLS = {"alpha": "α", "beta": "β", "c1": "c1/μ", "c2": "c2/μ^(2�
 
 
 def _fmt(x, digits: int = 4) -> str:
-    if x is None or np.isnan(x):
-        return "–"
-    return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
+    return analysis.format_number(x, digits)
 
 
 def _interval(estimate, low, high, digits: int = 4) -> str:
