@@ -169,6 +169,6 @@ properties:
     default: {}
     properties:
       coulomb_limit:
-        description: Compare <V'>(1 - T') with its T' -> 1 limit mu sigma^2 / 2.
+        description: Compare <V'>(1 - T') with its T' -> 1 limit mu tau sigma^2 / 2.
         type: boolean
         default: false

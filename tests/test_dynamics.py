@@ -220,3 +220,23 @@ def test_bad_parameters_are_refused_by_name(kwargs, match):
     args = dict(T=[0.5], mu=0.5, intervals=10, burn_in=0, replicas=2, seed=0) | kwargs
     with pytest.raises(ValueError, match=match):
         simulate(**args)
+
+
+def test_mean_velocity_approaches_the_coulomb_limit():
+    # Near T' = 1 the particle hardly sticks: V' is a random walk with drift
+    # -mu (1 - T') reflected at 0, so <V'>(1 - T') -> mu tau sigma^2 / 2. Each
+    # replica's three points (a whole curve, same forces) are extrapolated
+    # linearly to T' = 1; the mean intercept must match within 4 standard
+    # errors of the replica spread (about 1 % of the limit here).
+    from stickslip import laws
+
+    T = np.array([0.97, 0.98, 0.99])
+    replicas = 8
+    # burn-in: several relaxation times sigma^2/(1 - T')^2 ~ 6e3 intervals
+    ds = simulate(T, mu=1.0, intervals=8_000_000, burn_in=50_000, replicas=replicas, seed=3)
+    product = ds.velocity_mean.values * (1 - T)[:, None]
+    intercept = np.linalg.lstsq(np.column_stack((np.ones(T.size), 1 - T)), product, rcond=None)[0][0]
+    se = intercept.std(ddof=1) / np.sqrt(replicas)
+    limit = laws.coulomb_limit(1.0, make_distribution(DEFAULT_SPEC).variance)
+    assert abs(intercept.mean() - limit) < 4 * se
+    assert se < 0.03 * limit  # the test has the precision it claims

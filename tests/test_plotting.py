@@ -13,44 +13,12 @@ import xarray as xr
 from scipy import stats
 
 from stickslip import laws, plotting
+from stickslip.simulation import trajectory
 
 # -- inputs ---------------------------------------------------------------------
 
 
-def _synthetic_trace(T=0.6, fluctuating="P"):
-    """A trace with the layout of the contract, for when the simulation is unavailable."""
-    rng = np.random.default_rng(3)
-    nodes = rng.exponential(1.0, 21)
-    time = np.linspace(0.0, 20.0, 2001)
-    force = np.interp(time, np.arange(21.0), nodes)
-    drive = (force - 1.0) * T if fluctuating == "T" else T - force
-    velocity = np.zeros_like(time)
-    for i in range(1, time.size):
-        velocity[i] = max(velocity[i - 1] + 0.5 * drive[i] * (time[i] - time[i - 1]), 0.0)
-    sliding = (velocity > 0).astype(np.int8)
-    change = np.flatnonzero(np.diff(sliding))
-    kinds = np.where(sliding[change + 1] == 1, "restart", "stick")
-    return xr.Dataset(
-        {
-            "normal_force": ("time", np.ones_like(force) if fluctuating == "T" else force),
-            "tangential_force": ("time", T * force if fluctuating == "T" else np.full_like(force, T)),
-            "velocity": ("time", velocity),
-            "sliding": ("time", sliding),
-            "event_time": ("event", time[change + 1]),
-            "event_kind": ("event", kinds.astype(str)),
-            "node_time": ("node", np.arange(21.0)),
-            "node_force": ("node", nodes),
-        },
-        coords={"time": time},
-        attrs={"T": T, "mu": 0.5, "fluctuating_force": fluctuating},
-    )
-
-
 def _trace(fluctuating="P"):
-    try:
-        from stickslip.simulation import trajectory
-    except ImportError:  # the simulation module is someone else's and may be mid-edit
-        return _synthetic_trace(fluctuating=fluctuating)
     return trajectory(0.6, mu=0.5, intervals=20, burn_in=100, seed=1, fluctuating=fluctuating)
 
 
@@ -131,7 +99,7 @@ def _summary(axis, values, seed=0):
 def _coulomb_curves():
     curves = []
     for mu, variance in ((0.5, 0.6), (1.0, 0.6)):
-        limit = mu * variance / 2
+        limit = laws.coulomb_limit(mu, variance)
         gap = np.geomspace(1e-3, 0.5, 12)
         V = limit / gap * (1 - 0.5 * gap)
         curves.append({"label": rf"$\mu = {mu}$", "T": 1 - gap, "V": V, "V_se": 0.01 * V, "limit": limit})
@@ -231,10 +199,6 @@ def test_dynamics(tmp_path, trace, trace_T, which):
     assert any(np.allclose(line.get_ydata(), threshold) for line in top.get_lines())
     check_saved(fig, tmp_path / f"dynamics_{which}")
     check_deterministic(lambda: plotting.figure_dynamics(data), tmp_path)
-
-
-def test_dynamics_synthetic_trace(tmp_path):
-    check_saved(plotting.figure_dynamics(_synthetic_trace()), tmp_path / "dynamics_synthetic")
 
 
 @pytest.mark.parametrize("log_velocity", [True, False])

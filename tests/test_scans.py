@@ -19,6 +19,7 @@ import xarray as xr
 import yaml
 
 from conftest import REPO, copy_workflow, jobs_planned, snakemake
+from stickslip import laws
 
 pytestmark = pytest.mark.slow
 
@@ -132,7 +133,7 @@ def test_a_lower_cut_off_gives_the_predicted_yield(scanned):
     assert cut["measured_yield"] == 0.2 and cut["first_sliding"] == 0.4 and cut["agrees"]
     assert default["predicted_yield"] == 0 and default["measured_yield"] is None and default["agrees"]
     limits = {c["label"]: c["limit"] for c in summary["coulomb_limit"]}
-    assert limits["distribution=mueth"] == pytest.approx(0.6438 * 0.63882 / 2, rel=1e-4)
+    assert limits["distribution=mueth"] == pytest.approx(laws.coulomb_limit(0.6438, 0.63882), rel=1e-4)
 
 
 def test_a_run_with_nothing_changed_does_nothing(scanned):
@@ -151,16 +152,19 @@ def test_points_two_scans_share_are_simulated_once(scanned):
 def test_the_summary_checks_the_mu_scaling(scanned):
     summary = json.loads((scanned["workdir"] / "results/tiny-b/summary.json").read_text())
     scaling = summary["mu_scaling"]
-    assert scaling["holds"] and scaling["max_relative_spread"] < 1e-4
+    assert scaling["holds"] and scaling["max_relative_spread"] < 1e-6
     (group,) = scaling["groups"]
     assert group["mu"] == [0.5, 0.6438]
     # Independently of the summary: V'/mu does not depend on mu, with the same forces.
     curves = {c["parameters"]["mu"]: c["result"]["constants"] for c in
               json.loads((scanned["workdir"] / "results/tiny-b/fits.json").read_text())["curves"]}
-    beta = curves[0.5]["beta"]["estimate"]
-    for name, power in (("alpha", 0), ("beta", 0), ("c1", 1), ("slip_length", 1), ("c2", 2 - beta)):
-        ratio = [curves[mu][name]["estimate"] / mu**power for mu in (0.5, 0.6438)]
-        assert ratio[0] == pytest.approx(ratio[1], rel=1e-4), name
+    # The identity is exact; what is left is the fits' convergence (~1e-9), hence 1e-6.
+    for name, power in (("alpha", 0), ("beta", 0), ("c1", 1), ("slip_length", 1), ("c2", "2-beta")):
+        ratio = [
+            curves[mu][name]["estimate"] / mu ** (2 - curves[mu]["beta"]["estimate"] if power == "2-beta" else power)
+            for mu in (0.5, 0.6438)
+        ]
+        assert ratio[0] == pytest.approx(ratio[1], rel=1e-6), name
         assert group["quantities"][name]["scaled"] == pytest.approx(ratio, rel=1e-9), name
     assert "Scaling holds" in (scanned["workdir"] / "results/tiny-b/summary.md").read_text()
 

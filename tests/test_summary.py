@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import plotting, summary
+from stickslip import laws, plotting, summary
 from stickslip.datasets import add_pooled_statistics
 from stickslip.forces import make_distribution
 
@@ -101,8 +101,8 @@ def test_staying_stuck_where_no_node_can_start_a_slide_is_a_pseudo_yield():
 
 def test_coulomb_limit_extrapolates_to_the_exact_value():
     mu, variance = 0.5, 0.6
-    limit = summary.coulomb_limit_value(mu, variance)
-    assert limit == 0.15 and summary.coulomb_limit_value(0.6438, 0.63882) == pytest.approx(0.3194 * 0.6438, rel=1e-3)
+    limit = laws.coulomb_limit(mu, variance)
+    assert limit == 0.15 and laws.coulomb_limit(0.6438, 0.63882) == pytest.approx(0.3194 * 0.6438, rel=1e-3)
     T = np.array([0.5, 0.9, 0.95, 0.96, 0.97, 0.98, 0.99])
     gap = 1 - T
     rng = np.random.default_rng(0)

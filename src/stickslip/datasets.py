@@ -87,6 +87,8 @@ def tabulate_distribution(
             "distribution_label": distribution.label,
             "mean": distribution.mean,
             "variance": distribution.variance,
+            "support_low": float(distribution.support[0]),
+            "support_high": float(distribution.support[1]),
             "sample_size": sample_size,
             "sample_mean": float(sample.mean()),
             "sample_variance": float(sample.var(ddof=1)),

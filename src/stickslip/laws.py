@@ -140,3 +140,30 @@ def velocity_navier_modified(T, k, T_yield):
         Rescaled yield stress T'_Y (mu_s/mu under mu(I)).
     """
     return velocity_navier_mu_of_I(T, k, T_yield, 1.0)
+
+
+def coulomb_limit(mu: float, variance: float, tau: float = 1.0) -> float:
+    """Exact T' -> 1 limit of <V'>(1 - T'), mu tau sigma^2 / 2.
+
+    Near T' = 1 the particle hardly sticks and V' is a random walk with
+    drift -mu (1 - T') per unit time, reflected at 0. Its increments are
+    mu times integrals of the piecewise-linear force, whose variance per
+    unit time is tau sigma^2 for nodes of variance sigma^2 every tau (the
+    same whichever force fluctuates, up to a factor T'^2 -> 1). A reflected
+    Brownian motion with drift -m and diffusion D has mean D/(2m).
+
+    Parameters
+    ----------
+    mu : float
+        Friction coefficient.
+    variance : float
+        Variance sigma^2 of the unit-mean node force.
+    tau : float
+        Rearrangement time between nodes, t'.
+
+    Returns
+    -------
+    float
+        The limit, dimensionless (0.3194 mu for the default distribution).
+    """
+    return 0.5 * mu * tau * variance

@@ -707,13 +707,13 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
     """Approach to the Coulomb limit: <V'>(1 - T') against 1 - T'.
 
     Near T' = 1 the mean drive vanishes and <V'> diverges as limit/(1 - T');
-    the product tends to the exact constant mu sigma^2/2.
+    the product tends to the exact constant mu tau sigma^2/2 (laws.coulomb_limit).
 
     Parameters
     ----------
     curves : list of dict
         Each with ``label``, ``T``, ``V``, ``V_se`` (arrays over T') and
-        ``limit`` (float, mu sigma^2/2).
+        ``limit`` (float, mu tau sigma^2/2).
 
     Returns
     -------
@@ -738,6 +738,6 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
     ax.set_ylabel(r"$\langle V'\rangle\,(1 - T')$")
     handles, labels = ax.get_legend_handles_labels()
     handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle="--"))
-    labels.append(r"exact limit $\mu\sigma^2/2$")
+    labels.append(r"exact limit $\mu\tau\sigma^2/2$")
     ax.legend(handles, labels, loc="best")
     return fig

@@ -27,7 +27,7 @@ import numpy as np
 import xarray as xr
 from scipy import stats
 
-from . import analysis
+from . import analysis, laws
 from .forces import make_distribution
 
 #: Constants summarised, in the order of the paper's text; T_yield is the
@@ -46,6 +46,12 @@ COULOMB_WINDOW = 0.05
 MIN_EXPECTED_TRIGGERS = 10.0
 
 _LEVEL = 0.95
+
+#: Largest relative spread of a mu-scaled constant for the scaling to hold.
+#: On common forces V'/mu does not depend on mu exactly, so the scaled
+#: constants differ only by the fits' convergence (about 1e-9 measured);
+#: overlapping 95 % intervals would be a far weaker test.
+MU_SCALING_TOLERANCE = 1e-6
 
 
 def _combinations(ds, dims: list[str]) -> list[dict]:
@@ -118,7 +124,9 @@ def _spread(estimate, low, high) -> dict:
         return {"min": math.nan, "max": math.nan, "relative_spread": math.nan, "intervals_overlap": None, "n": 0}
     e = estimate[ok]
     lo, hi = low[ok], high[ok]
-    overlap = bool(np.max(lo) <= np.min(hi)) if np.all(np.isfinite(lo) & np.isfinite(hi)) else None
+    # A failed fit leaves nothing to compare: no verdict rather than one from the survivors.
+    complete = ok.all() and np.all(np.isfinite(lo) & np.isfinite(hi))
+    overlap = bool(np.max(lo) <= np.min(hi)) if complete else None
     mean = float(np.mean(e))
     return {
         "min": float(e.min()),
@@ -179,9 +187,11 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
         combination of the other axes, with ``at``, ``mu`` and per constant
         the ``scaling`` power, the ``scaled`` estimates and intervals (each
         divided by mu to its power, c2 by mu^(2 - beta) with the curve's
-        beta), their ``relative_spread`` and ``intervals_overlap``, and
-        ``holds`` (every scaled constant's intervals overlap); ``holds`` of
-        all groups; ``max_relative_spread`` over all.
+        point estimate of beta, so c2's scaled interval leaves out beta's own
+        uncertainty), their ``relative_spread`` and ``intervals_overlap``, and
+        ``holds`` (every scaled constant is finite at every mu and its
+        relative spread is at most ``MU_SCALING_TOLERANCE``); ``holds`` of all
+        groups; ``max_relative_spread`` over all.
     """
     if "mu" not in table["estimate"].dims:
         return None
@@ -203,7 +213,9 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
                 "ci_high": scaled["ci_high"].tolist(),
                 **_spread(scaled["estimate"], scaled["ci_low"], scaled["ci_high"]),
             }
-        holds = all(q["intervals_overlap"] is True for q in quantities.values())
+        holds = all(
+            q["n"] == mu.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values()
+        )
         groups.append({"at": at, "mu": mu.tolist(), "quantities": quantities, "holds": holds})
     spreads = [q["relative_spread"] for g in groups for q in g["quantities"].values()]
     return {
@@ -305,11 +317,12 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         lower = 0.0 if measured is None else measured
         upper = math.inf if first_sliding is None else first_sliding
         agrees = lower <= predicted < upper
-        stuck_below = bool(np.all(stuck[T < predicted]))
+        below = T < predicted
+        stuck_below = bool(np.all(stuck[below])) if below.any() else None  # nothing below to test
         should_slide = T[stuck & (expected >= MIN_EXPECTED_TRIGGERS)]
         if agrees:
             verdict = "agrees"
-        elif stuck_below and should_slide.size == 0:
+        elif stuck_below is not False and should_slide.size == 0:
             verdict = "pseudo-yield (finite sample)"
         else:
             verdict = "disagrees"
@@ -333,33 +346,6 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
 
 
 # -- Coulomb limit ------------------------------------------------------------------
-
-
-def coulomb_limit_value(mu: float, variance: float, tau: float = 1.0) -> float:
-    """Exact T' -> 1 limit of <V'>(1 - T'), mu tau sigma^2 / 2.
-
-    Near T' = 1 the particle hardly sticks and V' is a random walk with
-    drift -mu (1 - T') per unit time, reflected at 0. Its increments are
-    mu times integrals of the piecewise-linear force, whose variance per
-    unit time is tau sigma^2 for nodes of variance sigma^2 every tau (the
-    same whichever force fluctuates, up to a factor T'^2 -> 1). A reflected
-    Brownian motion with drift -m and diffusion D has mean D/(2m).
-
-    Parameters
-    ----------
-    mu : float
-        Friction coefficient.
-    variance : float
-        Variance sigma^2 of the unit-mean node force.
-    tau : float
-        Rearrangement time between nodes, t'.
-
-    Returns
-    -------
-    float
-        The limit, dimensionless (0.3194 mu for the default distribution).
-    """
-    return 0.5 * mu * tau * variance
 
 
 def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
@@ -396,7 +382,7 @@ def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
         sub = analysis.curve_data(ds, selection)
         parameters = analysis.curve_parameters(ds, selection)
         variance = float(sub["distribution_variance"])
-        limit = coulomb_limit_value(parameters["mu"], variance, parameters["tau"])
+        limit = laws.coulomb_limit(parameters["mu"], variance, parameters["tau"])
         T = sub["T"].values.astype(float)
         gap = 1.0 - T
         V = sub["velocity_mean_pooled"].values
@@ -429,7 +415,11 @@ def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
             "product_se_at_T_max": float(V_se[last] * gap[last]),
             "relative_deviation_at_T_max": float((V[last] * gap[last] - limit) / limit),
             "extrapolated": extrapolated,
-            "limit_inside_ci": bool(extrapolated["ci_low"] <= limit <= extrapolated["ci_high"]),
+            "limit_inside_ci": (
+                bool(extrapolated["ci_low"] <= limit <= extrapolated["ci_high"])
+                if np.isfinite(extrapolated["ci_low"]) and np.isfinite(extrapolated["ci_high"])
+                else None  # too few points near T' = 1, or one replica: nothing tested
+            ),
         })
     return out
 
@@ -563,11 +553,12 @@ def summary_sections(summary: dict) -> list[dict]:
             "text": [
                 "V'/μ does not depend on μ (and a replica's forces do not either), so α and β should stay and "
                 "c1, λ/d (free yield) and c2 scale as μ, μ and μ^(2−β). Each constant divided by its power of μ, "
-                "with its interval: the check holds when the intervals overlap along μ.",
+                "with its interval (c2's scaled at the point β). As the identity is exact on common forces, the "
+                f"check holds when every scaled constant's relative spread along μ is at most {MU_SCALING_TOLERANCE:g}.",
                 f"**Scaling {'holds' if scaling['holds'] else 'FAILS'}**; largest relative spread of a scaled "
                 f"constant along μ: {_fmt(scaling['max_relative_spread'], 3)}.",
             ],
-            "header": ["at", "scaled constant", *(f"μ = {m:g}" for m in mus), "relative spread", "constant?"],
+            "header": ["at", "scaled constant", *(f"μ = {m:g}" for m in mus), "relative spread", "intervals overlap?"],
             "rows": rows,
         })
     yields = summary["yield"]
