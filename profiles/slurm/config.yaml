@@ -39,8 +39,8 @@ default-resources:
 
 # Per-rule sizes, from the benchmark files the rules write
 # (results/benchmarks/, max_rss in MB, measured on the development machine):
-# simulate 240 MB and 10 s for a paper point (16 replicas x 4e6 intervals),
-# forces and trace 240 MB, fit 140 MB and 5 s. Memory here is about twice
+# simulate 240 MB and 4.6 s for a paper point (16 replicas x 4e6 intervals),
+# forces and trace 240 MB, fit 140 MB and 3.4 s. Memory here is about twice
 # that. simulate's runtime comes from the rule (3x its work at 1e7
 # intervals/s, at least 5 min), so it is not set here. aggregate, compare,
 # the figures and the summary run where Snakemake runs (localrules).
