@@ -339,3 +339,15 @@ def test_fits_to_dataset(tmp_path):
     ds.to_netcdf(path)
     with xr.open_dataset(path) as back:
         np.testing.assert_array_equal(back["estimate"].values, ds["estimate"].values)
+
+
+def test_no_interval_when_many_bootstrap_fits_fail():
+    # Percentiles of the few survivors of many failed refits would be biased.
+    fit = {"convention": "velocity-weighted", "alpha": 0.3, "n_points": 10, "success": True, "reason": ""}
+    samples = np.random.default_rng(0).normal(0.3, 0.01, 100)
+    mostly_failed = np.where(np.arange(100) < 50, np.nan, samples)
+    entry = fitting._summary(fit, "alpha", mostly_failed, 100)
+    assert entry["n_boot_failed"] == 50 and np.isnan(entry["ci_low"]) and np.isnan(entry["ci_high"])
+    few_failed = np.where(np.arange(100) < 5, np.nan, samples)
+    entry = fitting._summary(fit, "alpha", few_failed, 100)
+    assert entry["n_boot_failed"] == 5 and entry["ci_low"] < 0.3 < entry["ci_high"]

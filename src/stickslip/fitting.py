@@ -576,21 +576,26 @@ def bootstrap(T, velocity_mean, velocity_square_mean, *, T_yield_fixed=None, T_r
     return {"estimates": estimates, "n_failed": n_failed, "n_boot": int(n_boot), "seed": int(seed)}
 
 
-def _summary(fit, name, boot, n_failed, n_attempted):
+#: Fewest successful bootstrap fits, as a fraction of those attempted, for an
+#: interval: percentiles of the survivors of many failures would be biased.
+MIN_BOOT_SUCCESS = 0.9
+
+
+def _summary(fit, name, boot, n_attempted):
     est = fit[name]
     entry = {
         "convention": fit["convention"],
         "estimate": float(est),
         "ci_low": math.nan, "ci_high": math.nan, "boot_std": math.nan,
         "n_points": int(fit["n_points"]),
-        "n_boot_ok": 0, "n_boot_failed": int(n_failed),
+        "n_boot_ok": 0, "n_boot_failed": 0,
         "success": bool(fit["success"]), "reason": fit["reason"],
     }
     if boot is not None:
         ok = boot[np.isfinite(boot)]
         entry["n_boot_ok"] = int(ok.size)
         entry["n_boot_failed"] = int(n_attempted - ok.size)
-        if ok.size >= 2:
+        if ok.size >= max(2, MIN_BOOT_SUCCESS * n_attempted):
             lo, hi = np.percentile(ok, _CI_PERCENTILES)
             entry.update(ci_low=float(lo), ci_high=float(hi), boot_std=float(ok.std(ddof=1)))
     return entry
@@ -658,7 +663,7 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
             samples = None
             if boot is not None and c in boot["estimates"]:
                 samples = boot["estimates"][c][name]
-            by_conv[c] = _summary(fits[c], name, samples, 0, n_boot)
+            by_conv[c] = _summary(fits[c], name, samples, n_boot)
         if not by_conv:
             continue
         head = primary if primary in by_conv else next(iter(by_conv))
