@@ -24,7 +24,11 @@ configfile: "config/config.yaml"
 
 RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
 POINT = "results/" + POINT_PATTERN
-SPEC_OF_ID = {ident: grid.spec_of(ident) for _, grid in RUNS.values() for ident in grid.distribution_ids.values()}
+SPEC_OF_ID = {
+    grid.distribution_ids[label]: distribution.spec
+    for _, grid in RUNS.values()
+    for label, distribution in grid.distributions.items()
+}
 FIGURES = ["fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces"]
 
 

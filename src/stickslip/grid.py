@@ -133,10 +133,3 @@ class RunGrid:
     def points(self) -> list[Point]:
         """Every point of the grid, curves in order and T' ascending within a curve."""
         return [self.point(curve | {"T": T}) for curve in self.curves() for T in self.axes["T"]]
-
-    def spec_of(self, distribution_id_: str) -> dict:
-        """The canonical spec of a distribution of this run, by its id."""
-        for label, ident in self.distribution_ids.items():
-            if ident == distribution_id_:
-                return self.distributions[label].spec
-        raise KeyError(distribution_id_)
