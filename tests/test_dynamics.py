@@ -1,8 +1,10 @@
 """The exact stick-slip kernel against invariants, limits and independent integrators."""
 
+import math
+
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
@@ -41,54 +43,81 @@ def test_drive_integral_equals_velocity_change(tangential, mu):
 
 
 def _reference_interval(v0, p0, p1, T, mu, h):
-    """The same interval by scipy's adaptive RK with event location (no shared code)."""
-    g = lambda s: T - (p0 + (p1 - p0) * s / h)  # noqa: E731
+    """The same interval by scipy's adaptive RK with event location (no shared code).
 
-    def sliding_rhs(s, y):
-        return [mu * g(s), y[0], y[0] ** 2, 1.0]
+    The interval is cut where the force g = T' - P' changes sign, and each
+    piece is integrated on its own, so that within a piece V' is monotone:
+    it only rises where g > 0, and it can only stop where g < 0. A slide that
+    starts from rest and ends a moment later, however short, is then a start
+    at one piece's first point and a stop inside the next (an event solver
+    started on a root would take that root for the stop, a slide of length 0).
+    Each piece is solved in its own units of time and velocity, so a slide
+    of 1e-7 or of 1e-16 is resolved as well as one of 1: a decelerating piece
+    takes the time the initial deceleration needs to stop the particle.
+    """
+    slope = (p0 - p1) / h  # dg/ds
 
-    def stops(s, y):
-        return y[0]
+    def g(s):
+        return T - (p0 + (p1 - p0) * s / h)
 
-    stops.terminal, stops.direction = True, -1
+    breaks = [0.0, h]
+    if slope != 0:
+        s_zero = (T - p0) / -slope
+        if 0.0 < s_zero < h:
+            breaks = [0.0, s_zero, h]
+    v, int_v, int_v2, slide = v0, 0.0, 0.0, 0.0
+    for start, end in zip(breaks[:-1], breaks[1:]):
+        g_mid = g(0.5 * (start + end))
+        if v == 0 and g_mid <= 0:
+            continue  # at rest and not driven on this piece
+        length = end - start
+        g_start = g(start)
+        time_unit = length
+        if g_mid < 0:  # decelerating: the stop, if any, comes after about v / (mu |g|)
+            time_unit = v / (mu * -g_start) if g_start < 0 else math.sqrt(2 * v / (mu * abs(slope)))
+            time_unit = min(time_unit, length)
+        velocity_unit = max(v, mu * max(abs(g_start), abs(g(end))) * time_unit)
 
-    def restarts(s, y):
-        return g(s)
+        def rhs(u, y):
+            # y = (V'/velocity_unit, and the integrals of it, of its square and of 1 over u)
+            return [mu * time_unit / velocity_unit * g(start + time_unit * u), y[0], y[0] ** 2, 1.0]
 
-    restarts.terminal, restarts.direction = True, 1
-    opts = dict(rtol=1e-12, atol=1e-14, dense_output=False)
-    s, y = 0.0, np.array([v0, 0.0, 0.0, 0.0])
-    slides = v0 > 0 or g(0.0) > 0 or (g(0.0) == 0 and p1 < p0)
-    while s < h:
-        if slides:
-            sol = solve_ivp(sliding_rhs, (s, h), y, events=stops, **opts)
-            y = sol.y[:, -1].copy()
-            if sol.status == 1:
-                s, y[0] = sol.t_events[0][0], 0.0
-                slides = False
-                continue
-            return y
-        if p1 >= p0:  # at rest and the force does not fall: stuck to the end
-            return y
-        sol = solve_ivp(lambda s, y: [0.0] * 4, (s, h), y, events=restarts, **opts)
-        if sol.status != 1:
-            return y
-        s, slides = sol.t_events[0][0], True
-    return y
+        def stops(u, y):
+            return y[0]
+
+        stops.terminal, stops.direction = True, -1
+        sol = solve_ivp(rhs, (0.0, length / time_unit), [v / velocity_unit, 0, 0, 0],
+                        events=stops if g_mid < 0 else None, rtol=1e-12, atol=1e-14)
+        y = sol.y[:, -1]
+        int_v += velocity_unit * time_unit * y[1]
+        int_v2 += velocity_unit**2 * time_unit * y[2]
+        slide += time_unit * y[3]
+        v = 0.0 if sol.status == 1 else velocity_unit * y[0]
+    return np.array([v, int_v, int_v2, slide])
 
 
-forces = st.floats(0.0, 4.0)
+def _zero_or_between(low, high):
+    # Both codes are double-precision arithmetic on quantities of order 1:
+    # below 1e-100 their products (V'^2, the discriminant of the stick
+    # quadratic) underflow, which is outside what either is meant to resolve.
+    return st.one_of(st.just(0.0), st.floats(low, high))
+
+
+forces = _zero_or_between(1e-100, 4.0)
 
 
 @settings(max_examples=300, deadline=None)
 @given(
     p0=forces,
     p1=forces,
-    v0=st.one_of(st.just(0.0), st.floats(0.0, 3.0)),
-    T=st.floats(0.0, 0.999),
+    v0=_zero_or_between(1e-100, 3.0),
+    T=_zero_or_between(1e-100, 0.999),
     mu=st.floats(0.1, 2.0),
     tie=st.sampled_from(["none", "T=P0", "P0=P1"]),
 )
+# A slide from rest shorter than any step an adaptive solver would take first
+# (V' rises and falls back to 0 within 2.4e-7 around the node).
+@example(p0=0.0, p1=1.0, v0=0.0, T=1.192092896e-07, mu=1.0, tie="none")
 def test_single_interval_matches_solve_ivp(p0, p1, v0, T, mu, tie):
     if tie == "T=P0":
         p0 = T
