@@ -17,10 +17,6 @@ import time
 
 import numpy as np
 
-from . import dynamics
-from .forces import DEFAULT_SPEC, make_distribution
-from .simulation import _force_batches, draw_nodes, replica_generator, run_replica
-
 
 def _best_rate(work, n_intervals, repeat):
     best = np.inf
@@ -34,6 +30,12 @@ def _best_rate(work, n_intervals, repeat):
 def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: float = 0.5, mu: float = 0.6438,
             repeat: int = 3, spec: dict | None = None) -> dict:
     """Intervals per second of each way of running the model, measured in this process."""
+    # Imported here, not at the top, so that `stickslip --help` (whose parser
+    # takes this module's options) does not wait for numba.
+    from . import dynamics
+    from .forces import DEFAULT_SPEC, make_distribution
+    from .simulation import _force_batches, draw_nodes, replica_generator, run_replica
+
     distribution = make_distribution(spec or DEFAULT_SPEC)
     T_values = np.array([T])
     nodes = draw_nodes(replica_generator(0, distribution, 0), distribution, n_intervals)
@@ -63,13 +65,27 @@ def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: flo
     return rates
 
 
-def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--intervals", type=int, default=20_000_000, help="intervals per timing (default 2e7)")
-    parser.add_argument("--euler-intervals", type=int, default=20_000, help="intervals for the Euler reference")
+def _count(text: str) -> int:
+    """An integer >= 1, for argparse (which names the option in the error)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return value
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The benchmark's options, shared by ``python -m stickslip.benchmark`` and ``stickslip benchmark``."""
+    parser.add_argument("--intervals", type=_count, default=20_000_000, help="intervals per timing (default 2e7)")
+    parser.add_argument("--euler-intervals", type=_count, default=20_000, help="intervals for the Euler reference (default 2e4)")
     parser.add_argument("--T", type=float, default=0.5, help="T' of the run (default 0.5)")
-    parser.add_argument("--repeat", type=int, default=3, help="timings per figure; the best is kept")
-    args = parser.parse_args(argv)
+    parser.add_argument("--repeat", type=_count, default=3, help="timings per figure; the best is kept (default 3)")
+
+
+def run(args: argparse.Namespace) -> None:
+    """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
     rates = measure(args.intervals, args.euler_intervals, args.T, repeat=args.repeat)
     print(f"stickslip benchmark: default force distribution, T' = {args.T}, one core, best of {args.repeat}")
     for name, rate in rates.items():
@@ -79,6 +95,12 @@ def main(argv=None) -> None:
     print(f"  exact kernel alone                 {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
     print(f"  simulation / forces alone          {rates['simulation (forces + kernel)'] / rates['forces alone']:8.2f}          (goal >= 0.50)")
     print(f"  exact kernel / Euler (dt = 1e-3)   {kernel / rates['Euler reference, dt = 1e-3']:8.0f} x        (goal >= 30 x)")
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    add_arguments(parser)
+    run(parser.parse_args(argv))
 
 
 if __name__ == "__main__":

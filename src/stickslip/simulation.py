@@ -48,7 +48,7 @@ def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating):
     bad = T[~np.isfinite(T) | (T < 0) | (T >= 1)]
     if bad.size:
         raise ValueError(
-            f"T = {bad[0]!r}: T' must be in [0, 1); at T' >= 1 the mean force drives "
+            f"T = {float(bad[0])!r}: T' must be in [0, 1); at T' >= 1 the mean force drives "
             "the particle and it accelerates without bound (no steady state)"
         )
     if not (np.isfinite(mu) and mu > 0):

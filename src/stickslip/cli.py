@@ -1,0 +1,308 @@
+"""The ``stickslip`` command: simulate a few points, inspect a product, run the benchmark.
+
+    stickslip simulate 0.2 0.5 0.8 --mu 0.6438 --intervals 100000 --replicas 4
+    stickslip simulate 0.5 --distribution exponential --output run.nc
+    stickslip info run.nc
+    stickslip distributions
+    stickslip benchmark --intervals 1000000
+    stickslip version
+
+``python -m stickslip`` is the same command. The physics lives in the
+package (:func:`stickslip.simulation.simulate`,
+:func:`stickslip.statistics.pooled_statistics`); this module only parses
+arguments and prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import shlex
+import sys
+from collections.abc import Sequence
+
+from . import __version__
+
+PROG = "stickslip"
+
+#: Exit status for a value the package refused (argparse uses 2 for bad syntax).
+EXIT_BAD_VALUE = 1
+
+
+def _distribution_argument(text: str):
+    """``--distribution`` value: a JSON mapping, or a bare family name."""
+    text = text.strip()
+    if text.startswith("{"):
+        try:
+            spec = json.loads(text)
+        except json.JSONDecodeError as error:
+            raise argparse.ArgumentTypeError(f"not valid JSON ({error.msg} at character {error.pos}): {text}")
+        if not isinstance(spec, dict):
+            raise argparse.ArgumentTypeError(f"must be a JSON object or a family name: {text}")
+        return spec
+    return text
+
+
+def _positive_int(text: str) -> int:
+    """An integer >= 1 (argparse names the option in the error)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return value
+
+
+def _add_simulate(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "simulate",
+        help="simulate a few T' and print <V'>, theta' and the sliding fraction",
+        description=(
+            "Simulate one particle at each mean rescaled tangential force T' (exact event-driven "
+            "integration, independent replicas with their own force streams) and print, per T', "
+            "the time-averaged slip velocity <V'>, the wall granular temperature theta', their "
+            "standard errors over replicas, and the fraction of time spent sliding. With --output, "
+            "write the per-replica results as NetCDF instead."
+        ),
+        epilog=(
+            "examples:\n"
+            "  stickslip simulate 0.2 0.5 0.8 --intervals 100000 --replicas 4 --seed 1\n"
+            "  stickslip simulate 0.5 --distribution '{\"family\": \"gamma\", \"k\": 3}'\n"
+            "  stickslip simulate 0.5 --distribution exponential --fluctuating T --output run.nc"
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("T", type=float, nargs="+", metavar="T'", help="mean rescaled tangential forces, each in [0, 1)")
+    parser.add_argument(
+        "--mu", type=float, default=0.6438, help="particle-wall friction coefficient (default: 0.6438, the paper run's)"
+    )
+    parser.add_argument(
+        "--intervals", type=_positive_int, default=100_000,
+        help="rearrangement intervals averaged over per replica (default: 100000)",
+    )
+    parser.add_argument(
+        "--burn-in", type=int, default=1_000, help="leading intervals discarded, the run starts at rest (default: 1000)"
+    )
+    parser.add_argument(
+        "--replicas", type=_positive_int, default=8,
+        help="independent replicas; standard errors need >= 2 (default: 8)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="base seed of the replicas' streams (default: 0)")
+    parser.add_argument(
+        "--distribution", type=_distribution_argument, default=None, metavar="SPEC",
+        help=(
+            "distribution of the fluctuating force's nodes: a family name (see `stickslip distributions`) "
+            "or a JSON spec such as '{\"family\": \"mueth\", \"b\": 0.75, \"truncate\": [0.2, null]}' "
+            "(default: mueth with a=3, b=0.75, beta=1.5)"
+        ),
+    )
+    parser.add_argument(
+        "--fluctuating", choices=("P", "T"), default="P",
+        help="which force fluctuates: the normal force P (the paper) or the tangential force T (default: P)",
+    )
+    parser.add_argument("--tau", type=float, default=1.0, help="rearrangement time in t' (default: 1, the paper's)")
+    parser.add_argument(
+        "--output", "-o", metavar="FILE.nc",
+        help="write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing",
+    )
+    parser.set_defaults(run=_run_simulate)
+
+
+def _add_info(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "info",
+        help="show a NetCDF product's provenance, dimensions and variables",
+        description=(
+            "Print a NetCDF product's global attributes (its provenance: code version, git commit, "
+            "parameters, seeds), its dimensions, and each coordinate and variable with its "
+            "long_name and units."
+        ),
+    )
+    parser.add_argument("file", metavar="FILE.nc", help="a NetCDF file written by stickslip or the pipeline")
+    parser.set_defaults(run=_run_info)
+
+
+def _add_distributions(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "distributions",
+        help="list the force distribution families and their default parameters",
+        description=(
+            "List the families accepted by --distribution and the pipeline's `distribution` key, "
+            "with their default raw shape parameters and the support, mean and variance of the "
+            "unit-mean law those defaults give."
+        ),
+    )
+    parser.set_defaults(run=_run_distributions)
+
+
+def _add_benchmark(subparsers) -> None:
+    from . import benchmark
+
+    parser = subparsers.add_parser(
+        "benchmark",
+        help="measure the speed of the exact kernel (python -m stickslip.benchmark)",
+        # The module docstring's first paragraph says what is measured, the last the goals.
+        description=benchmark.__doc__.split("\n\n")[0].replace("\n", " "),
+        epilog=benchmark.__doc__.strip().split("\n\n")[-1].replace("\n", " "),
+    )
+    benchmark.add_arguments(parser)
+    parser.set_defaults(run=lambda args, argv: benchmark.run(args))
+
+
+def _add_version(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "version", help="print the installed stickslip version", description="Print the installed stickslip version."
+    )
+    parser.set_defaults(run=lambda args, argv: print(f"{PROG} {__version__}"))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``stickslip`` argument parser, one subcommand per task."""
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description=(
+            "Stick-slip of one particle under a fluctuating normal force (Artoni, Canu & Santomaso, "
+            "'Effective boundary conditions for dense granular flows'). The full pipeline runs with "
+            "snakemake; this command runs single simulations and inspects its products."
+        ),
+        epilog="`stickslip COMMAND --help` describes each command.",
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for add in (_add_simulate, _add_info, _add_distributions, _add_benchmark, _add_version):
+        add(subparsers)
+    return parser
+
+
+# ---------------------------------------------------------------------------
+# Commands
+# ---------------------------------------------------------------------------
+
+
+def _format_number(value: float) -> str:
+    return "nan" if not math.isfinite(value) else f"{value:.6g}"
+
+
+def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
+    print("  ".join(h.rjust(w) for h, w in zip(header, widths)))
+    for row in rows:
+        print("  ".join(cell.rjust(w) for cell, w in zip(row, widths)))
+
+
+def _run_simulate(args, argv: Sequence[str]) -> None:
+    from .simulation import simulate
+    from .statistics import pooled_statistics
+
+    ds = simulate(
+        args.T,
+        mu=args.mu,
+        distribution=args.distribution,
+        intervals=args.intervals,
+        burn_in=args.burn_in,
+        replicas=args.replicas,
+        seed=args.seed,
+        tau=args.tau,
+        fluctuating=args.fluctuating,
+    )
+    if args.output is not None:
+        from . import provenance
+        from .io import write_dataset
+
+        ds.attrs.update(provenance.attributes())
+        ds.attrs["command"] = shlex.join([PROG, *argv])
+        write_dataset(ds, args.output)
+        print(f"wrote {args.output}: {ds.sizes['T']} T' x {ds.sizes['replica']} replicas")
+        return
+
+    ordered = ds.transpose("T", "replica")
+    pooled = pooled_statistics(ordered.velocity_mean.values, ordered.velocity_square_mean.values)
+    sliding = ordered.sliding_fraction.mean("replica").values
+    print(
+        f"# {ds.attrs['distribution_label']}, {ds.attrs['fluctuating_force']} fluctuating, mu = {args.mu:g}, "
+        f"tau = {args.tau:g}; {args.replicas} replicas x {args.intervals} intervals, seed {args.seed}"
+    )
+    rows = [
+        [f"{T:g}", *(_format_number(pooled[k][i]) for k in ("V", "V_se", "theta", "theta_se")), _format_number(sliding[i])]
+        for i, T in enumerate(ordered["T"].values)
+    ]
+    _print_table(["T'", "<V'>", "SE", "theta'", "SE", "sliding"], rows)
+
+
+def _describe_variable(name, var) -> str:
+    dims = ", ".join(var.dims) if var.dims else "scalar"
+    long_name = var.attrs.get("long_name", "")
+    units = var.attrs.get("units")
+    text = f"  {name} ({dims}) {var.dtype}"
+    if long_name:
+        text += f": {long_name}"
+    if units is not None:
+        text += f" [{units}]"
+    return text
+
+
+def _run_info(args, argv: Sequence[str]) -> None:
+    from .io import read_dataset
+
+    ds = read_dataset(args.file)
+    print(args.file)
+    print("attributes:")
+    for key, value in ds.attrs.items():
+        print(f"  {key}: {value}")
+    print("dimensions:")
+    for dim, size in ds.sizes.items():
+        print(f"  {dim}: {size}")
+    print("coordinates:")
+    for name, var in ds.coords.items():
+        print(_describe_variable(name, var))
+    print("variables:")
+    for name, var in ds.data_vars.items():
+        print(_describe_variable(name, var))
+
+
+def _run_distributions(args, argv: Sequence[str]) -> None:
+    from .forces import DEFAULT_SPEC, FAMILIES, make_distribution
+
+    rows = []
+    for family, defaults in FAMILIES.items():
+        law = make_distribution({"family": family})
+        lo, hi = law.support
+        rows.append([
+            family + (" (default)" if family == DEFAULT_SPEC["family"] else ""),
+            ", ".join(f"{k}={v:g}" for k, v in defaults.items()) or "-",
+            f"[{lo:.4g}, inf)" if math.isinf(hi) else f"[{lo:.4g}, {hi:.4g}]",
+            f"{law.mean:.6g}",
+            f"{law.variance:.6g}",
+        ])
+    print("Force families (unit-mean law of the default parameters; any family takes \"truncate\": [f_min, f_max]):")
+    _print_table(["family", "parameters", "support", "mean", "variance"], rows)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``stickslip`` command.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments after the program name; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 1 when the package refused a value (the
+        message, naming the parameter, goes to stderr). Bad syntax exits with
+        status 2 through argparse.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        args.run(args, argv)
+    except (ValueError, OSError) as error:
+        # The package's ValueErrors name the parameter and the reason; an
+        # OSError here is a file that cannot be read or written.
+        print(f"{PROG} {args.command}: error: {error}", file=sys.stderr)
+        return EXIT_BAD_VALUE
+    return 0
