@@ -4,21 +4,41 @@
     python3 scripts/in_venv.py snakemake     # reproduce the paper
     python3 scripts/in_venv.py pytest        # run the tests
 
+    STICKSLIP_EXTRAS=cluster python3 scripts/in_venv.py pytest   # CI: with SLURM
+
 Needs only python3 (>= 3.11). The environment is ``.venv`` at the repository
 root; the package is installed into it (editable, with the pipeline and test
-extras) on first use and again whenever ``pyproject.toml`` changes.
+extras, plus the extras named in ``STICKSLIP_EXTRAS``, comma-separated) on
+first use and again whenever ``pyproject.toml`` or ``STICKSLIP_EXTRAS``
+changes. An extra once installed stays installed (pip never removes it).
 """
 
 import hashlib
 import os
 import subprocess
 import sys
+import tomllib
 import venv
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 VENV = ROOT / ".venv"
 STAMP = VENV / ".stickslip-installed"
+#: Always installed: what `snakemake` and `pytest` need on one machine. The
+#: SLURM executor plugin (extra "cluster") is not among them: Snakemake
+#: imports every installed plugin on each call, and that one costs seconds
+#: where SLURM's client tools are installed but no controller answers.
+BASE_EXTRAS = ("pipeline", "test")
+
+
+def requested_extras() -> list[str]:
+    """The base extras and those of ``STICKSLIP_EXTRAS``; exits naming an extra pyproject.toml lacks."""
+    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    extra = [name.strip() for name in os.environ.get("STICKSLIP_EXTRAS", "").split(",") if name.strip()]
+    unknown = [name for name in extra if name not in declared]
+    if unknown:
+        sys.exit(f"STICKSLIP_EXTRAS: unknown extra {unknown[0]!r}; pyproject.toml declares {', '.join(declared)}")
+    return sorted(set(BASE_EXTRAS) | set(extra))
 
 
 def ensure_environment() -> Path:
@@ -26,11 +46,12 @@ def ensure_environment() -> Path:
     if not python.exists():
         print(f"creating {VENV}", file=sys.stderr)
         venv.create(VENV, with_pip=True)
-    wanted = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest()
+    extras = requested_extras()
+    wanted = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest() + " " + ",".join(extras)
     if not STAMP.exists() or STAMP.read_text() != wanted:
-        print("installing stickslip and its dependencies into .venv", file=sys.stderr)
+        print(f"installing stickslip[{','.join(extras)}] and its dependencies into .venv", file=sys.stderr)
         subprocess.run([python, "-m", "pip", "install", "--quiet", "--upgrade", "pip"], check=True)
-        subprocess.run([python, "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[pipeline,test]"], check=True)
+        subprocess.run([python, "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[{','.join(extras)}]"], check=True)
         STAMP.write_text(wanted)
     return VENV / "bin"
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
 import subprocess
@@ -25,11 +26,29 @@ def slurm_is_up() -> bool:
     return out.returncode == 0 and any(state.startswith(("idle", "mix", "alloc")) for state in out.stdout.split())
 
 
+PLUGIN = "snakemake_executor_plugin_slurm"
+
+
+def plugin_is_installed() -> bool:
+    # The snakemake this test runs is sys.executable's, so is its plugin.
+    return importlib.util.find_spec(PLUGIN) is not None
+
+
 @pytest.fixture(scope="module")
 def slurm():
+    # CI installs the plugin and starts SLURM before the tests: there either
+    # missing is a failure; elsewhere the test is skipped, saying why.
+    required = bool(os.environ.get("STICKSLIP_REQUIRE_SLURM"))
+    if not plugin_is_installed():
+        reason = (
+            "snakemake-executor-plugin-slurm is not installed (the `cluster` extra: "
+            "pip install -e '.[cluster]', or STICKSLIP_EXTRAS=cluster python3 scripts/in_venv.py pytest)"
+        )
+        if required:
+            pytest.fail(reason)
+        pytest.skip(reason)
     if not slurm_is_up():
-        # CI starts SLURM before the tests: there a missing cluster is a failure.
-        if os.environ.get("STICKSLIP_REQUIRE_SLURM"):
+        if required:
             pytest.fail("SLURM is not up; .ci/slurm/setup.sh should have started it")
         pytest.skip("no local SLURM (start it with: bash .ci/slurm/setup.sh)")
 

@@ -1,6 +1,10 @@
 # Snakemake 9 profile for snakemake-executor-plugin-slurm 2.8.
 #
+#   pip install -e '.[cluster]'     # the plugin is the `cluster` extra
 #   PATH=$PWD/.venv/bin:$PATH snakemake --profile profiles/slurm ...
+#
+# (or STICKSLIP_EXTRAS=cluster python3 scripts/in_venv.py snakemake --profile
+# profiles/slurm ...; README, "Running on a cluster").
 #
 # Works as is on the single-node CI cluster of .ci/slurm/setup.sh
 # (partition "debug", no accounting database).  On a real cluster copy this
