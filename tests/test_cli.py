@@ -171,14 +171,12 @@ def test_info_on_a_missing_file_is_a_one_line_error(tmp_path, capsys):
 
 
 def test_python_dash_m_stickslip_runs_as_a_program(tmp_path):
+    # Few calls: each fresh interpreter pays for importing numba and xarray.
     path = tmp_path / "run.nc"
     result = run_module("simulate", "0.4", *TINY, "--output", str(path))
     assert result.returncode == 0, result.stderr
     info = run_module("info", str(path))
     assert info.returncode == 0, info.stderr
     assert "velocity_mean (T, replica)" in info.stdout
-    bad = run_module("simulate", "0.5", "--mu", "0")
-    assert bad.returncode == 1
-    assert bad.stderr.strip() == "stickslip simulate: error: mu = 0.0: the friction coefficient must be > 0"
     usage = run_module("simulate", "0.5", "--bogus")
     assert usage.returncode == 2 and "unrecognized arguments: --bogus" in usage.stderr

@@ -20,6 +20,7 @@ import json
 import math
 import shlex
 import sys
+import textwrap
 from collections.abc import Sequence
 
 from . import __version__
@@ -59,13 +60,16 @@ def _add_simulate(subparsers) -> None:
     parser = subparsers.add_parser(
         "simulate",
         help="simulate a few T' and print <V'>, theta' and the sliding fraction",
-        description=(
+        description=textwrap.fill(
             "Simulate one particle at each mean rescaled tangential force T' (exact event-driven "
             "integration, independent replicas with their own force streams) and print, per T', "
             "the time-averaged slip velocity <V'>, the wall granular temperature theta', their "
             "standard errors over replicas, and the fraction of time spent sliding. With --output, "
-            "write the per-replica results as NetCDF instead."
+            "write the per-replica results as NetCDF instead.",
+            width=79,
+            break_on_hyphens=False,
         ),
+        # Raw, so that the examples keep their lines; the description is wrapped above.
         epilog=(
             "examples:\n"
             "  stickslip simulate 0.2 0.5 0.8 --intervals 100000 --replicas 4 --seed 1\n"
@@ -76,7 +80,7 @@ def _add_simulate(subparsers) -> None:
     )
     parser.add_argument("T", type=float, nargs="+", metavar="T'", help="mean rescaled tangential forces, each in [0, 1)")
     parser.add_argument(
-        "--mu", type=float, default=0.6438, help="particle-wall friction coefficient (default: 0.6438, the paper run's)"
+        "--mu", type=float, default=0.6438, help="particle-wall friction coefficient (default: 0.6438, the pipeline's paper run; the paper does not state it)"
     )
     parser.add_argument(
         "--intervals", type=_positive_int, default=100_000,
