@@ -8,4 +8,4 @@ log = start_log(snakemake.log[0])
 config = snakemake.params.config
 ds = combine_points([read_dataset(path) for path in snakemake.input], RunGrid(config), config)
 log.info("dataset %s", dict(ds.sizes))
-write_dataset(ds, snakemake.output[0])
+write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/aggregate.py)")

@@ -13,4 +13,4 @@ for curve in fits["curves"]:
 write_json(fits | {"provenance": provenance.attributes()}, snakemake.output.json)
 table = fits_dataset(fits, ds)
 table.attrs.update(provenance.attributes())
-write_dataset(table, snakemake.output.netcdf)
+write_dataset(table, snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/fit.py)")

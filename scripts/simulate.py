@@ -25,4 +25,4 @@ ds = simulate(
 elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)
 ds.attrs.update(provenance.attributes())
-write_dataset(ds, snakemake.output[0])
+write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/simulate.py)")

@@ -16,6 +16,6 @@ write_json(summary, snakemake.output.json)
 write_text(summary_markdown(summary), snakemake.output.markdown)
 write_text(summary_html(summary), snakemake.output.html)
 table.attrs.update(provenance.attributes())
-write_dataset(table, snakemake.output.netcdf)
+write_dataset(table, snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/summary.py)")
 if summary["mu_scaling"] is not None:
     log.info("mu scaling holds: %s", summary["mu_scaling"]["holds"])

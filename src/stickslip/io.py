@@ -4,11 +4,17 @@ Every writer goes through :func:`atomic_path`: the data go to a temporary
 file in the destination folder, which replaces the destination only once it
 is complete. An interrupted run therefore leaves either the old file, or no
 file, never a truncated one where a finished one is expected.
+
+:func:`write_dataset` also makes every NetCDF product follow the CF
+conventions, version 1.10, in one place: it sets ``Conventions`` and appends
+a ``history`` line, keeps ``_FillValue`` off coordinates, and stores string
+dimension coordinates as character arrays.
 """
 
 from __future__ import annotations
 
 import contextlib
+import datetime
 import json
 import logging
 import os
@@ -17,6 +23,11 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+
+from . import __version__
+
+#: The CF version the products follow (the global ``Conventions`` attribute).
+CONVENTIONS = "CF-1.10"
 
 
 @contextlib.contextmanager
@@ -35,15 +46,68 @@ def atomic_path(path):
         raise
 
 
-def write_dataset(ds: xr.Dataset, path) -> None:
-    """Write a dataset as compressed NetCDF-4, atomically."""
-    encoding = {
-        name: {"zlib": True, "complevel": 4}
-        for name, var in ds.variables.items()
-        if var.ndim > 0 and np.issubdtype(var.dtype, np.number)
-    }
+def write_dataset(ds: xr.Dataset, path, *, writer: str = "stickslip.io.write_dataset") -> None:
+    """Write a dataset as compressed NetCDF-4 following CF-1.10, atomically.
+
+    Only attributes and encodings are added; the values read back are those of
+    ``ds``.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The product; it should carry a ``title`` attribute. It is not modified.
+    path : str or pathlib.Path
+        Destination file.
+    writer : str
+        What wrote the file (a Snakemake rule, a script, a function), named in
+        the ``history`` line.
+    """
+    out = ds.copy(deep=False)
+    out.attrs = cf_attributes(ds.attrs, writer)
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=cf_encoding(out))
+
+
+def cf_attributes(attrs: dict, writer: str) -> dict:
+    """``attrs`` with ``Conventions`` set and a line for this write appended to ``history``.
+
+    The history line is ``<UTC time, ISO 8601> stickslip <version>: <writer>``;
+    lines already in ``history`` (from a dataset that was read and is written
+    again) are kept above it, as CF asks of an audit trail.
+    """
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    line = f"{now} stickslip {__version__}: {writer}"
+    previous = attrs.get("history", "")
+    # Conventions first so that a reader of the header sees it before anything else.
+    return {"Conventions": CONVENTIONS, **attrs, "history": f"{previous}\n{line}" if previous else line}
+
+
+def cf_encoding(ds: xr.Dataset) -> dict:
+    """NetCDF encoding of every variable of ``ds``: compression, and what CF-1.10 asks of coordinates.
+
+    * Numeric arrays are compressed (zlib, level 4).
+    * Coordinates and bounds variables get no ``_FillValue``: CF allows no
+      missing values there, and xarray would otherwise give every float one.
+      Writing without it changes no value (NaN would still be stored as NaN).
+    * String dimension coordinates are stored as character arrays (``S1``,
+      with a ``string<N>`` dimension): as NetCDF-4 variable-length strings they
+      would be 1-D variables named after their dimension, which is CF's
+      definition of a (numeric, monotonic) coordinate variable; a character
+      array is a string-valued auxiliary coordinate, CF's form for labels.
+      xarray reads either back to the same strings.
+    """
+    bounds = {var.attrs["bounds"] for var in ds.variables.values() if "bounds" in var.attrs}
+    encoding = {}
+    for name, var in ds.variables.items():
+        enc = {}
+        if var.ndim > 0 and np.issubdtype(var.dtype, np.number):
+            enc.update(zlib=True, complevel=4)
+        if name in ds.coords or name in bounds:
+            enc["_FillValue"] = None
+        if name in ds.dims and var.dtype.kind in "OUS":
+            enc["dtype"] = "S1"
+        encoding[name] = enc
+    return encoding
 
 
 def read_dataset(path) -> xr.Dataset:
