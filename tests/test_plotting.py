@@ -67,9 +67,8 @@ def _table(label, k, seed):
         {
             "pdf": ("f", distribution.pdf(f)),
             "cdf": ("f", distribution.cdf(f)),
-            "bin_low": ("bin", edges[:-1]),
-            "bin_high": ("bin", edges[1:]),
             "histogram": ("bin", histogram),
+            "bin_bounds": (("bin", "nv"), np.column_stack((edges[:-1], edges[1:]))),
         },
         coords={"f": f},
         attrs={"label": label, "mean": 1.0, "variance": 1.0 / k, "sample_mean": sample.mean(),

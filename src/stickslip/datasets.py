@@ -64,8 +64,10 @@ def tabulate_distribution(
     Returns
     -------
     xarray.Dataset
-        Dims ``f`` (pdf, cdf) and ``bin`` (bin_low, bin_high, histogram as a
-        density); exact and sample moments in the attributes.
+        Dims ``f`` (pdf, cdf) and ``bin`` (histogram as a density); the
+        coordinate ``bin`` holds the bin centres, and its CF bounds variable
+        ``bin_bounds(bin, nv)`` the lower and upper edge of each bin; exact
+        and sample moments in the attributes.
     """
     f = np.linspace(0.0, f_max, 1001)
     sample = distribution.sample(np.random.default_rng(seed), sample_size)
@@ -76,12 +78,20 @@ def tabulate_distribution(
         {
             "pdf": ("f", distribution.pdf(f), {"long_name": "probability density of P'", "units": _ONE}),
             "cdf": ("f", distribution.cdf(f), {"long_name": "cumulative distribution of P'", "units": _ONE}),
-            "bin_low": ("bin", edges[:-1], {"long_name": "lower edge of the histogram bin", "units": _ONE}),
-            "bin_high": ("bin", edges[1:], {"long_name": "upper edge of the histogram bin", "units": _ONE}),
             "histogram": ("bin", density, {"long_name": "sample density (counts / (n bin width))", "units": _ONE}),
+            # CF's form of bin edges: a bounds variable (bin, nv) that the coordinate names in
+            # "bounds". It inherits the coordinate's metadata; CF asks for no attributes of its own.
+            "bin_bounds": (("bin", "nv"), np.column_stack((edges[:-1], edges[1:]))),
         },
-        coords={"f": ("f", f, {"long_name": "force over its mean P'", "units": _ONE})},
+        coords={
+            "f": ("f", f, {"long_name": "force over its mean P'", "units": _ONE}),
+            "bin": ("bin", 0.5 * (edges[:-1] + edges[1:]), {
+                "long_name": "centre of the histogram bin, force over its mean P'", "units": _ONE,
+                "bounds": "bin_bounds",
+            }),
+        },
         attrs={
+            "title": f"force distribution {label!r}: pdf, cdf and the histogram of a sample",
             "label": label,
             "distribution": json.dumps(distribution.spec, sort_keys=True),
             "distribution_label": distribution.label,

@@ -556,8 +556,7 @@ def _steps(ax, table, values, **kw):
     Drawn as a plain line rather than with ``stairs`` so that NaN values (and
     gaps between bins) break the outline instead of dropping to the axis.
     """
-    low = _array(table["bin_low"].values)
-    high = _array(table["bin_high"].values)
+    low, high = np.asarray(table["bin_bounds"].values, dtype=float).T
     x = np.column_stack((low, high)).ravel()
     y = np.repeat(values, 2)
     gaps = 2 * (np.flatnonzero(~np.isclose(low[1:], high[:-1])) + 1)
@@ -572,8 +571,8 @@ def figure_forces(tables: list) -> Figure:
     ----------
     tables : list of xarray.Dataset
         Each with ``pdf(f)`` over the coordinate ``f`` (force over its mean),
-        ``histogram(bin)`` with edges ``bin_low(bin)``, ``bin_high(bin)``
-        (a density), and the attribute ``label``.
+        ``histogram(bin)`` (a density) with the bin edges in
+        ``bin_bounds(bin, nv)``, and the attribute ``label``.
 
     Returns
     -------
@@ -600,7 +599,7 @@ def figure_forces(tables: list) -> Figure:
         resolved = hist[_positive(hist)] if _positive(hist).any() else pdf[_positive(pdf)]
         if resolved.size:
             bottoms.append(resolved.min())
-        f_max.append(float(np.nanmax(np.append(f, _array(table["bin_high"].values)))))
+        f_max.append(float(np.nanmax(np.append(f, _array(table["bin_bounds"].values)))))
 
     ax_log.set_yscale("log")
     if tops:
