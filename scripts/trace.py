@@ -18,6 +18,6 @@ trace = trajectory(
     fluctuating=s["fluctuating"],
     samples_per_interval=s["samples_per_interval"],
 )
-log.info("%d samples, %d events", trace.sizes["time"], trace.sizes["event"])
+log.info("%d samples, %d events", trace.sizes["t"], trace.sizes["event"])
 trace.attrs.update(provenance.attributes())
-write_dataset(trace, snakemake.output[0])
+write_dataset(trace, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/trace.py)")

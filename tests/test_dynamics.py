@@ -196,7 +196,7 @@ def test_trajectory_is_consistent_with_its_events():
     v, sliding = tr.velocity.values, tr.sliding.values.astype(bool)
     assert np.all(v >= 0) and np.all(np.isfinite(v))
     assert np.all(sliding[v > 0])
-    assert np.all(np.diff(tr.time.values) > 0)
+    assert np.all(np.diff(tr.t.values) > 0)
     assert set(tr.event_kind.values) <= {"stick", "restart"} and tr.event.size > 0
     stuck = ~sliding
     # stuck only where the particle cannot be driven: P' >= T' (to rounding)

@@ -41,7 +41,7 @@ def test_datasets_are_self_describing(tiny_run):
         np.testing.assert_array_equal(p["velocity_mean"].values[0], ds["velocity_mean"].sel(T=0.4).values)
 
     trace = xr.open_dataset(tiny_run / "results/test/trace.nc")
-    assert trace["velocity"].dims == ("time",) and trace.attrs["T"] == 0.5
+    assert trace["velocity"].dims == ("t",) and trace.attrs["T"] == 0.5
     forces = xr.open_dataset(tiny_run / "results/test/forces/mueth.nc")
     assert abs(forces.attrs["mean"] - 1) < 1e-10 and forces["pdf"].attrs["units"] == "1"
 

@@ -286,7 +286,7 @@ def figure_dynamics(trace) -> Figure:
     trace : xarray.Dataset
         A recorded trajectory (:func:`stickslip.simulation.trajectory`):
         ``normal_force``, ``tangential_force``, ``velocity``, ``sliding`` over
-        ``time``, events ``event_time``/``event_kind``, attributes ``T`` and
+        ``t``, events ``event_time``/``event_kind``, attributes ``T`` and
         ``fluctuating_force``.
 
     Returns
@@ -298,7 +298,7 @@ def figure_dynamics(trace) -> Figure:
         restart events marked in both panels.
     """
     fig, (ax_force, ax_velocity) = _new_figure(2, height=4.6, sharex=True)
-    t = _array(trace["time"].values)
+    t = _array(trace["t"].values)
     velocity = _array(trace["velocity"].values)
     stuck = np.asarray(trace["sliding"].values) == 0
     T = float(trace.attrs["T"])

@@ -239,7 +239,10 @@ def trajectory(
     Returns
     -------
     xarray.Dataset
-        Dims ``time``, ``event`` and ``node`` as described in the data contract.
+        Dims ``t`` (the sampled rescaled time t'), ``event`` and ``node`` as
+        described in the data contract. The time dimension is not called
+        ``time``: t' is dimensionless, not a CF time coordinate (whose units
+        are "<unit> since <epoch>"), and CF tools take a ``time`` for one.
     """
     distribution = make_distribution(distribution)
     T_arr = _check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating)
@@ -276,17 +279,18 @@ def trajectory(
     tangential_force = T * fluctuating_values if tangential else np.full_like(fluctuating_values, T)
     return xr.Dataset(
         {
-            "normal_force": ("time", normal, {"long_name": "normal force P'", "units": _ONE}),
-            "tangential_force": ("time", tangential_force, {"long_name": "tangential force T'", "units": _ONE}),
-            "velocity": ("time", np.concatenate(velocities), {"long_name": "slip velocity V'", "units": _ONE}),
-            "sliding": ("time", np.concatenate(sliding).astype(np.int8), {"long_name": "1 while sliding, 0 while stuck", "units": _ONE}),
+            "normal_force": ("t", normal, {"long_name": "normal force P'", "units": _ONE}),
+            "tangential_force": ("t", tangential_force, {"long_name": "tangential force T'", "units": _ONE}),
+            "velocity": ("t", np.concatenate(velocities), {"long_name": "slip velocity V'", "units": _ONE}),
+            "sliding": ("t", np.concatenate(sliding).astype(np.int8), {"long_name": "1 while sliding, 0 while stuck", "units": _ONE}),
             "event_time": ("event", np.asarray(event_time, dtype=float), {"long_name": "time of a stick or restart, t'", "units": _ONE}),
             "event_kind": ("event", np.asarray(event_kind, dtype=str), {"long_name": "event kind (stick or restart)"}),
             "node_time": ("node", np.arange(intervals + 1) * tau, {"long_name": "node time of the fluctuating force, t'", "units": _ONE}),
             "node_force": ("node", recorded, {"long_name": f"fluctuating force {fluctuating}' at the nodes (over its mean for T)", "units": _ONE}),
         },
-        coords={"time": ("time", np.concatenate(times), {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE})},
+        coords={"t": ("t", np.concatenate(times), {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE})},
         attrs={
+            "title": "Stick-slip of one particle under a fluctuating force: a recorded trajectory",
             "T": T,
             "mu": float(mu),
             "tau": float(tau),
