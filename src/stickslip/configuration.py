@@ -104,6 +104,9 @@ def check_run(config: dict, schema, source: str) -> RunGrid:
     fit = config["fit"]
     if fit["T_min"] >= fit["T_max"]:
         raise ConfigError(f"{source}: fit.T_min = {fit['T_min']} must be below fit.T_max = {fit['T_max']}")
+    window = config["limits"]["window"]
+    if not window[0] < window[1]:
+        raise ConfigError(f"{source}: limits.window = {window}: the lower T' must be below the upper")
     used = [T for T in grid.axes["T"] if fit["T_min"] <= T <= fit["T_max"]]
     if len(used) < 3:
         raise ConfigError(

@@ -167,3 +167,41 @@ def coulomb_limit(mu: float, variance: float, tau: float = 1.0) -> float:
         The limit, dimensionless (0.3194 mu for the default distribution).
     """
     return 0.5 * mu * tau * variance
+
+
+def velocity_limits_law(T, mu, K0, K1, gamma, n):
+    """A wall law exact at T' -> 1 with the small-force power at T' -> 0.
+
+    V'/mu = K(T') T'**n / (1 - T'),  K(T') = K1 + (K0 - K1) (1 - T')**gamma.
+
+    With K1 = tau sigma^2/2 (:func:`coulomb_limit` over mu), V'(1 - T') -> mu K1
+    as T' -> 1, the exact Coulomb limit; as T' -> 0, V' -> mu K0 T'**n, the
+    power n of the small-force events (n = 3 when the force density is
+    finite and non-zero at 0; :mod:`stickslip.limits`). Only K0 and gamma are
+    free, as many parameters as eq1.
+
+    Parameters
+    ----------
+    T : array_like
+        Rescaled tangential force T' in [0, 1).
+    mu : float
+        Friction coefficient (V' is proportional to mu at fixed T').
+    K0 : float
+        Prefactor of the small-T' power law, V'/(mu T'**n) at T' -> 0 (dimensionless).
+    K1 : float
+        V'(1 - T')/mu at T' -> 1, tau sigma^2/2 for the exact limit.
+    gamma : float
+        Exponent (> 0) of the crossover between the two limits.
+    n : float
+        Small-T' exponent of V'.
+
+    Returns
+    -------
+    ndarray
+        V' >= 0 (dimensionless); +inf at T' = 1.
+    """
+    T = np.asarray(T, dtype=float)
+    one_minus = 1.0 - T
+    K = K1 + (K0 - K1) * one_minus**gamma
+    with np.errstate(divide="ignore"):
+        return mu * K * T**n / one_minus

@@ -741,3 +741,124 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
     labels.append(r"exact limit $\mu\tau\sigma^2/2$")
     ax.legend(handles, labels, loc="best")
     return fig
+
+
+# -- the exact limits (stickslip.limits) ------------------------------------------
+
+
+@_styled
+def figure_local_exponents(curves: list[dict]) -> Figure:
+    """Local exponents of <V'>(T') and theta'(<V'>) against T', with the predicted limits.
+
+    Parameters
+    ----------
+    curves : list of dict
+        Each with ``label``, ``T_mid`` (geometric midpoints of consecutive
+        T'), ``velocity`` and ``velocity_se`` (d ln V'/d ln T' and its
+        bootstrap SE), ``beta`` and ``beta_se`` (d ln theta'/d ln V'), and
+        the predicted small-T' values ``predicted_velocity``,
+        ``predicted_beta`` (NaN: none), all arrays over the pairs or floats.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) d ln V'/d ln T' on log axes with each curve's small-T' power
+        (dotted, its colour) and the Coulomb asymptote T'/(1 - T') (grey
+        dashed); (b) d ln theta'/d ln V' with the predicted small-T' beta
+        (dotted) and the T' -> 1 value 2 (grey dashed).
+    """
+    fig, (ax_v, ax_b) = _new_figure(2, sharex=True)
+    T_all = np.concatenate([_array(c["T_mid"]) for c in curves])
+    grid = np.geomspace(np.nanmin(T_all), np.nanmax(T_all), 200)
+    for index, curve in enumerate(curves):
+        color, marker = _style(index)
+        T = _array(curve["T_mid"])
+        for ax, key in ((ax_v, "velocity"), (ax_b, "beta")):
+            y = _array(curve[key])
+            se = _optional_array(curve.get(f"{key}_se"), y)
+            shown = np.isfinite(y) & (y > 0)
+            ax.errorbar(T[shown], y[shown], yerr=_errors(se[shown]), color=color, marker=marker, linestyle="-",
+                        linewidth=0.5, markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6,
+                        label=curve["label"])
+            predicted = curve.get(f"predicted_{key}")
+            if predicted is not None and math.isfinite(predicted):
+                ax.axhline(predicted, color=color, linewidth=0.8, linestyle=":", zorder=0)
+    ax_v.plot(grid, grid / (1.0 - grid), color="0.5", linewidth=0.8, linestyle="--", zorder=0)
+    ax_b.axhline(2.0, color="0.5", linewidth=0.8, linestyle="--", zorder=0)
+    ax_v.set_xscale("log")
+    ax_v.set_yscale("log")
+    ax_v.set_ylabel(r"$d\ln\langle V'\rangle / d\ln T'$")
+    ax_b.set_ylabel(r"$d\ln\theta' / d\ln\langle V'\rangle$")
+    ax_b.set_xlabel(r"$T'$")
+    handles, labels = ax_v.get_legend_handles_labels()
+    handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
+                Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
+    labels += ["small-$T'$ prediction", r"$T'/(1-T')$ (Coulomb)"]
+    ax_v.legend(handles, labels, loc="upper center")
+    handles, labels = ax_b.get_legend_handles_labels()
+    handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
+                Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
+    labels += [r"small-$T'$: $n_\theta/n_V$", r"$T'\to 1$: 2"]
+    ax_b.legend(handles, labels, loc="best")
+    for i, ax in enumerate((ax_v, ax_b)):
+        _panel_label(ax, i)
+    return fig
+
+
+@_styled
+def figure_limits_law(curves: list[dict], window) -> Figure:
+    """<V'> against T' with eq1 and the limits law fitted in a window, and their residuals.
+
+    Parameters
+    ----------
+    curves : list of dict
+        Each with ``label``, ``mu``, ``T``, ``V``, ``V_se`` (arrays over T'),
+        ``eq1`` ({alpha, c1}, the window fit, NaN if it failed), ``limits_law``
+        ({K0, K1, gamma, n}, the window fit), ``eq1_z`` and ``limits_law_z``
+        ((model - data)/SE at every T').
+    window : (float, float)
+        The fitting window in T', shaded.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) log-log <V'> with eq1 (solid) and the limits law (dashed), both
+        from :mod:`stickslip.laws`; (b) (model - data)/SE on a symlog axis
+        (linear within +-2), eq1 filled and limits-law open markers.
+    """
+    fig, (ax_v, ax_z) = _new_figure(2, sharex=True, height=1.3 * PANEL_HEIGHT * 2)
+    for ax in (ax_v, ax_z):
+        ax.axvspan(window[0], window[1], color="0.92", zorder=0, linewidth=0)
+    for index, curve in enumerate(curves):
+        color, marker = _style(index)
+        T = _array(curve["T"])
+        V = _array(curve["V"])
+        V_se = _optional_array(curve.get("V_se"), V)
+        shown = np.isfinite(V) & (V > 0)
+        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), color=color, marker=marker, linestyle="none",
+                      markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6, label=curve["label"])
+        grid = np.geomspace(T[T > 0].min(), T.max(), 300)
+        e = curve["eq1"]
+        if all(math.isfinite(e[k]) for k in ("alpha", "c1")):
+            ax_v.plot(grid, laws.velocity_from_eq1(grid, e["alpha"], e["c1"]), color=color, linewidth=0.8)
+        p = curve["limits_law"]
+        if all(math.isfinite(p[k]) for k in ("K0", "gamma")):
+            ax_v.plot(grid, laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"]),
+                      color=color, linewidth=0.8, linestyle="--")
+        ax_z.plot(T, _array(curve["eq1_z"]), color=color, marker=marker, linestyle="-", linewidth=0.5)
+        ax_z.plot(T, _array(curve["limits_law_z"]), color=color, marker=marker, linestyle="--", linewidth=0.5,
+                  markerfacecolor="white", markeredgewidth=0.8)
+    ax_z.axhline(0.0, color="0.3", linewidth=0.5)
+    ax_v.set_xscale("log")
+    ax_v.set_yscale("log")
+    ax_z.set_yscale("symlog", linthresh=2.0)
+    ax_v.set_ylabel(r"$\langle V'\rangle$")
+    ax_z.set_ylabel(r"(model $-$ data)/SE")
+    ax_z.set_xlabel(r"$T'$")
+    handles, labels = ax_v.get_legend_handles_labels()
+    handles += [Line2D([], [], color="0.3", linewidth=0.8), Line2D([], [], color="0.3", linewidth=0.8, linestyle="--")]
+    labels += ["eq1 (window fit)", "limits law (window fit)"]
+    ax_v.legend(handles, labels, loc="lower right")
+    for i, ax in enumerate((ax_v, ax_z)):
+        _panel_label(ax, i)
+    return fig

@@ -1,0 +1,655 @@
+"""The exact limits of the wall law, T' -> 1 and T' -> 0, tested on the simulation.
+
+T' -> 1 (Coulomb). <V'>(1 - T') -> mu tau sigma^2/2 exactly
+(:func:`stickslip.laws.coulomb_limit`). Eq1 gives V'(1 - T') -> alpha c1
+there, so a fitted eq1 honours the limit only if alpha c1 = mu tau sigma^2/2;
+:func:`eq1_limit_report` says how far it is.
+
+T' -> 0 (small forces; P fluctuating). The particle slides only while
+P'(t) < T'. Let the node density behave as p(f) ~ f^(k-1) near 0
+(:func:`small_force_exponent`; k = 1 when p(0) > 0). Two kinds of event:
+
+* a *pair*: two consecutive nodes below T' (probability ~ T'^(2k) per
+  interval). P' < T' for a whole interval tau, so V' ~ mu T' tau, its time
+  integral ~ mu T' tau^2 and that of V'^2 ~ mu^2 T'^2 tau^3:
+  <V'> ~ mu T'^(2k+1), theta' ~ mu^2 T'^(2k+2);
+* a *single* node f < T' between two O(1) neighbours (probability ~ T'^k).
+  With Delta = T' - f, P' stays below T' for a time ~ Delta, V' ~ mu Delta^2:
+  time integrals mu Delta^3 and mu^2 Delta^5, so <V'> ~ mu T'^(k+3) and
+  theta' ~ mu^2 T'^(k+5). A neighbour a close to f weights the event by
+  1/a^2 (V') and 1/a^3 (V'^2); integrated over a ~ a^(k-1) down to a ~ T'
+  this turns into the pair scaling when k < 2 (V') or k < 3 (theta'), and
+  gives a log(1/T') factor at k = 2 (V') and k = 3 (theta').
+
+The leading powers are the smaller ones: n_V = min(2k+1, k+3) and
+n_theta = min(2k+2, k+5), so the local beta = d ln theta'/d ln V' tends to
+n_theta/n_V: 4/3 for k = 1, 6/5 for 2 <= k <= 3 (approached only
+logarithmically at k = 2), (k+5)/(k+3) above. At T' -> 1, V' is a reflected
+random walk whose stationary law is exponential, so theta' -> V'^2 (beta -> 2)
+and d ln V'/d ln T' -> T'/(1 - T'). A positive lower end of the support
+(truncation, uniform with low > 0) gives a yield stress instead: V' = 0 for
+T' below it, no power law.
+
+Everything is dimensionless (the paper's reduced units).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+
+import numpy as np
+import xarray as xr
+
+from . import analysis, fitting, laws, provenance
+from .forces import ForceDistribution, make_distribution
+from .statistics import pooled_statistics
+
+#: The laws compared by :func:`compare_laws`, and how they are labelled.
+LAWS = {"eq1": "eq1, T' = (V'/(V'+c1))^alpha (velocity-weighted)",
+        "limits_law": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T')^gamma, K1 = tau sigma^2/2"}
+#: Fit ranges of :func:`compare_laws`.
+FIT_RANGES = ("all", "window")
+
+
+# --------------------------------------------------------------------------
+# small-force exponent of a distribution and the predicted powers
+# --------------------------------------------------------------------------
+def small_force_exponent(distribution, fluctuating: str = "P") -> dict:
+    """The exponent k of the node density p(f) ~ f^(k-1) at f -> 0, from the spec.
+
+    Parameters
+    ----------
+    distribution : mapping or ForceDistribution
+        A distribution spec (family, parameters, truncate) or the object.
+    fluctuating : {"P", "T"}
+        Which force fluctuates. The small-force analysis concerns P: with T
+        fluctuating (P' = 1) sliding at small T' needs a node above 1/T', an
+        upper-tail event, and no k applies.
+
+    Returns
+    -------
+    dict
+        ``k`` (float, or None when there is no small-force power law),
+        ``yield_T`` (the T' below which V' = 0 exactly: the lower end of the
+        support when it is > 0, else None), ``reason`` (how k was found).
+    """
+    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
+    if fluctuating != "P":
+        return {"k": None, "yield_T": None,
+                "reason": "T fluctuating: small T' is an upper-tail effect, no small-force exponent"}
+    low = float(d.support[0])
+    if low > 0:
+        return {"k": None, "yield_T": low,
+                "reason": f"support starts at P' = {low:.6g} > 0: yield stress, V' = 0 below it"}
+    params = d.spec
+    if d.family == "mueth":
+        # a (1 - b e^(-f^2)) e^(-beta f): p(0) = a (1 - b) > 0 unless b = 1, where 1 - e^(-f^2) ~ f^2
+        if params["b"] < 1.0:
+            return {"k": 1.0, "yield_T": None, "reason": "mueth with b < 1: p(0) = a (1 - b) > 0"}
+        return {"k": 3.0, "yield_T": None, "reason": "mueth with b = 1: p(f) ~ a f^2 at 0"}
+    if d.family in ("exponential", "halfnormal", "uniform"):
+        return {"k": 1.0, "yield_T": None, "reason": f"{d.family}: p(0) > 0"}
+    if d.family == "gamma":
+        return {"k": float(params["k"]), "yield_T": None, "reason": "gamma: p(f) ~ f^(k-1) at 0"}
+    raise ValueError(f"no small-force exponent for family {d.family!r}")
+
+
+def predicted_exponents(k) -> dict:
+    """Leading small-T' powers for p(f) ~ f^(k-1) at 0 (see the module docstring).
+
+    Parameters
+    ----------
+    k : float or None
+        Small-force exponent (None: no power law; every entry NaN).
+
+    Returns
+    -------
+    dict
+        ``velocity`` n_V (<V'> ~ mu T'^n_V), ``temperature`` n_theta
+        (theta' ~ mu^2 T'^n_theta), ``beta`` n_theta/n_V, ``mu_power``
+        (theta' ~ mu^mu_power V'^beta, 2 - beta), ``velocity_events`` and
+        ``temperature_events`` ("pair", "single", or "pair+single (log)" at the
+        marginal k), and the large-T' values ``beta_large`` = 2 (the local
+        velocity exponent tends to T'/(1 - T') there, see
+        :func:`coulomb_velocity_exponent`).
+    """
+    if k is None:
+        nan = math.nan
+        return {"velocity": nan, "temperature": nan, "beta": nan, "mu_power": nan,
+                "velocity_events": "none", "temperature_events": "none", "beta_large": 2.0}
+    k = float(k)
+    pair_v, single_v = 2 * k + 1, k + 3
+    pair_t, single_t = 2 * k + 2, k + 5
+
+    def events(pair, single):
+        if math.isclose(pair, single):
+            return "pair+single (log)"
+        return "pair" if pair < single else "single"
+
+    n_v, n_t = min(pair_v, single_v), min(pair_t, single_t)
+    return {"velocity": n_v, "temperature": n_t, "beta": n_t / n_v, "mu_power": 2 - n_t / n_v,
+            "velocity_events": events(pair_v, single_v), "temperature_events": events(pair_t, single_t),
+            "beta_large": 2.0}
+
+
+def coulomb_velocity_exponent(T):
+    """d ln V'/d ln T' of the Coulomb asymptote V' = mu K1/(1 - T'): T'/(1 - T')."""
+    T = np.asarray(T, dtype=float)
+    return T / (1.0 - T)
+
+
+def expected_events(distribution, T, n_intervals: int) -> dict:
+    """Expected numbers of single-node and pair events in ``n_intervals`` intervals.
+
+    A node below T' has probability F(T') (F the node cdf), two consecutive
+    ones F(T')^2. When the expected pair count is not >> 1 the pair events that
+    set the leading power are missing from the sample, and the estimate (and
+    its replica standard error) describes the single events only.
+
+    Returns
+    -------
+    dict of ndarray, shape (nT,)
+        ``single``, ``pair``.
+    """
+    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
+    F = np.asarray(d.cdf(np.asarray(T, dtype=float)), dtype=float)
+    return {"single": n_intervals * F, "pair": n_intervals * F**2}
+
+
+# --------------------------------------------------------------------------
+# local exponents with a replica bootstrap
+# --------------------------------------------------------------------------
+def local_exponents(x, y):
+    """Slopes d ln y/d ln x between consecutive points, at their geometric midpoints.
+
+    Exact for a power law y = A x^n (every slope is n) whatever the spacing.
+
+    Parameters
+    ----------
+    x, y : array_like, shape (..., m)
+        Positive values along the last axis (NaN where either is not > 0).
+
+    Returns
+    -------
+    x_mid : ndarray, shape (..., m - 1)
+        sqrt(x_i x_(i+1)).
+    slope : ndarray, shape (..., m - 1)
+        (ln y_(i+1) - ln y_i)/(ln x_(i+1) - ln x_i).
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lx = np.where(x > 0, np.log(np.where(x > 0, x, 1.0)), np.nan)
+        ly = np.where(y > 0, np.log(np.where(y > 0, y, 1.0)), np.nan)
+        slope = np.diff(ly, axis=-1) / np.diff(lx, axis=-1)
+    return np.exp(0.5 * (lx[..., 1:] + lx[..., :-1])), slope
+
+
+def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=1000, seed=0):
+    """Local exponents of <V'>(T') and theta'(<V'>) with a bootstrap over replicas.
+
+    Parameters
+    ----------
+    T : array_like, shape (nT,)
+        Increasing T'.
+    velocity_mean, velocity_square_mean : array_like, shape (nT, R)
+        Per-replica <V'>_r and <V'^2>_r. Whole replicas (columns) are
+        resampled, as in :func:`stickslip.fitting.bootstrap`: all T' of a
+        replica share the forces.
+    n_boot : int
+        Resamples B.
+    seed : int
+        Seed of the generator drawing the replica indices.
+
+    Returns
+    -------
+    dict of ndarray, shape (nT - 1,)
+        ``T_mid``; ``velocity`` (d ln V'/d ln T'), ``temperature``
+        (d ln theta'/d ln T'), ``beta`` (d ln theta'/d ln V'), each from the
+        pooled data, with ``<name>_se`` (bootstrap standard deviation),
+        ``<name>_ci_low`` and ``<name>_ci_high`` (95 % percentiles).
+    """
+    T = np.asarray(T, dtype=float)
+    vm = np.asarray(velocity_mean, dtype=float)
+    vsq = np.asarray(velocity_square_mean, dtype=float)
+    R = vm.shape[1]
+    idx = np.random.default_rng(seed).integers(0, R, size=(n_boot, R))
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        point = pooled_statistics(vm, vsq)
+        boot = pooled_statistics(vm[:, idx], vsq[:, idx])  # each (nT, B)
+
+    def exponents(V, theta):
+        T_mid, nv = local_exponents(T, V)
+        _, nt = local_exponents(T, theta)
+        _, beta = local_exponents(V, theta)
+        return T_mid, {"velocity": nv, "temperature": nt, "beta": beta}
+
+    T_mid, est = exponents(point["V"], point["theta"])
+    _, samples = exponents(boot["V"].T, boot["theta"].T)  # (B, nT - 1)
+    out = {"T_mid": T_mid}
+    for name, value in est.items():
+        s = samples[name]
+        out[name] = value
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            out[f"{name}_se"] = np.nanstd(s, axis=0, ddof=1)
+            out[f"{name}_ci_low"] = np.nanpercentile(s, 2.5, axis=0)
+            out[f"{name}_ci_high"] = np.nanpercentile(s, 97.5, axis=0)
+    return out
+
+
+# --------------------------------------------------------------------------
+# T' -> 1: eq1 against the exact limit
+# --------------------------------------------------------------------------
+def eq1_limit_report(alpha: float, c1: float, *, mu: float, variance: float, tau: float = 1.0) -> dict:
+    """How far a fitted eq1 is from the exact T' -> 1 limit.
+
+    Eq1 solved for V' is c1 x/(1 - x), x = T'^(1/alpha); as T' -> 1,
+    1 - x ~ (1 - T')/alpha, so V'(1 - T') -> alpha c1, while the dynamics give
+    mu tau sigma^2/2.
+
+    Returns
+    -------
+    dict
+        ``alpha_c1`` (eq1's limit), ``exact`` (mu tau sigma^2/2), ``ratio``
+        (alpha_c1/exact), ``c1_forced`` (the c1 = mu tau sigma^2/(2 alpha) that
+        the limit would force at this alpha), ``c1`` and ``alpha`` as given.
+    """
+    exact = laws.coulomb_limit(mu, variance, tau)
+    return {"alpha": float(alpha), "c1": float(c1), "alpha_c1": float(alpha * c1), "exact": float(exact),
+            "ratio": float(alpha * c1 / exact), "c1_forced": float(exact / alpha)}
+
+
+# --------------------------------------------------------------------------
+# eq1 against the law that honours both limits
+# --------------------------------------------------------------------------
+def _model(law: str, fit: dict, T, mu: float):
+    if not fit["success"]:
+        return np.full(np.shape(T), np.nan)
+    if law == "eq1":
+        return laws.velocity_from_eq1(T, fit["alpha"], fit["c1"])
+    return laws.velocity_limits_law(T, mu, fit["K0"], fit["K1"], fit["gamma"], fit["n"])
+
+
+def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
+    if law == "eq1":
+        return fitting.fit_eq1(T, V, V_se, "velocity-weighted", T_range=T_range)
+    if not np.isfinite(n):
+        out = fitting._failed("limits-law-velocity-weighted", ("K0", "gamma"), 0, len(T),
+                              "no small-force power law (yield stress or T fluctuating)")
+        out.update(K1=float(K1), n=float(n))
+        return out
+    return fitting.fit_limits_law(T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range)
+
+
+def compare_laws(T, V, V_se, *, mu: float, K1: float, n: float, window) -> dict:
+    """Eq1 and the limits law, fitted on all points and in a window, with extrapolation.
+
+    Parameters
+    ----------
+    T, V, V_se : array_like, shape (nT,)
+        Pooled curve: T', <V'> and its standard error.
+    mu : float
+        Friction coefficient.
+    K1 : float
+        tau sigma^2/2, fixed in the limits law.
+    n : float
+        Small-T' power of the limits law (NaN: that law is not fitted).
+    window : (float, float)
+        Inclusive T' bounds of the window fits.
+
+    Returns
+    -------
+    dict
+        law -> fit range ("all", "window") -> {``fit`` (the fitter's dict),
+        ``chi2_dof``, ``model`` (V' at every T'), ``z`` ((model - data)/SE),
+        ``relative_error`` ((model - data)/data), ``outside`` (T' outside the
+        fitted range, bool)}; and ``window``.
+    """
+    T = np.asarray(T, dtype=float)
+    V = np.asarray(V, dtype=float)
+    V_se = np.asarray(V_se, dtype=float)
+    out = {"window": [float(window[0]), float(window[1])]}
+    for law in LAWS:
+        out[law] = {}
+        for rng_name, T_range in (("all", None), ("window", tuple(window))):
+            fit = _fit(law, T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range)
+            model = _model(law, fit, T, mu)
+            with np.errstate(all="ignore"):
+                z = (model - V) / V_se
+                rel = (model - V) / V
+            outside = ~fitting._range_mask(T, T_range)
+            dof = fit["dof"]
+            out[law][rng_name] = {
+                "fit": fit,
+                "chi2_dof": float(fit["chi2"] / dof) if fit["success"] and dof > 0 else math.nan,
+                "model": model, "z": z, "relative_error": rel, "outside": outside,
+            }
+    return out
+
+
+# --------------------------------------------------------------------------
+# a whole run
+# --------------------------------------------------------------------------
+def curve_limits(ds_curve: xr.Dataset, parameters: dict, *, window, n_boot: int, seed: int) -> dict:
+    """Every limit check of one curve (replica padding already removed).
+
+    Parameters
+    ----------
+    ds_curve : xarray.Dataset
+        One curve of a run dataset (:func:`stickslip.analysis.curve_data`),
+        dims (T, replica).
+    parameters : dict
+        :func:`stickslip.analysis.curve_parameters` of the curve.
+    window : (float, float)
+        T' window of the extrapolation fits.
+    n_boot, seed : int
+        Bootstrap of the local exponents.
+
+    Returns
+    -------
+    dict
+        ``small_force`` (:func:`small_force_exponent`), ``predicted``
+        (:func:`predicted_exponents`), ``pooled`` (T, V, V_se, theta,
+        theta_se), ``events`` (:func:`expected_events` over all replicas),
+        ``local_exponents`` (:func:`bootstrap_local_exponents`), ``eq1_limit``
+        (:func:`eq1_limit_report` of the all-points eq1 fit), ``laws``
+        (:func:`compare_laws`), ``K1``.
+    """
+    spec = json.loads(str(ds_curve["distribution_spec"].values))
+    distribution = make_distribution(spec)
+    T = ds_curve["T"].values.astype(float)
+    vm = ds_curve["velocity_mean"].values
+    vsq = ds_curve["velocity_square_mean"].values
+    mu, tau = float(parameters["mu"]), float(parameters["tau"])
+    small = small_force_exponent(distribution, parameters["fluctuating"])
+    predicted = predicted_exponents(small["k"])
+    with np.errstate(all="ignore"):
+        pooled = pooled_statistics(vm, vsq)
+    K1 = 0.5 * tau * distribution.variance
+    laws_ = compare_laws(T, pooled["V"], pooled["V_se"], mu=mu, K1=K1, n=predicted["velocity"], window=window)
+    eq1 = laws_["eq1"]["all"]["fit"]
+    return {
+        "small_force": small,
+        "predicted": predicted,
+        "K1": K1,
+        "variance": distribution.variance,
+        "pooled": {"T": T, **pooled},
+        "events": expected_events(distribution, T, int(parameters["intervals"]) * vm.shape[1]),
+        "local_exponents": bootstrap_local_exponents(T, vm, vsq, n_boot=n_boot, seed=seed),
+        "eq1_limit": eq1_limit_report(eq1["alpha"], eq1["c1"], mu=mu, variance=distribution.variance, tau=tau),
+        "laws": laws_,
+    }
+
+
+def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
+    """The limit checks of every curve of a run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset (:func:`stickslip.datasets.combine_points`).
+    settings : dict
+        The run's ``limits`` config section: ``window``, ``bootstrap``, ``seed``.
+
+    Returns
+    -------
+    dict
+        ``settings``, ``laws`` (descriptions) and ``curves``: a list of
+        {``label``, ``selection``, ``parameters``, and the keys of
+        :func:`curve_limits`}; arrays as numpy arrays (see :func:`to_json`).
+    """
+    out = []
+    for selection in analysis.curves(ds):
+        parameters = analysis.curve_parameters(ds, selection)
+        sub = analysis.curve_data(ds, selection)
+        result = curve_limits(sub, parameters, window=settings["window"], n_boot=settings["bootstrap"],
+                              seed=settings["seed"])
+        label = analysis.curve_label(selection) or str(parameters["distribution"])
+        out.append({"label": label, "selection": selection, "parameters": parameters, **result})
+    return {"settings": dict(settings), "laws": dict(LAWS), "curves": out}
+
+
+def to_json(obj):
+    """The result of :func:`analyse_run` with arrays as lists (for :func:`stickslip.io.write_json`)."""
+    if isinstance(obj, dict):
+        return {k: to_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_json(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
+def limits_dataset(result: dict, config: dict | None = None) -> xr.Dataset:
+    """The result of :func:`analyse_run` on named dimensions, self-describing.
+
+    Dims ``curve`` (one per curve, labelled), ``T`` (the run's T'), ``pair``
+    (consecutive T' pairs of the local exponents), ``law`` (eq1, limits_law)
+    and ``fit_range`` (all, window). Every variable has ``long_name`` and
+    ``units`` ("1": everything is dimensionless); provenance in the attributes.
+    """
+    curves = result["curves"]
+    T = np.asarray(curves[0]["pooled"]["T"], dtype=float)
+    for c in curves:
+        if not np.array_equal(np.asarray(c["pooled"]["T"], dtype=float), T):
+            raise ValueError("curves of a run must share their T' grid")
+    nc = len(curves)
+    law_names, ranges = list(LAWS), list(FIT_RANGES)
+    one = "1"
+
+    def stack(get):
+        return np.array([np.asarray(get(c), dtype=float) for c in curves])
+
+    dv = {}
+
+    def put(name, dims, values, long_name):
+        dv[name] = (dims, values, {"long_name": long_name, "units": one})
+
+    put("velocity", ("curve", "T"), stack(lambda c: c["pooled"]["V"]), "mean slip velocity <V'> (pooled)")
+    put("velocity_se", ("curve", "T"), stack(lambda c: c["pooled"]["V_se"]), "standard error of <V'>")
+    put("temperature", ("curve", "T"), stack(lambda c: c["pooled"]["theta"]), "wall granular temperature theta'")
+    put("temperature_se", ("curve", "T"), stack(lambda c: c["pooled"]["theta_se"]), "standard error of theta'")
+    put("expected_single_events", ("curve", "T"), stack(lambda c: c["events"]["single"]),
+        "expected number of nodes below T' in all replicas")
+    put("expected_pair_events", ("curve", "T"), stack(lambda c: c["events"]["pair"]),
+        "expected number of consecutive node pairs below T' in all replicas")
+    for name, long in (("velocity", "local exponent d ln<V'>/d ln T'"),
+                       ("temperature", "local exponent d ln theta'/d ln T'"),
+                       ("beta", "local exponent d ln theta'/d ln <V'>")):
+        le = lambda c, key: c["local_exponents"][key]  # noqa: E731
+        put(f"{name}_exponent", ("curve", "pair"), stack(lambda c: le(c, name)), long)
+        put(f"{name}_exponent_se", ("curve", "pair"), stack(lambda c: le(c, f"{name}_se")),
+            f"replica-bootstrap standard deviation of the {long}")
+        put(f"{name}_exponent_ci_low", ("curve", "pair"), stack(lambda c: le(c, f"{name}_ci_low")),
+            f"2.5 % replica-bootstrap percentile of the {long}")
+        put(f"{name}_exponent_ci_high", ("curve", "pair"), stack(lambda c: le(c, f"{name}_ci_high")),
+            f"97.5 % replica-bootstrap percentile of the {long}")
+
+    def num(x):
+        return math.nan if x is None else float(x)
+
+    put("small_force_k", ("curve",), np.array([num(c["small_force"]["k"]) for c in curves]),
+        "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)")
+    put("yield_T", ("curve",), np.array([num(c["small_force"]["yield_T"]) for c in curves]),
+        "T' below which <V'> = 0 (lower end of the force support; NaN: none)")
+    for key, long in (("velocity", "predicted small-T' exponent n_V of <V'> ~ mu T'^n_V"),
+                      ("temperature", "predicted small-T' exponent of theta' ~ mu^2 T'^n_theta"),
+                      ("beta", "predicted small-T' local beta = n_theta/n_V")):
+        put(f"predicted_{key}_exponent", ("curve",), np.array([num(c["predicted"][key]) for c in curves]), long)
+    put("K1", ("curve",), np.array([c["K1"] for c in curves]), "tau sigma^2/2, exact limit of <V'>(1-T')/mu")
+    for key, long in (("alpha_c1", "alpha c1 of the all-points eq1 fit, its limit of V'(1-T')"),
+                      ("exact", "exact limit mu tau sigma^2/2 of <V'>(1-T')"),
+                      ("ratio", "alpha c1 over the exact limit"),
+                      ("c1_forced", "c1 = mu tau sigma^2/(2 alpha) that the exact limit forces")):
+        put(f"eq1_limit_{key}", ("curve",), np.array([c["eq1_limit"][key] for c in curves]), long)
+
+    shape4 = (nc, len(law_names), len(ranges))
+    chi2_dof = np.full(shape4, np.nan)
+    p = {k: np.full(shape4, np.nan) for k in ("alpha", "c1", "K0", "gamma")}
+    model = np.full(shape4 + (T.size,), np.nan)
+    z = np.full_like(model, np.nan)
+    rel = np.full_like(model, np.nan)
+    for i, c in enumerate(curves):
+        for j, law in enumerate(law_names):
+            for r, rng_name in enumerate(ranges):
+                entry = c["laws"][law][rng_name]
+                chi2_dof[i, j, r] = num(entry["chi2_dof"])
+                for k in p:
+                    if k in entry["fit"]:
+                        p[k][i, j, r] = num(entry["fit"][k])
+                model[i, j, r] = np.asarray(entry["model"], dtype=float)
+                z[i, j, r] = np.asarray(entry["z"], dtype=float)
+                rel[i, j, r] = np.asarray(entry["relative_error"], dtype=float)
+    d4 = ("curve", "law", "fit_range")
+    put("chi2_dof", d4, chi2_dof, "chi^2 per degree of freedom of the fit (residuals in V' over SE)")
+    put("alpha", d4, p["alpha"], "eq1 exponent alpha (NaN for the limits law)")
+    put("c1", d4, p["c1"], "eq1 velocity scale c1 (NaN for the limits law)")
+    put("K0", d4, p["K0"], "limits-law small-T' prefactor K0 (NaN for eq1)")
+    put("gamma", d4, p["gamma"], "limits-law crossover exponent gamma (NaN for eq1)")
+    put("model_velocity", d4 + ("T",), model, "<V'> of the fitted law")
+    put("residual_z", d4 + ("T",), z, "(model - data)/SE of <V'>")
+    put("relative_error", d4 + ("T",), rel, "(model - data)/data of <V'>")
+
+    le0 = curves[0]["local_exponents"]
+    T_mid = np.asarray(le0["T_mid"], dtype=float)
+    coords = {
+        "curve": ("curve", np.array([c["label"] for c in curves]), {"long_name": "curve of the run (its varying axes)"}),
+        "distribution": ("curve", np.array([str(c["parameters"]["distribution"]) for c in curves]),
+                         {"long_name": "force distribution (label in the run's config)"}),
+        "mu": ("curve", np.array([float(c["parameters"]["mu"]) for c in curves]),
+               {"long_name": "particle-wall friction coefficient mu", "units": one}),
+        "T": ("T", T, {"long_name": "rescaled tangential force T' = T/(mu <P>)", "units": one}),
+        "T_mid": ("pair", T_mid, {"long_name": "geometric midpoint of two consecutive T'", "units": one}),
+        "T_low": ("pair", T[:-1], {"long_name": "lower T' of the pair", "units": one}),
+        "T_high": ("pair", T[1:], {"long_name": "upper T' of the pair", "units": one}),
+        "law": ("law", np.array(law_names), {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())}),
+        "fit_range": ("fit_range", np.array(ranges),
+                      {"long_name": f"T' used by the fit: all points, or the window {result['settings']['window']}"}),
+    }
+    attrs = {
+        "title": "exact limits of the wall law: local exponents, eq1 at T' -> 1, eq1 against the limits law",
+        "window_low": float(result["settings"]["window"][0]),
+        "window_high": float(result["settings"]["window"][1]),
+        "n_boot": int(result["settings"]["bootstrap"]),
+        "seed": int(result["settings"]["seed"]),
+        **provenance.attributes(config),
+    }
+    return xr.Dataset(dv, coords=coords, attrs=attrs)
+
+
+# --------------------------------------------------------------------------
+# report
+# --------------------------------------------------------------------------
+def _f(x, digits=3):
+    return analysis.format_number(math.nan if x is None else float(x), digits)
+
+
+def _pm(value, se, digits=3):
+    return f"{_f(value, digits)} ± {_f(se, 2)}"
+
+
+def limits_markdown(result: dict) -> str:
+    """The limit checks as a Markdown document (result of :func:`analyse_run`, arrays or lists)."""
+    s = result["settings"]
+    lo, hi = s["window"]
+    lines = [
+        "# The exact limits of the wall law",
+        "",
+        "T' → 1: ⟨V'⟩(1 − T') → μτσ²/2 exactly; eq1 gives αc1 there. T' → 0 (P fluctuating, node density "
+        "p(f) ~ f^(k−1) at 0): pairs of consecutive nodes below T' give ⟨V'⟩ ~ μT'^(2k+1), θ' ~ μ²T'^(2k+2); "
+        "single nodes below T' give μT'^(k+3), μ²T'^(k+5); the smaller power leads (log factor where they tie). "
+        f"Local exponents: slopes between consecutive T'; ± is the standard deviation over {s['bootstrap']} "
+        "bootstrap resamples of whole replicas. The pair events need N F(T')² ≫ 1 (N = replicas × intervals, "
+        "F the node cdf): where the expected count is small the sample misses them.",
+        "",
+        "## Predicted small-T' powers",
+        "",
+        "| curve | k | reason | n_V (events) | n_θ (events) | local β → |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in result["curves"]:
+        sf, pr = c["small_force"], c["predicted"]
+        lines.append(f"| {c['label']} | {_f(sf['k'])} | {sf['reason']} | {_f(pr['velocity'])} ({pr['velocity_events']}) | "
+                     f"{_f(pr['temperature'])} ({pr['temperature_events']}) | {_f(pr['beta'])} |")
+    for c in result["curves"]:
+        le = c["local_exponents"]
+        T = np.asarray(c["pooled"]["T"], dtype=float)
+        V, V_se = np.asarray(c["pooled"]["V"], dtype=float), np.asarray(c["pooled"]["V_se"], dtype=float)
+        pairs = np.asarray(c["events"]["pair"], dtype=float)
+        lines += [
+            "",
+            f"## Local exponents: {c['label']}",
+            "",
+            f"Predicted at small T': d ln V'/d ln T' → {_f(c['predicted']['velocity'])}, "
+            f"d ln θ'/d ln V' → {_f(c['predicted']['beta'])}; at T' → 1: T'/(1 − T') and 2.",
+            "",
+            "| T' pair | T'_mid | SE(V')/V' at lower T' | expected pairs at lower T' | d ln V'/d ln T' | d ln θ'/d ln T' | d ln θ'/d ln V' | Coulomb T'/(1−T') |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for i, tm in enumerate(le["T_mid"]):
+            lines.append(
+                f"| {T[i]:g}–{T[i + 1]:g} | {tm:.4g} | {_f(V_se[i] / V[i], 2)} | {_f(pairs[i], 3)} | "
+                f"{_pm(le['velocity'][i], le['velocity_se'][i])} | {_pm(le['temperature'][i], le['temperature_se'][i])} | "
+                f"{_pm(le['beta'][i], le['beta_se'][i])} | {_f(tm / (1 - tm))} |"
+            )
+    lines += [
+        "",
+        "## T' → 1: eq1 against the exact limit",
+        "",
+        "Eq1 fitted on all points (velocity-weighted).",
+        "",
+        "| curve | α | c1 | αc1 | μτσ²/2 | ratio | c1 forced by the limit |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in result["curves"]:
+        e = c["eq1_limit"]
+        lines.append(f"| {c['label']} | {_f(e['alpha'], 4)} | {_f(e['c1'], 4)} | {_f(e['alpha_c1'], 4)} | "
+                     f"{_f(e['exact'], 4)} | {_f(e['ratio'], 3)} | {_f(e['c1_forced'], 4)} |")
+    lines += [
+        "",
+        "## Eq1 against the law that honours both limits",
+        "",
+        f"- eq1: {LAWS['eq1']}",
+        f"- limits law: {LAWS['limits_law']}, n = n_V predicted; K0 and γ fitted (as many as eq1)",
+        "",
+        f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
+        "T' outside the window: (model − data)/SE, and the relative error (model − data)/data.",
+        "",
+        "| curve | law | parameters (all points) | χ²/dof all | χ²/dof window | parameters (window) |",
+        "|---|---|---|---|---|---|",
+    ]
+
+    def params(law, fit):
+        if not fit["success"]:
+            return f"failed: {fit['reason']}"
+        if law == "eq1":
+            return f"α = {_f(fit['alpha'], 4)}, c1 = {_f(fit['c1'], 4)}"
+        return f"K0 = {_f(fit['K0'], 4)}, γ = {_f(fit['gamma'], 4)} (K1 = {_f(fit['K1'], 4)}, n = {_f(fit['n'])})"
+
+    for c in result["curves"]:
+        for law in LAWS:
+            a, w = c["laws"][law]["all"], c["laws"][law]["window"]
+            lines.append(f"| {c['label']} | {law} | {params(law, a['fit'])} | {_f(a['chi2_dof'])} | "
+                         f"{_f(w['chi2_dof'])} | {params(law, w['fit'])} |")
+    for c in result["curves"]:
+        T = np.asarray(c["pooled"]["T"], dtype=float)
+        e1, ll = c["laws"]["eq1"]["window"], c["laws"]["limits_law"]["window"]
+        outside = np.asarray(e1["outside"], dtype=bool)
+        lines += [
+            "",
+            f"### Extrapolation outside the window: {c['label']}",
+            "",
+            "| T' | eq1 (model−data)/SE | eq1 relative error | limits law (model−data)/SE | limits law relative error |",
+            "|---|---|---|---|---|",
+        ]
+        for i in np.flatnonzero(outside):
+            lines.append(f"| {T[i]:g} | {_f(e1['z'][i])} | {_f(e1['relative_error'][i], 2)} | "
+                         f"{_f(ll['z'][i])} | {_f(ll['relative_error'][i], 2)} |")
+    lines.append("")
+    return "\n".join(lines)

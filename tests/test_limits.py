@@ -1,0 +1,241 @@
+"""Tests of stickslip.limits, the limits law and its fitter.
+
+Exact answers where there is one (power laws, the law's two limits, the
+exponents of each family); a fit to synthetic data with noise at a known
+standard error, judged against the covariance that noise implies; one short
+simulation whose tolerance comes from its measured standard error.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.stats import chi2 as chi2_dist
+
+from stickslip import fitting, laws, limits
+from stickslip.forces import make_distribution
+from stickslip.simulation import simulate
+
+MU = 0.6438
+TRUE_LAW = {"K0": 0.7, "K1": 0.5 * 0.63882, "gamma": 1.8, "n": 3.0}
+T_GRID = np.array([0.01, 0.02, 0.04, 0.08, 0.16, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95])
+
+
+# --------------------------------------------------------------------------
+# local exponents
+# --------------------------------------------------------------------------
+def test_local_exponents_exact_on_a_power_law():
+    x = np.array([0.01, 0.013, 0.05, 0.07, 0.3, 0.9])  # uneven on purpose
+    x_mid, slope = limits.local_exponents(x, 3.7 * x**2.5)
+    np.testing.assert_allclose(slope, 2.5, rtol=1e-12)
+    np.testing.assert_allclose(x_mid, np.sqrt(x[1:] * x[:-1]), rtol=1e-15)
+
+
+def test_local_exponents_nan_where_not_positive():
+    _, slope = limits.local_exponents([0.1, 0.2, 0.4], [1.0, 0.0, 2.0])
+    assert np.isnan(slope).all()
+
+
+def test_bootstrap_local_exponents_exact_without_noise():
+    # identical replicas: theta' = B T'^m exactly, V' = A T'^n, so beta = m/n and every SE is 0
+    T = np.array([0.01, 0.02, 0.05, 0.1, 0.2])
+    V = 2.0 * T**3
+    theta = 5.0 * T**4
+    vm = np.repeat(V[:, None], 6, axis=1)
+    vsq = np.repeat((theta + V**2)[:, None], 6, axis=1)
+    out = limits.bootstrap_local_exponents(T, vm, vsq, n_boot=50, seed=1)
+    np.testing.assert_allclose(out["velocity"], 3.0, rtol=1e-10)
+    np.testing.assert_allclose(out["temperature"], 4.0, rtol=1e-8)
+    np.testing.assert_allclose(out["beta"], 4.0 / 3.0, rtol=1e-8)
+    np.testing.assert_allclose(out["velocity_se"], 0.0, atol=1e-10)
+
+
+def test_bootstrap_local_exponents_se_matches_the_replica_noise():
+    # independent log-normal replica noise s at every T': the slope between two
+    # points has SE sqrt(2) s/sqrt(R)/ln(ratio); the bootstrap std must match
+    # within its own sampling error (relative ~ 1/sqrt(2 R) for R replicas).
+    rng = np.random.default_rng(7)
+    T = np.array([0.01, 0.02])
+    R, s = 400, 0.05
+    V = 2.0 * T[:, None] ** 3 * np.exp(s * rng.standard_normal((2, R)))
+    out = limits.bootstrap_local_exponents(T, V, V**2 * 1.5, n_boot=400, seed=2)
+    expected = math.sqrt(2) * s / math.sqrt(R) / math.log(2.0)
+    assert out["velocity_se"][0] == pytest.approx(expected, rel=4 / math.sqrt(2 * R) + 4 / math.sqrt(2 * 400))
+
+
+# --------------------------------------------------------------------------
+# small-force exponent per family and the predicted powers
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "spec, k",
+    [
+        ({"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}, 1.0),
+        ({"family": "mueth", "b": 1.0}, 3.0),
+        ({"family": "exponential"}, 1.0),
+        ({"family": "halfnormal"}, 1.0),
+        ({"family": "uniform", "low": 0.0, "high": 2.0}, 1.0),
+        ({"family": "gamma", "k": 2.0}, 2.0),
+        ({"family": "gamma", "k": 0.5}, 0.5),
+        ({"family": "exponential", "truncate": [None, 3.0]}, 1.0),
+    ],
+)
+def test_small_force_exponent_per_family(spec, k):
+    out = limits.small_force_exponent(spec)
+    assert out["k"] == k
+    assert out["yield_T"] is None
+
+
+@pytest.mark.parametrize(
+    "spec",
+    [{"family": "uniform", "low": 0.5, "high": 2.0}, {"family": "exponential", "truncate": [0.1, None]},
+     {"family": "constant"}],
+)
+def test_positive_lower_support_is_a_yield_stress(spec):
+    out = limits.small_force_exponent(spec)
+    assert out["k"] is None
+    assert out["yield_T"] == make_distribution(spec).support[0] > 0
+
+
+def test_tangential_fluctuations_have_no_small_force_exponent():
+    assert limits.small_force_exponent({"family": "exponential"}, "T")["k"] is None
+
+
+@pytest.mark.parametrize(
+    "k, n_v, n_t, events_v, events_t",
+    [
+        (1.0, 3.0, 4.0, "pair", "pair"),
+        (2.0, 5.0, 6.0, "pair+single (log)", "pair"),
+        (2.5, 5.5, 7.0, "single", "pair"),
+        (3.0, 6.0, 8.0, "single", "pair+single (log)"),
+        (4.0, 7.0, 9.0, "single", "single"),
+    ],
+)
+def test_predicted_exponents(k, n_v, n_t, events_v, events_t):
+    p = limits.predicted_exponents(k)
+    assert (p["velocity"], p["temperature"]) == (n_v, n_t)
+    assert p["beta"] == pytest.approx(n_t / n_v, rel=1e-15)
+    assert p["mu_power"] == pytest.approx(2 - n_t / n_v, rel=1e-15)
+    assert (p["velocity_events"], p["temperature_events"]) == (events_v, events_t)
+
+
+# --------------------------------------------------------------------------
+# the limits law and its fitter
+# --------------------------------------------------------------------------
+def test_limits_law_coulomb_limit_is_exact():
+    p = TRUE_LAW
+    for nominal in (1e-3, 1e-6, 1e-9):
+        T = 1.0 - nominal
+        gap = 1.0 - T  # the gap the float T really has
+        product = laws.velocity_limits_law(T, MU, p["K0"], p["K1"], p["gamma"], p["n"]) * gap
+        # V'(1 - T')/mu = K(T') T'^n: K - K1 = (K0 - K1) gap^gamma, T'^n = 1 - n gap + ...
+        bound = MU * (abs(p["K0"] - p["K1"]) * gap ** p["gamma"] + p["K1"] * p["n"] * gap)
+        assert abs(product - MU * p["K1"]) <= bound * (1 + 1e-6)
+    T = 1.0 - 1e-12
+    assert laws.velocity_limits_law(T, MU, **p) * (1.0 - T) == pytest.approx(MU * p["K1"], rel=1e-9)
+
+
+def test_limits_law_small_force_power_is_n():
+    p = TRUE_LAW | {"n": 5.0}
+    T = np.array([1e-7, 2e-7])
+    _, slope = limits.local_exponents(T, laws.velocity_limits_law(T, MU, **p))
+    # d ln V/d ln T' = n + O(T'): corrections of order 1e-6 here
+    assert slope[0] == pytest.approx(5.0, abs=1e-5)
+    assert laws.velocity_limits_law(1e-7, MU, **p) / (MU * p["K0"] * 1e-35) == pytest.approx(1.0, rel=1e-5)
+
+
+def test_fit_limits_law_exact_data():
+    p = TRUE_LAW
+    V = laws.velocity_limits_law(T_GRID, MU, **p)
+    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"])
+    assert fit["success"], fit["reason"]
+    assert fit["K0"] == pytest.approx(p["K0"], rel=1e-6)
+    assert fit["gamma"] == pytest.approx(p["gamma"], rel=1e-6)
+    assert fit["chi2"] < 1e-12
+    assert (fit["n_points"], fit["dof"], fit["K1"], fit["n"]) == (T_GRID.size, T_GRID.size - 2, p["K1"], p["n"])
+
+
+def test_fit_limits_law_recovers_parameters_within_their_noise():
+    p = TRUE_LAW
+    V_true = laws.velocity_limits_law(T_GRID, MU, **p)
+    se = 0.02 * V_true
+    # covariance of (ln K0, ln gamma) from the Jacobian at the truth: the
+    # tolerance is what noise of this SE implies, not a guess
+    eps = 1e-6
+
+    def model(lk0, lg):
+        return laws.velocity_limits_law(T_GRID, MU, math.exp(lk0), p["K1"], math.exp(lg), p["n"]) / se
+
+    l0 = (math.log(p["K0"]), math.log(p["gamma"]))
+    J = np.column_stack([(model(l0[0] + eps, l0[1]) - model(l0[0] - eps, l0[1])) / (2 * eps),
+                         (model(l0[0], l0[1] + eps) - model(l0[0], l0[1] - eps)) / (2 * eps)])
+    sd = np.sqrt(np.diag(np.linalg.inv(J.T @ J)))
+    rng = np.random.default_rng(20260101)
+    for _ in range(5):
+        V = V_true + se * rng.standard_normal(T_GRID.size)
+        fit = fitting.fit_limits_law(T_GRID, V, se, mu=MU, K1=p["K1"], n=p["n"])
+        assert fit["success"], fit["reason"]
+        assert abs(math.log(fit["K0"]) - l0[0]) < 4 * sd[0]
+        assert abs(math.log(fit["gamma"]) - l0[1]) < 4 * sd[1]
+        assert fit["chi2"] < chi2_dist.ppf(0.9999, fit["dof"])
+
+
+def test_fit_limits_law_window_and_too_few_points():
+    p = TRUE_LAW
+    V = laws.velocity_limits_law(T_GRID, MU, **p)
+    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], T_range=(0.2, 0.8))
+    assert fit["n_points"] == int(((T_GRID >= 0.2) & (T_GRID <= 0.8)).sum())
+    assert fit["K0"] == pytest.approx(p["K0"], rel=1e-5)
+    few = fitting.fit_limits_law(T_GRID[:2], V[:2], 0.01 * V[:2], mu=MU, K1=p["K1"], n=p["n"])
+    assert not few["success"] and math.isnan(few["K0"])
+
+
+# --------------------------------------------------------------------------
+# eq1 at T' -> 1
+# --------------------------------------------------------------------------
+def test_eq1_limit_report():
+    alpha, c1, variance = 0.28, 0.51, 0.63882
+    report = limits.eq1_limit_report(alpha, c1, mu=MU, variance=variance, tau=1.0)
+    assert report["alpha_c1"] == pytest.approx(alpha * c1, rel=1e-15)
+    assert report["exact"] == pytest.approx(0.5 * MU * variance, rel=1e-15)
+    assert report["ratio"] == pytest.approx(alpha * c1 / (0.5 * MU * variance), rel=1e-15)
+    # eq1 itself tends to alpha c1: V'(1 - T') at 1 - T' = 1e-7, corrections O(1e-7/alpha)
+    gap = 1e-7
+    assert laws.velocity_from_eq1(1 - gap, alpha, c1) * gap == pytest.approx(alpha * c1, rel=1e-6)
+    # the forced c1 honours the limit exactly
+    forced = limits.eq1_limit_report(alpha, report["c1_forced"], mu=MU, variance=variance)
+    assert forced["ratio"] == pytest.approx(1.0, rel=1e-14)
+
+
+def test_compare_laws_flags_points_outside_the_window():
+    p = TRUE_LAW
+    V = laws.velocity_limits_law(T_GRID, MU, **p)
+    out = limits.compare_laws(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], window=(0.2, 0.8))
+    window = out["limits_law"]["window"]
+    np.testing.assert_array_equal(window["outside"], (T_GRID < 0.2) | (T_GRID > 0.8))
+    # exact data: the law extrapolates exactly, eq1 cannot have the T'^3 tail
+    np.testing.assert_allclose(window["relative_error"], 0.0, atol=1e-6)
+    assert abs(out["eq1"]["window"]["relative_error"][0]) > 0.1
+
+
+# --------------------------------------------------------------------------
+# one short simulation
+# --------------------------------------------------------------------------
+def test_simulated_velocity_exponent_near_three_for_exponential_forces():
+    # exponential forces, k = 1: <V'> ~ mu T'^3 at small T'. Corrections are
+    # O(T'^(1/2)) (the deceleration after a pair lasts ~ sqrt(T')): measured
+    # in the small-force scan (16 x 4e6 intervals) the local exponent is
+    # 3.10 at T' = 0.012 and 3.14 at T' = 0.028, so 0.25 covers the bias here,
+    # and 4 bootstrap SEs the noise (SE ~ 0.02 with these intervals).
+    spec = {"family": "exponential"}
+    n_v = limits.predicted_exponents(limits.small_force_exponent(spec)["k"])["velocity"]
+    assert n_v == 3.0
+    ds = simulate([0.02, 0.04], mu=MU, distribution=spec, intervals=1_000_000, replicas=8, seed=11)
+    out = limits.bootstrap_local_exponents(ds["T"].values, ds["velocity_mean"].values,
+                                           ds["velocity_square_mean"].values, n_boot=200, seed=0)
+    slope, se = out["velocity"][0], out["velocity_se"][0]
+    assert se < 0.1
+    assert abs(slope - n_v) < 0.25 + 4 * se
+    # and clearly not the single-node power k + 3 = 4 or the pair power of k = 2 (5)
+    assert slope < 3.5
