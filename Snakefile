@@ -51,6 +51,7 @@ localrules:
     summary,
     figure_constants,
     figure_coulomb_limit,
+    figure_limits,
 
 
 def run_config(wildcards):
@@ -72,6 +73,9 @@ def run_products(name):
         products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
         if config_["summary"]["coulomb_limit"]:
             products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
+    if config_["limits"]["enabled"]:
+        products += [f"results/{name}/limits.{ext}" for ext in ("md", "json", "nc")]
+        products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=["local_exponents", "limits_law"], ext=["pdf", "png"])
     return products
 
 
@@ -84,3 +88,4 @@ include: "rules/simulation.smk"
 include: "rules/analysis.smk"
 include: "rules/figures.smk"
 include: "rules/summary.smk"
+include: "rules/limits.smk"

@@ -172,3 +172,33 @@ properties:
         description: Compare <V'>(1 - T') with its T' -> 1 limit mu tau sigma^2 / 2.
         type: boolean
         default: false
+  limits:
+    description: >
+      The exact limits of the wall law (stickslip.limits): local exponents of
+      <V'>(T') and theta'(<V'>) against the small-force powers, eq1 at T' -> 1,
+      and eq1 against a law that honours both limits.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Write results/<run>/limits.{md,json,nc} and the figures local_exponents, limits_law.
+        type: boolean
+        default: false
+      window:
+        description: "T' window [low, high] of the fits that are then extrapolated outside it."
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        default: [0.2, 0.8]
+      bootstrap:
+        description: Bootstrap resamples of the replicas for the local exponents.
+        type: integer
+        minimum: 20
+        default: 1000
+      seed:
+        description: Seed of that bootstrap.
+        type: integer
+        minimum: 0
+        default: 0

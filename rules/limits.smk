@@ -1,0 +1,58 @@
+# The exact limits of the wall law: local exponents against the small-force
+# powers, eq1 at T' -> 1, and eq1 against a law that honours both limits.
+
+LIMITS_CODE = code_digest("limits", "analysis", "fitting", "laws", "statistics", "forces", "provenance")
+
+
+rule limits:
+    """Local exponents with replica-bootstrap SEs, eq1's T' -> 1 limit, eq1 against the limits law."""
+    input:
+        "results/{run}/dataset.nc",
+    output:
+        markdown="results/{run}/limits.md",
+        json="results/{run}/limits.json",
+        netcdf="results/{run}/limits.nc",
+    params:
+        settings=lambda w: run_config(w)["limits"],
+        code=LIMITS_CODE,
+    log:
+        "results/logs/{run}/limits.log",
+    benchmark:
+        "results/benchmarks/{run}/limits.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/limits.py"
+
+
+rule figure_limits:
+    """Local exponents against T', and the data with eq1 and the limits law (window fits)."""
+    input:
+        "results/{run}/limits.json",
+    output:
+        exponents_pdf="results/{run}/figures/local_exponents.pdf",
+        exponents_png=report(
+            "results/{run}/figures/local_exponents.png",
+            caption="../report/local_exponents.rst",
+            category="{run}",
+            subcategory="limits",
+        ),
+        law_pdf="results/{run}/figures/limits_law.pdf",
+        law_png=report(
+            "results/{run}/figures/limits_law.png",
+            caption="../report/limits_law.rst",
+            category="{run}",
+            subcategory="limits",
+        ),
+    params:
+        code=code_digest("plotting", "laws"),
+    log:
+        "results/logs/{run}/figure_limits.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/figure_limits.py"
