@@ -239,3 +239,16 @@ def test_simulated_velocity_exponent_near_three_for_exponential_forces():
     assert abs(slope - n_v) < 0.25 + 4 * se
     # and clearly not the single-node power k + 3 = 4 or the pair power of k = 2 (5)
     assert slope < 3.5
+
+
+def test_geometric_limits_law_limits_and_fit():
+    p = TRUE_LAW
+    T = 1.0 - 1e-9
+    V = laws.velocity_limits_law(T, MU, p["K0"], p["K1"], p["gamma"], p["n"], "geometric")
+    assert V * (1.0 - T) == pytest.approx(MU * p["K1"], rel=1e-7)
+    assert laws.velocity_limits_law(1e-8, MU, p["K0"], p["K1"], p["gamma"], p["n"], "geometric") == pytest.approx(
+        MU * p["K0"] * 1e-24, rel=1e-6)
+    V = laws.velocity_limits_law(T_GRID, MU, p["K0"], p["K1"], p["gamma"], p["n"], "geometric")
+    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="geometric")
+    assert fit["success"], fit["reason"]
+    assert (fit["K0"], fit["gamma"]) == (pytest.approx(p["K0"], rel=1e-6), pytest.approx(p["gamma"], rel=1e-6))

@@ -169,10 +169,13 @@ def coulomb_limit(mu: float, variance: float, tau: float = 1.0) -> float:
     return 0.5 * mu * tau * variance
 
 
-def velocity_limits_law(T, mu, K0, K1, gamma, n):
+def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
     """A wall law exact at T' -> 1 with the small-force power at T' -> 0.
 
-    V'/mu = K(T') T'**n / (1 - T'),  K(T') = K1 + (K0 - K1) (1 - T')**gamma.
+    V'/mu = K(T') T'**n / (1 - T'), with either
+    K(T') = K1 + (K0 - K1) (1 - T')**gamma            (``form="linear"``) or
+    K(T') = K1 (K0/K1)**((1 - T')**gamma)              (``form="geometric"``:
+    ln K interpolated linearly in (1 - T')**gamma).
 
     With K1 = tau sigma^2/2 (:func:`coulomb_limit` over mu), V'(1 - T') -> mu K1
     as T' -> 1, the exact Coulomb limit; as T' -> 0, V' -> mu K0 T'**n, the
@@ -194,6 +197,8 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n):
         Exponent (> 0) of the crossover between the two limits.
     n : float
         Small-T' exponent of V'.
+    form : {"linear", "geometric"}
+        How K goes from K0 at T' = 0 to K1 at T' = 1 (see above).
 
     Returns
     -------
@@ -202,6 +207,11 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n):
     """
     T = np.asarray(T, dtype=float)
     one_minus = 1.0 - T
-    K = K1 + (K0 - K1) * one_minus**gamma
+    if form == "linear":
+        K = K1 + (K0 - K1) * one_minus**gamma
+    elif form == "geometric":
+        K = K1 * (K0 / K1) ** (one_minus**gamma)
+    else:
+        raise ValueError(f"form = {form!r}: choose 'linear' or 'geometric'")
     with np.errstate(divide="ignore"):
         return mu * K * T**n / one_minus

@@ -48,7 +48,10 @@ from .statistics import pooled_statistics
 
 #: The laws compared by :func:`compare_laws`, and how they are labelled.
 LAWS = {"eq1": "eq1, T' = (V'/(V'+c1))^alpha (velocity-weighted)",
-        "limits_law": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T')^gamma, K1 = tau sigma^2/2"}
+        "limits_law": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T')^gamma, K1 = tau sigma^2/2",
+        "limits_law_geometric": "V'/mu = K(T') T'^n/(1-T'), K = K1 (K0/K1)^((1-T')^gamma), K1 = tau sigma^2/2"}
+#: Interpolation form of each limits law (:func:`stickslip.laws.velocity_limits_law`).
+LAW_FORMS = {"limits_law": "linear", "limits_law_geometric": "geometric"}
 #: Fit ranges of :func:`compare_laws`.
 FIT_RANGES = ("all", "window")
 
@@ -271,18 +274,19 @@ def _model(law: str, fit: dict, T, mu: float):
         return np.full(np.shape(T), np.nan)
     if law == "eq1":
         return laws.velocity_from_eq1(T, fit["alpha"], fit["c1"])
-    return laws.velocity_limits_law(T, mu, fit["K0"], fit["K1"], fit["gamma"], fit["n"])
+    return laws.velocity_limits_law(T, mu, fit["K0"], fit["K1"], fit["gamma"], fit["n"], LAW_FORMS[law])
 
 
 def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
     if law == "eq1":
         return fitting.fit_eq1(T, V, V_se, "velocity-weighted", T_range=T_range)
+    form = LAW_FORMS[law]
     if not np.isfinite(n):
-        out = fitting._failed("limits-law-velocity-weighted", ("K0", "gamma"), 0, len(T),
+        out = fitting._failed(f"limits-law-{form}-velocity-weighted", ("K0", "gamma"), 0, len(T),
                               "no small-force power law (yield stress or T fluctuating)")
-        out.update(K1=float(K1), n=float(n))
+        out.update(K1=float(K1), n=float(n), form=form)
         return out
-    return fitting.fit_limits_law(T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range)
+    return fitting.fit_limits_law(T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range, form=form)
 
 
 def compare_laws(T, V, V_se, *, mu: float, K1: float, n: float, window) -> dict:
@@ -554,6 +558,13 @@ def _pm(value, se, digits=3):
     return f"{_f(value, digits)} ± {_f(se, 2)}"
 
 
+def best_law(curve: dict) -> str:
+    """The law with the smallest chi^2/dof on all points of a curve ("none" if every fit failed)."""
+    scores = {law: curve["laws"][law]["all"]["chi2_dof"] for law in LAWS}
+    scores = {law: float(v) for law, v in scores.items() if v is not None and math.isfinite(float(v))}
+    return min(scores, key=scores.get) if scores else "none"
+
+
 def limits_markdown(result: dict) -> str:
     """The limit checks as a Markdown document (result of :func:`analyse_run`, arrays or lists)."""
     s = result["settings"]
@@ -616,7 +627,10 @@ def limits_markdown(result: dict) -> str:
         "## Eq1 against the law that honours both limits",
         "",
         f"- eq1: {LAWS['eq1']}",
-        f"- limits law: {LAWS['limits_law']}, n = n_V predicted; K0 and γ fitted (as many as eq1)",
+        f"- limits_law: {LAWS['limits_law']}",
+        f"- limits_law_geometric: {LAWS['limits_law_geometric']}",
+        "",
+        "In both limits laws n = n_V predicted and K1 are fixed, K0 and γ fitted (as many as eq1).",
         "",
         f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
         "T' outside the window: (model − data)/SE, and the relative error (model − data)/data.",
@@ -637,19 +651,23 @@ def limits_markdown(result: dict) -> str:
             a, w = c["laws"][law]["all"], c["laws"][law]["window"]
             lines.append(f"| {c['label']} | {law} | {params(law, a['fit'])} | {_f(a['chi2_dof'])} | "
                          f"{_f(w['chi2_dof'])} | {params(law, w['fit'])} |")
+    lines += ["", "Best law by χ²/dof on all points: "
+              + "; ".join(f"{c['label']}: {best_law(c)}" for c in result["curves"]) + "."]
     for c in result["curves"]:
         T = np.asarray(c["pooled"]["T"], dtype=float)
-        e1, ll = c["laws"]["eq1"]["window"], c["laws"]["limits_law"]["window"]
-        outside = np.asarray(e1["outside"], dtype=bool)
+        fits = {law: c["laws"][law]["window"] for law in LAWS}
+        outside = np.asarray(fits["eq1"]["outside"], dtype=bool)
         lines += [
             "",
             f"### Extrapolation outside the window: {c['label']}",
             "",
-            "| T' | eq1 (model−data)/SE | eq1 relative error | limits law (model−data)/SE | limits law relative error |",
-            "|---|---|---|---|---|",
+            "(model − data)/SE, then the relative error in brackets.",
+            "",
+            "| T' | " + " | ".join(LAWS) + " |",
+            "|---|" + "---|" * len(LAWS),
         ]
         for i in np.flatnonzero(outside):
-            lines.append(f"| {T[i]:g} | {_f(e1['z'][i])} | {_f(e1['relative_error'][i], 2)} | "
-                         f"{_f(ll['z'][i])} | {_f(ll['relative_error'][i], 2)} |")
+            cells = [f"{_f(f['z'][i])} ({_f(f['relative_error'][i], 2)})" for f in fits.values()]
+            lines.append(f"| {T[i]:g} | " + " | ".join(cells) + " |")
     lines.append("")
     return "\n".join(lines)

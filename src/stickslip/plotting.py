@@ -23,6 +23,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
+from matplotlib.ticker import FuncFormatter
 
 from . import laws
 
@@ -783,7 +784,8 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
             predicted = curve.get(f"predicted_{key}")
             if predicted is not None and math.isfinite(predicted):
                 ax.axhline(predicted, color=color, linewidth=0.8, linestyle=":", zorder=0)
-    ax_v.plot(grid, grid / (1.0 - grid), color="0.5", linewidth=0.8, linestyle="--", zorder=0)
+    coulomb = grid >= 0.3  # below, T'/(1 - T') is far under every small-T' power and only squeezes the axis
+    ax_v.plot(grid[coulomb], (grid / (1.0 - grid))[coulomb], color="0.5", linewidth=0.8, linestyle="--", zorder=0)
     ax_b.axhline(2.0, color="0.5", linewidth=0.8, linestyle="--", zorder=0)
     ax_v.set_xscale("log")
     ax_v.set_yscale("log")
@@ -794,7 +796,7 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
     handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
                 Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
     labels += ["small-$T'$ prediction", r"$T'/(1-T')$ (Coulomb)"]
-    ax_v.legend(handles, labels, loc="upper center")
+    ax_v.legend(handles, labels, loc="upper left")
     handles, labels = ax_b.get_legend_handles_labels()
     handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
                 Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
@@ -814,7 +816,8 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
     curves : list of dict
         Each with ``label``, ``mu``, ``T``, ``V``, ``V_se`` (arrays over T'),
         ``eq1`` ({alpha, c1}, the window fit, NaN if it failed), ``limits_law``
-        ({K0, K1, gamma, n}, the window fit), ``eq1_z`` and ``limits_law_z``
+        and ``limits_law_geometric`` ({K0, K1, gamma, n}, the window fits of
+        the two forms), ``eq1_z``, ``limits_law_z`` and ``limits_law_geometric_z``
         ((model - data)/SE at every T').
     window : (float, float)
         The fitting window in T', shaded.
@@ -822,9 +825,9 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        (a) log-log <V'> with eq1 (solid) and the limits law (dashed), both
-        from :mod:`stickslip.laws`; (b) (model - data)/SE on a symlog axis
-        (linear within +-2), eq1 filled and limits-law open markers.
+        (a) log-log <V'> with eq1 (solid), the linear (dashed) and geometric
+        (dotted) limits laws, all from :mod:`stickslip.laws`; (b)
+        (model - data)/SE on a symlog axis (linear within +-1), same lines.
     """
     fig, (ax_v, ax_z) = _new_figure(2, sharex=True, height=1.3 * PANEL_HEIGHT * 2)
     for ax in (ax_v, ax_z):
@@ -841,23 +844,26 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
         e = curve["eq1"]
         if all(math.isfinite(e[k]) for k in ("alpha", "c1")):
             ax_v.plot(grid, laws.velocity_from_eq1(grid, e["alpha"], e["c1"]), color=color, linewidth=0.8)
-        p = curve["limits_law"]
-        if all(math.isfinite(p[k]) for k in ("K0", "gamma")):
-            ax_v.plot(grid, laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"]),
-                      color=color, linewidth=0.8, linestyle="--")
-        ax_z.plot(T, _array(curve["eq1_z"]), color=color, marker=marker, linestyle="-", linewidth=0.5)
-        ax_z.plot(T, _array(curve["limits_law_z"]), color=color, marker=marker, linestyle="--", linewidth=0.5,
-                  markerfacecolor="white", markeredgewidth=0.8)
+        for key, form, style in (("limits_law", "linear", "--"), ("limits_law_geometric", "geometric", ":")):
+            p = curve[key]
+            if all(math.isfinite(p[k]) for k in ("K0", "gamma")):
+                ax_v.plot(grid, laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], form),
+                          color=color, linewidth=0.8, linestyle=style)
+            ax_z.plot(T, _array(curve[f"{key}_z"]), color=color, marker=marker, linestyle=style, linewidth=0.6,
+                      markerfacecolor="white", markeredgewidth=0.8, markersize=2.5)
+        ax_z.plot(T, _array(curve["eq1_z"]), color=color, marker=marker, linestyle="-", linewidth=0.6, markersize=2.5)
     ax_z.axhline(0.0, color="0.3", linewidth=0.5)
     ax_v.set_xscale("log")
     ax_v.set_yscale("log")
-    ax_z.set_yscale("symlog", linthresh=2.0)
+    ax_z.set_yscale("symlog", linthresh=1.0)
+    ax_z.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax_v.set_ylabel(r"$\langle V'\rangle$")
     ax_z.set_ylabel(r"(model $-$ data)/SE")
     ax_z.set_xlabel(r"$T'$")
     handles, labels = ax_v.get_legend_handles_labels()
-    handles += [Line2D([], [], color="0.3", linewidth=0.8), Line2D([], [], color="0.3", linewidth=0.8, linestyle="--")]
-    labels += ["eq1 (window fit)", "limits law (window fit)"]
+    handles += [Line2D([], [], color="0.3", linewidth=0.8), Line2D([], [], color="0.3", linewidth=0.8, linestyle="--"),
+                Line2D([], [], color="0.3", linewidth=0.8, linestyle=":")]
+    labels += ["eq1 (window fit)", "limits law, linear K", "limits law, geometric K"]
     ax_v.legend(handles, labels, loc="lower right")
     for i, ax in enumerate((ax_v, ax_z)):
         _panel_label(ax, i)
