@@ -226,8 +226,9 @@ def test_simulated_velocity_exponent_near_three_for_exponential_forces():
     # exponential forces, k = 1: <V'> ~ mu T'^3 at small T'. Corrections are
     # O(T'^(1/2)) (the deceleration after a pair lasts ~ sqrt(T')): measured
     # in the small-force scan (16 x 4e6 intervals) the local exponent is
-    # 3.10 at T' = 0.012 and 3.14 at T' = 0.028, so 0.25 covers the bias here,
-    # and 4 bootstrap SEs the noise (SE ~ 0.02 with these intervals).
+    # about 3.1 at T' = 0.012 and 3.14 at T' = 0.028, so 0.25 covers the bias here,
+    # and 4 bootstrap SEs the noise (measured: 3.122 +- 0.009 with these
+    # replicas, intervals and seed).
     spec = {"family": "exponential"}
     n_v = limits.predicted_exponents(limits.small_force_exponent(spec)["k"])["velocity"]
     assert n_v == 3.0

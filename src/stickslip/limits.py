@@ -23,8 +23,11 @@ P'(t) < T'. Let the node density behave as p(f) ~ f^(k-1) near 0
 
 The leading powers are the smaller ones: n_V = min(2k+1, k+3) and
 n_theta = min(2k+2, k+5), so the local beta = d ln theta'/d ln V' tends to
-n_theta/n_V: 4/3 for k = 1, 6/5 for 2 <= k <= 3 (approached only
-logarithmically at k = 2), (k+5)/(k+3) above. At T' -> 1, V' is a reflected
+n_theta/n_V: (2k+2)/(2k+1) for k <= 2 (4/3 at k = 1; 6/5 at k = 2, approached
+only logarithmically), (2k+2)/(k+3) for 2 <= k <= 3, (k+5)/(k+3) above. The
+corrections are relative O(T'^(1/2)) for k = 1: after a pair the velocity
+mu T' decays against a normal force rising at an O(1) rate, in a time
+~ (T'/F)^(1/2). At T' -> 1, V' is a reflected
 random walk whose stationary law is exponential, so theta' -> V'^2 (beta -> 2)
 and d ln V'/d ln T' -> T'/(1 - T'). A positive lower end of the support
 (truncation, uniform with low > 0) gives a yield stress instead: V' = 0 for
