@@ -20,15 +20,15 @@ for curve in result["curves"]:
     le, predicted = curve["local_exponents"], curve["predicted"]
     exponent_curves.append({"label": curve["label"], **{k: le[k] for k in ("T_mid", "velocity", "velocity_se", "beta", "beta_se")},
                             "predicted_velocity": number(predicted["velocity"]), "predicted_beta": number(predicted["beta"])})
-    eq1, law, geo = (curve["laws"][name]["window"] for name in ("eq1", "limits_law", "limits_law_geometric"))
     law_curves.append({
         "label": curve["label"], "mu": curve["parameters"]["mu"],
         "T": curve["pooled"]["T"], "V": curve["pooled"]["V"], "V_se": curve["pooled"]["V_se"],
-        "eq1": {k: number(eq1["fit"][k]) for k in ("alpha", "c1")},
-        "limits_law": {k: number(law["fit"][k]) for k in ("K0", "K1", "gamma", "n")},
-        "limits_law_geometric": {k: number(geo["fit"][k]) for k in ("K0", "K1", "gamma", "n")},
-        "eq1_z": [number(x) for x in eq1["z"]], "limits_law_z": [number(x) for x in law["z"]],
-        "limits_law_geometric_z": [number(x) for x in geo["z"]],
+        "laws": [
+            {"name": name, "form": None if name == "eq1" else fits["window"]["fit"]["form"],
+             "params": {k: number(fits["window"]["fit"][k]) for k in (("alpha", "c1") if name == "eq1" else ("K0", "K1", "gamma", "n"))},
+             "z": [number(x) for x in fits["window"]["z"]]}
+            for name, fits in ((name, curve["laws"][name]) for name in result["laws"])
+        ],
     })
 save_figure(figure_local_exponents(exponent_curves), Path(snakemake.output.exponents_pdf).with_suffix(""))
 save_figure(figure_limits_law(law_curves, result["settings"]["window"]), Path(snakemake.output.law_pdf).with_suffix(""))

@@ -253,3 +253,26 @@ def test_geometric_limits_law_limits_and_fit():
     fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="geometric")
     assert fit["success"], fit["reason"]
     assert (fit["K0"], fit["gamma"]) == (pytest.approx(p["K0"], rel=1e-6), pytest.approx(p["gamma"], rel=1e-6))
+
+
+def test_extrapolate_to_zero_is_exact_for_a_sqrt_correction():
+    T_mid = np.array([0.01, 0.02, 0.04, 0.08, 0.2])
+    y = 3.0 + 0.7 * np.sqrt(T_mid)
+    assert limits.extrapolate_to_zero(T_mid, y) == pytest.approx(3.0, rel=1e-12)
+    both = limits.extrapolate_to_zero(T_mid, np.stack([y, 2 * y]))
+    np.testing.assert_allclose(both, [3.0, 6.0], rtol=1e-12)
+    assert np.isnan(limits.extrapolate_to_zero(T_mid[:2], y[:2]))
+
+
+def test_sqrt_limits_law_limits_and_fit():
+    p = TRUE_LAW
+    T = 1.0 - 1e-9
+    V = laws.velocity_limits_law(T, MU, p["K0"], p["K1"], p["gamma"], p["n"], "sqrt")
+    assert V * (1.0 - T) == pytest.approx(MU * p["K1"], rel=1e-7)
+    # K(T') = K0 - gamma (K0 - K1) T'^(1/2) + ...: the power n is unchanged at T' -> 0
+    assert laws.velocity_limits_law(1e-12, MU, p["K0"], p["K1"], p["gamma"], p["n"], "sqrt") == pytest.approx(
+        MU * p["K0"] * 1e-36, rel=1e-5)
+    V = laws.velocity_limits_law(T_GRID, MU, p["K0"], p["K1"], p["gamma"], p["n"], "sqrt")
+    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="sqrt")
+    assert fit["success"], fit["reason"]
+    assert (fit["K0"], fit["gamma"]) == (pytest.approx(p["K0"], rel=1e-6), pytest.approx(p["gamma"], rel=1e-6))

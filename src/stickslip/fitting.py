@@ -787,14 +787,14 @@ def fits_to_dataset(result):
 # the law that honours both exact limits (stickslip.limits)
 # --------------------------------------------------------------------------
 def _limits_law_start(T, V, w, mu, K1, n, form):
-    # Linear form: V_model = a + K0 b is linear in K0 for fixed gamma, so a
-    # 1-D grid over gamma with K0 in closed form gives a global start, as for
-    # eq1. Geometric form: K0 enters non-linearly, so a 2-D grid.
+    # Linear and sqrt forms: V_model = a + K0 b is linear in K0 for fixed
+    # gamma, so a 1-D grid over gamma with K0 in closed form gives a global
+    # start, as for eq1. Geometric form: K0 enters non-linearly, so a 2-D grid.
     best = (math.inf, math.nan, math.nan)
     for gamma in np.geomspace(0.02, 50.0, 64):
-        if form == "linear":
-            a = laws.velocity_limits_law(T, mu, 0.0, K1, gamma, n)
-            b = laws.velocity_limits_law(T, mu, 1.0, K1, gamma, n) - a
+        if form != "geometric":
+            a = laws.velocity_limits_law(T, mu, 0.0, K1, gamma, n, form)
+            b = laws.velocity_limits_law(T, mu, 1.0, K1, gamma, n, form) - a
             K0 = _linear_scale(b, V - a, w)
             candidates = [K0] if K0 > 0 else []
         else:
@@ -833,7 +833,7 @@ def fit_limits_law(T, V, V_se, *, mu, K1, n, T_range=None, start=None, form="lin
         Inclusive bounds on T' of the points used.
     start : (K0, gamma), optional
         Starting point; default from a grid search.
-    form : {"linear", "geometric"}
+    form : {"linear", "geometric", "sqrt"}
         Interpolation of K between K0 and K1 (see the law).
 
     Returns

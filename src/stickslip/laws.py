@@ -175,7 +175,9 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
     V'/mu = K(T') T'**n / (1 - T'), with either
     K(T') = K1 + (K0 - K1) (1 - T')**gamma            (``form="linear"``) or
     K(T') = K1 (K0/K1)**((1 - T')**gamma)              (``form="geometric"``:
-    ln K interpolated linearly in (1 - T')**gamma).
+    ln K interpolated linearly in (1 - T')**gamma), or
+    K(T') = K1 + (K0 - K1) (1 - T'**(1/2))**gamma      (``form="sqrt"``: the
+    relative O(T'^(1/2)) correction of the small-force events built in).
 
     With K1 = tau sigma^2/2 (:func:`coulomb_limit` over mu), V'(1 - T') -> mu K1
     as T' -> 1, the exact Coulomb limit; as T' -> 0, V' -> mu K0 T'**n, the
@@ -197,7 +199,7 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
         Exponent (> 0) of the crossover between the two limits.
     n : float
         Small-T' exponent of V'.
-    form : {"linear", "geometric"}
+    form : {"linear", "geometric", "sqrt"}
         How K goes from K0 at T' = 0 to K1 at T' = 1 (see above).
 
     Returns
@@ -211,7 +213,9 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
         K = K1 + (K0 - K1) * one_minus**gamma
     elif form == "geometric":
         K = K1 * (K0 / K1) ** (one_minus**gamma)
+    elif form == "sqrt":
+        K = K1 + (K0 - K1) * (1.0 - np.sqrt(T)) ** gamma
     else:
-        raise ValueError(f"form = {form!r}: choose 'linear' or 'geometric'")
+        raise ValueError(f"form = {form!r}: choose 'linear', 'geometric' or 'sqrt'")
     with np.errstate(divide="ignore"):
         return mu * K * T**n / one_minus

@@ -52,9 +52,10 @@ from .statistics import pooled_statistics
 #: The laws compared by :func:`compare_laws`, and how they are labelled.
 LAWS = {"eq1": "eq1, T' = (V'/(V'+c1))^alpha (velocity-weighted)",
         "limits_law": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T')^gamma, K1 = tau sigma^2/2",
-        "limits_law_geometric": "V'/mu = K(T') T'^n/(1-T'), K = K1 (K0/K1)^((1-T')^gamma), K1 = tau sigma^2/2"}
+        "limits_law_geometric": "V'/mu = K(T') T'^n/(1-T'), K = K1 (K0/K1)^((1-T')^gamma), K1 = tau sigma^2/2",
+        "limits_law_sqrt": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T'^(1/2))^gamma, K1 = tau sigma^2/2"}
 #: Interpolation form of each limits law (:func:`stickslip.laws.velocity_limits_law`).
-LAW_FORMS = {"limits_law": "linear", "limits_law_geometric": "geometric"}
+LAW_FORMS = {"limits_law": "linear", "limits_law_geometric": "geometric", "limits_law_sqrt": "sqrt"}
 #: Fit ranges of :func:`compare_laws`.
 FIT_RANGES = ("all", "window")
 
@@ -193,6 +194,42 @@ def local_exponents(x, y):
     return np.exp(0.5 * (lx[..., 1:] + lx[..., :-1])), slope
 
 
+#: Local exponents at T'_mid below this are extrapolated to T' -> 0 by :func:`extrapolate_to_zero`.
+EXTRAPOLATE_BELOW = 0.1
+
+
+def extrapolate_to_zero(T_mid, y, *, below=EXTRAPOLATE_BELOW):
+    """Intercept y0 of an unweighted least-squares line y = y0 + a T'^(1/2) over T'_mid < ``below``.
+
+    For k = 1 the corrections to the leading small-force powers are relative
+    O(T'^(1/2)) (module docstring), so the local exponents approach their
+    limits linearly in T'^(1/2).
+
+    Parameters
+    ----------
+    T_mid : array_like, shape (m,)
+        Midpoints of the local exponents.
+    y : array_like, shape (..., m)
+        Local exponents (NaN points are left out of each fit).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        y0 (NaN with fewer than three finite points).
+    """
+    T_mid = np.asarray(T_mid, dtype=float)
+    y = np.asarray(y, dtype=float)
+    use = T_mid < below
+    x = np.sqrt(T_mid[use])
+    flat = y[..., use].reshape(-1, use.sum())
+    out = np.full(flat.shape[0], np.nan)
+    for i, row in enumerate(flat):
+        ok = np.isfinite(row)
+        if ok.sum() >= 3:
+            out[i] = np.polynomial.polynomial.polyfit(x[ok], row[ok], 1)[0]
+    return out.reshape(y.shape[:-1])
+
+
 def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=1000, seed=0):
     """Local exponents of <V'>(T') and theta'(<V'>) with a bootstrap over replicas.
 
@@ -215,7 +252,10 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
         ``T_mid``; ``velocity`` (d ln V'/d ln T'), ``temperature``
         (d ln theta'/d ln T'), ``beta`` (d ln theta'/d ln V'), each from the
         pooled data, with ``<name>_se`` (bootstrap standard deviation),
-        ``<name>_ci_low`` and ``<name>_ci_high`` (95 % percentiles).
+        ``<name>_ci_low`` and ``<name>_ci_high`` (95 % percentiles); floats
+        ``<name>_limit`` and ``<name>_limit_se``: :func:`extrapolate_to_zero`
+        of the pooled exponents and the bootstrap SD of the same on every
+        resample.
     """
     T = np.asarray(T, dtype=float)
     vm = np.asarray(velocity_mean, dtype=float)
@@ -244,6 +284,9 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
             out[f"{name}_se"] = np.nanstd(s, axis=0, ddof=1)
             out[f"{name}_ci_low"] = np.nanpercentile(s, 2.5, axis=0)
             out[f"{name}_ci_high"] = np.nanpercentile(s, 97.5, axis=0)
+            # the same extrapolation on every resample: its SE sees the correlation along T'
+            out[f"{name}_limit"] = float(extrapolate_to_zero(T_mid, value))
+            out[f"{name}_limit_se"] = float(np.nanstd(extrapolate_to_zero(T_mid, s), ddof=1))
     return out
 
 
@@ -601,7 +644,11 @@ def limits_markdown(result: dict) -> str:
             f"## Local exponents: {c['label']}",
             "",
             f"Predicted at small T': d ln V'/d ln T' → {_f(c['predicted']['velocity'])}, "
-            f"d ln θ'/d ln V' → {_f(c['predicted']['beta'])}; at T' → 1: T'/(1 − T') and 2.",
+            f"d ln θ'/d ln V' → {_f(c['predicted']['beta'])}; at T' → 1: T'/(1 − T') and 2. "
+            f"Extrapolated to T' → 0 (line in T'^(1/2) through the T'_mid < {EXTRAPOLATE_BELOW:g}, "
+            f"SE from the bootstrap): d ln V'/d ln T' → {_pm(le['velocity_limit'], le['velocity_limit_se'])}, "
+            f"d ln θ'/d ln T' → {_pm(le['temperature_limit'], le['temperature_limit_se'])}, "
+            f"d ln θ'/d ln V' → {_pm(le['beta_limit'], le['beta_limit_se'])}.",
             "",
             "| T' pair | T'_mid | SE(V')/V' at lower T' | expected pairs at lower T' | d ln V'/d ln T' | d ln θ'/d ln T' | d ln θ'/d ln V' | Coulomb T'/(1−T') |",
             "|---|---|---|---|---|---|---|---|",
@@ -632,8 +679,9 @@ def limits_markdown(result: dict) -> str:
         f"- eq1: {LAWS['eq1']}",
         f"- limits_law: {LAWS['limits_law']}",
         f"- limits_law_geometric: {LAWS['limits_law_geometric']}",
+        f"- limits_law_sqrt: {LAWS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)",
         "",
-        "In both limits laws n = n_V predicted and K1 are fixed, K0 and γ fitted (as many as eq1).",
+        "In the limits laws n = n_V predicted and K1 are fixed, K0 and γ fitted (as many as eq1).",
         "",
         f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
         "T' outside the window: (model − data)/SE, and the relative error (model − data)/data.",

@@ -807,27 +807,32 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
     return fig
 
 
+#: Line styles of the laws in :func:`figure_limits_law`, in the order given.
+_LAW_STYLES = ["-", "--", ":", "-."]
+
+
 @_styled
 def figure_limits_law(curves: list[dict], window) -> Figure:
-    """<V'> against T' with eq1 and the limits law fitted in a window, and their residuals.
+    """<V'> against T' with eq1 and the limits laws fitted in a window, and their residuals.
 
     Parameters
     ----------
     curves : list of dict
-        Each with ``label``, ``mu``, ``T``, ``V``, ``V_se`` (arrays over T'),
-        ``eq1`` ({alpha, c1}, the window fit, NaN if it failed), ``limits_law``
-        and ``limits_law_geometric`` ({K0, K1, gamma, n}, the window fits of
-        the two forms), ``eq1_z``, ``limits_law_z`` and ``limits_law_geometric_z``
-        ((model - data)/SE at every T').
+        Each with ``label``, ``mu``, ``T``, ``V``, ``V_se`` (arrays over T')
+        and ``laws``: a list of {``name``, ``form`` (None for eq1, else the
+        form of :func:`stickslip.laws.velocity_limits_law`), ``params``
+        (eq1: alpha, c1; a limits law: K0, K1, gamma, n; NaN if the fit
+        failed) and ``z`` ((model - data)/SE at every T')}, the window fits,
+        in the same order for every curve.
     window : (float, float)
         The fitting window in T', shaded.
 
     Returns
     -------
     matplotlib.figure.Figure
-        (a) log-log <V'> with eq1 (solid), the linear (dashed) and geometric
-        (dotted) limits laws, all from :mod:`stickslip.laws`; (b)
-        (model - data)/SE on a symlog axis (linear within +-1), same lines.
+        (a) log-log <V'> with every law (one line style per law, from
+        :mod:`stickslip.laws`); (b) (model - data)/SE on a symlog axis
+        (linear within +-1), same styles.
     """
     fig, (ax_v, ax_z) = _new_figure(2, sharex=True, height=1.3 * PANEL_HEIGHT * 2)
     for ax in (ax_v, ax_z):
@@ -841,17 +846,17 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
         ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), color=color, marker=marker, linestyle="none",
                       markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6, label=curve["label"])
         grid = np.geomspace(T[T > 0].min(), T.max(), 300)
-        e = curve["eq1"]
-        if all(math.isfinite(e[k]) for k in ("alpha", "c1")):
-            ax_v.plot(grid, laws.velocity_from_eq1(grid, e["alpha"], e["c1"]), color=color, linewidth=0.8)
-        for key, form, style in (("limits_law", "linear", "--"), ("limits_law_geometric", "geometric", ":")):
-            p = curve[key]
-            if all(math.isfinite(p[k]) for k in ("K0", "gamma")):
-                ax_v.plot(grid, laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], form),
-                          color=color, linewidth=0.8, linestyle=style)
-            ax_z.plot(T, _array(curve[f"{key}_z"]), color=color, marker=marker, linestyle=style, linewidth=0.6,
-                      markerfacecolor="white", markeredgewidth=0.8, markersize=2.5)
-        ax_z.plot(T, _array(curve["eq1_z"]), color=color, marker=marker, linestyle="-", linewidth=0.6, markersize=2.5)
+        for j, law in enumerate(curve["laws"]):
+            style = _LAW_STYLES[j % len(_LAW_STYLES)]
+            p = law["params"]
+            if all(math.isfinite(v) for v in p.values()):
+                if law["form"] is None:
+                    model = laws.velocity_from_eq1(grid, p["alpha"], p["c1"])
+                else:
+                    model = laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"])
+                ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
+            ax_z.plot(T, _array(law["z"]), color=color, marker=marker, linestyle=style, linewidth=0.6,
+                      markerfacecolor="white" if j else color, markeredgewidth=0.6, markersize=2.0)
     ax_z.axhline(0.0, color="0.3", linewidth=0.5)
     ax_v.set_xscale("log")
     ax_v.set_yscale("log")
@@ -861,10 +866,10 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
     ax_z.set_ylabel(r"(model $-$ data)/SE")
     ax_z.set_xlabel(r"$T'$")
     handles, labels = ax_v.get_legend_handles_labels()
-    handles += [Line2D([], [], color="0.3", linewidth=0.8), Line2D([], [], color="0.3", linewidth=0.8, linestyle="--"),
-                Line2D([], [], color="0.3", linewidth=0.8, linestyle=":")]
-    labels += ["eq1 (window fit)", "limits law, linear K", "limits law, geometric K"]
-    ax_v.legend(handles, labels, loc="lower right")
+    for j, law in enumerate(curves[0]["laws"] if curves else []):
+        handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle=_LAW_STYLES[j % len(_LAW_STYLES)]))
+        labels.append(law["name"].replace("_", " "))
+    ax_v.legend(handles, labels, loc="lower right", title="window fits", title_fontsize=_SMALL_FONT_SIZE)
     for i, ax in enumerate((ax_v, ax_z)):
         _panel_label(ax, i)
     return fig
