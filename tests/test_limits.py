@@ -276,3 +276,72 @@ def test_sqrt_limits_law_limits_and_fit():
     fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="sqrt")
     assert fit["success"], fit["reason"]
     assert (fit["K0"], fit["gamma"]) == (pytest.approx(p["K0"], rel=1e-6), pytest.approx(p["gamma"], rel=1e-6))
+
+
+# --------------------------------------------------------------------------
+# a whole (synthetic) run: report, dataset, figures
+# --------------------------------------------------------------------------
+def _synthetic_run(rng):
+    """A run dataset of two curves whose replicas follow the linear limits law with 1 % noise."""
+    import json
+
+    import xarray as xr
+
+    T = np.array([0.01, 0.02, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 0.9])
+    R = 8
+    labels = {"mueth": {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}, "gamma2": {"family": "gamma", "k": 2.0}}
+    vm, vsq = [], []
+    for spec in labels.values():
+        d = make_distribution(spec)
+        n = limits.predicted_exponents(limits.small_force_exponent(d)["k"])["velocity"]
+        V = laws.velocity_limits_law(T, MU, 0.5, 0.5 * d.variance, 1.0, n)
+        noisy = V[:, None] * (1 + 0.01 * rng.standard_normal((T.size, R)))
+        vm.append(noisy)
+        vsq.append(2.0 * noisy**2)
+    ds = xr.Dataset(
+        {"velocity_mean": (("distribution", "T", "replica"), np.array(vm)),
+         "velocity_square_mean": (("distribution", "T", "replica"), np.array(vsq))},
+        coords={"distribution": list(labels), "T": T, "replica": np.arange(R),
+                "distribution_spec": ("distribution", [json.dumps(make_distribution(s).spec, sort_keys=True)
+                                                       for s in labels.values()]),
+                "fluctuating": "P", "tau": 1.0, "mu": MU, "intervals": 1000, "burn_in": 10, "replicas": R, "seed": 0},
+    )
+    return ds
+
+
+def test_analyse_run_report_dataset_and_figures(tmp_path):
+    import json
+
+    from stickslip import io, plotting
+
+    ds = _synthetic_run(np.random.default_rng(3))
+    result = limits.analyse_run(ds, {"window": [0.2, 0.8], "bootstrap": 50, "seed": 0})
+    assert [c["small_force"]["k"] for c in result["curves"]] == [1.0, 2.0]
+    # the linear limits law generated the data: its all-points fit must be acceptable
+    for c in result["curves"]:
+        fit = c["laws"]["limits_law"]["all"]
+        assert fit["chi2_dof"] < chi2_dist.ppf(0.9999, fit["fit"]["dof"]) / fit["fit"]["dof"]
+    text = limits.limits_markdown(result)
+    assert "## Local exponents: distribution=gamma2" in text
+    out = limits.limits_dataset(result, {"name": "synthetic"})
+    assert out.sizes == {"curve": 2, "T": 9, "pair": 8, "law": len(limits.LAWS), "fit_range": 2}
+    for name, var in out.data_vars.items():
+        assert var.attrs.get("long_name") and var.attrs.get("units") == "1", name
+    io.write_dataset(out, tmp_path / "limits.nc")
+    assert io.read_dataset(tmp_path / "limits.nc")["velocity_exponent"].dims == ("curve", "pair")
+    io.write_json(limits.to_json(result), tmp_path / "limits.json")
+    back = json.loads((tmp_path / "limits.json").read_text())
+    exponents = [{"label": c["label"], **{k: c["local_exponents"][k] for k in ("T_mid", "velocity", "velocity_se", "beta", "beta_se")},
+                  "predicted_velocity": c["predicted"]["velocity"], "predicted_beta": c["predicted"]["beta"]}
+                 for c in back["curves"]]
+    law_curves = [{"label": c["label"], "mu": MU, "T": c["pooled"]["T"], "V": c["pooled"]["V"], "V_se": c["pooled"]["V_se"],
+                   "laws": [{"name": "eq1", "form": None,
+                             "params": {k: c["laws"]["eq1"]["window"]["fit"][k] for k in ("alpha", "c1")},
+                             "z": c["laws"]["eq1"]["window"]["z"]},
+                            {"name": "limits_law", "form": "linear",
+                             "params": {k: c["laws"]["limits_law"]["window"]["fit"][k] for k in ("K0", "K1", "gamma", "n")},
+                             "z": c["laws"]["limits_law"]["window"]["z"]}]}
+                  for c in back["curves"]]
+    paths = plotting.save_figure(plotting.figure_local_exponents(exponents), tmp_path / "local_exponents")
+    paths += plotting.save_figure(plotting.figure_limits_law(law_curves, [0.2, 0.8]), tmp_path / "limits_law")
+    assert all(p.stat().st_size > 1000 for p in paths)

@@ -848,7 +848,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
         grid = np.geomspace(T[T > 0].min(), T.max(), 300)
         for j, law in enumerate(curve["laws"]):
             style = _LAW_STYLES[j % len(_LAW_STYLES)]
-            p = law["params"]
+            p = {k: math.nan if v is None else float(v) for k, v in law["params"].items()}  # JSON null: failed fit
             if all(math.isfinite(v) for v in p.values()):
                 if law["form"] is None:
                     model = laws.velocity_from_eq1(grid, p["alpha"], p["c1"])
