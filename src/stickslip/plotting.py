@@ -23,6 +23,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
+from matplotlib.ticker import FuncFormatter
 
 from . import laws
 
@@ -739,4 +740,135 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
     handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle="--"))
     labels.append(r"exact limit $\mu\tau\sigma^2/2$")
     ax.legend(handles, labels, loc="best")
+    return fig
+
+
+# -- the exact limits (stickslip.limits) ------------------------------------------
+
+
+@_styled
+def figure_local_exponents(curves: list[dict]) -> Figure:
+    """Local exponents of <V'>(T') and theta'(<V'>) against T', with the predicted limits.
+
+    Parameters
+    ----------
+    curves : list of dict
+        Each with ``label``, ``T_mid`` (geometric midpoints of consecutive
+        T'), ``velocity`` and ``velocity_se`` (d ln V'/d ln T' and its
+        bootstrap SE), ``beta`` and ``beta_se`` (d ln theta'/d ln V'), and
+        the predicted small-T' values ``predicted_velocity``,
+        ``predicted_beta`` (NaN: none), all arrays over the pairs or floats.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) d ln V'/d ln T' on log axes with each curve's small-T' power
+        (dotted, its colour) and the Coulomb asymptote T'/(1 - T') (grey
+        dashed); (b) d ln theta'/d ln V' with the predicted small-T' beta
+        (dotted) and the T' -> 1 value 2 (grey dashed).
+    """
+    fig, (ax_v, ax_b) = _new_figure(2, sharex=True)
+    T_all = np.concatenate([_array(c["T_mid"]) for c in curves])
+    grid = np.geomspace(np.nanmin(T_all), np.nanmax(T_all), 200)
+    for index, curve in enumerate(curves):
+        color, marker = _style(index)
+        T = _array(curve["T_mid"])
+        for ax, key in ((ax_v, "velocity"), (ax_b, "beta")):
+            y = _array(curve[key])
+            se = _optional_array(curve.get(f"{key}_se"), y)
+            shown = np.isfinite(y) & (y > 0)
+            ax.errorbar(T[shown], y[shown], yerr=_errors(se[shown]), color=color, marker=marker, linestyle="-",
+                        linewidth=0.5, markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6,
+                        label=curve["label"])
+            predicted = curve.get(f"predicted_{key}")
+            if predicted is not None and math.isfinite(predicted):
+                ax.axhline(predicted, color=color, linewidth=0.8, linestyle=":", zorder=0)
+    coulomb = grid >= 0.3  # below, T'/(1 - T') is far under every small-T' power and only squeezes the axis
+    ax_v.plot(grid[coulomb], (grid / (1.0 - grid))[coulomb], color="0.5", linewidth=0.8, linestyle="--", zorder=0)
+    ax_b.axhline(2.0, color="0.5", linewidth=0.8, linestyle="--", zorder=0)
+    ax_v.set_xscale("log")
+    ax_v.set_yscale("log")
+    ax_v.set_ylabel(r"$d\ln\langle V'\rangle / d\ln T'$")
+    ax_b.set_ylabel(r"$d\ln\theta' / d\ln\langle V'\rangle$")
+    ax_b.set_xlabel(r"$T'$")
+    handles, labels = ax_v.get_legend_handles_labels()
+    handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
+                Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
+    labels += ["small-$T'$ prediction", r"$T'/(1-T')$ (Coulomb)"]
+    ax_v.legend(handles, labels, loc="upper left")
+    handles, labels = ax_b.get_legend_handles_labels()
+    handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
+                Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
+    labels += [r"small-$T'$: $n_\theta/n_V$", r"$T'\to 1$: 2"]
+    ax_b.legend(handles, labels, loc="best")
+    for i, ax in enumerate((ax_v, ax_b)):
+        _panel_label(ax, i)
+    return fig
+
+
+#: Line styles of the laws in :func:`figure_limits_law`, in the order given.
+_LAW_STYLES = ["-", "--", ":", "-."]
+
+
+@_styled
+def figure_limits_law(curves: list[dict], window) -> Figure:
+    """<V'> against T' with eq1 and the limits laws fitted in a window, and their residuals.
+
+    Parameters
+    ----------
+    curves : list of dict
+        Each with ``label``, ``mu``, ``T``, ``V``, ``V_se`` (arrays over T')
+        and ``laws``: a list of {``name``, ``form`` (None for eq1, else the
+        form of :func:`stickslip.laws.velocity_limits_law`), ``params``
+        (eq1: alpha, c1; a limits law: K0, K1, gamma, n; NaN if the fit
+        failed) and ``z`` ((model - data)/SE at every T')}, the window fits,
+        in the same order for every curve.
+    window : (float, float)
+        The fitting window in T', shaded.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        (a) log-log <V'> with every law (one line style per law, from
+        :mod:`stickslip.laws`); (b) (model - data)/SE on a symlog axis
+        (linear within +-1), same styles.
+    """
+    fig, (ax_v, ax_z) = _new_figure(2, sharex=True, height=1.3 * PANEL_HEIGHT * 2)
+    for ax in (ax_v, ax_z):
+        ax.axvspan(window[0], window[1], color="0.92", zorder=0, linewidth=0)
+    for index, curve in enumerate(curves):
+        color, marker = _style(index)
+        T = _array(curve["T"])
+        V = _array(curve["V"])
+        V_se = _optional_array(curve.get("V_se"), V)
+        shown = np.isfinite(V) & (V > 0)
+        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), color=color, marker=marker, linestyle="none",
+                      markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6, label=curve["label"])
+        grid = np.geomspace(T[T > 0].min(), T.max(), 300)
+        for j, law in enumerate(curve["laws"]):
+            style = _LAW_STYLES[j % len(_LAW_STYLES)]
+            p = {k: math.nan if v is None else float(v) for k, v in law["params"].items()}  # JSON null: failed fit
+            if all(math.isfinite(v) for v in p.values()):
+                if law["form"] is None:
+                    model = laws.velocity_from_eq1(grid, p["alpha"], p["c1"])
+                else:
+                    model = laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"])
+                ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
+            ax_z.plot(T, _array(law["z"]), color=color, marker=marker, linestyle=style, linewidth=0.6,
+                      markerfacecolor="white" if j else color, markeredgewidth=0.6, markersize=2.0)
+    ax_z.axhline(0.0, color="0.3", linewidth=0.5)
+    ax_v.set_xscale("log")
+    ax_v.set_yscale("log")
+    ax_z.set_yscale("symlog", linthresh=1.0)
+    ax_z.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax_v.set_ylabel(r"$\langle V'\rangle$")
+    ax_z.set_ylabel(r"(model $-$ data)/SE")
+    ax_z.set_xlabel(r"$T'$")
+    handles, labels = ax_v.get_legend_handles_labels()
+    for j, law in enumerate(curves[0]["laws"] if curves else []):
+        handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle=_LAW_STYLES[j % len(_LAW_STYLES)]))
+        labels.append(law["name"].replace("_", " "))
+    ax_v.legend(handles, labels, loc="lower right", title="window fits", title_fontsize=_SMALL_FONT_SIZE)
+    for i, ax in enumerate((ax_v, ax_z)):
+        _panel_label(ax, i)
     return fig
