@@ -29,7 +29,15 @@ SPEC_OF_ID = {
     for _, grid in RUNS.values()
     for label, distribution in grid.distributions.items()
 }
-FIGURES = ["fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces"]
+FIGURES = [
+    "fig1_schematic",
+    "fig2_dynamics",
+    "fig3_velocity_temperature",
+    "fig3_residuals",
+    "fig4_boundary_conditions",
+    "fig4_residuals",
+    "forces",
+]
 
 
 wildcard_constraints:
@@ -47,7 +55,11 @@ localrules:
     figure_dynamics,
     figure_velocity_temperature,
     figure_boundary_conditions,
+    figure_residuals_velocity_temperature,
+    figure_residuals_boundary_conditions,
     figure_forces,
+    reconcile,
+    figure_reconcile,
     summary,
     figure_constants,
     figure_coulomb_limit,
@@ -76,6 +88,9 @@ def run_products(name):
     if config_["limits"]["enabled"]:
         products += [f"results/{name}/limits.{ext}" for ext in ("md", "json", "nc")]
         products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=["local_exponents", "limits_law"], ext=["pdf", "png"])
+    if config_["reconcile"]["enabled"]:
+        products += [f"results/{name}/reconcile.{ext}" for ext in ("md", "json", "csv", "nc")]
+        products += expand(f"results/{name}/figures/reconcile_constants.{{ext}}", ext=["pdf", "png"])
     return products
 
 
@@ -89,3 +104,4 @@ include: "rules/analysis.smk"
 include: "rules/figures.smk"
 include: "rules/summary.smk"
 include: "rules/limits.smk"
+include: "rules/reconcile.smk"

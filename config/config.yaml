@@ -26,3 +26,8 @@ fit:
 trace:
   T: 0.5
   intervals: 12
+limits:
+  enabled: true
+compare:
+  # The comparison names the best reading of config/scans/reconcile.yaml.
+  reconciliation: reconcile

@@ -59,6 +59,13 @@ properties:
               minItems: 2
               maxItems: 2
               items: {type: [number, "null"]}
+            normalisation:
+              description: >
+                unit-mean (rescale the nodes to unit mean) or as-written (the
+                density as written, P' relative to 1: the paper's "P_ave" read
+                as the unit of f rather than the mean)
+              type: string
+              enum: [unit-mean, as-written]
           additionalProperties: {type: number}
         default:
           mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
@@ -68,6 +75,15 @@ properties:
         minItems: 1
         items: {type: string, enum: [P, T]}
         default: [P]
+      integrator:
+        description: >-
+          how the equation of motion is integrated: exact (event-driven, the
+          default) or euler-<dt>, forward Euler with step dt in t' (a reading
+          of the paper's unstated method)
+        type: array
+        minItems: 1
+        items: {type: string, pattern: "^(exact|euler-[0-9.e+-]+)$"}
+        default: [exact]
       tau:
         description: Rearrangement time between force nodes, in units of the relaxation time.
         type: array
@@ -125,6 +141,14 @@ properties:
         type: integer
         minimum: 0
         default: 0
+      estimator:
+        description: >-
+          estimator of <V'> and theta': time (time averages), nodes (V'
+          sampled at the force nodes) or sliding (averages over the time
+          spent sliding)
+        type: string
+        enum: [time, nodes, sliding]
+        default: time
       mu_s:
         description: >
           mu_s of mu(I); T'_Y = mu_s/mu in the fixed-yield Navier fit and in
@@ -202,3 +226,74 @@ properties:
         type: integer
         minimum: 0
         default: 0
+  reconcile:
+    description: >
+      The readings of the paper's unstated method crossed with the fit
+      conventions (stickslip.reconcile): every curve of the run (force
+      normalisation, integrator, ...) under every estimator, T' window and
+      T' grid, ranked by how many of the paper's five constants round to
+      its values at the best mu.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Write results/<run>/reconcile.{md,json,nc,csv} and the figure reconcile_constants.
+        type: boolean
+        default: false
+      estimators:
+        description: Estimators of <V'> and theta' to cross (see fit.estimator).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [time, nodes, sliding]}
+        default: [time, nodes, sliding]
+      windows:
+        description: "T' windows [T_min, T_max] of the fits to cross."
+        type: array
+        minItems: 1
+        items:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: number, minimum: 0, exclusiveMaximum: 1}
+        default: [[0.05, 0.95], [0.1, 0.9], [0.2, 0.8]]
+      T_grids:
+        description: >
+          Named subsets of grid.T to cross (the whole grid is always one of
+          them, named "all"); each value must be in grid.T.
+        type: object
+        additionalProperties:
+          type: array
+          minItems: 3
+          items: {type: number, minimum: 0, exclusiveMaximum: 1}
+        default: {}
+      bootstrap:
+        description: Bootstrap resamples of the replicas per fit.
+        type: integer
+        minimum: 20
+        default: 400
+      seed:
+        description: Seed of the bootstrap.
+        type: integer
+        minimum: 0
+        default: 0
+      mu_range:
+        description: "The mu searched for the best match, [low, high], log-spaced."
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.05, 5.0]
+  compare:
+    description: The comparison with the paper.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      reconciliation:
+        description: >
+          Name of the run (a scan in config/scans/ with reconcile.enabled)
+          whose best reading the comparison names; null: none.
+        type: [string, "null"]
+        default: null

@@ -25,3 +25,9 @@ trace:
 forces:
   sample_size: 20000
   bins: 30
+limits:
+  enabled: true
+  bootstrap: 100
+compare:
+  # The paper's reconciliation run is far too long for the tests (it is tested on a tiny scan).
+  reconciliation: null

@@ -3,6 +3,15 @@
 FIT_CODE = code_digest("analysis", "fitting", "statistics", "laws")
 
 
+def comparison_inputs(wildcards):
+    """The run's dataset and fits, and the reconciliation it names (compare.reconciliation), if any."""
+    inputs = {"dataset": f"results/{wildcards.run}/dataset.nc", "fits": f"results/{wildcards.run}/fits.json"}
+    other = run_config(wildcards)["compare"]["reconciliation"]
+    if other is not None:
+        inputs["reconciliation"] = f"results/{other}/reconcile.json"
+    return inputs
+
+
 rule fit:
     """eq1, eq2 and the Navier slip law for every curve of a run, with bootstrap intervals."""
     input:
@@ -28,8 +37,7 @@ rule fit:
 rule compare:
     """The paper's constants beside ours, with intervals and the mu that would match."""
     input:
-        dataset="results/{run}/dataset.nc",
-        fits="results/{run}/fits.json",
+        unpack(comparison_inputs),
     output:
         markdown="results/{run}/comparison.md",
         json="results/{run}/comparison.json",

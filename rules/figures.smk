@@ -84,3 +84,35 @@ rule figure_forces:
     threads: 1
     script:
         "../scripts/figure_forces.py"
+
+
+rule figure_residuals_velocity_temperature:
+    """Beside figure 3: eq1 and eq2 residuals over their standard errors against T', with chi^2/dof."""
+    input:
+        dataset="results/{run}/dataset.nc",
+        fits="results/{run}/fits.json",
+    output:
+        **figure_outputs("fig3_residuals", "../report/fig3_residuals.rst"),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_residuals_velocity_temperature.log",
+    threads: 1
+    script:
+        "../scripts/figure_residuals_velocity_temperature.py"
+
+
+rule figure_residuals_boundary_conditions:
+    """Beside figure 4: the Navier fits' residuals over their standard errors against T', with chi^2/dof."""
+    input:
+        dataset="results/{run}/dataset.nc",
+        fits="results/{run}/fits.json",
+    output:
+        **figure_outputs("fig4_residuals", "../report/fig4_residuals.rst"),
+    params:
+        code=PLOT_CODE,
+    log:
+        "results/logs/{run}/figure_residuals_boundary_conditions.log",
+    threads: 1
+    script:
+        "../scripts/figure_residuals_boundary_conditions.py"

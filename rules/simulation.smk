@@ -1,11 +1,15 @@
 # Force sampling, one simulation per parameter point, and the run dataset.
 
+from stickslip.dynamics import parse_integrator
+
 SIMULATION_CODE = code_digest("forces", "dynamics", "simulation")
 
 
 def simulate_minutes(wildcards):
-    """SLURM time limit: 3x the work at 10 million intervals per second, at least 5 min."""
-    seconds = int(wildcards.intervals) * int(wildcards.replicas) / 1e7
+    """SLURM time limit: 3x the work at 10 million intervals (or 200 million Euler steps) per second, at least 5 min."""
+    work = int(wildcards.intervals) * int(wildcards.replicas)
+    dt = parse_integrator(wildcards.integrator)
+    seconds = work / 1e7 if dt is None else work * max(1.0, float(wildcards.tau) / dt) / 2e8
     return max(5, int(3 * seconds / 60) + 1)
 
 

@@ -6,7 +6,12 @@ from stickslip.analysis import compare_with_paper, comparison_html, comparison_m
 from stickslip.io import read_dataset, start_log, write_json, write_text
 
 log = start_log(snakemake.log[0])
-comparison = compare_with_paper(json.loads(open(snakemake.input.fits).read()), read_dataset(snakemake.input.dataset))
+reconciliation = None
+if "reconciliation" in snakemake.input.keys():
+    reconciliation = json.loads(open(snakemake.input.reconciliation).read())["headline"]
+comparison = compare_with_paper(
+    json.loads(open(snakemake.input.fits).read()), read_dataset(snakemake.input.dataset), reconciliation
+)
 write_json(comparison, snakemake.output.json)
 write_text(comparison_markdown(comparison), snakemake.output.markdown)
 write_text(comparison_html(comparison), snakemake.output.html)

@@ -21,6 +21,7 @@ ds = simulate(
     seed=point.seed,
     tau=point.tau,
     fluctuating=point.fluctuating,
+    integrator=point.integrator,
 )
 elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)

@@ -110,6 +110,16 @@ def _set(path, value):
         (_set(["grid", "distribution"], {"mueth": {"family": "mueth", "b": 1.5}}), "grid.distribution.mueth.b = 1.5"),
         (_set(["grid", "distribution"], {"cut": {"family": "exponential", "truncate": [40, 50]}}), "no probability mass"),
         (_set(["fit", "T_min"], 0.9), "fit.T_min/T_max"),
+        # The readings of the paper's method (issue: reconciliation) are refused by name too.
+        (_set(["grid", "integrator"], ["euler-0"]), "grid.integrator[0] = 'euler-0'"),
+        (_set(["grid", "integrator"], ["runge-kutta"]), "grid.integrator.0 = 'runge-kutta'"),
+        (_set(["fit", "estimator"], "median"), "fit.estimator = 'median'"),
+        (_set(["grid", "distribution"], {"m": {"family": "mueth", "normalisation": "by-eye"}}),
+         "grid.distribution.m.normalisation = 'by-eye'"),
+        (_set(["reconcile"], {"enabled": True, "T_grids": {"coarse": [0.2, 0.4, 0.5, 0.8]}}),
+         "reconcile.T_grids.coarse = [0.2, 0.4, 0.5, 0.8]: [0.5] not in grid.T"),
+        (_set(["reconcile"], {"enabled": True, "estimators": ["time", "mode"]}), "reconcile.estimators.1 = 'mode'"),
+        (_set(["compare"], {"reconciliation": "nonesuch"}), "compare.reconciliation = 'nonesuch'"),
     ],
 )
 def test_bad_config_stops_before_any_job_and_names_the_key(tmp_path, edit, expected):

@@ -7,6 +7,7 @@ A run dataset (:func:`stickslip.datasets.combine_points`) holds one or more
 
 from __future__ import annotations
 
+import html
 import itertools
 import json
 import math
@@ -16,6 +17,7 @@ import pandas as pd
 import xarray as xr
 
 from . import fitting, laws
+from .statistics import estimator_variables, pooled_statistics
 
 #: Constants compared with the paper, in the order of its text.
 COMPARED = ("alpha", "beta", "c1", "c2", "slip_length")
@@ -38,7 +40,7 @@ def curves(ds: xr.Dataset) -> list[dict]:
 def curve_parameters(ds: xr.Dataset, selection: dict) -> dict:
     """Every axis value of a curve (scalar coordinates included), JSON-serialisable."""
     out = {}
-    for name in ("distribution", "fluctuating", "tau", "mu", "intervals", "burn_in", "replicas", "seed"):
+    for name in ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed"):
         value = selection[name] if name in selection else ds[name].values.item()
         out[name] = value.item() if isinstance(value, np.generic) else value
     return out
@@ -64,6 +66,30 @@ def curve_data(ds: xr.Dataset, selection: dict) -> xr.Dataset:
     return sub.isel(replica=np.flatnonzero(present))
 
 
+def curve_pooled(sub: xr.Dataset, estimator: str = "time") -> dict:
+    """Pooled V, V_se, theta, theta_se of one curve under an estimator (arrays of shape (nT,))."""
+    mean, square = estimator_variables(estimator)
+    return pooled_statistics(sub[mean].values, sub[square].values)
+
+
+def fit_curve(sub: xr.Dataset, parameters: dict, fit_settings: dict, *, estimator: str = "time",
+              T_range=None, n_boot=None) -> dict:
+    """:func:`stickslip.fitting.fit_all` on one curve under an estimator.
+
+    ``T_range`` and ``n_boot`` default to the ``fit`` settings' T_min/T_max and bootstrap.
+    """
+    mean, square = estimator_variables(estimator)
+    return fitting.fit_all(
+        sub["T"].values,
+        sub[mean].values,
+        sub[square].values,
+        T_yield_fixed=mu_s_of(fit_settings) / parameters["mu"],
+        T_range=(fit_settings["T_min"], fit_settings["T_max"]) if T_range is None else T_range,
+        n_boot=fit_settings["bootstrap"] if n_boot is None else n_boot,
+        seed=fit_settings["seed"],
+    )
+
+
 def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     """Fit every curve of a run.
 
@@ -72,7 +98,8 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     ds : xarray.Dataset
         Run dataset.
     fit_settings : dict
-        The run's ``fit`` config section (T_min, T_max, bootstrap, seed, mu_s).
+        The run's ``fit`` config section (T_min, T_max, bootstrap, seed, mu_s,
+        estimator).
 
     Returns
     -------
@@ -81,19 +108,10 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
         with ``result`` as returned by :func:`stickslip.fitting.fit_all`.
     """
     out = []
-    mu_s = mu_s_of(fit_settings)
     for selection in curves(ds):
         sub = curve_data(ds, selection)
         parameters = curve_parameters(ds, selection)
-        result = fitting.fit_all(
-            sub["T"].values,
-            sub["velocity_mean"].values,
-            sub["velocity_square_mean"].values,
-            T_yield_fixed=mu_s / parameters["mu"],
-            T_range=(fit_settings["T_min"], fit_settings["T_max"]),
-            n_boot=fit_settings["bootstrap"],
-            seed=fit_settings["seed"],
-        )
+        result = fit_curve(sub, parameters, fit_settings, estimator=fit_settings.get("estimator", "time"))
         out.append({"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result})
     return {"settings": dict(fit_settings), "curves": out}
 
@@ -135,8 +153,12 @@ def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
     return math.nan
 
 
-def compare_with_paper(fits: dict, ds: xr.Dataset) -> dict:
+def compare_with_paper(fits: dict, ds: xr.Dataset, reconciliation: dict | None = None) -> dict:
     """Paper values beside ours for the first curve of a run (the paper's setup).
+
+    ``reconciliation`` is the summary of a reconciliation run
+    (:func:`stickslip.reconcile.headline`), named in its own section; None: no
+    such section.
 
     Returns
     -------
@@ -146,7 +168,10 @@ def compare_with_paper(fits: dict, ds: xr.Dataset) -> dict:
         whether this convention is the primary one, whether it moves outside
         the primary interval, and the matching mu; ``precision``: the run's
         worst relative standard error of <V'> and the interval half-widths of
-        alpha and beta; ``curve``: the curve's parameters.
+        alpha and beta; ``curve``: the curve's parameters; ``goodness``: per
+        convention the law's chi^2/dof and relative deviations
+        (:func:`stickslip.fitting.goodness_of_fit`); ``coulomb_limit``: eq1 at
+        T' -> 1 against the exact limit (:func:`stickslip.laws.eq1_limit_report`).
     """
     curve = fits["curves"][0]
     constants = curve["result"]["constants"]
@@ -181,10 +206,20 @@ def compare_with_paper(fits: dict, ds: xr.Dataset) -> dict:
                 }
             )
     sub = curve_data(ds, curve["selection"])
-    relative_se = (sub["velocity_mean_se"] / sub["velocity_mean_pooled"]).values
+    pooled = curve_pooled(sub, fits["settings"].get("estimator", "time"))
+    relative_se = pooled["V_se"] / pooled["V"]
     half = {n: (as_float(constants[n]["ci_high"]) - as_float(constants[n]["ci_low"])) / 2 for n in ("alpha", "beta")}
+    variance = float(sub["distribution_variance"].values)
+    limit = laws.eq1_limit_report(
+        as_float(constants["alpha"]["estimate"]), as_float(constants["c1"]["estimate"]),
+        mu=mu, variance=variance, tau=curve["parameters"]["tau"],
+    )
     return {
         "curve": curve["parameters"],
+        "estimator": fits["settings"].get("estimator", "time"),
+        "goodness": curve["result"]["goodness"],
+        "coulomb_limit": limit | {"variance": variance},
+        "reconciliation": reconciliation,
         "T_yield_fixed": curve["result"]["settings"]["T_yield_fixed"],
         "T_range": curve["result"]["settings"]["T_range"],
         "conventions": curve["result"]["conventions"],
@@ -192,6 +227,7 @@ def compare_with_paper(fits: dict, ds: xr.Dataset) -> dict:
         "precision": {
             "max_relative_se_velocity": float(np.nanmax(relative_se)),
             "T_at_max_relative_se": float(sub["T"].values[np.nanargmax(relative_se)]),
+            "estimator": fits["settings"].get("estimator", "time"),
             "alpha_half_width": half["alpha"],
             "beta_half_width": half["beta"],
             "n_T": int(sub.sizes["T"]),
@@ -208,6 +244,23 @@ def format_number(x, digits: int = 3) -> str:
     if x is None or np.isnan(x):
         return "–"
     return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
+
+
+def describe_goodness(goodness: dict) -> str:
+    """One sentence on a fit's goodness: its chi^2/dof, and how close it is in per cent."""
+    if not np.isfinite(goodness["chi2_dof"]):
+        return "no fit"
+    chi2_dof = goodness["chi2_dof"]
+    verdict = (
+        "consistent with the data" if chi2_dof < 2
+        else "fails statistically" if chi2_dof > 10 else "marginal"
+    )
+    return (
+        f"χ²/dof = {format_number(chi2_dof)} over {goodness['n_points']} points: {verdict} "
+        f"(worst point {format_number(goodness['max_abs_z'], 2)} SE away), "
+        f"within {format_number(100 * goodness['max_relative_deviation'], 2)} % of every point "
+        f"(rms {format_number(100 * goodness['rms_relative_deviation'], 2)} %)"
+    )
 
 
 def comparison_markdown(comparison: dict) -> str:
@@ -259,6 +312,38 @@ def comparison_markdown(comparison: dict) -> str:
     lines += [f"- **{name}**: {text}" for name, text in comparison["conventions"].items()]
     lines += [
         "",
+        "## Goodness of fit",
+        "",
+        "Every convention judged in its law's data space: eq1 and the Navier laws by (V'_model − V')/SE(V'), "
+        "eq2 by (θ'_model − θ')/SE(θ'), on the points the fit used. The T' points of a curve share their forces, "
+        "so their errors are correlated and χ² is not χ²-distributed; χ²/dof ≫ 1 still means the law misses "
+        "the data by many standard errors. Residual figures: `figures/fig3_residuals`, `figures/fig4_residuals`.",
+        "",
+        "| law | convention | χ²/dof | points | worst residual / SE | largest relative deviation | rms relative deviation |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for convention, g in comparison["goodness"].items():
+        lines.append(
+            f"| {g['law']} | {convention} | {format_number(g['chi2_dof'])} | {g['n_points']} | "
+            f"{format_number(g['max_abs_z'], 2)} | {format_number(100 * g['max_relative_deviation'], 2)} % | "
+            f"{format_number(100 * g['rms_relative_deviation'], 2)} % |"
+        )
+    lines += [""] + [f"- **{convention}**: {describe_goodness(g)}." for convention, g in comparison["goodness"].items()]
+    limit = comparison["coulomb_limit"]
+    lines += [
+        "",
+        "## The exact limit T' → 1",
+        "",
+        f"Near T' = 1 the dynamics give ⟨V'⟩(1 − T') → μτσ²/2 = {format_number(limit['exact'], 4)} "
+        f"(σ² = {format_number(limit['variance'], 4)}, the variance of the node force). Eq1 implies "
+        f"V'(1 − T') → α c1 = {format_number(limit['alpha_c1'], 4)}, {format_number(limit['ratio'], 3)} of the exact "
+        f"value: honouring the limit at this α would force c1 = {format_number(limit['c1_forced'], 4)} "
+        f"(fitted: {format_number(limit['c1'], 4)}).",
+    ]
+    if comparison.get("reconciliation"):
+        lines += ["", "## Reconciliation with the paper", ""] + reconciliation_lines(comparison["reconciliation"])
+    lines += [
+        "",
         "μ at which ours = paper: V'/μ does not depend on μ, so c1 and λ/d (T'_Y fitted) scale as μ and c2 as μ^(2−β); "
         "α and β do not depend on μ. No such μ exists for the fixed-yield λ/d, whose T'_Y = μs/μ moves with μ.",
         "",
@@ -272,18 +357,34 @@ def comparison_markdown(comparison: dict) -> str:
     return "\n".join(lines)
 
 
+def reconciliation_lines(headline: dict) -> list[str]:
+    """Markdown lines naming a reconciliation's best reading (see :func:`stickslip.reconcile.headline`)."""
+    best = headline["best"]
+    return [
+        f"The reconciliation run `{headline['run']}` tried {headline['n_readings']} readings of the paper's unstated "
+        f"method ({headline['dimensions']}). The best, **{best['name']}**, has {best['count']} of the five constants "
+        f"rounding to the paper's values at μ = {format_number(best['mu'], 3)} "
+        f"(distance {format_number(best['distance'], 3)} rounding units): {best['matched']}. "
+        f"Products: `results/{headline['run']}/reconcile.md` (ranked table, verdicts), `reconcile.csv`, `reconcile.nc`, "
+        f"`figures/reconcile_constants.png`.",
+        "",
+        f"Unexplained: {headline['unexplained']}",
+    ]
+
+
 def comparison_html(comparison: dict) -> str:
     """The primary-convention table as a small standalone HTML page (for the Snakemake report)."""
+    e = html.escape
     rows = "".join(
-        f"<tr><td>{r['symbol']}</td><td>{r['convention']}</td><td>{r['paper']:g}</td><td>{format_number(r['estimate'], 4)}</td>"
-        f"<td>[{format_number(r['ci_low'], 4)}, {format_number(r['ci_high'], 4)}]</td><td>{'yes' if r['paper_inside_ci'] else 'no'}</td>"
-        f"<td>{format_number(r['mu_matching_paper'])}</td></tr>"
+        f"<tr><td>{e(r['symbol'])}</td><td>{e(r['convention'])}</td><td>{r['paper']:g}</td><td>{e(format_number(r['estimate'], 4))}</td>"
+        f"<td>[{e(format_number(r['ci_low'], 4))}, {e(format_number(r['ci_high'], 4))}]</td><td>{'yes' if r['paper_inside_ci'] else 'no'}</td>"
+        f"<td>{e(format_number(r['mu_matching_paper']))}</td></tr>"
         for r in comparison["rows"]
     )
     return (
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Comparison with the paper</title>"
         "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px}</style></head><body>"
-        f"<p>μ = {comparison['curve']['mu']}, {comparison['curve']['distribution']} forces.</p>"
+        f"<p>μ = {e(str(comparison['curve']['mu']))}, {e(str(comparison['curve']['distribution']))} forces.</p>"
         "<table><tr><th>constant</th><th>convention</th><th>paper</th><th>ours</th><th>95 % interval</th>"
         f"<th>paper inside?</th><th>μ at which ours = paper</th></tr>{rows}</table></body></html>\n"
     )
@@ -292,22 +393,31 @@ def comparison_html(comparison: dict) -> str:
 def plot_curves(ds: xr.Dataset, fits: dict) -> list[dict]:
     """Per-curve arrays and primary fit parameters, as the plotting functions take them."""
     out = []
+    estimator = fits["settings"].get("estimator", "time")
     for curve in fits["curves"]:
         sub = curve_data(ds, curve["selection"])
+        pooled = curve_pooled(sub, estimator)
         constants = curve["result"]["constants"]
         value = {name: as_float(constants[name]["estimate"]) for name in constants}
+        fixed = curve["result"]["fits"].get("navier-fixed-yield", {})
         out.append(
             {
                 "label": curve["label"],
                 "parameters": curve["parameters"],
                 "T": sub["T"].values,
-                "V": sub["velocity_mean_pooled"].values,
-                "V_se": sub["velocity_mean_se"].values,
-                "theta": sub["temperature_pooled"].values,
-                "theta_se": sub["temperature_se"].values,
+                "V": pooled["V"],
+                "V_se": pooled["V_se"],
+                "theta": pooled["theta"],
+                "theta_se": pooled["theta_se"],
+                "T_range": curve["result"]["settings"]["T_range"],
                 "eq1": {"alpha": value["alpha"], "c1": value["c1"]},
                 "eq2": {"c2": value["c2"], "beta": value["beta"]},
                 "navier": {"slip_length": value["slip_length"], "T_yield": value["T_yield"]},
+                "navier_fixed": {
+                    "slip_length": as_float(fixed.get("slip_length")),
+                    "T_yield": as_float(fixed.get("T_yield")),
+                },
+                "goodness": curve["result"].get("goodness", {}),
             }
         )
     return out

@@ -112,16 +112,67 @@ def check_run(config: dict, schema, source: str) -> RunGrid:
         raise ConfigError(
             f"{source}: fit.T_min/T_max = [{fit['T_min']}, {fit['T_max']}] keep {len(used)} of grid.T; the fits need at least 3"
         )
+    _check_reconcile(config["reconcile"], grid, source)
     return grid
 
 
+def _check_reconcile(settings: dict, grid: RunGrid, source: str) -> None:
+    """The reconciliation's T' grids must be subsets of grid.T, and each window must keep 3 of them."""
+    if not settings["enabled"]:
+        return
+    known = set(grid.axes["T"])
+    grids = {"all": grid.axes["T"], **settings["T_grids"]}
+    for name, values in settings["T_grids"].items():
+        if name == "all":
+            raise ConfigError(f"{source}: reconcile.T_grids.all: the name 'all' is the whole grid.T; choose another")
+        missing = [T for T in values if T not in known]
+        if missing:
+            raise ConfigError(f"{source}: reconcile.T_grids.{name} = {values}: {missing} not in grid.T")
+    for i, (low, high) in enumerate(settings["windows"]):
+        if not low < high:
+            raise ConfigError(f"{source}: reconcile.windows[{i}] = [{low}, {high}]: the lower T' must be below the upper")
+        for name, values in grids.items():
+            kept = [T for T in values if low <= T <= high]
+            if len(kept) < 4:
+                raise ConfigError(
+                    f"{source}: reconcile.windows[{i}] = [{low}, {high}] keeps {len(kept)} T' of the grid {name!r}; "
+                    "the fits need at least 4"
+                )
+
+
 def check_runs(config: dict, config_dir, schema) -> dict[str, tuple[dict, RunGrid]]:
-    """Every selected run by name, validated; two runs may not share a name."""
+    """Every selected run by name, validated; two runs may not share a name.
+
+    A run whose ``compare.reconciliation`` names a scan brings that scan in
+    too (its comparison reads the scan's reconciliation).
+    """
     runs: dict[str, tuple[dict, RunGrid]] = {}
+    sources: dict[str, str] = {}
     for source, raw in selected_runs(config, config_dir):
         raw.pop("scan", None)
         grid = check_run(raw, schema, source)
         if grid.name in runs:
             raise ConfigError(f"{source}: name = {grid.name!r} is already the name of another run")
         runs[grid.name] = (raw, grid)
+        sources[grid.name] = source
+    for name in list(runs):
+        wanted = runs[name][0]["compare"]["reconciliation"]
+        if wanted is None:
+            continue
+        if wanted not in runs:
+            path = Path(config_dir) / "scans" / f"{wanted}.yaml"
+            if not path.is_file():
+                raise ConfigError(
+                    f"{sources[name]}: compare.reconciliation = {wanted!r}: there is no config/scans/{wanted}.yaml"
+                )
+            (source, raw), = selected_runs({"scan": wanted}, config_dir)
+            grid = check_run(raw, schema, source)
+            if grid.name != wanted:
+                raise ConfigError(f"{source}: name = {grid.name!r} must be {wanted!r}, the name compare.reconciliation uses")
+            runs[wanted] = (raw, grid)
+            sources[wanted] = source
+        if not runs[wanted][0]["reconcile"]["enabled"]:
+            raise ConfigError(
+                f"{sources[name]}: compare.reconciliation = {wanted!r}: that run has reconcile.enabled false"
+            )
     return runs

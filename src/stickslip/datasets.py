@@ -24,6 +24,7 @@ _ONE = "1"
 _AXIS_ATTRS = {
     "distribution": {"long_name": "force distribution (label in the run's config)"},
     "fluctuating": {"long_name": "fluctuating force (P normal, T tangential)"},
+    "integrator": {"long_name": "integrator of the equation of motion (exact, or euler-<dt>)"},
     "tau": {"long_name": "rearrangement time between force nodes, t'", "units": _ONE},
     "mu": {"long_name": "particle-wall friction coefficient mu", "units": _ONE},
     "intervals": {"long_name": "rearrangement intervals averaged per replica", "units": _ONE},
@@ -162,7 +163,7 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
 
 def _coordinate(grid: RunGrid, axis: str) -> np.ndarray:
     values = grid.axes[axis]
-    return np.asarray(values, dtype=str if axis in ("distribution", "fluctuating") else None)
+    return np.asarray(values, dtype=str if axis in ("distribution", "fluctuating", "integrator") else None)
 
 
 def add_pooled_statistics(ds: xr.Dataset) -> xr.Dataset:

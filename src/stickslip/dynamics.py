@@ -22,8 +22,17 @@ Accumulator layout
 The kernels add into ``acc``, a float64 array of shape (n_T, N_ACC) whose
 columns are named by the ``ACC_*`` constants: elapsed time, integral of V',
 integral of V'^2, time spent sliding, stick events, integral of P' while
-sliding, and integral of alpha (T' - P') (whose product with mu equals the
-change of V', an exact invariant the tests check).
+sliding, integral of alpha (T' - P') (whose product with mu equals the
+change of V', an exact invariant the tests check), and the number of force
+nodes with the sums of V' and V'^2 at them (V' sampled once per
+rearrangement, at the start of each interval: the "nodes" estimator).
+
+Integrators
+-----------
+``"exact"`` (:func:`advance`, the default) or ``"euler-<dt>"``
+(:func:`advance_euler`, forward Euler with step dt on the same nodes). The
+paper does not say how it integrated; Euler at a coarse step is one of the
+readings the reconciliation with the paper tests, never the default.
 """
 
 from __future__ import annotations
@@ -40,7 +49,44 @@ ACC_SLIDE_TIME = 3
 ACC_STICKS = 4
 ACC_P_SLIDING = 5
 ACC_DRIVE = 6
-N_ACC = 7
+ACC_NODES = 7
+ACC_V_NODES = 8
+ACC_V2_NODES = 9
+N_ACC = 10
+
+#: Integrator names: "exact", or "euler-<dt>" with dt > 0 in units of t'.
+EXACT = "exact"
+_EULER_PREFIX = "euler-"
+
+
+def parse_integrator(name, key: str = "integrator"):
+    """The Euler step of an integrator name, None for the exact kernel.
+
+    Parameters
+    ----------
+    name : str
+        ``"exact"`` or ``"euler-<dt>"`` (e.g. ``"euler-0.01"``).
+    key : str
+        Config path of the value, the prefix of error messages.
+
+    Returns
+    -------
+    float or None
+        dt (> 0, finite) for Euler; None for the exact kernel.
+    """
+    if name == EXACT:
+        return None
+    if isinstance(name, str) and name.startswith(_EULER_PREFIX):
+        try:
+            dt = float(name[len(_EULER_PREFIX):])
+        except ValueError:
+            dt = math.nan
+        if math.isfinite(dt) and dt > 0:
+            return dt
+    raise ValueError(
+        f"{key} = {name!r}: choose 'exact' or 'euler-<dt>' with a step dt > 0 in units of t' "
+        "(e.g. 'euler-0.01')"
+    )
 
 #: Which force carries the fluctuation: the normal force P' (the paper) or the
 #: tangential force T' (then P' = 1 and T'(t) = T' times the node value).
@@ -204,8 +250,13 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         s_sticks = 0.0
         s_p = 0.0
         s_drive = 0.0
+        s_vn = 0.0
+        s_vn2 = 0.0
         for i in range(n):
             g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
+            if i >= n_skip:
+                s_vn += v
+                s_vn2 += v * v
             v, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v, g0, g1, p0, dp, tau, mu)
             if i >= n_skip:
                 t_acc += tau
@@ -223,6 +274,9 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         acc[j, ACC_STICKS] += s_sticks
         acc[j, ACC_P_SLIDING] += s_p
         acc[j, ACC_DRIVE] += s_drive
+        acc[j, ACC_NODES] += max(n - n_skip, 0)
+        acc[j, ACC_V_NODES] += s_vn
+        acc[j, ACC_V2_NODES] += s_vn2
 
 
 @numba.njit(cache=True)
@@ -252,13 +306,61 @@ def record(nodes, T, mu, tau, tangential, v0):
 
 
 @numba.njit(cache=True)
-def euler_reference(nodes, T, mu, tau, tangential, n_skip, dt):
-    """Fixed-step forward Euler on the same nodes: the tests' independent check.
+def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, acc):
+    """Fixed-step forward Euler on the same nodes, with the signature of :func:`advance` plus ``dt``.
 
     Each step takes the force at the start of the step. The particle is stuck
     while V' = 0 and the force does not drive it; a step that would make V'
     negative ends at V' = 0 as a stick. Integrals use the trapezoidal rule.
-    It shares only the node-to-force mapping with the exact kernel.
+    It shares only the node-to-force mapping with the exact kernel, so it is
+    also the tests' independent check.
+
+    Parameters
+    ----------
+    nodes, T_values, mu, tau, tangential, n_skip, velocity, acc
+        As in :func:`advance`; ``velocity`` and ``acc`` are updated in place.
+    dt : float
+        Requested step in t'; the step used is tau / round(tau / dt) (at least
+        one step per interval), so that steps end on the nodes.
+    """
+    m = max(1, int(round(tau / dt)))
+    step = tau / m
+    for j in range(T_values.shape[0]):
+        T = T_values[j]
+        v = velocity[j]
+        for i in range(nodes.shape[0] - 1):
+            g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
+            keep = i >= n_skip
+            if keep:
+                acc[j, ACC_NODES] += 1.0
+                acc[j, ACC_V_NODES] += v
+                acc[j, ACC_V2_NODES] += v * v
+            for k in range(m):
+                s = k * step
+                g = g0 + g1 * s
+                if v == 0.0 and g <= 0.0:
+                    continue
+                v_new = v + mu * g * step
+                stuck = v_new < 0.0
+                if stuck:
+                    v_new = 0.0
+                if keep:
+                    acc[j, ACC_V] += 0.5 * (v + v_new) * step
+                    acc[j, ACC_V2] += 0.5 * (v * v + v_new * v_new) * step
+                    acc[j, ACC_SLIDE_TIME] += step
+                    acc[j, ACC_P_SLIDING] += (p0 + dp * s) * step
+                    acc[j, ACC_DRIVE] += g * step
+                    if stuck:
+                        acc[j, ACC_STICKS] += 1.0
+                v = v_new
+            if keep:
+                acc[j, ACC_TIME] += tau
+        velocity[j] = v
+
+
+@numba.njit(cache=True)
+def euler_reference(nodes, T, mu, tau, tangential, n_skip, dt):
+    """:func:`advance_euler` for one T' from rest, returning its accumulators.
 
     Parameters
     ----------
@@ -268,38 +370,14 @@ def euler_reference(nodes, T, mu, tau, tangential, n_skip, dt):
     n_skip : int
         Leading intervals not accumulated.
     dt : float
-        Requested step; the step used is tau / round(tau / dt).
+        Requested step (see :func:`advance_euler`).
 
     Returns
     -------
     ndarray, shape (N_ACC,)
         Accumulators as in :func:`advance`, for this one T'.
     """
-    acc = np.zeros(N_ACC)
-    m = max(1, int(round(tau / dt)))
-    step = tau / m
-    v = 0.0
-    for i in range(nodes.shape[0] - 1):
-        g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
-        keep = i >= n_skip
-        for k in range(m):
-            s = k * step
-            g = g0 + g1 * s
-            if v == 0.0 and g <= 0.0:
-                continue
-            v_new = v + mu * g * step
-            stuck = v_new < 0.0
-            if stuck:
-                v_new = 0.0
-            if keep:
-                acc[ACC_V] += 0.5 * (v + v_new) * step
-                acc[ACC_V2] += 0.5 * (v * v + v_new * v_new) * step
-                acc[ACC_SLIDE_TIME] += step
-                acc[ACC_P_SLIDING] += (p0 + dp * s) * step
-                acc[ACC_DRIVE] += g * step
-                if stuck:
-                    acc[ACC_STICKS] += 1.0
-            v = v_new
-        if keep:
-            acc[ACC_TIME] += tau
-    return acc
+    velocity = np.zeros(1)
+    acc = np.zeros((1, N_ACC))
+    advance_euler(nodes, np.array([T]), mu, tau, tangential, n_skip, dt, velocity, acc)
+    return acc[0]

@@ -38,6 +38,7 @@ are ``float('nan')``, which :mod:`json` writes as ``NaN``)::
         "c1": ..., "c2": ..., "beta": ..., "slip_length": ..., "T_yield": ...,
       },
       "fits": {convention: point-estimate dict of fit_eq1/fit_eq2/fit_navier},
+      "goodness": {convention: goodness_of_fit(...) dict: chi2_dof, ...},
       "primary": {constant: convention},
       "conventions": {convention: one-line description},
       "settings": {"T_range": [lo, hi], "T_yield_fixed": ..., "n_boot": ...,
@@ -475,6 +476,97 @@ def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
 
 
 # --------------------------------------------------------------------------
+# goodness of fit
+# --------------------------------------------------------------------------
+#: Law of each convention: the data space its goodness of fit is judged in.
+LAW_OF_CONVENTION: dict[str, str] = {
+    "velocity-weighted": "eq1",
+    "tangential-unweighted": "eq1",
+    "temperature-weighted": "eq2",
+    "loglog-unweighted": "eq2",
+    "navier-free-yield": "navier",
+    "navier-fixed-yield": "navier",
+}
+
+
+def law_prediction(convention: str, fit: dict, T, V):
+    """What a fitted convention predicts for the quantity its law describes.
+
+    Returns V'(T') for eq1 and the Navier laws, theta'(V') for eq2, as an
+    ndarray of the shape of ``T``.
+    """
+    law = LAW_OF_CONVENTION[convention]
+    if law == "eq1":
+        return laws.velocity_from_eq1(T, fit["alpha"], fit["c1"])
+    if law == "eq2":
+        return laws.temperature_from_eq2(V, fit["c2"], fit["beta"])
+    return laws.velocity_navier_modified(T, fit["slip_length"], fit["T_yield"])
+
+
+def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -> dict:
+    """chi^2/dof and relative deviations of a fit, judged in its law's data space.
+
+    Every convention is judged the same way, whatever it minimised: eq1 and
+    the Navier laws by (V'_model(T') - V')/V'_se, eq2 by
+    (theta'_model(V') - theta')/theta'_se, on the points the fit could use
+    (in ``T_range``, finite positive data and standard errors, and T' > T'_Y
+    for the fixed-yield Navier law). The T' points of a curve share their
+    forces (common random numbers), so their errors are positively
+    correlated and chi^2 is not chi^2-distributed with dof degrees of
+    freedom; chi^2/dof >> 1 still means the law misses the data by many
+    standard errors.
+
+    Parameters
+    ----------
+    convention : str
+        A key of :data:`CONVENTIONS`.
+    fit : dict
+        The convention's fit (:func:`fit_eq1`, :func:`fit_eq2`, :func:`fit_navier`).
+    T : array_like, shape (nT,)
+    pooled : dict
+        ``V``, ``V_se``, ``theta``, ``theta_se`` of shape (nT,)
+        (:func:`stickslip.statistics.pooled_statistics`).
+    T_range : (float or None, float or None), optional
+
+    Returns
+    -------
+    dict
+        ``law``, ``n_points``, ``n_parameters``, ``chi2``, ``dof``, ``chi2_dof``,
+        ``max_abs_z`` (largest |residual|/SE), ``max_relative_deviation`` and
+        ``rms_relative_deviation`` (of model/data - 1); NaN where the fit failed.
+    """
+    law = LAW_OF_CONVENTION[convention]
+    n_par = len(CONVENTION_CONSTANTS[convention])
+    out = {"law": law, "n_points": 0, "n_parameters": n_par, "chi2": math.nan, "dof": 0,
+           "chi2_dof": math.nan, "max_abs_z": math.nan, "max_relative_deviation": math.nan,
+           "rms_relative_deviation": math.nan}
+    if not fit["success"]:
+        return out
+    T = np.asarray(T, dtype=float)
+    V = np.asarray(pooled["V"], dtype=float)
+    data, se = (pooled["theta"], pooled["theta_se"]) if law == "eq2" else (V, pooled["V_se"])
+    data, se = np.asarray(data, dtype=float), np.asarray(se, dtype=float)
+    mask = (_range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V)
+            & _finite_positive(data) & _finite_positive(se))
+    if convention == "navier-fixed-yield":
+        mask &= T > fit["T_yield"]
+    n = int(mask.sum())
+    with np.errstate(all="ignore"):
+        model = law_prediction(convention, fit, T[mask], V[mask])
+        z = (model - data[mask]) / se[mask]
+        relative = model / data[mask] - 1.0
+    chi2 = float(np.sum(z**2))
+    dof = n - n_par
+    out.update(
+        n_points=n, chi2=chi2, dof=int(dof), chi2_dof=chi2 / dof if dof > 0 else math.nan,
+        max_abs_z=float(np.max(np.abs(z))) if n else math.nan,
+        max_relative_deviation=float(np.max(np.abs(relative))) if n else math.nan,
+        rms_relative_deviation=float(np.sqrt(np.mean(relative**2))) if n else math.nan,
+    )
+    return out
+
+
+# --------------------------------------------------------------------------
 # dispatch, bootstrap, all fits
 # --------------------------------------------------------------------------
 def _fit_one(convention, T, pooled, T_yield_fixed, T_range, start=None):
@@ -673,6 +765,7 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
     return {
         "constants": constants,
         "fits": fits,
+        "goodness": {c: goodness_of_fit(c, fits[c], T, pooled, T_range) for c in conventions},
         "primary": {k: v["convention"] for k, v in constants.items()},
         "conventions": {c: CONVENTIONS[c] for c in conventions},
         "settings": {
@@ -759,6 +852,15 @@ def fits_to_dataset(result):
     data_vars["description"] = (
         ("convention",), np.array([result["conventions"][c] for c in conventions]),
         {"long_name": "residual space and weights of the convention", "units": "1"})
+    goodness_meta = {
+        "chi2_dof": "chi^2 per degree of freedom of the law in its data space (residual/SE)",
+        "max_abs_z": "largest |model - data|/SE over the fitted points",
+        "max_relative_deviation": "largest |model/data - 1| over the fitted points",
+        "rms_relative_deviation": "root mean square of model/data - 1 over the fitted points",
+    }
+    for k, long_name in goodness_meta.items():
+        values = np.array([result.get("goodness", {}).get(c, {}).get(k, math.nan) for c in conventions], dtype=float)
+        data_vars[k] = (("convention",), values, {"long_name": long_name, "units": "1"})
 
     settings = result["settings"]
     T_range = settings["T_range"] or [None, None]

@@ -29,6 +29,16 @@ unit-mean distribution; after truncating, the distribution is rescaled to
 unit mean again, so its final support (:attr:`ForceDistribution.support`) is
 the truncation interval divided by the truncated mean.
 
+Normalisation (spec key ``normalisation``): ``"unit-mean"`` (the default,
+above) or ``"as-written"``. The paper writes p(f) = a (1 - b e^(-f^2)) e^(-beta f)
+and divides by "P_ave" without saying whether that is the mean of p (0.97705
+for its parameters) or the unit of f. ``"as-written"`` takes the second
+reading for any family: the nodes are the raw variates, P' = f, and the
+truncation bounds are in raw units; the mean is then the raw mean, not 1.
+Both readings of a family draw the same raw variates from the same random
+numbers (:attr:`ForceDistribution.stream_spec`), so they differ by the scale
+factor only.
+
 Raw and final units: a raw variate Y (raw shape parameters, no rescaling) maps
 to the final variate P' = Y / ``scale``, where ``scale`` is the mean of Y
 restricted to the truncation window (the plain raw mean, ``raw_mean``, if
@@ -53,6 +63,10 @@ __all__ = ["DEFAULT_SPEC", "FAMILIES", "ForceDistribution", "make_distribution"]
 
 #: Spec of the default distribution (Mueth, Jaeger & Nagel 1998 fit).
 DEFAULT_SPEC = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
+
+#: Values of the spec key ``normalisation``; the first is the default (and is
+#: left out of the canonical spec, so that existing specs keep their identity).
+NORMALISATIONS = ("unit-mean", "as-written")
 
 #: Family name -> default raw shape parameters (the allowed parameter keys).
 FAMILIES: dict[str, dict[str, float]] = {
@@ -165,17 +179,23 @@ def _parse_spec(spec, key: str):
     if family not in FAMILIES:
         raise ValueError(f"{key}.family = {family!r}: unknown; choose one of {choices}")
     truncate = _parse_truncate(spec.pop("truncate", None), key)
+    normalisation = spec.pop("normalisation", NORMALISATIONS[0])
+    if normalisation not in NORMALISATIONS:
+        raise ValueError(
+            f"{key}.normalisation = {_fmt(normalisation)}: choose one of {', '.join(NORMALISATIONS)} "
+            "(rescale the nodes to unit mean, or use the density as written)"
+        )
     defaults = FAMILIES[family]
     for name in spec:
         if name not in defaults:
             allowed = ", ".join(defaults) if defaults else "none"
             raise ValueError(
                 f"{key}.{name} = {_fmt(spec[name])}: unknown parameter for family {family!r} "
-                f"(allowed: {allowed}, truncate)"
+                f"(allowed: {allowed}, truncate, normalisation)"
             )
     params = {name: _number(spec.get(name, default), f"{key}.{name}") for name, default in defaults.items()}
     _check_params(family, params, key)
-    return family, params, truncate
+    return family, params, truncate, normalisation
 
 
 # ---------------------------------------------------------------------------
@@ -425,10 +445,11 @@ class ForceDistribution:
     """
 
     def __init__(self, spec=None, key: str = "distribution"):
-        family, params, truncate = _parse_spec(spec, key)
+        family, params, truncate, normalisation = _parse_spec(spec, key)
         self.family = family
         self._params = params
         self.truncate = truncate
+        self.normalisation = normalisation
         self._key = key
         if family == "constant":
             self._init_constant(key)
@@ -465,10 +486,12 @@ class ForceDistribution:
         self._raw = raw
         self.raw_mean = raw.moment(1, raw.lo, raw.hi) / self._window_mass(raw.lo, raw.hi)
 
+        as_written = self.normalisation == "as-written"
         lo, hi = raw.lo, raw.hi
         if self.truncate is not None:
-            lo = max(lo, self.truncate[0] * self.raw_mean)
-            hi = min(hi, self.truncate[1] * self.raw_mean)
+            unit = 1.0 if as_written else self.raw_mean
+            lo = max(lo, self.truncate[0] * unit)
+            hi = min(hi, self.truncate[1] * unit)
         self._lo, self._hi = lo, hi  # effective window in raw units
         mass = self._window_mass(lo, hi)
         if not mass >= MIN_TRUNCATED_MASS:
@@ -480,12 +503,12 @@ class ForceDistribution:
 
         m1 = raw.moment(1, lo, hi) / mass
         m2 = raw.moment(2, lo, hi) / mass
-        self.scale = m1
-        self._inv_scale = 1.0 / m1
+        self.scale = 1.0 if as_written else m1
+        self._inv_scale = 1.0 / self.scale
         # Same product as the samplers use, so no sample rounds outside it.
         self._support = (lo * self._inv_scale, hi * self._inv_scale)
         self._mean = m1 / self.scale
-        self._variance = max(m2 / (m1 * m1) - 1.0, 0.0)
+        self._variance = max(m2 / (m1 * m1) - 1.0, 0.0) * self._mean**2
 
         if self.family == "mueth":
             self._init_mueth_sampler()
@@ -533,6 +556,8 @@ class ForceDistribution:
         spec = {"family": self.family, **self._params}
         if self.truncate is not None:
             spec["truncate"] = self._truncate_list()
+        if self.normalisation != NORMALISATIONS[0]:
+            spec["normalisation"] = self.normalisation
         return spec
 
     # -- descriptive properties -------------------------------------------
@@ -557,6 +582,18 @@ class ForceDistribution:
         return spec
 
     @property
+    def stream_spec(self) -> dict:
+        """The spec without ``normalisation``: what a replica's random stream derives from.
+
+        The samplers draw raw variates and only then rescale them, so both
+        readings of a family consume the same random numbers; seeding from
+        this spec makes them see the same forces up to the scale factor.
+        """
+        spec = self.spec
+        spec.pop("normalisation", None)
+        return spec
+
+    @property
     def spec_json(self) -> str:
         """:attr:`spec` as compact JSON with sorted keys (stable across runs)."""
         return json.dumps(self._spec, sort_keys=True, separators=(",", ":"), allow_nan=False)
@@ -570,6 +607,8 @@ class ForceDistribution:
         if self.truncate is not None:
             lo, hi = self.truncate
             text += f"[{lo:g}, inf)" if math.isinf(hi) else f"[{lo:g}, {hi:g}]"
+        if self.normalisation != NORMALISATIONS[0]:
+            text += " as written"
         return text
 
     @property
@@ -579,7 +618,7 @@ class ForceDistribution:
 
     @property
     def mean(self) -> float:
-        """Mean of P'; 1 up to rounding (~1e-15) by construction."""
+        """Mean of P'; 1 up to rounding (~1e-15) unless the normalisation is "as-written"."""
         return self._mean
 
     @property

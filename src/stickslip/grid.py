@@ -13,23 +13,27 @@ import itertools
 import math
 from dataclasses import asdict, dataclass, fields
 
+from .dynamics import parse_integrator
 from .forces import ForceDistribution, make_distribution
 
 #: Grid axes in the order of the dataset dimensions (``replica`` comes last).
-AXES = ("distribution", "fluctuating", "tau", "mu", "intervals", "burn_in", "replicas", "seed", "T")
+AXES = ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed", "T")
 #: Axes that name a curve: all but T'.
 CURVE_AXES = AXES[:-1]
+#: Axes whose values are names, kept in the config's order.
+_TEXT_AXES = ("fluctuating", "integrator")
 
 #: Where a point is stored, relative to the results folder; the fields are
 #: those of :class:`Point`, formatted by :func:`format_value`.
 POINT_PATTERN = (
-    "points/{distribution}/{fluctuating}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}/T{T}.nc"
+    "points/{distribution}/{fluctuating}_{integrator}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}/T{T}.nc"
 )
 
 #: Regular expressions for the wildcards of ``POINT_PATTERN`` (Snakemake's wildcard_constraints).
 WILDCARD_CONSTRAINTS = {
     "distribution": r"[A-Za-z0-9.+\-=_]+",
     "fluctuating": r"[PT]",
+    "integrator": r"exact|euler-[0-9.e+\-]+",
     "tau": r"[0-9.e+\-]+",
     "mu": r"[0-9.e+\-]+",
     "intervals": r"[0-9]+",
@@ -53,7 +57,11 @@ def distribution_id(distribution: ForceDistribution) -> str:
     """File-name-safe identifier made of the distribution's canonical spec only."""
     spec = distribution.spec
     parts = [spec["family"]]
-    parts += [f"{k}={format_value(float(v))}" for k, v in sorted(spec.items()) if k not in ("family", "truncate")]
+    parts += [
+        f"{k}={v if isinstance(v, str) else format_value(float(v))}"
+        for k, v in sorted(spec.items())
+        if k not in ("family", "truncate")
+    ]
     if spec.get("truncate") is not None:
         low, high = spec["truncate"]
         parts.append(f"cut={format_value(float(0.0 if low is None else low))}-{format_value(float(math.inf if high is None else high))}")
@@ -66,6 +74,7 @@ class Point:
 
     distribution: str
     fluctuating: str
+    integrator: str
     tau: float
     mu: float
     intervals: int
@@ -116,8 +125,11 @@ class RunGrid:
             values = list(grid[axis])
             if len(set(values)) != len(values):
                 raise ValueError(f"{key}: grid.{axis} = {values}: values must be distinct")
-            kind = float if axis in ("tau", "mu", "T") else (int if axis != "fluctuating" else str)
-            self.axes[axis] = sorted(kind(v) for v in values) if axis != "fluctuating" else values
+            if axis == "integrator":
+                for i, value in enumerate(values):
+                    parse_integrator(value, key=f"{key}: grid.integrator[{i}]")
+            kind = float if axis in ("tau", "mu", "T") else (str if axis in _TEXT_AXES else int)
+            self.axes[axis] = values if axis in _TEXT_AXES else sorted(kind(v) for v in values)
         self.curve_dims = [a for a in CURVE_AXES if len(self.axes[a]) > 1]
 
     def point(self, values: dict) -> Point:

@@ -219,3 +219,22 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
         raise ValueError(f"form = {form!r}: choose 'linear', 'geometric' or 'sqrt'")
     with np.errstate(divide="ignore"):
         return mu * K * T**n / one_minus
+
+
+def eq1_limit_report(alpha: float, c1: float, *, mu: float, variance: float, tau: float = 1.0) -> dict:
+    """How far a fitted eq1 is from the exact T' -> 1 limit.
+
+    Eq1 solved for V' is c1 x/(1 - x), x = T'^(1/alpha); as T' -> 1,
+    1 - x ~ (1 - T')/alpha, so V'(1 - T') -> alpha c1, while the dynamics give
+    mu tau sigma^2/2.
+
+    Returns
+    -------
+    dict
+        ``alpha_c1`` (eq1's limit), ``exact`` (mu tau sigma^2/2), ``ratio``
+        (alpha_c1/exact), ``c1_forced`` (the c1 = mu tau sigma^2/(2 alpha) that
+        the limit would force at this alpha), ``c1`` and ``alpha`` as given.
+    """
+    exact = coulomb_limit(mu, variance, tau)
+    return {"alpha": float(alpha), "c1": float(c1), "alpha_c1": float(alpha * c1), "exact": float(exact),
+            "ratio": float(alpha * c1 / exact), "c1_forced": float(exact / alpha)}

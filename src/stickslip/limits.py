@@ -47,6 +47,7 @@ import xarray as xr
 
 from . import analysis, fitting, laws, provenance
 from .forces import ForceDistribution, make_distribution
+from .laws import eq1_limit_report  # noqa: F401  (part of this module's API)
 from .statistics import pooled_statistics
 
 #: The laws compared by :func:`compare_laws`, and how they are labelled.
@@ -220,6 +221,8 @@ def extrapolate_to_zero(T_mid, y, *, below=EXTRAPOLATE_BELOW):
     T_mid = np.asarray(T_mid, dtype=float)
     y = np.asarray(y, dtype=float)
     use = T_mid < below
+    if use.sum() < 3:  # e.g. the paper's grid, which starts at T' = 0.05
+        return np.full(y.shape[:-1], np.nan)
     x = np.sqrt(T_mid[use])
     flat = y[..., use].reshape(-1, use.sum())
     out = np.full(flat.shape[0], np.nan)
@@ -293,25 +296,6 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
 # --------------------------------------------------------------------------
 # T' -> 1: eq1 against the exact limit
 # --------------------------------------------------------------------------
-def eq1_limit_report(alpha: float, c1: float, *, mu: float, variance: float, tau: float = 1.0) -> dict:
-    """How far a fitted eq1 is from the exact T' -> 1 limit.
-
-    Eq1 solved for V' is c1 x/(1 - x), x = T'^(1/alpha); as T' -> 1,
-    1 - x ~ (1 - T')/alpha, so V'(1 - T') -> alpha c1, while the dynamics give
-    mu tau sigma^2/2.
-
-    Returns
-    -------
-    dict
-        ``alpha_c1`` (eq1's limit), ``exact`` (mu tau sigma^2/2), ``ratio``
-        (alpha_c1/exact), ``c1_forced`` (the c1 = mu tau sigma^2/(2 alpha) that
-        the limit would force at this alpha), ``c1`` and ``alpha`` as given.
-    """
-    exact = laws.coulomb_limit(mu, variance, tau)
-    return {"alpha": float(alpha), "c1": float(c1), "alpha_c1": float(alpha * c1), "exact": float(exact),
-            "ratio": float(alpha * c1 / exact), "c1_forced": float(exact / alpha)}
-
-
 # --------------------------------------------------------------------------
 # eq1 against the law that honours both limits
 # --------------------------------------------------------------------------

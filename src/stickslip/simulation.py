@@ -27,21 +27,22 @@ CHUNK_INTERVALS = 1 << 16
 SEED_DERIVATION = (
     "numpy.random.SeedSequence(entropy=seed, spawn_key=(w0, w1, w2, w3, replica)) with "
     "w0..w3 the first 16 bytes (little-endian uint32) of sha256 of the distribution spec "
-    "as JSON with sorted keys; PCG64 bit generator"
+    "without its normalisation key, as JSON with sorted keys; PCG64 bit generator"
 )
+
 
 _ONE = "1"
 
 
 def replica_generator(seed: int, distribution: ForceDistribution, replica: int) -> np.random.Generator:
     """The random generator of one replica (see ``SEED_DERIVATION``)."""
-    digest = hashlib.sha256(json.dumps(distribution.spec, sort_keys=True).encode()).digest()
+    digest = hashlib.sha256(json.dumps(distribution.stream_spec, sort_keys=True).encode()).digest()
     words = [int(w) for w in np.frombuffer(digest[:16], dtype="<u4")]
     sequence = np.random.SeedSequence(entropy=int(seed), spawn_key=(*words, int(replica)))
     return np.random.Generator(np.random.PCG64(sequence))
 
 
-def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating):
+def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact"):
     T = np.atleast_1d(np.asarray(T, dtype=float))
     if T.ndim != 1 or T.size == 0:
         raise ValueError(f"T = {T!r}: must be a non-empty 1-D array of T' values")
@@ -60,6 +61,7 @@ def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating):
         raise ValueError(f"tau = {tau!r}: the rearrangement time must be > 0")
     if fluctuating not in dynamics.FLUCTUATING_FORCES:
         raise ValueError(f"fluctuating = {fluctuating!r}: choose one of {dynamics.FLUCTUATING_FORCES}")
+    dynamics.parse_integrator(integrator)
     return T
 
 
@@ -81,8 +83,12 @@ def draw_nodes(rng, distribution, n_intervals):
     return np.concatenate([batches[0]] + [b[1:] for b in batches[1:]])
 
 
-def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0, fluctuating="P"):
+def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0, fluctuating="P",
+                integrator="exact"):
     """Accumulators of one replica for every T'.
+
+    ``integrator`` is ``"exact"`` or ``"euler-<dt>"`` (:func:`stickslip.dynamics.parse_integrator`);
+    both see the same forces.
 
     Returns
     -------
@@ -93,10 +99,14 @@ def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0,
     rng = replica_generator(seed, distribution, replica)
     velocity = np.zeros(T.size)
     acc = np.zeros((T.size, dynamics.N_ACC))
+    dt = dynamics.parse_integrator(integrator)
     done = 0
     for nodes in _force_batches(rng, distribution, burn_in + intervals):
         n_skip = min(max(burn_in - done, 0), nodes.size - 1)
-        dynamics.advance(nodes, T, float(mu), float(tau), fluctuating == "T", n_skip, velocity, acc)
+        if dt is None:
+            dynamics.advance(nodes, T, float(mu), float(tau), fluctuating == "T", n_skip, velocity, acc)
+        else:
+            dynamics.advance_euler(nodes, T, float(mu), float(tau), fluctuating == "T", n_skip, dt, velocity, acc)
         done += nodes.size - 1
     return acc
 
@@ -110,6 +120,10 @@ _VARIABLES = {
     "stick_rate": ("stick events per unit rescaled time", _ONE),
     "normal_force_sliding_mean": ("mean normal force P' while sliding", _ONE),
     "duration": ("averaging time after burn-in, t'", _ONE),
+    "velocity_mean_nodes": ("mean of V' sampled at the force nodes", _ONE),
+    "velocity_square_mean_nodes": ("mean of V'^2 sampled at the force nodes", _ONE),
+    "velocity_mean_sliding": ("time average of V' over the time spent sliding", _ONE),
+    "velocity_square_mean_sliding": ("time average of V'^2 over the time spent sliding", _ONE),
 }
 
 
@@ -119,8 +133,13 @@ def statistics_from_accumulators(acc):
     slide = acc[..., dynamics.ACC_SLIDE_TIME]
     velocity_mean = acc[..., dynamics.ACC_V] / time
     velocity_square_mean = acc[..., dynamics.ACC_V2] / time
+    nodes = acc[..., dynamics.ACC_NODES]
     with np.errstate(invalid="ignore", divide="ignore"):
         p_sliding = np.where(slide > 0, acc[..., dynamics.ACC_P_SLIDING] / slide, np.nan)
+        # Never sliding: the particle is at rest, so its mean velocity over the
+        # (empty) sliding time is taken as 0 rather than undefined.
+        v_sliding = np.where(slide > 0, acc[..., dynamics.ACC_V] / slide, 0.0)
+        v2_sliding = np.where(slide > 0, acc[..., dynamics.ACC_V2] / slide, 0.0)
     return {
         "velocity_mean": velocity_mean,
         "velocity_square_mean": velocity_square_mean,
@@ -130,6 +149,10 @@ def statistics_from_accumulators(acc):
         "stick_rate": acc[..., dynamics.ACC_STICKS] / time,
         "normal_force_sliding_mean": p_sliding,
         "duration": time,
+        "velocity_mean_nodes": acc[..., dynamics.ACC_V_NODES] / nodes,
+        "velocity_square_mean_nodes": acc[..., dynamics.ACC_V2_NODES] / nodes,
+        "velocity_mean_sliding": v_sliding,
+        "velocity_square_mean_sliding": v2_sliding,
     }
 
 
@@ -144,6 +167,7 @@ def simulate(
     seed: int = 0,
     tau: float = 1.0,
     fluctuating: str = "P",
+    integrator: str = "exact",
 ) -> xr.Dataset:
     """Simulate every T' for every replica and return per-replica time averages.
 
@@ -169,19 +193,23 @@ def simulate(
     fluctuating : {"P", "T"}
         Which force fluctuates: the normal force (the paper) or the
         tangential force, whose mean is then T' while P' = 1.
+    integrator : str
+        ``"exact"`` (the event-driven kernel) or ``"euler-<dt>"`` (forward
+        Euler with step dt, one of the readings of the paper's method).
 
     Returns
     -------
     xarray.Dataset
-        Dims (T, replica); the variables of ``_VARIABLES``, each with
+        Dims (T, replica); the variables of ``_VARIABLES`` (the estimators of
+        :data:`stickslip.statistics.ESTIMATORS` among them), each with
         ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
         parameters in the attributes.
     """
     distribution = make_distribution(distribution)
-    T = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating)
+    T = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator)
     acc = np.stack(
         [
-            run_replica(T, mu, distribution, int(intervals), int(burn_in), seed, r, tau, fluctuating)
+            run_replica(T, mu, distribution, int(intervals), int(burn_in), seed, r, tau, fluctuating, integrator)
             for r in range(int(replicas))
         ],
         axis=1,
@@ -204,6 +232,7 @@ def simulate(
             "distribution_label": distribution.label,
             "distribution_variance": distribution.variance,
             "fluctuating_force": fluctuating,
+            "integrator": integrator,
             "tau": float(tau),
             "intervals": int(intervals),
             "burn_in": int(burn_in),

@@ -10,6 +10,31 @@ import math
 
 import numpy as np
 
+#: Estimators of <V'> and theta' from one run: per-replica variable names (as
+#: :func:`stickslip.simulation.simulate` writes them) of the mean and the mean
+#: square, and what they average over. All three come from the same run of
+#: the kernel; the pooling below applies to each alike.
+ESTIMATORS = {
+    "time": ("velocity_mean", "velocity_square_mean", "time averages over the whole run"),
+    "nodes": (
+        "velocity_mean_nodes",
+        "velocity_square_mean_nodes",
+        "V' sampled at the force nodes, once per rearrangement time",
+    ),
+    "sliding": (
+        "velocity_mean_sliding",
+        "velocity_square_mean_sliding",
+        "time averages over the time spent sliding only",
+    ),
+}
+
+
+def estimator_variables(estimator: str) -> tuple[str, str]:
+    """Names of the per-replica mean and mean-square variables of an estimator."""
+    if estimator not in ESTIMATORS:
+        raise ValueError(f"estimator = {estimator!r}: choose one of {', '.join(ESTIMATORS)}")
+    return ESTIMATORS[estimator][:2]
+
 
 def pooled_statistics(velocity_mean, velocity_square_mean):
     """Pool per-replica time averages over replicas (equal durations).

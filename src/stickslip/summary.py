@@ -459,6 +459,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
             "selection": curve["selection"],
             "values": {name: {k: analysis.as_float(constants[name][k]) for k in ("estimate", "ci_low", "ci_high")}
                        for name in CONSTANTS},
+            "goodness": curve["result"].get("goodness", {}),
         })
     yields = yield_check(ds)
     if not any(r["predicted_yield"] > 0 or r["measured_yield"] is not None for r in yields):
@@ -493,6 +494,16 @@ def _interval(estimate, low, high, digits: int = 4) -> str:
     return f"{_fmt(estimate, digits)} [{_fmt(low, digits)}, {_fmt(high, digits)}]"
 
 
+#: The primary convention of each law, whose goodness of fit the summary reports.
+GOODNESS_CONVENTIONS = ("velocity-weighted", "temperature-weighted", "navier-free-yield", "navier-fixed-yield")
+
+
+def _goodness_cell(goodness) -> str:
+    if not goodness or not np.isfinite(goodness["chi2_dof"]):
+        return "–"
+    return f"{_fmt(goodness['chi2_dof'], 3)} ({_fmt(100 * goodness['max_relative_deviation'], 2)} %)"
+
+
 def _yes(flag) -> str:
     return "–" if flag is None else ("yes" if flag else "**no**")
 
@@ -524,6 +535,24 @@ def summary_sections(summary: dict) -> list[dict]:
             for c in summary["constants"]["curves"]
         ],
     }]
+    goodness_conventions = [c for c in GOODNESS_CONVENTIONS
+                            if any(c in curve.get("goodness", {}) for curve in summary["constants"]["curves"])]
+    if goodness_conventions:
+        sections.append({
+            "title": "Goodness of fit",
+            "text": [
+                "χ²/dof of each law in its data space (residual/SE; eq1 and the Navier laws in ⟨V'⟩, eq2 in θ'), "
+                "and in brackets the largest relative deviation from a fitted point. The T' points of a curve share "
+                "their forces, so χ² is not χ²-distributed; χ²/dof ≫ 1 with a deviation of a few per cent means "
+                "a law that fails statistically but fits within those per cent.",
+            ],
+            "header": [*(dims or ["curve"]), *goodness_conventions],
+            "rows": [
+                [*(str(c["selection"][d]) for d in dims), *([] if dims else [c["label"]]),
+                 *(_goodness_cell(c.get("goodness", {}).get(conv)) for conv in goodness_conventions)]
+                for c in summary["constants"]["curves"]
+            ],
+        })
     if summary["trends"]:
         sections.append({
             "title": "How each constant moves along each axis",

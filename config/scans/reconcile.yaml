@@ -1,0 +1,42 @@
+# The reconciliation with the paper (stickslip.reconcile; config/README.md,
+# "reconcile"). The paper does not say how it normalised the force (by its
+# mean, 0.97705 for its Mueth parameters, or by the unit of f as written),
+# how it integrated, how it averaged, on which T' grid and window it fitted,
+# nor in which residual space: each curve here is one reading of the
+# simulation (normalisation x integrator), and the reconcile rule crosses it
+# with the estimators, T' grids, windows and fit conventions. The
+# unit-mean exact curve is the paper run's (its points are shared).
+name: reconcile
+description: >
+  The readings of the paper's unstated method: force normalised to unit
+  mean or as written, exact or forward-Euler integration (dt 0.1, 0.01),
+  crossed with three estimators, three T' grids, three T' windows and the
+  fit conventions, ranked against the paper's five constants.
+grid:
+  T: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
+  mu: [0.6438]
+  distribution:
+    unit-mean: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
+    as-written: {family: mueth, a: 3.0, b: 0.75, beta: 1.5, normalisation: as-written}
+  fluctuating: [P]
+  integrator: [exact, euler-0.1, euler-0.01]
+  tau: [1.0]
+  intervals: [4000000]
+  burn_in: [1000]
+  replicas: [16]
+  seed: [20080101]
+fit:
+  T_min: 0.05
+  T_max: 0.95
+  bootstrap: 1000
+  seed: 0
+reconcile:
+  enabled: true
+  estimators: [time, nodes, sliding]
+  windows: [[0.05, 0.95], [0.1, 0.9], [0.2, 0.8]]
+  T_grids:
+    every-other: [0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95]
+    tenths: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+  bootstrap: 400
+  seed: 0
+  mu_range: [0.05, 5.0]

@@ -1,0 +1,9 @@
+"""Rule figure_reconcile: each constant against the readings."""
+
+from pathlib import Path
+
+from stickslip.io import read_dataset, start_log
+from stickslip.plotting import figure_reconcile, save_figure
+
+start_log(snakemake.log[0])
+save_figure(figure_reconcile(read_dataset(snakemake.input[0])), Path(snakemake.output.pdf).with_suffix(""))
