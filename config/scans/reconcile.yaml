@@ -4,8 +4,10 @@
 # how it integrated, how it averaged, on which T' grid and window it fitted,
 # nor in which residual space: each curve here is one reading of the
 # simulation (normalisation x integrator), and the reconcile rule crosses it
-# with the estimators, T' grids, windows and fit conventions. The
-# unit-mean exact curve is the paper run's (its points are shared).
+# with the estimators, T' grids, windows and fit conventions. Forward Euler
+# at dt = 0.01 costs about 100 steps per interval, so every curve here has
+# 16 x 10^6 intervals per point, a quarter of the paper run's: its relative
+# standard errors are twice the paper run's (see reconcile.md).
 name: reconcile
 description: >
   The readings of the paper's unstated method: force normalised to unit
@@ -21,7 +23,7 @@ grid:
   fluctuating: [P]
   integrator: [exact, euler-0.1, euler-0.01]
   tau: [1.0]
-  intervals: [4000000]
+  intervals: [1000000]
   burn_in: [1000]
   replicas: [16]
   seed: [20080101]

@@ -24,6 +24,9 @@ JOP_I0 = 0.279
 
 #: Constants of the paper, as printed (eq1, eq2 and the Navier slip length).
 PAPER_CONSTANTS = {"alpha": 0.28, "beta": 1.5, "c1": 0.51, "c2": 1.8, "slip_length": 0.2}
+#: Half a unit of the last digit the paper prints for each constant: alpha and
+#: c1 are given to two decimals, beta, c2 and lambda/d to one.
+PAPER_ROUNDING = {"alpha": 0.005, "beta": 0.05, "c1": 0.005, "c2": 0.05, "slip_length": 0.05}
 
 
 def tangential_from_eq1(V, alpha, c1):

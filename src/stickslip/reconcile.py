@@ -56,13 +56,9 @@ import xarray as xr
 from . import analysis, laws
 from .forces import NORMALISATIONS
 
-#: Constants compared with the paper, in the order of its text.
-COMPARED = ("alpha", "beta", "c1", "c2", "slip_length")
-
-#: Half a unit of the last digit the paper prints, per constant.
-ROUNDING = {"alpha": 0.005, "beta": 0.05, "c1": 0.005, "c2": 0.05, "slip_length": 0.05}
-
-SYMBOLS = {"alpha": "α", "beta": "β", "c1": "c1", "c2": "c2", "slip_length": "λ/d"}
+COMPARED = analysis.COMPARED
+ROUNDING = laws.PAPER_ROUNDING
+SYMBOLS = analysis.SYMBOLS
 
 #: The law of each compared constant, and the conventions that fit it.
 LAW_CONVENTIONS = {
