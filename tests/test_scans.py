@@ -57,6 +57,7 @@ SIMULATION_RULES = {"simulate", "trace", "forces", "aggregate"}
 FIGURE_RULES = {
     "figure_schematic", "figure_dynamics", "figure_velocity_temperature", "figure_boundary_conditions",
     "figure_forces", "figure_constants", "figure_coulomb_limit",
+    "figure_residuals_velocity_temperature", "figure_residuals_boundary_conditions",
 }
 
 
@@ -245,6 +246,7 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
     assert set(planned) - {"all"} == {
         "fit", "compare", "summary",
         "figure_velocity_temperature", "figure_boundary_conditions", "figure_constants", "figure_coulomb_limit",
+        "figure_residuals_velocity_temperature", "figure_residuals_boundary_conditions",
     }
 
     planned = _edited(with_sources, "dynamics")

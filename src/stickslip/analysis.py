@@ -258,7 +258,7 @@ def describe_goodness(goodness: dict) -> str:
     return (
         f"χ²/dof = {format_number(chi2_dof)} over {goodness['n_points']} points: {verdict} "
         f"(worst point {format_number(goodness['max_abs_z'], 2)} SE away), "
-        f"within {format_number(100 * goodness['max_relative_deviation'], 2)} % of every point "
+        f"within {format_number(100 * goodness['max_relative_deviation'], 3)} % of every point "
         f"(rms {format_number(100 * goodness['rms_relative_deviation'], 2)} %)"
     )
 
@@ -325,7 +325,7 @@ def comparison_markdown(comparison: dict) -> str:
     for convention, g in comparison["goodness"].items():
         lines.append(
             f"| {g['law']} | {convention} | {format_number(g['chi2_dof'])} | {g['n_points']} | "
-            f"{format_number(g['max_abs_z'], 2)} | {format_number(100 * g['max_relative_deviation'], 2)} % | "
+            f"{format_number(g['max_abs_z'], 2)} | {format_number(100 * g['max_relative_deviation'], 3)} % | "
             f"{format_number(100 * g['rms_relative_deviation'], 2)} % |"
         )
     lines += [""] + [f"- **{convention}**: {describe_goodness(g)}." for convention, g in comparison["goodness"].items()]

@@ -438,6 +438,9 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
             for n in missed
         )
     never = [SYMBOLS[n] for n in COMPARED if verdict[n]["n"] == 0]
+    single = ", ".join(
+        f"{SYMBOLS[n]} at μ = {analysis.format_number(best['mu_matching'][n], 3)}" for n in ("c1", "c2", "slip_length")
+    )
     if not missed:
         unexplained = "nothing at this precision: all five constants round to the paper's values in the best reading."
     else:
@@ -445,7 +448,7 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
             f"no reading makes all five constants round to the paper's values at one μ; the best misses "
             + ", ".join(SYMBOLS[n] for n in missed)
             + (f", and no reading at all reproduces {', '.join(never)} at its best μ" if never else "")
-            + "."
+            + f" (in the best reading each scalable constant alone would equal the paper's {single})."
         )
     dims = {d: sorted({r[d] for r in ranked}) for d in READING_DIMENSIONS}
     return {
@@ -528,7 +531,24 @@ def _interval(entry: dict, digits: int = 3) -> str:
     return f"{f(entry['estimate'], digits)} [{f(entry['ci_low'], digits)}, {f(entry['ci_high'], digits)}]"
 
 
-def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: dict, top_n: int = 25) -> str:
+def curve_precision(curves: list[dict]) -> dict:
+    """Per curve, the largest relative standard error of <V'> under each estimator (whole T' grid)."""
+    out = {}
+    for curve in curves:
+        for record in curve["fits"]:
+            if record["T_grid"] != "all":
+                continue
+            V, V_se = np.asarray(record["V"]), np.asarray(record["V_se"])
+            with np.errstate(invalid="ignore", divide="ignore"):
+                relative = V_se / V
+            i = int(np.nanargmax(relative))
+            out.setdefault(curve["name"], {})[record["estimator"]] = {
+                "max_relative_se": float(relative[i]), "at_T": float(record["T"][i])}
+    return out
+
+
+def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
+                       top_n: int = 25) -> str:
     """The reconciliation as a Markdown document: how it is computed, the ranked table, the verdicts."""
     f = analysis.format_number
     paper = ", ".join(f"{SYMBOLS[n]} {laws.PAPER_CONSTANTS[n]:g} (±{ROUNDING[n]:g})" for n in COMPARED)
@@ -590,6 +610,11 @@ def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: d
             if len(shares) > 1:
                 text = ", ".join(f"{value} {100 * share:.0f} %" for value, share in shares.items())
                 lines.append(f"  - {dimension}: {text}")
+    if precision:
+        lines += ["", "## Precision", "", "Largest relative standard error of ⟨V'⟩ over the whole T' grid, per curve and estimator:", ""]
+        for name, by in precision.items():
+            text = ", ".join(f"{e} {100 * p['max_relative_se']:.2g} % (T' = {p['at_T']:g})" for e, p in by.items())
+            lines.append(f"- {name}: {text}")
     lines.append("")
     return "\n".join(lines)
 
@@ -606,6 +631,7 @@ def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run
     """
     mu_s = analysis.mu_s_of(fit_settings)
     ranked, _ = readings(curves, mu_s, settings["mu_range"], n_mu)
+    precision = curve_precision(curves)
     verdict = verdicts(ranked)
     top = headline(ranked, verdict, run)
     described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s}
@@ -614,6 +640,7 @@ def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run
         "verdicts": verdict,
         "settings": described,
         "paper": {n: {"value": laws.PAPER_CONSTANTS[n], "rounding": ROUNDING[n]} for n in COMPARED},
+        "precision": precision,
         "top": ranked[:50],
     }
     attrs = {"run": run, "settings": json.dumps(described, sort_keys=True)}
@@ -622,7 +649,7 @@ def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run
         "verdicts": verdict,
         "headline": top,
         "summary": summary,
-        "markdown": reconcile_markdown(ranked, verdict, top, described),
+        "markdown": reconcile_markdown(ranked, verdict, top, described, precision),
         "csv": readings_csv(ranked),
         "dataset": readings_dataset(ranked, attrs),
     }
