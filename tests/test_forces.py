@@ -232,11 +232,11 @@ def test_spec_canonical_and_roundtrip():
         assert set(s) - {"family", "truncate"} == set(FAMILIES[d.family])
         assert all(isinstance(v, float) for k, v in s.items() if k not in ("family", "truncate"))
         assert make_distribution(s) == d and make_distribution(s).spec == s
-    assert make_distribution({"b": 1}).spec == {"family": "mueth", "a": 3.0, "b": 1.0, "beta": 1.5}
+    assert make_distribution({"family": "mueth", "b": 1}).spec == {"family": "mueth", "a": 3.0, "b": 1.0, "beta": 1.5}
     # [0, inf) truncates nothing: same canonical spec as no truncation.
-    assert make_distribution({"truncate": [None, None]}).spec == DEFAULT_SPEC
+    assert make_distribution({"family": "mueth", "truncate": [None, None]}).spec == DEFAULT_SPEC
     assert make_distribution({"family": "gamma", "truncate": [0, float("inf")]}).truncate is None
-    assert make_distribution({"truncate": [0.2, float("inf")]}).spec["truncate"] == [0.2, None]
+    assert make_distribution({"family": "mueth", "truncate": [0.2, float("inf")]}).spec["truncate"] == [0.2, None]
     assert make_distribution("exponential").spec == {"family": "exponential"}
     d = make_distribution(None)
     assert make_distribution(d) is d
@@ -245,7 +245,7 @@ def test_spec_canonical_and_roundtrip():
 
 def test_labels():
     assert make_distribution(None).label == "mueth(a=3, b=0.75, beta=1.5)"
-    assert make_distribution({"truncate": [0.2, None]}).label == "mueth(a=3, b=0.75, beta=1.5)[0.2, inf)"
+    assert make_distribution({"family": "mueth", "truncate": [0.2, None]}).label == "mueth(a=3, b=0.75, beta=1.5)[0.2, inf)"
     assert make_distribution({"family": "gamma", "truncate": [0.5, 2]}).label == "gamma(k=2)[0.5, 2]"
     assert make_distribution("halfnormal").label == "halfnormal"
 
@@ -300,32 +300,35 @@ def test_mueth_moments_property(b, beta, lo, width):
 
 BAD = [
     ({"family": "mueth", "b": 1.5}, "distribution.b = 1.5: must be in [0, 1] (the pdf becomes negative"),
-    ({"b": -0.1}, "distribution.b = -0.1: must be in [0, 1]"),
+    ({"family": "mueth", "b": -0.1}, "distribution.b = -0.1: must be in [0, 1]"),
     ({"family": "foo"}, "distribution.family = 'foo': unknown; choose one of mueth, exponential"),
     ({"family": 3}, "distribution.family = 3: must be a string"),
     ({"family": "uniform", "truncate": [5, 6]}, "distribution.truncate = [5, 6]: the interval holds no probability"),
     ({"family": "exponential", "truncate": [60, 61]}, "distribution.truncate = [60, 61]: the interval holds"),
     ({"family": "constant", "truncate": [2, 3]}, "distribution.truncate = [2, 3]: the interval holds no"),
-    ({"beta": -1}, "distribution.beta = -1: must be > 0"),
-    ({"beta": 0}, "distribution.beta = 0: must be > 0"),
-    ({"a": 0}, "distribution.a = 0: must be > 0"),
+    ({"family": "mueth", "beta": -1}, "distribution.beta = -1: must be > 0"),
+    ({"family": "mueth", "beta": 0}, "distribution.beta = 0: must be > 0"),
+    ({"family": "mueth", "a": 0}, "distribution.a = 0: must be > 0"),
     ({"family": "gamma", "k": -2}, "distribution.k = -2: must be > 0"),
     ({"family": "uniform", "low": -1}, "distribution.low = -1: must be >= 0"),
     ({"family": "uniform", "low": 2, "high": 1}, "distribution.high = 1: must be > low (= 2)"),
     ({"family": "exponential", "k": 2}, "distribution.k = 2: unknown parameter for family 'exponential'"),
     ({"family": "mueth", "k": 2}, "distribution.k = 2: unknown parameter for family 'mueth' (allowed: a, b"),
-    ({"b": "x"}, "distribution.b = 'x': must be a number"),
-    ({"b": True}, "distribution.b = True: must be a number"),
-    ({"b": None}, "distribution.b = None: must be a number"),
-    ({"beta": float("nan")}, "distribution.beta = nan: must be finite"),
-    ({"beta": float("inf")}, "distribution.beta = inf: must be finite"),
-    ({"truncate": "abc"}, "distribution.truncate = 'abc': must be a pair"),
-    ({"truncate": [1]}, "distribution.truncate = [1]: must be a pair"),
-    ({"truncate": [2, 1]}, "distribution.truncate = [2, 1]: f_max must be > f_min"),
-    ({"truncate": [1, 1]}, "distribution.truncate = [1, 1]: f_max must be > f_min"),
-    ({"truncate": [-1, 2]}, "distribution.truncate = [-1, 2]: f_min must be >= 0"),
-    ({"truncate": ["a", 2]}, "distribution.truncate = ['a', 2]: f_min must be a number"),
+    ({"family": "mueth", "b": "x"}, "distribution.b = 'x': must be a number"),
+    ({"family": "mueth", "b": True}, "distribution.b = True: must be a number"),
+    ({"family": "mueth", "b": None}, "distribution.b = None: must be a number"),
+    ({"family": "mueth", "beta": float("nan")}, "distribution.beta = nan: must be finite"),
+    ({"family": "mueth", "beta": float("inf")}, "distribution.beta = inf: must be finite"),
+    ({"family": "mueth", "truncate": "abc"}, "distribution.truncate = 'abc': must be a pair"),
+    ({"family": "mueth", "truncate": [1]}, "distribution.truncate = [1]: must be a pair"),
+    ({"family": "mueth", "truncate": [2, 1]}, "distribution.truncate = [2, 1]: f_max must be > f_min"),
+    ({"family": "mueth", "truncate": [1, 1]}, "distribution.truncate = [1, 1]: f_max must be > f_min"),
+    ({"family": "mueth", "truncate": [-1, 2]}, "distribution.truncate = [-1, 2]: f_min must be >= 0"),
+    ({"family": "mueth", "truncate": ["a", 2]}, "distribution.truncate = ['a', 2]: f_min must be a number"),
     (3, "distribution = 3: must be a mapping"),
+    # A mapping must name its family (it used to mean mueth silently).
+    ({"b": 0.5}, "distribution = {'b': 0.5}: a mapping spec needs a 'family' key; choose one of mueth"),
+    ({}, "distribution = {}: a mapping spec needs a 'family' key"),
 ]
 
 
@@ -337,7 +340,7 @@ def test_invalid_spec(spec, message):
 
 def test_key_prefix_in_messages():
     with pytest.raises(ValueError, match=re.escape("scans.cutoff.distribution.b = 2: must be in [0, 1]")):
-        make_distribution({"b": 2}, key="scans.cutoff.distribution")
+        make_distribution({"family": "mueth", "b": 2}, key="scans.cutoff.distribution")
     with pytest.raises(ValueError, match=re.escape("scans.cutoff.distribution.truncate = [5, 6]")):
         make_distribution({"family": "uniform", "truncate": [5, 6]}, key="scans.cutoff.distribution")
 

@@ -172,8 +172,13 @@ def _parse_spec(spec, key: str):
             f"got {type(spec).__name__}"
         )
     spec = dict(spec)
-    family = spec.pop("family", "mueth")
     choices = ", ".join(FAMILIES)
+    # A mapping without a family used to mean mueth: {"b": 0.5} read as a
+    # Mueth law although nothing said so. A bare family name and None (the
+    # default) stay the short forms.
+    if "family" not in spec:
+        raise ValueError(f"{key} = {_fmt(spec)}: a mapping spec needs a 'family' key; choose one of {choices}")
+    family = spec.pop("family")
     if not isinstance(family, str):
         raise ValueError(f"{key}.family = {_fmt(family)}: must be a string; choose one of {choices}")
     if family not in FAMILIES:
@@ -412,8 +417,8 @@ class ForceDistribution:
     ----------
     spec : mapping, str or None
         ``{"family": name, <raw parameters>, "truncate": [f_min, f_max]}``;
-        missing parameters take the family defaults (:data:`FAMILIES`), a
-        missing family means ``"mueth"``, a bare string is a family name and
+        missing parameters take the family defaults (:data:`FAMILIES`); a
+        mapping must name its ``family``; a bare string is a family name and
         None is :data:`DEFAULT_SPEC`.
     key : str
         Config path of ``spec``, used as the prefix of error messages.
