@@ -18,7 +18,9 @@ import datetime
 import json
 import logging
 import os
+import signal
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -30,20 +32,74 @@ from . import __version__
 CONVENTIONS = "CF-1.10"
 
 
+#: Temporary files of the atomic writes under way in this process, removed by
+#: the SIGTERM handler of :func:`_removed_on_sigterm`.
+_PENDING: set[str] = set()
+
+
+def _remove_pending_and_terminate(signum, frame):
+    """SIGTERM handler: remove the temporary files under way, then die of SIGTERM as by default.
+
+    It raises no exception: an exception raised at an arbitrary point of the
+    writing library (xarray, netCDF4) unwinds through its cleanup code while
+    it holds its locks, and xarray then deadlocks closing the file. Removing
+    a file another part of the process still has open is safe on POSIX.
+    """
+    for tmp in list(_PENDING):
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.raise_signal(signal.SIGTERM)
+
+
+@contextlib.contextmanager
+def _removed_on_sigterm(tmp: str):
+    """Within the block, a SIGTERM removes ``tmp`` (and the other writes' temporary files) before the process ends.
+
+    Python's default for SIGTERM ends the process at once, running no
+    ``finally`` or ``except`` block, so the temporary file of a write under
+    way would stay behind (Snakemake sends SIGTERM to the jobs it cancels).
+    The handler is installed only where it can be and is ours to change: in
+    the main thread (``signal.signal`` works nowhere else) and when SIGTERM
+    has its default action (a handler the program installed, or SIG_IGN, is
+    left alone; a nested write finds ours and leaves it). Whoever installed
+    it restores the default on leaving the block.
+    """
+    install = (
+        threading.current_thread() is threading.main_thread()
+        and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+    )
+    _PENDING.add(tmp)
+    try:
+        if install:
+            signal.signal(signal.SIGTERM, _remove_pending_and_terminate)
+        yield
+    finally:
+        if install:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        _PENDING.discard(tmp)
+
+
 @contextlib.contextmanager
 def atomic_path(path):
-    """Yield a temporary path beside ``path`` (same suffix); move it into place on success."""
+    """Yield a temporary path beside ``path`` (same suffix); move it into place on success.
+
+    On any other exit (an exception, KeyboardInterrupt, SIGTERM) the
+    temporary file is removed; after a SIGTERM the process still ends as
+    killed by SIGTERM.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}")
     os.close(fd)
-    try:
-        yield Path(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+    with _removed_on_sigterm(tmp):
+        try:
+            yield Path(tmp)
+            os.replace(tmp, path)
+        except BaseException:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+            raise
 
 
 def write_dataset(ds: xr.Dataset, path, *, writer: str = "stickslip.io.write_dataset") -> None:
