@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
+import numbers
 
 import numpy as np
 import xarray as xr
@@ -42,8 +44,78 @@ def replica_generator(seed: int, distribution: ForceDistribution, replica: int) 
     return np.random.Generator(np.random.PCG64(sequence))
 
 
-def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact"):
-    T = np.atleast_1d(np.asarray(T, dtype=float))
+#: Largest seed accepted: seeds are stored as signed 64-bit NetCDF attributes.
+MAX_SEED = 2**63 - 1
+
+#: Largest rearrangement time and friction coefficient accepted. Over an
+#: interval V' grows like mu tau and the integral of V'^2 like mu^2 tau^3, so
+#: far above these the accumulators overflow to inf and the averages come out
+#: NaN with no warning (tau = 1e300 or mu = 1e300 does); at the bounds mu^2
+#: tau^3 is 1e30 per interval, far from overflow for any feasible run. The
+#: paper's values are tau = 1 and mu of order 1. config/schema.yaml repeats
+#: both bounds.
+MAX_TAU = 1e6
+MAX_MU = 1e6
+
+
+def _positive(name, value, what, high):
+    """``value`` as a float in (0, high], else ValueError naming ``name`` and the value.
+
+    ``what`` names the quantity in the message (``"the friction coefficient"``).
+    """
+    # bool is a Real subclass, and a string or None would only fail later
+    # inside numpy, with a message naming neither the argument nor the value.
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} = {value!r}: {what} must be a number, got {type(value).__name__}")
+    value = float(value)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r}: {what} must be > 0")
+    if value > high:
+        raise ValueError(
+            f"{name} = {value!r}: {what} must be at most {high:g}; beyond that the time integrals "
+            "of V' and V'^2 overflow and the averages come out NaN"
+        )
+    return value
+
+
+def _integer(name, value, low, high=None):
+    """``value`` as an int in [low, high], else ValueError naming ``name`` and the value.
+
+    Integer-valued floats (``2.0``) are accepted; ``1.5``, NaN, inf, None and
+    bools are not (``int()`` would truncate 1.5 to 1 silently).
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} = {value!r}: must be an integer, got {type(value).__name__}")
+    if isinstance(value, numbers.Integral):
+        value = int(value)
+    elif math.isfinite(value) and float(value).is_integer():
+        value = int(value)
+    else:
+        raise ValueError(f"{name} = {value!r}: must be an integer")
+    if value < low or (high is not None and value > high):
+        bound = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise ValueError(f"{name} = {value!r}: must be an integer {bound}")
+    return value
+
+
+def _check_seed(name, value):
+    """A seed as an int in [0, MAX_SEED] (numpy's SeedSequence and NetCDF attributes take no other)."""
+    try:
+        return _integer(name, value, 0, MAX_SEED)
+    except ValueError as error:
+        raise ValueError(f"{error} (2**63 - 1: seeds are stored as 64-bit NetCDF attributes)") from None
+
+
+def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact", seed=0):
+    """The validated parameters of a simulation: (T as a 1-D float array, and a dict of the rest).
+
+    Every message reads ``name = value: reason``.
+    """
+    raw = np.atleast_1d(np.asarray(T))
+    # asarray(..., dtype=float) would turn '0.5' into 0.5; refuse non-numbers instead.
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"T = {T!r}: must be numbers (T' values), got {raw.dtype}")
+    T = raw.astype(float)
     if T.ndim != 1 or T.size == 0:
         raise ValueError(f"T = {T!r}: must be a non-empty 1-D array of T' values")
     bad = T[~np.isfinite(T) | (T < 0) | (T >= 1)]
@@ -52,17 +124,18 @@ def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, int
             f"T = {float(bad[0])!r}: T' must be in [0, 1); at T' >= 1 the mean force drives "
             "the particle and it accelerates without bound (no steady state)"
         )
-    if not (np.isfinite(mu) and mu > 0):
-        raise ValueError(f"mu = {mu!r}: the friction coefficient must be > 0")
-    for name, value, low in (("intervals", intervals, 1), ("burn_in", burn_in, 0), ("replicas", replicas, 1)):
-        if int(value) != value or value < low:
-            raise ValueError(f"{name} = {value!r}: must be an integer >= {low}")
-    if not (np.isfinite(tau) and tau > 0):
-        raise ValueError(f"tau = {tau!r}: the rearrangement time must be > 0")
-    if fluctuating not in dynamics.FLUCTUATING_FORCES:
+    checked = {
+        "mu": _positive("mu", mu, "the friction coefficient", MAX_MU),
+        "intervals": _integer("intervals", intervals, 1),
+        "burn_in": _integer("burn_in", burn_in, 0),
+        "replicas": _integer("replicas", replicas, 1),
+        "tau": _positive("tau", tau, "the rearrangement time", MAX_TAU),
+        "seed": _check_seed("seed", seed),
+    }
+    if not isinstance(fluctuating, str) or fluctuating not in dynamics.FLUCTUATING_FORCES:
         raise ValueError(f"fluctuating = {fluctuating!r}: choose one of {dynamics.FLUCTUATING_FORCES}")
     dynamics.parse_integrator(integrator)
-    return T
+    return T, checked
 
 
 def _force_batches(rng, distribution, n_intervals):
@@ -176,7 +249,7 @@ def simulate(
     T : array_like, shape (n_T,)
         Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
     mu : float
-        Particle-wall friction coefficient (> 0).
+        Particle-wall friction coefficient, in (0, ``MAX_MU``].
     distribution : mapping or ForceDistribution, optional
         Distribution of the fluctuating force's nodes (unit mean); a spec such
         as ``{"family": "mueth", "b": 0.75}``; default: Mueth et al.
@@ -187,9 +260,10 @@ def simulate(
     replicas : int
         Independent replicas.
     seed : int
-        Base seed; replica streams derive from it (``SEED_DERIVATION``).
+        Base seed in [0, 2**63 - 1]; replica streams derive from it
+        (``SEED_DERIVATION``).
     tau : float
-        Rearrangement time in t' (1 in the paper).
+        Rearrangement time in t' (1 in the paper), in (0, ``MAX_TAU``].
     fluctuating : {"P", "T"}
         Which force fluctuates: the normal force (the paper) or the
         tangential force, whose mean is then T' while P' = 1.
@@ -204,9 +278,18 @@ def simulate(
         :data:`stickslip.statistics.ESTIMATORS` among them), each with
         ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
         parameters in the attributes.
+
+    Raises
+    ------
+    ValueError
+        If an argument is invalid (not a number, out of range, a non-integer
+        count or seed); the message reads ``name = value: reason``.
     """
     distribution = make_distribution(distribution)
-    T = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator)
+    T, checked = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator, seed)
+    mu, intervals, burn_in, replicas, tau, seed = (
+        checked[name] for name in ("mu", "intervals", "burn_in", "replicas", "tau", "seed")
+    )
     acc = np.stack(
         [
             run_replica(T, mu, distribution, int(intervals), int(burn_in), seed, r, tau, fluctuating, integrator)
@@ -263,7 +346,9 @@ def trajectory(
     first so that the record starts in the steady state. V'(t) is evaluated
     from the exact piecewise-quadratic solution on a uniform grid of
     ``samples_per_interval`` points per interval, with the stick and restart
-    times added to the grid so that no kink is cut.
+    times added to the grid so that no kink is cut. The arguments are those
+    of :func:`simulate` (one T' value), checked the same way, plus ``replica``
+    (an integer >= 0) and ``samples_per_interval`` (>= 2).
 
     Returns
     -------
@@ -274,8 +359,13 @@ def trajectory(
         are "<unit> since <epoch>"), and CF tools take a ``time`` for one.
     """
     distribution = make_distribution(distribution)
-    T_arr = _check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating)
+    T_arr, checked = _check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating, seed=seed)
+    if T_arr.size != 1:
+        raise ValueError(f"T = {T!r}: must be one T' value")
     T = float(T_arr[0])
+    mu, intervals, burn_in, tau, seed = (checked[name] for name in ("mu", "intervals", "burn_in", "tau", "seed"))
+    replica = _integer("replica", replica, 0)
+    samples_per_interval = _integer("samples_per_interval", samples_per_interval, 2)
     nodes = draw_nodes(replica_generator(seed, distribution, replica), distribution, burn_in + intervals)
     tangential = fluctuating == "T"
     velocity = np.zeros(1)
