@@ -36,10 +36,12 @@ properties:
         items: {type: number, minimum: 0, exclusiveMaximum: 1}
         default: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
       mu:
-        description: particle-wall friction coefficients, each > 0
+        description: >-
+          particle-wall friction coefficients, each > 0 and at most 1e6
+          (beyond, the time integrals of V'^2 overflow; stickslip.simulation.MAX_MU)
         type: array
         minItems: 1
-        items: {type: number, exclusiveMinimum: 0}
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
         default: [0.6438]
       distribution:
         description: >
@@ -85,10 +87,13 @@ properties:
         items: {type: string, pattern: "^(exact|euler-[0-9.e+-]+)$"}
         default: [exact]
       tau:
-        description: Rearrangement time between force nodes, in units of the relaxation time.
+        description: >-
+          rearrangement times between force nodes, in units of the relaxation
+          time, each > 0 and at most 1e6 (beyond, the time integrals of V'^2
+          overflow; stickslip.simulation.MAX_TAU)
         type: array
         minItems: 1
-        items: {type: number, exclusiveMinimum: 0}
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
         default: [1.0]
       intervals:
         description: Rearrangement intervals averaged over per replica (after the burn-in).
@@ -109,10 +114,12 @@ properties:
         items: {type: integer, minimum: 2}
         default: [16]
       seed:
-        description: Base seeds; replica streams derive from (seed, distribution, replica).
+        description: >-
+          base seeds, each in [0, 2**63 - 1] (stored as 64-bit NetCDF
+          attributes); replica streams derive from (seed, distribution, replica)
         type: array
         minItems: 1
-        items: {type: integer, minimum: 0}
+        items: {type: integer, minimum: 0, maximum: 9223372036854775807}
         default: [20080101]
   fit:
     type: object
@@ -137,9 +144,10 @@ properties:
         minimum: 20
         default: 1000
       seed:
-        description: Seed of the bootstrap.
+        description: Seed of the bootstrap, in [0, 2**63 - 1].
         type: integer
         minimum: 0
+        maximum: 9223372036854775807
         default: 0
       estimator:
         description: >-
@@ -174,7 +182,7 @@ properties:
         default: 0.5
       intervals: {type: integer, minimum: 1, maximum: 1000, default: 12}
       burn_in: {type: integer, minimum: 0, default: 1000}
-      replica: {type: integer, minimum: 0, default: 0}
+      replica: {type: integer, minimum: 0, maximum: 9223372036854775807, default: 0}
       samples_per_interval: {type: integer, minimum: 2, maximum: 10000, default: 400}
   forces:
     description: The tabulated distributions and their sample histograms.
@@ -185,7 +193,7 @@ properties:
       sample_size: {type: integer, minimum: 1000, default: 1000000}
       bins: {type: integer, minimum: 10, maximum: 1000, default: 80}
       f_max: {description: "Upper end of the tabulation, in units of <P>.", type: number, exclusiveMinimum: 0, default: 5.0}
-      seed: {type: integer, minimum: 0, default: 0}
+      seed: {description: "Seed of the sample, in [0, 2**63 - 1].", type: integer, minimum: 0, maximum: 9223372036854775807, default: 0}
   summary:
     description: Scan checks beyond the per-curve fits.
     type: object
@@ -222,9 +230,10 @@ properties:
         minimum: 20
         default: 1000
       seed:
-        description: Seed of that bootstrap.
+        description: Seed of that bootstrap, in [0, 2**63 - 1].
         type: integer
         minimum: 0
+        maximum: 9223372036854775807
         default: 0
   reconcile:
     description: >
@@ -274,9 +283,10 @@ properties:
         minimum: 20
         default: 400
       seed:
-        description: Seed of the bootstrap.
+        description: Seed of the bootstrap, in [0, 2**63 - 1].
         type: integer
         minimum: 0
+        maximum: 9223372036854775807
         default: 0
       mu_range:
         description: "The mu searched for the best match, [low, high], log-spaced."
@@ -296,4 +306,5 @@ properties:
           Name of the run (a scan in config/scans/ with reconcile.enabled)
           whose best reading the comparison names; null: none.
         type: [string, "null"]
+        pattern: "^[a-z0-9][a-z0-9_-]*$"
         default: null

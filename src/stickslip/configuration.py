@@ -2,13 +2,16 @@
 
 ``config/config.yaml`` is the paper's run; ``--config scan=NAME`` swaps it
 for ``config/scans/NAME.yaml`` (``scan=all``: every shipped scan). Each run is
-checked against ``config/schema.yaml`` (defaults filled in) and then by the
-package itself (force distributions, T' ranges), so that bad input stops the
-pipeline before any job runs, with a message naming the key.
+checked against ``config/schema.yaml`` (defaults filled in), for NaN and
+infinities anywhere, and then by the package itself (force distributions, T'
+ranges), so that bad input stops the pipeline before any job runs, with a
+message naming the key. ``scan`` must be a scan name, not a path.
 """
 
 from __future__ import annotations
 
+import math
+import re
 from pathlib import Path
 
 import yaml
@@ -52,12 +55,59 @@ def _describe_schema_error(error: Exception, schema: dict) -> str:
     return str(error)
 
 
+#: What ``scan`` may be: the name of a file in ``config/scans/`` (without
+#: ``.yaml``), so that no path, relative or absolute, reaches outside it.
+SCAN_NAME = re.compile(r"[a-z0-9][a-z0-9_-]*")
+
+
+def _load_yaml(path: Path, source: str):
+    """Parse a YAML file; a syntax error names ``source``, the line and the column."""
+    try:
+        return yaml.safe_load(path.read_text())
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        if mark is None:
+            raise ConfigError(f"{source}: not valid YAML: {error}") from None
+        problem = getattr(error, "problem", None) or "syntax error"
+        # The context (e.g. the flow sequence left open) often starts lines
+        # above the problem: name where.
+        context, context_mark = getattr(error, "context", None), getattr(error, "context_mark", None)
+        if context and context_mark is not None:
+            context = f" ({context} at line {context_mark.line + 1}, column {context_mark.column + 1})"
+        else:
+            context = f" ({context})" if context else ""
+        raise ConfigError(
+            f"{source}: line {mark.line + 1}, column {mark.column + 1}: not valid YAML: {problem}{context}"
+        ) from None
+
+
 def selected_runs(config: dict, config_dir) -> list[tuple[str, dict]]:
-    """(source, raw config) of every run this invocation asks for."""
+    """(source, raw config) of every run this invocation asks for.
+
+    Parameters
+    ----------
+    config : dict
+        Snakemake's config; its ``scan`` key, if set, selects
+        ``config/scans/<scan>.yaml`` (``all``: every scan) instead.
+    config_dir : path
+        The ``config`` folder of the workflow.
+
+    Raises
+    ------
+    ConfigError
+        If ``scan`` is not a scan name (``[a-z0-9][a-z0-9_-]*`` or ``all``),
+        names no shipped scan, or a scan file is not valid YAML (file, line
+        and column named) or not a mapping.
+    """
     config_dir = Path(config_dir)
     scan = config.get("scan")
-    if not scan:
+    if scan is None or scan == "":
         return [("config", dict(config))]
+    if not (isinstance(scan, str) and (scan == "all" or SCAN_NAME.fullmatch(scan))):
+        raise ConfigError(
+            f"scan = {scan!r}: must be the name of a scan in config/scans/ ([a-z0-9][a-z0-9_-]*, "
+            "without .yaml) or 'all'; paths are not accepted"
+        )
     scans = sorted((config_dir / "scans").glob("*.yaml"))
     if scan == "all":
         paths = scans
@@ -71,10 +121,11 @@ def selected_runs(config: dict, config_dir) -> list[tuple[str, dict]]:
         paths = [path]
     runs = []
     for path in paths:
-        raw = yaml.safe_load(path.read_text()) or {}
+        source = f"config/scans/{path.name}"
+        raw = _load_yaml(path, source) or {}
         if not isinstance(raw, dict):
-            raise ConfigError(f"{path}: must be a mapping of config keys")
-        runs.append((f"config/scans/{path.name}", raw))
+            raise ConfigError(f"{source}: must be a mapping of config keys")
+        runs.append((source, raw))
     return runs
 
 
@@ -97,6 +148,7 @@ def check_run(config: dict, schema, source: str) -> RunGrid:
     except Exception as error:  # Snakemake wraps jsonschema's error in its own
         described = _describe_schema_error(error, yaml.safe_load(Path(schema).read_text()))
         raise ConfigError(f"{source}: {described}") from None
+    _check_finite(config, source)
     try:
         grid = RunGrid(config, key=source)
     except ValueError as error:
@@ -114,6 +166,26 @@ def check_run(config: dict, schema, source: str) -> RunGrid:
         )
     _check_reconcile(config["reconcile"], grid, source)
     return grid
+
+
+def _check_finite(node, source: str, path: str = "") -> None:
+    """Refuse NaN and infinities anywhere in a run's config, naming the key path.
+
+    YAML reads ``.nan`` and ``.inf`` as floats, and JSON Schema's bounds do
+    not catch them (every comparison with NaN is false; ``.inf`` satisfies
+    ``exclusiveMinimum``), so without this they reach the jobs: a point file
+    named ``Tnan.nc`` that no rule can make, or a NaN simulation. No key of a
+    run takes a non-finite number (an open truncation bound is ``null``).
+    """
+    if isinstance(node, dict):
+        for key, value in node.items():
+            _check_finite(value, source, f"{path}.{key}" if path else str(key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            _check_finite(value, source, f"{path}.{i}" if path else str(i))
+    elif isinstance(node, float) and not math.isfinite(node):
+        hint = " (an open truncation bound is null)" if ".truncate." in f".{path}" else ""
+        raise ConfigError(f"{source}: {path or '(top level)'} = {node!r}: must be a finite number{hint}")
 
 
 def _check_reconcile(settings: dict, grid: RunGrid, source: str) -> None:
