@@ -120,6 +120,12 @@ def _set(path, value):
          "reconcile.T_grids.coarse = [0.2, 0.4, 0.5, 0.8]: [0.5] not in grid.T"),
         (_set(["reconcile"], {"enabled": True, "estimators": ["time", "mode"]}), "reconcile.estimators.1 = 'mode'"),
         (_set(["compare"], {"reconciliation": "nonesuch"}), "compare.reconciliation = 'nonesuch'"),
+        # Issue 9, section 7: a seed no NetCDF attribute can hold, and NaN
+        # (YAML's .nan), which JSON Schema's bounds let through. More cases,
+        # checked in-process, in tests/test_robustness.py.
+        (_set(["grid", "seed"], [2**70]), f"grid.seed.0 = {2**70}: {2**70} is greater than the maximum"),
+        (_set(["grid", "T"], [0.2, float("nan")]), "grid.T.1 = nan: must be a finite number"),
+        (_set(["trace", "T"], float("nan")), "trace.T = nan: must be a finite number"),
     ],
 )
 def test_bad_config_stops_before_any_job_and_names_the_key(tmp_path, edit, expected):
