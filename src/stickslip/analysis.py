@@ -37,10 +37,17 @@ def curves(ds: xr.Dataset) -> list[dict]:
     return [dict(zip(dims, combo)) for combo in itertools.product(*values)]
 
 
+_AXIS_BEFORE_IT_EXISTED = {"integrator": "exact"}
+
+
 def curve_parameters(ds: xr.Dataset, selection: dict) -> dict:
     """Every axis value of a curve (scalar coordinates included), JSON-serialisable."""
     out = {}
     for name in ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed"):
+        if name not in selection and name not in ds.variables:
+            # Datasets from before an axis existed hold its only value then.
+            out[name] = _AXIS_BEFORE_IT_EXISTED[name]
+            continue
         value = selection[name] if name in selection else ds[name].values.item()
         out[name] = value.item() if isinstance(value, np.generic) else value
     return out
@@ -248,6 +255,7 @@ def format_number(x, digits: int = 3) -> str:
 
 def describe_goodness(goodness: dict) -> str:
     """One sentence on a fit's goodness: its chi^2/dof, and how close it is in per cent."""
+    goodness = {k: as_float(v) if k != "law" else v for k, v in goodness.items()}
     if not np.isfinite(goodness["chi2_dof"]):
         return "no fit"
     chi2_dof = goodness["chi2_dof"]

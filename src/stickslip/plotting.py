@@ -910,10 +910,13 @@ def _residual_axis(ax) -> None:
 
 
 def _goodness_label(curve: dict, convention: str, name: str) -> str:
-    goodness = curve.get("goodness", {}).get(convention)
-    if not goodness or not np.isfinite(goodness.get("chi2_dof", np.nan)):
+    goodness = curve.get("goodness", {}).get(convention) or {}
+    # fits.json writes NaN as null.
+    chi2_dof, deviation = (math.nan if goodness.get(k) is None else float(goodness[k])
+                           for k in ("chi2_dof", "max_relative_deviation"))
+    if not np.isfinite(chi2_dof):
         return name
-    return f"{name}: χ²/dof = {goodness['chi2_dof']:.3g}, max |dev| {100 * goodness['max_relative_deviation']:.2g} %"
+    return f"{name}: χ²/dof = {chi2_dof:.3g}, max |dev| {100 * deviation:.3g} %"
 
 
 @_styled

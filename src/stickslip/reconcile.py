@@ -619,6 +619,17 @@ def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: d
     return "\n".join(lines)
 
 
+def _nan_for_null(value):
+    """The fits of a curve file with JSON's null (a failed fit's NaN) back as NaN."""
+    if value is None:
+        return math.nan
+    if isinstance(value, dict):
+        return {k: _nan_for_null(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_nan_for_null(v) for v in value]
+    return value
+
+
 def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run: str, n_mu: int = 2001) -> dict:
     """Everything the reconcile rule writes, from the per-curve fits (:func:`run_curve`).
 
@@ -630,6 +641,7 @@ def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run
         ``markdown``, ``csv`` and ``dataset``.
     """
     mu_s = analysis.mu_s_of(fit_settings)
+    curves = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curves]
     ranked, _ = readings(curves, mu_s, settings["mu_range"], n_mu)
     precision = curve_precision(curves)
     verdict = verdicts(ranked)

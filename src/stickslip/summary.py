@@ -499,9 +499,10 @@ GOODNESS_CONVENTIONS = ("velocity-weighted", "temperature-weighted", "navier-fre
 
 
 def _goodness_cell(goodness) -> str:
-    if not goodness or not np.isfinite(goodness["chi2_dof"]):
+    chi2_dof = analysis.as_float(goodness["chi2_dof"]) if goodness else math.nan
+    if not np.isfinite(chi2_dof):
         return "–"
-    return f"{_fmt(goodness['chi2_dof'], 3)} ({_fmt(100 * goodness['max_relative_deviation'], 2)} %)"
+    return f"{_fmt(chi2_dof, 3)} ({_fmt(100 * analysis.as_float(goodness['max_relative_deviation']), 3)} %)"
 
 
 def _yes(flag) -> str:
