@@ -29,3 +29,6 @@ fit:
   seed: 0
 summary:
   coulomb_limit: true
+limits:
+  # eq1 against the law exact at both limits, and the local exponents, on every curve.
+  enabled: true

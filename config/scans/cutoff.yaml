@@ -32,3 +32,6 @@ fit:
   T_max: 0.95
   bootstrap: 500
   seed: 0
+limits:
+  # eq1 against the law exact at both limits, and the local exponents, on every curve.
+  enabled: true
