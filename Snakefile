@@ -22,6 +22,9 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
+report: "report/workflow.rst"
+
+
 RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
 POINT = "results/" + POINT_PATTERN
 SPEC_OF_ID = {
@@ -60,6 +63,7 @@ localrules:
     figure_forces,
     reconcile,
     figure_reconcile,
+    resolved_config,
     summary,
     figure_constants,
     figure_coulomb_limit,
@@ -76,7 +80,7 @@ def run_grid(wildcards):
 
 def run_products(name):
     config_, grid = RUNS[name]
-    products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md")]
+    products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md", "config.yaml")]
     products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
     if grid.curve_dims or config_["summary"]["coulomb_limit"]:
         products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]

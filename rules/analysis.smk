@@ -57,3 +57,19 @@ rule compare:
         runtime=5,
     script:
         "../scripts/compare.py"
+
+
+rule resolved_config:
+    """The run's resolved configuration (defaults filled in), for the report."""
+    output:
+        report("results/{run}/config.yaml", caption="../report/config.rst", category="{run}", subcategory="configuration"),
+    params:
+        config=run_config,
+    log:
+        "results/logs/{run}/resolved_config.log",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/resolved_config.py"

@@ -5,7 +5,7 @@ PLOT_CODE = code_digest("plotting", "laws", "analysis")
 
 def figure_outputs(name, caption):
     return {
-        "pdf": f"results/{{run}}/figures/{name}.pdf",
+        "pdf": report(f"results/{{run}}/figures/{name}.pdf", caption=caption, category="{run}", subcategory="figures (PDF)"),
         "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
     }
 

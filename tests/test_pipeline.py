@@ -73,8 +73,12 @@ def test_report_and_a_second_run_with_nothing_to_do(tiny_run):
     assert jobs_planned(tiny_run, "--configfile", "config/test.yaml") == {}
     snakemake(tiny_run, "--configfile", "config/test.yaml", "--report", "report.html")
     report = (tiny_run / "report.html").read_text(errors="replace")
-    for name in ("fig3_velocity_temperature.png", "comparison.html"):
+    for name in ("fig3_velocity_temperature.png", "fig3_velocity_temperature.pdf", "comparison.html", "config.yaml"):
         assert name in report
+    # The workflow description (report/workflow.rst) opens the report.
+    assert "event-driven, no time step" in report
+    resolved = yaml.safe_load((tiny_run / "results/test/config.yaml").read_text())
+    assert resolved["grid"]["integrator"] == ["exact"] and resolved["fit"]["estimator"] == "time"
 
 
 def _bad(tmp_path, edit):
