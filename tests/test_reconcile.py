@@ -13,7 +13,8 @@ from conftest import copy_workflow, snakemake
 from stickslip import analysis, dynamics, fitting, laws, reconcile
 from stickslip.forces import DEFAULT_SPEC, make_distribution
 from stickslip.simulation import draw_nodes, replica_generator, simulate
-from stickslip.statistics import ESTIMATORS, pooled_statistics
+from stickslip.simulation import statistics_from_accumulators as _statistics
+from stickslip.statistics import ESTIMATORS
 
 T_GRID = np.round(np.arange(0.1, 0.91, 0.1), 10)
 SMALL = dict(intervals=20_000, burn_in=100, replicas=4, seed=3)
@@ -58,12 +59,6 @@ def test_every_estimator_equals_the_time_average_at_constant_velocity():
         assert stats[mean][0] == pytest.approx(0.7, rel=1e-14), estimator
         assert stats[square][0] == pytest.approx(0.49, rel=1e-14), estimator
     assert acc[0, dynamics.ACC_NODES] == 990
-
-
-def _statistics(acc):
-    from stickslip.simulation import statistics_from_accumulators
-
-    return statistics_from_accumulators(acc)
 
 
 @pytest.mark.parametrize("T", [0.3, 0.7])

@@ -65,8 +65,8 @@ def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: flo
     return rates
 
 
-def _count(text: str) -> int:
-    """An integer >= 1, for argparse (which names the option in the error)."""
+def positive_int(text: str) -> int:
+    """An integer >= 1, for argparse (which names the option in the error); the CLI uses it too."""
     try:
         value = int(text)
     except ValueError:
@@ -78,10 +78,10 @@ def _count(text: str) -> int:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The benchmark's options, shared by ``python -m stickslip.benchmark`` and ``stickslip benchmark``."""
-    parser.add_argument("--intervals", type=_count, default=20_000_000, help="intervals per timing (default 2e7)")
-    parser.add_argument("--euler-intervals", type=_count, default=20_000, help="intervals for the Euler reference (default 2e4)")
+    parser.add_argument("--intervals", type=positive_int, default=20_000_000, help="intervals per timing (default 2e7)")
+    parser.add_argument("--euler-intervals", type=positive_int, default=20_000, help="intervals for the Euler reference (default 2e4)")
     parser.add_argument("--T", type=float, default=0.5, help="T' of the run (default 0.5)")
-    parser.add_argument("--repeat", type=_count, default=3, help="timings per figure; the best is kept (default 3)")
+    parser.add_argument("--repeat", type=positive_int, default=3, help="timings per figure; the best is kept (default 3)")
 
 
 def run(args: argparse.Namespace) -> None:

@@ -24,6 +24,7 @@ import textwrap
 from collections.abc import Sequence
 
 from . import __version__
+from .benchmark import positive_int
 
 PROG = "stickslip"
 
@@ -43,17 +44,6 @@ def _distribution_argument(text: str):
             raise argparse.ArgumentTypeError(f"must be a JSON object or a family name: {text}")
         return spec
     return text
-
-
-def _positive_int(text: str) -> int:
-    """An integer >= 1 (argparse names the option in the error)."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
-    return value
 
 
 def _add_simulate(subparsers) -> None:
@@ -83,14 +73,14 @@ def _add_simulate(subparsers) -> None:
         "--mu", type=float, default=0.6438, help="particle-wall friction coefficient (default: 0.6438, the pipeline's paper run; the paper does not state it)"
     )
     parser.add_argument(
-        "--intervals", type=_positive_int, default=100_000,
+        "--intervals", type=positive_int, default=100_000,
         help="rearrangement intervals averaged over per replica (default: 100000)",
     )
     parser.add_argument(
         "--burn-in", type=int, default=1_000, help="leading intervals discarded, the run starts at rest (default: 1000)"
     )
     parser.add_argument(
-        "--replicas", type=_positive_int, default=8,
+        "--replicas", type=positive_int, default=8,
         help="independent replicas; standard errors need >= 2 (default: 8)",
     )
     parser.add_argument("--seed", type=int, default=0, help="base seed of the replicas' streams (default: 0)")
@@ -105,6 +95,10 @@ def _add_simulate(subparsers) -> None:
     parser.add_argument(
         "--fluctuating", choices=("P", "T"), default="P",
         help="which force fluctuates: the normal force P (the paper) or the tangential force T (default: P)",
+    )
+    parser.add_argument(
+        "--integrator", default="exact",
+        help="exact (event-driven, the default) or euler-<dt>, forward Euler with step dt in t' (e.g. euler-0.01)",
     )
     parser.add_argument("--tau", type=float, default=1.0, help="rearrangement time in t' (default: 1, the paper's)")
     parser.add_argument(
@@ -210,6 +204,7 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
         seed=args.seed,
         tau=args.tau,
         fluctuating=args.fluctuating,
+        integrator=args.integrator,
     )
     if args.output is not None:
         from . import provenance

@@ -153,6 +153,12 @@ def _finite_positive(x):
         return np.isfinite(x) & (x > 0)
 
 
+def _velocity_points(T, V, V_se, T_range):
+    """Points a fit weighted in V' space can use: in range, 0 < T' < 1, finite V' > 0 and SE > 0."""
+    return (_range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1)
+            & _finite_positive(V) & _finite_positive(V_se))
+
+
 def _failed(convention, names, n_points, n_input, reason):
     out = {"convention": convention}
     out.update({name: math.nan for name in names})
@@ -413,8 +419,7 @@ def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
     fixed = T_yield is not None
     convention = "navier-fixed-yield" if fixed else "navier-free-yield"
     names = CONVENTION_CONSTANTS[convention]
-    mask = (_range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1)
-            & _finite_positive(V) & _finite_positive(V_se))
+    mask = _velocity_points(T, V, V_se, T_range)
 
     def failed(n, reason):
         out = _failed(convention, names, n, T.size, reason)
@@ -950,8 +955,7 @@ def fit_limits_law(T, V, V_se, *, mu, K1, n, T_range=None, start=None, form="lin
     T = np.asarray(T, dtype=float)
     V = np.asarray(V, dtype=float)
     V_se = np.asarray(V_se, dtype=float)
-    mask = (_range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1)
-            & _finite_positive(V) & _finite_positive(V_se))
+    mask = _velocity_points(T, V, V_se, T_range)
     n_used = int(mask.sum())
     if n_used < len(names) + 1:
         out = _failed(convention, names, n_used, T.size, f"only {n_used} usable points")
