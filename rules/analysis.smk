@@ -1,15 +1,5 @@
 # Fits, the comparison with the paper, and the summary of a scan.
 
-FIT_CODE = code_digest("analysis", "fitting", "statistics", "laws")
-
-
-def comparison_inputs(wildcards):
-    """The run's dataset and fits, and the reconciliation it names (compare.reconciliation), if any."""
-    inputs = {"dataset": f"results/{wildcards.run}/dataset.nc", "fits": f"results/{wildcards.run}/fits.json"}
-    other = run_config(wildcards)["compare"]["reconciliation"]
-    if other is not None:
-        inputs["reconciliation"] = f"results/{other}/reconcile.json"
-    return inputs
 
 
 rule fit:
@@ -21,7 +11,7 @@ rule fit:
         netcdf="results/{run}/fits.nc",
     params:
         settings=lambda w: run_config(w)["fit"],
-        code=FIT_CODE,
+        code=code_digest(SCRIPTS / "fit.py"),
     log:
         "results/logs/{run}/fit.log",
     benchmark:
@@ -48,7 +38,7 @@ rule compare:
             subcategory="comparison with the paper",
         ),
     params:
-        code=FIT_CODE,
+        code=code_digest(SCRIPTS / "compare.py"),
     log:
         "results/logs/{run}/compare.log",
     threads: 1
@@ -65,6 +55,7 @@ rule resolved_config:
         report("results/{run}/config.yaml", caption="../report/config.rst", category="{run}", subcategory="configuration"),
     params:
         config=run_config,
+        code=code_digest(SCRIPTS / "resolved_config.py"),
     log:
         "results/logs/{run}/resolved_config.log",
     threads: 1

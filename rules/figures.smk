@@ -1,13 +1,5 @@
 # The paper's figures 1-4 and the force distributions, each as PDF and PNG.
 
-PLOT_CODE = code_digest("plotting", "laws", "analysis")
-
-
-def figure_outputs(name, caption):
-    return {
-        "pdf": report(f"results/{{run}}/figures/{name}.pdf", caption=caption, category="{run}", subcategory="figures (PDF)"),
-        "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
-    }
 
 
 rule figure_schematic:
@@ -15,7 +7,7 @@ rule figure_schematic:
     output:
         **figure_outputs("fig1_schematic", "../report/fig1.rst"),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_schematic.py"),
     log:
         "results/logs/{run}/figure_schematic.log",
     threads: 1
@@ -30,7 +22,7 @@ rule figure_dynamics:
     output:
         **figure_outputs("fig2_dynamics", "../report/fig2.rst"),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_dynamics.py"),
     log:
         "results/logs/{run}/figure_dynamics.log",
     threads: 1
@@ -46,7 +38,7 @@ rule figure_velocity_temperature:
     output:
         **figure_outputs("fig3_velocity_temperature", "../report/fig3.rst"),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_velocity_temperature.py"),
     log:
         "results/logs/{run}/figure_velocity_temperature.log",
     threads: 1
@@ -63,7 +55,7 @@ rule figure_boundary_conditions:
         **figure_outputs("fig4_boundary_conditions", "../report/fig4.rst"),
     params:
         settings=lambda w: run_config(w)["fit"],
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_boundary_conditions.py"),
     log:
         "results/logs/{run}/figure_boundary_conditions.log",
     threads: 1
@@ -78,7 +70,7 @@ rule figure_forces:
     output:
         **figure_outputs("forces", "../report/forces.rst"),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_forces.py"),
     log:
         "results/logs/{run}/figure_forces.log",
     threads: 1
@@ -94,7 +86,7 @@ rule figure_residuals_velocity_temperature:
     output:
         **figure_outputs("fig3_residuals", "../report/fig3_residuals.rst"),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_residuals_velocity_temperature.py"),
     log:
         "results/logs/{run}/figure_residuals_velocity_temperature.log",
     threads: 1
@@ -110,7 +102,7 @@ rule figure_residuals_boundary_conditions:
     output:
         **figure_outputs("fig4_residuals", "../report/fig4_residuals.rst"),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_residuals_boundary_conditions.py"),
     log:
         "results/logs/{run}/figure_residuals_boundary_conditions.log",
     threads: 1

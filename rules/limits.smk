@@ -1,7 +1,6 @@
 # The exact limits of the wall law: local exponents against the small-force
 # powers, eq1 at T' -> 1, and eq1 against a law that honours both limits.
 
-LIMITS_CODE = code_digest("limits", "analysis", "fitting", "laws", "statistics", "forces", "provenance")
 
 
 rule limits:
@@ -14,7 +13,7 @@ rule limits:
         netcdf="results/{run}/limits.nc",
     params:
         settings=lambda w: run_config(w)["limits"],
-        code=LIMITS_CODE,
+        code=code_digest(SCRIPTS / "limits.py"),
     log:
         "results/logs/{run}/limits.log",
     benchmark:
@@ -47,7 +46,7 @@ rule figure_limits:
             subcategory="limits",
         ),
     params:
-        code=code_digest("plotting", "laws"),
+        code=code_digest(SCRIPTS / "figure_limits.py"),
     log:
         "results/logs/{run}/figure_limits.log",
     threads: 1

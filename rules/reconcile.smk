@@ -2,13 +2,6 @@
 # normalisation, integrator) under every estimator, T' grid, window and fit
 # convention, ranked by how many of the paper's constants it reproduces.
 
-RECONCILE_CODE = code_digest("reconcile", "analysis", "fitting", "statistics", "laws", "forces")
-
-
-def reconcile_curves(wildcards):
-    """The per-curve fit files of a run, one per curve of its grid."""
-    n = len(run_grid(wildcards).curves())
-    return [f"results/{wildcards.run}/reconcile/curve{i}.json" for i in range(n)]
 
 
 rule reconcile_curve:
@@ -22,7 +15,7 @@ rule reconcile_curve:
     params:
         fit=lambda w: run_config(w)["fit"],
         settings=lambda w: run_config(w)["reconcile"],
-        code=RECONCILE_CODE,
+        code=code_digest(SCRIPTS / "reconcile_curve.py"),
     log:
         "results/logs/{run}/reconcile_curve{index}.log",
     benchmark:
@@ -47,7 +40,7 @@ rule reconcile:
     params:
         fit=lambda w: run_config(w)["fit"],
         settings=lambda w: run_config(w)["reconcile"],
-        code=RECONCILE_CODE,
+        code=code_digest(SCRIPTS / "reconcile.py"),
     log:
         "results/logs/{run}/reconcile.log",
     threads: 1
@@ -71,7 +64,7 @@ rule figure_reconcile:
             subcategory="reconciliation",
         ),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_reconcile.py"),
     log:
         "results/logs/{run}/figure_reconcile.log",
     threads: 1

@@ -1,27 +1,5 @@
 # Force sampling, one simulation per parameter point, and the run dataset.
 
-from stickslip.dynamics import parse_integrator
-
-SIMULATION_CODE = code_digest("forces", "dynamics", "simulation")
-
-
-def simulate_minutes(wildcards):
-    """SLURM time limit: 3x the work at 10 million intervals (or 200 million Euler steps) per second, at least 5 min."""
-    work = int(wildcards.intervals) * int(wildcards.replicas)
-    dt = parse_integrator(wildcards.integrator)
-    seconds = work / 1e7 if dt is None else work * max(1.0, float(wildcards.tau) / dt) / 2e8
-    return max(5, int(3 * seconds / 60) + 1)
-
-
-def dataset_config(wildcards):
-    """The part of a run's config that defines its dataset (fit and figure settings do not)."""
-    return {key: run_config(wildcards)[key] for key in ("name", "description", "grid")}
-
-
-def trace_settings(wildcards):
-    config_, grid = RUNS[wildcards.run]
-    curve = grid.curves()[0]
-    return curve | config_["trace"] | {"spec": grid.distributions[curve["distribution"]].spec}
 
 
 rule forces:
@@ -31,7 +9,7 @@ rule forces:
     params:
         spec=lambda w: RUNS[w.run][1].distributions[w.label].spec,
         settings=lambda w: run_config(w)["forces"],
-        code=code_digest("forces", "datasets"),
+        code=code_digest(SCRIPTS / "forces.py"),
     log:
         "results/logs/{run}/forces/{label}.log",
     benchmark:
@@ -50,11 +28,11 @@ rule simulate:
         POINT,
     params:
         spec=lambda w: SPEC_OF_ID[w.distribution],
-        code=SIMULATION_CODE,
+        code=code_digest(SCRIPTS / "simulate.py"),
     log:
-        "results/logs/" + POINT.removeprefix("results/").removesuffix(".nc") + ".log",
+        POINT_LOG,
     benchmark:
-        "results/benchmarks/" + POINT.removeprefix("results/").removesuffix(".nc") + ".tsv"
+        POINT_BENCHMARK
     threads: 1
     resources:
         mem_mb=500,
@@ -71,7 +49,7 @@ rule aggregate:
         "results/{run}/dataset.nc",
     params:
         config=dataset_config,
-        code=code_digest("datasets", "grid", "statistics", "provenance"),
+        code=code_digest(SCRIPTS / "aggregate.py"),
     log:
         "results/logs/{run}/aggregate.log",
     benchmark:
@@ -90,7 +68,7 @@ rule trace:
         "results/{run}/trace.nc",
     params:
         settings=trace_settings,
-        code=SIMULATION_CODE,
+        code=code_digest(SCRIPTS / "trace.py"),
     log:
         "results/logs/{run}/trace.log",
     threads: 1

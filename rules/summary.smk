@@ -4,7 +4,6 @@
 
 from stickslip.grid import CURVE_AXES
 
-SUMMARY_CODE = code_digest("summary", "analysis", "forces")
 
 
 rule summary:
@@ -24,7 +23,7 @@ rule summary:
         ),
     params:
         coulomb=lambda w: run_config(w)["summary"]["coulomb_limit"],
-        code=SUMMARY_CODE,
+        code=code_digest(SCRIPTS / "summary.py"),
     log:
         "results/logs/{run}/summary.log",
     benchmark:
@@ -53,7 +52,7 @@ rule figure_constants:
         # A scan axis, or the variance of each distribution along the distribution axis.
         axis="|".join((*CURVE_AXES, "distribution_variance")),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_constants.py"),
     log:
         "results/logs/{run}/figure_constants_{axis}.log",
     threads: 1
@@ -77,7 +76,7 @@ rule figure_coulomb_limit:
             subcategory="scan summary",
         ),
     params:
-        code=PLOT_CODE,
+        code=code_digest(SCRIPTS / "figure_coulomb_limit.py"),
     log:
         "results/logs/{run}/figure_coulomb_limit.log",
     threads: 1

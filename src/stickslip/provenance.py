@@ -6,6 +6,8 @@ that a NetCDF file says which code, config and seeds produced it.
 
 from __future__ import annotations
 
+import ast
+import functools
 import hashlib
 import json
 import platform
@@ -57,15 +59,71 @@ def attributes(config: dict | None = None) -> dict:
     return attrs
 
 
-def code_digest(*modules: str) -> str:
-    """sha256 of the source of the named ``stickslip`` modules, in the order given.
+def imported_modules(source: str, package_dir: Path = PACKAGE_DIR) -> set[str]:
+    """The ``stickslip`` modules that Python source imports, anywhere in it.
+
+    Imports inside functions count too: a lazily imported module is code the
+    caller runs. Relative imports (``from . import x``, ``from .x import y``)
+    are read as imports within the package. Names are module names without
+    the package (``"forces"``); ``"__init__"`` stands for the package itself.
+    """
+    found = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            parts = [alias.name.split(".") for alias in node.names]
+            found |= {path[1] if len(path) > 1 else "__init__" for path in parts if path[0] == __package__}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level == 0 and (node.module or "").split(".")[0] != __package__:
+                continue
+            path = (node.module or "").split(".")[(1 if node.level == 0 else 0) :]
+            if path and path[0]:
+                found.add(path[0])
+            else:  # `from stickslip import x` or `from . import x`: x is a module or a name of __init__
+                found |= {alias.name if (package_dir / f"{alias.name}.py").exists() else "__init__" for alias in node.names}
+    return found
+
+
+@functools.cache
+def _imports_of_file(path: Path) -> frozenset[str]:
+    # Every rule's digest walks the same modules when the Snakefile is parsed.
+    return frozenset(imported_modules(path.read_text(), path.parent))
+
+
+def module_closure(source: str, package_dir: Path = PACKAGE_DIR) -> list[str]:
+    """Every package module that running ``source`` can load, directly or through other modules.
+
+    Follows :func:`imported_modules` transitively through the files of
+    ``package_dir``. The package's ``__init__`` is always in it: importing any
+    submodule runs it. Sorted, so the digest does not depend on import order.
+    """
+    closure, pending = {"__init__"}, imported_modules(source, package_dir)
+    while pending:
+        module = pending.pop()
+        if module in closure:
+            continue
+        closure.add(module)
+        pending |= _imports_of_file(package_dir / f"{module}.py")
+    return sorted(closure)
+
+
+def code_digest(script: str | Path, package_dir: Path = PACKAGE_DIR) -> str:
+    """sha256 of the package modules a pipeline script loads (:func:`module_closure`).
 
     The pipeline passes it as a rule parameter: Snakemake reruns a rule whose
-    parameters changed, and so sees edits of the modules a script imports,
-    which it would not see otherwise.
+    parameters changed, so an edit of any module the rule's script imports,
+    directly or through other modules, reruns it, and an edit elsewhere does
+    not. (Snakemake itself sees edits of the script only.)
+
+    Parameters
+    ----------
+    script : str or Path
+        The rule's script, e.g. ``"scripts/fit.py"``, relative to the working
+        directory or absolute.
+    package_dir : Path
+        Where the package's modules are read from: the installed package.
     """
     digest = hashlib.sha256()
-    for module in modules:
+    for module in module_closure(Path(script).read_text(), package_dir):
         digest.update(module.encode())
-        digest.update((PACKAGE_DIR / f"{module}.py").read_bytes())
+        digest.update((package_dir / f"{module}.py").read_bytes())
     return digest.hexdigest()

@@ -1,0 +1,102 @@
+# What the rules share: the runs of this call, their point paths, and the
+# functions that turn a job's wildcards into its inputs, parameters and sizes.
+
+from stickslip.configuration import check_runs
+from stickslip.dynamics import parse_integrator
+from stickslip.grid import POINT_PATTERN
+from stickslip.provenance import code_digest
+
+RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
+# Each rule passes code=code_digest(its script) as a parameter: an edit of any
+# package module the script loads, directly or not, reruns the rule.
+SCRIPTS = Path(workflow.basedir) / "scripts"
+POINT = f"results/{POINT_PATTERN}"
+POINT_LOG = f"results/logs/{POINT_PATTERN.removesuffix('.nc')}.log"
+POINT_BENCHMARK = f"results/benchmarks/{POINT_PATTERN.removesuffix('.nc')}.tsv"
+SPEC_OF_ID = {
+    grid.distribution_ids[label]: distribution.spec
+    for _, grid in RUNS.values()
+    for label, distribution in grid.distributions.items()
+}
+FIGURES = [
+    "fig1_schematic",
+    "fig2_dynamics",
+    "fig3_velocity_temperature",
+    "fig3_residuals",
+    "fig4_boundary_conditions",
+    "fig4_residuals",
+    "forces",
+]
+
+
+def run_config(wildcards):
+    return RUNS[wildcards.run][0]
+
+
+def run_grid(wildcards):
+    return RUNS[wildcards.run][1]
+
+
+def run_products(name):
+    """Every product of one run: what `rule all` asks for."""
+    config_, grid = RUNS[name]
+    products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md", "config.yaml")]
+    products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
+    if grid.curve_dims or config_["summary"]["coulomb_limit"]:
+        products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
+        # Against the variance too when only the distribution changes (several axes would mix up the series).
+        axes = grid.curve_dims + (["distribution_variance"] if grid.curve_dims == ["distribution"] else [])
+        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
+        if config_["summary"]["coulomb_limit"]:
+            products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
+    if config_["limits"]["enabled"]:
+        products += [f"results/{name}/limits.{ext}" for ext in ("md", "json", "nc")]
+        products += expand(
+            f"results/{name}/figures/{{figure}}.{{ext}}", figure=["local_exponents", "limits_law"], ext=["pdf", "png"]
+        )
+    if config_["reconcile"]["enabled"]:
+        products += [f"results/{name}/reconcile.{ext}" for ext in ("md", "json", "csv", "nc")]
+        products += expand(f"results/{name}/figures/reconcile_constants.{{ext}}", ext=["pdf", "png"])
+    return products
+
+
+def simulate_minutes(wildcards):
+    """SLURM time limit: 3x the work at 10 million intervals (or 200 million Euler steps) per second, at least 5 min."""
+    work = int(wildcards.intervals) * int(wildcards.replicas)
+    dt = parse_integrator(wildcards.integrator)
+    seconds = work / 1e7 if dt is None else work * max(1.0, float(wildcards.tau) / dt) / 2e8
+    return max(5, int(3 * seconds / 60) + 1)
+
+
+def dataset_config(wildcards):
+    """The part of a run's config that defines its dataset (fit and figure settings do not)."""
+    return {key: run_config(wildcards)[key] for key in ("name", "description", "grid")}
+
+
+def trace_settings(wildcards):
+    config_, grid = RUNS[wildcards.run]
+    curve = grid.curves()[0]
+    return curve | config_["trace"] | {"spec": grid.distributions[curve["distribution"]].spec}
+
+
+def comparison_inputs(wildcards):
+    """The run's dataset and fits, and the reconciliation it names (compare.reconciliation), if any."""
+    inputs = {"dataset": f"results/{wildcards.run}/dataset.nc", "fits": f"results/{wildcards.run}/fits.json"}
+    other = run_config(wildcards)["compare"]["reconciliation"]
+    if other is not None:
+        inputs["reconciliation"] = f"results/{other}/reconcile.json"
+    return inputs
+
+
+def figure_outputs(name, caption):
+    """A figure's PDF and PNG, both report items."""
+    return {
+        "pdf": report(f"results/{{run}}/figures/{name}.pdf", caption=caption, category="{run}", subcategory="figures (PDF)"),
+        "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
+    }
+
+
+def reconcile_curves(wildcards):
+    """The per-curve fit files of a run, one per curve of its grid."""
+    n = len(run_grid(wildcards).curves())
+    return [f"results/{wildcards.run}/reconcile/curve{i}.json" for i in range(n)]
