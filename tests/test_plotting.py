@@ -123,7 +123,7 @@ def check_saved(fig, stem):
     assert abs(image.shape[1] - width * plotting.PNG_DPI) <= 1
     # Not blank: a figure with content has dark pixels.
     assert image[..., :3].min() < 0.5
-    assert not [p for p in pdf.parent.iterdir() if ".tmp-" in p.name]
+    assert not [p for p in pdf.parent.iterdir() if ".tmp" in p.name]
     return paths
 
 

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import contextlib
 import datetime
+import errno
 import json
 import logging
 import os
+import secrets
 import signal
-import tempfile
 import threading
 from pathlib import Path
 
@@ -80,26 +81,83 @@ def _removed_on_sigterm(tmp: str):
         _PENDING.discard(tmp)
 
 
+def _new_temporary(path: Path) -> Path:
+    """Create an empty, new file beside ``path``, with the mode a plain ``open(path, "w")`` would give.
+
+    ``tempfile.mkstemp`` creates files readable by their owner only (0600),
+    so products moved into place from one could not be read by colleagues on
+    a shared file system. ``os.open`` with mode 0666 applies the process's
+    umask, as ``open()`` does, without reading the umask (which means setting
+    it, racing with other threads).
+    """
+    for _ in range(100):
+        tmp = path.parent / f".{path.stem}.{secrets.token_hex(4)}.tmp{path.suffix}"
+        try:
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        except FileExistsError:
+            continue
+        return tmp
+    raise FileExistsError(f"no free temporary name beside {path}")
+
+
+#: Below this many free bytes a failed write is reported as a full disk: the
+#: NetCDF library reports ENOSPC as "NetCDF: HDF error", without an errno.
+_FULL_DISK_BYTES = 1 << 20
+
+
+def _disk_full(error: BaseException, folder: Path) -> bool:
+    """Whether ``error`` (or what caused it) is a full device or quota, or ``folder``'s device is full."""
+    cause = error
+    while cause is not None:
+        if isinstance(cause, OSError) and cause.errno in (errno.ENOSPC, errno.EDQUOT):
+            return True
+        cause = cause.__cause__ or cause.__context__
+    try:
+        stat = os.statvfs(folder)
+    except OSError:
+        return False
+    return stat.f_bavail * stat.f_frsize < _FULL_DISK_BYTES
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path beside ``path`` (same suffix); move it into place on success.
 
-    On any other exit (an exception, KeyboardInterrupt, SIGTERM) the
-    temporary file is removed; after a SIGTERM the process still ends as
-    killed by SIGTERM.
+    Every product goes through here: NetCDF, JSON, text and figures. The
+    finished file has the permissions ``open()`` would give it under the
+    user's umask. On any other exit (an exception, KeyboardInterrupt,
+    SIGTERM) the temporary file is removed and the previous ``path``, if any,
+    is untouched; after a SIGTERM the process still ends as killed by
+    SIGTERM. A write that fails because the device is full raises
+    ``OSError(ENOSPC)`` naming the file, whatever the library said.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}")
-    os.close(fd)
-    with _removed_on_sigterm(tmp):
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = _new_temporary(path)
+    except OSError as error:
+        if _disk_full(error, path.parent if path.parent.exists() else Path(".")):
+            raise _full_disk_error(path) from error
+        raise
+    with _removed_on_sigterm(str(tmp)):
         try:
-            yield Path(tmp)
+            yield tmp
             os.replace(tmp, path)
-        except BaseException:
+        except BaseException as error:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
+            if isinstance(error, Exception) and _disk_full(error, path.parent):
+                raise _full_disk_error(path) from error
             raise
+
+
+def _full_disk_error(path: Path) -> OSError:
+    return OSError(
+        errno.ENOSPC,
+        f"No space left on the device while writing {path} (nothing was written; a previous version, if any, is "
+        "untouched). Free some space, or point results/ elsewhere, and rerun",
+        str(path),
+    )
 
 
 def write_dataset(ds: xr.Dataset, path, *, writer: str = "stickslip.io.write_dataset") -> None:

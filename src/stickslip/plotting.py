@@ -13,9 +13,7 @@ from __future__ import annotations
 import functools
 import itertools
 import math
-import os
 import pathlib
-import tempfile
 import textwrap
 
 import matplotlib
@@ -26,6 +24,7 @@ from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
 from . import laws
+from .io import atomic_path
 
 #: One journal column, in inches, and the height of one panel.
 COLUMN_WIDTH = 3.4
@@ -152,9 +151,9 @@ _METADATA = {
 def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (300 dpi), atomically, then close it.
 
-    Each file is first written to a temporary file in the destination folder
-    and moved into place with :func:`os.replace`, so that a reader (or an
-    interrupted pipeline) never sees a half-written figure. The output carries
+    Each file is written through :func:`stickslip.io.atomic_path`, as every
+    product is, so that a reader (or an interrupted pipeline) never sees a
+    half-written figure. The output carries
     no dates, so the same figure gives the same bytes on every save.
 
     Parameters
@@ -171,27 +170,12 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
         The PDF and PNG paths, in that order.
     """
     stem = pathlib.Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
     paths = []
     try:
         for fmt in ("pdf", "png"):
             target = stem.parent / f"{stem.name}.{fmt}"
-            # The suffix keeps the extension so the format is obvious to any
-            # tool looking at the temporary file.
-            handle, temporary = tempfile.mkstemp(prefix=f"{stem.name}.tmp-", suffix=f".{fmt}", dir=stem.parent)
-            os.close(handle)
-            try:
-                with matplotlib.rc_context(_RC):
-                    fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
-                # mkstemp creates the file private (0600); figures are meant to
-                # be shared. (Reading the umask would mean setting it, which
-                # races with other threads.)
-                os.chmod(temporary, 0o644)
-                os.replace(temporary, target)
-            except BaseException:
-                if os.path.exists(temporary):
-                    os.unlink(temporary)
-                raise
+            with atomic_path(target) as temporary, matplotlib.rc_context(_RC):
+                fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
             paths.append(target)
     finally:
         _close(fig)
