@@ -7,6 +7,15 @@ description: >
 type: object
 additionalProperties: false
 properties:
+  max_cpu_hours:
+    description: >
+      Refuse a call whose points still to simulate would take more than this
+      many CPU-hours (estimated at the measured rates, printed at the start of
+      every call). Read from the call's config (config/config.yaml, a
+      --configfile, or --config max_cpu_hours=N); raise it to confirm a large run.
+    type: number
+    exclusiveMinimum: 0
+    default: 48
   scan:
     description: >
       Run config/scans/<scan>.yaml instead of this file ("all": every shipped

@@ -6,6 +6,7 @@ rule fit:
     """eq1, eq2 and the Navier slip law for every curve of a run, with bootstrap intervals."""
     input:
         "results/{run}/dataset.nc",
+        stamp=config_stamp("fit"),
     output:
         json="results/{run}/fits.json",
         netcdf="results/{run}/fits.nc",
@@ -51,6 +52,8 @@ rule compare:
 
 rule resolved_config:
     """The run's resolved configuration (defaults filled in), for the report."""
+    input:
+        stamp=config_stamp("config"),
     output:
         report("results/{run}/config.yaml", caption="../report/config.rst", category="{run}", subcategory="configuration"),
     params:
@@ -64,3 +67,4 @@ rule resolved_config:
         runtime=5,
     script:
         "../scripts/resolved_config.py"
+

@@ -1,10 +1,14 @@
 # What the rules share: the runs of this call, their point paths, and the
 # functions that turn a job's wildcards into its inputs, parameters and sizes.
 
+import sys
+from types import SimpleNamespace
+
 from stickslip.configuration import check_runs
-from stickslip.dynamics import parse_integrator
-from stickslip.grid import POINT_PATTERN
-from stickslip.provenance import code_digest
+from stickslip.grid import POINT_PATTERN, Point
+from stickslip.integrity import check_sizes
+from stickslip.planning import check_budget, describe, plan, time_limit_minutes
+from stickslip.provenance import code_digest, refresh_config_stamp
 
 RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
 # Each rule passes code=code_digest(its script) as a parameter: an edit of any
@@ -13,6 +17,14 @@ SCRIPTS = Path(workflow.basedir) / "scripts"
 POINT = f"results/{POINT_PATTERN}"
 POINT_LOG = f"results/logs/{POINT_PATTERN.removesuffix('.nc')}.log"
 POINT_BENCHMARK = f"results/benchmarks/{POINT_PATTERN.removesuffix('.nc')}.tsv"
+# A truncated point is found here, before any job (one stat per point); one
+# damaged otherwise is found where aggregate reads it (stickslip.integrity).
+check_sizes(f"results/{point.path}" for _, grid in RUNS.values() for point in grid.points())
+# The cost of this call, printed before any job; past max_cpu_hours it is refused.
+PLAN = plan((point for _, grid in RUNS.values() for point in grid.points()), "results")
+if workflow.is_main_process:
+    print(describe(PLAN), file=sys.stderr)
+check_budget(PLAN, config.get("max_cpu_hours", 48), "max_cpu_hours (config/config.yaml, --configfile or --config)")
 SPEC_OF_ID = {
     grid.distribution_ids[label]: distribution.spec
     for _, grid in RUNS.values()
@@ -61,11 +73,8 @@ def run_products(name):
 
 
 def simulate_minutes(wildcards):
-    """SLURM time limit: 3x the work at 10 million intervals (or 200 million Euler steps) per second, at least 5 min."""
-    work = int(wildcards.intervals) * int(wildcards.replicas)
-    dt = parse_integrator(wildcards.integrator)
-    seconds = work / 1e7 if dt is None else work * max(1.0, float(wildcards.tau) / dt) / 2e8
-    return max(5, int(3 * seconds / 60) + 1)
+    """SLURM time limit of a point's job (stickslip.planning.time_limit_minutes)."""
+    return time_limit_minutes(Point.from_wildcards(wildcards))
 
 
 def dataset_config(wildcards):
@@ -81,7 +90,11 @@ def trace_settings(wildcards):
 
 def comparison_inputs(wildcards):
     """The run's dataset and fits, and the reconciliation it names (compare.reconciliation), if any."""
-    inputs = {"dataset": f"results/{wildcards.run}/dataset.nc", "fits": f"results/{wildcards.run}/fits.json"}
+    inputs = {
+        "dataset": f"results/{wildcards.run}/dataset.nc",
+        "fits": f"results/{wildcards.run}/fits.json",
+        "stamp": config_stamp("compare")(wildcards),
+    }
     other = run_config(wildcards)["compare"]["reconciliation"]
     if other is not None:
         inputs["reconciliation"] = f"results/{other}/reconcile.json"
@@ -100,3 +113,33 @@ def reconcile_curves(wildcards):
     """The per-curve fit files of a run, one per curve of its grid."""
     n = len(run_grid(wildcards).curves())
     return [f"results/{wildcards.run}/reconcile/curve{i}.json" for i in range(n)]
+
+
+# The part of a run's configuration each product depends on, by part name:
+# what the rule's params hold, and what its configuration stamp records.
+CONFIG_PARTS = {
+    "config": run_config,
+    "dataset": dataset_config,
+    "forces": lambda w: {
+        "distributions": {label: d.spec for label, d in run_grid(w).distributions.items()},
+        "forces": run_config(w)["forces"],
+    },
+    "trace": trace_settings,
+    "fit": lambda w: run_config(w)["fit"],
+    "compare": lambda w: run_config(w)["compare"],
+    "summary": lambda w: run_config(w)["summary"],
+    "limits": lambda w: run_config(w)["limits"],
+    "reconcile": lambda w: {"fit": run_config(w)["fit"], "reconcile": run_config(w)["reconcile"]},
+}
+
+
+def config_stamp(part):
+    """Input function: the stamp of the run's configuration of ``part`` (refreshed below)."""
+    return lambda w: f"results/{w.run}/stamps/{part}.json"
+
+
+# Only where Snakemake plans (a cluster job reads this file again, and must not write).
+if workflow.is_main_process:
+    for _name in RUNS:
+        for _part, _content in CONFIG_PARTS.items():
+            refresh_config_stamp(_content(SimpleNamespace(run=_name)), config_stamp(_part)(SimpleNamespace(run=_name)))

@@ -51,6 +51,7 @@ rule figure_boundary_conditions:
     input:
         dataset="results/{run}/dataset.nc",
         fits="results/{run}/fits.json",
+        stamp=config_stamp("fit"),
     output:
         **figure_outputs("fig4_boundary_conditions", "../report/fig4.rst"),
     params:

@@ -7,6 +7,7 @@ rule limits:
     """Local exponents with replica-bootstrap SEs, eq1's T' -> 1 limit, eq1 against the limits law."""
     input:
         "results/{run}/dataset.nc",
+        stamp=config_stamp("limits"),
     output:
         markdown="results/{run}/limits.md",
         json="results/{run}/limits.json",

@@ -8,6 +8,7 @@ rule reconcile_curve:
     """One curve under every estimator, T' grid and window: all conventions with bootstrap intervals."""
     input:
         "results/{run}/dataset.nc",
+        stamp=config_stamp("reconcile"),
     output:
         "results/{run}/reconcile/curve{index}.json",
     wildcard_constraints:
@@ -31,7 +32,8 @@ rule reconcile_curve:
 rule reconcile:
     """The readings ranked against the paper's constants, and the verdict per constant."""
     input:
-        reconcile_curves,
+        curves=reconcile_curves,
+        stamp=config_stamp("reconcile"),
     output:
         markdown="results/{run}/reconcile.md",
         json="results/{run}/reconcile.json",

@@ -4,6 +4,8 @@
 
 rule forces:
     """Tabulate a force distribution of a run and histogram a large exact sample."""
+    input:
+        stamp=config_stamp("forces"),
     output:
         "results/{run}/forces/{label}.nc",
     params:
@@ -25,7 +27,8 @@ rule forces:
 rule simulate:
     """One parameter point: every replica at one T', per-replica statistics."""
     output:
-        POINT,
+        point=POINT,
+        checksum=f"{POINT}.sha256",
     params:
         spec=lambda w: SPEC_OF_ID[w.distribution],
         code=code_digest(SCRIPTS / "simulate.py"),
@@ -44,7 +47,8 @@ rule simulate:
 rule aggregate:
     """All points of a run on named dimensions, with pooled statistics and provenance."""
     input:
-        lambda w: [f"results/{point.path}" for point in run_grid(w).points()],
+        points=lambda w: [f"results/{point.path}" for point in run_grid(w).points()],
+        stamp=config_stamp("dataset"),
     output:
         "results/{run}/dataset.nc",
     params:
@@ -64,6 +68,8 @@ rule aggregate:
 
 rule trace:
     """A short recorded trajectory for figure 2."""
+    input:
+        stamp=config_stamp("trace"),
     output:
         "results/{run}/trace.nc",
     params:

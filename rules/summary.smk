@@ -11,6 +11,7 @@ rule summary:
     input:
         dataset="results/{run}/dataset.nc",
         fits="results/{run}/fits.json",
+        stamp=config_stamp("summary"),
     output:
         markdown="results/{run}/summary.md",
         json="results/{run}/summary.json",

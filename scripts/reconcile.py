@@ -8,7 +8,7 @@ from stickslip.io import start_log, write_dataset, write_json, write_text
 from stickslip.reconcile import reconcile_run
 
 log = start_log(snakemake.log[0])
-curves = [json.loads(Path(path).read_text()) for path in snakemake.input]
+curves = [json.loads(Path(path).read_text()) for path in snakemake.input.curves]
 result = reconcile_run(curves, snakemake.params.fit, snakemake.params.settings, run=snakemake.wildcards.run)
 log.info("best reading: %s", result["headline"]["best"])
 write_json(result["summary"] | {"provenance": provenance.attributes()}, snakemake.output.json)

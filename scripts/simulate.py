@@ -4,6 +4,7 @@ import time
 
 from stickslip import provenance
 from stickslip.grid import Point
+from stickslip.integrity import write_checksum
 from stickslip.io import start_log, write_dataset
 from stickslip.simulation import simulate
 
@@ -26,4 +27,5 @@ ds = simulate(
 elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)
 ds.attrs.update(provenance.attributes())
-write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/simulate.py)")
+write_dataset(ds, snakemake.output.point, writer=f"Snakemake rule {snakemake.rule} (scripts/simulate.py)")
+write_checksum(snakemake.output.point)

@@ -21,6 +21,7 @@ import math
 import shlex
 import sys
 import textwrap
+from pathlib import Path
 from collections.abc import Sequence
 
 from . import __version__
@@ -149,6 +150,22 @@ def _add_benchmark(subparsers) -> None:
     parser.set_defaults(run=lambda args, argv: benchmark.run(args))
 
 
+def _add_verify(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "verify",
+        help="find simulated points that do not match their checksums (and remove them for re-simulation)",
+        description=(
+            "Check every point file under RESULTS/points against the sha256 and size recorded when it was "
+            "written (its .sha256 file), and list those that differ, are unreadable or lack a checksum. "
+            "With --remove, delete them (and their checksums): the next snakemake run re-simulates exactly "
+            "those points. Exit status 1 when damaged points remain."
+        ),
+    )
+    parser.add_argument("results", nargs="?", default="results", help="the results folder (default: results)")
+    parser.add_argument("--remove", action="store_true", help="delete the damaged points and their checksum files")
+    parser.set_defaults(run=_run_verify)
+
+
 def _add_version(subparsers) -> None:
     parser = subparsers.add_parser(
         "version", help="print the installed stickslip version", description="Print the installed stickslip version."
@@ -169,7 +186,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for add in (_add_simulate, _add_info, _add_distributions, _add_benchmark, _add_version):
+    for add in (_add_simulate, _add_info, _add_distributions, _add_benchmark, _add_verify, _add_version):
         add(subparsers)
     return parser
 
@@ -279,6 +296,28 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
     _print_table(["family", "parameters", "support", "mean", "variance"], rows)
 
 
+def _run_verify(args, argv: Sequence[str]) -> int:
+    from .integrity import checksum_path, scan
+
+    if not Path(args.results, "points").is_dir():
+        raise ValueError(f"results = {args.results!r}: there is no {Path(args.results, 'points')} folder")
+    damaged = scan(args.results)
+    for point, problem in damaged:
+        print(problem.split("; ")[0])
+        if args.remove:
+            point.unlink(missing_ok=True)
+            checksum_path(point).unlink(missing_ok=True)
+    total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if not path.name.startswith("."))
+    if not damaged:
+        print(f"all {total} points match their checksums")
+        return 0
+    if args.remove:
+        print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")
+        return 0
+    print(f"{len(damaged)} of {total} points are damaged: `{PROG} verify --remove {args.results}` deletes them")
+    return EXIT_BAD_VALUE
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``stickslip`` command.
 
@@ -298,10 +337,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        args.run(args, argv)
+        status = args.run(args, argv)
     except (ValueError, OSError) as error:
         # The package's ValueErrors name the parameter and the reason; an
         # OSError here is a file that cannot be read or written.
         print(f"{PROG} {args.command}: error: {error}", file=sys.stderr)
         return EXIT_BAD_VALUE
-    return 0
+    return status or 0

@@ -127,3 +127,40 @@ def code_digest(script: str | Path, package_dir: Path = PACKAGE_DIR) -> str:
         digest.update(module.encode())
         digest.update((package_dir / f"{module}.py").read_bytes())
     return digest.hexdigest()
+
+
+def refresh_config_stamp(content, path) -> bool:
+    """Record the configuration a product depends on; rewrite the file only when it changed.
+
+    A run-level product takes its stamp, ``results/<run>/stamps/<part>.json``,
+    as an input, and the Snakefile refreshes every stamp when it is read. A
+    changed configuration rewrites the stamp, which is then newer than the
+    product, so the product reruns by modification time alone, even where
+    Snakemake's own records of parameters (``.snakemake/``) are gone or
+    ``results/`` was copied into a fresh checkout. An unchanged configuration
+    leaves the file, and its time, alone. (A dry run refreshes the stamps too:
+    it then reports the reruns the change needs.)
+
+    Parameters
+    ----------
+    content : dict
+        The configuration the product depends on (JSON-serialisable).
+    path : str or Path
+        The stamp file.
+
+    Returns
+    -------
+    bool
+        Whether the stamp was (re)written.
+    """
+    from .io import write_text
+
+    text = json.dumps(content, indent=2, sort_keys=True) + "\n"
+    path = Path(path)
+    try:
+        if path.read_text() == text:
+            return False
+    except OSError:
+        pass
+    write_text(text, path)
+    return True

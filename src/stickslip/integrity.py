@@ -1,0 +1,142 @@
+"""Checksums of the simulated points, so that a damaged point is found and re-simulated.
+
+A point file (``results/points/.../T<T'>.nc``) is the expensive, cached part
+of every run. Each is written with a checksum beside it, ``T<T'>.nc.sha256``
+(the ``sha256sum`` format, so ``sha256sum -c`` checks it too, plus its size
+in bytes on a comment line). Where the pipeline plans a run, it compares the
+sizes (a stat per point: a truncated file is found before any job); where it
+reads points, it compares the sha256. ``stickslip verify`` does both for a
+whole results folder and, with ``--remove``, deletes damaged points so that
+the next run re-simulates them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .io import write_text
+
+#: What a damaged point's error tells the user to do.
+REMEDY = "remove it (stickslip verify --remove results, or delete the file) and rerun: Snakemake re-simulates it"
+
+
+class CorruptPoint(ValueError):
+    """A point file that does not match the checksum recorded when it was written."""
+
+
+def checksum_path(point) -> Path:
+    """The checksum file of a point: its path with ``.sha256`` appended."""
+    return Path(f"{point}.sha256")
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def write_checksum(point) -> Path:
+    """Record the sha256 and size of a finished point file beside it; returns the checksum file."""
+    point = Path(point)
+    target = checksum_path(point)
+    write_text(f"# bytes {point.stat().st_size}\n{_sha256(point)}  {point.name}\n", target)
+    return target
+
+
+@dataclass(frozen=True)
+class Recorded:
+    """The checksum recorded for a point: its sha256 (hex) and size (bytes)."""
+
+    sha256: str
+    size: int
+
+
+def recorded(point) -> Recorded:
+    """Read a point's checksum file; ``CorruptPoint`` if it is missing or unreadable."""
+    target = checksum_path(point)
+    try:
+        size_line, sum_line = target.read_text().splitlines()
+        size = int(size_line.removeprefix("# bytes "))
+        sha256, name = sum_line.split("  ", 1)
+    except (OSError, ValueError) as error:
+        raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {REMEDY}") from error
+    if name != Path(point).name or len(sha256) != 64:
+        raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {REMEDY}")
+    return Recorded(sha256, size)
+
+
+def damage(point, *, full: bool = True) -> str | None:
+    """What is wrong with a point file, or None if it matches its checksum.
+
+    Parameters
+    ----------
+    point : str or Path
+        The point file.
+    full : bool
+        Compare the sha256 (reads the file); otherwise only the size (one stat).
+    """
+    point = Path(point)
+    try:
+        expected = recorded(point)
+    except CorruptPoint as error:
+        return str(error)
+    try:
+        size = point.stat().st_size
+    except OSError as error:
+        return f"{point}: cannot be read ({error})"
+    if size != expected.size:
+        return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {REMEDY}"
+    if full and _sha256(point) != expected.sha256:
+        return f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
+    return None
+
+
+def verify_point(point) -> None:
+    """Raise ``CorruptPoint`` naming the file and the remedy unless the point matches its checksum."""
+    problem = damage(point, full=True)
+    if problem is not None:
+        raise CorruptPoint(problem)
+
+
+def check_sizes(points) -> None:
+    """Before a run: ``CorruptPoint`` listing every existing point whose size is not the recorded one.
+
+    Points without a file are left alone (they are still to be simulated), as
+    are points without a checksum file (Snakemake sees that output missing
+    and re-simulates them).
+    """
+    problems = []
+    for point in points:
+        point = Path(point)
+        if point.exists() and checksum_path(point).exists():
+            problem = damage(point, full=False)
+            if problem is not None:
+                problems.append(problem)
+    if problems:
+        shown = "\n  ".join(problems[:10])
+        more = f"\n  ... and {len(problems) - 10} more" if len(problems) > 10 else ""
+        raise CorruptPoint(f"{len(problems)} damaged point file(s):\n  {shown}{more}")
+
+
+def read_verified_point(point):
+    """The point's dataset, read after :func:`verify_point`."""
+    from .io import read_dataset
+
+    verify_point(point)
+    return read_dataset(point)
+
+
+def scan(results) -> list[tuple[Path, str]]:
+    """Every point file under ``results/points`` that fails :func:`damage`, with what is wrong."""
+    found = []
+    for point in sorted(Path(results, "points").rglob("*.nc")):
+        if point.name.startswith("."):  # a write under way (stickslip.io.atomic_path)
+            continue
+        problem = damage(point, full=True)
+        if problem is not None:
+            found.append((point, problem))
+    return found

@@ -1,0 +1,114 @@
+"""What a run will cost, before it starts: points, CPU-hours, the largest job.
+
+The pipeline prints this at the start of every call and refuses a call whose
+points still to simulate would take more than ``max_cpu_hours`` (a config
+key), so that a typo such as ``intervals: [10000000000000]`` stops at once
+instead of starting weeks of jobs. The rates are measured ones, so the figures
+are estimates for a machine like the development machine.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from .dynamics import parse_integrator
+from .grid import Point
+
+#: Intervals per second of a whole exact simulation on one core: a paper
+#: point (16 replicas x 4e6 intervals) takes 4.6 s in its job (README,
+#: "Running on a cluster"; `stickslip benchmark` measures the kernel alone).
+EXACT_INTERVALS_PER_SECOND = 2.0e7
+#: Forward-Euler steps per second on one core: a point of 16 x 1e6 intervals
+#: at dt = 0.01 (1.6e9 steps) takes about 8 s (the reconciliation scan).
+EULER_STEPS_PER_SECOND = 2.0e8
+#: The SLURM time limit is this many times the estimate: a node may be twice
+#: as slow as the development machine, and then a margin of three.
+TIME_LIMIT_FACTOR = 6
+
+
+def point_cpu_seconds(point: Point) -> float:
+    """Estimated CPU-seconds of one point's simulate job (all replicas, burn-in included)."""
+    intervals = point.replicas * (point.intervals + point.burn_in)
+    dt = parse_integrator(point.integrator)
+    if dt is None:
+        return intervals / EXACT_INTERVALS_PER_SECOND
+    return intervals * max(1.0, point.tau / dt) / EULER_STEPS_PER_SECOND
+
+
+def time_limit_minutes(point: Point) -> int:
+    """The SLURM time limit of a point's job: ``TIME_LIMIT_FACTOR`` times the estimate, at least 5 minutes."""
+    return max(5, math.ceil(TIME_LIMIT_FACTOR * point_cpu_seconds(point) / 60))
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The cost of one call of the pipeline.
+
+    Attributes
+    ----------
+    points : int
+        Points of all its runs.
+    to_simulate : int
+        Points with no file yet (what this call will simulate).
+    cpu_hours : float
+        Estimated CPU-hours of the points to simulate.
+    largest_job_hours : float
+        Estimated hours of the longest of those jobs (on one core).
+    largest_job : str
+        That job's point path, or "" when nothing is to be simulated.
+    """
+
+    points: int
+    to_simulate: int
+    cpu_hours: float
+    largest_job_hours: float
+    largest_job: str
+
+
+def plan(points, results="results") -> Plan:
+    """The cost of simulating those of ``points`` (``grid.Point``) that have no file under ``results``."""
+    points = list(dict.fromkeys(points))
+    missing = [point for point in points if not (Path(results) / point.path).exists()]
+    seconds = [point_cpu_seconds(point) for point in missing]
+    largest = max(range(len(missing)), key=seconds.__getitem__, default=None)
+    return Plan(
+        points=len(points),
+        to_simulate=len(missing),
+        cpu_hours=sum(seconds) / 3600,
+        largest_job_hours=0.0 if largest is None else seconds[largest] / 3600,
+        largest_job="" if largest is None else f"{results}/{missing[largest].path}",
+    )
+
+
+def _duration(hours: float) -> str:
+    if hours < 1 / 60:
+        return f"{hours * 3600:.0f} s"
+    if hours < 1:
+        return f"{hours * 60:.1f} min"
+    if hours < 48:
+        return f"{hours:.1f} h"
+    return f"{hours / 24:.1f} days"
+
+
+def describe(plan: Plan) -> str:
+    """One line for the start of a run: what will be simulated and what it costs."""
+    if plan.to_simulate == 0:
+        return f"stickslip: {plan.points} points, all simulated already"
+    return (
+        f"stickslip: {plan.points} points, {plan.to_simulate} to simulate: about {_duration(plan.cpu_hours)} of CPU "
+        f"({plan.cpu_hours:.3g} CPU-hours at {EXACT_INTERVALS_PER_SECOND:.0e} intervals/s per core); "
+        f"the largest job about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
+    )
+
+
+def check_budget(plan: Plan, max_cpu_hours: float, source: str = "config") -> None:
+    """Refuse a plan that exceeds ``max_cpu_hours``, naming the key and how to confirm it."""
+    if plan.cpu_hours > max_cpu_hours:
+        raise ValueError(
+            f"{source}: max_cpu_hours = {max_cpu_hours:g}: the points to simulate would take about "
+            f"{plan.cpu_hours:.3g} CPU-hours ({_duration(plan.cpu_hours)} on one core; the largest job "
+            f"{_duration(plan.largest_job_hours)}). Check grid.intervals, grid.replicas and the grid's size; "
+            f"if this is meant, confirm it with --config max_cpu_hours={math.ceil(plan.cpu_hours)} or more"
+        )
