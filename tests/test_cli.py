@@ -19,7 +19,7 @@ from stickslip.statistics import pooled_statistics
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 TINY = ["--intervals", "300", "--burn-in", "20", "--replicas", "3", "--seed", "7"]
-SUBCOMMANDS = ("simulate", "info", "distributions", "benchmark", "version")
+SUBCOMMANDS = ("simulate", "info", "distributions", "benchmark", "verify", "version")
 
 
 def run_module(*args: str) -> subprocess.CompletedProcess:
@@ -180,3 +180,8 @@ def test_python_dash_m_stickslip_runs_as_a_program(tmp_path):
     assert "velocity_mean (T, replica)" in info.stdout
     usage = run_module("simulate", "0.5", "--bogus")
     assert usage.returncode == 2 and "unrecognized arguments: --bogus" in usage.stderr
+
+
+def test_verify_names_a_missing_results_folder(tmp_path, capsys):
+    assert main(["verify", str(tmp_path / "nowhere")]) == 1
+    assert "there is no" in capsys.readouterr().err
