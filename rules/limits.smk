@@ -32,14 +32,24 @@ rule figure_limits:
     input:
         "results/{run}/limits.json",
     output:
-        exponents_pdf="results/{run}/figures/local_exponents.pdf",
+        exponents_pdf=report(
+            "results/{run}/figures/local_exponents.pdf",
+            caption="../report/local_exponents.rst",
+            category="{run}",
+            subcategory="limits (PDF)",
+        ),
         exponents_png=report(
             "results/{run}/figures/local_exponents.png",
             caption="../report/local_exponents.rst",
             category="{run}",
             subcategory="limits",
         ),
-        law_pdf="results/{run}/figures/limits_law.pdf",
+        law_pdf=report(
+            "results/{run}/figures/limits_law.pdf",
+            caption="../report/limits_law.rst",
+            category="{run}",
+            subcategory="limits (PDF)",
+        ),
         law_png=report(
             "results/{run}/figures/limits_law.png",
             caption="../report/limits_law.rst",

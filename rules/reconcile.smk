@@ -58,7 +58,12 @@ rule figure_reconcile:
     input:
         "results/{run}/reconcile.nc",
     output:
-        pdf="results/{run}/figures/reconcile_constants.pdf",
+        pdf=report(
+            "results/{run}/figures/reconcile_constants.pdf",
+            caption="../report/reconcile_constants.rst",
+            category="{run}",
+            subcategory="reconciliation (PDF)",
+        ),
         png=report(
             "results/{run}/figures/reconcile_constants.png",
             caption="../report/reconcile_constants.rst",

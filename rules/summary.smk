@@ -42,7 +42,12 @@ rule figure_constants:
     input:
         "results/{run}/summary.nc",
     output:
-        pdf="results/{run}/figures/constants_{axis}.pdf",
+        pdf=report(
+            "results/{run}/figures/constants_{axis}.pdf",
+            caption="../report/constants.rst",
+            category="{run}",
+            subcategory="scan summary (PDF)",
+        ),
         png=report(
             "results/{run}/figures/constants_{axis}.png",
             caption="../report/constants.rst",
@@ -69,7 +74,12 @@ rule figure_coulomb_limit:
     input:
         "results/{run}/summary.json",
     output:
-        pdf="results/{run}/figures/coulomb_limit.pdf",
+        pdf=report(
+            "results/{run}/figures/coulomb_limit.pdf",
+            caption="../report/coulomb_limit.rst",
+            category="{run}",
+            subcategory="scan summary (PDF)",
+        ),
         png=report(
             "results/{run}/figures/coulomb_limit.png",
             caption="../report/coulomb_limit.rst",
