@@ -241,3 +241,12 @@ def eq1_limit_report(alpha: float, c1: float, *, mu: float, variance: float, tau
     exact = coulomb_limit(mu, variance, tau)
     return {"alpha": float(alpha), "c1": float(c1), "alpha_c1": float(alpha * c1), "exact": float(exact),
             "ratio": float(alpha * c1 / exact), "c1_forced": float(exact / alpha)}
+
+
+def __getattr__(name):
+    # WallLaw lives in stickslip.wall_law, which imports this module: loaded on first use, no import cycle.
+    if name == "WallLaw":
+        from .wall_law import WallLaw
+
+        return WallLaw
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

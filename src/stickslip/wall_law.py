@@ -1,0 +1,792 @@
+"""The wall law of a run, exported for continuum solvers.
+
+A continuum solver needs the effective boundary condition as functions it
+can call on every wall face: the slip velocity for a given wall shear,
+V'(T'), its inverse T'(V'), and the wall granular temperature theta'(V').
+:func:`wall_law_dataset` makes them, for every curve of a run, from the
+run's ``dataset.nc`` and ``fits.nc``; :class:`WallLaw` (also
+``stickslip.laws.WallLaw``) reads them back as vectorised callables.
+
+Why the simulated curve and not the fits
+----------------------------------------
+The callables interpolate the replica-pooled simulated means, not eq1 and
+eq2. A fit is a summary with two constants; where it misses the data by
+more than their standard errors (eq1's chi^2/dof on the paper's run is
+recorded per curve in ``constant_chi2_dof``), a solver using it would be
+wrong by more than the simulation's own error. Eq1 also has the wrong
+T' -> 1 limit: V'(1 - T') -> alpha c1 instead of the exact mu tau sigma^2/2
+(:func:`stickslip.laws.eq1_limit_report`). The fitted constants are stored
+beside the curve, with their intervals, and eq1 and eq2 evaluated at the
+simulated points (``velocity_eq1``, ``temperature_eq2``), so that the gap is
+visible in the file itself.
+
+Interpolation
+-------------
+Between the first and the last simulated T' the law is the monotone cubic
+Hermite interpolant (PCHIP, :class:`scipy.interpolate.PchipInterpolator`) of
+the pooled <V'> against T', and of theta' against <V'>. PCHIP passes through
+every point, keeps the data's monotonicity, and adds no extremum; <V'> is
+monotone in T' in every replica exactly (all T' of a replica see the same
+forces, and a larger T' - P'(t) never gives a smaller reflected velocity), so
+the pooled means are too, and a curve that is not is refused.
+The inverse T'(V') is the exact inverse of that interpolant (bisection on
+the monotone cubic to the last bit of T'), not a second interpolant: the two
+directions are one law, and ``slip_velocity(tangential_force(V))`` returns V
+up to rounding.
+
+Outside the simulated T' the law follows the exact limits of the package:
+
+* T' -> 1, the Coulomb limit (:func:`stickslip.laws.coulomb_limit`):
+  <V'>(1 - T') -> mu tau sigma^2/2. Beyond the last simulated T'_N,
+  V' = mu tau sigma^2/2/(1 - T') + b, with b fixed by continuity at T'_N: the
+  exact asymptote and a constant, monotone by construction
+  (dV'/dT' = mu tau sigma^2/2/(1 - T')^2 > 0). theta' -> V'^2 there (V' is a
+  reflected random walk with an exponential stationary law,
+  :mod:`stickslip.limits`), so beyond V'_N, theta' = V'^2 + d V', d fixed by
+  continuity at V'_N (monotone: dtheta'/dV' >= V'_N + theta'_N/V'_N > 0).
+* Below the first simulated T'_1, by the curve's small-force behaviour
+  (:func:`stickslip.limits.small_force_exponent`):
+
+  - the force support starts at T'_Y > 0 (a lower truncation, P
+    fluctuating): no slip, V' = 0 exactly for T' <= T'_Y, then PCHIP from
+    (T'_Y, 0) through the data (region ``no_slip``, then
+    ``interpolated_below_data`` up to T'_1);
+  - a small-force exponent k is known: the predicted leading power
+    V' ~ T'^n_V (:func:`stickslip.limits.predicted_exponents`) through the
+    first simulated point, V' = V'_1 (T'/T'_1)^n_V, and
+    theta' = theta'_1 (V'/V'_1)^(n_theta/n_V) (region ``small_force_power``);
+  - neither (T fluctuating, where small T' is an upper-tail effect and the
+    package has no law): PCHIP from the exact V'(0) = 0, theta'(0) = 0 through
+    the data (region ``interpolated_below_data``); it stays between 0 and
+    V'_1.
+
+The Coulomb T' is 1 for unit-mean forces. For the paper's "as written"
+normalisation (mean m of P' not 1) it is m with P fluctuating and 1/m with T
+fluctuating, and the limit constant follows from the same law at T'/m and
+mu m (:mod:`stickslip.forces`); the callables then refuse T' from there on.
+
+Standard errors on the dense grid are the replica jackknife of the whole
+construction (the law rebuilt without each replica in turn) at fixed T'. At
+the simulated T' the jackknife standard error of <V'> equals the dataset's
+``velocity_mean_se`` exactly (the mean is linear); that of theta' differs
+from ``temperature_se``, which is the spread of the per-replica variances.
+They are statistical errors only; the interpolation error between points and
+the error of the extrapolation rules are not in them.
+
+Everything is in the paper's reduced units: T' = T/(mu <P>),
+V' = V sqrt(m/(<P> d)), theta' = theta m/(<P> d).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from scipy.interpolate import PchipInterpolator
+
+from . import analysis, laws, limits, provenance
+from .forces import NORMALISATIONS, make_distribution
+from .grid import distribution_id
+from .io import read_dataset
+from .statistics import estimator_variables, pooled_statistics
+
+__all__ = ["REGIONS", "WallLaw", "exact_limits", "wall_law_csv", "wall_law_dataset"]
+
+#: Spacing of the dense T' grid of the product: T' = 0, 0.001, ..., 0.999.
+DENSE_T_STEP = 1e-3
+_DENSE_T = np.arange(round(1.0 / DENSE_T_STEP)) * DENSE_T_STEP
+
+#: What the law does at a T', by code (the ``region`` flag of the product, a word in the CSV).
+REGIONS = {
+    0: ("no_slip", "V' = 0 exactly: T' at or below the lowest force of a truncated distribution"),
+    1: ("small_force_power", "below the first simulated T': the predicted small-force power V' ~ T'^n_V through it"),
+    2: ("interpolated_below_data", "below the first simulated T': PCHIP from the exact V' = 0 (at T' = 0 or the yield T'_Y)"),
+    3: ("simulated", "PCHIP of the replica-pooled simulated <V'> between the first and last simulated T'"),
+    4: ("coulomb_asymptote", "beyond the last simulated T': V' = mu tau sigma^2/2/(T'_C - T') + b, continuous"),
+    5: ("no_steady_state", "T' at or beyond the Coulomb limit T'_C: no steady state, no value"),
+}
+_CODE = {name: code for code, (name, _) in REGIONS.items()}
+
+#: Constants of the fits carried into the product, in this order.
+CONSTANTS = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield")
+
+#: Iterations of the bisection of :meth:`WallLaw.tangential_force`: 2^-64 of a
+#: segment of width <= 1 is below the spacing of doubles at any T' >= 2^-11.
+_BISECTIONS = 64
+
+
+def _none_if_nan(x):
+    return None if x is None or not math.isfinite(float(x)) else float(x)
+
+
+def _checked(values, name: str, method: str, *, high: float | None, high_text: str = "") -> np.ndarray:
+    """``values`` as a float array, refusing NaN, negative values and values at or above ``high``."""
+    x = np.asarray(values, dtype=float)
+    bad = np.isnan(x)
+    if bad.any():
+        i = np.flatnonzero(bad.ravel())[0]
+        raise ValueError(f"{method}: {name} = nan (element {i} of {bad.size}): not a number")
+    if high is None:
+        bad = (x < 0) | ~np.isfinite(x)
+        if bad.any():
+            i = np.flatnonzero(bad.ravel())[0]
+            raise ValueError(f"{method}: {name} = {x.ravel()[i]!r} (element {i} of {x.size}): "
+                             f"{name}' must be finite and >= 0")
+    else:
+        bad = (x < 0) | (x >= high)
+        if bad.any():
+            i = np.flatnonzero(bad.ravel())[0]
+            raise ValueError(f"{method}: {name} = {x.ravel()[i]!r} (element {i} of {x.size}) is outside "
+                             f"[0, {high:g}){high_text}")
+    return x
+
+
+class WallLaw:
+    """The effective wall law of one curve: V'(T'), its inverse T'(V'), and theta'(V').
+
+    Build it with :meth:`from_file` (a ``wall_law.nc`` product) or
+    :meth:`from_curve` (arrays); the module docstring says how it
+    interpolates and extrapolates. The callables take array_like of any
+    shape and return arrays of that shape (a 0-d input gives a numpy float).
+
+    Parameters
+    ----------
+    T, velocity, temperature : array_like, shape (n,)
+        Simulated T' (strictly increasing, in [0, T'_C)), the pooled <V'>
+        (non-decreasing, >= 0) and theta' (>= 0) there; at least two
+        points with <V'> > 0.
+    coulomb_T : float
+        The Coulomb T'_C (1 for unit-mean forces): V' -> infinity there.
+    coulomb_constant : float
+        The exact limit of <V'>(T'_C - T') as T' -> T'_C (mu tau sigma^2/2
+        for unit-mean forces), > 0.
+    yield_T : float or None
+        The T'_Y at and below which V' = 0 exactly (None: no yield).
+    velocity_exponent, beta_exponent : float or None
+        The predicted small-force powers n_V (<V'> ~ T'^n_V) and n_theta/n_V
+        (theta' ~ V'^(n_theta/n_V)) used below the first simulated T'
+        (None: no such law). Ignored when ``yield_T`` is given.
+    curve : str
+        Label of the curve.
+    metadata : dict, optional
+        Anything else to keep (mu, the distribution, the fitted constants),
+        available as :attr:`metadata`.
+    """
+
+    def __init__(self, T, velocity, temperature, *, coulomb_T: float, coulomb_constant: float,
+                 yield_T: float | None = None, velocity_exponent: float | None = None,
+                 beta_exponent: float | None = None, curve: str = "", metadata: dict | None = None):
+        T = np.asarray(T, dtype=float)
+        V = np.asarray(velocity, dtype=float)
+        theta = np.asarray(temperature, dtype=float)
+        where = f"wall law of curve {curve!r}"
+        if not (T.ndim == 1 and T.shape == V.shape == theta.shape and T.size >= 2):
+            raise ValueError(f"{where}: T, velocity and temperature must be 1-D of one length >= 2 "
+                             f"(shapes {T.shape}, {V.shape}, {theta.shape})")
+        for name, x in (("T", T), ("velocity", V), ("temperature", theta)):
+            if not np.all(np.isfinite(x)) or np.any(x < 0):
+                raise ValueError(f"{where}: {name} = {x.tolist()}: must be finite and >= 0")
+        if not (math.isfinite(coulomb_T) and coulomb_T > 0 and math.isfinite(coulomb_constant) and coulomb_constant > 0):
+            raise ValueError(f"{where}: coulomb_T = {coulomb_T!r}, coulomb_constant = {coulomb_constant!r}: must be > 0")
+        if np.any(np.diff(T) <= 0):
+            raise ValueError(f"{where}: T = {T.tolist()} must be strictly increasing")
+        if T[-1] >= coulomb_T:
+            raise ValueError(f"{where}: simulated T' = {T[-1]!r} is at or beyond the Coulomb limit "
+                             f"T'_C = {coulomb_T!r}, where there is no steady state")
+        drops = np.flatnonzero(np.diff(V) < 0)
+        if drops.size:
+            i = drops[0]
+            raise ValueError(f"{where}: <V'> decreases from {V[i]!r} at T' = {T[i]!r} to {V[i + 1]!r} at "
+                             f"T' = {T[i + 1]!r}; the law is monotone, so this curve has no monotone interpolant "
+                             "(time and node averages are monotone in every replica; the sliding estimator need not be)")
+        positive = V > 0
+        if positive.sum() < 2:
+            raise ValueError(f"{where}: <V'> > 0 at {int(positive.sum())} simulated T' ({T.tolist()}); "
+                             "the law needs sliding at two of them at least")
+        if np.any(theta[~positive] != 0):
+            raise ValueError(f"{where}: theta' = {theta.tolist()} is not 0 where <V'> = 0")
+
+        self.curve = curve
+        self.metadata = dict(metadata or {})
+        self.coulomb_T = float(coulomb_T)
+        self.coulomb_constant = float(coulomb_constant)
+        #: Upper end (excluded) of the T' the law accepts: T'_C, and never beyond 1.
+        self.T_max = min(1.0, self.coulomb_T)
+        self.nodes = {"T": T.copy(), "velocity": V.copy(), "temperature": theta.copy()}
+
+        # Below the first simulated T'
+        if yield_T is not None:
+            yield_T = float(yield_T)
+            below = T <= yield_T
+            if np.any(V[below] != 0):
+                raise ValueError(f"{where}: <V'> = {V[below].tolist()} at T' = {T[below].tolist()} <= the yield "
+                                 f"T'_Y = {yield_T!r}, where it is exactly 0")
+            if yield_T >= T[-1]:
+                raise ValueError(f"{where}: the yield T'_Y = {yield_T!r} is not below the last simulated T'")
+            self.mode = "no_slip"
+            T_nodes = np.concatenate(([0.0, yield_T] if yield_T > 0 else [0.0], T[~below]))
+            V_nodes = np.concatenate((np.zeros(T_nodes.size - (~below).sum()), V[~below]))
+        elif velocity_exponent is not None and T[0] > 0:
+            self.mode = "small_force_power"
+            T_nodes, V_nodes = T, V
+        else:
+            self.mode = "interpolated_below_data"
+            T_nodes = T if T[0] == 0 else np.concatenate(([0.0], T))
+            V_nodes = V if T[0] == 0 else np.concatenate(([0.0], V))
+        self.yield_T = yield_T
+        self.velocity_exponent = None if velocity_exponent is None else float(velocity_exponent)
+        self.beta_exponent = None if beta_exponent is None else float(beta_exponent)
+        if self.mode == "small_force_power" and self.beta_exponent is None:
+            raise ValueError(f"{where}: velocity_exponent given without beta_exponent")
+        self._T_nodes, self._V_nodes = T_nodes, V_nodes
+        self._velocity = PchipInterpolator(T_nodes, V_nodes, extrapolate=False)
+
+        # theta'(V') on the sliding points; from (0, 0) unless the small-force power applies below them
+        V_pos, theta_pos = V[positive], theta[positive]
+        if np.any(np.diff(V_pos) <= 0):
+            raise ValueError(f"{where}: <V'> = {V_pos.tolist()} is not strictly increasing where it is > 0")
+        if self.mode != "small_force_power":
+            V_pos, theta_pos = np.concatenate(([0.0], V_pos)), np.concatenate(([0.0], theta_pos))
+        self._theta_V, self._theta_values = V_pos, theta_pos
+        self._temperature = PchipInterpolator(V_pos, theta_pos, extrapolate=False)
+
+        # Beyond the last simulated T': the exact asymptotes plus a constant fixed by continuity
+        self._T_last, self._V_last, self._theta_last = float(T[-1]), float(V[-1]), float(theta[-1])
+        self._offset_V = self._V_last - self.coulomb_constant / (self.coulomb_T - self._T_last)
+        self._offset_theta = (self._theta_last - self._V_last**2) / self._V_last
+        first = np.flatnonzero(positive)[0]
+        self._T_first_pos, self._V_first_pos, self._theta_first_pos = float(T[first]), float(V[first]), float(theta[first])
+
+    # ------------------------------------------------------------------
+    @classmethod
+    def from_file(cls, path, curve: str | None = None) -> WallLaw:
+        """The wall law of one curve of a ``wall_law.nc`` product.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            A ``results/<run>/wall_law.nc`` written by the pipeline (rule ``wall_law``).
+        curve : str, optional
+            Label of the curve (the product's ``curve`` coordinate); may be
+            left out when the file holds a single curve.
+
+        Returns
+        -------
+        WallLaw
+            With :attr:`metadata` holding mu, tau, the fluctuating force, the
+            integrator, the distribution (label, id, spec), the estimator, and
+            the fitted constants ({name: {estimate, ci_low, ci_high, convention}}).
+
+        Raises
+        ------
+        FileNotFoundError
+            No such file.
+        ValueError
+            Not a wall-law product, or no such curve (the message lists the curves).
+        """
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"wall law file {str(path)!r} does not exist")
+        if path.suffix != ".nc":
+            raise ValueError(f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
+                             "(wall_law.csv is the plain table for other solvers)")
+        try:
+            ds = read_dataset(path)
+        except (OSError, ValueError) as error:
+            raise ValueError(f"wall law file {str(path)!r} cannot be read as NetCDF: {error}") from error
+        missing = [n for n in ("velocity", "temperature", "coulomb_T", "coulomb_constant") if n not in ds]
+        if missing or "curve" not in ds.dims:
+            raise ValueError(f"wall law file {str(path)!r} is not a wall-law product (no {', '.join(missing) or 'curve'})")
+        labels = [str(c) for c in ds["curve"].values]
+        if curve is None:
+            if len(labels) != 1:
+                raise ValueError(f"wall law file {str(path)!r} holds {len(labels)} curves: "
+                                 f"choose one with curve= ({', '.join(map(repr, labels))})")
+            curve = labels[0]
+        if curve not in labels:
+            raise ValueError(f"curve = {curve!r} is not in {str(path)!r}: choose one of {', '.join(map(repr, labels))}")
+        c = ds.isel(curve=labels.index(curve))
+        constants = {
+            str(name): {"estimate": float(c["constant_estimate"].values[j]),
+                        "ci_low": float(c["constant_ci_low"].values[j]),
+                        "ci_high": float(c["constant_ci_high"].values[j]),
+                        "convention": str(c["constant_convention"].values[j])}
+            for j, name in enumerate(ds["constant"].values)
+        }
+        metadata = {
+            "mu": float(c["mu"]), "tau": float(c["tau"]), "fluctuating": str(c["fluctuating"].values),
+            "integrator": str(c["integrator"].values), "distribution": str(c["distribution"].values),
+            "distribution_id": str(c["distribution_id"].values),
+            "distribution_spec": json.loads(str(c["distribution_spec"].values)),
+            "estimator": ds.attrs.get("estimator", ""), "constants": constants, "source": str(path),
+        }
+        return cls(ds["T"].values, c["velocity"].values, c["temperature"].values,
+                   coulomb_T=float(c["coulomb_T"]), coulomb_constant=float(c["coulomb_constant"]),
+                   yield_T=_none_if_nan(c["yield_T"]),
+                   velocity_exponent=_none_if_nan(c["small_force_velocity_exponent"]),
+                   beta_exponent=_none_if_nan(c["small_force_beta"]), curve=curve, metadata=metadata)
+
+    @classmethod
+    def from_curve(cls, T, velocity, temperature, limits_: dict, *, curve: str = "", metadata: dict | None = None) -> WallLaw:
+        """A wall law from arrays and the exact limits of :func:`exact_limits`."""
+        return cls(T, velocity, temperature, coulomb_T=limits_["coulomb_T"], coulomb_constant=limits_["coulomb_constant"],
+                   yield_T=limits_["yield_T"], velocity_exponent=limits_["velocity_exponent"],
+                   beta_exponent=limits_["beta_exponent"], curve=curve, metadata=metadata)
+
+    # ------------------------------------------------------------------
+    @property
+    def mu(self) -> float:
+        """Friction coefficient of the curve (NaN when not known)."""
+        return float(self.metadata.get("mu", math.nan))
+
+    @property
+    def constants(self) -> dict:
+        """Fitted constants of the curve with their 95 % intervals (empty when not known)."""
+        return self.metadata.get("constants", {})
+
+    def region(self, T):
+        """Which rule gives V' at each T': the codes of :data:`REGIONS` (int array, the shape of ``T``).
+
+        ``T`` is checked as in :meth:`slip_velocity`.
+        """
+        T = _checked(T, "T", "region", high=self.T_max, high_text=self._high_text())
+        T_first = float(self.nodes["T"][0])
+        out = np.full(T.shape, _CODE["simulated"], dtype=np.int8)
+        out[T > self._T_last] = _CODE["coulomb_asymptote"]
+        below = T < T_first
+        out[below] = _CODE["small_force_power" if self.mode == "small_force_power" else "interpolated_below_data"]
+        if self.yield_T is not None:
+            out[T <= self.yield_T] = _CODE["no_slip"]
+        return out
+
+    def _high_text(self) -> str:
+        if self.T_max == 1.0 and self.coulomb_T == 1.0:
+            return ": T' >= 1 is at or beyond the Coulomb limit (no steady state)"
+        return f": the Coulomb limit of this curve is T'_C = {self.coulomb_T:.6g} (no steady state beyond)"
+
+    def slip_velocity(self, T):
+        """Mean slip velocity V'(T') at rescaled tangential forces T' in [0, 1).
+
+        Parameters
+        ----------
+        T : array_like
+            T' = T/(mu <P>), in [0, T'_C) (T'_C = 1 for unit-mean forces).
+
+        Returns
+        -------
+        ndarray or numpy.float64
+            V' >= 0, non-decreasing in T'; the shape of ``T``.
+
+        Raises
+        ------
+        ValueError
+            Naming the argument, its value and its position: NaN, T' < 0 or T' >= T'_C.
+        """
+        T = _checked(T, "T", "slip_velocity", high=self.T_max, high_text=self._high_text())
+        V = np.empty(T.shape)
+        beyond = T > self._T_last
+        with np.errstate(divide="ignore"):
+            V[beyond] = self.coulomb_constant / (self.coulomb_T - T[beyond]) + self._offset_V
+        inside = ~beyond
+        if self.mode == "small_force_power":
+            T1, V1 = float(self.nodes["T"][0]), float(self.nodes["velocity"][0])
+            small = T < T1
+            V[small] = V1 * (T[small] / T1) ** self.velocity_exponent
+            inside &= ~small
+        V[inside] = self._velocity(T[inside])
+        V[T == self._T_last] = self._V_last  # the last node exactly (PCHIP evaluates it at the end of a segment)
+        # PCHIP is exact at the nodes up to a few ulps; a cubic Hermite between
+        # non-negative, non-decreasing values stays >= 0, but rounding may not.
+        np.maximum(V, 0.0, out=V)
+        return V[()] if V.ndim == 0 else V
+
+    def tangential_force(self, V):
+        """The inverse: rescaled tangential force T'(V') at mean slip velocities V' >= 0.
+
+        Where the law has no slip (V' = 0 on [0, T'_Y] for a truncated
+        distribution, or at simulated T' where no replica slid), V' = 0 holds
+        for a whole interval of T'; the largest T' of it is returned (the
+        force the wall holds before it slips).
+
+        Parameters
+        ----------
+        V : array_like
+            V' >= 0, finite.
+
+        Returns
+        -------
+        ndarray or numpy.float64
+            T' in [0, T'_C), the shape of ``V``; ``slip_velocity`` of it is ``V``
+            up to rounding.
+
+        Raises
+        ------
+        ValueError
+            Naming the argument, its value and its position: NaN, V' < 0 or not finite.
+        """
+        V = _checked(V, "V", "tangential_force", high=None)
+        T = np.empty(V.shape)
+        beyond = V > self._V_last
+        T[beyond] = self.coulomb_T - self.coulomb_constant / (V[beyond] - self._offset_V)
+        inside = ~beyond
+        if self.mode == "small_force_power" and self.nodes["velocity"][0] > 0:
+            T1, V1 = float(self.nodes["T"][0]), float(self.nodes["velocity"][0])
+            small = V < V1
+            T[small] = T1 * (V[small] / V1) ** (1.0 / self.velocity_exponent)
+            inside &= ~small
+        T[inside] = self._invert_pchip(V[inside])
+        return T[()] if T.ndim == 0 else T
+
+    def _invert_pchip(self, V: np.ndarray) -> np.ndarray:
+        """sup{T': p(T') <= V'} of the interpolant p on its nodes, by bisection within each segment."""
+        Tn, Vn = self._T_nodes, self._V_nodes
+        # side="right": at V' equal to a run of equal nodes (no-slip zeros) the last of them, the supremum
+        segment = np.clip(np.searchsorted(Vn, V, side="right") - 1, 0, Tn.size - 2)
+        lo, hi = Tn[segment].copy(), Tn[segment + 1].copy()
+        at_end = V >= Vn[-1]
+        for _ in range(_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            below = self._velocity(mid) <= V
+            lo = np.where(below, mid, lo)
+            hi = np.where(below, hi, mid)
+        return np.where(at_end, Tn[-1], lo)
+
+    def temperature(self, V):
+        """Wall granular temperature theta'(V') at mean slip velocities V' >= 0.
+
+        Parameters
+        ----------
+        V : array_like
+            V' >= 0, finite.
+
+        Returns
+        -------
+        ndarray or numpy.float64
+            theta' >= 0, the shape of ``V``; non-decreasing where the simulated
+            theta' is.
+
+        Raises
+        ------
+        ValueError
+            Naming the argument, its value and its position: NaN, V' < 0 or not finite.
+        """
+        V = _checked(V, "V", "temperature", high=None)
+        theta = np.empty(V.shape)
+        beyond = V > self._V_last
+        theta[beyond] = V[beyond] ** 2 + self._offset_theta * V[beyond]
+        inside = ~beyond
+        if self.mode == "small_force_power":
+            small = V < self._V_first_pos
+            theta[small] = self._theta_first_pos * (V[small] / self._V_first_pos) ** self.beta_exponent
+            inside &= ~small
+        theta[inside] = self._temperature(V[inside])
+        theta[V == self._V_last] = self._theta_last
+        np.maximum(theta, 0.0, out=theta)
+        return theta[()] if theta.ndim == 0 else theta
+
+    def __repr__(self) -> str:
+        return (f"WallLaw(curve={self.curve!r}, {self.nodes['T'].size} simulated T' in "
+                f"[{self.nodes['T'][0]:g}, {self.nodes['T'][-1]:g}], below: {self.mode}, T'_C = {self.coulomb_T:g})")
+
+
+# --------------------------------------------------------------------------
+# the exact limits of a curve
+# --------------------------------------------------------------------------
+def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
+    """The exact limits the wall law of a curve follows outside its simulated T'.
+
+    Parameters
+    ----------
+    spec : mapping
+        Distribution spec of the fluctuating force (:func:`stickslip.forces.make_distribution`).
+    mu, tau : float
+        Friction coefficient and rearrangement time (t').
+    fluctuating : {"P", "T"}
+        Which force fluctuates.
+
+    Returns
+    -------
+    dict
+        ``coulomb_T`` (T'_C: 1 for unit-mean forces; m or 1/m, m the mean of
+        the nodes, "as written"), ``coulomb_constant`` (the limit of
+        <V'>(T'_C - T'): :func:`stickslip.laws.coulomb_limit` for unit-mean
+        forces), ``yield_T`` (or None), ``velocity_exponent`` and
+        ``beta_exponent`` (n_V and n_theta/n_V of
+        :func:`stickslip.limits.predicted_exponents`, or None), ``k`` and
+        ``reason`` (:func:`stickslip.limits.small_force_exponent`).
+    """
+    distribution = make_distribution(spec)
+    variance = distribution.variance
+    if distribution.normalisation == NORMALISATIONS[0]:
+        coulomb_T, coulomb_constant = 1.0, laws.coulomb_limit(mu, variance, tau)
+    else:
+        # As written, P' = m u with u of unit mean: the unit-mean law at T'/m and mu m (P fluctuating),
+        # or at T' m and mu (T fluctuating); the unit-mean limit V'(1 - x) -> mu tau var(u)/2 rescales.
+        m = distribution.mean
+        if fluctuating == "P":
+            coulomb_T, coulomb_constant = m, laws.coulomb_limit(mu, variance, tau)
+        else:
+            coulomb_T, coulomb_constant = 1.0 / m, laws.coulomb_limit(mu, variance / m**3, tau)
+    small = limits.small_force_exponent(distribution, fluctuating)
+    predicted = limits.predicted_exponents(small["k"])
+    known = small["k"] is not None and small["yield_T"] is None
+    return {
+        "coulomb_T": float(coulomb_T),
+        "coulomb_constant": float(coulomb_constant),
+        "yield_T": small["yield_T"],
+        "velocity_exponent": float(predicted["velocity"]) if known else None,
+        "beta_exponent": float(predicted["beta"]) if known else None,
+        "k": small["k"],
+        "reason": small["reason"],
+    }
+
+
+# --------------------------------------------------------------------------
+# the product
+# --------------------------------------------------------------------------
+def _jackknife_se(samples: np.ndarray) -> np.ndarray:
+    """Jackknife standard error from leave-one-out values, shape (R, ...) -> (...)."""
+    R = samples.shape[0]
+    return np.sqrt((R - 1) / R * np.sum((samples - samples.mean(axis=0)) ** 2, axis=0))
+
+
+def _dense_curve(law: WallLaw, T_grid: np.ndarray):
+    """V'(T') and theta'(V'(T')) on the grid, NaN at and beyond T'_C."""
+    ok = T_grid < law.T_max
+    V = np.full(T_grid.shape, np.nan)
+    theta = np.full(T_grid.shape, np.nan)
+    V[ok] = law.slip_velocity(T_grid[ok])
+    theta[ok] = law.temperature(V[ok])
+    return V, theta
+
+
+def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
+    """Primary estimate, interval, convention and chi^2/dof of each constant of one curve of fits.nc."""
+    sub = fits.sel(selection) if selection else fits
+    names = [str(c) for c in sub["constant"].values]
+    out = {}
+    for name in CONSTANTS:
+        if name not in names:
+            out[name] = {"estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "convention": "", "chi2_dof": math.nan}
+            continue
+        entry = sub.sel(constant=name)
+        convention = str(entry["primary_convention"].values)
+        at = entry.sel(convention=convention)
+        out[name] = {"estimate": float(at["estimate"]), "ci_low": float(at["ci_low"]), "ci_high": float(at["ci_high"]),
+                     "convention": convention, "chi2_dof": float(sub["chi2_dof"].sel(convention=convention))}
+    return out
+
+
+def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None = None) -> xr.Dataset:
+    """The wall law of every curve of a run, self-describing (CF-1.10 once written by :func:`stickslip.io.write_dataset`).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The run dataset (``dataset.nc``, :func:`stickslip.datasets.combine_points`).
+    fits : xarray.Dataset
+        The run's fits (``fits.nc``, :func:`stickslip.analysis.fits_dataset`);
+        its ``fit_settings`` attribute names the estimator the law uses.
+    sources : dict, optional
+        {"dataset": path, "fits": path}, recorded in the attributes.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``curve`` (labelled as in ``limits.nc``), ``T`` (the simulated
+        T'), ``T_grid`` (T' = 0, 0.001, ..., 0.999) and ``constant``.
+        On (curve, T): ``velocity``, ``velocity_se``, ``temperature``,
+        ``temperature_se`` (replica-pooled, as the fits see them),
+        ``velocity_eq1``, ``temperature_eq2`` (the fitted laws there). On
+        (curve, T_grid): ``slip_velocity``, ``slip_velocity_se``,
+        ``wall_temperature``, ``wall_temperature_se`` (jackknife SEs at fixed
+        T'; NaN at T' >= T'_C) and the flag ``region`` (:data:`REGIONS`). On
+        (curve, constant): ``constant_estimate``, ``constant_ci_low``,
+        ``constant_ci_high``, ``constant_chi2_dof``, ``constant_convention``.
+        On curve: ``coulomb_T``, ``coulomb_constant``, ``yield_T``,
+        ``small_force_velocity_exponent``, ``small_force_beta`` (NaN where
+        none), and the coordinates mu, tau, fluctuating, integrator,
+        distribution (label, id, spec). All dimensionless (units "1").
+
+    Raises
+    ------
+    ValueError
+        A curve without a monotone interpolant, or with fewer than two
+        sliding points (:class:`WallLaw`), or fits that do not match the dataset.
+    """
+    settings = json.loads(fits.attrs.get("fit_settings", "{}"))
+    estimator = settings.get("estimator", "time")
+    mean_name, square_name = estimator_variables(estimator)
+    T = ds["T"].values.astype(float)
+    if not set(analysis.curve_dims(ds)) <= set(fits.dims):
+        raise ValueError(f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {analysis.curve_dims(ds)})")
+    T_grid = _DENSE_T
+    rows = []
+    for selection in analysis.curves(ds):
+        parameters = analysis.curve_parameters(ds, selection)
+        sub = analysis.curve_data(ds, selection)
+        label = analysis.curve_label(selection) or str(parameters["distribution"])
+        spec = json.loads(str(sub["distribution_spec"].values))
+        lim = exact_limits(spec, mu=float(parameters["mu"]), tau=float(parameters["tau"]),
+                           fluctuating=parameters["fluctuating"])
+        vm, vsq = sub[mean_name].values, sub[square_name].values
+        pooled = pooled_statistics(vm, vsq)
+        law = WallLaw.from_curve(T, pooled["V"], pooled["theta"], lim, curve=label)
+        V, theta = _dense_curve(law, T_grid)
+        R = vm.shape[1]
+        samples = []  # (R, 2, nT_grid): the law rebuilt without replica r
+        for r in range(R):
+            keep = np.arange(R) != r
+            without = pooled_statistics(vm[:, keep], vsq[:, keep])
+            samples.append(_dense_curve(WallLaw.from_curve(T, without["V"], without["theta"], lim, curve=label), T_grid))
+        se = _jackknife_se(np.array(samples))
+        region = np.full(T_grid.shape, _CODE["no_steady_state"], dtype=np.int8)
+        ok = T_grid < law.T_max
+        region[ok] = law.region(T_grid[ok])
+        constants = _curve_fits(fits, selection)
+        alpha, c1 = constants["alpha"]["estimate"], constants["c1"]["estimate"]
+        c2, beta = constants["c2"]["estimate"], constants["beta"]["estimate"]
+        rows.append({
+            "label": label, "parameters": parameters, "spec": spec, "limits": lim, "pooled": pooled,
+            "V": V, "theta": theta, "V_se": se[0], "theta_se": se[1], "region": region, "constants": constants,
+            "eq1": laws.velocity_from_eq1(T, alpha, c1), "eq2": laws.temperature_from_eq2(pooled["V"], c2, beta),
+            "replicas_used": R,
+        })
+
+    one = "1"
+    dv = {}
+
+    def put(name, dims, values, long_name, **extra):
+        dv[name] = (dims, values, {"long_name": long_name, "units": one, **extra})
+
+    def stack(get):
+        return np.array([get(r) for r in rows])
+
+    est = f"estimator {estimator!r}"
+    put("velocity", ("curve", "T"), stack(lambda r: r["pooled"]["V"]), f"mean slip velocity <V'>, replica-pooled ({est})")
+    put("velocity_se", ("curve", "T"), stack(lambda r: r["pooled"]["V_se"]), "standard error of <V'> from the replica spread")
+    put("temperature", ("curve", "T"), stack(lambda r: r["pooled"]["theta"]), f"wall granular temperature theta', replica-pooled ({est})")
+    put("temperature_se", ("curve", "T"), stack(lambda r: r["pooled"]["theta_se"]),
+        "standard error of theta' from the spread of the per-replica variances")
+    put("velocity_eq1", ("curve", "T"), stack(lambda r: r["eq1"]), "<V'> of the fitted eq1, V' = c1 x/(1-x), x = T'^(1/alpha)")
+    put("temperature_eq2", ("curve", "T"), stack(lambda r: r["eq2"]), "theta' of the fitted eq2, c2 <V'>^beta, at the simulated <V'>")
+    put("slip_velocity", ("curve", "T_grid"), stack(lambda r: r["V"]),
+        "wall law: mean slip velocity V'(T') (monotone interpolation of the simulated curve, exact limits outside it)")
+    put("slip_velocity_se", ("curve", "T_grid"), stack(lambda r: r["V_se"]),
+        "replica-jackknife standard error of V'(T') at fixed T' (statistical only)")
+    put("wall_temperature", ("curve", "T_grid"), stack(lambda r: r["theta"]), "wall law: granular temperature theta'(V'(T'))")
+    put("wall_temperature_se", ("curve", "T_grid"), stack(lambda r: r["theta_se"]),
+        "replica-jackknife standard error of theta'(V'(T')) at fixed T' (statistical only)")
+    dv["region"] = (("curve", "T_grid"), stack(lambda r: r["region"]), {
+        "long_name": "rule giving the wall law at this T'", "units": one,
+        "flag_values": np.array(list(REGIONS), dtype=np.int8),
+        "flag_meanings": " ".join(name for name, _ in REGIONS.values()),
+        "comment": "; ".join(f"{code} {name}: {text}" for code, (name, text) in REGIONS.items()),
+    })
+    for key, long in (("estimate", "fitted constant, primary convention (point fit to the replica-pooled data)"),
+                      ("ci_low", "lower bound of the 95 % replica-bootstrap interval of the constant"),
+                      ("ci_high", "upper bound of the 95 % replica-bootstrap interval of the constant"),
+                      ("chi2_dof", "chi^2 per degree of freedom of the constant's law in its data space (residual/SE)")):
+        put(f"constant_{key}", ("curve", "constant"), stack(lambda r: [r["constants"][c][key] for c in CONSTANTS]), long)
+    put("constant_convention", ("curve", "constant"), stack(lambda r: [r["constants"][c]["convention"] for c in CONSTANTS]),
+        "primary fitting convention of the constant (fits.nc)")
+
+    def num(x):
+        return math.nan if x is None else float(x)
+
+    put("coulomb_T", ("curve",), stack(lambda r: r["limits"]["coulomb_T"]),
+        "Coulomb limit T'_C of the rescaled tangential force (V' -> infinity there)")
+    put("coulomb_constant", ("curve",), stack(lambda r: r["limits"]["coulomb_constant"]),
+        "exact limit of <V'>(T'_C - T') as T' -> T'_C (mu tau sigma^2/2 for unit-mean forces)")
+    put("yield_T", ("curve",), stack(lambda r: num(r["limits"]["yield_T"])),
+        "T' at and below which V' = 0 exactly (lowest force of the support; NaN: none)")
+    put("small_force_velocity_exponent", ("curve",), stack(lambda r: num(r["limits"]["velocity_exponent"])),
+        "predicted small-force power n_V, <V'> ~ T'^n_V as T' -> 0 (NaN: none used)")
+    put("small_force_beta", ("curve",), stack(lambda r: num(r["limits"]["beta_exponent"])),
+        "predicted small-force power of theta' ~ <V'>^(n_theta/n_V) as T' -> 0 (NaN: none used)")
+    put("replicas_used", ("curve",), stack(lambda r: r["replicas_used"]).astype(np.int64),
+        "replicas pooled (and left out in turn by the jackknife)")
+
+    coords = {
+        "curve": ("curve", np.array([r["label"] for r in rows]), {"long_name": "curve of the run (its varying axes)"}),
+        "T": ("T", T, {"long_name": "simulated rescaled tangential force T' = T/(mu <P>)", "units": one}),
+        "T_grid": ("T_grid", T_grid, {"long_name": "rescaled tangential force T' of the dense table", "units": one}),
+        "constant": ("constant", np.array(CONSTANTS), {
+            "long_name": "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (lambda/d), T_yield"}),
+        "mu": ("curve", stack(lambda r: float(r["parameters"]["mu"])), {"long_name": "particle-wall friction coefficient mu", "units": one}),
+        "tau": ("curve", stack(lambda r: float(r["parameters"]["tau"])),
+                {"long_name": "rearrangement time between force nodes, t'", "units": one}),
+        "fluctuating": ("curve", np.array([str(r["parameters"]["fluctuating"]) for r in rows]),
+                        {"long_name": "fluctuating force (P normal, T tangential)"}),
+        "integrator": ("curve", np.array([str(r["parameters"]["integrator"]) for r in rows]),
+                       {"long_name": "integrator of the equation of motion"}),
+        "distribution": ("curve", np.array([str(r["parameters"]["distribution"]) for r in rows]),
+                         {"long_name": "force distribution (label in the run's config)"}),
+        "distribution_id": ("curve", np.array([distribution_id(make_distribution(r["spec"])) for r in rows]),
+                            {"long_name": "identifier of the force distribution (as in results/points/)"}),
+        "distribution_spec": ("curve", np.array([json.dumps(r["spec"], sort_keys=True) for r in rows]),
+                              {"long_name": "canonical spec of the force distribution (JSON)"}),
+    }
+    sources = sources or {}
+    attrs = {
+        "title": f"wall law of run {ds.attrs.get('run', '')!r} for continuum solvers: V'(T'), T'(V'), theta'(V')",
+        "run": ds.attrs.get("run", ""),
+        "estimator": estimator,
+        "fit_settings": fits.attrs.get("fit_settings", "{}"),
+        "interpolation": "PCHIP (scipy.interpolate.PchipInterpolator) of the replica-pooled <V'> against T' and of "
+                         "theta' against <V'>; T'(V') its exact inverse; exact limits outside the simulated T' "
+                         "(stickslip.wall_law)",
+        "standard_errors": "dense table: replica jackknife at fixed T'; simulated points: replica spread",
+        "dense_T_step": DENSE_T_STEP,
+        "source_dataset": str(sources.get("dataset", "")),
+        "source_fits": str(sources.get("fits", "")),
+        "source_dataset_git_commit": ds.attrs.get("git_commit", "unknown"),
+        "source_point_git_commits": ds.attrs.get("point_git_commits", ""),
+        **provenance.attributes(json.loads(ds.attrs["config"]) if "config" in ds.attrs else None),
+    }
+    return xr.Dataset(dv, coords=coords, attrs=attrs)
+
+
+#: Columns of :func:`wall_law_csv`, with what each holds.
+CSV_COLUMNS = {
+    "curve": "curve label (the product's curve coordinate)",
+    "distribution_id": "force distribution identifier",
+    "mu": "particle-wall friction coefficient",
+    "T": "rescaled tangential force T' = T/(mu <P>)",
+    "V": "mean slip velocity V'(T') = V sqrt(m/(<P> d))",
+    "V_se": "replica-jackknife standard error of V' at fixed T'",
+    "theta": "wall granular temperature theta'(V'(T')) = theta m/(<P> d)",
+    "theta_se": "replica-jackknife standard error of theta' at fixed T'",
+    "region": "rule giving the value: " + ", ".join(name for name, _ in REGIONS.values()),
+}
+
+
+def wall_law_csv(law_ds: xr.Dataset) -> str:
+    """The dense table of :func:`wall_law_dataset` as CSV text: one header row, one row per (curve, T').
+
+    Columns: :data:`CSV_COLUMNS`. Rows at T' >= T'_C (no steady state) are left
+    out; floats are written with ``repr`` (they read back exactly).
+    """
+    lines = [",".join(CSV_COLUMNS)]
+    names = [name for name, _ in REGIONS.values()]
+    for i, label in enumerate(law_ds["curve"].values):
+        c = law_ds.isel(curve=i)
+        for j, T in enumerate(law_ds["T_grid"].values):
+            code = int(c["region"].values[j])
+            if names[code] == "no_steady_state":
+                continue
+            cells = [_csv_text(str(label)), str(c["distribution_id"].values), repr(float(c["mu"])), repr(float(T)),
+                     *(repr(float(c[v].values[j])) for v in ("slip_velocity", "slip_velocity_se", "wall_temperature",
+                                                              "wall_temperature_se")), names[code]]
+            lines.append(",".join(cells))
+    return "\n".join(lines) + "\n"
+
+
+def _csv_text(text: str) -> str:
+    """A CSV field: quoted when it holds a comma or a quote (curve labels such as "mu=0.45, tau=1.0")."""
+    if any(ch in text for ch in ',"\n'):
+        return '"' + text.replace('"', '""') + '"'
+    return text
