@@ -81,6 +81,7 @@ def run_grid(wildcards):
 def run_products(name):
     config_, grid = RUNS[name]
     products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md", "config.yaml")]
+    products += [f"results/{name}/wall_law.{ext}" for ext in ("nc", "csv")]
     products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
     if grid.curve_dims or config_["summary"]["coulomb_limit"]:
         products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
@@ -109,3 +110,4 @@ include: "rules/figures.smk"
 include: "rules/summary.smk"
 include: "rules/limits.smk"
 include: "rules/reconcile.smk"
+include: "rules/wall_law.smk"

@@ -22,7 +22,8 @@ from stickslip.io import CONVENTIONS, write_dataset
 FAILING_WEIGHTS = {3: "high", 2: "medium"}
 
 #: Kinds of product the tiny run must write, by a path fragment (the scan summary is made on demand).
-PRODUCTS = ("results/points/", "test/dataset.nc", "test/fits.nc", "test/trace.nc", "test/forces/", "test/summary.nc")
+PRODUCTS = ("results/points/", "test/dataset.nc", "test/fits.nc", "test/trace.nc", "test/forces/", "test/summary.nc",
+            "test/wall_law.nc")
 
 
 @pytest.fixture(scope="module")
