@@ -25,7 +25,10 @@ Interpolation
 Between the first and the last simulated T' the law is the monotone cubic
 Hermite interpolant (PCHIP, :class:`scipy.interpolate.PchipInterpolator`) of
 the pooled <V'> against T', and of theta' against <V'>. PCHIP passes through
-every point, keeps the data's monotonicity, and adds no extremum; <V'> is
+every point, keeps the data's monotonicity, and adds no extremum. At its two
+ends, where an exact limit takes over, its slope is that limit's (clipped to
+what keeps the cubic monotone, Fritsch & Carlson 1980), so that the law is
+continuously differentiable there, as a solver's Newton iteration likes; <V'> is
 monotone in T' in every replica exactly (all T' of a replica see the same
 forces, and a larger T' - P'(t) never gives a smaller reflected velocity), so
 the pooled means are too, and a curve that is not is refused.
@@ -85,7 +88,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from . import analysis, laws, limits, provenance
 from .forces import NORMALISATIONS, make_distribution
@@ -118,6 +121,25 @@ CONSTANTS = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield")
 _BISECTIONS = 64
 
 
+def _monotone_hermite(x, y, *, slope_first=None, slope_last=None) -> CubicHermiteSpline:
+    """PCHIP through (x, y), with the slopes at the ends replaced by those of the laws that continue it.
+
+    Fritsch & Carlson (1980): a cubic Hermite segment with secant s > 0 is
+    monotone when both end slopes lie in [0, 3 s]; PCHIP's own slopes do, and
+    a replaced slope is clipped to that range. With the continuing law's
+    slope the whole law is continuously differentiable at the junction
+    (unless clipped), which PCHIP's one-sided end formula does not give (it
+    often sets the slope to 0 there, a flat spot where the inverse is
+    ill-conditioned).
+    """
+    slopes = PchipInterpolator(x, y).derivative()(x)
+    for end, slope, secant in ((0, slope_first, (y[1] - y[0]) / (x[1] - x[0])),
+                               (-1, slope_last, (y[-1] - y[-2]) / (x[-1] - x[-2]))):
+        if slope is not None and secant > 0:
+            slopes[end] = min(max(float(slope), 0.0), 3.0 * secant)
+    return CubicHermiteSpline(x, y, slopes, extrapolate=False)
+
+
 def _none_if_nan(x):
     return None if x is None or not math.isfinite(float(x)) else float(x)
 
@@ -133,13 +155,13 @@ def _checked(values, name: str, method: str, *, high: float | None, high_text: s
         bad = (x < 0) | ~np.isfinite(x)
         if bad.any():
             i = np.flatnonzero(bad.ravel())[0]
-            raise ValueError(f"{method}: {name} = {x.ravel()[i]!r} (element {i} of {x.size}): "
+            raise ValueError(f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}): "
                              f"{name}' must be finite and >= 0")
     else:
         bad = (x < 0) | (x >= high)
         if bad.any():
             i = np.flatnonzero(bad.ravel())[0]
-            raise ValueError(f"{method}: {name} = {x.ravel()[i]!r} (element {i} of {x.size}) is outside "
+            raise ValueError(f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}) is outside "
                              f"[0, {high:g}){high_text}")
     return x
 
@@ -194,13 +216,13 @@ class WallLaw:
         if np.any(np.diff(T) <= 0):
             raise ValueError(f"{where}: T = {T.tolist()} must be strictly increasing")
         if T[-1] >= coulomb_T:
-            raise ValueError(f"{where}: simulated T' = {T[-1]!r} is at or beyond the Coulomb limit "
+            raise ValueError(f"{where}: simulated T' = {float(T[-1])!r} is at or beyond the Coulomb limit "
                              f"T'_C = {coulomb_T!r}, where there is no steady state")
         drops = np.flatnonzero(np.diff(V) < 0)
         if drops.size:
             i = drops[0]
-            raise ValueError(f"{where}: <V'> decreases from {V[i]!r} at T' = {T[i]!r} to {V[i + 1]!r} at "
-                             f"T' = {T[i + 1]!r}; the law is monotone, so this curve has no monotone interpolant "
+            raise ValueError(f"{where}: <V'> decreases from {float(V[i])!r} at T' = {float(T[i])!r} to {float(V[i + 1])!r} at "
+                             f"T' = {float(T[i + 1])!r}; the law is monotone, so this curve has no monotone interpolant "
                              "(time and node averages are monotone in every replica; the sliding estimator need not be)")
         positive = V > 0
         if positive.sum() < 2:
@@ -242,7 +264,12 @@ class WallLaw:
         if self.mode == "small_force_power" and self.beta_exponent is None:
             raise ValueError(f"{where}: velocity_exponent given without beta_exponent")
         self._T_nodes, self._V_nodes = T_nodes, V_nodes
-        self._velocity = PchipInterpolator(T_nodes, V_nodes, extrapolate=False)
+        # Slopes at the junctions: those of the small-force power and of the Coulomb asymptote (C1 law)
+        power = self.mode == "small_force_power"
+        self._velocity = _monotone_hermite(
+            T_nodes, V_nodes,
+            slope_first=self.velocity_exponent * V[0] / T[0] if power else None,
+            slope_last=self.coulomb_constant / (self.coulomb_T - T[-1]) ** 2)
 
         # theta'(V') on the sliding points; from (0, 0) unless the small-force power applies below them
         V_pos, theta_pos = V[positive], theta[positive]
@@ -251,7 +278,11 @@ class WallLaw:
         if self.mode != "small_force_power":
             V_pos, theta_pos = np.concatenate(([0.0], V_pos)), np.concatenate(([0.0], theta_pos))
         self._theta_V, self._theta_values = V_pos, theta_pos
-        self._temperature = PchipInterpolator(V_pos, theta_pos, extrapolate=False)
+        # Slopes at the junctions: d theta'/dV' of the small-force power and of theta' = V'^2 + d V'
+        self._temperature = _monotone_hermite(
+            V_pos, theta_pos,
+            slope_first=self.beta_exponent * theta_pos[0] / V_pos[0] if power else None,
+            slope_last=V[-1] + theta[-1] / V[-1])
 
         # Beyond the last simulated T': the exact asymptotes plus a constant fixed by continuity
         self._T_last, self._V_last, self._theta_last = float(T[-1]), float(V[-1]), float(theta[-1])
@@ -737,8 +768,8 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "estimator": estimator,
         "fit_settings": fits.attrs.get("fit_settings", "{}"),
         "interpolation": "PCHIP (scipy.interpolate.PchipInterpolator) of the replica-pooled <V'> against T' and of "
-                         "theta' against <V'>; T'(V') its exact inverse; exact limits outside the simulated T' "
-                         "(stickslip.wall_law)",
+                         "theta' against <V'>, end slopes those of the exact limits that continue it; T'(V') its "
+                         "exact inverse; exact limits outside the simulated T' (stickslip.wall_law)",
         "standard_errors": "dense table: replica jackknife at fixed T'; simulated points: replica spread",
         "dense_T_step": DENSE_T_STEP,
         "source_dataset": str(sources.get("dataset", "")),
