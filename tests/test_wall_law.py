@@ -22,6 +22,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import REPO
+from test_cf import findings, suite  # noqa: F401  (suite: the compliance checker fixture of test_cf)
 from stickslip import laws
 from stickslip.io import read_dataset, write_dataset
 from stickslip.simulation import simulate
@@ -336,8 +337,6 @@ def test_the_csv_is_the_dense_table(tiny_run, product):
 
 @pytest.mark.slow
 def test_the_rule_writes_a_cf_product_with_its_log_and_benchmark(tiny_run, product):
-    from test_cf import findings, suite as _suite  # noqa: F401  (the checker, or a skip without it)
-
     assert (tiny_run / "results/logs/test/wall_law.log").read_text().count("mueth: regions") == 1
     assert (tiny_run / "results/benchmarks/test/wall_law.tsv").is_file()
     out = xr.open_dataset(product)
@@ -369,5 +368,3 @@ def test_a_curve_is_chosen_by_name(tmp_path, product):
         WallLaw.from_file(path, curve="nonesuch")
     assert WallLaw.from_file(path, curve="other").curve == "other"
 
-
-from test_cf import findings, suite  # noqa: E402,F401  (the compliance checker fixture, shared with test_cf)

@@ -277,7 +277,6 @@ class WallLaw:
             raise ValueError(f"{where}: <V'> = {V_pos.tolist()} is not strictly increasing where it is > 0")
         if self.mode != "small_force_power":
             V_pos, theta_pos = np.concatenate(([0.0], V_pos)), np.concatenate(([0.0], theta_pos))
-        self._theta_V, self._theta_values = V_pos, theta_pos
         # Slopes at the junctions: d theta'/dV' of the small-force power and of theta' = V'^2 + d V'
         self._temperature = _monotone_hermite(
             V_pos, theta_pos,
@@ -289,7 +288,7 @@ class WallLaw:
         self._offset_V = self._V_last - self.coulomb_constant / (self.coulomb_T - self._T_last)
         self._offset_theta = (self._theta_last - self._V_last**2) / self._V_last
         first = np.flatnonzero(positive)[0]
-        self._T_first_pos, self._V_first_pos, self._theta_first_pos = float(T[first]), float(V[first]), float(theta[first])
+        self._V_first_pos, self._theta_first_pos = float(V[first]), float(theta[first])
 
     # ------------------------------------------------------------------
     @classmethod
