@@ -196,6 +196,15 @@ class WallLaw:
     metadata : dict, optional
         Anything else to keep (mu, the distribution, the fitted constants),
         available as :attr:`metadata`.
+
+    Attributes
+    ----------
+    mode : {"no_slip", "small_force_power", "interpolated_below_data"}
+        The rule below the first simulated T' (:data:`REGIONS`).
+    T_max : float
+        The T' the callables accept end before it: min(1, T'_C).
+    nodes : dict of ndarray
+        The simulated ``T``, ``velocity`` and ``temperature`` the law passes through.
     """
 
     def __init__(self, T, velocity, temperature, *, coulomb_T: float, coulomb_constant: float,
