@@ -51,6 +51,7 @@ localrules:
     figure_constants,
     figure_coulomb_limit,
     figure_limits,
+    wall_law,
 
 
 rule all:
@@ -64,3 +65,4 @@ include: "rules/figures.smk"
 include: "rules/summary.smk"
 include: "rules/limits.smk"
 include: "rules/reconcile.smk"
+include: "rules/wall_law.smk"

@@ -53,6 +53,7 @@ def run_products(name):
     """Every product of one run: what `rule all` asks for."""
     config_, grid = RUNS[name]
     products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md", "config.yaml")]
+    products += [f"results/{name}/wall_law.{ext}" for ext in ("nc", "csv")]
     products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
     if grid.curve_dims or config_["summary"]["coulomb_limit"]:
         products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]

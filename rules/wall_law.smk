@@ -1,0 +1,22 @@
+# The wall law of every curve, exported for continuum solvers (stickslip.wall_law).
+
+rule wall_law:
+    """V'(T'), its inverse and theta'(V') of each curve: the simulated curve interpolated monotonically, exact limits outside."""
+    input:
+        dataset="results/{run}/dataset.nc",
+        fits="results/{run}/fits.nc",
+    output:
+        netcdf="results/{run}/wall_law.nc",
+        csv="results/{run}/wall_law.csv",
+    params:
+        code=code_digest(SCRIPTS / "wall_law.py"),
+    log:
+        "results/logs/{run}/wall_law.log",
+    benchmark:
+        "results/benchmarks/{run}/wall_law.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/wall_law.py"
