@@ -1,0 +1,110 @@
+"""The report and the comparison page, rendered in a real (headless) browser.
+
+Needs playwright (the test extra) and Debian's chromium-headless-shell
+(``.ci/run`` installs it). Where either is missing the tests are skipped,
+saying why, except under CI (``CI=true``), where they fail.
+"""
+
+import os
+import shutil
+
+import pytest
+
+from conftest import snakemake
+
+BROWSER = shutil.which("chromium-headless-shell") or "/usr/bin/chromium-headless-shell"
+IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+FIGURES = ("fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig3_residuals",
+           "fig4_boundary_conditions", "fig4_residuals", "forces", "local_exponents", "limits_law")
+CONSTANTS = ("α", "β", "c1", "c2", "λ/d")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError as error:
+        if IN_CI:
+            raise
+        pytest.skip(f"playwright is not installed ({error})")
+    if not os.path.exists(BROWSER):
+        if IN_CI:
+            pytest.fail(f"{BROWSER} is missing: .ci/run installs Debian's chromium-headless-shell")
+        pytest.skip(f"no headless browser: {BROWSER} (apt-get install chromium-headless-shell)")
+    with sync_playwright() as playwright:
+        # --no-sandbox: Chromium's sandbox refuses to run as root, as CI does.
+        browser = playwright.chromium.launch(executable_path=BROWSER, args=["--no-sandbox"])
+        yield browser
+        browser.close()
+
+
+@pytest.fixture
+def page(browser):
+    page = browser.new_page()
+    errors = []
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    yield page
+    page.close()
+    assert not errors, f"JavaScript errors: {errors}"
+
+
+def test_comparison_page_shows_every_constant_beside_the_paper(tiny_run, page):
+    page.goto((tiny_run / "results/test/comparison.html").as_uri())
+    assert page.title() == "Comparison with the paper"
+    table = page.locator("table")
+    assert table.count() == 1
+    header = table.locator("th").all_inner_texts()
+    assert header[:4] == ["constant", "convention", "paper", "ours"]
+    rows = [row.locator("td").all_inner_texts() for row in table.locator("tr").all()[1:]]
+    assert {row[0] for row in rows} == set(CONSTANTS)
+    assert all(len(row) == len(header) for row in rows)
+    # The paper's values as the paper rounds them, beside finite numbers of ours.
+    assert {row[0]: row[2] for row in rows} == {"α": "0.28", "β": "1.5", "c1": "0.51", "c2": "1.8", "λ/d": "0.2"}
+    assert all(float(row[3]) == float(row[3]) for row in rows)
+
+
+def _open_category(page, report, category):
+    page.goto(report.as_uri())
+    page.get_by_text("Results", exact=True).click()
+    page.get_by_text(category, exact=True).first.click()
+
+
+def test_report_has_the_description_the_tables_and_every_figure(tiny_run, page):
+    report = tiny_run / "browser_report.html"
+    snakemake(tiny_run, "--configfile", "config/test.yaml", "--report", report.name)
+
+    page.goto(report.as_uri())
+    assert "event-driven, no time step" in page.inner_text("body")  # report/workflow.rst
+
+    _open_category(page, report, "test")
+    body = page.inner_text("body")
+    for subcategory in ("comparison with the paper", "configuration", "figures", "figures (PDF)", "limits",
+                        "limits (PDF)"):
+        assert subcategory in body, subcategory
+
+    listed = {}
+    for subcategory, extension in (("figures", "png"), ("figures (PDF)", "pdf"), ("limits", "png"),
+                                   ("limits (PDF)", "pdf")):
+        _open_category(page, report, "test")
+        page.get_by_text(subcategory, exact=True).first.click()
+        listed[subcategory] = page.locator("td").all_inner_texts()
+    items = {name for names in listed.values() for name in names}
+    for figure in FIGURES:
+        for extension in ("png", "pdf"):
+            assert f"results/test/figures/{figure}.{extension}" in items, (figure, extension)
+
+    # A figure opens as an image embedded in the report.
+    _open_category(page, report, "test")
+    page.get_by_text("figures", exact=True).first.click()
+    page.locator("tr", has_text="fig3_velocity_temperature.png").locator("a[iconname=eye]").click()
+    image = page.locator("img[src^='data:image/png']")
+    image.first.wait_for(timeout=10_000)
+    assert image.first.evaluate("img => img.naturalWidth") > 100
+
+    # The comparison table and the resolved configuration are items of the report.
+    _open_category(page, report, "test")
+    page.get_by_text("comparison with the paper", exact=True).first.click()
+    assert "results/test/comparison.html" in page.inner_text("body")
+    _open_category(page, report, "test")
+    page.get_by_text("configuration", exact=True).first.click()
+    assert "results/test/config.yaml" in page.inner_text("body")
