@@ -229,7 +229,7 @@ def test_spec_canonical_and_roundtrip():
         d = make_distribution(spec)
         s = d.spec
         json.dumps(s, allow_nan=False)
-        assert set(s) - {"family", "truncate"} == set(FAMILIES[d.family])
+        assert set(s) - {"family", "truncate"} == set(FAMILIES[d.family].parameters)
         assert all(isinstance(v, float) for k, v in s.items() if k not in ("family", "truncate"))
         assert make_distribution(s) == d and make_distribution(s).spec == s
     assert make_distribution({"family": "mueth", "b": 1}).spec == {"family": "mueth", "a": 3.0, "b": 1.0, "beta": 1.5}

@@ -265,16 +265,19 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
     from .forces import DEFAULT_SPEC, FAMILIES, make_distribution
 
     rows = []
-    for family, defaults in FAMILIES.items():
-        law = make_distribution({"family": family})
-        lo, hi = law.support
-        rows.append([
-            family + (" (default)" if family == DEFAULT_SPEC["family"] else ""),
-            ", ".join(f"{k}={v:g}" for k, v in defaults.items()) or "-",
-            f"[{lo:.4g}, inf)" if math.isinf(hi) else f"[{lo:.4g}, {hi:.4g}]",
-            f"{law.mean:.6g}",
-            f"{law.variance:.6g}",
-        ])
+    for family, family_class in FAMILIES.items():
+        if not family_class.reads_data:
+            law = make_distribution({"family": family})
+            lo, hi = law.support
+            rows.append([
+                family + (" (default)" if family == DEFAULT_SPEC["family"] else ""),
+                ", ".join(f"{k}={v:g}" for k, v in family_class.parameters.items()) or "-",
+                f"[{lo:.4g}, inf)" if math.isinf(hi) else f"[{lo:.4g}, {hi:.4g}]",
+                f"{law.mean:.6g}",
+                f"{law.variance:.6g}",
+            ])
+        else:  # built from a data file: nothing to show without one
+            rows.append([family, "file=PATH (config/README.md)", "from the data", "-", "-"])
     print("Force families (unit-mean law of the default parameters; any family takes \"truncate\": [f_min, f_max]):")
     _print_table(["family", "parameters", "support", "mean", "variance"], rows)
 

@@ -1,27 +1,13 @@
 """Distributions of the normal force P' at the nodes of the force signal.
 
 The normal force on the particle is piecewise linear in time; its nodes are
-independent draws of a dimensionless force f >= 0 from one of the families
-below. Whatever the family and its raw shape parameters, the distribution is
-rescaled to unit mean, <P'> = 1, so that T' = 1 is the Coulomb limit for
-every choice.
-
-Families (config name -> raw shape parameters, before rescaling):
-
-``mueth``
-    Mueth, Jaeger & Nagel (1998), p(f) = a (1 - b exp(-f^2)) exp(-beta f)
-    on f >= 0; ``a`` > 0 (a normalisation only), ``b`` in [0, 1],
-    ``beta`` > 0. The default, with a = 3, b = 0.75, beta = 1.5.
-``exponential``
-    p(f) = exp(-f); no parameters.
-``uniform``
-    Uniform on [``low``, ``high``], 0 <= low < high.
-``gamma``
-    Gamma with shape ``k`` > 0.
-``halfnormal``
-    |N(0, 1)|; no parameters.
-``constant``
-    P' = 1 always (no fluctuation).
+independent draws of a dimensionless force f >= 0 from one of the families of
+:mod:`stickslip.families` (analytic laws, or :mod:`stickslip.empirical`, a
+density built from a data file). Whatever the family and its raw
+parameters, the distribution is rescaled to unit mean, <P'> = 1, so that
+T' = 1 is the Coulomb limit for every choice. :class:`ForceDistribution`
+holds what does not depend on the family: the parsing of a spec, truncation,
+rescaling (normalisation) and the choice of sampler.
 
 Every family may be truncated to [f_min, f_max] (spec key ``truncate``, either
 bound may be null for 0 / +inf). The bounds are in units of the *untruncated*
@@ -44,8 +30,8 @@ to the final variate P' = Y / ``scale``, where ``scale`` is the mean of Y
 restricted to the truncation window (the plain raw mean, ``raw_mean``, if
 untruncated).
 
-All samplers are exact: rejection (mueth), numpy's generator methods, or the
-inverse cdf. None is tabulated.
+All samplers are exact: the family's own (rejection for mueth), numpy's
+generator methods, or the inverse cdf. None is tabulated.
 """
 
 from __future__ import annotations
@@ -54,10 +40,12 @@ import json
 import math
 import numbers
 from collections.abc import Mapping
+from dataclasses import dataclass
 
-import numba
 import numpy as np
-from scipy import integrate, special
+
+from . import empirical  # noqa: F401  (registers the empirical family)
+from .families import FAMILIES, Family, format_value
 
 __all__ = ["DEFAULT_SPEC", "FAMILIES", "ForceDistribution", "make_distribution"]
 
@@ -68,72 +56,16 @@ DEFAULT_SPEC = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
 #: left out of the canonical spec, so that existing specs keep their identity).
 NORMALISATIONS = ("unit-mean", "as-written")
 
-#: Family name -> default raw shape parameters (the allowed parameter keys).
-FAMILIES: dict[str, dict[str, float]] = {
-    "mueth": {"a": 3.0, "b": 0.75, "beta": 1.5},
-    "exponential": {},
-    "uniform": {"low": 0.0, "high": 2.0},
-    "gamma": {"k": 2.0},
-    "halfnormal": {},
-    "constant": {},
-}
-
 #: A truncation window holding less probability than this is refused: the
 #: rescaling and the samplers would work on rounding noise.
 MIN_TRUNCATED_MASS = 1e-12
 
-_SQRT_PI_2 = 0.5 * math.sqrt(math.pi)
-_SQRT2 = math.sqrt(2.0)
-
-# Proposals are drawn in blocks of at most this many so that the working
-# arrays stay in cache; a fixed size keeps the stream a function of (state, n).
-_BLOCK = 1 << 16
+_fmt = format_value
 
 
 # ---------------------------------------------------------------------------
 # Validation
 # ---------------------------------------------------------------------------
-
-
-def _fmt(value) -> str:
-    """Value as it would be written in a config (repr for strings)."""
-    if isinstance(value, float) and value.is_integer() and abs(value) < 1e16:
-        return str(int(value))
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_fmt(v) for v in value) + "]"
-    return repr(value)
-
-
-def _number(value, path: str) -> float:
-    """A finite real config value as float, or ValueError naming ``path``."""
-    # bool is an int subclass; `b: true` in a config is a mistake, not 1.
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{path} = {_fmt(value)}: must be a number, got {type(value).__name__}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{path} = {_fmt(value)}: must be finite")
-    return value
-
-
-def _check_params(family: str, params: dict[str, float], key: str) -> None:
-    def fail(name, reason):
-        raise ValueError(f"{key}.{name} = {_fmt(params[name])}: {reason}")
-
-    if family == "mueth":
-        if params["a"] <= 0:
-            fail("a", "must be > 0")
-        if not 0.0 <= params["b"] <= 1.0:
-            fail("b", "must be in [0, 1] (the pdf becomes negative near f = 0 for b > 1)")
-        if params["beta"] <= 0:
-            fail("beta", "must be > 0")
-    elif family == "uniform":
-        if params["low"] < 0:
-            fail("low", "must be >= 0 (forces are non-negative)")
-        if params["high"] <= params["low"]:
-            fail("high", f"must be > low (= {_fmt(params['low'])})")
-    elif family == "gamma":
-        if params["k"] <= 0:
-            fail("k", "must be > 0")
 
 
 def _parse_truncate(value, key: str):
@@ -162,6 +94,7 @@ def _parse_truncate(value, key: str):
 
 
 def _parse_spec(spec, key: str):
+    """(family class, parameters, truncation, normalisation) of a spec, or ValueError naming the key."""
     if spec is None:
         spec = DEFAULT_SPEC
     elif isinstance(spec, str):
@@ -190,216 +123,49 @@ def _parse_spec(spec, key: str):
             f"{key}.normalisation = {_fmt(normalisation)}: choose one of {', '.join(NORMALISATIONS)} "
             "(rescale the nodes to unit mean, or use the density as written)"
         )
-    defaults = FAMILIES[family]
-    for name in spec:
-        if name not in defaults:
-            allowed = ", ".join(defaults) if defaults else "none"
-            raise ValueError(
-                f"{key}.{name} = {_fmt(spec[name])}: unknown parameter for family {family!r} "
-                f"(allowed: {allowed}, truncate, normalisation)"
-            )
-    params = {name: _number(spec.get(name, default), f"{key}.{name}") for name, default in defaults.items()}
-    _check_params(family, params, key)
-    return family, params, truncate, normalisation
+    cls = FAMILIES[family]
+    return cls, cls.parse(spec, key), truncate, normalisation
 
 
-# ---------------------------------------------------------------------------
-# Raw families: normalised pdf / cdf / sf / partial moments in raw units
-# ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Window:
+    """A raw window [lo, hi] of a family, its probability and the anchors of cdf() and sf().
 
-
-def _gamma_window(s: float, x0: float, x1: float) -> float:
-    """Mass of a standard Gamma(s) variate in [x0, x1] (x1 may be inf)."""
-    # Difference the tail that is small on the window, so the result keeps
-    # its relative precision far in either tail.
-    if x0 >= s:
-        return float(special.gammaincc(s, x0) - special.gammaincc(s, x1))
-    return float(special.gammainc(s, x1) - special.gammainc(s, x0))
-
-
-class _Raw:
-    """A family in raw units. ``lo``/``hi`` bound its untruncated support."""
-
-    lo = 0.0
-    hi = math.inf
-
-    def pdf(self, y):
-        raise NotImplementedError
-
-    def cdf(self, y):
-        raise NotImplementedError
-
-    def sf(self, y):
-        raise NotImplementedError
-
-    def moment(self, k: int, a: float, b: float) -> float:
-        """Partial moment, integral of y**k pdf(y) over [a, b]."""
-        raise NotImplementedError
-
-
-class _Exponential(_Raw):
-    def pdf(self, y):
-        return np.exp(-y)
-
-    def cdf(self, y):
-        return -np.expm1(-y)
-
-    def sf(self, y):
-        return np.exp(-y)
-
-    def ppf(self, u):
-        return -np.log1p(-u)
-
-    def isf(self, q):
-        return -np.log(q)
-
-    def moment(self, k, a, b):
-        return math.factorial(k) * _gamma_window(k + 1.0, a, b)
-
-    def draw(self, rng, n):
-        return rng.standard_exponential(n)
-
-
-class _Gamma(_Raw):
-    def __init__(self, k):
-        self.k = k
-        self._log_norm = -special.gammaln(k)
-
-    def pdf(self, y):
-        with np.errstate(divide="ignore"):
-            return np.exp(special.xlogy(self.k - 1.0, y) - y + self._log_norm)
-
-    def cdf(self, y):
-        return special.gammainc(self.k, y)
-
-    def sf(self, y):
-        return special.gammaincc(self.k, y)
-
-    def ppf(self, u):
-        return special.gammaincinv(self.k, u)
-
-    def isf(self, q):
-        return special.gammainccinv(self.k, q)
-
-    def moment(self, j, a, b):
-        return float(special.poch(self.k, j)) * _gamma_window(self.k + j, a, b)
-
-    def draw(self, rng, n):
-        return rng.standard_gamma(self.k, n)
-
-
-class _HalfNormal(_Raw):
-    def pdf(self, y):
-        return math.sqrt(2.0 / math.pi) * np.exp(-0.5 * np.square(y))
-
-    def cdf(self, y):
-        return special.erf(y / _SQRT2)
-
-    def sf(self, y):
-        return special.erfc(y / _SQRT2)
-
-    def ppf(self, u):
-        return _SQRT2 * special.erfinv(u)
-
-    def isf(self, q):
-        return _SQRT2 * special.erfcinv(q)
-
-    def moment(self, k, a, b):
-        # y = sqrt(2 t) turns the half-normal moment into a Gamma((k+1)/2) window.
-        s = 0.5 * (k + 1.0)
-        coef = math.sqrt(2.0 / math.pi) * 2.0 ** (0.5 * (k - 1.0)) * math.gamma(s)
-        return coef * _gamma_window(s, 0.5 * a * a, 0.5 * b * b)
-
-    def draw(self, rng, n):
-        return np.abs(rng.standard_normal(n))
-
-
-class _Uniform(_Raw):
-    def __init__(self, low, high):
-        self.lo, self.hi = low, high
-        self.width = high - low
-
-    def pdf(self, y):
-        y = np.asarray(y, dtype=float)
-        return np.where((y >= self.lo) & (y <= self.hi), 1.0 / self.width, 0.0)
-
-    def cdf(self, y):
-        return np.clip((np.asarray(y, dtype=float) - self.lo) / self.width, 0.0, 1.0)
-
-    def sf(self, y):
-        return np.clip((self.hi - np.asarray(y, dtype=float)) / self.width, 0.0, 1.0)
-
-    def ppf(self, u):
-        return self.lo + u * self.width
-
-    def isf(self, q):
-        return self.hi - q * self.width
-
-    def moment(self, k, a, b):
-        a, b = max(a, self.lo), min(b, self.hi)
-        if b <= a:
-            return 0.0
-        return (b ** (k + 1) - a ** (k + 1)) / ((k + 1) * self.width)
-
-    def draw(self, rng, n):
-        return self.lo + self.width * rng.random(n)
-
-
-class _Mueth(_Raw):
-    """p(y) = exp(-beta y) (1 - b exp(-y^2)) / Z, Z = 1/beta - b G(inf).
-
-    G(x) = int_0^x exp(-y^2 - beta y) dy
-         = sqrt(pi)/2 [erfcx(beta/2) - erfcx(x + beta/2) exp(-x^2 - beta x)],
-    written with the scaled erfc so that nothing overflows for large beta and
-    the upper tail keeps its relative precision.
+    Attributes
+    ----------
+    lo, hi : float
+        Raw bounds (hi may be inf).
+    mass : float
+        Raw probability of [lo, hi].
+    upper : bool
+        Whether the window sits in the upper tail (S(lo) < 1/2): the cdf and
+        the inverse then work from the survival side, where F(hi) - F(lo)
+        would be all rounding error.
+    s_lo, s_hi : float
+        Raw survival function at lo and hi.
+    f_lo : float
+        Raw cdf at lo (0 when ``upper``: not used).
     """
 
-    def __init__(self, b, beta):
-        self.b, self.beta = b, beta
-        self.Z = 1.0 / beta - b * _SQRT_PI_2 * float(special.erfcx(0.5 * beta))
-        # Z -> 0 only for b = 1 and beta -> inf, which validation cannot reach
-        # for finite beta; guard anyway so a bad Z never passes silently.
-        if not self.Z > 0:
-            raise ValueError(f"mueth normalisation is not positive (Z = {self.Z}) for b={b}, beta={beta}")
+    lo: float
+    hi: float
+    mass: float
+    upper: bool = False
+    s_lo: float = 0.0
+    s_hi: float = 0.0
+    f_lo: float = 0.0
 
-    def pdf(self, y):
-        y = np.asarray(y, dtype=float)
-        return np.exp(-self.beta * y) * (1.0 - self.b * np.exp(-y * y)) / self.Z
 
-    def cdf(self, y):
-        y = np.asarray(y, dtype=float)
-        beta = self.beta
-        with np.errstate(over="ignore", invalid="ignore"):
-            tail = special.erfcx(y + 0.5 * beta) * np.exp(-y * (y + beta))
-        tail = np.where(np.isinf(y), 0.0, tail)
-        gauss = _SQRT_PI_2 * (special.erfcx(0.5 * beta) - tail)
-        return (-np.expm1(-beta * y) / beta - self.b * gauss) / self.Z
-
-    def sf(self, y):
-        y = np.asarray(y, dtype=float)
-        beta = self.beta
-        with np.errstate(over="ignore", invalid="ignore"):
-            inner = 1.0 / beta - self.b * _SQRT_PI_2 * special.erfcx(y + 0.5 * beta) * np.exp(-y * y)
-        inner = np.where(np.isinf(y), 1.0 / beta, inner)
-        return np.exp(-beta * y) * inner / self.Z
-
-    def moment(self, k, a, b):
-        beta = self.beta
-        expo = math.factorial(k) / beta ** (k + 1) * _gamma_window(k + 1.0, beta * a, beta * b)
-        # The Gaussian correction lives on y <~ 6; past a + 40 it is < e^-1600.
-        upper = min(b, max(a, 0.0) + 40.0)
-        if upper > a:
-            gauss = integrate.quad(
-                lambda y: y**k * math.exp(-y * (y + beta)),
-                a,
-                upper,
-                epsabs=1e-300,
-                epsrel=1e-13,
-                limit=200,
-            )[0]
-        else:
-            gauss = 0.0
-        return (expo - self.b * gauss) / self.Z
+def window_of(raw: Family, lo: float, hi: float) -> Window:
+    """The :class:`Window` [lo, hi] of the raw law ``raw`` (mass 0 if empty)."""
+    if not hi > lo:
+        return Window(lo, hi, 0.0)
+    s_lo = float(raw.sf(lo))
+    s_hi = float(raw.sf(hi))  # sf() always works from this side
+    if s_lo < 0.5:
+        return Window(lo, hi, s_lo - s_hi, True, s_lo, s_hi)
+    f_lo = float(raw.cdf(lo))
+    return Window(lo, hi, float(raw.cdf(hi)) - f_lo, False, s_lo, s_hi, f_lo)
 
 
 # ---------------------------------------------------------------------------
@@ -417,7 +183,8 @@ class ForceDistribution:
     ----------
     spec : mapping, str or None
         ``{"family": name, <raw parameters>, "truncate": [f_min, f_max]}``;
-        missing parameters take the family defaults (:data:`FAMILIES`); a
+        missing parameters take the family defaults
+        (``FAMILIES[name].parameters``); a
         mapping must name its ``family``; a bare string is a family name and
         None is :data:`DEFAULT_SPEC`.
     key : str
@@ -427,8 +194,9 @@ class ForceDistribution:
     ----------
     family : str
         Family name, a key of :data:`FAMILIES`.
-    params : dict[str, float]
-        Raw shape parameters, defaults filled.
+    params : dict
+        Raw shape parameters, defaults filled (floats for the analytic
+        families; the data's table and content hash for ``empirical``).
     truncate : tuple[float, float] or None
         Truncation (f_min, f_max) in units of the untruncated unit-mean
         distribution, f_max possibly inf; None if untruncated.
@@ -450,28 +218,30 @@ class ForceDistribution:
     """
 
     def __init__(self, spec=None, key: str = "distribution"):
-        family, params, truncate, normalisation = _parse_spec(spec, key)
-        self.family = family
+        family_class, params, truncate, normalisation = _parse_spec(spec, key)
+        self.family = family_class.name
+        self._family_class = family_class
         self._params = params
         self.truncate = truncate
         self.normalisation = normalisation
-        self._key = key
-        if family == "constant":
-            self._init_constant(key)
+        if family_class.point_mass is not None:
+            self._init_point_mass(key)
         else:
             self._init_continuous(key)
         self._spec = self._canonical_spec()
 
     # -- construction ------------------------------------------------------
 
-    def _init_constant(self, key):
+    def _init_point_mass(self, key):
+        # Only the constant family is degenerate, at 1: already unit mean in either normalisation.
+        value = self._family_class.point_mass
         if self.truncate is not None:
             lo, hi = self.truncate
-            if not lo <= 1.0 <= hi:
+            if not lo <= value <= hi:
                 raise ValueError(
                     f"{key}.truncate = {_fmt(self._truncate_list())}: the interval holds no "
                     f"probability mass (or less than {MIN_TRUNCATED_MASS:g}); "
-                    "the constant force is 1"
+                    f"the {self.family} force is {_fmt(value)}"
                 )
         self._raw = None
         self.raw_mean = self.scale = self.mass = 1.0
@@ -480,16 +250,9 @@ class ForceDistribution:
         self._sampler = self._sample_constant
 
     def _init_continuous(self, key):
-        p = self._params
-        raw = {
-            "mueth": lambda: _Mueth(p["b"], p["beta"]),
-            "exponential": _Exponential,
-            "uniform": lambda: _Uniform(p["low"], p["high"]),
-            "gamma": lambda: _Gamma(p["k"]),
-            "halfnormal": _HalfNormal,
-        }[self.family]()
+        raw = self._family_class.build(self._params)
         self._raw = raw
-        self.raw_mean = raw.moment(1, raw.lo, raw.hi) / self._window_mass(raw.lo, raw.hi)
+        self.raw_mean = raw.moment(1, raw.lo, raw.hi) / window_of(raw, raw.lo, raw.hi).mass
 
         as_written = self.normalisation == "as-written"
         lo, hi = raw.lo, raw.hi
@@ -497,17 +260,17 @@ class ForceDistribution:
             unit = 1.0 if as_written else self.raw_mean
             lo = max(lo, self.truncate[0] * unit)
             hi = min(hi, self.truncate[1] * unit)
-        self._lo, self._hi = lo, hi  # effective window in raw units
-        mass = self._window_mass(lo, hi)
-        if not mass >= MIN_TRUNCATED_MASS:
+        window = window_of(raw, lo, hi)
+        if not window.mass >= MIN_TRUNCATED_MASS:
             raise ValueError(
                 f"{key}.truncate = {_fmt(self._truncate_list())}: the interval holds no "
                 f"probability mass (or less than {MIN_TRUNCATED_MASS:g})"
             )
-        self.mass = mass
+        self._window = window
+        self.mass = window.mass
 
-        m1 = raw.moment(1, lo, hi) / mass
-        m2 = raw.moment(2, lo, hi) / mass
+        m1 = raw.moment(1, lo, hi) / window.mass
+        m2 = raw.moment(2, lo, hi) / window.mass
         self.scale = 1.0 if as_written else m1
         self._inv_scale = 1.0 / self.scale
         # Same product as the samplers use, so no sample rounds outside it.
@@ -515,43 +278,13 @@ class ForceDistribution:
         self._mean = m1 / self.scale
         self._variance = max(m2 / (m1 * m1) - 1.0, 0.0) * self._mean**2
 
-        if self.family == "mueth":
-            self._init_mueth_sampler()
-            self._sampler = self._sample_mueth
-        elif self.truncate is None:
+        own = raw.window_sampler(window, self._inv_scale, self._support[1])
+        if own is not None:
+            self._sampler = own
+        elif self.truncate is None and raw.draw is not None:
             self._sampler = self._sample_direct
         else:
             self._sampler = self._sample_inverse
-
-    def _window_mass(self, lo, hi):
-        """Raw probability of [lo, hi]; sets the cdf/sf anchors used by cdf()."""
-        raw = self._raw
-        if not hi > lo:
-            self._upper, self._s_lo, self._s_hi, self._f_lo = False, 0.0, 0.0, 0.0
-            return 0.0
-        # Work from the survival side when the window sits in the upper tail:
-        # F(lo) ~ 1 there and F(hi) - F(lo) would be all rounding error.
-        self._s_lo = float(raw.sf(lo))
-        self._s_hi = float(raw.sf(hi))  # sf() always works from this side
-        self._upper = self._s_lo < 0.5
-        if self._upper:
-            return self._s_lo - self._s_hi
-        self._f_lo = float(raw.cdf(lo))
-        return float(raw.cdf(hi)) - self._f_lo
-
-    def _init_mueth_sampler(self):
-        raw = self._raw
-        beta = raw.beta
-        lo, hi = self._lo, self._hi
-        self._prop_lo = lo
-        # Proposal: exponential(beta) restricted to [lo, hi]. Unbounded above
-        # it is lo + E/beta by memorylessness; bounded, inverse cdf with
-        # c = 1 - exp(-beta (hi - lo)).
-        self._prop_c = None if math.isinf(hi) else -math.expm1(-beta * (hi - lo))
-        # Acceptance = (target mass of the window) / (proposal mass), both
-        # unnormalised; it sizes the proposal blocks only.
-        proposal_mass = math.exp(-beta * lo) / beta * (1.0 if self._prop_c is None else self._prop_c)
-        self._accept = min(1.0, max(self.mass * raw.Z / proposal_mass, 1e-9))
 
     def _truncate_list(self):
         lo, hi = self.truncate
@@ -599,6 +332,36 @@ class ForceDistribution:
         return spec
 
     @property
+    def identity_spec(self) -> dict:
+        """The spec as file names give it: :attr:`spec` with the family's parameters abbreviated.
+
+        The same as :attr:`spec` for the analytic families; an empirical
+        density is named by its data's content hash and its settings, not
+        by its table (:meth:`stickslip.families.Family.identity`).
+        """
+        spec = self.spec
+        family = spec.pop("family")
+        params = {name: spec.pop(name) for name in self._params}
+        return {"family": family, **self._family_class.identity(params), **spec}
+
+    def small_force_exponent(self) -> tuple[float | None, str]:
+        """k of the raw law's p(f) ~ f^(k-1) at f -> 0, and how it was found (the family's rule).
+
+        Returns
+        -------
+        (float or None, str)
+            k (None where the law has no power law at 0), and the reason.
+
+        Raises
+        ------
+        ValueError
+            If the family knows no such exponent (the constant force).
+        """
+        if self._raw is None:
+            raise ValueError(f"no small-force exponent for family {self.family!r}")
+        return self._raw.small_force_exponent()
+
+    @property
     def spec_json(self) -> str:
         """:attr:`spec` as compact JSON with sorted keys (stable across runs)."""
         return json.dumps(self._spec, sort_keys=True, separators=(",", ":"), allow_nan=False)
@@ -606,9 +369,7 @@ class ForceDistribution:
     @property
     def label(self) -> str:
         """Short human label, e.g. ``"mueth(a=3, b=0.75, beta=1.5)[0.2, inf)"``."""
-        text = self.family
-        if self._params:
-            text += "(" + ", ".join(f"{k}={v:g}" for k, v in self._params.items()) + ")"
+        text = self.family + self._family_class.describe(self._params)
         if self.truncate is not None:
             lo, hi = self.truncate
             text += f"[{lo:g}, inf)" if math.isinf(hi) else f"[{lo:g}, {hi:g}]"
@@ -682,10 +443,11 @@ class ForceDistribution:
         x = np.asarray(x, dtype=float)
         if self._raw is None:
             return np.where(x >= 1.0, 1.0, 0.0)
-        y = np.clip(x * self.scale, self._lo, self._hi)
-        if self._upper:
-            return np.clip((self._s_lo - self._raw.sf(y)) / self.mass, 0.0, 1.0)
-        return np.clip((self._raw.cdf(y) - self._f_lo) / self.mass, 0.0, 1.0)
+        w = self._window
+        y = np.clip(x * self.scale, w.lo, w.hi)
+        if w.upper:
+            return np.clip((w.s_lo - self._raw.sf(y)) / self.mass, 0.0, 1.0)
+        return np.clip((self._raw.cdf(y) - w.f_lo) / self.mass, 0.0, 1.0)
 
     def sf(self, x):
         """Survival function P(P' > x) = 1 - cdf(x), accurate in the upper tail.
@@ -705,8 +467,9 @@ class ForceDistribution:
             return np.where(x >= 1.0, 0.0, 1.0)
         # From the survival side for every window, so that a far tail keeps
         # its relative precision instead of rounding 1 - cdf to 0.
-        y = np.clip(x * self.scale, self._lo, self._hi)
-        return np.clip((self._raw.sf(y) - self._s_hi) / self.mass, 0.0, 1.0)
+        w = self._window
+        y = np.clip(x * self.scale, w.lo, w.hi)
+        return np.clip((self._raw.sf(y) - w.s_hi) / self.mass, 0.0, 1.0)
 
     # -- sampling ----------------------------------------------------------
 
@@ -742,61 +505,15 @@ class ForceDistribution:
 
     def _sample_inverse(self, rng, n):
         u = rng.random(n)
-        raw = self._raw
-        if self._upper:
+        raw, w = self._raw, self._window
+        if w.upper:
             # q runs over (S(hi), S(lo)]: isf keeps the far tail resolved.
-            y = raw.isf(self._s_lo - u * self.mass)
+            y = raw.isf(w.s_lo - u * self.mass)
         else:
-            y = raw.ppf(self._f_lo + u * self.mass)
+            y = raw.ppf(w.f_lo + u * self.mass)
         y *= self._inv_scale
         # Rounding in ppf/isf may step just outside the window.
         return np.clip(y, self._support[0], self._support[1], out=y)
-
-    def _sample_mueth(self, rng, n):
-        """Rejection from exponential(beta) on the window, accept w.p. 1 - b exp(-y^2)."""
-        out = np.empty(n)
-        raw = self._raw
-        inv_beta = 1.0 / raw.beta
-        lo, c = self._prop_lo, self._prop_c
-        bounded = c is not None
-        accept = self._accept
-        filled = 0
-        while filled < n:
-            # Oversample by ~4 sigma of the binomial count so that one block
-            # usually suffices; the loop covers the rest.
-            m = (n - filled) / accept
-            m = int(min(_BLOCK, m + 4.0 * math.sqrt(m) + 16))
-            # Unbounded window: E ~ exponential (numpy's ziggurat, the fast
-            # path); bounded: a uniform for the inverse cdf.
-            p = rng.random(m) if bounded else rng.standard_exponential(m)
-            u = rng.random(m)
-            filled = _mueth_accept(
-                p, u, bounded, lo, c if bounded else 0.0, inv_beta, raw.b,
-                self._inv_scale, self._support[1], out, filled,
-            )  # fmt: skip
-        return out
-
-
-@numba.njit(cache=True, nogil=True)
-def _mueth_accept(p, u, bounded, lo, c, inv_beta, b, inv_scale, hi, out, filled):
-    """Accept/reject one block of proposals into ``out[filled:]``; new fill count.
-
-    The store is unconditional and the counter advances by the test result:
-    acceptance is ~50 % and a data-dependent branch would mispredict half the
-    time. A rejected value written at ``out[filled]`` is overwritten next.
-    """
-    n = out.size
-    for j in range(p.size):
-        if bounded:
-            y = lo - math.log1p(-c * p[j]) * inv_beta
-        else:
-            y = lo + p[j] * inv_beta
-        # (hi - lo) c rounding may put a proposal a hair above hi.
-        out[filled] = min(y * inv_scale, hi)
-        filled += u[j] > b * math.exp(-y * y)
-        if filled == n:
-            break
-    return filled
 
 
 def make_distribution(spec=None, key: str = "distribution") -> ForceDistribution:

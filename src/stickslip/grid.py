@@ -54,8 +54,8 @@ def format_value(value) -> str:
 
 
 def distribution_id(distribution: ForceDistribution) -> str:
-    """File-name-safe identifier made of the distribution's canonical spec only."""
-    spec = distribution.spec
+    """File-name-safe identifier made of the distribution's canonical spec only (its identity spec)."""
+    spec = distribution.identity_spec
     parts = [spec["family"]]
     parts += [
         f"{k}={v if isinstance(v, str) else format_value(float(v))}"

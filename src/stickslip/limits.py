@@ -91,17 +91,8 @@ def small_force_exponent(distribution, fluctuating: str = "P") -> dict:
     if low > 0:
         return {"k": None, "yield_T": low,
                 "reason": f"support starts at P' = {low:.6g} > 0: yield stress, V' = 0 below it"}
-    params = d.spec
-    if d.family == "mueth":
-        # a (1 - b e^(-f^2)) e^(-beta f): p(0) = a (1 - b) > 0 unless b = 1, where 1 - e^(-f^2) ~ f^2
-        if params["b"] < 1.0:
-            return {"k": 1.0, "yield_T": None, "reason": "mueth with b < 1: p(0) = a (1 - b) > 0"}
-        return {"k": 3.0, "yield_T": None, "reason": "mueth with b = 1: p(f) ~ a f^2 at 0"}
-    if d.family in ("exponential", "halfnormal", "uniform"):
-        return {"k": 1.0, "yield_T": None, "reason": f"{d.family}: p(0) > 0"}
-    if d.family == "gamma":
-        return {"k": float(params["k"]), "yield_T": None, "reason": "gamma: p(f) ~ f^(k-1) at 0"}
-    raise ValueError(f"no small-force exponent for family {d.family!r}")
+    k, reason = d.small_force_exponent()  # each family knows its own density at 0
+    return {"k": k, "yield_T": None, "reason": reason}
 
 
 def predicted_exponents(k) -> dict:
