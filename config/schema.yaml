@@ -46,7 +46,10 @@ properties:
       distribution:
         description: >
           Force distributions by label; each is a spec {family, parameters...,
-          truncate: [f_min, f_max]} checked by stickslip.forces.make_distribution.
+          truncate: [f_min, f_max], normalisation} checked by
+          stickslip.forces.make_distribution, which knows the families
+          (stickslip.families.FAMILIES; `stickslip distributions` lists them)
+          and their parameters, and names the key of a bad one.
         type: object
         minProperties: 1
         additionalProperties:
@@ -54,8 +57,8 @@ properties:
           required: [family]
           properties:
             family:
+              description: a family of stickslip.families.FAMILIES (the registry is the only list)
               type: string
-              enum: [mueth, exponential, uniform, gamma, halfnormal, constant]
             truncate:
               type: array
               minItems: 2
@@ -68,7 +71,6 @@ properties:
                 as the unit of f rather than the mean)
               type: string
               enum: [unit-mean, as-written]
-          additionalProperties: {type: number}
         default:
           mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
       fluctuating:

@@ -1,7 +1,7 @@
 # The exact limits of the wall law: local exponents against the small-force
 # powers, eq1 at T' -> 1, and eq1 against a law that honours both limits.
 
-LIMITS_CODE = code_digest("limits", "analysis", "fitting", "laws", "statistics", "forces", "provenance")
+LIMITS_CODE = code_digest("limits", "analysis", "fitting", "laws", "statistics", "forces", "families", "empirical", "provenance")
 
 
 rule limits:

@@ -2,7 +2,7 @@
 # normalisation, integrator) under every estimator, T' grid, window and fit
 # convention, ranked by how many of the paper's constants it reproduces.
 
-RECONCILE_CODE = code_digest("reconcile", "analysis", "fitting", "statistics", "laws", "forces")
+RECONCILE_CODE = code_digest("reconcile", "analysis", "fitting", "statistics", "laws", "forces", "families", "empirical")
 
 
 def reconcile_curves(wildcards):

@@ -2,7 +2,7 @@
 
 from stickslip.dynamics import parse_integrator
 
-SIMULATION_CODE = code_digest("forces", "dynamics", "simulation")
+SIMULATION_CODE = code_digest("forces", "families", "empirical", "dynamics", "simulation")
 
 
 def simulate_minutes(wildcards):
@@ -31,7 +31,7 @@ rule forces:
     params:
         spec=lambda w: RUNS[w.run][1].distributions[w.label].spec,
         settings=lambda w: run_config(w)["forces"],
-        code=code_digest("forces", "datasets"),
+        code=code_digest("forces", "families", "empirical", "datasets"),
     log:
         "results/logs/{run}/forces/{label}.log",
     benchmark:

@@ -4,7 +4,7 @@
 
 from stickslip.grid import CURVE_AXES
 
-SUMMARY_CODE = code_digest("summary", "analysis", "forces")
+SUMMARY_CODE = code_digest("summary", "analysis", "forces", "families", "empirical")
 
 
 rule summary:

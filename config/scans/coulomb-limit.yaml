@@ -6,29 +6,16 @@
 # points of the paper's run and of the distributions and fluctuating-force
 # scans. The relaxation time of the walk, sigma^2/(1 - T')^2 <= 1e4
 # intervals, is far below the 4e6 averaged over.
-name: coulomb-limit
+# Only what differs from config/config.yaml (merged onto it; config/README.md).
 description: >
   T' up to 0.99 for the default and exponential forces, P and T fluctuating,
   against the exact limit <V'>(1 - T') -> mu sigma^2 / 2.
 grid:
   T: [0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 0.96, 0.97, 0.98, 0.99]
-  mu: [0.6438]
   distribution:
-    mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
     exponential: {family: exponential}
   fluctuating: [P, T]
-  tau: [1.0]
-  intervals: [4000000]
-  burn_in: [1000]
-  replicas: [16]
-  seed: [20080101]
 fit:
-  T_min: 0.05
   T_max: 0.99
-  bootstrap: 1000
-  seed: 0
 summary:
   coulomb_limit: true
-limits:
-  # eq1 against the law exact at both limits, and the local exponents, on every curve.
-  enabled: true

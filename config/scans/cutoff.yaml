@@ -7,31 +7,20 @@
 # final units are, for P: 0.176 ([0.2, -]) and 0.372 ([0.5, -]); for T:
 # 0.311 ([-, 3]) and 0.399 ([-, 2]). T' sits half-way between them.
 # Fewer intervals than the paper: the yield needs only sliding or not.
-name: cutoff
+# Only what differs from config/config.yaml (merged onto it; config/README.md).
 description: >
   The default distribution truncated at a lower (0.2, 0.5) and at an upper
   (3, 2) cut-off, with P and with T fluctuating; measured yield T' (no
   sliding at all) against the predicted one.
 grid:
   T: [0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95]
-  mu: [0.6438]
   distribution:
-    mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
     lower-0.2: {family: mueth, a: 3.0, b: 0.75, beta: 1.5, truncate: [0.2, null]}
     lower-0.5: {family: mueth, a: 3.0, b: 0.75, beta: 1.5, truncate: [0.5, null]}
     upper-3: {family: mueth, a: 3.0, b: 0.75, beta: 1.5, truncate: [null, 3.0]}
     upper-2: {family: mueth, a: 3.0, b: 0.75, beta: 1.5, truncate: [null, 2.0]}
   fluctuating: [P, T]
-  tau: [1.0]
   intervals: [1000000]
-  burn_in: [1000]
   replicas: [8]
-  seed: [20080101]
 fit:
-  T_min: 0.05
-  T_max: 0.95
   bootstrap: 500
-  seed: 0
-limits:
-  # eq1 against the law exact at both limits, and the local exponents, on every curve.
-  enabled: true

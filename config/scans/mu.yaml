@@ -3,26 +3,10 @@
 # (free yield) scale as mu and c2 as mu^(2 - beta); the summary checks it.
 # mu = 0.6438 is the paper's run (shared points). mu stays above mu_s of
 # Jop et al. (0.38) so that the fixed-yield Navier fit has T'_Y < 1.
-name: mu
+# Only what differs from config/config.yaml (merged onto it; config/README.md).
 description: >
   Three friction coefficients, the paper's 0.6438 among them; checks that
   alpha and beta stay and c1, lambda/d and c2 scale as mu, mu and mu^(2-beta).
 grid:
   T: [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95]
   mu: [0.45, 0.6438, 1.0]
-  distribution:
-    mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
-  fluctuating: [P]
-  tau: [1.0]
-  intervals: [4000000]
-  burn_in: [1000]
-  replicas: [16]
-  seed: [20080101]
-fit:
-  T_min: 0.05
-  T_max: 0.95
-  bootstrap: 1000
-  seed: 0
-limits:
-  # eq1 against the law exact at both limits, and the local exponents, on every curve.
-  enabled: true

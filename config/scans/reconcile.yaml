@@ -8,30 +8,22 @@
 # at dt = 0.01 costs about 100 steps per interval, so every curve here has
 # 16 x 10^6 intervals per point, a quarter of the paper run's: its relative
 # standard errors are twice the paper run's (see reconcile.md).
-name: reconcile
+# Only what differs from config/config.yaml (merged onto it; config/README.md):
+# the inherited mueth curve is removed (null) and named by its reading instead.
 description: >
   The readings of the paper's unstated method: force normalised to unit
   mean or as written, exact or forward-Euler integration (dt 0.1, 0.01),
   crossed with three estimators, three T' grids, three T' windows and the
   fit conventions, ranked against the paper's five constants.
 grid:
-  T: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
-  mu: [0.6438]
   distribution:
+    mueth: null
     unit-mean: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
     as-written: {family: mueth, a: 3.0, b: 0.75, beta: 1.5, normalisation: as-written}
-  fluctuating: [P]
   integrator: [exact, euler-0.1, euler-0.01]
-  tau: [1.0]
   intervals: [1000000]
-  burn_in: [1000]
-  replicas: [16]
-  seed: [20080101]
-fit:
-  T_min: 0.05
-  T_max: 0.95
-  bootstrap: 1000
-  seed: 0
+limits:
+  enabled: false
 reconcile:
   enabled: true
   estimators: [time, nodes, sliding]

@@ -8,31 +8,17 @@
 # point size: measured relative SE of <V'> at T' = 0.01 is about 1 % for
 # Mueth and exponential forces, 13 % for gamma(2), whose pair events are
 # expected only a few times in 16 x 4e6 intervals at T' = 0.01 (limits.md).
-name: small-force
+# Only what differs from config/config.yaml (merged onto it; config/README.md).
 description: >
   T' from 0.01 to 0.95, dense at small T', for Mueth, exponential and
   gamma(2) forces: local exponents against the small-force powers, and a
   wall law exact at both ends against eq1.
 grid:
   T: [0.01, 0.014, 0.02, 0.028, 0.04, 0.056, 0.08, 0.11, 0.16, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
-  mu: [0.6438]
   distribution:
-    mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
     exponential: {family: exponential}
     gamma2: {family: gamma, k: 2.0}
-  fluctuating: [P]
-  tau: [1.0]
-  intervals: [4000000]
-  burn_in: [1000]
-  replicas: [16]
-  seed: [20080101]
 fit:
   T_min: 0.01
-  T_max: 0.95
-  bootstrap: 1000
-  seed: 0
 limits:
-  enabled: true
   window: [0.2, 0.8]
-  bootstrap: 1000
-  seed: 0

@@ -1,26 +1,134 @@
 """Reading and checking the runs a pipeline invocation asks for.
 
-``config/config.yaml`` is the paper's run; ``--config scan=NAME`` swaps it
-for ``config/scans/NAME.yaml`` (``scan=all``: every shipped scan). Each run is
-checked against ``config/schema.yaml`` (defaults filled in), for NaN and
-infinities anywhere, and then by the package itself (force distributions, T'
-ranges), so that bad input stops the pipeline before any job runs, with a
-message naming the key. ``scan`` must be a scan name, not a path.
+``config/config.yaml`` is the paper's run; ``--config scan=NAME`` runs
+``config/scans/NAME.yaml`` instead (``scan=all``: every shipped scan). A scan
+file holds only what differs from ``config/config.yaml``: it is merged onto
+it (:func:`merge_override`) and the result is the scan's run. Each run is
+checked after the merge against ``config/schema.yaml`` (defaults filled in),
+for NaN and infinities anywhere, and then by the package itself (force
+distributions, T' ranges), so that bad input stops the pipeline before any
+job runs, with a message naming the key and the file it came from
+(:class:`RunSource`). ``scan`` must be a scan name, not a path.
+
+A force distribution read from a data file (the ``empirical`` family) is
+replaced in the run's config by its canonical spec: the content hash and the
+density's table, not the file's name, so that what the rules see changes when
+the data do and not when the file is renamed.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 import re
 from pathlib import Path
 
 import yaml
 
+from .forces import make_distribution
 from .grid import RunGrid
 
 
 class ConfigError(ValueError):
     """A run's config is invalid; the message names the file, the key and the reason."""
+
+
+#: The base config of every scan, relative to the config folder.
+BASE = "config.yaml"
+
+#: Keys of the base config a scan does not inherit: a scan is a run of its
+#: own (``name`` defaults to the scan file's name, ``description`` to ""),
+#: and what the paper run's comparison names is the paper run's business.
+NOT_INHERITED = ("name", "description", "compare")
+
+#: Values that merge as one: a distribution spec is replaced whole by a scan's
+#: spec under the same label (a family's parameters mean nothing to another).
+_WHOLE = (("grid", "distribution", None),)
+
+
+def merge_override(base, override, path: tuple = ()):
+    """``override`` merged onto ``base`` (JSON Merge Patch, RFC 7386), neither changed.
+
+    Mappings merge key by key; any other value (a list, a number, a string)
+    replaces the base's; a null removes the key, so that the schema's
+    default applies (every key whose default is null, such as
+    ``fit.mu_s``, reads the same either way). A distribution spec under
+    ``grid.distribution.<label>`` is replaced whole.
+
+    Parameters
+    ----------
+    base, override : object
+        The base config and the scan file's content.
+    path : tuple
+        Keys down to ``base`` (for the values merged whole).
+    """
+    whole = any(len(w) == len(path) and all(a is None or a == b for a, b in zip(w, path)) for w in _WHOLE)
+    if not isinstance(override, dict) or not isinstance(base, dict) or whole:
+        return copy.deepcopy(override)
+    merged = copy.deepcopy(base)
+    for key, value in override.items():
+        if value is None:
+            merged.pop(key, None)
+        else:
+            merged[key] = merge_override(merged.get(key), value, (*path, key))
+    return merged
+
+
+class RunSource(str):
+    """Where a run's config came from: its file's name, and which key came from which file.
+
+    It is the str of the run's file (``"config/scans/mu.yaml"``, or
+    ``"config"`` for the run Snakemake was given), and :meth:`of` names the
+    file a key path came from: the scan file if it sets the key (or a
+    mapping above it replaced it), else the base config, which the scan
+    inherits it from.
+    """
+
+    def __new__(cls, name: str, override: dict | None = None, base: dict | None = None, base_name: str = ""):
+        source = super().__new__(cls, name)
+        source.override, source.base, source.base_name = override, base, base_name
+        return source
+
+    def of(self, *paths) -> str:
+        """The file (or files) the keys came from, for a message.
+
+        Parameters
+        ----------
+        *paths : str or tuple
+            Key paths, dotted (``"fit.T_min"``) or as tuples of keys.
+        """
+        if self.override is None:
+            return str(self)
+        names = []
+        for path in paths:
+            name = str(self) if self._set_by_scan(path) or not self._in_base(path) else f"{self.base_name} (inherited by {self})"
+            if name not in names:
+                names.append(name)
+        return ", ".join(names) or str(self)
+
+    @staticmethod
+    def _steps(path):
+        return [str(p) for p in path] if isinstance(path, (tuple, list)) else str(path).split(".")
+
+    def _set_by_scan(self, path) -> bool:
+        node = self.override
+        for step in self._steps(path):
+            if not isinstance(node, dict):
+                return True  # a list or a value above the key replaced the base's whole
+            if step not in node:
+                return False
+            node = node[step]
+        return True
+
+    def _in_base(self, path) -> bool:
+        node = self.base
+        for step in self._steps(path):
+            if not isinstance(node, dict):
+                return True
+            if step not in node:
+                return False
+            node = node[step]
+        return True
 
 
 def _description_along(schema: dict, schema_path) -> str:
@@ -35,8 +143,8 @@ def _description_along(schema: dict, schema_path) -> str:
     return found
 
 
-def _describe_schema_error(error: Exception, schema: dict) -> str:
-    """'key.path = value: reason (what the key is)' from the jsonschema error in Snakemake's wrapper."""
+def _describe_schema_error(error: Exception, schema: dict) -> tuple[tuple, str]:
+    """(key path, 'key.path = value: reason (what the key is)') from the jsonschema error in Snakemake's wrapper."""
     import jsonschema
 
     # Snakemake formats the jsonschema error into its own message; the
@@ -49,10 +157,11 @@ def _describe_schema_error(error: Exception, schema: dict) -> str:
             path = ".".join(str(p) for p in candidate.absolute_path) or "(top level)"
             about = _description_along(schema, candidate.absolute_schema_path)
             about = f" ({about})" if about else ""
+            keys = tuple(candidate.absolute_path)
             if candidate.validator == "additionalProperties":
-                return f"{path}: {candidate.message}{about}"
-            return f"{path} = {candidate.instance!r}: {candidate.message}{about}"
-    return str(error)
+                return keys, f"{path}: {candidate.message}{about}"
+            return keys, f"{path} = {candidate.instance!r}: {candidate.message}{about}"
+    return (), str(error)
 
 
 #: What ``scan`` may be: the name of a file in ``config/scans/`` (without
@@ -96,8 +205,17 @@ def selected_runs(config: dict, config_dir) -> list[tuple[str, dict]]:
     ------
     ConfigError
         If ``scan`` is not a scan name (``[a-z0-9][a-z0-9_-]*`` or ``all``),
-        names no shipped scan, or a scan file is not valid YAML (file, line
-        and column named) or not a mapping.
+        names no shipped scan, or a scan file or ``config/config.yaml`` is
+        not valid YAML (file, line and column named) or not a mapping.
+
+    Returns
+    -------
+    list of (RunSource, dict)
+        A scan's config is ``config/config.yaml`` without its
+        :data:`NOT_INHERITED` keys, the scan file merged onto it
+        (:func:`merge_override`), and ``name`` the scan file's name unless
+        it sets one; the source names the scan file (and, through
+        :meth:`RunSource.of`, the file each key came from).
     """
     config_dir = Path(config_dir)
     scan = config.get("scan")
@@ -120,56 +238,119 @@ def selected_runs(config: dict, config_dir) -> list[tuple[str, dict]]:
             )
         paths = [path]
     runs = []
+    base = None
     for path in paths:
         source = f"config/scans/{path.name}"
-        raw = _load_yaml(path, source) or {}
-        if not isinstance(raw, dict):
+        override = _load_yaml(path, source) or {}
+        if not isinstance(override, dict):
             raise ConfigError(f"{source}: must be a mapping of config keys")
-        runs.append((source, raw))
+        if base is None:
+            base = _load_base(config_dir)
+        inherited = {key: value for key, value in base.items() if key not in NOT_INHERITED}
+        raw = merge_override(inherited, override)
+        raw.setdefault("name", path.stem)
+        runs.append((RunSource(source, override, inherited, f"config/{BASE}"), _in_schema_order(raw, config_dir)))
     return runs
 
 
-def check_run(config: dict, schema, source: str) -> RunGrid:
+def _in_schema_order(raw: dict, config_dir: Path) -> dict:
+    """The top level and ``grid`` in the schema's order, whatever the merge did.
+
+    Snakemake compares rule parameters by their repr, where the order of keys
+    shows: a scan's grid written in full used to be in this order, so its
+    points and datasets keep their parameters.
+    """
+    schema = yaml.safe_load((config_dir / "schema.yaml").read_text())["properties"]
+
+    def ordered(mapping, order):
+        return {key: mapping[key] for key in order if key in mapping} | mapping
+
+    raw = ordered(raw, schema)
+    if isinstance(raw.get("grid"), dict):
+        raw["grid"] = ordered(raw["grid"], schema["grid"]["properties"])
+    return raw
+
+
+def _load_base(config_dir: Path) -> dict:
+    """config/config.yaml, the base every scan is merged onto."""
+    path = config_dir / BASE
+    source = f"config/{BASE}"
+    if not path.is_file():
+        raise ConfigError(f"{source}: not found; every scan is merged onto it")
+    base = _load_yaml(path, source) or {}
+    if not isinstance(base, dict):
+        raise ConfigError(f"{source}: must be a mapping of config keys")
+    return base
+
+
+def check_run(config: dict, schema, source) -> RunGrid:
     """Validate one run (filling defaults in place) and return its grid.
 
     Parameters
     ----------
     config : dict
-        The run's config; defaults from the schema are added to it.
+        The run's config; defaults from the schema are added to it, and
+        the specs of distributions read from data files are replaced by
+        their canonical specs (content hash and table).
     schema : path
         ``config/schema.yaml``.
-    source : str
-        Where the config came from, for messages.
+    source : str or RunSource
+        Where the config came from, for messages; a :class:`RunSource`
+        names, for each key, the file it came from.
     """
     from snakemake.utils import validate
 
+    origin = source.of if isinstance(source, RunSource) else (lambda *paths: str(source))
     try:
         validate(config, str(schema))
     except Exception as error:  # Snakemake wraps jsonschema's error in its own
-        described = _describe_schema_error(error, yaml.safe_load(Path(schema).read_text()))
-        raise ConfigError(f"{source}: {described}") from None
-    _check_finite(config, source)
+        path, described = _describe_schema_error(error, yaml.safe_load(Path(schema).read_text()))
+        raise ConfigError(f"{origin(path)}: {described}") from None
+    _check_finite(config, origin)
+    _resolve_distributions(config, origin)
     try:
-        grid = RunGrid(config, key=source)
+        grid = RunGrid(config, key=_GRID_KEY)
     except ValueError as error:
-        raise ConfigError(str(error)) from None
+        message = str(error)
+        path = re.match(re.escape(_GRID_KEY) + r": (grid\.[A-Za-z0-9_]+)", message)
+        raise ConfigError(message.replace(_GRID_KEY, origin(path.group(1) if path else "grid"), 1)) from None
     fit = config["fit"]
     if fit["T_min"] >= fit["T_max"]:
-        raise ConfigError(f"{source}: fit.T_min = {fit['T_min']} must be below fit.T_max = {fit['T_max']}")
+        raise ConfigError(
+            f"{origin('fit.T_min', 'fit.T_max')}: fit.T_min = {fit['T_min']} must be below fit.T_max = {fit['T_max']}"
+        )
     window = config["limits"]["window"]
     if not window[0] < window[1]:
-        raise ConfigError(f"{source}: limits.window = {window}: the lower T' must be below the upper")
+        raise ConfigError(f"{origin('limits.window')}: limits.window = {window}: the lower T' must be below the upper")
     used = [T for T in grid.axes["T"] if fit["T_min"] <= T <= fit["T_max"]]
     if len(used) < 3:
         raise ConfigError(
-            f"{source}: fit.T_min/T_max = [{fit['T_min']}, {fit['T_max']}] keep {len(used)} of grid.T; the fits need at least 3"
+            f"{origin('fit.T_min', 'fit.T_max', 'grid.T')}: fit.T_min/T_max = [{fit['T_min']}, {fit['T_max']}] "
+            f"keep {len(used)} of grid.T; the fits need at least 3"
         )
-    _check_reconcile(config["reconcile"], grid, source)
+    _check_reconcile(config["reconcile"], grid, origin)
     return grid
 
 
-def _check_finite(node, source: str, path: str = "") -> None:
-    """Refuse NaN and infinities anywhere in a run's config, naming the key path.
+# RunGrid's messages start with its key; the real file depends on the key path after it.
+_GRID_KEY = "\x00run"
+
+
+def _resolve_distributions(config: dict, origin) -> None:
+    """Check every distribution spec (the error naming its file) and pin the data-file ones to their content."""
+    specs = config["grid"]["distribution"]
+    for label, spec in specs.items():
+        path = ("grid", "distribution", label)
+        try:
+            distribution = make_distribution(spec, key=f"{origin(path)}: grid.distribution.{label}")
+        except ValueError as error:
+            raise ConfigError(str(error)) from None
+        if distribution.reads_data:
+            specs[label] = distribution.spec
+
+
+def _check_finite(node, origin, path: str = "") -> None:
+    """Refuse NaN and infinities anywhere in a run's config, naming the key path and its file.
 
     YAML reads ``.nan`` and ``.inf`` as floats, and JSON Schema's bounds do
     not catch them (every comparison with NaN is false; ``.inf`` satisfies
@@ -179,35 +360,37 @@ def _check_finite(node, source: str, path: str = "") -> None:
     """
     if isinstance(node, dict):
         for key, value in node.items():
-            _check_finite(value, source, f"{path}.{key}" if path else str(key))
+            _check_finite(value, origin, f"{path}.{key}" if path else str(key))
     elif isinstance(node, list):
         for i, value in enumerate(node):
-            _check_finite(value, source, f"{path}.{i}" if path else str(i))
+            _check_finite(value, origin, f"{path}.{i}" if path else str(i))
     elif isinstance(node, float) and not math.isfinite(node):
         hint = " (an open truncation bound is null)" if ".truncate." in f".{path}" else ""
-        raise ConfigError(f"{source}: {path or '(top level)'} = {node!r}: must be a finite number{hint}")
+        raise ConfigError(f"{origin(path)}: {path or '(top level)'} = {node!r}: must be a finite number{hint}")
 
 
-def _check_reconcile(settings: dict, grid: RunGrid, source: str) -> None:
+def _check_reconcile(settings: dict, grid: RunGrid, origin) -> None:
     """The reconciliation's T' grids must be subsets of grid.T, and each window must keep 3 of them."""
     if not settings["enabled"]:
         return
     known = set(grid.axes["T"])
     grids = {"all": grid.axes["T"], **settings["T_grids"]}
     for name, values in settings["T_grids"].items():
+        where = origin(f"reconcile.T_grids.{name}")
         if name == "all":
-            raise ConfigError(f"{source}: reconcile.T_grids.all: the name 'all' is the whole grid.T; choose another")
+            raise ConfigError(f"{where}: reconcile.T_grids.all: the name 'all' is the whole grid.T; choose another")
         missing = [T for T in values if T not in known]
         if missing:
-            raise ConfigError(f"{source}: reconcile.T_grids.{name} = {values}: {missing} not in grid.T")
+            raise ConfigError(f"{where}: reconcile.T_grids.{name} = {values}: {missing} not in grid.T")
     for i, (low, high) in enumerate(settings["windows"]):
+        where = origin("reconcile.windows")
         if not low < high:
-            raise ConfigError(f"{source}: reconcile.windows[{i}] = [{low}, {high}]: the lower T' must be below the upper")
+            raise ConfigError(f"{where}: reconcile.windows[{i}] = [{low}, {high}]: the lower T' must be below the upper")
         for name, values in grids.items():
             kept = [T for T in values if low <= T <= high]
             if len(kept) < 4:
                 raise ConfigError(
-                    f"{source}: reconcile.windows[{i}] = [{low}, {high}] keeps {len(kept)} T' of the grid {name!r}; "
+                    f"{where}: reconcile.windows[{i}] = [{low}, {high}] keeps {len(kept)} T' of the grid {name!r}; "
                     "the fits need at least 4"
                 )
 

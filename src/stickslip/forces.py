@@ -332,6 +332,11 @@ class ForceDistribution:
         return spec
 
     @property
+    def reads_data(self) -> bool:
+        """Whether the spec named a data file (its canonical spec holds the content instead)."""
+        return self._family_class.reads_data
+
+    @property
     def identity_spec(self) -> dict:
         """The spec as file names give it: :attr:`spec` with the family's parameters abbreviated.
 
