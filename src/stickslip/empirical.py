@@ -280,7 +280,7 @@ def _read_histogram(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
 def _check_samples(samples: np.ndarray, fail) -> None:
     bad = np.flatnonzero(~np.isfinite(samples))
     if bad.size:
-        fail(f"holds {bad.size} NaN or inf forces (the first is value {int(bad[0]) + 1}, {samples[bad[0]]!r})")
+        fail(f"holds {bad.size} NaN or inf forces (the first is value {int(bad[0]) + 1}, {float(samples[bad[0]])!r})")
     if samples.size < MIN_SAMPLES:
         fail(f"holds {samples.size} samples; at least {MIN_SAMPLES} are needed")
     negative = np.flatnonzero(samples < 0)
