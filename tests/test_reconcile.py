@@ -186,7 +186,8 @@ TINY = {
     "description": "Tiny reconciliation for the tests.",
     "grid": {
         "T": T_GRID.tolist(),
-        "distribution": {"written": {"family": "mueth", "normalisation": "as-written"}},
+        # A scan is merged onto config/config.yaml: null drops its mueth curve.
+        "distribution": {"mueth": None, "written": {"family": "mueth", "normalisation": "as-written"}},
         "integrator": ["exact", "euler-0.1"],
         "intervals": [20000],
         "burn_in": [100],
@@ -198,6 +199,7 @@ TINY = {
     "forces": {"sample_size": 20000, "bins": 30},
     "reconcile": {"enabled": True, "estimators": ["time", "nodes"], "windows": [[0.05, 0.95], [0.2, 0.8]],
                   "T_grids": {"odd": [0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9]}, "bootstrap": 20},
+    "limits": {"enabled": False},  # config/config.yaml enables them
 }
 
 

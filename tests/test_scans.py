@@ -47,6 +47,8 @@ SCAN_A = {
     "trace": {"intervals": 6, "burn_in": 50, "samples_per_interval": 50},
     "forces": {"sample_size": 20000, "bins": 30},
     "summary": {"coulomb_limit": True},
+    # A scan is merged onto config/config.yaml, which enables the limits: not wanted here.
+    "limits": {"enabled": False},
 }
 
 #: The default distribution at two mu; its mu = 0.6438 curve is tiny-a's first.
