@@ -43,6 +43,10 @@ content: the sha256 of its bytes and the density's table (``edges``,
 ``masses`` and ``slopes``), so that products rebuild the law without the file, a point's
 name and random stream depend on the content and not on the file's name, and
 editing the file makes a new distribution.
+
+(The module passes 500 lines because the readers of the five file layouts
+and their checks, each naming the file and the problem, belong with the
+family they feed.)
 """
 
 from __future__ import annotations

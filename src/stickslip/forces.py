@@ -32,6 +32,9 @@ untruncated).
 
 All samplers are exact: the family's own (rejection for mueth), numpy's
 generator methods, or the inverse cdf. None is tabulated.
+
+(About 550 lines, most of them the docstrings of the public object's
+properties; the families' numerics are in :mod:`stickslip.families`.)
 """
 
 from __future__ import annotations
@@ -60,7 +63,6 @@ NORMALISATIONS = ("unit-mean", "as-written")
 #: rescaling and the samplers would work on rounding noise.
 MIN_TRUNCATED_MASS = 1e-12
 
-_fmt = format_value
 
 
 # ---------------------------------------------------------------------------
@@ -74,20 +76,20 @@ def _parse_truncate(value, key: str):
     if value is None:
         return None
     if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise ValueError(f"{path} = {_fmt(value)}: must be a pair [f_min, f_max] (either may be null)")
+        raise ValueError(f"{path} = {format_value(value)}: must be a pair [f_min, f_max] (either may be null)")
     lo, hi = value
     lo = 0.0 if lo is None else lo
     hi = math.inf if hi is None else hi
     for bound, name in ((lo, "f_min"), (hi, "f_max")):
         if isinstance(bound, bool) or not isinstance(bound, numbers.Real) or math.isnan(bound):
-            raise ValueError(f"{path} = {_fmt(value)}: {name} must be a number or null")
+            raise ValueError(f"{path} = {format_value(value)}: {name} must be a number or null")
     lo, hi = float(lo), float(hi)
     if lo < 0:
-        raise ValueError(f"{path} = {_fmt(value)}: f_min must be >= 0 (forces are non-negative)")
+        raise ValueError(f"{path} = {format_value(value)}: f_min must be >= 0 (forces are non-negative)")
     if math.isinf(lo):
-        raise ValueError(f"{path} = {_fmt(value)}: f_min must be finite")
+        raise ValueError(f"{path} = {format_value(value)}: f_min must be finite")
     if not hi > lo:
-        raise ValueError(f"{path} = {_fmt(value)}: f_max must be > f_min")
+        raise ValueError(f"{path} = {format_value(value)}: f_max must be > f_min")
     if lo == 0.0 and math.isinf(hi):
         return None  # [0, inf) truncates nothing; one canonical spec for it
     return lo, hi
@@ -101,7 +103,7 @@ def _parse_spec(spec, key: str):
         spec = {"family": spec}
     if not isinstance(spec, Mapping):
         raise ValueError(
-            f"{key} = {_fmt(spec)}: must be a mapping with a 'family' key or a family name, "
+            f"{key} = {format_value(spec)}: must be a mapping with a 'family' key or a family name, "
             f"got {type(spec).__name__}"
         )
     spec = dict(spec)
@@ -110,17 +112,17 @@ def _parse_spec(spec, key: str):
     # Mueth law although nothing said so. A bare family name and None (the
     # default) stay the short forms.
     if "family" not in spec:
-        raise ValueError(f"{key} = {_fmt(spec)}: a mapping spec needs a 'family' key; choose one of {choices}")
+        raise ValueError(f"{key} = {format_value(spec)}: a mapping spec needs a 'family' key; choose one of {choices}")
     family = spec.pop("family")
     if not isinstance(family, str):
-        raise ValueError(f"{key}.family = {_fmt(family)}: must be a string; choose one of {choices}")
+        raise ValueError(f"{key}.family = {format_value(family)}: must be a string; choose one of {choices}")
     if family not in FAMILIES:
         raise ValueError(f"{key}.family = {family!r}: unknown; choose one of {choices}")
     truncate = _parse_truncate(spec.pop("truncate", None), key)
     normalisation = spec.pop("normalisation", NORMALISATIONS[0])
     if normalisation not in NORMALISATIONS:
         raise ValueError(
-            f"{key}.normalisation = {_fmt(normalisation)}: choose one of {', '.join(NORMALISATIONS)} "
+            f"{key}.normalisation = {format_value(normalisation)}: choose one of {', '.join(NORMALISATIONS)} "
             "(rescale the nodes to unit mean, or use the density as written)"
         )
     cls = FAMILIES[family]
@@ -239,9 +241,9 @@ class ForceDistribution:
             lo, hi = self.truncate
             if not lo <= value <= hi:
                 raise ValueError(
-                    f"{key}.truncate = {_fmt(self._truncate_list())}: the interval holds no "
+                    f"{key}.truncate = {format_value(self._truncate_list())}: the interval holds no "
                     f"probability mass (or less than {MIN_TRUNCATED_MASS:g}); "
-                    f"the {self.family} force is {_fmt(value)}"
+                    f"the {self.family} force is {format_value(value)}"
                 )
         self._raw = None
         self.raw_mean = self.scale = self.mass = 1.0
@@ -263,7 +265,7 @@ class ForceDistribution:
         window = window_of(raw, lo, hi)
         if not window.mass >= MIN_TRUNCATED_MASS:
             raise ValueError(
-                f"{key}.truncate = {_fmt(self._truncate_list())}: the interval holds no "
+                f"{key}.truncate = {format_value(self._truncate_list())}: the interval holds no "
                 f"probability mass (or less than {MIN_TRUNCATED_MASS:g})"
             )
         self._window = window
