@@ -1,10 +1,16 @@
 # An empirical force distribution (stickslip.empirical) beside the analytic
 # density its data were drawn from: config/data/mueth-samples.txt holds 10^4
 # raw Mueth variates (a = 3, b = 0.75, beta = 1.5; scripts/example_force_data.py,
-# seed 20240601). The empirical route should give the analytic constants
-# within the intervals; the density from 10^4 samples differs from Mueth's by
-# the data's own sampling error (variance 0.632 against 0.639, each unit mean).
-# Small enough to run in minutes: 8 replicas x 10^6 intervals a point, nine T'.
+# seed 20240601). Small: 8 replicas x 10^6 intervals a point, nine T'
+# (18 min wall on one core of the busy 2-core development machine, with the
+# figures and the limits). Measured: alpha, beta, c1 and c2 agree within
+# their 95 % intervals; lambda/d and T'_Y of the free-yield Navier fit (chi^2/dof
+# ~ 3e4) do not. <V'> itself is 2-7 % lower for the empirical curve, many
+# simulation standard errors but of the size of the data's own sampling
+# error: the partial moments int (T' - P')^k p dP' (k = 1..3) of the density
+# from 10^4 samples are 4-8 % below Mueth's at T' = 0.1 and 2 % at T' = 0.5,
+# each within 1.5 standard errors of the data (its variance: 0.632 against
+# 0.639). The empirical route reproduces the data; more data would tighten it.
 # Only what differs from config/config.yaml (merged onto it; config/README.md).
 description: >
   The Mueth density against an empirical density built from 10^4 samples of
