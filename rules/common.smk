@@ -7,7 +7,7 @@ from types import SimpleNamespace
 from stickslip.configuration import check_runs
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
-from stickslip.planning import check_budget, describe, plan, time_limit_minutes
+from stickslip.planning import check_budget, describe, max_cpu_hours, plan, time_limit_minutes
 from stickslip.provenance import code_digest, refresh_config_stamp
 
 RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
@@ -24,7 +24,7 @@ check_sizes(f"results/{point.path}" for _, grid in RUNS.values() for point in gr
 PLAN = plan((point for _, grid in RUNS.values() for point in grid.points()), "results")
 if workflow.is_main_process:
     print(describe(PLAN), file=sys.stderr)
-check_budget(PLAN, config.get("max_cpu_hours", 48), "max_cpu_hours (config/config.yaml, --configfile or --config)")
+check_budget(PLAN, max_cpu_hours(config, "call config"), "call config")
 SPEC_OF_ID = {
     grid.distribution_ids[label]: distribution.spec
     for _, grid in RUNS.values()

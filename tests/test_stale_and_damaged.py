@@ -185,6 +185,13 @@ def test_plan_counts_only_points_without_a_file(tmp_path):
     planning.check_budget(plan, 1.0)
 
 
+@pytest.mark.parametrize("value", ["many", 0, -1, float("nan"), float("inf"), True])
+def test_max_cpu_hours_must_be_a_positive_number(value):
+    with pytest.raises(ValueError, match=f"call config: max_cpu_hours = {value!r}"):
+        planning.max_cpu_hours({"max_cpu_hours": value}, "call config")
+    assert planning.max_cpu_hours({}) == planning.DEFAULT_MAX_CPU_HOURS
+
+
 def test_checksums_find_truncation_and_flips(tmp_path):
     point = tmp_path / "T0.5.nc"
     point.write_bytes(bytes(range(256)) * 10)

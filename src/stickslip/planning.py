@@ -103,6 +103,18 @@ def describe(plan: Plan) -> str:
     )
 
 
+#: max_cpu_hours when the config does not set it: two days of one core.
+DEFAULT_MAX_CPU_HOURS = 48.0
+
+
+def max_cpu_hours(config: dict, source: str = "config") -> float:
+    """The call's ``max_cpu_hours``: a finite number > 0, or ``ValueError`` naming the key and value."""
+    value = config.get("max_cpu_hours", DEFAULT_MAX_CPU_HOURS)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{source}: max_cpu_hours = {value!r}: must be a finite number of hours > 0")
+    return float(value)
+
+
 def check_budget(plan: Plan, max_cpu_hours: float, source: str = "config") -> None:
     """Refuse a plan that exceeds ``max_cpu_hours``, naming the key and how to confirm it."""
     if plan.cpu_hours > max_cpu_hours:
