@@ -15,7 +15,13 @@ table = tabulate_distribution(
     f_max=settings["f_max"],
     seed=settings["seed"],
 )
-log.info("%s: mean %.6f variance %.6f; sample mean %.6f variance %.6f", table.attrs["distribution_label"],
-         table.attrs["mean"], table.attrs["variance"], table.attrs["sample_mean"], table.attrs["sample_variance"])
+log.info(
+    "%s: mean %.6f variance %.6f; sample mean %.6f variance %.6f",
+    table.attrs["distribution_label"],
+    table.attrs["mean"],
+    table.attrs["variance"],
+    table.attrs["sample_mean"],
+    table.attrs["sample_variance"],
+)
 table.attrs.update(provenance.attributes())
 write_dataset(table, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/forces.py)")

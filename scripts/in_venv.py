@@ -57,7 +57,8 @@ def ensure_environment() -> Path:
 
 
 def main() -> None:
-    if sys.version_info < (3, 11):
+    # Run by whatever python3 the machine has, perhaps older than the package needs.
+    if sys.version_info < (3, 11):  # noqa: UP036
         sys.exit(f"stickslip needs Python >= 3.11, this is {sys.version.split()[0]}")
     if len(sys.argv) < 2:
         sys.exit(__doc__)

@@ -9,8 +9,15 @@ ds = read_dataset(snakemake.input[0])
 result = analyse_run(ds, snakemake.params.settings)
 write_json(to_json(result) | {"provenance": attributes()}, snakemake.output.json)
 write_text(limits_markdown(result), snakemake.output.markdown)
-write_dataset(limits_dataset(result, snakemake.params.settings), snakemake.output.netcdf,
-              writer=f"Snakemake rule {snakemake.rule} (scripts/limits.py)")
+write_dataset(
+    limits_dataset(result, snakemake.params.settings),
+    snakemake.output.netcdf,
+    writer=f"Snakemake rule {snakemake.rule} (scripts/limits.py)",
+)
 for curve in result["curves"]:
-    log.info("%s: k = %s, first local exponent of V' = %.4g", curve["label"], curve["small_force"]["k"],
-             curve["local_exponents"]["velocity"][0])
+    log.info(
+        "%s: k = %s, first local exponent of V' = %.4g",
+        curve["label"],
+        curve["small_force"]["k"],
+        curve["local_exponents"]["velocity"][0],
+    )

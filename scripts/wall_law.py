@@ -4,11 +4,18 @@ from stickslip.io import read_dataset, start_log, write_dataset, write_text
 from stickslip.wall_law import REGIONS, wall_law_csv, wall_law_dataset
 
 log = start_log(snakemake.log[0])
-law = wall_law_dataset(read_dataset(snakemake.input.dataset), read_dataset(snakemake.input.fits),
-                       sources={"dataset": snakemake.input.dataset, "fits": snakemake.input.fits})
+law = wall_law_dataset(
+    read_dataset(snakemake.input.dataset),
+    read_dataset(snakemake.input.fits),
+    sources={"dataset": snakemake.input.dataset, "fits": snakemake.input.fits},
+)
 write_dataset(law, snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/wall_law.py)")
 write_text(wall_law_csv(law), snakemake.output.csv)
 for i, curve in enumerate(law["curve"].values):
-    log.info("%s: regions %s; T'_C = %g, limit of V'(T'_C - T') = %.6g", curve,
-             ", ".join(REGIONS[code][0] for code in sorted(set(law["region"].values[i].tolist()))),
-             float(law["coulomb_T"][i]), float(law["coulomb_constant"][i]))
+    log.info(
+        "%s: regions %s; T'_C = %g, limit of V'(T'_C - T') = %.6g",
+        curve,
+        ", ".join(REGIONS[code][0] for code in sorted(set(law["region"].values[i].tolist()))),
+        float(law["coulomb_T"][i]),
+        float(law["coulomb_constant"][i]),
+    )

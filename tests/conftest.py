@@ -15,8 +15,9 @@ from hypothesis import HealthCheck, settings
 # at random: there they draw the same examples every time (derandomize) and
 # keep no example database between runs. Seeded numpy tests are deterministic
 # everywhere. Select a profile by hand with --hypothesis-profile=NAME.
-settings.register_profile("ci", derandomize=True, database=None, print_blob=True,
-                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile(
+    "ci", derandomize=True, database=None, print_blob=True, suppress_health_check=[HealthCheck.too_slow]
+)
 settings.register_profile("dev", print_blob=True)
 settings.load_profile("ci" if os.environ.get("CI", "").lower() in ("1", "true", "yes") else "dev")
 

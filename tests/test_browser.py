@@ -9,13 +9,21 @@ import os
 import shutil
 
 import pytest
-
 from conftest import snakemake
 
 BROWSER = shutil.which("chromium-headless-shell") or "/usr/bin/chromium-headless-shell"
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
-FIGURES = ("fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig3_residuals",
-           "fig4_boundary_conditions", "fig4_residuals", "forces", "local_exponents", "limits_law")
+FIGURES = (
+    "fig1_schematic",
+    "fig2_dynamics",
+    "fig3_velocity_temperature",
+    "fig3_residuals",
+    "fig4_boundary_conditions",
+    "fig4_residuals",
+    "forces",
+    "local_exponents",
+    "limits_law",
+)
 CONSTANTS = ("α", "β", "c1", "c2", "λ/d")
 
 
@@ -78,13 +86,18 @@ def test_report_has_the_description_the_tables_and_every_figure(tiny_run, page):
 
     _open_category(page, report, "test")
     body = page.inner_text("body")
-    for subcategory in ("comparison with the paper", "configuration", "figures", "figures (PDF)", "limits",
-                        "limits (PDF)"):
+    for subcategory in (
+        "comparison with the paper",
+        "configuration",
+        "figures",
+        "figures (PDF)",
+        "limits",
+        "limits (PDF)",
+    ):
         assert subcategory in body, subcategory
 
     listed = {}
-    for subcategory, extension in (("figures", "png"), ("figures (PDF)", "pdf"), ("limits", "png"),
-                                   ("limits (PDF)", "pdf")):
+    for subcategory in ("figures", "figures (PDF)", "limits", "limits (PDF)"):
         _open_category(page, report, "test")
         page.get_by_text(subcategory, exact=True).first.click()
         listed[subcategory] = page.locator("td").all_inner_texts()

@@ -13,8 +13,8 @@ import os
 import numpy as np
 import pytest
 import xarray as xr
-
 from conftest import snakemake
+
 from stickslip.io import CONVENTIONS, write_dataset
 
 #: The checker's priorities: a finding of weight 3 (high: "must") or 2 (medium: "should") fails the test;
@@ -22,8 +22,15 @@ from stickslip.io import CONVENTIONS, write_dataset
 FAILING_WEIGHTS = {3: "high", 2: "medium"}
 
 #: Kinds of product the tiny run must write, by a path fragment (the scan summary is made on demand).
-PRODUCTS = ("results/points/", "test/dataset.nc", "test/fits.nc", "test/trace.nc", "test/forces/", "test/summary.nc",
-            "test/wall_law.nc")
+PRODUCTS = (
+    "results/points/",
+    "test/dataset.nc",
+    "test/fits.nc",
+    "test/trace.nc",
+    "test/forces/",
+    "test/summary.nc",
+    "test/wall_law.nc",
+)
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +63,9 @@ def findings(suite, path) -> list[str]:
     for result in results:
         scored, possible = result.value if isinstance(result.value, tuple) else (int(bool(result.value)), 1)
         if result.weight in FAILING_WEIGHTS and scored < possible:
-            out += [f"{FAILING_WEIGHTS[result.weight]}: {result.name}: {msg}" for msg in result.msgs or ["(no message)"]]
+            out += [
+                f"{FAILING_WEIGHTS[result.weight]}: {result.name}: {msg}" for msg in result.msgs or ["(no message)"]
+            ]
     # A check that raises says nothing about the file: count it as a finding rather than a pass.
     out += [f"checker crashed in {name}: {error!r}" for name, (error, _) in errors.items()]
     return out
@@ -81,8 +90,13 @@ def test_writer_gives_cf_labels_and_keeps_values(suite, tmp_path):
     """A string dimension (as a scan's distribution axis) and NaN data: clean, and read back unchanged."""
     labels = np.array(["mueth", "exponential", "uniform"])
     ds = xr.Dataset(
-        {"velocity": (("distribution", "T"), np.array([[0.1, np.nan], [0.2, 0.3], [0.4, 0.5]]),
-                      {"long_name": "mean slip velocity", "units": "1"})},
+        {
+            "velocity": (
+                ("distribution", "T"),
+                np.array([[0.1, np.nan], [0.2, 0.3], [0.4, 0.5]]),
+                {"long_name": "mean slip velocity", "units": "1"},
+            )
+        },
         coords={
             "distribution": ("distribution", labels, {"long_name": "force distribution"}),
             "T": ("T", [0.2, 0.4], {"long_name": "rescaled tangential force", "units": "1"}),

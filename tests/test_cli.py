@@ -25,7 +25,9 @@ SUBCOMMANDS = ("simulate", "info", "distributions", "benchmark", "verify", "vers
 def run_module(*args: str) -> subprocess.CompletedProcess:
     """``python -m stickslip ARGS`` in a fresh interpreter, this checkout's sources first."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
-    return subprocess.run([sys.executable, "-m", "stickslip", *args], capture_output=True, text=True, env=env, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "stickslip", *args], capture_output=True, text=True, env=env, timeout=300
+    )
 
 
 def table_rows(out: str) -> list[list[str]]:
@@ -50,8 +52,17 @@ def test_simulate_options_reach_the_simulation(capsys):
     assert main([*args, "--distribution", '{"family": "gamma", "k": 3}']) == 0
     out = capsys.readouterr().out
     assert "gamma(k=3), T fluctuating, mu = 0.4, tau = 2" in out
-    ds = simulate([0.5], mu=0.4, distribution={"family": "gamma", "k": 3}, intervals=300, burn_in=20,
-                  replicas=3, seed=7, tau=2.0, fluctuating="T")
+    ds = simulate(
+        [0.5],
+        mu=0.4,
+        distribution={"family": "gamma", "k": 3},
+        intervals=300,
+        burn_in=20,
+        replicas=3,
+        seed=7,
+        tau=2.0,
+        fluctuating="T",
+    )
     assert float(table_rows(out)[0][1]) == pytest.approx(float(ds.velocity_mean.mean()), rel=1e-5)
     # A bare family name is a spec with the family's defaults.
     assert main(["simulate", "0.5", *TINY, "--distribution", "exponential"]) == 0

@@ -49,7 +49,11 @@ def test_an_edit_changes_exactly_the_digests_of_scripts_that_load_it(tmp_path):
         },
     )
     scripts = {}
-    for name, source in {"uses_a": "from stickslip.a import f\n", "uses_d": "import stickslip.d\n", "uses_c": "from stickslip import c\n"}.items():
+    for name, source in {
+        "uses_a": "from stickslip.a import f\n",
+        "uses_d": "import stickslip.d\n",
+        "uses_c": "from stickslip import c\n",
+    }.items():
         scripts[name] = tmp_path / f"{name}.py"
         scripts[name].write_text(source)
     assert module_closure(scripts["uses_a"].read_text(), package) == ["__init__", "a", "b", "c"]
@@ -57,7 +61,12 @@ def test_an_edit_changes_exactly_the_digests_of_scripts_that_load_it(tmp_path):
     def digests():
         return {name: code_digest(path, package) for name, path in scripts.items()}
 
-    for edited, expect_changed in {"c": {"uses_a", "uses_c"}, "a": {"uses_a"}, "d": {"uses_d"}, "__init__": set(scripts)}.items():
+    for edited, expect_changed in {
+        "c": {"uses_a", "uses_c"},
+        "a": {"uses_a"},
+        "d": {"uses_d"},
+        "__init__": set(scripts),
+    }.items():
         before = digests()
         with open(package / f"{edited}.py", "a") as handle:
             handle.write("# edited\n")
@@ -78,7 +87,8 @@ for name, imports in json.loads(sys.argv[1]).items():
     if os.fork() == 0:
         os.close(read)
         exec(imports)
-        loaded = sorted(m.split(".", 1)[1] if "." in m else "__init__" for m in sys.modules if m.split(".")[0] == "stickslip")
+        names = [m for m in sys.modules if m.split(".")[0] == "stickslip"]
+        loaded = sorted(m.split(".", 1)[1] if "." in m else "__init__" for m in names)
         os.write(write, json.dumps(loaded).encode())
         os._exit(0)
     os.close(write)
@@ -97,7 +107,9 @@ def test_closure_covers_every_module_a_script_loads():
         )
         for script in PIPELINE_SCRIPTS
     }
-    probe = subprocess.run([sys.executable, "-c", _PROBE, json.dumps(imports)], capture_output=True, text=True, check=True)
+    probe = subprocess.run(
+        [sys.executable, "-c", _PROBE, json.dumps(imports)], capture_output=True, text=True, check=True
+    )
     loaded = json.loads(probe.stdout)
     assert set(loaded) == set(imports)
     for script in PIPELINE_SCRIPTS:

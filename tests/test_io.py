@@ -40,7 +40,12 @@ with open(folder / "plain.txt", "w"):
     pass
 print("plain.txt", oct((folder / "plain.txt").stat().st_mode & 0o777))
 """
-    modes = dict(line.split() for line in subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.splitlines())
+    modes = dict(
+        line.split()
+        for line in subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout.splitlines()
+    )
     assert modes.pop("plain.txt") == oct(0o666 & ~umask)
     assert set(modes) == {"a.nc", "a.json", "a.md", "fig.pdf", "fig.png"}
     assert set(modes.values()) == {oct(0o666 & ~umask)}

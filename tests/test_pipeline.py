@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-
 from conftest import REPO, copy_workflow, jobs_planned, snakemake
 
 pytestmark = pytest.mark.slow
@@ -30,7 +29,15 @@ def test_datasets_are_self_describing(tiny_run):
         if var.dtype.kind in "fiu":
             assert var.attrs.get("units") == "1", name
         assert "long_name" in var.attrs, name
-    for key in ("stickslip_version", "git_commit", "git_dirty", "numpy_version", "snakemake_version", "config", "seed_derivation"):
+    for key in (
+        "stickslip_version",
+        "git_commit",
+        "git_dirty",
+        "numpy_version",
+        "snakemake_version",
+        "config",
+        "seed_derivation",
+    ):
         assert ds.attrs.get(key), key
     assert json.loads(ds.attrs["config"])["grid"]["seed"] == [1]
     assert float(ds["mu"]) == 0.6438 and int(ds["seed"]) == 1
@@ -112,16 +119,23 @@ def _set(path, value):
         (_set(["grid", "replicas"], [1]), "grid.replicas.0 = 1: 1 is less than the minimum of 2"),
         (_set(["grid", "intervals"], ["many"]), "grid.intervals.0 = 'many': 'many' is not of type 'integer'"),
         (_set(["grid", "distribution"], {"mueth": {"family": "mueth", "b": 1.5}}), "grid.distribution.mueth.b = 1.5"),
-        (_set(["grid", "distribution"], {"cut": {"family": "exponential", "truncate": [40, 50]}}), "no probability mass"),
+        (
+            _set(["grid", "distribution"], {"cut": {"family": "exponential", "truncate": [40, 50]}}),
+            "no probability mass",
+        ),
         (_set(["fit", "T_min"], 0.9), "fit.T_min/T_max"),
         # The readings of the paper's method (issue: reconciliation) are refused by name too.
         (_set(["grid", "integrator"], ["euler-0"]), "grid.integrator[0] = 'euler-0'"),
         (_set(["grid", "integrator"], ["runge-kutta"]), "grid.integrator.0 = 'runge-kutta'"),
         (_set(["fit", "estimator"], "median"), "fit.estimator = 'median'"),
-        (_set(["grid", "distribution"], {"m": {"family": "mueth", "normalisation": "by-eye"}}),
-         "grid.distribution.m.normalisation = 'by-eye'"),
-        (_set(["reconcile"], {"enabled": True, "T_grids": {"coarse": [0.2, 0.4, 0.5, 0.8]}}),
-         "reconcile.T_grids.coarse = [0.2, 0.4, 0.5, 0.8]: [0.5] not in grid.T"),
+        (
+            _set(["grid", "distribution"], {"m": {"family": "mueth", "normalisation": "by-eye"}}),
+            "grid.distribution.m.normalisation = 'by-eye'",
+        ),
+        (
+            _set(["reconcile"], {"enabled": True, "T_grids": {"coarse": [0.2, 0.4, 0.5, 0.8]}}),
+            "reconcile.T_grids.coarse = [0.2, 0.4, 0.5, 0.8]: [0.5] not in grid.T",
+        ),
         (_set(["reconcile"], {"enabled": True, "estimators": ["time", "mode"]}), "reconcile.estimators.1 = 'mode'"),
         (_set(["compare"], {"reconciliation": "nonesuch"}), "compare.reconciliation = 'nonesuch'"),
         # Issue 9, section 7: a seed no NetCDF attribute can hold, and NaN
@@ -155,7 +169,10 @@ def test_interrupted_run_resumes_and_leaves_no_half_written_file(tmp_path):
     killed = tmp_path / "killed"
     process = subprocess.Popen(
         [sys.executable, "-m", "snakemake", target, "--cores", "2", "--configfile", "config/slow.yaml"],
-        cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+        cwd=killed,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
     )
     logs = killed / "results/logs/points"
     deadline = time.monotonic() + 120

@@ -22,8 +22,8 @@ import time
 
 import pytest
 import yaml
-
 from conftest import REPO
+
 from stickslip import io
 from stickslip.configuration import ConfigError, check_run, selected_runs
 from stickslip.simulation import MAX_MU, MAX_SEED, MAX_TAU, simulate, trajectory
@@ -72,8 +72,11 @@ BAD_CONFIGS = [
     (["limits", "window"], [0.2, math.nan], "bad.yaml: limits.window.1 = nan: must be a finite number"),
     (["forces", "f_max"], math.inf, "bad.yaml: forces.f_max = inf: must be a finite number"),
     (["grid", "distribution"], {"m": {"family": "mueth", "b": math.nan}}, "grid.distribution.m.b = nan"),
-    (["grid", "distribution"], {"m": {"family": "mueth", "truncate": [0.2, math.inf]}},
-     "grid.distribution.m.truncate.1 = inf: must be a finite number (an open truncation bound is null)"),
+    (
+        ["grid", "distribution"],
+        {"m": {"family": "mueth", "truncate": [0.2, math.inf]}},
+        "grid.distribution.m.truncate.1 = inf: must be a finite number (an open truncation bound is null)",
+    ),
     # Beyond these the time integrals overflow and the averages are NaN.
     (["grid", "tau"], [2e6], "grid.tau.0 = 2000000.0: 2000000.0 is greater than the maximum of 1000000"),
     (["grid", "mu"], [1e300], "grid.mu.0 = 1e+300: 1e+300 is greater than the maximum of 1000000"),
@@ -82,7 +85,9 @@ BAD_CONFIGS = [
 ]
 
 
-@pytest.mark.parametrize("path, value, message", BAD_CONFIGS, ids=[".".join(c[0]) + f"-{i}" for i, c in enumerate(BAD_CONFIGS)])
+@pytest.mark.parametrize(
+    "path, value, message", BAD_CONFIGS, ids=[".".join(c[0]) + f"-{i}" for i, c in enumerate(BAD_CONFIGS)]
+)
 def test_bad_config_is_refused_by_key(path, value, message):
     with pytest.raises(ConfigError) as error:
         _checked(_set(path, value))
@@ -116,7 +121,9 @@ def test_scan_must_be_a_scan_name(scan):
 def test_scan_names_still_select_their_files():
     assert [source for source, _ in selected_runs({"scan": "mu"}, REPO / "config")] == ["config/scans/mu.yaml"]
     shipped = sorted(p.name for p in (REPO / "config/scans").glob("*.yaml"))
-    assert [source for source, _ in selected_runs({"scan": "all"}, REPO / "config")] == [f"config/scans/{n}" for n in shipped]
+    assert [source for source, _ in selected_runs({"scan": "all"}, REPO / "config")] == [
+        f"config/scans/{n}" for n in shipped
+    ]
     assert selected_runs({"name": "x"}, REPO / "config") == [("config", {"name": "x"})]
 
 
@@ -126,7 +133,9 @@ def test_yaml_syntax_error_in_a_scan_names_file_line_and_column(tmp_path):
     with pytest.raises(ConfigError) as error:
         selected_runs({"scan": "broken"}, tmp_path)
     message = str(error.value)
-    assert message.startswith("config/scans/broken.yaml: line 4, column 5: not valid YAML: expected ',' or ']'"), message
+    assert message.startswith("config/scans/broken.yaml: line 4, column 5: not valid YAML: expected ',' or ']'"), (
+        message
+    )
     assert message.endswith("(while parsing a flow sequence at line 3, column 6)"), message
     (tmp_path / "scans/broken.yaml").write_text("name: broken\n  grid: 1\n")
     with pytest.raises(ConfigError, match=r"config/scans/broken\.yaml: line 2, column 7: not valid YAML"):
@@ -285,7 +294,7 @@ def test_writes_work_outside_the_main_thread(tmp_path):
     def write():
         try:
             io.write_text("x", tmp_path / "t.txt")
-        except BaseException as error:  # noqa: BLE001 - reported to the test below
+        except BaseException as error:
             errors.append(error)
 
     thread = threading.Thread(target=write)

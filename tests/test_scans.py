@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-
 from conftest import REPO, copy_workflow, jobs_planned, snakemake
+
 from stickslip import laws
 
 pytestmark = pytest.mark.slow
@@ -57,9 +57,15 @@ SCAN_B["grid"] = SCAN_A["grid"] | {"mu": [0.5, 0.6438], "distribution": {"mueth"
 
 SIMULATION_RULES = {"simulate", "trace", "forces", "aggregate"}
 FIGURE_RULES = {
-    "figure_schematic", "figure_dynamics", "figure_velocity_temperature", "figure_boundary_conditions",
-    "figure_forces", "figure_constants", "figure_coulomb_limit",
-    "figure_residuals_velocity_temperature", "figure_residuals_boundary_conditions",
+    "figure_schematic",
+    "figure_dynamics",
+    "figure_velocity_temperature",
+    "figure_boundary_conditions",
+    "figure_forces",
+    "figure_constants",
+    "figure_coulomb_limit",
+    "figure_residuals_velocity_temperature",
+    "figure_residuals_boundary_conditions",
 }
 
 
@@ -111,10 +117,25 @@ def scanned(tmp_path_factory):
 
 def test_a_scan_writes_the_paper_products_and_its_summary(scanned):
     results = scanned["workdir"] / "results/tiny-a"
-    for name in ("dataset.nc", "fits.json", "comparison.md", "summary.md", "summary.json", "summary.nc", "summary.html"):
+    for name in (
+        "dataset.nc",
+        "fits.json",
+        "comparison.md",
+        "summary.md",
+        "summary.json",
+        "summary.nc",
+        "summary.html",
+    ):
         assert (results / name).is_file(), name
-    for name in ("fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces",
-                 "constants_distribution", "constants_distribution_variance", "coulomb_limit"):
+    for name in (
+        "fig2_dynamics",
+        "fig3_velocity_temperature",
+        "fig4_boundary_conditions",
+        "forces",
+        "constants_distribution",
+        "constants_distribution_variance",
+        "coulomb_limit",
+    ):
         assert (results / f"figures/{name}.png").read_bytes()[:4] == b"\x89PNG", name
     table = xr.open_dataset(results / "summary.nc")
     assert table["estimate"].dims == ("distribution", "constant")
@@ -123,8 +144,12 @@ def test_a_scan_writes_the_paper_products_and_its_summary(scanned):
     cut = next(c for c in fits["curves"] if c["selection"] == {"distribution": "cut"})
     assert table["estimate"].sel(distribution="cut", constant="c1") == cut["result"]["constants"]["c1"]["estimate"]
     text = (results / "summary.md").read_text()
-    for section in ("Fitted constants along the scan", "How each constant moves along each axis",
-                    "Yield stress from a cut-off", "Coulomb limit"):
+    for section in (
+        "Fitted constants along the scan",
+        "How each constant moves along each axis",
+        "Yield stress from a cut-off",
+        "Coulomb limit",
+    ):
         assert f"## {section}" in text, section
 
 
@@ -159,8 +184,10 @@ def test_the_summary_checks_the_mu_scaling(scanned):
     (group,) = scaling["groups"]
     assert group["mu"] == [0.5, 0.6438]
     # Independently of the summary: V'/mu does not depend on mu, with the same forces.
-    curves = {c["parameters"]["mu"]: c["result"]["constants"] for c in
-              json.loads((scanned["workdir"] / "results/tiny-b/fits.json").read_text())["curves"]}
+    curves = {
+        c["parameters"]["mu"]: c["result"]["constants"]
+        for c in json.loads((scanned["workdir"] / "results/tiny-b/fits.json").read_text())["curves"]
+    }
     # The identity is exact; what is left is the fits' convergence (~1e-9), hence 1e-6.
     for name, power in (("alpha", 0), ("beta", 0), ("c1", 1), ("slip_length", 1), ("c2", "2-beta")):
         ratio = [
@@ -246,9 +273,15 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
 
     planned = _edited(with_sources, "fitting")
     assert set(planned) - {"all"} == {
-        "fit", "compare", "summary",
-        "figure_velocity_temperature", "figure_boundary_conditions", "figure_constants", "figure_coulomb_limit",
-        "figure_residuals_velocity_temperature", "figure_residuals_boundary_conditions",
+        "fit",
+        "compare",
+        "summary",
+        "figure_velocity_temperature",
+        "figure_boundary_conditions",
+        "figure_constants",
+        "figure_coulomb_limit",
+        "figure_residuals_velocity_temperature",
+        "figure_residuals_boundary_conditions",
     }
 
     planned = _edited(with_sources, "dynamics")

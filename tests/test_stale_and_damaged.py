@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
 from conftest import REPO, copy_workflow, jobs_planned, snakemake
+
 from stickslip import integrity, planning
 from stickslip.grid import Point
 from stickslip.io import read_dataset
@@ -128,11 +128,12 @@ def test_damage_of_the_same_size_is_found_where_points_are_read(small_run):
     assert jobs_planned(run, CONFIG, DATASET) == {}  # the size check passes
     verify = _python_m_stickslip(run, "verify")
     assert verify.returncode == 1 and "sha256 mismatch" in verify.stdout
-    result = snakemake(run, DATASET, "--cores", "1", CONFIG, "--forcerun", "aggregate",
-                       check=False)
+    result = snakemake(run, DATASET, "--cores", "1", CONFIG, "--forcerun", "aggregate", check=False)
     assert result.returncode != 0
     message = result.stdout + result.stderr
-    assert "CorruptPoint" in message and str(point.relative_to(run)) in message and "stickslip verify --remove" in message
+    assert (
+        "CorruptPoint" in message and str(point.relative_to(run)) in message and "stickslip verify --remove" in message
+    )
 
 
 def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path):
@@ -156,8 +157,18 @@ def test_the_plan_is_printed_at_the_start_of_every_call(small_run):
 
 
 def _point(**values):
-    base = dict(distribution="d", fluctuating="P", integrator="exact", tau=1.0, mu=0.6, intervals=4_000_000,
-                burn_in=1000, replicas=16, seed=1, T=0.5)
+    base = dict(
+        distribution="d",
+        fluctuating="P",
+        integrator="exact",
+        tau=1.0,
+        mu=0.6,
+        intervals=4_000_000,
+        burn_in=1000,
+        replicas=16,
+        seed=1,
+        T=0.5,
+    )
     return Point(**(base | values))
 
 
@@ -180,7 +191,7 @@ def test_plan_counts_only_points_without_a_file(tmp_path):
     assert (plan.points, plan.to_simulate) == (2, 1)
     assert plan.cpu_hours == pytest.approx(planning.point_cpu_seconds(todo) / 3600)
     assert plan.largest_job.endswith(todo.path)
-    with pytest.raises(ValueError, match="max_cpu_hours = 0.001"):
+    with pytest.raises(ValueError, match=r"max_cpu_hours = 0\.001"):
         planning.check_budget(plan, 0.001, "max_cpu_hours")
     planning.check_budget(plan, 1.0)
 
@@ -202,7 +213,7 @@ def test_checksums_find_truncation_and_flips(tmp_path):
     assert "bytes, but" in integrity.damage(point, full=False)
     point.write_bytes(bytes(reversed(range(256))) * 10)
     assert integrity.damage(point, full=False) is None and "sha256 mismatch" in integrity.damage(point)
-    with pytest.raises(integrity.CorruptPoint, match="T0.5.nc"):
+    with pytest.raises(integrity.CorruptPoint, match=r"T0\.5\.nc"):
         integrity.verify_point(point)
     integrity.checksum_path(point).write_text("garbage")
     assert "checksum file" in integrity.damage(point)

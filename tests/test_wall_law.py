@@ -18,11 +18,11 @@ import sys
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import REPO
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from conftest import REPO
 from test_cf import findings, suite  # noqa: F401  (suite: the compliance checker fixture of test_cf)
+
 from stickslip import laws
 from stickslip.io import read_dataset, write_dataset
 from stickslip.simulation import simulate
@@ -38,14 +38,19 @@ CASES = {
     "from_rest": (MUETH, "T"),
     "as_written": (MUETH | {"normalisation": "as-written"}, "P"),
 }
-MODES = {"power": "small_force_power", "no_slip": "no_slip", "from_rest": "interpolated_below_data",
-         "as_written": "small_force_power"}
+MODES = {
+    "power": "small_force_power",
+    "no_slip": "no_slip",
+    "from_rest": "interpolated_below_data",
+    "as_written": "small_force_power",
+}
 
 
 def _law(name):
     spec, fluctuating = CASES[name]
-    ds = simulate(T_GRID, mu=0.6438, distribution=spec, intervals=20_000, burn_in=100, replicas=4, seed=3,
-                  fluctuating=fluctuating)
+    ds = simulate(
+        T_GRID, mu=0.6438, distribution=spec, intervals=20_000, burn_in=100, replicas=4, seed=3, fluctuating=fluctuating
+    )
     pooled = pooled_statistics(ds["velocity_mean"].values, ds["velocity_square_mean"].values)
     limits_ = exact_limits(spec, mu=0.6438, tau=1.0, fluctuating=fluctuating)
     return WallLaw.from_curve(T_GRID, pooled["V"], pooled["theta"], limits_, curve=name), pooled
@@ -143,8 +148,8 @@ def test_array_shapes_are_kept(curves):
 # --------------------------------------------------------------------------
 @pytest.mark.parametrize("name", CASES)
 def test_coulomb_limit_beyond_the_last_point(curves, name):
-    law, pooled = curves[name]
-    spec, fluctuating = CASES[name]
+    law, _pooled = curves[name]
+    spec, _fluctuating = CASES[name]
     gap = np.array([1e-3, 1e-6, 1e-9]) * law.coulomb_T
     T = law.coulomb_T - gap
     gap = law.coulomb_T - T  # the gap the law sees (T' rounds it: 1e-7 relative at 1e-9)
@@ -177,7 +182,9 @@ def test_as_written_forces_have_their_coulomb_limit_at_their_mean(curves):
     # The same law as the unit-mean one at T'/m and mu m: its limit rescales to mu tau sigma^2/2 (sigma^2 as written)
     unit = exact_limits(MUETH, mu=0.6438 * m, tau=1.0, fluctuating="P")
     assert math.isclose(law.coulomb_constant, unit["coulomb_constant"] * m, rel_tol=1e-12)
-    with pytest.raises(ValueError, match=r"slip_velocity: T = 0\.98 .*outside \[0, 0\.977.*Coulomb limit of this curve"):
+    with pytest.raises(
+        ValueError, match=r"slip_velocity: T = 0\.98 .*outside \[0, 0\.977.*Coulomb limit of this curve"
+    ):
         law.slip_velocity(0.98)
 
 
@@ -218,13 +225,20 @@ def test_interpolation_from_rest_when_no_small_force_law_is_known(curves):
 # --------------------------------------------------------------------------
 # bad arguments
 # --------------------------------------------------------------------------
-@pytest.mark.parametrize("T, message", [
-    (1.0, r"slip_velocity: T = 1\.0 \(element 0 of 1\) is outside \[0, 1\): T' >= 1 is at or beyond the Coulomb limit"),
-    (1.2, r"T = 1\.2 \(element 0 of 1\) is outside \[0, 1\)"),
-    (-0.1, r"T = -0\.1 \(element 0 of 1\) is outside \[0, 1\)"),
-    ([0.2, float("nan")], r"slip_velocity: T = nan \(element 1 of 2\): not a number"),
-    ([[0.2, 0.3], [0.4, 1.5]], r"T = 1\.5 \(element 3 of 4\)"),
-])
+@pytest.mark.parametrize(
+    "T, message",
+    [
+        (
+            1.0,
+            r"slip_velocity: T = 1\.0 \(element 0 of 1\) is outside \[0, 1\): "
+            r"T' >= 1 is at or beyond the Coulomb limit",
+        ),
+        (1.2, r"T = 1\.2 \(element 0 of 1\) is outside \[0, 1\)"),
+        (-0.1, r"T = -0\.1 \(element 0 of 1\) is outside \[0, 1\)"),
+        ([0.2, float("nan")], r"slip_velocity: T = nan \(element 1 of 2\): not a number"),
+        ([[0.2, 0.3], [0.4, 1.5]], r"T = 1\.5 \(element 3 of 4\)"),
+    ],
+)
 def test_bad_tangential_forces_are_refused_by_name(curves, T, message):
     law, _ = curves["power"]
     with pytest.raises(ValueError, match=message):
@@ -233,11 +247,14 @@ def test_bad_tangential_forces_are_refused_by_name(curves, T, message):
         law.region(T)
 
 
-@pytest.mark.parametrize("V, message", [
-    (-1e-3, r"V = -0\.001 \(element 0 of 1\): V' must be finite and >= 0"),
-    (float("inf"), r"V = inf \(element 0 of 1\): V' must be finite"),
-    ([0.1, float("nan")], r"V = nan \(element 1 of 2\): not a number"),
-])
+@pytest.mark.parametrize(
+    "V, message",
+    [
+        (-1e-3, r"V = -0\.001 \(element 0 of 1\): V' must be finite and >= 0"),
+        (float("inf"), r"V = inf \(element 0 of 1\): V' must be finite"),
+        ([0.1, float("nan")], r"V = nan \(element 1 of 2\): not a number"),
+    ],
+)
 @pytest.mark.parametrize("method", ["tangential_force", "temperature"])
 def test_bad_velocities_are_refused_by_name(curves, V, message, method):
     law, _ = curves["power"]
@@ -274,8 +291,10 @@ def test_missing_and_foreign_files_are_named(tmp_path):
 
 def test_wall_law_is_exported_by_laws_whichever_module_is_imported_first():
     for first in ("stickslip.wall_law", "stickslip.laws", "stickslip"):
-        code = (f"import {first}; from stickslip.laws import WallLaw; import stickslip.laws, stickslip.wall_law; "
-                "assert stickslip.laws.WallLaw is stickslip.wall_law.WallLaw")
+        code = (
+            f"import {first}; from stickslip.laws import WallLaw; import stickslip.laws, stickslip.wall_law; "
+            "assert stickslip.laws.WallLaw is stickslip.wall_law.WallLaw"
+        )
         subprocess.run([sys.executable, "-c", code], check=True, cwd=REPO)
     with pytest.raises(AttributeError, match="has no attribute 'Wall'"):
         laws.Wall  # noqa: B018
@@ -326,8 +345,13 @@ def test_the_csv_is_the_dense_table(tiny_run, product):
         rows = list(csv.DictReader(f))
     assert list(rows[0]) == ["curve", "distribution_id", "mu", "T", "V", "V_se", "theta", "theta_se", "region"]
     assert len(rows) == out.sizes["T_grid"]  # unit-mean forces: every T' of the grid is below T'_C = 1
-    for column, variable in (("T", "T_grid"), ("V", "slip_velocity"), ("V_se", "slip_velocity_se"),
-                             ("theta", "wall_temperature"), ("theta_se", "wall_temperature_se")):
+    for column, variable in (
+        ("T", "T_grid"),
+        ("V", "slip_velocity"),
+        ("V_se", "slip_velocity_se"),
+        ("theta", "wall_temperature"),
+        ("theta_se", "wall_temperature_se"),
+    ):
         values = out[variable].values if variable == "T_grid" else out[variable].values[0]
         np.testing.assert_array_equal([float(r[column]) for r in rows], values)
     names = [name for name, _ in REGIONS.values()]
@@ -351,15 +375,16 @@ def test_the_rule_writes_a_cf_product_with_its_log_and_benchmark(tiny_run, produ
 
 
 @pytest.mark.slow
-def test_the_product_follows_cf(suite, product):
+def test_the_product_follows_cf(suite, product):  # noqa: F811 (suite: the fixture imported above)
     assert findings(suite, product) == []
 
 
 @pytest.mark.slow
 def test_a_curve_is_chosen_by_name(tmp_path, product):
     one = read_dataset(product)
-    two = xr.concat([one, one.assign_coords(curve=["other"])], dim="curve", data_vars="minimal",
-                    coords="different", compat="equals")
+    two = xr.concat(
+        [one, one.assign_coords(curve=["other"])], dim="curve", data_vars="minimal", coords="different", compat="equals"
+    )
     path = tmp_path / "two.nc"
     write_dataset(two, path)
     with pytest.raises(ValueError, match=r"holds 2 curves: choose one with curve= \('mueth', 'other'\)"):
@@ -367,4 +392,3 @@ def test_a_curve_is_chosen_by_name(tmp_path, product):
     with pytest.raises(ValueError, match=r"curve = 'nonesuch' is not in .*two\.nc': choose one of 'mueth', 'other'"):
         WallLaw.from_file(path, curve="nonesuch")
     assert WallLaw.from_file(path, curve="other").curve == "other"
-

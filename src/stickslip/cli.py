@@ -21,8 +21,8 @@ import math
 import shlex
 import sys
 import textwrap
-from pathlib import Path
 from collections.abc import Sequence
+from pathlib import Path
 
 from . import __version__
 from .benchmark import positive_int
@@ -40,7 +40,7 @@ def _distribution_argument(text: str):
         try:
             spec = json.loads(text)
         except json.JSONDecodeError as error:
-            raise argparse.ArgumentTypeError(f"not valid JSON ({error.msg} at character {error.pos}): {text}")
+            raise argparse.ArgumentTypeError(f"not valid JSON ({error.msg} at character {error.pos}): {text}") from None
         if not isinstance(spec, dict):
             raise argparse.ArgumentTypeError(f"must be a JSON object or a family name: {text}")
         return spec
@@ -64,46 +64,66 @@ def _add_simulate(subparsers) -> None:
         epilog=(
             "examples:\n"
             "  stickslip simulate 0.2 0.5 0.8 --intervals 100000 --replicas 4 --seed 1\n"
-            "  stickslip simulate 0.5 --distribution '{\"family\": \"gamma\", \"k\": 3}'\n"
+            '  stickslip simulate 0.5 --distribution \'{"family": "gamma", "k": 3}\'\n'
             "  stickslip simulate 0.5 --distribution exponential --fluctuating T --output run.nc"
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("T", type=float, nargs="+", metavar="T'", help="mean rescaled tangential forces, each in [0, 1)")
     parser.add_argument(
-        "--mu", type=float, default=0.6438, help="particle-wall friction coefficient (default: 0.6438, the pipeline's paper run; the paper does not state it)"
+        "T", type=float, nargs="+", metavar="T'", help="mean rescaled tangential forces, each in [0, 1)"
     )
     parser.add_argument(
-        "--intervals", type=positive_int, default=100_000,
+        "--mu",
+        type=float,
+        default=0.6438,
+        help=(
+            "particle-wall friction coefficient (default: 0.6438, the pipeline's paper run; "
+            "the paper does not state it)"
+        ),
+    )
+    parser.add_argument(
+        "--intervals",
+        type=positive_int,
+        default=100_000,
         help="rearrangement intervals averaged over per replica (default: 100000)",
     )
     parser.add_argument(
         "--burn-in", type=int, default=1_000, help="leading intervals discarded, the run starts at rest (default: 1000)"
     )
     parser.add_argument(
-        "--replicas", type=positive_int, default=8,
+        "--replicas",
+        type=positive_int,
+        default=8,
         help="independent replicas; standard errors need >= 2 (default: 8)",
     )
     parser.add_argument("--seed", type=int, default=0, help="base seed of the replicas' streams (default: 0)")
     parser.add_argument(
-        "--distribution", type=_distribution_argument, default=None, metavar="SPEC",
+        "--distribution",
+        type=_distribution_argument,
+        default=None,
+        metavar="SPEC",
         help=(
             "distribution of the fluctuating force's nodes: a family name (see `stickslip distributions`) "
-            "or a JSON spec such as '{\"family\": \"mueth\", \"b\": 0.75, \"truncate\": [0.2, null]}' "
+            'or a JSON spec such as \'{"family": "mueth", "b": 0.75, "truncate": [0.2, null]}\' '
             "(default: mueth with a=3, b=0.75, beta=1.5)"
         ),
     )
     parser.add_argument(
-        "--fluctuating", choices=("P", "T"), default="P",
+        "--fluctuating",
+        choices=("P", "T"),
+        default="P",
         help="which force fluctuates: the normal force P (the paper) or the tangential force T (default: P)",
     )
     parser.add_argument(
-        "--integrator", default="exact",
+        "--integrator",
+        default="exact",
         help="exact (event-driven, the default) or euler-<dt>, forward Euler with step dt in t' (e.g. euler-0.01)",
     )
     parser.add_argument("--tau", type=float, default=1.0, help="rearrangement time in t' (default: 1, the paper's)")
     parser.add_argument(
-        "--output", "-o", metavar="FILE.nc",
+        "--output",
+        "-o",
+        metavar="FILE.nc",
         help="write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing",
     )
     parser.set_defaults(run=_run_simulate)
@@ -241,7 +261,11 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
         f"tau = {args.tau:g}; {args.replicas} replicas x {args.intervals} intervals, seed {args.seed}"
     )
     rows = [
-        [f"{T:g}", *(_format_number(pooled[k][i]) for k in ("V", "V_se", "theta", "theta_se")), _format_number(sliding[i])]
+        [
+            f"{T:g}",
+            *(_format_number(pooled[k][i]) for k in ("V", "V_se", "theta", "theta_se")),
+            _format_number(sliding[i]),
+        ]
         for i, T in enumerate(ordered["T"].values)
     ]
     _print_table(["T'", "<V'>", "SE", "theta'", "SE", "sliding"], rows)
@@ -286,16 +310,18 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
         if not family_class.reads_data:
             law = make_distribution({"family": family})
             lo, hi = law.support
-            rows.append([
-                family + (" (default)" if family == DEFAULT_SPEC["family"] else ""),
-                ", ".join(f"{k}={v:g}" for k, v in family_class.parameters.items()) or "-",
-                f"[{lo:.4g}, inf)" if math.isinf(hi) else f"[{lo:.4g}, {hi:.4g}]",
-                f"{law.mean:.6g}",
-                f"{law.variance:.6g}",
-            ])
+            rows.append(
+                [
+                    family + (" (default)" if family == DEFAULT_SPEC["family"] else ""),
+                    ", ".join(f"{k}={v:g}" for k, v in family_class.parameters.items()) or "-",
+                    f"[{lo:.4g}, inf)" if math.isinf(hi) else f"[{lo:.4g}, {hi:.4g}]",
+                    f"{law.mean:.6g}",
+                    f"{law.variance:.6g}",
+                ]
+            )
         else:  # built from a data file: nothing to show without one
             rows.append([family, "file=PATH (config/README.md)", "from the data", "-", "-"])
-    print("Force families (unit-mean law of the default parameters; any family takes \"truncate\": [f_min, f_max]):")
+    print('Force families (unit-mean law of the default parameters; any family takes "truncate": [f_min, f_max]):')
     _print_table(["family", "parameters", "support", "mean", "variance"], rows)
 
 

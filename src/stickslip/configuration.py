@@ -101,7 +101,11 @@ class RunSource(str):
             return str(self)
         names = []
         for path in paths:
-            name = str(self) if self._set_by_scan(path) or not self._in_base(path) else f"{self.base_name} (inherited by {self})"
+            name = (
+                str(self)
+                if self._set_by_scan(path) or not self._in_base(path)
+                else f"{self.base_name} (inherited by {self})"
+            )
             if name not in names:
                 names.append(name)
         return ", ".join(names) or str(self)
@@ -385,7 +389,9 @@ def _check_reconcile(settings: dict, grid: RunGrid, origin) -> None:
     for i, (low, high) in enumerate(settings["windows"]):
         where = origin("reconcile.windows")
         if not low < high:
-            raise ConfigError(f"{where}: reconcile.windows[{i}] = [{low}, {high}]: the lower T' must be below the upper")
+            raise ConfigError(
+                f"{where}: reconcile.windows[{i}] = [{low}, {high}]: the lower T' must be below the upper"
+            )
         for name, values in grids.items():
             kept = [T for T in values if low <= T <= high]
             if len(kept) < 4:
@@ -420,10 +426,12 @@ def check_runs(config: dict, config_dir, schema) -> dict[str, tuple[dict, RunGri
                 raise ConfigError(
                     f"{sources[name]}: compare.reconciliation = {wanted!r}: there is no config/scans/{wanted}.yaml"
                 )
-            (source, raw), = selected_runs({"scan": wanted}, config_dir)
+            ((source, raw),) = selected_runs({"scan": wanted}, config_dir)
             grid = check_run(raw, schema, source)
             if grid.name != wanted:
-                raise ConfigError(f"{source}: name = {grid.name!r} must be {wanted!r}, the name compare.reconciliation uses")
+                raise ConfigError(
+                    f"{source}: name = {grid.name!r} must be {wanted!r}, the name compare.reconciliation uses"
+                )
             runs[wanted] = (raw, grid)
             sources[wanted] = source
         if not runs[wanted][0]["reconcile"]["enabled"]:

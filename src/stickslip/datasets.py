@@ -15,9 +15,9 @@ import numpy as np
 import xarray as xr
 
 from . import provenance
-from .statistics import pooled_statistics
 from .forces import ForceDistribution
 from .grid import AXES, RunGrid
+from .statistics import pooled_statistics
 
 _ONE = "1"
 
@@ -45,7 +45,7 @@ _POOLED = {
 def tabulate_distribution(
     distribution: ForceDistribution, *, label: str, sample_size: int, bins: int, f_max: float, seed: int
 ) -> xr.Dataset:
-    """pdf and cdf on a grid, and the histogram and moments of an exact sample.
+    """Pdf and cdf on a grid, and the histogram and moments of an exact sample.
 
     Parameters
     ----------
@@ -86,10 +86,15 @@ def tabulate_distribution(
         },
         coords={
             "f": ("f", f, {"long_name": "force over its mean P'", "units": _ONE}),
-            "bin": ("bin", 0.5 * (edges[:-1] + edges[1:]), {
-                "long_name": "centre of the histogram bin, force over its mean P'", "units": _ONE,
-                "bounds": "bin_bounds",
-            }),
+            "bin": (
+                "bin",
+                0.5 * (edges[:-1] + edges[1:]),
+                {
+                    "long_name": "centre of the histogram bin, force over its mean P'",
+                    "units": _ONE,
+                    "bounds": "bin_bounds",
+                },
+            ),
         },
         attrs={
             "title": f"force distribution {label!r}: pdf, cdf and the histogram of a sample",
@@ -143,11 +148,23 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
     specs = [json.dumps(grid.distributions[label].spec, sort_keys=True) for label in grid.axes["distribution"]]
     variances = [grid.distributions[label].variance for label in grid.axes["distribution"]]
     if "distribution" in grid.curve_dims:
-        coords["distribution_spec"] = ("distribution", specs, {"long_name": "canonical spec of the distribution (JSON)"})
-        coords["distribution_variance"] = ("distribution", variances, {"long_name": "variance of the unit-mean force", "units": _ONE})
+        coords["distribution_spec"] = (
+            "distribution",
+            specs,
+            {"long_name": "canonical spec of the distribution (JSON)"},
+        )
+        coords["distribution_variance"] = (
+            "distribution",
+            variances,
+            {"long_name": "variance of the unit-mean force", "units": _ONE},
+        )
     else:
         coords["distribution_spec"] = ((), specs[0], {"long_name": "canonical spec of the distribution (JSON)"})
-        coords["distribution_variance"] = ((), variances[0], {"long_name": "variance of the unit-mean force", "units": _ONE})
+        coords["distribution_variance"] = (
+            (),
+            variances[0],
+            {"long_name": "variance of the unit-mean force", "units": _ONE},
+        )
     ds = xr.Dataset(data_vars, coords=coords)
     ds = add_pooled_statistics(ds)
     ds.attrs = {

@@ -67,8 +67,7 @@ def _removed_on_sigterm(tmp: str):
     it restores the default on leaving the block.
     """
     install = (
-        threading.current_thread() is threading.main_thread()
-        and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+        threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
     )
     _PENDING.add(tmp)
     try:
@@ -189,7 +188,7 @@ def cf_attributes(attrs: dict, writer: str) -> dict:
     lines already in ``history`` (from a dataset that was read and is written
     again) are kept above it, as CF asks of an audit trail.
     """
-    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     line = f"{now} stickslip {__version__}: {writer}"
     previous = attrs.get("history", "")
     # Conventions first so that a reader of the header sees it before anything else.

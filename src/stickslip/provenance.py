@@ -22,9 +22,7 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 
 def _git(*args: str) -> str | None:
     try:
-        out = subprocess.run(
-            ["git", *args], cwd=PACKAGE_DIR, capture_output=True, text=True, timeout=10, check=True
-        )
+        out = subprocess.run(["git", *args], cwd=PACKAGE_DIR, capture_output=True, text=True, timeout=10, check=True)
     except (OSError, subprocess.SubprocessError):
         return None
     return out.stdout.strip()
@@ -52,7 +50,10 @@ def attributes(config: dict | None = None) -> dict:
         "stickslip_version": __version__,
         **git_state(),
         "python_version": platform.python_version(),
-        **{f"{name}_version": _version_of(name) for name in ("numpy", "numba", "scipy", "xarray", "netCDF4", "snakemake")},
+        **{
+            f"{name}_version": _version_of(name)
+            for name in ("numpy", "numba", "scipy", "xarray", "netCDF4", "snakemake")
+        },
     }
     if config is not None:
         attrs["config"] = json.dumps(config, sort_keys=True)
@@ -79,7 +80,9 @@ def imported_modules(source: str, package_dir: Path = PACKAGE_DIR) -> set[str]:
             if path and path[0]:
                 found.add(path[0])
             else:  # `from stickslip import x` or `from . import x`: x is a module or a name of __init__
-                found |= {alias.name if (package_dir / f"{alias.name}.py").exists() else "__init__" for alias in node.names}
+                found |= {
+                    alias.name if (package_dir / f"{alias.name}.py").exists() else "__init__" for alias in node.names
+                }
     return found
 
 

@@ -106,7 +106,10 @@ _DENSE_T = np.arange(round(1.0 / DENSE_T_STEP)) * DENSE_T_STEP
 REGIONS = {
     0: ("no_slip", "V' = 0 exactly: T' at or below the lowest force of a truncated distribution"),
     1: ("small_force_power", "below the first simulated T': the predicted small-force power V' ~ T'^n_V through it"),
-    2: ("interpolated_below_data", "below the first simulated T': PCHIP from the exact V' = 0 (at T' = 0 or the yield T'_Y)"),
+    2: (
+        "interpolated_below_data",
+        "below the first simulated T': PCHIP from the exact V' = 0 (at T' = 0 or the yield T'_Y)",
+    ),
     3: ("simulated", "PCHIP of the replica-pooled simulated <V'> between the first and last simulated T'"),
     4: ("coulomb_asymptote", "beyond the last simulated T': V' = mu tau sigma^2/2/(T'_C - T') + b, continuous"),
     5: ("no_steady_state", "T' at or beyond the Coulomb limit T'_C: no steady state, no value"),
@@ -133,8 +136,10 @@ def _monotone_hermite(x, y, *, slope_first=None, slope_last=None) -> CubicHermit
     ill-conditioned).
     """
     slopes = PchipInterpolator(x, y).derivative()(x)
-    for end, slope, secant in ((0, slope_first, (y[1] - y[0]) / (x[1] - x[0])),
-                               (-1, slope_last, (y[-1] - y[-2]) / (x[-1] - x[-2]))):
+    for end, slope, secant in (
+        (0, slope_first, (y[1] - y[0]) / (x[1] - x[0])),
+        (-1, slope_last, (y[-1] - y[-2]) / (x[-1] - x[-2])),
+    ):
         if slope is not None and secant > 0:
             slopes[end] = min(max(float(slope), 0.0), 3.0 * secant)
     return CubicHermiteSpline(x, y, slopes, extrapolate=False)
@@ -155,14 +160,17 @@ def _checked(values, name: str, method: str, *, high: float | None, high_text: s
         bad = (x < 0) | ~np.isfinite(x)
         if bad.any():
             i = np.flatnonzero(bad.ravel())[0]
-            raise ValueError(f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}): "
-                             f"{name}' must be finite and >= 0")
+            raise ValueError(
+                f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}): {name}' must be finite and >= 0"
+            )
     else:
         bad = (x < 0) | (x >= high)
         if bad.any():
             i = np.flatnonzero(bad.ravel())[0]
-            raise ValueError(f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}) is outside "
-                             f"[0, {high:g}){high_text}")
+            raise ValueError(
+                f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}) is outside "
+                f"[0, {high:g}){high_text}"
+            )
     return x
 
 
@@ -207,36 +215,59 @@ class WallLaw:
         The simulated ``T``, ``velocity`` and ``temperature`` the law passes through.
     """
 
-    def __init__(self, T, velocity, temperature, *, coulomb_T: float, coulomb_constant: float,
-                 yield_T: float | None = None, velocity_exponent: float | None = None,
-                 beta_exponent: float | None = None, curve: str = "", metadata: dict | None = None):
+    def __init__(
+        self,
+        T,
+        velocity,
+        temperature,
+        *,
+        coulomb_T: float,
+        coulomb_constant: float,
+        yield_T: float | None = None,
+        velocity_exponent: float | None = None,
+        beta_exponent: float | None = None,
+        curve: str = "",
+        metadata: dict | None = None,
+    ):
         T = np.asarray(T, dtype=float)
         V = np.asarray(velocity, dtype=float)
         theta = np.asarray(temperature, dtype=float)
         where = f"wall law of curve {curve!r}"
         if not (T.ndim == 1 and T.shape == V.shape == theta.shape and T.size >= 2):
-            raise ValueError(f"{where}: T, velocity and temperature must be 1-D of one length >= 2 "
-                             f"(shapes {T.shape}, {V.shape}, {theta.shape})")
+            raise ValueError(
+                f"{where}: T, velocity and temperature must be 1-D of one length >= 2 "
+                f"(shapes {T.shape}, {V.shape}, {theta.shape})"
+            )
         for name, x in (("T", T), ("velocity", V), ("temperature", theta)):
             if not np.all(np.isfinite(x)) or np.any(x < 0):
                 raise ValueError(f"{where}: {name} = {x.tolist()}: must be finite and >= 0")
-        if not (math.isfinite(coulomb_T) and coulomb_T > 0 and math.isfinite(coulomb_constant) and coulomb_constant > 0):
-            raise ValueError(f"{where}: coulomb_T = {coulomb_T!r}, coulomb_constant = {coulomb_constant!r}: must be > 0")
+        if not (
+            math.isfinite(coulomb_T) and coulomb_T > 0 and math.isfinite(coulomb_constant) and coulomb_constant > 0
+        ):
+            raise ValueError(
+                f"{where}: coulomb_T = {coulomb_T!r}, coulomb_constant = {coulomb_constant!r}: must be > 0"
+            )
         if np.any(np.diff(T) <= 0):
             raise ValueError(f"{where}: T = {T.tolist()} must be strictly increasing")
         if T[-1] >= coulomb_T:
-            raise ValueError(f"{where}: simulated T' = {float(T[-1])!r} is at or beyond the Coulomb limit "
-                             f"T'_C = {coulomb_T!r}, where there is no steady state")
+            raise ValueError(
+                f"{where}: simulated T' = {float(T[-1])!r} is at or beyond the Coulomb limit "
+                f"T'_C = {coulomb_T!r}, where there is no steady state"
+            )
         drops = np.flatnonzero(np.diff(V) < 0)
         if drops.size:
             i = drops[0]
-            raise ValueError(f"{where}: <V'> decreases from {float(V[i])!r} at T' = {float(T[i])!r} to {float(V[i + 1])!r} at "
-                             f"T' = {float(T[i + 1])!r}; the law is monotone, so this curve has no monotone interpolant "
-                             "(time and node averages are monotone in every replica; the sliding estimator need not be)")
+            raise ValueError(
+                f"{where}: <V'> decreases from {float(V[i])!r} at T' = {float(T[i])!r} to {float(V[i + 1])!r} at "
+                f"T' = {float(T[i + 1])!r}; the law is monotone, so this curve has no monotone interpolant "
+                "(time and node averages are monotone in every replica; the sliding estimator need not be)"
+            )
         positive = V > 0
         if positive.sum() < 2:
-            raise ValueError(f"{where}: <V'> > 0 at {int(positive.sum())} simulated T' ({T.tolist()}); "
-                             "the law needs sliding at two of them at least")
+            raise ValueError(
+                f"{where}: <V'> > 0 at {int(positive.sum())} simulated T' ({T.tolist()}); "
+                "the law needs sliding at two of them at least"
+            )
         if np.any(theta[~positive] != 0):
             raise ValueError(f"{where}: theta' = {theta.tolist()} is not 0 where <V'> = 0")
 
@@ -253,8 +284,10 @@ class WallLaw:
             yield_T = float(yield_T)
             below = T <= yield_T
             if np.any(V[below] != 0):
-                raise ValueError(f"{where}: <V'> = {V[below].tolist()} at T' = {T[below].tolist()} <= the yield "
-                                 f"T'_Y = {yield_T!r}, where it is exactly 0")
+                raise ValueError(
+                    f"{where}: <V'> = {V[below].tolist()} at T' = {T[below].tolist()} <= the yield "
+                    f"T'_Y = {yield_T!r}, where it is exactly 0"
+                )
             if yield_T >= T[-1]:
                 raise ValueError(f"{where}: the yield T'_Y = {yield_T!r} is not below the last simulated T'")
             self.mode = "no_slip"
@@ -276,9 +309,11 @@ class WallLaw:
         # Slopes at the junctions: those of the small-force power and of the Coulomb asymptote (C1 law)
         power = self.mode == "small_force_power"
         self._velocity = _monotone_hermite(
-            T_nodes, V_nodes,
+            T_nodes,
+            V_nodes,
             slope_first=self.velocity_exponent * V[0] / T[0] if power else None,
-            slope_last=self.coulomb_constant / (self.coulomb_T - T[-1]) ** 2)
+            slope_last=self.coulomb_constant / (self.coulomb_T - T[-1]) ** 2,
+        )
 
         # theta'(V') on the sliding points; from (0, 0) unless the small-force power applies below them
         V_pos, theta_pos = V[positive], theta[positive]
@@ -288,9 +323,11 @@ class WallLaw:
             V_pos, theta_pos = np.concatenate(([0.0], V_pos)), np.concatenate(([0.0], theta_pos))
         # Slopes at the junctions: d theta'/dV' of the small-force power and of theta' = V'^2 + d V'
         self._temperature = _monotone_hermite(
-            V_pos, theta_pos,
+            V_pos,
+            theta_pos,
             slope_first=self.beta_exponent * theta_pos[0] / V_pos[0] if power else None,
-            slope_last=V[-1] + theta[-1] / V[-1])
+            slope_last=V[-1] + theta[-1] / V[-1],
+        )
 
         # Beyond the last simulated T': the exact asymptotes plus a constant fixed by continuity
         self._T_last, self._V_last, self._theta_last = float(T[-1]), float(V[-1]), float(theta[-1])
@@ -330,50 +367,81 @@ class WallLaw:
         if not path.is_file():
             raise FileNotFoundError(f"wall law file {str(path)!r} does not exist")
         if path.suffix != ".nc":
-            raise ValueError(f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
-                             "(wall_law.csv is the plain table for other solvers)")
+            raise ValueError(
+                f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
+                "(wall_law.csv is the plain table for other solvers)"
+            )
         try:
             ds = read_dataset(path)
         except (OSError, ValueError) as error:
             raise ValueError(f"wall law file {str(path)!r} cannot be read as NetCDF: {error}") from error
         missing = [n for n in ("velocity", "temperature", "coulomb_T", "coulomb_constant") if n not in ds]
         if missing or "curve" not in ds.dims:
-            raise ValueError(f"wall law file {str(path)!r} is not a wall-law product (no {', '.join(missing) or 'curve'})")
+            raise ValueError(
+                f"wall law file {str(path)!r} is not a wall-law product (no {', '.join(missing) or 'curve'})"
+            )
         labels = [str(c) for c in ds["curve"].values]
         if curve is None:
             if len(labels) != 1:
-                raise ValueError(f"wall law file {str(path)!r} holds {len(labels)} curves: "
-                                 f"choose one with curve= ({', '.join(map(repr, labels))})")
+                raise ValueError(
+                    f"wall law file {str(path)!r} holds {len(labels)} curves: "
+                    f"choose one with curve= ({', '.join(map(repr, labels))})"
+                )
             curve = labels[0]
         if curve not in labels:
             raise ValueError(f"curve = {curve!r} is not in {str(path)!r}: choose one of {', '.join(map(repr, labels))}")
         c = ds.isel(curve=labels.index(curve))
         constants = {
-            str(name): {"estimate": float(c["constant_estimate"].values[j]),
-                        "ci_low": float(c["constant_ci_low"].values[j]),
-                        "ci_high": float(c["constant_ci_high"].values[j]),
-                        "convention": str(c["constant_convention"].values[j])}
+            str(name): {
+                "estimate": float(c["constant_estimate"].values[j]),
+                "ci_low": float(c["constant_ci_low"].values[j]),
+                "ci_high": float(c["constant_ci_high"].values[j]),
+                "convention": str(c["constant_convention"].values[j]),
+            }
             for j, name in enumerate(ds["constant"].values)
         }
         metadata = {
-            "mu": float(c["mu"]), "tau": float(c["tau"]), "fluctuating": str(c["fluctuating"].values),
-            "integrator": str(c["integrator"].values), "distribution": str(c["distribution"].values),
+            "mu": float(c["mu"]),
+            "tau": float(c["tau"]),
+            "fluctuating": str(c["fluctuating"].values),
+            "integrator": str(c["integrator"].values),
+            "distribution": str(c["distribution"].values),
             "distribution_id": str(c["distribution_id"].values),
             "distribution_spec": json.loads(str(c["distribution_spec"].values)),
-            "estimator": ds.attrs.get("estimator", ""), "constants": constants, "source": str(path),
+            "estimator": ds.attrs.get("estimator", ""),
+            "constants": constants,
+            "source": str(path),
         }
-        return cls(ds["T"].values, c["velocity"].values, c["temperature"].values,
-                   coulomb_T=float(c["coulomb_T"]), coulomb_constant=float(c["coulomb_constant"]),
-                   yield_T=_none_if_nan(c["yield_T"]),
-                   velocity_exponent=_none_if_nan(c["small_force_velocity_exponent"]),
-                   beta_exponent=_none_if_nan(c["small_force_beta"]), curve=curve, metadata=metadata)
+        return cls(
+            ds["T"].values,
+            c["velocity"].values,
+            c["temperature"].values,
+            coulomb_T=float(c["coulomb_T"]),
+            coulomb_constant=float(c["coulomb_constant"]),
+            yield_T=_none_if_nan(c["yield_T"]),
+            velocity_exponent=_none_if_nan(c["small_force_velocity_exponent"]),
+            beta_exponent=_none_if_nan(c["small_force_beta"]),
+            curve=curve,
+            metadata=metadata,
+        )
 
     @classmethod
-    def from_curve(cls, T, velocity, temperature, limits_: dict, *, curve: str = "", metadata: dict | None = None) -> WallLaw:
+    def from_curve(
+        cls, T, velocity, temperature, limits_: dict, *, curve: str = "", metadata: dict | None = None
+    ) -> WallLaw:
         """A wall law from arrays and the exact limits of :func:`exact_limits`."""
-        return cls(T, velocity, temperature, coulomb_T=limits_["coulomb_T"], coulomb_constant=limits_["coulomb_constant"],
-                   yield_T=limits_["yield_T"], velocity_exponent=limits_["velocity_exponent"],
-                   beta_exponent=limits_["beta_exponent"], curve=curve, metadata=metadata)
+        return cls(
+            T,
+            velocity,
+            temperature,
+            coulomb_T=limits_["coulomb_T"],
+            coulomb_constant=limits_["coulomb_constant"],
+            yield_T=limits_["yield_T"],
+            velocity_exponent=limits_["velocity_exponent"],
+            beta_exponent=limits_["beta_exponent"],
+            curve=curve,
+            metadata=metadata,
+        )
 
     # ------------------------------------------------------------------
     @property
@@ -527,8 +595,10 @@ class WallLaw:
         return theta[()] if theta.ndim == 0 else theta
 
     def __repr__(self) -> str:
-        return (f"WallLaw(curve={self.curve!r}, {self.nodes['T'].size} simulated T' in "
-                f"[{self.nodes['T'][0]:g}, {self.nodes['T'][-1]:g}], below: {self.mode}, T'_C = {self.coulomb_T:g})")
+        return (
+            f"WallLaw(curve={self.curve!r}, {self.nodes['T'].size} simulated T' in "
+            f"[{self.nodes['T'][0]:g}, {self.nodes['T'][-1]:g}], below: {self.mode}, T'_C = {self.coulomb_T:g})"
+        )
 
 
 # --------------------------------------------------------------------------
@@ -609,18 +679,29 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
     out = {}
     for name in CONSTANTS:
         if name not in names:
-            out[name] = {"estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "convention": "", "chi2_dof": math.nan}
+            out[name] = {
+                "estimate": math.nan,
+                "ci_low": math.nan,
+                "ci_high": math.nan,
+                "convention": "",
+                "chi2_dof": math.nan,
+            }
             continue
         entry = sub.sel(constant=name)
         convention = str(entry["primary_convention"].values)
         at = entry.sel(convention=convention)
-        out[name] = {"estimate": float(at["estimate"]), "ci_low": float(at["ci_low"]), "ci_high": float(at["ci_high"]),
-                     "convention": convention, "chi2_dof": float(sub["chi2_dof"].sel(convention=convention))}
+        out[name] = {
+            "estimate": float(at["estimate"]),
+            "ci_low": float(at["ci_low"]),
+            "ci_high": float(at["ci_high"]),
+            "convention": convention,
+            "chi2_dof": float(sub["chi2_dof"].sel(convention=convention)),
+        }
     return out
 
 
 def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None = None) -> xr.Dataset:
-    """The wall law of every curve of a run, self-describing (CF-1.10 once written by :func:`stickslip.io.write_dataset`).
+    """The wall law of every curve of a run, self-describing (CF-1.10 once written by ``io.write_dataset``).
 
     Parameters
     ----------
@@ -661,7 +742,9 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     mean_name, square_name = estimator_variables(estimator)
     T = ds["T"].values.astype(float)
     if not set(analysis.curve_dims(ds)) <= set(fits.dims):
-        raise ValueError(f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {analysis.curve_dims(ds)})")
+        raise ValueError(
+            f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {analysis.curve_dims(ds)})"
+        )
     T_grid = _DENSE_T
     rows = []
     for selection in analysis.curves(ds):
@@ -669,8 +752,9 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         sub = analysis.curve_data(ds, selection)
         label = analysis.curve_label(selection) or str(parameters["distribution"])
         spec = json.loads(str(sub["distribution_spec"].values))
-        lim = exact_limits(spec, mu=float(parameters["mu"]), tau=float(parameters["tau"]),
-                           fluctuating=parameters["fluctuating"])
+        lim = exact_limits(
+            spec, mu=float(parameters["mu"]), tau=float(parameters["tau"]), fluctuating=parameters["fluctuating"]
+        )
         vm, vsq = sub[mean_name].values, sub[square_name].values
         pooled = pooled_statistics(vm, vsq)
         law = WallLaw.from_curve(T, pooled["V"], pooled["theta"], lim, curve=label)
@@ -680,7 +764,9 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         for r in range(R):
             keep = np.arange(R) != r
             without = pooled_statistics(vm[:, keep], vsq[:, keep])
-            samples.append(_dense_curve(WallLaw.from_curve(T, without["V"], without["theta"], lim, curve=label), T_grid))
+            samples.append(
+                _dense_curve(WallLaw.from_curve(T, without["V"], without["theta"], lim, curve=label), T_grid)
+            )
         se = _jackknife_se(np.array(samples))
         region = np.full(T_grid.shape, _CODE["no_steady_state"], dtype=np.int8)
         ok = T_grid < law.T_max
@@ -688,12 +774,24 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         constants = _curve_fits(fits, selection)
         alpha, c1 = constants["alpha"]["estimate"], constants["c1"]["estimate"]
         c2, beta = constants["c2"]["estimate"], constants["beta"]["estimate"]
-        rows.append({
-            "label": label, "parameters": parameters, "spec": spec, "limits": lim, "pooled": pooled,
-            "V": V, "theta": theta, "V_se": se[0], "theta_se": se[1], "region": region, "constants": constants,
-            "eq1": laws.velocity_from_eq1(T, alpha, c1), "eq2": laws.temperature_from_eq2(pooled["V"], c2, beta),
-            "replicas_used": R,
-        })
+        rows.append(
+            {
+                "label": label,
+                "parameters": parameters,
+                "spec": spec,
+                "limits": lim,
+                "pooled": pooled,
+                "V": V,
+                "theta": theta,
+                "V_se": se[0],
+                "theta_se": se[1],
+                "region": region,
+                "constants": constants,
+                "eq1": laws.velocity_from_eq1(T, alpha, c1),
+                "eq2": laws.temperature_from_eq2(pooled["V"], c2, beta),
+                "replicas_used": R,
+            }
+        )
 
     one = "1"
     dv = {}
@@ -705,69 +803,184 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         return np.array([get(r) for r in rows])
 
     est = f"estimator {estimator!r}"
-    put("velocity", ("curve", "T"), stack(lambda r: r["pooled"]["V"]), f"mean slip velocity <V'>, replica-pooled ({est})")
-    put("velocity_se", ("curve", "T"), stack(lambda r: r["pooled"]["V_se"]), "standard error of <V'> from the replica spread")
-    put("temperature", ("curve", "T"), stack(lambda r: r["pooled"]["theta"]), f"wall granular temperature theta', replica-pooled ({est})")
-    put("temperature_se", ("curve", "T"), stack(lambda r: r["pooled"]["theta_se"]),
-        "standard error of theta' from the spread of the per-replica variances")
-    put("velocity_eq1", ("curve", "T"), stack(lambda r: r["eq1"]), "<V'> of the fitted eq1, V' = c1 x/(1-x), x = T'^(1/alpha)")
-    put("temperature_eq2", ("curve", "T"), stack(lambda r: r["eq2"]), "theta' of the fitted eq2, c2 <V'>^beta, at the simulated <V'>")
-    put("slip_velocity", ("curve", "T_grid"), stack(lambda r: r["V"]),
-        "wall law: mean slip velocity V'(T') (monotone interpolation of the simulated curve, exact limits outside it)")
-    put("slip_velocity_se", ("curve", "T_grid"), stack(lambda r: r["V_se"]),
-        "replica-jackknife standard error of V'(T') at fixed T' (statistical only)")
-    put("wall_temperature", ("curve", "T_grid"), stack(lambda r: r["theta"]), "wall law: granular temperature theta'(V'(T'))")
-    put("wall_temperature_se", ("curve", "T_grid"), stack(lambda r: r["theta_se"]),
-        "replica-jackknife standard error of theta'(V'(T')) at fixed T' (statistical only)")
-    dv["region"] = (("curve", "T_grid"), stack(lambda r: r["region"]), {
-        "long_name": "rule giving the wall law at this T'", "units": one,
-        "flag_values": np.array(list(REGIONS), dtype=np.int8),
-        "flag_meanings": " ".join(name for name, _ in REGIONS.values()),
-        "comment": "; ".join(f"{code} {name}: {text}" for code, (name, text) in REGIONS.items()),
-    })
-    for key, long in (("estimate", "fitted constant, primary convention (point fit to the replica-pooled data)"),
-                      ("ci_low", "lower bound of the 95 % replica-bootstrap interval of the constant"),
-                      ("ci_high", "upper bound of the 95 % replica-bootstrap interval of the constant"),
-                      ("chi2_dof", "chi^2 per degree of freedom of the constant's law in its data space (residual/SE)")):
-        put(f"constant_{key}", ("curve", "constant"), stack(lambda r: [r["constants"][c][key] for c in CONSTANTS]), long)
-    put("constant_convention", ("curve", "constant"), stack(lambda r: [r["constants"][c]["convention"] for c in CONSTANTS]),
-        "primary fitting convention of the constant (fits.nc)")
+    put(
+        "velocity",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["V"]),
+        f"mean slip velocity <V'>, replica-pooled ({est})",
+    )
+    put(
+        "velocity_se",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["V_se"]),
+        "standard error of <V'> from the replica spread",
+    )
+    put(
+        "temperature",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["theta"]),
+        f"wall granular temperature theta', replica-pooled ({est})",
+    )
+    put(
+        "temperature_se",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["theta_se"]),
+        "standard error of theta' from the spread of the per-replica variances",
+    )
+    put(
+        "velocity_eq1",
+        ("curve", "T"),
+        stack(lambda r: r["eq1"]),
+        "<V'> of the fitted eq1, V' = c1 x/(1-x), x = T'^(1/alpha)",
+    )
+    put(
+        "temperature_eq2",
+        ("curve", "T"),
+        stack(lambda r: r["eq2"]),
+        "theta' of the fitted eq2, c2 <V'>^beta, at the simulated <V'>",
+    )
+    put(
+        "slip_velocity",
+        ("curve", "T_grid"),
+        stack(lambda r: r["V"]),
+        "wall law: mean slip velocity V'(T') (monotone interpolation of the simulated curve, exact limits outside it)",
+    )
+    put(
+        "slip_velocity_se",
+        ("curve", "T_grid"),
+        stack(lambda r: r["V_se"]),
+        "replica-jackknife standard error of V'(T') at fixed T' (statistical only)",
+    )
+    put(
+        "wall_temperature",
+        ("curve", "T_grid"),
+        stack(lambda r: r["theta"]),
+        "wall law: granular temperature theta'(V'(T'))",
+    )
+    put(
+        "wall_temperature_se",
+        ("curve", "T_grid"),
+        stack(lambda r: r["theta_se"]),
+        "replica-jackknife standard error of theta'(V'(T')) at fixed T' (statistical only)",
+    )
+    dv["region"] = (
+        ("curve", "T_grid"),
+        stack(lambda r: r["region"]),
+        {
+            "long_name": "rule giving the wall law at this T'",
+            "units": one,
+            "flag_values": np.array(list(REGIONS), dtype=np.int8),
+            "flag_meanings": " ".join(name for name, _ in REGIONS.values()),
+            "comment": "; ".join(f"{code} {name}: {text}" for code, (name, text) in REGIONS.items()),
+        },
+    )
+    for key, long in (
+        ("estimate", "fitted constant, primary convention (point fit to the replica-pooled data)"),
+        ("ci_low", "lower bound of the 95 % replica-bootstrap interval of the constant"),
+        ("ci_high", "upper bound of the 95 % replica-bootstrap interval of the constant"),
+        ("chi2_dof", "chi^2 per degree of freedom of the constant's law in its data space (residual/SE)"),
+    ):
+        put(
+            f"constant_{key}",
+            ("curve", "constant"),
+            stack(lambda r, key=key: [r["constants"][c][key] for c in CONSTANTS]),
+            long,
+        )
+    put(
+        "constant_convention",
+        ("curve", "constant"),
+        stack(lambda r: [r["constants"][c]["convention"] for c in CONSTANTS]),
+        "primary fitting convention of the constant (fits.nc)",
+    )
 
     def num(x):
         return math.nan if x is None else float(x)
 
-    put("coulomb_T", ("curve",), stack(lambda r: r["limits"]["coulomb_T"]),
-        "Coulomb limit T'_C of the rescaled tangential force (V' -> infinity there)")
-    put("coulomb_constant", ("curve",), stack(lambda r: r["limits"]["coulomb_constant"]),
-        "exact limit of <V'>(T'_C - T') as T' -> T'_C (mu tau sigma^2/2 for unit-mean forces)")
-    put("yield_T", ("curve",), stack(lambda r: num(r["limits"]["yield_T"])),
-        "T' at and below which V' = 0 exactly (lowest force of the support; NaN: none)")
-    put("small_force_velocity_exponent", ("curve",), stack(lambda r: num(r["limits"]["velocity_exponent"])),
-        "predicted small-force power n_V, <V'> ~ T'^n_V as T' -> 0 (NaN: none used)")
-    put("small_force_beta", ("curve",), stack(lambda r: num(r["limits"]["beta_exponent"])),
-        "predicted small-force power of theta' ~ <V'>^(n_theta/n_V) as T' -> 0 (NaN: none used)")
-    put("replicas_used", ("curve",), stack(lambda r: r["replicas_used"]).astype(np.int64),
-        "replicas pooled (and left out in turn by the jackknife)")
+    put(
+        "coulomb_T",
+        ("curve",),
+        stack(lambda r: r["limits"]["coulomb_T"]),
+        "Coulomb limit T'_C of the rescaled tangential force (V' -> infinity there)",
+    )
+    put(
+        "coulomb_constant",
+        ("curve",),
+        stack(lambda r: r["limits"]["coulomb_constant"]),
+        "exact limit of <V'>(T'_C - T') as T' -> T'_C (mu tau sigma^2/2 for unit-mean forces)",
+    )
+    put(
+        "yield_T",
+        ("curve",),
+        stack(lambda r: num(r["limits"]["yield_T"])),
+        "T' at and below which V' = 0 exactly (lowest force of the support; NaN: none)",
+    )
+    put(
+        "small_force_velocity_exponent",
+        ("curve",),
+        stack(lambda r: num(r["limits"]["velocity_exponent"])),
+        "predicted small-force power n_V, <V'> ~ T'^n_V as T' -> 0 (NaN: none used)",
+    )
+    put(
+        "small_force_beta",
+        ("curve",),
+        stack(lambda r: num(r["limits"]["beta_exponent"])),
+        "predicted small-force power of theta' ~ <V'>^(n_theta/n_V) as T' -> 0 (NaN: none used)",
+    )
+    put(
+        "replicas_used",
+        ("curve",),
+        stack(lambda r: r["replicas_used"]).astype(np.int64),
+        "replicas pooled (and left out in turn by the jackknife)",
+    )
 
     coords = {
         "curve": ("curve", np.array([r["label"] for r in rows]), {"long_name": "curve of the run (its varying axes)"}),
         "T": ("T", T, {"long_name": "simulated rescaled tangential force T' = T/(mu <P>)", "units": one}),
         "T_grid": ("T_grid", T_grid, {"long_name": "rescaled tangential force T' of the dense table", "units": one}),
-        "constant": ("constant", np.array(CONSTANTS), {
-            "long_name": "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (lambda/d), T_yield"}),
-        "mu": ("curve", stack(lambda r: float(r["parameters"]["mu"])), {"long_name": "particle-wall friction coefficient mu", "units": one}),
-        "tau": ("curve", stack(lambda r: float(r["parameters"]["tau"])),
-                {"long_name": "rearrangement time between force nodes, t'", "units": one}),
-        "fluctuating": ("curve", np.array([str(r["parameters"]["fluctuating"]) for r in rows]),
-                        {"long_name": "fluctuating force (P normal, T tangential)"}),
-        "integrator": ("curve", np.array([str(r["parameters"]["integrator"]) for r in rows]),
-                       {"long_name": "integrator of the equation of motion"}),
-        "distribution": ("curve", np.array([str(r["parameters"]["distribution"]) for r in rows]),
-                         {"long_name": "force distribution (label in the run's config)"}),
-        "distribution_id": ("curve", np.array([distribution_id(make_distribution(r["spec"])) for r in rows]),
-                            {"long_name": "identifier of the force distribution (as in results/points/)"}),
-        "distribution_spec": ("curve", np.array([json.dumps(r["spec"], sort_keys=True) for r in rows]),
-                              {"long_name": "canonical spec of the force distribution (JSON)"}),
+        "constant": (
+            "constant",
+            np.array(CONSTANTS),
+            {
+                "long_name": (
+                    "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (lambda/d), T_yield"
+                )
+            },
+        ),
+        "mu": (
+            "curve",
+            stack(lambda r: float(r["parameters"]["mu"])),
+            {"long_name": "particle-wall friction coefficient mu", "units": one},
+        ),
+        "tau": (
+            "curve",
+            stack(lambda r: float(r["parameters"]["tau"])),
+            {"long_name": "rearrangement time between force nodes, t'", "units": one},
+        ),
+        "fluctuating": (
+            "curve",
+            np.array([str(r["parameters"]["fluctuating"]) for r in rows]),
+            {"long_name": "fluctuating force (P normal, T tangential)"},
+        ),
+        "integrator": (
+            "curve",
+            np.array([str(r["parameters"]["integrator"]) for r in rows]),
+            {"long_name": "integrator of the equation of motion"},
+        ),
+        "distribution": (
+            "curve",
+            np.array([str(r["parameters"]["distribution"]) for r in rows]),
+            {"long_name": "force distribution (label in the run's config)"},
+        ),
+        "distribution_id": (
+            "curve",
+            np.array([distribution_id(make_distribution(r["spec"])) for r in rows]),
+            {"long_name": "identifier of the force distribution (as in results/points/)"},
+        ),
+        "distribution_spec": (
+            "curve",
+            np.array([json.dumps(r["spec"], sort_keys=True) for r in rows]),
+            {"long_name": "canonical spec of the force distribution (JSON)"},
+        ),
     }
     sources = sources or {}
     attrs = {
@@ -776,8 +989,8 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "estimator": estimator,
         "fit_settings": fits.attrs.get("fit_settings", "{}"),
         "interpolation": "PCHIP (scipy.interpolate.PchipInterpolator) of the replica-pooled <V'> against T' and of "
-                         "theta' against <V'>, end slopes those of the exact limits that continue it; T'(V') its "
-                         "exact inverse; exact limits outside the simulated T' (stickslip.wall_law)",
+        "theta' against <V'>, end slopes those of the exact limits that continue it; T'(V') its "
+        "exact inverse; exact limits outside the simulated T' (stickslip.wall_law)",
         "standard_errors": "dense table: replica jackknife at fixed T'; simulated points: replica spread",
         "dense_T_step": DENSE_T_STEP,
         "source_dataset": str(sources.get("dataset", "")),
@@ -817,9 +1030,17 @@ def wall_law_csv(law_ds: xr.Dataset) -> str:
             code = int(c["region"].values[j])
             if names[code] == "no_steady_state":
                 continue
-            cells = [_csv_text(str(label)), str(c["distribution_id"].values), repr(float(c["mu"])), repr(float(T)),
-                     *(repr(float(c[v].values[j])) for v in ("slip_velocity", "slip_velocity_se", "wall_temperature",
-                                                              "wall_temperature_se")), names[code]]
+            cells = [
+                _csv_text(str(label)),
+                str(c["distribution_id"].values),
+                repr(float(c["mu"])),
+                repr(float(T)),
+                *(
+                    repr(float(c[v].values[j]))
+                    for v in ("slip_velocity", "slip_velocity_se", "wall_temperature", "wall_temperature_se")
+                ),
+                names[code],
+            ]
             lines.append(",".join(cells))
     return "\n".join(lines) + "\n"
 
