@@ -40,10 +40,10 @@ def synthetic(T, R, rng, *, law="eq1", level_sd=0.05, tilt_sd=0.08, point_sd=0.0
     """
     T = np.asarray(T, dtype=float)
     if law == "eq1":
-        V_true = laws.velocity_from_eq1(T, **TRUE_EQ1)
+        V_true = laws.velocity_force_law(T, **TRUE_EQ1)
     else:
         V_true = laws.velocity_navier_modified(T, TRUE_NAVIER["slip_length"], TRUE_NAVIER["T_yield"])
-    theta_true = laws.temperature_from_eq2(V_true, **TRUE_EQ2)
+    theta_true = laws.temperature_law(V_true, **TRUE_EQ2)
     u = (T - T.mean()) / (np.ptp(T) / 2)
 
     def factor():
@@ -88,9 +88,9 @@ def test_pooled_statistics_single_replica_gives_nan_se():
 # --------------------------------------------------------------------------
 def test_noise_free_point_estimates_recover_parameters():
     T = T_GRID
-    V = laws.velocity_from_eq1(T, **TRUE_EQ1)
+    V = laws.velocity_force_law(T, **TRUE_EQ1)
     V_se = 0.02 * V  # any positive weights: exact data has zero residual
-    theta = laws.temperature_from_eq2(V, **TRUE_EQ2)
+    theta = laws.temperature_law(V, **TRUE_EQ2)
     for conv in ("velocity-weighted", "tangential-unweighted"):
         fit = fitting.fit_eq1(T, V, V_se, conv)
         assert fit["success"], fit
@@ -117,7 +117,7 @@ def test_noise_free_point_estimates_recover_parameters():
 @given(alpha=st.floats(0.12, 1.5), c1=st.floats(0.05, 3.0))
 def test_eq1_noise_free_recovery_over_parameter_space(alpha, c1):
     # the grid start must not depend on the paper's values
-    V = laws.velocity_from_eq1(T_GRID, alpha, c1)
+    V = laws.velocity_force_law(T_GRID, alpha, c1)
     fit = fitting.fit_eq1(T_GRID, V, 0.02 * V)
     assert fit["success"], fit
     assert fit["alpha"] == pytest.approx(alpha, rel=1e-6)
@@ -174,8 +174,8 @@ def test_bootstrap_resamples_whole_replicas():
     # vanishes; resampling single points would mix curves and spread alpha.
     rng = np.random.default_rng(5)
     c1_r = TRUE_EQ1["c1"] * rng.lognormal(0.0, 0.1, size=12)
-    vm = laws.velocity_from_eq1(T_GRID[:, None], TRUE_EQ1["alpha"], c1_r[None, :])
-    vsq = vm**2 + laws.temperature_from_eq2(vm, **TRUE_EQ2)
+    vm = laws.velocity_force_law(T_GRID[:, None], TRUE_EQ1["alpha"], c1_r[None, :])
+    vsq = vm**2 + laws.temperature_law(vm, **TRUE_EQ2)
     boot = fitting.bootstrap(T_GRID, vm, vsq, n_boot=50, seed=1, conventions=["velocity-weighted"])
     alphas = boot["estimates"]["velocity-weighted"]["alpha"]
     assert boot["n_failed"]["velocity-weighted"] == 0
@@ -230,8 +230,8 @@ def test_alpha_ci_coverage():
 # --------------------------------------------------------------------------
 def test_non_positive_and_nan_points_are_excluded():
     T = T_GRID.copy()
-    V = laws.velocity_from_eq1(T, **TRUE_EQ1)
-    theta = laws.temperature_from_eq2(V, **TRUE_EQ2)
+    V = laws.velocity_force_law(T, **TRUE_EQ1)
+    theta = laws.temperature_law(V, **TRUE_EQ2)
     V_se, theta_se = 0.02 * V, 0.03 * theta
     V[0] = 0.0           # never slid
     V[1] = np.nan
@@ -262,7 +262,7 @@ def test_fit_all_with_nan_and_zero_replica_data_does_not_crash():
 
 
 def test_navier_fixed_yield_with_too_few_points_is_nan():
-    V = laws.velocity_from_eq1(T_GRID, **TRUE_EQ1)
+    V = laws.velocity_force_law(T_GRID, **TRUE_EQ1)
     fit = fitting.fit_navier(T_GRID, V, 0.02 * V, T_yield=0.94)
     assert not fit["success"] and math.isnan(fit["slip_length"])
     assert fit["n_points"] == 1 and "above T_yield" in fit["reason"]

@@ -202,7 +202,7 @@ def test_eq1_limit_report():
     assert report["ratio"] == pytest.approx(alpha * c1 / (0.5 * MU * variance), rel=1e-15)
     # eq1 itself tends to alpha c1: V'(1 - T') at 1 - T' = 1e-7, corrections O(1e-7/alpha)
     gap = 1e-7
-    assert laws.velocity_from_eq1(1 - gap, alpha, c1) * gap == pytest.approx(alpha * c1, rel=1e-6)
+    assert laws.velocity_force_law(1 - gap, alpha, c1) * gap == pytest.approx(alpha * c1, rel=1e-6)
     # the forced c1 honours the limit exactly
     forced = limits.eq1_limit_report(alpha, report["c1_forced"], mu=MU, variance=variance)
     assert forced["ratio"] == pytest.approx(1.0, rel=1e-14)

@@ -35,8 +35,8 @@ def trace_T():
 def _curve(label, alpha, c1, c2, beta, seed):
     rng = np.random.default_rng(seed)
     T = np.linspace(0.05, 0.95, 19)
-    V = laws.velocity_from_eq1(T, alpha, c1) * (1 + 0.05 * rng.standard_normal(T.size))
-    theta = laws.temperature_from_eq2(V, c2, beta) * (1 + 0.05 * rng.standard_normal(T.size))
+    V = laws.velocity_force_law(T, alpha, c1) * (1 + 0.05 * rng.standard_normal(T.size))
+    theta = laws.temperature_law(V, c2, beta) * (1 + 0.05 * rng.standard_normal(T.size))
     return {
         "label": label,
         "T": T,
@@ -212,10 +212,10 @@ def test_velocity_temperature(tmp_path, curves, log_velocity):
     # The fitted lines are the laws of stickslip.laws, not a copy.
     eq1 = curves[0]["eq1"]
     fit = [line for line in top.get_lines() if len(line.get_xdata()) > 100][0]
-    np.testing.assert_allclose(fit.get_ydata(), laws.velocity_from_eq1(fit.get_xdata(), eq1["alpha"], eq1["c1"]))
+    np.testing.assert_allclose(fit.get_ydata(), laws.velocity_force_law(fit.get_xdata(), eq1["alpha"], eq1["c1"]))
     eq2 = curves[0]["eq2"]
     fit = [line for line in bottom.get_lines() if len(line.get_xdata()) > 100][0]
-    np.testing.assert_allclose(fit.get_ydata(), laws.temperature_from_eq2(fit.get_xdata(), eq2["c2"], eq2["beta"]))
+    np.testing.assert_allclose(fit.get_ydata(), laws.temperature_law(fit.get_xdata(), eq2["c2"], eq2["beta"]))
     check_saved(fig, tmp_path / "velocity_temperature")
 
 

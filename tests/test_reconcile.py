@@ -160,7 +160,7 @@ def test_fixed_yield_slip_length_is_the_closed_form_refit():
 def test_goodness_of_fit_is_near_one_for_the_right_law_with_noise_at_the_stated_SE():
     rng = np.random.default_rng(12)
     T = np.linspace(0.05, 0.95, 19)
-    V_true = laws.velocity_from_eq1(T, 0.3, 0.6)
+    V_true = laws.velocity_force_law(T, 0.3, 0.6)
     V_se = 0.01 * V_true
     chi2_dof = []
     for _ in range(40):

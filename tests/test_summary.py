@@ -11,6 +11,7 @@ import pytest
 import xarray as xr
 
 from stickslip import laws, plotting, summary
+from stickslip.constants import REPORTED
 from stickslip.datasets import add_pooled_statistics
 from stickslip.forces import make_distribution
 
@@ -43,11 +44,11 @@ def _table(mu, c1):
     beta = 1.5
     columns = {"alpha": 0.3 + 0 * mu, "beta": beta + 0 * mu, "c1": np.asarray(c1, dtype=float),
                "c2": 1.2 * mu ** (2 - beta), "slip_length": 0.2 * mu, "T_yield": 0.1 + 0 * mu}
-    estimate = np.column_stack([columns[name] for name in summary.CONSTANTS])
+    estimate = np.column_stack([columns[name] for name in REPORTED])
     dims = ("mu", "constant")
     return xr.Dataset(
         {"estimate": (dims, estimate), "ci_low": (dims, 0.98 * estimate), "ci_high": (dims, 1.02 * estimate)},
-        coords={"mu": mu, "constant": list(summary.CONSTANTS)},
+        coords={"mu": mu, "constant": list(REPORTED)},
     )
 
 

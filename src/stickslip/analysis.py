@@ -17,12 +17,8 @@ import pandas as pd
 import xarray as xr
 
 from . import fitting, laws
+from .constants import COMPARED, SYMBOLS
 from .statistics import estimator_variables, pooled_statistics
-
-#: Constants compared with the paper, in the order of its text.
-COMPARED = ("alpha", "beta", "c1", "c2", "slip_length")
-
-SYMBOLS = {"alpha": "α", "beta": "β", "c1": "c1", "c2": "c2", "slip_length": "λ/d", "T_yield": "T'_Y"}
 
 
 def curve_dims(ds: xr.Dataset) -> list[str]:

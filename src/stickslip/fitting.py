@@ -60,71 +60,33 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from stickslip import laws
+from stickslip.constants import CONSTANTS
 from stickslip.statistics import pooled_statistics
 
-#: Convention name -> one-line description (residual space and weights).
+#: Convention name -> one-line description (residual space and weights), for
+#: the paper's laws (:data:`stickslip.laws.PAPER_LAWS`), in their order.
 CONVENTIONS: dict[str, str] = {
-    "velocity-weighted": (
-        "eq1 in V' space: residuals (V'_model(T') - V')/V'_se, "
-        "V'_model = c1 x/(1-x), x = T'^(1/alpha); weights 1/V'_se"
-    ),
-    "tangential-unweighted": (
-        "eq1 as the paper writes it: residuals T'_model(V') - T', "
-        "T'_model = (V'/(V'+c1))^alpha; unweighted"
-    ),
-    "temperature-weighted": (
-        "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; "
-        "weights 1/theta'_se"
-    ),
-    "loglog-unweighted": (
-        "eq2 as a straight line: unweighted least squares of log theta' on log V'"
-    ),
-    "navier-free-yield": (
-        "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
-        "residuals in V' space weighted 1/V'_se, all points"
-    ),
-    "navier-fixed-yield": (
-        "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
-        "weighted 1/V'_se, points with T' > T'_Y only"
-    ),
+    c.name: c.description for law in laws.PAPER_LAWS for c in laws.LAWS[law].conventions
 }
 
 #: Constants fitted by each convention, in the order of their parameters.
 CONVENTION_CONSTANTS: dict[str, tuple[str, ...]] = {
-    "velocity-weighted": ("alpha", "c1"),
-    "tangential-unweighted": ("alpha", "c1"),
-    "temperature-weighted": ("c2", "beta"),
-    "loglog-unweighted": ("c2", "beta"),
-    "navier-free-yield": ("slip_length", "T_yield"),
-    "navier-fixed-yield": ("slip_length",),
+    c.name: c.constants for law in laws.PAPER_LAWS for c in laws.LAWS[law].conventions
 }
 
 #: Constant -> convention whose value is reported as the primary estimate.
 PRIMARY_CONVENTION: dict[str, str] = {
-    "alpha": "velocity-weighted",
-    "c1": "velocity-weighted",
-    "c2": "temperature-weighted",
-    "beta": "temperature-weighted",
-    "slip_length": "navier-free-yield",
-    "T_yield": "navier-free-yield",
+    name: c.primary_convention for name, c in CONSTANTS.items() if c.primary_convention in CONVENTIONS
 }
 
 #: Constant -> long name, for reports and :func:`fits_to_dataset`.
-CONSTANT_LONG_NAMES: dict[str, str] = {
-    "alpha": "eq1 exponent alpha",
-    "c1": "eq1 velocity scale c1",
-    "c2": "eq2 prefactor c2",
-    "beta": "eq2 exponent beta",
-    "slip_length": "Navier slip length k = lambda/d (particle diameters)",
-    "T_yield": "Navier rescaled yield stress T'_Y",
-}
+CONSTANT_LONG_NAMES: dict[str, str] = {name: c.long_name for name, c in CONSTANTS.items()}
 
 CI_LEVEL = 0.95
 _CI_PERCENTILES = (100 * (1 - CI_LEVEL) / 2, 100 * (1 + CI_LEVEL) / 2)
 
-_EQ1 = ("velocity-weighted", "tangential-unweighted")
-_EQ2 = ("temperature-weighted", "loglog-unweighted")
-_NAVIER = ("navier-free-yield", "navier-fixed-yield")
+_EQ1 = laws.LAWS["eq1"].convention_names
+_EQ2 = laws.LAWS["eq2"].convention_names
 
 # Residuals that overflow while the optimiser explores far from the data are
 # replaced by a large finite penalty: MINPACK cannot recover from inf/nan.
@@ -220,7 +182,7 @@ def _eq1_start(T, V, w):
     # c1 in closed form gives a global start that needs no prior guess.
     best = (math.inf, math.nan, math.nan)
     for alpha in np.geomspace(0.02, 5.0, 48):
-        g = laws.velocity_from_eq1(T, alpha, 1.0)
+        g = laws.velocity_force_law(T, alpha, 1.0)
         if not np.all(np.isfinite(g)):
             continue
         c1 = _linear_scale(g, V, w)
@@ -246,8 +208,8 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
         ``"tangential-unweighted"``.
     convention : {"velocity-weighted", "tangential-unweighted"}
         ``"velocity-weighted"`` (primary): residuals
-        (laws.velocity_from_eq1(T') - V')/V'_se. ``"tangential-unweighted"``:
-        residuals laws.tangential_from_eq1(V') - T', unweighted.
+        (laws.velocity_force_law(T') - V')/V'_se. ``"tangential-unweighted"``:
+        residuals laws.tangential_force_law(V') - T', unweighted.
     T_range : (float or None, float or None), optional
         Inclusive bounds on T' of the points used; None = unbounded.
     start : (alpha, c1), optional
@@ -290,11 +252,11 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
         wm = 1.0 / V_se[mask]
 
         def fun(p):
-            return (laws.velocity_from_eq1(Tm, math.exp(p[0]), math.exp(p[1])) - Vm) * wm
+            return (laws.velocity_force_law(Tm, math.exp(p[0]), math.exp(p[1])) - Vm) * wm
     else:
 
         def fun(p):
-            return laws.tangential_from_eq1(Vm, math.exp(p[0]), math.exp(p[1])) - Tm
+            return laws.tangential_force_law(Vm, math.exp(p[0]), math.exp(p[1])) - Tm
 
     out = _run_lm(fun, p0)
     if isinstance(out, str):
@@ -320,7 +282,7 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
         Standard errors of theta'; required by ``"temperature-weighted"``.
     convention : {"temperature-weighted", "loglog-unweighted"}
         ``"temperature-weighted"`` (primary): residuals
-        (laws.temperature_from_eq2(V') - theta')/theta'_se, linear space.
+        (laws.temperature_law(V') - theta')/theta'_se, linear space.
         ``"loglog-unweighted"``: ordinary least squares of log theta' on
         log V' (a straight line, solved in closed form).
     T : array_like, shape (nT,), optional
@@ -370,7 +332,7 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
     wm = 1.0 / theta_se[mask]
 
     def fun(p):
-        return (laws.temperature_from_eq2(Vm, math.exp(p[0]), p[1]) - thm) * wm
+        return (laws.temperature_law(Vm, math.exp(p[0]), p[1]) - thm) * wm
 
     out = _run_lm(fun, (math.log(start[0]), start[1]))
     if isinstance(out, str):
@@ -484,14 +446,7 @@ def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
 # goodness of fit
 # --------------------------------------------------------------------------
 #: Law of each convention: the data space its goodness of fit is judged in.
-LAW_OF_CONVENTION: dict[str, str] = {
-    "velocity-weighted": "eq1",
-    "tangential-unweighted": "eq1",
-    "temperature-weighted": "eq2",
-    "loglog-unweighted": "eq2",
-    "navier-free-yield": "navier",
-    "navier-fixed-yield": "navier",
-}
+LAW_OF_CONVENTION: dict[str, str] = {c: laws.law_of_convention(c).name for c in CONVENTIONS}
 
 
 def law_prediction(convention: str, fit: dict, T, V):
@@ -502,9 +457,9 @@ def law_prediction(convention: str, fit: dict, T, V):
     """
     law = LAW_OF_CONVENTION[convention]
     if law == "eq1":
-        return laws.velocity_from_eq1(T, fit["alpha"], fit["c1"])
+        return laws.velocity_force_law(T, fit["alpha"], fit["c1"])
     if law == "eq2":
-        return laws.temperature_from_eq2(V, fit["c2"], fit["beta"])
+        return laws.temperature_law(V, fit["c2"], fit["beta"])
     return laws.velocity_navier_modified(T, fit["slip_length"], fit["T_yield"])
 
 

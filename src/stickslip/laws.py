@@ -8,29 +8,38 @@ formula exists once.
 All arguments and results are dimensionless: ``T`` is T' = T/(mu <P>),
 ``V`` is V' = V sqrt(m/(<P> d)), ``theta`` is theta' = theta m/(<P> d).
 Array arguments broadcast with numpy rules.
+
+Each law is also a :class:`Law` record in :data:`LAWS`: its parameters (the
+:mod:`stickslip.constants` it fits), its formula as text, the conventions it
+can be fitted under and its limits. The fits, the reports and the figures
+read those records; the paper's constants come from
+:data:`stickslip.constants.CONSTANTS`.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
+from .constants import COMPARED, CONSTANTS
+
 #: mu(I) of glass beads, Jop, Forterre & Pouliquen (2006): mu_s = tan 20.9 deg,
-#: mu_2 = tan 32.76 deg, I_0 = 0.279.
+#: mu_2 = tan 32.76 deg.
 JOP_MU_S = math.tan(math.radians(20.9))
 JOP_MU_2 = math.tan(math.radians(32.76))
-JOP_I0 = 0.279
 
-#: Constants of the paper, as printed (eq1, eq2 and the Navier slip length).
-PAPER_CONSTANTS = {"alpha": 0.28, "beta": 1.5, "c1": 0.51, "c2": 1.8, "slip_length": 0.2}
+#: Constants of the paper, as printed (eq1, eq2 and the Navier slip length),
+#: from :data:`stickslip.constants.CONSTANTS`.
+PAPER_CONSTANTS = {name: CONSTANTS[name].paper for name in COMPARED}
 #: Half a unit of the last digit the paper prints for each constant: alpha and
 #: c1 are given to two decimals, beta, c2 and lambda/d to one.
-PAPER_ROUNDING = {"alpha": 0.005, "beta": 0.05, "c1": 0.005, "c2": 0.05, "slip_length": 0.05}
+PAPER_ROUNDING = {name: CONSTANTS[name].paper_rounding for name in COMPARED}
 
 
-def tangential_from_eq1(V, alpha, c1):
-    """Eq. (eq1) of the paper, T' = (V'/(V' + c1))**alpha.
+def tangential_force_law(V, alpha, c1):
+    """The paper's eq1 (its wall friction law), T' = (V'/(V' + c1))**alpha.
 
     Parameters
     ----------
@@ -48,15 +57,15 @@ def tangential_from_eq1(V, alpha, c1):
     return (V / (V + c1)) ** alpha
 
 
-def velocity_from_eq1(T, alpha, c1):
-    """Eq. (eq1) solved for the slip velocity: V' = c1 x/(1 - x), x = T'**(1/alpha).
+def velocity_force_law(T, alpha, c1):
+    """The paper's eq1 solved for the slip velocity: V' = c1 x/(1 - x), x = T'**(1/alpha).
 
     Parameters
     ----------
     T : array_like
         Rescaled tangential force T' in [0, 1).
     alpha, c1 : float
-        As in :func:`tangential_from_eq1`.
+        As in :func:`tangential_force_law`.
 
     Returns
     -------
@@ -68,8 +77,8 @@ def velocity_from_eq1(T, alpha, c1):
         return c1 * x / (1.0 - x)
 
 
-def temperature_from_eq2(V, c2, beta):
-    """Eq. (eq2) of the paper, theta' = c2 V'**beta.
+def temperature_law(V, c2, beta):
+    """The paper's eq2 (its wall temperature law), theta' = c2 V'**beta.
 
     Parameters
     ----------
@@ -101,7 +110,7 @@ def velocity_navier_bingham(T, slope, T_yield):
 
 
 def velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio):
-    """Eq. (ciao): Navier slip under mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1).
+    """The paper's Navier slip under mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1).
 
     V' = (lambda/d) (T' - mu_s/mu)/(mu_2/mu - T') for mu_s/mu < T' < mu_2/mu,
     0 below mu_s/mu and +inf from mu_2/mu on (the asymptote).
@@ -121,14 +130,9 @@ def velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio):
     return np.where(T <= mu_s_ratio, 0.0, np.where(T >= mu_2_ratio, np.inf, V))
 
 
-def slip_length_factor(T, mu_2_ratio):
-    """zeta(T') = (mu_2/mu - T')/(1 - T'): lambda = k d zeta moves the asymptote to T' = 1."""
-    T = np.asarray(T, dtype=float)
-    return (mu_2_ratio - T) / (1.0 - T)
-
-
 def velocity_navier_modified(T, k, T_yield):
-    """Modified Navier slip, lambda = k d zeta(T'), i.e. eq. (ciao) with mu_2 = mu.
+    """Modified Navier slip, lambda = k d zeta(T'), zeta = (mu_2/mu - T')/(1 - T'):
+    :func:`velocity_navier_mu_of_I` with mu_2 = mu.
 
     V' = k (T' - T'_Y)/(1 - T') for T'_Y < T' < 1, 0 below T'_Y. This is the
     law whose constant ``k`` the paper calls lambda/d ~ 0.2.
@@ -241,3 +245,114 @@ def eq1_limit_report(alpha: float, c1: float, *, mu: float, variance: float, tau
     exact = coulomb_limit(mu, variance, tau)
     return {"alpha": float(alpha), "c1": float(c1), "alpha_c1": float(alpha * c1), "exact": float(exact),
             "ratio": float(alpha * c1 / exact), "c1_forced": float(exact / alpha)}
+
+
+# --------------------------------------------------------------------------
+# the laws as records
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Convention:
+    """One way of fitting a law: its residual space and weights.
+
+    Attributes
+    ----------
+    name : str
+        Key in the fits (``fits.nc`` coordinate ``convention``).
+    description : str
+        Residual space and weights, one line.
+    constants : tuple of str
+        The constants it fits, in the order of the fit's parameters
+        (a subset of its law's parameters).
+    """
+
+    name: str
+    description: str
+    constants: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Law:
+    """A wall law: its parameters, formula, conventions and limits, declared once.
+
+    Attributes
+    ----------
+    name : str
+        Key of the law in the fits and reports ("eq1", "eq2", "navier", "limits_law").
+    formula : str
+        The law as text (plain, for descriptions).
+    parameters : tuple of str
+        Its constants (:data:`stickslip.constants.CONSTANTS`), fitted or fixed.
+    conventions : tuple of Convention
+        The conventions it can be fitted under; the first is the primary one.
+    limits : dict
+        Limit (``"T'->1"``, ``"T'->0"``) -> what the law gives there, as text.
+    """
+
+    name: str
+    formula: str
+    parameters: tuple[str, ...]
+    conventions: tuple[Convention, ...]
+    limits: dict
+
+    @property
+    def convention_names(self) -> tuple[str, ...]:
+        return tuple(c.name for c in self.conventions)
+
+
+def _limits_law(name: str, form: str, K: str) -> Law:
+    formula = f"V'/mu = K(T') T'^n/(1-T'), K = {K}, K1 = tau sigma^2/2"
+    return Law(
+        name, formula, ("K0", "gamma"),
+        (Convention(f"limits-law-{form}-velocity-weighted",
+                    f"{formula}; K0 and gamma fitted in V' space weighted 1/V'_se, K1 and n fixed", ("K0", "gamma")),),
+        {"T'->1": "V'(1 − T') → μK1 = μτσ²/2 (exact)", "T'->0": "V' → μK0 T'^n"},
+    )
+
+
+#: Every wall law the fits know, by name. eq1, eq2 and navier are the paper's
+#: (:func:`stickslip.fitting.fit_all`), the limits laws those of
+#: :mod:`stickslip.limits` (:func:`velocity_limits_law`, by interpolation form).
+LAWS: dict[str, Law] = {law.name: law for law in (
+    Law("eq1", "T' = (V'/(V'+c1))^alpha", ("alpha", "c1"), (
+        Convention("velocity-weighted",
+                   "eq1 in V' space: residuals (V'_model(T') - V')/V'_se, "
+                   "V'_model = c1 x/(1-x), x = T'^(1/alpha); weights 1/V'_se", ("alpha", "c1")),
+        Convention("tangential-unweighted",
+                   "eq1 as the paper writes it: residuals T'_model(V') - T', "
+                   "T'_model = (V'/(V'+c1))^alpha; unweighted", ("alpha", "c1")),
+    ), {"T'->1": "V'(1 − T') → α c1", "T'->0": "V' → c1 T'^(1/α)"}),
+    Law("eq2", "theta' = c2 V'^beta", ("c2", "beta"), (
+        Convention("temperature-weighted",
+                   "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; "
+                   "weights 1/theta'_se", ("c2", "beta")),
+        Convention("loglog-unweighted",
+                   "eq2 as a straight line: unweighted least squares of log theta' on log V'", ("c2", "beta")),
+    ), {"T'->1": "θ' → ∞ with V'", "T'->0": "θ' → 0 as V'^β"}),
+    Law("navier", "V' = k (T'-T'_Y)/(1-T')", ("slip_length", "T_yield"), (
+        Convention("navier-free-yield",
+                   "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
+                   "residuals in V' space weighted 1/V'_se, all points", ("slip_length", "T_yield")),
+        Convention("navier-fixed-yield",
+                   "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
+                   "weighted 1/V'_se, points with T' > T'_Y only", ("slip_length",)),
+    ), {"T'->1": "V'(1 − T') → (λ/d)(1 − T'_Y)", "T'->T'_Y": "V' = 0 below T'_Y"}),
+    _limits_law("limits_law", "linear", "K1 + (K0-K1)(1-T')^gamma"),
+    _limits_law("limits_law_geometric", "geometric", "K1 (K0/K1)^((1-T')^gamma)"),
+    _limits_law("limits_law_sqrt", "sqrt", "K1 + (K0-K1)(1-T'^(1/2))^gamma"),
+)}
+
+#: The paper's laws, fitted by :func:`stickslip.fitting.fit_all`.
+PAPER_LAWS: tuple[str, ...] = ("eq1", "eq2", "navier")
+
+#: Interpolation form of each limits law (:func:`velocity_limits_law`).
+LIMITS_LAW_FORMS: dict[str, str] = {"limits_law": "linear", "limits_law_geometric": "geometric",
+                                    "limits_law_sqrt": "sqrt"}
+
+
+def law_of_convention(convention: str) -> Law:
+    """The law fitted under a convention."""
+    for law in LAWS.values():
+        if convention in law.convention_names:
+            return law
+    raise ValueError(f"unknown convention {convention!r}; choose from "
+                     f"{tuple(c for law in LAWS.values() for c in law.convention_names)}")

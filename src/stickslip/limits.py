@@ -50,13 +50,11 @@ from .forces import ForceDistribution, make_distribution
 from .laws import eq1_limit_report  # noqa: F401  (part of this module's API)
 from .statistics import pooled_statistics
 
-#: The laws compared by :func:`compare_laws`, and how they are labelled.
-LAWS = {"eq1": "eq1, T' = (V'/(V'+c1))^alpha (velocity-weighted)",
-        "limits_law": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T')^gamma, K1 = tau sigma^2/2",
-        "limits_law_geometric": "V'/mu = K(T') T'^n/(1-T'), K = K1 (K0/K1)^((1-T')^gamma), K1 = tau sigma^2/2",
-        "limits_law_sqrt": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T'^(1/2))^gamma, K1 = tau sigma^2/2"}
+#: The laws compared by :func:`compare_laws` (:data:`stickslip.laws.LAWS`), and how they are labelled.
+LAWS = {"eq1": f"eq1, {laws.LAWS['eq1'].formula} (velocity-weighted)",
+        **{name: laws.LAWS[name].formula for name in laws.LIMITS_LAW_FORMS}}
 #: Interpolation form of each limits law (:func:`stickslip.laws.velocity_limits_law`).
-LAW_FORMS = {"limits_law": "linear", "limits_law_geometric": "geometric", "limits_law_sqrt": "sqrt"}
+LAW_FORMS = laws.LIMITS_LAW_FORMS
 #: Fit ranges of :func:`compare_laws`.
 FIT_RANGES = ("all", "window")
 
@@ -303,7 +301,7 @@ def _model(law: str, fit: dict, T, mu: float):
     if not fit["success"]:
         return np.full(np.shape(T), np.nan)
     if law == "eq1":
-        return laws.velocity_from_eq1(T, fit["alpha"], fit["c1"])
+        return laws.velocity_force_law(T, fit["alpha"], fit["c1"])
     return laws.velocity_limits_law(T, mu, fit["K0"], fit["K1"], fit["gamma"], fit["n"], LAW_FORMS[law])
 
 

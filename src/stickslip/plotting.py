@@ -26,6 +26,7 @@ from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
 from . import laws
+from .constants import COMPARED, CONSTANTS, SYMBOLS
 
 #: One journal column, in inches, and the height of one panel.
 COLUMN_WIDTH = 3.4
@@ -63,16 +64,6 @@ _RC = {
 
 _COLORS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
 _MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
-
-#: Symbols of the fitted constants, for axis labels.
-_CONSTANT_SYMBOLS = {
-    "alpha": r"$\alpha$",
-    "beta": r"$\beta$",
-    "c1": r"$c_1$",
-    "c2": r"$c_2$",
-    "slip_length": r"$\lambda/d$",
-    "T_yield": r"$T'_Y$",
-}
 
 #: Labels of the scan axes the pipeline knows about; others use long_name or the name.
 _AXIS_LABELS = {
@@ -426,7 +417,7 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
             v_low.append(np.min(V[shown]))
             v_high.append(np.max((V + np.nan_to_num(V_se))[shown]))
         if curve.get("eq1") is not None:
-            fit = laws.velocity_from_eq1(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
+            fit = laws.velocity_force_law(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
             ax_v.plot(_T_GRID, fit, color=color, linewidth=1.0, zorder=1)
 
         shown = _positive(V, theta)
@@ -434,7 +425,7 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
                           **point_style)
         if curve.get("eq2") is not None and shown.any():
             grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
-            ax_theta.plot(grid, laws.temperature_from_eq2(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
+            ax_theta.plot(grid, laws.temperature_law(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
                           color=color, linewidth=1.0, zorder=1)
 
     # Limits from the data: the fitted lines run to 0 and to infinity.
@@ -536,7 +527,7 @@ def figure_boundary_conditions(
                 label=f"simulation ({label})" if label else "simulation")
     if curve.get("eq1") is not None:
         fit_T = T[T < 1.0]
-        ax.plot(fit_T, laws.velocity_from_eq1(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]), color="black",
+        ax.plot(fit_T, laws.velocity_force_law(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]), color="black",
                 zorder=4, label="eq. (1) fit")
 
     ax.set_xlim(0, 1.05)
@@ -683,8 +674,8 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
                         marker=marker, markersize=3.5, linestyle="-" if not categorical else "none", linewidth=0.5,
                         elinewidth=0.7, label=label)
         if paper_values and name in laws.PAPER_CONSTANTS:
-            ax.axhline(laws.PAPER_CONSTANTS[name], color="0.4", linewidth=0.8, linestyle="--", label="paper")
-        ax.set_ylabel(_CONSTANT_SYMBOLS.get(name, name))
+            ax.axhline(CONSTANTS[name].paper, color="0.4", linewidth=0.8, linestyle="--", label="paper")
+        ax.set_ylabel(CONSTANTS[name].latex if name in CONSTANTS else name)
         ax.margins(x=0.08, y=0.25)
     if categorical:
         # Wrapped rather than rotated: distribution labels are long and a
@@ -850,7 +841,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
             p = {k: math.nan if v is None else float(v) for k, v in law["params"].items()}  # JSON null: failed fit
             if all(math.isfinite(v) for v in p.values()):
                 if law["form"] is None:
-                    model = laws.velocity_from_eq1(grid, p["alpha"], p["c1"])
+                    model = laws.velocity_force_law(grid, p["alpha"], p["c1"])
                 else:
                     model = laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"])
                 ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
@@ -942,12 +933,12 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         T, V, theta = _array(curve["T"]), _array(curve["V"]), _array(curve["theta"])
         prefix = f"{curve['label']}, " if curve["label"] else ""
         if curve.get("eq1") is not None:
-            model = laws.velocity_from_eq1(T, curve["eq1"]["alpha"], curve["eq1"]["c1"])
+            model = laws.velocity_force_law(T, curve["eq1"]["alpha"], curve["eq1"]["c1"])
             _residual_panel(ax_v, T, V, _array(curve["V_se"]), model, color=color, marker=marker,
                             label=prefix + _goodness_label(curve, "velocity-weighted", "eq. (1)"),
                             T_range=curve.get("T_range"))
         if curve.get("eq2") is not None:
-            model = laws.temperature_from_eq2(V, curve["eq2"]["c2"], curve["eq2"]["beta"])
+            model = laws.temperature_law(V, curve["eq2"]["c2"], curve["eq2"]["beta"])
             _residual_panel(ax_theta, T, theta, _array(curve["theta_se"]), model, color=color, marker=marker,
                             label=prefix + _goodness_label(curve, "temperature-weighted", "eq. (2)"),
                             T_range=curve.get("T_range"))
@@ -1013,7 +1004,6 @@ def figure_reconcile(ds) -> Figure:
         paper's value, with the paper's rounding band shaded) and the best mu
         with the range where the best count holds.
     """
-    from .reconcile import COMPARED, ROUNDING, SYMBOLS
 
     rank = ds["reading"].values
     fig = Figure(figsize=(2 * COLUMN_WIDTH, 6 * 1.35), layout="constrained")
@@ -1022,8 +1012,8 @@ def figure_reconcile(ds) -> Figure:
         estimate = ds[f"{name}_estimate_best_mu"].values
         low, high = ds[f"{name}_ci_low_best_mu"].values, ds[f"{name}_ci_high_best_mu"].values
         inside = ds[f"{name}_rounds_to_paper"].values.astype(bool)
-        paper = laws.PAPER_CONSTANTS[name]
-        ax.axhspan(paper - ROUNDING[name], paper + ROUNDING[name], color="0.85", zorder=0)
+        paper, rounding = CONSTANTS[name].paper, CONSTANTS[name].paper_rounding
+        ax.axhspan(paper - rounding, paper + rounding, color="0.85", zorder=0)
         ax.axhline(paper, color="0.4", linewidth=0.6)
         ax.vlines(rank, low, high, color="0.6", linewidth=0.4)
         ax.plot(rank[~inside], estimate[~inside], "o", markersize=1.8, color="C0", markerfacecolor="white",

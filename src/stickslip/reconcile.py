@@ -54,19 +54,14 @@ import numpy as np
 import xarray as xr
 
 from . import analysis, laws
+from .constants import COMPARED, CONSTANTS, SYMBOLS
 from .forces import NORMALISATIONS
 
-COMPARED = analysis.COMPARED
 ROUNDING = laws.PAPER_ROUNDING
-SYMBOLS = analysis.SYMBOLS
 
-#: The law of each compared constant, and the conventions that fit it.
-LAW_CONVENTIONS = {
-    "eq1": ("velocity-weighted", "tangential-unweighted"),
-    "eq2": ("temperature-weighted", "loglog-unweighted"),
-    "navier": ("navier-free-yield", "navier-fixed-yield"),
-}
-_LAW_OF_CONSTANT = {"alpha": "eq1", "c1": "eq1", "beta": "eq2", "c2": "eq2", "slip_length": "navier"}
+#: The conventions of each law of the compared constants.
+LAW_CONVENTIONS = {law: laws.LAWS[law].convention_names for law in laws.PAPER_LAWS}
+_LAW_OF_CONSTANT = {name: CONSTANTS[name].law for name in COMPARED}
 
 #: Reading dimensions, in the order of a reading's name.
 READING_DIMENSIONS = ("curve", "estimator", "T_grid", "window", "eq1", "eq2", "navier")

@@ -28,15 +28,12 @@ import xarray as xr
 from scipy import stats
 
 from . import analysis, laws
+from .constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
 from .forces import make_distribution
 
-#: Constants summarised, in the order of the paper's text; T_yield is the
-#: yield stress of the free-yield Navier fit.
-CONSTANTS = ("alpha", "beta", "c1", "c2", "slip_length", "T_yield")
-
-#: Power of mu by which each constant scales ("2-beta": mu^(2 - beta) with
-#: the curve's own beta). T_yield of the free-yield fit does not scale.
-MU_SCALING = {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1}
+#: Power of mu by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
+#: mu^(2 - beta) with the curve's own beta). T_yield of the free-yield fit does not scale.
+MU_SCALING = {name: CONSTANTS[name].mu_power for name in REPORTED if CONSTANTS[name].mu_power is not None}
 
 #: T' range, as 1 - T' <= COULOMB_WINDOW, of the line extrapolated to T' = 1.
 COULOMB_WINDOW = 0.05
@@ -86,15 +83,15 @@ def constants_table(ds: xr.Dataset, fits: dict) -> xr.Dataset:
     """
     dims = analysis.curve_dims(ds)
     index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
-    shape = [ds.sizes[d] for d in dims] + [len(CONSTANTS)]
+    shape = [ds.sizes[d] for d in dims] + [len(REPORTED)]
     arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
     for curve in fits["curves"]:
         where = tuple(index[d][curve["selection"][d]] for d in dims)
-        for j, name in enumerate(CONSTANTS):
+        for j, name in enumerate(REPORTED):
             entry = curve["result"]["constants"][name]
             for key, array in arrays.items():
                 array[where + (j,)] = analysis.as_float(entry[key])
-    conventions = {name: fits["curves"][0]["result"]["constants"][name]["convention"] for name in CONSTANTS}
+    conventions = {name: fits["curves"][0]["result"]["constants"][name]["convention"] for name in REPORTED}
     long_names = {
         "estimate": "primary point estimate of the constant",
         "ci_low": "lower bound of the 95 % replica-bootstrap interval",
@@ -102,7 +99,7 @@ def constants_table(ds: xr.Dataset, fits: dict) -> xr.Dataset:
     }
     all_dims = [*dims, "constant"]
     coords = {d: (d, ds[d].values, dict(ds[d].attrs)) for d in dims}
-    coords["constant"] = ("constant", np.array(CONSTANTS), {"long_name": "fitted constant"})
+    coords["constant"] = ("constant", np.array(REPORTED), {"long_name": "fitted constant"})
     if "distribution" in dims:
         coords["distribution_variance"] = ("distribution", ds["distribution_variance"].values,
                                            dict(ds["distribution_variance"].attrs))
@@ -161,7 +158,7 @@ def axis_trends(table: xr.Dataset) -> list[dict]:
         others = [d for d in dims if d != axis]
         for at in _combinations(table, others):
             sub = table.sel(at)
-            for name in CONSTANTS:
+            for name in REPORTED:
                 one = sub.sel(constant=name).transpose(axis)
                 estimate, low, high = (one[k].values for k in ("estimate", "ci_low", "ci_high"))
                 rows.append({"axis": axis, "at": at, "constant": name, "values": estimate.tolist(),
@@ -203,11 +200,11 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
         beta = sub["estimate"].sel(constant="beta").values
         quantities = {}
         for name, power in MU_SCALING.items():
-            exponent = 2.0 - beta if power == "2-beta" else np.full(mu.shape, float(power))
+            exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(mu.shape, float(power))
             factor = mu**exponent
             scaled = {k: sub[k].sel(constant=name).values / factor for k in ("estimate", "ci_low", "ci_high")}
             quantities[name] = {
-                "scaling": "mu^(2-beta)" if power == "2-beta" else f"mu^{power}",
+                "scaling": CONSTANTS[name].mu_scaling,
                 "scaled": scaled["estimate"].tolist(),
                 "ci_low": scaled["ci_low"].tolist(),
                 "ci_high": scaled["ci_high"].tolist(),
@@ -458,7 +455,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
             "label": _label(curve["selection"]),
             "selection": curve["selection"],
             "values": {name: {k: analysis.as_float(constants[name][k]) for k in ("estimate", "ci_low", "ci_high")}
-                       for name in CONSTANTS},
+                       for name in REPORTED},
             "goodness": curve["result"].get("goodness", {}),
         })
     yields = yield_check(ds)
@@ -469,7 +466,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         "description": ds.attrs.get("description", ""),
         "curve_dims": analysis.curve_dims(ds),
         "constants": {
-            "names": list(CONSTANTS),
+            "names": list(REPORTED),
             "conventions": json.loads(table.attrs["conventions"]),
             "curves": curves,
         },
@@ -482,8 +479,6 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
 
 # -- Markdown and HTML ----------------------------------------------------------------
 
-_SYMBOLS = analysis.SYMBOLS
-_SCALED_SYMBOLS = {"alpha": "α", "beta": "β", "c1": "c1/μ", "c2": "c2/μ^(2−β)", "slip_length": "(λ/d)/μ"}
 
 
 def _fmt(x, digits: int = 4) -> str:
@@ -525,10 +520,10 @@ def summary_sections(summary: dict) -> list[dict]:
         "title": "Fitted constants along the scan",
         "text": [
             "Primary estimate of each constant with its 95 % replica-bootstrap interval, one row per curve. "
-            "Conventions: " + "; ".join(f"{_SYMBOLS[n]}: {conventions[n]}" for n in names)
+            "Conventions: " + "; ".join(f"{SYMBOLS[n]}: {conventions[n]}" for n in names)
             + ". T'_Y is the yield stress of the free-yield Navier fit.",
         ],
-        "header": [*(dims or ["curve"]), *(_SYMBOLS[n] for n in names)],
+        "header": [*(dims or ["curve"]), *(SYMBOLS[n] for n in names)],
         "rows": [
             [*(str(c["selection"][d]) for d in dims), *([] if dims else [c["label"]]),
              *(_interval(c["values"][n]["estimate"], c["values"][n]["ci_low"], c["values"][n]["ci_high"])
@@ -564,7 +559,7 @@ def summary_sections(summary: dict) -> list[dict]:
             ],
             "header": ["axis", "at", "constant", "min", "max", "relative spread", "constant within intervals?"],
             "rows": [
-                [t["axis"], _label(t["at"]), _SYMBOLS[t["constant"]], _fmt(t["min"]), _fmt(t["max"]),
+                [t["axis"], _label(t["at"]), SYMBOLS[t["constant"]], _fmt(t["min"]), _fmt(t["max"]),
                  _fmt(t["relative_spread"], 3), _yes(t["intervals_overlap"])]
                 for t in summary["trends"]
             ],
@@ -574,7 +569,7 @@ def summary_sections(summary: dict) -> list[dict]:
         rows = []
         for group in scaling["groups"]:
             for name, q in group["quantities"].items():
-                rows.append([_label(group["at"]), _SCALED_SYMBOLS[name],
+                rows.append([_label(group["at"]), CONSTANTS[name].scaled_symbol,
                              *(_interval(e, lo, hi) for e, lo, hi in zip(q["scaled"], q["ci_low"], q["ci_high"])),
                              _fmt(q["relative_spread"], 3), _yes(q["intervals_overlap"])])
         mus = scaling["groups"][0]["mu"]

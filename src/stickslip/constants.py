@@ -1,0 +1,113 @@
+"""The fitted constants: one record each, every fact about a constant written once.
+
+Each constant of the wall laws (:mod:`stickslip.laws`) is a :class:`Constant`
+in :data:`CONSTANTS`: its name in the fits, its symbols (unicode for tables,
+mathtext for figures), long name and units, the law and the convention that
+give its primary estimate, the paper's value and rounding, and how it scales
+with the friction coefficient mu. The tables of the other modules
+(``analysis.SYMBOLS``, ``fitting.PRIMARY_CONVENTION``, ``laws.PAPER_CONSTANTS``
+...) are derived from these records; to change a symbol, change it here.
+
+Everything is in the paper's reduced units (dimensionless, units "1").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: mu^(2 - beta): the power of mu of c2, with the curve's own beta.
+TWO_MINUS_BETA = "2-beta"
+
+
+@dataclass(frozen=True)
+class Constant:
+    """One fitted constant of a wall law.
+
+    Attributes
+    ----------
+    name : str
+        Key in the fits (``fits.nc`` coordinate ``constant``, JSON keys).
+    symbol : str
+        Unicode symbol for tables and text (``"λ/d"``).
+    latex : str
+        Matplotlib mathtext symbol for figure labels (``r"$\\lambda/d$"``).
+    long_name : str
+        Description for datasets and reports.
+    law : str
+        Key of :data:`stickslip.laws.LAWS` of the law it belongs to.
+    primary_convention : str
+        The fit convention whose estimate is "the" estimate of the constant.
+    units : str
+        CF units ("1": dimensionless).
+    paper : float or None
+        The paper's value as printed (None: the paper gives none).
+    paper_rounding : float or None
+        Half a unit of the last digit the paper prints.
+    mu_power : int, str or None
+        Power of mu by which the constant scales at fixed forces (V'/mu does
+        not depend on mu): 0 (does not move), 1, :data:`TWO_MINUS_BETA`, or
+        None (no scaling law).
+    """
+
+    name: str
+    symbol: str
+    latex: str
+    long_name: str
+    law: str
+    primary_convention: str
+    units: str = "1"
+    paper: float | None = None
+    paper_rounding: float | None = None
+    mu_power: int | str | None = None
+
+    @property
+    def scaled_symbol(self) -> str:
+        """The symbol divided by its power of mu (``"c1/μ"``, ``"c2/μ^(2−β)"``; the symbol itself for power 0)."""
+        if self.mu_power in (None, 0):
+            return self.symbol
+        base = f"({self.symbol})" if "/" in self.symbol else self.symbol
+        if self.mu_power == TWO_MINUS_BETA:
+            return f"{base}/μ^(2−{CONSTANTS['beta'].symbol})"
+        return f"{base}/μ" if self.mu_power == 1 else f"{base}/μ^{self.mu_power}"
+
+    @property
+    def mu_scaling(self) -> str:
+        """The scaling power as text (``"mu^1"``, ``"mu^(2-beta)"``)."""
+        return f"mu^({TWO_MINUS_BETA})" if self.mu_power == TWO_MINUS_BETA else f"mu^{self.mu_power}"
+
+
+def _records(*constants: Constant) -> dict[str, Constant]:
+    return {c.name: c for c in constants}
+
+
+#: Every fitted constant, in the order of the laws' parameters (eq1, eq2, Navier,
+#: then the law exact at both limits). This order is the ``constant``
+#: coordinate of ``fits.nc``.
+CONSTANTS: dict[str, Constant] = _records(
+    Constant("alpha", "α", r"$\alpha$", "eq1 exponent alpha", "eq1", "velocity-weighted",
+             paper=0.28, paper_rounding=0.005, mu_power=0),
+    Constant("c1", "c1", r"$c_1$", "eq1 velocity scale c1", "eq1", "velocity-weighted",
+             paper=0.51, paper_rounding=0.005, mu_power=1),
+    Constant("c2", "c2", r"$c_2$", "eq2 prefactor c2", "eq2", "temperature-weighted",
+             paper=1.8, paper_rounding=0.05, mu_power=TWO_MINUS_BETA),
+    Constant("beta", "β", r"$\beta$", "eq2 exponent beta", "eq2", "temperature-weighted",
+             paper=1.5, paper_rounding=0.05, mu_power=0),
+    Constant("slip_length", "λ/d", r"$\lambda/d$", "Navier slip length k = lambda/d (particle diameters)",
+             "navier", "navier-free-yield", paper=0.2, paper_rounding=0.05, mu_power=1),
+    # The free-yield T'_Y is fitted, so it moves with mu in no simple way.
+    Constant("T_yield", "T'_Y", r"$T'_Y$", "Navier rescaled yield stress T'_Y", "navier", "navier-free-yield"),
+    Constant("K0", "K0", r"$K_0$", "limits-law small-T' prefactor K0", "limits_law",
+             "limits-law-linear-velocity-weighted"),
+    Constant("gamma", "γ", r"$\gamma$", "limits-law crossover exponent gamma", "limits_law",
+             "limits-law-linear-velocity-weighted"),
+)
+
+#: The constants of the wall laws eq1, eq2 and Navier, in the order of the
+#: paper's text: the order of every report.
+REPORTED: tuple[str, ...] = ("alpha", "beta", "c1", "c2", "slip_length", "T_yield")
+
+#: The reported constants the paper gives a value for, in its text's order.
+COMPARED: tuple[str, ...] = tuple(n for n in REPORTED if CONSTANTS[n].paper is not None)
+
+#: Unicode symbol of each reported constant.
+SYMBOLS: dict[str, str] = {n: CONSTANTS[n].symbol for n in REPORTED}
