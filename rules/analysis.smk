@@ -5,7 +5,7 @@ FIT_CODE = code_digest("analysis", "fitting", "statistics", "laws")
 
 def comparison_inputs(wildcards):
     """The run's dataset and fits, and the reconciliation it names (compare.reconciliation), if any."""
-    inputs = {"dataset": f"results/{wildcards.run}/dataset.nc", "fits": f"results/{wildcards.run}/fits.json"}
+    inputs = {"dataset": f"results/{wildcards.run}/dataset.nc", "fits": f"results/{wildcards.run}/fits.nc"}
     other = run_config(wildcards)["compare"]["reconciliation"]
     if other is not None:
         inputs["reconciliation"] = f"results/{other}/reconcile.json"

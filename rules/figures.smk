@@ -42,7 +42,7 @@ rule figure_velocity_temperature:
     """Figure 3: <V'> against T' with the eq1 fit; theta' against <V'> with the eq2 fit."""
     input:
         dataset="results/{run}/dataset.nc",
-        fits="results/{run}/fits.json",
+        fits="results/{run}/fits.nc",
     output:
         **figure_outputs("fig3_velocity_temperature", "../report/fig3.rst"),
     params:
@@ -58,7 +58,7 @@ rule figure_boundary_conditions:
     """Figure 4: V' against T' for no-slip, Coulomb, the Navier laws and the simulation."""
     input:
         dataset="results/{run}/dataset.nc",
-        fits="results/{run}/fits.json",
+        fits="results/{run}/fits.nc",
     output:
         **figure_outputs("fig4_boundary_conditions", "../report/fig4.rst"),
     params:
@@ -90,7 +90,7 @@ rule figure_residuals_velocity_temperature:
     """Beside figure 3: eq1 and eq2 residuals over their standard errors against T', with chi^2/dof."""
     input:
         dataset="results/{run}/dataset.nc",
-        fits="results/{run}/fits.json",
+        fits="results/{run}/fits.nc",
     output:
         **figure_outputs("fig3_residuals", "../report/fig3_residuals.rst"),
     params:
@@ -106,7 +106,7 @@ rule figure_residuals_boundary_conditions:
     """Beside figure 4: the Navier fits' residuals over their standard errors against T', with chi^2/dof."""
     input:
         dataset="results/{run}/dataset.nc",
-        fits="results/{run}/fits.json",
+        fits="results/{run}/fits.nc",
     output:
         **figure_outputs("fig4_residuals", "../report/fig4_residuals.rst"),
     params:

@@ -30,7 +30,7 @@ rule limits:
 rule figure_limits:
     """Local exponents against T', and the data with eq1 and the limits law (window fits)."""
     input:
-        "results/{run}/limits.json",
+        "results/{run}/limits.nc",
     output:
         exponents_pdf="results/{run}/figures/local_exponents.pdf",
         exponents_png=report(

@@ -11,7 +11,7 @@ rule summary:
     """Constants along the scan's axes with intervals, and the checks the scan can make."""
     input:
         dataset="results/{run}/dataset.nc",
-        fits="results/{run}/fits.json",
+        fits="results/{run}/fits.nc",
     output:
         markdown="results/{run}/summary.md",
         json="results/{run}/summary.json",

@@ -10,7 +10,7 @@ reconciliation = None
 if "reconciliation" in snakemake.input.keys():
     reconciliation = json.loads(open(snakemake.input.reconciliation).read())["headline"]
 comparison = compare_with_paper(
-    json.loads(open(snakemake.input.fits).read()), read_dataset(snakemake.input.dataset), reconciliation
+    read_dataset(snakemake.input.fits), read_dataset(snakemake.input.dataset), reconciliation
 )
 write_json(comparison, snakemake.output.json)
 write_text(comparison_markdown(comparison), snakemake.output.markdown)

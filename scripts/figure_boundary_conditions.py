@@ -1,14 +1,13 @@
 """Rule figure_boundary_conditions: figure 4, for the run's first curve."""
 
-import json
 from pathlib import Path
 
-from stickslip.analysis import mu_2_of, mu_s_of, plot_curves
+from stickslip.analysis import curve_plot_data, mu_2_of, mu_s_of
 from stickslip.io import read_dataset, start_log
 from stickslip.plotting import figure_boundary_conditions, save_figure
 
 start_log(snakemake.log[0])
-curve = plot_curves(read_dataset(snakemake.input.dataset), json.loads(Path(snakemake.input.fits).read_text()))[0]
+curve = curve_plot_data(read_dataset(snakemake.input.dataset), read_dataset(snakemake.input.fits))[0]
 mu = curve["parameters"]["mu"]
 figure = figure_boundary_conditions(
     curve,

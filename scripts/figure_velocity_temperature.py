@@ -1,12 +1,11 @@
 """Rule figure_velocity_temperature: figure 3."""
 
-import json
 from pathlib import Path
 
-from stickslip.analysis import plot_curves
+from stickslip.analysis import curve_plot_data
 from stickslip.io import read_dataset, start_log
 from stickslip.plotting import figure_velocity_temperature, save_figure
 
 start_log(snakemake.log[0])
-curves = plot_curves(read_dataset(snakemake.input.dataset), json.loads(Path(snakemake.input.fits).read_text()))
+curves = curve_plot_data(read_dataset(snakemake.input.dataset), read_dataset(snakemake.input.fits))
 save_figure(figure_velocity_temperature(curves), Path(snakemake.output.pdf).with_suffix(""))

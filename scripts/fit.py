@@ -1,7 +1,7 @@
 """Rule fit: the wall laws fitted to every curve of a run."""
 
 from stickslip import provenance
-from stickslip.analysis import fit_run, fits_dataset
+from stickslip.analysis import fit_run, run_fit_dataset
 from stickslip.io import read_dataset, start_log, write_dataset, write_json
 
 log = start_log(snakemake.log[0])
@@ -11,6 +11,6 @@ for curve in fits["curves"]:
     constants = curve["result"]["constants"]
     log.info("%s: %s", curve["label"], {name: round(c["estimate"], 4) for name, c in constants.items()})
 write_json(fits | {"provenance": provenance.attributes()}, snakemake.output.json)
-table = fits_dataset(fits, ds)
+table = run_fit_dataset(fits, ds)
 table.attrs.update(provenance.attributes())
 write_dataset(table, snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/fit.py)")

@@ -1,15 +1,12 @@
 """Rule summary: a scan's constants along its axes and the checks of the paper's claims."""
 
-import json
-from pathlib import Path
-
 from stickslip import provenance
 from stickslip.io import read_dataset, start_log, write_dataset, write_json, write_text
 from stickslip.summary import constants_table, summarize, summary_html, summary_markdown
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input.dataset)
-fits = json.loads(Path(snakemake.input.fits).read_text())
+fits = read_dataset(snakemake.input.fits)
 table = constants_table(ds, fits)
 summary = summarize(ds, fits, table, coulomb=snakemake.params.coulomb)
 write_json(summary, snakemake.output.json)

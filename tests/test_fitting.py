@@ -314,11 +314,11 @@ def test_unknown_convention_and_bad_shapes_raise():
 # --------------------------------------------------------------------------
 # xarray form
 # --------------------------------------------------------------------------
-def test_fits_to_dataset(tmp_path):
+def test_curve_fit_dataset(tmp_path):
     rng = np.random.default_rng(9)
     vm, vsq = synthetic(T_GRID, 10, rng)
     res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=30, seed=1)
-    ds = fitting.fits_to_dataset(res)
+    ds = fitting.curve_fit_dataset(res)
     assert ds["estimate"].dims == ("constant", "convention")
     assert list(ds["convention"].values) == list(fitting.CONVENTIONS)
     for name in list(ds.data_vars) + list(ds.coords):

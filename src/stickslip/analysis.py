@@ -2,7 +2,12 @@
 
 A run dataset (:func:`stickslip.datasets.combine_points`) holds one or more
 *curves*: every combination of its dimensions other than ``T`` and
-``replica``. Each curve is fitted on its own (:func:`stickslip.fitting.fit_all`).
+``replica``, each named by its *selection* ({dimension: value},
+:func:`curve_selections`). Each curve is fitted on its own
+(:func:`stickslip.fitting.fit_all`, :func:`fit_run`); the fits of a run are
+tabulated on its curve dimensions (:func:`run_fit_dataset`, the pipeline's
+``fits.nc``), which is what everything downstream reads
+(:func:`curve_fit`, :func:`compare_with_paper`, :func:`curve_plot_data`).
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ def curve_dims(ds: xr.Dataset) -> list[str]:
     return [d for d in ds["velocity_mean"].dims if d not in ("T", "replica")]
 
 
-def curves(ds: xr.Dataset) -> list[dict]:
+def curve_selections(ds: xr.Dataset) -> list[dict]:
     """Every curve of a run as {dimension: coordinate value} (empty dict for a single curve)."""
     dims = curve_dims(ds)
     values = [ds[d].values.tolist() for d in dims]
@@ -111,7 +116,7 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
         with ``result`` as returned by :func:`stickslip.fitting.fit_all`.
     """
     out = []
-    for selection in curves(ds):
+    for selection in curve_selections(ds):
         sub = curve_data(ds, selection)
         parameters = curve_parameters(ds, selection)
         result = fit_curve(sub, parameters, fit_settings, estimator=fit_settings.get("estimator", "time"))
@@ -119,10 +124,15 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     return {"settings": dict(fit_settings), "curves": out}
 
 
-def fits_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
-    """The fits of every curve on the run's curve dimensions plus (constant, convention)."""
+def run_fit_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
+    """The fits of every curve (:func:`fit_run`) on the run's curve dimensions plus (constant, convention).
+
+    The per-curve tables are :func:`stickslip.fitting.curve_fit_dataset`;
+    the fit settings are the JSON attribute ``fit_settings``
+    (:func:`fit_settings_of`). This is the pipeline's ``fits.nc``.
+    """
     dims = curve_dims(ds)
-    parts = [fitting.fits_to_dataset(curve["result"]) for curve in fits["curves"]]
+    parts = [fitting.curve_fit_dataset(curve["result"]) for curve in fits["curves"]]
     if not dims:
         out = parts[0]
     else:
@@ -135,9 +145,28 @@ def fits_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
-def as_float(x) -> float:
-    """A float from a fit entry (JSON writes NaN as null)."""
-    return math.nan if x is None else float(x)
+def fit_settings_of(fits: xr.Dataset) -> dict:
+    """The run's ``fit`` settings a :func:`run_fit_dataset` was made with."""
+    return json.loads(fits.attrs["fit_settings"])
+
+
+def curve_fit(fits: xr.Dataset, selection: dict) -> xr.Dataset:
+    """One curve's fits, dims (constant, convention), from :func:`run_fit_dataset`."""
+    return fits.sel(selection) if selection else fits
+
+
+def estimate_of(fit: xr.Dataset, name: str, convention: str | None = None, key: str = "estimate") -> float:
+    """One value of a curve's fits (:func:`curve_fit`): ``key`` of constant ``name`` under
+    ``convention`` (default its primary one); NaN where the fit failed."""
+    if convention is None:
+        convention = str(fit["primary_convention"].sel(constant=name).values)
+    return float(fit[key].sel(constant=name, convention=convention))
+
+
+def conventions_of(fit: xr.Dataset, name: str) -> list[str]:
+    """The conventions that fit constant ``name``, in the order of the fits."""
+    applicable = fit["applicable"].sel(constant=name).values
+    return [c for c, ok in zip(fit["convention"].values.tolist(), applicable) if ok]
 
 
 def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
@@ -156,12 +185,18 @@ def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
     return math.nan
 
 
-def compare_with_paper(fits: dict, ds: xr.Dataset, reconciliation: dict | None = None) -> dict:
+def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | None = None) -> dict:
     """Paper values beside ours for the first curve of a run (the paper's setup).
 
-    ``reconciliation`` is the summary of a reconciliation run
-    (:func:`stickslip.reconcile.headline`), named in its own section; None: no
-    such section.
+    Parameters
+    ----------
+    fits : xarray.Dataset
+        The run's fits (:func:`run_fit_dataset`, fits.nc).
+    ds : xarray.Dataset
+        The run dataset.
+    reconciliation : dict, optional
+        The summary of a reconciliation run (:func:`stickslip.reconcile.headline`),
+        named in its own section; None: no such section.
 
     Returns
     -------
@@ -176,69 +211,85 @@ def compare_with_paper(fits: dict, ds: xr.Dataset, reconciliation: dict | None =
         (:func:`stickslip.fitting.goodness_of_fit`); ``coulomb_limit``: eq1 at
         T' -> 1 against the exact limit (:func:`stickslip.laws.eq1_limit_report`).
     """
-    curve = fits["curves"][0]
-    constants = curve["result"]["constants"]
-    mu = curve["parameters"]["mu"]
-    beta = as_float(constants["beta"]["estimate"])
+    selection = curve_selections(ds)[0]
+    fit = curve_fit(fits, selection)
+    parameters = curve_parameters(ds, selection)
+    estimator = fit_settings_of(fits).get("estimator", "time")
+    sub = curve_data(ds, selection)
+    variance = float(sub["distribution_variance"].values)
+    limit = laws.eq1_limit_report(
+        estimate_of(fit, "alpha"), estimate_of(fit, "c1"), mu=parameters["mu"], variance=variance,
+        tau=parameters["tau"],
+    )
+    return {
+        "curve": parameters,
+        "estimator": estimator,
+        "goodness": fitting.goodness_from_dataset(fit),
+        "coulomb_limit": limit | {"variance": variance},
+        "reconciliation": reconciliation,
+        "T_yield_fixed": _none_for_nan(float(fit["T_yield_fixed"])),
+        "T_range": [_none_for_nan(fits.attrs["T_min"]), _none_for_nan(fits.attrs["T_max"])],
+        "conventions": dict(zip(fit["convention"].values.tolist(), fit["description"].values.tolist())),
+        "rows": comparison_rows(fit, parameters["mu"]),
+        "precision": comparison_precision(sub, fit, estimator, parameters),
+    }
+
+
+def _none_for_nan(x: float) -> float | None:
+    """An unset setting (NaN in fits.nc) as None, as the fits give it."""
+    return None if math.isnan(x) else float(x)
+
+
+def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
+    """One row per (compared constant, convention) of a curve's fits (:func:`curve_fit`) against the paper."""
+    beta = estimate_of(fit, "beta")
     rows = []
     for name in COMPARED:
-        entry = {k: as_float(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in constants[name].items()}
-        for convention, sub in entry["conventions"].items():
-            sub = {k: as_float(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in sub.items()}
-            primary = convention == entry["convention"]
+        primary_convention = str(fit["primary_convention"].sel(constant=name).values)
+        primary_low, primary_high = (estimate_of(fit, name, key=k) for k in ("ci_low", "ci_high"))
+        paper = laws.PAPER_CONSTANTS[name]
+        for convention in conventions_of(fit, name):
+            estimate, low, high = (estimate_of(fit, name, convention, k) for k in ("estimate", "ci_low", "ci_high"))
+            primary = convention == primary_convention
             if name == "slip_length" and convention == "navier-fixed-yield":
                 matching = math.nan  # T'_Y = mu_s/mu moves with mu: no scaling law
             else:
-                matching = _mu_matching(name, sub["estimate"], beta, mu)
+                matching = _mu_matching(name, estimate, beta, mu)
             rows.append(
                 {
                     "constant": name,
                     "symbol": SYMBOLS[name],
                     "convention": convention,
                     "primary": primary,
-                    "paper": laws.PAPER_CONSTANTS[name],
-                    "estimate": sub["estimate"],
-                    "ci_low": sub["ci_low"],
-                    "ci_high": sub["ci_high"],
-                    "paper_inside_ci": bool(sub["ci_low"] <= laws.PAPER_CONSTANTS[name] <= sub["ci_high"]),
-                    "outside_primary_ci": bool(
-                        not primary and not (entry["ci_low"] <= sub["estimate"] <= entry["ci_high"])
-                    ),
-                    "n_points": sub["n_points"],
+                    "paper": paper,
+                    "estimate": estimate,
+                    "ci_low": low,
+                    "ci_high": high,
+                    "paper_inside_ci": bool(low <= paper <= high),
+                    "outside_primary_ci": bool(not primary and not (primary_low <= estimate <= primary_high)),
+                    "n_points": int(fit["n_points"].sel(constant=name, convention=convention)),
                     "mu_matching_paper": matching,
                 }
             )
-    sub = curve_data(ds, curve["selection"])
-    pooled = curve_pooled(sub, fits["settings"].get("estimator", "time"))
+    return rows
+
+
+def comparison_precision(sub: xr.Dataset, fit: xr.Dataset, estimator: str, parameters: dict) -> dict:
+    """The precision of a curve (:func:`curve_data`) and of its fitted exponents."""
+    pooled = curve_pooled(sub, estimator)
     relative_se = pooled["V_se"] / pooled["V"]
-    half = {n: (as_float(constants[n]["ci_high"]) - as_float(constants[n]["ci_low"])) / 2 for n in ("alpha", "beta")}
-    variance = float(sub["distribution_variance"].values)
-    limit = laws.eq1_limit_report(
-        as_float(constants["alpha"]["estimate"]), as_float(constants["c1"]["estimate"]),
-        mu=mu, variance=variance, tau=curve["parameters"]["tau"],
-    )
+    half = {n: (estimate_of(fit, n, key="ci_high") - estimate_of(fit, n, key="ci_low")) / 2 for n in ("alpha", "beta")}
     return {
-        "curve": curve["parameters"],
-        "estimator": fits["settings"].get("estimator", "time"),
-        "goodness": curve["result"]["goodness"],
-        "coulomb_limit": limit | {"variance": variance},
-        "reconciliation": reconciliation,
-        "T_yield_fixed": curve["result"]["settings"]["T_yield_fixed"],
-        "T_range": curve["result"]["settings"]["T_range"],
-        "conventions": curve["result"]["conventions"],
-        "rows": rows,
-        "precision": {
-            "max_relative_se_velocity": float(np.nanmax(relative_se)),
-            "T_at_max_relative_se": float(sub["T"].values[np.nanargmax(relative_se)]),
-            "estimator": fits["settings"].get("estimator", "time"),
-            "alpha_half_width": half["alpha"],
-            "beta_half_width": half["beta"],
-            "n_T": int(sub.sizes["T"]),
-            "T_min": float(sub["T"].min()),
-            "T_max": float(sub["T"].max()),
-            "replicas": int(sub.sizes["replica"]),
-            "intervals": int(curve["parameters"]["intervals"]),
-        },
+        "max_relative_se_velocity": float(np.nanmax(relative_se)),
+        "T_at_max_relative_se": float(sub["T"].values[np.nanargmax(relative_se)]),
+        "estimator": estimator,
+        "alpha_half_width": half["alpha"],
+        "beta_half_width": half["beta"],
+        "n_T": int(sub.sizes["T"]),
+        "T_min": float(sub["T"].min()),
+        "T_max": float(sub["T"].max()),
+        "replicas": int(sub.sizes["replica"]),
+        "intervals": int(parameters["intervals"]),
     }
 
 
@@ -251,7 +302,6 @@ def format_number(x, digits: int = 3) -> str:
 
 def describe_goodness(goodness: dict) -> str:
     """One sentence on a fit's goodness: its chi^2/dof, and how close it is in per cent."""
-    goodness = {k: as_float(v) if k != "law" else v for k, v in goodness.items()}
     if not np.isfinite(goodness["chi2_dof"]):
         return "no fit"
     chi2_dof = goodness["chi2_dof"]
@@ -394,34 +444,51 @@ def comparison_html(comparison: dict) -> str:
     )
 
 
-def plot_curves(ds: xr.Dataset, fits: dict) -> list[dict]:
-    """Per-curve arrays and primary fit parameters, as the plotting functions take them."""
+def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
+    """Per-curve arrays and primary fit parameters, as the plotting functions take them.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The run dataset.
+    fits : xarray.Dataset
+        Its fits (:func:`run_fit_dataset`, fits.nc).
+
+    Returns
+    -------
+    list of dict
+        One per curve (:func:`curve_selections` order): ``label``,
+        ``parameters``, the pooled ``T``, ``V``, ``V_se``, ``theta``,
+        ``theta_se`` (arrays over T'), ``T_range``, the primary parameters
+        of ``eq1``, ``eq2`` and ``navier``, those of ``navier_fixed``, and
+        ``goodness`` (:func:`stickslip.fitting.goodness_from_dataset`).
+    """
     out = []
-    estimator = fits["settings"].get("estimator", "time")
-    for curve in fits["curves"]:
-        sub = curve_data(ds, curve["selection"])
+    estimator = fit_settings_of(fits).get("estimator", "time")
+    T_range = [_none_for_nan(fits.attrs["T_min"]), _none_for_nan(fits.attrs["T_max"])]
+    for selection in curve_selections(ds):
+        sub = curve_data(ds, selection)
         pooled = curve_pooled(sub, estimator)
-        constants = curve["result"]["constants"]
-        value = {name: as_float(constants[name]["estimate"]) for name in constants}
-        fixed = curve["result"]["fits"].get("navier-fixed-yield", {})
+        fit = curve_fit(fits, selection)
+        value = {name: estimate_of(fit, name) for name in fit["constant"].values.tolist()}
         out.append(
             {
-                "label": curve["label"],
-                "parameters": curve["parameters"],
+                "label": curve_label(selection),
+                "parameters": curve_parameters(ds, selection),
                 "T": sub["T"].values,
                 "V": pooled["V"],
                 "V_se": pooled["V_se"],
                 "theta": pooled["theta"],
                 "theta_se": pooled["theta_se"],
-                "T_range": curve["result"]["settings"]["T_range"],
+                "T_range": T_range,
                 "eq1": {"alpha": value["alpha"], "c1": value["c1"]},
                 "eq2": {"c2": value["c2"], "beta": value["beta"]},
                 "navier": {"slip_length": value["slip_length"], "T_yield": value["T_yield"]},
                 "navier_fixed": {
-                    "slip_length": as_float(fixed.get("slip_length")),
-                    "T_yield": as_float(fixed.get("T_yield")),
+                    "slip_length": estimate_of(fit, "slip_length", "navier-fixed-yield"),
+                    "T_yield": float(fit["T_yield_fixed"]),
                 },
-                "goodness": curve["result"].get("goodness", {}),
+                "goodness": fitting.goodness_from_dataset(fit),
             }
         )
     return out

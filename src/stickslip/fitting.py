@@ -19,8 +19,10 @@ one reported as "the" estimate of each constant.
 
 Everything is dimensionless (reduced units of the paper, units "1").
 
-Result of :func:`fit_all` (plain Python, JSON-serialisable; missing values
-are ``float('nan')``, which :mod:`json` writes as ``NaN``)::
+Result of :func:`fit_all` (plain Python; missing values are ``float('nan')``,
+which :func:`stickslip.io.write_json` writes as ``null``: the pipeline's
+products downstream read the NetCDF form, :func:`curve_fit_dataset`, where
+they stay NaN)::
 
     {
       "constants": {
@@ -79,7 +81,7 @@ PRIMARY_CONVENTION: dict[str, str] = {
     name: c.primary_convention for name, c in CONSTANTS.items() if c.primary_convention in CONVENTIONS
 }
 
-#: Constant -> long name, for reports and :func:`fits_to_dataset`.
+#: Constant -> long name, for reports and :func:`curve_fit_dataset`.
 CONSTANT_LONG_NAMES: dict[str, str] = {name: c.long_name for name, c in CONSTANTS.items()}
 
 CI_LEVEL = 0.95
@@ -741,8 +743,8 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
 # --------------------------------------------------------------------------
 # xarray form
 # --------------------------------------------------------------------------
-def fits_to_dataset(result):
-    """Tabulate a :func:`fit_all` result as an :class:`xarray.Dataset`.
+def curve_fit_dataset(result):
+    """Tabulate a :func:`fit_all` result (one curve) as an :class:`xarray.Dataset`.
 
     Parameters
     ----------
@@ -753,86 +755,35 @@ def fits_to_dataset(result):
     -------
     xarray.Dataset
         dims ``constant`` (alpha, c1, c2, beta, slip_length, T_yield as
-        present) and ``convention``; float variables ``estimate``,
-        ``ci_low``, ``ci_high``, ``boot_std`` (NaN where a convention does not
-        fit a constant), int64 ``n_points``, ``n_boot_ok``, ``n_boot_failed``
-        (0 there), bool ``applicable``, ``is_primary``, ``success``; string
-        ``primary_convention`` (constant) and ``description`` (convention).
-        All numeric quantities dimensionless, units "1". Attributes:
-        ``n_boot``, ``seed``, ``ci_level``, ``n_T``, ``n_replicas``, ``T_min``,
+        present) and ``convention`` (with its ``law`` as a coordinate); float
+        variables ``estimate``, ``ci_low``, ``ci_high``, ``boot_std`` (NaN
+        where a convention does not fit a constant), int64 ``n_points``,
+        ``n_boot_ok``, ``n_boot_failed`` (0 there), bool ``applicable``,
+        ``is_primary``, ``success``; string ``primary_convention`` (constant)
+        and ``description`` (convention); the goodness of fit per convention
+        (:func:`goodness_of_fit`: ``chi2_dof``, ``max_abs_z``,
+        ``max_relative_deviation``, ``rms_relative_deviation``, ``chi2``,
+        ``dof``, ``goodness_n_points``, ``n_parameters``); scalar
+        ``T_yield_fixed`` (NaN when unset). All numeric quantities
+        dimensionless, units "1"; missing values NaN. Attributes: ``n_boot``,
+        ``seed``, ``ci_level``, ``n_T``, ``n_replicas``, ``T_min``,
         ``T_max``, ``T_yield_fixed`` (NaN when unset).
     """
     import xarray as xr
 
     constants = list(result["constants"])
     conventions = list(result["conventions"])
-    shape = (len(constants), len(conventions))
-    fvars = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high", "boot_std")}
-    ivars = {k: np.zeros(shape, dtype=np.int64) for k in ("n_points", "n_boot_ok", "n_boot_failed")}
-    applicable = np.zeros(shape, dtype=bool)
-    is_primary = np.zeros(shape, dtype=bool)
-    success = np.zeros(shape, dtype=bool)
-    for i, name in enumerate(constants):
-        entry = result["constants"][name]
-        for j, conv in enumerate(conventions):
-            sub = entry["conventions"].get(conv)
-            if sub is None:
-                continue
-            applicable[i, j] = True
-            is_primary[i, j] = conv == entry["convention"]
-            success[i, j] = sub["success"]
-            for k in fvars:
-                fvars[k][i, j] = sub[k]
-            for k in ivars:
-                ivars[k][i, j] = sub[k]
-
-    dims = ("constant", "convention")
-    level = f"{100 * result['settings']['ci_level']:g} %"
-    meta = {
-        "estimate": "point estimate (fit to replica-pooled data)",
-        "ci_low": f"lower bound of the {level} replica-bootstrap percentile interval",
-        "ci_high": f"upper bound of the {level} replica-bootstrap percentile interval",
-        "boot_std": "standard deviation of the replica-bootstrap estimates",
-        "n_points": "number of T' points used by the point fit",
-        "n_boot_ok": "number of successful bootstrap fits",
-        "n_boot_failed": "number of failed (dropped) bootstrap fits",
-    }
-    data_vars = {}
-    for k, arr in {**fvars, **ivars}.items():
-        data_vars[k] = (dims, arr, {"long_name": meta[k], "units": "1"})
-    data_vars["applicable"] = (dims, applicable, {
-        "long_name": "convention fits this constant", "units": "1"})
-    data_vars["is_primary"] = (dims, is_primary, {
-        "long_name": "convention is the primary one for this constant", "units": "1"})
-    data_vars["success"] = (dims, success, {
-        "long_name": "point fit succeeded", "units": "1"})
-    data_vars["primary_convention"] = (
-        ("constant",), np.array([result["constants"][c]["convention"] for c in constants]),
-        {"long_name": "primary convention of the constant", "units": "1"})
-    data_vars["description"] = (
-        ("convention",), np.array([result["conventions"][c] for c in conventions]),
-        {"long_name": "residual space and weights of the convention", "units": "1"})
-    goodness_meta = {
-        "chi2_dof": "chi^2 per degree of freedom of the law in its data space (residual/SE)",
-        "max_abs_z": "largest |model - data|/SE over the fitted points",
-        "max_relative_deviation": "largest |model/data - 1| over the fitted points",
-        "rms_relative_deviation": "root mean square of model/data - 1 over the fitted points",
-    }
-    for k, long_name in goodness_meta.items():
-        values = np.array([result.get("goodness", {}).get(c, {}).get(k, math.nan) for c in conventions], dtype=float)
-        data_vars[k] = (("convention",), values, {"long_name": long_name, "units": "1"})
-
-    settings = result["settings"]
-    T_range = settings["T_range"] or [None, None]
-    attrs = {
-        "title": "fits of the wall laws eq1, eq2 and modified Navier slip",
-        "n_boot": settings["n_boot"], "seed": settings["seed"],
-        "ci_level": settings["ci_level"], "n_T": settings["n_T"],
-        "n_replicas": settings["n_replicas"],
-        "T_min": math.nan if T_range[0] is None else float(T_range[0]),
-        "T_max": math.nan if T_range[1] is None else float(T_range[1]),
-        "T_yield_fixed": (math.nan if settings["T_yield_fixed"] is None
-                          else float(settings["T_yield_fixed"])),
+    data_vars = {
+        **_constant_convention_variables(result, constants, conventions),
+        **_goodness_variables(result.get("goodness", {}), conventions),
+        "primary_convention": (
+            ("constant",), np.array([result["constants"][c]["convention"] for c in constants]),
+            {"long_name": "primary convention of the constant", "units": "1"}),
+        "description": (
+            ("convention",), np.array([result["conventions"][c] for c in conventions]),
+            {"long_name": "residual space and weights of the convention", "units": "1"}),
+        "T_yield_fixed": ((), _nan_for_none(result["settings"]["T_yield_fixed"]), {
+            "long_name": "rescaled yield stress T'_Y of the navier-fixed-yield convention (mu_s/mu)", "units": "1"}),
     }
     coords = {
         "constant": ("constant", np.array(constants), {
@@ -841,8 +792,114 @@ def fits_to_dataset(result):
         }),
         "convention": ("convention", np.array(conventions), {
             "long_name": "fitting convention", "units": "1"}),
+        "law": ("convention", np.array([LAW_OF_CONVENTION[c] for c in conventions]), {
+            "long_name": "wall law the convention fits, whose data space judges its goodness of fit", "units": "1"}),
     }
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+    return xr.Dataset(data_vars, coords=coords, attrs=_fit_attributes(result["settings"]))
+
+
+def _nan_for_none(value) -> float:
+    """A setting that may be unset (None) as a float, NaN when unset (NetCDF has no None)."""
+    return math.nan if value is None else float(value)
+
+
+#: Long names of the (constant, convention) variables of :func:`curve_fit_dataset`.
+_ESTIMATE_LONG_NAMES = {
+    "estimate": "point estimate (fit to replica-pooled data)",
+    "ci_low": "lower bound of the {level} replica-bootstrap percentile interval",
+    "ci_high": "upper bound of the {level} replica-bootstrap percentile interval",
+    "boot_std": "standard deviation of the replica-bootstrap estimates",
+    "n_points": "number of T' points used by the point fit",
+    "n_boot_ok": "number of successful bootstrap fits",
+    "n_boot_failed": "number of failed (dropped) bootstrap fits",
+}
+
+
+def _constant_convention_variables(result, constants, conventions) -> dict:
+    """Estimates, intervals, counts and flags on (constant, convention)."""
+    shape = (len(constants), len(conventions))
+    floats = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high", "boot_std")}
+    counts = {k: np.zeros(shape, dtype=np.int64) for k in ("n_points", "n_boot_ok", "n_boot_failed")}
+    flags = {k: np.zeros(shape, dtype=bool) for k in ("applicable", "is_primary", "success")}
+    numbers = {**floats, **counts}
+    for i, name in enumerate(constants):
+        entry = result["constants"][name]
+        for j, convention in enumerate(conventions):
+            sub = entry["conventions"].get(convention)
+            if sub is None:
+                continue
+            flags["applicable"][i, j] = True
+            flags["is_primary"][i, j] = convention == entry["convention"]
+            flags["success"][i, j] = sub["success"]
+            for k, array in numbers.items():
+                array[i, j] = sub[k]
+    dims = ("constant", "convention")
+    level = f"{100 * result['settings']['ci_level']:g} %"
+    out = {k: (dims, array, {"long_name": _ESTIMATE_LONG_NAMES[k].format(level=level), "units": "1"})
+           for k, array in numbers.items()}
+    flag_long_names = {"applicable": "convention fits this constant",
+                       "is_primary": "convention is the primary one for this constant",
+                       "success": "point fit succeeded"}
+    out.update({k: (dims, flags[k], {"long_name": long_name, "units": "1"}) for k, long_name in flag_long_names.items()})
+    return out
+
+
+#: Goodness of fit (:func:`goodness_of_fit`) key -> (variable of :func:`curve_fit_dataset`, dtype, long name).
+GOODNESS_VARIABLES = {
+    "chi2_dof": ("chi2_dof", float, "chi^2 per degree of freedom of the law in its data space (residual/SE)"),
+    "max_abs_z": ("max_abs_z", float, "largest |model - data|/SE over the fitted points"),
+    "max_relative_deviation": ("max_relative_deviation", float, "largest |model/data - 1| over the fitted points"),
+    "rms_relative_deviation": ("rms_relative_deviation", float,
+                               "root mean square of model/data - 1 over the fitted points"),
+    "chi2": ("chi2", float, "chi^2 of the law in its data space (residual/SE)"),
+    "dof": ("dof", np.int64, "degrees of freedom of chi^2 (points judged - parameters)"),
+    "n_points": ("goodness_n_points", np.int64, "number of T' points the goodness of fit is judged on"),
+    "n_parameters": ("n_parameters", np.int64, "number of parameters the convention fits"),
+}
+
+
+def _goodness_variables(goodness: dict, conventions) -> dict:
+    """The goodness of fit of every convention, on ``convention``."""
+    out = {}
+    for key, (variable, dtype, long_name) in GOODNESS_VARIABLES.items():
+        missing = math.nan if dtype is float else 0
+        values = np.array([goodness.get(c, {}).get(key, missing) for c in conventions], dtype=dtype)
+        out[variable] = (("convention",), values, {"long_name": long_name, "units": "1"})
+    return out
+
+
+def _fit_attributes(settings: dict) -> dict:
+    T_range = settings["T_range"] or [None, None]
+    return {
+        "title": "fits of the wall laws eq1, eq2 and modified Navier slip",
+        "n_boot": settings["n_boot"], "seed": settings["seed"],
+        "ci_level": settings["ci_level"], "n_T": settings["n_T"],
+        "n_replicas": settings["n_replicas"],
+        "T_min": _nan_for_none(T_range[0]),
+        "T_max": _nan_for_none(T_range[1]),
+        "T_yield_fixed": _nan_for_none(settings["T_yield_fixed"]),
+    }
+
+
+def goodness_from_dataset(fit) -> dict:
+    """The goodness of fit of one curve's conventions, from :func:`curve_fit_dataset` (or fits.nc at one curve).
+
+    Returns
+    -------
+    dict
+        convention -> the dict of :func:`goodness_of_fit` (``law`` first, then
+        its keys in their order), floats NaN where a fit failed.
+    """
+    out = {}
+    for convention in fit["convention"].values.tolist():
+        at = fit.sel(convention=convention)
+        entry = {"law": str(at["law"].values)}
+        for key in ("n_points", "n_parameters", "chi2", "dof", "chi2_dof", "max_abs_z", "max_relative_deviation",
+                    "rms_relative_deviation"):
+            variable, dtype, _ = GOODNESS_VARIABLES[key]
+            entry[key] = dtype(at[variable].values.item()) if dtype is float else int(at[variable].values)
+        out[convention] = entry
+    return out
 
 
 # --------------------------------------------------------------------------

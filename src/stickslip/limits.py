@@ -435,7 +435,7 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
         :func:`curve_limits`}; arrays as numpy arrays (see :func:`to_json`).
     """
     out = []
-    for selection in analysis.curves(ds):
+    for selection in analysis.curve_selections(ds):
         parameters = analysis.curve_parameters(ds, selection)
         sub = analysis.curve_data(ds, selection)
         result = curve_limits(sub, parameters, window=settings["window"], n_boot=settings["bootstrap"],
@@ -573,6 +573,42 @@ def limits_dataset(result: dict, config: dict | None = None) -> xr.Dataset:
         **provenance.attributes(config),
     }
     return xr.Dataset(dv, coords=coords, attrs=attrs)
+
+
+def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
+    """What the limits figures take, from :func:`limits_dataset` (limits.nc).
+
+    Returns
+    -------
+    (list of dict, list of dict, [float, float])
+        The curves of :func:`stickslip.plotting.figure_local_exponents`, those
+        of :func:`stickslip.plotting.figure_limits_law` (the window fits), and
+        the window.
+    """
+    exponents, law_fits = [], []
+    for i, label in enumerate(ds["curve"].values.tolist()):
+        curve = ds.isel(curve=i)
+        exponents.append({
+            "label": label, "T_mid": ds["T_mid"].values,
+            **{key: curve[f"{name}_exponent{suffix}"].values
+               for name in ("velocity", "beta") for key, suffix in ((name, ""), (f"{name}_se", "_se"))},
+            "predicted_velocity": float(curve["predicted_velocity_exponent"]),
+            "predicted_beta": float(curve["predicted_beta_exponent"]),
+        })
+        window_fits = curve.sel(fit_range="window")
+        laws_ = []
+        for name in ds["law"].values.tolist():
+            fit = window_fits.sel(law=name)
+            if name == "eq1":
+                form, params = None, {k: float(fit[k]) for k in ("alpha", "c1")}
+            else:
+                form = LAW_FORMS[name]
+                params = {"K0": float(fit["K0"]), "K1": float(curve["K1"]), "gamma": float(fit["gamma"]),
+                          "n": float(curve["predicted_velocity_exponent"])}
+            laws_.append({"name": name, "form": form, "params": params, "z": fit["residual_z"].values})
+        law_fits.append({"label": label, "mu": float(curve["mu"]), "T": ds["T"].values,
+                         "V": curve["velocity"].values, "V_se": curve["velocity_se"].values, "laws": laws_})
+    return exponents, law_fits, [float(ds.attrs["window_low"]), float(ds.attrs["window_high"])]
 
 
 # --------------------------------------------------------------------------

@@ -838,7 +838,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
         grid = np.geomspace(T[T > 0].min(), T.max(), 300)
         for j, law in enumerate(curve["laws"]):
             style = _LAW_STYLES[j % len(_LAW_STYLES)]
-            p = {k: math.nan if v is None else float(v) for k, v in law["params"].items()}  # JSON null: failed fit
+            p = {k: float(v) for k, v in law["params"].items()}
             if all(math.isfinite(v) for v in p.values()):
                 if law["form"] is None:
                     model = laws.velocity_force_law(grid, p["alpha"], p["c1"])
@@ -902,9 +902,7 @@ def _residual_axis(ax) -> None:
 
 def _goodness_label(curve: dict, convention: str, name: str) -> str:
     goodness = curve.get("goodness", {}).get(convention) or {}
-    # fits.json writes NaN as null.
-    chi2_dof, deviation = (math.nan if goodness.get(k) is None else float(goodness[k])
-                           for k in ("chi2_dof", "max_relative_deviation"))
+    chi2_dof, deviation = (float(goodness.get(k, math.nan)) for k in ("chi2_dof", "max_relative_deviation"))
     if not np.isfinite(chi2_dof):
         return name
     return f"{name}: χ²/dof = {chi2_dof:.3g}, max |dev| {100 * deviation:.3g} %"

@@ -314,8 +314,8 @@ def curve_name(spec: dict, parameters: dict, selection: dict) -> str:
 
 
 def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) -> dict:
-    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.curves` order), JSON-ready."""
-    selection = analysis.curves(ds)[index]
+    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.curve_selections` order), JSON-ready."""
+    selection = analysis.curve_selections(ds)[index]
     sub = analysis.curve_data(ds, selection)
     parameters = analysis.curve_parameters(ds, selection)
     spec = json.loads(str(sub["distribution_spec"].values))

@@ -27,7 +27,7 @@ import numpy as np
 import xarray as xr
 from scipy import stats
 
-from . import analysis, laws
+from . import analysis, fitting, laws
 from .constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
 from .forces import make_distribution
 
@@ -63,15 +63,15 @@ def _label(selection: dict) -> str:
 # -- constants along the scan ---------------------------------------------------
 
 
-def constants_table(ds: xr.Dataset, fits: dict) -> xr.Dataset:
+def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     """Primary estimate and 95 % interval of every constant, on the run's curve dimensions.
 
     Parameters
     ----------
     ds : xarray.Dataset
         Run dataset (:func:`stickslip.datasets.combine_points`).
-    fits : dict
-        The run's fits (:func:`stickslip.analysis.fit_run`, as in fits.json).
+    fits : xarray.Dataset
+        The run's fits (:func:`stickslip.analysis.run_fit_dataset`, fits.nc).
 
     Returns
     -------
@@ -85,13 +85,14 @@ def constants_table(ds: xr.Dataset, fits: dict) -> xr.Dataset:
     index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
     shape = [ds.sizes[d] for d in dims] + [len(REPORTED)]
     arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
-    for curve in fits["curves"]:
-        where = tuple(index[d][curve["selection"][d]] for d in dims)
+    for selection in analysis.curve_selections(ds):
+        where = tuple(index[d][selection[d]] for d in dims)
+        fit = analysis.curve_fit(fits, selection)
         for j, name in enumerate(REPORTED):
-            entry = curve["result"]["constants"][name]
             for key, array in arrays.items():
-                array[where + (j,)] = analysis.as_float(entry[key])
-    conventions = {name: fits["curves"][0]["result"]["constants"][name]["convention"] for name in REPORTED}
+                array[where + (j,)] = analysis.estimate_of(fit, name, key=key)
+    first = analysis.curve_fit(fits, analysis.curve_selections(ds)[0])
+    conventions = {name: str(first["primary_convention"].sel(constant=name).values) for name in REPORTED}
     long_names = {
         "estimate": "primary point estimate of the constant",
         "ci_low": "lower bound of the 95 % replica-bootstrap interval",
@@ -299,7 +300,7 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         ``stuck`` (per T').
     """
     rows = []
-    for selection in analysis.curves(ds):
+    for selection in analysis.curve_selections(ds):
         sub = analysis.curve_data(ds, selection)
         parameters = analysis.curve_parameters(ds, selection)
         distribution = _curve_distribution(sub)
@@ -375,7 +376,7 @@ def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
         fewer than two points) and ``limit_inside_ci``.
     """
     out = []
-    for selection in analysis.curves(ds):
+    for selection in analysis.curve_selections(ds):
         sub = analysis.curve_data(ds, selection)
         parameters = analysis.curve_parameters(ds, selection)
         variance = float(sub["distribution_variance"])
@@ -431,8 +432,8 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     ----------
     ds : xarray.Dataset
         Run dataset.
-    fits : dict
-        The run's fits (fits.json).
+    fits : xarray.Dataset
+        The run's fits (:func:`stickslip.analysis.run_fit_dataset`, fits.nc).
     table : xarray.Dataset
         :func:`constants_table` of the run.
     coulomb : bool
@@ -449,14 +450,14 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         (:func:`coulomb_limit` or None).
     """
     curves = []
-    for curve in fits["curves"]:
-        constants = curve["result"]["constants"]
+    for selection in analysis.curve_selections(ds):
+        fit = analysis.curve_fit(fits, selection)
         curves.append({
-            "label": _label(curve["selection"]),
-            "selection": curve["selection"],
-            "values": {name: {k: analysis.as_float(constants[name][k]) for k in ("estimate", "ci_low", "ci_high")}
+            "label": _label(selection),
+            "selection": selection,
+            "values": {name: {k: analysis.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
                        for name in REPORTED},
-            "goodness": curve["result"].get("goodness", {}),
+            "goodness": fitting.goodness_from_dataset(fit),
         })
     yields = yield_check(ds)
     if not any(r["predicted_yield"] > 0 or r["measured_yield"] is not None for r in yields):
@@ -494,10 +495,10 @@ GOODNESS_CONVENTIONS = ("velocity-weighted", "temperature-weighted", "navier-fre
 
 
 def _goodness_cell(goodness) -> str:
-    chi2_dof = analysis.as_float(goodness["chi2_dof"]) if goodness else math.nan
+    chi2_dof = goodness["chi2_dof"] if goodness else math.nan
     if not np.isfinite(chi2_dof):
         return "–"
-    return f"{_fmt(chi2_dof, 3)} ({_fmt(100 * analysis.as_float(goodness['max_relative_deviation']), 3)} %)"
+    return f"{_fmt(chi2_dof, 3)} ({_fmt(100 * goodness['max_relative_deviation'], 3)} %)"
 
 
 def _yes(flag) -> str:
