@@ -12,7 +12,6 @@ tabulated on its curve dimensions (:func:`run_fit_dataset`, the pipeline's
 
 from __future__ import annotations
 
-import html
 import itertools
 import json
 import math
@@ -21,8 +20,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from . import fitting, laws
-from .constants import COMPARED, SYMBOLS
+from . import fitting, laws, render
+from .constants import COMPARED, CONSTANTS, SYMBOLS
+from .render import Bullets, Heading, Paragraph, Table, number
 from .statistics import estimator_variables, pooled_statistics
 
 
@@ -293,13 +293,6 @@ def comparison_precision(sub: xr.Dataset, fit: xr.Dataset, estimator: str, param
     }
 
 
-def format_number(x, digits: int = 3) -> str:
-    """x to ``digits`` significant digits for a table; "–" for a missing value."""
-    if x is None or np.isnan(x):
-        return "–"
-    return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
-
-
 def describe_goodness(goodness: dict) -> str:
     """One sentence on a fit's goodness: its chi^2/dof, and how close it is in per cent."""
     if not np.isfinite(goodness["chi2_dof"]):
@@ -310,138 +303,130 @@ def describe_goodness(goodness: dict) -> str:
         else "fails statistically" if chi2_dof > 10 else "marginal"
     )
     return (
-        f"χ²/dof = {format_number(chi2_dof)} over {goodness['n_points']} points: {verdict} "
-        f"(worst point {format_number(goodness['max_abs_z'], 2)} SE away), "
-        f"within {format_number(100 * goodness['max_relative_deviation'], 3)} % of every point "
-        f"(rms {format_number(100 * goodness['rms_relative_deviation'], 2)} %)"
+        f"χ²/dof = {number(chi2_dof)} over {goodness['n_points']} points: {verdict} "
+        f"(worst point {number(goodness['max_abs_z'], 2)} SE away), "
+        f"within {number(100 * goodness['max_relative_deviation'], 3)} % of every point "
+        f"(rms {number(100 * goodness['rms_relative_deviation'], 2)} %)"
     )
+
+
+def comparison_document(comparison: dict) -> list:
+    """The comparison (:func:`compare_with_paper`) as a document of :mod:`stickslip.render`."""
+    c = comparison["curve"]
+    return [
+        Heading("Fitted constants: the paper beside this reproduction", 1),
+        Paragraph(f"Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, μ = {c['mu']}, "
+                  f"{c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), seed {c['seed']}."),
+        Table(["constant", "paper", "ours (primary)", "95 % interval", "paper inside?", "μ at which ours = paper"],
+              [[row["symbol"], f"{row['paper']:g}", number(row["estimate"], 4),
+                f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]", "yes" if row["paper_inside_ci"] else "no",
+                number(row["mu_matching_paper"])]
+               for row in comparison["rows"] if row["primary"]]),
+        *_conventions_section(comparison),
+        *_goodness_section(comparison),
+        *_coulomb_limit_section(comparison["coulomb_limit"]),
+        *([Heading("Reconciliation with the paper"), *reconciliation_blocks(comparison["reconciliation"])]
+          if comparison.get("reconciliation") else []),
+        Paragraph(
+            f"μ at which ours = paper: V'/μ does not depend on μ, so {S['c1']} and {S['slip_length']} (T'_Y fitted) "
+            f"scale as μ and {S['c2']} as μ^(2−{S['beta']}); {S['alpha']} and {S['beta']} do not depend on μ. No such "
+            f"μ exists for the fixed-yield {S['slip_length']}, whose T'_Y = μs/μ moves with μ."),
+        *_precision_section(comparison["precision"]),
+    ]
+
+
+#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the text of the reports.
+S = {name: constant.symbol for name, constant in CONSTANTS.items()}
+
+
+def _conventions_section(comparison: dict) -> list:
+    lo, hi = comparison["T_range"]
+    return [
+        Heading("Every convention"),
+        Paragraph("The paper does not say how it fitted. Each constant under each convention; "
+                  "**moves** marks an estimate outside the primary convention's 95 % interval."),
+        Table(["constant", "convention", "estimate", "95 % interval", "points", "moves", "μ at which = paper"],
+              [[row["symbol"], f"{row['convention']}{' (primary)' if row['primary'] else ''}", number(row["estimate"], 4),
+                f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]", str(row["n_points"]),
+                "**moves**" if row["outside_primary_ci"] else "", number(row["mu_matching_paper"])]
+               for row in comparison["rows"]]),
+        Heading("Conventions"),
+        Paragraph(
+            f"All fits use the T' points in [{lo}, {hi}]; {S['slip_length']} is the modified Navier law "
+            f"V' = ({S['slip_length']})(T' − T'_Y)/(1 − T') "
+            f"(μ2 = μ), with T'_Y fitted (navier-free-yield) or fixed to μs/μ = {number(comparison['T_yield_fixed'], 4)} "
+            "(navier-fixed-yield, Jop et al. glass beads, only T' > T'_Y). Intervals: 95 % percentile bootstrap over "
+            "replicas (a replica is a whole curve: its T' points share the forces)."),
+        Bullets([f"**{name}**: {text}" for name, text in comparison["conventions"].items()]),
+    ]
+
+
+def _goodness_section(comparison: dict) -> list:
+    goodness = comparison["goodness"]
+    return [
+        Heading("Goodness of fit"),
+        Paragraph(
+            "Every convention judged in its law's data space: eq1 and the Navier laws by (V'_model − V')/SE(V'), "
+            "eq2 by (θ'_model − θ')/SE(θ'), on the points the fit used. The T' points of a curve share their forces, "
+            "so their errors are correlated and χ² is not χ²-distributed; χ²/dof ≫ 1 still means the law misses "
+            "the data by many standard errors. Residual figures: `figures/fig3_residuals`, `figures/fig4_residuals`."),
+        Table(["law", "convention", "χ²/dof", "points", "worst residual / SE", "largest relative deviation",
+               "rms relative deviation"],
+              [[g["law"], convention, number(g["chi2_dof"]), str(g["n_points"]), number(g["max_abs_z"], 2),
+                f"{number(100 * g['max_relative_deviation'], 3)} %", f"{number(100 * g['rms_relative_deviation'], 2)} %"]
+               for convention, g in goodness.items()]),
+        Bullets([f"**{convention}**: {describe_goodness(g)}." for convention, g in goodness.items()]),
+    ]
+
+
+def _coulomb_limit_section(limit: dict) -> list:
+    eq1_limit = laws.LAWS["eq1"].limits["T'->1"]
+    return [
+        Heading("The exact limit T' → 1"),
+        Paragraph(
+            f"Near T' = 1 the dynamics give ⟨V'⟩(1 − T') → μτσ²/2 = {number(limit['exact'], 4)} "
+            f"(σ² = {number(limit['variance'], 4)}, the variance of the node force). Eq1 implies "
+            f"{eq1_limit} = {number(limit['alpha_c1'], 4)}, {number(limit['ratio'], 3)} of the exact "
+            f"value: honouring the limit at this {S['alpha']} would force {S['c1']} = {number(limit['c1_forced'], 4)} "
+            f"(fitted: {number(limit['c1'], 4)})."),
+    ]
+
+
+def _precision_section(p: dict) -> list:
+    return [
+        Heading("Precision"),
+        Bullets([
+            f"largest relative standard error of ⟨V'⟩: {p['max_relative_se_velocity']:.2%} "
+            f"(at T' = {p['T_at_max_relative_se']:g}), over {p['n_T']} values of T' from {p['T_min']:g} to {p['T_max']:g}",
+            f"95 % half-width of {S['alpha']}: {number(p['alpha_half_width'], 2)}; "
+            f"of {S['beta']}: {number(p['beta_half_width'], 2)}",
+        ]),
+    ]
 
 
 def comparison_markdown(comparison: dict) -> str:
     """The comparison as a Markdown document (tables and the fit conventions)."""
-    c = comparison["curve"]
-    p = comparison["precision"]
-    lines = [
-        "# Fitted constants: the paper beside this reproduction",
-        "",
-        f"Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, μ = {c['mu']}, "
-        f"{c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), seed {c['seed']}.",
-        "",
-        "| constant | paper | ours (primary) | 95 % interval | paper inside? | μ at which ours = paper |",
-        "|---|---|---|---|---|---|",
-    ]
-    for row in (r for r in comparison["rows"] if r["primary"]):
-        lines.append(
-            f"| {row['symbol']} | {row['paper']:g} | {format_number(row['estimate'], 4)} | "
-            f"[{format_number(row['ci_low'], 4)}, {format_number(row['ci_high'], 4)}] | {'yes' if row['paper_inside_ci'] else 'no'} | "
-            f"{format_number(row['mu_matching_paper'])} |"
-        )
-    lines += [
-        "",
-        "## Every convention",
-        "",
-        "The paper does not say how it fitted. Each constant under each convention; "
-        "**moves** marks an estimate outside the primary convention's 95 % interval.",
-        "",
-        "| constant | convention | estimate | 95 % interval | points | moves | μ at which = paper |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for row in comparison["rows"]:
-        lines.append(
-            f"| {row['symbol']} | {row['convention']}{' (primary)' if row['primary'] else ''} | {format_number(row['estimate'], 4)} | "
-            f"[{format_number(row['ci_low'], 4)}, {format_number(row['ci_high'], 4)}] | {row['n_points']} | "
-            f"{'**moves**' if row['outside_primary_ci'] else ''} | {format_number(row['mu_matching_paper'])} |"
-        )
-    lo, hi = comparison["T_range"]
-    lines += [
-        "",
-        "## Conventions",
-        "",
-        f"All fits use the T' points in [{lo}, {hi}]; λ/d is the modified Navier law V' = (λ/d)(T' − T'_Y)/(1 − T') "
-        f"(μ2 = μ), with T'_Y fitted (navier-free-yield) or fixed to μs/μ = {format_number(comparison['T_yield_fixed'], 4)} "
-        "(navier-fixed-yield, Jop et al. glass beads, only T' > T'_Y). Intervals: 95 % percentile bootstrap over "
-        "replicas (a replica is a whole curve: its T' points share the forces).",
-        "",
-    ]
-    lines += [f"- **{name}**: {text}" for name, text in comparison["conventions"].items()]
-    lines += [
-        "",
-        "## Goodness of fit",
-        "",
-        "Every convention judged in its law's data space: eq1 and the Navier laws by (V'_model − V')/SE(V'), "
-        "eq2 by (θ'_model − θ')/SE(θ'), on the points the fit used. The T' points of a curve share their forces, "
-        "so their errors are correlated and χ² is not χ²-distributed; χ²/dof ≫ 1 still means the law misses "
-        "the data by many standard errors. Residual figures: `figures/fig3_residuals`, `figures/fig4_residuals`.",
-        "",
-        "| law | convention | χ²/dof | points | worst residual / SE | largest relative deviation | rms relative deviation |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for convention, g in comparison["goodness"].items():
-        lines.append(
-            f"| {g['law']} | {convention} | {format_number(g['chi2_dof'])} | {g['n_points']} | "
-            f"{format_number(g['max_abs_z'], 2)} | {format_number(100 * g['max_relative_deviation'], 3)} % | "
-            f"{format_number(100 * g['rms_relative_deviation'], 2)} % |"
-        )
-    lines += [""] + [f"- **{convention}**: {describe_goodness(g)}." for convention, g in comparison["goodness"].items()]
-    limit = comparison["coulomb_limit"]
-    lines += [
-        "",
-        "## The exact limit T' → 1",
-        "",
-        f"Near T' = 1 the dynamics give ⟨V'⟩(1 − T') → μτσ²/2 = {format_number(limit['exact'], 4)} "
-        f"(σ² = {format_number(limit['variance'], 4)}, the variance of the node force). Eq1 implies "
-        f"V'(1 − T') → α c1 = {format_number(limit['alpha_c1'], 4)}, {format_number(limit['ratio'], 3)} of the exact "
-        f"value: honouring the limit at this α would force c1 = {format_number(limit['c1_forced'], 4)} "
-        f"(fitted: {format_number(limit['c1'], 4)}).",
-    ]
-    if comparison.get("reconciliation"):
-        lines += ["", "## Reconciliation with the paper", ""] + reconciliation_lines(comparison["reconciliation"])
-    lines += [
-        "",
-        "μ at which ours = paper: V'/μ does not depend on μ, so c1 and λ/d (T'_Y fitted) scale as μ and c2 as μ^(2−β); "
-        "α and β do not depend on μ. No such μ exists for the fixed-yield λ/d, whose T'_Y = μs/μ moves with μ.",
-        "",
-        "## Precision",
-        "",
-        f"- largest relative standard error of ⟨V'⟩: {p['max_relative_se_velocity']:.2%} (at T' = {p['T_at_max_relative_se']:g}), "
-        f"over {p['n_T']} values of T' from {p['T_min']:g} to {p['T_max']:g}",
-        f"- 95 % half-width of α: {format_number(p['alpha_half_width'], 2)}; of β: {format_number(p['beta_half_width'], 2)}",
-        "",
-    ]
-    return "\n".join(lines)
-
-
-def reconciliation_lines(headline: dict) -> list[str]:
-    """Markdown lines naming a reconciliation's best reading (see :func:`stickslip.reconcile.headline`)."""
-    best = headline["best"]
-    return [
-        f"The reconciliation run `{headline['run']}` tried {headline['n_readings']} readings of the paper's unstated "
-        f"method ({headline['dimensions']}). The best, **{best['name']}**, has {best['count']} of the five constants "
-        f"rounding to the paper's values at μ = {format_number(best['mu'], 3)} "
-        f"(distance {format_number(best['distance'], 3)} rounding units): {best['matched']}. "
-        f"Products: `results/{headline['run']}/reconcile.md` (ranked table, verdicts), `reconcile.csv`, `reconcile.nc`, "
-        f"`figures/reconcile_constants.png`.",
-        "",
-        f"Unexplained: {headline['unexplained']}",
-    ]
+    return render.markdown(comparison_document(comparison))
 
 
 def comparison_html(comparison: dict) -> str:
-    """The primary-convention table as a small standalone HTML page (for the Snakemake report)."""
-    e = html.escape
-    rows = "".join(
-        f"<tr><td>{e(r['symbol'])}</td><td>{e(r['convention'])}</td><td>{r['paper']:g}</td><td>{e(format_number(r['estimate'], 4))}</td>"
-        f"<td>[{e(format_number(r['ci_low'], 4))}, {e(format_number(r['ci_high'], 4))}]</td><td>{'yes' if r['paper_inside_ci'] else 'no'}</td>"
-        f"<td>{e(format_number(r['mu_matching_paper']))}</td></tr>"
-        for r in comparison["rows"]
-    )
-    return (
-        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Comparison with the paper</title>"
-        "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px}</style></head><body>"
-        f"<p>μ = {e(str(comparison['curve']['mu']))}, {e(str(comparison['curve']['distribution']))} forces.</p>"
-        "<table><tr><th>constant</th><th>convention</th><th>paper</th><th>ours</th><th>95 % interval</th>"
-        f"<th>paper inside?</th><th>μ at which ours = paper</th></tr>{rows}</table></body></html>\n"
-    )
+    """The comparison as a small standalone HTML page (for the Snakemake report), every value escaped."""
+    return render.html(comparison_document(comparison), "Comparison with the paper")
+
+
+def reconciliation_blocks(headline: dict) -> list:
+    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.reconcile.headline`)."""
+    best = headline["best"]
+    return [
+        Paragraph(
+            f"The reconciliation run `{headline['run']}` tried {headline['n_readings']} readings of the paper's unstated "
+            f"method ({headline['dimensions']}). The best, **{best['name']}**, has {best['count']} of the five constants "
+            f"rounding to the paper's values at μ = {number(best['mu'], 3)} "
+            f"(distance {number(best['distance'], 3)} rounding units): {best['matched']}. "
+            f"Products: `results/{headline['run']}/reconcile.md` (ranked table, verdicts), `reconcile.csv`, `reconcile.nc`, "
+            f"`figures/reconcile_constants.png`."),
+        Paragraph(f"Unexplained: {headline['unexplained']}"),
+    ]
 
 
 def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:

@@ -53,9 +53,10 @@ import math
 import numpy as np
 import xarray as xr
 
-from . import analysis, laws
+from . import analysis, laws, render
 from .constants import COMPARED, CONSTANTS, SYMBOLS
 from .forces import NORMALISATIONS
+from .render import Bullets, Heading, Paragraph, Table, interval, number
 
 ROUNDING = laws.PAPER_ROUNDING
 
@@ -429,12 +430,12 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
     described = (", ".join(matched) if matched else "none") + " round to the paper's values"
     if missed:
         described += "; off: " + ", ".join(
-            f"{SYMBOLS[n]} = {analysis.format_number(values[n]['estimate'], 3)} (paper {laws.PAPER_CONSTANTS[n]:g})"
+            f"{SYMBOLS[n]} = {number(values[n]['estimate'], 3)} (paper {laws.PAPER_CONSTANTS[n]:g})"
             for n in missed
         )
     never = [SYMBOLS[n] for n in COMPARED if verdict[n]["n"] == 0]
     single = ", ".join(
-        f"{SYMBOLS[n]} at μ = {analysis.format_number(best['mu_matching'][n], 3)}" for n in ("c1", "c2", "slip_length")
+        f"{SYMBOLS[n]} at μ = {number(best['mu_matching'][n], 3)}" for n in ("c1", "c2", "slip_length")
     )
     if not missed:
         unexplained = "nothing at this precision: all five constants round to the paper's values in the best reading."
@@ -522,8 +523,7 @@ def readings_csv(ranked: list[dict]) -> str:
 
 
 def _interval(entry: dict, digits: int = 3) -> str:
-    f = analysis.format_number
-    return f"{f(entry['estimate'], digits)} [{f(entry['ci_low'], digits)}, {f(entry['ci_high'], digits)}]"
+    return interval(entry["estimate"], entry["ci_low"], entry["ci_high"], digits)
 
 
 def curve_precision(curves: list[dict]) -> dict:
@@ -542,76 +542,91 @@ def curve_precision(curves: list[dict]) -> dict:
     return out
 
 
-def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
-                       top_n: int = 25) -> str:
-    """The reconciliation as a Markdown document: how it is computed, the ranked table, the verdicts."""
-    f = analysis.format_number
+def _ranking_text(top: dict, settings: dict) -> list:
     paper = ", ".join(f"{SYMBOLS[n]} {laws.PAPER_CONSTANTS[n]:g} (±{ROUNDING[n]:g})" for n in COMPARED)
-    lines = [
-        "# Reconciliation with the paper: which reading of its method reproduces its constants",
-        "",
-        f"{top['n_readings']} readings: {top['dimensions']}. The paper's values and their rounding: {paper}.",
-        "",
-        "## How the ranking is computed",
-        "",
-        "A constant rounds to the paper's value when |x − p| ≤ h, h half a unit of the last digit the paper prints. "
-        "V'/μ does not depend on μ, so each reading's constants are known at every μ from one simulation: α and β "
-        "do not depend on μ, c1 and λ/d (T'_Y fitted) scale as μ, c2 as μ^(2−β), and the fixed-yield λ/d "
-        "(T'_Y = μs/μ) is refitted in closed form at each μ. For each reading, on "
-        f"{settings['n_mu']} log-spaced μ in [{settings['mu_range'][0]:g}, {settings['mu_range'][1]:g}]: "
-        "**count** = how many of the five estimates round to the paper's values; **distance** = "
-        "√(Σ ((x − p)/h)²) in those rounding units. The best count is the largest count over μ, the **μ range** "
-        "where it is reached, the **best μ** the one of smallest distance within it (the distance there breaks ties). "
-        "Readings are ranked by count, then distance. The **joint μ** minimises the distance over all μ. "
-        "Intervals (95 %, replica bootstrap) are scaled to the best μ like the estimate (exact for c1 and the "
-        "free-yield λ/d, approximate for c2 and the fixed-yield λ/d).",
-        "",
-        "## Best readings",
-        "",
-        f"Best: **{top['best']['name']}** — {top['best']['matched']}. Unexplained: {top['unexplained']}",
-        "",
-        "| rank | curve | estimator | T' grid | window | eq1 | eq2 | Navier | count | distance | best μ | μ range | joint μ "
-        "| α | β | c1 | c2 | λ/d |",
-        "|" + "---|" * 18,
+    return [
+        Heading("Reconciliation with the paper: which reading of its method reproduces its constants", 1),
+        Paragraph(f"{top['n_readings']} readings: {top['dimensions']}. The paper's values and their rounding: {paper}."),
+        Heading("How the ranking is computed"),
+        Paragraph(
+            "A constant rounds to the paper's value when |x − p| ≤ h, h half a unit of the last digit the paper prints. "
+            f"V'/μ does not depend on μ, so each reading's constants are known at every μ from one simulation: "
+            f"{SYMBOLS['alpha']} and {SYMBOLS['beta']} do not depend on μ, {SYMBOLS['c1']} and {SYMBOLS['slip_length']} "
+            f"(T'_Y fitted) scale as μ, {SYMBOLS['c2']} as μ^(2−{SYMBOLS['beta']}), and the fixed-yield "
+            f"{SYMBOLS['slip_length']} (T'_Y = μs/μ) is refitted in closed form at each μ. For each reading, on "
+            f"{settings['n_mu']} log-spaced μ in [{settings['mu_range'][0]:g}, {settings['mu_range'][1]:g}]: "
+            "**count** = how many of the five estimates round to the paper's values; **distance** = "
+            "√(Σ ((x − p)/h)²) in those rounding units. The best count is the largest count over μ, the **μ range** "
+            "where it is reached, the **best μ** the one of smallest distance within it (the distance there breaks ties). "
+            "Readings are ranked by count, then distance. The **joint μ** minimises the distance over all μ. "
+            f"Intervals (95 %, replica bootstrap) are scaled to the best μ like the estimate (exact for {SYMBOLS['c1']} "
+            f"and the free-yield {SYMBOLS['slip_length']}, approximate for {SYMBOLS['c2']} and the fixed-yield "
+            f"{SYMBOLS['slip_length']})."),
     ]
+
+
+def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
+    rows = []
     for r in ranked[:top_n]:
-        ranges = " ∪ ".join(f"[{f(a, 3)}, {f(b, 3)}]" for a, b in r["mu_ranges"])
-        values = " | ".join(
-            ("**" if r["within"][n] else "") + _interval(r["at_best_mu"][n]) + ("**" if r["within"][n] else "")
-            for n in COMPARED
-        )
-        lines.append(
-            f"| {r['rank']} | {r['curve']} | {r['estimator']} | {r['T_grid']} | {r['window']} | {r['eq1']} | {r['eq2']} | "
-            f"{r['navier']} | {r['count']} | {f(r['distance'], 3)} | {f(r['mu'], 3)} | {ranges} | {f(r['joint_mu'], 3)} | {values} |"
-        )
-    lines += [
-        "",
-        f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. All {len(ranked)} readings: "
-        "`reconcile.csv`, `reconcile.nc`.",
-        "",
-        "## Per constant: which readings reproduce it",
-        "",
-        "A reading reproduces a constant when, at the reading's best μ, the estimate rounds to the paper's value. "
-        "The fractions say, for each choice, which share of the readings making it reproduce the constant.",
-        "",
+        ranges = " ∪ ".join(f"[{number(a, 3)}, {number(b, 3)}]" for a, b in r["mu_ranges"])
+        values = [("**" if r["within"][n] else "") + _interval(r["at_best_mu"][n]) + ("**" if r["within"][n] else "")
+                  for n in COMPARED]
+        rows.append([str(r["rank"]), r["curve"], r["estimator"], r["T_grid"], r["window"], r["eq1"], r["eq2"],
+                     r["navier"], str(r["count"]), number(r["distance"], 3), number(r["mu"], 3), ranges,
+                     number(r["joint_mu"], 3), *values])
+    return [
+        Heading("Best readings"),
+        Paragraph(f"Best: **{top['best']['name']}** — {top['best']['matched']}. Unexplained: {top['unexplained']}"),
+        Table(["rank", "curve", "estimator", "T' grid", "window", "eq1", "eq2", "Navier", "count", "distance", "best μ",
+               "μ range", "joint μ", *(SYMBOLS[n] for n in COMPARED)], rows),
+        Paragraph(f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. All {len(ranked)} "
+                  "readings: `reconcile.csv`, `reconcile.nc`."),
     ]
+
+
+def _verdict_section(verdict: dict) -> list:
+    items = []
     for name in COMPARED:
         v = verdict[name]
         if v["n"] == 0:
-            lines.append(f"- **{SYMBOLS[name]}**: **no reading reproduces it** (of {v['of']}).")
+            items.append(f"**{SYMBOLS[name]}**: **no reading reproduces it** (of {v['of']}).")
             continue
-        lines.append(f"- **{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; the best-ranked is {v['best']}.")
-        for dimension, shares in v["by"].items():
-            if len(shares) > 1:
-                text = ", ".join(f"{value} {100 * share:.0f} %" for value, share in shares.items())
-                lines.append(f"  - {dimension}: {text}")
-    if precision:
-        lines += ["", "## Precision", "", "Largest relative standard error of ⟨V'⟩ over the whole T' grid, per curve and estimator:", ""]
-        for name, by in precision.items():
-            text = ", ".join(f"{e} {100 * p['max_relative_se']:.2g} % (T' = {p['at_T']:g})" for e, p in by.items())
-            lines.append(f"- {name}: {text}")
-    lines.append("")
-    return "\n".join(lines)
+        shares = [f"{dimension}: " + ", ".join(f"{value} {100 * share:.0f} %" for value, share in by.items())
+                  for dimension, by in v["by"].items() if len(by) > 1]
+        items.append((f"**{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; "
+                      f"the best-ranked is {v['best']}.", shares))
+    return [
+        Heading("Per constant: which readings reproduce it"),
+        Paragraph("A reading reproduces a constant when, at the reading's best μ, the estimate rounds to the paper's "
+                  "value. The fractions say, for each choice, which share of the readings making it reproduce the "
+                  "constant."),
+        Bullets(items),
+    ]
+
+
+def _precision_section(precision: dict | None) -> list:
+    if not precision:
+        return []
+    return [
+        Heading("Precision"),
+        Paragraph("Largest relative standard error of ⟨V'⟩ over the whole T' grid, per curve and estimator:"),
+        Bullets([f"{name}: " + ", ".join(f"{e} {100 * p['max_relative_se']:.2g} % (T' = {p['at_T']:g})"
+                                         for e, p in by.items())
+                 for name, by in precision.items()]),
+    ]
+
+
+def reconcile_document(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
+                       top_n: int = 25) -> list:
+    """The reconciliation as a document of :mod:`stickslip.render`: how it is computed, the ranked table, the verdicts."""
+    return [*_ranking_text(top, settings), *_ranked_table(ranked, top, top_n), *_verdict_section(verdict),
+            *_precision_section(precision)]
+
+
+def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
+                       top_n: int = 25) -> str:
+    """The reconciliation as a Markdown document (:func:`reconcile_document`)."""
+    return render.markdown(reconcile_document(ranked, verdict, top, settings, precision, top_n))
 
 
 def _nan_for_null(value):

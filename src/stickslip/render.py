@@ -1,0 +1,132 @@
+"""Markdown and HTML from one document model: every report of the pipeline.
+
+The comparison with the paper (:mod:`stickslip.analysis`), the scan summary
+(:mod:`stickslip.summary`), the limit checks (:mod:`stickslip.limits`) and
+the reconciliation (:mod:`stickslip.reconcile`) build a document, a list of
+blocks (:class:`Heading`, :class:`Paragraph`, :class:`Bullets`,
+:class:`Table`) whose text may hold two inline marks, ``**bold**`` and
+```code```. :func:`markdown` and :func:`html` render any document; the HTML
+has one shell and escapes every piece of text before it adds its own tags.
+
+Numbers are formatted here too (:func:`number`, :func:`interval`), so that
+every table writes a missing value, an infinity and an interval the same way.
+"""
+
+from __future__ import annotations
+
+import html as _html
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Heading:
+    """A heading of ``level`` 1 (the title), 2 or 3."""
+
+    text: str
+    level: int = 2
+
+
+@dataclass(frozen=True)
+class Paragraph:
+    text: str
+
+
+@dataclass(frozen=True)
+class Bullets:
+    """A list; an item is a string, or (string, list of strings) for an item with sub-items."""
+
+    items: list = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table of strings, one list per row."""
+
+    header: list[str]
+    rows: list[list[str]]
+
+
+def number(x, digits: int = 3) -> str:
+    """x to ``digits`` significant digits for a table; "–" for a missing value (None or NaN)."""
+    if x is None or np.isnan(x):
+        return "–"
+    return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
+
+
+def interval(estimate, low, high, digits: int = 4) -> str:
+    """An estimate with its interval, ``"e [low, high]"``."""
+    return f"{number(estimate, digits)} [{number(low, digits)}, {number(high, digits)}]"
+
+
+# -- Markdown ---------------------------------------------------------------------
+
+
+def _markdown_lines(block) -> list[str]:
+    if isinstance(block, Heading):
+        return [f"{'#' * block.level} {block.text}"]
+    if isinstance(block, Paragraph):
+        return [block.text]
+    if isinstance(block, Bullets):
+        lines = []
+        for item in block.items:
+            text, sub = (item, []) if isinstance(item, str) else item
+            lines.append(f"- {text}")
+            lines += [f"  - {s}" for s in sub]
+        return lines
+    if isinstance(block, Table):
+        return [
+            "| " + " | ".join(block.header) + " |",
+            "|" + "---|" * len(block.header),
+            *("| " + " | ".join(row) + " |" for row in block.rows),
+        ]
+    raise TypeError(f"not a document block: {block!r}")
+
+
+def markdown(blocks) -> str:
+    """A document as Markdown: blocks separated by a blank line, ending with a newline."""
+    return "\n\n".join("\n".join(_markdown_lines(b)) for b in blocks) + "\n"
+
+
+# -- HTML -----------------------------------------------------------------------
+
+_SHELL = (
+    "<!DOCTYPE html><html><head><meta charset='utf-8'><title>{title}</title>"
+    "<style>table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px}}</style></head>"
+    "<body>{body}</body></html>\n"
+)
+_BOLD = re.compile(r"\*\*(.+?)\*\*")
+_CODE = re.compile(r"`([^`]+)`")
+
+
+def inline(text: str) -> str:
+    """Text escaped for HTML, then its ``**bold**`` and ```code``` marks as tags."""
+    escaped = _html.escape(str(text))
+    return _CODE.sub(r"<code>\1</code>", _BOLD.sub(r"<b>\1</b>", escaped))
+
+
+def _html_block(block) -> str:
+    if isinstance(block, Heading):
+        return f"<h{block.level}>{inline(block.text)}</h{block.level}>"
+    if isinstance(block, Paragraph):
+        return f"<p>{inline(block.text)}</p>"
+    if isinstance(block, Bullets):
+        items = []
+        for item in block.items:
+            text, sub = (item, []) if isinstance(item, str) else item
+            nested = "<ul>" + "".join(f"<li>{inline(s)}</li>" for s in sub) + "</ul>" if sub else ""
+            items.append(f"<li>{inline(text)}{nested}</li>")
+        return "<ul>" + "".join(items) + "</ul>"
+    if isinstance(block, Table):
+        head = "".join(f"<th>{inline(h)}</th>" for h in block.header)
+        rows = "".join("<tr>" + "".join(f"<td>{inline(c)}</td>" for c in row) + "</tr>" for row in block.rows)
+        return f"<table><tr>{head}</tr>{rows}</table>"
+    raise TypeError(f"not a document block: {block!r}")
+
+
+def html(blocks, title: str) -> str:
+    """A document as a small standalone HTML page (for the Snakemake report); every text escaped."""
+    return _SHELL.format(title=_html.escape(title), body="".join(_html_block(b) for b in blocks))
+
