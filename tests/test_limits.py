@@ -345,3 +345,23 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     paths = plotting.save_figure(plotting.figure_local_exponents(exponents), tmp_path / "local_exponents")
     paths += plotting.save_figure(plotting.figure_limits_law(law_curves, [0.2, 0.8]), tmp_path / "limits_law")
     assert all(p.stat().st_size > 1000 for p in paths)
+
+    # The figures' inputs read from limits.nc are those of the analysis (JSON's null is NaN there).
+    def floats(x):
+        return np.asarray(x, dtype=float)
+
+    nc_exponents, nc_laws, window = limits.figure_data(io.read_dataset(tmp_path / "limits.nc"))
+    assert window == [0.2, 0.8]
+    for from_json, from_nc in zip(exponents, nc_exponents, strict=True):
+        assert from_json["label"] == from_nc["label"]
+        for key in ("T_mid", "velocity", "velocity_se", "beta", "beta_se", "predicted_velocity", "predicted_beta"):
+            np.testing.assert_array_equal(floats(from_json[key]), floats(from_nc[key]))
+    for from_json, from_nc in zip(law_curves, nc_laws, strict=True):
+        assert [law["name"] for law in from_nc["laws"]] == list(limits.LAWS)
+        np.testing.assert_array_equal(floats(from_json["V"]), from_nc["V"])
+        for law in from_json["laws"]:
+            (same,) = (other for other in from_nc["laws"] if other["name"] == law["name"])
+            assert same["form"] == law["form"]
+            np.testing.assert_array_equal(floats(same["z"]), floats(law["z"]))
+            assert same["params"].keys() == law["params"].keys()
+            np.testing.assert_array_equal(floats(list(same["params"].values())), floats(list(law["params"].values())))

@@ -380,65 +380,73 @@ def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
     T = np.asarray(T, dtype=float)
     V = np.asarray(V, dtype=float)
     V_se = np.asarray(V_se, dtype=float)
-    fixed = T_yield is not None
-    convention = "navier-fixed-yield" if fixed else "navier-free-yield"
-    names = CONVENTION_CONSTANTS[convention]
     mask = _velocity_points(T, V, V_se, T_range)
+    if T_yield is not None:
+        return _fit_navier_fixed_yield(T, V, V_se, mask, float(T_yield))
+    return _fit_navier_free_yield(T, V, V_se, mask, start)
 
-    def failed(n, reason):
-        out = _failed(convention, names, n, T.size, reason)
-        out["T_yield"] = float(T_yield) if fixed else math.nan
-        out["T_yield_fixed"] = fixed
-        return out
 
-    if fixed:
-        T_yield = float(T_yield)
-        if not math.isfinite(T_yield):
-            return failed(0, "fixed T_yield is not finite")
-        mask &= T > T_yield
-        n = int(mask.sum())
-        if n < 2:
-            return failed(n, f"only {n} usable points above T_yield={T_yield:.4g}")
-        Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
-        g = laws.velocity_navier_modified(Tm, 1.0, T_yield)
+def _navier_failed(convention, n, n_input, reason, T_yield):
+    out = _failed(convention, CONVENTION_CONSTANTS[convention], n, n_input, reason)
+    out["T_yield"] = math.nan if T_yield is None else float(T_yield)
+    out["T_yield_fixed"] = T_yield is not None
+    return out
+
+
+def _fit_navier_fixed_yield(T, V, V_se, mask, T_yield):
+    """k in closed form (the model is linear in k) on the usable points above the fixed T'_Y."""
+    convention = "navier-fixed-yield"
+    if not math.isfinite(T_yield):
+        return _navier_failed(convention, 0, T.size, "fixed T_yield is not finite", T_yield)
+    mask = mask & (T > T_yield)
+    n = int(mask.sum())
+    if n < 2:
+        return _navier_failed(convention, n, T.size, f"only {n} usable points above T_yield={T_yield:.4g}", T_yield)
+    Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
+    k = _linear_scale(laws.velocity_navier_modified(Tm, 1.0, T_yield), Vm, wm)
+    if not k > 0:
+        return _navier_failed(convention, n, T.size, "non-positive slip length", T_yield)
+    chi2 = float(np.sum((wm * (laws.velocity_navier_modified(Tm, k, T_yield) - Vm)) ** 2))
+    out = _ok(convention, {"slip_length": k}, n, T.size, chi2)
+    out["T_yield"] = T_yield
+    out["T_yield_fixed"] = True
+    return out
+
+
+def _navier_start(Tm, Vm, wm):
+    """Global start of the free-yield fit: linear in k at fixed T'_Y, so a scan of T'_Y with k in closed form."""
+    best = (math.inf, math.nan, math.nan)
+    for ty in np.linspace(-1.0, float(Tm.max()), 221)[:-1]:
+        g = laws.velocity_navier_modified(Tm, 1.0, ty)
         k = _linear_scale(g, Vm, wm)
         if not k > 0:
-            return failed(n, "non-positive slip length")
-        chi2 = float(np.sum((wm * (laws.velocity_navier_modified(Tm, k, T_yield) - Vm)) ** 2))
-        out = _ok(convention, {"slip_length": k}, n, T.size, chi2)
-        out["T_yield"] = T_yield
-        out["T_yield_fixed"] = True
-        return out
+            continue
+        chi2 = float(np.sum((wm * (k * g - Vm)) ** 2))
+        if chi2 < best[0]:
+            best = (chi2, k, ty)
+    return best[1], best[2]
 
+
+def _fit_navier_free_yield(T, V, V_se, mask, start):
+    """k and T'_Y together, Levenberg-Marquardt in (log k, T'_Y)."""
+    convention = "navier-free-yield"
     n = int(mask.sum())
     if n < 3:
-        return failed(n, f"only {n} usable points")
+        return _navier_failed(convention, n, T.size, f"only {n} usable points", None)
     Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
-    T_top = float(Tm.max())
-
     if start is None or not np.all(np.isfinite(start)):
-        # linear in k at fixed T_Y: scan T_Y with k in closed form (global start)
-        best = (math.inf, math.nan, math.nan)
-        for ty in np.linspace(-1.0, T_top, 221)[:-1]:
-            g = laws.velocity_navier_modified(Tm, 1.0, ty)
-            k = _linear_scale(g, Vm, wm)
-            if not k > 0:
-                continue
-            chi2 = float(np.sum((wm * (k * g - Vm)) ** 2))
-            if chi2 < best[0]:
-                best = (chi2, k, ty)
-        start = (best[1], best[2])
+        start = _navier_start(Tm, Vm, wm)
 
     def fun(p):
         return (laws.velocity_navier_modified(Tm, math.exp(p[0]), p[1]) - Vm) * wm
 
     out = _run_lm(fun, (math.log(start[0]), start[1]))
     if isinstance(out, str):
-        return failed(n, out)
+        return _navier_failed(convention, n, T.size, out, None)
     p, chi2 = out
-    if not p[1] < T_top:
+    if not p[1] < float(Tm.max()):
         # every point below T_Y: model identically 0, the optimiser got lost
-        return failed(n, "T_yield above all points")
+        return _navier_failed(convention, n, T.size, "T_yield above all points", None)
     out = _ok(convention, {"slip_length": math.exp(p[0]), "T_yield": p[1]}, n, T.size, chi2)
     out["T_yield_fixed"] = False
     return out
@@ -457,12 +465,8 @@ def law_prediction(convention: str, fit: dict, T, V):
     Returns V'(T') for eq1 and the Navier laws, theta'(V') for eq2, as an
     ndarray of the shape of ``T``.
     """
-    law = LAW_OF_CONVENTION[convention]
-    if law == "eq1":
-        return laws.velocity_force_law(T, fit["alpha"], fit["c1"])
-    if law == "eq2":
-        return laws.temperature_law(V, fit["c2"], fit["beta"])
-    return laws.velocity_navier_modified(T, fit["slip_length"], fit["T_yield"])
+    law = laws.LAWS[LAW_OF_CONVENTION[convention]]
+    return law.predict(V if law.argument == "V" else T, fit)
 
 
 def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -> dict:
@@ -655,6 +659,26 @@ def _summary(fit, name, boot, n_attempted):
     return entry
 
 
+def _constant_entries(fits: dict, boot: dict | None, conventions, n_boot: int) -> dict:
+    """Per constant: the primary convention's summary, and every convention's under ``conventions``."""
+    constants: dict[str, dict] = {}
+    for name, primary in PRIMARY_CONVENTION.items():
+        by_conv = {}
+        for c in conventions:
+            if name not in CONVENTION_CONSTANTS[c]:
+                continue
+            samples = None
+            if boot is not None and c in boot["estimates"]:
+                samples = boot["estimates"][c][name]
+            by_conv[c] = _summary(fits[c], name, samples, n_boot)
+        if not by_conv:
+            continue
+        head = primary if primary in by_conv else next(iter(by_conv))
+        constants[name] = dict(by_conv[head])
+        constants[name]["conventions"] = by_conv
+    return constants
+
+
 def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=None,
             n_boot=1000, seed=0, conventions=None):
     """All fits (point estimates on pooled data) with replica-bootstrap 95 % CIs.
@@ -707,22 +731,7 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
         start = {c: tuple(fits[c][k] for k in CONVENTION_CONSTANTS[c]) for c in to_boot}
         boot = bootstrap(T, vm, vsq, T_yield_fixed=T_yield_fixed, T_range=T_range,
                          n_boot=n_boot, seed=seed, conventions=to_boot, start=start)
-
-    constants: dict[str, dict] = {}
-    for name, primary in PRIMARY_CONVENTION.items():
-        by_conv = {}
-        for c in conventions:
-            if name not in CONVENTION_CONSTANTS[c]:
-                continue
-            samples = None
-            if boot is not None and c in boot["estimates"]:
-                samples = boot["estimates"][c][name]
-            by_conv[c] = _summary(fits[c], name, samples, n_boot)
-        if not by_conv:
-            continue
-        head = primary if primary in by_conv else next(iter(by_conv))
-        constants[name] = dict(by_conv[head])
-        constants[name]["conventions"] = by_conv
+    constants = _constant_entries(fits, boot, conventions, n_boot)
 
     return {
         "constants": constants,

@@ -19,6 +19,7 @@ read those records; the paper's constants come from
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -281,11 +282,18 @@ class Law:
     formula : str
         The law as text (plain, for descriptions).
     parameters : tuple of str
-        Its constants (:data:`stickslip.constants.CONSTANTS`), fitted or fixed.
+        Its fitted constants (:data:`stickslip.constants.CONSTANTS`), in the
+        order :attr:`model` takes them.
     conventions : tuple of Convention
-        The conventions it can be fitted under; the first is the primary one.
+        The conventions it can be fitted under.
     limits : dict
-        Limit (``"T'->1"``, ``"T'->0"``) -> what the law gives there, as text.
+        Limit (``"T'->1"``, ...) -> what the law gives there, as text.
+    argument : {"T", "V"}
+        What the law is a function of: T' (it predicts V') or V' (it predicts theta').
+    model : callable
+        ``model(x, *parameters, **fixed)``: the law's prediction at ``x``
+        (an array of T' or V'); ``fixed`` are the parameters a fit holds
+        fixed (the limits laws' ``mu``, ``K1``, ``n``).
     """
 
     name: str
@@ -293,6 +301,12 @@ class Law:
     parameters: tuple[str, ...]
     conventions: tuple[Convention, ...]
     limits: dict
+    argument: str
+    model: Callable
+
+    def predict(self, x, values: dict, **fixed):
+        """The law at ``x`` with its parameters taken from ``values`` (a fit's dict)."""
+        return self.model(x, *(values[p] for p in self.parameters), **fixed)
 
     @property
     def convention_names(self) -> tuple[str, ...]:
@@ -301,12 +315,21 @@ class Law:
 
 def _limits_law(name: str, form: str, K: str) -> Law:
     formula = f"V'/mu = K(T') T'^n/(1-T'), K = {K}, K1 = tau sigma^2/2"
+
+    def model(T, K0, gamma, *, mu, K1, n):
+        return velocity_limits_law(T, mu, K0, K1, gamma, n, form)
+
     return Law(
         name, formula, ("K0", "gamma"),
         (Convention(f"limits-law-{form}-velocity-weighted",
                     f"{formula}; K0 and gamma fitted in V' space weighted 1/V'_se, K1 and n fixed", ("K0", "gamma")),),
         {"T'->1": "V'(1 − T') → μK1 = μτσ²/2 (exact)", "T'->0": "V' → μK0 T'^n"},
+        "T", model,
     )
+
+
+def _symbol(name: str) -> str:
+    return CONSTANTS[name].symbol
 
 
 #: Every wall law the fits know, by name. eq1, eq2 and navier are the paper's
@@ -320,14 +343,15 @@ LAWS: dict[str, Law] = {law.name: law for law in (
         Convention("tangential-unweighted",
                    "eq1 as the paper writes it: residuals T'_model(V') - T', "
                    "T'_model = (V'/(V'+c1))^alpha; unweighted", ("alpha", "c1")),
-    ), {"T'->1": "V'(1 − T') → α c1", "T'->0": "V' → c1 T'^(1/α)"}),
+    ), {"T'->1": f"V'(1 − T') → {_symbol('alpha')} {_symbol('c1')}",
+        "T'->0": f"V' → {_symbol('c1')} T'^(1/{_symbol('alpha')})"}, "T", velocity_force_law),
     Law("eq2", "theta' = c2 V'^beta", ("c2", "beta"), (
         Convention("temperature-weighted",
                    "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; "
                    "weights 1/theta'_se", ("c2", "beta")),
         Convention("loglog-unweighted",
                    "eq2 as a straight line: unweighted least squares of log theta' on log V'", ("c2", "beta")),
-    ), {"T'->1": "θ' → ∞ with V'", "T'->0": "θ' → 0 as V'^β"}),
+    ), {"T'->1": "θ' → ∞ with V'", "T'->0": f"θ' → 0 as V'^{_symbol('beta')}"}, "V", temperature_law),
     Law("navier", "V' = k (T'-T'_Y)/(1-T')", ("slip_length", "T_yield"), (
         Convention("navier-free-yield",
                    "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
@@ -335,7 +359,8 @@ LAWS: dict[str, Law] = {law.name: law for law in (
         Convention("navier-fixed-yield",
                    "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
                    "weighted 1/V'_se, points with T' > T'_Y only", ("slip_length",)),
-    ), {"T'->1": "V'(1 − T') → (λ/d)(1 − T'_Y)", "T'->T'_Y": "V' = 0 below T'_Y"}),
+    ), {"T'->1": f"V'(1 − T') → ({_symbol('slip_length')})(1 − {_symbol('T_yield')})",
+        "T'->T'_Y": f"V' = 0 below {_symbol('T_yield')}"}, "T", velocity_navier_modified),
     _limits_law("limits_law", "linear", "K1 + (K0-K1)(1-T')^gamma"),
     _limits_law("limits_law_geometric", "geometric", "K1 (K0/K1)^((1-T')^gamma)"),
     _limits_law("limits_law_sqrt", "sqrt", "K1 + (K0-K1)(1-T'^(1/2))^gamma"),

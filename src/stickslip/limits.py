@@ -48,6 +48,7 @@ import xarray as xr
 from . import analysis, fitting, laws, provenance, render
 from .forces import ForceDistribution, make_distribution
 from .laws import eq1_limit_report  # noqa: F401  (part of this module's API)
+from .constants import CONSTANTS
 from .render import Bullets, Heading, Paragraph, Table, number
 from .statistics import pooled_statistics
 
@@ -301,9 +302,8 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
 def _model(law: str, fit: dict, T, mu: float):
     if not fit["success"]:
         return np.full(np.shape(T), np.nan)
-    if law == "eq1":
-        return laws.velocity_force_law(T, fit["alpha"], fit["c1"])
-    return laws.velocity_limits_law(T, mu, fit["K0"], fit["K1"], fit["gamma"], fit["n"], LAW_FORMS[law])
+    fixed = {} if law == "eq1" else {"mu": mu, "K1": fit["K1"], "n": fit["n"]}
+    return laws.LAWS[law].predict(T, fit, **fixed)
 
 
 def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
@@ -615,6 +615,10 @@ def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
 # --------------------------------------------------------------------------
 # report
 # --------------------------------------------------------------------------
+#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the report's text.
+_S = {name: constant.symbol for name, constant in CONSTANTS.items()}
+
+
 def _pm(value, se, digits=3):
     """A value with its standard error, ``"v ± se"``."""
     return f"{number(value, digits)} ± {number(se, 2)}"
@@ -637,7 +641,7 @@ def _predicted_section(result: dict) -> list:
     return [
         Heading("The exact limits of the wall law", 1),
         Paragraph(
-            "T' → 1: ⟨V'⟩(1 − T') → μτσ²/2 exactly; eq1 gives αc1 there. T' → 0 (P fluctuating, node density "
+            f"T' → 1: ⟨V'⟩(1 − T') → μτσ²/2 exactly; eq1 gives {_S['alpha']}{_S['c1']} there. T' → 0 (P fluctuating, node density "
             "p(f) ~ f^(k−1) at 0): pairs of consecutive nodes below T' give ⟨V'⟩ ~ μT'^(2k+1), θ' ~ μ²T'^(2k+2); "
             "single nodes below T' give μT'^(k+3), μ²T'^(k+5); the smaller power leads (log factor where they tie). "
             f"Local exponents: slopes between consecutive T'; ± is the standard deviation over {s['bootstrap']} "
@@ -677,7 +681,8 @@ def _eq1_limit_section(result: dict) -> list:
     return [
         Heading("T' → 1: eq1 against the exact limit"),
         Paragraph("Eq1 fitted on all points (velocity-weighted)."),
-        Table(["curve", "α", "c1", "αc1", "μτσ²/2", "ratio", "c1 forced by the limit"],
+        Table(["curve", _S["alpha"], _S["c1"], f"{_S['alpha']}{_S['c1']}", "μτσ²/2", "ratio",
+               f"{_S['c1']} forced by the limit"],
               [[c["label"], *(number(c["eq1_limit"][k], 4) for k in ("alpha", "c1", "alpha_c1", "exact")),
                 number(c["eq1_limit"]["ratio"], 3), number(c["eq1_limit"]["c1_forced"], 4)]
                for c in result["curves"]]),
@@ -688,8 +693,8 @@ def _law_parameters(law: str, fit: dict) -> str:
     if not fit["success"]:
         return f"failed: {fit['reason']}"
     if law == "eq1":
-        return f"α = {number(fit['alpha'], 4)}, c1 = {number(fit['c1'], 4)}"
-    return (f"K0 = {number(fit['K0'], 4)}, γ = {number(fit['gamma'], 4)} "
+        return f"{_S['alpha']} = {number(fit['alpha'], 4)}, {_S['c1']} = {number(fit['c1'], 4)}"
+    return (f"{_S['K0']} = {number(fit['K0'], 4)}, {_S['gamma']} = {number(fit['gamma'], 4)} "
             f"(K1 = {number(fit['K1'], 4)}, n = {number(fit['n'])})")
 
 
@@ -706,7 +711,8 @@ def _laws_section(result: dict) -> list:
         Bullets([f"eq1: {LAWS['eq1']}", f"limits_law: {LAWS['limits_law']}",
                  f"limits_law_geometric: {LAWS['limits_law_geometric']}",
                  f"limits_law_sqrt: {LAWS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)"]),
-        Paragraph("In the limits laws n = n_V predicted and K1 are fixed, K0 and γ fitted (as many as eq1)."),
+        Paragraph(f"In the limits laws n = n_V predicted and K1 are fixed, {_S['K0']} and {_S['gamma']} fitted "
+                  "(as many as eq1)."),
         Paragraph(
             f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
             "T' outside the window: (model − data)/SE, and the relative error (model − data)/data."),

@@ -293,19 +293,7 @@ def figure_dynamics(trace) -> Figure:
     t = _array(trace["t"].values)
     velocity = _array(trace["velocity"].values)
     stuck = np.asarray(trace["sliding"].values) == 0
-    T = float(trace.attrs["T"])
-
-    # The particle accelerates where the drive T' - P' is positive: with P'
-    # fluctuating, P' above T' opposes motion; with T' fluctuating (P' = 1),
-    # T' above 1 promotes it.
-    if trace.attrs.get("fluctuating_force", "P") == "T":
-        force = _array(trace["tangential_force"].values)
-        threshold, force_label, threshold_label, symbol = 1.0, r"$T'(t')$", r"threshold $P' = 1$", r"$T'$"
-        opposes = force < threshold
-    else:
-        force = _array(trace["normal_force"].values)
-        threshold, force_label, threshold_label, symbol = T, r"$P'(t')$", rf"threshold $T' = {T:g}$", r"$P'$"
-        opposes = force > threshold
+    force, threshold, opposes, labels = _driving_force(trace)
 
     starts, ends = _runs(stuck)
     for ax in (ax_force, ax_velocity):
@@ -317,10 +305,51 @@ def figure_dynamics(trace) -> Figure:
                           linewidth=0, label="opposes motion")
     ax_force.fill_between(t, force, threshold, where=~opposes, interpolate=True, color="#0072B2", alpha=0.35,
                           linewidth=0, label="promotes motion")
-    ax_force.plot(t, force, color="black", linewidth=0.8, label=force_label)
-    ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=threshold_label)
+    ax_force.plot(t, force, color="black", linewidth=0.8, label=labels["force"])
+    ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=labels["threshold"])
     ax_velocity.plot(t, velocity, color="black", linewidth=0.8)
+    _stick_restart_markers(trace, ax_force, ax_velocity, t, force)
 
+    ax_force.set_ylabel(labels["symbol"])
+    ax_velocity.set_ylabel(r"$V'$")
+    ax_velocity.set_xlabel(r"$t'$")
+    ax_velocity.set_xlim(t[0], t[-1])
+    v_top = float(np.nanmax(velocity)) if np.any(velocity > 0) else 1.0
+    # Leave a margin under V' = 0 so the stuck stretches and event markers are not hidden by the spine.
+    ax_velocity.set_ylim(-0.06 * v_top, 1.1 * v_top)
+    ax_force.set_ylim(bottom=min(0.0, float(np.nanmin(force))))
+    # One legend above both panels: the traces fill the panels and leave no free corner.
+    handles, names = ax_force.get_legend_handles_labels()
+    more_handles, more_names = ax_velocity.get_legend_handles_labels()
+    order = [labels["force"], labels["threshold"], "opposes motion", "promotes motion", "stuck", "stick", "restart"]
+    by_label = dict(zip(more_names + names, more_handles + handles))
+    fig.legend([by_label[k] for k in order if k in by_label], [k for k in order if k in by_label],
+               loc="outside upper center", ncol=2, columnspacing=1.2, handlelength=1.4)
+    _panel_label(ax_force, 0)
+    _panel_label(ax_velocity, 1)
+    return fig
+
+
+def _driving_force(trace):
+    """The fluctuating force of a trace, its sliding threshold, where it opposes motion, and their labels.
+
+    The particle accelerates where the drive T' - P' is positive: with P'
+    fluctuating, P' above T' opposes motion; with T' fluctuating (P' = 1),
+    T' above 1 promotes it.
+    """
+    T = float(trace.attrs["T"])
+    if trace.attrs.get("fluctuating_force", "P") == "T":
+        force = _array(trace["tangential_force"].values)
+        threshold = 1.0
+        labels = {"force": r"$T'(t')$", "threshold": r"threshold $P' = 1$", "symbol": r"$T'$"}
+        return force, threshold, force < threshold, labels
+    force = _array(trace["normal_force"].values)
+    labels = {"force": r"$P'(t')$", "threshold": rf"threshold $T' = {T:g}$", "symbol": r"$P'$"}
+    return force, T, force > T, labels
+
+
+def _stick_restart_markers(trace, ax_force, ax_velocity, t, force) -> None:
+    """Stick and restart events of a trace, on the force and at V' = 0."""
     event_time = _array(trace["event_time"].values) if "event_time" in trace else np.empty(0)
     event_kind = np.asarray(trace["event_kind"].values).astype(str) if "event_kind" in trace else np.empty(0, str)
     marker_style = {
@@ -332,25 +361,6 @@ def figure_dynamics(trace) -> Figure:
         common = dict(linestyle="none", markersize=4.5, markeredgewidth=0.9, zorder=4, clip_on=False, **style)
         ax_force.plot(times, np.interp(times, t, force), label=kind, **common)
         ax_velocity.plot(times, np.zeros_like(times), **common)
-
-    ax_force.set_ylabel(symbol)
-    ax_velocity.set_ylabel(r"$V'$")
-    ax_velocity.set_xlabel(r"$t'$")
-    ax_velocity.set_xlim(t[0], t[-1])
-    v_top = float(np.nanmax(velocity)) if np.any(velocity > 0) else 1.0
-    # Leave a margin under V' = 0 so the stuck stretches and event markers are not hidden by the spine.
-    ax_velocity.set_ylim(-0.06 * v_top, 1.1 * v_top)
-    ax_force.set_ylim(bottom=min(0.0, float(np.nanmin(force))))
-    # One legend above both panels: the traces fill the panels and leave no free corner.
-    handles, labels = ax_force.get_legend_handles_labels()
-    more_handles, more_labels = ax_velocity.get_legend_handles_labels()
-    order = [force_label, threshold_label, "opposes motion", "promotes motion", "stuck", "stick", "restart"]
-    by_label = dict(zip(more_labels + labels, more_handles + handles))
-    fig.legend([by_label[k] for k in order if k in by_label], [k for k in order if k in by_label],
-               loc="outside upper center", ncol=2, columnspacing=1.2, handlelength=1.4)
-    _panel_label(ax_force, 0)
-    _panel_label(ax_velocity, 1)
-    return fig
 
 
 # -- figure 3 -----------------------------------------------------------------
@@ -403,46 +413,14 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     v_low, v_high = [], []
     for index, curve in enumerate(curves):
         color, marker = _style(index)
-        T = _array(curve["T"])
-        V = _array(curve["V"])
-        V_se = _optional_array(curve.get("V_se"), V)
-        theta = _array(curve["theta"])
-        theta_se = _optional_array(curve.get("theta_se"), theta)
         point_style = dict(color=color, marker=marker, linestyle="none", markerfacecolor="white",
                            markeredgewidth=0.8, elinewidth=0.6)
-
-        shown = _positive(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
-        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"] or "simulation", **point_style)
-        if shown.any():
-            v_low.append(np.min(V[shown]))
-            v_high.append(np.max((V + np.nan_to_num(V_se))[shown]))
-        if curve.get("eq1") is not None:
-            fit = laws.velocity_force_law(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
-            ax_v.plot(_T_GRID, fit, color=color, linewidth=1.0, zorder=1)
-
-        shown = _positive(V, theta)
-        ax_theta.errorbar(V[shown], theta[shown], xerr=_errors(V_se[shown]), yerr=_errors(theta_se[shown]),
-                          **point_style)
-        if curve.get("eq2") is not None and shown.any():
-            grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
-            ax_theta.plot(grid, laws.temperature_law(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
-                          color=color, linewidth=1.0, zorder=1)
-
-    # Limits from the data: the fitted lines run to 0 and to infinity.
-    if log_velocity:
-        ax_v.set_yscale("log")
-        if v_low:
-            ax_v.set_ylim(min(v_low) / 3, max(v_high) * 3)
-    elif v_high:
-        ax_v.set_ylim(0, max(v_high) * 1.1)
-    ax_v.set_xlim(0, 1)
-    ax_theta.set_xscale("log")
-    ax_theta.set_yscale("log")
-
-    ax_v.set_xlabel(r"$T'$")
-    ax_v.set_ylabel(r"$\langle V'\rangle$")
-    ax_theta.set_xlabel(r"$\langle V'\rangle$")
-    ax_theta.set_ylabel(r"$\theta'$")
+        shown_range = _velocity_force_curve(ax_v, curve, point_style, log_velocity)
+        if shown_range is not None:
+            v_low.append(shown_range[0])
+            v_high.append(shown_range[1])
+        _temperature_velocity_curve(ax_theta, curve, point_style)
+    _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity)
     handles, labels = ax_v.get_legend_handles_labels()
     if any(c.get("eq1") is not None or c.get("eq2") is not None for c in curves):
         handles.append(Line2D([], [], color="0.3", linewidth=1.0))
@@ -455,6 +433,52 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     _panel_label(ax_v, 0)
     _panel_label(ax_theta, 1)
     return fig
+
+
+def _velocity_force_curve(ax, curve: dict, point_style: dict, log_velocity: bool):
+    """<V'> against T' of one curve with its eq1 fit; the (lowest, highest) <V'> drawn, None if none."""
+    T = _array(curve["T"])
+    V = _array(curve["V"])
+    V_se = _optional_array(curve.get("V_se"), V)
+    shown = _positive(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
+    ax.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"] or "simulation", **point_style)
+    if curve.get("eq1") is not None:
+        fit = laws.velocity_force_law(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
+        ax.plot(_T_GRID, fit, color=point_style["color"], linewidth=1.0, zorder=1)
+    if not shown.any():
+        return None
+    return np.min(V[shown]), np.max((V + np.nan_to_num(V_se))[shown])
+
+
+def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
+    """theta' against <V'> of one curve (log-log) with its eq2 fit."""
+    V = _array(curve["V"])
+    V_se = _optional_array(curve.get("V_se"), V)
+    theta = _array(curve["theta"])
+    theta_se = _optional_array(curve.get("theta_se"), theta)
+    shown = _positive(V, theta)
+    ax.errorbar(V[shown], theta[shown], xerr=_errors(V_se[shown]), yerr=_errors(theta_se[shown]), **point_style)
+    if curve.get("eq2") is not None and shown.any():
+        grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
+        ax.plot(grid, laws.temperature_law(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
+                color=point_style["color"], linewidth=1.0, zorder=1)
+
+
+def _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity: bool) -> None:
+    # Limits from the data: the fitted lines run to 0 and to infinity.
+    if log_velocity:
+        ax_v.set_yscale("log")
+        if v_low:
+            ax_v.set_ylim(min(v_low) / 3, max(v_high) * 3)
+    elif v_high:
+        ax_v.set_ylim(0, max(v_high) * 1.1)
+    ax_v.set_xlim(0, 1)
+    ax_theta.set_xscale("log")
+    ax_theta.set_yscale("log")
+    ax_v.set_xlabel(r"$T'$")
+    ax_v.set_ylabel(r"$\langle V'\rangle$")
+    ax_theta.set_xlabel(r"$\langle V'\rangle$")
+    ax_theta.set_ylabel(r"$\theta'$")
 
 
 # -- figure 4 -----------------------------------------------------------------

@@ -1,0 +1,190 @@
+"""One record per constant, fits read back from NetCDF, and one renderer for every report."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from stickslip import analysis, fitting, io, laws, render, summary
+from stickslip.constants import COMPARED, CONSTANTS, REPORTED
+from stickslip.datasets import add_pooled_statistics
+
+# -- the records -------------------------------------------------------------------
+
+
+def test_every_table_of_constants_derives_from_the_records():
+    assert laws.PAPER_CONSTANTS == {n: CONSTANTS[n].paper for n in COMPARED}
+    assert laws.PAPER_ROUNDING == {n: CONSTANTS[n].paper_rounding for n in COMPARED}
+    assert set(COMPARED) == {n for n in REPORTED if CONSTANTS[n].paper is not None}
+    for name, constant in CONSTANTS.items():
+        law = laws.LAWS[constant.law]
+        assert name in law.parameters
+        (primary,) = (c for c in law.conventions if c.name == constant.primary_convention)
+        assert name in primary.constants
+        assert constant.units == "1" and constant.long_name and constant.latex.startswith("$")
+    for name, convention in fitting.PRIMARY_CONVENTION.items():
+        assert convention == CONSTANTS[name].primary_convention
+        assert name in fitting.CONVENTION_CONSTANTS[convention]
+    assert summary.MU_SCALING == {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1}
+    assert CONSTANTS["c2"].scaled_symbol == "c2/μ^(2−β)" and CONSTANTS["slip_length"].scaled_symbol == "(λ/d)/μ"
+
+
+def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
+    # Edit the one line of alpha's record in a copy of the package, then build reports with the copy.
+    import shutil
+
+    import stickslip
+
+    package = tmp_path / "stickslip"
+    shutil.copytree(os.path.dirname(stickslip.__file__), package, ignore=shutil.ignore_patterns("__pycache__"))
+    source = (package / "constants.py").read_text()
+    record = 'Constant("alpha", "α", r"$\\alpha$"'
+    assert source.count(record) == 1
+    (package / "constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
+    code = """
+from stickslip import analysis, constants, laws, limits, plotting, reconcile, render, summary
+assert constants.SYMBOLS["alpha"] == analysis.SYMBOLS["alpha"] == reconcile.SYMBOLS["alpha"] == "ALPHA"
+assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"
+text = render.markdown([*analysis._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
+    "n_T": 3, "T_min": 0.1, "T_max": 0.9, "alpha_half_width": 0.1, "beta_half_width": 0.2}),
+    *analysis._coulomb_limit_section({"exact": 1, "variance": 1, "alpha_c1": 1, "ratio": 1, "c1_forced": 1, "c1": 1}),
+    *limits._eq1_limit_section({"curves": []})])
+assert "α" not in text and text.count("ALPHA") == 5, text
+"""
+    env = os.environ | {"PYTHONPATH": os.pathsep.join([str(tmp_path), *sys.path])}
+    subprocess.run([sys.executable, "-c", code], check=True, env=env, cwd=tmp_path)
+
+
+def test_each_law_predicts_with_its_declared_parameters():
+    T = np.array([0.2, 0.5, 0.8])
+    fit = {"alpha": 0.3, "c1": 0.5, "c2": 1.2, "beta": 1.5, "slip_length": 0.2, "T_yield": 0.1}
+    V = laws.velocity_force_law(T, 0.3, 0.5)
+    np.testing.assert_array_equal(fitting.law_prediction("tangential-unweighted", fit, T, V), V)
+    np.testing.assert_array_equal(fitting.law_prediction("loglog-unweighted", fit, T, V), laws.temperature_law(V, 1.2, 1.5))
+    np.testing.assert_array_equal(fitting.law_prediction("navier-fixed-yield", fit, T, V),
+                                  laws.velocity_navier_modified(T, 0.2, 0.1))
+    law = laws.LAWS["limits_law_sqrt"]
+    np.testing.assert_array_equal(law.predict(T, {"K0": 0.4, "gamma": 2.0}, mu=0.6, K1=0.3, n=3.0),
+                                  laws.velocity_limits_law(T, 0.6, 0.4, 0.3, 2.0, 3.0, "sqrt"))
+
+
+# -- fits through NetCDF ------------------------------------------------------------
+
+FIT = {"T_min": 0.05, "T_max": 0.95, "bootstrap": 30, "seed": 0, "mu_s": None, "mu_2": None}
+
+
+def _scan(rng, labels=("zeta", "alpha"), scales=(1.0, 2.0), mu=0.6438):
+    """A run along ``distribution`` whose curves follow eq1 with c1 = 0.5 x scale and eq2, labels not in sorted order."""
+    T = np.array([0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9])
+    R = 6
+    mean = np.array([laws.velocity_force_law(T, 0.3, 0.5 * s) for s in scales])[:, :, None]
+    noisy = mean * (1 + 0.02 * rng.standard_normal((len(scales), T.size, R)))
+    ds = xr.Dataset(
+        {"velocity_mean": (("distribution", "T", "replica"), noisy),
+         # theta' = <V'^2> - <V'>^2 = 1.2 V'^1.5: eq2 with beta = 1.5.
+         "velocity_square_mean": (("distribution", "T", "replica"), noisy**2 + 1.2 * noisy**1.5),
+         "sliding_fraction": (("distribution", "T", "replica"), np.ones_like(noisy)),
+         "distribution_variance": ("distribution", [0.6] * len(scales))},
+        coords={"distribution": list(labels), "T": T,
+                "distribution_spec": ("distribution", [json.dumps({"family": "exponential"})] * len(scales)), "replica": np.arange(R), "fluctuating": "P", "tau": 1.0,
+                "mu": mu, "intervals": 1000, "burn_in": 10, "replicas": R, "seed": 0},
+        attrs={"run": "synthetic"},
+    )
+    return add_pooled_statistics(ds)
+
+
+def _through_netcdf(fits, ds, tmp_path):
+    io.write_dataset(analysis.run_fit_dataset(fits, ds), tmp_path / "fits.nc")
+    return io.read_dataset(tmp_path / "fits.nc")
+
+
+def test_fits_read_back_from_netcdf_are_the_fits(tmp_path):
+    ds = _scan(np.random.default_rng(4))
+    fits = analysis.fit_run(ds, FIT)
+    table = _through_netcdf(fits, ds, tmp_path)
+    assert table["distribution"].values.tolist() == ["alpha", "zeta"]  # unstacking sorts the labels
+    for curve in fits["curves"]:
+        fit = analysis.curve_fit(table, curve["selection"])
+        result = curve["result"]
+        for name, entry in result["constants"].items():
+            for convention, sub in entry["conventions"].items():
+                for key in ("estimate", "ci_low", "ci_high"):
+                    np.testing.assert_equal(analysis.estimate_of(fit, name, convention, key), sub[key])
+            np.testing.assert_equal(analysis.estimate_of(fit, name), entry["estimate"])
+        goodness = fitting.goodness_from_dataset(fit)
+        assert goodness.keys() == result["goodness"].keys()
+        for convention, expected in result["goodness"].items():
+            assert list(goodness[convention]) == list(expected)
+            for key, value in expected.items():
+                np.testing.assert_equal(goodness[convention][key], value)
+                assert type(goodness[convention][key]) is type(value), (convention, key)
+        assert float(fit["T_yield_fixed"]) == result["settings"]["T_yield_fixed"]
+    # The summary's table is on the run's own order of curves, each curve its own fit.
+    constants = summary.constants_table(ds, table)
+    assert constants["distribution"].values.tolist() == ["zeta", "alpha"]
+    c1 = constants["estimate"].sel(constant="c1").values
+    assert c1.tolist() == [fits["curves"][i]["result"]["constants"]["c1"]["estimate"] for i in (0, 1)]
+    assert c1[1] == pytest.approx(2 * c1[0], rel=0.1)  # the scales of the synthetic curves
+
+
+def test_a_failed_fit_stays_nan_downstream(tmp_path):
+    # mu_s/mu above every T': the fixed-yield Navier fit has no point to use.
+    ds = _scan(np.random.default_rng(5), labels=("one",), scales=(1.0,)).isel(distribution=0)
+    fits = analysis.fit_run(ds, FIT | {"mu_s": 10.0})
+    comparison = analysis.compare_with_paper(_through_netcdf(fits, ds, tmp_path), ds)
+    (fixed,) = (r for r in comparison["rows"] if r["convention"] == "navier-fixed-yield")
+    assert math.isnan(fixed["estimate"]) and math.isnan(fixed["ci_low"]) and fixed["paper_inside_ci"] is False
+    assert fixed["n_points"] == 0 and isinstance(fixed["n_points"], int)
+    assert math.isnan(comparison["goodness"]["navier-fixed-yield"]["chi2_dof"])
+    assert comparison["T_yield_fixed"] == pytest.approx(10.0 / 0.6438)
+    text = analysis.comparison_markdown(comparison)
+    assert "over 0 points" not in text and "- **navier-fixed-yield**: no fit." in text
+    assert "over 7 points" in text  # integer counts, not 7.0
+
+
+# -- the renderer --------------------------------------------------------------------
+
+DOCUMENT = [
+    render.Heading("Title <1>", 1),
+    render.Paragraph("A **bold** claim about `a & b`."),
+    render.Table(["x", "y < z"], [["1", "<script>"], ["**no**", "–"]]),
+    render.Bullets(["one", ("two", ["two a", "two b"])]),
+    render.Heading("Section", 3),
+]
+
+
+def test_markdown_separates_blocks_by_a_blank_line():
+    assert render.markdown(DOCUMENT) == (
+        "# Title <1>\n\nA **bold** claim about `a & b`.\n\n| x | y < z |\n|---|---|\n| 1 | <script> |\n"
+        "| **no** | – |\n\n- one\n- two\n  - two a\n  - two b\n\n### Section\n"
+    )
+
+
+def test_html_escapes_every_text_and_keeps_the_marks():
+    page = render.html(DOCUMENT, "a <b> & c")
+    assert "<script>" not in page and "&lt;script&gt;" in page
+    assert "<title>a &lt;b&gt; &amp; c</title>" in page and "<h1>Title &lt;1&gt;</h1>" in page
+    assert "A <b>bold</b> claim about <code>a &amp; b</code>." in page
+    assert "<th>y &lt; z</th>" in page and "<td><b>no</b></td>" in page
+    assert "<li>two<ul><li>two a</li><li>two b</li></ul></li>" in page
+    assert page.startswith("<!DOCTYPE html>") and page.endswith("</body></html>\n")
+
+
+def test_reports_escape_the_values_they_show(tmp_path):
+    ds = _scan(np.random.default_rng(6), labels=("<i>odd</i>",), scales=(1.0,)).isel(distribution=0)
+    fits = _through_netcdf(analysis.fit_run(ds, FIT), ds, tmp_path)
+    page = analysis.comparison_html(analysis.compare_with_paper(fits, ds))
+    assert "<i>" not in page and "&lt;i&gt;odd&lt;/i&gt; forces" in page
+    run = summary.summarize(ds, fits, summary.constants_table(ds, fits), coulomb=False)
+    assert "<i>" not in summary.summary_html(run | {"description": "<i>x</i>"})
+
+
+def test_missing_values_and_intervals_are_written_one_way():
+    assert render.number(None) == render.number(math.nan) == "–"
+    assert render.number(math.inf) == "∞" and render.number(-math.inf) == "−∞"
+    assert render.interval(0.123456, math.nan, 0.2) == "0.1235 [–, 0.2]"
