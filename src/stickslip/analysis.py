@@ -21,7 +21,7 @@ import pandas as pd
 import xarray as xr
 
 from . import fitting, laws, render
-from .constants import COMPARED, CONSTANTS, SYMBOLS
+from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
 from .render import Bullets, Heading, Paragraph, Table, number
 from .statistics import estimator_variables, pooled_statistics
 
@@ -178,9 +178,10 @@ def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
     paper = laws.PAPER_CONSTANTS[name]
     if not (np.isfinite(estimate) and estimate > 0):
         return math.nan
-    if name in ("c1", "slip_length"):
+    power = CONSTANTS[name].mu_power
+    if power == 1:
         return mu * paper / estimate
-    if name == "c2":
+    if power == TWO_MINUS_BETA:
         return mu * (paper / estimate) ** (1.0 / (2.0 - beta))
     return math.nan
 
@@ -293,6 +294,10 @@ def comparison_precision(sub: xr.Dataset, fit: xr.Dataset, estimator: str, param
     }
 
 
+#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the text of the reports.
+S = {name: constant.symbol for name, constant in CONSTANTS.items()}
+
+
 def describe_goodness(goodness: dict) -> str:
     """One sentence on a fit's goodness: its chi^2/dof, and how close it is in per cent."""
     if not np.isfinite(goodness["chi2_dof"]):
@@ -333,10 +338,6 @@ def comparison_document(comparison: dict) -> list:
             f"μ exists for the fixed-yield {S['slip_length']}, whose T'_Y = μs/μ moves with μ."),
         *_precision_section(comparison["precision"]),
     ]
-
-
-#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the text of the reports.
-S = {name: constant.symbol for name, constant in CONSTANTS.items()}
 
 
 def _conventions_section(comparison: dict) -> list:

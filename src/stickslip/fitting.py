@@ -51,6 +51,11 @@ they stay NaN)::
 
 so ``result["constants"]["alpha"]["estimate"]`` is the primary estimate and
 ``result["constants"]["alpha"]["conventions"]`` holds all of them.
+
+Size: about 1 000 lines, of which about half docstrings: one fitter per law
+and convention, the bootstrap and the goodness of fit share their masks,
+Levenberg-Marquardt driver and result dicts (:func:`_failed`, :func:`_ok`),
+which a split would have to export.
 """
 
 from __future__ import annotations
@@ -131,6 +136,17 @@ def _failed(convention, names, n_points, n_input, reason):
         dof=int(n_points - len(names)), success=False, reason=reason,
     )
     return out
+
+
+def _too_few(convention, names, n_points, n_input):
+    return _failed(convention, names, n_points, n_input, f"only {n_points} usable points")
+
+
+def _standard_errors(se, fit: str, name: str):
+    """The standard errors a weighted fit needs, as an array; a clear error without them."""
+    if se is None:
+        raise ValueError(f"{fit} fit needs {name}")
+    return np.asarray(se, dtype=float)
 
 
 def _ok(convention, values, n_points, n_input, chi2):
@@ -234,13 +250,11 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
     names = CONVENTION_CONSTANTS[convention]
     mask = _range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V)
     if convention == "velocity-weighted":
-        if V_se is None:
-            raise ValueError("velocity-weighted eq1 fit needs V_se")
-        V_se = np.asarray(V_se, dtype=float)
+        V_se = _standard_errors(V_se, "velocity-weighted eq1", "V_se")
         mask &= _finite_positive(V_se)
     n = int(mask.sum())
     if n < len(names) + 1:
-        return _failed(convention, names, n, T.size, f"only {n} usable points")
+        return _too_few(convention, names, n, T.size)
     Tm, Vm = T[mask], V[mask]
 
     if start is None or not np.all(np.isfinite(start)):
@@ -312,13 +326,11 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
             raise ValueError("T_range needs T")
         mask &= _range_mask(T, T_range)
     if convention == "temperature-weighted":
-        if theta_se is None:
-            raise ValueError("temperature-weighted eq2 fit needs theta_se")
-        theta_se = np.asarray(theta_se, dtype=float)
+        theta_se = _standard_errors(theta_se, "temperature-weighted eq2", "theta_se")
         mask &= _finite_positive(theta_se)
     n = int(mask.sum())
     if n < len(names) + 1:
-        return _failed(convention, names, n, V.size, f"only {n} usable points")
+        return _too_few(convention, names, n, V.size)
     Vm, thm = V[mask], theta[mask]
     x, y = np.log(Vm), np.log(thm)
 

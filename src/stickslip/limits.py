@@ -34,6 +34,10 @@ and d ln V'/d ln T' -> T'/(1 - T'). A positive lower end of the support
 T' below it, no power law.
 
 Everything is dimensionless (the paper's reduced units).
+
+Size: about 750 lines: the theory above, its tests on a run
+(:func:`analyse_run`), its dataset and its report, which share the per-curve
+result dict; a split would pass that dict between modules.
 """
 
 from __future__ import annotations

@@ -42,6 +42,10 @@ Intervals at another mu are the 95 % bootstrap intervals at the simulated mu
 scaled like the estimate (for c2 with the point estimate of beta, for the
 fixed-yield lambda/d by the ratio of the refitted estimates): exact for c1 and
 the free-yield lambda/d, approximate for the other two.
+
+Size: about 680 lines: the matching along mu, the ranking, its dataset, CSV
+and report all read the readings built here; the report's sections are small
+functions of :mod:`stickslip.render` blocks.
 """
 
 from __future__ import annotations
@@ -54,7 +58,7 @@ import numpy as np
 import xarray as xr
 
 from . import analysis, laws, render
-from .constants import COMPARED, CONSTANTS, SYMBOLS
+from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
 from .forces import NORMALISATIONS
 from .render import Bullets, Heading, Paragraph, Table, interval, number
 
@@ -63,6 +67,22 @@ ROUNDING = laws.PAPER_ROUNDING
 #: The conventions of each law of the compared constants.
 LAW_CONVENTIONS = {law: laws.LAWS[law].convention_names for law in laws.PAPER_LAWS}
 _LAW_OF_CONSTANT = {name: CONSTANTS[name].law for name in COMPARED}
+#: The compared constants that move with mu (c1, c2, lambda/d): a mu exists at which each equals the paper's.
+SCALABLE = tuple(name for name in COMPARED if CONSTANTS[name].mu_power not in (0, None))
+
+
+def mu_factor(power, ratio, beta):
+    """The factor mu/mu0 to a constant's power (:attr:`stickslip.constants.Constant.mu_power`), per mu.
+
+    ``ratio`` is mu/mu0 (array), ``beta`` the curve's beta (for mu^(2 - beta)).
+    """
+    if power == 0:
+        return np.ones_like(ratio)
+    if power == 1:
+        return ratio
+    if power == TWO_MINUS_BETA:
+        return ratio ** (2.0 - beta)
+    raise ValueError(f"no scaling with mu for power {power!r}")
 
 #: Reading dimensions, in the order of a reading's name.
 READING_DIMENSIONS = ("curve", "estimator", "T_grid", "window", "eq1", "eq2", "navier")
@@ -192,16 +212,10 @@ def constants_along_mu(record: dict, conventions: dict, mu0: float, mu, mu_s: fl
     ratio = mu / mu0
     at = {name: record["constants"][conventions[_LAW_OF_CONSTANT[name]]][name] for name in COMPARED}
     beta = at["beta"]["estimate"]
-    scale = {
-        "alpha": np.ones_like(mu),
-        "beta": np.ones_like(mu),
-        "c1": ratio,
-        "c2": ratio ** (2.0 - beta),
-    }
+    scale = {name: mu_factor(CONSTANTS[name].mu_power, ratio, beta) for name in COMPARED}
     refit = None
-    if conventions["navier"] == "navier-free-yield":
-        scale["slip_length"] = ratio
-    else:
+    if conventions["navier"] == "navier-fixed-yield":
+        # T'_Y = mu_s/mu moves with mu: no power of mu, a refit.
         refit = fixed_yield_slip_length(record["T"], record["V"], record["V_se"], mu0, mu, mu_s, record["window"])
         with np.errstate(invalid="ignore", divide="ignore"):
             scale["slip_length"] = refit / at["slip_length"]["estimate"]
@@ -328,12 +342,12 @@ def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) ->
     }
 
 
-def readings(curves: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tuple[list[dict], np.ndarray]:
+def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tuple[list[dict], np.ndarray]:
     """Every reading of a run, matched along mu, ranked.
 
     Parameters
     ----------
-    curves : list of dict
+    curve_records : list of dict
         One per curve: ``name`` (:func:`curve_name`), ``parameters`` (mu
         among them) and ``fits`` (:func:`curve_fits`).
     mu_s : float
@@ -353,7 +367,7 @@ def readings(curves: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tup
     """
     mu = np.geomspace(float(mu_range[0]), float(mu_range[1]), n_mu)
     out = []
-    for curve in curves:
+    for curve in curve_records:
         mu0 = float(curve["parameters"]["mu"])
         for record in curve["fits"]:
             for eq1, eq2, navier in itertools.product(*LAW_CONVENTIONS.values()):
@@ -384,7 +398,7 @@ def readings(curves: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tup
 def _mu_matching(along: dict, mu) -> dict:
     """Per scalable constant, the mu at which its estimate equals the paper's value (NaN if none)."""
     out = {}
-    for name in ("c1", "c2", "slip_length"):
+    for name in SCALABLE:
         x = along[name]["estimate"] - laws.PAPER_CONSTANTS[name]
         sign_change = np.flatnonzero(np.isfinite(x[:-1]) & np.isfinite(x[1:]) & (np.sign(x[:-1]) != np.sign(x[1:])))
         if sign_change.size == 0:
@@ -435,7 +449,7 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
         )
     never = [SYMBOLS[n] for n in COMPARED if verdict[n]["n"] == 0]
     single = ", ".join(
-        f"{SYMBOLS[n]} at μ = {number(best['mu_matching'][n], 3)}" for n in ("c1", "c2", "slip_length")
+        f"{SYMBOLS[n]} at μ = {number(best['mu_matching'][n], 3)}" for n in SCALABLE
     )
     if not missed:
         unexplained = "nothing at this precision: all five constants round to the paper's values in the best reading."
@@ -479,7 +493,7 @@ def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
             "reading", np.array([r["within"][name] for r in ranked], dtype=np.int8),
             {"long_name": f"1 if {name} rounds to the paper's value at the best mu", **one},
         )
-    for name in ("c1", "c2", "slip_length"):
+    for name in SCALABLE:
         data[f"mu_matching_{name}"] = ("reading", np.array([r["mu_matching"][name] for r in ranked]),
                                        {"long_name": f"mu at which {name} equals the paper's value", **one})
     for law in LAW_CONVENTIONS:
@@ -526,10 +540,10 @@ def _interval(entry: dict, digits: int = 3) -> str:
     return interval(entry["estimate"], entry["ci_low"], entry["ci_high"], digits)
 
 
-def curve_precision(curves: list[dict]) -> dict:
+def curve_precision(curve_records: list[dict]) -> dict:
     """Per curve, the largest relative standard error of <V'> under each estimator (whole T' grid)."""
     out = {}
-    for curve in curves:
+    for curve in curve_records:
         for record in curve["fits"]:
             if record["T_grid"] != "all":
                 continue
@@ -640,7 +654,7 @@ def _nan_for_null(value):
     return value
 
 
-def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run: str, n_mu: int = 2001) -> dict:
+def reconcile_run(curve_records: list[dict], fit_settings: dict, settings: dict, *, run: str, n_mu: int = 2001) -> dict:
     """Everything the reconcile rule writes, from the per-curve fits (:func:`run_curve`).
 
     Returns
@@ -651,9 +665,10 @@ def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run
         ``markdown``, ``csv`` and ``dataset``.
     """
     mu_s = analysis.mu_s_of(fit_settings)
-    curves = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curves]
-    ranked, _ = readings(curves, mu_s, settings["mu_range"], n_mu)
-    precision = curve_precision(curves)
+    # The curve records come from JSON files (reconcile_curve), where a failed fit's NaN is null.
+    curve_records = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curve_records]
+    ranked, _ = readings(curve_records, mu_s, settings["mu_range"], n_mu)
+    precision = curve_precision(curve_records)
     verdict = verdicts(ranked)
     top = headline(ranked, verdict, run)
     described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s}

@@ -15,6 +15,9 @@ A run (:mod:`stickslip.grid`) with several curves is a scan. Its summary holds
   <V'>(1 - T') -> mu tau sigma^2 / 2.
 
 Everything is in the paper's reduced units (dimensionless, units "1").
+
+Size: about 670 lines: every check of a scan with its section of the report
+(:func:`summary_document`), one pair per check.
 """
 
 from __future__ import annotations
