@@ -35,7 +35,7 @@ T' below it, no power law.
 
 Everything is dimensionless (the paper's reduced units).
 
-Size: about 750 lines: the theory above, its tests on a run
+Size: about 750 lines (wc -l): the theory above, its tests on a run
 (:func:`analyse_run`), its dataset and its report, which share the per-curve
 result dict; a split would pass that dict between modules.
 """

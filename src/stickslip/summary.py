@@ -16,7 +16,7 @@ A run (:mod:`stickslip.grid`) with several curves is a scan. Its summary holds
 
 Everything is in the paper's reduced units (dimensionless, units "1").
 
-Size: about 670 lines: every check of a scan with its section of the report
+Size: about 670 lines (wc -l): every check of a scan with its section of the report
 (:func:`summary_document`), one pair per check.
 """
 
