@@ -476,86 +476,116 @@ def limits_dataset(result: dict, config: dict | None = None) -> xr.Dataset:
     for c in curves:
         if not np.array_equal(np.asarray(c["pooled"]["T"], dtype=float), T):
             raise ValueError("curves of a run must share their T' grid")
-    nc = len(curves)
-    law_names, ranges = list(LAWS), list(FIT_RANGES)
-    one = "1"
+    variables = _Variables(curves)
+    _pooled_and_event_variables(variables)
+    _exponent_variables(variables)
+    _small_force_and_limit_variables(variables)
+    _law_fit_variables(variables, T.size)
+    attrs = {
+        "title": "exact limits of the wall law: local exponents, eq1 at T' -> 1, eq1 against the limits law",
+        "window_low": float(result["settings"]["window"][0]),
+        "window_high": float(result["settings"]["window"][1]),
+        "n_boot": int(result["settings"]["bootstrap"]),
+        "seed": int(result["settings"]["seed"]),
+        **provenance.attributes(config),
+    }
+    return xr.Dataset(variables.data, coords=_limits_coordinates(curves, T, result["settings"]["window"]), attrs=attrs)
 
-    def stack(get):
-        return np.array([np.asarray(get(c), dtype=float) for c in curves])
 
-    dv = {}
+class _Variables:
+    """The data variables of :func:`limits_dataset` as they are added, every one dimensionless."""
 
-    def put(name, dims, values, long_name):
-        dv[name] = (dims, values, {"long_name": long_name, "units": one})
+    def __init__(self, curves: list[dict]):
+        self.curves = curves
+        self.data = {}
 
-    put("velocity", ("curve", "T"), stack(lambda c: c["pooled"]["V"]), "mean slip velocity <V'> (pooled)")
-    put("velocity_se", ("curve", "T"), stack(lambda c: c["pooled"]["V_se"]), "standard error of <V'>")
-    put("temperature", ("curve", "T"), stack(lambda c: c["pooled"]["theta"]), "wall granular temperature theta'")
-    put("temperature_se", ("curve", "T"), stack(lambda c: c["pooled"]["theta_se"]), "standard error of theta'")
-    put("expected_single_events", ("curve", "T"), stack(lambda c: c["events"]["single"]),
-        "expected number of nodes below T' in all replicas")
-    put("expected_pair_events", ("curve", "T"), stack(lambda c: c["events"]["pair"]),
-        "expected number of consecutive node pairs below T' in all replicas")
+    def stack(self, get) -> np.ndarray:
+        """``get(curve)`` of every curve, stacked along a first axis ``curve``."""
+        return np.array([np.asarray(get(c), dtype=float) for c in self.curves])
+
+    def put(self, name, dims, values, long_name) -> None:
+        self.data[name] = (dims, values, {"long_name": long_name, "units": "1"})
+
+
+def _nan_for_none(x) -> float:
+    """A value the analysis leaves None when it does not exist (no small-force power) as NaN."""
+    return math.nan if x is None else float(x)
+
+
+def _pooled_and_event_variables(v: _Variables) -> None:
+    v.put("velocity", ("curve", "T"), v.stack(lambda c: c["pooled"]["V"]), "mean slip velocity <V'> (pooled)")
+    v.put("velocity_se", ("curve", "T"), v.stack(lambda c: c["pooled"]["V_se"]), "standard error of <V'>")
+    v.put("temperature", ("curve", "T"), v.stack(lambda c: c["pooled"]["theta"]), "wall granular temperature theta'")
+    v.put("temperature_se", ("curve", "T"), v.stack(lambda c: c["pooled"]["theta_se"]), "standard error of theta'")
+    v.put("expected_single_events", ("curve", "T"), v.stack(lambda c: c["events"]["single"]),
+          "expected number of nodes below T' in all replicas")
+    v.put("expected_pair_events", ("curve", "T"), v.stack(lambda c: c["events"]["pair"]),
+          "expected number of consecutive node pairs below T' in all replicas")
+
+
+def _exponent_variables(v: _Variables) -> None:
     for name, long in (("velocity", "local exponent d ln<V'>/d ln T'"),
                        ("temperature", "local exponent d ln theta'/d ln T'"),
                        ("beta", "local exponent d ln theta'/d ln <V'>")):
-        le = lambda c, key: c["local_exponents"][key]  # noqa: E731
-        put(f"{name}_exponent", ("curve", "pair"), stack(lambda c: le(c, name)), long)
-        put(f"{name}_exponent_se", ("curve", "pair"), stack(lambda c: le(c, f"{name}_se")),
-            f"replica-bootstrap standard deviation of the {long}")
-        put(f"{name}_exponent_ci_low", ("curve", "pair"), stack(lambda c: le(c, f"{name}_ci_low")),
-            f"2.5 % replica-bootstrap percentile of the {long}")
-        put(f"{name}_exponent_ci_high", ("curve", "pair"), stack(lambda c: le(c, f"{name}_ci_high")),
-            f"97.5 % replica-bootstrap percentile of the {long}")
+        for suffix, long_name in (("", long),
+                                  ("_se", f"replica-bootstrap standard deviation of the {long}"),
+                                  ("_ci_low", f"2.5 % replica-bootstrap percentile of the {long}"),
+                                  ("_ci_high", f"97.5 % replica-bootstrap percentile of the {long}")):
+            key = f"{name}{suffix}"
+            v.put(f"{name}_exponent{suffix}", ("curve", "pair"), v.stack(lambda c: c["local_exponents"][key]),
+                  long_name)
 
-    def num(x):
-        return math.nan if x is None else float(x)
 
-    put("small_force_k", ("curve",), np.array([num(c["small_force"]["k"]) for c in curves]),
-        "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)")
-    put("yield_T", ("curve",), np.array([num(c["small_force"]["yield_T"]) for c in curves]),
-        "T' below which <V'> = 0 (lower end of the force support; NaN: none)")
+def _small_force_and_limit_variables(v: _Variables) -> None:
+    curves = v.curves
+    v.put("small_force_k", ("curve",), np.array([_nan_for_none(c["small_force"]["k"]) for c in curves]),
+          "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)")
+    v.put("yield_T", ("curve",), np.array([_nan_for_none(c["small_force"]["yield_T"]) for c in curves]),
+          "T' below which <V'> = 0 (lower end of the force support; NaN: none)")
     for key, long in (("velocity", "predicted small-T' exponent n_V of <V'> ~ mu T'^n_V"),
                       ("temperature", "predicted small-T' exponent of theta' ~ mu^2 T'^n_theta"),
                       ("beta", "predicted small-T' local beta = n_theta/n_V")):
-        put(f"predicted_{key}_exponent", ("curve",), np.array([num(c["predicted"][key]) for c in curves]), long)
-    put("K1", ("curve",), np.array([c["K1"] for c in curves]), "tau sigma^2/2, exact limit of <V'>(1-T')/mu")
+        v.put(f"predicted_{key}_exponent", ("curve",),
+              np.array([_nan_for_none(c["predicted"][key]) for c in curves]), long)
+    v.put("K1", ("curve",), np.array([c["K1"] for c in curves]), "tau sigma^2/2, exact limit of <V'>(1-T')/mu")
     for key, long in (("alpha_c1", "alpha c1 of the all-points eq1 fit, its limit of V'(1-T')"),
                       ("exact", "exact limit mu tau sigma^2/2 of <V'>(1-T')"),
                       ("ratio", "alpha c1 over the exact limit"),
                       ("c1_forced", "c1 = mu tau sigma^2/(2 alpha) that the exact limit forces")):
-        put(f"eq1_limit_{key}", ("curve",), np.array([c["eq1_limit"][key] for c in curves]), long)
+        v.put(f"eq1_limit_{key}", ("curve",), np.array([c["eq1_limit"][key] for c in curves]), long)
 
-    shape4 = (nc, len(law_names), len(ranges))
-    chi2_dof = np.full(shape4, np.nan)
-    p = {k: np.full(shape4, np.nan) for k in ("alpha", "c1", "K0", "gamma")}
-    model = np.full(shape4 + (T.size,), np.nan)
-    z = np.full_like(model, np.nan)
-    rel = np.full_like(model, np.nan)
-    for i, c in enumerate(curves):
+
+def _law_fit_variables(v: _Variables, n_T: int) -> None:
+    law_names, ranges = list(LAWS), list(FIT_RANGES)
+    shape = (len(v.curves), len(law_names), len(ranges))
+    chi2_dof = np.full(shape, np.nan)
+    parameters = {k: np.full(shape, np.nan) for k in ("alpha", "c1", "K0", "gamma")}
+    per_T = {k: np.full(shape + (n_T,), np.nan) for k in ("model", "z", "relative_error")}
+    for i, c in enumerate(v.curves):
         for j, law in enumerate(law_names):
-            for r, rng_name in enumerate(ranges):
-                entry = c["laws"][law][rng_name]
-                chi2_dof[i, j, r] = num(entry["chi2_dof"])
-                for k in p:
+            for r, range_name in enumerate(ranges):
+                entry = c["laws"][law][range_name]
+                chi2_dof[i, j, r] = _nan_for_none(entry["chi2_dof"])
+                for k, array in parameters.items():
                     if k in entry["fit"]:
-                        p[k][i, j, r] = num(entry["fit"][k])
-                model[i, j, r] = np.asarray(entry["model"], dtype=float)
-                z[i, j, r] = np.asarray(entry["z"], dtype=float)
-                rel[i, j, r] = np.asarray(entry["relative_error"], dtype=float)
-    d4 = ("curve", "law", "fit_range")
-    put("chi2_dof", d4, chi2_dof, "chi^2 per degree of freedom of the fit (residuals in V' over SE)")
-    put("alpha", d4, p["alpha"], "eq1 exponent alpha (NaN for the limits law)")
-    put("c1", d4, p["c1"], "eq1 velocity scale c1 (NaN for the limits law)")
-    put("K0", d4, p["K0"], "limits-law small-T' prefactor K0 (NaN for eq1)")
-    put("gamma", d4, p["gamma"], "limits-law crossover exponent gamma (NaN for eq1)")
-    put("model_velocity", d4 + ("T",), model, "<V'> of the fitted law")
-    put("residual_z", d4 + ("T",), z, "(model - data)/SE of <V'>")
-    put("relative_error", d4 + ("T",), rel, "(model - data)/data of <V'>")
+                        array[i, j, r] = _nan_for_none(entry["fit"][k])
+                for k, array in per_T.items():
+                    array[i, j, r] = np.asarray(entry[k], dtype=float)
+    dims = ("curve", "law", "fit_range")
+    v.put("chi2_dof", dims, chi2_dof, "chi^2 per degree of freedom of the fit (residuals in V' over SE)")
+    v.put("alpha", dims, parameters["alpha"], "eq1 exponent alpha (NaN for the limits law)")
+    v.put("c1", dims, parameters["c1"], "eq1 velocity scale c1 (NaN for the limits law)")
+    v.put("K0", dims, parameters["K0"], "limits-law small-T' prefactor K0 (NaN for eq1)")
+    v.put("gamma", dims, parameters["gamma"], "limits-law crossover exponent gamma (NaN for eq1)")
+    v.put("model_velocity", dims + ("T",), per_T["model"], "<V'> of the fitted law")
+    v.put("residual_z", dims + ("T",), per_T["z"], "(model - data)/SE of <V'>")
+    v.put("relative_error", dims + ("T",), per_T["relative_error"], "(model - data)/data of <V'>")
 
-    le0 = curves[0]["local_exponents"]
-    T_mid = np.asarray(le0["T_mid"], dtype=float)
-    coords = {
+
+def _limits_coordinates(curves: list[dict], T: np.ndarray, window) -> dict:
+    one = "1"
+    T_mid = np.asarray(curves[0]["local_exponents"]["T_mid"], dtype=float)
+    return {
         "curve": ("curve", np.array([c["label"] for c in curves]), {"long_name": "curve of the run (its varying axes)"}),
         "distribution": ("curve", np.array([str(c["parameters"]["distribution"]) for c in curves]),
                          {"long_name": "force distribution (label in the run's config)"}),
@@ -565,19 +595,10 @@ def limits_dataset(result: dict, config: dict | None = None) -> xr.Dataset:
         "T_mid": ("pair", T_mid, {"long_name": "geometric midpoint of two consecutive T'", "units": one}),
         "T_low": ("pair", T[:-1], {"long_name": "lower T' of the pair", "units": one}),
         "T_high": ("pair", T[1:], {"long_name": "upper T' of the pair", "units": one}),
-        "law": ("law", np.array(law_names), {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())}),
-        "fit_range": ("fit_range", np.array(ranges),
-                      {"long_name": f"T' used by the fit: all points, or the window {result['settings']['window']}"}),
+        "law": ("law", np.array(list(LAWS)), {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())}),
+        "fit_range": ("fit_range", np.array(list(FIT_RANGES)),
+                      {"long_name": f"T' used by the fit: all points, or the window {window}"}),
     }
-    attrs = {
-        "title": "exact limits of the wall law: local exponents, eq1 at T' -> 1, eq1 against the limits law",
-        "window_low": float(result["settings"]["window"][0]),
-        "window_high": float(result["settings"]["window"][1]),
-        "n_boot": int(result["settings"]["bootstrap"]),
-        "seed": int(result["settings"]["seed"]),
-        **provenance.attributes(config),
-    }
-    return xr.Dataset(dv, coords=coords, attrs=attrs)
 
 
 def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
