@@ -93,7 +93,7 @@ def comparison_inputs(wildcards):
     """The run's dataset and fits, and the reconciliation it names (compare.reconciliation), if any."""
     inputs = {
         "dataset": f"results/{wildcards.run}/dataset.nc",
-        "fits": f"results/{wildcards.run}/fits.json",
+        "fits": f"results/{wildcards.run}/fits.nc",
         "stamp": config_stamp("compare")(wildcards),
     }
     other = run_config(wildcards)["compare"]["reconciliation"]

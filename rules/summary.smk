@@ -10,7 +10,7 @@ rule summary:
     """Constants along the scan's axes with intervals, and the checks the scan can make."""
     input:
         dataset="results/{run}/dataset.nc",
-        fits="results/{run}/fits.json",
+        fits="results/{run}/fits.nc",
         stamp=config_stamp("summary"),
     output:
         markdown="results/{run}/summary.md",

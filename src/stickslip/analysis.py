@@ -2,12 +2,16 @@
 
 A run dataset (:func:`stickslip.datasets.combine_points`) holds one or more
 *curves*: every combination of its dimensions other than ``T`` and
-``replica``. Each curve is fitted on its own (:func:`stickslip.fitting.fit_all`).
+``replica``, each named by its *selection* ({dimension: value},
+:func:`curve_selections`). Each curve is fitted on its own
+(:func:`stickslip.fitting.fit_all`, :func:`fit_run`); the fits of a run are
+tabulated on its curve dimensions (:func:`run_fit_dataset`, the pipeline's
+``fits.nc``), which is what everything downstream reads
+(:func:`curve_fit`, :func:`compare_with_paper`, :func:`curve_plot_data`).
 """
 
 from __future__ import annotations
 
-import html
 import itertools
 import json
 import math
@@ -16,13 +20,10 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from . import fitting, laws
+from . import fitting, laws, render
+from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
+from .render import Bullets, Heading, Paragraph, Table, number
 from .statistics import estimator_variables, pooled_statistics
-
-#: Constants compared with the paper, in the order of its text.
-COMPARED = ("alpha", "beta", "c1", "c2", "slip_length")
-
-SYMBOLS = {"alpha": "α", "beta": "β", "c1": "c1", "c2": "c2", "slip_length": "λ/d", "T_yield": "T'_Y"}
 
 
 def curve_dims(ds: xr.Dataset) -> list[str]:
@@ -30,7 +31,7 @@ def curve_dims(ds: xr.Dataset) -> list[str]:
     return [d for d in ds["velocity_mean"].dims if d not in ("T", "replica")]
 
 
-def curves(ds: xr.Dataset) -> list[dict]:
+def curve_selections(ds: xr.Dataset) -> list[dict]:
     """Every curve of a run as {dimension: coordinate value} (empty dict for a single curve)."""
     dims = curve_dims(ds)
     values = [ds[d].values.tolist() for d in dims]
@@ -115,7 +116,7 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
         with ``result`` as returned by :func:`stickslip.fitting.fit_all`.
     """
     out = []
-    for selection in curves(ds):
+    for selection in curve_selections(ds):
         sub = curve_data(ds, selection)
         parameters = curve_parameters(ds, selection)
         result = fit_curve(sub, parameters, fit_settings, estimator=fit_settings.get("estimator", "time"))
@@ -123,10 +124,15 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     return {"settings": dict(fit_settings), "curves": out}
 
 
-def fits_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
-    """The fits of every curve on the run's curve dimensions plus (constant, convention)."""
+def run_fit_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
+    """The fits of every curve (:func:`fit_run`) on the run's curve dimensions plus (constant, convention).
+
+    The per-curve tables are :func:`stickslip.fitting.curve_fit_dataset`;
+    the fit settings are the JSON attribute ``fit_settings``
+    (:func:`fit_settings_of`). This is the pipeline's ``fits.nc``.
+    """
     dims = curve_dims(ds)
-    parts = [fitting.fits_to_dataset(curve["result"]) for curve in fits["curves"]]
+    parts = [fitting.curve_fit_dataset(curve["result"]) for curve in fits["curves"]]
     if not dims:
         out = parts[0]
     else:
@@ -139,9 +145,28 @@ def fits_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
-def as_float(x) -> float:
-    """A float from a fit entry (JSON writes NaN as null)."""
-    return math.nan if x is None else float(x)
+def fit_settings_of(fits: xr.Dataset) -> dict:
+    """The run's ``fit`` settings a :func:`run_fit_dataset` was made with."""
+    return json.loads(fits.attrs["fit_settings"])
+
+
+def curve_fit(fits: xr.Dataset, selection: dict) -> xr.Dataset:
+    """One curve's fits, dims (constant, convention), from :func:`run_fit_dataset`."""
+    return fits.sel(selection) if selection else fits
+
+
+def estimate_of(fit: xr.Dataset, name: str, convention: str | None = None, key: str = "estimate") -> float:
+    """One value of a curve's fits (:func:`curve_fit`): ``key`` of constant ``name`` under
+    ``convention`` (default its primary one); NaN where the fit failed."""
+    if convention is None:
+        convention = str(fit["primary_convention"].sel(constant=name).values)
+    return float(fit[key].sel(constant=name, convention=convention))
+
+
+def conventions_of(fit: xr.Dataset, name: str) -> list[str]:
+    """The conventions that fit constant ``name``, in the order of the fits."""
+    applicable = fit["applicable"].sel(constant=name).values
+    return [c for c, ok in zip(fit["convention"].values.tolist(), applicable) if ok]
 
 
 def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
@@ -153,19 +178,26 @@ def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
     paper = laws.PAPER_CONSTANTS[name]
     if not (np.isfinite(estimate) and estimate > 0):
         return math.nan
-    if name in ("c1", "slip_length"):
+    power = CONSTANTS[name].mu_power
+    if power == 1:
         return mu * paper / estimate
-    if name == "c2":
+    if power == TWO_MINUS_BETA:
         return mu * (paper / estimate) ** (1.0 / (2.0 - beta))
     return math.nan
 
 
-def compare_with_paper(fits: dict, ds: xr.Dataset, reconciliation: dict | None = None) -> dict:
+def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | None = None) -> dict:
     """Paper values beside ours for the first curve of a run (the paper's setup).
 
-    ``reconciliation`` is the summary of a reconciliation run
-    (:func:`stickslip.reconcile.headline`), named in its own section; None: no
-    such section.
+    Parameters
+    ----------
+    fits : xarray.Dataset
+        The run's fits (:func:`run_fit_dataset`, fits.nc).
+    ds : xarray.Dataset
+        The run dataset.
+    reconciliation : dict, optional
+        The summary of a reconciliation run (:func:`stickslip.reconcile.headline`),
+        named in its own section; None: no such section.
 
     Returns
     -------
@@ -180,82 +212,94 @@ def compare_with_paper(fits: dict, ds: xr.Dataset, reconciliation: dict | None =
         (:func:`stickslip.fitting.goodness_of_fit`); ``coulomb_limit``: eq1 at
         T' -> 1 against the exact limit (:func:`stickslip.laws.eq1_limit_report`).
     """
-    curve = fits["curves"][0]
-    constants = curve["result"]["constants"]
-    mu = curve["parameters"]["mu"]
-    beta = as_float(constants["beta"]["estimate"])
+    selection = curve_selections(ds)[0]
+    fit = curve_fit(fits, selection)
+    parameters = curve_parameters(ds, selection)
+    estimator = fit_settings_of(fits).get("estimator", "time")
+    sub = curve_data(ds, selection)
+    variance = float(sub["distribution_variance"].values)
+    limit = laws.eq1_limit_report(
+        estimate_of(fit, "alpha"), estimate_of(fit, "c1"), mu=parameters["mu"], variance=variance,
+        tau=parameters["tau"],
+    )
+    return {
+        "curve": parameters,
+        "estimator": estimator,
+        "goodness": fitting.goodness_from_dataset(fit),
+        "coulomb_limit": limit | {"variance": variance},
+        "reconciliation": reconciliation,
+        "T_yield_fixed": _none_for_nan(float(fit["T_yield_fixed"])),
+        "T_range": [_none_for_nan(fits.attrs["T_min"]), _none_for_nan(fits.attrs["T_max"])],
+        "conventions": dict(zip(fit["convention"].values.tolist(), fit["description"].values.tolist())),
+        "rows": comparison_rows(fit, parameters["mu"]),
+        "precision": comparison_precision(sub, fit, estimator, parameters),
+    }
+
+
+def _none_for_nan(x: float) -> float | None:
+    """An unset setting (NaN in fits.nc) as None, as the fits give it."""
+    return None if math.isnan(x) else float(x)
+
+
+def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
+    """One row per (compared constant, convention) of a curve's fits (:func:`curve_fit`) against the paper."""
+    beta = estimate_of(fit, "beta")
     rows = []
     for name in COMPARED:
-        entry = {k: as_float(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in constants[name].items()}
-        for convention, sub in entry["conventions"].items():
-            sub = {k: as_float(v) if k in ("estimate", "ci_low", "ci_high") else v for k, v in sub.items()}
-            primary = convention == entry["convention"]
+        primary_convention = str(fit["primary_convention"].sel(constant=name).values)
+        primary_low, primary_high = (estimate_of(fit, name, key=k) for k in ("ci_low", "ci_high"))
+        paper = laws.PAPER_CONSTANTS[name]
+        for convention in conventions_of(fit, name):
+            estimate, low, high = (estimate_of(fit, name, convention, k) for k in ("estimate", "ci_low", "ci_high"))
+            primary = convention == primary_convention
             if name == "slip_length" and convention == "navier-fixed-yield":
                 matching = math.nan  # T'_Y = mu_s/mu moves with mu: no scaling law
             else:
-                matching = _mu_matching(name, sub["estimate"], beta, mu)
+                matching = _mu_matching(name, estimate, beta, mu)
             rows.append(
                 {
                     "constant": name,
                     "symbol": SYMBOLS[name],
                     "convention": convention,
                     "primary": primary,
-                    "paper": laws.PAPER_CONSTANTS[name],
-                    "estimate": sub["estimate"],
-                    "ci_low": sub["ci_low"],
-                    "ci_high": sub["ci_high"],
-                    "paper_inside_ci": bool(sub["ci_low"] <= laws.PAPER_CONSTANTS[name] <= sub["ci_high"]),
-                    "outside_primary_ci": bool(
-                        not primary and not (entry["ci_low"] <= sub["estimate"] <= entry["ci_high"])
-                    ),
-                    "n_points": sub["n_points"],
+                    "paper": paper,
+                    "estimate": estimate,
+                    "ci_low": low,
+                    "ci_high": high,
+                    "paper_inside_ci": bool(low <= paper <= high),
+                    "outside_primary_ci": bool(not primary and not (primary_low <= estimate <= primary_high)),
+                    "n_points": int(fit["n_points"].sel(constant=name, convention=convention)),
                     "mu_matching_paper": matching,
                 }
             )
-    sub = curve_data(ds, curve["selection"])
-    pooled = curve_pooled(sub, fits["settings"].get("estimator", "time"))
+    return rows
+
+
+def comparison_precision(sub: xr.Dataset, fit: xr.Dataset, estimator: str, parameters: dict) -> dict:
+    """The precision of a curve (:func:`curve_data`) and of its fitted exponents."""
+    pooled = curve_pooled(sub, estimator)
     relative_se = pooled["V_se"] / pooled["V"]
-    half = {n: (as_float(constants[n]["ci_high"]) - as_float(constants[n]["ci_low"])) / 2 for n in ("alpha", "beta")}
-    variance = float(sub["distribution_variance"].values)
-    limit = laws.eq1_limit_report(
-        as_float(constants["alpha"]["estimate"]), as_float(constants["c1"]["estimate"]),
-        mu=mu, variance=variance, tau=curve["parameters"]["tau"],
-    )
+    half = {n: (estimate_of(fit, n, key="ci_high") - estimate_of(fit, n, key="ci_low")) / 2 for n in ("alpha", "beta")}
     return {
-        "curve": curve["parameters"],
-        "estimator": fits["settings"].get("estimator", "time"),
-        "goodness": curve["result"]["goodness"],
-        "coulomb_limit": limit | {"variance": variance},
-        "reconciliation": reconciliation,
-        "T_yield_fixed": curve["result"]["settings"]["T_yield_fixed"],
-        "T_range": curve["result"]["settings"]["T_range"],
-        "conventions": curve["result"]["conventions"],
-        "rows": rows,
-        "precision": {
-            "max_relative_se_velocity": float(np.nanmax(relative_se)),
-            "T_at_max_relative_se": float(sub["T"].values[np.nanargmax(relative_se)]),
-            "estimator": fits["settings"].get("estimator", "time"),
-            "alpha_half_width": half["alpha"],
-            "beta_half_width": half["beta"],
-            "n_T": int(sub.sizes["T"]),
-            "T_min": float(sub["T"].min()),
-            "T_max": float(sub["T"].max()),
-            "replicas": int(sub.sizes["replica"]),
-            "intervals": int(curve["parameters"]["intervals"]),
-        },
+        "max_relative_se_velocity": float(np.nanmax(relative_se)),
+        "T_at_max_relative_se": float(sub["T"].values[np.nanargmax(relative_se)]),
+        "estimator": estimator,
+        "alpha_half_width": half["alpha"],
+        "beta_half_width": half["beta"],
+        "n_T": int(sub.sizes["T"]),
+        "T_min": float(sub["T"].min()),
+        "T_max": float(sub["T"].max()),
+        "replicas": int(sub.sizes["replica"]),
+        "intervals": int(parameters["intervals"]),
     }
 
 
-def format_number(x, digits: int = 3) -> str:
-    """x to ``digits`` significant digits for a table; "–" for a missing value."""
-    if x is None or np.isnan(x):
-        return "–"
-    return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
+#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the text of the reports.
+S = {name: constant.symbol for name, constant in CONSTANTS.items()}
 
 
 def describe_goodness(goodness: dict) -> str:
     """One sentence on a fit's goodness: its chi^2/dof, and how close it is in per cent."""
-    goodness = {k: as_float(v) if k != "law" else v for k, v in goodness.items()}
     if not np.isfinite(goodness["chi2_dof"]):
         return "no fit"
     chi2_dof = goodness["chi2_dof"]
@@ -264,168 +308,173 @@ def describe_goodness(goodness: dict) -> str:
         else "fails statistically" if chi2_dof > 10 else "marginal"
     )
     return (
-        f"χ²/dof = {format_number(chi2_dof)} over {goodness['n_points']} points: {verdict} "
-        f"(worst point {format_number(goodness['max_abs_z'], 2)} SE away), "
-        f"within {format_number(100 * goodness['max_relative_deviation'], 3)} % of every point "
-        f"(rms {format_number(100 * goodness['rms_relative_deviation'], 2)} %)"
+        f"χ²/dof = {number(chi2_dof)} over {goodness['n_points']} points: {verdict} "
+        f"(worst point {number(goodness['max_abs_z'], 2)} SE away), "
+        f"within {number(100 * goodness['max_relative_deviation'], 3)} % of every point "
+        f"(rms {number(100 * goodness['rms_relative_deviation'], 2)} %)"
     )
+
+
+def comparison_document(comparison: dict) -> list:
+    """The comparison (:func:`compare_with_paper`) as a document of :mod:`stickslip.render`."""
+    c = comparison["curve"]
+    return [
+        Heading("Fitted constants: the paper beside this reproduction", 1),
+        Paragraph(f"Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, μ = {c['mu']}, "
+                  f"{c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), seed {c['seed']}."),
+        Table(["constant", "paper", "ours (primary)", "95 % interval", "paper inside?", "μ at which ours = paper"],
+              [[row["symbol"], f"{row['paper']:g}", number(row["estimate"], 4),
+                f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]", "yes" if row["paper_inside_ci"] else "no",
+                number(row["mu_matching_paper"])]
+               for row in comparison["rows"] if row["primary"]]),
+        *_conventions_section(comparison),
+        *_goodness_section(comparison),
+        *_coulomb_limit_section(comparison["coulomb_limit"]),
+        *([Heading("Reconciliation with the paper"), *reconciliation_blocks(comparison["reconciliation"])]
+          if comparison.get("reconciliation") else []),
+        Paragraph(
+            f"μ at which ours = paper: V'/μ does not depend on μ, so {S['c1']} and {S['slip_length']} (T'_Y fitted) "
+            f"scale as μ and {S['c2']} as μ^(2−{S['beta']}); {S['alpha']} and {S['beta']} do not depend on μ. No such "
+            f"μ exists for the fixed-yield {S['slip_length']}, whose T'_Y = μs/μ moves with μ."),
+        *_precision_section(comparison["precision"]),
+    ]
+
+
+def _conventions_section(comparison: dict) -> list:
+    lo, hi = comparison["T_range"]
+    return [
+        Heading("Every convention"),
+        Paragraph("The paper does not say how it fitted. Each constant under each convention; "
+                  "**moves** marks an estimate outside the primary convention's 95 % interval."),
+        Table(["constant", "convention", "estimate", "95 % interval", "points", "moves", "μ at which = paper"],
+              [[row["symbol"], f"{row['convention']}{' (primary)' if row['primary'] else ''}", number(row["estimate"], 4),
+                f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]", str(row["n_points"]),
+                "**moves**" if row["outside_primary_ci"] else "", number(row["mu_matching_paper"])]
+               for row in comparison["rows"]]),
+        Heading("Conventions"),
+        Paragraph(
+            f"All fits use the T' points in [{lo}, {hi}]; {S['slip_length']} is the modified Navier law "
+            f"V' = ({S['slip_length']})(T' − T'_Y)/(1 − T') "
+            f"(μ2 = μ), with T'_Y fitted (navier-free-yield) or fixed to μs/μ = {number(comparison['T_yield_fixed'], 4)} "
+            "(navier-fixed-yield, Jop et al. glass beads, only T' > T'_Y). Intervals: 95 % percentile bootstrap over "
+            "replicas (a replica is a whole curve: its T' points share the forces)."),
+        Bullets([f"**{name}**: {text}" for name, text in comparison["conventions"].items()]),
+    ]
+
+
+def _goodness_section(comparison: dict) -> list:
+    goodness = comparison["goodness"]
+    return [
+        Heading("Goodness of fit"),
+        Paragraph(
+            "Every convention judged in its law's data space: eq1 and the Navier laws by (V'_model − V')/SE(V'), "
+            "eq2 by (θ'_model − θ')/SE(θ'), on the points the fit used. The T' points of a curve share their forces, "
+            "so their errors are correlated and χ² is not χ²-distributed; χ²/dof ≫ 1 still means the law misses "
+            "the data by many standard errors. Residual figures: `figures/fig3_residuals`, `figures/fig4_residuals`."),
+        Table(["law", "convention", "χ²/dof", "points", "worst residual / SE", "largest relative deviation",
+               "rms relative deviation"],
+              [[g["law"], convention, number(g["chi2_dof"]), str(g["n_points"]), number(g["max_abs_z"], 2),
+                f"{number(100 * g['max_relative_deviation'], 3)} %", f"{number(100 * g['rms_relative_deviation'], 2)} %"]
+               for convention, g in goodness.items()]),
+        Bullets([f"**{convention}**: {describe_goodness(g)}." for convention, g in goodness.items()]),
+    ]
+
+
+def _coulomb_limit_section(limit: dict) -> list:
+    eq1_limit = laws.LAWS["eq1"].limits["T'->1"]
+    return [
+        Heading("The exact limit T' → 1"),
+        Paragraph(
+            f"Near T' = 1 the dynamics give ⟨V'⟩(1 − T') → μτσ²/2 = {number(limit['exact'], 4)} "
+            f"(σ² = {number(limit['variance'], 4)}, the variance of the node force). Eq1 implies "
+            f"{eq1_limit} = {number(limit['alpha_c1'], 4)}, {number(limit['ratio'], 3)} of the exact "
+            f"value: honouring the limit at this {S['alpha']} would force {S['c1']} = {number(limit['c1_forced'], 4)} "
+            f"(fitted: {number(limit['c1'], 4)})."),
+    ]
+
+
+def _precision_section(p: dict) -> list:
+    return [
+        Heading("Precision"),
+        Bullets([
+            f"largest relative standard error of ⟨V'⟩: {p['max_relative_se_velocity']:.2%} "
+            f"(at T' = {p['T_at_max_relative_se']:g}), over {p['n_T']} values of T' from {p['T_min']:g} to {p['T_max']:g}",
+            f"95 % half-width of {S['alpha']}: {number(p['alpha_half_width'], 2)}; "
+            f"of {S['beta']}: {number(p['beta_half_width'], 2)}",
+        ]),
+    ]
 
 
 def comparison_markdown(comparison: dict) -> str:
     """The comparison as a Markdown document (tables and the fit conventions)."""
-    c = comparison["curve"]
-    p = comparison["precision"]
-    lines = [
-        "# Fitted constants: the paper beside this reproduction",
-        "",
-        f"Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, μ = {c['mu']}, "
-        f"{c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), seed {c['seed']}.",
-        "",
-        "| constant | paper | ours (primary) | 95 % interval | paper inside? | μ at which ours = paper |",
-        "|---|---|---|---|---|---|",
-    ]
-    for row in (r for r in comparison["rows"] if r["primary"]):
-        lines.append(
-            f"| {row['symbol']} | {row['paper']:g} | {format_number(row['estimate'], 4)} | "
-            f"[{format_number(row['ci_low'], 4)}, {format_number(row['ci_high'], 4)}] | {'yes' if row['paper_inside_ci'] else 'no'} | "
-            f"{format_number(row['mu_matching_paper'])} |"
-        )
-    lines += [
-        "",
-        "## Every convention",
-        "",
-        "The paper does not say how it fitted. Each constant under each convention; "
-        "**moves** marks an estimate outside the primary convention's 95 % interval.",
-        "",
-        "| constant | convention | estimate | 95 % interval | points | moves | μ at which = paper |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for row in comparison["rows"]:
-        lines.append(
-            f"| {row['symbol']} | {row['convention']}{' (primary)' if row['primary'] else ''} | {format_number(row['estimate'], 4)} | "
-            f"[{format_number(row['ci_low'], 4)}, {format_number(row['ci_high'], 4)}] | {row['n_points']} | "
-            f"{'**moves**' if row['outside_primary_ci'] else ''} | {format_number(row['mu_matching_paper'])} |"
-        )
-    lo, hi = comparison["T_range"]
-    lines += [
-        "",
-        "## Conventions",
-        "",
-        f"All fits use the T' points in [{lo}, {hi}]; λ/d is the modified Navier law V' = (λ/d)(T' − T'_Y)/(1 − T') "
-        f"(μ2 = μ), with T'_Y fitted (navier-free-yield) or fixed to μs/μ = {format_number(comparison['T_yield_fixed'], 4)} "
-        "(navier-fixed-yield, Jop et al. glass beads, only T' > T'_Y). Intervals: 95 % percentile bootstrap over "
-        "replicas (a replica is a whole curve: its T' points share the forces).",
-        "",
-    ]
-    lines += [f"- **{name}**: {text}" for name, text in comparison["conventions"].items()]
-    lines += [
-        "",
-        "## Goodness of fit",
-        "",
-        "Every convention judged in its law's data space: eq1 and the Navier laws by (V'_model − V')/SE(V'), "
-        "eq2 by (θ'_model − θ')/SE(θ'), on the points the fit used. The T' points of a curve share their forces, "
-        "so their errors are correlated and χ² is not χ²-distributed; χ²/dof ≫ 1 still means the law misses "
-        "the data by many standard errors. Residual figures: `figures/fig3_residuals`, `figures/fig4_residuals`.",
-        "",
-        "| law | convention | χ²/dof | points | worst residual / SE | largest relative deviation | rms relative deviation |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for convention, g in comparison["goodness"].items():
-        lines.append(
-            f"| {g['law']} | {convention} | {format_number(g['chi2_dof'])} | {g['n_points']} | "
-            f"{format_number(g['max_abs_z'], 2)} | {format_number(100 * g['max_relative_deviation'], 3)} % | "
-            f"{format_number(100 * g['rms_relative_deviation'], 2)} % |"
-        )
-    lines += [""] + [f"- **{convention}**: {describe_goodness(g)}." for convention, g in comparison["goodness"].items()]
-    limit = comparison["coulomb_limit"]
-    lines += [
-        "",
-        "## The exact limit T' → 1",
-        "",
-        f"Near T' = 1 the dynamics give ⟨V'⟩(1 − T') → μτσ²/2 = {format_number(limit['exact'], 4)} "
-        f"(σ² = {format_number(limit['variance'], 4)}, the variance of the node force). Eq1 implies "
-        f"V'(1 − T') → α c1 = {format_number(limit['alpha_c1'], 4)}, {format_number(limit['ratio'], 3)} of the exact "
-        f"value: honouring the limit at this α would force c1 = {format_number(limit['c1_forced'], 4)} "
-        f"(fitted: {format_number(limit['c1'], 4)}).",
-    ]
-    if comparison.get("reconciliation"):
-        lines += ["", "## Reconciliation with the paper", ""] + reconciliation_lines(comparison["reconciliation"])
-    lines += [
-        "",
-        "μ at which ours = paper: V'/μ does not depend on μ, so c1 and λ/d (T'_Y fitted) scale as μ and c2 as μ^(2−β); "
-        "α and β do not depend on μ. No such μ exists for the fixed-yield λ/d, whose T'_Y = μs/μ moves with μ.",
-        "",
-        "## Precision",
-        "",
-        f"- largest relative standard error of ⟨V'⟩: {p['max_relative_se_velocity']:.2%} (at T' = {p['T_at_max_relative_se']:g}), "
-        f"over {p['n_T']} values of T' from {p['T_min']:g} to {p['T_max']:g}",
-        f"- 95 % half-width of α: {format_number(p['alpha_half_width'], 2)}; of β: {format_number(p['beta_half_width'], 2)}",
-        "",
-    ]
-    return "\n".join(lines)
-
-
-def reconciliation_lines(headline: dict) -> list[str]:
-    """Markdown lines naming a reconciliation's best reading (see :func:`stickslip.reconcile.headline`)."""
-    best = headline["best"]
-    return [
-        f"The reconciliation run `{headline['run']}` tried {headline['n_readings']} readings of the paper's unstated "
-        f"method ({headline['dimensions']}). The best, **{best['name']}**, has {best['count']} of the five constants "
-        f"rounding to the paper's values at μ = {format_number(best['mu'], 3)} "
-        f"(distance {format_number(best['distance'], 3)} rounding units): {best['matched']}. "
-        f"Products: `results/{headline['run']}/reconcile.md` (ranked table, verdicts), `reconcile.csv`, `reconcile.nc`, "
-        f"`figures/reconcile_constants.png`.",
-        "",
-        f"Unexplained: {headline['unexplained']}",
-    ]
+    return render.markdown(comparison_document(comparison))
 
 
 def comparison_html(comparison: dict) -> str:
-    """The primary-convention table as a small standalone HTML page (for the Snakemake report)."""
-    e = html.escape
-    rows = "".join(
-        f"<tr><td>{e(r['symbol'])}</td><td>{e(r['convention'])}</td><td>{r['paper']:g}</td><td>{e(format_number(r['estimate'], 4))}</td>"
-        f"<td>[{e(format_number(r['ci_low'], 4))}, {e(format_number(r['ci_high'], 4))}]</td><td>{'yes' if r['paper_inside_ci'] else 'no'}</td>"
-        f"<td>{e(format_number(r['mu_matching_paper']))}</td></tr>"
-        for r in comparison["rows"]
-    )
-    return (
-        "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Comparison with the paper</title>"
-        "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px}</style></head><body>"
-        f"<p>μ = {e(str(comparison['curve']['mu']))}, {e(str(comparison['curve']['distribution']))} forces.</p>"
-        "<table><tr><th>constant</th><th>convention</th><th>paper</th><th>ours</th><th>95 % interval</th>"
-        f"<th>paper inside?</th><th>μ at which ours = paper</th></tr>{rows}</table></body></html>\n"
-    )
+    """The comparison as a small standalone HTML page (for the Snakemake report), every value escaped."""
+    return render.html(comparison_document(comparison), "Comparison with the paper")
 
 
-def plot_curves(ds: xr.Dataset, fits: dict) -> list[dict]:
-    """Per-curve arrays and primary fit parameters, as the plotting functions take them."""
+def reconciliation_blocks(headline: dict) -> list:
+    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.reconcile.headline`)."""
+    best = headline["best"]
+    return [
+        Paragraph(
+            f"The reconciliation run `{headline['run']}` tried {headline['n_readings']} readings of the paper's unstated "
+            f"method ({headline['dimensions']}). The best, **{best['name']}**, has {best['count']} of the five constants "
+            f"rounding to the paper's values at μ = {number(best['mu'], 3)} "
+            f"(distance {number(best['distance'], 3)} rounding units): {best['matched']}. "
+            f"Products: `results/{headline['run']}/reconcile.md` (ranked table, verdicts), `reconcile.csv`, `reconcile.nc`, "
+            f"`figures/reconcile_constants.png`."),
+        Paragraph(f"Unexplained: {headline['unexplained']}"),
+    ]
+
+
+def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
+    """Per-curve arrays and primary fit parameters, as the plotting functions take them.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The run dataset.
+    fits : xarray.Dataset
+        Its fits (:func:`run_fit_dataset`, fits.nc).
+
+    Returns
+    -------
+    list of dict
+        One per curve (:func:`curve_selections` order): ``label``,
+        ``parameters``, the pooled ``T``, ``V``, ``V_se``, ``theta``,
+        ``theta_se`` (arrays over T'), ``T_range``, the primary parameters
+        of ``eq1``, ``eq2`` and ``navier``, those of ``navier_fixed``, and
+        ``goodness`` (:func:`stickslip.fitting.goodness_from_dataset`).
+    """
     out = []
-    estimator = fits["settings"].get("estimator", "time")
-    for curve in fits["curves"]:
-        sub = curve_data(ds, curve["selection"])
+    estimator = fit_settings_of(fits).get("estimator", "time")
+    T_range = [_none_for_nan(fits.attrs["T_min"]), _none_for_nan(fits.attrs["T_max"])]
+    for selection in curve_selections(ds):
+        sub = curve_data(ds, selection)
         pooled = curve_pooled(sub, estimator)
-        constants = curve["result"]["constants"]
-        value = {name: as_float(constants[name]["estimate"]) for name in constants}
-        fixed = curve["result"]["fits"].get("navier-fixed-yield", {})
+        fit = curve_fit(fits, selection)
+        value = {name: estimate_of(fit, name) for name in fit["constant"].values.tolist()}
         out.append(
             {
-                "label": curve["label"],
-                "parameters": curve["parameters"],
+                "label": curve_label(selection),
+                "parameters": curve_parameters(ds, selection),
                 "T": sub["T"].values,
                 "V": pooled["V"],
                 "V_se": pooled["V_se"],
                 "theta": pooled["theta"],
                 "theta_se": pooled["theta_se"],
-                "T_range": curve["result"]["settings"]["T_range"],
+                "T_range": T_range,
                 "eq1": {"alpha": value["alpha"], "c1": value["c1"]},
                 "eq2": {"c2": value["c2"], "beta": value["beta"]},
                 "navier": {"slip_length": value["slip_length"], "T_yield": value["T_yield"]},
                 "navier_fixed": {
-                    "slip_length": as_float(fixed.get("slip_length")),
-                    "T_yield": as_float(fixed.get("T_yield")),
+                    "slip_length": estimate_of(fit, "slip_length", "navier-fixed-yield"),
+                    "T_yield": float(fit["T_yield_fixed"]),
                 },
-                "goodness": curve["result"].get("goodness", {}),
+                "goodness": fitting.goodness_from_dataset(fit),
             }
         )
     return out

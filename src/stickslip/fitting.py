@@ -19,8 +19,10 @@ one reported as "the" estimate of each constant.
 
 Everything is dimensionless (reduced units of the paper, units "1").
 
-Result of :func:`fit_all` (plain Python, JSON-serialisable; missing values
-are ``float('nan')``, which :mod:`json` writes as ``NaN``)::
+Result of :func:`fit_all` (plain Python; missing values are ``float('nan')``,
+which :func:`stickslip.io.write_json` writes as ``null``: the pipeline's
+products downstream read the NetCDF form, :func:`curve_fit_dataset`, where
+they stay NaN)::
 
     {
       "constants": {
@@ -49,6 +51,11 @@ are ``float('nan')``, which :mod:`json` writes as ``NaN``)::
 
 so ``result["constants"]["alpha"]["estimate"]`` is the primary estimate and
 ``result["constants"]["alpha"]["conventions"]`` holds all of them.
+
+Size: about 1 000 lines (wc -l): one fitter per law
+and convention, the bootstrap and the goodness of fit share their masks,
+Levenberg-Marquardt driver and result dicts (:func:`_failed`, :func:`_ok`),
+which a split would have to export.
 """
 
 from __future__ import annotations
@@ -60,71 +67,33 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from stickslip import laws
+from stickslip.constants import CONSTANTS
 from stickslip.statistics import pooled_statistics
 
-#: Convention name -> one-line description (residual space and weights).
+#: Convention name -> one-line description (residual space and weights), for
+#: the paper's laws (:data:`stickslip.laws.PAPER_LAWS`), in their order.
 CONVENTIONS: dict[str, str] = {
-    "velocity-weighted": (
-        "eq1 in V' space: residuals (V'_model(T') - V')/V'_se, "
-        "V'_model = c1 x/(1-x), x = T'^(1/alpha); weights 1/V'_se"
-    ),
-    "tangential-unweighted": (
-        "eq1 as the paper writes it: residuals T'_model(V') - T', "
-        "T'_model = (V'/(V'+c1))^alpha; unweighted"
-    ),
-    "temperature-weighted": (
-        "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; "
-        "weights 1/theta'_se"
-    ),
-    "loglog-unweighted": (
-        "eq2 as a straight line: unweighted least squares of log theta' on log V'"
-    ),
-    "navier-free-yield": (
-        "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
-        "residuals in V' space weighted 1/V'_se, all points"
-    ),
-    "navier-fixed-yield": (
-        "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
-        "weighted 1/V'_se, points with T' > T'_Y only"
-    ),
+    c.name: c.description for law in laws.PAPER_LAWS for c in laws.LAWS[law].conventions
 }
 
 #: Constants fitted by each convention, in the order of their parameters.
 CONVENTION_CONSTANTS: dict[str, tuple[str, ...]] = {
-    "velocity-weighted": ("alpha", "c1"),
-    "tangential-unweighted": ("alpha", "c1"),
-    "temperature-weighted": ("c2", "beta"),
-    "loglog-unweighted": ("c2", "beta"),
-    "navier-free-yield": ("slip_length", "T_yield"),
-    "navier-fixed-yield": ("slip_length",),
+    c.name: c.constants for law in laws.PAPER_LAWS for c in laws.LAWS[law].conventions
 }
 
 #: Constant -> convention whose value is reported as the primary estimate.
 PRIMARY_CONVENTION: dict[str, str] = {
-    "alpha": "velocity-weighted",
-    "c1": "velocity-weighted",
-    "c2": "temperature-weighted",
-    "beta": "temperature-weighted",
-    "slip_length": "navier-free-yield",
-    "T_yield": "navier-free-yield",
+    name: c.primary_convention for name, c in CONSTANTS.items() if c.primary_convention in CONVENTIONS
 }
 
-#: Constant -> long name, for reports and :func:`fits_to_dataset`.
-CONSTANT_LONG_NAMES: dict[str, str] = {
-    "alpha": "eq1 exponent alpha",
-    "c1": "eq1 velocity scale c1",
-    "c2": "eq2 prefactor c2",
-    "beta": "eq2 exponent beta",
-    "slip_length": "Navier slip length k = lambda/d (particle diameters)",
-    "T_yield": "Navier rescaled yield stress T'_Y",
-}
+#: Constant -> long name, for reports and :func:`curve_fit_dataset`.
+CONSTANT_LONG_NAMES: dict[str, str] = {name: c.long_name for name, c in CONSTANTS.items()}
 
 CI_LEVEL = 0.95
 _CI_PERCENTILES = (100 * (1 - CI_LEVEL) / 2, 100 * (1 + CI_LEVEL) / 2)
 
-_EQ1 = ("velocity-weighted", "tangential-unweighted")
-_EQ2 = ("temperature-weighted", "loglog-unweighted")
-_NAVIER = ("navier-free-yield", "navier-fixed-yield")
+_EQ1 = laws.LAWS["eq1"].convention_names
+_EQ2 = laws.LAWS["eq2"].convention_names
 
 # Residuals that overflow while the optimiser explores far from the data are
 # replaced by a large finite penalty: MINPACK cannot recover from inf/nan.
@@ -167,6 +136,17 @@ def _failed(convention, names, n_points, n_input, reason):
         dof=int(n_points - len(names)), success=False, reason=reason,
     )
     return out
+
+
+def _too_few(convention, names, n_points, n_input):
+    return _failed(convention, names, n_points, n_input, f"only {n_points} usable points")
+
+
+def _standard_errors(se, fit: str, name: str):
+    """The standard errors a weighted fit needs, as an array; a clear error without them."""
+    if se is None:
+        raise ValueError(f"{fit} fit needs {name}")
+    return np.asarray(se, dtype=float)
 
 
 def _ok(convention, values, n_points, n_input, chi2):
@@ -220,7 +200,7 @@ def _eq1_start(T, V, w):
     # c1 in closed form gives a global start that needs no prior guess.
     best = (math.inf, math.nan, math.nan)
     for alpha in np.geomspace(0.02, 5.0, 48):
-        g = laws.velocity_from_eq1(T, alpha, 1.0)
+        g = laws.velocity_force_law(T, alpha, 1.0)
         if not np.all(np.isfinite(g)):
             continue
         c1 = _linear_scale(g, V, w)
@@ -246,8 +226,8 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
         ``"tangential-unweighted"``.
     convention : {"velocity-weighted", "tangential-unweighted"}
         ``"velocity-weighted"`` (primary): residuals
-        (laws.velocity_from_eq1(T') - V')/V'_se. ``"tangential-unweighted"``:
-        residuals laws.tangential_from_eq1(V') - T', unweighted.
+        (laws.velocity_force_law(T') - V')/V'_se. ``"tangential-unweighted"``:
+        residuals laws.tangential_force_law(V') - T', unweighted.
     T_range : (float or None, float or None), optional
         Inclusive bounds on T' of the points used; None = unbounded.
     start : (alpha, c1), optional
@@ -270,13 +250,11 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
     names = CONVENTION_CONSTANTS[convention]
     mask = _range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V)
     if convention == "velocity-weighted":
-        if V_se is None:
-            raise ValueError("velocity-weighted eq1 fit needs V_se")
-        V_se = np.asarray(V_se, dtype=float)
+        V_se = _standard_errors(V_se, "velocity-weighted eq1", "V_se")
         mask &= _finite_positive(V_se)
     n = int(mask.sum())
     if n < len(names) + 1:
-        return _failed(convention, names, n, T.size, f"only {n} usable points")
+        return _too_few(convention, names, n, T.size)
     Tm, Vm = T[mask], V[mask]
 
     if start is None or not np.all(np.isfinite(start)):
@@ -290,11 +268,11 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
         wm = 1.0 / V_se[mask]
 
         def fun(p):
-            return (laws.velocity_from_eq1(Tm, math.exp(p[0]), math.exp(p[1])) - Vm) * wm
+            return (laws.velocity_force_law(Tm, math.exp(p[0]), math.exp(p[1])) - Vm) * wm
     else:
 
         def fun(p):
-            return laws.tangential_from_eq1(Vm, math.exp(p[0]), math.exp(p[1])) - Tm
+            return laws.tangential_force_law(Vm, math.exp(p[0]), math.exp(p[1])) - Tm
 
     out = _run_lm(fun, p0)
     if isinstance(out, str):
@@ -320,7 +298,7 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
         Standard errors of theta'; required by ``"temperature-weighted"``.
     convention : {"temperature-weighted", "loglog-unweighted"}
         ``"temperature-weighted"`` (primary): residuals
-        (laws.temperature_from_eq2(V') - theta')/theta'_se, linear space.
+        (laws.temperature_law(V') - theta')/theta'_se, linear space.
         ``"loglog-unweighted"``: ordinary least squares of log theta' on
         log V' (a straight line, solved in closed form).
     T : array_like, shape (nT,), optional
@@ -348,13 +326,11 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
             raise ValueError("T_range needs T")
         mask &= _range_mask(T, T_range)
     if convention == "temperature-weighted":
-        if theta_se is None:
-            raise ValueError("temperature-weighted eq2 fit needs theta_se")
-        theta_se = np.asarray(theta_se, dtype=float)
+        theta_se = _standard_errors(theta_se, "temperature-weighted eq2", "theta_se")
         mask &= _finite_positive(theta_se)
     n = int(mask.sum())
     if n < len(names) + 1:
-        return _failed(convention, names, n, V.size, f"only {n} usable points")
+        return _too_few(convention, names, n, V.size)
     Vm, thm = V[mask], theta[mask]
     x, y = np.log(Vm), np.log(thm)
 
@@ -370,7 +346,7 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
     wm = 1.0 / theta_se[mask]
 
     def fun(p):
-        return (laws.temperature_from_eq2(Vm, math.exp(p[0]), p[1]) - thm) * wm
+        return (laws.temperature_law(Vm, math.exp(p[0]), p[1]) - thm) * wm
 
     out = _run_lm(fun, (math.log(start[0]), start[1]))
     if isinstance(out, str):
@@ -416,65 +392,73 @@ def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
     T = np.asarray(T, dtype=float)
     V = np.asarray(V, dtype=float)
     V_se = np.asarray(V_se, dtype=float)
-    fixed = T_yield is not None
-    convention = "navier-fixed-yield" if fixed else "navier-free-yield"
-    names = CONVENTION_CONSTANTS[convention]
     mask = _velocity_points(T, V, V_se, T_range)
+    if T_yield is not None:
+        return _fit_navier_fixed_yield(T, V, V_se, mask, float(T_yield))
+    return _fit_navier_free_yield(T, V, V_se, mask, start)
 
-    def failed(n, reason):
-        out = _failed(convention, names, n, T.size, reason)
-        out["T_yield"] = float(T_yield) if fixed else math.nan
-        out["T_yield_fixed"] = fixed
-        return out
 
-    if fixed:
-        T_yield = float(T_yield)
-        if not math.isfinite(T_yield):
-            return failed(0, "fixed T_yield is not finite")
-        mask &= T > T_yield
-        n = int(mask.sum())
-        if n < 2:
-            return failed(n, f"only {n} usable points above T_yield={T_yield:.4g}")
-        Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
-        g = laws.velocity_navier_modified(Tm, 1.0, T_yield)
+def _navier_failed(convention, n, n_input, reason, T_yield):
+    out = _failed(convention, CONVENTION_CONSTANTS[convention], n, n_input, reason)
+    out["T_yield"] = math.nan if T_yield is None else float(T_yield)
+    out["T_yield_fixed"] = T_yield is not None
+    return out
+
+
+def _fit_navier_fixed_yield(T, V, V_se, mask, T_yield):
+    """k in closed form (the model is linear in k) on the usable points above the fixed T'_Y."""
+    convention = "navier-fixed-yield"
+    if not math.isfinite(T_yield):
+        return _navier_failed(convention, 0, T.size, "fixed T_yield is not finite", T_yield)
+    mask = mask & (T > T_yield)
+    n = int(mask.sum())
+    if n < 2:
+        return _navier_failed(convention, n, T.size, f"only {n} usable points above T_yield={T_yield:.4g}", T_yield)
+    Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
+    k = _linear_scale(laws.velocity_navier_modified(Tm, 1.0, T_yield), Vm, wm)
+    if not k > 0:
+        return _navier_failed(convention, n, T.size, "non-positive slip length", T_yield)
+    chi2 = float(np.sum((wm * (laws.velocity_navier_modified(Tm, k, T_yield) - Vm)) ** 2))
+    out = _ok(convention, {"slip_length": k}, n, T.size, chi2)
+    out["T_yield"] = T_yield
+    out["T_yield_fixed"] = True
+    return out
+
+
+def _navier_start(Tm, Vm, wm):
+    """Global start of the free-yield fit: linear in k at fixed T'_Y, so a scan of T'_Y with k in closed form."""
+    best = (math.inf, math.nan, math.nan)
+    for ty in np.linspace(-1.0, float(Tm.max()), 221)[:-1]:
+        g = laws.velocity_navier_modified(Tm, 1.0, ty)
         k = _linear_scale(g, Vm, wm)
         if not k > 0:
-            return failed(n, "non-positive slip length")
-        chi2 = float(np.sum((wm * (laws.velocity_navier_modified(Tm, k, T_yield) - Vm)) ** 2))
-        out = _ok(convention, {"slip_length": k}, n, T.size, chi2)
-        out["T_yield"] = T_yield
-        out["T_yield_fixed"] = True
-        return out
+            continue
+        chi2 = float(np.sum((wm * (k * g - Vm)) ** 2))
+        if chi2 < best[0]:
+            best = (chi2, k, ty)
+    return best[1], best[2]
 
+
+def _fit_navier_free_yield(T, V, V_se, mask, start):
+    """k and T'_Y together, Levenberg-Marquardt in (log k, T'_Y)."""
+    convention = "navier-free-yield"
     n = int(mask.sum())
     if n < 3:
-        return failed(n, f"only {n} usable points")
+        return _navier_failed(convention, n, T.size, f"only {n} usable points", None)
     Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
-    T_top = float(Tm.max())
-
     if start is None or not np.all(np.isfinite(start)):
-        # linear in k at fixed T_Y: scan T_Y with k in closed form (global start)
-        best = (math.inf, math.nan, math.nan)
-        for ty in np.linspace(-1.0, T_top, 221)[:-1]:
-            g = laws.velocity_navier_modified(Tm, 1.0, ty)
-            k = _linear_scale(g, Vm, wm)
-            if not k > 0:
-                continue
-            chi2 = float(np.sum((wm * (k * g - Vm)) ** 2))
-            if chi2 < best[0]:
-                best = (chi2, k, ty)
-        start = (best[1], best[2])
+        start = _navier_start(Tm, Vm, wm)
 
     def fun(p):
         return (laws.velocity_navier_modified(Tm, math.exp(p[0]), p[1]) - Vm) * wm
 
     out = _run_lm(fun, (math.log(start[0]), start[1]))
     if isinstance(out, str):
-        return failed(n, out)
+        return _navier_failed(convention, n, T.size, out, None)
     p, chi2 = out
-    if not p[1] < T_top:
+    if not p[1] < float(Tm.max()):
         # every point below T_Y: model identically 0, the optimiser got lost
-        return failed(n, "T_yield above all points")
+        return _navier_failed(convention, n, T.size, "T_yield above all points", None)
     out = _ok(convention, {"slip_length": math.exp(p[0]), "T_yield": p[1]}, n, T.size, chi2)
     out["T_yield_fixed"] = False
     return out
@@ -484,14 +468,7 @@ def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
 # goodness of fit
 # --------------------------------------------------------------------------
 #: Law of each convention: the data space its goodness of fit is judged in.
-LAW_OF_CONVENTION: dict[str, str] = {
-    "velocity-weighted": "eq1",
-    "tangential-unweighted": "eq1",
-    "temperature-weighted": "eq2",
-    "loglog-unweighted": "eq2",
-    "navier-free-yield": "navier",
-    "navier-fixed-yield": "navier",
-}
+LAW_OF_CONVENTION: dict[str, str] = {c: laws.law_of_convention(c).name for c in CONVENTIONS}
 
 
 def law_prediction(convention: str, fit: dict, T, V):
@@ -500,12 +477,8 @@ def law_prediction(convention: str, fit: dict, T, V):
     Returns V'(T') for eq1 and the Navier laws, theta'(V') for eq2, as an
     ndarray of the shape of ``T``.
     """
-    law = LAW_OF_CONVENTION[convention]
-    if law == "eq1":
-        return laws.velocity_from_eq1(T, fit["alpha"], fit["c1"])
-    if law == "eq2":
-        return laws.temperature_from_eq2(V, fit["c2"], fit["beta"])
-    return laws.velocity_navier_modified(T, fit["slip_length"], fit["T_yield"])
+    law = laws.LAWS[LAW_OF_CONVENTION[convention]]
+    return law.predict(V if law.argument == "V" else T, fit)
 
 
 def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -> dict:
@@ -698,6 +671,26 @@ def _summary(fit, name, boot, n_attempted):
     return entry
 
 
+def _constant_entries(fits: dict, boot: dict | None, conventions, n_boot: int) -> dict:
+    """Per constant: the primary convention's summary, and every convention's under ``conventions``."""
+    constants: dict[str, dict] = {}
+    for name, primary in PRIMARY_CONVENTION.items():
+        by_conv = {}
+        for c in conventions:
+            if name not in CONVENTION_CONSTANTS[c]:
+                continue
+            samples = None
+            if boot is not None and c in boot["estimates"]:
+                samples = boot["estimates"][c][name]
+            by_conv[c] = _summary(fits[c], name, samples, n_boot)
+        if not by_conv:
+            continue
+        head = primary if primary in by_conv else next(iter(by_conv))
+        constants[name] = dict(by_conv[head])
+        constants[name]["conventions"] = by_conv
+    return constants
+
+
 def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=None,
             n_boot=1000, seed=0, conventions=None):
     """All fits (point estimates on pooled data) with replica-bootstrap 95 % CIs.
@@ -750,22 +743,7 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
         start = {c: tuple(fits[c][k] for k in CONVENTION_CONSTANTS[c]) for c in to_boot}
         boot = bootstrap(T, vm, vsq, T_yield_fixed=T_yield_fixed, T_range=T_range,
                          n_boot=n_boot, seed=seed, conventions=to_boot, start=start)
-
-    constants: dict[str, dict] = {}
-    for name, primary in PRIMARY_CONVENTION.items():
-        by_conv = {}
-        for c in conventions:
-            if name not in CONVENTION_CONSTANTS[c]:
-                continue
-            samples = None
-            if boot is not None and c in boot["estimates"]:
-                samples = boot["estimates"][c][name]
-            by_conv[c] = _summary(fits[c], name, samples, n_boot)
-        if not by_conv:
-            continue
-        head = primary if primary in by_conv else next(iter(by_conv))
-        constants[name] = dict(by_conv[head])
-        constants[name]["conventions"] = by_conv
+    constants = _constant_entries(fits, boot, conventions, n_boot)
 
     return {
         "constants": constants,
@@ -786,8 +764,8 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
 # --------------------------------------------------------------------------
 # xarray form
 # --------------------------------------------------------------------------
-def fits_to_dataset(result):
-    """Tabulate a :func:`fit_all` result as an :class:`xarray.Dataset`.
+def curve_fit_dataset(result):
+    """Tabulate a :func:`fit_all` result (one curve) as an :class:`xarray.Dataset`.
 
     Parameters
     ----------
@@ -798,86 +776,35 @@ def fits_to_dataset(result):
     -------
     xarray.Dataset
         dims ``constant`` (alpha, c1, c2, beta, slip_length, T_yield as
-        present) and ``convention``; float variables ``estimate``,
-        ``ci_low``, ``ci_high``, ``boot_std`` (NaN where a convention does not
-        fit a constant), int64 ``n_points``, ``n_boot_ok``, ``n_boot_failed``
-        (0 there), bool ``applicable``, ``is_primary``, ``success``; string
-        ``primary_convention`` (constant) and ``description`` (convention).
-        All numeric quantities dimensionless, units "1". Attributes:
-        ``n_boot``, ``seed``, ``ci_level``, ``n_T``, ``n_replicas``, ``T_min``,
+        present) and ``convention`` (with its ``law`` as a coordinate); float
+        variables ``estimate``, ``ci_low``, ``ci_high``, ``boot_std`` (NaN
+        where a convention does not fit a constant), int64 ``n_points``,
+        ``n_boot_ok``, ``n_boot_failed`` (0 there), bool ``applicable``,
+        ``is_primary``, ``success``; string ``primary_convention`` (constant)
+        and ``description`` (convention); the goodness of fit per convention
+        (:func:`goodness_of_fit`: ``chi2_dof``, ``max_abs_z``,
+        ``max_relative_deviation``, ``rms_relative_deviation``, ``chi2``,
+        ``dof``, ``goodness_n_points``, ``n_parameters``); scalar
+        ``T_yield_fixed`` (NaN when unset). All numeric quantities
+        dimensionless, units "1"; missing values NaN. Attributes: ``n_boot``,
+        ``seed``, ``ci_level``, ``n_T``, ``n_replicas``, ``T_min``,
         ``T_max``, ``T_yield_fixed`` (NaN when unset).
     """
     import xarray as xr
 
     constants = list(result["constants"])
     conventions = list(result["conventions"])
-    shape = (len(constants), len(conventions))
-    fvars = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high", "boot_std")}
-    ivars = {k: np.zeros(shape, dtype=np.int64) for k in ("n_points", "n_boot_ok", "n_boot_failed")}
-    applicable = np.zeros(shape, dtype=bool)
-    is_primary = np.zeros(shape, dtype=bool)
-    success = np.zeros(shape, dtype=bool)
-    for i, name in enumerate(constants):
-        entry = result["constants"][name]
-        for j, conv in enumerate(conventions):
-            sub = entry["conventions"].get(conv)
-            if sub is None:
-                continue
-            applicable[i, j] = True
-            is_primary[i, j] = conv == entry["convention"]
-            success[i, j] = sub["success"]
-            for k in fvars:
-                fvars[k][i, j] = sub[k]
-            for k in ivars:
-                ivars[k][i, j] = sub[k]
-
-    dims = ("constant", "convention")
-    level = f"{100 * result['settings']['ci_level']:g} %"
-    meta = {
-        "estimate": "point estimate (fit to replica-pooled data)",
-        "ci_low": f"lower bound of the {level} replica-bootstrap percentile interval",
-        "ci_high": f"upper bound of the {level} replica-bootstrap percentile interval",
-        "boot_std": "standard deviation of the replica-bootstrap estimates",
-        "n_points": "number of T' points used by the point fit",
-        "n_boot_ok": "number of successful bootstrap fits",
-        "n_boot_failed": "number of failed (dropped) bootstrap fits",
-    }
-    data_vars = {}
-    for k, arr in {**fvars, **ivars}.items():
-        data_vars[k] = (dims, arr, {"long_name": meta[k], "units": "1"})
-    data_vars["applicable"] = (dims, applicable, {
-        "long_name": "convention fits this constant", "units": "1"})
-    data_vars["is_primary"] = (dims, is_primary, {
-        "long_name": "convention is the primary one for this constant", "units": "1"})
-    data_vars["success"] = (dims, success, {
-        "long_name": "point fit succeeded", "units": "1"})
-    data_vars["primary_convention"] = (
-        ("constant",), np.array([result["constants"][c]["convention"] for c in constants]),
-        {"long_name": "primary convention of the constant", "units": "1"})
-    data_vars["description"] = (
-        ("convention",), np.array([result["conventions"][c] for c in conventions]),
-        {"long_name": "residual space and weights of the convention", "units": "1"})
-    goodness_meta = {
-        "chi2_dof": "chi^2 per degree of freedom of the law in its data space (residual/SE)",
-        "max_abs_z": "largest |model - data|/SE over the fitted points",
-        "max_relative_deviation": "largest |model/data - 1| over the fitted points",
-        "rms_relative_deviation": "root mean square of model/data - 1 over the fitted points",
-    }
-    for k, long_name in goodness_meta.items():
-        values = np.array([result.get("goodness", {}).get(c, {}).get(k, math.nan) for c in conventions], dtype=float)
-        data_vars[k] = (("convention",), values, {"long_name": long_name, "units": "1"})
-
-    settings = result["settings"]
-    T_range = settings["T_range"] or [None, None]
-    attrs = {
-        "title": "fits of the wall laws eq1, eq2 and modified Navier slip",
-        "n_boot": settings["n_boot"], "seed": settings["seed"],
-        "ci_level": settings["ci_level"], "n_T": settings["n_T"],
-        "n_replicas": settings["n_replicas"],
-        "T_min": math.nan if T_range[0] is None else float(T_range[0]),
-        "T_max": math.nan if T_range[1] is None else float(T_range[1]),
-        "T_yield_fixed": (math.nan if settings["T_yield_fixed"] is None
-                          else float(settings["T_yield_fixed"])),
+    data_vars = {
+        **_constant_convention_variables(result, constants, conventions),
+        **_goodness_variables(result.get("goodness", {}), conventions),
+        "primary_convention": (
+            ("constant",), np.array([result["constants"][c]["convention"] for c in constants]),
+            {"long_name": "primary convention of the constant", "units": "1"}),
+        "description": (
+            ("convention",), np.array([result["conventions"][c] for c in conventions]),
+            {"long_name": "residual space and weights of the convention", "units": "1"}),
+        "T_yield_fixed": ((), _nan_for_none(result["settings"]["T_yield_fixed"]), {
+            "long_name": "rescaled yield stress T'_Y of the navier-fixed-yield convention (mu_s/mu)", "units": "1"}),
     }
     coords = {
         "constant": ("constant", np.array(constants), {
@@ -886,8 +813,114 @@ def fits_to_dataset(result):
         }),
         "convention": ("convention", np.array(conventions), {
             "long_name": "fitting convention", "units": "1"}),
+        "law": ("convention", np.array([LAW_OF_CONVENTION[c] for c in conventions]), {
+            "long_name": "wall law the convention fits, whose data space judges its goodness of fit", "units": "1"}),
     }
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+    return xr.Dataset(data_vars, coords=coords, attrs=_fit_attributes(result["settings"]))
+
+
+def _nan_for_none(value) -> float:
+    """A setting that may be unset (None) as a float, NaN when unset (NetCDF has no None)."""
+    return math.nan if value is None else float(value)
+
+
+#: Long names of the (constant, convention) variables of :func:`curve_fit_dataset`.
+_ESTIMATE_LONG_NAMES = {
+    "estimate": "point estimate (fit to replica-pooled data)",
+    "ci_low": "lower bound of the {level} replica-bootstrap percentile interval",
+    "ci_high": "upper bound of the {level} replica-bootstrap percentile interval",
+    "boot_std": "standard deviation of the replica-bootstrap estimates",
+    "n_points": "number of T' points used by the point fit",
+    "n_boot_ok": "number of successful bootstrap fits",
+    "n_boot_failed": "number of failed (dropped) bootstrap fits",
+}
+
+
+def _constant_convention_variables(result, constants, conventions) -> dict:
+    """Estimates, intervals, counts and flags on (constant, convention)."""
+    shape = (len(constants), len(conventions))
+    floats = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high", "boot_std")}
+    counts = {k: np.zeros(shape, dtype=np.int64) for k in ("n_points", "n_boot_ok", "n_boot_failed")}
+    flags = {k: np.zeros(shape, dtype=bool) for k in ("applicable", "is_primary", "success")}
+    numbers = {**floats, **counts}
+    for i, name in enumerate(constants):
+        entry = result["constants"][name]
+        for j, convention in enumerate(conventions):
+            sub = entry["conventions"].get(convention)
+            if sub is None:
+                continue
+            flags["applicable"][i, j] = True
+            flags["is_primary"][i, j] = convention == entry["convention"]
+            flags["success"][i, j] = sub["success"]
+            for k, array in numbers.items():
+                array[i, j] = sub[k]
+    dims = ("constant", "convention")
+    level = f"{100 * result['settings']['ci_level']:g} %"
+    out = {k: (dims, array, {"long_name": _ESTIMATE_LONG_NAMES[k].format(level=level), "units": "1"})
+           for k, array in numbers.items()}
+    flag_long_names = {"applicable": "convention fits this constant",
+                       "is_primary": "convention is the primary one for this constant",
+                       "success": "point fit succeeded"}
+    out.update({k: (dims, flags[k], {"long_name": long_name, "units": "1"}) for k, long_name in flag_long_names.items()})
+    return out
+
+
+#: Goodness of fit (:func:`goodness_of_fit`) key -> (variable of :func:`curve_fit_dataset`, dtype, long name).
+GOODNESS_VARIABLES = {
+    "chi2_dof": ("chi2_dof", float, "chi^2 per degree of freedom of the law in its data space (residual/SE)"),
+    "max_abs_z": ("max_abs_z", float, "largest |model - data|/SE over the fitted points"),
+    "max_relative_deviation": ("max_relative_deviation", float, "largest |model/data - 1| over the fitted points"),
+    "rms_relative_deviation": ("rms_relative_deviation", float,
+                               "root mean square of model/data - 1 over the fitted points"),
+    "chi2": ("chi2", float, "chi^2 of the law in its data space (residual/SE)"),
+    "dof": ("dof", np.int64, "degrees of freedom of chi^2 (points judged - parameters)"),
+    "n_points": ("goodness_n_points", np.int64, "number of T' points the goodness of fit is judged on"),
+    "n_parameters": ("n_parameters", np.int64, "number of parameters the convention fits"),
+}
+
+
+def _goodness_variables(goodness: dict, conventions) -> dict:
+    """The goodness of fit of every convention, on ``convention``."""
+    out = {}
+    for key, (variable, dtype, long_name) in GOODNESS_VARIABLES.items():
+        missing = math.nan if dtype is float else 0
+        values = np.array([goodness.get(c, {}).get(key, missing) for c in conventions], dtype=dtype)
+        out[variable] = (("convention",), values, {"long_name": long_name, "units": "1"})
+    return out
+
+
+def _fit_attributes(settings: dict) -> dict:
+    T_range = settings["T_range"] or [None, None]
+    return {
+        "title": "fits of the wall laws eq1, eq2 and modified Navier slip",
+        "n_boot": settings["n_boot"], "seed": settings["seed"],
+        "ci_level": settings["ci_level"], "n_T": settings["n_T"],
+        "n_replicas": settings["n_replicas"],
+        "T_min": _nan_for_none(T_range[0]),
+        "T_max": _nan_for_none(T_range[1]),
+        "T_yield_fixed": _nan_for_none(settings["T_yield_fixed"]),
+    }
+
+
+def goodness_from_dataset(fit) -> dict:
+    """The goodness of fit of one curve's conventions, from :func:`curve_fit_dataset` (or fits.nc at one curve).
+
+    Returns
+    -------
+    dict
+        convention -> the dict of :func:`goodness_of_fit` (``law`` first, then
+        its keys in their order), floats NaN where a fit failed.
+    """
+    out = {}
+    for convention in fit["convention"].values.tolist():
+        at = fit.sel(convention=convention)
+        entry = {"law": str(at["law"].values)}
+        for key in ("n_points", "n_parameters", "chi2", "dof", "chi2_dof", "max_abs_z", "max_relative_deviation",
+                    "rms_relative_deviation"):
+            variable, dtype, _ = GOODNESS_VARIABLES[key]
+            entry[key] = dtype(at[variable].values.item()) if dtype is float else int(at[variable].values)
+        out[convention] = entry
+    return out
 
 
 # --------------------------------------------------------------------------

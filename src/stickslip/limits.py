@@ -34,6 +34,10 @@ and d ln V'/d ln T' -> T'/(1 - T'). A positive lower end of the support
 T' below it, no power law.
 
 Everything is dimensionless (the paper's reduced units).
+
+Size: about 750 lines (wc -l): the theory above, its tests on a run
+(:func:`analyse_run`), its dataset and its report, which share the per-curve
+result dict; a split would pass that dict between modules.
 """
 
 from __future__ import annotations
@@ -45,18 +49,18 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from . import analysis, fitting, laws, provenance
+from . import analysis, fitting, laws, provenance, render
 from .forces import ForceDistribution, make_distribution
 from .laws import eq1_limit_report  # noqa: F401  (part of this module's API)
+from .constants import CONSTANTS
+from .render import Bullets, Heading, Paragraph, Table, number
 from .statistics import pooled_statistics
 
-#: The laws compared by :func:`compare_laws`, and how they are labelled.
-LAWS = {"eq1": "eq1, T' = (V'/(V'+c1))^alpha (velocity-weighted)",
-        "limits_law": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T')^gamma, K1 = tau sigma^2/2",
-        "limits_law_geometric": "V'/mu = K(T') T'^n/(1-T'), K = K1 (K0/K1)^((1-T')^gamma), K1 = tau sigma^2/2",
-        "limits_law_sqrt": "V'/mu = K(T') T'^n/(1-T'), K = K1 + (K0-K1)(1-T'^(1/2))^gamma, K1 = tau sigma^2/2"}
+#: The laws compared by :func:`compare_laws` (:data:`stickslip.laws.LAWS`), and how they are labelled.
+LAWS = {"eq1": f"eq1, {laws.LAWS['eq1'].formula} (velocity-weighted)",
+        **{name: laws.LAWS[name].formula for name in laws.LIMITS_LAW_FORMS}}
 #: Interpolation form of each limits law (:func:`stickslip.laws.velocity_limits_law`).
-LAW_FORMS = {"limits_law": "linear", "limits_law_geometric": "geometric", "limits_law_sqrt": "sqrt"}
+LAW_FORMS = laws.LIMITS_LAW_FORMS
 #: Fit ranges of :func:`compare_laws`.
 FIT_RANGES = ("all", "window")
 
@@ -293,9 +297,8 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
 def _model(law: str, fit: dict, T, mu: float):
     if not fit["success"]:
         return np.full(np.shape(T), np.nan)
-    if law == "eq1":
-        return laws.velocity_from_eq1(T, fit["alpha"], fit["c1"])
-    return laws.velocity_limits_law(T, mu, fit["K0"], fit["K1"], fit["gamma"], fit["n"], LAW_FORMS[law])
+    fixed = {} if law == "eq1" else {"mu": mu, "K1": fit["K1"], "n": fit["n"]}
+    return laws.LAWS[law].predict(T, fit, **fixed)
 
 
 def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
@@ -428,7 +431,7 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
         :func:`curve_limits`}; arrays as numpy arrays (see :func:`to_json`).
     """
     out = []
-    for selection in analysis.curves(ds):
+    for selection in analysis.curve_selections(ds):
         parameters = analysis.curve_parameters(ds, selection)
         sub = analysis.curve_data(ds, selection)
         result = curve_limits(sub, parameters, window=settings["window"], n_boot=settings["bootstrap"],
@@ -464,86 +467,116 @@ def limits_dataset(result: dict, config: dict | None = None) -> xr.Dataset:
     for c in curves:
         if not np.array_equal(np.asarray(c["pooled"]["T"], dtype=float), T):
             raise ValueError("curves of a run must share their T' grid")
-    nc = len(curves)
-    law_names, ranges = list(LAWS), list(FIT_RANGES)
-    one = "1"
+    variables = _Variables(curves)
+    _pooled_and_event_variables(variables)
+    _exponent_variables(variables)
+    _small_force_and_limit_variables(variables)
+    _law_fit_variables(variables, T.size)
+    attrs = {
+        "title": "exact limits of the wall law: local exponents, eq1 at T' -> 1, eq1 against the limits law",
+        "window_low": float(result["settings"]["window"][0]),
+        "window_high": float(result["settings"]["window"][1]),
+        "n_boot": int(result["settings"]["bootstrap"]),
+        "seed": int(result["settings"]["seed"]),
+        **provenance.attributes(config),
+    }
+    return xr.Dataset(variables.data, coords=_limits_coordinates(curves, T, result["settings"]["window"]), attrs=attrs)
 
-    def stack(get):
-        return np.array([np.asarray(get(c), dtype=float) for c in curves])
 
-    dv = {}
+class _Variables:
+    """The data variables of :func:`limits_dataset` as they are added, every one dimensionless."""
 
-    def put(name, dims, values, long_name):
-        dv[name] = (dims, values, {"long_name": long_name, "units": one})
+    def __init__(self, curves: list[dict]):
+        self.curves = curves
+        self.data = {}
 
-    put("velocity", ("curve", "T"), stack(lambda c: c["pooled"]["V"]), "mean slip velocity <V'> (pooled)")
-    put("velocity_se", ("curve", "T"), stack(lambda c: c["pooled"]["V_se"]), "standard error of <V'>")
-    put("temperature", ("curve", "T"), stack(lambda c: c["pooled"]["theta"]), "wall granular temperature theta'")
-    put("temperature_se", ("curve", "T"), stack(lambda c: c["pooled"]["theta_se"]), "standard error of theta'")
-    put("expected_single_events", ("curve", "T"), stack(lambda c: c["events"]["single"]),
-        "expected number of nodes below T' in all replicas")
-    put("expected_pair_events", ("curve", "T"), stack(lambda c: c["events"]["pair"]),
-        "expected number of consecutive node pairs below T' in all replicas")
+    def stack(self, get) -> np.ndarray:
+        """``get(curve)`` of every curve, stacked along a first axis ``curve``."""
+        return np.array([np.asarray(get(c), dtype=float) for c in self.curves])
+
+    def put(self, name, dims, values, long_name) -> None:
+        self.data[name] = (dims, values, {"long_name": long_name, "units": "1"})
+
+
+def _nan_for_none(x) -> float:
+    """A value the analysis leaves None when it does not exist (no small-force power) as NaN."""
+    return math.nan if x is None else float(x)
+
+
+def _pooled_and_event_variables(v: _Variables) -> None:
+    v.put("velocity", ("curve", "T"), v.stack(lambda c: c["pooled"]["V"]), "mean slip velocity <V'> (pooled)")
+    v.put("velocity_se", ("curve", "T"), v.stack(lambda c: c["pooled"]["V_se"]), "standard error of <V'>")
+    v.put("temperature", ("curve", "T"), v.stack(lambda c: c["pooled"]["theta"]), "wall granular temperature theta'")
+    v.put("temperature_se", ("curve", "T"), v.stack(lambda c: c["pooled"]["theta_se"]), "standard error of theta'")
+    v.put("expected_single_events", ("curve", "T"), v.stack(lambda c: c["events"]["single"]),
+          "expected number of nodes below T' in all replicas")
+    v.put("expected_pair_events", ("curve", "T"), v.stack(lambda c: c["events"]["pair"]),
+          "expected number of consecutive node pairs below T' in all replicas")
+
+
+def _exponent_variables(v: _Variables) -> None:
     for name, long in (("velocity", "local exponent d ln<V'>/d ln T'"),
                        ("temperature", "local exponent d ln theta'/d ln T'"),
                        ("beta", "local exponent d ln theta'/d ln <V'>")):
-        le = lambda c, key: c["local_exponents"][key]  # noqa: E731
-        put(f"{name}_exponent", ("curve", "pair"), stack(lambda c: le(c, name)), long)
-        put(f"{name}_exponent_se", ("curve", "pair"), stack(lambda c: le(c, f"{name}_se")),
-            f"replica-bootstrap standard deviation of the {long}")
-        put(f"{name}_exponent_ci_low", ("curve", "pair"), stack(lambda c: le(c, f"{name}_ci_low")),
-            f"2.5 % replica-bootstrap percentile of the {long}")
-        put(f"{name}_exponent_ci_high", ("curve", "pair"), stack(lambda c: le(c, f"{name}_ci_high")),
-            f"97.5 % replica-bootstrap percentile of the {long}")
+        for suffix, long_name in (("", long),
+                                  ("_se", f"replica-bootstrap standard deviation of the {long}"),
+                                  ("_ci_low", f"2.5 % replica-bootstrap percentile of the {long}"),
+                                  ("_ci_high", f"97.5 % replica-bootstrap percentile of the {long}")):
+            key = f"{name}{suffix}"
+            v.put(f"{name}_exponent{suffix}", ("curve", "pair"), v.stack(lambda c: c["local_exponents"][key]),
+                  long_name)
 
-    def num(x):
-        return math.nan if x is None else float(x)
 
-    put("small_force_k", ("curve",), np.array([num(c["small_force"]["k"]) for c in curves]),
-        "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)")
-    put("yield_T", ("curve",), np.array([num(c["small_force"]["yield_T"]) for c in curves]),
-        "T' below which <V'> = 0 (lower end of the force support; NaN: none)")
+def _small_force_and_limit_variables(v: _Variables) -> None:
+    curves = v.curves
+    v.put("small_force_k", ("curve",), np.array([_nan_for_none(c["small_force"]["k"]) for c in curves]),
+          "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)")
+    v.put("yield_T", ("curve",), np.array([_nan_for_none(c["small_force"]["yield_T"]) for c in curves]),
+          "T' below which <V'> = 0 (lower end of the force support; NaN: none)")
     for key, long in (("velocity", "predicted small-T' exponent n_V of <V'> ~ mu T'^n_V"),
                       ("temperature", "predicted small-T' exponent of theta' ~ mu^2 T'^n_theta"),
                       ("beta", "predicted small-T' local beta = n_theta/n_V")):
-        put(f"predicted_{key}_exponent", ("curve",), np.array([num(c["predicted"][key]) for c in curves]), long)
-    put("K1", ("curve",), np.array([c["K1"] for c in curves]), "tau sigma^2/2, exact limit of <V'>(1-T')/mu")
+        v.put(f"predicted_{key}_exponent", ("curve",),
+              np.array([_nan_for_none(c["predicted"][key]) for c in curves]), long)
+    v.put("K1", ("curve",), np.array([c["K1"] for c in curves]), "tau sigma^2/2, exact limit of <V'>(1-T')/mu")
     for key, long in (("alpha_c1", "alpha c1 of the all-points eq1 fit, its limit of V'(1-T')"),
                       ("exact", "exact limit mu tau sigma^2/2 of <V'>(1-T')"),
                       ("ratio", "alpha c1 over the exact limit"),
                       ("c1_forced", "c1 = mu tau sigma^2/(2 alpha) that the exact limit forces")):
-        put(f"eq1_limit_{key}", ("curve",), np.array([c["eq1_limit"][key] for c in curves]), long)
+        v.put(f"eq1_limit_{key}", ("curve",), np.array([c["eq1_limit"][key] for c in curves]), long)
 
-    shape4 = (nc, len(law_names), len(ranges))
-    chi2_dof = np.full(shape4, np.nan)
-    p = {k: np.full(shape4, np.nan) for k in ("alpha", "c1", "K0", "gamma")}
-    model = np.full(shape4 + (T.size,), np.nan)
-    z = np.full_like(model, np.nan)
-    rel = np.full_like(model, np.nan)
-    for i, c in enumerate(curves):
+
+def _law_fit_variables(v: _Variables, n_T: int) -> None:
+    law_names, ranges = list(LAWS), list(FIT_RANGES)
+    shape = (len(v.curves), len(law_names), len(ranges))
+    chi2_dof = np.full(shape, np.nan)
+    parameters = {k: np.full(shape, np.nan) for k in ("alpha", "c1", "K0", "gamma")}
+    per_T = {k: np.full(shape + (n_T,), np.nan) for k in ("model", "z", "relative_error")}
+    for i, c in enumerate(v.curves):
         for j, law in enumerate(law_names):
-            for r, rng_name in enumerate(ranges):
-                entry = c["laws"][law][rng_name]
-                chi2_dof[i, j, r] = num(entry["chi2_dof"])
-                for k in p:
+            for r, range_name in enumerate(ranges):
+                entry = c["laws"][law][range_name]
+                chi2_dof[i, j, r] = _nan_for_none(entry["chi2_dof"])
+                for k, array in parameters.items():
                     if k in entry["fit"]:
-                        p[k][i, j, r] = num(entry["fit"][k])
-                model[i, j, r] = np.asarray(entry["model"], dtype=float)
-                z[i, j, r] = np.asarray(entry["z"], dtype=float)
-                rel[i, j, r] = np.asarray(entry["relative_error"], dtype=float)
-    d4 = ("curve", "law", "fit_range")
-    put("chi2_dof", d4, chi2_dof, "chi^2 per degree of freedom of the fit (residuals in V' over SE)")
-    put("alpha", d4, p["alpha"], "eq1 exponent alpha (NaN for the limits law)")
-    put("c1", d4, p["c1"], "eq1 velocity scale c1 (NaN for the limits law)")
-    put("K0", d4, p["K0"], "limits-law small-T' prefactor K0 (NaN for eq1)")
-    put("gamma", d4, p["gamma"], "limits-law crossover exponent gamma (NaN for eq1)")
-    put("model_velocity", d4 + ("T",), model, "<V'> of the fitted law")
-    put("residual_z", d4 + ("T",), z, "(model - data)/SE of <V'>")
-    put("relative_error", d4 + ("T",), rel, "(model - data)/data of <V'>")
+                        array[i, j, r] = _nan_for_none(entry["fit"][k])
+                for k, array in per_T.items():
+                    array[i, j, r] = np.asarray(entry[k], dtype=float)
+    dims = ("curve", "law", "fit_range")
+    v.put("chi2_dof", dims, chi2_dof, "chi^2 per degree of freedom of the fit (residuals in V' over SE)")
+    v.put("alpha", dims, parameters["alpha"], "eq1 exponent alpha (NaN for the limits law)")
+    v.put("c1", dims, parameters["c1"], "eq1 velocity scale c1 (NaN for the limits law)")
+    v.put("K0", dims, parameters["K0"], "limits-law small-T' prefactor K0 (NaN for eq1)")
+    v.put("gamma", dims, parameters["gamma"], "limits-law crossover exponent gamma (NaN for eq1)")
+    v.put("model_velocity", dims + ("T",), per_T["model"], "<V'> of the fitted law")
+    v.put("residual_z", dims + ("T",), per_T["z"], "(model - data)/SE of <V'>")
+    v.put("relative_error", dims + ("T",), per_T["relative_error"], "(model - data)/data of <V'>")
 
-    le0 = curves[0]["local_exponents"]
-    T_mid = np.asarray(le0["T_mid"], dtype=float)
-    coords = {
+
+def _limits_coordinates(curves: list[dict], T: np.ndarray, window) -> dict:
+    one = "1"
+    T_mid = np.asarray(curves[0]["local_exponents"]["T_mid"], dtype=float)
+    return {
         "curve": ("curve", np.array([c["label"] for c in curves]), {"long_name": "curve of the run (its varying axes)"}),
         "distribution": ("curve", np.array([str(c["parameters"]["distribution"]) for c in curves]),
                          {"long_name": "force distribution (label in the run's config)"}),
@@ -553,147 +586,182 @@ def limits_dataset(result: dict, config: dict | None = None) -> xr.Dataset:
         "T_mid": ("pair", T_mid, {"long_name": "geometric midpoint of two consecutive T'", "units": one}),
         "T_low": ("pair", T[:-1], {"long_name": "lower T' of the pair", "units": one}),
         "T_high": ("pair", T[1:], {"long_name": "upper T' of the pair", "units": one}),
-        "law": ("law", np.array(law_names), {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())}),
-        "fit_range": ("fit_range", np.array(ranges),
-                      {"long_name": f"T' used by the fit: all points, or the window {result['settings']['window']}"}),
+        "law": ("law", np.array(list(LAWS)), {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())}),
+        "fit_range": ("fit_range", np.array(list(FIT_RANGES)),
+                      {"long_name": f"T' used by the fit: all points, or the window {window}"}),
     }
-    attrs = {
-        "title": "exact limits of the wall law: local exponents, eq1 at T' -> 1, eq1 against the limits law",
-        "window_low": float(result["settings"]["window"][0]),
-        "window_high": float(result["settings"]["window"][1]),
-        "n_boot": int(result["settings"]["bootstrap"]),
-        "seed": int(result["settings"]["seed"]),
-        **provenance.attributes(config),
-    }
-    return xr.Dataset(dv, coords=coords, attrs=attrs)
+
+
+def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
+    """What the limits figures take, from :func:`limits_dataset` (limits.nc).
+
+    Returns
+    -------
+    (list of dict, list of dict, [float, float])
+        The curves of :func:`stickslip.plotting.figure_local_exponents`, those
+        of :func:`stickslip.plotting.figure_limits_law` (the window fits), and
+        the window.
+    """
+    exponents, law_fits = [], []
+    for i, label in enumerate(ds["curve"].values.tolist()):
+        curve = ds.isel(curve=i)
+        exponents.append({
+            "label": label, "T_mid": ds["T_mid"].values,
+            **{key: curve[f"{name}_exponent{suffix}"].values
+               for name in ("velocity", "beta") for key, suffix in ((name, ""), (f"{name}_se", "_se"))},
+            "predicted_velocity": float(curve["predicted_velocity_exponent"]),
+            "predicted_beta": float(curve["predicted_beta_exponent"]),
+        })
+        window_fits = curve.sel(fit_range="window")
+        laws_ = []
+        for name in ds["law"].values.tolist():
+            fit = window_fits.sel(law=name)
+            if name == "eq1":
+                form, params = None, {k: float(fit[k]) for k in ("alpha", "c1")}
+            else:
+                form = LAW_FORMS[name]
+                params = {"K0": float(fit["K0"]), "K1": float(curve["K1"]), "gamma": float(fit["gamma"]),
+                          "n": float(curve["predicted_velocity_exponent"])}
+            laws_.append({"name": name, "form": form, "params": params, "z": fit["residual_z"].values})
+        law_fits.append({"label": label, "mu": float(curve["mu"]), "T": ds["T"].values,
+                         "V": curve["velocity"].values, "V_se": curve["velocity_se"].values, "laws": laws_})
+    return exponents, law_fits, [float(ds.attrs["window_low"]), float(ds.attrs["window_high"])]
 
 
 # --------------------------------------------------------------------------
 # report
 # --------------------------------------------------------------------------
-def _f(x, digits=3):
-    return analysis.format_number(math.nan if x is None else float(x), digits)
+#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the report's text.
+_S = {name: constant.symbol for name, constant in CONSTANTS.items()}
 
 
 def _pm(value, se, digits=3):
-    return f"{_f(value, digits)} ± {_f(se, 2)}"
+    """A value with its standard error, ``"v ± se"``."""
+    return f"{number(value, digits)} ± {number(se, 2)}"
 
 
 def best_law(curve: dict) -> str:
     """The law with the smallest chi^2/dof on all points of a curve ("none" if every fit failed)."""
     scores = {law: curve["laws"][law]["all"]["chi2_dof"] for law in LAWS}
-    scores = {law: float(v) for law, v in scores.items() if v is not None and math.isfinite(float(v))}
+    scores = {law: float(v) for law, v in scores.items() if math.isfinite(float(v))}
     return min(scores, key=scores.get) if scores else "none"
+
+
+def _predicted_section(result: dict) -> list:
+    s = result["settings"]
+    rows = []
+    for c in result["curves"]:
+        sf, pr = c["small_force"], c["predicted"]
+        rows.append([c["label"], number(sf["k"]), sf["reason"], f"{number(pr['velocity'])} ({pr['velocity_events']})",
+                     f"{number(pr['temperature'])} ({pr['temperature_events']})", number(pr["beta"])])
+    return [
+        Heading("The exact limits of the wall law", 1),
+        Paragraph(
+            f"T' → 1: ⟨V'⟩(1 − T') → μτσ²/2 exactly; eq1 gives {_S['alpha']}{_S['c1']} there. T' → 0 (P fluctuating, node density "
+            "p(f) ~ f^(k−1) at 0): pairs of consecutive nodes below T' give ⟨V'⟩ ~ μT'^(2k+1), θ' ~ μ²T'^(2k+2); "
+            "single nodes below T' give μT'^(k+3), μ²T'^(k+5); the smaller power leads (log factor where they tie). "
+            f"Local exponents: slopes between consecutive T'; ± is the standard deviation over {s['bootstrap']} "
+            "bootstrap resamples of whole replicas. The pair events need N F(T')² ≫ 1 (N = replicas × intervals, "
+            "F the node cdf): where the expected count is small the sample misses them."),
+        Heading("Predicted small-T' powers"),
+        Table(["curve", "k", "reason", "n_V (events)", "n_θ (events)", "local β →"], rows),
+    ]
+
+
+def _local_exponents_section(c: dict) -> list:
+    le = c["local_exponents"]
+    T = np.asarray(c["pooled"]["T"], dtype=float)
+    V, V_se = np.asarray(c["pooled"]["V"], dtype=float), np.asarray(c["pooled"]["V_se"], dtype=float)
+    pairs = np.asarray(c["events"]["pair"], dtype=float)
+    rows = [
+        [f"{T[i]:g}–{T[i + 1]:g}", f"{tm:.4g}", number(V_se[i] / V[i], 2), number(pairs[i], 3),
+         _pm(le["velocity"][i], le["velocity_se"][i]), _pm(le["temperature"][i], le["temperature_se"][i]),
+         _pm(le["beta"][i], le["beta_se"][i]), number(tm / (1 - tm))]
+        for i, tm in enumerate(le["T_mid"])
+    ]
+    return [
+        Heading(f"Local exponents: {c['label']}"),
+        Paragraph(
+            f"Predicted at small T': d ln V'/d ln T' → {number(c['predicted']['velocity'])}, "
+            f"d ln θ'/d ln V' → {number(c['predicted']['beta'])}; at T' → 1: T'/(1 − T') and 2. "
+            f"Extrapolated to T' → 0 (line in T'^(1/2) through the T'_mid < {EXTRAPOLATE_BELOW:g}, "
+            f"SE from the bootstrap): d ln V'/d ln T' → {_pm(le['velocity_limit'], le['velocity_limit_se'])}, "
+            f"d ln θ'/d ln T' → {_pm(le['temperature_limit'], le['temperature_limit_se'])}, "
+            f"d ln θ'/d ln V' → {_pm(le['beta_limit'], le['beta_limit_se'])}."),
+        Table(["T' pair", "T'_mid", "SE(V')/V' at lower T'", "expected pairs at lower T'", "d ln V'/d ln T'",
+               "d ln θ'/d ln T'", "d ln θ'/d ln V'", "Coulomb T'/(1−T')"], rows),
+    ]
+
+
+def _eq1_limit_section(result: dict) -> list:
+    return [
+        Heading("T' → 1: eq1 against the exact limit"),
+        Paragraph("Eq1 fitted on all points (velocity-weighted)."),
+        Table(["curve", _S["alpha"], _S["c1"], f"{_S['alpha']}{_S['c1']}", "μτσ²/2", "ratio",
+               f"{_S['c1']} forced by the limit"],
+              [[c["label"], *(number(c["eq1_limit"][k], 4) for k in ("alpha", "c1", "alpha_c1", "exact")),
+                number(c["eq1_limit"]["ratio"], 3), number(c["eq1_limit"]["c1_forced"], 4)]
+               for c in result["curves"]]),
+    ]
+
+
+def _law_parameters(law: str, fit: dict) -> str:
+    if not fit["success"]:
+        return f"failed: {fit['reason']}"
+    if law == "eq1":
+        return f"{_S['alpha']} = {number(fit['alpha'], 4)}, {_S['c1']} = {number(fit['c1'], 4)}"
+    return (f"{_S['K0']} = {number(fit['K0'], 4)}, {_S['gamma']} = {number(fit['gamma'], 4)} "
+            f"(K1 = {number(fit['K1'], 4)}, n = {number(fit['n'])})")
+
+
+def _laws_section(result: dict) -> list:
+    lo, hi = result["settings"]["window"]
+    rows = []
+    for c in result["curves"]:
+        for law in LAWS:
+            a, w = c["laws"][law]["all"], c["laws"][law]["window"]
+            rows.append([c["label"], law, _law_parameters(law, a["fit"]), number(a["chi2_dof"]), number(w["chi2_dof"]),
+                         _law_parameters(law, w["fit"])])
+    return [
+        Heading("Eq1 against the law that honours both limits"),
+        Bullets([f"eq1: {LAWS['eq1']}", f"limits_law: {LAWS['limits_law']}",
+                 f"limits_law_geometric: {LAWS['limits_law_geometric']}",
+                 f"limits_law_sqrt: {LAWS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)"]),
+        Paragraph(f"In the limits laws n = n_V predicted and K1 are fixed, {_S['K0']} and {_S['gamma']} fitted "
+                  "(as many as eq1)."),
+        Paragraph(
+            f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
+            "T' outside the window: (model − data)/SE, and the relative error (model − data)/data."),
+        Table(["curve", "law", "parameters (all points)", "χ²/dof all", "χ²/dof window", "parameters (window)"], rows),
+        Paragraph("Best law by χ²/dof on all points: "
+                  + "; ".join(f"{c['label']}: {best_law(c)}" for c in result["curves"]) + "."),
+    ]
+
+
+def _extrapolation_section(c: dict) -> list:
+    T = np.asarray(c["pooled"]["T"], dtype=float)
+    fits = {law: c["laws"][law]["window"] for law in LAWS}
+    outside = np.asarray(fits["eq1"]["outside"], dtype=bool)
+    rows = [[f"{T[i]:g}", *(f"{number(f['z'][i])} ({number(f['relative_error'][i], 2)})" for f in fits.values())]
+            for i in np.flatnonzero(outside)]
+    return [
+        Heading(f"Extrapolation outside the window: {c['label']}", 3),
+        Paragraph("(model − data)/SE, then the relative error in brackets."),
+        Table(["T'", *LAWS], rows),
+    ]
+
+
+def limits_document(result: dict) -> list:
+    """The limit checks (:func:`analyse_run`, arrays or lists) as a document of :mod:`stickslip.render`."""
+    return [
+        *_predicted_section(result),
+        *(block for c in result["curves"] for block in _local_exponents_section(c)),
+        *_eq1_limit_section(result),
+        *_laws_section(result),
+        *(block for c in result["curves"] for block in _extrapolation_section(c)),
+    ]
 
 
 def limits_markdown(result: dict) -> str:
     """The limit checks as a Markdown document (result of :func:`analyse_run`, arrays or lists)."""
-    s = result["settings"]
-    lo, hi = s["window"]
-    lines = [
-        "# The exact limits of the wall law",
-        "",
-        "T' → 1: ⟨V'⟩(1 − T') → μτσ²/2 exactly; eq1 gives αc1 there. T' → 0 (P fluctuating, node density "
-        "p(f) ~ f^(k−1) at 0): pairs of consecutive nodes below T' give ⟨V'⟩ ~ μT'^(2k+1), θ' ~ μ²T'^(2k+2); "
-        "single nodes below T' give μT'^(k+3), μ²T'^(k+5); the smaller power leads (log factor where they tie). "
-        f"Local exponents: slopes between consecutive T'; ± is the standard deviation over {s['bootstrap']} "
-        "bootstrap resamples of whole replicas. The pair events need N F(T')² ≫ 1 (N = replicas × intervals, "
-        "F the node cdf): where the expected count is small the sample misses them.",
-        "",
-        "## Predicted small-T' powers",
-        "",
-        "| curve | k | reason | n_V (events) | n_θ (events) | local β → |",
-        "|---|---|---|---|---|---|",
-    ]
-    for c in result["curves"]:
-        sf, pr = c["small_force"], c["predicted"]
-        lines.append(f"| {c['label']} | {_f(sf['k'])} | {sf['reason']} | {_f(pr['velocity'])} ({pr['velocity_events']}) | "
-                     f"{_f(pr['temperature'])} ({pr['temperature_events']}) | {_f(pr['beta'])} |")
-    for c in result["curves"]:
-        le = c["local_exponents"]
-        T = np.asarray(c["pooled"]["T"], dtype=float)
-        V, V_se = np.asarray(c["pooled"]["V"], dtype=float), np.asarray(c["pooled"]["V_se"], dtype=float)
-        pairs = np.asarray(c["events"]["pair"], dtype=float)
-        lines += [
-            "",
-            f"## Local exponents: {c['label']}",
-            "",
-            f"Predicted at small T': d ln V'/d ln T' → {_f(c['predicted']['velocity'])}, "
-            f"d ln θ'/d ln V' → {_f(c['predicted']['beta'])}; at T' → 1: T'/(1 − T') and 2. "
-            f"Extrapolated to T' → 0 (line in T'^(1/2) through the T'_mid < {EXTRAPOLATE_BELOW:g}, "
-            f"SE from the bootstrap): d ln V'/d ln T' → {_pm(le['velocity_limit'], le['velocity_limit_se'])}, "
-            f"d ln θ'/d ln T' → {_pm(le['temperature_limit'], le['temperature_limit_se'])}, "
-            f"d ln θ'/d ln V' → {_pm(le['beta_limit'], le['beta_limit_se'])}.",
-            "",
-            "| T' pair | T'_mid | SE(V')/V' at lower T' | expected pairs at lower T' | d ln V'/d ln T' | d ln θ'/d ln T' | d ln θ'/d ln V' | Coulomb T'/(1−T') |",
-            "|---|---|---|---|---|---|---|---|",
-        ]
-        for i, tm in enumerate(le["T_mid"]):
-            lines.append(
-                f"| {T[i]:g}–{T[i + 1]:g} | {tm:.4g} | {_f(V_se[i] / V[i], 2)} | {_f(pairs[i], 3)} | "
-                f"{_pm(le['velocity'][i], le['velocity_se'][i])} | {_pm(le['temperature'][i], le['temperature_se'][i])} | "
-                f"{_pm(le['beta'][i], le['beta_se'][i])} | {_f(tm / (1 - tm))} |"
-            )
-    lines += [
-        "",
-        "## T' → 1: eq1 against the exact limit",
-        "",
-        "Eq1 fitted on all points (velocity-weighted).",
-        "",
-        "| curve | α | c1 | αc1 | μτσ²/2 | ratio | c1 forced by the limit |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for c in result["curves"]:
-        e = c["eq1_limit"]
-        lines.append(f"| {c['label']} | {_f(e['alpha'], 4)} | {_f(e['c1'], 4)} | {_f(e['alpha_c1'], 4)} | "
-                     f"{_f(e['exact'], 4)} | {_f(e['ratio'], 3)} | {_f(e['c1_forced'], 4)} |")
-    lines += [
-        "",
-        "## Eq1 against the law that honours both limits",
-        "",
-        f"- eq1: {LAWS['eq1']}",
-        f"- limits_law: {LAWS['limits_law']}",
-        f"- limits_law_geometric: {LAWS['limits_law_geometric']}",
-        f"- limits_law_sqrt: {LAWS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)",
-        "",
-        "In the limits laws n = n_V predicted and K1 are fixed, K0 and γ fitted (as many as eq1).",
-        "",
-        f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
-        "T' outside the window: (model − data)/SE, and the relative error (model − data)/data.",
-        "",
-        "| curve | law | parameters (all points) | χ²/dof all | χ²/dof window | parameters (window) |",
-        "|---|---|---|---|---|---|",
-    ]
-
-    def params(law, fit):
-        if not fit["success"]:
-            return f"failed: {fit['reason']}"
-        if law == "eq1":
-            return f"α = {_f(fit['alpha'], 4)}, c1 = {_f(fit['c1'], 4)}"
-        return f"K0 = {_f(fit['K0'], 4)}, γ = {_f(fit['gamma'], 4)} (K1 = {_f(fit['K1'], 4)}, n = {_f(fit['n'])})"
-
-    for c in result["curves"]:
-        for law in LAWS:
-            a, w = c["laws"][law]["all"], c["laws"][law]["window"]
-            lines.append(f"| {c['label']} | {law} | {params(law, a['fit'])} | {_f(a['chi2_dof'])} | "
-                         f"{_f(w['chi2_dof'])} | {params(law, w['fit'])} |")
-    lines += ["", "Best law by χ²/dof on all points: "
-              + "; ".join(f"{c['label']}: {best_law(c)}" for c in result["curves"]) + "."]
-    for c in result["curves"]:
-        T = np.asarray(c["pooled"]["T"], dtype=float)
-        fits = {law: c["laws"][law]["window"] for law in LAWS}
-        outside = np.asarray(fits["eq1"]["outside"], dtype=bool)
-        lines += [
-            "",
-            f"### Extrapolation outside the window: {c['label']}",
-            "",
-            "(model − data)/SE, then the relative error in brackets.",
-            "",
-            "| T' | " + " | ".join(LAWS) + " |",
-            "|---|" + "---|" * len(LAWS),
-        ]
-        for i in np.flatnonzero(outside):
-            cells = [f"{_f(f['z'][i])} ({_f(f['relative_error'][i], 2)})" for f in fits.values()]
-            lines.append(f"| {T[i]:g} | " + " | ".join(cells) + " |")
-    lines.append("")
-    return "\n".join(lines)
+    return render.markdown(limits_document(result))

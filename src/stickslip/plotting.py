@@ -6,6 +6,11 @@ accumulates in pyplot's figure registry, and the module works headless and in
 parallel workers; :func:`save_figure` writes a figure as PDF and PNG. Every
 wall law drawn here comes from :mod:`stickslip.laws`: this module only decides
 how it looks.
+
+Size: about 1 050 lines (wc -l) because it holds every figure (the paper's four, their
+residuals, the scan, limit and reconciliation figures) around one shared
+style (:data:`_RC`, :func:`_new_figure`, :func:`save_figure`); each figure is
+a function of 30-70 lines with its panels in named helpers.
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
 from . import laws
+from .constants import COMPARED, CONSTANTS, SYMBOLS
 from .io import atomic_path
 
 #: One journal column, in inches, and the height of one panel.
@@ -62,16 +68,6 @@ _RC = {
 
 _COLORS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
 _MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
-
-#: Symbols of the fitted constants, for axis labels.
-_CONSTANT_SYMBOLS = {
-    "alpha": r"$\alpha$",
-    "beta": r"$\beta$",
-    "c1": r"$c_1$",
-    "c2": r"$c_2$",
-    "slip_length": r"$\lambda/d$",
-    "T_yield": r"$T'_Y$",
-}
 
 #: Labels of the scan axes the pipeline knows about; others use long_name or the name.
 _AXIS_LABELS = {
@@ -286,19 +282,7 @@ def figure_dynamics(trace) -> Figure:
     t = _array(trace["t"].values)
     velocity = _array(trace["velocity"].values)
     stuck = np.asarray(trace["sliding"].values) == 0
-    T = float(trace.attrs["T"])
-
-    # The particle accelerates where the drive T' - P' is positive: with P'
-    # fluctuating, P' above T' opposes motion; with T' fluctuating (P' = 1),
-    # T' above 1 promotes it.
-    if trace.attrs.get("fluctuating_force", "P") == "T":
-        force = _array(trace["tangential_force"].values)
-        threshold, force_label, threshold_label, symbol = 1.0, r"$T'(t')$", r"threshold $P' = 1$", r"$T'$"
-        opposes = force < threshold
-    else:
-        force = _array(trace["normal_force"].values)
-        threshold, force_label, threshold_label, symbol = T, r"$P'(t')$", rf"threshold $T' = {T:g}$", r"$P'$"
-        opposes = force > threshold
+    force, threshold, opposes, labels = _driving_force(trace)
 
     starts, ends = _runs(stuck)
     for ax in (ax_force, ax_velocity):
@@ -310,10 +294,51 @@ def figure_dynamics(trace) -> Figure:
                           linewidth=0, label="opposes motion")
     ax_force.fill_between(t, force, threshold, where=~opposes, interpolate=True, color="#0072B2", alpha=0.35,
                           linewidth=0, label="promotes motion")
-    ax_force.plot(t, force, color="black", linewidth=0.8, label=force_label)
-    ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=threshold_label)
+    ax_force.plot(t, force, color="black", linewidth=0.8, label=labels["force"])
+    ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=labels["threshold"])
     ax_velocity.plot(t, velocity, color="black", linewidth=0.8)
+    _stick_restart_markers(trace, ax_force, ax_velocity, t, force)
 
+    ax_force.set_ylabel(labels["symbol"])
+    ax_velocity.set_ylabel(r"$V'$")
+    ax_velocity.set_xlabel(r"$t'$")
+    ax_velocity.set_xlim(t[0], t[-1])
+    v_top = float(np.nanmax(velocity)) if np.any(velocity > 0) else 1.0
+    # Leave a margin under V' = 0 so the stuck stretches and event markers are not hidden by the spine.
+    ax_velocity.set_ylim(-0.06 * v_top, 1.1 * v_top)
+    ax_force.set_ylim(bottom=min(0.0, float(np.nanmin(force))))
+    # One legend above both panels: the traces fill the panels and leave no free corner.
+    handles, names = ax_force.get_legend_handles_labels()
+    more_handles, more_names = ax_velocity.get_legend_handles_labels()
+    order = [labels["force"], labels["threshold"], "opposes motion", "promotes motion", "stuck", "stick", "restart"]
+    by_label = dict(zip(more_names + names, more_handles + handles))
+    fig.legend([by_label[k] for k in order if k in by_label], [k for k in order if k in by_label],
+               loc="outside upper center", ncol=2, columnspacing=1.2, handlelength=1.4)
+    _panel_label(ax_force, 0)
+    _panel_label(ax_velocity, 1)
+    return fig
+
+
+def _driving_force(trace):
+    """The fluctuating force of a trace, its sliding threshold, where it opposes motion, and their labels.
+
+    The particle accelerates where the drive T' - P' is positive: with P'
+    fluctuating, P' above T' opposes motion; with T' fluctuating (P' = 1),
+    T' above 1 promotes it.
+    """
+    T = float(trace.attrs["T"])
+    if trace.attrs.get("fluctuating_force", "P") == "T":
+        force = _array(trace["tangential_force"].values)
+        threshold = 1.0
+        labels = {"force": r"$T'(t')$", "threshold": r"threshold $P' = 1$", "symbol": r"$T'$"}
+        return force, threshold, force < threshold, labels
+    force = _array(trace["normal_force"].values)
+    labels = {"force": r"$P'(t')$", "threshold": rf"threshold $T' = {T:g}$", "symbol": r"$P'$"}
+    return force, T, force > T, labels
+
+
+def _stick_restart_markers(trace, ax_force, ax_velocity, t, force) -> None:
+    """Stick and restart events of a trace, on the force and at V' = 0."""
     event_time = _array(trace["event_time"].values) if "event_time" in trace else np.empty(0)
     event_kind = np.asarray(trace["event_kind"].values).astype(str) if "event_kind" in trace else np.empty(0, str)
     marker_style = {
@@ -325,25 +350,6 @@ def figure_dynamics(trace) -> Figure:
         common = dict(linestyle="none", markersize=4.5, markeredgewidth=0.9, zorder=4, clip_on=False, **style)
         ax_force.plot(times, np.interp(times, t, force), label=kind, **common)
         ax_velocity.plot(times, np.zeros_like(times), **common)
-
-    ax_force.set_ylabel(symbol)
-    ax_velocity.set_ylabel(r"$V'$")
-    ax_velocity.set_xlabel(r"$t'$")
-    ax_velocity.set_xlim(t[0], t[-1])
-    v_top = float(np.nanmax(velocity)) if np.any(velocity > 0) else 1.0
-    # Leave a margin under V' = 0 so the stuck stretches and event markers are not hidden by the spine.
-    ax_velocity.set_ylim(-0.06 * v_top, 1.1 * v_top)
-    ax_force.set_ylim(bottom=min(0.0, float(np.nanmin(force))))
-    # One legend above both panels: the traces fill the panels and leave no free corner.
-    handles, labels = ax_force.get_legend_handles_labels()
-    more_handles, more_labels = ax_velocity.get_legend_handles_labels()
-    order = [force_label, threshold_label, "opposes motion", "promotes motion", "stuck", "stick", "restart"]
-    by_label = dict(zip(more_labels + labels, more_handles + handles))
-    fig.legend([by_label[k] for k in order if k in by_label], [k for k in order if k in by_label],
-               loc="outside upper center", ncol=2, columnspacing=1.2, handlelength=1.4)
-    _panel_label(ax_force, 0)
-    _panel_label(ax_velocity, 1)
-    return fig
 
 
 # -- figure 3 -----------------------------------------------------------------
@@ -396,46 +402,14 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     v_low, v_high = [], []
     for index, curve in enumerate(curves):
         color, marker = _style(index)
-        T = _array(curve["T"])
-        V = _array(curve["V"])
-        V_se = _optional_array(curve.get("V_se"), V)
-        theta = _array(curve["theta"])
-        theta_se = _optional_array(curve.get("theta_se"), theta)
         point_style = dict(color=color, marker=marker, linestyle="none", markerfacecolor="white",
                            markeredgewidth=0.8, elinewidth=0.6)
-
-        shown = _positive(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
-        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"] or "simulation", **point_style)
-        if shown.any():
-            v_low.append(np.min(V[shown]))
-            v_high.append(np.max((V + np.nan_to_num(V_se))[shown]))
-        if curve.get("eq1") is not None:
-            fit = laws.velocity_from_eq1(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
-            ax_v.plot(_T_GRID, fit, color=color, linewidth=1.0, zorder=1)
-
-        shown = _positive(V, theta)
-        ax_theta.errorbar(V[shown], theta[shown], xerr=_errors(V_se[shown]), yerr=_errors(theta_se[shown]),
-                          **point_style)
-        if curve.get("eq2") is not None and shown.any():
-            grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
-            ax_theta.plot(grid, laws.temperature_from_eq2(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
-                          color=color, linewidth=1.0, zorder=1)
-
-    # Limits from the data: the fitted lines run to 0 and to infinity.
-    if log_velocity:
-        ax_v.set_yscale("log")
-        if v_low:
-            ax_v.set_ylim(min(v_low) / 3, max(v_high) * 3)
-    elif v_high:
-        ax_v.set_ylim(0, max(v_high) * 1.1)
-    ax_v.set_xlim(0, 1)
-    ax_theta.set_xscale("log")
-    ax_theta.set_yscale("log")
-
-    ax_v.set_xlabel(r"$T'$")
-    ax_v.set_ylabel(r"$\langle V'\rangle$")
-    ax_theta.set_xlabel(r"$\langle V'\rangle$")
-    ax_theta.set_ylabel(r"$\theta'$")
+        shown_range = _velocity_force_curve(ax_v, curve, point_style, log_velocity)
+        if shown_range is not None:
+            v_low.append(shown_range[0])
+            v_high.append(shown_range[1])
+        _temperature_velocity_curve(ax_theta, curve, point_style)
+    _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity)
     handles, labels = ax_v.get_legend_handles_labels()
     if any(c.get("eq1") is not None or c.get("eq2") is not None for c in curves):
         handles.append(Line2D([], [], color="0.3", linewidth=1.0))
@@ -448,6 +422,52 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     _panel_label(ax_v, 0)
     _panel_label(ax_theta, 1)
     return fig
+
+
+def _velocity_force_curve(ax, curve: dict, point_style: dict, log_velocity: bool):
+    """<V'> against T' of one curve with its eq1 fit; the (lowest, highest) <V'> drawn, None if none."""
+    T = _array(curve["T"])
+    V = _array(curve["V"])
+    V_se = _optional_array(curve.get("V_se"), V)
+    shown = _positive(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
+    ax.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"] or "simulation", **point_style)
+    if curve.get("eq1") is not None:
+        fit = laws.velocity_force_law(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
+        ax.plot(_T_GRID, fit, color=point_style["color"], linewidth=1.0, zorder=1)
+    if not shown.any():
+        return None
+    return np.min(V[shown]), np.max((V + np.nan_to_num(V_se))[shown])
+
+
+def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
+    """theta' against <V'> of one curve (log-log) with its eq2 fit."""
+    V = _array(curve["V"])
+    V_se = _optional_array(curve.get("V_se"), V)
+    theta = _array(curve["theta"])
+    theta_se = _optional_array(curve.get("theta_se"), theta)
+    shown = _positive(V, theta)
+    ax.errorbar(V[shown], theta[shown], xerr=_errors(V_se[shown]), yerr=_errors(theta_se[shown]), **point_style)
+    if curve.get("eq2") is not None and shown.any():
+        grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
+        ax.plot(grid, laws.temperature_law(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
+                color=point_style["color"], linewidth=1.0, zorder=1)
+
+
+def _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity: bool) -> None:
+    # Limits from the data: the fitted lines run to 0 and to infinity.
+    if log_velocity:
+        ax_v.set_yscale("log")
+        if v_low:
+            ax_v.set_ylim(min(v_low) / 3, max(v_high) * 3)
+    elif v_high:
+        ax_v.set_ylim(0, max(v_high) * 1.1)
+    ax_v.set_xlim(0, 1)
+    ax_theta.set_xscale("log")
+    ax_theta.set_yscale("log")
+    ax_v.set_xlabel(r"$T'$")
+    ax_v.set_ylabel(r"$\langle V'\rangle$")
+    ax_theta.set_xlabel(r"$\langle V'\rangle$")
+    ax_theta.set_ylabel(r"$\theta'$")
 
 
 # -- figure 4 -----------------------------------------------------------------
@@ -520,7 +540,7 @@ def figure_boundary_conditions(
                 label=f"simulation ({label})" if label else "simulation")
     if curve.get("eq1") is not None:
         fit_T = T[T < 1.0]
-        ax.plot(fit_T, laws.velocity_from_eq1(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]), color="black",
+        ax.plot(fit_T, laws.velocity_force_law(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]), color="black",
                 zorder=4, label="eq. (1) fit")
 
     ax.set_xlim(0, 1.05)
@@ -667,8 +687,8 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
                         marker=marker, markersize=3.5, linestyle="-" if not categorical else "none", linewidth=0.5,
                         elinewidth=0.7, label=label)
         if paper_values and name in laws.PAPER_CONSTANTS:
-            ax.axhline(laws.PAPER_CONSTANTS[name], color="0.4", linewidth=0.8, linestyle="--", label="paper")
-        ax.set_ylabel(_CONSTANT_SYMBOLS.get(name, name))
+            ax.axhline(CONSTANTS[name].paper, color="0.4", linewidth=0.8, linestyle="--", label="paper")
+        ax.set_ylabel(CONSTANTS[name].latex if name in CONSTANTS else name)
         ax.margins(x=0.08, y=0.25)
     if categorical:
         # Wrapped rather than rotated: distribution labels are long and a
@@ -831,10 +851,10 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
         grid = np.geomspace(T[T > 0].min(), T.max(), 300)
         for j, law in enumerate(curve["laws"]):
             style = _LAW_STYLES[j % len(_LAW_STYLES)]
-            p = {k: math.nan if v is None else float(v) for k, v in law["params"].items()}  # JSON null: failed fit
+            p = {k: float(v) for k, v in law["params"].items()}
             if all(math.isfinite(v) for v in p.values()):
                 if law["form"] is None:
-                    model = laws.velocity_from_eq1(grid, p["alpha"], p["c1"])
+                    model = laws.velocity_force_law(grid, p["alpha"], p["c1"])
                 else:
                     model = laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"])
                 ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
@@ -895,9 +915,7 @@ def _residual_axis(ax) -> None:
 
 def _goodness_label(curve: dict, convention: str, name: str) -> str:
     goodness = curve.get("goodness", {}).get(convention) or {}
-    # fits.json writes NaN as null.
-    chi2_dof, deviation = (math.nan if goodness.get(k) is None else float(goodness[k])
-                           for k in ("chi2_dof", "max_relative_deviation"))
+    chi2_dof, deviation = (float(goodness.get(k, math.nan)) for k in ("chi2_dof", "max_relative_deviation"))
     if not np.isfinite(chi2_dof):
         return name
     return f"{name}: χ²/dof = {chi2_dof:.3g}, max |dev| {100 * deviation:.3g} %"
@@ -926,12 +944,12 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         T, V, theta = _array(curve["T"]), _array(curve["V"]), _array(curve["theta"])
         prefix = f"{curve['label']}, " if curve["label"] else ""
         if curve.get("eq1") is not None:
-            model = laws.velocity_from_eq1(T, curve["eq1"]["alpha"], curve["eq1"]["c1"])
+            model = laws.velocity_force_law(T, curve["eq1"]["alpha"], curve["eq1"]["c1"])
             _residual_panel(ax_v, T, V, _array(curve["V_se"]), model, color=color, marker=marker,
                             label=prefix + _goodness_label(curve, "velocity-weighted", "eq. (1)"),
                             T_range=curve.get("T_range"))
         if curve.get("eq2") is not None:
-            model = laws.temperature_from_eq2(V, curve["eq2"]["c2"], curve["eq2"]["beta"])
+            model = laws.temperature_law(V, curve["eq2"]["c2"], curve["eq2"]["beta"])
             _residual_panel(ax_theta, T, theta, _array(curve["theta_se"]), model, color=color, marker=marker,
                             label=prefix + _goodness_label(curve, "temperature-weighted", "eq. (2)"),
                             T_range=curve.get("T_range"))
@@ -997,7 +1015,6 @@ def figure_reconcile(ds) -> Figure:
         paper's value, with the paper's rounding band shaded) and the best mu
         with the range where the best count holds.
     """
-    from .reconcile import COMPARED, ROUNDING, SYMBOLS
 
     rank = ds["reading"].values
     fig = Figure(figsize=(2 * COLUMN_WIDTH, 6 * 1.35), layout="constrained")
@@ -1006,8 +1023,8 @@ def figure_reconcile(ds) -> Figure:
         estimate = ds[f"{name}_estimate_best_mu"].values
         low, high = ds[f"{name}_ci_low_best_mu"].values, ds[f"{name}_ci_high_best_mu"].values
         inside = ds[f"{name}_rounds_to_paper"].values.astype(bool)
-        paper = laws.PAPER_CONSTANTS[name]
-        ax.axhspan(paper - ROUNDING[name], paper + ROUNDING[name], color="0.85", zorder=0)
+        paper, rounding = CONSTANTS[name].paper, CONSTANTS[name].paper_rounding
+        ax.axhspan(paper - rounding, paper + rounding, color="0.85", zorder=0)
         ax.axhline(paper, color="0.4", linewidth=0.6)
         ax.vlines(rank, low, high, color="0.6", linewidth=0.4)
         ax.plot(rank[~inside], estimate[~inside], "o", markersize=1.8, color="C0", markerfacecolor="white",

@@ -42,6 +42,10 @@ Intervals at another mu are the 95 % bootstrap intervals at the simulated mu
 scaled like the estimate (for c2 with the point estimate of beta, for the
 fixed-yield lambda/d by the ratio of the refitted estimates): exact for c1 and
 the free-yield lambda/d, approximate for the other two.
+
+Size: about 690 lines (wc -l): the matching along mu, the ranking, its dataset, CSV
+and report all read the readings built here; the report's sections are small
+functions of :mod:`stickslip.render` blocks.
 """
 
 from __future__ import annotations
@@ -53,20 +57,32 @@ import math
 import numpy as np
 import xarray as xr
 
-from . import analysis, laws
+from . import analysis, laws, render
+from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
 from .forces import NORMALISATIONS
+from .render import Bullets, Heading, Paragraph, Table, interval, number
 
-COMPARED = analysis.COMPARED
 ROUNDING = laws.PAPER_ROUNDING
-SYMBOLS = analysis.SYMBOLS
 
-#: The law of each compared constant, and the conventions that fit it.
-LAW_CONVENTIONS = {
-    "eq1": ("velocity-weighted", "tangential-unweighted"),
-    "eq2": ("temperature-weighted", "loglog-unweighted"),
-    "navier": ("navier-free-yield", "navier-fixed-yield"),
-}
-_LAW_OF_CONSTANT = {"alpha": "eq1", "c1": "eq1", "beta": "eq2", "c2": "eq2", "slip_length": "navier"}
+#: The conventions of each law of the compared constants.
+LAW_CONVENTIONS = {law: laws.LAWS[law].convention_names for law in laws.PAPER_LAWS}
+_LAW_OF_CONSTANT = {name: CONSTANTS[name].law for name in COMPARED}
+#: The compared constants that move with mu (c1, c2, lambda/d): a mu exists at which each equals the paper's.
+SCALABLE = tuple(name for name in COMPARED if CONSTANTS[name].mu_power not in (0, None))
+
+
+def mu_factor(power, ratio, beta):
+    """The factor mu/mu0 to a constant's power (:attr:`stickslip.constants.Constant.mu_power`), per mu.
+
+    ``ratio`` is mu/mu0 (array), ``beta`` the curve's beta (for mu^(2 - beta)).
+    """
+    if power == 0:
+        return np.ones_like(ratio)
+    if power == 1:
+        return ratio
+    if power == TWO_MINUS_BETA:
+        return ratio ** (2.0 - beta)
+    raise ValueError(f"no scaling with mu for power {power!r}")
 
 #: Reading dimensions, in the order of a reading's name.
 READING_DIMENSIONS = ("curve", "estimator", "T_grid", "window", "eq1", "eq2", "navier")
@@ -196,16 +212,10 @@ def constants_along_mu(record: dict, conventions: dict, mu0: float, mu, mu_s: fl
     ratio = mu / mu0
     at = {name: record["constants"][conventions[_LAW_OF_CONSTANT[name]]][name] for name in COMPARED}
     beta = at["beta"]["estimate"]
-    scale = {
-        "alpha": np.ones_like(mu),
-        "beta": np.ones_like(mu),
-        "c1": ratio,
-        "c2": ratio ** (2.0 - beta),
-    }
+    scale = {name: mu_factor(CONSTANTS[name].mu_power, ratio, beta) for name in COMPARED}
     refit = None
-    if conventions["navier"] == "navier-free-yield":
-        scale["slip_length"] = ratio
-    else:
+    if conventions["navier"] == "navier-fixed-yield":
+        # T'_Y = mu_s/mu moves with mu: no power of mu, a refit.
         refit = fixed_yield_slip_length(record["T"], record["V"], record["V_se"], mu0, mu, mu_s, record["window"])
         with np.errstate(invalid="ignore", divide="ignore"):
             scale["slip_length"] = refit / at["slip_length"]["estimate"]
@@ -319,8 +329,8 @@ def curve_name(spec: dict, parameters: dict, selection: dict) -> str:
 
 
 def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) -> dict:
-    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.curves` order), JSON-ready."""
-    selection = analysis.curves(ds)[index]
+    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.curve_selections` order), JSON-ready."""
+    selection = analysis.curve_selections(ds)[index]
     sub = analysis.curve_data(ds, selection)
     parameters = analysis.curve_parameters(ds, selection)
     spec = json.loads(str(sub["distribution_spec"].values))
@@ -332,12 +342,12 @@ def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) ->
     }
 
 
-def readings(curves: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tuple[list[dict], np.ndarray]:
+def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tuple[list[dict], np.ndarray]:
     """Every reading of a run, matched along mu, ranked.
 
     Parameters
     ----------
-    curves : list of dict
+    curve_records : list of dict
         One per curve: ``name`` (:func:`curve_name`), ``parameters`` (mu
         among them) and ``fits`` (:func:`curve_fits`).
     mu_s : float
@@ -357,7 +367,7 @@ def readings(curves: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tup
     """
     mu = np.geomspace(float(mu_range[0]), float(mu_range[1]), n_mu)
     out = []
-    for curve in curves:
+    for curve in curve_records:
         mu0 = float(curve["parameters"]["mu"])
         for record in curve["fits"]:
             for eq1, eq2, navier in itertools.product(*LAW_CONVENTIONS.values()):
@@ -388,7 +398,7 @@ def readings(curves: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tup
 def _mu_matching(along: dict, mu) -> dict:
     """Per scalable constant, the mu at which its estimate equals the paper's value (NaN if none)."""
     out = {}
-    for name in ("c1", "c2", "slip_length"):
+    for name in SCALABLE:
         x = along[name]["estimate"] - laws.PAPER_CONSTANTS[name]
         sign_change = np.flatnonzero(np.isfinite(x[:-1]) & np.isfinite(x[1:]) & (np.sign(x[:-1]) != np.sign(x[1:])))
         if sign_change.size == 0:
@@ -434,12 +444,12 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
     described = (", ".join(matched) if matched else "none") + " round to the paper's values"
     if missed:
         described += "; off: " + ", ".join(
-            f"{SYMBOLS[n]} = {analysis.format_number(values[n]['estimate'], 3)} (paper {laws.PAPER_CONSTANTS[n]:g})"
+            f"{SYMBOLS[n]} = {number(values[n]['estimate'], 3)} (paper {laws.PAPER_CONSTANTS[n]:g})"
             for n in missed
         )
     never = [SYMBOLS[n] for n in COMPARED if verdict[n]["n"] == 0]
     single = ", ".join(
-        f"{SYMBOLS[n]} at μ = {analysis.format_number(best['mu_matching'][n], 3)}" for n in ("c1", "c2", "slip_length")
+        f"{SYMBOLS[n]} at μ = {number(best['mu_matching'][n], 3)}" for n in SCALABLE
     )
     if not missed:
         unexplained = "nothing at this precision: all five constants round to the paper's values in the best reading."
@@ -483,7 +493,7 @@ def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
             "reading", np.array([r["within"][name] for r in ranked], dtype=np.int8),
             {"long_name": f"1 if {name} rounds to the paper's value at the best mu", **one},
         )
-    for name in ("c1", "c2", "slip_length"):
+    for name in SCALABLE:
         data[f"mu_matching_{name}"] = ("reading", np.array([r["mu_matching"][name] for r in ranked]),
                                        {"long_name": f"mu at which {name} equals the paper's value", **one})
     for law in LAW_CONVENTIONS:
@@ -527,14 +537,13 @@ def readings_csv(ranked: list[dict]) -> str:
 
 
 def _interval(entry: dict, digits: int = 3) -> str:
-    f = analysis.format_number
-    return f"{f(entry['estimate'], digits)} [{f(entry['ci_low'], digits)}, {f(entry['ci_high'], digits)}]"
+    return interval(entry["estimate"], entry["ci_low"], entry["ci_high"], digits)
 
 
-def curve_precision(curves: list[dict]) -> dict:
+def curve_precision(curve_records: list[dict]) -> dict:
     """Per curve, the largest relative standard error of <V'> under each estimator (whole T' grid)."""
     out = {}
-    for curve in curves:
+    for curve in curve_records:
         for record in curve["fits"]:
             if record["T_grid"] != "all":
                 continue
@@ -547,76 +556,91 @@ def curve_precision(curves: list[dict]) -> dict:
     return out
 
 
-def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
-                       top_n: int = 25) -> str:
-    """The reconciliation as a Markdown document: how it is computed, the ranked table, the verdicts."""
-    f = analysis.format_number
+def _ranking_text(top: dict, settings: dict) -> list:
     paper = ", ".join(f"{SYMBOLS[n]} {laws.PAPER_CONSTANTS[n]:g} (±{ROUNDING[n]:g})" for n in COMPARED)
-    lines = [
-        "# Reconciliation with the paper: which reading of its method reproduces its constants",
-        "",
-        f"{top['n_readings']} readings: {top['dimensions']}. The paper's values and their rounding: {paper}.",
-        "",
-        "## How the ranking is computed",
-        "",
-        "A constant rounds to the paper's value when |x − p| ≤ h, h half a unit of the last digit the paper prints. "
-        "V'/μ does not depend on μ, so each reading's constants are known at every μ from one simulation: α and β "
-        "do not depend on μ, c1 and λ/d (T'_Y fitted) scale as μ, c2 as μ^(2−β), and the fixed-yield λ/d "
-        "(T'_Y = μs/μ) is refitted in closed form at each μ. For each reading, on "
-        f"{settings['n_mu']} log-spaced μ in [{settings['mu_range'][0]:g}, {settings['mu_range'][1]:g}]: "
-        "**count** = how many of the five estimates round to the paper's values; **distance** = "
-        "√(Σ ((x − p)/h)²) in those rounding units. The best count is the largest count over μ, the **μ range** "
-        "where it is reached, the **best μ** the one of smallest distance within it (the distance there breaks ties). "
-        "Readings are ranked by count, then distance. The **joint μ** minimises the distance over all μ. "
-        "Intervals (95 %, replica bootstrap) are scaled to the best μ like the estimate (exact for c1 and the "
-        "free-yield λ/d, approximate for c2 and the fixed-yield λ/d).",
-        "",
-        "## Best readings",
-        "",
-        f"Best: **{top['best']['name']}** — {top['best']['matched']}. Unexplained: {top['unexplained']}",
-        "",
-        "| rank | curve | estimator | T' grid | window | eq1 | eq2 | Navier | count | distance | best μ | μ range | joint μ "
-        "| α | β | c1 | c2 | λ/d |",
-        "|" + "---|" * 18,
+    return [
+        Heading("Reconciliation with the paper: which reading of its method reproduces its constants", 1),
+        Paragraph(f"{top['n_readings']} readings: {top['dimensions']}. The paper's values and their rounding: {paper}."),
+        Heading("How the ranking is computed"),
+        Paragraph(
+            "A constant rounds to the paper's value when |x − p| ≤ h, h half a unit of the last digit the paper prints. "
+            f"V'/μ does not depend on μ, so each reading's constants are known at every μ from one simulation: "
+            f"{SYMBOLS['alpha']} and {SYMBOLS['beta']} do not depend on μ, {SYMBOLS['c1']} and {SYMBOLS['slip_length']} "
+            f"(T'_Y fitted) scale as μ, {SYMBOLS['c2']} as μ^(2−{SYMBOLS['beta']}), and the fixed-yield "
+            f"{SYMBOLS['slip_length']} (T'_Y = μs/μ) is refitted in closed form at each μ. For each reading, on "
+            f"{settings['n_mu']} log-spaced μ in [{settings['mu_range'][0]:g}, {settings['mu_range'][1]:g}]: "
+            "**count** = how many of the five estimates round to the paper's values; **distance** = "
+            "√(Σ ((x − p)/h)²) in those rounding units. The best count is the largest count over μ, the **μ range** "
+            "where it is reached, the **best μ** the one of smallest distance within it (the distance there breaks ties). "
+            "Readings are ranked by count, then distance. The **joint μ** minimises the distance over all μ. "
+            f"Intervals (95 %, replica bootstrap) are scaled to the best μ like the estimate (exact for {SYMBOLS['c1']} "
+            f"and the free-yield {SYMBOLS['slip_length']}, approximate for {SYMBOLS['c2']} and the fixed-yield "
+            f"{SYMBOLS['slip_length']})."),
     ]
+
+
+def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
+    rows = []
     for r in ranked[:top_n]:
-        ranges = " ∪ ".join(f"[{f(a, 3)}, {f(b, 3)}]" for a, b in r["mu_ranges"])
-        values = " | ".join(
-            ("**" if r["within"][n] else "") + _interval(r["at_best_mu"][n]) + ("**" if r["within"][n] else "")
-            for n in COMPARED
-        )
-        lines.append(
-            f"| {r['rank']} | {r['curve']} | {r['estimator']} | {r['T_grid']} | {r['window']} | {r['eq1']} | {r['eq2']} | "
-            f"{r['navier']} | {r['count']} | {f(r['distance'], 3)} | {f(r['mu'], 3)} | {ranges} | {f(r['joint_mu'], 3)} | {values} |"
-        )
-    lines += [
-        "",
-        f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. All {len(ranked)} readings: "
-        "`reconcile.csv`, `reconcile.nc`.",
-        "",
-        "## Per constant: which readings reproduce it",
-        "",
-        "A reading reproduces a constant when, at the reading's best μ, the estimate rounds to the paper's value. "
-        "The fractions say, for each choice, which share of the readings making it reproduce the constant.",
-        "",
+        ranges = " ∪ ".join(f"[{number(a, 3)}, {number(b, 3)}]" for a, b in r["mu_ranges"])
+        values = [("**" if r["within"][n] else "") + _interval(r["at_best_mu"][n]) + ("**" if r["within"][n] else "")
+                  for n in COMPARED]
+        rows.append([str(r["rank"]), r["curve"], r["estimator"], r["T_grid"], r["window"], r["eq1"], r["eq2"],
+                     r["navier"], str(r["count"]), number(r["distance"], 3), number(r["mu"], 3), ranges,
+                     number(r["joint_mu"], 3), *values])
+    return [
+        Heading("Best readings"),
+        Paragraph(f"Best: **{top['best']['name']}** — {top['best']['matched']}. Unexplained: {top['unexplained']}"),
+        Table(["rank", "curve", "estimator", "T' grid", "window", "eq1", "eq2", "Navier", "count", "distance", "best μ",
+               "μ range", "joint μ", *(SYMBOLS[n] for n in COMPARED)], rows),
+        Paragraph(f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. All {len(ranked)} "
+                  "readings: `reconcile.csv`, `reconcile.nc`."),
     ]
+
+
+def _verdict_section(verdict: dict) -> list:
+    items = []
     for name in COMPARED:
         v = verdict[name]
         if v["n"] == 0:
-            lines.append(f"- **{SYMBOLS[name]}**: **no reading reproduces it** (of {v['of']}).")
+            items.append(f"**{SYMBOLS[name]}**: **no reading reproduces it** (of {v['of']}).")
             continue
-        lines.append(f"- **{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; the best-ranked is {v['best']}.")
-        for dimension, shares in v["by"].items():
-            if len(shares) > 1:
-                text = ", ".join(f"{value} {100 * share:.0f} %" for value, share in shares.items())
-                lines.append(f"  - {dimension}: {text}")
-    if precision:
-        lines += ["", "## Precision", "", "Largest relative standard error of ⟨V'⟩ over the whole T' grid, per curve and estimator:", ""]
-        for name, by in precision.items():
-            text = ", ".join(f"{e} {100 * p['max_relative_se']:.2g} % (T' = {p['at_T']:g})" for e, p in by.items())
-            lines.append(f"- {name}: {text}")
-    lines.append("")
-    return "\n".join(lines)
+        shares = [f"{dimension}: " + ", ".join(f"{value} {100 * share:.0f} %" for value, share in by.items())
+                  for dimension, by in v["by"].items() if len(by) > 1]
+        items.append((f"**{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; "
+                      f"the best-ranked is {v['best']}.", shares))
+    return [
+        Heading("Per constant: which readings reproduce it"),
+        Paragraph("A reading reproduces a constant when, at the reading's best μ, the estimate rounds to the paper's "
+                  "value. The fractions say, for each choice, which share of the readings making it reproduce the "
+                  "constant."),
+        Bullets(items),
+    ]
+
+
+def _precision_section(precision: dict | None) -> list:
+    if not precision:
+        return []
+    return [
+        Heading("Precision"),
+        Paragraph("Largest relative standard error of ⟨V'⟩ over the whole T' grid, per curve and estimator:"),
+        Bullets([f"{name}: " + ", ".join(f"{e} {100 * p['max_relative_se']:.2g} % (T' = {p['at_T']:g})"
+                                         for e, p in by.items())
+                 for name, by in precision.items()]),
+    ]
+
+
+def reconcile_document(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
+                       top_n: int = 25) -> list:
+    """The reconciliation as a document of :mod:`stickslip.render`: how it is computed, the ranked table, the verdicts."""
+    return [*_ranking_text(top, settings), *_ranked_table(ranked, top, top_n), *_verdict_section(verdict),
+            *_precision_section(precision)]
+
+
+def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
+                       top_n: int = 25) -> str:
+    """The reconciliation as a Markdown document (:func:`reconcile_document`)."""
+    return render.markdown(reconcile_document(ranked, verdict, top, settings, precision, top_n))
 
 
 def _nan_for_null(value):
@@ -630,7 +654,7 @@ def _nan_for_null(value):
     return value
 
 
-def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run: str, n_mu: int = 2001) -> dict:
+def reconcile_run(curve_records: list[dict], fit_settings: dict, settings: dict, *, run: str, n_mu: int = 2001) -> dict:
     """Everything the reconcile rule writes, from the per-curve fits (:func:`run_curve`).
 
     Returns
@@ -641,9 +665,10 @@ def reconcile_run(curves: list[dict], fit_settings: dict, settings: dict, *, run
         ``markdown``, ``csv`` and ``dataset``.
     """
     mu_s = analysis.mu_s_of(fit_settings)
-    curves = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curves]
-    ranked, _ = readings(curves, mu_s, settings["mu_range"], n_mu)
-    precision = curve_precision(curves)
+    # The curve records come from JSON files (reconcile_curve), where a failed fit's NaN is null.
+    curve_records = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curve_records]
+    ranked, _ = readings(curve_records, mu_s, settings["mu_range"], n_mu)
+    precision = curve_precision(curve_records)
     verdict = verdicts(ranked)
     top = headline(ranked, verdict, run)
     described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s}

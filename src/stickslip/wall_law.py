@@ -708,7 +708,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     ds : xarray.Dataset
         The run dataset (``dataset.nc``, :func:`stickslip.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (``fits.nc``, :func:`stickslip.analysis.fits_dataset`);
+        The run's fits (``fits.nc``, :func:`stickslip.analysis.run_fit_dataset`);
         its ``fit_settings`` attribute names the estimator the law uses.
     sources : dict, optional
         {"dataset": path, "fits": path}, recorded in the attributes.
@@ -747,7 +747,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         )
     T_grid = _DENSE_T
     rows = []
-    for selection in analysis.curves(ds):
+    for selection in analysis.curve_selections(ds):
         parameters = analysis.curve_parameters(ds, selection)
         sub = analysis.curve_data(ds, selection)
         label = analysis.curve_label(selection) or str(parameters["distribution"])
@@ -787,8 +787,8 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
                 "theta_se": se[1],
                 "region": region,
                 "constants": constants,
-                "eq1": laws.velocity_from_eq1(T, alpha, c1),
-                "eq2": laws.temperature_from_eq2(pooled["V"], c2, beta),
+                "eq1": laws.velocity_force_law(T, alpha, c1),
+                "eq2": laws.temperature_law(pooled["V"], c2, beta),
                 "replicas_used": R,
             }
         )
