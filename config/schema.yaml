@@ -121,6 +121,21 @@ properties:
         minItems: 1
         items: {type: integer, minimum: 0, maximum: 9223372036854775807}
         default: [20080101]
+  simulate:
+    description: How the simulate jobs run (not what they compute; no point depends on it).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      threads:
+        description: >-
+          threads of each simulate job, its replicas running in parallel
+          (bit-identical to one thread); the rule takes the largest over the
+          runs of an invocation, Snakemake caps it at --cores, and on SLURM it
+          is the job's --cpus-per-task
+        type: integer
+        minimum: 1
+        default: 1
   fit:
     type: object
     additionalProperties: false

@@ -55,7 +55,8 @@ rule simulate:
         "results/logs/" + POINT.removeprefix("results/").removesuffix(".nc") + ".log",
     benchmark:
         "results/benchmarks/" + POINT.removeprefix("results/").removesuffix(".nc") + ".tsv"
-    threads: 1
+    # Replicas in parallel, bit-identical to one thread: simulate.threads, the largest over the runs.
+    threads: max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
     resources:
         mem_mb=500,
         runtime=simulate_minutes,

@@ -1,4 +1,4 @@
-"""Rule simulate: one parameter point (every replica at one T') to NetCDF."""
+"""Rule simulate: one parameter point (every replica at one T') to NetCDF, replicas on the rule's threads."""
 
 import time
 
@@ -9,7 +9,7 @@ from stickslip.simulation import simulate
 
 log = start_log(snakemake.log[0])
 point = Point.from_wildcards(snakemake.wildcards)
-log.info("point %s", point)
+log.info("point %s, %d threads", point, snakemake.threads)
 start = time.perf_counter()
 ds = simulate(
     [point.T],
@@ -22,6 +22,7 @@ ds = simulate(
     tau=point.tau,
     fluctuating=point.fluctuating,
     integrator=point.integrator,
+    threads=snakemake.threads,
 )
 elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)

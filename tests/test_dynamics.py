@@ -207,6 +207,37 @@ def test_results_are_bit_reproducible_and_common_across_T_sets():
     assert not np.array_equal(a.velocity_mean.isel(replica=0), a.velocity_mean.isel(replica=1))
 
 
+@pytest.mark.parametrize(
+    "spec, fluctuating, integrator",
+    [
+        (DEFAULT_SPEC, "P", "exact"),
+        ({"family": "gamma", "k": 2.0, "truncate": [0.2, 3.0]}, "T", "exact"),
+        ({"family": "exponential"}, "P", "euler-0.25"),
+    ],
+)
+def test_threads_give_bit_identical_results(spec, fluctuating, integrator):
+    # Replicas run on a thread pool must give the serial result exactly, in
+    # replica order: 5 replicas on 2 and 3 threads (uneven shares), and more
+    # threads than replicas; runs longer than one force batch.
+    from stickslip.simulation import CHUNK_INTERVALS
+
+    kw = dict(mu=0.6, distribution=spec, intervals=CHUNK_INTERVALS + 500, burn_in=50, replicas=5, seed=4,
+              fluctuating=fluctuating, integrator=integrator)
+    serial = simulate([0.3, 0.7], threads=1, **kw)
+    for threads in (2, 3, 8):
+        threaded = simulate([0.3, 0.7], threads=threads, **kw)
+        assert set(threaded.data_vars) == set(serial.data_vars)
+        for name in serial.data_vars:
+            assert np.array_equal(serial[name].values, threaded[name].values, equal_nan=True), (threads, name)
+        assert threaded.attrs == serial.attrs
+
+
+def test_kernels_release_the_gil():
+    # Without nogil the replica threads of simulate() would run one at a time.
+    for kernel in (dynamics.advance, dynamics.advance_euler, dynamics.record):
+        assert kernel.targetoptions.get("nogil") is True, kernel.__name__
+
+
 def test_batches_join_without_a_seam():
     # Runs longer than one batch must see a continuous force: the same result
     # as integrating one long node array.
@@ -243,6 +274,8 @@ def test_trajectory_is_consistent_with_its_events():
         (dict(replicas=0), "replicas = 0"),
         (dict(tau=-1.0), "tau = -1.0"),
         (dict(fluctuating="Q"), "fluctuating = 'Q'"),
+        (dict(threads=0), "threads = 0"),
+        (dict(threads=1.5), "threads = 1.5"),
     ],
 )
 def test_bad_parameters_are_refused_by_name(kwargs, match):

@@ -14,7 +14,9 @@ are exact polynomial integrals: there is no time step and no discretisation
 error, only rounding.
 
 The kernels are compiled with numba (``cache=True``) and allocate nothing in
-their loops. :func:`euler_reference` is a fixed-step integrator on the same
+their loops. They release the GIL (``nogil=True``), so that the replicas of a
+point can run on several threads of one process
+(:func:`stickslip.simulation.simulate`, ``threads``). :func:`euler_reference` is a fixed-step integrator on the same
 force nodes, kept as an independent check for the tests and the benchmark.
 
 Accumulator layout
@@ -215,7 +217,7 @@ def drive_coefficients(n0, n1, T, tau, tangential):
     return T - n0, (n0 - n1) / tau, n0, (n1 - n0) / tau
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
     """Integrate every T' over the intervals between consecutive ``nodes``.
 
@@ -279,7 +281,7 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         acc[j, ACC_V2_NODES] += s_vn2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def record(nodes, T, mu, tau, tangential, v0):
     """Run one T' over the nodes and keep, per interval, what a trajectory needs.
 
@@ -305,7 +307,7 @@ def record(nodes, T, mu, tau, tangential, v0):
     return v_start, slides, t_stick, t_restart
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
 def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, acc):
     """Fixed-step forward Euler on the same nodes, with the signature of :func:`advance` plus ``dt``.
 

@@ -6,6 +6,11 @@ index) and from nothing else, so every T' and every mu of a replica sees the
 same forces (common random numbers): V'(T') is then smooth and monotone within
 a replica, and a point of a parameter scan is the same number whichever scan
 asks for it. Standard errors come from the spread across replicas.
+
+Replicas are independent, so :func:`simulate` can run them on several threads
+(``threads``): the kernels and the force sampler release the GIL, each replica
+still draws from its own stream in its own order, and the results are stacked
+in replica order, so the output is bit-identical whatever the thread count.
 """
 
 from __future__ import annotations
@@ -14,12 +19,16 @@ import hashlib
 import json
 import math
 import numbers
+from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from . import dynamics
 from .forces import ForceDistribution, make_distribution
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: Intervals drawn per batch. Part of the definition of a replica's force
 #: sequence (a rejection sampler's output can depend on the batch size), so it
@@ -241,6 +250,7 @@ def simulate(
     tau: float = 1.0,
     fluctuating: str = "P",
     integrator: str = "exact",
+    threads: int = 1,
 ) -> xr.Dataset:
     """Simulate every T' for every replica and return per-replica time averages.
 
@@ -270,6 +280,9 @@ def simulate(
     integrator : str
         ``"exact"`` (the event-driven kernel) or ``"euler-<dt>"`` (forward
         Euler with step dt, one of the readings of the paper's method).
+    threads : int
+        Replicas run at once, each on its own thread (>= 1). The result is
+        bit-identical for every value; more threads than replicas are not used.
 
     Returns
     -------
@@ -283,20 +296,29 @@ def simulate(
     ------
     ValueError
         If an argument is invalid (not a number, out of range, a non-integer
-        count or seed); the message reads ``name = value: reason``.
+        count, seed or thread count); the message reads ``name = value: reason``.
     """
     distribution = make_distribution(distribution)
     T, checked = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator, seed)
     mu, intervals, burn_in, replicas, tau, seed = (
         checked[name] for name in ("mu", "intervals", "burn_in", "replicas", "tau", "seed")
     )
-    acc = np.stack(
-        [
-            run_replica(T, mu, distribution, int(intervals), int(burn_in), seed, r, tau, fluctuating, integrator)
-            for r in range(int(replicas))
-        ],
-        axis=1,
-    )
+    threads = _integer("threads", threads, 1)
+
+    def replica(r):
+        return run_replica(T, mu, distribution, intervals, burn_in, seed, r, tau, fluctuating, integrator)
+
+    if threads == 1 or replicas == 1:
+        per_replica = [replica(r) for r in range(replicas)]
+    else:
+        # map returns in replica order whatever order the threads finish in.
+        with ThreadPoolExecutor(max_workers=min(threads, replicas), thread_name_prefix="replica") as pool:
+            per_replica = list(pool.map(replica, range(replicas)))
+    acc = np.stack(per_replica, axis=1)
+    # Imported here: a point job then starts integrating before xarray (and
+    # pandas, which it imports) are loaded.
+    import xarray as xr
+
     stats = statistics_from_accumulators(acc)
     data_vars = {
         name: (("T", "replica"), values, {"long_name": _VARIABLES[name][0], "units": _VARIABLES[name][1]})
@@ -394,6 +416,8 @@ def trajectory(
                 event_time.append(i * tau + x)
                 event_kind.append(kind)
     fluctuating_values = np.concatenate(fluctuating_values)
+    import xarray as xr  # as in simulate: loaded only once the work is done
+
     normal = np.ones_like(fluctuating_values) if tangential else fluctuating_values
     tangential_force = T * fluctuating_values if tangential else np.full_like(fluctuating_values, T)
     return xr.Dataset(
