@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import importlib.util
+import math
 import os
+import re
 import shutil
 import subprocess
 
 import numpy as np
 import pytest
 import xarray as xr
+import yaml
 
-from conftest import copy_workflow, snakemake
+from conftest import REPO, copy_workflow, snakemake
 
 pytestmark = [pytest.mark.slow, pytest.mark.slurm]
 
@@ -53,6 +56,19 @@ def slurm():
         pytest.skip("no local SLURM (start it with: bash .ci/slurm/setup.sh)")
 
 
+def submitted_jobs(log: str) -> dict[str, str]:
+    """SLURM job id -> the rule or group folder of its log, for every job the plugin submitted."""
+    return dict(re.findall(r"submitted with SLURM jobid (\d+) \(log: .*?/slurm_logs/([^/]+)/", log))
+
+
+def points_per_group_job() -> int:
+    """group-components of the group "points" in profiles/slurm (the profile's own figure, not a copy)."""
+    profile = yaml.safe_load((REPO / "profiles/slurm/config.yaml").read_text())
+    assert "simulate=points" in profile["groups"]
+    (size,) = [int(entry.split("=")[1]) for entry in profile["group-components"] if entry.startswith("points=")]
+    return size
+
+
 def test_pipeline_through_slurm_matches_local_run(slurm, tiny_run, tmp_path):
     workdir = copy_workflow(tmp_path)
     # The hard timeout turns a status poll that never ends into a failure.
@@ -68,3 +84,29 @@ def test_pipeline_through_slurm_matches_local_run(slurm, tiny_run, tmp_path):
                 np.testing.assert_array_equal(local[var].values, cluster[var].values, err_msg=f"{name}:{var}")
     for figure in ("fig3_velocity_temperature", "fig4_boundary_conditions"):
         assert (workdir / f"results/test/figures/{figure}.png").stat().st_size > 0
+
+
+def test_points_are_grouped_into_few_slurm_jobs(slurm, tmp_path):
+    # 2 x 12 points: without groups 24 SLURM jobs, one per point; grouped,
+    # ceil(24 / group-components), and bit-identical to a local run.
+    size = points_per_group_job()
+    grid = {"T": [round(0.05 * k, 2) for k in range(1, 13)], "mu": [0.3, 1.2], "intervals": [3000],
+            "burn_in": [50], "replicas": [2], "seed": [5]}
+    n_points = len(grid["T"]) * len(grid["mu"])
+    local = copy_workflow(tmp_path / "local")
+    cluster = copy_workflow(tmp_path / "cluster")
+    for workdir in (local, cluster):
+        (workdir / "config/grouped.yaml").write_text(yaml.safe_dump({"grid": grid}))
+    target = "results/test/dataset.nc"
+    configs = ("--configfile", "config/test.yaml", "config/grouped.yaml")
+    snakemake(local, target, "--cores", "2", *configs)
+    result = snakemake(cluster, target, "--profile", "profiles/slurm", *configs, timeout=900)
+    jobs = submitted_jobs(result.stdout + result.stderr)
+    assert len(jobs) == math.ceil(n_points / size), jobs
+    assert len(jobs) < n_points
+    assert set(jobs.values()) == {"group_points_simulate"}, jobs
+    with xr.open_dataset(local / target) as a, xr.open_dataset(cluster / target) as b:
+        assert a.sizes["T"] * a.sizes["mu"] == n_points
+        assert set(a.data_vars) == set(b.data_vars)
+        for var in a.data_vars:
+            np.testing.assert_array_equal(a[var].values, b[var].values, err_msg=var)

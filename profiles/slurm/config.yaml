@@ -39,7 +39,9 @@ default-resources:
   # (slurm-no-account exists as an option in 2.8 but is not used by it.)
   runtime: 30          # EDIT: wall time in minutes (sbatch -t)
   mem_mb: 1000         # EDIT: sbatch --mem, per job
-  cpus_per_task: 1     # sbatch --cpus-per-task
+  # No cpus_per_task: the plugin then asks for the job's threads
+  # (--cpus-per-task), which for a group job is the threads of the jobs it
+  # runs at once (below).
 
 # Per-rule sizes, from the benchmark files the rules write
 # (results/benchmarks/, max_rss in MB, measured on the development machine):
@@ -52,7 +54,8 @@ default-resources:
 set-resources:
   simulate:
     mem_mb: 500
-    cpus_per_task: 1
+    # One slot of the per-group pool below: a group runs its points one at a time.
+    points_at_once: 1
   forces:
     mem_mb: 500
     runtime: 5
@@ -62,6 +65,47 @@ set-resources:
   fit:
     mem_mb: 1000
     runtime: 30
+
+# Grouped simulate jobs: one SLURM job simulates many points.
+#
+# Each point alone would be a cluster job of a few seconds, and queueing and
+# scheduling cost far more than that (administrators object to thousands of
+# tiny jobs). Every simulate job is put in the group "points", and
+# group-components packs that many independent simulate jobs (points) into
+# one SLURM job: N points make ceil(N / group-components) SLURM jobs
+# (tests/test_slurm.py checks it). Inside, the plugin's Snakemake runs them
+# one after another (the pool points_at_once = 1 is a "local" resource: each
+# group job has its own), each on the rule's threads (simulate.threads,
+# config/README.md), so a group job asks for --cpus-per-task =
+# simulate.threads, --mem = one point's mem_mb and -t = the sum of its
+# points' runtimes (the rule's estimate, at least 5 minutes per point, so
+# the limit asked is generous).
+#
+# Size: at least ~2 minutes of simulation per SLURM job at the paper's point
+# size, 16 replicas x (4e6 + 1000) intervals = 6.4e7 intervals. The whole
+# simulation runs at 20 M intervals/s on one core (issue 11, `python -m
+# stickslip.benchmark` on the 2-core development machine), so a paper point
+# is 3.2 s of work, and 120 s / 3.2 s = 37.5: 40 points, 128 s of work.
+# Each point also costs a Snakemake start inside the job (the plugin runs
+# every job of a group through `srun python -m snakemake --target-jobs ...`)
+# and the script's start and write, a few seconds more (README, "Running on
+# a cluster"), so a group job of 40 paper points runs for several minutes.
+# With threads t per point, or a faster sampler at r M intervals/s, a point
+# is 64 / (r t) s: keep 120 s of work with group-components >= 120 r t / 64
+# (e.g. r = 40, t = 1: 75).
+# EDIT: points per SLURM job (the 2 minutes are a floor, not a ceiling).
+groups:
+  - simulate=points
+group-components:
+  - points=40
+resources:
+  - points_at_once=1
+set-resource-scopes:
+  - points_at_once=local
+# The threads of every job, simulate included, are capped at --cores of the
+# submitting Snakemake, which the workflow profile profiles/default sets to
+# all the cores of the submitting machine: where the compute nodes have more
+# cores than that machine and simulate.threads is larger, pass --cores N.
 
 # Job status polling.  There is no slurmdbd in CI, so `sacct` fails
 # ("Slurm accounting storage is disabled"), yet the plugin defaults to sacct

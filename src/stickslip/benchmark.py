@@ -4,10 +4,16 @@ Run ``python -m stickslip.benchmark`` (``--help`` for options). Everything runs
 on one core in one process; each rate is the best of ``--repeat`` timings, so
 that a busy machine's noise shows as spread, not as a lower figure.
 
+``--plan`` times instead ``snakemake -n`` of synthetic scans of 10^3 and 10^4
+points, and ``--job`` the start of a point job (process start to first
+interval), in a copy of the workflow of ``--workflow``
+(:mod:`stickslip.workflow_benchmark`).
+
 Goals (issue "Simulation core"): the exact kernel at >= 20 million intervals
 per second; a whole simulation (drawing + kernel) at >= 50 % of the rate of
 drawing the forces alone; the kernel >= 30 times the Euler reference at
-dt = 1e-3.
+dt = 1e-3. Issue 11: 10^4 points planned in <= 20 s; <= 0.5 s from the start
+of a point job to its first interval.
 """
 
 from __future__ import annotations
@@ -82,10 +88,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--euler-intervals", type=positive_int, default=20_000, help="intervals for the Euler reference (default 2e4)")
     parser.add_argument("--T", type=float, default=0.5, help="T' of the run (default 0.5)")
     parser.add_argument("--repeat", type=positive_int, default=3, help="timings per figure; the best is kept (default 3)")
+    parser.add_argument("--plan", type=positive_int, nargs="*", metavar="POINTS",
+                        help="instead, time snakemake -n of synthetic scans of POINTS points (default 1000 10000)")
+    parser.add_argument("--job", action="store_true",
+                        help="instead, time a point job from process start to first interval (--repeat runs)")
+    parser.add_argument("--workflow", default=".", metavar="DIR",
+                        help="the workflow folder for --plan and --job (default: the current directory)")
 
 
 def run(args: argparse.Namespace) -> None:
     """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
+    if args.plan is not None or args.job:
+        from . import workflow_benchmark
+
+        if args.plan is not None:
+            workflow_benchmark.run_plan(args.workflow, args.plan or [1_000, 10_000])
+        if args.job:
+            workflow_benchmark.run_job(args.workflow, args.repeat)
+        return
     rates = measure(args.intervals, args.euler_intervals, args.T, repeat=args.repeat)
     print(f"stickslip benchmark: default force distribution, T' = {args.T}, one core, best of {args.repeat}")
     for name, rate in rates.items():

@@ -1,0 +1,241 @@
+"""What running the pipeline costs besides the simulation: planning a scan, and starting a point job.
+
+``stickslip benchmark --plan`` times ``snakemake -n`` (the dry run that
+builds the whole job graph) of synthetic scans of 10^3 and 10^4 points;
+``stickslip benchmark --job`` times a point job from its process start to
+its first integrated interval, and to its exit. Both run the workflow of a
+checkout (``--workflow``, by default the current directory) in a temporary
+copy, so its ``results/`` are never touched, with this Python.
+
+Planning goal (issue 11): 10^4 points planned in <= 20 s. Job goal: <= 0.5 s
+from process start to the first interval.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+#: What a copy of the workflow needs (as tests/conftest.py copies it).
+WORKFLOW_PARTS = ("Snakefile", "rules", "scripts", "report", "config", "profiles")
+
+#: T' values of every synthetic curve: 20 points per curve, the curves along mu.
+PLAN_T = [round(0.05 * k, 2) for k in range(1, 20)] + [0.97]
+
+
+def find_workflow(path) -> Path:
+    """The workflow folder ``path`` (a checkout with its Snakefile), resolved; ValueError naming it otherwise."""
+    folder = Path(path).resolve()
+    missing = [part for part in WORKFLOW_PARTS if part != "report" and not (folder / part).exists()]
+    if missing:
+        raise ValueError(f"--workflow {path}: not a stickslip workflow folder (no {', '.join(missing)} there)")
+    return folder
+
+
+def copy_workflow(source: Path, destination: Path) -> Path:
+    """Copy the parts of the workflow in ``source`` that a run needs into ``destination``."""
+    destination.mkdir(parents=True, exist_ok=True)
+    for part in WORKFLOW_PARTS:
+        if (source / part).is_dir():
+            shutil.copytree(source / part, destination / part, ignore=shutil.ignore_patterns("__pycache__"))
+        elif (source / part).exists():
+            shutil.copy2(source / part, destination / part)
+    return destination
+
+
+def synthetic_grid(n_points: int) -> dict:
+    """The ``grid`` of a scan of ``n_points`` points: :data:`PLAN_T` times ``n_points / 20`` values of mu.
+
+    Raises
+    ------
+    ValueError
+        If ``n_points`` is not a positive multiple of ``len(PLAN_T)``.
+    """
+    per_curve = len(PLAN_T)
+    if n_points < per_curve or n_points % per_curve:
+        raise ValueError(f"points = {n_points}: must be a positive multiple of {per_curve} (T' values per curve)")
+    mu = [round(0.1 + 0.001 * k, 4) for k in range(n_points // per_curve)]
+    return {"T": PLAN_T, "mu": mu}
+
+
+def _environment(workflow: Path) -> dict:
+    """This process's environment, with the workflow's ``src`` first on PYTHONPATH when it has one."""
+    env = dict(os.environ)
+    if (workflow / "src").is_dir():
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(workflow / "src"), env.get("PYTHONPATH")]))
+    return env
+
+
+def _planned_jobs(output: str) -> dict[str, int]:
+    """Rule name -> job count from the table ``snakemake -n --quiet rules`` prints."""
+    counts, lines = {}, output.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("job") and "count" in line:
+            for row in lines[i + 2:]:
+                parts = row.split()
+                if len(parts) != 2 or not parts[1].isdigit():
+                    break
+                counts[parts[0]] = int(parts[1])
+            break
+    return counts
+
+
+def plan(workflow, n_points: int, extra_args=()) -> dict:
+    """Time ``snakemake -n`` of a synthetic scan of ``n_points`` points in a copy of ``workflow``.
+
+    The scan is ``config/test.yaml`` (the tiny run's settings) with the grid
+    of :func:`synthetic_grid`, so that the job graph holds ``n_points``
+    simulate jobs and one run's analysis jobs.
+
+    Parameters
+    ----------
+    workflow : path
+        The workflow folder (:func:`find_workflow`).
+    n_points : int
+        Points of the scan, a multiple of 20.
+    extra_args : sequence of str
+        More Snakemake arguments (e.g. ``("--profile", "profiles/slurm")``).
+
+    Returns
+    -------
+    dict
+        ``seconds`` (wall time of the whole ``snakemake`` process, s) and
+        ``jobs`` (rule -> planned job count).
+
+    Raises
+    ------
+    RuntimeError
+        If Snakemake fails or does not plan ``n_points`` simulate jobs.
+    """
+    import yaml
+
+    workflow = find_workflow(workflow)
+    grid = synthetic_grid(n_points)
+    with tempfile.TemporaryDirectory(prefix="stickslip-plan-") as tmp:
+        copy = copy_workflow(workflow, Path(tmp))
+        (copy / "config/plan.yaml").write_text(yaml.safe_dump({"grid": grid}))
+        command = [sys.executable, "-m", "snakemake", "-n", "--quiet", "rules", "--cores", "1",
+                   "--configfile", "config/test.yaml", "config/plan.yaml", *extra_args]  # fmt: skip
+        start = time.perf_counter()
+        result = subprocess.run(command, cwd=copy, env=_environment(workflow), capture_output=True, text=True)
+        seconds = time.perf_counter() - start
+    output = result.stdout + result.stderr
+    jobs = _planned_jobs(output)
+    if result.returncode != 0 or jobs.get("simulate") != n_points:
+        raise RuntimeError(
+            f"snakemake -n of {n_points} points planned {jobs.get('simulate')} simulate jobs "
+            f"(exit status {result.returncode}):\n{output[-3000:]}"
+        )
+    return {"seconds": seconds, "jobs": jobs}
+
+
+#: The child of :func:`job_start`: Snakemake's script preamble (its imports and
+#: the ``snakemake`` object), then scripts/simulate.py. The first call of a
+#: kernel is timed by wrapping the kernels as stickslip.dynamics is imported,
+#: so that nothing is imported before the script imports it.
+_JOB_CHILD = r"""
+import sys, time
+t_start = float(sys.argv[1])
+import importlib.abc, importlib.machinery, json, runpy, types
+marks = {}
+class _Hook(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name != "stickslip.dynamics":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.machinery.PathFinder.find_spec(name, path)
+        load = spec.loader.exec_module
+        def exec_module(module):
+            load(module)
+            for kernel in ("advance", "advance_euler"):
+                def first_call(*args, _kernel=getattr(module, kernel)):
+                    marks.setdefault("first interval", time.time() - t_start)
+                    return _kernel(*args)
+                setattr(module, kernel, first_call)
+        spec.loader.exec_module = exec_module
+        return spec
+sys.meta_path.insert(0, _Hook())
+import pickle
+from snakemake.logging import logger
+from snakemake.iocontainers import Snakemake
+marks["snakemake preamble"] = time.time() - t_start
+wildcards, spec, output, threads = json.loads(sys.argv[3])
+snakemake = types.SimpleNamespace(
+    wildcards=wildcards, params=types.SimpleNamespace(spec=spec), log=[output + ".log"], output=[output],
+    rule="simulate", threads=threads,
+)
+runpy.run_path(sys.argv[2], init_globals={"snakemake": snakemake}, run_name="__main__")
+marks["written"] = time.time() - t_start
+print(json.dumps(marks))
+"""
+
+
+def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 2) -> list[dict]:
+    """Time a point job of scripts/simulate.py, as Snakemake starts it, ``repeat`` times.
+
+    The point is tiny (``replicas`` x ``intervals`` of the default
+    distribution), so that its times are the job's fixed costs. One run
+    first, untimed, fills numba's cache.
+
+    Returns
+    -------
+    list of dict
+        Per run, seconds since the process was started (``subprocess.Popen``):
+        ``snakemake preamble`` (Snakemake's imports done), ``first interval``
+        (the first kernel call), ``written`` (the file written) and ``exit``
+        (the process gone).
+    """
+    from .forces import DEFAULT_SPEC, make_distribution
+    from .grid import Point, distribution_id
+
+    workflow = find_workflow(workflow)
+    point = Point(distribution_id(make_distribution(DEFAULT_SPEC)), "P", "exact", 1.0, 0.6438, intervals, 0,
+                  replicas, 1, 0.5)  # fmt: skip
+    wildcards = {name: str(value) for name, value in vars(point).items()}
+    runs = []
+    with tempfile.TemporaryDirectory(prefix="stickslip-job-") as tmp:
+        argument = json.dumps([wildcards, DEFAULT_SPEC, str(Path(tmp) / "point.nc"), 1])
+        for i in range(repeat + 1):
+            start = time.time()
+            result = subprocess.run(
+                [sys.executable, "-c", _JOB_CHILD, repr(start), str(workflow / "scripts/simulate.py"), argument],
+                env=_environment(workflow), capture_output=True, text=True,
+            )  # fmt: skip
+            exit_seconds = time.time() - start
+            if result.returncode != 0:
+                raise RuntimeError(f"the point job failed (exit status {result.returncode}):\n{result.stderr[-3000:]}")
+            if i > 0:
+                runs.append(json.loads(result.stdout.splitlines()[-1]) | {"exit": exit_seconds})
+    return runs
+
+
+def run_plan(workflow, sizes) -> None:
+    """Print the seconds of ``snakemake -n`` for a 20-point scan (start-up) and each size in ``sizes``."""
+    for n_points in sizes:  # every size refused before the first (slow) run
+        synthetic_grid(n_points)
+    print(f"snakemake -n of synthetic scans ({sys.executable} -m snakemake, workflow {find_workflow(workflow)})")
+    baseline = plan(workflow, len(PLAN_T))["seconds"]
+    print(f"  {len(PLAN_T):>6d} points {baseline:8.1f} s   (start-up: imports, config, one curve)")
+    for n_points in (n for n in sizes if n > len(PLAN_T)):
+        seconds = plan(workflow, n_points)["seconds"]
+        per_point = (seconds - baseline) / (n_points - len(PLAN_T)) * 1e3
+        goal = "   (goal <= 20 s)" if n_points == 10_000 else ""
+        print(f"  {n_points:>6d} points {seconds:8.1f} s   {per_point:6.2f} ms per point beyond start-up{goal}")
+
+
+def run_job(workflow, repeat: int) -> None:
+    """Print the times of :func:`job_start`: the best and the median of ``repeat`` runs."""
+    runs = job_start(workflow, repeat)
+    print(f"a point job of scripts/simulate.py, {repeat} runs (numba cache warm); seconds since the process started")
+    print(f"  {'':<20s} {'best':>7s} {'median':>7s}")
+    for mark in ("snakemake preamble", "first interval", "written", "exit"):
+        values = [run[mark] for run in runs]
+        goal = "   (goal <= 0.5 s)" if mark == "first interval" else ""
+        print(f"  {mark:<20s} {min(values):7.2f} {statistics.median(values):7.2f}{goal}")

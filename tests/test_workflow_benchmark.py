@@ -1,0 +1,43 @@
+"""The planning and job-start benchmarks measure what they say (no timed assertions)."""
+
+from __future__ import annotations
+
+import pytest
+
+from conftest import REPO
+from stickslip import workflow_benchmark
+from stickslip.cli import main
+
+
+@pytest.mark.parametrize("n_points", [0, 19, 30, -20])
+def test_synthetic_grid_refuses_sizes_it_cannot_make(n_points):
+    with pytest.raises(ValueError, match=f"points = {n_points}: must be a positive multiple of 20"):
+        workflow_benchmark.synthetic_grid(n_points)
+
+
+def test_synthetic_grid_has_the_points_asked_for():
+    grid = workflow_benchmark.synthetic_grid(1_000)
+    assert len(grid["T"]) * len(grid["mu"]) == 1_000
+    assert len(set(grid["mu"])) == len(grid["mu"]) and len(set(grid["T"])) == len(grid["T"])
+    assert all(0 <= T < 1 for T in grid["T"]) and all(mu > 0 for mu in grid["mu"])
+
+
+def test_a_folder_without_a_workflow_is_named(tmp_path):
+    with pytest.raises(ValueError, match=f"--workflow {tmp_path}: not a stickslip workflow folder"):
+        workflow_benchmark.find_workflow(tmp_path)
+    assert main(["benchmark", "--plan", "40", "--workflow", str(tmp_path)]) == 1
+
+
+@pytest.mark.slow
+def test_plan_builds_the_graph_of_the_synthetic_scan():
+    result = workflow_benchmark.plan(REPO, 40)
+    # 40 points, one run: its analysis jobs once each, whatever the grid size.
+    assert result["jobs"]["simulate"] == 40
+    assert result["jobs"]["aggregate"] == 1
+    assert result["seconds"] > 0
+
+
+@pytest.mark.slow
+def test_job_start_times_come_in_the_order_of_the_job():
+    (run,) = workflow_benchmark.job_start(REPO, repeat=1)
+    assert 0 < run["snakemake preamble"] < run["first interval"] < run["written"] < run["exit"]
