@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 
 from .dynamics import parse_integrator
 from .forces import ForceDistribution, make_distribution
@@ -85,7 +85,9 @@ class Point:
 
     @property
     def path(self) -> str:
-        return POINT_PATTERN.format(**{k: format_value(v) for k, v in asdict(self).items()})
+        # vars(), not dataclasses.asdict, which deep-copies every field: the
+        # pipeline builds this path for every point of a run when it plans.
+        return POINT_PATTERN.format(**{k: format_value(v) for k, v in vars(self).items()})
 
     @classmethod
     def from_wildcards(cls, wildcards) -> Point:
