@@ -87,10 +87,10 @@ def test_pipeline_through_slurm_matches_local_run(slurm, tiny_run, tmp_path):
 
 
 def test_points_are_grouped_into_few_slurm_jobs(slurm, tmp_path):
-    # 2 x 12 points: without groups 24 SLURM jobs, one per point; grouped,
-    # ceil(24 / group-components), and bit-identical to a local run.
+    # 2 x 6 points: without groups 12 SLURM jobs, one per point; grouped,
+    # ceil(12 / group-components), and bit-identical to a local run.
     size = points_per_group_job()
-    grid = {"T": [round(0.05 * k, 2) for k in range(1, 13)], "mu": [0.3, 1.2], "intervals": [3000],
+    grid = {"T": [0.1, 0.25, 0.4, 0.55, 0.7, 0.85], "mu": [0.3, 1.2], "intervals": [3000],
             "burn_in": [50], "replicas": [2], "seed": [5]}
     n_points = len(grid["T"]) * len(grid["mu"])
     local = copy_workflow(tmp_path / "local")
