@@ -1,5 +1,7 @@
 """Rule simulate: one parameter point (every replica at one T') to NetCDF, replicas on the rule's threads."""
 
+import logging
+import os
 import time
 
 from stickslip import provenance
@@ -28,3 +30,9 @@ elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)
 ds.attrs.update(provenance.attributes())
 write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/simulate.py)")
+
+# The point is written (atomically) and the log is flushed below: end here.
+# A normal exit tears down numba, scipy and xarray module by module, which
+# took 1.1-1.6 s per job against 0.03-0.09 s for os._exit (2 busy cores).
+logging.shutdown()
+os._exit(0)

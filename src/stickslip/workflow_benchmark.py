@@ -139,7 +139,8 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
 #: The child of :func:`job_start`: Snakemake's script preamble (its imports and
 #: the ``snakemake`` object), then scripts/simulate.py. The first call of a
 #: kernel is timed by wrapping the kernels as stickslip.dynamics is imported,
-#: so that nothing is imported before the script imports it.
+#: so that nothing is imported before the script imports it; "written" is
+#: taken when the script returns or calls os._exit.
 _JOB_CHILD = r"""
 import sys, time
 t_start = float(sys.argv[1])
@@ -171,9 +172,17 @@ snakemake = types.SimpleNamespace(
     wildcards=wildcards, params=types.SimpleNamespace(spec=spec), log=[output + ".log"], output=[output],
     rule="simulate", threads=threads,
 )
+def report():
+    marks["written"] = time.time() - t_start
+    print(json.dumps(marks), flush=True)
+import os
+_exit = os._exit
+def report_and_exit(status):  # the script may end with os._exit
+    report()
+    _exit(status)
+os._exit = report_and_exit
 runpy.run_path(sys.argv[2], init_globals={"snakemake": snakemake}, run_name="__main__")
-marks["written"] = time.time() - t_start
-print(json.dumps(marks))
+report()
 """
 
 
