@@ -19,7 +19,7 @@ rule fit:
         "results/benchmarks/{run}/fit.tsv"
     threads: 1
     resources:
-        mem_mb=2000,
+        mem_mb=1000,
         runtime=30,
     script:
         "../scripts/fit.py"

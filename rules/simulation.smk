@@ -18,7 +18,7 @@ rule forces:
         "results/benchmarks/{run}/forces/{label}.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=500,
         runtime=5,
     script:
         "../scripts/forces.py"
@@ -36,7 +36,8 @@ rule simulate:
         POINT_LOG,
     benchmark:
         POINT_BENCHMARK
-    threads: 1
+    # Replicas in parallel, bit-identical to one thread: simulate.threads, the largest over the runs.
+    threads: max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
     resources:
         mem_mb=500,
         runtime=simulate_minutes,

@@ -177,7 +177,7 @@ def test_cost_model():
     assert planning.point_cpu_seconds(_point()) == pytest.approx(16 * 4_001_000 / planning.EXACT_INTERVALS_PER_SECOND)
     euler = planning.point_cpu_seconds(_point(integrator="euler-0.01"))
     assert euler == pytest.approx(16 * 4_001_000 * 100 / planning.EULER_STEPS_PER_SECOND)
-    assert planning.time_limit_minutes(_point()) == 5
+    assert planning.time_limit_minutes(_point()) == 2
     assert planning.time_limit_minutes(_point(intervals=10**10)) == pytest.approx(
         planning.TIME_LIMIT_FACTOR * 16 * (10**10 + 1000) / planning.EXACT_INTERVALS_PER_SECOND / 60, abs=1
     )

@@ -38,8 +38,13 @@ def point_cpu_seconds(point: Point) -> float:
 
 
 def time_limit_minutes(point: Point) -> int:
-    """The SLURM time limit of a point's job: ``TIME_LIMIT_FACTOR`` times the estimate, at least 5 minutes."""
-    return max(5, math.ceil(TIME_LIMIT_FACTOR * point_cpu_seconds(point) / 60))
+    """The SLURM time limit of a point's job: ``TIME_LIMIT_FACTOR`` times the estimate, at least 2 minutes.
+
+    The floor covers the job's start (imports, numba's cached compile) on a
+    slow node; it is small because grouped cluster jobs (profiles/slurm) ask
+    for the sum of their points' limits.
+    """
+    return max(2, math.ceil(TIME_LIMIT_FACTOR * point_cpu_seconds(point) / 60))
 
 
 @dataclass(frozen=True)
