@@ -27,9 +27,9 @@ include: "rules/common.smk"
 
 
 wildcard_constraints:
+    **WILDCARD_CONSTRAINTS,
     run="[a-z0-9][a-z0-9_-]*",
     label="[A-Za-z0-9_.+-]+",
-    **WILDCARD_CONSTRAINTS,
 
 
 # Light rules run where Snakemake runs, also on a cluster.

@@ -1,7 +1,6 @@
 # Fits, the comparison with the paper, and the summary of a scan.
 
 
-
 rule fit:
     """eq1, eq2 and the Navier slip law for every curve of a run, with bootstrap intervals."""
     input:
@@ -10,9 +9,6 @@ rule fit:
     output:
         json="results/{run}/fits.json",
         netcdf="results/{run}/fits.nc",
-    params:
-        settings=lambda w: run_config(w)["fit"],
-        code=code_digest(SCRIPTS / "fit.py"),
     log:
         "results/logs/{run}/fit.log",
     benchmark:
@@ -21,6 +17,9 @@ rule fit:
     resources:
         mem_mb=1000,
         runtime=30,
+    params:
+        settings=lambda w: run_config(w)["fit"],
+        code=code_digest(SCRIPTS / "fit.py"),
     script:
         "../scripts/fit.py"
 
@@ -38,14 +37,14 @@ rule compare:
             category="{run}",
             subcategory="comparison with the paper",
         ),
-    params:
-        code=code_digest(SCRIPTS / "compare.py"),
     log:
         "results/logs/{run}/compare.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        code=code_digest(SCRIPTS / "compare.py"),
     script:
         "../scripts/compare.py"
 
@@ -55,16 +54,17 @@ rule resolved_config:
     input:
         stamp=config_stamp("config"),
     output:
-        report("results/{run}/config.yaml", caption="../report/config.rst", category="{run}", subcategory="configuration"),
-    params:
-        config=run_config,
-        code=code_digest(SCRIPTS / "resolved_config.py"),
+        report(
+            "results/{run}/config.yaml", caption="../report/config.rst", category="{run}", subcategory="configuration"
+        ),
     log:
         "results/logs/{run}/resolved_config.log",
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        config=run_config,
+        code=code_digest(SCRIPTS / "resolved_config.py"),
     script:
         "../scripts/resolved_config.py"
-

@@ -1,16 +1,15 @@
 # The paper's figures 1-4 and the force distributions, each as PDF and PNG.
 
 
-
 rule figure_schematic:
     """Figure 1: the particle on the plane with P, T, V and the friction F."""
     output:
         **figure_outputs("fig1_schematic", "../report/fig1.rst"),
-    params:
-        code=code_digest(SCRIPTS / "figure_schematic.py"),
     log:
         "results/logs/{run}/figure_schematic.log",
     threads: 1
+    params:
+        code=code_digest(SCRIPTS / "figure_schematic.py"),
     script:
         "../scripts/figure_schematic.py"
 
@@ -21,11 +20,11 @@ rule figure_dynamics:
         "results/{run}/trace.nc",
     output:
         **figure_outputs("fig2_dynamics", "../report/fig2.rst"),
-    params:
-        code=code_digest(SCRIPTS / "figure_dynamics.py"),
     log:
         "results/logs/{run}/figure_dynamics.log",
     threads: 1
+    params:
+        code=code_digest(SCRIPTS / "figure_dynamics.py"),
     script:
         "../scripts/figure_dynamics.py"
 
@@ -37,11 +36,11 @@ rule figure_velocity_temperature:
         fits="results/{run}/fits.nc",
     output:
         **figure_outputs("fig3_velocity_temperature", "../report/fig3.rst"),
-    params:
-        code=code_digest(SCRIPTS / "figure_velocity_temperature.py"),
     log:
         "results/logs/{run}/figure_velocity_temperature.log",
     threads: 1
+    params:
+        code=code_digest(SCRIPTS / "figure_velocity_temperature.py"),
     script:
         "../scripts/figure_velocity_temperature.py"
 
@@ -54,12 +53,12 @@ rule figure_boundary_conditions:
         stamp=config_stamp("fit"),
     output:
         **figure_outputs("fig4_boundary_conditions", "../report/fig4.rst"),
-    params:
-        settings=lambda w: run_config(w)["fit"],
-        code=code_digest(SCRIPTS / "figure_boundary_conditions.py"),
     log:
         "results/logs/{run}/figure_boundary_conditions.log",
     threads: 1
+    params:
+        settings=lambda w: run_config(w)["fit"],
+        code=code_digest(SCRIPTS / "figure_boundary_conditions.py"),
     script:
         "../scripts/figure_boundary_conditions.py"
 
@@ -70,11 +69,11 @@ rule figure_forces:
         lambda w: expand("results/{run}/forces/{label}.nc", run=w.run, label=run_grid(w).axes["distribution"]),
     output:
         **figure_outputs("forces", "../report/forces.rst"),
-    params:
-        code=code_digest(SCRIPTS / "figure_forces.py"),
     log:
         "results/logs/{run}/figure_forces.log",
     threads: 1
+    params:
+        code=code_digest(SCRIPTS / "figure_forces.py"),
     script:
         "../scripts/figure_forces.py"
 
@@ -86,11 +85,11 @@ rule figure_residuals_velocity_temperature:
         fits="results/{run}/fits.nc",
     output:
         **figure_outputs("fig3_residuals", "../report/fig3_residuals.rst"),
-    params:
-        code=code_digest(SCRIPTS / "figure_residuals_velocity_temperature.py"),
     log:
         "results/logs/{run}/figure_residuals_velocity_temperature.log",
     threads: 1
+    params:
+        code=code_digest(SCRIPTS / "figure_residuals_velocity_temperature.py"),
     script:
         "../scripts/figure_residuals_velocity_temperature.py"
 
@@ -102,10 +101,10 @@ rule figure_residuals_boundary_conditions:
         fits="results/{run}/fits.nc",
     output:
         **figure_outputs("fig4_residuals", "../report/fig4_residuals.rst"),
-    params:
-        code=code_digest(SCRIPTS / "figure_residuals_boundary_conditions.py"),
     log:
         "results/logs/{run}/figure_residuals_boundary_conditions.log",
     threads: 1
+    params:
+        code=code_digest(SCRIPTS / "figure_residuals_boundary_conditions.py"),
     script:
         "../scripts/figure_residuals_boundary_conditions.py"

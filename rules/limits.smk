@@ -2,7 +2,6 @@
 # powers, eq1 at T' -> 1, and eq1 against a law that honours both limits.
 
 
-
 rule limits:
     """Local exponents with replica-bootstrap SEs, eq1's T' -> 1 limit, eq1 against the limits law."""
     input:
@@ -12,9 +11,6 @@ rule limits:
         markdown="results/{run}/limits.md",
         json="results/{run}/limits.json",
         netcdf="results/{run}/limits.nc",
-    params:
-        settings=lambda w: run_config(w)["limits"],
-        code=code_digest(SCRIPTS / "limits.py"),
     log:
         "results/logs/{run}/limits.log",
     benchmark:
@@ -23,6 +19,9 @@ rule limits:
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        settings=lambda w: run_config(w)["limits"],
+        code=code_digest(SCRIPTS / "limits.py"),
     script:
         "../scripts/limits.py"
 
@@ -56,13 +55,13 @@ rule figure_limits:
             category="{run}",
             subcategory="limits",
         ),
-    params:
-        code=code_digest(SCRIPTS / "figure_limits.py"),
     log:
         "results/logs/{run}/figure_limits.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        code=code_digest(SCRIPTS / "figure_limits.py"),
     script:
         "../scripts/figure_limits.py"

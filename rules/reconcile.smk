@@ -3,7 +3,6 @@
 # convention, ranked by how many of the paper's constants it reproduces.
 
 
-
 rule reconcile_curve:
     """One curve under every estimator, T' grid and window: all conventions with bootstrap intervals."""
     input:
@@ -11,20 +10,20 @@ rule reconcile_curve:
         stamp=config_stamp("reconcile"),
     output:
         "results/{run}/reconcile/curve{index}.json",
-    wildcard_constraints:
-        index="[0-9]+",
-    params:
-        fit=lambda w: run_config(w)["fit"],
-        settings=lambda w: run_config(w)["reconcile"],
-        code=code_digest(SCRIPTS / "reconcile_curve.py"),
     log:
         "results/logs/{run}/reconcile_curve{index}.log",
     benchmark:
         "results/benchmarks/{run}/reconcile_curve{index}.tsv"
+    wildcard_constraints:
+        index="[0-9]+",
     threads: 1
     resources:
         mem_mb=2000,
         runtime=30,
+    params:
+        fit=lambda w: run_config(w)["fit"],
+        settings=lambda w: run_config(w)["reconcile"],
+        code=code_digest(SCRIPTS / "reconcile_curve.py"),
     script:
         "../scripts/reconcile_curve.py"
 
@@ -39,16 +38,16 @@ rule reconcile:
         json="results/{run}/reconcile.json",
         csv="results/{run}/reconcile.csv",
         netcdf="results/{run}/reconcile.nc",
-    params:
-        fit=lambda w: run_config(w)["fit"],
-        settings=lambda w: run_config(w)["reconcile"],
-        code=code_digest(SCRIPTS / "reconcile.py"),
     log:
         "results/logs/{run}/reconcile.log",
     threads: 1
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        fit=lambda w: run_config(w)["fit"],
+        settings=lambda w: run_config(w)["reconcile"],
+        code=code_digest(SCRIPTS / "reconcile.py"),
     script:
         "../scripts/reconcile.py"
 
@@ -70,13 +69,13 @@ rule figure_reconcile:
             category="{run}",
             subcategory="reconciliation",
         ),
-    params:
-        code=code_digest(SCRIPTS / "figure_reconcile.py"),
     log:
         "results/logs/{run}/figure_reconcile.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        code=code_digest(SCRIPTS / "figure_reconcile.py"),
     script:
         "../scripts/figure_reconcile.py"

@@ -5,7 +5,6 @@
 from stickslip.grid import CURVE_AXES
 
 
-
 rule summary:
     """Constants along the scan's axes with intervals, and the checks the scan can make."""
     input:
@@ -22,9 +21,6 @@ rule summary:
             category="{run}",
             subcategory="scan summary",
         ),
-    params:
-        coulomb=lambda w: run_config(w)["summary"]["coulomb_limit"],
-        code=code_digest(SCRIPTS / "summary.py"),
     log:
         "results/logs/{run}/summary.log",
     benchmark:
@@ -33,6 +29,9 @@ rule summary:
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        coulomb=lambda w: run_config(w)["summary"]["coulomb_limit"],
+        code=code_digest(SCRIPTS / "summary.py"),
     script:
         "../scripts/summary.py"
 
@@ -54,17 +53,17 @@ rule figure_constants:
             category="{run}",
             subcategory="scan summary",
         ),
+    log:
+        "results/logs/{run}/figure_constants_{axis}.log",
     wildcard_constraints:
         # A scan axis, or the variance of each distribution along the distribution axis.
         axis="|".join((*CURVE_AXES, "distribution_variance")),
-    params:
-        code=code_digest(SCRIPTS / "figure_constants.py"),
-    log:
-        "results/logs/{run}/figure_constants_{axis}.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        code=code_digest(SCRIPTS / "figure_constants.py"),
     script:
         "../scripts/figure_constants.py"
 
@@ -86,13 +85,13 @@ rule figure_coulomb_limit:
             category="{run}",
             subcategory="scan summary",
         ),
-    params:
-        code=code_digest(SCRIPTS / "figure_coulomb_limit.py"),
     log:
         "results/logs/{run}/figure_coulomb_limit.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        code=code_digest(SCRIPTS / "figure_coulomb_limit.py"),
     script:
         "../scripts/figure_coulomb_limit.py"

@@ -1,5 +1,6 @@
 # The wall law of every curve, exported for continuum solvers (stickslip.wall_law).
 
+
 rule wall_law:
     """V'(T'), its inverse and theta'(V') of each curve: the simulated curve interpolated monotonically, exact limits outside."""
     input:
@@ -8,8 +9,6 @@ rule wall_law:
     output:
         netcdf="results/{run}/wall_law.nc",
         csv="results/{run}/wall_law.csv",
-    params:
-        code=code_digest(SCRIPTS / "wall_law.py"),
     log:
         "results/logs/{run}/wall_law.log",
     benchmark:
@@ -18,5 +17,7 @@ rule wall_law:
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        code=code_digest(SCRIPTS / "wall_law.py"),
     script:
         "../scripts/wall_law.py"

@@ -15,4 +15,6 @@ write_json(result["summary"] | {"provenance": provenance.attributes()}, snakemak
 write_text(result["markdown"], snakemake.output.markdown)
 write_text(result["csv"], snakemake.output.csv)
 result["dataset"].attrs.update(provenance.attributes())
-write_dataset(result["dataset"], snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/reconcile.py)")
+write_dataset(
+    result["dataset"], snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/reconcile.py)"
+)

@@ -15,8 +15,8 @@ import shutil
 
 import pytest
 import yaml
-
 from conftest import REPO
+
 from stickslip.configuration import NOT_INHERITED, ConfigError, RunSource, check_runs, merge_override, selected_runs
 
 SCHEMA = REPO / "config/schema.yaml"
@@ -24,10 +24,16 @@ BEFORE = json.loads((REPO / "tests/data/resolved_scans_8852704.json").read_text(
 
 
 def test_merge_is_a_json_merge_patch():
-    base = {"grid": {"T": [0.1, 0.2], "mu": [0.6], "distribution": {"m": {"family": "mueth", "b": 0.5}}},
-            "fit": {"T_min": 0.05, "mu_s": 0.4}, "limits": {"enabled": True}}
-    override = {"grid": {"T": [0.3], "distribution": {"m": {"family": "exponential"}, "g": {"family": "gamma"}}},
-                "fit": {"mu_s": None}, "summary": {"coulomb_limit": True}}
+    base = {
+        "grid": {"T": [0.1, 0.2], "mu": [0.6], "distribution": {"m": {"family": "mueth", "b": 0.5}}},
+        "fit": {"T_min": 0.05, "mu_s": 0.4},
+        "limits": {"enabled": True},
+    }
+    override = {
+        "grid": {"T": [0.3], "distribution": {"m": {"family": "exponential"}, "g": {"family": "gamma"}}},
+        "fit": {"mu_s": None},
+        "summary": {"coulomb_limit": True},
+    }
     merged = merge_override(base, override)
     assert merged == {
         # lists replace; a distribution spec replaces the base's whole; new labels follow the inherited ones
@@ -95,17 +101,37 @@ def test_a_scan_does_not_inherit_its_identity(config_dir):
 BAD_KEYS = [
     # (scan file, edit of config.yaml or None, message)
     ({"grid": {"tau": [-1.0]}}, None, "config/scans/bad.yaml: grid.tau.0 = -1.0: -1.0 is less than or equal to"),
-    ({"grid": {"mu": [0.5]}}, {"trace": {"T": 1.5}},
-     "config/config.yaml (inherited by config/scans/bad.yaml): trace.T = 1.5"),
-    ({"fit": {"T_min": 0.97}}, None,
-     "config/scans/bad.yaml, config/config.yaml (inherited by config/scans/bad.yaml): fit.T_min = 0.97 must be below fit.T_max = 0.95"),
-    ({"grid": {"distribution": {"g": {"family": "gamma", "k": -1}}}}, None,
-     "config/scans/bad.yaml: grid.distribution.g.k = -1: must be > 0"),
-    ({"grid": {"fluctuating": ["P", "P"]}}, None, "config/scans/bad.yaml: grid.fluctuating = ['P', 'P']: values must be distinct"),
+    (
+        {"grid": {"mu": [0.5]}},
+        {"trace": {"T": 1.5}},
+        "config/config.yaml (inherited by config/scans/bad.yaml): trace.T = 1.5",
+    ),
+    (
+        {"fit": {"T_min": 0.97}},
+        None,
+        "config/scans/bad.yaml, config/config.yaml (inherited by config/scans/bad.yaml): fit.T_min = 0.97 must be below fit.T_max = 0.95",
+    ),
+    (
+        {"grid": {"distribution": {"g": {"family": "gamma", "k": -1}}}},
+        None,
+        "config/scans/bad.yaml: grid.distribution.g.k = -1: must be > 0",
+    ),
+    (
+        {"grid": {"fluctuating": ["P", "P"]}},
+        None,
+        "config/scans/bad.yaml: grid.fluctuating = ['P', 'P']: values must be distinct",
+    ),
     ({"grid": {"T": [0.2, float("nan")]}}, None, "config/scans/bad.yaml: grid.T.1 = nan: must be a finite number"),
-    ({"description": "x"}, {"grid": {"distribution": {"mueth": {"family": "mueth", "b": 3}}}},
-     "config/config.yaml (inherited by config/scans/bad.yaml): grid.distribution.mueth.b = 3"),
-    ({"grid": {"typo": [1]}}, None, "config/scans/bad.yaml: grid: Additional properties are not allowed ('typo' was unexpected)"),
+    (
+        {"description": "x"},
+        {"grid": {"distribution": {"mueth": {"family": "mueth", "b": 3}}}},
+        "config/config.yaml (inherited by config/scans/bad.yaml): grid.distribution.mueth.b = 3",
+    ),
+    (
+        {"grid": {"typo": [1]}},
+        None,
+        "config/scans/bad.yaml: grid: Additional properties are not allowed ('typo' was unexpected)",
+    ),
 ]
 
 

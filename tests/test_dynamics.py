@@ -1,5 +1,6 @@
 """The exact stick-slip kernel against invariants, limits and independent integrators."""
 
+import itertools
 import math
 
 import numpy as np
@@ -66,7 +67,7 @@ def _reference_interval(v0, p0, p1, T, mu, h):
         if 0.0 < s_zero < h:
             breaks = [0.0, s_zero, h]
     v, int_v, int_v2, slide = v0, 0.0, 0.0, 0.0
-    for start, end in zip(breaks[:-1], breaks[1:]):
+    for start, end in itertools.pairwise(breaks):
         g_mid = g(0.5 * (start + end))
         if v == 0 and g_mid <= 0:
             continue  # at rest and not driven on this piece
@@ -78,7 +79,7 @@ def _reference_interval(v0, p0, p1, T, mu, h):
             time_unit = min(time_unit, length)
         velocity_unit = max(v, mu * max(abs(g_start), abs(g(end))) * time_unit)
 
-        def rhs(u, y):
+        def rhs(u, y, start=start, time_unit=time_unit, velocity_unit=velocity_unit):
             # y = (V'/velocity_unit, and the integrals of it, of its square and of 1 over u)
             return [mu * time_unit / velocity_unit * g(start + time_unit * u), y[0], y[0] ** 2, 1.0]
 
@@ -86,8 +87,14 @@ def _reference_interval(v0, p0, p1, T, mu, h):
             return y[0]
 
         stops.terminal, stops.direction = True, -1
-        sol = solve_ivp(rhs, (0.0, length / time_unit), [v / velocity_unit, 0, 0, 0],
-                        events=stops if g_mid < 0 else None, rtol=1e-12, atol=1e-14)
+        sol = solve_ivp(
+            rhs,
+            (0.0, length / time_unit),
+            [v / velocity_unit, 0, 0, 0],
+            events=stops if g_mid < 0 else None,
+            rtol=1e-12,
+            atol=1e-14,
+        )
         y = sol.y[:, -1]
         int_v += velocity_unit * time_unit * y[1]
         int_v2 += velocity_unit**2 * time_unit * y[2]
@@ -166,7 +173,7 @@ def test_constant_force_limits():
 def test_velocity_nonnegative_and_finite_along_a_long_record():
     nodes = default_nodes(100_000, seed=11)
     for T in (0.1, 0.5, 0.95):
-        v_start, slides, t_stick, t_restart = dynamics.record(nodes, T, 1.0, 1.0, False, 0.0)
+        v_start, _slides, t_stick, t_restart = dynamics.record(nodes, T, 1.0, 1.0, False, 0.0)
         assert np.all(np.isfinite(v_start)) and np.all(v_start >= 0)
         assert np.all((t_stick == -1) | ((t_stick > 0) & (t_stick <= 1)))
         assert np.all((t_restart == -1) | ((t_restart >= 0) & (t_restart < 1)))
@@ -221,8 +228,16 @@ def test_threads_give_bit_identical_results(spec, fluctuating, integrator):
     # threads than replicas; runs longer than one force batch.
     from stickslip.simulation import CHUNK_INTERVALS
 
-    kw = dict(mu=0.6, distribution=spec, intervals=CHUNK_INTERVALS + 500, burn_in=50, replicas=5, seed=4,
-              fluctuating=fluctuating, integrator=integrator)
+    kw = dict(
+        mu=0.6,
+        distribution=spec,
+        intervals=CHUNK_INTERVALS + 500,
+        burn_in=50,
+        replicas=5,
+        seed=4,
+        fluctuating=fluctuating,
+        integrator=integrator,
+    )
     serial = simulate([0.3, 0.7], threads=1, **kw)
     for threads in (2, 3, 8):
         threaded = simulate([0.3, 0.7], threads=threads, **kw)

@@ -10,11 +10,10 @@ distribution (and the run dataset that gathers them).
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 import yaml
-
 from conftest import copy_workflow, jobs_planned, snakemake
+
 from stickslip.empirical import example_samples
 
 pytestmark = pytest.mark.slow
@@ -98,6 +97,8 @@ def test_bad_data_stops_the_run_before_any_job(workdir):
         path.write_text(original)
     assert result.returncode != 0
     output = result.stdout + result.stderr
-    assert ("config/scans/tiny-e.yaml: grid.distribution.data.file = 'config/data/forces.txt': "
-            "holds 50 samples; at least 100 are needed") in output, output[-3000:]
+    assert (
+        "config/scans/tiny-e.yaml: grid.distribution.data.file = 'config/data/forces.txt': "
+        "holds 50 samples; at least 100 are needed"
+    ) in output, output[-3000:]
     assert "Job stats" not in output

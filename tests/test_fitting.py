@@ -189,10 +189,10 @@ def test_bootstrap_is_reproducible_from_seed():
     a = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
     b = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
     c = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=5, conventions=["loglog-unweighted"])
-    np.testing.assert_array_equal(a["estimates"]["loglog-unweighted"]["beta"],
-                                  b["estimates"]["loglog-unweighted"]["beta"])
-    assert not np.array_equal(a["estimates"]["loglog-unweighted"]["beta"],
-                              c["estimates"]["loglog-unweighted"]["beta"])
+    np.testing.assert_array_equal(
+        a["estimates"]["loglog-unweighted"]["beta"], b["estimates"]["loglog-unweighted"]["beta"]
+    )
+    assert not np.array_equal(a["estimates"]["loglog-unweighted"]["beta"], c["estimates"]["loglog-unweighted"]["beta"])
 
 
 N_COVERAGE = 50
@@ -217,8 +217,9 @@ def test_alpha_ci_coverage():
     for i in range(N_COVERAGE):
         rng = np.random.default_rng(10_000 + i)
         vm, vsq = synthetic(T_GRID, 30, rng)
-        res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=200, seed=i,
-                              conventions=["velocity-weighted"])
+        res = fitting.fit_all(
+            T_GRID, vm, vsq, T_yield_fixed=None, n_boot=200, seed=i, conventions=["velocity-weighted"]
+        )
         entry = res["constants"]["alpha"]
         assert entry["n_boot_failed"] == 0
         covered += in_ci(entry, TRUE_EQ1["alpha"])
@@ -233,10 +234,10 @@ def test_non_positive_and_nan_points_are_excluded():
     V = laws.velocity_force_law(T, **TRUE_EQ1)
     theta = laws.temperature_law(V, **TRUE_EQ2)
     V_se, theta_se = 0.02 * V, 0.03 * theta
-    V[0] = 0.0           # never slid
+    V[0] = 0.0  # never slid
     V[1] = np.nan
-    theta[2] = -1e-3     # pooled variance can round below zero
-    V_se[3] = 0.0        # identical replicas: no weight
+    theta[2] = -1e-3  # pooled variance can round below zero
+    V_se[3] = 0.0  # identical replicas: no weight
     theta_se[4] = np.inf
     fit = fitting.fit_eq1(T, V, V_se)
     assert fit["n_points"] == 17 and fit["n_input"] == 20
@@ -285,7 +286,7 @@ def test_navier_fixed_yield_with_too_few_points_is_nan():
 def test_single_replica_has_no_bootstrap_and_no_crash():
     vm, vsq = synthetic(T_GRID, 1, np.random.default_rng(0))
     res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=10)
-    assert not res["constants"]["alpha"]["success"]           # weighted: no V_se
+    assert not res["constants"]["alpha"]["success"]  # weighted: no V_se
     unweighted = res["constants"]["alpha"]["conventions"]["tangential-unweighted"]
     assert unweighted["success"] and math.isnan(unweighted["ci_low"])
 
@@ -307,8 +308,7 @@ def test_unknown_convention_and_bad_shapes_raise():
     with pytest.raises(ValueError):
         fitting.fit_all(T_GRID, np.ones((3, 2)), np.ones((3, 2)), T_yield_fixed=None)
     with pytest.raises(ValueError):
-        fitting.fit_all(T_GRID, np.ones((20, 2)), np.ones((20, 2)), T_yield_fixed=None,
-                        conventions=["nope"])
+        fitting.fit_all(T_GRID, np.ones((20, 2)), np.ones((20, 2)), T_yield_fixed=None, conventions=["nope"])
 
 
 # --------------------------------------------------------------------------

@@ -14,7 +14,9 @@ def pattern_regex() -> re.Pattern:
     """POINT_PATTERN as Snakemake matches it: each wildcard a named group with its constraint."""
     regex, position = "", 0
     for match in re.finditer(r"\{(\w+)\}", POINT_PATTERN):
-        regex += re.escape(POINT_PATTERN[position:match.start()]) + f"(?P<{match[1]}>{WILDCARD_CONSTRAINTS[match[1]]})"
+        regex += (
+            re.escape(POINT_PATTERN[position : match.start()]) + f"(?P<{match[1]}>{WILDCARD_CONSTRAINTS[match[1]]})"
+        )
         position = match.end()
     return re.compile(regex + re.escape(POINT_PATTERN[position:]) + "$")
 
@@ -23,7 +25,9 @@ positive = st.floats(min_value=1e-6, max_value=1e6, allow_nan=False, allow_infin
 
 
 @given(
-    distribution=st.sampled_from(["mueth_a=3.0_b=0.75_beta=1.5", "gamma_k=2.0_cut=0.2-inf", "uniform_high=2.0_low=0.0"]),
+    distribution=st.sampled_from(
+        ["mueth_a=3.0_b=0.75_beta=1.5", "gamma_k=2.0_cut=0.2-inf", "uniform_high=2.0_low=0.0"]
+    ),
     fluctuating=st.sampled_from(["P", "T"]),
     integrator=st.sampled_from(["exact", "euler-0.01", "euler-1e-05"]),
     tau=positive,

@@ -89,8 +89,11 @@ def test_small_force_exponent_per_family(spec, k):
 
 @pytest.mark.parametrize(
     "spec",
-    [{"family": "uniform", "low": 0.5, "high": 2.0}, {"family": "exponential", "truncate": [0.1, None]},
-     {"family": "constant"}],
+    [
+        {"family": "uniform", "low": 0.5, "high": 2.0},
+        {"family": "exponential", "truncate": [0.1, None]},
+        {"family": "constant"},
+    ],
 )
 def test_positive_lower_support_is_a_yield_stress(spec):
     out = limits.small_force_exponent(spec)
@@ -168,8 +171,12 @@ def test_fit_limits_law_recovers_parameters_within_their_noise():
         return laws.velocity_limits_law(T_GRID, MU, math.exp(lk0), p["K1"], math.exp(lg), p["n"]) / se
 
     l0 = (math.log(p["K0"]), math.log(p["gamma"]))
-    J = np.column_stack([(model(l0[0] + eps, l0[1]) - model(l0[0] - eps, l0[1])) / (2 * eps),
-                         (model(l0[0], l0[1] + eps) - model(l0[0], l0[1] - eps)) / (2 * eps)])
+    J = np.column_stack(
+        [
+            (model(l0[0] + eps, l0[1]) - model(l0[0] - eps, l0[1])) / (2 * eps),
+            (model(l0[0], l0[1] + eps) - model(l0[0], l0[1] - eps)) / (2 * eps),
+        ]
+    )
     sd = np.sqrt(np.diag(np.linalg.inv(J.T @ J)))
     rng = np.random.default_rng(20260101)
     for _ in range(5):
@@ -233,8 +240,9 @@ def test_simulated_velocity_exponent_near_three_for_exponential_forces():
     n_v = limits.predicted_exponents(limits.small_force_exponent(spec)["k"])["velocity"]
     assert n_v == 3.0
     ds = simulate([0.02, 0.04], mu=MU, distribution=spec, intervals=1_000_000, replicas=8, seed=11)
-    out = limits.bootstrap_local_exponents(ds["T"].values, ds["velocity_mean"].values,
-                                           ds["velocity_square_mean"].values, n_boot=200, seed=0)
+    out = limits.bootstrap_local_exponents(
+        ds["T"].values, ds["velocity_mean"].values, ds["velocity_square_mean"].values, n_boot=200, seed=0
+    )
     slope, se = out["velocity"][0], out["velocity_se"][0]
     assert se < 0.1
     assert abs(slope - n_v) < 0.25 + 4 * se
@@ -248,7 +256,8 @@ def test_geometric_limits_law_limits_and_fit():
     V = laws.velocity_limits_law(T, MU, p["K0"], p["K1"], p["gamma"], p["n"], "geometric")
     assert V * (1.0 - T) == pytest.approx(MU * p["K1"], rel=1e-7)
     assert laws.velocity_limits_law(1e-8, MU, p["K0"], p["K1"], p["gamma"], p["n"], "geometric") == pytest.approx(
-        MU * p["K0"] * 1e-24, rel=1e-6)
+        MU * p["K0"] * 1e-24, rel=1e-6
+    )
     V = laws.velocity_limits_law(T_GRID, MU, p["K0"], p["K1"], p["gamma"], p["n"], "geometric")
     fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="geometric")
     assert fit["success"], fit["reason"]
@@ -271,7 +280,8 @@ def test_sqrt_limits_law_limits_and_fit():
     assert V * (1.0 - T) == pytest.approx(MU * p["K1"], rel=1e-7)
     # K(T') = K0 - gamma (K0 - K1) T'^(1/2) + ...: the power n is unchanged at T' -> 0
     assert laws.velocity_limits_law(1e-12, MU, p["K0"], p["K1"], p["gamma"], p["n"], "sqrt") == pytest.approx(
-        MU * p["K0"] * 1e-36, rel=1e-5)
+        MU * p["K0"] * 1e-36, rel=1e-5
+    )
     V = laws.velocity_limits_law(T_GRID, MU, p["K0"], p["K1"], p["gamma"], p["n"], "sqrt")
     fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="sqrt")
     assert fit["success"], fit["reason"]
@@ -299,12 +309,26 @@ def _synthetic_run(rng):
         vm.append(noisy)
         vsq.append(2.0 * noisy**2)
     ds = xr.Dataset(
-        {"velocity_mean": (("distribution", "T", "replica"), np.array(vm)),
-         "velocity_square_mean": (("distribution", "T", "replica"), np.array(vsq))},
-        coords={"distribution": list(labels), "T": T, "replica": np.arange(R),
-                "distribution_spec": ("distribution", [json.dumps(make_distribution(s).spec, sort_keys=True)
-                                                       for s in labels.values()]),
-                "fluctuating": "P", "tau": 1.0, "mu": MU, "intervals": 1000, "burn_in": 10, "replicas": R, "seed": 0},
+        {
+            "velocity_mean": (("distribution", "T", "replica"), np.array(vm)),
+            "velocity_square_mean": (("distribution", "T", "replica"), np.array(vsq)),
+        },
+        coords={
+            "distribution": list(labels),
+            "T": T,
+            "replica": np.arange(R),
+            "distribution_spec": (
+                "distribution",
+                [json.dumps(make_distribution(s).spec, sort_keys=True) for s in labels.values()],
+            ),
+            "fluctuating": "P",
+            "tau": 1.0,
+            "mu": MU,
+            "intervals": 1000,
+            "burn_in": 10,
+            "replicas": R,
+            "seed": 0,
+        },
     )
     return ds
 
@@ -331,17 +355,39 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     assert io.read_dataset(tmp_path / "limits.nc")["velocity_exponent"].dims == ("curve", "pair")
     io.write_json(limits.to_json(result), tmp_path / "limits.json")
     back = json.loads((tmp_path / "limits.json").read_text())
-    exponents = [{"label": c["label"], **{k: c["local_exponents"][k] for k in ("T_mid", "velocity", "velocity_se", "beta", "beta_se")},
-                  "predicted_velocity": c["predicted"]["velocity"], "predicted_beta": c["predicted"]["beta"]}
-                 for c in back["curves"]]
-    law_curves = [{"label": c["label"], "mu": MU, "T": c["pooled"]["T"], "V": c["pooled"]["V"], "V_se": c["pooled"]["V_se"],
-                   "laws": [{"name": "eq1", "form": None,
-                             "params": {k: c["laws"]["eq1"]["window"]["fit"][k] for k in ("alpha", "c1")},
-                             "z": c["laws"]["eq1"]["window"]["z"]},
-                            {"name": "limits_law", "form": "linear",
-                             "params": {k: c["laws"]["limits_law"]["window"]["fit"][k] for k in ("K0", "K1", "gamma", "n")},
-                             "z": c["laws"]["limits_law"]["window"]["z"]}]}
-                  for c in back["curves"]]
+    exponents = [
+        {
+            "label": c["label"],
+            **{k: c["local_exponents"][k] for k in ("T_mid", "velocity", "velocity_se", "beta", "beta_se")},
+            "predicted_velocity": c["predicted"]["velocity"],
+            "predicted_beta": c["predicted"]["beta"],
+        }
+        for c in back["curves"]
+    ]
+    law_curves = [
+        {
+            "label": c["label"],
+            "mu": MU,
+            "T": c["pooled"]["T"],
+            "V": c["pooled"]["V"],
+            "V_se": c["pooled"]["V_se"],
+            "laws": [
+                {
+                    "name": "eq1",
+                    "form": None,
+                    "params": {k: c["laws"]["eq1"]["window"]["fit"][k] for k in ("alpha", "c1")},
+                    "z": c["laws"]["eq1"]["window"]["z"],
+                },
+                {
+                    "name": "limits_law",
+                    "form": "linear",
+                    "params": {k: c["laws"]["limits_law"]["window"]["fit"][k] for k in ("K0", "K1", "gamma", "n")},
+                    "z": c["laws"]["limits_law"]["window"]["z"],
+                },
+            ],
+        }
+        for c in back["curves"]
+    ]
     paths = plotting.save_figure(plotting.figure_local_exponents(exponents), tmp_path / "local_exponents")
     paths += plotting.save_figure(plotting.figure_limits_law(law_curves, [0.2, 0.8]), tmp_path / "limits_law")
     assert all(p.stat().st_size > 1000 for p in paths)

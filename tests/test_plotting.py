@@ -71,8 +71,13 @@ def _table(label, k, seed):
             "bin_bounds": (("bin", "nv"), np.column_stack((edges[:-1], edges[1:]))),
         },
         coords={"f": f},
-        attrs={"label": label, "mean": 1.0, "variance": 1.0 / k, "sample_mean": sample.mean(),
-               "sample_variance": sample.var()},
+        attrs={
+            "label": label,
+            "mean": 1.0,
+            "variance": 1.0 / k,
+            "sample_mean": sample.mean(),
+            "sample_variance": sample.var(),
+        },
     )
 
 
@@ -211,10 +216,10 @@ def test_velocity_temperature(tmp_path, curves, log_velocity):
     assert all(c["label"] in texts for c in curves)
     # The fitted lines are the laws of stickslip.laws, not a copy.
     eq1 = curves[0]["eq1"]
-    fit = [line for line in top.get_lines() if len(line.get_xdata()) > 100][0]
+    fit = next(line for line in top.get_lines() if len(line.get_xdata()) > 100)
     np.testing.assert_allclose(fit.get_ydata(), laws.velocity_force_law(fit.get_xdata(), eq1["alpha"], eq1["c1"]))
     eq2 = curves[0]["eq2"]
-    fit = [line for line in bottom.get_lines() if len(line.get_xdata()) > 100][0]
+    fit = next(line for line in bottom.get_lines() if len(line.get_xdata()) > 100)
     np.testing.assert_allclose(fit.get_ydata(), laws.temperature_law(fit.get_xdata(), eq2["c2"], eq2["beta"]))
     check_saved(fig, tmp_path / "velocity_temperature")
 

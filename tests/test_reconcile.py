@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pytest
 import yaml
-
 from conftest import copy_workflow, snakemake
+
 from stickslip import analysis, dynamics, fitting, laws, reconcile
 from stickslip.forces import DEFAULT_SPEC, make_distribution
 from stickslip.simulation import draw_nodes, replica_generator, simulate
@@ -41,8 +41,10 @@ def test_as_written_is_the_unit_mean_law_with_T_and_mu_rescaled_by_the_raw_mean(
     b = simulate(np.array([0.3, 0.6, 0.9]) / m, mu=0.6 * m, distribution=DEFAULT_SPEC, **SMALL)
     for name in ("velocity_mean", "velocity_square_mean", "velocity_mean_nodes", "sliding_fraction"):
         np.testing.assert_allclose(a[name].values, b[name].values, rtol=1e-9, err_msg=name)
-    assert not np.allclose(a["velocity_mean"].values,
-                           simulate([0.3, 0.6, 0.9], mu=0.6, distribution=DEFAULT_SPEC, **SMALL)["velocity_mean"].values)
+    assert not np.allclose(
+        a["velocity_mean"].values,
+        simulate([0.3, 0.6, 0.9], mu=0.6, distribution=DEFAULT_SPEC, **SMALL)["velocity_mean"].values,
+    )
 
 
 # -- estimators ---------------------------------------------------------------------------
@@ -86,8 +88,12 @@ def test_euler_converges_to_the_exact_kernel_for_every_estimator(T):
 def test_constants_along_mu_equal_a_refit_at_another_mu_for_every_reading(integrator):
     mu0, mu1 = 0.6438, 1.1
     fit_settings = {"T_min": 0.05, "T_max": 0.95, "bootstrap": 20, "seed": 0, "mu_s": None}
-    settings = {"estimators": list(ESTIMATORS), "windows": [[0.05, 0.95], [0.2, 0.8]],
-                "T_grids": {"odd": [0.1, 0.3, 0.5, 0.7, 0.9]}, "bootstrap": 20}
+    settings = {
+        "estimators": list(ESTIMATORS),
+        "windows": [[0.05, 0.95], [0.2, 0.8]],
+        "T_grids": {"odd": [0.1, 0.3, 0.5, 0.7, 0.9]},
+        "bootstrap": 20,
+    }
     records = {}
     for mu in (mu0, mu1):
         ds = simulate(T_GRID, mu=mu, integrator=integrator, **SMALL)
@@ -114,8 +120,13 @@ PAPER = {name: (laws.PAPER_CONSTANTS[name], reconcile.ROUNDING[name]) for name i
 
 
 def test_match_counts_constants_within_rounding_and_measures_distance_in_rounding_units():
-    values = {"alpha": [0.28, 0.2849, 0.286], "beta": [1.5, 1.5, 1.5], "c1": [0.51, 0.51, 0.51],
-              "c2": [1.8, 1.8, 1.9], "slip_length": [0.2, 0.2, np.nan]}
+    values = {
+        "alpha": [0.28, 0.2849, 0.286],
+        "beta": [1.5, 1.5, 1.5],
+        "c1": [0.51, 0.51, 0.51],
+        "c2": [1.8, 1.8, 1.9],
+        "slip_length": [0.2, 0.2, np.nan],
+    }
     m = reconcile.match(values, PAPER)
     np.testing.assert_array_equal(m["count"], [5, 5, 2])
     np.testing.assert_allclose(m["distance"][:2], [0.0, 0.0049 / 0.005], rtol=1e-9)
@@ -125,8 +136,13 @@ def test_match_counts_constants_within_rounding_and_measures_distance_in_roundin
 def test_best_match_and_ranking_on_a_synthetic_table():
     mu = np.geomspace(0.1, 10, 401)
     # Reading A: c1 and lambda/d scale as mu, equal to the paper's at mu = 1; alpha, beta, c2 off.
-    a = {"alpha": np.full_like(mu, 0.30), "beta": np.full_like(mu, 1.5), "c1": 0.51 * mu,
-         "c2": np.full_like(mu, 1.2), "slip_length": 0.2 * mu}
+    a = {
+        "alpha": np.full_like(mu, 0.30),
+        "beta": np.full_like(mu, 1.5),
+        "c1": 0.51 * mu,
+        "c2": np.full_like(mu, 1.2),
+        "slip_length": 0.2 * mu,
+    }
     # Reading B: all five match at mu = 1 except c2, which is 2 rounding units off.
     b = a | {"alpha": np.full_like(mu, 0.28), "c2": np.full_like(mu, 1.9)}
     # Reading C: like B but alpha off by 0.004 (still rounds): same count, larger distance.
@@ -197,8 +213,13 @@ TINY = {
     "fit": {"bootstrap": 20},
     "trace": {"intervals": 6, "burn_in": 50, "samples_per_interval": 50},
     "forces": {"sample_size": 20000, "bins": 30},
-    "reconcile": {"enabled": True, "estimators": ["time", "nodes"], "windows": [[0.05, 0.95], [0.2, 0.8]],
-                  "T_grids": {"odd": [0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9]}, "bootstrap": 20},
+    "reconcile": {
+        "enabled": True,
+        "estimators": ["time", "nodes"],
+        "windows": [[0.05, 0.95], [0.2, 0.8]],
+        "T_grids": {"odd": [0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9]},
+        "bootstrap": 20,
+    },
     "limits": {"enabled": False},  # config/config.yaml enables them
 }
 

@@ -65,12 +65,17 @@ def test_each_law_predicts_with_its_declared_parameters():
     fit = {"alpha": 0.3, "c1": 0.5, "c2": 1.2, "beta": 1.5, "slip_length": 0.2, "T_yield": 0.1}
     V = laws.velocity_force_law(T, 0.3, 0.5)
     np.testing.assert_array_equal(fitting.law_prediction("tangential-unweighted", fit, T, V), V)
-    np.testing.assert_array_equal(fitting.law_prediction("loglog-unweighted", fit, T, V), laws.temperature_law(V, 1.2, 1.5))
-    np.testing.assert_array_equal(fitting.law_prediction("navier-fixed-yield", fit, T, V),
-                                  laws.velocity_navier_modified(T, 0.2, 0.1))
+    np.testing.assert_array_equal(
+        fitting.law_prediction("loglog-unweighted", fit, T, V), laws.temperature_law(V, 1.2, 1.5)
+    )
+    np.testing.assert_array_equal(
+        fitting.law_prediction("navier-fixed-yield", fit, T, V), laws.velocity_navier_modified(T, 0.2, 0.1)
+    )
     law = laws.LAWS["limits_law_sqrt"]
-    np.testing.assert_array_equal(law.predict(T, {"K0": 0.4, "gamma": 2.0}, mu=0.6, K1=0.3, n=3.0),
-                                  laws.velocity_limits_law(T, 0.6, 0.4, 0.3, 2.0, 3.0, "sqrt"))
+    np.testing.assert_array_equal(
+        law.predict(T, {"K0": 0.4, "gamma": 2.0}, mu=0.6, K1=0.3, n=3.0),
+        laws.velocity_limits_law(T, 0.6, 0.4, 0.3, 2.0, 3.0, "sqrt"),
+    )
 
 
 # -- fits through NetCDF ------------------------------------------------------------
@@ -85,14 +90,26 @@ def _scan(rng, labels=("zeta", "alpha"), scales=(1.0, 2.0), mu=0.6438):
     mean = np.array([laws.velocity_force_law(T, 0.3, 0.5 * s) for s in scales])[:, :, None]
     noisy = mean * (1 + 0.02 * rng.standard_normal((len(scales), T.size, R)))
     ds = xr.Dataset(
-        {"velocity_mean": (("distribution", "T", "replica"), noisy),
-         # theta' = <V'^2> - <V'>^2 = 1.2 V'^1.5: eq2 with beta = 1.5.
-         "velocity_square_mean": (("distribution", "T", "replica"), noisy**2 + 1.2 * noisy**1.5),
-         "sliding_fraction": (("distribution", "T", "replica"), np.ones_like(noisy)),
-         "distribution_variance": ("distribution", [0.6] * len(scales))},
-        coords={"distribution": list(labels), "T": T,
-                "distribution_spec": ("distribution", [json.dumps({"family": "exponential"})] * len(scales)), "replica": np.arange(R), "fluctuating": "P", "tau": 1.0,
-                "mu": mu, "intervals": 1000, "burn_in": 10, "replicas": R, "seed": 0},
+        {
+            "velocity_mean": (("distribution", "T", "replica"), noisy),
+            # theta' = <V'^2> - <V'>^2 = 1.2 V'^1.5: eq2 with beta = 1.5.
+            "velocity_square_mean": (("distribution", "T", "replica"), noisy**2 + 1.2 * noisy**1.5),
+            "sliding_fraction": (("distribution", "T", "replica"), np.ones_like(noisy)),
+            "distribution_variance": ("distribution", [0.6] * len(scales)),
+        },
+        coords={
+            "distribution": list(labels),
+            "T": T,
+            "distribution_spec": ("distribution", [json.dumps({"family": "exponential"})] * len(scales)),
+            "replica": np.arange(R),
+            "fluctuating": "P",
+            "tau": 1.0,
+            "mu": mu,
+            "intervals": 1000,
+            "burn_in": 10,
+            "replicas": R,
+            "seed": 0,
+        },
         attrs={"run": "synthetic"},
     )
     return add_pooled_statistics(ds)

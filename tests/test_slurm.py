@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-
 from conftest import REPO, copy_workflow, snakemake
 
 pytestmark = [pytest.mark.slow, pytest.mark.slurm]
@@ -90,8 +89,14 @@ def test_points_are_grouped_into_few_slurm_jobs(slurm, tmp_path):
     # 2 x 6 points: without groups 12 SLURM jobs, one per point; grouped,
     # ceil(12 / group-components), and bit-identical to a local run.
     size = points_per_group_job()
-    grid = {"T": [0.1, 0.25, 0.4, 0.55, 0.7, 0.85], "mu": [0.3, 1.2], "intervals": [3000],
-            "burn_in": [50], "replicas": [2], "seed": [5]}
+    grid = {
+        "T": [0.1, 0.25, 0.4, 0.55, 0.7, 0.85],
+        "mu": [0.3, 1.2],
+        "intervals": [3000],
+        "burn_in": [50],
+        "replicas": [2],
+        "seed": [5],
+    }
     n_points = len(grid["T"]) * len(grid["mu"])
     local = copy_workflow(tmp_path / "local")
     cluster = copy_workflow(tmp_path / "cluster")

@@ -29,8 +29,17 @@ def _run(T, velocity_mean, *, sliding=None, spec=None, mu=0.5, variance=0.6):
             "sliding_fraction": (("T", "replica"), np.ones_like(velocity_mean) if sliding is None else sliding),
         },
         coords={
-            "T": T, "replica": np.arange(replicas), "distribution": "d", "fluctuating": "P", "tau": 1.0, "mu": mu,
-            "intervals": 1000, "burn_in": 0, "replicas": replicas, "seed": 0, "distribution_variance": variance,
+            "T": T,
+            "replica": np.arange(replicas),
+            "distribution": "d",
+            "fluctuating": "P",
+            "tau": 1.0,
+            "mu": mu,
+            "intervals": 1000,
+            "burn_in": 0,
+            "replicas": replicas,
+            "seed": 0,
+            "distribution_variance": variance,
             "distribution_spec": json.dumps(spec or {"family": "exponential"}),
         },
         attrs={"run": "synthetic"},
@@ -42,8 +51,14 @@ def _table(mu, c1):
     """A constants table along mu where c1 is given and every other constant scales exactly."""
     mu = np.asarray(mu, dtype=float)
     beta = 1.5
-    columns = {"alpha": 0.3 + 0 * mu, "beta": beta + 0 * mu, "c1": np.asarray(c1, dtype=float),
-               "c2": 1.2 * mu ** (2 - beta), "slip_length": 0.2 * mu, "T_yield": 0.1 + 0 * mu}
+    columns = {
+        "alpha": 0.3 + 0 * mu,
+        "beta": beta + 0 * mu,
+        "c1": np.asarray(c1, dtype=float),
+        "c2": 1.2 * mu ** (2 - beta),
+        "slip_length": 0.2 * mu,
+        "T_yield": 0.1 + 0 * mu,
+    }
     estimate = np.column_stack([columns[name] for name in REPORTED])
     dims = ("mu", "constant")
     return xr.Dataset(
@@ -74,7 +89,9 @@ def test_predicted_yield_of_a_cut_off():
     assert summary.predicted_yield(lower, "T") == summary.predicted_yield(upper, "P") == 0
     assert summary.predicted_yield(default, "P") == summary.predicted_yield(default, "T") == 0
     # Below the yield no node can start a slide; above it some can.
-    assert summary.trigger_probability(lower, [0.3, 0.4], "P")[0] == 0 < summary.trigger_probability(lower, [0.4], "P")[0]
+    assert (
+        summary.trigger_probability(lower, [0.3, 0.4], "P")[0] == 0 < summary.trigger_probability(lower, [0.4], "P")[0]
+    )
     assert summary.trigger_probability(upper, [0.35, 0.45], "T").tolist()[0] == 0
 
 

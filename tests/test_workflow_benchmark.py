@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import pytest
-
 from conftest import REPO
+
 from stickslip import workflow_benchmark
 from stickslip.cli import main
 

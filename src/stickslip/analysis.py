@@ -80,8 +80,9 @@ def curve_pooled(sub: xr.Dataset, estimator: str = "time") -> dict:
     return pooled_statistics(sub[mean].values, sub[square].values)
 
 
-def fit_curve(sub: xr.Dataset, parameters: dict, fit_settings: dict, *, estimator: str = "time",
-              T_range=None, n_boot=None) -> dict:
+def fit_curve(
+    sub: xr.Dataset, parameters: dict, fit_settings: dict, *, estimator: str = "time", T_range=None, n_boot=None
+) -> dict:
     """:func:`stickslip.fitting.fit_all` on one curve under an estimator.
 
     ``T_range`` and ``n_boot`` default to the ``fit`` settings' T_min/T_max and bootstrap.
@@ -120,7 +121,9 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
         sub = curve_data(ds, selection)
         parameters = curve_parameters(ds, selection)
         result = fit_curve(sub, parameters, fit_settings, estimator=fit_settings.get("estimator", "time"))
-        out.append({"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result})
+        out.append(
+            {"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result}
+        )
     return {"settings": dict(fit_settings), "curves": out}
 
 
@@ -156,8 +159,10 @@ def curve_fit(fits: xr.Dataset, selection: dict) -> xr.Dataset:
 
 
 def estimate_of(fit: xr.Dataset, name: str, convention: str | None = None, key: str = "estimate") -> float:
-    """One value of a curve's fits (:func:`curve_fit`): ``key`` of constant ``name`` under
-    ``convention`` (default its primary one); NaN where the fit failed."""
+    """One value of a curve's fits (:func:`curve_fit`), NaN where the fit failed.
+
+    ``key`` of constant ``name`` under ``convention`` (default its primary one).
+    """
     if convention is None:
         convention = str(fit["primary_convention"].sel(constant=name).values)
     return float(fit[key].sel(constant=name, convention=convention))
@@ -170,7 +175,7 @@ def conventions_of(fit: xr.Dataset, name: str) -> list[str]:
 
 
 def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
-    """mu at which this constant would equal the paper's value, from its scaling with mu.
+    """Mu at which this constant would equal the paper's value, from its scaling with mu.
 
     V'/mu does not depend on mu, so c1 and lambda/d (with T'_Y fitted) scale
     as mu, and theta'/mu^2 neither, so c2 scales as mu^(2 - beta).
@@ -219,7 +224,10 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
     sub = curve_data(ds, selection)
     variance = float(sub["distribution_variance"].values)
     limit = laws.eq1_limit_report(
-        estimate_of(fit, "alpha"), estimate_of(fit, "c1"), mu=parameters["mu"], variance=variance,
+        estimate_of(fit, "alpha"),
+        estimate_of(fit, "c1"),
+        mu=parameters["mu"],
+        variance=variance,
         tau=parameters["tau"],
     )
     return {
@@ -303,10 +311,7 @@ def describe_goodness(goodness: dict) -> str:
     if not np.isfinite(goodness["chi2_dof"]):
         return "no fit"
     chi2_dof = goodness["chi2_dof"]
-    verdict = (
-        "consistent with the data" if chi2_dof < 2
-        else "fails statistically" if chi2_dof > 10 else "marginal"
-    )
+    verdict = "consistent with the data" if chi2_dof < 2 else "fails statistically" if chi2_dof > 10 else "marginal"
     return (
         f"χ²/dof = {number(chi2_dof)} over {goodness['n_points']} points: {verdict} "
         f"(worst point {number(goodness['max_abs_z'], 2)} SE away), "
@@ -320,22 +325,38 @@ def comparison_document(comparison: dict) -> list:
     c = comparison["curve"]
     return [
         Heading("Fitted constants: the paper beside this reproduction", 1),
-        Paragraph(f"Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, μ = {c['mu']}, "
-                  f"{c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), seed {c['seed']}."),
-        Table(["constant", "paper", "ours (primary)", "95 % interval", "paper inside?", "μ at which ours = paper"],
-              [[row["symbol"], f"{row['paper']:g}", number(row["estimate"], 4),
-                f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]", "yes" if row["paper_inside_ci"] else "no",
-                number(row["mu_matching_paper"])]
-               for row in comparison["rows"] if row["primary"]]),
+        Paragraph(
+            f"Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, μ = {c['mu']}, "
+            f"{c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), seed {c['seed']}."
+        ),
+        Table(
+            ["constant", "paper", "ours (primary)", "95 % interval", "paper inside?", "μ at which ours = paper"],
+            [
+                [
+                    row["symbol"],
+                    f"{row['paper']:g}",
+                    number(row["estimate"], 4),
+                    f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]",
+                    "yes" if row["paper_inside_ci"] else "no",
+                    number(row["mu_matching_paper"]),
+                ]
+                for row in comparison["rows"]
+                if row["primary"]
+            ],
+        ),
         *_conventions_section(comparison),
         *_goodness_section(comparison),
         *_coulomb_limit_section(comparison["coulomb_limit"]),
-        *([Heading("Reconciliation with the paper"), *reconciliation_blocks(comparison["reconciliation"])]
-          if comparison.get("reconciliation") else []),
+        *(
+            [Heading("Reconciliation with the paper"), *reconciliation_blocks(comparison["reconciliation"])]
+            if comparison.get("reconciliation")
+            else []
+        ),
         Paragraph(
             f"μ at which ours = paper: V'/μ does not depend on μ, so {S['c1']} and {S['slip_length']} (T'_Y fitted) "
             f"scale as μ and {S['c2']} as μ^(2−{S['beta']}); {S['alpha']} and {S['beta']} do not depend on μ. No such "
-            f"μ exists for the fixed-yield {S['slip_length']}, whose T'_Y = μs/μ moves with μ."),
+            f"μ exists for the fixed-yield {S['slip_length']}, whose T'_Y = μs/μ moves with μ."
+        ),
         *_precision_section(comparison["precision"]),
     ]
 
@@ -344,20 +365,33 @@ def _conventions_section(comparison: dict) -> list:
     lo, hi = comparison["T_range"]
     return [
         Heading("Every convention"),
-        Paragraph("The paper does not say how it fitted. Each constant under each convention; "
-                  "**moves** marks an estimate outside the primary convention's 95 % interval."),
-        Table(["constant", "convention", "estimate", "95 % interval", "points", "moves", "μ at which = paper"],
-              [[row["symbol"], f"{row['convention']}{' (primary)' if row['primary'] else ''}", number(row["estimate"], 4),
-                f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]", str(row["n_points"]),
-                "**moves**" if row["outside_primary_ci"] else "", number(row["mu_matching_paper"])]
-               for row in comparison["rows"]]),
+        Paragraph(
+            "The paper does not say how it fitted. Each constant under each convention; "
+            "**moves** marks an estimate outside the primary convention's 95 % interval."
+        ),
+        Table(
+            ["constant", "convention", "estimate", "95 % interval", "points", "moves", "μ at which = paper"],
+            [
+                [
+                    row["symbol"],
+                    f"{row['convention']}{' (primary)' if row['primary'] else ''}",
+                    number(row["estimate"], 4),
+                    f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]",
+                    str(row["n_points"]),
+                    "**moves**" if row["outside_primary_ci"] else "",
+                    number(row["mu_matching_paper"]),
+                ]
+                for row in comparison["rows"]
+            ],
+        ),
         Heading("Conventions"),
         Paragraph(
             f"All fits use the T' points in [{lo}, {hi}]; {S['slip_length']} is the modified Navier law "
             f"V' = ({S['slip_length']})(T' − T'_Y)/(1 − T') "
             f"(μ2 = μ), with T'_Y fitted (navier-free-yield) or fixed to μs/μ = {number(comparison['T_yield_fixed'], 4)} "
             "(navier-fixed-yield, Jop et al. glass beads, only T' > T'_Y). Intervals: 95 % percentile bootstrap over "
-            "replicas (a replica is a whole curve: its T' points share the forces)."),
+            "replicas (a replica is a whole curve: its T' points share the forces)."
+        ),
         Bullets([f"**{name}**: {text}" for name, text in comparison["conventions"].items()]),
     ]
 
@@ -370,12 +404,31 @@ def _goodness_section(comparison: dict) -> list:
             "Every convention judged in its law's data space: eq1 and the Navier laws by (V'_model − V')/SE(V'), "
             "eq2 by (θ'_model − θ')/SE(θ'), on the points the fit used. The T' points of a curve share their forces, "
             "so their errors are correlated and χ² is not χ²-distributed; χ²/dof ≫ 1 still means the law misses "
-            "the data by many standard errors. Residual figures: `figures/fig3_residuals`, `figures/fig4_residuals`."),
-        Table(["law", "convention", "χ²/dof", "points", "worst residual / SE", "largest relative deviation",
-               "rms relative deviation"],
-              [[g["law"], convention, number(g["chi2_dof"]), str(g["n_points"]), number(g["max_abs_z"], 2),
-                f"{number(100 * g['max_relative_deviation'], 3)} %", f"{number(100 * g['rms_relative_deviation'], 2)} %"]
-               for convention, g in goodness.items()]),
+            "the data by many standard errors. Residual figures: `figures/fig3_residuals`, `figures/fig4_residuals`."
+        ),
+        Table(
+            [
+                "law",
+                "convention",
+                "χ²/dof",
+                "points",
+                "worst residual / SE",
+                "largest relative deviation",
+                "rms relative deviation",
+            ],
+            [
+                [
+                    g["law"],
+                    convention,
+                    number(g["chi2_dof"]),
+                    str(g["n_points"]),
+                    number(g["max_abs_z"], 2),
+                    f"{number(100 * g['max_relative_deviation'], 3)} %",
+                    f"{number(100 * g['rms_relative_deviation'], 2)} %",
+                ]
+                for convention, g in goodness.items()
+            ],
+        ),
         Bullets([f"**{convention}**: {describe_goodness(g)}." for convention, g in goodness.items()]),
     ]
 
@@ -389,19 +442,22 @@ def _coulomb_limit_section(limit: dict) -> list:
             f"(σ² = {number(limit['variance'], 4)}, the variance of the node force). Eq1 implies "
             f"{eq1_limit} = {number(limit['alpha_c1'], 4)}, {number(limit['ratio'], 3)} of the exact "
             f"value: honouring the limit at this {S['alpha']} would force {S['c1']} = {number(limit['c1_forced'], 4)} "
-            f"(fitted: {number(limit['c1'], 4)})."),
+            f"(fitted: {number(limit['c1'], 4)})."
+        ),
     ]
 
 
 def _precision_section(p: dict) -> list:
     return [
         Heading("Precision"),
-        Bullets([
-            f"largest relative standard error of ⟨V'⟩: {p['max_relative_se_velocity']:.2%} "
-            f"(at T' = {p['T_at_max_relative_se']:g}), over {p['n_T']} values of T' from {p['T_min']:g} to {p['T_max']:g}",
-            f"95 % half-width of {S['alpha']}: {number(p['alpha_half_width'], 2)}; "
-            f"of {S['beta']}: {number(p['beta_half_width'], 2)}",
-        ]),
+        Bullets(
+            [
+                f"largest relative standard error of ⟨V'⟩: {p['max_relative_se_velocity']:.2%} "
+                f"(at T' = {p['T_at_max_relative_se']:g}), over {p['n_T']} values of T' from {p['T_min']:g} to {p['T_max']:g}",
+                f"95 % half-width of {S['alpha']}: {number(p['alpha_half_width'], 2)}; "
+                f"of {S['beta']}: {number(p['beta_half_width'], 2)}",
+            ]
+        ),
     ]
 
 
@@ -425,7 +481,8 @@ def reconciliation_blocks(headline: dict) -> list:
             f"rounding to the paper's values at μ = {number(best['mu'], 3)} "
             f"(distance {number(best['distance'], 3)} rounding units): {best['matched']}. "
             f"Products: `results/{headline['run']}/reconcile.md` (ranked table, verdicts), `reconcile.csv`, `reconcile.nc`, "
-            f"`figures/reconcile_constants.png`."),
+            f"`figures/reconcile_constants.png`."
+        ),
         Paragraph(f"Unexplained: {headline['unexplained']}"),
     ]
 

@@ -33,8 +33,14 @@ def _best_rate(work, n_intervals, repeat):
     return n_intervals / best
 
 
-def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: float = 0.5, mu: float = 0.6438,
-            repeat: int = 3, spec: dict | None = None) -> dict:
+def measure(
+    n_intervals: int = 20_000_000,
+    euler_intervals: int = 20_000,
+    T: float = 0.5,
+    mu: float = 0.6438,
+    repeat: int = 3,
+    spec: dict | None = None,
+) -> dict:
     """Intervals per second of each way of running the model, measured in this process."""
     # Imported here, not at the top, so that `stickslip --help` (whose parser
     # takes this module's options) does not wait for numba.
@@ -85,15 +91,31 @@ def positive_int(text: str) -> int:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The benchmark's options, shared by ``python -m stickslip.benchmark`` and ``stickslip benchmark``."""
     parser.add_argument("--intervals", type=positive_int, default=20_000_000, help="intervals per timing (default 2e7)")
-    parser.add_argument("--euler-intervals", type=positive_int, default=20_000, help="intervals for the Euler reference (default 2e4)")
+    parser.add_argument(
+        "--euler-intervals", type=positive_int, default=20_000, help="intervals for the Euler reference (default 2e4)"
+    )
     parser.add_argument("--T", type=float, default=0.5, help="T' of the run (default 0.5)")
-    parser.add_argument("--repeat", type=positive_int, default=3, help="timings per figure; the best is kept (default 3)")
-    parser.add_argument("--plan", type=positive_int, nargs="*", metavar="POINTS",
-                        help="instead, time snakemake -n of synthetic scans of POINTS points (default 1000 10000)")
-    parser.add_argument("--job", action="store_true",
-                        help="instead, time a point job from process start to first interval (--repeat runs)")
-    parser.add_argument("--workflow", default=".", metavar="DIR",
-                        help="the workflow folder for --plan and --job (default: the current directory)")
+    parser.add_argument(
+        "--repeat", type=positive_int, default=3, help="timings per figure; the best is kept (default 3)"
+    )
+    parser.add_argument(
+        "--plan",
+        type=positive_int,
+        nargs="*",
+        metavar="POINTS",
+        help="instead, time snakemake -n of synthetic scans of POINTS points (default 1000 10000)",
+    )
+    parser.add_argument(
+        "--job",
+        action="store_true",
+        help="instead, time a point job from process start to first interval (--repeat runs)",
+    )
+    parser.add_argument(
+        "--workflow",
+        default=".",
+        metavar="DIR",
+        help="the workflow folder for --plan and --job (default: the current directory)",
+    )
 
 
 def run(args: argparse.Namespace) -> None:
@@ -113,8 +135,12 @@ def run(args: argparse.Namespace) -> None:
     kernel = rates["exact kernel alone"]
     print("ratios:")
     print(f"  exact kernel alone                 {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
-    print(f"  simulation / forces alone          {rates['simulation (forces + kernel)'] / rates['forces alone']:8.2f}          (goal >= 0.50)")
-    print(f"  exact kernel / Euler (dt = 1e-3)   {kernel / rates['Euler reference, dt = 1e-3']:8.0f} x        (goal >= 30 x)")
+    print(
+        f"  simulation / forces alone          {rates['simulation (forces + kernel)'] / rates['forces alone']:8.2f}          (goal >= 0.50)"
+    )
+    print(
+        f"  exact kernel / Euler (dt = 1e-3)   {kernel / rates['Euler reference, dt = 1e-3']:8.0f} x        (goal >= 30 x)"
+    )
 
 
 def main(argv=None) -> None:

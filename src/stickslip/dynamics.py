@@ -80,15 +80,15 @@ def parse_integrator(name, key: str = "integrator"):
         return None
     if isinstance(name, str) and name.startswith(_EULER_PREFIX):
         try:
-            dt = float(name[len(_EULER_PREFIX):])
+            dt = float(name[len(_EULER_PREFIX) :])
         except ValueError:
             dt = math.nan
         if math.isfinite(dt) and dt > 0:
             return dt
     raise ValueError(
-        f"{key} = {name!r}: choose 'exact' or 'euler-<dt>' with a step dt > 0 in units of t' "
-        "(e.g. 'euler-0.01')"
+        f"{key} = {name!r}: choose 'exact' or 'euler-<dt>' with a step dt > 0 in units of t' (e.g. 'euler-0.01')"
     )
+
 
 #: Which force carries the fluctuation: the normal force P' (the paper) or the
 #: tangential force T' (then P' = 1 and T'(t) = T' times the node value).
@@ -122,13 +122,7 @@ def _slide_integrals(c, b, a, x):
     x2 = x * x
     x3 = x2 * x
     int_v = c * x + 0.5 * b * x2 + a * x3 / 3.0
-    int_v2 = (
-        c * c * x
-        + c * b * x2
-        + (b * b + 2.0 * a * c) * x3 / 3.0
-        + 0.5 * a * b * x3 * x
-        + a * a * x3 * x2 / 5.0
-    )
+    int_v2 = c * c * x + c * b * x2 + (b * b + 2.0 * a * c) * x3 / 3.0 + 0.5 * a * b * x3 * x + a * a * x3 * x2 / 5.0
     return int_v, int_v2
 
 
@@ -325,7 +319,7 @@ def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, ac
         Requested step in t'; the step used is tau / round(tau / dt) (at least
         one step per interval), so that steps end on the nodes.
     """
-    m = max(1, int(round(tau / dt)))
+    m = max(1, round(tau / dt))
     step = tau / m
     for j in range(T_values.shape[0]):
         T = T_values[j]

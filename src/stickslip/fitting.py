@@ -72,9 +72,7 @@ from stickslip.statistics import pooled_statistics
 
 #: Convention name -> one-line description (residual space and weights), for
 #: the paper's laws (:data:`stickslip.laws.PAPER_LAWS`), in their order.
-CONVENTIONS: dict[str, str] = {
-    c.name: c.description for law in laws.PAPER_LAWS for c in laws.LAWS[law].conventions
-}
+CONVENTIONS: dict[str, str] = {c.name: c.description for law in laws.PAPER_LAWS for c in laws.LAWS[law].conventions}
 
 #: Constants fitted by each convention, in the order of their parameters.
 CONVENTION_CONSTANTS: dict[str, tuple[str, ...]] = {
@@ -124,16 +122,19 @@ def _finite_positive(x):
 
 def _velocity_points(T, V, V_se, T_range):
     """Points a fit weighted in V' space can use: in range, 0 < T' < 1, finite V' > 0 and SE > 0."""
-    return (_range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1)
-            & _finite_positive(V) & _finite_positive(V_se))
+    return _range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V) & _finite_positive(V_se)
 
 
 def _failed(convention, names, n_points, n_input, reason):
     out = {"convention": convention}
     out.update({name: math.nan for name in names})
     out.update(
-        n_points=int(n_points), n_input=int(n_input), chi2=math.nan,
-        dof=int(n_points - len(names)), success=False, reason=reason,
+        n_points=int(n_points),
+        n_input=int(n_input),
+        chi2=math.nan,
+        dof=int(n_points - len(names)),
+        success=False,
+        reason=reason,
     )
     return out
 
@@ -153,8 +154,12 @@ def _ok(convention, values, n_points, n_input, chi2):
     out = {"convention": convention}
     out.update({k: float(v) for k, v in values.items()})
     out.update(
-        n_points=int(n_points), n_input=int(n_input), chi2=float(chi2),
-        dof=int(n_points - len(values)), success=True, reason="",
+        n_points=int(n_points),
+        n_input=int(n_input),
+        chi2=float(chi2),
+        dof=int(n_points - len(values)),
+        success=True,
+        reason="",
     )
     return out
 
@@ -284,8 +289,7 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
 # --------------------------------------------------------------------------
 # eq2
 # --------------------------------------------------------------------------
-def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=None,
-            T_range=None, start=None):
+def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=None, T_range=None, start=None):
     """Fit eq2, theta' = c2 V'**beta.
 
     Parameters
@@ -406,7 +410,7 @@ def _navier_failed(convention, n, n_input, reason, T_yield):
 
 
 def _fit_navier_fixed_yield(T, V, V_se, mask, T_yield):
-    """k in closed form (the model is linear in k) on the usable points above the fixed T'_Y."""
+    """K in closed form (the model is linear in k) on the usable points above the fixed T'_Y."""
     convention = "navier-fixed-yield"
     if not math.isfinite(T_yield):
         return _navier_failed(convention, 0, T.size, "fixed T_yield is not finite", T_yield)
@@ -440,7 +444,7 @@ def _navier_start(Tm, Vm, wm):
 
 
 def _fit_navier_free_yield(T, V, V_se, mask, start):
-    """k and T'_Y together, Levenberg-Marquardt in (log k, T'_Y)."""
+    """K and T'_Y together, Levenberg-Marquardt in (log k, T'_Y)."""
     convention = "navier-free-yield"
     n = int(mask.sum())
     if n < 3:
@@ -515,17 +519,32 @@ def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -
     """
     law = LAW_OF_CONVENTION[convention]
     n_par = len(CONVENTION_CONSTANTS[convention])
-    out = {"law": law, "n_points": 0, "n_parameters": n_par, "chi2": math.nan, "dof": 0,
-           "chi2_dof": math.nan, "max_abs_z": math.nan, "max_relative_deviation": math.nan,
-           "rms_relative_deviation": math.nan}
+    out = {
+        "law": law,
+        "n_points": 0,
+        "n_parameters": n_par,
+        "chi2": math.nan,
+        "dof": 0,
+        "chi2_dof": math.nan,
+        "max_abs_z": math.nan,
+        "max_relative_deviation": math.nan,
+        "rms_relative_deviation": math.nan,
+    }
     if not fit["success"]:
         return out
     T = np.asarray(T, dtype=float)
     V = np.asarray(pooled["V"], dtype=float)
     data, se = (pooled["theta"], pooled["theta_se"]) if law == "eq2" else (V, pooled["V_se"])
     data, se = np.asarray(data, dtype=float), np.asarray(se, dtype=float)
-    mask = (_range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V)
-            & _finite_positive(data) & _finite_positive(se))
+    mask = (
+        _range_mask(T, T_range)
+        & np.isfinite(T)
+        & (T > 0)
+        & (T < 1)
+        & _finite_positive(V)
+        & _finite_positive(data)
+        & _finite_positive(se)
+    )
     if convention == "navier-fixed-yield":
         mask &= T > fit["T_yield"]
     n = int(mask.sum())
@@ -536,7 +555,10 @@ def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -
     chi2 = float(np.sum(z**2))
     dof = n - n_par
     out.update(
-        n_points=n, chi2=chi2, dof=int(dof), chi2_dof=chi2 / dof if dof > 0 else math.nan,
+        n_points=n,
+        chi2=chi2,
+        dof=int(dof),
+        chi2_dof=chi2 / dof if dof > 0 else math.nan,
         max_abs_z=float(np.max(np.abs(z))) if n else math.nan,
         max_relative_deviation=float(np.max(np.abs(relative))) if n else math.nan,
         rms_relative_deviation=float(np.sqrt(np.mean(relative**2))) if n else math.nan,
@@ -551,14 +573,12 @@ def _fit_one(convention, T, pooled, T_yield_fixed, T_range, start=None):
     if convention in _EQ1:
         return fit_eq1(T, pooled["V"], pooled["V_se"], convention, T_range=T_range, start=start)
     if convention in _EQ2:
-        return fit_eq2(pooled["V"], pooled["theta"], pooled["theta_se"], convention,
-                       T=T, T_range=T_range, start=start)
+        return fit_eq2(pooled["V"], pooled["theta"], pooled["theta_se"], convention, T=T, T_range=T_range, start=start)
     if convention == "navier-free-yield":
         return fit_navier(T, pooled["V"], pooled["V_se"], None, T_range=T_range, start=start)
     if convention == "navier-fixed-yield":
         if T_yield_fixed is None:
-            out = _failed(convention, CONVENTION_CONSTANTS[convention], 0, len(T),
-                          "no fixed T_yield given")
+            out = _failed(convention, CONVENTION_CONSTANTS[convention], 0, len(T), "no fixed T_yield given")
             out.update(T_yield=math.nan, T_yield_fixed=True)
             return out
         return fit_navier(T, pooled["V"], pooled["V_se"], T_yield_fixed, T_range=T_range)
@@ -570,9 +590,7 @@ def _check_inputs(T, velocity_mean, velocity_square_mean):
     vm = np.asarray(velocity_mean, dtype=float)
     vsq = np.asarray(velocity_square_mean, dtype=float)
     if T.ndim != 1 or vm.ndim != 2 or vm.shape != vsq.shape or vm.shape[0] != T.size:
-        raise ValueError(
-            f"expected T (nT,) and velocity arrays (nT, R); got {T.shape}, {vm.shape}, {vsq.shape}"
-        )
+        raise ValueError(f"expected T (nT,) and velocity arrays (nT, R); got {T.shape}, {vm.shape}, {vsq.shape}")
     return T, vm, vsq
 
 
@@ -586,8 +604,18 @@ def _conventions(conventions):
     return conventions
 
 
-def bootstrap(T, velocity_mean, velocity_square_mean, *, T_yield_fixed=None, T_range=None,
-              n_boot=1000, seed=0, conventions=None, start=None):
+def bootstrap(
+    T,
+    velocity_mean,
+    velocity_square_mean,
+    *,
+    T_yield_fixed=None,
+    T_range=None,
+    n_boot=1000,
+    seed=0,
+    conventions=None,
+    start=None,
+):
     """Bootstrap the fits over replicas (whole curves resampled with replacement).
 
     Parameters
@@ -631,8 +659,7 @@ def bootstrap(T, velocity_mean, velocity_square_mean, *, T_yield_fixed=None, T_r
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         pooled = pooled_statistics(vm[:, idx], vsq[:, idx])
-    estimates = {c: {k: np.full(n_boot, np.nan) for k in CONVENTION_CONSTANTS[c]}
-                 for c in conventions}
+    estimates = {c: {k: np.full(n_boot, np.nan) for k in CONVENTION_CONSTANTS[c]} for c in conventions}
     n_failed = {c: 0 for c in conventions}
     for b in range(n_boot):
         pb = {k: v[:, b] for k, v in pooled.items()}
@@ -656,10 +683,14 @@ def _summary(fit, name, boot, n_attempted):
     entry = {
         "convention": fit["convention"],
         "estimate": float(est),
-        "ci_low": math.nan, "ci_high": math.nan, "boot_std": math.nan,
+        "ci_low": math.nan,
+        "ci_high": math.nan,
+        "boot_std": math.nan,
         "n_points": int(fit["n_points"]),
-        "n_boot_ok": 0, "n_boot_failed": 0,
-        "success": bool(fit["success"]), "reason": fit["reason"],
+        "n_boot_ok": 0,
+        "n_boot_failed": 0,
+        "success": bool(fit["success"]),
+        "reason": fit["reason"],
     }
     if boot is not None:
         ok = boot[np.isfinite(boot)]
@@ -691,8 +722,9 @@ def _constant_entries(fits: dict, boot: dict | None, conventions, n_boot: int) -
     return constants
 
 
-def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=None,
-            n_boot=1000, seed=0, conventions=None):
+def fit_all(
+    T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=None, n_boot=1000, seed=0, conventions=None
+):
     """All fits (point estimates on pooled data) with replica-bootstrap 95 % CIs.
 
     Parameters
@@ -729,8 +761,7 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
     T, vm, vsq = _check_inputs(T, velocity_mean, velocity_square_mean)
     conventions = _conventions(conventions)
     if T_range is not None:
-        T_range = (None if T_range[0] is None else float(T_range[0]),
-                   None if T_range[1] is None else float(T_range[1]))
+        T_range = (None if T_range[0] is None else float(T_range[0]), None if T_range[1] is None else float(T_range[1]))
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         pooled = pooled_statistics(vm, vsq)
@@ -741,8 +772,17 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
     R = vm.shape[1]
     if n_boot > 0 and R > 1 and to_boot:
         start = {c: tuple(fits[c][k] for k in CONVENTION_CONSTANTS[c]) for c in to_boot}
-        boot = bootstrap(T, vm, vsq, T_yield_fixed=T_yield_fixed, T_range=T_range,
-                         n_boot=n_boot, seed=seed, conventions=to_boot, start=start)
+        boot = bootstrap(
+            T,
+            vm,
+            vsq,
+            T_yield_fixed=T_yield_fixed,
+            T_range=T_range,
+            n_boot=n_boot,
+            seed=seed,
+            conventions=to_boot,
+            start=start,
+        )
     constants = _constant_entries(fits, boot, conventions, n_boot)
 
     return {
@@ -754,8 +794,11 @@ def fit_all(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=No
         "settings": {
             "T_range": None if T_range is None else list(T_range),
             "T_yield_fixed": None if T_yield_fixed is None else float(T_yield_fixed),
-            "n_boot": int(n_boot), "seed": int(seed), "ci_level": CI_LEVEL,
-            "n_T": int(T.size), "n_replicas": int(R),
+            "n_boot": int(n_boot),
+            "seed": int(seed),
+            "ci_level": CI_LEVEL,
+            "n_T": int(T.size),
+            "n_replicas": int(R),
         },
         "pooled": {"T": T.tolist(), **{k: v.tolist() for k, v in pooled.items()}},
     }
@@ -798,23 +841,37 @@ def curve_fit_dataset(result):
         **_constant_convention_variables(result, constants, conventions),
         **_goodness_variables(result.get("goodness", {}), conventions),
         "primary_convention": (
-            ("constant",), np.array([result["constants"][c]["convention"] for c in constants]),
-            {"long_name": "primary convention of the constant", "units": "1"}),
+            ("constant",),
+            np.array([result["constants"][c]["convention"] for c in constants]),
+            {"long_name": "primary convention of the constant", "units": "1"},
+        ),
         "description": (
-            ("convention",), np.array([result["conventions"][c] for c in conventions]),
-            {"long_name": "residual space and weights of the convention", "units": "1"}),
-        "T_yield_fixed": ((), _nan_for_none(result["settings"]["T_yield_fixed"]), {
-            "long_name": "rescaled yield stress T'_Y of the navier-fixed-yield convention (mu_s/mu)", "units": "1"}),
+            ("convention",),
+            np.array([result["conventions"][c] for c in conventions]),
+            {"long_name": "residual space and weights of the convention", "units": "1"},
+        ),
+        "T_yield_fixed": (
+            (),
+            _nan_for_none(result["settings"]["T_yield_fixed"]),
+            {"long_name": "rescaled yield stress T'_Y of the navier-fixed-yield convention (mu_s/mu)", "units": "1"},
+        ),
     }
     coords = {
-        "constant": ("constant", np.array(constants), {
-            "long_name": "fitted constant", "units": "1",
-            "description": "; ".join(f"{c}: {CONSTANT_LONG_NAMES.get(c, c)}" for c in constants),
-        }),
-        "convention": ("convention", np.array(conventions), {
-            "long_name": "fitting convention", "units": "1"}),
-        "law": ("convention", np.array([LAW_OF_CONVENTION[c] for c in conventions]), {
-            "long_name": "wall law the convention fits, whose data space judges its goodness of fit", "units": "1"}),
+        "constant": (
+            "constant",
+            np.array(constants),
+            {
+                "long_name": "fitted constant",
+                "units": "1",
+                "description": "; ".join(f"{c}: {CONSTANT_LONG_NAMES.get(c, c)}" for c in constants),
+            },
+        ),
+        "convention": ("convention", np.array(conventions), {"long_name": "fitting convention", "units": "1"}),
+        "law": (
+            "convention",
+            np.array([LAW_OF_CONVENTION[c] for c in conventions]),
+            {"long_name": "wall law the convention fits, whose data space judges its goodness of fit", "units": "1"},
+        ),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=_fit_attributes(result["settings"]))
 
@@ -856,12 +913,18 @@ def _constant_convention_variables(result, constants, conventions) -> dict:
                 array[i, j] = sub[k]
     dims = ("constant", "convention")
     level = f"{100 * result['settings']['ci_level']:g} %"
-    out = {k: (dims, array, {"long_name": _ESTIMATE_LONG_NAMES[k].format(level=level), "units": "1"})
-           for k, array in numbers.items()}
-    flag_long_names = {"applicable": "convention fits this constant",
-                       "is_primary": "convention is the primary one for this constant",
-                       "success": "point fit succeeded"}
-    out.update({k: (dims, flags[k], {"long_name": long_name, "units": "1"}) for k, long_name in flag_long_names.items()})
+    out = {
+        k: (dims, array, {"long_name": _ESTIMATE_LONG_NAMES[k].format(level=level), "units": "1"})
+        for k, array in numbers.items()
+    }
+    flag_long_names = {
+        "applicable": "convention fits this constant",
+        "is_primary": "convention is the primary one for this constant",
+        "success": "point fit succeeded",
+    }
+    out.update(
+        {k: (dims, flags[k], {"long_name": long_name, "units": "1"}) for k, long_name in flag_long_names.items()}
+    )
     return out
 
 
@@ -870,8 +933,11 @@ GOODNESS_VARIABLES = {
     "chi2_dof": ("chi2_dof", float, "chi^2 per degree of freedom of the law in its data space (residual/SE)"),
     "max_abs_z": ("max_abs_z", float, "largest |model - data|/SE over the fitted points"),
     "max_relative_deviation": ("max_relative_deviation", float, "largest |model/data - 1| over the fitted points"),
-    "rms_relative_deviation": ("rms_relative_deviation", float,
-                               "root mean square of model/data - 1 over the fitted points"),
+    "rms_relative_deviation": (
+        "rms_relative_deviation",
+        float,
+        "root mean square of model/data - 1 over the fitted points",
+    ),
     "chi2": ("chi2", float, "chi^2 of the law in its data space (residual/SE)"),
     "dof": ("dof", np.int64, "degrees of freedom of chi^2 (points judged - parameters)"),
     "n_points": ("goodness_n_points", np.int64, "number of T' points the goodness of fit is judged on"),
@@ -893,8 +959,10 @@ def _fit_attributes(settings: dict) -> dict:
     T_range = settings["T_range"] or [None, None]
     return {
         "title": "fits of the wall laws eq1, eq2 and modified Navier slip",
-        "n_boot": settings["n_boot"], "seed": settings["seed"],
-        "ci_level": settings["ci_level"], "n_T": settings["n_T"],
+        "n_boot": settings["n_boot"],
+        "seed": settings["seed"],
+        "ci_level": settings["ci_level"],
+        "n_T": settings["n_T"],
         "n_replicas": settings["n_replicas"],
         "T_min": _nan_for_none(T_range[0]),
         "T_max": _nan_for_none(T_range[1]),
@@ -915,8 +983,16 @@ def goodness_from_dataset(fit) -> dict:
     for convention in fit["convention"].values.tolist():
         at = fit.sel(convention=convention)
         entry = {"law": str(at["law"].values)}
-        for key in ("n_points", "n_parameters", "chi2", "dof", "chi2_dof", "max_abs_z", "max_relative_deviation",
-                    "rms_relative_deviation"):
+        for key in (
+            "n_points",
+            "n_parameters",
+            "chi2",
+            "dof",
+            "chi2_dof",
+            "max_abs_z",
+            "max_relative_deviation",
+            "rms_relative_deviation",
+        ):
             variable, dtype, _ = GOODNESS_VARIABLES[key]
             entry[key] = dtype(at[variable].values.item()) if dtype is float else int(at[variable].values)
         out[convention] = entry

@@ -132,7 +132,8 @@ def velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio):
 
 
 def velocity_navier_modified(T, k, T_yield):
-    """Modified Navier slip, lambda = k d zeta(T'), zeta = (mu_2/mu - T')/(1 - T'):
+    """Modified Navier slip, lambda = k d zeta(T'), zeta = (mu_2/mu - T')/(1 - T').
+
     :func:`velocity_navier_mu_of_I` with mu_2 = mu.
 
     V' = k (T' - T'_Y)/(1 - T') for T'_Y < T' < 1, 0 below T'_Y. This is the
@@ -244,8 +245,14 @@ def eq1_limit_report(alpha: float, c1: float, *, mu: float, variance: float, tau
         the limit would force at this alpha), ``c1`` and ``alpha`` as given.
     """
     exact = coulomb_limit(mu, variance, tau)
-    return {"alpha": float(alpha), "c1": float(c1), "alpha_c1": float(alpha * c1), "exact": float(exact),
-            "ratio": float(alpha * c1 / exact), "c1_forced": float(exact / alpha)}
+    return {
+        "alpha": float(alpha),
+        "c1": float(c1),
+        "alpha_c1": float(alpha * c1),
+        "exact": float(exact),
+        "ratio": float(alpha * c1 / exact),
+        "c1_forced": float(exact / alpha),
+    }
 
 
 # --------------------------------------------------------------------------
@@ -320,11 +327,19 @@ def _limits_law(name: str, form: str, K: str) -> Law:
         return velocity_limits_law(T, mu, K0, K1, gamma, n, form)
 
     return Law(
-        name, formula, ("K0", "gamma"),
-        (Convention(f"limits-law-{form}-velocity-weighted",
-                    f"{formula}; K0 and gamma fitted in V' space weighted 1/V'_se, K1 and n fixed", ("K0", "gamma")),),
+        name,
+        formula,
+        ("K0", "gamma"),
+        (
+            Convention(
+                f"limits-law-{form}-velocity-weighted",
+                f"{formula}; K0 and gamma fitted in V' space weighted 1/V'_se, K1 and n fixed",
+                ("K0", "gamma"),
+            ),
+        ),
         {"T'->1": "V'(1 − T') → μK1 = μτσ²/2 (exact)", "T'->0": "V' → μK0 T'^n"},
-        "T", model,
+        "T",
+        model,
     )
 
 
@@ -335,43 +350,94 @@ def _symbol(name: str) -> str:
 #: Every wall law the fits know, by name. eq1, eq2 and navier are the paper's
 #: (:func:`stickslip.fitting.fit_all`), the limits laws those of
 #: :mod:`stickslip.limits` (:func:`velocity_limits_law`, by interpolation form).
-LAWS: dict[str, Law] = {law.name: law for law in (
-    Law("eq1", "T' = (V'/(V'+c1))^alpha", ("alpha", "c1"), (
-        Convention("velocity-weighted",
-                   "eq1 in V' space: residuals (V'_model(T') - V')/V'_se, "
-                   "V'_model = c1 x/(1-x), x = T'^(1/alpha); weights 1/V'_se", ("alpha", "c1")),
-        Convention("tangential-unweighted",
-                   "eq1 as the paper writes it: residuals T'_model(V') - T', "
-                   "T'_model = (V'/(V'+c1))^alpha; unweighted", ("alpha", "c1")),
-    ), {"T'->1": f"V'(1 − T') → {_symbol('alpha')} {_symbol('c1')}",
-        "T'->0": f"V' → {_symbol('c1')} T'^(1/{_symbol('alpha')})"}, "T", velocity_force_law),
-    Law("eq2", "theta' = c2 V'^beta", ("c2", "beta"), (
-        Convention("temperature-weighted",
-                   "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; "
-                   "weights 1/theta'_se", ("c2", "beta")),
-        Convention("loglog-unweighted",
-                   "eq2 as a straight line: unweighted least squares of log theta' on log V'", ("c2", "beta")),
-    ), {"T'->1": "θ' → ∞ with V'", "T'->0": f"θ' → 0 as V'^{_symbol('beta')}"}, "V", temperature_law),
-    Law("navier", "V' = k (T'-T'_Y)/(1-T')", ("slip_length", "T_yield"), (
-        Convention("navier-free-yield",
-                   "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
-                   "residuals in V' space weighted 1/V'_se, all points", ("slip_length", "T_yield")),
-        Convention("navier-fixed-yield",
-                   "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
-                   "weighted 1/V'_se, points with T' > T'_Y only", ("slip_length",)),
-    ), {"T'->1": f"V'(1 − T') → ({_symbol('slip_length')})(1 − {_symbol('T_yield')})",
-        "T'->T'_Y": f"V' = 0 below {_symbol('T_yield')}"}, "T", velocity_navier_modified),
-    _limits_law("limits_law", "linear", "K1 + (K0-K1)(1-T')^gamma"),
-    _limits_law("limits_law_geometric", "geometric", "K1 (K0/K1)^((1-T')^gamma)"),
-    _limits_law("limits_law_sqrt", "sqrt", "K1 + (K0-K1)(1-T'^(1/2))^gamma"),
-)}
+LAWS: dict[str, Law] = {
+    law.name: law
+    for law in (
+        Law(
+            "eq1",
+            "T' = (V'/(V'+c1))^alpha",
+            ("alpha", "c1"),
+            (
+                Convention(
+                    "velocity-weighted",
+                    "eq1 in V' space: residuals (V'_model(T') - V')/V'_se, "
+                    "V'_model = c1 x/(1-x), x = T'^(1/alpha); weights 1/V'_se",
+                    ("alpha", "c1"),
+                ),
+                Convention(
+                    "tangential-unweighted",
+                    "eq1 as the paper writes it: residuals T'_model(V') - T', "
+                    "T'_model = (V'/(V'+c1))^alpha; unweighted",
+                    ("alpha", "c1"),
+                ),
+            ),
+            {
+                "T'->1": f"V'(1 − T') → {_symbol('alpha')} {_symbol('c1')}",
+                "T'->0": f"V' → {_symbol('c1')} T'^(1/{_symbol('alpha')})",
+            },
+            "T",
+            velocity_force_law,
+        ),
+        Law(
+            "eq2",
+            "theta' = c2 V'^beta",
+            ("c2", "beta"),
+            (
+                Convention(
+                    "temperature-weighted",
+                    "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; weights 1/theta'_se",
+                    ("c2", "beta"),
+                ),
+                Convention(
+                    "loglog-unweighted",
+                    "eq2 as a straight line: unweighted least squares of log theta' on log V'",
+                    ("c2", "beta"),
+                ),
+            ),
+            {"T'->1": "θ' → ∞ with V'", "T'->0": f"θ' → 0 as V'^{_symbol('beta')}"},
+            "V",
+            temperature_law,
+        ),
+        Law(
+            "navier",
+            "V' = k (T'-T'_Y)/(1-T')",
+            ("slip_length", "T_yield"),
+            (
+                Convention(
+                    "navier-free-yield",
+                    "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
+                    "residuals in V' space weighted 1/V'_se, all points",
+                    ("slip_length", "T_yield"),
+                ),
+                Convention(
+                    "navier-fixed-yield",
+                    "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
+                    "weighted 1/V'_se, points with T' > T'_Y only",
+                    ("slip_length",),
+                ),
+            ),
+            {
+                "T'->1": f"V'(1 − T') → ({_symbol('slip_length')})(1 − {_symbol('T_yield')})",
+                "T'->T'_Y": f"V' = 0 below {_symbol('T_yield')}",
+            },
+            "T",
+            velocity_navier_modified,
+        ),
+        _limits_law("limits_law", "linear", "K1 + (K0-K1)(1-T')^gamma"),
+        _limits_law("limits_law_geometric", "geometric", "K1 (K0/K1)^((1-T')^gamma)"),
+        _limits_law("limits_law_sqrt", "sqrt", "K1 + (K0-K1)(1-T'^(1/2))^gamma"),
+    )
+}
 
 #: The paper's laws, fitted by :func:`stickslip.fitting.fit_all`.
 PAPER_LAWS: tuple[str, ...] = ("eq1", "eq2", "navier")
 
 #: Interpolation form of each limits law (:func:`velocity_limits_law`).
-LIMITS_LAW_FORMS: dict[str, str] = {"limits_law": "linear", "limits_law_geometric": "geometric",
-                                    "limits_law_sqrt": "sqrt"}
+LIMITS_LAW_FORMS: dict[str, str] = {
+    "limits_law": "linear",
+    "limits_law_geometric": "geometric",
+    "limits_law_sqrt": "sqrt",
+}
 
 
 def law_of_convention(convention: str) -> Law:
@@ -379,8 +445,10 @@ def law_of_convention(convention: str) -> Law:
     for law in LAWS.values():
         if convention in law.convention_names:
             return law
-    raise ValueError(f"unknown convention {convention!r}; choose from "
-                     f"{tuple(c for law in LAWS.values() for c in law.convention_names)}")
+    raise ValueError(
+        f"unknown convention {convention!r}; choose from "
+        f"{tuple(c for law in LAWS.values() for c in law.convention_names)}"
+    )
 
 
 def __getattr__(name):

@@ -50,15 +50,17 @@ import numpy as np
 import xarray as xr
 
 from . import analysis, fitting, laws, provenance, render
-from .forces import ForceDistribution, make_distribution
-from .laws import eq1_limit_report  # noqa: F401  (part of this module's API)
 from .constants import CONSTANTS
+from .forces import ForceDistribution, make_distribution
+from .laws import eq1_limit_report
 from .render import Bullets, Heading, Paragraph, Table, number
 from .statistics import pooled_statistics
 
 #: The laws compared by :func:`compare_laws` (:data:`stickslip.laws.LAWS`), and how they are labelled.
-LAWS = {"eq1": f"eq1, {laws.LAWS['eq1'].formula} (velocity-weighted)",
-        **{name: laws.LAWS[name].formula for name in laws.LIMITS_LAW_FORMS}}
+LAWS = {
+    "eq1": f"eq1, {laws.LAWS['eq1'].formula} (velocity-weighted)",
+    **{name: laws.LAWS[name].formula for name in laws.LIMITS_LAW_FORMS},
+}
 #: Interpolation form of each limits law (:func:`stickslip.laws.velocity_limits_law`).
 LAW_FORMS = laws.LIMITS_LAW_FORMS
 #: Fit ranges of :func:`compare_laws`.
@@ -89,12 +91,18 @@ def small_force_exponent(distribution, fluctuating: str = "P") -> dict:
     """
     d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
     if fluctuating != "P":
-        return {"k": None, "yield_T": None,
-                "reason": "T fluctuating: small T' is an upper-tail effect, no small-force exponent"}
+        return {
+            "k": None,
+            "yield_T": None,
+            "reason": "T fluctuating: small T' is an upper-tail effect, no small-force exponent",
+        }
     low = float(d.support[0])
     if low > 0:
-        return {"k": None, "yield_T": low,
-                "reason": f"support starts at P' = {low:.6g} > 0: yield stress, V' = 0 below it"}
+        return {
+            "k": None,
+            "yield_T": low,
+            "reason": f"support starts at P' = {low:.6g} > 0: yield stress, V' = 0 below it",
+        }
     k, reason = d.small_force_exponent()  # each family knows its own density at 0
     return {"k": k, "yield_T": None, "reason": reason}
 
@@ -120,8 +128,15 @@ def predicted_exponents(k) -> dict:
     """
     if k is None:
         nan = math.nan
-        return {"velocity": nan, "temperature": nan, "beta": nan, "mu_power": nan,
-                "velocity_events": "none", "temperature_events": "none", "beta_large": 2.0}
+        return {
+            "velocity": nan,
+            "temperature": nan,
+            "beta": nan,
+            "mu_power": nan,
+            "velocity_events": "none",
+            "temperature_events": "none",
+            "beta_large": 2.0,
+        }
     k = float(k)
     pair_v, single_v = 2 * k + 1, k + 3
     pair_t, single_t = 2 * k + 2, k + 5
@@ -132,13 +147,19 @@ def predicted_exponents(k) -> dict:
         return "pair" if pair < single else "single"
 
     n_v, n_t = min(pair_v, single_v), min(pair_t, single_t)
-    return {"velocity": n_v, "temperature": n_t, "beta": n_t / n_v, "mu_power": 2 - n_t / n_v,
-            "velocity_events": events(pair_v, single_v), "temperature_events": events(pair_t, single_t),
-            "beta_large": 2.0}
+    return {
+        "velocity": n_v,
+        "temperature": n_t,
+        "beta": n_t / n_v,
+        "mu_power": 2 - n_t / n_v,
+        "velocity_events": events(pair_v, single_v),
+        "temperature_events": events(pair_t, single_t),
+        "beta_large": 2.0,
+    }
 
 
 def coulomb_velocity_exponent(T):
-    """d ln V'/d ln T' of the Coulomb asymptote V' = mu K1/(1 - T'): T'/(1 - T')."""
+    """D ln V'/d ln T' of the Coulomb asymptote V' = mu K1/(1 - T'): T'/(1 - T')."""
     T = np.asarray(T, dtype=float)
     return T / (1.0 - T)
 
@@ -306,8 +327,13 @@ def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
         return fitting.fit_eq1(T, V, V_se, "velocity-weighted", T_range=T_range)
     form = LAW_FORMS[law]
     if not np.isfinite(n):
-        out = fitting._failed(f"limits-law-{form}-velocity-weighted", ("K0", "gamma"), 0, len(T),
-                              "no small-force power law (yield stress or T fluctuating)")
+        out = fitting._failed(
+            f"limits-law-{form}-velocity-weighted",
+            ("K0", "gamma"),
+            0,
+            len(T),
+            "no small-force power law (yield stress or T fluctuating)",
+        )
         out.update(K1=float(K1), n=float(n), form=form)
         return out
     return fitting.fit_limits_law(T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range, form=form)
@@ -354,7 +380,10 @@ def compare_laws(T, V, V_se, *, mu: float, K1: float, n: float, window) -> dict:
             out[law][rng_name] = {
                 "fit": fit,
                 "chi2_dof": float(fit["chi2"] / dof) if fit["success"] and dof > 0 else math.nan,
-                "model": model, "z": z, "relative_error": rel, "outside": outside,
+                "model": model,
+                "z": z,
+                "relative_error": rel,
+                "outside": outside,
             }
     return out
 
@@ -434,8 +463,9 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
     for selection in analysis.curve_selections(ds):
         parameters = analysis.curve_parameters(ds, selection)
         sub = analysis.curve_data(ds, selection)
-        result = curve_limits(sub, parameters, window=settings["window"], n_boot=settings["bootstrap"],
-                              seed=settings["seed"])
+        result = curve_limits(
+            sub, parameters, window=settings["window"], n_boot=settings["bootstrap"], seed=settings["seed"]
+        )
         label = analysis.curve_label(selection) or str(parameters["distribution"])
         out.append({"label": label, "selection": selection, "parameters": parameters, **result})
     return {"settings": dict(settings), "laws": dict(LAWS), "curves": out}
@@ -508,41 +538,73 @@ def _pooled_and_event_variables(v: _Variables) -> None:
     v.put("velocity_se", ("curve", "T"), v.stack(lambda c: c["pooled"]["V_se"]), "standard error of <V'>")
     v.put("temperature", ("curve", "T"), v.stack(lambda c: c["pooled"]["theta"]), "wall granular temperature theta'")
     v.put("temperature_se", ("curve", "T"), v.stack(lambda c: c["pooled"]["theta_se"]), "standard error of theta'")
-    v.put("expected_single_events", ("curve", "T"), v.stack(lambda c: c["events"]["single"]),
-          "expected number of nodes below T' in all replicas")
-    v.put("expected_pair_events", ("curve", "T"), v.stack(lambda c: c["events"]["pair"]),
-          "expected number of consecutive node pairs below T' in all replicas")
+    v.put(
+        "expected_single_events",
+        ("curve", "T"),
+        v.stack(lambda c: c["events"]["single"]),
+        "expected number of nodes below T' in all replicas",
+    )
+    v.put(
+        "expected_pair_events",
+        ("curve", "T"),
+        v.stack(lambda c: c["events"]["pair"]),
+        "expected number of consecutive node pairs below T' in all replicas",
+    )
 
 
 def _exponent_variables(v: _Variables) -> None:
-    for name, long in (("velocity", "local exponent d ln<V'>/d ln T'"),
-                       ("temperature", "local exponent d ln theta'/d ln T'"),
-                       ("beta", "local exponent d ln theta'/d ln <V'>")):
-        for suffix, long_name in (("", long),
-                                  ("_se", f"replica-bootstrap standard deviation of the {long}"),
-                                  ("_ci_low", f"2.5 % replica-bootstrap percentile of the {long}"),
-                                  ("_ci_high", f"97.5 % replica-bootstrap percentile of the {long}")):
+    for name, long in (
+        ("velocity", "local exponent d ln<V'>/d ln T'"),
+        ("temperature", "local exponent d ln theta'/d ln T'"),
+        ("beta", "local exponent d ln theta'/d ln <V'>"),
+    ):
+        for suffix, long_name in (
+            ("", long),
+            ("_se", f"replica-bootstrap standard deviation of the {long}"),
+            ("_ci_low", f"2.5 % replica-bootstrap percentile of the {long}"),
+            ("_ci_high", f"97.5 % replica-bootstrap percentile of the {long}"),
+        ):
             key = f"{name}{suffix}"
-            v.put(f"{name}_exponent{suffix}", ("curve", "pair"), v.stack(lambda c: c["local_exponents"][key]),
-                  long_name)
+            v.put(
+                f"{name}_exponent{suffix}",
+                ("curve", "pair"),
+                v.stack(lambda c, key=key: c["local_exponents"][key]),
+                long_name,
+            )
 
 
 def _small_force_and_limit_variables(v: _Variables) -> None:
     curves = v.curves
-    v.put("small_force_k", ("curve",), np.array([_nan_for_none(c["small_force"]["k"]) for c in curves]),
-          "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)")
-    v.put("yield_T", ("curve",), np.array([_nan_for_none(c["small_force"]["yield_T"]) for c in curves]),
-          "T' below which <V'> = 0 (lower end of the force support; NaN: none)")
-    for key, long in (("velocity", "predicted small-T' exponent n_V of <V'> ~ mu T'^n_V"),
-                      ("temperature", "predicted small-T' exponent of theta' ~ mu^2 T'^n_theta"),
-                      ("beta", "predicted small-T' local beta = n_theta/n_V")):
-        v.put(f"predicted_{key}_exponent", ("curve",),
-              np.array([_nan_for_none(c["predicted"][key]) for c in curves]), long)
+    v.put(
+        "small_force_k",
+        ("curve",),
+        np.array([_nan_for_none(c["small_force"]["k"]) for c in curves]),
+        "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)",
+    )
+    v.put(
+        "yield_T",
+        ("curve",),
+        np.array([_nan_for_none(c["small_force"]["yield_T"]) for c in curves]),
+        "T' below which <V'> = 0 (lower end of the force support; NaN: none)",
+    )
+    for key, long in (
+        ("velocity", "predicted small-T' exponent n_V of <V'> ~ mu T'^n_V"),
+        ("temperature", "predicted small-T' exponent of theta' ~ mu^2 T'^n_theta"),
+        ("beta", "predicted small-T' local beta = n_theta/n_V"),
+    ):
+        v.put(
+            f"predicted_{key}_exponent",
+            ("curve",),
+            np.array([_nan_for_none(c["predicted"][key]) for c in curves]),
+            long,
+        )
     v.put("K1", ("curve",), np.array([c["K1"] for c in curves]), "tau sigma^2/2, exact limit of <V'>(1-T')/mu")
-    for key, long in (("alpha_c1", "alpha c1 of the all-points eq1 fit, its limit of V'(1-T')"),
-                      ("exact", "exact limit mu tau sigma^2/2 of <V'>(1-T')"),
-                      ("ratio", "alpha c1 over the exact limit"),
-                      ("c1_forced", "c1 = mu tau sigma^2/(2 alpha) that the exact limit forces")):
+    for key, long in (
+        ("alpha_c1", "alpha c1 of the all-points eq1 fit, its limit of V'(1-T')"),
+        ("exact", "exact limit mu tau sigma^2/2 of <V'>(1-T')"),
+        ("ratio", "alpha c1 over the exact limit"),
+        ("c1_forced", "c1 = mu tau sigma^2/(2 alpha) that the exact limit forces"),
+    ):
         v.put(f"eq1_limit_{key}", ("curve",), np.array([c["eq1_limit"][key] for c in curves]), long)
 
 
@@ -577,18 +639,35 @@ def _limits_coordinates(curves: list[dict], T: np.ndarray, window) -> dict:
     one = "1"
     T_mid = np.asarray(curves[0]["local_exponents"]["T_mid"], dtype=float)
     return {
-        "curve": ("curve", np.array([c["label"] for c in curves]), {"long_name": "curve of the run (its varying axes)"}),
-        "distribution": ("curve", np.array([str(c["parameters"]["distribution"]) for c in curves]),
-                         {"long_name": "force distribution (label in the run's config)"}),
-        "mu": ("curve", np.array([float(c["parameters"]["mu"]) for c in curves]),
-               {"long_name": "particle-wall friction coefficient mu", "units": one}),
+        "curve": (
+            "curve",
+            np.array([c["label"] for c in curves]),
+            {"long_name": "curve of the run (its varying axes)"},
+        ),
+        "distribution": (
+            "curve",
+            np.array([str(c["parameters"]["distribution"]) for c in curves]),
+            {"long_name": "force distribution (label in the run's config)"},
+        ),
+        "mu": (
+            "curve",
+            np.array([float(c["parameters"]["mu"]) for c in curves]),
+            {"long_name": "particle-wall friction coefficient mu", "units": one},
+        ),
         "T": ("T", T, {"long_name": "rescaled tangential force T' = T/(mu <P>)", "units": one}),
         "T_mid": ("pair", T_mid, {"long_name": "geometric midpoint of two consecutive T'", "units": one}),
         "T_low": ("pair", T[:-1], {"long_name": "lower T' of the pair", "units": one}),
         "T_high": ("pair", T[1:], {"long_name": "upper T' of the pair", "units": one}),
-        "law": ("law", np.array(list(LAWS)), {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())}),
-        "fit_range": ("fit_range", np.array(list(FIT_RANGES)),
-                      {"long_name": f"T' used by the fit: all points, or the window {window}"}),
+        "law": (
+            "law",
+            np.array(list(LAWS)),
+            {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())},
+        ),
+        "fit_range": (
+            "fit_range",
+            np.array(list(FIT_RANGES)),
+            {"long_name": f"T' used by the fit: all points, or the window {window}"},
+        ),
     }
 
 
@@ -605,13 +684,19 @@ def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
     exponents, law_fits = [], []
     for i, label in enumerate(ds["curve"].values.tolist()):
         curve = ds.isel(curve=i)
-        exponents.append({
-            "label": label, "T_mid": ds["T_mid"].values,
-            **{key: curve[f"{name}_exponent{suffix}"].values
-               for name in ("velocity", "beta") for key, suffix in ((name, ""), (f"{name}_se", "_se"))},
-            "predicted_velocity": float(curve["predicted_velocity_exponent"]),
-            "predicted_beta": float(curve["predicted_beta_exponent"]),
-        })
+        exponents.append(
+            {
+                "label": label,
+                "T_mid": ds["T_mid"].values,
+                **{
+                    key: curve[f"{name}_exponent{suffix}"].values
+                    for name in ("velocity", "beta")
+                    for key, suffix in ((name, ""), (f"{name}_se", "_se"))
+                },
+                "predicted_velocity": float(curve["predicted_velocity_exponent"]),
+                "predicted_beta": float(curve["predicted_beta_exponent"]),
+            }
+        )
         window_fits = curve.sel(fit_range="window")
         laws_ = []
         for name in ds["law"].values.tolist():
@@ -620,11 +705,23 @@ def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
                 form, params = None, {k: float(fit[k]) for k in ("alpha", "c1")}
             else:
                 form = LAW_FORMS[name]
-                params = {"K0": float(fit["K0"]), "K1": float(curve["K1"]), "gamma": float(fit["gamma"]),
-                          "n": float(curve["predicted_velocity_exponent"])}
+                params = {
+                    "K0": float(fit["K0"]),
+                    "K1": float(curve["K1"]),
+                    "gamma": float(fit["gamma"]),
+                    "n": float(curve["predicted_velocity_exponent"]),
+                }
             laws_.append({"name": name, "form": form, "params": params, "z": fit["residual_z"].values})
-        law_fits.append({"label": label, "mu": float(curve["mu"]), "T": ds["T"].values,
-                         "V": curve["velocity"].values, "V_se": curve["velocity_se"].values, "laws": laws_})
+        law_fits.append(
+            {
+                "label": label,
+                "mu": float(curve["mu"]),
+                "T": ds["T"].values,
+                "V": curve["velocity"].values,
+                "V_se": curve["velocity_se"].values,
+                "laws": laws_,
+            }
+        )
     return exponents, law_fits, [float(ds.attrs["window_low"]), float(ds.attrs["window_high"])]
 
 
@@ -652,8 +749,16 @@ def _predicted_section(result: dict) -> list:
     rows = []
     for c in result["curves"]:
         sf, pr = c["small_force"], c["predicted"]
-        rows.append([c["label"], number(sf["k"]), sf["reason"], f"{number(pr['velocity'])} ({pr['velocity_events']})",
-                     f"{number(pr['temperature'])} ({pr['temperature_events']})", number(pr["beta"])])
+        rows.append(
+            [
+                c["label"],
+                number(sf["k"]),
+                sf["reason"],
+                f"{number(pr['velocity'])} ({pr['velocity_events']})",
+                f"{number(pr['temperature'])} ({pr['temperature_events']})",
+                number(pr["beta"]),
+            ]
+        )
     return [
         Heading("The exact limits of the wall law", 1),
         Paragraph(
@@ -662,7 +767,8 @@ def _predicted_section(result: dict) -> list:
             "single nodes below T' give μT'^(k+3), μ²T'^(k+5); the smaller power leads (log factor where they tie). "
             f"Local exponents: slopes between consecutive T'; ± is the standard deviation over {s['bootstrap']} "
             "bootstrap resamples of whole replicas. The pair events need N F(T')² ≫ 1 (N = replicas × intervals, "
-            "F the node cdf): where the expected count is small the sample misses them."),
+            "F the node cdf): where the expected count is small the sample misses them."
+        ),
         Heading("Predicted small-T' powers"),
         Table(["curve", "k", "reason", "n_V (events)", "n_θ (events)", "local β →"], rows),
     ]
@@ -674,9 +780,16 @@ def _local_exponents_section(c: dict) -> list:
     V, V_se = np.asarray(c["pooled"]["V"], dtype=float), np.asarray(c["pooled"]["V_se"], dtype=float)
     pairs = np.asarray(c["events"]["pair"], dtype=float)
     rows = [
-        [f"{T[i]:g}–{T[i + 1]:g}", f"{tm:.4g}", number(V_se[i] / V[i], 2), number(pairs[i], 3),
-         _pm(le["velocity"][i], le["velocity_se"][i]), _pm(le["temperature"][i], le["temperature_se"][i]),
-         _pm(le["beta"][i], le["beta_se"][i]), number(tm / (1 - tm))]
+        [
+            f"{T[i]:g}–{T[i + 1]:g}",
+            f"{tm:.4g}",
+            number(V_se[i] / V[i], 2),
+            number(pairs[i], 3),
+            _pm(le["velocity"][i], le["velocity_se"][i]),
+            _pm(le["temperature"][i], le["temperature_se"][i]),
+            _pm(le["beta"][i], le["beta_se"][i]),
+            number(tm / (1 - tm)),
+        ]
         for i, tm in enumerate(le["T_mid"])
     ]
     return [
@@ -687,9 +800,21 @@ def _local_exponents_section(c: dict) -> list:
             f"Extrapolated to T' → 0 (line in T'^(1/2) through the T'_mid < {EXTRAPOLATE_BELOW:g}, "
             f"SE from the bootstrap): d ln V'/d ln T' → {_pm(le['velocity_limit'], le['velocity_limit_se'])}, "
             f"d ln θ'/d ln T' → {_pm(le['temperature_limit'], le['temperature_limit_se'])}, "
-            f"d ln θ'/d ln V' → {_pm(le['beta_limit'], le['beta_limit_se'])}."),
-        Table(["T' pair", "T'_mid", "SE(V')/V' at lower T'", "expected pairs at lower T'", "d ln V'/d ln T'",
-               "d ln θ'/d ln T'", "d ln θ'/d ln V'", "Coulomb T'/(1−T')"], rows),
+            f"d ln θ'/d ln V' → {_pm(le['beta_limit'], le['beta_limit_se'])}."
+        ),
+        Table(
+            [
+                "T' pair",
+                "T'_mid",
+                "SE(V')/V' at lower T'",
+                "expected pairs at lower T'",
+                "d ln V'/d ln T'",
+                "d ln θ'/d ln T'",
+                "d ln θ'/d ln V'",
+                "Coulomb T'/(1−T')",
+            ],
+            rows,
+        ),
     ]
 
 
@@ -697,11 +822,26 @@ def _eq1_limit_section(result: dict) -> list:
     return [
         Heading("T' → 1: eq1 against the exact limit"),
         Paragraph("Eq1 fitted on all points (velocity-weighted)."),
-        Table(["curve", _S["alpha"], _S["c1"], f"{_S['alpha']}{_S['c1']}", "μτσ²/2", "ratio",
-               f"{_S['c1']} forced by the limit"],
-              [[c["label"], *(number(c["eq1_limit"][k], 4) for k in ("alpha", "c1", "alpha_c1", "exact")),
-                number(c["eq1_limit"]["ratio"], 3), number(c["eq1_limit"]["c1_forced"], 4)]
-               for c in result["curves"]]),
+        Table(
+            [
+                "curve",
+                _S["alpha"],
+                _S["c1"],
+                f"{_S['alpha']}{_S['c1']}",
+                "μτσ²/2",
+                "ratio",
+                f"{_S['c1']} forced by the limit",
+            ],
+            [
+                [
+                    c["label"],
+                    *(number(c["eq1_limit"][k], 4) for k in ("alpha", "c1", "alpha_c1", "exact")),
+                    number(c["eq1_limit"]["ratio"], 3),
+                    number(c["eq1_limit"]["c1_forced"], 4),
+                ]
+                for c in result["curves"]
+            ],
+        ),
     ]
 
 
@@ -710,8 +850,10 @@ def _law_parameters(law: str, fit: dict) -> str:
         return f"failed: {fit['reason']}"
     if law == "eq1":
         return f"{_S['alpha']} = {number(fit['alpha'], 4)}, {_S['c1']} = {number(fit['c1'], 4)}"
-    return (f"{_S['K0']} = {number(fit['K0'], 4)}, {_S['gamma']} = {number(fit['gamma'], 4)} "
-            f"(K1 = {number(fit['K1'], 4)}, n = {number(fit['n'])})")
+    return (
+        f"{_S['K0']} = {number(fit['K0'], 4)}, {_S['gamma']} = {number(fit['gamma'], 4)} "
+        f"(K1 = {number(fit['K1'], 4)}, n = {number(fit['n'])})"
+    )
 
 
 def _laws_section(result: dict) -> list:
@@ -720,21 +862,40 @@ def _laws_section(result: dict) -> list:
     for c in result["curves"]:
         for law in LAWS:
             a, w = c["laws"][law]["all"], c["laws"][law]["window"]
-            rows.append([c["label"], law, _law_parameters(law, a["fit"]), number(a["chi2_dof"]), number(w["chi2_dof"]),
-                         _law_parameters(law, w["fit"])])
+            rows.append(
+                [
+                    c["label"],
+                    law,
+                    _law_parameters(law, a["fit"]),
+                    number(a["chi2_dof"]),
+                    number(w["chi2_dof"]),
+                    _law_parameters(law, w["fit"]),
+                ]
+            )
     return [
         Heading("Eq1 against the law that honours both limits"),
-        Bullets([f"eq1: {LAWS['eq1']}", f"limits_law: {LAWS['limits_law']}",
-                 f"limits_law_geometric: {LAWS['limits_law_geometric']}",
-                 f"limits_law_sqrt: {LAWS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)"]),
-        Paragraph(f"In the limits laws n = n_V predicted and K1 are fixed, {_S['K0']} and {_S['gamma']} fitted "
-                  "(as many as eq1)."),
+        Bullets(
+            [
+                f"eq1: {LAWS['eq1']}",
+                f"limits_law: {LAWS['limits_law']}",
+                f"limits_law_geometric: {LAWS['limits_law_geometric']}",
+                f"limits_law_sqrt: {LAWS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)",
+            ]
+        ),
+        Paragraph(
+            f"In the limits laws n = n_V predicted and K1 are fixed, {_S['K0']} and {_S['gamma']} fitted "
+            "(as many as eq1)."
+        ),
         Paragraph(
             f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
-            "T' outside the window: (model − data)/SE, and the relative error (model − data)/data."),
+            "T' outside the window: (model − data)/SE, and the relative error (model − data)/data."
+        ),
         Table(["curve", "law", "parameters (all points)", "χ²/dof all", "χ²/dof window", "parameters (window)"], rows),
-        Paragraph("Best law by χ²/dof on all points: "
-                  + "; ".join(f"{c['label']}: {best_law(c)}" for c in result["curves"]) + "."),
+        Paragraph(
+            "Best law by χ²/dof on all points: "
+            + "; ".join(f"{c['label']}: {best_law(c)}" for c in result["curves"])
+            + "."
+        ),
     ]
 
 
@@ -742,8 +903,10 @@ def _extrapolation_section(c: dict) -> list:
     T = np.asarray(c["pooled"]["T"], dtype=float)
     fits = {law: c["laws"][law]["window"] for law in LAWS}
     outside = np.asarray(fits["eq1"]["outside"], dtype=bool)
-    rows = [[f"{T[i]:g}", *(f"{number(f['z'][i])} ({number(f['relative_error'][i], 2)})" for f in fits.values())]
-            for i in np.flatnonzero(outside)]
+    rows = [
+        [f"{T[i]:g}", *(f"{number(f['z'][i])} ({number(f['relative_error'][i], 2)})" for f in fits.values())]
+        for i in np.flatnonzero(outside)
+    ]
     return [
         Heading(f"Extrapolation outside the window: {c['label']}", 3),
         Paragraph("(model − data)/SE, then the relative error in brackets."),

@@ -215,8 +215,18 @@ def figure_schematic() -> Figure:
 
     def arrow(start, end, color="black", **kw):
         ax.add_patch(
-            FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=9, color=color, linewidth=1.2,
-                            shrinkA=0, shrinkB=0, zorder=3, **kw)
+            FancyArrowPatch(
+                start,
+                end,
+                arrowstyle="-|>",
+                mutation_scale=9,
+                color=color,
+                linewidth=1.2,
+                shrinkA=0,
+                shrinkB=0,
+                zorder=3,
+                **kw,
+            )
         )
 
     # Normal force: pushes down on the top of the particle.
@@ -227,9 +237,19 @@ def figure_schematic() -> Figure:
     ax.text(1.4, radius, "$T$", ha="left", va="center")
     # Velocity: a hollow, dashed arrow above the pull so it reads as a kinematic quantity, not a force.
     ax.add_patch(
-        FancyArrowPatch((0.55, 1.05), (1.35, 1.05), arrowstyle="-|>,head_width=0.25,head_length=0.5",
-                        mutation_scale=12, facecolor="white", edgecolor="#0072B2", linewidth=1.0,
-                        linestyle=(0, (3, 1.5)), shrinkA=0, shrinkB=0, zorder=3)
+        FancyArrowPatch(
+            (0.55, 1.05),
+            (1.35, 1.05),
+            arrowstyle="-|>,head_width=0.25,head_length=0.5",
+            mutation_scale=12,
+            facecolor="white",
+            edgecolor="#0072B2",
+            linewidth=1.0,
+            linestyle=(0, (3, 1.5)),
+            shrinkA=0,
+            shrinkB=0,
+            zorder=3,
+        )
     )
     ax.text(1.4, 1.05, "$V$", ha="left", va="center", color="#0072B2")
     # Friction at the contact, along the plane, against the motion.
@@ -237,8 +257,16 @@ def figure_schematic() -> Figure:
     ax.text(-0.95, 0.2, "$F$", ha="left", va="center", color="#D55E00")
     # Diameter as a dimension line on the left.
     ax.add_patch(
-        FancyArrowPatch((-1.45, 0.0), (-1.45, 2 * radius), arrowstyle="<|-|>", mutation_scale=6, color="0.35",
-                        linewidth=0.7, shrinkA=0, shrinkB=0)
+        FancyArrowPatch(
+            (-1.45, 0.0),
+            (-1.45, 2 * radius),
+            arrowstyle="<|-|>",
+            mutation_scale=6,
+            color="0.35",
+            linewidth=0.7,
+            shrinkA=0,
+            shrinkB=0,
+        )
     )
     # The bottom of the particle is on the ground line, so only the top needs an extension line.
     ax.plot([-1.55, 0.0], [2 * radius, 2 * radius], color="0.35", linewidth=0.4, linestyle=":")
@@ -287,13 +315,37 @@ def figure_dynamics(trace) -> Figure:
     starts, ends = _runs(stuck)
     for ax in (ax_force, ax_velocity):
         for k, (i, j) in enumerate(zip(starts, ends)):
-            ax.axvspan(t[i], t[min(j, t.size - 1)], color="0.88", linewidth=0, zorder=0,
-                       label="stuck" if k == 0 and ax is ax_force else None)
+            ax.axvspan(
+                t[i],
+                t[min(j, t.size - 1)],
+                color="0.88",
+                linewidth=0,
+                zorder=0,
+                label="stuck" if k == 0 and ax is ax_force else None,
+            )
 
-    ax_force.fill_between(t, force, threshold, where=opposes, interpolate=True, color="#D55E00", alpha=0.35,
-                          linewidth=0, label="opposes motion")
-    ax_force.fill_between(t, force, threshold, where=~opposes, interpolate=True, color="#0072B2", alpha=0.35,
-                          linewidth=0, label="promotes motion")
+    ax_force.fill_between(
+        t,
+        force,
+        threshold,
+        where=opposes,
+        interpolate=True,
+        color="#D55E00",
+        alpha=0.35,
+        linewidth=0,
+        label="opposes motion",
+    )
+    ax_force.fill_between(
+        t,
+        force,
+        threshold,
+        where=~opposes,
+        interpolate=True,
+        color="#0072B2",
+        alpha=0.35,
+        linewidth=0,
+        label="promotes motion",
+    )
     ax_force.plot(t, force, color="black", linewidth=0.8, label=labels["force"])
     ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=labels["threshold"])
     ax_velocity.plot(t, velocity, color="black", linewidth=0.8)
@@ -312,8 +364,14 @@ def figure_dynamics(trace) -> Figure:
     more_handles, more_names = ax_velocity.get_legend_handles_labels()
     order = [labels["force"], labels["threshold"], "opposes motion", "promotes motion", "stuck", "stick", "restart"]
     by_label = dict(zip(more_names + names, more_handles + handles))
-    fig.legend([by_label[k] for k in order if k in by_label], [k for k in order if k in by_label],
-               loc="outside upper center", ncol=2, columnspacing=1.2, handlelength=1.4)
+    fig.legend(
+        [by_label[k] for k in order if k in by_label],
+        [k for k in order if k in by_label],
+        loc="outside upper center",
+        ncol=2,
+        columnspacing=1.2,
+        handlelength=1.4,
+    )
     _panel_label(ax_force, 0)
     _panel_label(ax_velocity, 1)
     return fig
@@ -402,8 +460,9 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     v_low, v_high = [], []
     for index, curve in enumerate(curves):
         color, marker = _style(index)
-        point_style = dict(color=color, marker=marker, linestyle="none", markerfacecolor="white",
-                           markeredgewidth=0.8, elinewidth=0.6)
+        point_style = dict(
+            color=color, marker=marker, linestyle="none", markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6
+        )
         shown_range = _velocity_force_curve(ax_v, curve, point_style, log_velocity)
         if shown_range is not None:
             v_low.append(shown_range[0])
@@ -440,7 +499,7 @@ def _velocity_force_curve(ax, curve: dict, point_style: dict, log_velocity: bool
 
 
 def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
-    """theta' against <V'> of one curve (log-log) with its eq2 fit."""
+    """Theta' against <V'> of one curve (log-log) with its eq2 fit."""
     V = _array(curve["V"])
     V_se = _optional_array(curve.get("V_se"), V)
     theta = _array(curve["theta"])
@@ -449,8 +508,13 @@ def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
     ax.errorbar(V[shown], theta[shown], xerr=_errors(V_se[shown]), yerr=_errors(theta_se[shown]), **point_style)
     if curve.get("eq2") is not None and shown.any():
         grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
-        ax.plot(grid, laws.temperature_law(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
-                color=point_style["color"], linewidth=1.0, zorder=1)
+        ax.plot(
+            grid,
+            laws.temperature_law(grid, curve["eq2"]["c2"], curve["eq2"]["beta"]),
+            color=point_style["color"],
+            linewidth=1.0,
+            zorder=1,
+        )
 
 
 def _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity: bool) -> None:
@@ -518,30 +582,60 @@ def figure_boundary_conditions(
         return np.where(np.isfinite(V), V, np.nan)
 
     ax.plot([0, 1.05], [0, 0], color="0.6", linewidth=3.5, solid_capstyle="butt", label="no slip", zorder=1)
-    ax.plot([0, 1, 1], [0, 0, 10 * V_max], color="black", linewidth=1.0, linestyle=(0, (4, 2)),
-            label="Coulomb", zorder=2)
+    ax.plot(
+        [0, 1, 1], [0, 0, 10 * V_max], color="black", linewidth=1.0, linestyle=(0, (4, 2)), label="Coulomb", zorder=2
+    )
     ax.plot(T, laws.velocity_navier_newtonian(T, navier_slope), color="#56B4E9", label="Navier, Newtonian")
-    ax.plot(T, laws.velocity_navier_bingham(T, navier_slope, mu_s_ratio), color="#009E73",
-            label=rf"Navier, Bingham ($T'_Y = {mu_s_ratio:.2g}$)")
-    ax.plot(T, finite(laws.velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio)), color="#CC79A7",
-            linewidth=1.6, label=rf"Navier, $\mu(I)$ ($\lambda/d = {slip_length:.2g}$, $\mu_2/\mu = {mu_2_ratio:.2g}$)")
+    ax.plot(
+        T,
+        laws.velocity_navier_bingham(T, navier_slope, mu_s_ratio),
+        color="#009E73",
+        label=rf"Navier, Bingham ($T'_Y = {mu_s_ratio:.2g}$)",
+    )
+    ax.plot(
+        T,
+        finite(laws.velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio)),
+        color="#CC79A7",
+        linewidth=1.6,
+        label=rf"Navier, $\mu(I)$ ($\lambda/d = {slip_length:.2g}$, $\mu_2/\mu = {mu_2_ratio:.2g}$)",
+    )
     if mu_2_ratio < 1.05:
         ax.axvline(mu_2_ratio, color="#CC79A7", linewidth=0.6, linestyle=":", zorder=0)
     T_mod = T[T < 1.0]
-    ax.plot(T_mod, finite(laws.velocity_navier_modified(T_mod, slip_length, T_yield)), color="#E69F00",
-            linestyle=(0, (3, 1.5)), label=rf"modified Navier, $\lambda = k\,d\,\zeta(T')$, $k = {slip_length:.2g}$")
+    ax.plot(
+        T_mod,
+        finite(laws.velocity_navier_modified(T_mod, slip_length, T_yield)),
+        color="#E69F00",
+        linestyle=(0, (3, 1.5)),
+        label=rf"modified Navier, $\lambda = k\,d\,\zeta(T')$, $k = {slip_length:.2g}$",
+    )
 
     T_sim = _array(curve["T"])
     V_sim = _array(curve["V"])
     V_se = _optional_array(curve.get("V_se"), V_sim)
     label = curve.get("label")
-    ax.errorbar(T_sim, V_sim, yerr=_errors(V_se), color="black", marker="o", linestyle="none",
-                markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6, zorder=5,
-                label=f"simulation ({label})" if label else "simulation")
+    ax.errorbar(
+        T_sim,
+        V_sim,
+        yerr=_errors(V_se),
+        color="black",
+        marker="o",
+        linestyle="none",
+        markerfacecolor="white",
+        markeredgewidth=0.8,
+        elinewidth=0.6,
+        zorder=5,
+        label=f"simulation ({label})" if label else "simulation",
+    )
     if curve.get("eq1") is not None:
         fit_T = T[T < 1.0]
-        ax.plot(fit_T, laws.velocity_force_law(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]), color="black",
-                zorder=4, label="eq. (1) fit")
+        ax.plot(
+            fit_T,
+            laws.velocity_force_law(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]),
+            color="black",
+            zorder=4,
+            label="eq. (1) fit",
+        )
 
     ax.set_xlim(0, 1.05)
     # A small margin under 0 keeps the no-slip and Coulomb lines off the spine.
@@ -620,8 +714,10 @@ def figure_forces(tables: list) -> Figure:
     ax_log.set_xlabel(r"$P'$ (force over its mean)")
     ax_lin.tick_params(labelbottom=True)
     handles, labels = ax_lin.get_legend_handles_labels()
-    handles += [Line2D([], [], color="0.3", linewidth=1.2), Line2D([], [], color="0.3", linewidth=0.6,
-                                                                   drawstyle="steps-mid")]
+    handles += [
+        Line2D([], [], color="0.3", linewidth=1.2),
+        Line2D([], [], color="0.3", linewidth=0.6, drawstyle="steps-mid"),
+    ]
     labels += ["density", "sample histogram"]
     ax_lin.legend(handles, labels, loc="upper right")
     _panel_label(ax_lin, 0)
@@ -669,9 +765,7 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
     categorical = coordinate.dtype.kind in "OUS"
     x = np.arange(coordinate.size, dtype=float) if categorical else _array(coordinate.values)
     others = [d for d in summary["estimate"].dims if d not in (axis, "constant")]
-    series = [
-        dict(zip(others, combo)) for combo in itertools.product(*(summary[d].values.tolist() for d in others))
-    ]
+    series = [dict(zip(others, combo)) for combo in itertools.product(*(summary[d].values.tolist() for d in others))]
     # Side by side on a category axis, so that the error bars of series do not hide each other.
     shift = 0.2 / (len(series) - 1) if categorical and len(series) > 1 else 0.0
     for index, (ax, name) in enumerate(zip(axes, constants)):
@@ -683,9 +777,18 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
             high = _array(sub["ci_high"].values)
             yerr = np.vstack((np.clip(estimate - low, 0, None), np.clip(high - estimate, 0, None)))
             label = ", ".join(f"{d}={v}" for d, v in selection.items()) if others else "fit (CI)"
-            ax.errorbar(x + (k - (len(series) - 1) / 2) * shift, estimate, yerr=np.nan_to_num(yerr), color=color,
-                        marker=marker, markersize=3.5, linestyle="-" if not categorical else "none", linewidth=0.5,
-                        elinewidth=0.7, label=label)
+            ax.errorbar(
+                x + (k - (len(series) - 1) / 2) * shift,
+                estimate,
+                yerr=np.nan_to_num(yerr),
+                color=color,
+                marker=marker,
+                markersize=3.5,
+                linestyle="-" if not categorical else "none",
+                linewidth=0.5,
+                elinewidth=0.7,
+                label=label,
+            )
         if paper_values and name in laws.PAPER_CONSTANTS:
             ax.axhline(CONSTANTS[name].paper, color="0.4", linewidth=0.8, linestyle="--", label="paper")
         ax.set_ylabel(CONSTANTS[name].latex if name in CONSTANTS else name)
@@ -694,8 +797,9 @@ def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure
         # Wrapped rather than rotated: distribution labels are long and a
         # slanted label steals width from every panel above it.
         width = max(8, 42 // max(x.size, 1))
-        labels = [textwrap.fill(str(v), width, break_on_hyphens=False, break_long_words=False)
-                  for v in coordinate.values]
+        labels = [
+            textwrap.fill(str(v), width, break_on_hyphens=False, break_long_words=False) for v in coordinate.values
+        ]
         axes[-1].set_xticks(x, labels, rotation=90 if x.size > 6 else 0)
     axes[-1].set_xlabel(_AXIS_LABELS.get(axis, coordinate.attrs.get("long_name", axis)))
     if axes:
@@ -731,9 +835,19 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
         V = _array(curve["V"])
         V_se = _optional_array(curve.get("V_se"), V)
         shown = _positive(gap) & np.isfinite(V)
-        ax.errorbar(gap[shown], (V * gap)[shown], yerr=_errors((V_se * gap)[shown]), color=color, marker=marker,
-                    linestyle="-", linewidth=0.5, markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6,
-                    label=curve["label"])
+        ax.errorbar(
+            gap[shown],
+            (V * gap)[shown],
+            yerr=_errors((V_se * gap)[shown]),
+            color=color,
+            marker=marker,
+            linestyle="-",
+            linewidth=0.5,
+            markerfacecolor="white",
+            markeredgewidth=0.8,
+            elinewidth=0.6,
+            label=curve["label"],
+        )
         limit = curve.get("limit")
         if limit is not None and math.isfinite(limit):
             ax.axhline(limit, color=color, linewidth=0.8, linestyle="--", zorder=0)
@@ -781,9 +895,19 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
             y = _array(curve[key])
             se = _optional_array(curve.get(f"{key}_se"), y)
             shown = np.isfinite(y) & (y > 0)
-            ax.errorbar(T[shown], y[shown], yerr=_errors(se[shown]), color=color, marker=marker, linestyle="-",
-                        linewidth=0.5, markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6,
-                        label=curve["label"])
+            ax.errorbar(
+                T[shown],
+                y[shown],
+                yerr=_errors(se[shown]),
+                color=color,
+                marker=marker,
+                linestyle="-",
+                linewidth=0.5,
+                markerfacecolor="white",
+                markeredgewidth=0.8,
+                elinewidth=0.6,
+                label=curve["label"],
+            )
             predicted = curve.get(f"predicted_{key}")
             if predicted is not None and math.isfinite(predicted):
                 ax.axhline(predicted, color=color, linewidth=0.8, linestyle=":", zorder=0)
@@ -796,13 +920,17 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
     ax_b.set_ylabel(r"$d\ln\theta' / d\ln\langle V'\rangle$")
     ax_b.set_xlabel(r"$T'$")
     handles, labels = ax_v.get_legend_handles_labels()
-    handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
-                Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
+    handles += [
+        Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
+        Line2D([], [], color="0.5", linewidth=0.8, linestyle="--"),
+    ]
     labels += ["small-$T'$ prediction", r"$T'/(1-T')$ (Coulomb)"]
     ax_v.legend(handles, labels, loc="upper left")
     handles, labels = ax_b.get_legend_handles_labels()
-    handles += [Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
-                Line2D([], [], color="0.5", linewidth=0.8, linestyle="--")]
+    handles += [
+        Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
+        Line2D([], [], color="0.5", linewidth=0.8, linestyle="--"),
+    ]
     labels += [r"small-$T'$: $n_\theta/n_V$", r"$T'\to 1$: 2"]
     ax_b.legend(handles, labels, loc="best")
     for i, ax in enumerate((ax_v, ax_b)):
@@ -846,8 +974,18 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
         V = _array(curve["V"])
         V_se = _optional_array(curve.get("V_se"), V)
         shown = np.isfinite(V) & (V > 0)
-        ax_v.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), color=color, marker=marker, linestyle="none",
-                      markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6, label=curve["label"])
+        ax_v.errorbar(
+            T[shown],
+            V[shown],
+            yerr=_errors(V_se[shown]),
+            color=color,
+            marker=marker,
+            linestyle="none",
+            markerfacecolor="white",
+            markeredgewidth=0.8,
+            elinewidth=0.6,
+            label=curve["label"],
+        )
         grid = np.geomspace(T[T > 0].min(), T.max(), 300)
         for j, law in enumerate(curve["laws"]):
             style = _LAW_STYLES[j % len(_LAW_STYLES)]
@@ -856,10 +994,21 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
                 if law["form"] is None:
                     model = laws.velocity_force_law(grid, p["alpha"], p["c1"])
                 else:
-                    model = laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"])
+                    model = laws.velocity_limits_law(
+                        grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"]
+                    )
                 ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
-            ax_z.plot(T, _array(law["z"]), color=color, marker=marker, linestyle=style, linewidth=0.6,
-                      markerfacecolor="white" if j else color, markeredgewidth=0.6, markersize=2.0)
+            ax_z.plot(
+                T,
+                _array(law["z"]),
+                color=color,
+                marker=marker,
+                linestyle=style,
+                linewidth=0.6,
+                markerfacecolor="white" if j else color,
+                markeredgewidth=0.6,
+                markersize=2.0,
+            )
     ax_z.axhline(0.0, color="0.3", linewidth=0.5)
     ax_v.set_xscale("log")
     ax_v.set_yscale("log")
@@ -892,8 +1041,9 @@ def _residual_panel(ax, T, data, se, model, *, color, marker, label, T_range):
         inside &= (T >= low) & (T <= high)
     ax.plot(T[inside], z[inside], color=color, marker=marker, linestyle="-", linewidth=0.6, markersize=3.5, label=label)
     outside = shown & ~inside
-    ax.plot(T[outside], z[outside], color=color, marker=marker, linestyle="none", markersize=3.5,
-            markerfacecolor="white")
+    ax.plot(
+        T[outside], z[outside], color=color, marker=marker, linestyle="none", markersize=3.5, markerfacecolor="white"
+    )
     ax.axhline(0.0, color="0.5", linewidth=0.5)
     for level in (-2.0, 2.0):
         ax.axhline(level, color="0.7", linewidth=0.5, linestyle=":")
@@ -945,14 +1095,30 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         prefix = f"{curve['label']}, " if curve["label"] else ""
         if curve.get("eq1") is not None:
             model = laws.velocity_force_law(T, curve["eq1"]["alpha"], curve["eq1"]["c1"])
-            _residual_panel(ax_v, T, V, _array(curve["V_se"]), model, color=color, marker=marker,
-                            label=prefix + _goodness_label(curve, "velocity-weighted", "eq. (1)"),
-                            T_range=curve.get("T_range"))
+            _residual_panel(
+                ax_v,
+                T,
+                V,
+                _array(curve["V_se"]),
+                model,
+                color=color,
+                marker=marker,
+                label=prefix + _goodness_label(curve, "velocity-weighted", "eq. (1)"),
+                T_range=curve.get("T_range"),
+            )
         if curve.get("eq2") is not None:
             model = laws.temperature_law(V, curve["eq2"]["c2"], curve["eq2"]["beta"])
-            _residual_panel(ax_theta, T, theta, _array(curve["theta_se"]), model, color=color, marker=marker,
-                            label=prefix + _goodness_label(curve, "temperature-weighted", "eq. (2)"),
-                            T_range=curve.get("T_range"))
+            _residual_panel(
+                ax_theta,
+                T,
+                theta,
+                _array(curve["theta_se"]),
+                model,
+                color=color,
+                marker=marker,
+                label=prefix + _goodness_label(curve, "temperature-weighted", "eq. (2)"),
+                T_range=curve.get("T_range"),
+            )
     for ax, quantity in ((ax_v, r"\langle V'\rangle"), (ax_theta, r"\theta'")):
         _residual_axis(ax)
         ax.set_ylabel(rf"$({quantity}_{{\rm fit}} - {quantity})/{{\rm SE}}$")
@@ -976,18 +1142,29 @@ def figure_residuals_boundary_conditions(curve: dict) -> Figure:
     """
     fig, (ax,) = _new_figure(1, height=PANEL_HEIGHT + 0.4)
     T, V, V_se = _array(curve["T"]), _array(curve["V"]), _array(curve["V_se"])
-    for index, (key, convention, name) in enumerate((
-        ("navier", "navier-free-yield", "Navier, $T'_Y$ fitted"),
-        ("navier_fixed", "navier-fixed-yield", r"Navier, $T'_Y = \mu_s/\mu$"),
-    )):
+    for index, (key, convention, name) in enumerate(
+        (
+            ("navier", "navier-free-yield", "Navier, $T'_Y$ fitted"),
+            ("navier_fixed", "navier-fixed-yield", r"Navier, $T'_Y = \mu_s/\mu$"),
+        )
+    ):
         fit = curve.get(key)
         if fit is None or not np.isfinite(fit["slip_length"]):
             continue
         color, marker = _style(index)
         model = laws.velocity_navier_modified(T, fit["slip_length"], fit["T_yield"])
         usable = T > fit["T_yield"] if key == "navier_fixed" else np.ones(T.shape, dtype=bool)
-        _residual_panel(ax, T[usable], V[usable], V_se[usable], model[usable], color=color, marker=marker,
-                        label=_goodness_label(curve, convention, name), T_range=curve.get("T_range"))
+        _residual_panel(
+            ax,
+            T[usable],
+            V[usable],
+            V_se[usable],
+            model[usable],
+            color=color,
+            marker=marker,
+            label=_goodness_label(curve, convention, name),
+            T_range=curve.get("T_range"),
+        )
     _residual_axis(ax)
     ax.set_xlabel(r"$T'$")
     ax.set_ylabel(r"$(V'_{\rm Navier} - V')/{\rm SE}$")
@@ -1015,7 +1192,6 @@ def figure_reconcile(ds) -> Figure:
         paper's value, with the paper's rounding band shaded) and the best mu
         with the range where the best count holds.
     """
-
     rank = ds["reading"].values
     fig = Figure(figsize=(2 * COLUMN_WIDTH, 6 * 1.35), layout="constrained")
     axes = fig.subplots(6, 1, sharex=True)
@@ -1027,8 +1203,15 @@ def figure_reconcile(ds) -> Figure:
         ax.axhspan(paper - rounding, paper + rounding, color="0.85", zorder=0)
         ax.axhline(paper, color="0.4", linewidth=0.6)
         ax.vlines(rank, low, high, color="0.6", linewidth=0.4)
-        ax.plot(rank[~inside], estimate[~inside], "o", markersize=1.8, color="C0", markerfacecolor="white",
-                markeredgewidth=0.5)
+        ax.plot(
+            rank[~inside],
+            estimate[~inside],
+            "o",
+            markersize=1.8,
+            color="C0",
+            markerfacecolor="white",
+            markeredgewidth=0.5,
+        )
         ax.plot(rank[inside], estimate[inside], "o", markersize=1.8, color="C3")
         ax.set_ylabel(SYMBOLS[name])
         ax.tick_params(labelsize=_SMALL_FONT_SIZE, direction="in")

@@ -84,6 +84,7 @@ def mu_factor(power, ratio, beta):
         return ratio ** (2.0 - beta)
     raise ValueError(f"no scaling with mu for power {power!r}")
 
+
 #: Reading dimensions, in the order of a reading's name.
 READING_DIMENSIONS = ("curve", "estimator", "T_grid", "window", "eq1", "eq2", "navier")
 
@@ -124,8 +125,12 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
             pooled = analysis.curve_pooled(on_grid, estimator)
             for window in settings["windows"]:
                 result = analysis.fit_curve(
-                    on_grid, parameters, fit_settings, estimator=estimator,
-                    T_range=(float(window[0]), float(window[1])), n_boot=settings["bootstrap"],
+                    on_grid,
+                    parameters,
+                    fit_settings,
+                    estimator=estimator,
+                    T_range=(float(window[0]), float(window[1])),
+                    n_boot=settings["bootstrap"],
                 )
                 constants = {}
                 for name in COMPARED:
@@ -133,17 +138,19 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
                         constants.setdefault(convention, {})[name] = {
                             k: float(entry[k]) for k in ("estimate", "ci_low", "ci_high")
                         }
-                out.append({
-                    "estimator": estimator,
-                    "T_grid": grid_name,
-                    "window": [float(window[0]), float(window[1])],
-                    "constants": constants,
-                    "goodness": result["goodness"],
-                    "T_yield_fixed": result["settings"]["T_yield_fixed"],
-                    "T": on_grid["T"].values.tolist(),
-                    "V": pooled["V"].tolist(),
-                    "V_se": pooled["V_se"].tolist(),
-                })
+                out.append(
+                    {
+                        "estimator": estimator,
+                        "T_grid": grid_name,
+                        "window": [float(window[0]), float(window[1])],
+                        "constants": constants,
+                        "goodness": result["goodness"],
+                        "T_yield_fixed": result["settings"]["T_yield_fixed"],
+                        "T": on_grid["T"].values.tolist(),
+                        "V": pooled["V"].tolist(),
+                        "V_se": pooled["V_se"].tolist(),
+                    }
+                )
     return out
 
 
@@ -429,7 +436,8 @@ def verdicts(ranked: list[dict]) -> dict:
         for dimension in READING_DIMENSIONS:
             values = sorted({r[dimension] for r in ranked})
             by[dimension] = {
-                v: sum(1 for r in hits if r[dimension] == v) / sum(1 for r in ranked if r[dimension] == v) for v in values
+                v: sum(1 for r in hits if r[dimension] == v) / sum(1 for r in ranked if r[dimension] == v)
+                for v in values
             }
         out[name] = {"n": len(hits), "of": len(ranked), "by": by, "best": hits[0]["name"] if hits else None}
     return out
@@ -444,18 +452,15 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
     described = (", ".join(matched) if matched else "none") + " round to the paper's values"
     if missed:
         described += "; off: " + ", ".join(
-            f"{SYMBOLS[n]} = {number(values[n]['estimate'], 3)} (paper {laws.PAPER_CONSTANTS[n]:g})"
-            for n in missed
+            f"{SYMBOLS[n]} = {number(values[n]['estimate'], 3)} (paper {laws.PAPER_CONSTANTS[n]:g})" for n in missed
         )
     never = [SYMBOLS[n] for n in COMPARED if verdict[n]["n"] == 0]
-    single = ", ".join(
-        f"{SYMBOLS[n]} at μ = {number(best['mu_matching'][n], 3)}" for n in SCALABLE
-    )
+    single = ", ".join(f"{SYMBOLS[n]} at μ = {number(best['mu_matching'][n], 3)}" for n in SCALABLE)
     if not missed:
         unexplained = "nothing at this precision: all five constants round to the paper's values in the best reading."
     else:
         unexplained = (
-            f"no reading makes all five constants round to the paper's values at one μ; the best misses "
+            "no reading makes all five constants round to the paper's values at one μ; the best misses "
             + ", ".join(SYMBOLS[n] for n in missed)
             + (f", and no reading at all reproduces {', '.join(never)} at its best μ" if never else "")
             + f" (in the best reading each scalable constant alone would equal the paper's {single})."
@@ -465,8 +470,14 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
         "run": run,
         "n_readings": len(ranked),
         "dimensions": "; ".join(f"{d}: {len(v)}" for d, v in dims.items()),
-        "best": {"name": best["name"], "count": best["count"], "mu": best["mu"], "distance": best["distance"],
-                 "mu_ranges": best["mu_ranges"], "matched": described},
+        "best": {
+            "name": best["name"],
+            "count": best["count"],
+            "mu": best["mu"],
+            "distance": best["distance"],
+            "mu_ranges": best["mu_ranges"],
+            "matched": described,
+        },
         "unexplained": unexplained,
     }
 
@@ -486,36 +497,70 @@ def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
         for where, key in (("simulated", "at_simulated_mu"), ("best", "at_best_mu")):
             for k in ("estimate", "ci_low", "ci_high"):
                 data[f"{name}_{k}_{where}_mu"] = (
-                    "reading", np.array([r[key][name][k] for r in ranked]),
+                    "reading",
+                    np.array([r[key][name][k] for r in ranked]),
                     {"long_name": f"{name} {k.replace('_', ' ')} at the {where} mu", **one},
                 )
         data[f"{name}_rounds_to_paper"] = (
-            "reading", np.array([r["within"][name] for r in ranked], dtype=np.int8),
+            "reading",
+            np.array([r["within"][name] for r in ranked], dtype=np.int8),
             {"long_name": f"1 if {name} rounds to the paper's value at the best mu", **one},
         )
     for name in SCALABLE:
-        data[f"mu_matching_{name}"] = ("reading", np.array([r["mu_matching"][name] for r in ranked]),
-                                       {"long_name": f"mu at which {name} equals the paper's value", **one})
+        data[f"mu_matching_{name}"] = (
+            "reading",
+            np.array([r["mu_matching"][name] for r in ranked]),
+            {"long_name": f"mu at which {name} equals the paper's value", **one},
+        )
     for law in LAW_CONVENTIONS:
-        data[f"chi2_dof_{law}"] = ("reading", np.array([r["goodness"][law] for r in ranked]),
-                                   {"long_name": f"chi^2/dof of the reading's {law} fit", **one})
-    data["count"] = ("reading", np.array([r["count"] for r in ranked]),
-                     {"long_name": "constants rounding to the paper's values at the best mu", **one})
-    data["distance"] = ("reading", np.array([r["distance"] for r in ranked]),
-                        {"long_name": "distance to the paper at the best mu, in rounding units", **one})
-    data["best_mu"] = ("reading", np.array([r["mu"] for r in ranked]),
-                       {"long_name": "best mu (largest count, then smallest distance)", **one})
-    data["mu_range_low"] = ("reading", np.array([r["mu_ranges"][0][0] for r in ranked]),
-                            {"long_name": "lowest mu reaching the best count", **one})
-    data["mu_range_high"] = ("reading", np.array([r["mu_ranges"][-1][1] for r in ranked]),
-                             {"long_name": "highest mu reaching the best count", **one})
-    data["joint_mu"] = ("reading", np.array([r["joint_mu"] for r in ranked]),
-                        {"long_name": "mu of smallest distance to the paper", **one})
-    data["joint_distance"] = ("reading", np.array([r["joint_distance"] for r in ranked]),
-                              {"long_name": "distance to the paper at the joint mu, in rounding units", **one})
-    data["mu_simulated"] = ("reading", np.array([r["mu_simulated"] for r in ranked]),
-                            {"long_name": "friction coefficient of the simulation", **one})
-    return xr.Dataset(data, coords=coords, attrs={"title": "Readings of the paper's method ranked against its constants", **attrs})
+        data[f"chi2_dof_{law}"] = (
+            "reading",
+            np.array([r["goodness"][law] for r in ranked]),
+            {"long_name": f"chi^2/dof of the reading's {law} fit", **one},
+        )
+    data["count"] = (
+        "reading",
+        np.array([r["count"] for r in ranked]),
+        {"long_name": "constants rounding to the paper's values at the best mu", **one},
+    )
+    data["distance"] = (
+        "reading",
+        np.array([r["distance"] for r in ranked]),
+        {"long_name": "distance to the paper at the best mu, in rounding units", **one},
+    )
+    data["best_mu"] = (
+        "reading",
+        np.array([r["mu"] for r in ranked]),
+        {"long_name": "best mu (largest count, then smallest distance)", **one},
+    )
+    data["mu_range_low"] = (
+        "reading",
+        np.array([r["mu_ranges"][0][0] for r in ranked]),
+        {"long_name": "lowest mu reaching the best count", **one},
+    )
+    data["mu_range_high"] = (
+        "reading",
+        np.array([r["mu_ranges"][-1][1] for r in ranked]),
+        {"long_name": "highest mu reaching the best count", **one},
+    )
+    data["joint_mu"] = (
+        "reading",
+        np.array([r["joint_mu"] for r in ranked]),
+        {"long_name": "mu of smallest distance to the paper", **one},
+    )
+    data["joint_distance"] = (
+        "reading",
+        np.array([r["joint_distance"] for r in ranked]),
+        {"long_name": "distance to the paper at the joint mu, in rounding units", **one},
+    )
+    data["mu_simulated"] = (
+        "reading",
+        np.array([r["mu_simulated"] for r in ranked]),
+        {"long_name": "friction coefficient of the simulation", **one},
+    )
+    return xr.Dataset(
+        data, coords=coords, attrs={"title": "Readings of the paper's method ranked against its constants", **attrs}
+    )
 
 
 def readings_csv(ranked: list[dict]) -> str:
@@ -525,12 +570,24 @@ def readings_csv(ranked: list[dict]) -> str:
     header += [f"chi2_dof_{law}" for law in LAW_CONVENTIONS]
     rows = [",".join(header)]
     for r in ranked:
-        cells = [r["rank"], *(f'"{r[d]}"' for d in READING_DIMENSIONS), r["count"], f"{r['distance']:.6g}",
-                 f"{r['mu']:.6g}", '"' + " ".join(f"[{a:.4g}, {b:.4g}]" for a, b in r["mu_ranges"]) + '"',
-                 f"{r['joint_mu']:.6g}", f"{r['joint_distance']:.6g}"]
+        cells = [
+            r["rank"],
+            *(f'"{r[d]}"' for d in READING_DIMENSIONS),
+            r["count"],
+            f"{r['distance']:.6g}",
+            f"{r['mu']:.6g}",
+            '"' + " ".join(f"[{a:.4g}, {b:.4g}]" for a, b in r["mu_ranges"]) + '"',
+            f"{r['joint_mu']:.6g}",
+            f"{r['joint_distance']:.6g}",
+        ]
         for n in COMPARED:
             best, sim = r["at_best_mu"][n], r["at_simulated_mu"][n]
-            cells += [f"{best['estimate']:.6g}", f"{best['ci_low']:.6g}", f"{best['ci_high']:.6g}", f"{sim['estimate']:.6g}"]
+            cells += [
+                f"{best['estimate']:.6g}",
+                f"{best['ci_low']:.6g}",
+                f"{best['ci_high']:.6g}",
+                f"{sim['estimate']:.6g}",
+            ]
         cells += [f"{r['goodness'][law]:.6g}" for law in LAW_CONVENTIONS]
         rows.append(",".join(str(c) for c in cells))
     return "\n".join(rows) + "\n"
@@ -552,7 +609,9 @@ def curve_precision(curve_records: list[dict]) -> dict:
                 relative = V_se / V
             i = int(np.nanargmax(relative))
             out.setdefault(curve["name"], {})[record["estimator"]] = {
-                "max_relative_se": float(relative[i]), "at_T": float(record["T"][i])}
+                "max_relative_se": float(relative[i]),
+                "at_T": float(record["T"][i]),
+            }
     return out
 
 
@@ -560,7 +619,9 @@ def _ranking_text(top: dict, settings: dict) -> list:
     paper = ", ".join(f"{SYMBOLS[n]} {laws.PAPER_CONSTANTS[n]:g} (±{ROUNDING[n]:g})" for n in COMPARED)
     return [
         Heading("Reconciliation with the paper: which reading of its method reproduces its constants", 1),
-        Paragraph(f"{top['n_readings']} readings: {top['dimensions']}. The paper's values and their rounding: {paper}."),
+        Paragraph(
+            f"{top['n_readings']} readings: {top['dimensions']}. The paper's values and their rounding: {paper}."
+        ),
         Heading("How the ranking is computed"),
         Paragraph(
             "A constant rounds to the paper's value when |x − p| ≤ h, h half a unit of the last digit the paper prints. "
@@ -575,7 +636,8 @@ def _ranking_text(top: dict, settings: dict) -> list:
             "Readings are ranked by count, then distance. The **joint μ** minimises the distance over all μ. "
             f"Intervals (95 %, replica bootstrap) are scaled to the best μ like the estimate (exact for {SYMBOLS['c1']} "
             f"and the free-yield {SYMBOLS['slip_length']}, approximate for {SYMBOLS['c2']} and the fixed-yield "
-            f"{SYMBOLS['slip_length']})."),
+            f"{SYMBOLS['slip_length']})."
+        ),
     ]
 
 
@@ -583,18 +645,54 @@ def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
     rows = []
     for r in ranked[:top_n]:
         ranges = " ∪ ".join(f"[{number(a, 3)}, {number(b, 3)}]" for a, b in r["mu_ranges"])
-        values = [("**" if r["within"][n] else "") + _interval(r["at_best_mu"][n]) + ("**" if r["within"][n] else "")
-                  for n in COMPARED]
-        rows.append([str(r["rank"]), r["curve"], r["estimator"], r["T_grid"], r["window"], r["eq1"], r["eq2"],
-                     r["navier"], str(r["count"]), number(r["distance"], 3), number(r["mu"], 3), ranges,
-                     number(r["joint_mu"], 3), *values])
+        values = [
+            ("**" if r["within"][n] else "") + _interval(r["at_best_mu"][n]) + ("**" if r["within"][n] else "")
+            for n in COMPARED
+        ]
+        rows.append(
+            [
+                str(r["rank"]),
+                r["curve"],
+                r["estimator"],
+                r["T_grid"],
+                r["window"],
+                r["eq1"],
+                r["eq2"],
+                r["navier"],
+                str(r["count"]),
+                number(r["distance"], 3),
+                number(r["mu"], 3),
+                ranges,
+                number(r["joint_mu"], 3),
+                *values,
+            ]
+        )
     return [
         Heading("Best readings"),
         Paragraph(f"Best: **{top['best']['name']}** — {top['best']['matched']}. Unexplained: {top['unexplained']}"),
-        Table(["rank", "curve", "estimator", "T' grid", "window", "eq1", "eq2", "Navier", "count", "distance", "best μ",
-               "μ range", "joint μ", *(SYMBOLS[n] for n in COMPARED)], rows),
-        Paragraph(f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. All {len(ranked)} "
-                  "readings: `reconcile.csv`, `reconcile.nc`."),
+        Table(
+            [
+                "rank",
+                "curve",
+                "estimator",
+                "T' grid",
+                "window",
+                "eq1",
+                "eq2",
+                "Navier",
+                "count",
+                "distance",
+                "best μ",
+                "μ range",
+                "joint μ",
+                *(SYMBOLS[n] for n in COMPARED),
+            ],
+            rows,
+        ),
+        Paragraph(
+            f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. All {len(ranked)} "
+            "readings: `reconcile.csv`, `reconcile.nc`."
+        ),
     ]
 
 
@@ -605,15 +703,24 @@ def _verdict_section(verdict: dict) -> list:
         if v["n"] == 0:
             items.append(f"**{SYMBOLS[name]}**: **no reading reproduces it** (of {v['of']}).")
             continue
-        shares = [f"{dimension}: " + ", ".join(f"{value} {100 * share:.0f} %" for value, share in by.items())
-                  for dimension, by in v["by"].items() if len(by) > 1]
-        items.append((f"**{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; "
-                      f"the best-ranked is {v['best']}.", shares))
+        shares = [
+            f"{dimension}: " + ", ".join(f"{value} {100 * share:.0f} %" for value, share in by.items())
+            for dimension, by in v["by"].items()
+            if len(by) > 1
+        ]
+        items.append(
+            (
+                f"**{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; the best-ranked is {v['best']}.",
+                shares,
+            )
+        )
     return [
         Heading("Per constant: which readings reproduce it"),
-        Paragraph("A reading reproduces a constant when, at the reading's best μ, the estimate rounds to the paper's "
-                  "value. The fractions say, for each choice, which share of the readings making it reproduce the "
-                  "constant."),
+        Paragraph(
+            "A reading reproduces a constant when, at the reading's best μ, the estimate rounds to the paper's "
+            "value. The fractions say, for each choice, which share of the readings making it reproduce the "
+            "constant."
+        ),
         Bullets(items),
     ]
 
@@ -624,21 +731,31 @@ def _precision_section(precision: dict | None) -> list:
     return [
         Heading("Precision"),
         Paragraph("Largest relative standard error of ⟨V'⟩ over the whole T' grid, per curve and estimator:"),
-        Bullets([f"{name}: " + ", ".join(f"{e} {100 * p['max_relative_se']:.2g} % (T' = {p['at_T']:g})"
-                                         for e, p in by.items())
-                 for name, by in precision.items()]),
+        Bullets(
+            [
+                f"{name}: "
+                + ", ".join(f"{e} {100 * p['max_relative_se']:.2g} % (T' = {p['at_T']:g})" for e, p in by.items())
+                for name, by in precision.items()
+            ]
+        ),
     ]
 
 
-def reconcile_document(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
-                       top_n: int = 25) -> list:
+def reconcile_document(
+    ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None, top_n: int = 25
+) -> list:
     """The reconciliation as a document of :mod:`stickslip.render`: how it is computed, the ranked table, the verdicts."""
-    return [*_ranking_text(top, settings), *_ranked_table(ranked, top, top_n), *_verdict_section(verdict),
-            *_precision_section(precision)]
+    return [
+        *_ranking_text(top, settings),
+        *_ranked_table(ranked, top, top_n),
+        *_verdict_section(verdict),
+        *_precision_section(precision),
+    ]
 
 
-def reconcile_markdown(ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None,
-                       top_n: int = 25) -> str:
+def reconcile_markdown(
+    ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None, top_n: int = 25
+) -> str:
     """The reconciliation as a Markdown document (:func:`reconcile_document`)."""
     return render.markdown(reconcile_document(ranked, verdict, top, settings, precision, top_n))
 

@@ -50,7 +50,7 @@ class Table:
 
 
 def number(x, digits: int = 3) -> str:
-    """x to ``digits`` significant digits for a table; "–" for a missing value (None or NaN)."""
+    """X to ``digits`` significant digits for a table; "–" for a missing value (None or NaN)."""
     if x is None or np.isnan(x):
         return "–"
     return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
@@ -129,4 +129,3 @@ def _html_block(block) -> str:
 def html(blocks, title: str) -> str:
     """A document as a small standalone HTML page (for the Snakemake report); every text escaped."""
     return _SHELL.format(title=_html.escape(title), body="".join(_html_block(b) for b in blocks))
-

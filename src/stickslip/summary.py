@@ -1,5 +1,4 @@
-"""Scan summaries: how the fitted constants move along a run's axes, and the
-checks of the paper's claims that a scan can test.
+"""Scan summaries: the fitted constants along a run's axes, and the paper's claims a scan can test.
 
 A run (:mod:`stickslip.grid`) with several curves is a scan. Its summary holds
 
@@ -106,8 +105,11 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     coords = {d: (d, ds[d].values, dict(ds[d].attrs)) for d in dims}
     coords["constant"] = ("constant", np.array(REPORTED), {"long_name": "fitted constant"})
     if "distribution" in dims:
-        coords["distribution_variance"] = ("distribution", ds["distribution_variance"].values,
-                                           dict(ds["distribution_variance"].attrs))
+        coords["distribution_variance"] = (
+            "distribution",
+            ds["distribution_variance"].values,
+            dict(ds["distribution_variance"].attrs),
+        )
     return xr.Dataset(
         {k: (all_dims, v, {"long_name": long_names[k], "units": "1"}) for k, v in arrays.items()},
         coords=coords,
@@ -166,8 +168,15 @@ def axis_trends(table: xr.Dataset) -> list[dict]:
             for name in REPORTED:
                 one = sub.sel(constant=name).transpose(axis)
                 estimate, low, high = (one[k].values for k in ("estimate", "ci_low", "ci_high"))
-                rows.append({"axis": axis, "at": at, "constant": name, "values": estimate.tolist(),
-                             **_spread(estimate, low, high)})
+                rows.append(
+                    {
+                        "axis": axis,
+                        "at": at,
+                        "constant": name,
+                        "values": estimate.tolist(),
+                        **_spread(estimate, low, high),
+                    }
+                )
     return rows
 
 
@@ -215,9 +224,7 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
                 "ci_high": scaled["ci_high"].tolist(),
                 **_spread(scaled["estimate"], scaled["ci_low"], scaled["ci_high"]),
             }
-        holds = all(
-            q["n"] == mu.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values()
-        )
+        holds = all(q["n"] == mu.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values())
         groups.append({"at": at, "mu": mu.tolist(), "quantities": quantities, "holds": holds})
     spreads = [q["relative_spread"] for g in groups for q in g["quantities"].values()]
     return {
@@ -328,22 +335,24 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
             verdict = "pseudo-yield (finite sample)"
         else:
             verdict = "disagrees"
-        rows.append({
-            "label": _label(selection),
-            "selection": selection,
-            "fluctuating": fluctuating,
-            "support": [float(v) for v in distribution.support],
-            "predicted_yield": predicted,
-            "measured_yield": measured,
-            "first_sliding": first_sliding,
-            "agrees": bool(agrees),
-            "verdict": verdict,
-            "stuck_below_prediction": stuck_below,
-            "should_slide_but_stuck": [float(t) for t in should_slide],
-            "expected_triggers": expected.tolist(),
-            "T": T.tolist(),
-            "stuck": stuck.tolist(),
-        })
+        rows.append(
+            {
+                "label": _label(selection),
+                "selection": selection,
+                "fluctuating": fluctuating,
+                "support": [float(v) for v in distribution.support],
+                "predicted_yield": predicted,
+                "measured_yield": measured,
+                "first_sliding": first_sliding,
+                "agrees": bool(agrees),
+                "verdict": verdict,
+                "stuck_below_prediction": stuck_below,
+                "should_slide_but_stuck": [float(t) for t in should_slide],
+                "expected_triggers": expected.tolist(),
+                "T": T.tolist(),
+                "stuck": stuck.tolist(),
+            }
+        )
     return rows
 
 
@@ -390,8 +399,14 @@ def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
         V = sub["velocity_mean_pooled"].values
         V_se = sub["velocity_mean_se"].values
         near = gap <= window + 1e-12
-        extrapolated = {"estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "slope": math.nan,
-                        "n_points": int(near.sum()), "window": window}
+        extrapolated = {
+            "estimate": math.nan,
+            "ci_low": math.nan,
+            "ci_high": math.nan,
+            "slope": math.nan,
+            "n_points": int(near.sum()),
+            "window": window,
+        }
         if near.sum() >= 2:
             per_replica = sub["velocity_mean"].values[near] * gap[near, None]  # (T, replica)
             design = np.column_stack((np.ones(near.sum()), gap[near]))
@@ -399,30 +414,33 @@ def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
             R = intercepts.size
             estimate = float(intercepts.mean())
             half = float(stats.t.ppf(0.5 + _LEVEL / 2, R - 1) * intercepts.std(ddof=1) / math.sqrt(R))
-            extrapolated.update(estimate=estimate, ci_low=estimate - half, ci_high=estimate + half,
-                                slope=float(slopes.mean()))
+            extrapolated.update(
+                estimate=estimate, ci_low=estimate - half, ci_high=estimate + half, slope=float(slopes.mean())
+            )
         last = int(np.argmax(T))
-        out.append({
-            "label": _label(selection),
-            "selection": selection,
-            "T": T.tolist(),
-            "V": V.tolist(),
-            "V_se": V_se.tolist(),
-            "limit": limit,
-            "variance": variance,
-            "product": (V * gap).tolist(),
-            "product_se": (V_se * gap).tolist(),
-            "T_max": float(T[last]),
-            "product_at_T_max": float(V[last] * gap[last]),
-            "product_se_at_T_max": float(V_se[last] * gap[last]),
-            "relative_deviation_at_T_max": float((V[last] * gap[last] - limit) / limit),
-            "extrapolated": extrapolated,
-            "limit_inside_ci": (
-                bool(extrapolated["ci_low"] <= limit <= extrapolated["ci_high"])
-                if np.isfinite(extrapolated["ci_low"]) and np.isfinite(extrapolated["ci_high"])
-                else None  # too few points near T' = 1, or one replica: nothing tested
-            ),
-        })
+        out.append(
+            {
+                "label": _label(selection),
+                "selection": selection,
+                "T": T.tolist(),
+                "V": V.tolist(),
+                "V_se": V_se.tolist(),
+                "limit": limit,
+                "variance": variance,
+                "product": (V * gap).tolist(),
+                "product_se": (V_se * gap).tolist(),
+                "T_max": float(T[last]),
+                "product_at_T_max": float(V[last] * gap[last]),
+                "product_se_at_T_max": float(V_se[last] * gap[last]),
+                "relative_deviation_at_T_max": float((V[last] * gap[last] - limit) / limit),
+                "extrapolated": extrapolated,
+                "limit_inside_ci": (
+                    bool(extrapolated["ci_low"] <= limit <= extrapolated["ci_high"])
+                    if np.isfinite(extrapolated["ci_low"]) and np.isfinite(extrapolated["ci_high"])
+                    else None  # too few points near T' = 1, or one replica: nothing tested
+                ),
+            }
+        )
     return out
 
 
@@ -456,13 +474,17 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     curves = []
     for selection in analysis.curve_selections(ds):
         fit = analysis.curve_fit(fits, selection)
-        curves.append({
-            "label": _label(selection),
-            "selection": selection,
-            "values": {name: {k: analysis.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
-                       for name in REPORTED},
-            "goodness": fitting.goodness_from_dataset(fit),
-        })
+        curves.append(
+            {
+                "label": _label(selection),
+                "selection": selection,
+                "values": {
+                    name: {k: analysis.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
+                    for name in REPORTED
+                },
+                "goodness": fitting.goodness_from_dataset(fit),
+            }
+        )
     yields = yield_check(ds)
     if not any(r["predicted_yield"] > 0 or r["measured_yield"] is not None for r in yields):
         yields = None
@@ -517,12 +539,20 @@ def _constants_section(summary: dict) -> list:
         Heading("Fitted constants along the scan"),
         Paragraph(
             "Primary estimate of each constant with its 95 % replica-bootstrap interval, one row per curve. "
-            "Conventions: " + "; ".join(f"{SYMBOLS[n]}: {conventions[n]}" for n in names)
-            + f". {SYMBOLS['T_yield']} is the yield stress of the free-yield Navier fit."),
-        Table([*(dims or ["curve"]), *(SYMBOLS[n] for n in names)],
-              [[*_curve_cells(c, dims), *(interval(*(c["values"][n][k] for k in ("estimate", "ci_low", "ci_high")))
-                                          for n in names)]
-               for c in summary["constants"]["curves"]]),
+            "Conventions: "
+            + "; ".join(f"{SYMBOLS[n]}: {conventions[n]}" for n in names)
+            + f". {SYMBOLS['T_yield']} is the yield stress of the free-yield Navier fit."
+        ),
+        Table(
+            [*(dims or ["curve"]), *(SYMBOLS[n] for n in names)],
+            [
+                [
+                    *_curve_cells(c, dims),
+                    *(interval(*(c["values"][n][k] for k in ("estimate", "ci_low", "ci_high"))) for n in names),
+                ]
+                for c in summary["constants"]["curves"]
+            ],
+        ),
     ]
 
 
@@ -538,10 +568,15 @@ def _goodness_section(summary: dict) -> list:
             "χ²/dof of each law in its data space (residual/SE; eq1 and the Navier laws in ⟨V'⟩, eq2 in θ'), "
             "and in brackets the largest relative deviation from a fitted point. The T' points of a curve share "
             "their forces, so χ² is not χ²-distributed; χ²/dof ≫ 1 with a deviation of a few per cent means "
-            "a law that fails statistically but fits within those per cent."),
-        Table([*(dims or ["curve"]), *conventions],
-              [[*_curve_cells(c, dims), *(_goodness_cell(c.get("goodness", {}).get(conv)) for conv in conventions)]
-               for c in curves]),
+            "a law that fails statistically but fits within those per cent."
+        ),
+        Table(
+            [*(dims or ["curve"]), *conventions],
+            [
+                [*_curve_cells(c, dims), *(_goodness_cell(c.get("goodness", {}).get(conv)) for conv in conventions)]
+                for c in curves
+            ],
+        ),
     ]
 
 
@@ -553,11 +588,23 @@ def _trends_section(summary: dict) -> list:
         Paragraph(
             "Range of the estimates along one axis with the others held; relative spread = (max − min)/|mean|. "
             "**no** in the last column: the 95 % intervals do not all share a value, so the constant changes "
-            "along the axis beyond its uncertainty."),
-        Table(["axis", "at", "constant", "min", "max", "relative spread", "constant within intervals?"],
-              [[t["axis"], _label(t["at"]), SYMBOLS[t["constant"]], _cell(t["min"]), _cell(t["max"]),
-                _cell(t["relative_spread"], 3), _yes(t["intervals_overlap"])]
-               for t in summary["trends"]]),
+            "along the axis beyond its uncertainty."
+        ),
+        Table(
+            ["axis", "at", "constant", "min", "max", "relative spread", "constant within intervals?"],
+            [
+                [
+                    t["axis"],
+                    _label(t["at"]),
+                    SYMBOLS[t["constant"]],
+                    _cell(t["min"]),
+                    _cell(t["max"]),
+                    _cell(t["relative_spread"], 3),
+                    _yes(t["intervals_overlap"]),
+                ]
+                for t in summary["trends"]
+            ],
+        ),
     ]
 
 
@@ -567,9 +614,15 @@ def _mu_scaling_section(scaling: dict | None) -> list:
     rows = []
     for group in scaling["groups"]:
         for name, q in group["quantities"].items():
-            rows.append([_label(group["at"]), CONSTANTS[name].scaled_symbol,
-                         *(interval(e, lo, hi) for e, lo, hi in zip(q["scaled"], q["ci_low"], q["ci_high"])),
-                         _cell(q["relative_spread"], 3), _yes(q["intervals_overlap"])])
+            rows.append(
+                [
+                    _label(group["at"]),
+                    CONSTANTS[name].scaled_symbol,
+                    *(interval(e, lo, hi) for e, lo, hi in zip(q["scaled"], q["ci_low"], q["ci_high"])),
+                    _cell(q["relative_spread"], 3),
+                    _yes(q["intervals_overlap"]),
+                ]
+            )
     mus = scaling["groups"][0]["mu"]
     sym = SYMBOLS
     return [
@@ -580,10 +633,12 @@ def _mu_scaling_section(scaling: dict | None) -> list:
             f"μ^(2−{sym['beta']}). Each constant divided by its power of μ, with its interval ({sym['c2']}'s scaled "
             f"at the point {sym['beta']}). As the identity is exact on "
             "common forces, the check holds when every scaled constant's relative spread along μ is at most "
-            f"{MU_SCALING_TOLERANCE:g}."),
+            f"{MU_SCALING_TOLERANCE:g}."
+        ),
         Paragraph(
             f"**Scaling {'holds' if scaling['holds'] else 'FAILS'}**; largest relative spread of a scaled "
-            f"constant along μ: {_cell(scaling['max_relative_spread'], 3)}."),
+            f"constant along μ: {_cell(scaling['max_relative_spread'], 3)}."
+        ),
         Table(["at", "scaled constant", *(f"μ = {m:g}" for m in mus), "relative spread", "intervals overlap?"], rows),
     ]
 
@@ -595,12 +650,18 @@ def _yield_section(yields: list | None) -> list:
     for r in yields:
         measured_index = r["T"].index(r["measured_yield"]) if r["measured_yield"] is not None else None
         expected = r["expected_triggers"][measured_index] if measured_index is not None else None
-        rows.append([
-            r["label"], f"[{_cell(r['support'][0])}, {_cell(r['support'][1])}]", _cell(r["predicted_yield"]),
-            _cell(r["measured_yield"]), _cell(r["first_sliding"]),
-            r["verdict"] if r["verdict"] != "disagrees" else "**disagrees**",
-            _yes(r["stuck_below_prediction"]), _cell(expected, 3),
-        ])
+        rows.append(
+            [
+                r["label"],
+                f"[{_cell(r['support'][0])}, {_cell(r['support'][1])}]",
+                _cell(r["predicted_yield"]),
+                _cell(r["measured_yield"]),
+                _cell(r["first_sliding"]),
+                r["verdict"] if r["verdict"] != "disagrees" else "**disagrees**",
+                _yes(r["stuck_below_prediction"]),
+                _cell(expected, 3),
+            ]
+        )
     return [
         Heading("Yield stress from a cut-off"),
         Paragraph(
@@ -609,13 +670,26 @@ def _yield_section(yields: list | None) -> list:
             "upper one of X) therefore gives V' = 0 exactly for T' below the predicted yield (support in final "
             "units). Measured yield: the largest T' of the grid at which no replica slid at all; first sliding: "
             "the next T' that slid. The prediction agrees when it lies between the two; a pseudo-yield is a "
-            "measured yield above the prediction where the sample held hardly any node able to start a slide."),
+            "measured yield above the prediction where the sample held hardly any node able to start a slide."
+        ),
         Paragraph(
             "Expected trigger nodes: how many nodes able to start a slide the averaged intervals of all "
             "replicas should hold at the measured yield; far below 1, the particle stays stuck by chance of "
-            "the finite sample (a pseudo-yield from the fast-decaying tail), not because of a cut-off."),
-        Table(["curve", "support of the node force", "predicted yield T'", "measured yield T'", "first sliding T'",
-               "verdict", "V' = 0 below prediction?", "expected trigger nodes at the measured yield"], rows),
+            "the finite sample (a pseudo-yield from the fast-decaying tail), not because of a cut-off."
+        ),
+        Table(
+            [
+                "curve",
+                "support of the node force",
+                "predicted yield T'",
+                "measured yield T'",
+                "first sliding T'",
+                "verdict",
+                "V' = 0 below prediction?",
+                "expected trigger nodes at the measured yield",
+            ],
+            rows,
+        ),
     ]
 
 
@@ -624,21 +698,37 @@ def _coulomb_section(coulomb: list | None) -> list:
         return []
     window = coulomb[0]["extrapolated"]["window"] if coulomb else COULOMB_WINDOW
     table = Table(
-        ["curve", "σ²", "limit μτσ²/2", "T' max", "⟨V'⟩(1 − T') at T' max", "deviation", "extrapolated to T' = 1",
-         "limit inside?"],
-        [[c["label"], _cell(c["variance"]), _cell(c["limit"]), _cell(c["T_max"]),
-          f"{_cell(c['product_at_T_max'])} ± {_cell(c['product_se_at_T_max'], 2)}",
-          f"{c['relative_deviation_at_T_max']:+.2%}",
-          interval(*(c["extrapolated"][k] for k in ("estimate", "ci_low", "ci_high"))),
-          _yes(c["limit_inside_ci"])]
-         for c in coulomb],
+        [
+            "curve",
+            "σ²",
+            "limit μτσ²/2",
+            "T' max",
+            "⟨V'⟩(1 − T') at T' max",
+            "deviation",
+            "extrapolated to T' = 1",
+            "limit inside?",
+        ],
+        [
+            [
+                c["label"],
+                _cell(c["variance"]),
+                _cell(c["limit"]),
+                _cell(c["T_max"]),
+                f"{_cell(c['product_at_T_max'])} ± {_cell(c['product_se_at_T_max'], 2)}",
+                f"{c['relative_deviation_at_T_max']:+.2%}",
+                interval(*(c["extrapolated"][k] for k in ("estimate", "ci_low", "ci_high"))),
+                _yes(c["limit_inside_ci"]),
+            ]
+            for c in coulomb
+        ],
     )
     return [
         Heading("Coulomb limit"),
         Paragraph(
             "For T' → 1, ⟨V'⟩(1 − T') → μτσ²/2 (a reflected random walk; σ² the variance of the node force). "
             f"Extrapolated: a straight line in 1 − T' through the points with 1 − T' ≤ {window:g}, fitted per "
-            "replica, its intercept with a 95 % interval from the replicas' spread."),
+            "replica, its intercept with a 95 % interval from the replicas' spread."
+        ),
         *([table] if coulomb else []),
     ]
 
@@ -648,8 +738,9 @@ def summary_document(summary: dict) -> list:
     return [
         Heading(f"Scan summary: {summary['run']}", 1),
         *([Paragraph(summary["description"].strip())] if summary["description"] else []),
-        Paragraph(f"Curves: {len(summary['constants']['curves'])}; "
-                  f"scan axes: {', '.join(summary['curve_dims']) or 'none'}."),
+        Paragraph(
+            f"Curves: {len(summary['constants']['curves'])}; scan axes: {', '.join(summary['curve_dims']) or 'none'}."
+        ),
         *_constants_section(summary),
         *_goodness_section(summary),
         *_trends_section(summary),

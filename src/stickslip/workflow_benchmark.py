@@ -66,7 +66,7 @@ def synthetic_grid(n_points: int) -> dict:
 
 
 def _environment(workflow: Path) -> dict:
-    """This process's environment, with the workflow's ``src`` first on PYTHONPATH when it has one."""
+    """The environment of this process, with the workflow's ``src`` first on PYTHONPATH when it has one."""
     env = dict(os.environ)
     if (workflow / "src").is_dir():
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(workflow / "src"), env.get("PYTHONPATH")]))
@@ -78,7 +78,7 @@ def _planned_jobs(output: str) -> dict[str, int]:
     counts, lines = {}, output.splitlines()
     for i, line in enumerate(lines):
         if line.startswith("job") and "count" in line:
-            for row in lines[i + 2:]:
+            for row in lines[i + 2 :]:
                 parts = row.split()
                 if len(parts) != 2 or not parts[1].isdigit():
                     break
