@@ -83,76 +83,27 @@ def _records(*constants: Constant) -> dict[str, Constant]:
 #: Every fitted constant, in the order of the laws' parameters (eq1, eq2, Navier,
 #: then the law exact at both limits). This order is the ``constant``
 #: coordinate of ``fits.nc``.
+# One record per constant, its symbols on one line: the place to edit them.
+# fmt: off
 CONSTANTS: dict[str, Constant] = _records(
-    Constant(
-        "alpha",
-        "α",
-        r"$\alpha$",
-        "eq1 exponent alpha",
-        "eq1",
-        "velocity-weighted",
-        paper=0.28,
-        paper_rounding=0.005,
-        mu_power=0,
-    ),
-    Constant(
-        "c1",
-        "c1",
-        r"$c_1$",
-        "eq1 velocity scale c1",
-        "eq1",
-        "velocity-weighted",
-        paper=0.51,
-        paper_rounding=0.005,
-        mu_power=1,
-    ),
-    Constant(
-        "c2",
-        "c2",
-        r"$c_2$",
-        "eq2 prefactor c2",
-        "eq2",
-        "temperature-weighted",
-        paper=1.8,
-        paper_rounding=0.05,
-        mu_power=TWO_MINUS_BETA,
-    ),
-    Constant(
-        "beta",
-        "β",
-        r"$\beta$",
-        "eq2 exponent beta",
-        "eq2",
-        "temperature-weighted",
-        paper=1.5,
-        paper_rounding=0.05,
-        mu_power=0,
-    ),
-    Constant(
-        "slip_length",
-        "λ/d",
-        r"$\lambda/d$",
-        "Navier slip length k = lambda/d (particle diameters)",
-        "navier",
-        "navier-free-yield",
-        paper=0.2,
-        paper_rounding=0.05,
-        mu_power=1,
-    ),
+    Constant("alpha", "α", r"$\alpha$", "eq1 exponent alpha", "eq1", "velocity-weighted",
+             paper=0.28, paper_rounding=0.005, mu_power=0),
+    Constant("c1", "c1", r"$c_1$", "eq1 velocity scale c1", "eq1", "velocity-weighted",
+             paper=0.51, paper_rounding=0.005, mu_power=1),
+    Constant("c2", "c2", r"$c_2$", "eq2 prefactor c2", "eq2", "temperature-weighted",
+             paper=1.8, paper_rounding=0.05, mu_power=TWO_MINUS_BETA),
+    Constant("beta", "β", r"$\beta$", "eq2 exponent beta", "eq2", "temperature-weighted",
+             paper=1.5, paper_rounding=0.05, mu_power=0),
+    Constant("slip_length", "λ/d", r"$\lambda/d$", "Navier slip length k = lambda/d (particle diameters)",
+             "navier", "navier-free-yield", paper=0.2, paper_rounding=0.05, mu_power=1),
     # The free-yield T'_Y is fitted, so it moves with mu in no simple way.
     Constant("T_yield", "T'_Y", r"$T'_Y$", "Navier rescaled yield stress T'_Y", "navier", "navier-free-yield"),
-    Constant(
-        "K0", "K0", r"$K_0$", "limits-law small-T' prefactor K0", "limits_law", "limits-law-linear-velocity-weighted"
-    ),
-    Constant(
-        "gamma",
-        "γ",
-        r"$\gamma$",
-        "limits-law crossover exponent gamma",
-        "limits_law",
-        "limits-law-linear-velocity-weighted",
-    ),
+    Constant("K0", "K0", r"$K_0$", "limits-law small-T' prefactor K0", "limits_law",
+             "limits-law-linear-velocity-weighted"),
+    Constant("gamma", "γ", r"$\gamma$", "limits-law crossover exponent gamma", "limits_law",
+             "limits-law-linear-velocity-weighted"),
 )
+# fmt: on
 
 #: The constants of the wall laws eq1, eq2 and Navier, in the order of the
 #: paper's text: the order of every report.
