@@ -11,8 +11,9 @@ from stickslip.planning import check_budget, describe, max_cpu_hours, plan, time
 from stickslip.provenance import code_digest, refresh_config_stamp
 
 RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
-# Each rule passes code=code_digest(its script) as a parameter: an edit of any
-# package module the script loads, directly or not, reruns the rule.
+# Each script-running rule gets code=code_digest(its script) among its params,
+# so that an edit of any package module the script loads, directly or not,
+# reruns it.
 SCRIPTS = Path(workflow.basedir) / "scripts"
 POINT = f"results/{POINT_PATTERN}"
 POINT_LOG = f"results/logs/{POINT_PATTERN.removesuffix('.nc')}.log"
