@@ -5,6 +5,7 @@ Needs playwright (the test extra) and Debian's chromium-headless-shell
 saying why, except under CI (``CI=true``), where they fail.
 """
 
+import math
 import os
 import shutil
 
@@ -59,16 +60,20 @@ def page(browser):
 def test_comparison_page_shows_every_constant_beside_the_paper(tiny_run, page):
     page.goto((tiny_run / "results/test/comparison.html").as_uri())
     assert page.title() == "Comparison with the paper"
-    table = page.locator("table")
-    assert table.count() == 1
-    header = table.locator("th").all_inner_texts()
-    assert header[:4] == ["constant", "convention", "paper", "ours"]
-    rows = [row.locator("td").all_inner_texts() for row in table.locator("tr").all()[1:]]
-    assert {row[0] for row in rows} == set(CONSTANTS)
+    # The whole comparison: the headline table first, then every convention and the goodness of fit.
+    tables = page.locator("table")
+    assert tables.count() >= 3
+    for heading in ("Every convention", "Goodness of fit"):
+        assert page.get_by_role("heading", name=heading).count() == 1, heading
+    headline = tables.first
+    header = headline.locator("th").all_inner_texts()
+    assert header[:3] == ["constant", "paper", "ours (primary)"]
+    rows = [row.locator("td").all_inner_texts() for row in headline.locator("tr").all()[1:]]
+    assert [row[0] for row in rows] == list(CONSTANTS)
     assert all(len(row) == len(header) for row in rows)
     # The paper's values as the paper rounds them, beside finite numbers of ours.
-    assert {row[0]: row[2] for row in rows} == {"α": "0.28", "β": "1.5", "c1": "0.51", "c2": "1.8", "λ/d": "0.2"}
-    assert all(float(row[3]) == float(row[3]) for row in rows)
+    assert {row[0]: row[1] for row in rows} == {"α": "0.28", "β": "1.5", "c1": "0.51", "c2": "1.8", "λ/d": "0.2"}
+    assert all(math.isfinite(float(row[2])) for row in rows)
 
 
 def _open_category(page, report, category):
