@@ -8,7 +8,7 @@ from stickslip.configuration import check_runs
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
 from stickslip.planning import check_budget, describe, max_cpu_hours, plan, time_limit_minutes
-from stickslip.provenance import code_digest, refresh_config_stamp
+from stickslip.provenance import code_digest, dry_run, refresh_config_stamp
 
 RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
 # Each script-running rule gets code=code_digest(its script) among its params,
@@ -106,7 +106,9 @@ def comparison_inputs(wildcards):
 def figure_outputs(name, caption):
     """A figure's PDF and PNG, both report items."""
     return {
-        "pdf": report(f"results/{{run}}/figures/{name}.pdf", caption=caption, category="{run}", subcategory="figures (PDF)"),
+        "pdf": report(
+            f"results/{{run}}/figures/{name}.pdf", caption=caption, category="{run}", subcategory="figures (PDF)"
+        ),
         "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
     }
 
@@ -122,10 +124,7 @@ def reconcile_curves(wildcards):
 CONFIG_PARTS = {
     "config": run_config,
     "dataset": dataset_config,
-    "forces": lambda w: {
-        "distributions": {label: d.spec for label, d in run_grid(w).distributions.items()},
-        "forces": run_config(w)["forces"],
-    },
+    "forces": lambda w: {"spec": run_grid(w).distributions[w.label].spec, "forces": run_config(w)["forces"]},
     "trace": trace_settings,
     "fit": lambda w: run_config(w)["fit"],
     "compare": lambda w: run_config(w)["compare"],
@@ -137,11 +136,25 @@ CONFIG_PARTS = {
 
 def config_stamp(part):
     """Input function: the stamp of the run's configuration of ``part`` (refreshed below)."""
+    if part == "forces":  # one per force table
+        return lambda w: f"results/{w.run}/stamps/forces/{w.label}.json"
     return lambda w: f"results/{w.run}/stamps/{part}.json"
 
 
-# Only where Snakemake plans (a cluster job reads this file again, and must not write).
+# Only where Snakemake plans (a cluster job reads this file again, and must not
+# write), and not in a dry run, which changes nothing: Snakemake knows it is
+# one only after reading this file, so the command line tells.
+DRY_RUN = dry_run(sys.argv[1:])
 if workflow.is_main_process:
     for _name in RUNS:
         for _part, _content in CONFIG_PARTS.items():
-            refresh_config_stamp(_content(SimpleNamespace(run=_name)), config_stamp(_part)(SimpleNamespace(run=_name)))
+            if _part == "forces":
+                _targets = [SimpleNamespace(run=_name, label=label) for label in RUNS[_name][1].distributions]
+            else:
+                _targets = [SimpleNamespace(run=_name)]
+            for _w in _targets:
+                _stamp = config_stamp(_part)(_w)
+                # A missing stamp is written even then: it is an input, and changes no product's verdict.
+                _exists = Path(_stamp).exists()
+                if refresh_config_stamp(_content(_w), _stamp, write=not (DRY_RUN and _exists)) and DRY_RUN and _exists:
+                    print(f"stickslip: {_stamp} would change: a real run reruns what depends on it", file=sys.stderr)

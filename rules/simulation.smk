@@ -1,17 +1,12 @@
 # Force sampling, one simulation per parameter point, and the run dataset.
 
 
-
 rule forces:
     """Tabulate a force distribution of a run and histogram a large exact sample."""
     input:
         stamp=config_stamp("forces"),
     output:
         "results/{run}/forces/{label}.nc",
-    params:
-        spec=lambda w: RUNS[w.run][1].distributions[w.label].spec,
-        settings=lambda w: run_config(w)["forces"],
-        code=code_digest(SCRIPTS / "forces.py"),
     log:
         "results/logs/{run}/forces/{label}.log",
     benchmark:
@@ -20,6 +15,10 @@ rule forces:
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        spec=lambda w: RUNS[w.run][1].distributions[w.label].spec,
+        settings=lambda w: run_config(w)["forces"],
+        code=code_digest(SCRIPTS / "forces.py"),
     script:
         "../scripts/forces.py"
 
@@ -29,9 +28,6 @@ rule simulate:
     output:
         point=POINT,
         checksum=f"{POINT}.sha256",
-    params:
-        spec=lambda w: SPEC_OF_ID[w.distribution],
-        code=code_digest(SCRIPTS / "simulate.py"),
     log:
         POINT_LOG,
     benchmark:
@@ -41,6 +37,9 @@ rule simulate:
     resources:
         mem_mb=500,
         runtime=simulate_minutes,
+    params:
+        spec=lambda w: SPEC_OF_ID[w.distribution],
+        code=code_digest(SCRIPTS / "simulate.py"),
     script:
         "../scripts/simulate.py"
 
@@ -52,9 +51,6 @@ rule aggregate:
         stamp=config_stamp("dataset"),
     output:
         "results/{run}/dataset.nc",
-    params:
-        config=dataset_config,
-        code=code_digest(SCRIPTS / "aggregate.py"),
     log:
         "results/logs/{run}/aggregate.log",
     benchmark:
@@ -63,6 +59,9 @@ rule aggregate:
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        config=dataset_config,
+        code=code_digest(SCRIPTS / "aggregate.py"),
     script:
         "../scripts/aggregate.py"
 
@@ -73,14 +72,14 @@ rule trace:
         stamp=config_stamp("trace"),
     output:
         "results/{run}/trace.nc",
-    params:
-        settings=trace_settings,
-        code=code_digest(SCRIPTS / "trace.py"),
     log:
         "results/logs/{run}/trace.log",
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        settings=trace_settings,
+        code=code_digest(SCRIPTS / "trace.py"),
     script:
         "../scripts/trace.py"

@@ -63,7 +63,16 @@ def snakemake(workdir: Path, *args: str, timeout: float = 600, check: bool = Tru
 
 def jobs_planned(workdir: Path, *args: str) -> dict[str, int]:
     """What a dry run would execute: rule name -> number of jobs (empty when nothing to do)."""
-    out = snakemake(workdir, "-n", "--quiet", "rules", *args)
+    return job_counts(snakemake(workdir, "-n", "--quiet", "rules", *args))
+
+
+def jobs_run(workdir: Path, *args: str) -> dict[str, int]:
+    """Run Snakemake (one core) and return what it executed: rule name -> number of jobs."""
+    return job_counts(snakemake(workdir, "--quiet", "rules", "--cores", "1", *args))
+
+
+def job_counts(out: subprocess.CompletedProcess) -> dict[str, int]:
+    """The job table Snakemake prints with ``--quiet rules``: rule name -> number of jobs."""
     counts = {}
     lines = (out.stdout + out.stderr).splitlines()
     for i, line in enumerate(lines):

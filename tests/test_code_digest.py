@@ -25,6 +25,9 @@ from numpy import array
 
 def lazy():
     from stickslip.plotting import save_figure
+
+def __getattr__(name):
+    from stickslip import wall_law
 """
     assert imported_modules(source) == {"__init__", "forces", "grid", "io", "laws", "fitting", "plotting"}
 

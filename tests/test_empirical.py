@@ -8,6 +8,7 @@ distribution of the statistic (standard errors from the law's own moments).
 from __future__ import annotations
 
 import copy
+import itertools
 import math
 import re
 import shutil
@@ -16,9 +17,9 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from conftest import REPO
 from scipy import integrate, stats
 
-from conftest import REPO
 from stickslip.configuration import ConfigError, check_run
 from stickslip.empirical import MIN_SAMPLES, example_samples
 from stickslip.forces import make_distribution
@@ -49,7 +50,7 @@ def _spec(path, **extra):
 def _integral(d, f, upto=math.inf):
     """Integral of f over the support up to ``upto``, bin by bin (the density jumps at the edges)."""
     edges = np.asarray(d.spec["edges"]) / d.scale
-    pieces = [(a, min(b, upto)) for a, b in zip(edges[:-1], edges[1:]) if a < upto]
+    pieces = [(a, min(b, upto)) for a, b in itertools.pairwise(edges) if a < upto]
     return sum(integrate.quad(f, a, b, epsabs=1e-14, epsrel=1e-12)[0] for a, b in pieces)
 
 
@@ -100,9 +101,13 @@ def test_every_file_format_gives_the_same_law(tmp_path, samples_file, data):
     (tmp_path / "forces.csv").write_text("id,force\n" + "".join(f"{i},{float(v)!r}\n" for i, v in enumerate(data)))
     (tmp_path / "single.csv").write_text("".join(f"{float(v)!r}\n" for v in data))
     xr.Dataset({"force": ("contact", data), "other": ("contact", data * 2)}).to_netcdf(tmp_path / "forces.nc")
-    for spec in (_spec(tmp_path / "forces.npy"), _spec(tmp_path / "forces.csv", column="force"),
-                 _spec(tmp_path / "forces.csv", column=1), _spec(tmp_path / "single.csv"),
-                 _spec(tmp_path / "forces.nc", variable="force")):
+    for spec in (
+        _spec(tmp_path / "forces.npy"),
+        _spec(tmp_path / "forces.csv", column="force"),
+        _spec(tmp_path / "forces.csv", column=1),
+        _spec(tmp_path / "single.csv"),
+        _spec(tmp_path / "forces.nc", variable="force"),
+    ):
         d = make_distribution(spec)
         assert d.spec["edges"] == reference.spec["edges"] and d.spec["masses"] == reference.spec["masses"], spec
         assert d.spec["slopes"] == reference.spec["slopes"] and d.variance == reference.variance
@@ -151,7 +156,9 @@ def test_a_point_is_named_by_the_content_not_the_file(tmp_path, samples_file):
     shutil.copy(samples_file, moved)
     same = make_distribution(_spec(moved))
     assert same == d and distribution_id(same) == distribution_id(d)
-    np.testing.assert_array_equal(same.sample(replica_generator(3, same, 1), 100), d.sample(replica_generator(3, d, 1), 100))
+    np.testing.assert_array_equal(
+        same.sample(replica_generator(3, same, 1), 100), d.sample(replica_generator(3, d, 1), 100)
+    )
     assert distribution_id(d) == f"empirical_bins={float(N_DATA // 10)!r}_kind=samples_sha256={d.spec['sha256'][:16]}"
     lines = samples_file.read_text().splitlines()
     lines[5] = "0.5"
@@ -159,7 +166,9 @@ def test_a_point_is_named_by_the_content_not_the_file(tmp_path, samples_file):
     edited = make_distribution(_spec(samples_file))
     assert edited != d and distribution_id(edited) != distribution_id(d)
     # A pinned hash refuses a file whose content changed.
-    with pytest.raises(ValueError, match=re.escape(f"its content has sha256 {edited.spec['sha256']}, not the {d.spec['sha256']}")):
+    with pytest.raises(
+        ValueError, match=re.escape(f"its content has sha256 {edited.spec['sha256']}, not the {d.spec['sha256']}")
+    ):
         make_distribution(_spec(samples_file, sha256=d.spec["sha256"]))
     assert make_distribution(_spec(samples_file, sha256=edited.spec["sha256"])) == edited
 
@@ -172,7 +181,12 @@ def _bad_file(tmp_path, name, text):
 
 BAD_DATA = [
     ("missing.txt", None, {}, "no such file"),
-    ("few.txt", "".join(f"{i + 1}\n" for i in range(MIN_SAMPLES - 1)), {}, f"holds {MIN_SAMPLES - 1} samples; at least {MIN_SAMPLES}"),
+    (
+        "few.txt",
+        "".join(f"{i + 1}\n" for i in range(MIN_SAMPLES - 1)),
+        {},
+        f"holds {MIN_SAMPLES - 1} samples; at least {MIN_SAMPLES}",
+    ),
     ("negative.txt", "-0.5\n" + "1.0\n2.0\n" * 100, {}, "holds 1 negative forces (the first is value 1, -0.5)"),
     ("nan.txt", "1.0\nnan\n" + "2.0\n" * 200, {}, "holds 1 NaN or inf forces (the first is value 2, nan)"),
     ("inf.txt", "1.0\n" * 150 + "inf\n", {}, "holds 1 NaN or inf forces (the first is value 151, inf)"),
@@ -180,11 +194,26 @@ BAD_DATA = [
     ("word.txt", "1.0\n2.0\nlots\n", {}, "line 3: 'lots' is not a number"),
     ("columns.csv", "a,b\n1,2\n", {}, "has 2 columns ['a', 'b']: name one with 'column'"),
     ("columns2.csv", "a,b\n1,2\n", {"column": "c"}, "column = 'c': no such column (header: ['a', 'b'])"),
-    ("edges.csv", "low,high,count\n0,1,5\n1,1,3\n1,2,4\n", {"kind": "histogram"}, "bin edges are not increasing: edge 3 (1) <= edge 2 (1)"),
-    ("gap.csv", "low,high,count\n0,1,5\n1.5,2,4\n", {"kind": "histogram"}, "bins are not contiguous: row 3 starts at low = 1.5"),
+    (
+        "edges.csv",
+        "low,high,count\n0,1,5\n1,1,3\n1,2,4\n",
+        {"kind": "histogram"},
+        "bin edges are not increasing: edge 3 (1) <= edge 2 (1)",
+    ),
+    (
+        "gap.csv",
+        "low,high,count\n0,1,5\n1.5,2,4\n",
+        {"kind": "histogram"},
+        "bins are not contiguous: row 3 starts at low = 1.5",
+    ),
     ("counts.csv", "low,high,count\n0,1,5\n1,2,-3\n", {"kind": "histogram"}, "holds negative counts (bin 2: -3)"),
     ("empty.csv", "low,high,count\n0,1,0\n1,2,0\n", {"kind": "histogram"}, "all counts are 0"),
-    ("nohead.csv", "0,1,5\n", {"kind": "histogram"}, "a histogram .csv needs a header with the columns low, high, count"),
+    (
+        "nohead.csv",
+        "0,1,5\n",
+        {"kind": "histogram"},
+        "a histogram .csv needs a header with the columns low, high, count",
+    ),
     ("binary.txt", None, {}, "cannot be read"),
 ]
 
@@ -206,7 +235,10 @@ def test_bad_settings_are_refused_by_key(samples_file):
     cases = [
         (_spec(samples_file, bins=N_DATA), f"distribution.bins = {N_DATA}: must be an integer in [1, {N_DATA // 10}]"),
         (_spec(samples_file, kind="table"), "distribution.kind = 'table': choose one of samples, histogram"),
-        (_spec(samples_file, kind="histogram", bins=3), "distribution: column, variable and bins apply to kind: samples only"),
+        (
+            _spec(samples_file, kind="histogram", bins=3),
+            "distribution: column, variable and bins apply to kind: samples only",
+        ),
         (_spec(samples_file, colour=1), "distribution.colour = 1: unknown parameter for family 'empirical'"),
         ({"family": "empirical"}, "distribution: family 'empirical' needs a data file (distribution.file)"),
         ({"family": "empirical", "edges": [0, 1], "masses": [1.0], "file": "x"}, "give either a data file or a table"),
@@ -227,8 +259,10 @@ def test_the_config_pins_the_data_to_its_content(tmp_path, samples_file):
     assert "file" not in spec and spec == make_distribution(_spec(samples_file)).spec
     assert grid.distributions["data"] == make_distribution(spec)
     samples_file.write_text("1.0\n" * 200)
-    with pytest.raises(ConfigError, match=re.escape(
-            f"run.yaml: grid.distribution.data.file = {str(samples_file)!r}: all 200 samples equal 1")):
+    with pytest.raises(
+        ConfigError,
+        match=re.escape(f"run.yaml: grid.distribution.data.file = {str(samples_file)!r}: all 200 samples equal 1"),
+    ):
         check_run(copy.deepcopy(config), REPO / "config/schema.yaml", "run.yaml")
 
 
@@ -237,5 +271,7 @@ def test_the_shipped_example_file_is_what_its_script_writes(tmp_path):
     import sys
 
     out = tmp_path / "again.txt"
-    subprocess.run([sys.executable, str(REPO / "scripts/example_force_data.py"), str(out)], check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, str(REPO / "scripts/example_force_data.py"), str(out)], check=True, capture_output=True
+    )
     assert out.read_bytes() == (REPO / "config/data/mueth-samples.txt").read_bytes()

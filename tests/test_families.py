@@ -13,9 +13,9 @@ import math
 import numpy as np
 import pytest
 import yaml
+from conftest import REPO
 from scipy import stats
 
-from conftest import REPO
 from stickslip import families
 from stickslip.families import FAMILIES, Family
 from stickslip.forces import DEFAULT_SPEC, ForceDistribution, Window, make_distribution, window_of
@@ -24,14 +24,31 @@ from stickslip.simulation import replica_generator
 
 #: (spec, replica) -> (distribution id, first draws of replica_generator(20080101, d, replica)) on main.
 PINNED = [
-    (DEFAULT_SPEC, 0, "mueth_a=3.0_b=0.75_beta=1.5",
-     [0.06443696368765137, 0.17571500020408487, 0.9442496321898656, 0.04214375156457727, 1.5450036225671362,
-      0.12144985833888489]),
-    ({"family": "gamma", "k": 2.0, "truncate": [0.5, 2.0]}, 1, "gamma_k=2.0_cut=0.5-2.0",
-     [0.4921793525122823, 1.2196711930254809, 0.5897094504651136, 0.7877222513553849]),
-    ({"family": "mueth", "normalisation": "as-written", "truncate": [None, 3.0]}, 2,
-     "mueth_a=3.0_b=0.75_beta=1.5_normalisation=as-written_cut=0.0-3.0",
-     [0.5462263378669849, 0.7602783187678953, 2.3061807636992846, 1.3239058520410834]),
+    (
+        DEFAULT_SPEC,
+        0,
+        "mueth_a=3.0_b=0.75_beta=1.5",
+        [
+            0.06443696368765137,
+            0.17571500020408487,
+            0.9442496321898656,
+            0.04214375156457727,
+            1.5450036225671362,
+            0.12144985833888489,
+        ],
+    ),
+    (
+        {"family": "gamma", "k": 2.0, "truncate": [0.5, 2.0]},
+        1,
+        "gamma_k=2.0_cut=0.5-2.0",
+        [0.4921793525122823, 1.2196711930254809, 0.5897094504651136, 0.7877222513553849],
+    ),
+    (
+        {"family": "mueth", "normalisation": "as-written", "truncate": [None, 3.0]},
+        2,
+        "mueth_a=3.0_b=0.75_beta=1.5_normalisation=as-written_cut=0.0-3.0",
+        [0.5462263378669849, 0.7602783187678953, 2.3061807636992846, 1.3239058520410834],
+    ),
 ]
 
 
@@ -49,7 +66,8 @@ def test_the_registry_is_every_family_class_in_order():
         assert issubclass(cls, Family) and cls.name == name
     # The schema keeps no list of its own: the registry is the only one.
     spec_schema = yaml.safe_load((REPO / "config/schema.yaml").read_text())["properties"]["grid"]["properties"][
-        "distribution"]["additionalProperties"]
+        "distribution"
+    ]["additionalProperties"]
     assert "enum" not in spec_schema["properties"]["family"]
     with pytest.raises(ValueError, match="choose one of " + ", ".join(FAMILIES) + "$"):
         make_distribution({"family": "nope"})
@@ -104,7 +122,9 @@ def triangular_family():
         def moment(self, k, a, b):
             a, b = max(a, 0.0), min(b, self.w)
             w = self.w
-            return float(2.0 / w * ((b ** (k + 1) - a ** (k + 1)) / (k + 1) - (b ** (k + 2) - a ** (k + 2)) / ((k + 2) * w)))
+            return float(
+                2.0 / w * ((b ** (k + 1) - a ** (k + 1)) / (k + 1) - (b ** (k + 2) - a ** (k + 2)) / ((k + 2) * w))
+            )
 
         def small_force_exponent(self):
             return 1.0, "triangular: p(0) > 0"

@@ -45,7 +45,7 @@ CASES = {
 
 
 def _quad(f, lo, hi, points=None):
-    val, err = integrate.quad(f, lo, hi, epsabs=1e-13, epsrel=1e-12, limit=400, points=points)
+    val, _err = integrate.quad(f, lo, hi, epsabs=1e-13, epsrel=1e-12, limit=400, points=points)
     return val
 
 
@@ -245,7 +245,10 @@ def test_spec_canonical_and_roundtrip():
 
 def test_labels():
     assert make_distribution(None).label == "mueth(a=3, b=0.75, beta=1.5)"
-    assert make_distribution({"family": "mueth", "truncate": [0.2, None]}).label == "mueth(a=3, b=0.75, beta=1.5)[0.2, inf)"
+    assert (
+        make_distribution({"family": "mueth", "truncate": [0.2, None]}).label
+        == "mueth(a=3, b=0.75, beta=1.5)[0.2, inf)"
+    )
     assert make_distribution({"family": "gamma", "truncate": [0.5, 2]}).label == "gamma(k=2)[0.5, 2]"
     assert make_distribution("halfnormal").label == "halfnormal"
 

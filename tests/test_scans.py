@@ -282,6 +282,7 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
         "figure_coulomb_limit",
         "figure_residuals_velocity_temperature",
         "figure_residuals_boundary_conditions",
+        "wall_law",
     }
 
     planned = _edited(with_sources, "dynamics")

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import REPO, copy_workflow, jobs_planned, snakemake
+from conftest import REPO, copy_workflow, jobs_planned, jobs_run, snakemake
 
 from stickslip import integrity, planning
 from stickslip.grid import Point
@@ -57,18 +57,24 @@ def _python_m_stickslip(workdir, *args):
 
 def test_a_config_change_reruns_its_products_without_snakemakes_metadata(small_run):
     run = small_run
-    snakemake(run, "--unlock", CONFIG)
     subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
     assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
 
     config = _config()
     config["fit"]["T_max"] = 0.7  # the fit's settings only: the dataset stays
     (run / "config/small.yaml").write_text(yaml.safe_dump(config))
-    assert jobs_planned(run, CONFIG, DATASET, FITS) == {"fit": 1}
+    # A dry run changes nothing, and says what a real run will rerun.
+    stamps = {path: path.stat().st_mtime_ns for path in (run / "results/test/stamps").rglob("*.json")}
+    dry = snakemake(run, "-n", CONFIG, DATASET, FITS)
+    assert "results/test/stamps/fit.json would change" in dry.stderr
+    assert {path: path.stat().st_mtime_ns for path in stamps} == stamps
+    assert jobs_run(run, CONFIG, DATASET, FITS) == {"fit": 1}
+    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
 
     config["description"] = "another description"  # part of the dataset's configuration
     (run / "config/small.yaml").write_text(yaml.safe_dump(config))
-    assert jobs_planned(run, CONFIG, DATASET, FITS) == {"aggregate": 1, "fit": 1}
+    assert jobs_run(run, CONFIG, DATASET, FITS) == {"aggregate": 1, "fit": 1}
+    assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
 
 
 def test_returning_to_an_earlier_config_reruns_too(small_run):
@@ -80,8 +86,17 @@ def test_returning_to_an_earlier_config_reruns_too(small_run):
     snakemake(run, FITS, "--cores", "1", CONFIG)
     subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
     (run / "config/small.yaml").write_text(original)
-    # fits.json now describes T_max = 0.5; the earlier config's stamp must not look up to date.
-    assert jobs_planned(run, CONFIG, FITS) == {"fit": 1}
+    # fits.json now describes T_max = 0.7; the earlier config's stamp must not look up to date.
+    assert jobs_run(run, CONFIG, FITS) == {"fit": 1}
+
+
+def test_dry_run_detection():
+    from stickslip.provenance import dry_run
+
+    for argv in (["-n"], ["-np"], ["--dry-run"], ["--dryrun"], ["--cores", "2", "-qn"]):
+        assert dry_run(argv), argv
+    for argv in ([], ["--cores", "2"], ["-p"], ["--configfile", "config/n.yaml"], ["-c2"]):
+        assert not dry_run(argv), argv
 
 
 def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(small_run):

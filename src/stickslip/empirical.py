@@ -144,8 +144,16 @@ def _check_table(edges, masses, slopes, where: str) -> tuple[np.ndarray, np.ndar
         slopes = np.zeros(masses.shape) if slopes is None else np.asarray(slopes, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{where}: edges, masses and slopes must be lists of numbers") from None
-    if edges.ndim != 1 or masses.ndim != 1 or edges.size != masses.size + 1 or masses.size < 1 or slopes.shape != masses.shape:
-        raise ValueError(f"{where}: needs K + 1 edges, K masses and K slopes, got {edges.size}, {masses.size} and {slopes.size}")
+    if (
+        edges.ndim != 1
+        or masses.ndim != 1
+        or edges.size != masses.size + 1
+        or masses.size < 1
+        or slopes.shape != masses.shape
+    ):
+        raise ValueError(
+            f"{where}: needs K + 1 edges, K masses and K slopes, got {edges.size}, {masses.size} and {slopes.size}"
+        )
     if not (np.isfinite(edges).all() and np.isfinite(masses).all() and np.isfinite(slopes).all()):
         raise ValueError(f"{where}: edges, masses and slopes must be finite")
     if edges[0] < 0 or not (np.diff(edges) > 0).all():
@@ -264,7 +272,7 @@ def _read_histogram(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
     if suffix != ".csv":
         fail("a histogram is read from .csv (columns low, high, count) or .nc (variables edges, counts)")
     text = path.read_text()
-    header, rows = _csv_rows(text)
+    header, _rows = _csv_rows(text)
     if header is None or not {"low", "high", "count"} <= set(header):
         fail(f"a histogram .csv needs a header with the columns low, high, count; got {header}")
     columns = {name: _csv_column(text, name, fail) for name in ("low", "high", "count")}
@@ -277,7 +285,9 @@ def _read_histogram(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
     gaps = np.flatnonzero(low[1:] != high[:-1])
     if gaps.size:
         i = int(gaps[0])
-        fail(f"bins are not contiguous: row {i + 3} starts at low = {low[i + 1]:g}, the previous bin ends at high = {high[i]:g}")
+        fail(
+            f"bins are not contiguous: row {i + 3} starts at low = {low[i + 1]:g}, the previous bin ends at high = {high[i]:g}"
+        )
     return np.append(low, high[-1]), counts
 
 
@@ -289,7 +299,9 @@ def _check_samples(samples: np.ndarray, fail) -> None:
         fail(f"holds {samples.size} samples; at least {MIN_SAMPLES} are needed")
     negative = np.flatnonzero(samples < 0)
     if negative.size:
-        fail(f"holds {negative.size} negative forces (the first is value {int(negative[0]) + 1}, {samples[negative[0]]:g}); forces are >= 0")
+        fail(
+            f"holds {negative.size} negative forces (the first is value {int(negative[0]) + 1}, {samples[negative[0]]:g}); forces are >= 0"
+        )
     if samples.min() == samples.max():
         fail(f"all {samples.size} samples equal {samples[0]:g}: there is no distribution to build")
 
@@ -361,7 +373,7 @@ def read_table(spec: dict, key: str) -> dict:
     column, variable, bins = spec.get("column"), spec.get("variable"), spec.get("bins")
     if kind == "histogram" and (column is not None or variable is not None or bins is not None):
         raise ValueError(f"{key}: column, variable and bins apply to kind: samples only")
-    if column is not None and not isinstance(column, (str, int)) or isinstance(column, bool):
+    if (column is not None and not isinstance(column, (str, int))) or isinstance(column, bool):
         raise ValueError(f"{key}.column = {format_value(column)}: must be a header name or a 0-based index")
     if variable is not None and not isinstance(variable, str):
         raise ValueError(f"{key}.variable = {format_value(variable)}: must be a variable name")
@@ -499,7 +511,7 @@ class Empirical(Family):
         return self.masses[i] * t * ((1.0 - s) + s * t)
 
     def _fraction(self, i, v):
-        """t with (1 - s) t + s t^2 = v (v in [0, 1]), in the form without cancellation."""
+        """T with (1 - s) t + s t^2 = v (v in [0, 1]), in the form without cancellation."""
         s = self.slopes[i]
         v = np.clip(v, 0.0, 1.0)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -539,10 +551,9 @@ class Empirical(Family):
         high = np.minimum(self.edges[1:], b)
         used = high > low
         low, high = low[used], high[used]
-        pieces = (
-            self._intercept[used] * (high ** (k + 1) - low ** (k + 1)) / (k + 1)
-            + self._gradient[used] * (high ** (k + 2) - low ** (k + 2)) / (k + 2)
-        )
+        pieces = self._intercept[used] * (high ** (k + 1) - low ** (k + 1)) / (k + 1) + self._gradient[used] * (
+            high ** (k + 2) - low ** (k + 2)
+        ) / (k + 2)
         return float(pieces.sum())
 
     def draw(self, rng, n):

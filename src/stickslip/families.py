@@ -209,7 +209,7 @@ class Family:
         return None
 
     def small_force_exponent(self) -> tuple[float | None, str]:
-        """k of p(f) ~ f^(k-1) at f -> 0 and how it was found (None: no power law)."""
+        """K of p(f) ~ f^(k-1) at f -> 0 and how it was found (None: no power law)."""
         raise ValueError(f"no small-force exponent for family {self.name!r}")
 
 
@@ -320,7 +320,17 @@ class Mueth(Family):
                 p = rng.random(m) if bounded else rng.standard_exponential(m)
                 u = rng.random(m)
                 filled = _mueth_accept(
-                    p, u, bounded, lo, c if bounded else 0.0, inv_beta, b, inv_scale, support_high, out, filled,
+                    p,
+                    u,
+                    bounded,
+                    lo,
+                    c if bounded else 0.0,
+                    inv_beta,
+                    b,
+                    inv_scale,
+                    support_high,
+                    out,
+                    filled,
                 )
             return out
 

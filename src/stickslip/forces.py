@@ -64,7 +64,6 @@ NORMALISATIONS = ("unit-mean", "as-written")
 MIN_TRUNCATED_MASS = 1e-12
 
 
-
 # ---------------------------------------------------------------------------
 # Validation
 # ---------------------------------------------------------------------------
@@ -352,7 +351,7 @@ class ForceDistribution:
         return {"family": family, **self._family_class.identity(params), **spec}
 
     def small_force_exponent(self) -> tuple[float | None, str]:
-        """k of the raw law's p(f) ~ f^(k-1) at f -> 0, and how it was found (the family's rule).
+        """K of the raw law's p(f) ~ f^(k-1) at f -> 0, and how it was found (the family's rule).
 
         Returns
         -------

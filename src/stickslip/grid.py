@@ -25,9 +25,7 @@ _TEXT_AXES = ("fluctuating", "integrator")
 
 #: Where a point is stored, relative to the results folder; the fields are
 #: those of :class:`Point`, formatted by :func:`format_value`.
-POINT_PATTERN = (
-    "points/{distribution}/{fluctuating}_{integrator}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}/T{T}.nc"
-)
+POINT_PATTERN = "points/{distribution}/{fluctuating}_{integrator}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}/T{T}.nc"
 
 #: Regular expressions for the wildcards of ``POINT_PATTERN`` (Snakemake's wildcard_constraints).
 WILDCARD_CONSTRAINTS = {
@@ -64,7 +62,9 @@ def distribution_id(distribution: ForceDistribution) -> str:
     ]
     if spec.get("truncate") is not None:
         low, high = spec["truncate"]
-        parts.append(f"cut={format_value(float(0.0 if low is None else low))}-{format_value(float(math.inf if high is None else high))}")
+        parts.append(
+            f"cut={format_value(float(0.0 if low is None else low))}-{format_value(float(math.inf if high is None else high))}"
+        )
     return "_".join(parts)
 
 
@@ -120,7 +120,9 @@ class RunGrid:
         seen: dict[str, str] = {}
         for label, ident in self.distribution_ids.items():
             if ident in seen:
-                raise ValueError(f"{key}: grid.distribution.{label}: the same distribution as grid.distribution.{seen[ident]}")
+                raise ValueError(
+                    f"{key}: grid.distribution.{label}: the same distribution as grid.distribution.{seen[ident]}"
+                )
             seen[ident] = label
         self.axes: dict[str, list] = {"distribution": list(self.distributions)}
         for axis in AXES[1:]:

@@ -64,12 +64,21 @@ def imported_modules(source: str, package_dir: Path = PACKAGE_DIR) -> set[str]:
     """The ``stickslip`` modules that Python source imports, anywhere in it.
 
     Imports inside functions count too: a lazily imported module is code the
-    caller runs. Relative imports (``from . import x``, ``from .x import y``)
+    caller runs. Those of a module-level ``__getattr__`` do not: it runs only
+    when a caller asks for a name the module does not define (a script that
+    does should import that name's module itself). Relative imports (``from . import x``, ``from .x import y``)
     are read as imports within the package. Names are module names without
     the package (``"forces"``); ``"__init__"`` stands for the package itself.
     """
     found = set()
-    for node in ast.walk(ast.parse(source)):
+    # A module-level __getattr__ runs only when a name the module lacks is looked
+    # up (laws.WallLaw loads wall_law so): not code that importing the module runs.
+    body = [
+        node
+        for node in ast.parse(source).body
+        if not (isinstance(node, ast.FunctionDef) and node.name == "__getattr__")
+    ]
+    for node in (inner for top in body for inner in ast.walk(top)):
         if isinstance(node, ast.Import):
             parts = [alias.name.split(".") for alias in node.names]
             found |= {path[1] if len(path) > 1 else "__init__" for path in parts if path[0] == __package__}
@@ -132,7 +141,7 @@ def code_digest(script: str | Path, package_dir: Path = PACKAGE_DIR) -> str:
     return digest.hexdigest()
 
 
-def refresh_config_stamp(content, path) -> bool:
+def refresh_config_stamp(content, path, *, write: bool = True) -> bool:
     """Record the configuration a product depends on; rewrite the file only when it changed.
 
     A run-level product takes its stamp, ``results/<run>/stamps/<part>.json``,
@@ -141,8 +150,8 @@ def refresh_config_stamp(content, path) -> bool:
     product, so the product reruns by modification time alone, even where
     Snakemake's own records of parameters (``.snakemake/``) are gone or
     ``results/`` was copied into a fresh checkout. An unchanged configuration
-    leaves the file, and its time, alone. (A dry run refreshes the stamps too:
-    it then reports the reruns the change needs.)
+    leaves the file, and its time, alone. A dry run passes ``write=False``:
+    it changes nothing, and the caller says which stamps a real run rewrites.
 
     Parameters
     ----------
@@ -150,11 +159,13 @@ def refresh_config_stamp(content, path) -> bool:
         The configuration the product depends on (JSON-serialisable).
     path : str or Path
         The stamp file.
+    write : bool
+        Rewrite a stamp that differs; with False only report it.
 
     Returns
     -------
     bool
-        Whether the stamp was (re)written.
+        Whether the stamp differed from ``content`` (and, with ``write``, was rewritten).
     """
     from .io import write_text
 
@@ -165,5 +176,20 @@ def refresh_config_stamp(content, path) -> bool:
             return False
     except OSError:
         pass
-    write_text(text, path)
+    if write:
+        write_text(text, path)
     return True
+
+
+def dry_run(argv) -> bool:
+    """Whether Snakemake's command line ``argv`` asks for a dry run (``-n``, ``--dry-run``, ``--dryrun``, ``-np``, ...).
+
+    The Snakefile is read before Snakemake's executor, which knows, is set up;
+    a short-option group counts when it is letters only and contains ``n``.
+    """
+    for arg in argv:
+        if arg in ("--dry-run", "--dryrun"):
+            return True
+        if arg.startswith("-") and not arg.startswith("--") and arg[1:].isalpha() and "n" in arg[1:]:
+            return True
+    return False

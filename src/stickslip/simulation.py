@@ -165,8 +165,7 @@ def draw_nodes(rng, distribution, n_intervals):
     return np.concatenate([batches[0]] + [b[1:] for b in batches[1:]])
 
 
-def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0, fluctuating="P",
-                integrator="exact"):
+def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0, fluctuating="P", integrator="exact"):
     """Accumulators of one replica for every T'.
 
     ``integrator`` is ``"exact"`` or ``"euler-<dt>"`` (:func:`stickslip.dynamics.parse_integrator`);
@@ -425,13 +424,35 @@ def trajectory(
             "normal_force": ("t", normal, {"long_name": "normal force P'", "units": _ONE}),
             "tangential_force": ("t", tangential_force, {"long_name": "tangential force T'", "units": _ONE}),
             "velocity": ("t", np.concatenate(velocities), {"long_name": "slip velocity V'", "units": _ONE}),
-            "sliding": ("t", np.concatenate(sliding).astype(np.int8), {"long_name": "1 while sliding, 0 while stuck", "units": _ONE}),
-            "event_time": ("event", np.asarray(event_time, dtype=float), {"long_name": "time of a stick or restart, t'", "units": _ONE}),
+            "sliding": (
+                "t",
+                np.concatenate(sliding).astype(np.int8),
+                {"long_name": "1 while sliding, 0 while stuck", "units": _ONE},
+            ),
+            "event_time": (
+                "event",
+                np.asarray(event_time, dtype=float),
+                {"long_name": "time of a stick or restart, t'", "units": _ONE},
+            ),
             "event_kind": ("event", np.asarray(event_kind, dtype=str), {"long_name": "event kind (stick or restart)"}),
-            "node_time": ("node", np.arange(intervals + 1) * tau, {"long_name": "node time of the fluctuating force, t'", "units": _ONE}),
-            "node_force": ("node", recorded, {"long_name": f"fluctuating force {fluctuating}' at the nodes (over its mean for T)", "units": _ONE}),
+            "node_time": (
+                "node",
+                np.arange(intervals + 1) * tau,
+                {"long_name": "node time of the fluctuating force, t'", "units": _ONE},
+            ),
+            "node_force": (
+                "node",
+                recorded,
+                {"long_name": f"fluctuating force {fluctuating}' at the nodes (over its mean for T)", "units": _ONE},
+            ),
         },
-        coords={"t": ("t", np.concatenate(times), {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE})},
+        coords={
+            "t": (
+                "t",
+                np.concatenate(times),
+                {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE},
+            )
+        },
         attrs={
             "title": "Stick-slip of one particle under a fluctuating force: a recorded trajectory",
             "T": T,
