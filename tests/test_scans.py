@@ -286,7 +286,8 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
     }
 
     planned = _edited(with_sources, "dynamics")
-    assert planned["simulate"] == n_points and planned["trace"] == 1 and "forces" not in planned
+    # The force tables' script loads dynamics too (datasets -> grid -> dynamics.parse_integrator).
+    assert planned["simulate"] == n_points and planned["trace"] == 1 and planned["forces"] == 2
 
     planned = _edited(with_sources, "forces")
     assert planned["simulate"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
