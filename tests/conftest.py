@@ -72,19 +72,10 @@ def jobs_run(workdir: Path, *args: str) -> dict[str, int]:
 
 
 def job_counts(out: subprocess.CompletedProcess) -> dict[str, int]:
-    """The job table Snakemake prints with ``--quiet rules``: rule name -> number of jobs."""
-    counts = {}
-    lines = (out.stdout + out.stderr).splitlines()
-    for i, line in enumerate(lines):
-        if line.startswith("job") and "count" in line:
-            for row in lines[i + 2 :]:
-                parts = row.split()
-                if len(parts) != 2 or not parts[1].isdigit():
-                    break
-                if parts[0] != "total":
-                    counts[parts[0]] = int(parts[1])
-            break
-    return counts
+    """The job table Snakemake prints with ``--quiet rules``: rule name -> number of jobs (no total)."""
+    from stickslip.workflow_benchmark import job_table
+
+    return {rule: n for rule, n in job_table(out.stdout + out.stderr).items() if rule != "total"}
 
 
 @pytest.fixture(scope="session")

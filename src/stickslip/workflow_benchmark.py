@@ -73,8 +73,8 @@ def _environment(workflow: Path) -> dict:
     return env
 
 
-def _planned_jobs(output: str) -> dict[str, int]:
-    """Rule name -> job count from the table ``snakemake -n --quiet rules`` prints."""
+def job_table(output: str) -> dict[str, int]:
+    """Rule name (and ``total``) -> job count, from the table Snakemake prints with ``--quiet rules``."""
     counts, lines = {}, output.splitlines()
     for i, line in enumerate(lines):
         if line.startswith("job") and "count" in line:
@@ -127,7 +127,7 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
         result = subprocess.run(command, cwd=copy, env=_environment(workflow), capture_output=True, text=True)
         seconds = time.perf_counter() - start
     output = result.stdout + result.stderr
-    jobs = _planned_jobs(output)
+    jobs = job_table(output)
     if result.returncode != 0 or jobs.get("simulate") != n_points:
         raise RuntimeError(
             f"snakemake -n of {n_points} points planned {jobs.get('simulate')} simulate jobs "
