@@ -548,6 +548,10 @@ class Empirical(Family):
     def draw(self, rng, n):
         return self.ppf(rng.random(n))
 
+    def breakpoints(self, lo, hi):
+        # The density is linear on each bin and jumps between bins.
+        return self.edges[1:-1]
+
     def small_force_exponent(self):
         if self.lo > 0:
             return None, f"empirical: no force below {self.lo:g}"

@@ -190,6 +190,19 @@ class Family:
 
     draw: Callable | None = None
 
+    def breakpoints(self, lo: float, hi: float):
+        """Raw forces in (lo, hi) where the pdf may jump or kink, for the table sampler.
+
+        The table sampler (:mod:`stickslip.table_sampler`, stream 2) finds the
+        extrema of a smooth pdf by itself; a family whose pdf is piecewise
+        (jumps between bins) names the joins here. Default: none.
+
+        Returns
+        -------
+        array_like of float
+        """
+        return ()
+
     def window_sampler(self, window, inv_scale: float, support_high: float):
         """A sampler of the law on a window, or None for the wrapper's inverse cdf.
 

@@ -30,8 +30,15 @@ to the final variate P' = Y / ``scale``, where ``scale`` is the mean of Y
 restricted to the truncation window (the plain raw mean, ``raw_mean``, if
 untruncated).
 
-All samplers are exact: the family's own (rejection for mueth), numpy's
-generator methods, or the inverse cdf. None is tabulated.
+All samplers are exact. Which one draws the nodes is the *force stream
+version* (:data:`STREAMS`; a point's ``stream``): version 1, the default and
+every result before it, uses the family's own sampler (rejection for mueth),
+numpy's generator methods, or the inverse cdf; version 2 uses the
+table-driven rejection sampler of :mod:`stickslip.table_sampler` for every
+family (an alias table over a piecewise-constant majorant of the true pdf,
+with the family's own exact sampler beyond the table). The two give
+different numbers from the same generator, so a stream version is part of a
+point's identity and of its seed derivation (:mod:`stickslip.simulation`).
 
 (About 550 lines, most of them the docstrings of the public object's
 properties; the families' numerics are in :mod:`stickslip.families`.)
@@ -50,7 +57,28 @@ import numpy as np
 from . import empirical  # noqa: F401  (registers the empirical family)
 from .families import FAMILIES, Family, format_value
 
-__all__ = ["DEFAULT_SPEC", "FAMILIES", "ForceDistribution", "make_distribution"]
+__all__ = ["DEFAULT_SPEC", "DEFAULT_STREAM", "FAMILIES", "STREAMS", "ForceDistribution", "check_stream",
+           "make_distribution"]
+
+#: Force stream versions: which sampler turns a generator's uniforms into
+#: force nodes. Results of different versions are different numbers.
+STREAMS = {
+    1: "the family's own exact sampler (rejection for mueth, numpy's generator methods, or the inverse cdf)",
+    2: "exact table-driven rejection (stickslip.table_sampler: alias table over a piecewise-constant "
+       "majorant of the pdf, the family's own sampler beyond it)",
+}
+
+#: The stream of every point unless its run says otherwise: the one all
+#: results before version 2 were made with.
+DEFAULT_STREAM = 1
+
+
+def check_stream(value, key: str = "stream") -> int:
+    """A stream version as an int of :data:`STREAMS`, else ValueError naming ``key``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or int(value) not in STREAMS:
+        choices = "; ".join(f"{k}: {v}" for k, v in STREAMS.items())
+        raise ValueError(f"{key} = {format_value(value)}: choose a force stream version ({choices})")
+    return int(value)
 
 #: Spec of the default distribution (Mueth, Jaeger & Nagel 1998 fit).
 DEFAULT_SPEC = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
@@ -250,6 +278,7 @@ class ForceDistribution:
         self._support = (1.0, 1.0)
         self._mean, self._variance = 1.0, 0.0
         self._sampler = self._sample_constant
+        self._table = self._sample_constant  # no randomness in either stream
 
     def _init_continuous(self, key):
         raw = self._family_class.build(self._params)
@@ -287,6 +316,7 @@ class ForceDistribution:
             self._sampler = self._sample_direct
         else:
             self._sampler = self._sample_inverse
+        self._table = None  # the stream-2 sampler, built on first use
 
     def _truncate_list(self):
         lo, hi = self.truncate
@@ -480,16 +510,20 @@ class ForceDistribution:
 
     # -- sampling ----------------------------------------------------------
 
-    def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
+    def sample(self, rng: np.random.Generator, n: int, stream: int = DEFAULT_STREAM) -> np.ndarray:
         """Draw ``n`` independent values of P' (exact, not tabulated).
 
         Parameters
         ----------
         rng : numpy.random.Generator
             Source of randomness; the output is a deterministic function of
-            its state and ``n`` (bit-reproducible), and the state advances.
+            its state, ``n`` and ``stream`` (bit-reproducible), and the state
+            advances.
         n : int
             Number of draws, >= 0.
+        stream : int
+            Force stream version, a key of :data:`STREAMS`: 1 (the default)
+            the family's own sampler, 2 the table-driven sampler.
 
         Returns
         -------
@@ -500,7 +534,39 @@ class ForceDistribution:
             raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
         if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 0:
             raise ValueError(f"n = {n!r}: must be a non-negative integer")
-        return self._sampler(rng, int(n))
+        return self.sampler(stream)(rng, int(n))
+
+    def sampler(self, stream: int = DEFAULT_STREAM):
+        """The sampler of a force stream version: a callable (rng, n) -> ndarray of n values of P'.
+
+        Version 2's tables are built on the first call (a few tens of
+        milliseconds) and kept; building them twice, from two threads, gives
+        the same tables.
+        """
+        if check_stream(stream) == 1:
+            return self._sampler
+        if self._table is None:
+            from .table_sampler import TableSampler
+
+            self._table = TableSampler(self._raw, self._window, self._inv_scale, self._support,
+                                       self._piece_sampler, label=self.label)
+        return self._table
+
+    def _piece_sampler(self, lo: float, hi: float):
+        """The family's exact sampler of the raw sub-window [lo, hi], final units; None if it has none."""
+        raw = self._raw
+        window = window_of(raw, lo, hi)
+        hi_final = min(hi * self._inv_scale, self._support[1])
+        lo_final = max(lo * self._inv_scale, self._support[0])
+        own = raw.window_sampler(window, self._inv_scale, hi_final)
+        if own is not None:
+            return own
+        try:
+            raw.isf(0.5) if window.upper else raw.ppf(0.5)
+        except NotImplementedError:
+            return None
+        inv_scale = self._inv_scale
+        return lambda rng, n: _inverse_draw(raw, window, inv_scale, lo_final, hi_final, rng, n)
 
     def _sample_constant(self, rng, n):
         return np.ones(n)
@@ -511,16 +577,20 @@ class ForceDistribution:
         return out
 
     def _sample_inverse(self, rng, n):
-        u = rng.random(n)
-        raw, w = self._raw, self._window
-        if w.upper:
-            # q runs over (S(hi), S(lo)]: isf keeps the far tail resolved.
-            y = raw.isf(w.s_lo - u * self.mass)
-        else:
-            y = raw.ppf(w.f_lo + u * self.mass)
-        y *= self._inv_scale
-        # Rounding in ppf/isf may step just outside the window.
-        return np.clip(y, self._support[0], self._support[1], out=y)
+        return _inverse_draw(self._raw, self._window, self._inv_scale, self._support[0], self._support[1], rng, n)
+
+
+def _inverse_draw(raw: Family, w: Window, inv_scale: float, lo: float, hi: float, rng, n: int) -> np.ndarray:
+    """``n`` draws of ``raw`` on the window ``w`` by its inverse cdf, in final units clipped to [lo, hi]."""
+    u = rng.random(n)
+    if w.upper:
+        # q runs over (S(hi), S(lo)]: isf keeps the far tail resolved.
+        y = raw.isf(w.s_lo - u * w.mass)
+    else:
+        y = raw.ppf(w.f_lo + u * w.mass)
+    y *= inv_scale
+    # Rounding in ppf/isf may step just outside the window.
+    return np.clip(y, lo, hi, out=y)
 
 
 def make_distribution(spec=None, key: str = "distribution") -> ForceDistribution:

@@ -1,0 +1,474 @@
+"""An exact table-driven sampler for any force family: force stream version 2.
+
+The sampler draws from the true density p of a family on a window [lo, hi]
+(raw units), for every family through its interface only (``pdf``, ``cdf``,
+``sf`` and an exact sampler of a sub-window for the pieces the table does not
+cover), so that a new family needs nothing for it.
+
+Construction (once per distribution, in Python)
+-----------------------------------------------
+1. The window is cut into about :data:`CELLS` cells of equal probability
+   (bisection on the family's cdf or sf), up to the point x_t above which the
+   window holds :data:`TAIL_FRACTION` of its mass (unbounded windows only),
+   and at the family's :meth:`~stickslip.families.Family.breakpoints` (where
+   its pdf jumps or kinks).
+2. The pdf must be monotone on each cell: it is evaluated at
+   :data:`SUBPOINTS` + 1 points of each cell, and a cell where it is not is
+   split at its interior extremum (golden-section search). A cell still not
+   monotone after that, where the pdf is not finite, or whose majorant
+   (below) would hold more than twice its probability (next to a singularity
+   of the pdf, as for gamma with k < 1 at 0) is *delegated*.
+3. Cells are halved, the most probable first, until their number N is a
+   power of two.
+4. On a monotone cell [a, b] the pdf lies between its values at the ends,
+   p_min and p_max (taken one ulp inside the cell, so that a jump at an end
+   is seen from the cell's side, and widened by :data:`SLACK` against
+   rounding). The cell is the union of a rectangle [a, b] x [0, p_min],
+   always under the pdf, and a wedge [a, b] x [p_min, p_max], partly under it.
+
+Draw
+----
+The candidates are the rectangles, the wedges, and the delegated pieces (the
+tail [x_t, hi] and the delegated cells), each with its area: the areas of the
+rectangles and wedges, and the exact probabilities of the delegated pieces
+from the family's cdf and sf. A point (x, y) drawn uniformly under the
+majorant (rectangles and wedges) and kept when y <= p(x), or a draw of a
+delegated piece from the family's own exact sampler, is a draw from p
+restricted to the window: every candidate is accepted with probability
+p(x) dx / (total area) whatever its kind.
+
+A column of the Walker/Vose alias table is chosen by the top bits of one
+uniform u: column j = floor(N u) holds the rectangle of cell j with
+probability q_j (about 1 - 1/N), so that with v = N u - j the draw is, if
+v < q_j, x = a_j + (v / q_j)(b_j - a_j), accepted without evaluating the pdf:
+one uniform per force for about 99 % of them. Otherwise (v >= q_j) the draw
+comes from the rest (wedges, rectangle overflow, delegated pieces), chosen by
+a second alias table with fresh uniforms; a wedge point is kept if
+y <= p(x), the pdf being evaluated by the family (vectorised, after the
+kernel), and a rejected slot is drawn again from scratch, so each output is
+the first accepted candidate of its own independent sequence. Delegated
+slots are filled by the family's exact sampler of that piece (its
+``window_sampler``, else its inverse cdf on the piece).
+
+Uniforms come from ``rng.random`` in blocks sized from the expected use, and
+unused uniforms of a block are dropped: the output is a deterministic
+function of the generator's state and n, and no state is kept between calls
+(threads may share a sampler).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = ["CELLS", "SLACK", "SUBPOINTS", "TAIL_FRACTION", "TableSampler"]
+
+#: Equal-probability cells the window is cut into (before splitting at
+#: extrema and breakpoints). 2048 keeps the tables (32 bytes a column) in L2
+#: and sends about 0.5 % of the draws past the rectangle fast path.
+CELLS = 2048
+
+#: Share of an unbounded window's mass left above the grid, drawn by the
+#: family's own exact sampler: a few draws per 65 536 forces.
+TAIL_FRACTION = 2.0**-14
+
+#: Points per cell at which the pdf is checked for monotonicity.
+SUBPOINTS = 16
+
+#: Relative widening of each cell's pdf bounds, against rounding in the pdf
+#: (a few ulp) and in the located extrema (second order in ~1e-8).
+SLACK = 1e-9
+
+# Kinds of the rest table's components.
+_RECT, _WEDGE, _DELEGATED = 0, 1, 2
+
+
+def _vose(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Walker/Vose alias table (threshold, alias) for probabilities proportional to ``weights``.
+
+    Parameters
+    ----------
+    weights : ndarray, shape (M,)
+        Non-negative, not all zero.
+
+    Returns
+    -------
+    prob : ndarray of float64, shape (M,)
+        Column i keeps i when v < prob[i] (v the fraction of M u).
+    alias : ndarray of int64, shape (M,)
+        The other component of column i.
+    """
+    m = weights.size
+    scaled = weights * (m / weights.sum())
+    prob = np.ones(m)
+    alias = np.arange(m, dtype=np.int64)
+    small = [i for i in range(m) if scaled[i] < 1.0]
+    large = [i for i in range(m) if scaled[i] >= 1.0]
+    while small and large:
+        s, g = small.pop(), large.pop()
+        prob[s] = scaled[s]
+        alias[s] = g
+        scaled[g] -= 1.0 - scaled[s]
+        (small if scaled[g] < 1.0 else large).append(g)
+    # What is left is 1 up to rounding: those columns keep their own component.
+    return prob, alias
+
+
+def _next_power_of_two(n: int) -> int:
+    return 1 << max(0, (int(n) - 1).bit_length())
+
+
+class TableSampler:
+    """Exact sampler of a family's law on a window (see the module docstring).
+
+    Parameters
+    ----------
+    raw : stickslip.families.Family
+        The law, raw units.
+    window : stickslip.forces.Window
+        The raw window [lo, hi] and its mass.
+    inv_scale : float
+        Final units per raw unit.
+    support : (float, float)
+        The final support; samples are clipped to it.
+    piece_sampler : callable (lo, hi) -> (callable (rng, n) -> ndarray) or None
+        The family's exact sampler of the raw sub-window [lo, hi], in final
+        units (None if the family has none); used for the tail and the
+        delegated cells.
+    label : str
+        The distribution's label, for error messages.
+
+    Raises
+    ------
+    ValueError
+        If a piece needs the family's own sampler and it has none.
+    """
+
+    def __init__(self, raw, window, inv_scale: float, support, piece_sampler, label: str = ""):
+        self._raw = raw
+        self._inv_scale = float(inv_scale)
+        self._hi_final = float(support[1])
+        self._label = label or raw.name
+        lo, hi = float(window.lo), float(window.hi)
+        self._upper = window.upper
+        self._s_lo, self._f_lo, self._s_hi = window.s_lo, window.f_lo, window.s_hi
+
+        pieces = []  # (lo, hi, mass) of the delegated pieces, raw units
+        top = hi
+        if math.isinf(hi):
+            top = self._grid_top(lo, window.mass * TAIL_FRACTION)
+            pieces.append((top, hi, float(self._mass_above(top))))
+        inner = np.asarray(raw.breakpoints(lo, top), dtype=float)
+        inner = inner[(inner > lo) & (inner < top)]
+        cells = CELLS
+        for _ in range(2):
+            edges = np.unique(np.concatenate((self._equal_mass_edges(lo, top, cells), inner)))
+            edges, delegated = self._monotone_cells(edges)
+            # Breakpoints and extrema add cells; fewer equal-mass ones keep
+            # the total at the power of two instead of doubling it.
+            excess = edges.size - 1 - CELLS
+            if excess <= 0 or excess >= CELLS // 2 or cells < CELLS:
+                break
+            cells = CELLS - excess
+        edges, delegated = self._power_of_two(edges, delegated)
+        can_delegate = piece_sampler(lo, top) is not None
+        self._build_tables(edges, delegated, can_delegate, pieces, piece_sampler)
+
+    # -- masses from the family's cdf / sf ---------------------------------
+
+    def _mass_below(self, x):
+        """Raw probability of [lo, x] (x in the window), from the side that keeps precision."""
+        if self._upper:
+            return self._s_lo - self._raw.sf(x)
+        return self._raw.cdf(x) - self._f_lo
+
+    def _mass_above(self, x):
+        """Raw probability of [x, hi]."""
+        return self._raw.sf(x) - self._s_hi
+
+    def _grid_top(self, lo: float, tail: float) -> float:
+        """x_t > lo with probability ``tail`` above it (bisection; the window is unbounded)."""
+        step = 1.0
+        b = max(lo, 0.0) + step
+        while float(self._mass_above(b)) > tail:
+            step *= 2.0
+            b = max(lo, 0.0) + step
+            if step > 1e300:
+                raise ValueError(f"{self._label}: no finite force above which the mass is {tail:g}")
+        a = lo
+        for _ in range(200):
+            mid = 0.5 * (a + b)
+            if mid <= a or mid >= b:
+                break
+            if float(self._mass_above(mid)) > tail:
+                a = mid
+            else:
+                b = mid
+        return b
+
+    def _equal_mass_edges(self, lo: float, top: float, cells: int) -> np.ndarray:
+        """Edges of ``cells`` cells of equal probability on [lo, top] (vectorised bisection)."""
+        total = float(self._mass_below(top))
+        target = total * np.arange(1, cells) / cells
+        a = np.full(cells - 1, lo)
+        b = np.full(cells - 1, top)
+        for _ in range(64):
+            mid = 0.5 * (a + b)
+            below = self._mass_below(mid) < target
+            a = np.where(below, mid, a)
+            b = np.where(below, b, mid)
+        return np.concatenate(([lo], 0.5 * (a + b), [top]))
+
+    # -- monotone cells --------------------------------------------------------
+
+    def _subgrid(self, edges):
+        """pdf at SUBPOINTS + 1 points of each cell, the ends one ulp inside: shape (cells, SUBPOINTS + 1)."""
+        a, b = edges[:-1], edges[1:]
+        t = np.linspace(0.0, 1.0, SUBPOINTS + 1)
+        x = a[:, None] + (b - a)[:, None] * t[None, :]
+        x[:, 0] = np.nextafter(a, b)
+        x[:, -1] = np.nextafter(b, a)
+        with np.errstate(all="ignore"):
+            return x, np.asarray(self._raw.pdf(x), dtype=float)
+
+    @staticmethod
+    def _not_monotone(p):
+        """Cells whose sampled pdf goes both up and down (beyond rounding)."""
+        d = np.diff(p, axis=1)
+        tol = 1e-13 * np.max(np.abs(p), axis=1, keepdims=True)
+        return (d > tol).any(axis=1) & (d < -tol).any(axis=1)
+
+    def _locate_extrema(self, x, p, cells):
+        """Interior extremum of each of ``cells`` (golden-section search around its sampled extremum)."""
+        rows = x[cells], p[cells]
+        xs, ps = rows
+        imax, imin = np.argmax(ps, axis=1), np.argmin(ps, axis=1)
+        interior_max = (imax > 0) & (imax < SUBPOINTS)
+        i = np.where(interior_max, imax, imin)
+        i = np.clip(i, 1, SUBPOINTS - 1)
+        sign = np.where(interior_max, -1.0, 1.0)  # minimise sign * pdf
+        lo = xs[np.arange(len(cells)), i - 1]
+        hi = xs[np.arange(len(cells)), i + 1]
+        g = 0.5 * (math.sqrt(5.0) - 1.0)
+        c, d = hi - g * (hi - lo), lo + g * (hi - lo)
+        with np.errstate(all="ignore"):
+            fc, fd = sign * self._raw.pdf(c), sign * self._raw.pdf(d)
+            for _ in range(80):
+                left = fc < fd
+                hi = np.where(left, d, hi)
+                lo = np.where(left, lo, c)
+                c, d = hi - g * (hi - lo), lo + g * (hi - lo)
+                fc, fd = sign * self._raw.pdf(c), sign * self._raw.pdf(d)
+        return 0.5 * (lo + hi)
+
+    def _monotone_cells(self, edges):
+        """Edges with each cell split at its extrema, and the cells left delegated (bool per cell)."""
+        for _ in range(3):
+            x, p = self._subgrid(edges)
+            bad = self._not_monotone(p)
+            if not bad.any():
+                break
+            cuts = self._locate_extrema(x, p, np.flatnonzero(bad))
+            inside = (cuts > edges[:-1][bad]) & (cuts < edges[1:][bad])
+            edges = np.unique(np.concatenate((edges, cuts[inside])))
+        x, p = self._subgrid(edges)
+        delegated = self._not_monotone(p) | ~np.isfinite(p).all(axis=1)
+        return edges, delegated
+
+    def _power_of_two(self, edges, delegated):
+        """Halve the most probable cells until there are a power of two of them."""
+        n = edges.size - 1
+        extra = _next_power_of_two(n) - n
+        if extra:
+            masses = np.diff(self._mass_below(edges))
+            split = np.sort(np.argsort(masses, kind="stable")[::-1][:extra])
+            mids = 0.5 * (edges[split] + edges[split + 1])
+            order = np.argsort(np.concatenate((edges, mids)), kind="stable")
+            edges = np.concatenate((edges, mids))[order]
+            delegated = np.insert(delegated, split + 1, delegated[split])
+        if not np.all(np.diff(edges) > 0):
+            raise ValueError(f"{self._label}: the table's cells are too narrow to split (window too small)")
+        return edges, delegated
+
+    # -- tables ------------------------------------------------------------
+
+    def _build_tables(self, edges, delegated, can_delegate, pieces, piece_sampler):
+        n = edges.size - 1
+        a, w = edges[:-1], np.diff(edges)
+        _, p = self._subgrid(edges)
+        cell_mass = np.diff(self._mass_below(edges))
+        # A cell whose majorant holds more than twice its mass (next to a
+        # singularity of the pdf, such as gamma with k < 1 at 0, where the
+        # bound one ulp inside is finite but huge) is better drawn by the family.
+        with np.errstate(invalid="ignore", over="ignore"):
+            loose = w * np.max(p, axis=1) > 2.0 * cell_mass
+        if can_delegate:
+            delegated = delegated | loose
+        with np.errstate(invalid="ignore"):
+            p_min = np.where(delegated, 0.0, np.min(p, axis=1) * (1.0 - SLACK))
+            p_max = np.where(delegated, 0.0, np.max(p, axis=1) * (1.0 + SLACK))
+        p_min = np.maximum(p_min, 0.0)
+        rect = w * p_min
+        wedge = w * (p_max - p_min)
+        for i in np.flatnonzero(delegated):
+            pieces.append((edges[i], edges[i + 1], float(cell_mass[i])))
+        self._pieces = [(lo, hi, mass) for lo, hi, mass in pieces]
+        self._piece_samplers = []
+        for lo, hi, _ in self._pieces:
+            sampler = piece_sampler(lo, hi)
+            if sampler is None:
+                raise ValueError(
+                    f"{self._label}: the table sampler needs the family's exact sampler on [{lo:g}, {hi:g}] "
+                    "(a ppf/isf or a window_sampler), and it has none"
+                )
+            self._piece_samplers.append(sampler)
+
+        total = rect.sum() + wedge.sum() + sum(m for _, _, m in self._pieces)
+        column = total / n
+        q = np.minimum(rect / column, 1.0)
+        overflow = rect - q * column
+
+        # The rest: wedges, rectangle overflow, delegated pieces.
+        kind, ra, rw, ylo, dy, piece, mass = [], [], [], [], [], [], []
+
+        def add(k, x0, width, y0, height, index, m):
+            kind.append(k), ra.append(x0), rw.append(width), ylo.append(y0), dy.append(height)
+            piece.append(index), mass.append(m)
+
+        for i in np.flatnonzero(wedge > 0):
+            add(_WEDGE, a[i], w[i], p_min[i], p_max[i] - p_min[i], -1, wedge[i])
+        for i in np.flatnonzero(overflow > 0):
+            add(_RECT, a[i], w[i], 0.0, 0.0, -1, overflow[i])
+        for k, (lo, hi, m) in enumerate(self._pieces):
+            add(_DELEGATED, lo, 0.0, 0.0, 0.0, k, m)
+        if not mass:  # never reached (every q is 1), but the kernel needs a table
+            add(_RECT, a[0], w[0], 0.0, 0.0, -1, 1.0)
+        size = _next_power_of_two(len(mass))
+        pad = size - len(mass)
+        weights = np.concatenate((np.asarray(mass, dtype=float), np.zeros(pad)))
+        prob, alias = _vose(weights)
+
+        def padded(values, fill, dtype):
+            return np.concatenate((np.asarray(values, dtype=dtype), np.full(pad, fill, dtype=dtype)))
+
+        self._columns = np.empty((n, 4))
+        self._columns[:, 0] = q
+        self._columns[:, 1] = a * self._inv_scale
+        self._columns[:, 2] = np.where(q > 0, w / np.where(q > 0, q, 1.0), 0.0) * self._inv_scale
+        self._columns[:, 3] = 0.0
+        self._rest = np.empty((size, 5))
+        self._rest[:, 0] = prob
+        self._rest[:, 1] = padded(ra, 0.0, float)
+        self._rest[:, 2] = padded(rw, 0.0, float)
+        self._rest[:, 3] = padded(ylo, 0.0, float)
+        self._rest[:, 4] = padded(dy, 0.0, float)
+        self._rest_alias = alias
+        self._rest_kind = padded(kind, _RECT, np.int64)
+        self._rest_piece = padded(piece, -1, np.int64)
+        #: Probability that a draw leaves the rectangle fast path.
+        self.rest_probability = float(np.mean(1.0 - q))
+        #: Probability that a candidate is accepted (true mass / total area).
+        self.acceptance = float((cell_mass[~delegated].sum() + sum(m for _, _, m in self._pieces)) / total)
+        self.cells = n
+        self.edges = edges
+
+    # -- drawing -----------------------------------------------------------
+
+    def _uniforms_for(self, slots: int) -> int:
+        """Uniforms drawn for ``slots`` slots: the expected use plus 6 standard deviations."""
+        # Fast path 1 uniform; rest 2 (rectangle, delegated) or 3 (wedge).
+        mean = slots * (1.0 + 3.0 * self.rest_probability)
+        return int(mean + 6.0 * math.sqrt(3.0 * mean * self.rest_probability + 1.0) + 16)
+
+    def __call__(self, rng, n: int) -> np.ndarray:
+        out = np.empty(n)
+        self.fill(rng, out)
+        return out
+
+    def fill(self, rng, out: np.ndarray) -> None:
+        """Overwrite ``out`` (float64, 1-D, contiguous) with independent draws, final units."""
+        n = out.size
+        slots = np.empty(0, dtype=np.int64)  # empty: every slot of out, in order
+        todo = n
+        pend_slot = np.empty(n, dtype=np.int64)
+        pend_x = np.empty(n)
+        pend_y = np.empty(n)
+        piece_slot = np.empty(n, dtype=np.int64)
+        piece_id = np.empty(n, dtype=np.int64)
+        while todo:
+            done = n_pend = n_piece = 0
+            while done < todo:
+                u = rng.random(self._uniforms_for(todo - done))
+                done, n_pend, n_piece = _draw(
+                    u, slots, todo, done, self._columns, self._rest, self._rest_alias, self._rest_kind,
+                    self._rest_piece, self._inv_scale, self._hi_final, out,
+                    pend_slot, pend_x, pend_y, n_pend, piece_slot, piece_id, n_piece,
+                )
+            rejected = np.empty(0, dtype=np.int64)
+            if n_pend:
+                x = pend_x[:n_pend]
+                keep = pend_y[:n_pend] <= self._raw.pdf(x)
+                kept = pend_slot[:n_pend][keep]
+                out[kept] = np.minimum(x[keep] * self._inv_scale, self._hi_final)
+                rejected = pend_slot[:n_pend][~keep]
+            if n_piece:
+                slot, ident = piece_slot[:n_piece], piece_id[:n_piece]
+                for k, sampler in enumerate(self._piece_samplers):
+                    where = slot[ident == k]
+                    if where.size:
+                        out[where] = sampler(rng, where.size)
+            # Each rejected slot is drawn again from scratch, in slot order.
+            slots = np.sort(rejected)
+            todo = slots.size
+
+
+@numba.njit(cache=True, nogil=True)
+def _draw(u, slots, todo, done, columns, rest, rest_alias, rest_kind, rest_piece, inv_scale, hi, out,
+          pend_slot, pend_x, pend_y, n_pend, piece_slot, piece_id, n_piece):
+    """Draw candidates for slots ``done..todo-1`` from the uniforms ``u``; (done, n_pend, n_piece) after.
+
+    ``slots`` empty means slot i is out[i]. Stops early when fewer than four
+    uniforms (a wedge's) are left (the caller draws more). Rectangle draws are written to
+    ``out`` (final units); wedge points go to ``pend_*`` for the pdf test,
+    delegated slots to ``piece_*``.
+    """
+    n_col = columns.shape[0]
+    n_rest = rest.shape[0]
+    pos = 0
+    m = u.size
+    all_slots = slots.size == 0
+    i = done
+    while i < todo and pos + 4 <= m:
+        slot = i if all_slots else slots[i]
+        t = u[pos] * n_col
+        pos += 1
+        j = int(t)
+        v = t - j
+        if v < columns[j, 0]:
+            out[slot] = min(columns[j, 1] + v * columns[j, 2], hi)
+        else:
+            t = u[pos] * n_rest
+            pos += 1
+            k = int(t)
+            if t - k >= rest[k, 0]:
+                k = rest_alias[k]
+            kind = rest_kind[k]
+            if kind == 2:
+                piece_slot[n_piece] = slot
+                piece_id[n_piece] = rest_piece[k]
+                n_piece += 1
+            else:
+                x = rest[k, 1] + u[pos] * rest[k, 2]
+                pos += 1
+                if kind == 0:
+                    out[slot] = min(x * inv_scale, hi)
+                else:
+                    pend_slot[n_pend] = slot
+                    pend_x[n_pend] = x
+                    pend_y[n_pend] = rest[k, 3] + u[pos] * rest[k, 4]
+                    pos += 1
+                    n_pend += 1
+        i += 1
+    return i, n_pend, n_piece
