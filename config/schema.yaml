@@ -30,6 +30,18 @@ properties:
     description: One line on what the run is for (shown in its summary).
     type: string
     default: ""
+  stream:
+    description: >
+      Force stream version: which exact sampler turns the replicas' random
+      numbers into force nodes (stickslip.forces.STREAMS). 1, the default
+      when the key is absent: the family's own samplers, as every result
+      before version 2. 2: the table-driven sampler (stickslip.table_sampler),
+      faster (README.md, "Benchmark"). Part of every
+      point's name (_stream2 after the seed; nothing for 1) and of its seed
+      derivation, so points of the two versions are never mixed. No default
+      is filled in, so that a run without the key keeps its config as it was.
+    type: integer
+    enum: [1, 2]
   grid:
     description: Values along each axis; every combination is a simulated point.
     type: object

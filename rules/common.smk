@@ -5,6 +5,7 @@ import sys
 from types import SimpleNamespace
 
 from stickslip.configuration import check_runs
+from stickslip.forces import DEFAULT_STREAM
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
 from stickslip.planning import check_budget, describe, plan, time_limit_minutes
@@ -80,13 +81,21 @@ def simulate_minutes(wildcards):
 
 def dataset_config(wildcards):
     """The part of a run's config that defines its dataset (fit and figure settings do not)."""
-    return {key: run_config(wildcards)[key] for key in ("name", "description", "grid")}
+    # `stream` only where the run sets it: a run without it keeps its stamp.
+    config_ = run_config(wildcards)
+    return {key: config_[key] for key in ("name", "description", "grid", "stream") if key in config_}
+
+
+def stream_setting(wildcards):
+    """{"stream": N} for a run on a force stream other than the default, else {} (old settings unchanged)."""
+    stream = run_grid(wildcards).stream
+    return {} if stream == DEFAULT_STREAM else {"stream": stream}
 
 
 def trace_settings(wildcards):
     config_, grid = RUNS[wildcards.run]
     curve = grid.curves()[0]
-    return curve | config_["trace"] | {"spec": grid.distributions[curve["distribution"]].spec}
+    return curve | config_["trace"] | {"spec": grid.distributions[curve["distribution"]].spec} | stream_setting(wildcards)
 
 
 def comparison_inputs(wildcards):
@@ -124,7 +133,8 @@ CONFIG_PARTS = {
     "forces": lambda w: {
         "distributions": {label: d.spec for label, d in run_grid(w).distributions.items()},
         "forces": run_config(w)["forces"],
-    },
+    }
+    | stream_setting(w),
     "trace": trace_settings,
     "fit": lambda w: run_config(w)["fit"],
     "compare": lambda w: run_config(w)["compare"],

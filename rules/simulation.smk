@@ -10,7 +10,7 @@ rule forces:
         "results/{run}/forces/{label}.nc",
     params:
         spec=lambda w: RUNS[w.run][1].distributions[w.label].spec,
-        settings=lambda w: run_config(w)["forces"],
+        settings=lambda w: run_config(w)["forces"] | stream_setting(w),
         code=code_digest(SCRIPTS / "forces.py"),
     log:
         "results/logs/{run}/forces/{label}.log",

@@ -14,6 +14,7 @@ table = tabulate_distribution(
     bins=settings["bins"],
     f_max=settings["f_max"],
     seed=settings["seed"],
+    stream=settings.get("stream", 1),
 )
 log.info("%s: mean %.6f variance %.6f; sample mean %.6f variance %.6f", table.attrs["distribution_label"],
          table.attrs["mean"], table.attrs["variance"], table.attrs["sample_mean"], table.attrs["sample_variance"])

@@ -23,6 +23,7 @@ ds = simulate(
     tau=point.tau,
     fluctuating=point.fluctuating,
     integrator=point.integrator,
+    stream=point.stream,
 )
 elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)

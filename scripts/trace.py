@@ -17,6 +17,7 @@ trace = trajectory(
     tau=s["tau"],
     fluctuating=s["fluctuating"],
     samples_per_interval=s["samples_per_interval"],
+    stream=s.get("stream", 1),
 )
 log.info("%d samples, %d events", trace.sizes["t"], trace.sizes["event"])
 trace.attrs.update(provenance.attributes())

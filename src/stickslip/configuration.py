@@ -312,7 +312,7 @@ def check_run(config: dict, schema, source) -> RunGrid:
         grid = RunGrid(config, key=_GRID_KEY)
     except ValueError as error:
         message = str(error)
-        path = re.match(re.escape(_GRID_KEY) + r": (grid\.[A-Za-z0-9_]+)", message)
+        path = re.match(re.escape(_GRID_KEY) + r": (grid\.[A-Za-z0-9_]+|stream)", message)
         raise ConfigError(message.replace(_GRID_KEY, origin(path.group(1) if path else "grid"), 1)) from None
     fit = config["fit"]
     if fit["T_min"] >= fit["T_max"]:

@@ -43,7 +43,8 @@ _POOLED = {
 
 
 def tabulate_distribution(
-    distribution: ForceDistribution, *, label: str, sample_size: int, bins: int, f_max: float, seed: int
+    distribution: ForceDistribution, *, label: str, sample_size: int, bins: int, f_max: float, seed: int,
+    stream: int = 1,
 ) -> xr.Dataset:
     """pdf and cdf on a grid, and the histogram and moments of an exact sample.
 
@@ -61,6 +62,9 @@ def tabulate_distribution(
         Upper end of the table, in units of the mean force.
     seed : int
         Seed of the sample.
+    stream : int
+        Force stream version whose sampler draws it (the run's,
+        :data:`stickslip.forces.STREAMS`).
 
     Returns
     -------
@@ -71,7 +75,7 @@ def tabulate_distribution(
         and sample moments in the attributes.
     """
     f = np.linspace(0.0, f_max, 1001)
-    sample = distribution.sample(np.random.default_rng(seed), sample_size)
+    sample = distribution.sample(np.random.default_rng(seed), sample_size, stream)
     edges = np.linspace(0.0, f_max, bins + 1)
     counts, _ = np.histogram(sample, bins=edges)
     density = counts / (sample_size * np.diff(edges))
@@ -155,6 +159,8 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
         "run": grid.name,
         "description": config.get("description", ""),
         "seed_derivation": point_datasets[0].attrs["seed_derivation"],
+        # As on the points: present only for a stream other than 1.
+        **({"force_stream": grid.stream} if grid.stream != 1 else {}),
         "point_git_commits": ",".join(sorted(commits)),
         **provenance.attributes(config),
     }

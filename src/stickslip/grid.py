@@ -14,7 +14,7 @@ import math
 from dataclasses import asdict, dataclass, fields
 
 from .dynamics import parse_integrator
-from .forces import ForceDistribution, make_distribution
+from .forces import DEFAULT_STREAM, ForceDistribution, check_stream, make_distribution
 
 #: Grid axes in the order of the dataset dimensions (``replica`` comes last).
 AXES = ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed", "T")
@@ -24,9 +24,11 @@ CURVE_AXES = AXES[:-1]
 _TEXT_AXES = ("fluctuating", "integrator")
 
 #: Where a point is stored, relative to the results folder; the fields are
-#: those of :class:`Point`, formatted by :func:`format_value`.
+#: those of :class:`Point`, formatted by :func:`format_value`, except
+#: ``stream`` (:func:`stream_suffix`): empty for the default force stream,
+#: so that its points keep the names they always had, ``_stream<N>`` otherwise.
 POINT_PATTERN = (
-    "points/{distribution}/{fluctuating}_{integrator}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}/T{T}.nc"
+    "points/{distribution}/{fluctuating}_{integrator}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}{stream}/T{T}.nc"
 )
 
 #: Regular expressions for the wildcards of ``POINT_PATTERN`` (Snakemake's wildcard_constraints).
@@ -40,8 +42,16 @@ WILDCARD_CONSTRAINTS = {
     "burn_in": r"[0-9]+",
     "replicas": r"[0-9]+",
     "seed": r"[0-9]+",
+    "stream": r"(_stream[0-9]+)?",
     "T": r"[0-9.e+\-]+",
 }
+
+_STREAM_PREFIX = "_stream"
+
+
+def stream_suffix(stream: int) -> str:
+    """The ``stream`` field of a point's path: "" for :data:`~stickslip.forces.DEFAULT_STREAM`, else ``_stream<N>``."""
+    return "" if stream == DEFAULT_STREAM else f"{_STREAM_PREFIX}{stream}"
 
 
 def format_value(value) -> str:
@@ -70,7 +80,12 @@ def distribution_id(distribution: ForceDistribution) -> str:
 
 @dataclass(frozen=True)
 class Point:
-    """One simulation: a distribution (by id) and one value on each other axis."""
+    """One simulation: a distribution (by id), one value on each other axis, and the run's force stream.
+
+    ``stream`` is the force stream version (:data:`stickslip.forces.STREAMS`)
+    of the run, not an axis: points of different versions are different
+    points (their own files, their own seeds), never mixed in one run.
+    """
 
     distribution: str
     fluctuating: str
@@ -82,17 +97,23 @@ class Point:
     replicas: int
     seed: int
     T: float
+    stream: int = DEFAULT_STREAM
 
     @property
     def path(self) -> str:
-        return POINT_PATTERN.format(**{k: format_value(v) for k, v in asdict(self).items()})
+        values = {k: format_value(v) for k, v in asdict(self).items()}
+        values["stream"] = stream_suffix(self.stream)
+        return POINT_PATTERN.format(**values)
 
     @classmethod
     def from_wildcards(cls, wildcards) -> Point:
         """Rebuild a point from the wildcards of ``POINT_PATTERN`` (strings)."""
-        types = {f.name: f.type for f in fields(cls)}
+        types = {f.name: f.type for f in fields(cls) if f.name != "stream"}
         convert = {"str": str, "float": float, "int": int}
-        return cls(**{name: convert[types[name]](wildcards[name]) for name in types})
+        values = {name: convert[types[name]](wildcards[name]) for name in types}
+        suffix = wildcards["stream"]
+        stream = int(suffix.removeprefix(_STREAM_PREFIX)) if suffix else DEFAULT_STREAM
+        return cls(**values, stream=check_stream(stream, key=f"point stream {suffix!r}"))
 
 
 class RunGrid:
@@ -109,6 +130,8 @@ class RunGrid:
 
     def __init__(self, config: dict, key: str = "config"):
         self.name = config["name"]
+        # A top-level key, not an axis: one run, one stream (config/README.md).
+        self.stream = check_stream(config.get("stream", DEFAULT_STREAM), key=f"{key}: stream")
         grid = config["grid"]
         self.distributions: dict[str, ForceDistribution] = {
             label: make_distribution(spec, key=f"{key}: grid.distribution.{label}")
@@ -136,7 +159,7 @@ class RunGrid:
         """The point at the given axis values (``distribution`` given by its label)."""
         values = dict(values)
         values["distribution"] = self.distribution_ids[values["distribution"]]
-        return Point(**values)
+        return Point(**values, stream=self.stream)
 
     def curves(self) -> list[dict]:
         """Every combination of the curve axes, as {axis: value} (distribution by label)."""

@@ -2,7 +2,7 @@
 
 A replica is one long run of the fluctuating force, drawn from its own random
 stream. The stream is derived from (base seed, force distribution, replica
-index) and from nothing else, so every T' and every mu of a replica sees the
+index, force stream version) and from nothing else, so every T' and every mu of a replica sees the
 same forces (common random numbers): V'(T') is then smooth and monotone within
 a replica, and a point of a parameter scan is the same number whichever scan
 asks for it. Standard errors come from the spread across replicas.
@@ -19,7 +19,7 @@ import numpy as np
 import xarray as xr
 
 from . import dynamics
-from .forces import ForceDistribution, make_distribution
+from .forces import DEFAULT_STREAM, STREAMS, ForceDistribution, check_stream, make_distribution
 
 #: Intervals drawn per batch. Part of the definition of a replica's force
 #: sequence (a rejection sampler's output can depend on the batch size), so it
@@ -33,14 +33,35 @@ SEED_DERIVATION = (
 )
 
 
+def seed_derivation(stream: int = DEFAULT_STREAM) -> str:
+    """How a replica's generator derives from the point (the ``seed_derivation`` attribute of its file).
+
+    Stream 1 is :data:`SEED_DERIVATION`, as every file before stream 2 says;
+    a later stream adds its version to the spawn key and names its sampler.
+    """
+    if check_stream(stream) == 1:
+        return SEED_DERIVATION
+    return (
+        SEED_DERIVATION.replace("replica))", f"replica, {stream}))", 1)
+        + f"; force stream version {stream}: {STREAMS[stream]}"
+    )
+
+
 _ONE = "1"
 
 
-def replica_generator(seed: int, distribution: ForceDistribution, replica: int) -> np.random.Generator:
-    """The random generator of one replica (see ``SEED_DERIVATION``)."""
+def replica_generator(seed: int, distribution: ForceDistribution, replica: int,
+                      stream: int = DEFAULT_STREAM) -> np.random.Generator:
+    """The random generator of one replica (see :func:`seed_derivation`).
+
+    ``stream`` (a key of :data:`stickslip.forces.STREAMS`) is in the spawn
+    key from version 2 on, so that two versions never share a generator;
+    version 1 keeps the key it always had.
+    """
     digest = hashlib.sha256(json.dumps(distribution.stream_spec, sort_keys=True).encode()).digest()
     words = [int(w) for w in np.frombuffer(digest[:16], dtype="<u4")]
-    sequence = np.random.SeedSequence(entropy=int(seed), spawn_key=(*words, int(replica)))
+    key = (*words, int(replica)) if check_stream(stream) == 1 else (*words, int(replica), int(stream))
+    sequence = np.random.SeedSequence(entropy=int(seed), spawn_key=key)
     return np.random.Generator(np.random.PCG64(sequence))
 
 
@@ -138,30 +159,50 @@ def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, int
     return T, checked
 
 
-def _force_batches(rng, distribution, n_intervals):
-    """Node arrays of consecutive batches; each shares its first node with the last of the one before."""
-    previous = distribution.sample(rng, 1)
+def _force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM):
+    """Node arrays of consecutive batches; each shares its first node with the last of the one before.
+
+    Every batch draws CHUNK_INTERVALS nodes (the last one keeps what it
+    needs), so the nodes are a function of the generator and the stream only.
+    """
+    sample = distribution.sampler(stream)
+    fill = getattr(sample, "fill", None)
+    previous = sample(rng, 1)
     remaining = n_intervals
+    if fill is None:
+        while remaining > 0:
+            fresh = sample(rng, CHUNK_INTERVALS)[: min(remaining, CHUNK_INTERVALS)]
+            nodes = np.concatenate((previous, fresh))
+            yield nodes
+            previous = nodes[-1:]
+            remaining -= fresh.size
+        return
+    # A sampler that fills an array in place (stream 2) draws straight into
+    # the batch after its shared first node: no copy of the batch. The kernel
+    # is done with a batch before the next is asked for, so one buffer serves.
+    nodes = np.empty(CHUNK_INTERVALS + 1)
+    nodes[0] = previous[0]
     while remaining > 0:
-        fresh = distribution.sample(rng, CHUNK_INTERVALS)[: min(remaining, CHUNK_INTERVALS)]
-        nodes = np.concatenate((previous, fresh))
-        yield nodes
-        previous = nodes[-1:]
-        remaining -= fresh.size
+        fill(rng, nodes[1:])
+        keep = min(remaining, CHUNK_INTERVALS)
+        yield nodes[: keep + 1]
+        nodes[0] = nodes[keep]
+        remaining -= keep
 
 
-def draw_nodes(rng, distribution, n_intervals):
+def draw_nodes(rng, distribution, n_intervals, stream=DEFAULT_STREAM):
     """The ``n_intervals + 1`` first nodes of a stream, exactly as :func:`run_replica` sees them."""
-    batches = list(_force_batches(rng, distribution, n_intervals))
+    batches = [b.copy() for b in _force_batches(rng, distribution, n_intervals, stream)]
     return np.concatenate([batches[0]] + [b[1:] for b in batches[1:]])
 
 
 def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0, fluctuating="P",
-                integrator="exact"):
+                integrator="exact", stream=DEFAULT_STREAM):
     """Accumulators of one replica for every T'.
 
     ``integrator`` is ``"exact"`` or ``"euler-<dt>"`` (:func:`stickslip.dynamics.parse_integrator`);
-    both see the same forces.
+    both see the same forces. ``stream`` is the force stream version
+    (:data:`stickslip.forces.STREAMS`).
 
     Returns
     -------
@@ -169,12 +210,12 @@ def run_replica(T, mu, distribution, intervals, burn_in, seed, replica, tau=1.0,
         Time integrals after the burn-in, columns as in :mod:`stickslip.dynamics`.
     """
     T = np.asarray(T, dtype=float)
-    rng = replica_generator(seed, distribution, replica)
+    rng = replica_generator(seed, distribution, replica, stream)
     velocity = np.zeros(T.size)
     acc = np.zeros((T.size, dynamics.N_ACC))
     dt = dynamics.parse_integrator(integrator)
     done = 0
-    for nodes in _force_batches(rng, distribution, burn_in + intervals):
+    for nodes in _force_batches(rng, distribution, burn_in + intervals, stream):
         n_skip = min(max(burn_in - done, 0), nodes.size - 1)
         if dt is None:
             dynamics.advance(nodes, T, float(mu), float(tau), fluctuating == "T", n_skip, velocity, acc)
@@ -241,6 +282,7 @@ def simulate(
     tau: float = 1.0,
     fluctuating: str = "P",
     integrator: str = "exact",
+    stream: int = DEFAULT_STREAM,
 ) -> xr.Dataset:
     """Simulate every T' for every replica and return per-replica time averages.
 
@@ -270,6 +312,10 @@ def simulate(
     integrator : str
         ``"exact"`` (the event-driven kernel) or ``"euler-<dt>"`` (forward
         Euler with step dt, one of the readings of the paper's method).
+    stream : int
+        Force stream version (:data:`stickslip.forces.STREAMS`): 1, the
+        default, the family's own samplers; 2 the table-driven sampler. Part
+        of the seed derivation, so the versions give different numbers.
 
     Returns
     -------
@@ -290,9 +336,11 @@ def simulate(
     mu, intervals, burn_in, replicas, tau, seed = (
         checked[name] for name in ("mu", "intervals", "burn_in", "replicas", "tau", "seed")
     )
+    stream = check_stream(stream)
     acc = np.stack(
         [
-            run_replica(T, mu, distribution, int(intervals), int(burn_in), seed, r, tau, fluctuating, integrator)
+            run_replica(T, mu, distribution, int(intervals), int(burn_in), seed, r, tau, fluctuating, integrator,
+                        stream)
             for r in range(int(replicas))
         ],
         axis=1,
@@ -321,8 +369,10 @@ def simulate(
             "burn_in": int(burn_in),
             "replicas": int(replicas),
             "seed": int(seed),
-            "seed_derivation": SEED_DERIVATION,
+            "seed_derivation": seed_derivation(stream),
             "chunk_intervals": CHUNK_INTERVALS,
+            # Stream 1 files never had this attribute; they stay byte for byte as they were.
+            **({"force_stream": stream} if stream != 1 else {}),
         },
     )
 
@@ -339,6 +389,7 @@ def trajectory(
     tau: float = 1.0,
     fluctuating: str = "P",
     samples_per_interval: int = 200,
+    stream: int = DEFAULT_STREAM,
 ) -> xr.Dataset:
     """A short recorded trajectory: P'(t), V'(t), the sliding flag and the exact events.
 
@@ -348,7 +399,8 @@ def trajectory(
     ``samples_per_interval`` points per interval, with the stick and restart
     times added to the grid so that no kink is cut. The arguments are those
     of :func:`simulate` (one T' value), checked the same way, plus ``replica``
-    (an integer >= 0) and ``samples_per_interval`` (>= 2).
+    (an integer >= 0), ``samples_per_interval`` (>= 2) and ``stream`` (the
+    force stream version, as in :func:`simulate`).
 
     Returns
     -------
@@ -366,7 +418,9 @@ def trajectory(
     mu, intervals, burn_in, tau, seed = (checked[name] for name in ("mu", "intervals", "burn_in", "tau", "seed"))
     replica = _integer("replica", replica, 0)
     samples_per_interval = _integer("samples_per_interval", samples_per_interval, 2)
-    nodes = draw_nodes(replica_generator(seed, distribution, replica), distribution, burn_in + intervals)
+    stream = check_stream(stream)
+    nodes = draw_nodes(replica_generator(seed, distribution, replica, stream), distribution, burn_in + intervals,
+                       stream)
     tangential = fluctuating == "T"
     velocity = np.zeros(1)
     acc = np.zeros((1, dynamics.N_ACC))
@@ -419,5 +473,6 @@ def trajectory(
             "seed": int(seed),
             "replica": int(replica),
             "burn_in": int(burn_in),
+            **({"force_stream": stream} if stream != 1 else {}),
         },
     )
