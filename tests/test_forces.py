@@ -1,8 +1,10 @@
 """Tests of stickslip.forces: exactness of the samplers, moments, validation.
 
-Statistical tolerances come from the sampling distribution of the statistic
-(standard errors from the exact moments), never from guesses; every random
-test uses a fixed seed, so it is deterministic.
+Every sampler test runs on both force stream versions (:data:`STREAMS`): the
+family's own samplers (1) and the table sampler (2). Statistical tolerances
+come from the sampling distribution of the statistic (standard errors from
+the exact moments), never from guesses; every random test uses a fixed
+seed, so it is deterministic.
 """
 
 from __future__ import annotations
@@ -17,7 +19,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import integrate, stats
 
-from stickslip.forces import DEFAULT_SPEC, FAMILIES, ForceDistribution, make_distribution
+from conftest import REPO
+from stickslip.forces import DEFAULT_SPEC, FAMILIES, STREAMS, ForceDistribution, make_distribution
 
 N = 10**6
 # Two-sided 4-sigma band: a correct sampler fails it with probability 6e-5.
@@ -41,7 +44,12 @@ CASES = {
     "exponential-trunc-high": {"family": "exponential", "truncate": [None, 3.0]},
     "exponential-far-tail": {"family": "exponential", "truncate": [20.0, None]},
     "halfnormal-trunc": {"family": "halfnormal", "truncate": [0.5, 2.5]},
+    # 10^4 samples of the Mueth density: 1000 quantile bins, the density jumps between them.
+    "empirical": {"family": "empirical", "file": str(REPO / "config/data/mueth-samples.txt")},
+    "empirical-trunc": {"family": "empirical", "file": str(REPO / "config/data/mueth-samples.txt"),
+                        "truncate": [0.3, 2.5]},
 }
+ANALYTIC = [name for name in CASES if not name.startswith("empirical")]
 
 
 def _quad(f, lo, hi, points=None):
@@ -52,6 +60,10 @@ def _quad(f, lo, hi, points=None):
 def _pieces(d):
     """Integration intervals over the support, split where the pdf may kink."""
     lo, hi = d.support
+    if d.family == "empirical":
+        # The density jumps at every bin edge: one piece per bin.
+        edges = np.clip(np.asarray(d.spec["edges"]) / d.scale, lo, hi)
+        return [(a, b) for a, b in zip(edges[:-1], edges[1:]) if b > a]
     if math.isinf(hi):
         # Finite first piece so quad resolves the bulk before the infinite map.
         mid = lo + 10.0
@@ -67,12 +79,16 @@ def _central_moment(d, k):
     return _integral(d, lambda x: (x - 1.0) ** k * d.pdf(x))
 
 
-@pytest.fixture(scope="module", params=list(CASES), ids=list(CASES))
+_STREAM_CASES = [(name, stream) for stream in STREAMS for name in CASES]
+
+
+@pytest.fixture(scope="module", params=_STREAM_CASES, ids=[f"{n}-stream{s}" for n, s in _STREAM_CASES])
 def case(request):
-    d = make_distribution(CASES[request.param])
+    name, stream = request.param
+    d = make_distribution(CASES[name])
     # A seed per case keeps cases independent of each other's order.
-    seed = [ord(c) for c in request.param]
-    x = d.sample(np.random.default_rng(seed), N)
+    seed = [ord(c) for c in name]
+    x = d.sample(np.random.default_rng(seed), N, stream=stream)
     return d, x
 
 
@@ -120,7 +136,8 @@ def test_cdf_is_integral_of_pdf(case):
     lo, hi = d.support
     top = hi if math.isfinite(hi) else lo + 8.0
     for x in np.linspace(lo, top, 9)[1:]:
-        assert d.cdf(x) == pytest.approx(_quad(d.pdf, lo, x), abs=QUAD_TOL)
+        below = sum(_quad(d.pdf, a, min(b, x)) for a, b in _pieces(d) if a < x)
+        assert d.cdf(x) == pytest.approx(below, abs=QUAD_TOL)
     # Outside the support the cdf is exactly 0 / 1 and the pdf 0.
     assert d.cdf(lo - 1e-3) == 0.0 and d.pdf(lo - 1e-3) == 0.0
     assert d.cdf(hi) == 1.0 and d.cdf(np.inf) == 1.0
@@ -225,7 +242,7 @@ def test_constant():
 
 
 def test_spec_canonical_and_roundtrip():
-    for spec in CASES.values():
+    for spec in (CASES[name] for name in ANALYTIC):
         d = make_distribution(spec)
         s = d.spec
         json.dumps(s, allow_nan=False)
@@ -250,31 +267,42 @@ def test_labels():
     assert make_distribution("halfnormal").label == "halfnormal"
 
 
+@pytest.mark.parametrize("stream", list(STREAMS))
 @pytest.mark.parametrize("name", list(CASES))
-def test_bit_reproducible(name):
+def test_bit_reproducible(name, stream):
     d = make_distribution(CASES[name])
-    a = d.sample(np.random.default_rng(12345), 50_001)
-    b = d.sample(np.random.default_rng(12345), 50_001)
+    a = d.sample(np.random.default_rng(12345), 50_001, stream)
+    b = d.sample(np.random.default_rng(12345), 50_001, stream)
     np.testing.assert_array_equal(a, b)
-    c = d.sample(np.random.default_rng(54321), 50_001)
+    # A fresh object builds the same tables.
+    np.testing.assert_array_equal(a, make_distribution(CASES[name]).sample(np.random.default_rng(12345), 50_001, stream))
+    c = d.sample(np.random.default_rng(54321), 50_001, stream)
     assert not np.array_equal(a, c)
 
 
-def test_sample_edge_sizes():
+@pytest.mark.parametrize("stream", list(STREAMS))
+def test_sample_edge_sizes(stream):
     d = make_distribution(None)
     rng = np.random.default_rng(0)
-    assert d.sample(rng, 0).shape == (0,)
-    assert d.sample(rng, np.int64(3)).shape == (3,)
+    assert d.sample(rng, 0, stream).shape == (0,)
+    assert d.sample(rng, np.int64(3), stream).shape == (3,)
     with pytest.raises(ValueError, match="n = -1"):
-        d.sample(rng, -1)
+        d.sample(rng, -1, stream)
     with pytest.raises(TypeError, match="Generator"):
-        d.sample(np.random.RandomState(0), 3)
+        d.sample(np.random.RandomState(0), 3, stream)
 
 
-def test_low_acceptance_still_exact():
+@pytest.mark.parametrize("stream", [0, 3, 1.0, "2", True, None])
+def test_unknown_stream_is_refused_by_name(stream):
+    with pytest.raises(ValueError, match=r"stream = .*: choose a force stream version \(1: .*; 2: "):
+        make_distribution(None).sample(np.random.default_rng(0), 3, stream)
+
+
+@pytest.mark.parametrize("stream", list(STREAMS))
+def test_low_acceptance_still_exact(stream):
     # b = 1 on a window at f ~ 0, where the acceptance 1 - e^{-f^2} is ~1e-3.
     d = make_distribution({"family": "mueth", "b": 1.0, "truncate": [0, 0.05]})
-    x = d.sample(np.random.default_rng(7), 20_000)
+    x = d.sample(np.random.default_rng(7), 20_000, stream)
     assert stats.kstest(x, d.cdf).pvalue > 1e-3
 
 
