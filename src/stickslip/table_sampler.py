@@ -371,8 +371,13 @@ class TableSampler:
         self.rest_probability = float(np.mean(1.0 - q))
         #: Probability that a candidate is accepted (true mass / total area).
         self.acceptance = float((cell_mass[~delegated].sum() + sum(m for _, _, m in self._pieces)) / total)
+        #: Cells of the table, and their raw edges, shape (cells + 1,).
         self.cells = n
         self.edges = edges
+        #: Each cell's pdf bounds (p_min, p_max), raw units, shape (cells,) each (0 where delegated).
+        self.bounds = (p_min, p_max)
+        #: Cells drawn by the family's own sampler, bool, shape (cells,).
+        self.delegated = delegated
 
     # -- drawing -----------------------------------------------------------
 

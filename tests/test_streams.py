@@ -1,0 +1,242 @@
+"""Force stream versions: the table sampler (stream 2) for any family, and versions never mixed.
+
+Stream 1 stays what main gave (tests/test_families.py pins its numbers, the
+point names of tests/test_configuration.py stay); stream 2 is reproducible
+across T' sets, batches, threads, cores and incremental runs, like stream 1,
+and lives in its own points with its own seeds. Statistical tolerances come
+from the sampling distribution of the statistic; seeds are fixed.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from scipy import special, stats
+
+from conftest import REPO, copy_workflow, snakemake
+from stickslip import forces
+from stickslip.families import Family
+from stickslip.forces import DEFAULT_SPEC, make_distribution, window_of
+from stickslip.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point, RunGrid
+from stickslip.simulation import CHUNK_INTERVALS, SEED_DERIVATION, draw_nodes, replica_generator, run_replica, simulate
+from stickslip.table_sampler import TableSampler
+
+Z_BAND = 4.0  # two-sided: a correct sampler fails with probability 6e-5
+
+
+class _Weibull(Family):
+    """A family the package does not know (no ``name``: not registered), given by pdf, cdf, sf, ppf, isf only."""
+
+    k = 1.5
+
+    def pdf(self, y):
+        y = np.asarray(y, dtype=float)
+        return self.k * y ** (self.k - 1.0) * np.exp(-(y**self.k))
+
+    def cdf(self, y):
+        return -np.expm1(-(np.asarray(y, dtype=float) ** self.k))
+
+    def sf(self, y):
+        return np.exp(-(np.asarray(y, dtype=float) ** self.k))
+
+    def ppf(self, u):
+        return (-np.log1p(-np.asarray(u))) ** (1.0 / self.k)
+
+    def isf(self, q):
+        return (-np.log(np.asarray(q))) ** (1.0 / self.k)
+
+
+def _table(raw, lo=0.0, hi=math.inf, own_sampler=True):
+    window = window_of(raw, lo, hi)
+
+    def piece(a, b):
+        if not own_sampler:
+            return None
+        sub = window_of(raw, a, b)
+        return lambda rng, n: forces._inverse_draw(raw, sub, 1.0, a, b, rng, n)
+
+    return TableSampler(raw, window, 1.0, (lo, hi), piece, label="weibull")
+
+
+def test_a_new_family_needs_nothing_for_the_table_sampler():
+    raw = _Weibull()
+    sampler = _table(raw)
+    assert sampler.acceptance > 0.99 and sampler.rest_probability < 0.01
+    n = 10**6
+    x = sampler(np.random.default_rng(4), n)
+    assert x.min() >= 0.0
+    assert stats.kstest(x, raw.cdf).pvalue > 1e-3
+    # Weibull(k) moments: E X^j = Gamma(1 + j/k).
+    m = [special.gamma(1.0 + j / raw.k) for j in range(5)]
+    var = m[2] - m[1] ** 2
+    m4 = m[4] - 4 * m[3] * m[1] + 6 * m[2] * m[1] ** 2 - 3 * m[1] ** 4
+    assert abs(x.mean() - m[1]) < Z_BAND * math.sqrt(var / n)
+    assert abs(x.var() - var) < Z_BAND * math.sqrt((m4 - var**2) / n)
+
+
+def test_a_window_of_the_new_family_and_its_tail_are_exact():
+    raw = _Weibull()
+    lo = 1.5
+    x = _table(raw, lo=lo)(np.random.default_rng(5), 200_000)
+    assert x.min() >= lo
+    # Beyond lo, X^k - lo^k is a unit exponential.
+    assert stats.kstest(x**raw.k - lo**raw.k, "expon").pvalue > 1e-3
+    # The far tail, past the table, is reached and exact as well.
+    top = _table(raw, lo=lo).edges[-1]
+    assert (x > top).sum() > 0
+
+
+def test_a_tail_without_an_exact_sampler_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"weibull: the table sampler needs the family's exact sampler on \[.*, inf\]"):
+        _table(_Weibull(), own_sampler=False)
+    # A bounded window needs none (the pdf is monotone on every cell).
+    assert _table(_Weibull(), hi=3.0, own_sampler=False).cells == 2048
+
+
+@pytest.mark.parametrize("spec", [DEFAULT_SPEC, {"family": "mueth", "b": 1.0}, {"family": "gamma", "k": 0.7},
+                                  {"family": "halfnormal", "truncate": [0.5, 2.5]}], ids=lambda s: str(s)[:40])
+def test_the_tables_bound_the_pdf_on_every_cell(spec):
+    # On a grid 16 times denser than the construction's, the pdf lies within each cell's bounds.
+    d = make_distribution(spec)
+    sampler = d.sampler(2)
+    edges, (p_min, p_max), delegated = sampler.edges, sampler.bounds, sampler.delegated
+    t = np.linspace(0.0, 1.0, 257)[1:-1]
+    x = edges[:-1, None] + np.diff(edges)[:, None] * t
+    p = d._raw.pdf(x)
+    kept = ~delegated
+    assert kept.mean() > 0.99
+    assert np.all(p[kept] <= p_max[kept, None]) and np.all(p[kept] >= p_min[kept, None])
+
+
+def test_stream_two_has_its_own_seeds_and_numbers():
+    d = make_distribution(DEFAULT_SPEC)
+    one = replica_generator(7, d, 0).random(4)
+    np.testing.assert_array_equal(one, replica_generator(7, d, 0, stream=1).random(4))
+    assert not np.array_equal(one, replica_generator(7, d, 0, stream=2).random(4))
+    a = draw_nodes(replica_generator(7, d, 0, 2), d, 1000, stream=2)
+    np.testing.assert_array_equal(a, draw_nodes(replica_generator(7, d, 0, 2), d, 1000, stream=2))
+    assert not np.array_equal(a, draw_nodes(replica_generator(7, d, 0), d, 1000))
+
+
+def test_stream_two_simulations_are_reproducible_and_common_across_T_sets():
+    kw = dict(mu=0.6, intervals=5_000, burn_in=100, replicas=3, seed=9, stream=2)
+    a = simulate([0.3, 0.5, 0.7], **kw)
+    b = simulate([0.5], **kw)
+    c = simulate([0.3, 0.5, 0.7], **kw)
+    for name in a.data_vars:
+        np.testing.assert_array_equal(a[name].values, c[name].values)
+        np.testing.assert_array_equal(a[name].sel(T=[0.5]).values, b[name].values)
+    assert a.attrs["force_stream"] == 2 and "replica, 2))" in a.attrs["seed_derivation"]
+    v1 = simulate([0.3, 0.5, 0.7], **(kw | {"stream": 1}))
+    assert "force_stream" not in v1.attrs and v1.attrs["seed_derivation"] == SEED_DERIVATION
+    assert not np.array_equal(a.velocity_mean.values, v1.velocity_mean.values)
+    # Both are exact: the same law, so the same <V'> within the replicas' spread.
+    se = np.hypot(a.velocity_mean.std("replica"), v1.velocity_mean.std("replica")) / math.sqrt(3)
+    assert (abs(a.velocity_mean.mean("replica") - v1.velocity_mean.mean("replica")) < 5 * se).all()
+
+
+def test_stream_two_batches_join_without_a_seam():
+    d = make_distribution(DEFAULT_SPEC)
+    n = 2 * CHUNK_INTERVALS + 123
+    nodes = draw_nodes(replica_generator(2, d, 1, 2), d, n, stream=2)
+    assert nodes.size == n + 1
+    # The batches are drawn in place into one buffer: run_replica sees these nodes.
+    from stickslip import dynamics
+
+    acc = run_replica([0.4], 1.0, d, n - 10, 10, seed=2, replica=1, stream=2)
+    whole = np.zeros((1, dynamics.N_ACC))
+    dynamics.advance(nodes, np.array([0.4]), 1.0, 1.0, False, 10, np.zeros(1), whole)
+    # Sums split over batches round differently from one long sum, hence rtol (as for stream 1).
+    np.testing.assert_allclose(acc, whole, rtol=1e-13)
+
+
+def test_stream_two_is_the_same_on_threads_sharing_one_distribution():
+    # Replicas on threads (as simulate(threads=...) runs them) share the distribution and its tables.
+    d = make_distribution({"family": "gamma", "k": 0.7, "truncate": [None, 4.0]})
+
+    def replica(r):
+        return run_replica([0.3, 0.6], 0.6, d, 3 * CHUNK_INTERVALS, 10, seed=3, replica=r, stream=2)
+
+    serial = [replica(r) for r in range(6)]
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        threaded = list(pool.map(replica, range(6)))
+    for a, b in zip(serial, threaded):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_point_names_keep_stream_one_and_mark_stream_two():
+    values = dict(distribution="mueth_a=3.0_b=0.75_beta=1.5", fluctuating="P", integrator="exact", tau=1.0,
+                  mu=0.6438, intervals=4000000, burn_in=1000, replicas=16, seed=20080101, T=0.5)
+    one, two = Point(**values), Point(**values, stream=2)
+    assert one.path == ("points/mueth_a=3.0_b=0.75_beta=1.5/P_exact_tau1.0_mu0.6438_n4000000_burn1000_rep16_"
+                        "seed20080101/T0.5.nc")
+    assert two.path == one.path.replace("seed20080101/", "seed20080101_stream2/")
+    # Each name reads back, through Snakemake's wildcard constraints, to its point.
+    regex = re.escape(POINT_PATTERN)
+    for name, constraint in WILDCARD_CONSTRAINTS.items():
+        regex = regex.replace(re.escape("{" + name + "}"), f"(?P<{name}>{constraint})", 1)
+    for point in (one, two):
+        match = re.fullmatch(regex, point.path)
+        assert Point.from_wildcards(match.groupdict()) == point
+
+
+def _run_config(**extra):
+    config = yaml.safe_load((REPO / "config/test.yaml").read_text()) | extra
+    config.setdefault("name", "test")
+    return config
+
+
+def test_the_run_key_sets_every_point_and_is_checked_by_name():
+    from stickslip.configuration import ConfigError, check_run
+
+    grid = check_run(_run_config(stream=2), REPO / "config/schema.yaml", "config/test.yaml")
+    assert {p.stream for p in grid.points()} == {2}
+    default = check_run(_run_config(), REPO / "config/schema.yaml", "config/test.yaml")
+    assert {p.stream for p in default.points()} == {1}
+    for bad in (3, "2", 1.5):
+        with pytest.raises(ConfigError, match=r"config/test.yaml: .*stream"):
+            check_run(_run_config(stream=bad), REPO / "config/schema.yaml", "config/test.yaml")
+    checked = _run_config()
+    check_run(checked, REPO / "config/schema.yaml", "config/test.yaml")
+    with pytest.raises(ValueError, match=r"run: stream = 3: choose a force stream version"):
+        RunGrid(checked | {"stream": 3}, key="run")
+
+
+@pytest.mark.slow
+def test_a_stream_two_run_is_bit_identical_across_cores_and_incremental_runs(tmp_path):
+    config = _run_config(stream=2)
+    config["limits"] = {"enabled": False}
+    target = "results/test/dataset.nc"
+    at_once = copy_workflow(tmp_path / "at-once")
+    (at_once / "config/v2.yaml").write_text(yaml.safe_dump(config))
+    snakemake(at_once, target, "--cores", "2", "--configfile", "config/v2.yaml")
+    stored = sorted(p.relative_to(at_once) for p in (at_once / "results/points").rglob("*.nc"))
+    assert stored and all("_stream2/" in str(p) for p in stored)
+
+    incremental = copy_workflow(tmp_path / "incremental")
+    first = config | {"grid": config["grid"] | {"T": [0.8, 0.2]}}
+    (incremental / "config/v2.yaml").write_text(yaml.safe_dump(first))
+    snakemake(incremental, target, "--cores", "1", "--configfile", "config/v2.yaml")
+    (incremental / "config/v2.yaml").write_text(yaml.safe_dump(config))
+    snakemake(incremental, target, "--cores", "1", "--configfile", "config/v2.yaml")
+    for path in stored:
+        with xr.open_dataset(at_once / path) as a, xr.open_dataset(incremental / path) as b:
+            for name in a.variables:
+                np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=f"{path}: {name}")
+            assert a.attrs["force_stream"] == 2
+    with xr.open_dataset(at_once / target) as a, xr.open_dataset(incremental / target) as b:
+        for name in a.variables:
+            np.testing.assert_array_equal(a[name].values, b[name].values)
+        assert a.attrs["force_stream"] == 2
+
+    # The same run on stream 1 in the same results folder shares no point with it.
+    (at_once / "config/v1.yaml").write_text(yaml.safe_dump(_run_config() | {"limits": {"enabled": False}}))
+    snakemake(at_once, target, "--cores", "2", "--configfile", "config/v1.yaml")
+    v1 = {p.relative_to(at_once) for p in (at_once / "results/points").rglob("*.nc")} - set(stored)
+    assert len(v1) == len(stored) and not any("_stream" in str(p) for p in v1)
