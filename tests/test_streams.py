@@ -152,8 +152,9 @@ def test_stream_two_batches_join_without_a_seam():
     acc = run_replica([0.4], 1.0, d, n - 10, 10, seed=2, replica=1, stream=2)
     whole = np.zeros((1, dynamics.N_ACC))
     dynamics.advance(nodes, np.array([0.4]), 1.0, 1.0, False, 10, np.zeros(1), whole)
-    # Sums split over batches round differently from one long sum, hence rtol (as for stream 1).
-    np.testing.assert_allclose(acc, whole, rtol=1e-13)
+    # Sums split over batches round differently from one long sum: rtol, and an atol for the
+    # drive integral, a sum of ~1e5 terms of order 1 that cancel to ~1e-3 (rounding ~1e-11).
+    np.testing.assert_allclose(acc, whole, rtol=1e-13, atol=1e-9)
 
 
 def test_stream_two_is_the_same_on_threads_sharing_one_distribution():
@@ -220,7 +221,7 @@ def test_a_stream_two_run_is_bit_identical_across_cores_and_incremental_runs(tmp
     assert stored and all("_stream2/" in str(p) for p in stored)
 
     incremental = copy_workflow(tmp_path / "incremental")
-    first = config | {"grid": config["grid"] | {"T": [0.8, 0.2]}}
+    first = config | {"grid": config["grid"] | {"T": [0.8, 0.2, 0.6]}}  # the fits need three
     (incremental / "config/v2.yaml").write_text(yaml.safe_dump(first))
     snakemake(incremental, target, "--cores", "1", "--configfile", "config/v2.yaml")
     (incremental / "config/v2.yaml").write_text(yaml.safe_dump(config))

@@ -273,6 +273,18 @@ class TableSampler:
             cuts = self._locate_extrema(x, p, np.flatnonzero(bad))
             inside = (cuts > edges[:-1][bad]) & (cuts < edges[1:][bad])
             edges = np.unique(np.concatenate((edges, cuts[inside])))
+        # Halve the cells whose majorant would hold more than twice their
+        # mass where the pdf is finite and positive (the last cells before the
+        # tail, where it falls by a large factor): a few more cells, instead of
+        # drawing them by the family's slower sampler.
+        for _ in range(8):
+            x, p = self._subgrid(edges)
+            with np.errstate(all="ignore"):
+                loose = (np.isfinite(p).all(axis=1) & (np.min(p, axis=1) > 0)
+                         & (np.diff(edges) * np.max(p, axis=1) > 2.0 * np.diff(self._mass_below(edges))))
+            if not loose.any():
+                break
+            edges = np.unique(np.concatenate((edges, 0.5 * (edges[:-1][loose] + edges[1:][loose]))))
         x, p = self._subgrid(edges)
         delegated = self._not_monotone(p) | ~np.isfinite(p).all(axis=1)
         return edges, delegated
@@ -382,10 +394,9 @@ class TableSampler:
     # -- drawing -----------------------------------------------------------
 
     def _uniforms_for(self, slots: int) -> int:
-        """Uniforms drawn for ``slots`` slots: the expected use plus 6 standard deviations."""
-        # Fast path 1 uniform; rest 2 (rectangle, delegated) or 3 (wedge).
-        mean = slots * (1.0 + 3.0 * self.rest_probability)
-        return int(mean + 6.0 * math.sqrt(3.0 * mean * self.rest_probability + 1.0) + 16)
+        """Uniforms drawn for ``slots`` slots of the rest: the expected use plus 6 standard deviations."""
+        # 2 (rectangle overflow, delegated) or 3 (wedge) each.
+        return int(3.0 * slots + 6.0 * math.sqrt(3.0 * slots) + 16)
 
     def __call__(self, rng, n: int) -> np.ndarray:
         out = np.empty(n)
@@ -393,22 +404,30 @@ class TableSampler:
         return out
 
     def fill(self, rng, out: np.ndarray) -> None:
-        """Overwrite ``out`` (float64, 1-D, contiguous) with independent draws, final units."""
+        """Overwrite ``out`` (float64, 1-D, contiguous) with independent draws, final units.
+
+        Each round draws one uniform per slot for the fast path, then fresh
+        uniforms for the slots that left it, in slot order; a slot whose
+        wedge point is rejected is drawn again in the next round, from
+        scratch. Delegated slots are filled by the family's sampler after
+        each round's uniforms.
+        """
         n = out.size
         slots = np.empty(0, dtype=np.int64)  # empty: every slot of out, in order
         todo = n
-        pend_slot = np.empty(n, dtype=np.int64)
-        pend_x = np.empty(n)
-        pend_y = np.empty(n)
-        piece_slot = np.empty(n, dtype=np.int64)
-        piece_id = np.empty(n, dtype=np.int64)
+        rest_slots = np.empty(n, dtype=np.int64)
         while todo:
+            n_rest = _fast(rng.random(todo), slots, self._columns, self._hi_final, out, rest_slots)
             done = n_pend = n_piece = 0
-            while done < todo:
-                u = rng.random(self._uniforms_for(todo - done))
-                done, n_pend, n_piece = _draw(
-                    u, slots, todo, done, self._columns, self._rest, self._rest_alias, self._rest_kind,
-                    self._rest_piece, self._inv_scale, self._hi_final, out,
+            pend_slot = np.empty(n_rest, dtype=np.int64)
+            pend_x = np.empty(n_rest)
+            pend_y = np.empty(n_rest)
+            piece_slot = np.empty(n_rest, dtype=np.int64)
+            piece_id = np.empty(n_rest, dtype=np.int64)
+            while done < n_rest:
+                done, n_pend, n_piece = _rest(
+                    rng.random(self._uniforms_for(n_rest - done)), rest_slots, n_rest, done, self._rest,
+                    self._rest_alias, self._rest_kind, self._rest_piece, self._inv_scale, self._hi_final, out,
                     pend_slot, pend_x, pend_y, n_pend, piece_slot, piece_id, n_piece,
                 )
             rejected = np.empty(0, dtype=np.int64)
@@ -430,50 +449,67 @@ class TableSampler:
 
 
 @numba.njit(cache=True, nogil=True)
-def _draw(u, slots, todo, done, columns, rest, rest_alias, rest_kind, rest_piece, inv_scale, hi, out,
-          pend_slot, pend_x, pend_y, n_pend, piece_slot, piece_id, n_piece):
-    """Draw candidates for slots ``done..todo-1`` from the uniforms ``u``; (done, n_pend, n_piece) after.
+def _fast(u, slots, columns, hi, out, rest_slots):
+    """The rectangle fast path: slot r from u[r] alone; returns how many slots need the rest (listed in ``rest_slots``).
 
-    ``slots`` empty means slot i is out[i]. Stops early when fewer than four
-    uniforms (a wedge's) are left (the caller draws more). Rectangle draws are written to
-    ``out`` (final units); wedge points go to ``pend_*`` for the pdf test,
-    delegated slots to ``piece_*``.
+    ``slots`` empty means slot r is out[r], else slots[r]. Each slot takes
+    exactly one uniform, so the loop carries no dependence from one slot to
+    the next, and it has no branch: the value is stored whatever the test
+    says, and the slot is listed (by a store that the count then keeps or
+    overwrites) when v >= q_j. A listed slot's value is drawn again by
+    :func:`_rest`.
     """
     n_col = columns.shape[0]
-    n_rest = rest.shape[0]
-    pos = 0
-    m = u.size
     all_slots = slots.size == 0
-    i = done
-    while i < todo and pos + 4 <= m:
-        slot = i if all_slots else slots[i]
-        t = u[pos] * n_col
-        pos += 1
+    n = u.size if all_slots else slots.size
+    n_rest = 0
+    for r in range(n):
+        slot = r if all_slots else slots[r]
+        t = u[r] * n_col
         j = int(t)
         v = t - j
-        if v < columns[j, 0]:
-            out[slot] = min(columns[j, 1] + v * columns[j, 2], hi)
-        else:
-            t = u[pos] * n_rest
-            pos += 1
-            k = int(t)
-            if t - k >= rest[k, 0]:
-                k = rest_alias[k]
-            kind = rest_kind[k]
-            if kind == 2:
-                piece_slot[n_piece] = slot
-                piece_id[n_piece] = rest_piece[k]
-                n_piece += 1
-            else:
-                x = rest[k, 1] + u[pos] * rest[k, 2]
-                pos += 1
-                if kind == 0:
-                    out[slot] = min(x * inv_scale, hi)
-                else:
-                    pend_slot[n_pend] = slot
-                    pend_x[n_pend] = x
-                    pend_y[n_pend] = rest[k, 3] + u[pos] * rest[k, 4]
-                    pos += 1
-                    n_pend += 1
+        out[slot] = min(columns[j, 1] + v * columns[j, 2], hi)
+        rest_slots[n_rest] = slot
+        n_rest += v >= columns[j, 0]
+    return n_rest
+
+
+@numba.njit(cache=True, nogil=True)
+def _rest(u, rest_slots, todo, done, rest, rest_alias, rest_kind, rest_piece, inv_scale, hi, out,
+          pend_slot, pend_x, pend_y, n_pend, piece_slot, piece_id, n_piece):
+    """Draw the slots ``rest_slots[done:todo]`` from the rest table with the uniforms ``u``; (done, n_pend, n_piece).
+
+    Stops early when fewer than three uniforms (a wedge's) are left (the
+    caller draws more). Rectangle overflow is written to ``out`` (final
+    units); wedge points go to ``pend_*`` for the pdf test, delegated slots
+    to ``piece_*``.
+    """
+    n_rest = rest.shape[0]
+    m = u.size
+    pos = 0
+    i = done
+    while i < todo and pos + 3 <= m:
+        slot = rest_slots[i]
         i += 1
+        t = u[pos] * n_rest
+        pos += 1
+        k = int(t)
+        if t - k >= rest[k, 0]:
+            k = rest_alias[k]
+        kind = rest_kind[k]
+        if kind == 2:
+            piece_slot[n_piece] = slot
+            piece_id[n_piece] = rest_piece[k]
+            n_piece += 1
+            continue
+        x = rest[k, 1] + u[pos] * rest[k, 2]
+        pos += 1
+        if kind == 0:
+            out[slot] = min(x * inv_scale, hi)
+            continue
+        pend_slot[n_pend] = slot
+        pend_x[n_pend] = x
+        pend_y[n_pend] = rest[k, 3] + u[pos] * rest[k, 4]
+        pos += 1
+        n_pend += 1
     return i, n_pend, n_piece
