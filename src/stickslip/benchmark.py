@@ -4,10 +4,19 @@ Run ``python -m stickslip.benchmark`` (``--help`` for options). Everything runs
 on one core in one process; each rate is the best of ``--repeat`` timings, so
 that a busy machine's noise shows as spread, not as a lower figure.
 
+Each force stream version (:data:`stickslip.forces.STREAMS`) is timed: the
+forces alone (the batches a replica draws) and a whole simulation (drawing +
+kernel), beside the exact kernel alone and the *stream limit*, the rate at
+which numpy's PCG64 fills a preallocated buffer with ``random()`` (the
+uniforms the table sampler of stream 2 consumes, about one per force).
+``--families`` times the forces of every family and truncation instead.
+
 Goals (issue "Simulation core"): the exact kernel at >= 20 million intervals
 per second; a whole simulation (drawing + kernel) at >= 50 % of the rate of
 drawing the forces alone; the kernel >= 30 times the Euler reference at
-dt = 1e-3.
+dt = 1e-3. Issue 11: stream 2's forces at >= 80 M/s for the default
+distribution and >= 50 M/s for every family and truncation; a whole
+simulation at >= 40 M intervals/s.
 """
 
 from __future__ import annotations
@@ -29,39 +38,105 @@ def _best_rate(work, n_intervals, repeat):
 
 def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: float = 0.5, mu: float = 0.6438,
             repeat: int = 3, spec: dict | None = None) -> dict:
-    """Intervals per second of each way of running the model, measured in this process."""
+    """Intervals per second of each way of running the model, measured in this process.
+
+    Returns
+    -------
+    dict
+        Name -> rate (intervals, or uniforms for the stream limit, per second).
+    """
     # Imported here, not at the top, so that `stickslip --help` (whose parser
     # takes this module's options) does not wait for numba.
     from . import dynamics
-    from .forces import DEFAULT_SPEC, make_distribution
-    from .simulation import _force_batches, draw_nodes, replica_generator, run_replica
+    from .forces import DEFAULT_SPEC, STREAMS, make_distribution
+    from .simulation import CHUNK_INTERVALS, _force_batches, draw_nodes, replica_generator, run_replica
 
     distribution = make_distribution(spec or DEFAULT_SPEC)
     T_values = np.array([T])
     nodes = draw_nodes(replica_generator(0, distribution, 0), distribution, n_intervals)
+    buffer = np.empty(CHUNK_INTERVALS)
+    uniforms = np.random.Generator(np.random.PCG64(0))
 
-    def forces_alone():
-        for _ in _force_batches(replica_generator(0, distribution, 0), distribution, n_intervals):
+    def stream_limit():
+        for _ in range(n_intervals // CHUNK_INTERVALS):
+            uniforms.random(out=buffer)
+
+    def forces_alone(stream):
+        for _ in _force_batches(replica_generator(0, distribution, 0, stream), distribution, n_intervals, stream):
             pass
 
     def kernel_alone():
         dynamics.advance(nodes, T_values, mu, 1.0, False, 0, np.zeros(1), np.zeros((1, dynamics.N_ACC)))
 
-    def simulation():
-        run_replica(T_values, mu, distribution, n_intervals, 0, seed=0, replica=0)
+    def simulation(stream):
+        run_replica(T_values, mu, distribution, n_intervals, 0, seed=0, replica=0, stream=stream)
 
     def euler():
         dynamics.euler_reference(nodes[: euler_intervals + 1], T, mu, 1.0, False, 0, 1e-3)
 
-    # compile (or load from numba's cache) before timing
+    # compile (or load from numba's cache), and build stream 2's tables, before timing
     dynamics.advance(nodes[:10], T_values, mu, 1.0, False, 0, np.zeros(1), np.zeros((1, dynamics.N_ACC)))
     dynamics.euler_reference(nodes[:10], T, mu, 1.0, False, 0, 1e-3)
-    rates = {
-        "forces alone": _best_rate(forces_alone, n_intervals, repeat),
-        "exact kernel alone": _best_rate(kernel_alone, n_intervals, repeat),
-        "simulation (forces + kernel)": _best_rate(simulation, n_intervals, repeat),
-        "Euler reference, dt = 1e-3": _best_rate(euler, euler_intervals, repeat),
-    }
+    for stream in STREAMS:
+        distribution.sample(np.random.default_rng(0), 10, stream)
+    rates = {"stream limit (PCG64 random() into a buffer)": _best_rate(
+        stream_limit, n_intervals // CHUNK_INTERVALS * CHUNK_INTERVALS, repeat)}
+    for stream in STREAMS:
+        rates[f"forces alone, stream {stream}"] = _best_rate(lambda: forces_alone(stream), n_intervals, repeat)
+    rates["exact kernel alone"] = _best_rate(kernel_alone, n_intervals, repeat)
+    for stream in STREAMS:
+        rates[f"simulation (forces + kernel), stream {stream}"] = _best_rate(
+            lambda: simulation(stream), n_intervals, repeat)
+    rates["Euler reference, dt = 1e-3"] = _best_rate(euler, euler_intervals, repeat)
+    return rates
+
+
+def family_cases() -> dict[str, dict]:
+    """A spec of every family (its defaults; the shipped data file for the empirical one) and truncations of each.
+
+    Truncations: below at 0.2, above at 3, both, and (exponential) the far
+    tail above 20, where F(f_min) = 1 - 2e-9.
+    """
+    from pathlib import Path
+
+    from .families import FAMILIES
+
+    data = Path(__file__).resolve().parents[2] / "config/data/mueth-samples.txt"
+    cases = {}
+    for name, cls in FAMILIES.items():
+        if cls.point_mass is not None:
+            continue  # no randomness to time
+        if cls.reads_data:
+            if not data.is_file():
+                continue
+            base = {"family": name, "file": str(data)}
+        else:
+            base = {"family": name}
+        cases[name] = base
+        for truncate in ([0.2, None], [None, 3.0], [0.2, 3.0]):
+            cases[f"{name} {truncate}"] = base | {"truncate": truncate}
+    cases["gamma k=0.7"] = {"family": "gamma", "k": 0.7}
+    cases["exponential [20, None]"] = {"family": "exponential", "truncate": [20.0, None]}
+    return cases
+
+
+def measure_families(n_forces: int = 4_000_000, repeat: int = 3) -> dict:
+    """Forces per second of each stream for every case of :func:`family_cases`: name -> {stream: rate}."""
+    from .forces import STREAMS, make_distribution
+    from .simulation import _force_batches, replica_generator
+
+    rates = {}
+    for name, spec in family_cases().items():
+        distribution = make_distribution(spec)
+        rates[name] = {}
+        for stream in STREAMS:
+            distribution.sample(np.random.default_rng(0), 10, stream)
+
+            def forces(stream=stream):
+                for _ in _force_batches(replica_generator(0, distribution, 0, stream), distribution, n_forces, stream):
+                    pass
+
+            rates[name][stream] = _best_rate(forces, n_forces, repeat)
     return rates
 
 
@@ -82,19 +157,43 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--euler-intervals", type=positive_int, default=20_000, help="intervals for the Euler reference (default 2e4)")
     parser.add_argument("--T", type=float, default=0.5, help="T' of the run (default 0.5)")
     parser.add_argument("--repeat", type=positive_int, default=3, help="timings per figure; the best is kept (default 3)")
+    parser.add_argument("--families", action="store_true",
+                        help="instead, time the forces of every family and truncation on each stream (--intervals forces)")
 
 
 def run(args: argparse.Namespace) -> None:
     """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
+    if args.families:
+        rates = measure_families(args.intervals, repeat=args.repeat)
+        print(f"stickslip benchmark: forces alone, every family, one core, best of {args.repeat} "
+              f"(million forces/s; goal for stream 2: >= 50, >= 80 for the default)")
+        streams = sorted(next(iter(rates.values())))
+        print(f"  {'distribution':<36s}" + "".join(f"{'stream ' + str(s):>12s}" for s in streams))
+        for name, by_stream in rates.items():
+            print(f"  {name:<36s}" + "".join(f"{by_stream[s] / 1e6:12.1f}" for s in streams))
+        slowest = min(rates, key=lambda name: rates[name][streams[-1]])
+        print(f"slowest on stream {streams[-1]}: {slowest}, {rates[slowest][streams[-1]] / 1e6:.1f} M/s")
+        return
     rates = measure(args.intervals, args.euler_intervals, args.T, repeat=args.repeat)
     print(f"stickslip benchmark: default force distribution, T' = {args.T}, one core, best of {args.repeat}")
     for name, rate in rates.items():
-        print(f"  {name:<32s} {rate / 1e6:10.3f} million intervals/s")
+        unit = "million uniforms/s " if name.startswith("stream limit") else "million intervals/s"
+        print(f"  {name:<46s} {rate / 1e6:10.3f} {unit}")
     kernel = rates["exact kernel alone"]
+    limit = rates["stream limit (PCG64 random() into a buffer)"]
+    forces2, sim1, sim2 = (rates[k] for k in ("forces alone, stream 2", "simulation (forces + kernel), stream 1",
+                                              "simulation (forces + kernel), stream 2"))
     print("ratios:")
-    print(f"  exact kernel alone                 {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
-    print(f"  simulation / forces alone          {rates['simulation (forces + kernel)'] / rates['forces alone']:8.2f}          (goal >= 0.50)")
-    print(f"  exact kernel / Euler (dt = 1e-3)   {kernel / rates['Euler reference, dt = 1e-3']:8.0f} x        (goal >= 30 x)")
+    print(f"  exact kernel alone                          {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
+    print(f"  forces alone, stream 2                      {forces2 / 1e6:8.1f} M/s      (goal >= 80 M/s)")
+    print(f"  simulation, stream 2                        {sim2 / 1e6:8.1f} M/s      (goal >= 40 M/s)")
+    for stream in (1, 2):
+        sim, forces = rates[f"simulation (forces + kernel), stream {stream}"], rates[f"forces alone, stream {stream}"]
+        print(f"  simulation / forces alone, stream {stream}          {sim / forces:8.2f}          (goal >= 0.50)")
+    print(f"  forces alone, stream 2 / stream limit       {forces2 / limit:8.2f}")
+    print(f"  simulation, stream 2 / stream limit         {sim2 / limit:8.2f}")
+    print(f"  simulation, stream 2 / stream 1             {sim2 / sim1:8.2f}")
+    print(f"  exact kernel / Euler (dt = 1e-3)            {kernel / rates['Euler reference, dt = 1e-3']:8.0f} x        (goal >= 30 x)")
 
 
 def main(argv=None) -> None:

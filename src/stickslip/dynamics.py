@@ -95,7 +95,7 @@ FLUCTUATING_FORCES = ("P", "T")
 _INF = math.inf
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _stick_time(c, b, a):
     """First x > 0 where c + b x + a x**2 reaches 0, for a particle sliding at x = 0.
 
@@ -114,7 +114,7 @@ def _stick_time(c, b, a):
     return _INF
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _slide_integrals(c, b, a, x):
     """Integrals over [0, x] of v = c + b s + a s**2 and of v**2."""
     x2 = x * x
@@ -130,7 +130,7 @@ def _slide_integrals(c, b, a, x):
     return int_v, int_v2
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def interval_step(v0, g0, g1, p0, dp, h, mu):
     """Advance one interval of length ``h`` exactly.
 
@@ -207,7 +207,7 @@ def interval_step(v0, g0, g1, p0, dp, h, mu):
     return v, int_v, int_v2, slide, sticks, int_p, drive, sliding, t_stick, t_restart
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def drive_coefficients(n0, n1, T, tau, tangential):
     """g0, g1, p0, dp of one interval whose fluctuating force has node values n0, n1."""
     if tangential:
@@ -215,7 +215,7 @@ def drive_coefficients(n0, n1, T, tau, tangential):
     return T - n0, (n0 - n1) / tau, n0, (n1 - n0) / tau
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
     """Integrate every T' over the intervals between consecutive ``nodes``.
 
@@ -279,7 +279,7 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         acc[j, ACC_V2_NODES] += s_vn2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def record(nodes, T, mu, tau, tangential, v0):
     """Run one T' over the nodes and keep, per interval, what a trajectory needs.
 
@@ -305,7 +305,7 @@ def record(nodes, T, mu, tau, tangential, v0):
     return v_start, slides, t_stick, t_restart
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, acc):
     """Fixed-step forward Euler on the same nodes, with the signature of :func:`advance` plus ``dt``.
 
@@ -358,7 +358,7 @@ def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, ac
         velocity[j] = v
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def euler_reference(nodes, T, mu, tau, tangential, n_skip, dt):
     """:func:`advance_euler` for one T' from rest, returning its accumulators.
 
