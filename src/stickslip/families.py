@@ -98,7 +98,10 @@ class Family:
     An instance is the law at given parameters: ``lo``/``hi`` bound its
     untruncated support in raw units; ``pdf``, ``cdf``, ``sf``, ``ppf``,
     ``isf`` and ``moment`` describe it; ``draw`` (optional) samples it
-    untruncated.
+    untruncated; ``breakpoints`` (optional) names where the pdf jumps, for
+    the table sampler of force stream 2 (:mod:`stickslip.table_sampler`),
+    which otherwise uses only ``pdf``, ``cdf``, ``sf`` and, for the tail
+    beyond its table, ``window_sampler`` or ``ppf``/``isf``.
     """
 
     name: ClassVar[str] = ""

@@ -23,7 +23,8 @@ reading for any family: the nodes are the raw variates, P' = f, and the
 truncation bounds are in raw units; the mean is then the raw mean, not 1.
 Both readings of a family draw the same raw variates from the same random
 numbers (:attr:`ForceDistribution.stream_spec`), so they differ by the scale
-factor only.
+factor only (on force stream 2, also by the rounding of the product, the
+tables being scaled once).
 
 Raw and final units: a raw variate Y (raw shape parameters, no rescaling) maps
 to the final variate P' = Y / ``scale``, where ``scale`` is the mean of Y
