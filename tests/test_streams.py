@@ -241,3 +241,44 @@ def test_a_stream_two_run_is_bit_identical_across_cores_and_incremental_runs(tmp
     snakemake(at_once, target, "--cores", "2", "--configfile", "config/v1.yaml")
     v1 = {p.relative_to(at_once) for p in (at_once / "results/points").rglob("*.nc")} - set(stored)
     assert len(v1) == len(stored) and not any("_stream" in str(p) for p in v1)
+
+
+def test_the_alias_table_never_draws_a_component_without_weight():
+    from stickslip.table_sampler import _vose
+
+    rng = np.random.default_rng(8)
+    for size in (1, 2, 7, 64, 1000):
+        weights = np.concatenate((rng.random(size) ** 8, np.zeros(_next_pow2(size) - size)))
+        prob, alias = _vose(weights)
+        # Column i gives i with probability prob[i], else alias[i]: the total of each component is its weight.
+        total = prob.copy()
+        np.add.at(total, alias, 1.0 - prob)
+        np.testing.assert_allclose(total / total.sum(), weights / weights.sum(), atol=1e-12)
+        zero = weights == 0
+        assert np.all(prob[zero] == 0) and np.all(weights[alias[prob < 1]] > 0)
+
+
+def _next_pow2(n):
+    return 1 << max(0, (n - 1).bit_length())
+
+
+#: (spec, replica) -> (first nodes, exactly rounded sum of the first 70 001) of stream 2 with seed
+#: 20080101, printed by this branch when stream 2 was introduced. Two batches, the tail and the
+#: delegated cell of gamma k = 0.7 included. A change of the table sampler that changes these is
+#: a new stream version, not an edit of version 2.
+PINNED_STREAM_2 = [
+    (DEFAULT_SPEC, 0, [0.08845189925023446, 0.1236965789245714, 1.6839527417861473, 1.7648572518178507],
+     70044.26543376548),
+    ({"family": "gamma", "k": 2.0, "truncate": [0.5, 2.0]}, 1,
+     [0.9235041808884835, 0.8797400597635563, 0.8472902302879163, 1.269326766220496], 69994.63459836185),
+    ({"family": "gamma", "k": 0.7}, 2,
+     [0.24867382337998298, 0.07452024735197968, 3.2564869539119594, 0.08425747861838567], 70406.54977448417),
+]
+
+
+@pytest.mark.parametrize("spec, replica, first, total", PINNED_STREAM_2, ids=["mueth", "gamma-trunc", "gamma-k0.7"])
+def test_stream_two_is_pinned(spec, replica, first, total):
+    d = make_distribution(spec)
+    nodes = draw_nodes(replica_generator(20080101, d, replica, 2), d, 70_000, stream=2)
+    assert nodes[:4].tolist() == first
+    assert math.fsum(nodes) == total

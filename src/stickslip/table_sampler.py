@@ -112,7 +112,13 @@ def _vose(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         alias[s] = g
         scaled[g] -= 1.0 - scaled[s]
         (small if scaled[g] < 1.0 else large).append(g)
-    # What is left is 1 up to rounding: those columns keep their own component.
+    # What is left is 1 up to rounding: those columns keep their own
+    # component, unless it has no weight (a padding column left over by
+    # rounding), which must never be drawn: it goes whole to the heaviest.
+    for i in small + large:
+        if weights[i] <= 0.0:
+            prob[i] = 0.0
+            alias[i] = int(np.argmax(weights))
     return prob, alias
 
 
