@@ -5,7 +5,6 @@ import sys
 from types import SimpleNamespace
 
 from stickslip.configuration import check_runs
-from stickslip.forces import DEFAULT_STREAM
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
 from stickslip.planning import check_budget, describe, plan, time_limit_minutes
@@ -87,9 +86,9 @@ def dataset_config(wildcards):
 
 
 def stream_setting(wildcards):
-    """{"stream": N} for a run on a force stream other than the default, else {} (old settings unchanged)."""
+    """{"stream": N} for a run on a force stream other than 1, else {} (the settings as they were before streams)."""
     stream = run_grid(wildcards).stream
-    return {} if stream == DEFAULT_STREAM else {"stream": stream}
+    return {} if stream == 1 else {"stream": stream}
 
 
 def trace_settings(wildcards):

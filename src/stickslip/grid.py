@@ -25,8 +25,8 @@ _TEXT_AXES = ("fluctuating", "integrator")
 
 #: Where a point is stored, relative to the results folder; the fields are
 #: those of :class:`Point`, formatted by :func:`format_value`, except
-#: ``stream`` (:func:`stream_suffix`): empty for the default force stream,
-#: so that its points keep the names they always had, ``_stream<N>`` otherwise.
+#: ``stream`` (:func:`stream_suffix`): empty for force stream 1, so that its
+#: points keep the names they always had, ``_stream<N>`` otherwise.
 POINT_PATTERN = (
     "points/{distribution}/{fluctuating}_{integrator}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}{stream}/T{T}.nc"
 )
@@ -50,8 +50,13 @@ _STREAM_PREFIX = "_stream"
 
 
 def stream_suffix(stream: int) -> str:
-    """The ``stream`` field of a point's path: "" for :data:`~stickslip.forces.DEFAULT_STREAM`, else ``_stream<N>``."""
-    return "" if stream == DEFAULT_STREAM else f"{_STREAM_PREFIX}{stream}"
+    """The ``stream`` field of a point's path: "" for stream 1, else ``_stream<N>``.
+
+    Tied to version 1, not to the default: the points written before streams
+    had versions are version 1 and have no suffix, so a later default keeps
+    its suffix and can never be read from their files.
+    """
+    return "" if stream == 1 else f"{_STREAM_PREFIX}{stream}"
 
 
 def format_value(value) -> str:
@@ -112,7 +117,7 @@ class Point:
         convert = {"str": str, "float": float, "int": int}
         values = {name: convert[types[name]](wildcards[name]) for name in types}
         suffix = wildcards["stream"]
-        stream = int(suffix.removeprefix(_STREAM_PREFIX)) if suffix else DEFAULT_STREAM
+        stream = int(suffix.removeprefix(_STREAM_PREFIX)) if suffix else 1
         return cls(**values, stream=check_stream(stream, key=f"point stream {suffix!r}"))
 
 
