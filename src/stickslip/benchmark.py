@@ -57,8 +57,11 @@ def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: flo
     buffer = np.empty(CHUNK_INTERVALS)
     uniforms = np.random.Generator(np.random.PCG64(0))
 
+    # At least one buffer, so that a short run (--intervals 2000) still measures it.
+    buffers = max(1, n_intervals // CHUNK_INTERVALS)
+
     def stream_limit():
-        for _ in range(n_intervals // CHUNK_INTERVALS):
+        for _ in range(buffers):
             uniforms.random(out=buffer)
 
     def forces_alone(stream):
@@ -79,8 +82,7 @@ def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: flo
     dynamics.euler_reference(nodes[:10], T, mu, 1.0, False, 0, 1e-3)
     for stream in STREAMS:
         distribution.sample(np.random.default_rng(0), 10, stream)
-    rates = {"stream limit (PCG64 random() into a buffer)": _best_rate(
-        stream_limit, n_intervals // CHUNK_INTERVALS * CHUNK_INTERVALS, repeat)}
+    rates = {"stream limit (PCG64 random() into a buffer)": _best_rate(stream_limit, buffers * CHUNK_INTERVALS, repeat)}
     for stream in STREAMS:
         rates[f"forces alone, stream {stream}"] = _best_rate(lambda: forces_alone(stream), n_intervals, repeat)
     rates["exact kernel alone"] = _best_rate(kernel_alone, n_intervals, repeat)
