@@ -169,15 +169,19 @@ class TableSampler:
         inner = np.asarray(raw.breakpoints(lo, top), dtype=float)
         inner = inner[(inner > lo) & (inner < top)]
         cells = CELLS
-        for _ in range(2):
-            edges = np.unique(np.concatenate((self._equal_mass_edges(lo, top, cells), inner)))
+        for _ in range(3):
+            edges = self._equal_mass_edges(np.unique(np.concatenate(([lo], inner, [top]))), cells)
             edges, delegated = self._monotone_cells(edges)
-            # Breakpoints and extrema add cells; fewer equal-mass ones keep
-            # the total at the power of two instead of doubling it.
-            excess = edges.size - 1 - CELLS
-            if excess <= 0 or excess >= CELLS // 2 or cells < CELLS:
+            # Breakpoints, extrema and split cells add to the equal-mass ones.
+            # Aim the total at a power of two N with cells of about 1/N each
+            # (a cell above 1/N spills into the rest): a few extra cells are
+            # made up by fewer equal-mass ones; many, by more of them, up to
+            # the next power of two.
+            count = edges.size - 1
+            target = CELLS if count - CELLS < CELLS // 2 else _next_power_of_two(count)
+            if count == target or cells + target - count < 1:
                 break
-            cells = CELLS - excess
+            cells += target - count
         edges, delegated = self._power_of_two(edges, delegated)
         can_delegate = piece_sampler(lo, top) is not None
         self._build_tables(edges, delegated, can_delegate, pieces, piece_sampler)
@@ -214,18 +218,28 @@ class TableSampler:
                 b = mid
         return b
 
-    def _equal_mass_edges(self, lo: float, top: float, cells: int) -> np.ndarray:
-        """Edges of ``cells`` cells of equal probability on [lo, top] (vectorised bisection)."""
-        total = float(self._mass_below(top))
-        target = total * np.arange(1, cells) / cells
-        a = np.full(cells - 1, lo)
-        b = np.full(cells - 1, top)
+    def _equal_mass_edges(self, joins: np.ndarray, cells: int) -> np.ndarray:
+        """Edges of about ``cells`` cells of equal probability, each within one piece between ``joins``.
+
+        Each piece [joins[i], joins[i+1]] (the window cut at the family's
+        breakpoints) gets cells in proportion to its probability, at least
+        one, so that no cell straddles a join and the cells' probabilities
+        stay about equal however many joins there are (vectorised bisection).
+        """
+        below = np.asarray(self._mass_below(joins), dtype=float)
+        masses = np.maximum(np.diff(below), 0.0)
+        counts = np.maximum(1, np.rint(masses / masses.sum() * cells)).astype(np.int64)
+        piece = np.repeat(np.arange(masses.size), counts - 1)
+        within = np.arange(piece.size) - np.repeat(np.cumsum(counts - 1) - (counts - 1), counts - 1)
+        target = below[piece] + masses[piece] * (within + 1) / counts[piece]
+        a, b = joins[piece].astype(float), joins[piece + 1].astype(float)
         for _ in range(64):
             mid = 0.5 * (a + b)
-            below = self._mass_below(mid) < target
-            a = np.where(below, mid, a)
-            b = np.where(below, b, mid)
-        return np.concatenate(([lo], 0.5 * (a + b), [top]))
+            low = self._mass_below(mid) < target
+            a = np.where(low, mid, a)
+            b = np.where(low, b, mid)
+        edges = np.unique(np.concatenate((joins, 0.5 * (a + b))))
+        return edges[np.concatenate(([True], np.diff(edges) > 0))]
 
     # -- monotone cells --------------------------------------------------------
 
@@ -279,15 +293,24 @@ class TableSampler:
             cuts = self._locate_extrema(x, p, np.flatnonzero(bad))
             inside = (cuts > edges[:-1][bad]) & (cuts < edges[1:][bad])
             edges = np.unique(np.concatenate((edges, cuts[inside])))
-        # Halve the cells whose majorant would hold more than twice their
-        # mass where the pdf is finite and positive (the last cells before the
-        # tail, where it falls by a large factor): a few more cells, instead of
-        # drawing them by the family's slower sampler.
+        # Halve, where the pdf is finite, the cells whose majorant would hold
+        # more than twice their mass while the pdf is positive on them (the
+        # last cells before the tail, where it falls by a large factor), and
+        # those whose wedge alone would hold more than a quarter of an average
+        # cell's probability (where the pdf falls to 0 inside a cell, as at
+        # the ends of an empirical bin with the greatest tilt): a few more
+        # cells, instead of many draws past the fast path or by the family's
+        # slower sampler.
+        average = float(self._mass_below(edges[-1])) / CELLS
         for _ in range(8):
             x, p = self._subgrid(edges)
+            w = np.diff(edges)
             with np.errstate(all="ignore"):
-                loose = (np.isfinite(p).all(axis=1) & (np.min(p, axis=1) > 0)
-                         & (np.diff(edges) * np.max(p, axis=1) > 2.0 * np.diff(self._mass_below(edges))))
+                p_min, p_max = np.min(p, axis=1), np.max(p, axis=1)
+                loose = np.isfinite(p).all(axis=1) & (
+                    ((p_min > 0) & (w * p_max > 2.0 * np.diff(self._mass_below(edges))))
+                    | (w * (p_max - p_min) > 0.25 * average)
+                )
             if not loose.any():
                 break
             edges = np.unique(np.concatenate((edges, 0.5 * (edges[:-1][loose] + edges[1:][loose]))))
@@ -300,6 +323,7 @@ class TableSampler:
         n = edges.size - 1
         extra = _next_power_of_two(n) - n
         if extra:
+            # At most one split per cell: extra < n.
             masses = np.diff(self._mass_below(edges))
             split = np.sort(np.argsort(masses, kind="stable")[::-1][:extra])
             mids = 0.5 * (edges[split] + edges[split + 1])
