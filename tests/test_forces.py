@@ -9,17 +9,18 @@ seed, so it is deterministic.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import re
 
 import numpy as np
 import pytest
+from conftest import REPO
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import integrate, stats
 
-from conftest import REPO
 from stickslip.forces import DEFAULT_SPEC, FAMILIES, STREAMS, ForceDistribution, make_distribution
 
 N = 10**6
@@ -63,7 +64,7 @@ def _pieces(d):
     if d.family == "empirical":
         # The density jumps at every bin edge: one piece per bin.
         edges = np.clip(np.asarray(d.spec["edges"]) / d.scale, lo, hi)
-        return [(a, b) for a, b in zip(edges[:-1], edges[1:]) if b > a]
+        return [(a, b) for a, b in itertools.pairwise(edges) if b > a]
     if math.isinf(hi):
         # Finite first piece so quad resolves the bulk before the infinite map.
         mid = lo + 10.0
@@ -275,7 +276,8 @@ def test_bit_reproducible(name, stream):
     b = d.sample(np.random.default_rng(12345), 50_001, stream)
     np.testing.assert_array_equal(a, b)
     # A fresh object builds the same tables.
-    np.testing.assert_array_equal(a, make_distribution(CASES[name]).sample(np.random.default_rng(12345), 50_001, stream))
+    fresh = make_distribution(CASES[name]).sample(np.random.default_rng(12345), 50_001, stream)
+    np.testing.assert_array_equal(a, fresh)
     c = d.sample(np.random.default_rng(54321), 50_001, stream)
     assert not np.array_equal(a, c)
 

@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from conftest import REPO, copy_workflow, snakemake
 from scipy import special, stats
 
-from conftest import REPO, copy_workflow, snakemake
 from stickslip import forces
 from stickslip.families import Family
 from stickslip.forces import DEFAULT_SPEC, make_distribution, window_of

@@ -84,11 +84,11 @@ def measure(n_intervals: int = 20_000_000, euler_intervals: int = 20_000, T: flo
         distribution.sample(np.random.default_rng(0), 10, stream)
     rates = {"stream limit (PCG64 random() into a buffer)": _best_rate(stream_limit, buffers * CHUNK_INTERVALS, repeat)}
     for stream in STREAMS:
-        rates[f"forces alone, stream {stream}"] = _best_rate(lambda: forces_alone(stream), n_intervals, repeat)
+        rates[f"forces alone, stream {stream}"] = _best_rate(lambda s=stream: forces_alone(s), n_intervals, repeat)
     rates["exact kernel alone"] = _best_rate(kernel_alone, n_intervals, repeat)
     for stream in STREAMS:
         rates[f"simulation (forces + kernel), stream {stream}"] = _best_rate(
-            lambda: simulation(stream), n_intervals, repeat)
+            lambda s=stream: simulation(s), n_intervals, repeat)
     rates["Euler reference, dt = 1e-3"] = _best_rate(euler, euler_intervals, repeat)
     return rates
 
@@ -134,8 +134,9 @@ def measure_families(n_forces: int = 4_000_000, repeat: int = 3) -> dict:
         for stream in STREAMS:
             distribution.sample(np.random.default_rng(0), 10, stream)
 
-            def forces(stream=stream):
-                for _ in _force_batches(replica_generator(0, distribution, 0, stream), distribution, n_forces, stream):
+            def forces(stream=stream, distribution=distribution):
+                rng = replica_generator(0, distribution, 0, stream)
+                for _ in _force_batches(rng, distribution, n_forces, stream):
                     pass
 
             rates[name][stream] = _best_rate(forces, n_forces, repeat)
@@ -160,7 +161,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--T", type=float, default=0.5, help="T' of the run (default 0.5)")
     parser.add_argument("--repeat", type=positive_int, default=3, help="timings per figure; the best is kept (default 3)")
     parser.add_argument("--families", action="store_true",
-                        help="instead, time the forces of every family and truncation on each stream (--intervals forces)")
+                        help="instead, time the forces of every family and truncation on each stream "
+                             "(--intervals forces)")
 
 
 def run(args: argparse.Namespace) -> None:
@@ -195,7 +197,8 @@ def run(args: argparse.Namespace) -> None:
     print(f"  forces alone, stream 2 / stream limit       {forces2 / limit:8.2f}")
     print(f"  simulation, stream 2 / stream limit         {sim2 / limit:8.2f}")
     print(f"  simulation, stream 2 / stream 1             {sim2 / sim1:8.2f}")
-    print(f"  exact kernel / Euler (dt = 1e-3)            {kernel / rates['Euler reference, dt = 1e-3']:8.0f} x        (goal >= 30 x)")
+    euler = rates["Euler reference, dt = 1e-3"]
+    print(f"  exact kernel / Euler (dt = 1e-3)            {kernel / euler:8.0f} x        (goal >= 30 x)")
 
 
 def main(argv=None) -> None:

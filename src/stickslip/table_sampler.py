@@ -244,7 +244,7 @@ class TableSampler:
     # -- monotone cells --------------------------------------------------------
 
     def _subgrid(self, edges):
-        """pdf at SUBPOINTS + 1 points of each cell, the ends one ulp inside: shape (cells, SUBPOINTS + 1)."""
+        """Points and pdf, SUBPOINTS + 1 a cell with its ends one ulp inside; shape (cells, SUBPOINTS + 1) each."""
         a, b = edges[:-1], edges[1:]
         t = np.linspace(0.0, 1.0, SUBPOINTS + 1)
         x = a[:, None] + (b - a)[:, None] * t[None, :]
@@ -383,7 +383,7 @@ class TableSampler:
             add(_WEDGE, a[i], w[i], p_min[i], p_max[i] - p_min[i], -1, wedge[i])
         for i in np.flatnonzero(overflow > 0):
             add(_RECT, a[i], w[i], 0.0, 0.0, -1, overflow[i])
-        for k, (lo, hi, m) in enumerate(self._pieces):
+        for k, (lo, _, m) in enumerate(self._pieces):
             add(_DELEGATED, lo, 0.0, 0.0, 0.0, k, m)
         if not mass:  # never reached (every q is 1), but the kernel needs a table
             add(_RECT, a[0], w[0], 0.0, 0.0, -1, 1.0)
