@@ -81,13 +81,23 @@ def simulate_minutes(wildcards):
 
 def dataset_config(wildcards):
     """The part of a run's config that defines its dataset (fit and figure settings do not)."""
-    return {key: run_config(wildcards)[key] for key in ("name", "description", "grid")}
+    # `stream` only where the run sets it: a run without it keeps its stamp.
+    config_ = run_config(wildcards)
+    return {key: config_[key] for key in ("name", "description", "grid", "stream") if key in config_}
+
+
+def stream_setting(wildcards):
+    """{"stream": N} for a run on a force stream other than 1, else {} (the settings as they were before streams)."""
+    stream = run_grid(wildcards).stream
+    return {} if stream == 1 else {"stream": stream}
 
 
 def trace_settings(wildcards):
     config_, grid = RUNS[wildcards.run]
     curve = grid.curves()[0]
-    return curve | config_["trace"] | {"spec": grid.distributions[curve["distribution"]].spec}
+    return (
+        curve | config_["trace"] | {"spec": grid.distributions[curve["distribution"]].spec} | stream_setting(wildcards)
+    )
 
 
 def comparison_inputs(wildcards):
@@ -124,7 +134,8 @@ def reconcile_curves(wildcards):
 CONFIG_PARTS = {
     "config": run_config,
     "dataset": dataset_config,
-    "forces": lambda w: {"spec": run_grid(w).distributions[w.label].spec, "forces": run_config(w)["forces"]},
+    "forces": lambda w: {"spec": run_grid(w).distributions[w.label].spec, "forces": run_config(w)["forces"]}
+    | stream_setting(w),
     "trace": trace_settings,
     "fit": lambda w: run_config(w)["fit"],
     "compare": lambda w: run_config(w)["compare"],

@@ -17,7 +17,7 @@ rule forces:
         runtime=5,
     params:
         spec=lambda w: RUNS[w.run][1].distributions[w.label].spec,
-        settings=lambda w: run_config(w)["forces"],
+        settings=lambda w: run_config(w)["forces"] | stream_setting(w),
         code=code_digest(SCRIPTS / "forces.py"),
     script:
         "../scripts/forces.py"

@@ -26,6 +26,7 @@ ds = simulate(
     fluctuating=point.fluctuating,
     integrator=point.integrator,
     threads=snakemake.threads,
+    stream=point.stream,
 )
 elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)

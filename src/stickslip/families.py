@@ -98,7 +98,10 @@ class Family:
     An instance is the law at given parameters: ``lo``/``hi`` bound its
     untruncated support in raw units; ``pdf``, ``cdf``, ``sf``, ``ppf``,
     ``isf`` and ``moment`` describe it; ``draw`` (optional) samples it
-    untruncated.
+    untruncated; ``breakpoints`` (optional) names where the pdf jumps, for
+    the table sampler of force stream 2 (:mod:`stickslip.table_sampler`),
+    which otherwise uses only ``pdf``, ``cdf``, ``sf`` and, for the tail
+    beyond its table, ``window_sampler`` or ``ppf``/``isf``.
     """
 
     name: ClassVar[str] = ""
@@ -189,6 +192,19 @@ class Family:
         raise NotImplementedError
 
     draw: Callable | None = None
+
+    def breakpoints(self, lo: float, hi: float):
+        """Raw forces in (lo, hi) where the pdf may jump or kink, for the table sampler.
+
+        The table sampler (:mod:`stickslip.table_sampler`, stream 2) finds the
+        extrema of a smooth pdf by itself; a family whose pdf is piecewise
+        (jumps between bins) names the joins here. Default: none.
+
+        Returns
+        -------
+        array_like of float
+        """
+        return ()
 
     def window_sampler(self, window, inv_scale: float, support_high: float):
         """A sampler of the law on a window, or None for the wrapper's inverse cdf.
