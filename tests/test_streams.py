@@ -25,7 +25,7 @@ from stickslip.families import Family
 from stickslip.forces import DEFAULT_SPEC, make_distribution, window_of
 from stickslip.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point, RunGrid
 from stickslip.simulation import CHUNK_INTERVALS, SEED_DERIVATION, draw_nodes, replica_generator, run_replica, simulate
-from stickslip.table_sampler import TableSampler
+from stickslip.table_sampler import LinearPiecesSampler, TableSampler
 
 Z_BAND = 4.0  # two-sided: a correct sampler fails with probability 6e-5
 
@@ -97,6 +97,61 @@ def test_a_tail_without_an_exact_sampler_is_refused_by_name():
         _table(_Weibull(), own_sampler=False)
     # A bounded window needs none (the pdf is monotone on every cell).
     assert _table(_Weibull(), hi=3.0, own_sampler=False).cells == 2048
+
+
+class _Ramp(Family):
+    """Linear between its breakpoints: p = y/2 on [0, 1] (rising from 0), 1/2 on [1, 2], (3 - y)/2 on [2, 3]."""
+
+    linear_between_breakpoints = True
+    lo, hi = 0.0, 3.0
+
+    def pdf(self, y):
+        y = np.asarray(y, dtype=float)
+        return np.where((y < 0) | (y > 3), 0.0, 0.5 * np.minimum(np.minimum(y, 1.0), 3.0 - y))
+
+    def cdf(self, y):
+        y = np.clip(np.asarray(y, dtype=float), 0.0, 3.0)
+        rise = 0.25 * np.minimum(y, 1.0) ** 2
+        flat = 0.5 * np.clip(y - 1.0, 0.0, 1.0)
+        t = np.clip(y - 2.0, 0.0, 1.0)
+        return rise + flat + 0.5 * t - 0.25 * t * t
+
+    def sf(self, y):
+        return 1.0 - self.cdf(y)
+
+    def breakpoints(self, lo, hi):
+        return (1.0, 2.0)
+
+
+def test_a_density_linear_between_breakpoints_is_drawn_by_one_uniform_per_force():
+    raw = _Ramp()
+    assert float(raw.cdf(3.0)) == 1.0
+    for lo, hi in ((0.0, 3.0), (0.5, 2.5)):  # whole, and cut inside the first and the last piece
+        window = window_of(raw, lo, hi)
+        sampler = LinearPiecesSampler(raw, window, 1.0, (lo, hi))
+        assert sampler.cells == 3 and sampler.acceptance == 1.0 and sampler.rest_probability == 0.0
+        rng = np.random.default_rng(11)
+        x = sampler(rng, 10**6)
+        # One uniform a force: the generator is where drawing 10^6 uniforms leaves it.
+        after = np.random.default_rng(11)
+        after.random(10**6)
+        assert rng.random() == after.random()
+        assert lo <= x.min() and x.max() <= hi
+        mass = float(raw.cdf(hi) - raw.cdf(lo))
+        assert stats.kstest(x, lambda y, lo=lo, mass=mass: (raw.cdf(y) - raw.cdf(lo)) / mass).pvalue > 1e-3
+
+
+def test_a_density_linear_between_breakpoints_needs_a_bounded_window():
+    raw = _Ramp()
+    raw.hi = math.inf
+    with pytest.raises(ValueError, match=r"ramp: a density linear between breakpoints needs a bounded window"):
+        LinearPiecesSampler(raw, window_of(raw, 0.0, math.inf), 1.0, (0.0, math.inf), label="ramp")
+
+
+def test_the_empirical_family_uses_the_linear_pieces_sampler():
+    d = make_distribution({"family": "empirical", "file": str(REPO / "config/data/mueth-samples.txt")})
+    sampler = d.sampler(2)
+    assert isinstance(sampler, LinearPiecesSampler) and sampler.cells == d._raw.bins
 
 
 @pytest.mark.parametrize(

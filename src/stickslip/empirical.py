@@ -431,6 +431,7 @@ class Empirical(Family):
 
     name = "empirical"
     reads_data = True
+    linear_between_breakpoints = True  # linear on each bin (constant for a histogram)
     #: Keys a spec may hold besides family, truncate and normalisation.
     keys = ("file", "kind", "column", "variable", "bins", "sha256", "edges", "masses", "slopes")
 

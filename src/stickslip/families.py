@@ -94,6 +94,11 @@ class Family:
         For a degenerate family, the one raw value it takes; None otherwise.
     reads_data : bool
         Whether a spec names a data file (the law then has no defaults).
+    linear_between_breakpoints : bool
+        Whether the pdf is exactly linear between consecutive
+        :meth:`breakpoints` (and the window's ends): the table sampler then
+        draws each cell's wedge as an exact triangle, with no rejection and
+        no evaluation of the pdf.
 
     An instance is the law at given parameters: ``lo``/``hi`` bound its
     untruncated support in raw units; ``pdf``, ``cdf``, ``sf``, ``ppf``,
@@ -108,6 +113,7 @@ class Family:
     parameters: ClassVar[dict[str, float]] = {}
     point_mass: ClassVar[float | None] = None
     reads_data: ClassVar[bool] = False
+    linear_between_breakpoints: ClassVar[bool] = False
     lo = 0.0
     hi = math.inf
 

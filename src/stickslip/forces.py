@@ -554,9 +554,10 @@ class ForceDistribution:
         if check_stream(stream) == 1:
             return self._sampler
         if self._table is None:
-            from .table_sampler import TableSampler
+            from .table_sampler import LinearPiecesSampler, TableSampler
 
-            self._table = TableSampler(
+            kind = LinearPiecesSampler if self._raw.linear_between_breakpoints else TableSampler
+            self._table = kind(
                 self._raw, self._window, self._inv_scale, self._support, self._piece_sampler, label=self.label
             )
         return self._table
