@@ -5,6 +5,9 @@ description: >
   The paper's model: normal force fluctuating with the Mueth et al. (1998)
   distribution, nodes every relaxation time, Amontons friction, T' from 0.05
   to 0.95.
+# The table-driven exact sampler (config/README.md, "stream"): about 5 times
+# faster forces than stream 1. Every scan inherits it.
+stream: 2
 grid:
   T: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
   # The paper does not state mu; it assumes mu_2 ~ mu for lambda/d, so we

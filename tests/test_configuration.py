@@ -55,8 +55,10 @@ def test_every_shipped_run_resolves_as_before(name):
         runs = check_runs({"scan": name}, REPO / "config", SCHEMA)
     resolved = dict(runs[name][0])
     # Keys added to the schema after the snapshot (issue 9: max_cpu_hours; issue 11: simulate.threads),
-    # each with the default that leaves the run as it was.
+    # each with the default that leaves the run as it was, and the force stream every shipped run
+    # now draws with (issue 11; the snapshot's runs are stream 1, the default where the key is absent).
     assert resolved.pop("max_cpu_hours") == 48 and resolved.pop("simulate") == {"threads": 1}
+    assert resolved.pop("stream") == 2
     assert resolved == BEFORE[name]
     # Order too where it shows: the distribution labels are an axis, and the grid's
     # repr is a rule parameter (Snakemake would rerun the aggregate if it changed).

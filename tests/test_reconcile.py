@@ -230,8 +230,10 @@ def test_reconciliation_products_rank_every_reading(tmp_path):
 
     workdir = copy_workflow(tmp_path)
     (workdir / "config/scans/tiny-reconcile.yaml").write_text(yaml.safe_dump(TINY))
-    snakemake(workdir, "--cores", "2", "--config", "scan=tiny-reconcile")
     out = workdir / "results/tiny-reconcile"
+    # The reconciliation's products only: the run's other products are another rule's test.
+    targets = [f"results/tiny-reconcile/{name}" for name in ("reconcile.nc", "figures/reconcile_constants.png")]
+    snakemake(workdir, *targets, "--cores", "2", "--config", "scan=tiny-reconcile")
     ds = xr.open_dataset(out / "reconcile.nc")
     # 2 curves x 2 estimators x 2 grids x 2 windows x 2^3 convention choices.
     assert ds.sizes["reading"] == 2 * 2 * 2 * 2 * 8

@@ -68,14 +68,30 @@ def points_per_group_job() -> int:
     return size
 
 
-def test_pipeline_through_slurm_matches_local_run(slurm, tiny_run, tmp_path):
+#: Polling for the test: the profile's 10 s suit a real cluster, where jobs run
+#: for minutes; here each job takes seconds, and every poll missed is a wait.
+FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2")
+
+
+def test_pipeline_through_slurm_groups_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
+    # The tiny run's 4 points: without groups 4 SLURM jobs, one per point;
+    # grouped, ceil(4 / group-components) jobs, and the products
+    # bit-identical to the local run's.
+    size = points_per_group_job()
+    n_points = 4
     workdir = copy_workflow(tmp_path)
     # The hard timeout turns a status poll that never ends into a failure.
-    result = snakemake(workdir, "--profile", "profiles/slurm", "--configfile", "config/test.yaml", timeout=900)
+    result = snakemake(
+        workdir, "--profile", "profiles/slurm", *FAST_POLLING, "--configfile=config/test.yaml", timeout=900
+    )
     log = result.stdout + result.stderr
-    assert "SLURM jobid" in log or "slurm" in log.lower()
-    submitted = [line for line in log.splitlines() if "SLURM jobid" in line or "SLURM run ID" in line]
-    assert submitted, log[-3000:]
+    jobs = submitted_jobs(log)
+    assert jobs, log[-3000:]
+    groups = [job for job, folder in jobs.items() if folder == "group_points_simulate"]
+    assert len(groups) == math.ceil(n_points / size) < n_points, jobs
+    assert "rule_simulate" not in jobs.values(), jobs
+    with xr.open_dataset(workdir / "results/test/dataset.nc") as ds:
+        assert ds.sizes["T"] * ds.sizes["mu"] == n_points
     for name in ("results/test/dataset.nc", "results/test/trace.nc", "results/test/forces/mueth.nc"):
         with xr.open_dataset(tiny_run / name) as local, xr.open_dataset(workdir / name) as cluster:
             assert set(local.data_vars) == set(cluster.data_vars)
@@ -83,35 +99,3 @@ def test_pipeline_through_slurm_matches_local_run(slurm, tiny_run, tmp_path):
                 np.testing.assert_array_equal(local[var].values, cluster[var].values, err_msg=f"{name}:{var}")
     for figure in ("fig3_velocity_temperature", "fig4_boundary_conditions"):
         assert (workdir / f"results/test/figures/{figure}.png").stat().st_size > 0
-
-
-def test_points_are_grouped_into_few_slurm_jobs(slurm, tmp_path):
-    # 2 x 6 points: without groups 12 SLURM jobs, one per point; grouped,
-    # ceil(12 / group-components), and bit-identical to a local run.
-    size = points_per_group_job()
-    grid = {
-        "T": [0.1, 0.25, 0.4, 0.55, 0.7, 0.85],
-        "mu": [0.3, 1.2],
-        "intervals": [3000],
-        "burn_in": [50],
-        "replicas": [2],
-        "seed": [5],
-    }
-    n_points = len(grid["T"]) * len(grid["mu"])
-    local = copy_workflow(tmp_path / "local")
-    cluster = copy_workflow(tmp_path / "cluster")
-    for workdir in (local, cluster):
-        (workdir / "config/grouped.yaml").write_text(yaml.safe_dump({"grid": grid}))
-    target = "results/test/dataset.nc"
-    configs = ("--configfile", "config/test.yaml", "config/grouped.yaml")
-    snakemake(local, target, "--cores", "2", *configs)
-    result = snakemake(cluster, target, "--profile", "profiles/slurm", *configs, timeout=900)
-    jobs = submitted_jobs(result.stdout + result.stderr)
-    assert len(jobs) == math.ceil(n_points / size), jobs
-    assert len(jobs) < n_points
-    assert set(jobs.values()) == {"group_points_simulate"}, jobs
-    with xr.open_dataset(local / target) as a, xr.open_dataset(cluster / target) as b:
-        assert a.sizes["T"] * a.sizes["mu"] == n_points
-        assert set(a.data_vars) == set(b.data_vars)
-        for var in a.data_vars:
-            np.testing.assert_array_equal(a[var].values, b[var].values, err_msg=var)

@@ -11,13 +11,15 @@ from __future__ import annotations
 
 import math
 import re
+import shutil
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import REPO, copy_workflow, snakemake
+from conftest import REPO, jobs_planned
 from scipy import special, stats
 
 from stickslip import forces
@@ -284,37 +286,21 @@ def test_the_run_key_sets_every_point_and_is_checked_by_name():
 
 
 @pytest.mark.slow
-def test_a_stream_two_run_is_bit_identical_across_cores_and_incremental_runs(tmp_path):
-    config = _run_config(stream=2)
-    config["limits"] = {"enabled": False}
+def test_the_shipped_runs_are_stream_two_and_never_read_stream_one_points(tiny_run, tmp_path):
+    # The shipped config sets stream 2, and a --configfile merged onto it (the
+    # tiny run's config/test.yaml) inherits it. Bit-identity across cores,
+    # orders and incremental runs is tested on these runs by test_pipeline and
+    # test_scans.
+    stored = sorted(p.relative_to(tiny_run) for p in (tiny_run / "results/points").rglob("*.nc"))
+    assert len(stored) == 4 and all("_stream2/" in str(p) for p in stored)
+    with xr.open_dataset(tiny_run / "results/test/dataset.nc") as ds:
+        assert ds.attrs["force_stream"] == 2
+    # The same run on stream 1, in the same results folder, has none of its points.
+    workdir = Path(shutil.copytree(tiny_run, tmp_path / "run", symlinks=True))
     target = "results/test/dataset.nc"
-    at_once = copy_workflow(tmp_path / "at-once")
-    (at_once / "config/v2.yaml").write_text(yaml.safe_dump(config))
-    snakemake(at_once, target, "--cores", "2", "--configfile", "config/v2.yaml")
-    stored = sorted(p.relative_to(at_once) for p in (at_once / "results/points").rglob("*.nc"))
-    assert stored and all("_stream2/" in str(p) for p in stored)
-
-    incremental = copy_workflow(tmp_path / "incremental")
-    first = config | {"grid": config["grid"] | {"T": [0.8, 0.2, 0.6]}}  # the fits need three
-    (incremental / "config/v2.yaml").write_text(yaml.safe_dump(first))
-    snakemake(incremental, target, "--cores", "1", "--configfile", "config/v2.yaml")
-    (incremental / "config/v2.yaml").write_text(yaml.safe_dump(config))
-    snakemake(incremental, target, "--cores", "1", "--configfile", "config/v2.yaml")
-    for path in stored:
-        with xr.open_dataset(at_once / path) as a, xr.open_dataset(incremental / path) as b:
-            for name in a.variables:
-                np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=f"{path}: {name}")
-            assert a.attrs["force_stream"] == 2
-    with xr.open_dataset(at_once / target) as a, xr.open_dataset(incremental / target) as b:
-        for name in a.variables:
-            np.testing.assert_array_equal(a[name].values, b[name].values)
-        assert a.attrs["force_stream"] == 2
-
-    # The same run on stream 1 in the same results folder shares no point with it.
-    (at_once / "config/v1.yaml").write_text(yaml.safe_dump(_run_config() | {"limits": {"enabled": False}}))
-    snakemake(at_once, target, "--cores", "2", "--configfile", "config/v1.yaml")
-    v1 = {p.relative_to(at_once) for p in (at_once / "results/points").rglob("*.nc")} - set(stored)
-    assert len(v1) == len(stored) and not any("_stream" in str(p) for p in v1)
+    assert jobs_planned(workdir, "--configfile=config/test.yaml", target) == {}
+    planned = jobs_planned(workdir, "--configfile=config/test.yaml", "--config", "stream=1", "--", target)
+    assert planned["simulate"] == len(stored)
 
 
 def test_the_alias_table_never_draws_a_component_without_weight():

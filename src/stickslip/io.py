@@ -23,11 +23,16 @@ import secrets
 import signal
 import threading
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from . import __version__
+
+if TYPE_CHECKING:
+    # Imported where a dataset is read: a point job then integrates before
+    # xarray (and pandas, which it loads) are imported, 0.4 s on a busy core.
+    import xarray as xr
 
 #: The CF version the products follow (the global ``Conventions`` attribute).
 CONVENTIONS = "CF-1.10"
@@ -225,6 +230,8 @@ def cf_encoding(ds: xr.Dataset) -> dict:
 
 def read_dataset(path) -> xr.Dataset:
     """Open a NetCDF file fully into memory (so that it can be replaced later)."""
+    import xarray as xr
+
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
 
