@@ -78,7 +78,7 @@ def imported_modules(source: str, package_dir: Path = PACKAGE_DIR) -> set[str]:
         for node in ast.parse(source).body
         if not (isinstance(node, ast.FunctionDef) and node.name == "__getattr__")
     ]
-    for node in (inner for top in body for inner in ast.walk(top)):
+    for node in _statements(body):
         if isinstance(node, ast.Import):
             parts = [alias.name.split(".") for alias in node.names]
             found |= {path[1] if len(path) > 1 else "__init__" for path in parts if path[0] == __package__}
@@ -93,6 +93,18 @@ def imported_modules(source: str, package_dir: Path = PACKAGE_DIR) -> set[str]:
                     alias.name if (package_dir / f"{alias.name}.py").exists() else "__init__" for alias in node.names
                 }
     return found
+
+
+def _statements(nodes):
+    """Every statement in ``nodes`` and in the bodies nested in them (imports are statements, never expressions)."""
+    # Not ast.walk: descending into expressions visits ten times the nodes, and
+    # every Snakemake call parses the package once for the rules' digests.
+    for node in nodes:
+        yield node
+        for field in ("body", "orelse", "finalbody", "handlers", "cases"):
+            children = getattr(node, field, None)
+            if isinstance(children, list):
+                yield from _statements(children)
 
 
 @functools.cache
