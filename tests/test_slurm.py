@@ -91,7 +91,7 @@ def test_pipeline_through_slurm_groups_the_points_and_matches_local_run(slurm, t
     assert len(groups) == math.ceil(n_points / size) < n_points, jobs
     assert "rule_simulate" not in jobs.values(), jobs
     with xr.open_dataset(workdir / "results/test/dataset.nc") as ds:
-        assert ds.sizes["T"] * ds.sizes["mu"] == n_points
+        assert ds.sizes["T"] == n_points  # one curve
     for name in ("results/test/dataset.nc", "results/test/trace.nc", "results/test/forces/mueth.nc"):
         with xr.open_dataset(tiny_run / name) as local, xr.open_dataset(workdir / name) as cluster:
             assert set(local.data_vars) == set(cluster.data_vars)

@@ -74,22 +74,25 @@ set-resources:
 # minutes per point, so the limit asked is generous).
 #
 # Size: at least ~2 minutes of simulation per SLURM job at the paper's point
-# size, 16 replicas x (4e6 + 1000) intervals = 6.4e7 intervals. The whole
-# simulation runs at 20 M intervals/s on one core (issue 11, `python -m
-# stickslip.benchmark` on the 2-core development machine), so a paper point
-# is 3.2 s of work, and 120 s / 3.2 s = 37.5: 40 points, 128 s of work.
+# size, 16 replicas x (4e6 + 1000) intervals = 6.4e7 intervals. On force
+# stream 2 (the shipped runs) the whole simulation runs at 27 M intervals/s
+# on one core of the 2-core development machine (`python -m
+# stickslip.benchmark`, idle), so a paper point is 2.4 s of work; in the
+# paper run its job took 3.4-4.6 CPU-s with its start and write
+# (results/benchmarks/). 120 s / 2.4 s = 50; a node twice as fast halves
+# that: 75 points, 180 s of work here and 90-120 s on a faster node.
 # Each point also costs a Snakemake start inside the job (the plugin runs
 # every job of a group through `srun python -m snakemake --target-jobs ...`)
 # and the script's start and write, a few seconds more (README, "Running on
-# a cluster"), so a group job of 40 paper points runs for several minutes.
-# With threads t per point, or a faster sampler at r M intervals/s, a point
-# is 64 / (r t) s: keep 120 s of work with group-components >= 120 r t / 64
-# (e.g. r = 40, t = 1: 75).
+# a cluster"), so a group job of 75 paper points runs for several minutes.
+# With threads t per point, or a sampler at r M intervals/s, a point is
+# 64 / (r t) s: keep 120 s of work with group-components >= 120 r t / 64
+# (r = 27, t = 1: 51).
 # EDIT: points per SLURM job (the 2 minutes are a floor, not a ceiling).
 groups:
   - simulate=points
 group-components:
-  - points=40
+  - points=75
 resources:
   - points_at_once=1
 set-resource-scopes:
