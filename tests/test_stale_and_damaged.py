@@ -12,6 +12,7 @@ import yaml
 from conftest import REPO, copy_workflow, jobs_planned, jobs_run, snakemake
 
 from stickslip import integrity, planning
+from stickslip.forces import STREAMS
 from stickslip.grid import Point
 from stickslip.io import read_dataset
 
@@ -188,13 +189,16 @@ def _point(**values):
 
 
 def test_cost_model():
-    # A paper point at the measured rate, and Euler's steps per interval.
-    assert planning.point_cpu_seconds(_point()) == pytest.approx(16 * 4_001_000 / planning.EXACT_INTERVALS_PER_SECOND)
+    # A paper point at the measured rate of its stream, and Euler's steps per interval.
+    rates = planning.EXACT_INTERVALS_PER_SECOND
+    assert planning.point_cpu_seconds(_point()) == pytest.approx(16 * 4_001_000 / rates[1])
+    assert planning.point_cpu_seconds(_point(stream=2)) == pytest.approx(16 * 4_001_000 / rates[2])
+    assert set(rates) == set(STREAMS)
     euler = planning.point_cpu_seconds(_point(integrator="euler-0.01"))
     assert euler == pytest.approx(16 * 4_001_000 * 100 / planning.EULER_STEPS_PER_SECOND)
     assert planning.time_limit_minutes(_point()) == 2
     assert planning.time_limit_minutes(_point(intervals=10**10)) == pytest.approx(
-        planning.TIME_LIMIT_FACTOR * 16 * (10**10 + 1000) / planning.EXACT_INTERVALS_PER_SECOND / 60, abs=1
+        planning.TIME_LIMIT_FACTOR * 16 * (10**10 + 1000) / rates[1] / 60, abs=1
     )
 
 

@@ -252,7 +252,9 @@ def run(args: argparse.Namespace) -> None:
     print(f"  simulation, stream 2 / stream 1             {sim2 / sim1:8.2f}")
     # Forces then kernel on the same intervals, nothing else: 1 / (1/f + 1/k).
     in_series = 1.0 / (1.0 / forces2 + 1.0 / kernel)
-    print(f"  simulation, stream 2 / (forces then kernel) {sim2 / in_series:8.2f}          (1 = no cost beyond the two)")
+    print(
+        f"  simulation, stream 2 / (forces then kernel) {sim2 / in_series:8.2f}          (1 = no cost beyond the two)"
+    )
     euler = rates["Euler reference, dt = 1e-3"]
     print(f"  exact kernel / Euler (dt = 1e-3)            {kernel / euler:8.0f} x        (goal >= 30 x)")
 

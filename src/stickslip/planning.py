@@ -16,10 +16,12 @@ from pathlib import Path
 from .dynamics import parse_integrator
 from .grid import Point
 
-#: Intervals per second of a whole exact simulation on one core: a paper
-#: point (16 replicas x 4e6 intervals) takes 4.6 s in its job (README,
-#: "Running on a cluster"; `stickslip benchmark` measures the kernel alone).
-EXACT_INTERVALS_PER_SECOND = 2.0e7
+#: Intervals per second of a point's job on one core, exact integrator, by
+#: force stream: on stream 2 a paper point (16 replicas x 4e6 intervals) took
+#: 3.3 CPU-s in its job, start and write included (the paper run, README,
+#: "Quick start"); stream 1's whole simulation runs at 0.41 of stream 2's
+#: (`stickslip benchmark`), about 6.9 s a paper point with the job's start.
+EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.0e7}
 #: Forward-Euler steps per second on one core: a point of 16 x 1e6 intervals
 #: at dt = 0.01 (1.6e9 steps) takes about 8 s (the reconciliation scan).
 EULER_STEPS_PER_SECOND = 2.0e8
@@ -33,7 +35,7 @@ def point_cpu_seconds(point: Point) -> float:
     intervals = point.replicas * (point.intervals + point.burn_in)
     dt = parse_integrator(point.integrator)
     if dt is None:
-        return intervals / EXACT_INTERVALS_PER_SECOND
+        return intervals / EXACT_INTERVALS_PER_SECOND[point.stream]
     return intervals * max(1.0, point.tau / dt) / EULER_STEPS_PER_SECOND
 
 
@@ -103,7 +105,7 @@ def describe(plan: Plan) -> str:
         return f"stickslip: {plan.points} points, all simulated already"
     return (
         f"stickslip: {plan.points} points, {plan.to_simulate} to simulate: about {_duration(plan.cpu_hours)} of CPU "
-        f"({plan.cpu_hours:.3g} CPU-hours at {EXACT_INTERVALS_PER_SECOND:.0e} intervals/s per core); "
+        f"({plan.cpu_hours:.3g} CPU-hours at the development machine's rates, stickslip.planning); "
         f"the largest job about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
     )
 
