@@ -37,7 +37,9 @@ every result before it, uses the family's own sampler (rejection for mueth),
 numpy's generator methods, or the inverse cdf; version 2 uses the
 table-driven rejection sampler of :mod:`stickslip.table_sampler` for every
 family (an alias table over a piecewise-constant majorant of the true pdf,
-with the family's own exact sampler beyond the table). The two give
+with the family's own exact sampler beyond the table; for a pdf linear
+between breakpoints, an alias table over the pieces and each piece's exact
+inverse cdf). The two give
 different numbers from the same generator, so a stream version is part of a
 point's identity and of its seed derivation (:mod:`stickslip.simulation`).
 

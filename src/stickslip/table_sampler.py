@@ -5,6 +5,11 @@ The sampler draws from the true density p of a family on a window [lo, hi]
 ``sf`` and an exact sampler of a sub-window for the pieces the table does not
 cover), so that a new family needs nothing for it.
 
+A family whose pdf is linear between its breakpoints (the empirical
+densities) is drawn instead by :class:`LinearPiecesSampler`: an alias table
+over its pieces and the exact inverse of each piece's linear cdf, one uniform
+a force and no rejection.
+
 Construction (once per distribution, in Python)
 -----------------------------------------------
 1. The window is cut into about :data:`CELLS` cells of equal probability
