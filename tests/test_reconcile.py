@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 
 import numpy as np
 import pytest
@@ -249,3 +250,15 @@ def test_reconciliation_products_rank_every_reading(tmp_path):
     assert "## How the ranking is computed" in text and "## Per constant" in text
     for name in ("reconcile_constants.pdf", "reconcile_constants.png"):
         assert (out / "figures" / name).stat().st_size > 0
+
+
+def test_the_mu_matching_the_paper_is_nan_where_beta_makes_c2_barely_move_with_mu():
+    from stickslip.analysis import _mu_matching
+
+    # c2 ~ mu^(2 - beta): at beta = 1.5 the paper's 1.8 from 1.2 at mu = 0.6 needs mu = 0.6 * 1.5^2.
+    assert _mu_matching("c2", 1.2, 1.5, 0.6) == pytest.approx(0.6 * 1.5**2)
+    assert _mu_matching("c1", 0.255, 1.5, 0.6) == pytest.approx(1.2)
+    # At beta = 2 no mu moves c2; just below, the mu would be past any float (it raised OverflowError).
+    for beta in (2.0, np.float64(2.0), 2.0 - 1e-12, 2.0 + 1e-12, math.nan):
+        assert math.isnan(_mu_matching("c2", 1.2, beta, 0.6)), beta
+    assert math.isnan(_mu_matching("c2", math.nan, 1.5, 0.6))

@@ -187,6 +187,13 @@ def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
     if power == 1:
         return mu * paper / estimate
     if power == TWO_MINUS_BETA:
+        # With beta at or near 2, c2 barely moves with mu: no finite, non-zero
+        # mu may reach the paper's value (1 / (2 - beta) is infinite or huge).
+        if not np.isfinite(beta) or beta == 2.0:
+            return math.nan
+        exponent = math.log(paper / estimate) / (2.0 - float(beta))
+        if abs(exponent) > 700.0:  # exp would overflow or underflow to 0
+            return math.nan
         return mu * (paper / estimate) ** (1.0 / (2.0 - beta))
     return math.nan
 
