@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from stickslip import dynamics
-from stickslip.forces import DEFAULT_SPEC, make_distribution
+from stickslip.forces import DEFAULT_SPEC, STREAMS, make_distribution
 from stickslip.simulation import draw_nodes, replica_generator, simulate, trajectory
 
 EPS = np.finfo(float).eps
@@ -203,8 +203,9 @@ def test_velocity_over_mu_does_not_depend_on_mu(fluctuating):
     np.testing.assert_array_equal(a.stick_count, b.stick_count)
 
 
-def test_results_are_bit_reproducible_and_common_across_T_sets():
-    kw = dict(mu=0.6, intervals=5_000, burn_in=100, replicas=3, seed=9)
+@pytest.mark.parametrize("stream", list(STREAMS))
+def test_results_are_bit_reproducible_and_common_across_T_sets(stream):
+    kw = dict(mu=0.6, intervals=5_000, burn_in=100, replicas=3, seed=9, stream=stream)
     a = simulate([0.3, 0.5, 0.7], **kw)
     b = simulate([0.5], **kw)
     c = simulate([0.3, 0.5, 0.7], **kw)
@@ -212,6 +213,8 @@ def test_results_are_bit_reproducible_and_common_across_T_sets():
         np.testing.assert_array_equal(a[name].values, c[name].values)
         np.testing.assert_array_equal(a[name].sel(T=[0.5]).values, b[name].values)
     assert not np.array_equal(a.velocity_mean.isel(replica=0), a.velocity_mean.isel(replica=1))
+    if stream != 1:  # stream 1 keeps the attributes and seeds it always had
+        assert a.attrs["force_stream"] == stream and f"replica, {stream}))" in a.attrs["seed_derivation"]
 
 
 @pytest.mark.parametrize(

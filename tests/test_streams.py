@@ -189,16 +189,12 @@ def test_stream_two_has_its_own_seeds_and_numbers():
     assert not np.array_equal(a, draw_nodes(replica_generator(7, d, 0), d, 1000))
 
 
-def test_stream_two_simulations_are_reproducible_and_common_across_T_sets():
-    kw = dict(mu=0.6, intervals=5_000, burn_in=100, replicas=3, seed=9, stream=2)
-    a = simulate([0.3, 0.5, 0.7], **kw)
-    b = simulate([0.5], **kw)
-    c = simulate([0.3, 0.5, 0.7], **kw)
-    for name in a.data_vars:
-        np.testing.assert_array_equal(a[name].values, c[name].values)
-        np.testing.assert_array_equal(a[name].sel(T=[0.5]).values, b[name].values)
+def test_stream_two_simulates_the_same_law_with_other_numbers_than_stream_one():
+    # Reproducibility across T' sets, per stream: tests/test_dynamics.py.
+    kw = dict(mu=0.6, intervals=5_000, burn_in=100, replicas=3, seed=9)
+    a = simulate([0.3, 0.5, 0.7], **kw, stream=2)
     assert a.attrs["force_stream"] == 2 and "replica, 2))" in a.attrs["seed_derivation"]
-    v1 = simulate([0.3, 0.5, 0.7], **(kw | {"stream": 1}))
+    v1 = simulate([0.3, 0.5, 0.7], **kw, stream=1)
     assert "force_stream" not in v1.attrs and v1.attrs["seed_derivation"] == SEED_DERIVATION
     assert not np.array_equal(a.velocity_mean.values, v1.velocity_mean.values)
     # Both are exact: the same law, so the same <V'> within the replicas' spread.

@@ -194,6 +194,7 @@ def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
         exponent = math.log(paper / estimate) / (2.0 - float(beta))
         if abs(exponent) > 700.0:  # exp would overflow or underflow to 0
             return math.nan
+        # The power itself as before, so that ordinary values keep their bits.
         return mu * (paper / estimate) ** (1.0 / (2.0 - beta))
     return math.nan
 

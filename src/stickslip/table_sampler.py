@@ -127,6 +127,13 @@ def _vose(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return prob, alias
 
 
+def _window_mass_below(raw, window, x):
+    """Raw probability of [window.lo, x] (x in the window), from the side that keeps precision (sf in the upper tail)."""
+    if window.upper:
+        return window.s_lo - raw.sf(x)
+    return raw.cdf(x) - window.f_lo
+
+
 def _next_power_of_two(n: int) -> int:
     return 1 << max(0, (int(n) - 1).bit_length())
 
@@ -163,8 +170,7 @@ class TableSampler:
         self._hi_final = float(support[1])
         self._label = label or raw.name
         lo, hi = float(window.lo), float(window.hi)
-        self._upper = window.upper
-        self._s_lo, self._f_lo, self._s_hi = window.s_lo, window.f_lo, window.s_hi
+        self._window = window
 
         pieces = []  # (lo, hi, mass) of the delegated pieces, raw units
         top = hi
@@ -195,13 +201,11 @@ class TableSampler:
 
     def _mass_below(self, x):
         """Raw probability of [lo, x] (x in the window), from the side that keeps precision."""
-        if self._upper:
-            return self._s_lo - self._raw.sf(x)
-        return self._raw.cdf(x) - self._f_lo
+        return _window_mass_below(self._raw, self._window, x)
 
     def _mass_above(self, x):
         """Raw probability of [x, hi]."""
-        return self._raw.sf(x) - self._s_hi
+        return self._raw.sf(x) - self._window.s_hi
 
     def _grid_top(self, lo: float, tail: float) -> float:
         """x_t > lo with probability ``tail`` above it (bisection; the window is unbounded)."""
@@ -614,11 +618,7 @@ class LinearPiecesSampler:
             raise ValueError(f"{label}: a density linear between breakpoints needs a bounded window, got [{lo}, {hi}]")
         inner = np.asarray(raw.breakpoints(lo, hi), dtype=float)
         edges = np.unique(np.concatenate(([lo], inner[(inner > lo) & (inner < hi)], [hi])))
-        if window.upper:
-            below = window.s_lo - np.asarray(raw.sf(edges), dtype=float)
-        else:
-            below = np.asarray(raw.cdf(edges), dtype=float) - window.f_lo
-        masses = np.maximum(np.diff(below), 0.0)
+        masses = np.maximum(np.diff(np.asarray(_window_mass_below(raw, window, edges), dtype=float)), 0.0)
         with np.errstate(all="ignore"):
             p0 = np.asarray(raw.pdf(np.nextafter(edges[:-1], edges[1:])), dtype=float)
             p1 = np.asarray(raw.pdf(np.nextafter(edges[1:], edges[:-1])), dtype=float)
@@ -635,10 +635,9 @@ class LinearPiecesSampler:
             + (alias_scale, start[alias], width[alias], 1.0 - slope[alias], 4.0 * slope[alias])
         )
         self._lo_final, self._hi_final = float(support[0]), float(support[1])
-        #: The pieces, their raw edges (shape (pieces + 1,)) and probabilities (shape (pieces,)).
+        #: The pieces and their raw edges, shape (pieces + 1,).
         self.cells = masses.size
         self.edges = edges
-        self.masses = masses / masses.sum()
         #: Each piece's pdf at its ends, raw units, shape (pieces,) each.
         self.bounds = (np.minimum(p0, p1), np.maximum(p0, p1))
         self.delegated = np.zeros(masses.size, dtype=bool)
