@@ -22,11 +22,12 @@ def default_nodes(n, seed=0):
 
 
 def run(nodes, T, mu=1.0, tau=1.0, tangential=False, n_skip=0):
+    """One lane of the kernel: velocities (n_T,) and accumulators (n_T, N_ACC)."""
     T = np.atleast_1d(np.asarray(T, dtype=float))
-    velocity = np.zeros(T.size)
-    acc = np.zeros((T.size, dynamics.N_ACC))
-    dynamics.advance(nodes, T, mu, tau, tangential, n_skip, velocity, acc)
-    return velocity, acc
+    velocity = np.zeros((1, T.size))
+    acc = np.zeros((1, T.size, dynamics.N_ACC))
+    dynamics.advance(nodes.reshape(1, -1), T, mu, tau, tangential, n_skip, velocity, acc)
+    return velocity[0], acc[0]
 
 
 @pytest.mark.parametrize("tangential", [False, True])
@@ -250,6 +251,41 @@ def test_threads_give_bit_identical_results(spec, fluctuating, integrator):
         assert threaded.attrs == serial.attrs
 
 
+@pytest.mark.parametrize("tangential", [False, True])
+@pytest.mark.parametrize("lanes", [1, 3, 7, 16])
+def test_each_lane_is_bit_identical_to_the_same_lane_run_alone(lanes, tangential):
+    # Lane counts that are not a multiple of the vector width run their last
+    # lanes in the loop's scalar remainder: both paths must round the same.
+    distribution = make_distribution(DEFAULT_SPEC)
+    nodes = np.stack([draw_nodes(replica_generator(4, distribution, r), distribution, 3_000) for r in range(lanes)])
+    T = np.array([0.05, 0.35, 0.6, 0.95])
+    for kernel, extra in ((dynamics.advance, ()), (dynamics.advance_euler, (0.05,))):
+        velocity = np.zeros((lanes, T.size))
+        acc = np.zeros((lanes, T.size, dynamics.N_ACC))
+        kernel(nodes, T, 0.7, 1.0, tangential, 50, *extra, velocity, acc)
+        for r in range(lanes):
+            alone_v = np.zeros((1, T.size))
+            alone = np.zeros((1, T.size, dynamics.N_ACC))
+            kernel(nodes[r : r + 1], T, 0.7, 1.0, tangential, 50, *extra, alone_v, alone)
+            assert np.array_equal(acc[r], alone[0]) and np.array_equal(velocity[r], alone_v[0]), (kernel, r)
+
+
+@pytest.mark.parametrize("replicas", [[4, 0, 2], list(range(9))])
+def test_replicas_side_by_side_are_the_replicas_run_one_by_one(replicas):
+    from stickslip.simulation import LANES, PAD_FROM, run_replicas
+
+    assert 3 < PAD_FROM <= 9  # so that three replicas run unpadded and nine padded with idle lanes
+    distribution = make_distribution(DEFAULT_SPEC)
+    args = ([0.2, 0.7], 0.6, distribution, 5_000, 100, 9)
+    together = run_replicas(*args, replicas=replicas)
+    assert together.shape == (len(replicas), 2, dynamics.N_ACC)
+    for lane, r in enumerate(replicas):
+        assert np.array_equal(together[lane], run_replicas(*args, replicas=[r])[0]), r
+    for bad in ([], list(range(LANES + 1))):
+        with pytest.raises(ValueError, match=f"replicas = .*1 to {LANES}"):
+            run_replicas(*args, replicas=bad)
+
+
 def test_kernels_release_the_gil():
     # Without nogil the replica threads of simulate() would run one at a time.
     for kernel in (dynamics.advance, dynamics.advance_euler, dynamics.record):
@@ -259,11 +295,11 @@ def test_kernels_release_the_gil():
 def test_batches_join_without_a_seam():
     # Runs longer than one batch must see a continuous force: the same result
     # as integrating one long node array.
-    from stickslip.simulation import CHUNK_INTERVALS, run_replica
+    from stickslip.simulation import CHUNK_INTERVALS, run_replicas
 
     distribution = make_distribution(DEFAULT_SPEC)
     n = 2 * CHUNK_INTERVALS + 123
-    acc = run_replica([0.4], 1.0, distribution, n - 10, 10, seed=2, replica=1)
+    acc = run_replicas([0.4], 1.0, distribution, n - 10, 10, seed=2, replicas=[1])[0]
     nodes = draw_nodes(replica_generator(2, distribution, 1), distribution, n)
     _, whole = run(nodes, 0.4, n_skip=10)
     np.testing.assert_allclose(acc, whole, rtol=1e-13)

@@ -54,9 +54,10 @@ def test_as_written_is_the_unit_mean_law_with_T_and_mu_rescaled_by_the_raw_mean(
 def test_every_estimator_equals_the_time_average_at_constant_velocity():
     # T' = P' = 1 exactly: no force, so a particle sliding at 0.7 keeps 0.7.
     nodes = np.ones(1_001)
-    velocity = np.array([0.7])
-    acc = np.zeros((1, dynamics.N_ACC))
-    dynamics.advance(nodes, np.array([1.0]), 0.8, 1.0, False, 10, velocity, acc)
+    velocity = np.array([[0.7]])
+    acc = np.zeros((1, 1, dynamics.N_ACC))
+    dynamics.advance(nodes.reshape(1, -1), np.array([1.0]), 0.8, 1.0, False, 10, velocity, acc)
+    acc = acc[0]
     stats = _statistics(acc)
     for estimator, (mean, square, _) in ESTIMATORS.items():
         assert stats[mean][0] == pytest.approx(0.7, rel=1e-14), estimator
@@ -68,10 +69,10 @@ def test_every_estimator_equals_the_time_average_at_constant_velocity():
 def test_euler_converges_to_the_exact_kernel_for_every_estimator(T):
     distribution = make_distribution(DEFAULT_SPEC)
     nodes = draw_nodes(replica_generator(5, distribution, 0), distribution, 3_000)
-    velocity = np.zeros(1)
-    acc = np.zeros((1, dynamics.N_ACC))
-    dynamics.advance(nodes, np.array([T]), 1.0, 1.0, False, 100, velocity, acc)
-    exact = _statistics(acc)
+    velocity = np.zeros((1, 1))
+    acc = np.zeros((1, 1, dynamics.N_ACC))
+    dynamics.advance(nodes.reshape(1, -1), np.array([T]), 1.0, 1.0, False, 100, velocity, acc)
+    exact = _statistics(acc[0])
     errors = {name: [] for name, *_ in ESTIMATORS.values()}
     for dt in (1e-2, 1e-3, 1e-4):
         euler = _statistics(dynamics.euler_reference(nodes, T, 1.0, 1.0, False, 100, dt)[None, :])

@@ -26,7 +26,7 @@ from stickslip import forces
 from stickslip.families import Family
 from stickslip.forces import DEFAULT_SPEC, make_distribution, window_of
 from stickslip.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point, RunGrid
-from stickslip.simulation import CHUNK_INTERVALS, SEED_DERIVATION, draw_nodes, replica_generator, run_replica, simulate
+from stickslip.simulation import CHUNK_INTERVALS, SEED_DERIVATION, draw_nodes, replica_generator, run_replicas, simulate
 from stickslip.table_sampler import LinearPiecesSampler, TableSampler
 
 Z_BAND = 4.0  # two-sided: a correct sampler fails with probability 6e-5
@@ -207,12 +207,13 @@ def test_stream_two_batches_join_without_a_seam():
     n = 2 * CHUNK_INTERVALS + 123
     nodes = draw_nodes(replica_generator(2, d, 1, 2), d, n, stream=2)
     assert nodes.size == n + 1
-    # The batches are drawn in place into one buffer: run_replica sees these nodes.
+    # The batches are drawn in place into one buffer: run_replicas sees these nodes.
     from stickslip import dynamics
 
-    acc = run_replica([0.4], 1.0, d, n - 10, 10, seed=2, replica=1, stream=2)
-    whole = np.zeros((1, dynamics.N_ACC))
-    dynamics.advance(nodes, np.array([0.4]), 1.0, 1.0, False, 10, np.zeros(1), whole)
+    acc = run_replicas([0.4], 1.0, d, n - 10, 10, seed=2, replicas=[1], stream=2)[0]
+    whole = np.zeros((1, 1, dynamics.N_ACC))
+    dynamics.advance(nodes.reshape(1, -1), np.array([0.4]), 1.0, 1.0, False, 10, np.zeros((1, 1)), whole)
+    whole = whole[0]
     # Sums split over batches round differently from one long sum: rtol, and an atol for the
     # drive integral, a sum of ~1e5 terms of order 1 that cancel to ~1e-3 (rounding ~1e-11).
     np.testing.assert_allclose(acc, whole, rtol=1e-13, atol=1e-9)
@@ -223,7 +224,7 @@ def test_stream_two_is_the_same_on_threads_sharing_one_distribution():
     d = make_distribution({"family": "gamma", "k": 0.7, "truncate": [None, 4.0]})
 
     def replica(r):
-        return run_replica([0.3, 0.6], 0.6, d, 3 * CHUNK_INTERVALS, 10, seed=3, replica=r, stream=2)
+        return run_replicas([0.3, 0.6], 0.6, d, 3 * CHUNK_INTERVALS, 10, seed=3, replicas=[r], stream=2)
 
     serial = [replica(r) for r in range(6)]
     with ThreadPoolExecutor(max_workers=3) as pool:

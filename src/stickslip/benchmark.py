@@ -61,11 +61,16 @@ def measure(
     # takes this module's options) does not wait for numba.
     from . import dynamics
     from .forces import DEFAULT_SPEC, STREAMS, make_distribution
-    from .simulation import CHUNK_INTERVALS, _force_batches, draw_nodes, replica_generator, run_replica
+    from .simulation import CHUNK_INTERVALS, LANES, _force_batches, draw_nodes, replica_generator, run_replicas
 
     distribution = make_distribution(spec or DEFAULT_SPEC)
     T_values = np.array([T])
+    # The side-by-side cases run LANES replicas of n_intervals / LANES each: the same work in all.
+    per_lane = max(1, n_intervals // LANES)
     nodes = draw_nodes(replica_generator(0, distribution, 0), distribution, n_intervals)
+    lane_nodes = np.stack(
+        [draw_nodes(replica_generator(0, distribution, r), distribution, per_lane) for r in range(LANES)]
+    )
     buffer = np.empty(CHUNK_INTERVALS)
     uniforms = np.random.Generator(np.random.PCG64(0))
 
@@ -80,27 +85,34 @@ def measure(
         for _ in _force_batches(replica_generator(0, distribution, 0, stream), distribution, n_intervals, stream):
             pass
 
-    def kernel_alone():
-        dynamics.advance(nodes, T_values, mu, 1.0, False, 0, np.zeros(1), np.zeros((1, dynamics.N_ACC)))
+    def kernel_alone(lanes):
+        these = nodes.reshape(1, -1) if lanes == 1 else lane_nodes
+        dynamics.advance(these, T_values, mu, 1.0, False, 0, np.zeros((lanes, 1)), np.zeros((lanes, 1, dynamics.N_ACC)))
 
-    def simulation(stream):
-        run_replica(T_values, mu, distribution, n_intervals, 0, seed=0, replica=0, stream=stream)
+    def simulation(stream, lanes):
+        run_replicas(T_values, mu, distribution, n_intervals // lanes, 0, 0, range(lanes), stream=stream)
 
     def euler():
         dynamics.euler_reference(nodes[: euler_intervals + 1], T, mu, 1.0, False, 0, 1e-3)
 
     # compile (or load from numba's cache), and build stream 2's tables, before timing
-    dynamics.advance(nodes[:10], T_values, mu, 1.0, False, 0, np.zeros(1), np.zeros((1, dynamics.N_ACC)))
+    kernel_alone(1)
     dynamics.euler_reference(nodes[:10], T, mu, 1.0, False, 0, 1e-3)
     for stream in STREAMS:
         distribution.sample(np.random.default_rng(0), 10, stream)
     rates = {"stream limit (PCG64 random() into a buffer)": _best_rate(stream_limit, buffers * CHUNK_INTERVALS, repeat)}
     for stream in STREAMS:
         rates[f"forces alone, stream {stream}"] = _best_rate(lambda s=stream: forces_alone(s), n_intervals, repeat)
-    rates["exact kernel alone"] = _best_rate(kernel_alone, n_intervals, repeat)
+    rates["exact kernel alone, 1 replica"] = _best_rate(lambda: kernel_alone(1), n_intervals, repeat)
+    rates[f"exact kernel alone, {LANES} replicas side by side"] = _best_rate(
+        lambda: kernel_alone(LANES), per_lane * LANES, repeat
+    )
+    rates["simulation (forces + kernel), stream 2, 1 replica"] = _best_rate(
+        lambda: simulation(2, 1), n_intervals, repeat
+    )
     for stream in STREAMS:
-        rates[f"simulation (forces + kernel), stream {stream}"] = _best_rate(
-            lambda s=stream: simulation(s), n_intervals, repeat
+        rates[f"simulation (forces + kernel), stream {stream}, {LANES} replicas"] = _best_rate(
+            lambda s=stream: simulation(s, LANES), per_lane * LANES, repeat
         )
     rates["Euler reference, dt = 1e-3"] = _best_rate(euler, euler_intervals, repeat)
     return rates
@@ -230,23 +242,25 @@ def run(args: argparse.Namespace) -> None:
     for name, rate in rates.items():
         unit = "million uniforms/s " if name.startswith("stream limit") else "million intervals/s"
         print(f"  {name:<46s} {rate / 1e6:10.3f} {unit}")
-    kernel = rates["exact kernel alone"]
+    from .simulation import LANES
+
     limit = rates["stream limit (PCG64 random() into a buffer)"]
-    forces2, sim1, sim2 = (
-        rates[k]
-        for k in (
-            "forces alone, stream 2",
-            "simulation (forces + kernel), stream 1",
-            "simulation (forces + kernel), stream 2",
-        )
+    kernel1, kernel = (
+        rates["exact kernel alone, 1 replica"],
+        rates[f"exact kernel alone, {LANES} replicas side by side"],
     )
-    print("ratios:")
-    print(f"  exact kernel alone                          {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
+    forces1, forces2 = rates["forces alone, stream 1"], rates["forces alone, stream 2"]
+    sim1 = rates[f"simulation (forces + kernel), stream 1, {LANES} replicas"]
+    sim2_one = rates["simulation (forces + kernel), stream 2, 1 replica"]
+    sim2 = rates[f"simulation (forces + kernel), stream 2, {LANES} replicas"]
+    print(f"ratios (a point job runs its replicas {LANES} side by side):")
+    print(f"  exact kernel alone, {LANES} replicas            {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
     print(f"  forces alone, stream 2                      {forces2 / 1e6:8.1f} M/s      (goal >= 80 M/s)")
-    print(f"  simulation, stream 2                        {sim2 / 1e6:8.1f} M/s      (goal >= 40 M/s)")
-    for stream in (1, 2):
-        sim, forces = rates[f"simulation (forces + kernel), stream {stream}"], rates[f"forces alone, stream {stream}"]
-        print(f"  simulation / forces alone, stream {stream}          {sim / forces:8.2f}          (goal >= 0.50)")
+    print(f"  simulation, stream 2, {LANES} replicas          {sim2 / 1e6:8.1f} M/s      (goal >= 40 M/s)")
+    print(f"  simulation / forces alone, stream 1         {sim1 / forces1:8.2f}          (goal >= 0.50)")
+    print(f"  simulation / forces alone, stream 2         {sim2 / forces2:8.2f}          (goal >= 0.50)")
+    print(f"  kernel, {LANES} replicas / 1 replica            {kernel / kernel1:8.2f}")
+    print(f"  simulation, stream 2, {LANES} / 1 replica       {sim2 / sim2_one:8.2f}")
     print(f"  forces alone, stream 2 / stream limit       {forces2 / limit:8.2f}")
     print(f"  simulation, stream 2 / stream limit         {sim2 / limit:8.2f}")
     print(f"  simulation, stream 2 / stream 1             {sim2 / sim1:8.2f}")
@@ -256,7 +270,7 @@ def run(args: argparse.Namespace) -> None:
         f"  simulation, stream 2 / (forces then kernel) {sim2 / in_series:8.2f}          (1 = no cost beyond the two)"
     )
     euler = rates["Euler reference, dt = 1e-3"]
-    print(f"  exact kernel / Euler (dt = 1e-3)            {kernel / euler:8.0f} x        (goal >= 30 x)")
+    print(f"  exact kernel (1 replica) / Euler (dt = 1e-3) {kernel1 / euler:7.0f} x        (goal >= 30 x)")
 
 
 def main(argv=None) -> None:

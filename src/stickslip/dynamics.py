@@ -98,25 +98,6 @@ _INF = math.inf
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def _stick_time(c, b, a):
-    """First x > 0 where c + b x + a x**2 reaches 0, for a particle sliding at x = 0.
-
-    ``c`` >= 0 is the velocity, ``b`` = mu g, ``a`` = mu g1 / 2. Written so
-    that no root is the difference of two close numbers: the smaller-magnitude
-    root comes from 2c/(sqrt(disc) - b), which adds two positive terms.
-    """
-    if b < 0.0:
-        disc = b * b - 4.0 * a * c
-        if disc < 0.0:
-            return _INF  # accelerates again before reaching zero
-        return 2.0 * c / (math.sqrt(disc) - b)
-    if a < 0.0:
-        disc = b * b - 4.0 * a * c
-        return (b + math.sqrt(disc)) / (-2.0 * a)
-    return _INF
-
-
-@numba.njit(cache=True, inline="always", error_model="numpy")
 def _slide_integrals(c, b, a, x):
     """Integrals over [0, x] of v = c + b s + a s**2 and of v**2."""
     x2 = x * x
@@ -151,55 +132,67 @@ def interval_step(v0, g0, g1, p0, dp, h, mu):
         integrals over the interval (int_drive is the integral of
         alpha (T' - P')), whether the particle slides from s = 0, and the
         times within the interval of a stick and of a restart (-1 if none).
+
+    Notes
+    -----
+    Both phases (slide from s = 0, then restart from rest) are computed
+    every time and the outcome is selected, without a branch: stick or slide
+    is close to a coin toss at the paper's T', so branches would be
+    mispredicted, and a body without branches lets :func:`advance` run
+    several replicas in the lanes of one vector instruction. Every value
+    selected is the one the phase-by-phase reasoning gives, operation for
+    operation; the discarded lanes may hold inf or nan, which is why the
+    kernels use ``error_model="numpy"``.
     """
-    int_v = 0.0
-    int_v2 = 0.0
-    slide = 0.0
-    sticks = 0.0
-    int_p = 0.0
-    drive = 0.0
-    t_stick = -1.0
-    t_restart = -1.0
     sliding = v0 > 0.0 or g0 > 0.0 or (g0 == 0.0 and g1 > 0.0)
-    v = v0
-    s_rest = 0.0  # time from which the particle is at rest, if it is
-    if sliding:
-        b = mu * g0
-        a = 0.5 * mu * g1
-        x_stick = _stick_time(v0, b, a)
-        x = min(x_stick, h)
-        int_v, int_v2 = _slide_integrals(v0, b, a, x)
-        slide = x
-        int_p = p0 * x + 0.5 * dp * x * x
-        drive = g0 * x + 0.5 * g1 * x * x
-        if x_stick >= h:
-            v = v0 + b * h + a * h * h
-            if v <= 0.0:
-                # The root sits at h to rounding: the particle sticks at the node.
-                v = 0.0
-                sticks = 1.0
-                t_stick = h
-            return v, int_v, int_v2, slide, sticks, int_p, drive, sliding, t_stick, t_restart
-        sticks = 1.0
-        t_stick = x
-        v = 0.0
-        s_rest = x
+    # Sliding from s = 0: V' = v0 + b s + a s^2. It sticks at the first
+    # positive root; the smaller-magnitude root is taken as
+    # 2 v0 / (sqrt(disc) - b), a sum of two positive terms, so that no root
+    # is the difference of two close numbers. No root: it never stops here.
+    b = mu * g0
+    a = 0.5 * mu * g1
+    disc = b * b - 4.0 * a * v0
+    root = math.sqrt(disc)
+    decelerating = b < 0.0
+    numerator = 2.0 * v0 if decelerating else b + root
+    denominator = root - b if decelerating else -2.0 * a
+    x_stick = numerator / denominator
+    never_stops = (decelerating and disc < 0.0) or not (decelerating or a < 0.0)
+    x_stick = _INF if never_stops else x_stick
+    x = x_stick if x_stick < h else h
+    slides_through = sliding and x_stick >= h
+    v_through = v0 + b * h + a * h * h
+    # The root sits at h to rounding: the particle sticks at the node.
+    stops_at_node = v_through <= 0.0
+    iv, iv2 = _slide_integrals(v0, b, a, x)
+    int_v = iv if sliding else 0.0
+    int_v2 = iv2 if sliding else 0.0
+    slide = x if sliding else 0.0
+    int_p = p0 * x + 0.5 * dp * x * x if sliding else 0.0
+    drive = g0 * x + 0.5 * g1 * x * x if sliding else 0.0
+    s_rest = x if sliding else 0.0  # at rest from here on, if it is
     # At rest from s_rest on, where g <= 0. It restarts where g crosses zero
     # upwards; there g is exactly 0, so the restart phase starts with b = 0
     # rather than with a rounded g that could stop it again at once.
-    if g1 > 0.0:
-        s_r = max(-g0 / g1, s_rest)
-        if s_r < h:
-            x = h - s_r
-            a = 0.5 * mu * g1
-            iv, iv2 = _slide_integrals(0.0, 0.0, a, x)
-            int_v += iv
-            int_v2 += iv2
-            slide += x
-            int_p += (p0 + dp * s_r) * x + 0.5 * dp * x * x
-            drive += 0.5 * g1 * x * x
-            t_restart = s_r
-            v = a * x * x
+    s_zero = -g0 / g1
+    s_r = s_zero if s_zero > s_rest else s_rest
+    restarts = not slides_through and g1 > 0.0 and s_r < h
+    x_r = h - s_r
+    iv, iv2 = _slide_integrals(0.0, 0.0, a, x_r)
+    int_v = int_v + iv if restarts else int_v
+    int_v2 = int_v2 + iv2 if restarts else int_v2
+    slide = slide + x_r if restarts else slide
+    int_p = int_p + ((p0 + dp * s_r) * x_r + 0.5 * dp * x_r * x_r) if restarts else int_p
+    drive = drive + 0.5 * g1 * x_r * x_r if restarts else drive
+    if slides_through:
+        v = 0.0 if stops_at_node else v_through
+        sticks = 1.0 if stops_at_node else 0.0
+        t_stick = h if stops_at_node else -1.0
+    else:
+        v = a * x_r * x_r if restarts else (0.0 if sliding else v0)
+        sticks = 1.0 if sliding else 0.0
+        t_stick = x if sliding else -1.0
+    t_restart = s_r if restarts else -1.0
     return v, int_v, int_v2, slide, sticks, int_p, drive, sliding, t_stick, t_restart
 
 
@@ -211,15 +204,37 @@ def drive_coefficients(n0, n1, T, tau, tangential):
     return T - n0, (n0 - n1) / tau, n0, (n1 - n0) / tau
 
 
+# Per-lane sums of advance, in this order; all but the two node sums map to the ACC_* column of the same name.
+_SUM_COLUMNS = (
+    ACC_TIME,
+    ACC_V,
+    ACC_V2,
+    ACC_SLIDE_TIME,
+    ACC_STICKS,
+    ACC_P_SLIDING,
+    ACC_DRIVE,
+    ACC_V_NODES,
+    ACC_V2_NODES,
+)
+# Intervals per block of advance's interval-major buffer: (257, lanes) floats, 33 kB for 16 lanes.
+_BLOCK = 256
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
-    """Integrate every T' over the intervals between consecutive ``nodes``.
+    """Integrate every T' over the intervals between consecutive ``nodes``, for every lane.
+
+    A lane is one replica: its own column of nodes, velocities and
+    accumulators. The lanes are independent and the innermost loop runs over
+    them, so that the compiler integrates several replicas in one vector
+    instruction; each lane's result is bit-identical to the same lane run
+    alone.
 
     Parameters
     ----------
-    nodes : ndarray, shape (n + 1,)
-        Node values of the fluctuating force (unit mean); interval i runs
-        from node i to node i + 1.
+    nodes : ndarray, shape (lanes, n + 1)
+        Node values of the fluctuating force (unit mean), one row per lane;
+        interval i of lane r runs from ``nodes[r, i]`` to ``nodes[r, i + 1]``.
     T_values : ndarray, shape (n_T,)
         Mean rescaled tangential forces T'.
     mu : float
@@ -230,49 +245,50 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         True if T' fluctuates (P' = 1), False if P' does (the paper).
     n_skip : int
         Number of leading intervals integrated but not accumulated (burn-in).
-    velocity : ndarray, shape (n_T,)
+    velocity : ndarray, shape (lanes, n_T)
         Velocities V' at the first node; updated in place to those at the last.
-    acc : ndarray, shape (n_T, N_ACC)
+    acc : ndarray, shape (lanes, n_T, N_ACC)
         Accumulators (see the module docstring), added to in place.
     """
-    n = nodes.shape[0] - 1
+    lanes, n = nodes.shape[0], nodes.shape[1] - 1
+    v = np.empty(lanes)
+    sums = np.empty((len(_SUM_COLUMNS), lanes))
+    # The lanes' nodes, interval-major, one block at a time: the vector loop
+    # then reads them contiguously from a buffer that stays in L1.
+    block = np.empty((_BLOCK + 1, lanes))
     for j in range(T_values.shape[0]):
         T = T_values[j]
-        v = velocity[j]
-        t_acc = 0.0
-        s_v = 0.0
-        s_v2 = 0.0
-        s_slide = 0.0
-        s_sticks = 0.0
-        s_p = 0.0
-        s_drive = 0.0
-        s_vn = 0.0
-        s_vn2 = 0.0
-        for i in range(n):
-            g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
-            if i >= n_skip:
-                s_vn += v
-                s_vn2 += v * v
-            v, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v, g0, g1, p0, dp, tau, mu)
-            if i >= n_skip:
-                t_acc += tau
-                s_v += iv
-                s_v2 += iv2
-                s_slide += sl
-                s_sticks += st
-                s_p += ip
-                s_drive += dr
-        velocity[j] = v
-        acc[j, ACC_TIME] += t_acc
-        acc[j, ACC_V] += s_v
-        acc[j, ACC_V2] += s_v2
-        acc[j, ACC_SLIDE_TIME] += s_slide
-        acc[j, ACC_STICKS] += s_sticks
-        acc[j, ACC_P_SLIDING] += s_p
-        acc[j, ACC_DRIVE] += s_drive
-        acc[j, ACC_NODES] += max(n - n_skip, 0)
-        acc[j, ACC_V_NODES] += s_vn
-        acc[j, ACC_V2_NODES] += s_vn2
+        v[:] = velocity[:, j]
+        sums[:] = 0.0
+        for start in range(0, n, _BLOCK):
+            stop = min(start + _BLOCK, n)
+            for r in range(lanes):
+                for i in range(start, stop + 1):
+                    block[i - start, r] = nodes[r, i]
+            for i in range(start, stop):
+                keep = i >= n_skip
+                k = i - start
+                for r in range(lanes):
+                    g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
+                    v0 = v[r]
+                    if keep:
+                        sums[7, r] += v0
+                        sums[8, r] += v0 * v0
+                    v1, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v0, g0, g1, p0, dp, tau, mu)
+                    v[r] = v1
+                    if keep:
+                        sums[0, r] += tau
+                        sums[1, r] += iv
+                        sums[2, r] += iv2
+                        sums[3, r] += sl
+                        sums[4, r] += st
+                        sums[5, r] += ip
+                        sums[6, r] += dr
+        for r in range(lanes):
+            velocity[r, j] = v[r]
+            for k in range(len(_SUM_COLUMNS)):
+                acc[r, j, _SUM_COLUMNS[k]] += sums[k, r]
+            acc[r, j, ACC_NODES] += max(n - n_skip, 0)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -309,7 +325,8 @@ def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, ac
     while V' = 0 and the force does not drive it; a step that would make V'
     negative ends at V' = 0 as a stick. Integrals use the trapezoidal rule.
     It shares only the node-to-force mapping with the exact kernel, so it is
-    also the tests' independent check.
+    also the tests' independent check. The lanes run one after the other:
+    Euler is a reading to compare with, not the production integrator.
 
     Parameters
     ----------
@@ -321,16 +338,16 @@ def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, ac
     """
     m = max(1, round(tau / dt))
     step = tau / m
-    for j in range(T_values.shape[0]):
+    for r, j in np.ndindex(nodes.shape[0], T_values.shape[0]):
         T = T_values[j]
-        v = velocity[j]
-        for i in range(nodes.shape[0] - 1):
-            g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
+        v = velocity[r, j]
+        for i in range(nodes.shape[1] - 1):
+            g0, g1, p0, dp = drive_coefficients(nodes[r, i], nodes[r, i + 1], T, tau, tangential)
             keep = i >= n_skip
             if keep:
-                acc[j, ACC_NODES] += 1.0
-                acc[j, ACC_V_NODES] += v
-                acc[j, ACC_V2_NODES] += v * v
+                acc[r, j, ACC_NODES] += 1.0
+                acc[r, j, ACC_V_NODES] += v
+                acc[r, j, ACC_V2_NODES] += v * v
             for k in range(m):
                 s = k * step
                 g = g0 + g1 * s
@@ -341,17 +358,17 @@ def advance_euler(nodes, T_values, mu, tau, tangential, n_skip, dt, velocity, ac
                 if stuck:
                     v_new = 0.0
                 if keep:
-                    acc[j, ACC_V] += 0.5 * (v + v_new) * step
-                    acc[j, ACC_V2] += 0.5 * (v * v + v_new * v_new) * step
-                    acc[j, ACC_SLIDE_TIME] += step
-                    acc[j, ACC_P_SLIDING] += (p0 + dp * s) * step
-                    acc[j, ACC_DRIVE] += g * step
+                    acc[r, j, ACC_V] += 0.5 * (v + v_new) * step
+                    acc[r, j, ACC_V2] += 0.5 * (v * v + v_new * v_new) * step
+                    acc[r, j, ACC_SLIDE_TIME] += step
+                    acc[r, j, ACC_P_SLIDING] += (p0 + dp * s) * step
+                    acc[r, j, ACC_DRIVE] += g * step
                     if stuck:
-                        acc[j, ACC_STICKS] += 1.0
+                        acc[r, j, ACC_STICKS] += 1.0
                 v = v_new
             if keep:
-                acc[j, ACC_TIME] += tau
-        velocity[j] = v
+                acc[r, j, ACC_TIME] += tau
+        velocity[r, j] = v
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -373,7 +390,7 @@ def euler_reference(nodes, T, mu, tau, tangential, n_skip, dt):
     ndarray, shape (N_ACC,)
         Accumulators as in :func:`advance`, for this one T'.
     """
-    velocity = np.zeros(1)
-    acc = np.zeros((1, N_ACC))
-    advance_euler(nodes, np.array([T]), mu, tau, tangential, n_skip, dt, velocity, acc)
-    return acc[0]
+    velocity = np.zeros((1, 1))
+    acc = np.zeros((1, 1, N_ACC))
+    advance_euler(nodes.reshape(1, -1), np.array([T]), mu, tau, tangential, n_skip, dt, velocity, acc)
+    return acc[0, 0]

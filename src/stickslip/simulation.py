@@ -7,7 +7,9 @@ same forces (common random numbers): V'(T') is then smooth and monotone within
 a replica, and a point of a parameter scan is the same number whichever scan
 asks for it. Standard errors come from the spread across replicas.
 
-Replicas are independent, so :func:`simulate` can run them on several threads
+Replicas are independent. :func:`run_replicas` integrates up to
+:data:`LANES` of them side by side, one per lane of the kernel's vector
+instructions, and :func:`simulate` can run such groups on several threads
 (``threads``): the kernels and the force sampler release the GIL, each replica
 still draws from its own stream in its own order, and the results are stacked
 in replica order, so the output is bit-identical whatever the thread count.
@@ -34,6 +36,19 @@ if TYPE_CHECKING:
 #: sequence (a rejection sampler's output can depend on the batch size), so it
 #: is fixed here rather than a parameter.
 CHUNK_INTERVALS = 1 << 16
+
+#: Replicas integrated side by side, in the lanes of the kernel's vector
+#: instructions (:func:`run_replicas`). Sixteen fill the widest vector units
+#: several times over; their force batches (8 MB) stay within a core's cache
+#: hierarchy. It changes no number: lanes are independent.
+LANES = 16
+
+#: A group of at least this many replicas (and fewer than LANES) runs padded
+#: to LANES with idle lanes (a constant force). The compiled lane loop takes
+#: its vector path only from about 12 lanes (LLVM's choice; measured on the
+#: development machine, ``python -m stickslip.benchmark``), and below that
+#: the scalar path is the slower way from 7 replicas up.
+PAD_FROM = 7
 
 SEED_DERIVATION = (
     "numpy.random.SeedSequence(entropy=seed, spawn_key=(w0, w1, w2, w3, replica)) with "
@@ -169,11 +184,14 @@ def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, int
     return T, checked
 
 
-def _force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM):
+def _force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM, buffer=None):
     """Node arrays of consecutive batches; each shares its first node with the last of the one before.
 
     Every batch draws CHUNK_INTERVALS nodes (the last one keeps what it
     needs), so the nodes are a function of the generator and the stream only.
+    A sampler that fills an array in place draws into ``buffer`` (shape
+    (CHUNK_INTERVALS + 1,), contiguous) if one is given, and every batch is
+    then a view of it.
     """
     sample = distribution.sampler(stream)
     fill = getattr(sample, "fill", None)
@@ -190,7 +208,7 @@ def _force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM):
     # A sampler that fills an array in place (stream 2) draws straight into
     # the batch after its shared first node: no copy of the batch. The kernel
     # is done with a batch before the next is asked for, so one buffer serves.
-    nodes = np.empty(CHUNK_INTERVALS + 1)
+    nodes = np.empty(CHUNK_INTERVALS + 1) if buffer is None else buffer
     nodes[0] = previous[0]
     while remaining > 0:
         fill(rng, nodes[1:])
@@ -201,49 +219,77 @@ def _force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM):
 
 
 def draw_nodes(rng, distribution, n_intervals, stream=DEFAULT_STREAM):
-    """The ``n_intervals + 1`` first nodes of a stream, exactly as :func:`run_replica` sees them."""
+    """The ``n_intervals + 1`` first nodes of a stream, exactly as :func:`run_replicas` sees them."""
     batches = [b.copy() for b in _force_batches(rng, distribution, n_intervals, stream)]
     return np.concatenate([batches[0]] + [b[1:] for b in batches[1:]])
 
 
-def run_replica(
+def run_replicas(
     T,
     mu,
     distribution,
     intervals,
     burn_in,
     seed,
-    replica,
+    replicas,
     tau=1.0,
     fluctuating="P",
     integrator="exact",
     stream=DEFAULT_STREAM,
 ):
-    """Accumulators of one replica for every T'.
+    """Accumulators of the given replicas for every T', integrated side by side.
 
-    ``integrator`` is ``"exact"`` or ``"euler-<dt>"`` (:func:`stickslip.dynamics.parse_integrator`);
-    both see the same forces. ``stream`` is the force stream version
+    Each replica draws its own stream (:func:`replica_generator`), batch by
+    batch, and the batches become the lanes of one kernel call
+    (:func:`stickslip.dynamics.advance`), so a replica's numbers do not
+    depend on which replicas run beside it. ``integrator`` is ``"exact"`` or
+    ``"euler-<dt>"`` (:func:`stickslip.dynamics.parse_integrator`); both see
+    the same forces. ``stream`` is the force stream version
     (:data:`stickslip.forces.STREAMS`).
+
+    Parameters
+    ----------
+    replicas : sequence of int
+        Replica indices, at most :data:`LANES` of them.
 
     Returns
     -------
-    ndarray, shape (n_T, dynamics.N_ACC)
+    ndarray, shape (len(replicas), n_T, dynamics.N_ACC)
         Time integrals after the burn-in, columns as in :mod:`stickslip.dynamics`.
     """
     T = np.asarray(T, dtype=float)
-    rng = replica_generator(seed, distribution, replica, stream)
-    velocity = np.zeros(T.size)
-    acc = np.zeros((T.size, dynamics.N_ACC))
+    replicas = list(replicas)
+    if not 1 <= len(replicas) <= LANES:
+        raise ValueError(f"replicas = {replicas!r}: give 1 to {LANES} replica indices")
     dt = dynamics.parse_integrator(integrator)
+    lanes = LANES if dt is None and len(replicas) >= PAD_FROM else len(replicas)
+    # One row per lane; a sampler that fills in place (stream 2) draws straight
+    # into its row. Idle lanes keep P' (or T') = 1 throughout: always stuck.
+    nodes = np.ones((lanes, CHUNK_INTERVALS + 1))
+    lane_batches = [
+        _force_batches(
+            replica_generator(seed, distribution, r, stream), distribution, burn_in + intervals, stream, nodes[lane]
+        )
+        for lane, r in enumerate(replicas)
+    ]
+    velocity = np.zeros((lanes, T.size))
+    acc = np.zeros((lanes, T.size, dynamics.N_ACC))
     done = 0
-    for nodes in _force_batches(rng, distribution, burn_in + intervals, stream):
-        n_skip = min(max(burn_in - done, 0), nodes.size - 1)
+    # Every replica's batches have the same lengths: they depend on the interval count only.
+    for batches in zip(*lane_batches):
+        m = batches[0].size
+        for lane, batch in enumerate(batches):
+            if not np.shares_memory(batch, nodes):
+                nodes[lane, :m] = batch
+        n_skip = min(max(burn_in - done, 0), m - 1)
+        # A copy for the last, shorter batch, so that the kernels are only ever compiled for C-contiguous rows.
+        these = nodes if m == nodes.shape[1] else np.ascontiguousarray(nodes[:, :m])
         if dt is None:
-            dynamics.advance(nodes, T, float(mu), float(tau), fluctuating == "T", n_skip, velocity, acc)
+            dynamics.advance(these, T, float(mu), float(tau), fluctuating == "T", n_skip, velocity, acc)
         else:
-            dynamics.advance_euler(nodes, T, float(mu), float(tau), fluctuating == "T", n_skip, dt, velocity, acc)
-        done += nodes.size - 1
-    return acc
+            dynamics.advance_euler(these, T, float(mu), float(tau), fluctuating == "T", n_skip, dt, velocity, acc)
+        done += m - 1
+    return acc[: len(replicas)]
 
 
 _VARIABLES = {
@@ -335,8 +381,9 @@ def simulate(
         ``"exact"`` (the event-driven kernel) or ``"euler-<dt>"`` (forward
         Euler with step dt, one of the readings of the paper's method).
     threads : int
-        Replicas run at once, each on its own thread (>= 1). The result is
-        bit-identical for every value; more threads than replicas are not used.
+        Threads (>= 1), each running a group of replicas side by side. The
+        result is bit-identical for every value; more threads than replicas
+        are not used.
     stream : int
         Force stream version (:data:`stickslip.forces.STREAMS`): 1, the
         default, the family's own samplers; 2 the table-driven sampler. Part
@@ -364,16 +411,21 @@ def simulate(
     threads = _integer("threads", threads, 1)
     stream = check_stream(stream)
 
-    def replica(r):
-        return run_replica(T, mu, distribution, intervals, burn_in, seed, r, tau, fluctuating, integrator, stream)
+    # Groups of replicas side by side in the kernel's lanes: at most LANES,
+    # and small enough that every thread has a group.
+    size = min(LANES, -(-replicas // threads))
+    groups = [range(first, min(first + size, replicas)) for first in range(0, replicas, size)]
 
-    if threads == 1 or replicas == 1:
-        per_replica = [replica(r) for r in range(replicas)]
+    def run_group(group):
+        return run_replicas(T, mu, distribution, intervals, burn_in, seed, group, tau, fluctuating, integrator, stream)
+
+    if threads == 1 or len(groups) == 1:
+        per_group = [run_group(group) for group in groups]
     else:
         # map returns in replica order whatever order the threads finish in.
-        with ThreadPoolExecutor(max_workers=min(threads, replicas), thread_name_prefix="replica") as pool:
-            per_replica = list(pool.map(replica, range(replicas)))
-    acc = np.stack(per_replica, axis=1)
+        with ThreadPoolExecutor(max_workers=min(threads, len(groups)), thread_name_prefix="replicas") as pool:
+            per_group = list(pool.map(run_group, groups))
+    acc = np.concatenate(per_group, axis=0).transpose(1, 0, 2)
     # Imported here: a point job then starts integrating before xarray (and
     # pandas, which it imports) are loaded.
     import xarray as xr
@@ -456,11 +508,14 @@ def trajectory(
         replica_generator(seed, distribution, replica, stream), distribution, burn_in + intervals, stream
     )
     tangential = fluctuating == "T"
-    velocity = np.zeros(1)
-    acc = np.zeros((1, dynamics.N_ACC))
-    dynamics.advance(nodes[: burn_in + 1], np.array([T]), float(mu), float(tau), tangential, burn_in, velocity, acc)
+    velocity = np.zeros((1, 1))
+    acc = np.zeros((1, 1, dynamics.N_ACC))
+    burn = nodes[: burn_in + 1].reshape(1, -1)
+    dynamics.advance(burn, np.array([T]), float(mu), float(tau), tangential, burn_in, velocity, acc)
     recorded = nodes[burn_in:]
-    v_start, slides, t_stick, t_restart = dynamics.record(recorded, T, float(mu), float(tau), tangential, velocity[0])
+    v_start, slides, t_stick, t_restart = dynamics.record(
+        recorded, T, float(mu), float(tau), tangential, velocity[0, 0]
+    )
 
     grid = np.linspace(0.0, tau, samples_per_interval, endpoint=False)
     times, fluctuating_values, velocities, sliding = [], [], [], []
