@@ -108,6 +108,18 @@ def _slide_integrals(c, b, a, x):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
+def _restart_integrals(a, x):
+    """:func:`_slide_integrals` from rest with no force, ``(0, 0, a, x)``, for a >= 0, without its zero terms.
+
+    The terms it leaves out are +0, and adding +0 to a number >= 0 leaves it
+    unchanged: the same floats, with one division fewer.
+    """
+    x2 = x * x
+    x3 = x2 * x
+    return a * x3 / 3.0, a * a * x3 * x2 / 5.0
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def interval_step(v0, g0, g1, p0, dp, h, mu):
     """Advance one interval of length ``h`` exactly.
 
@@ -178,7 +190,7 @@ def interval_step(v0, g0, g1, p0, dp, h, mu):
     s_r = s_zero if s_zero > s_rest else s_rest
     restarts = not slides_through and g1 > 0.0 and s_r < h
     x_r = h - s_r
-    iv, iv2 = _slide_integrals(0.0, 0.0, a, x_r)
+    iv, iv2 = _restart_integrals(a, x_r)
     int_v = int_v + iv if restarts else int_v
     int_v2 = int_v2 + iv2 if restarts else int_v2
     slide = slide + x_r if restarts else slide
@@ -201,7 +213,10 @@ def drive_coefficients(n0, n1, T, tau, tangential):
     """g0, g1, p0, dp of one interval whose fluctuating force has node values n0, n1."""
     if tangential:
         return T * n0 - 1.0, T * (n1 - n0) / tau, 1.0, 0.0
-    return T - n0, (n0 - n1) / tau, n0, (n1 - n0) / tau
+    # dP'/dt = (n1 - n0)/tau = -g1 exactly: a - b = -(b - a) in IEEE
+    # arithmetic, so one division serves both.
+    g1 = (n0 - n1) / tau
+    return T - n0, g1, n0, -g1
 
 
 # Per-lane sums of advance, in this order; all but the two node sums map to the ACC_* column of the same name.
