@@ -46,9 +46,9 @@ default-resources:
 # Per-rule sizes: none here. Every rule declares its threads and resources
 # (mem_mb, runtime) in rules/*.smk, the one place they are written, about
 # twice what its benchmark file measured (results/benchmarks/, max_rss in MB,
-# on the development machine): simulate 240 MB and 4.6 s for a paper point
+# on the development machine): simulate 220 MB and 3.2 s for a paper point
 # (16 replicas x 4e6 intervals), forces and trace 240 MB, fit 140 MB and
-# 3.4 s. simulate's runtime is stickslip.planning.time_limit_minutes: 6x the
+# 6.1 s. simulate's runtime is stickslip.planning.time_limit_minutes: 6x the
 # estimate at the measured rates, at least 2 minutes. aggregate, compare, the
 # figures and the summary run where Snakemake runs (localrules).
 # EDIT (in rules/*.smk, or here with set-resources for your cluster only):
@@ -75,19 +75,20 @@ set-resources:
 #
 # Size: at least ~2 minutes of simulation per SLURM job at the paper's point
 # size, 16 replicas x (4e6 + 1000) intervals = 6.4e7 intervals. On force
-# stream 2 (the shipped runs) the whole simulation runs at 27 M intervals/s
-# on one core of the 2-core development machine (`python -m
-# stickslip.benchmark`, idle), so a paper point is 2.4 s of work; in the
-# paper run its job took 3.4-4.6 CPU-s with its start and write
-# (results/benchmarks/). 120 s / 2.4 s = 50; a node twice as fast halves
-# that: 75 points, 180 s of work here and 90-120 s on a faster node.
+# stream 2 (the shipped runs) the whole simulation of a point's 16 replicas
+# side by side runs at 37-61 M intervals/s on one core of the 2-core
+# development machine (`python -m stickslip.benchmark`, idle; its speed
+# drifts from hour to hour), and in the paper run a point's simulation took
+# about 1.5 s, its whole job 2.8 CPU-s with its start and write
+# (results/benchmarks/). 120 s / 1.5 s = 80: 75 points, about 115 s of
+# simulation here.
 # Each point also costs a Snakemake start inside the job (the plugin runs
 # every job of a group through `srun python -m snakemake --target-jobs ...`)
 # and the script's start and write, a few seconds more (README, "Running on
 # a cluster"), so a group job of 75 paper points runs for several minutes.
-# With threads t per point, or a sampler at r M intervals/s, a point is
+# With threads t per point, or a simulation at r M intervals/s, a point is
 # 64 / (r t) s: keep 120 s of work with group-components >= 120 r t / 64
-# (r = 27, t = 1: 51).
+# (r = 40, t = 1: 75).
 # EDIT: points per SLURM job (the 2 minutes are a floor, not a ceiling).
 groups:
   - simulate=points

@@ -17,11 +17,12 @@ from .dynamics import parse_integrator
 from .grid import Point
 
 #: Intervals per second of a point's job on one core, exact integrator, by
-#: force stream: on stream 2 a paper point (16 replicas x 4e6 intervals) took
-#: 3.3 CPU-s in its job, start and write included (the paper run, README,
-#: "Quick start"); stream 1's whole simulation runs at 0.41 of stream 2's
-#: (`stickslip benchmark`), about 6.9 s a paper point with the job's start.
-EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.0e7}
+#: force stream: on stream 2 a paper point (16 replicas x 4e6 intervals, run
+#: side by side) took 2.8 CPU-s in its job, start and write included (the
+#: paper run, README, "Quick start"), about 1.5 s of it the simulation;
+#: stream 1's whole simulation runs at 0.29 of stream 2's
+#: (`stickslip benchmark`), about 6.6 s a paper point with the job's start.
+EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.2e7}
 #: Forward-Euler steps per second on one core: a point of 16 x 1e6 intervals
 #: at dt = 0.01 (1.6e9 steps) takes about 8 s (the reconciliation scan).
 EULER_STEPS_PER_SECOND = 2.0e8
