@@ -14,8 +14,11 @@ are exact polynomial integrals: there is no time step and no discretisation
 error, only rounding.
 
 The kernels are compiled with numba (``cache=True``) and allocate nothing in
-their loops. They release the GIL (``nogil=True``), so that the replicas of a
-point can run on several threads of one process
+their loops. :func:`advance` integrates several replicas side by side, one
+per lane: the interval step has no branch, so the compiler runs the lanes in
+vector instructions, and each lane's numbers are those of the lane alone.
+The kernels release the GIL (``nogil=True``), so that groups of a point's
+replicas can run on several threads of one process
 (:func:`stickslip.simulation.simulate`, ``threads``). :func:`euler_reference` is a fixed-step integrator on the same
 force nodes, kept as an independent check for the tests and the benchmark.
 
