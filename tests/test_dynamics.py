@@ -228,16 +228,20 @@ def test_results_are_bit_reproducible_and_common_across_T_sets(stream):
 )
 def test_threads_give_bit_identical_results(spec, fluctuating, integrator):
     # Replicas run on a thread pool must give the serial result exactly, in
-    # replica order: 5 replicas on 2 and 3 threads (uneven shares), and more
-    # threads than replicas; runs longer than one force batch.
-    from stickslip.simulation import CHUNK_INTERVALS
+    # replica order: 9 replicas on 2 and 3 threads (uneven shares), and more
+    # threads than replicas; runs longer than one force batch. One thread runs
+    # the 9 as one group padded with idle lanes, two as groups of 5 and 4
+    # that are not padded.
+    from stickslip.simulation import CHUNK_INTERVALS, PAD_FROM
+
+    assert 5 < PAD_FROM <= 9
 
     kw = dict(
         mu=0.6,
         distribution=spec,
         intervals=CHUNK_INTERVALS + 500,
         burn_in=50,
-        replicas=5,
+        replicas=9,
         seed=4,
         fluctuating=fluctuating,
         integrator=integrator,

@@ -8,7 +8,10 @@ Each force stream version (:data:`stickslip.forces.STREAMS`) is timed: the
 forces alone (the batches a replica draws) and a whole simulation (drawing +
 kernel), beside the exact kernel alone and the *stream limit*, the rate at
 which numpy's PCG64 fills a preallocated buffer with ``random()`` (the
-uniforms the table sampler of stream 2 consumes, about one per force).
+uniforms the table sampler of stream 2 consumes, about one per force). The
+kernel and the simulation run one replica and :data:`stickslip.simulation.LANES`
+side by side, as a point job runs them; the rates count intervals of every
+replica.
 ``--families`` times the forces of every family and truncation instead.
 
 ``--plan`` times instead ``snakemake -n`` of synthetic scans of 10^3 and 10^4

@@ -38,9 +38,9 @@ if TYPE_CHECKING:
 CHUNK_INTERVALS = 1 << 16
 
 #: Replicas integrated side by side, in the lanes of the kernel's vector
-#: instructions (:func:`run_replicas`). Sixteen fill the widest vector units
-#: several times over; their force batches (8 MB) stay within a core's cache
-#: hierarchy. It changes no number: lanes are independent.
+#: instructions (:func:`run_replicas`): four vector instructions' worth on the
+#: development machine (4 doubles each), for 8 MB of force batches a group.
+#: It changes no number: lanes are independent.
 LANES = 16
 
 #: A group of at least this many replicas (and fewer than LANES) runs padded
