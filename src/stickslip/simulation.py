@@ -46,8 +46,10 @@ LANES = 16
 #: A group of at least this many replicas (and fewer than LANES) runs padded
 #: to LANES with idle lanes (a constant force). The compiled lane loop takes
 #: its vector path only from about 12 lanes (LLVM's choice; measured on the
-#: development machine, ``python -m stickslip.benchmark``), and below that
-#: the scalar path is the slower way from 7 replicas up.
+#: development machine, ``python -m stickslip.benchmark``). Below that the
+#: scalar path runs at about 30 M intervals/s and 16 lanes at about 75, so
+#: padding wins from 7 replicas (7/16 of 75); measured at 8 replicas, a
+#: paper-length point took 1.35 s padded against 1.71 s.
 PAD_FROM = 7
 
 SEED_DERIVATION = (
