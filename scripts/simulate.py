@@ -7,14 +7,14 @@ import time
 from stickslip import provenance
 from stickslip.grid import Point
 from stickslip.integrity import write_checksum
-from stickslip.io import start_log, write_dataset
-from stickslip.simulation import simulate
+from stickslip.io import start_log, write_numeric_dataset
+from stickslip.simulation import simulate_dict
 
 log = start_log(snakemake.log[0])
 point = Point.from_wildcards(snakemake.wildcards)
 log.info("point %s, %d threads", point, snakemake.threads)
 start = time.perf_counter()
-ds = simulate(
+point_dataset = simulate_dict(
     [point.T],
     mu=point.mu,
     distribution=snakemake.params.spec,
@@ -30,12 +30,15 @@ ds = simulate(
 )
 elapsed = time.perf_counter() - start
 log.info("%.2f s, %.3g intervals per second", elapsed, point.replicas * (point.intervals + point.burn_in) / elapsed)
-ds.attrs.update(provenance.attributes())
-write_dataset(ds, snakemake.output.point, writer=f"Snakemake rule {snakemake.rule} (scripts/simulate.py)")
+point_dataset["attrs"].update(provenance.attributes())
+write_numeric_dataset(
+    point_dataset, snakemake.output.point, writer=f"Snakemake rule {snakemake.rule} (scripts/simulate.py)"
+)
 write_checksum(snakemake.output.point)
 
 # The point is written (atomically) and the log is flushed below: end here.
-# A normal exit tears down numba, scipy and xarray module by module, which
-# took 1.1-1.6 s per job against 0.03-0.09 s for os._exit (2 busy cores).
+# A normal exit tears the loaded modules down one by one, which took
+# 1.1-1.6 s per job (when it loaded scipy and xarray too) against
+# 0.03-0.09 s for os._exit (2 busy cores).
 logging.shutdown()
 os._exit(0)

@@ -1,4 +1,4 @@
-"""The one atomic writer: permissions under the umask, and a full disk named as such."""
+"""The atomic writers: permissions under the umask, a full disk named as such, the two NetCDF writers alike."""
 
 import errno
 import os
@@ -17,12 +17,24 @@ def _dataset(n=16):
     return xr.Dataset({"v": ("x", np.arange(n, dtype=float), {"long_name": "v", "units": "1"})}, attrs={"title": "t"})
 
 
+def _numeric_contents(n=16):
+    """A dataset in xarray's dict form, as stickslip.simulation.simulate_dict gives one."""
+    return _dataset(n).to_dict(data="array")
+
+
 def _write_each_kind(folder):
     """One product of each kind the pipeline writes; returns their paths."""
     io.write_dataset(_dataset(), folder / "a.nc")
+    io.write_numeric_dataset(_numeric_contents(), folder / "point.nc")
     io.write_json({"x": 1.0}, folder / "a.json")
     io.write_text("# a\n", folder / "a.md")
-    return [folder / "a.nc", folder / "a.json", folder / "a.md", *save_figure(figure_schematic(), folder / "fig")]
+    return [
+        folder / "a.nc",
+        folder / "point.nc",
+        folder / "a.json",
+        folder / "a.md",
+        *save_figure(figure_schematic(), folder / "fig"),
+    ]
 
 
 @pytest.mark.parametrize("umask", [0o022, 0o027, 0o077])
@@ -47,7 +59,7 @@ print("plain.txt", oct((folder / "plain.txt").stat().st_mode & 0o777))
         ).stdout.splitlines()
     )
     assert modes.pop("plain.txt") == oct(0o666 & ~umask)
-    assert set(modes) == {"a.nc", "a.json", "a.md", "fig.pdf", "fig.png"}
+    assert set(modes) == {"a.nc", "point.nc", "a.json", "a.md", "fig.pdf", "fig.png"}
     assert set(modes.values()) == {oct(0o666 & ~umask)}
 
 
@@ -100,13 +112,13 @@ def tiny_filesystem(tmp_path):
     subprocess.run(["umount", "--lazy", str(folder)], check=True)
 
 
-@pytest.mark.parametrize("kind", ["netcdf", "json", "text"])
+@pytest.mark.parametrize("kind", ["netcdf", "numeric-netcdf", "json", "text"])
 def test_a_really_full_device_is_named_with_the_file(tiny_filesystem, kind):
     big = 1 << 20  # four times the device
+    noise = xr.Dataset({"v": ("x", np.random.default_rng(1).random(big // 8))}, attrs={"title": "t"})
     write = {
-        "netcdf": lambda path: io.write_dataset(
-            xr.Dataset({"v": ("x", np.random.default_rng(1).random(big // 8))}, attrs={"title": "t"}), path
-        ),
+        "netcdf": lambda path: io.write_dataset(noise, path),
+        "numeric-netcdf": lambda path: io.write_numeric_dataset(noise.to_dict(data="array"), path),
         "json": lambda path: io.write_json({"x": "a" * big}, path),
         "text": lambda path: io.write_text("a" * big, path),
     }[kind]
@@ -115,3 +127,56 @@ def test_a_really_full_device_is_named_with_the_file(tiny_filesystem, kind):
         write(target)
     assert caught.value.errno == errno.ENOSPC
     assert list(tiny_filesystem.iterdir()) == []
+
+
+def _layout(path):
+    """What a NetCDF reader sees of a file but its history line.
+
+    The dimensions, and per variable its type, dimensions, compression,
+    chunking and attributes (with their types).
+    """
+    import netCDF4
+
+    def attributes(thing):
+        # repr: a NaN _FillValue then equals itself.
+        return {
+            k: (type(v).__name__, repr(np.asarray(v).tolist())) for k, v in thing.__dict__.items() if k != "history"
+        }
+
+    with netCDF4.Dataset(path) as nc:
+        return {
+            "dimensions": {name: len(dim) for name, dim in nc.dimensions.items()},
+            "attributes": attributes(nc),
+            "variables": [
+                (name, str(v.dtype), v.dimensions, v.filters(), v.chunking(), attributes(v))
+                for name, v in nc.variables.items()
+            ],
+        }
+
+
+def test_the_numeric_writer_writes_what_write_dataset_writes(tmp_path):
+    """A point as scripts/simulate.py writes it (netCDF4 alone) and as write_dataset writes simulate's dataset."""
+    from stickslip import provenance
+    from stickslip.simulation import simulate, simulate_dict
+
+    arguments = dict(mu=0.6438, intervals=2000, burn_in=10, replicas=3, seed=7, stream=2)
+    contents = simulate_dict([0.3, 0.6], **arguments)
+    contents["attrs"].update(provenance.attributes())
+    io.write_numeric_dataset(contents, tmp_path / "numeric.nc", writer="w")
+    dataset = simulate([0.3, 0.6], **arguments)
+    dataset.attrs.update(provenance.attributes())
+    io.write_dataset(dataset, tmp_path / "xarray.nc", writer="w")
+
+    assert _layout(tmp_path / "numeric.nc") == _layout(tmp_path / "xarray.nc")
+    numeric, reference = io.read_dataset(tmp_path / "numeric.nc"), io.read_dataset(tmp_path / "xarray.nc")
+    assert numeric.attrs.pop("history").endswith("stickslip " + io.__version__ + ": w")
+    reference.attrs.pop("history")
+    xr.testing.assert_identical(numeric, reference)
+    assert "mu" in numeric.coords and numeric["velocity_mean"].encoding["zlib"]
+
+
+def test_the_numeric_writer_refuses_what_is_not_numeric(tmp_path):
+    contents = xr.Dataset({"label": ("x", np.array(["a", "b"]))}).to_dict(data="array")
+    with pytest.raises(TypeError, match="label: <U1 is not numeric"):
+        io.write_numeric_dataset(contents, tmp_path / "a.nc")
+    assert list(tmp_path.iterdir()) == []

@@ -36,8 +36,9 @@ import numbers
 from collections.abc import Callable, Mapping
 from typing import ClassVar
 
-import numba
 import numpy as np
+
+from .jit import numba
 
 __all__ = ["FAMILIES", "Family", "format_value", "number"]
 

@@ -8,7 +8,10 @@ file, never a truncated one where a finished one is expected.
 :func:`write_dataset` also makes every NetCDF product follow the CF
 conventions, version 1.10, in one place: it sets ``Conventions`` and appends
 a ``history`` line, keeps ``_FillValue`` off coordinates, and stores string
-dimension coordinates as character arrays.
+dimension coordinates as character arrays. :func:`write_numeric_dataset`, the
+point jobs' writer, writes numeric datasets the same way (the same rules, from
+the same functions) with netCDF4 alone, so that those jobs never import
+xarray.
 """
 
 from __future__ import annotations
@@ -30,8 +33,8 @@ import numpy as np
 from . import __version__
 
 if TYPE_CHECKING:
-    # Imported where a dataset is read: a point job then integrates before
-    # xarray (and pandas, which it loads) are imported, 0.4 s on a busy core.
+    # Imported where a dataset is read or written with it: a point job never
+    # imports xarray (and pandas, which it loads), 0.4 s on a busy core.
     import xarray as xr
 
 #: The CF version the products follow (the global ``Conventions`` attribute).
@@ -215,17 +218,77 @@ def cf_encoding(ds: xr.Dataset) -> dict:
       xarray reads either back to the same strings.
     """
     bounds = {var.attrs["bounds"] for var in ds.variables.values() if "bounds" in var.attrs}
-    encoding = {}
-    for name, var in ds.variables.items():
-        enc = {}
-        if var.ndim > 0 and np.issubdtype(var.dtype, np.number):
-            enc.update(zlib=True, complevel=4)
-        if name in ds.coords or name in bounds:
-            enc["_FillValue"] = None
-        if name in ds.dims and var.dtype.kind in "OUS":
-            enc["dtype"] = "S1"
-        encoding[name] = enc
-    return encoding
+    return {
+        name: _variable_encoding(var.dtype, var.ndim, name in ds.coords or name in bounds, name in ds.dims)
+        for name, var in ds.variables.items()
+    }
+
+
+def _variable_encoding(dtype, ndim: int, no_fill: bool, dimension: bool) -> dict:
+    """The rules of :func:`cf_encoding` for one variable (``no_fill``: a coordinate or bounds variable)."""
+    enc = {}
+    if ndim > 0 and np.issubdtype(dtype, np.number):
+        enc.update(zlib=True, complevel=4)
+    if no_fill:
+        enc["_FillValue"] = None
+    if dimension and np.dtype(dtype).kind in "OUS":
+        enc["dtype"] = "S1"
+    return enc
+
+
+def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.write_numeric_dataset") -> None:
+    """Write a dataset of numeric arrays as :func:`write_dataset` writes it, with netCDF4 alone.
+
+    For the point jobs: importing xarray, and pandas with it, took 0.4 s of
+    each job, longer than writing. The file reads back with xarray to the
+    dataset ``xarray.Dataset.from_dict(contents)``, with the encoding
+    :func:`cf_encoding` gives it (tests/test_io.py compares the two writers).
+
+    Parameters
+    ----------
+    contents : dict
+        The form of ``xarray.Dataset.to_dict(data="array")``: ``"data_vars"``
+        and ``"coords"`` map names to ``{"dims", "data", "attrs"}``,
+        ``"attrs"`` holds the global attributes. Every variable is numeric
+        (no strings, no times); a coordinate is a dimension coordinate (named
+        after its one dimension) or one its data variables share.
+    path : str or pathlib.Path
+        Destination file.
+    writer : str
+        What wrote the file, named in the ``history`` line.
+    """
+    import netCDF4
+
+    coords, data_vars = contents["coords"], contents["data_vars"]
+    variables = {**{name: (var, True) for name, var in data_vars.items()}, **{n: (v, False) for n, v in coords.items()}}
+    sizes = {}
+    for name, (var, _) in variables.items():
+        data = np.asarray(var["data"])
+        if data.dtype.kind not in "biuf":
+            raise TypeError(f"{name}: {data.dtype} is not numeric; write it with write_dataset")
+        sizes.update(zip(var["dims"], data.shape, strict=True))
+    # As xarray writes them: the coordinates that are not dimensions, named on
+    # the data variables they belong to.
+    auxiliary = [name for name, var in coords.items() if tuple(var["dims"]) != (name,)]
+    with atomic_path(path) as tmp, netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
+        for dim, size in sizes.items():
+            nc.createDimension(dim, size)
+        for name, (var, is_data) in variables.items():
+            data = np.asarray(var["data"])
+            enc = _variable_encoding(data.dtype, data.ndim, not is_data, tuple(var["dims"]) == (name,))
+            fill = enc.get("_FillValue", np.nan if data.dtype.kind == "f" else None)
+            out = nc.createVariable(
+                name, data.dtype, var["dims"], zlib=enc.get("zlib", False), complevel=enc.get("complevel", 4),
+                shuffle=enc.get("zlib", False), fill_value=fill,
+            )  # fmt: skip
+            attrs = dict(var.get("attrs", {}))
+            if is_data:
+                mine = [c for c in auxiliary if set(coords[c]["dims"]) <= set(var["dims"])]
+                if mine:
+                    attrs["coordinates"] = " ".join(mine)
+            out.setncatts(attrs)
+            out[...] = data
+        nc.setncatts(cf_attributes(contents.get("attrs", {}), writer))
 
 
 def read_dataset(path) -> xr.Dataset:

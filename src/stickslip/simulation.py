@@ -405,6 +405,48 @@ def simulate(
         If an argument is invalid (not a number, out of range, a non-integer
         count, seed or thread count); the message reads ``name = value: reason``.
     """
+    import xarray as xr
+
+    contents = simulate_dict(
+        T, mu=mu, distribution=distribution, intervals=intervals, burn_in=burn_in, replicas=replicas,
+        seed=seed, tau=tau, fluctuating=fluctuating, integrator=integrator, threads=threads, stream=stream,
+    )  # fmt: skip
+
+    def variables(kind):
+        return {name: (var["dims"], var["data"], var["attrs"]) for name, var in contents[kind].items()}
+
+    # Not Dataset.from_dict, which puts the coordinates first: the variables
+    # keep the order a point file has.
+    return xr.Dataset(variables("data_vars"), coords=variables("coords"), attrs=contents["attrs"])
+
+
+def simulate_dict(
+    T,
+    *,
+    mu: float,
+    distribution=None,
+    intervals: int = 100_000,
+    burn_in: int = 1_000,
+    replicas: int = 8,
+    seed: int = 0,
+    tau: float = 1.0,
+    fluctuating: str = "P",
+    integrator: str = "exact",
+    threads: int = 1,
+    stream: int = DEFAULT_STREAM,
+) -> dict:
+    """:func:`simulate`, returning the dataset in xarray's dict form, without importing xarray.
+
+    What a point job writes, with :func:`stickslip.io.write_numeric_dataset`:
+    a job that never imports xarray (and pandas with it) is 0.4 s shorter.
+    The parameters, and the errors, are those of :func:`simulate`.
+
+    Returns
+    -------
+    dict
+        The dataset :func:`simulate` returns, in the form of
+        ``xarray.Dataset.to_dict(data="array")``.
+    """
     distribution = make_distribution(distribution)
     T, checked = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator, seed)
     mu, intervals, burn_in, replicas, tau, seed = (
@@ -428,23 +470,19 @@ def simulate(
         with ThreadPoolExecutor(max_workers=min(threads, len(groups)), thread_name_prefix="replicas") as pool:
             per_group = list(pool.map(run_group, groups))
     acc = np.concatenate(per_group, axis=0).transpose(1, 0, 2)
-    # Imported here: a point job then starts integrating before xarray (and
-    # pandas, which it imports) are loaded.
-    import xarray as xr
-
     stats = statistics_from_accumulators(acc)
-    data_vars = {
-        name: (("T", "replica"), values, {"long_name": _VARIABLES[name][0], "units": _VARIABLES[name][1]})
-        for name, values in stats.items()
-    }
-    return xr.Dataset(
-        data_vars,
-        coords={
-            "T": ("T", T, {"long_name": "rescaled tangential force T' = T/(mu <P>)", "units": _ONE}),
-            "replica": ("replica", np.arange(int(replicas)), {"long_name": "replica index", "units": _ONE}),
-            "mu": ((), float(mu), {"long_name": "particle-wall friction coefficient mu", "units": _ONE}),
+
+    def variable(dims, data, long_name, units=_ONE):
+        return {"dims": dims, "data": data, "attrs": {"long_name": long_name, "units": units}}
+
+    return {
+        "data_vars": {name: variable(("T", "replica"), values, *_VARIABLES[name]) for name, values in stats.items()},
+        "coords": {
+            "T": variable(("T",), T, "rescaled tangential force T' = T/(mu <P>)"),
+            "replica": variable(("replica",), np.arange(int(replicas)), "replica index"),
+            "mu": variable((), np.float64(mu), "particle-wall friction coefficient mu"),
         },
-        attrs={
+        "attrs": {
             "title": "Stick-slip of one particle under a fluctuating force: per-replica time averages",
             "distribution": json.dumps(distribution.spec, sort_keys=True),
             "distribution_label": distribution.label,
@@ -461,7 +499,7 @@ def simulate(
             # Stream 1 files never had this attribute; they stay byte for byte as they were.
             **({"force_stream": stream} if stream != 1 else {}),
         },
-    )
+    }
 
 
 def trajectory(
