@@ -175,8 +175,9 @@ def test_the_numeric_writer_writes_what_write_dataset_writes(tmp_path):
     assert "mu" in numeric.coords and numeric["velocity_mean"].encoding["zlib"]
 
 
-def test_the_numeric_writer_refuses_what_is_not_numeric(tmp_path):
-    contents = xr.Dataset({"label": ("x", np.array(["a", "b"]))}).to_dict(data="array")
-    with pytest.raises(TypeError, match="label: <U1 is not numeric"):
+@pytest.mark.parametrize("values, dtype", [(["a", "b"], "<U1"), ([True, False], "bool")])
+def test_the_numeric_writer_refuses_what_is_not_numeric(tmp_path, values, dtype):
+    contents = xr.Dataset({"label": ("x", np.array(values))}).to_dict(data="array")
+    with pytest.raises(TypeError, match=f"label: {dtype} is not numeric"):
         io.write_numeric_dataset(contents, tmp_path / "a.nc")
     assert list(tmp_path.iterdir()) == []

@@ -249,9 +249,10 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.w
     contents : dict
         The form of ``xarray.Dataset.to_dict(data="array")``: ``"data_vars"``
         and ``"coords"`` map names to ``{"dims", "data", "attrs"}``,
-        ``"attrs"`` holds the global attributes. Every variable is numeric
-        (no strings, no times); a coordinate is a dimension coordinate (named
-        after its one dimension) or one its data variables share.
+        ``"attrs"`` holds the global attributes. Every variable holds
+        integers or floats (no strings, times or booleans); a coordinate is
+        a dimension coordinate (named after its one dimension) or one its
+        data variables share.
     path : str or pathlib.Path
         Destination file.
     writer : str
@@ -264,7 +265,7 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.w
     sizes = {}
     for name, (var, _) in variables.items():
         data = np.asarray(var["data"])
-        if data.dtype.kind not in "biuf":
+        if data.dtype.kind not in "iuf":  # booleans too: xarray stores them as int8 with a flag
             raise TypeError(f"{name}: {data.dtype} is not numeric; write it with write_dataset")
         sizes.update(zip(var["dims"], data.shape, strict=True))
     # As xarray writes them: the coordinates that are not dimensions, named on

@@ -4,8 +4,10 @@ Numba sets up its CPU target on the first call of any compiled function, and
 that set-up imports ``numba.np.arraymath``, which imports ``scipy.linalg``
 only to learn whether a BLAS is there for its ``np.correlate`` and
 ``np.convolve``. No kernel of this package uses them, and importing
-``scipy.linalg`` took 0.2 s of every point job's start (0.45 s against
-0.25 s for numba's first call, ``python -m stickslip benchmark --job``).
+``scipy.linalg`` was 0.2 s of every point job's start: numba's first call
+took 0.45 s with it and 0.25 s without (timed in one process, at an hour
+when ``python -m stickslip benchmark --job`` read 0.2 s more to the first
+interval before this module than after).
 
 So this module imports ``numba.np.arraymath`` with ``scipy.linalg`` hidden for
 the length of that import: numba then takes those two functions' own loop
