@@ -251,9 +251,9 @@ def with_sources(scanned, tmp_path):
     return workdir
 
 
-def _edited(workdir: Path, module: str) -> dict[str, int]:
-    """What tiny-a would rerun after an edit of ``stickslip/<module>.py`` (restored afterwards)."""
-    path = workdir / f"src/stickslip/{module}.py"
+def _edited(workdir: Path, module: str, folder: str = "src/stickslip") -> dict[str, int]:
+    """What tiny-a would rerun after an edit of ``<folder>/<module>.py`` (restored afterwards)."""
+    path = workdir / f"{folder}/{module}.py"
     original = path.read_text()
     path.write_text(original + "\n# an edit\n")
     try:
@@ -291,5 +291,9 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
 
     planned = _edited(with_sources, "forces")
     assert planned["simulate"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
+
+    # A script's own edit: its code digest covers it (the profiles leave Snakemake's "code" trigger off).
+    planned = _edited(with_sources, "figure_forces", folder="scripts")
+    assert set(planned) - {"all"} == {"figure_forces"}
 
     assert plan(with_sources, "tiny-a") == {}

@@ -21,6 +21,10 @@
 
 executor: slurm
 
+# As in profiles/default: Snakemake's triggers but "code", which the rules'
+# code=code_digest(...) parameters cover (scripts and package modules).
+rerun-triggers: [mtime, params, input, software-env]
+
 # How many SLURM jobs Snakemake keeps submitted (pending + running) at once.
 # EDIT: a real cluster can take far more (e.g. 100).
 jobs: 4

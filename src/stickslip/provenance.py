@@ -131,12 +131,15 @@ def module_closure(source: str, package_dir: Path = PACKAGE_DIR) -> list[str]:
 
 
 def code_digest(script: str | Path, package_dir: Path = PACKAGE_DIR) -> str:
-    """sha256 of the package modules a pipeline script loads (:func:`module_closure`).
+    """sha256 of a pipeline script and of the package modules it loads (:func:`module_closure`).
 
     The pipeline passes it as a rule parameter: Snakemake reruns a rule whose
-    parameters changed, so an edit of any module the rule's script imports,
-    directly or through other modules, reruns it, and an edit elsewhere does
-    not. (Snakemake itself sees edits of the script only.)
+    parameters changed, so an edit of the rule's script, or of any module it
+    imports, directly or through other modules, reruns it, and an edit
+    elsewhere does not. With the script in it, Snakemake's own ``code``
+    trigger, which sees edits of the script only and reads every job's
+    script to do so, is left off (``rerun-triggers`` in the profiles): a dry
+    run of 10^4 points took 34 s without it against 52 s with it.
 
     Parameters
     ----------
@@ -146,8 +149,9 @@ def code_digest(script: str | Path, package_dir: Path = PACKAGE_DIR) -> str:
     package_dir : Path
         Where the package's modules are read from: the installed package.
     """
-    digest = hashlib.sha256()
-    for module in module_closure(Path(script).read_text(), package_dir):
+    source = Path(script).read_text()
+    digest = hashlib.sha256(source.encode())
+    for module in module_closure(source, package_dir):
         digest.update(module.encode())
         digest.update((package_dir / f"{module}.py").read_bytes())
     return digest.hexdigest()
