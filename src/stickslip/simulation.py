@@ -339,7 +339,37 @@ def statistics_from_accumulators(acc):
     }
 
 
-def simulate(
+def simulate(T, **parameters) -> xr.Dataset:
+    """:func:`simulate_dict` as an ``xarray.Dataset``: per-replica time averages of every T' and replica.
+
+    Parameters
+    ----------
+    T : array_like, shape (n_T,)
+        Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
+    **parameters
+        The keywords of :func:`simulate_dict` (``mu``, required, the
+        distribution, counts, seed, integrator, threads, stream).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (T, replica); the variables of ``_VARIABLES``, each with
+        ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
+        parameters in the attributes.
+    """
+    import xarray as xr
+
+    contents = simulate_dict(T, **parameters)
+
+    def variables(kind):
+        return {name: (var["dims"], var["data"], var["attrs"]) for name, var in contents[kind].items()}
+
+    # Not Dataset.from_dict, which puts the coordinates first: the variables
+    # keep the order a point file has.
+    return xr.Dataset(variables("data_vars"), coords=variables("coords"), attrs=contents["attrs"])
+
+
+def simulate_dict(
     T,
     *,
     mu: float,
@@ -353,8 +383,12 @@ def simulate(
     integrator: str = "exact",
     threads: int = 1,
     stream: int = DEFAULT_STREAM,
-) -> xr.Dataset:
-    """Simulate every T' for every replica and return per-replica time averages.
+) -> dict:
+    """Simulate every T' for every replica: per-replica time averages, in xarray's dict form.
+
+    What a point job writes, with :func:`stickslip.io.write_numeric_dataset`,
+    without importing xarray (and pandas with it), 0.4 s of the job;
+    :func:`simulate` gives the same dataset as an ``xarray.Dataset``.
 
     Parameters
     ----------
@@ -393,8 +427,9 @@ def simulate(
 
     Returns
     -------
-    xarray.Dataset
-        Dims (T, replica); the variables of ``_VARIABLES`` (the estimators of
+    dict
+        In the form of ``xarray.Dataset.to_dict(data="array")``: dims (T,
+        replica); the variables of ``_VARIABLES`` (the estimators of
         :data:`stickslip.statistics.ESTIMATORS` among them), each with
         ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
         parameters in the attributes.
@@ -404,48 +439,6 @@ def simulate(
     ValueError
         If an argument is invalid (not a number, out of range, a non-integer
         count, seed or thread count); the message reads ``name = value: reason``.
-    """
-    import xarray as xr
-
-    contents = simulate_dict(
-        T, mu=mu, distribution=distribution, intervals=intervals, burn_in=burn_in, replicas=replicas,
-        seed=seed, tau=tau, fluctuating=fluctuating, integrator=integrator, threads=threads, stream=stream,
-    )  # fmt: skip
-
-    def variables(kind):
-        return {name: (var["dims"], var["data"], var["attrs"]) for name, var in contents[kind].items()}
-
-    # Not Dataset.from_dict, which puts the coordinates first: the variables
-    # keep the order a point file has.
-    return xr.Dataset(variables("data_vars"), coords=variables("coords"), attrs=contents["attrs"])
-
-
-def simulate_dict(
-    T,
-    *,
-    mu: float,
-    distribution=None,
-    intervals: int = 100_000,
-    burn_in: int = 1_000,
-    replicas: int = 8,
-    seed: int = 0,
-    tau: float = 1.0,
-    fluctuating: str = "P",
-    integrator: str = "exact",
-    threads: int = 1,
-    stream: int = DEFAULT_STREAM,
-) -> dict:
-    """:func:`simulate`, returning the dataset in xarray's dict form, without importing xarray.
-
-    What a point job writes, with :func:`stickslip.io.write_numeric_dataset`:
-    a job that never imports xarray (and pandas with it) is 0.4 s shorter.
-    The parameters, and the errors, are those of :func:`simulate`.
-
-    Returns
-    -------
-    dict
-        The dataset :func:`simulate` returns, in the form of
-        ``xarray.Dataset.to_dict(data="array")``.
     """
     distribution = make_distribution(distribution)
     T, checked = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator, seed)
