@@ -101,6 +101,27 @@ def test_positive_lower_support_is_a_yield_stress(spec):
     assert out["yield_T"] == make_distribution(spec).support[0] > 0
 
 
+def test_the_yield_of_a_cut_off_is_where_no_node_can_start_a_slide():
+    lower = make_distribution({"family": "mueth", "truncate": [0.5, None]})
+    upper = make_distribution({"family": "mueth", "truncate": [None, 2.0]})
+    default = make_distribution({"family": "mueth"})
+    low, high = lower.support[0], upper.support[1]
+    # P fluctuating: the lower end of P'; T fluctuating: 1 over the upper end of X
+    assert limits.predicted_yield(lower, "P") == low == pytest.approx(0.3725, abs=1e-4)
+    assert limits.predicted_yield(upper, "T") == 1 / high
+    assert limits.predicted_yield(lower, "T") == limits.predicted_yield(upper, "P") == 0
+    assert limits.predicted_yield(default, "P") == limits.predicted_yield(default, "T") == 0
+    # Up to the yield no node can start a slide, just above it some can
+    for d, fluctuating, yield_T in ((lower, "P", low), (upper, "T", 1 / high)):
+        probability = limits.trigger_probability(d, yield_T * np.array([0.5, 1 - 1e-9, 1 + 1e-6]), fluctuating)
+        assert probability[0] == probability[1] == 0 < probability[2]
+    # small_force_exponent reports the same yield (None where there is none), and then no k
+    assert limits.small_force_exponent(upper, "T")["yield_T"] == 1 / high
+    assert limits.small_force_exponent(upper, "T")["k"] is None
+    assert limits.small_force_exponent(lower, "T")["yield_T"] is None
+    assert limits.small_force_exponent(upper, "P")["yield_T"] is None
+
+
 def test_tangential_fluctuations_have_no_small_force_exponent():
     assert limits.small_force_exponent({"family": "exponential"}, "T")["k"] is None
 

@@ -13,7 +13,6 @@ import xarray as xr
 from stickslip import laws, plotting, summary
 from stickslip.constants import REPORTED
 from stickslip.datasets import add_pooled_statistics
-from stickslip.forces import make_distribution
 
 CUT = {"family": "mueth", "truncate": [0.5, None]}
 
@@ -78,21 +77,6 @@ def test_mu_scaling_holds_when_the_constants_scale_and_fails_when_not():
     broken = summary.mu_scaling(_table(mu, [0.9, 0.9, 0.9]))
     assert not broken["holds"] and broken["groups"][0]["quantities"]["c1"]["intervals_overlap"] is False
     assert summary.mu_scaling(_table(mu, mu).isel(mu=0, drop=True)) is None
-
-
-def test_predicted_yield_of_a_cut_off():
-    lower = make_distribution(CUT)
-    upper = make_distribution({"family": "mueth", "truncate": [None, 2.0]})
-    default = make_distribution({"family": "mueth"})
-    assert summary.predicted_yield(lower, "P") == lower.support[0] == pytest.approx(0.3725, abs=1e-4)
-    assert summary.predicted_yield(upper, "T") == pytest.approx(1 / upper.support[1])
-    assert summary.predicted_yield(lower, "T") == summary.predicted_yield(upper, "P") == 0
-    assert summary.predicted_yield(default, "P") == summary.predicted_yield(default, "T") == 0
-    # Below the yield no node can start a slide; above it some can.
-    assert (
-        summary.trigger_probability(lower, [0.3, 0.4], "P")[0] == 0 < summary.trigger_probability(lower, [0.4], "P")[0]
-    )
-    assert summary.trigger_probability(upper, [0.35, 0.45], "T").tolist()[0] == 0
 
 
 @pytest.mark.parametrize("stuck_up_to, agrees", [(0.3, True), (0.4, False)])

@@ -1,9 +1,10 @@
 """The wall law exported for continuum solvers (stickslip.wall_law, rule wall_law).
 
-Unit tests use short seeded simulations of four curves, one per behaviour
-below the first simulated T' (small-force power, no slip below a truncated
-distribution's lowest force, interpolation from rest with T fluctuating) and
-one whose Coulomb limit is not at T' = 1 (the "as written" normalisation).
+Unit tests use short seeded simulations of five curves, one per behaviour
+below the first simulated T' (small-force power, no slip below the yield of
+a cut-off with P and with T fluctuating, interpolation from rest with T
+fluctuating) and one whose Coulomb limit is not at T' = 1 (the "as written"
+normalisation).
 The tests marked slow read the products of the tiny pipeline run
 (conftest.tiny_run), which includes the rule.
 """
@@ -35,12 +36,14 @@ T_GRID = np.array([0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95])
 CASES = {
     "power": (MUETH, "P"),
     "no_slip": (MUETH | {"truncate": [0.2, None]}, "P"),
+    "no_slip_T": (MUETH | {"truncate": [None, 2.0]}, "T"),
     "from_rest": (MUETH, "T"),
     "as_written": (MUETH | {"normalisation": "as-written"}, "P"),
 }
 MODES = {
     "power": "small_force_power",
     "no_slip": "no_slip",
+    "no_slip_T": "no_slip",
     "from_rest": "interpolated_below_data",
     "as_written": "small_force_power",
 }
@@ -199,18 +202,23 @@ def test_small_force_power_below_the_first_point(curves):
     assert set(law.region(T).tolist()) == {1}
 
 
-def test_no_slip_below_the_lowest_force_of_a_truncated_distribution(curves):
+@pytest.mark.parametrize("name", ["no_slip", "no_slip_T"])
+def test_no_slip_below_the_yield_of_a_cut_off(curves, name):
     from stickslip.forces import make_distribution
 
-    law, pooled = curves["no_slip"]
-    low = make_distribution(CASES["no_slip"][0]).support[0]
-    assert law.yield_T == low and 0.15 < low < 0.25
-    T = np.linspace(0.0, low, 101)
+    law, pooled = curves[name]
+    spec, fluctuating = CASES[name]
+    low, high = make_distribution(spec).support
+    # P fluctuating: no slide while T' <= P'_min; T fluctuating: while T' X_max <= 1
+    yield_T = low if fluctuating == "P" else 1 / high
+    assert law.yield_T == yield_T and 0.15 < yield_T < 0.45
+    T = np.linspace(0.0, yield_T, 101)
     assert np.all(law.slip_velocity(T) == 0) and np.all(law.temperature(np.zeros(3)) == 0)
-    assert law.slip_velocity(np.nextafter(low, 1.0) + 1e-3) > 0
-    assert law.tangential_force(0.0) == low  # the force the wall holds before it slips
+    assert law.slip_velocity(np.nextafter(yield_T, 1.0) + 1e-3) > 0
+    assert law.tangential_force(0.0) == yield_T  # the force the wall holds before it slips
     assert set(law.region(T).tolist()) == {0}
-    assert np.all(pooled["V"][T_GRID <= low] == 0)  # and the simulation agrees
+    assert np.all(pooled["V"][T_GRID <= yield_T] == 0)  # and the simulation agrees
+    assert np.any(pooled["V"][T_GRID <= yield_T + 0.1] > 0)  # which slides soon above it
 
 
 def test_interpolation_from_rest_when_no_small_force_law_is_known(curves):

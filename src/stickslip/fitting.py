@@ -52,7 +52,7 @@ they stay NaN)::
 so ``result["constants"]["alpha"]["estimate"]`` is the primary estimate and
 ``result["constants"]["alpha"]["conventions"]`` holds all of them.
 
-Size: about 1 000 lines (wc -l): one fitter per law
+Size: about 1 100 lines (wc -l): one fitter per law
 and convention, the bootstrap and the goodness of fit share their masks,
 Levenberg-Marquardt driver and result dicts (:func:`_failed`, :func:`_ok`),
 which a split would have to export.

@@ -31,11 +31,12 @@ mu T' decays against a normal force rising at an O(1) rate, in a time
 random walk whose stationary law is exponential, so theta' -> V'^2 (beta -> 2)
 and d ln V'/d ln T' -> T'/(1 - T'). A positive lower end of the support
 (truncation, uniform with low > 0) gives a yield stress instead: V' = 0 for
-T' below it, no power law.
+T' below it, no power law. With T fluctuating an upper end X_max does:
+V' = 0 for T' <= 1/X_max (:func:`predicted_yield`).
 
 Everything is dimensionless (the paper's reduced units).
 
-Size: about 750 lines (wc -l): the theory above, its tests on a run
+Size: about 1 000 lines (wc -l): the theory above, its tests on a run
 (:func:`analyse_run`), its dataset and its report, which share the per-curve
 result dict; a split would pass that dict between modules.
 """
@@ -68,10 +69,68 @@ FIT_RANGES = ("all", "window")
 
 
 # --------------------------------------------------------------------------
-# small-force exponent of a distribution and the predicted powers
+# the yield or small-force exponent of a distribution, and the predicted powers
 # --------------------------------------------------------------------------
+def predicted_yield(distribution, fluctuating: str = "P") -> float:
+    """The yield T'_Y of a cut-off: at and below it no node can start a slide, and V' = 0 exactly.
+
+    A particle at rest starts to slide only where the drive T'(t) - P'(t)
+    turns positive, and the fluctuating force is linear between nodes, so
+    its extremes are node values. P fluctuating: no slide while
+    T' <= P'_min, the lower end of the support. T fluctuating
+    (T'(t) = T' X(t), P' = 1): none while T' X_max <= 1, X_max the upper
+    end. Both ends in the nodes' final units (:attr:`ForceDistribution.support`).
+
+    Parameters
+    ----------
+    distribution : mapping or ForceDistribution
+        A distribution spec (family, parameters, truncate) or the object.
+    fluctuating : {"P", "T"}
+        Which force fluctuates.
+
+    Returns
+    -------
+    float
+        P'_min, or 1/X_max; 0 when that end is 0 (P) or infinite (T): then
+        some node can start a slide at every T' > 0.
+    """
+    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
+    low, high = d.support
+    return float(low) if fluctuating == "P" else 1.0 / float(high)  # 1/inf = 0
+
+
+def trigger_probability(distribution, T, fluctuating: str = "P") -> np.ndarray:
+    """Probability that one force node can start a slide at mean tangential force T'.
+
+    The force is linear between nodes, so the drive T' - P' (or T' X - 1)
+    is largest at a node: a stuck particle restarts in an interval if and
+    only if one of its nodes has P' < T' (P fluctuating) or X > 1/T' (T
+    fluctuating). It is 0 at and below :func:`predicted_yield`.
+
+    Parameters
+    ----------
+    distribution : mapping or ForceDistribution
+        Distribution of the nodes (final units), or its spec.
+    T : array_like
+        Rescaled mean tangential force(s) T'.
+    fluctuating : {"P", "T"}
+        Which force fluctuates.
+
+    Returns
+    -------
+    ndarray
+        Probability per node, same shape as ``T``.
+    """
+    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
+    T = np.asarray(T, dtype=float)
+    if fluctuating == "P":
+        return np.asarray(d.cdf(T), dtype=float)
+    with np.errstate(divide="ignore"):
+        return np.asarray(d.sf(1.0 / T), dtype=float)
+
+
 def small_force_exponent(distribution, fluctuating: str = "P") -> dict:
-    """The exponent k of the node density p(f) ~ f^(k-1) at f -> 0, from the spec.
+    """The exponent k of the node density p(f) ~ f^(k-1) at f -> 0, from the spec, or the yield of a cut-off.
 
     Parameters
     ----------
@@ -86,21 +145,22 @@ def small_force_exponent(distribution, fluctuating: str = "P") -> dict:
     -------
     dict
         ``k`` (float, or None when there is no small-force power law),
-        ``yield_T`` (the T' below which V' = 0 exactly: the lower end of the
-        support when it is > 0, else None), ``reason`` (how k was found).
+        ``yield_T`` (:func:`predicted_yield` when it is > 0, else None: the
+        T' at and below which V' = 0 exactly; no k then), ``reason`` (how k
+        or the yield was found).
     """
     d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
+    yield_T = predicted_yield(d, fluctuating)
+    low, high = d.support
     if fluctuating != "P":
+        reason = "T fluctuating: small T' is an upper-tail effect, no small-force exponent"
+        if yield_T > 0:
+            reason += f"; support ends at X = {high:.6g}: yield stress, V' = 0 for T' <= 1/X = {yield_T:.6g}"
+        return {"k": None, "yield_T": yield_T or None, "reason": reason}
+    if yield_T > 0:
         return {
             "k": None,
-            "yield_T": None,
-            "reason": "T fluctuating: small T' is an upper-tail effect, no small-force exponent",
-        }
-    low = float(d.support[0])
-    if low > 0:
-        return {
-            "k": None,
-            "yield_T": low,
+            "yield_T": yield_T,
             "reason": f"support starts at P' = {low:.6g} > 0: yield stress, V' = 0 below it",
         }
     k, reason = d.small_force_exponent()  # each family knows its own density at 0
@@ -167,8 +227,9 @@ def coulomb_velocity_exponent(T):
 def expected_events(distribution, T, n_intervals: int) -> dict:
     """Expected numbers of single-node and pair events in ``n_intervals`` intervals.
 
-    A node below T' has probability F(T') (F the node cdf), two consecutive
-    ones F(T')^2. When the expected pair count is not >> 1 the pair events that
+    A node below T' has probability F(T') (F the node cdf,
+    :func:`trigger_probability` with P fluctuating), two consecutive ones
+    F(T')^2. When the expected pair count is not >> 1 the pair events that
     set the leading power are missing from the sample, and the estimate (and
     its replica standard error) describes the single events only.
 
@@ -177,8 +238,7 @@ def expected_events(distribution, T, n_intervals: int) -> dict:
     dict of ndarray, shape (nT,)
         ``single``, ``pair``.
     """
-    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
-    F = np.asarray(d.cdf(np.asarray(T, dtype=float)), dtype=float)
+    F = trigger_probability(distribution, T, "P")
     return {"single": n_intervals * F, "pair": n_intervals * F**2}
 
 
@@ -585,7 +645,8 @@ def _small_force_and_limit_variables(v: _Variables) -> None:
         "yield_T",
         ("curve",),
         np.array([_nan_for_none(c["small_force"]["yield_T"]) for c in curves]),
-        "T' below which <V'> = 0 (lower end of the force support; NaN: none)",
+        "T' at and below which <V'> = 0 exactly (P fluctuating: lower end of the force support; "
+        "T fluctuating: 1 over its upper end; NaN: none)",
     )
     for key, long in (
         ("velocity", "predicted small-T' exponent n_V of <V'> ~ mu T'^n_V"),

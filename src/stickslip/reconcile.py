@@ -43,7 +43,7 @@ scaled like the estimate (for c2 with the point estimate of beta, for the
 fixed-yield lambda/d by the ratio of the refitted estimates): exact for c1 and
 the free-yield lambda/d, approximate for the other two.
 
-Size: about 690 lines (wc -l): the matching along mu, the ranking, its dataset, CSV
+Size: about 810 lines (wc -l): the matching along mu, the ranking, its dataset, CSV
 and report all read the readings built here; the report's sections are small
 functions of :mod:`stickslip.render` blocks.
 """

@@ -15,7 +15,7 @@ A run (:mod:`stickslip.grid`) with several curves is a scan. Its summary holds
 
 Everything is in the paper's reduced units (dimensionless, units "1").
 
-Size: about 670 lines (wc -l): every check of a scan with its section of the report
+Size: about 720 lines (wc -l): every check of a scan with its section of the report
 (:func:`summary_document`), one pair per check.
 """
 
@@ -29,7 +29,7 @@ import numpy as np
 import xarray as xr
 from scipy import stats
 
-from . import analysis, fitting, laws, render
+from . import analysis, fitting, laws, limits, render
 from .constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
 from .forces import make_distribution
 from .render import Heading, Paragraph, Table, interval, number
@@ -241,48 +241,6 @@ def _curve_distribution(sub: xr.Dataset):
     return make_distribution(json.loads(str(sub["distribution_spec"].values)))
 
 
-def trigger_probability(distribution, T, fluctuating: str) -> np.ndarray:
-    """Probability that one force node can start a slide at mean tangential force T'.
-
-    The force is linear between nodes, so the drive T' - P' (or T' X - 1)
-    is largest at a node: a stuck particle restarts in an interval if and
-    only if one of its nodes has P' < T' (P fluctuating) or X > 1/T' (T
-    fluctuating).
-
-    Parameters
-    ----------
-    distribution : ForceDistribution
-        Unit-mean distribution of the nodes.
-    T : array_like
-        Rescaled mean tangential force(s) T'.
-    fluctuating : {"P", "T"}
-        Which force fluctuates.
-
-    Returns
-    -------
-    ndarray
-        Probability per node, same shape as ``T``.
-    """
-    T = np.asarray(T, dtype=float)
-    if fluctuating == "P":
-        return distribution.cdf(T)
-    with np.errstate(divide="ignore"):
-        return distribution.sf(1.0 / T)
-
-
-def predicted_yield(distribution, fluctuating: str) -> float:
-    """Largest T' below which no node can start a slide: the yield stress of a cut-off.
-
-    P fluctuating: the lower end of the support of P' (no slide while
-    T' < P'_min); T fluctuating: 1 over the upper end of the support of X
-    (no slide while T' X_max < 1). 0 when that end is 0 or infinite.
-    """
-    low, high = distribution.support
-    if fluctuating == "P":
-        return float(low)
-    return 0.0 if math.isinf(high) else float(1.0 / high)
-
-
 def yield_check(ds: xr.Dataset) -> list[dict]:
     """Measured against predicted yield T' for every curve of a run.
 
@@ -318,8 +276,10 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         fluctuating = parameters["fluctuating"]
         T = sub["T"].values.astype(float)
         stuck = np.all(sub["sliding_fraction"].values == 0, axis=1)
-        expected = trigger_probability(distribution, T, fluctuating) * parameters["intervals"] * sub.sizes["replica"]
-        predicted = predicted_yield(distribution, fluctuating)
+        expected = (
+            limits.trigger_probability(distribution, T, fluctuating) * parameters["intervals"] * sub.sizes["replica"]
+        )
+        predicted = limits.predicted_yield(distribution, fluctuating)
         measured = float(T[stuck].max()) if stuck.any() else None
         above = T[~stuck & (T > (measured if measured is not None else -1.0))]
         first_sliding = float(above.min()) if above.size else None

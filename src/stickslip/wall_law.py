@@ -50,18 +50,19 @@ Outside the simulated T' the law follows the exact limits of the package:
 * Below the first simulated T'_1, by the curve's small-force behaviour
   (:func:`stickslip.limits.small_force_exponent`):
 
-  - the force support starts at T'_Y > 0 (a lower truncation, P
-    fluctuating): no slip, V' = 0 exactly for T' <= T'_Y, then PCHIP from
-    (T'_Y, 0) through the data (region ``no_slip``, then
+  - a cut-off gives a yield T'_Y > 0 (:func:`stickslip.limits.predicted_yield`:
+    the lower end of the support with P fluctuating, 1 over its upper end
+    with T fluctuating): no slip, V' = 0 exactly for T' <= T'_Y, then PCHIP
+    from (T'_Y, 0) through the data (region ``no_slip``, then
     ``interpolated_below_data`` up to T'_1);
   - a small-force exponent k is known: the predicted leading power
     V' ~ T'^n_V (:func:`stickslip.limits.predicted_exponents`) through the
     first simulated point, V' = V'_1 (T'/T'_1)^n_V, and
     theta' = theta'_1 (V'/V'_1)^(n_theta/n_V) (region ``small_force_power``);
-  - neither (T fluctuating, where small T' is an upper-tail effect and the
-    package has no law): PCHIP from the exact V'(0) = 0, theta'(0) = 0 through
-    the data (region ``interpolated_below_data``); it stays between 0 and
-    V'_1.
+  - neither (T fluctuating with no upper cut-off, where small T' is an
+    upper-tail effect and the package has no law): PCHIP from the exact
+    V'(0) = 0, theta'(0) = 0 through the data (region
+    ``interpolated_below_data``); it stays between 0 and V'_1.
 
 The Coulomb T' is 1 for unit-mean forces. For the paper's "as written"
 normalisation (mean m of P' not 1) it is m with P fluctuating and 1/m with T
@@ -104,7 +105,7 @@ _DENSE_T = np.arange(round(1.0 / DENSE_T_STEP)) * DENSE_T_STEP
 
 #: What the law does at a T', by code (the ``region`` flag of the product, a word in the CSV).
 REGIONS = {
-    0: ("no_slip", "V' = 0 exactly: T' at or below the lowest force of a truncated distribution"),
+    0: ("no_slip", "V' = 0 exactly: T' at or below the yield T'_Y of a cut-off (no node can start a slide)"),
     1: ("small_force_power", "below the first simulated T': the predicted small-force power V' ~ T'^n_V through it"),
     2: (
         "interpolated_below_data",
@@ -912,7 +913,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "yield_T",
         ("curve",),
         stack(lambda r: num(r["limits"]["yield_T"])),
-        "T' at and below which V' = 0 exactly (lowest force of the support; NaN: none)",
+        "T' at and below which V' = 0 exactly (the yield of a cut-off, stickslip.limits.predicted_yield; NaN: none)",
     )
     put(
         "small_force_velocity_exponent",
