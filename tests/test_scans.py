@@ -296,4 +296,7 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
     planned = _edited(with_sources, "figure_forces", folder="scripts")
     assert set(planned) - {"all"} == {"figure_forces"}
 
+    # Every file edited above is back as it was, now newer than the products:
+    # nothing reruns. Reruns follow content; Snakemake's "code" trigger would
+    # rerun figure_forces here, its script being newer than its outputs.
     assert plan(with_sources, "tiny-a") == {}

@@ -40,4 +40,6 @@ def test_plan_builds_the_graph_of_the_synthetic_scan():
 @pytest.mark.slow
 def test_job_start_times_come_in_the_order_of_the_job():
     (run,) = workflow_benchmark.job_start(REPO, repeat=1)
-    assert 0 < run["snakemake preamble"] < run["first interval"] < run["written"] < run["exit"]
+    times = [run[mark] for mark in workflow_benchmark.JOB_MARKS]
+    assert set(run) == set(workflow_benchmark.JOB_MARKS)
+    assert 0 < times[0] and times == sorted(times) and len(set(times)) == len(times), run

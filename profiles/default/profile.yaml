@@ -5,6 +5,7 @@ printshellcmds: true
 show-failed-logs: true
 # Snakemake's default triggers but "code": every rule's code=code_digest(...)
 # parameter covers its script and the package modules it loads
-# (stickslip.provenance.code_digest), and the code trigger read every job's
-# script, a third of the time of planning a large scan.
+# (stickslip.provenance.code_digest), so reruns follow what the code says;
+# the code trigger would also rerun a rule whose script is merely newer than
+# its outputs (a checkout, a touch).
 rerun-triggers: [mtime, params, input, software-env]

@@ -137,9 +137,10 @@ def code_digest(script: str | Path, package_dir: Path = PACKAGE_DIR) -> str:
     parameters changed, so an edit of the rule's script, or of any module it
     imports, directly or through other modules, reruns it, and an edit
     elsewhere does not. With the script in it, Snakemake's own ``code``
-    trigger, which sees edits of the script only and reads every job's
-    script to do so, is left off (``rerun-triggers`` in the profiles): a dry
-    run of 10^4 points took 34 s without it against 52 s with it.
+    trigger, which sees the script only and compares its modification time
+    with the outputs', is left off (``rerun-triggers`` in the profiles): a
+    script that is newer but says the same (a checkout, a touch) reruns
+    nothing.
 
     Parameters
     ----------

@@ -3,9 +3,10 @@
 ``stickslip benchmark --plan`` times ``snakemake -n`` (the dry run that
 builds the whole job graph) of synthetic scans of 10^3 and 10^4 points;
 ``stickslip benchmark --job`` times a point job from its process start to
-its first integrated interval, and to its exit. Both run the workflow of a
-checkout (``--workflow``, by default the current directory) in a temporary
-copy, so its ``results/`` are never touched, with this Python.
+each of :data:`JOB_MARKS`: its imports, its first integrated interval, and
+its exit. Both run the workflow of a checkout (``--workflow``, by default
+the current directory) in a temporary copy, so its ``results/`` are never
+touched, with this Python.
 
 Planning goal (issue 11): 10^4 points planned in <= 20 s. Job goal: <= 0.5 s
 from process start to the first interval.
@@ -137,29 +138,41 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
 
 
 #: The child of :func:`job_start`: Snakemake's script preamble (its imports and
-#: the ``snakemake`` object), then scripts/simulate.py. The first call of a
-#: kernel is timed by wrapping the kernels as stickslip.dynamics is imported,
-#: so that nothing is imported before the script imports it; "written" is
-#: taken when the script returns or calls os._exit.
+#: the ``snakemake`` object), then scripts/simulate.py. Marks are taken by
+#: wrapping modules as the script imports them, so that nothing is imported
+#: before the script imports it: "numba imported" when stickslip.jit is
+#: loaded (numpy and numba), "imports done" at the call of
+#: ``simulate_dict``, "first interval" at the first kernel call; "written"
+#: is taken when the script returns or calls os._exit.
 _JOB_CHILD = r"""
 import sys, time
 t_start = float(sys.argv[1])
 import importlib.abc, importlib.machinery, json, runpy, types
 marks = {}
+def mark(name):
+    marks.setdefault(name, time.time() - t_start)
+def timed(function, name):
+    def wrapper(*args, **kwargs):
+        mark(name)
+        return function(*args, **kwargs)
+    return wrapper
+def wrap_jit(module):
+    mark("numba imported")
+def wrap_simulation(module):
+    module.simulate_dict = timed(module.simulate_dict, "imports done")
+def wrap_dynamics(module):
+    for kernel in ("advance", "advance_euler"):
+        setattr(module, kernel, timed(getattr(module, kernel), "first interval"))
+WRAP = {"stickslip.jit": wrap_jit, "stickslip.simulation": wrap_simulation, "stickslip.dynamics": wrap_dynamics}
 class _Hook(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path, target=None):
-        if name != "stickslip.dynamics":
+        if name not in WRAP:
             return None
-        sys.meta_path.remove(self)
         spec = importlib.machinery.PathFinder.find_spec(name, path)
         load = spec.loader.exec_module
         def exec_module(module):
             load(module)
-            for kernel in ("advance", "advance_euler"):
-                def first_call(*args, _kernel=getattr(module, kernel)):
-                    marks.setdefault("first interval", time.time() - t_start)
-                    return _kernel(*args)
-                setattr(module, kernel, first_call)
+            WRAP[name](module)
         spec.loader.exec_module = exec_module
         return spec
 sys.meta_path.insert(0, _Hook())
@@ -187,6 +200,10 @@ report()
 """
 
 
+#: The marks of :func:`job_start`, in the order a point job passes them.
+JOB_MARKS = ("snakemake preamble", "numba imported", "imports done", "first interval", "written", "exit")
+
+
 def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 2) -> list[dict]:
     """Time a point job of scripts/simulate.py, as Snakemake starts it, ``repeat`` times.
 
@@ -197,10 +214,14 @@ def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 
     Returns
     -------
     list of dict
-        Per run, seconds since the process was started (``subprocess.Popen``):
-        ``snakemake preamble`` (Snakemake's imports done), ``first interval``
-        (the first kernel call), ``written`` (the file written) and ``exit``
-        (the process gone).
+        Per run, seconds since the process was started (``subprocess.Popen``),
+        at each of :data:`JOB_MARKS`: ``snakemake preamble`` (Snakemake's
+        imports done), ``numba imported`` (numpy and numba, through
+        :mod:`stickslip.jit`), ``imports done`` (the script calls
+        ``simulate_dict``), ``first interval`` (the first kernel call: after
+        numba's target set-up, the cached kernels' loading and stream 2's
+        tables), ``written`` (the file written) and ``exit`` (the process
+        gone).
     """
     from .forces import DEFAULT_SPEC, make_distribution
     from .grid import Point, distribution_id
@@ -245,7 +266,7 @@ def run_job(workflow, repeat: int) -> None:
     runs = job_start(workflow, repeat)
     print(f"a point job of scripts/simulate.py, {repeat} runs (numba cache warm); seconds since the process started")
     print(f"  {'':<20s} {'best':>7s} {'median':>7s}")
-    for mark in ("snakemake preamble", "first interval", "written", "exit"):
+    for mark in JOB_MARKS:
         values = [run[mark] for run in runs]
         goal = "   (goal <= 0.5 s)" if mark == "first interval" else ""
         print(f"  {mark:<20s} {min(values):7.2f} {statistics.median(values):7.2f}{goal}")
