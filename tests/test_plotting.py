@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from stickslip import laws, plotting
+from stickslip import constants, laws, plotting
 from stickslip.simulation import trajectory
 
 # -- inputs ---------------------------------------------------------------------
@@ -247,6 +247,10 @@ def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
     texts = legend_texts(fig)
     assert len(texts) == 8
     assert "no slip" in texts and "Coulomb" in texts
+    # The constants' symbols as stickslip.constants writes them, with the values drawn
+    symbols = {name: constants.CONSTANTS[name].latex.removesuffix("$") for name in ("T_yield", "slip_length")}
+    assert f"Navier, Bingham ({symbols['T_yield']} = 0.4$)" in texts
+    assert any(t.startswith(r"Navier, $\mu(I)$") and f"({symbols['slip_length']} = 0.2$, " in t for t in texts)
     lines = {line.get_label(): line for line in ax.get_lines()}
     newton = lines["Navier, Newtonian"]
     np.testing.assert_allclose(newton.get_ydata(), laws.velocity_navier_newtonian(newton.get_xdata(), 1.5))

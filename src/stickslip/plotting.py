@@ -537,6 +537,11 @@ def _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity: bool
 # -- figure 4 -----------------------------------------------------------------
 
 
+def _equals(name: str, value: float) -> str:
+    """``$<symbol> = <value>$``: the constant's mathtext symbol (:mod:`stickslip.constants`) and a value, one formula."""
+    return f"{CONSTANTS[name].latex.removesuffix('$')} = {value:.2g}$"
+
+
 @_styled
 def figure_boundary_conditions(
     curve: dict,
@@ -590,14 +595,14 @@ def figure_boundary_conditions(
         T,
         laws.velocity_navier_bingham(T, navier_slope, mu_s_ratio),
         color="#009E73",
-        label=rf"Navier, Bingham ($T'_Y = {mu_s_ratio:.2g}$)",
+        label=f"Navier, Bingham ({_equals('T_yield', mu_s_ratio)})",
     )
     ax.plot(
         T,
         finite(laws.velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio)),
         color="#CC79A7",
         linewidth=1.6,
-        label=rf"Navier, $\mu(I)$ ($\lambda/d = {slip_length:.2g}$, $\mu_2/\mu = {mu_2_ratio:.2g}$)",
+        label=rf"Navier, $\mu(I)$ ({_equals('slip_length', slip_length)}, $\mu_2/\mu = {mu_2_ratio:.2g}$)",
     )
     if mu_2_ratio < 1.05:
         ax.axvline(mu_2_ratio, color="#CC79A7", linewidth=0.6, linestyle=":", zorder=0)
