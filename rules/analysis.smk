@@ -39,6 +39,8 @@ rule compare:
         ),
     log:
         "results/logs/{run}/compare.log",
+    benchmark:
+        "results/benchmarks/{run}/compare.tsv"
     threads: 1
     resources:
         mem_mb=1000,
@@ -59,6 +61,8 @@ rule resolved_config:
         ),
     log:
         "results/logs/{run}/resolved_config.log",
+    benchmark:
+        "results/benchmarks/{run}/resolved_config.tsv"
     threads: 1
     resources:
         mem_mb=500,

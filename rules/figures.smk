@@ -7,6 +7,8 @@ rule figure_schematic:
         **figure_outputs("fig1_schematic", "../report/fig1.rst"),
     log:
         "results/logs/{run}/figure_schematic.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_schematic.tsv"
     threads: 1
     params:
         code=code_digest(SCRIPTS / "figure_schematic.py"),
@@ -22,6 +24,8 @@ rule figure_dynamics:
         **figure_outputs("fig2_dynamics", "../report/fig2.rst"),
     log:
         "results/logs/{run}/figure_dynamics.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_dynamics.tsv"
     threads: 1
     params:
         code=code_digest(SCRIPTS / "figure_dynamics.py"),
@@ -38,6 +42,8 @@ rule figure_velocity_temperature:
         **figure_outputs("fig3_velocity_temperature", "../report/fig3.rst"),
     log:
         "results/logs/{run}/figure_velocity_temperature.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_velocity_temperature.tsv"
     threads: 1
     params:
         code=code_digest(SCRIPTS / "figure_velocity_temperature.py"),
@@ -55,6 +61,8 @@ rule figure_boundary_conditions:
         **figure_outputs("fig4_boundary_conditions", "../report/fig4.rst"),
     log:
         "results/logs/{run}/figure_boundary_conditions.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_boundary_conditions.tsv"
     threads: 1
     params:
         settings=lambda w: run_config(w)["fit"],
@@ -71,6 +79,8 @@ rule figure_forces:
         **figure_outputs("forces", "../report/forces.rst"),
     log:
         "results/logs/{run}/figure_forces.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_forces.tsv"
     threads: 1
     params:
         code=code_digest(SCRIPTS / "figure_forces.py"),
@@ -87,6 +97,8 @@ rule figure_residuals_velocity_temperature:
         **figure_outputs("fig3_residuals", "../report/fig3_residuals.rst"),
     log:
         "results/logs/{run}/figure_residuals_velocity_temperature.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_residuals_velocity_temperature.tsv"
     threads: 1
     params:
         code=code_digest(SCRIPTS / "figure_residuals_velocity_temperature.py"),
@@ -103,6 +115,8 @@ rule figure_residuals_boundary_conditions:
         **figure_outputs("fig4_residuals", "../report/fig4_residuals.rst"),
     log:
         "results/logs/{run}/figure_residuals_boundary_conditions.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_residuals_boundary_conditions.tsv"
     threads: 1
     params:
         code=code_digest(SCRIPTS / "figure_residuals_boundary_conditions.py"),

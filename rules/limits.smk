@@ -57,6 +57,8 @@ rule figure_limits:
         ),
     log:
         "results/logs/{run}/figure_limits.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_limits.tsv"
     threads: 1
     resources:
         mem_mb=1000,

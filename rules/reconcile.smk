@@ -40,6 +40,8 @@ rule reconcile:
         netcdf="results/{run}/reconcile.nc",
     log:
         "results/logs/{run}/reconcile.log",
+    benchmark:
+        "results/benchmarks/{run}/reconcile.tsv"
     threads: 1
     resources:
         mem_mb=2000,
@@ -71,6 +73,8 @@ rule figure_reconcile:
         ),
     log:
         "results/logs/{run}/figure_reconcile.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_reconcile.tsv"
     threads: 1
     resources:
         mem_mb=1000,

@@ -74,6 +74,8 @@ rule trace:
         "results/{run}/trace.nc",
     log:
         "results/logs/{run}/trace.log",
+    benchmark:
+        "results/benchmarks/{run}/trace.tsv"
     threads: 1
     resources:
         mem_mb=500,

@@ -55,6 +55,8 @@ rule figure_constants:
         ),
     log:
         "results/logs/{run}/figure_constants_{axis}.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_constants_{axis}.tsv"
     wildcard_constraints:
         # A scan axis, or the variance of each distribution along the distribution axis.
         axis="|".join((*CURVE_AXES, "distribution_variance")),
@@ -87,6 +89,8 @@ rule figure_coulomb_limit:
         ),
     log:
         "results/logs/{run}/figure_coulomb_limit.log",
+    benchmark:
+        "results/benchmarks/{run}/figure_coulomb_limit.tsv"
     threads: 1
     resources:
         mem_mb=1000,

@@ -78,6 +78,17 @@ def test_every_figure_exists_as_pdf_and_png(tiny_run):
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
 
 
+def test_every_job_leaves_its_log_and_its_benchmark(tiny_run):
+    # Each rule's log and benchmark share a path below results/logs/ and
+    # results/benchmarks/, so that the CPU of every job of a run can be summed.
+    logs = sorted((tiny_run / "results/logs").rglob("*.log"))
+    assert len(logs) > 20
+    for log in logs:
+        benchmark = tiny_run / "results/benchmarks" / log.relative_to(tiny_run / "results/logs").with_suffix(".tsv")
+        header, row = benchmark.read_text().splitlines()[:2]
+        assert float(dict(zip(header.split("\t"), row.split("\t")))["cpu_time"]) >= 0, benchmark
+
+
 def test_report_and_a_second_run_with_nothing_to_do(tiny_run):
     assert jobs_planned(tiny_run, "--configfile", "config/test.yaml") == {}
     snakemake(tiny_run, "--configfile", "config/test.yaml", "--report", "report.html")
