@@ -262,12 +262,12 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.w
 
     coords, data_vars = contents["coords"], contents["data_vars"]
     variables = {**{name: (var, True) for name, var in data_vars.items()}, **{n: (v, False) for n, v in coords.items()}}
+    arrays = {name: np.asarray(var["data"]) for name, (var, _) in variables.items()}
     sizes = {}
     for name, (var, _) in variables.items():
-        data = np.asarray(var["data"])
-        if data.dtype.kind not in "iuf":  # booleans too: xarray stores them as int8 with a flag
-            raise TypeError(f"{name}: {data.dtype} is not numeric; write it with write_dataset")
-        sizes.update(zip(var["dims"], data.shape, strict=True))
+        if arrays[name].dtype.kind not in "iuf":  # booleans too: xarray stores them as int8 with a flag
+            raise TypeError(f"{name}: {arrays[name].dtype} is not numeric; write it with write_dataset")
+        sizes.update(zip(var["dims"], arrays[name].shape, strict=True))
     # As xarray writes them: the coordinates that are not dimensions, named on
     # the data variables they belong to.
     auxiliary = [name for name, var in coords.items() if tuple(var["dims"]) != (name,)]
@@ -275,7 +275,7 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.w
         for dim, size in sizes.items():
             nc.createDimension(dim, size)
         for name, (var, is_data) in variables.items():
-            data = np.asarray(var["data"])
+            data = arrays[name]
             enc = _variable_encoding(data.dtype, data.ndim, not is_data, tuple(var["dims"]) == (name,))
             fill = enc.get("_FillValue", np.nan if data.dtype.kind == "f" else None)
             out = nc.createVariable(
