@@ -5,30 +5,25 @@ below the first simulated T' (small-force power, no slip below the yield of
 a cut-off with P and with T fluctuating, interpolation from rest with T
 fluctuating) and one whose Coulomb limit is not at T' = 1 (the "as written"
 normalisation).
-The tests marked slow read the products of the tiny pipeline run
-(conftest.tiny_run), which includes the rule.
+The product of the rule, read from the tiny pipeline run, is tested in
+tests/pipeline/test_wall_law_product.py.
 """
 
 from __future__ import annotations
 
-import csv
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import REPO
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_cf import findings, suite  # noqa: F401  (suite: the compliance checker fixture of test_cf)
 
 from stickslip import laws
-from stickslip.io import read_dataset, write_dataset
+from stickslip.io import write_dataset
 from stickslip.simulation import simulate
 from stickslip.statistics import pooled_statistics
-from stickslip.wall_law import REGIONS, WallLaw, exact_limits
+from stickslip.wall_law import WallLaw, exact_limits
 
 EPS = np.finfo(float).eps
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
@@ -295,108 +290,3 @@ def test_missing_and_foreign_files_are_named(tmp_path):
     garbage.write_text("not NetCDF")
     with pytest.raises(ValueError, match=r"garbage\.nc' cannot be read as NetCDF"):
         WallLaw.from_file(garbage)
-
-
-def test_wall_law_is_exported_by_laws_whichever_module_is_imported_first():
-    for first in ("stickslip.wall_law", "stickslip.laws", "stickslip"):
-        code = (
-            f"import {first}; from stickslip.laws import WallLaw; import stickslip.laws, stickslip.wall_law; "
-            "assert stickslip.laws.WallLaw is stickslip.wall_law.WallLaw"
-        )
-        subprocess.run([sys.executable, "-c", code], check=True, cwd=REPO)
-    with pytest.raises(AttributeError, match="has no attribute 'Wall'"):
-        laws.Wall  # noqa: B018
-
-
-# --------------------------------------------------------------------------
-# the product of the tiny run
-# --------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def product(tiny_run):
-    return tiny_run / "results/test/wall_law.nc"
-
-
-@pytest.mark.slow
-def test_round_trip_file_to_callables_to_the_dataset(tiny_run, product):
-    ds = read_dataset(tiny_run / "results/test/dataset.nc")
-    fits = read_dataset(tiny_run / "results/test/fits.nc")
-    law = WallLaw.from_file(product)  # one curve: no curve= needed
-    assert law.curve == "mueth" and law.mu == float(ds["mu"])
-    T, V, theta = ds["T"].values, ds["velocity_mean_pooled"].values, ds["temperature_pooled"].values
-    np.testing.assert_array_equal(law.slip_velocity(T), V)
-    np.testing.assert_array_equal(law.temperature(V), theta)
-    np.testing.assert_array_equal(law.tangential_force(V), T)
-    assert law.metadata["distribution_spec"] == MUETH
-    for name in ("alpha", "c1", "beta", "c2", "slip_length"):
-        primary = str(fits["primary_convention"].sel(constant=name).values)
-        entry = law.constants[name]
-        assert entry["convention"] == primary
-        assert entry["estimate"] == float(fits["estimate"].sel(constant=name, convention=primary))
-        assert entry["ci_low"] <= entry["estimate"] <= entry["ci_high"]
-
-    out = read_dataset(product)
-    np.testing.assert_array_equal(out["velocity"].values[0], V)
-    np.testing.assert_array_equal(out["velocity_se"].values[0], ds["velocity_mean_se"].values)
-    # The dense table is the callables on the grid, and its jackknife SE equals the replica SE at the points
-    grid = out["T_grid"].values
-    np.testing.assert_array_equal(out["slip_velocity"].values[0], law.slip_velocity(grid))
-    np.testing.assert_array_equal(out["wall_temperature"].values[0], law.temperature(law.slip_velocity(grid)))
-    np.testing.assert_array_equal(out["region"].values[0], law.region(grid))
-    at = [int(np.flatnonzero(np.isclose(grid, t, rtol=0, atol=1e-12))[0]) for t in T]
-    np.testing.assert_allclose(out["slip_velocity_se"].values[0, at], ds["velocity_mean_se"].values, rtol=1e-10)
-
-
-@pytest.mark.slow
-def test_the_csv_is_the_dense_table(tiny_run, product):
-    out = read_dataset(product)
-    with open(tiny_run / "results/test/wall_law.csv", newline="") as f:
-        rows = list(csv.DictReader(f))
-    assert list(rows[0]) == ["curve", "distribution_id", "mu", "T", "V", "V_se", "theta", "theta_se", "region"]
-    assert len(rows) == out.sizes["T_grid"]  # unit-mean forces: every T' of the grid is below T'_C = 1
-    for column, variable in (
-        ("T", "T_grid"),
-        ("V", "slip_velocity"),
-        ("V_se", "slip_velocity_se"),
-        ("theta", "wall_temperature"),
-        ("theta_se", "wall_temperature_se"),
-    ):
-        values = out[variable].values if variable == "T_grid" else out[variable].values[0]
-        np.testing.assert_array_equal([float(r[column]) for r in rows], values)
-    names = [name for name, _ in REGIONS.values()]
-    assert [r["region"] for r in rows] == [names[c] for c in out["region"].values[0]]
-    assert {r["distribution_id"] for r in rows} == {str(out["distribution_id"].values[0])}
-
-
-@pytest.mark.slow
-def test_the_rule_writes_a_cf_product_with_its_log_and_benchmark(tiny_run, product):
-    assert (tiny_run / "results/logs/test/wall_law.log").read_text().count("mueth: regions") == 1
-    assert (tiny_run / "results/benchmarks/test/wall_law.tsv").is_file()
-    out = xr.open_dataset(product)
-    for name, var in out.variables.items():
-        assert "long_name" in var.attrs, name
-        if var.dtype.kind in "fiu":
-            assert var.attrs.get("units") == "1", name
-    assert out.attrs["estimator"] == "time" and "Snakemake rule wall_law" in out.attrs["history"]
-    for key in ("stickslip_version", "git_commit", "config", "source_dataset", "source_fits"):
-        assert out.attrs.get(key), key
-    out.close()
-
-
-@pytest.mark.slow
-def test_the_product_follows_cf(suite, product):  # noqa: F811 (suite: the fixture imported above)
-    assert findings(suite, product) == []
-
-
-@pytest.mark.slow
-def test_a_curve_is_chosen_by_name(tmp_path, product):
-    one = read_dataset(product)
-    two = xr.concat(
-        [one, one.assign_coords(curve=["other"])], dim="curve", data_vars="minimal", coords="different", compat="equals"
-    )
-    path = tmp_path / "two.nc"
-    write_dataset(two, path)
-    with pytest.raises(ValueError, match=r"holds 2 curves: choose one with curve= \('mueth', 'other'\)"):
-        WallLaw.from_file(path)
-    with pytest.raises(ValueError, match=r"curve = 'nonesuch' is not in .*two\.nc': choose one of 'mueth', 'other'"):
-        WallLaw.from_file(path, curve="nonesuch")
-    assert WallLaw.from_file(path, curve="other").curve == "other"

@@ -13,7 +13,6 @@ import os
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import snakemake
 
 from stickslip.io import CONVENTIONS, write_dataset
 
@@ -21,7 +20,7 @@ from stickslip.io import CONVENTIONS, write_dataset
 #: weight 1 (low: recommendations) is reported by the checker only.
 FAILING_WEIGHTS = {3: "high", 2: "medium"}
 
-#: Kinds of product the tiny run must write, by a path fragment (the scan summary is made on demand).
+#: Kinds of product the tiny run must write, by a path fragment (the scan summary is built with it: conftest.py).
 PRODUCTS = (
     "results/points/",
     "test/dataset.nc",
@@ -71,9 +70,7 @@ def findings(suite, path) -> list[str]:
     return out
 
 
-@pytest.mark.slow
 def test_every_product_of_the_tiny_run_follows_cf(suite, tiny_run):
-    snakemake(tiny_run, "results/test/summary.nc", "--cores", "1", "--configfile", "config/test.yaml")
     paths = sorted(p for p in (tiny_run / "results").rglob("*.nc") if not p.name.startswith("."))
     for kind in PRODUCTS:
         assert any(kind in str(p) for p in paths), f"no {kind} product to check"
@@ -113,3 +110,7 @@ def test_writer_gives_cf_labels_and_keeps_values(suite, tmp_path):
         earlier, line = back.attrs["history"].split("\n")
         assert earlier == ds.attrs["history"] and line.endswith("test_cf")
     assert "Conventions" not in ds.attrs  # the caller's dataset is left as it was
+
+
+def test_the_wall_law_product_follows_cf(suite, tiny_run):
+    assert findings(suite, tiny_run / "results/test/wall_law.nc") == []

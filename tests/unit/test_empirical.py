@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import REPO
+from runs import REPO
 from scipy import integrate, stats
 
 from stickslip.configuration import ConfigError, check_run
@@ -264,14 +264,3 @@ def test_the_config_pins_the_data_to_its_content(tmp_path, samples_file):
         match=re.escape(f"run.yaml: grid.distribution.data.file = {str(samples_file)!r}: all 200 samples equal 1"),
     ):
         check_run(copy.deepcopy(config), REPO / "config/schema.yaml", "run.yaml")
-
-
-def test_the_shipped_example_file_is_what_its_script_writes(tmp_path):
-    import subprocess
-    import sys
-
-    out = tmp_path / "again.txt"
-    subprocess.run(
-        [sys.executable, str(REPO / "scripts/example_force_data.py"), str(out)], check=True, capture_output=True
-    )
-    assert out.read_bytes() == (REPO / "config/data/mueth-samples.txt").read_bytes()

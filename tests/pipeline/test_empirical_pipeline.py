@@ -12,11 +12,9 @@ from __future__ import annotations
 
 import pytest
 import yaml
-from conftest import copy_workflow, jobs_planned, snakemake
+from runs import built_once, copy_run, copy_workflow, jobs_planned, snakemake
 
 from stickslip.empirical import example_samples
-
-pytestmark = pytest.mark.slow
 
 T_VALUES = [0.2, 0.4, 0.6, 0.8]
 TARGET = "results/tiny-e/dataset.nc"
@@ -44,14 +42,24 @@ def _plan(workdir):
     return jobs_planned(workdir, "--config", "scan=tiny-e", "--cores", "1", TARGET)
 
 
-@pytest.fixture(scope="module")
-def workdir(tmp_path_factory):
-    workdir = copy_workflow(tmp_path_factory.mktemp("empirical"))
+def _build(workdir):
+    copy_workflow(workdir)
     data = example_samples(2000, seed=5)
     (workdir / "config/data/forces.txt").write_text("".join(f"{float(v)!r}\n" for v in data))
     _write_scan(workdir, "config/data/forces.txt")
     snakemake(workdir, "--config", "scan=tiny-e", "--cores", "2", TARGET)
-    return workdir
+
+
+@pytest.fixture(scope="session")
+def finished(tmp_path_factory):
+    """The tiny-e scan run once: read only."""
+    return built_once(tmp_path_factory, "empirical", _build)
+
+
+@pytest.fixture
+def workdir(finished, tmp_path):
+    """A copy of the finished tiny-e scan for one test to change."""
+    return copy_run(finished, tmp_path / "run")
 
 
 def _points(workdir, family):
@@ -59,19 +67,15 @@ def _points(workdir, family):
     return {p: p.stat().st_mtime_ns for p in root.glob(f"{family}*/*/*.nc")}
 
 
-def test_the_run_simulates_both_distributions(workdir):
-    assert len(_points(workdir, "mueth")) == len(_points(workdir, "empirical")) == len(T_VALUES)
-    assert _plan(workdir) == {}
+def test_the_run_simulates_both_distributions(finished):
+    assert len(_points(finished, "mueth")) == len(_points(finished, "empirical")) == len(T_VALUES)
+    assert _plan(finished) == {}
 
 
 def test_renaming_the_data_file_reruns_nothing(workdir):
     (workdir / "config/data/forces.txt").rename(workdir / "config/data/renamed.txt")
     _write_scan(workdir, "config/data/renamed.txt")
-    try:
-        assert _plan(workdir) == {}
-    finally:
-        (workdir / "config/data/renamed.txt").rename(workdir / "config/data/forces.txt")
-        _write_scan(workdir, "config/data/forces.txt")
+    assert _plan(workdir) == {}
 
 
 def test_editing_the_data_file_reruns_exactly_its_points(workdir):
@@ -80,21 +84,14 @@ def test_editing_the_data_file_reruns_exactly_its_points(workdir):
     lines = original.splitlines()
     lines[0] = "0.5"
     path.write_text("\n".join(lines) + "\n")
-    try:
-        assert _plan(workdir) == {"simulate": len(T_VALUES), "aggregate": 1}
-    finally:
-        path.write_text(original)
+    assert _plan(workdir) == {"simulate": len(T_VALUES), "aggregate": 1}
+    path.write_text(original)
     assert _plan(workdir) == {}
 
 
 def test_bad_data_stops_the_run_before_any_job(workdir):
-    path = workdir / "config/data/forces.txt"
-    original = path.read_text()
-    path.write_text("1.0\n" * 50)
-    try:
-        result = snakemake(workdir, "-n", "--config", "scan=tiny-e", "--cores", "1", TARGET, check=False)
-    finally:
-        path.write_text(original)
+    (workdir / "config/data/forces.txt").write_text("1.0\n" * 50)
+    result = snakemake(workdir, "-n", "--config", "scan=tiny-e", "--cores", "1", TARGET, check=False)
     assert result.returncode != 0
     output = result.stdout + result.stderr
     assert (

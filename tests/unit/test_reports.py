@@ -2,9 +2,6 @@
 
 import json
 import math
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -32,32 +29,6 @@ def test_every_table_of_constants_derives_from_the_records():
         assert name in fitting.CONVENTION_CONSTANTS[convention]
     assert summary.MU_SCALING == {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1}
     assert CONSTANTS["c2"].scaled_symbol == "c2/μ^(2−β)" and CONSTANTS["slip_length"].scaled_symbol == "(λ/d)/μ"
-
-
-def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
-    # Edit the one line of alpha's record in a copy of the package, then build reports with the copy.
-    import shutil
-
-    import stickslip
-
-    package = tmp_path / "stickslip"
-    shutil.copytree(os.path.dirname(stickslip.__file__), package, ignore=shutil.ignore_patterns("__pycache__"))
-    source = (package / "constants.py").read_text()
-    record = 'Constant("alpha", "α", r"$\\alpha$"'
-    assert source.count(record) == 1
-    (package / "constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
-    code = """
-from stickslip import analysis, constants, laws, limits, plotting, reconcile, render, summary
-assert constants.SYMBOLS["alpha"] == analysis.SYMBOLS["alpha"] == reconcile.SYMBOLS["alpha"] == "ALPHA"
-assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"
-text = render.markdown([*analysis._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
-    "n_T": 3, "T_min": 0.1, "T_max": 0.9, "alpha_half_width": 0.1, "beta_half_width": 0.2}),
-    *analysis._coulomb_limit_section({"exact": 1, "variance": 1, "alpha_c1": 1, "ratio": 1, "c1_forced": 1, "c1": 1}),
-    *limits._eq1_limit_section({"curves": []})])
-assert "α" not in text and text.count("ALPHA") == 5, text
-"""
-    env = os.environ | {"PYTHONPATH": os.pathsep.join([str(tmp_path), *sys.path])}
-    subprocess.run([sys.executable, "-c", code], check=True, env=env, cwd=tmp_path)
 
 
 def test_each_law_predicts_with_its_declared_parameters():

@@ -15,7 +15,7 @@ import shutil
 
 import pytest
 import yaml
-from conftest import REPO
+from runs import REPO
 
 from stickslip.configuration import NOT_INHERITED, ConfigError, RunSource, check_runs, merge_override, selected_runs
 

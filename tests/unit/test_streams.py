@@ -11,15 +11,12 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 
 import numpy as np
 import pytest
-import xarray as xr
 import yaml
-from conftest import REPO, jobs_planned
+from runs import REPO
 from scipy import special, stats
 
 from stickslip import forces
@@ -280,24 +277,6 @@ def test_the_run_key_sets_every_point_and_is_checked_by_name():
     check_run(checked, REPO / "config/schema.yaml", "config/test.yaml")
     with pytest.raises(ValueError, match=r"run: stream = 3: choose a force stream version"):
         RunGrid(checked | {"stream": 3}, key="run")
-
-
-@pytest.mark.slow
-def test_the_shipped_runs_are_stream_two_and_never_read_stream_one_points(tiny_run, tmp_path):
-    # The shipped config sets stream 2, and a --configfile merged onto it (the
-    # tiny run's config/test.yaml) inherits it. Bit-identity across cores,
-    # orders and incremental runs is tested on these runs by test_pipeline and
-    # test_scans.
-    stored = sorted(p.relative_to(tiny_run) for p in (tiny_run / "results/points").rglob("*.nc"))
-    assert len(stored) == 4 and all("_stream2/" in str(p) for p in stored)
-    with xr.open_dataset(tiny_run / "results/test/dataset.nc") as ds:
-        assert ds.attrs["force_stream"] == 2
-    # The same run on stream 1, in the same results folder, has none of its points.
-    workdir = Path(shutil.copytree(tiny_run, tmp_path / "run", symlinks=True))
-    target = "results/test/dataset.nc"
-    assert jobs_planned(workdir, "--configfile=config/test.yaml", target) == {}
-    planned = jobs_planned(workdir, "--configfile=config/test.yaml", "--config", "stream=1", "--", target)
-    assert planned["simulate"] == len(stored)
 
 
 def test_the_alias_table_never_draws_a_component_without_weight():

@@ -11,18 +11,13 @@ from __future__ import annotations
 
 import copy
 import math
-import os
 import re
 import signal
-import subprocess
-import sys
-import textwrap
 import threading
-import time
 
 import pytest
 import yaml
-from conftest import REPO
+from runs import REPO
 
 from stickslip import io
 from stickslip.configuration import ConfigError, check_run, selected_runs
@@ -215,45 +210,6 @@ def test_a_bare_family_name_and_none_stay_allowed():
 # ---------------------------------------------------------------------------
 # SIGTERM during a write
 # ---------------------------------------------------------------------------
-
-_WRITER = textwrap.dedent(
-    """
-    import sys
-    import numpy as np
-    import xarray as xr
-    from stickslip.io import write_dataset
-
-    # Several large variables: writing takes seconds, and between variables
-    # control returns to Python, where the SIGTERM handler runs (it would be
-    # delayed, not lost, inside one long C call).
-    rng = np.random.default_rng(0)
-    ds = xr.Dataset({f"x{i}": ("n", rng.random(3_000_000)) for i in range(6)}, attrs={"title": "large"})
-    print("writing", flush=True)
-    write_dataset(ds, sys.argv[1])
-    """
-)
-
-
-def test_sigterm_during_a_write_leaves_no_temporary_file(tmp_path):
-    out = tmp_path / "out" / "large.nc"
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")]))
-    process = subprocess.Popen([sys.executable, "-c", _WRITER, str(out)], stdout=subprocess.PIPE, env=env, text=True)
-    try:
-        assert process.stdout.readline().strip() == "writing"
-        deadline = time.monotonic() + 60
-        while not list(out.parent.glob(".large.*.tmp.nc")):
-            assert process.poll() is None and time.monotonic() < deadline, "the write never started"
-            time.sleep(0.01)
-        time.sleep(0.3)  # inside the write (the temporary file exists and is being filled)
-        process.send_signal(signal.SIGTERM)
-        returncode = process.wait(timeout=120)
-    finally:
-        if process.poll() is None:
-            process.kill()
-    # Killed by SIGTERM, as without the handler, but before the file was complete:
-    assert returncode == -signal.SIGTERM
-    assert not out.exists(), "the write finished before the signal; the test did not test the interruption"
-    assert list(out.parent.iterdir()) == []
 
 
 def test_the_sigterm_handler_is_only_installed_for_the_write(tmp_path):

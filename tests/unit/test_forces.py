@@ -16,9 +16,9 @@ import re
 
 import numpy as np
 import pytest
-from conftest import REPO
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from runs import REPO
 from scipy import integrate, stats
 
 from stickslip.forces import DEFAULT_SPEC, FAMILIES, STREAMS, ForceDistribution, make_distribution
@@ -139,8 +139,11 @@ def test_cdf_is_integral_of_pdf(case):
     d, _ = case
     lo, hi = d.support
     top = hi if math.isfinite(hi) else lo + 8.0
+    pieces = _pieces(d)
+    # Each whole piece integrated once (an empirical law has a piece per bin); only the piece holding x again.
+    whole = [_quad(d.pdf, a, b) for a, b in pieces]
     for x in np.linspace(lo, top, 9)[1:]:
-        below = sum(_quad(d.pdf, a, min(b, x)) for a, b in _pieces(d) if a < x)
+        below = sum(w if b <= x else _quad(d.pdf, a, x) for (a, b), w in zip(pieces, whole) if a < x)
         assert d.cdf(x) == pytest.approx(below, abs=QUAD_TOL)
     # Outside the support the cdf is exactly 0 / 1 and the pdf 0.
     assert d.cdf(lo - 1e-3) == 0.0 and d.pdf(lo - 1e-3) == 0.0

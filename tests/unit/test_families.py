@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 import yaml
-from conftest import REPO
+from runs import REPO
 from scipy import stats
 
 from stickslip import families
@@ -218,22 +218,3 @@ def test_gaussian_moments_match_an_adaptive_quadrature(k, beta):
         # the integral's condition number in a, a (2a + beta), times a few ulp.
         tolerance = 1e-13 + 8 * EPS * a * (2.0 * a + beta)
         assert families._gauss_moment(k, beta, a, b) == pytest.approx(expected, rel=tolerance, abs=0), (a, b)
-
-
-def test_a_point_job_of_the_default_distribution_loads_no_heavy_module(tmp_path):
-    """What scripts/simulate.py does loads no scipy module but numba's version check, and no xarray or pandas."""
-    import subprocess
-    import sys
-
-    code = (
-        "import sys\n"
-        "from stickslip.io import write_numeric_dataset\n"
-        "from stickslip.simulation import simulate_dict\n"
-        "for stream in (1, 2):\n"
-        "    point = simulate_dict([0.5], mu=0.6, intervals=1000, replicas=2, stream=stream)\n"
-        f"    write_numeric_dataset(point, {str(tmp_path / 'point.nc')!r})\n"
-        "heavy = ('scipy.special', 'scipy.integrate', 'scipy.optimize', 'scipy.stats', 'scipy.linalg', 'xarray', 'pandas')\n"
-        "print(sorted(m for m in sys.modules if m.startswith(heavy)))\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]", out

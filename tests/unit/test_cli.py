@@ -2,11 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -17,17 +12,8 @@ from stickslip.io import read_dataset
 from stickslip.simulation import simulate
 from stickslip.statistics import pooled_statistics
 
-SRC = Path(__file__).resolve().parents[1] / "src"
 TINY = ["--intervals", "300", "--burn-in", "20", "--replicas", "3", "--seed", "7"]
 SUBCOMMANDS = ("simulate", "info", "distributions", "benchmark", "verify", "version")
-
-
-def run_module(*args: str) -> subprocess.CompletedProcess:
-    """``python -m stickslip ARGS`` in a fresh interpreter, this checkout's sources first."""
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
-    return subprocess.run(
-        [sys.executable, "-m", "stickslip", *args], capture_output=True, text=True, env=env, timeout=300
-    )
 
 
 def table_rows(out: str) -> list[list[str]]:
@@ -179,18 +165,6 @@ def test_info_on_a_missing_file_is_a_one_line_error(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("stickslip info: error: ") and "absent.nc" in err
     assert len(err.strip().splitlines()) == 1
-
-
-def test_python_dash_m_stickslip_runs_as_a_program(tmp_path):
-    # Few calls: each fresh interpreter pays for importing numba and xarray.
-    path = tmp_path / "run.nc"
-    result = run_module("simulate", "0.4", *TINY, "--output", str(path))
-    assert result.returncode == 0, result.stderr
-    info = run_module("info", str(path))
-    assert info.returncode == 0, info.stderr
-    assert "velocity_mean (T, replica)" in info.stdout
-    usage = run_module("simulate", "0.5", "--bogus")
-    assert usage.returncode == 2 and "unrecognized arguments: --bogus" in usage.stderr
 
 
 def test_verify_names_a_missing_results_folder(tmp_path, capsys):

@@ -1,14 +1,11 @@
 """Code digests follow the import graph: an edit reruns exactly the rules whose scripts load it."""
 
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 from stickslip import provenance
-from stickslip.provenance import PACKAGE_DIR, code_digest, imported_modules, module_closure
+from stickslip.provenance import code_digest, imported_modules, module_closure
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PIPELINE_SCRIPTS = sorted(path for path in (ROOT / "scripts").glob("*.py") if path.name != "in_venv.py")
 
 
@@ -76,48 +73,6 @@ def test_an_edit_changes_exactly_the_digests_of_scripts_that_load_it(tmp_path):
         provenance._imports_of_file.cache_clear()
         after = digests()
         assert {name for name in scripts if before[name] != after[name]} == expect_changed, edited
-
-
-# Run in one interpreter that imports the heavy third-party packages once and
-# forks a child per script, so that each child starts with no stickslip module
-# loaded and the probe costs little more than one script's imports.
-_PROBE = """
-import json, os, sys
-import matplotlib, netCDF4, numba, numpy, scipy.optimize, scipy.stats, xarray, yaml
-result = {}
-for name, imports in json.loads(sys.argv[1]).items():
-    read, write = os.pipe()
-    if os.fork() == 0:
-        os.close(read)
-        exec(imports)
-        names = [m for m in sys.modules if m.split(".")[0] == "stickslip"]
-        loaded = sorted(m.split(".", 1)[1] if "." in m else "__init__" for m in names)
-        os.write(write, json.dumps(loaded).encode())
-        os._exit(0)
-    os.close(write)
-    with os.fdopen(read) as pipe:
-        result[name] = json.loads(pipe.read())
-    os.wait()
-print(json.dumps(result))
-"""
-
-
-def test_closure_covers_every_module_a_script_loads():
-    """What each script's top-level imports load at run time is within its digest's module set."""
-    imports = {
-        script.name: "\n".join(
-            line for line in script.read_text().splitlines() if line.startswith(("import stickslip", "from stickslip"))
-        )
-        for script in PIPELINE_SCRIPTS
-    }
-    probe = subprocess.run(
-        [sys.executable, "-c", _PROBE, json.dumps(imports)], capture_output=True, text=True, check=True
-    )
-    loaded = json.loads(probe.stdout)
-    assert set(loaded) == set(imports)
-    for script in PIPELINE_SCRIPTS:
-        assert loaded[script.name], script.name  # the probe saw the package at all
-        assert set(loaded[script.name]) <= set(module_closure(script.read_text(), PACKAGE_DIR)), script.name
 
 
 def test_every_rule_with_a_script_passes_its_code_digest():

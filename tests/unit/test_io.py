@@ -2,8 +2,6 @@
 
 import errno
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -35,32 +33,6 @@ def _write_each_kind(folder):
         folder / "a.md",
         *save_figure(figure_schematic(), folder / "fig"),
     ]
-
-
-@pytest.mark.parametrize("umask", [0o022, 0o027, 0o077])
-def test_products_get_the_mode_open_would_give(tmp_path, umask):
-    # In a child process: the umask is process-wide, and setting it here would race with other tests' threads.
-    code = f"""
-import os, pathlib, sys
-sys.path.insert(0, {os.path.dirname(__file__)!r})
-os.umask({umask})
-from test_io import _write_each_kind
-folder = pathlib.Path({str(tmp_path)!r})
-for path in _write_each_kind(folder):
-    print(path.name, oct(path.stat().st_mode & 0o777))
-with open(folder / "plain.txt", "w"):
-    pass
-print("plain.txt", oct((folder / "plain.txt").stat().st_mode & 0o777))
-"""
-    modes = dict(
-        line.split()
-        for line in subprocess.run(
-            [sys.executable, "-c", code], capture_output=True, text=True, check=True
-        ).stdout.splitlines()
-    )
-    assert modes.pop("plain.txt") == oct(0o666 & ~umask)
-    assert set(modes) == {"a.nc", "point.nc", "a.json", "a.md", "fig.pdf", "fig.png"}
-    assert set(modes.values()) == {oct(0o666 & ~umask)}
 
 
 def test_a_failed_write_keeps_the_previous_file_and_leaves_no_temporary(tmp_path):
@@ -97,36 +69,6 @@ def test_other_errors_are_not_called_a_full_disk(tmp_path, monkeypatch):
     monkeypatch.setattr(xr.Dataset, "to_netcdf", hdf_error)
     with pytest.raises(RuntimeError, match="HDF error"):
         io.write_dataset(_dataset(), tmp_path / "a.nc")
-
-
-@pytest.fixture
-def tiny_filesystem(tmp_path):
-    """A 256 KiB tmpfs; where mounting is not permitted (not root, no CAP_SYS_ADMIN) the test is skipped."""
-    folder = tmp_path / "tiny"
-    folder.mkdir()
-    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(folder)], capture_output=True)
-    if mounted.returncode != 0:
-        pytest.skip(f"cannot mount a small tmpfs here: {mounted.stderr.decode().strip()}")
-    yield folder
-    # Lazily: a failed NetCDF write can leave the library holding the file open.
-    subprocess.run(["umount", "--lazy", str(folder)], check=True)
-
-
-@pytest.mark.parametrize("kind", ["netcdf", "numeric-netcdf", "json", "text"])
-def test_a_really_full_device_is_named_with_the_file(tiny_filesystem, kind):
-    big = 1 << 20  # four times the device
-    noise = xr.Dataset({"v": ("x", np.random.default_rng(1).random(big // 8))}, attrs={"title": "t"})
-    write = {
-        "netcdf": lambda path: io.write_dataset(noise, path),
-        "numeric-netcdf": lambda path: io.write_numeric_dataset(noise.to_dict(data="array"), path),
-        "json": lambda path: io.write_json({"x": "a" * big}, path),
-        "text": lambda path: io.write_text("a" * big, path),
-    }[kind]
-    target = tiny_filesystem / f"product.{kind}"
-    with pytest.raises(OSError, match=f"No space left on the device while writing {target}") as caught:
-        write(target)
-    assert caught.value.errno == errno.ENOSPC
-    assert list(tiny_filesystem.iterdir()) == []
 
 
 def _layout(path):

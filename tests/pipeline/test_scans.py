@@ -10,18 +10,15 @@ from __future__ import annotations
 
 import copy
 import json
-import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import REPO, copy_workflow, jobs_planned, snakemake
+from runs import built_once, copy_run, copy_sources, copy_workflow, jobs_planned, snakemake
 
 from stickslip import laws
-
-pytestmark = pytest.mark.slow
 
 T_VALUES = [0.2, 0.4, 0.6, 0.8]
 
@@ -102,17 +99,31 @@ def assert_same_data(path_a: Path, path_b: Path) -> None:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=f"{path_a.name}: {name}")
 
 
-@pytest.fixture(scope="module")
-def scanned(tmp_path_factory):
-    """tiny-a run whole (--cores 2), then tiny-b up to its summary; with what tiny-b planned first."""
-    workdir = copy_workflow(tmp_path_factory.mktemp("scans"))
+def _scan_a_then_b(workdir: Path) -> None:
+    copy_workflow(workdir)
     write_scan(workdir, SCAN_A)
     write_scan(workdir, SCAN_B)
     run(workdir, "tiny-a")
-    before = points(workdir)
-    planned_b = plan(workdir, "tiny-b")
+    (workdir / "points_after_a.json").write_text(json.dumps(points(workdir)))
+    (workdir / "planned_b.json").write_text(json.dumps(plan(workdir, "tiny-b")))
     run(workdir, "tiny-b", "results/tiny-b/summary.json")
-    return {"workdir": workdir, "points_after_a": before, "planned_b": planned_b}
+
+
+@pytest.fixture(scope="session")
+def scanned(tmp_path_factory):
+    """tiny-a run whole (--cores 2), then tiny-b up to its summary; with what tiny-b planned first. Read only."""
+    workdir = built_once(tmp_path_factory, "scans", _scan_a_then_b)
+    return {
+        "workdir": workdir,
+        "points_after_a": json.loads((workdir / "points_after_a.json").read_text()),
+        "planned_b": json.loads((workdir / "planned_b.json").read_text()),
+    }
+
+
+@pytest.fixture
+def scanned_copy(scanned, tmp_path):
+    """A copy of the finished scans for one test to change."""
+    return copy_run(scanned["workdir"], tmp_path / "scans")
 
 
 def test_a_scan_writes_the_paper_products_and_its_summary(scanned):
@@ -199,24 +210,23 @@ def test_the_summary_checks_the_mu_scaling(scanned):
     assert "Scaling holds" in (scanned["workdir"] / "results/tiny-b/summary.md").read_text()
 
 
-def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned):
-    workdir = scanned["workdir"]
-    try:
-        # The cut-off of one distribution: its points and its force table, not the other curve's.
-        distributions = copy.deepcopy(SCAN_A["grid"]["distribution"])
-        distributions["cut"]["truncate"] = [0.6, None]
-        write_scan(workdir, with_grid(SCAN_A, distribution=distributions))
-        planned = plan(workdir, "tiny-a")
-        assert planned["simulate"] == len(T_VALUES) and planned["forces"] == 1
-        assert "trace" not in planned and "figure_schematic" not in planned
+def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned_copy):
+    workdir = scanned_copy
+    # The cut-off of one distribution: its points and its force table, not the other curve's.
+    distributions = copy.deepcopy(SCAN_A["grid"]["distribution"])
+    distributions["cut"]["truncate"] = [0.6, None]
+    write_scan(workdir, with_grid(SCAN_A, distribution=distributions))
+    planned = plan(workdir, "tiny-a")
+    assert planned["simulate"] == len(T_VALUES) and planned["forces"] == 1
+    assert "trace" not in planned and "figure_schematic" not in planned
 
-        # One T' replaced: one new point per distribution.
-        write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
-        planned = plan(workdir, "tiny-a")
-        assert planned["simulate"] == 2 and "forces" not in planned and "trace" not in planned
-        assert planned["aggregate"] == 1 and planned["fit"] == 1 and planned["summary"] == 1
-    finally:
-        write_scan(workdir, SCAN_A)
+    # One T' replaced: one new point per distribution.
+    write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
+    planned = plan(workdir, "tiny-a")
+    assert planned["simulate"] == 2 and "forces" not in planned and "trace" not in planned
+    assert planned["aggregate"] == 1 and planned["fit"] == 1 and planned["summary"] == 1
+
+    write_scan(workdir, SCAN_A)
     assert plan(workdir, "tiny-a") == {}
 
 
@@ -241,14 +251,11 @@ def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(sca
 
 
 @pytest.fixture
-def with_sources(scanned, tmp_path):
+def with_sources(scanned_copy):
     """A copy of the finished tiny-a run whose package sources a test may edit."""
-    workdir = tmp_path / "edited"
-    shutil.copytree(scanned["workdir"], workdir, symlinks=True)
-    # Same bytes as the installed package, so the code digests, and with them the plan, do not change.
-    shutil.copytree(REPO / "src", workdir / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
-    assert plan(workdir, "tiny-a") == {}
-    return workdir
+    copy_sources(scanned_copy)
+    assert plan(scanned_copy, "tiny-a") == {}
+    return scanned_copy
 
 
 def _edited(workdir: Path, module: str, folder: str = "src/stickslip") -> dict[str, int]:

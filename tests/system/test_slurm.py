@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import REPO, copy_workflow, snakemake
+from runs import REPO, copy_workflow, snakemake
 
-pytestmark = [pytest.mark.slow, pytest.mark.slurm]
+pytestmark = pytest.mark.slurm
 
 
 def slurm_is_up() -> bool:
@@ -70,7 +70,13 @@ def points_per_group_job() -> int:
 
 #: Polling for the test: the profile's 10 s suit a real cluster, where jobs run
 #: for minutes; here each job takes seconds, and every poll missed is a wait.
-FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2")
+FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1")
+
+
+#: What the cluster run makes and the test compares with the local run: the
+#: simulation's products, and the figures that need the fits (a cluster job too).
+COMPARED = ("results/test/dataset.nc", "results/test/trace.nc", "results/test/forces/mueth.nc")
+FIGURES = ("fig3_velocity_temperature", "fig4_boundary_conditions")
 
 
 def test_pipeline_through_slurm_groups_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
@@ -82,7 +88,14 @@ def test_pipeline_through_slurm_groups_the_points_and_matches_local_run(slurm, t
     workdir = copy_workflow(tmp_path)
     # The hard timeout turns a status poll that never ends into a failure.
     result = snakemake(
-        workdir, "--profile", "profiles/slurm", *FAST_POLLING, "--configfile=config/test.yaml", timeout=900
+        workdir,
+        "--profile",
+        "profiles/slurm",
+        *FAST_POLLING,
+        "--configfile=config/test.yaml",
+        *COMPARED,
+        *(f"results/test/figures/{figure}.png" for figure in FIGURES),
+        timeout=900,
     )
     log = result.stdout + result.stderr
     jobs = submitted_jobs(log)
@@ -92,10 +105,10 @@ def test_pipeline_through_slurm_groups_the_points_and_matches_local_run(slurm, t
     assert "rule_simulate" not in jobs.values(), jobs
     with xr.open_dataset(workdir / "results/test/dataset.nc") as ds:
         assert ds.sizes["T"] == n_points  # one curve
-    for name in ("results/test/dataset.nc", "results/test/trace.nc", "results/test/forces/mueth.nc"):
+    for name in COMPARED:
         with xr.open_dataset(tiny_run / name) as local, xr.open_dataset(workdir / name) as cluster:
             assert set(local.data_vars) == set(cluster.data_vars)
             for var in local.data_vars:
                 np.testing.assert_array_equal(local[var].values, cluster[var].values, err_msg=f"{name}:{var}")
-    for figure in ("fig3_velocity_temperature", "fig4_boundary_conditions"):
+    for figure in FIGURES:
         assert (workdir / f"results/test/figures/{figure}.png").stat().st_size > 0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-from conftest import REPO
 
 from stickslip import workflow_benchmark
 from stickslip.cli import main
@@ -26,20 +25,3 @@ def test_a_folder_without_a_workflow_is_named(tmp_path):
     with pytest.raises(ValueError, match=f"--workflow {tmp_path}: not a stickslip workflow folder"):
         workflow_benchmark.find_workflow(tmp_path)
     assert main(["benchmark", "--plan", "40", "--workflow", str(tmp_path)]) == 1
-
-
-@pytest.mark.slow
-def test_plan_builds_the_graph_of_the_synthetic_scan():
-    result = workflow_benchmark.plan(REPO, 40)
-    # 40 points, one run: its analysis jobs once each, whatever the grid size.
-    assert result["jobs"]["simulate"] == 40
-    assert result["jobs"]["aggregate"] == 1
-    assert result["seconds"] > 0
-
-
-@pytest.mark.slow
-def test_job_start_times_come_in_the_order_of_the_job():
-    (run,) = workflow_benchmark.job_start(REPO, repeat=1)
-    times = [run[mark] for mark in workflow_benchmark.JOB_MARKS]
-    assert set(run) == set(workflow_benchmark.JOB_MARKS)
-    assert 0 < times[0] and times == sorted(times) and len(set(times)) == len(times), run

@@ -10,7 +10,7 @@ import os
 import shutil
 
 import pytest
-from conftest import snakemake
+from runs import TINY_REPORT
 
 BROWSER = shutil.which("chromium-headless-shell") or "/usr/bin/chromium-headless-shell"
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
@@ -83,8 +83,7 @@ def _open_category(page, report, category):
 
 
 def test_report_has_the_description_the_tables_and_every_figure(tiny_run, page):
-    report = tiny_run / "browser_report.html"
-    snakemake(tiny_run, "--configfile", "config/test.yaml", "--report", report.name)
+    report = tiny_run / TINY_REPORT
 
     page.goto(report.as_uri())
     assert "event-driven, no time step" in page.inner_text("body")  # report/workflow.rst

@@ -1,0 +1,227 @@
+"""What only a new interpreter shows: what a module loads, process-wide state, the command as a program.
+
+Each test starts one or a few fresh Python processes, with this checkout's
+sources first on the path: the import graph as a point job sees it, the
+umask and SIGTERM (process-wide, so not to be changed inside the test
+process), and ``python -m stickslip`` run as a user runs it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+from runs import REPO
+
+import stickslip
+from stickslip import laws
+from stickslip.provenance import PACKAGE_DIR, module_closure
+
+SRC = REPO / "src"
+TINY = ["--intervals", "300", "--burn-in", "20", "--replicas", "3", "--seed", "7"]
+PIPELINE_SCRIPTS = sorted(path for path in (REPO / "scripts").glob("*.py") if path.name != "in_venv.py")
+
+
+# -- the command as a program --------------------------------------------------------
+
+
+def run_module(*args: str) -> subprocess.CompletedProcess:
+    """``python -m stickslip ARGS`` in a fresh interpreter, this checkout's sources first."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
+    return subprocess.run(
+        [sys.executable, "-m", "stickslip", *args], capture_output=True, text=True, env=env, timeout=300
+    )
+
+
+def test_python_dash_m_stickslip_runs_as_a_program(tmp_path):
+    # Few calls: each fresh interpreter pays for importing numba and xarray.
+    path = tmp_path / "run.nc"
+    result = run_module("simulate", "0.4", *TINY, "--output", str(path))
+    assert result.returncode == 0, result.stderr
+    info = run_module("info", str(path))
+    assert info.returncode == 0, info.stderr
+    assert "velocity_mean (T, replica)" in info.stdout
+    usage = run_module("simulate", "0.5", "--bogus")
+    assert usage.returncode == 2 and "unrecognized arguments: --bogus" in usage.stderr
+
+
+# -- what a module loads ---------------------------------------------------------------
+
+
+# Run in one interpreter that imports the heavy third-party packages once and
+# forks a child per script, so that each child starts with no stickslip module
+# loaded and the probe costs little more than one script's imports.
+_PROBE = """
+import json, os, sys
+import matplotlib, netCDF4, numba, numpy, scipy.optimize, scipy.stats, xarray, yaml
+result = {}
+for name, imports in json.loads(sys.argv[1]).items():
+    read, write = os.pipe()
+    if os.fork() == 0:
+        os.close(read)
+        exec(imports)
+        names = [m for m in sys.modules if m.split(".")[0] == "stickslip"]
+        loaded = sorted(m.split(".", 1)[1] if "." in m else "__init__" for m in names)
+        os.write(write, json.dumps(loaded).encode())
+        os._exit(0)
+    os.close(write)
+    with os.fdopen(read) as pipe:
+        result[name] = json.loads(pipe.read())
+    os.wait()
+print(json.dumps(result))
+"""
+
+
+def test_closure_covers_every_module_a_script_loads():
+    """What each script's top-level imports load at run time is within its digest's module set."""
+    imports = {
+        script.name: "\n".join(
+            line for line in script.read_text().splitlines() if line.startswith(("import stickslip", "from stickslip"))
+        )
+        for script in PIPELINE_SCRIPTS
+    }
+    probe = subprocess.run(
+        [sys.executable, "-c", _PROBE, json.dumps(imports)], capture_output=True, text=True, check=True
+    )
+    loaded = json.loads(probe.stdout)
+    assert set(loaded) == set(imports)
+    for script in PIPELINE_SCRIPTS:
+        assert loaded[script.name], script.name  # the probe saw the package at all
+        assert set(loaded[script.name]) <= set(module_closure(script.read_text(), PACKAGE_DIR)), script.name
+
+
+def test_a_point_job_of_the_default_distribution_loads_no_heavy_module(tmp_path):
+    """What scripts/simulate.py does loads no scipy module but numba's version check, and no xarray or pandas."""
+    code = (
+        "import sys\n"
+        "from stickslip.io import write_numeric_dataset\n"
+        "from stickslip.simulation import simulate_dict\n"
+        "for stream in (1, 2):\n"
+        "    point = simulate_dict([0.5], mu=0.6, intervals=1000, replicas=2, stream=stream)\n"
+        f"    write_numeric_dataset(point, {str(tmp_path / 'point.nc')!r})\n"
+        "heavy = ('scipy.special', 'scipy.integrate', 'scipy.optimize', 'scipy.stats', 'scipy.linalg', 'xarray', 'pandas')\n"
+        "print(sorted(m for m in sys.modules if m.startswith(heavy)))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]", out
+
+
+def test_wall_law_is_exported_by_laws_whichever_module_is_imported_first():
+    for first in ("stickslip.wall_law", "stickslip.laws", "stickslip"):
+        code = (
+            f"import {first}; from stickslip.laws import WallLaw; import stickslip.laws, stickslip.wall_law; "
+            "assert stickslip.laws.WallLaw is stickslip.wall_law.WallLaw"
+        )
+        subprocess.run([sys.executable, "-c", code], check=True, cwd=REPO)
+    with pytest.raises(AttributeError, match="has no attribute 'Wall'"):
+        laws.Wall  # noqa: B018
+
+
+def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
+    # Edit the one line of alpha's record in a copy of the package, then build reports with the copy.
+    package = tmp_path / "stickslip"
+    shutil.copytree(os.path.dirname(stickslip.__file__), package, ignore=shutil.ignore_patterns("__pycache__"))
+    source = (package / "constants.py").read_text()
+    record = 'Constant("alpha", "α", r"$\\alpha$"'
+    assert source.count(record) == 1
+    (package / "constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
+    code = """
+from stickslip import analysis, constants, laws, limits, plotting, reconcile, render, summary
+assert constants.SYMBOLS["alpha"] == analysis.SYMBOLS["alpha"] == reconcile.SYMBOLS["alpha"] == "ALPHA"
+assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"
+text = render.markdown([*analysis._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
+    "n_T": 3, "T_min": 0.1, "T_max": 0.9, "alpha_half_width": 0.1, "beta_half_width": 0.2}),
+    *analysis._coulomb_limit_section({"exact": 1, "variance": 1, "alpha_c1": 1, "ratio": 1, "c1_forced": 1, "c1": 1}),
+    *limits._eq1_limit_section({"curves": []})])
+assert "α" not in text and text.count("ALPHA") == 5, text
+"""
+    env = os.environ | {"PYTHONPATH": os.pathsep.join([str(tmp_path), *sys.path])}
+    subprocess.run([sys.executable, "-c", code], check=True, env=env, cwd=tmp_path)
+
+
+# -- process-wide state: umask and signals ------------------------------------------------
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o027, 0o077])
+def test_products_get_the_mode_open_would_give(tmp_path, umask):
+    # In a child process: the umask is process-wide, and setting it here would race with other tests' threads.
+    code = f"""
+import os, pathlib, sys
+sys.path.insert(0, {str(REPO / "tests/unit")!r})
+os.umask({umask})
+from test_io import _write_each_kind
+folder = pathlib.Path({str(tmp_path)!r})
+for path in _write_each_kind(folder):
+    print(path.name, oct(path.stat().st_mode & 0o777))
+with open(folder / "plain.txt", "w"):
+    pass
+print("plain.txt", oct((folder / "plain.txt").stat().st_mode & 0o777))
+"""
+    modes = dict(
+        line.split()
+        for line in subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout.splitlines()
+    )
+    assert modes.pop("plain.txt") == oct(0o666 & ~umask)
+    assert set(modes) == {"a.nc", "point.nc", "a.json", "a.md", "fig.pdf", "fig.png"}
+    assert set(modes.values()) == {oct(0o666 & ~umask)}
+
+
+_WRITER = textwrap.dedent(
+    """
+    import sys
+    import numpy as np
+    import xarray as xr
+    from stickslip.io import write_dataset
+
+    # Several large variables: writing takes seconds, and between variables
+    # control returns to Python, where the SIGTERM handler runs (it would be
+    # delayed, not lost, inside one long C call).
+    rng = np.random.default_rng(0)
+    ds = xr.Dataset({f"x{i}": ("n", rng.random(3_000_000)) for i in range(6)}, attrs={"title": "large"})
+    print("writing", flush=True)
+    write_dataset(ds, sys.argv[1])
+    """
+)
+
+
+def test_sigterm_during_a_write_leaves_no_temporary_file(tmp_path):
+    out = tmp_path / "out" / "large.nc"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")]))
+    process = subprocess.Popen([sys.executable, "-c", _WRITER, str(out)], stdout=subprocess.PIPE, env=env, text=True)
+    try:
+        assert process.stdout.readline().strip() == "writing"
+        deadline = time.monotonic() + 60
+        while not list(out.parent.glob(".large.*.tmp.nc")):
+            assert process.poll() is None and time.monotonic() < deadline, "the write never started"
+            time.sleep(0.01)
+        time.sleep(0.3)  # inside the write (the temporary file exists and is being filled)
+        process.send_signal(signal.SIGTERM)
+        returncode = process.wait(timeout=120)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    # Killed by SIGTERM, as without the handler, but before the file was complete:
+    assert returncode == -signal.SIGTERM
+    assert not out.exists(), "the write finished before the signal; the test did not test the interruption"
+    assert list(out.parent.iterdir()) == []
+
+
+# -- scripts run as programs ------------------------------------------------------------
+
+
+def test_the_shipped_example_file_is_what_its_script_writes(tmp_path):
+
+    out = tmp_path / "again.txt"
+    subprocess.run(
+        [sys.executable, str(REPO / "scripts/example_force_data.py"), str(out)], check=True, capture_output=True
+    )
+    assert out.read_bytes() == (REPO / "config/data/mueth-samples.txt").read_bytes()

@@ -1,0 +1,141 @@
+"""Stale products without Snakemake's metadata, damaged points, impossible work: what the pipeline finds."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import yaml
+from runs import REPO, copy_workflow, jobs_planned, jobs_run, snakemake
+
+from stickslip import integrity
+from stickslip.io import read_dataset
+
+DATASET = "results/test/dataset.nc"
+FITS = "results/test/fits.json"
+# One value: --configfile takes several, and would swallow the targets after it.
+CONFIG = "--configfile=config/test.yaml"
+
+
+def _config(**grid):
+    config = yaml.safe_load((REPO / "config/test.yaml").read_text())
+    config["grid"].update(grid)
+    return config
+
+
+def _workdir(tmp_path, config):
+    workdir = copy_workflow(tmp_path)
+    (workdir / "config/test.yaml").write_text(yaml.safe_dump(config))
+    return workdir
+
+
+def _points(workdir):
+    return sorted((workdir / "results/points").rglob("T*.nc"))
+
+
+def _python_m_stickslip(workdir, *args):
+    return subprocess.run([sys.executable, "-m", "stickslip", *args], cwd=workdir, capture_output=True, text=True)
+
+
+def test_a_config_change_reruns_its_products_without_snakemakes_metadata(tiny_run_copy):
+    run = tiny_run_copy
+    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
+    assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
+
+    config = _config()
+    config["fit"]["T_max"] = 0.7  # the fit's settings only: the dataset stays
+    (run / "config/test.yaml").write_text(yaml.safe_dump(config))
+    # A dry run changes nothing, and says what a real run will rerun.
+    stamps = {path: path.stat().st_mtime_ns for path in (run / "results/test/stamps").rglob("*.json")}
+    dry = snakemake(run, "-n", CONFIG, DATASET, FITS)
+    assert "results/test/stamps/fit.json would change" in dry.stderr
+    assert {path: path.stat().st_mtime_ns for path in stamps} == stamps
+    assert jobs_run(run, CONFIG, DATASET, FITS) == {"fit": 1}
+    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
+
+    config["description"] = "another description"  # part of the dataset's configuration
+    (run / "config/test.yaml").write_text(yaml.safe_dump(config))
+    assert jobs_run(run, CONFIG, DATASET, FITS) == {"aggregate": 1, "fit": 1}
+    assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
+
+
+def test_returning_to_an_earlier_config_reruns_too(tiny_run_copy):
+    run = tiny_run_copy
+    original = (run / "config/test.yaml").read_text()
+    config = _config()
+    config["fit"]["T_max"] = 0.7
+    (run / "config/test.yaml").write_text(yaml.safe_dump(config))
+    snakemake(run, FITS, "--cores", "1", CONFIG)
+    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
+    (run / "config/test.yaml").write_text(original)
+    # fits.json now describes T_max = 0.7; the earlier config's stamp must not look up to date.
+    assert jobs_run(run, CONFIG, FITS) == {"fit": 1}
+
+
+def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_run_copy):
+    run = tiny_run_copy
+    point = _points(run)[0]
+    before = read_dataset(run / DATASET)
+    stat = point.stat()
+    with open(point, "r+b") as handle:
+        handle.truncate(stat.st_size // 2)
+    os.utime(point, ns=(stat.st_atime_ns, stat.st_mtime_ns))  # so that only the size tells
+
+    result = snakemake(run, "-n", DATASET, CONFIG, check=False)
+    message = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert str(point.relative_to(run)) in message and "stickslip verify --remove" in message
+    assert (run / DATASET).exists()  # the good dataset is kept
+
+    verify = _python_m_stickslip(run, "verify")
+    assert verify.returncode == 1 and str(point.relative_to(run)) in verify.stdout
+    removed = _python_m_stickslip(run, "verify", "--remove")
+    assert removed.returncode == 0 and not point.exists() and not integrity.checksum_path(point).exists()
+    assert _python_m_stickslip(run, "verify").returncode == 0
+
+    # The next run that needs the point re-simulates exactly it, to the same numbers.
+    assert jobs_planned(run, CONFIG, DATASET, "--forcerun", "aggregate") == {
+        "aggregate": 1,
+        "simulate": 1,
+    }
+    snakemake(run, DATASET, "--cores", "2", CONFIG, "--forcerun", "aggregate")
+    after = read_dataset(run / DATASET)
+    for name in before.data_vars:
+        assert np.array_equal(before[name].values, after[name].values, equal_nan=True), name
+
+
+def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy):
+    run = tiny_run_copy
+    point = _points(run)[1]
+    stat = point.stat()
+    data = bytearray(point.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    point.write_bytes(bytes(data))
+    os.utime(point, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+
+    assert jobs_planned(run, CONFIG, DATASET) == {}  # the size check passes
+    verify = _python_m_stickslip(run, "verify")
+    assert verify.returncode == 1 and "sha256 mismatch" in verify.stdout
+    result = snakemake(run, DATASET, "--cores", "1", CONFIG, "--forcerun", "aggregate", check=False)
+    assert result.returncode != 0
+    message = result.stdout + result.stderr
+    assert (
+        "CorruptPoint" in message and str(point.relative_to(run)) in message and "stickslip verify --remove" in message
+    )
+
+
+def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path):
+    workdir = _workdir(tmp_path, _config(intervals=[10**13]))
+    result = snakemake(workdir, "-n", CONFIG, check=False)
+    message = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert "max_cpu_hours = 48" in message and "--config max_cpu_hours=" in message and "days" in message
+    assert not (workdir / "results").exists()
+
+    confirmed = snakemake(workdir, "-n", CONFIG, "--config", "max_cpu_hours=1e9")
+    assert "4 points, 4 to simulate" in confirmed.stderr
+
+
+def test_the_plan_is_printed_at_the_start_of_every_call(tiny_run_copy):
+    out = snakemake(tiny_run_copy, "-n", DATASET, CONFIG)
+    assert "stickslip: 4 points, all simulated already" in out.stderr

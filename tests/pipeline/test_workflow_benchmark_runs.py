@@ -1,0 +1,22 @@
+"""The planning and job-start benchmarks run the workflow and measure what they say (no timed assertions)."""
+
+from __future__ import annotations
+
+from runs import REPO
+
+from stickslip import workflow_benchmark
+
+
+def test_plan_builds_the_graph_of_the_synthetic_scan():
+    result = workflow_benchmark.plan(REPO, 40)
+    # 40 points, one run: its analysis jobs once each, whatever the grid size.
+    assert result["jobs"]["simulate"] == 40
+    assert result["jobs"]["aggregate"] == 1
+    assert result["seconds"] > 0
+
+
+def test_job_start_times_come_in_the_order_of_the_job():
+    (run,) = workflow_benchmark.job_start(REPO, repeat=1)
+    times = [run[mark] for mark in workflow_benchmark.JOB_MARKS]
+    assert set(run) == set(workflow_benchmark.JOB_MARKS)
+    assert 0 < times[0] and times == sorted(times) and len(set(times)) == len(times), run

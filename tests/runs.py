@@ -1,0 +1,115 @@
+"""Running the workflow from the tests: copies of it, Snakemake in them, and runs built once per session.
+
+A run that several tests read is built once per test session, whatever the
+number of pytest-xdist workers (:func:`built_once`): the first worker to ask
+builds it under a file lock, the others wait and reuse it. Such a run is read
+only; a test that changes a run works on its own copy (:func:`copy_run`).
+"""
+
+from __future__ import annotations
+
+import fcntl
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+WORKFLOW_PARTS = ("Snakefile", "rules", "scripts", "report", "config", "profiles")
+
+
+def copy_workflow(destination: Path, with_sources: bool = False) -> Path:
+    """Copy the workflow (and optionally the package sources) into ``destination``.
+
+    With ``with_sources`` the copy's ``src`` goes first on PYTHONPATH (see
+    :func:`snakemake`), so a test can edit the package without touching the repo.
+    """
+    destination.mkdir(parents=True, exist_ok=True)
+    for part in WORKFLOW_PARTS:
+        source = REPO / part
+        if source.is_dir():
+            shutil.copytree(source, destination / part, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(source, destination / part)
+    if with_sources:
+        copy_sources(destination)
+    return destination
+
+
+def copy_sources(workdir: Path) -> None:
+    """The package's sources into ``workdir/src``: the same bytes, so code digests (and plans) do not change."""
+    shutil.copytree(REPO / "src", workdir / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+
+
+def copy_run(run: Path, destination: Path) -> Path:
+    """A copy of a finished run, modification times and Snakemake's records kept, for one test to change."""
+    return Path(shutil.copytree(run, destination, symlinks=True))
+
+
+def built_once(tmp_path_factory, name: str, build: Callable[[Path], None]) -> Path:
+    """The folder ``name``, filled by ``build(folder)`` once per test session, shared by every xdist worker.
+
+    A build that failed is not marked done, so the next worker to ask tries
+    again (and fails the same way, with its own message).
+    """
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # the session's folder, above each worker's own
+    folder, done = root / name, root / f"{name}.done"
+    with open(root / f"{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not done.exists():
+            if folder.exists():
+                shutil.rmtree(folder)  # what a failed build left
+            build(folder)
+            done.touch()
+    return folder
+
+
+#: The Snakemake report of the tiny run, beside its results.
+TINY_REPORT = "report.html"
+
+
+def build_tiny_run(workdir: Path) -> None:
+    """The workflow run on config/test.yaml in ``workdir``, and its report."""
+    copy_workflow(workdir)
+    # Every product, and the scan summary (not a product of a one-curve run) that the CF test checks.
+    snakemake(workdir, "--cores", "2", "--configfile=config/test.yaml", "all", "results/test/summary.nc")
+    snakemake(workdir, "--configfile=config/test.yaml", "--report", TINY_REPORT)
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 600, check: bool = True) -> subprocess.CompletedProcess:
+    """Run ``python -m snakemake ARGS`` in ``workdir`` and return the finished process."""
+    env = dict(os.environ)
+    if (workdir / "src").is_dir():
+        env["PYTHONPATH"] = os.pathsep.join([str(workdir / "src"), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+    result = subprocess.run(
+        [sys.executable, "-m", "snakemake", *args],
+        cwd=workdir,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+    if check and result.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout[-5000:]}\n{result.stderr[-5000:]}")
+    return result
+
+
+def jobs_planned(workdir: Path, *args: str) -> dict[str, int]:
+    """What a dry run would execute: rule name -> number of jobs (empty when nothing to do)."""
+    return job_counts(snakemake(workdir, "-n", "--quiet", "rules", *args))
+
+
+def jobs_run(workdir: Path, *args: str) -> dict[str, int]:
+    """Run Snakemake (one core) and return what it executed: rule name -> number of jobs."""
+    return job_counts(snakemake(workdir, "--quiet", "rules", "--cores", "1", *args))
+
+
+def job_counts(out: subprocess.CompletedProcess) -> dict[str, int]:
+    """The job table Snakemake prints with ``--quiet rules``: rule name -> number of jobs (no total)."""
+    from stickslip.workflow_benchmark import job_table
+
+    return {rule: n for rule, n in job_table(out.stdout + out.stderr).items() if rule != "total"}
