@@ -124,7 +124,10 @@ def _add_simulate(subparsers) -> None:
         "--output",
         "-o",
         metavar="FILE.nc",
-        help="write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing",
+        help=(
+            "write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing; "
+            "an existing FILE.nc is replaced only if it is a regular file"
+        ),
     )
     parser.set_defaults(run=_run_simulate)
 
@@ -228,9 +231,12 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
+    from .io import check_target
     from .simulation import simulate
     from .statistics import pooled_statistics
 
+    if args.output is not None:
+        check_target(args.output)  # before the simulation, not after it
     ds = simulate(
         args.T,
         mu=args.mu,

@@ -24,6 +24,7 @@ import logging
 import os
 import secrets
 import signal
+import stat
 import threading
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -113,17 +114,67 @@ _FULL_DISK_BYTES = 1 << 20
 
 
 def _disk_full(error: BaseException, folder: Path) -> bool:
-    """Whether ``error`` (or what caused it) is a full device or quota, or ``folder``'s device is full."""
+    """Whether ``error`` (or what caused it) is a full device or quota, or ``folder``'s device says it is full.
+
+    An error that carries a system errno says what went wrong, and only
+    ENOSPC or EDQUOT is a full disk. The device is asked only for an error
+    without one (the NetCDF library's), and a file system without blocks
+    (``/proc``, ``/sys``: f_blocks is 0) is not a full one.
+    """
     cause = error
     while cause is not None:
-        if isinstance(cause, OSError) and cause.errno in (errno.ENOSPC, errno.EDQUOT):
-            return True
+        if isinstance(cause, OSError) and cause.errno is not None and cause.errno > 0:
+            return cause.errno in (errno.ENOSPC, errno.EDQUOT)
         cause = cause.__cause__ or cause.__context__
     try:
-        stat = os.statvfs(folder)
+        device = os.statvfs(folder)
     except OSError:
         return False
-    return stat.f_bavail * stat.f_frsize < _FULL_DISK_BYTES
+    return device.f_blocks > 0 and device.f_bavail * device.f_frsize < _FULL_DISK_BYTES
+
+
+def _kind_of(mode: int) -> str | None:
+    """What a file of this ``st_mode`` is, or None for a regular file."""
+    kinds = (
+        (stat.S_ISLNK, "a symbolic link"),
+        (stat.S_ISDIR, "a directory"),
+        (stat.S_ISFIFO, "a FIFO (named pipe)"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    )
+    for test, kind in kinds:
+        if test(mode):
+            return kind
+    return None if stat.S_ISREG(mode) else "not a regular file"
+
+
+def check_target(path) -> None:
+    """Refuse a destination that exists and is not a regular file (a device, FIFO, symbolic link, ...).
+
+    The writers move a finished temporary file onto the destination, which
+    would replace whatever it is: ``/dev/full`` would become an HDF5 file, a
+    symbolic link a file of its own. A regular file, or no file, passes.
+
+    Raises
+    ------
+    FileExistsError
+        Naming the file and what it is.
+    """
+    path = Path(path)
+    try:
+        mode = os.lstat(path).st_mode
+    except FileNotFoundError:
+        return
+    kind = _kind_of(mode)
+    if kind is not None:
+        if stat.S_ISLNK(mode):
+            kind += f" (to {os.readlink(path)})"
+        raise FileExistsError(
+            errno.EEXIST,
+            f"{path} exists and is {kind}, not a regular file: refusing to replace it (write to another path, "
+            "or remove it first)",
+        )
 
 
 @contextlib.contextmanager
@@ -136,19 +187,27 @@ def atomic_path(path):
     SIGTERM) the temporary file is removed and the previous ``path``, if any,
     is untouched; after a SIGTERM the process still ends as killed by
     SIGTERM. A write that fails because the device is full raises
-    ``OSError(ENOSPC)`` naming the file, whatever the library said.
+    ``OSError(ENOSPC)`` naming the file, whatever the library said. A
+    destination that exists and is not a regular file is refused
+    (:func:`check_target`), before the write and again before the rename.
     """
     path = Path(path)
+    check_target(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = _new_temporary(path)
     except OSError as error:
         if _disk_full(error, path.parent if path.parent.exists() else Path(".")):
             raise _full_disk_error(path) from error
+        if error.errno is not None and error.errno > 0:
+            # The error names the temporary file, which the user never asked for.
+            raise OSError(error.errno, f"cannot write {path}: {error.strerror}") from error
         raise
     with _removed_on_sigterm(str(tmp)):
         try:
             yield tmp
+            # Again: the destination may have been made a link or a device while the data were written.
+            check_target(path)
             os.replace(tmp, path)
         except BaseException as error:
             with contextlib.suppress(FileNotFoundError):
