@@ -352,11 +352,29 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.w
 
 
 def read_dataset(path) -> xr.Dataset:
-    """Open a NetCDF file fully into memory (so that it can be replaced later)."""
+    """Open a NetCDF file fully into memory (so that it can be replaced later).
+
+    Raises
+    ------
+    ValueError
+        Naming the file, where the NetCDF library fails to read what the
+        header promised (a damaged file: the library raises a bare
+        ``RuntimeError`` such as "NetCDF: HDF error", or an ``AttributeError``
+        "NetCDF: Can't open HDF5 attribute", naming no file).
+    OSError
+        If the file does not exist or cannot be opened (the error names it).
+    """
     import xarray as xr
 
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return ds.load()
+    except OSError:
+        raise
+    except Exception as error:
+        if not (isinstance(error, RuntimeError) or str(error).startswith("NetCDF:")):
+            raise
+        raise ValueError(f"{error} while reading {path} (the file is damaged or truncated)") from error
 
 
 def _json_default(value):
