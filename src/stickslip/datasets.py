@@ -17,6 +17,7 @@ import xarray as xr
 from . import provenance
 from .forces import ForceDistribution
 from .grid import AXES, RunGrid
+from .integrity import REMEDY
 from .statistics import pooled_statistics
 
 _ONE = "1"
@@ -142,7 +143,10 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
     commits = set()
     for point, ds in zip(points, point_datasets):
         if float(ds["T"].values[0]) != point.T or float(ds["mu"]) != point.mu:
-            raise ValueError(f"point dataset does not match {point.path}")
+            raise ValueError(
+                f"point dataset does not match {point.path}: it holds T' = {float(ds['T'].values[0])!r}, "
+                f"mu = {float(ds['mu'])!r} (a point moved or copied to this name); {REMEDY}"
+            )
         values = {a: getattr(point, a) for a in AXES} | {"distribution": label_of[point.distribution]}
         where = tuple(index_of[a][values[a]] for a in grid.curve_dims) + (index_of["T"][point.T],)
         for name in names:

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 from dataclasses import dataclass, fields
+from pathlib import Path
 
 from .dynamics import parse_integrator
 from .forces import DEFAULT_STREAM, ForceDistribution, check_stream, make_distribution
@@ -45,6 +47,22 @@ WILDCARD_CONSTRAINTS = {
 }
 
 _STREAM_PREFIX = "_stream"
+
+
+def _path_regex() -> re.Pattern:
+    """``POINT_PATTERN`` as a regular expression, each field a named group of its wildcard constraint."""
+    parts = re.split(r"\{(\w+)\}", POINT_PATTERN)
+    # re.split alternates literal text and field names.
+    return re.compile(
+        "".join(
+            re.escape(part) if i % 2 == 0 else f"(?P<{part}>{WILDCARD_CONSTRAINTS[part]})"
+            for i, part in enumerate(parts)
+        )
+    )
+
+
+#: A point's path (relative to the results folder) as :attr:`Point.path` writes it.
+POINT_PATH = _path_regex()
 
 
 def stream_suffix(stream: int) -> str:
@@ -111,6 +129,17 @@ class Point:
         values = {k: format_value(v) for k, v in vars(self).items()}
         values["stream"] = stream_suffix(self.stream)
         return POINT_PATTERN.format(**values)
+
+    @classmethod
+    def from_path(cls, path) -> Point | None:
+        """The point a file's path names (``.../points/<distribution>/<curve>/T<T'>.nc``), or None if it names none."""
+        match = POINT_PATH.fullmatch("/".join(Path(path).parts[-4:]))
+        if match is None:
+            return None
+        try:
+            return cls.from_wildcards(match.groupdict())
+        except ValueError:  # e.g. T1.2.3.nc: the pattern's characters, but not a number
+            return None
 
     @classmethod
     def from_wildcards(cls, wildcards) -> Point:

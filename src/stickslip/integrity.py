@@ -8,11 +8,18 @@ sizes (a stat per point: a truncated file is found before any job); where it
 reads points, it compares the sha256. ``stickslip verify`` does both for a
 whole results folder and, with ``--remove``, deletes damaged points so that
 the next run re-simulates them.
+
+A checksum proves that a file is the one written, not that it is the point
+its name says: a point moved or copied to another point's name, its checksum
+recomputed, passes. Where the sha256 is compared, so are the parameters the
+point recorded (its T' and mu, its attributes) with those its path names.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -70,14 +77,16 @@ def recorded(point) -> Recorded:
 
 
 def damage(point, *, full: bool = True) -> str | None:
-    """What is wrong with a point file, or None if it matches its checksum.
+    """What is wrong with a point file, or None if it matches its checksum (and, in full, its name).
 
     Parameters
     ----------
     point : str or Path
         The point file.
     full : bool
-        Compare the sha256 (reads the file); otherwise only the size (one stat).
+        Compare the sha256 (reads the file) and the recorded parameters with
+        those its path names (:func:`misnamed`); otherwise only the size
+        (one stat).
     """
     point = Path(point)
     try:
@@ -92,11 +101,69 @@ def damage(point, *, full: bool = True) -> str | None:
         return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {REMEDY}"
     if full and _sha256(point) != expected.sha256:
         return f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
-    return None
+    return misnamed(point) if full else None
+
+
+@functools.lru_cache(maxsize=64)
+def _distribution_id(spec_json: str) -> str:
+    from .forces import make_distribution
+    from .grid import distribution_id
+
+    return distribution_id(make_distribution(json.loads(spec_json)))
+
+
+def _recorded_parameters(point: Path) -> dict:
+    """The parameters a point file recorded, on the fields of :class:`stickslip.grid.Point`."""
+    import netCDF4
+
+    with netCDF4.Dataset(point) as nc:
+        attrs = {name: nc.getncattr(name) for name in nc.ncattrs()}
+        T = [float(value) for value in nc["T"][:]]
+        mu = float(nc["mu"][...])
+    return {
+        "distribution": _distribution_id(attrs["distribution"]),
+        "fluctuating": str(attrs["fluctuating_force"]),
+        "integrator": str(attrs["integrator"]),
+        "tau": float(attrs["tau"]),
+        "mu": mu,
+        "intervals": int(attrs["intervals"]),
+        "burn_in": int(attrs["burn_in"]),
+        "replicas": int(attrs["replicas"]),
+        "seed": int(attrs["seed"]),
+        "T": T[0] if len(T) == 1 else T,
+        # As on the points: written only for a stream other than 1.
+        "stream": int(attrs.get("force_stream", 1)),
+    }
+
+
+def misnamed(point) -> str | None:
+    """How a point file's recorded parameters differ from those its path names, or None if they agree.
+
+    A file whose path names no point (``.../points/<distribution>/<curve>/T<T'>.nc``)
+    is not checked.
+    """
+    from .grid import Point
+
+    point = Path(point)
+    named = Point.from_path(point)
+    if named is None:
+        return None
+    try:
+        found = _recorded_parameters(point)
+    except (OSError, AttributeError, RuntimeError, KeyError, IndexError, TypeError, ValueError) as error:
+        return f"{point}: its parameters cannot be read ({type(error).__name__}: {error}); {REMEDY}"
+    differ = [
+        f"{name} = {found[name]!r} where its name says {value!r}"
+        for name, value in vars(named).items()
+        if found[name] != value
+    ]
+    if not differ:
+        return None
+    return f"{point}: it holds another point ({', '.join(differ)}: a point moved or copied to this name); {REMEDY}"
 
 
 def verify_point(point) -> None:
-    """Raise ``CorruptPoint`` naming the file and the remedy unless the point matches its checksum."""
+    """Raise ``CorruptPoint`` naming the file and the remedy unless the point matches its checksum and its name."""
     problem = damage(point, full=True)
     if problem is not None:
         raise CorruptPoint(problem)
@@ -131,7 +198,7 @@ def read_verified_point(point):
 
 
 def scan(results) -> list[tuple[Path, str]]:
-    """Every point file under ``results/points`` that fails :func:`damage`, with what is wrong."""
+    """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong."""
     found = []
     for point in sorted(Path(results, "points").rglob("*.nc")):
         if point.name.startswith("."):  # a write under way (stickslip.io.atomic_path)
