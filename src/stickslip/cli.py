@@ -16,6 +16,7 @@ arguments and prints.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import shlex
@@ -176,16 +177,24 @@ def _add_benchmark(subparsers) -> None:
 def _add_verify(subparsers) -> None:
     parser = subparsers.add_parser(
         "verify",
-        help="find simulated points that do not match their checksums (and remove them for re-simulation)",
+        help="find damaged or misplaced points and leftover temporary files (and remove them)",
         description=(
             "Check every point file under RESULTS/points against the sha256 and size recorded when it was "
-            "written (its .sha256 file), and list those that differ, are unreadable or lack a checksum. "
-            "With --remove, delete them (and their checksums): the next snakemake run re-simulates exactly "
-            "those points. Exit status 1 when damaged points remain."
+            "written (its .sha256 file), and its recorded parameters against those its path names, and list "
+            "those that differ, are unreadable or lack a checksum. Also list the temporary files "
+            "(.NAME.XXXXXXXX.tmp.SUFFIX) under RESULTS that writes killed before they finished left behind. "
+            "With --remove, delete both (damaged points with their checksums): the next snakemake run "
+            "re-simulates exactly those points. A temporary file may also belong to a write under way: run "
+            "--remove when no run writes into RESULTS (such a write would fail, and its job have to be rerun). "
+            "Exit status 1 when damaged points or temporary files remain."
         ),
     )
     parser.add_argument("results", nargs="?", default="results", help="the results folder (default: results)")
-    parser.add_argument("--remove", action="store_true", help="delete the damaged points and their checksum files")
+    parser.add_argument(
+        "--remove",
+        action="store_true",
+        help="delete the damaged points, their checksum files and the leftover temporary files",
+    )
     parser.set_defaults(run=_run_verify)
 
 
@@ -333,6 +342,7 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
 
 def _run_verify(args, argv: Sequence[str]) -> int:
     from .integrity import checksum_path, scan
+    from .io import leftover_temporaries
 
     if not Path(args.results, "points").is_dir():
         raise ValueError(f"results = {args.results!r}: there is no {Path(args.results, 'points')} folder")
@@ -342,14 +352,27 @@ def _run_verify(args, argv: Sequence[str]) -> int:
         if args.remove:
             point.unlink(missing_ok=True)
             checksum_path(point).unlink(missing_ok=True)
+    leftovers = leftover_temporaries(args.results)
+    for leftover in leftovers:
+        with contextlib.suppress(FileNotFoundError):  # its write may have finished since
+            size = leftover.stat().st_size
+            print(f"{leftover}: temporary file of a write that did not finish ({size / 1e6:.3g} MB)")
+            if args.remove:
+                leftover.unlink()
     total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if not path.name.startswith("."))
-    if not damaged:
-        print(f"all {total} points match their checksums")
-        return 0
     if args.remove:
-        print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")
+        if damaged:
+            print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")
+        if leftovers:
+            print(f"removed {len(leftovers)} temporary files")
+    if not damaged:
+        print(f"all {total} points match their checksums and their names")
+    if args.remove or not (damaged or leftovers):
         return 0
-    print(f"{len(damaged)} of {total} points are damaged: `{PROG} verify --remove {args.results}` deletes them")
+    if damaged:
+        print(f"{len(damaged)} of {total} points are damaged: `{PROG} verify --remove {args.results}` deletes them")
+    if leftovers:
+        print(f"{len(leftovers)} temporary files: `{PROG} verify --remove {args.results}` deletes them")
     return EXIT_BAD_VALUE
 
 

@@ -22,6 +22,7 @@ import errno
 import json
 import logging
 import os
+import re
 import secrets
 import signal
 import stat
@@ -87,6 +88,11 @@ def _removed_on_sigterm(tmp: str):
         if install:
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
         _PENDING.discard(tmp)
+
+
+#: The name :func:`_new_temporary` gives a temporary file: hidden, the
+#: destination's stem, eight hex digits, ``.tmp`` and the destination's suffix.
+TEMPORARY_NAME = re.compile(r"\.(?P<stem>.+)\.[0-9a-f]{8}\.tmp(?P<suffix>\.[^.]*)?")
 
 
 def _new_temporary(path: Path) -> Path:
@@ -175,6 +181,17 @@ def check_target(path) -> None:
             f"{path} exists and is {kind}, not a regular file: refusing to replace it (write to another path, "
             "or remove it first)",
         )
+
+
+def leftover_temporaries(folder) -> list[Path]:
+    """The temporary files of :func:`atomic_path` under ``folder``, sorted.
+
+    A write interrupted by SIGKILL (or a power cut) has no chance to remove
+    its temporary file; neither does a write under way right now.
+    """
+    return sorted(
+        path for path in Path(folder).rglob(".*.tmp*") if TEMPORARY_NAME.fullmatch(path.name) and path.is_file()
+    )
 
 
 @contextlib.contextmanager
