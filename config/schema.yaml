@@ -131,7 +131,9 @@ properties:
         items: {type: integer, minimum: 0}
         default: [1000]
       replicas:
-        description: independent replicas per point, at least 2 (standard errors come from their spread)
+        description: >-
+          independent replicas per point, at least 2 (standard errors come from
+          their spread; stickslip.statistics.MIN_REPLICAS, as `stickslip simulate --replicas`)
         type: array
         minItems: 1
         items: {type: integer, minimum: 2}

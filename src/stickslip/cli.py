@@ -48,6 +48,19 @@ def _distribution_argument(text: str):
     return text
 
 
+def _replicas_argument(text: str) -> int:
+    """``--replicas`` value: an integer of at least ``MIN_REPLICAS``, as the pipeline's ``grid.replicas``."""
+    from .statistics import MIN_REPLICAS
+
+    value = positive_int(text)
+    if value < MIN_REPLICAS:
+        raise argparse.ArgumentTypeError(
+            f"{value}: at least {MIN_REPLICAS} replicas are needed, the standard errors come from their spread "
+            "(the pipeline's grid.replicas asks the same)"
+        )
+    return value
+
+
 def _add_simulate(subparsers) -> None:
     parser = subparsers.add_parser(
         "simulate",
@@ -93,9 +106,9 @@ def _add_simulate(subparsers) -> None:
     )
     parser.add_argument(
         "--replicas",
-        type=positive_int,
+        type=_replicas_argument,
         default=8,
-        help="independent replicas; standard errors need >= 2 (default: 8)",
+        help="independent replicas, at least 2: the standard errors come from their spread (default: 8)",
     )
     parser.add_argument("--seed", type=int, default=0, help="base seed of the replicas' streams (default: 0)")
     parser.add_argument(

@@ -10,6 +10,11 @@ import math
 
 import numpy as np
 
+#: Fewest replicas a point may have: the standard errors come from the spread
+#: between replicas, which one replica does not have. The pipeline's schema
+#: (``grid.replicas``) and the ``stickslip simulate`` command both ask for it.
+MIN_REPLICAS = 2
+
 #: Estimators of <V'> and theta' from one run: per-replica variable names (as
 #: :func:`stickslip.simulation.simulate` writes them) of the mean and the mean
 #: square, and what they average over. All three come from the same run of
