@@ -164,8 +164,36 @@ def _describe_schema_error(error: Exception, schema: dict) -> tuple[tuple, str]:
             keys = tuple(candidate.absolute_path)
             if candidate.validator == "additionalProperties":
                 return keys, f"{path}: {candidate.message}{about}"
-            return keys, f"{path} = {candidate.instance!r}: {candidate.message}{about}"
+            hint = _number_as_string_hint(candidate)
+            return keys, f"{path} = {candidate.instance!r}: {candidate.message}{hint}{about}"
     return (), str(error)
+
+
+#: A number as a user writes it: what a string refused as "not of type 'number'" may have meant.
+_NUMBER_TEXT = re.compile(r"(?P<mantissa>[-+]?(\d+\.?\d*|\.\d+))(?:[eE](?P<exponent>[-+]?\d+))?")
+
+
+def _number_as_string_hint(error) -> str:
+    """Why a number in the config reached the schema as a string, and how to write it; "" if that is not the case.
+
+    PyYAML follows YAML 1.1, whose floats need a dot in the mantissa and a
+    sign in the exponent: ``1.0e300`` and ``1e-5`` are strings there, while
+    ``1.0e+300`` and ``1.0e-5`` are numbers.
+    """
+    wanted = error.validator_value if isinstance(error.validator_value, list) else [error.validator_value]
+    text = error.instance
+    if error.validator != "type" or not {"number", "integer"} & set(wanted) or not isinstance(text, str):
+        return ""
+    match = _NUMBER_TEXT.fullmatch(text.strip())
+    if match is None:
+        return ""
+    if match["exponent"] is None:
+        return " (a number in quotes is a string: write it without them)"
+    mantissa = match["mantissa"] if "." in match["mantissa"] else f"{match['mantissa']}.0"
+    exponent = match["exponent"] if match["exponent"][0] in "+-" else f"+{match['exponent']}"
+    return (
+        f" (YAML reads {text} as a string: it needs the form {mantissa}e{exponent}, with a dot and a signed exponent)"
+    )
 
 
 #: What ``scan`` may be: the name of a file in ``config/scans/`` (without
