@@ -19,6 +19,7 @@ import argparse
 import contextlib
 import json
 import math
+import os
 import shlex
 import sys
 import textwrap
@@ -401,14 +402,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         Exit status: 0 on success, 1 when the package refused a value (the
-        message, naming the parameter, goes to stderr). Bad syntax exits with
-        status 2 through argparse.
+        message, naming the parameter, goes to stderr) or, with no message,
+        when the reader of the output closed it (``| head``). Bad syntax
+        exits with status 2 through argparse.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         status = args.run(args, argv)
+        sys.stdout.flush()  # here, so that a closed pipe is seen below and not at exit
+    except BrokenPipeError:
+        # The reader went away (`stickslip info ... | head`): nothing to say, and
+        # nothing more to flush at exit, where Python would report it again.
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BAD_VALUE
     except (ValueError, OSError) as error:
         # The package's ValueErrors name the parameter and the reason; an
         # OSError here is a file that cannot be read or written.
