@@ -1,0 +1,391 @@
+"""Files a user names or damages: special targets, false diagnoses, damaged and misnamed files, job logs, small CLI edges.
+
+In-process: the command through ``stickslip.cli.main``, the writers and the
+integrity checks called directly; tests/test_robust_files_pipeline.py holds
+the few that need a real process or Snakemake.
+"""
+
+from __future__ import annotations
+
+import copy
+import errno
+import logging
+import os
+import shutil
+import stat
+import sys
+
+import netCDF4
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from conftest import REPO
+
+from stickslip import integrity, io
+from stickslip.cli import main
+from stickslip.configuration import ConfigError, check_run
+from stickslip.datasets import combine_points
+from stickslip.grid import Point, RunGrid
+from stickslip.simulation import simulate_dict
+from stickslip.statistics import MIN_REPLICAS
+from stickslip.wall_law import WallLaw
+
+TINY = ["--intervals", "50", "--burn-in", "5", "--replicas", "2", "--seed", "3"]
+SCHEMA = REPO / "config/schema.yaml"
+
+
+def _dataset():
+    return xr.Dataset(
+        {"v": ("x", np.linspace(0.0, 1.0, 2000))}, coords={"x": np.arange(2000)}, attrs={"title": "a test product"}
+    )
+
+
+# ---------------------------------------------------------------------------
+# A destination that is not a regular file is refused, never replaced
+# ---------------------------------------------------------------------------
+
+
+def test_simulate_output_refuses_a_symbolic_link_and_leaves_it_and_its_target(tmp_path, capsys):
+    real = tmp_path / "real.nc"
+    real.write_text("the user's file\n")
+    link = tmp_path / "link.nc"
+    link.symlink_to(real)
+    assert main(["simulate", "0.5", *TINY, "--output", str(link)]) == 1
+    err = capsys.readouterr().err
+    assert f"{link} exists and is a symbolic link" in err and "not a regular file" in err
+    assert link.is_symlink() and os.readlink(link) == str(real)
+    assert real.read_text() == "the user's file\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.nc", "real.nc"]
+
+
+def test_simulate_output_refuses_a_fifo(tmp_path, capsys):
+    fifo = tmp_path / "fifo.nc"
+    os.mkfifo(fifo)
+    assert main(["simulate", "0.5", *TINY, "--output", str(fifo)]) == 1
+    assert f"{fifo} exists and is a FIFO" in capsys.readouterr().err
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo.nc"]
+
+
+@pytest.mark.parametrize(
+    "write",
+    [
+        lambda path: io.write_text("new\n", path),
+        lambda path: io.write_json({"a": 1}, path),
+        lambda path: io.write_dataset(_dataset(), path),
+        lambda path: io.write_numeric_dataset(_dataset().to_dict(data="array"), path),
+    ],
+    ids=["text", "json", "dataset", "numeric_dataset"],
+)
+def test_every_writer_refuses_a_target_that_is_not_a_regular_file(tmp_path, write):
+    real = tmp_path / "real"
+    real.write_text("old\n")
+    (tmp_path / "link").symlink_to(real)
+    os.mkfifo(tmp_path / "fifo")
+    for name in ("link", "fifo"):
+        with pytest.raises(FileExistsError, match="not a regular file"):
+            write(tmp_path / name)
+    assert (tmp_path / "link").is_symlink() and stat.S_ISFIFO(os.lstat(tmp_path / "fifo").st_mode)
+    assert real.read_text() == "old\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo", "link", "real"]
+    write(real)  # a regular file is replaced, as before
+    assert real.read_bytes() != b"old\n"
+
+
+def test_a_target_made_a_link_during_the_write_is_refused_before_the_rename(tmp_path):
+    target, other = tmp_path / "a.md", tmp_path / "other.md"
+    other.write_text("someone else's\n")
+    with pytest.raises(FileExistsError, match="symbolic link"), io.atomic_path(target) as tmp:
+        tmp.write_text("new\n")
+        target.symlink_to(other)
+    assert target.is_symlink() and other.read_text() == "someone else's\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.md", "other.md"]
+
+
+# ---------------------------------------------------------------------------
+# "No space left" only when the error or the device says so
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs Linux's /proc")
+def test_a_path_in_proc_is_not_called_a_full_disk(capsys):
+    assert main(["simulate", "0.5", *TINY, "--output", "/proc/stickslip-test.nc"]) == 1
+    err = capsys.readouterr().err
+    assert "/proc/stickslip-test.nc" in err and "No space" not in err and "Free some space" not in err
+
+
+def test_an_errno_other_than_enospc_is_not_a_full_disk_even_on_a_full_device(tmp_path, monkeypatch):
+    full = os.statvfs_result((4096, 4096, 1000, 0, 0, 1000, 0, 0, 0, 255))
+    monkeypatch.setattr(io.os, "statvfs", lambda folder: full)
+    with pytest.raises(PermissionError) as caught, io.atomic_path(tmp_path / "a.md"):
+        raise PermissionError(errno.EACCES, "denied")
+    assert "No space" not in str(caught.value)
+    with pytest.raises(OSError, match="No space left") as caught, io.atomic_path(tmp_path / "a.md"):
+        raise OSError(errno.EDQUOT, "quota exceeded")
+    assert caught.value.errno == errno.ENOSPC
+
+
+def test_a_file_system_without_blocks_is_not_a_full_one(tmp_path, monkeypatch):
+    """/proc and /sys report 0 free blocks of 0: a library error there is not a full disk."""
+    pseudo = os.statvfs_result((4096, 4096, 0, 0, 0, 0, 0, 0, 4096, 255))
+    monkeypatch.setattr(io.os, "statvfs", lambda folder: pseudo)
+    with pytest.raises(RuntimeError, match="HDF error"), io.atomic_path(tmp_path / "a.nc"):
+        raise RuntimeError("NetCDF: HDF error")
+
+
+# ---------------------------------------------------------------------------
+# A damaged NetCDF file: a ValueError naming it, not the library's bare RuntimeError
+# ---------------------------------------------------------------------------
+
+
+def _damaged_copy(source, tmp_path):
+    """A copy of ``source`` with 3 bytes flipped where netCDF4 itself then raises a RuntimeError reading the data."""
+    data = source.read_bytes()
+    damaged = tmp_path / "damaged.nc"
+    for offset in range(len(data) - 3, 0, -13):
+        flipped = bytearray(data)
+        flipped[offset : offset + 3] = bytes(b ^ 0xFF for b in flipped[offset : offset + 3])
+        damaged.write_bytes(bytes(flipped))
+        try:
+            with netCDF4.Dataset(damaged) as nc:
+                for var in nc.variables.values():
+                    var[...]
+        except RuntimeError:
+            return damaged
+        except Exception:
+            continue
+    pytest.fail(f"no 3 flipped bytes of {source} make netCDF4 raise a RuntimeError")
+
+
+def test_a_damaged_file_is_a_value_error_naming_it_in_read_wall_law_and_info(tmp_path, capsys):
+    good = tmp_path / "good.nc"
+    io.write_dataset(_dataset(), good)
+    damaged = _damaged_copy(good, tmp_path)
+    with pytest.raises(ValueError, match=f"HDF error while reading {damaged}"):
+        io.read_dataset(damaged)
+    with pytest.raises(ValueError, match=f"wall law file '{damaged}' cannot be read as NetCDF"):
+        WallLaw.from_file(damaged)
+    assert main(["info", str(damaged)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("stickslip info: error: ") and str(damaged) in err and len(err.splitlines()) == 1
+
+
+# ---------------------------------------------------------------------------
+# Temporary files left by killed writes: listed by verify, removed with --remove
+# ---------------------------------------------------------------------------
+
+
+def test_verify_lists_leftover_temporary_files_and_removes_them(tmp_path, capsys):
+    results = tmp_path / "results"
+    (results / "points").mkdir(parents=True)
+    names = [results / "test/dataset.nc", results / "points/d/c/T0.5.nc", results / "test/stamps/fit.json"]
+    leftovers = []
+    for name in names:
+        with pytest.raises(RuntimeError), io.atomic_path(name) as tmp:  # the names the writers give them
+            raise RuntimeError("interrupted")  # atomic_path removes its temporary file then...
+        tmp.write_bytes(b"half written")  # ...which a SIGKILL gives it no chance to do
+        leftovers.append(tmp)
+    kept = [results / "test/.snakemake_timestamp", results / "test/.hidden.tmp.nc", results / "test/notes.tmp.nc"]
+    for path in kept:
+        path.write_text("not ours\n")
+
+    assert main(["verify", str(results)]) == 1
+    out = capsys.readouterr().out
+    for leftover in leftovers:
+        assert f"{leftover}: temporary file of a write that did not finish" in out and leftover.exists()
+    assert "3 temporary files" in out and "verify --remove" in out
+    assert not any(str(path) in out for path in kept)
+
+    assert main(["verify", "--remove", str(results)]) == 0
+    assert "removed 3 temporary files" in capsys.readouterr().out
+    assert not any(leftover.exists() for leftover in leftovers) and all(path.exists() for path in kept)
+    assert main(["verify", str(results)]) == 0
+
+
+def test_verify_help_says_what_remove_does_to_temporary_files(capsys):
+    with pytest.raises(SystemExit):
+        main(["verify", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "temporary files" in out and "a write under way" in out
+
+
+# ---------------------------------------------------------------------------
+# A point moved to another point's name, its checksum recomputed
+# ---------------------------------------------------------------------------
+
+POINT = dict(
+    distribution=None, fluctuating="P", integrator="exact", tau=1.0, mu=0.6438, intervals=50, burn_in=5, replicas=2,
+    seed=3,
+)  # fmt: skip
+
+
+def _grid(T=(0.2, 0.5), distribution=None):
+    spec = distribution or {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
+    config = {
+        "name": "t",
+        "grid": {"distribution": {"d": spec}, "T": list(T)} | {k: [v] for k, v in POINT.items() if k != "distribution"},
+    }
+    return RunGrid(config), config
+
+
+def _write_points(results, grid):
+    paths = []
+    for point in grid.points():
+        contents = simulate_dict(
+            [point.T],
+            distribution=grid.distributions["d"],
+            **{k: getattr(point, k) for k in POINT if k != "distribution"},
+        )
+        path = results / point.path
+        io.write_numeric_dataset(contents, path)
+        integrity.write_checksum(path)
+        paths.append(path)
+    return paths
+
+
+def test_a_point_moved_to_another_points_name_is_found_by_verify_and_removed(tmp_path, capsys):
+    results = tmp_path / "results"
+    grid, _ = _grid()
+    low, high = _write_points(results, grid)
+    shutil.copy(low, high)  # T' = 0.2 under the name of T' = 0.5
+    integrity.write_checksum(high)
+    assert integrity.damage(high, full=False) is None  # the size and the checksum agree
+
+    problem = integrity.damage(high)
+    assert "T = 0.2 where its name says 0.5" in problem and "stickslip verify --remove" in problem
+    assert integrity.damage(low) is None
+    with pytest.raises(integrity.CorruptPoint, match="stickslip verify --remove"):
+        integrity.read_verified_point(high)  # what the aggregate job reads with
+
+    assert main(["verify", str(results)]) == 1
+    out = capsys.readouterr().out
+    assert str(high) in out and str(low) not in out
+    assert main(["verify", "--remove", str(results)]) == 0
+    assert not high.exists() and not integrity.checksum_path(high).exists() and low.exists()
+
+
+def test_a_point_moved_to_another_distributions_folder_is_found(tmp_path):
+    results = tmp_path / "results"
+    (point,) = _write_points(results, _grid(T=(0.5,))[0])
+    other_grid, _ = _grid(T=(0.5,), distribution={"family": "uniform"})
+    moved = results / other_grid.points()[0].path
+    moved.parent.mkdir(parents=True)
+    shutil.move(point, moved)
+    integrity.write_checksum(moved)
+    problem = integrity.damage(moved)
+    assert problem is not None and "distribution = 'mueth_" in problem and "where its name says 'uniform" in problem
+
+
+def test_every_field_of_a_points_name_is_read_back():
+    point = Point("mueth_a=3.0_cut=0.2-inf", "T", "euler-0.01", 0.5, 1e-3, 100, 0, 2, 7, 0.25, stream=2)
+    assert Point.from_path(f"/somewhere/results/{point.path}") == point
+    assert Point.from_path("/tmp/T0.5.nc") is None
+
+
+def test_the_aggregate_error_for_a_misplaced_point_names_the_remedy(tmp_path):
+    grid, config = _grid()
+    low, _high = (io.read_dataset(path) for path in _write_points(tmp_path / "results", grid))
+    with pytest.raises(ValueError, match=r"does not match .*T0\.5\.nc.*stickslip verify --remove.*rerun"):
+        combine_points([low, low], grid, config)
+
+
+# ---------------------------------------------------------------------------
+# A job's uncaught exception goes to its log
+# ---------------------------------------------------------------------------
+
+
+@pytest.fixture
+def restored_logging(monkeypatch):
+    """Put back the root logger and sys.excepthook that start_log changes."""
+    monkeypatch.setattr(sys, "excepthook", sys.excepthook)
+    handlers, level = logging.root.handlers[:], logging.root.level
+    yield
+    for handler in logging.root.handlers:
+        if handler not in handlers:
+            handler.close()
+    logging.root.handlers[:] = handlers
+    logging.root.setLevel(level)
+    logging.captureWarnings(False)
+
+
+def test_an_uncaught_exception_of_a_job_goes_to_its_log(tmp_path, capsys, restored_logging):
+    log = tmp_path / "logs/aggregate.log"
+    io.start_log(log)
+    io.start_log(log)  # twice, as a script that logs again: one record
+    try:
+        raise integrity.CorruptPoint("results/points/x/T0.5.nc: it holds another point; remove it")
+    except integrity.CorruptPoint:
+        sys.excepthook(*sys.exc_info())  # what Python calls for an exception that ends the script
+    text = log.read_text()
+    assert text.count("CRITICAL CorruptPoint: results/points/x/T0.5.nc: it holds another point") == 1
+    assert "Traceback (most recent call last)" in text
+    assert "CorruptPoint: results/points/x/T0.5.nc" in capsys.readouterr().err  # and on stderr, as before
+
+
+def test_every_script_starts_its_log_with_start_log():
+    """The hook is installed by start_log: a script that logged otherwise would lose its errors again."""
+    scripts = [path for path in (REPO / "scripts").glob("*.py") if "snakemake." in path.read_text()]
+    assert len(scripts) > 20
+    for script in scripts:
+        assert "start_log(snakemake.log[0])" in script.read_text(), script.name
+
+
+# ---------------------------------------------------------------------------
+# Small ones: one replica, YAML 1.1 floats, a closed pipe
+# ---------------------------------------------------------------------------
+
+
+def test_one_replica_is_refused_by_the_cli_as_by_the_schema(capsys):
+    with pytest.raises(SystemExit) as exited:
+        main(["simulate", "0.5", "--intervals", "50", "--replicas", "1"])
+    assert exited.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --replicas: 1: at least 2 replicas are needed" in err and "nan" not in err
+    schema = yaml.safe_load(SCHEMA.read_text())
+    assert schema["properties"]["grid"]["properties"]["replicas"]["items"]["minimum"] == MIN_REPLICAS
+    assert main(["simulate", "0.5", *TINY[:-4], "--replicas", str(MIN_REPLICAS)]) == 0
+    assert "nan" not in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("text", "hint"),
+    [
+        ("tau: [1.0e300]", "YAML reads 1.0e300 as a string: it needs the form 1.0e+300"),
+        ("tau: [1e-2]", "YAML reads 1e-2 as a string: it needs the form 1.0e-2"),
+        ("tau: ['0.5']", "a number in quotes is a string"),
+    ],
+)
+def test_a_number_yaml_read_as_a_string_says_how_to_write_it(text, hint):
+    config = copy.deepcopy(yaml.safe_load((REPO / "config/test.yaml").read_text()))
+    config["grid"].update(yaml.safe_load(text))
+    with pytest.raises(ConfigError) as error:
+        check_run(config, SCHEMA, "bad.yaml")
+    message = str(error.value)
+    assert message.startswith("bad.yaml: grid.tau.0 = ") and "is not of type 'number'" in message and hint in message
+
+
+def test_a_real_string_gets_no_number_hint():
+    config = copy.deepcopy(yaml.safe_load((REPO / "config/test.yaml").read_text()))
+    config["grid"]["tau"] = ["one"]
+    with pytest.raises(ConfigError) as error:
+        check_run(config, SCHEMA, "bad.yaml")
+    assert "is not of type 'number'" in str(error.value) and "YAML" not in str(error.value)
+
+
+class _ClosedPipe:
+    """A stdout whose reader has gone (``| head``)."""
+
+    def write(self, text):
+        raise BrokenPipeError(errno.EPIPE, "Broken pipe")
+
+    def flush(self):
+        pass
+
+
+def test_info_into_a_closed_pipe_says_nothing(tmp_path, capsys, monkeypatch):
+    path = tmp_path / "a.nc"
+    io.write_dataset(_dataset(), path)
+    monkeypatch.setattr(sys, "stdout", _ClosedPipe())
+    assert main(["info", str(path)]) == 1
+    assert capsys.readouterr().err == ""
