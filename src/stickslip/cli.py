@@ -16,8 +16,10 @@ arguments and prints.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import os
 import shlex
 import sys
 import textwrap
@@ -45,6 +47,19 @@ def _distribution_argument(text: str):
             raise argparse.ArgumentTypeError(f"must be a JSON object or a family name: {text}")
         return spec
     return text
+
+
+def _replicas_argument(text: str) -> int:
+    """``--replicas`` value: an integer of at least ``MIN_REPLICAS``, as the pipeline's ``grid.replicas``."""
+    from .statistics import MIN_REPLICAS
+
+    value = positive_int(text)
+    if value < MIN_REPLICAS:
+        raise argparse.ArgumentTypeError(
+            f"{value}: at least {MIN_REPLICAS} replicas are needed, the standard errors come from their spread "
+            "(the pipeline's grid.replicas asks the same)"
+        )
+    return value
 
 
 def _add_simulate(subparsers) -> None:
@@ -92,9 +107,9 @@ def _add_simulate(subparsers) -> None:
     )
     parser.add_argument(
         "--replicas",
-        type=positive_int,
+        type=_replicas_argument,
         default=8,
-        help="independent replicas; standard errors need >= 2 (default: 8)",
+        help="independent replicas, at least 2: the standard errors come from their spread (default: 8)",
     )
     parser.add_argument("--seed", type=int, default=0, help="base seed of the replicas' streams (default: 0)")
     parser.add_argument(
@@ -124,7 +139,10 @@ def _add_simulate(subparsers) -> None:
         "--output",
         "-o",
         metavar="FILE.nc",
-        help="write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing",
+        help=(
+            "write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing; "
+            "an existing FILE.nc is replaced only if it is a regular file"
+        ),
     )
     parser.set_defaults(run=_run_simulate)
 
@@ -173,16 +191,24 @@ def _add_benchmark(subparsers) -> None:
 def _add_verify(subparsers) -> None:
     parser = subparsers.add_parser(
         "verify",
-        help="find simulated points that do not match their checksums (and remove them for re-simulation)",
+        help="find damaged or misplaced points and leftover temporary files (and remove them)",
         description=(
             "Check every point file under RESULTS/points against the sha256 and size recorded when it was "
-            "written (its .sha256 file), and list those that differ, are unreadable or lack a checksum. "
-            "With --remove, delete them (and their checksums): the next snakemake run re-simulates exactly "
-            "those points. Exit status 1 when damaged points remain."
+            "written (its .sha256 file), and its recorded parameters against those its path names, and list "
+            "those that differ, are unreadable or lack a checksum. Also list the temporary files "
+            "(.NAME.XXXXXXXX.tmp.SUFFIX) under RESULTS that writes killed before they finished left behind. "
+            "With --remove, delete both (damaged points with their checksums): the next snakemake run "
+            "re-simulates exactly those points. A temporary file may also belong to a write under way: run "
+            "--remove when no run writes into RESULTS (such a write would fail, and its job have to be rerun). "
+            "Exit status 1 when damaged points or temporary files remain."
         ),
     )
     parser.add_argument("results", nargs="?", default="results", help="the results folder (default: results)")
-    parser.add_argument("--remove", action="store_true", help="delete the damaged points and their checksum files")
+    parser.add_argument(
+        "--remove",
+        action="store_true",
+        help="delete the damaged points, their checksum files and the leftover temporary files",
+    )
     parser.set_defaults(run=_run_verify)
 
 
@@ -228,9 +254,12 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
+    from .io import check_target
     from .simulation import simulate
     from .statistics import pooled_statistics
 
+    if args.output is not None:
+        check_target(args.output)  # before the simulation, not after it
     ds = simulate(
         args.T,
         mu=args.mu,
@@ -327,6 +356,7 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
 
 def _run_verify(args, argv: Sequence[str]) -> int:
     from .integrity import checksum_path, scan
+    from .io import leftover_temporaries
 
     if not Path(args.results, "points").is_dir():
         raise ValueError(f"results = {args.results!r}: there is no {Path(args.results, 'points')} folder")
@@ -336,14 +366,27 @@ def _run_verify(args, argv: Sequence[str]) -> int:
         if args.remove:
             point.unlink(missing_ok=True)
             checksum_path(point).unlink(missing_ok=True)
+    leftovers = leftover_temporaries(args.results)
+    for leftover in leftovers:
+        with contextlib.suppress(FileNotFoundError):  # its write may have finished since
+            size = leftover.stat().st_size
+            print(f"{leftover}: temporary file of a write that did not finish ({size / 1e6:.3g} MB)")
+            if args.remove:
+                leftover.unlink()
     total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if not path.name.startswith("."))
-    if not damaged:
-        print(f"all {total} points match their checksums")
-        return 0
     if args.remove:
-        print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")
+        if damaged:
+            print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")
+        if leftovers:
+            print(f"removed {len(leftovers)} temporary files")
+    if not damaged:
+        print(f"all {total} points match their checksums and their names")
+    if args.remove or not (damaged or leftovers):
         return 0
-    print(f"{len(damaged)} of {total} points are damaged: `{PROG} verify --remove {args.results}` deletes them")
+    if damaged:
+        print(f"{len(damaged)} of {total} points are damaged: `{PROG} verify --remove {args.results}` deletes them")
+    if leftovers:
+        print(f"{len(leftovers)} temporary files: `{PROG} verify --remove {args.results}` deletes them")
     return EXIT_BAD_VALUE
 
 
@@ -359,14 +402,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         Exit status: 0 on success, 1 when the package refused a value (the
-        message, naming the parameter, goes to stderr). Bad syntax exits with
-        status 2 through argparse.
+        message, naming the parameter, goes to stderr) or, with no message,
+        when the reader of the output closed it (``| head``). Bad syntax
+        exits with status 2 through argparse.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         status = args.run(args, argv)
+        sys.stdout.flush()  # here, so that a closed pipe is seen below and not at exit
+    except BrokenPipeError:
+        # The reader went away (`stickslip info ... | head`): nothing to say, and
+        # nothing more to flush at exit, where Python would report it again.
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BAD_VALUE
     except (ValueError, OSError) as error:
         # The package's ValueErrors name the parameter and the reason; an
         # OSError here is a file that cannot be read or written.
