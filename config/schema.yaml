@@ -58,11 +58,12 @@ properties:
         default: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
       mu:
         description: >-
-          particle-wall friction coefficients, each > 0 and at most 1e6
-          (beyond, the time integrals of V'^2 overflow; stickslip.simulation.MAX_MU)
+          particle-wall friction coefficients, each in [1e-6, 1e6] (beyond,
+          the time integrals of V'^2 overflow, and below they underflow;
+          stickslip.simulation.MIN_MU and MAX_MU)
         type: array
         minItems: 1
-        items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        items: {type: number, minimum: 1.0e-6, maximum: 1000000}
         default: [0.6438]
       distribution:
         description: >
@@ -112,11 +113,12 @@ properties:
       tau:
         description: >-
           rearrangement times between force nodes, in units of the relaxation
-          time, each > 0 and at most 1e6 (beyond, the time integrals of V'^2
-          overflow; stickslip.simulation.MAX_TAU)
+          time, each in [1e-6, 1e6] (beyond, the time integrals of V'^2
+          overflow, and below they underflow; stickslip.simulation.MIN_TAU
+          and MAX_TAU)
         type: array
         minItems: 1
-        items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        items: {type: number, minimum: 1.0e-6, maximum: 1000000}
         default: [1.0]
       intervals:
         description: Rearrangement intervals averaged over per replica (after the burn-in).

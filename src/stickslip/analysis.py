@@ -99,6 +99,38 @@ def fit_curve(
     )
 
 
+def unusable_reason(sub: xr.Dataset, fit_settings: dict, estimator: str = "time") -> str | None:
+    """Why no T' of a curve (:func:`curve_data`) can enter its fits, or None if one can.
+
+    A fit uses a T' in [T_min, T_max], 0 < T' < 1, with a finite <V'> > 0 and
+    a finite standard error > 0 (:func:`stickslip.fitting.fit_all`); the
+    reason counts the T' that fail each condition.
+    """
+    T = sub["T"].values
+    T_range = (fit_settings["T_min"], fit_settings["T_max"])
+    in_range = (T >= T_range[0]) & (T <= T_range[1]) & (T > 0) & (T < 1)
+    if sub.sizes["replica"] == 0:
+        return "every replica's <V'> is NaN or infinite"
+    with np.errstate(all="ignore"):
+        pooled = curve_pooled(sub, estimator)
+        V, V_se = pooled["V"], pooled["V_se"]
+        if fitting._velocity_points(T, V, V_se, T_range).any():
+            return None
+        not_finite = in_range & ~np.isfinite(V)
+        zero = in_range & np.isfinite(V) & (V <= 0)
+        no_se = in_range & np.isfinite(V) & (V > 0)
+    found = [
+        (not_finite.sum(), "<V'> NaN or infinite"),
+        (zero.sum(), "<V'> = 0 (the particle never slides there)"),
+        (no_se.sum(), "no standard error > 0 (fewer than 2 replicas, or all alike)"),
+    ]
+    found = "; ".join(f"{n} have {what}" for n, what in found if n) or "there are none"
+    return (
+        f"of its {in_range.sum()} T' in fit.T_min/T_max = [{T_range[0]:g}, {T_range[1]:g}] "
+        f"({estimator} estimator), {found}"
+    )
+
+
 def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     """Fit every curve of a run.
 
@@ -115,12 +147,25 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     dict
         ``{"settings": ..., "curves": [{"selection", "parameters", "label", "result"}]}``
         with ``result`` as returned by :func:`stickslip.fitting.fit_all`.
+
+    Raises
+    ------
+    ValueError
+        If a curve has no T' the fits can use (:func:`unusable_reason`),
+        naming the run, the curve and the reason.
     """
     out = []
+    estimator = fit_settings.get("estimator", "time")
     for selection in curve_selections(ds):
         sub = curve_data(ds, selection)
+        problem = unusable_reason(sub, fit_settings, estimator)
+        if problem is not None:
+            # Fits of nothing are NaN throughout: a product that reads as a
+            # result ("only 0 usable points") for a run that has none.
+            curve = f"curve {curve_label(selection)}" if selection else "its curve"
+            raise ValueError(f"run {ds.attrs.get('run', '')!r}, {curve}: no T' can enter the fits: {problem}")
         parameters = curve_parameters(ds, selection)
-        result = fit_curve(sub, parameters, fit_settings, estimator=fit_settings.get("estimator", "time"))
+        result = fit_curve(sub, parameters, fit_settings, estimator=estimator)
         out.append(
             {"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result}
         )

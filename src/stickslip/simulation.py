@@ -105,9 +105,27 @@ MAX_SEED = 2**63 - 1
 MAX_TAU = 1e6
 MAX_MU = 1e6
 
+#: Smallest rearrangement time and friction coefficient accepted. In units of
+#: tau and mu tau the equation of motion is the same for all of them: <V'>
+#: scales as mu tau, theta' as (mu tau)^2, the sliding fraction and the
+#: sticks per interval not at all. Scanned over decades with :func:`simulate`
+#: (3 T', 2 replicas x 3000 intervals, one seed), the rescaled results match
+#: those at mu = tau = 1 to 1e-13 down to mu = 1e-153 (tau = 1), tau = 1e-103
+#: (mu = 1) and mu = tau = 1e-61, and break off within a few decades below:
+#: there mu^2 (the discriminant of the stick time), tau^3 (the powers of the
+#: interval in its integrals) and mu^2 tau^3 (the integral of V'^2 over one
+#: interval) underflow, below the smallest normal double 2.2e-308 (mu = 1e-160
+#: gives a sliding fraction 0.3 % off and theta' 40 % off; tau = 1e-110 <V'>
+#: 38 % off; tau = 1e-300 <V'> = 0 and theta' NaN). The bounds mirror the
+#: upper ones: at both, mu^2 tau^3 is 1e-30 per interval, as far from
+#: underflow as the upper bounds are from overflow. config/schema.yaml
+#: repeats both bounds.
+MIN_TAU = 1e-6
+MIN_MU = 1e-6
 
-def _positive(name, value, what, high):
-    """``value`` as a float in (0, high], else ValueError naming ``name`` and the value.
+
+def _positive(name, value, what, low, high):
+    """``value`` as a float in [low, high] (low > 0), else ValueError naming ``name`` and the value.
 
     ``what`` names the quantity in the message (``"the friction coefficient"``).
     """
@@ -122,6 +140,11 @@ def _positive(name, value, what, high):
         raise ValueError(
             f"{name} = {value!r}: {what} must be at most {high:g}; beyond that the time integrals "
             "of V' and V'^2 overflow and the averages come out NaN"
+        )
+    if value < low:
+        raise ValueError(
+            f"{name} = {value!r}: {what} must be at least {low:g}; below that the time integrals "
+            "of V' and V'^2 underflow and the averages come out wrong or NaN"
         )
     return value
 
@@ -173,11 +196,11 @@ def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, int
             "the particle and it accelerates without bound (no steady state)"
         )
     checked = {
-        "mu": _positive("mu", mu, "the friction coefficient", MAX_MU),
+        "mu": _positive("mu", mu, "the friction coefficient", MIN_MU, MAX_MU),
         "intervals": _integer("intervals", intervals, 1),
         "burn_in": _integer("burn_in", burn_in, 0),
         "replicas": _integer("replicas", replicas, 1),
-        "tau": _positive("tau", tau, "the rearrangement time", MAX_TAU),
+        "tau": _positive("tau", tau, "the rearrangement time", MIN_TAU, MAX_TAU),
         "seed": _check_seed("seed", seed),
     }
     if not isinstance(fluctuating, str) or fluctuating not in dynamics.FLUCTUATING_FORCES:
@@ -339,6 +362,31 @@ def statistics_from_accumulators(acc):
     }
 
 
+#: The one statistic that is NaN by definition at times: the mean P' while
+#: sliding, for a replica that never slides.
+_MAY_BE_NAN = ("normal_force_sliding_mean",)
+
+
+def _check_finite_statistics(stats: dict, T, **parameters) -> None:
+    """Refuse statistics that came out NaN or infinite: results that would be written as if they were valid.
+
+    Within the bounds on mu and tau every other statistic is finite; a
+    non-finite one is a time integral that over- or underflowed anyway (a
+    force node far out in a distribution's tail, say), and a point file of
+    NaN would pass every later step as data.
+    """
+    bad = [
+        name for name, values in stats.items() if name not in _MAY_BE_NAN and not np.isfinite(values).all()
+    ]
+    if bad:
+        rows = np.flatnonzero(~np.isfinite(stats[bad[0]]).all(axis=-1))
+        where = ", ".join(f"{key} = {value!r}" for key, value in parameters.items())
+        raise ValueError(
+            f"{', '.join(bad)} came out NaN or infinite at T' = {[float(T[i]) for i in rows]} ({where}): "
+            "the time integrals of V' and V'^2 over- or underflowed; no result is returned"
+        )
+
+
 def simulate(T, **parameters) -> xr.Dataset:
     """:func:`simulate_dict` as an ``xarray.Dataset``: per-replica time averages of every T' and replica.
 
@@ -395,7 +443,7 @@ def simulate_dict(
     T : array_like, shape (n_T,)
         Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
     mu : float
-        Particle-wall friction coefficient, in (0, ``MAX_MU``].
+        Particle-wall friction coefficient, in [``MIN_MU``, ``MAX_MU``].
     distribution : mapping or ForceDistribution, optional
         Distribution of the fluctuating force's nodes (unit mean); a spec such
         as ``{"family": "mueth", "b": 0.75}``; default: Mueth et al.
@@ -409,7 +457,7 @@ def simulate_dict(
         Base seed in [0, 2**63 - 1]; replica streams derive from it
         (``SEED_DERIVATION``).
     tau : float
-        Rearrangement time in t' (1 in the paper), in (0, ``MAX_TAU``].
+        Rearrangement time in t' (1 in the paper), in [``MIN_TAU``, ``MAX_TAU``].
     fluctuating : {"P", "T"}
         Which force fluctuates: the normal force (the paper) or the
         tangential force, whose mean is then T' while P' = 1.
@@ -464,6 +512,7 @@ def simulate_dict(
             per_group = list(pool.map(run_group, groups))
     acc = np.concatenate(per_group, axis=0).transpose(1, 0, 2)
     stats = statistics_from_accumulators(acc)
+    _check_finite_statistics(stats, T, mu=mu, tau=tau, integrator=integrator, distribution=distribution.label)
 
     def variable(dims, data, long_name, units=_ONE):
         return {"dims": dims, "data": data, "attrs": {"long_name": long_name, "units": units}}

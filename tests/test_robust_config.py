@@ -1,0 +1,139 @@
+"""Config and CLI input that used to give silently wrong results or fail late: each is refused by name.
+
+In-process: configs go through ``configuration.check_run``/``check_runs``
+(what the Snakefile calls before any job), the CLI through ``cli.main``, and
+simulations are tiny. tests/test_robust_config_pipeline.py has the few cases
+that need Snakemake itself.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+import yaml
+from conftest import REPO
+
+from stickslip import analysis, cli, simulation
+from stickslip.configuration import ConfigError, check_run
+from stickslip.datasets import combine_points
+from stickslip.simulation import MIN_MU, MIN_TAU, simulate
+
+SCHEMA = REPO / "config/schema.yaml"
+TEST_CONFIG = yaml.safe_load((REPO / "config/test.yaml").read_text())
+
+
+def _config(**grid):
+    """config/test.yaml with ``grid`` keys replaced."""
+    config = copy.deepcopy(TEST_CONFIG)
+    config["grid"].update(grid)
+    return config
+
+
+def _checked(config):
+    return check_run(config, SCHEMA, "bad.yaml")
+
+
+# ---------------------------------------------------------------------------
+# mu and tau: lower bounds, and no NaN result passed on as one
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "axis, value, message",
+    [
+        ("mu", 1e-300, "grid.mu.0 = 1e-300: 1e-300 is less than the minimum of 1e-06"),
+        ("tau", 1e-300, "grid.tau.0 = 1e-300: 1e-300 is less than the minimum of 1e-06"),
+        ("tau", 1e-160, "grid.tau.0 = 1e-160: 1e-160 is less than the minimum of 1e-06"),
+        ("mu", 0.0, "grid.mu.0 = 0.0: 0.0 is less than the minimum of 1e-06"),
+    ],
+)
+def test_mu_and_tau_below_their_bounds_are_refused_by_key(axis, value, message):
+    with pytest.raises(ConfigError) as error:
+        _checked(_config(**{axis: [value]}))
+    assert f"bad.yaml: {message}" in str(error.value)
+
+
+def test_the_lower_bounds_themselves_are_accepted_and_the_schema_repeats_the_packages():
+    grid = _checked(_config(mu=[MIN_MU, 0.6], tau=[MIN_TAU, 1.0]))
+    assert grid.axes["mu"] == [MIN_MU, 0.6] and grid.axes["tau"] == [MIN_TAU, 1.0]
+    schema = yaml.safe_load(SCHEMA.read_text())["properties"]["grid"]["properties"]
+    assert schema["mu"]["items"]["minimum"] == MIN_MU
+    assert schema["tau"]["items"]["minimum"] == MIN_TAU
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--mu", "1e-300"], "mu = 1e-300: the friction coefficient must be at least 1e-06"),
+        (["--tau", "1e-160"], "tau = 1e-160: the rearrangement time must be at least 1e-06"),
+    ],
+)
+def test_the_cli_refuses_mu_and_tau_below_their_bounds(argv, message, capsys):
+    assert cli.main(["simulate", "0.5", "--intervals", "10", "--replicas", "2", *argv]) == cli.EXIT_BAD_VALUE
+    captured = capsys.readouterr()
+    assert message in captured.err and captured.out == ""
+
+
+def test_results_still_scale_exactly_at_the_lower_bounds():
+    # In units of tau and mu tau the motion is the same: <V'> scales as mu tau,
+    # theta' as (mu tau)^2, the sliding fraction not at all. Below the bounds
+    # by many decades this breaks (underflow); at them it must hold.
+    kw = dict(intervals=2000, burn_in=50, replicas=2, seed=3)
+    T = [0.2, 0.5, 0.8]
+    reference = simulate(T, mu=1.0, tau=1.0, **kw)
+    for mu, tau in [(MIN_MU, 1.0), (1.0, MIN_TAU), (MIN_MU, MIN_TAU)]:
+        ds = simulate(T, mu=mu, tau=tau, **kw)
+        scale = mu * tau
+        np.testing.assert_allclose(ds.velocity_mean / scale, reference.velocity_mean, rtol=1e-10)
+        np.testing.assert_allclose(ds.temperature / scale**2, reference.temperature, rtol=1e-10)
+        np.testing.assert_allclose(ds.sliding_fraction, reference.sliding_fraction, rtol=1e-10)
+
+
+def test_statistics_that_come_out_nan_are_an_error_not_a_result(monkeypatch):
+    # Lift the bound to reach the underflow it guards against: <V'> = 0, theta' NaN.
+    monkeypatch.setattr(simulation, "MIN_TAU", 0.0)
+    with pytest.raises(ValueError, match=r"came out NaN or infinite at T' = \[0\.5\] \(mu = 0\.6, tau = 1e-300"):
+        simulate([0.5], mu=0.6, tau=1e-300, intervals=100, burn_in=0, replicas=2, seed=0)
+
+
+def _run_dataset(config):
+    """The run dataset of ``config`` (tiny), simulated in-process."""
+    grid = _checked(config)
+    points = []
+    for point in grid.points():
+        label = next(k for k, v in grid.distribution_ids.items() if v == point.distribution)
+        points.append(
+            simulate(
+                [point.T],
+                mu=point.mu,
+                distribution=grid.distributions[label],
+                intervals=point.intervals,
+                burn_in=point.burn_in,
+                replicas=point.replicas,
+                seed=point.seed,
+                tau=point.tau,
+                stream=point.stream,
+            )
+        )
+    return combine_points(points, grid, config)
+
+
+def test_a_fit_without_a_usable_point_fails_naming_the_run_the_curve_and_the_reason():
+    # P' in [0.9, 1.1] (unit mean), above every T': the particle never slides, <V'> = 0 at every T'.
+    stuck = {"family": "uniform", "low": 0.9, "high": 1.1}
+    config = _config(
+        T=[0.2, 0.4, 0.6],
+        distribution={"mueth": TEST_CONFIG["grid"]["distribution"]["mueth"], "stuck": stuck},
+        intervals=[500],
+        replicas=[2],
+    )
+    ds = _run_dataset(config)
+    assert float(ds.velocity_mean.sel(distribution="stuck").max()) == 0.0
+    with pytest.raises(ValueError) as error:
+        analysis.fit_run(ds, config["fit"] | {"T_min": 0.05, "T_max": 0.95, "bootstrap": 20, "seed": 0})
+    assert str(error.value) == (
+        "run 'test', curve distribution=stuck: no T' can enter the fits: of its 3 T' in fit.T_min/T_max = "
+        "[0.05, 0.95] (time estimator), 3 have <V'> = 0 (the particle never slides there)"
+    )
