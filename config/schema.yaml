@@ -74,6 +74,11 @@ properties:
           and their parameters, and names the key of a bad one.
         type: object
         minProperties: 1
+        propertyNames:
+          description: >-
+            a label names the distribution's files: letters, digits and _ . + -
+            (stickslip.grid.LABEL_PATTERN, the Snakefile's label wildcard)
+          pattern: "^[A-Za-z0-9_.+-]+$"
         additionalProperties:
           type: object
           required: [family]

@@ -16,8 +16,9 @@ import yaml
 from conftest import REPO
 
 from stickslip import analysis, cli, simulation
-from stickslip.configuration import ConfigError, check_run
+from stickslip.configuration import ConfigError, check_run, check_runs
 from stickslip.datasets import combine_points
+from stickslip.grid import LABEL_PATTERN
 from stickslip.simulation import MIN_MU, MIN_TAU, simulate
 
 SCHEMA = REPO / "config/schema.yaml"
@@ -137,3 +138,26 @@ def test_a_fit_without_a_usable_point_fails_naming_the_run_the_curve_and_the_rea
         "run 'test', curve distribution=stuck: no T' can enter the fits: of its 3 T' in fit.T_min/T_max = "
         "[0.05, 0.95] (time estimator), 3 have <V'> = 0 (the particle never slides there)"
     )
+
+
+# ---------------------------------------------------------------------------
+# Distribution labels: the Snakefile's wildcard pattern, checked by the schema
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("label", ["<script>alert(1)</script>", "a|b c", "x/y", ""])
+def test_a_label_that_is_no_wildcard_value_is_refused_naming_the_key(label):
+    config = _config(distribution={label: {"family": "gamma", "k": 3}})
+    with pytest.raises(ConfigError) as error:
+        _checked(config)
+    assert str(error.value).startswith(f"bad.yaml: grid.distribution: key {label!r}: {label!r} does not match")
+
+
+def test_labels_have_one_pattern_the_schemas_and_the_snakefiles():
+    schema = yaml.safe_load(SCHEMA.read_text())["properties"]["grid"]["properties"]["distribution"]
+    assert schema["propertyNames"]["pattern"] == f"^{LABEL_PATTERN}$"
+    assert "label=LABEL_PATTERN," in (REPO / "Snakefile").read_text()
+    # Every shipped run's labels pass.
+    runs = check_runs({"scan": "all"}, REPO / "config", SCHEMA)
+    labels = {label for _, grid in runs.values() for label in grid.distributions}
+    assert {"mueth", "unit-mean", "as-written", "lower-0.2", "empirical"} <= labels

@@ -164,6 +164,8 @@ def _describe_schema_error(error: Exception, schema: dict) -> tuple[tuple, str]:
             keys = tuple(candidate.absolute_path)
             if candidate.validator == "additionalProperties":
                 return keys, f"{path}: {candidate.message}{about}"
+            if "propertyNames" in candidate.absolute_schema_path:  # the instance is a key of the mapping at path
+                return keys, f"{path}: key {candidate.instance!r}: {candidate.message}{about}"
             return keys, f"{path} = {candidate.instance!r}: {candidate.message}{about}"
     return (), str(error)
 

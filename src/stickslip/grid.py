@@ -44,6 +44,11 @@ WILDCARD_CONSTRAINTS = {
     "T": r"[0-9.e+\-]+",
 }
 
+#: What a distribution label (a key of ``grid.distribution``) may be: it is
+#: the Snakefile's ``label`` wildcard, in the paths of the run's force table,
+#: stamp and figures. config/schema.yaml repeats it (the labels' propertyNames).
+LABEL_PATTERN = r"[A-Za-z0-9_.+-]+"
+
 _STREAM_PREFIX = "_stream"
 
 
