@@ -130,7 +130,7 @@ BAD_CONFIGS = [
     (_set(["grid", "colour"], [1]), "grid: Additional properties are not allowed ('colour' was unexpected)"),
     (_set(["grid", "T"], [0.5, 1.0]), "grid.T.1 = 1.0: 1.0 is greater than or equal to the maximum of 1"),
     (_set(["grid", "T"], [-0.1, 0.5]), "grid.T.0 = -0.1: -0.1 is less than the minimum of 0"),
-    (_set(["grid", "mu"], [0]), "grid.mu.0 = 0: 0 is less than or equal to the minimum of 0"),
+    (_set(["grid", "mu"], [0]), "grid.mu.0 = 0: 0 is less than the minimum of 1e-06"),
     (_set(["grid", "replicas"], [1]), "grid.replicas.0 = 1: 1 is less than the minimum of 2"),
     (_set(["grid", "intervals"], ["many"]), "grid.intervals.0 = 'many': 'many' is not of type 'integer'"),
     (_set(["grid", "distribution"], {"mueth": {"family": "mueth", "b": 1.5}}), "grid.distribution.mueth.b = 1.5"),
