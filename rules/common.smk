@@ -4,13 +4,15 @@
 import sys
 from types import SimpleNamespace
 
-from stickslip.configuration import check_runs
+from stickslip.configuration import call_config, check_runs
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
 from stickslip.planning import check_budget, describe, max_cpu_hours, plan, time_limit_minutes
 from stickslip.provenance import code_digest, dry_run, refresh_config_stamp
 
-RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
+# A --configfile merges as a scan does: a null removes the key.
+CALL_CONFIG = call_config(config, workflow.config_settings.configfiles, workflow.config_settings.config)
+RUNS = check_runs(CALL_CONFIG, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
 # Each script-running rule gets code=code_digest(its script) among its params,
 # so that an edit of any package module the script loads, directly or not,
 # reruns it.
@@ -24,8 +26,8 @@ check_sizes(f"results/{point.path}" for _, grid in RUNS.values() for point in gr
 # The cost of this call, printed before any job; past max_cpu_hours it is refused.
 PLAN = plan((point for _, grid in RUNS.values() for point in grid.points()), "results")
 if workflow.is_main_process:
-    print(describe(PLAN), file=sys.stderr)
-check_budget(PLAN, max_cpu_hours(config, "call config"), "call config")
+    print(describe(PLAN, {name: grid.describe_curves() for name, (_, grid) in RUNS.items()}), file=sys.stderr)
+check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
 SPEC_OF_ID = {
     grid.distribution_ids[label]: distribution.spec
     for _, grid in RUNS.values()

@@ -16,7 +16,7 @@ import yaml
 from conftest import REPO
 
 from stickslip import analysis, cli, simulation
-from stickslip.configuration import ConfigError, check_run, check_runs
+from stickslip.configuration import ConfigError, call_config, check_run, check_runs
 from stickslip.datasets import combine_points
 from stickslip.grid import LABEL_PATTERN
 from stickslip.simulation import MIN_MU, MIN_TAU, simulate
@@ -161,3 +161,86 @@ def test_labels_have_one_pattern_the_schemas_and_the_snakefiles():
     runs = check_runs({"scan": "all"}, REPO / "config", SCHEMA)
     labels = {label for _, grid in runs.values() for label in grid.distributions}
     assert {"mueth", "unit-mean", "as-written", "lower-0.2", "empirical"} <= labels
+
+
+# ---------------------------------------------------------------------------
+# --configfile merges as a scan does; the plan names each run's curves
+# ---------------------------------------------------------------------------
+
+
+def _as_snakemake_merges(*patches):
+    """config/config.yaml with ``patches`` merged by Snakemake's own rule (its ``configfile:`` and ``--configfile``)."""
+    from snakemake.utils import update_config
+
+    config = yaml.safe_load((REPO / "config/config.yaml").read_text())
+    for patch in patches:
+        update_config(config, copy.deepcopy(patch))
+    return config
+
+
+def _files(tmp_path, *patches):
+    paths = []
+    for i, patch in enumerate(patches):
+        paths.append(tmp_path / f"file{i}.yaml")
+        paths[-1].write_text(yaml.safe_dump(patch))
+    return paths
+
+
+MINE = {"name": "mine", "compare": {"reconciliation": None}, "grid": {"T": [0.2, 0.4, 0.6, 0.8]}}
+GAMMA = {"family": "gamma", "k": 3.0}
+
+
+def test_a_null_in_a_configfile_removes_the_inherited_distribution(tmp_path):
+    patch = MINE | {"grid": MINE["grid"] | {"distribution": {"mueth": None, "gamma": GAMMA}}}
+    merged = _as_snakemake_merges(patch)
+    with pytest.raises(ConfigError, match="grid.distribution.mueth = None: None is not of type 'object'"):
+        check_runs(copy.deepcopy(merged), REPO / "config", SCHEMA)  # Snakemake's merge alone
+    runs = check_runs(call_config(merged, _files(tmp_path, patch)), REPO / "config", SCHEMA)
+    config, grid = runs["mine"]
+    assert list(runs) == ["mine"] and list(grid.distributions) == ["gamma"] and len(grid.points()) == 4
+    assert config["grid"]["distribution"] == {"gamma": GAMMA}
+    assert config["compare"]["reconciliation"] is None  # a null whose default is null reads the same
+
+
+def test_a_configfile_spec_replaces_its_labels_whole_and_later_files_and_config_win(tmp_path):
+    first = MINE | {"grid": MINE["grid"] | {"distribution": {"mueth": GAMMA}}, "fit": {"bootstrap": 30}}
+    second = {"grid": {"distribution": {"mueth": None, "other": {"family": "exponential"}}}, "max_cpu_hours": None}
+    args = {"fit": {"bootstrap": 40}}
+    merged = _as_snakemake_merges(first, second, args)
+    result = call_config(merged, _files(tmp_path, first, second), args)
+    assert result["grid"]["distribution"] == {"other": {"family": "exponential"}}
+    assert result["fit"]["bootstrap"] == 40 and "max_cpu_hours" not in result
+    # Snakemake's merge had mixed gamma's k into mueth's parameters.
+    assert call_config(_as_snakemake_merges(first), _files(tmp_path, first))["grid"]["distribution"] == {
+        "mueth": GAMMA
+    }
+    assert _as_snakemake_merges(first)["grid"]["distribution"]["mueth"] == {
+        "family": "gamma",
+        "a": 3.0,
+        "b": 0.75,
+        "beta": 1.5,
+        "k": 3.0,
+    }
+
+
+def test_the_tiny_run_resolves_as_before():
+    # Its one null (compare.reconciliation) has the default null: the same run, parameters and all.
+    merged = _as_snakemake_merges(yaml.safe_load((REPO / "config/test.yaml").read_text()))
+    before = check_runs(copy.deepcopy(merged), REPO / "config", SCHEMA)
+    after = check_runs(call_config(merged, [REPO / "config/test.yaml"]), REPO / "config", SCHEMA)
+    assert list(after) == list(before) == ["test"]
+    assert repr(after["test"][0]) == repr(before["test"][0])
+    assert call_config(merged) == merged
+
+
+def test_the_plan_names_each_runs_curves():
+    from stickslip.planning import describe, plan
+
+    patch = MINE | {"grid": MINE["grid"] | {"distribution": {"gamma": GAMMA}, "mu": [0.5, 0.6438]}}
+    runs = check_runs(_as_snakemake_merges(patch), REPO / "config", SCHEMA)
+    grid = runs["mine"][1]
+    assert grid.describe_curves() == "4 curves (distribution mueth, gamma; mu 0.5, 0.6438)"
+    line = describe(plan(grid.points(), "/nonexistent"), {"mine": grid.describe_curves()})
+    assert line.startswith("stickslip: 16 points, 16 to simulate: ")
+    assert line.endswith("; run mine: 4 curves (distribution mueth, gamma; mu 0.5, 0.6438)")
+    assert _checked(copy.deepcopy(TEST_CONFIG)).describe_curves() == "1 curve (distribution mueth)"

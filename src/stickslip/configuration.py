@@ -74,6 +74,35 @@ def merge_override(base, override, path: tuple = ()):
     return merged
 
 
+def call_config(config: dict, configfiles=(), config_args=None) -> dict:
+    """The call's config: the command line's ``--configfile`` files and ``--config`` values merged as a scan is.
+
+    Snakemake merges them onto the Snakefile's ``configfile`` by its own
+    rule, under which a null sets the key to null (which the schema then
+    refuses) and a distribution spec merges key by key into the inherited
+    spec of its label. Merging the same files and values again, in the same
+    order, with :func:`merge_override` gives a scan's rule instead: a null
+    removes the key, and a spec replaces its label's whole. Keys set by
+    neither keep Snakemake's values, which are the Snakefile's configfile's.
+
+    Parameters
+    ----------
+    config : dict
+        Snakemake's config (not changed).
+    configfiles : sequence of path
+        The ``--configfile`` files, in the command line's order.
+    config_args : mapping, optional
+        The ``--config`` values, parsed (they are merged last).
+    """
+    from snakemake.common.configfile import load_configfile
+
+    merged = copy.deepcopy(config)
+    for patch in [*(load_configfile(str(path)) for path in configfiles), dict(config_args or {})]:
+        if isinstance(patch, dict):  # Snakemake refuses any other before the Snakefile is read
+            merged = merge_override(merged, patch)
+    return merged
+
+
 class RunSource(str):
     """Where a run's config came from: its file's name, and which key came from which file.
 

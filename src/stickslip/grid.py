@@ -179,6 +179,17 @@ class RunGrid:
         """Every combination of the curve axes, as {axis: value} (distribution by label)."""
         return [dict(zip(CURVE_AXES, combo)) for combo in itertools.product(*(self.axes[a] for a in CURVE_AXES))]
 
+    def describe_curves(self) -> str:
+        """The run's curves in a few words: how many, and the values of the axes that tell them apart.
+
+        The distributions are always named: they are what a config most
+        easily adds by accident (a label is merged beside the inherited ones).
+        """
+        axes = [axis for axis in CURVE_AXES if axis == "distribution" or axis in self.curve_dims]
+        n = len(self.curves())
+        values = "; ".join(f"{axis} {', '.join(format_value(v) for v in self.axes[axis])}" for axis in axes)
+        return f"{n} curve{'' if n == 1 else 's'} ({values})"
+
     def points(self) -> list[Point]:
         """Every point of the grid, curves in order and T' ascending within a curve."""
         return [self.point(curve | {"T": T}) for curve in self.curves() for T in self.axes["T"]]

@@ -100,15 +100,25 @@ def _duration(hours: float) -> str:
     return f"{hours / 24:.1f} days"
 
 
-def describe(plan: Plan) -> str:
-    """One line for the start of a run: what will be simulated and what it costs."""
+def describe(plan: Plan, curves: dict[str, str] | None = None) -> str:
+    """One line for the start of a call: what will be simulated, what it costs, and each run's curves.
+
+    Parameters
+    ----------
+    plan : Plan
+        The call's plan (:func:`plan`).
+    curves : dict, optional
+        Run name -> its curves in a few words (:meth:`stickslip.grid.RunGrid.describe_curves`).
+    """
     if plan.to_simulate == 0:
-        return f"stickslip: {plan.points} points, all simulated already"
-    return (
-        f"stickslip: {plan.points} points, {plan.to_simulate} to simulate: about {_duration(plan.cpu_hours)} of CPU "
-        f"({plan.cpu_hours:.3g} CPU-hours at the development machine's rates, stickslip.planning); "
-        f"the largest job about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
-    )
+        line = f"stickslip: {plan.points} points, all simulated already"
+    else:
+        line = (
+            f"stickslip: {plan.points} points, {plan.to_simulate} to simulate: about {_duration(plan.cpu_hours)} "
+            f"of CPU ({plan.cpu_hours:.3g} CPU-hours at the development machine's rates, stickslip.planning); "
+            f"the largest job about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
+        )
+    return "; ".join([line, *(f"run {name}: {text}" for name, text in (curves or {}).items())])
 
 
 #: max_cpu_hours when the config does not set it: two days of one core.
