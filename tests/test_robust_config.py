@@ -244,3 +244,52 @@ def test_the_plan_names_each_runs_curves():
     assert line.startswith("stickslip: 16 points, 16 to simulate: ")
     assert line.endswith("; run mine: 4 curves (distribution mueth, gamma; mu 0.5, 0.6438)")
     assert _checked(copy.deepcopy(TEST_CONFIG)).describe_curves() == "1 curve (distribution mueth)"
+
+
+# ---------------------------------------------------------------------------
+# stickslip simulate: the pipeline's cost estimate and bound
+# ---------------------------------------------------------------------------
+
+
+@pytest.fixture
+def no_simulation(monkeypatch):
+    """Make any simulation the CLI starts fail the test at once (a refused one would have run for years)."""
+
+    def started(*args, **kwargs):
+        raise AssertionError("the simulation started")
+
+    monkeypatch.setattr(simulation, "simulate", started)
+
+
+@pytest.mark.parametrize(
+    "argv, n_T, point",
+    [
+        (["0.2", "0.5", "--intervals", str(10**15)], 2, dict(intervals=10**15, integrator="exact")),
+        (["0.5", "--integrator", "euler-1e-12"], 1, dict(intervals=100_000, integrator="euler-1e-12")),
+    ],
+)
+def test_the_cli_refuses_a_simulation_above_the_pipelines_cpu_bound(argv, n_T, point, no_simulation, capsys):
+    from stickslip.grid import Point
+    from stickslip.planning import DEFAULT_MAX_CPU_HOURS, point_cpu_seconds
+
+    assert cli.main(["simulate", *argv]) == cli.EXIT_BAD_VALUE
+    err = capsys.readouterr().err
+    # The pipeline's estimate of the same points (stream 1, the CLI's).
+    same = Point("mueth", "P", point["integrator"], 1.0, 0.6438, point["intervals"], 1000, 8, 0, 0.5, stream=1)
+    hours = n_T * point_cpu_seconds(same) / 3600
+    assert f"--max-cpu-hours {DEFAULT_MAX_CPU_HOURS:g}: the simulation would take about {hours:.3g} CPU-hours" in err
+    assert f"confirm it with --max-cpu-hours {int(np.ceil(hours))} or more" in err
+
+
+def test_the_cli_bound_is_an_option_and_bad_values_are_named_before_the_estimate(no_simulation, capsys):
+    assert cli.main(["simulate", "0.5", "--intervals", "1000", "--max-cpu-hours", "1e-9"]) == cli.EXIT_BAD_VALUE
+    assert "--max-cpu-hours 1e-09: the simulation would take about" in capsys.readouterr().err
+    assert cli.main(["simulate", "0.5", "--tau", "1e300", "--integrator", "euler-0.01"]) == cli.EXIT_BAD_VALUE
+    err = capsys.readouterr().err
+    assert "tau = 1e+300: the rearrangement time must be at most" in err and "max-cpu-hours" not in err
+
+
+def test_a_confirmed_simulation_runs(capsys):
+    argv = ["simulate", "0.5", "--intervals", "200", "--replicas", "2", "--max-cpu-hours", "1e-6"]
+    assert cli.main(argv) == 0
+    assert capsys.readouterr().out.splitlines()[-1].startswith("0.5 ")

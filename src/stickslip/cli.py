@@ -26,6 +26,7 @@ from pathlib import Path
 
 from . import __version__
 from .benchmark import positive_int
+from .planning import DEFAULT_MAX_CPU_HOURS
 
 PROG = "stickslip"
 
@@ -45,6 +46,17 @@ def _distribution_argument(text: str):
             raise argparse.ArgumentTypeError(f"must be a JSON object or a family name: {text}")
         return spec
     return text
+
+
+def _hours(text: str) -> float:
+    """``--max-cpu-hours`` value: a finite number of hours > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number of hours > 0: {text}")
+    return value
 
 
 def _add_simulate(subparsers) -> None:
@@ -120,6 +132,17 @@ def _add_simulate(subparsers) -> None:
         help="exact (event-driven, the default) or euler-<dt>, forward Euler with step dt in t' (e.g. euler-0.01)",
     )
     parser.add_argument("--tau", type=float, default=1.0, help="rearrangement time in t' (default: 1, the paper's)")
+    parser.add_argument(
+        "--max-cpu-hours",
+        type=_hours,
+        default=DEFAULT_MAX_CPU_HOURS,
+        metavar="H",
+        help=(
+            "refuse, before it starts, a simulation estimated to take more than H CPU-hours at the "
+            "pipeline's measured rates (stickslip.planning); raise it to confirm a long one "
+            f"(default: {DEFAULT_MAX_CPU_HOURS:g}, the pipeline's max_cpu_hours)"
+        ),
+    )
     parser.add_argument(
         "--output",
         "-o",
@@ -228,9 +251,24 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
-    from .simulation import simulate
+    from .forces import DEFAULT_STREAM
+    from .planning import check_cli_budget, cpu_seconds
+    from .simulation import check_parameters, simulate
     from .statistics import pooled_statistics
 
+    # The values first, so that the estimate is made of valid ones only.
+    check_parameters(
+        args.T, args.mu, args.intervals, args.burn_in, args.replicas, args.tau, args.fluctuating, args.integrator, args.seed
+    )
+    seconds = cpu_seconds(
+        replicas=args.replicas,
+        intervals=args.intervals,
+        burn_in=args.burn_in,
+        integrator=args.integrator,
+        tau=args.tau,
+        stream=DEFAULT_STREAM,
+    )
+    check_cli_budget(len(args.T) * seconds / 3600, args.max_cpu_hours)
     ds = simulate(
         args.T,
         mu=args.mu,

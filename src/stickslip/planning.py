@@ -12,9 +12,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from .dynamics import parse_integrator
-from .grid import Point
+if TYPE_CHECKING:
+    from .grid import Point
 
 #: Intervals per second of a point's job on one core, exact integrator, by
 #: force stream: on stream 2 a paper point (16 replicas x 4e6 intervals, run
@@ -31,13 +32,29 @@ EULER_STEPS_PER_SECOND = 2.0e8
 TIME_LIMIT_FACTOR = 6
 
 
-def point_cpu_seconds(point: Point) -> float:
-    """Estimated CPU-seconds of one point's simulate job (all replicas, burn-in included)."""
-    intervals = point.replicas * (point.intervals + point.burn_in)
-    dt = parse_integrator(point.integrator)
+def cpu_seconds(*, replicas: int, intervals: int, burn_in: int, integrator: str, tau: float, stream: int) -> float:
+    """Estimated CPU-seconds of simulating one T' on one core (all replicas, burn-in included)."""
+    # Here, not at the top: dynamics loads numba, and the CLI's parser reads
+    # this module for its default only.
+    from .dynamics import parse_integrator
+
+    n = replicas * (intervals + burn_in)
+    dt = parse_integrator(integrator)
     if dt is None:
-        return intervals / EXACT_INTERVALS_PER_SECOND[point.stream]
-    return intervals * max(1.0, point.tau / dt) / EULER_STEPS_PER_SECOND
+        return n / EXACT_INTERVALS_PER_SECOND[stream]
+    return n * max(1.0, tau / dt) / EULER_STEPS_PER_SECOND
+
+
+def point_cpu_seconds(point: Point) -> float:
+    """Estimated CPU-seconds of one point's simulate job (:func:`cpu_seconds` of its one T')."""
+    return cpu_seconds(
+        replicas=point.replicas,
+        intervals=point.intervals,
+        burn_in=point.burn_in,
+        integrator=point.integrator,
+        tau=point.tau,
+        stream=point.stream,
+    )
 
 
 def time_limit_minutes(point: Point) -> int:
@@ -141,4 +158,15 @@ def check_budget(plan: Plan, max_cpu_hours: float, source: str = "config") -> No
             f"{plan.cpu_hours:.3g} CPU-hours ({_duration(plan.cpu_hours)} on one core; the largest job "
             f"{_duration(plan.largest_job_hours)}). Check grid.intervals, grid.replicas and the grid's size; "
             f"if this is meant, confirm it with --config max_cpu_hours={math.ceil(plan.cpu_hours)} or more"
+        )
+
+
+def check_cli_budget(cpu_hours: float, max_cpu_hours: float) -> None:
+    """Refuse a ``stickslip simulate`` call estimated above ``--max-cpu-hours``, saying how to confirm it."""
+    if cpu_hours > max_cpu_hours:
+        raise ValueError(
+            f"--max-cpu-hours {max_cpu_hours:g}: the simulation would take about {cpu_hours:.3g} CPU-hours "
+            f"({_duration(cpu_hours)} on one core, at the development machine's rates, stickslip.planning). "
+            "Check --intervals, --replicas, --integrator and the number of T'; if this is meant, confirm it "
+            f"with --max-cpu-hours {math.ceil(cpu_hours)} or more"
         )

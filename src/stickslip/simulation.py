@@ -177,10 +177,16 @@ def _check_seed(name, value):
         raise ValueError(f"{error} (2**63 - 1: seeds are stored as 64-bit NetCDF attributes)") from None
 
 
-def _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact", seed=0):
+def check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact", seed=0):
     """The validated parameters of a simulation: (T as a 1-D float array, and a dict of the rest).
 
-    Every message reads ``name = value: reason``.
+    :func:`simulate_dict` checks its arguments so; a caller that must check
+    them before it decides to run (the CLI's cost estimate) calls it first.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is invalid; every message reads ``name = value: reason``.
     """
     raw = np.atleast_1d(np.asarray(T))
     # asarray(..., dtype=float) would turn '0.5' into 0.5; refuse non-numbers instead.
@@ -489,7 +495,7 @@ def simulate_dict(
         count, seed or thread count); the message reads ``name = value: reason``.
     """
     distribution = make_distribution(distribution)
-    T, checked = _check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator, seed)
+    T, checked = check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator, seed)
     mu, intervals, burn_in, replicas, tau, seed = (
         checked[name] for name in ("mu", "intervals", "burn_in", "replicas", "tau", "seed")
     )
@@ -578,7 +584,7 @@ def trajectory(
         are "<unit> since <epoch>"), and CF tools take a ``time`` for one.
     """
     distribution = make_distribution(distribution)
-    T_arr, checked = _check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating, seed=seed)
+    T_arr, checked = check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating, seed=seed)
     if T_arr.size != 1:
         raise ValueError(f"T = {T!r}: must be one T' value")
     T = float(T_arr[0])
