@@ -8,7 +8,7 @@ from stickslip.configuration import call_config, check_runs
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
 from stickslip.planning import check_budget, describe, max_cpu_hours, plan, time_limit_minutes
-from stickslip.provenance import code_digest, dry_run, refresh_config_stamp
+from stickslip.provenance import check_config_stamps, code_digest, dry_run, lock_dir_of, refresh_config_stamps
 
 # A --configfile merges as a scan does: a null removes the key.
 CALL_CONFIG = call_config(config, workflow.config_settings.configfiles, workflow.config_settings.config)
@@ -156,8 +156,10 @@ def config_stamp(part):
 
 # Only where Snakemake plans (a cluster job reads this file again, and must not
 # write), and not in a dry run, which changes nothing: Snakemake knows it is
-# one only after reading this file, so the command line tells.
+# one only after reading this file, so the command line tells. A stamp that a
+# running call has locked is not rewritten: this call is refused instead.
 DRY_RUN = dry_run(sys.argv[1:])
+CONFIG_STAMPS = {}
 if workflow.is_main_process:
     for _name in RUNS:
         for _part, _content in CONFIG_PARTS.items():
@@ -166,8 +168,12 @@ if workflow.is_main_process:
             else:
                 _targets = [SimpleNamespace(run=_name)]
             for _w in _targets:
-                _stamp = config_stamp(_part)(_w)
-                # A missing stamp is written even then: it is an input, and changes no product's verdict.
-                _exists = Path(_stamp).exists()
-                if refresh_config_stamp(_content(_w), _stamp, write=not (DRY_RUN and _exists)) and DRY_RUN and _exists:
-                    print(f"stickslip: {_stamp} would change: a real run reruns what depends on it", file=sys.stderr)
+                CONFIG_STAMPS[config_stamp(_part)(_w)] = _content(_w)
+    for _stamp in refresh_config_stamps(CONFIG_STAMPS, dry_run=DRY_RUN, lock_dir=lock_dir_of(sys.argv[1:])):
+        if DRY_RUN:
+            print(f"stickslip: {_stamp} would change: a real run reruns what depends on it", file=sys.stderr)
+
+
+# Under the lock, before any job: the stamps must still be this call's.
+onstart:
+    check_config_stamps(CONFIG_STAMPS)

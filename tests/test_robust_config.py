@@ -9,6 +9,7 @@ that need Snakemake itself.
 from __future__ import annotations
 
 import copy
+import re
 
 import numpy as np
 import pytest
@@ -293,3 +294,67 @@ def test_a_confirmed_simulation_runs(capsys):
     argv = ["simulate", "0.5", "--intervals", "200", "--replicas", "2", "--max-cpu-hours", "1e-6"]
     assert cli.main(argv) == 0
     assert capsys.readouterr().out.splitlines()[-1].startswith("0.5 ")
+
+
+# ---------------------------------------------------------------------------
+# Configuration stamps: not rewritten under another running call's lock
+# ---------------------------------------------------------------------------
+
+
+def _lock(workdir, *paths, kind="input"):
+    """A lock as a running Snakemake call leaves it: .snakemake/locks/0.<kind>.lock, one path a line."""
+    lock = workdir / ".snakemake/locks" / f"0.{kind}.lock"
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    lock.write_text("".join(f"{path}\n" for path in paths))
+    return lock
+
+
+def test_a_stamp_another_call_has_locked_is_not_rewritten(tmp_path, monkeypatch):
+    from stickslip.provenance import StampConflict, refresh_config_stamp, refresh_config_stamps
+
+    monkeypatch.chdir(tmp_path)
+    fit, other = "results/test/stamps/fit.json", "results/test/stamps/limits.json"
+    refresh_config_stamp({"bootstrap": 50}, fit)
+    refresh_config_stamp({"enabled": True}, other)
+    before = (tmp_path / fit).read_text()
+    lock = _lock(tmp_path, "results/test/dataset.nc", fit)
+    stamps = {fit: {"bootstrap": 60}, other: {"enabled": False}}
+    expected = f"{fit} would change, but a running Snakemake call uses it (its lock {lock}): this call is refused"
+    with pytest.raises(StampConflict, match="^" + re.escape(expected)):
+        refresh_config_stamps(stamps, lock_dir=lock.parent)
+    assert (tmp_path / fit).read_text() == before
+    assert yaml.safe_load((tmp_path / other).read_text()) == {"enabled": True}  # nothing written at all
+    # A dry run is not refused (Snakemake only warns one), and writes nothing it holds.
+    assert refresh_config_stamps(stamps, dry_run=True, lock_dir=lock.parent) == [fit, other]
+    assert (tmp_path / fit).read_text() == before
+    # Once the lock names other files only, the stamps follow the configuration.
+    _lock(tmp_path, "results/paper/stamps/fit.json")
+    assert refresh_config_stamps(stamps, lock_dir=lock.parent) == [fit, other]
+    assert yaml.safe_load((tmp_path / fit).read_text()) == {"bootstrap": 60}
+
+
+def test_locks_count_by_path_whatever_their_spelling_and_kind(tmp_path, monkeypatch):
+    from stickslip.provenance import StampConflict, lock_dir_of, refresh_config_stamps
+
+    monkeypatch.chdir(tmp_path)
+    stamp = "results/test/stamps/fit.json"
+    lock = _lock(tmp_path, tmp_path / stamp, kind="output")
+    with pytest.raises(StampConflict, match=str(lock)):
+        refresh_config_stamps({stamp: {"bootstrap": 60}}, lock_dir=lock.parent)
+    # --nolock ignores the locks, --unlock removes them: neither may be refused for them.
+    assert lock_dir_of(["--cores", "1", "--nolock"]) is None and lock_dir_of(["--unlock"]) is None
+    assert lock_dir_of(["--cores", "1"]) is not None
+    assert refresh_config_stamps({stamp: {"bootstrap": 60}}, lock_dir=None) == []  # it was missing
+    assert (tmp_path / stamp).exists()
+
+
+def test_a_call_whose_stamp_was_rewritten_before_it_took_the_lock_starts_no_job(tmp_path, monkeypatch):
+    from stickslip.provenance import StampConflict, check_config_stamps, refresh_config_stamps
+
+    monkeypatch.chdir(tmp_path)
+    stamps = {"results/test/stamps/fit.json": {"bootstrap": 50}}
+    refresh_config_stamps(stamps)
+    check_config_stamps(stamps)
+    refresh_config_stamps({"results/test/stamps/fit.json": {"bootstrap": 60}})  # another call, meanwhile
+    with pytest.raises(StampConflict, match="fit.json was rewritten by another Snakemake call"):
+        check_config_stamps(stamps)

@@ -25,3 +25,24 @@ def test_a_configfile_null_removes_a_curve_and_the_plan_says_which_curves_run(tm
     out = snakemake(workdir, "-n", "--configfile", "config/mine.yaml")
     assert "stickslip: 4 points, 4 to simulate: " in out.stderr
     assert "; run mine: 1 curve (distribution gamma)\n" in out.stderr
+
+
+def test_a_call_refused_by_the_lock_leaves_the_stamps_alone(tmp_path):
+    workdir = copy_workflow(tmp_path / "wf")
+    config = ("--configfile", "config/test.yaml")
+    snakemake(workdir, "-n", *config)  # writes the missing stamps, nothing else
+    stamp = workdir / "results/test/stamps/fit.json"
+    before, stat = stamp.read_text(), stamp.stat()
+    test = yaml.safe_load((workdir / "config/test.yaml").read_text())
+    (workdir / "config/more.yaml").write_text(yaml.safe_dump({"fit": test["fit"] | {"bootstrap": 60}}))
+    changed = (*config, "config/more.yaml")
+    assert "results/test/stamps/fit.json would change" in snakemake(workdir, "-n", *changed).stderr
+    # A call running on the tiny run, as Snakemake records it: the inputs of its DAG's jobs.
+    locks = workdir / ".snakemake/locks"
+    locks.mkdir(parents=True, exist_ok=True)
+    (locks / "0.input.lock").write_text("results/test/dataset.nc\nresults/test/stamps/fit.json\n")
+    refused = snakemake(workdir, "--cores", "1", *changed, check=False)
+    assert refused.returncode != 0
+    assert stamp.read_text() == before and stamp.stat().st_mtime_ns == stat.st_mtime_ns
+    assert "results/test/stamps/fit.json would change, but a running Snakemake call uses it" in refused.stderr
+    assert not (workdir / "results/points").exists()  # before any job

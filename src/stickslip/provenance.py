@@ -10,6 +10,7 @@ import ast
 import functools
 import hashlib
 import json
+import os
 import platform
 import subprocess
 from importlib.metadata import PackageNotFoundError, version
@@ -196,6 +197,122 @@ def refresh_config_stamp(content, path, *, write: bool = True) -> bool:
     if write:
         write_text(text, path)
     return True
+
+
+#: Where Snakemake keeps the locks of the calls running in a working
+#: directory (its default, file-based records): ``<n>.input.lock`` lists the
+#: inputs of every job of a call's DAG, ``<n>.output.lock`` the outputs of the
+#: jobs it will run, one path a line, as the rules write them.
+SNAKEMAKE_LOCKS = Path(".snakemake/locks")
+
+
+class StampConflict(RuntimeError):
+    """A configuration stamp this call would rewrite, or has written, belongs to another running call."""
+
+
+def locked_paths(lock_dir=SNAKEMAKE_LOCKS) -> dict[str, Path]:
+    """Every path the running Snakemake calls have locked (absolute) -> the lock file that lists it."""
+    found: dict[str, Path] = {}
+    for lock in sorted(Path(lock_dir).glob("*.lock")):
+        try:
+            lines = lock.read_text().splitlines()
+        except OSError:  # removed while being read: that call has ended
+            continue
+        for line in lines:
+            if line.strip():
+                found.setdefault(os.path.abspath(line.strip()), lock)
+    return found
+
+
+def refresh_config_stamps(stamps: dict, *, dry_run: bool = False, lock_dir=SNAKEMAKE_LOCKS) -> list[str]:
+    """Refresh a call's stamps (:func:`refresh_config_stamp`), unless a running call holds one to rewrite.
+
+    The Snakefile refreshes them when it is read, so that the DAG Snakemake
+    then builds sees a changed configuration as a newer stamp. Snakemake
+    takes its lock only after that, and refuses a call whose jobs overlap a
+    running call's. A stamp that a running call lists in its lock is an
+    input of that call's jobs: rewritten now, it would record this call's
+    configuration while that call writes products of its own, and this call
+    would be refused anyway. So the call is refused here, before any stamp
+    is written. A stamp no running call lists is an input of no running job,
+    and is rewritten whatever Snakemake then decides.
+
+    Parameters
+    ----------
+    stamps : dict
+        Stamp path -> the configuration it records.
+    dry_run : bool
+        A dry run changes nothing: it writes only the missing stamps (they
+        are inputs, and change no product's verdict), and none that a
+        running call holds.
+    lock_dir : path or None
+        Snakemake's lock folder (:data:`SNAKEMAKE_LOCKS`); None: no check
+        (``--nolock``, ``--unlock``; :func:`lock_dir_of`).
+
+    Returns
+    -------
+    list of str
+        The existing stamps that differed from their configuration (in a
+        dry run, those a real run would rewrite).
+
+    Raises
+    ------
+    StampConflict
+        If a stamp to rewrite is listed in a running call's lock; nothing is written then.
+    """
+    existed = {path: Path(path).exists() for path in stamps}
+    differing = [path for path, content in stamps.items() if refresh_config_stamp(content, path, write=False)]
+    to_write = [path for path in differing if not (dry_run and existed[path])]
+    if lock_dir is not None and to_write:
+        locked = locked_paths(lock_dir)
+        held = [path for path in to_write if os.path.abspath(path) in locked]
+        if held and not dry_run:
+            more = f" (and {len(held) - 1} more stamps)" if len(held) > 1 else ""
+            raise StampConflict(
+                f"{held[0]}{more} would change, but a running Snakemake call uses it (its lock "
+                f"{locked[os.path.abspath(held[0])]}): this call is refused before any stamp is rewritten, "
+                "as Snakemake refuses a call whose files another is using. Wait for that call to end; if none "
+                "is running (a killed call leaves its lock), `snakemake --unlock` with this call's arguments "
+                "removes the lock"
+            )
+        to_write = [path for path in to_write if path not in held]
+    for path in to_write:
+        refresh_config_stamp(stamps[path], path)
+    return [path for path in differing if existed[path]]
+
+
+def check_config_stamps(stamps: dict) -> None:
+    """Refuse to start jobs if a stamp no longer records this call's configuration.
+
+    For when the call holds Snakemake's lock (the Snakefile's ``onstart``):
+    a call started at about the same time can have rewritten a stamp after
+    this one read the Snakefile and before it took the lock; this call's
+    products would then be recorded under the other's configuration.
+
+    Parameters
+    ----------
+    stamps : dict
+        Stamp path -> the configuration it must record.
+
+    Raises
+    ------
+    StampConflict
+        Naming the first stamp that differs.
+    """
+    changed = [path for path, content in stamps.items() if refresh_config_stamp(content, path, write=False)]
+    if changed:
+        raise StampConflict(
+            f"{changed[0]} was rewritten by another Snakemake call after this one read its configuration: "
+            "no job started; run this call again once the other has ended"
+        )
+
+
+def lock_dir_of(argv):
+    """The lock folder whose locks a Snakemake call must respect (:data:`SNAKEMAKE_LOCKS`), given its ``argv``.
+
+    None for ``--nolock`` (the call ignores the locks) and ``--unlock`` (it removes them).
+    """
+    return None if any(arg in ("--nolock", "--unlock") for arg in argv) else SNAKEMAKE_LOCKS
 
 
 def dry_run(argv) -> bool:
