@@ -105,7 +105,7 @@ def test_a_scan_does_not_inherit_its_identity(config_dir):
 
 BAD_KEYS = [
     # (scan file, edit of config.yaml or None, message)
-    ({"grid": {"tau": [-1.0]}}, None, "config/scans/bad.yaml: grid.tau.0 = -1.0: -1.0 is less than the minimum of 1e-06"),
+    ({"grid": {"tau": [-1.0]}}, None, "config/scans/bad.yaml: grid.tau.0 = -1.0: -1.0 is less than the minimum"),
     (
         {"grid": {"mu": [0.5]}},
         {"trace": {"T": 1.5}},

@@ -194,7 +194,7 @@ GAMMA = {"family": "gamma", "k": 3.0}
 def test_a_null_in_a_configfile_removes_the_inherited_distribution(tmp_path):
     patch = MINE | {"grid": MINE["grid"] | {"distribution": {"mueth": None, "gamma": GAMMA}}}
     merged = _as_snakemake_merges(patch)
-    with pytest.raises(ConfigError, match="grid.distribution.mueth = None: None is not of type 'object'"):
+    with pytest.raises(ConfigError, match=re.escape("grid.distribution.mueth = None: None is not of type 'object'")):
         check_runs(copy.deepcopy(merged), REPO / "config", SCHEMA)  # Snakemake's merge alone
     runs = check_runs(call_config(merged, _files(tmp_path, patch)), REPO / "config", SCHEMA)
     config, grid = runs["mine"]
@@ -212,9 +212,7 @@ def test_a_configfile_spec_replaces_its_labels_whole_and_later_files_and_config_
     assert result["grid"]["distribution"] == {"other": {"family": "exponential"}}
     assert result["fit"]["bootstrap"] == 40 and "max_cpu_hours" not in result
     # Snakemake's merge had mixed gamma's k into mueth's parameters.
-    assert call_config(_as_snakemake_merges(first), _files(tmp_path, first))["grid"]["distribution"] == {
-        "mueth": GAMMA
-    }
+    assert call_config(_as_snakemake_merges(first), _files(tmp_path, first))["grid"]["distribution"] == {"mueth": GAMMA}
     assert _as_snakemake_merges(first)["grid"]["distribution"]["mueth"] == {
         "family": "gamma",
         "a": 3.0,
@@ -356,5 +354,5 @@ def test_a_call_whose_stamp_was_rewritten_before_it_took_the_lock_starts_no_job(
     refresh_config_stamps(stamps)
     check_config_stamps(stamps)
     refresh_config_stamps({"results/test/stamps/fit.json": {"bootstrap": 60}})  # another call, meanwhile
-    with pytest.raises(StampConflict, match="fit.json was rewritten by another Snakemake call"):
+    with pytest.raises(StampConflict, match=re.escape("fit.json was rewritten by another Snakemake call")):
         check_config_stamps(stamps)

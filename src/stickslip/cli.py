@@ -258,7 +258,15 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
 
     # The values first, so that the estimate is made of valid ones only.
     check_parameters(
-        args.T, args.mu, args.intervals, args.burn_in, args.replicas, args.tau, args.fluctuating, args.integrator, args.seed
+        args.T,
+        args.mu,
+        args.intervals,
+        args.burn_in,
+        args.replicas,
+        args.tau,
+        args.fluctuating,
+        args.integrator,
+        args.seed,
     )
     seconds = cpu_seconds(
         replicas=args.replicas,

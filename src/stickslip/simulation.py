@@ -381,9 +381,7 @@ def _check_finite_statistics(stats: dict, T, **parameters) -> None:
     force node far out in a distribution's tail, say), and a point file of
     NaN would pass every later step as data.
     """
-    bad = [
-        name for name, values in stats.items() if name not in _MAY_BE_NAN and not np.isfinite(values).all()
-    ]
+    bad = [name for name, values in stats.items() if name not in _MAY_BE_NAN and not np.isfinite(values).all()]
     if bad:
         rows = np.flatnonzero(~np.isfinite(stats[bad[0]]).all(axis=-1))
         where = ", ".join(f"{key} = {value!r}" for key, value in parameters.items())
