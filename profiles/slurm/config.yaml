@@ -69,7 +69,7 @@ set-resources:
 # tiny jobs). Every simulate job is put in the group "points", and
 # group-components packs that many independent simulate jobs (points) into
 # one SLURM job: N points make ceil(N / group-components) SLURM jobs
-# (tests/test_slurm.py checks it). Inside, the plugin's Snakemake runs them
+# (tests/system/test_slurm.py checks it). Inside, the plugin's Snakemake runs them
 # one after another (the pool points_at_once = 1 is a "local" resource: each
 # group job has its own), each on the rule's threads (simulate.threads,
 # config/README.md), so a group job asks for --cpus-per-task =

@@ -28,6 +28,7 @@ from pathlib import Path
 
 from . import __version__
 from .benchmark import positive_int
+from .planning import DEFAULT_MAX_CPU_HOURS
 
 PROG = "stickslip"
 
@@ -59,6 +60,17 @@ def _replicas_argument(text: str) -> int:
             f"{value}: at least {MIN_REPLICAS} replicas are needed, the standard errors come from their spread "
             "(the pipeline's grid.replicas asks the same)"
         )
+    return value
+
+
+def _hours(text: str) -> float:
+    """``--max-cpu-hours`` value: a finite number of hours > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number of hours > 0: {text}")
     return value
 
 
@@ -135,6 +147,17 @@ def _add_simulate(subparsers) -> None:
         help="exact (event-driven, the default) or euler-<dt>, forward Euler with step dt in t' (e.g. euler-0.01)",
     )
     parser.add_argument("--tau", type=float, default=1.0, help="rearrangement time in t' (default: 1, the paper's)")
+    parser.add_argument(
+        "--max-cpu-hours",
+        type=_hours,
+        default=DEFAULT_MAX_CPU_HOURS,
+        metavar="H",
+        help=(
+            "refuse, before it starts, a simulation estimated to take more than H CPU-hours at the "
+            "pipeline's measured rates (stickslip.planning); raise it to confirm a long one "
+            f"(default: {DEFAULT_MAX_CPU_HOURS:g}, the pipeline's max_cpu_hours)"
+        ),
+    )
     parser.add_argument(
         "--output",
         "-o",
@@ -254,10 +277,33 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
+    from .forces import DEFAULT_STREAM
     from .io import check_target
-    from .simulation import simulate
+    from .planning import check_cli_budget, cpu_seconds
+    from .simulation import check_parameters, simulate
     from .statistics import pooled_statistics
 
+    # The values first, so that the estimate is made of valid ones only.
+    check_parameters(
+        args.T,
+        args.mu,
+        args.intervals,
+        args.burn_in,
+        args.replicas,
+        args.tau,
+        args.fluctuating,
+        args.integrator,
+        args.seed,
+    )
+    seconds = cpu_seconds(
+        replicas=args.replicas,
+        intervals=args.intervals,
+        burn_in=args.burn_in,
+        integrator=args.integrator,
+        tau=args.tau,
+        stream=DEFAULT_STREAM,
+    )
+    check_cli_budget(len(args.T) * seconds / 3600, args.max_cpu_hours)
     if args.output is not None:
         check_target(args.output)  # before the simulation, not after it
     ds = simulate(

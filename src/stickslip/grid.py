@@ -46,6 +46,11 @@ WILDCARD_CONSTRAINTS = {
     "T": r"[0-9.e+\-]+",
 }
 
+#: What a distribution label (a key of ``grid.distribution``) may be: it is
+#: the Snakefile's ``label`` wildcard, in the paths of the run's force table,
+#: stamp and figures. config/schema.yaml repeats it (the labels' propertyNames).
+LABEL_PATTERN = r"[A-Za-z0-9_.+-]+"
+
 _STREAM_PREFIX = "_stream"
 
 
@@ -202,6 +207,17 @@ class RunGrid:
     def curves(self) -> list[dict]:
         """Every combination of the curve axes, as {axis: value} (distribution by label)."""
         return [dict(zip(CURVE_AXES, combo)) for combo in itertools.product(*(self.axes[a] for a in CURVE_AXES))]
+
+    def describe_curves(self) -> str:
+        """The run's curves in a few words: how many, and the values of the axes that tell them apart.
+
+        The distributions are always named: they are what a config most
+        easily adds by accident (a label is merged beside the inherited ones).
+        """
+        axes = [axis for axis in CURVE_AXES if axis == "distribution" or axis in self.curve_dims]
+        n = len(self.curves())
+        values = "; ".join(f"{axis} {', '.join(format_value(v) for v in self.axes[axis])}" for axis in axes)
+        return f"{n} curve{'' if n == 1 else 's'} ({values})"
 
     def points(self) -> list[Point]:
         """Every point of the grid, curves in order and T' ascending within a curve."""

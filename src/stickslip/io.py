@@ -319,7 +319,7 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.w
     For the point jobs: importing xarray, and pandas with it, took 0.4 s of
     each job, longer than writing. The file reads back with xarray to the
     dataset ``xarray.Dataset.from_dict(contents)``, with the encoding
-    :func:`cf_encoding` gives it (tests/test_io.py compares the two writers).
+    :func:`cf_encoding` gives it (tests/unit/test_io.py compares the two writers).
 
     Parameters
     ----------

@@ -3,7 +3,7 @@
 Fast: configs are checked in-process (``configuration.check_run``, what the
 Snakefile calls before any job), the API is called with tiny runs, and the
 SIGTERM test writes one large dataset in a subprocess. The bad configs that
-also go through Snakemake are cases of tests/test_pipeline.py's bad-config
+also go through Snakemake are cases of tests/pipeline/test_pipeline.py's bad-config
 test.
 """
 

@@ -1,7 +1,7 @@
 """Force stream versions: the table sampler (stream 2) for any family, and versions never mixed.
 
-Stream 1 stays what main gave (tests/test_families.py pins its numbers, the
-point names of tests/test_configuration.py stay); stream 2 is reproducible
+Stream 1 stays what main gave (tests/unit/test_families.py pins its numbers, the
+point names of tests/unit/test_configuration.py stay); stream 2 is reproducible
 across T' sets, batches, threads, cores and incremental runs, like stream 1,
 and lives in its own points with its own seeds. Statistical tolerances come
 from the sampling distribution of the statistic; seeds are fixed.
@@ -187,7 +187,7 @@ def test_stream_two_has_its_own_seeds_and_numbers():
 
 
 def test_stream_two_simulates_the_same_law_with_other_numbers_than_stream_one():
-    # Reproducibility across T' sets, per stream: tests/test_dynamics.py.
+    # Reproducibility across T' sets, per stream: tests/unit/test_dynamics.py.
     kw = dict(mu=0.6, intervals=5_000, burn_in=100, replicas=3, seed=9)
     a = simulate([0.3, 0.5, 0.7], **kw, stream=2)
     assert a.attrs["force_stream"] == 2 and "replica, 2))" in a.attrs["seed_derivation"]

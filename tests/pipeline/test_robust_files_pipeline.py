@@ -1,6 +1,6 @@
 """What needs a real process: a job's error in its Snakemake log, and a closed pipe at the command's exit.
 
-The in-process tests of the same fixes are in tests/test_robust_files.py.
+The in-process tests of the same fixes are in tests/unit/test_robust_files.py.
 """
 
 from __future__ import annotations
@@ -9,9 +9,8 @@ import os
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
-from conftest import jobs_planned, snakemake
+from runs import jobs_planned, snakemake
 
 from stickslip import integrity
 from stickslip.cli import main
@@ -21,8 +20,8 @@ CONFIG = ("--configfile=config/test.yaml",)
 DATASET = "results/test/dataset.nc"
 
 
-def test_a_misnamed_point_fails_aggregate_with_the_remedy_in_its_log_and_verify_removes_it(tiny_run, tmp_path, capsys):
-    run = Path(shutil.copytree(tiny_run, tmp_path / "run", symlinks=True))
+def test_a_misnamed_point_fails_aggregate_with_the_remedy_in_its_log_and_verify_removes_it(tiny_run_copy, capsys):
+    run = tiny_run_copy
     low, high = sorted((run / "results/points").rglob("T*.nc"))[:2]
     shutil.copy(low, high)  # another point under this name, its checksum recomputed: the checksums agree
     integrity.write_checksum(high)

@@ -1,7 +1,7 @@
 """Files a user names or damages: special targets, false diagnoses, damaged and misnamed files, job logs, small CLI edges.
 
 In-process: the command through ``stickslip.cli.main``, the writers and the
-integrity checks called directly; tests/test_robust_files_pipeline.py holds
+integrity checks called directly; tests/unit/test_robust_files_pipeline.py holds
 the few that need a real process or Snakemake.
 """
 
@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import REPO
+from runs import REPO
 
 from stickslip import integrity, io
 from stickslip.cli import main
