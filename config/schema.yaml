@@ -308,8 +308,10 @@ properties:
       T_grids:
         description: >
           Named subsets of grid.T to cross (the whole grid is always one of
-          them, named "all"); each value must be in grid.T.
+          them, named "all"); each value must be in grid.T. A name is letters,
+          digits and _ . + - (it goes into file contents, tables and reports).
         type: object
+        propertyNames: {pattern: "^[A-Za-z0-9_.+-]+$"}
         additionalProperties:
           type: array
           minItems: 3

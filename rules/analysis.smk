@@ -68,7 +68,7 @@ rule resolved_config:
         mem_mb=500,
         runtime=5,
     params:
-        config=run_config,
+        config=lambda w: digest_free_text(run_config(w)),
         code=code_digest(SCRIPTS / "resolved_config.py"),
     script:
         "../scripts/resolved_config.py"

@@ -5,10 +5,12 @@ import sys
 from types import SimpleNamespace
 
 from stickslip.configuration import check_runs
+from stickslip.free_text import digest_free_text
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
 from stickslip.planning import check_budget, describe, max_cpu_hours, plan, time_limit_minutes
 from stickslip.provenance import code_digest, dry_run, refresh_config_stamp
+from stickslip.tables import store_table, table_path
 
 RUNS = check_runs(config, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
 # Each script-running rule gets code=code_digest(its script) among its params,
@@ -26,11 +28,19 @@ PLAN = plan((point for _, grid in RUNS.values() for point in grid.points()), "re
 if workflow.is_main_process:
     print(describe(PLAN), file=sys.stderr)
 check_budget(PLAN, max_cpu_hours(config, "call config"), "call config")
+# Compact specs: an empirical density's table is stored apart, once, under
+# its sha256 (stickslip.tables); the params, the stamps and the products
+# carry the sha256. Written even in a dry run, as a missing stamp is: the
+# name is the content, so writing it changes no product's verdict.
 SPEC_OF_ID = {
-    grid.distribution_ids[label]: distribution.spec
+    grid.distribution_ids[label]: distribution.compact_spec
     for _, grid in RUNS.values()
     for label, distribution in grid.distributions.items()
 }
+if workflow.is_main_process:
+    for _, _grid in RUNS.values():
+        for _distribution in _grid.distributions.values():
+            store_table(_distribution, "results")
 FIGURES = [
     "fig1_schematic",
     "fig2_dynamics",
@@ -40,6 +50,11 @@ FIGURES = [
     "fig4_residuals",
     "forces",
 ]
+
+
+def table_inputs(*specs):
+    """The table files the compact specs name; ancient, as their names are their content and their times tell nothing."""
+    return [ancient(path) for path in map(table_path, specs) if path is not None]
 
 
 def run_config(wildcards):
@@ -96,7 +111,10 @@ def trace_settings(wildcards):
     config_, grid = RUNS[wildcards.run]
     curve = grid.curves()[0]
     return (
-        curve | config_["trace"] | {"spec": grid.distributions[curve["distribution"]].spec} | stream_setting(wildcards)
+        curve
+        | config_["trace"]
+        | {"spec": grid.distributions[curve["distribution"]].compact_spec}
+        | stream_setting(wildcards)
     )
 
 
@@ -130,11 +148,12 @@ def reconcile_curves(wildcards):
 
 
 # The part of a run's configuration each product depends on, by part name:
-# what the rule's params hold, and what its configuration stamp records.
+# what its configuration stamp records, and what the rule's params hold (the
+# run's description as its digest: stickslip.free_text).
 CONFIG_PARTS = {
     "config": run_config,
     "dataset": dataset_config,
-    "forces": lambda w: {"spec": run_grid(w).distributions[w.label].spec, "forces": run_config(w)["forces"]}
+    "forces": lambda w: {"spec": run_grid(w).distributions[w.label].compact_spec, "forces": run_config(w)["forces"]}
     | stream_setting(w),
     "trace": trace_settings,
     "fit": lambda w: run_config(w)["fit"],

@@ -5,6 +5,7 @@ rule forces:
     """Tabulate a force distribution of a run and histogram a large exact sample."""
     input:
         stamp=config_stamp("forces"),
+        tables=lambda w: table_inputs(run_grid(w).distributions[w.label].compact_spec),
     output:
         "results/{run}/forces/{label}.nc",
     log:
@@ -16,7 +17,7 @@ rule forces:
         mem_mb=500,
         runtime=5,
     params:
-        spec=lambda w: RUNS[w.run][1].distributions[w.label].spec,
+        spec=lambda w: run_grid(w).distributions[w.label].compact_spec,
         settings=lambda w: run_config(w)["forces"] | stream_setting(w),
         code=code_digest(SCRIPTS / "forces.py"),
     script:
@@ -25,6 +26,8 @@ rule forces:
 
 rule simulate:
     """One parameter point: every replica at one T', per-replica statistics."""
+    input:
+        tables=lambda w: table_inputs(SPEC_OF_ID[w.distribution]),
     output:
         point=POINT,
         checksum=f"{POINT}.sha256",
@@ -49,6 +52,7 @@ rule aggregate:
     input:
         points=lambda w: [f"results/{point.path}" for point in run_grid(w).points()],
         stamp=config_stamp("dataset"),
+        tables=lambda w: table_inputs(*(d.compact_spec for d in run_grid(w).distributions.values())),
     output:
         "results/{run}/dataset.nc",
     log:
@@ -60,7 +64,7 @@ rule aggregate:
         mem_mb=2000,
         runtime=10,
     params:
-        config=dataset_config,
+        config=lambda w: digest_free_text(dataset_config(w)),
         code=code_digest(SCRIPTS / "aggregate.py"),
     script:
         "../scripts/aggregate.py"
@@ -70,6 +74,7 @@ rule trace:
     """A short recorded trajectory for figure 2."""
     input:
         stamp=config_stamp("trace"),
+        tables=lambda w: table_inputs(trace_settings(w)["spec"]),
     output:
         "results/{run}/trace.nc",
     log:

@@ -1,12 +1,15 @@
 """Rule aggregate: every point of a run into one self-describing dataset."""
 
 from stickslip.datasets import combine_points
+from stickslip.free_text import restore_free_text
 from stickslip.grid import RunGrid
 from stickslip.integrity import read_verified_point
 from stickslip.io import start_log, write_dataset
+from stickslip.tables import read_tables
 
 log = start_log(snakemake.log[0])
-config = snakemake.params.config
-ds = combine_points([read_verified_point(path) for path in snakemake.input.points], RunGrid(config), config)
+config = restore_free_text(snakemake.params.config, snakemake.input.stamp)
+grid = RunGrid(config, tables=read_tables(snakemake.input.tables))
+ds = combine_points([read_verified_point(path) for path in snakemake.input.points], grid, config)
 log.info("dataset %s", dict(ds.sizes))
 write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/aggregate.py)")

@@ -4,11 +4,12 @@ from stickslip import provenance
 from stickslip.datasets import tabulate_distribution
 from stickslip.forces import make_distribution
 from stickslip.io import start_log, write_dataset
+from stickslip.tables import read_tables
 
 log = start_log(snakemake.log[0])
 settings = snakemake.params.settings
 table = tabulate_distribution(
-    make_distribution(snakemake.params.spec),
+    make_distribution(snakemake.params.spec, tables=read_tables(snakemake.input.tables)),
     label=snakemake.wildcards.label,
     sample_size=settings["sample_size"],
     bins=settings["bins"],

@@ -2,7 +2,9 @@
 
 import yaml
 
+from stickslip.free_text import restore_free_text
 from stickslip.io import start_log, write_text
 
 start_log(snakemake.log[0])
-write_text(yaml.safe_dump(snakemake.params.config, sort_keys=False, allow_unicode=True), snakemake.output[0])
+config = restore_free_text(snakemake.params.config, snakemake.input.stamp)
+write_text(yaml.safe_dump(config, sort_keys=False, allow_unicode=True), snakemake.output[0])

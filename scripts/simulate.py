@@ -5,10 +5,12 @@ import os
 import time
 
 from stickslip import provenance
+from stickslip.forces import make_distribution
 from stickslip.grid import Point
 from stickslip.integrity import write_checksum
 from stickslip.io import start_log, write_numeric_dataset
 from stickslip.simulation import simulate_dict
+from stickslip.tables import read_tables
 
 log = start_log(snakemake.log[0])
 point = Point.from_wildcards(snakemake.wildcards)
@@ -17,7 +19,7 @@ start = time.perf_counter()
 point_dataset = simulate_dict(
     [point.T],
     mu=point.mu,
-    distribution=snakemake.params.spec,
+    distribution=make_distribution(snakemake.params.spec, tables=read_tables(snakemake.input.tables)),
     intervals=point.intervals,
     burn_in=point.burn_in,
     replicas=point.replicas,

@@ -1,15 +1,17 @@
 """Rule trace: a short recorded trajectory (figure 2)."""
 
 from stickslip import provenance
+from stickslip.forces import make_distribution
 from stickslip.io import start_log, write_dataset
 from stickslip.simulation import trajectory
+from stickslip.tables import read_tables
 
 log = start_log(snakemake.log[0])
 s = snakemake.params.settings
 trace = trajectory(
     s["T"],
     mu=s["mu"],
-    distribution=s["spec"],
+    distribution=make_distribution(s["spec"], tables=read_tables(snakemake.input.tables)),
     intervals=s["intervals"],
     burn_in=s["burn_in"],
     seed=s["seed"],

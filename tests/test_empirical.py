@@ -256,8 +256,8 @@ def test_the_config_pins_the_data_to_its_content(tmp_path, samples_file):
     checked = copy.deepcopy(config)
     grid = check_run(checked, REPO / "config/schema.yaml", "run.yaml")
     spec = checked["grid"]["distribution"]["data"]
-    assert "file" not in spec and spec == make_distribution(_spec(samples_file)).spec
-    assert grid.distributions["data"] == make_distribution(spec)
+    assert "file" not in spec and spec == make_distribution(_spec(samples_file)).compact_spec
+    assert grid.distributions["data"] == make_distribution(_spec(samples_file))
     samples_file.write_text("1.0\n" * 200)
     with pytest.raises(
         ConfigError,

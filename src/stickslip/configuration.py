@@ -11,9 +11,10 @@ job runs, with a message naming the key and the file it came from
 (:class:`RunSource`). ``scan`` must be a scan name, not a path.
 
 A force distribution read from a data file (the ``empirical`` family) is
-replaced in the run's config by its canonical spec: the content hash and the
-density's table, not the file's name, so that what the rules see changes when
-the data do and not when the file is renamed.
+replaced in the run's config by its compact canonical spec: the content hash
+and the sha256 of the density's table (the table is stored apart,
+:mod:`stickslip.tables`), not the file's name, so that what the rules see
+changes when the data do and not when the file is renamed.
 """
 
 from __future__ import annotations
@@ -295,7 +296,7 @@ def check_run(config: dict, schema, source) -> RunGrid:
     config : dict
         The run's config; defaults from the schema are added to it, and
         the specs of distributions read from data files are replaced by
-        their canonical specs (content hash and table).
+        their compact canonical specs (content hash and table sha256).
     schema : path
         ``config/schema.yaml``.
     source : str or RunSource
@@ -311,9 +312,10 @@ def check_run(config: dict, schema, source) -> RunGrid:
         path, described = _describe_schema_error(error, yaml.safe_load(Path(schema).read_text()))
         raise ConfigError(f"{origin(path)}: {described}") from None
     _check_finite(config, origin)
-    _resolve_distributions(config, origin)
+    _check_description(config, origin)
+    tables = _resolve_distributions(config, origin)
     try:
-        grid = RunGrid(config, key=_GRID_KEY)
+        grid = RunGrid(config, key=_GRID_KEY, tables=tables)
     except ValueError as error:
         message = str(error)
         path = re.match(re.escape(_GRID_KEY) + r": (grid\.[A-Za-z0-9_]+|stream)", message)
@@ -340,9 +342,12 @@ def check_run(config: dict, schema, source) -> RunGrid:
 _GRID_KEY = "\x00run"
 
 
-def _resolve_distributions(config: dict, origin) -> None:
-    """Check every distribution spec (the error naming its file) and pin the data-file ones to their content."""
-    specs = config["grid"]["distribution"]
+def _resolve_distributions(config: dict, origin) -> dict:
+    """Check every distribution spec (the error naming its file), pin the data-file ones to their content.
+
+    Returns their tables by sha256: the config holds compact specs.
+    """
+    specs, tables = config["grid"]["distribution"], {}
     for label, spec in specs.items():
         path = ("grid", "distribution", label)
         try:
@@ -350,7 +355,23 @@ def _resolve_distributions(config: dict, origin) -> None:
         except ValueError as error:
             raise ConfigError(str(error)) from None
         if distribution.reads_data:
-            specs[label] = distribution.spec
+            specs[label] = distribution.compact_spec
+        if distribution.table is not None:
+            tables[distribution.table["sha256"]] = distribution.table
+    return tables
+
+
+def _check_description(config: dict, origin) -> None:
+    """The description is one line: the summary copies it into a paragraph, where a line break starts a heading or a list.
+
+    A trailing line break is what YAML's folded ``>`` gives: allowed.
+    """
+    text = config.get("description", "")
+    if len(text.rstrip().splitlines()) > 1:
+        raise ConfigError(
+            f"{origin('description')}: description = {text!r}: must be one line (no line break inside it; "
+            "YAML's folded style, description: >, joins the lines of a long one)"
+        )
 
 
 def _check_finite(node, origin, path: str = "") -> None:

@@ -4,7 +4,8 @@ The run dataset puts all points of a run on named dimensions: one per grid
 axis that has more than one value (in the order of :data:`grid.AXES`), then
 ``T`` and ``replica``; axes with a single value are scalar coordinates. It
 holds the per-replica statistics of every point and their pooling over
-replicas (:func:`stickslip.statistics.pooled_statistics`).
+replicas (:func:`stickslip.statistics.pooled_statistics`), and the tables of
+its empirical densities (:mod:`stickslip.tables`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from . import provenance
 from .forces import ForceDistribution
 from .grid import AXES, RunGrid
 from .statistics import pooled_statistics
+from .tables import table_variables
 
 _ONE = "1"
 
@@ -109,7 +111,7 @@ def tabulate_distribution(
         attrs={
             "title": f"force distribution {label!r}: pdf, cdf and the histogram of a sample",
             "label": label,
-            "distribution": json.dumps(distribution.spec, sort_keys=True),
+            "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
             "distribution_label": distribution.label,
             "mean": distribution.mean,
             "variance": distribution.variance,
@@ -155,7 +157,11 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
     for a in AXES:
         if a not in grid.curve_dims and a != "T":
             coords[a] = ((), _coordinate(grid, a)[0], _AXIS_ATTRS[a])
-    specs = [json.dumps(grid.distributions[label].spec, sort_keys=True) for label in grid.axes["distribution"]]
+    # Compact specs; the tables of empirical densities once, as data (stickslip.tables).
+    specs = [
+        json.dumps(grid.distributions[label].compact_spec, sort_keys=True) for label in grid.axes["distribution"]
+    ]
+    data_vars |= table_variables(grid.distributions[label] for label in grid.axes["distribution"])
     variances = [grid.distributions[label].variance for label in grid.axes["distribution"]]
     if "distribution" in grid.curve_dims:
         coords["distribution_spec"] = (

@@ -20,7 +20,7 @@ discontinuous between bins), and it is sampled exactly by inverting its
 piecewise-quadratic cdf:
 
 - samples: ``bins`` quantile bins (default n/10, at least ten samples a
-  bin, also the most allowed), each holding 1/bins of the probability, with
+  bin, also the most allowed, up to :data:`MAX_DEFAULT_BINS`), each holding 1/bins of the probability, with
   edges at the sample quantiles 0, 1/bins, ..., 1 (numpy's linear quantile).
   On each bin the density is tilted so that its mean is the mean of the
   samples in the bin (the tilt clipped where the density would become
@@ -42,7 +42,13 @@ content (a different file is refused). The canonical spec
 content: the sha256 of its bytes and the density's table (``edges``,
 ``masses`` and ``slopes``), so that products rebuild the law without the file, a point's
 name and random stream depend on the content and not on the file's name, and
-editing the file makes a new distribution.
+editing the file makes a new distribution. The table can be large (three
+numbers a bin), so what the pipeline carries about (rule parameters, stamps,
+the attributes of points and datasets) is the compact spec
+(:attr:`stickslip.forces.ForceDistribution.compact_spec`): the table replaced
+by ``table``, its sha256 (:func:`table_sha256`), the table itself stored once
+(:mod:`stickslip.tables`). A spec with ``table`` and the three arrays is
+checked against that sha256.
 
 (The module passes 500 lines because the readers of the five file layouts
 and their checks, each naming the file and the problem, belong with the
@@ -64,6 +70,20 @@ __all__ = ["MIN_SAMPLES", "Empirical", "example_samples", "table_from_histogram"
 
 #: Fewest samples a data file may hold: ten quantile bins of ten samples each.
 MIN_SAMPLES = 100
+
+#: Most quantile bins by default (a spec may ask for up to n/10). The
+#: tilted density's excess variance over the samples' shrinks with the bins
+#: and grows with n (the last bin reaches further out): on Mueth variates
+#: (example_samples) it is +0.21 % at 10^3 bins for 10^4 samples (the
+#: shipped file, whose variance itself has a 1.5 % standard error), but
+#: +1.65 % for 10^6 samples and +2.8 % for 10^7; at 10^5 bins it is +0.004 %
+#: and +0.011 %, below the 0.19 % and 0.05 % standard errors of those
+#: samples' variance. More bins also draw more slowly (stream 1: 7.1 M/s at
+#: 10^4 bins, 4.5 at 10^5, 2.3 at 10^6).
+MAX_DEFAULT_BINS = 100_000
+
+#: The parameters that make the table of a density, stored apart (:meth:`Empirical.table`).
+TABLE_KEYS = ("edges", "masses", "slopes")
 
 KINDS = ("samples", "histogram")
 
@@ -136,8 +156,16 @@ def table_from_histogram(edges, counts) -> tuple[np.ndarray, np.ndarray, np.ndar
     return edges[first : last + 2], counts / counts.sum(), np.zeros(counts.size)
 
 
-def _check_table(edges, masses, slopes, where: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A table given in a spec (a product's canonical spec), checked like data."""
+def table_sha256(edges, masses, slopes) -> str:
+    """sha256 (hex) of a table: its edges, masses and slopes as little-endian float64, one after the other."""
+    digest = hashlib.sha256()
+    for values in (edges, masses, slopes):
+        digest.update(np.ascontiguousarray(values, dtype="<f8").tobytes())
+    return digest.hexdigest()
+
+
+def _check_table(edges, masses, slopes, where: str, normalise: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A table given in a spec (a product's canonical spec), checked like data; masses rescaled to sum 1 if ``normalise``."""
     try:
         edges = np.asarray(edges, dtype=float)
         masses = np.asarray(masses, dtype=float)
@@ -162,7 +190,7 @@ def _check_table(edges, masses, slopes, where: str) -> tuple[np.ndarray, np.ndar
         raise ValueError(f"{where}: masses must be >= 0, the first and the last > 0")
     if (np.abs(slopes) > 1).any():
         raise ValueError(f"{where}: slopes must be in [-1, 1] (the density would be negative)")
-    return edges, masses / masses.sum(), slopes
+    return edges, masses / masses.sum() if normalise else masses, slopes
 
 
 # ---------------------------------------------------------------------------
@@ -329,8 +357,9 @@ def _check_histogram(edges: np.ndarray, counts: np.ndarray, fail) -> None:
 def _default_bins(n: int) -> int:
     # The finest allowed: coarser quantile bins flatten the upper tail's last
     # bin and inflate the variance (measured on the example file: 0.667 with
-    # 100 bins, 0.632 with 1000, against 0.631 for its samples).
-    return n // 10
+    # 100 bins, 0.632 with 1000, against 0.631 for its samples); but not past
+    # the bins where that excess is below the data's own error (MAX_DEFAULT_BINS).
+    return min(n // 10, MAX_DEFAULT_BINS)
 
 
 def read_table(spec: dict, key: str) -> dict:
@@ -377,6 +406,7 @@ def read_table(spec: dict, key: str) -> dict:
         raise ValueError(f"{key}.column = {format_value(column)}: must be a header name or a 0-based index")
     if variable is not None and not isinstance(variable, str):
         raise ValueError(f"{key}.variable = {format_value(variable)}: must be a variable name")
+    _check_names(spec, key)
     if not path.is_file():
         fail("no such file" if not path.exists() else "not a file")
     try:
@@ -413,6 +443,22 @@ def read_table(spec: dict, key: str) -> dict:
     return params | _table_params(edges, masses, slopes)
 
 
+#: What a column or variable name may not hold: it is copied into the
+#: pipeline's records (rule parameters, Snakemake's report), where a ``<``
+#: could open markup and a line break start a new line.
+_UNSAFE_NAME = re.compile(r"[<>\x00-\x1f\x7f-\x9f\u2028\u2029]")
+
+
+def _check_names(spec: dict, key: str) -> None:
+    for name in ("column", "variable"):
+        value = spec.get(name)
+        if isinstance(value, str) and _UNSAFE_NAME.search(value):
+            raise ValueError(
+                f"{key}.{name} = {value!r}: a {name} name may not hold <, > or control characters (line breaks "
+                "among them): it is copied into the pipeline's records and reports; rename it in the file"
+            )
+
+
 def _table_params(edges, masses, slopes) -> dict:
     return {
         "edges": [float(e) for e in edges],
@@ -433,7 +479,7 @@ class Empirical(Family):
     reads_data = True
     linear_between_breakpoints = True  # linear on each bin (constant for a histogram)
     #: Keys a spec may hold besides family, truncate and normalisation.
-    keys = ("file", "kind", "column", "variable", "bins", "sha256", "edges", "masses", "slopes")
+    keys = ("file", "kind", "column", "variable", "bins", "sha256", "table", *TABLE_KEYS)
 
     @classmethod
     def parse(cls, spec, key):
@@ -443,16 +489,33 @@ class Empirical(Family):
                 f"{key}.{unknown[0]} = {format_value(spec[unknown[0]])}: unknown parameter for family 'empirical' "
                 f"(allowed: {', '.join(cls.keys)}, truncate, normalisation)"
             )
-        has_table = any(name in spec for name in ("edges", "masses", "slopes"))
+        has_table = any(name in spec for name in TABLE_KEYS)
+        stored = spec.get("table")
         if "file" in spec:
-            if has_table:
+            if has_table or stored is not None:
                 raise ValueError(f"{key}: give either a data file or a table (edges, masses), not both")
             return read_table(spec, key)
         if not has_table:
+            if stored is not None:
+                raise ValueError(
+                    f"{key}.table = {format_value(stored)}: the table (edges, masses, slopes) of this density is "
+                    "stored apart under its sha256: in the pipeline's results/tables/, and in the run datasets that "
+                    "use it (stickslip.tables)"
+                )
             raise ValueError(f"{key}: family 'empirical' needs a data file ({key}.file)")
-        table = _check_table(spec.get("edges"), spec.get("masses"), spec.get("slopes"), f"{key}.edges/masses/slopes")
+        where = f"{key}.edges/masses/slopes"
+        # A table stored apart comes back as it was written: checked, not rescaled, so its sha256 holds.
+        table = _check_table(spec.get("edges"), spec.get("masses"), spec.get("slopes"), where, stored is None)
+        if stored is not None and table_sha256(*table) != stored:
+            raise ValueError(f"{where}: the table has sha256 {table_sha256(*table)}, not the {stored} of {key}.table")
+        _check_names(spec, key)
         params = {name: spec[name] for name in ("kind", "sha256", "column", "variable", "bins") if name in spec}
         return params | _table_params(*table)
+
+    @classmethod
+    def table(cls, params):
+        arrays = {name: np.asarray(params[name], dtype=float) for name in TABLE_KEYS}
+        return {"sha256": table_sha256(*arrays.values()), **arrays}
 
     @classmethod
     def identity(cls, params):

@@ -284,6 +284,20 @@ class Family:
         return params
 
     @classmethod
+    def table(cls, params: dict) -> dict | None:
+        """The bulky part of the parameters, stored apart (:mod:`stickslip.tables`); None for a family with none.
+
+        Returns
+        -------
+        dict or None
+            ``sha256`` (hex) of the part and its arrays by parameter name.
+            The records of a law (rule parameters, stamps, attributes) hold
+            the parameters without those arrays and with ``table``, the
+            sha256, instead (:attr:`stickslip.forces.ForceDistribution.compact_spec`).
+        """
+        return None
+
+    @classmethod
     def describe(cls, params: dict) -> str:
         """Short text of the parameters for labels, e.g. ``"(k=2)"``."""
         return "(" + ", ".join(f"{k}={v:g}" for k, v in params.items()) + ")" if params else ""

@@ -49,6 +49,7 @@ properties; the families' numerics are in :mod:`stickslip.families`.)
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import numbers
@@ -133,7 +134,19 @@ def _parse_truncate(value, key: str):
     return lo, hi
 
 
-def _parse_spec(spec, key: str):
+def _with_table(spec: dict, tables, key: str) -> dict:
+    """``spec`` with the arrays of its table, when it names one stored apart (``table``) and ``tables`` holds it."""
+    if tables is None or "table" not in spec or any(name in spec for name in empirical.TABLE_KEYS):
+        return spec
+    stored = tables.get(spec["table"])
+    if stored is None:
+        raise ValueError(
+            f"{key}.table = {format_value(spec['table'])}: not among the {len(tables)} tables given (stickslip.tables)"
+        )
+    return spec | {name: stored[name] for name in empirical.TABLE_KEYS}
+
+
+def _parse_spec(spec, key: str, tables=None):
     """(family class, parameters, truncation, normalisation) of a spec, or ValueError naming the key."""
     if spec is None:
         spec = DEFAULT_SPEC
@@ -144,7 +157,7 @@ def _parse_spec(spec, key: str):
             f"{key} = {format_value(spec)}: must be a mapping with a 'family' key or a family name, "
             f"got {type(spec).__name__}"
         )
-    spec = dict(spec)
+    spec = _with_table(dict(spec), tables, key)
     choices = ", ".join(FAMILIES)
     # A mapping without a family used to mean mueth: {"b": 0.5} read as a
     # Mueth law although nothing said so. A bare family name and None (the
@@ -229,6 +242,10 @@ class ForceDistribution:
         None is :data:`DEFAULT_SPEC`.
     key : str
         Config path of ``spec``, used as the prefix of error messages.
+    tables : mapping, optional
+        Tables stored apart, by sha256 (:func:`stickslip.tables.read_tables`):
+        a compact spec (:attr:`compact_spec`) that names one gets its arrays
+        from here.
 
     Attributes
     ----------
@@ -257,8 +274,8 @@ class ForceDistribution:
         the reason.
     """
 
-    def __init__(self, spec=None, key: str = "distribution"):
-        family_class, params, truncate, normalisation = _parse_spec(spec, key)
+    def __init__(self, spec=None, key: str = "distribution", tables=None):
+        family_class, params, truncate, normalisation = _parse_spec(spec, key, tables)
         self.family = family_class.name
         self._family_class = family_class
         self._params = params
@@ -268,7 +285,12 @@ class ForceDistribution:
             self._init_point_mass(key)
         else:
             self._init_continuous(key)
-        self._spec = self._canonical_spec()
+        self._spec = self._canonical_spec(self._params)
+        self._table = family_class.table(self._params)
+        apart = set(self._table or ()) - {"sha256"}
+        compact = {name: value for name, value in self._params.items() if name not in apart}
+        self._compact = self._canonical_spec(compact | ({"table": self._table["sha256"]} if self._table else {}))
+        self._stream_digest = None
 
     # -- construction ------------------------------------------------------
 
@@ -288,7 +310,7 @@ class ForceDistribution:
         self._support = (1.0, 1.0)
         self._mean, self._variance = 1.0, 0.0
         self._sampler = self._sample_constant
-        self._table = self._sample_constant  # no randomness in either stream
+        self._table_sampler = self._sample_constant  # no randomness in either stream
 
     def _init_continuous(self, key):
         raw = self._family_class.build(self._params)
@@ -326,14 +348,14 @@ class ForceDistribution:
             self._sampler = self._sample_direct
         else:
             self._sampler = self._sample_inverse
-        self._table = None  # the stream-2 sampler, built on first use
+        self._table_sampler = None  # the stream-2 sampler, built on first use
 
     def _truncate_list(self):
         lo, hi = self.truncate
         return [lo, None if math.isinf(hi) else hi]
 
-    def _canonical_spec(self):
-        spec = {"family": self.family, **self._params}
+    def _canonical_spec(self, params):
+        spec = {"family": self.family, **params}
         if self.truncate is not None:
             spec["truncate"] = self._truncate_list()
         if self.normalisation != NORMALISATIONS[0]:
@@ -360,6 +382,33 @@ class ForceDistribution:
         if "truncate" in spec:
             spec["truncate"] = list(spec["truncate"])
         return spec
+
+    @property
+    def compact_spec(self) -> dict:
+        """:attr:`spec` as records carry it: a table replaced by its sha256 (``table``), stored apart.
+
+        The same as :attr:`spec` for every family but ``empirical``, whose
+        table (``edges``, ``masses``, ``slopes``: three numbers a bin) is
+        what rule parameters, stamps and the attributes of points and
+        datasets would otherwise copy. ``make_distribution(d.compact_spec,
+        tables={sha256: d.table})`` rebuilds ``d``.
+        """
+        spec = dict(self._compact)
+        if "truncate" in spec:
+            spec["truncate"] = list(spec["truncate"])
+        return spec
+
+    @property
+    def table(self) -> dict | None:
+        """The table :attr:`compact_spec` leaves out: ``sha256`` and the arrays by name; None for most families."""
+        return None if self._table is None else dict(self._table)
+
+    @property
+    def stream_digest(self) -> bytes:
+        """sha256 of :attr:`stream_spec` as JSON with sorted keys (what a replica's seed derives from), computed once."""
+        if self._stream_digest is None:
+            self._stream_digest = hashlib.sha256(json.dumps(self.stream_spec, sort_keys=True).encode()).digest()
+        return self._stream_digest
 
     @property
     def stream_spec(self) -> dict:
@@ -555,14 +604,14 @@ class ForceDistribution:
         """
         if check_stream(stream) == 1:
             return self._sampler
-        if self._table is None:
+        if self._table_sampler is None:
             from .table_sampler import LinearPiecesSampler, TableSampler
 
             kind = LinearPiecesSampler if self._raw.linear_between_breakpoints else TableSampler
-            self._table = kind(
+            self._table_sampler = kind(
                 self._raw, self._window, self._inv_scale, self._support, self._piece_sampler, label=self.label
             )
-        return self._table
+        return self._table_sampler
 
     def _piece_sampler(self, lo: float, hi: float):
         """The family's exact sampler of the raw sub-window [lo, hi], final units; None if it has none."""
@@ -605,7 +654,7 @@ def _inverse_draw(raw: Family, w: Window, inv_scale: float, lo: float, hi: float
     return np.clip(y, lo, hi, out=y)
 
 
-def make_distribution(spec=None, key: str = "distribution") -> ForceDistribution:
+def make_distribution(spec=None, key: str = "distribution", tables=None) -> ForceDistribution:
     """Validate a distribution spec and build the unit-mean distribution.
 
     Parameters
@@ -617,6 +666,9 @@ def make_distribution(spec=None, key: str = "distribution") -> ForceDistribution
     key : str
         Config path of ``spec``, the prefix of error messages (e.g.
         ``"scans.cutoff.distribution"``).
+    tables : mapping, optional
+        Tables stored apart by sha256, for a compact spec
+        (:attr:`ForceDistribution.compact_spec`) that names one.
 
     Returns
     -------
@@ -632,4 +684,4 @@ def make_distribution(spec=None, key: str = "distribution") -> ForceDistribution
     """
     if isinstance(spec, ForceDistribution):
         return spec
-    return ForceDistribution(spec, key=key)
+    return ForceDistribution(spec, key=key, tables=tables)

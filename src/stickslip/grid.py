@@ -133,15 +133,18 @@ class RunGrid:
         with defaults filled in (keys ``name`` and ``grid``).
     key : str
         Prefix for error messages (the file the config came from).
+    tables : mapping, optional
+        The tables its compact distribution specs name, by sha256
+        (:func:`stickslip.tables.read_tables`).
     """
 
-    def __init__(self, config: dict, key: str = "config"):
+    def __init__(self, config: dict, key: str = "config", tables=None):
         self.name = config["name"]
         # A top-level key, not an axis: one run, one stream (config/README.md).
         self.stream = check_stream(config.get("stream", DEFAULT_STREAM), key=f"{key}: stream")
         grid = config["grid"]
         self.distributions: dict[str, ForceDistribution] = {
-            label: make_distribution(spec, key=f"{key}: grid.distribution.{label}")
+            label: make_distribution(spec, key=f"{key}: grid.distribution.{label}", tables=tables)
             for label, spec in grid["distribution"].items()
         }
         self.distribution_ids = {label: distribution_id(d) for label, d in self.distributions.items()}

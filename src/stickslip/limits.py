@@ -56,6 +56,7 @@ from .forces import ForceDistribution, make_distribution
 from .laws import eq1_limit_report
 from .render import Bullets, Heading, Paragraph, Table, number
 from .statistics import pooled_statistics
+from .tables import distribution_of
 
 #: The laws compared by :func:`compare_laws` (:data:`stickslip.laws.LAWS`), and how they are labelled.
 LAWS = {
@@ -476,8 +477,7 @@ def curve_limits(ds_curve: xr.Dataset, parameters: dict, *, window, n_boot: int,
         (:func:`eq1_limit_report` of the all-points eq1 fit), ``laws``
         (:func:`compare_laws`), ``K1``.
     """
-    spec = json.loads(str(ds_curve["distribution_spec"].values))
-    distribution = make_distribution(spec)
+    distribution = distribution_of(ds_curve)
     T = ds_curve["T"].values.astype(float)
     vm = ds_curve["velocity_mean"].values
     vsq = ds_curve["velocity_square_mean"].values

@@ -7,6 +7,8 @@ blocks (:class:`Heading`, :class:`Paragraph`, :class:`Bullets`,
 :class:`Table`) whose text may hold two inline marks, ``**bold**`` and
 ```code```. :func:`markdown` and :func:`html` render any document; the HTML
 has one shell and escapes every piece of text before it adds its own tags.
+Text from a user (a run's description) goes in a ``Paragraph(text,
+plain=True)``: no marks, and escaped for Markdown too (:func:`markdown_text`).
 
 Numbers are formatted here too (:func:`number`, :func:`interval`), so that
 every table writes a missing value, an infinity and an interval the same way.
@@ -31,7 +33,10 @@ class Heading:
 
 @dataclass(frozen=True)
 class Paragraph:
+    """A paragraph; ``plain``: its text is a user's, shown as written (no marks, nothing it holds read as markup)."""
+
     text: str
+    plain: bool = False
 
 
 @dataclass(frozen=True)
@@ -63,12 +68,30 @@ def interval(estimate, low, high, digits: int = 4) -> str:
 
 # -- Markdown ---------------------------------------------------------------------
 
+#: Characters with a meaning anywhere in a line of Markdown (emphasis, code,
+#: links, raw HTML, entities, escapes, strike-through, table cells).
+_MARKDOWN_INLINE = re.compile(r"([\\`*_\[\]<>&~|])")
+#: A start that makes a line a heading, a quote, a list item or a rule.
+_MARKDOWN_LINE_START = re.compile(r"^(\d*)([#>+=.)-])")
+
+
+def markdown_text(text: str) -> str:
+    """Text shown as written in Markdown: one line, its markup backslash-escaped.
+
+    Line breaks become spaces (the text is one paragraph); every character
+    that Markdown, or the HTML it may hold, reads as markup is escaped, and
+    so is a start that would make the line a heading, a quote, a list item
+    or a rule.
+    """
+    line = _MARKDOWN_INLINE.sub(r"\\\1", " ".join(str(text).splitlines()).strip())
+    return _MARKDOWN_LINE_START.sub(r"\1\\\2", line, count=1)
+
 
 def _markdown_lines(block) -> list[str]:
     if isinstance(block, Heading):
         return [f"{'#' * block.level} {block.text}"]
     if isinstance(block, Paragraph):
-        return [block.text]
+        return [markdown_text(block.text) if block.plain else block.text]
     if isinstance(block, Bullets):
         lines = []
         for item in block.items:
@@ -111,7 +134,7 @@ def _html_block(block) -> str:
     if isinstance(block, Heading):
         return f"<h{block.level}>{inline(block.text)}</h{block.level}>"
     if isinstance(block, Paragraph):
-        return f"<p>{inline(block.text)}</p>"
+        return f"<p>{_html.escape(block.text) if block.plain else inline(block.text)}</p>"
     if isinstance(block, Bullets):
         items = []
         for item in block.items:

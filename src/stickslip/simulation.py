@@ -85,7 +85,7 @@ def replica_generator(
     key from version 2 on, so that two versions never share a generator;
     version 1 keeps the key it always had.
     """
-    digest = hashlib.sha256(json.dumps(distribution.stream_spec, sort_keys=True).encode()).digest()
+    digest = distribution.stream_digest
     words = [int(w) for w in np.frombuffer(digest[:16], dtype="<u4")]
     key = (*words, int(replica)) if check_stream(stream) == 1 else (*words, int(replica), int(stream))
     sequence = np.random.SeedSequence(entropy=int(seed), spawn_key=key)
@@ -477,7 +477,8 @@ def simulate_dict(
         },
         "attrs": {
             "title": "Stick-slip of one particle under a fluctuating force: per-replica time averages",
-            "distribution": json.dumps(distribution.spec, sort_keys=True),
+            # Compact: an empirical density's table is stored apart, once (stickslip.tables).
+            "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
             "distribution_label": distribution.label,
             "distribution_variance": distribution.variance,
             "fluctuating_force": fluctuating,
@@ -614,7 +615,8 @@ def trajectory(
             "mu": float(mu),
             "tau": float(tau),
             "fluctuating_force": fluctuating,
-            "distribution": json.dumps(distribution.spec, sort_keys=True),
+            # Compact: an empirical density's table is stored apart, once (stickslip.tables).
+            "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
             "distribution_label": distribution.label,
             "seed": int(seed),
             "replica": int(replica),

@@ -31,8 +31,8 @@ from scipy import stats
 
 from . import analysis, fitting, laws, limits, render
 from .constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
-from .forces import make_distribution
 from .render import Heading, Paragraph, Table, interval, number
+from .tables import distribution_of
 
 #: Power of mu by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
 #: mu^(2 - beta) with the curve's own beta). T_yield of the free-yield fit does not scale.
@@ -238,7 +238,7 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
 
 
 def _curve_distribution(sub: xr.Dataset):
-    return make_distribution(json.loads(str(sub["distribution_spec"].values)))
+    return distribution_of(sub)
 
 
 def yield_check(ds: xr.Dataset) -> list[dict]:
@@ -697,7 +697,7 @@ def summary_document(summary: dict) -> list:
     """The summary (:func:`summarize`) as a document of :mod:`stickslip.render`."""
     return [
         Heading(f"Scan summary: {summary['run']}", 1),
-        *([Paragraph(summary["description"].strip())] if summary["description"] else []),
+        *([Paragraph(summary["description"].strip(), plain=True)] if summary["description"] else []),
         Paragraph(
             f"Curves: {len(summary['constants']['curves'])}; scan axes: {', '.join(summary['curve_dims']) or 'none'}."
         ),

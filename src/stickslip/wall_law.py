@@ -92,6 +92,7 @@ import xarray as xr
 from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from . import analysis, laws, limits, provenance
+from .tables import distribution_of
 from .forces import NORMALISATIONS, make_distribution
 from .grid import distribution_id
 from .io import read_dataset
@@ -610,8 +611,8 @@ def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
 
     Parameters
     ----------
-    spec : mapping
-        Distribution spec of the fluctuating force (:func:`stickslip.forces.make_distribution`).
+    spec : mapping or ForceDistribution
+        Distribution spec of the fluctuating force (:func:`stickslip.forces.make_distribution`), or the distribution.
     mu, tau : float
         Friction coefficient and rearrangement time (t').
     fluctuating : {"P", "T"}
@@ -753,8 +754,12 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         sub = analysis.curve_data(ds, selection)
         label = analysis.curve_label(selection) or str(parameters["distribution"])
         spec = json.loads(str(sub["distribution_spec"].values))
+        distribution = distribution_of(sub)
         lim = exact_limits(
-            spec, mu=float(parameters["mu"]), tau=float(parameters["tau"]), fluctuating=parameters["fluctuating"]
+            distribution,
+            mu=float(parameters["mu"]),
+            tau=float(parameters["tau"]),
+            fluctuating=parameters["fluctuating"],
         )
         vm, vsq = sub[mean_name].values, sub[square_name].values
         pooled = pooled_statistics(vm, vsq)
@@ -780,6 +785,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
                 "label": label,
                 "parameters": parameters,
                 "spec": spec,
+                "distribution": distribution,
                 "limits": lim,
                 "pooled": pooled,
                 "V": V,
@@ -974,7 +980,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         ),
         "distribution_id": (
             "curve",
-            np.array([distribution_id(make_distribution(r["spec"])) for r in rows]),
+            np.array([distribution_id(r["distribution"]) for r in rows]),
             {"long_name": "identifier of the force distribution (as in results/points/)"},
         ),
         "distribution_spec": (
