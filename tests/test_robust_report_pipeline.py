@@ -1,0 +1,142 @@
+"""The report of a run with a hostile description, and an empirical run's records (Snakemake runs).
+
+Changing a run's description reruns aggregate and all that reads the run
+dataset (it records the description), but Snakemake's report needs none of
+it: it takes the parameters of each item's job from the workflow as it now
+is. So the report test only reruns resolved_config (its config.yaml item
+then holds the text too) on a copy of the tiny run, and builds the report.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from html.parser import HTMLParser
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from conftest import copy_workflow, jobs_planned, snakemake
+
+from stickslip.empirical import example_samples
+
+pytestmark = pytest.mark.slow
+
+ATTACK = "</script><img src=x onerror=alert(2)>"
+
+
+def with_description(run, description: str) -> None:
+    """Set the description of config/test.yaml in the copy ``run`` (the line as YAML, quoted)."""
+    path = run / "config/test.yaml"
+    lines = path.read_text().splitlines()
+    (index,) = [i for i, line in enumerate(lines) if line.startswith("description:")]
+    lines[index] = f"description: {json.dumps(description)}"
+    path.write_text("\n".join(lines) + "\n")
+    assert yaml.safe_load(path.read_text())["description"] == description
+
+
+def hostile_report(tiny_run, tmp_path):
+    """A copy of the tiny run with the attack as its description, its config.yaml rebuilt, and its report."""
+    run = tmp_path / "run"
+    shutil.copytree(tiny_run, run, symlinks=True)
+    with_description(run, ATTACK)
+    ran = snakemake(run, "results/test/config.yaml", "--quiet", "rules", "--cores", "1", "--configfile", "config/test.yaml")
+    assert "resolved_config" in ran.stdout + ran.stderr
+    assert yaml.safe_load((run / "results/test/config.yaml").read_text())["description"] == ATTACK
+    snakemake(run, "--configfile", "config/test.yaml", "--report", "report.html")
+    return run / "report.html"
+
+
+class _Elements(HTMLParser):
+    """Every start tag with its attributes, and the text of each <script id=...> block."""
+
+    def __init__(self):
+        super().__init__()
+        self.tags, self.scripts, self._open = [], {}, None
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append((tag, dict(attrs)))
+        if tag == "script":
+            self._open = dict(attrs).get("id")
+            if self._open:
+                self.scripts[self._open] = ""
+
+    def handle_endtag(self, tag):
+        if tag == "script":
+            self._open = None
+
+    def handle_data(self, data):
+        if self._open:
+            self.scripts[self._open] += data
+
+
+def test_a_description_with_markup_stays_text_in_the_report(tiny_run, tmp_path):
+    report = hostile_report(tiny_run, tmp_path)
+    elements = _Elements()
+    elements.feed(report.read_text())
+    assert [attrs for tag, attrs in elements.tags if tag == "img" and "onerror" in attrs] == []
+    # The results block is whole: the JavaScript object of every item, through to its end.
+    block = elements.scripts["results"].strip()
+    assert block.startswith("var results = ") and block.endswith(";")
+    results = json.loads(block.removeprefix("var results = ").removesuffix(";"))
+    item = results["results/test/config.yaml"]
+    assert item["job_properties"]["rule"] == "resolved_config"
+    assert "sha256" in item["job_properties"]["params"] and ATTACK not in json.dumps(results)
+
+
+# -- an empirical run: the table once, its sha256 elsewhere ------------------------------
+
+N_SAMPLES = 200_000  # 2 * 10^4 bins by default: a table of 6 * 10^4 numbers
+
+
+@pytest.fixture(scope="module")
+def empirical_run(tmp_path_factory):
+    workdir = copy_workflow(tmp_path_factory.mktemp("empirical-records"))
+    np.save(workdir / "config/data/forces.npy", example_samples(N_SAMPLES, seed=5))
+    scan = {
+        "description": "An empirical density of many bins.",
+        "grid": {
+            "T": [0.2, 0.4, 0.6, 0.8],
+            "distribution": {"mueth": None, "data": {"family": "empirical", "file": "config/data/forces.npy"}},
+            "intervals": [2000],
+            "burn_in": [100],
+            "replicas": [2],
+            "seed": [1],
+        },
+    }
+    (workdir / "config/scans/records.yaml").write_text(yaml.safe_dump(scan, sort_keys=False))
+    targets = [f"results/records/{name}" for name in ("dataset.nc", "forces/data.nc", "trace.nc")]
+    snakemake(workdir, "--config", "scan=records", "--cores", "1", *targets)
+    return workdir
+
+
+def test_an_empirical_table_is_stored_once_and_records_carry_its_sha256(empirical_run):
+    results = empirical_run / "results"
+    (table,) = (results / "tables").glob("*.nc")
+    with xr.open_dataset(table) as stored:
+        bins = stored.sizes["bin"]
+        digest = stored.attrs["table_sha256"]
+    assert bins == N_SAMPLES // 10 and table.name == f"{digest[:16]}.nc"
+    # Stamps (what the rules' params hold) and products: the sha256, never the table.
+    stamps = sorted((results / "records/stamps").rglob("*.json"))
+    assert len(stamps) >= 5
+    for stamp in stamps:
+        assert "edges" not in stamp.read_text() and stamp.stat().st_size < 20_000, stamp
+    (point,) = {p.parent for p in (results / "points").rglob("T0.2.nc")}
+    for product in [*point.glob("*.nc"), results / "records/forces/data.nc", results / "records/trace.nc"]:
+        with xr.open_dataset(product) as ds:
+            spec = json.loads(ds.attrs["distribution"])
+        assert spec["table"] == digest and "edges" not in spec, product
+        assert product.stat().st_size < 200_000, product
+    with xr.open_dataset(results / "records/dataset.nc") as ds:
+        assert list(ds["table_sha256"].values) == [digest] and ds.sizes["table_bin"] == bins
+        assert "edges" not in ds.attrs["config"] and json.loads(str(ds["distribution_spec"].values))["table"] == digest
+
+
+def test_a_lost_table_file_is_written_again_and_reruns_nothing(empirical_run):
+    (table,) = (empirical_run / "results/tables").glob("*.nc")
+    table.unlink()
+    targets = [f"results/records/{name}" for name in ("dataset.nc", "forces/data.nc", "trace.nc")]
+    assert jobs_planned(empirical_run, "--config", "scan=records", "--cores", "1", *targets) == {}
+    assert table.is_file()
