@@ -160,12 +160,16 @@ def test_records_carry_the_table_s_sha256_and_rebuild_the_same_law(tmp_path):
     # The same law, the same name, the same random streams as from the file.
     again = make_distribution(compact, tables={d.table["sha256"]: d.table})
     assert again == d and distribution_id(again) == distribution_id(d)
-    assert again.stream_digest == d.stream_digest == hashlib.sha256(json.dumps(d.stream_spec, sort_keys=True).encode()).digest()
+    assert (
+        again.stream_digest
+        == d.stream_digest
+        == hashlib.sha256(json.dumps(d.stream_spec, sort_keys=True).encode()).digest()
+    )
     with pytest.raises(ValueError, match=r"distribution\.table = '[0-9a-f]{64}': the table .* is stored apart"):
         make_distribution(compact)
     tampered = {key: np.array(value) for key, value in d.table.items() if key != "sha256"}
     tampered["edges"][-1] += 0.5
-    with pytest.raises(ValueError, match="the table has sha256 .*, not the"):
+    with pytest.raises(ValueError, match=r"the table has sha256 .*, not the"):
         make_distribution(compact | {name: tampered[name] for name in ("edges", "masses", "slopes")})
     # A point records the compact spec: its size no longer grows with the bins.
     point = simulate_dict([0.5], mu=0.6438, distribution=d, intervals=100, burn_in=10, replicas=2, seed=1)

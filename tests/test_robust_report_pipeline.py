@@ -41,7 +41,9 @@ def hostile_report(tiny_run, tmp_path):
     run = tmp_path / "run"
     shutil.copytree(tiny_run, run, symlinks=True)
     with_description(run, ATTACK)
-    ran = snakemake(run, "results/test/config.yaml", "--quiet", "rules", "--cores", "1", "--configfile", "config/test.yaml")
+    ran = snakemake(
+        run, "results/test/config.yaml", "--quiet", "rules", "--cores", "1", "--configfile", "config/test.yaml"
+    )
     assert "resolved_config" in ran.stdout + ran.stderr
     assert yaml.safe_load((run / "results/test/config.yaml").read_text())["description"] == ATTACK
     snakemake(run, "--configfile", "config/test.yaml", "--report", "report.html")

@@ -158,9 +158,7 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
         if a not in grid.curve_dims and a != "T":
             coords[a] = ((), _coordinate(grid, a)[0], _AXIS_ATTRS[a])
     # Compact specs; the tables of empirical densities once, as data (stickslip.tables).
-    specs = [
-        json.dumps(grid.distributions[label].compact_spec, sort_keys=True) for label in grid.axes["distribution"]
-    ]
+    specs = [json.dumps(grid.distributions[label].compact_spec, sort_keys=True) for label in grid.axes["distribution"]]
     data_vars |= table_variables(grid.distributions[label] for label in grid.axes["distribution"])
     variances = [grid.distributions[label].variance for label in grid.axes["distribution"]]
     if "distribution" in grid.curve_dims:

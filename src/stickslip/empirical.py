@@ -57,9 +57,12 @@ family they feed.)
 
 from __future__ import annotations
 
+import array
 import csv
 import hashlib
+import itertools
 import re
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -164,7 +167,9 @@ def table_sha256(edges, masses, slopes) -> str:
     return digest.hexdigest()
 
 
-def _check_table(edges, masses, slopes, where: str, normalise: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _check_table(
+    edges, masses, slopes, where: str, normalise: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A table given in a spec (a product's canonical spec), checked like data; masses rescaled to sum 1 if ``normalise``."""
     try:
         edges = np.asarray(edges, dtype=float)
@@ -199,13 +204,18 @@ def _check_table(edges, masses, slopes, where: str, normalise: bool = True) -> t
 
 
 def content_hash(path: Path) -> str:
-    """sha256 (hex) of a file's bytes."""
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    """sha256 (hex) of a file's bytes, read in blocks (a data file may be large)."""
+    with path.open("rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()
 
 
-def _numbers_per_line(text: str, fail) -> np.ndarray:
-    values = []
-    for number, line in enumerate(text.splitlines(), start=1):
+# The text readers take lines one by one, into an array of doubles: a file of
+# 10^7 samples held as a list of lines and a list of floats took 1.4 GB.
+
+
+def _numbers_per_line(lines, fail) -> np.ndarray:
+    values = array.array("d")
+    for number, line in enumerate(lines, start=1):
         line = line.strip()
         if not line or line.startswith("#"):
             continue
@@ -213,29 +223,32 @@ def _numbers_per_line(text: str, fail) -> np.ndarray:
             values.append(float(line))
         except ValueError:
             fail(f"line {number}: {line[:40]!r} is not a number (one number per line expected)")
-    return np.asarray(values, dtype=float)
+    return np.frombuffer(values, dtype=float)
 
 
-def _csv_rows(text: str) -> tuple[list[str] | None, list[list[str]]]:
-    rows = [row for row in csv.reader(text.splitlines()) if row and not row[0].lstrip().startswith("#")]
-    if not rows:
-        return None, []
-
-    def numeric(cell):
-        try:
-            float(cell)
-        except ValueError:
-            return False
-        return True
-
-    if all(numeric(cell) for cell in rows[0]):
-        return None, rows
-    return [cell.strip() for cell in rows[0]], rows[1:]
+def _numeric(cell) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
 
 
-def _csv_column(text: str, column, fail) -> np.ndarray:
-    header, rows = _csv_rows(text)
-    width = len(header) if header is not None else (len(rows[0]) if rows else 0)
+def _csv_rows(lines) -> tuple[list[str] | None, Iterator[list[str]]]:
+    """(header or None, the other rows) of CSV lines, comment lines left out; a first row not all numbers is the header."""
+    rows = (row for row in csv.reader(lines) if row and not row[0].lstrip().startswith("#"))
+    first = next(rows, None)
+    if first is None:
+        return None, iter(())
+    if all(_numeric(cell) for cell in first):
+        return None, itertools.chain([first], rows)
+    return [cell.strip() for cell in first], rows
+
+
+def _csv_column(lines, column, fail) -> np.ndarray:
+    header, rows = _csv_rows(lines)
+    first = next(rows, None)
+    width = len(header) if header is not None else (len(first) if first is not None else 0)
     if column is None:
         if width != 1:
             names = header if header is not None else list(range(width))
@@ -249,13 +262,14 @@ def _csv_column(text: str, column, fail) -> np.ndarray:
         if header is None or column not in header:
             fail(f"column = {column!r}: no such column (header: {header})")
         index = header.index(column)
-    values = []
+    values = array.array("d")
+    rows = itertools.chain([first], rows) if first is not None else rows
     for number, row in enumerate(rows, start=2 if header is not None else 1):
         try:
             values.append(float(row[index]))
         except (IndexError, ValueError):
             fail(f"row {number}: {','.join(row)[:40]!r} has no number in column {column if column is not None else 0}")
-    return np.asarray(values, dtype=float)
+    return np.frombuffer(values, dtype=float)
 
 
 def _netcdf_variable(path: Path, variable, fail) -> np.ndarray:
@@ -275,16 +289,14 @@ def _netcdf_variable(path: Path, variable, fail) -> np.ndarray:
 def _read_samples(path: Path, column, variable, fail) -> np.ndarray:
     suffix = path.suffix.lower()
     if suffix == ".npy":
-        array = np.load(path, allow_pickle=False)
-        if array.ndim != 1:
-            fail(f"holds an array of shape {array.shape}: one dimension expected")
-        return array.astype(float)
+        loaded = np.load(path, allow_pickle=False)
+        if loaded.ndim != 1:
+            fail(f"holds an array of shape {loaded.shape}: one dimension expected")
+        return loaded.astype(float)
     if suffix == ".nc":
         return _netcdf_variable(path, variable, fail)
-    text = path.read_text()
-    if suffix == ".csv":
-        return _csv_column(text, column, fail)
-    return _numbers_per_line(text, fail)
+    with path.open(newline="" if suffix == ".csv" else None) as lines:
+        return _csv_column(lines, column, fail) if suffix == ".csv" else _numbers_per_line(lines, fail)
 
 
 def _read_histogram(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
@@ -299,7 +311,7 @@ def _read_histogram(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
             return np.asarray(ds["edges"].values, dtype=float), np.asarray(ds["counts"].values, dtype=float)
     if suffix != ".csv":
         fail("a histogram is read from .csv (columns low, high, count) or .nc (variables edges, counts)")
-    text = path.read_text()
+    text = path.read_text().splitlines()
     header, _rows = _csv_rows(text)
     if header is None or not {"low", "high", "count"} <= set(header):
         fail(f"a histogram .csv needs a header with the columns low, high, count; got {header}")

@@ -58,7 +58,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import empirical  # noqa: F401  (registers the empirical family)
+from . import empirical  # registers the empirical family
 from .families import FAMILIES, Family, format_value
 
 __all__ = [

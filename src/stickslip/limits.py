@@ -43,7 +43,6 @@ result dict; a split would pass that dict between modules.
 
 from __future__ import annotations
 
-import json
 import math
 import warnings
 

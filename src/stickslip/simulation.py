@@ -17,7 +17,6 @@ in replica order, so the output is bit-identical whatever the thread count.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import numbers

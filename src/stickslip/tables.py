@@ -87,12 +87,23 @@ def store_table(distribution: ForceDistribution, results="results") -> Path | No
             pass
     contents = {
         "data_vars": {
-            "edges": {"dims": ("edge",), "data": table["edges"], "attrs": {"long_name": "bin edges, raw force"}},
-            "masses": {"dims": ("bin",), "data": table["masses"], "attrs": {"long_name": "probability of each bin"}},
+            "edges": {
+                "dims": ("edge",),
+                "data": table["edges"],
+                "attrs": {"long_name": "bin edges, raw force in the data's own unit"},
+            },
+            "masses": {
+                "dims": ("bin",),
+                "data": table["masses"],
+                "attrs": {"long_name": "probability of each bin", "units": "1"},
+            },
             "slopes": {
                 "dims": ("bin",),
                 "data": table["slopes"],
-                "attrs": {"long_name": "tilt s of the density on each bin, in [-1, 1] (stickslip.empirical)"},
+                "attrs": {
+                    "long_name": "tilt s of the density on each bin, in [-1, 1] (stickslip.empirical)",
+                    "units": "1",
+                },
             },
         },
         "coords": {},
@@ -133,7 +144,11 @@ def table_variables(distributions: Iterable[ForceDistribution]) -> dict:
             bins,
             {"long_name": "bins K of the force table", "units": "1", "sample_dimension": "table_bin"},
         ),
-        "table_edges": ("table_edge", ragged("edges"), {"long_name": "force table bin edges (K + 1 a table)"}),
+        "table_edges": (
+            "table_edge",
+            ragged("edges"),
+            {"long_name": "force table bin edges (K + 1 a table), raw force in the data's own unit"},
+        ),
         "table_masses": ("table_bin", ragged("masses"), {"long_name": "force table bin probabilities", "units": "1"}),
         "table_slopes": ("table_bin", ragged("slopes"), {"long_name": "force table bin tilts", "units": "1"}),
     }

@@ -92,11 +92,11 @@ import xarray as xr
 from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from . import analysis, laws, limits, provenance
-from .tables import distribution_of
 from .forces import NORMALISATIONS, make_distribution
 from .grid import distribution_id
 from .io import read_dataset
 from .statistics import estimator_variables, pooled_statistics
+from .tables import distribution_of
 
 __all__ = ["REGIONS", "WallLaw", "exact_limits", "wall_law_csv", "wall_law_dataset"]
 
