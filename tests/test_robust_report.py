@@ -13,6 +13,7 @@ import copy
 import hashlib
 import json
 import re
+import tracemalloc
 
 import numpy as np
 import pytest
@@ -117,6 +118,22 @@ def test_a_column_name_that_is_not_plain_text_is_refused(tmp_path, name):
         make_distribution(spec)
 
 
+@pytest.mark.parametrize(
+    ("extra", "problem"),
+    [
+        ({"column": ATTACK}, "distribution.column = '</script><img src=x onerror=alert(2)>': a column name may not"),
+        ({"kind": ATTACK}, "distribution.kind = '</script><img src=x onerror=alert(2)>': choose one of"),
+        ({"sha256": ATTACK}, "distribution.sha256 = '</script><img src=x onerror=alert(2)>': must be a sha256"),
+        ({"bins": "many"}, "distribution.bins = 'many': must be an integer >= 1"),
+    ],
+)
+def test_what_a_table_spec_says_of_its_data_is_checked(extra, problem):
+    # These name the law's points and go into its records as given.
+    spec = {"family": "empirical", "edges": [0.0, 1.0, 2.0], "masses": [0.5, 0.5]} | extra
+    with pytest.raises(ValueError, match=re.escape(problem)):
+        make_distribution(spec)
+
+
 def test_the_names_of_the_reconciliation_grids_are_restricted():
     config = _test_config()
     config["reconcile"] = {"T_grids": {ATTACK: [0.2, 0.4, 0.6]}}
@@ -143,6 +160,25 @@ def test_the_default_bins_are_capped_where_the_variance_is_the_data_s(tmp_path):
     assert make_distribution({"family": "empirical", "file": str(tmp_path / "forces.npy"), "bins": n // 10}).spec[
         "bins"
     ] == (n // 10)
+
+
+@pytest.mark.parametrize("suffix", [".txt", ".csv"])
+def test_a_text_file_is_read_without_a_copy_per_line(tmp_path, suffix):
+    n = 100_000
+    samples = example_samples(n, seed=2)
+    path = tmp_path / f"forces{suffix}"
+    header, row = ("force,other\n", "{!r},1\n") if suffix == ".csv" else ("# forces\n", "{!r}\n")
+    path.write_text(header + "".join(row.format(float(v)) for v in samples))
+    spec = {"family": "empirical", "file": str(path)} | ({"column": "force"} if suffix == ".csv" else {})
+    tracemalloc.start()
+    try:
+        d = make_distribution(spec)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert d.spec["bins"] == n // 10
+    # The samples as doubles are 8 n bytes; a list of lines and of floats took 16 (text) to 33 (CSV) times that.
+    assert peak < 8 * (8 * n), peak / (8 * n)
 
 
 def math_se(samples):

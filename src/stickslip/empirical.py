@@ -471,6 +471,20 @@ def _check_names(spec: dict, key: str) -> None:
             )
 
 
+def _check_origin(spec: dict, key: str) -> None:
+    """What a table's spec says of its data file (kind, sha256, bins), checked as :func:`read_table` makes it.
+
+    They name the law's points and go into its records, as given.
+    """
+    kind, digest, bins = spec.get("kind"), spec.get("sha256"), spec.get("bins")
+    if kind is not None and kind not in KINDS:
+        raise ValueError(f"{key}.kind = {format_value(kind)}: choose one of {', '.join(KINDS)}")
+    if digest is not None and not (isinstance(digest, str) and re.fullmatch(r"[0-9a-f]{64}", digest)):
+        raise ValueError(f"{key}.sha256 = {format_value(digest)}: must be a sha256, 64 lowercase hex digits")
+    if bins is not None and (isinstance(bins, bool) or not isinstance(bins, int) or bins < 1):
+        raise ValueError(f"{key}.bins = {format_value(bins)}: must be an integer >= 1")
+
+
 def _table_params(edges, masses, slopes) -> dict:
     return {
         "edges": [float(e) for e in edges],
@@ -521,6 +535,7 @@ class Empirical(Family):
         if stored is not None and table_sha256(*table) != stored:
             raise ValueError(f"{where}: the table has sha256 {table_sha256(*table)}, not the {stored} of {key}.table")
         _check_names(spec, key)
+        _check_origin(spec, key)
         params = {name: spec[name] for name in ("kind", "sha256", "column", "variable", "bins") if name in spec}
         return params | _table_params(*table)
 
