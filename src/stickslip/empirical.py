@@ -19,10 +19,10 @@ The density is piecewise linear on bins (a straight segment on each bin,
 discontinuous between bins), and it is sampled exactly by inverting its
 piecewise-quadratic cdf:
 
-- samples: ``bins`` quantile bins (default n/10, at least ten samples a
-  bin, also the most allowed, up to :data:`MAX_DEFAULT_BINS`), each holding 1/bins of the probability, with
-  edges at the sample quantiles 0, 1/bins, ..., 1 (numpy's linear quantile).
-  On each bin the density is tilted so that its mean is the mean of the
+- samples: ``bins`` quantile bins (default n/10 up to
+  :data:`MAX_DEFAULT_BINS`; at most n/10, at least ten samples a bin),
+  each holding 1/bins of the probability, with edges at the sample
+  quantiles 0, 1/bins, ..., 1 (numpy's linear quantile). On each bin the density is tilted so that its mean is the mean of the
   samples in the bin (the tilt clipped where the density would become
   negative), so the law keeps the data's mean and variance closely; a flat
   density on few bins would not (its last bin spreads the upper tail
@@ -81,8 +81,7 @@ MIN_SAMPLES = 100
 #: shipped file, whose variance itself has a 1.5 % standard error), but
 #: +1.65 % for 10^6 samples and +2.8 % for 10^7; at 10^5 bins it is +0.004 %
 #: and +0.011 %, below the 0.19 % and 0.05 % standard errors of those
-#: samples' variance. More bins also draw more slowly (stream 1: 7.1 M/s at
-#: 10^4 bins, 4.5 at 10^5, 2.3 at 10^6).
+#: samples' variance. More bins only draw more slowly (config/README.md).
 MAX_DEFAULT_BINS = 100_000
 
 #: The parameters that make the table of a density, stored apart (:meth:`Empirical.table`).
