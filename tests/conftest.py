@@ -11,7 +11,7 @@ import os
 
 import pytest
 from hypothesis import HealthCheck, settings
-from runs import build_tiny_run, built_once, copy_run
+from runs import build_hostile_report, build_tiny_run, built_once, copy_run
 
 # Property tests explore new examples on every local run, but CI must not fail
 # at random: there they draw the same examples every time (derandomize) and
@@ -34,3 +34,9 @@ def tiny_run(tmp_path_factory):
 def tiny_run_copy(tiny_run, tmp_path):
     """A copy of the finished tiny run for one test to change."""
     return copy_run(tiny_run, tmp_path / "run")
+
+
+@pytest.fixture(scope="session")
+def hostile_report_run(tiny_run, tmp_path_factory):
+    """The tiny run with a description that is markup (runs.ATTACK), and its report: read only."""
+    return built_once(tmp_path_factory, "hostile", lambda workdir: build_hostile_report(tiny_run, workdir))

@@ -9,6 +9,7 @@ only; a test that changes a run works on its own copy (:func:`copy_run`).
 from __future__ import annotations
 
 import fcntl
+import json
 import os
 import shutil
 import subprocess
@@ -78,6 +79,38 @@ def build_tiny_run(workdir: Path) -> None:
     # Every product, and the scan summary (not a product of a one-curve run) that the CF test checks.
     snakemake(workdir, "--cores", "2", "--configfile=config/test.yaml", "all", "results/test/summary.nc")
     snakemake(workdir, "--configfile=config/test.yaml", "--report", TINY_REPORT)
+
+
+#: A description that would be markup in the report if it reached it as text: a script block closed, an image
+#: that runs code.
+ATTACK = "</script><img src=x onerror=alert(2)>"
+
+
+def with_description(run: Path, description: str) -> None:
+    """Set the description of config/test.yaml in the copy ``run`` (the line as YAML, quoted)."""
+    path = run / "config/test.yaml"
+    lines = path.read_text().splitlines()
+    (index,) = [i for i, line in enumerate(lines) if line.startswith("description:")]
+    lines[index] = f"description: {json.dumps(description)}"
+    path.write_text("\n".join(lines) + "\n")
+
+
+def build_hostile_report(tiny_run: Path, workdir: Path) -> None:
+    """A copy of the tiny run in ``workdir`` with :data:`ATTACK` as its description, config.yaml rebuilt, its report.
+
+    Changing the description reruns aggregate and all that reads the run
+    dataset (it records the description), but Snakemake's report needs none
+    of it: it takes the parameters of each item's job from the workflow as it
+    now is. So only resolved_config reruns (its config.yaml then holds the
+    text too).
+    """
+    copy_run(tiny_run, workdir)
+    with_description(workdir, ATTACK)
+    ran = snakemake(
+        workdir, "results/test/config.yaml", "--quiet", "rules", "--cores", "1", "--configfile", "config/test.yaml"
+    )
+    assert "resolved_config" in ran.stdout + ran.stderr
+    snakemake(workdir, "--configfile", "config/test.yaml", "--report", TINY_REPORT)
 
 
 def snakemake(workdir: Path, *args: str, timeout: float = 600, check: bool = True) -> subprocess.CompletedProcess:

@@ -19,10 +19,10 @@ The density is piecewise linear on bins (a straight segment on each bin,
 discontinuous between bins), and it is sampled exactly by inverting its
 piecewise-quadratic cdf:
 
-- samples: ``bins`` quantile bins (default n/10, at least ten samples a
-  bin, also the most allowed), each holding 1/bins of the probability, with
-  edges at the sample quantiles 0, 1/bins, ..., 1 (numpy's linear quantile).
-  On each bin the density is tilted so that its mean is the mean of the
+- samples: ``bins`` quantile bins (default n/10 up to
+  :data:`MAX_DEFAULT_BINS`; at most n/10, at least ten samples a bin),
+  each holding 1/bins of the probability, with edges at the sample
+  quantiles 0, 1/bins, ..., 1 (numpy's linear quantile). On each bin the density is tilted so that its mean is the mean of the
   samples in the bin (the tilt clipped where the density would become
   negative), so the law keeps the data's mean and variance closely; a flat
   density on few bins would not (its last bin spreads the upper tail
@@ -42,7 +42,13 @@ content (a different file is refused). The canonical spec
 content: the sha256 of its bytes and the density's table (``edges``,
 ``masses`` and ``slopes``), so that products rebuild the law without the file, a point's
 name and random stream depend on the content and not on the file's name, and
-editing the file makes a new distribution.
+editing the file makes a new distribution. The table can be large (three
+numbers a bin), so what the pipeline carries about (rule parameters, stamps,
+the attributes of points and datasets) is the compact spec
+(:attr:`stickslip.forces.ForceDistribution.compact_spec`): the table replaced
+by ``table``, its sha256 (:func:`table_sha256`), the table itself stored once
+(:mod:`stickslip.tables`). A spec with ``table`` and the three arrays is
+checked against that sha256.
 
 (The module passes 500 lines because the readers of the five file layouts
 and their checks, each naming the file and the problem, belong with the
@@ -51,9 +57,12 @@ family they feed.)
 
 from __future__ import annotations
 
+import array
 import csv
 import hashlib
+import itertools
 import re
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -64,6 +73,19 @@ __all__ = ["MIN_SAMPLES", "Empirical", "example_samples", "table_from_histogram"
 
 #: Fewest samples a data file may hold: ten quantile bins of ten samples each.
 MIN_SAMPLES = 100
+
+#: Most quantile bins by default (a spec may ask for up to n/10). The
+#: tilted density's excess variance over the samples' shrinks with the bins
+#: and grows with n (the last bin reaches further out): on Mueth variates
+#: (example_samples) it is +0.21 % at 10^3 bins for 10^4 samples (the
+#: shipped file, whose variance itself has a 1.5 % standard error), but
+#: +1.65 % for 10^6 samples and +2.8 % for 10^7; at 10^5 bins it is +0.004 %
+#: and +0.011 %, below the 0.19 % and 0.05 % standard errors of those
+#: samples' variance. More bins only draw more slowly (config/README.md).
+MAX_DEFAULT_BINS = 100_000
+
+#: The parameters that make the table of a density, stored apart (:meth:`Empirical.table`).
+TABLE_KEYS = ("edges", "masses", "slopes")
 
 KINDS = ("samples", "histogram")
 
@@ -136,8 +158,18 @@ def table_from_histogram(edges, counts) -> tuple[np.ndarray, np.ndarray, np.ndar
     return edges[first : last + 2], counts / counts.sum(), np.zeros(counts.size)
 
 
-def _check_table(edges, masses, slopes, where: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A table given in a spec (a product's canonical spec), checked like data."""
+def table_sha256(edges, masses, slopes) -> str:
+    """sha256 (hex) of a table: its edges, masses and slopes as little-endian float64, one after the other."""
+    digest = hashlib.sha256()
+    for values in (edges, masses, slopes):
+        digest.update(np.ascontiguousarray(values, dtype="<f8").tobytes())
+    return digest.hexdigest()
+
+
+def _check_table(
+    edges, masses, slopes, where: str, normalise: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A table given in a spec (a product's canonical spec), checked like data; masses rescaled to sum 1 if ``normalise``."""
     try:
         edges = np.asarray(edges, dtype=float)
         masses = np.asarray(masses, dtype=float)
@@ -162,7 +194,7 @@ def _check_table(edges, masses, slopes, where: str) -> tuple[np.ndarray, np.ndar
         raise ValueError(f"{where}: masses must be >= 0, the first and the last > 0")
     if (np.abs(slopes) > 1).any():
         raise ValueError(f"{where}: slopes must be in [-1, 1] (the density would be negative)")
-    return edges, masses / masses.sum(), slopes
+    return edges, masses / masses.sum() if normalise else masses, slopes
 
 
 # ---------------------------------------------------------------------------
@@ -171,13 +203,18 @@ def _check_table(edges, masses, slopes, where: str) -> tuple[np.ndarray, np.ndar
 
 
 def content_hash(path: Path) -> str:
-    """sha256 (hex) of a file's bytes."""
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+    """sha256 (hex) of a file's bytes, read in blocks (a data file may be large)."""
+    with path.open("rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()
 
 
-def _numbers_per_line(text: str, fail) -> np.ndarray:
-    values = []
-    for number, line in enumerate(text.splitlines(), start=1):
+# The text readers take lines one by one, into an array of doubles: a file of
+# 10^7 samples held as a list of lines and a list of floats took 1.4 GB.
+
+
+def _numbers_per_line(lines, fail) -> np.ndarray:
+    values = array.array("d")
+    for number, line in enumerate(lines, start=1):
         line = line.strip()
         if not line or line.startswith("#"):
             continue
@@ -185,29 +222,32 @@ def _numbers_per_line(text: str, fail) -> np.ndarray:
             values.append(float(line))
         except ValueError:
             fail(f"line {number}: {line[:40]!r} is not a number (one number per line expected)")
-    return np.asarray(values, dtype=float)
+    return np.frombuffer(values, dtype=float)
 
 
-def _csv_rows(text: str) -> tuple[list[str] | None, list[list[str]]]:
-    rows = [row for row in csv.reader(text.splitlines()) if row and not row[0].lstrip().startswith("#")]
-    if not rows:
-        return None, []
-
-    def numeric(cell):
-        try:
-            float(cell)
-        except ValueError:
-            return False
-        return True
-
-    if all(numeric(cell) for cell in rows[0]):
-        return None, rows
-    return [cell.strip() for cell in rows[0]], rows[1:]
+def _numeric(cell) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
 
 
-def _csv_column(text: str, column, fail) -> np.ndarray:
-    header, rows = _csv_rows(text)
-    width = len(header) if header is not None else (len(rows[0]) if rows else 0)
+def _csv_rows(lines) -> tuple[list[str] | None, Iterator[list[str]]]:
+    """(header or None, the other rows) of CSV lines, comment lines left out; a first row not all numbers is the header."""
+    rows = (row for row in csv.reader(lines) if row and not row[0].lstrip().startswith("#"))
+    first = next(rows, None)
+    if first is None:
+        return None, iter(())
+    if all(_numeric(cell) for cell in first):
+        return None, itertools.chain([first], rows)
+    return [cell.strip() for cell in first], rows
+
+
+def _csv_column(lines, column, fail) -> np.ndarray:
+    header, rows = _csv_rows(lines)
+    first = next(rows, None)
+    width = len(header) if header is not None else (len(first) if first is not None else 0)
     if column is None:
         if width != 1:
             names = header if header is not None else list(range(width))
@@ -221,13 +261,14 @@ def _csv_column(text: str, column, fail) -> np.ndarray:
         if header is None or column not in header:
             fail(f"column = {column!r}: no such column (header: {header})")
         index = header.index(column)
-    values = []
+    values = array.array("d")
+    rows = itertools.chain([first], rows) if first is not None else rows
     for number, row in enumerate(rows, start=2 if header is not None else 1):
         try:
             values.append(float(row[index]))
         except (IndexError, ValueError):
             fail(f"row {number}: {','.join(row)[:40]!r} has no number in column {column if column is not None else 0}")
-    return np.asarray(values, dtype=float)
+    return np.frombuffer(values, dtype=float)
 
 
 def _netcdf_variable(path: Path, variable, fail) -> np.ndarray:
@@ -247,16 +288,14 @@ def _netcdf_variable(path: Path, variable, fail) -> np.ndarray:
 def _read_samples(path: Path, column, variable, fail) -> np.ndarray:
     suffix = path.suffix.lower()
     if suffix == ".npy":
-        array = np.load(path, allow_pickle=False)
-        if array.ndim != 1:
-            fail(f"holds an array of shape {array.shape}: one dimension expected")
-        return array.astype(float)
+        loaded = np.load(path, allow_pickle=False)
+        if loaded.ndim != 1:
+            fail(f"holds an array of shape {loaded.shape}: one dimension expected")
+        return loaded.astype(float)
     if suffix == ".nc":
         return _netcdf_variable(path, variable, fail)
-    text = path.read_text()
-    if suffix == ".csv":
-        return _csv_column(text, column, fail)
-    return _numbers_per_line(text, fail)
+    with path.open(newline="" if suffix == ".csv" else None) as lines:
+        return _csv_column(lines, column, fail) if suffix == ".csv" else _numbers_per_line(lines, fail)
 
 
 def _read_histogram(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
@@ -271,7 +310,7 @@ def _read_histogram(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
             return np.asarray(ds["edges"].values, dtype=float), np.asarray(ds["counts"].values, dtype=float)
     if suffix != ".csv":
         fail("a histogram is read from .csv (columns low, high, count) or .nc (variables edges, counts)")
-    text = path.read_text()
+    text = path.read_text().splitlines()
     header, _rows = _csv_rows(text)
     if header is None or not {"low", "high", "count"} <= set(header):
         fail(f"a histogram .csv needs a header with the columns low, high, count; got {header}")
@@ -329,8 +368,9 @@ def _check_histogram(edges: np.ndarray, counts: np.ndarray, fail) -> None:
 def _default_bins(n: int) -> int:
     # The finest allowed: coarser quantile bins flatten the upper tail's last
     # bin and inflate the variance (measured on the example file: 0.667 with
-    # 100 bins, 0.632 with 1000, against 0.631 for its samples).
-    return n // 10
+    # 100 bins, 0.632 with 1000, against 0.631 for its samples); but not past
+    # the bins where that excess is below the data's own error (MAX_DEFAULT_BINS).
+    return min(n // 10, MAX_DEFAULT_BINS)
 
 
 def read_table(spec: dict, key: str) -> dict:
@@ -377,6 +417,7 @@ def read_table(spec: dict, key: str) -> dict:
         raise ValueError(f"{key}.column = {format_value(column)}: must be a header name or a 0-based index")
     if variable is not None and not isinstance(variable, str):
         raise ValueError(f"{key}.variable = {format_value(variable)}: must be a variable name")
+    _check_names(spec, key)
     if not path.is_file():
         fail("no such file" if not path.exists() else "not a file")
     try:
@@ -413,6 +454,36 @@ def read_table(spec: dict, key: str) -> dict:
     return params | _table_params(edges, masses, slopes)
 
 
+#: What a column or variable name may not hold: it is copied into the
+#: pipeline's records (rule parameters, Snakemake's report), where a ``<``
+#: could open markup and a line break start a new line.
+_UNSAFE_NAME = re.compile(r"[<>\x00-\x1f\x7f-\x9f\u2028\u2029]")
+
+
+def _check_names(spec: dict, key: str) -> None:
+    for name in ("column", "variable"):
+        value = spec.get(name)
+        if isinstance(value, str) and _UNSAFE_NAME.search(value):
+            raise ValueError(
+                f"{key}.{name} = {value!r}: a {name} name may not hold <, > or control characters (line breaks "
+                "among them): it is copied into the pipeline's records and reports; rename it in the file"
+            )
+
+
+def _check_origin(spec: dict, key: str) -> None:
+    """What a table's spec says of its data file (kind, sha256, bins), checked as :func:`read_table` makes it.
+
+    They name the law's points and go into its records, as given.
+    """
+    kind, digest, bins = spec.get("kind"), spec.get("sha256"), spec.get("bins")
+    if kind is not None and kind not in KINDS:
+        raise ValueError(f"{key}.kind = {format_value(kind)}: choose one of {', '.join(KINDS)}")
+    if digest is not None and not (isinstance(digest, str) and re.fullmatch(r"[0-9a-f]{64}", digest)):
+        raise ValueError(f"{key}.sha256 = {format_value(digest)}: must be a sha256, 64 lowercase hex digits")
+    if bins is not None and (isinstance(bins, bool) or not isinstance(bins, int) or bins < 1):
+        raise ValueError(f"{key}.bins = {format_value(bins)}: must be an integer >= 1")
+
+
 def _table_params(edges, masses, slopes) -> dict:
     return {
         "edges": [float(e) for e in edges],
@@ -433,7 +504,7 @@ class Empirical(Family):
     reads_data = True
     linear_between_breakpoints = True  # linear on each bin (constant for a histogram)
     #: Keys a spec may hold besides family, truncate and normalisation.
-    keys = ("file", "kind", "column", "variable", "bins", "sha256", "edges", "masses", "slopes")
+    keys = ("file", "kind", "column", "variable", "bins", "sha256", "table", *TABLE_KEYS)
 
     @classmethod
     def parse(cls, spec, key):
@@ -443,16 +514,34 @@ class Empirical(Family):
                 f"{key}.{unknown[0]} = {format_value(spec[unknown[0]])}: unknown parameter for family 'empirical' "
                 f"(allowed: {', '.join(cls.keys)}, truncate, normalisation)"
             )
-        has_table = any(name in spec for name in ("edges", "masses", "slopes"))
+        has_table = any(name in spec for name in TABLE_KEYS)
+        stored = spec.get("table")
         if "file" in spec:
-            if has_table:
+            if has_table or stored is not None:
                 raise ValueError(f"{key}: give either a data file or a table (edges, masses), not both")
             return read_table(spec, key)
         if not has_table:
+            if stored is not None:
+                raise ValueError(
+                    f"{key}.table = {format_value(stored)}: the table (edges, masses, slopes) of this density is "
+                    "stored apart under its sha256: in the pipeline's results/tables/, and in the run datasets that "
+                    "use it (stickslip.tables)"
+                )
             raise ValueError(f"{key}: family 'empirical' needs a data file ({key}.file)")
-        table = _check_table(spec.get("edges"), spec.get("masses"), spec.get("slopes"), f"{key}.edges/masses/slopes")
+        where = f"{key}.edges/masses/slopes"
+        # A table stored apart comes back as it was written: checked, not rescaled, so its sha256 holds.
+        table = _check_table(spec.get("edges"), spec.get("masses"), spec.get("slopes"), where, stored is None)
+        if stored is not None and table_sha256(*table) != stored:
+            raise ValueError(f"{where}: the table has sha256 {table_sha256(*table)}, not the {stored} of {key}.table")
+        _check_names(spec, key)
+        _check_origin(spec, key)
         params = {name: spec[name] for name in ("kind", "sha256", "column", "variable", "bins") if name in spec}
         return params | _table_params(*table)
+
+    @classmethod
+    def table(cls, params):
+        arrays = {name: np.asarray(params[name], dtype=float) for name in TABLE_KEYS}
+        return {"sha256": table_sha256(*arrays.values()), **arrays}
 
     @classmethod
     def identity(cls, params):

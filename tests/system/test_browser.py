@@ -1,19 +1,12 @@
 """The report and the comparison page, rendered in a real (headless) browser.
 
-Needs playwright (the test extra) and Debian's chromium-headless-shell
-(``.ci/run`` installs it). Where either is missing the tests are skipped,
-saying why, except under CI (``CI=true``), where they fail.
+The browser is that of tests/system/conftest.py.
 """
 
 import math
-import os
-import shutil
 
-import pytest
 from runs import TINY_REPORT
 
-BROWSER = shutil.which("chromium-headless-shell") or "/usr/bin/chromium-headless-shell"
-IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 FIGURES = (
     "fig1_schematic",
     "fig2_dynamics",
@@ -26,35 +19,6 @@ FIGURES = (
     "limits_law",
 )
 CONSTANTS = ("α", "β", "c1", "c2", "λ/d")
-
-
-@pytest.fixture(scope="module")
-def browser():
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError as error:
-        if IN_CI:
-            raise
-        pytest.skip(f"playwright is not installed ({error})")
-    if not os.path.exists(BROWSER):
-        if IN_CI:
-            pytest.fail(f"{BROWSER} is missing: .ci/run installs Debian's chromium-headless-shell")
-        pytest.skip(f"no headless browser: {BROWSER} (apt-get install chromium-headless-shell)")
-    with sync_playwright() as playwright:
-        # --no-sandbox: Chromium's sandbox refuses to run as root, as CI does.
-        browser = playwright.chromium.launch(executable_path=BROWSER, args=["--no-sandbox"])
-        yield browser
-        browser.close()
-
-
-@pytest.fixture
-def page(browser):
-    page = browser.new_page()
-    errors = []
-    page.on("pageerror", lambda error: errors.append(str(error)))
-    yield page
-    page.close()
-    assert not errors, f"JavaScript errors: {errors}"
 
 
 def test_comparison_page_shows_every_constant_beside_the_paper(tiny_run, page):
