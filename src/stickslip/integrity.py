@@ -105,11 +105,16 @@ def damage(point, *, full: bool = True) -> str | None:
 
 
 @functools.lru_cache(maxsize=64)
-def _distribution_id(spec_json: str) -> str:
+def _distribution_id(spec_json: str, results: str) -> str:
+    """The distribution id of a point's recorded spec; a compact spec's table is read from ``results/tables``."""
     from .forces import make_distribution
     from .grid import distribution_id
+    from .tables import read_tables, table_path
 
-    return distribution_id(make_distribution(json.loads(spec_json)))
+    spec = json.loads(spec_json)
+    stored = table_path(spec, results) if isinstance(spec, dict) else None
+    tables = None if stored is None else read_tables([stored])
+    return distribution_id(make_distribution(spec, tables=tables))
 
 
 def _recorded_parameters(point: Path) -> dict:
@@ -121,7 +126,8 @@ def _recorded_parameters(point: Path) -> dict:
         T = [float(value) for value in nc["T"][:]]
         mu = float(nc["mu"][...])
     return {
-        "distribution": _distribution_id(attrs["distribution"]),
+        # A point is <results>/points/<distribution>/<curve>/T<T'>.nc: its tables are in <results>/tables.
+        "distribution": _distribution_id(attrs["distribution"], str(point.parents[3])),
         "fluctuating": str(attrs["fluctuating_force"]),
         "integrator": str(attrs["integrator"]),
         "tau": float(attrs["tau"]),

@@ -182,7 +182,8 @@ from snakemake.iocontainers import Snakemake
 marks["snakemake preamble"] = time.time() - t_start
 wildcards, spec, output, threads = json.loads(sys.argv[3])
 snakemake = types.SimpleNamespace(
-    wildcards=wildcards, params=types.SimpleNamespace(spec=spec), log=[output + ".log"],
+    wildcards=wildcards, params=types.SimpleNamespace(spec=spec), input=types.SimpleNamespace(tables=[]),
+    log=[output + ".log"],
     output=types.SimpleNamespace(point=output, checksum=output + ".sha256"),
     rule="simulate", threads=threads,
 )
