@@ -2,7 +2,7 @@
 
 from stickslip import provenance
 from stickslip.datasets import tabulate_distribution
-from stickslip.forces import make_distribution
+from stickslip.forces import UNMARKED_STREAM, make_distribution
 from stickslip.io import start_log, write_dataset
 
 log = start_log(snakemake.log[0])
@@ -14,7 +14,7 @@ table = tabulate_distribution(
     bins=settings["bins"],
     f_max=settings["f_max"],
     seed=settings["seed"],
-    stream=settings.get("stream", 1),
+    stream=settings.get("stream", UNMARKED_STREAM),
 )
 log.info(
     "%s: mean %.6f variance %.6f; sample mean %.6f variance %.6f",

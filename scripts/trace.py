@@ -1,6 +1,7 @@
 """Rule trace: a short recorded trajectory (figure 2)."""
 
 from stickslip import provenance
+from stickslip.forces import UNMARKED_STREAM
 from stickslip.io import start_log, write_dataset
 from stickslip.simulation import trajectory
 
@@ -17,7 +18,7 @@ trace = trajectory(
     tau=s["tau"],
     fluctuating=s["fluctuating"],
     samples_per_interval=s["samples_per_interval"],
-    stream=s.get("stream", 1),
+    stream=s.get("stream", UNMARKED_STREAM),
 )
 log.info("%d samples, %d events", trace.sizes["t"], trace.sizes["event"])
 trace.attrs.update(provenance.attributes())

@@ -13,3 +13,30 @@ try:
     __version__ = version("stickslip")
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0+unknown"
+
+#: The public API at the top level, ``stickslip.simulate(...)``: name -> module.
+#: Loaded on first use (PEP 562), not here: the simulation loads numba and the
+#: force families scipy, about 1 s that ``import stickslip`` (and a solver
+#: that only reads a wall law) should not pay.
+_EXPORTS = {
+    "simulate": "simulation",
+    "WallLaw": "wall_law",
+    "make_distribution": "forces",
+}
+
+__all__ = ["WallLaw", "__version__", "make_distribution", "simulate"]
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'stickslip' has no attribute {name!r}")
+    from importlib import import_module
+
+    value = getattr(import_module(f".{module}", __name__), name)
+    globals()[name] = value  # once: later look-ups do not come here
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -19,13 +19,18 @@ points, and ``--job`` the start of a point job (process start to first
 interval), in a copy of the workflow of ``--workflow``
 (:mod:`stickslip.workflow_benchmark`).
 
-Goals (issue "Simulation core"): the exact kernel at >= 20 million intervals
-per second; a whole simulation (drawing + kernel) at >= 50 % of the rate of
-drawing the forces alone; the kernel >= 30 times the Euler reference at
-dt = 1e-3. Issue 11: stream 2's forces at >= 80 M/s for the default
-distribution and >= 50 M/s for every family and truncation; a whole
-simulation at >= 40 M intervals/s; 10^4 points planned in <= 20 s;
-<= 0.5 s from the start of a point job to its first interval.
+The targets the package is developed against (the ``goal`` columns of the
+output): the exact kernel at >= 20 million intervals per second; a whole
+simulation (drawing + kernel) at >= 50 % of the rate of drawing the forces
+alone; the kernel >= 30 times the Euler reference at dt = 1e-3; stream 2's
+forces at >= 80 M/s for the default distribution and >= 50 M/s for every
+family and truncation; a whole simulation at >= 40 M intervals/s.
+
+What it tells you: how fast this machine simulates, beside the rates that
+the cost estimates of the pipeline and of `stickslip simulate` assume
+(stickslip.planning; they decide what --max-cpu-hours refuses). Well below
+them, expect runs to take longer than their plan says. The ratios say where
+the time goes: drawing the forces, or integrating the motion.
 """
 
 from __future__ import annotations

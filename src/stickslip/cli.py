@@ -28,17 +28,49 @@ from pathlib import Path
 
 from . import __version__
 from .benchmark import positive_int
+from .defaults import DEFAULT_MU, DEFAULT_STREAM, STREAMS
 from .planning import DEFAULT_MAX_CPU_HOURS
 
 PROG = "stickslip"
 
-#: Exit status for a value the package refused (argparse uses 2 for bad syntax).
+#: Exit status of a command that could not do its work: a file it cannot
+#: read or write, damaged points, a simulation over its CPU budget. A bad
+#: command line, in its syntax or in any option's value, exits with
+#: argparse's status 2, its usage and a message naming the option and value.
 EXIT_BAD_VALUE = 1
 
 
+def _checked(kind, name=None):
+    """An argparse ``type``: the text as ``kind``, then checked as :func:`stickslip.simulation.simulate` checks ``name``.
+
+    The package's message (``name = value: reason``) becomes the option's
+    error, so every bad value exits as bad syntax does.
+    """
+
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"invalid {kind.__name__} value: {text!r}") from None
+        if name is None:
+            return value
+        from .simulation import check_T, check_value
+
+        try:
+            return float(check_T(value)[0]) if name == "T" else check_value(name, value)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    parse.__name__ = kind.__name__  # argparse names the type in its messages
+    return parse
+
+
 def _distribution_argument(text: str):
-    """``--distribution`` value: a JSON mapping, or a bare family name."""
+    """``--distribution`` value: a JSON mapping, or a bare family name, that makes a distribution."""
+    from .forces import make_distribution
+
     text = text.strip()
+    spec = text
     if text.startswith("{"):
         try:
             spec = json.loads(text)
@@ -46,8 +78,40 @@ def _distribution_argument(text: str):
             raise argparse.ArgumentTypeError(f"not valid JSON ({error.msg} at character {error.pos}): {text}") from None
         if not isinstance(spec, dict):
             raise argparse.ArgumentTypeError(f"must be a JSON object or a family name: {text}")
-        return spec
+    try:
+        make_distribution(spec)
+    except (ValueError, OSError) as error:  # OSError: an empirical family's data file
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return spec
+
+
+def _output_argument(text: str) -> str:
+    """``--output`` value: a file in a folder that exists, and not something other than a regular file."""
+    from .io import check_target
+
+    folder = Path(text).parent
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise argparse.ArgumentTypeError(f"{text}: the folder {folder} {what} (create it first)")
+    try:
+        check_target(text)
+    except FileExistsError as error:
+        raise argparse.ArgumentTypeError(error.strerror) from None
     return text
+
+
+def _stream_argument(text: str) -> int:
+    """``--stream`` value: a force stream version of :data:`stickslip.forces.STREAMS`."""
+    from .forces import check_stream
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    try:
+        return check_stream(value)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def _replicas_argument(text: str) -> int:
@@ -97,14 +161,14 @@ def _add_simulate(subparsers) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument(
-        "T", type=float, nargs="+", metavar="T'", help="mean rescaled tangential forces, each in [0, 1)"
+        "T", type=_checked(float, "T"), nargs="+", metavar="T'", help="mean rescaled tangential forces, each in [0, 1)"
     )
     parser.add_argument(
         "--mu",
-        type=float,
-        default=0.6438,
+        type=_checked(float, "mu"),
+        default=DEFAULT_MU,
         help=(
-            "particle-wall friction coefficient (default: 0.6438, the pipeline's paper run; "
+            f"particle-wall friction coefficient (default: {DEFAULT_MU:g}, the pipeline's paper run's; "
             "the paper does not state it)"
         ),
     )
@@ -115,7 +179,10 @@ def _add_simulate(subparsers) -> None:
         help="rearrangement intervals averaged over per replica (default: 100000)",
     )
     parser.add_argument(
-        "--burn-in", type=int, default=1_000, help="leading intervals discarded, the run starts at rest (default: 1000)"
+        "--burn-in",
+        type=_checked(int, "burn_in"),
+        default=1_000,
+        help="leading intervals discarded, the run starts at rest (default: 1000)",
     )
     parser.add_argument(
         "--replicas",
@@ -123,7 +190,9 @@ def _add_simulate(subparsers) -> None:
         default=8,
         help="independent replicas, at least 2: the standard errors come from their spread (default: 8)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="base seed of the replicas' streams (default: 0)")
+    parser.add_argument(
+        "--seed", type=_checked(int, "seed"), default=0, help="base seed of the replicas' streams (default: 0)"
+    )
     parser.add_argument(
         "--distribution",
         type=_distribution_argument,
@@ -143,10 +212,23 @@ def _add_simulate(subparsers) -> None:
     )
     parser.add_argument(
         "--integrator",
+        type=_checked(str, "integrator"),
         default="exact",
         help="exact (event-driven, the default) or euler-<dt>, forward Euler with step dt in t' (e.g. euler-0.01)",
     )
-    parser.add_argument("--tau", type=float, default=1.0, help="rearrangement time in t' (default: 1, the paper's)")
+    parser.add_argument(
+        "--tau", type=_checked(float, "tau"), default=1.0, help="rearrangement time in t' (default: 1, the paper's)"
+    )
+    parser.add_argument(
+        "--stream",
+        type=_stream_argument,
+        default=DEFAULT_STREAM,
+        help=(
+            f"force stream version: which exact sampler draws the forces (default: {DEFAULT_STREAM}, that of every "
+            "pipeline run, so that a point of the pipeline comes out the same; 1 reproduces points made before "
+            "version 2). " + "; ".join(f"{k}: {v}" for k, v in STREAMS.items())
+        ),
+    )
     parser.add_argument(
         "--max-cpu-hours",
         type=_hours,
@@ -161,10 +243,11 @@ def _add_simulate(subparsers) -> None:
     parser.add_argument(
         "--output",
         "-o",
+        type=_output_argument,
         metavar="FILE.nc",
         help=(
             "write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing; "
-            "an existing FILE.nc is replaced only if it is a regular file"
+            "its folder must exist; an existing FILE.nc is replaced only if it is a regular file"
         ),
     )
     parser.set_defaults(run=_run_simulate)
@@ -203,7 +286,7 @@ def _add_benchmark(subparsers) -> None:
     parser = subparsers.add_parser(
         "benchmark",
         help="measure the speed of the exact kernel (python -m stickslip.benchmark)",
-        # The module docstring's first paragraph says what is measured, the last the goals.
+        # The module docstring's first paragraph says what is measured, the last what a user learns from it.
         description=benchmark.__doc__.split("\n\n")[0].replace("\n", " "),
         epilog=benchmark.__doc__.strip().split("\n\n")[-1].replace("\n", " "),
     )
@@ -277,7 +360,6 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
-    from .forces import DEFAULT_STREAM
     from .io import check_target
     from .planning import check_cli_budget, cpu_seconds
     from .simulation import check_parameters, simulate
@@ -301,7 +383,7 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
         burn_in=args.burn_in,
         integrator=args.integrator,
         tau=args.tau,
-        stream=DEFAULT_STREAM,
+        stream=args.stream,
     )
     check_cli_budget(len(args.T) * seconds / 3600, args.max_cpu_hours)
     if args.output is not None:
@@ -317,6 +399,7 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
         tau=args.tau,
         fluctuating=args.fluctuating,
         integrator=args.integrator,
+        stream=args.stream,
     )
     if args.output is not None:
         from . import provenance
@@ -333,7 +416,8 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
     sliding = ordered.sliding_fraction.mean("replica").values
     print(
         f"# {ds.attrs['distribution_label']}, {ds.attrs['fluctuating_force']} fluctuating, mu = {args.mu:g}, "
-        f"tau = {args.tau:g}; {args.replicas} replicas x {args.intervals} intervals, seed {args.seed}"
+        f"tau = {args.tau:g}; {args.replicas} replicas x {args.intervals} intervals, seed {args.seed}, "
+        f"stream {args.stream}"
     )
     rows = [
         [

@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 
 from . import provenance
-from .forces import ForceDistribution
+from .forces import DEFAULT_STREAM, ForceDistribution
 from .grid import AXES, RunGrid
 from .integrity import REMEDY
 from .statistics import pooled_statistics
@@ -51,7 +51,7 @@ def tabulate_distribution(
     bins: int,
     f_max: float,
     seed: int,
-    stream: int = 1,
+    stream: int = DEFAULT_STREAM,
 ) -> xr.Dataset:
     """Pdf and cdf on a grid, and the histogram and moments of an exact sample.
 

@@ -32,8 +32,8 @@ restricted to the truncation window (the plain raw mean, ``raw_mean``, if
 untruncated).
 
 All samplers are exact. Which one draws the nodes is the *force stream
-version* (:data:`STREAMS`; a point's ``stream``): version 1, the default and
-every result before it, uses the family's own sampler (rejection for mueth),
+version* (:data:`STREAMS`; a point's ``stream``): version 1, every result
+made before version 2 (:data:`UNMARKED_STREAM`), uses the family's own sampler (rejection for mueth),
 numpy's generator methods, or the inverse cdf; version 2 uses the
 table-driven rejection sampler of :mod:`stickslip.table_sampler` for every
 family (an alias table over a piecewise-constant majorant of the true pdf,
@@ -42,6 +42,7 @@ between breakpoints, an alias table over the pieces and each piece's exact
 inverse cdf). The two give
 different numbers from the same generator, so a stream version is part of a
 point's identity and of its seed derivation (:mod:`stickslip.simulation`).
+Version 2 is the default (:data:`DEFAULT_STREAM`), that of every shipped run.
 
 (About 550 lines, most of them the docstrings of the public object's
 properties; the families' numerics are in :mod:`stickslip.families`.)
@@ -58,6 +59,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import empirical  # noqa: F401  (registers the empirical family)
+from .defaults import DEFAULT_STREAM, STREAMS, UNMARKED_STREAM
 from .families import FAMILIES, Family, format_value
 
 __all__ = [
@@ -65,22 +67,11 @@ __all__ = [
     "DEFAULT_STREAM",
     "FAMILIES",
     "STREAMS",
+    "UNMARKED_STREAM",
     "ForceDistribution",
     "check_stream",
     "make_distribution",
 ]
-
-#: Force stream versions: which sampler turns a generator's uniforms into
-#: force nodes. Results of different versions are different numbers.
-STREAMS = {
-    1: "the family's own exact sampler (rejection for mueth, numpy's generator methods, or the inverse cdf)",
-    2: "exact table-driven rejection (stickslip.table_sampler: alias table over a piecewise-constant "
-    "majorant of the pdf, the family's own sampler beyond it)",
-}
-
-#: The stream of every point unless its run says otherwise: the one all
-#: results before version 2 were made with.
-DEFAULT_STREAM = 1
 
 
 def check_stream(value, key: str = "stream") -> int:
@@ -532,8 +523,8 @@ class ForceDistribution:
         n : int
             Number of draws, >= 0.
         stream : int
-            Force stream version, a key of :data:`STREAMS`: 1 (the default)
-            the family's own sampler, 2 the table-driven sampler.
+            Force stream version, a key of :data:`STREAMS`: 1 the family's
+            own sampler, 2 (:data:`DEFAULT_STREAM`) the table-driven sampler.
 
         Returns
         -------

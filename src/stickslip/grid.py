@@ -16,7 +16,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 from .dynamics import parse_integrator
-from .forces import DEFAULT_STREAM, ForceDistribution, check_stream, make_distribution
+from .forces import UNMARKED_STREAM, ForceDistribution, check_stream, make_distribution
 
 #: Grid axes in the order of the dataset dimensions (``replica`` comes last).
 AXES = ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed", "T")
@@ -77,7 +77,7 @@ def stream_suffix(stream: int) -> str:
     had versions are version 1 and have no suffix, so a later default keeps
     its suffix and can never be read from their files.
     """
-    return "" if stream == 1 else f"{_STREAM_PREFIX}{stream}"
+    return "" if stream == UNMARKED_STREAM else f"{_STREAM_PREFIX}{stream}"
 
 
 def format_value(value) -> str:
@@ -112,7 +112,9 @@ class Point:
 
     ``stream`` is the force stream version (:data:`stickslip.forces.STREAMS`)
     of the run, not an axis: points of different versions are different
-    points (their own files, their own seeds), never mixed in one run.
+    points (their own files, their own seeds), never mixed in one run. Left
+    out, it is :data:`stickslip.forces.UNMARKED_STREAM`, the stream of a path
+    without a ``_stream<N>`` suffix.
     """
 
     distribution: str
@@ -125,7 +127,7 @@ class Point:
     replicas: int
     seed: int
     T: float
-    stream: int = DEFAULT_STREAM
+    stream: int = UNMARKED_STREAM
 
     @property
     def path(self) -> str:
@@ -153,7 +155,7 @@ class Point:
         convert = {"str": str, "float": float, "int": int}
         values = {name: convert[types[name]](wildcards[name]) for name in types}
         suffix = wildcards["stream"]
-        stream = int(suffix.removeprefix(_STREAM_PREFIX)) if suffix else 1
+        stream = int(suffix.removeprefix(_STREAM_PREFIX)) if suffix else UNMARKED_STREAM
         return cls(**values, stream=check_stream(stream, key=f"point stream {suffix!r}"))
 
 
@@ -172,7 +174,8 @@ class RunGrid:
     def __init__(self, config: dict, key: str = "config"):
         self.name = config["name"]
         # A top-level key, not an axis: one run, one stream (config/README.md).
-        self.stream = check_stream(config.get("stream", DEFAULT_STREAM), key=f"{key}: stream")
+        # A config without it predates stream versions: it keeps its points.
+        self.stream = check_stream(config.get("stream", UNMARKED_STREAM), key=f"{key}: stream")
         grid = config["grid"]
         self.distributions: dict[str, ForceDistribution] = {
             label: make_distribution(spec, key=f"{key}: grid.distribution.{label}")

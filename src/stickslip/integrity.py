@@ -131,7 +131,7 @@ def _recorded_parameters(point: Path) -> dict:
         "replicas": int(attrs["replicas"]),
         "seed": int(attrs["seed"]),
         "T": T[0] if len(T) == 1 else T,
-        # As on the points: written only for a stream other than 1.
+        # As on the points: written only for a stream other than 1 (forces.UNMARKED_STREAM).
         "stream": int(attrs.get("force_stream", 1)),
     }
 

@@ -27,7 +27,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import dynamics
-from .forces import DEFAULT_STREAM, STREAMS, ForceDistribution, check_stream, make_distribution
+from .defaults import DEFAULT_MU, DEFAULT_STREAM
+from .forces import STREAMS, ForceDistribution, check_stream, make_distribution
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -177,17 +178,8 @@ def _check_seed(name, value):
         raise ValueError(f"{error} (2**63 - 1: seeds are stored as 64-bit NetCDF attributes)") from None
 
 
-def check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact", seed=0):
-    """The validated parameters of a simulation: (T as a 1-D float array, and a dict of the rest).
-
-    :func:`simulate_dict` checks its arguments so; a caller that must check
-    them before it decides to run (the CLI's cost estimate) calls it first.
-
-    Raises
-    ------
-    ValueError
-        If a parameter is invalid; every message reads ``name = value: reason``.
-    """
+def check_T(T) -> np.ndarray:
+    """T' values as a non-empty 1-D float array, each in [0, 1), else ValueError naming the value."""
     raw = np.atleast_1d(np.asarray(T))
     # asarray(..., dtype=float) would turn '0.5' into 0.5; refuse non-numbers instead.
     if raw.dtype.kind not in "iuf":
@@ -201,17 +193,65 @@ def check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, inte
             f"T = {float(bad[0])!r}: T' must be in [0, 1); at T' >= 1 the mean force drives "
             "the particle and it accelerates without bound (no steady state)"
         )
-    checked = {
-        "mu": _positive("mu", mu, "the friction coefficient", MIN_MU, MAX_MU),
-        "intervals": _integer("intervals", intervals, 1),
-        "burn_in": _integer("burn_in", burn_in, 0),
-        "replicas": _integer("replicas", replicas, 1),
-        "tau": _positive("tau", tau, "the rearrangement time", MIN_TAU, MAX_TAU),
-        "seed": _check_seed("seed", seed),
-    }
-    if not isinstance(fluctuating, str) or fluctuating not in dynamics.FLUCTUATING_FORCES:
-        raise ValueError(f"fluctuating = {fluctuating!r}: choose one of {dynamics.FLUCTUATING_FORCES}")
-    dynamics.parse_integrator(integrator)
+    return T
+
+
+def check_value(name: str, value):
+    """One simulation parameter checked as :func:`simulate` checks it: the value, or ValueError.
+
+    Parameters
+    ----------
+    name : {"mu", "intervals", "burn_in", "replicas", "tau", "seed", "fluctuating", "integrator"}
+        The keyword of :func:`simulate`.
+    value
+        Its value.
+
+    Returns
+    -------
+    float, int or str
+        The value as :func:`simulate` uses it (``2.0`` intervals become 2).
+
+    Raises
+    ------
+    ValueError
+        Reading ``name = value: reason``.
+    """
+    if name == "mu":
+        return _positive("mu", value, "the friction coefficient", MIN_MU, MAX_MU)
+    if name == "tau":
+        return _positive("tau", value, "the rearrangement time", MIN_TAU, MAX_TAU)
+    if name in ("intervals", "replicas"):
+        return _integer(name, value, 1)
+    if name == "burn_in":
+        return _integer(name, value, 0)
+    if name == "seed":
+        return _check_seed("seed", value)
+    if name == "fluctuating":
+        if not isinstance(value, str) or value not in dynamics.FLUCTUATING_FORCES:
+            raise ValueError(f"fluctuating = {value!r}: choose one of {dynamics.FLUCTUATING_FORCES}")
+        return value
+    if name == "integrator":
+        dynamics.parse_integrator(value)
+        return value
+    raise KeyError(name)
+
+
+def check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact", seed=0):
+    """The validated parameters of a simulation: (T as a 1-D float array, and a dict of the rest).
+
+    :func:`simulate_dict` checks its arguments so; a caller that must check
+    them before it decides to run (the CLI's cost estimate) calls it first.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is invalid; every message reads ``name = value: reason``.
+    """
+    T = check_T(T)
+    given = {"mu": mu, "intervals": intervals, "burn_in": burn_in, "replicas": replicas, "tau": tau, "seed": seed}
+    checked = {name: check_value(name, value) for name, value in given.items()}
+    check_value("fluctuating", fluctuating)
+    check_value("integrator", integrator)
     return T, checked
 
 
@@ -391,27 +431,105 @@ def _check_finite_statistics(stats: dict, T, **parameters) -> None:
         )
 
 
-def simulate(T, **parameters) -> xr.Dataset:
-    """:func:`simulate_dict` as an ``xarray.Dataset``: per-replica time averages of every T' and replica.
+def simulate(
+    T,
+    *,
+    mu: float = DEFAULT_MU,
+    distribution=None,
+    intervals: int = 100_000,
+    burn_in: int = 1_000,
+    replicas: int = 8,
+    seed: int = 0,
+    tau: float = 1.0,
+    fluctuating: str = "P",
+    integrator: str = "exact",
+    threads: int = 1,
+    stream: int = DEFAULT_STREAM,
+) -> xr.Dataset:
+    """Simulate every T' for every replica: per-replica time averages, as an ``xarray.Dataset``.
+
+    Each replica is one long run of the fluctuating force from its own random
+    stream; all T' of a replica see the same forces. The defaults are those
+    of the pipeline's paper run (``config/config.yaml``) but for the counts:
+    its point at T' = 0.5 is ``simulate(0.5, intervals=4_000_000,
+    replicas=16, seed=20080101)``. Everything is in the paper's reduced
+    units (dimensionless): forces over the mean normal force <P>, the
+    rescaled time t', velocities V' = V sqrt(m/(<P> d)).
 
     Parameters
     ----------
-    T : array_like, shape (n_T,)
-        Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
-    **parameters
-        The keywords of :func:`simulate_dict` (``mu``, required, the
-        distribution, counts, seed, integrator, threads, stream).
+    T : float or array_like of float, shape (n_T,)
+        Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1)
+        (1 is the Coulomb limit, where no steady state exists).
+    mu : float, default :data:`stickslip.defaults.DEFAULT_MU`
+        Particle-wall friction coefficient, in [``MIN_MU``, ``MAX_MU``].
+        The default is the pipeline's (the paper does not state its mu).
+    distribution : str, mapping or ForceDistribution, optional
+        Distribution of the fluctuating force's nodes, rescaled to unit mean:
+        a family name (``"exponential"``) or a spec such as ``{"family":
+        "mueth", "b": 0.75}`` (:func:`stickslip.forces.make_distribution`);
+        default: Mueth et al. (1998), the paper's.
+    intervals : int, default 100000
+        Rearrangement intervals averaged over per replica, after the burn-in, >= 1.
+    burn_in : int, default 1000
+        Leading intervals discarded (the run starts at rest), >= 0.
+    replicas : int, default 8
+        Independent replicas, >= 1 (standard errors need >= 2).
+    seed : int, default 0
+        Base seed in [0, 2**63 - 1]; the replicas' streams derive from it
+        (:func:`seed_derivation`).
+    tau : float, default 1.0
+        Rearrangement time in t' (1 in the paper), in [``MIN_TAU``, ``MAX_TAU``].
+    fluctuating : {"P", "T"}, default "P"
+        Which force fluctuates: the normal force (the paper) or the
+        tangential force, whose mean is then T' while P' = 1.
+    integrator : str, default "exact"
+        ``"exact"`` (the event-driven kernel) or ``"euler-<dt>"`` (forward
+        Euler with step dt in t').
+    threads : int, default 1
+        Threads (>= 1), each running a group of replicas side by side; the
+        result is bit-identical for every value.
+    stream : int, default :data:`stickslip.forces.DEFAULT_STREAM`
+        Force stream version (:data:`stickslip.forces.STREAMS`): 2, the
+        default and that of every shipped run, the table-driven sampler; 1
+        the family's own samplers, of the points made before version 2 (ask
+        for it to reproduce one). Part of the seed derivation, so the
+        versions give different numbers.
 
     Returns
     -------
     xarray.Dataset
-        Dims (T, replica); the variables of ``_VARIABLES``, each with
-        ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
-        parameters in the attributes.
+        Dims (T, replica): the variables of ``_VARIABLES`` (``velocity_mean``
+        <V'>, ``temperature`` theta', ``sliding_fraction`` ...), each with
+        ``long_name`` and ``units`` ("1", dimensionless); scalar coordinate
+        ``mu``; the run's parameters in the attributes.
+
+    Raises
+    ------
+    ValueError
+        If an argument is invalid; the message reads ``name = value: reason``.
+
+    See Also
+    --------
+    simulate_dict : the same without xarray, as a point job writes it.
+    stickslip.statistics.pooled_statistics : <V'>, theta' and their standard errors over replicas.
     """
     import xarray as xr
 
-    contents = simulate_dict(T, **parameters)
+    contents = simulate_dict(
+        T,
+        mu=mu,
+        distribution=distribution,
+        intervals=intervals,
+        burn_in=burn_in,
+        replicas=replicas,
+        seed=seed,
+        tau=tau,
+        fluctuating=fluctuating,
+        integrator=integrator,
+        threads=threads,
+        stream=stream,
+    )
 
     def variables(kind):
         return {name: (var["dims"], var["data"], var["attrs"]) for name, var in contents[kind].items()}
@@ -424,7 +542,7 @@ def simulate(T, **parameters) -> xr.Dataset:
 def simulate_dict(
     T,
     *,
-    mu: float,
+    mu: float = DEFAULT_MU,
     distribution=None,
     intervals: int = 100_000,
     burn_in: int = 1_000,
@@ -447,7 +565,8 @@ def simulate_dict(
     T : array_like, shape (n_T,)
         Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1).
     mu : float
-        Particle-wall friction coefficient, in [``MIN_MU``, ``MAX_MU``].
+        Particle-wall friction coefficient, in [``MIN_MU``, ``MAX_MU``]
+        (default :data:`stickslip.defaults.DEFAULT_MU`).
     distribution : mapping or ForceDistribution, optional
         Distribution of the fluctuating force's nodes (unit mean); a spec such
         as ``{"family": "mueth", "b": 0.75}``; default: Mueth et al.
@@ -473,9 +592,10 @@ def simulate_dict(
         result is bit-identical for every value; more threads than replicas
         are not used.
     stream : int
-        Force stream version (:data:`stickslip.forces.STREAMS`): 1, the
-        default, the family's own samplers; 2 the table-driven sampler. Part
-        of the seed derivation, so the versions give different numbers.
+        Force stream version (:data:`stickslip.forces.STREAMS`): 2, the
+        default (:data:`stickslip.forces.DEFAULT_STREAM`), the table-driven
+        sampler; 1 the family's own samplers. Part of the seed derivation,
+        so the versions give different numbers.
 
     Returns
     -------
@@ -551,7 +671,7 @@ def simulate_dict(
 def trajectory(
     T: float,
     *,
-    mu: float,
+    mu: float = DEFAULT_MU,
     distribution=None,
     intervals: int = 20,
     burn_in: int = 100,

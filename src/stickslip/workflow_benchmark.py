@@ -8,7 +8,7 @@ its exit. Both run the workflow of a checkout (``--workflow``, by default
 the current directory) in a temporary copy, so its ``results/`` are never
 touched, with this Python.
 
-Planning goal (issue 11): 10^4 points planned in <= 20 s. Job goal: <= 0.5 s
+Planning goal: 10^4 points planned in <= 20 s. Job goal: <= 0.5 s
 from process start to the first interval.
 """
 

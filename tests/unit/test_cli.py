@@ -57,6 +57,7 @@ def test_simulate_options_reach_the_simulation(capsys):
 
 def test_simulate_output_round_trips_and_info_describes_it(tmp_path, capsys):
     path = tmp_path / "out" / "run.nc"
+    path.parent.mkdir()  # the command refuses a folder that does not exist (tests/unit/test_api.py)
     assert main(["simulate", "0.2", "0.6", *TINY, "--distribution", "uniform", "--output", str(path)]) == 0
     assert str(path) in capsys.readouterr().out
     assert [p.name for p in path.parent.iterdir()] == ["run.nc"]  # no temporary file left behind
@@ -145,19 +146,27 @@ def test_bad_syntax_exits_2_naming_the_option(args, message, capsys):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["simulate", "1.2"], "T = 1.2: T' must be in [0, 1)"),
-        (["simulate", "0.5", "--mu", "-1"], "mu = -1.0: the friction coefficient must be > 0"),
-        (["simulate", "0.5", "--tau", "0"], "tau = 0.0: the rearrangement time must be > 0"),
-        (["simulate", "0.5", "--distribution", "lognormal"], "distribution.family = 'lognormal': unknown"),
-        (["simulate", "0.5", "--distribution", '{"family": "gamma", "k": -1}'], "distribution.k = -1: must be > 0"),
+        (["simulate", "1.2"], "argument T': T = 1.2: T' must be in [0, 1)"),
+        (["simulate", "0.5", "--mu", "-1"], "argument --mu: mu = -1.0: the friction coefficient must be > 0"),
+        (["simulate", "0.5", "--tau", "0"], "argument --tau: tau = 0.0: the rearrangement time must be > 0"),
+        (
+            ["simulate", "0.5", "--distribution", "lognormal"],
+            "argument --distribution: distribution.family = 'lognormal': unknown",
+        ),
+        (
+            ["simulate", "0.5", "--distribution", '{"family": "gamma", "k": -1}'],
+            "argument --distribution: distribution.k = -1: must be > 0",
+        ),
     ],
 )
-def test_values_the_package_refuses_exit_1_with_its_message(args, message, capsys):
-    assert main(args) == 1
+def test_values_the_package_refuses_exit_2_with_its_message(args, message, capsys):
+    # A bad value is a bad command line, as bad syntax is: argparse's status 2 and the option named.
+    with pytest.raises(SystemExit) as exit_:
+        main(args)
+    assert exit_.value.code == 2
     err = capsys.readouterr().err
-    assert err.startswith("stickslip simulate: error: ")
-    assert message in err
-    assert len(err.strip().splitlines()) == 1
+    assert err.startswith("usage: stickslip simulate")
+    assert f"stickslip simulate: error: {message}" in err
 
 
 def test_info_on_a_missing_file_is_a_one_line_error(tmp_path, capsys):

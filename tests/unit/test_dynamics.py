@@ -17,8 +17,9 @@ EPS = np.finfo(float).eps
 
 
 def default_nodes(n, seed=0):
+    # Force stream 1, the default when these seeds were chosen (the tolerances are set on its nodes).
     distribution = make_distribution(DEFAULT_SPEC)
-    return draw_nodes(replica_generator(seed, distribution, 0), distribution, n)
+    return draw_nodes(replica_generator(seed, distribution, 0, stream=1), distribution, n, stream=1)
 
 
 def run(nodes, T, mu=1.0, tau=1.0, tangential=False, n_skip=0):
@@ -303,8 +304,9 @@ def test_batches_join_without_a_seam():
 
     distribution = make_distribution(DEFAULT_SPEC)
     n = 2 * CHUNK_INTERVALS + 123
-    acc = run_replicas([0.4], 1.0, distribution, n - 10, 10, seed=2, replicas=[1])[0]
-    nodes = draw_nodes(replica_generator(2, distribution, 1), distribution, n)
+    # Stream 1, where rtol 1e-13 was set (stream 2's seam: tests/unit/test_streams.py).
+    acc = run_replicas([0.4], 1.0, distribution, n - 10, 10, seed=2, replicas=[1], stream=1)[0]
+    nodes = draw_nodes(replica_generator(2, distribution, 1, stream=1), distribution, n, stream=1)
     _, whole = run(nodes, 0.4, n_skip=10)
     np.testing.assert_allclose(acc, whole, rtol=1e-13)
 

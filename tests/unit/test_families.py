@@ -24,7 +24,8 @@ from stickslip.forces import DEFAULT_SPEC, ForceDistribution, Window, make_distr
 from stickslip.grid import distribution_id
 from stickslip.simulation import replica_generator
 
-#: (spec, replica) -> (distribution id, first draws of replica_generator(20080101, d, replica)) on main.
+#: (spec, replica) -> (distribution id, first draws of replica_generator(20080101, d, replica)) on main,
+#: force stream 1 (the default then; asked for by name since the default is the pipeline's stream 2).
 PINNED = [
     (
         DEFAULT_SPEC,
@@ -58,7 +59,7 @@ PINNED = [
 def test_ids_and_streams_are_those_of_main(spec, replica, ident, draws):
     d = make_distribution(spec)
     assert distribution_id(d) == ident
-    drawn = d.sample(replica_generator(20080101, d, replica), len(draws))
+    drawn = d.sample(replica_generator(20080101, d, replica, stream=1), len(draws), stream=1)
     if spec.get("family") == "mueth" and spec.get("normalisation") != "as-written":
         # The same stream; only the unit-mean scale moved, by rounding, when the
         # mueth moments left scipy's quad for Gauss-Legendre (issue 11). A

@@ -73,7 +73,9 @@ def test_the_lower_bounds_themselves_are_accepted_and_the_schema_repeats_the_pac
     ],
 )
 def test_the_cli_refuses_mu_and_tau_below_their_bounds(argv, message, capsys):
-    assert cli.main(["simulate", "0.5", "--intervals", "10", "--replicas", "2", *argv]) == cli.EXIT_BAD_VALUE
+    with pytest.raises(SystemExit) as exit_:  # a bad value, as bad syntax: argparse's status
+        cli.main(["simulate", "0.5", "--intervals", "10", "--replicas", "2", *argv])
+    assert exit_.value.code == 2
     captured = capsys.readouterr()
     assert message in captured.err and captured.out == ""
 
@@ -268,13 +270,16 @@ def no_simulation(monkeypatch):
     ],
 )
 def test_the_cli_refuses_a_simulation_above_the_pipelines_cpu_bound(argv, n_T, point, no_simulation, capsys):
+    from stickslip.forces import DEFAULT_STREAM
     from stickslip.grid import Point
     from stickslip.planning import DEFAULT_MAX_CPU_HOURS, point_cpu_seconds
 
     assert cli.main(["simulate", *argv]) == cli.EXIT_BAD_VALUE
     err = capsys.readouterr().err
-    # The pipeline's estimate of the same points (stream 1, the CLI's).
-    same = Point("mueth", "P", point["integrator"], 1.0, 0.6438, point["intervals"], 1000, 8, 0, 0.5, stream=1)
+    # The pipeline's estimate of the same points (on the CLI's default stream, the pipeline's).
+    same = Point(
+        "mueth", "P", point["integrator"], 1.0, 0.6438, point["intervals"], 1000, 8, 0, 0.5, stream=DEFAULT_STREAM
+    )
     hours = n_T * point_cpu_seconds(same) / 3600
     assert f"--max-cpu-hours {DEFAULT_MAX_CPU_HOURS:g}: the simulation would take about {hours:.3g} CPU-hours" in err
     assert f"confirm it with --max-cpu-hours {int(np.ceil(hours))} or more" in err
@@ -283,9 +288,11 @@ def test_the_cli_refuses_a_simulation_above_the_pipelines_cpu_bound(argv, n_T, p
 def test_the_cli_bound_is_an_option_and_bad_values_are_named_before_the_estimate(no_simulation, capsys):
     assert cli.main(["simulate", "0.5", "--intervals", "1000", "--max-cpu-hours", "1e-9"]) == cli.EXIT_BAD_VALUE
     assert "--max-cpu-hours 1e-09: the simulation would take about" in capsys.readouterr().err
-    assert cli.main(["simulate", "0.5", "--tau", "1e300", "--integrator", "euler-0.01"]) == cli.EXIT_BAD_VALUE
+    with pytest.raises(SystemExit) as exit_:
+        cli.main(["simulate", "0.5", "--tau", "1e300", "--integrator", "euler-0.01"])
+    assert exit_.value.code == 2
     err = capsys.readouterr().err
-    assert "tau = 1e+300: the rearrangement time must be at most" in err and "max-cpu-hours" not in err
+    assert "tau = 1e+300: the rearrangement time must be at most" in err and "CPU-hours" not in err
 
 
 def test_a_confirmed_simulation_runs(capsys):

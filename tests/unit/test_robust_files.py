@@ -51,7 +51,9 @@ def test_simulate_output_refuses_a_symbolic_link_and_leaves_it_and_its_target(tm
     real.write_text("the user's file\n")
     link = tmp_path / "link.nc"
     link.symlink_to(real)
-    assert main(["simulate", "0.5", *TINY, "--output", str(link)]) == 1
+    with pytest.raises(SystemExit) as exit_:  # a bad --output value: argparse's status, as any bad value
+        main(["simulate", "0.5", *TINY, "--output", str(link)])
+    assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert f"{link} exists and is a symbolic link" in err and "not a regular file" in err
     assert link.is_symlink() and os.readlink(link) == str(real)
@@ -62,7 +64,9 @@ def test_simulate_output_refuses_a_symbolic_link_and_leaves_it_and_its_target(tm
 def test_simulate_output_refuses_a_fifo(tmp_path, capsys):
     fifo = tmp_path / "fifo.nc"
     os.mkfifo(fifo)
-    assert main(["simulate", "0.5", *TINY, "--output", str(fifo)]) == 1
+    with pytest.raises(SystemExit) as exit_:
+        main(["simulate", "0.5", *TINY, "--output", str(fifo)])
+    assert exit_.value.code == 2
     assert f"{fifo} exists and is a FIFO" in capsys.readouterr().err
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo.nc"]
@@ -235,6 +239,7 @@ def _write_points(results, grid):
         contents = simulate_dict(
             [point.T],
             distribution=grid.distributions["d"],
+            stream=point.stream,
             **{k: getattr(point, k) for k in POINT if k != "distribution"},
         )
         path = results / point.path

@@ -178,12 +178,12 @@ def test_the_tables_bound_the_pdf_on_every_cell(spec):
 
 def test_stream_two_has_its_own_seeds_and_numbers():
     d = make_distribution(DEFAULT_SPEC)
-    one = replica_generator(7, d, 0).random(4)
+    one = replica_generator(7, d, 0, stream=1).random(4)
     np.testing.assert_array_equal(one, replica_generator(7, d, 0, stream=1).random(4))
     assert not np.array_equal(one, replica_generator(7, d, 0, stream=2).random(4))
     a = draw_nodes(replica_generator(7, d, 0, 2), d, 1000, stream=2)
     np.testing.assert_array_equal(a, draw_nodes(replica_generator(7, d, 0, 2), d, 1000, stream=2))
-    assert not np.array_equal(a, draw_nodes(replica_generator(7, d, 0), d, 1000))
+    assert not np.array_equal(a, draw_nodes(replica_generator(7, d, 0, 1), d, 1000, stream=1))
 
 
 def test_stream_two_simulates_the_same_law_with_other_numbers_than_stream_one():
