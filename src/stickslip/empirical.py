@@ -593,4 +593,5 @@ def example_samples(n: int, seed: int) -> np.ndarray:
     from .forces import DEFAULT_SPEC, make_distribution
 
     raw = make_distribution(DEFAULT_SPEC | {"normalisation": "as-written"})
-    return raw.sample(np.random.default_rng(seed), n)
+    # Stream 1, the sampler config/data/mueth-samples.txt was drawn with: the shipped file stays what this gives.
+    return raw.sample(np.random.default_rng(seed), n, stream=1)

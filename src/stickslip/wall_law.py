@@ -23,17 +23,23 @@ visible in the file itself.
 Interpolation
 -------------
 Between the first and the last simulated T' the law is the monotone cubic
-Hermite interpolant (PCHIP, :class:`scipy.interpolate.PchipInterpolator`) of
+Hermite interpolant (PCHIP: the slopes and cubics of
+:class:`scipy.interpolate.PchipInterpolator`, computed here in numpy) of
 the pooled <V'> against T', and of theta' against <V'>. PCHIP passes through
 every point, keeps the data's monotonicity, and adds no extremum. At its two
 ends, where an exact limit takes over, its slope is that limit's (clipped to
 what keeps the cubic monotone, Fritsch & Carlson 1980), so that the law is
-continuously differentiable there, as a solver's Newton iteration likes; <V'> is
+continuously differentiable there, as a solver's Newton iteration likes,
+unless that limit's slope exceeds 3 times the end segment's secant: then it is
+clipped and the slope jumps at that junction (:attr:`WallLaw.slope_jumps`
+lists where: at most the first and the last simulated T', and the same ends
+of theta'(V')); everywhere else the law is C1. <V'> is
 monotone in T' in every replica exactly (all T' of a replica see the same
 forces, and a larger T' - P'(t) never gives a smaller reflected velocity), so
 the pooled means are too, and a curve that is not is refused.
-The inverse T'(V') is the exact inverse of that interpolant (bisection on
-the monotone cubic to the last bit of T'), not a second interpolant: the two
+The inverse T'(V') is the exact inverse of that interpolant (a safeguarded
+Halley iteration on the monotone cubic, from the inverse's own cubic, to
+the last bit of T'), not a second interpolant: the two
 directions are one law, and ``slip_velocity(tangential_force(V))`` returns V
 up to rounding.
 
@@ -85,17 +91,17 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
-from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
-from . import analysis, laws, limits, provenance
-from .forces import NORMALISATIONS, make_distribution
-from .grid import distribution_id
-from .io import read_dataset
-from .statistics import estimator_variables, pooled_statistics
+# Only numpy (and netCDF4 in from_file) on the path of a solver that reads a
+# wall law: the modules that build the product (xarray, pandas, scipy, and
+# numba through the simulation) load in the functions that build it.
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["REGIONS", "WallLaw", "exact_limits", "wall_law_csv", "wall_law_dataset"]
 
@@ -120,59 +126,287 @@ _CODE = {name: code for code, (name, _) in REGIONS.items()}
 #: Constants of the fits carried into the product, in this order.
 CONSTANTS = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield")
 
-#: Iterations of the bisection of :meth:`WallLaw.tangential_force`: 2^-64 of a
-#: segment of width <= 1 is below the spacing of doubles at any T' >= 2^-11.
-_BISECTIONS = 64
+#: Most passes of the inverse of :meth:`WallLaw.tangential_force`: Newton
+#: converges in a handful, and a bisection step (where Newton would leave the
+#: bracket) halves it, so 2^-100 of a segment of width <= 1 bounds the worst case.
+_MAX_NEWTON = 100
 
 
-def _monotone_hermite(x, y, *, slope_first=None, slope_last=None) -> CubicHermiteSpline:
+def _pchip_slopes(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The node slopes of PCHIP (Fritsch & Butland; scipy's PchipInterpolator, whose formulas these are).
+
+    Interior: the weighted harmonic mean of the two secants, 0 where they
+    differ in sign or one is 0. Ends: the one-sided three-point estimate,
+    kept between 0 and 3 times the end secant (Moler, Numerical Computing
+    with MATLAB, 3.6).
+    """
+    h = np.diff(x)
+    m = np.diff(y) / h
+    if x.size == 2:
+        return np.array([m[0], m[0]])
+    d = np.zeros_like(y)
+    flat = (np.sign(m[1:]) != np.sign(m[:-1])) | (m[1:] == 0) | (m[:-1] == 0)
+    w1 = 2 * h[1:] + h[:-1]
+    w2 = h[1:] + 2 * h[:-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mean = (w1 / m[:-1] + w2 / m[1:]) / (w1 + w2)
+    d[1:-1] = np.where(flat, 0.0, 1.0 / np.where(flat, 1.0, mean))
+
+    def edge(h0, h1, m0, m1):
+        e = ((2 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+        if np.sign(e) != np.sign(m0):
+            return 0.0
+        if np.sign(m0) != np.sign(m1) and abs(e) > 3.0 * abs(m0):
+            return 3.0 * m0
+        return e
+
+    d[0] = edge(h[0], h[1], m[0], m[1])
+    d[-1] = edge(h[-1], h[-2], m[-1], m[-2])
+    return d
+
+
+class _Hermite:
+    """A cubic Hermite interpolant in numpy: value, slope and exact inverse on [x_0, x_n].
+
+    Coefficients per segment as scipy's CubicHermiteSpline makes them, so that
+    it gives the numbers the scipy construction gave.
+    """
+
+    def __init__(self, x: np.ndarray, y: np.ndarray, slopes: np.ndarray):
+        self.x, self.y, self.slopes = x, y, slopes
+        h = np.diff(x)
+        secant = np.diff(y) / h
+        t = (slopes[:-1] + slopes[1:] - 2 * secant) / h
+        self._c = (y[:-1], slopes[:-1], (secant - slopes[:-1]) / h - t, t / h)  # powers 0..3 of x - x_k
+
+    def _segment(self, x: np.ndarray) -> np.ndarray:
+        return np.clip(np.searchsorted(self.x, x, side="right") - 1, 0, self.x.size - 2)
+
+    def _poly(self, k, u):
+        c0, c1, c2, c3 = (c[k] for c in self._c)
+        return c0 + c1 * u + c2 * (u * u) + c3 * (u * u * u)
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        k = self._segment(x)
+        return self._poly(k, x - self.x[k])
+
+    def slope(self, x: np.ndarray) -> np.ndarray:
+        k = self._segment(x)
+        u = x - self.x[k]
+        _, c1, c2, c3 = (c[k] for c in self._c)
+        return c1 + u * (2 * c2 + 3 * c3 * u)
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        """sup{x: p(x) <= y} for a non-decreasing interpolant p and y in [y_0, y_n].
+
+        Safeguarded Newton within each y's segment: from the secant's guess,
+        a Newton step where it stays inside the bracket, else bisection, to
+        the last bit of x. Vectorised over ``y``: a few passes over the
+        values that have not converged.
+        """
+        xn, yn = self.x, self.y
+        # side="right": at y equal to a run of equal nodes (no-slip zeros) the last of them, the supremum
+        k = np.clip(np.searchsorted(yn, y, side="right") - 1, 0, xn.size - 2)
+        x0, width, rise = xn[k], xn[k + 1] - xn[k], yn[k + 1] - yn[k]
+        c0, c1, c2, c3 = (c[k] for c in self._c)
+        target = y - c0
+        # First guess: the inverse's own cubic Hermite on the segment (values 0 and the width, slopes
+        # 1/p' at its ends, kept monotone), within O(width^4) of the root: Newton needs a few steps only.
+        d0, d1 = self.slopes[k], self.slopes[k + 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(rise > 0, np.clip(target / rise, 0.0, 1.0), 0.0)
+            m0 = np.minimum(rise / d0, 3 * width)  # dx/dt at the ends, d = 0 giving inf, then 3 widths
+            m1 = np.minimum(rise / d1, 3 * width)
+        t2 = t * t
+        u = np.clip(width * (3 * t2 - 2 * t2 * t) + m0 * (t2 * t - 2 * t2 + t) + m1 * (t2 * t - t2), 0.0, width)
+        u = np.where(rise > 0, u, 0.0)
+        out = x0 + u
+        # Only the values of a rising segment move; each pass keeps those not yet converged.
+        active = np.flatnonzero(rise > 0)
+        lo, hi = np.zeros(active.size), width[active]
+        u, target, x0 = u[active], target[active], x0[active]
+        c1, c2, c3 = c1[active], c2[active], c3[active]
+        for _ in range(_MAX_NEWTON):
+            if active.size == 0:
+                break
+            residual = u * (c1 + u * (c2 + u * c3)) - target
+            below = residual <= 0
+            lo = np.where(below, u, lo)
+            hi = np.where(below, hi, u)
+            slope = c1 + u * (2 * c2 + 3 * c3 * u)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                # Halley's step (cubic convergence; the cubic's second derivative is at hand)
+                step = u - 2 * residual * slope / (2 * slope * slope - residual * (2 * c2 + 6 * c3 * u))
+            # Converged: a step within the spacing of doubles at x (rounding, which may point
+            # out of the bracket: no bisection then), or an exact hit, or a bracket that narrow.
+            tolerance = 2 * np.spacing(np.abs(x0) + np.abs(u))
+            close = (np.abs(step - u) <= tolerance) | (residual == 0)
+            inside = (step > lo) & (step < hi)  # False for NaN
+            new = np.where(close, u, np.where(inside, step, 0.5 * (lo + hi)))
+            done = close | (hi - lo <= tolerance)
+            out[active[done]] = x0[done] + new[done]
+            keep = ~done
+            active, u, lo, hi, target, x0 = active[keep], new[keep], lo[keep], hi[keep], target[keep], x0[keep]
+            c1, c2, c3 = c1[keep], c2[keep], c3[keep]
+        return np.where(y >= yn[-1], xn[-1], out)
+
+
+def _monotone_hermite(x, y, *, slope_first=None, slope_last=None) -> _Hermite:
     """PCHIP through (x, y), with the slopes at the ends replaced by those of the laws that continue it.
 
     Fritsch & Carlson (1980): a cubic Hermite segment with secant s > 0 is
     monotone when both end slopes lie in [0, 3 s]; PCHIP's own slopes do, and
     a replaced slope is clipped to that range. With the continuing law's
     slope the whole law is continuously differentiable at the junction
-    (unless clipped), which PCHIP's one-sided end formula does not give (it
-    often sets the slope to 0 there, a flat spot where the inverse is
-    ill-conditioned).
+    unless clipped (:attr:`WallLaw.slope_jumps` lists where it is); PCHIP's
+    one-sided end formula does not give it (it often sets the slope to 0
+    there, a flat spot where the inverse is ill-conditioned).
     """
-    slopes = PchipInterpolator(x, y).derivative()(x)
+    slopes = _pchip_slopes(x, y)
     for end, slope, secant in (
         (0, slope_first, (y[1] - y[0]) / (x[1] - x[0])),
         (-1, slope_last, (y[-1] - y[-2]) / (x[-1] - x[-2])),
     ):
         if slope is not None and secant > 0:
             slopes[end] = min(max(float(slope), 0.0), 3.0 * secant)
-    return CubicHermiteSpline(x, y, slopes, extrapolate=False)
+    return _Hermite(x, y, slopes)
 
 
 def _none_if_nan(x):
     return None if x is None or not math.isfinite(float(x)) else float(x)
 
 
+def _real_array(values, name: str, method: str) -> np.ndarray:
+    """``values`` as a float array of its shape, or TypeError for what is not real numbers.
+
+    The contract of the callables of :class:`WallLaw`: real numbers in (a
+    Python or numpy number, a nested sequence of them, an array of integer
+    or floating dtype, an ``xarray.DataArray`` or ``pandas.Series`` of
+    them), the same shape out. Refused with TypeError: None, strings and
+    bytes (``"0.5"`` is not read as 0.5), booleans, complex numbers, other
+    objects, and masked arrays (the law has no value for a masked element,
+    and ignoring the mask would compute one: pass ``.filled(...)`` or
+    ``.compressed()``).
+    """
+    if isinstance(values, np.ma.MaskedArray):
+        raise TypeError(
+            f"{method}: {name} is a masked array; the law has no value for a masked element: "
+            "pass values.filled(...) or values.compressed()"
+        )
+    if values is None or isinstance(values, (str, bytes, bool, np.bool_)):
+        raise TypeError(f"{method}: {name} = {values!r}: must be real numbers, got {type(values).__name__}")
+    x = np.asarray(values)
+    if x.dtype.kind == "O":  # a sequence holding something other than numbers (None, a string, ...)
+        flat = x.ravel()
+        bad = [v for v in flat if isinstance(v, bool) or not isinstance(v, numbers.Real)]
+        if bad:
+            i = next(j for j, v in enumerate(flat) if v is bad[0])
+            raise TypeError(
+                f"{method}: {name} = {bad[0]!r} (element {i} of {flat.size}): must be a real number, "
+                f"got {type(bad[0]).__name__}"
+            )
+        x = x.astype(float)
+    if x.dtype.kind not in "iuf":
+        kind = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes", "M": "dates", "m": "durations"}
+        raise TypeError(
+            f"{method}: {name} holds {kind.get(x.dtype.kind, x.dtype.name)} ({x.dtype}): must be real numbers"
+        )
+    return x.astype(float, copy=False)
+
+
 def _checked(values, name: str, method: str, *, high: float | None, high_text: str = "") -> np.ndarray:
-    """``values`` as a float array, refusing NaN, negative values and values at or above ``high``."""
-    x = np.asarray(values, dtype=float)
+    """``values`` as a float array (:func:`_real_array`), refusing NaN, negative values and values at or above ``high``."""
+    x = _real_array(values, name, method)
+    flat = x.ravel()
+
+    def first(bad):
+        i = int(np.flatnonzero(bad.ravel())[0])
+        return i, float(flat[i])
+
     bad = np.isnan(x)
     if bad.any():
-        i = np.flatnonzero(bad.ravel())[0]
-        raise ValueError(f"{method}: {name} = nan (element {i} of {bad.size}): not a number")
+        i, _ = first(bad)
+        raise ValueError(f"{method}: {name} = nan (element {i} of {x.size}): not a number")
+    bad = x < 0
+    if bad.any():
+        i, value = first(bad)
+        hint = {
+            "slip_velocity": "the law is odd: a reversed shear -T' slips at -V'(T')",
+            "region": "the law is odd: a reversed shear -T' slips at -V'(T')",
+            "tangential_force": "the law is odd: a reversed slip -V' needs -T'(V')",
+            "temperature": "theta' depends on the slip's magnitude only: use theta'(|V'|)",
+        }[method]
+        raise ValueError(f"{method}: {name} = {value!r} (element {i} of {x.size}) is negative: {hint}")
     if high is None:
-        bad = (x < 0) | ~np.isfinite(x)
+        bad = ~np.isfinite(x)
         if bad.any():
-            i = np.flatnonzero(bad.ravel())[0]
-            raise ValueError(
-                f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}): {name}' must be finite and >= 0"
-            )
+            i, value = first(bad)
+            raise ValueError(f"{method}: {name} = {value!r} (element {i} of {x.size}): {name}' must be finite")
     else:
-        bad = (x < 0) | (x >= high)
+        bad = x >= high
         if bad.any():
-            i = np.flatnonzero(bad.ravel())[0]
+            i, value = first(bad)
             raise ValueError(
-                f"{method}: {name} = {float(x.ravel()[i])!r} (element {i} of {x.size}) is outside "
-                f"[0, {high:g}){high_text}"
+                f"{method}: {name} = {value!r} (element {i} of {x.size}) is outside [0, {high:g}){high_text}"
             )
     return x
+
+
+def _like(values, result: np.ndarray, name: str, long_name: str):
+    """``result`` in the form of the input ``values``: a DataArray keeps its dims and coordinates, a Series its index.
+
+    Neither xarray nor pandas is imported here: an input of theirs means they
+    are loaded already. Anything else gives a numpy array of the input's
+    shape, or a numpy float (a Python float) for a scalar.
+    """
+    module = type(values).__module__.split(".")[0]
+    if module == "xarray" and hasattr(values, "coords"):
+        out = values.copy(data=result)
+        out.name = name
+        out.attrs = {"long_name": long_name, "units": "1"}
+        return out
+    if module == "pandas" and hasattr(values, "index"):
+        return type(values)(result, index=values.index, name=name)
+    return result[()] if result.ndim == 0 else result
+
+
+def _choose_curve(curve, labels: list[str], nc, path) -> str:
+    """The label of the curve ``curve`` names: its label, or a value that only one curve has.
+
+    A curve's label names the axes its run varies (``"distribution=mine"``,
+    ``"mu=0.45, tau=1.0"``); ``"mine"``, the distribution's label in the
+    run's config, or ``"mu=0.45"``, one of its parts, name it as well when
+    no other curve matches them.
+    """
+    where = str(path)
+    if curve is None:
+        if len(labels) != 1:
+            raise ValueError(
+                f"wall law file {where!r} holds {len(labels)} curves: "
+                f"choose one with curve= ({', '.join(map(repr, labels))})"
+            )
+        return labels[0]
+    if not isinstance(curve, str):
+        raise TypeError(f"curve = {curve!r}: must be a curve label (str), got {type(curve).__name__}")
+    if curve in labels:
+        return curve
+    wanted = {part.strip() for part in curve.split(",")}
+
+    def names(j):
+        parts = {part.strip() for part in labels[j].split(",")}
+        # A part's value alone ("mine" for "distribution=mine"), and the distribution's config label.
+        values = {part.split("=", 1)[1] for part in parts if "=" in part}
+        distribution = {str(nc["distribution"][j])} if "distribution" in nc.variables else set()
+        return parts | values | distribution
+
+    matches = [labels[j] for j in range(len(labels)) if wanted <= names(j)]
+    if len(matches) == 1:
+        return matches[0]
+    if matches:
+        raise ValueError(
+            f"curve = {curve!r} names {len(matches)} curves of {where!r}: choose one of {', '.join(map(repr, matches))}"
+        )
+    raise ValueError(f"curve = {curve!r} is not in {where!r}: choose one of {', '.join(map(repr, labels))}")
 
 
 class WallLaw:
@@ -180,8 +414,17 @@ class WallLaw:
 
     Build it with :meth:`from_file` (a ``wall_law.nc`` product) or
     :meth:`from_curve` (arrays); the module docstring says how it
-    interpolates and extrapolates. The callables take array_like of any
-    shape and return arrays of that shape (a 0-d input gives a numpy float).
+    interpolates and extrapolates.
+
+    The callables' contract: real numbers in, the same shape out. A Python
+    or numpy number gives a numpy float (a Python float); a sequence or an
+    array of integer or floating dtype an array of its shape; an
+    ``xarray.DataArray`` a DataArray with its dims and coordinates (named
+    after the output, units "1"); a ``pandas.Series`` a Series with its
+    index. TypeError for what is not real numbers: None, strings and bytes,
+    booleans, complex numbers, other objects, masked arrays. ValueError,
+    naming the method, the argument, the value and its position: NaN,
+    negative values, T' at or beyond the Coulomb limit, infinite V'.
 
     Parameters
     ----------
@@ -372,59 +615,66 @@ class WallLaw:
                 f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
                 "(wall_law.csv is the plain table for other solvers)"
             )
+        # netCDF4 directly, not xarray: xarray loads pandas, about 0.5 s and
+        # 60 MB a solver that only reads this file should not pay.
+        import netCDF4
+
         try:
-            ds = read_dataset(path)
-        except (OSError, ValueError) as error:
+            nc = netCDF4.Dataset(path)
+        except OSError as error:
             raise ValueError(f"wall law file {str(path)!r} cannot be read as NetCDF: {error}") from error
-        missing = [n for n in ("velocity", "temperature", "coulomb_T", "coulomb_constant") if n not in ds]
-        if missing or "curve" not in ds.dims:
-            raise ValueError(
-                f"wall law file {str(path)!r} is not a wall-law product (no {', '.join(missing) or 'curve'})"
-            )
-        labels = [str(c) for c in ds["curve"].values]
-        if curve is None:
-            if len(labels) != 1:
+        with nc:
+            nc.set_auto_mask(False)
+            missing = [n for n in ("velocity", "temperature", "coulomb_T", "coulomb_constant") if n not in nc.variables]
+            if missing or "curve" not in nc.dimensions or "curve" not in nc.variables:
                 raise ValueError(
-                    f"wall law file {str(path)!r} holds {len(labels)} curves: "
-                    f"choose one with curve= ({', '.join(map(repr, labels))})"
+                    f"wall law file {str(path)!r} is not a wall-law product (no {', '.join(missing) or 'curve'})"
                 )
-            curve = labels[0]
-        if curve not in labels:
-            raise ValueError(f"curve = {curve!r} is not in {str(path)!r}: choose one of {', '.join(map(repr, labels))}")
-        c = ds.isel(curve=labels.index(curve))
-        constants = {
-            str(name): {
-                "estimate": float(c["constant_estimate"].values[j]),
-                "ci_low": float(c["constant_ci_low"].values[j]),
-                "ci_high": float(c["constant_ci_high"].values[j]),
-                "convention": str(c["constant_convention"].values[j]),
+            labels = [str(c) for c in nc["curve"][:]]
+            i = labels.index(_choose_curve(curve, labels, nc, path))
+
+            def text(name):
+                return str(nc[name][i])
+
+            def number(name):
+                return float(nc[name][i])
+
+            names = [str(n) for n in nc["constant"][:]]
+            estimate, low, high = (nc[f"constant_{k}"][i] for k in ("estimate", "ci_low", "ci_high"))
+            convention = nc["constant_convention"][i]
+            constants = {
+                name: {
+                    "estimate": float(estimate[j]),
+                    "ci_low": float(low[j]),
+                    "ci_high": float(high[j]),
+                    "convention": str(convention[j]),
+                }
+                for j, name in enumerate(names)
             }
-            for j, name in enumerate(ds["constant"].values)
-        }
-        metadata = {
-            "mu": float(c["mu"]),
-            "tau": float(c["tau"]),
-            "fluctuating": str(c["fluctuating"].values),
-            "integrator": str(c["integrator"].values),
-            "distribution": str(c["distribution"].values),
-            "distribution_id": str(c["distribution_id"].values),
-            "distribution_spec": json.loads(str(c["distribution_spec"].values)),
-            "estimator": ds.attrs.get("estimator", ""),
-            "constants": constants,
-            "source": str(path),
-        }
-        return cls(
-            ds["T"].values,
-            c["velocity"].values,
-            c["temperature"].values,
-            coulomb_T=float(c["coulomb_T"]),
-            coulomb_constant=float(c["coulomb_constant"]),
-            yield_T=_none_if_nan(c["yield_T"]),
-            velocity_exponent=_none_if_nan(c["small_force_velocity_exponent"]),
-            beta_exponent=_none_if_nan(c["small_force_beta"]),
-            curve=curve,
-            metadata=metadata,
-        )
+            metadata = {
+                "mu": number("mu"),
+                "tau": number("tau"),
+                "fluctuating": text("fluctuating"),
+                "integrator": text("integrator"),
+                "distribution": text("distribution"),
+                "distribution_id": text("distribution_id"),
+                "distribution_spec": json.loads(text("distribution_spec")),
+                "estimator": nc.getncattr("estimator") if "estimator" in nc.ncattrs() else "",
+                "constants": constants,
+                "source": str(path),
+            }
+            return cls(
+                np.array(nc["T"][:], dtype=float),
+                np.array(nc["velocity"][i], dtype=float),
+                np.array(nc["temperature"][i], dtype=float),
+                coulomb_T=number("coulomb_T"),
+                coulomb_constant=number("coulomb_constant"),
+                yield_T=_none_if_nan(number("yield_T")),
+                velocity_exponent=_none_if_nan(number("small_force_velocity_exponent")),
+                beta_exponent=_none_if_nan(number("small_force_beta")),
+                curve=labels[i],
+                metadata=metadata,
+            )
 
     @classmethod
     def from_curve(
@@ -445,6 +695,39 @@ class WallLaw:
         )
 
     # ------------------------------------------------------------------
+    @property
+    def slope_jumps(self) -> list[dict]:
+        """Where the law is not continuously differentiable: the junctions whose two slopes differ.
+
+        The law is C1 everywhere (PCHIP between its nodes, the continuing
+        laws' slopes at its ends) except at a junction with an exact limit
+        whose slope a monotone cubic cannot take: more than 3 times the
+        secant of the end segment (Fritsch & Carlson's bound), where the
+        cubic's end slope is clipped to that bound. That can happen at the
+        last simulated T' (the Coulomb asymptote, steep near T'_C), at the
+        first (the small-force power), and at the same two ends of
+        theta'(V'). Each is a dict: ``function`` ("slip_velocity" or
+        "temperature"), ``at`` (the T' or V' of the junction), ``left`` and
+        ``right`` (the one-sided slopes there). An empty list: C1 everywhere.
+        """
+        junctions = []
+        V_curve, theta_curve = self._velocity, self._temperature
+        if self.mode == "small_force_power":
+            T1, V1 = float(self.nodes["T"][0]), float(self.nodes["velocity"][0])
+            junctions.append(("slip_velocity", T1, self.velocity_exponent * V1 / T1, V_curve.slopes[0]))
+            Vp, thp = self._V_first_pos, self._theta_first_pos
+            junctions.append(("temperature", Vp, self.beta_exponent * thp / Vp, theta_curve.slopes[0]))
+        slope = self.coulomb_constant / (self.coulomb_T - self._T_last) ** 2
+        junctions.append(("slip_velocity", self._T_last, V_curve.slopes[-1], slope))
+        junctions.append(
+            ("temperature", self._V_last, theta_curve.slopes[-1], self._V_last + self._theta_last / self._V_last)
+        )
+        return [
+            {"function": f, "at": float(at), "left": float(left), "right": float(right)}
+            for f, at, left, right in junctions
+            if not math.isclose(left, right, rel_tol=1e-12, abs_tol=0.0)
+        ]
+
     @property
     def mu(self) -> float:
         """Friction coefficient of the curve (NaN when not known)."""
@@ -493,6 +776,7 @@ class WallLaw:
         ValueError
             Naming the argument, its value and its position: NaN, T' < 0 or T' >= T'_C.
         """
+        given = T
         T = _checked(T, "T", "slip_velocity", high=self.T_max, high_text=self._high_text())
         V = np.empty(T.shape)
         beyond = T > self._T_last
@@ -509,7 +793,7 @@ class WallLaw:
         # PCHIP is exact at the nodes up to a few ulps; a cubic Hermite between
         # non-negative, non-decreasing values stays >= 0, but rounding may not.
         np.maximum(V, 0.0, out=V)
-        return V[()] if V.ndim == 0 else V
+        return _like(given, V, "slip_velocity", "mean slip velocity V'(T')")
 
     def tangential_force(self, V):
         """The inverse: rescaled tangential force T'(V') at mean slip velocities V' >= 0.
@@ -535,6 +819,7 @@ class WallLaw:
         ValueError
             Naming the argument, its value and its position: NaN, V' < 0 or not finite.
         """
+        given = V
         V = _checked(V, "V", "tangential_force", high=None)
         T = np.empty(V.shape)
         beyond = V > self._V_last
@@ -545,22 +830,8 @@ class WallLaw:
             small = V < V1
             T[small] = T1 * (V[small] / V1) ** (1.0 / self.velocity_exponent)
             inside &= ~small
-        T[inside] = self._invert_pchip(V[inside])
-        return T[()] if T.ndim == 0 else T
-
-    def _invert_pchip(self, V: np.ndarray) -> np.ndarray:
-        """sup{T': p(T') <= V'} of the interpolant p on its nodes, by bisection within each segment."""
-        Tn, Vn = self._T_nodes, self._V_nodes
-        # side="right": at V' equal to a run of equal nodes (no-slip zeros) the last of them, the supremum
-        segment = np.clip(np.searchsorted(Vn, V, side="right") - 1, 0, Tn.size - 2)
-        lo, hi = Tn[segment].copy(), Tn[segment + 1].copy()
-        at_end = V >= Vn[-1]
-        for _ in range(_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            below = self._velocity(mid) <= V
-            lo = np.where(below, mid, lo)
-            hi = np.where(below, hi, mid)
-        return np.where(at_end, Tn[-1], lo)
+        T[inside] = self._velocity.inverse(V[inside])
+        return _like(given, T, "tangential_force", "rescaled tangential force T'(V')")
 
     def temperature(self, V):
         """Wall granular temperature theta'(V') at mean slip velocities V' >= 0.
@@ -581,6 +852,7 @@ class WallLaw:
         ValueError
             Naming the argument, its value and its position: NaN, V' < 0 or not finite.
         """
+        given = V
         V = _checked(V, "V", "temperature", high=None)
         theta = np.empty(V.shape)
         beyond = V > self._V_last
@@ -593,7 +865,7 @@ class WallLaw:
         theta[inside] = self._temperature(V[inside])
         theta[V == self._V_last] = self._theta_last
         np.maximum(theta, 0.0, out=theta)
-        return theta[()] if theta.ndim == 0 else theta
+        return _like(given, theta, "wall_temperature", "wall granular temperature theta'(V')")
 
     def __repr__(self) -> str:
         return (
@@ -628,6 +900,9 @@ def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
         :func:`stickslip.limits.predicted_exponents`, or None), ``k`` and
         ``reason`` (:func:`stickslip.limits.small_force_exponent`).
     """
+    from . import laws, limits
+    from .forces import NORMALISATIONS, make_distribution
+
     distribution = make_distribution(spec)
     variance = distribution.variance
     if distribution.normalisation == NORMALISATIONS[0]:
@@ -738,6 +1013,13 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         A curve without a monotone interpolant, or with fewer than two
         sliding points (:class:`WallLaw`), or fits that do not match the dataset.
     """
+    import xarray as xr
+
+    from . import analysis, laws, provenance
+    from .forces import make_distribution
+    from .grid import distribution_id
+    from .statistics import estimator_variables, pooled_statistics
+
     settings = json.loads(fits.attrs.get("fit_settings", "{}"))
     estimator = settings.get("estimator", "time")
     mean_name, square_name = estimator_variables(estimator)

@@ -237,7 +237,8 @@ def test_interpolation_from_rest_when_no_small_force_law_is_known(curves):
             r"T' >= 1 is at or beyond the Coulomb limit",
         ),
         (1.2, r"T = 1\.2 \(element 0 of 1\) is outside \[0, 1\)"),
-        (-0.1, r"T = -0\.1 \(element 0 of 1\) is outside \[0, 1\)"),
+        # Negative forces have their own message, not the Coulomb limit's (tests/unit/test_wall_law_contract.py).
+        (-0.1, r"T = -0\.1 \(element 0 of 1\) is negative: the law is odd"),
         ([0.2, float("nan")], r"slip_velocity: T = nan \(element 1 of 2\): not a number"),
         ([[0.2, 0.3], [0.4, 1.5]], r"T = 1\.5 \(element 3 of 4\)"),
     ],
@@ -253,7 +254,7 @@ def test_bad_tangential_forces_are_refused_by_name(curves, T, message):
 @pytest.mark.parametrize(
     "V, message",
     [
-        (-1e-3, r"V = -0\.001 \(element 0 of 1\): V' must be finite and >= 0"),
+        (-1e-3, r"V = -0\.001 \(element 0 of 1\) is negative"),
         (float("inf"), r"V = inf \(element 0 of 1\): V' must be finite"),
         ([0.1, float("nan")], r"V = nan \(element 1 of 2\): not a number"),
     ],
