@@ -452,7 +452,7 @@ def law_of_convention(convention: str) -> Law:
 
 
 def __getattr__(name):
-    # WallLaw lives in stickslip.wall_law, which imports this module: loaded on first use, no import cycle.
+    # WallLaw lives in stickslip.wall_law, whose product builders import this module: loaded on first use.
     if name == "WallLaw":
         from .wall_law import WallLaw
 

@@ -355,6 +355,8 @@ def _checked(values, name: str, method: str, *, high: float | None, high_text: s
 def _like(values, result: np.ndarray, name: str, long_name: str):
     """``result`` in the form of the input ``values``: a DataArray keeps its dims and coordinates, a Series its index.
 
+    (A DataFrame keeps its index and columns.)
+
     Neither xarray nor pandas is imported here: an input of theirs means they
     are loaded already. Anything else gives a numpy array of the input's
     shape, or a numpy float (a Python float) for a scalar.
@@ -365,6 +367,8 @@ def _like(values, result: np.ndarray, name: str, long_name: str):
         out.name = name
         out.attrs = {"long_name": long_name, "units": "1"}
         return out
+    if module == "pandas" and hasattr(values, "columns"):  # a DataFrame: its index and columns
+        return type(values)(result, index=values.index, columns=values.columns)
     if module == "pandas" and hasattr(values, "index"):
         return type(values)(result, index=values.index, name=name)
     return result[()] if result.ndim == 0 else result

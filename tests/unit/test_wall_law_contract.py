@@ -89,6 +89,10 @@ def test_a_dataarray_keeps_its_coordinates_and_a_series_its_index(law, method):
     out = f(series)
     assert isinstance(out, pd.Series) and out.index.equals(series.index)
     np.testing.assert_array_equal(out.to_numpy(), f(series.to_numpy()))
+    frame = pd.DataFrame({"north": [0.1, 0.2], "south": [0.3, 0.4]}, index=[10, 20])
+    out = f(frame)
+    assert isinstance(out, pd.DataFrame) and out.index.equals(frame.index) and out.columns.equals(frame.columns)
+    np.testing.assert_array_equal(out.to_numpy(), f(frame.to_numpy()))
 
 
 @pytest.mark.parametrize("method", METHODS)
