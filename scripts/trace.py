@@ -1,7 +1,7 @@
 """Rule trace: a short recorded trajectory (figure 2)."""
 
 from stickslip import provenance
-from stickslip.forces import make_distribution
+from stickslip.forces import UNMARKED_STREAM, make_distribution
 from stickslip.io import start_log, write_dataset
 from stickslip.simulation import trajectory
 from stickslip.tables import read_tables
@@ -19,7 +19,7 @@ trace = trajectory(
     tau=s["tau"],
     fluctuating=s["fluctuating"],
     samples_per_interval=s["samples_per_interval"],
-    stream=s.get("stream", 1),
+    stream=s.get("stream", UNMARKED_STREAM),
 )
 log.info("%d samples, %d events", trace.sizes["t"], trace.sizes["event"])
 trace.attrs.update(provenance.attributes())
