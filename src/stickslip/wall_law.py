@@ -627,58 +627,68 @@ class WallLaw:
             nc = netCDF4.Dataset(path)
         except OSError as error:
             raise ValueError(f"wall law file {str(path)!r} cannot be read as NetCDF: {error}") from error
-        with nc:
-            nc.set_auto_mask(False)
-            missing = [n for n in ("velocity", "temperature", "coulomb_T", "coulomb_constant") if n not in nc.variables]
-            if missing or "curve" not in nc.dimensions or "curve" not in nc.variables:
-                raise ValueError(
-                    f"wall law file {str(path)!r} is not a wall-law product (no {', '.join(missing) or 'curve'})"
-                )
-            labels = [str(c) for c in nc["curve"][:]]
-            i = labels.index(_choose_curve(curve, labels, nc, path))
+        try:
+            with nc:
+                nc.set_auto_mask(False)
+                missing = [
+                    n for n in ("velocity", "temperature", "coulomb_T", "coulomb_constant") if n not in nc.variables
+                ]
+                if missing or "curve" not in nc.dimensions or "curve" not in nc.variables:
+                    raise ValueError(
+                        f"wall law file {str(path)!r} is not a wall-law product (no {', '.join(missing) or 'curve'})"
+                    )
+                labels = [str(c) for c in nc["curve"][:]]
+                i = labels.index(_choose_curve(curve, labels, nc, path))
 
-            def text(name):
-                return str(nc[name][i])
+                def text(name):
+                    return str(nc[name][i])
 
-            def number(name):
-                return float(nc[name][i])
+                def number(name):
+                    return float(nc[name][i])
 
-            names = [str(n) for n in nc["constant"][:]]
-            estimate, low, high = (nc[f"constant_{k}"][i] for k in ("estimate", "ci_low", "ci_high"))
-            convention = nc["constant_convention"][i]
-            constants = {
-                name: {
-                    "estimate": float(estimate[j]),
-                    "ci_low": float(low[j]),
-                    "ci_high": float(high[j]),
-                    "convention": str(convention[j]),
+                names = [str(n) for n in nc["constant"][:]]
+                estimate, low, high = (nc[f"constant_{k}"][i] for k in ("estimate", "ci_low", "ci_high"))
+                convention = nc["constant_convention"][i]
+                constants = {
+                    name: {
+                        "estimate": float(estimate[j]),
+                        "ci_low": float(low[j]),
+                        "ci_high": float(high[j]),
+                        "convention": str(convention[j]),
+                    }
+                    for j, name in enumerate(names)
                 }
-                for j, name in enumerate(names)
-            }
-            metadata = {
-                "mu": number("mu"),
-                "tau": number("tau"),
-                "fluctuating": text("fluctuating"),
-                "integrator": text("integrator"),
-                "distribution": text("distribution"),
-                "distribution_id": text("distribution_id"),
-                "distribution_spec": json.loads(text("distribution_spec")),
-                "estimator": nc.getncattr("estimator") if "estimator" in nc.ncattrs() else "",
-                "constants": constants,
-                "source": str(path),
-            }
-            return cls(
-                np.array(nc["T"][:], dtype=float),
-                np.array(nc["velocity"][i], dtype=float),
-                np.array(nc["temperature"][i], dtype=float),
-                coulomb_T=number("coulomb_T"),
-                coulomb_constant=number("coulomb_constant"),
-                yield_T=_none_if_nan(number("yield_T")),
-                velocity_exponent=_none_if_nan(number("small_force_velocity_exponent")),
-                beta_exponent=_none_if_nan(number("small_force_beta")),
-                curve=labels[i],
-                metadata=metadata,
-            )
+                metadata = {
+                    "mu": number("mu"),
+                    "tau": number("tau"),
+                    "fluctuating": text("fluctuating"),
+                    "integrator": text("integrator"),
+                    "distribution": text("distribution"),
+                    "distribution_id": text("distribution_id"),
+                    "distribution_spec": json.loads(text("distribution_spec")),
+                    "estimator": nc.getncattr("estimator") if "estimator" in nc.ncattrs() else "",
+                    "constants": constants,
+                    "source": str(path),
+                }
+                return cls(
+                    np.array(nc["T"][:], dtype=float),
+                    np.array(nc["velocity"][i], dtype=float),
+                    np.array(nc["temperature"][i], dtype=float),
+                    coulomb_T=number("coulomb_T"),
+                    coulomb_constant=number("coulomb_constant"),
+                    yield_T=_none_if_nan(number("yield_T")),
+                    velocity_exponent=_none_if_nan(number("small_force_velocity_exponent")),
+                    beta_exponent=_none_if_nan(number("small_force_beta")),
+                    curve=labels[i],
+                    metadata=metadata,
+                )
+        except (RuntimeError, AttributeError) as error:
+            # The NetCDF library's own errors on a damaged file name no file.
+            if isinstance(error, AttributeError) and not str(error).startswith("NetCDF:"):
+                raise
+            raise ValueError(
+                f"wall law file {str(path)!r} cannot be read as NetCDF: {error} (the file is damaged or truncated)"
+            ) from error
 
     @classmethod
     def from_curve(

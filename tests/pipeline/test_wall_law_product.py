@@ -10,6 +10,7 @@ import csv
 import numpy as np
 import pytest
 import xarray as xr
+from damaged import damaged_copy
 
 from stickslip.io import read_dataset, write_dataset
 from stickslip.wall_law import REGIONS, WallLaw
@@ -97,3 +98,9 @@ def test_a_curve_is_chosen_by_name(tmp_path, product):
     with pytest.raises(ValueError, match=r"curve = 'nonesuch' is not in .*two\.nc': choose one of 'mueth', 'other'"):
         WallLaw.from_file(path, curve="nonesuch")
     assert WallLaw.from_file(path, curve="other").curve == "other"
+
+
+def test_a_damaged_product_is_a_value_error_naming_it(tmp_path, product):
+    damaged = damaged_copy(product, tmp_path)
+    with pytest.raises(ValueError, match=f"wall law file '{damaged}' cannot be read as NetCDF"):
+        WallLaw.from_file(damaged)

@@ -15,11 +15,11 @@ import shutil
 import stat
 import sys
 
-import netCDF4
 import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from damaged import damaged_copy
 from runs import REPO
 
 from stickslip import integrity, io
@@ -29,7 +29,6 @@ from stickslip.datasets import combine_points
 from stickslip.grid import Point, RunGrid
 from stickslip.simulation import simulate_dict
 from stickslip.statistics import MIN_REPLICAS
-from stickslip.wall_law import WallLaw
 
 TINY = ["--intervals", "50", "--burn-in", "5", "--replicas", "2", "--seed", "3"]
 SCHEMA = REPO / "config/schema.yaml"
@@ -143,33 +142,12 @@ def test_a_file_system_without_blocks_is_not_a_full_one(tmp_path, monkeypatch):
 # ---------------------------------------------------------------------------
 
 
-def _damaged_copy(source, tmp_path):
-    """A copy of ``source`` with 3 bytes flipped where netCDF4 itself then raises a RuntimeError reading the data."""
-    data = source.read_bytes()
-    damaged = tmp_path / "damaged.nc"
-    for offset in range(len(data) - 3, 0, -13):
-        flipped = bytearray(data)
-        flipped[offset : offset + 3] = bytes(b ^ 0xFF for b in flipped[offset : offset + 3])
-        damaged.write_bytes(bytes(flipped))
-        try:
-            with netCDF4.Dataset(damaged) as nc:
-                for var in nc.variables.values():
-                    var[...]
-        except RuntimeError:
-            return damaged
-        except Exception:
-            continue
-    pytest.fail(f"no 3 flipped bytes of {source} make netCDF4 raise a RuntimeError")
-
-
 def test_a_damaged_file_is_a_value_error_naming_it_in_read_wall_law_and_info(tmp_path, capsys):
     good = tmp_path / "good.nc"
     io.write_dataset(_dataset(), good)
-    damaged = _damaged_copy(good, tmp_path)
+    damaged = damaged_copy(good, tmp_path)
     with pytest.raises(ValueError, match=f"HDF error while reading {damaged}"):
         io.read_dataset(damaged)
-    with pytest.raises(ValueError, match=f"wall law file '{damaged}' cannot be read as NetCDF"):
-        WallLaw.from_file(damaged)
     assert main(["info", str(damaged)]) == 1
     err = capsys.readouterr().err
     assert err.startswith("stickslip info: error: ") and str(damaged) in err and len(err.splitlines()) == 1
