@@ -4,15 +4,20 @@
 import sys
 from types import SimpleNamespace
 
-from stickslip.configuration import call_config, check_runs
+from stickslip.configuration import call_config, runs_and_reasons
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
-from stickslip.planning import check_budget, describe, max_cpu_hours, plan, time_limit_minutes
+from stickslip.planning import check_budget, describe, max_cpu_hours, plan, run_jobs, time_limit_minutes
 from stickslip.provenance import check_config_stamps, code_digest, dry_run, lock_dir_of, refresh_config_stamps
 
 # A --configfile merges as a scan does: a null removes the key.
 CALL_CONFIG = call_config(config, workflow.config_settings.configfiles, workflow.config_settings.config)
-RUNS = check_runs(CALL_CONFIG, Path(workflow.basedir) / "config", Path(workflow.basedir) / "config/schema.yaml")
+RUNS, RUN_REASONS = runs_and_reasons(
+    CALL_CONFIG,
+    Path(workflow.basedir) / "config",
+    Path(workflow.basedir) / "config/schema.yaml",
+    workflow.config_settings.configfiles,
+)
 # Each script-running rule gets code=code_digest(its script) among its params,
 # so that an edit of any package module the script loads, directly or not,
 # reruns it.
@@ -23,11 +28,6 @@ POINT_BENCHMARK = f"results/benchmarks/{POINT_PATTERN.removesuffix('.nc')}.tsv"
 # A truncated point is found here, before any job (one stat per point); one
 # damaged otherwise is found where aggregate reads it (stickslip.integrity).
 check_sizes(f"results/{point.path}" for _, grid in RUNS.values() for point in grid.points())
-# The cost of this call, printed before any job; past max_cpu_hours it is refused.
-PLAN = plan((point for _, grid in RUNS.values() for point in grid.points()), "results")
-if workflow.is_main_process:
-    print(describe(PLAN, {name: grid.describe_curves() for name, (_, grid) in RUNS.items()}), file=sys.stderr)
-check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
 SPEC_OF_ID = {
     grid.distribution_ids[label]: distribution.spec
     for _, grid in RUNS.values()
@@ -74,6 +74,33 @@ def run_products(name):
         products += [f"results/{name}/reconcile.{ext}" for ext in ("md", "json", "csv", "nc")]
         products += expand(f"results/{name}/figures/reconcile_constants.{{ext}}", ext=["pdf", "png"])
     return products
+
+
+def intermediate_jobs(name):
+    """The jobs of a run whose files no product lists: force tables, trace, per-curve reconciliation fits."""
+    config_, grid = RUNS[name]
+    return len(grid.distributions) + 1 + (len(grid.curves()) if config_["reconcile"]["enabled"] else 0)
+
+
+# The cost of this call, printed before any job; past max_cpu_hours it is refused.
+PLAN = plan(
+    (point for _, grid in RUNS.values() for point in grid.points()),
+    "results",
+    sum(
+        run_jobs(
+            run_products(name),
+            intermediate_jobs(name),
+            any(not Path(f"results/{point.path}").exists() for point in grid.points()),
+        )
+        for name, (_, grid) in RUNS.items()
+    ),
+)
+if workflow.is_main_process:
+    print(
+        describe(PLAN, {name: grid.describe_curves() for name, (_, grid) in RUNS.items()}, RUN_REASONS),
+        file=sys.stderr,
+    )
+check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
 
 
 def simulate_minutes(wildcards):

@@ -83,7 +83,10 @@ def call_config(config: dict, configfiles=(), config_args=None) -> dict:
     spec of its label. Merging the same files and values again, in the same
     order, with :func:`merge_override` gives a scan's rule instead: a null
     removes the key, and a spec replaces its label's whole. Keys set by
-    neither keep Snakemake's values, which are the Snakefile's configfile's.
+    neither keep Snakemake's values, which are the Snakefile's configfile's,
+    but for ``compare``: given a ``--configfile``, the call has the
+    ``compare`` its files and values set, else none (the default), as a
+    scan does not inherit it (:data:`NOT_INHERITED`).
 
     Parameters
     ----------
@@ -97,9 +100,15 @@ def call_config(config: dict, configfiles=(), config_args=None) -> dict:
     from snakemake.common.configfile import load_configfile
 
     merged = copy.deepcopy(config)
-    for patch in [*(load_configfile(str(path)) for path in configfiles), dict(config_args or {})]:
-        if isinstance(patch, dict):  # Snakemake refuses any other before the Snakefile is read
-            merged = merge_override(merged, patch)
+    patches = [*(load_configfile(str(path)) for path in configfiles), dict(config_args or {})]
+    patches = [patch for patch in patches if isinstance(patch, dict)]  # Snakemake refuses any other earlier
+    # A --configfile is a user's own run: like a scan, it does not inherit
+    # the paper run's comparison (its reconciliation run would come along
+    # unasked), unless a file or --config sets it.
+    if configfiles and not any("compare" in patch for patch in patches):
+        merged.pop("compare", None)
+    for patch in patches:
+        merged = merge_override(merged, patch)
     return merged
 
 
@@ -460,14 +469,51 @@ def _check_reconcile(settings: dict, grid: RunGrid, origin) -> None:
                 )
 
 
+def _shown(path) -> str:
+    """A path as a user would write it: relative to the working folder when under it (Snakemake makes it absolute)."""
+    path = Path(path)
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def check_runs(config: dict, config_dir, schema) -> dict[str, tuple[dict, RunGrid]]:
     """Every selected run by name, validated; two runs may not share a name.
 
     A run whose ``compare.reconciliation`` names a scan brings that scan in
     too (its comparison reads the scan's reconciliation).
     """
+    return runs_and_reasons(config, config_dir, schema)[0]
+
+
+def runs_and_reasons(
+    config: dict, config_dir, schema, configfiles=()
+) -> tuple[dict[str, tuple[dict, RunGrid]], dict[str, str]]:
+    """:func:`check_runs`, and why the call runs each run, in a few words for its plan line.
+
+    Parameters
+    ----------
+    config : dict
+        The call's config (:func:`call_config`).
+    config_dir, schema : path
+        The ``config`` folder and its ``schema.yaml``.
+    configfiles : sequence of path
+        The call's ``--configfile`` files: the run they make is "from" them,
+        not from ``config/config.yaml``.
+
+    Returns
+    -------
+    runs : dict
+        Run name -> (config, grid), as :func:`check_runs`.
+    reasons : dict
+        Run name -> ``"from config/config.yaml, the paper's run"``, ``"from
+        --configfile my.yaml"``, ``"from config/scans/mu.yaml"`` or ``"named
+        by paper's compare.reconciliation"``.
+    """
     runs: dict[str, tuple[dict, RunGrid]] = {}
     sources: dict[str, str] = {}
+    reasons: dict[str, str] = {}
     for source, raw in selected_runs(config, config_dir):
         raw.pop("scan", None)
         grid = check_run(raw, schema, source)
@@ -475,6 +521,12 @@ def check_runs(config: dict, config_dir, schema) -> dict[str, tuple[dict, RunGri
             raise ConfigError(f"{source}: name = {grid.name!r} is already the name of another run")
         runs[grid.name] = (raw, grid)
         sources[grid.name] = source
+        if source != "config":
+            reasons[grid.name] = f"from {source}"
+        elif configfiles:
+            reasons[grid.name] = "from --configfile " + ", ".join(_shown(path) for path in configfiles)
+        else:
+            reasons[grid.name] = f"from config/{BASE}, the paper's run"
     for name in list(runs):
         wanted = runs[name][0]["compare"]["reconciliation"]
         if wanted is None:
@@ -493,8 +545,9 @@ def check_runs(config: dict, config_dir, schema) -> dict[str, tuple[dict, RunGri
                 )
             runs[wanted] = (raw, grid)
             sources[wanted] = source
+            reasons[wanted] = f"named by {name}'s compare.reconciliation"
         if not runs[wanted][0]["reconcile"]["enabled"]:
             raise ConfigError(
                 f"{sources[name]}: compare.reconciliation = {wanted!r}: that run has reconcile.enabled false"
             )
-    return runs
+    return runs, reasons

@@ -27,6 +27,16 @@ EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.2e7}
 #: Forward-Euler steps per second on one core: a point of 16 x 1e6 intervals
 #: at dt = 0.01 (1.6e9 steps) takes about 8 s (the reconciliation scan).
 EULER_STEPS_PER_SECOND = 2.0e8
+#: CPU-seconds of a job besides its simulation: the interpreter's start, the
+#: imports, the reading and writing. Measured on the tiny run (config/test.yaml,
+#: ``--cores 1``, results/benchmarks/*.tsv, column cpu_time): its point jobs
+#: took 0.6-0.85 CPU-s each (one 6.3, numba compiling its cache) for a
+#: simulation the rates above put under a millisecond; its 17 other jobs (force
+#: tables, dataset, fits, comparison, figures, summary, limits, wall law)
+#: 0.0-3.6 CPU-s, 1.7 on average, as the paper run's other jobs (README,
+#: "Quick start").
+POINT_JOB_START_SECONDS = 0.7
+OTHER_JOB_SECONDS = 1.7
 #: The SLURM time limit is this many times the estimate: a node may be twice
 #: as slow as the development machine, and then a margin of three.
 TIME_LIMIT_FACTOR = 6
@@ -83,6 +93,8 @@ class Plan:
         Estimated hours of the longest of those jobs (on one core).
     largest_job : str
         That job's point path, or "" when nothing is to be simulated.
+    other_jobs : int
+        Jobs other than the points' this call will run, about (:func:`run_jobs`).
     """
 
     points: int
@@ -90,10 +102,21 @@ class Plan:
     cpu_hours: float
     largest_job_hours: float
     largest_job: str
+    other_jobs: int = 0
+
+    @property
+    def total_cpu_hours(self) -> float:
+        """Estimated CPU-hours of every job: the simulations, each job's start, the other jobs."""
+        seconds = self.to_simulate * POINT_JOB_START_SECONDS + self.other_jobs * OTHER_JOB_SECONDS
+        return self.cpu_hours + seconds / 3600
 
 
-def plan(points, results="results") -> Plan:
-    """The cost of simulating those of ``points`` (``grid.Point``) that have no file under ``results``."""
+def plan(points, results="results", other_jobs: int = 0) -> Plan:
+    """The cost of simulating those of ``points`` (``grid.Point``) that have no file under ``results``.
+
+    ``other_jobs`` is the number of the call's other jobs (:func:`run_jobs`
+    of each run), counted at :data:`OTHER_JOB_SECONDS` each.
+    """
     points = list(dict.fromkeys(points))
     missing = [point for point in points if not (Path(results) / point.path).exists()]
     seconds = [point_cpu_seconds(point) for point in missing]
@@ -102,9 +125,34 @@ def plan(points, results="results") -> Plan:
         points=len(points),
         to_simulate=len(missing),
         cpu_hours=sum(seconds) / 3600,
-        largest_job_hours=0.0 if largest is None else seconds[largest] / 3600,
+        largest_job_hours=0.0 if largest is None else (seconds[largest] + POINT_JOB_START_SECONDS) / 3600,
         largest_job="" if largest is None else f"{results}/{missing[largest].path}",
+        other_jobs=other_jobs,
     )
+
+
+def run_jobs(products, intermediate: int = 0, points_missing: bool = False) -> int:
+    """About how many jobs other than its points' one run needs for its missing products.
+
+    Parameters
+    ----------
+    products : sequence of path
+        The run's products (what ``rule all`` asks for). One job per product
+        name without its extension: a figure's PDF and PNG are one job.
+    intermediate : int
+        The run's jobs whose files no product lists (its force tables, its
+        trace, its per-curve fits): counted when any product is missing.
+    points_missing : bool
+        Whether any of the run's points is still to simulate: then its
+        dataset changes, and every product is rebuilt.
+    """
+    stems = {}
+    for product in products:
+        path = Path(product)
+        stem = path.with_name(path.name.split(".")[0])
+        stems[stem] = stems.get(stem, False) or points_missing or not path.exists()
+    missing = sum(stems.values())
+    return missing + intermediate if missing else 0
 
 
 def _duration(hours: float) -> str:
@@ -117,8 +165,8 @@ def _duration(hours: float) -> str:
     return f"{hours / 24:.1f} days"
 
 
-def describe(plan: Plan, curves: dict[str, str] | None = None) -> str:
-    """One line for the start of a call: what will be simulated, what it costs, and each run's curves.
+def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str, str] | None = None) -> str:
+    """One line for the start of a call: what it will run, what that costs, and each run's curves and origin.
 
     Parameters
     ----------
@@ -126,16 +174,33 @@ def describe(plan: Plan, curves: dict[str, str] | None = None) -> str:
         The call's plan (:func:`plan`).
     curves : dict, optional
         Run name -> its curves in a few words (:meth:`stickslip.grid.RunGrid.describe_curves`).
+    reasons : dict, optional
+        Run name -> why this call runs it
+        (:func:`stickslip.configuration.runs_and_reasons`).
     """
-    if plan.to_simulate == 0:
-        line = f"stickslip: {plan.points} points, all simulated already"
+    jobs = plan.to_simulate + plan.other_jobs
+    if jobs == 0:
+        line = f"stickslip: {plan.points} points, all simulated already, nothing else to do"
     else:
+        simulated = "all simulated already" if plan.to_simulate == 0 else f"{plan.to_simulate} to simulate"
         line = (
-            f"stickslip: {plan.points} points, {plan.to_simulate} to simulate: about {_duration(plan.cpu_hours)} "
-            f"of CPU ({plan.cpu_hours:.3g} CPU-hours at the development machine's rates, stickslip.planning); "
-            f"the largest job about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
+            f"stickslip: {plan.points} points, {simulated}: about {_duration(plan.total_cpu_hours)} of CPU for "
+            f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the development "
+            f"machine's rates, stickslip.planning: simulation {_duration(plan.cpu_hours)}, "
+            f"{plan.to_simulate} point job starts at {POINT_JOB_START_SECONDS:g} s, "
+            f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s)"
         )
-    return "; ".join([line, *(f"run {name}: {text}" for name, text in (curves or {}).items())])
+        if plan.to_simulate:
+            line += f"; the largest point job about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
+    runs = []
+    for name in dict.fromkeys([*(curves or {}), *(reasons or {})]):
+        text = f"run {name}"
+        if curves and name in curves:
+            text += f": {curves[name]}"
+        if reasons and name in reasons:
+            text += f", {reasons[name]}"
+        runs.append(text)
+    return "; ".join([line, *runs])
 
 
 #: max_cpu_hours when the config does not set it: two days of one core.
