@@ -245,7 +245,12 @@ def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
 
 
 def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | None = None) -> dict:
-    """Paper values beside ours for the first curve of a run (the paper's setup).
+    """Paper values beside ours: every curve's primary estimates, and the first curve in detail.
+
+    The first curve in the grid's order is the one detailed (every
+    convention, goodness of fit, the limit T' -> 1, precision): in the
+    paper's run it is its only curve, the paper's setup; ``curves`` holds
+    the primary estimates of every curve, the first included.
 
     Parameters
     ----------
@@ -268,9 +273,12 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
         alpha and beta; ``curve``: the curve's parameters; ``goodness``: per
         convention the law's chi^2/dof and relative deviations
         (:func:`stickslip.fitting.goodness_of_fit`); ``coulomb_limit``: eq1 at
-        T' -> 1 against the exact limit (:func:`stickslip.laws.eq1_limit_report`).
+        T' -> 1 against the exact limit (:func:`stickslip.laws.eq1_limit_report`);
+        ``curves``: per curve of the run, its ``label`` (:func:`curve_label`),
+        parameters and primary ``rows``, in the grid's order.
     """
-    selection = curve_selections(ds)[0]
+    selections = curve_selections(ds)
+    selection = selections[0]
     fit = curve_fit(fits, selection)
     parameters = curve_parameters(ds, selection)
     estimator = fit_settings_of(fits).get("estimator", "time")
@@ -294,7 +302,15 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
         "conventions": dict(zip(fit["convention"].values.tolist(), fit["description"].values.tolist())),
         "rows": comparison_rows(fit, parameters["mu"]),
         "precision": comparison_precision(sub, fit, estimator, parameters),
+        "curves": [_curve_comparison(fits, ds, other) for other in selections],
     }
+
+
+def _curve_comparison(fits: xr.Dataset, ds: xr.Dataset, selection: dict) -> dict:
+    """One curve's label, parameters and primary rows (:func:`comparison_rows`)."""
+    parameters = curve_parameters(ds, selection)
+    rows = comparison_rows(curve_fit(fits, selection), parameters["mu"])
+    return {"label": curve_label(selection), "curve": parameters, "rows": [row for row in rows if row["primary"]]}
 
 
 def _none_for_nan(x: float) -> float | None:
@@ -373,14 +389,101 @@ def describe_goodness(goodness: dict) -> str:
     )
 
 
+def _listed(items: list[str]) -> str:
+    """Items joined as a list in a sentence: a; a and b; a, b and c."""
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def comparison_overview(comparison: dict) -> list[str]:
+    """Three plain sentences: what matches the paper, what does not, and the best explanation found.
+
+    "Matches" is the paper's value inside our 95 % interval (primary
+    convention), on each curve of the run; what does not match is given with
+    its values on the detailed (first) curve; the explanation is the
+    reconciliation's best reading when the run names one, else the μ at
+    which each constant that scales with μ would equal the paper's.
+    """
+    curves = comparison.get("curves") or [{"label": "", "rows": [r for r in comparison["rows"] if r["primary"]]}]
+    several = len(curves) > 1
+    detailed = curves[0]["label"]
+    inside = {row["constant"]: [] for row in curves[0]["rows"]}
+    for curve in curves:
+        for row in curve["rows"]:
+            if row["paper_inside_ci"]:
+                inside[row["constant"]].append(curve["label"])
+    everywhere = [S[name] for name, labels in inside.items() if len(labels) == len(curves)]
+    somewhere = [
+        f"{S[name]} on {', '.join(labels)} only" for name, labels in inside.items() if 0 < len(labels) < len(curves)
+    ]
+    where = f"every one of this run's {len(curves)} curves" if several else "this run's curve"
+    if everywhere:
+        matches = (
+            f"What matches: the paper's {_listed(everywhere)} lie{'s' if len(everywhere) == 1 else ''} inside our "
+            f"95 % intervals (primary conventions) on {where}" + "".join(f"; {text}" for text in somewhere) + "."
+        )
+    elif somewhere:
+        matches = f"What matches: the paper's values lie inside our 95 % intervals (primary conventions) for {'; '.join(somewhere)}."
+    else:
+        matches = (
+            f"What matches: none of the paper's {len(inside)} constants lies inside our 95 % intervals on {where}."
+        )
+    missed = [row for row in curves[0]["rows"] if not row["paper_inside_ci"]]
+    on = f" on the curve {detailed}, detailed below" if several else ""
+    if missed:
+        differs = (
+            f"What does not{on}: "
+            + "; ".join(
+                f"{row['symbol']} = {number(row['estimate'], 4)} [{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}] "
+                f"against the paper's {row['paper']:g}"
+                for row in missed
+            )
+            + "."
+        )
+    else:
+        differs = f"What does not{on}: nothing, every constant the paper gives lies inside our intervals."
+    headline = comparison.get("reconciliation")
+    if headline:
+        best = headline["best"]
+        explanation = (
+            f"Best explanation found: the reconciliation run `{headline['run']}`, whose best reading, "
+            f"**{best['name']}**, makes {best['count']} of the five constants round to the paper's values at "
+            f"μ = {number(best['mu'], 3)}; unexplained: {headline['unexplained']}"
+        )
+    else:
+        scaling = [
+            f"{row['symbol']} at μ = {number(row['mu_matching_paper'], 3)}"
+            for row in missed
+            if np.isfinite(row["mu_matching_paper"])
+        ]
+        explanation = (
+            "Best explanation found: "
+            + (
+                f"μ, which the paper does not state: ours would equal the paper's {_listed(scaling)}"
+                if scaling
+                else "none, no constant outside our intervals would reach the paper's value at another μ"
+            )
+            + " (this run names no reconciliation run, compare.reconciliation)."
+        )
+    return [matches, differs, explanation]
+
+
 def comparison_document(comparison: dict) -> list:
     """The comparison (:func:`compare_with_paper`) as a document of :mod:`stickslip.render`."""
     c = comparison["curve"]
+    curves = comparison.get("curves") or []
+    detailed = (
+        f"The run has {len(curves)} curves: this table and the sections after it detail the first in the grid's "
+        f"order ({curves[0]['label']}); the section “Every curve” gives the primary estimates of each. "
+        if len(curves) > 1
+        else ""
+    )
     return [
         Heading("Fitted constants: the paper beside this reproduction", 1),
+        Paragraph(" ".join(comparison_overview(comparison))),
         Paragraph(
-            f"Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, μ = {c['mu']}, "
-            f"{c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), seed {c['seed']}."
+            f"{detailed}Curve: {c['distribution']} forces, {c['fluctuating']} fluctuating, τ = {c['tau']}, "
+            f"μ = {c['mu']}, {c['replicas']} replicas × {c['intervals']:,} intervals (burn-in {c['burn_in']}), "
+            f"seed {c['seed']}."
         ),
         Table(
             ["constant", "paper", "ours (primary)", "95 % interval", "paper inside?", "μ at which ours = paper"],
@@ -397,6 +500,7 @@ def comparison_document(comparison: dict) -> list:
                 if row["primary"]
             ],
         ),
+        *(_every_curve_section(curves) if len(curves) > 1 else []),
         *_conventions_section(comparison),
         *_goodness_section(comparison),
         *_coulomb_limit_section(comparison["coulomb_limit"]),
@@ -411,6 +515,30 @@ def comparison_document(comparison: dict) -> list:
             f"μ exists for the fixed-yield {S['slip_length']}, whose T'_Y = μs/μ moves with μ."
         ),
         *_precision_section(comparison["precision"]),
+    ]
+
+
+def _every_curve_section(curves: list[dict]) -> list:
+    """One row per curve: its primary estimates, and whether the paper's value is inside each interval."""
+    names = [row["constant"] for row in curves[0]["rows"]]
+    paper = {row["constant"]: row["paper"] for row in curves[0]["rows"]}
+    return [
+        Heading("Every curve"),
+        Table(
+            ["curve", *(f"{S[name]} (paper {paper[name]:g})" for name in names)],
+            [
+                [
+                    curve["label"],
+                    *(
+                        f"{number(row['estimate'], 4)} [{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]"
+                        + (" ✓" if row["paper_inside_ci"] else "")
+                        for row in curve["rows"]
+                    ),
+                ]
+                for curve in curves
+            ],
+        ),
+        Paragraph("✓: the paper's value inside our 95 % interval (primary conventions)."),
     ]
 
 

@@ -69,6 +69,16 @@ _RC = {
 _COLORS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
 _MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
 
+#: The paper's published laws are drawn in this style in figures 3 and 4:
+#: grey and dashed, under the data, so that ours stand out and the gap shows.
+_PAPER_STYLE = dict(color="0.55", linestyle=(0, (5, 2.5)), linewidth=1.1, zorder=1.5, gid="paper")
+
+
+def _paper(name: str) -> float:
+    """The paper's value of a constant (:data:`stickslip.constants.CONSTANTS`)."""
+    return CONSTANTS[name].paper
+
+
 #: Labels of the scan axes the pipeline knows about; others use long_name or the name.
 _AXIS_LABELS = {
     "mu": r"friction coefficient $\mu$",
@@ -430,7 +440,7 @@ def _positive(*arrays) -> np.ndarray:
 
 
 @_styled
-def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True) -> Figure:
+def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True, paper_laws: bool = True) -> Figure:
     """Statistics of the particle velocity against the force (paper fig. 3).
 
     Parameters
@@ -444,12 +454,17 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
         Log scale for <V'> in the top panel. <V'> spans decades between small
         T' and T' -> 1, so the approach to no-slip is only visible on a log
         axis; the paper plots it linear.
+    paper_laws : bool
+        Draw the paper's published eq. (1) and eq. (2) (its alpha, c1, c2 and
+        beta, :mod:`stickslip.constants`) beside ours, grey and dashed.
 
     Returns
     -------
     matplotlib.figure.Figure
         Top: <V'> against T' with error bars and the eq. (1) fit. Bottom:
         theta' against <V'> (log-log) with error bars and the eq. (2) fit.
+        The paper's laws (``paper_laws``) are the grey dashed lines, whose
+        ``gid`` is "paper".
         Non-positive points are left out of log axes. With more than five
         curves the legend goes above the panels (the figure grows to hold it).
     """
@@ -468,11 +483,19 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
             v_low.append(shown_range[0])
             v_high.append(shown_range[1])
         _temperature_velocity_curve(ax_theta, curve, point_style)
+    if paper_laws:
+        _paper_laws_velocity_temperature(ax_v, ax_theta, curves)
     _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity)
     handles, labels = ax_v.get_legend_handles_labels()
     if any(c.get("eq1") is not None or c.get("eq2") is not None for c in curves):
         handles.append(Line2D([], [], color="0.3", linewidth=1.0))
         labels.append("fits, eqs. (1) and (2)")
+    if paper_laws:
+        handles.append(Line2D([], [], **_PAPER_STYLE))
+        labels.append(
+            f"paper, eqs. (1) and (2):\n{_equals('alpha', _paper('alpha'))}, {_equals('c1', _paper('c1'))}, "
+            f"{_equals('c2', _paper('c2'))}, {_equals('beta', _paper('beta'))}"
+        )
     if legend_outside:
         fig.legend(handles, labels, loc="outside upper center", ncol=1)
     else:
@@ -517,6 +540,17 @@ def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
         )
 
 
+def _paper_laws_velocity_temperature(ax_v, ax_theta, curves: list[dict]) -> None:
+    """The paper's eq. (1) against T' and eq. (2) over the <V'> the curves span."""
+    ax_v.plot(_T_GRID, laws.velocity_force_law(_T_GRID, _paper("alpha"), _paper("c1")), **_PAPER_STYLE)
+    V = np.concatenate([_array(c["V"]) for c in curves]) if curves else np.array([])
+    theta = np.concatenate([_array(c["theta"]) for c in curves]) if curves else np.array([])
+    shown = _positive(V, theta) if V.size else np.zeros(0, dtype=bool)
+    if shown.any():
+        grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
+        ax_theta.plot(grid, laws.temperature_law(grid, _paper("c2"), _paper("beta")), **_PAPER_STYLE)
+
+
 def _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity: bool) -> None:
     # Limits from the data: the fitted lines run to 0 and to infinity.
     if log_velocity:
@@ -552,6 +586,7 @@ def figure_boundary_conditions(
     T_yield: float,
     navier_slope: float = 1.0,
     V_max: float = 3.0,
+    paper_laws: bool = True,
 ) -> Figure:
     """<V'> against T' for the boundary conditions of the paper (paper fig. 4).
 
@@ -572,6 +607,10 @@ def figure_boundary_conditions(
         which the paper leaves free.
     V_max : float
         Top of the V' axis; the curves with an asymptote are cut there.
+    paper_laws : bool
+        Draw the paper's published eq. (1) (its alpha and c1) and its modified
+        Navier law (lambda/d = 0.2, yield at T'_Y = mu_s/mu, this run's mu)
+        beside ours, grey and dashed (``gid`` "paper").
 
     Returns
     -------
@@ -640,6 +679,21 @@ def figure_boundary_conditions(
             color="black",
             zorder=4,
             label="eq. (1) fit",
+        )
+    if paper_laws:
+        below = T[T < 1.0]
+        ax.plot(
+            below,
+            laws.velocity_force_law(below, _paper("alpha"), _paper("c1")),
+            **_PAPER_STYLE,
+            label=f"paper, eq. (1): {_equals('alpha', _paper('alpha'))}, {_equals('c1', _paper('c1'))}",
+        )
+        ax.plot(
+            below,
+            finite(laws.velocity_navier_modified(below, _paper("slip_length"), mu_s_ratio)),
+            **(_PAPER_STYLE | {"linestyle": (0, (1, 1.5))}),
+            label=f"paper, modified Navier: {_equals('slip_length', _paper('slip_length'))}, "
+            f"{_equals('T_yield', mu_s_ratio)}",
         )
 
     ax.set_xlim(0, 1.05)

@@ -231,7 +231,7 @@ def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves
     curve["theta_se"] = None
     fig = plotting.figure_velocity_temperature([curve])
     top, _ = fig.axes
-    assert all(len(line.get_xdata()) < 100 for line in top.get_lines())
+    assert all(len(line.get_xdata()) < 100 for line in top.get_lines() if line.get_gid() != "paper")
     points = top.get_lines()[0]
     assert np.all(np.asarray(points.get_ydata()) > 0)
     check_saved(fig, tmp_path / "velocity_temperature_bad")
@@ -245,7 +245,7 @@ def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
     check_labels(fig)
     assert ax.get_xlim() == pytest.approx((0.0, 1.05))
     texts = legend_texts(fig)
-    assert len(texts) == 8
+    assert len(texts) == 10  # 8 of ours, 2 of the paper's laws
     assert "no slip" in texts and "Coulomb" in texts
     # The constants' symbols as stickslip.constants writes them, with the values drawn
     symbols = {name: constants.CONSTANTS[name].latex.removesuffix("$") for name in ("T_yield", "slip_length")}

@@ -16,6 +16,7 @@ import yaml
 
 from stickslip import planning
 from stickslip.configuration import call_config, runs_and_reasons
+from stickslip.constants import COMPARED
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIG = REPO / "config"
@@ -122,3 +123,181 @@ def test_a_call_with_nothing_to_do_says_so():
     assert (
         line == "stickslip: 0 points, all simulated already, nothing else to do; run test: 1 curve (distribution mueth)"
     )
+
+
+# ---------------------------------------------------------------------------
+# comparison.md: every curve, and three plain sentences first
+# ---------------------------------------------------------------------------
+
+FIT = {"T_min": 0.05, "T_max": 0.95, "bootstrap": 30, "seed": 0, "mu_s": None, "mu_2": None}
+
+
+def _two_mu(seed=3, mus=(0.5, 0.6438)):
+    """A run along ``mu`` whose curves follow eq1 (c1 = 0.5 at the paper's mu, scaling as mu) and eq2, seeded."""
+    import numpy as np
+    import xarray as xr
+
+    from stickslip import laws
+    from stickslip.datasets import add_pooled_statistics
+
+    rng = np.random.default_rng(seed)
+    T = np.array([0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9])
+    R = 6
+    mean = np.array([laws.velocity_force_law(T, 0.28, 0.51 * mu / 0.6438) for mu in mus])[:, :, None]
+    noisy = mean * (1 + 0.02 * rng.standard_normal((len(mus), T.size, R)))
+    ds = xr.Dataset(
+        {
+            "velocity_mean": (("mu", "T", "replica"), noisy),
+            "velocity_square_mean": (("mu", "T", "replica"), noisy**2 + 1.2 * noisy**1.5),
+            "sliding_fraction": (("mu", "T", "replica"), np.ones_like(noisy)),
+            "distribution_variance": 0.6,
+        },
+        coords={
+            "mu": list(mus),
+            "T": T,
+            "replica": np.arange(R),
+            "distribution": "mueth",
+            "distribution_spec": '{"family": "exponential"}',
+            "fluctuating": "P",
+            "tau": 1.0,
+            "intervals": 1000,
+            "burn_in": 10,
+            "replicas": R,
+            "seed": 0,
+        },
+        attrs={"run": "synthetic"},
+    )
+    return add_pooled_statistics(ds)
+
+
+def _compared(tmp_path, ds, reconciliation=None):
+    from stickslip import analysis, io
+
+    io.write_dataset(analysis.run_fit_dataset(analysis.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return analysis.compare_with_paper(io.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
+
+
+HEADLINE = {
+    "run": "reconcile",
+    "n_readings": 12,
+    "dimensions": "distribution: 2; integrator: 3",
+    "best": {"name": "as-written, exact", "count": 4, "mu": 0.71, "distance": 2.5, "mu_ranges": [], "matched": "x"},
+    "unexplained": "no reading makes all five constants round to the paper's values at one μ; the best misses β.",
+}
+
+
+def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_details(tmp_path):
+    from stickslip import analysis
+
+    comparison = _compared(tmp_path, _two_mu())
+    assert [curve["label"] for curve in comparison["curves"]] == ["mu=0.5", "mu=0.6438"]
+    assert [curve["curve"]["mu"] for curve in comparison["curves"]] == [0.5, 0.6438]
+    for curve in comparison["curves"]:
+        assert [row["constant"] for row in curve["rows"]] == list(COMPARED)
+    # The second curve's c1 is its own fit: it scales with mu.
+    c1 = [next(r["estimate"] for r in curve["rows"] if r["constant"] == "c1") for curve in comparison["curves"]]
+    assert c1[1] / c1[0] == pytest.approx(0.6438 / 0.5, rel=0.05)
+    text = analysis.comparison_markdown(comparison)
+    assert "## Every curve" in text
+    every = text[text.index("## Every curve") :]
+    assert "| mu=0.5 |" in every and "| mu=0.6438 |" in every
+    assert "detail the first in the grid's order (mu=0.5)" in text
+
+
+def test_the_comparison_opens_with_what_matches_what_does_not_and_the_best_explanation(tmp_path):
+    from stickslip import analysis
+
+    comparison = _compared(tmp_path, _two_mu())
+    text = analysis.comparison_markdown(comparison)
+    opening = text.split("\n\n")[1]  # the paragraph after the title, before any table
+    matches, differs, explanation = analysis.comparison_overview(comparison)
+    assert opening == f"{matches} {differs} {explanation}"
+    assert matches.startswith("What matches: the paper's α") and "on every one of this run's 2 curves" in matches
+    # c1 is 0.51 at the paper's mu only: the first curve (mu = 0.5) misses it, with its values.
+    c1 = next(r for r in comparison["curves"][0]["rows"] if r["constant"] == "c1")
+    assert not c1["paper_inside_ci"]
+    assert differs.startswith("What does not on the curve mu=0.5, detailed below: ")
+    assert f"c1 = {analysis.number(c1['estimate'], 4)} [" in differs and "against the paper's 0.51" in differs
+    assert "c1 on mu=0.6438 only" in matches
+    assert explanation.startswith("Best explanation found: μ, which the paper does not state")
+    assert f"c1 at μ = {analysis.number(c1['mu_matching_paper'], 3)}" in explanation
+    assert text.index(explanation) < text.index("| constant |")
+
+
+def test_the_best_explanation_is_the_reconciliation_when_the_run_names_one(tmp_path):
+    from stickslip import analysis
+
+    comparison = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), HEADLINE)
+    matches, differs, explanation = analysis.comparison_overview(comparison)
+    assert "on this run's curve" in matches and "detailed below" not in differs
+    assert explanation == (
+        "Best explanation found: the reconciliation run `reconcile`, whose best reading, **as-written, exact**, makes "
+        "4 of the five constants round to the paper's values at μ = 0.71; unexplained: " + HEADLINE["unexplained"]
+    )
+    text = analysis.comparison_markdown(comparison)
+    assert "## Every curve" not in text  # one curve: the table above is all of it
+    assert text.index(explanation) < text.index("| constant |")
+
+
+# ---------------------------------------------------------------------------
+# Figures 3 and 4: the paper's laws beside ours
+# ---------------------------------------------------------------------------
+
+
+def _plot_curves(tmp_path):
+    from stickslip import analysis, io
+
+    ds = _two_mu()
+    io.write_dataset(analysis.run_fit_dataset(analysis.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return analysis.curve_plot_data(ds, io.read_dataset(tmp_path / "fits.nc"))
+
+
+def _paper_lines(ax):
+    return [line for line in ax.get_lines() if line.get_gid() == "paper"]
+
+
+def _legend(fig):
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None] + list(fig.legends)
+    return [t.get_text() for legend in legends for t in legend.get_texts()]
+
+
+def test_figure_3_draws_the_papers_eq1_and_eq2_beside_our_fits(tmp_path):
+    import numpy as np
+
+    from stickslip import laws, plotting
+    from stickslip.constants import CONSTANTS
+
+    paper = {name: CONSTANTS[name].paper for name in ("alpha", "c1", "c2", "beta")}
+    assert paper == {"alpha": 0.28, "c1": 0.51, "c2": 1.8, "beta": 1.5}
+    fig = plotting.figure_velocity_temperature(_plot_curves(tmp_path))
+    top, bottom = fig.axes
+    ((eq1,),) = [_paper_lines(top)]
+    np.testing.assert_allclose(eq1.get_ydata(), laws.velocity_force_law(eq1.get_xdata(), 0.28, 0.51))
+    ((eq2,),) = [_paper_lines(bottom)]
+    np.testing.assert_allclose(eq2.get_ydata(), laws.temperature_law(eq2.get_xdata(), 1.8, 1.5))
+    for line in (eq1, eq2):  # grey and dashed: not a curve of ours
+        assert line.get_color() == "0.55" and line.get_linestyle() == "--"
+    assert any(text.startswith("paper, eqs. (1) and (2):") and "0.28" in text for text in _legend(fig))
+    assert not _paper_lines(plotting.figure_velocity_temperature(_plot_curves(tmp_path), paper_laws=False).axes[0])
+
+
+def test_figure_4_draws_the_papers_eq1_and_modified_navier_at_the_runs_mu(tmp_path):
+    import numpy as np
+
+    from stickslip import laws, plotting
+
+    curve = _plot_curves(tmp_path)[1]
+    mu_s_ratio = laws.JOP_MU_S / curve["parameters"]["mu"]
+    fig = plotting.figure_boundary_conditions(
+        curve, mu_s_ratio=mu_s_ratio, mu_2_ratio=1.0, slip_length=0.3, T_yield=0.1
+    )
+    (ax,) = fig.axes
+    lines = {line.get_label(): line for line in _paper_lines(ax)}
+    assert len(lines) == 2
+    eq1 = next(line for label, line in lines.items() if label.startswith("paper, eq. (1)"))
+    np.testing.assert_allclose(eq1.get_ydata(), laws.velocity_force_law(eq1.get_xdata(), 0.28, 0.51))
+    navier = next(line for label, line in lines.items() if label.startswith("paper, modified Navier"))
+    expected = laws.velocity_navier_modified(navier.get_xdata(), 0.2, mu_s_ratio)
+    np.testing.assert_allclose(navier.get_ydata(), np.where(np.isfinite(expected), expected, np.nan))
+    assert all(line.get_color() == "0.55" for line in lines.values())
+    assert sum(text.startswith("paper, ") for text in _legend(fig)) == 2
