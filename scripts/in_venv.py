@@ -11,6 +11,8 @@ root; the package is installed into it (editable, with the pipeline and test
 extras, plus the extras named in ``STICKSLIP_EXTRAS``, comma-separated) on
 first use and again whenever ``pyproject.toml`` or ``STICKSLIP_EXTRAS``
 changes. An extra once installed stays installed (pip never removes it).
+The command runs in the caller's working folder, so that relative paths mean
+what they do there (the README's commands are run from the repository root).
 """
 
 import hashlib
@@ -65,7 +67,7 @@ def main() -> None:
     bin_dir = ensure_environment()
     command, *args = sys.argv[1:]
     executable = bin_dir / command if (bin_dir / command).exists() else command
-    os.chdir(ROOT)
+    # The caller's working folder stays: `python my_script.py` means the caller's file.
     os.environ["PATH"] = f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}"
     os.environ["VIRTUAL_ENV"] = str(VENV)
     os.execvp(str(executable), [str(executable), *args])

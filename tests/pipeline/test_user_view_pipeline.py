@@ -1,0 +1,35 @@
+"""What a user sees, where it takes another process: scripts/in_venv.py run from elsewhere, the plan of a dry run."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import yaml
+from runs import REPO, copy_workflow, snakemake
+
+
+def test_in_venv_keeps_the_callers_working_folder(tmp_path):
+    (tmp_path / "my_script.py").write_text("import os, sys\nprint(os.getcwd(), sys.prefix)\n")
+    out = subprocess.run(
+        [sys.executable, str(REPO / "scripts/in_venv.py"), "python", "my_script.py"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr
+    cwd, prefix = out.stdout.split()
+    assert cwd == str(tmp_path.resolve())
+    assert prefix == str(REPO / ".venv")  # and in the project's environment
+
+
+def test_a_users_configfile_plans_its_own_points_only(tmp_path):
+    workdir = copy_workflow(tmp_path / "wf")
+    mine = {"name": "mine", "grid": {"T": [0.3, 0.5, 0.7], "intervals": [20000], "replicas": [4]}}
+    (workdir / "my.yaml").write_text(yaml.safe_dump(mine))
+    out = snakemake(workdir, "-n", "--configfile", "my.yaml")
+    (line,) = [line for line in out.stderr.splitlines() if line.startswith("stickslip: ")]
+    assert line.startswith("stickslip: 3 points, 3 to simulate: ")
+    assert line.endswith("; run mine: 1 curve (distribution mueth), from --configfile my.yaml")
+    assert "reconcile" not in line
