@@ -4,7 +4,10 @@
 import sys
 from types import SimpleNamespace
 
+from snakemake.logging import logger as snakemake_logger
+
 from stickslip.configuration import call_config, runs_and_reasons
+from stickslip.console import install as install_console
 from stickslip.grid import POINT_PATTERN, Point
 from stickslip.integrity import check_sizes
 from stickslip.planning import check_budget, describe, max_cpu_hours, plan, run_jobs, time_limit_minutes
@@ -186,6 +189,10 @@ def config_stamp(part):
 # one only after reading this file, so the command line tells. A stamp that a
 # running call has locked is not rewritten: this call is refused instead.
 DRY_RUN = dry_run(sys.argv[1:])
+# A concise console in a real run (stickslip.console): no per-job lines, a
+# progress line with the time left about every tenth; errors in full.
+if workflow.is_main_process and not DRY_RUN:
+    install_console(snakemake_logger)
 CONFIG_STAMPS = {}
 if workflow.is_main_process:
     for _name in RUNS:

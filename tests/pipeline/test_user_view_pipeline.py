@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -33,3 +34,39 @@ def test_a_users_configfile_plans_its_own_points_only(tmp_path):
     assert line.startswith("stickslip: 3 points, 3 to simulate: ")
     assert line.endswith("; run mine: 1 curve (distribution mueth), from --configfile my.yaml")
     assert "reconcile" not in line
+
+
+def _damage(point):
+    """Flip one byte in the middle of a point, its size and time kept (only its checksum tells)."""
+    import os
+
+    stat = point.stat()
+    data = bytearray(point.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    point.write_bytes(bytes(data))
+    os.utime(point, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+
+
+CONFIG = "--configfile=config/test.yaml"
+
+
+def test_a_successful_run_prints_a_concise_console(tiny_run_copy):
+    # The fits and everything after them again: ten jobs.
+    out = snakemake(tiny_run_copy, "--cores", "1", CONFIG, "--forcerun", "fit", "limits")
+    lines = (out.stdout + out.stderr).splitlines()
+    assert len(lines) <= 40, "\n".join(lines)
+    assert sum(line.startswith("stickslip: ") and " points" in line for line in lines) == 1  # the plan
+    progress = [line for line in lines if " jobs done (" in line]
+    assert progress and re.match(r"stickslip: (\d+) of \1 jobs done \(100 %\) in ", progress[-1])
+    assert not any(line.startswith(("rule ", "localrule ", "Finished jobid", "Shell command")) for line in lines)
+
+
+def test_a_failed_run_shows_the_failing_jobs_error_and_log(tiny_run_copy):
+    point = sorted((tiny_run_copy / "results/points").rglob("T*.nc"))[1]
+    _damage(point)
+    out = snakemake(tiny_run_copy, "--cores", "1", CONFIG, "--forcerun", "aggregate", check=False)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0
+    assert "Error in rule aggregate:" in text and "log: results/logs/test/aggregate.log" in text
+    assert "CRITICAL CorruptPoint" in text  # the job's log, shown (show-failed-logs)
+    assert str(point.relative_to(tiny_run_copy)) in text

@@ -301,3 +301,83 @@ def test_figure_4_draws_the_papers_eq1_and_modified_navier_at_the_runs_mu(tmp_pa
     np.testing.assert_allclose(navier.get_ydata(), np.where(np.isfinite(expected), expected, np.nan))
     assert all(line.get_color() == "0.55" for line in lines.values())
     assert sum(text.startswith("paper, ") for text in _legend(fig)) == 2
+
+
+# ---------------------------------------------------------------------------
+# The console: per-job lines out, errors in, a few progress lines with the time left
+# ---------------------------------------------------------------------------
+
+
+class _Clock:
+    def __init__(self):
+        self.now = 100.0
+
+    def __call__(self):
+        return self.now
+
+
+def _record(event=None, msg="", **extra):
+    import logging
+
+    return logging.makeLogRecord({"msg": msg, "event": event, **extra})
+
+
+def test_the_console_drops_the_per_job_lines_and_keeps_errors_and_other_messages():
+    from snakemake_interface_logger_plugins.common import LogEvent
+
+    from stickslip.console import ConsoleFilter
+
+    console = ConsoleFilter(_Clock())
+    for event in (LogEvent.JOB_INFO, LogEvent.JOB_STARTED, LogEvent.JOB_FINISHED, LogEvent.SHELLCMD):
+        assert not console.filter(_record(event, "x"))
+    assert not console.filter(_record(None, "Select jobs to execute..."))
+    for event in (LogEvent.JOB_ERROR, LogEvent.GROUP_ERROR, LogEvent.ERROR, LogEvent.RUN_INFO):
+        assert console.filter(_record(event, "x"))
+    assert console.filter(_record(None, "stickslip: 4 points, 4 to simulate: ..."))
+
+
+def test_the_console_shows_progress_about_every_tenth_with_the_time_left():
+    import logging
+
+    from snakemake_interface_logger_plugins.common import LogEvent
+
+    from stickslip.console import ConsoleFilter, ConsoleFormatter
+
+    clock = _Clock()
+    console = ConsoleFilter(clock)
+    formatter = ConsoleFormatter(logging.Formatter(), console)
+    shown = []
+    for done in range(1, 101):
+        clock.now += 1.0  # a job a second
+        record = _record(LogEvent.PROGRESS, None, done=done, total=100)
+        if console.filter(record):
+            shown.append(formatter.format(record))
+    # At least a tenth more and 5 s since the last line: every 10th job here, and the last.
+    assert len(shown) == 10
+    assert shown[0] == "stickslip: 10 of 100 jobs done (10 %) in 10 s, about 90 s left"
+    assert shown[4] == "stickslip: 50 of 100 jobs done (50 %) in 50 s, about 50 s left"
+    assert shown[-1] == "stickslip: 100 of 100 jobs done (100 %) in 100 s"
+    # Other records keep Snakemake's format.
+    assert formatter.format(_record(None, "Building DAG of jobs...")) == "Building DAG of jobs..."
+
+
+def test_the_console_goes_on_snakemakes_console_handler_only():
+    import logging
+
+    from stickslip import console
+
+    logger = logging.getLogger("stickslip-test-console")
+    stream, other = logging.StreamHandler(), logging.StreamHandler()
+    stream.name, other.name = "DefaultStreamHandler", "DefaultLogFileHandler"
+    for handler in (stream, other):
+        handler.setFormatter(logging.Formatter())
+        logger.addHandler(handler)
+    try:
+        assert console.install(logger)
+        assert isinstance(stream.formatter, console.ConsoleFormatter)
+        assert any(isinstance(f, console.ConsoleFilter) for f in stream.filters)
+        assert not other.filters and not isinstance(other.formatter, console.ConsoleFormatter)
+    finally:
+        for handler in (stream, other):
+            logger.removeHandler(handler)
+    assert not console.install(logging.getLogger("stickslip-test-no-handler"))
