@@ -1,0 +1,383 @@
+"""What a user sees of a call and a run: the plan line, the comparison's text, the paper's laws in the figures.
+
+In-process: configs go through ``configuration.call_config`` and
+``runs_and_reasons`` as ``rules/common.smk`` calls them, the plan line is
+``planning.describe``'s, and the figures and comparison are drawn from a
+small synthetic dataset.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from stickslip import planning
+from stickslip.configuration import call_config, runs_and_reasons
+from stickslip.constants import COMPARED
+
+REPO = Path(__file__).resolve().parents[2]
+CONFIG = REPO / "config"
+SCHEMA = CONFIG / "schema.yaml"
+
+
+def _snakemake_config(*patches):
+    """config/config.yaml with ``patches`` merged by Snakemake's own rule (its ``configfile:`` and ``--configfile``)."""
+    from snakemake.utils import update_config
+
+    config = yaml.safe_load((CONFIG / "config.yaml").read_text())
+    for patch in patches:
+        update_config(config, copy.deepcopy(patch))
+    return config
+
+
+def _call(tmp_path, *patches, args=None):
+    """The runs and reasons of a call given ``patches`` as --configfile files (and ``args`` as --config)."""
+    files = []
+    for i, patch in enumerate(patches):
+        files.append(tmp_path / f"mine{i}.yaml")
+        files[-1].write_text(yaml.safe_dump(patch))
+    merged = _snakemake_config(*patches, *([args] if args else []))
+    return runs_and_reasons(call_config(merged, files, args), CONFIG, SCHEMA, files)
+
+
+THREE_T = {"name": "mine", "grid": {"T": [0.3, 0.5, 0.7], "intervals": [20000], "replicas": [4]}}
+
+
+# ---------------------------------------------------------------------------
+# Which runs a call runs, and why
+# ---------------------------------------------------------------------------
+
+
+def test_a_users_configfile_does_not_pull_in_the_papers_reconciliation(tmp_path):
+    runs, reasons = _call(tmp_path, THREE_T)
+    assert list(runs) == ["mine"]
+    assert runs["mine"][0]["compare"]["reconciliation"] is None
+    assert len(runs["mine"][1].points()) == 3
+    assert reasons == {"mine": f"from --configfile {tmp_path / 'mine0.yaml'}"}
+
+
+def test_a_users_configfile_that_names_the_reconciliation_gets_it_and_the_plan_says_why(tmp_path):
+    runs, reasons = _call(tmp_path, THREE_T | {"compare": {"reconciliation": "reconcile"}})
+    assert list(runs) == ["mine", "reconcile"]
+    assert reasons["reconcile"] == "named by mine's compare.reconciliation"
+    # As a --config value too.
+    runs, _ = _call(tmp_path, THREE_T, args={"compare": {"reconciliation": "reconcile"}})
+    assert list(runs) == ["mine", "reconcile"]
+
+
+def test_the_papers_own_run_keeps_its_reconciliation_and_the_plan_line_names_each_run_and_why():
+    runs, reasons = runs_and_reasons(_snakemake_config(), CONFIG, SCHEMA)
+    assert list(runs) == ["paper", "reconcile"]
+    curves = {name: grid.describe_curves() for name, (_, grid) in runs.items()}
+    points = [point for _, grid in runs.values() for point in grid.points()]
+    line = planning.describe(planning.plan(points, "/nonexistent"), curves, reasons)
+    assert "; run paper: 1 curve (distribution mueth), from config/config.yaml, the paper's run; " in line
+    assert line.endswith(f"; run reconcile: {curves['reconcile']}, named by paper's compare.reconciliation")
+
+
+def test_a_scan_run_says_its_file():
+    _, reasons = runs_and_reasons({"scan": "mu"}, CONFIG, SCHEMA)
+    assert reasons == {"mu": "from config/scans/mu.yaml"}
+
+
+# ---------------------------------------------------------------------------
+# The plan's estimate covers every job
+# ---------------------------------------------------------------------------
+
+
+def _tiny_points():
+    runs, _ = runs_and_reasons(yaml.safe_load((CONFIG / "test.yaml").read_text()), CONFIG, SCHEMA)
+    return runs["test"][1].points()
+
+
+def test_the_plan_counts_the_jobs_beside_the_simulation():
+    # The tiny run's simulation is under a millisecond by the rates, its call about half a minute of CPU.
+    points = _tiny_points()
+    simulation_only = planning.plan(points, "/nonexistent")
+    assert simulation_only.cpu_hours * 3600 < 0.1
+    everything = planning.plan(points, "/nonexistent", other_jobs=17)
+    expected = 4 * planning.POINT_JOB_START_SECONDS + 17 * planning.OTHER_JOB_SECONDS
+    assert everything.total_cpu_hours * 3600 == pytest.approx(simulation_only.cpu_hours * 3600 + expected)
+    line = planning.describe(everything)
+    assert f"about {expected:.0f} s of CPU for 21 jobs" in line
+    assert "simulation 0 s, 4 point job starts at 0.7 s, 17 other jobs at 1.7 s" in line
+    assert "the largest point job about 1 s" in line  # its start included, not "about 0 s"
+
+
+def test_run_jobs_counts_one_job_per_missing_product_and_all_when_a_point_is_missing(tmp_path):
+    products = [tmp_path / name for name in ("dataset.nc", "fig.pdf", "fig.png", "comparison.md", "law.nc", "law.csv")]
+    assert planning.run_jobs(products, intermediate=2) == 4 + 2  # nothing there yet
+    for product in products:
+        product.write_text("")
+    assert planning.run_jobs(products, intermediate=2) == 0
+    products[2].unlink()  # one figure's PNG
+    assert planning.run_jobs(products, intermediate=2) == 1 + 2
+    assert planning.run_jobs(products, intermediate=2, points_missing=True) == 4 + 2
+
+
+def test_a_call_with_nothing_to_do_says_so():
+    line = planning.describe(planning.plan([], "/nonexistent"), {"test": "1 curve (distribution mueth)"})
+    assert (
+        line == "stickslip: 0 points, all simulated already, nothing else to do; run test: 1 curve (distribution mueth)"
+    )
+
+
+# ---------------------------------------------------------------------------
+# comparison.md: every curve, and three plain sentences first
+# ---------------------------------------------------------------------------
+
+FIT = {"T_min": 0.05, "T_max": 0.95, "bootstrap": 30, "seed": 0, "mu_s": None, "mu_2": None}
+
+
+def _two_mu(seed=3, mus=(0.5, 0.6438)):
+    """A run along ``mu`` whose curves follow eq1 (c1 = 0.5 at the paper's mu, scaling as mu) and eq2, seeded."""
+    import numpy as np
+    import xarray as xr
+
+    from stickslip import laws
+    from stickslip.datasets import add_pooled_statistics
+
+    rng = np.random.default_rng(seed)
+    T = np.array([0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9])
+    R = 6
+    mean = np.array([laws.velocity_force_law(T, 0.28, 0.51 * mu / 0.6438) for mu in mus])[:, :, None]
+    noisy = mean * (1 + 0.02 * rng.standard_normal((len(mus), T.size, R)))
+    ds = xr.Dataset(
+        {
+            "velocity_mean": (("mu", "T", "replica"), noisy),
+            "velocity_square_mean": (("mu", "T", "replica"), noisy**2 + 1.2 * noisy**1.5),
+            "sliding_fraction": (("mu", "T", "replica"), np.ones_like(noisy)),
+            "distribution_variance": 0.6,
+        },
+        coords={
+            "mu": list(mus),
+            "T": T,
+            "replica": np.arange(R),
+            "distribution": "mueth",
+            "distribution_spec": '{"family": "exponential"}',
+            "fluctuating": "P",
+            "tau": 1.0,
+            "intervals": 1000,
+            "burn_in": 10,
+            "replicas": R,
+            "seed": 0,
+        },
+        attrs={"run": "synthetic"},
+    )
+    return add_pooled_statistics(ds)
+
+
+def _compared(tmp_path, ds, reconciliation=None):
+    from stickslip import analysis, io
+
+    io.write_dataset(analysis.run_fit_dataset(analysis.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return analysis.compare_with_paper(io.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
+
+
+HEADLINE = {
+    "run": "reconcile",
+    "n_readings": 12,
+    "dimensions": "distribution: 2; integrator: 3",
+    "best": {"name": "as-written, exact", "count": 4, "mu": 0.71, "distance": 2.5, "mu_ranges": [], "matched": "x"},
+    "unexplained": "no reading makes all five constants round to the paper's values at one μ; the best misses β.",
+}
+
+
+def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_details(tmp_path):
+    from stickslip import analysis
+
+    comparison = _compared(tmp_path, _two_mu())
+    assert [curve["label"] for curve in comparison["curves"]] == ["mu=0.5", "mu=0.6438"]
+    assert [curve["curve"]["mu"] for curve in comparison["curves"]] == [0.5, 0.6438]
+    for curve in comparison["curves"]:
+        assert [row["constant"] for row in curve["rows"]] == list(COMPARED)
+    # The second curve's c1 is its own fit: it scales with mu.
+    c1 = [next(r["estimate"] for r in curve["rows"] if r["constant"] == "c1") for curve in comparison["curves"]]
+    assert c1[1] / c1[0] == pytest.approx(0.6438 / 0.5, rel=0.05)
+    text = analysis.comparison_markdown(comparison)
+    assert "## Every curve" in text
+    every = text[text.index("## Every curve") :]
+    assert "| mu=0.5 |" in every and "| mu=0.6438 |" in every
+    assert "detail the first in the grid's order (mu=0.5)" in text
+
+
+def test_the_comparison_opens_with_what_matches_what_does_not_and_the_best_explanation(tmp_path):
+    from stickslip import analysis
+
+    comparison = _compared(tmp_path, _two_mu())
+    text = analysis.comparison_markdown(comparison)
+    opening = text.split("\n\n")[1]  # the paragraph after the title, before any table
+    matches, differs, explanation = analysis.comparison_overview(comparison)
+    assert opening == f"{matches} {differs} {explanation}"
+    assert matches.startswith("What matches: the paper's α") and "on every one of this run's 2 curves" in matches
+    # c1 is 0.51 at the paper's mu only: the first curve (mu = 0.5) misses it, with its values.
+    c1 = next(r for r in comparison["curves"][0]["rows"] if r["constant"] == "c1")
+    assert not c1["paper_inside_ci"]
+    assert differs.startswith("What does not on the curve mu=0.5, detailed below: ")
+    assert f"c1 = {analysis.number(c1['estimate'], 4)} [" in differs and "against the paper's 0.51" in differs
+    assert "c1 on mu=0.6438 only" in matches
+    assert explanation.startswith("Best explanation found: μ, which the paper does not state")
+    assert f"c1 at μ = {analysis.number(c1['mu_matching_paper'], 3)}" in explanation
+    assert text.index(explanation) < text.index("| constant |")
+
+
+def test_the_best_explanation_is_the_reconciliation_when_the_run_names_one(tmp_path):
+    from stickslip import analysis
+
+    comparison = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), HEADLINE)
+    matches, differs, explanation = analysis.comparison_overview(comparison)
+    assert "on this run's curve" in matches and "detailed below" not in differs
+    assert explanation == (
+        "Best explanation found: the reconciliation run `reconcile`, whose best reading, **as-written, exact**, makes "
+        "4 of the five constants round to the paper's values at μ = 0.71; unexplained: " + HEADLINE["unexplained"]
+    )
+    text = analysis.comparison_markdown(comparison)
+    assert "## Every curve" not in text  # one curve: the table above is all of it
+    assert text.index(explanation) < text.index("| constant |")
+
+
+# ---------------------------------------------------------------------------
+# Figures 3 and 4: the paper's laws beside ours
+# ---------------------------------------------------------------------------
+
+
+def _plot_curves(tmp_path):
+    from stickslip import analysis, io
+
+    ds = _two_mu()
+    io.write_dataset(analysis.run_fit_dataset(analysis.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return analysis.curve_plot_data(ds, io.read_dataset(tmp_path / "fits.nc"))
+
+
+def _paper_lines(ax):
+    return [line for line in ax.get_lines() if line.get_gid() == "paper"]
+
+
+def _legend(fig):
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None] + list(fig.legends)
+    return [t.get_text() for legend in legends for t in legend.get_texts()]
+
+
+def test_figure_3_draws_the_papers_eq1_and_eq2_beside_our_fits(tmp_path):
+    import numpy as np
+
+    from stickslip import laws, plotting
+    from stickslip.constants import CONSTANTS
+
+    paper = {name: CONSTANTS[name].paper for name in ("alpha", "c1", "c2", "beta")}
+    assert paper == {"alpha": 0.28, "c1": 0.51, "c2": 1.8, "beta": 1.5}
+    fig = plotting.figure_velocity_temperature(_plot_curves(tmp_path))
+    top, bottom = fig.axes
+    ((eq1,),) = [_paper_lines(top)]
+    np.testing.assert_allclose(eq1.get_ydata(), laws.velocity_force_law(eq1.get_xdata(), 0.28, 0.51))
+    ((eq2,),) = [_paper_lines(bottom)]
+    np.testing.assert_allclose(eq2.get_ydata(), laws.temperature_law(eq2.get_xdata(), 1.8, 1.5))
+    for line in (eq1, eq2):  # grey and dashed: not a curve of ours
+        assert line.get_color() == "0.55" and line.get_linestyle() == "--"
+    assert any(text.startswith("paper, eqs. (1) and (2):") and "0.28" in text for text in _legend(fig))
+    assert not _paper_lines(plotting.figure_velocity_temperature(_plot_curves(tmp_path), paper_laws=False).axes[0])
+
+
+def test_figure_4_draws_the_papers_eq1_and_modified_navier_at_the_runs_mu(tmp_path):
+    import numpy as np
+
+    from stickslip import laws, plotting
+
+    curve = _plot_curves(tmp_path)[1]
+    mu_s_ratio = laws.JOP_MU_S / curve["parameters"]["mu"]
+    fig = plotting.figure_boundary_conditions(
+        curve, mu_s_ratio=mu_s_ratio, mu_2_ratio=1.0, slip_length=0.3, T_yield=0.1
+    )
+    (ax,) = fig.axes
+    lines = {line.get_label(): line for line in _paper_lines(ax)}
+    assert len(lines) == 2
+    eq1 = next(line for label, line in lines.items() if label.startswith("paper, eq. (1)"))
+    np.testing.assert_allclose(eq1.get_ydata(), laws.velocity_force_law(eq1.get_xdata(), 0.28, 0.51))
+    navier = next(line for label, line in lines.items() if label.startswith("paper, modified Navier"))
+    expected = laws.velocity_navier_modified(navier.get_xdata(), 0.2, mu_s_ratio)
+    np.testing.assert_allclose(navier.get_ydata(), np.where(np.isfinite(expected), expected, np.nan))
+    assert all(line.get_color() == "0.55" for line in lines.values())
+    assert sum(text.startswith("paper, ") for text in _legend(fig)) == 2
+
+
+# ---------------------------------------------------------------------------
+# The console: per-job lines out, errors in, a few progress lines with the time left
+# ---------------------------------------------------------------------------
+
+
+class _Clock:
+    def __init__(self):
+        self.now = 100.0
+
+    def __call__(self):
+        return self.now
+
+
+def _record(event=None, msg="", **extra):
+    import logging
+
+    return logging.makeLogRecord({"msg": msg, "event": event, **extra})
+
+
+def test_the_console_drops_the_per_job_lines_and_keeps_errors_and_other_messages():
+    from snakemake_interface_logger_plugins.common import LogEvent
+
+    from stickslip.console import ConsoleFilter
+
+    console = ConsoleFilter(_Clock())
+    for event in (LogEvent.JOB_INFO, LogEvent.JOB_STARTED, LogEvent.JOB_FINISHED, LogEvent.SHELLCMD):
+        assert not console.filter(_record(event, "x"))
+    assert not console.filter(_record(None, "Select jobs to execute..."))
+    for event in (LogEvent.JOB_ERROR, LogEvent.GROUP_ERROR, LogEvent.ERROR, LogEvent.RUN_INFO):
+        assert console.filter(_record(event, "x"))
+    assert console.filter(_record(None, "stickslip: 4 points, 4 to simulate: ..."))
+
+
+def test_the_console_shows_progress_about_every_tenth_with_the_time_left():
+    import logging
+
+    from snakemake_interface_logger_plugins.common import LogEvent
+
+    from stickslip.console import ConsoleFilter, ConsoleFormatter
+
+    clock = _Clock()
+    console = ConsoleFilter(clock)
+    formatter = ConsoleFormatter(logging.Formatter(), console)
+    shown = []
+    for done in range(1, 101):
+        clock.now += 1.0  # a job a second
+        record = _record(LogEvent.PROGRESS, None, done=done, total=100)
+        if console.filter(record):
+            shown.append(formatter.format(record))
+    # At least a tenth more and 5 s since the last line: every 10th job here, and the last.
+    assert len(shown) == 10
+    assert shown[0] == "stickslip: 10 of 100 jobs done (10 %) in 10 s, about 90 s left"
+    assert shown[4] == "stickslip: 50 of 100 jobs done (50 %) in 50 s, about 50 s left"
+    assert shown[-1] == "stickslip: 100 of 100 jobs done (100 %) in 100 s"
+    # Other records keep Snakemake's format.
+    assert formatter.format(_record(None, "Building DAG of jobs...")) == "Building DAG of jobs..."
+
+
+def test_the_console_goes_on_snakemakes_console_handler_only():
+    import logging
+
+    from stickslip import console
+
+    logger = logging.getLogger("stickslip-test-console")
+    stream, other = logging.StreamHandler(), logging.StreamHandler()
+    stream.name, other.name = "DefaultStreamHandler", "DefaultLogFileHandler"
+    for handler in (stream, other):
+        handler.setFormatter(logging.Formatter())
+        logger.addHandler(handler)
+    try:
+        assert console.install(logger)
+        assert isinstance(stream.formatter, console.ConsoleFormatter)
+        assert any(isinstance(f, console.ConsoleFilter) for f in stream.filters)
+        assert not other.filters and not isinstance(other.formatter, console.ConsoleFormatter)
+    finally:
+        for handler in (stream, other):
+            logger.removeHandler(handler)
+    assert not console.install(logging.getLogger("stickslip-test-no-handler"))
