@@ -69,15 +69,17 @@ def built_once(tmp_path_factory, name: str, build: Callable[[Path], None]) -> Pa
     return folder
 
 
-#: The Snakemake report of the tiny run, beside its results.
+#: The Snakemake report of the tiny run, and what its run printed (stdout, then stderr), beside its results.
 TINY_REPORT = "report.html"
+TINY_CONSOLE = "console.txt"
 
 
 def build_tiny_run(workdir: Path) -> None:
-    """The workflow run on config/test.yaml in ``workdir``, and its report."""
+    """The workflow run on config/test.yaml in ``workdir``, what it printed, and its report."""
     copy_workflow(workdir)
     # Every product, and the scan summary (not a product of a one-curve run) that the CF test checks.
-    snakemake(workdir, "--cores", "2", "--configfile=config/test.yaml", "all", "results/test/summary.nc")
+    ran = snakemake(workdir, "--cores", "2", "--configfile=config/test.yaml", "all", "results/test/summary.nc")
+    (workdir / TINY_CONSOLE).write_text(ran.stdout + ran.stderr)
     snakemake(workdir, "--configfile=config/test.yaml", "--report", TINY_REPORT)
 
 

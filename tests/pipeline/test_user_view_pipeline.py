@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 import yaml
-from runs import REPO, copy_workflow, snakemake
+from runs import REPO, TINY_CONSOLE, copy_workflow, snakemake
 
 
 def test_in_venv_keeps_the_callers_working_folder(tmp_path):
@@ -50,10 +50,9 @@ def _damage(point):
 CONFIG = "--configfile=config/test.yaml"
 
 
-def test_a_successful_run_prints_a_concise_console(tiny_run_copy):
-    # The fits and everything after them again: ten jobs.
-    out = snakemake(tiny_run_copy, "--cores", "1", CONFIG, "--forcerun", "fit", "limits")
-    lines = (out.stdout + out.stderr).splitlines()
+def test_a_successful_run_prints_a_concise_console(tiny_run):
+    # The whole tiny run, as the shared fixture ran it (tests/runs.py).
+    lines = (tiny_run / TINY_CONSOLE).read_text().splitlines()
     assert len(lines) <= 40, "\n".join(lines)
     assert sum(line.startswith("stickslip: ") and " points" in line for line in lines) == 1  # the plan
     progress = [line for line in lines if " jobs done (" in line]

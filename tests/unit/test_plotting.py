@@ -132,8 +132,9 @@ def check_saved(fig, stem):
     return paths
 
 
-def check_deterministic(make, tmp_path):
-    first = plotting.save_figure(make(), tmp_path / "first")
+def check_deterministic(make, tmp_path, first=None):
+    """Two figures made by ``make`` save to the same bytes; ``first``: the files of one already saved."""
+    first = first or plotting.save_figure(make(), tmp_path / "first")
     second = plotting.save_figure(make(), tmp_path / "second")
     for a, b in zip(first, second):
         assert a.read_bytes() == b.read_bytes(), a.suffix
@@ -185,8 +186,8 @@ def test_schematic(tmp_path):
     fig = plotting.figure_schematic()
     texts = {t.get_text() for t in fig.axes[0].texts}
     assert {"$P$", "$T$", "$V$", "$F$", "$d$"} <= texts
-    check_saved(fig, tmp_path / "schematic")
-    check_deterministic(plotting.figure_schematic, tmp_path)
+    saved = check_saved(fig, tmp_path / "schematic")
+    check_deterministic(plotting.figure_schematic, tmp_path, saved)
 
 
 @pytest.mark.parametrize("which", ["P", "T"])
@@ -201,8 +202,8 @@ def test_dynamics(tmp_path, trace, trace_T, which):
         assert expected in texts
     threshold = data.attrs["T"] if which == "P" else 1.0
     assert any(np.allclose(line.get_ydata(), threshold) for line in top.get_lines())
-    check_saved(fig, tmp_path / f"dynamics_{which}")
-    check_deterministic(lambda: plotting.figure_dynamics(data), tmp_path)
+    saved = check_saved(fig, tmp_path / f"dynamics_{which}")
+    check_deterministic(lambda: plotting.figure_dynamics(data), tmp_path, saved)
 
 
 @pytest.mark.parametrize("log_velocity", [True, False])
@@ -266,8 +267,8 @@ def test_forces(tmp_path, tables):
     assert fig.axes[1].get_yscale() == "log"
     texts = legend_texts(fig)
     assert all(t.attrs["label"] in texts for t in tables)
-    check_saved(fig, tmp_path / "forces")
-    check_deterministic(lambda: plotting.figure_forces(tables), tmp_path)
+    saved = check_saved(fig, tmp_path / "forces")
+    check_deterministic(lambda: plotting.figure_forces(tables), tmp_path, saved)
 
 
 def test_forces_single_table_with_empty_bins(tmp_path):
