@@ -131,4 +131,3 @@ seconds-between-status-checks: 10
 # the submitting interpreter; keep the default --shared-fs-usage (all).
 latency-wait: 10
 retries: 0
-printshellcmds: true
