@@ -225,3 +225,38 @@ def test_the_shipped_example_file_is_what_its_script_writes(tmp_path):
         [sys.executable, str(REPO / "scripts/example_force_data.py"), str(out)], check=True, capture_output=True
     )
     assert out.read_bytes() == (REPO / "config/data/mueth-samples.txt").read_bytes()
+
+
+# -- the suite's own rules -------------------------------------------------------------
+
+
+def test_a_skipped_system_test_fails_under_ci_and_only_there(tmp_path):
+    # tests/system/conftest.py, beside a test that skips, in a pytest of its own.
+    system = tmp_path / "system"
+    system.mkdir()
+    shutil.copy(REPO / "tests/system/conftest.py", system / "conftest.py")
+    (system / "test_probe.py").write_text('import pytest\n\n\ndef test_probe():\n    pytest.skip("no such system")\n')
+    outcomes = {}
+    for ci in ("true", ""):
+        result = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "pytest",
+                "-q",
+                "-p",
+                "no:xdist",
+                "-p",
+                "no:cacheprovider",
+                "-c",
+                "/dev/null",
+                "system",
+            ],
+            cwd=tmp_path,
+            env=os.environ | {"CI": ci},
+            capture_output=True,
+            text=True,
+        )
+        outcomes[ci] = (result.returncode, result.stdout)
+    assert outcomes["true"][0] == 1 and "skipped under CI=true" in outcomes["true"][1]
+    assert outcomes[""][0] == 0 and "1 skipped" in outcomes[""][1]

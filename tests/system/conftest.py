@@ -17,7 +17,7 @@ BROWSER = shutil.which("chromium-headless-shell") or "/usr/bin/chromium-headless
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_makereport(item, call):
     report = yield
-    if IN_CI and report.skipped:
+    if IN_CI and report.skipped and not hasattr(report, "wasxfail"):
         reason = report.longrepr[-1] if isinstance(report.longrepr, tuple) else report.longrepr
         report.outcome = "failed"
         report.longrepr = f"skipped under CI=true, where every system test must run: {reason}"
