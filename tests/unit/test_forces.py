@@ -86,6 +86,12 @@ def _central_moment(d, k):
 _STREAM_CASES = [(name, stream) for stream in STREAMS for name in CASES]
 
 
+@pytest.fixture(scope="module", params=list(CASES))
+def law(request):
+    """A case's distribution: for what its pdf and cdf say, the same on every stream."""
+    return make_distribution(CASES[request.param])
+
+
 @pytest.fixture(scope="module", params=_STREAM_CASES, ids=[f"{n}-stream{s}" for n, s in _STREAM_CASES])
 def case(request):
     name, stream = request.param
@@ -123,20 +129,20 @@ def test_sample_mean_and_variance(case):
     assert abs(x.var() - var) < Z_BAND * se_var
 
 
-def test_mean_is_one(case):
-    d, _ = case
+def test_mean_is_one(law):
+    d = law
     assert d.mean == pytest.approx(1.0, abs=1e-10)
     assert _integral(d, lambda x: x * d.pdf(x)) == pytest.approx(1.0, abs=QUAD_TOL)
 
 
-def test_pdf_normalised_and_variance_by_quad(case):
-    d, _ = case
+def test_pdf_normalised_and_variance_by_quad(law):
+    d = law
     assert _integral(d, d.pdf) == pytest.approx(1.0, abs=QUAD_TOL)
     assert _central_moment(d, 2) == pytest.approx(d.variance, rel=QUAD_TOL, abs=QUAD_TOL)
 
 
-def test_cdf_is_integral_of_pdf(case):
-    d, _ = case
+def test_cdf_is_integral_of_pdf(law):
+    d = law
     lo, hi = d.support
     top = hi if math.isfinite(hi) else lo + 8.0
     pieces = _pieces(d)
@@ -155,8 +161,8 @@ def test_cdf_is_integral_of_pdf(case):
     np.testing.assert_allclose(d.sf(xs), 1.0 - d.cdf(xs), atol=1e-14)
 
 
-def test_pdf_cdf_vectorised(case):
-    d, _ = case
+def test_pdf_cdf_vectorised(law):
+    d = law
     xs = np.linspace(0.0, 4.0, 12).reshape(3, 4)
     assert d.pdf(xs).shape == (3, 4) and d.cdf(xs).shape == (3, 4)
     np.testing.assert_array_equal(d.cdf(xs)[1], [float(d.cdf(v)) for v in xs[1]])
