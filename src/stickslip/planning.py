@@ -4,7 +4,7 @@ The pipeline prints this at the start of every call and refuses a call whose
 points still to simulate would take more than ``max_cpu_hours`` (a config
 key), so that a typo such as ``intervals: [10000000000000]`` stops at once
 instead of starting weeks of jobs. The rates are measured ones, so the figures
-are estimates for a machine like the development machine.
+are estimates for a machine like the one they were measured on.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 #: Intervals per second of a point's job on one core, exact integrator, by
 #: force stream: on stream 2 a paper point (16 replicas x 4e6 intervals, run
 #: side by side) took 2.8 CPU-s in its job, start and write included (the
-#: paper run, README, "Quick start"), about 1.5 s of it the simulation;
+#: paper run's results/benchmarks/), about 1.5 s of it the simulation;
 #: stream 1's whole simulation runs at 0.29 of stream 2's
 #: (`stickslip benchmark`), about 6.6 s a paper point with the job's start.
 EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.2e7}
@@ -28,17 +28,13 @@ EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.2e7}
 #: at dt = 0.01 (1.6e9 steps) takes about 8 s (the reconciliation scan).
 EULER_STEPS_PER_SECOND = 2.0e8
 #: CPU-seconds of a job besides its simulation: the interpreter's start, the
-#: imports, the reading and writing. Measured on the tiny run (config/test.yaml,
-#: ``--cores 1``, results/benchmarks/*.tsv, column cpu_time): its point jobs
-#: took 0.6-0.85 CPU-s each (one 6.3, numba compiling its cache) for a
-#: simulation the rates above put under a millisecond; its 17 other jobs (force
-#: tables, dataset, fits, comparison, figures, summary, limits, wall law)
-#: 0.0-3.6 CPU-s, 1.7 on average, as the paper run's other jobs (README,
-#: "Quick start").
+#: imports, the reading and writing; a point job's start, and the mean of the
+#: other jobs (force tables, dataset, fits, comparison, figures, summary,
+#: limits, wall law), as the ``cpu_time`` of results/benchmarks/ gives them.
 POINT_JOB_START_SECONDS = 0.7
 OTHER_JOB_SECONDS = 1.7
 #: The SLURM time limit is this many times the estimate: a node may be twice
-#: as slow as the development machine, and then a margin of three.
+#: as slow as the machine the rates were measured on, and then a margin of three.
 TIME_LIMIT_FACTOR = 6
 
 
@@ -185,8 +181,8 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
         simulated = "all simulated already" if plan.to_simulate == 0 else f"{plan.to_simulate} to simulate"
         line = (
             f"stickslip: {plan.points} points, {simulated}: about {_duration(plan.total_cpu_hours)} of CPU for "
-            f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the development "
-            f"machine's rates, stickslip.planning: simulation {_duration(plan.cpu_hours)}, "
+            f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the measured "
+            f"rates of stickslip.planning: simulation {_duration(plan.cpu_hours)}, "
             f"{plan.to_simulate} point job starts at {POINT_JOB_START_SECONDS:g} s, "
             f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s)"
         )
@@ -231,7 +227,7 @@ def check_cli_budget(cpu_hours: float, max_cpu_hours: float) -> None:
     if cpu_hours > max_cpu_hours:
         raise ValueError(
             f"--max-cpu-hours {max_cpu_hours:g}: the simulation would take about {cpu_hours:.3g} CPU-hours "
-            f"({_duration(cpu_hours)} on one core, at the development machine's rates, stickslip.planning). "
+            f"({_duration(cpu_hours)} on one core, at the measured rates of stickslip.planning). "
             "Check --intervals, --replicas, --integrator and the number of T'; if this is meant, confirm it "
             f"with --max-cpu-hours {math.ceil(cpu_hours)} or more"
         )

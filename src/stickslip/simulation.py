@@ -38,15 +38,15 @@ if TYPE_CHECKING:
 CHUNK_INTERVALS = 1 << 16
 
 #: Replicas integrated side by side, in the lanes of the kernel's vector
-#: instructions (:func:`run_replicas`): four vector instructions' worth on the
-#: development machine (4 doubles each), for 8 MB of force batches a group.
+#: instructions (:func:`run_replicas`): four vector instructions' worth on a
+#: 256-bit SIMD core (4 doubles each), for 8 MB of force batches a group.
 #: It changes no number: lanes are independent.
 LANES = 16
 
 #: A group of at least this many replicas (and fewer than LANES) runs padded
 #: to LANES with idle lanes (a constant force). The compiled lane loop takes
-#: its vector path only from about 12 lanes (LLVM's choice; measured on the
-#: development machine, ``python -m stickslip.benchmark``). Below that the
+#: its vector path only from about 12 lanes (LLVM's choice; ``python -m stickslip.benchmark``
+#: measures it). Below that the
 #: scalar path runs at about 30 M intervals/s and 16 lanes at about 75, so
 #: padding wins from 7 replicas (7/16 of 75); measured at 8 replicas, a
 #: paper-length point took 1.35 s padded against 1.71 s.
