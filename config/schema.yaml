@@ -16,6 +16,15 @@ properties:
     type: number
     exclusiveMinimum: 0
     default: 48
+  batch_seconds:
+    description: >
+      Estimated seconds of simulation each simulate job (a batch of points)
+      carries at least, while there is enough work for every core (or
+      cluster job) to have one (stickslip.planning.batches). Unset: 20 on a
+      local executor, 600 on a cluster. Read from the call's config (a
+      --configfile, or --config batch_seconds=N).
+    type: number
+    exclusiveMinimum: 0
   scan:
     description: >
       Run config/scans/<scan>.yaml instead of this file ("all": every shipped

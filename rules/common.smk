@@ -1,6 +1,8 @@
 # What the rules share: the runs of this call, their point paths, and the
 # functions that turn a job's wildcards into its inputs, parameters and sizes.
 
+import json
+import os
 import sys
 from types import SimpleNamespace
 
@@ -9,9 +11,18 @@ from snakemake.logging import logger as snakemake_logger
 from stickslip.configuration import call_config, runs_and_reasons
 from stickslip.console import install as install_console
 from stickslip.free_text import digest_free_text
-from stickslip.grid import POINT_PATTERN, Point
-from stickslip.integrity import check_sizes
-from stickslip.planning import check_budget, describe, max_cpu_hours, plan, run_jobs, time_limit_minutes
+from stickslip.integrity import to_simulate
+from stickslip.io import write_text
+from stickslip.planning import (
+    batch_seconds,
+    batches,
+    check_budget,
+    describe,
+    max_cpu_hours,
+    plan,
+    run_jobs,
+    time_limit_minutes,
+)
 from stickslip.provenance import check_config_stamps, code_digest, dry_run, lock_dir_of, refresh_config_stamps
 from stickslip.tables import store_table, table_path
 
@@ -27,12 +38,9 @@ RUNS, RUN_REASONS = runs_and_reasons(
 # so that an edit of any package module the script loads, directly or not,
 # reruns it.
 SCRIPTS = Path(workflow.basedir) / "scripts"
-POINT = f"results/{POINT_PATTERN}"
-POINT_LOG = f"results/logs/{POINT_PATTERN.removesuffix('.nc')}.log"
-POINT_BENCHMARK = f"results/benchmarks/{POINT_PATTERN.removesuffix('.nc')}.tsv"
-# A truncated point is found here, before any job (one stat per point); one
-# damaged otherwise is found where aggregate reads it (stickslip.integrity).
-check_sizes(f"results/{point.path}" for _, grid in RUNS.values() for point in grid.points())
+# A dry run changes nothing: Snakemake knows it is one only after reading
+# this file, so the command line tells.
+DRY_RUN = dry_run(sys.argv[1:])
 # Compact specs: an empirical density's table is stored apart, once, under
 # its sha256 (stickslip.tables); the params, the stamps and the products
 # carry the sha256. Written even in a dry run, as a missing stamp is: the
@@ -100,15 +108,70 @@ def intermediate_jobs(name):
     return len(grid.distributions) + 1 + (len(grid.curves()) if config_["reconcile"]["enabled"] else 0)
 
 
+# Points are the unit of identity and caching (one file each, shared by the
+# runs that name it); batches are the unit of scheduling: one simulate job
+# simulates many points (stickslip.planning.batches). Where Snakemake plans,
+# the points still to simulate (missing, or written by other simulation code:
+# their checksum files tell, stickslip.integrity.to_simulate; a truncated one
+# is refused here, before any job) are cut into batches; each batch's request
+# (its points) is written for a cluster job, which reads this file again.
+SIMULATION_CODE = code_digest(SCRIPTS / "simulate.py")
+POINT_PATHS = {f"results/{point.path}": point for _, grid in RUNS.values() for point in grid.points()}
+BATCHES = {}
+BATCH_OF = {}
+if workflow.is_main_process:
+    try:
+        _cores = workflow.cores
+    except Exception:  # a dry run without --cores
+        _cores = os.cpu_count() or 1
+    _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
+    BATCHES = {
+        batch.name: batch
+        for batch in batches(
+            [POINT_PATHS[str(path)] for path in to_simulate(POINT_PATHS, SIMULATION_CODE)],
+            slots=max(1, _cores // _threads) if workflow.local_exec else workflow.nodes,
+            batch_seconds=batch_seconds(CALL_CONFIG, workflow.local_exec, "call config"),
+            code=SIMULATION_CODE,
+        )
+    }
+    BATCH_OF = {f"results/{point.path}": name for name, batch in BATCHES.items() for point in batch.points}
+    if not DRY_RUN:
+        for _name, _batch in BATCHES.items():
+            # A record left by an earlier call of the same batch would stand for points now missing.
+            Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
+            _request = {"points": [f"results/{point.path}" for point in _batch.points], "seconds": _batch.seconds}
+            write_text(json.dumps(_request) + "\n", Path(f"results/batches/{_name}.request.json"))
+
+
+def batch_request(wildcards):
+    """A batch's points (paths) and estimated seconds: planned here, or read from its request (a cluster job)."""
+    if wildcards.batch in BATCHES:
+        batch = BATCHES[wildcards.batch]
+        return {"points": [f"results/{point.path}" for point in batch.points], "seconds": batch.seconds}
+    return json.loads(Path(f"results/batches/{wildcards.batch}.request.json").read_text())
+
+
+def batch_specs(wildcards):
+    """Distribution id -> compact spec, for the distributions a batch's points name."""
+    ids = sorted({POINT_PATHS[path].distribution for path in batch_request(wildcards)["points"]})
+    return {id_: SPEC_OF_ID[id_] for id_ in ids}
+
+
+def point_inputs(wildcards):
+    """What a run's dataset waits for: each point's file, or the record of the batch that simulates it."""
+    paths = [f"results/{point.path}" for point in run_grid(wildcards).points()]
+    return list(dict.fromkeys(f"results/batches/{BATCH_OF[path]}.json" if path in BATCH_OF else path for path in paths))
+
+
 # The cost of this call, printed before any job; past max_cpu_hours it is refused.
 PLAN = plan(
-    (point for _, grid in RUNS.values() for point in grid.points()),
-    "results",
+    len(POINT_PATHS),
+    list(BATCHES.values()),
     sum(
         run_jobs(
             run_products(name),
             intermediate_jobs(name),
-            any(not Path(f"results/{point.path}").exists() for point in grid.points()),
+            any(f"results/{point.path}" in BATCH_OF for point in grid.points()),
         )
         for name, (_, grid) in RUNS.items()
     ),
@@ -122,8 +185,8 @@ check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
 
 
 def simulate_minutes(wildcards):
-    """SLURM time limit of a point's job (stickslip.planning.time_limit_minutes)."""
-    return time_limit_minutes(Point.from_wildcards(wildcards))
+    """SLURM time limit of a batch's job (stickslip.planning.time_limit_minutes)."""
+    return time_limit_minutes(batch_request(wildcards)["seconds"])
 
 
 def dataset_config(wildcards):
@@ -204,10 +267,8 @@ def config_stamp(part):
 
 
 # Only where Snakemake plans (a cluster job reads this file again, and must not
-# write), and not in a dry run, which changes nothing: Snakemake knows it is
-# one only after reading this file, so the command line tells. A stamp that a
-# running call has locked is not rewritten: this call is refused instead.
-DRY_RUN = dry_run(sys.argv[1:])
+# write), and not in a dry run. A stamp that a running call has locked is not
+# rewritten: this call is refused instead.
 # A concise console in a real run (stickslip.console): no per-job lines, a
 # progress line with the time left about every tenth; errors in full.
 if workflow.is_main_process and not DRY_RUN:

@@ -1,4 +1,4 @@
-# Force sampling, one simulation per parameter point, and the run dataset.
+# Force sampling, the points' simulation in batches, and the run dataset.
 
 
 rule forces:
@@ -25,24 +25,30 @@ rule forces:
 
 
 rule simulate:
-    """One parameter point: every replica at one T', per-replica statistics."""
+    """A batch of points, one after the other: every replica at one T' per point, one NetCDF file each."""
     input:
-        tables=lambda w: table_inputs(SPEC_OF_ID[w.distribution]),
+        tables=lambda w: table_inputs(*batch_specs(w).values()),
     output:
-        point=POINT,
-        checksum=f"{POINT}.sha256",
+        # Its points are written (and kept) one by one; the record, last,
+        # says the batch is done, and goes once the runs' datasets have it.
+        record=temp("results/batches/{batch}.json"),
     log:
-        POINT_LOG,
+        "results/logs/batches/{batch}.log",
     benchmark:
-        POINT_BENCHMARK
+        "results/benchmarks/batches/{batch}.tsv"
     # Replicas in parallel, bit-identical to one thread: simulate.threads, the largest over the runs.
     threads: max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
     resources:
         mem_mb=500,
         runtime=simulate_minutes,
     params:
-        spec=lambda w: SPEC_OF_ID[w.distribution],
+        points=lambda w: batch_request(w)["points"],
+        n_points=lambda w: len(batch_request(w)["points"]),
+        seconds=lambda w: batch_request(w)["seconds"],
+        specs=batch_specs,
         code=code_digest(SCRIPTS / "simulate.py"),
+    message:
+        "batch {wildcards.batch}: {params.n_points} points, about {params.seconds:.0f} s of simulation"
     script:
         "../scripts/simulate.py"
 
@@ -50,7 +56,7 @@ rule simulate:
 rule aggregate:
     """All points of a run on named dimensions, with pooled statistics and provenance."""
     input:
-        points=lambda w: [f"results/{point.path}" for point in run_grid(w).points()],
+        points=point_inputs,
         stamp=config_stamp("dataset"),
         tables=lambda w: table_inputs(*(d.compact_spec for d in run_grid(w).distributions.values())),
     output:
@@ -64,6 +70,7 @@ rule aggregate:
         mem_mb=2000,
         runtime=10,
     params:
+        points=lambda w: [f"results/{point.path}" for point in run_grid(w).points()],
         config=lambda w: digest_free_text(dataset_config(w)),
         code=code_digest(SCRIPTS / "aggregate.py"),
     script:

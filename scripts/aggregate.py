@@ -10,6 +10,6 @@ from stickslip.tables import read_tables
 log = start_log(snakemake.log[0])
 config = restore_free_text(snakemake.params.config, snakemake.input.stamp)
 grid = RunGrid(config, tables=read_tables(snakemake.input.tables))
-ds = combine_points([read_verified_point(path) for path in snakemake.input.points], grid, config)
+ds = combine_points([read_verified_point(path) for path in snakemake.params.points], grid, config)
 log.info("dataset %s", dict(ds.sizes))
 write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/aggregate.py)")

@@ -144,7 +144,15 @@ def jobs_run(workdir: Path, *args: str) -> dict[str, int]:
 
 
 def job_counts(out: subprocess.CompletedProcess) -> dict[str, int]:
-    """The job table Snakemake prints with ``--quiet rules``: rule name -> number of jobs (no total)."""
+    """The job table Snakemake prints with ``--quiet rules``: rule name -> number of jobs (no total).
+
+    ``simulate`` counts batches; the points they simulate are under
+    ``"points"``, as the plan line says them (absent when there are none).
+    """
     from stickslip.workflow_benchmark import job_table
 
-    return {rule: n for rule, n in job_table(out.stdout + out.stderr).items() if rule != "total"}
+    counts = {rule: n for rule, n in job_table(out.stdout + out.stderr).items() if rule != "total"}
+    from stickslip.workflow_benchmark import planned_points
+
+    points = planned_points(out.stdout + out.stderr)
+    return counts | ({"points": points} if points else {})

@@ -6,9 +6,14 @@ rerun-incomplete: true
 # a script: there is no shell command to print.
 quiet: [host]
 show-failed-logs: true
-# Snakemake's default triggers but "code": every rule's code=code_digest(...)
-# parameter covers its script and the package modules it loads
-# (stickslip.provenance.code_digest), so reruns follow what the code says;
-# the code trigger would also rerun a rule whose script is merely newer than
-# its outputs (a checkout, a touch).
-rerun-triggers: [mtime, params, input, software-env]
+# Snakemake's default triggers but "code" and "input". Every rule's
+# code=code_digest(...) parameter covers its script and the package modules
+# it loads (stickslip.provenance.code_digest), so reruns follow what the code
+# says; the code trigger would also rerun a rule whose script is merely newer
+# than its outputs (a checkout, a touch). A run's dataset waits for the
+# record of the batch that simulates a point while there is one, and for the
+# point's file afterwards: the set of its input files changes, not what they
+# hold, so the input trigger would rerun it for nothing. What changes a
+# rule's inputs is in its configuration stamp (results/<run>/stamps/) or its
+# params, which rerun it.
+rerun-triggers: [mtime, params, software-env]

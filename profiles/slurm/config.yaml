@@ -21,9 +21,8 @@
 
 executor: slurm
 
-# As in profiles/default: Snakemake's triggers but "code", which the rules'
-# code=code_digest(...) parameters cover (scripts and package modules).
-rerun-triggers: [mtime, params, input, software-env]
+# As in profiles/default (why, there): Snakemake's triggers but "code" and "input".
+rerun-triggers: [mtime, params, software-env]
 
 # How many SLURM jobs Snakemake keeps submitted (pending + running) at once.
 # EDIT: a real cluster can take far more (e.g. 100).
@@ -44,64 +43,28 @@ default-resources:
   runtime: 30          # EDIT: wall time in minutes (sbatch -t)
   mem_mb: 1000         # EDIT: sbatch --mem, per job
   # No cpus_per_task: the plugin then asks for the job's threads
-  # (--cpus-per-task), which for a group job is the threads of the jobs it
-  # runs at once (below).
+  # (--cpus-per-task).
 
 # Per-rule sizes: none here. Every rule declares its threads and resources
 # (mem_mb, runtime) in rules/*.smk, the one place they are written, about
-# twice what its benchmark file measured (results/benchmarks/, max_rss in MB,
-# on the development machine): simulate 220 MB and 3.2 s for a paper point
-# (16 replicas x 4e6 intervals), forces and trace 240 MB, fit 140 MB and
-# 6.1 s. simulate's runtime is stickslip.planning.time_limit_minutes: 6x the
-# estimate at the measured rates, at least 2 minutes. aggregate, compare, the
-# figures and the summary run where Snakemake runs (localrules).
+# twice what its benchmark file measured (results/benchmarks/, max_rss in
+# MB). A simulate job is a batch of points (stickslip.planning.batches): its
+# runtime is stickslip.planning.time_limit_minutes, 6x its estimate and at
+# least 2 minutes. aggregate, compare, the figures and the summary run where
+# Snakemake runs (localrules).
 # EDIT (in rules/*.smk, or here with set-resources for your cluster only):
-# more memory / time if your scans run far longer points.
-set-resources:
-  simulate:
-    # One slot of the per-group pool below: a group runs its points one at a time.
-    points_at_once: 1
+# more memory if your scans run far longer points.
 
-# Grouped simulate jobs: one SLURM job simulates many points.
-#
-# Each point alone would be a cluster job of a few seconds, and queueing and
-# scheduling cost far more than that (administrators object to thousands of
-# tiny jobs). Every simulate job is put in the group "points", and
-# group-components packs that many independent simulate jobs (points) into
-# one SLURM job: N points make ceil(N / group-components) SLURM jobs
-# (tests/system/test_slurm.py checks it). Inside, the plugin's Snakemake runs them
-# one after another (the pool points_at_once = 1 is a "local" resource: each
-# group job has its own), each on the rule's threads (simulate.threads,
-# config/README.md), so a group job asks for --cpus-per-task =
-# simulate.threads, --mem = one point's mem_mb and -t = the sum of its
-# points' runtimes (the rule's limit, 6x the estimate and at least 2
-# minutes per point, so the limit asked is generous).
-#
-# Size: at least ~2 minutes of simulation per SLURM job at the paper's point
-# size, 16 replicas x (4e6 + 1000) intervals = 6.4e7 intervals. On force
-# stream 2 (the shipped runs) the whole simulation of a point's 16 replicas
-# side by side runs at 37-61 M intervals/s on one core of the 2-core
-# development machine (`python -m stickslip.benchmark`, idle; its speed
-# drifts from hour to hour), and in the paper run a point's simulation took
-# about 1.5 s, its whole job 2.8 CPU-s with its start and write
-# (results/benchmarks/). 120 s / 1.5 s = 80: 75 points, about 115 s of
-# simulation here.
-# Each point also costs a Snakemake start inside the job (the plugin runs
-# every job of a group through `srun python -m snakemake --target-jobs ...`)
-# and the script's start and write, a few seconds more (README, "Running on
-# a cluster"), so a group job of 75 paper points runs for several minutes.
-# With threads t per point, or a simulation at r M intervals/s, a point is
-# 64 / (r t) s: keep 120 s of work with group-components >= 120 r t / 64
-# (r = 40, t = 1: 75).
-# EDIT: points per SLURM job (the 2 minutes are a floor, not a ceiling).
-groups:
-  - simulate=points
-group-components:
-  - points=75
-resources:
-  - points_at_once=1
-set-resource-scopes:
-  - points_at_once=local
+# Batch size: one SLURM job per batch of points. Locally a batch carries at
+# least 20 s of estimated simulation; on a cluster at least 600 s
+# (stickslip.planning.CLUSTER_BATCH_SECONDS), so that queueing, the job's
+# Snakemake start and the imports (a few seconds) are a small part of it,
+# and a call of N CPU-hours makes about N * 6 jobs, a multiple of `jobs:`
+# (below), and at least `jobs:` while there are that many points to
+# simulate, so that all the jobs it may submit at once have work. Each point inside a batch runs on the rule's
+# threads (simulate.threads, config/README.md).
+# EDIT: --config batch_seconds=N for longer (or shorter) jobs.
+
 # The threads of every job, simulate included, are capped at --cores of the
 # submitting Snakemake, which the workflow profile profiles/default sets to
 # all the cores of the submitting machine: where the compute nodes have more

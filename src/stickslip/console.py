@@ -23,6 +23,8 @@ import time
 _PER_JOB_EVENTS = {"job_info", "group_info", "job_started", "job_finished", "shellcmd"}
 #: Messages without an event that the console leaves out (one per scheduling round).
 _PER_ROUND_MESSAGES = {"Select jobs to execute..."}
+#: ... and those that start so: a batch's record, done with, goes (rule simulate's temp output).
+_PER_JOB_PREFIXES = ("Removing temporary output ",)
 #: A progress line is printed when at least this share of the jobs has finished since the last one...
 PROGRESS_STEP = 0.1
 #: ... and at least this many seconds have passed (the last job's line always).
@@ -62,7 +64,9 @@ class ConsoleFilter(logging.Filter):
         event = _event(record)
         if event in _PER_JOB_EVENTS:
             return False
-        if event is None and record.getMessage() in _PER_ROUND_MESSAGES:
+        if event is None and (
+            record.getMessage() in _PER_ROUND_MESSAGES or record.getMessage().startswith(_PER_JOB_PREFIXES)
+        ):
             return False
         if event == "progress":
             done, total = int(record.done), int(record.total)

@@ -3,9 +3,11 @@
 A point file (``results/points/.../T<T'>.nc``) is the expensive, cached part
 of every run. Each is written with a checksum beside it, ``T<T'>.nc.sha256``
 (the ``sha256sum`` format, so ``sha256sum -c`` checks it too, plus its size
-in bytes on a comment line). Where the pipeline plans a run, it compares the
-sizes (a stat per point: a truncated file is found before any job); where it
-reads points, it compares the sha256. ``stickslip verify`` does both for a
+in bytes and the code digest of what simulated it on comment lines). Where
+the pipeline plans a run, it compares the sizes (a stat per point: a
+truncated file is found before any job) and the code digests (a point that
+older simulation code wrote is simulated again: :func:`to_simulate`); where
+it reads points, it compares the sha256. ``stickslip verify`` does both for a
 whole results folder and, with ``--remove``, deletes damaged points so that
 the next run re-simulates them.
 
@@ -46,34 +48,48 @@ def _sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
-def write_checksum(point) -> Path:
-    """Record the sha256 and size of a finished point file beside it; returns the checksum file."""
+def write_checksum(point, code: str | None = None) -> Path:
+    """Record the sha256 and size of a finished point file beside it; returns the checksum file.
+
+    Parameters
+    ----------
+    point : str or Path
+        The point file, written and closed.
+    code : str, optional
+        The code digest of what simulated it
+        (:func:`stickslip.provenance.code_digest` of the simulate script): a
+        point whose recorded digest is not the current one is stale.
+    """
     point = Path(point)
     target = checksum_path(point)
-    write_text(f"# bytes {point.stat().st_size}\n{_sha256(point)}  {point.name}\n", target)
+    code_line = "" if code is None else f"# code {code}\n"
+    write_text(f"# bytes {point.stat().st_size}\n{code_line}{_sha256(point)}  {point.name}\n", target)
     return target
 
 
 @dataclass(frozen=True)
 class Recorded:
-    """The checksum recorded for a point: its sha256 (hex) and size (bytes)."""
+    """The checksum recorded for a point: its sha256 (hex), size (bytes) and producer's code digest (or None)."""
 
     sha256: str
     size: int
+    code: str | None = None
 
 
 def recorded(point) -> Recorded:
     """Read a point's checksum file; ``CorruptPoint`` if it is missing or unreadable."""
     target = checksum_path(point)
     try:
-        size_line, sum_line = target.read_text().splitlines()
-        size = int(size_line.removeprefix("# bytes "))
+        lines = target.read_text().splitlines()
+        comments = dict(line[2:].split(" ", 1) for line in lines if line.startswith("# "))
+        (sum_line,) = [line for line in lines if not line.startswith("#")]
+        size = int(comments["bytes"])
         sha256, name = sum_line.split("  ", 1)
-    except (OSError, ValueError) as error:
+    except (OSError, ValueError, KeyError) as error:
         raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {REMEDY}") from error
     if name != Path(point).name or len(sha256) != 64:
         raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {REMEDY}")
-    return Recorded(sha256, size)
+    return Recorded(sha256, size, comments.get("code"))
 
 
 def damage(point, *, full: bool = True) -> str | None:
@@ -175,24 +191,43 @@ def verify_point(point) -> None:
         raise CorruptPoint(problem)
 
 
-def check_sizes(points) -> None:
-    """Before a run: ``CorruptPoint`` listing every existing point whose size is not the recorded one.
+def to_simulate(points, code: str) -> list[Path]:
+    """Before a run: the points still to simulate, after the size check of every existing one.
 
-    Points without a file are left alone (they are still to be simulated), as
-    are points without a checksum file (Snakemake sees that output missing
-    and re-simulates them).
+    A point is to simulate when its file or its checksum file is missing (a
+    write that never finished), or when its checksum file records another
+    code digest than ``code`` (older simulation code wrote it, or it predates
+    the record). Its own files tell, so this holds without Snakemake's
+    metadata.
+
+    Parameters
+    ----------
+    points : iterable of str or Path
+        The point files of the call.
+    code : str
+        The code digest of the simulation as it is now.
+
+    Raises
+    ------
+    CorruptPoint
+        Listing every existing point whose size is not the recorded one: a
+        damaged point is named before any job, for the user to remove.
     """
-    problems = []
-    for point in points:
-        point = Path(point)
-        if point.exists() and checksum_path(point).exists():
-            problem = damage(point, full=False)
-            if problem is not None:
-                problems.append(problem)
+    problems, missing = [], []
+    for point in map(Path, points):
+        if not (point.exists() and checksum_path(point).exists()):
+            missing.append(point)
+            continue
+        problem = damage(point, full=False)
+        if problem is not None:
+            problems.append(problem)
+        elif recorded(point).code != code:
+            missing.append(point)
     if problems:
         shown = "\n  ".join(problems[:10])
         more = f"\n  ... and {len(problems) - 10} more" if len(problems) > 10 else ""
         raise CorruptPoint(f"{len(problems)} damaged point file(s):\n  {shown}{more}")
+    return missing
 
 
 def read_verified_point(point):

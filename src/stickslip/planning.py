@@ -1,10 +1,15 @@
-"""What a run will cost, before it starts: points, CPU-hours, the largest job.
+"""What a run will cost, before it starts, and how its points are cut into batches.
 
 The pipeline prints this at the start of every call and refuses a call whose
 points still to simulate would take more than ``max_cpu_hours`` (a config
 key), so that a typo such as ``intervals: [10000000000000]`` stops at once
 instead of starting weeks of jobs. The rates are measured ones, so the figures
 are estimates for a machine like the one they were measured on.
+
+The point is the unit of identity and caching (one file each); the *batch*
+is the unit of scheduling: one job, one process, many points, so that a
+process's start (interpreter, imports, numba's cached compile) is paid once
+per batch. :func:`batches` sizes them by the estimated work.
 """
 
 from __future__ import annotations
@@ -31,8 +36,14 @@ EULER_STEPS_PER_SECOND = 2.0e8
 #: imports, the reading and writing; a point job's start, and the mean of the
 #: other jobs (force tables, dataset, fits, comparison, figures, summary,
 #: limits, wall law), as the ``cpu_time`` of results/benchmarks/ gives them.
-POINT_JOB_START_SECONDS = 0.7
+BATCH_START_SECONDS = 1.5
 OTHER_JOB_SECONDS = 1.7
+#: Estimated seconds of simulation a batch carries at least, where nothing
+#: sets ``batch_seconds``: on this machine (a local executor), enough for a
+#: batch's start to be a small part of it; on a cluster (any other
+#: executor), the ten minutes and more that administrators expect of a job.
+LOCAL_BATCH_SECONDS = 20.0
+CLUSTER_BATCH_SECONDS = 600.0
 #: The SLURM time limit is this many times the estimate: a node may be twice
 #: as slow as the machine the rates were measured on, and then a margin of three.
 TIME_LIMIT_FACTOR = 6
@@ -63,14 +74,82 @@ def point_cpu_seconds(point: Point) -> float:
     )
 
 
-def time_limit_minutes(point: Point) -> int:
-    """The SLURM time limit of a point's job: ``TIME_LIMIT_FACTOR`` times the estimate, at least 2 minutes.
+@dataclass(frozen=True)
+class Batch:
+    """Points simulated by one job, one after the other.
+
+    Attributes
+    ----------
+    name : str
+        ``<index>of<count>-<digest>``: its place among the call's batches,
+        and 12 hex digits of the sha256 of its point paths and the
+        simulation's code digest (two calls that simulate the same points
+        with the same code name their batch alike).
+    points : tuple of Point
+        Its points, in the order it simulates them.
+    seconds : float
+        Estimated CPU-seconds of their simulation (:func:`point_cpu_seconds`).
+    """
+
+    name: str
+    points: tuple
+    seconds: float
+
+
+def batches(points, *, slots: int, batch_seconds: float, code: str = "") -> list[Batch]:
+    """Cut the points to simulate into batches of about equal estimated work.
+
+    The rule: ``slots * k`` batches, ``k`` the largest integer that leaves
+    each batch at least ``batch_seconds`` of estimated simulation (``k >= 1``),
+    and never more batches than points. So while there is work every slot
+    (core, or cluster job) has a batch, and each batch's start is small
+    against its work once there is enough of it. Points go to the batch with
+    the least work so far, largest first (ties by path): batches differ by
+    about one point's work at most. The batching changes no number: each
+    point's result depends on its parameters only.
+
+    Parameters
+    ----------
+    points : iterable of Point
+        The points to simulate (duplicates are dropped).
+    slots : int
+        Batches that run at once: the local cores over a batch's threads, or
+        the cluster jobs Snakemake keeps submitted.
+    batch_seconds : float
+        The least estimated simulation per batch, in CPU-seconds.
+    code : str
+        The simulation's code digest, part of the batch names.
+    """
+    import hashlib
+
+    points = sorted(dict.fromkeys(points), key=lambda point: point.path)
+    if not points:
+        return []
+    seconds = {point: point_cpu_seconds(point) for point in points}
+    total = sum(seconds.values())
+    slots = max(1, int(slots))
+    per_slot = max(1, math.floor(total / (slots * batch_seconds)))
+    count = min(len(points), slots * per_slot)
+    loads = [[0.0, index, []] for index in range(count)]
+    for point in sorted(points, key=lambda point: -seconds[point]):
+        lightest = min(loads, key=lambda load: (load[0], load[1]))
+        lightest[0] += seconds[point]
+        lightest[2].append(point)
+    result = []
+    for load, index, members in loads:
+        members = sorted(members, key=lambda point: point.path)
+        digest = hashlib.sha256("\n".join([code, *(point.path for point in members)]).encode()).hexdigest()[:12]
+        result.append(Batch(f"{index + 1}of{count}-{digest}", tuple(members), load))
+    return result
+
+
+def time_limit_minutes(seconds: float) -> int:
+    """The SLURM time limit of a batch of ``seconds`` estimated: ``TIME_LIMIT_FACTOR`` times it, at least 2 minutes.
 
     The floor covers the job's start (imports, numba's cached compile) on a
-    slow node; it is small because grouped cluster jobs (profiles/slurm) ask
-    for the sum of their points' limits.
+    slow node.
     """
-    return max(2, math.ceil(TIME_LIMIT_FACTOR * point_cpu_seconds(point) / 60))
+    return max(2, math.ceil(TIME_LIMIT_FACTOR * (seconds + BATCH_START_SECONDS) / 60))
 
 
 @dataclass(frozen=True)
@@ -82,47 +161,48 @@ class Plan:
     points : int
         Points of all its runs.
     to_simulate : int
-        Points with no file yet (what this call will simulate).
+        Points this call will simulate (missing or stale).
     cpu_hours : float
         Estimated CPU-hours of the points to simulate.
+    batches : int
+        Batch jobs they are cut into (:func:`batches`).
     largest_job_hours : float
-        Estimated hours of the longest of those jobs (on one core).
+        Estimated hours of the longest of those jobs (on one core), its start included.
     largest_job : str
-        That job's point path, or "" when nothing is to be simulated.
+        That batch's name, or "" when nothing is to be simulated.
     other_jobs : int
-        Jobs other than the points' this call will run, about (:func:`run_jobs`).
+        Jobs other than the batches this call will run, about (:func:`run_jobs`).
     """
 
     points: int
     to_simulate: int
     cpu_hours: float
+    batches: int
     largest_job_hours: float
     largest_job: str
     other_jobs: int = 0
 
     @property
     def total_cpu_hours(self) -> float:
-        """Estimated CPU-hours of every job: the simulations, each job's start, the other jobs."""
-        seconds = self.to_simulate * POINT_JOB_START_SECONDS + self.other_jobs * OTHER_JOB_SECONDS
+        """Estimated CPU-hours of every job: the simulations, each batch's start, the other jobs."""
+        seconds = self.batches * BATCH_START_SECONDS + self.other_jobs * OTHER_JOB_SECONDS
         return self.cpu_hours + seconds / 3600
 
 
-def plan(points, results="results", other_jobs: int = 0) -> Plan:
-    """The cost of simulating those of ``points`` (``grid.Point``) that have no file under ``results``.
+def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
+    """The cost of a call of ``points`` points whose points to simulate are cut into ``batches_``.
 
     ``other_jobs`` is the number of the call's other jobs (:func:`run_jobs`
     of each run), counted at :data:`OTHER_JOB_SECONDS` each.
     """
-    points = list(dict.fromkeys(points))
-    missing = [point for point in points if not (Path(results) / point.path).exists()]
-    seconds = [point_cpu_seconds(point) for point in missing]
-    largest = max(range(len(missing)), key=seconds.__getitem__, default=None)
+    largest = max(batches_, key=lambda batch: batch.seconds, default=None)
     return Plan(
-        points=len(points),
-        to_simulate=len(missing),
-        cpu_hours=sum(seconds) / 3600,
-        largest_job_hours=0.0 if largest is None else (seconds[largest] + POINT_JOB_START_SECONDS) / 3600,
-        largest_job="" if largest is None else f"{results}/{missing[largest].path}",
+        points=points,
+        to_simulate=sum(len(batch.points) for batch in batches_),
+        cpu_hours=sum(batch.seconds for batch in batches_) / 3600,
+        batches=len(batches_),
+        largest_job_hours=0.0 if largest is None else (largest.seconds + BATCH_START_SECONDS) / 3600,
+        largest_job="" if largest is None else f"batch {largest.name}, {len(largest.points)} points",
         other_jobs=other_jobs,
     )
 
@@ -174,20 +254,24 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
         Run name -> why this call runs it
         (:func:`stickslip.configuration.runs_and_reasons`).
     """
-    jobs = plan.to_simulate + plan.other_jobs
+    jobs = plan.batches + plan.other_jobs
     if jobs == 0:
         line = f"stickslip: {plan.points} points, all simulated already, nothing else to do"
     else:
-        simulated = "all simulated already" if plan.to_simulate == 0 else f"{plan.to_simulate} to simulate"
+        simulated = (
+            "all simulated already"
+            if plan.to_simulate == 0
+            else f"{plan.to_simulate} to simulate in {plan.batches} batch{'' if plan.batches == 1 else 'es'}"
+        )
         line = (
             f"stickslip: {plan.points} points, {simulated}: about {_duration(plan.total_cpu_hours)} of CPU for "
             f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the measured "
             f"rates of stickslip.planning: simulation {_duration(plan.cpu_hours)}, "
-            f"{plan.to_simulate} point job starts at {POINT_JOB_START_SECONDS:g} s, "
+            f"{plan.batches} batch starts at {BATCH_START_SECONDS:g} s, "
             f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s)"
         )
         if plan.to_simulate:
-            line += f"; the largest point job about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
+            line += f"; the largest batch about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
     runs = []
     for name in dict.fromkeys([*(curves or {}), *(reasons or {})]):
         text = f"run {name}"
@@ -208,6 +292,16 @@ def max_cpu_hours(config: dict, source: str = "config") -> float:
     value = config.get("max_cpu_hours", DEFAULT_MAX_CPU_HOURS)
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
         raise ValueError(f"{source}: max_cpu_hours = {value!r}: must be a finite number of hours > 0")
+    return float(value)
+
+
+def batch_seconds(config: dict, local: bool, source: str = "config") -> float:
+    """The call's ``batch_seconds``, or the default for a local or a cluster executor; ``ValueError`` naming a bad value."""
+    value = config.get("batch_seconds")
+    if value is None:
+        return LOCAL_BATCH_SECONDS if local else CLUSTER_BATCH_SECONDS
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{source}: batch_seconds = {value!r}: must be a finite number of seconds > 0")
     return float(value)
 
 

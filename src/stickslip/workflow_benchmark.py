@@ -1,21 +1,22 @@
-"""What running the pipeline costs besides the simulation: planning a scan, and starting a point job.
+"""What running the pipeline costs besides the simulation: planning a scan, and starting a batch job.
 
 ``stickslip benchmark --plan`` times ``snakemake -n`` (the dry run that
 builds the whole job graph) of synthetic scans of 10^3 and 10^4 points;
-``stickslip benchmark --job`` times a point job from its process start to
-each of :data:`JOB_MARKS`: its imports, its first integrated interval, and
-its exit. Both run the workflow of a checkout (``--workflow``, by default
-the current directory) in a temporary copy, so its ``results/`` are never
-touched, with this Python.
+``stickslip benchmark --job`` times a batch job of scripts/simulate.py from
+its process start to each of :data:`JOB_MARKS`: its imports, its first
+integrated interval, and its exit. Both run the workflow of a checkout
+(``--workflow``, by default the current directory) in a temporary copy, so
+its ``results/`` are never touched, with this Python.
 
-Planning goal: 10^4 points planned in <= 20 s. Job goal: <= 0.5 s
-from process start to the first interval.
+Planning goal: 10^4 points planned in <= 10 s. Job goal: a batch's start,
+to its first interval, small against the 20 s a local batch carries.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import statistics
 import subprocess
@@ -23,6 +24,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from .planning import LOCAL_BATCH_SECONDS
 
 #: What a copy of the workflow needs (as tests/conftest.py copies it).
 WORKFLOW_PARTS = ("Snakefile", "rules", "scripts", "report", "config", "profiles")
@@ -88,12 +91,18 @@ def job_table(output: str) -> dict[str, int]:
     return counts
 
 
+def planned_points(console: str) -> int:
+    """The points the plan line of a call's console says it simulates (0 if none)."""
+    found = re.search(r"^stickslip: \d+ points, (\d+) to simulate in \d+ batch", console, re.MULTILINE)
+    return int(found.group(1)) if found else 0
+
+
 def plan(workflow, n_points: int, extra_args=()) -> dict:
     """Time ``snakemake -n`` of a synthetic scan of ``n_points`` points in a copy of ``workflow``.
 
     The scan is ``config/test.yaml`` (the tiny run's settings) with the grid
-    of :func:`synthetic_grid`, so that the job graph holds ``n_points``
-    simulate jobs and one run's analysis jobs.
+    of :func:`synthetic_grid`, so that the job graph holds the batches of
+    ``n_points`` points and one run's analysis jobs.
 
     Parameters
     ----------
@@ -107,13 +116,14 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
     Returns
     -------
     dict
-        ``seconds`` (wall time of the whole ``snakemake`` process, s) and
-        ``jobs`` (rule -> planned job count).
+        ``seconds`` (wall time of the whole ``snakemake`` process, s),
+        ``jobs`` (rule -> planned job count; ``simulate`` counts batches)
+        and ``points`` (the points they simulate).
 
     Raises
     ------
     RuntimeError
-        If Snakemake fails or does not plan ``n_points`` simulate jobs.
+        If Snakemake fails or does not plan to simulate ``n_points`` points.
     """
     import yaml
 
@@ -128,22 +138,22 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
         result = subprocess.run(command, cwd=copy, env=_environment(workflow), capture_output=True, text=True)
         seconds = time.perf_counter() - start
     output = result.stdout + result.stderr
-    jobs = job_table(output)
-    if result.returncode != 0 or jobs.get("simulate") != n_points:
+    jobs, points = job_table(output), planned_points(output)
+    if result.returncode != 0 or points != n_points:
         raise RuntimeError(
-            f"snakemake -n of {n_points} points planned {jobs.get('simulate')} simulate jobs "
+            f"snakemake -n of {n_points} points planned {points} points to simulate "
             f"(exit status {result.returncode}):\n{output[-3000:]}"
         )
-    return {"seconds": seconds, "jobs": jobs}
+    return {"seconds": seconds, "jobs": jobs, "points": points}
 
 
 #: The child of :func:`job_start`: Snakemake's script preamble (its imports and
-#: the ``snakemake`` object), then scripts/simulate.py. Marks are taken by
-#: wrapping modules as the script imports them, so that nothing is imported
-#: before the script imports it: "numba imported" when stickslip.jit is
-#: loaded (numpy and numba), "imports done" at the call of
-#: ``simulate_dict``, "first interval" at the first kernel call; "written"
-#: is taken when the script returns or calls os._exit.
+#: the ``snakemake`` object), then scripts/simulate.py on a batch of one point.
+#: Marks are taken by wrapping modules as the script imports them, so that
+#: nothing is imported before the script imports it: "numba imported" when
+#: stickslip.jit is loaded (numpy and numba), "imports done" at the first call
+#: of ``simulate_dict``, "first interval" at the first kernel call; "written"
+#: is taken when the script returns.
 _JOB_CHILD = r"""
 import sys, time
 t_start = float(sys.argv[1])
@@ -158,12 +168,12 @@ def timed(function, name):
     return wrapper
 def wrap_jit(module):
     mark("numba imported")
-def wrap_simulation(module):
+def wrap_points(module):
     module.simulate_dict = timed(module.simulate_dict, "imports done")
 def wrap_dynamics(module):
     for kernel in ("advance", "advance_euler"):
         setattr(module, kernel, timed(getattr(module, kernel), "first interval"))
-WRAP = {"stickslip.jit": wrap_jit, "stickslip.simulation": wrap_simulation, "stickslip.dynamics": wrap_dynamics}
+WRAP = {"stickslip.jit": wrap_jit, "stickslip.points": wrap_points, "stickslip.dynamics": wrap_dynamics}
 class _Hook(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path, target=None):
         if name not in WRAP:
@@ -180,33 +190,24 @@ import pickle
 from snakemake.logging import logger
 from snakemake.iocontainers import Snakemake
 marks["snakemake preamble"] = time.time() - t_start
-wildcards, spec, output, threads = json.loads(sys.argv[3])
+points, specs, record, threads = json.loads(sys.argv[3])
 snakemake = types.SimpleNamespace(
-    wildcards=wildcards, params=types.SimpleNamespace(spec=spec), input=types.SimpleNamespace(tables=[]),
-    log=[output + ".log"],
-    output=types.SimpleNamespace(point=output, checksum=output + ".sha256"),
-    rule="simulate", threads=threads,
+    wildcards=types.SimpleNamespace(batch="benchmark"), input=types.SimpleNamespace(tables=[]),
+    params=types.SimpleNamespace(points=points, specs=specs, code="benchmark"),
+    log=[record + ".log"], output=types.SimpleNamespace(record=record), rule="simulate", threads=threads,
 )
-def report():
-    marks["written"] = time.time() - t_start
-    print(json.dumps(marks), flush=True)
-import os
-_exit = os._exit
-def report_and_exit(status):  # the script may end with os._exit
-    report()
-    _exit(status)
-os._exit = report_and_exit
 runpy.run_path(sys.argv[2], init_globals={"snakemake": snakemake}, run_name="__main__")
-report()
+marks["written"] = time.time() - t_start
+print(json.dumps(marks), flush=True)
 """
 
 
-#: The marks of :func:`job_start`, in the order a point job passes them.
+#: The marks of :func:`job_start`, in the order a batch job passes them.
 JOB_MARKS = ("snakemake preamble", "numba imported", "imports done", "first interval", "written", "exit")
 
 
 def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 2) -> list[dict]:
-    """Time a point job of scripts/simulate.py, as Snakemake starts it, ``repeat`` times.
+    """Time a batch job of scripts/simulate.py with one point, as Snakemake starts it, ``repeat`` times.
 
     The point is tiny (``replicas`` x ``intervals`` of the default
     distribution), so that its times are the job's fixed costs. One run
@@ -230,10 +231,11 @@ def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 
     workflow = find_workflow(workflow)
     point = Point(distribution_id(make_distribution(DEFAULT_SPEC)), "P", "exact", 1.0, 0.6438, intervals, 0,
                   replicas, 1, 0.5)  # fmt: skip
-    wildcards = {name: str(value) for name, value in vars(point).items()}
     runs = []
     with tempfile.TemporaryDirectory(prefix="stickslip-job-") as tmp:
-        argument = json.dumps([wildcards, DEFAULT_SPEC, str(Path(tmp) / "point.nc"), 1])
+        path = Path(tmp) / "results" / point.path
+        path.parent.mkdir(parents=True)
+        argument = json.dumps([[str(path)], {point.distribution: DEFAULT_SPEC}, str(Path(tmp) / "batch.json"), 1])
         for i in range(repeat + 1):
             start = time.time()
             result = subprocess.run(
@@ -242,7 +244,7 @@ def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 
             )  # fmt: skip
             exit_seconds = time.time() - start
             if result.returncode != 0:
-                raise RuntimeError(f"the point job failed (exit status {result.returncode}):\n{result.stderr[-3000:]}")
+                raise RuntimeError(f"the batch job failed (exit status {result.returncode}):\n{result.stderr[-3000:]}")
             if i > 0:
                 runs.append(json.loads(result.stdout.splitlines()[-1]) | {"exit": exit_seconds})
     return runs
@@ -258,16 +260,18 @@ def run_plan(workflow, sizes) -> None:
     for n_points in (n for n in sizes if n > len(PLAN_T)):
         seconds = plan(workflow, n_points)["seconds"]
         per_point = (seconds - baseline) / (n_points - len(PLAN_T)) * 1e3
-        goal = "   (goal <= 20 s)" if n_points == 10_000 else ""
+        goal = "   (goal <= 10 s)" if n_points == 10_000 else ""
         print(f"  {n_points:>6d} points {seconds:8.1f} s   {per_point:6.2f} ms per point beyond start-up{goal}")
 
 
 def run_job(workflow, repeat: int) -> None:
     """Print the times of :func:`job_start`: the best and the median of ``repeat`` runs."""
     runs = job_start(workflow, repeat)
-    print(f"a point job of scripts/simulate.py, {repeat} runs (numba cache warm); seconds since the process started")
+    print(
+        f"a batch job of scripts/simulate.py (one point), {repeat} runs (numba cache warm); seconds since the process started"
+    )
     print(f"  {'':<20s} {'best':>7s} {'median':>7s}")
     for mark in JOB_MARKS:
         values = [run[mark] for run in runs]
-        goal = "   (goal <= 0.5 s)" if mark == "first interval" else ""
+        goal = f"   (goal: small against a local batch's {LOCAL_BATCH_SECONDS:g} s)" if mark == "first interval" else ""
         print(f"  {mark:<20s} {min(values):7.2f} {statistics.median(values):7.2f}{goal}")

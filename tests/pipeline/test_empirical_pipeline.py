@@ -84,7 +84,7 @@ def test_editing_the_data_file_reruns_exactly_its_points(workdir):
     lines = original.splitlines()
     lines[0] = "0.5"
     path.write_text("\n".join(lines) + "\n")
-    assert _plan(workdir) == {"simulate": len(T_VALUES), "aggregate": 1}
+    assert _plan(workdir) == {"simulate": 1, "points": len(T_VALUES), "aggregate": 1}
     path.write_text(original)
     assert _plan(workdir) == {}
 

@@ -79,7 +79,7 @@ def test_every_job_leaves_its_log_and_its_benchmark(tiny_run):
     # Each rule's log and benchmark share a path below results/logs/ and
     # results/benchmarks/, so that the CPU of every job of a run can be summed.
     logs = sorted((tiny_run / "results/logs").rglob("*.log"))
-    assert len(logs) > 20
+    assert len(logs) > 10 and len(list((tiny_run / "results/logs/batches").glob("*.log"))) == 2
     for log in logs:
         benchmark = tiny_run / "results/benchmarks" / log.relative_to(tiny_run / "results/logs").with_suffix(".tsv")
         header, row = benchmark.read_text().splitlines()[:2]
@@ -119,40 +119,53 @@ def test_unknown_scan_is_named(tmp_path):
     assert result.returncode != 0 and "scan = 'nonesuch'" in result.stderr + result.stdout
 
 
-def test_interrupted_run_resumes_and_leaves_no_half_written_file(tmp_path):
+@pytest.mark.parametrize("signal_", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
+def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_written_file(tmp_path, signal_):
     config = yaml.safe_load((REPO / "config/test.yaml").read_text())
-    config["grid"]["intervals"] = [3_000_000]  # a few seconds per simulate job
-    config["grid"]["T"] = [0.2, 0.4, 0.6]
+    config["grid"]["intervals"] = [6_000_000]  # a second or two per point
+    config["grid"]["T"] = [0.2, 0.4, 0.6, 0.8]  # two batches of two points on two cores
     for name in ("clean", "killed"):
         workdir = copy_workflow(tmp_path / name)
         (workdir / "config/slow.yaml").write_text(yaml.safe_dump(config))
     target = "results/test/dataset.nc"
-    snakemake(tmp_path / "clean", target, "--cores", "2", "--configfile", "config/slow.yaml")
+    # One value for --configfile, which takes several and would swallow the target after it.
+    args = ("--cores", "2", "--configfile=config/slow.yaml", target)
+    snakemake(tmp_path / "clean", *args)
 
     killed = tmp_path / "killed"
     process = subprocess.Popen(
-        [sys.executable, "-m", "snakemake", target, "--cores", "2", "--configfile", "config/slow.yaml"],
+        [sys.executable, "-m", "snakemake", *args],
         cwd=killed,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
-    logs = killed / "results/logs/points"
+
+    def finished_points():
+        return [path for path in (killed / "results/points").rglob("T*.nc") if not path.name.startswith(".")]
+
     deadline = time.monotonic() + 120
-    while not (logs.exists() and any(logs.rglob("*.log"))):
-        assert time.monotonic() < deadline and process.poll() is None, "simulate never started"
-        time.sleep(0.1)
-    time.sleep(1.0)  # well inside the first simulate jobs
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
+    while not finished_points():
+        assert time.monotonic() < deadline and process.poll() is None, "no point was ever written"
+        time.sleep(0.05)
+    # The first point of a batch is written; its second is under way.
+    os.killpg(process.pid, signal_)
+    process.wait(timeout=60)
     assert not (killed / target).exists()
+    written = finished_points()
+    assert 1 <= len(written) < 4
     for path in (killed / "results").rglob("*.nc"):
         if not path.name.startswith("."):  # a finished file must open
             xr.open_dataset(path).close()
+    if signal_ == signal.SIGINT:  # what was under way is cleaned away
+        assert not [path for path in (killed / "results").rglob(".*") if path.is_file()]
 
     # A killed Snakemake leaves its lock behind; --unlock is the documented way on.
-    snakemake(killed, "--unlock", "--configfile", "config/slow.yaml")
-    snakemake(killed, target, "--cores", "2", "--configfile", "config/slow.yaml")
+    if signal_ == signal.SIGKILL:
+        snakemake(killed, "--unlock", "--configfile", "config/slow.yaml")
+    # The rerun simulates only the points the interrupted batches did not finish.
+    assert jobs_planned(killed, *args)["points"] == 4 - len(written)
+    snakemake(killed, *args)
     with xr.open_dataset(tmp_path / "clean" / target) as a, xr.open_dataset(killed / target) as b:
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values)

@@ -23,7 +23,7 @@ def test_a_configfile_null_removes_a_curve_and_the_plan_says_which_curves_run(tm
     }
     (workdir / "config/mine.yaml").write_text(yaml.safe_dump(mine))
     out = snakemake(workdir, "-n", "--configfile", "config/mine.yaml")
-    assert "stickslip: 4 points, 4 to simulate: " in out.stderr
+    assert "stickslip: 4 points, 4 to simulate in " in out.stderr
     assert "; run mine: 1 curve (distribution gamma), from --configfile config/mine.yaml\n" in out.stderr
 
 

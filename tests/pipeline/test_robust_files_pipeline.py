@@ -23,8 +23,9 @@ DATASET = "results/test/dataset.nc"
 def test_a_misnamed_point_fails_aggregate_with_the_remedy_in_its_log_and_verify_removes_it(tiny_run_copy, capsys):
     run = tiny_run_copy
     low, high = sorted((run / "results/points").rglob("T*.nc"))[:2]
-    shutil.copy(low, high)  # another point under this name, its checksum recomputed: the checksums agree
-    integrity.write_checksum(high)
+    # Another point under this name, its checksum recomputed (and its simulation code kept): the checksums agree.
+    shutil.copy(low, high)
+    integrity.write_checksum(high, integrity.recorded(low).code)
     relative = str(high.relative_to(run))
 
     failed = snakemake(run, DATASET, "--cores", "1", *CONFIG, "--forcerun", "aggregate", check=False)
@@ -37,7 +38,7 @@ def test_a_misnamed_point_fails_aggregate_with_the_remedy_in_its_log_and_verify_
     assert str(high) in capsys.readouterr().out
     assert main(["verify", "--remove", str(run / "results")]) == 0
     assert not high.exists() and low.exists()
-    assert jobs_planned(run, *CONFIG, DATASET)["simulate"] == 1
+    assert jobs_planned(run, *CONFIG, DATASET)["points"] == 1
 
 
 def test_info_into_a_closed_pipe_exits_quietly(tmp_path):

@@ -182,7 +182,7 @@ def test_a_run_with_nothing_changed_does_nothing(scanned):
 
 def test_points_two_scans_share_are_simulated_once(scanned):
     # tiny-b's mu = 0.6438 curve is tiny-a's default curve: only mu = 0.5 is new.
-    assert scanned["planned_b"]["simulate"] == len(T_VALUES)
+    assert scanned["planned_b"]["points"] == len(T_VALUES)
     after = points(scanned["workdir"])
     assert len(after) == len(scanned["points_after_a"]) + len(T_VALUES)
     assert all(after[path] == mtime for path, mtime in scanned["points_after_a"].items())
@@ -217,13 +217,13 @@ def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned_copy)
     distributions["cut"]["truncate"] = [0.6, None]
     write_scan(workdir, with_grid(SCAN_A, distribution=distributions))
     planned = plan(workdir, "tiny-a")
-    assert planned["simulate"] == len(T_VALUES) and planned["forces"] == 1
+    assert planned["points"] == len(T_VALUES) and planned["forces"] == 1
     assert "trace" not in planned and "figure_schematic" not in planned
 
     # One T' replaced: one new point per distribution.
     write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
     planned = plan(workdir, "tiny-a")
-    assert planned["simulate"] == 2 and "forces" not in planned and "trace" not in planned
+    assert planned["points"] == 2 and "forces" not in planned and "trace" not in planned
     assert planned["aggregate"] == 1 and planned["fit"] == 1 and planned["summary"] == 1
 
     write_scan(workdir, SCAN_A)
@@ -238,7 +238,7 @@ def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(sca
     run(workdir, "tiny-a", target, cores=1)
     write_scan(workdir, SCAN_A)
     planned = plan(workdir, "tiny-a", target)
-    assert planned["simulate"] == 2  # T' = 0.4 for each of the two distributions
+    assert planned["points"] == 2  # T' = 0.4 for each of the two distributions
     run(workdir, "tiny-a", target, cores=1)
 
     at_once = scanned["workdir"]
@@ -294,10 +294,10 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
 
     planned = _edited(with_sources, "dynamics")
     # The force tables' script loads dynamics too (datasets -> grid -> dynamics.parse_integrator).
-    assert planned["simulate"] == n_points and planned["trace"] == 1 and planned["forces"] == 2
+    assert planned["points"] == n_points and planned["trace"] == 1 and planned["forces"] == 2
 
     planned = _edited(with_sources, "forces")
-    assert planned["simulate"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
+    assert planned["points"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
 
     # A script's own edit: its code digest covers it (the profiles leave Snakemake's "code" trigger off).
     planned = _edited(with_sources, "figure_forces", folder="scripts")

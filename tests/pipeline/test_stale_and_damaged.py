@@ -97,6 +97,7 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     assert jobs_planned(run, CONFIG, DATASET, "--forcerun", "aggregate") == {
         "aggregate": 1,
         "simulate": 1,
+        "points": 1,
     }
     snakemake(run, DATASET, "--cores", "2", CONFIG, "--forcerun", "aggregate")
     after = read_dataset(run / DATASET)

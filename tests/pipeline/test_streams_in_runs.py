@@ -20,4 +20,4 @@ def test_the_shipped_runs_are_stream_two_and_never_read_stream_one_points(tiny_r
     target = "results/test/dataset.nc"
     assert jobs_planned(workdir, "--configfile=config/test.yaml", target) == {}
     planned = jobs_planned(workdir, "--configfile=config/test.yaml", "--config", "stream=1", "--", target)
-    assert planned["simulate"] == len(stored)
+    assert planned["points"] == len(stored)

@@ -31,7 +31,7 @@ def test_a_users_configfile_plans_its_own_points_only(tmp_path):
     (workdir / "my.yaml").write_text(yaml.safe_dump(mine))
     out = snakemake(workdir, "-n", "--configfile", "my.yaml")
     (line,) = [line for line in out.stderr.splitlines() if line.startswith("stickslip: ")]
-    assert line.startswith("stickslip: 3 points, 3 to simulate: ")
+    assert line.startswith("stickslip: 3 points, 3 to simulate in ")
     assert line.endswith("; run mine: 1 curve (distribution mueth), from --configfile my.yaml")
     assert "reconcile" not in line
 

@@ -10,7 +10,8 @@ from stickslip import workflow_benchmark
 def test_plan_builds_the_graph_of_the_synthetic_scan():
     result = workflow_benchmark.plan(REPO, 40)
     # 40 points, one run: its analysis jobs once each, whatever the grid size.
-    assert result["jobs"]["simulate"] == 40
+    # The tiny points' 40 come in one batch per core (each far below batch_seconds).
+    assert result["points"] == 40 and result["jobs"]["simulate"] == 1
     assert result["jobs"]["aggregate"] == 1
     assert result["seconds"] > 0
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import importlib.util
-import math
 import os
 import re
 import shutil
@@ -12,8 +11,7 @@ import subprocess
 import numpy as np
 import pytest
 import xarray as xr
-import yaml
-from runs import REPO, copy_workflow, snakemake
+from runs import copy_workflow, snakemake
 
 pytestmark = pytest.mark.slurm
 
@@ -60,14 +58,6 @@ def submitted_jobs(log: str) -> dict[str, str]:
     return dict(re.findall(r"submitted with SLURM jobid (\d+) \(log: .*?/slurm_logs/([^/]+)/", log))
 
 
-def points_per_group_job() -> int:
-    """group-components of the group "points" in profiles/slurm (the profile's own figure, not a copy)."""
-    profile = yaml.safe_load((REPO / "profiles/slurm/config.yaml").read_text())
-    assert "simulate=points" in profile["groups"]
-    (size,) = [int(entry.split("=")[1]) for entry in profile["group-components"] if entry.startswith("points=")]
-    return size
-
-
 #: Polling for the test: the profile's 10 s suit a real cluster, where jobs run
 #: for minutes; here each job takes seconds, and every poll missed is a wait.
 FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1")
@@ -79,18 +69,21 @@ COMPARED = ("results/test/dataset.nc", "results/test/trace.nc", "results/test/fo
 FIGURES = ("fig3_velocity_temperature", "fig4_boundary_conditions")
 
 
-def test_pipeline_through_slurm_groups_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
-    # The tiny run's 4 points: without groups 4 SLURM jobs, one per point;
-    # grouped, ceil(4 / group-components) jobs, and the products
-    # bit-identical to the local run's.
-    size = points_per_group_job()
-    n_points = 4
+def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
+    # The tiny run's 4 points, with 2 cluster jobs at once: 2 batches
+    # (stickslip.planning.batches: one per job slot, each far below the
+    # cluster's batch_seconds), so 2 SLURM jobs of 2 points each, whose
+    # cluster-side Snakemake reads its batch from the request the planning
+    # call wrote; the products bit-identical to the local run's.
+    n_points, slots = 4, 2
     workdir = copy_workflow(tmp_path)
     # The hard timeout turns a status poll that never ends into a failure.
     result = snakemake(
         workdir,
         "--profile",
         "profiles/slurm",
+        "--jobs",
+        str(slots),
         *FAST_POLLING,
         "--configfile=config/test.yaml",
         *COMPARED,
@@ -98,11 +91,13 @@ def test_pipeline_through_slurm_groups_the_points_and_matches_local_run(slurm, t
         timeout=900,
     )
     log = result.stdout + result.stderr
+    assert f"{n_points} points, {n_points} to simulate in {slots} batches" in log
     jobs = submitted_jobs(log)
     assert jobs, log[-3000:]
-    groups = [job for job, folder in jobs.items() if folder == "group_points_simulate"]
-    assert len(groups) == math.ceil(n_points / size) < n_points, jobs
-    assert "rule_simulate" not in jobs.values(), jobs
+    batches = [job for job, folder in jobs.items() if folder == "rule_simulate"]
+    assert len(batches) == slots, jobs
+    logs = sorted((workdir / "results/logs/batches").glob("*.log"))
+    assert len(logs) == slots and all(log.read_text().count(" INFO point ") == 2 for log in logs)
     with xr.open_dataset(workdir / "results/test/dataset.nc") as ds:
         assert ds.sizes["T"] == n_points  # one curve
     for name in COMPARED:

@@ -44,23 +44,89 @@ def test_cost_model():
     assert set(rates) == set(STREAMS)
     euler = planning.point_cpu_seconds(_point(integrator="euler-0.01"))
     assert euler == pytest.approx(16 * 4_001_000 * 100 / planning.EULER_STEPS_PER_SECOND)
-    assert planning.time_limit_minutes(_point()) == 2
-    assert planning.time_limit_minutes(_point(intervals=10**10)) == pytest.approx(
-        planning.TIME_LIMIT_FACTOR * 16 * (10**10 + 1000) / rates[1] / 60, abs=1
+    assert planning.time_limit_minutes(planning.point_cpu_seconds(_point())) == 2
+    seconds = planning.point_cpu_seconds(_point(intervals=10**10))
+    assert planning.time_limit_minutes(seconds) == pytest.approx(
+        planning.TIME_LIMIT_FACTOR * (16 * (10**10 + 1000) / rates[1] + planning.BATCH_START_SECONDS) / 60, abs=1
     )
 
 
-def test_plan_counts_only_points_without_a_file(tmp_path):
-    done, todo = _point(T=0.2), _point(T=0.4, replicas=32)
-    (tmp_path / done.path).parent.mkdir(parents=True)
-    (tmp_path / done.path).write_bytes(b"x")
-    plan = planning.plan([done, todo, todo], tmp_path)
-    assert (plan.points, plan.to_simulate) == (2, 1)
-    assert plan.cpu_hours == pytest.approx(planning.point_cpu_seconds(todo) / 3600)
-    assert plan.largest_job.endswith(todo.path)
+def test_the_plan_counts_the_points_of_its_batches():
+    small, large = _point(T=0.2), _point(T=0.4, replicas=32)
+    plan = planning.plan(5, planning.batches([small, large, large], slots=2, batch_seconds=20.0))
+    assert (plan.points, plan.to_simulate, plan.batches) == (5, 2, 2)
+    assert plan.cpu_hours == pytest.approx(
+        (planning.point_cpu_seconds(small) + planning.point_cpu_seconds(large)) / 3600
+    )
+    assert plan.largest_job.endswith(", 1 points") and plan.largest_job.startswith("batch ")
     with pytest.raises(ValueError, match=r"max_cpu_hours = 0\.001"):
         planning.check_budget(plan, 0.001, "max_cpu_hours")
     planning.check_budget(plan, 1.0)
+
+
+def _many(n, **values):
+    return [_point(T=round(0.01 * (i + 1), 6), **values) for i in range(n)]
+
+
+def test_batches_keep_every_slot_busy_and_carry_at_least_the_batch_seconds():
+    points = _many(90)  # 90 paper points, about 2.9 s each at stream 1
+    each = planning.point_cpu_seconds(points[0])
+    # Little work for the slots: one batch per slot, however short.
+    few = planning.batches(points[:3], slots=2, batch_seconds=1e6)
+    assert [len(batch.points) for batch in few] == [2, 1]
+    # Never more batches than points.
+    assert len(planning.batches(points[:3], slots=8, batch_seconds=1.0)) == 3
+    # Plenty: slots * k batches, each at least batch_seconds, about equal.
+    for slots, target in ((2, 20.0), (3, 20.0), (4, 60.0), (1, 1.0)):
+        cut = planning.batches(points, slots=slots, batch_seconds=target)
+        assert len(cut) % slots == 0 or len(cut) == len(points)
+        assert min(batch.seconds for batch in cut) >= min(target, each * len(points) / slots) - each
+        assert max(b.seconds for b in cut) - min(b.seconds for b in cut) <= each * (1 + 1e-9)
+        k = len(cut) // slots
+        assert len(cut) == len(points) or (k + 1) * slots * target > each * len(points)  # the largest such k
+        # Every point once, and each batch in path order.
+        assert sorted(p.path for batch in cut for p in batch.points) == sorted(p.path for p in points)
+        assert all(list(batch.points) == sorted(batch.points, key=lambda p: p.path) for batch in cut)
+        assert sum(batch.seconds for batch in cut) == pytest.approx(each * len(points))
+
+
+def test_batch_names_depend_on_their_points_and_the_code_only():
+    points = _many(10)
+    cut = planning.batches(points, slots=2, batch_seconds=1.0, code="abc")
+    assert [batch.name for batch in cut] == [
+        batch.name
+        for batch in planning.batches(list(reversed(points)) + points[:3], slots=2, batch_seconds=1.0, code="abc")
+    ]
+    assert [batch.name.split("-")[0] for batch in cut] == [f"{i}of{len(cut)}" for i in range(1, len(cut) + 1)]
+    other = planning.batches(points, slots=2, batch_seconds=1.0, code="abd")
+    assert not {b.name for b in cut} & {b.name for b in other}
+    assert planning.batches([], slots=2, batch_seconds=1.0) == []
+
+
+@pytest.mark.parametrize("value", ["long", 0, -5, float("nan"), float("inf"), False])
+def test_batch_seconds_must_be_a_positive_number(value):
+    with pytest.raises(ValueError, match=f"call config: batch_seconds = {value!r}"):
+        planning.batch_seconds({"batch_seconds": value}, True, "call config")
+    assert planning.batch_seconds({}, True) == planning.LOCAL_BATCH_SECONDS
+    assert planning.batch_seconds({}, False) == planning.CLUSTER_BATCH_SECONDS
+    assert planning.batch_seconds({"batch_seconds": 5}, False) == 5.0
+
+
+def test_points_to_simulate_are_the_missing_and_those_other_code_wrote(tmp_path):
+    paths = {name: tmp_path / f"{name}.nc" for name in ("done", "missing", "no_checksum", "old_code", "unrecorded")}
+    for name, path in paths.items():
+        if name != "missing":
+            path.write_bytes(name.encode() * 100)
+    integrity.write_checksum(paths["done"], "now")
+    integrity.write_checksum(paths["old_code"], "before")
+    integrity.write_checksum(paths["unrecorded"])  # written before points recorded their code
+    assert integrity.recorded(paths["done"]).code == "now" and integrity.recorded(paths["unrecorded"]).code is None
+    found = integrity.to_simulate(paths.values(), "now")
+    assert sorted(path.name for path in found) == ["missing.nc", "no_checksum.nc", "old_code.nc", "unrecorded.nc"]
+    # A truncated point is refused, by name, whatever its code.
+    paths["done"].write_bytes(b"x")
+    with pytest.raises(integrity.CorruptPoint, match=r"done\.nc: 1 bytes, but 400 were written"):
+        integrity.to_simulate(paths.values(), "now")
 
 
 @pytest.mark.parametrize("value", ["many", 0, -1, float("nan"), float("inf"), True])
@@ -76,6 +142,9 @@ def test_checksums_find_truncation_and_flips(tmp_path):
     integrity.write_checksum(point)
     assert integrity.damage(point) is None
     assert integrity.checksum_path(point).read_text().splitlines()[1].endswith("  T0.5.nc")  # sha256sum -c format
+    integrity.write_checksum(point, "0123abcd")
+    assert integrity.checksum_path(point).read_text().splitlines()[2].endswith("  T0.5.nc")
+    assert integrity.damage(point) is None and integrity.recorded(point).code == "0123abcd"
     point.write_bytes(bytes(range(256)) * 10 + b"\0")
     assert "bytes, but" in integrity.damage(point, full=False)
     point.write_bytes(bytes(reversed(range(256))) * 10)

@@ -235,14 +235,15 @@ def test_the_tiny_run_resolves_as_before():
 
 
 def test_the_plan_names_each_runs_curves():
-    from stickslip.planning import describe, plan
+    from stickslip.planning import batches, describe, plan
 
     patch = MINE | {"grid": MINE["grid"] | {"distribution": {"gamma": GAMMA}, "mu": [0.5, 0.6438]}}
     runs = check_runs(_as_snakemake_merges(patch), REPO / "config", SCHEMA)
     grid = runs["mine"][1]
     assert grid.describe_curves() == "4 curves (distribution mueth, gamma; mu 0.5, 0.6438)"
-    line = describe(plan(grid.points(), "/nonexistent"), {"mine": grid.describe_curves()})
-    assert line.startswith("stickslip: 16 points, 16 to simulate: ")
+    points = grid.points()
+    line = describe(plan(len(points), batches(points, slots=2, batch_seconds=20)), {"mine": grid.describe_curves()})
+    assert line.startswith("stickslip: 16 points, 16 to simulate in 2 batches: ")
     assert line.endswith("; run mine: 4 curves (distribution mueth, gamma; mu 0.5, 0.6438)")
     assert _checked(copy.deepcopy(TEST_CONFIG)).describe_curves() == "1 curve (distribution mueth)"
 

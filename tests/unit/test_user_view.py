@@ -73,7 +73,9 @@ def test_the_papers_own_run_keeps_its_reconciliation_and_the_plan_line_names_eac
     assert list(runs) == ["paper", "reconcile"]
     curves = {name: grid.describe_curves() for name, (_, grid) in runs.items()}
     points = [point for _, grid in runs.values() for point in grid.points()]
-    line = planning.describe(planning.plan(points, "/nonexistent"), curves, reasons)
+    line = planning.describe(
+        planning.plan(len(points), planning.batches(points, slots=2, batch_seconds=20)), curves, reasons
+    )
     assert "; run paper: 1 curve (distribution mueth), from config/config.yaml, the paper's run; " in line
     assert line.endswith(f"; run reconcile: {curves['reconcile']}, named by paper's compare.reconciliation")
 
@@ -96,15 +98,16 @@ def _tiny_points():
 def test_the_plan_counts_the_jobs_beside_the_simulation():
     # The tiny run's simulation is under a millisecond by the rates, its call about half a minute of CPU.
     points = _tiny_points()
-    simulation_only = planning.plan(points, "/nonexistent")
+    cut = planning.batches(points, slots=2, batch_seconds=20)
+    simulation_only = planning.plan(len(points), cut)
     assert simulation_only.cpu_hours * 3600 < 0.1
-    everything = planning.plan(points, "/nonexistent", other_jobs=17)
-    expected = 4 * planning.POINT_JOB_START_SECONDS + 17 * planning.OTHER_JOB_SECONDS
+    everything = planning.plan(len(points), cut, other_jobs=17)
+    expected = 2 * planning.BATCH_START_SECONDS + 17 * planning.OTHER_JOB_SECONDS
     assert everything.total_cpu_hours * 3600 == pytest.approx(simulation_only.cpu_hours * 3600 + expected)
     line = planning.describe(everything)
-    assert f"about {expected:.0f} s of CPU for 21 jobs" in line
-    assert "simulation 0 s, 4 point job starts at 0.7 s, 17 other jobs at 1.7 s" in line
-    assert "the largest point job about 1 s" in line  # its start included, not "about 0 s"
+    assert f"4 to simulate in 2 batches: about {expected:.0f} s of CPU for 19 jobs" in line
+    assert "simulation 0 s, 2 batch starts at 1.5 s, 17 other jobs at 1.7 s" in line
+    assert "the largest batch about 2 s (batch 1of2-" in line  # its start included, not "about 0 s"
 
 
 def test_run_jobs_counts_one_job_per_missing_product_and_all_when_a_point_is_missing(tmp_path):
@@ -119,7 +122,7 @@ def test_run_jobs_counts_one_job_per_missing_product_and_all_when_a_point_is_mis
 
 
 def test_a_call_with_nothing_to_do_says_so():
-    line = planning.describe(planning.plan([], "/nonexistent"), {"test": "1 curve (distribution mueth)"})
+    line = planning.describe(planning.plan(0, []), {"test": "1 curve (distribution mueth)"})
     assert (
         line == "stickslip: 0 points, all simulated already, nothing else to do; run test: 1 curve (distribution mueth)"
     )

@@ -1,0 +1,68 @@
+"""A batch of points in-process: every cut of the points into batches gives the same numbers, and what a batch writes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from stickslip import integrity
+from stickslip.forces import DEFAULT_SPEC, make_distribution
+from stickslip.grid import Point, distribution_id
+from stickslip.io import read_dataset
+from stickslip.points import simulate_batch
+
+DISTRIBUTION = distribution_id(make_distribution(DEFAULT_SPEC))
+SPECS = {DISTRIBUTION: DEFAULT_SPEC}
+POINTS = [
+    Point(DISTRIBUTION, fluctuating, "exact", 1.0, 0.6438, 2000, 50, 3, 7, T, stream=2)
+    for fluctuating in ("P", "T")
+    for T in (0.3, 0.7)
+]
+
+
+def _simulate(results, cut, threads=1):
+    """Simulate POINTS under ``results`` in the batches ``cut`` (lists of indices, in the order given)."""
+    paths = [results / point.path for point in POINTS]
+    for n, indices in enumerate(cut):
+        batch = [str(paths[i]) for i in indices]
+        simulate_batch(batch, SPECS, {}, threads=threads, code="code", record=results / f"b{n}.json", writer="test")
+    return paths
+
+
+def test_every_cut_into_batches_gives_the_same_points(tmp_path):
+    reference = _simulate(tmp_path / "one", [[0, 1, 2, 3]])
+    for name, cut, threads in (
+        ("singles", [[3], [1], [0], [2]], 1),
+        ("pairs", [[2, 0], [3, 1]], 2),
+        ("reversed", [[3, 2, 1, 0]], 1),
+    ):
+        for expected, found in zip(reference, _simulate(tmp_path / name, cut, threads), strict=True):
+            a, b = read_dataset(expected), read_dataset(found)
+            assert set(a.data_vars) == set(b.data_vars) and set(a.coords) == set(b.coords)
+            for var in [*a.data_vars, *a.coords]:
+                assert np.array_equal(a[var].values, b[var].values, equal_nan=True), (name, found, var)
+
+
+def test_a_batch_writes_each_point_with_its_checksum_and_code_then_its_record(tmp_path):
+    paths = _simulate(tmp_path, [[1, 0]])
+    for path, point in zip(paths, POINTS[:2], strict=False):
+        assert integrity.damage(path) is None  # its checksum, and the parameters its name says
+        assert integrity.recorded(path).code == "code"
+        assert read_dataset(path)["T"].values.tolist() == [point.T]
+    record = json.loads((tmp_path / "b0.json").read_text())
+    assert record["code"] == "code"
+    assert record["points"] == [
+        {"path": str(path), "sha256": integrity.recorded(path).sha256} for path in (paths[1], paths[0])
+    ]
+    assert not (tmp_path / POINTS[2].path).exists()
+
+
+def test_a_batch_refuses_what_it_cannot_simulate_before_any_point(tmp_path):
+    good = str(tmp_path / POINTS[0].path)
+    with pytest.raises(ValueError, match="not a point path"):
+        simulate_batch(
+            [good, str(tmp_path / "T0.5.nc")], SPECS, {}, threads=1, code="c", record=tmp_path / "r.json", writer="t"
+        )
+    with pytest.raises(ValueError, match=f"no spec for the distribution\\(s\\) {DISTRIBUTION}"):
+        simulate_batch([good], {}, {}, threads=1, code="c", record=tmp_path / "r.json", writer="t")
+    assert not (tmp_path / POINTS[0].path).exists() and not (tmp_path / "r.json").exists()
