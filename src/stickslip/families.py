@@ -30,23 +30,21 @@ Families (config name -> raw parameters):
 
 from __future__ import annotations
 
-import functools
 import math
 import numbers
 from collections.abc import Callable, Mapping
 from typing import ClassVar
 
+import numba
 import numpy as np
-
-from .jit import numba
+from scipy import integrate, special
 
 __all__ = ["FAMILIES", "Family", "format_value", "number"]
 
 #: Family name -> family class, in the order the classes are defined.
 FAMILIES: dict[str, type[Family]] = {}
 
-_SQRT_PI = math.sqrt(math.pi)
-_SQRT_PI_2 = 0.5 * _SQRT_PI
+_SQRT_PI_2 = 0.5 * math.sqrt(math.pi)
 _SQRT2 = math.sqrt(2.0)
 
 # Proposals are drawn in blocks of at most this many so that the working
@@ -74,25 +72,8 @@ def number(value, path: str) -> float:
     return value
 
 
-class _ScipySpecialOnFirstUse:
-    """scipy.special, imported at its first use.
-
-    The default (mueth) distribution is built and drawn without scipy, so a
-    point job does not pay the half second that importing scipy.special and
-    scipy.integrate took; the families that need scipy.special load it here.
-    """
-
-    def __getattr__(self, name):
-        from scipy import special as module
-
-        return getattr(module, name)
-
-
-special = _ScipySpecialOnFirstUse()
-
-
 def _gamma_window(s: float, x0: float, x1: float) -> float:
-    """Mass of a standard Gamma(s) variate in [x0, x1] (x1 may be inf), by scipy."""
+    """Mass of a standard Gamma(s) variate in [x0, x1] (x1 may be inf)."""
     # Difference the tail that is small on the window, so the result keeps
     # its relative precision far in either tail.
     if x0 >= s:
@@ -100,102 +81,16 @@ def _gamma_window(s: float, x0: float, x1: float) -> float:
     return float(special.gammainc(s, x1) - special.gammainc(s, x0))
 
 
-def _gamma_window_integer(s: int, x0: float, x1: float) -> float:
-    """:func:`_gamma_window` for an integer shape s >= 1 in closed form, without scipy (the mueth family's moments)."""
-    if x0 >= s:
-        return _upper_gamma_integer(s, x0) - _upper_gamma_integer(s, x1)
-    return _lower_gamma_integer(s, x1) - _lower_gamma_integer(s, x0)
-
-
-def _upper_gamma_integer(s: int, x: float) -> float:
-    """Q(s, x) = exp(-x) sum_{j < s} x^j / j!, the regularised upper incomplete gamma of an integer s."""
-    if x == math.inf:
-        return 0.0
-    term, total = 1.0, 1.0
-    for j in range(1, s):
-        term *= x / j
-        total += term
-    return math.exp(-x) * total
-
-
-def _lower_gamma_integer(s: int, x: float) -> float:
-    """P(s, x) = 1 - Q(s, x) for an integer s; below x = s + 1 by its series, which does not cancel."""
-    if x >= s + 1.0:
-        return 1.0 - _upper_gamma_integer(s, x)
-    if x <= 0.0:
-        return 0.0
-    # P(s, x) = x^s e^-x / s! * sum_n x^n s! / (s + n)!; the ratio of terms
-    # is x / (s + n) < 1 and falls, so 60 terms are past rounding.
-    term, total = 1.0, 1.0
-    for n in range(1, 60):
-        term *= x / (s + n)
-        total += term
-        if term < 1e-17 * total:
-            break
-    return math.exp(s * math.log(x) - x - math.lgamma(s + 1.0)) * total
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _erfcx_one(x):
-    """exp(x^2) erfc(x), to a few ulp."""
-    if x < 26.0:
-        if x < 0.5:
-            return math.exp(x * x) * math.erfc(x)
-        # exp(x^2) as exp(hi^2) exp((x + hi)(x - hi)), hi with 12 fractional
-        # bits so that hi^2 is exact: no error from rounding x^2 (whose
-        # exponential would amplify it by x^2).
-        hi = math.floor(x * 4096.0) / 4096.0
-        return math.exp(hi * hi) * math.exp((x + hi) * (x - hi)) * math.erfc(x)
-    if x == math.inf or x != x:
-        return 0.0 if x == math.inf else x
-    # Asymptotic series 1/(sqrt(pi) x) sum_n (-1)^n (2n - 1)!! / (2 x^2)^n:
-    # at x >= 26 its eighth term is below 1e-17 of the first.
-    u = 0.5 / x / x
-    total, term = 1.0, 1.0
-    for n in range(1, 9):
-        term *= -(2 * n - 1) * u
-        total += term
-    return total / (_SQRT_PI * x)
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _erfcx_into(x, out):
-    for i in range(x.size):
-        out[i] = _erfcx_one(x[i])
-
-
-def _erfcx(x):
-    """The scaled complementary error function exp(x^2) erfc(x), elementwise (float or ndarray of floats)."""
-    if np.ndim(x) == 0:
-        return float(_erfcx_one(float(x)))
-    x = np.ascontiguousarray(x, dtype=float)
-    out = np.empty(x.shape)
-    _erfcx_into(x.reshape(-1), out.reshape(-1))
-    return out
-
-
-@functools.cache
-def _gauss_legendre_20():
-    return np.polynomial.legendre.leggauss(20)
-
-
 def _gauss_moment(k: int, beta: float, a: float, b: float) -> float:
-    """int_a^b y^k exp(-y (y + beta)) dy for 0 <= a, by composite 20-point Gauss-Legendre.
-
-    The integrand is entire and positive. Past a + 40 it is below e^-1600 of
-    its value at a. The panels are narrow enough that it varies by at most a
-    factor e^2 across one, where 20 nodes integrate it to rounding.
-    """
+    """int_a^b y^k exp(-y (y + beta)) dy for 0 <= a, by adaptive quadrature."""
+    # The integrand is positive and past a + 40 below e^-1600 of its value at a.
     upper = min(b, max(a, 0.0) + 40.0)
     if not upper > a:
         return 0.0
-    width = min(1.0, 2.0 / (beta + 2.0 * upper))
-    panels = math.ceil((upper - a) / width)
-    edges = np.linspace(a, upper, panels + 1)
-    nodes, weights = _gauss_legendre_20()
-    half = 0.5 * np.diff(edges)
-    y = (0.5 * (edges[:-1] + edges[1:]))[:, None] + half[:, None] * nodes
-    return float(np.sum(half[:, None] * weights * y**k * np.exp(-y * (y + beta))))
+    value, _error = integrate.quad(
+        lambda y: y**k * math.exp(-y * (y + beta)), a, upper, epsabs=1e-300, epsrel=1e-13, limit=200
+    )
+    return value
 
 
 class Family:
@@ -394,7 +289,7 @@ class Mueth(Family):
 
     def __init__(self, b, beta):
         self.b, self.beta = b, beta
-        self.Z = 1.0 / beta - b * _SQRT_PI_2 * _erfcx(0.5 * beta)
+        self.Z = 1.0 / beta - b * _SQRT_PI_2 * float(special.erfcx(0.5 * beta))
         # Z -> 0 only for b = 1 and beta -> inf, which validation cannot reach
         # for finite beta; guard anyway so a bad Z never passes silently.
         if not self.Z > 0:
@@ -408,22 +303,22 @@ class Mueth(Family):
         y = np.asarray(y, dtype=float)
         beta = self.beta
         with np.errstate(over="ignore", invalid="ignore"):
-            tail = _erfcx(y + 0.5 * beta) * np.exp(-y * (y + beta))
+            tail = special.erfcx(y + 0.5 * beta) * np.exp(-y * (y + beta))
         tail = np.where(np.isinf(y), 0.0, tail)
-        gauss = _SQRT_PI_2 * (_erfcx(0.5 * beta) - tail)
+        gauss = _SQRT_PI_2 * (special.erfcx(0.5 * beta) - tail)
         return (-np.expm1(-beta * y) / beta - self.b * gauss) / self.Z
 
     def sf(self, y):
         y = np.asarray(y, dtype=float)
         beta = self.beta
         with np.errstate(over="ignore", invalid="ignore"):
-            inner = 1.0 / beta - self.b * _SQRT_PI_2 * _erfcx(y + 0.5 * beta) * np.exp(-y * y)
+            inner = 1.0 / beta - self.b * _SQRT_PI_2 * special.erfcx(y + 0.5 * beta) * np.exp(-y * y)
         inner = np.where(np.isinf(y), 1.0 / beta, inner)
         return np.exp(-beta * y) * inner / self.Z
 
     def moment(self, k, a, b):
         beta = self.beta
-        expo = math.factorial(k) / beta ** (k + 1) * _gamma_window_integer(k + 1, beta * a, beta * b)
+        expo = math.factorial(k) / beta ** (k + 1) * _gamma_window(k + 1.0, beta * a, beta * b)
         return (expo - self.b * _gauss_moment(k, beta, a, b)) / self.Z
 
     def small_force_exponent(self):

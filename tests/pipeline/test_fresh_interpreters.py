@@ -97,8 +97,13 @@ def test_closure_covers_every_module_a_script_loads():
         assert set(loaded[script.name]) <= set(module_closure(script.read_text(), PACKAGE_DIR)), script.name
 
 
-def test_a_point_job_of_the_default_distribution_loads_no_heavy_module(tmp_path):
-    """What scripts/simulate.py does loads no scipy module but numba's version check, and no xarray or pandas."""
+def test_a_point_job_of_the_default_distribution_loads_no_xarray_pandas_or_scipy_stats(tmp_path):
+    """What scripts/simulate.py does loads no xarray, pandas or scipy.stats.
+
+    It does load scipy.special and scipy.integrate (the force families) and
+    scipy.linalg (numba's BLAS check, and scipy.integrate's imports): once a
+    process, which a batch of points pays once.
+    """
     code = (
         "import sys\n"
         "from stickslip.io import write_numeric_dataset\n"
@@ -106,7 +111,7 @@ def test_a_point_job_of_the_default_distribution_loads_no_heavy_module(tmp_path)
         "for stream in (1, 2):\n"
         "    point = simulate_dict([0.5], mu=0.6, intervals=1000, replicas=2, stream=stream)\n"
         f"    write_numeric_dataset(point, {str(tmp_path / 'point.nc')!r})\n"
-        "heavy = ('scipy.special', 'scipy.integrate', 'scipy.optimize', 'scipy.stats', 'scipy.linalg', 'xarray', 'pandas')\n"
+        "heavy = ('scipy.stats', 'xarray', 'pandas')\n"
         "print(sorted(m for m in sys.modules if m.startswith(heavy)))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout

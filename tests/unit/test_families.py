@@ -3,9 +3,7 @@
 The pinned values below were printed by the code of main at 8852704, before
 the families became classes (``python -c`` on ``make_distribution``,
 ``grid.distribution_id`` and ``simulation.replica_generator``): a point's
-file name and its random stream must not change with the refactoring. The
-unit-mean mueth draws match them to rounding since its moments no longer
-come from scipy's quad.
+file name and its random stream must not change with the refactoring.
 """
 
 from __future__ import annotations
@@ -60,14 +58,9 @@ def test_ids_and_streams_are_those_of_main(spec, replica, ident, draws):
     d = make_distribution(spec)
     assert distribution_id(d) == ident
     drawn = d.sample(replica_generator(20080101, d, replica, stream=1), len(draws), stream=1)
-    if spec.get("family") == "mueth" and spec.get("normalisation") != "as-written":
-        # The same stream; only the unit-mean scale moved, by rounding, when the
-        # mueth moments left scipy's quad for Gauss-Legendre (issue 11). A
-        # different stream would differ in the first digit.
-        np.testing.assert_allclose(drawn, draws, rtol=4 * np.finfo(float).eps, atol=0)
-    else:
-        # Bit for bit: the same floats, not close ones.
-        assert drawn.tolist() == draws
+    # Bit for bit: the same floats, not close ones (the unit-mean scale of
+    # mueth included, which its special functions and moments set).
+    assert drawn.tolist() == draws
 
 
 def test_the_registry_is_every_family_class_in_order():
@@ -177,45 +170,3 @@ def test_module_layout():
     # The families' numerics live in stickslip.families, the wrapper in stickslip.forces.
     assert isinstance(make_distribution(None), ForceDistribution)
     assert families.Mueth.parameters == {k: v for k, v in DEFAULT_SPEC.items() if k != "family"}
-
-
-# -- the mueth family without scipy (issue 11: a point job imports only what it uses) ------------
-
-EPS = np.finfo(float).eps
-
-
-def test_the_scaled_erfc_matches_scipy_to_a_few_ulp():
-    from scipy import special
-
-    x = np.concatenate([np.linspace(-5.0, 30.0, 7001), np.geomspace(26.0, 1e300, 200), [25.999999, 26.0, 26.000001]])
-    # 3 ulp measured (at 0.81): the product of exp, exp and erfc, each good to about an ulp.
-    np.testing.assert_allclose(families._erfcx(x), special.erfcx(x), rtol=8 * EPS, atol=0)
-    assert families._erfcx(math.inf) == 0.0 and math.isnan(families._erfcx(math.nan))
-    assert families._erfcx(0.75) == families._erfcx(np.array([0.75]))[0]
-
-
-@pytest.mark.parametrize("s", [1, 2, 3, 4])
-def test_integer_gamma_windows_match_scipy(s):
-    from scipy import special
-
-    for x0, x1 in [(0.0, 0.5), (1e-8, 2.0), (0.3, 5.0), (4.0, 9.0), (10.0, math.inf), (0.0, math.inf), (50.0, 60.0)]:
-        if x0 >= s:
-            expected = special.gammaincc(s, x0) - special.gammaincc(s, x1)
-        else:
-            expected = special.gammainc(s, x1) - special.gammainc(s, x0)
-        assert families._gamma_window_integer(s, x0, x1) == pytest.approx(expected, rel=1e-14, abs=0), (x0, x1)
-
-
-@pytest.mark.parametrize("k", [0, 1, 2])
-@pytest.mark.parametrize("beta", [0.1, 1.5, 5.0, 30.0])
-def test_gaussian_moments_match_an_adaptive_quadrature(k, beta):
-    from scipy import integrate
-
-    for a, b in [(0.0, math.inf), (0.0, 0.3), (0.2, 3.0), (2.0, 8.0), (5.0, math.inf)]:
-        expected = integrate.quad(
-            lambda y: y**k * math.exp(-y * (y + beta)), a, min(b, a + 40.0), epsabs=1e-300, epsrel=1e-13, limit=400
-        )[0]
-        # quad's requested accuracy (what the family used to ask of it), and
-        # the integral's condition number in a, a (2a + beta), times a few ulp.
-        tolerance = 1e-13 + 8 * EPS * a * (2.0 * a + beta)
-        assert families._gauss_moment(k, beta, a, b) == pytest.approx(expected, rel=tolerance, abs=0), (a, b)

@@ -328,13 +328,5 @@ PINNED_STREAM_2 = [
 def test_stream_two_is_pinned(spec, replica, first, total):
     d = make_distribution(spec)
     nodes = draw_nodes(replica_generator(20080101, d, replica, 2), d, 70_000, stream=2)
-    if spec["family"] == "mueth":
-        # The same stream, its forces moved by rounding (up to 9e-16 measured) when the
-        # mueth cdf left scipy's erfcx for families._erfcx (issue 11). A new stream
-        # would differ in the first digit.
-        eps = np.finfo(float).eps
-        np.testing.assert_allclose(nodes[:4], first, rtol=0, atol=8 * eps)
-        assert math.fsum(nodes) == pytest.approx(total, rel=0, abs=8 * eps * nodes.size)
-    else:
-        assert nodes[:4].tolist() == first
-        assert math.fsum(nodes) == total
+    assert nodes[:4].tolist() == first
+    assert math.fsum(nodes) == total
