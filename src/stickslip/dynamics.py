@@ -44,9 +44,8 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
-
-from .jit import numba
 
 ACC_TIME = 0
 ACC_V = 1

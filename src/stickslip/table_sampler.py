@@ -65,9 +65,8 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
-
-from .jit import numba
 
 __all__ = ["CELLS", "SLACK", "SUBPOINTS", "TAIL_FRACTION", "LinearPiecesSampler", "TableSampler"]
 

@@ -140,8 +140,8 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
 #: The child of :func:`job_start`: Snakemake's script preamble (its imports and
 #: the ``snakemake`` object), then scripts/simulate.py. Marks are taken by
 #: wrapping modules as the script imports them, so that nothing is imported
-#: before the script imports it: "numba imported" when stickslip.jit is
-#: loaded (numpy and numba), "imports done" at the call of
+#: before the script imports it: "numba imported" when numba is
+#: loaded (numpy with it), "imports done" at the call of
 #: ``simulate_dict``, "first interval" at the first kernel call; "written"
 #: is taken when the script returns or calls os._exit.
 _JOB_CHILD = r"""
@@ -156,14 +156,14 @@ def timed(function, name):
         mark(name)
         return function(*args, **kwargs)
     return wrapper
-def wrap_jit(module):
+def wrap_numba(module):
     mark("numba imported")
 def wrap_simulation(module):
     module.simulate_dict = timed(module.simulate_dict, "imports done")
 def wrap_dynamics(module):
     for kernel in ("advance", "advance_euler"):
         setattr(module, kernel, timed(getattr(module, kernel), "first interval"))
-WRAP = {"stickslip.jit": wrap_jit, "stickslip.simulation": wrap_simulation, "stickslip.dynamics": wrap_dynamics}
+WRAP = {"numba": wrap_numba, "stickslip.simulation": wrap_simulation, "stickslip.dynamics": wrap_dynamics}
 class _Hook(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path, target=None):
         if name not in WRAP:
@@ -217,8 +217,8 @@ def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 
     list of dict
         Per run, seconds since the process was started (``subprocess.Popen``),
         at each of :data:`JOB_MARKS`: ``snakemake preamble`` (Snakemake's
-        imports done), ``numba imported`` (numpy and numba, through
-        :mod:`stickslip.jit`), ``imports done`` (the script calls
+        imports done), ``numba imported`` (numpy and numba, as the
+        package's kernels import them), ``imports done`` (the script calls
         ``simulate_dict``), ``first interval`` (the first kernel call: after
         numba's target set-up, the cached kernels' loading and stream 2's
         tables), ``written`` (the file written) and ``exit`` (the process
