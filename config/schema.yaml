@@ -327,10 +327,19 @@ properties:
           items: {type: number, minimum: 0, exclusiveMaximum: 1}
         default: {}
       bootstrap:
-        description: Bootstrap resamples of the replicas per fit.
+        description: >
+          Bootstrap resamples of the replicas per fit of a reported reading
+          (the ranking itself is on point estimates).
         type: integer
         minimum: 20
         default: 400
+      top:
+        description: >
+          Readings reported with bootstrap intervals, ties and all (more when
+          the last of them is tied with the next ones).
+        type: integer
+        minimum: 1
+        default: 10
       seed:
         description: Seed of the bootstrap, in [0, 2**63 - 1].
         type: integer

@@ -1,10 +1,12 @@
 # The reconciliation with the paper: every curve of a run (force
 # normalisation, integrator) under every estimator, T' grid, window and fit
-# convention, ranked by how many of the paper's constants it reproduces.
+# convention, ranked on point estimates by how many of the paper's constants
+# it reproduces; only the readings the reports show are bootstrapped (in the
+# reconcile rule, which reads the replicas from the dataset).
 
 
 rule reconcile_curve:
-    """One curve under every estimator, T' grid and window: all conventions with bootstrap intervals."""
+    """One curve under every estimator, T' grid and window: the point fits of all conventions."""
     input:
         "results/{run}/dataset.nc",
         stamp=config_stamp("reconcile"),
@@ -29,9 +31,10 @@ rule reconcile_curve:
 
 
 rule reconcile:
-    """The readings ranked against the paper's constants, and the verdict per constant."""
+    """The readings ranked against the paper's constants, the reported ones bootstrapped, and the verdicts."""
     input:
         curves=reconcile_curves,
+        dataset="results/{run}/dataset.nc",
         stamp=config_stamp("reconcile"),
     output:
         markdown="results/{run}/reconcile.md",

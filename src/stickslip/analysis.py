@@ -446,8 +446,8 @@ def comparison_overview(comparison: dict) -> list[str]:
         best = headline["best"]
         explanation = (
             f"Best explanation found: the reconciliation run `{headline['run']}`, whose best reading, "
-            f"**{best['name']}**, makes {best['count']} of the five constants round to the paper's values at "
-            f"μ = {number(best['mu'], 3)}; unexplained: {headline['unexplained']}"
+            f"**{best['name']}**{_tied_text(best)}, makes {best['count']} of the five constants round to the paper's "
+            f"values at μ = {number(best['mu'], 3)}; unexplained: {headline['unexplained']}"
         )
     else:
         scaling = [
@@ -652,16 +652,24 @@ def comparison_html(comparison: dict) -> str:
     return render.html(comparison_document(comparison), "Comparison with the paper")
 
 
+def _tied_text(best: dict) -> str:
+    """The words "(tied with N other readings)" when the best reading shares its rank, else nothing."""
+    n = len(best.get("tied_with", []))
+    return f" (tied with {n} other reading{'s' if n > 1 else ''}, within the bootstrap spread)" if n else ""
+
+
 def reconciliation_blocks(headline: dict) -> list:
     """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.reconcile.headline`)."""
     best = headline["best"]
     return [
         Paragraph(
             f"The reconciliation run `{headline['run']}` tried {headline['n_readings']} readings of the paper's unstated "
-            f"method ({headline['dimensions']}). The best, **{best['name']}**, has {best['count']} of the five constants "
+            f"method ({headline['dimensions']}). The best, **{best['name']}**{_tied_text(best)}, has {best['count']} "
+            "of the five constants "
             f"rounding to the paper's values at μ = {number(best['mu'], 3)} "
             f"(distance {number(best['distance'], 3)} rounding units): {best['matched']}. "
-            f"Products: `results/{headline['run']}/reconcile.md` (ranked table, verdicts), `reconcile.csv`, `reconcile.nc`, "
+            f"Products: `results/{headline['run']}/reconcile.md` (ranked table, ties, which choices matter, verdicts), "
+            "`reconcile.csv`, `reconcile.nc`, "
             f"`figures/reconcile_constants.png`."
         ),
         Paragraph(f"Unexplained: {headline['unexplained']}"),

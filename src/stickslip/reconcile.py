@@ -34,18 +34,29 @@ each mu on a log-spaced grid:
 The reading's *best count* is the largest count(mu); its *mu range* is the set
 of mu where that count is reached (as intervals of the grid); its *best mu*
 is the mu in that set with the smallest distance, and that distance is the
-tie-breaker. Readings are ranked by best count (descending), then distance
+tie-breaker. Readings are ranked on their point estimates (the fitted
+constants, no bootstrap) by best count (descending), then distance
 (ascending). The *joint mu* is the mu of smallest distance over the whole
 grid (the single mu that best matches all five constants jointly).
 
-Intervals at another mu are the 95 % bootstrap intervals at the simulated mu
-scaled like the estimate (for c2 with the point estimate of beta, for the
-fixed-yield lambda/d by the ratio of the refitted estimates): exact for c1 and
-the free-yield lambda/d, approximate for the other two.
+What the reports show, and only that, is bootstrapped (:func:`reconcile_run`):
+the top readings and the readings the verdicts name. Their intervals at the
+best mu are percentiles of the replica-bootstrap constants scaled to that mu
+(c2 with each resample's beta, the fixed-yield lambda/d by the ratio of the
+refitted estimates: exact for c1 and the free-yield lambda/d, approximate for
+the fixed-yield one), and the *spread* of their distance is the standard
+deviation of the resampled distances at the best mu. Two readings of the
+same count whose distances differ by less than the larger of their spreads
+are *tied* (:func:`ties`): they share a rank.
 
-Size: about 810 lines (wc -l): the matching along mu, the ranking, its dataset, CSV
-and report all read the readings built here; the report's sections are small
-functions of :mod:`stickslip.render` blocks.
+Which choices matter (:func:`choice_effects`): each choice varied alone, the
+others and mu held at the best reading, and the change of each constant in
+units of its bootstrap standard error in the best reading.
+
+Size: about 1300 lines (wc -l): the matching along mu, the ranking, its
+bootstrap and ties, the choices table, its dataset, CSV and report all read
+the readings built here; the report's sections are small functions of
+:mod:`stickslip.render` blocks.
 """
 
 from __future__ import annotations
@@ -57,10 +68,11 @@ import math
 import numpy as np
 import xarray as xr
 
-from . import analysis, laws, render
+from . import analysis, fitting, laws, render
 from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
 from .forces import NORMALISATIONS
 from .render import Bullets, Heading, Paragraph, Table, interval, number
+from .statistics import estimator_variables
 
 ROUNDING = laws.PAPER_ROUNDING
 
@@ -96,7 +108,7 @@ _BOUNDARY = 1e-12
 # the fits of one curve under every estimator, grid and window
 # --------------------------------------------------------------------------
 def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: dict) -> list[dict]:
-    """Every fit of one curve that the readings need.
+    """Every point fit of one curve that the readings need (no bootstrap: :func:`bootstrap_record`).
 
     Parameters
     ----------
@@ -105,17 +117,18 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
     parameters : dict
         Its parameters (:func:`stickslip.analysis.curve_parameters`).
     fit_settings : dict
-        The run's ``fit`` section (mu_s, seed).
+        The run's ``fit`` section (mu_s).
     settings : dict
-        The run's ``reconcile`` section (estimators, windows, T_grids, bootstrap).
+        The run's ``reconcile`` section (estimators, windows, T_grids).
 
     Returns
     -------
     list of dict
         One per (estimator, T grid, window): those three, the fitted constants
-        per convention (estimate, ci_low, ci_high), the goodness of fit per
-        convention, and the pooled points of the grid (T, V, V_se) that the
-        fixed-yield refit at other mu needs.
+        per convention (``estimate``), the goodness of fit per convention, the
+        fitted parameters of each convention that converged (``start``, where
+        the bootstrap's refits start), and the pooled points of the grid (T,
+        V, V_se) that the fixed-yield refit at other mu needs.
     """
     grids = {"all": [float(T) for T in sub["T"].values], **settings["T_grids"]}
     out = []
@@ -130,20 +143,24 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
                     fit_settings,
                     estimator=estimator,
                     T_range=(float(window[0]), float(window[1])),
-                    n_boot=settings["bootstrap"],
+                    n_boot=0,
                 )
                 constants = {}
                 for name in COMPARED:
                     for convention, entry in result["constants"][name]["conventions"].items():
-                        constants.setdefault(convention, {})[name] = {
-                            k: float(entry[k]) for k in ("estimate", "ci_low", "ci_high")
-                        }
+                        constants.setdefault(convention, {})[name] = {"estimate": float(entry["estimate"])}
+                start = {
+                    c: [float(fit[k]) for k in fitting.CONVENTION_CONSTANTS[c]]
+                    for c, fit in result["fits"].items()
+                    if fit["success"]
+                }
                 out.append(
                     {
                         "estimator": estimator,
                         "T_grid": grid_name,
                         "window": [float(window[0]), float(window[1])],
                         "constants": constants,
+                        "start": start,
                         "goodness": result["goodness"],
                         "T_yield_fixed": result["settings"]["T_yield_fixed"],
                         "T": on_grid["T"].values.tolist(),
@@ -152,6 +169,49 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
                     }
                 )
     return out
+
+
+def bootstrap_record(sub: xr.Dataset, record: dict, conventions, settings: dict) -> dict:
+    """Replica-bootstrap constants of one fit of :func:`curve_fits`, for some of its conventions.
+
+    The resampled replicas depend only on the seed and the number of
+    replicas, never on the conventions asked for: samples of one convention
+    drawn in two calls are the same samples.
+
+    Parameters
+    ----------
+    sub : xarray.Dataset
+        The curve the fit was made on (:func:`stickslip.analysis.curve_data`).
+    record : dict
+        One entry of :func:`curve_fits`.
+    conventions : iterable of str
+        The conventions to bootstrap; one whose point fit failed gets no samples.
+    settings : dict
+        The run's ``reconcile`` section (bootstrap, seed).
+
+    Returns
+    -------
+    dict
+        convention -> constant -> ndarray of shape (bootstrap,), NaN where a
+        refit failed; empty with fewer than 2 replicas.
+    """
+    wanted = [c for c in conventions if c in record["start"]]
+    if not wanted or sub.sizes["replica"] < 2:
+        return {}
+    on_grid = sub.sel(T=list(record["T"]))
+    mean, square = estimator_variables(record["estimator"])
+    boot = fitting.bootstrap(
+        on_grid["T"].values,
+        on_grid[mean].values,
+        on_grid[square].values,
+        T_yield_fixed=record["T_yield_fixed"],
+        T_range=(float(record["window"][0]), float(record["window"][1])),
+        n_boot=int(settings["bootstrap"]),
+        seed=int(settings["seed"]),
+        conventions=wanted,
+        start={c: tuple(record["start"][c]) for c in wanted},
+    )
+    return boot["estimates"]
 
 
 # --------------------------------------------------------------------------
@@ -197,7 +257,7 @@ def fixed_yield_slip_length(T, V, V_se, mu0: float, mu, mu_s: float, window) -> 
 
 
 def constants_along_mu(record: dict, conventions: dict, mu0: float, mu, mu_s: float) -> dict:
-    """The five constants of one reading at each mu, with their scaled intervals.
+    """The five constants of one reading at each mu (point estimates).
 
     Parameters
     ----------
@@ -213,24 +273,20 @@ def constants_along_mu(record: dict, conventions: dict, mu0: float, mu, mu_s: fl
     Returns
     -------
     dict
-        constant -> {"estimate", "ci_low", "ci_high"}: arrays of shape (n_mu,).
+        constant -> {"estimate": array of shape (n_mu,)}.
     """
     mu = np.asarray(mu, dtype=float)
     ratio = mu / mu0
     at = {name: record["constants"][conventions[_LAW_OF_CONSTANT[name]]][name] for name in COMPARED}
     beta = at["beta"]["estimate"]
     scale = {name: mu_factor(CONSTANTS[name].mu_power, ratio, beta) for name in COMPARED}
-    refit = None
+    out = {name: {"estimate": at[name]["estimate"] * scale[name]} for name in COMPARED}
     if conventions["navier"] == "navier-fixed-yield":
-        # T'_Y = mu_s/mu moves with mu: no power of mu, a refit.
-        refit = fixed_yield_slip_length(record["T"], record["V"], record["V_se"], mu0, mu, mu_s, record["window"])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            scale["slip_length"] = refit / at["slip_length"]["estimate"]
-    out = {name: {k: at[name][k] * scale[name] for k in ("estimate", "ci_low", "ci_high")} for name in COMPARED}
-    if refit is not None:
-        # The refit exists wherever 2 points lie above T'_Y = mu_s/mu, also where
-        # the fit at mu0 had too few (its interval is then unknown there).
-        out["slip_length"]["estimate"] = refit
+        # T'_Y = mu_s/mu moves with mu: no power of mu, a refit. It exists wherever
+        # 2 points lie above T'_Y, also where the fit at mu0 had too few.
+        out["slip_length"]["estimate"] = fixed_yield_slip_length(
+            record["T"], record["V"], record["V_se"], mu0, mu, mu_s, record["window"]
+        )
     return out
 
 
@@ -308,17 +364,63 @@ def best_match(values: dict, mu, paper: dict | None = None) -> dict:
 
 
 def rank(readings: list[dict]) -> list[dict]:
-    """Readings sorted by best count (descending), then distance (ascending), with ``rank`` 1, 2, ..."""
+    """Readings sorted by best count (descending), then distance (ascending), with ``rank`` 1, 2, ...
+
+    The order of the point estimates; :func:`ties` then gives tied readings one rank.
+    """
     ordered = sorted(readings, key=lambda r: (-r["count"], r["distance"], r["name"]))
     for position, reading in enumerate(ordered, start=1):
         reading["rank"] = position
+        reading["tied"] = False
     return ordered
+
+
+def tied(first: dict, other: dict) -> bool:
+    """Whether ``other`` ties with ``first``: the same count, distances closer than the larger spread.
+
+    A spread (``distance_spread``, the bootstrap SD of the distance) that is
+    unknown (NaN) does not count; with none known, nothing ties. An infinite
+    distance (a missing constant) ties with nothing.
+    """
+    if first["count"] != other["count"]:
+        return False
+    spreads = [s for s in (first["distance_spread"], other["distance_spread"]) if np.isfinite(s)]
+    return bool(spreads) and abs(other["distance"] - first["distance"]) < max(spreads)
+
+
+def ties(ranked: list[dict], n_tested: int) -> list[list[dict]]:
+    """Group the first ``n_tested`` readings of :func:`rank` into ties, and set ``rank`` and ``tied`` on all.
+
+    Walking down the ranking, a reading joins the group of the first reading
+    of the current group when :func:`tied` holds between the two (always
+    against that first one, so a chain of small steps does not tie readings
+    far apart); tied readings share the rank of the group's first position.
+    Past ``n_tested`` (readings without a spread) ``rank`` is the position.
+
+    Returns
+    -------
+    list of list of dict
+        The groups in rank order (one reading each past ``n_tested``).
+    """
+    groups = []
+    i = 0
+    while i < len(ranked):
+        group = [ranked[i]]
+        if i < n_tested:
+            while i + len(group) < n_tested and tied(ranked[i], ranked[i + len(group)]):
+                group.append(ranked[i + len(group)])
+        for reading in group:
+            reading["rank"] = i + 1
+            reading["tied"] = len(group) > 1
+        groups.append(group)
+        i += len(group)
+    return groups
 
 
 # --------------------------------------------------------------------------
 # all readings of a run
 # --------------------------------------------------------------------------
-def curve_name(spec: dict, parameters: dict, selection: dict) -> str:
+def curve_choices(spec: dict, parameters: dict, selection: dict) -> dict:
     """A curve's reading of the simulation: its normalisation, integrator and any other varying axis.
 
     Parameters
@@ -329,10 +431,21 @@ def curve_name(spec: dict, parameters: dict, selection: dict) -> str:
         Its parameters (:func:`stickslip.analysis.curve_parameters`).
     selection : dict
         Its coordinates on the run's curve dimensions.
+
+    Returns
+    -------
+    dict
+        ``normalisation``, ``integrator``, then each other axis of ``selection`` -> its value (a string).
     """
-    parts = [spec.get("normalisation", NORMALISATIONS[0]), parameters["integrator"]]
-    parts += [f"{k}={v}" for k, v in selection.items() if k not in ("distribution", "integrator")]
-    return ", ".join(parts)
+    out = {"normalisation": spec.get("normalisation", NORMALISATIONS[0]), "integrator": parameters["integrator"]}
+    return out | {k: str(v) for k, v in selection.items() if k not in ("distribution", "integrator")}
+
+
+def curve_name(spec: dict, parameters: dict, selection: dict) -> str:
+    """A curve's name: its :func:`curve_choices`, e.g. ``"as-written, exact, mu=0.8"``."""
+    choices = curve_choices(spec, parameters, selection)
+    parts = [choices.pop("normalisation"), choices.pop("integrator")]
+    return ", ".join(parts + [f"{k}={v}" for k, v in choices.items()])
 
 
 def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) -> dict:
@@ -343,20 +456,26 @@ def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) ->
     spec = json.loads(str(sub["distribution_spec"].values))
     return {
         "name": curve_name(spec, parameters, selection),
+        "choices": curve_choices(spec, parameters, selection),
         "selection": selection,
         "parameters": parameters,
         "fits": curve_fits(sub, parameters, fit_settings, settings),
     }
 
 
-def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tuple[list[dict], np.ndarray]:
-    """Every reading of a run, matched along mu, ranked.
+def _missing_intervals() -> dict:
+    return {"ci_low": math.nan, "ci_high": math.nan, "se": math.nan}
+
+
+def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001) -> tuple[list[dict], np.ndarray, dict]:
+    """Every reading of a run, matched along mu, ranked on its point estimates.
 
     Parameters
     ----------
     curve_records : list of dict
-        One per curve: ``name`` (:func:`curve_name`), ``parameters`` (mu
-        among them) and ``fits`` (:func:`curve_fits`).
+        One per curve: ``name`` (:func:`curve_name`), ``choices``
+        (:func:`curve_choices`), ``parameters`` (mu among them) and ``fits``
+        (:func:`curve_fits`).
     mu_s : float
         mu_s of mu(I), for the fixed-yield Navier law.
     mu_range : (float, float)
@@ -364,25 +483,33 @@ def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001)
 
     Returns
     -------
-    (list of dict, ndarray)
-        The ranked readings and the mu grid. Each reading holds its
-        dimensions, ``name``, the constants at the simulated mu
-        (``at_simulated_mu``) and at its best mu (``at_best_mu``), the
-        individual mu that matches each scalable constant
+    (list of dict, ndarray, dict)
+        The ranked readings, the mu grid, and per reading name its source
+        (``curve``: index into ``curve_records``, ``fit``: index into its
+        fits, ``record``, ``conventions``, ``mu0``). Each reading holds its
+        dimensions, its ``choices`` (the curve's, then estimator, T grid,
+        window and the three conventions), ``name``, the constants at the
+        simulated mu (``at_simulated_mu``) and at its best mu
+        (``at_best_mu``; ``estimate``, and ``ci_low``, ``ci_high``, ``se``
+        NaN until :func:`add_intervals`), ``distance_spread`` (NaN until
+        then), the individual mu that matches each scalable constant
         (``mu_matching``), the match (:func:`best_match`), and the goodness
         of its three fits.
     """
     mu = np.geomspace(float(mu_range[0]), float(mu_range[1]), n_mu)
-    out = []
-    for curve in curve_records:
+    out, sources = [], {}
+    for c, curve in enumerate(curve_records):
         mu0 = float(curve["parameters"]["mu"])
-        for record in curve["fits"]:
+        for f, record in enumerate(curve["fits"]):
             for eq1, eq2, navier in itertools.product(*LAW_CONVENTIONS.values()):
                 conventions = {"eq1": eq1, "eq2": eq2, "navier": navier}
                 along = constants_along_mu(record, conventions, mu0, mu, mu_s)
                 found = best_match({k: v["estimate"] for k, v in along.items()}, mu)
                 i = found.pop("index")
-                at_mu0 = {name: record["constants"][conventions[_LAW_OF_CONSTANT[name]]][name] for name in COMPARED}
+                at_mu0 = {
+                    name: {"estimate": record["constants"][conventions[_LAW_OF_CONSTANT[name]]][name]["estimate"]}
+                    for name in COMPARED
+                }
                 window = f"[{record['window'][0]:g}, {record['window'][1]:g}]"
                 reading = {
                     "curve": curve["name"],
@@ -390,16 +517,77 @@ def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001)
                     "T_grid": record["T_grid"],
                     "window": window,
                     **conventions,
+                    "choices": {
+                        **curve["choices"],
+                        "estimator": record["estimator"],
+                        "T_grid": record["T_grid"],
+                        "window": window,
+                        **conventions,
+                    },
                     "mu_simulated": mu0,
-                    "at_simulated_mu": at_mu0,
-                    "at_best_mu": {n: {k: float(v[k][i]) for k in v} for n, v in along.items()},
+                    "at_simulated_mu": {n: v | _missing_intervals() for n, v in at_mu0.items()},
+                    "at_best_mu": {
+                        n: {"estimate": float(v["estimate"][i])} | _missing_intervals() for n, v in along.items()
+                    },
+                    "distance_spread": math.nan,
                     "mu_matching": _mu_matching(along, mu),
-                    "goodness": {law: record["goodness"][c]["chi2_dof"] for law, c in conventions.items()},
+                    "goodness": {law: record["goodness"][c_]["chi2_dof"] for law, c_ in conventions.items()},
                     **found,
                 }
                 reading["name"] = " | ".join(str(reading[d]) for d in READING_DIMENSIONS)
+                sources[reading["name"]] = {
+                    "curve": c,
+                    "fit": f,
+                    "record": record,
+                    "conventions": conventions,
+                    "mu0": mu0,
+                }
                 out.append(reading)
-    return rank(out), mu
+    return rank(out), mu, sources
+
+
+def _summarised(samples: np.ndarray, n_boot: int) -> dict:
+    """95 % percentile interval and SD of bootstrap samples (NaN when too many failed, as in fitting)."""
+    ok = samples[np.isfinite(samples)]
+    if ok.size < max(2, fitting.MIN_BOOT_SUCCESS * n_boot):
+        return _missing_intervals()
+    low, high = np.percentile(ok, (100 * (1 - fitting.CI_LEVEL) / 2, 100 * (1 + fitting.CI_LEVEL) / 2))
+    return {"ci_low": float(low), "ci_high": float(high), "se": float(ok.std(ddof=1))}
+
+
+def add_intervals(reading: dict, samples: dict, conventions: dict, mu0: float, n_boot: int) -> None:
+    """Set a reading's intervals, standard errors and distance spread from bootstrap samples.
+
+    Parameters
+    ----------
+    reading : dict
+        One of :func:`readings` (updated in place).
+    samples : dict
+        convention -> constant -> ndarray (n_boot,) (:func:`bootstrap_record`;
+        a missing convention: no intervals for its constants).
+    conventions : dict
+        law -> the reading's convention.
+    mu0 : float
+        The simulated mu.
+    n_boot : int
+        Resamples drawn (a constant needs :data:`stickslip.fitting.MIN_BOOT_SUCCESS` of them).
+    """
+    missing = np.full(n_boot, np.nan)
+    at_mu0 = {n: np.asarray(samples.get(conventions[_LAW_OF_CONSTANT[n]], {}).get(n, missing)) for n in COMPARED}
+    ratio = reading["mu"] / mu0
+    at_best = {}
+    for name in COMPARED:
+        if name == "slip_length" and conventions["navier"] == "navier-fixed-yield":
+            # The refit's ratio at the two mu (approximate: each resample's own refit would differ).
+            with np.errstate(invalid="ignore", divide="ignore"):
+                factor = reading["at_best_mu"][name]["estimate"] / reading["at_simulated_mu"][name]["estimate"]
+        else:
+            factor = mu_factor(CONSTANTS[name].mu_power, ratio, at_mu0["beta"])
+        at_best[name] = at_mu0[name] * factor
+        reading["at_simulated_mu"][name].update(_summarised(at_mu0[name], n_boot))
+        reading["at_best_mu"][name].update(_summarised(at_best[name], n_boot))
+    squares = sum(((at_best[n] - laws.PAPER_CONSTANTS[n]) / ROUNDING[n]) ** 2 for n in COMPARED)
+    reading["distance_spread"] = _summarised(np.sqrt(squares), n_boot)["se"]
 
 
 def _mu_matching(along: dict, mu) -> dict:
@@ -427,7 +615,8 @@ def verdicts(ranked: list[dict]) -> dict:
         constant -> {``n``: readings that reproduce it, ``of``: all readings,
         ``by``: dimension -> value -> fraction of the readings with that value
         that reproduce it, ``best``: the best-ranked reading that does (None
-        if none)}.
+        if none), ``value``: the constant in that reading at its best mu,
+        with the intervals :func:`add_intervals` gave it (None if none)}.
     """
     out = {}
     for name in COMPARED:
@@ -439,7 +628,13 @@ def verdicts(ranked: list[dict]) -> dict:
                 v: sum(1 for r in hits if r[dimension] == v) / sum(1 for r in ranked if r[dimension] == v)
                 for v in values
             }
-        out[name] = {"n": len(hits), "of": len(ranked), "by": by, "best": hits[0]["name"] if hits else None}
+        out[name] = {
+            "n": len(hits),
+            "of": len(ranked),
+            "by": by,
+            "best": hits[0]["name"] if hits else None,
+            "value": dict(hits[0]["at_best_mu"][name]) if hits else None,
+        }
     return out
 
 
@@ -477,29 +672,128 @@ def headline(ranked: list[dict], verdict: dict, run: str) -> dict:
             "distance": best["distance"],
             "mu_ranges": best["mu_ranges"],
             "matched": described,
+            "distance_spread": best["distance_spread"],
+            "tied_with": [r["name"] for r in ranked[1:] if r["rank"] == best["rank"]],
         },
         "unexplained": unexplained,
     }
 
 
+def _largest(values) -> float:
+    """The largest finite value of ``values`` (NaN if none)."""
+    finite = [v for v in values if np.isfinite(v)]
+    return max(finite) if finite else math.nan
+
+
+def choice_effects(ranked: list[dict], sources: dict, mu_s: float) -> list[dict]:
+    """How far each choice moves each constant: varied alone, the others (and mu) held at the best reading.
+
+    For each choice with at least two values among the readings, and each of
+    its values, the reading that differs from the best only in that value
+    (if the run has it) is evaluated at the best reading's best mu
+    (:func:`constants_along_mu`); its change of each constant against the
+    best reading's value is also given in units of that constant's bootstrap
+    standard error in the best reading (``se`` of :func:`add_intervals`; NaN
+    where it is unknown).
+
+    Returns
+    -------
+    list of dict
+        One per choice, in the order of the best reading's ``choices``:
+        ``choice``, ``best`` (its value in the best reading), ``values``,
+        ``se`` (constant -> the best reading's SE), ``per_value`` (value ->
+        {``reading``, ``change``: constant -> change, ``in_se``: constant ->
+        change/SE, ``largest_in_se``, ``largest_constant``}), ``largest``
+        (constant -> {``change``: the largest |change| over the values,
+        ``in_se``, ``value``: where it is reached}).
+    """
+    best = ranked[0]
+    dims = list(best["choices"])
+    index = {tuple(r["choices"][d] for d in dims): r for r in ranked}
+    mu = np.array([best["mu"]])
+    reference = {n: best["at_best_mu"][n]["estimate"] for n in COMPARED}
+    se = {n: best["at_best_mu"][n]["se"] for n in COMPARED}
+    out = []
+    for d in dims:
+        values = sorted({r["choices"][d] for r in ranked}, key=str)
+        if len(values) < 2:
+            continue
+        per_value = {}
+        for value in values:
+            other = index.get(tuple(value if e == d else best["choices"][e] for e in dims))
+            if other is None or value == best["choices"][d]:
+                continue
+            source = sources[other["name"]]
+            along = constants_along_mu(source["record"], source["conventions"], source["mu0"], mu, mu_s)
+            change = {n: float(along[n]["estimate"][0] - reference[n]) for n in COMPARED}
+            in_se = {n: abs(change[n]) / se[n] if se[n] > 0 else math.nan for n in COMPARED}
+            largest = _largest(in_se.values())
+            per_value[value] = {
+                "reading": other["name"],
+                "change": change,
+                "in_se": in_se,
+                "largest_in_se": largest,
+                "largest_constant": next((n for n in COMPARED if in_se[n] == largest), None),
+            }
+        largest = {}
+        for n in COMPARED:
+            sizes = {v: abs(e["change"][n]) for v, e in per_value.items() if np.isfinite(e["change"][n])}
+            value = max(sizes, key=sizes.get) if sizes else None
+            largest[n] = {
+                "change": sizes[value] if sizes else math.nan,
+                "in_se": per_value[value]["in_se"][n] if sizes else math.nan,
+                "value": value,
+            }
+        out.append(
+            {
+                "choice": d,
+                "best": best["choices"][d],
+                "values": values,
+                "se": se,
+                "per_value": per_value,
+                "largest": largest,
+            }
+        )
+    return out
+
+
 # --------------------------------------------------------------------------
 # products
 # --------------------------------------------------------------------------
+_LONG_NAMES = {
+    "estimate": "estimate",
+    "ci_low": "ci low",
+    "ci_high": "ci high",
+    "se": "bootstrap standard error",
+}
+
+
 def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
-    """The ranked readings on one dimension ``reading`` (rank order), self-describing."""
+    """The ranked readings on one dimension ``reading`` (point-estimate order), self-describing.
+
+    ``rank`` is the rank of :func:`ties` (tied readings share it); intervals,
+    standard errors and the distance spread are NaN for the readings that
+    were not bootstrapped (those no report shows).
+    """
     n = len(ranked)
-    coords = {"reading": ("reading", np.arange(1, n + 1), {"long_name": "rank of the reading", "units": "1"})}
+    coords = {
+        "reading": (
+            "reading",
+            np.arange(1, n + 1),
+            {"long_name": "position of the reading in the ranking on point estimates", "units": "1"},
+        )
+    }
     for d in READING_DIMENSIONS:
         coords[d] = ("reading", np.array([str(r[d]) for r in ranked]), {"long_name": f"reading: {d}"})
     data = {}
     one = {"units": "1"}
     for name in COMPARED:
         for where, key in (("simulated", "at_simulated_mu"), ("best", "at_best_mu")):
-            for k in ("estimate", "ci_low", "ci_high"):
+            for k in ("estimate", "ci_low", "ci_high", "se"):
                 data[f"{name}_{k}_{where}_mu"] = (
                     "reading",
                     np.array([r[key][name][k] for r in ranked]),
-                    {"long_name": f"{name} {k.replace('_', ' ')} at the {where} mu", **one},
+                    {"long_name": f"{name} {_LONG_NAMES[k]} at the {where} mu", **one},
                 )
         data[f"{name}_rounds_to_paper"] = (
             "reading",
@@ -518,6 +812,21 @@ def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
             np.array([r["goodness"][law] for r in ranked]),
             {"long_name": f"chi^2/dof of the reading's {law} fit", **one},
         )
+    data["rank"] = (
+        "reading",
+        np.array([r["rank"] for r in ranked]),
+        {"long_name": "rank of the reading (tied readings share one)", **one},
+    )
+    data["tied"] = (
+        "reading",
+        np.array([r["tied"] for r in ranked], dtype=np.int8),
+        {"long_name": "1 if the reading shares its rank with another", **one},
+    )
+    data["distance_spread"] = (
+        "reading",
+        np.array([r["distance_spread"] for r in ranked]),
+        {"long_name": "bootstrap standard deviation of the distance at the best mu", **one},
+    )
     data["count"] = (
         "reading",
         np.array([r["count"] for r in ranked]),
@@ -565,16 +874,19 @@ def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
 
 def readings_csv(ranked: list[dict]) -> str:
     """Every reading as one CSV row (rank order)."""
-    header = ["rank", *READING_DIMENSIONS, "count", "distance", "best_mu", "mu_ranges", "joint_mu", "joint_distance"]
+    header = ["rank", "tied", *READING_DIMENSIONS, "count", "distance", "distance_spread", "best_mu", "mu_ranges"]
+    header += ["joint_mu", "joint_distance"]
     header += [f"{n}_{k}" for n in COMPARED for k in ("best_mu", "ci_low", "ci_high", "simulated_mu")]
     header += [f"chi2_dof_{law}" for law in LAW_CONVENTIONS]
     rows = [",".join(header)]
     for r in ranked:
         cells = [
             r["rank"],
+            int(r["tied"]),
             *(f'"{r[d]}"' for d in READING_DIMENSIONS),
             r["count"],
             f"{r['distance']:.6g}",
+            f"{r['distance_spread']:.6g}",
             f"{r['mu']:.6g}",
             '"' + " ".join(f"[{a:.4g}, {b:.4g}]" for a, b in r["mu_ranges"]) + '"',
             f"{r['joint_mu']:.6g}",
@@ -633,17 +945,45 @@ def _ranking_text(top: dict, settings: dict) -> list:
             "**count** = how many of the five estimates round to the paper's values; **distance** = "
             "√(Σ ((x − p)/h)²) in those rounding units. The best count is the largest count over μ, the **μ range** "
             "where it is reached, the **best μ** the one of smallest distance within it (the distance there breaks ties). "
-            "Readings are ranked by count, then distance. The **joint μ** minimises the distance over all μ. "
-            f"Intervals (95 %, replica bootstrap) are scaled to the best μ like the estimate (exact for {SYMBOLS['c1']} "
-            f"and the free-yield {SYMBOLS['slip_length']}, approximate for {SYMBOLS['c2']} and the fixed-yield "
-            f"{SYMBOLS['slip_length']})."
+            "Readings are ranked on their point estimates (the fitted constants, no bootstrap) by count, then "
+            "distance. The **joint μ** minimises the distance over all μ."
+        ),
+        Paragraph(
+            f"Only what this report shows is bootstrapped ({settings['bootstrap']} replica resamples): the top "
+            f"{settings['top']} readings, every reading past them tied with the last, and the readings the verdicts "
+            "name. Their 95 % intervals at the best μ are percentiles of the resampled constants scaled to that μ "
+            f"({SYMBOLS['c2']} with each resample's {SYMBOLS['beta']}, the fixed-yield {SYMBOLS['slip_length']} by the "
+            "ratio of the refitted estimates, approximate), and the **spread** of the distance is the standard deviation "
+            "of the resampled distances at the best μ. Two readings of the same count are **tied** when their "
+            "distances differ by less than the larger of their spreads (each against the first of its group): tied "
+            "readings share a rank, written `1=`. Past the reported readings the order is that of the point estimates, "
+            "untested for ties."
         ),
     ]
 
 
-def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
+def _rank_label(reading: dict) -> str:
+    return f"{reading['rank']}=" if reading["tied"] else str(reading["rank"])
+
+
+def _ties_text(groups: list[list[dict]]) -> str:
+    tied_groups = [g for g in groups if len(g) > 1]
+    if not tied_groups:
+        return "No two reported readings are tied: each step down the ranking exceeds the bootstrap spread."
+    return (
+        "Tied (distances within the bootstrap spread): "
+        + "; ".join(
+            f"rank {g[0]['rank']}, {len(g)} readings (distance {number(min(r['distance'] for r in g), 3)}–"
+            f"{number(max(r['distance'] for r in g), 3)}, spread up to {number(_largest(r['distance_spread'] for r in g), 2)})"
+            for g in tied_groups
+        )
+        + "."
+    )
+
+
+def _ranked_table(ranked: list[dict], top: dict, n_reported: int, groups: list[list[dict]]) -> list:
     rows = []
-    for r in ranked[:top_n]:
+    for r in ranked[:n_reported]:
         ranges = " ∪ ".join(f"[{number(a, 3)}, {number(b, 3)}]" for a, b in r["mu_ranges"])
         values = [
             ("**" if r["within"][n] else "") + _interval(r["at_best_mu"][n]) + ("**" if r["within"][n] else "")
@@ -651,7 +991,7 @@ def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
         ]
         rows.append(
             [
-                str(r["rank"]),
+                _rank_label(r),
                 r["curve"],
                 r["estimator"],
                 r["T_grid"],
@@ -660,16 +1000,20 @@ def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
                 r["eq2"],
                 r["navier"],
                 str(r["count"]),
-                number(r["distance"], 3),
+                f"{number(r['distance'], 3)} ± {number(r['distance_spread'], 2)}",
                 number(r["mu"], 3),
                 ranges,
                 number(r["joint_mu"], 3),
                 *values,
             ]
         )
+    tied = top["best"]["tied_with"]
+    best = f"Best: **{top['best']['name']}** — {top['best']['matched']}."
+    if tied:
+        best += f" Tied with it at rank 1: {len(tied)} other reading{'s' if len(tied) > 1 else ''} (below)."
     return [
         Heading("Best readings"),
-        Paragraph(f"Best: **{top['best']['name']}** — {top['best']['matched']}. Unexplained: {top['unexplained']}"),
+        Paragraph(f"{best} Unexplained: {top['unexplained']}"),
         Table(
             [
                 "rank",
@@ -681,7 +1025,7 @@ def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
                 "eq2",
                 "Navier",
                 "count",
-                "distance",
+                "distance ± spread",
                 "best μ",
                 "μ range",
                 "joint μ",
@@ -690,9 +1034,68 @@ def _ranked_table(ranked: list[dict], top: dict, top_n: int) -> list:
             rows,
         ),
         Paragraph(
-            f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. All {len(ranked)} "
-            "readings: `reconcile.csv`, `reconcile.nc`."
+            f"Constants at the best μ with 95 % intervals; **bold**: rounds to the paper's value. {_ties_text(groups)} "
+            f"All {len(ranked)} readings (point estimates): `reconcile.csv`, `reconcile.nc`."
         ),
+    ]
+
+
+def _change(entry: dict) -> str:
+    if not np.isfinite(entry["change"]):
+        return "–"
+    if not np.isfinite(entry["in_se"]):
+        return number(entry["change"], 2)
+    return f"{number(entry['change'], 2)} ({number(entry['in_se'], 2)} SE)"
+
+
+def within_one_se(choices: list[dict]) -> list[tuple[dict, str, dict]]:
+    """The (choice, value, effect) of :func:`choice_effects` that move no constant beyond one standard error."""
+    return [
+        (choice, value, effect)
+        for choice in choices
+        for value, effect in choice["per_value"].items()
+        if np.isfinite(effect["largest_in_se"]) and effect["largest_in_se"] <= 1
+    ]
+
+
+def _choices_section(choices: list[dict], best: dict) -> list:
+    if not choices:
+        return []
+    rows = [
+        [
+            c["choice"],
+            ", ".join(f"**{v}**" if v == c["best"] else str(v) for v in c["values"]),
+            *(_change(c["largest"][n]) for n in COMPARED),
+            "; ".join(
+                f"{v}: {number(e['largest_in_se'], 2)} SE"
+                + (f" ({SYMBOLS[e['largest_constant']]})" if e["largest_constant"] else "")
+                for v, e in c["per_value"].items()
+            ),
+        ]
+        for c in choices
+    ]
+    se = ", ".join(f"{SYMBOLS[n]} {number(choices[0]['se'][n], 2)}" for n in COMPARED)
+    quiet = within_one_se(choices)
+    if quiet:
+        said = "Within one standard error on every constant: " + "; ".join(
+            f"{choice['choice']} {value} against {choice['best']} (at most {number(effect['largest_in_se'], 2)} SE, "
+            f"{SYMBOLS[effect['largest_constant']]}: Δ = {number(effect['change'][effect['largest_constant']], 2)})"
+            for choice, value, effect in quiet
+        )
+        said += ". Such a value changes no constant beyond its standard error against the best reading's."
+    else:
+        said = "Every value of every choice moves some constant beyond its standard error (or its SE is unknown)."
+    return [
+        Heading("Which choices matter"),
+        Paragraph(
+            f"Each choice varied alone, every other choice held at the best reading (**{best['name']}**) and μ at its "
+            f"best μ = {number(best['mu'], 3)}: the largest |change| of each constant over the choice's values, "
+            "against the best reading's value (**bold** value), and in units of that constant's bootstrap standard "
+            f"error in the best reading (SE: {se}); the last column gives, per value, its largest change over the "
+            "five constants."
+        ),
+        Table(["choice", "values", *(SYMBOLS[n] for n in COMPARED), "per value, largest"], rows),
+        Paragraph(said),
     ]
 
 
@@ -710,7 +1113,8 @@ def _verdict_section(verdict: dict) -> list:
         ]
         items.append(
             (
-                f"**{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; the best-ranked is {v['best']}.",
+                f"**{SYMBOLS[name]}**: reproduced by {v['n']} of {v['of']} readings; the best-ranked is {v['best']} "
+                f"({SYMBOLS[name]} = {_interval(v['value'])} at its best μ).",
                 shares,
             )
         )
@@ -742,22 +1146,34 @@ def _precision_section(precision: dict | None) -> list:
 
 
 def reconcile_document(
-    ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None, top_n: int = 25
+    ranked: list[dict],
+    verdict: dict,
+    top: dict,
+    settings: dict,
+    precision: dict | None = None,
+    *,
+    n_reported: int,
+    groups: list[list[dict]],
+    choices: list[dict],
 ) -> list:
-    """The reconciliation as a document of :mod:`stickslip.render`: how it is computed, the ranked table, the verdicts."""
+    """The reconciliation as a document of :mod:`stickslip.render`.
+
+    How it is computed, the reported readings (the first ``n_reported``;
+    ``groups`` their :func:`ties`), which choices matter
+    (:func:`choice_effects`), the verdicts and the precision.
+    """
     return [
         *_ranking_text(top, settings),
-        *_ranked_table(ranked, top, top_n),
+        *_ranked_table(ranked, top, n_reported, groups),
+        *_choices_section(choices, ranked[0]),
         *_verdict_section(verdict),
         *_precision_section(precision),
     ]
 
 
-def reconcile_markdown(
-    ranked: list[dict], verdict: dict, top: dict, settings: dict, precision: dict | None = None, top_n: int = 25
-) -> str:
-    """The reconciliation as a Markdown document (:func:`reconcile_document`)."""
-    return render.markdown(reconcile_document(ranked, verdict, top, settings, precision, top_n))
+def reconcile_markdown(*args, **kwargs) -> str:
+    """The reconciliation as a Markdown document (:func:`reconcile_document`, same arguments)."""
+    return render.markdown(reconcile_document(*args, **kwargs))
 
 
 def _nan_for_null(value):
@@ -771,39 +1187,113 @@ def _nan_for_null(value):
     return value
 
 
-def reconcile_run(curve_records: list[dict], fit_settings: dict, settings: dict, *, run: str, n_mu: int = 2001) -> dict:
-    """Everything the reconcile rule writes, from the per-curve fits (:func:`run_curve`).
+def _public(reading: dict) -> dict:
+    """A reading as the JSON summary holds it (its choices are its dimensions, already there)."""
+    return {k: v for k, v in reading.items() if k != "choices"}
+
+
+def reconcile_run(
+    curve_records: list[dict],
+    ds: xr.Dataset,
+    fit_settings: dict,
+    settings: dict,
+    *,
+    run: str,
+    n_mu: int = 2001,
+) -> dict:
+    """Everything the reconcile rule writes, from the per-curve point fits (:func:`run_curve`) and the run dataset.
+
+    The readings are ranked on point estimates; the top ``settings["top"]``
+    readings are bootstrapped (:func:`bootstrap_record`, :func:`add_intervals`),
+    and then each next reading while it ties with the group the last reported
+    one is in, so that a reported tie is whole; then the readings the
+    verdicts name. Each fit is bootstrapped once per convention whatever the
+    number of readings that use it.
 
     Returns
     -------
     dict
-        ``ranked`` (the readings), ``verdicts``, ``headline``, ``summary``
-        (JSON-ready: headline, verdicts, settings, the top readings),
+        ``ranked`` (the readings), ``verdicts``, ``headline``, ``choices``
+        (:func:`choice_effects`), ``n_reported``, ``summary`` (JSON-ready:
+        headline, verdicts, ties, choices, settings, the reported readings),
         ``markdown``, ``csv`` and ``dataset``.
     """
     mu_s = analysis.mu_s_of(fit_settings)
     # The curve records come from JSON files (reconcile_curve), where a failed fit's NaN is null.
     curve_records = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curve_records]
-    ranked, _ = readings(curve_records, mu_s, settings["mu_range"], n_mu)
+    ranked, _, sources = readings(curve_records, mu_s, settings["mu_range"], n_mu)
+    samples: dict = {}
+    curves: dict = {}
+
+    def bootstrapped(reading: dict) -> dict:
+        source = sources[reading["name"]]
+        c, f, conventions = source["curve"], source["fit"], source["conventions"]
+        wanted = [v for v in conventions.values() if (c, f, v) not in samples]
+        if wanted:
+            if c not in curves:
+                curves[c] = analysis.curve_data(ds, curve_records[c]["selection"])
+            drawn = bootstrap_record(curves[c], source["record"], wanted, settings)
+            samples.update({(c, f, v): drawn.get(v, {}) for v in wanted})
+        add_intervals(
+            reading,
+            {v: samples[(c, f, v)] for v in conventions.values()},
+            conventions,
+            source["mu0"],
+            int(settings["bootstrap"]),
+        )
+        return reading
+
+    n_reported = min(int(settings["top"]), len(ranked))
+    for reading in ranked[:n_reported]:
+        bootstrapped(reading)
+    while 0 < n_reported < len(ranked):
+        ties(ranked, n_reported)
+        # The first reading of the group the last reported one is in.
+        first = ranked[ranked[n_reported - 1]["rank"] - 1]
+        if not tied(first, bootstrapped(ranked[n_reported])):
+            break
+        n_reported += 1
+    groups = ties(ranked, n_reported)
+    for name in COMPARED:
+        first = next((r for r in ranked if r["within"][name]), None)
+        if first is not None and not np.isfinite(first["distance_spread"]):
+            bootstrapped(first)
     precision = curve_precision(curve_records)
     verdict = verdicts(ranked)
     top = headline(ranked, verdict, run)
+    choices = choice_effects(ranked, sources, mu_s)
     described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s}
     summary = {
         "headline": top,
         "verdicts": verdict,
+        "ties": [
+            {
+                "rank": g[0]["rank"],
+                "readings": [r["name"] for r in g],
+                "distance": [r["distance"] for r in g],
+                "distance_spread": [r["distance_spread"] for r in g],
+            }
+            for g in groups
+            if len(g) > 1
+        ],
+        "choices": choices,
         "settings": described,
         "paper": {n: {"value": laws.PAPER_CONSTANTS[n], "rounding": ROUNDING[n]} for n in COMPARED},
         "precision": precision,
-        "top": ranked[:50],
+        "top": [_public(r) for r in ranked[:n_reported]],
     }
     attrs = {"run": run, "settings": json.dumps(described, sort_keys=True)}
+    markdown = reconcile_markdown(
+        ranked, verdict, top, described, precision, n_reported=n_reported, groups=groups, choices=choices
+    )
     return {
         "ranked": ranked,
         "verdicts": verdict,
         "headline": top,
+        "choices": choices,
+        "n_reported": n_reported,
         "summary": summary,
-        "markdown": reconcile_markdown(ranked, verdict, top, described, precision),
+        "markdown": markdown,
         "csv": readings_csv(ranked),
         "dataset": readings_dataset(ranked, attrs),
     }

@@ -9,6 +9,8 @@ import xarray as xr
 import yaml
 from runs import copy_workflow, snakemake
 
+from stickslip import reconcile
+
 T_GRID = np.round(np.arange(0.1, 0.91, 0.1), 10)
 
 
@@ -34,6 +36,7 @@ TINY = {
         "windows": [[0.05, 0.95], [0.2, 0.8]],
         "T_grids": {"odd": [0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9]},
         "bootstrap": 20,
+        "top": 4,
     },
     "limits": {"enabled": False},  # config/config.yaml enables them
 }
@@ -58,7 +61,33 @@ def test_reconciliation_products_rank_every_reading(tmp_path):
     summary = json.loads((out / "reconcile.json").read_text())
     assert summary["headline"]["n_readings"] == ds.sizes["reading"]
     assert summary["headline"]["best"]["count"] == count[0]
+    # Ranked on point estimates; only the reported readings (and those the verdicts name) are bootstrapped.
+    reported = len(summary["top"])
+    assert reported >= 4 and summary["settings"]["top"] == 4
+    names = [" | ".join(str(ds[d].values[i]) for d in reconcile.READING_DIMENSIONS) for i in range(count.size)]
+    named = {v["best"] for v in summary["verdicts"].values()}
+    spread = ds["distance_spread"].values
+    assert np.isfinite(spread[:reported]).any()
+    assert np.isnan([spread[i] for i in range(reported, count.size) if names[i] not in named]).all()
+    # Tied readings share the rank of the first of their group; the others rank by position.
+    rank, tied = ds["rank"].values, ds["tied"].values.astype(bool)
+    position = np.arange(1, count.size + 1)
+    assert np.all((rank == position) | tied) and np.all(np.diff(rank) >= 0)
+    assert all(rank[i] == position[i] for i in range(reported, count.size))
+    assert [t["readings"] for t in summary["ties"]] == [
+        [n for n, r in zip(names, rank) if r == group] for group in sorted({r for r, t in zip(rank, tied) if t})
+    ]
+    assert {c["choice"] for c in summary["choices"]} == {
+        "integrator",
+        "estimator",
+        "T_grid",
+        "window",
+        "eq1",
+        "eq2",
+        "navier",
+    }
     text = (out / "reconcile.md").read_text()
     assert "## How the ranking is computed" in text and "## Per constant" in text
+    assert "## Which choices matter" in text
     for name in ("reconcile_constants.pdf", "reconcile_constants.png"):
         assert (out / "figures" / name).stat().st_size > 0
