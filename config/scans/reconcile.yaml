@@ -5,14 +5,17 @@
 # nor in which residual space: each curve here is one reading of the
 # simulation (normalisation x integrator), and the reconcile rule crosses it
 # with the estimators, T' grids, windows and fit conventions. Forward Euler
-# at dt = 0.01 costs about 100 steps per interval, so every curve here has
-# 16 x 10^6 intervals per point, a quarter of the paper run's: its relative
-# standard errors are twice the paper run's (see reconcile.md).
+# at dt = 0.01 is not here: it gives the constants of the exact integrator to
+# within their standard errors ("Which choices matter" in the reconcile.md of
+# the opt-in scan reconcile-euler.yaml, which adds it) at the cost of about
+# 100 steps per interval. Every curve here has 16 x 10^6 intervals per point,
+# a quarter of the paper run's: its relative standard errors are twice the
+# paper run's (see reconcile.md).
 # Only what differs from config/config.yaml (merged onto it; config/README.md):
 # the inherited mueth curve is removed (null) and named by its reading instead.
 description: >
   The readings of the paper's unstated method: force normalised to unit
-  mean or as written, exact or forward-Euler integration (dt 0.1, 0.01),
+  mean or as written, exact or forward-Euler integration (dt 0.1),
   crossed with three estimators, three T' grids, three T' windows and the
   fit conventions, ranked against the paper's five constants.
 grid:
@@ -20,7 +23,7 @@ grid:
     mueth: null
     unit-mean: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
     as-written: {family: mueth, a: 3.0, b: 0.75, beta: 1.5, normalisation: as-written}
-  integrator: [exact, euler-0.1, euler-0.01]
+  integrator: [exact, euler-0.1]
   intervals: [1000000]
 limits:
   enabled: false

@@ -61,6 +61,12 @@ def test_every_shipped_run_resolves_as_before(name):
     assert resolved.pop("stream") == 2
     # Added after the snapshot too: how many readings the reconciliation reports (bootstraps).
     assert resolved["reconcile"].pop("top") == 10
+    if name == "reconcile":
+        # Forward Euler at dt = 0.01 left the default reconciliation for the opt-in reconcile-euler,
+        # which is the snapshot's reconcile run (tests/unit/test_reconcile_euler_scan.py).
+        assert resolved["grid"]["integrator"] == ["exact", "euler-0.1"]
+        resolved["grid"]["integrator"] = BEFORE[name]["grid"]["integrator"]
+        resolved["description"] = BEFORE[name]["description"]
     assert resolved == BEFORE[name]
     # Order too where it shows: the distribution labels are an axis, and the grid's
     # repr is a rule parameter (Snakemake would rerun the aggregate if it changed).
