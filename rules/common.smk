@@ -9,6 +9,7 @@ from types import SimpleNamespace
 from snakemake.logging import logger as snakemake_logger
 
 from stickslip.configuration import call_config, runs_and_reasons
+from stickslip.console import finished_run
 from stickslip.console import install as install_console
 from stickslip.free_text import digest_free_text
 from stickslip.integrity import to_simulate
@@ -135,12 +136,18 @@ if workflow.is_main_process:
         )
     }
     BATCH_OF = {f"results/{point.path}": name for name, batch in BATCHES.items() for point in batch.points}
-    if not DRY_RUN:
-        for _name, _batch in BATCHES.items():
-            # A record left by an earlier call of the same batch would stand for points now missing.
-            Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
-            _request = {"points": [f"results/{point.path}" for point in _batch.points], "seconds": _batch.seconds}
-            write_text(json.dumps(_request) + "\n", Path(f"results/batches/{_name}.request.json"))
+    for _name, _batch in BATCHES.items():
+        # A record an earlier call left for the same batch would stand for points now to simulate.
+        _record = Path(f"results/batches/{_name}.json")
+        if DRY_RUN:
+            if _record.exists():
+                print(
+                    f"stickslip: {_record} is an earlier call's: a real run simulates its batch again", file=sys.stderr
+                )
+            continue
+        _record.unlink(missing_ok=True)
+        _request = {"points": [f"results/{point.path}" for point in _batch.points], "seconds": _batch.seconds}
+        write_text(json.dumps(_request) + "\n", Path(f"results/batches/{_name}.request.json"))
 
 
 def batch_request(wildcards):
@@ -291,3 +298,12 @@ if workflow.is_main_process:
 # Under the lock, before any job: the stamps must still be this call's.
 onstart:
     check_config_stamps(CONFIG_STAMPS)
+
+
+# At the end of a successful call: where each run's main products are.
+onsuccess:
+    if workflow.is_main_process and not DRY_RUN:
+        for _name in RUNS:
+            _line = finished_run(_name, run_products(_name))
+            if _line is not None:
+                print(_line, file=sys.stderr)

@@ -29,9 +29,8 @@ rule simulate:
     input:
         tables=lambda w: table_inputs(*batch_specs(w).values()),
     output:
-        # Its points are written (and kept) one by one; the record, last,
-        # says the batch is done, and goes once the runs' datasets have it.
-        record=temp("results/batches/{batch}.json"),
+        # Its points are written (and kept) one by one; the record, last, says the batch is done.
+        record="results/batches/{batch}.json",
     log:
         "results/logs/batches/{batch}.log",
     benchmark:

@@ -205,15 +205,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="instead, time snakemake -n of synthetic scans of POINTS points (default 1000 10000)",
     )
     parser.add_argument(
+        "--replan",
+        type=positive_int,
+        nargs="*",
+        metavar="POINTS",
+        help="instead, simulate the dataset of a synthetic scan of POINTS points, then time snakemake -n of it "
+        "up to date (default 10000)",
+    )
+    parser.add_argument(
         "--job",
         action="store_true",
-        help="instead, time a point job from process start to first interval (--repeat runs)",
+        help="instead, time a batch job of one point from process start to first interval (--repeat runs)",
     )
     parser.add_argument(
         "--workflow",
         default=".",
         metavar="DIR",
-        help="the workflow folder for --plan and --job (default: the current directory)",
+        help="the workflow folder for --plan, --replan and --job (default: the current directory)",
     )
     parser.add_argument(
         "--families",
@@ -224,11 +232,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
-    if args.plan is not None or args.job:
+    if args.plan is not None or args.replan is not None or args.job:
         from . import workflow_benchmark
 
         if args.plan is not None:
             workflow_benchmark.run_plan(args.workflow, args.plan or [1_000, 10_000])
+        if args.replan is not None:
+            workflow_benchmark.run_replan(args.workflow, args.replan or [10_000])
         if args.job:
             workflow_benchmark.run_job(args.workflow, args.repeat)
         return

@@ -23,8 +23,6 @@ import time
 _PER_JOB_EVENTS = {"job_info", "group_info", "job_started", "job_finished", "shellcmd"}
 #: Messages without an event that the console leaves out (one per scheduling round).
 _PER_ROUND_MESSAGES = {"Select jobs to execute..."}
-#: ... and those that start so: a batch's record, done with, goes (rule simulate's temp output).
-_PER_JOB_PREFIXES = ("Removing temporary output ",)
 #: A progress line is printed when at least this share of the jobs has finished since the last one...
 PROGRESS_STEP = 0.1
 #: ... and at least this many seconds have passed (the last job's line always).
@@ -64,9 +62,7 @@ class ConsoleFilter(logging.Filter):
         event = _event(record)
         if event in _PER_JOB_EVENTS:
             return False
-        if event is None and (
-            record.getMessage() in _PER_ROUND_MESSAGES or record.getMessage().startswith(_PER_JOB_PREFIXES)
-        ):
+        if event is None and record.getMessage() in _PER_ROUND_MESSAGES:
             return False
         if event == "progress":
             done, total = int(record.done), int(record.total)
@@ -116,3 +112,28 @@ def install(logger: logging.Logger, handler_name: str = "DefaultStreamHandler") 
             handler.setFormatter(ConsoleFormatter(handler.formatter, console))
             return True
     return False
+
+
+#: The products a finished run is named by at the end of a call, in this order: what a reader opens first.
+MAIN_PRODUCTS = ("comparison.md", "summary.md", "reconcile.md", "limits.md", "wall_law.nc", "dataset.nc")
+
+
+def finished_run(name: str, products) -> str | None:
+    """One line naming a run's main products that exist, and its figures folder; None if it has none.
+
+    Parameters
+    ----------
+    name : str
+        The run's name.
+    products : iterable of path
+        Every product of the run (what ``rule all`` asks for of it).
+    """
+    from pathlib import Path
+
+    existing = [Path(product) for product in products if Path(product).exists()]
+    main = sorted((p for p in existing if p.name in MAIN_PRODUCTS), key=lambda p: MAIN_PRODUCTS.index(p.name))
+    figures = sorted({str(p.parent) for p in existing if p.parent.name == "figures"})
+    if not main and not figures:
+        return None
+    named = [str(p) for p in main] + [f"figures in {folder}/" for folder in figures]
+    return f"stickslip: run {name}: {', '.join(named)}"

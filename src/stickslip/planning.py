@@ -36,7 +36,7 @@ EULER_STEPS_PER_SECOND = 2.0e8
 #: imports, the reading and writing; a point job's start, and the mean of the
 #: other jobs (force tables, dataset, fits, comparison, figures, summary,
 #: limits, wall law), as the ``cpu_time`` of results/benchmarks/ gives them.
-BATCH_START_SECONDS = 1.5
+BATCH_START_SECONDS = 2.5
 OTHER_JOB_SECONDS = 1.7
 #: Estimated seconds of simulation a batch carries at least, where nothing
 #: sets ``batch_seconds``: on this machine (a local executor), enough for a

@@ -97,7 +97,7 @@ def planned_points(console: str) -> int:
     return int(found.group(1)) if found else 0
 
 
-def plan(workflow, n_points: int, extra_args=()) -> dict:
+def plan(workflow, n_points: int, extra_args=(), simulated: bool = False) -> dict:
     """Time ``snakemake -n`` of a synthetic scan of ``n_points`` points in a copy of ``workflow``.
 
     The scan is ``config/test.yaml`` (the tiny run's settings) with the grid
@@ -112,6 +112,10 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
         Points of the scan, a multiple of 20.
     extra_args : sequence of str
         More Snakemake arguments (e.g. ``("--profile", "profiles/slurm")``).
+    simulated : bool
+        First simulate the scan's points and build its dataset (untimed), then
+        time the dry run of that dataset, up to date: what re-planning a
+        finished scan costs. The plan must then have nothing to simulate.
 
     Returns
     -------
@@ -132,16 +136,21 @@ def plan(workflow, n_points: int, extra_args=()) -> dict:
     with tempfile.TemporaryDirectory(prefix="stickslip-plan-") as tmp:
         copy = copy_workflow(workflow, Path(tmp))
         (copy / "config/plan.yaml").write_text(yaml.safe_dump({"grid": grid}))
+        configs = ["--configfile", "config/test.yaml", "config/plan.yaml"]
+        target = ["--until", "aggregate"] if simulated else []
+        if simulated:
+            build = [sys.executable, "-m", "snakemake", "--quiet", "all", *configs, *target, *extra_args]
+            subprocess.run(build, cwd=copy, env=_environment(workflow), capture_output=True, text=True, check=True)
         command = [sys.executable, "-m", "snakemake", "-n", "--quiet", "rules", "--cores", "1",
-                   "--configfile", "config/test.yaml", "config/plan.yaml", *extra_args]  # fmt: skip
+                   *configs, *target, *extra_args]  # fmt: skip
         start = time.perf_counter()
         result = subprocess.run(command, cwd=copy, env=_environment(workflow), capture_output=True, text=True)
         seconds = time.perf_counter() - start
     output = result.stdout + result.stderr
     jobs, points = job_table(output), planned_points(output)
-    if result.returncode != 0 or points != n_points:
+    if result.returncode != 0 or points != (0 if simulated else n_points):
         raise RuntimeError(
-            f"snakemake -n of {n_points} points planned {points} points to simulate "
+            f"snakemake -n of {n_points} points{' simulated' if simulated else ''} planned {points} points to simulate "
             f"(exit status {result.returncode}):\n{output[-3000:]}"
         )
     return {"seconds": seconds, "jobs": jobs, "points": points}
@@ -262,6 +271,17 @@ def run_plan(workflow, sizes) -> None:
         per_point = (seconds - baseline) / (n_points - len(PLAN_T)) * 1e3
         goal = "   (goal <= 10 s)" if n_points == 10_000 else ""
         print(f"  {n_points:>6d} points {seconds:8.1f} s   {per_point:6.2f} ms per point beyond start-up{goal}")
+
+
+def run_replan(workflow, sizes) -> None:
+    """Print the seconds of ``snakemake -n`` of the dataset of each synthetic scan in ``sizes``, simulated first."""
+    for n_points in sizes:
+        synthetic_grid(n_points)
+    print(f"snakemake -n of simulated synthetic scans, up to their dataset (workflow {find_workflow(workflow)})")
+    for n_points in sizes:
+        seconds = plan(workflow, n_points, simulated=True)["seconds"]
+        goal = "   (goal <= 5 s)" if n_points == 10_000 else ""
+        print(f"  {n_points:>6d} points {seconds:8.1f} s{goal}")
 
 
 def run_job(workflow, repeat: int) -> None:

@@ -106,7 +106,7 @@ def test_the_plan_counts_the_jobs_beside_the_simulation():
     assert everything.total_cpu_hours * 3600 == pytest.approx(simulation_only.cpu_hours * 3600 + expected)
     line = planning.describe(everything)
     assert f"4 to simulate in 2 batches: about {expected:.0f} s of CPU for 19 jobs" in line
-    assert "simulation 0 s, 2 batch starts at 1.5 s, 17 other jobs at 1.7 s" in line
+    assert "simulation 0 s, 2 batch starts at 2.5 s, 17 other jobs at 1.7 s" in line
     assert "the largest batch about 2 s (batch 1of2-" in line  # its start included, not "about 0 s"
 
 
