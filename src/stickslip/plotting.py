@@ -64,6 +64,10 @@ _RC = {
     "ytick.right": True,
     "mathtext.fontset": "dejavusans",
     "hatch.linewidth": 0.6,
+    # Every figure asks for its layout; these only decide what a figure's
+    # set_layout_engine(None) means (none: save_figure relies on it).
+    "figure.autolayout": False,
+    "figure.constrained_layout.use": False,
 }
 
 _COLORS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
@@ -162,6 +166,12 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     half-written figure. The output carries
     no dates, so the same figure gives the same bytes on every save.
 
+    The layout (constrained layout, most of a save's time: it measures every
+    tick label) is computed once, for the PNG, and the PDF is drawn with the
+    same panel positions. Left to itself, each save computes it anew with its
+    own renderer's text metrics, which differ between PDF and PNG by a
+    fraction of a point.
+
     Parameters
     ----------
     fig : matplotlib.figure.Figure
@@ -176,16 +186,20 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
         The PDF and PNG paths, in that order.
     """
     stem = pathlib.Path(stem)
-    paths = []
+    paths = {}
     try:
-        for fmt in ("pdf", "png"):
+        # The PNG first: its save lays the figure out, as it always did.
+        for fmt in ("png", "pdf"):
             target = stem.parent / f"{stem.name}.{fmt}"
             with atomic_path(target) as temporary, matplotlib.rc_context(_RC):
                 fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
-            paths.append(target)
+                # Positions stay where the layout put them. None, not "none"
+                # (a placeholder engine): the next save then skips its pre-draw.
+                fig.set_layout_engine(None)
+            paths[fmt] = target
     finally:
         _close(fig)
-    return paths
+    return [paths["pdf"], paths["png"]]
 
 
 def _close(fig: Figure) -> None:
