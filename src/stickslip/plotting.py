@@ -7,7 +7,7 @@ parallel workers; :func:`save_figure` writes a figure as PDF and PNG. Every
 wall law drawn here comes from :mod:`stickslip.laws`: this module only decides
 how it looks.
 
-Size: about 1 200 lines (wc -l) because it holds every figure (the paper's four, their
+Size: about 1 400 lines (wc -l) because it holds every figure (the paper's four, their
 residuals, the scan, limit and reconciliation figures) around one shared
 style (:data:`_RC`, :func:`_new_figure`, :func:`save_figure`); each figure is
 a function of 30-70 lines with its panels in named helpers.
@@ -200,6 +200,38 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     finally:
         _close(fig)
     return [paths["pdf"], paths["png"]]
+
+
+def save_figures(figures: dict, stems: dict) -> list[pathlib.Path]:
+    """Build and save figures one after the other, each as :func:`save_figure` does.
+
+    One process draws all the figures of a job: the interpreter, the imports
+    and the inputs are paid for once, and only one figure is held at a time.
+
+    Parameters
+    ----------
+    figures : dict of str to callable
+        Name -> function of no arguments that builds the figure (as
+        :func:`paper_figures` returns them).
+    stems : dict of str to path-like
+        Name -> output path without extension, for every name of ``figures``.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PDF and PNG of each figure, in the order of ``figures``.
+
+    Raises
+    ------
+    ValueError
+        If ``figures`` and ``stems`` do not name the same figures, before any is drawn.
+    """
+    if set(figures) != set(stems):
+        raise ValueError(
+            f"figures to draw {sorted(figures)} and their outputs {sorted(stems)} differ: "
+            f"{sorted(set(figures) ^ set(stems))}"
+        )
+    return [path for name, build in figures.items() for path in save_figure(build(), stems[name])]
 
 
 def _close(fig: Figure) -> None:
@@ -1296,3 +1328,47 @@ def figure_reconcile(ds) -> Figure:
     ax.set_xlabel("reading, ranked (count of constants rounding to the paper's, then distance)")
     ax.tick_params(labelsize=_SMALL_FONT_SIZE, direction="in")
     return fig
+
+
+# -- the figures of one job -------------------------------------------------------
+
+
+def paper_figures(curves: list[dict], trace, force_tables: list, *, mu_s: float, mu_2: float) -> dict:
+    """The paper's figures 1-4, the residuals beside figures 3 and 4, and the force distributions of one run.
+
+    Parameters
+    ----------
+    curves : list of dict
+        The run's curves (:func:`stickslip.analysis.curve_plot_data`); figure 4
+        and its residuals show the first.
+    trace : xarray.Dataset
+        The run's trace, for figure 2.
+    force_tables : list of xarray.Dataset
+        The run's force tables, for the force distributions.
+    mu_s, mu_2 : float
+        mu_s and mu_2 of mu(I) (:func:`stickslip.analysis.mu_s_of`), for figure 4.
+
+    Returns
+    -------
+    dict of str to callable
+        Product name (``results/<run>/figures/<name>.pdf`` and ``.png``) ->
+        function of no arguments that builds the figure, for :func:`save_figures`.
+    """
+    first = curves[0]
+    mu = first["parameters"]["mu"]
+    return {
+        "fig1_schematic": figure_schematic,
+        "fig2_dynamics": functools.partial(figure_dynamics, trace),
+        "fig3_velocity_temperature": functools.partial(figure_velocity_temperature, curves),
+        "fig3_residuals": functools.partial(figure_residuals_velocity_temperature, curves),
+        "fig4_boundary_conditions": functools.partial(
+            figure_boundary_conditions,
+            first,
+            mu_s_ratio=mu_s / mu,
+            mu_2_ratio=mu_2 / mu,
+            slip_length=first["navier"]["slip_length"],
+            T_yield=first["navier"]["T_yield"],
+        ),
+        "fig4_residuals": functools.partial(figure_residuals_boundary_conditions, first),
+        "forces": functools.partial(figure_forces, force_tables),
+    }

@@ -53,17 +53,8 @@ SCAN_B = copy.deepcopy(SCAN_A) | {"name": "tiny-b", "description": "Tiny mu scan
 SCAN_B["grid"] = SCAN_A["grid"] | {"mu": [0.5, 0.6438], "distribution": {"mueth": {"family": "mueth"}}}
 
 SIMULATION_RULES = {"simulate", "trace", "forces", "aggregate"}
-FIGURE_RULES = {
-    "figure_schematic",
-    "figure_dynamics",
-    "figure_velocity_temperature",
-    "figure_boundary_conditions",
-    "figure_forces",
-    "figure_constants",
-    "figure_coulomb_limit",
-    "figure_residuals_velocity_temperature",
-    "figure_residuals_boundary_conditions",
-}
+#: One job draws a run's paper figures (figures 1-4, their residuals, the forces); the scan figures have their own.
+FIGURE_RULES = {"figures", "figure_constants", "figure_coulomb_limit"}
 
 
 def write_scan(workdir: Path, config: dict) -> None:
@@ -218,7 +209,8 @@ def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned_copy)
     write_scan(workdir, with_grid(SCAN_A, distribution=distributions))
     planned = plan(workdir, "tiny-a")
     assert planned["simulate"] == len(T_VALUES) and planned["forces"] == 1
-    assert "trace" not in planned and "figure_schematic" not in planned
+    # The run's figures are one job: figure 1, which depends on neither, is redrawn with the others.
+    assert "trace" not in planned and planned["figures"] == 1
 
     # One T' replaced: one new point per distribution.
     write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
@@ -283,12 +275,9 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
         "fit",
         "compare",
         "summary",
-        "figure_velocity_temperature",
-        "figure_boundary_conditions",
+        "figures",
         "figure_constants",
         "figure_coulomb_limit",
-        "figure_residuals_velocity_temperature",
-        "figure_residuals_boundary_conditions",
         "wall_law",
     }
 
@@ -300,10 +289,10 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
     assert planned["simulate"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
 
     # A script's own edit: its code digest covers it (the profiles leave Snakemake's "code" trigger off).
-    planned = _edited(with_sources, "figure_forces", folder="scripts")
-    assert set(planned) - {"all"} == {"figure_forces"}
+    planned = _edited(with_sources, "figures", folder="scripts")
+    assert set(planned) - {"all"} == {"figures"}
 
     # Every file edited above is back as it was, now newer than the products:
     # nothing reruns. Reruns follow content; Snakemake's "code" trigger would
-    # rerun figure_forces here, its script being newer than its outputs.
+    # rerun the figures here, their script being newer than their outputs.
     assert plan(with_sources, "tiny-a") == {}
