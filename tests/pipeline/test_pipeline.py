@@ -79,7 +79,9 @@ def test_every_job_leaves_its_log_and_its_benchmark(tiny_run):
     # Each rule's log and benchmark share a path below results/logs/ and
     # results/benchmarks/, so that the CPU of every job of a run can be summed.
     logs = sorted((tiny_run / "results/logs").rglob("*.log"))
-    assert len(logs) > 20
+    # The run's jobs other than its points: one draws all seven paper figures.
+    ran = {"trace", "aggregate", "fit", "compare", "wall_law", "summary", "limits", "figures", "figure_limits"}
+    assert ran <= {log.stem for log in logs}
     for log in logs:
         benchmark = tiny_run / "results/benchmarks" / log.relative_to(tiny_run / "results/logs").with_suffix(".tsv")
         header, row = benchmark.read_text().splitlines()[:2]
