@@ -1,8 +1,11 @@
 # The paper's figures 1-4, their residuals and the force distributions, each as
-# PDF and PNG, all drawn by one job per run: a job's cost is mostly its
-# interpreter and imports, so one process for the seven costs about what three
-# of them did alone. A change of the trace or of the force tables alone redraws
-# the seven; anything the dataset or the fits change already redrew four.
+# PDF and PNG, all drawn by one job per run: a figure job's cost is mostly its
+# interpreter and imports, so one process for the seven costs about what two or
+# three of them did alone. So it redraws the seven whatever changed: a change of
+# the trace or of the force tables alone redraws six figures more than it must,
+# and anything the dataset or the fits change redrew four of them anyway.
+# (A rule's outputs are fixed, so the scan figures, one per scan axis, and the
+# limits figures, which only some runs make, are jobs of their own.)
 
 #: The report caption of each figure in FIGURES (rules/common.smk).
 FIGURE_CAPTIONS = {
