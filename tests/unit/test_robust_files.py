@@ -309,7 +309,7 @@ def test_an_uncaught_exception_of_a_job_goes_to_its_log(tmp_path, capsys, restor
 def test_every_script_starts_its_log_with_start_log():
     """The hook is installed by start_log: a script that logged otherwise would lose its errors again."""
     scripts = [path for path in (REPO / "scripts").glob("*.py") if "snakemake." in path.read_text()]
-    assert len(scripts) > 20
+    assert {"fit.py", "compare.py", "figures.py"} <= {path.name for path in scripts}  # the glob found them
     for script in scripts:
         assert "start_log(snakemake.log[0])" in script.read_text(), script.name
 
