@@ -64,8 +64,8 @@ _RC = {
     "ytick.right": True,
     "mathtext.fontset": "dejavusans",
     "hatch.linewidth": 0.6,
-    # Every figure asks for its layout; these only decide what a figure's
-    # set_layout_engine(None) means (none: save_figure relies on it).
+    # Each figure names its layout itself; these make set_layout_engine(None)
+    # mean no layout at all, which save_figure needs.
     "figure.autolayout": False,
     "figure.constrained_layout.use": False,
 }
@@ -188,7 +188,7 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     stem = pathlib.Path(stem)
     paths = {}
     try:
-        # The PNG first: its save lays the figure out, as it always did.
+        # The PNG first: its save computes the layout, which the PDF reuses.
         for fmt in ("png", "pdf"):
             target = stem.parent / f"{stem.name}.{fmt}"
             with atomic_path(target) as temporary, matplotlib.rc_context(_RC):
