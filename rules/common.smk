@@ -79,17 +79,24 @@ def run_grid(wildcards):
     return RUNS[wildcards.run][1]
 
 
+def draws_paper_figures(name):
+    """Whether a run draws the paper's figures (and its scan figures): every run but a reconciliation, which draws its own."""
+    return not RUNS[name][0]["reconcile"]["enabled"]
+
+
 def run_products(name):
     """Every product of one run: what `rule all` asks for."""
     config_, grid = RUNS[name]
     products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md", "config.yaml")]
     products += [f"results/{name}/wall_law.{ext}" for ext in ("nc", "csv")]
-    products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
+    if draws_paper_figures(name):
+        products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
     if grid.curve_dims or config_["summary"]["coulomb_limit"]:
         products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
         # Against the variance too when only the distribution changes (several axes would mix up the series).
         axes = grid.curve_dims + (["distribution_variance"] if grid.curve_dims == ["distribution"] else [])
-        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
+        if draws_paper_figures(name):
+            products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
         if config_["summary"]["coulomb_limit"]:
             products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
     if config_["limits"]["enabled"]:
@@ -104,9 +111,10 @@ def run_products(name):
 
 
 def intermediate_jobs(name):
-    """The jobs of a run whose files no product lists: force tables, trace, per-curve reconciliation fits."""
+    """The jobs of a run whose files no product lists: the figures' force tables and trace, per-curve reconciliation fits."""
     config_, grid = RUNS[name]
-    return len(grid.distributions) + 1 + (len(grid.curves()) if config_["reconcile"]["enabled"] else 0)
+    figures = len(grid.distributions) + 1 if draws_paper_figures(name) else 0
+    return figures + (len(grid.curves()) if config_["reconcile"]["enabled"] else 0)
 
 
 # Points are the unit of identity and caching (one file each, shared by the
@@ -177,6 +185,7 @@ PLAN = plan(
     sum(
         run_jobs(
             run_products(name),
+            [f"results/{name}/figures/{figure}" for figure in FIGURES],
             intermediate_jobs(name),
             any(f"results/{point.path}" in BATCH_OF for point in grid.points()),
         )

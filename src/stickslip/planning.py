@@ -207,7 +207,7 @@ def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
     )
 
 
-def run_jobs(products, intermediate: int = 0, points_missing: bool = False) -> int:
+def run_jobs(products, together=(), intermediate: int = 0, points_missing: bool = False) -> int:
     """About how many jobs other than its points' one run needs for its missing products.
 
     Parameters
@@ -215,6 +215,9 @@ def run_jobs(products, intermediate: int = 0, points_missing: bool = False) -> i
     products : sequence of path
         The run's products (what ``rule all`` asks for). One job per product
         name without its extension: a figure's PDF and PNG are one job.
+    together : sequence of path
+        Product names without their extensions that one job makes together
+        (the paper's figures of a run): one job for all.
     intermediate : int
         The run's jobs whose files no product lists (its force tables, its
         trace, its per-curve fits): counted when any product is missing.
@@ -222,10 +225,12 @@ def run_jobs(products, intermediate: int = 0, points_missing: bool = False) -> i
         Whether any of the run's points is still to simulate: then its
         dataset changes, and every product is rebuilt.
     """
+    together = {Path(stem) for stem in together}
     stems = {}
     for product in products:
         path = Path(product)
         stem = path.with_name(path.name.split(".")[0])
+        stem = "together" if stem in together else stem
         stems[stem] = stems.get(stem, False) or points_missing or not path.exists()
     missing = sum(stems.values())
     return missing + intermediate if missing else 0

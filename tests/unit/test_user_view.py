@@ -107,7 +107,7 @@ def test_the_plan_counts_the_jobs_beside_the_simulation():
     line = planning.describe(everything)
     assert f"4 to simulate in 2 batches: about {expected:.0f} s of CPU for 19 jobs" in line
     assert "simulation 0 s, 2 batch starts at 2.5 s, 17 other jobs at 1.7 s" in line
-    assert "the largest batch about 2 s (batch 1of2-" in line  # its start included, not "about 0 s"
+    assert "the largest batch about 3 s (batch 1of2-" in line  # its start included, not "about 0 s"
 
 
 def test_run_jobs_counts_one_job_per_missing_product_and_all_when_a_point_is_missing(tmp_path):
@@ -119,6 +119,11 @@ def test_run_jobs_counts_one_job_per_missing_product_and_all_when_a_point_is_mis
     products[2].unlink()  # one figure's PNG
     assert planning.run_jobs(products, intermediate=2) == 1 + 2
     assert planning.run_jobs(products, intermediate=2, points_missing=True) == 4 + 2
+    # Products one job makes together count once: here the figure and the wall law.
+    together = [tmp_path / "fig", tmp_path / "law"]
+    assert planning.run_jobs(products, together, intermediate=2, points_missing=True) == 3 + 2
+    products[4].unlink()
+    assert planning.run_jobs(products, together, intermediate=2) == 1 + 2
 
 
 def test_a_call_with_nothing_to_do_says_so():
