@@ -79,24 +79,32 @@ def run_grid(wildcards):
     return RUNS[wildcards.run][1]
 
 
-def draws_paper_figures(name):
-    """Whether a run draws the paper's figures (and its scan figures): every run but a reconciliation, which draws its own."""
-    return not RUNS[name][0]["reconcile"]["enabled"]
+def is_reconciliation(name):
+    """Whether a run is a reconciliation (reconcile.enabled): it makes its own products only, not the paper's."""
+    return RUNS[name][0]["reconcile"]["enabled"]
 
 
 def run_products(name):
-    """Every product of one run: what `rule all` asks for."""
+    """Every product of one run: what `rule all` asks for.
+
+    A reconciliation run's products are its dataset and its reconciliation:
+    its readings' constants, figures and wall laws would repeat, reading by
+    reading, what reconcile.md ranks (the run of the best reading gives them).
+    """
     config_, grid = RUNS[name]
-    products = [f"results/{name}/{product}" for product in ("dataset.nc", "fits.json", "comparison.md", "config.yaml")]
+    products = [f"results/{name}/{product}" for product in ("dataset.nc", "config.yaml")]
+    if is_reconciliation(name):
+        products += [f"results/{name}/reconcile.{ext}" for ext in ("md", "json", "csv", "nc")]
+        products += expand(f"results/{name}/figures/reconcile_constants.{{ext}}", ext=["pdf", "png"])
+        return products
+    products += [f"results/{name}/{product}" for product in ("fits.json", "comparison.md")]
     products += [f"results/{name}/wall_law.{ext}" for ext in ("nc", "csv")]
-    if draws_paper_figures(name):
-        products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
+    products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
     if grid.curve_dims or config_["summary"]["coulomb_limit"]:
         products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
         # Against the variance too when only the distribution changes (several axes would mix up the series).
         axes = grid.curve_dims + (["distribution_variance"] if grid.curve_dims == ["distribution"] else [])
-        if draws_paper_figures(name):
-            products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
+        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
         if config_["summary"]["coulomb_limit"]:
             products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
     if config_["limits"]["enabled"]:
@@ -104,17 +112,12 @@ def run_products(name):
         products += expand(
             f"results/{name}/figures/{{figure}}.{{ext}}", figure=["local_exponents", "limits_law"], ext=["pdf", "png"]
         )
-    if config_["reconcile"]["enabled"]:
-        products += [f"results/{name}/reconcile.{ext}" for ext in ("md", "json", "csv", "nc")]
-        products += expand(f"results/{name}/figures/reconcile_constants.{{ext}}", ext=["pdf", "png"])
     return products
 
 
 def intermediate_jobs(name):
-    """The jobs of a run whose files no product lists: the figures' force tables and trace, per-curve reconciliation fits."""
-    config_, grid = RUNS[name]
-    figures = len(grid.distributions) + 1 if draws_paper_figures(name) else 0
-    return figures + (len(grid.curves()) if config_["reconcile"]["enabled"] else 0)
+    """The jobs of a run whose files no product lists: the figures' force tables and trace."""
+    return 0 if is_reconciliation(name) else len(RUNS[name][1].distributions) + 1
 
 
 # Points are the unit of identity and caching (one file each, shared by the
@@ -134,15 +137,21 @@ if workflow.is_main_process:
     except Exception:  # a dry run without --cores
         _cores = os.cpu_count() or 1
     _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
-    BATCHES = {
-        batch.name: batch
-        for batch in batches(
-            [POINT_PATHS[str(path)] for path in to_simulate(POINT_PATHS, SIMULATION_CODE)],
+    _needed = {str(path) for path in to_simulate(POINT_PATHS, SIMULATION_CODE)}
+    # Each run's points in batches of their own (a point two runs share, in
+    # the first's), so that a run's dataset and products can be made while
+    # another run's points are still simulated.
+    for _name, (_, _grid) in RUNS.items():
+        _points = [point for point in _grid.points() if f"results/{point.path}" in _needed]
+        _needed -= {f"results/{point.path}" for point in _points}
+        for _batch in batches(
+            _points,
             slots=max(1, _cores // _threads) if workflow.local_exec else workflow.nodes,
             batch_seconds=batch_seconds(CALL_CONFIG, workflow.local_exec, "call config"),
             code=SIMULATION_CODE,
-        )
-    }
+            prefix=f"{_name}-",
+        ):
+            BATCHES[_batch.name] = _batch
     BATCH_OF = {f"results/{point.path}": name for name, batch in BATCHES.items() for point in batch.points}
     for _name, _batch in BATCHES.items():
         # A record an earlier call left for the same batch would stand for points now to simulate.
@@ -250,12 +259,6 @@ def figure_outputs(name, caption):
         ),
         "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
     }
-
-
-def reconcile_curves(wildcards):
-    """The per-curve fit files of a run, one per curve of its grid."""
-    n = len(run_grid(wildcards).curves())
-    return [f"results/{wildcards.run}/reconcile/curve{i}.json" for i in range(n)]
 
 
 # The part of a run's configuration each product depends on, by part name:

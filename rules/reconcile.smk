@@ -5,35 +5,9 @@
 # reconcile rule, which reads the replicas from the dataset).
 
 
-rule reconcile_curve:
-    """One curve under every estimator, T' grid and window: the point fits of all conventions."""
-    input:
-        "results/{run}/dataset.nc",
-        stamp=config_stamp("reconcile"),
-    output:
-        "results/{run}/reconcile/curve{index}.json",
-    log:
-        "results/logs/{run}/reconcile_curve{index}.log",
-    benchmark:
-        "results/benchmarks/{run}/reconcile_curve{index}.tsv"
-    wildcard_constraints:
-        index="[0-9]+",
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=30,
-    params:
-        fit=lambda w: run_config(w)["fit"],
-        settings=lambda w: run_config(w)["reconcile"],
-        code=code_digest(SCRIPTS / "reconcile_curve.py"),
-    script:
-        "../scripts/reconcile_curve.py"
-
-
 rule reconcile:
-    """The readings ranked against the paper's constants, the reported ones bootstrapped, and the verdicts."""
+    """Every curve's point fits, the readings ranked against the paper's constants, the reported ones bootstrapped."""
     input:
-        curves=reconcile_curves,
         dataset="results/{run}/dataset.nc",
         stamp=config_stamp("reconcile"),
     output:
@@ -41,6 +15,7 @@ rule reconcile:
         json="results/{run}/reconcile.json",
         csv="results/{run}/reconcile.csv",
         netcdf="results/{run}/reconcile.nc",
+        curves="results/{run}/reconcile/curves.json",
     log:
         "results/logs/{run}/reconcile.log",
     benchmark:

@@ -35,6 +35,8 @@ rule simulate:
         "results/logs/batches/{batch}.log",
     benchmark:
         "results/benchmarks/batches/{batch}.tsv"
+    # Before every other ready job: the batches are the long work, the rest waits for them.
+    priority: 2
     # Replicas in parallel, bit-identical to one thread: simulate.threads, the largest over the runs.
     threads: max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
     resources:
@@ -53,7 +55,6 @@ rule simulate:
 
 
 rule aggregate:
-    """All points of a run on named dimensions, with pooled statistics and provenance."""
     input:
         points=point_inputs,
         stamp=config_stamp("dataset"),
@@ -64,6 +65,10 @@ rule aggregate:
         "results/logs/{run}/aggregate.log",
     benchmark:
         "results/benchmarks/{run}/aggregate.tsv"
+    """All points of a run on named dimensions, with pooled statistics and provenance."""
+
+    # Then what a run's products wait for, before the products of the last step.
+    priority: 1
     threads: 1
     resources:
         mem_mb=2000,

@@ -1,20 +1,16 @@
-"""Rule reconcile: the readings of a run ranked against the paper's constants."""
-
-import json
-from pathlib import Path
+"""Rule reconcile: every curve of a run under every reading, the readings ranked against the paper's constants."""
 
 from stickslip import provenance
 from stickslip.io import read_dataset, start_log, write_dataset, write_json, write_text
-from stickslip.reconcile import reconcile_run
+from stickslip.reconcile import reconcile_run, run_curves
 
 log = start_log(snakemake.log[0])
-curve_records = [json.loads(Path(path).read_text()) for path in snakemake.input.curves]
+dataset = read_dataset(snakemake.input.dataset)
+curve_records = run_curves(dataset, snakemake.params.fit, snakemake.params.settings)
+log.info("%d curves, %d fits", len(curve_records), sum(len(curve["fits"]) for curve in curve_records))
+write_json(curve_records, snakemake.output.curves)
 result = reconcile_run(
-    curve_records,
-    read_dataset(snakemake.input.dataset),
-    snakemake.params.fit,
-    snakemake.params.settings,
-    run=snakemake.wildcards.run,
+    curve_records, dataset, snakemake.params.fit, snakemake.params.settings, run=snakemake.wildcards.run
 )
 log.info("best reading: %s", result["headline"]["best"])
 write_json(result["summary"] | {"provenance": provenance.attributes()}, snakemake.output.json)

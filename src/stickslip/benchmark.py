@@ -213,6 +213,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "up to date (default 10000)",
     )
     parser.add_argument(
+        "--pipeline",
+        nargs="*",
+        choices=["default", "paper"],
+        metavar="CALL",
+        help="instead, run the workflow from an empty results/ in a copy and time it: default (the paper's run and "
+        "the reconciliation) or paper (its run alone); default both",
+    )
+    parser.add_argument(
         "--job",
         action="store_true",
         help="instead, time a batch job of one point from process start to first interval (--repeat runs)",
@@ -221,7 +229,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--workflow",
         default=".",
         metavar="DIR",
-        help="the workflow folder for --plan, --replan and --job (default: the current directory)",
+        help="the workflow folder for --plan, --replan, --pipeline and --job (default: the current directory)",
     )
     parser.add_argument(
         "--families",
@@ -232,13 +240,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
-    if args.plan is not None or args.replan is not None or args.job:
+    if args.plan is not None or args.replan is not None or args.pipeline is not None or args.job:
         from . import workflow_benchmark
 
         if args.plan is not None:
             workflow_benchmark.run_plan(args.workflow, args.plan or [1_000, 10_000])
         if args.replan is not None:
             workflow_benchmark.run_replan(args.workflow, args.replan or [10_000])
+        if args.pipeline is not None:
+            workflow_benchmark.run_pipeline(args.workflow, args.pipeline or ["default", "paper"])
         if args.job:
             workflow_benchmark.run_job(args.workflow, args.repeat)
         return

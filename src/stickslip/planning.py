@@ -81,10 +81,10 @@ class Batch:
     Attributes
     ----------
     name : str
-        ``<index>of<count>-<digest>``: its place among the call's batches,
-        and 12 hex digits of the sha256 of its point paths and the
-        simulation's code digest (two calls that simulate the same points
-        with the same code name their batch alike).
+        ``<prefix><index>of<count>-<digest>``: its place among the batches
+        it was cut with, and 12 hex digits of the sha256 of its point paths
+        and the simulation's code digest (two calls that simulate the same
+        points with the same code name their batch alike).
     points : tuple of Point
         Its points, in the order it simulates them.
     seconds : float
@@ -96,7 +96,7 @@ class Batch:
     seconds: float
 
 
-def batches(points, *, slots: int, batch_seconds: float, code: str = "") -> list[Batch]:
+def batches(points, *, slots: int, batch_seconds: float, code: str = "", prefix: str = "") -> list[Batch]:
     """Cut the points to simulate into batches of about equal estimated work.
 
     The rule: ``slots * k`` batches, ``k`` the largest integer that leaves
@@ -119,6 +119,8 @@ def batches(points, *, slots: int, batch_seconds: float, code: str = "") -> list
         The least estimated simulation per batch, in CPU-seconds.
     code : str
         The simulation's code digest, part of the batch names.
+    prefix : str
+        Put before each name (the run whose points they are, in the pipeline).
     """
     import hashlib
 
@@ -139,7 +141,7 @@ def batches(points, *, slots: int, batch_seconds: float, code: str = "") -> list
     for load, index, members in loads:
         members = sorted(members, key=lambda point: point.path)
         digest = hashlib.sha256("\n".join([code, *(point.path for point in members)]).encode()).hexdigest()[:12]
-        result.append(Batch(f"{index + 1}of{count}-{digest}", tuple(members), load))
+        result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(members), load))
     return result
 
 

@@ -463,6 +463,11 @@ def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) ->
     }
 
 
+def run_curves(ds: xr.Dataset, fit_settings: dict, settings: dict) -> list[dict]:
+    """The fits of every curve of a run (:func:`run_curve` of each, in order), JSON-ready."""
+    return [run_curve(ds, index, fit_settings, settings) for index in range(len(analysis.curve_selections(ds)))]
+
+
 def _missing_intervals() -> dict:
     return {"ci_low": math.nan, "ci_high": math.nan, "se": math.nan}
 
@@ -1219,7 +1224,7 @@ def reconcile_run(
         ``markdown``, ``csv`` and ``dataset``.
     """
     mu_s = analysis.mu_s_of(fit_settings)
-    # The curve records come from JSON files (reconcile_curve), where a failed fit's NaN is null.
+    # Curve records read back from JSON (reconcile/curves.json) hold a failed fit's NaN as null.
     curve_records = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curve_records]
     ranked, _, sources = readings(curve_records, mu_s, settings["mu_range"], n_mu)
     samples: dict = {}

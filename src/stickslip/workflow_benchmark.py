@@ -273,6 +273,75 @@ def run_plan(workflow, sizes) -> None:
         print(f"  {n_points:>6d} points {seconds:8.1f} s   {per_point:6.2f} ms per point beyond start-up{goal}")
 
 
+#: The calls :func:`pipeline` times: the default call (the paper's run and the
+#: reconciliation its comparison names), and the paper's run alone.
+PIPELINES = {"default": [], "paper": ["--configfile", "config/paper-alone.yaml"]}
+
+
+def pipeline(workflow, name: str = "default") -> dict:
+    """Run one of :data:`PIPELINES` from an empty ``results/`` in a copy of ``workflow``, and measure it.
+
+    Returns
+    -------
+    dict
+        ``seconds`` (wall time of the ``snakemake`` process), ``cpu_seconds``
+        (user + system time of it and all its jobs), ``benchmark_cpu_seconds``
+        (the sum of ``cpu_time`` over ``results/benchmarks/``, as Snakemake
+        samples it), ``jobs`` (rule -> jobs run), ``max_relative_se`` (the
+        largest relative standard error of <V'> over the runs' datasets).
+    """
+    import csv
+    import resource
+
+    import numpy as np
+    import yaml
+
+    from .io import read_dataset
+
+    workflow = find_workflow(workflow)
+    with tempfile.TemporaryDirectory(prefix="stickslip-pipeline-") as tmp:
+        copy = copy_workflow(workflow, Path(tmp))
+        (copy / "config/paper-alone.yaml").write_text(yaml.safe_dump({"compare": {"reconciliation": None}}))
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        start = time.perf_counter()
+        result = subprocess.run(
+            [sys.executable, "-m", "snakemake", "--quiet", "rules", *PIPELINES[name]],
+            cwd=copy, env=_environment(workflow), capture_output=True, text=True,
+        )  # fmt: skip
+        seconds = time.perf_counter() - start
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if result.returncode != 0:
+            raise RuntimeError(f"snakemake ({name}) failed:\n{(result.stdout + result.stderr)[-3000:]}")
+        sampled = 0.0
+        for path in (copy / "results/benchmarks").rglob("*.tsv"):
+            with open(path) as handle:
+                sampled += float(next(csv.DictReader(handle, delimiter="\t"))["cpu_time"])
+        worst = 0.0
+        for path in (copy / "results").glob("*/dataset.nc"):
+            ds = read_dataset(path)
+            worst = max(worst, float(np.nanmax(ds["velocity_mean_se"] / np.abs(ds["velocity_mean_pooled"]))))
+    return {
+        "seconds": seconds,
+        "cpu_seconds": (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+        "benchmark_cpu_seconds": sampled,
+        "jobs": job_table(result.stdout + result.stderr),
+        "max_relative_se": worst,
+    }
+
+
+def run_pipeline(workflow, names) -> None:
+    """Print the figures of :func:`pipeline` for each call in ``names``."""
+    print(f"snakemake from an empty results/, all cores (workflow {find_workflow(workflow)})")
+    print(f"  {'call':<8s} {'wall s':>7s} {'CPU s':>7s} {'sampled':>8s} {'jobs':>5s} {'batches':>8s} {'max SE':>7s}")
+    for name in names:
+        found = pipeline(workflow, name)
+        jobs = found["jobs"]
+        print(
+            f"  {name:<8s} {found['seconds']:7.1f} {found['cpu_seconds']:7.1f} {found['benchmark_cpu_seconds']:8.1f} "
+            f"{jobs.get('total', 0):5d} {jobs.get('simulate', 0):8d} {100 * found['max_relative_se']:6.2f}%"
+        )
+
+
 def run_replan(workflow, sizes) -> None:
     """Print the seconds of ``snakemake -n`` of the dataset of each synthetic scan in ``sizes``, simulated first."""
     for n_points in sizes:
