@@ -29,6 +29,8 @@ include: "rules/common.smk"
 wildcard_constraints:
     **WILDCARD_CONSTRAINTS,
     run="[a-z0-9][a-z0-9_-]*",
+    # <run>-<k>of<n>-<digest> (stickslip.planning.Batch): never a request's name.
+    batch="[a-z0-9][a-z0-9_-]*",
     label=LABEL_PATTERN,
 
 

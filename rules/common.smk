@@ -153,18 +153,6 @@ if workflow.is_main_process:
         ):
             BATCHES[_batch.name] = _batch
     BATCH_OF = {f"results/{point.path}": name for name, batch in BATCHES.items() for point in batch.points}
-    for _name, _batch in BATCHES.items():
-        # A record an earlier call left for the same batch would stand for points now to simulate.
-        _record = Path(f"results/batches/{_name}.json")
-        if DRY_RUN:
-            if _record.exists():
-                print(
-                    f"stickslip: {_record} is an earlier call's: a real run simulates its batch again", file=sys.stderr
-                )
-            continue
-        _record.unlink(missing_ok=True)
-        _request = {"points": [f"results/{point.path}" for point in _batch.points], "seconds": _batch.seconds}
-        write_text(json.dumps(_request) + "\n", Path(f"results/batches/{_name}.request.json"))
 
 
 def batch_request(wildcards):
@@ -182,9 +170,14 @@ def batch_specs(wildcards):
 
 
 def point_inputs(wildcards):
-    """What a run's dataset waits for: each point's file, or the record of the batch that simulates it."""
-    paths = [f"results/{point.path}" for point in run_grid(wildcards).points()]
-    return list(dict.fromkeys(f"results/batches/{BATCH_OF[path]}.json" if path in BATCH_OF else path for path in paths))
+    """What a run's dataset waits for: each point's file, or the request and the record of the batch that simulates it."""
+    inputs = []
+    for path in (f"results/{point.path}" for point in run_grid(wildcards).points()):
+        if path in BATCH_OF:
+            inputs += [f"results/batches/{BATCH_OF[path]}.request.json", f"results/batches/{BATCH_OF[path]}.json"]
+        else:
+            inputs.append(path)
+    return list(dict.fromkeys(inputs))
 
 
 # The cost of this call, printed before any job; past max_cpu_hours it is refused.
@@ -207,6 +200,18 @@ if workflow.is_main_process:
         file=sys.stderr,
     )
 check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
+# Each batch's request: its points, for its job (a cluster job reads this file
+# again, and the request). Written at every call that plans it, a dry run
+# too, and newer than the datasets of its points' runs, which are out of date
+# (a point of theirs is missing or stale): Snakemake runs a job whose output
+# is missing only for a job that needs to run, so a run's dataset waits for
+# the request as well as the record. A record an earlier call left for the
+# same batch no longer holds.
+if workflow.is_main_process:
+    for _name, _batch in BATCHES.items():
+        Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
+        _request = {"points": [f"results/{point.path}" for point in _batch.points], "seconds": _batch.seconds}
+        write_text(json.dumps(_request) + "\n", Path(f"results/batches/{_name}.request.json"))
 
 
 def simulate_minutes(wildcards):

@@ -55,6 +55,7 @@ rule simulate:
 
 
 rule aggregate:
+    """All points of a run on named dimensions, with pooled statistics and provenance."""
     input:
         points=point_inputs,
         stamp=config_stamp("dataset"),
@@ -65,8 +66,6 @@ rule aggregate:
         "results/logs/{run}/aggregate.log",
     benchmark:
         "results/benchmarks/{run}/aggregate.tsv"
-    """All points of a run on named dimensions, with pooled statistics and provenance."""
-
     # Then what a run's products wait for, before the products of the last step.
     priority: 1
     threads: 1

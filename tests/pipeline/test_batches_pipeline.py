@@ -23,7 +23,8 @@ N_POINTS = 4
 def test_the_dataset_is_the_same_however_the_points_are_batched(tiny_run, tmp_path, cores, batch_seconds, batches):
     # The tiny run itself was simulated in 2 batches of 2 points, on 2 cores.
     workdir = copy_workflow(tmp_path)
-    args = (DATASET, CONFIG, "--cores", cores, "--config", f"batch_seconds={batch_seconds}")
+    # One value each for --config and --configfile, which take several and would swallow the target.
+    args = ("--cores", cores, f"--config=batch_seconds={batch_seconds}", CONFIG, DATASET)
     planned = jobs_planned(workdir, *args)
     assert (planned["simulate"], planned["points"]) == (batches, N_POINTS)
     snakemake(workdir, *args)
@@ -43,7 +44,7 @@ def test_a_point_of_older_simulation_code_is_found_without_snakemakes_metadata(t
     original = kernel.read_text()
     kernel.write_text(original + "\n# an edit of the kernel's module\n")
     planned = jobs_planned(run, CONFIG, DATASET)
-    assert planned["points"] == N_POINTS and planned["aggregate"] == 1
+    assert planned["points"] == N_POINTS and planned["aggregate"] == 1, planned
     # A figure's code is not the simulation's: its edit simulates nothing.
     kernel.write_text(original)
     plotting = run / "src/stickslip/plotting.py"

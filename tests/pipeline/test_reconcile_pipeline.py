@@ -24,7 +24,9 @@ TINY = {
         "integrator": ["exact", "euler-0.1"],
         "intervals": [20000],
         "burn_in": [100],
-        "replicas": [3],
+        # Enough replicas that a resample of them is rarely degenerate: the
+        # reported readings' intervals need 90 % of the resamples to fit.
+        "replicas": [8],
         "seed": [1],
     },
     "fit": {"bootstrap": 20},
@@ -68,7 +70,8 @@ def test_reconciliation_products_rank_every_reading(tmp_path):
     named = {v["best"] for v in summary["verdicts"].values()}
     spread = ds["distance_spread"].values
     assert np.isfinite(spread[:reported]).any()
-    assert np.isnan([spread[i] for i in range(reported, count.size) if names[i] not in named]).all()
+    # Past them, only the next reading may have one: it is bootstrapped to tell whether it ties with the last.
+    assert np.isnan([spread[i] for i in range(reported + 1, count.size) if names[i] not in named]).all()
     # Tied readings share the rank of the first of their group; the others rank by position.
     rank, tied = ds["rank"].values, ds["tied"].values.astype(bool)
     position = np.arange(1, count.size + 1)
