@@ -37,6 +37,8 @@ wildcard_constraints:
 # Light rules run where Snakemake runs, also on a cluster.
 localrules:
     all,
+    forces,
+    trace,
     aggregate,
     compare,
     figures,

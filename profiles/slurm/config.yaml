@@ -50,8 +50,8 @@ default-resources:
 # twice what its benchmark file measured (results/benchmarks/, max_rss in
 # MB). A simulate job is a batch of points (stickslip.planning.batches): its
 # runtime is stickslip.planning.time_limit_minutes, 6x its estimate and at
-# least 2 minutes. aggregate, compare, the figures and the summary run where
-# Snakemake runs (localrules).
+# least 2 minutes. The force tables, the trace, aggregate, compare, the
+# figures and the summary run where Snakemake runs (localrules).
 # EDIT (in rules/*.smk, or here with set-resources for your cluster only):
 # more memory if your scans run far longer points.
 
