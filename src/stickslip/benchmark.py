@@ -10,13 +10,15 @@ kernel), beside the exact kernel alone and the *stream limit*, the rate at
 which numpy's PCG64 fills a preallocated buffer with ``random()`` (the
 uniforms the table sampler of stream 2 consumes, about one per force). The
 kernel and the simulation run one replica and :data:`stickslip.simulation.LANES`
-side by side, as a point job runs them; the rates count intervals of every
+side by side, as a batch runs a point; the rates count intervals of every
 replica.
 ``--families`` times the forces of every family and truncation instead.
 
 ``--plan`` times instead ``snakemake -n`` of synthetic scans of 10^3 and 10^4
-points, and ``--job`` the start of a point job (process start to first
-interval), in a copy of the workflow of ``--workflow``
+points, ``--replan`` the same of such a scan simulated, ``--pipeline`` the
+default call and the paper's run from an empty ``results/``, and ``--job``
+the start of a batch job (process start to first interval), in a copy of
+the workflow of ``--workflow``
 (:mod:`stickslip.workflow_benchmark`).
 
 The targets the package is developed against (the ``goal`` columns of the
@@ -281,7 +283,7 @@ def run(args: argparse.Namespace) -> None:
     sim1 = rates[f"simulation (forces + kernel), stream 1, {LANES} replicas"]
     sim2_one = rates["simulation (forces + kernel), stream 2, 1 replica"]
     sim2 = rates[f"simulation (forces + kernel), stream 2, {LANES} replicas"]
-    print(f"ratios (a point job runs its replicas {LANES} side by side):")
+    print(f"ratios (a batch runs each point's replicas {LANES} side by side):")
     print(f"  exact kernel alone, {LANES} replicas            {kernel / 1e6:8.1f} M/s      (goal >= 20 M/s)")
     print(f"  forces alone, stream 2                      {forces2 / 1e6:8.1f} M/s      (goal >= 80 M/s)")
     print(f"  simulation, stream 2, {LANES} replicas          {sim2 / 1e6:8.1f} M/s      (goal >= 40 M/s)")

@@ -8,10 +8,11 @@ file, never a truncated one where a finished one is expected.
 :func:`write_dataset` also makes every NetCDF product follow the CF
 conventions, version 1.10, in one place: it sets ``Conventions`` and appends
 a ``history`` line, keeps ``_FillValue`` off coordinates, and stores string
-dimension coordinates as character arrays. :func:`write_numeric_dataset`, the
-point jobs' writer, writes numeric datasets the same way (the same rules, from
-the same functions) with netCDF4 alone, so that those jobs never import
-xarray.
+dimension coordinates as character arrays. :func:`write_numeric_dataset` writes
+numeric datasets the same way (the same rules, from the same functions) with
+netCDF4 alone, for the processes that do not otherwise load xarray: the
+Snakemake process that plans a call (it stores empirical tables,
+:mod:`stickslip.tables`) and the batches of points.
 """
 
 from __future__ import annotations
@@ -36,8 +37,8 @@ import numpy as np
 from . import __version__
 
 if TYPE_CHECKING:
-    # Imported where a dataset is read or written with it: a point job never
-    # imports xarray (and pandas, which it loads), 0.4 s on a busy core.
+    # Imported where a dataset is read or written with it: planning a call
+    # and simulating a batch never import xarray (nor pandas, which it loads).
     import xarray as xr
 
 #: The CF version the products follow (the global ``Conventions`` attribute).
@@ -316,8 +317,9 @@ def _variable_encoding(dtype, ndim: int, no_fill: bool, dimension: bool) -> dict
 def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.write_numeric_dataset") -> None:
     """Write a dataset of numeric arrays as :func:`write_dataset` writes it, with netCDF4 alone.
 
-    For the point jobs: importing xarray, and pandas with it, took 0.4 s of
-    each job, longer than writing. The file reads back with xarray to the
+    For the processes that do not otherwise load xarray (and pandas with
+    it): planning a call, which stores empirical tables, and a batch of
+    points. The file reads back with xarray to the
     dataset ``xarray.Dataset.from_dict(contents)``, with the encoding
     :func:`cf_encoding` gives it (tests/unit/test_io.py compares the two writers).
 

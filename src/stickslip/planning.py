@@ -22,20 +22,19 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from .grid import Point
 
-#: Intervals per second of a point's job on one core, exact integrator, by
-#: force stream: on stream 2 a paper point (16 replicas x 4e6 intervals, run
-#: side by side) took 2.8 CPU-s in its job, start and write included (the
-#: paper run's results/benchmarks/), about 1.5 s of it the simulation;
-#: stream 1's whole simulation runs at 0.29 of stream 2's
-#: (`stickslip benchmark`), about 6.6 s a paper point with the job's start.
+#: Intervals per second of a point's simulation on one core, exact
+#: integrator, by force stream, its replicas side by side, as a batch runs it
+#: (each point's seconds and rate are in its batch's log, results/logs/batches/;
+#: `stickslip benchmark` measures the simulation alone): rounded down, so that
+#: the estimates and time limits err long.
 EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.2e7}
-#: Forward-Euler steps per second on one core: a point of 16 x 1e6 intervals
-#: at dt = 0.01 (1.6e9 steps) takes about 8 s (the reconciliation scan).
+#: Forward-Euler steps per second on one core (the reconciliation's points).
 EULER_STEPS_PER_SECOND = 2.0e8
 #: CPU-seconds of a job besides its simulation: the interpreter's start, the
-#: imports, the reading and writing; a point job's start, and the mean of the
-#: other jobs (force tables, dataset, fits, comparison, figures, summary,
-#: limits, wall law), as the ``cpu_time`` of results/benchmarks/ gives them.
+#: imports, the reading and writing; a batch's start (`stickslip benchmark
+#: --job`), and the mean of the other jobs (force tables, dataset, fits,
+#: comparison, figures, summary, limits, wall law), as the ``cpu_time`` of
+#: results/benchmarks/ gives them.
 BATCH_START_SECONDS = 2.5
 OTHER_JOB_SECONDS = 1.7
 #: Estimated seconds of simulation a batch carries at least, where nothing

@@ -510,7 +510,7 @@ def simulate(
 
     See Also
     --------
-    simulate_dict : the same without xarray, as a point job writes it.
+    simulate_dict : the same without xarray, as a batch writes each point.
     stickslip.statistics.pooled_statistics : <V'>, theta' and their standard errors over replicas.
     """
     import xarray as xr
@@ -555,7 +555,7 @@ def simulate_dict(
 ) -> dict:
     """Simulate every T' for every replica: per-replica time averages, in xarray's dict form.
 
-    What a point job writes, with :func:`stickslip.io.write_numeric_dataset`,
+    What a batch writes for each point, with :func:`stickslip.io.write_numeric_dataset`,
     without importing xarray (and pandas with it), 0.4 s of the job;
     :func:`simulate` gives the same dataset as an ``xarray.Dataset``.
 

@@ -14,7 +14,7 @@ import pytest
 import xarray as xr
 import yaml
 from bad_configs import BAD_CONFIGS_THROUGH_SNAKEMAKE
-from runs import REPO, TINY_REPORT, copy_workflow, jobs_planned, snakemake
+from runs import REPO, TINY_REPORT, built_once, copy_workflow, jobs_planned, snakemake
 
 FIGURES = ["fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces"]
 
@@ -122,20 +122,31 @@ def test_unknown_scan_is_named(tmp_path):
     assert result.returncode != 0 and "scan = 'nonesuch'" in result.stderr + result.stdout
 
 
-@pytest.mark.parametrize("signal_", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
-def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_written_file(tmp_path, signal_):
-    config = yaml.safe_load((REPO / "config/test.yaml").read_text())
-    config["grid"]["intervals"] = [6_000_000]  # a second or two per point
-    config["grid"]["T"] = [0.2, 0.4, 0.6, 0.8]  # two batches of two points on two cores
-    for name in ("clean", "killed"):
-        workdir = copy_workflow(tmp_path / name)
-        (workdir / "config/slow.yaml").write_text(yaml.safe_dump(config))
-    target = "results/test/dataset.nc"
-    # One value for --configfile, which takes several and would swallow the target after it.
-    args = ("--cores", "2", "--configfile=config/slow.yaml", target)
-    snakemake(tmp_path / "clean", *args)
+#: A run whose points take about a second each: two batches of two points on two cores.
+SLOW = {"intervals": [4_000_000], "T": [0.2, 0.4, 0.6, 0.8]}
+SLOW_DATASET = "results/test/dataset.nc"
+# One value for --configfile, which takes several and would swallow the target after it.
+SLOW_ARGS = ("--cores", "2", "--configfile=config/slow.yaml", SLOW_DATASET)
 
-    killed = tmp_path / "killed"
+
+def _slow_workflow(workdir):
+    config = yaml.safe_load((REPO / "config/test.yaml").read_text())
+    config["grid"].update(SLOW)
+    copy_workflow(workdir)
+    (workdir / "config/slow.yaml").write_text(yaml.safe_dump(config))
+    return workdir
+
+
+@pytest.fixture(scope="session")
+def slow_run(tmp_path_factory):
+    """The slow run, finished without interruption: read only."""
+    return built_once(tmp_path_factory, "slow", lambda workdir: snakemake(_slow_workflow(workdir), *SLOW_ARGS))
+
+
+@pytest.mark.parametrize("signal_", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
+def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_written_file(slow_run, tmp_path, signal_):
+    target, args = SLOW_DATASET, SLOW_ARGS
+    killed = _slow_workflow(tmp_path / "killed")
     process = subprocess.Popen(
         [sys.executable, "-m", "snakemake", *args],
         cwd=killed,
@@ -169,6 +180,6 @@ def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_wr
     # The rerun simulates only the points the interrupted batches did not finish.
     assert jobs_planned(killed, *args)["points"] == 4 - len(written)
     snakemake(killed, *args)
-    with xr.open_dataset(tmp_path / "clean" / target) as a, xr.open_dataset(killed / target) as b:
+    with xr.open_dataset(slow_run / target) as a, xr.open_dataset(killed / target) as b:
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values)

@@ -64,9 +64,9 @@ FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "1", "--seconds-bet
 
 
 #: What the cluster run makes and the test compares with the local run: the
-#: simulation's products, and the figures that need the fits (a cluster job too).
+#: simulation's products (its points in SLURM jobs; the force tables and the
+#: trace where Snakemake runs, localrules).
 COMPARED = ("results/test/dataset.nc", "results/test/trace.nc", "results/test/forces/mueth.nc")
-FIGURES = ("fig3_velocity_temperature", "fig4_boundary_conditions")
 
 
 def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
@@ -87,15 +87,13 @@ def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, 
         *FAST_POLLING,
         "--configfile=config/test.yaml",
         *COMPARED,
-        *(f"results/test/figures/{figure}.png" for figure in FIGURES),
         timeout=900,
     )
     log = result.stdout + result.stderr
     assert f"{n_points} points, {n_points} to simulate in {slots} batches" in log
     jobs = submitted_jobs(log)
     assert jobs, log[-3000:]
-    batches = [job for job, folder in jobs.items() if folder == "rule_simulate"]
-    assert len(batches) == slots, jobs
+    assert list(jobs.values()) == ["rule_simulate"] * slots, jobs
     logs = sorted((workdir / "results/logs/batches").glob("*.log"))
     assert len(logs) == slots and all(log.read_text().count(" INFO point ") == 2 for log in logs)
     with xr.open_dataset(workdir / "results/test/dataset.nc") as ds:
@@ -105,5 +103,3 @@ def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, 
             assert set(local.data_vars) == set(cluster.data_vars)
             for var in local.data_vars:
                 np.testing.assert_array_equal(local[var].values, cluster[var].values, err_msg=f"{name}:{var}")
-    for figure in FIGURES:
-        assert (workdir / f"results/test/figures/{figure}.png").stat().st_size > 0
