@@ -89,12 +89,16 @@ def format_value(value) -> str:
     return str(value)
 
 
+#: Parameters of a distribution that count something: written as integers in its id (``bins=500``).
+_COUNT_PARAMETERS = ("bins",)
+
+
 def distribution_id(distribution: ForceDistribution) -> str:
     """File-name-safe identifier made of the distribution's canonical spec only (its identity spec)."""
     spec = distribution.identity_spec
     parts = [spec["family"]]
     parts += [
-        f"{k}={v if isinstance(v, str) else format_value(float(v))}"
+        f"{k}={v if isinstance(v, str) else format_value(int(v) if k in _COUNT_PARAMETERS else float(v))}"
         for k, v in sorted(spec.items())
         if k not in ("family", "truncate")
     ]

@@ -159,7 +159,7 @@ def test_a_point_is_named_by_the_content_not_the_file(tmp_path, samples_file):
     np.testing.assert_array_equal(
         same.sample(replica_generator(3, same, 1), 100), d.sample(replica_generator(3, d, 1), 100)
     )
-    assert distribution_id(d) == f"empirical_bins={float(N_DATA // 10)!r}_kind=samples_sha256={d.spec['sha256'][:16]}"
+    assert distribution_id(d) == f"empirical_bins={N_DATA // 10}_kind=samples_sha256={d.spec['sha256'][:16]}"
     lines = samples_file.read_text().splitlines()
     lines[5] = "0.5"
     samples_file.write_text("\n".join(lines) + "\n")
