@@ -148,6 +148,7 @@ if workflow.is_main_process:
             _points,
             slots=max(1, _cores // _threads) if workflow.local_exec else workflow.nodes,
             batch_seconds=batch_seconds(CALL_CONFIG, workflow.local_exec, "call config"),
+            strict=not workflow.local_exec,
             code=SIMULATION_CODE,
             prefix=f"{_name}-",
         ):

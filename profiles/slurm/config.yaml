@@ -59,9 +59,9 @@ default-resources:
 # least 20 s of estimated simulation; on a cluster at least 600 s
 # (stickslip.planning.CLUSTER_BATCH_SECONDS), so that queueing, the job's
 # Snakemake start and the imports (a few seconds) are a small part of it,
-# and a call of N CPU-hours makes about N * 6 jobs, a multiple of `jobs:`
-# (below), and at least `jobs:` while there are that many points to
-# simulate, so that all the jobs it may submit at once have work. Each point inside a batch runs on the rule's
+# and a call of N CPU-hours makes about N * 6 jobs: a multiple of `jobs:`
+# (below) when there is work for that many, else as many as hold 600 s each
+# (at least one). Each point inside a batch runs on the rule's
 # threads (simulate.threads, config/README.md).
 # EDIT: --config batch_seconds=N for longer (or shorter) jobs.
 

@@ -95,17 +95,21 @@ class Batch:
     seconds: float
 
 
-def batches(points, *, slots: int, batch_seconds: float, code: str = "", prefix: str = "") -> list[Batch]:
+def batches(
+    points, *, slots: int, batch_seconds: float, strict: bool = False, code: str = "", prefix: str = ""
+) -> list[Batch]:
     """Cut the points to simulate into batches of about equal estimated work.
 
     The rule: ``slots * k`` batches, ``k`` the largest integer that leaves
-    each batch at least ``batch_seconds`` of estimated simulation (``k >= 1``),
-    and never more batches than points. So while there is work every slot
-    (core, or cluster job) has a batch, and each batch's start is small
-    against its work once there is enough of it. Points go to the batch with
-    the least work so far, largest first (ties by path): batches differ by
-    about one point's work at most. The batching changes no number: each
-    point's result depends on its parameters only.
+    each batch at least ``batch_seconds`` of estimated simulation, and never
+    more batches than points. When there is less work than ``slots`` batches
+    of ``batch_seconds`` (``k = 0``), ``slots`` batches all the same, so that
+    every slot (core) has one; with ``strict`` (a cluster, where
+    ``batch_seconds`` is the least a job should carry), as many batches as
+    hold ``batch_seconds`` each instead, at least one. Points go to the
+    batch with the least work so far, largest first (ties by path): batches
+    differ by about one point's work at most. The batching changes no
+    number: each point's result depends on its parameters only.
 
     Parameters
     ----------
@@ -116,12 +120,15 @@ def batches(points, *, slots: int, batch_seconds: float, code: str = "", prefix:
         the cluster jobs Snakemake keeps submitted.
     batch_seconds : float
         The least estimated simulation per batch, in CPU-seconds.
+    strict : bool
+        Keep ``batch_seconds`` a floor even when that leaves slots idle.
     code : str
         The simulation's code digest, part of the batch names.
     prefix : str
         Put before each name (the run whose points they are, in the pipeline).
     """
     import hashlib
+    import heapq
 
     points = sorted(dict.fromkeys(points), key=lambda point: point.path)
     if not points:
@@ -129,18 +136,25 @@ def batches(points, *, slots: int, batch_seconds: float, code: str = "", prefix:
     seconds = {point: point_cpu_seconds(point) for point in points}
     total = sum(seconds.values())
     slots = max(1, int(slots))
-    per_slot = max(1, math.floor(total / (slots * batch_seconds)))
-    count = min(len(points), slots * per_slot)
-    loads = [[0.0, index, []] for index in range(count)]
+    per_slot = math.floor(total / (slots * batch_seconds))
+    if per_slot >= 1:
+        count = slots * per_slot
+    else:
+        count = max(1, math.floor(total / batch_seconds)) if strict else slots
+    count = min(len(points), count)
+    # (work so far, index): the lightest batch first, the lower index on ties.
+    heap = [(0.0, index) for index in range(count)]
+    members = [[] for _ in range(count)]
     for point in sorted(points, key=lambda point: -seconds[point]):
-        lightest = min(loads, key=lambda load: (load[0], load[1]))
-        lightest[0] += seconds[point]
-        lightest[2].append(point)
+        load, index = heapq.heappop(heap)
+        members[index].append(point)
+        heapq.heappush(heap, (load + seconds[point], index))
+    loads = dict((index, load) for load, index in heap)
     result = []
-    for load, index, members in loads:
-        members = sorted(members, key=lambda point: point.path)
-        digest = hashlib.sha256("\n".join([code, *(point.path for point in members)]).encode()).hexdigest()[:12]
-        result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(members), load))
+    for index in range(count):
+        load, batch = loads[index], sorted(members[index], key=lambda point: point.path)
+        digest = hashlib.sha256("\n".join([code, *(point.path for point in batch)]).encode()).hexdigest()[:12]
+        result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), load))
     return result
 
 

@@ -13,6 +13,9 @@ import pytest
 import xarray as xr
 from runs import copy_workflow, snakemake
 
+from stickslip.grid import Point
+from stickslip.planning import point_cpu_seconds
+
 pytestmark = pytest.mark.slurm
 
 
@@ -70,12 +73,15 @@ COMPARED = ("results/test/dataset.nc", "results/test/trace.nc", "results/test/fo
 
 
 def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
-    # The tiny run's 4 points, with 2 cluster jobs at once: 2 batches
-    # (stickslip.planning.batches: one per job slot, each far below the
-    # cluster's batch_seconds), so 2 SLURM jobs of 2 points each, whose
+    # The tiny run's 4 points, with 2 cluster jobs at once and batch_seconds
+    # a little below half their estimated work: 2 batches
+    # (stickslip.planning.batches), so 2 SLURM jobs of 2 points each, whose
     # cluster-side Snakemake reads its batch from the request the planning
     # call wrote; the products bit-identical to the local run's.
     n_points, slots = 4, 2
+    points = [Point.from_path(path) for path in (tiny_run / "results/points").rglob("T*.nc")]
+    assert len(points) == n_points
+    batch_seconds = 0.9 * sum(map(point_cpu_seconds, points)) / slots
     workdir = copy_workflow(tmp_path)
     # The hard timeout turns a status poll that never ends into a failure.
     result = snakemake(
@@ -84,6 +90,7 @@ def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, 
         "profiles/slurm",
         "--jobs",
         str(slots),
+        f"--config=batch_seconds={batch_seconds!r}",
         *FAST_POLLING,
         "--configfile=config/test.yaml",
         *COMPARED,

@@ -90,6 +90,21 @@ def test_batches_keep_every_slot_busy_and_carry_at_least_the_batch_seconds():
         assert sum(batch.seconds for batch in cut) == pytest.approx(each * len(points))
 
 
+def test_on_a_cluster_no_batch_is_below_the_batch_seconds_unless_all_the_work_is():
+    points = _many(90)
+    each = planning.point_cpu_seconds(points[0])
+    # Work for 9 batches of 10 points, 100 slots: locally 90 batches of one point, on a cluster 9.
+    target = 10 * each
+    assert len(planning.batches(points, slots=100, batch_seconds=target)) == 90
+    strict = planning.batches(points, slots=100, batch_seconds=target * 0.999, strict=True)
+    assert len(strict) == 9 and min(batch.seconds for batch in strict) >= target * 0.999
+    # Less work than one batch: one.
+    assert len(planning.batches(points[:3], slots=4, batch_seconds=1e6, strict=True)) == 1
+    # Enough for every slot: the same batches either way.
+    names = [b.name for b in planning.batches(points, slots=2, batch_seconds=20.0)]
+    assert names == [b.name for b in planning.batches(points, slots=2, batch_seconds=20.0, strict=True)]
+
+
 def test_batch_names_depend_on_their_points_and_the_code_only():
     points = _many(10)
     cut = planning.batches(points, slots=2, batch_seconds=1.0, code="abc")
