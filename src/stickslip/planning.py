@@ -217,7 +217,7 @@ def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
         cpu_hours=sum(batch.seconds for batch in batches_) / 3600,
         batches=len(batches_),
         largest_job_hours=0.0 if largest is None else (largest.seconds + BATCH_START_SECONDS) / 3600,
-        largest_job="" if largest is None else f"batch {largest.name}, {len(largest.points)} points",
+        largest_job="" if largest is None else f"batch {largest.name}, {_count(len(largest.points), 'point')}",
         other_jobs=other_jobs,
     )
 
@@ -249,6 +249,10 @@ def run_jobs(products, together=(), intermediate: int = 0, points_missing: bool 
         stems[stem] = stems.get(stem, False) or points_missing or not path.exists()
     missing = sum(stems.values())
     return missing + intermediate if missing else 0
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def _duration(hours: float) -> str:

@@ -58,7 +58,7 @@ def test_the_plan_counts_the_points_of_its_batches():
     assert plan.cpu_hours == pytest.approx(
         (planning.point_cpu_seconds(small) + planning.point_cpu_seconds(large)) / 3600
     )
-    assert plan.largest_job.endswith(", 1 points") and plan.largest_job.startswith("batch ")
+    assert plan.largest_job.endswith(", 1 point") and plan.largest_job.startswith("batch ")
     with pytest.raises(ValueError, match=r"max_cpu_hours = 0\.001"):
         planning.check_budget(plan, 0.001, "max_cpu_hours")
     planning.check_budget(plan, 1.0)
