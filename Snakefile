@@ -5,7 +5,7 @@
 #   snakemake --config scan=NAME            a scan, config/scans/NAME.yaml (scan=all: every scan)
 #   snakemake --report results/report.html  the HTML report of the last run
 #
-# force sampling -> one simulation per parameter point -> run dataset -> fits
+# force sampling -> the parameter points, simulated in batches -> run dataset -> fits
 # -> figures, comparison with the paper, scan summary. Products: results/README.md.
 
 from pathlib import Path
