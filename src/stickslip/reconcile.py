@@ -791,87 +791,43 @@ def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
     for d in READING_DIMENSIONS:
         coords[d] = ("reading", np.array([str(r[d]) for r in ranked]), {"long_name": f"reading: {d}"})
     data = {}
-    one = {"units": "1"}
+
+    def column(values: list, long_name: str, dtype=None) -> tuple:
+        """A variable along the readings, dimensionless."""
+        return "reading", np.array(values, dtype=dtype), {"long_name": long_name, "units": "1"}
+
     for name in COMPARED:
         for where, key in (("simulated", "at_simulated_mu"), ("best", "at_best_mu")):
             for k in ("estimate", "ci_low", "ci_high", "se"):
-                data[f"{name}_{k}_{where}_mu"] = (
-                    "reading",
-                    np.array([r[key][name][k] for r in ranked]),
-                    {"long_name": f"{name} {_LONG_NAMES[k]} at the {where} mu", **one},
+                data[f"{name}_{k}_{where}_mu"] = column(
+                    [r[key][name][k] for r in ranked], f"{name} {_LONG_NAMES[k]} at the {where} mu"
                 )
-        data[f"{name}_rounds_to_paper"] = (
-            "reading",
-            np.array([r["within"][name] for r in ranked], dtype=np.int8),
-            {"long_name": f"1 if {name} rounds to the paper's value at the best mu", **one},
+        data[f"{name}_rounds_to_paper"] = column(
+            [r["within"][name] for r in ranked], f"1 if {name} rounds to the paper's value at the best mu", np.int8
         )
     for name in SCALABLE:
-        data[f"mu_matching_{name}"] = (
-            "reading",
-            np.array([r["mu_matching"][name] for r in ranked]),
-            {"long_name": f"mu at which {name} equals the paper's value", **one},
+        data[f"mu_matching_{name}"] = column(
+            [r["mu_matching"][name] for r in ranked], f"mu at which {name} equals the paper's value"
         )
     for law in LAW_CONVENTIONS:
-        data[f"chi2_dof_{law}"] = (
-            "reading",
-            np.array([r["goodness"][law] for r in ranked]),
-            {"long_name": f"chi^2/dof of the reading's {law} fit", **one},
-        )
-    data["rank"] = (
-        "reading",
-        np.array([r["rank"] for r in ranked]),
-        {"long_name": "rank of the reading (tied readings share one)", **one},
+        data[f"chi2_dof_{law}"] = column([r["goodness"][law] for r in ranked], f"chi^2/dof of the reading's {law} fit")
+    data["rank"] = column([r["rank"] for r in ranked], "rank of the reading (tied readings share one)")
+    data["tied"] = column([r["tied"] for r in ranked], "1 if the reading shares its rank with another", np.int8)
+    data["distance_spread"] = column(
+        [r["distance_spread"] for r in ranked], "bootstrap standard deviation of the distance at the best mu"
     )
-    data["tied"] = (
-        "reading",
-        np.array([r["tied"] for r in ranked], dtype=np.int8),
-        {"long_name": "1 if the reading shares its rank with another", **one},
+    data["count"] = column([r["count"] for r in ranked], "constants rounding to the paper's values at the best mu")
+    data["distance"] = column(
+        [r["distance"] for r in ranked], "distance to the paper at the best mu, in rounding units"
     )
-    data["distance_spread"] = (
-        "reading",
-        np.array([r["distance_spread"] for r in ranked]),
-        {"long_name": "bootstrap standard deviation of the distance at the best mu", **one},
+    data["best_mu"] = column([r["mu"] for r in ranked], "best mu (largest count, then smallest distance)")
+    data["mu_range_low"] = column([r["mu_ranges"][0][0] for r in ranked], "lowest mu reaching the best count")
+    data["mu_range_high"] = column([r["mu_ranges"][-1][1] for r in ranked], "highest mu reaching the best count")
+    data["joint_mu"] = column([r["joint_mu"] for r in ranked], "mu of smallest distance to the paper")
+    data["joint_distance"] = column(
+        [r["joint_distance"] for r in ranked], "distance to the paper at the joint mu, in rounding units"
     )
-    data["count"] = (
-        "reading",
-        np.array([r["count"] for r in ranked]),
-        {"long_name": "constants rounding to the paper's values at the best mu", **one},
-    )
-    data["distance"] = (
-        "reading",
-        np.array([r["distance"] for r in ranked]),
-        {"long_name": "distance to the paper at the best mu, in rounding units", **one},
-    )
-    data["best_mu"] = (
-        "reading",
-        np.array([r["mu"] for r in ranked]),
-        {"long_name": "best mu (largest count, then smallest distance)", **one},
-    )
-    data["mu_range_low"] = (
-        "reading",
-        np.array([r["mu_ranges"][0][0] for r in ranked]),
-        {"long_name": "lowest mu reaching the best count", **one},
-    )
-    data["mu_range_high"] = (
-        "reading",
-        np.array([r["mu_ranges"][-1][1] for r in ranked]),
-        {"long_name": "highest mu reaching the best count", **one},
-    )
-    data["joint_mu"] = (
-        "reading",
-        np.array([r["joint_mu"] for r in ranked]),
-        {"long_name": "mu of smallest distance to the paper", **one},
-    )
-    data["joint_distance"] = (
-        "reading",
-        np.array([r["joint_distance"] for r in ranked]),
-        {"long_name": "distance to the paper at the joint mu, in rounding units", **one},
-    )
-    data["mu_simulated"] = (
-        "reading",
-        np.array([r["mu_simulated"] for r in ranked]),
-        {"long_name": "friction coefficient of the simulation", **one},
-    )
+    data["mu_simulated"] = column([r["mu_simulated"] for r in ranked], "friction coefficient of the simulation")
     return xr.Dataset(
         data, coords=coords, attrs={"title": "Readings of the paper's method ranked against its constants", **attrs}
     )
