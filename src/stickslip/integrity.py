@@ -109,15 +109,23 @@ def damage(point, *, full: bool = True) -> str | None:
         expected = recorded(point)
     except CorruptPoint as error:
         return str(error)
+    problem = _size_damage(point, expected)
+    if problem is not None:
+        return problem
+    if full and _sha256(point) != expected.sha256:
+        return f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
+    return misnamed(point) if full else None
+
+
+def _size_damage(point: Path, expected: Recorded) -> str | None:
+    """How a point file's size differs from the recorded one, or None."""
     try:
         size = point.stat().st_size
     except OSError as error:
         return f"{point}: cannot be read ({error})"
     if size != expected.size:
         return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {REMEDY}"
-    if full and _sha256(point) != expected.sha256:
-        return f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
-    return misnamed(point) if full else None
+    return None
 
 
 @functools.lru_cache(maxsize=64)
@@ -218,10 +226,15 @@ def to_simulate(points, code: str) -> list[Path]:
         if not (point.exists() and checksum_path(point).exists()):
             missing.append(point)
             continue
-        problem = damage(point, full=False)
+        try:
+            expected = recorded(point)
+        except CorruptPoint as error:
+            problems.append(str(error))
+            continue
+        problem = _size_damage(point, expected)
         if problem is not None:
             problems.append(problem)
-        elif recorded(point).code != code:
+        elif expected.code != code:
             missing.append(point)
     if problems:
         shown = "\n  ".join(problems[:10])
