@@ -244,17 +244,19 @@ def trace_settings(wildcards):
     )
 
 
+def reconciliation_input(wildcards):
+    """The reconciliation the run names (compare.reconciliation) as ``{"reconciliation": path}``, or nothing."""
+    other = run_config(wildcards)["compare"]["reconciliation"]
+    return {} if other is None else {"reconciliation": f"results/{other}/reconcile.json"}
+
+
 def comparison_inputs(wildcards):
     """The run's dataset and fits, and the reconciliation it names (compare.reconciliation), if any."""
-    inputs = {
+    return {
         "dataset": f"results/{wildcards.run}/dataset.nc",
         "fits": f"results/{wildcards.run}/fits.nc",
         "stamp": config_stamp("compare")(wildcards),
-    }
-    other = run_config(wildcards)["compare"]["reconciliation"]
-    if other is not None:
-        inputs["reconciliation"] = f"results/{other}/reconcile.json"
-    return inputs
+    } | reconciliation_input(wildcards)
 
 
 def figure_outputs(name, caption):

@@ -20,8 +20,13 @@ FIGURE_CAPTIONS = {
 
 
 rule figures:
-    """Figures 1-4 (figure 4 for the first curve), the residuals of their fits, and the force distributions."""
+    """Figures 1-4 (figure 4 for the first curve), the residuals of their fits, and the force distributions.
+
+    With a reconciliation named (compare.reconciliation), figures 3 and 4 also
+    draw the paper's laws at its best reading's mu, moved to the run's mu.
+    """
     input:
+        unpack(reconciliation_input),
         dataset="results/{run}/dataset.nc",
         fits="results/{run}/fits.nc",
         trace="results/{run}/trace.nc",

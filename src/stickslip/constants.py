@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 #: mu^(2 - beta): the power of mu of c2, with the curve's own beta.
 TWO_MINUS_BETA = "2-beta"
 
@@ -114,3 +116,58 @@ COMPARED: tuple[str, ...] = tuple(n for n in REPORTED if CONSTANTS[n].paper is n
 
 #: Unicode symbol of each reported constant.
 SYMBOLS: dict[str, str] = {n: CONSTANTS[n].symbol for n in REPORTED}
+
+
+def mu_factor(power, ratio, beta):
+    """The factor (mu/mu0)^power by which a constant moves from mu0 to mu (:attr:`Constant.mu_power`).
+
+    Parameters
+    ----------
+    power : int or str
+        The constant's ``mu_power``: 0, 1 or :data:`TWO_MINUS_BETA`.
+    ratio : float or numpy.ndarray
+        mu/mu0 (dimensionless).
+    beta : float
+        The curve's beta, for mu^(2 - beta).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The factor, of the shape of ``ratio``.
+    """
+    if power == 0:
+        return np.ones_like(ratio)
+    if power == 1:
+        return ratio
+    if power == TWO_MINUS_BETA:
+        return ratio ** (2.0 - beta)
+    raise ValueError(f"no scaling with mu for power {power!r}")
+
+
+def paper_at_mu(mu: float, paper_mu: float) -> dict[str, float]:
+    """The paper's constants moved from the mu its simulation used to another mu.
+
+    The paper does not state its mu; a reconciliation finds the mu at which
+    our constants round to the paper's. Read at that ``paper_mu``, the
+    paper's laws become, at this run's ``mu``, its constants times
+    (mu/paper_mu) to each constant's power (c2 with the paper's own beta).
+
+    Parameters
+    ----------
+    mu : float
+        The friction coefficient to draw the paper's laws at (a run's mu).
+    paper_mu : float
+        The friction coefficient taken for the paper's simulation.
+
+    Returns
+    -------
+    dict of str to float
+        Every constant the paper gives a value for (alpha, c1, c2, beta,
+        slip_length), dimensionless.
+    """
+    beta = CONSTANTS["beta"].paper
+    return {
+        name: float(c.paper * mu_factor(c.mu_power, mu / paper_mu, beta))
+        for name, c in CONSTANTS.items()
+        if c.paper is not None
+    }

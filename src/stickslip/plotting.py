@@ -29,7 +29,7 @@ from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
 from . import laws
-from .constants import COMPARED, CONSTANTS, SYMBOLS
+from .constants import COMPARED, CONSTANTS, SYMBOLS, paper_at_mu
 from .io import atomic_path
 
 #: One journal column, in inches, and the height of one panel.
@@ -76,6 +76,9 @@ _MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
 #: The paper's published laws are drawn in this style in figures 3 and 4:
 #: grey and dashed, under the data, so that ours stand out and the gap shows.
 _PAPER_STYLE = dict(color="0.55", linestyle=(0, (5, 2.5)), linewidth=1.1, zorder=1.5, gid="paper")
+#: The same laws read at the reconciliation's best mu and moved to the run's mu:
+#: the same grey, dash-dotted, so that the two readings of the paper pair up.
+_PAPER_AT_BEST_MU_STYLE = _PAPER_STYLE | dict(linestyle=(0, (6, 1.5, 1, 1.5)), gid="paper-best-mu")
 
 
 def _paper(name: str) -> float:
@@ -486,7 +489,9 @@ def _positive(*arrays) -> np.ndarray:
 
 
 @_styled
-def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True, paper_laws: bool = True) -> Figure:
+def figure_velocity_temperature(
+    curves: list[dict], *, log_velocity: bool = True, paper_laws: bool = True, paper_mu: float | None = None
+) -> Figure:
     """Statistics of the particle velocity against the force (paper fig. 3).
 
     Parameters
@@ -503,6 +508,12 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
     paper_laws : bool
         Draw the paper's published eq. (1) and eq. (2) (its alpha, c1, c2 and
         beta, :mod:`stickslip.constants`) beside ours, grey and dashed.
+    paper_mu : float, optional
+        The mu at which the paper's constants hold by the reconciliation's best
+        reading. With ``paper_laws``, the paper's laws are drawn a second time,
+        moved from ``paper_mu`` to each curve's mu
+        (:func:`stickslip.constants.paper_at_mu`), grey and dash-dotted.
+        Each curve's ``parameters`` must then hold its ``mu``.
 
     Returns
     -------
@@ -510,7 +521,8 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
         Top: <V'> against T' with error bars and the eq. (1) fit. Bottom:
         theta' against <V'> (log-log) with error bars and the eq. (2) fit.
         The paper's laws (``paper_laws``) are the grey dashed lines, whose
-        ``gid`` is "paper".
+        ``gid`` is "paper"; moved from ``paper_mu``, the dash-dotted ones, whose
+        ``gid`` is "paper-best-mu" (one pair per distinct mu of the curves).
         Non-positive points are left out of log axes. With more than five
         curves the legend goes above the panels (the figure grows to hold it).
     """
@@ -530,7 +542,9 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
             v_high.append(shown_range[1])
         _temperature_velocity_curve(ax_theta, curve, point_style)
     if paper_laws:
-        _paper_laws_velocity_temperature(ax_v, ax_theta, curves)
+        _paper_laws_velocity_temperature(ax_v, ax_theta, curves, _paper_values(), _PAPER_STYLE)
+        for mu in _curve_mus(curves) if paper_mu is not None else ():
+            _paper_laws_velocity_temperature(ax_v, ax_theta, curves, paper_at_mu(mu, paper_mu), _PAPER_AT_BEST_MU_STYLE)
     _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity)
     handles, labels = ax_v.get_legend_handles_labels()
     if any(c.get("eq1") is not None or c.get("eq2") is not None for c in curves):
@@ -542,6 +556,9 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
             f"paper, eqs. (1) and (2):\n{_equals('alpha', _paper('alpha'))}, {_equals('c1', _paper('c1'))}, "
             f"{_equals('c2', _paper('c2'))}, {_equals('beta', _paper('beta'))}"
         )
+        if paper_mu is not None:
+            handles.append(Line2D([], [], **_PAPER_AT_BEST_MU_STYLE))
+            labels.append(_paper_at_best_mu_label(curves, paper_mu, ("c1", "c2")))
     if legend_outside:
         fig.legend(handles, labels, loc="outside upper center", ncol=1)
     else:
@@ -586,15 +603,36 @@ def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
         )
 
 
-def _paper_laws_velocity_temperature(ax_v, ax_theta, curves: list[dict]) -> None:
-    """The paper's eq. (1) against T' and eq. (2) over the <V'> the curves span."""
-    ax_v.plot(_T_GRID, laws.velocity_force_law(_T_GRID, _paper("alpha"), _paper("c1")), **_PAPER_STYLE)
+def _paper_values() -> dict[str, float]:
+    """The paper's constants as it prints them."""
+    return {name: c.paper for name, c in CONSTANTS.items() if c.paper is not None}
+
+
+def _curve_mus(curves: list[dict]) -> list[float]:
+    """The distinct mu of the curves, in their order."""
+    return list(dict.fromkeys(float(c["parameters"]["mu"]) for c in curves))
+
+
+def _paper_at_best_mu_label(curves: list[dict], paper_mu: float, names) -> str:
+    """Legend text of the paper's laws moved from the best reading's mu to the run's."""
+    mus = _curve_mus(curves)
+    if len(mus) == 1:
+        moved = paper_at_mu(mus[0], paper_mu)
+        where = rf"this run's $\mu = {mus[0]:.3g}$:" + "\n" + ", ".join(_equals(n, moved[n]) for n in names)
+    else:
+        where = r"each curve's $\mu$"
+    return rf"paper, read at the best reading's $\mu = {paper_mu:.3g}$" + "\n" + f"and moved to {where}"
+
+
+def _paper_laws_velocity_temperature(ax_v, ax_theta, curves: list[dict], values: dict, style: dict) -> None:
+    """Eq. (1) against T' and eq. (2) over the <V'> the curves span, with the paper's ``values``."""
+    ax_v.plot(_T_GRID, laws.velocity_force_law(_T_GRID, values["alpha"], values["c1"]), **style)
     V = np.concatenate([_array(c["V"]) for c in curves]) if curves else np.array([])
     theta = np.concatenate([_array(c["theta"]) for c in curves]) if curves else np.array([])
     shown = _positive(V, theta) if V.size else np.zeros(0, dtype=bool)
     if shown.any():
         grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
-        ax_theta.plot(grid, laws.temperature_law(grid, _paper("c2"), _paper("beta")), **_PAPER_STYLE)
+        ax_theta.plot(grid, laws.temperature_law(grid, values["c2"], values["beta"]), **style)
 
 
 def _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity: bool) -> None:
@@ -633,6 +671,7 @@ def figure_boundary_conditions(
     navier_slope: float = 1.0,
     V_max: float = 3.0,
     paper_laws: bool = True,
+    paper_mu: float | None = None,
 ) -> Figure:
     """<V'> against T' for the boundary conditions of the paper (paper fig. 4).
 
@@ -657,6 +696,12 @@ def figure_boundary_conditions(
         Draw the paper's published eq. (1) (its alpha and c1) and its modified
         Navier law (lambda/d = 0.2, yield at T'_Y = mu_s/mu, this run's mu)
         beside ours, grey and dashed (``gid`` "paper").
+    paper_mu : float, optional
+        The mu at which the paper's constants hold by the reconciliation's best
+        reading. With ``paper_laws``, the same two laws are drawn again with
+        c1 and lambda/d moved from ``paper_mu`` to the curve's mu
+        (``curve["parameters"]["mu"]``, :func:`stickslip.constants.paper_at_mu`),
+        grey and dash-dotted (``gid`` "paper-best-mu").
 
     Returns
     -------
@@ -741,6 +786,19 @@ def figure_boundary_conditions(
             label=f"paper, modified Navier: {_equals('slip_length', _paper('slip_length'))}, "
             f"{_equals('T_yield', mu_s_ratio)}",
         )
+        if paper_mu is not None:
+            moved = paper_at_mu(float(curve["parameters"]["mu"]), paper_mu)
+            ax.plot(
+                below,
+                laws.velocity_force_law(below, moved["alpha"], moved["c1"]),
+                **_PAPER_AT_BEST_MU_STYLE,
+                label=_paper_at_best_mu_label([curve], paper_mu, ("c1", "slip_length")),
+            )
+            ax.plot(
+                below,
+                finite(laws.velocity_navier_modified(below, moved["slip_length"], mu_s_ratio)),
+                **(_PAPER_AT_BEST_MU_STYLE | {"linestyle": (0, (1, 1.5, 4, 1.5))}),
+            )
 
     ax.set_xlim(0, 1.05)
     # A small margin under 0 keeps the no-slip and Coulomb lines off the spine.
@@ -1333,7 +1391,9 @@ def figure_reconcile(ds) -> Figure:
 # -- the figures of one job -------------------------------------------------------
 
 
-def paper_figures(curves: list[dict], trace, force_tables: list, *, mu_s: float, mu_2: float) -> dict:
+def paper_figures(
+    curves: list[dict], trace, force_tables: list, *, mu_s: float, mu_2: float, paper_mu: float | None = None
+) -> dict:
     """The paper's figures 1-4, the residuals beside figures 3 and 4, and the force distributions of one run.
 
     Parameters
@@ -1347,6 +1407,9 @@ def paper_figures(curves: list[dict], trace, force_tables: list, *, mu_s: float,
         The run's force tables, for the force distributions.
     mu_s, mu_2 : float
         mu_s and mu_2 of mu(I) (:func:`stickslip.analysis.mu_s_of`), for figure 4.
+    paper_mu : float, optional
+        The best reading's mu of the reconciliation the run names: figures 3
+        and 4 also draw the paper's laws moved from it to the run's mu.
 
     Returns
     -------
@@ -1359,7 +1422,7 @@ def paper_figures(curves: list[dict], trace, force_tables: list, *, mu_s: float,
     return {
         "fig1_schematic": figure_schematic,
         "fig2_dynamics": functools.partial(figure_dynamics, trace),
-        "fig3_velocity_temperature": functools.partial(figure_velocity_temperature, curves),
+        "fig3_velocity_temperature": functools.partial(figure_velocity_temperature, curves, paper_mu=paper_mu),
         "fig3_residuals": functools.partial(figure_residuals_velocity_temperature, curves),
         "fig4_boundary_conditions": functools.partial(
             figure_boundary_conditions,
@@ -1368,6 +1431,7 @@ def paper_figures(curves: list[dict], trace, force_tables: list, *, mu_s: float,
             mu_2_ratio=mu_2 / mu,
             slip_length=first["navier"]["slip_length"],
             T_yield=first["navier"]["T_yield"],
+            paper_mu=paper_mu,
         ),
         "fig4_residuals": functools.partial(figure_residuals_boundary_conditions, first),
         "forces": functools.partial(figure_forces, force_tables),

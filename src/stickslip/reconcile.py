@@ -69,7 +69,7 @@ import numpy as np
 import xarray as xr
 
 from . import analysis, fitting, laws, render
-from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
+from .constants import COMPARED, CONSTANTS, SYMBOLS, mu_factor
 from .forces import NORMALISATIONS
 from .render import Bullets, Heading, Paragraph, Table, interval, number
 from .statistics import estimator_variables
@@ -81,20 +81,6 @@ LAW_CONVENTIONS = {law: laws.LAWS[law].convention_names for law in laws.PAPER_LA
 _LAW_OF_CONSTANT = {name: CONSTANTS[name].law for name in COMPARED}
 #: The compared constants that move with mu (c1, c2, lambda/d): a mu exists at which each equals the paper's.
 SCALABLE = tuple(name for name in COMPARED if CONSTANTS[name].mu_power not in (0, None))
-
-
-def mu_factor(power, ratio, beta):
-    """The factor mu/mu0 to a constant's power (:attr:`stickslip.constants.Constant.mu_power`), per mu.
-
-    ``ratio`` is mu/mu0 (array), ``beta`` the curve's beta (for mu^(2 - beta)).
-    """
-    if power == 0:
-        return np.ones_like(ratio)
-    if power == 1:
-        return ratio
-    if power == TWO_MINUS_BETA:
-        return ratio ** (2.0 - beta)
-    raise ValueError(f"no scaling with mu for power {power!r}")
 
 
 #: Reading dimensions, in the order of a reading's name.
