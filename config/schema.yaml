@@ -2,275 +2,336 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 title: stickslip run (the paper's setup or a scan)
 description: >
   One run of the pipeline. config/config.yaml is the paper's run; every file
-  under config/scans/ is a scan with the same schema. config/README.md
-  documents each key.
+  under config/scans/ is a scan with the same schema, merged onto it. Each
+  key's description here is its documentation: the configuration reference
+  of the docs is written from this file.
 type: object
 additionalProperties: false
 properties:
   max_cpu_hours:
     description: >
-      Refuse a call whose points still to simulate would take more than this
-      many CPU-hours (estimated at the measured rates, printed at the start of
-      every call). Read from the call's config (config/config.yaml, a
-      --configfile, or --config max_cpu_hours=N); raise it to confirm a large run.
+      Largest estimated cost of a call, in CPU-hours: a call whose points
+      still to simulate would take more (at the rates the package assumes,
+      printed in the plan at the start of every call) is refused before any
+      job. Read from the call's config (config/config.yaml, a --configfile, or
+      --config max_cpu_hours=N); raise it to confirm a large run.
     type: number
     exclusiveMinimum: 0
     default: 48
   batch_seconds:
     description: >
-      Estimated seconds of simulation each simulate job (a batch of points)
-      carries at least, while there is enough work for every core (or
-      cluster job) to have one (stickslip.planning.batches). Unset: 20 on a
-      local executor, 600 on a cluster. Read from the call's config (a
-      --configfile, or --config batch_seconds=N).
+      Least estimated seconds of simulation in each simulate job (a batch of
+      points, run in one process). A call makes as many batches as cores (or
+      cluster jobs) times the largest k that leaves each batch this much,
+      never more batches than points; with less work, one batch per core
+      locally, and on a cluster as many as hold this much each (at least
+      one). Unset: 20 on a local executor, 600 on a cluster. Read from the
+      call's config (a --configfile, or --config batch_seconds=N). It changes
+      no result.
     type: number
     exclusiveMinimum: 0
   scan:
     description: >
-      Run config/scans/<scan>.yaml instead of this file ("all": every shipped
-      scan). Given on the command line: snakemake --config scan=NAME.
+      Command line only (snakemake --config scan=NAME): run the scan
+      config/scans/NAME.yaml instead of the paper's run; "all" runs every
+      shipped scan. A name, not a path.
     type: string
   name:
-    description: Name of the run; its products go to results/<name>/.
+    description: >
+      Name of the run; its products go to results/<name>/. A scan's defaults
+      to its file name; a --configfile of your own should set one.
     type: string
     pattern: "^[a-z0-9][a-z0-9_-]*$"
     default: paper
   description:
-    description: One line on what the run is for (shown in its summary).
+    description: >
+      One line on what the run is for, shown as written in its summary and
+      report (a line break inside it is refused). Not inherited by a scan.
     type: string
     default: ""
   stream:
     description: >
       Force stream version: which exact sampler turns the replicas' random
-      numbers into force nodes (stickslip.forces.STREAMS). 1, the default
-      when the key is absent: the family's own samplers, as every result
-      before version 2. 2: the table-driven sampler (stickslip.table_sampler),
-      faster (README.md, "Benchmark"). Part of every
-      point's name (_stream2 after the seed; nothing for 1) and of its seed
-      derivation, so points of the two versions are never mixed. No default
-      is filled in, so that a run without the key keeps its config as it was.
+      numbers into force nodes. 1, what a run without the key gets: each
+      family's own exact sampler, as every result made before version 2. 2:
+      one exact table-driven sampler for every family, faster;
+      config/config.yaml sets it, so every shipped run and every scan or
+      --configfile merged onto it uses it. The two give different numbers
+      from the same seed, so the version is part of every point's name
+      (_stream2 after the seed; nothing for 1) and of its seed derivation,
+      and points of the two are never mixed. No default is filled in, so
+      that a run without the key keeps its configuration as it was.
     type: integer
     enum: [1, 2]
   grid:
-    description: Values along each axis; every combination is a simulated point.
+    description: >
+      The parameter grid: each key is a list of values along one axis, and
+      every combination of values is one point, simulated once and stored
+      under results/points/ by its parameters (shared between runs). The
+      points that differ only in T' form a curve, fitted on its own; axes
+      with more than one value become dimensions of the run's dataset.
     type: object
     additionalProperties: false
     default: {}
     properties:
       T:
         description: >-
-          mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1):
-          at T' >= 1 the particle accelerates without bound (no steady state)
+          Mean rescaled tangential forces T' = T/(mu <P>), each in [0, 1):
+          at T' >= 1 the particle accelerates without bound (no steady state).
         type: array
         minItems: 1
         items: {type: number, minimum: 0, exclusiveMaximum: 1}
         default: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95]
       mu:
         description: >-
-          particle-wall friction coefficients, each in [1e-6, 1e6] (beyond,
-          the time integrals of V'^2 overflow, and below they underflow;
-          stickslip.simulation.MIN_MU and MAX_MU)
+          Particle-wall friction coefficients mu, each in [1e-6, 1e6] (beyond,
+          the time integrals of V'^2 overflow; below, they approach
+          underflow). The paper does not state mu; the paper's run takes
+          mu = mu_2 = tan 32.76 deg of Jop et al.'s glass beads.
         type: array
         minItems: 1
         items: {type: number, minimum: 1.0e-6, maximum: 1000000}
         default: [0.6438]
       distribution:
         description: >
-          Force distributions by label; each is a spec {family, parameters...,
-          truncate: [f_min, f_max], normalisation} checked by
-          stickslip.forces.make_distribution, which knows the families
-          (stickslip.families.FAMILIES; `stickslip distributions` lists them)
-          and their parameters, and names the key of a bad one.
+          Distributions of the fluctuating force's nodes, by label: each label
+          is one curve. The mapping merges by label when a scan or a
+          --configfile is merged onto config/config.yaml (null removes an
+          inherited label).
         type: object
         minProperties: 1
         propertyNames:
           description: >-
             a label names the distribution's files: letters, digits and _ . + -
-            (stickslip.grid.LABEL_PATTERN, the Snakefile's label wildcard)
           pattern: "^[A-Za-z0-9_.+-]+$"
         additionalProperties:
+          description: >
+            One distribution spec: {family: NAME, <the family's parameters>,
+            truncate: [f_min, f_max], normalisation}. The family checks its
+            own parameters and names the key of a bad one; `stickslip
+            distributions` lists the families and their defaults. The spec is
+            one value: a scan that sets a label replaces its whole spec.
           type: object
           required: [family]
           properties:
             family:
-              description: a family of stickslip.families.FAMILIES (the registry is the only list)
+              description: >-
+                The family: mueth (the paper's), exponential, uniform, gamma,
+                halfnormal, constant or empirical (a density built from your
+                own force data); `stickslip distributions` lists them with
+                their parameters.
               type: string
             truncate:
+              description: >-
+                [f_min, f_max]: keep the forces in this window, in units of
+                the untruncated unit-mean distribution, either bound null (0
+                or infinity); the truncated distribution is rescaled to unit
+                mean again. A lower cut-off gives a yield stress.
               type: array
               minItems: 2
               maxItems: 2
               items: {type: [number, "null"]}
             normalisation:
               description: >
-                unit-mean (rescale the nodes to unit mean) or as-written (the
-                density as written, P' relative to 1: the paper's "P_ave" read
-                as the unit of f rather than the mean)
+                unit-mean (the default: the nodes rescaled to unit mean, so T'
+                = 1 is the Coulomb limit) or as-written (the density as
+                written, P' = f: the paper's "P_ave" read as the unit of f
+                rather than the mean). Both draw the same raw variates from
+                the same seed.
               type: string
               enum: [unit-mean, as-written]
         default:
           mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
       fluctuating:
-        description: Which force fluctuates, P (normal, the paper) or T (tangential).
+        description: >-
+          Which force fluctuates: P, the normal force (the paper), or T, the
+          tangential force, whose nodes then give T'(t) = T' x node while P' = 1.
         type: array
         minItems: 1
         items: {type: string, enum: [P, T]}
         default: [P]
       integrator:
         description: >-
-          how the equation of motion is integrated: exact (event-driven, the
-          default) or euler-<dt>, forward Euler with step dt in t' (a reading
-          of the paper's unstated method)
+          How the equation of motion is integrated: exact (event-driven, no
+          time step) or euler-<dt>, forward Euler with step dt in t', rounded
+          so that steps end on the force nodes (a reading of the paper's
+          unstated method; it costs about tau/dt steps per interval).
         type: array
         minItems: 1
         items: {type: string, pattern: "^(exact|euler-[0-9.e+-]+)$"}
         default: [exact]
       tau:
         description: >-
-          rearrangement times between force nodes, in units of the relaxation
-          time, each in [1e-6, 1e6] (beyond, the time integrals of V'^2
-          overflow, and below they underflow; stickslip.simulation.MIN_TAU
-          and MAX_TAU)
+          Rearrangement times between force nodes, in relaxation times
+          sqrt(m d/<P>) (1 in the paper), each in [1e-6, 1e6] (beyond, the
+          time integrals of V'^2 overflow; below, they approach underflow).
         type: array
         minItems: 1
         items: {type: number, minimum: 1.0e-6, maximum: 1000000}
         default: [1.0]
       intervals:
-        description: Rearrangement intervals averaged over per replica (after the burn-in).
+        description: >-
+          Rearrangement intervals averaged over per replica, after the
+          burn-in; the standard errors shrink as one over its square root.
         type: array
         minItems: 1
         items: {type: integer, minimum: 1}
         default: [4000000]
       burn_in:
-        description: Leading intervals discarded per replica (the run starts at rest).
+        description: Leading intervals discarded per replica (each replica starts at rest).
         type: array
         minItems: 1
         items: {type: integer, minimum: 0}
         default: [1000]
       replicas:
         description: >-
-          independent replicas per point, at least 2 (standard errors come from
-          their spread; stickslip.statistics.MIN_REPLICAS, as `stickslip simulate --replicas`)
+          Independent replicas per point, at least 2: the standard errors and
+          the bootstrap intervals come from their spread. Groups of up to 16
+          are integrated side by side.
         type: array
         minItems: 1
         items: {type: integer, minimum: 2}
         default: [16]
       seed:
         description: >-
-          base seeds, each in [0, 2**63 - 1] (stored as 64-bit NetCDF
-          attributes); replica streams derive from (seed, distribution, replica)
+          Base seeds, each in [0, 2**63 - 1] (stored as 64-bit NetCDF
+          attributes). A replica's forces derive from (seed, distribution,
+          replica) and the run's stream only, so every T' and mu of a replica
+          sees the same forces.
         type: array
         minItems: 1
         items: {type: integer, minimum: 0, maximum: 9223372036854775807}
         default: [20080101]
   simulate:
-    description: How the simulate jobs run (not what they compute; no point depends on it).
+    description: How the simulate jobs run, not what they compute (no point depends on it).
     type: object
     additionalProperties: false
     default: {}
     properties:
       threads:
         description: >-
-          threads of each simulate job, its replicas running in parallel
-          (bit-identical to one thread); the rule takes the largest over the
-          runs of an invocation, Snakemake caps it at --cores, and on SLURM it
-          is the job's --cpus-per-task
+          Threads of each simulate job (a batch of points, one after
+          another): a point's replicas run on them in parallel, bit-identical
+          to one thread. Each thread integrates up to 16 replicas side by
+          side, so threads pay off only with more replicas than that. The rule
+          takes the largest value over the runs of a call; Snakemake caps it
+          at --cores, on SLURM it is the job's --cpus-per-task, and snakemake
+          --set-threads simulate=N overrides it for one call.
         type: integer
         minimum: 1
         default: 1
   fit:
+    description: >-
+      The fits of the paper's laws to each curve (eq1, eq2, the Navier slip
+      length), with 95 % replica-bootstrap intervals.
     type: object
     additionalProperties: false
     default: {}
     properties:
       T_min:
-        description: Smallest T' used by the fits.
+        description: Smallest T' the fits use (at least three points must lie in [T_min, T_max]).
         type: number
         minimum: 0
         exclusiveMaximum: 1
         default: 0.0
       T_max:
-        description: Largest T' used by the fits.
+        description: Largest T' the fits use.
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
         default: 0.999
       bootstrap:
-        description: Bootstrap resamples of the replicas for the 95 % intervals.
+        description: Bootstrap resamples of the replicas for the fits' 95 % intervals.
         type: integer
         minimum: 20
         default: 1000
       seed:
-        description: Seed of the bootstrap, in [0, 2**63 - 1].
+        description: Seed of the fits' bootstrap, in [0, 2**63 - 1].
         type: integer
         minimum: 0
         maximum: 9223372036854775807
         default: 0
       estimator:
         description: >-
-          estimator of <V'> and theta': time (time averages), nodes (V'
-          sampled at the force nodes) or sliding (averages over the time
-          spent sliding)
+          Estimator of <V'> and theta' the fits use: time (time averages over
+          the run), nodes (V' sampled at the force nodes, once per
+          rearrangement) or sliding (averages over the time spent sliding).
+          One simulation gives all three, so changing it reruns the fits, not
+          the simulations.
         type: string
         enum: [time, nodes, sliding]
         default: time
       mu_s:
         description: >
-          mu_s of mu(I); T'_Y = mu_s/mu in the fixed-yield Navier fit and in
-          figure 4. null: Jop et al. glass beads, tan 20.9 deg.
+          mu_s of the mu(I) rheology: the yield T'_Y = mu_s/mu of the
+          fixed-yield Navier fit and of figure 4. null: Jop et al.'s glass
+          beads, tan 20.9 deg.
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
       mu_2:
-        description: "mu_2 of mu(I), for figure 4. null: Jop et al. glass beads, tan 32.76 deg."
+        description: "mu_2 of the mu(I) rheology, for figure 4. null: Jop et al.'s glass beads, tan 32.76 deg."
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
   trace:
-    description: The short trajectory of figure 2, for the first value of every other axis.
+    description: The short trajectory of figure 2, at the first value of every grid axis but T'.
     type: object
     additionalProperties: false
     default: {}
     properties:
       T:
+        description: The T' of the trajectory.
         type: number
         minimum: 0
         exclusiveMaximum: 1
         default: 0.5
-      intervals: {type: integer, minimum: 1, maximum: 1000, default: 12}
-      burn_in: {type: integer, minimum: 0, default: 1000}
-      replica: {type: integer, minimum: 0, maximum: 9223372036854775807, default: 0}
-      samples_per_interval: {type: integer, minimum: 2, maximum: 10000, default: 400}
+      intervals: {description: "Rearrangement intervals shown.", type: integer, minimum: 1, maximum: 1000, default: 12}
+      burn_in: {description: "Intervals run before those shown (from rest).", type: integer, minimum: 0, default: 1000}
+      replica: {description: "The replica whose forces drive it, in [0, 2**63 - 1].", type: integer, minimum: 0, maximum: 9223372036854775807, default: 0}
+      samples_per_interval: {description: "Times per interval at which V'(t) is evaluated exactly (the event times are added).", type: integer, minimum: 2, maximum: 10000, default: 400}
   forces:
-    description: The tabulated distributions and their sample histograms.
+    description: >-
+      The force tables (results/<run>/forces/<label>.nc: pdf, cdf, moments)
+      and the histogram of a large sample of each distribution, drawn with
+      the simulation's sampler, of the figure "forces".
     type: object
     additionalProperties: false
     default: {}
     properties:
-      sample_size: {type: integer, minimum: 1000, default: 1000000}
-      bins: {type: integer, minimum: 10, maximum: 1000, default: 80}
-      f_max: {description: "Upper end of the tabulation, in units of <P>.", type: number, exclusiveMinimum: 0, default: 5.0}
+      sample_size: {description: "Forces drawn for the histogram.", type: integer, minimum: 1000, default: 1000000}
+      bins: {description: "Histogram bins on [0, f_max].", type: integer, minimum: 10, maximum: 1000, default: 80}
+      f_max: {description: "Upper end of the table and the histogram, in units of <P>.", type: number, exclusiveMinimum: 0, default: 5.0}
       seed: {description: "Seed of the sample, in [0, 2**63 - 1].", type: integer, minimum: 0, maximum: 9223372036854775807, default: 0}
   summary:
-    description: Scan checks beyond the per-curve fits.
+    description: Checks a scan's summary (results/<scan>/summary.md) makes beyond the per-curve fits.
     type: object
     additionalProperties: false
     default: {}
     properties:
       coulomb_limit:
-        description: Compare <V'>(1 - T') with its T' -> 1 limit mu tau sigma^2 / 2.
+        description: >-
+          Compare <V'>(1 - T') with its exact T' -> 1 limit mu tau sigma^2 / 2
+          (sigma^2 the variance of the force), in the summary and the figure
+          coulomb_limit.
         type: boolean
         default: false
   limits:
     description: >
-      The exact limits of the wall law (stickslip.limits): local exponents of
-      <V'>(T') and theta'(<V'>) against the small-force powers, eq1 at T' -> 1,
-      and eq1 against a law that honours both limits.
+      The exact limits of the wall law: the local exponents d ln<V'>/d ln T'
+      and d ln theta'/d ln<V'> between consecutive T' against the predicted
+      small-T' powers (from the force density's small-force exponent), how
+      far eq1 is from the exact T' -> 1 limit, and eq1 against laws exact at
+      both ends with as many fitted constants.
     type: object
     additionalProperties: false
     default: {}
     properties:
       enabled:
-        description: Write results/<run>/limits.{md,json,nc} and the figures local_exponents, limits_law.
+        description: >-
+          Write results/<run>/limits.{md,json,nc} and the figures
+          local_exponents and limits_law. The paper's run enables it, so every
+          scan does unless it says limits: {enabled: false}.
         type: boolean
         default: false
       window:
@@ -281,29 +342,32 @@ properties:
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
         default: [0.2, 0.8]
       bootstrap:
-        description: Bootstrap resamples of the replicas for the local exponents.
+        description: Bootstrap resamples of the replicas for the local exponents' intervals.
         type: integer
         minimum: 20
         default: 1000
       seed:
-        description: Seed of that bootstrap, in [0, 2**63 - 1].
+        description: Seed of the local exponents' bootstrap, in [0, 2**63 - 1].
         type: integer
         minimum: 0
         maximum: 9223372036854775807
         default: 0
   reconcile:
     description: >
-      The readings of the paper's unstated method crossed with the fit
-      conventions (stickslip.reconcile): every curve of the run (force
-      normalisation, integrator, ...) under every estimator, T' window and
-      T' grid, ranked by how many of the paper's five constants round to
-      its values at the best mu.
+      The reconciliation with the paper: every curve of the run (a force
+      normalisation, an integrator, ...) fitted under every estimator, T'
+      grid, T' window and fit convention is a reading of the paper's
+      unstated method; the readings are ranked by how many of the paper's
+      five constants round to its values at the best mu, then by the
+      distance to them in rounding units.
     type: object
     additionalProperties: false
     default: {}
     properties:
       enabled:
-        description: Write results/<run>/reconcile.{md,json,nc,csv} and the figure reconcile_constants.
+        description: >-
+          Write results/<run>/reconcile.{md,json,nc,csv} and the figure
+          reconcile_constants (config/scans/reconcile.yaml enables it).
         type: boolean
         default: false
       estimators:
@@ -314,7 +378,7 @@ properties:
         items: {type: string, enum: [time, nodes, sliding]}
         default: [time, nodes, sliding]
       windows:
-        description: "T' windows [T_min, T_max] of the fits to cross."
+        description: "T' windows [T_min, T_max] of the fits to cross; each must keep at least 4 T' of every T' grid."
         type: array
         minItems: 1
         items:
@@ -326,11 +390,12 @@ properties:
       T_grids:
         description: >
           Named subsets of grid.T to cross (the whole grid is always one of
-          them, named "all"); each value must be in grid.T. A name is letters,
-          digits and _ . + - (it goes into file contents, tables and reports).
+          them, named "all"). A name is letters, digits and _ . + - (it goes
+          into file contents, tables and reports).
         type: object
         propertyNames: {pattern: "^[A-Za-z0-9_.+-]+$"}
         additionalProperties:
+          description: "One T' grid: at least three T', each of them in grid.T."
           type: array
           minItems: 3
           items: {type: number, minimum: 0, exclusiveMaximum: 1}
@@ -338,7 +403,8 @@ properties:
       bootstrap:
         description: >
           Bootstrap resamples of the replicas per fit of a reported reading
-          (the ranking itself is on point estimates).
+          (the ranking itself is on point estimates; ties are judged on this
+          bootstrap's spread).
         type: integer
         minimum: 20
         default: 400
@@ -350,28 +416,31 @@ properties:
         minimum: 1
         default: 10
       seed:
-        description: Seed of the bootstrap, in [0, 2**63 - 1].
+        description: Seed of the reconciliation's bootstrap, in [0, 2**63 - 1].
         type: integer
         minimum: 0
         maximum: 9223372036854775807
         default: 0
       mu_range:
-        description: "The mu searched for the best match, [low, high], log-spaced."
+        description: "The mu searched for each reading's best match, [low, high]: 2001 log-spaced values."
         type: array
         minItems: 2
         maxItems: 2
         items: {type: number, exclusiveMinimum: 0}
         default: [0.05, 5.0]
   compare:
-    description: The comparison with the paper.
+    description: What the run's comparison with the paper (results/<run>/comparison.md) names.
     type: object
     additionalProperties: false
     default: {}
     properties:
       reconciliation:
         description: >
-          Name of the run (a scan in config/scans/ with reconcile.enabled)
-          whose best reading the comparison names; null: none.
+          Name of a scan in config/scans/ with reconcile.enabled: the
+          comparison then names that scan's best reading and what stays
+          unexplained, and the scan runs with this run. null: none. The
+          paper's run names reconcile; neither a scan nor a --configfile
+          inherits it.
         type: [string, "null"]
         pattern: "^[a-z0-9][a-z0-9_-]*$"
         default: null
