@@ -6,7 +6,7 @@
 # points of the paper's run and of the distributions and fluctuating-force
 # scans. The relaxation time of the walk, sigma^2/(1 - T')^2 <= 1e4
 # intervals, is far below the 4e6 averaged over.
-# Only what differs from config/config.yaml (merged onto it; config/README.md).
+# Only what differs from config/config.yaml (merged onto it; docs/guide/scans.md).
 description: >
   T' up to 0.99 for the default and exponential forces, P and T fluctuating,
   against the exact limit <V'>(1 - T') -> mu sigma^2 / 2.

@@ -3,11 +3,11 @@
 # LOWER cut-off P' >= p_min stops all sliding for T' < p_min; with T
 # fluctuating (T'(t) = T' X, P' = 1) an UPPER cut-off X <= x_max does so for
 # T' < 1/x_max. The other combinations give no yield. Truncation bounds are in
-# units of the untruncated mean (config/README.md); the predicted yields in
+# units of the untruncated mean (docs/guide/forces.md); the predicted yields in
 # final units are, for P: 0.176 ([0.2, -]) and 0.372 ([0.5, -]); for T:
 # 0.311 ([-, 3]) and 0.399 ([-, 2]). T' sits half-way between them.
 # Fewer intervals than the paper: the yield needs only sliding or not.
-# Only what differs from config/config.yaml (merged onto it; config/README.md).
+# Only what differs from config/config.yaml (merged onto it; docs/guide/scans.md).
 description: >
   The default distribution truncated at a lower (0.2, 0.5) and at an upper
   (3, 2) cut-off, with P and with T fluctuating; measured yield T' (no

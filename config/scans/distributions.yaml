@@ -3,7 +3,7 @@
 # (Mueth et al., inherited from config/config.yaml) against four other
 # unit-mean distributions; the default curve is the paper's run (same points,
 # results/points/ shared).
-# Only what differs from config/config.yaml (merged onto it; config/README.md).
+# Only what differs from config/config.yaml (merged onto it; docs/guide/scans.md).
 description: >
   The default force distribution (Mueth et al.) against exponential, uniform,
   gamma and half-normal forces of unit mean; P fluctuating, the paper's

@@ -11,7 +11,7 @@
 # from 10^4 samples are 4-8 % below Mueth's at T' = 0.1 and 2 % at T' = 0.5,
 # each within 1.5 standard errors of the data (its variance: 0.632 against
 # 0.639). The empirical route reproduces the data; more data would tighten it.
-# Only what differs from config/config.yaml (merged onto it; config/README.md).
+# Only what differs from config/config.yaml (merged onto it; docs/guide/scans.md).
 description: >
   The Mueth density against an empirical density built from 10^4 samples of
   it (config/data/mueth-samples.txt): does the empirical route reproduce the

@@ -3,7 +3,7 @@
 # (free yield) scale as mu and c2 as mu^(2 - beta); the summary checks it.
 # mu = 0.6438 is the paper's run (shared points). mu stays above mu_s of
 # Jop et al. (0.38) so that the fixed-yield Navier fit has T'_Y < 1.
-# Only what differs from config/config.yaml (merged onto it; config/README.md).
+# Only what differs from config/config.yaml (merged onto it; docs/guide/scans.md).
 description: >
   Three friction coefficients, the paper's 0.6438 among them; checks that
   alpha and beta stay and c1, lambda/d and c2 scale as mu, mu and mu^(2-beta).

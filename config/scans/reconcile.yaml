@@ -1,5 +1,5 @@
-# The reconciliation with the paper (stickslip.reconcile; config/README.md,
-# "reconcile"). The paper does not say how it normalised the force (by its
+# The reconciliation with the paper (stickslip.reconcile; docs/guide/reconciliation.md,
+# and schema.yaml, reconcile). The paper does not say how it normalised the force (by its
 # mean, 0.97705 for its Mueth parameters, or by the unit of f as written),
 # how it integrated, how it averaged, on which T' grid and window it fitted,
 # nor in which residual space: each curve here is one reading of the
@@ -11,7 +11,7 @@
 # 100 steps per interval. Every curve here has 16 x 10^6 intervals per point,
 # a quarter of the paper run's: its relative standard errors are twice the
 # paper run's (see reconcile.md).
-# Only what differs from config/config.yaml (merged onto it; config/README.md):
+# Only what differs from config/config.yaml (merged onto it; docs/guide/scans.md):
 # the inherited mueth curve is removed (null) and named by its reading instead.
 description: >
   The readings of the paper's unstated method: force normalised to unit

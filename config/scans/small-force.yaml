@@ -8,7 +8,7 @@
 # point size: measured relative SE of <V'> at T' = 0.01 is about 1 % for
 # Mueth and exponential forces, 13 % for gamma(2), whose pair events are
 # expected only a few times in 16 x 4e6 intervals at T' = 0.01 (limits.md).
-# Only what differs from config/config.yaml (merged onto it; config/README.md).
+# Only what differs from config/config.yaml (merged onto it; docs/guide/scans.md).
 description: >
   T' from 0.01 to 0.95, dense at small T', for Mueth, exponential and
   gamma(2) forces: local exponents against the small-force powers, and a

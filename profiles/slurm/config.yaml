@@ -4,7 +4,7 @@
 #   PATH=$PWD/.venv/bin:$PATH snakemake --profile profiles/slurm ...
 #
 # (or STICKSLIP_EXTRAS=cluster python3 scripts/in_venv.py snakemake --profile
-# profiles/slurm ...; README, "Running on a cluster").
+# profiles/slurm ...; docs/guide/cluster.md).
 #
 # Works as is on the single-node CI cluster of .ci/slurm/setup.sh
 # (partition "debug", no accounting database).  On a real cluster copy this
@@ -62,7 +62,7 @@ default-resources:
 # and a call of N CPU-hours makes about N * 6 jobs: a multiple of `jobs:`
 # (below) when there is work for that many, else as many as hold 600 s each
 # (at least one). Each point inside a batch runs on the rule's
-# threads (simulate.threads, config/README.md).
+# threads (simulate.threads, config/schema.yaml).
 # EDIT: --config batch_seconds=N for longer (or shorter) jobs.
 
 # The threads of every job, simulate included, are capped at --cores of the
