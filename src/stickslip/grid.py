@@ -163,6 +163,18 @@ class Point:
         return cls(**values, stream=check_stream(stream, key=f"point stream {suffix!r}"))
 
 
+#: Past this many values a numeric axis is shown by its first and last ones in a run's description.
+DESCRIBED_VALUES = 6
+
+
+def _listed_values(values, shorten: bool) -> str:
+    """An axis's values, comma-separated; a long numeric one as ``a, b, c, …, z (N values)``."""
+    shown = [format_value(v) for v in values]
+    if shorten and len(shown) > DESCRIBED_VALUES:
+        return f"{', '.join(shown[:3])}, …, {shown[-1]} ({len(shown)} values)"
+    return ", ".join(shown)
+
+
 class RunGrid:
     """The validated grid of one run.
 
@@ -226,7 +238,7 @@ class RunGrid:
         """
         axes = [axis for axis in CURVE_AXES if axis == "distribution" or axis in self.curve_dims]
         n = len(self.curves())
-        values = "; ".join(f"{axis} {', '.join(format_value(v) for v in self.axes[axis])}" for axis in axes)
+        values = "; ".join(f"{axis} {_listed_values(self.axes[axis], axis != 'distribution')}" for axis in axes)
         return f"{n} curve{'' if n == 1 else 's'} ({values})"
 
     def points(self) -> list[Point]:
