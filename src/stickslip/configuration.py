@@ -555,8 +555,16 @@ def runs_and_reasons(
         if wanted not in runs:
             path = Path(config_dir) / "scans" / f"{wanted}.yaml"
             if not path.is_file():
+                # Snakemake reads a value nested in --config as text, so `null` arrives as a name.
+                text_null = wanted in ("null", "none")
                 raise ConfigError(
                     f"{sources[name]}: compare.reconciliation = {wanted!r}: there is no config/scans/{wanted}.yaml"
+                    + (
+                        " (--config reads a nested value as text: to compare with no reconciliation, give "
+                        "`compare: {reconciliation: null}` in a --configfile)"
+                        if text_null
+                        else ""
+                    )
                 )
             ((source, raw),) = selected_runs({"scan": wanted}, config_dir)
             grid = check_run(raw, schema, source)
