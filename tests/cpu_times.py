@@ -1,0 +1,79 @@
+"""The CPU seconds of each test, on request (``-p cpu_times``): what the suite's time is spent on.
+
+The machine the suite runs on is often shared, so wall times say as much
+about the neighbours as about a test. This plugin records, for each test
+phase (setup, call, teardown), the user + system CPU seconds of the test
+process and of the processes it waited for (Snakemake and its jobs), and
+prints the costliest at the end, with the session's total. Under
+pytest-xdist each worker measures its own tests and sends the figures to
+the controller with the test's report.
+
+Only waited-for children count (``RUSAGE_CHILDREN``, and the Snakemake calls
+that ``runs.SnakemakeServer`` forked, which it counts): a process the test
+starts and does not wait for is not measured.
+"""
+
+from __future__ import annotations
+
+import resource
+import sys
+
+import pytest
+
+#: How many of the costliest test phases to print.
+SHOWN = 30
+
+
+def cpu_seconds() -> float:
+    """User + system CPU seconds of this process and of its waited-for children so far."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    # The Snakemake calls forked by runs.SnakemakeServer are its children, not ours: it counts them.
+    runs = sys.modules.get("runs")
+    forked = runs.SnakemakeServer.cpu_seconds if runs is not None and hasattr(runs, "SnakemakeServer") else 0.0
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime + forked
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_makereport(item, call):
+    report = yield
+    started = getattr(item, "_cpu_started", None)
+    if started is not None:
+        report.user_properties.append(("cpu_seconds", cpu_seconds() - started))
+    return report
+
+
+def _start(item):
+    item._cpu_started = cpu_seconds()
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item):
+    _start(item)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_call(item):
+    _start(item)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_teardown(item):
+    _start(item)
+
+
+_MEASURED: list[tuple[float, str, str]] = []
+
+
+def pytest_runtest_logreport(report):
+    for key, value in report.user_properties:
+        if key == "cpu_seconds":
+            _MEASURED.append((value, report.when, report.nodeid))
+
+
+def pytest_terminal_summary(terminalreporter):
+    if not _MEASURED:
+        return
+    total = sum(seconds for seconds, _, _ in _MEASURED)
+    terminalreporter.write_sep("=", f"CPU seconds per test phase (total {total:.1f} s)")
+    for seconds, when, nodeid in sorted(_MEASURED, reverse=True)[:SHOWN]:
+        terminalreporter.write_line(f"{seconds:8.1f}s {when:<8} {nodeid}")
