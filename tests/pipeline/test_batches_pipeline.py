@@ -6,7 +6,7 @@ import shutil
 
 import numpy as np
 import pytest
-from runs import copy_sources, copy_workflow, jobs_planned, snakemake
+from runs import copy_sources, copy_workflow, job_counts, jobs_planned, snakemake
 
 from stickslip.io import read_dataset
 
@@ -25,9 +25,9 @@ def test_the_dataset_is_the_same_however_the_points_are_batched(tiny_run, tmp_pa
     workdir = copy_workflow(tmp_path)
     # One value each for --config and --configfile, which take several and would swallow the target.
     args = ("--cores", cores, f"--config=batch_seconds={batch_seconds}", CONFIG, DATASET)
-    planned = jobs_planned(workdir, *args)
-    assert (planned["simulate"], planned["points"]) == (batches, N_POINTS)
-    snakemake(workdir, *args)
+    # What the run executes is what it planned: the job table it prints before its first job.
+    ran = job_counts(snakemake(workdir, "--quiet", "rules", *args))
+    assert (ran["simulate"], ran["points"]) == (batches, N_POINTS)
     assert len(list((workdir / "results/logs/batches").glob("*.log"))) == batches
     expected, found = read_dataset(tiny_run / DATASET), read_dataset(workdir / DATASET)
     assert set(expected.data_vars) == set(found.data_vars)

@@ -14,7 +14,7 @@ import pytest
 import xarray as xr
 import yaml
 from bad_configs import BAD_CONFIGS_THROUGH_SNAKEMAKE
-from runs import REPO, TINY_REPORT, built_once, copy_workflow, jobs_planned, snakemake
+from runs import REPO, TINY_REPORT, built_once, copy_workflow, job_counts, jobs_planned, snakemake
 
 FIGURES = ["fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces"]
 
@@ -177,9 +177,9 @@ def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_wr
     # A killed Snakemake leaves its lock behind; --unlock is the documented way on.
     if signal_ == signal.SIGKILL:
         snakemake(killed, "--unlock", "--configfile", "config/slow.yaml")
-    # The rerun simulates only the points the interrupted batches did not finish.
-    assert jobs_planned(killed, *args)["points"] == 4 - len(written)
-    snakemake(killed, *args)
+    # The rerun simulates only the points the interrupted batches did not finish (what it executes
+    # is what it planned: the job table it prints before its first job).
+    assert job_counts(snakemake(killed, "--quiet", "rules", *args))["points"] == 4 - len(written)
     with xr.open_dataset(slow_run / target) as a, xr.open_dataset(killed / target) as b:
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values)

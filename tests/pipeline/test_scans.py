@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from runs import built_once, copy_run, copy_sources, copy_workflow, jobs_planned, snakemake
+from runs import built_once, copy_run, copy_sources, copy_workflow, job_counts, jobs_planned, snakemake
 
 from stickslip import laws
 
@@ -226,12 +226,13 @@ def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(sca
     # Here incrementally and on one core; the fixture ran tiny-a at once on two.
     workdir = copy_workflow(tmp_path / "incremental")
     target = "results/tiny-a/summary.json"
-    write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.6, 0.8]))  # the fits need three
-    run(workdir, "tiny-a", target, cores=1)
+    # The points of three T' and their dataset: what the fits and the summary of four are computed from.
+    write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.6, 0.8]))
+    run(workdir, "tiny-a", "results/tiny-a/dataset.nc", cores=1)
     write_scan(workdir, SCAN_A)
-    planned = plan(workdir, "tiny-a", target)
-    assert planned["points"] == 2  # T' = 0.4 for each of the two distributions
-    run(workdir, "tiny-a", target, cores=1)
+    # What the run executes is what it planned: the job table it prints before its first job.
+    ran = job_counts(snakemake(workdir, "--quiet", "rules", "--config", "scan=tiny-a", "--cores", "1", target))
+    assert ran["points"] == 2  # T' = 0.4 for each of the two distributions
 
     at_once = scanned["workdir"]
     for name in ("dataset.nc", "fits.nc", "summary.nc"):

@@ -6,7 +6,7 @@ import sys
 
 import numpy as np
 import yaml
-from runs import REPO, copy_workflow, jobs_planned, jobs_run, snakemake
+from runs import REPO, copy_workflow, job_counts, jobs_planned, jobs_run, snakemake
 
 from stickslip import integrity
 from stickslip.io import read_dataset
@@ -93,13 +93,10 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     assert removed.returncode == 0 and not point.exists() and not integrity.checksum_path(point).exists()
     assert _python_m_stickslip(run, "verify").returncode == 0
 
-    # The next run that needs the point re-simulates exactly it, to the same numbers.
-    assert jobs_planned(run, CONFIG, DATASET, "--forcerun", "aggregate") == {
-        "aggregate": 1,
-        "simulate": 1,
-        "points": 1,
-    }
-    snakemake(run, DATASET, "--cores", "2", CONFIG, "--forcerun", "aggregate")
+    # The next run that needs the point re-simulates exactly it, to the same numbers (what the run
+    # executes is what it planned: the job table it prints before its first job).
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2", "--forcerun", "aggregate")
+    assert job_counts(ran) == {"aggregate": 1, "simulate": 1, "points": 1}
     after = read_dataset(run / DATASET)
     for name in before.data_vars:
         assert np.array_equal(before[name].values, after[name].values, equal_nan=True), name
