@@ -77,3 +77,9 @@ def pytest_terminal_summary(terminalreporter):
     terminalreporter.write_sep("=", f"CPU seconds per test phase (total {total:.1f} s)")
     for seconds, when, nodeid in sorted(_MEASURED, reverse=True)[:SHOWN]:
         terminalreporter.write_line(f"{seconds:8.1f}s {when:<8} {nodeid}")
+    by_file: dict[str, float] = {}
+    for seconds, _, nodeid in _MEASURED:
+        by_file[nodeid.split("::")[0]] = by_file.get(nodeid.split("::")[0], 0.0) + seconds
+    terminalreporter.write_sep("-", "CPU seconds per test file")
+    for path, seconds in sorted(by_file.items(), key=lambda item: -item[1])[:SHOWN]:
+        terminalreporter.write_line(f"{seconds:8.1f}s {path}")
