@@ -143,30 +143,41 @@ def slow_run(tmp_path_factory):
     return built_once(tmp_path_factory, "slow", lambda workdir: snakemake(_slow_workflow(workdir), *SLOW_ARGS))
 
 
-@pytest.mark.parametrize("signal_", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
-def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_written_file(slow_run, tmp_path, signal_):
-    target, args = SLOW_DATASET, SLOW_ARGS
-    killed = _slow_workflow(tmp_path / "killed")
+def _finished_points(workdir):
+    return [path for path in (workdir / "results/points").rglob("T*.nc") if not path.name.startswith(".")]
+
+
+def _interrupted_run(workdir, signal_):
+    """The slow run in ``workdir``, sent ``signal_`` once its first point is written; its exit status."""
     process = subprocess.Popen(
-        [sys.executable, "-m", "snakemake", *args],
-        cwd=killed,
+        [sys.executable, "-m", "snakemake", *SLOW_ARGS],
+        cwd=_slow_workflow(workdir),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
-
-    def finished_points():
-        return [path for path in (killed / "results/points").rglob("T*.nc") if not path.name.startswith(".")]
-
     deadline = time.monotonic() + 120
-    while not finished_points():
+    while not _finished_points(workdir):
         assert time.monotonic() < deadline and process.poll() is None, "no point was ever written"
         time.sleep(0.05)
     # The first point of a batch is written; its second is under way.
     os.killpg(process.pid, signal_)
-    process.wait(timeout=60)
-    assert not (killed / target).exists()
-    written = finished_points()
+    return process.wait(timeout=60)
+
+
+@pytest.mark.parametrize("signal_", [signal.SIGINT, signal.SIGKILL], ids=["SIGINT", "SIGKILL"])
+def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_written_file(slow_run, tmp_path, signal_):
+    target, args = SLOW_DATASET, SLOW_ARGS
+    # Snakemake's console handler drops a KeyboardInterrupt that arrives while it writes a line
+    # (snakemake.logging), and the run then goes on to the end, exit status 0: such a run was
+    # never interrupted, so the interruption is tried again on a fresh copy.
+    for attempt in range(3):
+        killed = tmp_path / f"killed-{attempt}"
+        returncode = _interrupted_run(killed, signal_)
+        if not (signal_ == signal.SIGINT and returncode == 0):
+            break
+    assert returncode != 0 and not (killed / target).exists()
+    written = _finished_points(killed)
     assert 1 <= len(written) < 4
     for path in (killed / "results").rglob("*.nc"):
         if not path.name.startswith("."):  # a finished file must open
