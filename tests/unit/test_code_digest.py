@@ -70,7 +70,7 @@ def test_an_edit_changes_exactly_the_digests_of_scripts_that_load_it(tmp_path):
         before = digests()
         with open(package / f"{edited}.py", "a") as handle:
             handle.write("# edited\n")
-        provenance._imports_of_file.cache_clear()
+        provenance._imports_of_module.cache_clear()
         after = digests()
         assert {name for name in scripts if before[name] != after[name]} == expect_changed, edited
 
@@ -84,3 +84,95 @@ def test_every_rule_with_a_script_passes_its_code_digest():
             script = re.search(r'script:\s+"\.\./scripts/(\w+)\.py"', body)
             if script:
                 assert f'code=code_digest(SCRIPTS / "{script.group(1)}.py")' in body, rule
+
+
+def _tree(root, files):
+    """A package folder from ``{"relative/path.py": source}``, subfolders made as needed."""
+    for relative, source in files.items():
+        path = root / relative
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(source)
+    return root
+
+
+def _staged_package(tmp_path):
+    # forces -> model -> (model.constants); analysis stands apart; forces/__init__ imports its families.
+    return _tree(
+        tmp_path / "pkg",
+        {
+            "__init__.py": "",
+            "forces/__init__.py": "from .families import F\n",
+            "forces/families.py": "from ..model import laws\nF = 1\n",
+            "model/__init__.py": "",
+            "model/laws.py": "def f():\n    from . import constants\n",
+            "model/constants.py": "C = 1\n",
+            "analysis/__init__.py": "",
+            "analysis/fitting.py": "from stickslip.model.constants import C\n",
+            "other.py": "Z = 0\n",
+        },
+    )
+
+
+def test_imported_modules_follows_subpackages_and_relative_imports(tmp_path):
+    package = _staged_package(tmp_path)
+    assert imported_modules("from stickslip.forces.families import F\n", package) == {"forces", "forces.families"}
+    assert imported_modules("import stickslip.analysis.fitting\n", package) == {"analysis", "analysis.fitting"}
+    assert imported_modules("from stickslip.forces import families\n", package) == {"forces", "forces.families"}
+    # relative imports resolve from the importing module's own package
+    assert imported_modules("from ..model import laws\n", package, "forces.families") == {"model", "model.laws"}
+    assert imported_modules("from . import constants\n", package, "model.laws") == {"model", "model.constants"}
+    # in a subpackage's __init__, `.` is that subpackage
+    assert imported_modules("from .families import F\n", package, "forces") == {"forces", "forces.families"}
+
+
+def test_closure_follows_subpackages_their_inits_and_relative_imports(tmp_path):
+    package = _staged_package(tmp_path)
+    closure = module_closure("from stickslip.forces.families import F\n", package)
+    assert closure == ["__init__", "forces", "forces.families", "model", "model.constants", "model.laws"]
+    assert module_closure("import stickslip.analysis.fitting\n", package) == [
+        "__init__",
+        "analysis",
+        "analysis.fitting",
+        "model",
+        "model.constants",
+    ]
+
+
+def test_an_edit_in_a_subpackage_changes_the_digests_of_scripts_that_load_it(tmp_path):
+    package = _staged_package(tmp_path)
+    scripts = {}
+    for name, source in {
+        "uses_forces": "from stickslip.forces.families import F\n",
+        "uses_fitting": "import stickslip.analysis.fitting\n",
+        "uses_other": "from stickslip import other\n",
+    }.items():
+        scripts[name] = tmp_path / f"{name}.py"
+        scripts[name].write_text(source)
+
+    def digests():
+        return {name: code_digest(path, package) for name, path in scripts.items()}
+
+    for edited, expect_changed in {
+        "model/constants.py": {"uses_forces", "uses_fitting"},
+        "forces/__init__.py": {"uses_forces"},
+        "model/__init__.py": {"uses_forces", "uses_fitting"},
+        "analysis/fitting.py": {"uses_fitting"},
+        "other.py": {"uses_other"},
+    }.items():
+        before = digests()
+        with open(package / edited, "a") as handle:
+            handle.write("# edited\n")
+        provenance._imports_of_module.cache_clear()
+        after = digests()
+        assert {name for name in scripts if before[name] != after[name]} == expect_changed, edited
+
+
+def test_every_module_of_the_package_is_read_by_some_closure():
+    """Each module file of the installed package, subpackages included, has a name the closure can follow."""
+    from stickslip.provenance import PACKAGE_DIR, module_file
+
+    for path in PACKAGE_DIR.rglob("*.py"):
+        relative = path.relative_to(PACKAGE_DIR).with_suffix("")
+        parts = relative.parts[:-1] if relative.name == "__init__" else relative.parts
+        name = ".".join(parts) or "__init__"
+        assert module_file(name, PACKAGE_DIR) == path, name
