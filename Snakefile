@@ -12,7 +12,7 @@ from pathlib import Path
 
 from snakemake.utils import min_version
 
-from stickslip.grid import LABEL_PATTERN, WILDCARD_CONSTRAINTS
+from stickslip.simulation.grid import LABEL_PATTERN, WILDCARD_CONSTRAINTS
 
 min_version("9.0")
 
@@ -29,7 +29,7 @@ include: "rules/common.smk"
 wildcard_constraints:
     **WILDCARD_CONSTRAINTS,
     run="[a-z0-9][a-z0-9_-]*",
-    # <run>-<k>of<n>-<digest> (stickslip.planning.Batch): never a request's name.
+    # <run>-<k>of<n>-<digest> (stickslip.workflow.planning.Batch): never a request's name.
     batch="[a-z0-9][a-z0-9_-]*",
     label=LABEL_PATTERN,
 

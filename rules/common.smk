@@ -8,13 +8,13 @@ from types import SimpleNamespace
 
 from snakemake.logging import logger as snakemake_logger
 
-from stickslip.configuration import call_config, runs_and_reasons
-from stickslip.console import finished_run
-from stickslip.console import install as install_console
-from stickslip.free_text import digest_free_text
-from stickslip.integrity import to_simulate
+from stickslip.workflow.configuration import call_config, runs_and_reasons
+from stickslip.workflow.console import finished_run
+from stickslip.workflow.console import install as install_console
+from stickslip.workflow.free_text import digest_free_text
+from stickslip.products.integrity import to_simulate
 from stickslip.io import write_text
-from stickslip.planning import (
+from stickslip.workflow.planning import (
     batch_seconds,
     batches,
     check_budget,
@@ -25,7 +25,7 @@ from stickslip.planning import (
     time_limit_minutes,
 )
 from stickslip.provenance import check_config_stamps, code_digest, dry_run, lock_dir_of, refresh_config_stamps
-from stickslip.tables import store_table, table_path
+from stickslip.forces.tables import store_table, table_path
 
 # A --configfile merges as a scan does: a null removes the key.
 CALL_CONFIG = call_config(config, workflow.config_settings.configfiles, workflow.config_settings.config)
@@ -43,7 +43,7 @@ SCRIPTS = Path(workflow.basedir) / "scripts"
 # this file, so the command line tells.
 DRY_RUN = dry_run(sys.argv[1:])
 # Compact specs: an empirical density's table is stored apart, once, under
-# its sha256 (stickslip.tables); the params, the stamps and the products
+# its sha256 (stickslip.forces.tables); the params, the stamps and the products
 # carry the sha256. Written even in a dry run, as a missing stamp is: the
 # name is the content, so writing it changes no product's verdict.
 SPEC_OF_ID = {
@@ -122,9 +122,9 @@ def intermediate_jobs(name):
 
 # Points are the unit of identity and caching (one file each, shared by the
 # runs that name it); batches are the unit of scheduling: one simulate job
-# simulates many points (stickslip.planning.batches). Where Snakemake plans,
+# simulates many points (stickslip.workflow.planning.batches). Where Snakemake plans,
 # the points still to simulate (missing, or written by other simulation code:
-# their checksum files tell, stickslip.integrity.to_simulate; a truncated one
+# their checksum files tell, stickslip.products.integrity.to_simulate; a truncated one
 # is refused here, before any job) are cut into batches; each batch's request
 # (its points) is written for a cluster job, which reads this file again.
 SIMULATION_CODE = code_digest(SCRIPTS / "simulate.py")
@@ -216,7 +216,7 @@ if workflow.is_main_process:
 
 
 def simulate_minutes(wildcards):
-    """SLURM time limit of a batch's job (stickslip.planning.time_limit_minutes)."""
+    """SLURM time limit of a batch's job (stickslip.workflow.planning.time_limit_minutes)."""
     return time_limit_minutes(batch_request(wildcards)["seconds"])
 
 
@@ -269,7 +269,7 @@ def figure_outputs(name, caption):
 
 # The part of a run's configuration each product depends on, by part name:
 # what its configuration stamp records, and what the rule's params hold (the
-# run's description as its digest: stickslip.free_text).
+# run's description as its digest: stickslip.workflow.free_text).
 CONFIG_PARTS = {
     "config": run_config,
     "dataset": dataset_config,
@@ -294,7 +294,7 @@ def config_stamp(part):
 # Only where Snakemake plans (a cluster job reads this file again, and must not
 # write), and not in a dry run. A stamp that a running call has locked is not
 # rewritten: this call is refused instead.
-# A concise console in a real run (stickslip.console): no per-job lines, a
+# A concise console in a real run (stickslip.workflow.console): no per-job lines, a
 # progress line with the time left about every tenth; errors in full.
 if workflow.is_main_process and not DRY_RUN:
     install_console(snakemake_logger)

@@ -2,7 +2,7 @@
 # checks of the paper's claims (mu scaling, yield stress, Coulomb limit), and
 # its figures.
 
-from stickslip.grid import CURVE_AXES
+from stickslip.simulation.grid import CURVE_AXES
 
 
 rule summary:

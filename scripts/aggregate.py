@@ -1,11 +1,11 @@
 """Rule aggregate: every point of a run into one self-describing dataset."""
 
-from stickslip.datasets import combine_points
-from stickslip.free_text import restore_free_text
-from stickslip.grid import RunGrid
-from stickslip.integrity import read_verified_point
+from stickslip.forces.tables import read_tables
 from stickslip.io import start_log, write_dataset
-from stickslip.tables import read_tables
+from stickslip.products.datasets import combine_points
+from stickslip.products.integrity import read_verified_point
+from stickslip.simulation.grid import RunGrid
+from stickslip.workflow.free_text import restore_free_text
 
 log = start_log(snakemake.log[0])
 config = restore_free_text(snakemake.params.config, snakemake.input.stamp)

@@ -1,10 +1,10 @@
 """Rule forces: a run's force distribution tabulated, with the histogram of a large sample."""
 
 from stickslip import provenance
-from stickslip.datasets import tabulate_distribution
-from stickslip.forces import UNMARKED_STREAM, make_distribution
+from stickslip.forces.distributions import UNMARKED_STREAM, make_distribution
+from stickslip.forces.tables import read_tables
 from stickslip.io import start_log, write_dataset
-from stickslip.tables import read_tables
+from stickslip.products.datasets import tabulate_distribution
 
 log = start_log(snakemake.log[0])
 settings = snakemake.params.settings

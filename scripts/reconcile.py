@@ -1,8 +1,8 @@
 """Rule reconcile: every curve of a run under every reading, the readings ranked against the paper's constants."""
 
 from stickslip import provenance
+from stickslip.analysis.reconciliation import reconcile_run, run_curves
 from stickslip.io import read_dataset, start_log, write_dataset, write_json, write_text
-from stickslip.reconcile import reconcile_run, run_curves
 
 log = start_log(snakemake.log[0])
 dataset = read_dataset(snakemake.input.dataset)

@@ -2,8 +2,8 @@
 
 import yaml
 
-from stickslip.free_text import restore_free_text
 from stickslip.io import start_log, write_text
+from stickslip.workflow.free_text import restore_free_text
 
 start_log(snakemake.log[0])
 config = restore_free_text(snakemake.params.config, snakemake.input.stamp)

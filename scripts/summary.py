@@ -1,8 +1,8 @@
 """Rule summary: a scan's constants along its axes and the checks of the paper's claims."""
 
 from stickslip import provenance
+from stickslip.analysis.summary import constants_table, summarize, summary_html, summary_markdown
 from stickslip.io import read_dataset, start_log, write_dataset, write_json, write_text
-from stickslip.summary import constants_table, summarize, summary_html, summary_markdown
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input.dataset)

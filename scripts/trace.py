@@ -1,10 +1,10 @@
 """Rule trace: a short recorded trajectory (figure 2)."""
 
 from stickslip import provenance
-from stickslip.forces import UNMARKED_STREAM, make_distribution
+from stickslip.forces.distributions import UNMARKED_STREAM, make_distribution
+from stickslip.forces.tables import read_tables
 from stickslip.io import start_log, write_dataset
-from stickslip.simulation import trajectory
-from stickslip.tables import read_tables
+from stickslip.simulation.replicas import trajectory
 
 log = start_log(snakemake.log[0])
 s = snakemake.params.settings

@@ -1,7 +1,7 @@
 # Used by a bare `snakemake` in this folder.
 cores: all
 rerun-incomplete: true
-# The console of a run is concise (stickslip.console): the plan, a few
+# The console of a run is concise (stickslip.workflow.console): the plan, a few
 # progress lines, and a failed job's error block with its log. Every rule is
 # a script: there is no shell command to print.
 quiet: [host]

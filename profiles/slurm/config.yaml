@@ -48,8 +48,8 @@ default-resources:
 # Per-rule sizes: none here. Every rule declares its threads and resources
 # (mem_mb, runtime) in rules/*.smk, the one place they are written, about
 # twice what its benchmark file measured (results/benchmarks/, max_rss in
-# MB). A simulate job is a batch of points (stickslip.planning.batches): its
-# runtime is stickslip.planning.time_limit_minutes, 6x its estimate and at
+# MB). A simulate job is a batch of points (stickslip.workflow.planning.batches): its
+# runtime is stickslip.workflow.planning.time_limit_minutes, 6x its estimate and at
 # least 2 minutes. The force tables, the trace, aggregate, compare, the
 # figures and the summary run where Snakemake runs (localrules).
 # EDIT (in rules/*.smk, or here with set-resources for your cluster only):
@@ -57,7 +57,7 @@ default-resources:
 
 # Batch size: one SLURM job per batch of points. Locally a batch carries at
 # least 20 s of estimated simulation; on a cluster at least 600 s
-# (stickslip.planning.CLUSTER_BATCH_SECONDS), so that queueing, the job's
+# (stickslip.workflow.planning.CLUSTER_BATCH_SECONDS), so that queueing, the job's
 # Snakemake start and the imports (a few seconds) are a small part of it,
 # and a call of N CPU-hours makes about N * 6 jobs: a multiple of `jobs:`
 # (below) when there is work for that many, else as many as hold 600 s each

@@ -19,9 +19,9 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 #: force families scipy, about 1 s that ``import stickslip`` (and a solver
 #: that only reads a wall law) should not pay.
 _EXPORTS = {
-    "simulate": "simulation",
-    "WallLaw": "wall_law",
-    "make_distribution": "forces",
+    "simulate": "simulation.replicas",
+    "WallLaw": "analysis.wall_law",
+    "make_distribution": "forces.distributions",
 }
 
 __all__ = ["WallLaw", "__version__", "make_distribution", "simulate"]

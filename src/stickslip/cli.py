@@ -8,8 +8,8 @@
     stickslip version
 
 ``python -m stickslip`` is the same command. The physics lives in the
-package (:func:`stickslip.simulation.simulate`,
-:func:`stickslip.statistics.pooled_statistics`); this module only parses
+package (:func:`stickslip.simulation.replicas.simulate`,
+:func:`stickslip.simulation.pooling.pooled_statistics`); this module only parses
 arguments and prints.
 """
 
@@ -27,9 +27,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
-from .benchmark import positive_int
 from .defaults import DEFAULT_MU, DEFAULT_STREAM, STREAMS
-from .planning import DEFAULT_MAX_CPU_HOURS
+from .workflow.benchmark import positive_int
+from .workflow.planning import DEFAULT_MAX_CPU_HOURS
 
 PROG = "stickslip"
 
@@ -41,7 +41,7 @@ EXIT_BAD_VALUE = 1
 
 
 def _checked(kind, name=None):
-    """An argparse ``type``: the text as ``kind``, then checked as :func:`stickslip.simulation.simulate` checks ``name``.
+    """An argparse ``type``: the text as ``kind``, then checked as :func:`stickslip.simulation.replicas.simulate` checks ``name``.
 
     The package's message (``name = value: reason``) becomes the option's
     error, so every bad value exits as bad syntax does.
@@ -54,7 +54,7 @@ def _checked(kind, name=None):
             raise argparse.ArgumentTypeError(f"invalid {kind.__name__} value: {text!r}") from None
         if name is None:
             return value
-        from .simulation import check_T, check_value
+        from .simulation.replicas import check_T, check_value
 
         try:
             return float(check_T(value)[0]) if name == "T" else check_value(name, value)
@@ -67,7 +67,7 @@ def _checked(kind, name=None):
 
 def _distribution_argument(text: str):
     """``--distribution`` value: a JSON mapping, or a bare family name, that makes a distribution."""
-    from .forces import make_distribution
+    from .forces.distributions import make_distribution
 
     text = text.strip()
     spec = text
@@ -101,8 +101,8 @@ def _output_argument(text: str) -> str:
 
 
 def _stream_argument(text: str) -> int:
-    """``--stream`` value: a force stream version of :data:`stickslip.forces.STREAMS`."""
-    from .forces import check_stream
+    """``--stream`` value: a force stream version of :data:`stickslip.forces.distributions.STREAMS`."""
+    from .forces.distributions import check_stream
 
     try:
         value = int(text)
@@ -116,7 +116,7 @@ def _stream_argument(text: str) -> int:
 
 def _replicas_argument(text: str) -> int:
     """``--replicas`` value: an integer of at least ``MIN_REPLICAS``, as the pipeline's ``grid.replicas``."""
-    from .statistics import MIN_REPLICAS
+    from .simulation.pooling import MIN_REPLICAS
 
     value = positive_int(text)
     if value < MIN_REPLICAS:
@@ -236,7 +236,7 @@ def _add_simulate(subparsers) -> None:
         metavar="H",
         help=(
             "refuse, before it starts, a simulation estimated to take more than H CPU-hours at the "
-            "pipeline's measured rates (stickslip.planning); raise it to confirm a long one "
+            "pipeline's measured rates (stickslip.workflow.planning); raise it to confirm a long one "
             f"(default: {DEFAULT_MAX_CPU_HOURS:g}, the pipeline's max_cpu_hours)"
         ),
     )
@@ -281,11 +281,11 @@ def _add_distributions(subparsers) -> None:
 
 
 def _add_benchmark(subparsers) -> None:
-    from . import benchmark
+    from .workflow import benchmark
 
     parser = subparsers.add_parser(
         "benchmark",
-        help="measure the speed of the exact kernel (python -m stickslip.benchmark)",
+        help="measure the speed of the exact kernel (python -m stickslip.workflow.benchmark)",
         # The module docstring's first paragraph says what is measured, the last what a user learns from it.
         description=benchmark.__doc__.split("\n\n")[0].replace("\n", " "),
         epilog=benchmark.__doc__.strip().split("\n\n")[-1].replace("\n", " "),
@@ -361,9 +361,9 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
     from .io import check_target
-    from .planning import check_cli_budget, cpu_seconds
-    from .simulation import check_parameters, simulate
-    from .statistics import pooled_statistics
+    from .simulation.pooling import pooled_statistics
+    from .simulation.replicas import check_parameters, simulate
+    from .workflow.planning import check_cli_budget, cpu_seconds
 
     # The values first, so that the estimate is made of valid ones only.
     check_parameters(
@@ -462,7 +462,7 @@ def _run_info(args, argv: Sequence[str]) -> None:
 
 
 def _run_distributions(args, argv: Sequence[str]) -> None:
-    from .forces import DEFAULT_SPEC, FAMILIES, make_distribution
+    from .forces.distributions import DEFAULT_SPEC, FAMILIES, make_distribution
 
     rows = []
     for family, family_class in FAMILIES.items():
@@ -485,8 +485,8 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
 
 
 def _run_verify(args, argv: Sequence[str]) -> int:
-    from .integrity import checksum_path, scan
     from .io import leftover_temporaries
+    from .products.integrity import checksum_path, scan
 
     if not Path(args.results, "points").is_dir():
         raise ValueError(f"results = {args.results!r}: there is no {Path(args.results, 'points')} folder")

@@ -12,7 +12,7 @@ dimension coordinates as character arrays. :func:`write_numeric_dataset` writes
 numeric datasets the same way (the same rules, from the same functions) with
 netCDF4 alone, for the processes that do not otherwise load xarray: the
 Snakemake process that plans a call (it stores empirical tables,
-:mod:`stickslip.tables`) and the batches of points.
+:mod:`stickslip.forces.tables`) and the batches of points.
 """
 
 from __future__ import annotations

@@ -100,7 +100,9 @@ def _relative_base(level: int, module: str | None, package_dir: Path) -> str | N
     return ".".join(package[: len(package) - (level - 1)])
 
 
-def imported_modules(source: str, package_dir: Path = PACKAGE_DIR, module: str | None = None) -> set[str]:
+def imported_modules(
+    source: str, package_dir: Path = PACKAGE_DIR, module: str | None = None, *, getattr_imports: bool = False
+) -> set[str]:
     """The ``stickslip`` modules that Python source imports, anywhere in it.
 
     Imports inside functions count too: a lazily imported module is code the
@@ -125,14 +127,17 @@ def imported_modules(source: str, package_dir: Path = PACKAGE_DIR, module: str |
         The name of the module ``source`` is, to resolve its relative imports
         (``from ..model import laws``); None for a script, whose relative
         imports are read as made from the package root.
+    getattr_imports : bool
+        Count the imports of a module-level ``__getattr__`` too: every module
+        the source can load, as a check of the import graph wants it.
     """
     found = set()
     # A module-level __getattr__ runs only when a name the module lacks is looked
-    # up (laws.WallLaw loads wall_law so): not code that importing the module runs.
+    # up (the package's lazy exports): not code that importing the module runs.
     body = [
         node
         for node in ast.parse(source).body
-        if not (isinstance(node, ast.FunctionDef) and node.name == "__getattr__")
+        if getattr_imports or not (isinstance(node, ast.FunctionDef) and node.name == "__getattr__")
     ]
     for node in _statements(body):
         if isinstance(node, ast.Import):

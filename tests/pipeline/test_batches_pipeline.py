@@ -40,13 +40,13 @@ def test_a_point_of_older_simulation_code_is_found_without_snakemakes_metadata(t
     copy_sources(run)
     shutil.rmtree(run / ".snakemake")
     assert jobs_planned(run, CONFIG, DATASET) == {}
-    kernel = run / "src/stickslip/dynamics.py"
+    kernel = run / "src/stickslip/model/dynamics.py"
     original = kernel.read_text()
     kernel.write_text(original + "\n# an edit of the kernel's module\n")
     planned = jobs_planned(run, CONFIG, DATASET)
     assert planned["points"] == N_POINTS and planned["aggregate"] == 1, planned
     # A figure's code is not the simulation's: its edit simulates nothing.
     kernel.write_text(original)
-    plotting = run / "src/stickslip/plotting.py"
+    plotting = run / "src/stickslip/figures/plotting.py"
     plotting.write_text(plotting.read_text() + "\n# an edit of the figures' module\n")
     assert "points" not in jobs_planned(run, CONFIG, "all")

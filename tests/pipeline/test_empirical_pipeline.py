@@ -3,7 +3,7 @@
 Snakemake reruns a job when its parameters change (their repr), and a
 distribution's spec is a parameter of every job that simulates it. The run
 config holds a data-file spec as its content (sha256 and table, not the
-file's name: stickslip.configuration), so a dry run after renaming the file
+file's name: stickslip.workflow.configuration), so a dry run after renaming the file
 plans nothing, and after editing it plans exactly the points of that
 distribution (and the run dataset that gathers them).
 """
@@ -14,7 +14,7 @@ import pytest
 import yaml
 from runs import built_once, copy_run, copy_workflow, jobs_planned, snakemake
 
-from stickslip.empirical import example_samples
+from stickslip.forces.empirical import example_samples
 
 T_VALUES = [0.2, 0.4, 0.6, 0.8]
 TARGET = "results/tiny-e/dataset.nc"

@@ -21,7 +21,7 @@ import pytest
 from runs import REPO
 
 import stickslip
-from stickslip import laws
+from stickslip.model import laws
 from stickslip.provenance import PACKAGE_DIR, module_closure
 
 SRC = REPO / "src"
@@ -107,7 +107,7 @@ def test_a_point_job_of_the_default_distribution_loads_no_xarray_pandas_or_scipy
     code = (
         "import sys\n"
         "from stickslip.io import write_numeric_dataset\n"
-        "from stickslip.simulation import simulate_dict\n"
+        "from stickslip.simulation.replicas import simulate_dict\n"
         "for stream in (1, 2):\n"
         "    point = simulate_dict([0.5], mu=0.6, intervals=1000, replicas=2, stream=stream)\n"
         f"    write_numeric_dataset(point, {str(tmp_path / 'point.nc')!r})\n"
@@ -118,32 +118,36 @@ def test_a_point_job_of_the_default_distribution_loads_no_xarray_pandas_or_scipy
     assert out.strip() == "[]", out
 
 
-def test_wall_law_is_exported_by_laws_whichever_module_is_imported_first():
-    for first in ("stickslip.wall_law", "stickslip.laws", "stickslip"):
+def test_wall_law_is_the_top_level_export_whichever_module_is_imported_first():
+    # The model's laws no longer re-export WallLaw (that closed an import cycle): stickslip.WallLaw is its one alias.
+    for first in ("stickslip.analysis.wall_law", "stickslip.model.laws", "stickslip"):
         code = (
-            f"import {first}; from stickslip.laws import WallLaw; import stickslip.laws, stickslip.wall_law; "
-            "assert stickslip.laws.WallLaw is stickslip.wall_law.WallLaw"
+            f"import {first}; from stickslip import WallLaw; import stickslip.analysis.wall_law; "
+            "assert WallLaw is stickslip.analysis.wall_law.WallLaw"
         )
         subprocess.run([sys.executable, "-c", code], check=True, cwd=REPO)
-    with pytest.raises(AttributeError, match="has no attribute 'Wall'"):
-        laws.Wall  # noqa: B018
+    with pytest.raises(AttributeError, match="has no attribute 'WallLaw'"):
+        laws.WallLaw  # noqa: B018
 
 
 def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
     # Edit the one line of alpha's record in a copy of the package, then build reports with the copy.
     package = tmp_path / "stickslip"
     shutil.copytree(os.path.dirname(stickslip.__file__), package, ignore=shutil.ignore_patterns("__pycache__"))
-    source = (package / "constants.py").read_text()
+    source = (package / "model/constants.py").read_text()
     record = 'Constant("alpha", "α", r"$\\alpha$"'
     assert source.count(record) == 1
-    (package / "constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
+    (package / "model/constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
     code = """
-from stickslip import analysis, constants, laws, limits, plotting, reconcile, render, summary
-assert constants.SYMBOLS["alpha"] == analysis.SYMBOLS["alpha"] == reconcile.SYMBOLS["alpha"] == "ALPHA"
+from stickslip.analysis import comparison, limits, reconciliation, summary
+from stickslip.model import constants, laws
+from stickslip.figures import plotting
+from stickslip import render
+assert constants.SYMBOLS["alpha"] == comparison.SYMBOLS["alpha"] == reconciliation.SYMBOLS["alpha"] == "ALPHA"
 assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"
-text = render.markdown([*analysis._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
+text = render.markdown([*comparison._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
     "n_T": 3, "T_min": 0.1, "T_max": 0.9, "alpha_half_width": 0.1, "beta_half_width": 0.2}),
-    *analysis._coulomb_limit_section({"exact": 1, "variance": 1, "alpha_c1": 1, "ratio": 1, "c1_forced": 1, "c1": 1}),
+    *comparison._coulomb_limit_section({"exact": 1, "variance": 1, "alpha_c1": 1, "ratio": 1, "c1_forced": 1, "c1": 1}),
     *limits._eq1_limit_section({"curves": []})])
 assert "α" not in text and text.count("ALPHA") == 5, text
 """

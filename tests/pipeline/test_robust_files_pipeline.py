@@ -12,8 +12,8 @@ import sys
 
 from runs import jobs_planned, snakemake
 
-from stickslip import integrity
 from stickslip.cli import main
+from stickslip.products import integrity
 
 # One value: --configfile takes several, and would swallow the targets after it.
 CONFIG = ("--configfile=config/test.yaml",)

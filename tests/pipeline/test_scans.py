@@ -18,7 +18,7 @@ import xarray as xr
 import yaml
 from runs import built_once, copy_run, copy_sources, copy_workflow, jobs_planned, snakemake
 
-from stickslip import laws
+from stickslip.model import laws
 
 T_VALUES = [0.2, 0.4, 0.6, 0.8]
 

@@ -8,8 +8,8 @@ import numpy as np
 import yaml
 from runs import REPO, copy_workflow, jobs_planned, jobs_run, snakemake
 
-from stickslip import integrity
 from stickslip.io import read_dataset
+from stickslip.products import integrity
 
 DATASET = "results/test/dataset.nc"
 FITS = "results/test/fits.json"

@@ -76,12 +76,12 @@ def test_import_stickslip_is_light_and_its_top_level_names_load_on_use():
         import json, sys
         import stickslip
         before = {_loaded(("numpy", *HEAVY))}
-        from stickslip import WallLaw, make_distribution, simulate
-        import stickslip.simulation, stickslip.forces, stickslip.wall_law
+        from stickslip import make_distribution, simulate, WallLaw
+        import stickslip.simulation.replicas, stickslip.forces.distributions, stickslip.analysis.wall_law
         print(json.dumps({{
             "before": before,
-            "same": [simulate is stickslip.simulation.simulate, make_distribution is stickslip.forces.make_distribution,
-                     WallLaw is stickslip.wall_law.WallLaw],
+            "same": [simulate is stickslip.simulation.replicas.simulate, make_distribution is stickslip.forces.distributions.make_distribution,
+                     WallLaw is stickslip.analysis.wall_law.WallLaw],
         }}))
         """
     )

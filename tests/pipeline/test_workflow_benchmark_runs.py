@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from runs import REPO
 
-from stickslip import workflow_benchmark
+from stickslip.workflow import pipeline_benchmark
 
 
 def test_plan_builds_the_graph_of_the_synthetic_scan():
-    result = workflow_benchmark.plan(REPO, 40)
+    result = pipeline_benchmark.plan(REPO, 40)
     # 40 points, one run: its analysis jobs once each, whatever the grid size.
     # The tiny points' 40 come in one batch per core (each far below batch_seconds).
     assert result["points"] == 40 and result["jobs"]["simulate"] == 1
@@ -17,7 +17,7 @@ def test_plan_builds_the_graph_of_the_synthetic_scan():
 
 
 def test_job_start_times_come_in_the_order_of_the_job():
-    (run,) = workflow_benchmark.job_start(REPO, repeat=1)
-    times = [run[mark] for mark in workflow_benchmark.JOB_MARKS]
-    assert set(run) == set(workflow_benchmark.JOB_MARKS)
+    (run,) = pipeline_benchmark.job_start(REPO, repeat=1)
+    times = [run[mark] for mark in pipeline_benchmark.JOB_MARKS]
+    assert set(run) == set(pipeline_benchmark.JOB_MARKS)
     assert 0 < times[0] and times == sorted(times) and len(set(times)) == len(times), run

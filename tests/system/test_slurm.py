@@ -13,8 +13,8 @@ import pytest
 import xarray as xr
 from runs import copy_workflow, snakemake
 
-from stickslip.grid import Point
-from stickslip.planning import point_cpu_seconds
+from stickslip.simulation.grid import Point
+from stickslip.workflow.planning import point_cpu_seconds
 
 pytestmark = pytest.mark.slurm
 
@@ -75,7 +75,7 @@ COMPARED = ("results/test/dataset.nc", "results/test/trace.nc", "results/test/fo
 def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
     # The tiny run's 4 points, with 2 cluster jobs at once and batch_seconds
     # a little below half their estimated work: 2 batches
-    # (stickslip.planning.batches), so 2 SLURM jobs of 2 points each, whose
+    # (stickslip.workflow.planning.batches), so 2 SLURM jobs of 2 points each, whose
     # cluster-side Snakemake reads its batch from the request the planning
     # call wrote; the products bit-identical to the local run's.
     n_points, slots = 4, 2

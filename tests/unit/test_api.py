@@ -16,9 +16,11 @@ import yaml
 from runs import REPO
 
 import stickslip
-from stickslip import cli, defaults, forces, simulation
-from stickslip.configuration import check_runs
+from stickslip import cli, defaults
+from stickslip.forces import distributions
 from stickslip.io import read_dataset
+from stickslip.simulation import replicas
+from stickslip.workflow.configuration import check_runs
 
 SCHEMA = REPO / "config/schema.yaml"
 TINY = ["--intervals", "300", "--burn-in", "20", "--replicas", "3", "--seed", "7"]
@@ -28,7 +30,7 @@ SUBCOMMANDS = ("simulate", "info", "distributions", "benchmark", "verify", "vers
 
 def _paper_grid():
     runs = check_runs(yaml.safe_load((REPO / "config/config.yaml").read_text()), REPO / "config", SCHEMA)
-    from stickslip.grid import RunGrid
+    from stickslip.simulation.grid import RunGrid
 
     return RunGrid(runs["paper"][0])
 
@@ -46,16 +48,16 @@ def _cli_dataset(tmp_path, *argv):
 
 def test_the_default_stream_is_that_of_every_shipped_run():
     grid = _paper_grid()
-    assert forces.DEFAULT_STREAM == simulation.DEFAULT_STREAM == grid.stream == 2
-    assert {point.stream for point in grid.points()} == {forces.DEFAULT_STREAM}
-    assert inspect.signature(stickslip.simulate).parameters["stream"].default == forces.DEFAULT_STREAM
-    assert cli.build_parser().parse_args(["simulate", "0.5"]).stream == forces.DEFAULT_STREAM
+    assert distributions.DEFAULT_STREAM == replicas.DEFAULT_STREAM == grid.stream == 2
+    assert {point.stream for point in grid.points()} == {distributions.DEFAULT_STREAM}
+    assert inspect.signature(stickslip.simulate).parameters["stream"].default == distributions.DEFAULT_STREAM
+    assert cli.build_parser().parse_args(["simulate", "0.5"]).stream == distributions.DEFAULT_STREAM
 
 
 def test_the_command_and_the_function_reproduce_a_pipeline_point_without_being_told_its_stream(tmp_path):
     grid = _paper_grid()
     # A point job's simulation (scripts/simulate.py) at the paper run's stream, fewer intervals.
-    job = simulation.simulate_dict([0.3, 0.7], mu=0.6438, stream=grid.stream, **SMALL)
+    job = replicas.simulate_dict([0.3, 0.7], mu=0.6438, stream=grid.stream, **SMALL)
     by_function = stickslip.simulate([0.3, 0.7], **SMALL)
     by_command = _cli_dataset(tmp_path)
     for ds in (by_function, by_command):
@@ -67,13 +69,13 @@ def test_the_command_and_the_function_reproduce_a_pipeline_point_without_being_t
 def test_a_stream_one_point_is_reproduced_by_asking_for_stream_one(tmp_path):
     old = stickslip.simulate([0.3, 0.7], stream=1, **SMALL)
     # What a stream-1 file always held: no force_stream attribute, the original derivation.
-    assert "force_stream" not in old.attrs and old.attrs["seed_derivation"] == simulation.SEED_DERIVATION
+    assert "force_stream" not in old.attrs and old.attrs["seed_derivation"] == replicas.SEED_DERIVATION
     by_command = _cli_dataset(tmp_path, "--stream", "1")
     np.testing.assert_array_equal(by_command["velocity_mean"].values, old["velocity_mean"].values)
     assert "force_stream" not in by_command.attrs
     assert not np.array_equal(old["velocity_mean"].values, stickslip.simulate([0.3, 0.7], **SMALL)["velocity_mean"])
     # Names do not move: a stream-1 point keeps its unsuffixed name, whatever the default.
-    from stickslip.grid import Point
+    from stickslip.simulation.grid import Point
 
     point = Point("mueth_a=3.0_b=0.75_beta=1.5", "P", "exact", 1.0, 0.6438, 10, 0, 2, 1, 0.5, stream=1)
     assert point.path.endswith("_seed1/T0.5.nc")
@@ -82,7 +84,7 @@ def test_a_stream_one_point_is_reproduced_by_asking_for_stream_one(tmp_path):
 
 def test_the_command_names_the_stream_it_drew(capsys):
     assert cli.main(["simulate", "0.5", *TINY]) == 0
-    assert f"stream {forces.DEFAULT_STREAM}" in capsys.readouterr().out.splitlines()[0]
+    assert f"stream {distributions.DEFAULT_STREAM}" in capsys.readouterr().out.splitlines()[0]
 
 
 # ---------------------------------------------------------------------------
@@ -109,7 +111,7 @@ def test_simulate_shows_its_keywords_and_documents_each():
     assert all(parameters[k].kind is inspect.Parameter.KEYWORD_ONLY for k in keywords)
     assert not any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values())
     # The same keywords and defaults as the dict form the point jobs use.
-    dict_form = inspect.signature(simulation.simulate_dict).parameters
+    dict_form = inspect.signature(replicas.simulate_dict).parameters
     assert {k: p.default for k, p in parameters.items()} == {k: p.default for k, p in dict_form.items()}
     doc = inspect.getdoc(stickslip.simulate)
     section = doc.split("Parameters\n----------\n")[1].split("Returns\n")[0]
@@ -120,9 +122,9 @@ def test_simulate_shows_its_keywords_and_documents_each():
 def test_the_public_api_is_at_the_top_level():
     from stickslip import WallLaw, make_distribution, simulate
 
-    assert simulate is simulation.simulate
-    assert make_distribution is forces.make_distribution
-    assert WallLaw is stickslip.wall_law.WallLaw
+    assert simulate is replicas.simulate
+    assert make_distribution is distributions.make_distribution
+    assert WallLaw is stickslip.analysis.wall_law.WallLaw
     assert {"simulate", "WallLaw", "make_distribution"} <= set(dir(stickslip)) & set(stickslip.__all__)
     with pytest.raises(AttributeError, match="no attribute 'simulat'"):
         stickslip.simulat  # noqa: B018
@@ -131,7 +133,7 @@ def test_the_public_api_is_at_the_top_level():
 def test_mu_has_one_default_the_paper_runs_for_the_function_and_the_command(tmp_path):
     config = yaml.safe_load((REPO / "config/config.yaml").read_text())
     assert config["grid"]["mu"] == [defaults.DEFAULT_MU]
-    for function in (stickslip.simulate, simulation.simulate_dict, simulation.trajectory):
+    for function in (stickslip.simulate, replicas.simulate_dict, replicas.trajectory):
         assert inspect.signature(function).parameters["mu"].default == defaults.DEFAULT_MU, function.__name__
     assert cli.build_parser().parse_args(["simulate", "0.5"]).mu == defaults.DEFAULT_MU
     without = stickslip.simulate([0.4], **SMALL)
@@ -139,7 +141,7 @@ def test_mu_has_one_default_the_paper_runs_for_the_function_and_the_command(tmp_
     np.testing.assert_array_equal(
         without["velocity_mean"], stickslip.simulate([0.4], mu=defaults.DEFAULT_MU, **SMALL)["velocity_mean"]
     )
-    assert simulation.trajectory(0.5, intervals=2, burn_in=0).attrs["mu"] == defaults.DEFAULT_MU
+    assert replicas.trajectory(0.5, intervals=2, burn_in=0).attrs["mu"] == defaults.DEFAULT_MU
 
 
 # ---------------------------------------------------------------------------

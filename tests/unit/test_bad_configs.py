@@ -5,7 +5,7 @@ import yaml
 from bad_configs import BAD_CONFIGS
 from runs import REPO
 
-from stickslip.configuration import ConfigError, check_runs
+from stickslip.workflow.configuration import ConfigError, check_runs
 
 
 @pytest.mark.parametrize("edit, expected", BAD_CONFIGS)

@@ -5,11 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from stickslip import integrity
-from stickslip.forces import DEFAULT_SPEC, make_distribution
-from stickslip.grid import Point, distribution_id
+from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
 from stickslip.io import read_dataset
-from stickslip.points import simulate_batch
+from stickslip.products import integrity
+from stickslip.products.points import simulate_batch
+from stickslip.simulation.grid import Point, distribution_id
 
 DISTRIBUTION = distribution_id(make_distribution(DEFAULT_SPEC))
 SPECS = {DISTRIBUTION: DEFAULT_SPEC}

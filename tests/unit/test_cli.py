@@ -7,10 +7,10 @@ import pytest
 
 from stickslip import __version__
 from stickslip.cli import main
-from stickslip.forces import FAMILIES
+from stickslip.forces.distributions import FAMILIES
 from stickslip.io import read_dataset
-from stickslip.simulation import simulate
-from stickslip.statistics import pooled_statistics
+from stickslip.simulation.pooling import pooled_statistics
+from stickslip.simulation.replicas import simulate
 
 TINY = ["--intervals", "300", "--burn-in", "20", "--replicas", "3", "--seed", "7"]
 SUBCOMMANDS = ("simulate", "info", "distributions", "benchmark", "verify", "version")

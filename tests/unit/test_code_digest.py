@@ -9,7 +9,11 @@ ROOT = Path(__file__).resolve().parents[2]
 PIPELINE_SCRIPTS = sorted(path for path in (ROOT / "scripts").glob("*.py") if path.name != "in_venv.py")
 
 
-def test_imported_modules_reads_every_import_form():
+def test_imported_modules_reads_every_import_form(tmp_path):
+    package = _tree(
+        tmp_path / "pkg",
+        {f"{name}.py": "" for name in ("__init__", "forces", "grid", "io", "laws", "fitting", "plotting", "wall_law")},
+    )
     source = """
 import stickslip
 import stickslip.forces
@@ -26,7 +30,7 @@ def lazy():
 def __getattr__(name):
     from stickslip import wall_law
 """
-    assert imported_modules(source) == {"__init__", "forces", "grid", "io", "laws", "fitting", "plotting"}
+    assert imported_modules(source, package) == {"__init__", "forces", "grid", "io", "laws", "fitting", "plotting"}
 
 
 def _package(directory, modules):

@@ -17,7 +17,14 @@ import pytest
 import yaml
 from runs import REPO
 
-from stickslip.configuration import NOT_INHERITED, ConfigError, RunSource, check_runs, merge_override, selected_runs
+from stickslip.workflow.configuration import (
+    NOT_INHERITED,
+    ConfigError,
+    RunSource,
+    check_runs,
+    merge_override,
+    selected_runs,
+)
 
 SCHEMA = REPO / "config/schema.yaml"
 BEFORE = json.loads((REPO / "tests/data/resolved_scans_8852704.json").read_text())

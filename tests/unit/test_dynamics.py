@@ -9,9 +9,9 @@ from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from stickslip import dynamics
-from stickslip.forces import DEFAULT_SPEC, STREAMS, make_distribution
-from stickslip.simulation import draw_nodes, replica_generator, simulate, trajectory
+from stickslip.forces.distributions import DEFAULT_SPEC, STREAMS, make_distribution
+from stickslip.model import dynamics
+from stickslip.simulation.replicas import draw_nodes, replica_generator, simulate, trajectory
 
 EPS = np.finfo(float).eps
 
@@ -233,7 +233,7 @@ def test_threads_give_bit_identical_results(spec, fluctuating, integrator):
     # threads than replicas; runs longer than one force batch. One thread runs
     # the 9 as one group padded with idle lanes, two as groups of 5 and 4
     # that are not padded.
-    from stickslip.simulation import CHUNK_INTERVALS, PAD_FROM
+    from stickslip.simulation.replicas import CHUNK_INTERVALS, PAD_FROM
 
     assert 5 < PAD_FROM <= 9
 
@@ -277,7 +277,7 @@ def test_each_lane_is_bit_identical_to_the_same_lane_run_alone(lanes, tangential
 
 @pytest.mark.parametrize("replicas", [[4, 0, 2], list(range(9))])
 def test_replicas_side_by_side_are_the_replicas_run_one_by_one(replicas):
-    from stickslip.simulation import LANES, PAD_FROM, run_replicas
+    from stickslip.simulation.replicas import LANES, PAD_FROM, run_replicas
 
     assert 3 < PAD_FROM <= 9  # so that three replicas run unpadded and nine padded with idle lanes
     distribution = make_distribution(DEFAULT_SPEC)
@@ -300,7 +300,7 @@ def test_kernels_release_the_gil():
 def test_batches_join_without_a_seam():
     # Runs longer than one batch must see a continuous force: the same result
     # as integrating one long node array.
-    from stickslip.simulation import CHUNK_INTERVALS, run_replicas
+    from stickslip.simulation.replicas import CHUNK_INTERVALS, run_replicas
 
     distribution = make_distribution(DEFAULT_SPEC)
     n = 2 * CHUNK_INTERVALS + 123
@@ -350,7 +350,7 @@ def test_mean_velocity_approaches_the_coulomb_limit():
     # replica's three points (a whole curve, same forces) are extrapolated
     # linearly to T' = 1; the mean intercept must match within 4 standard
     # errors of the replica spread (about 1 % of the limit here).
-    from stickslip import laws
+    from stickslip.model import laws
 
     T = np.array([0.97, 0.98, 0.99])
     replicas = 8

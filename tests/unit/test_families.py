@@ -16,11 +16,11 @@ import yaml
 from runs import REPO
 from scipy import stats
 
-from stickslip import families
-from stickslip.families import FAMILIES, Family
-from stickslip.forces import DEFAULT_SPEC, ForceDistribution, Window, make_distribution, window_of
-from stickslip.grid import distribution_id
-from stickslip.simulation import replica_generator
+from stickslip.forces import families
+from stickslip.forces.distributions import DEFAULT_SPEC, ForceDistribution, Window, make_distribution, window_of
+from stickslip.forces.families import FAMILIES, Family
+from stickslip.simulation.grid import distribution_id
+from stickslip.simulation.replicas import replica_generator
 
 #: (spec, replica) -> (distribution id, first draws of replica_generator(20080101, d, replica)) on main,
 #: force stream 1 (the default then; asked for by name since the default is the pipeline's stream 2).
@@ -155,7 +155,7 @@ def test_a_new_family_is_one_class(triangular_family):
 
 
 def test_each_family_knows_its_small_force_exponent():
-    from stickslip.limits import small_force_exponent
+    from stickslip.analysis.limits import small_force_exponent
 
     assert small_force_exponent(DEFAULT_SPEC)["k"] == 1.0
     assert small_force_exponent({"family": "mueth", "b": 1.0})["k"] == 3.0
@@ -167,6 +167,6 @@ def test_each_family_knows_its_small_force_exponent():
 
 
 def test_module_layout():
-    # The families' numerics live in stickslip.families, the wrapper in stickslip.forces.
+    # The families' numerics live in stickslip.forces.families, the wrapper in stickslip.forces.distributions.
     assert isinstance(make_distribution(None), ForceDistribution)
     assert families.Mueth.parameters == {k: v for k, v in DEFAULT_SPEC.items() if k != "family"}

@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from stickslip.families import Mueth
+from stickslip.forces.families import Mueth
 
 EPS = np.finfo(float).eps
 NODES, WEIGHTS = np.polynomial.legendre.leggauss(20)

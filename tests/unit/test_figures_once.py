@@ -12,8 +12,9 @@ import xarray as xr
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 from runs import REPO
 
-from stickslip import laws, plotting
-from stickslip.simulation import trajectory
+from stickslip.figures import plotting
+from stickslip.model import laws
+from stickslip.simulation.replicas import trajectory
 
 
 def _curve(seed):

@@ -1,4 +1,4 @@
-"""Tests of stickslip.fitting: point fits, replica bootstrap, coverage.
+"""Tests of stickslip.analysis.fitting: point fits, replica bootstrap, coverage.
 
 Synthetic replicas mimic the simulation's error structure: every replica is a
 whole curve whose log-error has a replica-level part common to all T' (a level
@@ -19,7 +19,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.stats import binom
 
-from stickslip import fitting, laws
+from stickslip.analysis import fitting
+from stickslip.model import laws
 
 TRUE_EQ1 = {"alpha": 0.28, "c1": 0.51}
 TRUE_EQ2 = {"c2": 1.8, "beta": 1.5}

@@ -1,4 +1,4 @@
-"""Tests of stickslip.forces: exactness of the samplers, moments, validation.
+"""Tests of stickslip.forces.distributions: exactness of the samplers, moments, validation.
 
 Every sampler test runs on both force stream versions (:data:`STREAMS`): the
 family's own samplers (1) and the table sampler (2). Statistical tolerances
@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from runs import REPO
 from scipy import integrate, stats
 
-from stickslip.forces import DEFAULT_SPEC, FAMILIES, STREAMS, ForceDistribution, make_distribution
+from stickslip.forces.distributions import DEFAULT_SPEC, FAMILIES, STREAMS, ForceDistribution, make_distribution
 
 N = 10**6
 # Two-sided 4-sigma band: a correct sampler fails it with probability 6e-5.

@@ -7,7 +7,7 @@ import re
 from hypothesis import given
 from hypothesis import strategies as st
 
-from stickslip.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point
+from stickslip.simulation.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point
 
 
 def pattern_regex() -> re.Pattern:

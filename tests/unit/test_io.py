@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from stickslip import io
-from stickslip.plotting import figure_schematic, save_figure
+from stickslip.figures.plotting import figure_schematic, save_figure
 
 
 def _dataset(n=16):
@@ -16,7 +16,7 @@ def _dataset(n=16):
 
 
 def _numeric_contents(n=16):
-    """A dataset in xarray's dict form, as stickslip.simulation.simulate_dict gives one."""
+    """A dataset in xarray's dict form, as stickslip.simulation.replicas.simulate_dict gives one."""
     return _dataset(n).to_dict(data="array")
 
 
@@ -99,7 +99,7 @@ def _layout(path):
 def test_the_numeric_writer_writes_what_write_dataset_writes(tmp_path):
     """A point as scripts/simulate.py writes it (netCDF4 alone) and as write_dataset writes simulate's dataset."""
     from stickslip import provenance
-    from stickslip.simulation import simulate, simulate_dict
+    from stickslip.simulation.replicas import simulate, simulate_dict
 
     arguments = dict(mu=0.6438, intervals=2000, burn_in=10, replicas=3, seed=7, stream=2)
     contents = simulate_dict([0.3, 0.6], **arguments)

@@ -1,4 +1,4 @@
-"""Tests of stickslip.limits, the limits law and its fitter.
+"""Tests of stickslip.analysis.limits, the limits law and its fitter.
 
 Exact answers where there is one (power laws, the law's two limits, the
 exponents of each family); a fit to synthetic data with noise at a known
@@ -14,9 +14,10 @@ import numpy as np
 import pytest
 from scipy.stats import chi2 as chi2_dist
 
-from stickslip import fitting, laws, limits
-from stickslip.forces import make_distribution
-from stickslip.simulation import simulate
+from stickslip.analysis import fitting, limits
+from stickslip.forces.distributions import make_distribution
+from stickslip.model import laws
+from stickslip.simulation.replicas import simulate
 
 MU = 0.6438
 TRUE_LAW = {"K0": 0.7, "K1": 0.5 * 0.63882, "gamma": 1.8, "n": 3.0}
@@ -357,7 +358,8 @@ def _synthetic_run(rng):
 def test_analyse_run_report_dataset_and_figures(tmp_path):
     import json
 
-    from stickslip import io, plotting
+    from stickslip import io
+    from stickslip.figures import plotting
 
     ds = _synthetic_run(np.random.default_rng(3))
     result = limits.analyse_run(ds, {"window": [0.2, 0.8], "bootstrap": 50, "seed": 0})

@@ -6,9 +6,10 @@ before any job) is tested in tests/pipeline/test_stale_and_damaged.py.
 
 import pytest
 
-from stickslip import integrity, planning
-from stickslip.forces import STREAMS
-from stickslip.grid import Point
+from stickslip.forces.distributions import STREAMS
+from stickslip.products import integrity
+from stickslip.simulation.grid import Point
+from stickslip.workflow import planning
 
 
 def test_dry_run_detection():

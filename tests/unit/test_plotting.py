@@ -12,8 +12,9 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from stickslip import constants, laws, plotting
-from stickslip.simulation import trajectory
+from stickslip.figures import plotting
+from stickslip.model import constants, laws
+from stickslip.simulation.replicas import trajectory
 
 # -- inputs ---------------------------------------------------------------------
 
@@ -215,7 +216,7 @@ def test_velocity_temperature(tmp_path, curves, log_velocity):
     assert bottom.get_xscale() == bottom.get_yscale() == "log"
     texts = legend_texts(fig)
     assert all(c["label"] in texts for c in curves)
-    # The fitted lines are the laws of stickslip.laws, not a copy.
+    # The fitted lines are the laws of stickslip.model.laws, not a copy.
     eq1 = curves[0]["eq1"]
     fit = next(line for line in top.get_lines() if len(line.get_xdata()) > 100)
     np.testing.assert_allclose(fit.get_ydata(), laws.velocity_force_law(fit.get_xdata(), eq1["alpha"], eq1["c1"]))
@@ -248,7 +249,7 @@ def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
     texts = legend_texts(fig)
     assert len(texts) == 10  # 8 of ours, 2 of the paper's laws
     assert "no slip" in texts and "Coulomb" in texts
-    # The constants' symbols as stickslip.constants writes them, with the values drawn
+    # The constants' symbols as stickslip.model.constants writes them, with the values drawn
     symbols = {name: constants.CONSTANTS[name].latex.removesuffix("$") for name in ("T_yield", "slip_length")}
     assert f"Navier, Bingham ({symbols['T_yield']} = 0.4$)" in texts
     assert any(t.startswith(r"Navier, $\mu(I)$") and f"({symbols['slip_length']} = 0.2$, " in t for t in texts)

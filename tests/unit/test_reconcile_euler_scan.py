@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from runs import REPO
 
-from stickslip.configuration import check_runs
+from stickslip.workflow.configuration import check_runs
 
 SCHEMA = REPO / "config/schema.yaml"
 

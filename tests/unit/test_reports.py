@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import analysis, fitting, io, laws, render, summary
-from stickslip.constants import COMPARED, CONSTANTS, REPORTED
-from stickslip.datasets import add_pooled_statistics
+from stickslip import io, render
+from stickslip.analysis import comparison, fitting, summary
+from stickslip.model import laws
+from stickslip.model.constants import COMPARED, CONSTANTS, REPORTED
+from stickslip.products.datasets import add_pooled_statistics
 
 # -- the records -------------------------------------------------------------------
 
@@ -87,23 +89,23 @@ def _scan(rng, labels=("zeta", "alpha"), scales=(1.0, 2.0), mu=0.6438):
 
 
 def _through_netcdf(fits, ds, tmp_path):
-    io.write_dataset(analysis.run_fit_dataset(fits, ds), tmp_path / "fits.nc")
+    io.write_dataset(comparison.run_fit_dataset(fits, ds), tmp_path / "fits.nc")
     return io.read_dataset(tmp_path / "fits.nc")
 
 
 def test_fits_read_back_from_netcdf_are_the_fits(tmp_path):
     ds = _scan(np.random.default_rng(4))
-    fits = analysis.fit_run(ds, FIT)
+    fits = comparison.fit_run(ds, FIT)
     table = _through_netcdf(fits, ds, tmp_path)
     assert table["distribution"].values.tolist() == ["alpha", "zeta"]  # unstacking sorts the labels
     for curve in fits["curves"]:
-        fit = analysis.curve_fit(table, curve["selection"])
+        fit = comparison.curve_fit(table, curve["selection"])
         result = curve["result"]
         for name, entry in result["constants"].items():
             for convention, sub in entry["conventions"].items():
                 for key in ("estimate", "ci_low", "ci_high"):
-                    np.testing.assert_equal(analysis.estimate_of(fit, name, convention, key), sub[key])
-            np.testing.assert_equal(analysis.estimate_of(fit, name), entry["estimate"])
+                    np.testing.assert_equal(comparison.estimate_of(fit, name, convention, key), sub[key])
+            np.testing.assert_equal(comparison.estimate_of(fit, name), entry["estimate"])
         goodness = fitting.goodness_from_dataset(fit)
         assert goodness.keys() == result["goodness"].keys()
         for convention, expected in result["goodness"].items():
@@ -123,14 +125,14 @@ def test_fits_read_back_from_netcdf_are_the_fits(tmp_path):
 def test_a_failed_fit_stays_nan_downstream(tmp_path):
     # mu_s/mu above every T': the fixed-yield Navier fit has no point to use.
     ds = _scan(np.random.default_rng(5), labels=("one",), scales=(1.0,)).isel(distribution=0)
-    fits = analysis.fit_run(ds, FIT | {"mu_s": 10.0})
-    comparison = analysis.compare_with_paper(_through_netcdf(fits, ds, tmp_path), ds)
-    (fixed,) = (r for r in comparison["rows"] if r["convention"] == "navier-fixed-yield")
+    fits = comparison.fit_run(ds, FIT | {"mu_s": 10.0})
+    compared = comparison.compare_with_paper(_through_netcdf(fits, ds, tmp_path), ds)
+    (fixed,) = (r for r in compared["rows"] if r["convention"] == "navier-fixed-yield")
     assert math.isnan(fixed["estimate"]) and math.isnan(fixed["ci_low"]) and fixed["paper_inside_ci"] is False
     assert fixed["n_points"] == 0 and isinstance(fixed["n_points"], int)
-    assert math.isnan(comparison["goodness"]["navier-fixed-yield"]["chi2_dof"])
-    assert comparison["T_yield_fixed"] == pytest.approx(10.0 / 0.6438)
-    text = analysis.comparison_markdown(comparison)
+    assert math.isnan(compared["goodness"]["navier-fixed-yield"]["chi2_dof"])
+    assert compared["T_yield_fixed"] == pytest.approx(10.0 / 0.6438)
+    text = comparison.comparison_markdown(compared)
     assert "over 0 points" not in text and "- **navier-fixed-yield**: no fit." in text
     assert "over 7 points" in text  # integer counts, not 7.0
 
@@ -165,8 +167,8 @@ def test_html_escapes_every_text_and_keeps_the_marks():
 
 def test_reports_escape_the_values_they_show(tmp_path):
     ds = _scan(np.random.default_rng(6), labels=("<i>odd</i>",), scales=(1.0,)).isel(distribution=0)
-    fits = _through_netcdf(analysis.fit_run(ds, FIT), ds, tmp_path)
-    page = analysis.comparison_html(analysis.compare_with_paper(fits, ds))
+    fits = _through_netcdf(comparison.fit_run(ds, FIT), ds, tmp_path)
+    page = comparison.comparison_html(comparison.compare_with_paper(fits, ds))
     assert "<i>" not in page and "&lt;i&gt;odd&lt;/i&gt; forces" in page
     run = summary.summarize(ds, fits, summary.constants_table(ds, fits), coulomb=False)
     assert "<i>" not in summary.summary_html(run | {"description": "<i>x</i>"})

@@ -16,11 +16,13 @@ import pytest
 import yaml
 from runs import REPO
 
-from stickslip import analysis, cli, simulation
-from stickslip.configuration import ConfigError, call_config, check_run, check_runs
-from stickslip.datasets import combine_points
-from stickslip.grid import LABEL_PATTERN
-from stickslip.simulation import MIN_MU, MIN_TAU, simulate
+from stickslip import cli
+from stickslip.analysis import comparison
+from stickslip.products.datasets import combine_points
+from stickslip.simulation import replicas
+from stickslip.simulation.grid import LABEL_PATTERN
+from stickslip.simulation.replicas import MIN_MU, MIN_TAU, simulate
+from stickslip.workflow.configuration import ConfigError, call_config, check_run, check_runs
 
 SCHEMA = REPO / "config/schema.yaml"
 TEST_CONFIG = yaml.safe_load((REPO / "config/test.yaml").read_text())
@@ -97,7 +99,7 @@ def test_results_still_scale_exactly_at_the_lower_bounds():
 
 def test_statistics_that_come_out_nan_are_an_error_not_a_result(monkeypatch):
     # Lift the bound to reach the underflow it guards against: <V'> = 0, theta' NaN.
-    monkeypatch.setattr(simulation, "MIN_TAU", 0.0)
+    monkeypatch.setattr(replicas, "MIN_TAU", 0.0)
     with pytest.raises(ValueError, match=r"came out NaN or infinite at T' = \[0\.5\] \(mu = 0\.6, tau = 1e-300"):
         simulate([0.5], mu=0.6, tau=1e-300, intervals=100, burn_in=0, replicas=2, seed=0)
 
@@ -136,7 +138,7 @@ def test_a_fit_without_a_usable_point_fails_naming_the_run_the_curve_and_the_rea
     ds = _run_dataset(config)
     assert float(ds.velocity_mean.sel(distribution="stuck").max()) == 0.0
     with pytest.raises(ValueError) as error:
-        analysis.fit_run(ds, config["fit"] | {"T_min": 0.05, "T_max": 0.95, "bootstrap": 20, "seed": 0})
+        comparison.fit_run(ds, config["fit"] | {"T_min": 0.05, "T_max": 0.95, "bootstrap": 20, "seed": 0})
     assert str(error.value) == (
         "run 'test', curve distribution=stuck: no T' can enter the fits: of its 3 T' in fit.T_min/T_max = "
         "[0.05, 0.95] (time estimator), 3 have <V'> = 0 (the particle never slides there)"
@@ -235,7 +237,7 @@ def test_the_tiny_run_resolves_as_before():
 
 
 def test_the_plan_names_each_runs_curves():
-    from stickslip.planning import batches, describe, plan
+    from stickslip.workflow.planning import batches, describe, plan
 
     patch = MINE | {"grid": MINE["grid"] | {"distribution": {"gamma": GAMMA}, "mu": [0.5, 0.6438]}}
     runs = check_runs(_as_snakemake_merges(patch), REPO / "config", SCHEMA)
@@ -260,7 +262,7 @@ def no_simulation(monkeypatch):
     def started(*args, **kwargs):
         raise AssertionError("the simulation started")
 
-    monkeypatch.setattr(simulation, "simulate", started)
+    monkeypatch.setattr(replicas, "simulate", started)
 
 
 @pytest.mark.parametrize(
@@ -271,9 +273,9 @@ def no_simulation(monkeypatch):
     ],
 )
 def test_the_cli_refuses_a_simulation_above_the_pipelines_cpu_bound(argv, n_T, point, no_simulation, capsys):
-    from stickslip.forces import DEFAULT_STREAM
-    from stickslip.grid import Point
-    from stickslip.planning import DEFAULT_MAX_CPU_HOURS, point_cpu_seconds
+    from stickslip.forces.distributions import DEFAULT_STREAM
+    from stickslip.simulation.grid import Point
+    from stickslip.workflow.planning import DEFAULT_MAX_CPU_HOURS, point_cpu_seconds
 
     assert cli.main(["simulate", *argv]) == cli.EXIT_BAD_VALUE
     err = capsys.readouterr().err

@@ -22,13 +22,14 @@ import yaml
 from damaged import damaged_copy
 from runs import REPO
 
-from stickslip import integrity, io
+from stickslip import io
 from stickslip.cli import main
-from stickslip.configuration import ConfigError, check_run
-from stickslip.datasets import combine_points
-from stickslip.grid import Point, RunGrid
-from stickslip.simulation import simulate_dict
-from stickslip.statistics import MIN_REPLICAS
+from stickslip.products import integrity
+from stickslip.products.datasets import combine_points
+from stickslip.simulation.grid import Point, RunGrid
+from stickslip.simulation.pooling import MIN_REPLICAS
+from stickslip.simulation.replicas import simulate_dict
+from stickslip.workflow.configuration import ConfigError, check_run
 
 TINY = ["--intervals", "50", "--burn-in", "5", "--replicas", "2", "--seed", "3"]
 SCHEMA = REPO / "config/schema.yaml"

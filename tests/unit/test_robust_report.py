@@ -1,10 +1,10 @@
 """Free text out of the records and reports, and an empirical table stored once (in-process).
 
-A run's description reaches the rules only as its digest (stickslip.free_text)
+A run's description reaches the rules only as its digest (stickslip.workflow.free_text)
 and the summary shows it as written; the other strings a user gives are
 names, restricted. A large empirical file no longer multiplies: the default
 bins are capped, and what points, datasets, stamps and parameters carry is
-the compact spec, the table's sha256 in place of the table (stickslip.tables).
+the compact spec, the table's sha256 in place of the table (stickslip.forces.tables).
 """
 
 from __future__ import annotations
@@ -20,16 +20,16 @@ import pytest
 import yaml
 from runs import REPO
 
-from stickslip.configuration import ConfigError, check_run
-from stickslip.datasets import combine_points
-from stickslip.empirical import MAX_DEFAULT_BINS, example_samples
-from stickslip.forces import make_distribution
-from stickslip.free_text import digest_free_text, restore_free_text
-from stickslip.grid import distribution_id
+from stickslip.analysis.summary import summary_html, summary_markdown
+from stickslip.forces.distributions import make_distribution
+from stickslip.forces.empirical import MAX_DEFAULT_BINS, example_samples
+from stickslip.forces.tables import distribution_of, read_tables, store_table, table_path, tables_in
+from stickslip.products.datasets import combine_points
 from stickslip.render import Paragraph, markdown
-from stickslip.simulation import simulate, simulate_dict
-from stickslip.summary import summary_html, summary_markdown
-from stickslip.tables import distribution_of, read_tables, store_table, table_path, tables_in
+from stickslip.simulation.grid import distribution_id
+from stickslip.simulation.replicas import simulate, simulate_dict
+from stickslip.workflow.configuration import ConfigError, check_run
+from stickslip.workflow.free_text import digest_free_text, restore_free_text
 
 SCHEMA = REPO / "config/schema.yaml"
 ATTACK = "</script><img src=x onerror=alert(2)>"
@@ -271,6 +271,6 @@ def test_the_run_dataset_holds_compact_specs_and_each_table_once(tmp_path):
 
 
 def grid_of(config):
-    from stickslip.grid import RunGrid
+    from stickslip.simulation.grid import RunGrid
 
     return RunGrid(config)

@@ -20,8 +20,8 @@ import yaml
 from runs import REPO
 
 from stickslip import io
-from stickslip.configuration import ConfigError, check_run, selected_runs
-from stickslip.simulation import MAX_MU, MAX_SEED, MAX_TAU, simulate, trajectory
+from stickslip.simulation.replicas import MAX_MU, MAX_SEED, MAX_TAU, simulate, trajectory
+from stickslip.workflow.configuration import ConfigError, check_run, selected_runs
 
 SCHEMA = REPO / "config/schema.yaml"
 TEST_CONFIG = yaml.safe_load((REPO / "config/test.yaml").read_text())

@@ -19,12 +19,19 @@ import yaml
 from runs import REPO
 from scipy import special, stats
 
-from stickslip import forces
-from stickslip.families import Family
-from stickslip.forces import DEFAULT_SPEC, make_distribution, window_of
-from stickslip.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point, RunGrid
-from stickslip.simulation import CHUNK_INTERVALS, SEED_DERIVATION, draw_nodes, replica_generator, run_replicas, simulate
-from stickslip.table_sampler import LinearPiecesSampler, TableSampler
+from stickslip.forces import distributions
+from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution, window_of
+from stickslip.forces.families import Family
+from stickslip.forces.table_sampler import LinearPiecesSampler, TableSampler
+from stickslip.simulation.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point, RunGrid
+from stickslip.simulation.replicas import (
+    CHUNK_INTERVALS,
+    SEED_DERIVATION,
+    draw_nodes,
+    replica_generator,
+    run_replicas,
+    simulate,
+)
 
 Z_BAND = 4.0  # two-sided: a correct sampler fails with probability 6e-5
 
@@ -58,7 +65,7 @@ def _table(raw, lo=0.0, hi=math.inf, own_sampler=True):
         if not own_sampler:
             return None
         sub = window_of(raw, a, b)
-        return lambda rng, n: forces._inverse_draw(raw, sub, 1.0, a, b, rng, n)
+        return lambda rng, n: distributions._inverse_draw(raw, sub, 1.0, a, b, rng, n)
 
     return TableSampler(raw, window, 1.0, (lo, hi), piece, label="weibull")
 
@@ -205,7 +212,7 @@ def test_stream_two_batches_join_without_a_seam():
     nodes = draw_nodes(replica_generator(2, d, 1, 2), d, n, stream=2)
     assert nodes.size == n + 1
     # The batches are drawn in place into one buffer: run_replicas sees these nodes.
-    from stickslip import dynamics
+    from stickslip.model import dynamics
 
     acc = run_replicas([0.4], 1.0, d, n - 10, 10, seed=2, replicas=[1], stream=2)[0]
     whole = np.zeros((1, 1, dynamics.N_ACC))
@@ -264,7 +271,7 @@ def _run_config(**extra):
 
 
 def test_the_run_key_sets_every_point_and_is_checked_by_name():
-    from stickslip.configuration import ConfigError, check_run
+    from stickslip.workflow.configuration import ConfigError, check_run
 
     grid = check_run(_run_config(stream=2), REPO / "config/schema.yaml", "config/test.yaml")
     assert {p.stream for p in grid.points()} == {2}
@@ -280,7 +287,7 @@ def test_the_run_key_sets_every_point_and_is_checked_by_name():
 
 
 def test_the_alias_table_never_draws_a_component_without_weight():
-    from stickslip.table_sampler import _vose
+    from stickslip.forces.table_sampler import _vose
 
     rng = np.random.default_rng(8)
     for size in (1, 2, 7, 64, 1000):

@@ -10,9 +10,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import laws, plotting, summary
-from stickslip.constants import REPORTED
-from stickslip.datasets import add_pooled_statistics
+from stickslip.analysis import summary
+from stickslip.figures import plotting
+from stickslip.model import laws
+from stickslip.model.constants import REPORTED
+from stickslip.products.datasets import add_pooled_statistics
 
 CUT = {"family": "mueth", "truncate": [0.5, None]}
 

@@ -1,8 +1,8 @@
-"""What a user sees of a call and a run: the plan line, the comparison's text, the paper's laws in the figures.
+"""What a user sees of a call and a run: the plan line, the compared's text, the paper's laws in the figures.
 
 In-process: configs go through ``configuration.call_config`` and
 ``runs_and_reasons`` as ``rules/common.smk`` calls them, the plan line is
-``planning.describe``'s, and the figures and comparison are drawn from a
+``planning.describe``'s, and the figures and compared are drawn from a
 small synthetic dataset.
 """
 
@@ -14,9 +14,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from stickslip import planning
-from stickslip.configuration import call_config, runs_and_reasons
-from stickslip.constants import COMPARED
+from stickslip.model.constants import COMPARED
+from stickslip.workflow import planning
+from stickslip.workflow.configuration import call_config, runs_and_reasons
 
 REPO = Path(__file__).resolve().parents[2]
 CONFIG = REPO / "config"
@@ -145,8 +145,8 @@ def _two_mu(seed=3, mus=(0.5, 0.6438)):
     import numpy as np
     import xarray as xr
 
-    from stickslip import laws
-    from stickslip.datasets import add_pooled_statistics
+    from stickslip.model import laws
+    from stickslip.products.datasets import add_pooled_statistics
 
     rng = np.random.default_rng(seed)
     T = np.array([0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9])
@@ -179,10 +179,11 @@ def _two_mu(seed=3, mus=(0.5, 0.6438)):
 
 
 def _compared(tmp_path, ds, reconciliation=None):
-    from stickslip import analysis, io
+    from stickslip import io
+    from stickslip.analysis import comparison
 
-    io.write_dataset(analysis.run_fit_dataset(analysis.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
-    return analysis.compare_with_paper(io.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
+    io.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return comparison.compare_with_paper(io.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
 
 
 HEADLINE = {
@@ -195,17 +196,17 @@ HEADLINE = {
 
 
 def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_details(tmp_path):
-    from stickslip import analysis
+    from stickslip.analysis import comparison
 
-    comparison = _compared(tmp_path, _two_mu())
-    assert [curve["label"] for curve in comparison["curves"]] == ["mu=0.5", "mu=0.6438"]
-    assert [curve["curve"]["mu"] for curve in comparison["curves"]] == [0.5, 0.6438]
-    for curve in comparison["curves"]:
+    compared = _compared(tmp_path, _two_mu())
+    assert [curve["label"] for curve in compared["curves"]] == ["mu=0.5", "mu=0.6438"]
+    assert [curve["curve"]["mu"] for curve in compared["curves"]] == [0.5, 0.6438]
+    for curve in compared["curves"]:
         assert [row["constant"] for row in curve["rows"]] == list(COMPARED)
     # The second curve's c1 is its own fit: it scales with mu.
-    c1 = [next(r["estimate"] for r in curve["rows"] if r["constant"] == "c1") for curve in comparison["curves"]]
+    c1 = [next(r["estimate"] for r in curve["rows"] if r["constant"] == "c1") for curve in compared["curves"]]
     assert c1[1] / c1[0] == pytest.approx(0.6438 / 0.5, rel=0.05)
-    text = analysis.comparison_markdown(comparison)
+    text = comparison.comparison_markdown(compared)
     assert "## Every curve" in text
     every = text[text.index("## Every curve") :]
     assert "| mu=0.5 |" in every and "| mu=0.6438 |" in every
@@ -213,36 +214,36 @@ def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_det
 
 
 def test_the_comparison_opens_with_what_matches_what_does_not_and_the_best_explanation(tmp_path):
-    from stickslip import analysis
+    from stickslip.analysis import comparison
 
-    comparison = _compared(tmp_path, _two_mu())
-    text = analysis.comparison_markdown(comparison)
+    compared = _compared(tmp_path, _two_mu())
+    text = comparison.comparison_markdown(compared)
     opening = text.split("\n\n")[1]  # the paragraph after the title, before any table
-    matches, differs, explanation = analysis.comparison_overview(comparison)
+    matches, differs, explanation = comparison.comparison_overview(compared)
     assert opening == f"{matches} {differs} {explanation}"
     assert matches.startswith("What matches: the paper's α") and "on every one of this run's 2 curves" in matches
     # c1 is 0.51 at the paper's mu only: the first curve (mu = 0.5) misses it, with its values.
-    c1 = next(r for r in comparison["curves"][0]["rows"] if r["constant"] == "c1")
+    c1 = next(r for r in compared["curves"][0]["rows"] if r["constant"] == "c1")
     assert not c1["paper_inside_ci"]
     assert differs.startswith("What does not on the curve mu=0.5, detailed below: ")
-    assert f"c1 = {analysis.number(c1['estimate'], 4)} [" in differs and "against the paper's 0.51" in differs
+    assert f"c1 = {comparison.number(c1['estimate'], 4)} [" in differs and "against the paper's 0.51" in differs
     assert "c1 on mu=0.6438 only" in matches
     assert explanation.startswith("Best explanation found: μ, which the paper does not state")
-    assert f"c1 at μ = {analysis.number(c1['mu_matching_paper'], 3)}" in explanation
+    assert f"c1 at μ = {comparison.number(c1['mu_matching_paper'], 3)}" in explanation
     assert text.index(explanation) < text.index("| constant |")
 
 
 def test_the_best_explanation_is_the_reconciliation_when_the_run_names_one(tmp_path):
-    from stickslip import analysis
+    from stickslip.analysis import comparison
 
-    comparison = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), HEADLINE)
-    matches, differs, explanation = analysis.comparison_overview(comparison)
+    compared = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), HEADLINE)
+    matches, differs, explanation = comparison.comparison_overview(compared)
     assert "on this run's curve" in matches and "detailed below" not in differs
     assert explanation == (
         "Best explanation found: the reconciliation run `reconcile`, whose best reading, **as-written, exact**, makes "
         "4 of the five constants round to the paper's values at μ = 0.71; unexplained: " + HEADLINE["unexplained"]
     )
-    text = analysis.comparison_markdown(comparison)
+    text = comparison.comparison_markdown(compared)
     assert "## Every curve" not in text  # one curve: the table above is all of it
     assert text.index(explanation) < text.index("| constant |")
 
@@ -253,11 +254,12 @@ def test_the_best_explanation_is_the_reconciliation_when_the_run_names_one(tmp_p
 
 
 def _plot_curves(tmp_path):
-    from stickslip import analysis, io
+    from stickslip import io
+    from stickslip.analysis import comparison
 
     ds = _two_mu()
-    io.write_dataset(analysis.run_fit_dataset(analysis.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
-    return analysis.curve_plot_data(ds, io.read_dataset(tmp_path / "fits.nc"))
+    io.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return comparison.curve_plot_data(ds, io.read_dataset(tmp_path / "fits.nc"))
 
 
 def _paper_lines(ax):
@@ -272,8 +274,9 @@ def _legend(fig):
 def test_figure_3_draws_the_papers_eq1_and_eq2_beside_our_fits(tmp_path):
     import numpy as np
 
-    from stickslip import laws, plotting
-    from stickslip.constants import CONSTANTS
+    from stickslip.figures import plotting
+    from stickslip.model import laws
+    from stickslip.model.constants import CONSTANTS
 
     paper = {name: CONSTANTS[name].paper for name in ("alpha", "c1", "c2", "beta")}
     assert paper == {"alpha": 0.28, "c1": 0.51, "c2": 1.8, "beta": 1.5}
@@ -292,7 +295,8 @@ def test_figure_3_draws_the_papers_eq1_and_eq2_beside_our_fits(tmp_path):
 def test_figure_4_draws_the_papers_eq1_and_modified_navier_at_the_runs_mu(tmp_path):
     import numpy as np
 
-    from stickslip import laws, plotting
+    from stickslip.figures import plotting
+    from stickslip.model import laws
 
     curve = _plot_curves(tmp_path)[1]
     mu_s_ratio = laws.JOP_MU_S / curve["parameters"]["mu"]
@@ -333,7 +337,7 @@ def _record(event=None, msg="", **extra):
 def test_the_console_drops_the_per_job_lines_and_keeps_errors_and_other_messages():
     from snakemake_interface_logger_plugins.common import LogEvent
 
-    from stickslip.console import ConsoleFilter
+    from stickslip.workflow.console import ConsoleFilter
 
     console = ConsoleFilter(_Clock())
     for event in (LogEvent.JOB_INFO, LogEvent.JOB_STARTED, LogEvent.JOB_FINISHED, LogEvent.SHELLCMD):
@@ -349,7 +353,7 @@ def test_the_console_shows_progress_about_every_tenth_with_the_time_left():
 
     from snakemake_interface_logger_plugins.common import LogEvent
 
-    from stickslip.console import ConsoleFilter, ConsoleFormatter
+    from stickslip.workflow.console import ConsoleFilter, ConsoleFormatter
 
     clock = _Clock()
     console = ConsoleFilter(clock)
@@ -372,7 +376,7 @@ def test_the_console_shows_progress_about_every_tenth_with_the_time_left():
 def test_the_console_goes_on_snakemakes_console_handler_only():
     import logging
 
-    from stickslip import console
+    from stickslip.workflow import console
 
     logger = logging.getLogger("stickslip-test-console")
     stream, other = logging.StreamHandler(), logging.StreamHandler()

@@ -1,4 +1,4 @@
-"""The wall law exported for continuum solvers (stickslip.wall_law, rule wall_law).
+"""The wall law exported for continuum solvers (stickslip.analysis.wall_law, rule wall_law).
 
 Unit tests use short seeded simulations of five curves, one per behaviour
 below the first simulated T' (small-force power, no slip below the yield of
@@ -19,11 +19,11 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from stickslip import laws
+from stickslip.analysis.wall_law import WallLaw, exact_limits
 from stickslip.io import write_dataset
-from stickslip.simulation import simulate
-from stickslip.statistics import pooled_statistics
-from stickslip.wall_law import WallLaw, exact_limits
+from stickslip.model import laws
+from stickslip.simulation.pooling import pooled_statistics
+from stickslip.simulation.replicas import simulate
 
 EPS = np.finfo(float).eps
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
@@ -166,13 +166,13 @@ def test_coulomb_limit_beyond_the_last_point(curves, name):
 
 
 def law_distribution_variance(spec):
-    from stickslip.forces import make_distribution
+    from stickslip.forces.distributions import make_distribution
 
     return make_distribution(spec).variance
 
 
 def test_as_written_forces_have_their_coulomb_limit_at_their_mean(curves):
-    from stickslip.forces import make_distribution
+    from stickslip.forces.distributions import make_distribution
 
     law, _ = curves["as_written"]
     m = make_distribution(CASES["as_written"][0]).mean
@@ -199,7 +199,7 @@ def test_small_force_power_below_the_first_point(curves):
 
 @pytest.mark.parametrize("name", ["no_slip", "no_slip_T"])
 def test_no_slip_below_the_yield_of_a_cut_off(curves, name):
-    from stickslip.forces import make_distribution
+    from stickslip.forces.distributions import make_distribution
 
     law, pooled = curves[name]
     spec, fluctuating = CASES[name]

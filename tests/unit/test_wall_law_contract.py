@@ -18,8 +18,8 @@ import pytest
 import xarray as xr
 
 from stickslip import WallLaw
+from stickslip.analysis.wall_law import CONSTANTS, exact_limits
 from stickslip.io import write_dataset
-from stickslip.wall_law import CONSTANTS, exact_limits
 
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
 CUT = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5, "truncate": [0.3, None]}

@@ -19,7 +19,7 @@ per lane: the interval step has no branch, so the compiler runs the lanes in
 vector instructions, and each lane's numbers are those of the lane alone.
 The kernels release the GIL (``nogil=True``), so that groups of a point's
 replicas can run on several threads of one process
-(:func:`stickslip.simulation.simulate`, ``threads``). :func:`euler_reference` is a fixed-step integrator on the same
+(:func:`stickslip.simulation.replicas.simulate`, ``threads``). :func:`euler_reference` is a fixed-step integrator on the same
 force nodes, kept as an independent check for the tests and the benchmark.
 
 Accumulator layout

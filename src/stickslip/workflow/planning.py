@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .grid import Point
+    from ..simulation.grid import Point
 
 #: Intervals per second of a point's simulation on one core, exact
 #: integrator, by force stream, its replicas side by side, as a batch runs it
@@ -52,7 +52,7 @@ def cpu_seconds(*, replicas: int, intervals: int, burn_in: int, integrator: str,
     """Estimated CPU-seconds of simulating one T' on one core (all replicas, burn-in included)."""
     # Here, not at the top: dynamics loads numba, and the CLI's parser reads
     # this module for its default only.
-    from .dynamics import parse_integrator
+    from ..model.dynamics import parse_integrator
 
     n = replicas * (intervals + burn_in)
     dt = parse_integrator(integrator)
@@ -273,10 +273,10 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
     plan : Plan
         The call's plan (:func:`plan`).
     curves : dict, optional
-        Run name -> its curves in a few words (:meth:`stickslip.grid.RunGrid.describe_curves`).
+        Run name -> its curves in a few words (:meth:`stickslip.simulation.grid.RunGrid.describe_curves`).
     reasons : dict, optional
         Run name -> why this call runs it
-        (:func:`stickslip.configuration.runs_and_reasons`).
+        (:func:`stickslip.workflow.configuration.runs_and_reasons`).
     """
     jobs = plan.batches + plan.other_jobs
     if jobs == 0:
@@ -290,7 +290,7 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
         line = (
             f"stickslip: {plan.points} points, {simulated}: about {_duration(plan.total_cpu_hours)} of CPU for "
             f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the measured "
-            f"rates of stickslip.planning: simulation {_duration(plan.cpu_hours)}, "
+            f"rates of stickslip.workflow.planning: simulation {_duration(plan.cpu_hours)}, "
             f"{plan.batches} batch starts at {BATCH_START_SECONDS:g} s, "
             f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s)"
         )
@@ -345,7 +345,7 @@ def check_cli_budget(cpu_hours: float, max_cpu_hours: float) -> None:
     if cpu_hours > max_cpu_hours:
         raise ValueError(
             f"--max-cpu-hours {max_cpu_hours:g}: the simulation would take about {cpu_hours:.3g} CPU-hours "
-            f"({_duration(cpu_hours)} on one core, at the measured rates of stickslip.planning). "
+            f"({_duration(cpu_hours)} on one core, at the measured rates of stickslip.workflow.planning). "
             "Check --intervals, --replicas, --integrator and the number of T'; if this is meant, confirm it "
             f"with --max-cpu-hours {math.ceil(cpu_hours)} or more"
         )

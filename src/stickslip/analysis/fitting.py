@@ -6,7 +6,7 @@ same random forces (common random numbers), so a replica is a whole curve and
 its errors are correlated along T'. Uncertainties therefore come from a
 bootstrap that resamples whole replicas (columns), never single points.
 
-Laws fitted (formulas live in :mod:`stickslip.laws`, imported, not re-written):
+Laws fitted (formulas live in :mod:`stickslip.model.laws`, imported, not re-written):
 
 * eq1, T' = (V'/(V' + c1))**alpha  -> constants ``alpha``, ``c1``;
 * eq2, theta' = c2 V'**beta        -> constants ``c2``, ``beta``;
@@ -65,12 +65,12 @@ import warnings
 
 import numpy as np
 
-from stickslip import laws
-from stickslip.constants import CONSTANTS
-from stickslip.statistics import pooled_statistics
+from ..model import laws
+from ..model.constants import CONSTANTS
+from ..simulation.pooling import pooled_statistics
 
 #: Convention name -> one-line description (residual space and weights), for
-#: the paper's laws (:data:`stickslip.laws.PAPER_LAWS`), in their order.
+#: the paper's laws (:data:`stickslip.model.laws.PAPER_LAWS`), in their order.
 CONVENTIONS: dict[str, str] = {c.name: c.description for law in laws.PAPER_LAWS for c in laws.LAWS[law].conventions}
 
 #: Constants fitted by each convention, in the order of their parameters.
@@ -527,7 +527,7 @@ def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -
     T : array_like, shape (nT,)
     pooled : dict
         ``V``, ``V_se``, ``theta``, ``theta_se`` of shape (nT,)
-        (:func:`stickslip.statistics.pooled_statistics`).
+        (:func:`stickslip.simulation.pooling.pooled_statistics`).
     T_range : (float or None, float or None), optional
 
     Returns
@@ -1020,7 +1020,7 @@ def goodness_from_dataset(fit) -> dict:
 
 
 # --------------------------------------------------------------------------
-# the law that honours both exact limits (stickslip.limits)
+# the law that honours both exact limits (stickslip.analysis.limits)
 # --------------------------------------------------------------------------
 def _limits_law_start(T, V, w, mu, K1, n, form):
     # Linear and sqrt forms: V_model = a + K0 b is linear in K0 for fixed
@@ -1045,7 +1045,7 @@ def _limits_law_start(T, V, w, mu, K1, n, form):
 def fit_limits_law(T, V, V_se, *, mu, K1, n, T_range=None, start=None, form="linear"):
     """Fit V'/mu = K(T') T'**n/(1 - T') with K(0) = K0, K(1) = K1; K1 and n fixed.
 
-    The law (:func:`stickslip.laws.velocity_limits_law`; ``form="linear"``:
+    The law (:func:`stickslip.model.laws.velocity_limits_law`; ``form="linear"``:
     K = K1 + (K0 - K1)(1 - T')**gamma) is exact at T' -> 1 when
     K1 = tau sigma^2/2 and has the small-force power n at T' -> 0; K0 and
     gamma are fitted, in V' space weighted 1/V'_se like eq1's primary

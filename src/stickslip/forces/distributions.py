@@ -2,7 +2,7 @@
 
 The normal force on the particle is piecewise linear in time; its nodes are
 independent draws of a dimensionless force f >= 0 from one of the families of
-:mod:`stickslip.families` (analytic laws, or :mod:`stickslip.empirical`, a
+:mod:`stickslip.forces.families` (analytic laws, or :mod:`stickslip.forces.empirical`, a
 density built from a data file). Whatever the family and its raw
 parameters, the distribution is rescaled to unit mean, <P'> = 1, so that
 T' = 1 is the Coulomb limit for every choice. :class:`ForceDistribution`
@@ -35,17 +35,17 @@ All samplers are exact. Which one draws the nodes is the *force stream
 version* (:data:`STREAMS`; a point's ``stream``): version 1, every result
 made before version 2 (:data:`UNMARKED_STREAM`), uses the family's own sampler (rejection for mueth),
 numpy's generator methods, or the inverse cdf; version 2 uses the
-table-driven rejection sampler of :mod:`stickslip.table_sampler` for every
+table-driven rejection sampler of :mod:`stickslip.forces.table_sampler` for every
 family (an alias table over a piecewise-constant majorant of the true pdf,
 with the family's own exact sampler beyond the table; for a pdf linear
 between breakpoints, an alias table over the pieces and each piece's exact
 inverse cdf). The two give
 different numbers from the same generator, so a stream version is part of a
-point's identity and of its seed derivation (:mod:`stickslip.simulation`).
+point's identity and of its seed derivation (:mod:`stickslip.simulation.replicas`).
 Version 2 is the default (:data:`DEFAULT_STREAM`), that of every shipped run.
 
 (About 550 lines, most of them the docstrings of the public object's
-properties; the families' numerics are in :mod:`stickslip.families`.)
+properties; the families' numerics are in :mod:`stickslip.forces.families`.)
 """
 
 from __future__ import annotations
@@ -59,8 +59,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import empirical  # registers the empirical family
-from .defaults import DEFAULT_STREAM, STREAMS, UNMARKED_STREAM
+from ..defaults import DEFAULT_STREAM, STREAMS, UNMARKED_STREAM
+from . import empirical
 from .families import FAMILIES, Family, format_value
 
 __all__ = [
@@ -132,7 +132,7 @@ def _with_table(spec: dict, tables, key: str) -> dict:
     stored = tables.get(spec["table"])
     if stored is None:
         raise ValueError(
-            f"{key}.table = {format_value(spec['table'])}: not among the {len(tables)} tables given (stickslip.tables)"
+            f"{key}.table = {format_value(spec['table'])}: not among the {len(tables)} tables given (stickslip.forces.tables)"
         )
     return spec | {name: stored[name] for name in empirical.TABLE_KEYS}
 
@@ -234,7 +234,7 @@ class ForceDistribution:
     key : str
         Config path of ``spec``, used as the prefix of error messages.
     tables : mapping, optional
-        Tables stored apart, by sha256 (:func:`stickslip.tables.read_tables`):
+        Tables stored apart, by sha256 (:func:`stickslip.forces.tables.read_tables`):
         a compact spec (:attr:`compact_spec`) that names one gets its arrays
         from here.
 
@@ -424,7 +424,7 @@ class ForceDistribution:
 
         The same as :attr:`spec` for the analytic families; an empirical
         density is named by its data's content hash and its settings, not
-        by its table (:meth:`stickslip.families.Family.identity`).
+        by its table (:meth:`stickslip.forces.families.Family.identity`).
         """
         spec = self.spec
         family = spec.pop("family")

@@ -13,7 +13,7 @@ job runs, with a message naming the key and the file it came from
 A force distribution read from a data file (the ``empirical`` family) is
 replaced in the run's config by its compact canonical spec: the content hash
 and the sha256 of the density's table (the table is stored apart,
-:mod:`stickslip.tables`), not the file's name, so that what the rules see
+:mod:`stickslip.forces.tables`), not the file's name, so that what the rules see
 changes when the data do and not when the file is renamed.
 """
 
@@ -26,8 +26,8 @@ from pathlib import Path
 
 import yaml
 
-from .forces import make_distribution
-from .grid import RunGrid
+from ..forces.distributions import make_distribution
+from ..simulation.grid import RunGrid
 
 
 class ConfigError(ValueError):

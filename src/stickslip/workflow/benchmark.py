@@ -1,15 +1,15 @@
 """Speed of the exact kernel against drawing the forces alone and the Euler reference.
 
-Run ``python -m stickslip.benchmark`` (``--help`` for options). Everything runs
+Run ``python -m stickslip.workflow.benchmark`` (``--help`` for options). Everything runs
 on one core in one process; each rate is the best of ``--repeat`` timings, so
 that a busy machine's noise shows as spread, not as a lower figure.
 
-Each force stream version (:data:`stickslip.forces.STREAMS`) is timed: the
+Each force stream version (:data:`stickslip.forces.distributions.STREAMS`) is timed: the
 forces alone (the batches a replica draws) and a whole simulation (drawing +
 kernel), beside the exact kernel alone and the *stream limit*, the rate at
 which numpy's PCG64 fills a preallocated buffer with ``random()`` (the
 uniforms the table sampler of stream 2 consumes, about one per force). The
-kernel and the simulation run one replica and :data:`stickslip.simulation.LANES`
+kernel and the simulation run one replica and :data:`stickslip.simulation.replicas.LANES`
 side by side, as a batch runs a point; the rates count intervals of every
 replica.
 ``--families`` times the forces of every family and truncation instead.
@@ -19,7 +19,7 @@ points, ``--replan`` the same of such a scan simulated, ``--pipeline`` the
 default call and the paper's run from an empty ``results/``, and ``--job``
 the start of a batch job (process start to first interval), in a copy of
 the workflow of ``--workflow``
-(:mod:`stickslip.workflow_benchmark`).
+(:mod:`stickslip.workflow.pipeline_benchmark`).
 
 The targets the package is developed against (the ``goal`` columns of the
 output): the exact kernel at >= 20 million intervals per second; a whole
@@ -30,7 +30,7 @@ family and truncation; a whole simulation at >= 40 M intervals/s.
 
 What it tells you: how fast this machine simulates, beside the rates that
 the cost estimates of the pipeline and of `stickslip simulate` assume
-(stickslip.planning; they decide what --max-cpu-hours refuses). Well below
+(stickslip.workflow.planning; they decide what --max-cpu-hours refuses). Well below
 them, expect runs to take longer than their plan says. The ratios say where
 the time goes: drawing the forces, or integrating the motion.
 """
@@ -69,9 +69,16 @@ def measure(
     """
     # Imported here, not at the top, so that `stickslip --help` (whose parser
     # takes this module's options) does not wait for numba.
-    from . import dynamics
-    from .forces import DEFAULT_SPEC, STREAMS, make_distribution
-    from .simulation import CHUNK_INTERVALS, LANES, _force_batches, draw_nodes, replica_generator, run_replicas
+    from ..forces.distributions import DEFAULT_SPEC, STREAMS, make_distribution
+    from ..model import dynamics
+    from ..simulation.replicas import (
+        CHUNK_INTERVALS,
+        LANES,
+        _force_batches,
+        draw_nodes,
+        replica_generator,
+        run_replicas,
+    )
 
     distribution = make_distribution(spec or DEFAULT_SPEC)
     T_values = np.array([T])
@@ -136,9 +143,9 @@ def family_cases() -> dict[str, dict]:
     """
     from pathlib import Path
 
-    from .families import FAMILIES
+    from ..forces.families import FAMILIES
 
-    data = Path(__file__).resolve().parents[2] / "config/data/mueth-samples.txt"
+    data = Path(__file__).resolve().parents[3] / "config/data/mueth-samples.txt"
     cases = {}
     for name, cls in FAMILIES.items():
         if cls.point_mass is not None:
@@ -159,8 +166,8 @@ def family_cases() -> dict[str, dict]:
 
 def measure_families(n_forces: int = 4_000_000, repeat: int = 3) -> dict:
     """Forces per second of each stream for every case of :func:`family_cases`: name -> {stream: rate}."""
-    from .forces import STREAMS, make_distribution
-    from .simulation import _force_batches, replica_generator
+    from ..forces.distributions import STREAMS, make_distribution
+    from ..simulation.replicas import _force_batches, replica_generator
 
     rates = {}
     for name, spec in family_cases().items():
@@ -190,7 +197,7 @@ def positive_int(text: str) -> int:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The benchmark's options, shared by ``python -m stickslip.benchmark`` and ``stickslip benchmark``."""
+    """The benchmark's options, shared by ``python -m stickslip.workflow.benchmark`` and ``stickslip benchmark``."""
     parser.add_argument("--intervals", type=positive_int, default=20_000_000, help="intervals per timing (default 2e7)")
     parser.add_argument(
         "--euler-intervals", type=positive_int, default=20_000, help="intervals for the Euler reference (default 2e4)"
@@ -243,16 +250,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> None:
     """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
     if args.plan is not None or args.replan is not None or args.pipeline is not None or args.job:
-        from . import workflow_benchmark
+        from . import pipeline_benchmark
 
         if args.plan is not None:
-            workflow_benchmark.run_plan(args.workflow, args.plan or [1_000, 10_000])
+            pipeline_benchmark.run_plan(args.workflow, args.plan or [1_000, 10_000])
         if args.replan is not None:
-            workflow_benchmark.run_replan(args.workflow, args.replan or [10_000])
+            pipeline_benchmark.run_replan(args.workflow, args.replan or [10_000])
         if args.pipeline is not None:
-            workflow_benchmark.run_pipeline(args.workflow, args.pipeline or ["default", "paper"])
+            pipeline_benchmark.run_pipeline(args.workflow, args.pipeline or ["default", "paper"])
         if args.job:
-            workflow_benchmark.run_job(args.workflow, args.repeat)
+            pipeline_benchmark.run_job(args.workflow, args.repeat)
         return
     if args.families:
         rates = measure_families(args.intervals, repeat=args.repeat)
@@ -272,7 +279,7 @@ def run(args: argparse.Namespace) -> None:
     for name, rate in rates.items():
         unit = "million uniforms/s " if name.startswith("stream limit") else "million intervals/s"
         print(f"  {name:<46s} {rate / 1e6:10.3f} {unit}")
-    from .simulation import LANES
+    from ..simulation.replicas import LANES
 
     limit = rates["stream limit (PCG64 random() into a buffer)"]
     kernel1, kernel = (

@@ -25,9 +25,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import dynamics
-from .defaults import DEFAULT_MU, DEFAULT_STREAM
-from .forces import STREAMS, ForceDistribution, check_stream, make_distribution
+from ..defaults import DEFAULT_MU, DEFAULT_STREAM
+from ..forces.distributions import STREAMS, ForceDistribution, check_stream, make_distribution
+from ..model import dynamics
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -45,7 +45,7 @@ LANES = 16
 
 #: A group of at least this many replicas (and fewer than LANES) runs padded
 #: to LANES with idle lanes (a constant force). The compiled lane loop takes
-#: its vector path only from about 12 lanes (LLVM's choice; ``python -m stickslip.benchmark``
+#: its vector path only from about 12 lanes (LLVM's choice; ``python -m stickslip.workflow.benchmark``
 #: measures it). Below that the
 #: scalar path runs at about 30 M intervals/s and 16 lanes at about 75, so
 #: padding wins from 7 replicas (7/16 of 75); measured at 8 replicas, a
@@ -81,7 +81,7 @@ def replica_generator(
 ) -> np.random.Generator:
     """The random generator of one replica (see :func:`seed_derivation`).
 
-    ``stream`` (a key of :data:`stickslip.forces.STREAMS`) is in the spawn
+    ``stream`` (a key of :data:`stickslip.forces.distributions.STREAMS`) is in the spawn
     key from version 2 on, so that two versions never share a generator;
     version 1 keeps the key it always had.
     """
@@ -311,11 +311,11 @@ def run_replicas(
 
     Each replica draws its own stream (:func:`replica_generator`), batch by
     batch, and the batches become the lanes of one kernel call
-    (:func:`stickslip.dynamics.advance`), so a replica's numbers do not
+    (:func:`stickslip.model.dynamics.advance`), so a replica's numbers do not
     depend on which replicas run beside it. ``integrator`` is ``"exact"`` or
-    ``"euler-<dt>"`` (:func:`stickslip.dynamics.parse_integrator`); both see
+    ``"euler-<dt>"`` (:func:`stickslip.model.dynamics.parse_integrator`); both see
     the same forces. ``stream`` is the force stream version
-    (:data:`stickslip.forces.STREAMS`).
+    (:data:`stickslip.forces.distributions.STREAMS`).
 
     Parameters
     ----------
@@ -325,7 +325,7 @@ def run_replicas(
     Returns
     -------
     ndarray, shape (len(replicas), n_T, dynamics.N_ACC)
-        Time integrals after the burn-in, columns as in :mod:`stickslip.dynamics`.
+        Time integrals after the burn-in, columns as in :mod:`stickslip.model.dynamics`.
     """
     T = np.asarray(T, dtype=float)
     replicas = list(replicas)
@@ -466,7 +466,7 @@ def simulate(
     distribution : str, mapping or ForceDistribution, optional
         Distribution of the fluctuating force's nodes, rescaled to unit mean:
         a family name (``"exponential"``) or a spec such as ``{"family":
-        "mueth", "b": 0.75}`` (:func:`stickslip.forces.make_distribution`);
+        "mueth", "b": 0.75}`` (:func:`stickslip.forces.distributions.make_distribution`);
         default: Mueth et al. (1998), the paper's.
     intervals : int, default 100000
         Rearrangement intervals averaged over per replica, after the burn-in, >= 1.
@@ -488,8 +488,8 @@ def simulate(
     threads : int, default 1
         Threads (>= 1), each running a group of replicas side by side; the
         result is bit-identical for every value.
-    stream : int, default :data:`stickslip.forces.DEFAULT_STREAM`
-        Force stream version (:data:`stickslip.forces.STREAMS`): 2, the
+    stream : int, default :data:`stickslip.forces.distributions.DEFAULT_STREAM`
+        Force stream version (:data:`stickslip.forces.distributions.STREAMS`): 2, the
         default and that of every shipped run, the table-driven sampler; 1
         the family's own samplers, of the points made before version 2 (ask
         for it to reproduce one). Part of the seed derivation, so the
@@ -511,7 +511,7 @@ def simulate(
     See Also
     --------
     simulate_dict : the same without xarray, as a batch writes each point.
-    stickslip.statistics.pooled_statistics : <V'>, theta' and their standard errors over replicas.
+    stickslip.simulation.pooling.pooled_statistics : <V'>, theta' and their standard errors over replicas.
     """
     import xarray as xr
 
@@ -591,8 +591,8 @@ def simulate_dict(
         result is bit-identical for every value; more threads than replicas
         are not used.
     stream : int
-        Force stream version (:data:`stickslip.forces.STREAMS`): 2, the
-        default (:data:`stickslip.forces.DEFAULT_STREAM`), the table-driven
+        Force stream version (:data:`stickslip.forces.distributions.STREAMS`): 2, the
+        default (:data:`stickslip.forces.distributions.DEFAULT_STREAM`), the table-driven
         sampler; 1 the family's own samplers. Part of the seed derivation,
         so the versions give different numbers.
 
@@ -601,7 +601,7 @@ def simulate_dict(
     dict
         In the form of ``xarray.Dataset.to_dict(data="array")``: dims (T,
         replica); the variables of ``_VARIABLES`` (the estimators of
-        :data:`stickslip.statistics.ESTIMATORS` among them), each with
+        :data:`stickslip.simulation.pooling.ESTIMATORS` among them), each with
         ``long_name`` and ``units``; scalar coordinate ``mu``; the run's
         parameters in the attributes.
 
@@ -649,7 +649,7 @@ def simulate_dict(
         },
         "attrs": {
             "title": "Stick-slip of one particle under a fluctuating force: per-replica time averages",
-            # Compact: an empirical density's table is stored apart, once (stickslip.tables).
+            # Compact: an empirical density's table is stored apart, once (stickslip.forces.tables).
             "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
             "distribution_label": distribution.label,
             "distribution_variance": distribution.variance,
@@ -787,7 +787,7 @@ def trajectory(
             "mu": float(mu),
             "tau": float(tau),
             "fluctuating_force": fluctuating,
-            # Compact: an empirical density's table is stored apart, once (stickslip.tables).
+            # Compact: an empirical density's table is stored apart, once (stickslip.forces.tables).
             "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
             "distribution_label": distribution.label,
             "seed": int(seed),

@@ -6,7 +6,7 @@ The paper leaves several choices unstated. A *reading* fixes each of them:
   written) and the integrator (exact, or forward Euler at a step), and any
   other axis of the run -- one curve of the run dataset per combination;
 * the estimator of <V'> and theta' (time averages, values at the force
-  nodes, averages over the sliding time; :data:`stickslip.statistics.ESTIMATORS`);
+  nodes, averages over the sliding time; :data:`stickslip.simulation.pooling.ESTIMATORS`);
 * the T' grid (a named subset of the run's T') and the T' window of the fits;
 * the fit convention of each law: eq1 and eq2 each in two residual spaces,
   the Navier slip length with T'_Y fitted or fixed to mu_s/mu.
@@ -68,11 +68,13 @@ import math
 import numpy as np
 import xarray as xr
 
-from . import analysis, fitting, laws, render
-from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
-from .forces import NORMALISATIONS
-from .render import Bullets, Heading, Paragraph, Table, interval, number
-from .statistics import estimator_variables
+from .. import render
+from ..forces.distributions import NORMALISATIONS
+from ..model import laws
+from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
+from ..render import Bullets, Heading, Paragraph, Table, interval, number
+from ..simulation.pooling import estimator_variables
+from . import comparison, fitting
 
 ROUNDING = laws.PAPER_ROUNDING
 
@@ -84,7 +86,7 @@ SCALABLE = tuple(name for name in COMPARED if CONSTANTS[name].mu_power not in (0
 
 
 def mu_factor(power, ratio, beta):
-    """The factor mu/mu0 to a constant's power (:attr:`stickslip.constants.Constant.mu_power`), per mu.
+    """The factor mu/mu0 to a constant's power (:attr:`stickslip.model.constants.Constant.mu_power`), per mu.
 
     ``ratio`` is mu/mu0 (array), ``beta`` the curve's beta (for mu^(2 - beta)).
     """
@@ -113,9 +115,9 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
     Parameters
     ----------
     sub : xarray.Dataset
-        One curve of a run dataset (:func:`stickslip.analysis.curve_data`).
+        One curve of a run dataset (:func:`stickslip.analysis.comparison.curve_data`).
     parameters : dict
-        Its parameters (:func:`stickslip.analysis.curve_parameters`).
+        Its parameters (:func:`stickslip.analysis.comparison.curve_parameters`).
     fit_settings : dict
         The run's ``fit`` section (mu_s).
     settings : dict
@@ -135,9 +137,9 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
     for estimator in settings["estimators"]:
         for grid_name, T_values in grids.items():
             on_grid = sub.sel(T=list(T_values))
-            pooled = analysis.curve_pooled(on_grid, estimator)
+            pooled = comparison.curve_pooled(on_grid, estimator)
             for window in settings["windows"]:
-                result = analysis.fit_curve(
+                result = comparison.fit_curve(
                     on_grid,
                     parameters,
                     fit_settings,
@@ -181,7 +183,7 @@ def bootstrap_record(sub: xr.Dataset, record: dict, conventions, settings: dict)
     Parameters
     ----------
     sub : xarray.Dataset
-        The curve the fit was made on (:func:`stickslip.analysis.curve_data`).
+        The curve the fit was made on (:func:`stickslip.analysis.comparison.curve_data`).
     record : dict
         One entry of :func:`curve_fits`.
     conventions : iterable of str
@@ -428,7 +430,7 @@ def curve_choices(spec: dict, parameters: dict, selection: dict) -> dict:
     spec : dict
         The curve's canonical distribution spec.
     parameters : dict
-        Its parameters (:func:`stickslip.analysis.curve_parameters`).
+        Its parameters (:func:`stickslip.analysis.comparison.curve_parameters`).
     selection : dict
         Its coordinates on the run's curve dimensions.
 
@@ -449,10 +451,10 @@ def curve_name(spec: dict, parameters: dict, selection: dict) -> str:
 
 
 def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) -> dict:
-    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.curve_selections` order), JSON-ready."""
-    selection = analysis.curve_selections(ds)[index]
-    sub = analysis.curve_data(ds, selection)
-    parameters = analysis.curve_parameters(ds, selection)
+    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.comparison.curve_selections` order), JSON-ready."""
+    selection = comparison.curve_selections(ds)[index]
+    sub = comparison.curve_data(ds, selection)
+    parameters = comparison.curve_parameters(ds, selection)
     spec = json.loads(str(sub["distribution_spec"].values))
     return {
         "name": curve_name(spec, parameters, selection),
@@ -465,7 +467,7 @@ def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) ->
 
 def run_curves(ds: xr.Dataset, fit_settings: dict, settings: dict) -> list[dict]:
     """The fits of every curve of a run (:func:`run_curve` of each, in order), JSON-ready."""
-    return [run_curve(ds, index, fit_settings, settings) for index in range(len(analysis.curve_selections(ds)))]
+    return [run_curve(ds, index, fit_settings, settings) for index in range(len(comparison.curve_selections(ds)))]
 
 
 def _missing_intervals() -> dict:
@@ -575,7 +577,7 @@ def add_intervals(reading: dict, samples: dict, conventions: dict, mu0: float, n
     mu0 : float
         The simulated mu.
     n_boot : int
-        Resamples drawn (a constant needs :data:`stickslip.fitting.MIN_BOOT_SUCCESS` of them).
+        Resamples drawn (a constant needs :data:`stickslip.analysis.fitting.MIN_BOOT_SUCCESS` of them).
     """
     missing = np.full(n_boot, np.nan)
     at_mu0 = {n: np.asarray(samples.get(conventions[_LAW_OF_CONSTANT[n]], {}).get(n, missing)) for n in COMPARED}
@@ -1179,7 +1181,7 @@ def reconcile_run(
         headline, verdicts, ties, choices, settings, the reported readings),
         ``markdown``, ``csv`` and ``dataset``.
     """
-    mu_s = analysis.mu_s_of(fit_settings)
+    mu_s = comparison.mu_s_of(fit_settings)
     # Curve records read back from JSON (reconcile/curves.json) hold a failed fit's NaN as null.
     curve_records = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curve_records]
     ranked, _, sources = readings(curve_records, mu_s, settings["mu_range"], n_mu)
@@ -1192,7 +1194,7 @@ def reconcile_run(
         wanted = [v for v in conventions.values() if (c, f, v) not in samples]
         if wanted:
             if c not in curves:
-                curves[c] = analysis.curve_data(ds, curve_records[c]["selection"])
+                curves[c] = comparison.curve_data(ds, curve_records[c]["selection"])
             drawn = bootstrap_record(curves[c], source["record"], wanted, settings)
             samples.update({(c, f, v): drawn.get(v, {}) for v in wanted})
         add_intervals(

@@ -1,9 +1,9 @@
 """Simulate a batch of points: one NetCDF file per point, with its checksum and producer, then the batch's record.
 
-A batch (:func:`stickslip.planning.batches`) is one job that simulates many
+A batch (:func:`stickslip.workflow.planning.batches`) is one job that simulates many
 points, one after the other, in one process. Each point is written as soon
 as it is done, atomically, with its checksum file recording the code digest
-of what simulated it (:func:`stickslip.integrity.write_checksum`); so an
+of what simulated it (:func:`stickslip.products.integrity.write_checksum`); so an
 interrupted batch loses only the point it was simulating, and the next call
 finds the points it finished up to date. The batch's record, written last,
 lists the points with their sha256: it is what Snakemake waits for.
@@ -16,12 +16,12 @@ import logging
 import time
 from pathlib import Path
 
-from . import provenance
-from .forces import make_distribution
-from .grid import Point
+from .. import provenance
+from ..forces.distributions import make_distribution
+from ..io import write_numeric_dataset, write_text
+from ..simulation.grid import Point
+from ..simulation.replicas import simulate_dict
 from .integrity import recorded, write_checksum
-from .io import write_numeric_dataset, write_text
-from .simulation import simulate_dict
 
 log = logging.getLogger(__name__)
 
@@ -85,7 +85,7 @@ def simulate_batch(paths, specs: dict, tables, *, threads: int, code: str, recor
     specs : dict
         Distribution id -> its (compact) spec, for every distribution the points name.
     tables : dict
-        The stored tables the compact specs name (:func:`stickslip.tables.read_tables`).
+        The stored tables the compact specs name (:func:`stickslip.forces.tables.read_tables`).
     threads : int
         Threads for each point's replicas.
     code : str

@@ -5,7 +5,7 @@ can call on every wall face: the slip velocity for a given wall shear,
 V'(T'), its inverse T'(V'), and the wall granular temperature theta'(V').
 :func:`wall_law_dataset` makes them, for every curve of a run, from the
 run's ``dataset.nc`` and ``fits.nc``; :class:`WallLaw` (also
-``stickslip.laws.WallLaw``) reads them back as vectorised callables.
+``stickslip.WallLaw``) reads them back as vectorised callables.
 
 Why the simulated curve and not the fits
 ----------------------------------------
@@ -15,7 +15,7 @@ more than their standard errors (eq1's chi^2/dof on the paper's run is
 recorded per curve in ``constant_chi2_dof``), a solver using it would be
 wrong by more than the simulation's own error. Eq1 also has the wrong
 T' -> 1 limit: V'(1 - T') -> alpha c1 instead of the exact mu tau sigma^2/2
-(:func:`stickslip.laws.eq1_limit_report`). The fitted constants are stored
+(:func:`stickslip.model.laws.eq1_limit_report`). The fitted constants are stored
 beside the curve, with their intervals, and eq1 and eq2 evaluated at the
 simulated points (``velocity_eq1``, ``temperature_eq2``), so that the gap is
 visible in the file itself.
@@ -45,24 +45,24 @@ up to rounding.
 
 Outside the simulated T' the law follows the exact limits of the package:
 
-* T' -> 1, the Coulomb limit (:func:`stickslip.laws.coulomb_limit`):
+* T' -> 1, the Coulomb limit (:func:`stickslip.model.laws.coulomb_limit`):
   <V'>(1 - T') -> mu tau sigma^2/2. Beyond the last simulated T'_N,
   V' = mu tau sigma^2/2/(1 - T') + b, with b fixed by continuity at T'_N: the
   exact asymptote and a constant, monotone by construction
   (dV'/dT' = mu tau sigma^2/2/(1 - T')^2 > 0). theta' -> V'^2 there (V' is a
   reflected random walk with an exponential stationary law,
-  :mod:`stickslip.limits`), so beyond V'_N, theta' = V'^2 + d V', d fixed by
+  :mod:`stickslip.analysis.limits`), so beyond V'_N, theta' = V'^2 + d V', d fixed by
   continuity at V'_N (monotone: dtheta'/dV' >= V'_N + theta'_N/V'_N > 0).
 * Below the first simulated T'_1, by the curve's small-force behaviour
-  (:func:`stickslip.limits.small_force_exponent`):
+  (:func:`stickslip.analysis.limits.small_force_exponent`):
 
-  - a cut-off gives a yield T'_Y > 0 (:func:`stickslip.limits.predicted_yield`:
+  - a cut-off gives a yield T'_Y > 0 (:func:`stickslip.analysis.limits.predicted_yield`:
     the lower end of the support with P fluctuating, 1 over its upper end
     with T fluctuating): no slip, V' = 0 exactly for T' <= T'_Y, then PCHIP
     from (T'_Y, 0) through the data (region ``no_slip``, then
     ``interpolated_below_data`` up to T'_1);
   - a small-force exponent k is known: the predicted leading power
-    V' ~ T'^n_V (:func:`stickslip.limits.predicted_exponents`) through the
+    V' ~ T'^n_V (:func:`stickslip.analysis.limits.predicted_exponents`) through the
     first simulated point, V' = V'_1 (T'/T'_1)^n_V, and
     theta' = theta'_1 (V'/V'_1)^(n_theta/n_V) (region ``small_force_power``);
   - neither (T fluctuating with no upper cut-off, where small T' is an
@@ -73,7 +73,7 @@ Outside the simulated T' the law follows the exact limits of the package:
 The Coulomb T' is 1 for unit-mean forces. For the paper's "as written"
 normalisation (mean m of P' not 1) it is m with P fluctuating and 1/m with T
 fluctuating, and the limit constant follows from the same law at T'/m and
-mu m (:mod:`stickslip.forces`); the callables then refuse T' from there on.
+mu m (:mod:`stickslip.forces.distributions`); the callables then refuse T' from there on.
 
 Standard errors on the dense grid are the replica jackknife of the whole
 construction (the law rebuilt without each replica in turn) at fixed T'. At
@@ -897,7 +897,7 @@ def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
     Parameters
     ----------
     spec : mapping or ForceDistribution
-        Distribution spec of the fluctuating force (:func:`stickslip.forces.make_distribution`), or the distribution.
+        Distribution spec of the fluctuating force (:func:`stickslip.forces.distributions.make_distribution`), or the distribution.
     mu, tau : float
         Friction coefficient and rearrangement time (t').
     fluctuating : {"P", "T"}
@@ -908,14 +908,15 @@ def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
     dict
         ``coulomb_T`` (T'_C: 1 for unit-mean forces; m or 1/m, m the mean of
         the nodes, "as written"), ``coulomb_constant`` (the limit of
-        <V'>(T'_C - T'): :func:`stickslip.laws.coulomb_limit` for unit-mean
+        <V'>(T'_C - T'): :func:`stickslip.model.laws.coulomb_limit` for unit-mean
         forces), ``yield_T`` (or None), ``velocity_exponent`` and
         ``beta_exponent`` (n_V and n_theta/n_V of
-        :func:`stickslip.limits.predicted_exponents`, or None), ``k`` and
-        ``reason`` (:func:`stickslip.limits.small_force_exponent`).
+        :func:`stickslip.analysis.limits.predicted_exponents`, or None), ``k`` and
+        ``reason`` (:func:`stickslip.analysis.limits.small_force_exponent`).
     """
-    from . import laws, limits
-    from .forces import NORMALISATIONS, make_distribution
+    from ..forces.distributions import NORMALISATIONS, make_distribution
+    from ..model import laws
+    from . import limits
 
     distribution = make_distribution(spec)
     variance = distribution.variance
@@ -996,9 +997,9 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     Parameters
     ----------
     ds : xarray.Dataset
-        The run dataset (``dataset.nc``, :func:`stickslip.datasets.combine_points`).
+        The run dataset (``dataset.nc``, :func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (``fits.nc``, :func:`stickslip.analysis.run_fit_dataset`);
+        The run's fits (``fits.nc``, :func:`stickslip.analysis.comparison.run_fit_dataset`);
         its ``fit_settings`` attribute names the estimator the law uses.
     sources : dict, optional
         {"dataset": path, "fits": path}, recorded in the attributes.
@@ -1029,25 +1030,27 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     """
     import xarray as xr
 
-    from . import analysis, laws, provenance
-    from .grid import distribution_id
-    from .statistics import estimator_variables, pooled_statistics
-    from .tables import distribution_of
+    from .. import provenance
+    from ..forces.tables import distribution_of
+    from ..model import laws
+    from ..simulation.grid import distribution_id
+    from ..simulation.pooling import estimator_variables, pooled_statistics
+    from . import comparison
 
     settings = json.loads(fits.attrs.get("fit_settings", "{}"))
     estimator = settings.get("estimator", "time")
     mean_name, square_name = estimator_variables(estimator)
     T = ds["T"].values.astype(float)
-    if not set(analysis.curve_dims(ds)) <= set(fits.dims):
+    if not set(comparison.curve_dims(ds)) <= set(fits.dims):
         raise ValueError(
-            f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {analysis.curve_dims(ds)})"
+            f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {comparison.curve_dims(ds)})"
         )
     T_grid = _DENSE_T
     rows = []
-    for selection in analysis.curve_selections(ds):
-        parameters = analysis.curve_parameters(ds, selection)
-        sub = analysis.curve_data(ds, selection)
-        label = analysis.curve_label(selection) or str(parameters["distribution"])
+    for selection in comparison.curve_selections(ds):
+        parameters = comparison.curve_parameters(ds, selection)
+        sub = comparison.curve_data(ds, selection)
+        label = comparison.curve_label(selection) or str(parameters["distribution"])
         spec = json.loads(str(sub["distribution_spec"].values))
         distribution = distribution_of(sub)
         lim = exact_limits(
@@ -1214,7 +1217,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "yield_T",
         ("curve",),
         stack(lambda r: num(r["limits"]["yield_T"])),
-        "T' at and below which V' = 0 exactly (the yield of a cut-off, stickslip.limits.predicted_yield; NaN: none)",
+        "T' at and below which V' = 0 exactly (the yield of a cut-off, stickslip.analysis.limits.predicted_yield; NaN: none)",
     )
     put(
         "small_force_velocity_exponent",
@@ -1292,7 +1295,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "fit_settings": fits.attrs.get("fit_settings", "{}"),
         "interpolation": "PCHIP (scipy.interpolate.PchipInterpolator) of the replica-pooled <V'> against T' and of "
         "theta' against <V'>, end slopes those of the exact limits that continue it; T'(V') its "
-        "exact inverse; exact limits outside the simulated T' (stickslip.wall_law)",
+        "exact inverse; exact limits outside the simulated T' (stickslip.analysis.wall_law)",
         "standard_errors": "dense table: replica jackknife at fixed T'; simulated points: replica spread",
         "dense_T_step": DENSE_T_STEP,
         "source_dataset": str(sources.get("dataset", "")),

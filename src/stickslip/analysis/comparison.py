@@ -1,10 +1,10 @@
 """From a run dataset to fitted constants, the comparison with the paper, and scan summaries.
 
-A run dataset (:func:`stickslip.datasets.combine_points`) holds one or more
+A run dataset (:func:`stickslip.products.datasets.combine_points`) holds one or more
 *curves*: every combination of its dimensions other than ``T`` and
 ``replica``, each named by its *selection* ({dimension: value},
 :func:`curve_selections`). Each curve is fitted on its own
-(:func:`stickslip.fitting.fit_all`, :func:`fit_run`); the fits of a run are
+(:func:`stickslip.analysis.fitting.fit_all`, :func:`fit_run`); the fits of a run are
 tabulated on its curve dimensions (:func:`run_fit_dataset`, the pipeline's
 ``fits.nc``), which is what everything downstream reads
 (:func:`curve_fit`, :func:`compare_with_paper`, :func:`curve_plot_data`).
@@ -20,10 +20,12 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from . import fitting, laws, render
-from .constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
-from .render import Bullets, Heading, Paragraph, Table, number
-from .statistics import estimator_variables, pooled_statistics
+from .. import render
+from ..model import laws
+from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
+from ..render import Bullets, Heading, Paragraph, Table, number
+from ..simulation.pooling import estimator_variables, pooled_statistics
+from . import fitting
 
 
 def curve_dims(ds: xr.Dataset) -> list[str]:
@@ -83,7 +85,7 @@ def curve_pooled(sub: xr.Dataset, estimator: str = "time") -> dict:
 def fit_curve(
     sub: xr.Dataset, parameters: dict, fit_settings: dict, *, estimator: str = "time", T_range=None, n_boot=None
 ) -> dict:
-    """:func:`stickslip.fitting.fit_all` on one curve under an estimator.
+    """:func:`stickslip.analysis.fitting.fit_all` on one curve under an estimator.
 
     ``T_range`` and ``n_boot`` default to the ``fit`` settings' T_min/T_max and bootstrap.
     """
@@ -103,7 +105,7 @@ def unusable_reason(sub: xr.Dataset, fit_settings: dict, estimator: str = "time"
     """Why no T' of a curve (:func:`curve_data`) can enter its fits, or None if one can.
 
     A fit uses a T' in [T_min, T_max], 0 < T' < 1, with a finite <V'> > 0 and
-    a finite standard error > 0 (:func:`stickslip.fitting.fit_all`); the
+    a finite standard error > 0 (:func:`stickslip.analysis.fitting.fit_all`); the
     reason counts the T' that fail each condition.
     """
     T = sub["T"].values
@@ -146,7 +148,7 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     -------
     dict
         ``{"settings": ..., "curves": [{"selection", "parameters", "label", "result"}]}``
-        with ``result`` as returned by :func:`stickslip.fitting.fit_all`.
+        with ``result`` as returned by :func:`stickslip.analysis.fitting.fit_all`.
 
     Raises
     ------
@@ -175,7 +177,7 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
 def run_fit_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
     """The fits of every curve (:func:`fit_run`) on the run's curve dimensions plus (constant, convention).
 
-    The per-curve tables are :func:`stickslip.fitting.curve_fit_dataset`;
+    The per-curve tables are :func:`stickslip.analysis.fitting.curve_fit_dataset`;
     the fit settings are the JSON attribute ``fit_settings``
     (:func:`fit_settings_of`). This is the pipeline's ``fits.nc``.
     """
@@ -259,7 +261,7 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
     ds : xarray.Dataset
         The run dataset.
     reconciliation : dict, optional
-        The summary of a reconciliation run (:func:`stickslip.reconcile.headline`),
+        The summary of a reconciliation run (:func:`stickslip.analysis.reconciliation.headline`),
         named in its own section; None: no such section.
 
     Returns
@@ -272,8 +274,8 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
         worst relative standard error of <V'> and the interval half-widths of
         alpha and beta; ``curve``: the curve's parameters; ``goodness``: per
         convention the law's chi^2/dof and relative deviations
-        (:func:`stickslip.fitting.goodness_of_fit`); ``coulomb_limit``: eq1 at
-        T' -> 1 against the exact limit (:func:`stickslip.laws.eq1_limit_report`);
+        (:func:`stickslip.analysis.fitting.goodness_of_fit`); ``coulomb_limit``: eq1 at
+        T' -> 1 against the exact limit (:func:`stickslip.model.laws.eq1_limit_report`);
         ``curves``: per curve of the run, its ``label`` (:func:`curve_label`),
         parameters and primary ``rows``, in the grid's order.
     """
@@ -371,7 +373,7 @@ def comparison_precision(sub: xr.Dataset, fit: xr.Dataset, estimator: str, param
     }
 
 
-#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the text of the reports.
+#: Unicode symbols of the constants (:data:`stickslip.model.constants.CONSTANTS`), for the text of the reports.
 S = {name: constant.symbol for name, constant in CONSTANTS.items()}
 
 
@@ -659,7 +661,7 @@ def _tied_text(best: dict) -> str:
 
 
 def reconciliation_blocks(headline: dict) -> list:
-    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.reconcile.headline`)."""
+    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.analysis.reconciliation.headline`)."""
     best = headline["best"]
     return [
         Paragraph(
@@ -693,7 +695,7 @@ def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
         ``parameters``, the pooled ``T``, ``V``, ``V_se``, ``theta``,
         ``theta_se`` (arrays over T'), ``T_range``, the primary parameters
         of ``eq1``, ``eq2`` and ``navier``, those of ``navier_fixed``, and
-        ``goodness`` (:func:`stickslip.fitting.goodness_from_dataset`).
+        ``goodness`` (:func:`stickslip.analysis.fitting.goodness_from_dataset`).
     """
     out = []
     estimator = fit_settings_of(fits).get("estimator", "time")

@@ -1,8 +1,8 @@
 """Wall laws of the paper, in its reduced units.
 
 Every function here is a closed-form boundary condition or constitutive law
-that the paper writes down; the fits (:mod:`stickslip.fitting`) and the
-figures (:mod:`stickslip.plotting`) import them from here so that each
+that the paper writes down; the fits (:mod:`stickslip.analysis.fitting`) and the
+figures (:mod:`stickslip.figures.plotting`) import them from here so that each
 formula exists once.
 
 All arguments and results are dimensionless: ``T`` is T' = T/(mu <P>),
@@ -10,10 +10,10 @@ All arguments and results are dimensionless: ``T`` is T' = T/(mu <P>),
 Array arguments broadcast with numpy rules.
 
 Each law is also a :class:`Law` record in :data:`LAWS`: its parameters (the
-:mod:`stickslip.constants` it fits), its formula as text, the conventions it
+:mod:`stickslip.model.constants` it fits), its formula as text, the conventions it
 can be fitted under and its limits. The fits, the reports and the figures
 read those records; the paper's constants come from
-:data:`stickslip.constants.CONSTANTS`.
+:data:`stickslip.model.constants.CONSTANTS`.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ JOP_MU_S = math.tan(math.radians(20.9))
 JOP_MU_2 = math.tan(math.radians(32.76))
 
 #: Constants of the paper, as printed (eq1, eq2 and the Navier slip length),
-#: from :data:`stickslip.constants.CONSTANTS`.
+#: from :data:`stickslip.model.constants.CONSTANTS`.
 PAPER_CONSTANTS = {name: CONSTANTS[name].paper for name in COMPARED}
 #: Half a unit of the last digit the paper prints for each constant: alpha and
 #: c1 are given to two decimals, beta, c2 and lambda/d to one.
@@ -191,7 +191,7 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
     With K1 = tau sigma^2/2 (:func:`coulomb_limit` over mu), V'(1 - T') -> mu K1
     as T' -> 1, the exact Coulomb limit; as T' -> 0, V' -> mu K0 T'**n, the
     power n of the small-force events (n = 3 when the force density is
-    finite and non-zero at 0; :mod:`stickslip.limits`). Only K0 and gamma are
+    finite and non-zero at 0; :mod:`stickslip.analysis.limits`). Only K0 and gamma are
     free, as many parameters as eq1.
 
     Parameters
@@ -289,7 +289,7 @@ class Law:
     formula : str
         The law as text (plain, for descriptions).
     parameters : tuple of str
-        Its fitted constants (:data:`stickslip.constants.CONSTANTS`), in the
+        Its fitted constants (:data:`stickslip.model.constants.CONSTANTS`), in the
         order :attr:`model` takes them.
     conventions : tuple of Convention
         The conventions it can be fitted under.
@@ -348,8 +348,8 @@ def _symbol(name: str) -> str:
 
 
 #: Every wall law the fits know, by name. eq1, eq2 and navier are the paper's
-#: (:func:`stickslip.fitting.fit_all`), the limits laws those of
-#: :mod:`stickslip.limits` (:func:`velocity_limits_law`, by interpolation form).
+#: (:func:`stickslip.analysis.fitting.fit_all`), the limits laws those of
+#: :mod:`stickslip.analysis.limits` (:func:`velocity_limits_law`, by interpolation form).
 LAWS: dict[str, Law] = {
     law.name: law
     for law in (
@@ -429,7 +429,7 @@ LAWS: dict[str, Law] = {
     )
 }
 
-#: The paper's laws, fitted by :func:`stickslip.fitting.fit_all`.
+#: The paper's laws, fitted by :func:`stickslip.analysis.fitting.fit_all`.
 PAPER_LAWS: tuple[str, ...] = ("eq1", "eq2", "navier")
 
 #: Interpolation form of each limits law (:func:`velocity_limits_law`).
@@ -449,12 +449,3 @@ def law_of_convention(convention: str) -> Law:
         f"unknown convention {convention!r}; choose from "
         f"{tuple(c for law in LAWS.values() for c in law.convention_names)}"
     )
-
-
-def __getattr__(name):
-    # WallLaw lives in stickslip.wall_law, whose product builders import this module: loaded on first use.
-    if name == "WallLaw":
-        from .wall_law import WallLaw
-
-        return WallLaw
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

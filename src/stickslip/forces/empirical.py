@@ -38,16 +38,16 @@ piecewise-quadratic cdf:
 A spec names the data by file, ``{family: empirical, file: PATH, kind,
 column | variable, bins, sha256}``; ``sha256``, if given, pins the file's
 content (a different file is refused). The canonical spec
-(:attr:`stickslip.forces.ForceDistribution.spec`) replaces the file by its
+(:attr:`stickslip.forces.distributions.ForceDistribution.spec`) replaces the file by its
 content: the sha256 of its bytes and the density's table (``edges``,
 ``masses`` and ``slopes``), so that products rebuild the law without the file, a point's
 name and random stream depend on the content and not on the file's name, and
 editing the file makes a new distribution. The table can be large (three
 numbers a bin), so what the pipeline carries about (rule parameters, stamps,
 the attributes of points and datasets) is the compact spec
-(:attr:`stickslip.forces.ForceDistribution.compact_spec`): the table replaced
+(:attr:`stickslip.forces.distributions.ForceDistribution.compact_spec`): the table replaced
 by ``table``, its sha256 (:func:`table_sha256`), the table itself stored once
-(:mod:`stickslip.tables`). A spec with ``table`` and the three arrays is
+(:mod:`stickslip.forces.tables`). A spec with ``table`` and the three arrays is
 checked against that sha256.
 
 (The module passes 500 lines because the readers of the five file layouts
@@ -525,7 +525,7 @@ class Empirical(Family):
                 raise ValueError(
                     f"{key}.table = {format_value(stored)}: the table (edges, masses, slopes) of this density is "
                     "stored apart under its sha256: in the pipeline's results/tables/, and in the run datasets that "
-                    "use it (stickslip.tables)"
+                    "use it (stickslip.forces.tables)"
                 )
             raise ValueError(f"{key}: family 'empirical' needs a data file ({key}.file)")
         where = f"{key}.edges/masses/slopes"
@@ -679,7 +679,7 @@ def example_samples(n: int, seed: int) -> np.ndarray:
         a = 3, b = 0.75, beta = 1.5, in the density's own units (mean
         0.97705, not 1: the unit-mean normalisation rescales them).
     """
-    from .forces import DEFAULT_SPEC, make_distribution
+    from .distributions import DEFAULT_SPEC, make_distribution
 
     raw = make_distribution(DEFAULT_SPEC | {"normalisation": "as-written"})
     # Stream 1, the sampler config/data/mueth-samples.txt was drawn with: the shipped file stays what this gives.

@@ -1,7 +1,7 @@
 """The force families: one class each, and the registry that names them.
 
 A family is a law of a raw force variate Y >= 0 with its own parameters, in
-raw units (before :class:`stickslip.forces.ForceDistribution` truncates and
+raw units (before :class:`stickslip.forces.distributions.ForceDistribution` truncates and
 rescales it). Each family class holds everything particular to it: its name
 in a spec, its parameters and their defaults and checks, its pdf, cdf and
 survival function, its partial moments, its exact sampler and its
@@ -25,7 +25,7 @@ Families (config name -> raw parameters):
 ``constant``
     P' = 1 always (no fluctuation).
 ``empirical``
-    A density built from a data file (:mod:`stickslip.empirical`).
+    A density built from a data file (:mod:`stickslip.forces.empirical`).
 """
 
 from __future__ import annotations
@@ -116,7 +116,7 @@ class Family:
     untruncated support in raw units; ``pdf``, ``cdf``, ``sf``, ``ppf``,
     ``isf`` and ``moment`` describe it; ``draw`` (optional) samples it
     untruncated; ``breakpoints`` (optional) names where the pdf jumps, for
-    the table sampler of force stream 2 (:mod:`stickslip.table_sampler`),
+    the table sampler of force stream 2 (:mod:`stickslip.forces.table_sampler`),
     which otherwise uses only ``pdf``, ``cdf``, ``sf`` and, for the tail
     beyond its table, ``window_sampler`` or ``ppf``/``isf``.
     """
@@ -151,7 +151,7 @@ class Family:
         -------
         dict
             Every parameter, defaults filled, in the canonical form that
-            :attr:`stickslip.forces.ForceDistribution.spec` records.
+            :attr:`stickslip.forces.distributions.ForceDistribution.spec` records.
         """
         defaults = cls.parameters
         for name in spec:
@@ -180,7 +180,7 @@ class Family:
 
     @classmethod
     def table(cls, params: dict) -> dict | None:
-        """The bulky part of the parameters, stored apart (:mod:`stickslip.tables`); None for a family with none.
+        """The bulky part of the parameters, stored apart (:mod:`stickslip.forces.tables`); None for a family with none.
 
         Returns
         -------
@@ -188,7 +188,7 @@ class Family:
             ``sha256`` (hex) of the part and its arrays by parameter name.
             The records of a law (rule parameters, stamps, attributes) hold
             the parameters without those arrays and with ``table``, the
-            sha256, instead (:attr:`stickslip.forces.ForceDistribution.compact_spec`).
+            sha256, instead (:attr:`stickslip.forces.distributions.ForceDistribution.compact_spec`).
         """
         return None
 
@@ -228,7 +228,7 @@ class Family:
     def breakpoints(self, lo: float, hi: float):
         """Raw forces in (lo, hi) where the pdf may jump or kink, for the table sampler.
 
-        The table sampler (:mod:`stickslip.table_sampler`, stream 2) finds the
+        The table sampler (:mod:`stickslip.forces.table_sampler`, stream 2) finds the
         extrema of a smooth pdf by itself; a family whose pdf is piecewise
         (jumps between bins) names the joins here. Default: none.
 
@@ -243,7 +243,7 @@ class Family:
 
         Parameters
         ----------
-        window : stickslip.forces.Window
+        window : stickslip.forces.distributions.Window
             The raw window [lo, hi] and its mass.
         inv_scale : float
             Final units per raw unit.

@@ -1,11 +1,11 @@
 """Force tables stored apart: an empirical density's table, kept once and named by its sha256.
 
-An empirical density (:mod:`stickslip.empirical`) is a table of three
+An empirical density (:mod:`stickslip.forces.empirical`) is a table of three
 numbers a bin (``edges``, ``masses``, ``slopes``). What the pipeline carries
 about a law, the rule parameters, the configuration stamps and the
 attributes of points and datasets, is its compact spec
-(:attr:`stickslip.forces.ForceDistribution.compact_spec`): the table's
-sha256 (:func:`stickslip.empirical.table_sha256`) in place of the table.
+(:attr:`stickslip.forces.distributions.ForceDistribution.compact_spec`): the table's
+sha256 (:func:`stickslip.forces.empirical.table_sha256`) in place of the table.
 The table itself is stored
 
 - once for the whole pipeline, as ``results/tables/<16 hex digits of its
@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .distributions import ForceDistribution, make_distribution
 from .empirical import TABLE_KEYS, table_sha256
-from .forces import ForceDistribution, make_distribution
 
 #: Folder of the table files, under the results folder.
 FOLDER = "tables"
@@ -73,7 +73,7 @@ def store_table(distribution: ForceDistribution, results="results") -> Path | No
     The name is the content, so an existing sound file is left alone (and its
     time with it); a damaged one is written again.
     """
-    from .io import write_numeric_dataset
+    from ..io import write_numeric_dataset
 
     table = distribution.table
     if table is None:
@@ -101,7 +101,7 @@ def store_table(distribution: ForceDistribution, results="results") -> Path | No
                 "dims": ("bin",),
                 "data": table["slopes"],
                 "attrs": {
-                    "long_name": "tilt s of the density on each bin, in [-1, 1] (stickslip.empirical)",
+                    "long_name": "tilt s of the density on each bin, in [-1, 1] (stickslip.forces.empirical)",
                     "units": "1",
                 },
             },
@@ -113,7 +113,7 @@ def store_table(distribution: ForceDistribution, results="results") -> Path | No
             "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
         },
     }
-    write_numeric_dataset(contents, path, writer="stickslip.tables.store_table")
+    write_numeric_dataset(contents, path, writer="stickslip.forces.tables.store_table")
     return path
 
 

@@ -25,7 +25,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from .io import write_text
+from ..io import write_text
 
 #: What a damaged point's error tells the user to do.
 REMEDY = "remove it (stickslip verify --remove results, or delete the file) and rerun: Snakemake re-simulates it"
@@ -131,9 +131,9 @@ def _size_damage(point: Path, expected: Recorded) -> str | None:
 @functools.lru_cache(maxsize=64)
 def _distribution_id(spec_json: str, results: str) -> str:
     """The distribution id of a point's recorded spec; a compact spec's table is read from ``results/tables``."""
-    from .forces import make_distribution
-    from .grid import distribution_id
-    from .tables import read_tables, table_path
+    from ..forces.distributions import make_distribution
+    from ..forces.tables import read_tables, table_path
+    from ..simulation.grid import distribution_id
 
     spec = json.loads(spec_json)
     stored = table_path(spec, results) if isinstance(spec, dict) else None
@@ -142,7 +142,7 @@ def _distribution_id(spec_json: str, results: str) -> str:
 
 
 def _recorded_parameters(point: Path) -> dict:
-    """The parameters a point file recorded, on the fields of :class:`stickslip.grid.Point`."""
+    """The parameters a point file recorded, on the fields of :class:`stickslip.simulation.grid.Point`."""
     import netCDF4
 
     with netCDF4.Dataset(point) as nc:
@@ -172,7 +172,7 @@ def misnamed(point) -> str | None:
     A file whose path names no point (``.../points/<distribution>/<curve>/T<T'>.nc``)
     is not checked.
     """
-    from .grid import Point
+    from ..simulation.grid import Point
 
     point = Path(point)
     named = Point.from_path(point)
@@ -245,7 +245,7 @@ def to_simulate(points, code: str) -> list[Path]:
 
 def read_verified_point(point):
     """The point's dataset, read after :func:`verify_point`."""
-    from .io import read_dataset
+    from ..io import read_dataset
 
     verify_point(point)
     return read_dataset(point)

@@ -16,7 +16,7 @@ import numpy as np
 MIN_REPLICAS = 2
 
 #: Estimators of <V'> and theta' from one run: per-replica variable names (as
-#: :func:`stickslip.simulation.simulate` writes them) of the mean and the mean
+#: :func:`stickslip.simulation.replicas.simulate` writes them) of the mean and the mean
 #: square, and what they average over. All three come from the same run of
 #: the kernel; the pooling below applies to each alike.
 ESTIMATORS = {

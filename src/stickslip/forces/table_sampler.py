@@ -15,7 +15,7 @@ Construction (once per distribution, in Python)
 1. The window is cut into about :data:`CELLS` cells of equal probability
    (bisection on the family's cdf or sf), up to the point x_t above which the
    window holds :data:`TAIL_FRACTION` of its mass (unbounded windows only),
-   and at the family's :meth:`~stickslip.families.Family.breakpoints` (where
+   and at the family's :meth:`~stickslip.forces.families.Family.breakpoints` (where
    its pdf jumps or kinks).
 2. The pdf must be monotone on each cell: it is evaluated at
    :data:`SUBPOINTS` + 1 points of each cell, and a cell where it is not is
@@ -143,9 +143,9 @@ class TableSampler:
 
     Parameters
     ----------
-    raw : stickslip.families.Family
+    raw : stickslip.forces.families.Family
         The law, raw units.
-    window : stickslip.forces.Window
+    window : stickslip.forces.distributions.Window
         The raw window [lo, hi] and its mass.
     inv_scale : float
         Final units per raw unit.

@@ -1,7 +1,7 @@
 """The exact limits of the wall law, T' -> 1 and T' -> 0, tested on the simulation.
 
 T' -> 1 (Coulomb). <V'>(1 - T') -> mu tau sigma^2/2 exactly
-(:func:`stickslip.laws.coulomb_limit`). Eq1 gives V'(1 - T') -> alpha c1
+(:func:`stickslip.model.laws.coulomb_limit`). Eq1 gives V'(1 - T') -> alpha c1
 there, so a fitted eq1 honours the limit only if alpha c1 = mu tau sigma^2/2;
 :func:`eq1_limit_report` says how far it is.
 
@@ -49,20 +49,22 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from . import analysis, fitting, laws, provenance, render
-from .constants import CONSTANTS
-from .forces import ForceDistribution, make_distribution
-from .laws import eq1_limit_report
-from .render import Bullets, Heading, Paragraph, Table, number
-from .statistics import pooled_statistics
-from .tables import distribution_of
+from .. import provenance, render
+from ..forces.distributions import ForceDistribution, make_distribution
+from ..forces.tables import distribution_of
+from ..model import laws
+from ..model.constants import CONSTANTS
+from ..model.laws import eq1_limit_report
+from ..render import Bullets, Heading, Paragraph, Table, number
+from ..simulation.pooling import pooled_statistics
+from . import comparison, fitting
 
-#: The laws compared by :func:`compare_laws` (:data:`stickslip.laws.LAWS`), and how they are labelled.
+#: The laws compared by :func:`compare_laws` (:data:`stickslip.model.laws.LAWS`), and how they are labelled.
 LAWS = {
     "eq1": f"eq1, {laws.LAWS['eq1'].formula} (velocity-weighted)",
     **{name: laws.LAWS[name].formula for name in laws.LIMITS_LAW_FORMS},
 }
-#: Interpolation form of each limits law (:func:`stickslip.laws.velocity_limits_law`).
+#: Interpolation form of each limits law (:func:`stickslip.model.laws.velocity_limits_law`).
 LAW_FORMS = laws.LIMITS_LAW_FORMS
 #: Fit ranges of :func:`compare_laws`.
 FIT_RANGES = ("all", "window")
@@ -318,7 +320,7 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
         Increasing T'.
     velocity_mean, velocity_square_mean : array_like, shape (nT, R)
         Per-replica <V'>_r and <V'^2>_r. Whole replicas (columns) are
-        resampled, as in :func:`stickslip.fitting.bootstrap`: all T' of a
+        resampled, as in :func:`stickslip.analysis.fitting.bootstrap`: all T' of a
         replica share the forces.
     n_boot : int
         Resamples B.
@@ -457,10 +459,10 @@ def curve_limits(ds_curve: xr.Dataset, parameters: dict, *, window, n_boot: int,
     Parameters
     ----------
     ds_curve : xarray.Dataset
-        One curve of a run dataset (:func:`stickslip.analysis.curve_data`),
+        One curve of a run dataset (:func:`stickslip.analysis.comparison.curve_data`),
         dims (T, replica).
     parameters : dict
-        :func:`stickslip.analysis.curve_parameters` of the curve.
+        :func:`stickslip.analysis.comparison.curve_parameters` of the curve.
     window : (float, float)
         T' window of the extrapolation fits.
     n_boot, seed : int
@@ -507,7 +509,7 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
     Parameters
     ----------
     ds : xarray.Dataset
-        Run dataset (:func:`stickslip.datasets.combine_points`).
+        Run dataset (:func:`stickslip.products.datasets.combine_points`).
     settings : dict
         The run's ``limits`` config section: ``window``, ``bootstrap``, ``seed``.
 
@@ -519,13 +521,13 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
         :func:`curve_limits`}; arrays as numpy arrays (see :func:`to_json`).
     """
     out = []
-    for selection in analysis.curve_selections(ds):
-        parameters = analysis.curve_parameters(ds, selection)
-        sub = analysis.curve_data(ds, selection)
+    for selection in comparison.curve_selections(ds):
+        parameters = comparison.curve_parameters(ds, selection)
+        sub = comparison.curve_data(ds, selection)
         result = curve_limits(
             sub, parameters, window=settings["window"], n_boot=settings["bootstrap"], seed=settings["seed"]
         )
-        label = analysis.curve_label(selection) or str(parameters["distribution"])
+        label = comparison.curve_label(selection) or str(parameters["distribution"])
         out.append({"label": label, "selection": selection, "parameters": parameters, **result})
     return {"settings": dict(settings), "laws": dict(LAWS), "curves": out}
 
@@ -737,8 +739,8 @@ def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
     Returns
     -------
     (list of dict, list of dict, [float, float])
-        The curves of :func:`stickslip.plotting.figure_local_exponents`, those
-        of :func:`stickslip.plotting.figure_limits_law` (the window fits), and
+        The curves of :func:`stickslip.figures.plotting.figure_local_exponents`, those
+        of :func:`stickslip.figures.plotting.figure_limits_law` (the window fits), and
         the window.
     """
     exponents, law_fits = [], []
@@ -788,7 +790,7 @@ def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
 # --------------------------------------------------------------------------
 # report
 # --------------------------------------------------------------------------
-#: Unicode symbols of the constants (:data:`stickslip.constants.CONSTANTS`), for the report's text.
+#: Unicode symbols of the constants (:data:`stickslip.model.constants.CONSTANTS`), for the report's text.
 _S = {name: constant.symbol for name, constant in CONSTANTS.items()}
 
 

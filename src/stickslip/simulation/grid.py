@@ -15,8 +15,8 @@ import re
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from .dynamics import parse_integrator
-from .forces import UNMARKED_STREAM, ForceDistribution, check_stream, make_distribution
+from ..forces.distributions import UNMARKED_STREAM, ForceDistribution, check_stream, make_distribution
+from ..model.dynamics import parse_integrator
 
 #: Grid axes in the order of the dataset dimensions (``replica`` comes last).
 AXES = ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed", "T")
@@ -114,10 +114,10 @@ def distribution_id(distribution: ForceDistribution) -> str:
 class Point:
     """One simulation: a distribution (by id), one value on each other axis, and the run's force stream.
 
-    ``stream`` is the force stream version (:data:`stickslip.forces.STREAMS`)
+    ``stream`` is the force stream version (:data:`stickslip.forces.distributions.STREAMS`)
     of the run, not an axis: points of different versions are different
     points (their own files, their own seeds), never mixed in one run. Left
-    out, it is :data:`stickslip.forces.UNMARKED_STREAM`, the stream of a path
+    out, it is :data:`stickslip.forces.distributions.UNMARKED_STREAM`, the stream of a path
     without a ``_stream<N>`` suffix.
     """
 
@@ -175,7 +175,7 @@ class RunGrid:
         Prefix for error messages (the file the config came from).
     tables : mapping, optional
         The tables its compact distribution specs name, by sha256
-        (:func:`stickslip.tables.read_tables`).
+        (:func:`stickslip.forces.tables.read_tables`).
     """
 
     def __init__(self, config: dict, key: str = "config", tables=None):

@@ -182,7 +182,7 @@ def wrap_points(module):
 def wrap_dynamics(module):
     for kernel in ("advance", "advance_euler"):
         setattr(module, kernel, timed(getattr(module, kernel), "first interval"))
-WRAP = {"numba": wrap_numba, "stickslip.points": wrap_points, "stickslip.dynamics": wrap_dynamics}
+WRAP = {"numba": wrap_numba, "stickslip.products.points": wrap_points, "stickslip.model.dynamics": wrap_dynamics}
 class _Hook(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path, target=None):
         if name not in WRAP:
@@ -234,8 +234,8 @@ def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 
         tables), ``written`` (the file written) and ``exit`` (the process
         gone).
     """
-    from .forces import DEFAULT_SPEC, make_distribution
-    from .grid import Point, distribution_id
+    from ..forces.distributions import DEFAULT_SPEC, make_distribution
+    from ..simulation.grid import Point, distribution_id
 
     workflow = find_workflow(workflow)
     point = Point(distribution_id(make_distribution(DEFAULT_SPEC)), "P", "exact", 1.0, 0.6438, intervals, 0,
@@ -296,7 +296,7 @@ def pipeline(workflow, name: str = "default") -> dict:
     import numpy as np
     import yaml
 
-    from .io import read_dataset
+    from ..io import read_dataset
 
     workflow = find_workflow(workflow)
     with tempfile.TemporaryDirectory(prefix="stickslip-pipeline-") as tmp:

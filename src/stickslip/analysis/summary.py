@@ -1,6 +1,6 @@
 """Scan summaries: the fitted constants along a run's axes, and the paper's claims a scan can test.
 
-A run (:mod:`stickslip.grid`) with several curves is a scan. Its summary holds
+A run (:mod:`stickslip.simulation.grid`) with several curves is a scan. Its summary holds
 
 * the primary estimate and 95 % interval of every constant of every curve
   (:func:`constants_table`), and how each moves along each scan axis
@@ -29,10 +29,12 @@ import numpy as np
 import xarray as xr
 from scipy import stats
 
-from . import analysis, fitting, laws, limits, render
-from .constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
-from .render import Heading, Paragraph, Table, interval, number
-from .tables import distribution_of
+from .. import render
+from ..forces.tables import distribution_of
+from ..model import laws
+from ..model.constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
+from ..render import Heading, Paragraph, Table, interval, number
+from . import comparison, fitting, limits
 
 #: Power of mu by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
 #: mu^(2 - beta) with the curve's own beta). T_yield of the free-yield fit does not scale.
@@ -60,7 +62,7 @@ def _combinations(ds, dims: list[str]) -> list[dict]:
 
 
 def _label(selection: dict) -> str:
-    return analysis.curve_label(selection) or "all"
+    return comparison.curve_label(selection) or "all"
 
 
 # -- constants along the scan ---------------------------------------------------
@@ -72,9 +74,9 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     Parameters
     ----------
     ds : xarray.Dataset
-        Run dataset (:func:`stickslip.datasets.combine_points`).
+        Run dataset (:func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.comparison.run_fit_dataset`, fits.nc).
 
     Returns
     -------
@@ -84,17 +86,17 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
         where a fit failed); the curve coordinates with their attributes, and
         ``distribution_variance`` when ``distribution`` is a dimension.
     """
-    dims = analysis.curve_dims(ds)
+    dims = comparison.curve_dims(ds)
     index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
     shape = [ds.sizes[d] for d in dims] + [len(REPORTED)]
     arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
-    for selection in analysis.curve_selections(ds):
+    for selection in comparison.curve_selections(ds):
         where = tuple(index[d][selection[d]] for d in dims)
-        fit = analysis.curve_fit(fits, selection)
+        fit = comparison.curve_fit(fits, selection)
         for j, name in enumerate(REPORTED):
             for key, array in arrays.items():
-                array[where + (j,)] = analysis.estimate_of(fit, name, key=key)
-    first = analysis.curve_fit(fits, analysis.curve_selections(ds)[0])
+                array[where + (j,)] = comparison.estimate_of(fit, name, key=key)
+    first = comparison.curve_fit(fits, comparison.curve_selections(ds)[0])
     conventions = {name: str(first["primary_convention"].sel(constant=name).values) for name in REPORTED}
     long_names = {
         "estimate": "primary point estimate of the constant",
@@ -269,9 +271,9 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         ``stuck`` (per T').
     """
     rows = []
-    for selection in analysis.curve_selections(ds):
-        sub = analysis.curve_data(ds, selection)
-        parameters = analysis.curve_parameters(ds, selection)
+    for selection in comparison.curve_selections(ds):
+        sub = comparison.curve_data(ds, selection)
+        parameters = comparison.curve_parameters(ds, selection)
         distribution = _curve_distribution(sub)
         fluctuating = parameters["fluctuating"]
         T = sub["T"].values.astype(float)
@@ -339,7 +341,7 @@ def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
     Returns
     -------
     list of dict
-        One per curve, with the keys :func:`stickslip.plotting.figure_coulomb_limit`
+        One per curve, with the keys :func:`stickslip.figures.plotting.figure_coulomb_limit`
         takes (``label``, ``T``, ``V``, ``V_se``, ``limit``) and
         ``selection``, ``variance``, ``product`` and ``product_se``
         (<V'>(1 - T') per T'), ``T_max``, ``product_at_T_max``,
@@ -349,9 +351,9 @@ def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
         fewer than two points) and ``limit_inside_ci``.
     """
     out = []
-    for selection in analysis.curve_selections(ds):
-        sub = analysis.curve_data(ds, selection)
-        parameters = analysis.curve_parameters(ds, selection)
+    for selection in comparison.curve_selections(ds):
+        sub = comparison.curve_data(ds, selection)
+        parameters = comparison.curve_parameters(ds, selection)
         variance = float(sub["distribution_variance"])
         limit = laws.coulomb_limit(parameters["mu"], variance, parameters["tau"])
         T = sub["T"].values.astype(float)
@@ -415,7 +417,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     ds : xarray.Dataset
         Run dataset.
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.comparison.run_fit_dataset`, fits.nc).
     table : xarray.Dataset
         :func:`constants_table` of the run.
     coulomb : bool
@@ -432,14 +434,14 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         (:func:`coulomb_limit` or None).
     """
     curves = []
-    for selection in analysis.curve_selections(ds):
-        fit = analysis.curve_fit(fits, selection)
+    for selection in comparison.curve_selections(ds):
+        fit = comparison.curve_fit(fits, selection)
         curves.append(
             {
                 "label": _label(selection),
                 "selection": selection,
                 "values": {
-                    name: {k: analysis.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
+                    name: {k: comparison.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
                     for name in REPORTED
                 },
                 "goodness": fitting.goodness_from_dataset(fit),
@@ -451,7 +453,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     return {
         "run": ds.attrs.get("run", ""),
         "description": ds.attrs.get("description", ""),
-        "curve_dims": analysis.curve_dims(ds),
+        "curve_dims": comparison.curve_dims(ds),
         "constants": {
             "names": list(REPORTED),
             "conventions": json.loads(table.attrs["conventions"]),

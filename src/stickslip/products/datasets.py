@@ -4,8 +4,8 @@ The run dataset puts all points of a run on named dimensions: one per grid
 axis that has more than one value (in the order of :data:`grid.AXES`), then
 ``T`` and ``replica``; axes with a single value are scalar coordinates. It
 holds the per-replica statistics of every point and their pooling over
-replicas (:func:`stickslip.statistics.pooled_statistics`), and the tables of
-its empirical densities (:mod:`stickslip.tables`).
+replicas (:func:`stickslip.simulation.pooling.pooled_statistics`), and the tables of
+its empirical densities (:mod:`stickslip.forces.tables`).
 """
 
 from __future__ import annotations
@@ -15,12 +15,12 @@ import json
 import numpy as np
 import xarray as xr
 
-from . import provenance
-from .forces import DEFAULT_STREAM, ForceDistribution
-from .grid import AXES, RunGrid
+from .. import provenance
+from ..forces.distributions import DEFAULT_STREAM, ForceDistribution
+from ..forces.tables import table_variables
+from ..simulation.grid import AXES, RunGrid
+from ..simulation.pooling import pooled_statistics
 from .integrity import REMEDY
-from .statistics import pooled_statistics
-from .tables import table_variables
 
 _ONE = "1"
 
@@ -73,7 +73,7 @@ def tabulate_distribution(
         Seed of the sample.
     stream : int
         Force stream version whose sampler draws it (the run's,
-        :data:`stickslip.forces.STREAMS`).
+        :data:`stickslip.forces.distributions.STREAMS`).
 
     Returns
     -------
@@ -161,7 +161,7 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
     for a in AXES:
         if a not in grid.curve_dims and a != "T":
             coords[a] = ((), _coordinate(grid, a)[0], _AXIS_ATTRS[a])
-    # Compact specs; the tables of empirical densities once, as data (stickslip.tables).
+    # Compact specs; the tables of empirical densities once, as data (stickslip.forces.tables).
     specs = [json.dumps(grid.distributions[label].compact_spec, sort_keys=True) for label in grid.axes["distribution"]]
     data_vars |= table_variables(grid.distributions[label] for label in grid.axes["distribution"])
     variances = [grid.distributions[label].variance for label in grid.axes["distribution"]]

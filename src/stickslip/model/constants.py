@@ -1,6 +1,6 @@
 """The fitted constants: one record each, every fact about a constant written once.
 
-Each constant of the wall laws (:mod:`stickslip.laws`) is a :class:`Constant`
+Each constant of the wall laws (:mod:`stickslip.model.laws`) is a :class:`Constant`
 in :data:`CONSTANTS`: its name in the fits, its symbols (unicode for tables,
 mathtext for figures), long name and units, the law and the convention that
 give its primary estimate, the paper's value and rounding, and how it scales
@@ -34,7 +34,7 @@ class Constant:
     long_name : str
         Description for datasets and reports.
     law : str
-        Key of :data:`stickslip.laws.LAWS` of the law it belongs to.
+        Key of :data:`stickslip.model.laws.LAWS` of the law it belongs to.
     primary_convention : str
         The fit convention whose estimate is "the" estimate of the constant.
     units : str

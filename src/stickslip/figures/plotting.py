@@ -4,7 +4,7 @@ Every function builds and returns a bare :class:`matplotlib.figure.Figure`
 (not made through pyplot), so no backend or screen is involved, nothing
 accumulates in pyplot's figure registry, and the module works headless and in
 parallel workers; :func:`save_figure` writes a figure as PDF and PNG. Every
-wall law drawn here comes from :mod:`stickslip.laws`: this module only decides
+wall law drawn here comes from :mod:`stickslip.model.laws`: this module only decides
 how it looks.
 
 Size: about 1 400 lines (wc -l) because it holds every figure (the paper's four, their
@@ -28,9 +28,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
-from . import laws
-from .constants import COMPARED, CONSTANTS, SYMBOLS
-from .io import atomic_path
+from ..io import atomic_path
+from ..model import laws
+from ..model.constants import COMPARED, CONSTANTS, SYMBOLS
 
 #: One journal column, in inches, and the height of one panel.
 COLUMN_WIDTH = 3.4
@@ -79,7 +79,7 @@ _PAPER_STYLE = dict(color="0.55", linestyle=(0, (5, 2.5)), linewidth=1.1, zorder
 
 
 def _paper(name: str) -> float:
-    """The paper's value of a constant (:data:`stickslip.constants.CONSTANTS`)."""
+    """The paper's value of a constant (:data:`stickslip.model.constants.CONSTANTS`)."""
     return CONSTANTS[name].paper
 
 
@@ -349,7 +349,7 @@ def figure_dynamics(trace) -> Figure:
     Parameters
     ----------
     trace : xarray.Dataset
-        A recorded trajectory (:func:`stickslip.simulation.trajectory`):
+        A recorded trajectory (:func:`stickslip.simulation.replicas.trajectory`):
         ``normal_force``, ``tangential_force``, ``velocity``, ``sliding`` over
         ``t``, events ``event_time``/``event_kind``, attributes ``T`` and
         ``fluctuating_force``.
@@ -502,7 +502,7 @@ def figure_velocity_temperature(curves: list[dict], *, log_velocity: bool = True
         axis; the paper plots it linear.
     paper_laws : bool
         Draw the paper's published eq. (1) and eq. (2) (its alpha, c1, c2 and
-        beta, :mod:`stickslip.constants`) beside ours, grey and dashed.
+        beta, :mod:`stickslip.model.constants`) beside ours, grey and dashed.
 
     Returns
     -------
@@ -618,7 +618,7 @@ def _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity: bool
 
 
 def _equals(name: str, value: float) -> str:
-    """``$<symbol> = <value>$``: the constant's mathtext symbol (:mod:`stickslip.constants`) and a value, one formula."""
+    """``$<symbol> = <value>$``: the constant's mathtext symbol (:mod:`stickslip.model.constants`) and a value, one formula."""
     return f"{CONSTANTS[name].latex.removesuffix('$')} = {value:.2g}$"
 
 
@@ -966,7 +966,7 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
     return fig
 
 
-# -- the exact limits (stickslip.limits) ------------------------------------------
+# -- the exact limits (stickslip.analysis.limits) ------------------------------------------
 
 
 @_styled
@@ -1056,7 +1056,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
     curves : list of dict
         Each with ``label``, ``mu``, ``T``, ``V``, ``V_se`` (arrays over T')
         and ``laws``: a list of {``name``, ``form`` (None for eq1, else the
-        form of :func:`stickslip.laws.velocity_limits_law`), ``params``
+        form of :func:`stickslip.model.laws.velocity_limits_law`), ``params``
         (eq1: alpha, c1; a limits law: K0, K1, gamma, n; NaN if the fit
         failed) and ``z`` ((model - data)/SE at every T')}, the window fits,
         in the same order for every curve.
@@ -1067,7 +1067,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
     -------
     matplotlib.figure.Figure
         (a) log-log <V'> with every law (one line style per law, from
-        :mod:`stickslip.laws`); (b) (model - data)/SE on a symlog axis
+        :mod:`stickslip.model.laws`); (b) (model - data)/SE on a symlog axis
         (linear within +-1), same styles.
     """
     fig, (ax_v, ax_z) = _new_figure(2, sharex=True, height=1.3 * PANEL_HEIGHT * 2)
@@ -1287,7 +1287,7 @@ def figure_reconcile(ds) -> Figure:
     Parameters
     ----------
     ds : xarray.Dataset
-        :func:`stickslip.reconcile.readings_dataset` (dimension ``reading`` in rank order).
+        :func:`stickslip.analysis.reconciliation.readings_dataset` (dimension ``reading`` in rank order).
 
     Returns
     -------
@@ -1339,14 +1339,14 @@ def paper_figures(curves: list[dict], trace, force_tables: list, *, mu_s: float,
     Parameters
     ----------
     curves : list of dict
-        The run's curves (:func:`stickslip.analysis.curve_plot_data`); figure 4
+        The run's curves (:func:`stickslip.analysis.comparison.curve_plot_data`); figure 4
         and its residuals show the first.
     trace : xarray.Dataset
         The run's trace, for figure 2.
     force_tables : list of xarray.Dataset
         The run's force tables, for the force distributions.
     mu_s, mu_2 : float
-        mu_s and mu_2 of mu(I) (:func:`stickslip.analysis.mu_s_of`), for figure 4.
+        mu_s and mu_2 of mu(I) (:func:`stickslip.analysis.comparison.mu_s_of`), for figure 4.
 
     Returns
     -------

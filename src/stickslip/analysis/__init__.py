@@ -1,0 +1,1 @@
+"""From the run dataset to the constants: fits, the comparison with the paper, limits, reconciliation, wall law."""

@@ -1,0 +1,1 @@
+"""The force distributions: analytic families, empirical densities, their samplers and stored tables."""

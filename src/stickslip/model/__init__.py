@@ -1,0 +1,1 @@
+"""The model: the particle's dynamics, the wall laws and their constants."""

@@ -1,0 +1,1 @@
+"""Simulating replicas of a particle, pooling their statistics, and the parameter grid of a run."""

@@ -1,0 +1,1 @@
+"""What only the rules and the command line use: configuration, planning, the console, benchmarks."""
