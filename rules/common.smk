@@ -13,7 +13,7 @@ from stickslip.workflow.console import finished_run
 from stickslip.workflow.console import install as install_console
 from stickslip.workflow.free_text import digest_free_text
 from stickslip.products.integrity import to_simulate
-from stickslip.io import write_text
+from stickslip.storage import write_text
 from stickslip.workflow.planning import (
     batch_seconds,
     batches,

@@ -3,7 +3,7 @@
 import json
 
 from stickslip.analysis.comparison import compare_with_paper, comparison_html, comparison_markdown
-from stickslip.io import read_dataset, start_log, write_json, write_text
+from stickslip.storage import read_dataset, start_log, write_json, write_text
 
 log = start_log(snakemake.log[0])
 reconciliation = None

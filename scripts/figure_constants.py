@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from stickslip.figures.plotting import figure_constants, save_figure
-from stickslip.io import read_dataset, start_log
+from stickslip.storage import read_dataset, start_log
 
 start_log(snakemake.log[0])
 figure = figure_constants(read_dataset(snakemake.input[0]), snakemake.wildcards.axis)

@@ -4,7 +4,7 @@ import json
 from pathlib import Path
 
 from stickslip.figures.plotting import figure_coulomb_limit, save_figure
-from stickslip.io import start_log
+from stickslip.storage import start_log
 
 start_log(snakemake.log[0])
 curves = json.loads(Path(snakemake.input[0]).read_text())["coulomb_limit"]

@@ -4,7 +4,7 @@ from pathlib import Path
 
 from stickslip.analysis.limits import figure_data
 from stickslip.figures.plotting import figure_limits_law, figure_local_exponents, save_figure
-from stickslip.io import read_dataset, start_log
+from stickslip.storage import read_dataset, start_log
 
 start_log(snakemake.log[0])
 exponent_curves, law_fits, window = figure_data(read_dataset(snakemake.input[0]))

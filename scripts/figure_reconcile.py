@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from stickslip.figures.plotting import figure_reconcile, save_figure
-from stickslip.io import read_dataset, start_log
+from stickslip.storage import read_dataset, start_log
 
 start_log(snakemake.log[0])
 save_figure(figure_reconcile(read_dataset(snakemake.input[0])), Path(snakemake.output.pdf).with_suffix(""))

@@ -4,7 +4,7 @@ from pathlib import Path
 
 from stickslip.analysis.comparison import curve_plot_data, mu_2_of, mu_s_of
 from stickslip.figures.plotting import paper_figures, save_figures
-from stickslip.io import read_dataset, start_log
+from stickslip.storage import read_dataset, start_log
 
 log = start_log(snakemake.log[0])
 figures = paper_figures(

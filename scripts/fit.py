@@ -2,7 +2,7 @@
 
 from stickslip import provenance
 from stickslip.analysis.comparison import fit_run, run_fit_dataset
-from stickslip.io import read_dataset, start_log, write_dataset, write_json
+from stickslip.storage import read_dataset, start_log, write_dataset, write_json
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input[0])

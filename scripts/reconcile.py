@@ -2,7 +2,7 @@
 
 from stickslip import provenance
 from stickslip.analysis.reconciliation import reconcile_run, run_curves
-from stickslip.io import read_dataset, start_log, write_dataset, write_json, write_text
+from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
 
 log = start_log(snakemake.log[0])
 dataset = read_dataset(snakemake.input.dataset)

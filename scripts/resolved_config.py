@@ -2,7 +2,7 @@
 
 import yaml
 
-from stickslip.io import start_log, write_text
+from stickslip.storage import start_log, write_text
 from stickslip.workflow.free_text import restore_free_text
 
 start_log(snakemake.log[0])

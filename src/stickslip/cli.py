@@ -87,7 +87,7 @@ def _distribution_argument(text: str):
 
 def _output_argument(text: str) -> str:
     """``--output`` value: a file in a folder that exists, and not something other than a regular file."""
-    from .io import check_target
+    from .storage import check_target
 
     folder = Path(text).parent
     if not folder.is_dir():
@@ -360,9 +360,9 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
-    from .io import check_target
     from .simulation.pooling import pooled_statistics
     from .simulation.replicas import check_parameters, simulate
+    from .storage import check_target
     from .workflow.planning import check_cli_budget, cpu_seconds
 
     # The values first, so that the estimate is made of valid ones only.
@@ -403,7 +403,7 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
     )
     if args.output is not None:
         from . import provenance
-        from .io import write_dataset
+        from .storage import write_dataset
 
         ds.attrs.update(provenance.attributes())
         ds.attrs["command"] = shlex.join([PROG, *argv])
@@ -443,7 +443,7 @@ def _describe_variable(name, var) -> str:
 
 
 def _run_info(args, argv: Sequence[str]) -> None:
-    from .io import read_dataset
+    from .storage import read_dataset
 
     ds = read_dataset(args.file)
     print(args.file)
@@ -485,8 +485,8 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
 
 
 def _run_verify(args, argv: Sequence[str]) -> int:
-    from .io import leftover_temporaries
     from .products.integrity import checksum_path, scan
+    from .storage import leftover_temporaries
 
     if not Path(args.results, "points").is_dir():
         raise ValueError(f"results = {args.results!r}: there is no {Path(args.results, 'points')} folder")

@@ -262,7 +262,7 @@ def refresh_config_stamp(content, path, *, write: bool = True) -> bool:
     bool
         Whether the stamp differed from ``content`` (and, with ``write``, was rewritten).
     """
-    from .io import write_text
+    from .storage import write_text
 
     text = json.dumps(content, indent=2, sort_keys=True) + "\n"
     path = Path(path)

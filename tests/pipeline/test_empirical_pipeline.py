@@ -14,7 +14,7 @@ import pytest
 import yaml
 from runs import built_once, copy_run, copy_workflow, jobs_planned, snakemake
 
-from stickslip.forces.empirical import example_samples
+from stickslip.forces.distributions import example_samples
 
 T_VALUES = [0.2, 0.4, 0.6, 0.8]
 TARGET = "results/tiny-e/dataset.nc"

@@ -11,7 +11,7 @@ import xarray as xr
 import yaml
 from runs import ATTACK, TINY_REPORT, built_once, copy_run, copy_workflow, jobs_planned, snakemake
 
-from stickslip.forces.empirical import example_samples
+from stickslip.forces.distributions import example_samples
 
 
 class _Elements(HTMLParser):

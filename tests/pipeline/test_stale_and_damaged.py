@@ -8,8 +8,8 @@ import numpy as np
 import yaml
 from runs import REPO, copy_workflow, jobs_planned, jobs_run, snakemake
 
-from stickslip.io import read_dataset
 from stickslip.products import integrity
+from stickslip.storage import read_dataset
 
 DATASET = "results/test/dataset.nc"
 FITS = "results/test/fits.json"

@@ -8,7 +8,7 @@ from stickslip.workflow import pipeline_benchmark
 
 
 def test_plan_builds_the_graph_of_the_synthetic_scan():
-    result = pipeline_benchmark.plan(REPO, 40)
+    result = pipeline_benchmark.time_plan(REPO, 40)
     # 40 points, one run: its analysis jobs once each, whatever the grid size.
     # The tiny points' 40 come in one batch per core (each far below batch_seconds).
     assert result["points"] == 40 and result["jobs"]["simulate"] == 1

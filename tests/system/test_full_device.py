@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import io
+from stickslip import storage
 
 
 @pytest.fixture
@@ -33,10 +33,10 @@ def test_a_really_full_device_is_named_with_the_file(tiny_filesystem, kind):
     big = 1 << 20  # four times the device
     noise = xr.Dataset({"v": ("x", np.random.default_rng(1).random(big // 8))}, attrs={"title": "t"})
     write = {
-        "netcdf": lambda path: io.write_dataset(noise, path),
-        "numeric-netcdf": lambda path: io.write_numeric_dataset(noise.to_dict(data="array"), path),
-        "json": lambda path: io.write_json({"x": "a" * big}, path),
-        "text": lambda path: io.write_text("a" * big, path),
+        "netcdf": lambda path: storage.write_dataset(noise, path),
+        "numeric-netcdf": lambda path: storage.write_numeric_dataset(noise.to_dict(data="array"), path),
+        "json": lambda path: storage.write_json({"x": "a" * big}, path),
+        "text": lambda path: storage.write_text("a" * big, path),
     }[kind]
     target = tiny_filesystem / f"product.{kind}"
     with pytest.raises(OSError, match=f"No space left on the device while writing {target}") as caught:

@@ -1,6 +1,6 @@
 """The empirical force family: densities built from data files, sampled exactly, named by content.
 
-The data are drawn in each test from the Mueth density (stickslip.forces.empirical.example_samples,
+The data are drawn in each test from the Mueth density (stickslip.forces.distributions.example_samples,
 a fixed seed), so every check is deterministic; tolerances come from the sampling
 distribution of the statistic (standard errors from the law's own moments).
 """
@@ -20,8 +20,8 @@ import yaml
 from runs import REPO
 from scipy import integrate, stats
 
-from stickslip.forces.distributions import make_distribution
-from stickslip.forces.empirical import MIN_SAMPLES, example_samples
+from stickslip.forces.distributions import example_samples, make_distribution
+from stickslip.forces.empirical import MIN_SAMPLES
 from stickslip.simulation.grid import distribution_id
 from stickslip.simulation.replicas import replica_generator
 from stickslip.workflow.configuration import ConfigError, check_run

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import io
+from stickslip import storage
 from stickslip.figures.plotting import figure_schematic, save_figure
 
 
@@ -22,10 +22,10 @@ def _numeric_contents(n=16):
 
 def _write_each_kind(folder):
     """One product of each kind the pipeline writes; returns their paths."""
-    io.write_dataset(_dataset(), folder / "a.nc")
-    io.write_numeric_dataset(_numeric_contents(), folder / "point.nc")
-    io.write_json({"x": 1.0}, folder / "a.json")
-    io.write_text("# a\n", folder / "a.md")
+    storage.write_dataset(_dataset(), folder / "a.nc")
+    storage.write_numeric_dataset(_numeric_contents(), folder / "point.nc")
+    storage.write_json({"x": 1.0}, folder / "a.json")
+    storage.write_text("# a\n", folder / "a.md")
     return [
         folder / "a.nc",
         folder / "point.nc",
@@ -36,8 +36,8 @@ def _write_each_kind(folder):
 
 
 def test_a_failed_write_keeps_the_previous_file_and_leaves_no_temporary(tmp_path):
-    io.write_text("old\n", tmp_path / "a.md")
-    with pytest.raises(RuntimeError), io.atomic_path(tmp_path / "a.md") as tmp:
+    storage.write_text("old\n", tmp_path / "a.md")
+    with pytest.raises(RuntimeError), storage.atomic_path(tmp_path / "a.md") as tmp:
         tmp.write_text("half")
         raise RuntimeError("interrupted")
     assert (tmp_path / "a.md").read_text() == "old\n"
@@ -46,7 +46,7 @@ def test_a_failed_write_keeps_the_previous_file_and_leaves_no_temporary(tmp_path
 
 def test_a_library_error_on_a_full_device_is_reported_as_no_space(tmp_path, monkeypatch):
     """netCDF4 says "NetCDF: HDF error" when the disk fills; the writer checks the device and says so."""
-    io.write_dataset(_dataset(), tmp_path / "a.nc")
+    storage.write_dataset(_dataset(), tmp_path / "a.nc")
     before = (tmp_path / "a.nc").read_bytes()
 
     def hdf_error(self, *args, **kwargs):
@@ -54,9 +54,9 @@ def test_a_library_error_on_a_full_device_is_reported_as_no_space(tmp_path, monk
 
     full = os.statvfs_result((4096, 4096, 1000, 0, 0, 1000, 0, 0, 0, 255))
     monkeypatch.setattr(xr.Dataset, "to_netcdf", hdf_error)
-    monkeypatch.setattr(io.os, "statvfs", lambda folder: full)
+    monkeypatch.setattr(storage.os, "statvfs", lambda folder: full)
     with pytest.raises(OSError, match=r"No space left on the device while writing .*a\.nc") as caught:
-        io.write_dataset(_dataset(), tmp_path / "a.nc")
+        storage.write_dataset(_dataset(), tmp_path / "a.nc")
     assert caught.value.errno == errno.ENOSPC
     assert (tmp_path / "a.nc").read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.nc"]
@@ -68,7 +68,7 @@ def test_other_errors_are_not_called_a_full_disk(tmp_path, monkeypatch):
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", hdf_error)
     with pytest.raises(RuntimeError, match="HDF error"):
-        io.write_dataset(_dataset(), tmp_path / "a.nc")
+        storage.write_dataset(_dataset(), tmp_path / "a.nc")
 
 
 def _layout(path):
@@ -104,14 +104,14 @@ def test_the_numeric_writer_writes_what_write_dataset_writes(tmp_path):
     arguments = dict(mu=0.6438, intervals=2000, burn_in=10, replicas=3, seed=7, stream=2)
     contents = simulate_dict([0.3, 0.6], **arguments)
     contents["attrs"].update(provenance.attributes())
-    io.write_numeric_dataset(contents, tmp_path / "numeric.nc", writer="w")
+    storage.write_numeric_dataset(contents, tmp_path / "numeric.nc", writer="w")
     dataset = simulate([0.3, 0.6], **arguments)
     dataset.attrs.update(provenance.attributes())
-    io.write_dataset(dataset, tmp_path / "xarray.nc", writer="w")
+    storage.write_dataset(dataset, tmp_path / "xarray.nc", writer="w")
 
     assert _layout(tmp_path / "numeric.nc") == _layout(tmp_path / "xarray.nc")
-    numeric, reference = io.read_dataset(tmp_path / "numeric.nc"), io.read_dataset(tmp_path / "xarray.nc")
-    assert numeric.attrs.pop("history").endswith("stickslip " + io.__version__ + ": w")
+    numeric, reference = storage.read_dataset(tmp_path / "numeric.nc"), storage.read_dataset(tmp_path / "xarray.nc")
+    assert numeric.attrs.pop("history").endswith("stickslip " + storage.__version__ + ": w")
     reference.attrs.pop("history")
     xr.testing.assert_identical(numeric, reference)
     assert "mu" in numeric.coords and numeric["velocity_mean"].encoding["zlib"]
@@ -121,5 +121,5 @@ def test_the_numeric_writer_writes_what_write_dataset_writes(tmp_path):
 def test_the_numeric_writer_refuses_what_is_not_numeric(tmp_path, values, dtype):
     contents = xr.Dataset({"label": ("x", np.array(values))}).to_dict(data="array")
     with pytest.raises(TypeError, match=f"label: {dtype} is not numeric"):
-        io.write_numeric_dataset(contents, tmp_path / "a.nc")
+        storage.write_numeric_dataset(contents, tmp_path / "a.nc")
     assert list(tmp_path.iterdir()) == []

@@ -358,7 +358,7 @@ def _synthetic_run(rng):
 def test_analyse_run_report_dataset_and_figures(tmp_path):
     import json
 
-    from stickslip import io
+    from stickslip import storage
     from stickslip.figures import plotting
 
     ds = _synthetic_run(np.random.default_rng(3))
@@ -371,12 +371,12 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     text = limits.limits_markdown(result)
     assert "## Local exponents: distribution=gamma2" in text
     out = limits.limits_dataset(result, {"name": "synthetic"})
-    assert out.sizes == {"curve": 2, "T": 9, "pair": 8, "law": len(limits.LAWS), "fit_range": 2}
+    assert out.sizes == {"curve": 2, "T": 9, "pair": 8, "law": len(limits.LAW_FORMULAS), "fit_range": 2}
     for name, var in out.data_vars.items():
         assert var.attrs.get("long_name") and var.attrs.get("units") == "1", name
-    io.write_dataset(out, tmp_path / "limits.nc")
-    assert io.read_dataset(tmp_path / "limits.nc")["velocity_exponent"].dims == ("curve", "pair")
-    io.write_json(limits.to_json(result), tmp_path / "limits.json")
+    storage.write_dataset(out, tmp_path / "limits.nc")
+    assert storage.read_dataset(tmp_path / "limits.nc")["velocity_exponent"].dims == ("curve", "pair")
+    storage.write_json(limits.to_json(result), tmp_path / "limits.json")
     back = json.loads((tmp_path / "limits.json").read_text())
     exponents = [
         {
@@ -419,14 +419,14 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     def floats(x):
         return np.asarray(x, dtype=float)
 
-    nc_exponents, nc_laws, window = limits.figure_data(io.read_dataset(tmp_path / "limits.nc"))
+    nc_exponents, nc_laws, window = limits.figure_data(storage.read_dataset(tmp_path / "limits.nc"))
     assert window == [0.2, 0.8]
     for from_json, from_nc in zip(exponents, nc_exponents, strict=True):
         assert from_json["label"] == from_nc["label"]
         for key in ("T_mid", "velocity", "velocity_se", "beta", "beta_se", "predicted_velocity", "predicted_beta"):
             np.testing.assert_array_equal(floats(from_json[key]), floats(from_nc[key]))
     for from_json, from_nc in zip(law_curves, nc_laws, strict=True):
-        assert [law["name"] for law in from_nc["laws"]] == list(limits.LAWS)
+        assert [law["name"] for law in from_nc["laws"]] == list(limits.LAW_FORMULAS)
         np.testing.assert_array_equal(floats(from_json["V"]), from_nc["V"])
         for law in from_json["laws"]:
             (same,) = (other for other in from_nc["laws"] if other["name"] == law["name"])

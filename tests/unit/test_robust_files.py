@@ -22,7 +22,7 @@ import yaml
 from damaged import damaged_copy
 from runs import REPO
 
-from stickslip import io
+from stickslip import storage
 from stickslip.cli import main
 from stickslip.products import integrity
 from stickslip.products.datasets import combine_points
@@ -75,10 +75,10 @@ def test_simulate_output_refuses_a_fifo(tmp_path, capsys):
 @pytest.mark.parametrize(
     "write",
     [
-        lambda path: io.write_text("new\n", path),
-        lambda path: io.write_json({"a": 1}, path),
-        lambda path: io.write_dataset(_dataset(), path),
-        lambda path: io.write_numeric_dataset(_dataset().to_dict(data="array"), path),
+        lambda path: storage.write_text("new\n", path),
+        lambda path: storage.write_json({"a": 1}, path),
+        lambda path: storage.write_dataset(_dataset(), path),
+        lambda path: storage.write_numeric_dataset(_dataset().to_dict(data="array"), path),
     ],
     ids=["text", "json", "dataset", "numeric_dataset"],
 )
@@ -100,7 +100,7 @@ def test_every_writer_refuses_a_target_that_is_not_a_regular_file(tmp_path, writ
 def test_a_target_made_a_link_during_the_write_is_refused_before_the_rename(tmp_path):
     target, other = tmp_path / "a.md", tmp_path / "other.md"
     other.write_text("someone else's\n")
-    with pytest.raises(FileExistsError, match="symbolic link"), io.atomic_path(target) as tmp:
+    with pytest.raises(FileExistsError, match="symbolic link"), storage.atomic_path(target) as tmp:
         tmp.write_text("new\n")
         target.symlink_to(other)
     assert target.is_symlink() and other.read_text() == "someone else's\n"
@@ -121,11 +121,11 @@ def test_a_path_in_proc_is_not_called_a_full_disk(capsys):
 
 def test_an_errno_other_than_enospc_is_not_a_full_disk_even_on_a_full_device(tmp_path, monkeypatch):
     full = os.statvfs_result((4096, 4096, 1000, 0, 0, 1000, 0, 0, 0, 255))
-    monkeypatch.setattr(io.os, "statvfs", lambda folder: full)
-    with pytest.raises(PermissionError) as caught, io.atomic_path(tmp_path / "a.md"):
+    monkeypatch.setattr(storage.os, "statvfs", lambda folder: full)
+    with pytest.raises(PermissionError) as caught, storage.atomic_path(tmp_path / "a.md"):
         raise PermissionError(errno.EACCES, "denied")
     assert "No space" not in str(caught.value)
-    with pytest.raises(OSError, match="No space left") as caught, io.atomic_path(tmp_path / "a.md"):
+    with pytest.raises(OSError, match="No space left") as caught, storage.atomic_path(tmp_path / "a.md"):
         raise OSError(errno.EDQUOT, "quota exceeded")
     assert caught.value.errno == errno.ENOSPC
 
@@ -133,8 +133,8 @@ def test_an_errno_other_than_enospc_is_not_a_full_disk_even_on_a_full_device(tmp
 def test_a_file_system_without_blocks_is_not_a_full_one(tmp_path, monkeypatch):
     """/proc and /sys report 0 free blocks of 0: a library error there is not a full disk."""
     pseudo = os.statvfs_result((4096, 4096, 0, 0, 0, 0, 0, 0, 4096, 255))
-    monkeypatch.setattr(io.os, "statvfs", lambda folder: pseudo)
-    with pytest.raises(RuntimeError, match="HDF error"), io.atomic_path(tmp_path / "a.nc"):
+    monkeypatch.setattr(storage.os, "statvfs", lambda folder: pseudo)
+    with pytest.raises(RuntimeError, match="HDF error"), storage.atomic_path(tmp_path / "a.nc"):
         raise RuntimeError("NetCDF: HDF error")
 
 
@@ -145,10 +145,10 @@ def test_a_file_system_without_blocks_is_not_a_full_one(tmp_path, monkeypatch):
 
 def test_a_damaged_file_is_a_value_error_naming_it_in_read_wall_law_and_info(tmp_path, capsys):
     good = tmp_path / "good.nc"
-    io.write_dataset(_dataset(), good)
+    storage.write_dataset(_dataset(), good)
     damaged = damaged_copy(good, tmp_path)
     with pytest.raises(ValueError, match=f"HDF error while reading {damaged}"):
-        io.read_dataset(damaged)
+        storage.read_dataset(damaged)
     assert main(["info", str(damaged)]) == 1
     err = capsys.readouterr().err
     assert err.startswith("stickslip info: error: ") and str(damaged) in err and len(err.splitlines()) == 1
@@ -165,7 +165,7 @@ def test_verify_lists_leftover_temporary_files_and_removes_them(tmp_path, capsys
     names = [results / "test/dataset.nc", results / "points/d/c/T0.5.nc", results / "test/stamps/fit.json"]
     leftovers = []
     for name in names:
-        with pytest.raises(RuntimeError), io.atomic_path(name) as tmp:  # the names the writers give them
+        with pytest.raises(RuntimeError), storage.atomic_path(name) as tmp:  # the names the writers give them
             raise RuntimeError("interrupted")  # atomic_path removes its temporary file then...
         tmp.write_bytes(b"half written")  # ...which a SIGKILL gives it no chance to do
         leftovers.append(tmp)
@@ -222,7 +222,7 @@ def _write_points(results, grid):
             **{k: getattr(point, k) for k in POINT if k != "distribution"},
         )
         path = results / point.path
-        io.write_numeric_dataset(contents, path)
+        storage.write_numeric_dataset(contents, path)
         integrity.write_checksum(path)
         paths.append(path)
     return paths
@@ -269,7 +269,7 @@ def test_every_field_of_a_points_name_is_read_back():
 
 def test_the_aggregate_error_for_a_misplaced_point_names_the_remedy(tmp_path):
     grid, config = _grid()
-    low, _high = (io.read_dataset(path) for path in _write_points(tmp_path / "results", grid))
+    low, _high = (storage.read_dataset(path) for path in _write_points(tmp_path / "results", grid))
     with pytest.raises(ValueError, match=r"does not match .*T0\.5\.nc.*stickslip verify --remove.*rerun"):
         combine_points([low, low], grid, config)
 
@@ -295,8 +295,8 @@ def restored_logging(monkeypatch):
 
 def test_an_uncaught_exception_of_a_job_goes_to_its_log(tmp_path, capsys, restored_logging):
     log = tmp_path / "logs/aggregate.log"
-    io.start_log(log)
-    io.start_log(log)  # twice, as a script that logs again: one record
+    storage.start_log(log)
+    storage.start_log(log)  # twice, as a script that logs again: one record
     try:
         raise integrity.CorruptPoint("results/points/x/T0.5.nc: it holds another point; remove it")
     except integrity.CorruptPoint:
@@ -369,7 +369,7 @@ class _ClosedPipe:
 
 def test_info_into_a_closed_pipe_says_nothing(tmp_path, capsys, monkeypatch):
     path = tmp_path / "a.nc"
-    io.write_dataset(_dataset(), path)
+    storage.write_dataset(_dataset(), path)
     monkeypatch.setattr(sys, "stdout", _ClosedPipe())
     assert main(["info", str(path)]) == 1
     assert capsys.readouterr().err == ""

@@ -19,7 +19,7 @@ import pytest
 import yaml
 from runs import REPO
 
-from stickslip import io
+from stickslip import storage
 from stickslip.simulation.replicas import MAX_MU, MAX_SEED, MAX_TAU, simulate, trajectory
 from stickslip.workflow.configuration import ConfigError, check_run, selected_runs
 
@@ -215,14 +215,14 @@ def test_a_bare_family_name_and_none_stay_allowed():
 def test_the_sigterm_handler_is_only_installed_for_the_write(tmp_path):
     assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
     seen = []
-    with io.atomic_path(tmp_path / "a.txt") as tmp:
+    with storage.atomic_path(tmp_path / "a.txt") as tmp:
         seen.append(signal.getsignal(signal.SIGTERM))
         tmp.write_text("a")
-    assert seen[0] is io._remove_pending_and_terminate
+    assert seen[0] is storage._remove_pending_and_terminate
     assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
     # An exception restores it too, and removes the temporary file.
     with pytest.raises(RuntimeError):
-        with io.atomic_path(tmp_path / "b.txt") as tmp:
+        with storage.atomic_path(tmp_path / "b.txt") as tmp:
             tmp.write_text("b")
             raise RuntimeError
     assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
@@ -235,7 +235,7 @@ def test_a_handler_of_the_program_is_left_alone(tmp_path):
 
     previous = signal.signal(signal.SIGTERM, mine)
     try:
-        with io.atomic_path(tmp_path / "a.txt") as tmp:
+        with storage.atomic_path(tmp_path / "a.txt") as tmp:
             assert signal.getsignal(signal.SIGTERM) is mine
             tmp.write_text("a")
         assert signal.getsignal(signal.SIGTERM) is mine
@@ -249,7 +249,7 @@ def test_writes_work_outside_the_main_thread(tmp_path):
 
     def write():
         try:
-            io.write_text("x", tmp_path / "t.txt")
+            storage.write_text("x", tmp_path / "t.txt")
         except BaseException as error:
             errors.append(error)
 

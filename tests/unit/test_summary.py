@@ -111,7 +111,7 @@ def test_coulomb_limit_extrapolates_to_the_exact_value():
     gap = 1 - T
     rng = np.random.default_rng(0)
     V = (limit / gap - 0.2)[:, None] * (1 + 0.01 * rng.standard_normal((T.size, 8)))
-    (curve,) = summary.coulomb_limit(_run(T, V, mu=mu, variance=variance))
+    (curve,) = summary.coulomb_limit_checks(_run(T, V, mu=mu, variance=variance))
     assert curve["limit"] == limit and curve["T_max"] == 0.99
     assert curve["extrapolated"]["n_points"] == 5 and curve["limit_inside_ci"]
     assert curve["extrapolated"]["slope"] == pytest.approx(-0.2, rel=0.2)

@@ -179,11 +179,11 @@ def _two_mu(seed=3, mus=(0.5, 0.6438)):
 
 
 def _compared(tmp_path, ds, reconciliation=None):
-    from stickslip import io
+    from stickslip import storage
     from stickslip.analysis import comparison
 
-    io.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
-    return comparison.compare_with_paper(io.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
+    storage.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return comparison.compare_with_paper(storage.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
 
 
 HEADLINE = {
@@ -254,12 +254,12 @@ def test_the_best_explanation_is_the_reconciliation_when_the_run_names_one(tmp_p
 
 
 def _plot_curves(tmp_path):
-    from stickslip import io
+    from stickslip import storage
     from stickslip.analysis import comparison
 
     ds = _two_mu()
-    io.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
-    return comparison.curve_plot_data(ds, io.read_dataset(tmp_path / "fits.nc"))
+    storage.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return comparison.curve_plot_data(ds, storage.read_dataset(tmp_path / "fits.nc"))
 
 
 def _paper_lines(ax):

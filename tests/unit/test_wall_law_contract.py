@@ -18,8 +18,8 @@ import pytest
 import xarray as xr
 
 from stickslip import WallLaw
-from stickslip.analysis.wall_law import CONSTANTS, exact_limits
-from stickslip.io import write_dataset
+from stickslip.analysis.wall_law import CONSTANT_NAMES, exact_limits
+from stickslip.storage import write_dataset
 
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
 CUT = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5, "truncate": [0.3, None]}
@@ -221,7 +221,7 @@ def _product(path, labels, distributions):
     """A wall-law product of len(labels) curves (the same law), written as the pipeline writes it."""
     T, V, theta = _curve(np.linspace(0.1, 0.9, 9))
     limits_ = exact_limits(MUETH, mu=0.6438, tau=1.0, fluctuating="P")
-    n, c = len(labels), len(CONSTANTS)
+    n, c = len(labels), len(CONSTANT_NAMES)
 
     def per_curve(value):
         return ("curve", np.array([value] * n))
@@ -245,7 +245,7 @@ def _product(path, labels, distributions):
         coords={
             "curve": ("curve", np.array(labels)),
             "T": ("T", T, one),
-            "constant": ("constant", np.array(CONSTANTS)),
+            "constant": ("constant", np.array(CONSTANT_NAMES)),
             "mu": (*per_curve(0.6438), one),
             "tau": (*per_curve(1.0), one),
             "fluctuating": per_curve("P"),

@@ -25,6 +25,7 @@ from ..model import laws
 from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
 from ..render import Bullets, Heading, Paragraph, Table, number
 from ..simulation.pooling import estimator_variables, pooled_statistics
+from ..storage import none_for_nan
 from . import fitting
 
 
@@ -116,7 +117,7 @@ def unusable_reason(sub: xr.Dataset, fit_settings: dict, estimator: str = "time"
     with np.errstate(all="ignore"):
         pooled = curve_pooled(sub, estimator)
         V, V_se = pooled["V"], pooled["V_se"]
-        if fitting._velocity_points(T, V, V_se, T_range).any():
+        if fitting.velocity_points(T, V, V_se, T_range).any():
             return None
         not_finite = in_range & ~np.isfinite(V)
         zero = in_range & np.isfinite(V) & (V <= 0)
@@ -299,8 +300,8 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
         "goodness": fitting.goodness_from_dataset(fit),
         "coulomb_limit": limit | {"variance": variance},
         "reconciliation": reconciliation,
-        "T_yield_fixed": _none_for_nan(float(fit["T_yield_fixed"])),
-        "T_range": [_none_for_nan(fits.attrs["T_min"]), _none_for_nan(fits.attrs["T_max"])],
+        "T_yield_fixed": none_for_nan(float(fit["T_yield_fixed"])),
+        "T_range": [none_for_nan(float(fits.attrs["T_min"])), none_for_nan(float(fits.attrs["T_max"]))],
         "conventions": dict(zip(fit["convention"].values.tolist(), fit["description"].values.tolist())),
         "rows": comparison_rows(fit, parameters["mu"]),
         "precision": comparison_precision(sub, fit, estimator, parameters),
@@ -313,11 +314,6 @@ def _curve_comparison(fits: xr.Dataset, ds: xr.Dataset, selection: dict) -> dict
     parameters = curve_parameters(ds, selection)
     rows = comparison_rows(curve_fit(fits, selection), parameters["mu"])
     return {"label": curve_label(selection), "curve": parameters, "rows": [row for row in rows if row["primary"]]}
-
-
-def _none_for_nan(x: float) -> float | None:
-    """An unset setting (NaN in fits.nc) as None, as the fits give it."""
-    return None if math.isnan(x) else float(x)
 
 
 def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
@@ -699,7 +695,7 @@ def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
     """
     out = []
     estimator = fit_settings_of(fits).get("estimator", "time")
-    T_range = [_none_for_nan(fits.attrs["T_min"]), _none_for_nan(fits.attrs["T_max"])]
+    T_range = [none_for_nan(float(fits.attrs["T_min"])), none_for_nan(float(fits.attrs["T_max"]))]
     for selection in curve_selections(ds):
         sub = curve_data(ds, selection)
         pooled = curve_pooled(sub, estimator)

@@ -20,7 +20,7 @@ one reported as "the" estimate of each constant.
 Everything is dimensionless (reduced units of the paper, units "1").
 
 Result of :func:`fit_all` (plain Python; missing values are ``float('nan')``,
-which :func:`stickslip.io.write_json` writes as ``null``: the pipeline's
+which :func:`stickslip.storage.write_json` writes as ``null``: the pipeline's
 products downstream read the NetCDF form, :func:`curve_fit_dataset`, where
 they stay NaN)::
 
@@ -54,7 +54,7 @@ so ``result["constants"]["alpha"]["estimate"]`` is the primary estimate and
 
 Size: about 1 100 lines (wc -l): one fitter per law
 and convention, the bootstrap and the goodness of fit share their masks,
-Levenberg-Marquardt driver and result dicts (:func:`_failed`, :func:`_ok`),
+Levenberg-Marquardt driver and result dicts (:func:`failed_fit`, :func:`_ok`),
 which a split would have to export.
 """
 
@@ -68,6 +68,7 @@ import numpy as np
 from ..model import laws
 from ..model.constants import CONSTANTS
 from ..simulation.pooling import pooled_statistics
+from ..storage import nan_for_none
 
 #: Convention name -> one-line description (residual space and weights), for
 #: the paper's laws (:data:`stickslip.model.laws.PAPER_LAWS`), in their order.
@@ -100,7 +101,8 @@ _PENALTY = 1e10
 # --------------------------------------------------------------------------
 # helpers
 # --------------------------------------------------------------------------
-def _range_mask(T, T_range):
+def range_mask(T, T_range):
+    """Where T' lies in ``T_range`` (``(lo, hi)``, either end None for open; None: everywhere), as a bool array of T's shape."""
     T = np.asarray(T, dtype=float)
     if T_range is None:
         return np.ones(T.shape, dtype=bool)
@@ -119,12 +121,13 @@ def _finite_positive(x):
         return np.isfinite(x) & (x > 0)
 
 
-def _velocity_points(T, V, V_se, T_range):
+def velocity_points(T, V, V_se, T_range):
     """Points a fit weighted in V' space can use: in range, 0 < T' < 1, finite V' > 0 and SE > 0."""
-    return _range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V) & _finite_positive(V_se)
+    return range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V) & _finite_positive(V_se)
 
 
-def _failed(convention, names, n_points, n_input, reason):
+def failed_fit(convention, names, n_points, n_input, reason):
+    """The record of a fit that could not be made: NaN for every parameter in ``names``, ``success`` False, the ``reason``."""
     out = {"convention": convention}
     out.update({name: math.nan for name in names})
     out.update(
@@ -139,7 +142,7 @@ def _failed(convention, names, n_points, n_input, reason):
 
 
 def _too_few(convention, names, n_points, n_input):
-    return _failed(convention, names, n_points, n_input, f"only {n_points} usable points")
+    return failed_fit(convention, names, n_points, n_input, f"only {n_points} usable points")
 
 
 def _standard_errors(se, fit: str, name: str):
@@ -273,7 +276,7 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
     T = np.asarray(T, dtype=float)
     V = np.asarray(V, dtype=float)
     names = CONVENTION_CONSTANTS[convention]
-    mask = _range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V)
+    mask = range_mask(T, T_range) & np.isfinite(T) & (T > 0) & (T < 1) & _finite_positive(V)
     if convention == "velocity-weighted":
         V_se = _standard_errors(V_se, "velocity-weighted eq1", "V_se")
         mask &= _finite_positive(V_se)
@@ -301,7 +304,7 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
 
     out = _run_lm(fun, p0)
     if isinstance(out, str):
-        return _failed(convention, names, n, T.size, out)
+        return failed_fit(convention, names, n, T.size, out)
     p, chi2 = out
     return _ok(convention, {"alpha": math.exp(p[0]), "c1": math.exp(p[1])}, n, T.size, chi2)
 
@@ -348,7 +351,7 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
     if T_range is not None:
         if T is None:
             raise ValueError("T_range needs T")
-        mask &= _range_mask(T, T_range)
+        mask &= range_mask(T, T_range)
     if convention == "temperature-weighted":
         theta_se = _standard_errors(theta_se, "temperature-weighted eq2", "theta_se")
         mask &= _finite_positive(theta_se)
@@ -360,7 +363,7 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
 
     if convention == "loglog-unweighted" or start is None or not np.all(np.isfinite(start)):
         if np.ptp(x) == 0:
-            return _failed(convention, names, n, V.size, "all V' equal")
+            return failed_fit(convention, names, n, V.size, "all V' equal")
         beta, logc2 = np.polyfit(x, y, 1)
         if convention == "loglog-unweighted":
             chi2 = float(np.sum((logc2 + beta * x - y) ** 2))
@@ -374,7 +377,7 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
 
     out = _run_lm(fun, (math.log(start[0]), start[1]))
     if isinstance(out, str):
-        return _failed(convention, names, n, V.size, out)
+        return failed_fit(convention, names, n, V.size, out)
     p, chi2 = out
     return _ok(convention, {"c2": math.exp(p[0]), "beta": p[1]}, n, V.size, chi2)
 
@@ -416,14 +419,14 @@ def fit_navier(T, V, V_se, T_yield=None, *, T_range=None, start=None):
     T = np.asarray(T, dtype=float)
     V = np.asarray(V, dtype=float)
     V_se = np.asarray(V_se, dtype=float)
-    mask = _velocity_points(T, V, V_se, T_range)
+    mask = velocity_points(T, V, V_se, T_range)
     if T_yield is not None:
         return _fit_navier_fixed_yield(T, V, V_se, mask, float(T_yield))
     return _fit_navier_free_yield(T, V, V_se, mask, start)
 
 
 def _navier_failed(convention, n, n_input, reason, T_yield):
-    out = _failed(convention, CONVENTION_CONSTANTS[convention], n, n_input, reason)
+    out = failed_fit(convention, CONVENTION_CONSTANTS[convention], n, n_input, reason)
     out["T_yield"] = math.nan if T_yield is None else float(T_yield)
     out["T_yield_fixed"] = T_yield is not None
     return out
@@ -557,7 +560,7 @@ def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -
     data, se = (pooled["theta"], pooled["theta_se"]) if law == "eq2" else (V, pooled["V_se"])
     data, se = np.asarray(data, dtype=float), np.asarray(se, dtype=float)
     mask = (
-        _range_mask(T, T_range)
+        range_mask(T, T_range)
         & np.isfinite(T)
         & (T > 0)
         & (T < 1)
@@ -598,7 +601,7 @@ def _fit_one(convention, T, pooled, T_yield_fixed, T_range, start=None):
         return fit_navier(T, pooled["V"], pooled["V_se"], None, T_range=T_range, start=start)
     if convention == "navier-fixed-yield":
         if T_yield_fixed is None:
-            out = _failed(convention, CONVENTION_CONSTANTS[convention], 0, len(T), "no fixed T_yield given")
+            out = failed_fit(convention, CONVENTION_CONSTANTS[convention], 0, len(T), "no fixed T_yield given")
             out.update(T_yield=math.nan, T_yield_fixed=True)
             return out
         return fit_navier(T, pooled["V"], pooled["V_se"], T_yield_fixed, T_range=T_range)
@@ -872,7 +875,7 @@ def curve_fit_dataset(result):
         ),
         "T_yield_fixed": (
             (),
-            _nan_for_none(result["settings"]["T_yield_fixed"]),
+            float(nan_for_none(result["settings"]["T_yield_fixed"])),
             {"long_name": "rescaled yield stress T'_Y of the navier-fixed-yield convention (mu_s/mu)", "units": "1"},
         ),
     }
@@ -894,11 +897,6 @@ def curve_fit_dataset(result):
         ),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=_fit_attributes(result["settings"]))
-
-
-def _nan_for_none(value) -> float:
-    """A setting that may be unset (None) as a float, NaN when unset (NetCDF has no None)."""
-    return math.nan if value is None else float(value)
 
 
 #: Long names of the (constant, convention) variables of :func:`curve_fit_dataset`.
@@ -984,9 +982,9 @@ def _fit_attributes(settings: dict) -> dict:
         "ci_level": settings["ci_level"],
         "n_T": settings["n_T"],
         "n_replicas": settings["n_replicas"],
-        "T_min": _nan_for_none(T_range[0]),
-        "T_max": _nan_for_none(T_range[1]),
-        "T_yield_fixed": _nan_for_none(settings["T_yield_fixed"]),
+        "T_min": float(nan_for_none(T_range[0])),
+        "T_max": float(nan_for_none(T_range[1])),
+        "T_yield_fixed": float(nan_for_none(settings["T_yield_fixed"])),
     }
 
 
@@ -1084,10 +1082,10 @@ def fit_limits_law(T, V, V_se, *, mu, K1, n, T_range=None, start=None, form="lin
     T = np.asarray(T, dtype=float)
     V = np.asarray(V, dtype=float)
     V_se = np.asarray(V_se, dtype=float)
-    mask = _velocity_points(T, V, V_se, T_range)
+    mask = velocity_points(T, V, V_se, T_range)
     n_used = int(mask.sum())
     if n_used < len(names) + 1:
-        out = _failed(convention, names, n_used, T.size, f"only {n_used} usable points")
+        out = failed_fit(convention, names, n_used, T.size, f"only {n_used} usable points")
     else:
         Tm, Vm, wm = T[mask], V[mask], 1.0 / V_se[mask]
         if start is None or not np.all(np.isfinite(start)):
@@ -1098,7 +1096,7 @@ def fit_limits_law(T, V, V_se, *, mu, K1, n, T_range=None, start=None, form="lin
 
         res = _run_lm(fun, np.log(np.asarray(start, dtype=float)))
         if isinstance(res, str):
-            out = _failed(convention, names, n_used, T.size, res)
+            out = failed_fit(convention, names, n_used, T.size, res)
         else:
             p, chi2 = res
             out = _ok(convention, {"K0": math.exp(p[0]), "gamma": math.exp(p[1])}, n_used, T.size, chi2)

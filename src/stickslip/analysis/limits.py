@@ -57,10 +57,11 @@ from ..model.constants import CONSTANTS
 from ..model.laws import eq1_limit_report
 from ..render import Bullets, Heading, Paragraph, Table, number
 from ..simulation.pooling import pooled_statistics
+from ..storage import nan_for_none
 from . import comparison, fitting
 
 #: The laws compared by :func:`compare_laws` (:data:`stickslip.model.laws.LAWS`), and how they are labelled.
-LAWS = {
+LAW_FORMULAS = {
     "eq1": f"eq1, {laws.LAWS['eq1'].formula} (velocity-weighted)",
     **{name: laws.LAWS[name].formula for name in laws.LIMITS_LAW_FORMS},
 }
@@ -389,7 +390,7 @@ def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
         return fitting.fit_eq1(T, V, V_se, "velocity-weighted", T_range=T_range)
     form = LAW_FORMS[law]
     if not np.isfinite(n):
-        out = fitting._failed(
+        out = fitting.failed_fit(
             f"limits-law-{form}-velocity-weighted",
             ("K0", "gamma"),
             0,
@@ -429,7 +430,7 @@ def compare_laws(T, V, V_se, *, mu: float, K1: float, n: float, window) -> dict:
     V = np.asarray(V, dtype=float)
     V_se = np.asarray(V_se, dtype=float)
     out = {"window": [float(window[0]), float(window[1])]}
-    for law in LAWS:
+    for law in LAW_FORMULAS:
         out[law] = {}
         for rng_name, T_range in (("all", None), ("window", tuple(window))):
             fit = _fit(law, T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range)
@@ -437,7 +438,7 @@ def compare_laws(T, V, V_se, *, mu: float, K1: float, n: float, window) -> dict:
             with np.errstate(all="ignore"):
                 z = (model - V) / V_se
                 rel = (model - V) / V
-            outside = ~fitting._range_mask(T, T_range)
+            outside = ~fitting.range_mask(T, T_range)
             dof = fit["dof"]
             out[law][rng_name] = {
                 "fit": fit,
@@ -529,11 +530,11 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
         )
         label = comparison.curve_label(selection) or str(parameters["distribution"])
         out.append({"label": label, "selection": selection, "parameters": parameters, **result})
-    return {"settings": dict(settings), "laws": dict(LAWS), "curves": out}
+    return {"settings": dict(settings), "laws": dict(LAW_FORMULAS), "curves": out}
 
 
 def to_json(obj):
-    """The result of :func:`analyse_run` with arrays as lists (for :func:`stickslip.io.write_json`)."""
+    """The result of :func:`analyse_run` with arrays as lists (for :func:`stickslip.storage.write_json`)."""
     if isinstance(obj, dict):
         return {k: to_json(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -589,11 +590,6 @@ class _Variables:
         self.data[name] = (dims, values, {"long_name": long_name, "units": "1"})
 
 
-def _nan_for_none(x) -> float:
-    """A value the analysis leaves None when it does not exist (no small-force power) as NaN."""
-    return math.nan if x is None else float(x)
-
-
 def _pooled_and_event_variables(v: _Variables) -> None:
     v.put("velocity", ("curve", "T"), v.stack(lambda c: c["pooled"]["V"]), "mean slip velocity <V'> (pooled)")
     v.put("velocity_se", ("curve", "T"), v.stack(lambda c: c["pooled"]["V_se"]), "standard error of <V'>")
@@ -639,13 +635,13 @@ def _small_force_and_limit_variables(v: _Variables) -> None:
     v.put(
         "small_force_k",
         ("curve",),
-        np.array([_nan_for_none(c["small_force"]["k"]) for c in curves]),
+        np.array([float(nan_for_none(c["small_force"]["k"])) for c in curves]),
         "small-force exponent k of the node density, p(f) ~ f^(k-1) at 0 (NaN: none)",
     )
     v.put(
         "yield_T",
         ("curve",),
-        np.array([_nan_for_none(c["small_force"]["yield_T"]) for c in curves]),
+        np.array([float(nan_for_none(c["small_force"]["yield_T"])) for c in curves]),
         "T' at and below which <V'> = 0 exactly (P fluctuating: lower end of the force support; "
         "T fluctuating: 1 over its upper end; NaN: none)",
     )
@@ -657,7 +653,7 @@ def _small_force_and_limit_variables(v: _Variables) -> None:
         v.put(
             f"predicted_{key}_exponent",
             ("curve",),
-            np.array([_nan_for_none(c["predicted"][key]) for c in curves]),
+            np.array([float(nan_for_none(c["predicted"][key])) for c in curves]),
             long,
         )
     v.put("K1", ("curve",), np.array([c["K1"] for c in curves]), "tau sigma^2/2, exact limit of <V'>(1-T')/mu")
@@ -671,7 +667,7 @@ def _small_force_and_limit_variables(v: _Variables) -> None:
 
 
 def _law_fit_variables(v: _Variables, n_T: int) -> None:
-    law_names, ranges = list(LAWS), list(FIT_RANGES)
+    law_names, ranges = list(LAW_FORMULAS), list(FIT_RANGES)
     shape = (len(v.curves), len(law_names), len(ranges))
     chi2_dof = np.full(shape, np.nan)
     parameters = {k: np.full(shape, np.nan) for k in ("alpha", "c1", "K0", "gamma")}
@@ -680,10 +676,10 @@ def _law_fit_variables(v: _Variables, n_T: int) -> None:
         for j, law in enumerate(law_names):
             for r, range_name in enumerate(ranges):
                 entry = c["laws"][law][range_name]
-                chi2_dof[i, j, r] = _nan_for_none(entry["chi2_dof"])
+                chi2_dof[i, j, r] = float(nan_for_none(entry["chi2_dof"]))
                 for k, array in parameters.items():
                     if k in entry["fit"]:
-                        array[i, j, r] = _nan_for_none(entry["fit"][k])
+                        array[i, j, r] = float(nan_for_none(entry["fit"][k]))
                 for k, array in per_T.items():
                     array[i, j, r] = np.asarray(entry[k], dtype=float)
     dims = ("curve", "law", "fit_range")
@@ -722,8 +718,8 @@ def _limits_coordinates(curves: list[dict], T: np.ndarray, window) -> dict:
         "T_high": ("pair", T[1:], {"long_name": "upper T' of the pair", "units": one}),
         "law": (
             "law",
-            np.array(list(LAWS)),
-            {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAWS.items())},
+            np.array(list(LAW_FORMULAS)),
+            {"long_name": "wall law; " + "; ".join(f"{k}: {v}" for k, v in LAW_FORMULAS.items())},
         ),
         "fit_range": (
             "fit_range",
@@ -801,7 +797,7 @@ def _pm(value, se, digits=3):
 
 def best_law(curve: dict) -> str:
     """The law with the smallest chi^2/dof on all points of a curve ("none" if every fit failed)."""
-    scores = {law: curve["laws"][law]["all"]["chi2_dof"] for law in LAWS}
+    scores = {law: curve["laws"][law]["all"]["chi2_dof"] for law in LAW_FORMULAS}
     scores = {law: float(v) for law, v in scores.items() if math.isfinite(float(v))}
     return min(scores, key=scores.get) if scores else "none"
 
@@ -922,7 +918,7 @@ def _laws_section(result: dict) -> list:
     lo, hi = result["settings"]["window"]
     rows = []
     for c in result["curves"]:
-        for law in LAWS:
+        for law in LAW_FORMULAS:
             a, w = c["laws"][law]["all"], c["laws"][law]["window"]
             rows.append(
                 [
@@ -938,10 +934,10 @@ def _laws_section(result: dict) -> list:
         Heading("Eq1 against the law that honours both limits"),
         Bullets(
             [
-                f"eq1: {LAWS['eq1']}",
-                f"limits_law: {LAWS['limits_law']}",
-                f"limits_law_geometric: {LAWS['limits_law_geometric']}",
-                f"limits_law_sqrt: {LAWS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)",
+                f"eq1: {LAW_FORMULAS['eq1']}",
+                f"limits_law: {LAW_FORMULAS['limits_law']}",
+                f"limits_law_geometric: {LAW_FORMULAS['limits_law_geometric']}",
+                f"limits_law_sqrt: {LAW_FORMULAS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)",
             ]
         ),
         Paragraph(
@@ -963,7 +959,7 @@ def _laws_section(result: dict) -> list:
 
 def _extrapolation_section(c: dict) -> list:
     T = np.asarray(c["pooled"]["T"], dtype=float)
-    fits = {law: c["laws"][law]["window"] for law in LAWS}
+    fits = {law: c["laws"][law]["window"] for law in LAW_FORMULAS}
     outside = np.asarray(fits["eq1"]["outside"], dtype=bool)
     rows = [
         [f"{T[i]:g}", *(f"{number(f['z'][i])} ({number(f['relative_error'][i], 2)})" for f in fits.values())]
@@ -972,7 +968,7 @@ def _extrapolation_section(c: dict) -> list:
     return [
         Heading(f"Extrapolation outside the window: {c['label']}", 3),
         Paragraph("(model − data)/SE, then the relative error in brackets."),
-        Table(["T'", *LAWS], rows),
+        Table(["T'", *LAW_FORMULAS], rows),
     ]
 
 

@@ -74,6 +74,7 @@ from ..model import laws
 from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
 from ..render import Bullets, Heading, Paragraph, Table, interval, number
 from ..simulation.pooling import estimator_variables
+from ..storage import nan_for_none
 from . import comparison, fitting
 
 ROUNDING = laws.PAPER_ROUNDING
@@ -1139,17 +1140,6 @@ def reconcile_markdown(*args, **kwargs) -> str:
     return render.markdown(reconcile_document(*args, **kwargs))
 
 
-def _nan_for_null(value):
-    """The fits of a curve file with JSON's null (a failed fit's NaN) back as NaN."""
-    if value is None:
-        return math.nan
-    if isinstance(value, dict):
-        return {k: _nan_for_null(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_nan_for_null(v) for v in value]
-    return value
-
-
 def _public(reading: dict) -> dict:
     """A reading as the JSON summary holds it (its choices are its dimensions, already there)."""
     return {k: v for k, v in reading.items() if k != "choices"}
@@ -1183,7 +1173,7 @@ def reconcile_run(
     """
     mu_s = comparison.mu_s_of(fit_settings)
     # Curve records read back from JSON (reconcile/curves.json) hold a failed fit's NaN as null.
-    curve_records = [curve | {"fits": _nan_for_null(curve["fits"])} for curve in curve_records]
+    curve_records = [curve | {"fits": nan_for_none(curve["fits"])} for curve in curve_records]
     ranked, _, sources = readings(curve_records, mu_s, settings["mu_range"], n_mu)
     samples: dict = {}
     curves: dict = {}

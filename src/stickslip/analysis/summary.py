@@ -10,7 +10,7 @@ A run (:mod:`stickslip.simulation.grid`) with several curves is a scan. Its summ
   c2 as mu^(2 - beta);
 * for truncated forces: the yield stress (:func:`yield_check`), the measured
   largest T' without any sliding against the cut-off's prediction;
-* near T' = 1: the Coulomb limit (:func:`coulomb_limit`),
+* near T' = 1: the Coulomb limit (:func:`coulomb_limit_checks`),
   <V'>(1 - T') -> mu tau sigma^2 / 2.
 
 Everything is in the paper's reduced units (dimensionless, units "1").
@@ -321,7 +321,7 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
 # -- Coulomb limit ------------------------------------------------------------------
 
 
-def coulomb_limit(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
+def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
     """<V'>(1 - T') of every curve against its exact T' -> 1 limit.
 
     Besides the value at the largest T', the curve is extrapolated to T' = 1
@@ -431,7 +431,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         ``trends`` (:func:`axis_trends`), ``mu_scaling`` (:func:`mu_scaling`
         or None), ``yield`` (:func:`yield_check`; None when no curve has a
         predicted yield or a T' without sliding) and ``coulomb_limit``
-        (:func:`coulomb_limit` or None).
+        (:func:`coulomb_limit_checks` or None).
     """
     curves = []
     for selection in comparison.curve_selections(ds):
@@ -462,7 +462,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         "trends": axis_trends(table),
         "mu_scaling": mu_scaling(table),
         "yield": yields,
-        "coulomb_limit": coulomb_limit(ds) if coulomb else None,
+        "coulomb_limit": coulomb_limit_checks(ds) if coulomb else None,
     }
 
 

@@ -97,6 +97,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..storage import none_for_nan
+
 # Only numpy (and netCDF4 in from_file) on the path of a solver that reads a
 # wall law: the modules that build the product (xarray, pandas, scipy, and
 # numba through the simulation) load in the functions that build it.
@@ -124,7 +126,7 @@ REGIONS = {
 _CODE = {name: code for code, (name, _) in REGIONS.items()}
 
 #: Constants of the fits carried into the product, in this order.
-CONSTANTS = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield")
+CONSTANT_NAMES = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield")
 
 #: Most passes of the inverse of :meth:`WallLaw.tangential_force`: Newton
 #: converges in a handful, and a bisection step (where Newton would leave the
@@ -270,10 +272,6 @@ def _monotone_hermite(x, y, *, slope_first=None, slope_last=None) -> _Hermite:
         if slope is not None and secant > 0:
             slopes[end] = min(max(float(slope), 0.0), 3.0 * secant)
     return _Hermite(x, y, slopes)
-
-
-def _none_if_nan(x):
-    return None if x is None or not math.isfinite(float(x)) else float(x)
 
 
 def _real_array(values, name: str, method: str) -> np.ndarray:
@@ -676,9 +674,9 @@ class WallLaw:
                     np.array(nc["temperature"][i], dtype=float),
                     coulomb_T=number("coulomb_T"),
                     coulomb_constant=number("coulomb_constant"),
-                    yield_T=_none_if_nan(number("yield_T")),
-                    velocity_exponent=_none_if_nan(number("small_force_velocity_exponent")),
-                    beta_exponent=_none_if_nan(number("small_force_beta")),
+                    yield_T=none_for_nan(number("yield_T")),
+                    velocity_exponent=none_for_nan(number("small_force_velocity_exponent")),
+                    beta_exponent=none_for_nan(number("small_force_beta")),
                     curve=labels[i],
                     metadata=metadata,
                 )
@@ -968,7 +966,7 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
     sub = fits.sel(selection) if selection else fits
     names = [str(c) for c in sub["constant"].values]
     out = {}
-    for name in CONSTANTS:
+    for name in CONSTANT_NAMES:
         if name not in names:
             out[name] = {
                 "estimate": math.nan,
@@ -992,7 +990,7 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
 
 
 def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None = None) -> xr.Dataset:
-    """The wall law of every curve of a run, self-describing (CF-1.10 once written by ``io.write_dataset``).
+    """The wall law of every curve of a run, self-describing (CF-1.10 once written by ``storage.write_dataset``).
 
     Parameters
     ----------
@@ -1188,13 +1186,13 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         put(
             f"constant_{key}",
             ("curve", "constant"),
-            stack(lambda r, key=key: [r["constants"][c][key] for c in CONSTANTS]),
+            stack(lambda r, key=key: [r["constants"][c][key] for c in CONSTANT_NAMES]),
             long,
         )
     put(
         "constant_convention",
         ("curve", "constant"),
-        stack(lambda r: [r["constants"][c]["convention"] for c in CONSTANTS]),
+        stack(lambda r: [r["constants"][c]["convention"] for c in CONSTANT_NAMES]),
         "primary fitting convention of the constant (fits.nc)",
     )
 
@@ -1244,7 +1242,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "T_grid": ("T_grid", T_grid, {"long_name": "rescaled tangential force T' of the dense table", "units": one}),
         "constant": (
             "constant",
-            np.array(CONSTANTS),
+            np.array(CONSTANT_NAMES),
             {
                 "long_name": (
                     "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (lambda/d), T_yield"

@@ -28,9 +28,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
-from ..io import atomic_path
 from ..model import laws
 from ..model.constants import COMPARED, CONSTANTS, SYMBOLS
+from ..storage import atomic_path
 
 #: One journal column, in inches, and the height of one panel.
 COLUMN_WIDTH = 3.4
@@ -161,7 +161,7 @@ _METADATA = {
 def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (300 dpi), atomically, then close it.
 
-    Each file is written through :func:`stickslip.io.atomic_path`, as every
+    Each file is written through :func:`stickslip.storage.atomic_path`, as every
     product is, so that a reader (or an interrupted pipeline) never sees a
     half-written figure. The output carries
     no dates, so the same figure gives the same bytes on every save.

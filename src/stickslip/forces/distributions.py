@@ -61,7 +61,7 @@ import numpy as np
 
 from ..defaults import DEFAULT_STREAM, STREAMS, UNMARKED_STREAM
 from . import empirical
-from .families import FAMILIES, Family, format_value
+from .families import FAMILIES, Family, config_text
 
 __all__ = [
     "DEFAULT_SPEC",
@@ -71,6 +71,7 @@ __all__ = [
     "UNMARKED_STREAM",
     "ForceDistribution",
     "check_stream",
+    "example_samples",
     "make_distribution",
 ]
 
@@ -79,7 +80,7 @@ def check_stream(value, key: str = "stream") -> int:
     """A stream version as an int of :data:`STREAMS`, else ValueError naming ``key``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or int(value) not in STREAMS:
         choices = "; ".join(f"{k}: {v}" for k, v in STREAMS.items())
-        raise ValueError(f"{key} = {format_value(value)}: choose a force stream version ({choices})")
+        raise ValueError(f"{key} = {config_text(value)}: choose a force stream version ({choices})")
     return int(value)
 
 
@@ -106,20 +107,20 @@ def _parse_truncate(value, key: str):
     if value is None:
         return None
     if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise ValueError(f"{path} = {format_value(value)}: must be a pair [f_min, f_max] (either may be null)")
+        raise ValueError(f"{path} = {config_text(value)}: must be a pair [f_min, f_max] (either may be null)")
     lo, hi = value
     lo = 0.0 if lo is None else lo
     hi = math.inf if hi is None else hi
     for bound, name in ((lo, "f_min"), (hi, "f_max")):
         if isinstance(bound, bool) or not isinstance(bound, numbers.Real) or math.isnan(bound):
-            raise ValueError(f"{path} = {format_value(value)}: {name} must be a number or null")
+            raise ValueError(f"{path} = {config_text(value)}: {name} must be a number or null")
     lo, hi = float(lo), float(hi)
     if lo < 0:
-        raise ValueError(f"{path} = {format_value(value)}: f_min must be >= 0 (forces are non-negative)")
+        raise ValueError(f"{path} = {config_text(value)}: f_min must be >= 0 (forces are non-negative)")
     if math.isinf(lo):
-        raise ValueError(f"{path} = {format_value(value)}: f_min must be finite")
+        raise ValueError(f"{path} = {config_text(value)}: f_min must be finite")
     if not hi > lo:
-        raise ValueError(f"{path} = {format_value(value)}: f_max must be > f_min")
+        raise ValueError(f"{path} = {config_text(value)}: f_max must be > f_min")
     if lo == 0.0 and math.isinf(hi):
         return None  # [0, inf) truncates nothing; one canonical spec for it
     return lo, hi
@@ -132,7 +133,7 @@ def _with_table(spec: dict, tables, key: str) -> dict:
     stored = tables.get(spec["table"])
     if stored is None:
         raise ValueError(
-            f"{key}.table = {format_value(spec['table'])}: not among the {len(tables)} tables given (stickslip.forces.tables)"
+            f"{key}.table = {config_text(spec['table'])}: not among the {len(tables)} tables given (stickslip.forces.tables)"
         )
     return spec | {name: stored[name] for name in empirical.TABLE_KEYS}
 
@@ -145,7 +146,7 @@ def _parse_spec(spec, key: str, tables=None):
         spec = {"family": spec}
     if not isinstance(spec, Mapping):
         raise ValueError(
-            f"{key} = {format_value(spec)}: must be a mapping with a 'family' key or a family name, "
+            f"{key} = {config_text(spec)}: must be a mapping with a 'family' key or a family name, "
             f"got {type(spec).__name__}"
         )
     spec = _with_table(dict(spec), tables, key)
@@ -154,17 +155,17 @@ def _parse_spec(spec, key: str, tables=None):
     # Mueth law although nothing said so. A bare family name and None (the
     # default) stay the short forms.
     if "family" not in spec:
-        raise ValueError(f"{key} = {format_value(spec)}: a mapping spec needs a 'family' key; choose one of {choices}")
+        raise ValueError(f"{key} = {config_text(spec)}: a mapping spec needs a 'family' key; choose one of {choices}")
     family = spec.pop("family")
     if not isinstance(family, str):
-        raise ValueError(f"{key}.family = {format_value(family)}: must be a string; choose one of {choices}")
+        raise ValueError(f"{key}.family = {config_text(family)}: must be a string; choose one of {choices}")
     if family not in FAMILIES:
         raise ValueError(f"{key}.family = {family!r}: unknown; choose one of {choices}")
     truncate = _parse_truncate(spec.pop("truncate", None), key)
     normalisation = spec.pop("normalisation", NORMALISATIONS[0])
     if normalisation not in NORMALISATIONS:
         raise ValueError(
-            f"{key}.normalisation = {format_value(normalisation)}: choose one of {', '.join(NORMALISATIONS)} "
+            f"{key}.normalisation = {config_text(normalisation)}: choose one of {', '.join(NORMALISATIONS)} "
             "(rescale the nodes to unit mean, or use the density as written)"
         )
     cls = FAMILIES[family]
@@ -292,9 +293,9 @@ class ForceDistribution:
             lo, hi = self.truncate
             if not lo <= value <= hi:
                 raise ValueError(
-                    f"{key}.truncate = {format_value(self._truncate_list())}: the interval holds no "
+                    f"{key}.truncate = {config_text(self._truncate_list())}: the interval holds no "
                     f"probability mass (or less than {MIN_TRUNCATED_MASS:g}); "
-                    f"the {self.family} force is {format_value(value)}"
+                    f"the {self.family} force is {config_text(value)}"
                 )
         self._raw = None
         self.raw_mean = self.scale = self.mass = 1.0
@@ -317,7 +318,7 @@ class ForceDistribution:
         window = window_of(raw, lo, hi)
         if not window.mass >= MIN_TRUNCATED_MASS:
             raise ValueError(
-                f"{key}.truncate = {format_value(self._truncate_list())}: the interval holds no "
+                f"{key}.truncate = {config_text(self._truncate_list())}: the interval holds no "
                 f"probability mass (or less than {MIN_TRUNCATED_MASS:g})"
             )
         self._window = window
@@ -676,3 +677,25 @@ def make_distribution(spec=None, key: str = "distribution", tables=None) -> Forc
     if isinstance(spec, ForceDistribution):
         return spec
     return ForceDistribution(spec, key=key, tables=tables)
+
+
+def example_samples(n: int, seed: int) -> np.ndarray:
+    """Raw Mueth variates, the shipped example data (``config/data/mueth-samples.txt``).
+
+    Parameters
+    ----------
+    n : int
+        Number of forces.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Forces f of p(f) = a (1 - b e^(-f^2)) e^(-beta f) with the default
+        a = 3, b = 0.75, beta = 1.5, in the density's own units (mean
+        0.97705, not 1: the unit-mean normalisation rescales them).
+    """
+    raw = make_distribution(DEFAULT_SPEC | {"normalisation": "as-written"})
+    # Stream 1, the sampler config/data/mueth-samples.txt was drawn with: the shipped file stays what this gives.
+    return raw.sample(np.random.default_rng(seed), n, stream=1)

@@ -67,9 +67,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .families import Family, format_value
+from .families import Family, config_text
 
-__all__ = ["MIN_SAMPLES", "Empirical", "example_samples", "table_from_histogram", "table_from_samples"]
+__all__ = ["MIN_SAMPLES", "Empirical", "table_from_histogram", "table_from_samples"]
 
 #: Fewest samples a data file may hold: ten quantile bins of ten samples each.
 MIN_SAMPLES = 100
@@ -77,7 +77,7 @@ MIN_SAMPLES = 100
 #: Most quantile bins by default (a spec may ask for up to n/10). The
 #: tilted density's excess variance over the samples' shrinks with the bins
 #: and grows with n (the last bin reaches further out): on Mueth variates
-#: (example_samples) it is +0.21 % at 10^3 bins for 10^4 samples (the
+#: (:func:`stickslip.forces.distributions.example_samples`) it is +0.21 % at 10^3 bins for 10^4 samples (the
 #: shipped file, whose variance itself has a 1.5 % standard error), but
 #: +1.65 % for 10^6 samples and +2.8 % for 10^7; at 10^5 bins it is +0.004 %
 #: and +0.011 %, below the 0.19 % and 0.05 % standard errors of those
@@ -400,7 +400,7 @@ def read_table(spec: dict, key: str) -> dict:
     """
     file = spec["file"]
     if not isinstance(file, str) or not file:
-        raise ValueError(f"{key}.file = {format_value(file)}: must be the path of a data file")
+        raise ValueError(f"{key}.file = {config_text(file)}: must be the path of a data file")
     path = Path(file)
     where = f"{key}.file = {file!r}"
 
@@ -409,14 +409,14 @@ def read_table(spec: dict, key: str) -> dict:
 
     kind = spec.get("kind", "samples")
     if kind not in KINDS:
-        raise ValueError(f"{key}.kind = {format_value(kind)}: choose one of {', '.join(KINDS)}")
+        raise ValueError(f"{key}.kind = {config_text(kind)}: choose one of {', '.join(KINDS)}")
     column, variable, bins = spec.get("column"), spec.get("variable"), spec.get("bins")
     if kind == "histogram" and (column is not None or variable is not None or bins is not None):
         raise ValueError(f"{key}: column, variable and bins apply to kind: samples only")
     if (column is not None and not isinstance(column, (str, int))) or isinstance(column, bool):
-        raise ValueError(f"{key}.column = {format_value(column)}: must be a header name or a 0-based index")
+        raise ValueError(f"{key}.column = {config_text(column)}: must be a header name or a 0-based index")
     if variable is not None and not isinstance(variable, str):
-        raise ValueError(f"{key}.variable = {format_value(variable)}: must be a variable name")
+        raise ValueError(f"{key}.variable = {config_text(variable)}: must be a variable name")
     _check_names(spec, key)
     if not path.is_file():
         fail("no such file" if not path.exists() else "not a file")
@@ -440,7 +440,7 @@ def read_table(spec: dict, key: str) -> dict:
             bins = _default_bins(samples.size)
         elif isinstance(bins, bool) or not isinstance(bins, int) or not 1 <= bins <= samples.size // 10:
             raise ValueError(
-                f"{key}.bins = {format_value(bins)}: must be an integer in [1, {samples.size // 10}] "
+                f"{key}.bins = {config_text(bins)}: must be an integer in [1, {samples.size // 10}] "
                 f"(at least ten of the file's {samples.size} samples a bin)"
             )
         for name, value in (("column", column), ("variable", variable)):
@@ -477,11 +477,11 @@ def _check_origin(spec: dict, key: str) -> None:
     """
     kind, digest, bins = spec.get("kind"), spec.get("sha256"), spec.get("bins")
     if kind is not None and kind not in KINDS:
-        raise ValueError(f"{key}.kind = {format_value(kind)}: choose one of {', '.join(KINDS)}")
+        raise ValueError(f"{key}.kind = {config_text(kind)}: choose one of {', '.join(KINDS)}")
     if digest is not None and not (isinstance(digest, str) and re.fullmatch(r"[0-9a-f]{64}", digest)):
-        raise ValueError(f"{key}.sha256 = {format_value(digest)}: must be a sha256, 64 lowercase hex digits")
+        raise ValueError(f"{key}.sha256 = {config_text(digest)}: must be a sha256, 64 lowercase hex digits")
     if bins is not None and (isinstance(bins, bool) or not isinstance(bins, int) or bins < 1):
-        raise ValueError(f"{key}.bins = {format_value(bins)}: must be an integer >= 1")
+        raise ValueError(f"{key}.bins = {config_text(bins)}: must be an integer >= 1")
 
 
 def _table_params(edges, masses, slopes) -> dict:
@@ -511,7 +511,7 @@ class Empirical(Family):
         unknown = [name for name in spec if name not in cls.keys]
         if unknown:
             raise ValueError(
-                f"{key}.{unknown[0]} = {format_value(spec[unknown[0]])}: unknown parameter for family 'empirical' "
+                f"{key}.{unknown[0]} = {config_text(spec[unknown[0]])}: unknown parameter for family 'empirical' "
                 f"(allowed: {', '.join(cls.keys)}, truncate, normalisation)"
             )
         has_table = any(name in spec for name in TABLE_KEYS)
@@ -523,7 +523,7 @@ class Empirical(Family):
         if not has_table:
             if stored is not None:
                 raise ValueError(
-                    f"{key}.table = {format_value(stored)}: the table (edges, masses, slopes) of this density is "
+                    f"{key}.table = {config_text(stored)}: the table (edges, masses, slopes) of this density is "
                     "stored apart under its sha256: in the pipeline's results/tables/, and in the run datasets that "
                     "use it (stickslip.forces.tables)"
                 )
@@ -660,27 +660,3 @@ class Empirical(Family):
         if self.slopes[0] < 1.0:
             return 1.0, "empirical: p(0) > 0 (the first bin's density at 0)"
         return 2.0, "empirical: the first bin's density rises linearly from 0, p(f) ~ f"
-
-
-def example_samples(n: int, seed: int) -> np.ndarray:
-    """Raw Mueth variates, the shipped example data (``config/data/mueth-samples.txt``).
-
-    Parameters
-    ----------
-    n : int
-        Number of forces.
-    seed : int
-        Seed of ``numpy.random.default_rng``.
-
-    Returns
-    -------
-    ndarray, shape (n,)
-        Forces f of p(f) = a (1 - b e^(-f^2)) e^(-beta f) with the default
-        a = 3, b = 0.75, beta = 1.5, in the density's own units (mean
-        0.97705, not 1: the unit-mean normalisation rescales them).
-    """
-    from .distributions import DEFAULT_SPEC, make_distribution
-
-    raw = make_distribution(DEFAULT_SPEC | {"normalisation": "as-written"})
-    # Stream 1, the sampler config/data/mueth-samples.txt was drawn with: the shipped file stays what this gives.
-    return raw.sample(np.random.default_rng(seed), n, stream=1)

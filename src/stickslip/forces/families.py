@@ -39,7 +39,7 @@ import numba
 import numpy as np
 from scipy import integrate, special
 
-__all__ = ["FAMILIES", "Family", "format_value", "number"]
+__all__ = ["FAMILIES", "Family", "config_number", "config_text"]
 
 #: Family name -> family class, in the order the classes are defined.
 FAMILIES: dict[str, type[Family]] = {}
@@ -52,23 +52,23 @@ _SQRT2 = math.sqrt(2.0)
 _BLOCK = 1 << 16
 
 
-def format_value(value) -> str:
+def config_text(value) -> str:
     """Value as it would be written in a config (repr for strings)."""
     if isinstance(value, float) and value.is_integer() and abs(value) < 1e16:
         return str(int(value))
     if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(format_value(v) for v in value) + "]"
+        return "[" + ", ".join(config_text(v) for v in value) + "]"
     return repr(value)
 
 
-def number(value, path: str) -> float:
+def config_number(value, path: str) -> float:
     """A finite real config value as float, or ValueError naming ``path``."""
     # bool is an int subclass; `b: true` in a config is a mistake, not 1.
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{path} = {format_value(value)}: must be a number, got {type(value).__name__}")
+        raise ValueError(f"{path} = {config_text(value)}: must be a number, got {type(value).__name__}")
     value = float(value)
     if not math.isfinite(value):
-        raise ValueError(f"{path} = {format_value(value)}: must be finite")
+        raise ValueError(f"{path} = {config_text(value)}: must be finite")
     return value
 
 
@@ -158,13 +158,13 @@ class Family:
             if name not in defaults:
                 allowed = ", ".join(defaults) if defaults else "none"
                 raise ValueError(
-                    f"{key}.{name} = {format_value(spec[name])}: unknown parameter for family {cls.name!r} "
+                    f"{key}.{name} = {config_text(spec[name])}: unknown parameter for family {cls.name!r} "
                     f"(allowed: {allowed}, truncate, normalisation)"
                 )
-        params = {name: number(spec.get(name, default), f"{key}.{name}") for name, default in defaults.items()}
+        params = {name: config_number(spec.get(name, default), f"{key}.{name}") for name, default in defaults.items()}
 
         def fail(name, reason):
-            raise ValueError(f"{key}.{name} = {format_value(params[name])}: {reason}")
+            raise ValueError(f"{key}.{name} = {config_text(params[name])}: {reason}")
 
         cls.check(params, fail)
         return params
@@ -409,7 +409,7 @@ class Uniform(Family):
         if params["low"] < 0:
             fail("low", "must be >= 0 (forces are non-negative)")
         if params["high"] <= params["low"]:
-            fail("high", f"must be > low (= {format_value(params['low'])})")
+            fail("high", f"must be > low (= {config_text(params['low'])})")
 
     def __init__(self, low, high):
         self.lo, self.hi = low, high
@@ -514,7 +514,7 @@ class HalfNormal(Family):
         return 1.0, "halfnormal: p(0) > 0"
 
 
-class Constant(Family):
+class ConstantForce(Family):
     """P' = 1: a point mass, no fluctuation."""
 
     name = "constant"

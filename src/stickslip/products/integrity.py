@@ -25,7 +25,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..io import write_text
+from ..storage import write_text
 
 #: What a damaged point's error tells the user to do.
 REMEDY = "remove it (stickslip verify --remove results, or delete the file) and rerun: Snakemake re-simulates it"
@@ -245,7 +245,7 @@ def to_simulate(points, code: str) -> list[Path]:
 
 def read_verified_point(point):
     """The point's dataset, read after :func:`verify_point`."""
-    from ..io import read_dataset
+    from ..storage import read_dataset
 
     verify_point(point)
     return read_dataset(point)
@@ -255,7 +255,7 @@ def scan(results) -> list[tuple[Path, str]]:
     """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong."""
     found = []
     for point in sorted(Path(results, "points").rglob("*.nc")):
-        if point.name.startswith("."):  # a write under way (stickslip.io.atomic_path)
+        if point.name.startswith("."):  # a write under way (stickslip.storage.atomic_path)
             continue
         problem = damage(point, full=True)
         if problem is not None:

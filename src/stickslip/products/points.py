@@ -18,9 +18,9 @@ from pathlib import Path
 
 from .. import provenance
 from ..forces.distributions import make_distribution
-from ..io import write_numeric_dataset, write_text
 from ..simulation.grid import Point
 from ..simulation.replicas import simulate_dict
+from ..storage import write_numeric_dataset, write_text
 from .integrity import recorded, write_checksum
 
 log = logging.getLogger(__name__)

@@ -26,7 +26,7 @@ CURVE_AXES = AXES[:-1]
 _TEXT_AXES = ("fluctuating", "integrator")
 
 #: Where a point is stored, relative to the results folder; the fields are
-#: those of :class:`Point`, formatted by :func:`format_value`, except
+#: those of :class:`Point`, formatted by :func:`exact_text`, except
 #: ``stream`` (:func:`stream_suffix`): empty for force stream 1, so that its
 #: points keep the names they always had, ``_stream<N>`` otherwise.
 POINT_PATTERN = "points/{distribution}/{fluctuating}_{integrator}_tau{tau}_mu{mu}_n{intervals}_burn{burn_in}_rep{replicas}_seed{seed}{stream}/T{T}.nc"
@@ -80,7 +80,7 @@ def stream_suffix(stream: int) -> str:
     return "" if stream == UNMARKED_STREAM else f"{_STREAM_PREFIX}{stream}"
 
 
-def format_value(value) -> str:
+def exact_text(value) -> str:
     """Shortest text that reads back to the same value (``repr`` of floats round-trips)."""
     if isinstance(value, float):
         if not math.isfinite(value):
@@ -98,14 +98,14 @@ def distribution_id(distribution: ForceDistribution) -> str:
     spec = distribution.identity_spec
     parts = [spec["family"]]
     parts += [
-        f"{k}={v if isinstance(v, str) else format_value(int(v) if k in _COUNT_PARAMETERS else float(v))}"
+        f"{k}={v if isinstance(v, str) else exact_text(int(v) if k in _COUNT_PARAMETERS else float(v))}"
         for k, v in sorted(spec.items())
         if k not in ("family", "truncate")
     ]
     if spec.get("truncate") is not None:
         low, high = spec["truncate"]
         parts.append(
-            f"cut={format_value(float(0.0 if low is None else low))}-{format_value(float(math.inf if high is None else high))}"
+            f"cut={exact_text(float(0.0 if low is None else low))}-{exact_text(float(math.inf if high is None else high))}"
         )
     return "_".join(parts)
 
@@ -137,7 +137,7 @@ class Point:
     def path(self) -> str:
         # vars(), not dataclasses.asdict, which deep-copies every field: the
         # pipeline builds this path for every point of a run when it plans.
-        values = {k: format_value(v) for k, v in vars(self).items()}
+        values = {k: exact_text(v) for k, v in vars(self).items()}
         values["stream"] = stream_suffix(self.stream)
         return POINT_PATTERN.format(**values)
 
@@ -226,7 +226,7 @@ class RunGrid:
         """
         axes = [axis for axis in CURVE_AXES if axis == "distribution" or axis in self.curve_dims]
         n = len(self.curves())
-        values = "; ".join(f"{axis} {', '.join(format_value(v) for v in self.axes[axis])}" for axis in axes)
+        values = "; ".join(f"{axis} {', '.join(exact_text(v) for v in self.axes[axis])}" for axis in axes)
         return f"{n} curve{'' if n == 1 else 's'} ({values})"
 
     def points(self) -> list[Point]:

@@ -254,7 +254,7 @@ def check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, inte
     return T, checked
 
 
-def _force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM, buffer=None):
+def force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM, buffer=None):
     """Node arrays of consecutive batches; each shares its first node with the last of the one before.
 
     Every batch draws CHUNK_INTERVALS nodes (the last one keeps what it
@@ -290,7 +290,7 @@ def _force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM, buffer
 
 def draw_nodes(rng, distribution, n_intervals, stream=DEFAULT_STREAM):
     """The ``n_intervals + 1`` first nodes of a stream, exactly as :func:`run_replicas` sees them."""
-    batches = [b.copy() for b in _force_batches(rng, distribution, n_intervals, stream)]
+    batches = [b.copy() for b in force_batches(rng, distribution, n_intervals, stream)]
     return np.concatenate([batches[0]] + [b[1:] for b in batches[1:]])
 
 
@@ -337,7 +337,7 @@ def run_replicas(
     # into its row. Idle lanes keep P' (or T') = 1 throughout: always stuck.
     nodes = np.ones((lanes, CHUNK_INTERVALS + 1))
     lane_batches = [
-        _force_batches(
+        force_batches(
             replica_generator(seed, distribution, r, stream), distribution, burn_in + intervals, stream, nodes[lane]
         )
         for lane, r in enumerate(replicas)
@@ -555,7 +555,7 @@ def simulate_dict(
 ) -> dict:
     """Simulate every T' for every replica: per-replica time averages, in xarray's dict form.
 
-    What a batch writes for each point, with :func:`stickslip.io.write_numeric_dataset`,
+    What a batch writes for each point, with :func:`stickslip.storage.write_numeric_dataset`,
     without importing xarray (and pandas with it), 0.4 s of the job;
     :func:`simulate` gives the same dataset as an ``xarray.Dataset``.
 

@@ -74,8 +74,8 @@ def measure(
     from ..simulation.replicas import (
         CHUNK_INTERVALS,
         LANES,
-        _force_batches,
         draw_nodes,
+        force_batches,
         replica_generator,
         run_replicas,
     )
@@ -99,7 +99,7 @@ def measure(
             uniforms.random(out=buffer)
 
     def forces_alone(stream):
-        for _ in _force_batches(replica_generator(0, distribution, 0, stream), distribution, n_intervals, stream):
+        for _ in force_batches(replica_generator(0, distribution, 0, stream), distribution, n_intervals, stream):
             pass
 
     def kernel_alone(lanes):
@@ -167,7 +167,7 @@ def family_cases() -> dict[str, dict]:
 def measure_families(n_forces: int = 4_000_000, repeat: int = 3) -> dict:
     """Forces per second of each stream for every case of :func:`family_cases`: name -> {stream: rate}."""
     from ..forces.distributions import STREAMS, make_distribution
-    from ..simulation.replicas import _force_batches, replica_generator
+    from ..simulation.replicas import force_batches, replica_generator
 
     rates = {}
     for name, spec in family_cases().items():
@@ -178,7 +178,7 @@ def measure_families(n_forces: int = 4_000_000, repeat: int = 3) -> dict:
 
             def forces(stream=stream, distribution=distribution):
                 rng = replica_generator(0, distribution, 0, stream)
-                for _ in _force_batches(rng, distribution, n_forces, stream):
+                for _ in force_batches(rng, distribution, n_forces, stream):
                     pass
 
             rates[name][stream] = _best_rate(forces, n_forces, repeat)

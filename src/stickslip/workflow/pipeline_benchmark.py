@@ -97,7 +97,7 @@ def planned_points(console: str) -> int:
     return int(found.group(1)) if found else 0
 
 
-def plan(workflow, n_points: int, extra_args=(), simulated: bool = False) -> dict:
+def time_plan(workflow, n_points: int, extra_args=(), simulated: bool = False) -> dict:
     """Time ``snakemake -n`` of a synthetic scan of ``n_points`` points in a copy of ``workflow``.
 
     The scan is ``config/test.yaml`` (the tiny run's settings) with the grid
@@ -264,10 +264,10 @@ def run_plan(workflow, sizes) -> None:
     for n_points in sizes:  # every size refused before the first (slow) run
         synthetic_grid(n_points)
     print(f"snakemake -n of synthetic scans ({sys.executable} -m snakemake, workflow {find_workflow(workflow)})")
-    baseline = plan(workflow, len(PLAN_T))["seconds"]
+    baseline = time_plan(workflow, len(PLAN_T))["seconds"]
     print(f"  {len(PLAN_T):>6d} points {baseline:8.1f} s   (start-up: imports, config, one curve)")
     for n_points in (n for n in sizes if n > len(PLAN_T)):
-        seconds = plan(workflow, n_points)["seconds"]
+        seconds = time_plan(workflow, n_points)["seconds"]
         per_point = (seconds - baseline) / (n_points - len(PLAN_T)) * 1e3
         goal = "   (goal <= 10 s)" if n_points == 10_000 else ""
         print(f"  {n_points:>6d} points {seconds:8.1f} s   {per_point:6.2f} ms per point beyond start-up{goal}")
@@ -296,7 +296,7 @@ def pipeline(workflow, name: str = "default") -> dict:
     import numpy as np
     import yaml
 
-    from ..io import read_dataset
+    from ..storage import read_dataset
 
     workflow = find_workflow(workflow)
     with tempfile.TemporaryDirectory(prefix="stickslip-pipeline-") as tmp:
@@ -348,7 +348,7 @@ def run_replan(workflow, sizes) -> None:
         synthetic_grid(n_points)
     print(f"snakemake -n of simulated synthetic scans, up to their dataset (workflow {find_workflow(workflow)})")
     for n_points in sizes:
-        seconds = plan(workflow, n_points, simulated=True)["seconds"]
+        seconds = time_plan(workflow, n_points, simulated=True)["seconds"]
         goal = "   (goal <= 5 s)" if n_points == 10_000 else ""
         print(f"  {n_points:>6d} points {seconds:8.1f} s{goal}")
 

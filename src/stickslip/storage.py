@@ -22,6 +22,7 @@ import datetime
 import errno
 import json
 import logging
+import math
 import os
 import re
 import secrets
@@ -42,7 +43,7 @@ if TYPE_CHECKING:
     import xarray as xr
 
 #: The CF version the products follow (the global ``Conventions`` attribute).
-CONVENTIONS = "CF-1.10"
+CF_CONVENTIONS = "CF-1.10"
 
 
 #: Temporary files of the atomic writes under way in this process, removed by
@@ -245,7 +246,7 @@ def _full_disk_error(path: Path) -> OSError:
     )
 
 
-def write_dataset(ds: xr.Dataset, path, *, writer: str = "stickslip.io.write_dataset") -> None:
+def write_dataset(ds: xr.Dataset, path, *, writer: str = "stickslip.storage.write_dataset") -> None:
     """Write a dataset as compressed NetCDF-4 following CF-1.10, atomically.
 
     Only attributes and encodings are added; the values read back are those of
@@ -278,7 +279,7 @@ def cf_attributes(attrs: dict, writer: str) -> dict:
     line = f"{now} stickslip {__version__}: {writer}"
     previous = attrs.get("history", "")
     # Conventions first so that a reader of the header sees it before anything else.
-    return {"Conventions": CONVENTIONS, **attrs, "history": f"{previous}\n{line}" if previous else line}
+    return {"Conventions": CF_CONVENTIONS, **attrs, "history": f"{previous}\n{line}" if previous else line}
 
 
 def cf_encoding(ds: xr.Dataset) -> dict:
@@ -314,7 +315,7 @@ def _variable_encoding(dtype, ndim: int, no_fill: bool, dimension: bool) -> dict
     return enc
 
 
-def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.io.write_numeric_dataset") -> None:
+def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.storage.write_numeric_dataset") -> None:
     """Write a dataset of numeric arrays as :func:`write_dataset` writes it, with netCDF4 alone.
 
     For the processes that do not otherwise load xarray (and pandas with
@@ -407,18 +408,40 @@ def _json_default(value):
 
 def write_json(obj, path) -> None:
     """Write JSON (numpy scalars and arrays allowed; NaN written as null), atomically."""
-    text = json.dumps(_nan_to_none(obj), indent=2, sort_keys=False, default=_json_default, allow_nan=False)
+    text = json.dumps(none_for_nan(obj), indent=2, sort_keys=False, default=_json_default, allow_nan=False)
     write_text(text + "\n", path)
 
 
-def _nan_to_none(obj):
-    if isinstance(obj, dict):
-        return {k: _nan_to_none(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_nan_to_none(v) for v in obj]
-    if isinstance(obj, (float, np.floating)) and not np.isfinite(obj):
+def none_for_nan(value):
+    """``value`` with every non-finite float (NaN, inf) as None, inside dicts, lists and tuples too.
+
+    JSON has no NaN, and the analysis records a missing number (a failed fit,
+    an unset setting) as NaN: this is the one way the package writes it as
+    null, and :func:`nan_for_none` the way back. Tuples come back as lists;
+    anything else is returned as it is.
+    """
+    if isinstance(value, dict):
+        return {k: none_for_nan(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [none_for_nan(v) for v in value]
+    if isinstance(value, (float, np.floating)) and not np.isfinite(value):
         return None
-    return obj
+    return value
+
+
+def nan_for_none(value):
+    """``value`` with every None as NaN, inside dicts and lists too: :func:`none_for_nan` undone.
+
+    For what a missing number comes back as from JSON (null) or an unset
+    setting (None), where an array or a NetCDF attribute needs a float.
+    """
+    if value is None:
+        return math.nan
+    if isinstance(value, dict):
+        return {k: nan_for_none(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [nan_for_none(v) for v in value]
+    return value
 
 
 def write_text(text: str, path) -> None:
