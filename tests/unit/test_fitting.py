@@ -19,8 +19,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.stats import binom
 
-from stickslip.analysis import fitting
+from stickslip.analysis import bootstrap, fits_product, fitting
 from stickslip.model import laws
+from stickslip.simulation.pooling import pooled_statistics
 
 TRUE_EQ1 = {"alpha": 0.28, "c1": 0.51}
 TRUE_EQ2 = {"c2": 1.8, "beta": 1.5}
@@ -70,7 +71,7 @@ def test_pooled_statistics_matches_definitions():
     rng = np.random.default_rng(1)
     vm = rng.uniform(0.1, 1.0, size=(5, 7))
     vsq = vm**2 + rng.uniform(0.01, 0.1, size=(5, 7))
-    p = fitting.pooled_statistics(vm, vsq)
+    p = pooled_statistics(vm, vsq)
     assert all(p[k].shape == (5,) for k in ("V", "V_se", "theta", "theta_se"))
     np.testing.assert_allclose(p["V"], vm.mean(axis=1))
     np.testing.assert_allclose(p["V_se"], vm.std(axis=1, ddof=1) / math.sqrt(7))
@@ -79,7 +80,7 @@ def test_pooled_statistics_matches_definitions():
 
 
 def test_pooled_statistics_single_replica_gives_nan_se():
-    p = fitting.pooled_statistics(np.ones((3, 1)), 2 * np.ones((3, 1)))
+    p = pooled_statistics(np.ones((3, 1)), 2 * np.ones((3, 1)))
     assert np.all(np.isnan(p["V_se"])) and np.all(np.isnan(p["theta_se"]))
     np.testing.assert_allclose(p["theta"], 1.0)
 
@@ -131,7 +132,7 @@ def test_eq1_noise_free_recovery_over_parameter_space(alpha, c1):
 def test_fit_all_eq1_truth_within_bootstrap_ci():
     rng = np.random.default_rng(20240601)
     vm, vsq = synthetic(T_GRID, 30, rng)
-    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=laws.JOP_MU_S / 0.5, seed=7)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=laws.JOP_MU_S / 0.5, seed=7)
     json.dumps(res)  # plain Python all the way down
     consts = res["constants"]
     assert set(consts) == {"alpha", "c1", "c2", "beta", "slip_length", "T_yield"}
@@ -154,7 +155,7 @@ def test_fit_all_eq1_truth_within_bootstrap_ci():
 def test_fit_all_navier_truth_within_bootstrap_ci():
     rng = np.random.default_rng(11)
     vm, vsq = synthetic(T_GRID, 30, rng, law="navier")
-    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=TRUE_NAVIER["T_yield"], seed=3)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=TRUE_NAVIER["T_yield"], seed=3)
     consts = res["constants"]
     n_above = int(np.sum(T_GRID > TRUE_NAVIER["T_yield"]))
     # V' = 0 exactly below T'_Y: those points are excluded from every fit
@@ -177,7 +178,7 @@ def test_bootstrap_resamples_whole_replicas():
     c1_r = TRUE_EQ1["c1"] * rng.lognormal(0.0, 0.1, size=12)
     vm = laws.velocity_force_law(T_GRID[:, None], TRUE_EQ1["alpha"], c1_r[None, :])
     vsq = vm**2 + laws.temperature_law(vm, **TRUE_EQ2)
-    boot = fitting.bootstrap(T_GRID, vm, vsq, n_boot=50, seed=1, conventions=["velocity-weighted"])
+    boot = bootstrap.bootstrap(T_GRID, vm, vsq, n_boot=50, seed=1, conventions=["velocity-weighted"])
     alphas = boot["estimates"]["velocity-weighted"]["alpha"]
     assert boot["n_failed"]["velocity-weighted"] == 0
     np.testing.assert_allclose(alphas, TRUE_EQ1["alpha"], rtol=1e-6)
@@ -187,9 +188,9 @@ def test_bootstrap_resamples_whole_replicas():
 def test_bootstrap_is_reproducible_from_seed():
     rng = np.random.default_rng(2)
     vm, vsq = synthetic(T_GRID, 10, rng)
-    a = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
-    b = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
-    c = fitting.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=5, conventions=["loglog-unweighted"])
+    a = bootstrap.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
+    b = bootstrap.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=4, conventions=["loglog-unweighted"])
+    c = bootstrap.bootstrap(T_GRID, vm, vsq, n_boot=20, seed=5, conventions=["loglog-unweighted"])
     np.testing.assert_array_equal(
         a["estimates"]["loglog-unweighted"]["beta"], b["estimates"]["loglog-unweighted"]["beta"]
     )
@@ -218,7 +219,7 @@ def test_alpha_ci_coverage():
     for i in range(N_COVERAGE):
         rng = np.random.default_rng(10_000 + i)
         vm, vsq = synthetic(T_GRID, 30, rng)
-        res = fitting.fit_all(
+        res = bootstrap.fit_all(
             T_GRID, vm, vsq, T_yield_fixed=None, n_boot=200, seed=i, conventions=["velocity-weighted"]
         )
         entry = res["constants"]["alpha"]
@@ -256,7 +257,7 @@ def test_fit_all_with_nan_and_zero_replica_data_does_not_crash():
     vm[0, :] = 0.0
     vsq[0, :] = 0.0
     vm[1, 2] = np.nan
-    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.5, n_boot=30, seed=0)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.5, n_boot=30, seed=0)
     for name in ("alpha", "c1", "c2", "beta"):
         for sub in res["constants"][name]["conventions"].values():
             assert sub["n_points"] == 18 and sub["success"]
@@ -272,21 +273,21 @@ def test_navier_fixed_yield_with_too_few_points_is_nan():
 
     rng = np.random.default_rng(0)
     vm, vsq = synthetic(T_GRID, 10, rng)
-    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.99, n_boot=20)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.99, n_boot=20)
     sub = res["constants"]["slip_length"]["conventions"]["navier-fixed-yield"]
     assert not sub["success"] and sub["n_points"] == 0 and sub["reason"]
     assert all(math.isnan(sub[k]) for k in ("estimate", "ci_low", "ci_high", "boot_std"))
     assert res["constants"]["slip_length"]["success"]  # the free-yield primary is unaffected
     json.dumps(res)
 
-    none = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=0)
+    none = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=0)
     sub = none["constants"]["slip_length"]["conventions"]["navier-fixed-yield"]
     assert not sub["success"] and "no fixed T_yield" in sub["reason"]
 
 
 def test_single_replica_has_no_bootstrap_and_no_crash():
     vm, vsq = synthetic(T_GRID, 1, np.random.default_rng(0))
-    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=10)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=10)
     assert not res["constants"]["alpha"]["success"]  # weighted: no V_se
     unweighted = res["constants"]["alpha"]["conventions"]["tangential-unweighted"]
     assert unweighted["success"] and math.isnan(unweighted["ci_low"])
@@ -295,7 +296,7 @@ def test_single_replica_has_no_bootstrap_and_no_crash():
 def test_T_range_restricts_every_fit():
     rng = np.random.default_rng(8)
     vm, vsq = synthetic(T_GRID, 10, rng)
-    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, T_range=(0.2, 0.8), n_boot=0)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, T_range=(0.2, 0.8), n_boot=0)
     n_in = int(np.sum((T_GRID >= 0.2) & (T_GRID <= 0.8)))
     for conv, fit in res["fits"].items():
         expect = int(np.sum((T_GRID >= 0.3) & (T_GRID <= 0.8))) if conv == "navier-fixed-yield" else n_in
@@ -307,9 +308,9 @@ def test_unknown_convention_and_bad_shapes_raise():
     with pytest.raises(ValueError):
         fitting.fit_eq1(T_GRID, T_GRID, T_GRID, "nope")
     with pytest.raises(ValueError):
-        fitting.fit_all(T_GRID, np.ones((3, 2)), np.ones((3, 2)), T_yield_fixed=None)
+        bootstrap.fit_all(T_GRID, np.ones((3, 2)), np.ones((3, 2)), T_yield_fixed=None)
     with pytest.raises(ValueError):
-        fitting.fit_all(T_GRID, np.ones((20, 2)), np.ones((20, 2)), T_yield_fixed=None, conventions=["nope"])
+        bootstrap.fit_all(T_GRID, np.ones((20, 2)), np.ones((20, 2)), T_yield_fixed=None, conventions=["nope"])
 
 
 # --------------------------------------------------------------------------
@@ -318,8 +319,8 @@ def test_unknown_convention_and_bad_shapes_raise():
 def test_curve_fit_dataset(tmp_path):
     rng = np.random.default_rng(9)
     vm, vsq = synthetic(T_GRID, 10, rng)
-    res = fitting.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=30, seed=1)
-    ds = fitting.curve_fit_dataset(res)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=30, seed=1)
+    ds = fits_product.curve_fit_dataset(res)
     assert ds["estimate"].dims == ("constant", "convention")
     assert list(ds["convention"].values) == list(fitting.CONVENTIONS)
     for name in list(ds.data_vars) + list(ds.coords):
@@ -347,8 +348,8 @@ def test_no_interval_when_many_bootstrap_fits_fail():
     fit = {"convention": "velocity-weighted", "alpha": 0.3, "n_points": 10, "success": True, "reason": ""}
     samples = np.random.default_rng(0).normal(0.3, 0.01, 100)
     mostly_failed = np.where(np.arange(100) < 50, np.nan, samples)
-    entry = fitting._summary(fit, "alpha", mostly_failed, 100)
+    entry = bootstrap._summary(fit, "alpha", mostly_failed, 100)
     assert entry["n_boot_failed"] == 50 and np.isnan(entry["ci_low"]) and np.isnan(entry["ci_high"])
     few_failed = np.where(np.arange(100) < 5, np.nan, samples)
-    entry = fitting._summary(fit, "alpha", few_failed, 100)
+    entry = bootstrap._summary(fit, "alpha", few_failed, 100)
     assert entry["n_boot_failed"] == 5 and entry["ci_low"] < 0.3 < entry["ci_high"]

@@ -212,7 +212,7 @@ def test_too_many_failed_resamples_leave_the_interval_unknown():
     samples = {}
     for name in reconciliation.COMPARED:
         x = np.full(n, PAPER[name])
-        x[: 11 if name == "c1" else 0] = np.nan  # 89 % succeeded: fewer than fitting.MIN_BOOT_SUCCESS
+        x[: 11 if name == "c1" else 0] = np.nan  # 89 % succeeded: fewer than bootstrap.MIN_BOOT_SUCCESS
         samples.setdefault(conventions[reconciliation._LAW_OF_CONSTANT[name]], {})[name] = x
     reconciliation.add_intervals(reading, samples, conventions, MU0, n)
     assert math.isnan(reading["at_best_mu"]["c1"]["se"]) and math.isnan(reading["distance_spread"])

@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from stickslip import render, storage
-from stickslip.analysis import comparison, fitting, summary
+from stickslip.analysis import comparison, fits_product, fitting, summary
 from stickslip.model import laws
 from stickslip.model.constants import COMPARED, CONSTANTS, REPORTED
 from stickslip.products.datasets import add_pooled_statistics
@@ -89,7 +89,7 @@ def _scan(rng, labels=("zeta", "alpha"), scales=(1.0, 2.0), mu=0.6438):
 
 
 def _through_netcdf(fits, ds, tmp_path):
-    storage.write_dataset(comparison.run_fit_dataset(fits, ds), tmp_path / "fits.nc")
+    storage.write_dataset(fits_product.run_fit_dataset(fits, ds), tmp_path / "fits.nc")
     return storage.read_dataset(tmp_path / "fits.nc")
 
 
@@ -99,14 +99,14 @@ def test_fits_read_back_from_netcdf_are_the_fits(tmp_path):
     table = _through_netcdf(fits, ds, tmp_path)
     assert table["distribution"].values.tolist() == ["alpha", "zeta"]  # unstacking sorts the labels
     for curve in fits["curves"]:
-        fit = comparison.curve_fit(table, curve["selection"])
+        fit = fits_product.curve_fit(table, curve["selection"])
         result = curve["result"]
         for name, entry in result["constants"].items():
             for convention, sub in entry["conventions"].items():
                 for key in ("estimate", "ci_low", "ci_high"):
-                    np.testing.assert_equal(comparison.estimate_of(fit, name, convention, key), sub[key])
-            np.testing.assert_equal(comparison.estimate_of(fit, name), entry["estimate"])
-        goodness = fitting.goodness_from_dataset(fit)
+                    np.testing.assert_equal(fits_product.estimate_of(fit, name, convention, key), sub[key])
+            np.testing.assert_equal(fits_product.estimate_of(fit, name), entry["estimate"])
+        goodness = fits_product.goodness_from_dataset(fit)
         assert goodness.keys() == result["goodness"].keys()
         for convention, expected in result["goodness"].items():
             assert list(goodness[convention]) == list(expected)

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from stickslip.analysis import fits_product
 from stickslip.model.constants import COMPARED
 from stickslip.workflow import planning
 from stickslip.workflow.configuration import call_config, runs_and_reasons
@@ -182,7 +183,7 @@ def _compared(tmp_path, ds, reconciliation=None):
     from stickslip import storage
     from stickslip.analysis import comparison
 
-    storage.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    storage.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
     return comparison.compare_with_paper(storage.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
 
 
@@ -258,7 +259,7 @@ def _plot_curves(tmp_path):
     from stickslip.analysis import comparison
 
     ds = _two_mu()
-    storage.write_dataset(comparison.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    storage.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
     return comparison.curve_plot_data(ds, storage.read_dataset(tmp_path / "fits.nc"))
 
 

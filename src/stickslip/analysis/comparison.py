@@ -4,34 +4,29 @@ A run dataset (:func:`stickslip.products.datasets.combine_points`) holds one or 
 *curves*: every combination of its dimensions other than ``T`` and
 ``replica``, each named by its *selection* ({dimension: value},
 :func:`curve_selections`). Each curve is fitted on its own
-(:func:`stickslip.analysis.fitting.fit_all`, :func:`fit_run`); the fits of a run are
-tabulated on its curve dimensions (:func:`run_fit_dataset`, the pipeline's
+(:func:`stickslip.analysis.bootstrap.fit_all`, :func:`fit_run`); the fits of a run are
+tabulated on its curve dimensions (:func:`stickslip.analysis.fits_product.run_fit_dataset`, the pipeline's
 ``fits.nc``), which is what everything downstream reads
-(:func:`curve_fit`, :func:`compare_with_paper`, :func:`curve_plot_data`).
+(:func:`stickslip.analysis.fits_product.curve_fit`, :func:`compare_with_paper`, :func:`curve_plot_data`).
 """
 
 from __future__ import annotations
 
 import itertools
-import json
 import math
 
 import numpy as np
-import pandas as pd
 import xarray as xr
 
 from .. import render
 from ..model import laws
 from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
+from ..products.datasets import curve_dims
 from ..render import Bullets, Heading, Paragraph, Table, number
 from ..simulation.pooling import estimator_variables, pooled_statistics
 from ..storage import none_for_nan
-from . import fitting
-
-
-def curve_dims(ds: xr.Dataset) -> list[str]:
-    """Dimensions of the per-replica variables other than T and replica."""
-    return [d for d in ds["velocity_mean"].dims if d not in ("T", "replica")]
+from . import bootstrap, fits_product, fitting
+from .fits_product import conventions_of, curve_fit, estimate_of, fit_settings_of
 
 
 def curve_selections(ds: xr.Dataset) -> list[dict]:
@@ -86,12 +81,12 @@ def curve_pooled(sub: xr.Dataset, estimator: str = "time") -> dict:
 def fit_curve(
     sub: xr.Dataset, parameters: dict, fit_settings: dict, *, estimator: str = "time", T_range=None, n_boot=None
 ) -> dict:
-    """:func:`stickslip.analysis.fitting.fit_all` on one curve under an estimator.
+    """:func:`stickslip.analysis.bootstrap.fit_all` on one curve under an estimator.
 
     ``T_range`` and ``n_boot`` default to the ``fit`` settings' T_min/T_max and bootstrap.
     """
     mean, square = estimator_variables(estimator)
-    return fitting.fit_all(
+    return bootstrap.fit_all(
         sub["T"].values,
         sub[mean].values,
         sub[square].values,
@@ -106,7 +101,7 @@ def unusable_reason(sub: xr.Dataset, fit_settings: dict, estimator: str = "time"
     """Why no T' of a curve (:func:`curve_data`) can enter its fits, or None if one can.
 
     A fit uses a T' in [T_min, T_max], 0 < T' < 1, with a finite <V'> > 0 and
-    a finite standard error > 0 (:func:`stickslip.analysis.fitting.fit_all`); the
+    a finite standard error > 0 (:func:`stickslip.analysis.bootstrap.fit_all`); the
     reason counts the T' that fail each condition.
     """
     T = sub["T"].values
@@ -149,7 +144,7 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     -------
     dict
         ``{"settings": ..., "curves": [{"selection", "parameters", "label", "result"}]}``
-        with ``result`` as returned by :func:`stickslip.analysis.fitting.fit_all`.
+        with ``result`` as returned by :func:`stickslip.analysis.bootstrap.fit_all`.
 
     Raises
     ------
@@ -173,53 +168,6 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
             {"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result}
         )
     return {"settings": dict(fit_settings), "curves": out}
-
-
-def run_fit_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
-    """The fits of every curve (:func:`fit_run`) on the run's curve dimensions plus (constant, convention).
-
-    The per-curve tables are :func:`stickslip.analysis.fitting.curve_fit_dataset`;
-    the fit settings are the JSON attribute ``fit_settings``
-    (:func:`fit_settings_of`). This is the pipeline's ``fits.nc``.
-    """
-    dims = curve_dims(ds)
-    parts = [fitting.curve_fit_dataset(curve["result"]) for curve in fits["curves"]]
-    if not dims:
-        out = parts[0]
-    else:
-        index = pd.MultiIndex.from_tuples([tuple(c["selection"][d] for d in dims) for c in fits["curves"]], names=dims)
-        out = xr.concat(parts, dim="curve").assign_coords(xr.Coordinates.from_pandas_multiindex(index, "curve"))
-        out = out.unstack("curve")
-        for d in dims:
-            out[d].attrs = ds[d].attrs
-    out.attrs.update(run=ds.attrs.get("run", ""), fit_settings=json.dumps(fits["settings"], sort_keys=True))
-    return out
-
-
-def fit_settings_of(fits: xr.Dataset) -> dict:
-    """The run's ``fit`` settings a :func:`run_fit_dataset` was made with."""
-    return json.loads(fits.attrs["fit_settings"])
-
-
-def curve_fit(fits: xr.Dataset, selection: dict) -> xr.Dataset:
-    """One curve's fits, dims (constant, convention), from :func:`run_fit_dataset`."""
-    return fits.sel(selection) if selection else fits
-
-
-def estimate_of(fit: xr.Dataset, name: str, convention: str | None = None, key: str = "estimate") -> float:
-    """One value of a curve's fits (:func:`curve_fit`), NaN where the fit failed.
-
-    ``key`` of constant ``name`` under ``convention`` (default its primary one).
-    """
-    if convention is None:
-        convention = str(fit["primary_convention"].sel(constant=name).values)
-    return float(fit[key].sel(constant=name, convention=convention))
-
-
-def conventions_of(fit: xr.Dataset, name: str) -> list[str]:
-    """The conventions that fit constant ``name``, in the order of the fits."""
-    applicable = fit["applicable"].sel(constant=name).values
-    return [c for c, ok in zip(fit["convention"].values.tolist(), applicable) if ok]
 
 
 def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
@@ -258,7 +206,7 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
     Parameters
     ----------
     fits : xarray.Dataset
-        The run's fits (:func:`run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
     ds : xarray.Dataset
         The run dataset.
     reconciliation : dict, optional
@@ -297,7 +245,7 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
     return {
         "curve": parameters,
         "estimator": estimator,
-        "goodness": fitting.goodness_from_dataset(fit),
+        "goodness": fits_product.goodness_from_dataset(fit),
         "coulomb_limit": limit | {"variance": variance},
         "reconciliation": reconciliation,
         "T_yield_fixed": none_for_nan(float(fit["T_yield_fixed"])),
@@ -317,7 +265,7 @@ def _curve_comparison(fits: xr.Dataset, ds: xr.Dataset, selection: dict) -> dict
 
 
 def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
-    """One row per (compared constant, convention) of a curve's fits (:func:`curve_fit`) against the paper."""
+    """One row per (compared constant, convention) of a curve's fits (:func:`stickslip.analysis.fits_product.curve_fit`) against the paper."""
     beta = estimate_of(fit, "beta")
     rows = []
     for name in COMPARED:
@@ -682,7 +630,7 @@ def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
     ds : xarray.Dataset
         The run dataset.
     fits : xarray.Dataset
-        Its fits (:func:`run_fit_dataset`, fits.nc).
+        Its fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
 
     Returns
     -------
@@ -691,7 +639,7 @@ def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
         ``parameters``, the pooled ``T``, ``V``, ``V_se``, ``theta``,
         ``theta_se`` (arrays over T'), ``T_range``, the primary parameters
         of ``eq1``, ``eq2`` and ``navier``, those of ``navier_fixed``, and
-        ``goodness`` (:func:`stickslip.analysis.fitting.goodness_from_dataset`).
+        ``goodness`` (:func:`stickslip.analysis.fits_product.goodness_from_dataset`).
     """
     out = []
     estimator = fit_settings_of(fits).get("estimator", "time")
@@ -718,7 +666,7 @@ def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
                     "slip_length": estimate_of(fit, "slip_length", "navier-fixed-yield"),
                     "T_yield": float(fit["T_yield_fixed"]),
                 },
-                "goodness": fitting.goodness_from_dataset(fit),
+                "goodness": fits_product.goodness_from_dataset(fit),
             }
         )
     return out

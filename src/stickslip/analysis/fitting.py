@@ -1,4 +1,4 @@
-"""Fits of the paper's wall laws to simulated curves, with replica bootstrap.
+"""Least-squares fits of the paper's wall laws to a simulated curve, and their goodness of fit.
 
 The simulation gives, for ``nT`` values of T' and ``R`` independent replicas,
 per-replica time averages <V'>_r and <V'^2>_r. All T' of one replica share the
@@ -19,56 +19,19 @@ one reported as "the" estimate of each constant.
 
 Everything is dimensionless (reduced units of the paper, units "1").
 
-Result of :func:`fit_all` (plain Python; missing values are ``float('nan')``,
-which :func:`stickslip.storage.write_json` writes as ``null``: the pipeline's
-products downstream read the NetCDF form, :func:`curve_fit_dataset`, where
-they stay NaN)::
-
-    {
-      "constants": {
-        "alpha": {                          # one entry per constant
-          "convention": "velocity-weighted",  # the primary convention
-          "estimate": float, "ci_low": float, "ci_high": float,
-          "boot_std": float, "n_points": int,
-          "n_boot_ok": int, "n_boot_failed": int,
-          "success": bool, "reason": str,
-          "conventions": {                  # every convention fitting it
-            "velocity-weighted": {same flat keys as above},
-            "tangential-unweighted": {...},
-          },
-        },
-        "c1": ..., "c2": ..., "beta": ..., "slip_length": ..., "T_yield": ...,
-      },
-      "fits": {convention: point-estimate dict of fit_eq1/fit_eq2/fit_navier},
-      "goodness": {convention: goodness_of_fit(...) dict: chi2_dof, ...},
-      "primary": {constant: convention},
-      "conventions": {convention: one-line description},
-      "settings": {"T_range": [lo, hi], "T_yield_fixed": ..., "n_boot": ...,
-                   "seed": ..., "ci_level": 0.95, "n_T": ..., "n_replicas": ...},
-      "pooled": {"T": [...], "V": [...], "V_se": [...], "theta": [...],
-                 "theta_se": [...]},
-    }
-
-so ``result["constants"]["alpha"]["estimate"]`` is the primary estimate and
-``result["constants"]["alpha"]["conventions"]`` holds all of them.
-
-Size: about 1 100 lines (wc -l): one fitter per law
-and convention, the bootstrap and the goodness of fit share their masks,
-Levenberg-Marquardt driver and result dicts (:func:`failed_fit`, :func:`_ok`),
-which a split would have to export.
+The replica bootstrap and the result of all fits of a curve are in
+:mod:`stickslip.analysis.bootstrap`; their NetCDF form (``fits.nc``) in
+:mod:`stickslip.analysis.fits_product`.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
 from ..model import laws
 from ..model.constants import CONSTANTS
-from ..simulation.pooling import pooled_statistics
-from ..storage import nan_for_none
 
 #: Convention name -> one-line description (residual space and weights), for
 #: the paper's laws (:data:`stickslip.model.laws.PAPER_LAWS`), in their order.
@@ -84,14 +47,13 @@ PRIMARY_CONVENTION: dict[str, str] = {
     name: c.primary_convention for name, c in CONSTANTS.items() if c.primary_convention in CONVENTIONS
 }
 
-#: Constant -> long name, for reports and :func:`curve_fit_dataset`.
+#: Constant -> long name, for reports and :func:`stickslip.analysis.fits_product.curve_fit_dataset`.
 CONSTANT_LONG_NAMES: dict[str, str] = {name: c.long_name for name, c in CONSTANTS.items()}
 
 CI_LEVEL = 0.95
-_CI_PERCENTILES = (100 * (1 - CI_LEVEL) / 2, 100 * (1 + CI_LEVEL) / 2)
 
-_EQ1 = laws.LAWS["eq1"].convention_names
-_EQ2 = laws.LAWS["eq2"].convention_names
+EQ1_CONVENTIONS = laws.LAWS["eq1"].convention_names
+EQ2_CONVENTIONS = laws.LAWS["eq2"].convention_names
 
 # Residuals that overflow while the optimiser explores far from the data are
 # replaced by a large finite penalty: MINPACK cannot recover from inf/nan.
@@ -271,8 +233,8 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
         ``n_input`` (points given), ``chi2`` (sum of squared residuals),
         ``dof``, ``success`` (bool), ``reason`` ("" on success).
     """
-    if convention not in _EQ1:
-        raise ValueError(f"unknown eq1 convention {convention!r}; choose from {_EQ1}")
+    if convention not in EQ1_CONVENTIONS:
+        raise ValueError(f"unknown eq1 convention {convention!r}; choose from {EQ1_CONVENTIONS}")
     T = np.asarray(T, dtype=float)
     V = np.asarray(V, dtype=float)
     names = CONVENTION_CONSTANTS[convention]
@@ -342,8 +304,8 @@ def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=Non
         theta' > 0, and for the weighted convention finite theta'_se > 0),
         ``n_input``, ``chi2``, ``dof``, ``success``, ``reason``.
     """
-    if convention not in _EQ2:
-        raise ValueError(f"unknown eq2 convention {convention!r}; choose from {_EQ2}")
+    if convention not in EQ2_CONVENTIONS:
+        raise ValueError(f"unknown eq2 convention {convention!r}; choose from {EQ2_CONVENTIONS}")
     V = np.asarray(V, dtype=float)
     theta = np.asarray(theta, dtype=float)
     names = CONVENTION_CONSTANTS[convention]
@@ -586,434 +548,6 @@ def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -
         max_relative_deviation=float(np.max(np.abs(relative))) if n else math.nan,
         rms_relative_deviation=float(np.sqrt(np.mean(relative**2))) if n else math.nan,
     )
-    return out
-
-
-# --------------------------------------------------------------------------
-# dispatch, bootstrap, all fits
-# --------------------------------------------------------------------------
-def _fit_one(convention, T, pooled, T_yield_fixed, T_range, start=None):
-    if convention in _EQ1:
-        return fit_eq1(T, pooled["V"], pooled["V_se"], convention, T_range=T_range, start=start)
-    if convention in _EQ2:
-        return fit_eq2(pooled["V"], pooled["theta"], pooled["theta_se"], convention, T=T, T_range=T_range, start=start)
-    if convention == "navier-free-yield":
-        return fit_navier(T, pooled["V"], pooled["V_se"], None, T_range=T_range, start=start)
-    if convention == "navier-fixed-yield":
-        if T_yield_fixed is None:
-            out = failed_fit(convention, CONVENTION_CONSTANTS[convention], 0, len(T), "no fixed T_yield given")
-            out.update(T_yield=math.nan, T_yield_fixed=True)
-            return out
-        return fit_navier(T, pooled["V"], pooled["V_se"], T_yield_fixed, T_range=T_range)
-    raise ValueError(f"unknown convention {convention!r}; choose from {tuple(CONVENTIONS)}")
-
-
-def _check_inputs(T, velocity_mean, velocity_square_mean):
-    T = np.asarray(T, dtype=float)
-    vm = np.asarray(velocity_mean, dtype=float)
-    vsq = np.asarray(velocity_square_mean, dtype=float)
-    if T.ndim != 1 or vm.ndim != 2 or vm.shape != vsq.shape or vm.shape[0] != T.size:
-        raise ValueError(f"expected T (nT,) and velocity arrays (nT, R); got {T.shape}, {vm.shape}, {vsq.shape}")
-    return T, vm, vsq
-
-
-def _conventions(conventions):
-    if conventions is None:
-        return tuple(CONVENTIONS)
-    conventions = tuple(conventions)
-    for c in conventions:
-        if c not in CONVENTIONS:
-            raise ValueError(f"unknown convention {c!r}; choose from {tuple(CONVENTIONS)}")
-    return conventions
-
-
-def bootstrap(
-    T,
-    velocity_mean,
-    velocity_square_mean,
-    *,
-    T_yield_fixed=None,
-    T_range=None,
-    n_boot=1000,
-    seed=0,
-    conventions=None,
-    start=None,
-):
-    """Bootstrap the fits over replicas (whole curves resampled with replacement).
-
-    Parameters
-    ----------
-    T : array_like, shape (nT,)
-        Rescaled tangential forces T'.
-    velocity_mean, velocity_square_mean : array_like, shape (nT, R)
-        Per-replica <V'>_r and <V'^2>_r. Columns (replicas) are resampled,
-        never single points, because the common random numbers make the
-        errors of one replica correlated along T'.
-    T_yield_fixed : float, optional
-        T'_Y of ``"navier-fixed-yield"`` (None: that convention fails).
-    T_range : (float or None, float or None), optional
-        Inclusive T' bounds of the points used by every fit.
-    n_boot : int
-        Number of resamples B.
-    seed : int
-        Seed of the :func:`numpy.random.default_rng` generator drawing the
-        replica indices.
-    conventions : iterable of str, optional
-        Subset of :data:`CONVENTIONS` (default all).
-    start : dict, optional
-        convention -> starting parameters (in the order of
-        :data:`CONVENTION_CONSTANTS`), typically the point estimate; refits
-        start there for speed. Missing -> each fit's default start.
-
-    Returns
-    -------
-    dict
-        ``estimates``: convention -> constant -> ndarray shape (B,) (NaN where
-        the fit failed); ``n_failed``: convention -> int; ``n_boot``, ``seed``.
-        Arrays, not JSON; :func:`fit_all` summarises them.
-    """
-    T, vm, vsq = _check_inputs(T, velocity_mean, velocity_square_mean)
-    conventions = _conventions(conventions)
-    start = start or {}
-    R = vm.shape[1]
-    rng = np.random.default_rng(seed)
-    idx = rng.integers(0, R, size=(n_boot, R))
-    # all resamples pooled at once: arrays (nT, B, R) -> (nT, B)
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        pooled = pooled_statistics(vm[:, idx], vsq[:, idx])
-    estimates = {c: {k: np.full(n_boot, np.nan) for k in CONVENTION_CONSTANTS[c]} for c in conventions}
-    n_failed = {c: 0 for c in conventions}
-    for b in range(n_boot):
-        pb = {k: v[:, b] for k, v in pooled.items()}
-        for c in conventions:
-            fit = _fit_one(c, T, pb, T_yield_fixed, T_range, start.get(c))
-            if fit["success"]:
-                for k in CONVENTION_CONSTANTS[c]:
-                    estimates[c][k][b] = fit[k]
-            else:
-                n_failed[c] += 1
-    return {"estimates": estimates, "n_failed": n_failed, "n_boot": int(n_boot), "seed": int(seed)}
-
-
-#: Fewest successful bootstrap fits, as a fraction of those attempted, for an
-#: interval: percentiles of the survivors of many failures would be biased.
-MIN_BOOT_SUCCESS = 0.9
-
-
-def _summary(fit, name, boot, n_attempted):
-    est = fit[name]
-    entry = {
-        "convention": fit["convention"],
-        "estimate": float(est),
-        "ci_low": math.nan,
-        "ci_high": math.nan,
-        "boot_std": math.nan,
-        "n_points": int(fit["n_points"]),
-        "n_boot_ok": 0,
-        "n_boot_failed": 0,
-        "success": bool(fit["success"]),
-        "reason": fit["reason"],
-    }
-    if boot is not None:
-        ok = boot[np.isfinite(boot)]
-        entry["n_boot_ok"] = int(ok.size)
-        entry["n_boot_failed"] = int(n_attempted - ok.size)
-        if ok.size >= max(2, MIN_BOOT_SUCCESS * n_attempted):
-            lo, hi = np.percentile(ok, _CI_PERCENTILES)
-            entry.update(ci_low=float(lo), ci_high=float(hi), boot_std=float(ok.std(ddof=1)))
-    return entry
-
-
-def _constant_entries(fits: dict, boot: dict | None, conventions, n_boot: int) -> dict:
-    """Per constant: the primary convention's summary, and every convention's under ``conventions``."""
-    constants: dict[str, dict] = {}
-    for name, primary in PRIMARY_CONVENTION.items():
-        by_conv = {}
-        for c in conventions:
-            if name not in CONVENTION_CONSTANTS[c]:
-                continue
-            samples = None
-            if boot is not None and c in boot["estimates"]:
-                samples = boot["estimates"][c][name]
-            by_conv[c] = _summary(fits[c], name, samples, n_boot)
-        if not by_conv:
-            continue
-        head = primary if primary in by_conv else next(iter(by_conv))
-        constants[name] = dict(by_conv[head])
-        constants[name]["conventions"] = by_conv
-    return constants
-
-
-def fit_all(
-    T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=None, n_boot=1000, seed=0, conventions=None
-):
-    """All fits (point estimates on pooled data) with replica-bootstrap 95 % CIs.
-
-    Parameters
-    ----------
-    T : array_like, shape (nT,)
-        Rescaled tangential forces T', 0 < T' < 1.
-    velocity_mean, velocity_square_mean : array_like, shape (nT, R)
-        Per-replica time averages <V'>_r and <V'^2>_r (dimensionless).
-    T_yield_fixed : float or None
-        T'_Y of the ``"navier-fixed-yield"`` convention (the pipeline passes
-        ``laws.JOP_MU_S / mu``). None: that convention is reported as failed.
-    T_range : (float or None, float or None), optional
-        Inclusive bounds (T_min, T_max) of the T' used by every fit
-        (default all points).
-    n_boot : int
-        Bootstrap resamples B (0: no bootstrap, CIs NaN).
-    seed : int
-        Seed of the bootstrap generator.
-    conventions : iterable of str, optional
-        Subset of :data:`CONVENTIONS` to fit (default all); constants fitted
-        by none of them are absent from the result.
-
-    Returns
-    -------
-    dict
-        See the module docstring: ``constants`` (primary entry per constant
-        plus ``conventions`` sub-dict), ``fits``, ``primary``,
-        ``conventions``, ``settings``, ``pooled``. CI = percentiles 2.5/97.5
-        of the successful bootstrap estimates, ``boot_std`` their standard
-        deviation (ddof=1); failed bootstrap fits are dropped and counted in
-        ``n_boot_failed``. Conventions whose point fit fails are not
-        bootstrapped.
-    """
-    T, vm, vsq = _check_inputs(T, velocity_mean, velocity_square_mean)
-    conventions = _conventions(conventions)
-    if T_range is not None:
-        T_range = (None if T_range[0] is None else float(T_range[0]), None if T_range[1] is None else float(T_range[1]))
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        pooled = pooled_statistics(vm, vsq)
-    fits = {c: _fit_one(c, T, pooled, T_yield_fixed, T_range) for c in conventions}
-
-    to_boot = [c for c in conventions if fits[c]["success"]]
-    boot = None
-    R = vm.shape[1]
-    if n_boot > 0 and R > 1 and to_boot:
-        start = {c: tuple(fits[c][k] for k in CONVENTION_CONSTANTS[c]) for c in to_boot}
-        boot = bootstrap(
-            T,
-            vm,
-            vsq,
-            T_yield_fixed=T_yield_fixed,
-            T_range=T_range,
-            n_boot=n_boot,
-            seed=seed,
-            conventions=to_boot,
-            start=start,
-        )
-    constants = _constant_entries(fits, boot, conventions, n_boot)
-
-    return {
-        "constants": constants,
-        "fits": fits,
-        "goodness": {c: goodness_of_fit(c, fits[c], T, pooled, T_range) for c in conventions},
-        "primary": {k: v["convention"] for k, v in constants.items()},
-        "conventions": {c: CONVENTIONS[c] for c in conventions},
-        "settings": {
-            "T_range": None if T_range is None else list(T_range),
-            "T_yield_fixed": None if T_yield_fixed is None else float(T_yield_fixed),
-            "n_boot": int(n_boot),
-            "seed": int(seed),
-            "ci_level": CI_LEVEL,
-            "n_T": int(T.size),
-            "n_replicas": int(R),
-        },
-        "pooled": {"T": T.tolist(), **{k: v.tolist() for k, v in pooled.items()}},
-    }
-
-
-# --------------------------------------------------------------------------
-# xarray form
-# --------------------------------------------------------------------------
-def curve_fit_dataset(result):
-    """Tabulate a :func:`fit_all` result (one curve) as an :class:`xarray.Dataset`.
-
-    Parameters
-    ----------
-    result : dict
-        Output of :func:`fit_all`.
-
-    Returns
-    -------
-    xarray.Dataset
-        dims ``constant`` (alpha, c1, c2, beta, slip_length, T_yield as
-        present) and ``convention`` (with its ``law`` as a coordinate); float
-        variables ``estimate``, ``ci_low``, ``ci_high``, ``boot_std`` (NaN
-        where a convention does not fit a constant), int64 ``n_points``,
-        ``n_boot_ok``, ``n_boot_failed`` (0 there), bool ``applicable``,
-        ``is_primary``, ``success``; string ``primary_convention`` (constant)
-        and ``description`` (convention); the goodness of fit per convention
-        (:func:`goodness_of_fit`: ``chi2_dof``, ``max_abs_z``,
-        ``max_relative_deviation``, ``rms_relative_deviation``, ``chi2``,
-        ``dof``, ``goodness_n_points``, ``n_parameters``); scalar
-        ``T_yield_fixed`` (NaN when unset). All numeric quantities
-        dimensionless, units "1"; missing values NaN. Attributes: ``n_boot``,
-        ``seed``, ``ci_level``, ``n_T``, ``n_replicas``, ``T_min``,
-        ``T_max``, ``T_yield_fixed`` (NaN when unset).
-    """
-    import xarray as xr
-
-    constants = list(result["constants"])
-    conventions = list(result["conventions"])
-    data_vars = {
-        **_constant_convention_variables(result, constants, conventions),
-        **_goodness_variables(result.get("goodness", {}), conventions),
-        "primary_convention": (
-            ("constant",),
-            np.array([result["constants"][c]["convention"] for c in constants]),
-            {"long_name": "primary convention of the constant", "units": "1"},
-        ),
-        "description": (
-            ("convention",),
-            np.array([result["conventions"][c] for c in conventions]),
-            {"long_name": "residual space and weights of the convention", "units": "1"},
-        ),
-        "T_yield_fixed": (
-            (),
-            float(nan_for_none(result["settings"]["T_yield_fixed"])),
-            {"long_name": "rescaled yield stress T'_Y of the navier-fixed-yield convention (mu_s/mu)", "units": "1"},
-        ),
-    }
-    coords = {
-        "constant": (
-            "constant",
-            np.array(constants),
-            {
-                "long_name": "fitted constant",
-                "units": "1",
-                "description": "; ".join(f"{c}: {CONSTANT_LONG_NAMES.get(c, c)}" for c in constants),
-            },
-        ),
-        "convention": ("convention", np.array(conventions), {"long_name": "fitting convention", "units": "1"}),
-        "law": (
-            "convention",
-            np.array([LAW_OF_CONVENTION[c] for c in conventions]),
-            {"long_name": "wall law the convention fits, whose data space judges its goodness of fit", "units": "1"},
-        ),
-    }
-    return xr.Dataset(data_vars, coords=coords, attrs=_fit_attributes(result["settings"]))
-
-
-#: Long names of the (constant, convention) variables of :func:`curve_fit_dataset`.
-_ESTIMATE_LONG_NAMES = {
-    "estimate": "point estimate (fit to replica-pooled data)",
-    "ci_low": "lower bound of the {level} replica-bootstrap percentile interval",
-    "ci_high": "upper bound of the {level} replica-bootstrap percentile interval",
-    "boot_std": "standard deviation of the replica-bootstrap estimates",
-    "n_points": "number of T' points used by the point fit",
-    "n_boot_ok": "number of successful bootstrap fits",
-    "n_boot_failed": "number of failed (dropped) bootstrap fits",
-}
-
-
-def _constant_convention_variables(result, constants, conventions) -> dict:
-    """Estimates, intervals, counts and flags on (constant, convention)."""
-    shape = (len(constants), len(conventions))
-    floats = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high", "boot_std")}
-    counts = {k: np.zeros(shape, dtype=np.int64) for k in ("n_points", "n_boot_ok", "n_boot_failed")}
-    flags = {k: np.zeros(shape, dtype=bool) for k in ("applicable", "is_primary", "success")}
-    numbers = {**floats, **counts}
-    for i, name in enumerate(constants):
-        entry = result["constants"][name]
-        for j, convention in enumerate(conventions):
-            sub = entry["conventions"].get(convention)
-            if sub is None:
-                continue
-            flags["applicable"][i, j] = True
-            flags["is_primary"][i, j] = convention == entry["convention"]
-            flags["success"][i, j] = sub["success"]
-            for k, array in numbers.items():
-                array[i, j] = sub[k]
-    dims = ("constant", "convention")
-    level = f"{100 * result['settings']['ci_level']:g} %"
-    out = {
-        k: (dims, array, {"long_name": _ESTIMATE_LONG_NAMES[k].format(level=level), "units": "1"})
-        for k, array in numbers.items()
-    }
-    flag_long_names = {
-        "applicable": "convention fits this constant",
-        "is_primary": "convention is the primary one for this constant",
-        "success": "point fit succeeded",
-    }
-    out.update(
-        {k: (dims, flags[k], {"long_name": long_name, "units": "1"}) for k, long_name in flag_long_names.items()}
-    )
-    return out
-
-
-#: Goodness of fit (:func:`goodness_of_fit`) key -> (variable of :func:`curve_fit_dataset`, dtype, long name).
-GOODNESS_VARIABLES = {
-    "chi2_dof": ("chi2_dof", float, "chi^2 per degree of freedom of the law in its data space (residual/SE)"),
-    "max_abs_z": ("max_abs_z", float, "largest |model - data|/SE over the fitted points"),
-    "max_relative_deviation": ("max_relative_deviation", float, "largest |model/data - 1| over the fitted points"),
-    "rms_relative_deviation": (
-        "rms_relative_deviation",
-        float,
-        "root mean square of model/data - 1 over the fitted points",
-    ),
-    "chi2": ("chi2", float, "chi^2 of the law in its data space (residual/SE)"),
-    "dof": ("dof", np.int64, "degrees of freedom of chi^2 (points judged - parameters)"),
-    "n_points": ("goodness_n_points", np.int64, "number of T' points the goodness of fit is judged on"),
-    "n_parameters": ("n_parameters", np.int64, "number of parameters the convention fits"),
-}
-
-
-def _goodness_variables(goodness: dict, conventions) -> dict:
-    """The goodness of fit of every convention, on ``convention``."""
-    out = {}
-    for key, (variable, dtype, long_name) in GOODNESS_VARIABLES.items():
-        missing = math.nan if dtype is float else 0
-        values = np.array([goodness.get(c, {}).get(key, missing) for c in conventions], dtype=dtype)
-        out[variable] = (("convention",), values, {"long_name": long_name, "units": "1"})
-    return out
-
-
-def _fit_attributes(settings: dict) -> dict:
-    T_range = settings["T_range"] or [None, None]
-    return {
-        "title": "fits of the wall laws eq1, eq2 and modified Navier slip",
-        "n_boot": settings["n_boot"],
-        "seed": settings["seed"],
-        "ci_level": settings["ci_level"],
-        "n_T": settings["n_T"],
-        "n_replicas": settings["n_replicas"],
-        "T_min": float(nan_for_none(T_range[0])),
-        "T_max": float(nan_for_none(T_range[1])),
-        "T_yield_fixed": float(nan_for_none(settings["T_yield_fixed"])),
-    }
-
-
-def goodness_from_dataset(fit) -> dict:
-    """The goodness of fit of one curve's conventions, from :func:`curve_fit_dataset` (or fits.nc at one curve).
-
-    Returns
-    -------
-    dict
-        convention -> the dict of :func:`goodness_of_fit` (``law`` first, then
-        its keys in their order), floats NaN where a fit failed.
-    """
-    out = {}
-    for convention in fit["convention"].values.tolist():
-        at = fit.sel(convention=convention)
-        entry = {"law": str(at["law"].values)}
-        for key in (
-            "n_points",
-            "n_parameters",
-            "chi2",
-            "dof",
-            "chi2_dof",
-            "max_abs_z",
-            "max_relative_deviation",
-            "rms_relative_deviation",
-        ):
-            variable, dtype, _ = GOODNESS_VARIABLES[key]
-            entry[key] = dtype(at[variable].values.item()) if dtype is float else int(at[variable].values)
-        out[convention] = entry
     return out
 
 

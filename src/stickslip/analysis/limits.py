@@ -321,7 +321,7 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
         Increasing T'.
     velocity_mean, velocity_square_mean : array_like, shape (nT, R)
         Per-replica <V'>_r and <V'^2>_r. Whole replicas (columns) are
-        resampled, as in :func:`stickslip.analysis.fitting.bootstrap`: all T' of a
+        resampled, as in :func:`stickslip.analysis.bootstrap.bootstrap`: all T' of a
         replica share the forces.
     n_boot : int
         Resamples B.

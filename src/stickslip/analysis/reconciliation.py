@@ -75,7 +75,7 @@ from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, mu_factor
 from ..render import Bullets, Heading, Paragraph, Table, interval, number
 from ..simulation.pooling import estimator_variables
 from ..storage import nan_for_none
-from . import comparison, fitting
+from . import bootstrap, comparison, fitting
 
 ROUNDING = laws.PAPER_ROUNDING
 
@@ -189,7 +189,7 @@ def bootstrap_record(sub: xr.Dataset, record: dict, conventions, settings: dict)
         return {}
     on_grid = sub.sel(T=list(record["T"]))
     mean, square = estimator_variables(record["estimator"])
-    boot = fitting.bootstrap(
+    boot = bootstrap.bootstrap(
         on_grid["T"].values,
         on_grid[mean].values,
         on_grid[square].values,
@@ -543,7 +543,7 @@ def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001)
 def _summarised(samples: np.ndarray, n_boot: int) -> dict:
     """95 % percentile interval and SD of bootstrap samples (NaN when too many failed, as in fitting)."""
     ok = samples[np.isfinite(samples)]
-    if ok.size < max(2, fitting.MIN_BOOT_SUCCESS * n_boot):
+    if ok.size < max(2, bootstrap.MIN_BOOT_SUCCESS * n_boot):
         return _missing_intervals()
     low, high = np.percentile(ok, (100 * (1 - fitting.CI_LEVEL) / 2, 100 * (1 + fitting.CI_LEVEL) / 2))
     return {"ci_low": float(low), "ci_high": float(high), "se": float(ok.std(ddof=1))}
@@ -564,7 +564,7 @@ def add_intervals(reading: dict, samples: dict, conventions: dict, mu0: float, n
     mu0 : float
         The simulated mu.
     n_boot : int
-        Resamples drawn (a constant needs :data:`stickslip.analysis.fitting.MIN_BOOT_SUCCESS` of them).
+        Resamples drawn (a constant needs :data:`stickslip.analysis.bootstrap.MIN_BOOT_SUCCESS` of them).
     """
     missing = np.full(n_boot, np.nan)
     at_mu0 = {n: np.asarray(samples.get(conventions[_LAW_OF_CONSTANT[n]], {}).get(n, missing)) for n in COMPARED}

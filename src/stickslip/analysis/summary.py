@@ -34,7 +34,7 @@ from ..forces.tables import distribution_of
 from ..model import laws
 from ..model.constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
 from ..render import Heading, Paragraph, Table, interval, number
-from . import comparison, fitting, limits
+from . import comparison, fits_product, limits
 
 #: Power of mu by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
 #: mu^(2 - beta) with the curve's own beta). T_yield of the free-yield fit does not scale.
@@ -76,7 +76,7 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     ds : xarray.Dataset
         Run dataset (:func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.comparison.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
 
     Returns
     -------
@@ -92,11 +92,11 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
     for selection in comparison.curve_selections(ds):
         where = tuple(index[d][selection[d]] for d in dims)
-        fit = comparison.curve_fit(fits, selection)
+        fit = fits_product.curve_fit(fits, selection)
         for j, name in enumerate(REPORTED):
             for key, array in arrays.items():
-                array[where + (j,)] = comparison.estimate_of(fit, name, key=key)
-    first = comparison.curve_fit(fits, comparison.curve_selections(ds)[0])
+                array[where + (j,)] = fits_product.estimate_of(fit, name, key=key)
+    first = fits_product.curve_fit(fits, comparison.curve_selections(ds)[0])
     conventions = {name: str(first["primary_convention"].sel(constant=name).values) for name in REPORTED}
     long_names = {
         "estimate": "primary point estimate of the constant",
@@ -417,7 +417,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     ds : xarray.Dataset
         Run dataset.
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.comparison.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
     table : xarray.Dataset
         :func:`constants_table` of the run.
     coulomb : bool
@@ -435,16 +435,16 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     """
     curves = []
     for selection in comparison.curve_selections(ds):
-        fit = comparison.curve_fit(fits, selection)
+        fit = fits_product.curve_fit(fits, selection)
         curves.append(
             {
                 "label": _label(selection),
                 "selection": selection,
                 "values": {
-                    name: {k: comparison.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
+                    name: {k: fits_product.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
                     for name in REPORTED
                 },
-                "goodness": fitting.goodness_from_dataset(fit),
+                "goodness": fits_product.goodness_from_dataset(fit),
             }
         )
     yields = yield_check(ds)

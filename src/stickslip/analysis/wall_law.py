@@ -997,7 +997,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     ds : xarray.Dataset
         The run dataset (``dataset.nc``, :func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (``fits.nc``, :func:`stickslip.analysis.comparison.run_fit_dataset`);
+        The run's fits (``fits.nc``, :func:`stickslip.analysis.fits_product.run_fit_dataset`);
         its ``fit_settings`` attribute names the estimator the law uses.
     sources : dict, optional
         {"dataset": path, "fits": path}, recorded in the attributes.

@@ -348,7 +348,7 @@ def _symbol(name: str) -> str:
 
 
 #: Every wall law the fits know, by name. eq1, eq2 and navier are the paper's
-#: (:func:`stickslip.analysis.fitting.fit_all`), the limits laws those of
+#: (:func:`stickslip.analysis.bootstrap.fit_all`), the limits laws those of
 #: :mod:`stickslip.analysis.limits` (:func:`velocity_limits_law`, by interpolation form).
 LAWS: dict[str, Law] = {
     law.name: law
@@ -429,7 +429,7 @@ LAWS: dict[str, Law] = {
     )
 }
 
-#: The paper's laws, fitted by :func:`stickslip.analysis.fitting.fit_all`.
+#: The paper's laws, fitted by :func:`stickslip.analysis.bootstrap.fit_all`.
 PAPER_LAWS: tuple[str, ...] = ("eq1", "eq2", "navier")
 
 #: Interpolation form of each limits law (:func:`velocity_limits_law`).

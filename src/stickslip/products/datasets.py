@@ -220,3 +220,8 @@ def add_pooled_statistics(ds: xr.Dataset) -> xr.Dataset:
     for key, (name, long_name) in _POOLED.items():
         ds[name] = (dims, out[key], {"long_name": long_name, "units": _ONE})
     return ds
+
+
+def curve_dims(ds: xr.Dataset) -> list[str]:
+    """Dimensions of the per-replica variables other than T and replica."""
+    return [d for d in ds["velocity_mean"].dims if d not in ("T", "replica")]
