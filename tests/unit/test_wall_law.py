@@ -19,7 +19,8 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from stickslip.analysis.wall_law import WallLaw, exact_limits
+from stickslip.analysis.wall_law import WallLaw
+from stickslip.analysis.wall_law_product import exact_limits
 from stickslip.model import laws
 from stickslip.simulation.pooling import pooled_statistics
 from stickslip.simulation.replicas import simulate

@@ -1,0 +1,493 @@
+"""wall_law.nc and wall_law.csv: the wall law of every curve of a run, built from its dataset and fits for continuum solvers (read back by :class:`stickslip.analysis.wall_law.WallLaw`)."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .wall_law import REGION_CODES, REGIONS, WallLaw
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+__all__ = ["CSV_COLUMNS", "DENSE_T_STEP", "exact_limits", "wall_law_csv", "wall_law_dataset"]
+
+#: Spacing of the dense T' grid of the product: T' = 0, 0.001, ..., 0.999.
+DENSE_T_STEP = 1e-3
+_DENSE_T = np.arange(round(1.0 / DENSE_T_STEP)) * DENSE_T_STEP
+
+
+#: Constants of the fits carried into the product, in this order.
+CONSTANT_NAMES = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield")
+
+
+# --------------------------------------------------------------------------
+# the exact limits of a curve
+# --------------------------------------------------------------------------
+def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
+    """The exact limits the wall law of a curve follows outside its simulated T'.
+
+    Parameters
+    ----------
+    spec : mapping or ForceDistribution
+        Distribution spec of the fluctuating force (:func:`stickslip.forces.distributions.make_distribution`), or the distribution.
+    mu, tau : float
+        Friction coefficient and rearrangement time (t').
+    fluctuating : {"P", "T"}
+        Which force fluctuates.
+
+    Returns
+    -------
+    dict
+        ``coulomb_T`` (T'_C: 1 for unit-mean forces; m or 1/m, m the mean of
+        the nodes, "as written"), ``coulomb_constant`` (the limit of
+        <V'>(T'_C - T'): :func:`stickslip.model.laws.coulomb_limit` for unit-mean
+        forces), ``yield_T`` (or None), ``velocity_exponent`` and
+        ``beta_exponent`` (n_V and n_theta/n_V of
+        :func:`stickslip.analysis.limits.predicted_exponents`, or None), ``k`` and
+        ``reason`` (:func:`stickslip.analysis.limits.small_force_exponent`).
+    """
+    from ..forces.distributions import NORMALISATIONS, make_distribution
+    from ..model import laws
+    from . import limits
+
+    distribution = make_distribution(spec)
+    variance = distribution.variance
+    if distribution.normalisation == NORMALISATIONS[0]:
+        coulomb_T, coulomb_constant = 1.0, laws.coulomb_limit(mu, variance, tau)
+    else:
+        # As written, P' = m u with u of unit mean: the unit-mean law at T'/m and mu m (P fluctuating),
+        # or at T' m and mu (T fluctuating); the unit-mean limit V'(1 - x) -> mu tau var(u)/2 rescales.
+        m = distribution.mean
+        if fluctuating == "P":
+            coulomb_T, coulomb_constant = m, laws.coulomb_limit(mu, variance, tau)
+        else:
+            coulomb_T, coulomb_constant = 1.0 / m, laws.coulomb_limit(mu, variance / m**3, tau)
+    small = limits.small_force_exponent(distribution, fluctuating)
+    predicted = limits.predicted_exponents(small["k"])
+    known = small["k"] is not None and small["yield_T"] is None
+    return {
+        "coulomb_T": float(coulomb_T),
+        "coulomb_constant": float(coulomb_constant),
+        "yield_T": small["yield_T"],
+        "velocity_exponent": float(predicted["velocity"]) if known else None,
+        "beta_exponent": float(predicted["beta"]) if known else None,
+        "k": small["k"],
+        "reason": small["reason"],
+    }
+
+
+# --------------------------------------------------------------------------
+# the product
+# --------------------------------------------------------------------------
+def _jackknife_se(samples: np.ndarray) -> np.ndarray:
+    """Jackknife standard error from leave-one-out values, shape (R, ...) -> (...)."""
+    R = samples.shape[0]
+    return np.sqrt((R - 1) / R * np.sum((samples - samples.mean(axis=0)) ** 2, axis=0))
+
+
+def _dense_curve(law: WallLaw, T_grid: np.ndarray):
+    """V'(T') and theta'(V'(T')) on the grid, NaN at and beyond T'_C."""
+    ok = T_grid < law.T_max
+    V = np.full(T_grid.shape, np.nan)
+    theta = np.full(T_grid.shape, np.nan)
+    V[ok] = law.slip_velocity(T_grid[ok])
+    theta[ok] = law.temperature(V[ok])
+    return V, theta
+
+
+def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
+    """Primary estimate, interval, convention and chi^2/dof of each constant of one curve of fits.nc."""
+    sub = fits.sel(selection) if selection else fits
+    names = [str(c) for c in sub["constant"].values]
+    out = {}
+    for name in CONSTANT_NAMES:
+        if name not in names:
+            out[name] = {
+                "estimate": math.nan,
+                "ci_low": math.nan,
+                "ci_high": math.nan,
+                "convention": "",
+                "chi2_dof": math.nan,
+            }
+            continue
+        entry = sub.sel(constant=name)
+        convention = str(entry["primary_convention"].values)
+        at = entry.sel(convention=convention)
+        out[name] = {
+            "estimate": float(at["estimate"]),
+            "ci_low": float(at["ci_low"]),
+            "ci_high": float(at["ci_high"]),
+            "convention": convention,
+            "chi2_dof": float(sub["chi2_dof"].sel(convention=convention)),
+        }
+    return out
+
+
+def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None = None) -> xr.Dataset:
+    """The wall law of every curve of a run, self-describing (CF-1.10 once written by ``storage.write_dataset``).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The run dataset (``dataset.nc``, :func:`stickslip.products.datasets.combine_points`).
+    fits : xarray.Dataset
+        The run's fits (``fits.nc``, :func:`stickslip.analysis.fits_product.run_fit_dataset`);
+        its ``fit_settings`` attribute names the estimator the law uses.
+    sources : dict, optional
+        {"dataset": path, "fits": path}, recorded in the attributes.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``curve`` (labelled as in ``limits.nc``), ``T`` (the simulated
+        T'), ``T_grid`` (T' = 0, 0.001, ..., 0.999) and ``constant``.
+        On (curve, T): ``velocity``, ``velocity_se``, ``temperature``,
+        ``temperature_se`` (replica-pooled, as the fits see them),
+        ``velocity_eq1``, ``temperature_eq2`` (the fitted laws there). On
+        (curve, T_grid): ``slip_velocity``, ``slip_velocity_se``,
+        ``wall_temperature``, ``wall_temperature_se`` (jackknife SEs at fixed
+        T'; NaN at T' >= T'_C) and the flag ``region`` (:data:`REGIONS`). On
+        (curve, constant): ``constant_estimate``, ``constant_ci_low``,
+        ``constant_ci_high``, ``constant_chi2_dof``, ``constant_convention``.
+        On curve: ``coulomb_T``, ``coulomb_constant``, ``yield_T``,
+        ``small_force_velocity_exponent``, ``small_force_beta`` (NaN where
+        none), and the coordinates mu, tau, fluctuating, integrator,
+        distribution (label, id, spec). All dimensionless (units "1").
+
+    Raises
+    ------
+    ValueError
+        A curve without a monotone interpolant, or with fewer than two
+        sliding points (:class:`WallLaw`), or fits that do not match the dataset.
+    """
+    import xarray as xr
+
+    from .. import provenance
+    from ..forces.tables import distribution_of
+    from ..model import laws
+    from ..simulation.grid import distribution_id
+    from ..simulation.pooling import estimator_variables, pooled_statistics
+    from . import comparison
+
+    settings = json.loads(fits.attrs.get("fit_settings", "{}"))
+    estimator = settings.get("estimator", "time")
+    mean_name, square_name = estimator_variables(estimator)
+    T = ds["T"].values.astype(float)
+    if not set(comparison.curve_dims(ds)) <= set(fits.dims):
+        raise ValueError(
+            f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {comparison.curve_dims(ds)})"
+        )
+    T_grid = _DENSE_T
+    rows = []
+    for selection in comparison.curve_selections(ds):
+        parameters = comparison.curve_parameters(ds, selection)
+        sub = comparison.curve_data(ds, selection)
+        label = comparison.curve_label(selection) or str(parameters["distribution"])
+        spec = json.loads(str(sub["distribution_spec"].values))
+        distribution = distribution_of(sub)
+        lim = exact_limits(
+            distribution,
+            mu=float(parameters["mu"]),
+            tau=float(parameters["tau"]),
+            fluctuating=parameters["fluctuating"],
+        )
+        vm, vsq = sub[mean_name].values, sub[square_name].values
+        pooled = pooled_statistics(vm, vsq)
+        law = WallLaw.from_curve(T, pooled["V"], pooled["theta"], lim, curve=label)
+        V, theta = _dense_curve(law, T_grid)
+        R = vm.shape[1]
+        samples = []  # (R, 2, nT_grid): the law rebuilt without replica r
+        for r in range(R):
+            keep = np.arange(R) != r
+            without = pooled_statistics(vm[:, keep], vsq[:, keep])
+            samples.append(
+                _dense_curve(WallLaw.from_curve(T, without["V"], without["theta"], lim, curve=label), T_grid)
+            )
+        se = _jackknife_se(np.array(samples))
+        region = np.full(T_grid.shape, REGION_CODES["no_steady_state"], dtype=np.int8)
+        ok = T_grid < law.T_max
+        region[ok] = law.region(T_grid[ok])
+        constants = _curve_fits(fits, selection)
+        alpha, c1 = constants["alpha"]["estimate"], constants["c1"]["estimate"]
+        c2, beta = constants["c2"]["estimate"], constants["beta"]["estimate"]
+        rows.append(
+            {
+                "label": label,
+                "parameters": parameters,
+                "spec": spec,
+                "distribution": distribution,
+                "limits": lim,
+                "pooled": pooled,
+                "V": V,
+                "theta": theta,
+                "V_se": se[0],
+                "theta_se": se[1],
+                "region": region,
+                "constants": constants,
+                "eq1": laws.velocity_force_law(T, alpha, c1),
+                "eq2": laws.temperature_law(pooled["V"], c2, beta),
+                "replicas_used": R,
+            }
+        )
+
+    one = "1"
+    dv = {}
+
+    def put(name, dims, values, long_name, **extra):
+        dv[name] = (dims, values, {"long_name": long_name, "units": one, **extra})
+
+    def stack(get):
+        return np.array([get(r) for r in rows])
+
+    est = f"estimator {estimator!r}"
+    put(
+        "velocity",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["V"]),
+        f"mean slip velocity <V'>, replica-pooled ({est})",
+    )
+    put(
+        "velocity_se",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["V_se"]),
+        "standard error of <V'> from the replica spread",
+    )
+    put(
+        "temperature",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["theta"]),
+        f"wall granular temperature theta', replica-pooled ({est})",
+    )
+    put(
+        "temperature_se",
+        ("curve", "T"),
+        stack(lambda r: r["pooled"]["theta_se"]),
+        "standard error of theta' from the spread of the per-replica variances",
+    )
+    put(
+        "velocity_eq1",
+        ("curve", "T"),
+        stack(lambda r: r["eq1"]),
+        "<V'> of the fitted eq1, V' = c1 x/(1-x), x = T'^(1/alpha)",
+    )
+    put(
+        "temperature_eq2",
+        ("curve", "T"),
+        stack(lambda r: r["eq2"]),
+        "theta' of the fitted eq2, c2 <V'>^beta, at the simulated <V'>",
+    )
+    put(
+        "slip_velocity",
+        ("curve", "T_grid"),
+        stack(lambda r: r["V"]),
+        "wall law: mean slip velocity V'(T') (monotone interpolation of the simulated curve, exact limits outside it)",
+    )
+    put(
+        "slip_velocity_se",
+        ("curve", "T_grid"),
+        stack(lambda r: r["V_se"]),
+        "replica-jackknife standard error of V'(T') at fixed T' (statistical only)",
+    )
+    put(
+        "wall_temperature",
+        ("curve", "T_grid"),
+        stack(lambda r: r["theta"]),
+        "wall law: granular temperature theta'(V'(T'))",
+    )
+    put(
+        "wall_temperature_se",
+        ("curve", "T_grid"),
+        stack(lambda r: r["theta_se"]),
+        "replica-jackknife standard error of theta'(V'(T')) at fixed T' (statistical only)",
+    )
+    dv["region"] = (
+        ("curve", "T_grid"),
+        stack(lambda r: r["region"]),
+        {
+            "long_name": "rule giving the wall law at this T'",
+            "units": one,
+            "flag_values": np.array(list(REGIONS), dtype=np.int8),
+            "flag_meanings": " ".join(name for name, _ in REGIONS.values()),
+            "comment": "; ".join(f"{code} {name}: {text}" for code, (name, text) in REGIONS.items()),
+        },
+    )
+    for key, long in (
+        ("estimate", "fitted constant, primary convention (point fit to the replica-pooled data)"),
+        ("ci_low", "lower bound of the 95 % replica-bootstrap interval of the constant"),
+        ("ci_high", "upper bound of the 95 % replica-bootstrap interval of the constant"),
+        ("chi2_dof", "chi^2 per degree of freedom of the constant's law in its data space (residual/SE)"),
+    ):
+        put(
+            f"constant_{key}",
+            ("curve", "constant"),
+            stack(lambda r, key=key: [r["constants"][c][key] for c in CONSTANT_NAMES]),
+            long,
+        )
+    put(
+        "constant_convention",
+        ("curve", "constant"),
+        stack(lambda r: [r["constants"][c]["convention"] for c in CONSTANT_NAMES]),
+        "primary fitting convention of the constant (fits.nc)",
+    )
+
+    def num(x):
+        return math.nan if x is None else float(x)
+
+    put(
+        "coulomb_T",
+        ("curve",),
+        stack(lambda r: r["limits"]["coulomb_T"]),
+        "Coulomb limit T'_C of the rescaled tangential force (V' -> infinity there)",
+    )
+    put(
+        "coulomb_constant",
+        ("curve",),
+        stack(lambda r: r["limits"]["coulomb_constant"]),
+        "exact limit of <V'>(T'_C - T') as T' -> T'_C (mu tau sigma^2/2 for unit-mean forces)",
+    )
+    put(
+        "yield_T",
+        ("curve",),
+        stack(lambda r: num(r["limits"]["yield_T"])),
+        "T' at and below which V' = 0 exactly (the yield of a cut-off, stickslip.analysis.limits.predicted_yield; NaN: none)",
+    )
+    put(
+        "small_force_velocity_exponent",
+        ("curve",),
+        stack(lambda r: num(r["limits"]["velocity_exponent"])),
+        "predicted small-force power n_V, <V'> ~ T'^n_V as T' -> 0 (NaN: none used)",
+    )
+    put(
+        "small_force_beta",
+        ("curve",),
+        stack(lambda r: num(r["limits"]["beta_exponent"])),
+        "predicted small-force power of theta' ~ <V'>^(n_theta/n_V) as T' -> 0 (NaN: none used)",
+    )
+    put(
+        "replicas_used",
+        ("curve",),
+        stack(lambda r: r["replicas_used"]).astype(np.int64),
+        "replicas pooled (and left out in turn by the jackknife)",
+    )
+
+    coords = {
+        "curve": ("curve", np.array([r["label"] for r in rows]), {"long_name": "curve of the run (its varying axes)"}),
+        "T": ("T", T, {"long_name": "simulated rescaled tangential force T' = T/(mu <P>)", "units": one}),
+        "T_grid": ("T_grid", T_grid, {"long_name": "rescaled tangential force T' of the dense table", "units": one}),
+        "constant": (
+            "constant",
+            np.array(CONSTANT_NAMES),
+            {
+                "long_name": (
+                    "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (lambda/d), T_yield"
+                )
+            },
+        ),
+        "mu": (
+            "curve",
+            stack(lambda r: float(r["parameters"]["mu"])),
+            {"long_name": "particle-wall friction coefficient mu", "units": one},
+        ),
+        "tau": (
+            "curve",
+            stack(lambda r: float(r["parameters"]["tau"])),
+            {"long_name": "rearrangement time between force nodes, t'", "units": one},
+        ),
+        "fluctuating": (
+            "curve",
+            np.array([str(r["parameters"]["fluctuating"]) for r in rows]),
+            {"long_name": "fluctuating force (P normal, T tangential)"},
+        ),
+        "integrator": (
+            "curve",
+            np.array([str(r["parameters"]["integrator"]) for r in rows]),
+            {"long_name": "integrator of the equation of motion"},
+        ),
+        "distribution": (
+            "curve",
+            np.array([str(r["parameters"]["distribution"]) for r in rows]),
+            {"long_name": "force distribution (label in the run's config)"},
+        ),
+        "distribution_id": (
+            "curve",
+            np.array([distribution_id(r["distribution"]) for r in rows]),
+            {"long_name": "identifier of the force distribution (as in results/points/)"},
+        ),
+        "distribution_spec": (
+            "curve",
+            np.array([json.dumps(r["spec"], sort_keys=True) for r in rows]),
+            {"long_name": "canonical spec of the force distribution (JSON)"},
+        ),
+    }
+    sources = sources or {}
+    attrs = {
+        "title": f"wall law of run {ds.attrs.get('run', '')!r} for continuum solvers: V'(T'), T'(V'), theta'(V')",
+        "run": ds.attrs.get("run", ""),
+        "estimator": estimator,
+        "fit_settings": fits.attrs.get("fit_settings", "{}"),
+        "interpolation": "PCHIP (scipy.interpolate.PchipInterpolator) of the replica-pooled <V'> against T' and of "
+        "theta' against <V'>, end slopes those of the exact limits that continue it; T'(V') its "
+        "exact inverse; exact limits outside the simulated T' (stickslip.analysis.wall_law)",
+        "standard_errors": "dense table: replica jackknife at fixed T'; simulated points: replica spread",
+        "dense_T_step": DENSE_T_STEP,
+        "source_dataset": str(sources.get("dataset", "")),
+        "source_fits": str(sources.get("fits", "")),
+        "source_dataset_git_commit": ds.attrs.get("git_commit", "unknown"),
+        "source_point_git_commits": ds.attrs.get("point_git_commits", ""),
+        **provenance.attributes(json.loads(ds.attrs["config"]) if "config" in ds.attrs else None),
+    }
+    return xr.Dataset(dv, coords=coords, attrs=attrs)
+
+
+#: Columns of :func:`wall_law_csv`, with what each holds.
+CSV_COLUMNS = {
+    "curve": "curve label (the product's curve coordinate)",
+    "distribution_id": "force distribution identifier",
+    "mu": "particle-wall friction coefficient",
+    "T": "rescaled tangential force T' = T/(mu <P>)",
+    "V": "mean slip velocity V'(T') = V sqrt(m/(<P> d))",
+    "V_se": "replica-jackknife standard error of V' at fixed T'",
+    "theta": "wall granular temperature theta'(V'(T')) = theta m/(<P> d)",
+    "theta_se": "replica-jackknife standard error of theta' at fixed T'",
+    "region": "rule giving the value: " + ", ".join(name for name, _ in REGIONS.values()),
+}
+
+
+def wall_law_csv(law_ds: xr.Dataset) -> str:
+    """The dense table of :func:`wall_law_dataset` as CSV text: one header row, one row per (curve, T').
+
+    Columns: :data:`CSV_COLUMNS`. Rows at T' >= T'_C (no steady state) are left
+    out; floats are written with ``repr`` (they read back exactly).
+    """
+    lines = [",".join(CSV_COLUMNS)]
+    names = [name for name, _ in REGIONS.values()]
+    for i, label in enumerate(law_ds["curve"].values):
+        c = law_ds.isel(curve=i)
+        for j, T in enumerate(law_ds["T_grid"].values):
+            code = int(c["region"].values[j])
+            if names[code] == "no_steady_state":
+                continue
+            cells = [
+                _csv_text(str(label)),
+                str(c["distribution_id"].values),
+                repr(float(c["mu"])),
+                repr(float(T)),
+                *(
+                    repr(float(c[v].values[j]))
+                    for v in ("slip_velocity", "slip_velocity_se", "wall_temperature", "wall_temperature_se")
+                ),
+                names[code],
+            ]
+            lines.append(",".join(cells))
+    return "\n".join(lines) + "\n"
+
+
+def _csv_text(text: str) -> str:
+    """A CSV field: quoted when it holds a comma or a quote (curve labels such as "mu=0.45, tau=1.0")."""
+    if any(ch in text for ch in ',"\n'):
+        return '"' + text.replace('"', '""') + '"'
+    return text
