@@ -16,8 +16,8 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 
 #: The public API at the top level, ``stickslip.simulate(...)``: name -> module.
 #: Loaded on first use (PEP 562), not here: the simulation loads numba and the
-#: force families scipy, about 1 s that ``import stickslip`` (and a solver
-#: that only reads a wall law) should not pay.
+#: force families scipy, a start-up cost that ``import stickslip`` (and a
+#: solver that only reads a wall law) should not pay.
 _EXPORTS = {
     "simulate": "simulation.replicas",
     "WallLaw": "analysis.wall_law",

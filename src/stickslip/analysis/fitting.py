@@ -154,7 +154,7 @@ def _run_lm(fun, p0):
         return np.nan_to_num(r, nan=_PENALTY, posinf=_PENALTY, neginf=-_PENALTY)
 
     # Imported here: the jobs that only read fits (figures, the comparison)
-    # then never load scipy.optimize, 0.4-0.6 s of each one's start.
+    # then never load scipy.optimize, a sizeable part of their start.
     from scipy.optimize import leastsq
 
     p0 = np.asarray(p0, dtype=float)

@@ -36,9 +36,8 @@ V' = 0 for T' <= 1/X_max (:func:`predicted_yield`).
 
 Everything is dimensionless (the paper's reduced units).
 
-Size: about 1 000 lines (wc -l): the theory above, its tests on a run
-(:func:`analyse_run`), its dataset and its report, which share the per-curve
-result dict; a split would pass that dict between modules.
+The theory above, its tests on a run (:func:`analyse_run`), its dataset and
+its report share the per-curve result dict.
 """
 
 from __future__ import annotations

@@ -53,10 +53,9 @@ Which choices matter (:func:`choice_effects`): each choice varied alone, the
 others and mu held at the best reading, and the change of each constant in
 units of its bootstrap standard error in the best reading.
 
-Size: about 1300 lines (wc -l): the matching along mu, the ranking, its
-bootstrap and ties, the choices table, its dataset, CSV and report all read
-the readings built here; the report's sections are small functions of
-:mod:`stickslip.render` blocks.
+The matching along mu, the ranking, its bootstrap and ties, the choices
+table, its dataset, CSV and report all read the readings built here; the
+report's sections are small functions of :mod:`stickslip.render` blocks.
 """
 
 from __future__ import annotations

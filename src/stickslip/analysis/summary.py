@@ -15,7 +15,7 @@ A run (:mod:`stickslip.simulation.grid`) with several curves is a scan. Its summ
 
 Everything is in the paper's reduced units (dimensionless, units "1").
 
-Size: about 720 lines (wc -l): every check of a scan with its section of the report
+Every check of a scan comes with its section of the report
 (:func:`summary_document`), one pair per check.
 """
 

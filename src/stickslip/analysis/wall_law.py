@@ -613,8 +613,8 @@ class WallLaw:
                 f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
                 "(wall_law.csv is the plain table for other solvers)"
             )
-        # netCDF4 directly, not xarray: xarray loads pandas, about 0.5 s and
-        # 60 MB a solver that only reads this file should not pay.
+        # netCDF4 directly, not xarray: xarray loads pandas, time and memory
+        # a solver that only reads this file should not pay.
         import netCDF4
 
         try:

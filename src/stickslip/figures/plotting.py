@@ -7,10 +7,10 @@ parallel workers; :func:`save_figure` writes a figure as PDF and PNG. Every
 wall law drawn here comes from :mod:`stickslip.model.laws`: this module only decides
 how it looks.
 
-Size: about 1 400 lines (wc -l) because it holds every figure (the paper's four, their
-residuals, the scan, limit and reconciliation figures) around one shared
-style (:data:`_RC`, :func:`_new_figure`, :func:`save_figure`); each figure is
-a function of 30-70 lines with its panels in named helpers.
+It holds every figure (the paper's four, their residuals, the scan, limit
+and reconciliation figures) around one shared style (:data:`_RC`,
+:func:`_new_figure`, :func:`save_figure`); each figure is one function with
+its panels in named helpers.
 """
 
 from __future__ import annotations

@@ -44,8 +44,7 @@ different numbers from the same generator, so a stream version is part of a
 point's identity and of its seed derivation (:mod:`stickslip.simulation.replicas`).
 Version 2 is the default (:data:`DEFAULT_STREAM`), that of every shipped run.
 
-(About 550 lines, most of them the docstrings of the public object's
-properties; the families' numerics are in :mod:`stickslip.forces.families`.)
+The families' numerics are in :mod:`stickslip.forces.families`.
 """
 
 from __future__ import annotations

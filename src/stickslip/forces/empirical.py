@@ -50,9 +50,8 @@ by ``table``, its sha256 (:func:`table_sha256`), the table itself stored once
 (:mod:`stickslip.forces.tables`). A spec with ``table`` and the three arrays is
 checked against that sha256.
 
-(The module passes 500 lines because the readers of the five file layouts
-and their checks, each naming the file and the problem, belong with the
-family they feed.)
+The readers of the five file layouts and their checks, each naming the file
+and the problem, are here, with the family they feed.
 """
 
 from __future__ import annotations
@@ -209,7 +208,7 @@ def content_hash(path: Path) -> str:
 
 
 # The text readers take lines one by one, into an array of doubles: a file of
-# 10^7 samples held as a list of lines and a list of floats took 1.4 GB.
+# 10^7 samples held as a list of lines and a list of floats takes gigabytes.
 
 
 def _numbers_per_line(lines, fail) -> np.ndarray:

@@ -45,11 +45,10 @@ LANES = 16
 
 #: A group of at least this many replicas (and fewer than LANES) runs padded
 #: to LANES with idle lanes (a constant force). The compiled lane loop takes
-#: its vector path only from about 12 lanes (LLVM's choice; ``python -m stickslip.workflow.benchmark``
-#: measures it). Below that the
-#: scalar path runs at about 30 M intervals/s and 16 lanes at about 75, so
-#: padding wins from 7 replicas (7/16 of 75); measured at 8 replicas, a
-#: paper-length point took 1.35 s padded against 1.71 s.
+#: its vector path only from about 12 lanes (LLVM's choice). Below that it
+#: runs the scalar path, at well under half the rate of 16 vector lanes, so
+#: padding pays from about 7 replicas; ``python -m stickslip.workflow.benchmark``
+#: measures both rates.
 PAD_FROM = 7
 
 SEED_DERIVATION = (
@@ -556,7 +555,7 @@ def simulate_dict(
     """Simulate every T' for every replica: per-replica time averages, in xarray's dict form.
 
     What a batch writes for each point, with :func:`stickslip.storage.write_numeric_dataset`,
-    without importing xarray (and pandas with it), 0.4 s of the job;
+    without importing xarray (and pandas with it), a sizeable part of a job's start;
     :func:`simulate` gives the same dataset as an ``xarray.Dataset``.
 
     Parameters

@@ -8,8 +8,10 @@ integrated interval, and its exit. Both run the workflow of a checkout
 (``--workflow``, by default the current directory) in a temporary copy, so
 its ``results/`` are never touched, with this Python.
 
-Planning goal: 10^4 points planned in <= 10 s. Job goal: a batch's start,
-to its first interval, small against the 20 s a local batch carries.
+What it aims at: a dry run that stays short for a scan of 10^4 points, and a
+batch job whose start, to its first interval, is small against the
+simulation a local batch carries (:data:`stickslip.workflow.planning.LOCAL_BATCH_SECONDS`).
+The measured figures are on the documentation's performance page.
 """
 
 from __future__ import annotations

@@ -3,8 +3,9 @@
 The pipeline prints this at the start of every call and refuses a call whose
 points still to simulate would take more than ``max_cpu_hours`` (a config
 key), so that a typo such as ``intervals: [10000000000000]`` stops at once
-instead of starting weeks of jobs. The rates are measured ones, so the figures
-are estimates for a machine like the one they were measured on.
+instead of starting weeks of jobs. The rates are measured ones
+(``stickslip benchmark``), so the figures are estimates for a machine like
+the one they were measured on.
 
 The point is the unit of identity and caching (one file each); the *batch*
 is the unit of scheduling: one job, one process, many points, so that a
@@ -38,7 +39,7 @@ EULER_STEPS_PER_SECOND = 2.0e8
 BATCH_START_SECONDS = 2.5
 OTHER_JOB_SECONDS = 1.7
 #: Estimated seconds of simulation a batch carries at least, where nothing
-#: sets ``batch_seconds``: on this machine (a local executor), enough for a
+#: sets ``batch_seconds``: with a local executor, enough for a
 #: batch's start to be a small part of it; on a cluster (any other
 #: executor), the ten minutes and more that administrators expect of a job.
 LOCAL_BATCH_SECONDS = 20.0
