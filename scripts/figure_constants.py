@@ -2,7 +2,8 @@
 
 from pathlib import Path
 
-from stickslip.figures.plotting import figure_constants, save_figure
+from stickslip.figures.scans import figure_constants
+from stickslip.figures.style import save_figure
 from stickslip.storage import read_dataset, start_log
 
 start_log(snakemake.log[0])

@@ -3,7 +3,8 @@
 import json
 from pathlib import Path
 
-from stickslip.figures.plotting import figure_coulomb_limit, save_figure
+from stickslip.figures.scans import figure_coulomb_limit
+from stickslip.figures.style import save_figure
 from stickslip.storage import start_log
 
 start_log(snakemake.log[0])

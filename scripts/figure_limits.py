@@ -3,7 +3,8 @@
 from pathlib import Path
 
 from stickslip.analysis.limits import figure_data
-from stickslip.figures.plotting import figure_limits_law, figure_local_exponents, save_figure
+from stickslip.figures.scans import figure_limits_law, figure_local_exponents
+from stickslip.figures.style import save_figure
 from stickslip.storage import read_dataset, start_log
 
 start_log(snakemake.log[0])

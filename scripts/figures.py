@@ -4,7 +4,8 @@ import json
 from pathlib import Path
 
 from stickslip.analysis.comparison import curve_plot_data, mu_2_of, mu_s_of
-from stickslip.figures.plotting import paper_figures, save_figures
+from stickslip.figures.paper import paper_figures
+from stickslip.figures.style import save_figures
 from stickslip.storage import read_dataset, start_log
 
 log = start_log(snakemake.log[0])

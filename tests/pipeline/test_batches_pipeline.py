@@ -47,6 +47,6 @@ def test_a_point_of_older_simulation_code_is_found_without_snakemakes_metadata(t
     assert planned["points"] == N_POINTS and planned["aggregate"] == 1, planned
     # A figure's code is not the simulation's: its edit simulates nothing.
     kernel.write_text(original)
-    plotting = run / "src/stickslip/figures/plotting.py"
-    plotting.write_text(plotting.read_text() + "\n# an edit of the figures' module\n")
+    figures = run / "src/stickslip/figures/style.py"
+    figures.write_text(figures.read_text() + "\n# an edit of the figures' module\n")
     assert "points" not in jobs_planned(run, CONFIG, "all")

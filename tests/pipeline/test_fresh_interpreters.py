@@ -141,7 +141,7 @@ def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
     code = """
 from stickslip.analysis import comparison, limits, reconciliation, summary
 from stickslip.model import constants, laws
-from stickslip.figures import plotting
+from stickslip.figures import paper
 from stickslip import render
 assert constants.SYMBOLS["alpha"] == comparison.SYMBOLS["alpha"] == reconciliation.SYMBOLS["alpha"] == "ALPHA"
 assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"

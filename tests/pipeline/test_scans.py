@@ -264,13 +264,13 @@ def _edited(workdir: Path, module: str, folder: str = "src/stickslip") -> dict[s
 def test_code_changes_rerun_only_what_depends_on_them(with_sources):
     n_points = len(T_VALUES) * len(SCAN_A["grid"]["distribution"])
 
-    planned = _edited(with_sources, "plotting")
+    planned = _edited(with_sources, "figures/style")
     assert set(planned) - {"all"} == FIGURE_RULES
 
-    planned = _edited(with_sources, "summary")
+    planned = _edited(with_sources, "analysis/summary")
     assert set(planned) - {"all"} == {"summary", "figure_constants", "figure_coulomb_limit"}
 
-    planned = _edited(with_sources, "fitting")
+    planned = _edited(with_sources, "analysis/fitting")
     assert set(planned) - {"all"} == {
         "fit",
         "compare",
@@ -281,11 +281,11 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
         "wall_law",
     }
 
-    planned = _edited(with_sources, "dynamics")
+    planned = _edited(with_sources, "model/dynamics")
     # The force tables' script loads dynamics too (datasets -> grid -> dynamics.parse_integrator).
     assert planned["points"] == n_points and planned["trace"] == 1 and planned["forces"] == 2
 
-    planned = _edited(with_sources, "forces")
+    planned = _edited(with_sources, "forces/distributions")
     assert planned["points"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
 
     # A script's own edit: its code digest covers it (the profiles leave Snakemake's "code" trigger off).

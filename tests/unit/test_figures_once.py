@@ -12,7 +12,7 @@ import xarray as xr
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 from runs import REPO
 
-from stickslip.figures import plotting
+from stickslip.figures import paper, style
 from stickslip.model import laws
 from stickslip.simulation.replicas import trajectory
 
@@ -48,10 +48,10 @@ def layouts(monkeypatch):
     return figures
 
 
-@pytest.mark.parametrize("make", [plotting.figure_schematic, lambda: plotting.figure_velocity_temperature([_curve(0)])])
+@pytest.mark.parametrize("make", [paper.figure_schematic, lambda: paper.figure_velocity_temperature([_curve(0)])])
 def test_a_figure_is_laid_out_once_for_its_pdf_and_its_png(tmp_path, layouts, make):
     fig = make()
-    pdf, png = plotting.save_figure(fig, tmp_path / "figure")
+    pdf, png = style.save_figure(fig, tmp_path / "figure")
     assert layouts == [fig]
     assert pdf.read_bytes().startswith(b"%PDF") and png.read_bytes().startswith(b"\x89PNG")
 
@@ -95,7 +95,7 @@ def paper_figures():
         curve["navier_fixed"] = {"slip_length": 0.25, "T_yield": 0.35}
         curves.append(curve)
     trace = trajectory(0.6, mu=0.5, intervals=20, burn_in=100, seed=1, fluctuating="P")
-    return plotting.paper_figures(curves, trace, [_force_table(0)], mu_s=laws.JOP_MU_S, mu_2=laws.JOP_MU_2)
+    return paper.paper_figures(curves, trace, [_force_table(0)], mu_s=laws.JOP_MU_S, mu_2=laws.JOP_MU_2)
 
 
 def test_the_paper_figures_are_those_the_rule_declares(paper_figures):
@@ -108,10 +108,10 @@ def test_figures_drawn_in_one_process_are_those_drawn_one_by_one(tmp_path, paper
     # No state of one figure reaches the next: the last of the sequence and
     # figure 3 (mathtext, legends, log axes), drawn alone and in the opposite
     # order, give the bytes they had in the job's sequence.
-    together = plotting.save_figures(paper_figures, {name: tmp_path / "together" / name for name in paper_figures})
+    together = style.save_figures(paper_figures, {name: tmp_path / "together" / name for name in paper_figures})
     assert [path.name for path in together] == [f"{name}.{ext}" for name in paper_figures for ext in ("pdf", "png")]
     for name in ("forces", "fig3_velocity_temperature"):
-        for path in plotting.save_figure(paper_figures[name](), tmp_path / "alone" / name):
+        for path in style.save_figure(paper_figures[name](), tmp_path / "alone" / name):
             assert (tmp_path / "together" / path.name).read_bytes() == path.read_bytes(), path.name
 
 
@@ -119,5 +119,5 @@ def test_figures_and_their_outputs_must_name_the_same_figures_before_any_is_draw
     stems = {name: tmp_path / name for name in paper_figures if name != "forces"}
     stems["fig5"] = tmp_path / "fig5"
     with pytest.raises(ValueError, match=r"\['fig5', 'forces'\]"):
-        plotting.save_figures(paper_figures, stems)
+        style.save_figures(paper_figures, stems)
     assert list(tmp_path.iterdir()) == []

@@ -8,7 +8,8 @@ import pytest
 import xarray as xr
 
 from stickslip import storage
-from stickslip.figures.plotting import figure_schematic, save_figure
+from stickslip.figures.paper import figure_schematic
+from stickslip.figures.style import save_figure
 
 
 def _dataset(n=16):

@@ -359,7 +359,7 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     import json
 
     from stickslip import storage
-    from stickslip.figures import plotting
+    from stickslip.figures import scans, style
 
     ds = _synthetic_run(np.random.default_rng(3))
     result = limits.analyse_run(ds, {"window": [0.2, 0.8], "bootstrap": 50, "seed": 0})
@@ -411,8 +411,8 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
         }
         for c in back["curves"]
     ]
-    paths = plotting.save_figure(plotting.figure_local_exponents(exponents), tmp_path / "local_exponents")
-    paths += plotting.save_figure(plotting.figure_limits_law(law_curves, [0.2, 0.8]), tmp_path / "limits_law")
+    paths = style.save_figure(scans.figure_local_exponents(exponents), tmp_path / "local_exponents")
+    paths += style.save_figure(scans.figure_limits_law(law_curves, [0.2, 0.8]), tmp_path / "limits_law")
     assert all(p.stat().st_size > 1000 for p in paths)
 
     # The figures' inputs read from limits.nc are those of the analysis (JSON's null is NaN there).

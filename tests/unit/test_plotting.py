@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from stickslip.figures import plotting
+from stickslip.figures import paper, scans, style
 from stickslip.model import constants, laws
 from stickslip.simulation.replicas import trajectory
 
@@ -92,8 +92,8 @@ CONSTANTS = ["alpha", "beta", "c1", "c2", "slip_length"]
 
 def _summary(axis, values, seed=0):
     rng = np.random.default_rng(seed)
-    paper = np.array([laws.PAPER_CONSTANTS[c] for c in CONSTANTS])
-    estimate = paper * (1 + 0.1 * rng.standard_normal((len(values), len(CONSTANTS))))
+    published = np.array([laws.PAPER_CONSTANTS[c] for c in CONSTANTS])
+    estimate = published * (1 + 0.1 * rng.standard_normal((len(values), len(CONSTANTS))))
     dims = (axis, "constant")
     return xr.Dataset(
         {"estimate": (dims, estimate), "ci_low": (dims, 0.9 * estimate), "ci_high": (dims, 1.12 * estimate)},
@@ -117,7 +117,7 @@ def _coulomb_curves():
 def check_saved(fig, stem):
     """Save ``fig`` and check both files; returns the paths."""
     width, height = fig.get_size_inches()
-    paths = plotting.save_figure(fig, stem)
+    paths = style.save_figure(fig, stem)
     pdf, png = paths
     assert [p.name for p in paths] == [f"{os.path.basename(stem)}.pdf", f"{os.path.basename(stem)}.png"]
     for path in paths:
@@ -125,8 +125,8 @@ def check_saved(fig, stem):
     assert pdf.read_bytes().startswith(b"%PDF")
     image = mpimg.imread(png)
     assert image.ndim == 3 and image.shape[2] in (3, 4)
-    assert abs(image.shape[0] - height * plotting.PNG_DPI) <= 1
-    assert abs(image.shape[1] - width * plotting.PNG_DPI) <= 1
+    assert abs(image.shape[0] - height * style.PNG_DPI) <= 1
+    assert abs(image.shape[1] - width * style.PNG_DPI) <= 1
     # Not blank: a figure with content has dark pixels.
     assert image[..., :3].min() < 0.5
     assert not [p for p in pdf.parent.iterdir() if ".tmp" in p.name]
@@ -135,8 +135,8 @@ def check_saved(fig, stem):
 
 def check_deterministic(make, tmp_path, first=None):
     """Two figures made by ``make`` save to the same bytes; ``first``: the files of one already saved."""
-    first = first or plotting.save_figure(make(), tmp_path / "first")
-    second = plotting.save_figure(make(), tmp_path / "second")
+    first = first or style.save_figure(make(), tmp_path / "first")
+    second = style.save_figure(make(), tmp_path / "second")
     for a, b in zip(first, second):
         assert a.read_bytes() == b.read_bytes(), a.suffix
 
@@ -157,44 +157,44 @@ def legend_texts(fig):
 
 def test_save_figure_writes_both_formats_atomically(tmp_path):
     stem = tmp_path / "sub" / "fig1_mu0.5"  # missing folder, dot in the name
-    paths = check_saved(plotting.figure_schematic(), stem)
+    paths = check_saved(paper.figure_schematic(), stem)
     assert paths[0].parent == tmp_path / "sub"
     # Overwriting an existing figure goes through the same path.
-    check_saved(plotting.figure_schematic(), str(stem))
+    check_saved(paper.figure_schematic(), str(stem))
     assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["fig1_mu0.5.pdf", "fig1_mu0.5.png"]
 
 
 def test_save_figure_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
-    fig = plotting.figure_schematic()
+    fig = paper.figure_schematic()
 
     def broken(*args, **kwargs):
         raise RuntimeError("disk full")
 
     monkeypatch.setattr(fig, "savefig", broken)
     with pytest.raises(RuntimeError, match="disk full"):
-        plotting.save_figure(fig, tmp_path / "broken")
+        style.save_figure(fig, tmp_path / "broken")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_save_figure_is_deterministic(tmp_path, curves):
-    check_deterministic(lambda: plotting.figure_velocity_temperature(curves), tmp_path)
+    check_deterministic(lambda: paper.figure_velocity_temperature(curves), tmp_path)
 
 
 # -- the figures ---------------------------------------------------------------------
 
 
 def test_schematic(tmp_path):
-    fig = plotting.figure_schematic()
+    fig = paper.figure_schematic()
     texts = {t.get_text() for t in fig.axes[0].texts}
     assert {"$P$", "$T$", "$V$", "$F$", "$d$"} <= texts
     saved = check_saved(fig, tmp_path / "schematic")
-    check_deterministic(plotting.figure_schematic, tmp_path, saved)
+    check_deterministic(paper.figure_schematic, tmp_path, saved)
 
 
 @pytest.mark.parametrize("which", ["P", "T"])
 def test_dynamics(tmp_path, trace, trace_T, which):
     data = trace if which == "P" else trace_T
-    fig = plotting.figure_dynamics(data)
+    fig = paper.figure_dynamics(data)
     top, bottom = fig.axes
     assert bottom.get_xlabel() == "$t'$"
     assert top.get_ylabel() and bottom.get_ylabel()
@@ -204,12 +204,12 @@ def test_dynamics(tmp_path, trace, trace_T, which):
     threshold = data.attrs["T"] if which == "P" else 1.0
     assert any(np.allclose(line.get_ydata(), threshold) for line in top.get_lines())
     saved = check_saved(fig, tmp_path / f"dynamics_{which}")
-    check_deterministic(lambda: plotting.figure_dynamics(data), tmp_path, saved)
+    check_deterministic(lambda: paper.figure_dynamics(data), tmp_path, saved)
 
 
 @pytest.mark.parametrize("log_velocity", [True, False])
 def test_velocity_temperature(tmp_path, curves, log_velocity):
-    fig = plotting.figure_velocity_temperature(curves, log_velocity=log_velocity)
+    fig = paper.figure_velocity_temperature(curves, log_velocity=log_velocity)
     top, bottom = fig.axes
     check_labels(fig)
     assert top.get_yscale() == ("log" if log_velocity else "linear")
@@ -231,7 +231,7 @@ def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves
     curve["V"] = curve["V"].copy()
     curve["V"][:3] = [0.0, -1e-6, np.nan]
     curve["theta_se"] = None
-    fig = plotting.figure_velocity_temperature([curve])
+    fig = paper.figure_velocity_temperature([curve])
     top, _ = fig.axes
     assert all(len(line.get_xdata()) < 100 for line in top.get_lines() if line.get_gid() != "paper")
     points = top.get_lines()[0]
@@ -242,7 +242,7 @@ def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves
 @pytest.mark.parametrize("mu_2_ratio", [1.0, 0.9])
 def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
     kwargs = dict(mu_s_ratio=0.4, mu_2_ratio=mu_2_ratio, slip_length=0.2, T_yield=0.4, navier_slope=1.5)
-    fig = plotting.figure_boundary_conditions(curves[0], **kwargs)
+    fig = paper.figure_boundary_conditions(curves[0], **kwargs)
     (ax,) = fig.axes
     check_labels(fig)
     assert ax.get_xlim() == pytest.approx((0.0, 1.05))
@@ -263,18 +263,18 @@ def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
 
 
 def test_forces(tmp_path, tables):
-    fig = plotting.figure_forces(tables)
+    fig = paper.figure_forces(tables)
     check_labels(fig)
     assert fig.axes[1].get_yscale() == "log"
     texts = legend_texts(fig)
     assert all(t.attrs["label"] in texts for t in tables)
     saved = check_saved(fig, tmp_path / "forces")
-    check_deterministic(lambda: plotting.figure_forces(tables), tmp_path, saved)
+    check_deterministic(lambda: paper.figure_forces(tables), tmp_path, saved)
 
 
 def test_forces_single_table_with_empty_bins(tmp_path):
     table = _table("coarse", 2.0, 5).isel(bin=slice(0, 40))
-    fig = plotting.figure_forces([table])
+    fig = paper.figure_forces([table])
     check_saved(fig, tmp_path / "forces_single")
 
 
@@ -284,7 +284,7 @@ def test_forces_single_table_with_empty_bins(tmp_path):
 )
 def test_constants(tmp_path, axis, values):
     summary = _summary(axis, values)
-    fig = plotting.figure_constants(summary, axis)
+    fig = scans.figure_constants(summary, axis)
     assert len(fig.axes) == len(CONSTANTS)
     assert all(ax.get_ylabel() for ax in fig.axes)
     assert fig.axes[-1].get_xlabel()
@@ -295,14 +295,14 @@ def test_constants(tmp_path, axis, values):
 
 
 def test_constants_without_paper_values(tmp_path):
-    fig = plotting.figure_constants(_summary("mu", [0.5, 1.0]), "mu", paper_values=False)
+    fig = scans.figure_constants(_summary("mu", [0.5, 1.0]), "mu", paper_values=False)
     assert "paper" not in legend_texts(fig)
     check_saved(fig, tmp_path / "constants_plain")
 
 
 def test_coulomb_limit(tmp_path):
     curves = _coulomb_curves()
-    fig = plotting.figure_coulomb_limit(curves)
+    fig = scans.figure_coulomb_limit(curves)
     (ax,) = fig.axes
     check_labels(fig)
     assert ax.get_xscale() == "log"

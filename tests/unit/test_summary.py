@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from stickslip.analysis import summary
-from stickslip.figures import plotting
+from stickslip.figures import scans, style
 from stickslip.model import laws
 from stickslip.model.constants import REPORTED
 from stickslip.products.datasets import add_pooled_statistics
@@ -127,9 +127,9 @@ def test_figure_constants_draws_one_series_per_value_of_another_axis(tmp_path):
         {"estimate": (dims, estimate), "ci_low": (dims, 0.9 * estimate), "ci_high": (dims, 1.1 * estimate)},
         coords={"distribution": ["mueth", "exponential", "uniform"], "fluctuating": ["P", "T"], "constant": names},
     )
-    fig = plotting.figure_constants(table, "distribution")
+    fig = scans.figure_constants(table, "distribution")
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert sorted(labels) == ["fluctuating=P", "fluctuating=T", "paper"]
     assert len(fig.axes[0].containers) == 2
-    pdf, png = plotting.save_figure(fig, tmp_path / "constants")
+    pdf, png = style.save_figure(fig, tmp_path / "constants")
     assert png.read_bytes()[:4] == b"\x89PNG" and pdf.read_bytes()[:4] == b"%PDF"

@@ -734,8 +734,8 @@ def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
     Returns
     -------
     (list of dict, list of dict, [float, float])
-        The curves of :func:`stickslip.figures.plotting.figure_local_exponents`, those
-        of :func:`stickslip.figures.plotting.figure_limits_law` (the window fits), and
+        The curves of :func:`stickslip.figures.scans.figure_local_exponents`, those
+        of :func:`stickslip.figures.scans.figure_limits_law` (the window fits), and
         the window.
     """
     exponents, law_fits = [], []

@@ -341,7 +341,7 @@ def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list
     Returns
     -------
     list of dict
-        One per curve, with the keys :func:`stickslip.figures.plotting.figure_coulomb_limit`
+        One per curve, with the keys :func:`stickslip.figures.scans.figure_coulomb_limit`
         takes (``label``, ``T``, ``V``, ``V_se``, ``limit``) and
         ``selection``, ``variance``, ``product`` and ``product_se``
         (<V'>(1 - T') per T'), ``T_max``, ``product_at_T_max``,

@@ -2,7 +2,7 @@
 
 Every function here is a closed-form boundary condition or constitutive law
 that the paper writes down; the fits (:mod:`stickslip.analysis.fitting`) and the
-figures (:mod:`stickslip.figures.plotting`) import them from here so that each
+figures (:mod:`stickslip.figures`) import them from here so that each
 formula exists once.
 
 All arguments and results are dimensionless: ``T`` is T' = T/(mu <P>),

@@ -1,254 +1,44 @@
-"""Figures of the paper (and of its extensions), sized for one journal column.
+"""The paper's figures (schematic, dynamics, velocity and temperature, boundary conditions), their residuals and the force distributions.
 
-Every function builds and returns a bare :class:`matplotlib.figure.Figure`
-(not made through pyplot), so no backend or screen is involved, nothing
-accumulates in pyplot's figure registry, and the module works headless and in
-parallel workers; :func:`save_figure` writes a figure as PDF and PNG. Every
-wall law drawn here comes from :mod:`stickslip.model.laws`: this module only decides
-how it looks.
-
-It holds every figure (the paper's four, their residuals, the scan, limit
-and reconciliation figures) around one shared style (:data:`_RC`,
-:func:`_new_figure`, :func:`save_figure`); each figure is one function with
-its panels in named helpers.
+Every wall law drawn here comes from :mod:`stickslip.model.laws`: this module
+only decides how it looks, in the style of :mod:`stickslip.figures.style`.
+:func:`paper_figures` makes every figure of one run.
 """
 
 from __future__ import annotations
 
 import functools
-import itertools
 import math
-import pathlib
-import textwrap
 
 import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch, Rectangle
-from matplotlib.ticker import FuncFormatter
 
 from ..model import laws
-from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, paper_at_mu
-from ..storage import atomic_path
-
-#: One journal column, in inches, and the height of one panel.
-COLUMN_WIDTH = 3.4
-PANEL_HEIGHT = 2.6
-PNG_DPI = 300
-
-_FONT_SIZE = 8
-_SMALL_FONT_SIZE = 7
-
-_RC = {
-    "font.size": _FONT_SIZE,
-    "axes.labelsize": _FONT_SIZE,
-    "axes.titlesize": _FONT_SIZE,
-    "xtick.labelsize": _SMALL_FONT_SIZE,
-    "ytick.labelsize": _SMALL_FONT_SIZE,
-    "legend.fontsize": _SMALL_FONT_SIZE,
-    "legend.frameon": False,
-    "legend.handlelength": 1.6,
-    "legend.borderaxespad": 0.3,
-    "axes.linewidth": 0.6,
-    "lines.linewidth": 1.0,
-    "lines.markersize": 3.5,
-    "errorbar.capsize": 1.5,
-    "xtick.major.width": 0.6,
-    "ytick.major.width": 0.6,
-    "xtick.minor.width": 0.4,
-    "ytick.minor.width": 0.4,
-    "xtick.direction": "in",
-    "ytick.direction": "in",
-    "xtick.top": True,
-    "ytick.right": True,
-    "mathtext.fontset": "dejavusans",
-    "hatch.linewidth": 0.6,
-    # Each figure names its layout itself; these make set_layout_engine(None)
-    # mean no layout at all, which save_figure needs.
-    "figure.autolayout": False,
-    "figure.constrained_layout.use": False,
-}
-
-_COLORS = ["#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"]
-_MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
-
-#: The paper's published laws are drawn in this style in figures 3 and 4:
-#: grey and dashed, under the data, so that ours stand out and the gap shows.
-_PAPER_STYLE = dict(color="0.55", linestyle=(0, (5, 2.5)), linewidth=1.1, zorder=1.5, gid="paper")
-#: The same laws read at the reconciliation's best mu and moved to the run's mu:
-#: the same grey, dash-dotted, so that the two readings of the paper pair up.
-_PAPER_AT_BEST_MU_STYLE = _PAPER_STYLE | dict(linestyle=(0, (6, 1.5, 1, 1.5)), gid="paper-best-mu")
-
-
-def _paper(name: str) -> float:
-    """The paper's value of a constant (:data:`stickslip.model.constants.CONSTANTS`)."""
-    return CONSTANTS[name].paper
-
-
-#: Labels of the scan axes the pipeline knows about; others use long_name or the name.
-_AXIS_LABELS = {
-    "mu": r"friction coefficient $\mu$",
-    "tau": r"rearrangement time $\tau'$",
-    "distribution": "force distribution",
-    "variance": r"force variance $\sigma^2$",
-    "distribution_variance": r"force variance $\sigma^2$",
-}
-
-
-def _styled(function):
-    """Build the figure inside the package's rc style.
-
-    Text objects read the rc parameters when they are created, so the whole
-    body of a figure function has to run inside the context.
-    """
-
-    @functools.wraps(function)
-    def wrapper(*args, **kwargs):
-        with matplotlib.rc_context(_RC):
-            return function(*args, **kwargs)
-
-    return wrapper
-
-
-def _new_figure(n_rows: int = 1, *, height: float | None = None, sharex: bool = False, **subplot_kw):
-    """A constrained-layout figure one column wide with ``n_rows`` stacked panels."""
-    height = PANEL_HEIGHT * n_rows if height is None else height
-    fig = Figure(figsize=(COLUMN_WIDTH, height), layout="constrained")
-    axes = fig.subplots(n_rows, 1, sharex=sharex, squeeze=False, subplot_kw=subplot_kw)[:, 0]
-    for ax in axes:
-        # Ticks are created lazily at draw time, possibly outside the rc
-        # context; storing their style on the axis makes it stick.
-        ax.tick_params(which="both", labelsize=_SMALL_FONT_SIZE, direction="in", top=True, right=True)
-    return fig, list(axes)
-
-
-def _panel_label(ax, index: int) -> None:
-    ax.set_title(f"({'abcdefghijklmnopqrstuvwxyz'[index]})", loc="left", fontsize=_FONT_SIZE, pad=3)
-
-
-def _style(index: int) -> tuple[str, str]:
-    """Colour and marker of the ``index``-th curve of a figure.
-
-    The marker moves on by one every time the colours come round again, so
-    no two of the first 49 curves look the same.
-    """
-    return _COLORS[index % len(_COLORS)], _MARKERS[(index + index // len(_COLORS)) % len(_MARKERS)]
-
-
-def _array(values) -> np.ndarray:
-    return np.asarray(values, dtype=float).ravel()
-
-
-def _optional_array(values, like: np.ndarray) -> np.ndarray:
-    """Error bars may be missing: None becomes NaN (no bar)."""
-    if values is None:
-        return np.full_like(like, np.nan)
-    return _array(values)
-
-
-def _errors(se: np.ndarray):
-    """Error-bar argument of ``errorbar``: None if there is nothing to draw."""
-    return None if not np.any(np.isfinite(se)) else np.where(np.isfinite(se), se, 0.0)
-
-
-# -- saving -------------------------------------------------------------------
-
-_METADATA = {
-    # Dates (and the version string in the PNG) would make every save differ.
-    "pdf": {"CreationDate": None, "ModDate": None},
-    "png": {"Software": None},
-}
-
-
-def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
-    """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (300 dpi), atomically, then close it.
-
-    Each file is written through :func:`stickslip.storage.atomic_path`, as every
-    product is, so that a reader (or an interrupted pipeline) never sees a
-    half-written figure. The output carries
-    no dates, so the same figure gives the same bytes on every save.
-
-    The layout (constrained layout, most of a save's time: it measures every
-    tick label) is computed once, for the PNG, and the PDF is drawn with the
-    same panel positions. Left to itself, each save computes it anew with its
-    own renderer's text metrics, which differ between PDF and PNG by a
-    fraction of a point.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        The figure; it is closed afterwards.
-    stem : str or path-like
-        Output path without extension; the folder is created if needed. A dot
-        in the name is kept (``fig3_mu0.5`` gives ``fig3_mu0.5.pdf``).
-
-    Returns
-    -------
-    list of pathlib.Path
-        The PDF and PNG paths, in that order.
-    """
-    stem = pathlib.Path(stem)
-    paths = {}
-    try:
-        # The PNG first: its save computes the layout, which the PDF reuses.
-        for fmt in ("png", "pdf"):
-            target = stem.parent / f"{stem.name}.{fmt}"
-            with atomic_path(target) as temporary, matplotlib.rc_context(_RC):
-                fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=_METADATA[fmt])
-                # Positions stay where the layout put them. None, not "none"
-                # (a placeholder engine): the next save then skips its pre-draw.
-                fig.set_layout_engine(None)
-            paths[fmt] = target
-    finally:
-        _close(fig)
-    return [paths["pdf"], paths["png"]]
-
-
-def save_figures(figures: dict, stems: dict) -> list[pathlib.Path]:
-    """Build and save figures one after the other, each as :func:`save_figure` does.
-
-    One process draws all the figures of a job: the interpreter, the imports
-    and the inputs are paid for once, and only one figure is held at a time.
-
-    Parameters
-    ----------
-    figures : dict of str to callable
-        Name -> function of no arguments that builds the figure (as
-        :func:`paper_figures` returns them).
-    stems : dict of str to path-like
-        Name -> output path without extension, for every name of ``figures``.
-
-    Returns
-    -------
-    list of pathlib.Path
-        The PDF and PNG of each figure, in the order of ``figures``.
-
-    Raises
-    ------
-    ValueError
-        If ``figures`` and ``stems`` do not name the same figures, before any is drawn.
-    """
-    if set(figures) != set(stems):
-        raise ValueError(
-            f"figures to draw {sorted(figures)} and their outputs {sorted(stems)} differ: "
-            f"{sorted(set(figures) ^ set(stems))}"
-        )
-    return [path for name, build in figures.items() for path in save_figure(build(), stems[name])]
-
-
-def _close(fig: Figure) -> None:
-    """Release ``fig``: unregister it from pyplot if it was made there (figures of this module are not)."""
-    if getattr(fig.canvas, "manager", None) is not None:
-        import matplotlib.pyplot as plt  # only needed for figures pyplot knows about
-
-        plt.close(fig)
-
+from ..model.constants import CONSTANTS, paper_at_mu
+from .style import (
+    COLUMN_WIDTH,
+    PANEL_HEIGHT,
+    PAPER_AT_BEST_MU_STYLE,
+    PAPER_STYLE,
+    SMALL_FONT_SIZE,
+    as_array,
+    curve_style,
+    error_bars,
+    loggable,
+    new_figure,
+    optional_array,
+    panel_label,
+    paper_value,
+    styled,
+)
 
 # -- figure 1 -----------------------------------------------------------------
 
 
-@_styled
+@styled
 def figure_schematic() -> Figure:
     """Schematic of the model (paper fig. 1).
 
@@ -345,7 +135,7 @@ def _runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return edges[::2], edges[1::2]
 
 
-@_styled
+@styled
 def figure_dynamics(trace) -> Figure:
     """Example of the local dynamics (paper fig. 2).
 
@@ -365,9 +155,9 @@ def figure_dynamics(trace) -> Figure:
         colours. Bottom: V'(t'). Stuck periods are shaded and stick and
         restart events marked in both panels.
     """
-    fig, (ax_force, ax_velocity) = _new_figure(2, height=4.6, sharex=True)
-    t = _array(trace["t"].values)
-    velocity = _array(trace["velocity"].values)
+    fig, (ax_force, ax_velocity) = new_figure(2, height=4.6, sharex=True)
+    t = as_array(trace["t"].values)
+    velocity = as_array(trace["velocity"].values)
     stuck = np.asarray(trace["sliding"].values) == 0
     force, threshold, opposes, labels = _driving_force(trace)
 
@@ -431,8 +221,8 @@ def figure_dynamics(trace) -> Figure:
         columnspacing=1.2,
         handlelength=1.4,
     )
-    _panel_label(ax_force, 0)
-    _panel_label(ax_velocity, 1)
+    panel_label(ax_force, 0)
+    panel_label(ax_velocity, 1)
     return fig
 
 
@@ -445,18 +235,18 @@ def _driving_force(trace):
     """
     T = float(trace.attrs["T"])
     if trace.attrs.get("fluctuating_force", "P") == "T":
-        force = _array(trace["tangential_force"].values)
+        force = as_array(trace["tangential_force"].values)
         threshold = 1.0
         labels = {"force": r"$T'(t')$", "threshold": r"threshold $P' = 1$", "symbol": r"$T'$"}
         return force, threshold, force < threshold, labels
-    force = _array(trace["normal_force"].values)
+    force = as_array(trace["normal_force"].values)
     labels = {"force": r"$P'(t')$", "threshold": rf"threshold $T' = {T:g}$", "symbol": r"$P'$"}
     return force, T, force > T, labels
 
 
 def _stick_restart_markers(trace, ax_force, ax_velocity, t, force) -> None:
     """Stick and restart events of a trace, on the force and at V' = 0."""
-    event_time = _array(trace["event_time"].values) if "event_time" in trace else np.empty(0)
+    event_time = as_array(trace["event_time"].values) if "event_time" in trace else np.empty(0)
     event_kind = np.asarray(trace["event_kind"].values).astype(str) if "event_kind" in trace else np.empty(0, str)
     marker_style = {
         "stick": dict(marker="v", color="#D55E00", markerfacecolor="#D55E00"),
@@ -480,15 +270,7 @@ _LEGEND_ROW_HEIGHT = 0.15
 _T_GRID = np.linspace(0.0, 0.998, 1000)
 
 
-def _positive(*arrays) -> np.ndarray:
-    """Mask of points that can be shown on log axes (all finite and > 0)."""
-    mask = np.ones(arrays[0].shape, dtype=bool)
-    for a in arrays:
-        mask &= np.isfinite(a) & (a > 0)
-    return mask
-
-
-@_styled
+@styled
 def figure_velocity_temperature(
     curves: list[dict], *, log_velocity: bool = True, paper_laws: bool = True, paper_mu: float | None = None
 ) -> Figure:
@@ -529,10 +311,10 @@ def figure_velocity_temperature(
     # Past a few curves a legend inside the panel hides the data: it goes above the panels instead.
     legend_outside = len(curves) > _LEGEND_INSIDE_MAX
     extra = _LEGEND_ROW_HEIGHT * (len(curves) + 1) if legend_outside else 0.0
-    fig, (ax_v, ax_theta) = _new_figure(2, height=2 * PANEL_HEIGHT + extra)
+    fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + extra)
     v_low, v_high = [], []
     for index, curve in enumerate(curves):
-        color, marker = _style(index)
+        color, marker = curve_style(index)
         point_style = dict(
             color=color, marker=marker, linestyle="none", markerfacecolor="white", markeredgewidth=0.8, elinewidth=0.6
         )
@@ -542,40 +324,40 @@ def figure_velocity_temperature(
             v_high.append(shown_range[1])
         _temperature_velocity_curve(ax_theta, curve, point_style)
     if paper_laws:
-        _paper_laws_velocity_temperature(ax_v, ax_theta, curves, _paper_values(), _PAPER_STYLE)
+        _paper_laws_velocity_temperature(ax_v, ax_theta, curves, _paper_values(), PAPER_STYLE)
         for mu in _curve_mus(curves) if paper_mu is not None else ():
-            _paper_laws_velocity_temperature(ax_v, ax_theta, curves, paper_at_mu(mu, paper_mu), _PAPER_AT_BEST_MU_STYLE)
+            _paper_laws_velocity_temperature(ax_v, ax_theta, curves, paper_at_mu(mu, paper_mu), PAPER_AT_BEST_MU_STYLE)
     _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity)
     handles, labels = ax_v.get_legend_handles_labels()
     if any(c.get("eq1") is not None or c.get("eq2") is not None for c in curves):
         handles.append(Line2D([], [], color="0.3", linewidth=1.0))
         labels.append("fits, eqs. (1) and (2)")
     if paper_laws:
-        handles.append(Line2D([], [], **_PAPER_STYLE))
+        handles.append(Line2D([], [], **PAPER_STYLE))
         labels.append(
-            f"paper, eqs. (1) and (2):\n{_equals('alpha', _paper('alpha'))}, {_equals('c1', _paper('c1'))}, "
-            f"{_equals('c2', _paper('c2'))}, {_equals('beta', _paper('beta'))}"
+            f"paper, eqs. (1) and (2):\n{_equals('alpha', paper_value('alpha'))}, {_equals('c1', paper_value('c1'))}, "
+            f"{_equals('c2', paper_value('c2'))}, {_equals('beta', paper_value('beta'))}"
         )
         if paper_mu is not None:
-            handles.append(Line2D([], [], **_PAPER_AT_BEST_MU_STYLE))
+            handles.append(Line2D([], [], **PAPER_AT_BEST_MU_STYLE))
             labels.append(_paper_at_best_mu_label(curves, paper_mu, ("c1", "c2")))
     if legend_outside:
         fig.legend(handles, labels, loc="outside upper center", ncol=1)
     else:
         # On a log axis the data rise from the lower left; on a linear one they hug the bottom until T' ~ 0.8.
         ax_v.legend(handles, labels, loc="lower right" if log_velocity else "upper left")
-    _panel_label(ax_v, 0)
-    _panel_label(ax_theta, 1)
+    panel_label(ax_v, 0)
+    panel_label(ax_theta, 1)
     return fig
 
 
 def _velocity_force_curve(ax, curve: dict, point_style: dict, log_velocity: bool):
     """<V'> against T' of one curve with its eq1 fit; the (lowest, highest) <V'> drawn, None if none."""
-    T = _array(curve["T"])
-    V = _array(curve["V"])
-    V_se = _optional_array(curve.get("V_se"), V)
-    shown = _positive(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
-    ax.errorbar(T[shown], V[shown], yerr=_errors(V_se[shown]), label=curve["label"] or "simulation", **point_style)
+    T = as_array(curve["T"])
+    V = as_array(curve["V"])
+    V_se = optional_array(curve.get("V_se"), V)
+    shown = loggable(V) if log_velocity else np.isfinite(V) & np.isfinite(T)
+    ax.errorbar(T[shown], V[shown], yerr=error_bars(V_se[shown]), label=curve["label"] or "simulation", **point_style)
     if curve.get("eq1") is not None:
         fit = laws.velocity_force_law(_T_GRID, curve["eq1"]["alpha"], curve["eq1"]["c1"])
         ax.plot(_T_GRID, fit, color=point_style["color"], linewidth=1.0, zorder=1)
@@ -586,12 +368,12 @@ def _velocity_force_curve(ax, curve: dict, point_style: dict, log_velocity: bool
 
 def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
     """Theta' against <V'> of one curve (log-log) with its eq2 fit."""
-    V = _array(curve["V"])
-    V_se = _optional_array(curve.get("V_se"), V)
-    theta = _array(curve["theta"])
-    theta_se = _optional_array(curve.get("theta_se"), theta)
-    shown = _positive(V, theta)
-    ax.errorbar(V[shown], theta[shown], xerr=_errors(V_se[shown]), yerr=_errors(theta_se[shown]), **point_style)
+    V = as_array(curve["V"])
+    V_se = optional_array(curve.get("V_se"), V)
+    theta = as_array(curve["theta"])
+    theta_se = optional_array(curve.get("theta_se"), theta)
+    shown = loggable(V, theta)
+    ax.errorbar(V[shown], theta[shown], xerr=error_bars(V_se[shown]), yerr=error_bars(theta_se[shown]), **point_style)
     if curve.get("eq2") is not None and shown.any():
         grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
         ax.plot(
@@ -627,9 +409,9 @@ def _paper_at_best_mu_label(curves: list[dict], paper_mu: float, names) -> str:
 def _paper_laws_velocity_temperature(ax_v, ax_theta, curves: list[dict], values: dict, style: dict) -> None:
     """Eq. (1) against T' and eq. (2) over the <V'> the curves span, with the paper's ``values``."""
     ax_v.plot(_T_GRID, laws.velocity_force_law(_T_GRID, values["alpha"], values["c1"]), **style)
-    V = np.concatenate([_array(c["V"]) for c in curves]) if curves else np.array([])
-    theta = np.concatenate([_array(c["theta"]) for c in curves]) if curves else np.array([])
-    shown = _positive(V, theta) if V.size else np.zeros(0, dtype=bool)
+    V = np.concatenate([as_array(c["V"]) for c in curves]) if curves else np.array([])
+    theta = np.concatenate([as_array(c["theta"]) for c in curves]) if curves else np.array([])
+    shown = loggable(V, theta) if V.size else np.zeros(0, dtype=bool)
     if shown.any():
         grid = np.geomspace(V[shown].min() / 2, V[shown].max() * 2, 200)
         ax_theta.plot(grid, laws.temperature_law(grid, values["c2"], values["beta"]), **style)
@@ -660,7 +442,7 @@ def _equals(name: str, value: float) -> str:
     return f"{CONSTANTS[name].latex.removesuffix('$')} = {value:.2g}$"
 
 
-@_styled
+@styled
 def figure_boundary_conditions(
     curve: dict,
     *,
@@ -709,7 +491,7 @@ def figure_boundary_conditions(
         Linear axes, T' in [0, 1.05]. When mu_2/mu = 1 the mu(I) and modified
         Navier curves coincide; the modified one is drawn dashed on top.
     """
-    fig, (ax,) = _new_figure(1, height=2.8)
+    fig, (ax,) = new_figure(1, height=2.8)
     # Dense enough that the last point before an asymptote is far above V_max.
     T = np.linspace(0.0, 1.05, 4201)
 
@@ -745,14 +527,14 @@ def figure_boundary_conditions(
         label=rf"modified Navier, $\lambda = k\,d\,\zeta(T')$, $k = {slip_length:.2g}$",
     )
 
-    T_sim = _array(curve["T"])
-    V_sim = _array(curve["V"])
-    V_se = _optional_array(curve.get("V_se"), V_sim)
+    T_sim = as_array(curve["T"])
+    V_sim = as_array(curve["V"])
+    V_se = optional_array(curve.get("V_se"), V_sim)
     label = curve.get("label")
     ax.errorbar(
         T_sim,
         V_sim,
-        yerr=_errors(V_se),
+        yerr=error_bars(V_se),
         color="black",
         marker="o",
         linestyle="none",
@@ -775,15 +557,15 @@ def figure_boundary_conditions(
         below = T[T < 1.0]
         ax.plot(
             below,
-            laws.velocity_force_law(below, _paper("alpha"), _paper("c1")),
-            **_PAPER_STYLE,
-            label=f"paper, eq. (1): {_equals('alpha', _paper('alpha'))}, {_equals('c1', _paper('c1'))}",
+            laws.velocity_force_law(below, paper_value("alpha"), paper_value("c1")),
+            **PAPER_STYLE,
+            label=f"paper, eq. (1): {_equals('alpha', paper_value('alpha'))}, {_equals('c1', paper_value('c1'))}",
         )
         ax.plot(
             below,
-            finite(laws.velocity_navier_modified(below, _paper("slip_length"), mu_s_ratio)),
-            **(_PAPER_STYLE | {"linestyle": (0, (1, 1.5))}),
-            label=f"paper, modified Navier: {_equals('slip_length', _paper('slip_length'))}, "
+            finite(laws.velocity_navier_modified(below, paper_value("slip_length"), mu_s_ratio)),
+            **(PAPER_STYLE | {"linestyle": (0, (1, 1.5))}),
+            label=f"paper, modified Navier: {_equals('slip_length', paper_value('slip_length'))}, "
             f"{_equals('T_yield', mu_s_ratio)}",
         )
         if paper_mu is not None:
@@ -791,13 +573,13 @@ def figure_boundary_conditions(
             ax.plot(
                 below,
                 laws.velocity_force_law(below, moved["alpha"], moved["c1"]),
-                **_PAPER_AT_BEST_MU_STYLE,
+                **PAPER_AT_BEST_MU_STYLE,
                 label=_paper_at_best_mu_label([curve], paper_mu, ("c1", "slip_length")),
             )
             ax.plot(
                 below,
                 finite(laws.velocity_navier_modified(below, moved["slip_length"], mu_s_ratio)),
-                **(_PAPER_AT_BEST_MU_STYLE | {"linestyle": (0, (1, 1.5, 4, 1.5))}),
+                **(PAPER_AT_BEST_MU_STYLE | {"linestyle": (0, (1, 1.5, 4, 1.5))}),
             )
 
     ax.set_xlim(0, 1.05)
@@ -825,7 +607,7 @@ def _steps(ax, table, values, **kw):
     return ax.plot(np.insert(x, gaps, np.nan), np.insert(y, gaps, np.nan), **kw)
 
 
-@_styled
+@styled
 def figure_forces(tables: list) -> Figure:
     """Force distribution(s): density and sample histogram, linear and log scale.
 
@@ -841,27 +623,27 @@ def figure_forces(tables: list) -> Figure:
     matplotlib.figure.Figure
         Top: linear density. Bottom: the same on a log scale, to show the tail.
     """
-    fig, (ax_lin, ax_log) = _new_figure(2, sharex=True)
+    fig, (ax_lin, ax_log) = new_figure(2, sharex=True)
     tops, bottoms, f_max = [], [], []
     for index, table in enumerate(tables):
-        color, _ = _style(index)
-        f = _array(table["f"].values)
-        pdf = _array(table["pdf"].values)
-        hist = _array(table["histogram"].values)
+        color, _ = curve_style(index)
+        f = as_array(table["f"].values)
+        pdf = as_array(table["pdf"].values)
+        hist = as_array(table["histogram"].values)
         label = table.attrs.get("label", f"table {index}")
         _steps(ax_lin, table, hist, color=color, linewidth=0.6, alpha=0.7)
         # Empty bins would drop to the bottom of a log axis; leave gaps instead.
         _steps(ax_log, table, np.where(hist > 0, hist, np.nan), color=color, linewidth=0.6, alpha=0.7)
         for ax in (ax_lin, ax_log):
             ax.plot(f, pdf, color=color, linewidth=1.2, label=label)
-        positive = np.concatenate((pdf[_positive(pdf)], hist[_positive(hist)]))
+        positive = np.concatenate((pdf[loggable(pdf)], hist[loggable(hist)]))
         if positive.size:
             tops.append(positive.max())
         # The histogram sets how far down the tail is worth showing; the pdf alone may go to 1e-300.
-        resolved = hist[_positive(hist)] if _positive(hist).any() else pdf[_positive(pdf)]
+        resolved = hist[loggable(hist)] if loggable(hist).any() else pdf[loggable(pdf)]
         if resolved.size:
             bottoms.append(resolved.min())
-        f_max.append(float(np.nanmax(np.append(f, _array(table["bin_bounds"].values)))))
+        f_max.append(float(np.nanmax(np.append(f, as_array(table["bin_bounds"].values)))))
 
     ax_log.set_yscale("log")
     if tops:
@@ -883,310 +665,8 @@ def figure_forces(tables: list) -> Figure:
     ]
     labels += ["density", "sample histogram"]
     ax_lin.legend(handles, labels, loc="upper right")
-    _panel_label(ax_lin, 0)
-    _panel_label(ax_log, 1)
-    return fig
-
-
-# -- fitted constants along a scan ---------------------------------------------
-
-
-@_styled
-def figure_constants(summary, axis: str, *, paper_values: bool = True) -> Figure:
-    """How each fitted constant moves along one scan axis.
-
-    Parameters
-    ----------
-    summary : xarray.Dataset
-        Dims (``axis``, ``constant``) and possibly further scan dimensions;
-        variables ``estimate``, ``ci_low``, ``ci_high``; coordinate
-        ``constant`` (alpha, beta, c1, c2, slip_length, ...). Every
-        combination of the further dimensions is drawn as its own series,
-        one colour each, with a legend.
-    axis : str
-        The scan dimension, or a coordinate along one (e.g. the variance of
-        each distribution), which then replaces that dimension, sorted.
-        String coordinates (e.g. distribution labels) are plotted as
-        categories.
-    paper_values : bool
-        Draw the paper's value of each constant (``laws.PAPER_CONSTANTS``) as
-        a dashed line.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        One panel per constant, stacked, sharing the x axis; error bars are
-        the confidence intervals.
-    """
-    if axis not in summary.dims:
-        (dimension,) = summary[axis].dims
-        summary = summary.swap_dims({dimension: axis}).sortby(axis)
-    constants = [str(c) for c in np.asarray(summary["constant"].values)]
-    n = len(constants)
-    fig, axes = _new_figure(n, height=0.75 + 1.05 * n, sharex=True)
-    coordinate = summary[axis]
-    categorical = coordinate.dtype.kind in "OUS"
-    x = np.arange(coordinate.size, dtype=float) if categorical else _array(coordinate.values)
-    others = [d for d in summary["estimate"].dims if d not in (axis, "constant")]
-    series = [dict(zip(others, combo)) for combo in itertools.product(*(summary[d].values.tolist() for d in others))]
-    # Side by side on a category axis, so that the error bars of series do not hide each other.
-    shift = 0.2 / (len(series) - 1) if categorical and len(series) > 1 else 0.0
-    for index, (ax, name) in enumerate(zip(axes, constants)):
-        for k, selection in enumerate(series):
-            color, marker = _style(k if others else index)
-            sub = summary.sel(selection).sel(constant=name).transpose(axis)
-            estimate = _array(sub["estimate"].values)
-            low = _array(sub["ci_low"].values)
-            high = _array(sub["ci_high"].values)
-            yerr = np.vstack((np.clip(estimate - low, 0, None), np.clip(high - estimate, 0, None)))
-            label = ", ".join(f"{d}={v}" for d, v in selection.items()) if others else "fit (CI)"
-            ax.errorbar(
-                x + (k - (len(series) - 1) / 2) * shift,
-                estimate,
-                yerr=np.nan_to_num(yerr),
-                color=color,
-                marker=marker,
-                markersize=3.5,
-                linestyle="-" if not categorical else "none",
-                linewidth=0.5,
-                elinewidth=0.7,
-                label=label,
-            )
-        if paper_values and name in laws.PAPER_CONSTANTS:
-            ax.axhline(CONSTANTS[name].paper, color="0.4", linewidth=0.8, linestyle="--", label="paper")
-        ax.set_ylabel(CONSTANTS[name].latex if name in CONSTANTS else name)
-        ax.margins(x=0.08, y=0.25)
-    if categorical:
-        # Wrapped rather than rotated: distribution labels are long and a
-        # slanted label steals width from every panel above it.
-        width = max(8, 42 // max(x.size, 1))
-        labels = [
-            textwrap.fill(str(v), width, break_on_hyphens=False, break_long_words=False) for v in coordinate.values
-        ]
-        axes[-1].set_xticks(x, labels, rotation=90 if x.size > 6 else 0)
-    axes[-1].set_xlabel(_AXIS_LABELS.get(axis, coordinate.attrs.get("long_name", axis)))
-    if axes:
-        axes[0].legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, borderaxespad=0.1)
-    return fig
-
-
-# -- Coulomb limit ---------------------------------------------------------------
-
-
-@_styled
-def figure_coulomb_limit(curves: list[dict]) -> Figure:
-    """Approach to the Coulomb limit: <V'>(1 - T') against 1 - T'.
-
-    Near T' = 1 the mean drive vanishes and <V'> diverges as limit/(1 - T');
-    the product tends to the exact constant mu tau sigma^2/2 (laws.coulomb_limit).
-
-    Parameters
-    ----------
-    curves : list of dict
-        Each with ``label``, ``T``, ``V``, ``V_se`` (arrays over T') and
-        ``limit`` (float, mu tau sigma^2/2).
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        Log x axis; the limit of each curve as a dashed line in its colour.
-    """
-    fig, (ax,) = _new_figure(1)
-    for index, curve in enumerate(curves):
-        color, marker = _style(index)
-        gap = 1.0 - _array(curve["T"])
-        V = _array(curve["V"])
-        V_se = _optional_array(curve.get("V_se"), V)
-        shown = _positive(gap) & np.isfinite(V)
-        ax.errorbar(
-            gap[shown],
-            (V * gap)[shown],
-            yerr=_errors((V_se * gap)[shown]),
-            color=color,
-            marker=marker,
-            linestyle="-",
-            linewidth=0.5,
-            markerfacecolor="white",
-            markeredgewidth=0.8,
-            elinewidth=0.6,
-            label=curve["label"],
-        )
-        limit = curve.get("limit")
-        if limit is not None and math.isfinite(limit):
-            ax.axhline(limit, color=color, linewidth=0.8, linestyle="--", zorder=0)
-    ax.set_xscale("log")
-    ax.set_xlabel(r"$1 - T'$")
-    ax.set_ylabel(r"$\langle V'\rangle\,(1 - T')$")
-    handles, labels = ax.get_legend_handles_labels()
-    handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle="--"))
-    labels.append(r"exact limit $\mu\tau\sigma^2/2$")
-    ax.legend(handles, labels, loc="best")
-    return fig
-
-
-# -- the exact limits (stickslip.analysis.limits) ------------------------------------------
-
-
-@_styled
-def figure_local_exponents(curves: list[dict]) -> Figure:
-    """Local exponents of <V'>(T') and theta'(<V'>) against T', with the predicted limits.
-
-    Parameters
-    ----------
-    curves : list of dict
-        Each with ``label``, ``T_mid`` (geometric midpoints of consecutive
-        T'), ``velocity`` and ``velocity_se`` (d ln V'/d ln T' and its
-        bootstrap SE), ``beta`` and ``beta_se`` (d ln theta'/d ln V'), and
-        the predicted small-T' values ``predicted_velocity``,
-        ``predicted_beta`` (NaN: none), all arrays over the pairs or floats.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        (a) d ln V'/d ln T' on log axes with each curve's small-T' power
-        (dotted, its colour) and the Coulomb asymptote T'/(1 - T') (grey
-        dashed); (b) d ln theta'/d ln V' with the predicted small-T' beta
-        (dotted) and the T' -> 1 value 2 (grey dashed).
-    """
-    fig, (ax_v, ax_b) = _new_figure(2, sharex=True)
-    T_all = np.concatenate([_array(c["T_mid"]) for c in curves])
-    grid = np.geomspace(np.nanmin(T_all), np.nanmax(T_all), 200)
-    for index, curve in enumerate(curves):
-        color, marker = _style(index)
-        T = _array(curve["T_mid"])
-        for ax, key in ((ax_v, "velocity"), (ax_b, "beta")):
-            y = _array(curve[key])
-            se = _optional_array(curve.get(f"{key}_se"), y)
-            shown = np.isfinite(y) & (y > 0)
-            ax.errorbar(
-                T[shown],
-                y[shown],
-                yerr=_errors(se[shown]),
-                color=color,
-                marker=marker,
-                linestyle="-",
-                linewidth=0.5,
-                markerfacecolor="white",
-                markeredgewidth=0.8,
-                elinewidth=0.6,
-                label=curve["label"],
-            )
-            predicted = curve.get(f"predicted_{key}")
-            if predicted is not None and math.isfinite(predicted):
-                ax.axhline(predicted, color=color, linewidth=0.8, linestyle=":", zorder=0)
-    coulomb = grid >= 0.3  # below, T'/(1 - T') is far under every small-T' power and only squeezes the axis
-    ax_v.plot(grid[coulomb], (grid / (1.0 - grid))[coulomb], color="0.5", linewidth=0.8, linestyle="--", zorder=0)
-    ax_b.axhline(2.0, color="0.5", linewidth=0.8, linestyle="--", zorder=0)
-    ax_v.set_xscale("log")
-    ax_v.set_yscale("log")
-    ax_v.set_ylabel(r"$d\ln\langle V'\rangle / d\ln T'$")
-    ax_b.set_ylabel(r"$d\ln\theta' / d\ln\langle V'\rangle$")
-    ax_b.set_xlabel(r"$T'$")
-    handles, labels = ax_v.get_legend_handles_labels()
-    handles += [
-        Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
-        Line2D([], [], color="0.5", linewidth=0.8, linestyle="--"),
-    ]
-    labels += ["small-$T'$ prediction", r"$T'/(1-T')$ (Coulomb)"]
-    ax_v.legend(handles, labels, loc="upper left")
-    handles, labels = ax_b.get_legend_handles_labels()
-    handles += [
-        Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
-        Line2D([], [], color="0.5", linewidth=0.8, linestyle="--"),
-    ]
-    labels += [r"small-$T'$: $n_\theta/n_V$", r"$T'\to 1$: 2"]
-    ax_b.legend(handles, labels, loc="best")
-    for i, ax in enumerate((ax_v, ax_b)):
-        _panel_label(ax, i)
-    return fig
-
-
-#: Line styles of the laws in :func:`figure_limits_law`, in the order given.
-_LAW_STYLES = ["-", "--", ":", "-."]
-
-
-@_styled
-def figure_limits_law(curves: list[dict], window) -> Figure:
-    """<V'> against T' with eq1 and the limits laws fitted in a window, and their residuals.
-
-    Parameters
-    ----------
-    curves : list of dict
-        Each with ``label``, ``mu``, ``T``, ``V``, ``V_se`` (arrays over T')
-        and ``laws``: a list of {``name``, ``form`` (None for eq1, else the
-        form of :func:`stickslip.model.laws.velocity_limits_law`), ``params``
-        (eq1: alpha, c1; a limits law: K0, K1, gamma, n; NaN if the fit
-        failed) and ``z`` ((model - data)/SE at every T')}, the window fits,
-        in the same order for every curve.
-    window : (float, float)
-        The fitting window in T', shaded.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        (a) log-log <V'> with every law (one line style per law, from
-        :mod:`stickslip.model.laws`); (b) (model - data)/SE on a symlog axis
-        (linear within +-1), same styles.
-    """
-    fig, (ax_v, ax_z) = _new_figure(2, sharex=True, height=1.3 * PANEL_HEIGHT * 2)
-    for ax in (ax_v, ax_z):
-        ax.axvspan(window[0], window[1], color="0.92", zorder=0, linewidth=0)
-    for index, curve in enumerate(curves):
-        color, marker = _style(index)
-        T = _array(curve["T"])
-        V = _array(curve["V"])
-        V_se = _optional_array(curve.get("V_se"), V)
-        shown = np.isfinite(V) & (V > 0)
-        ax_v.errorbar(
-            T[shown],
-            V[shown],
-            yerr=_errors(V_se[shown]),
-            color=color,
-            marker=marker,
-            linestyle="none",
-            markerfacecolor="white",
-            markeredgewidth=0.8,
-            elinewidth=0.6,
-            label=curve["label"],
-        )
-        grid = np.geomspace(T[T > 0].min(), T.max(), 300)
-        for j, law in enumerate(curve["laws"]):
-            style = _LAW_STYLES[j % len(_LAW_STYLES)]
-            p = {k: float(v) for k, v in law["params"].items()}
-            if all(math.isfinite(v) for v in p.values()):
-                if law["form"] is None:
-                    model = laws.velocity_force_law(grid, p["alpha"], p["c1"])
-                else:
-                    model = laws.velocity_limits_law(
-                        grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"]
-                    )
-                ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
-            ax_z.plot(
-                T,
-                _array(law["z"]),
-                color=color,
-                marker=marker,
-                linestyle=style,
-                linewidth=0.6,
-                markerfacecolor="white" if j else color,
-                markeredgewidth=0.6,
-                markersize=2.0,
-            )
-    ax_z.axhline(0.0, color="0.3", linewidth=0.5)
-    ax_v.set_xscale("log")
-    ax_v.set_yscale("log")
-    ax_z.set_yscale("symlog", linthresh=1.0)
-    ax_z.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-    ax_v.set_ylabel(r"$\langle V'\rangle$")
-    ax_z.set_ylabel(r"(model $-$ data)/SE")
-    ax_z.set_xlabel(r"$T'$")
-    handles, labels = ax_v.get_legend_handles_labels()
-    for j, law in enumerate(curves[0]["laws"] if curves else []):
-        handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle=_LAW_STYLES[j % len(_LAW_STYLES)]))
-        labels.append(law["name"].replace("_", " "))
-    ax_v.legend(handles, labels, loc="lower right", title="window fits", title_fontsize=_SMALL_FONT_SIZE)
-    for i, ax in enumerate((ax_v, ax_z)):
-        _panel_label(ax, i)
+    panel_label(ax_lin, 0)
+    panel_label(ax_log, 1)
     return fig
 
 
@@ -1234,7 +714,7 @@ def _goodness_label(curve: dict, convention: str, name: str) -> str:
     return f"{name}: χ²/dof = {chi2_dof:.3g}, max |dev| {100 * deviation:.3g} %"
 
 
-@_styled
+@styled
 def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
     """Residuals of the figure-3 fits: eq1's <V'>(T') and eq2's theta'(<V'>), each over its SE, against T'.
 
@@ -1251,10 +731,10 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         symmetric-log axis (residuals run from O(1) to hundreds), dotted lines
         at +-2, hollow markers outside the fitted window.
     """
-    fig, (ax_v, ax_theta) = _new_figure(2, height=2 * PANEL_HEIGHT + 0.3, sharex=True)
+    fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + 0.3, sharex=True)
     for index, curve in enumerate(curves):
-        color, marker = _style(index)
-        T, V, theta = _array(curve["T"]), _array(curve["V"]), _array(curve["theta"])
+        color, marker = curve_style(index)
+        T, V, theta = as_array(curve["T"]), as_array(curve["V"]), as_array(curve["theta"])
         prefix = f"{curve['label']}, " if curve["label"] else ""
         if curve.get("eq1") is not None:
             model = laws.velocity_force_law(T, curve["eq1"]["alpha"], curve["eq1"]["c1"])
@@ -1262,7 +742,7 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
                 ax_v,
                 T,
                 V,
-                _array(curve["V_se"]),
+                as_array(curve["V_se"]),
                 model,
                 color=color,
                 marker=marker,
@@ -1275,7 +755,7 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
                 ax_theta,
                 T,
                 theta,
-                _array(curve["theta_se"]),
+                as_array(curve["theta_se"]),
                 model,
                 color=color,
                 marker=marker,
@@ -1285,14 +765,14 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
     for ax, quantity in ((ax_v, r"\langle V'\rangle"), (ax_theta, r"\theta'")):
         _residual_axis(ax)
         ax.set_ylabel(rf"$({quantity}_{{\rm fit}} - {quantity})/{{\rm SE}}$")
-        ax.legend(loc="best", fontsize=_SMALL_FONT_SIZE)
+        ax.legend(loc="best", fontsize=SMALL_FONT_SIZE)
     ax_theta.set_xlabel(r"$T'$")
-    _panel_label(ax_v, 0)
-    _panel_label(ax_theta, 1)
+    panel_label(ax_v, 0)
+    panel_label(ax_theta, 1)
     return fig
 
 
-@_styled
+@styled
 def figure_residuals_boundary_conditions(curve: dict) -> Figure:
     """Residuals of the figure-4 Navier fits, (V'_Navier - V')/SE(V') against T', T'_Y fitted and fixed.
 
@@ -1303,8 +783,8 @@ def figure_residuals_boundary_conditions(curve: dict) -> Figure:
         ``navier_fixed`` (``slip_length``, ``T_yield``), ``T_range`` and
         ``goodness``.
     """
-    fig, (ax,) = _new_figure(1, height=PANEL_HEIGHT + 0.4)
-    T, V, V_se = _array(curve["T"]), _array(curve["V"]), _array(curve["V_se"])
+    fig, (ax,) = new_figure(1, height=PANEL_HEIGHT + 0.4)
+    T, V, V_se = as_array(curve["T"]), as_array(curve["V"]), as_array(curve["V_se"])
     for index, (key, convention, name) in enumerate(
         (
             ("navier", "navier-free-yield", "Navier, $T'_Y$ fitted"),
@@ -1314,7 +794,7 @@ def figure_residuals_boundary_conditions(curve: dict) -> Figure:
         fit = curve.get(key)
         if fit is None or not np.isfinite(fit["slip_length"]):
             continue
-        color, marker = _style(index)
+        color, marker = curve_style(index)
         model = laws.velocity_navier_modified(T, fit["slip_length"], fit["T_yield"])
         usable = T > fit["T_yield"] if key == "navier_fixed" else np.ones(T.shape, dtype=bool)
         _residual_panel(
@@ -1331,60 +811,7 @@ def figure_residuals_boundary_conditions(curve: dict) -> Figure:
     _residual_axis(ax)
     ax.set_xlabel(r"$T'$")
     ax.set_ylabel(r"$(V'_{\rm Navier} - V')/{\rm SE}$")
-    ax.legend(loc="best", fontsize=_SMALL_FONT_SIZE)
-    return fig
-
-
-# -- reconciliation with the paper ------------------------------------------------
-
-
-@_styled
-def figure_reconcile(ds) -> Figure:
-    """Each of the paper's five constants against the readings, ranked, at each reading's best mu.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        :func:`stickslip.analysis.reconciliation.readings_dataset` (dimension ``reading`` in rank order).
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        Six panels sharing the rank axis: alpha, beta, c1, c2, lambda/d (estimate
-        and 95 % interval at the best mu; filled where it rounds to the
-        paper's value, with the paper's rounding band shaded) and the best mu
-        with the range where the best count holds.
-    """
-    rank = ds["reading"].values
-    fig = Figure(figsize=(2 * COLUMN_WIDTH, 6 * 1.35), layout="constrained")
-    axes = fig.subplots(6, 1, sharex=True)
-    for ax, name in zip(axes, COMPARED):
-        estimate = ds[f"{name}_estimate_best_mu"].values
-        low, high = ds[f"{name}_ci_low_best_mu"].values, ds[f"{name}_ci_high_best_mu"].values
-        inside = ds[f"{name}_rounds_to_paper"].values.astype(bool)
-        paper, rounding = CONSTANTS[name].paper, CONSTANTS[name].paper_rounding
-        ax.axhspan(paper - rounding, paper + rounding, color="0.85", zorder=0)
-        ax.axhline(paper, color="0.4", linewidth=0.6)
-        ax.vlines(rank, low, high, color="0.6", linewidth=0.4)
-        ax.plot(
-            rank[~inside],
-            estimate[~inside],
-            "o",
-            markersize=1.8,
-            color="C0",
-            markerfacecolor="white",
-            markeredgewidth=0.5,
-        )
-        ax.plot(rank[inside], estimate[inside], "o", markersize=1.8, color="C3")
-        ax.set_ylabel(SYMBOLS[name])
-        ax.tick_params(labelsize=_SMALL_FONT_SIZE, direction="in")
-    ax = axes[-1]
-    ax.vlines(rank, ds["mu_range_low"].values, ds["mu_range_high"].values, color="0.6", linewidth=0.4)
-    ax.plot(rank, ds["best_mu"].values, "o", markersize=1.8, color="C2")
-    ax.set_yscale("log")
-    ax.set_ylabel(r"best $\mu$")
-    ax.set_xlabel("reading, ranked (count of constants rounding to the paper's, then distance)")
-    ax.tick_params(labelsize=_SMALL_FONT_SIZE, direction="in")
+    ax.legend(loc="best", fontsize=SMALL_FONT_SIZE)
     return fig
 
 
