@@ -1,7 +1,8 @@
 """Rule limits: local exponents, eq1's T' -> 1 limit, eq1 against the limits law."""
 
-from stickslip.analysis.limits import analyse_run, limits_dataset, limits_markdown, to_json
+from stickslip.analysis.limits import analyse_run, limits_dataset, to_json
 from stickslip.provenance import attributes
+from stickslip.reports.limits import limits_markdown
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
 
 log = start_log(snakemake.log[0])

@@ -139,7 +139,8 @@ def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
     assert source.count(record) == 1
     (package / "model/constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
     code = """
-from stickslip.analysis import comparison, limits, reconciliation, summary
+from stickslip.analysis import comparison, reconciliation, summary
+from stickslip.reports import limits
 from stickslip.model import constants, laws
 from stickslip.figures import paper
 from stickslip import render

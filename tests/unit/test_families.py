@@ -155,7 +155,7 @@ def test_a_new_family_is_one_class(triangular_family):
 
 
 def test_each_family_knows_its_small_force_exponent():
-    from stickslip.analysis.limits import small_force_exponent
+    from stickslip.model.asymptotics import small_force_exponent
 
     assert small_force_exponent(DEFAULT_SPEC)["k"] == 1.0
     assert small_force_exponent({"family": "mueth", "b": 1.0})["k"] == 3.0

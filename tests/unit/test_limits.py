@@ -16,7 +16,8 @@ from scipy.stats import chi2 as chi2_dist
 
 from stickslip.analysis import fitting, limits
 from stickslip.forces.distributions import make_distribution
-from stickslip.model import laws
+from stickslip.model import asymptotics, laws
+from stickslip.reports.limits import limits_markdown
 from stickslip.simulation.replicas import simulate
 
 MU = 0.6438
@@ -83,7 +84,7 @@ def test_bootstrap_local_exponents_se_matches_the_replica_noise():
     ],
 )
 def test_small_force_exponent_per_family(spec, k):
-    out = limits.small_force_exponent(spec)
+    out = asymptotics.small_force_exponent(spec)
     assert out["k"] == k
     assert out["yield_T"] is None
 
@@ -97,7 +98,7 @@ def test_small_force_exponent_per_family(spec, k):
     ],
 )
 def test_positive_lower_support_is_a_yield_stress(spec):
-    out = limits.small_force_exponent(spec)
+    out = asymptotics.small_force_exponent(spec)
     assert out["k"] is None
     assert out["yield_T"] == make_distribution(spec).support[0] > 0
 
@@ -108,23 +109,23 @@ def test_the_yield_of_a_cut_off_is_where_no_node_can_start_a_slide():
     default = make_distribution({"family": "mueth"})
     low, high = lower.support[0], upper.support[1]
     # P fluctuating: the lower end of P'; T fluctuating: 1 over the upper end of X
-    assert limits.predicted_yield(lower, "P") == low == pytest.approx(0.3725, abs=1e-4)
-    assert limits.predicted_yield(upper, "T") == 1 / high
-    assert limits.predicted_yield(lower, "T") == limits.predicted_yield(upper, "P") == 0
-    assert limits.predicted_yield(default, "P") == limits.predicted_yield(default, "T") == 0
+    assert asymptotics.predicted_yield(lower, "P") == low == pytest.approx(0.3725, abs=1e-4)
+    assert asymptotics.predicted_yield(upper, "T") == 1 / high
+    assert asymptotics.predicted_yield(lower, "T") == asymptotics.predicted_yield(upper, "P") == 0
+    assert asymptotics.predicted_yield(default, "P") == asymptotics.predicted_yield(default, "T") == 0
     # Up to the yield no node can start a slide, just above it some can
     for d, fluctuating, yield_T in ((lower, "P", low), (upper, "T", 1 / high)):
-        probability = limits.trigger_probability(d, yield_T * np.array([0.5, 1 - 1e-9, 1 + 1e-6]), fluctuating)
+        probability = asymptotics.trigger_probability(d, yield_T * np.array([0.5, 1 - 1e-9, 1 + 1e-6]), fluctuating)
         assert probability[0] == probability[1] == 0 < probability[2]
     # small_force_exponent reports the same yield (None where there is none), and then no k
-    assert limits.small_force_exponent(upper, "T")["yield_T"] == 1 / high
-    assert limits.small_force_exponent(upper, "T")["k"] is None
-    assert limits.small_force_exponent(lower, "T")["yield_T"] is None
-    assert limits.small_force_exponent(upper, "P")["yield_T"] is None
+    assert asymptotics.small_force_exponent(upper, "T")["yield_T"] == 1 / high
+    assert asymptotics.small_force_exponent(upper, "T")["k"] is None
+    assert asymptotics.small_force_exponent(lower, "T")["yield_T"] is None
+    assert asymptotics.small_force_exponent(upper, "P")["yield_T"] is None
 
 
 def test_tangential_fluctuations_have_no_small_force_exponent():
-    assert limits.small_force_exponent({"family": "exponential"}, "T")["k"] is None
+    assert asymptotics.small_force_exponent({"family": "exponential"}, "T")["k"] is None
 
 
 @pytest.mark.parametrize(
@@ -138,7 +139,7 @@ def test_tangential_fluctuations_have_no_small_force_exponent():
     ],
 )
 def test_predicted_exponents(k, n_v, n_t, events_v, events_t):
-    p = limits.predicted_exponents(k)
+    p = asymptotics.predicted_exponents(k)
     assert (p["velocity"], p["temperature"]) == (n_v, n_t)
     assert p["beta"] == pytest.approx(n_t / n_v, rel=1e-15)
     assert p["mu_power"] == pytest.approx(2 - n_t / n_v, rel=1e-15)
@@ -259,7 +260,7 @@ def test_simulated_velocity_exponent_near_three_for_exponential_forces():
     # and 4 bootstrap SEs the noise (measured: 3.122 +- 0.009 with these
     # replicas, intervals and seed).
     spec = {"family": "exponential"}
-    n_v = limits.predicted_exponents(limits.small_force_exponent(spec)["k"])["velocity"]
+    n_v = asymptotics.predicted_exponents(asymptotics.small_force_exponent(spec)["k"])["velocity"]
     assert n_v == 3.0
     ds = simulate([0.02, 0.04], mu=MU, distribution=spec, intervals=1_000_000, replicas=8, seed=11)
     out = limits.bootstrap_local_exponents(
@@ -325,7 +326,7 @@ def _synthetic_run(rng):
     vm, vsq = [], []
     for spec in labels.values():
         d = make_distribution(spec)
-        n = limits.predicted_exponents(limits.small_force_exponent(d)["k"])["velocity"]
+        n = asymptotics.predicted_exponents(asymptotics.small_force_exponent(d)["k"])["velocity"]
         V = laws.velocity_limits_law(T, MU, 0.5, 0.5 * d.variance, 1.0, n)
         noisy = V[:, None] * (1 + 0.01 * rng.standard_normal((T.size, R)))
         vm.append(noisy)
@@ -368,7 +369,7 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     for c in result["curves"]:
         fit = c["laws"]["limits_law"]["all"]
         assert fit["chi2_dof"] < chi2_dist.ppf(0.9999, fit["fit"]["dof"]) / fit["fit"]["dof"]
-    text = limits.limits_markdown(result)
+    text = limits_markdown(result)
     assert "## Local exponents: distribution=gamma2" in text
     out = limits.limits_dataset(result, {"name": "synthetic"})
     assert out.sizes == {"curve": 2, "T": 9, "pair": 8, "law": len(limits.LAW_FORMULAS), "fit_range": 2}

@@ -7,7 +7,7 @@ there, so a fitted eq1 honours the limit only if alpha c1 = mu tau sigma^2/2;
 
 T' -> 0 (small forces; P fluctuating). The particle slides only while
 P'(t) < T'. Let the node density behave as p(f) ~ f^(k-1) near 0
-(:func:`small_force_exponent`; k = 1 when p(0) > 0). Two kinds of event:
+(:func:`stickslip.model.asymptotics.small_force_exponent`; k = 1 when p(0) > 0). Two kinds of event:
 
 * a *pair*: two consecutive nodes below T' (probability ~ T'^(2k) per
   interval). P' < T' for a whole interval tau, so V' ~ mu T' tau, its time
@@ -32,12 +32,14 @@ random walk whose stationary law is exponential, so theta' -> V'^2 (beta -> 2)
 and d ln V'/d ln T' -> T'/(1 - T'). A positive lower end of the support
 (truncation, uniform with low > 0) gives a yield stress instead: V' = 0 for
 T' below it, no power law. With T fluctuating an upper end X_max does:
-V' = 0 for T' <= 1/X_max (:func:`predicted_yield`).
+V' = 0 for T' <= 1/X_max (:func:`stickslip.model.asymptotics.predicted_yield`).
 
 Everything is dimensionless (the paper's reduced units).
 
-The theory above, its tests on a run (:func:`analyse_run`), its dataset and
-its report share the per-curve result dict.
+The theory above is :mod:`stickslip.model.asymptotics`; this module tests it
+on a run (:func:`analyse_run`) and makes the run's ``limits.nc``
+(:func:`limits_dataset`); :mod:`stickslip.reports.limits` writes its report
+from the same per-curve result dict.
 """
 
 from __future__ import annotations
@@ -48,13 +50,11 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from .. import provenance, render
-from ..forces.distributions import ForceDistribution, make_distribution
+from .. import provenance
 from ..forces.tables import distribution_of
 from ..model import laws
-from ..model.constants import CONSTANTS
+from ..model.asymptotics import expected_events, predicted_exponents, small_force_exponent
 from ..model.laws import eq1_limit_report
-from ..render import Bullets, Heading, Paragraph, Table, number
 from ..simulation.pooling import pooled_statistics
 from ..storage import nan_for_none
 from . import comparison, fitting
@@ -68,180 +68,6 @@ LAW_FORMULAS = {
 LAW_FORMS = laws.LIMITS_LAW_FORMS
 #: Fit ranges of :func:`compare_laws`.
 FIT_RANGES = ("all", "window")
-
-
-# --------------------------------------------------------------------------
-# the yield or small-force exponent of a distribution, and the predicted powers
-# --------------------------------------------------------------------------
-def predicted_yield(distribution, fluctuating: str = "P") -> float:
-    """The yield T'_Y of a cut-off: at and below it no node can start a slide, and V' = 0 exactly.
-
-    A particle at rest starts to slide only where the drive T'(t) - P'(t)
-    turns positive, and the fluctuating force is linear between nodes, so
-    its extremes are node values. P fluctuating: no slide while
-    T' <= P'_min, the lower end of the support. T fluctuating
-    (T'(t) = T' X(t), P' = 1): none while T' X_max <= 1, X_max the upper
-    end. Both ends in the nodes' final units (:attr:`ForceDistribution.support`).
-
-    Parameters
-    ----------
-    distribution : mapping or ForceDistribution
-        A distribution spec (family, parameters, truncate) or the object.
-    fluctuating : {"P", "T"}
-        Which force fluctuates.
-
-    Returns
-    -------
-    float
-        P'_min, or 1/X_max; 0 when that end is 0 (P) or infinite (T): then
-        some node can start a slide at every T' > 0.
-    """
-    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
-    low, high = d.support
-    return float(low) if fluctuating == "P" else 1.0 / float(high)  # 1/inf = 0
-
-
-def trigger_probability(distribution, T, fluctuating: str = "P") -> np.ndarray:
-    """Probability that one force node can start a slide at mean tangential force T'.
-
-    The force is linear between nodes, so the drive T' - P' (or T' X - 1)
-    is largest at a node: a stuck particle restarts in an interval if and
-    only if one of its nodes has P' < T' (P fluctuating) or X > 1/T' (T
-    fluctuating). It is 0 at and below :func:`predicted_yield`.
-
-    Parameters
-    ----------
-    distribution : mapping or ForceDistribution
-        Distribution of the nodes (final units), or its spec.
-    T : array_like
-        Rescaled mean tangential force(s) T'.
-    fluctuating : {"P", "T"}
-        Which force fluctuates.
-
-    Returns
-    -------
-    ndarray
-        Probability per node, same shape as ``T``.
-    """
-    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
-    T = np.asarray(T, dtype=float)
-    if fluctuating == "P":
-        return np.asarray(d.cdf(T), dtype=float)
-    with np.errstate(divide="ignore"):
-        return np.asarray(d.sf(1.0 / T), dtype=float)
-
-
-def small_force_exponent(distribution, fluctuating: str = "P") -> dict:
-    """The exponent k of the node density p(f) ~ f^(k-1) at f -> 0, from the spec, or the yield of a cut-off.
-
-    Parameters
-    ----------
-    distribution : mapping or ForceDistribution
-        A distribution spec (family, parameters, truncate) or the object.
-    fluctuating : {"P", "T"}
-        Which force fluctuates. The small-force analysis concerns P: with T
-        fluctuating (P' = 1) sliding at small T' needs a node above 1/T', an
-        upper-tail event, and no k applies.
-
-    Returns
-    -------
-    dict
-        ``k`` (float, or None when there is no small-force power law),
-        ``yield_T`` (:func:`predicted_yield` when it is > 0, else None: the
-        T' at and below which V' = 0 exactly; no k then), ``reason`` (how k
-        or the yield was found).
-    """
-    d = distribution if isinstance(distribution, ForceDistribution) else make_distribution(distribution)
-    yield_T = predicted_yield(d, fluctuating)
-    low, high = d.support
-    if fluctuating != "P":
-        reason = "T fluctuating: small T' is an upper-tail effect, no small-force exponent"
-        if yield_T > 0:
-            reason += f"; support ends at X = {high:.6g}: yield stress, V' = 0 for T' <= 1/X = {yield_T:.6g}"
-        return {"k": None, "yield_T": yield_T or None, "reason": reason}
-    if yield_T > 0:
-        return {
-            "k": None,
-            "yield_T": yield_T,
-            "reason": f"support starts at P' = {low:.6g} > 0: yield stress, V' = 0 below it",
-        }
-    k, reason = d.small_force_exponent()  # each family knows its own density at 0
-    return {"k": k, "yield_T": None, "reason": reason}
-
-
-def predicted_exponents(k) -> dict:
-    """Leading small-T' powers for p(f) ~ f^(k-1) at 0 (see the module docstring).
-
-    Parameters
-    ----------
-    k : float or None
-        Small-force exponent (None: no power law; every entry NaN).
-
-    Returns
-    -------
-    dict
-        ``velocity`` n_V (<V'> ~ mu T'^n_V), ``temperature`` n_theta
-        (theta' ~ mu^2 T'^n_theta), ``beta`` n_theta/n_V, ``mu_power``
-        (theta' ~ mu^mu_power V'^beta, 2 - beta), ``velocity_events`` and
-        ``temperature_events`` ("pair", "single", or "pair+single (log)" at the
-        marginal k), and the large-T' values ``beta_large`` = 2 (the local
-        velocity exponent tends to T'/(1 - T') there, see
-        :func:`coulomb_velocity_exponent`).
-    """
-    if k is None:
-        nan = math.nan
-        return {
-            "velocity": nan,
-            "temperature": nan,
-            "beta": nan,
-            "mu_power": nan,
-            "velocity_events": "none",
-            "temperature_events": "none",
-            "beta_large": 2.0,
-        }
-    k = float(k)
-    pair_v, single_v = 2 * k + 1, k + 3
-    pair_t, single_t = 2 * k + 2, k + 5
-
-    def events(pair, single):
-        if math.isclose(pair, single):
-            return "pair+single (log)"
-        return "pair" if pair < single else "single"
-
-    n_v, n_t = min(pair_v, single_v), min(pair_t, single_t)
-    return {
-        "velocity": n_v,
-        "temperature": n_t,
-        "beta": n_t / n_v,
-        "mu_power": 2 - n_t / n_v,
-        "velocity_events": events(pair_v, single_v),
-        "temperature_events": events(pair_t, single_t),
-        "beta_large": 2.0,
-    }
-
-
-def coulomb_velocity_exponent(T):
-    """D ln V'/d ln T' of the Coulomb asymptote V' = mu K1/(1 - T'): T'/(1 - T')."""
-    T = np.asarray(T, dtype=float)
-    return T / (1.0 - T)
-
-
-def expected_events(distribution, T, n_intervals: int) -> dict:
-    """Expected numbers of single-node and pair events in ``n_intervals`` intervals.
-
-    A node below T' has probability F(T') (F the node cdf,
-    :func:`trigger_probability` with P fluctuating), two consecutive ones
-    F(T')^2. When the expected pair count is not >> 1 the pair events that
-    set the leading power are missing from the sample, and the estimate (and
-    its replica standard error) describes the single events only.
-
-    Returns
-    -------
-    dict of ndarray, shape (nT,)
-        ``single``, ``pair``.
-    """
-    F = trigger_probability(distribution, T, "P")
-    return {"single": n_intervals * F, "pair": n_intervals * F**2}
 
 
 # --------------------------------------------------------------------------
@@ -471,9 +297,9 @@ def curve_limits(ds_curve: xr.Dataset, parameters: dict, *, window, n_boot: int,
     Returns
     -------
     dict
-        ``small_force`` (:func:`small_force_exponent`), ``predicted``
-        (:func:`predicted_exponents`), ``pooled`` (T, V, V_se, theta,
-        theta_se), ``events`` (:func:`expected_events` over all replicas),
+        ``small_force`` (:func:`stickslip.model.asymptotics.small_force_exponent`), ``predicted``
+        (:func:`stickslip.model.asymptotics.predicted_exponents`), ``pooled`` (T, V, V_se, theta,
+        theta_se), ``events`` (:func:`stickslip.model.asymptotics.expected_events` over all replicas),
         ``local_exponents`` (:func:`bootstrap_local_exponents`), ``eq1_limit``
         (:func:`eq1_limit_report` of the all-points eq1 fit), ``laws``
         (:func:`compare_laws`), ``K1``.
@@ -780,208 +606,3 @@ def figure_data(ds: xr.Dataset) -> tuple[list[dict], list[dict], list[float]]:
             }
         )
     return exponents, law_fits, [float(ds.attrs["window_low"]), float(ds.attrs["window_high"])]
-
-
-# --------------------------------------------------------------------------
-# report
-# --------------------------------------------------------------------------
-#: Unicode symbols of the constants (:data:`stickslip.model.constants.CONSTANTS`), for the report's text.
-_S = {name: constant.symbol for name, constant in CONSTANTS.items()}
-
-
-def _pm(value, se, digits=3):
-    """A value with its standard error, ``"v ± se"``."""
-    return f"{number(value, digits)} ± {number(se, 2)}"
-
-
-def best_law(curve: dict) -> str:
-    """The law with the smallest chi^2/dof on all points of a curve ("none" if every fit failed)."""
-    scores = {law: curve["laws"][law]["all"]["chi2_dof"] for law in LAW_FORMULAS}
-    scores = {law: float(v) for law, v in scores.items() if math.isfinite(float(v))}
-    return min(scores, key=scores.get) if scores else "none"
-
-
-def _predicted_section(result: dict) -> list:
-    s = result["settings"]
-    rows = []
-    for c in result["curves"]:
-        sf, pr = c["small_force"], c["predicted"]
-        rows.append(
-            [
-                c["label"],
-                number(sf["k"]),
-                sf["reason"],
-                f"{number(pr['velocity'])} ({pr['velocity_events']})",
-                f"{number(pr['temperature'])} ({pr['temperature_events']})",
-                number(pr["beta"]),
-            ]
-        )
-    return [
-        Heading("The exact limits of the wall law", 1),
-        Paragraph(
-            f"T' → 1: ⟨V'⟩(1 − T') → μτσ²/2 exactly; eq1 gives {_S['alpha']}{_S['c1']} there. T' → 0 (P fluctuating, node density "
-            "p(f) ~ f^(k−1) at 0): pairs of consecutive nodes below T' give ⟨V'⟩ ~ μT'^(2k+1), θ' ~ μ²T'^(2k+2); "
-            "single nodes below T' give μT'^(k+3), μ²T'^(k+5); the smaller power leads (log factor where they tie). "
-            f"Local exponents: slopes between consecutive T'; ± is the standard deviation over {s['bootstrap']} "
-            "bootstrap resamples of whole replicas. The pair events need N F(T')² ≫ 1 (N = replicas × intervals, "
-            "F the node cdf): where the expected count is small the sample misses them."
-        ),
-        Heading("Predicted small-T' powers"),
-        Table(["curve", "k", "reason", "n_V (events)", "n_θ (events)", "local β →"], rows),
-    ]
-
-
-def _local_exponents_section(c: dict) -> list:
-    le = c["local_exponents"]
-    T = np.asarray(c["pooled"]["T"], dtype=float)
-    V, V_se = np.asarray(c["pooled"]["V"], dtype=float), np.asarray(c["pooled"]["V_se"], dtype=float)
-    pairs = np.asarray(c["events"]["pair"], dtype=float)
-    rows = [
-        [
-            f"{T[i]:g}–{T[i + 1]:g}",
-            f"{tm:.4g}",
-            number(V_se[i] / V[i], 2),
-            number(pairs[i], 3),
-            _pm(le["velocity"][i], le["velocity_se"][i]),
-            _pm(le["temperature"][i], le["temperature_se"][i]),
-            _pm(le["beta"][i], le["beta_se"][i]),
-            number(tm / (1 - tm)),
-        ]
-        for i, tm in enumerate(le["T_mid"])
-    ]
-    return [
-        Heading(f"Local exponents: {c['label']}"),
-        Paragraph(
-            f"Predicted at small T': d ln V'/d ln T' → {number(c['predicted']['velocity'])}, "
-            f"d ln θ'/d ln V' → {number(c['predicted']['beta'])}; at T' → 1: T'/(1 − T') and 2. "
-            f"Extrapolated to T' → 0 (line in T'^(1/2) through the T'_mid < {EXTRAPOLATE_BELOW:g}, "
-            f"SE from the bootstrap): d ln V'/d ln T' → {_pm(le['velocity_limit'], le['velocity_limit_se'])}, "
-            f"d ln θ'/d ln T' → {_pm(le['temperature_limit'], le['temperature_limit_se'])}, "
-            f"d ln θ'/d ln V' → {_pm(le['beta_limit'], le['beta_limit_se'])}."
-        ),
-        Table(
-            [
-                "T' pair",
-                "T'_mid",
-                "SE(V')/V' at lower T'",
-                "expected pairs at lower T'",
-                "d ln V'/d ln T'",
-                "d ln θ'/d ln T'",
-                "d ln θ'/d ln V'",
-                "Coulomb T'/(1−T')",
-            ],
-            rows,
-        ),
-    ]
-
-
-def _eq1_limit_section(result: dict) -> list:
-    return [
-        Heading("T' → 1: eq1 against the exact limit"),
-        Paragraph("Eq1 fitted on all points (velocity-weighted)."),
-        Table(
-            [
-                "curve",
-                _S["alpha"],
-                _S["c1"],
-                f"{_S['alpha']}{_S['c1']}",
-                "μτσ²/2",
-                "ratio",
-                f"{_S['c1']} forced by the limit",
-            ],
-            [
-                [
-                    c["label"],
-                    *(number(c["eq1_limit"][k], 4) for k in ("alpha", "c1", "alpha_c1", "exact")),
-                    number(c["eq1_limit"]["ratio"], 3),
-                    number(c["eq1_limit"]["c1_forced"], 4),
-                ]
-                for c in result["curves"]
-            ],
-        ),
-    ]
-
-
-def _law_parameters(law: str, fit: dict) -> str:
-    if not fit["success"]:
-        return f"failed: {fit['reason']}"
-    if law == "eq1":
-        return f"{_S['alpha']} = {number(fit['alpha'], 4)}, {_S['c1']} = {number(fit['c1'], 4)}"
-    return (
-        f"{_S['K0']} = {number(fit['K0'], 4)}, {_S['gamma']} = {number(fit['gamma'], 4)} "
-        f"(K1 = {number(fit['K1'], 4)}, n = {number(fit['n'])})"
-    )
-
-
-def _laws_section(result: dict) -> list:
-    lo, hi = result["settings"]["window"]
-    rows = []
-    for c in result["curves"]:
-        for law in LAW_FORMULAS:
-            a, w = c["laws"][law]["all"], c["laws"][law]["window"]
-            rows.append(
-                [
-                    c["label"],
-                    law,
-                    _law_parameters(law, a["fit"]),
-                    number(a["chi2_dof"]),
-                    number(w["chi2_dof"]),
-                    _law_parameters(law, w["fit"]),
-                ]
-            )
-    return [
-        Heading("Eq1 against the law that honours both limits"),
-        Bullets(
-            [
-                f"eq1: {LAW_FORMULAS['eq1']}",
-                f"limits_law: {LAW_FORMULAS['limits_law']}",
-                f"limits_law_geometric: {LAW_FORMULAS['limits_law_geometric']}",
-                f"limits_law_sqrt: {LAW_FORMULAS['limits_law_sqrt']} (the O(T'^(1/2)) correction of the small-force events)",
-            ]
-        ),
-        Paragraph(
-            f"In the limits laws n = n_V predicted and K1 are fixed, {_S['K0']} and {_S['gamma']} fitted "
-            "(as many as eq1)."
-        ),
-        Paragraph(
-            f"χ²/dof on all points, and in the window T' ∈ [{lo}, {hi}]; then the window fits extrapolated to every "
-            "T' outside the window: (model − data)/SE, and the relative error (model − data)/data."
-        ),
-        Table(["curve", "law", "parameters (all points)", "χ²/dof all", "χ²/dof window", "parameters (window)"], rows),
-        Paragraph(
-            "Best law by χ²/dof on all points: "
-            + "; ".join(f"{c['label']}: {best_law(c)}" for c in result["curves"])
-            + "."
-        ),
-    ]
-
-
-def _extrapolation_section(c: dict) -> list:
-    T = np.asarray(c["pooled"]["T"], dtype=float)
-    fits = {law: c["laws"][law]["window"] for law in LAW_FORMULAS}
-    outside = np.asarray(fits["eq1"]["outside"], dtype=bool)
-    rows = [
-        [f"{T[i]:g}", *(f"{number(f['z'][i])} ({number(f['relative_error'][i], 2)})" for f in fits.values())]
-        for i in np.flatnonzero(outside)
-    ]
-    return [
-        Heading(f"Extrapolation outside the window: {c['label']}", 3),
-        Paragraph("(model − data)/SE, then the relative error in brackets."),
-        Table(["T'", *LAW_FORMULAS], rows),
-    ]
-
-
-def limits_document(result: dict) -> list:
-    """The limit checks (:func:`analyse_run`, arrays or lists) as a document of :mod:`stickslip.render`."""
-    return [
-        *_predicted_section(result),
-        *(block for c in result["curves"] for block in _local_exponents_section(c)),
-        *_eq1_limit_section(result),
-        *_laws_section(result),
-        *(block for c in result["curves"] for block in _extrapolation_section(c)),
-    ]
-
-
-def limits_markdown(result: dict) -> str:
-    """The limit checks as a Markdown document (result of :func:`analyse_run`, arrays or lists)."""
-    return render.markdown(limits_document(result))

@@ -31,10 +31,10 @@ from scipy import stats
 
 from .. import render
 from ..forces.tables import distribution_of
-from ..model import laws
+from ..model import asymptotics, laws
 from ..model.constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
 from ..render import Heading, Paragraph, Table, interval, number
-from . import comparison, fits_product, limits
+from . import comparison, fits_product
 
 #: Power of mu by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
 #: mu^(2 - beta) with the curve's own beta). T_yield of the free-yield fit does not scale.
@@ -279,9 +279,11 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         T = sub["T"].values.astype(float)
         stuck = np.all(sub["sliding_fraction"].values == 0, axis=1)
         expected = (
-            limits.trigger_probability(distribution, T, fluctuating) * parameters["intervals"] * sub.sizes["replica"]
+            asymptotics.trigger_probability(distribution, T, fluctuating)
+            * parameters["intervals"]
+            * sub.sizes["replica"]
         )
-        predicted = limits.predicted_yield(distribution, fluctuating)
+        predicted = asymptotics.predicted_yield(distribution, fluctuating)
         measured = float(T[stuck].max()) if stuck.any() else None
         above = T[~stuck & (T > (measured if measured is not None else -1.0))]
         first_sliding = float(above.min()) if above.size else None

@@ -54,15 +54,15 @@ Outside the simulated T' the law follows the exact limits of the package:
   :mod:`stickslip.analysis.limits`), so beyond V'_N, theta' = V'^2 + d V', d fixed by
   continuity at V'_N (monotone: dtheta'/dV' >= V'_N + theta'_N/V'_N > 0).
 * Below the first simulated T'_1, by the curve's small-force behaviour
-  (:func:`stickslip.analysis.limits.small_force_exponent`):
+  (:func:`stickslip.model.asymptotics.small_force_exponent`):
 
-  - a cut-off gives a yield T'_Y > 0 (:func:`stickslip.analysis.limits.predicted_yield`:
+  - a cut-off gives a yield T'_Y > 0 (:func:`stickslip.model.asymptotics.predicted_yield`:
     the lower end of the support with P fluctuating, 1 over its upper end
     with T fluctuating): no slip, V' = 0 exactly for T' <= T'_Y, then PCHIP
     from (T'_Y, 0) through the data (region ``no_slip``, then
     ``interpolated_below_data`` up to T'_1);
   - a small-force exponent k is known: the predicted leading power
-    V' ~ T'^n_V (:func:`stickslip.analysis.limits.predicted_exponents`) through the
+    V' ~ T'^n_V (:func:`stickslip.model.asymptotics.predicted_exponents`) through the
     first simulated point, V' = V'_1 (T'/T'_1)^n_V, and
     theta' = theta'_1 (V'/V'_1)^(n_theta/n_V) (region ``small_force_power``);
   - neither (T fluctuating with no upper cut-off, where small T' is an

@@ -47,12 +47,11 @@ def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
         <V'>(T'_C - T'): :func:`stickslip.model.laws.coulomb_limit` for unit-mean
         forces), ``yield_T`` (or None), ``velocity_exponent`` and
         ``beta_exponent`` (n_V and n_theta/n_V of
-        :func:`stickslip.analysis.limits.predicted_exponents`, or None), ``k`` and
-        ``reason`` (:func:`stickslip.analysis.limits.small_force_exponent`).
+        :func:`stickslip.model.asymptotics.predicted_exponents`, or None), ``k`` and
+        ``reason`` (:func:`stickslip.model.asymptotics.small_force_exponent`).
     """
     from ..forces.distributions import NORMALISATIONS, make_distribution
-    from ..model import laws
-    from . import limits
+    from ..model import asymptotics, laws
 
     distribution = make_distribution(spec)
     variance = distribution.variance
@@ -66,8 +65,8 @@ def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
             coulomb_T, coulomb_constant = m, laws.coulomb_limit(mu, variance, tau)
         else:
             coulomb_T, coulomb_constant = 1.0 / m, laws.coulomb_limit(mu, variance / m**3, tau)
-    small = limits.small_force_exponent(distribution, fluctuating)
-    predicted = limits.predicted_exponents(small["k"])
+    small = asymptotics.small_force_exponent(distribution, fluctuating)
+    predicted = asymptotics.predicted_exponents(small["k"])
     known = small["k"] is not None and small["yield_T"] is None
     return {
         "coulomb_T": float(coulomb_T),
@@ -353,7 +352,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "yield_T",
         ("curve",),
         stack(lambda r: num(r["limits"]["yield_T"])),
-        "T' at and below which V' = 0 exactly (the yield of a cut-off, stickslip.analysis.limits.predicted_yield; NaN: none)",
+        "T' at and below which V' = 0 exactly (the yield of a cut-off, stickslip.model.asymptotics.predicted_yield; NaN: none)",
     )
     put(
         "small_force_velocity_exponent",

@@ -1,0 +1,1 @@
+"""The reports of a run: Markdown and HTML documents built from the analysis results."""
