@@ -2,6 +2,7 @@
 
 from stickslip import provenance
 from stickslip.analysis.reconciliation import reconcile_run, run_curves
+from stickslip.reports.reconciliation import reconcile_report
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
 
 log = start_log(snakemake.log[0])
@@ -14,7 +15,7 @@ result = reconcile_run(
 )
 log.info("best reading: %s", result["headline"]["best"])
 write_json(result["summary"] | {"provenance": provenance.attributes()}, snakemake.output.json)
-write_text(result["markdown"], snakemake.output.markdown)
+write_text(reconcile_report(result), snakemake.output.markdown)
 write_text(result["csv"], snakemake.output.csv)
 result["dataset"].attrs.update(provenance.attributes())
 write_dataset(

@@ -7,8 +7,10 @@ import math
 import numpy as np
 import pytest
 
+from stickslip import render
 from stickslip.analysis import reconciliation
 from stickslip.model import laws
+from stickslip.reports import reconciliation as reconciliation_report
 
 PAPER = laws.PAPER_CONSTANTS
 MU0 = 1.0
@@ -156,7 +158,7 @@ def test_a_value_within_one_standard_error_is_named_as_such_in_the_report():
     choices = reconciliation.choice_effects(ranked, sources, laws.JOP_MU_S)
     quiet = {(c["choice"], value) for c, value, _ in reconciliation.within_one_se(choices)}
     assert ("integrator", "euler-0.1") in quiet and ("estimator", "nodes") not in quiet
-    text = reconciliation.render.markdown(reconciliation._choices_section(choices, ranked[0]))
+    text = render.markdown(reconciliation_report._choices_section(choices, ranked[0]))
     assert "## Which choices matter" in text
     euler = next(c for c in choices if c["choice"] == "integrator")["per_value"]["euler-0.1"]
     said = f"integrator euler-0.1 against exact (at most {reconciliation.number(euler['largest_in_se'], 2)} SE"
