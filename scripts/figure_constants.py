@@ -2,8 +2,9 @@
 
 from pathlib import Path
 
-from stickslip.io import read_dataset, start_log
-from stickslip.plotting import figure_constants, save_figure
+from stickslip.figures.scans import figure_constants
+from stickslip.figures.style import save_figure
+from stickslip.storage import read_dataset, start_log
 
 start_log(snakemake.log[0])
 figure = figure_constants(read_dataset(snakemake.input[0]), snakemake.wildcards.axis)

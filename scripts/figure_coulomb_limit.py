@@ -3,8 +3,9 @@
 import json
 from pathlib import Path
 
-from stickslip.io import start_log
-from stickslip.plotting import figure_coulomb_limit, save_figure
+from stickslip.figures.scans import figure_coulomb_limit
+from stickslip.figures.style import save_figure
+from stickslip.storage import start_log
 
 start_log(snakemake.log[0])
 curves = json.loads(Path(snakemake.input[0]).read_text())["coulomb_limit"]

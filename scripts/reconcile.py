@@ -1,8 +1,9 @@
 """Rule reconcile: every curve of a run under every reading, the readings ranked against the paper's constants."""
 
 from stickslip import provenance
-from stickslip.io import read_dataset, start_log, write_dataset, write_json, write_text
-from stickslip.reconcile import reconcile_run, run_curves
+from stickslip.analysis.reconciliation import reconcile_run, run_curves
+from stickslip.reports.reconciliation import reconcile_report
+from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
 
 log = start_log(snakemake.log[0])
 dataset = read_dataset(snakemake.input.dataset)
@@ -14,7 +15,7 @@ result = reconcile_run(
 )
 log.info("best reading: %s", result["headline"]["best"])
 write_json(result["summary"] | {"provenance": provenance.attributes()}, snakemake.output.json)
-write_text(result["markdown"], snakemake.output.markdown)
+write_text(reconcile_report(result), snakemake.output.markdown)
 write_text(result["csv"], snakemake.output.csv)
 result["dataset"].attrs.update(provenance.attributes())
 write_dataset(

@@ -1,4 +1,4 @@
-# An empirical force distribution (stickslip.empirical) beside the analytic
+# An empirical force distribution (stickslip.forces.empirical) beside the analytic
 # density its data were drawn from: config/data/mueth-samples.txt holds 10^4
 # raw Mueth variates (a = 3, b = 0.75, beta = 1.5; scripts/example_force_data.py,
 # seed 20240601). Small: 8 replicas x 10^6 intervals a point, nine T'

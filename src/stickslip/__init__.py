@@ -16,12 +16,12 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 
 #: The public API at the top level, ``stickslip.simulate(...)``: name -> module.
 #: Loaded on first use (PEP 562), not here: the simulation loads numba and the
-#: force families scipy, about 1 s that ``import stickslip`` (and a solver
-#: that only reads a wall law) should not pay.
+#: force families scipy, a start-up cost that ``import stickslip`` (and a
+#: solver that only reads a wall law) should not pay.
 _EXPORTS = {
-    "simulate": "simulation",
-    "WallLaw": "wall_law",
-    "make_distribution": "forces",
+    "simulate": "simulation.replicas",
+    "WallLaw": "analysis.wall_law",
+    "make_distribution": "forces.distributions",
 }
 
 __all__ = ["WallLaw", "__version__", "make_distribution", "simulate"]

@@ -8,7 +8,7 @@ import pytest
 import yaml
 from runs import REPO
 
-from stickslip.configuration import ConfigError, check_runs
+from stickslip.workflow.configuration import ConfigError, check_runs
 
 BASE = yaml.safe_load((REPO / "config/config.yaml").read_text())
 

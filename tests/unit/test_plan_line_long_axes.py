@@ -7,8 +7,8 @@ import copy
 import yaml
 from runs import REPO
 
-from stickslip.configuration import check_runs
-from stickslip.grid import DESCRIBED_VALUES
+from stickslip.simulation.grid import DESCRIBED_VALUES
+from stickslip.workflow.configuration import check_runs
 
 BASE = yaml.safe_load((REPO / "config/config.yaml").read_text())
 

@@ -10,9 +10,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import laws, plotting, summary
-from stickslip.constants import REPORTED
-from stickslip.datasets import add_pooled_statistics
+from stickslip.analysis import summary
+from stickslip.figures import scans, style
+from stickslip.model import laws
+from stickslip.model.constants import REPORTED
+from stickslip.products.datasets import add_pooled_statistics
 
 CUT = {"family": "mueth", "truncate": [0.5, None]}
 
@@ -109,7 +111,7 @@ def test_coulomb_limit_extrapolates_to_the_exact_value():
     gap = 1 - T
     rng = np.random.default_rng(0)
     V = (limit / gap - 0.2)[:, None] * (1 + 0.01 * rng.standard_normal((T.size, 8)))
-    (curve,) = summary.coulomb_limit(_run(T, V, mu=mu, variance=variance))
+    (curve,) = summary.coulomb_limit_checks(_run(T, V, mu=mu, variance=variance))
     assert curve["limit"] == limit and curve["T_max"] == 0.99
     assert curve["extrapolated"]["n_points"] == 5 and curve["limit_inside_ci"]
     assert curve["extrapolated"]["slope"] == pytest.approx(-0.2, rel=0.2)
@@ -125,9 +127,9 @@ def test_figure_constants_draws_one_series_per_value_of_another_axis(tmp_path):
         {"estimate": (dims, estimate), "ci_low": (dims, 0.9 * estimate), "ci_high": (dims, 1.1 * estimate)},
         coords={"distribution": ["mueth", "exponential", "uniform"], "fluctuating": ["P", "T"], "constant": names},
     )
-    fig = plotting.figure_constants(table, "distribution")
+    fig = scans.figure_constants(table, "distribution")
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert sorted(labels) == ["fluctuating=P", "fluctuating=T", "paper"]
     assert len(fig.axes[0].containers) == 2
-    pdf, png = plotting.save_figure(fig, tmp_path / "constants")
+    pdf, png = style.save_figure(fig, tmp_path / "constants")
     assert png.read_bytes()[:4] == b"\x89PNG" and pdf.read_bytes()[:4] == b"%PDF"

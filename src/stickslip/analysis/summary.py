@@ -1,0 +1,724 @@
+"""Scan summaries: the fitted constants along a run's axes, and the paper's claims a scan can test.
+
+A run (:mod:`stickslip.simulation.grid`) with several curves is a scan. Its summary holds
+
+* the primary estimate and 95 % interval of every constant of every curve
+  (:func:`constants_table`), and how each moves along each scan axis
+  (:func:`axis_trends`);
+* along ``mu``: the scaling check (:func:`mu_scaling`). V'/mu does not depend
+  on mu, so alpha and beta stay, c1 and lambda/d (free yield) scale as mu and
+  c2 as mu^(2 - beta);
+* for truncated forces: the yield stress (:func:`yield_check`), the measured
+  largest T' without any sliding against the cut-off's prediction;
+* near T' = 1: the Coulomb limit (:func:`coulomb_limit_checks`),
+  <V'>(1 - T') -> mu tau sigma^2 / 2.
+
+Everything is in the paper's reduced units (dimensionless, units "1").
+
+Every check of a scan comes with its section of the report
+(:func:`summary_document`), one pair per check.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+
+import numpy as np
+import xarray as xr
+from scipy import stats
+
+from .. import render
+from ..forces.tables import distribution_of
+from ..model import asymptotics, laws
+from ..model.constants import CONSTANTS, REPORTED, SYMBOLS, TWO_MINUS_BETA
+from ..render import Heading, Paragraph, Table, interval, number
+from . import comparison, fits_product
+
+#: Power of mu by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
+#: mu^(2 - beta) with the curve's own beta). T_yield of the free-yield fit does not scale.
+MU_SCALING = {name: CONSTANTS[name].mu_power for name in REPORTED if CONSTANTS[name].mu_power is not None}
+
+#: T' range, as 1 - T' <= COULOMB_WINDOW, of the line extrapolated to T' = 1.
+COULOMB_WINDOW = 0.05
+
+#: A point counts as "should slide" when the expected number of force nodes
+#: able to start a slide is at least this (the chance of none is e^-10).
+MIN_EXPECTED_TRIGGERS = 10.0
+
+_LEVEL = 0.95
+
+#: Largest relative spread of a mu-scaled constant for the scaling to hold.
+#: On common forces V'/mu does not depend on mu exactly, so the scaled
+#: constants differ only by the fits' convergence (about 1e-9 measured);
+#: overlapping 95 % intervals would be a far weaker test.
+MU_SCALING_TOLERANCE = 1e-6
+
+
+def _combinations(ds, dims: list[str]) -> list[dict]:
+    """Every combination of the coordinate values of ``dims`` ([{}] when there are none)."""
+    return [dict(zip(dims, combo)) for combo in itertools.product(*(ds[d].values.tolist() for d in dims))]
+
+
+def _label(selection: dict) -> str:
+    return comparison.curve_label(selection) or "all"
+
+
+# -- constants along the scan ---------------------------------------------------
+
+
+def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
+    """Primary estimate and 95 % interval of every constant, on the run's curve dimensions.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset (:func:`stickslip.products.datasets.combine_points`).
+    fits : xarray.Dataset
+        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims (curve dimensions of ``ds`` in its order, ``constant``);
+        variables ``estimate``, ``ci_low``, ``ci_high`` (dimensionless, NaN
+        where a fit failed); the curve coordinates with their attributes, and
+        ``distribution_variance`` when ``distribution`` is a dimension.
+    """
+    dims = comparison.curve_dims(ds)
+    index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
+    shape = [ds.sizes[d] for d in dims] + [len(REPORTED)]
+    arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
+    for selection in comparison.curve_selections(ds):
+        where = tuple(index[d][selection[d]] for d in dims)
+        fit = fits_product.curve_fit(fits, selection)
+        for j, name in enumerate(REPORTED):
+            for key, array in arrays.items():
+                array[where + (j,)] = fits_product.estimate_of(fit, name, key=key)
+    first = fits_product.curve_fit(fits, comparison.curve_selections(ds)[0])
+    conventions = {name: str(first["primary_convention"].sel(constant=name).values) for name in REPORTED}
+    long_names = {
+        "estimate": "primary point estimate of the constant",
+        "ci_low": "lower bound of the 95 % replica-bootstrap interval",
+        "ci_high": "upper bound of the 95 % replica-bootstrap interval",
+    }
+    all_dims = [*dims, "constant"]
+    coords = {d: (d, ds[d].values, dict(ds[d].attrs)) for d in dims}
+    coords["constant"] = ("constant", np.array(REPORTED), {"long_name": "fitted constant"})
+    if "distribution" in dims:
+        coords["distribution_variance"] = (
+            "distribution",
+            ds["distribution_variance"].values,
+            dict(ds["distribution_variance"].attrs),
+        )
+    return xr.Dataset(
+        {k: (all_dims, v, {"long_name": long_names[k], "units": "1"}) for k, v in arrays.items()},
+        coords=coords,
+        attrs={
+            "title": f"fitted constants along the scan {ds.attrs.get('run', '')!r}",
+            "run": ds.attrs.get("run", ""),
+            "conventions": json.dumps(conventions),
+        },
+    )
+
+
+def _spread(estimate, low, high) -> dict:
+    """Range of estimates and whether all their intervals share a value."""
+    ok = np.isfinite(estimate)
+    if not ok.any():
+        return {"min": math.nan, "max": math.nan, "relative_spread": math.nan, "intervals_overlap": None, "n": 0}
+    e = estimate[ok]
+    lo, hi = low[ok], high[ok]
+    # A failed fit leaves nothing to compare: no verdict rather than one from the survivors.
+    complete = ok.all() and np.all(np.isfinite(lo) & np.isfinite(hi))
+    overlap = bool(np.max(lo) <= np.min(hi)) if complete else None
+    mean = float(np.mean(e))
+    return {
+        "min": float(e.min()),
+        "max": float(e.max()),
+        "relative_spread": float((e.max() - e.min()) / abs(mean)) if mean != 0 else math.nan,
+        "intervals_overlap": overlap,
+        "n": int(ok.sum()),
+    }
+
+
+def axis_trends(table: xr.Dataset) -> list[dict]:
+    """How each constant moves along each scan axis, the other axes held.
+
+    Parameters
+    ----------
+    table : xarray.Dataset
+        :func:`constants_table`.
+
+    Returns
+    -------
+    list of dict
+        One per (axis, values of the other axes, constant): ``axis``, ``at``
+        (the other axes' values), ``constant``, ``values`` (estimates along
+        the axis), ``min``, ``max``, ``relative_spread`` ((max - min)/|mean|),
+        ``intervals_overlap`` (all 95 % intervals share a value: the constant
+        is constant along the axis within its intervals; None if an interval
+        is missing) and ``n`` (finite estimates).
+    """
+    dims = [d for d in table["estimate"].dims if d != "constant"]
+    rows = []
+    for axis in dims:
+        others = [d for d in dims if d != axis]
+        for at in _combinations(table, others):
+            sub = table.sel(at)
+            for name in REPORTED:
+                one = sub.sel(constant=name).transpose(axis)
+                estimate, low, high = (one[k].values for k in ("estimate", "ci_low", "ci_high"))
+                rows.append(
+                    {
+                        "axis": axis,
+                        "at": at,
+                        "constant": name,
+                        "values": estimate.tolist(),
+                        **_spread(estimate, low, high),
+                    }
+                )
+    return rows
+
+
+# -- mu scaling -----------------------------------------------------------------
+
+
+def mu_scaling(table: xr.Dataset) -> dict | None:
+    """Check that alpha, beta, c1/mu, c2/mu^(2-beta) and (lambda/d)/mu do not depend on mu.
+
+    Parameters
+    ----------
+    table : xarray.Dataset
+        :func:`constants_table` of a run with ``mu`` among its dimensions.
+
+    Returns
+    -------
+    dict or None
+        None without a ``mu`` dimension. Otherwise ``groups``: one per
+        combination of the other axes, with ``at``, ``mu`` and per constant
+        the ``scaling`` power, the ``scaled`` estimates and intervals (each
+        divided by mu to its power, c2 by mu^(2 - beta) with the curve's
+        point estimate of beta, so c2's scaled interval leaves out beta's own
+        uncertainty), their ``relative_spread`` and ``intervals_overlap``, and
+        ``holds`` (every scaled constant is finite at every mu and its
+        relative spread is at most ``MU_SCALING_TOLERANCE``); ``holds`` of all
+        groups; ``max_relative_spread`` over all.
+    """
+    if "mu" not in table["estimate"].dims:
+        return None
+    others = [d for d in table["estimate"].dims if d not in ("mu", "constant")]
+    groups = []
+    for at in _combinations(table, others):
+        sub = table.sel(at).transpose("mu", "constant")
+        mu = sub["mu"].values.astype(float)
+        beta = sub["estimate"].sel(constant="beta").values
+        quantities = {}
+        for name, power in MU_SCALING.items():
+            exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(mu.shape, float(power))
+            factor = mu**exponent
+            scaled = {k: sub[k].sel(constant=name).values / factor for k in ("estimate", "ci_low", "ci_high")}
+            quantities[name] = {
+                "scaling": CONSTANTS[name].mu_scaling,
+                "scaled": scaled["estimate"].tolist(),
+                "ci_low": scaled["ci_low"].tolist(),
+                "ci_high": scaled["ci_high"].tolist(),
+                **_spread(scaled["estimate"], scaled["ci_low"], scaled["ci_high"]),
+            }
+        holds = all(q["n"] == mu.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values())
+        groups.append({"at": at, "mu": mu.tolist(), "quantities": quantities, "holds": holds})
+    spreads = [q["relative_spread"] for g in groups for q in g["quantities"].values()]
+    return {
+        "groups": groups,
+        "holds": all(g["holds"] for g in groups),
+        "max_relative_spread": float(np.nanmax(spreads)) if np.any(np.isfinite(spreads)) else math.nan,
+    }
+
+
+# -- yield stress from a cut-off ---------------------------------------------------
+
+
+def _curve_distribution(sub: xr.Dataset):
+    return distribution_of(sub)
+
+
+def yield_check(ds: xr.Dataset) -> list[dict]:
+    """Measured against predicted yield T' for every curve of a run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset (needs ``sliding_fraction`` and ``distribution_spec``).
+
+    Returns
+    -------
+    list of dict
+        One per curve: ``label``, ``selection``, ``fluctuating``, ``support``
+        (of the node force, final units), ``predicted_yield``,
+        ``measured_yield`` (largest T' of the grid at which no replica ever
+        slid, i.e. V' = 0 exactly; None if it slid at every T'),
+        ``first_sliding`` (smallest T' above it that slid; None if none),
+        ``agrees`` (measured_yield <= predicted < first_sliding, with
+        measured_yield = 0 when None), ``stuck_below_prediction`` (no
+        sliding at any T' < predicted: the exact claim),
+        ``expected_triggers`` (per T': nodes able to start a slide expected
+        in the averaged intervals of all replicas), ``should_slide_but_stuck``
+        (T' without sliding although at least MIN_EXPECTED_TRIGGERS such
+        nodes were expected), ``verdict`` ("agrees"; "pseudo-yield (finite
+        sample)" when the particle stayed stuck above the prediction only
+        where hardly any node could start a slide; "disagrees"), ``T`` and
+        ``stuck`` (per T').
+    """
+    rows = []
+    for selection in comparison.curve_selections(ds):
+        sub = comparison.curve_data(ds, selection)
+        parameters = comparison.curve_parameters(ds, selection)
+        distribution = _curve_distribution(sub)
+        fluctuating = parameters["fluctuating"]
+        T = sub["T"].values.astype(float)
+        stuck = np.all(sub["sliding_fraction"].values == 0, axis=1)
+        expected = (
+            asymptotics.trigger_probability(distribution, T, fluctuating)
+            * parameters["intervals"]
+            * sub.sizes["replica"]
+        )
+        predicted = asymptotics.predicted_yield(distribution, fluctuating)
+        measured = float(T[stuck].max()) if stuck.any() else None
+        above = T[~stuck & (T > (measured if measured is not None else -1.0))]
+        first_sliding = float(above.min()) if above.size else None
+        lower = 0.0 if measured is None else measured
+        upper = math.inf if first_sliding is None else first_sliding
+        agrees = lower <= predicted < upper
+        below = T < predicted
+        stuck_below = bool(np.all(stuck[below])) if below.any() else None  # nothing below to test
+        should_slide = T[stuck & (expected >= MIN_EXPECTED_TRIGGERS)]
+        if agrees:
+            verdict = "agrees"
+        elif stuck_below is not False and should_slide.size == 0:
+            verdict = "pseudo-yield (finite sample)"
+        else:
+            verdict = "disagrees"
+        rows.append(
+            {
+                "label": _label(selection),
+                "selection": selection,
+                "fluctuating": fluctuating,
+                "support": [float(v) for v in distribution.support],
+                "predicted_yield": predicted,
+                "measured_yield": measured,
+                "first_sliding": first_sliding,
+                "agrees": bool(agrees),
+                "verdict": verdict,
+                "stuck_below_prediction": stuck_below,
+                "should_slide_but_stuck": [float(t) for t in should_slide],
+                "expected_triggers": expected.tolist(),
+                "T": T.tolist(),
+                "stuck": stuck.tolist(),
+            }
+        )
+    return rows
+
+
+# -- Coulomb limit ------------------------------------------------------------------
+
+
+def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
+    """<V'>(1 - T') of every curve against its exact T' -> 1 limit.
+
+    Besides the value at the largest T', the curve is extrapolated to T' = 1
+    by a straight line in 1 - T' through the points with 1 - T' <= window
+    (the leading correction to the limit is linear in 1 - T'). The line is
+    fitted to each replica (a replica is a whole curve: its points share the
+    forces), so the pooled intercept is the mean of the replicas' and its
+    interval comes from their spread (Student t, 95 %).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset (needs ``distribution_variance``).
+    window : float
+        Largest 1 - T' used by the extrapolation.
+
+    Returns
+    -------
+    list of dict
+        One per curve, with the keys :func:`stickslip.figures.scans.figure_coulomb_limit`
+        takes (``label``, ``T``, ``V``, ``V_se``, ``limit``) and
+        ``selection``, ``variance``, ``product`` and ``product_se``
+        (<V'>(1 - T') per T'), ``T_max``, ``product_at_T_max``,
+        ``product_se_at_T_max``, ``relative_deviation_at_T_max``
+        ((product - limit)/limit), ``extrapolated`` (``estimate``,
+        ``ci_low``, ``ci_high``, ``slope``, ``n_points``, ``window``; NaN with
+        fewer than two points) and ``limit_inside_ci``.
+    """
+    out = []
+    for selection in comparison.curve_selections(ds):
+        sub = comparison.curve_data(ds, selection)
+        parameters = comparison.curve_parameters(ds, selection)
+        variance = float(sub["distribution_variance"])
+        limit = laws.coulomb_limit(parameters["mu"], variance, parameters["tau"])
+        T = sub["T"].values.astype(float)
+        gap = 1.0 - T
+        V = sub["velocity_mean_pooled"].values
+        V_se = sub["velocity_mean_se"].values
+        near = gap <= window + 1e-12
+        extrapolated = {
+            "estimate": math.nan,
+            "ci_low": math.nan,
+            "ci_high": math.nan,
+            "slope": math.nan,
+            "n_points": int(near.sum()),
+            "window": window,
+        }
+        if near.sum() >= 2:
+            per_replica = sub["velocity_mean"].values[near] * gap[near, None]  # (T, replica)
+            design = np.column_stack((np.ones(near.sum()), gap[near]))
+            (intercepts, slopes), *_ = np.linalg.lstsq(design, per_replica, rcond=None)
+            R = intercepts.size
+            estimate = float(intercepts.mean())
+            half = float(stats.t.ppf(0.5 + _LEVEL / 2, R - 1) * intercepts.std(ddof=1) / math.sqrt(R))
+            extrapolated.update(
+                estimate=estimate, ci_low=estimate - half, ci_high=estimate + half, slope=float(slopes.mean())
+            )
+        last = int(np.argmax(T))
+        out.append(
+            {
+                "label": _label(selection),
+                "selection": selection,
+                "T": T.tolist(),
+                "V": V.tolist(),
+                "V_se": V_se.tolist(),
+                "limit": limit,
+                "variance": variance,
+                "product": (V * gap).tolist(),
+                "product_se": (V_se * gap).tolist(),
+                "T_max": float(T[last]),
+                "product_at_T_max": float(V[last] * gap[last]),
+                "product_se_at_T_max": float(V_se[last] * gap[last]),
+                "relative_deviation_at_T_max": float((V[last] * gap[last] - limit) / limit),
+                "extrapolated": extrapolated,
+                "limit_inside_ci": (
+                    bool(extrapolated["ci_low"] <= limit <= extrapolated["ci_high"])
+                    if np.isfinite(extrapolated["ci_low"]) and np.isfinite(extrapolated["ci_high"])
+                    else None  # too few points near T' = 1, or one replica: nothing tested
+                ),
+            }
+        )
+    return out
+
+
+# -- the whole summary ------------------------------------------------------------------
+
+
+def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -> dict:
+    """Everything the summary of a run reports, JSON-serialisable.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Run dataset.
+    fits : xarray.Dataset
+        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+    table : xarray.Dataset
+        :func:`constants_table` of the run.
+    coulomb : bool
+        Include the Coulomb-limit comparison (config ``summary.coulomb_limit``).
+
+    Returns
+    -------
+    dict
+        ``run``, ``description``, ``curve_dims``, ``constants`` (names,
+        primary conventions and, per curve, estimate and interval of each),
+        ``trends`` (:func:`axis_trends`), ``mu_scaling`` (:func:`mu_scaling`
+        or None), ``yield`` (:func:`yield_check`; None when no curve has a
+        predicted yield or a T' without sliding) and ``coulomb_limit``
+        (:func:`coulomb_limit_checks` or None).
+    """
+    curves = []
+    for selection in comparison.curve_selections(ds):
+        fit = fits_product.curve_fit(fits, selection)
+        curves.append(
+            {
+                "label": _label(selection),
+                "selection": selection,
+                "values": {
+                    name: {k: fits_product.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
+                    for name in REPORTED
+                },
+                "goodness": fits_product.goodness_from_dataset(fit),
+            }
+        )
+    yields = yield_check(ds)
+    if not any(r["predicted_yield"] > 0 or r["measured_yield"] is not None for r in yields):
+        yields = None
+    return {
+        "run": ds.attrs.get("run", ""),
+        "description": ds.attrs.get("description", ""),
+        "curve_dims": comparison.curve_dims(ds),
+        "constants": {
+            "names": list(REPORTED),
+            "conventions": json.loads(table.attrs["conventions"]),
+            "curves": curves,
+        },
+        "trends": axis_trends(table),
+        "mu_scaling": mu_scaling(table),
+        "yield": yields,
+        "coulomb_limit": coulomb_limit_checks(ds) if coulomb else None,
+    }
+
+
+# -- the document (Markdown and HTML through stickslip.render) -------------------------
+
+#: The primary convention of each law, whose goodness of fit the summary reports.
+GOODNESS_CONVENTIONS = ("velocity-weighted", "temperature-weighted", "navier-free-yield", "navier-fixed-yield")
+
+
+def _cell(x, digits: int = 4) -> str:
+    """A number in a summary table (4 significant digits unless said)."""
+    return number(x, digits)
+
+
+def _goodness_cell(goodness) -> str:
+    chi2_dof = goodness["chi2_dof"] if goodness else math.nan
+    if not np.isfinite(chi2_dof):
+        return "–"
+    return f"{_cell(chi2_dof, 3)} ({_cell(100 * goodness['max_relative_deviation'], 3)} %)"
+
+
+def _yes(flag) -> str:
+    return "–" if flag is None else ("yes" if flag else "**no**")
+
+
+def _curve_cells(curve: dict, dims: list[str]) -> list[str]:
+    """The first cells of a per-curve row: its coordinates, or its label when the run has one curve."""
+    return [*(str(curve["selection"][d]) for d in dims), *([] if dims else [curve["label"]])]
+
+
+def _constants_section(summary: dict) -> list:
+    names = summary["constants"]["names"]
+    conventions = summary["constants"]["conventions"]
+    dims = summary["curve_dims"]
+    return [
+        Heading("Fitted constants along the scan"),
+        Paragraph(
+            "Primary estimate of each constant with its 95 % replica-bootstrap interval, one row per curve. "
+            "Conventions: "
+            + "; ".join(f"{SYMBOLS[n]}: {conventions[n]}" for n in names)
+            + f". {SYMBOLS['T_yield']} is the yield stress of the free-yield Navier fit."
+        ),
+        Table(
+            [*(dims or ["curve"]), *(SYMBOLS[n] for n in names)],
+            [
+                [
+                    *_curve_cells(c, dims),
+                    *(interval(*(c["values"][n][k] for k in ("estimate", "ci_low", "ci_high"))) for n in names),
+                ]
+                for c in summary["constants"]["curves"]
+            ],
+        ),
+    ]
+
+
+def _goodness_section(summary: dict) -> list:
+    curves = summary["constants"]["curves"]
+    dims = summary["curve_dims"]
+    conventions = [c for c in GOODNESS_CONVENTIONS if any(c in curve.get("goodness", {}) for curve in curves)]
+    if not conventions:
+        return []
+    return [
+        Heading("Goodness of fit"),
+        Paragraph(
+            "χ²/dof of each law in its data space (residual/SE; eq1 and the Navier laws in ⟨V'⟩, eq2 in θ'), "
+            "and in brackets the largest relative deviation from a fitted point. The T' points of a curve share "
+            "their forces, so χ² is not χ²-distributed; χ²/dof ≫ 1 with a deviation of a few per cent means "
+            "a law that fails statistically but fits within those per cent."
+        ),
+        Table(
+            [*(dims or ["curve"]), *conventions],
+            [
+                [*_curve_cells(c, dims), *(_goodness_cell(c.get("goodness", {}).get(conv)) for conv in conventions)]
+                for c in curves
+            ],
+        ),
+    ]
+
+
+def _trends_section(summary: dict) -> list:
+    if not summary["trends"]:
+        return []
+    return [
+        Heading("How each constant moves along each axis"),
+        Paragraph(
+            "Range of the estimates along one axis with the others held; relative spread = (max − min)/|mean|. "
+            "**no** in the last column: the 95 % intervals do not all share a value, so the constant changes "
+            "along the axis beyond its uncertainty."
+        ),
+        Table(
+            ["axis", "at", "constant", "min", "max", "relative spread", "constant within intervals?"],
+            [
+                [
+                    t["axis"],
+                    _label(t["at"]),
+                    SYMBOLS[t["constant"]],
+                    _cell(t["min"]),
+                    _cell(t["max"]),
+                    _cell(t["relative_spread"], 3),
+                    _yes(t["intervals_overlap"]),
+                ]
+                for t in summary["trends"]
+            ],
+        ),
+    ]
+
+
+def _mu_scaling_section(scaling: dict | None) -> list:
+    if scaling is None:
+        return []
+    rows = []
+    for group in scaling["groups"]:
+        for name, q in group["quantities"].items():
+            rows.append(
+                [
+                    _label(group["at"]),
+                    CONSTANTS[name].scaled_symbol,
+                    *(interval(e, lo, hi) for e, lo, hi in zip(q["scaled"], q["ci_low"], q["ci_high"])),
+                    _cell(q["relative_spread"], 3),
+                    _yes(q["intervals_overlap"]),
+                ]
+            )
+    mus = scaling["groups"][0]["mu"]
+    sym = SYMBOLS
+    return [
+        Heading("Scaling with μ"),
+        Paragraph(
+            f"V'/μ does not depend on μ (and a replica's forces do not either), so {sym['alpha']} and {sym['beta']} "
+            f"should stay and {sym['c1']}, {sym['slip_length']} (free yield) and {sym['c2']} scale as μ, μ and "
+            f"μ^(2−{sym['beta']}). Each constant divided by its power of μ, with its interval ({sym['c2']}'s scaled "
+            f"at the point {sym['beta']}). As the identity is exact on "
+            "common forces, the check holds when every scaled constant's relative spread along μ is at most "
+            f"{MU_SCALING_TOLERANCE:g}."
+        ),
+        Paragraph(
+            f"**Scaling {'holds' if scaling['holds'] else 'FAILS'}**; largest relative spread of a scaled "
+            f"constant along μ: {_cell(scaling['max_relative_spread'], 3)}."
+        ),
+        Table(["at", "scaled constant", *(f"μ = {m:g}" for m in mus), "relative spread", "intervals overlap?"], rows),
+    ]
+
+
+def _yield_section(yields: list | None) -> list:
+    if yields is None:
+        return []
+    rows = []
+    for r in yields:
+        measured_index = r["T"].index(r["measured_yield"]) if r["measured_yield"] is not None else None
+        expected = r["expected_triggers"][measured_index] if measured_index is not None else None
+        rows.append(
+            [
+                r["label"],
+                f"[{_cell(r['support'][0])}, {_cell(r['support'][1])}]",
+                _cell(r["predicted_yield"]),
+                _cell(r["measured_yield"]),
+                _cell(r["first_sliding"]),
+                r["verdict"] if r["verdict"] != "disagrees" else "**disagrees**",
+                _yes(r["stuck_below_prediction"]),
+                _cell(expected, 3),
+            ]
+        )
+    return [
+        Heading("Yield stress from a cut-off"),
+        Paragraph(
+            "A stuck particle restarts only when a force node has P' < T' (P fluctuating) or X > 1/T' "
+            "(T fluctuating, T'(t) = T' X): the force is linear between nodes. A lower cut-off of P' (or an "
+            "upper one of X) therefore gives V' = 0 exactly for T' below the predicted yield (support in final "
+            "units). Measured yield: the largest T' of the grid at which no replica slid at all; first sliding: "
+            "the next T' that slid. The prediction agrees when it lies between the two; a pseudo-yield is a "
+            "measured yield above the prediction where the sample held hardly any node able to start a slide."
+        ),
+        Paragraph(
+            "Expected trigger nodes: how many nodes able to start a slide the averaged intervals of all "
+            "replicas should hold at the measured yield; far below 1, the particle stays stuck by chance of "
+            "the finite sample (a pseudo-yield from the fast-decaying tail), not because of a cut-off."
+        ),
+        Table(
+            [
+                "curve",
+                "support of the node force",
+                "predicted yield T'",
+                "measured yield T'",
+                "first sliding T'",
+                "verdict",
+                "V' = 0 below prediction?",
+                "expected trigger nodes at the measured yield",
+            ],
+            rows,
+        ),
+    ]
+
+
+def _coulomb_section(coulomb: list | None) -> list:
+    if coulomb is None:
+        return []
+    window = coulomb[0]["extrapolated"]["window"] if coulomb else COULOMB_WINDOW
+    table = Table(
+        [
+            "curve",
+            "σ²",
+            "limit μτσ²/2",
+            "T' max",
+            "⟨V'⟩(1 − T') at T' max",
+            "deviation",
+            "extrapolated to T' = 1",
+            "limit inside?",
+        ],
+        [
+            [
+                c["label"],
+                _cell(c["variance"]),
+                _cell(c["limit"]),
+                _cell(c["T_max"]),
+                f"{_cell(c['product_at_T_max'])} ± {_cell(c['product_se_at_T_max'], 2)}",
+                f"{c['relative_deviation_at_T_max']:+.2%}",
+                interval(*(c["extrapolated"][k] for k in ("estimate", "ci_low", "ci_high"))),
+                _yes(c["limit_inside_ci"]),
+            ]
+            for c in coulomb
+        ],
+    )
+    return [
+        Heading("Coulomb limit"),
+        Paragraph(
+            "For T' → 1, ⟨V'⟩(1 − T') → μτσ²/2 (a reflected random walk; σ² the variance of the node force). "
+            f"Extrapolated: a straight line in 1 − T' through the points with 1 − T' ≤ {window:g}, fitted per "
+            "replica, its intercept with a 95 % interval from the replicas' spread."
+        ),
+        *([table] if coulomb else []),
+    ]
+
+
+def summary_document(summary: dict) -> list:
+    """The summary (:func:`summarize`) as a document of :mod:`stickslip.render`."""
+    return [
+        Heading(f"Scan summary: {summary['run']}", 1),
+        *([Paragraph(summary["description"].strip(), plain=True)] if summary["description"] else []),
+        Paragraph(
+            f"Curves: {len(summary['constants']['curves'])}; scan axes: {', '.join(summary['curve_dims']) or 'none'}."
+        ),
+        *_constants_section(summary),
+        *_goodness_section(summary),
+        *_trends_section(summary),
+        *_mu_scaling_section(summary["mu_scaling"]),
+        *_yield_section(summary["yield"]),
+        *_coulomb_section(summary["coulomb_limit"]),
+    ]
+
+
+def summary_markdown(summary: dict) -> str:
+    """The summary as a Markdown document."""
+    return render.markdown(summary_document(summary))
+
+
+def summary_html(summary: dict) -> str:
+    """The summary as a small standalone HTML page (for the Snakemake report), every value escaped."""
+    return render.html(summary_document(summary), "Scan summary")

@@ -1,0 +1,263 @@
+"""Checksums of the simulated points, so that a damaged point is found and re-simulated.
+
+A point file (``results/points/.../T<T'>.nc``) is the expensive, cached part
+of every run. Each is written with a checksum beside it, ``T<T'>.nc.sha256``
+(the ``sha256sum`` format, so ``sha256sum -c`` checks it too, plus its size
+in bytes and the code digest of what simulated it on comment lines). Where
+the pipeline plans a run, it compares the sizes (a stat per point: a
+truncated file is found before any job) and the code digests (a point that
+older simulation code wrote is simulated again: :func:`to_simulate`); where
+it reads points, it compares the sha256. ``stickslip verify`` does both for a
+whole results folder and, with ``--remove``, deletes damaged points so that
+the next run re-simulates them.
+
+A checksum proves that a file is the one written, not that it is the point
+its name says: a point moved or copied to another point's name, its checksum
+recomputed, passes. Where the sha256 is compared, so are the parameters the
+point recorded (its T' and mu, its attributes) with those its path names.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..storage import write_text
+
+#: What a damaged point's error tells the user to do.
+REMEDY = "remove it (stickslip verify --remove results, or delete the file) and rerun: Snakemake re-simulates it"
+
+
+class CorruptPoint(ValueError):
+    """A point file that does not match the checksum recorded when it was written."""
+
+
+def checksum_path(point) -> Path:
+    """The checksum file of a point: its path with ``.sha256`` appended."""
+    return Path(f"{point}.sha256")
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def write_checksum(point, code: str | None = None) -> Path:
+    """Record the sha256 and size of a finished point file beside it; returns the checksum file.
+
+    Parameters
+    ----------
+    point : str or Path
+        The point file, written and closed.
+    code : str, optional
+        The code digest of what simulated it
+        (:func:`stickslip.provenance.code_digest` of the simulate script): a
+        point whose recorded digest is not the current one is stale.
+    """
+    point = Path(point)
+    target = checksum_path(point)
+    code_line = "" if code is None else f"# code {code}\n"
+    write_text(f"# bytes {point.stat().st_size}\n{code_line}{_sha256(point)}  {point.name}\n", target)
+    return target
+
+
+@dataclass(frozen=True)
+class Recorded:
+    """The checksum recorded for a point: its sha256 (hex), size (bytes) and producer's code digest (or None)."""
+
+    sha256: str
+    size: int
+    code: str | None = None
+
+
+def recorded(point) -> Recorded:
+    """Read a point's checksum file; ``CorruptPoint`` if it is missing or unreadable."""
+    target = checksum_path(point)
+    try:
+        lines = target.read_text().splitlines()
+        comments = dict(line[2:].split(" ", 1) for line in lines if line.startswith("# "))
+        (sum_line,) = [line for line in lines if not line.startswith("#")]
+        size = int(comments["bytes"])
+        sha256, name = sum_line.split("  ", 1)
+    except (OSError, ValueError, KeyError) as error:
+        raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {REMEDY}") from error
+    if name != Path(point).name or len(sha256) != 64:
+        raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {REMEDY}")
+    return Recorded(sha256, size, comments.get("code"))
+
+
+def damage(point, *, full: bool = True) -> str | None:
+    """What is wrong with a point file, or None if it matches its checksum (and, in full, its name).
+
+    Parameters
+    ----------
+    point : str or Path
+        The point file.
+    full : bool
+        Compare the sha256 (reads the file) and the recorded parameters with
+        those its path names (:func:`misnamed`); otherwise only the size
+        (one stat).
+    """
+    point = Path(point)
+    try:
+        expected = recorded(point)
+    except CorruptPoint as error:
+        return str(error)
+    problem = _size_damage(point, expected)
+    if problem is not None:
+        return problem
+    if full and _sha256(point) != expected.sha256:
+        return f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
+    return misnamed(point) if full else None
+
+
+def _size_damage(point: Path, expected: Recorded) -> str | None:
+    """How a point file's size differs from the recorded one, or None."""
+    try:
+        size = point.stat().st_size
+    except OSError as error:
+        return f"{point}: cannot be read ({error})"
+    if size != expected.size:
+        return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {REMEDY}"
+    return None
+
+
+@functools.lru_cache(maxsize=64)
+def _distribution_id(spec_json: str, results: str) -> str:
+    """The distribution id of a point's recorded spec; a compact spec's table is read from ``results/tables``."""
+    from ..forces.distributions import make_distribution
+    from ..forces.tables import read_tables, table_path
+    from ..simulation.grid import distribution_id
+
+    spec = json.loads(spec_json)
+    stored = table_path(spec, results) if isinstance(spec, dict) else None
+    tables = None if stored is None else read_tables([stored])
+    return distribution_id(make_distribution(spec, tables=tables))
+
+
+def _recorded_parameters(point: Path) -> dict:
+    """The parameters a point file recorded, on the fields of :class:`stickslip.simulation.grid.Point`."""
+    import netCDF4
+
+    with netCDF4.Dataset(point) as nc:
+        attrs = {name: nc.getncattr(name) for name in nc.ncattrs()}
+        T = [float(value) for value in nc["T"][:]]
+        mu = float(nc["mu"][...])
+    return {
+        # A point is <results>/points/<distribution>/<curve>/T<T'>.nc: its tables are in <results>/tables.
+        "distribution": _distribution_id(attrs["distribution"], str(point.parents[3])),
+        "fluctuating": str(attrs["fluctuating_force"]),
+        "integrator": str(attrs["integrator"]),
+        "tau": float(attrs["tau"]),
+        "mu": mu,
+        "intervals": int(attrs["intervals"]),
+        "burn_in": int(attrs["burn_in"]),
+        "replicas": int(attrs["replicas"]),
+        "seed": int(attrs["seed"]),
+        "T": T[0] if len(T) == 1 else T,
+        # As on the points: written only for a stream other than 1 (forces.UNMARKED_STREAM).
+        "stream": int(attrs.get("force_stream", 1)),
+    }
+
+
+def misnamed(point) -> str | None:
+    """How a point file's recorded parameters differ from those its path names, or None if they agree.
+
+    A file whose path names no point (``.../points/<distribution>/<curve>/T<T'>.nc``)
+    is not checked.
+    """
+    from ..simulation.grid import Point
+
+    point = Path(point)
+    named = Point.from_path(point)
+    if named is None:
+        return None
+    try:
+        found = _recorded_parameters(point)
+    except (OSError, AttributeError, RuntimeError, KeyError, IndexError, TypeError, ValueError) as error:
+        return f"{point}: its parameters cannot be read ({type(error).__name__}: {error}); {REMEDY}"
+    differ = [
+        f"{name} = {found[name]!r} where its name says {value!r}"
+        for name, value in vars(named).items()
+        if found[name] != value
+    ]
+    if not differ:
+        return None
+    return f"{point}: it holds another point ({', '.join(differ)}: a point moved or copied to this name); {REMEDY}"
+
+
+def verify_point(point) -> None:
+    """Raise ``CorruptPoint`` naming the file and the remedy unless the point matches its checksum and its name."""
+    problem = damage(point, full=True)
+    if problem is not None:
+        raise CorruptPoint(problem)
+
+
+def to_simulate(points, code: str) -> list[Path]:
+    """Before a run: the points still to simulate, after the size check of every existing one.
+
+    A point is to simulate when its file or its checksum file is missing (a
+    write that never finished), or when its checksum file records another
+    code digest than ``code`` (older simulation code wrote it, or it predates
+    the record). Its own files tell, so this holds without Snakemake's
+    metadata.
+
+    Parameters
+    ----------
+    points : iterable of str or Path
+        The point files of the call.
+    code : str
+        The code digest of the simulation as it is now.
+
+    Raises
+    ------
+    CorruptPoint
+        Listing every existing point whose size is not the recorded one: a
+        damaged point is named before any job, for the user to remove.
+    """
+    problems, missing = [], []
+    for point in map(Path, points):
+        if not (point.exists() and checksum_path(point).exists()):
+            missing.append(point)
+            continue
+        try:
+            expected = recorded(point)
+        except CorruptPoint as error:
+            problems.append(str(error))
+            continue
+        problem = _size_damage(point, expected)
+        if problem is not None:
+            problems.append(problem)
+        elif expected.code != code:
+            missing.append(point)
+    if problems:
+        shown = "\n  ".join(problems[:10])
+        more = f"\n  ... and {len(problems) - 10} more" if len(problems) > 10 else ""
+        raise CorruptPoint(f"{len(problems)} damaged point file(s):\n  {shown}{more}")
+    return missing
+
+
+def read_verified_point(point):
+    """The point's dataset, read after :func:`verify_point`."""
+    from ..storage import read_dataset
+
+    verify_point(point)
+    return read_dataset(point)
+
+
+def scan(results) -> list[tuple[Path, str]]:
+    """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong."""
+    found = []
+    for point in sorted(Path(results, "points").rglob("*.nc")):
+        if point.name.startswith("."):  # a write under way (stickslip.storage.atomic_path)
+            continue
+        problem = damage(point, full=True)
+        if problem is not None:
+            found.append((point, problem))
+    return found

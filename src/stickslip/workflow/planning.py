@@ -1,0 +1,352 @@
+"""What a run will cost, before it starts, and how its points are cut into batches.
+
+The pipeline prints this at the start of every call and refuses a call whose
+points still to simulate would take more than ``max_cpu_hours`` (a config
+key), so that a typo such as ``intervals: [10000000000000]`` stops at once
+instead of starting weeks of jobs. The rates are measured ones
+(``stickslip benchmark``), so the figures are estimates for a machine like
+the one they were measured on.
+
+The point is the unit of identity and caching (one file each); the *batch*
+is the unit of scheduling: one job, one process, many points, so that a
+process's start (interpreter, imports, numba's cached compile) is paid once
+per batch. :func:`batches` sizes them by the estimated work.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..simulation.grid import Point
+
+#: Intervals per second of a point's simulation on one core, exact
+#: integrator, by force stream, its replicas side by side, as a batch runs it
+#: (each point's seconds and rate are in its batch's log, results/logs/batches/;
+#: `stickslip benchmark` measures the simulation alone): rounded down, so that
+#: the estimates and time limits err long.
+EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.2e7}
+#: Forward-Euler steps per second on one core (the reconciliation's points).
+EULER_STEPS_PER_SECOND = 2.0e8
+#: CPU-seconds of a job besides its simulation: the interpreter's start, the
+#: imports, the reading and writing; a batch's start (`stickslip benchmark
+#: --job`), and the mean of the other jobs (force tables, dataset, fits,
+#: comparison, figures, summary, limits, wall law), as the ``cpu_time`` of
+#: results/benchmarks/ gives them.
+BATCH_START_SECONDS = 2.5
+OTHER_JOB_SECONDS = 1.7
+#: Estimated seconds of simulation a batch carries at least, where nothing
+#: sets ``batch_seconds``: with a local executor, enough for a
+#: batch's start to be a small part of it; on a cluster (any other
+#: executor), the ten minutes and more that administrators expect of a job.
+LOCAL_BATCH_SECONDS = 20.0
+CLUSTER_BATCH_SECONDS = 600.0
+#: The SLURM time limit is this many times the estimate: a node may be twice
+#: as slow as the machine the rates were measured on, and then a margin of three.
+TIME_LIMIT_FACTOR = 6
+
+
+def cpu_seconds(*, replicas: int, intervals: int, burn_in: int, integrator: str, tau: float, stream: int) -> float:
+    """Estimated CPU-seconds of simulating one T' on one core (all replicas, burn-in included)."""
+    # Here, not at the top: dynamics loads numba, and the CLI's parser reads
+    # this module for its default only.
+    from ..model.dynamics import parse_integrator
+
+    n = replicas * (intervals + burn_in)
+    dt = parse_integrator(integrator)
+    if dt is None:
+        return n / EXACT_INTERVALS_PER_SECOND[stream]
+    return n * max(1.0, tau / dt) / EULER_STEPS_PER_SECOND
+
+
+def point_cpu_seconds(point: Point) -> float:
+    """Estimated CPU-seconds of one point's simulate job (:func:`cpu_seconds` of its one T')."""
+    return cpu_seconds(
+        replicas=point.replicas,
+        intervals=point.intervals,
+        burn_in=point.burn_in,
+        integrator=point.integrator,
+        tau=point.tau,
+        stream=point.stream,
+    )
+
+
+@dataclass(frozen=True)
+class Batch:
+    """Points simulated by one job, one after the other.
+
+    Attributes
+    ----------
+    name : str
+        ``<prefix><index>of<count>-<digest>``: its place among the batches
+        it was cut with, and 12 hex digits of the sha256 of its point paths
+        and the simulation's code digest (two calls that simulate the same
+        points with the same code name their batch alike).
+    points : tuple of Point
+        Its points, in the order it simulates them.
+    seconds : float
+        Estimated CPU-seconds of their simulation (:func:`point_cpu_seconds`).
+    """
+
+    name: str
+    points: tuple
+    seconds: float
+
+
+def batches(
+    points, *, slots: int, batch_seconds: float, strict: bool = False, code: str = "", prefix: str = ""
+) -> list[Batch]:
+    """Cut the points to simulate into batches of about equal estimated work.
+
+    The rule: ``slots * k`` batches, ``k`` the largest integer that leaves
+    each batch at least ``batch_seconds`` of estimated simulation, and never
+    more batches than points. When there is less work than ``slots`` batches
+    of ``batch_seconds`` (``k = 0``), ``slots`` batches all the same, so that
+    every slot (core) has one; with ``strict`` (a cluster, where
+    ``batch_seconds`` is the least a job should carry), as many batches as
+    hold ``batch_seconds`` each instead, at least one. Points go to the
+    batch with the least work so far, largest first (ties by path): batches
+    differ by about one point's work at most. The batching changes no
+    number: each point's result depends on its parameters only.
+
+    Parameters
+    ----------
+    points : iterable of Point
+        The points to simulate (duplicates are dropped).
+    slots : int
+        Batches that run at once: the local cores over a batch's threads, or
+        the cluster jobs Snakemake keeps submitted.
+    batch_seconds : float
+        The least estimated simulation per batch, in CPU-seconds.
+    strict : bool
+        Keep ``batch_seconds`` a floor even when that leaves slots idle.
+    code : str
+        The simulation's code digest, part of the batch names.
+    prefix : str
+        Put before each name (the run whose points they are, in the pipeline).
+    """
+    import hashlib
+    import heapq
+
+    points = sorted(dict.fromkeys(points), key=lambda point: point.path)
+    if not points:
+        return []
+    seconds = {point: point_cpu_seconds(point) for point in points}
+    total = sum(seconds.values())
+    slots = max(1, int(slots))
+    per_slot = math.floor(total / (slots * batch_seconds))
+    if per_slot >= 1:
+        count = slots * per_slot
+    else:
+        count = max(1, math.floor(total / batch_seconds)) if strict else slots
+    count = min(len(points), count)
+    # (work so far, index): the lightest batch first, the lower index on ties.
+    heap = [(0.0, index) for index in range(count)]
+    members = [[] for _ in range(count)]
+    for point in sorted(points, key=lambda point: -seconds[point]):
+        load, index = heapq.heappop(heap)
+        members[index].append(point)
+        heapq.heappush(heap, (load + seconds[point], index))
+    loads = dict((index, load) for load, index in heap)
+    result = []
+    for index in range(count):
+        load, batch = loads[index], sorted(members[index], key=lambda point: point.path)
+        digest = hashlib.sha256("\n".join([code, *(point.path for point in batch)]).encode()).hexdigest()[:12]
+        result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), load))
+    return result
+
+
+def time_limit_minutes(seconds: float) -> int:
+    """The SLURM time limit of a batch of ``seconds`` estimated: ``TIME_LIMIT_FACTOR`` times it, at least 2 minutes.
+
+    The floor covers the job's start (imports, numba's cached compile) on a
+    slow node.
+    """
+    return max(2, math.ceil(TIME_LIMIT_FACTOR * (seconds + BATCH_START_SECONDS) / 60))
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The cost of one call of the pipeline.
+
+    Attributes
+    ----------
+    points : int
+        Points of all its runs.
+    to_simulate : int
+        Points this call will simulate (missing or stale).
+    cpu_hours : float
+        Estimated CPU-hours of the points to simulate.
+    batches : int
+        Batch jobs they are cut into (:func:`batches`).
+    largest_job_hours : float
+        Estimated hours of the longest of those jobs (on one core), its start included.
+    largest_job : str
+        That batch's name, or "" when nothing is to be simulated.
+    other_jobs : int
+        Jobs other than the batches this call will run, about (:func:`run_jobs`).
+    """
+
+    points: int
+    to_simulate: int
+    cpu_hours: float
+    batches: int
+    largest_job_hours: float
+    largest_job: str
+    other_jobs: int = 0
+
+    @property
+    def total_cpu_hours(self) -> float:
+        """Estimated CPU-hours of every job: the simulations, each batch's start, the other jobs."""
+        seconds = self.batches * BATCH_START_SECONDS + self.other_jobs * OTHER_JOB_SECONDS
+        return self.cpu_hours + seconds / 3600
+
+
+def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
+    """The cost of a call of ``points`` points whose points to simulate are cut into ``batches_``.
+
+    ``other_jobs`` is the number of the call's other jobs (:func:`run_jobs`
+    of each run), counted at :data:`OTHER_JOB_SECONDS` each.
+    """
+    largest = max(batches_, key=lambda batch: batch.seconds, default=None)
+    return Plan(
+        points=points,
+        to_simulate=sum(len(batch.points) for batch in batches_),
+        cpu_hours=sum(batch.seconds for batch in batches_) / 3600,
+        batches=len(batches_),
+        largest_job_hours=0.0 if largest is None else (largest.seconds + BATCH_START_SECONDS) / 3600,
+        largest_job="" if largest is None else f"batch {largest.name}, {_count(len(largest.points), 'point')}",
+        other_jobs=other_jobs,
+    )
+
+
+def run_jobs(products, together=(), intermediate: int = 0, points_missing: bool = False) -> int:
+    """About how many jobs other than its points' one run needs for its missing products.
+
+    Parameters
+    ----------
+    products : sequence of path
+        The run's products (what ``rule all`` asks for). One job per product
+        name without its extension: a figure's PDF and PNG are one job.
+    together : sequence of path
+        Product names without their extensions that one job makes together
+        (the paper's figures of a run): one job for all.
+    intermediate : int
+        The run's jobs whose files no product lists (its force tables, its
+        trace, its per-curve fits): counted when any product is missing.
+    points_missing : bool
+        Whether any of the run's points is still to simulate: then its
+        dataset changes, and every product is rebuilt.
+    """
+    together = {Path(stem) for stem in together}
+    stems = {}
+    for product in products:
+        path = Path(product)
+        stem = path.with_name(path.name.split(".")[0])
+        stem = "together" if stem in together else stem
+        stems[stem] = stems.get(stem, False) or points_missing or not path.exists()
+    missing = sum(stems.values())
+    return missing + intermediate if missing else 0
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
+def _duration(hours: float) -> str:
+    if hours < 1 / 60:
+        return f"{hours * 3600:.0f} s"
+    if hours < 1:
+        return f"{hours * 60:.1f} min"
+    if hours < 48:
+        return f"{hours:.1f} h"
+    return f"{hours / 24:.1f} days"
+
+
+def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str, str] | None = None) -> str:
+    """One line for the start of a call: what it will run, what that costs, and each run's curves and origin.
+
+    Parameters
+    ----------
+    plan : Plan
+        The call's plan (:func:`plan`).
+    curves : dict, optional
+        Run name -> its curves in a few words (:meth:`stickslip.simulation.grid.RunGrid.describe_curves`).
+    reasons : dict, optional
+        Run name -> why this call runs it
+        (:func:`stickslip.workflow.configuration.runs_and_reasons`).
+    """
+    jobs = plan.batches + plan.other_jobs
+    if jobs == 0:
+        line = f"stickslip: {plan.points} points, all simulated already, nothing else to do"
+    else:
+        simulated = (
+            "all simulated already"
+            if plan.to_simulate == 0
+            else f"{plan.to_simulate} to simulate in {plan.batches} batch{'' if plan.batches == 1 else 'es'}"
+        )
+        line = (
+            f"stickslip: {plan.points} points, {simulated}: about {_duration(plan.total_cpu_hours)} of CPU for "
+            f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the measured "
+            f"rates of stickslip.workflow.planning: simulation {_duration(plan.cpu_hours)}, "
+            f"{plan.batches} batch starts at {BATCH_START_SECONDS:g} s, "
+            f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s)"
+        )
+        if plan.to_simulate:
+            line += f"; the largest batch about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
+    runs = []
+    for name in dict.fromkeys([*(curves or {}), *(reasons or {})]):
+        text = f"run {name}"
+        if curves and name in curves:
+            text += f": {curves[name]}"
+        if reasons and name in reasons:
+            text += f", {reasons[name]}"
+        runs.append(text)
+    return "; ".join([line, *runs])
+
+
+#: max_cpu_hours when the config does not set it: two days of one core.
+DEFAULT_MAX_CPU_HOURS = 48.0
+
+
+def max_cpu_hours(config: dict, source: str = "config") -> float:
+    """The call's ``max_cpu_hours``: a finite number > 0, or ``ValueError`` naming the key and value."""
+    value = config.get("max_cpu_hours", DEFAULT_MAX_CPU_HOURS)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{source}: max_cpu_hours = {value!r}: must be a finite number of hours > 0")
+    return float(value)
+
+
+def batch_seconds(config: dict, local: bool, source: str = "config") -> float:
+    """The call's ``batch_seconds``, or the default for a local or a cluster executor; ``ValueError`` naming a bad value."""
+    value = config.get("batch_seconds")
+    if value is None:
+        return LOCAL_BATCH_SECONDS if local else CLUSTER_BATCH_SECONDS
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{source}: batch_seconds = {value!r}: must be a finite number of seconds > 0")
+    return float(value)
+
+
+def check_budget(plan: Plan, max_cpu_hours: float, source: str = "config") -> None:
+    """Refuse a plan that exceeds ``max_cpu_hours``, naming the key and how to confirm it."""
+    if plan.cpu_hours > max_cpu_hours:
+        raise ValueError(
+            f"{source}: max_cpu_hours = {max_cpu_hours:g}: the points to simulate would take about "
+            f"{plan.cpu_hours:.3g} CPU-hours ({_duration(plan.cpu_hours)} on one core; the largest job "
+            f"{_duration(plan.largest_job_hours)}). Check grid.intervals, grid.replicas and the grid's size; "
+            f"if this is meant, confirm it with --config max_cpu_hours={math.ceil(plan.cpu_hours)} or more"
+        )
+
+
+def check_cli_budget(cpu_hours: float, max_cpu_hours: float) -> None:
+    """Refuse a ``stickslip simulate`` call estimated above ``--max-cpu-hours``, saying how to confirm it."""
+    if cpu_hours > max_cpu_hours:
+        raise ValueError(
+            f"--max-cpu-hours {max_cpu_hours:g}: the simulation would take about {cpu_hours:.3g} CPU-hours "
+            f"({_duration(cpu_hours)} on one core, at the measured rates of stickslip.workflow.planning). "
+            "Check --intervals, --replicas, --integrator and the number of T'; if this is meant, confirm it "
+            f"with --max-cpu-hours {math.ceil(cpu_hours)} or more"
+        )
