@@ -283,7 +283,10 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
     }
 
     planned = _edited(with_sources, "model/dynamics")
-    # The force tables' script loads dynamics too (datasets -> grid -> dynamics.parse_integrator).
+    # The compiled kernels: the points and the trace, not the force tables, which never integrate.
+    assert planned["points"] == n_points and planned["trace"] == 1 and "forces" not in planned
+    # The integrators' names are read wherever a grid is (the force tables' script among them).
+    planned = _edited(with_sources, "model/integrators")
     assert planned["points"] == n_points and planned["trace"] == 1 and planned["forces"] == 2
 
     planned = _edited(with_sources, "forces/distributions")

@@ -35,7 +35,6 @@ import numbers
 from collections.abc import Callable, Mapping
 from typing import ClassVar
 
-import numba
 import numpy as np
 from scipy import integrate, special
 
@@ -341,6 +340,9 @@ class Mueth(Family):
         accept = min(1.0, max(window.mass * self.Z / proposal_mass, 1e-9))
         bounded = c is not None
         inv_beta = 1.0 / beta
+        # The compiled loop, imported where a sampler is built: the laws are read
+        # when every call is planned, the samplers only where forces are drawn.
+        from .mueth_kernel import mueth_accept
 
         def sample(rng, n):
             out = np.empty(n)
@@ -354,7 +356,7 @@ class Mueth(Family):
                 # path); bounded: a uniform for the inverse cdf.
                 p = rng.random(m) if bounded else rng.standard_exponential(m)
                 u = rng.random(m)
-                filled = _mueth_accept(
+                filled = mueth_accept(
                     p,
                     u,
                     bounded,
@@ -519,25 +521,3 @@ class ConstantForce(Family):
 
     name = "constant"
     point_mass = 1.0
-
-
-@numba.njit(cache=True, nogil=True)
-def _mueth_accept(p, u, bounded, lo, c, inv_beta, b, inv_scale, hi, out, filled):
-    """Accept/reject one block of proposals into ``out[filled:]``; new fill count.
-
-    The store is unconditional and the counter advances by the test result:
-    acceptance is ~50 % and a data-dependent branch would mispredict half the
-    time. A rejected value written at ``out[filled]`` is overwritten next.
-    """
-    n = out.size
-    for j in range(p.size):
-        if bounded:
-            y = lo - math.log1p(-c * p[j]) * inv_beta
-        else:
-            y = lo + p[j] * inv_beta
-        # (hi - lo) c rounding may put a proposal a hair above hi.
-        out[filled] = min(y * inv_scale, hi)
-        filled += u[j] > b * math.exp(-y * y)
-        if filled == n:
-            break
-    return filled

@@ -35,7 +35,8 @@ rearrangement, at the start of each interval: the "nodes" estimator).
 Integrators
 -----------
 ``"exact"`` (:func:`advance`, the default) or ``"euler-<dt>"``
-(:func:`advance_euler`, forward Euler with step dt on the same nodes). The
+(:func:`advance_euler`, forward Euler with step dt on the same nodes); the
+names are read by :func:`stickslip.model.integrators.parse_integrator`. The
 paper does not say how it integrated; Euler at a coarse step is one of the
 readings the reconciliation with the paper tests, never the default.
 """
@@ -58,44 +59,6 @@ ACC_NODES = 7
 ACC_V_NODES = 8
 ACC_V2_NODES = 9
 N_ACC = 10
-
-#: Integrator names: "exact", or "euler-<dt>" with dt > 0 in units of t'.
-EXACT = "exact"
-_EULER_PREFIX = "euler-"
-
-
-def parse_integrator(name, key: str = "integrator"):
-    """The Euler step of an integrator name, None for the exact kernel.
-
-    Parameters
-    ----------
-    name : str
-        ``"exact"`` or ``"euler-<dt>"`` (e.g. ``"euler-0.01"``).
-    key : str
-        Config path of the value, the prefix of error messages.
-
-    Returns
-    -------
-    float or None
-        dt (> 0, finite) for Euler; None for the exact kernel.
-    """
-    if name == EXACT:
-        return None
-    if isinstance(name, str) and name.startswith(_EULER_PREFIX):
-        try:
-            dt = float(name[len(_EULER_PREFIX) :])
-        except ValueError:
-            dt = math.nan
-        if math.isfinite(dt) and dt > 0:
-            return dt
-    raise ValueError(
-        f"{key} = {name!r}: choose 'exact' or 'euler-<dt>' with a step dt > 0 in units of t' (e.g. 'euler-0.01')"
-    )
-
-
-#: Which force carries the fluctuation: the normal force P' (the paper) or the
-#: tangential force T' (then P' = 1 and T'(t) = T' times the node value).
-FLUCTUATING_FORCES = ("P", "T")
 
 _INF = math.inf
 

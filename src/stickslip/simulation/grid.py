@@ -16,7 +16,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 from ..forces.distributions import UNMARKED_STREAM, ForceDistribution, check_stream, make_distribution
-from ..model.dynamics import parse_integrator
+from ..model.integrators import parse_integrator
 
 #: Grid axes in the order of the dataset dimensions (``replica`` comes last).
 AXES = ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed", "T")

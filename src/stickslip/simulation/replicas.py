@@ -28,6 +28,7 @@ import numpy as np
 from ..defaults import DEFAULT_MU, DEFAULT_STREAM
 from ..forces.distributions import STREAMS, ForceDistribution, check_stream, make_distribution
 from ..model import dynamics
+from ..model.integrators import FLUCTUATING_FORCES, parse_integrator
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -225,11 +226,11 @@ def check_value(name: str, value):
     if name == "seed":
         return _check_seed("seed", value)
     if name == "fluctuating":
-        if not isinstance(value, str) or value not in dynamics.FLUCTUATING_FORCES:
-            raise ValueError(f"fluctuating = {value!r}: choose one of {dynamics.FLUCTUATING_FORCES}")
+        if not isinstance(value, str) or value not in FLUCTUATING_FORCES:
+            raise ValueError(f"fluctuating = {value!r}: choose one of {FLUCTUATING_FORCES}")
         return value
     if name == "integrator":
-        dynamics.parse_integrator(value)
+        parse_integrator(value)
         return value
     raise KeyError(name)
 
@@ -312,7 +313,7 @@ def run_replicas(
     batch, and the batches become the lanes of one kernel call
     (:func:`stickslip.model.dynamics.advance`), so a replica's numbers do not
     depend on which replicas run beside it. ``integrator`` is ``"exact"`` or
-    ``"euler-<dt>"`` (:func:`stickslip.model.dynamics.parse_integrator`); both see
+    ``"euler-<dt>"`` (:func:`stickslip.model.integrators.parse_integrator`); both see
     the same forces. ``stream`` is the force stream version
     (:data:`stickslip.forces.distributions.STREAMS`).
 
@@ -330,7 +331,7 @@ def run_replicas(
     replicas = list(replicas)
     if not 1 <= len(replicas) <= LANES:
         raise ValueError(f"replicas = {replicas!r}: give 1 to {LANES} replica indices")
-    dt = dynamics.parse_integrator(integrator)
+    dt = parse_integrator(integrator)
     lanes = LANES if dt is None and len(replicas) >= PAD_FROM else len(replicas)
     # One row per lane; a sampler that fills in place (stream 2) draws straight
     # into its row. Idle lanes keep P' (or T') = 1 throughout: always stuck.

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..model.integrators import parse_integrator
+
 if TYPE_CHECKING:
     from ..simulation.grid import Point
 
@@ -51,10 +53,6 @@ TIME_LIMIT_FACTOR = 6
 
 def cpu_seconds(*, replicas: int, intervals: int, burn_in: int, integrator: str, tau: float, stream: int) -> float:
     """Estimated CPU-seconds of simulating one T' on one core (all replicas, burn-in included)."""
-    # Here, not at the top: dynamics loads numba, and the CLI's parser reads
-    # this module for its default only.
-    from ..model.dynamics import parse_integrator
-
     n = replicas * (intervals + burn_in)
     dt = parse_integrator(integrator)
     if dt is None:
