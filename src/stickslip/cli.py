@@ -479,7 +479,7 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
                 ]
             )
         else:  # built from a data file: nothing to show without one
-            rows.append([family, "file=PATH (config/README.md)", "from the data", "-", "-"])
+            rows.append([family, "file=PATH (docs/guide/forces.md)", "from the data", "-", "-"])
     print('Force families (unit-mean law of the default parameters; any family takes "truncate": [f_min, f_max]):')
     _print_table(["family", "parameters", "support", "mean", "variance"], rows)
 

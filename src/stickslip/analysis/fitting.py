@@ -8,8 +8,8 @@ bootstrap that resamples whole replicas (columns), never single points.
 
 Laws fitted (formulas live in :mod:`stickslip.model.laws`, imported, not re-written):
 
-* eq1, T' = (V'/(V' + c1))**alpha  -> constants ``alpha``, ``c1``;
-* eq2, theta' = c2 V'**beta        -> constants ``c2``, ``beta``;
+* eq1, ``T' = (V'/(V' + c1))**alpha``: constants ``alpha``, ``c1``;
+* eq2, ``theta' = c2 V'**beta``: constants ``c2``, ``beta``;
 * modified Navier slip (mu_2 = mu), V' = k (T' - T'_Y)/(1 - T')
   -> constants ``slip_length`` (k = lambda/d) and ``T_yield``.
 
@@ -203,7 +203,7 @@ def _eq1_start(T, V, w):
 
 
 def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, start=None):
-    """Fit eq1, T' = (V'/(V'+c1))**alpha.
+    """Fit eq1, ``T' = (V'/(V'+c1))**alpha``.
 
     Parameters
     ----------
@@ -275,7 +275,7 @@ def fit_eq1(T, V, V_se=None, convention="velocity-weighted", *, T_range=None, st
 # eq2
 # --------------------------------------------------------------------------
 def fit_eq2(V, theta, theta_se=None, convention="temperature-weighted", *, T=None, T_range=None, start=None):
-    """Fit eq2, theta' = c2 V'**beta.
+    """Fit eq2, ``theta' = c2 V'**beta``.
 
     Parameters
     ----------
@@ -499,7 +499,7 @@ def goodness_of_fit(convention: str, fit: dict, T, pooled: dict, T_range=None) -
     -------
     dict
         ``law``, ``n_points``, ``n_parameters``, ``chi2``, ``dof``, ``chi2_dof``,
-        ``max_abs_z`` (largest |residual|/SE), ``max_relative_deviation`` and
+        ``max_abs_z`` (largest ``|residual|/SE``), ``max_relative_deviation`` and
         ``rms_relative_deviation`` (of model/data - 1); NaN where the fit failed.
     """
     law = LAW_OF_CONVENTION[convention]
@@ -575,10 +575,10 @@ def _limits_law_start(T, V, w, mu, K1, n, form):
 
 
 def fit_limits_law(T, V, V_se, *, mu, K1, n, T_range=None, start=None, form="linear"):
-    """Fit V'/mu = K(T') T'**n/(1 - T') with K(0) = K0, K(1) = K1; K1 and n fixed.
+    """Fit ``V'/mu = K(T') T'**n/(1 - T')`` with K(0) = K0, K(1) = K1; K1 and n fixed.
 
     The law (:func:`stickslip.model.laws.velocity_limits_law`; ``form="linear"``:
-    K = K1 + (K0 - K1)(1 - T')**gamma) is exact at T' -> 1 when
+    ``K = K1 + (K0 - K1)(1 - T')**gamma``) is exact at T' -> 1 when
     K1 = tau sigma^2/2 and has the small-force power n at T' -> 0; K0 and
     gamma are fitted, in V' space weighted 1/V'_se like eq1's primary
     convention, with log-parameters so that both stay positive.

@@ -80,7 +80,7 @@ MIN_SAMPLES = 100
 #: shipped file, whose variance itself has a 1.5 % standard error), but
 #: +1.65 % for 10^6 samples and +2.8 % for 10^7; at 10^5 bins it is +0.004 %
 #: and +0.011 %, below the 0.19 % and 0.05 % standard errors of those
-#: samples' variance. More bins only draw more slowly (config/README.md).
+#: samples' variance. More bins only draw more slowly (docs/guide/forces.md).
 MAX_DEFAULT_BINS = 100_000
 
 #: The parameters that make the table of a density, stored apart (:meth:`Empirical.table`).

@@ -21,7 +21,7 @@ Families (config name -> raw parameters):
 ``gamma``
     Gamma with shape ``k`` > 0.
 ``halfnormal``
-    |N(0, 1)|; no parameters.
+    ``|N(0, 1)|``; no parameters.
 ``constant``
     P' = 1 always (no fluctuation).
 ``empirical``
@@ -95,8 +95,8 @@ def _gauss_moment(k: int, beta: float, a: float, b: float) -> float:
 class Family:
     """A family of raw force laws; subclasses with a ``name`` are registered.
 
-    Class attributes
-    ----------------
+    Attributes
+    ----------
     name : str
         The ``family`` of a spec.
     parameters : dict[str, float]

@@ -40,7 +40,7 @@ PAPER_ROUNDING = {name: CONSTANTS[name].paper_rounding for name in COMPARED}
 
 
 def tangential_force_law(V, alpha, c1):
-    """The paper's eq1 (its wall friction law), T' = (V'/(V' + c1))**alpha.
+    """The paper's eq1 (its wall friction law), ``T' = (V'/(V' + c1))**alpha``.
 
     Parameters
     ----------
@@ -59,7 +59,7 @@ def tangential_force_law(V, alpha, c1):
 
 
 def velocity_force_law(T, alpha, c1):
-    """The paper's eq1 solved for the slip velocity: V' = c1 x/(1 - x), x = T'**(1/alpha).
+    """The paper's eq1 solved for the slip velocity: ``V' = c1 x/(1 - x)``, ``x = T'**(1/alpha)``.
 
     Parameters
     ----------
@@ -79,7 +79,7 @@ def velocity_force_law(T, alpha, c1):
 
 
 def temperature_law(V, c2, beta):
-    """The paper's eq2 (its wall temperature law), theta' = c2 V'**beta.
+    """The paper's eq2 (its wall temperature law), ``theta' = c2 V'**beta``.
 
     Parameters
     ----------
@@ -181,15 +181,16 @@ def coulomb_limit(mu: float, variance: float, tau: float = 1.0) -> float:
 def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
     """A wall law exact at T' -> 1 with the small-force power at T' -> 0.
 
-    V'/mu = K(T') T'**n / (1 - T'), with either
-    K(T') = K1 + (K0 - K1) (1 - T')**gamma            (``form="linear"``) or
-    K(T') = K1 (K0/K1)**((1 - T')**gamma)              (``form="geometric"``:
-    ln K interpolated linearly in (1 - T')**gamma), or
-    K(T') = K1 + (K0 - K1) (1 - T'**(1/2))**gamma      (``form="sqrt"``: the
-    relative O(T'^(1/2)) correction of the small-force events built in).
+    ``V'/mu = K(T') T'**n / (1 - T')``, with either
+
+    - ``K(T') = K1 + (K0 - K1) (1 - T')**gamma`` (``form="linear"``),
+    - ``K(T') = K1 (K0/K1)**((1 - T')**gamma)`` (``form="geometric"``:
+      ln K interpolated linearly in ``(1 - T')**gamma``), or
+    - ``K(T') = K1 + (K0 - K1) (1 - T'**(1/2))**gamma`` (``form="sqrt"``: the
+      relative O(T'^(1/2)) correction of the small-force events built in).
 
     With K1 = tau sigma^2/2 (:func:`coulomb_limit` over mu), V'(1 - T') -> mu K1
-    as T' -> 1, the exact Coulomb limit; as T' -> 0, V' -> mu K0 T'**n, the
+    as T' -> 1, the exact Coulomb limit; as T' -> 0, ``V' -> mu K0 T'**n``, the
     power n of the small-force events (n = 3 when the force density is
     finite and non-zero at 0; :mod:`stickslip.analysis.limits`). Only K0 and gamma are
     free, as many parameters as eq1.
@@ -201,7 +202,7 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
     mu : float
         Friction coefficient (V' is proportional to mu at fixed T').
     K0 : float
-        Prefactor of the small-T' power law, V'/(mu T'**n) at T' -> 0 (dimensionless).
+        Prefactor of the small-T' power law, ``V'/(mu T'**n)`` at T' -> 0 (dimensionless).
     K1 : float
         V'(1 - T')/mu at T' -> 1, tau sigma^2/2 for the exact limit.
     gamma : float

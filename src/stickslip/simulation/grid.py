@@ -192,7 +192,7 @@ class RunGrid:
 
     def __init__(self, config: dict, key: str = "config", tables=None):
         self.name = config["name"]
-        # A top-level key, not an axis: one run, one stream (config/README.md).
+        # A top-level key, not an axis: one run, one stream (config/schema.yaml, stream).
         # A config without it predates stream versions: it keeps its points.
         self.stream = check_stream(config.get("stream", UNMARKED_STREAM), key=f"{key}: stream")
         grid = config["grid"]
