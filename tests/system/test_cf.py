@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip.storage import CONVENTIONS, write_dataset
+from stickslip.storage import CF_CONVENTIONS, write_dataset
 
 #: The checker's priorities: a finding of weight 3 (high: "must") or 2 (medium: "should") fails the test;
 #: weight 1 (low: recommendations) is reported by the checker only.
@@ -79,7 +79,7 @@ def test_every_product_of_the_tiny_run_follows_cf(suite, tiny_run):
     assert not failing, "\n".join(f"{path}:\n  " + "\n  ".join(found) for path, found in failing.items())
     for path in paths:
         with xr.open_dataset(path) as ds:
-            assert ds.attrs["Conventions"] == CONVENTIONS and ds.attrs["title"], path
+            assert ds.attrs["Conventions"] == CF_CONVENTIONS and ds.attrs["title"], path
             assert "stickslip" in ds.attrs["history"] and "Snakemake rule" in ds.attrs["history"], path
 
 
