@@ -1,8 +1,8 @@
 """Markdown and HTML from one document model: every report of the pipeline.
 
-The comparison with the paper (:mod:`stickslip.analysis.comparison`), the scan summary
-(:mod:`stickslip.analysis.summary`), the limit checks (:mod:`stickslip.analysis.limits`) and
-the reconciliation (:mod:`stickslip.analysis.reconciliation`) build a document, a list of
+The comparison with the paper (:mod:`stickslip.reports.comparison`), the scan summary
+(:mod:`stickslip.reports.summary`), the limit checks (:mod:`stickslip.reports.limits`) and
+the reconciliation (:mod:`stickslip.reports.reconciliation`) build a document, a list of
 blocks (:class:`Heading`, :class:`Paragraph`, :class:`Bullets`,
 :class:`Table`) whose text may hold two inline marks, ``**bold**`` and
 ```code```. :func:`markdown` and :func:`html` render any document; the HTML

@@ -140,15 +140,15 @@ def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
     (package / "model/constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
     code = """
 from stickslip.analysis import comparison, reconciliation, summary
-from stickslip.reports import limits
+from stickslip.reports import comparison as comparison_report, limits
 from stickslip.model import constants, laws
 from stickslip.figures import paper
 from stickslip import render
 assert constants.SYMBOLS["alpha"] == comparison.SYMBOLS["alpha"] == reconciliation.SYMBOLS["alpha"] == "ALPHA"
 assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"
-text = render.markdown([*comparison._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
+text = render.markdown([*comparison_report._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
     "n_T": 3, "T_min": 0.1, "T_max": 0.9, "alpha_half_width": 0.1, "beta_half_width": 0.2}),
-    *comparison._coulomb_limit_section({"exact": 1, "variance": 1, "alpha_c1": 1, "ratio": 1, "c1_forced": 1, "c1": 1}),
+    *comparison_report._coulomb_limit_section({"exact": 1, "variance": 1, "alpha_c1": 1, "ratio": 1, "c1_forced": 1, "c1": 1}),
     *limits._eq1_limit_section({"curves": []})])
 assert "α" not in text and text.count("ALPHA") == 5, text
 """

@@ -226,11 +226,13 @@ def test_too_many_failed_resamples_leave_the_interval_unknown():
 
 def test_the_comparison_says_when_the_best_reading_is_tied():
     from stickslip import render
-    from stickslip.analysis import comparison
+    from stickslip.reports import comparison as comparison_report
 
     best = {"name": "as-written, exact", "count": 4, "mu": 0.71, "distance": 2.5, "mu_ranges": [], "matched": "x"}
     headline = {"run": "reconcile", "n_readings": 12, "dimensions": "d", "best": best, "unexplained": "β."}
-    alone = render.markdown(comparison.reconciliation_blocks(headline | {"best": best | {"tied_with": []}}))
-    tied = render.markdown(comparison.reconciliation_blocks(headline | {"best": best | {"tied_with": ["b", "c"]}}))
+    alone = render.markdown(comparison_report.reconciliation_blocks(headline | {"best": best | {"tied_with": []}}))
+    tied = render.markdown(
+        comparison_report.reconciliation_blocks(headline | {"best": best | {"tied_with": ["b", "c"]}})
+    )
     assert "tied" not in alone
     assert "**as-written, exact** (tied with 2 other readings, within the bootstrap spread), has 4" in tied

@@ -12,6 +12,8 @@ from stickslip.analysis import comparison, fits_product, fitting, summary
 from stickslip.model import laws
 from stickslip.model.constants import COMPARED, CONSTANTS, REPORTED
 from stickslip.products.datasets import add_pooled_statistics
+from stickslip.reports import comparison as comparison_report
+from stickslip.reports import summary as summary_report
 
 # -- the records -------------------------------------------------------------------
 
@@ -132,7 +134,7 @@ def test_a_failed_fit_stays_nan_downstream(tmp_path):
     assert fixed["n_points"] == 0 and isinstance(fixed["n_points"], int)
     assert math.isnan(compared["goodness"]["navier-fixed-yield"]["chi2_dof"])
     assert compared["T_yield_fixed"] == pytest.approx(10.0 / 0.6438)
-    text = comparison.comparison_markdown(compared)
+    text = comparison_report.comparison_markdown(compared)
     assert "over 0 points" not in text and "- **navier-fixed-yield**: no fit." in text
     assert "over 7 points" in text  # integer counts, not 7.0
 
@@ -168,10 +170,10 @@ def test_html_escapes_every_text_and_keeps_the_marks():
 def test_reports_escape_the_values_they_show(tmp_path):
     ds = _scan(np.random.default_rng(6), labels=("<i>odd</i>",), scales=(1.0,)).isel(distribution=0)
     fits = _through_netcdf(comparison.fit_run(ds, FIT), ds, tmp_path)
-    page = comparison.comparison_html(comparison.compare_with_paper(fits, ds))
+    page = comparison_report.comparison_html(comparison.compare_with_paper(fits, ds))
     assert "<i>" not in page and "&lt;i&gt;odd&lt;/i&gt; forces" in page
     run = summary.summarize(ds, fits, summary.constants_table(ds, fits), coulomb=False)
-    assert "<i>" not in summary.summary_html(run | {"description": "<i>x</i>"})
+    assert "<i>" not in summary_report.summary_html(run | {"description": "<i>x</i>"})
 
 
 def test_missing_values_and_intervals_are_written_one_way():

@@ -20,12 +20,12 @@ import pytest
 import yaml
 from runs import REPO
 
-from stickslip.analysis.summary import summary_html, summary_markdown
 from stickslip.forces.distributions import example_samples, make_distribution
 from stickslip.forces.empirical import MAX_DEFAULT_BINS
 from stickslip.forces.tables import distribution_of, read_tables, store_table, table_path, tables_in
 from stickslip.products.datasets import combine_points
 from stickslip.render import Paragraph, markdown
+from stickslip.reports.summary import summary_html, summary_markdown
 from stickslip.simulation.grid import distribution_id
 from stickslip.simulation.replicas import simulate, simulate_dict
 from stickslip.workflow.configuration import ConfigError, check_run

@@ -197,7 +197,7 @@ HEADLINE = {
 
 
 def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_details(tmp_path):
-    from stickslip.analysis import comparison
+    from stickslip.reports import comparison as comparison_report
 
     compared = _compared(tmp_path, _two_mu())
     assert [curve["label"] for curve in compared["curves"]] == ["mu=0.5", "mu=0.6438"]
@@ -207,7 +207,7 @@ def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_det
     # The second curve's c1 is its own fit: it scales with mu.
     c1 = [next(r["estimate"] for r in curve["rows"] if r["constant"] == "c1") for curve in compared["curves"]]
     assert c1[1] / c1[0] == pytest.approx(0.6438 / 0.5, rel=0.05)
-    text = comparison.comparison_markdown(compared)
+    text = comparison_report.comparison_markdown(compared)
     assert "## Every curve" in text
     every = text[text.index("## Every curve") :]
     assert "| mu=0.5 |" in every and "| mu=0.6438 |" in every
@@ -215,36 +215,36 @@ def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_det
 
 
 def test_the_comparison_opens_with_what_matches_what_does_not_and_the_best_explanation(tmp_path):
-    from stickslip.analysis import comparison
+    from stickslip.reports import comparison as comparison_report
 
     compared = _compared(tmp_path, _two_mu())
-    text = comparison.comparison_markdown(compared)
+    text = comparison_report.comparison_markdown(compared)
     opening = text.split("\n\n")[1]  # the paragraph after the title, before any table
-    matches, differs, explanation = comparison.comparison_overview(compared)
+    matches, differs, explanation = comparison_report.comparison_overview(compared)
     assert opening == f"{matches} {differs} {explanation}"
     assert matches.startswith("What matches: the paper's α") and "on every one of this run's 2 curves" in matches
     # c1 is 0.51 at the paper's mu only: the first curve (mu = 0.5) misses it, with its values.
     c1 = next(r for r in compared["curves"][0]["rows"] if r["constant"] == "c1")
     assert not c1["paper_inside_ci"]
     assert differs.startswith("What does not on the curve mu=0.5, detailed below: ")
-    assert f"c1 = {comparison.number(c1['estimate'], 4)} [" in differs and "against the paper's 0.51" in differs
+    assert f"c1 = {comparison_report.number(c1['estimate'], 4)} [" in differs and "against the paper's 0.51" in differs
     assert "c1 on mu=0.6438 only" in matches
     assert explanation.startswith("Best explanation found: μ, which the paper does not state")
-    assert f"c1 at μ = {comparison.number(c1['mu_matching_paper'], 3)}" in explanation
+    assert f"c1 at μ = {comparison_report.number(c1['mu_matching_paper'], 3)}" in explanation
     assert text.index(explanation) < text.index("| constant |")
 
 
 def test_the_best_explanation_is_the_reconciliation_when_the_run_names_one(tmp_path):
-    from stickslip.analysis import comparison
+    from stickslip.reports import comparison as comparison_report
 
     compared = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), HEADLINE)
-    matches, differs, explanation = comparison.comparison_overview(compared)
+    matches, differs, explanation = comparison_report.comparison_overview(compared)
     assert "on this run's curve" in matches and "detailed below" not in differs
     assert explanation == (
         "Best explanation found: the reconciliation run `reconcile`, whose best reading, **as-written, exact**, makes "
         "4 of the five constants round to the paper's values at μ = 0.71; unexplained: " + HEADLINE["unexplained"]
     )
-    text = comparison.comparison_markdown(compared)
+    text = comparison_report.comparison_markdown(compared)
     assert "## Every curve" not in text  # one curve: the table above is all of it
     assert text.index(explanation) < text.index("| constant |")
 
