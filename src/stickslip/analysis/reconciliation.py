@@ -54,8 +54,9 @@ others and mu held at the best reading, and the change of each constant in
 units of its bootstrap standard error in the best reading.
 
 The matching along mu, the ranking, its bootstrap and ties, the choices
-table, its dataset and CSV all read the readings built here, and so does
-its report (:mod:`stickslip.reports.reconciliation`).
+table all read the readings built here, and so do its report
+(:mod:`stickslip.reports.reconciliation`) and its dataset and CSV
+(:mod:`stickslip.analysis.reconciliation_product`).
 """
 
 from __future__ import annotations
@@ -749,110 +750,6 @@ def choice_effects(ranked: list[dict], sources: dict, mu_s: float) -> list[dict]
     return out
 
 
-# --------------------------------------------------------------------------
-# products
-# --------------------------------------------------------------------------
-_LONG_NAMES = {
-    "estimate": "estimate",
-    "ci_low": "ci low",
-    "ci_high": "ci high",
-    "se": "bootstrap standard error",
-}
-
-
-def readings_dataset(ranked: list[dict], attrs: dict) -> xr.Dataset:
-    """The ranked readings on one dimension ``reading`` (point-estimate order), self-describing.
-
-    ``rank`` is the rank of :func:`ties` (tied readings share it); intervals,
-    standard errors and the distance spread are NaN for the readings that
-    were not bootstrapped (those no report shows).
-    """
-    n = len(ranked)
-    coords = {
-        "reading": (
-            "reading",
-            np.arange(1, n + 1),
-            {"long_name": "position of the reading in the ranking on point estimates", "units": "1"},
-        )
-    }
-    for d in READING_DIMENSIONS:
-        coords[d] = ("reading", np.array([str(r[d]) for r in ranked]), {"long_name": f"reading: {d}"})
-    data = {}
-
-    def column(values: list, long_name: str, dtype=None) -> tuple:
-        """A variable along the readings, dimensionless."""
-        return "reading", np.array(values, dtype=dtype), {"long_name": long_name, "units": "1"}
-
-    for name in COMPARED:
-        for where, key in (("simulated", "at_simulated_mu"), ("best", "at_best_mu")):
-            for k in ("estimate", "ci_low", "ci_high", "se"):
-                data[f"{name}_{k}_{where}_mu"] = column(
-                    [r[key][name][k] for r in ranked], f"{name} {_LONG_NAMES[k]} at the {where} mu"
-                )
-        data[f"{name}_rounds_to_paper"] = column(
-            [r["within"][name] for r in ranked], f"1 if {name} rounds to the paper's value at the best mu", np.int8
-        )
-    for name in SCALABLE:
-        data[f"mu_matching_{name}"] = column(
-            [r["mu_matching"][name] for r in ranked], f"mu at which {name} equals the paper's value"
-        )
-    for law in LAW_CONVENTIONS:
-        data[f"chi2_dof_{law}"] = column([r["goodness"][law] for r in ranked], f"chi^2/dof of the reading's {law} fit")
-    data["rank"] = column([r["rank"] for r in ranked], "rank of the reading (tied readings share one)")
-    data["tied"] = column([r["tied"] for r in ranked], "1 if the reading shares its rank with another", np.int8)
-    data["distance_spread"] = column(
-        [r["distance_spread"] for r in ranked], "bootstrap standard deviation of the distance at the best mu"
-    )
-    data["count"] = column([r["count"] for r in ranked], "constants rounding to the paper's values at the best mu")
-    data["distance"] = column(
-        [r["distance"] for r in ranked], "distance to the paper at the best mu, in rounding units"
-    )
-    data["best_mu"] = column([r["mu"] for r in ranked], "best mu (largest count, then smallest distance)")
-    data["mu_range_low"] = column([r["mu_ranges"][0][0] for r in ranked], "lowest mu reaching the best count")
-    data["mu_range_high"] = column([r["mu_ranges"][-1][1] for r in ranked], "highest mu reaching the best count")
-    data["joint_mu"] = column([r["joint_mu"] for r in ranked], "mu of smallest distance to the paper")
-    data["joint_distance"] = column(
-        [r["joint_distance"] for r in ranked], "distance to the paper at the joint mu, in rounding units"
-    )
-    data["mu_simulated"] = column([r["mu_simulated"] for r in ranked], "friction coefficient of the simulation")
-    return xr.Dataset(
-        data, coords=coords, attrs={"title": "Readings of the paper's method ranked against its constants", **attrs}
-    )
-
-
-def readings_csv(ranked: list[dict]) -> str:
-    """Every reading as one CSV row (rank order)."""
-    header = ["rank", "tied", *READING_DIMENSIONS, "count", "distance", "distance_spread", "best_mu", "mu_ranges"]
-    header += ["joint_mu", "joint_distance"]
-    header += [f"{n}_{k}" for n in COMPARED for k in ("best_mu", "ci_low", "ci_high", "simulated_mu")]
-    header += [f"chi2_dof_{law}" for law in LAW_CONVENTIONS]
-    rows = [",".join(header)]
-    for r in ranked:
-        cells = [
-            r["rank"],
-            int(r["tied"]),
-            *(f'"{r[d]}"' for d in READING_DIMENSIONS),
-            r["count"],
-            f"{r['distance']:.6g}",
-            f"{r['distance_spread']:.6g}",
-            f"{r['mu']:.6g}",
-            '"' + " ".join(f"[{a:.4g}, {b:.4g}]" for a, b in r["mu_ranges"]) + '"',
-            f"{r['joint_mu']:.6g}",
-            f"{r['joint_distance']:.6g}",
-        ]
-        for n in COMPARED:
-            best, sim = r["at_best_mu"][n], r["at_simulated_mu"][n]
-            cells += [
-                f"{best['estimate']:.6g}",
-                f"{best['ci_low']:.6g}",
-                f"{best['ci_high']:.6g}",
-                f"{sim['estimate']:.6g}",
-            ]
-        cells += [f"{r['goodness'][law]:.6g}" for law in LAW_CONVENTIONS]
-        rows.append(",".join(str(c) for c in cells))
-    return "\n".join(rows) + "\n"
-
-
 def curve_precision(curve_records: list[dict]) -> dict:
     """Per curve, the largest relative standard error of <V'> under each estimator (whole T' grid)."""
     out = {}
@@ -912,8 +809,9 @@ def reconcile_run(
         headline, verdicts, ties, choices, settings, the reported readings),
         ``settings`` (as described in the report), ``precision``
         (:func:`curve_precision`), ``groups`` (:func:`ties` of the reported
-        readings), ``csv`` and ``dataset``; the report is
-        :func:`stickslip.reports.reconciliation.reconcile_report` of it.
+        readings); the report is
+        :func:`stickslip.reports.reconciliation.reconcile_report` of it, the
+        dataset and CSV :mod:`stickslip.analysis.reconciliation_product`'s.
     """
     mu_s = comparison.mu_s_of(fit_settings)
     # Curve records read back from JSON (reconcile/curves.json) hold a failed fit's NaN as null.
@@ -979,7 +877,6 @@ def reconcile_run(
         "precision": precision,
         "top": [_public(r) for r in ranked[:n_reported]],
     }
-    attrs = {"run": run, "settings": json.dumps(described, sort_keys=True)}
     return {
         "ranked": ranked,
         "verdicts": verdict,
@@ -990,6 +887,4 @@ def reconcile_run(
         "settings": described,
         "precision": precision,
         "groups": groups,
-        "csv": readings_csv(ranked),
-        "dataset": readings_dataset(ranked, attrs),
     }

@@ -344,7 +344,7 @@ def figure_reconcile(ds) -> Figure:
     Parameters
     ----------
     ds : xarray.Dataset
-        :func:`stickslip.analysis.reconciliation.readings_dataset` (dimension ``reading`` in rank order).
+        :func:`stickslip.analysis.reconciliation_product.readings_dataset` (dimension ``reading`` in rank order).
 
     Returns
     -------
