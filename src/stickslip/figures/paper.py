@@ -324,7 +324,7 @@ def figure_velocity_temperature(
             v_high.append(shown_range[1])
         _temperature_velocity_curve(ax_theta, curve, point_style)
     if paper_laws:
-        _paper_laws_velocity_temperature(ax_v, ax_theta, curves, _paper_values(), PAPER_STYLE)
+        _paper_laws_velocity_temperature(ax_v, ax_theta, curves, laws.PAPER_CONSTANTS, PAPER_STYLE)
         for mu in _curve_mus(curves) if paper_mu is not None else ():
             _paper_laws_velocity_temperature(ax_v, ax_theta, curves, paper_at_mu(mu, paper_mu), PAPER_AT_BEST_MU_STYLE)
     _velocity_temperature_axes(ax_v, ax_theta, v_low, v_high, log_velocity)
@@ -383,11 +383,6 @@ def _temperature_velocity_curve(ax, curve: dict, point_style: dict) -> None:
             linewidth=1.0,
             zorder=1,
         )
-
-
-def _paper_values() -> dict[str, float]:
-    """The paper's constants as it prints them."""
-    return {name: c.paper for name, c in CONSTANTS.items() if c.paper is not None}
 
 
 def _curve_mus(curves: list[dict]) -> list[float]:

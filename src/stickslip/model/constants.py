@@ -167,7 +167,6 @@ def paper_at_mu(mu: float, paper_mu: float) -> dict[str, float]:
     """
     beta = CONSTANTS["beta"].paper
     return {
-        name: float(c.paper * mu_factor(c.mu_power, mu / paper_mu, beta))
-        for name, c in CONSTANTS.items()
-        if c.paper is not None
+        name: float(CONSTANTS[name].paper * mu_factor(CONSTANTS[name].mu_power, mu / paper_mu, beta))
+        for name in COMPARED
     }
