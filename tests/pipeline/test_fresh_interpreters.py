@@ -139,12 +139,12 @@ def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
     assert source.count(record) == 1
     (package / "model/constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
     code = """
-from stickslip.analysis import comparison, reconciliation, summary
+from stickslip.analysis import comparison, findings, summary
 from stickslip.reports import comparison as comparison_report, limits
 from stickslip.model import constants, laws
 from stickslip.figures import paper
 from stickslip import render
-assert constants.SYMBOLS["alpha"] == comparison.SYMBOLS["alpha"] == reconciliation.SYMBOLS["alpha"] == "ALPHA"
+assert constants.SYMBOLS["alpha"] == comparison.SYMBOLS["alpha"] == findings.SYMBOLS["alpha"] == "ALPHA"
 assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"
 text = render.markdown([*comparison_report._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
     "n_T": 3, "T_min": 0.1, "T_max": 0.9, "alpha_half_width": 0.1, "beta_half_width": 0.2}),

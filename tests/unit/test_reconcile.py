@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from stickslip.analysis import comparison, fitting, reconciliation
+from stickslip.analysis import comparison, fitting, ranking, reading_fits, readings
 from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
 from stickslip.model import dynamics, laws
 from stickslip.simulation.pooling import ESTIMATORS
@@ -98,15 +98,15 @@ def test_constants_along_mu_equal_a_refit_at_another_mu_for_every_reading(integr
     for mu in (mu0, mu1):
         ds = simulate(T_GRID, mu=mu, integrator=integrator, **SMALL)
         parameters = {"mu": mu, "integrator": integrator}
-        records[mu] = reconciliation.curve_fits(ds, parameters, fit_settings, settings)
+        records[mu] = reading_fits.curve_fits(ds, parameters, fit_settings, settings)
     mu_s = comparison.mu_s_of(fit_settings)
     checked = 0
     for at0, at1 in zip(records[mu0], records[mu1]):
-        for eq1, eq2, navier in itertools.product(*reconciliation.LAW_CONVENTIONS.values()):
+        for eq1, eq2, navier in itertools.product(*readings.LAW_CONVENTIONS.values()):
             conventions = {"eq1": eq1, "eq2": eq2, "navier": navier}
-            predicted = reconciliation.constants_along_mu(at0, conventions, mu0, np.array([mu1]), mu_s)
-            for name in reconciliation.COMPARED:
-                refit = at1["constants"][conventions[reconciliation._LAW_OF_CONSTANT[name]]][name]["estimate"]
+            predicted = readings.constants_along_mu(at0, conventions, mu0, np.array([mu1]), mu_s)
+            for name in readings.COMPARED:
+                refit = at1["constants"][conventions[readings._LAW_OF_CONSTANT[name]]][name]["estimate"]
                 # The identity is exact; the fits converge to ~1e-8, and c2's scaling uses the fitted beta.
                 assert predicted[name]["estimate"][0] == pytest.approx(refit, rel=2e-6), (name, conventions)
                 checked += 1
@@ -116,7 +116,7 @@ def test_constants_along_mu_equal_a_refit_at_another_mu_for_every_reading(integr
 # -- matching and ranking ---------------------------------------------------------------
 
 
-PAPER = {name: (laws.PAPER_CONSTANTS[name], reconciliation.ROUNDING[name]) for name in reconciliation.COMPARED}
+PAPER = {name: (laws.PAPER_CONSTANTS[name], readings.ROUNDING[name]) for name in readings.COMPARED}
 
 
 def test_match_counts_constants_within_rounding_and_measures_distance_in_rounding_units():
@@ -127,7 +127,7 @@ def test_match_counts_constants_within_rounding_and_measures_distance_in_roundin
         "c2": [1.8, 1.8, 1.9],
         "slip_length": [0.2, 0.2, np.nan],
     }
-    m = reconciliation.match(values, PAPER)
+    m = readings.match(values, PAPER)
     np.testing.assert_array_equal(m["count"], [5, 5, 2])
     np.testing.assert_allclose(m["distance"][:2], [0.0, 0.0049 / 0.005], rtol=1e-9)
     assert np.isinf(m["distance"][2])  # a missing constant puts a reading infinitely far
@@ -147,7 +147,7 @@ def test_best_match_and_ranking_on_a_synthetic_table():
     b = a | {"alpha": np.full_like(mu, 0.28), "c2": np.full_like(mu, 1.9)}
     # Reading C: like B but alpha off by 0.004 (still rounds): same count, larger distance.
     c = b | {"alpha": np.full_like(mu, 0.284)}
-    found = {name: reconciliation.best_match(values, mu, PAPER) for name, values in (("A", a), ("B", b), ("C", c))}
+    found = {name: readings.best_match(values, mu, PAPER) for name, values in (("A", a), ("B", b), ("C", c))}
     assert found["A"]["count"] == 3 and found["B"]["count"] == 4 and found["C"]["count"] == 4
     assert found["B"]["mu"] == pytest.approx(1.0, rel=1e-9)
     assert found["B"]["distance"] == pytest.approx(2.0, rel=1e-9)
@@ -155,7 +155,7 @@ def test_best_match_and_ranking_on_a_synthetic_table():
     # c1 = 0.51 mu rounds to 0.51 for |mu - 1| <= 0.005/0.51: the mu range is that, on the grid.
     low, high = found["B"]["mu_ranges"][0]
     assert 1 - 0.005 / 0.51 <= low <= 1.0 <= high <= 1 + 0.005 / 0.51
-    ranked = reconciliation.rank([{"name": k, **v} for k, v in found.items()])
+    ranked = ranking.rank([{"name": k, **v} for k, v in found.items()])
     assert [r["name"] for r in ranked] == ["B", "C", "A"] and [r["rank"] for r in ranked] == [1, 2, 3]
 
 
@@ -166,7 +166,7 @@ def test_fixed_yield_slip_length_is_the_closed_form_refit():
     mu0, mu_s = 0.6438, laws.JOP_MU_S
     for mu in (0.6438, 0.9, 1.5):
         direct = fitting.fit_navier(T, V * mu / mu0, V_se * mu / mu0, mu_s / mu, T_range=(0.05, 0.95))
-        closed = reconciliation.fixed_yield_slip_length(T, V, V_se, mu0, [mu], mu_s, (0.05, 0.95))[0]
+        closed = readings.fixed_yield_slip_length(T, V, V_se, mu0, [mu], mu_s, (0.05, 0.95))[0]
         assert closed == pytest.approx(direct["slip_length"], rel=1e-12)
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from stickslip import render
-from stickslip.analysis import reconciliation
+from stickslip.analysis import findings, ranking, readings
 from stickslip.model import laws
 from stickslip.reports import reconciliation as reconciliation_report
 
@@ -24,7 +24,7 @@ def _reading(name, count, distance, spread):
 
 
 def test_readings_closer_than_the_bootstrap_spread_share_a_rank_and_the_rest_keep_their_position():
-    ranked = reconciliation.rank(
+    ranked = ranking.rank(
         [
             _reading("A", 4, 1.0, 0.3),
             _reading("B", 4, 1.2, 0.1),  # 0.2 from A, within A's spread: tied with A
@@ -33,21 +33,21 @@ def test_readings_closer_than_the_bootstrap_spread_share_a_rank_and_the_rest_kee
             _reading("E", 3, 1.4, math.nan),  # past the tested readings
         ]
     )
-    groups = reconciliation.ties(ranked, n_tested=4)
+    groups = ranking.ties(ranked, n_tested=4)
     assert [r["name"] for r in ranked] == ["A", "B", "C", "D", "E"]
     assert [r["rank"] for r in ranked] == [1, 1, 3, 4, 5]
     assert [r["tied"] for r in ranked] == [True, True, False, False, False]
     assert [[r["name"] for r in g] for g in groups] == [["A", "B"], ["C"], ["D"], ["E"]]
     # E is within D's spread, but untested: no tie is claimed past n_tested.
-    reconciliation.ties(ranked, n_tested=5)
+    ranking.ties(ranked, n_tested=5)
     assert ranked[4]["rank"] == 4 and ranked[3]["tied"]
 
 
 def test_a_tie_needs_a_known_spread_and_finite_distances():
-    assert not reconciliation.tied(_reading("A", 4, 1.0, math.nan), _reading("B", 4, 1.0, math.nan))
-    assert reconciliation.tied(_reading("A", 4, 1.0, math.nan), _reading("B", 4, 1.05, 0.1))
-    assert not reconciliation.tied(_reading("A", 4, math.inf, 1.0), _reading("B", 4, math.inf, 1.0))
-    assert not reconciliation.tied(_reading("A", 4, 1.0, 0.1), _reading("B", 4, 1.1, 0.1))  # less than, not equal
+    assert not ranking.tied(_reading("A", 4, 1.0, math.nan), _reading("B", 4, 1.0, math.nan))
+    assert ranking.tied(_reading("A", 4, 1.0, math.nan), _reading("B", 4, 1.05, 0.1))
+    assert not ranking.tied(_reading("A", 4, math.inf, 1.0), _reading("B", 4, math.inf, 1.0))
+    assert not ranking.tied(_reading("A", 4, 1.0, 0.1), _reading("B", 4, 1.1, 0.1))  # less than, not equal
 
 
 # -- synthetic fits: the readings of a run made of known constants ----------------------------------
@@ -59,14 +59,12 @@ T = np.round(np.arange(0.1, 0.91, 0.1), 10)
 def _record(estimator, shift=None):
     """A fit of :func:`reconcile.curve_fits` whose every convention gives the paper's constants at mu = 1, plus ``shift``."""
     shift = shift or {}
-    values = {name: PAPER[name] + shift.get(name, 0.0) for name in reconciliation.COMPARED}
+    values = {name: PAPER[name] + shift.get(name, 0.0) for name in readings.COMPARED}
     constants = {}
-    for law, conventions in reconciliation.LAW_CONVENTIONS.items():
+    for law, conventions in readings.LAW_CONVENTIONS.items():
         for convention in conventions:
             constants[convention] = {
-                name: {"estimate": values[name]}
-                for name in reconciliation.COMPARED
-                if reconciliation._LAW_OF_CONSTANT[name] == law
+                name: {"estimate": values[name]} for name in readings.COMPARED if readings._LAW_OF_CONSTANT[name] == law
             }
     V = laws.velocity_navier_modified(T, 0.2, 0.4)
     return {
@@ -75,7 +73,7 @@ def _record(estimator, shift=None):
         "window": [0.05, 0.95],
         "constants": constants,
         "start": {},
-        "goodness": {c: {"chi2_dof": 1.0} for cs in reconciliation.LAW_CONVENTIONS.values() for c in cs},
+        "goodness": {c: {"chi2_dof": 1.0} for cs in readings.LAW_CONVENTIONS.values() for c in cs},
         "T_yield_fixed": 0.4,
         "T": T.tolist(),
         "V": V.tolist(),
@@ -93,14 +91,14 @@ def _run(nodes_shift, euler_shift):
         _curve("exact", [_record("time"), _record("nodes", nodes_shift)]),
         _curve("euler-0.1", [_record("time", euler_shift), _record("nodes", nodes_shift)]),
     ]
-    return reconciliation.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
+    return readings.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
 
 
 def test_the_ranking_is_on_point_estimates_and_needs_no_bootstrap():
     ranked, _, sources = _run({"alpha": 0.004}, {"c2": 0.2})
     # Every reading ranked, none with an interval yet: the ranking used the estimates alone.
     assert len(ranked) == 2 * 2 * 8 == len(sources)
-    assert all(math.isnan(r["at_best_mu"][n]["ci_low"]) for r in ranked for n in reconciliation.COMPARED)
+    assert all(math.isnan(r["at_best_mu"][n]["ci_low"]) for r in ranked for n in readings.COMPARED)
     assert all(math.isnan(r["distance_spread"]) for r in ranked)
     best = ranked[0]
     assert best["count"] == 5 and best["distance"] == pytest.approx(0, abs=1e-2)
@@ -126,7 +124,7 @@ def test_which_choices_matter_gives_each_choices_largest_change_in_standard_erro
     se = {"alpha": 0.002, "beta": 0.01, "c1": 0.005, "c2": 0.05, "slip_length": 0.01}
     _with_se(ranked, se)
     best = ranked[0]
-    table = {c["choice"]: c for c in reconciliation.choice_effects(ranked, sources, laws.JOP_MU_S)}
+    table = {c["choice"]: c for c in findings.choice_effects(ranked, sources, laws.JOP_MU_S)}
     # One value only: no row.
     assert set(table) == {"integrator", "estimator", "eq1", "eq2", "navier"}
     estimator = table["estimator"]
@@ -155,22 +153,22 @@ def test_which_choices_matter_gives_each_choices_largest_change_in_standard_erro
 def test_a_value_within_one_standard_error_is_named_as_such_in_the_report():
     ranked, _, sources = _run({"alpha": 0.004}, {"c2": 0.04})
     _with_se(ranked, {"alpha": 0.002, "beta": 0.01, "c1": 0.005, "c2": 0.05, "slip_length": 0.01})
-    choices = reconciliation.choice_effects(ranked, sources, laws.JOP_MU_S)
-    quiet = {(c["choice"], value) for c, value, _ in reconciliation.within_one_se(choices)}
+    choices = findings.choice_effects(ranked, sources, laws.JOP_MU_S)
+    quiet = {(c["choice"], value) for c, value, _ in findings.within_one_se(choices)}
     assert ("integrator", "euler-0.1") in quiet and ("estimator", "nodes") not in quiet
     text = render.markdown(reconciliation_report._choices_section(choices, ranked[0]))
     assert "## Which choices matter" in text
     euler = next(c for c in choices if c["choice"] == "integrator")["per_value"]["euler-0.1"]
-    said = f"integrator euler-0.1 against exact (at most {reconciliation.number(euler['largest_in_se'], 2)} SE"
+    said = f"integrator euler-0.1 against exact (at most {findings.number(euler['largest_in_se'], 2)} SE"
     assert said in text and "estimator nodes against" not in text
 
 
 def test_without_standard_errors_the_changes_are_given_alone():
     ranked, _, sources = _run({"alpha": 0.004}, {"c2": 0.04})
-    choices = reconciliation.choice_effects(ranked, sources, laws.JOP_MU_S)
+    choices = findings.choice_effects(ranked, sources, laws.JOP_MU_S)
     nodes = next(c for c in choices if c["choice"] == "estimator")["per_value"]["nodes"]
     assert nodes["change"]["alpha"] == pytest.approx(0.004) and math.isnan(nodes["in_se"]["alpha"])
-    assert reconciliation.within_one_se(choices) == []
+    assert findings.within_one_se(choices) == []
 
 
 # -- intervals of a reported reading ------------------------------------------------------
@@ -183,12 +181,12 @@ def test_intervals_at_the_best_mu_scale_each_resample_and_the_distance_spread_is
     conventions = sources[reading["name"]]["conventions"]
     rng = np.random.default_rng(5)
     n = 400
-    draws = {name: PAPER[name] + 0.01 * rng.standard_normal(n) for name in reconciliation.COMPARED}
+    draws = {name: PAPER[name] + 0.01 * rng.standard_normal(n) for name in readings.COMPARED}
     draws["beta"] = PAPER["beta"] + 0.1 * rng.standard_normal(n)
     samples = {}
     for name, x in draws.items():
-        samples.setdefault(conventions[reconciliation._LAW_OF_CONSTANT[name]], {})[name] = x
-    reconciliation.add_intervals(reading, samples, conventions, MU0, n)
+        samples.setdefault(conventions[readings._LAW_OF_CONSTANT[name]], {})[name] = x
+    readings.add_intervals(reading, samples, conventions, MU0, n)
     ratio = reading["mu"] / MU0
     at_best = {
         "alpha": draws["alpha"],
@@ -202,7 +200,7 @@ def test_intervals_at_the_best_mu_scale_each_resample_and_the_distance_spread_is
         assert [entry["ci_low"], entry["ci_high"]] == pytest.approx(np.percentile(x, [2.5, 97.5]), rel=1e-12)
         assert entry["se"] == pytest.approx(x.std(ddof=1), rel=1e-12)
         assert reading["at_simulated_mu"][name]["se"] == pytest.approx(draws[name].std(ddof=1), rel=1e-12)
-    units = np.sqrt(sum(((at_best[n] - PAPER[n]) / reconciliation.ROUNDING[n]) ** 2 for n in reconciliation.COMPARED))
+    units = np.sqrt(sum(((at_best[n] - PAPER[n]) / readings.ROUNDING[n]) ** 2 for n in readings.COMPARED))
     assert reading["distance_spread"] == pytest.approx(units.std(ddof=1), rel=1e-12)
 
 
@@ -212,11 +210,11 @@ def test_too_many_failed_resamples_leave_the_interval_unknown():
     conventions = sources[reading["name"]]["conventions"]
     n = 100
     samples = {}
-    for name in reconciliation.COMPARED:
+    for name in readings.COMPARED:
         x = np.full(n, PAPER[name])
         x[: 11 if name == "c1" else 0] = np.nan  # 89 % succeeded: fewer than bootstrap.MIN_BOOT_SUCCESS
-        samples.setdefault(conventions[reconciliation._LAW_OF_CONSTANT[name]], {})[name] = x
-    reconciliation.add_intervals(reading, samples, conventions, MU0, n)
+        samples.setdefault(conventions[readings._LAW_OF_CONSTANT[name]], {})[name] = x
+    readings.add_intervals(reading, samples, conventions, MU0, n)
     assert math.isnan(reading["at_best_mu"]["c1"]["se"]) and math.isnan(reading["distance_spread"])
     assert reading["at_best_mu"]["alpha"]["se"] == pytest.approx(0, abs=1e-12)
 

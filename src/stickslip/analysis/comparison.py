@@ -208,7 +208,7 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
     ds : xarray.Dataset
         The run dataset.
     reconciliation : dict, optional
-        The summary of a reconciliation run (:func:`stickslip.analysis.reconciliation.headline`),
+        The summary of a reconciliation run (:func:`stickslip.analysis.findings.headline`),
         named in its own section; None: no such section.
 
     Returns

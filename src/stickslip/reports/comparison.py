@@ -297,7 +297,7 @@ def _tied_text(best: dict) -> str:
 
 
 def reconciliation_blocks(headline: dict) -> list:
-    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.analysis.reconciliation.headline`)."""
+    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.analysis.findings.headline`)."""
     best = headline["best"]
     return [
         Paragraph(

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import render
-from ..analysis.reconciliation import ROUNDING, largest_finite, within_one_se
+from ..analysis.findings import largest_finite, within_one_se
+from ..analysis.readings import ROUNDING
 from ..model import laws
 from ..model.constants import COMPARED, SYMBOLS
 from ..render import Bullets, Heading, Paragraph, Table, interval, number
