@@ -12,7 +12,7 @@ import xarray as xr
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 from runs import REPO
 
-from stickslip.figures import paper, style
+from stickslip.figures import dynamics, paper, slip, style
 from stickslip.model import laws
 from stickslip.simulation.replicas import trajectory
 
@@ -48,7 +48,7 @@ def layouts(monkeypatch):
     return figures
 
 
-@pytest.mark.parametrize("make", [paper.figure_schematic, lambda: paper.figure_velocity_temperature([_curve(0)])])
+@pytest.mark.parametrize("make", [dynamics.figure_schematic, lambda: slip.figure_velocity_temperature([_curve(0)])])
 def test_a_figure_is_laid_out_once_for_its_pdf_and_its_png(tmp_path, layouts, make):
     fig = make()
     pdf, png = style.save_figure(fig, tmp_path / "figure")

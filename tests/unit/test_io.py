@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from stickslip import storage
-from stickslip.figures.paper import figure_schematic
+from stickslip.figures.dynamics import figure_schematic
 from stickslip.figures.style import save_figure
 
 

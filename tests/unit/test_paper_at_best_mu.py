@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from stickslip.figures import paper
+from stickslip.figures import slip
 from stickslip.model import laws
 from stickslip.model.constants import CONSTANTS, paper_at_mu
 
@@ -56,7 +56,7 @@ def test_the_papers_constants_move_with_mu_by_their_powers():
 
 def test_figure_3_draws_the_papers_laws_moved_from_the_best_mu_to_each_curves_mu():
     curves = [_curve(0.4, "mu = 0.4"), _curve(0.6, "mu = 0.6")]
-    fig = paper.figure_velocity_temperature(curves, paper_mu=0.5)
+    fig = slip.figure_velocity_temperature(curves, paper_mu=0.5)
     top, bottom = fig.axes[:2]
     eq1, eq2 = _moved_lines(top), _moved_lines(bottom)
     assert len(eq1) == len(eq2) == 2
@@ -71,11 +71,11 @@ def test_figure_3_draws_the_papers_laws_moved_from_the_best_mu_to_each_curves_mu
         assert v_line.get_color() == theta_line.get_color() == "0.55"  # the paper's grey
     assert any("best reading" in text and "each curve" in text for text in _legend(fig))
     # Without a reconciliation's mu, only the paper's printed laws.
-    assert not _moved_lines(paper.figure_velocity_temperature(curves).axes[0])
+    assert not _moved_lines(slip.figure_velocity_temperature(curves).axes[0])
 
 
 def test_figure_3_names_the_moved_constants_for_a_single_mu():
-    fig = paper.figure_velocity_temperature([_curve(0.4)], paper_mu=0.5)
+    fig = slip.figure_velocity_temperature([_curve(0.4)], paper_mu=0.5)
     moved = paper_at_mu(0.4, 0.5)
     (text,) = [t for t in _legend(fig) if "best reading" in t]
     assert "0.5" in text and "0.4" in text and f"{moved['c1']:.2g}" in text and f"{moved['c2']:.2g}" in text
@@ -84,10 +84,10 @@ def test_figure_3_names_the_moved_constants_for_a_single_mu():
 def test_figure_4_draws_eq1_and_the_modified_navier_law_moved_to_the_curves_mu():
     curve = _curve(0.4) | {"navier": {"slip_length": 0.1, "T_yield": 0.5}}
     kwargs = dict(mu_s_ratio=0.9, mu_2_ratio=1.2, slip_length=0.1, T_yield=0.5)
-    (ax,) = paper.figure_boundary_conditions(curve, paper_mu=0.5, **kwargs).axes
+    (ax,) = slip.figure_boundary_conditions(curve, paper_mu=0.5, **kwargs).axes
     moved = paper_at_mu(0.4, 0.5)
     eq1, navier = _moved_lines(ax)
     np.testing.assert_allclose(eq1.get_ydata(), laws.velocity_force_law(eq1.get_xdata(), moved["alpha"], moved["c1"]))
     expected = laws.velocity_navier_modified(navier.get_xdata(), moved["slip_length"], 0.9)
     np.testing.assert_allclose(navier.get_ydata(), np.where(np.isfinite(expected), expected, np.nan))
-    assert not _moved_lines(paper.figure_boundary_conditions(curve, **kwargs).axes[0])
+    assert not _moved_lines(slip.figure_boundary_conditions(curve, **kwargs).axes[0])

@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from stickslip.figures import paper, scans, style
+from stickslip.figures import dynamics, force_distributions, scans, slip, style
 from stickslip.model import constants, laws
 from stickslip.simulation.replicas import trajectory
 
@@ -157,15 +157,15 @@ def legend_texts(fig):
 
 def test_save_figure_writes_both_formats_atomically(tmp_path):
     stem = tmp_path / "sub" / "fig1_mu0.5"  # missing folder, dot in the name
-    paths = check_saved(paper.figure_schematic(), stem)
+    paths = check_saved(dynamics.figure_schematic(), stem)
     assert paths[0].parent == tmp_path / "sub"
     # Overwriting an existing figure goes through the same path.
-    check_saved(paper.figure_schematic(), str(stem))
+    check_saved(dynamics.figure_schematic(), str(stem))
     assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["fig1_mu0.5.pdf", "fig1_mu0.5.png"]
 
 
 def test_save_figure_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
-    fig = paper.figure_schematic()
+    fig = dynamics.figure_schematic()
 
     def broken(*args, **kwargs):
         raise RuntimeError("disk full")
@@ -177,24 +177,24 @@ def test_save_figure_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
 
 
 def test_save_figure_is_deterministic(tmp_path, curves):
-    check_deterministic(lambda: paper.figure_velocity_temperature(curves), tmp_path)
+    check_deterministic(lambda: slip.figure_velocity_temperature(curves), tmp_path)
 
 
 # -- the figures ---------------------------------------------------------------------
 
 
 def test_schematic(tmp_path):
-    fig = paper.figure_schematic()
+    fig = dynamics.figure_schematic()
     texts = {t.get_text() for t in fig.axes[0].texts}
     assert {"$P$", "$T$", "$V$", "$F$", "$d$"} <= texts
     saved = check_saved(fig, tmp_path / "schematic")
-    check_deterministic(paper.figure_schematic, tmp_path, saved)
+    check_deterministic(dynamics.figure_schematic, tmp_path, saved)
 
 
 @pytest.mark.parametrize("which", ["P", "T"])
 def test_dynamics(tmp_path, trace, trace_T, which):
     data = trace if which == "P" else trace_T
-    fig = paper.figure_dynamics(data)
+    fig = dynamics.figure_dynamics(data)
     top, bottom = fig.axes
     assert bottom.get_xlabel() == "$t'$"
     assert top.get_ylabel() and bottom.get_ylabel()
@@ -204,12 +204,12 @@ def test_dynamics(tmp_path, trace, trace_T, which):
     threshold = data.attrs["T"] if which == "P" else 1.0
     assert any(np.allclose(line.get_ydata(), threshold) for line in top.get_lines())
     saved = check_saved(fig, tmp_path / f"dynamics_{which}")
-    check_deterministic(lambda: paper.figure_dynamics(data), tmp_path, saved)
+    check_deterministic(lambda: dynamics.figure_dynamics(data), tmp_path, saved)
 
 
 @pytest.mark.parametrize("log_velocity", [True, False])
 def test_velocity_temperature(tmp_path, curves, log_velocity):
-    fig = paper.figure_velocity_temperature(curves, log_velocity=log_velocity)
+    fig = slip.figure_velocity_temperature(curves, log_velocity=log_velocity)
     top, bottom = fig.axes
     check_labels(fig)
     assert top.get_yscale() == ("log" if log_velocity else "linear")
@@ -231,7 +231,7 @@ def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves
     curve["V"] = curve["V"].copy()
     curve["V"][:3] = [0.0, -1e-6, np.nan]
     curve["theta_se"] = None
-    fig = paper.figure_velocity_temperature([curve])
+    fig = slip.figure_velocity_temperature([curve])
     top, _ = fig.axes
     assert all(len(line.get_xdata()) < 100 for line in top.get_lines() if line.get_gid() != "paper")
     points = top.get_lines()[0]
@@ -242,7 +242,7 @@ def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves
 @pytest.mark.parametrize("mu_2_ratio", [1.0, 0.9])
 def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
     kwargs = dict(mu_s_ratio=0.4, mu_2_ratio=mu_2_ratio, slip_length=0.2, T_yield=0.4, navier_slope=1.5)
-    fig = paper.figure_boundary_conditions(curves[0], **kwargs)
+    fig = slip.figure_boundary_conditions(curves[0], **kwargs)
     (ax,) = fig.axes
     check_labels(fig)
     assert ax.get_xlim() == pytest.approx((0.0, 1.05))
@@ -263,18 +263,18 @@ def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
 
 
 def test_forces(tmp_path, tables):
-    fig = paper.figure_forces(tables)
+    fig = force_distributions.figure_forces(tables)
     check_labels(fig)
     assert fig.axes[1].get_yscale() == "log"
     texts = legend_texts(fig)
     assert all(t.attrs["label"] in texts for t in tables)
     saved = check_saved(fig, tmp_path / "forces")
-    check_deterministic(lambda: paper.figure_forces(tables), tmp_path, saved)
+    check_deterministic(lambda: force_distributions.figure_forces(tables), tmp_path, saved)
 
 
 def test_forces_single_table_with_empty_bins(tmp_path):
     table = _table("coarse", 2.0, 5).isel(bin=slice(0, 40))
-    fig = paper.figure_forces([table])
+    fig = force_distributions.figure_forces([table])
     check_saved(fig, tmp_path / "forces_single")
 
 

@@ -275,13 +275,13 @@ def _legend(fig):
 def test_figure_3_draws_the_papers_eq1_and_eq2_beside_our_fits(tmp_path):
     import numpy as np
 
-    from stickslip.figures import paper
+    from stickslip.figures import slip
     from stickslip.model import laws
     from stickslip.model.constants import CONSTANTS
 
     published = {name: CONSTANTS[name].paper for name in ("alpha", "c1", "c2", "beta")}
     assert published == {"alpha": 0.28, "c1": 0.51, "c2": 1.8, "beta": 1.5}
-    fig = paper.figure_velocity_temperature(_plot_curves(tmp_path))
+    fig = slip.figure_velocity_temperature(_plot_curves(tmp_path))
     top, bottom = fig.axes
     ((eq1,),) = [_paper_lines(top)]
     np.testing.assert_allclose(eq1.get_ydata(), laws.velocity_force_law(eq1.get_xdata(), 0.28, 0.51))
@@ -290,18 +290,18 @@ def test_figure_3_draws_the_papers_eq1_and_eq2_beside_our_fits(tmp_path):
     for line in (eq1, eq2):  # grey and dashed: not a curve of ours
         assert line.get_color() == "0.55" and line.get_linestyle() == "--"
     assert any(text.startswith("paper, eqs. (1) and (2):") and "0.28" in text for text in _legend(fig))
-    assert not _paper_lines(paper.figure_velocity_temperature(_plot_curves(tmp_path), paper_laws=False).axes[0])
+    assert not _paper_lines(slip.figure_velocity_temperature(_plot_curves(tmp_path), paper_laws=False).axes[0])
 
 
 def test_figure_4_draws_the_papers_eq1_and_modified_navier_at_the_runs_mu(tmp_path):
     import numpy as np
 
-    from stickslip.figures import paper
+    from stickslip.figures import slip
     from stickslip.model import laws
 
     curve = _plot_curves(tmp_path)[1]
     mu_s_ratio = laws.JOP_MU_S / curve["parameters"]["mu"]
-    fig = paper.figure_boundary_conditions(curve, mu_s_ratio=mu_s_ratio, mu_2_ratio=1.0, slip_length=0.3, T_yield=0.1)
+    fig = slip.figure_boundary_conditions(curve, mu_s_ratio=mu_s_ratio, mu_2_ratio=1.0, slip_length=0.3, T_yield=0.1)
     (ax,) = fig.axes
     lines = {line.get_label(): line for line in _paper_lines(ax)}
     assert len(lines) == 2

@@ -4,8 +4,9 @@ Every figure function builds and returns a bare :class:`matplotlib.figure.Figure
 (not made through pyplot), so no backend or screen is involved, nothing
 accumulates in pyplot's figure registry, and the figures work headless and in
 parallel workers; :func:`save_figure` writes a figure as PDF and PNG. The
-style (:data:`RC`, :func:`new_figure`) is shared by :mod:`stickslip.figures.paper`
-and :mod:`stickslip.figures.scans`.
+style (:data:`RC`, :func:`new_figure`) is shared by the paper's figures
+(:mod:`stickslip.figures.paper`) and those of the scans
+(:mod:`stickslip.figures.scans`).
 """
 
 from __future__ import annotations

@@ -1,0 +1,89 @@
+"""The force distributions of a run: each density beside the histogram of its sample, on linear and log axes.
+
+:func:`figure_forces` draws them from the run's force tables, in the style of
+:mod:`stickslip.figures.style`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from .style import as_array, curve_style, loggable, new_figure, panel_label, styled
+
+
+def _steps(ax, table, values, **kw):
+    """``values`` over the bins of ``table`` as a step outline.
+
+    Drawn as a plain line rather than with ``stairs`` so that NaN values (and
+    gaps between bins) break the outline instead of dropping to the axis.
+    """
+    low, high = np.asarray(table["bin_bounds"].values, dtype=float).T
+    x = np.column_stack((low, high)).ravel()
+    y = np.repeat(values, 2)
+    gaps = 2 * (np.flatnonzero(~np.isclose(low[1:], high[:-1])) + 1)
+    return ax.plot(np.insert(x, gaps, np.nan), np.insert(y, gaps, np.nan), **kw)
+
+
+@styled
+def figure_forces(tables: list) -> Figure:
+    """Force distribution(s): density and sample histogram, linear and log scale.
+
+    Parameters
+    ----------
+    tables : list of xarray.Dataset
+        Each with ``pdf(f)`` over the coordinate ``f`` (force over its mean),
+        ``histogram(bin)`` (a density) with the bin edges in
+        ``bin_bounds(bin, nv)``, and the attribute ``label``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Top: linear density. Bottom: the same on a log scale, to show the tail.
+    """
+    fig, (ax_lin, ax_log) = new_figure(2, sharex=True)
+    tops, bottoms, f_max = [], [], []
+    for index, table in enumerate(tables):
+        color, _ = curve_style(index)
+        f = as_array(table["f"].values)
+        pdf = as_array(table["pdf"].values)
+        hist = as_array(table["histogram"].values)
+        label = table.attrs.get("label", f"table {index}")
+        _steps(ax_lin, table, hist, color=color, linewidth=0.6, alpha=0.7)
+        # Empty bins would drop to the bottom of a log axis; leave gaps instead.
+        _steps(ax_log, table, np.where(hist > 0, hist, np.nan), color=color, linewidth=0.6, alpha=0.7)
+        for ax in (ax_lin, ax_log):
+            ax.plot(f, pdf, color=color, linewidth=1.2, label=label)
+        positive = np.concatenate((pdf[loggable(pdf)], hist[loggable(hist)]))
+        if positive.size:
+            tops.append(positive.max())
+        # The histogram sets how far down the tail is worth showing; the pdf alone may go to 1e-300.
+        resolved = hist[loggable(hist)] if loggable(hist).any() else pdf[loggable(pdf)]
+        if resolved.size:
+            bottoms.append(resolved.min())
+        f_max.append(float(np.nanmax(np.append(f, as_array(table["bin_bounds"].values)))))
+
+    ax_log.set_yscale("log")
+    if tops:
+        # Not below six decades under the peak, whatever the sample resolves.
+        bottom = min(bottoms) / 5 if bottoms else max(tops) * 1e-6
+        ax_log.set_ylim(max(bottom, max(tops) * 1e-6), max(tops) * 2)
+        ax_lin.set_ylim(0, max(tops) * 1.08)
+    if f_max:
+        ax_log.set_xlim(0, max(f_max))
+    ax_lin.set_ylabel(r"probability density $p(P')$")
+    ax_log.set_ylabel(r"$p(P')$")
+    ax_lin.set_xlabel(r"$P'$")
+    ax_log.set_xlabel(r"$P'$ (force over its mean)")
+    ax_lin.tick_params(labelbottom=True)
+    handles, labels = ax_lin.get_legend_handles_labels()
+    handles += [
+        Line2D([], [], color="0.3", linewidth=1.2),
+        Line2D([], [], color="0.3", linewidth=0.6, drawstyle="steps-mid"),
+    ]
+    labels += ["density", "sample histogram"]
+    ax_lin.legend(handles, labels, loc="upper right")
+    panel_label(ax_lin, 0)
+    panel_label(ax_log, 1)
+    return fig
