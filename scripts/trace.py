@@ -3,7 +3,7 @@
 from stickslip import provenance
 from stickslip.forces.distributions import UNMARKED_STREAM, make_distribution
 from stickslip.forces.tables import read_tables
-from stickslip.simulation.replicas import trajectory
+from stickslip.simulation.trajectory import trajectory
 from stickslip.storage import start_log, write_dataset
 
 log = start_log(snakemake.log[0])

@@ -54,7 +54,7 @@ def _checked(kind, name=None):
             raise argparse.ArgumentTypeError(f"invalid {kind.__name__} value: {text!r}") from None
         if name is None:
             return value
-        from .simulation.replicas import check_T, check_value
+        from .simulation.parameters import check_T, check_value
 
         try:
             return float(check_T(value)[0]) if name == "T" else check_value(name, value)
@@ -360,8 +360,9 @@ def _print_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
 
 
 def _run_simulate(args, argv: Sequence[str]) -> None:
+    from .simulation.parameters import check_parameters
     from .simulation.pooling import pooled_statistics
-    from .simulation.replicas import check_parameters, simulate
+    from .simulation.replicas import simulate
     from .storage import check_target
     from .workflow.planning import check_cli_budget, cpu_seconds
 

@@ -18,7 +18,7 @@ from runs import REPO
 import stickslip
 from stickslip import cli, defaults
 from stickslip.forces import distributions
-from stickslip.simulation import replicas
+from stickslip.simulation import replicas, trajectory
 from stickslip.storage import read_dataset
 from stickslip.workflow.configuration import check_runs
 
@@ -133,7 +133,7 @@ def test_the_public_api_is_at_the_top_level():
 def test_mu_has_one_default_the_paper_runs_for_the_function_and_the_command(tmp_path):
     config = yaml.safe_load((REPO / "config/config.yaml").read_text())
     assert config["grid"]["mu"] == [defaults.DEFAULT_MU]
-    for function in (stickslip.simulate, replicas.simulate_dict, replicas.trajectory):
+    for function in (stickslip.simulate, replicas.simulate_dict, trajectory.trajectory):
         assert inspect.signature(function).parameters["mu"].default == defaults.DEFAULT_MU, function.__name__
     assert cli.build_parser().parse_args(["simulate", "0.5"]).mu == defaults.DEFAULT_MU
     without = stickslip.simulate([0.4], **SMALL)
@@ -141,7 +141,7 @@ def test_mu_has_one_default_the_paper_runs_for_the_function_and_the_command(tmp_
     np.testing.assert_array_equal(
         without["velocity_mean"], stickslip.simulate([0.4], mu=defaults.DEFAULT_MU, **SMALL)["velocity_mean"]
     )
-    assert replicas.trajectory(0.5, intervals=2, burn_in=0).attrs["mu"] == defaults.DEFAULT_MU
+    assert trajectory.trajectory(0.5, intervals=2, burn_in=0).attrs["mu"] == defaults.DEFAULT_MU
 
 
 # ---------------------------------------------------------------------------

@@ -11,7 +11,8 @@ from scipy.integrate import solve_ivp
 
 from stickslip.forces.distributions import DEFAULT_SPEC, STREAMS, make_distribution
 from stickslip.model import dynamics
-from stickslip.simulation.replicas import draw_nodes, replica_generator, simulate, trajectory
+from stickslip.simulation.replicas import draw_nodes, replica_generator, simulate
+from stickslip.simulation.trajectory import trajectory
 
 EPS = np.finfo(float).eps
 

@@ -14,7 +14,7 @@ from runs import REPO
 
 from stickslip.figures import dynamics, paper, slip, style
 from stickslip.model import laws
-from stickslip.simulation.replicas import trajectory
+from stickslip.simulation.trajectory import trajectory
 
 
 def _curve(seed):

@@ -14,7 +14,7 @@ from scipy import stats
 
 from stickslip.figures import dynamics, force_distributions, scans, slip, style
 from stickslip.model import constants, laws
-from stickslip.simulation.replicas import trajectory
+from stickslip.simulation.trajectory import trajectory
 
 # -- inputs ---------------------------------------------------------------------
 

@@ -19,9 +19,10 @@ from runs import REPO
 from stickslip import cli
 from stickslip.analysis import comparison
 from stickslip.products.datasets import combine_points
-from stickslip.simulation import replicas
+from stickslip.simulation import parameters, replicas
 from stickslip.simulation.grid import LABEL_PATTERN
-from stickslip.simulation.replicas import MIN_MU, MIN_TAU, simulate
+from stickslip.simulation.parameters import MIN_MU, MIN_TAU
+from stickslip.simulation.replicas import simulate
 from stickslip.workflow.configuration import ConfigError, call_config, check_run, check_runs
 
 SCHEMA = REPO / "config/schema.yaml"
@@ -99,7 +100,7 @@ def test_results_still_scale_exactly_at_the_lower_bounds():
 
 def test_statistics_that_come_out_nan_are_an_error_not_a_result(monkeypatch):
     # Lift the bound to reach the underflow it guards against: <V'> = 0, theta' NaN.
-    monkeypatch.setattr(replicas, "MIN_TAU", 0.0)
+    monkeypatch.setattr(parameters, "MIN_TAU", 0.0)
     with pytest.raises(ValueError, match=r"came out NaN or infinite at T' = \[0\.5\] \(mu = 0\.6, tau = 1e-300"):
         simulate([0.5], mu=0.6, tau=1e-300, intervals=100, burn_in=0, replicas=2, seed=0)
 

@@ -20,7 +20,9 @@ import yaml
 from runs import REPO
 
 from stickslip import storage
-from stickslip.simulation.replicas import MAX_MU, MAX_SEED, MAX_TAU, simulate, trajectory
+from stickslip.simulation.parameters import MAX_MU, MAX_SEED, MAX_TAU
+from stickslip.simulation.replicas import simulate
+from stickslip.simulation.trajectory import trajectory
 from stickslip.workflow.configuration import ConfigError, check_run, selected_runs
 
 SCHEMA = REPO / "config/schema.yaml"

@@ -122,7 +122,7 @@ def figure_dynamics(trace) -> Figure:
     Parameters
     ----------
     trace : xarray.Dataset
-        A recorded trajectory (:func:`stickslip.simulation.replicas.trajectory`):
+        A recorded trajectory (:func:`stickslip.simulation.trajectory.trajectory`):
         ``normal_force``, ``tangential_force``, ``velocity``, ``sliding`` over
         ``t``, events ``event_time``/``event_kind``, attributes ``T`` and
         ``fluctuating_force``.

@@ -13,13 +13,14 @@ instructions, and :func:`simulate` can run such groups on several threads
 (``threads``): the kernels and the force sampler release the GIL, each replica
 still draws from its own stream in its own order, and the results are stacked
 in replica order, so the output is bit-identical whatever the thread count.
+
+The parameters are checked in :mod:`stickslip.simulation.parameters`; a
+recorded trajectory of one replica is :mod:`stickslip.simulation.trajectory`'s.
 """
 
 from __future__ import annotations
 
 import json
-import math
-import numbers
 from concurrent.futures import ThreadPoolExecutor
 from typing import TYPE_CHECKING
 
@@ -28,7 +29,8 @@ import numpy as np
 from ..defaults import DEFAULT_MU, DEFAULT_STREAM
 from ..forces.distributions import STREAMS, ForceDistribution, check_stream, make_distribution
 from ..model import dynamics
-from ..model.integrators import FLUCTUATING_FORCES, parse_integrator
+from ..model.integrators import parse_integrator
+from .parameters import check_integer, check_parameters
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -90,168 +92,6 @@ def replica_generator(
     key = (*words, int(replica)) if check_stream(stream) == 1 else (*words, int(replica), int(stream))
     sequence = np.random.SeedSequence(entropy=int(seed), spawn_key=key)
     return np.random.Generator(np.random.PCG64(sequence))
-
-
-#: Largest seed accepted: seeds are stored as signed 64-bit NetCDF attributes.
-MAX_SEED = 2**63 - 1
-
-#: Largest rearrangement time and friction coefficient accepted. Over an
-#: interval V' grows like mu tau and the integral of V'^2 like mu^2 tau^3, so
-#: far above these the accumulators overflow to inf and the averages come out
-#: NaN with no warning (tau = 1e300 or mu = 1e300 does); at the bounds mu^2
-#: tau^3 is 1e30 per interval, far from overflow for any feasible run. The
-#: paper's values are tau = 1 and mu of order 1. config/schema.yaml repeats
-#: both bounds.
-MAX_TAU = 1e6
-MAX_MU = 1e6
-
-#: Smallest rearrangement time and friction coefficient accepted. In units of
-#: tau and mu tau the equation of motion is the same for all of them: <V'>
-#: scales as mu tau, theta' as (mu tau)^2, the sliding fraction and the
-#: sticks per interval not at all. Scanned over decades with :func:`simulate`
-#: (3 T', 2 replicas x 3000 intervals, one seed), the rescaled results match
-#: those at mu = tau = 1 to 1e-13 down to mu = 1e-153 (tau = 1), tau = 1e-103
-#: (mu = 1) and mu = tau = 1e-61, and break off within a few decades below:
-#: there mu^2 (the discriminant of the stick time), tau^3 (the powers of the
-#: interval in its integrals) and mu^2 tau^3 (the integral of V'^2 over one
-#: interval) underflow, below the smallest normal double 2.2e-308 (mu = 1e-160
-#: gives a sliding fraction 0.3 % off and theta' 40 % off; tau = 1e-110 <V'>
-#: 38 % off; tau = 1e-300 <V'> = 0 and theta' NaN). The bounds mirror the
-#: upper ones: at both, mu^2 tau^3 is 1e-30 per interval, as far from
-#: underflow as the upper bounds are from overflow. config/schema.yaml
-#: repeats both bounds.
-MIN_TAU = 1e-6
-MIN_MU = 1e-6
-
-
-def _positive(name, value, what, low, high):
-    """``value`` as a float in [low, high] (low > 0), else ValueError naming ``name`` and the value.
-
-    ``what`` names the quantity in the message (``"the friction coefficient"``).
-    """
-    # bool is a Real subclass, and a string or None would only fail later
-    # inside numpy, with a message naming neither the argument nor the value.
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} = {value!r}: {what} must be a number, got {type(value).__name__}")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} = {value!r}: {what} must be > 0")
-    if value > high:
-        raise ValueError(
-            f"{name} = {value!r}: {what} must be at most {high:g}; beyond that the time integrals "
-            "of V' and V'^2 overflow and the averages come out NaN"
-        )
-    if value < low:
-        raise ValueError(
-            f"{name} = {value!r}: {what} must be at least {low:g}; below that the time integrals "
-            "of V' and V'^2 underflow and the averages come out wrong or NaN"
-        )
-    return value
-
-
-def _integer(name, value, low, high=None):
-    """``value`` as an int in [low, high], else ValueError naming ``name`` and the value.
-
-    Integer-valued floats (``2.0``) are accepted; ``1.5``, NaN, inf, None and
-    bools are not (``int()`` would truncate 1.5 to 1 silently).
-    """
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} = {value!r}: must be an integer, got {type(value).__name__}")
-    if isinstance(value, numbers.Integral):
-        value = int(value)
-    elif math.isfinite(value) and float(value).is_integer():
-        value = int(value)
-    else:
-        raise ValueError(f"{name} = {value!r}: must be an integer")
-    if value < low or (high is not None and value > high):
-        bound = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise ValueError(f"{name} = {value!r}: must be an integer {bound}")
-    return value
-
-
-def _check_seed(name, value):
-    """A seed as an int in [0, MAX_SEED] (numpy's SeedSequence and NetCDF attributes take no other)."""
-    try:
-        return _integer(name, value, 0, MAX_SEED)
-    except ValueError as error:
-        raise ValueError(f"{error} (2**63 - 1: seeds are stored as 64-bit NetCDF attributes)") from None
-
-
-def check_T(T) -> np.ndarray:
-    """T' values as a non-empty 1-D float array, each in [0, 1), else ValueError naming the value."""
-    raw = np.atleast_1d(np.asarray(T))
-    # asarray(..., dtype=float) would turn '0.5' into 0.5; refuse non-numbers instead.
-    if raw.dtype.kind not in "iuf":
-        raise ValueError(f"T = {T!r}: must be numbers (T' values), got {raw.dtype}")
-    T = raw.astype(float)
-    if T.ndim != 1 or T.size == 0:
-        raise ValueError(f"T = {T!r}: must be a non-empty 1-D array of T' values")
-    bad = T[~np.isfinite(T) | (T < 0) | (T >= 1)]
-    if bad.size:
-        raise ValueError(
-            f"T = {float(bad[0])!r}: T' must be in [0, 1); at T' >= 1 the mean force drives "
-            "the particle and it accelerates without bound (no steady state)"
-        )
-    return T
-
-
-def check_value(name: str, value):
-    """One simulation parameter checked as :func:`simulate` checks it: the value, or ValueError.
-
-    Parameters
-    ----------
-    name : {"mu", "intervals", "burn_in", "replicas", "tau", "seed", "fluctuating", "integrator"}
-        The keyword of :func:`simulate`.
-    value
-        Its value.
-
-    Returns
-    -------
-    float, int or str
-        The value as :func:`simulate` uses it (``2.0`` intervals become 2).
-
-    Raises
-    ------
-    ValueError
-        Reading ``name = value: reason``.
-    """
-    if name == "mu":
-        return _positive("mu", value, "the friction coefficient", MIN_MU, MAX_MU)
-    if name == "tau":
-        return _positive("tau", value, "the rearrangement time", MIN_TAU, MAX_TAU)
-    if name in ("intervals", "replicas"):
-        return _integer(name, value, 1)
-    if name == "burn_in":
-        return _integer(name, value, 0)
-    if name == "seed":
-        return _check_seed("seed", value)
-    if name == "fluctuating":
-        if not isinstance(value, str) or value not in FLUCTUATING_FORCES:
-            raise ValueError(f"fluctuating = {value!r}: choose one of {FLUCTUATING_FORCES}")
-        return value
-    if name == "integrator":
-        parse_integrator(value)
-        return value
-    raise KeyError(name)
-
-
-def check_parameters(T, mu, intervals, burn_in, replicas, tau, fluctuating, integrator="exact", seed=0):
-    """The validated parameters of a simulation: (T as a 1-D float array, and a dict of the rest).
-
-    :func:`simulate_dict` checks its arguments so; a caller that must check
-    them before it decides to run (the CLI's cost estimate) calls it first.
-
-    Raises
-    ------
-    ValueError
-        If a parameter is invalid; every message reads ``name = value: reason``.
-    """
-    T = check_T(T)
-    given = {"mu": mu, "intervals": intervals, "burn_in": burn_in, "replicas": replicas, "tau": tau, "seed": seed}
-    checked = {name: check_value(name, value) for name, value in given.items()}
-    check_value("fluctuating", fluctuating)
-    check_value("integrator", integrator)
-    return T, checked
 
 
 def force_batches(rng, distribution, n_intervals, stream=DEFAULT_STREAM, buffer=None):
@@ -616,7 +456,7 @@ def simulate_dict(
     mu, intervals, burn_in, replicas, tau, seed = (
         checked[name] for name in ("mu", "intervals", "burn_in", "replicas", "tau", "seed")
     )
-    threads = _integer("threads", threads, 1)
+    threads = check_integer("threads", threads, 1)
     stream = check_stream(stream)
 
     # Groups of replicas side by side in the kernel's lanes: at most LANES,
@@ -666,133 +506,3 @@ def simulate_dict(
             **({"force_stream": stream} if stream != 1 else {}),
         },
     }
-
-
-def trajectory(
-    T: float,
-    *,
-    mu: float = DEFAULT_MU,
-    distribution=None,
-    intervals: int = 20,
-    burn_in: int = 100,
-    seed: int = 0,
-    replica: int = 0,
-    tau: float = 1.0,
-    fluctuating: str = "P",
-    samples_per_interval: int = 200,
-    stream: int = DEFAULT_STREAM,
-) -> xr.Dataset:
-    """A short recorded trajectory: P'(t), V'(t), the sliding flag and the exact events.
-
-    The forces are those of ``replica``'s stream; ``burn_in`` intervals are run
-    first so that the record starts in the steady state. V'(t) is evaluated
-    from the exact piecewise-quadratic solution on a uniform grid of
-    ``samples_per_interval`` points per interval, with the stick and restart
-    times added to the grid so that no kink is cut. The arguments are those
-    of :func:`simulate` (one T' value), checked the same way, plus ``replica``
-    (an integer >= 0), ``samples_per_interval`` (>= 2) and ``stream`` (the
-    force stream version, as in :func:`simulate`).
-
-    Returns
-    -------
-    xarray.Dataset
-        Dims ``t`` (the sampled rescaled time t'), ``event`` and ``node`` as
-        described in the data contract. The time dimension is not called
-        ``time``: t' is dimensionless, not a CF time coordinate (whose units
-        are "<unit> since <epoch>"), and CF tools take a ``time`` for one.
-    """
-    distribution = make_distribution(distribution)
-    T_arr, checked = check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating, seed=seed)
-    if T_arr.size != 1:
-        raise ValueError(f"T = {T!r}: must be one T' value")
-    T = float(T_arr[0])
-    mu, intervals, burn_in, tau, seed = (checked[name] for name in ("mu", "intervals", "burn_in", "tau", "seed"))
-    replica = _integer("replica", replica, 0)
-    samples_per_interval = _integer("samples_per_interval", samples_per_interval, 2)
-    stream = check_stream(stream)
-    nodes = draw_nodes(
-        replica_generator(seed, distribution, replica, stream), distribution, burn_in + intervals, stream
-    )
-    tangential = fluctuating == "T"
-    velocity = np.zeros((1, 1))
-    acc = np.zeros((1, 1, dynamics.N_ACC))
-    burn = nodes[: burn_in + 1].reshape(1, -1)
-    dynamics.advance(burn, np.array([T]), float(mu), float(tau), tangential, burn_in, velocity, acc)
-    recorded = nodes[burn_in:]
-    v_start, slides, t_stick, t_restart = dynamics.record(
-        recorded, T, float(mu), float(tau), tangential, velocity[0, 0]
-    )
-
-    grid = np.linspace(0.0, tau, samples_per_interval, endpoint=False)
-    times, fluctuating_values, velocities, sliding = [], [], [], []
-    event_time, event_kind = [], []
-    for i in range(intervals):
-        g0, g1, _, _ = dynamics.drive_coefficients(recorded[i], recorded[i + 1], T, tau, tangential)
-        s = np.union1d(grid, [x for x in (t_stick[i], t_restart[i]) if 0.0 <= x < tau])
-        first_phase = slides[i] & (s <= (t_stick[i] if t_stick[i] >= 0 else np.inf))
-        after_restart = (s >= t_restart[i]) if t_restart[i] >= 0 else np.zeros(s.size, dtype=bool)
-        v = np.zeros_like(s)
-        v[first_phase] = np.maximum(v_start[i] + mu * (g0 * s[first_phase] + 0.5 * g1 * s[first_phase] ** 2), 0.0)
-        v[after_restart] = 0.5 * mu * g1 * (s[after_restart] - t_restart[i]) ** 2
-        times.append(i * tau + s)
-        fluctuating_values.append(recorded[i] + (recorded[i + 1] - recorded[i]) * s / tau)
-        velocities.append(v)
-        sliding.append(first_phase | after_restart)
-        for x, kind in ((t_stick[i], "stick"), (t_restart[i], "restart")):
-            if x >= 0:
-                event_time.append(i * tau + x)
-                event_kind.append(kind)
-    fluctuating_values = np.concatenate(fluctuating_values)
-    import xarray as xr  # as in simulate: loaded only once the work is done
-
-    normal = np.ones_like(fluctuating_values) if tangential else fluctuating_values
-    tangential_force = T * fluctuating_values if tangential else np.full_like(fluctuating_values, T)
-    return xr.Dataset(
-        {
-            "normal_force": ("t", normal, {"long_name": "normal force P'", "units": _ONE}),
-            "tangential_force": ("t", tangential_force, {"long_name": "tangential force T'", "units": _ONE}),
-            "velocity": ("t", np.concatenate(velocities), {"long_name": "slip velocity V'", "units": _ONE}),
-            "sliding": (
-                "t",
-                np.concatenate(sliding).astype(np.int8),
-                {"long_name": "1 while sliding, 0 while stuck", "units": _ONE},
-            ),
-            "event_time": (
-                "event",
-                np.asarray(event_time, dtype=float),
-                {"long_name": "time of a stick or restart, t'", "units": _ONE},
-            ),
-            "event_kind": ("event", np.asarray(event_kind, dtype=str), {"long_name": "event kind (stick or restart)"}),
-            "node_time": (
-                "node",
-                np.arange(intervals + 1) * tau,
-                {"long_name": "node time of the fluctuating force, t'", "units": _ONE},
-            ),
-            "node_force": (
-                "node",
-                recorded,
-                {"long_name": f"fluctuating force {fluctuating}' at the nodes (over its mean for T)", "units": _ONE},
-            ),
-        },
-        coords={
-            "t": (
-                "t",
-                np.concatenate(times),
-                {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE},
-            )
-        },
-        attrs={
-            "title": "Stick-slip of one particle under a fluctuating force: a recorded trajectory",
-            "T": T,
-            "mu": float(mu),
-            "tau": float(tau),
-            "fluctuating_force": fluctuating,
-            # Compact: an empirical density's table is stored apart, once (stickslip.forces.tables).
-            "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
-            "distribution_label": distribution.label,
-            "seed": int(seed),
-            "replica": int(replica),
-            "burn_in": int(burn_in),
-            **({"force_stream": stream} if stream != 1 else {}),
-        },
-    )
