@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from stickslip.analysis.limits import figure_data
+from stickslip.analysis.limits_product import figure_data
 from stickslip.figures.scans import figure_limits_law, figure_local_exponents
 from stickslip.figures.style import save_figure
 from stickslip.storage import read_dataset, start_log

@@ -1,6 +1,7 @@
 """Rule limits: local exponents, eq1's T' -> 1 limit, eq1 against the limits law."""
 
-from stickslip.analysis.limits import analyse_run, limits_dataset, to_json
+from stickslip.analysis.limits import analyse_run
+from stickslip.analysis.limits_product import limits_dataset, to_json
 from stickslip.provenance import attributes
 from stickslip.reports.limits import limits_markdown
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from scipy.stats import chi2 as chi2_dist
 
-from stickslip.analysis import fitting, limits
+from stickslip.analysis import fitting, limits, limits_product
 from stickslip.forces.distributions import make_distribution
 from stickslip.model import asymptotics, laws
 from stickslip.reports.limits import limits_markdown
@@ -371,13 +371,13 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
         assert fit["chi2_dof"] < chi2_dist.ppf(0.9999, fit["fit"]["dof"]) / fit["fit"]["dof"]
     text = limits_markdown(result)
     assert "## Local exponents: distribution=gamma2" in text
-    out = limits.limits_dataset(result, {"name": "synthetic"})
+    out = limits_product.limits_dataset(result, {"name": "synthetic"})
     assert out.sizes == {"curve": 2, "T": 9, "pair": 8, "law": len(limits.LAW_FORMULAS), "fit_range": 2}
     for name, var in out.data_vars.items():
         assert var.attrs.get("long_name") and var.attrs.get("units") == "1", name
     storage.write_dataset(out, tmp_path / "limits.nc")
     assert storage.read_dataset(tmp_path / "limits.nc")["velocity_exponent"].dims == ("curve", "pair")
-    storage.write_json(limits.to_json(result), tmp_path / "limits.json")
+    storage.write_json(limits_product.to_json(result), tmp_path / "limits.json")
     back = json.loads((tmp_path / "limits.json").read_text())
     exponents = [
         {
@@ -420,7 +420,7 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     def floats(x):
         return np.asarray(x, dtype=float)
 
-    nc_exponents, nc_laws, window = limits.figure_data(storage.read_dataset(tmp_path / "limits.nc"))
+    nc_exponents, nc_laws, window = limits_product.figure_data(storage.read_dataset(tmp_path / "limits.nc"))
     assert window == [0.2, 0.8]
     for from_json, from_nc in zip(exponents, nc_exponents, strict=True):
         assert from_json["label"] == from_nc["label"]
