@@ -1,5 +1,10 @@
 """Least-squares fits of the paper's wall laws to a simulated curve, and their goodness of fit.
 
+It is one piece, the fit of a law under a convention: every fit (eq1, eq2,
+the Navier law, the limits law) runs through the same Levenberg-Marquardt
+driver, point selection and record of a fit or of its failure, and the
+goodness of fit reads those records, so they stay together.
+
 The simulation gives, for ``nT`` values of T' and ``R`` independent replicas,
 per-replica time averages <V'>_r and <V'^2>_r. All T' of one replica share the
 same random forces (common random numbers), so a replica is a whole curve and

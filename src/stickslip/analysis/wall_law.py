@@ -1,5 +1,11 @@
 """The wall law of a run, exported for continuum solvers.
 
+It is one object, :class:`WallLaw`, with the monotone Hermite interpolant
+and the argument checks that only it uses: the interpolant's end slopes and
+exact inverse and the checks of a solver's values together make the law's
+contract (continuous slopes, T'(V') the inverse of V'(T'), a clear error
+for a value out of range), so they stay beside the class.
+
 A continuum solver needs the effective boundary condition as functions it
 can call on every wall face: the slip velocity for a given wall shear,
 V'(T'), its inverse T'(V'), and the wall granular temperature theta'(V').

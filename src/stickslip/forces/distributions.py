@@ -1,5 +1,10 @@
 """Distributions of the normal force P' at the nodes of the force signal.
 
+It is one object, :class:`ForceDistribution`, with the parsing of its spec
+and its truncation window: the canonical spec and its stream digest, the
+rescaling and the sampler all come from the same parsed spec, window and scale,
+and every family reaches the simulation through it.
+
 The normal force on the particle is piecewise linear in time; its nodes are
 independent draws of a dimensionless force f >= 0 from one of the families of
 :mod:`stickslip.forces.families` (analytic laws, or :mod:`stickslip.forces.empirical`, a

@@ -1,5 +1,10 @@
 """Empirical force distributions: a density built from a user's data file.
 
+It is one object, the family ``empirical`` (:class:`Empirical`): reading
+its data file, checking it and tabulating the density are the steps of
+one spec's parse, and two hashes, of the file's content and of the table,
+tie the family's records to that file.
+
 The family ``empirical`` reads measured or simulated (DEM) contact forces, in
 any unit (the unit-mean normalisation divides it out; ``as-written`` takes the
 numbers as P' themselves), from one of:

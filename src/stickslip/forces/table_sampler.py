@@ -1,5 +1,11 @@
 """An exact table-driven sampler for any force family: force stream version 2.
 
+It is one object, the sampler of that stream version (:class:`TableSampler`,
+and :class:`LinearPiecesSampler` for piecewise-linear densities, which
+shares its alias table): the construction of the tables and the compiled
+kernels that draw from them share one layout of those tables, and together
+they define the stream's numbers.
+
 The sampler draws from the true density p of a family on a window [lo, hi]
 (raw units), for every family through its interface only (``pdf``, ``cdf``,
 ``sf`` and an exact sampler of a sub-window for the pieces the table does not
