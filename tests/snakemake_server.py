@@ -14,6 +14,7 @@ Protocol, one JSON line each way on stdin/stdout: a request ``{"args", "cwd",
 user + system CPU) when it ends.
 """
 
+import gc
 import json
 import os
 import runpy
@@ -46,6 +47,12 @@ import yaml  # noqa: F401
 
 #: sys.path of this process past its script's folder: the interpreter's own and site-packages.
 BASE_PATH = sys.path[1:]
+
+# What the imports made is never freed: out of the garbage collector's sight, a
+# forked call's collections do not walk it (nor copy its pages to mark them),
+# which would otherwise cost it more CPU than its own work in a dry run.
+gc.collect()
+gc.freeze()
 
 
 def run_child(request: dict) -> None:

@@ -270,3 +270,30 @@ def test_a_skipped_system_test_fails_under_ci_and_only_there(tmp_path):
         outcomes[ci] = (result.returncode, result.stdout)
     assert outcomes["true"][0] == 1 and "skipped under CI=true" in outcomes["true"][1]
     assert outcomes[""][0] == 0 and "1 skipped" in outcomes[""][1]
+
+
+#: The scripts that draw forces or simulate: the only ones that need the compiled kernels.
+SAMPLING_SCRIPTS = {"simulate.py", "trace.py", "forces.py", "example_force_data.py"}
+
+
+def test_the_jobs_that_draw_nothing_load_no_numba():
+    """Reading a distribution's laws (as planning and the analysis jobs do) compiles and loads nothing of numba."""
+    imports = "\n".join(
+        line
+        for script in PIPELINE_SCRIPTS
+        if script.name not in SAMPLING_SCRIPTS
+        for line in script.read_text().splitlines()
+        if line.startswith(("import stickslip", "from stickslip"))
+    )
+    code = (
+        f"{imports}\n"
+        "import sys\n"
+        "from stickslip.forces.distributions import make_distribution\n"
+        "for spec in ({'family': 'mueth'}, {'family': 'mueth', 'truncate': [0.5, None]}, {'family': 'gamma', 'k': 2}):\n"
+        "    law = make_distribution(spec)\n"
+        "    law.mean, law.variance, law.cdf(0.5)\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'numba'))\n"
+    )
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
+    assert out.strip() == "[]", out

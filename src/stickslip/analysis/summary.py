@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 import xarray as xr
-from scipy import stats
+from scipy import special
 
 from ..forces.tables import distribution_of
 from ..model import asymptotics, laws
@@ -376,7 +376,8 @@ def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list
             (intercepts, slopes), *_ = np.linalg.lstsq(design, per_replica, rcond=None)
             R = intercepts.size
             estimate = float(intercepts.mean())
-            half = float(stats.t.ppf(0.5 + _LEVEL / 2, R - 1) * intercepts.std(ddof=1) / math.sqrt(R))
+            # Student's t quantile; scipy.special has it without the import of all of scipy.stats.
+            half = float(special.stdtrit(R - 1, 0.5 + _LEVEL / 2) * intercepts.std(ddof=1) / math.sqrt(R))
             extrapolated.update(
                 estimate=estimate, ci_low=estimate - half, ci_high=estimate + half, slope=float(slopes.mean())
             )

@@ -340,11 +340,12 @@ class Mueth(Family):
         accept = min(1.0, max(window.mass * self.Z / proposal_mass, 1e-9))
         bounded = c is not None
         inv_beta = 1.0 / beta
-        # The compiled loop, imported where a sampler is built: the laws are read
-        # when every call is planned, the samplers only where forces are drawn.
-        from .mueth_kernel import mueth_accept
-
         def sample(rng, n):
+            # The compiled loop, imported where forces are drawn: a distribution is
+            # built wherever its laws are read (every plan, the analysis jobs), and
+            # those need no numba.
+            from .mueth_kernel import mueth_accept
+
             out = np.empty(n)
             filled = 0
             while filled < n:
