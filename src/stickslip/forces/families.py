@@ -340,6 +340,7 @@ class Mueth(Family):
         accept = min(1.0, max(window.mass * self.Z / proposal_mass, 1e-9))
         bounded = c is not None
         inv_beta = 1.0 / beta
+
         def sample(rng, n):
             # The compiled loop, imported where forces are drawn: a distribution is
             # built wherever its laws are read (every plan, the analysis jobs), and
