@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from stickslip.analysis.wall_law import WallLaw
@@ -117,6 +117,7 @@ def test_the_inverse_of_the_inverse(curves, name, V):
 # Below 1e-6 of the range the small-force power T'^3 (or ^5) underflows towards 0 and V' = 0 stops
 # meaning no slip; that region is tested on its own (test_small_force_power_below_the_first_point).
 @given(fraction=st.just(0.0) | st.floats(min_value=1e-6, max_value=0.999))
+@example(fraction=3.272181606561546e-06)  # five ulps off on the small-force power: within its bound
 def test_tangential_force_of_slip_velocity_is_the_force_where_it_slides(curves, name, fraction):
     law, _ = curves[name]
     T = fraction * law.T_max
@@ -125,6 +126,14 @@ def test_tangential_force_of_slip_velocity_is_the_force_where_it_slides(curves, 
         # no slip: the largest T' of the no-slip interval, which contains T
         T_back = law.tangential_force(0.0)
         assert T_back >= T and law.slip_velocity(T_back) == 0
+    elif law.mode == "small_force_power" and T < law.nodes["T"][0]:
+        # Below the first node both ways are closed forms, V' = V'_1 r^n and T' = T'_1 (V'/V'_1)^(1/n)
+        # with r = T'/T'_1: T' comes back within u (4 + 4/n + |ln r|), u = eps/2. One u each for r,
+        # T'_1 r and the rounded 1/n times ln of what it raises (n ln r, over n); two for each power,
+        # and the forward power's, product's and the quotient's errors come back divided by n.
+        T_back = law.tangential_force(V)
+        n, r = law.velocity_exponent, T / law.nodes["T"][0]
+        assert abs(T_back - T) <= (4 + 4 / n + abs(np.log(r))) * (EPS / 2) * T
     else:
         # Where it slides V' is strictly increasing, by a relative eps or more per ulp of T' (its local
         # exponent d ln V'/d ln T' is >= 1 everywhere): bisection on the same evaluation finds T' again
