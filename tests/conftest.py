@@ -24,6 +24,21 @@ settings.register_profile("dev", print_blob=True)
 settings.load_profile("ci" if os.environ.get("CI", "").lower() in ("1", "true", "yes") else "dev")
 
 
+#: The order tests are handed to the workers in (pyproject.toml: one at a time, to whichever is free), by
+#: path: the longest first, so that the many short unit tests fill the end instead of one long test
+#: running alone at it. The SLURM test is mostly waiting for its cluster jobs: started first, its wait
+#: overlaps the other worker's work.
+FIRST = ("tests/system/test_slurm.py", "tests/pipeline/test_scans.py", "tests/system/", "tests/pipeline/")
+
+
+def pytest_collection_modifyitems(items):
+    def rank(item):
+        path = item.nodeid.split("::")[0]
+        return next((i for i, prefix in enumerate(FIRST) if path.startswith(prefix)), len(FIRST))
+
+    items.sort(key=rank)  # stable: in file order within a rank
+
+
 @pytest.fixture(scope="session")
 def tiny_run(tmp_path_factory):
     """The workflow run once on config/test.yaml, with its report: read only (``tiny_run_copy`` to change it)."""

@@ -9,8 +9,9 @@ pytest-xdist each worker measures its own tests and sends the figures to
 the controller with the test's report.
 
 Only waited-for children count (``RUSAGE_CHILDREN``, and the Snakemake calls
-that ``runs.SnakemakeServer`` forked, which it counts): a process the test
-starts and does not wait for is not measured.
+that ``runs.SnakemakeServer`` forked with the jobs ``runs.JobServer`` forked
+for them, which it counts): a process the test starts and does not wait for
+is not measured.
 """
 
 from __future__ import annotations

@@ -132,6 +132,7 @@ def snakemake(workdir: Path, *args: str, timeout: float = 600, check: bool = Tru
         env["PYTHONPATH"] = os.pathsep.join([str(workdir / "src"), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     command = [sys.executable, "-m", "snakemake", *args]
     if _forking():
+        env["STICKSLIP_TEST_JOB_LAUNCHER"] = str(JobServer.shared().launcher)
         result = SnakemakeServer.shared().run(command, workdir, env, timeout)
     else:
         result = subprocess.run(command, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout)
@@ -180,6 +181,7 @@ class SnakemakeServer:
         return json.loads(line)
 
     def run(self, command: list[str], workdir: Path, env: dict, timeout: float) -> subprocess.CompletedProcess:
+        jobs_before = JobServer.shared().cpu_seconds()
         with tempfile.TemporaryDirectory(prefix="snakemake-call-") as folder:
             out, err = Path(folder) / "stdout", Path(folder) / "stderr"
             request = {"args": command[3:], "cwd": str(workdir), "env": env, "stdout": str(out), "stderr": str(err)}
@@ -191,8 +193,40 @@ class SnakemakeServer:
                 os.kill(pid, signal.SIGKILL)  # as subprocess.run does on a timeout
                 self._reply()
                 raise subprocess.TimeoutExpired(command, timeout, out.read_text(), err.read_text()) from None
-            SnakemakeServer.cpu_seconds += ended["cpu_seconds"]
+            SnakemakeServer.cpu_seconds += ended["cpu_seconds"] + JobServer.shared().cpu_seconds() - jobs_before
             return subprocess.CompletedProcess(command, ended["returncode"], out.read_text(), err.read_text())
+
+
+class JobServer:
+    """The process of tests/job_server.py for this test process: the script jobs of the forked calls."""
+
+    _shared: JobServer | None = None
+
+    def __init__(self) -> None:
+        # A short folder: a Unix socket's path has a limit of about a hundred bytes.
+        self.folder = Path(tempfile.mkdtemp(prefix="sj-", dir="/tmp"))
+        self.socket = self.folder / "jobs"
+        self.launcher = self.folder / "jobs.launcher"
+        self.process = subprocess.Popen(
+            [sys.executable, str(Path(__file__).with_name("job_server.py")), str(self.socket)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+        )
+        if self.process.stdout.readline() != b"ready\n":
+            raise RuntimeError(f"the job server did not start (exit code {self.process.wait()})")
+
+    @classmethod
+    def shared(cls) -> JobServer:
+        if cls._shared is None or cls._shared.process.poll() is not None:
+            cls._shared = cls()
+        return cls._shared
+
+    def cpu_seconds(self) -> float:
+        """CPU seconds of the jobs it has run so far."""
+        try:
+            return float((self.folder / "jobs.cpu").read_text())
+        except FileNotFoundError:
+            return 0.0
 
 
 def jobs_planned(workdir: Path, *args: str) -> dict[str, int]:

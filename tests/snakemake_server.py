@@ -70,6 +70,9 @@ def run_child(request: dict) -> None:
     extra = [entry for entry in request["env"].get("PYTHONPATH", "").split(os.pathsep) if entry]
     sys.path[:] = [os.getcwd(), *extra, *BASE_PATH]
     sys.argv = ["-m", *request["args"]]
+    # The interpreter of the call's script jobs: tests/job_server.py's launcher, which forks them warm.
+    if launcher := request["env"].get("STICKSLIP_TEST_JOB_LAUNCHER"):
+        sys.executable = launcher
     code = 0
     try:
         runpy.run_module("snakemake", run_name="__main__", alter_sys=True)

@@ -63,7 +63,12 @@ def submitted_jobs(log: str) -> dict[str, str]:
 
 #: Polling for the test: the profile's 10 s suit a real cluster, where jobs run
 #: for minutes; here each job takes seconds, and every poll missed is a wait.
-FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1")
+#: After a check that finds no job ended the plugin waits 10 s longer than
+#: before (up to its cap), so checks come at t, 2t + 10, 3t + 30, ... after
+#: the submission: t = 6 puts the second check after this test's jobs, whose
+#: two Snakemake start-ups each (the batch script's and its job step's) are
+#: most of their time, where t = 1 put it just before them.
+FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "6", "--seconds-between-status-checks", "1")
 
 
 #: What the cluster run makes and the test compares with the local run: the
