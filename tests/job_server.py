@@ -29,6 +29,7 @@ import json
 import os
 import runpy
 import select
+import shutil
 import signal
 import socket
 import struct
@@ -138,6 +139,7 @@ def serve(socket_path: str) -> None:
         if sys.stdin in ready and not sys.stdin.readline():
             for pid in jobs:
                 os.kill(pid, signal.SIGTERM)
+            shutil.rmtree(Path(socket_path).parent, ignore_errors=True)  # the folder runs.JobServer made for it
             return
         if listener in ready:
             connection, _ = listener.accept()
