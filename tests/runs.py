@@ -124,8 +124,9 @@ def snakemake(workdir: Path, *args: str, timeout: float = 600, check: bool = Tru
     The call is forked from a process that has Snakemake and the Snakefile's
     third-party modules imported already (:class:`SnakemakeServer`), which
     saves most of what a call costs before its first job; it is otherwise
-    the same process. ``STICKSLIP_TEST_FORK=0``, or coverage measuring this
-    process, runs a new interpreter instead.
+    the same process. Its script jobs are forked likewise, from a process
+    that has what they import (:class:`JobServer`). ``STICKSLIP_TEST_FORK=0``,
+    or coverage measuring this process, runs new interpreters instead.
     """
     env = dict(os.environ)
     if (workdir / "src").is_dir():
