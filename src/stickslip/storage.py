@@ -93,13 +93,18 @@ def _removed_on_sigterm(tmp: str):
         _PENDING.discard(tmp)
 
 
-#: The name :func:`_new_temporary` gives a temporary file: hidden, the
+#: The name :func:`_temporary_name` gives a temporary file: hidden, the
 #: destination's stem, eight hex digits, ``.tmp`` and the destination's suffix.
 TEMPORARY_NAME = re.compile(r"\.(?P<stem>.+)\.[0-9a-f]{8}\.tmp(?P<suffix>\.[^.]*)?")
 
 
-def _new_temporary(path: Path) -> Path:
-    """Create an empty, new file beside ``path``, with the mode a plain ``open(path, "w")`` would give.
+def _temporary_name(path: Path) -> Path:
+    """A name for a temporary file beside ``path`` (:data:`TEMPORARY_NAME`); the file is not made."""
+    return path.parent / f".{path.stem}.{secrets.token_hex(4)}.tmp{path.suffix}"
+
+
+def _create_empty(tmp: Path) -> None:
+    """Create ``tmp``, new and empty, with the mode a plain ``open(tmp, "w")`` would give.
 
     ``tempfile.mkstemp`` creates files readable by their owner only (0600),
     so products moved into place from one could not be read by colleagues on
@@ -107,14 +112,7 @@ def _new_temporary(path: Path) -> Path:
     umask, as ``open()`` does, without reading the umask (which means setting
     it, racing with other threads).
     """
-    for _ in range(100):
-        tmp = path.parent / f".{path.stem}.{secrets.token_hex(4)}.tmp{path.suffix}"
-        try:
-            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-        except FileExistsError:
-            continue
-        return tmp
-    raise FileExistsError(f"no free temporary name beside {path}")
+    os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
 
 
 #: Below this many free bytes a failed write is reported as a full disk: the
@@ -215,26 +213,45 @@ def atomic_path(path):
     check_target(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = _new_temporary(path)
     except OSError as error:
-        if _disk_full(error, path.parent if path.parent.exists() else Path(".")):
-            raise _full_disk_error(path) from error
-        if error.errno is not None and error.errno > 0:
-            # The error names the temporary file, which the user never asked for.
-            raise OSError(error.errno, f"cannot write {path}: {error.strerror}") from error
-        raise
-    with _removed_on_sigterm(str(tmp)):
-        try:
-            yield tmp
-            # Again: the destination may have been made a link or a device while the data were written.
-            check_target(path)
-            os.replace(tmp, path)
-        except BaseException as error:
-            with contextlib.suppress(FileNotFoundError):
-                os.unlink(tmp)
-            if isinstance(error, Exception) and _disk_full(error, path.parent):
-                raise _full_disk_error(path) from error
-            raise
+        _raise_cannot_create(error, path)
+    for _ in range(100):
+        tmp = _temporary_name(path)
+        # Named, and in the removal's care, before it exists: an interrupt
+        # arriving as the file is made (a KeyboardInterrupt just after the
+        # system call, a SIGTERM) still finds it to remove.
+        with _removed_on_sigterm(str(tmp)):
+            try:
+                try:
+                    _create_empty(tmp)
+                except FileExistsError:
+                    tmp = None  # another write's file, not ours to remove: draw another name
+                    continue
+                except OSError as error:
+                    _raise_cannot_create(error, path)
+                yield tmp
+                # Again: the destination may have been made a link or a device while the data were written.
+                check_target(path)
+                os.replace(tmp, path)
+                return
+            except BaseException as error:
+                if tmp is not None:
+                    with contextlib.suppress(FileNotFoundError):
+                        os.unlink(tmp)
+                if isinstance(error, Exception) and _disk_full(error, path.parent):
+                    raise _full_disk_error(path) from error
+                raise
+    raise FileExistsError(f"no free temporary name beside {path}")
+
+
+def _raise_cannot_create(error: OSError, path: Path) -> None:
+    """Raise, from ``error``, what to say when the folder or the temporary file of ``path`` cannot be made."""
+    if _disk_full(error, path.parent if path.parent.exists() else Path(".")):
+        raise _full_disk_error(path) from error
+    if error.errno is not None and error.errno > 0:
+        # The error names the temporary file, which the user never asked for.
+        raise OSError(error.errno, f"cannot write {path}: {error.strerror}") from error
+    raise error
 
 
 def _full_disk_error(path: Path) -> OSError:
