@@ -53,6 +53,7 @@ import snakemake.logging
 import snakemake.script  # noqa: F401
 import xarray  # noqa: F401
 import yaml  # noqa: F401
+from forked import python_path, run_as_program
 
 #: sys.path of this process past its script's folder: the interpreter's own and site-packages.
 BASE_PATH = sys.path[1:]
@@ -104,23 +105,9 @@ def run_job(request: dict, fds: list[int]) -> None:
     os.environ.clear()
     os.environ.update(request["env"])
     script = request["script"]
-    extra = [entry for entry in request["env"].get("PYTHONPATH", "").split(os.pathsep) if entry]
-    sys.path[:] = [os.path.dirname(script), *extra, *BASE_PATH]
+    sys.path[:] = python_path(os.path.dirname(script), request["env"], BASE_PATH)
     sys.argv = [script]
-    code = 0
-    try:
-        runpy.run_path(script, run_name="__main__")
-    except SystemExit as exit_:
-        code = exit_.code if isinstance(exit_.code, int) else (0 if exit_.code is None else 1)
-        if not isinstance(exit_.code, (int, type(None))):
-            print(exit_.code, file=sys.stderr)
-    except BaseException:
-        # What the interpreter does with an uncaught exception: the job may have set its own hook (its log).
-        sys.excepthook(*sys.exc_info())
-        code = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    sys.exit(code)
+    run_as_program(lambda: runpy.run_path(script, run_name="__main__"))
 
 
 def serve(socket_path: str) -> None:

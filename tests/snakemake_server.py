@@ -44,6 +44,7 @@ import snakemake.scheduling.milp
 import snakemake.script
 import snakemake.workflow
 import yaml  # noqa: F401
+from forked import python_path, run_as_program
 
 #: sys.path of this process past its script's folder: the interpreter's own and site-packages.
 BASE_PATH = sys.path[1:]
@@ -67,28 +68,12 @@ def run_child(request: dict) -> None:
         os.dup2(replacement, fd)
         os.close(replacement)
     # As `python -m` sets it: the current folder, then PYTHONPATH, then the interpreter's own.
-    extra = [entry for entry in request["env"].get("PYTHONPATH", "").split(os.pathsep) if entry]
-    sys.path[:] = [os.getcwd(), *extra, *BASE_PATH]
+    sys.path[:] = python_path(os.getcwd(), request["env"], BASE_PATH)
     sys.argv = ["-m", *request["args"]]
     # The interpreter of the call's script jobs: tests/job_server.py's launcher, which forks them warm.
     if launcher := request["env"].get("STICKSLIP_TEST_JOB_LAUNCHER"):
         sys.executable = launcher
-    code = 0
-    try:
-        runpy.run_module("snakemake", run_name="__main__", alter_sys=True)
-    except SystemExit as exit_:
-        code = exit_.code if isinstance(exit_.code, int) else (0 if exit_.code is None else 1)
-        if not isinstance(exit_.code, (int, type(None))):
-            print(exit_.code, file=sys.stderr)
-    except BaseException:
-        import traceback
-
-        traceback.print_exc()
-        code = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    # Interpreter shutdown as any process's: atexit handlers (logging's flush among them), then exit.
-    sys.exit(code)
+    run_as_program(lambda: runpy.run_module("snakemake", run_name="__main__", alter_sys=True))
 
 
 def serve() -> None:
