@@ -75,8 +75,25 @@ def _pieces(d):
     return [(lo, hi)]
 
 
+#: Gauss-Legendre rule of the empirical laws' pieces. On each bin their density
+#: is a straight line, so x^k p(x) for the moments here (k <= 4) is a polynomial
+#: of degree <= 5, which 8 nodes (exact to degree 15) integrate to rounding, as
+#: adaptive quadrature would, at a thousandth of its cost over 1000 bins.
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(8)
+
+
+def _piece_integrals(d, f, pieces):
+    """The integral of ``f`` over each piece (lo, hi): Gauss-Legendre on an empirical law's bins, else quad."""
+    if d.family != "empirical":
+        return np.array([_quad(f, a, b) for a, b in pieces])
+    lo, hi = np.array(pieces, dtype=float).T
+    half = (hi - lo) / 2
+    nodes = ((lo + hi) / 2)[:, None] + half[:, None] * _GL_NODES
+    return half * (f(nodes) @ _GL_WEIGHTS)
+
+
 def _integral(d, f):
-    return sum(_quad(f, a, b) for a, b in _pieces(d))
+    return float(_piece_integrals(d, f, _pieces(d)).sum())
 
 
 def _central_moment(d, k):
@@ -147,9 +164,11 @@ def test_cdf_is_integral_of_pdf(law):
     top = hi if math.isfinite(hi) else lo + 8.0
     pieces = _pieces(d)
     # Each whole piece integrated once (an empirical law has a piece per bin); only the piece holding x again.
-    whole = [_quad(d.pdf, a, b) for a, b in pieces]
+    whole = _piece_integrals(d, d.pdf, pieces)
     for x in np.linspace(lo, top, 9)[1:]:
-        below = sum(w if b <= x else _quad(d.pdf, a, x) for (a, b), w in zip(pieces, whole) if a < x)
+        below = sum(
+            w if b <= x else _piece_integrals(d, d.pdf, [(a, x)])[0] for (a, b), w in zip(pieces, whole) if a < x
+        )
         assert d.cdf(x) == pytest.approx(below, abs=QUAD_TOL)
     # Outside the support the cdf is exactly 0 / 1 and the pdf 0.
     assert d.cdf(lo - 1e-3) == 0.0 and d.pdf(lo - 1e-3) == 0.0

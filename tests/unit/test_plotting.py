@@ -176,10 +176,6 @@ def test_save_figure_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_save_figure_is_deterministic(tmp_path, curves):
-    check_deterministic(lambda: slip.figure_velocity_temperature(curves), tmp_path)
-
-
 # -- the figures ---------------------------------------------------------------------
 
 
@@ -223,7 +219,10 @@ def test_velocity_temperature(tmp_path, curves, log_velocity):
     eq2 = curves[0]["eq2"]
     fit = next(line for line in bottom.get_lines() if len(line.get_xdata()) > 100)
     np.testing.assert_allclose(fit.get_ydata(), laws.temperature_law(fit.get_xdata(), eq2["c2"], eq2["beta"]))
-    check_saved(fig, tmp_path / "velocity_temperature")
+    saved = check_saved(fig, tmp_path / "velocity_temperature")
+    if log_velocity:
+        # The busiest figure (log axes, mathtext, legends) saves to the same bytes twice.
+        check_deterministic(lambda: slip.figure_velocity_temperature(curves, log_velocity=True), tmp_path, saved)
 
 
 def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves):

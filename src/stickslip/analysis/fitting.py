@@ -152,8 +152,7 @@ def _run_lm(fun, p0):
     """
 
     def safe(p):
-        with np.errstate(all="ignore"):
-            r = fun(p)
+        r = fun(p)
         if np.isfinite(r).all():
             return r
         return np.nan_to_num(r, nan=_PENALTY, posinf=_PENALTY, neginf=-_PENALTY)
@@ -166,9 +165,11 @@ def _run_lm(fun, p0):
     if not np.all(np.isfinite(p0)):
         return "non-finite starting point"
     try:
-        x, _, info, message, status = leastsq(
-            safe, p0, full_output=True, ftol=_LM_TOLERANCE, xtol=_LM_TOLERANCE, gtol=_LM_TOLERANCE
-        )
+        # One floating-point context for the whole fit, not one per evaluation: it costs as much as a small residual.
+        with np.errstate(all="ignore"):
+            x, _, info, message, status = leastsq(
+                safe, p0, full_output=True, ftol=_LM_TOLERANCE, xtol=_LM_TOLERANCE, gtol=_LM_TOLERANCE
+            )
     except (ValueError, TypeError, np.linalg.LinAlgError) as exc:  # e.g. fewer residuals than parameters
         return f"leastsq error: {exc}"
     if status not in _LM_CONVERGED:
