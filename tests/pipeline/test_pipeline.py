@@ -16,6 +16,8 @@ import yaml
 from bad_configs import BAD_CONFIGS_THROUGH_SNAKEMAKE
 from runs import REPO, TINY_REPORT, built_once, copy_workflow, job_counts, jobs_planned, snakemake
 
+from stickslip.products.integrity import checksum_path
+
 FIGURES = ["fig1_schematic", "fig2_dynamics", "fig3_velocity_temperature", "fig4_boundary_conditions", "forces"]
 
 
@@ -144,7 +146,9 @@ def slow_run(tmp_path_factory):
 
 
 def _finished_points(workdir):
-    return [path for path in (workdir / "results/points").rglob("T*.nc") if not path.name.startswith(".")]
+    """The points written to the end: the file and then its checksum file, the mark of a finished point."""
+    points = (workdir / "results/points").rglob("T*.nc")
+    return [path for path in points if not path.name.startswith(".") and checksum_path(path).exists()]
 
 
 def _interrupted_run(workdir, signal_):
