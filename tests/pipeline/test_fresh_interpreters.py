@@ -159,30 +159,36 @@ assert "α" not in text and text.count("ALPHA") == 5, text
 # -- process-wide state: umask and signals ------------------------------------------------
 
 
-@pytest.mark.parametrize("umask", [0o022, 0o027, 0o077])
-def test_products_get_the_mode_open_would_give(tmp_path, umask):
+UMASKS = (0o022, 0o027, 0o077)
+
+
+def test_products_get_the_mode_open_would_give(tmp_path):
     # In a child process: the umask is process-wide, and setting it here would race with other tests' threads.
+    # One child for the three umasks, each writing its own folder: only the child's one thread writes.
     code = f"""
 import os, pathlib, sys
 sys.path.insert(0, {str(REPO / "tests/unit")!r})
-os.umask({umask})
 from test_io import _write_each_kind
-folder = pathlib.Path({str(tmp_path)!r})
-for path in _write_each_kind(folder):
-    print(path.name, oct(path.stat().st_mode & 0o777))
-with open(folder / "plain.txt", "w"):
-    pass
-print("plain.txt", oct((folder / "plain.txt").stat().st_mode & 0o777))
+for umask in {UMASKS!r}:
+    os.umask(umask)
+    folder = pathlib.Path({str(tmp_path)!r}) / oct(umask)
+    folder.mkdir()
+    for path in _write_each_kind(folder):
+        print(oct(umask), path.name, oct(path.stat().st_mode & 0o777))
+    with open(folder / "plain.txt", "w"):
+        pass
+    print(oct(umask), "plain.txt", oct((folder / "plain.txt").stat().st_mode & 0o777))
 """
-    modes = dict(
-        line.split()
-        for line in subprocess.run(
-            [sys.executable, "-c", code], capture_output=True, text=True, check=True
-        ).stdout.splitlines()
-    )
-    assert modes.pop("plain.txt") == oct(0o666 & ~umask)
-    assert set(modes) == {"a.nc", "point.nc", "a.json", "a.md", "fig.pdf", "fig.png"}
-    assert set(modes.values()) == {oct(0o666 & ~umask)}
+    lines = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    modes = {umask: {} for umask in map(oct, UMASKS)}
+    for line in lines.splitlines():
+        umask, name, mode = line.split()
+        modes[umask][name] = mode
+    for umask in UMASKS:
+        written = modes[oct(umask)]
+        assert written.pop("plain.txt") == oct(0o666 & ~umask), oct(umask)
+        assert set(written) == {"a.nc", "point.nc", "a.json", "a.md", "fig.pdf", "fig.png"}, oct(umask)
+        assert set(written.values()) == {oct(0o666 & ~umask)}, oct(umask)
 
 
 _WRITER = textwrap.dedent(

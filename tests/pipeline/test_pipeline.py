@@ -124,8 +124,9 @@ def test_unknown_scan_is_named(tmp_path):
     assert result.returncode != 0 and "scan = 'nonesuch'" in result.stderr + result.stdout
 
 
-#: A run whose points take about a second each: two batches of two points on two cores.
-SLOW = {"intervals": [4_000_000], "T": [0.2, 0.4, 0.6, 0.8]}
+#: A run whose points take about half a second each, ten times the interrupting test's polling: two
+#: batches of two points on two cores.
+SLOW = {"intervals": [2_000_000], "T": [0.2, 0.4, 0.6, 0.8]}
 SLOW_DATASET = "results/test/dataset.nc"
 # One value for --configfile, which takes several and would swallow the target after it.
 SLOW_ARGS = ("--cores", "2", "--configfile=config/slow.yaml", SLOW_DATASET)
