@@ -2,12 +2,13 @@
 
 import os
 import subprocess
-import sys
 
 import numpy as np
+import pytest
 import yaml
 from runs import REPO, copy_workflow, job_counts, jobs_planned, jobs_run, snakemake
 
+from stickslip import cli
 from stickslip.products import integrity
 from stickslip.storage import read_dataset
 
@@ -33,8 +34,17 @@ def _points(workdir):
     return sorted((workdir / "results/points").rglob("T*.nc"))
 
 
-def _python_m_stickslip(workdir, *args):
-    return subprocess.run([sys.executable, "-m", "stickslip", *args], cwd=workdir, capture_output=True, text=True)
+@pytest.fixture
+def verify(monkeypatch, capsys):
+    """``stickslip verify OPTIONS`` in a folder, in this process: its exit status and what it printed."""
+
+    def run(workdir, *options):
+        monkeypatch.chdir(workdir)
+        capsys.readouterr()
+        status = cli.main(["verify", *options])
+        return status, capsys.readouterr().out
+
+    return run
 
 
 def test_a_config_change_reruns_its_products_without_snakemakes_metadata(tiny_run_copy):
@@ -72,7 +82,7 @@ def test_returning_to_an_earlier_config_reruns_too(tiny_run_copy):
     assert jobs_run(run, CONFIG, FITS) == {"fit": 1}
 
 
-def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_run_copy):
+def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_run_copy, verify):
     run = tiny_run_copy
     point = _points(run)[0]
     before = read_dataset(run / DATASET)
@@ -87,11 +97,11 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     assert str(point.relative_to(run)) in message and "stickslip verify --remove" in message
     assert (run / DATASET).exists()  # the good dataset is kept
 
-    verify = _python_m_stickslip(run, "verify")
-    assert verify.returncode == 1 and str(point.relative_to(run)) in verify.stdout
-    removed = _python_m_stickslip(run, "verify", "--remove")
-    assert removed.returncode == 0 and not point.exists() and not integrity.checksum_path(point).exists()
-    assert _python_m_stickslip(run, "verify").returncode == 0
+    status, printed = verify(run)
+    assert status == 1 and str(point.relative_to(run)) in printed
+    status, _ = verify(run, "--remove")
+    assert status == 0 and not point.exists() and not integrity.checksum_path(point).exists()
+    assert verify(run)[0] == 0
 
     # The next run that needs the point re-simulates exactly it, to the same numbers (what the run
     # executes is what it planned: the job table it prints before its first job).
@@ -102,7 +112,7 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
         assert np.array_equal(before[name].values, after[name].values, equal_nan=True), name
 
 
-def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy):
+def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy, verify):
     run = tiny_run_copy
     point = _points(run)[1]
     stat = point.stat()
@@ -112,8 +122,8 @@ def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy):
     os.utime(point, ns=(stat.st_atime_ns, stat.st_mtime_ns))
 
     assert jobs_planned(run, CONFIG, DATASET) == {}  # the size check passes
-    verify = _python_m_stickslip(run, "verify")
-    assert verify.returncode == 1 and "sha256 mismatch" in verify.stdout
+    status, printed = verify(run)
+    assert status == 1 and "sha256 mismatch" in printed
     result = snakemake(run, DATASET, "--cores", "1", CONFIG, "--forcerun", "aggregate", check=False)
     assert result.returncode != 0
     message = result.stdout + result.stderr
