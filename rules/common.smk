@@ -12,7 +12,7 @@ from stickslip.workflow.configuration import call_config, runs_and_reasons
 from stickslip.workflow.console import finished_run
 from stickslip.workflow.console import install as install_console
 from stickslip.workflow.free_text import digest_free_text
-from stickslip.products.integrity import to_simulate
+from stickslip.products.integrity import to_simulate, write_points_record
 from stickslip.storage import write_text
 from stickslip.workflow.planning import (
     batch_seconds,
@@ -156,6 +156,20 @@ if workflow.is_main_process:
     BATCH_OF = {f"results/{point.path}": name for name, batch in BATCHES.items() for point in batch.points}
 
 
+def points_record(name):
+    """The list of a run's points that no batch of this call simulates, dated as the newest of them."""
+    return f"results/{name}/points.txt"
+
+
+# Each run's finished points, in one file its dataset waits for (write_points_record).
+RECORDED_RUNS = set()
+if workflow.is_main_process:
+    for _name, (_, _grid) in RUNS.items():
+        _done = [path for path in (f"results/{point.path}" for point in _grid.points()) if path not in BATCH_OF]
+        if write_points_record(_done, points_record(_name)):
+            RECORDED_RUNS.add(_name)
+
+
 def batch_request(wildcards):
     """A batch's points (paths) and estimated seconds: planned here, or read from its request (a cluster job)."""
     if wildcards.batch in BATCHES:
@@ -171,13 +185,11 @@ def batch_specs(wildcards):
 
 
 def point_inputs(wildcards):
-    """What a run's dataset waits for: each point's file, or the request and the record of the batch that simulates it."""
-    inputs = []
+    """What a run's dataset waits for: the list of its finished points, and the request and record of each batch that simulates one of the others."""
+    inputs = [points_record(wildcards.run)] if wildcards.run in RECORDED_RUNS else []
     for path in (f"results/{point.path}" for point in run_grid(wildcards).points()):
         if path in BATCH_OF:
             inputs += [f"results/batches/{BATCH_OF[path]}.request.json", f"results/batches/{BATCH_OF[path]}.json"]
-        else:
-            inputs.append(path)
     return list(dict.fromkeys(inputs))
 
 

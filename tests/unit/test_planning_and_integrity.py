@@ -4,6 +4,8 @@ What the same code does inside Snakemake (a refused plan, a damaged point found
 before any job) is tested in tests/pipeline/test_stale_and_damaged.py.
 """
 
+import os
+
 import pytest
 
 from stickslip.forces.distributions import STREAMS
@@ -169,3 +171,30 @@ def test_checksums_find_truncation_and_flips(tmp_path):
         integrity.verify_point(point)
     integrity.checksum_path(point).write_text("garbage")
     assert "checksum file" in integrity.damage(point)
+
+
+def test_the_points_record_is_dated_as_its_newest_point_and_rewritten_only_when_the_list_changes(tmp_path):
+    points = [tmp_path / f"T0.{k}.nc" for k in (1, 2, 3)]
+    for k, point in enumerate(points):
+        point.write_bytes(b"point")
+        os.utime(point, ns=(1_000_000_000 * (k + 10), 1_000_000_000 * (k + 10)))
+    record = tmp_path / "run/points.txt"
+    assert integrity.write_points_record(points, record)
+    assert record.read_text().splitlines() == [str(point) for point in points]
+    assert record.stat().st_mtime_ns == points[-1].stat().st_mtime_ns  # the newest, not the last written
+    inode = record.stat().st_ino
+
+    # A point written again (later): the record follows it, the same file.
+    os.utime(points[0], ns=(2_000_000_000_000, 2_000_000_000_000))
+    assert integrity.write_points_record(points, record)
+    assert record.stat().st_mtime_ns == 2_000_000_000_000 and record.stat().st_ino == inode
+
+    # Another list: a new file, dated as the newest it lists.
+    assert integrity.write_points_record(points[1:], record)
+    assert record.read_text().splitlines() == [str(point) for point in points[1:]]
+    assert record.stat().st_mtime_ns == points[-1].stat().st_mtime_ns
+
+    # No finished point: nothing for a dataset to wait for, and no stale list left.
+    assert not integrity.write_points_record([], record)
+    assert not record.exists()
+    assert not integrity.write_points_record([], record)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -241,6 +242,40 @@ def to_simulate(points, code: str) -> list[Path]:
         more = f"\n  ... and {len(problems) - 10} more" if len(problems) > 10 else ""
         raise CorruptPoint(f"{len(problems)} damaged point file(s):\n  {shown}{more}")
     return missing
+
+
+def write_points_record(points, record) -> bool:
+    """List finished point files in ``record``, dated as the newest of them; without points, remove it.
+
+    A run's dataset waits for this one file instead of each of its finished
+    points: Snakemake then checks one file, not one per point, as it plans
+    (for a scan of 10^4 points, most of planning an up-to-date run), and it
+    reruns the dataset exactly when it did for the points themselves: when
+    the newest of them is newer than the dataset. The list is rewritten only
+    when it changes; the file's time is set at every call.
+
+    Parameters
+    ----------
+    points : sequence of str or Path
+        Point files that exist and are up to date (no batch of the call simulates them).
+    record : str or Path
+        The file to write (``results/<run>/points.txt``).
+
+    Returns
+    -------
+    bool
+        Whether the record exists now (there were points to list).
+    """
+    record = Path(record)
+    if not points:
+        record.unlink(missing_ok=True)
+        return False
+    text = "".join(f"{point}\n" for point in points)
+    if not (record.exists() and record.read_text() == text):
+        write_text(text, record)
+    newest = max(Path(point).stat().st_mtime_ns for point in points)
+    os.utime(record, ns=(newest, newest))
+    return True
 
 
 def read_verified_point(point):

@@ -9,6 +9,7 @@ of fitting.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import re
@@ -135,11 +136,7 @@ class Point:
 
     @property
     def path(self) -> str:
-        # vars(), not dataclasses.asdict, which deep-copies every field: the
-        # pipeline builds this path for every point of a run when it plans.
-        values = {k: exact_text(v) for k, v in vars(self).items()}
-        values["stream"] = stream_suffix(self.stream)
-        return POINT_PATTERN.format(**values)
+        return _point_path(self)
 
     @classmethod
     def from_path(cls, path) -> Point | None:
@@ -244,3 +241,13 @@ class RunGrid:
     def points(self) -> list[Point]:
         """Every point of the grid, curves in order and T' ascending within a curve."""
         return [self.point(curve | {"T": T}) for curve in self.curves() for T in self.axes["T"]]
+
+
+# Planning asks for each point's path several times (the files of a call, its
+# batches, a dataset's inputs and parameters): built once per point.
+@functools.lru_cache(maxsize=1 << 17)
+def _point_path(point: Point) -> str:
+    # vars(), not dataclasses.asdict, which deep-copies every field.
+    values = {k: exact_text(v) for k, v in vars(point).items()}
+    values["stream"] = stream_suffix(point.stream)
+    return POINT_PATTERN.format(**values)
