@@ -81,14 +81,24 @@ def recorded(point) -> Recorded:
     """Read a point's checksum file; ``CorruptPoint`` if it is missing or unreadable."""
     target = checksum_path(point)
     try:
-        lines = target.read_text().splitlines()
+        text = target.read_text()
+    except OSError as error:
+        raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {REMEDY}") from error
+    return _parse_record(point, text)
+
+
+def _parse_record(point, text: str) -> Recorded:
+    """The record in the text of a point's checksum file; ``CorruptPoint`` if it is damaged."""
+    target = f"{point}.sha256"
+    try:
+        lines = text.splitlines()
         comments = dict(line[2:].split(" ", 1) for line in lines if line.startswith("# "))
         (sum_line,) = [line for line in lines if not line.startswith("#")]
         size = int(comments["bytes"])
         sha256, name = sum_line.split("  ", 1)
-    except (OSError, ValueError, KeyError) as error:
+    except (ValueError, KeyError) as error:
         raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {REMEDY}") from error
-    if name != Path(point).name or len(sha256) != 64:
+    if name != os.path.basename(point) or len(sha256) != 64:
         raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {REMEDY}")
     return Recorded(sha256, size, comments.get("code"))
 
@@ -124,6 +134,10 @@ def _size_damage(point: Path, expected: Recorded) -> str | None:
         size = point.stat().st_size
     except OSError as error:
         return f"{point}: cannot be read ({error})"
+    return _size_problem(point, size, expected)
+
+
+def _size_problem(point, size: int, expected: Recorded) -> str | None:
     if size != expected.size:
         return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {REMEDY}"
     return None
@@ -223,20 +237,28 @@ def to_simulate(points, code: str) -> list[Path]:
         damaged point is named before any job, for the user to remove.
     """
     problems, missing = [], []
-    for point in map(Path, points):
-        if not (point.exists() and checksum_path(point).exists()):
-            missing.append(point)
+    # One stat and one read per point, on strings: planning a scan of 10^4 points does this for each.
+    for point in map(str, points):
+        try:
+            size = os.stat(point).st_size
+            with open(f"{point}.sha256") as handle:
+                text = handle.read()
+        except FileNotFoundError:
+            missing.append(Path(point))
+            continue
+        except OSError as error:
+            problems.append(f"{point}: cannot be read ({error})")
             continue
         try:
-            expected = recorded(point)
+            expected = _parse_record(point, text)
         except CorruptPoint as error:
             problems.append(str(error))
             continue
-        problem = _size_damage(point, expected)
+        problem = _size_problem(point, size, expected)
         if problem is not None:
             problems.append(problem)
         elif expected.code != code:
-            missing.append(point)
+            missing.append(Path(point))
     if problems:
         shown = "\n  ".join(problems[:10])
         more = f"\n  ... and {len(problems) - 10} more" if len(problems) > 10 else ""
