@@ -12,8 +12,9 @@ show-failed-logs: true
 # says; the code trigger would also rerun a rule whose script is merely newer
 # than its outputs (a checkout, a touch). A run's dataset waits for the
 # record of the batch that simulates a point while there is one, and for the
-# point's file afterwards: the set of its input files changes, not what they
-# hold, so the input trigger would rerun it for nothing. What changes a
+# list of the run's finished points afterwards (results/<run>/points.txt): the
+# set of its input files changes, not what they hold, so the input trigger
+# would rerun it for nothing. What changes a
 # rule's inputs is in its configuration stamp (results/<run>/stamps/) or its
 # params, which rerun it.
 rerun-triggers: [mtime, params, software-env]
