@@ -1,4 +1,4 @@
-"""What every tier shares: the hypothesis profiles, and the tiny run that many tests read.
+"""What every tier shares: the hypothesis profiles, numba's cache filled first, and the tiny run that many tests read.
 
 The tiers: ``unit/`` (in-process), ``pipeline/`` (Snakemake runs and other
 processes), ``system/`` (a real SLURM, the CF checker, a real browser). The
@@ -7,11 +7,14 @@ helpers that run the workflow are in ``runs.py`` beside this file.
 
 from __future__ import annotations
 
+import importlib.util
 import os
+from pathlib import Path
 
+import kernels
 import pytest
 from hypothesis import HealthCheck, settings
-from runs import build_hostile_report, build_tiny_run, built_once, copy_run
+from runs import REPO, build_hostile_report, build_tiny_run, built_once, copy_run
 
 # Property tests explore new examples on every local run, but CI must not fail
 # at random: there they draw the same examples every time (derandomize) and
@@ -29,6 +32,19 @@ settings.load_profile("ci" if os.environ.get("CI", "").lower() in ("1", "true", 
 #: running alone at it. The SLURM test is mostly waiting for its cluster jobs: started first, its wait
 #: overlaps the other worker's work.
 FIRST = ("tests/system/test_slurm.py", "tests/pipeline/test_scans.py", "tests/system/", "tests/pipeline/")
+
+
+def pytest_configure(config):
+    # In xdist's controller (or a run without workers), before the workers start: see kernels.py.
+    if "PYTEST_XDIST_WORKER" not in os.environ:
+        package = Path(importlib.util.find_spec("stickslip").submodule_search_locations[0])
+        kernels.start_compiling(package, REPO / "config/data/mueth-samples.txt")
+
+
+def pytest_unconfigure(config):
+    if "PYTEST_XDIST_WORKER" not in os.environ:
+        kernels.wait_for_kernels()
+        kernels.stop_compiling()
 
 
 def pytest_collection_modifyitems(items):

@@ -20,6 +20,8 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+import kernels
+
 REPO = Path(__file__).resolve().parents[1]
 WORKFLOW_PARTS = ("Snakefile", "rules", "scripts", "report", "config", "profiles")
 
@@ -62,6 +64,7 @@ def built_once(tmp_path_factory, name: str, build: Callable[[Path], None]) -> Pa
     if os.environ.get("PYTEST_XDIST_WORKER"):
         root = root.parent  # the session's folder, above each worker's own
     folder, done = root / name, root / f"{name}.done"
+    kernels.wait_for_kernels()  # so that the build's jobs load the kernels instead of compiling them
     with open(root / f"{name}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not done.exists():
