@@ -389,6 +389,56 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.stor
         nc.setncatts(cf_attributes(contents.get("attrs", {}), writer))
 
 
+def read_numeric_dataset(path) -> xr.Dataset:
+    """Read a file :func:`write_numeric_dataset` wrote, opened once with netCDF4: what :func:`read_dataset` gives.
+
+    Such a file needs no decoding: a float's fill value is NaN, which its
+    values already hold where they are missing, and nothing is scaled or a
+    time. It is what a run's points are, read in thousands by the dataset of
+    a large scan, where opening each through xarray costs most of the time.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, if a variable is not as :func:`write_numeric_dataset`
+        writes it (read that file with :func:`read_dataset`), or where the
+        NetCDF library fails to read it (a damaged file).
+    OSError
+        If the file does not exist or cannot be opened (the error names it).
+    """
+    import netCDF4
+    import xarray as xr
+
+    variables = {}
+    try:
+        with netCDF4.Dataset(path) as nc:
+            for name, var in nc.variables.items():
+                var.set_auto_maskandscale(False)
+                attrs = {key: var.getncattr(key) for key in var.ncattrs()}
+                fill = attrs.pop("_FillValue", None)
+                decoded = {"scale_factor", "add_offset", "calendar", "missing_value"} & set(attrs)
+                if (
+                    var.dtype.kind not in "iuf"
+                    or decoded
+                    or " since " in str(attrs.get("units", ""))
+                    or not (fill is None or (var.dtype.kind == "f" and np.isnan(fill)))
+                ):
+                    raise ValueError(f"{path}: variable {name!r} is not one write_numeric_dataset writes")
+                variables[name] = (var.dimensions, var[...], attrs)
+            global_attrs = {key: nc.getncattr(key) for key in nc.ncattrs()}
+    except (OSError, ValueError):
+        raise
+    except Exception as error:
+        if not (isinstance(error, RuntimeError) or str(error).startswith("NetCDF:")):
+            raise
+        raise ValueError(f"{error} while reading {path} (the file is damaged or truncated)") from error
+    # As xarray reads them: the dimension coordinates, and those the data variables name.
+    auxiliary = {name for _, _, attrs in variables.values() for name in str(attrs.pop("coordinates", "")).split()}
+    coords = {name: var for name, var in variables.items() if var[0] == (name,) or name in auxiliary}
+    data_vars = {name: var for name, var in variables.items() if name not in coords}
+    return xr.Dataset(data_vars, coords=coords, attrs=global_attrs)
+
+
 def read_dataset(path) -> xr.Dataset:
     """Open a NetCDF file fully into memory (so that it can be replaced later).
 

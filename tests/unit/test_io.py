@@ -117,6 +117,32 @@ def test_the_numeric_writer_writes_what_write_dataset_writes(tmp_path):
     xr.testing.assert_identical(numeric, reference)
     assert "mu" in numeric.coords and numeric["velocity_mean"].encoding["zlib"]
 
+    # Its own reader gives what xarray reads, missing values (NaN) and the variables' order included.
+    contents["data_vars"]["velocity_mean"]["data"][0, 1] = np.nan
+    storage.write_numeric_dataset(contents, tmp_path / "numeric.nc", writer="w")
+    by_xarray, by_netcdf4 = (
+        storage.read_dataset(tmp_path / "numeric.nc"),
+        storage.read_numeric_dataset(tmp_path / "numeric.nc"),
+    )
+    xr.testing.assert_identical(by_netcdf4, by_xarray)
+    assert list(by_netcdf4.variables) == list(by_xarray.variables) and np.isnan(by_netcdf4["velocity_mean"][0, 1])
+    assert {name: var.dtype for name, var in by_netcdf4.variables.items()} == {
+        name: var.dtype for name, var in by_xarray.variables.items()
+    }
+
+
+def test_the_numeric_reader_refuses_a_file_that_needs_decoding_and_names_a_damaged_one(tmp_path):
+    # Written by write_dataset: a time, which xarray decodes and the numeric reader would not.
+    times = xr.Dataset({"t": ("x", np.array(["2020-01-01", "2020-01-02"], dtype="datetime64[ns]"))})
+    storage.write_dataset(times, tmp_path / "times.nc")
+    with pytest.raises(ValueError, match=r"times\.nc: variable 't' is not one write_numeric_dataset writes"):
+        storage.read_numeric_dataset(tmp_path / "times.nc")
+    storage.write_numeric_dataset(_numeric_contents(4000), tmp_path / "point.nc")
+    data = (tmp_path / "point.nc").read_bytes()
+    (tmp_path / "point.nc").write_bytes(data[: len(data) // 2])
+    with pytest.raises((ValueError, OSError), match=r"point\.nc"):
+        storage.read_numeric_dataset(tmp_path / "point.nc")
+
 
 @pytest.mark.parametrize("values, dtype", [(["a", "b"], "<U1"), ([True, False], "bool")])
 def test_the_numeric_writer_refuses_what_is_not_numeric(tmp_path, values, dtype):

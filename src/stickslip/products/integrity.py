@@ -26,6 +26,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..storage import write_text
 
 #: What a damaged point's error tells the user to do.
@@ -124,8 +126,11 @@ def damage(point, *, full: bool = True) -> str | None:
     if problem is not None:
         return problem
     if full and _sha256(point) != expected.sha256:
-        return f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
+        return _CONTENT_DIFFERS.format(point=point, remedy=REMEDY)
     return misnamed(point) if full else None
+
+
+_CONTENT_DIFFERS = "{point}: its content differs from what was written (sha256 mismatch); {remedy}"
 
 
 def _size_damage(point: Path, expected: Recorded) -> str | None:
@@ -161,9 +166,13 @@ def _recorded_parameters(point: Path) -> dict:
     import netCDF4
 
     with netCDF4.Dataset(point) as nc:
-        attrs = {name: nc.getncattr(name) for name in nc.ncattrs()}
-        T = [float(value) for value in nc["T"][:]]
-        mu = float(nc["mu"][...])
+        return _parameters(point, {name: nc.getncattr(name) for name in nc.ncattrs()}, nc["T"][:], nc["mu"][...])
+
+
+def _parameters(point: Path, attrs: dict, T, mu) -> dict:
+    """The parameters of a point's global attributes, its T' values and its mu (as :func:`_recorded_parameters`)."""
+    T = [float(value) for value in np.ravel(T)]
+    mu = float(mu)
     return {
         # A point is <results>/points/<distribution>/<curve>/T<T'>.nc: its tables are in <results>/tables.
         "distribution": _distribution_id(attrs["distribution"], str(point.parents[3])),
@@ -187,14 +196,18 @@ def misnamed(point) -> str | None:
     A file whose path names no point (``.../points/<distribution>/<curve>/T<T'>.nc``)
     is not checked.
     """
+    return _misnamed(Path(point), lambda: _recorded_parameters(Path(point)))
+
+
+def _misnamed(point: Path, read_parameters) -> str | None:
+    """:func:`misnamed`, with the point's recorded parameters from ``read_parameters()``."""
     from ..simulation.grid import Point
 
-    point = Path(point)
     named = Point.from_path(point)
     if named is None:
         return None
     try:
-        found = _recorded_parameters(point)
+        found = read_parameters()
     except (OSError, AttributeError, RuntimeError, KeyError, IndexError, TypeError, ValueError) as error:
         return f"{point}: its parameters cannot be read ({type(error).__name__}: {error}); {REMEDY}"
     differ = [
@@ -301,11 +314,32 @@ def write_points_record(points, record) -> bool:
 
 
 def read_verified_point(point):
-    """The point's dataset, read after :func:`verify_point`."""
-    from ..storage import read_dataset
+    """The point's dataset, once it matches its checksum and its name (:func:`verify_point`); the file opened once.
 
-    verify_point(point)
-    return read_dataset(point)
+    Raises
+    ------
+    CorruptPoint
+        Naming the file and the remedy, as :func:`verify_point`.
+    """
+    from ..storage import read_numeric_dataset
+
+    point = Path(point)
+    problem = damage(point, full=False)
+    if problem is None and _sha256(point) != recorded(point).sha256:
+        problem = _CONTENT_DIFFERS.format(point=point, remedy=REMEDY)
+    dataset = None
+    if problem is None:
+        try:
+            dataset = read_numeric_dataset(point)
+        except (OSError, ValueError) as error:
+            problem = f"{point}: its parameters cannot be read ({type(error).__name__}: {error}); {REMEDY}"
+        else:
+            problem = _misnamed(
+                point, lambda: _parameters(point, dataset.attrs, dataset["T"].values, dataset["mu"].values)
+            )
+    if problem is not None:
+        raise CorruptPoint(problem)
+    return dataset
 
 
 def scan(results) -> list[tuple[Path, str]]:
