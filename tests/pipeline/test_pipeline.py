@@ -124,8 +124,8 @@ def test_unknown_scan_is_named(tmp_path):
     assert result.returncode != 0 and "scan = 'nonesuch'" in result.stderr + result.stdout
 
 
-#: A run whose points take about half a second each, ten times the interrupting test's polling: two
-#: batches of two points on two cores.
+#: A run whose points are long enough against the interrupting test's polling that it sees the first
+#: point of a batch finished while the second is under way: two batches of two points on two cores.
 SLOW = {"intervals": [2_000_000], "T": [0.2, 0.4, 0.6, 0.8]}
 SLOW_DATASET = "results/test/dataset.nc"
 # One value for --configfile, which takes several and would swallow the target after it.

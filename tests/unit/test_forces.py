@@ -78,7 +78,7 @@ def _pieces(d):
 #: Gauss-Legendre rule of the empirical laws' pieces. On each bin their density
 #: is a straight line, so x^k p(x) for the moments here (k <= 4) is a polynomial
 #: of degree <= 5, which 8 nodes (exact to degree 15) integrate to rounding, as
-#: adaptive quadrature would, at a thousandth of its cost over 1000 bins.
+#: adaptive quadrature would, without a call of it per bin.
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(8)
 
 
