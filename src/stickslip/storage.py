@@ -410,28 +410,21 @@ def read_numeric_dataset(path) -> xr.Dataset:
     import xarray as xr
 
     variables = {}
-    try:
-        with netCDF4.Dataset(path) as nc:
-            for name, var in nc.variables.items():
-                var.set_auto_maskandscale(False)
-                attrs = {key: var.getncattr(key) for key in var.ncattrs()}
-                fill = attrs.pop("_FillValue", None)
-                decoded = {"scale_factor", "add_offset", "calendar", "missing_value"} & set(attrs)
-                if (
-                    var.dtype.kind not in "iuf"
-                    or decoded
-                    or " since " in str(attrs.get("units", ""))
-                    or not (fill is None or (var.dtype.kind == "f" and np.isnan(fill)))
-                ):
-                    raise ValueError(f"{path}: variable {name!r} is not one write_numeric_dataset writes")
-                variables[name] = (var.dimensions, var[...], attrs)
-            global_attrs = {key: nc.getncattr(key) for key in nc.ncattrs()}
-    except (OSError, ValueError):
-        raise
-    except Exception as error:
-        if not (isinstance(error, RuntimeError) or str(error).startswith("NetCDF:")):
-            raise
-        raise ValueError(f"{error} while reading {path} (the file is damaged or truncated)") from error
+    with _damage_named(path), netCDF4.Dataset(path) as nc:
+        for name, var in nc.variables.items():
+            var.set_auto_maskandscale(False)
+            attrs = {key: var.getncattr(key) for key in var.ncattrs()}
+            fill = attrs.pop("_FillValue", None)
+            decoded = {"scale_factor", "add_offset", "calendar", "missing_value"} & set(attrs)
+            if (
+                var.dtype.kind not in "iuf"
+                or decoded
+                or " since " in str(attrs.get("units", ""))
+                or not (fill is None or (var.dtype.kind == "f" and np.isnan(fill)))
+            ):
+                raise ValueError(f"{path}: variable {name!r} is not one write_numeric_dataset writes")
+            variables[name] = (var.dimensions, var[...], attrs)
+        global_attrs = {key: nc.getncattr(key) for key in nc.ncattrs()}
     # As xarray reads them: the dimension coordinates, and those the data variables name.
     auxiliary = {name for _, _, attrs in variables.values() for name in str(attrs.pop("coordinates", "")).split()}
     coords = {name: var for name, var in variables.items() if var[0] == (name,) or name in auxiliary}
@@ -454,9 +447,20 @@ def read_dataset(path) -> xr.Dataset:
     """
     import xarray as xr
 
+    with _damage_named(path), xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()
+
+
+@contextlib.contextmanager
+def _damage_named(path):
+    """Turn what the NetCDF library raises on a damaged file (naming no file) into a ``ValueError`` naming ``path``.
+
+    A bare ``RuntimeError`` such as "NetCDF: HDF error", or an error whose
+    message starts "NetCDF:" (an ``AttributeError`` "NetCDF: Can't open HDF5
+    attribute"); an ``OSError`` already names the file and passes.
+    """
     try:
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            return ds.load()
+        yield
     except OSError:
         raise
     except Exception as error:

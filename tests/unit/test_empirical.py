@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from quadrature import piecewise_integrals
 from runs import REPO
 from scipy import stats
 
@@ -47,18 +48,11 @@ def _spec(path, **extra):
     return {"family": "empirical", "file": str(path), **extra}
 
 
-#: Gauss-Legendre on each bin: the density is a straight line there (it jumps at the edges), so
-#: x^k p(x) for the moments here (k <= 4) is a polynomial of degree <= 5, which 8 nodes (exact to
-#: degree 15) integrate to rounding.
-_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(8)
-
-
 def _integral(d, f, upto=math.inf):
-    """Integral of f over the support up to ``upto``, bin by bin."""
+    """Integral of f over the support up to ``upto``, bin by bin (quadrature.py)."""
     edges = np.asarray(d.spec["edges"]) / d.scale
     lo, hi = np.array([(a, min(b, upto)) for a, b in itertools.pairwise(edges) if a < upto]).T
-    half = (hi - lo) / 2
-    return float(np.sum(half * (f(((lo + hi) / 2)[:, None] + half[:, None] * _GL_NODES) @ _GL_WEIGHTS)))
+    return float(piecewise_integrals(f, lo, hi).sum())
 
 
 def test_the_density_is_a_law_and_its_sampler_exact(samples_file):

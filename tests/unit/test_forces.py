@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from quadrature import piecewise_integrals
 from runs import REPO
 from scipy import integrate, stats
 
@@ -75,21 +76,11 @@ def _pieces(d):
     return [(lo, hi)]
 
 
-#: Gauss-Legendre rule of the empirical laws' pieces. On each bin their density
-#: is a straight line, so x^k p(x) for the moments here (k <= 4) is a polynomial
-#: of degree <= 5, which 8 nodes (exact to degree 15) integrate to rounding, as
-#: adaptive quadrature would, without a call of it per bin.
-_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(8)
-
-
 def _piece_integrals(d, f, pieces):
-    """The integral of ``f`` over each piece (lo, hi): Gauss-Legendre on an empirical law's bins, else quad."""
+    """The integral of ``f`` over each piece (lo, hi): on an empirical law's bins exactly (quadrature.py), else quad."""
     if d.family != "empirical":
         return np.array([_quad(f, a, b) for a, b in pieces])
-    lo, hi = np.array(pieces, dtype=float).T
-    half = (hi - lo) / 2
-    nodes = ((lo + hi) / 2)[:, None] + half[:, None] * _GL_NODES
-    return half * (f(nodes) @ _GL_WEIGHTS)
+    return piecewise_integrals(f, *np.array(pieces, dtype=float).T)
 
 
 def _integral(d, f):

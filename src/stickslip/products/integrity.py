@@ -118,19 +118,21 @@ def damage(point, *, full: bool = True) -> str | None:
         (one stat).
     """
     point = Path(point)
+    return _damage(point, (lambda: _recorded_parameters(point)) if full else None)
+
+
+def _damage(point: Path, read_parameters) -> str | None:
+    """:func:`damage`, in full with the recorded parameters from ``read_parameters()``, or the size only with None."""
     try:
         expected = recorded(point)
     except CorruptPoint as error:
         return str(error)
     problem = _size_damage(point, expected)
-    if problem is not None:
+    if problem is not None or read_parameters is None:
         return problem
-    if full and _sha256(point) != expected.sha256:
-        return _CONTENT_DIFFERS.format(point=point, remedy=REMEDY)
-    return misnamed(point) if full else None
-
-
-_CONTENT_DIFFERS = "{point}: its content differs from what was written (sha256 mismatch); {remedy}"
+    if _sha256(point) != expected.sha256:
+        return f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
+    return _misnamed(point, read_parameters)
 
 
 def _size_damage(point: Path, expected: Recorded) -> str | None:
@@ -324,22 +326,18 @@ def read_verified_point(point):
     from ..storage import read_numeric_dataset
 
     point = Path(point)
-    problem = damage(point, full=False)
-    if problem is None and _sha256(point) != recorded(point).sha256:
-        problem = _CONTENT_DIFFERS.format(point=point, remedy=REMEDY)
-    dataset = None
-    if problem is None:
-        try:
-            dataset = read_numeric_dataset(point)
-        except (OSError, ValueError) as error:
-            problem = f"{point}: its parameters cannot be read ({type(error).__name__}: {error}); {REMEDY}"
-        else:
-            problem = _misnamed(
-                point, lambda: _parameters(point, dataset.attrs, dataset["T"].values, dataset["mu"].values)
-            )
+    read = []
+
+    def read_parameters():
+        # The name check reads the whole point: its values are what is returned.
+        read.append(read_numeric_dataset(point))
+        return _parameters(point, read[0].attrs, read[0]["T"].values, read[0]["mu"].values)
+
+    problem = _damage(point, read_parameters)
     if problem is not None:
         raise CorruptPoint(problem)
-    return dataset
+    # A file whose path names no point is not name-checked (misnamed), so not read yet.
+    return read[0] if read else read_numeric_dataset(point)
 
 
 def scan(results) -> list[tuple[Path, str]]:
