@@ -13,6 +13,8 @@ rule fit:
         "results/logs/{run}/fit.log",
     benchmark:
         "results/benchmarks/{run}/fit.tsv"
+    # On the longest path (dataset, fits, figures): before the jobs beside it.
+    priority: 1
     threads: 1
     resources:
         mem_mb=1000,

@@ -128,6 +128,24 @@ def intermediate_jobs(name):
 # is refused here, before any job) are cut into batches; each batch's request
 # (its points) is written for a cluster job, which reads this file again.
 SIMULATION_CODE = code_digest(SCRIPTS / "simulate.py")
+
+
+def executes_locally():
+    """Whether this call runs its jobs where Snakemake runs, rather than through a cluster executor."""
+    if workflow.executor_plugin is not None:
+        return workflow.local_exec
+    # Snakemake parses the Snakefile before it sets up the executor, and until
+    # then workflow.local_exec says True whatever the executor. The command
+    # line that is parsing it has chosen the executor already (--executor, or
+    # the profile's executor:), in snakemake.cli.args_to_api.
+    frame = sys._getframe()
+    while frame is not None:
+        if frame.f_code.co_name == "args_to_api" and "executor_plugin" in frame.f_locals:
+            return frame.f_locals["executor_plugin"].common_settings.local_exec
+        frame = frame.f_back
+    return True
+
+
 POINT_PATHS = {f"results/{point.path}": point for _, grid in RUNS.values() for point in grid.points()}
 BATCHES = {}
 BATCH_OF = {}
@@ -138,6 +156,7 @@ if workflow.is_main_process:
         _cores = os.cpu_count() or 1
     _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
     _needed = {str(path) for path in to_simulate(POINT_PATHS, SIMULATION_CODE)}
+    _local = executes_locally()
     # Each run's points in batches of their own (a point two runs share, in
     # the first's), so that a run's dataset and products can be made while
     # another run's points are still simulated.
@@ -146,9 +165,9 @@ if workflow.is_main_process:
         _needed -= {f"results/{point.path}" for point in _points}
         for _batch in batches(
             _points,
-            slots=max(1, _cores // _threads) if workflow.local_exec else workflow.nodes,
-            batch_seconds=batch_seconds(CALL_CONFIG, workflow.local_exec, "call config"),
-            strict=not workflow.local_exec,
+            slots=max(1, _cores // _threads) if _local else workflow.nodes,
+            batch_seconds=batch_seconds(CALL_CONFIG, _local, "call config"),
+            strict=not _local,
             code=SIMULATION_CODE,
             prefix=f"{_name}-",
         ):

@@ -42,6 +42,8 @@ rule figures:
         "results/logs/{run}/figures.log",
     benchmark:
         "results/benchmarks/{run}/figures.tsv"
+    # The last step of the longest path (dataset, fits, figures): before the jobs beside it.
+    priority: 1
     threads: 1
     params:
         settings=lambda w: run_config(w)["fit"],

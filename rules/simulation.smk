@@ -12,6 +12,8 @@ rule forces:
         "results/logs/{run}/forces/{label}.log",
     benchmark:
         "results/benchmarks/{run}/forces/{label}.tsv"
+    # The figures wait for it, at the end of the longest path (dataset, fits, figures).
+    priority: 1
     threads: 1
     resources:
         mem_mb=500,
@@ -25,11 +27,11 @@ rule forces:
 
 
 rule simulate:
-    """A batch of points, one after the other: every replica at one T' per point, one NetCDF file each."""
+    """A batch of points, curve by curve: a curve's T' together on forces drawn once, one NetCDF file per point."""
     input:
         tables=lambda w: table_inputs(*batch_specs(w).values()),
     output:
-        # Its points are written (and kept) one by one; the record, last, says the batch is done.
+        # Its points are written (and kept) curve by curve; the record, last, says the batch is done.
         record="results/batches/{batch}.json",
     log:
         "results/logs/batches/{batch}.log",
@@ -91,6 +93,8 @@ rule trace:
         "results/logs/{run}/trace.log",
     benchmark:
         "results/benchmarks/{run}/trace.tsv"
+    # The figures wait for it, at the end of the longest path (dataset, fits, figures).
+    priority: 1
     threads: 1
     resources:
         mem_mb=500,

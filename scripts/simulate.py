@@ -1,4 +1,4 @@
-"""Rule simulate: a batch of points, one after the other, each to its NetCDF file; the batch's record last."""
+"""Rule simulate: a batch of points, curve by curve, each to its NetCDF file; the batch's record last."""
 
 from stickslip.forces.tables import read_tables
 from stickslip.products.points import simulate_batch

@@ -385,8 +385,9 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
         integrator=args.integrator,
         tau=args.tau,
         stream=args.stream,
+        n_T=len(args.T),
     )
-    check_cli_budget(len(args.T) * seconds / 3600, args.max_cpu_hours)
+    check_cli_budget(seconds / 3600, args.max_cpu_hours)
     if args.output is not None:
         check_target(args.output)  # before the simulation, not after it
     ds = simulate(

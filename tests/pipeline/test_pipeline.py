@@ -125,8 +125,10 @@ def test_unknown_scan_is_named(tmp_path):
 
 
 #: A run whose points are long enough against the interrupting test's polling that it sees the first
-#: point of a batch finished while the second is under way: two batches of two points on two cores.
-SLOW = {"intervals": [2_000_000], "T": [0.2, 0.4, 0.6, 0.8]}
+#: points of a batch finished while others are under way: two batches on two cores, each with points
+#: of two curves (a batch simulates a curve's points together, and writes them together).
+SLOW = {"intervals": [1_500_000], "T": [0.2, 0.5, 0.8], "mu": [0.5, 0.6, 0.7, 0.8]}
+SLOW_POINTS = len(SLOW["T"]) * len(SLOW["mu"])
 SLOW_DATASET = "results/test/dataset.nc"
 # One value for --configfile, which takes several and would swallow the target after it.
 SLOW_ARGS = ("--cores", "2", "--configfile=config/slow.yaml", SLOW_DATASET)
@@ -165,7 +167,7 @@ def _interrupted_run(workdir, signal_):
     while not _finished_points(workdir):
         assert time.monotonic() < deadline and process.poll() is None, "no point was ever written"
         time.sleep(0.05)
-    # The first point of a batch is written; its second is under way.
+    # The first curve of a batch is written; its second is under way.
     os.killpg(process.pid, signal_)
     return process.wait(timeout=60)
 
@@ -183,7 +185,7 @@ def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_wr
             break
     assert returncode != 0 and not (killed / target).exists()
     written = _finished_points(killed)
-    assert 1 <= len(written) < 4
+    assert 1 <= len(written) < SLOW_POINTS
     for path in (killed / "results").rglob("*.nc"):
         if not path.name.startswith("."):  # a finished file must open
             xr.open_dataset(path).close()
@@ -195,7 +197,7 @@ def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_wr
         snakemake(killed, "--unlock", "--configfile", "config/slow.yaml")
     # The rerun simulates only the points the interrupted batches did not finish (what it executes
     # is what it planned: the job table it prints before its first job).
-    assert job_counts(snakemake(killed, "--quiet", "rules", *args))["points"] == 4 - len(written)
+    assert job_counts(snakemake(killed, "--quiet", "rules", *args))["points"] == SLOW_POINTS - len(written)
     with xr.open_dataset(slow_run / target) as a, xr.open_dataset(killed / target) as b:
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values)

@@ -14,7 +14,7 @@ import xarray as xr
 from runs import copy_workflow, snakemake
 
 from stickslip.simulation.grid import Point
-from stickslip.workflow.planning import point_cpu_seconds
+from stickslip.workflow.planning import curve_cpu_seconds
 
 pytestmark = pytest.mark.slurm
 
@@ -86,7 +86,7 @@ def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, 
     n_points, slots = 4, 2
     points = [Point.from_path(path) for path in (tiny_run / "results/points").rglob("T*.nc")]
     assert len(points) == n_points
-    batch_seconds = 0.9 * sum(map(point_cpu_seconds, points)) / slots
+    batch_seconds = 0.9 * curve_cpu_seconds(points) / slots  # one curve
     workdir = copy_workflow(tmp_path)
     # The hard timeout turns a status poll that never ends into a failure.
     result = snakemake(
@@ -115,3 +115,21 @@ def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, 
             assert set(local.data_vars) == set(cluster.data_vars)
             for var in local.data_vars:
                 np.testing.assert_array_equal(local[var].values, cluster[var].values, err_msg=f"{name}:{var}")
+
+
+def test_a_cluster_call_plans_its_batches_for_the_cluster(tmp_path):
+    # Snakemake parses the Snakefile before it sets up its executor; the plan
+    # must still be the cluster's (the batch_seconds floor of 600 s, strict:
+    # the tiny run's 4 points in one batch), in a dry run as in a run, and
+    # the local one (a batch per core) without the profile.
+    required = bool(os.environ.get("STICKSLIP_REQUIRE_SLURM"))
+    if not plugin_is_installed():
+        (pytest.fail if required else pytest.skip)(f"{PLUGIN} is not installed (the `cluster` extra)")
+    workdir = copy_workflow(tmp_path)
+    for args, batches in (
+        (("--profile", "profiles/slurm", "--jobs", "2"), "4 to simulate in 1 batch:"),
+        (("--executor", "slurm", "--jobs", "2"), "4 to simulate in 1 batch:"),
+        (("--cores", "2"), "4 to simulate in 2 batches:"),
+    ):
+        out = snakemake(workdir, "-n", *args, "--configfile=config/test.yaml")
+        assert batches in out.stdout + out.stderr, args

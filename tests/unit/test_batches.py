@@ -7,7 +7,7 @@ import pytest
 
 from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
 from stickslip.products import integrity
-from stickslip.products.points import simulate_batch
+from stickslip.products.points import simulate_batch, simulate_curve
 from stickslip.simulation.grid import Point, distribution_id
 from stickslip.storage import read_dataset
 
@@ -30,6 +30,7 @@ def _simulate(results, cut, threads=1):
 
 
 def test_every_cut_into_batches_gives_the_same_points(tmp_path):
+    # One batch simulates each curve's two T' together on shared forces; the singles simulate each T' alone.
     reference = _simulate(tmp_path / "one", [[0, 1, 2, 3]])
     for name, cut, threads in (
         ("singles", [[3], [1], [0], [2]], 1),
@@ -41,6 +42,9 @@ def test_every_cut_into_batches_gives_the_same_points(tmp_path):
             assert set(a.data_vars) == set(b.data_vars) and set(a.coords) == set(b.coords)
             for var in [*a.data_vars, *a.coords]:
                 assert np.array_equal(a[var].values, b[var].values, equal_nan=True), (name, found, var)
+                assert a[var].attrs == b[var].attrs and a[var].dims == b[var].dims, (name, found, var)
+            a.attrs.pop("history"), b.attrs.pop("history")  # when it was written
+            assert a.attrs == b.attrs, (name, found)
 
 
 def test_a_batch_writes_each_point_with_its_checksum_and_code_then_its_record(tmp_path):
@@ -66,3 +70,13 @@ def test_a_batch_refuses_what_it_cannot_simulate_before_any_point(tmp_path):
     with pytest.raises(ValueError, match=f"no spec for the distribution\\(s\\) {DISTRIBUTION}"):
         simulate_batch([good], {}, {}, threads=1, code="c", record=tmp_path / "r.json", writer="t")
     assert not (tmp_path / POINTS[0].path).exists() and not (tmp_path / "r.json").exists()
+
+
+def test_a_curve_is_simulated_together_only_when_its_points_differ_in_T_alone(tmp_path):
+    mixed = [POINTS[0], POINTS[2]]  # P and T fluctuating: two curves
+    with pytest.raises(ValueError, match="are not one curve"):
+        simulate_curve(
+            mixed, [tmp_path / p.path for p in mixed], make_distribution(DEFAULT_SPEC), threads=1, code="c", writer="t"
+        )
+    assert not list(tmp_path.rglob("*.nc"))
+    assert POINTS[0].curve == POINTS[1].curve != POINTS[2].curve

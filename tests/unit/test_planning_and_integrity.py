@@ -40,18 +40,28 @@ def _point(**values):
 
 
 def test_cost_model():
-    # A paper point at the measured rate of its stream, and Euler's steps per interval.
-    rates = planning.EXACT_INTERVALS_PER_SECOND
-    assert planning.point_cpu_seconds(_point()) == pytest.approx(16 * 4_001_000 / rates[1])
-    assert planning.point_cpu_seconds(_point(stream=2)) == pytest.approx(16 * 4_001_000 / rates[2])
-    assert set(rates) == set(STREAMS)
+    # A paper point: its forces at its stream's rate, then the kernel for its one T'; Euler's steps per interval.
+    n = 16 * 4_001_000
+    forces, kernel = planning.FORCE_INTERVALS_PER_SECOND, planning.EXACT_KERNEL_INTERVALS_PER_SECOND
+    assert planning.point_cpu_seconds(_point()) == pytest.approx(n / forces[1] + n / kernel)
+    assert planning.point_cpu_seconds(_point(stream=2)) == pytest.approx(n / forces[2] + n / kernel)
+    assert set(forces) == set(STREAMS)
     euler = planning.point_cpu_seconds(_point(integrator="euler-0.01"))
-    assert euler == pytest.approx(16 * 4_001_000 * 100 / planning.EULER_STEPS_PER_SECOND)
+    assert euler == pytest.approx(n / forces[1] + n * 100 / planning.EULER_STEPS_PER_SECOND)
+    # A curve's T' together draw its forces once.
+    curve = [_point(T=0.2), _point(T=0.5), _point(T=0.8)]
+    assert planning.curve_cpu_seconds(curve) == pytest.approx(n / forces[1] + 3 * n / kernel)
+    assert planning.curve_cpu_seconds(curve) == pytest.approx(
+        planning.cpu_seconds(
+            replicas=16, intervals=4_000_000, burn_in=1000, integrator="exact", tau=1.0, stream=1, n_T=3
+        )
+    )
     assert planning.time_limit_minutes(planning.point_cpu_seconds(_point())) == 2
     seconds = planning.point_cpu_seconds(_point(intervals=10**10))
     assert planning.time_limit_minutes(seconds) == pytest.approx(
-        planning.TIME_LIMIT_FACTOR * (16 * (10**10 + 1000) / rates[1] + planning.BATCH_START_SECONDS) / 60, abs=1
+        planning.TIME_LIMIT_FACTOR * (seconds + planning.BATCH_START_SECONDS) / 60, abs=1
     )
+    assert seconds == pytest.approx(16 * (10**10 + 1000) * (1 / forces[1] + 1 / kernel))
 
 
 def test_the_plan_counts_the_points_of_its_batches():
@@ -71,9 +81,16 @@ def _many(n, **values):
     return [_point(T=round(0.01 * (i + 1), 6), **values) for i in range(n)]
 
 
+def _costs(points):
+    """A curve's total estimated work, the share of it each point carries, and its forces alone."""
+    total = planning.curve_cpu_seconds(points)
+    kernel = planning.curve_cpu_seconds(points[:2]) - planning.curve_cpu_seconds(points[:1])
+    return total, total / len(points), planning.point_cpu_seconds(points[0]) - kernel
+
+
 def test_batches_keep_every_slot_busy_and_carry_at_least_the_batch_seconds():
-    points = _many(90)  # 90 paper points, about 2.9 s each at stream 1
-    each = planning.point_cpu_seconds(points[0])
+    points = _many(90)  # 90 paper points of one curve
+    total, share, forces = _costs(points)
     # Little work for the slots: one batch per slot, however short.
     few = planning.batches(points[:3], slots=2, batch_seconds=1e6)
     assert [len(batch.points) for batch in few] == [2, 1]
@@ -83,21 +100,34 @@ def test_batches_keep_every_slot_busy_and_carry_at_least_the_batch_seconds():
     for slots, target in ((2, 20.0), (3, 20.0), (4, 60.0), (1, 1.0)):
         cut = planning.batches(points, slots=slots, batch_seconds=target)
         assert len(cut) % slots == 0 or len(cut) == len(points)
-        assert min(batch.seconds for batch in cut) >= min(target, each * len(points) / slots) - each
-        assert max(b.seconds for b in cut) - min(b.seconds for b in cut) <= each * (1 + 1e-9)
+        assert min(batch.seconds for batch in cut) >= min(target, total / slots) - share
+        assert max(b.seconds for b in cut) - min(b.seconds for b in cut) <= share * (1 + 1e-9)
         k = len(cut) // slots
-        assert len(cut) == len(points) or (k + 1) * slots * target > each * len(points)  # the largest such k
-        # Every point once, and each batch in path order.
-        assert sorted(p.path for batch in cut for p in batch.points) == sorted(p.path for p in points)
-        assert all(list(batch.points) == sorted(batch.points, key=lambda p: p.path) for batch in cut)
-        assert sum(batch.seconds for batch in cut) == pytest.approx(each * len(points))
+        assert len(cut) == len(points) or (k + 1) * slots * target > total  # the largest such k
+        # Every point once, each batch in path order, the batches one stretch after another.
+        assert [p.path for batch in cut for p in batch.points] == sorted(p.path for p in points)
+        # One curve cut in len(cut) pieces: each piece draws the curve's forces.
+        assert sum(batch.seconds for batch in cut) == pytest.approx(total + (len(cut) - 1) * forces)
+
+
+def test_batches_keep_the_points_of_a_curve_together():
+    # Three curves of 30 T' (mu apart), cut in two and in four: a batch holds whole curves and parts at its ends.
+    points = [point for mu in (0.5, 0.6, 0.7) for point in _many(30, mu=mu)]
+    for count in (2, 4):
+        cut = planning.batches(points, slots=count, batch_seconds=1e9)  # one batch a slot
+        assert len(cut) == count
+        pieces = [{p.mu for p in batch.points} for batch in cut]
+        assert sum(len(piece) for piece in pieces) <= 3 + count - 1
+        for batch in cut:
+            by_mu = {mu: [p for p in batch.points if p.mu == mu] for mu in {p.mu for p in batch.points}}
+            assert batch.seconds == pytest.approx(sum(planning.curve_cpu_seconds(c) for c in by_mu.values()))
 
 
 def test_on_a_cluster_no_batch_is_below_the_batch_seconds_unless_all_the_work_is():
     points = _many(90)
-    each = planning.point_cpu_seconds(points[0])
-    # Work for 9 batches of 10 points, 100 slots: locally 90 batches of one point, on a cluster 9.
-    target = 10 * each
+    total, _, _ = _costs(points)
+    # Work for 9 batches, 100 slots: locally 90 batches of one point, on a cluster 9.
+    target = total / 9
     assert len(planning.batches(points, slots=100, batch_seconds=target)) == 90
     strict = planning.batches(points, slots=100, batch_seconds=target * 0.999, strict=True)
     assert len(strict) == 9 and min(batch.seconds for batch in strict) >= target * 0.999

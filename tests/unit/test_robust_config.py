@@ -9,6 +9,7 @@ that need Snakemake itself.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import re
 
 import numpy as np
@@ -276,7 +277,7 @@ def no_simulation(monkeypatch):
 def test_the_cli_refuses_a_simulation_above_the_pipelines_cpu_bound(argv, n_T, point, no_simulation, capsys):
     from stickslip.forces.distributions import DEFAULT_STREAM
     from stickslip.simulation.grid import Point
-    from stickslip.workflow.planning import DEFAULT_MAX_CPU_HOURS, point_cpu_seconds
+    from stickslip.workflow.planning import DEFAULT_MAX_CPU_HOURS, curve_cpu_seconds
 
     assert cli.main(["simulate", *argv]) == cli.EXIT_BAD_VALUE
     err = capsys.readouterr().err
@@ -284,7 +285,7 @@ def test_the_cli_refuses_a_simulation_above_the_pipelines_cpu_bound(argv, n_T, p
     same = Point(
         "mueth", "P", point["integrator"], 1.0, 0.6438, point["intervals"], 1000, 8, 0, 0.5, stream=DEFAULT_STREAM
     )
-    hours = n_T * point_cpu_seconds(same) / 3600
+    hours = curve_cpu_seconds([dataclasses.replace(same, T=0.1 * (i + 1)) for i in range(n_T)]) / 3600
     assert f"--max-cpu-hours {DEFAULT_MAX_CPU_HOURS:g}: the simulation would take about {hours:.3g} CPU-hours" in err
     assert f"confirm it with --max-cpu-hours {int(np.ceil(hours))} or more" in err
 

@@ -209,7 +209,9 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
     accumulators. The lanes are independent and the innermost loop runs over
     them, so that the compiler integrates several replicas in one vector
     instruction; each lane's result is bit-identical to the same lane run
-    alone.
+    alone. The T' values are independent too: each block of nodes is read
+    once and integrated for every T' while it is in cache, and each T''s
+    result is bit-identical to the same T' run alone.
 
     Parameters
     ----------
@@ -231,44 +233,49 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
     acc : ndarray, shape (lanes, n_T, N_ACC)
         Accumulators (see the module docstring), added to in place.
     """
-    lanes, n = nodes.shape[0], nodes.shape[1] - 1
-    v = np.empty(lanes)
-    sums = np.empty((len(_SUM_COLUMNS), lanes))
+    lanes, n, n_T = nodes.shape[0], nodes.shape[1] - 1, T_values.shape[0]
+    # Per T': its lanes' velocities and sums, kept across the blocks.
+    v = np.empty((n_T, lanes))
+    sums = np.zeros((n_T, len(_SUM_COLUMNS), lanes))
+    for j in range(n_T):
+        v[j, :] = velocity[:, j]
     # The lanes' nodes, interval-major, one block at a time: the vector loop
-    # then reads them contiguously from a buffer that stays in L1.
+    # then reads them contiguously from a buffer that stays in L1 while
+    # every T' is integrated over it.
     block = np.empty((_BLOCK + 1, lanes))
-    for j in range(T_values.shape[0]):
-        T = T_values[j]
-        v[:] = velocity[:, j]
-        sums[:] = 0.0
-        for start in range(0, n, _BLOCK):
-            stop = min(start + _BLOCK, n)
-            for r in range(lanes):
-                for i in range(start, stop + 1):
-                    block[i - start, r] = nodes[r, i]
+    for start in range(0, n, _BLOCK):
+        stop = min(start + _BLOCK, n)
+        for r in range(lanes):
+            for i in range(start, stop + 1):
+                block[i - start, r] = nodes[r, i]
+        for j in range(n_T):
+            T = T_values[j]
+            v_of_T = v[j]
+            sums_of_T = sums[j]
             for i in range(start, stop):
                 keep = i >= n_skip
                 k = i - start
                 for r in range(lanes):
                     g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
-                    v0 = v[r]
+                    v0 = v_of_T[r]
                     if keep:
-                        sums[7, r] += v0
-                        sums[8, r] += v0 * v0
+                        sums_of_T[7, r] += v0
+                        sums_of_T[8, r] += v0 * v0
                     v1, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v0, g0, g1, p0, dp, tau, mu)
-                    v[r] = v1
+                    v_of_T[r] = v1
                     if keep:
-                        sums[0, r] += tau
-                        sums[1, r] += iv
-                        sums[2, r] += iv2
-                        sums[3, r] += sl
-                        sums[4, r] += st
-                        sums[5, r] += ip
-                        sums[6, r] += dr
+                        sums_of_T[0, r] += tau
+                        sums_of_T[1, r] += iv
+                        sums_of_T[2, r] += iv2
+                        sums_of_T[3, r] += sl
+                        sums_of_T[4, r] += st
+                        sums_of_T[5, r] += ip
+                        sums_of_T[6, r] += dr
+    for j in range(n_T):
         for r in range(lanes):
-            velocity[r, j] = v[r]
+            velocity[r, j] = v[j, r]
             for k in range(len(_SUM_COLUMNS)):
-                acc[r, j, _SUM_COLUMNS[k]] += sums[k, r]
+                acc[r, j, _SUM_COLUMNS[k]] += sums[j, k, r]
             acc[r, j, ACC_NODES] += max(n - n_skip, 0)
 
 

@@ -1,10 +1,15 @@
 """Simulate a batch of points: one NetCDF file per point, with its checksum and producer, then the batch's record.
 
 A batch (:func:`stickslip.workflow.planning.batches`) is one job that simulates many
-points, one after the other, in one process. Each point is written as soon
-as it is done, atomically, with its checksum file recording the code digest
-of what simulated it (:func:`stickslip.products.integrity.write_checksum`); so an
-interrupted batch loses only the point it was simulating, and the next call
+points in one process. Its points of one curve (every parameter the same
+but T') are simulated together: all T' of a replica see the same forces, so
+each replica's forces are drawn once and drive every T' of the curve
+(:func:`stickslip.simulation.replicas.run_replicas`), with each T' integrated
+as it is alone, to the bit. The curves go one after the other, and each
+point is written as soon as its curve is done, atomically, with its checksum
+file recording the code digest of what simulated it
+(:func:`stickslip.products.integrity.write_checksum`); so an interrupted batch
+loses only the points of the curve it was simulating, and the next call
 finds the points it finished up to date. The batch's record, written last,
 lists the points with their sha256: it is what Snakemake waits for.
 """
@@ -34,49 +39,74 @@ def point_of(path) -> Point:
     return point
 
 
-def simulate_point(point: Point, path, distribution, *, threads: int, code: str, writer: str) -> None:
-    """Simulate one point (all its replicas at its T') and write it to ``path`` with its checksum.
+def simulate_curve(points, paths, distribution, *, threads: int, code: str, writer: str) -> None:
+    """Simulate points of one curve together and write each to its path with its checksum.
 
     Parameters
     ----------
-    point : Point
-        Its parameters.
-    path : str or Path
-        The point file (``<results>/<point.path>``).
+    points : sequence of Point
+        Points that differ in T' only.
+    paths : sequence of str or Path
+        Their files (``<results>/<point.path>``), in the same order.
     distribution : ForceDistribution
-        The force distribution its ``distribution`` id names.
+        The force distribution their ``distribution`` id names.
     threads : int
-        Threads for its replicas (bit-identical to one thread).
+        Threads for the replicas (bit-identical to one thread).
     code : str
-        The simulation's code digest, recorded in the checksum file.
+        The simulation's code digest, recorded in each checksum file.
     writer : str
-        What wrote it, for the file's ``history``.
+        What wrote them, for the files' ``history``.
+
+    Each point's file holds what simulating it alone gives: every T' is
+    integrated on its own over the replicas' shared forces, and the
+    replica statistics are taken T' by T'.
     """
+    curve = points[0]
+    if any(point.curve != curve.curve for point in points):
+        raise ValueError(f"simulate_curve: the points {[point.path for point in points]} are not one curve")
     start = time.perf_counter()
     dataset = simulate_dict(
-        [point.T],
-        mu=point.mu,
+        [point.T for point in points],
+        mu=curve.mu,
         distribution=distribution,
-        intervals=point.intervals,
-        burn_in=point.burn_in,
-        replicas=point.replicas,
-        seed=point.seed,
-        tau=point.tau,
-        fluctuating=point.fluctuating,
-        integrator=point.integrator,
+        intervals=curve.intervals,
+        burn_in=curve.burn_in,
+        replicas=curve.replicas,
+        seed=curve.seed,
+        tau=curve.tau,
+        fluctuating=curve.fluctuating,
+        integrator=curve.integrator,
         threads=threads,
-        stream=point.stream,
+        stream=curve.stream,
     )
     elapsed = time.perf_counter() - start
-    dataset["attrs"].update(provenance.attributes())
-    write_numeric_dataset(dataset, path, writer=writer)
-    write_checksum(path, code)
-    rate = point.replicas * (point.intervals + point.burn_in) / elapsed
-    log.info("%s: %.2f s, %.3g intervals per second", path, elapsed, rate)
+    attrs = {**dataset["attrs"], **provenance.attributes()}
+    # Integrated intervals per second, each T' counted: what planning's rates estimate.
+    rate = len(points) * curve.replicas * (curve.intervals + curve.burn_in) / elapsed
+    log.info("%s: %d T' in %.2f s, %.3g intervals per second", curve.curve, len(points), elapsed, rate)
+    for index, path in enumerate(paths):
+        write_numeric_dataset(_one_T(dataset, index, attrs), path, writer=writer)
+        write_checksum(path, code)
+        log.info("point %s: written", path)
+
+
+def _one_T(dataset: dict, index: int, attrs: dict) -> dict:
+    """The point at T' number ``index`` of ``dataset`` (simulate_dict's form), as simulating its T' alone gives it."""
+
+    def sliced(variable):
+        if variable["dims"][:1] != ("T",):
+            return variable
+        return {**variable, "data": variable["data"][index : index + 1]}
+
+    return {
+        "data_vars": {name: sliced(variable) for name, variable in dataset["data_vars"].items()},
+        "coords": {name: sliced(variable) for name, variable in dataset["coords"].items()},
+        "attrs": attrs,
+    }
 
 
 def simulate_batch(paths, specs: dict, tables, *, threads: int, code: str, record, writer: str) -> None:
-    """Simulate the points of a batch, one after the other, then write the batch's record.
+    """Simulate the points of a batch, curve by curve, then write the batch's record.
 
     Parameters
     ----------
@@ -99,11 +129,23 @@ def simulate_batch(paths, specs: dict, tables, *, threads: int, code: str, recor
     unknown = sorted({point.distribution for point in points} - set(specs))
     if unknown:
         raise ValueError(f"batch {record}: no spec for the distribution(s) {', '.join(unknown)}")
+    curves = {}
+    for point, path in zip(points, paths, strict=True):
+        curves.setdefault(point.curve, []).append((point, path))
     distributions = {}
-    for n, (point, path) in enumerate(zip(points, paths, strict=True), 1):
+    for n, members in enumerate(curves.values(), 1):
+        point = members[0][0]
         if point.distribution not in distributions:
             distributions[point.distribution] = make_distribution(specs[point.distribution], tables=tables)
-        log.info("point %d of %d, %s, %d threads", n, len(points), point, threads)
-        simulate_point(point, path, distributions[point.distribution], threads=threads, code=code, writer=writer)
+        T_values = ", ".join(f"{member.T:g}" for member, _ in members)
+        log.info("curve %d of %d: T' = %s of %s, %d threads", n, len(curves), T_values, point.curve, threads)
+        simulate_curve(
+            [point for point, _ in members],
+            [path for _, path in members],
+            distributions[point.distribution],
+            threads=threads,
+            code=code,
+            writer=writer,
+        )
     entries = [{"path": str(path), "sha256": recorded(path).sha256} for path in paths]
     write_text(json.dumps({"code": code, "points": entries}, indent=1) + "\n", Path(record))

@@ -138,6 +138,11 @@ class Point:
     def path(self) -> str:
         return _point_path(self)
 
+    @property
+    def curve(self) -> str:
+        """The folder of its curve, ``points/<distribution>/<curve>``: one for the points that differ in T' only."""
+        return self.path.rsplit("/", 1)[0]
+
     @classmethod
     def from_path(cls, path) -> Point | None:
         """The point a file's path names (``.../points/<distribution>/<curve>/T<T'>.nc``), or None if it names none."""

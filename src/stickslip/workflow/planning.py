@@ -25,12 +25,16 @@ from ..model.integrators import parse_integrator
 if TYPE_CHECKING:
     from ..simulation.grid import Point
 
-#: Intervals per second of a point's simulation on one core, exact
-#: integrator, by force stream, its replicas side by side, as a batch runs it
-#: (each point's seconds and rate are in its batch's log, results/logs/batches/;
-#: `stickslip benchmark` measures the simulation alone): rounded down, so that
-#: the estimates and time limits err long.
-EXACT_INTERVALS_PER_SECOND = {1: 1.0e7, 2: 2.2e7}
+#: Intervals per second on one core of the exact kernel integrating one T',
+#: its replicas side by side, and of drawing the forces, by force stream.
+#: A batch draws a curve's forces once and integrates each of its T' over
+#: them (stickslip.products.points), so a curve of n T' costs the forces once
+#: and the kernel n times. Measured by `stickslip benchmark` (the kernel
+#: alone, 16 replicas; the forces alone) and rounded down, so that the
+#: estimates and time limits err long; each curve's seconds and rate are in
+#: its batch's log, results/logs/batches/.
+EXACT_KERNEL_INTERVALS_PER_SECOND = 3.0e7
+FORCE_INTERVALS_PER_SECOND = {1: 1.4e7, 2: 7.0e7}
 #: Forward-Euler steps per second on one core (the reconciliation's points).
 EULER_STEPS_PER_SECOND = 2.0e8
 #: CPU-seconds of a job besides its simulation: the interpreter's start, the
@@ -51,30 +55,53 @@ CLUSTER_BATCH_SECONDS = 600.0
 TIME_LIMIT_FACTOR = 6
 
 
-def cpu_seconds(*, replicas: int, intervals: int, burn_in: int, integrator: str, tau: float, stream: int) -> float:
-    """Estimated CPU-seconds of simulating one T' on one core (all replicas, burn-in included)."""
+def cpu_seconds(
+    *, replicas: int, intervals: int, burn_in: int, integrator: str, tau: float, stream: int, n_T: int = 1
+) -> float:
+    """Estimated CPU-seconds of simulating ``n_T`` values of T' of one curve together on one core.
+
+    The replicas' forces are drawn once, and each T' is integrated over them;
+    burn-in included.
+    """
     n = replicas * (intervals + burn_in)
     dt = parse_integrator(integrator)
-    if dt is None:
-        return n / EXACT_INTERVALS_PER_SECOND[stream]
-    return n * max(1.0, tau / dt) / EULER_STEPS_PER_SECOND
+    per_T = n / EXACT_KERNEL_INTERVALS_PER_SECOND if dt is None else n * max(1.0, tau / dt) / EULER_STEPS_PER_SECOND
+    return n / FORCE_INTERVALS_PER_SECOND[stream] + n_T * per_T
+
+
+def curve_cpu_seconds(points) -> float:
+    """Estimated CPU-seconds of simulating ``points``, all of one curve (they differ in T' only), together."""
+    first = points[0]
+    return cpu_seconds(
+        replicas=first.replicas,
+        intervals=first.intervals,
+        burn_in=first.burn_in,
+        integrator=first.integrator,
+        tau=first.tau,
+        stream=first.stream,
+        n_T=len(points),
+    )
 
 
 def point_cpu_seconds(point: Point) -> float:
-    """Estimated CPU-seconds of one point's simulate job (:func:`cpu_seconds` of its one T')."""
-    return cpu_seconds(
-        replicas=point.replicas,
-        intervals=point.intervals,
-        burn_in=point.burn_in,
-        integrator=point.integrator,
-        tau=point.tau,
-        stream=point.stream,
-    )
+    """Estimated CPU-seconds of simulating one point alone (:func:`cpu_seconds` of its one T')."""
+    return curve_cpu_seconds([point])
+
+
+def _by_curve(points) -> list[list]:
+    """Points in path order, cut where the curve changes: each list one curve's consecutive points."""
+    curves = []
+    for point in points:
+        if curves and curves[-1][0].curve == point.curve:
+            curves[-1].append(point)
+        else:
+            curves.append([point])
+    return curves
 
 
 @dataclass(frozen=True)
 class Batch:
-    """Points simulated by one job, one after the other.
+    """Points simulated by one job, curve by curve.
 
     Attributes
     ----------
@@ -86,7 +113,7 @@ class Batch:
     points : tuple of Point
         Its points, in the order it simulates them.
     seconds : float
-        Estimated CPU-seconds of their simulation (:func:`point_cpu_seconds`).
+        Estimated CPU-seconds of their simulation (:func:`curve_cpu_seconds` of each of its curves).
     """
 
     name: str
@@ -97,7 +124,7 @@ class Batch:
 def batches(
     points, *, slots: int, batch_seconds: float, strict: bool = False, code: str = "", prefix: str = ""
 ) -> list[Batch]:
-    """Cut the points to simulate into batches of about equal estimated work.
+    """Cut the points to simulate into batches of about equal estimated work, keeping curves together.
 
     The rule: ``slots * k`` batches, ``k`` the largest integer that leaves
     each batch at least ``batch_seconds`` of estimated simulation, and never
@@ -105,10 +132,14 @@ def batches(
     of ``batch_seconds`` (``k = 0``), ``slots`` batches all the same, so that
     every slot (core) has one; with ``strict`` (a cluster, where
     ``batch_seconds`` is the least a job should carry), as many batches as
-    hold ``batch_seconds`` each instead, at least one. Points go to the
-    batch with the least work so far, largest first (ties by path): batches
-    differ by about one point's work at most. The batching changes no
-    number: each point's result depends on its parameters only.
+    hold ``batch_seconds`` each instead, at least one. The work is that of
+    each curve simulated whole (:func:`curve_cpu_seconds`), and the points,
+    in path order (curve after curve, T' within each), are cut into that many
+    consecutive stretches of about equal work: a batch holds whole curves and
+    at most a part of a curve at either end, so that its curves' forces are
+    drawn once for most of their T'. Batches differ by about one point's work
+    and the forces of a curve cut in two. The batching changes no number:
+    each point's result depends on its parameters only.
 
     Parameters
     ----------
@@ -126,14 +157,15 @@ def batches(
     prefix : str
         Put before each name (the run whose points they are, in the pipeline).
     """
+    import bisect
     import hashlib
-    import heapq
+    import itertools
 
     points = sorted(dict.fromkeys(points), key=lambda point: point.path)
     if not points:
         return []
-    seconds = {point: point_cpu_seconds(point) for point in points}
-    total = sum(seconds.values())
+    curves = _by_curve(points)
+    total = sum(curve_cpu_seconds(curve) for curve in curves)
     slots = max(1, int(slots))
     per_slot = math.floor(total / (slots * batch_seconds))
     if per_slot >= 1:
@@ -141,19 +173,25 @@ def batches(
     else:
         count = max(1, math.floor(total / batch_seconds)) if strict else slots
     count = min(len(points), count)
-    # (work so far, index): the lightest batch first, the lower index on ties.
-    heap = [(0.0, index) for index in range(count)]
-    members = [[] for _ in range(count)]
-    for point in sorted(points, key=lambda point: -seconds[point]):
-        load, index = heapq.heappop(heap)
-        members[index].append(point)
-        heapq.heappush(heap, (load + seconds[point], index))
-    loads = dict((index, load) for load, index in heap)
+    # Each point carries its curve's work in equal shares; a cut goes to the
+    # boundary between points nearest each multiple of total / count.
+    shares = [curve_cpu_seconds(curve) / len(curve) for curve in curves for _ in curve]
+    cumulative = list(itertools.accumulate(shares))
+    cuts = [0]
+    for index in range(1, count):
+        target = cumulative[-1] * index / count
+        after = bisect.bisect_left(cumulative, target)  # the point whose share the target falls in
+        before = cumulative[after - 1] if after else 0.0
+        cut = after if target - before < cumulative[after] - target else after + 1
+        # At least one point in this batch and in each one after it.
+        cuts.append(min(max(cut, cuts[-1] + 1), len(points) - (count - index)))
+    cuts.append(len(points))
     result = []
-    for index in range(count):
-        load, batch = loads[index], sorted(members[index], key=lambda point: point.path)
+    for index, (first, stop) in enumerate(itertools.pairwise(cuts)):
+        batch = points[first:stop]
+        seconds = sum(curve_cpu_seconds(curve) for curve in _by_curve(batch))
         digest = hashlib.sha256("\n".join([code, *(point.path for point in batch)]).encode()).hexdigest()[:12]
-        result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), load))
+        result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), seconds))
     return result
 
 
