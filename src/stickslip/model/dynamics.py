@@ -210,8 +210,8 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
     them, so that the compiler integrates several replicas in one vector
     instruction; each lane's result is bit-identical to the same lane run
     alone. The T' values are independent too: each block of nodes is read
-    once and integrated for every T' while it is in cache, and each T''s
-    result is bit-identical to the same T' run alone.
+    once and integrated for every T' while it is in cache, and the result at
+    each T' is bit-identical to that T' run alone.
 
     Parameters
     ----------
