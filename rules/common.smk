@@ -132,8 +132,6 @@ SIMULATION_CODE = code_digest(SCRIPTS / "simulate.py")
 
 def executes_locally():
     """Whether this call runs its jobs where Snakemake runs, rather than through a cluster executor."""
-    if workflow.executor_plugin is not None:
-        return workflow.local_exec
     # Snakemake parses the Snakefile before it sets up the executor, and until
     # then workflow.local_exec says True whatever the executor. The command
     # line that is parsing it has chosen the executor already (--executor, or
@@ -143,7 +141,7 @@ def executes_locally():
         if frame.f_code.co_name == "args_to_api" and "executor_plugin" in frame.f_locals:
             return frame.f_locals["executor_plugin"].common_settings.local_exec
         frame = frame.f_back
-    return True
+    return workflow.local_exec
 
 
 POINT_PATHS = {f"results/{point.path}": point for _, grid in RUNS.values() for point in grid.points()}

@@ -37,19 +37,27 @@ def plugin_is_installed() -> bool:
     return importlib.util.find_spec(PLUGIN) is not None
 
 
-@pytest.fixture(scope="module")
-def slurm():
+def _required() -> bool:
     # CI installs the plugin and starts SLURM before the tests: there either
     # missing is a failure; elsewhere the test is skipped, saying why.
-    required = bool(os.environ.get("STICKSLIP_REQUIRE_SLURM"))
+    return bool(os.environ.get("STICKSLIP_REQUIRE_SLURM"))
+
+
+@pytest.fixture(scope="module")
+def slurm_plugin():
     if not plugin_is_installed():
         reason = (
             "snakemake-executor-plugin-slurm is not installed (the `cluster` extra: "
             "pip install -e '.[cluster]', or STICKSLIP_EXTRAS=cluster python3 scripts/in_venv.py pytest)"
         )
-        if required:
+        if _required():
             pytest.fail(reason)
         pytest.skip(reason)
+
+
+@pytest.fixture(scope="module")
+def slurm(slurm_plugin):
+    required = _required()
     if not slurm_is_up():
         if required:
             pytest.fail("SLURM is not up; .ci/slurm/setup.sh should have started it")
@@ -117,14 +125,11 @@ def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, 
                 np.testing.assert_array_equal(local[var].values, cluster[var].values, err_msg=f"{name}:{var}")
 
 
-def test_a_cluster_call_plans_its_batches_for_the_cluster(tmp_path):
+def test_a_cluster_call_plans_its_batches_for_the_cluster(slurm_plugin, tmp_path):
     # Snakemake parses the Snakefile before it sets up its executor; the plan
     # must still be the cluster's (the batch_seconds floor of 600 s, strict:
     # the tiny run's 4 points in one batch), in a dry run as in a run, and
     # the local one (a batch per core) without the profile.
-    required = bool(os.environ.get("STICKSLIP_REQUIRE_SLURM"))
-    if not plugin_is_installed():
-        (pytest.fail if required else pytest.skip)(f"{PLUGIN} is not installed (the `cluster` extra)")
     workdir = copy_workflow(tmp_path)
     for args, batches in (
         (("--profile", "profiles/slurm", "--jobs", "2"), "4 to simulate in 1 batch:"),

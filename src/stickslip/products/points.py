@@ -23,7 +23,7 @@ from pathlib import Path
 
 from .. import provenance
 from ..forces.distributions import make_distribution
-from ..simulation.grid import Point
+from ..simulation.grid import Point, by_curve
 from ..simulation.replicas import simulate_dict
 from ..storage import write_numeric_dataset, write_text
 from .integrity import recorded, write_checksum
@@ -57,6 +57,8 @@ def simulate_curve(points, paths, distribution, *, threads: int, code: str, writ
     writer : str
         What wrote them, for the files' ``history``.
 
+    Notes
+    -----
     Each point's file holds what simulating it alone gives: every T' is
     integrated on its own over the replicas' shared forces, and the
     replica statistics are taken T' by T'.
@@ -129,19 +131,18 @@ def simulate_batch(paths, specs: dict, tables, *, threads: int, code: str, recor
     unknown = sorted({point.distribution for point in points} - set(specs))
     if unknown:
         raise ValueError(f"batch {record}: no spec for the distribution(s) {', '.join(unknown)}")
-    curves = {}
-    for point, path in zip(points, paths, strict=True):
-        curves.setdefault(point.curve, []).append((point, path))
+    path_of = dict(zip(points, paths, strict=True))
+    curves = by_curve(points)
     distributions = {}
-    for n, members in enumerate(curves.values(), 1):
-        point = members[0][0]
+    for n, members in enumerate(curves, 1):
+        point = members[0]
         if point.distribution not in distributions:
             distributions[point.distribution] = make_distribution(specs[point.distribution], tables=tables)
-        T_values = ", ".join(f"{member.T:g}" for member, _ in members)
+        T_values = ", ".join(f"{member.T:g}" for member in members)
         log.info("curve %d of %d: T' = %s of %s, %d threads", n, len(curves), T_values, point.curve, threads)
         simulate_curve(
-            [point for point, _ in members],
-            [path for _, path in members],
+            members,
+            [path_of[member] for member in members],
             distributions[point.distribution],
             threads=threads,
             code=code,

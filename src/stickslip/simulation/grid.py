@@ -248,6 +248,14 @@ class RunGrid:
         return [self.point(curve | {"T": T}) for curve in self.curves() for T in self.axes["T"]]
 
 
+def by_curve(points) -> list[list[Point]]:
+    """The points grouped by curve (:attr:`Point.curve`), curves in the order of their first point, each in the given order."""
+    curves = {}
+    for point in points:
+        curves.setdefault(point.curve, []).append(point)
+    return list(curves.values())
+
+
 # Planning asks for each point's path several times (the files of a call, its
 # batches, a dataset's inputs and parameters): built once per point.
 @functools.lru_cache(maxsize=1 << 17)

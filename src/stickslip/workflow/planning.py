@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..model.integrators import parse_integrator
+from ..simulation.grid import by_curve
 
 if TYPE_CHECKING:
     from ..simulation.grid import Point
@@ -88,17 +89,6 @@ def point_cpu_seconds(point: Point) -> float:
     return curve_cpu_seconds([point])
 
 
-def _by_curve(points) -> list[list]:
-    """Points in path order, cut where the curve changes: each list one curve's consecutive points."""
-    curves = []
-    for point in points:
-        if curves and curves[-1][0].curve == point.curve:
-            curves[-1].append(point)
-        else:
-            curves.append([point])
-    return curves
-
-
 @dataclass(frozen=True)
 class Batch:
     """Points simulated by one job, curve by curve.
@@ -164,7 +154,7 @@ def batches(
     points = sorted(dict.fromkeys(points), key=lambda point: point.path)
     if not points:
         return []
-    curves = _by_curve(points)
+    curves = by_curve(points)
     total = sum(curve_cpu_seconds(curve) for curve in curves)
     slots = max(1, int(slots))
     per_slot = math.floor(total / (slots * batch_seconds))
@@ -189,7 +179,7 @@ def batches(
     result = []
     for index, (first, stop) in enumerate(itertools.pairwise(cuts)):
         batch = points[first:stop]
-        seconds = sum(curve_cpu_seconds(curve) for curve in _by_curve(batch))
+        seconds = sum(curve_cpu_seconds(curve) for curve in by_curve(batch))
         digest = hashlib.sha256("\n".join([code, *(point.path for point in batch)]).encode()).hexdigest()[:12]
         result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), seconds))
     return result
