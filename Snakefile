@@ -48,7 +48,6 @@ localrules:
     summary,
     figure_constants,
     figure_coulomb_limit,
-    figure_limits,
     wall_law,
 
 

@@ -4,8 +4,9 @@
 # three of them did alone. So it redraws the seven whatever changed: a change of
 # the trace or of the force tables alone redraws six figures more than it must,
 # and anything the dataset or the fits change redrew four of them anyway.
-# (A rule's outputs are fixed, so the scan figures, one per scan axis, and the
-# limits figures, which only some runs make, are jobs of their own.)
+# (A rule's outputs are fixed, so the scan figures, one per scan axis, are a job
+# of their own, and the limits figures, which only some runs make, are drawn by
+# the limits job.)
 
 #: The report caption of each figure in FIGURES (rules/common.smk).
 FIGURE_CAPTIONS = {

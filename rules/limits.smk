@@ -3,7 +3,12 @@
 
 
 rule limits:
-    """Local exponents with replica-bootstrap SEs, eq1's T' -> 1 limit, eq1 against the limits law."""
+    """Local exponents with replica-bootstrap SEs, eq1's T' -> 1 limit, eq1 against the limits law, and their figures.
+
+    The figures are drawn by this job, from the limits dataset it writes: a
+    process of their own would cost more than computing the limits again,
+    which is all that a change of the figures' code costs here.
+    """
     input:
         "results/{run}/dataset.nc",
         stamp=config_stamp("limits"),
@@ -11,26 +16,6 @@ rule limits:
         markdown="results/{run}/limits.md",
         json="results/{run}/limits.json",
         netcdf="results/{run}/limits.nc",
-    log:
-        "results/logs/{run}/limits.log",
-    benchmark:
-        "results/benchmarks/{run}/limits.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=10,
-    params:
-        settings=lambda w: run_config(w)["limits"],
-        code=code_digest(SCRIPTS / "limits.py"),
-    script:
-        "../scripts/limits.py"
-
-
-rule figure_limits:
-    """Local exponents against T', and the data with eq1 and the limits law (window fits)."""
-    input:
-        "results/{run}/limits.nc",
-    output:
         exponents_pdf=report(
             "results/{run}/figures/local_exponents.pdf",
             caption="../report/local_exponents.rst",
@@ -56,14 +41,15 @@ rule figure_limits:
             subcategory="limits",
         ),
     log:
-        "results/logs/{run}/figure_limits.log",
+        "results/logs/{run}/limits.log",
     benchmark:
-        "results/benchmarks/{run}/figure_limits.tsv"
+        "results/benchmarks/{run}/limits.tsv"
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        mem_mb=2000,
+        runtime=10,
     params:
-        code=code_digest(SCRIPTS / "figure_limits.py"),
+        settings=lambda w: run_config(w)["limits"],
+        code=code_digest(SCRIPTS / "limits.py"),
     script:
-        "../scripts/figure_limits.py"
+        "../scripts/limits.py"

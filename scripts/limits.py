@@ -1,7 +1,11 @@
-"""Rule limits: local exponents, eq1's T' -> 1 limit, eq1 against the limits law."""
+"""Rule limits: local exponents, eq1's T' -> 1 limit, eq1 against the limits law, and their two figures."""
+
+from pathlib import Path
 
 from stickslip.analysis.limits import analyse_run
-from stickslip.analysis.limits_product import limits_dataset, to_json
+from stickslip.analysis.limits_product import figure_data, limits_dataset, to_json
+from stickslip.figures.scans import figure_limits_law, figure_local_exponents
+from stickslip.figures.style import save_figure
 from stickslip.provenance import attributes
 from stickslip.reports.limits import limits_markdown
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
@@ -11,11 +15,8 @@ ds = read_dataset(snakemake.input[0])
 result = analyse_run(ds, snakemake.params.settings)
 write_json(to_json(result) | {"provenance": attributes()}, snakemake.output.json)
 write_text(limits_markdown(result), snakemake.output.markdown)
-write_dataset(
-    limits_dataset(result, snakemake.params.settings),
-    snakemake.output.netcdf,
-    writer=f"Snakemake rule {snakemake.rule} (scripts/limits.py)",
-)
+limits = limits_dataset(result, snakemake.params.settings)
+write_dataset(limits, snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/limits.py)")
 for curve in result["curves"]:
     log.info(
         "%s: k = %s, first local exponent of V' = %.4g",
@@ -23,3 +24,7 @@ for curve in result["curves"]:
         curve["small_force"]["k"],
         curve["local_exponents"]["velocity"][0],
     )
+# The figures show what limits.nc holds: they are drawn from the dataset just written.
+exponent_curves, law_fits, window = figure_data(limits)
+save_figure(figure_local_exponents(exponent_curves), Path(snakemake.output.exponents_pdf).with_suffix(""))
+save_figure(figure_limits_law(law_fits, window), Path(snakemake.output.law_pdf).with_suffix(""))

@@ -82,7 +82,7 @@ def test_every_job_leaves_its_log_and_its_benchmark(tiny_run):
     # results/benchmarks/, so that the CPU of every job of a run can be summed.
     logs = sorted((tiny_run / "results/logs").rglob("*.log"))
     # The run's jobs other than its points: one draws all seven paper figures.
-    ran = {"trace", "aggregate", "fit", "compare", "wall_law", "summary", "limits", "figures", "figure_limits"}
+    ran = {"trace", "aggregate", "fit", "compare", "wall_law", "summary", "limits", "figures"}
     assert ran <= {log.stem for log in logs}
     assert len(list((tiny_run / "results/logs/batches").glob("*.log"))) == 2  # the 4 points in 2 batches
     for log in logs:
