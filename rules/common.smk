@@ -144,7 +144,11 @@ def executes_locally():
     return workflow.local_exec
 
 
-POINT_PATHS = {f"results/{point.path}": point for _, grid in RUNS.values() for point in grid.points()}
+# Each run's points and their files, in grid order: built once, as planning a
+# scan of 10^4 points asks for them several times.
+RUN_POINTS = {name: grid.points() for name, (_, grid) in RUNS.items()}
+RUN_POINT_FILES = {name: [f"results/{point.path}" for point in points] for name, points in RUN_POINTS.items()}
+POINT_PATHS = {path: point for name in RUNS for path, point in zip(RUN_POINT_FILES[name], RUN_POINTS[name])}
 BATCHES = {}
 BATCH_OF = {}
 if workflow.is_main_process:
@@ -158,9 +162,9 @@ if workflow.is_main_process:
     # Each run's points in batches of their own (a point two runs share, in
     # the first's), so that a run's dataset and products can be made while
     # another run's points are still simulated.
-    for _name, (_, _grid) in RUNS.items():
-        _points = [point for point in _grid.points() if f"results/{point.path}" in _needed]
-        _needed -= {f"results/{point.path}" for point in _points}
+    for _name in RUNS:
+        _points = [point for point, path in zip(RUN_POINTS[_name], RUN_POINT_FILES[_name]) if path in _needed]
+        _needed -= set(RUN_POINT_FILES[_name])
         for _batch in batches(
             _points,
             slots=max(1, _cores // _threads) if _local else workflow.nodes,
@@ -181,8 +185,8 @@ def points_record(name):
 # Each run's finished points, in one file its dataset waits for (write_points_record).
 RECORDED_RUNS = set()
 if workflow.is_main_process:
-    for _name, (_, _grid) in RUNS.items():
-        _done = [path for path in (f"results/{point.path}" for point in _grid.points()) if path not in BATCH_OF]
+    for _name in RUNS:
+        _done = [path for path in RUN_POINT_FILES[_name] if path not in BATCH_OF]
         if write_points_record(_done, points_record(_name)):
             RECORDED_RUNS.add(_name)
 
@@ -204,7 +208,7 @@ def batch_specs(wildcards):
 def point_inputs(wildcards):
     """What a run's dataset waits for: the list of its finished points, and the request and record of each batch that simulates one of the others."""
     inputs = [points_record(wildcards.run)] if wildcards.run in RECORDED_RUNS else []
-    for path in (f"results/{point.path}" for point in run_grid(wildcards).points()):
+    for path in RUN_POINT_FILES[wildcards.run]:
         if path in BATCH_OF:
             inputs += [f"results/batches/{BATCH_OF[path]}.request.json", f"results/batches/{BATCH_OF[path]}.json"]
     return list(dict.fromkeys(inputs))
@@ -219,9 +223,9 @@ PLAN = plan(
             run_products(name),
             [f"results/{name}/figures/{figure}" for figure in FIGURES],
             intermediate_jobs(name),
-            any(f"results/{point.path}" in BATCH_OF for point in grid.points()),
+            any(path in BATCH_OF for path in RUN_POINT_FILES[name]),
         )
-        for name, (_, grid) in RUNS.items()
+        for name in RUNS
     ),
 )
 if workflow.is_main_process:

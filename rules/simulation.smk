@@ -75,7 +75,7 @@ rule aggregate:
         mem_mb=2000,
         runtime=10,
     params:
-        points=lambda w: [f"results/{point.path}" for point in run_grid(w).points()],
+        points=lambda w: RUN_POINT_FILES[w.run],
         config=lambda w: digest_free_text(dataset_config(w)),
         code=code_digest(SCRIPTS / "aggregate.py"),
     script:
