@@ -276,6 +276,27 @@ def test_each_lane_is_bit_identical_to_the_same_lane_run_alone(lanes, tangential
             assert np.array_equal(acc[r], alone[0]) and np.array_equal(velocity[r], alone_v[0]), (kernel, r)
 
 
+@pytest.mark.parametrize("tangential", [False, True])
+@pytest.mark.parametrize("n_skip", [0, 1, 255, 256, 257, 600, 699, 700, 703])
+def test_the_burn_in_is_the_same_as_integrating_it_apart(n_skip, tangential):
+    # The kernel integrates a block's burn-in intervals and its kept ones in
+    # loops of their own: wherever the burn-in ends (in a block of 256, on its
+    # edge, past the end), the result must be that of integrating the burn-in
+    # first and accumulating from where it left the particle.
+    distribution = make_distribution(DEFAULT_SPEC)
+    nodes = np.stack([draw_nodes(replica_generator(6, distribution, r), distribution, 700) for r in range(3)])
+    T = np.array([0.3, 0.8])
+    velocity, acc = np.zeros((3, T.size)), np.zeros((3, T.size, dynamics.N_ACC))
+    dynamics.advance(nodes, T, 0.7, 1.0, tangential, n_skip, velocity, acc)
+    apart_v, apart = np.zeros((3, T.size)), np.zeros((3, T.size, dynamics.N_ACC))
+    burnt = min(n_skip, 700)
+    dynamics.advance(nodes[:, : burnt + 1], T, 0.7, 1.0, tangential, burnt, apart_v, apart)
+    assert not apart.any()
+    dynamics.advance(nodes[:, burnt:], T, 0.7, 1.0, tangential, 0, apart_v, apart)
+    assert np.array_equal(velocity, apart_v) and np.array_equal(acc, apart)
+    assert np.all(acc[:, :, dynamics.ACC_NODES] == 700 - burnt)
+
+
 @pytest.mark.parametrize("replicas", [[4, 0, 2], list(range(9))])
 def test_replicas_side_by_side_are_the_replicas_run_one_by_one(replicas):
     from stickslip.simulation.replicas import LANES, PAD_FROM, run_replicas

@@ -252,25 +252,32 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
             T = T_values[j]
             v_of_T = v[j]
             sums_of_T = sums[j]
-            for i in range(start, stop):
-                keep = i >= n_skip
+            # The block's burn-in intervals, then its kept ones, each in a loop
+            # of its own: with no test of the burn-in in the lane loop, the
+            # compiler vectorises it better, and the sums are the same.
+            kept_from = min(max(n_skip, start), stop)
+            for i in range(start, kept_from):
+                k = i - start
+                for r in range(lanes):
+                    g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
+                    v1, _, _, _, _, _, _, _, _, _ = interval_step(v_of_T[r], g0, g1, p0, dp, tau, mu)
+                    v_of_T[r] = v1
+            for i in range(kept_from, stop):
                 k = i - start
                 for r in range(lanes):
                     g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
                     v0 = v_of_T[r]
-                    if keep:
-                        sums_of_T[7, r] += v0
-                        sums_of_T[8, r] += v0 * v0
+                    sums_of_T[7, r] += v0
+                    sums_of_T[8, r] += v0 * v0
                     v1, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v0, g0, g1, p0, dp, tau, mu)
                     v_of_T[r] = v1
-                    if keep:
-                        sums_of_T[0, r] += tau
-                        sums_of_T[1, r] += iv
-                        sums_of_T[2, r] += iv2
-                        sums_of_T[3, r] += sl
-                        sums_of_T[4, r] += st
-                        sums_of_T[5, r] += ip
-                        sums_of_T[6, r] += dr
+                    sums_of_T[0, r] += tau
+                    sums_of_T[1, r] += iv
+                    sums_of_T[2, r] += iv2
+                    sums_of_T[3, r] += sl
+                    sums_of_T[4, r] += st
+                    sums_of_T[5, r] += ip
+                    sums_of_T[6, r] += dr
     for j in range(n_T):
         for r in range(lanes):
             velocity[r, j] = v[j, r]
