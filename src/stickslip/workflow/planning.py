@@ -34,7 +34,7 @@ if TYPE_CHECKING:
 #: alone, 16 replicas; the forces alone) and rounded down, so that the
 #: estimates and time limits err long; each curve's seconds and rate are in
 #: its batch's log, results/logs/batches/.
-EXACT_KERNEL_INTERVALS_PER_SECOND = 3.0e7
+EXACT_KERNEL_INTERVALS_PER_SECOND = 5.0e7
 FORCE_INTERVALS_PER_SECOND = {1: 1.4e7, 2: 7.0e7}
 #: Forward-Euler steps per second on one core (the reconciliation's points).
 EULER_STEPS_PER_SECOND = 2.0e8
