@@ -290,9 +290,11 @@ def test_the_burn_in_is_the_same_as_integrating_it_apart(n_skip, tangential):
     dynamics.advance(nodes, T, 0.7, 1.0, tangential, n_skip, velocity, acc)
     apart_v, apart = np.zeros((3, T.size)), np.zeros((3, T.size, dynamics.N_ACC))
     burnt = min(n_skip, 700)
-    dynamics.advance(nodes[:, : burnt + 1], T, 0.7, 1.0, tangential, burnt, apart_v, apart)
+    # Contiguous, as the kernel's other callers pass them (no compilation for another layout).
+    head, tail = np.ascontiguousarray(nodes[:, : burnt + 1]), np.ascontiguousarray(nodes[:, burnt:])
+    dynamics.advance(head, T, 0.7, 1.0, tangential, burnt, apart_v, apart)
     assert not apart.any()
-    dynamics.advance(nodes[:, burnt:], T, 0.7, 1.0, tangential, 0, apart_v, apart)
+    dynamics.advance(tail, T, 0.7, 1.0, tangential, 0, apart_v, apart)
     assert np.array_equal(velocity, apart_v) and np.array_equal(acc, apart)
     assert np.all(acc[:, :, dynamics.ACC_NODES] == 700 - burnt)
 
