@@ -43,10 +43,10 @@ def test_cost_model():
     # A paper point: its forces at its stream's rate, then the kernel for its one T'; Euler's steps per interval.
     n = 16 * 4_001_000
     forces, kernel = planning.FORCE_INTERVALS_PER_SECOND, planning.EXACT_KERNEL_INTERVALS_PER_SECOND
-    assert planning.point_cpu_seconds(_point()) == pytest.approx(n / forces[1] + n / kernel)
-    assert planning.point_cpu_seconds(_point(stream=2)) == pytest.approx(n / forces[2] + n / kernel)
+    assert planning.curve_cpu_seconds([_point()]) == pytest.approx(n / forces[1] + n / kernel)
+    assert planning.curve_cpu_seconds([_point(stream=2)]) == pytest.approx(n / forces[2] + n / kernel)
     assert set(forces) == set(STREAMS)
-    euler = planning.point_cpu_seconds(_point(integrator="euler-0.01"))
+    euler = planning.curve_cpu_seconds([_point(integrator="euler-0.01")])
     assert euler == pytest.approx(n / forces[1] + n * 100 / planning.EULER_STEPS_PER_SECOND)
     # A curve's T' together draw its forces once.
     curve = [_point(T=0.2), _point(T=0.5), _point(T=0.8)]
@@ -56,8 +56,8 @@ def test_cost_model():
             replicas=16, intervals=4_000_000, burn_in=1000, integrator="exact", tau=1.0, stream=1, n_T=3
         )
     )
-    assert planning.time_limit_minutes(planning.point_cpu_seconds(_point())) == 2
-    seconds = planning.point_cpu_seconds(_point(intervals=10**10))
+    assert planning.time_limit_minutes(planning.curve_cpu_seconds([_point()])) == 2
+    seconds = planning.curve_cpu_seconds([_point(intervals=10**10)])
     assert planning.time_limit_minutes(seconds) == pytest.approx(
         planning.TIME_LIMIT_FACTOR * (seconds + planning.BATCH_START_SECONDS) / 60, abs=1
     )
@@ -69,7 +69,7 @@ def test_the_plan_counts_the_points_of_its_batches():
     plan = planning.plan(5, planning.batches([small, large, large], slots=2, batch_seconds=20.0))
     assert (plan.points, plan.to_simulate, plan.batches) == (5, 2, 2)
     assert plan.cpu_hours == pytest.approx(
-        (planning.point_cpu_seconds(small) + planning.point_cpu_seconds(large)) / 3600
+        (planning.curve_cpu_seconds([small]) + planning.curve_cpu_seconds([large])) / 3600
     )
     assert plan.largest_job.endswith(", 1 point") and plan.largest_job.startswith("batch ")
     with pytest.raises(ValueError, match=r"max_cpu_hours = 0\.001"):
@@ -85,7 +85,7 @@ def _costs(points):
     """A curve's total estimated work, the share of it each point carries, and its forces alone."""
     total = planning.curve_cpu_seconds(points)
     kernel = planning.curve_cpu_seconds(points[:2]) - planning.curve_cpu_seconds(points[:1])
-    return total, total / len(points), planning.point_cpu_seconds(points[0]) - kernel
+    return total, total / len(points), planning.curve_cpu_seconds([points[0]]) - kernel
 
 
 def test_batches_keep_every_slot_busy_and_carry_at_least_the_batch_seconds():

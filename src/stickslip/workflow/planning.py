@@ -18,13 +18,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from ..model.integrators import parse_integrator
 from ..simulation.grid import by_curve
-
-if TYPE_CHECKING:
-    from ..simulation.grid import Point
 
 #: Intervals per second on one core of the exact kernel integrating one T',
 #: its replicas side by side, and of drawing the forces, by force stream.
@@ -82,11 +78,6 @@ def curve_cpu_seconds(points) -> float:
         stream=first.stream,
         n_T=len(points),
     )
-
-
-def point_cpu_seconds(point: Point) -> float:
-    """Estimated CPU-seconds of simulating one point alone (:func:`cpu_seconds` of its one T')."""
-    return curve_cpu_seconds([point])
 
 
 @dataclass(frozen=True)
@@ -155,7 +146,8 @@ def batches(
     if not points:
         return []
     curves = by_curve(points)
-    total = sum(curve_cpu_seconds(curve) for curve in curves)
+    curve_seconds = [curve_cpu_seconds(curve) for curve in curves]
+    total = sum(curve_seconds)
     slots = max(1, int(slots))
     per_slot = math.floor(total / (slots * batch_seconds))
     if per_slot >= 1:
@@ -165,7 +157,7 @@ def batches(
     count = min(len(points), count)
     # Each point carries its curve's work in equal shares; a cut goes to the
     # boundary between points nearest each multiple of total / count.
-    shares = [curve_cpu_seconds(curve) / len(curve) for curve in curves for _ in curve]
+    shares = [seconds / len(curve) for curve, seconds in zip(curves, curve_seconds) for _ in curve]
     cumulative = list(itertools.accumulate(shares))
     cuts = [0]
     for index in range(1, count):
