@@ -14,7 +14,7 @@ rule fit:
     benchmark:
         "results/benchmarks/{run}/fit.tsv"
     # On the longest path (dataset, fits, figures): before the jobs beside it.
-    priority: 1
+    priority: 2
     threads: 1
     resources:
         mem_mb=1000,

@@ -4,6 +4,7 @@
 import json
 import os
 import sys
+import threading
 from types import SimpleNamespace
 
 from snakemake.logging import logger as snakemake_logger
@@ -360,3 +361,9 @@ onsuccess:
             _line = finished_run(_name, run_products(_name))
             if _line is not None:
                 print(_line, file=sys.stderr)
+    # Snakemake looks at its queue again on a timer thread (its job rate limit,
+    # --max-jobs-per-timespan, one second by default); with nothing left to run,
+    # the last timer would only hold the finished call for up to that second.
+    for _thread in threading.enumerate():
+        if isinstance(_thread, threading.Timer):
+            _thread.cancel()

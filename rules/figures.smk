@@ -44,7 +44,7 @@ rule figures:
     benchmark:
         "results/benchmarks/{run}/figures.tsv"
     # The last step of the longest path (dataset, fits, figures): before the jobs beside it.
-    priority: 1
+    priority: 2
     threads: 1
     params:
         settings=lambda w: run_config(w)["fit"],

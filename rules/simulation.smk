@@ -38,7 +38,7 @@ rule simulate:
     benchmark:
         "results/benchmarks/batches/{batch}.tsv"
     # Before every other ready job: the batches are the long work, the rest waits for them.
-    priority: 2
+    priority: 3
     # Replicas in parallel, bit-identical to one thread: simulate.threads, the largest over the runs.
     threads: max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
     resources:
@@ -68,8 +68,9 @@ rule aggregate:
         "results/logs/{run}/aggregate.log",
     benchmark:
         "results/benchmarks/{run}/aggregate.tsv"
-    # Then what a run's products wait for, before the products of the last step.
-    priority: 1
+    # The longest path (dataset, fits, figures) before the jobs beside it, which can
+    # run while it does: the trace and the force tables, then the rest.
+    priority: 2
     threads: 1
     resources:
         mem_mb=2000,

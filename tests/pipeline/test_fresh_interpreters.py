@@ -282,6 +282,20 @@ def test_a_skipped_system_test_fails_under_ci_and_only_there(tmp_path):
 SAMPLING_SCRIPTS = {"simulate.py", "trace.py", "forces.py", "example_force_data.py"}
 
 
+def test_the_scripts_imports_load_no_scipy_integrate():
+    """No script's imports load scipy.integrate: only a partial moment of the mueth family does, when it is taken."""
+    imports = "\n".join(
+        line
+        for script in PIPELINE_SCRIPTS
+        for line in script.read_text().splitlines()
+        if line.startswith(("import ", "from ")) and "__future__" not in line
+    )
+    code = f"{imports}\nimport sys\nprint(sorted(m for m in sys.modules if m.startswith('scipy.integrate')))\n"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
+    assert out.strip() == "[]", out
+
+
 def test_the_jobs_that_draw_nothing_load_no_numba():
     """Reading a distribution's laws (as planning and the analysis jobs do) compiles and loads nothing of numba."""
     imports = "\n".join(

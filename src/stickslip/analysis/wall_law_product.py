@@ -464,19 +464,23 @@ def wall_law_csv(law_ds: xr.Dataset) -> str:
     """
     lines = [",".join(CSV_COLUMNS)]
     names = [name for name, _ in REGIONS.values()]
+    T_grid = law_ds["T_grid"].values
+    # Each variable read once as a numpy array: indexing the dataset cell by cell costs far more than the rows.
+    values = {
+        v: law_ds[v].transpose("curve", "T_grid").values
+        for v in ("slip_velocity", "slip_velocity_se", "wall_temperature", "wall_temperature_se", "region")
+    }
     for i, label in enumerate(law_ds["curve"].values):
-        c = law_ds.isel(curve=i)
-        for j, T in enumerate(law_ds["T_grid"].values):
-            code = int(c["region"].values[j])
+        head = [_csv_text(str(label)), str(law_ds["distribution_id"].values[i]), repr(float(law_ds["mu"].values[i]))]
+        for j, T in enumerate(T_grid):
+            code = int(values["region"][i, j])
             if names[code] == "no_steady_state":
                 continue
             cells = [
-                _csv_text(str(label)),
-                str(c["distribution_id"].values),
-                repr(float(c["mu"])),
+                *head,
                 repr(float(T)),
                 *(
-                    repr(float(c[v].values[j]))
+                    repr(float(values[v][i, j]))
                     for v in ("slip_velocity", "slip_velocity_se", "wall_temperature", "wall_temperature_se")
                 ),
                 names[code],

@@ -36,7 +36,7 @@ from collections.abc import Callable, Mapping
 from typing import ClassVar
 
 import numpy as np
-from scipy import integrate, special
+from scipy import special
 
 __all__ = ["FAMILIES", "Family", "config_number", "config_text"]
 
@@ -86,6 +86,12 @@ def _gauss_moment(k: int, beta: float, a: float, b: float) -> float:
     upper = min(b, max(a, 0.0) + 40.0)
     if not upper > a:
         return 0.0
+    # Imported here, not with the module: scipy.integrate brings scipy.optimize
+    # and scipy.sparse with it, a large part of the start of every process that
+    # imports the forces, and most of them (the fits, the figures, the
+    # comparison) never take a partial moment of this family.
+    from scipy import integrate
+
     value, _error = integrate.quad(
         lambda y: y**k * math.exp(-y * (y + beta)), a, upper, epsabs=1e-300, epsrel=1e-13, limit=200
     )
