@@ -278,11 +278,7 @@ def test_a_skipped_system_test_fails_under_ci_and_only_there(tmp_path):
     assert outcomes[""][0] == 0 and "1 skipped" in outcomes[""][1]
 
 
-#: The scripts that draw forces or simulate: the only ones that need the compiled kernels.
-SAMPLING_SCRIPTS = {"simulate.py", "trace.py", "forces.py", "example_force_data.py"}
-
-
-def test_the_scripts_imports_load_no_scipy_integrate():
+def test_no_script_import_loads_scipy_integrate():
     """No script's imports load scipy.integrate: only a partial moment of the mueth family does, when it is taken."""
     imports = "\n".join(
         line
@@ -294,6 +290,10 @@ def test_the_scripts_imports_load_no_scipy_integrate():
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(SRC), os.environ.get("PYTHONPATH")])))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
     assert out.strip() == "[]", out
+
+
+#: The scripts that draw forces or simulate: the only ones that need the compiled kernels.
+SAMPLING_SCRIPTS = {"simulate.py", "trace.py", "forces.py", "example_force_data.py"}
 
 
 def test_the_jobs_that_draw_nothing_load_no_numba():

@@ -465,7 +465,7 @@ def wall_law_csv(law_ds: xr.Dataset) -> str:
     lines = [",".join(CSV_COLUMNS)]
     names = [name for name, _ in REGIONS.values()]
     T_grid = law_ds["T_grid"].values
-    # Each variable read once as a numpy array: indexing the dataset cell by cell costs far more than the rows.
+    # Each variable read once, as an array: selecting from the dataset cell by cell costs more than writing the rows.
     values = {
         v: law_ds[v].transpose("curve", "T_grid").values
         for v in ("slip_velocity", "slip_velocity_se", "wall_temperature", "wall_temperature_se", "region")

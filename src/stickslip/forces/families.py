@@ -88,7 +88,7 @@ def _gauss_moment(k: int, beta: float, a: float, b: float) -> float:
         return 0.0
     # Imported here, not with the module: scipy.integrate brings scipy.optimize
     # and scipy.sparse with it, a large part of the start of every process that
-    # imports the forces, and most of them (the fits, the figures, the
+    # imports the forces, and some of them (the fits, the figures, the
     # comparison) never take a partial moment of this family.
     from scipy import integrate
 
