@@ -15,6 +15,9 @@ per batch. :func:`batches` sizes them by the estimated work.
 
 from __future__ import annotations
 
+import bisect
+import hashlib
+import itertools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -138,10 +141,6 @@ def batches(
     prefix : str
         Put before each name (the run whose points they are, in the pipeline).
     """
-    import bisect
-    import hashlib
-    import itertools
-
     points = sorted(dict.fromkeys(points), key=lambda point: point.path)
     if not points:
         return []
