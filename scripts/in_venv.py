@@ -8,9 +8,9 @@
 
 Needs only python3 (>= 3.11). The environment is ``.venv`` at the repository
 root; the package is installed into it (editable, with the pipeline and test
-extras, plus the extras named in ``STICKSLIP_EXTRAS``, comma-separated) on
-first use and again whenever ``pyproject.toml`` or ``STICKSLIP_EXTRAS``
-changes. An extra once installed stays installed (pip never removes it).
+extras, plus the extras named in ``STICKSLIP_EXTRAS``, comma-separated), and
+the developers' tools of the ``dev`` dependency group with it, on first use
+and again whenever ``pyproject.toml`` or ``STICKSLIP_EXTRAS`` changes. An extra once installed stays installed (pip never removes it).
 The command runs in the caller's working folder, so that relative paths mean
 what they do there (the README's commands are run from the repository root).
 """
@@ -31,6 +31,10 @@ STAMP = VENV / ".stickslip-installed"
 #: imports every installed plugin on each call, and that one costs seconds
 #: where SLURM's client tools are installed but no controller answers.
 BASE_EXTRAS = ("pipeline", "test")
+#: The dependency groups (PEP 735) installed beside them: the lint, format and
+#: type-check tools that .ci/run and the developers run through this script.
+#: Groups need pip >= 25.1, which the upgrade below brings.
+GROUPS = ("dev",)
 
 
 def requested_extras() -> list[str]:
@@ -51,9 +55,15 @@ def ensure_environment() -> Path:
     extras = requested_extras()
     wanted = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest() + " " + ",".join(extras)
     if not STAMP.exists() or STAMP.read_text() != wanted:
-        print(f"installing stickslip[{','.join(extras)}] and its dependencies into .venv", file=sys.stderr)
+        print(
+            f"installing stickslip[{','.join(extras)}], the {', '.join(GROUPS)} group and their dependencies into .venv",
+            file=sys.stderr,
+        )
         subprocess.run([python, "-m", "pip", "install", "--quiet", "--upgrade", "pip"], check=True)
-        subprocess.run([python, "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[{','.join(extras)}]"], check=True)
+        groups = [f"--group={ROOT / 'pyproject.toml'}:{group}" for group in GROUPS]
+        subprocess.run(
+            [python, "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[{','.join(extras)}]", *groups], check=True
+        )
         STAMP.write_text(wanted)
     return VENV / "bin"
 
