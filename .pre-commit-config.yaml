@@ -16,7 +16,7 @@ repos:
     hooks:
       - id: ruff-check
         name: ruff check (lint)
-        entry: python3 scripts/in_venv.py ruff check --force-exclude
+        entry: python3 scripts/in_venv.py ruff check --fix --force-exclude
         language: system
         types_or: [python, pyi]
         require_serial: true

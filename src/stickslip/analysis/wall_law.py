@@ -99,7 +99,7 @@ import json
 import math
 import numbers
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -109,7 +109,9 @@ from ..storage import none_for_nan
 # wall law: the modules that build the product (xarray, pandas, scipy, and
 # numba through the simulation) load in the functions that build it.
 if TYPE_CHECKING:
-    pass
+    import os
+
+    from numpy.typing import ArrayLike
 
 __all__ = ["REGIONS", "REGION_CODES", "WallLaw"]
 
@@ -465,9 +467,9 @@ class WallLaw:
 
     def __init__(
         self,
-        T,
-        velocity,
-        temperature,
+        T: ArrayLike,
+        velocity: ArrayLike,
+        temperature: ArrayLike,
         *,
         coulomb_T: float,
         coulomb_constant: float,
@@ -476,7 +478,7 @@ class WallLaw:
         beta_exponent: float | None = None,
         curve: str = "",
         metadata: dict | None = None,
-    ):
+    ) -> None:
         T = np.asarray(T, dtype=float)
         V = np.asarray(velocity, dtype=float)
         theta = np.asarray(temperature, dtype=float)
@@ -586,7 +588,7 @@ class WallLaw:
 
     # ------------------------------------------------------------------
     @classmethod
-    def from_file(cls, path, curve: str | None = None) -> WallLaw:
+    def from_file(cls, path: str | os.PathLike[str], curve: str | None = None) -> WallLaw:
         """The wall law of one curve of a ``wall_law.nc`` product.
 
         Parameters
@@ -692,7 +694,14 @@ class WallLaw:
 
     @classmethod
     def from_curve(
-        cls, T, velocity, temperature, limits_: dict, *, curve: str = "", metadata: dict | None = None
+        cls,
+        T: ArrayLike,
+        velocity: ArrayLike,
+        temperature: ArrayLike,
+        limits_: dict,
+        *,
+        curve: str = "",
+        metadata: dict | None = None,
     ) -> WallLaw:
         """A wall law from arrays and the exact limits of :func:`stickslip.analysis.wall_law_product.exact_limits`."""
         return cls(
@@ -727,6 +736,7 @@ class WallLaw:
         junctions = []
         V_curve, theta_curve = self._velocity, self._temperature
         if self.mode == "small_force_power":
+            assert self.velocity_exponent is not None and self.beta_exponent is not None  # the mode's two powers
             T1, V1 = float(self.nodes["T"][0]), float(self.nodes["velocity"][0])
             junctions.append(("slip_velocity", T1, self.velocity_exponent * V1 / T1, V_curve.slopes[0]))
             Vp, thp = self._V_first_pos, self._theta_first_pos
@@ -752,7 +762,7 @@ class WallLaw:
         """Fitted constants of the curve with their 95 % intervals (empty when not known)."""
         return self.metadata.get("constants", {})
 
-    def region(self, T):
+    def region(self, T: ArrayLike) -> np.ndarray:
         """Which rule gives V' at each T': the codes of :data:`REGIONS` (int array, the shape of ``T``).
 
         ``T`` is checked as in :meth:`slip_velocity`.
@@ -774,7 +784,7 @@ class WallLaw:
             return ": T' >= 1 is at or beyond the Coulomb limit (no steady state)"
         return f": the Coulomb limit of this curve is T'_C = {self.coulomb_T:.6g} (no steady state beyond)"
 
-    def slip_velocity(self, T):
+    def slip_velocity(self, T: ArrayLike) -> Any:
         """Mean slip velocity V'(T') at rescaled tangential forces T' in [0, 1).
 
         Parameters
@@ -811,7 +821,7 @@ class WallLaw:
         np.maximum(V, 0.0, out=V)
         return _like(given, V, "slip_velocity", "mean slip velocity V'(T')")
 
-    def tangential_force(self, V):
+    def tangential_force(self, V: ArrayLike) -> Any:
         """The inverse: rescaled tangential force T'(V') at mean slip velocities V' >= 0.
 
         Where the law has no slip (V' = 0 on [0, T'_Y] for a truncated
@@ -842,6 +852,7 @@ class WallLaw:
         T[beyond] = self.coulomb_T - self.coulomb_constant / (V[beyond] - self._offset_V)
         inside = ~beyond
         if self.mode == "small_force_power" and self.nodes["velocity"][0] > 0:
+            assert self.velocity_exponent is not None  # the mode's power
             T1, V1 = float(self.nodes["T"][0]), float(self.nodes["velocity"][0])
             small = V < V1
             T[small] = T1 * (V[small] / V1) ** (1.0 / self.velocity_exponent)
@@ -849,7 +860,7 @@ class WallLaw:
         T[inside] = self._velocity.inverse(V[inside])
         return _like(given, T, "tangential_force", "rescaled tangential force T'(V')")
 
-    def temperature(self, V):
+    def temperature(self, V: ArrayLike) -> Any:
         """Wall granular temperature theta'(V') at mean slip velocities V' >= 0.
 
         Parameters

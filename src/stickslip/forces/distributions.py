@@ -58,14 +58,18 @@ import hashlib
 import json
 import math
 import numbers
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..defaults import DEFAULT_STREAM, STREAMS, UNMARKED_STREAM
 from . import empirical
 from .families import FAMILIES, Family, config_text
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "DEFAULT_SPEC",
@@ -270,7 +274,15 @@ class ForceDistribution:
         the reason.
     """
 
-    def __init__(self, spec=None, key: str = "distribution", tables=None):
+    # The raw law: None for the point mass (the constant family), whose methods never read it.
+    _raw: Family | None
+    _sampler: Callable[[np.random.Generator, int], np.ndarray]
+    _table_sampler: Callable[[np.random.Generator, int], np.ndarray] | None
+    _stream_digest: bytes | None
+
+    def __init__(
+        self, spec: Mapping[str, Any] | str | None = None, key: str = "distribution", tables: Mapping | None = None
+    ) -> None:
         family_class, params, truncate, normalisation = _parse_spec(spec, key, tables)
         self.family = family_class.name
         self._family_class = family_class
@@ -497,7 +509,7 @@ class ForceDistribution:
 
     # -- pdf / cdf ---------------------------------------------------------
 
-    def pdf(self, x):
+    def pdf(self, x: ArrayLike) -> np.ndarray:
         """Probability density of P'.
 
         Parameters
@@ -519,7 +531,7 @@ class ForceDistribution:
         y = np.where(inside, x, lo) * self.scale
         return np.where(inside, self._raw.pdf(y) * (self.scale / self.mass), 0.0)
 
-    def cdf(self, x):
+    def cdf(self, x: ArrayLike) -> np.ndarray:
         """Cumulative distribution P(P' <= x).
 
         Parameters
@@ -541,7 +553,7 @@ class ForceDistribution:
             return np.clip((w.s_lo - self._raw.sf(y)) / self.mass, 0.0, 1.0)
         return np.clip((self._raw.cdf(y) - w.f_lo) / self.mass, 0.0, 1.0)
 
-    def sf(self, x):
+    def sf(self, x: ArrayLike) -> np.ndarray:
         """Survival function P(P' > x) = 1 - cdf(x), accurate in the upper tail.
 
         Parameters
@@ -591,7 +603,7 @@ class ForceDistribution:
             raise ValueError(f"n = {n!r}: must be a non-negative integer")
         return self.sampler(stream)(rng, int(n))
 
-    def sampler(self, stream: int = DEFAULT_STREAM):
+    def sampler(self, stream: int = DEFAULT_STREAM) -> Callable[[np.random.Generator, int], np.ndarray]:
         """The sampler of a force stream version: a callable (rng, n) -> ndarray of n values of P'.
 
         Version 2's tables are built on the first call (a few tens of
@@ -603,6 +615,7 @@ class ForceDistribution:
         if self._table_sampler is None:
             from .table_sampler import LinearPiecesSampler, TableSampler
 
+            assert self._raw is not None  # a point mass has its table sampler from the start
             kind = LinearPiecesSampler if self._raw.linear_between_breakpoints else TableSampler
             self._table_sampler = kind(
                 self._raw, self._window, self._inv_scale, self._support, self._piece_sampler, label=self.label
@@ -612,6 +625,7 @@ class ForceDistribution:
     def _piece_sampler(self, lo: float, hi: float):
         """The family's exact sampler of the raw sub-window [lo, hi], final units; None if it has none."""
         raw = self._raw
+        assert raw is not None  # only the table sampler of a continuous law asks
         window = window_of(raw, lo, hi)
         hi_final = min(hi * self._inv_scale, self._support[1])
         lo_final = max(lo * self._inv_scale, self._support[0])
@@ -629,11 +643,14 @@ class ForceDistribution:
         return np.ones(n)
 
     def _sample_direct(self, rng, n):
+        # Chosen only for a continuous law whose family draws directly (_init_continuous).
+        assert self._raw is not None and self._raw.draw is not None
         out = self._raw.draw(rng, n)
         out *= self._inv_scale
         return out
 
     def _sample_inverse(self, rng, n):
+        assert self._raw is not None  # the sampler of a continuous law only
         return _inverse_draw(self._raw, self._window, self._inv_scale, self._support[0], self._support[1], rng, n)
 
 
@@ -650,7 +667,11 @@ def _inverse_draw(raw: Family, w: Window, inv_scale: float, lo: float, hi: float
     return np.clip(y, lo, hi, out=y)
 
 
-def make_distribution(spec=None, key: str = "distribution", tables=None) -> ForceDistribution:
+def make_distribution(
+    spec: Mapping[str, Any] | str | ForceDistribution | None = None,
+    key: str = "distribution",
+    tables: Mapping | None = None,
+) -> ForceDistribution:
     """Validate a distribution spec and build the unit-mean distribution.
 
     Parameters

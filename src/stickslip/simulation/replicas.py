@@ -21,8 +21,9 @@ recorded trajectory of one replica is :mod:`stickslip.simulation.trajectory`'s.
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,6 +35,7 @@ from .parameters import check_integer, check_parameters
 
 if TYPE_CHECKING:
     import xarray as xr
+    from numpy.typing import ArrayLike
 
 #: Intervals drawn per batch. Part of the definition of a replica's force
 #: sequence (a rejection sampler's output can depend on the batch size), so it
@@ -271,10 +273,10 @@ def _check_finite_statistics(stats: dict, T, **parameters) -> None:
 
 
 def simulate(
-    T,
+    T: ArrayLike,
     *,
     mu: float = DEFAULT_MU,
-    distribution=None,
+    distribution: Mapping[str, Any] | str | ForceDistribution | None = None,
     intervals: int = 100_000,
     burn_in: int = 1_000,
     replicas: int = 8,
@@ -379,10 +381,10 @@ def simulate(
 
 
 def simulate_dict(
-    T,
+    T: ArrayLike,
     *,
     mu: float = DEFAULT_MU,
-    distribution=None,
+    distribution: Mapping[str, Any] | str | ForceDistribution | None = None,
     intervals: int = 100_000,
     burn_in: int = 1_000,
     replicas: int = 8,

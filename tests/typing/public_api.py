@@ -1,0 +1,38 @@
+"""The types a user's code sees of the public API, checked by mypy ([tool.mypy] in pyproject.toml).
+
+Never run: ``assert_type`` fails the type check, not a test, when a public
+name's type is not the one written here (``Any`` included, which an
+unannotated function gives).
+"""
+
+from typing import assert_type
+
+import numpy as np
+import xarray as xr
+
+import stickslip
+from stickslip.forces.distributions import ForceDistribution
+
+
+def _simulate() -> None:
+    dataset = stickslip.simulate([0.2, 0.5], distribution={"family": "mueth", "b": 0.75}, replicas=4, seed=1)
+    assert_type(dataset, xr.Dataset)
+    assert_type(stickslip.simulate(0.5, distribution="exponential"), xr.Dataset)
+
+
+def _make_distribution() -> None:
+    distribution = stickslip.make_distribution({"family": "gamma"})
+    assert_type(distribution, ForceDistribution)
+    assert_type(stickslip.make_distribution(distribution), ForceDistribution)
+    assert_type(distribution.mean, float)
+    assert_type(distribution.support, tuple[float, float])
+    assert_type(distribution.pdf([0.5, 1.0]), np.ndarray)
+    assert_type(distribution.sample(np.random.default_rng(0), 10), np.ndarray)
+
+
+def _wall_law() -> None:
+    law = stickslip.WallLaw.from_file("results/paper/wall_law.nc")
+    assert_type(law, stickslip.WallLaw)
+    assert_type(law.mu, float)
+    assert_type(law.region([0.1, 0.5]), np.ndarray)
+    assert_type(stickslip.__version__, str)
