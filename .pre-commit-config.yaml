@@ -30,7 +30,7 @@ repos:
         name: snakefmt (the Snakefile and rules/)
         entry: python3 scripts/in_venv.py snakefmt
         language: system
-        files: ^(Snakefile|rules/.*\.smk)$
+        files: (^|/)Snakefile$|\.smk$
         require_serial: true
       - id: codespell
         name: codespell (spelling)

@@ -1,7 +1,7 @@
 """The documentation builds, warnings as errors, as a reader would build it.
 
 ``sphinx-build -W --keep-going -b html`` on a copy of ``docs/`` (with the
-files its pages read: the schema, results/README.md), so the build never
+files its pages read: the schema, results/README.md, CHANGELOG.md), so the build never
 writes into the checkout. Without the ``docs`` extra the test is skipped,
 saying why, except under ``CI=true`` (set by .ci/run, which installs the
 extra), where it fails.
@@ -40,6 +40,7 @@ def _copy_sources(destination: Path) -> Path:
     shutil.copy2(REPO / "config" / "schema.yaml", destination / "config" / "schema.yaml")
     (destination / "results").mkdir()
     shutil.copy2(REPO / "results" / "README.md", destination / "results" / "README.md")
+    shutil.copy2(REPO / "CHANGELOG.md", destination / "CHANGELOG.md")
     # A reference page left by an earlier local build must not stand in for the one this build writes.
     (destination / "docs" / "reference" / "configuration.md").unlink(missing_ok=True)
     return destination / "docs"
@@ -64,5 +65,14 @@ def test_the_docs_build_without_a_warning(tmp_path):
     api = (html / "reference" / "api.html").read_text()
     for name in ("stickslip.simulate", "stickslip.WallLaw", "stickslip.make_distribution", "slip_velocity"):
         assert name in api, name
-    for page in ("index", "performance", "guide/model", "guide/scans", "guide/forces", "guide/wall-law", "guide/cli"):
+    for page in (
+        "index",
+        "performance",
+        "changelog",
+        "guide/model",
+        "guide/scans",
+        "guide/forces",
+        "guide/wall-law",
+        "guide/cli",
+    ):
         assert (html / f"{page}.html").is_file(), page
