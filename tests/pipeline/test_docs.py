@@ -11,12 +11,15 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import re
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+
+import stickslip
 
 REPO = Path(__file__).resolve().parents[2]
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
@@ -65,14 +68,14 @@ def test_the_docs_build_without_a_warning(tmp_path):
     api = (html / "reference" / "api.html").read_text()
     for name in ("stickslip.simulate", "stickslip.WallLaw", "stickslip.make_distribution", "slip_velocity"):
         assert name in api, name
-    for page in (
-        "index",
-        "performance",
-        "changelog",
-        "guide/model",
-        "guide/scans",
-        "guide/forces",
-        "guide/wall-law",
-        "guide/cli",
-    ):
+    for page in ("index", "performance", "guide/model", "guide/scans", "guide/forces", "guide/wall-law", "guide/cli"):
         assert (html / f"{page}.html").is_file(), page
+    assert "0.1.0" in (html / "changelog.html").read_text()
+    # The public API, each name once: the top-level names, and beside them only
+    # the class of what make_distribution returns (no module's other names).
+    objects = re.findall(r'<dt class="sig sig-object py" id="stickslip\.([\w.]+)">', api)
+    assert len(objects) == len(set(objects)), f"documented twice: {sorted(objects)}"
+    public = {name for name in stickslip.__all__ if not name.startswith("_")}
+    assert {name for name in objects if "." not in name} == public, objects
+    beside = {".".join(name.split(".")[:3]) for name in objects if name.split(".")[0] not in public}
+    assert beside == {"forces.distributions.ForceDistribution"}, beside
