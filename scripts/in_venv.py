@@ -10,7 +10,8 @@ Needs only python3 (>= 3.11). The environment is ``.venv`` at the repository
 root; the package is installed into it (editable, with the pipeline and test
 extras, plus the extras named in ``STICKSLIP_EXTRAS``, comma-separated), and
 the developers' tools of the ``dev`` dependency group with it, on first use
-and again whenever ``pyproject.toml`` or ``STICKSLIP_EXTRAS`` changes. An extra once installed stays installed (pip never removes it).
+and again whenever ``pyproject.toml`` changes or ``STICKSLIP_EXTRAS`` names an
+extra not installed yet. An extra once installed stays installed (pip never removes it).
 The command runs in the caller's working folder, so that relative paths mean
 what they do there (the README's commands are run from the repository root).
 """
@@ -53,8 +54,14 @@ def ensure_environment() -> Path:
         print(f"creating {VENV}", file=sys.stderr)
         venv.create(VENV, with_pip=True)
     extras = requested_extras()
-    wanted = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest() + " " + ",".join(extras)
-    if not STAMP.exists() or STAMP.read_text() != wanted:
+    digest = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest()
+    # The stamp: the pyproject.toml installed from (its digest) and the extras installed from it.
+    # A call asking for none beyond them installs nothing: a pre-commit hook that `git commit`
+    # runs without STICKSLIP_EXTRAS, after a call with the docs extra, say.
+    stamp_digest, _, stamp_extras = STAMP.read_text().partition(" ") if STAMP.exists() else ("", "", "")
+    installed = set(filter(None, stamp_extras.split(","))) if stamp_digest == digest else set()
+    if not set(extras) <= installed:
+        extras = sorted(set(extras) | installed)
         print(
             f"installing stickslip[{','.join(extras)}], the {', '.join(GROUPS)} group and their dependencies into .venv",
             file=sys.stderr,
@@ -64,7 +71,7 @@ def ensure_environment() -> Path:
         subprocess.run(
             [python, "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[{','.join(extras)}]", *groups], check=True
         )
-        STAMP.write_text(wanted)
+        STAMP.write_text(f"{digest} {','.join(extras)}")
     return VENV / "bin"
 
 
