@@ -9,8 +9,6 @@
 # the versions are those of pyproject.toml alone, and the hooks work from
 # `git commit` without the environment activated. docs/guide/development.md
 # says more.
-default_install_hook_types: [pre-commit]
-fail_fast: false
 repos:
   - repo: local
     hooks:
