@@ -353,3 +353,117 @@ def test_no_interval_when_many_bootstrap_fits_fail():
     few_failed = np.where(np.arange(100) < 5, np.nan, samples)
     entry = bootstrap._summary(fit, "alpha", few_failed, 100)
     assert entry["n_boot_failed"] == 5 and entry["ci_low"] < 0.3 < entry["ci_high"]
+
+
+# --------------------------------------------------------------------------
+# the free-yield Navier fit: several local minima
+# --------------------------------------------------------------------------
+def test_navier_profile_is_the_objective_at_its_best_k():
+    rng = np.random.default_rng(8)
+    T = T_GRID
+    V = laws.velocity_force_law(T, **TRUE_EQ1) * rng.lognormal(0.0, 0.05, T.size)
+    w = 1.0 / (0.03 * V)
+    grid = np.array([-0.5, 0.0, 0.2, 0.41, 0.9])
+    k, chi2 = fitting.navier_profile(T, V, w, grid)
+    for i, ty in enumerate(grid):
+        g = laws.velocity_navier_modified(T, 1.0, ty)
+        best = np.sum(w**2 * g * V) / np.sum(w**2 * g * g)
+        assert k[i] == pytest.approx(best, rel=1e-12)
+        # the minimum over k: any other k does worse
+        for other in (0.99 * best, 1.01 * best):
+            assert np.sum((w * (other * g - V)) ** 2) > chi2[i]
+        assert chi2[i] == pytest.approx(np.sum((w * (best * g - V)) ** 2), rel=1e-9)
+    # above every point the model is 0: no k fits
+    k_top, chi2_top = fitting.navier_profile(T, V, w, [0.97])
+    assert np.isnan(k_top[0]) and np.isinf(chi2_top[0])
+
+
+def test_navier_starts_of_many_curves_are_each_curves_own_scan():
+    rng = np.random.default_rng(9)
+    vm, vsq = synthetic(T_GRID, 12, rng)
+    pooled = pooled_statistics(vm[:, rng.integers(0, 12, size=(7, 12))], vsq[:, rng.integers(0, 12, size=(7, 12))])
+    starts = fitting.navier_starts(T_GRID, pooled["V"].T, pooled["V_se"].T, (0.1, 0.9))
+    assert starts.shape == (7, 2)
+    for b in range(7):
+        mask = fitting.velocity_points(T_GRID, pooled["V"][:, b], pooled["V_se"][:, b], (0.1, 0.9))
+        Tm, Vm, wm = T_GRID[mask], pooled["V"][mask, b], 1.0 / pooled["V_se"][mask, b]
+        grid = fitting.navier_yield_grid(Tm.max())
+        k, chi2 = fitting.navier_profile(Tm, Vm, wm, grid)
+        i = int(np.argmin(chi2))
+        np.testing.assert_allclose(starts[b], (k[i], grid[i]), rtol=1e-12)
+
+
+def misspecified_curve(seed, R=30):
+    """Replicas of an eq1 curve: the Navier law does not hold, and its fit has several minima."""
+    return synthetic(T_GRID, R, np.random.default_rng(seed))
+
+
+def pseudo_true_navier():
+    """The free-yield Navier fit to the noise-free eq1 curve, weighted by the synthetic noise's own SE.
+
+    What the fit estimates when its law does not hold: the relative SE of a
+    replica mean is the factor's log-SD, sqrt(level^2 + (tilt u)^2 + point^2).
+    """
+    V = laws.velocity_force_law(T_GRID, **TRUE_EQ1)
+    u = (T_GRID - T_GRID.mean()) / (np.ptp(T_GRID) / 2)
+    relative = np.sqrt(0.05**2 + (0.08 * u) ** 2 + 0.02**2)
+    fit = fitting.fit_navier(T_GRID, V, V * relative)
+    assert fit["success"]
+    return fit
+
+
+def test_free_yield_resamples_reach_the_other_minima():
+    # Started at the point estimate, every resample stayed in its minimum
+    # (other_minimum_fraction 0); from its own global scan, 15 % of them fall
+    # in the second minimum, which the interval then reaches.
+    vm, vsq = misspecified_curve(1, R=16)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=300, seed=0, conventions=["navier-free-yield"])
+    found = res["minima"]["navier-free-yield"]
+    assert len(found["minima"]) >= 2
+    assert found["minima"][0]["chi2"] < found["minima"][1]["chi2"]
+    estimate = res["constants"]["slip_length"]
+    assert found["minima"][found["estimate_minimum"]]["slip_length"] == pytest.approx(estimate["estimate"], rel=1e-6)
+    assert found["other_minimum_fraction"] > (1 - fitting.CI_LEVEL) / 2
+    assert found["multimodal"]
+    second = found["minima"][1]["slip_length"]
+    assert estimate["ci_low"] <= second <= estimate["ci_high"]
+    assert sum(m["fraction"] for m in found["minima"]) == pytest.approx(1.0)
+
+
+def test_a_law_with_one_minimum_is_not_multimodal():
+    rng = np.random.default_rng(11)
+    vm, vsq = synthetic(T_GRID, 30, rng, law="navier")
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=100, seed=3, conventions=["navier-free-yield"])
+    found = res["minima"]["navier-free-yield"]
+    assert not found["multimodal"]
+    assert found["other_minimum_fraction"] < (1 - fitting.CI_LEVEL) / 2
+
+
+N_NAVIER_COVERAGE = 100
+MIN_NAVIER_COVERED = 88
+
+
+def test_slip_length_ci_coverage_where_the_fit_is_multimodal():
+    """95 % CI of the free-yield k covers what the fit estimates, at the nominal rate, on multimodal fits.
+
+    100 seeded eq1 datasets (R = 30), B = 100 each; the Navier law does not
+    hold, so the "truth" is the fit to the noise-free curve
+    (:func:`pseudo_true_navier`). Covering X ~ Binomial(100, 0.95) gives
+    P(X < 88) = binom.cdf(87, 100, 0.95) ~ 1.5e-3. Resamples started at the
+    point estimate stay in its minimum and covered 80 % (48 of 60 datasets
+    at B = 200): Binomial(100, 0.80) reaches 88 with probability 0.025.
+    """
+    assert binom.cdf(MIN_NAVIER_COVERED - 1, N_NAVIER_COVERAGE, 0.95) < 2e-3
+    assert binom.sf(MIN_NAVIER_COVERED - 1, N_NAVIER_COVERAGE, 0.80) < 0.05
+    truth = pseudo_true_navier()["slip_length"]
+    covered = multimodal = 0
+    for i in range(N_NAVIER_COVERAGE):
+        vm, vsq = misspecified_curve(10_000 + i)
+        res = bootstrap.fit_all(
+            T_GRID, vm, vsq, T_yield_fixed=None, n_boot=100, seed=i, conventions=["navier-free-yield"]
+        )
+        covered += in_ci(res["constants"]["slip_length"], truth)
+        multimodal += res["minima"]["navier-free-yield"]["multimodal"]
+    # the test is about multimodal fits: most of these are
+    assert multimodal > N_NAVIER_COVERAGE / 2
+    assert covered >= MIN_NAVIER_COVERED, f"slip-length CI covered {covered}/{N_NAVIER_COVERAGE}"

@@ -28,6 +28,7 @@ they stay NaN)::
         "c1": ..., "c2": ..., "beta": ..., "slip_length": ..., "T_yield": ...,
       },
       "fits": {convention: point-estimate dict of fit_eq1/fit_eq2/fit_navier},
+      "minima": {"navier-free-yield": :func:`multimodality` dict},
       "goodness": {convention: :func:`~stickslip.analysis.fitting.goodness_of_fit` dict: chi2_dof, ...},
       "primary": {constant: convention},
       "conventions": {convention: one-line description},
@@ -61,11 +62,18 @@ from .fitting import (
     fit_eq2,
     fit_navier,
     goodness_of_fit,
+    navier_minima,
+    navier_starts,
+    nearest_minimum,
 )
 
 #: Fewest successful bootstrap fits, as a fraction of those attempted, for an
 #: interval: percentiles of the survivors of many failures would be biased.
 MIN_BOOT_SUCCESS = 0.9
+
+#: Conventions whose resamples always start from a global scan, never at the
+#: point estimate: their objective has several local minima.
+GLOBAL_START = ("navier-free-yield",)
 
 _CI_PERCENTILES = (100 * (1 - CI_LEVEL) / 2, 100 * (1 + CI_LEVEL) / 2)
 
@@ -141,7 +149,11 @@ def bootstrap(
     start : dict, optional
         convention -> starting parameters (in the order of
         :data:`stickslip.analysis.fitting.CONVENTION_CONSTANTS`), typically the point estimate; refits
-        start there for speed. Missing -> each fit's default start.
+        start there for speed. Missing -> each fit's default start. Ignored
+        for ``"navier-free-yield"``: its objective has several local minima
+        (:func:`stickslip.analysis.fitting.navier_minima`), and a resample
+        started at the point estimate stays in the point estimate's, so every
+        resample starts from its own global scan of T'_Y.
 
     Returns
     -------
@@ -152,7 +164,7 @@ def bootstrap(
     """
     T, vm, vsq = _check_inputs(T, velocity_mean, velocity_square_mean)
     conventions = _conventions(conventions)
-    start = start or {}
+    start = {c: p for c, p in (start or {}).items() if c not in GLOBAL_START}
     R = vm.shape[1]
     rng = np.random.default_rng(seed)
     idx = rng.integers(0, R, size=(n_boot, R))
@@ -162,10 +174,12 @@ def bootstrap(
         pooled = pooled_statistics(vm[:, idx], vsq[:, idx])
     estimates = {c: {k: np.full(n_boot, np.nan) for k in CONVENTION_CONSTANTS[c]} for c in conventions}
     n_failed = {c: 0 for c in conventions}
+    # Each resample's own global start, all of them in one scan.
+    scanned = {c: navier_starts(T, pooled["V"].T, pooled["V_se"].T, T_range) for c in GLOBAL_START if c in conventions}
     for b in range(n_boot):
         pb = {k: v[:, b] for k, v in pooled.items()}
         for c in conventions:
-            fit = _fit_one(c, T, pb, T_yield_fixed, T_range, start.get(c))
+            fit = _fit_one(c, T, pb, T_yield_fixed, T_range, scanned[c][b] if c in scanned else start.get(c))
             if fit["success"]:
                 for k in CONVENTION_CONSTANTS[c]:
                     estimates[c][k][b] = fit[k]
@@ -280,9 +294,15 @@ def fit_all(
             start=start,
         )
     constants = _constant_entries(fits, boot, conventions, n_boot)
+    minima = {
+        c: multimodality(T, pooled, fits[c], None if boot is None else boot["estimates"].get(c), T_range)
+        for c in GLOBAL_START
+        if c in conventions and fits[c]["success"]
+    }
 
     return {
         "constants": constants,
+        "minima": minima,
         "fits": fits,
         "goodness": {c: goodness_of_fit(c, fits[c], T, pooled, T_range) for c in conventions},
         "primary": {k: v["convention"] for k, v in constants.items()},
@@ -297,4 +317,52 @@ def fit_all(
             "n_replicas": int(R),
         },
         "pooled": {"T": T.tolist(), **{k: v.tolist() for k, v in pooled.items()}},
+    }
+
+
+def multimodality(T, pooled: dict, fit: dict, samples: dict | None, T_range=None) -> dict:
+    """The local minima of the free-yield Navier fit, and how the bootstrap resamples share them.
+
+    Parameters
+    ----------
+    T : ndarray, shape (nT,)
+    pooled : dict
+        The replica-pooled curve (``V``, ``V_se``).
+    fit : dict
+        Its point fit (:func:`stickslip.analysis.fitting.fit_navier`).
+    samples : dict or None
+        The resamples' ``slip_length`` and ``T_yield`` (ndarray (B,), NaN
+        where a refit failed); None without a bootstrap.
+    T_range : (float or None, float or None), optional
+
+    Returns
+    -------
+    dict
+        ``minima``: per local minimum (:func:`stickslip.analysis.fitting.navier_minima`,
+        lowest chi^2 first) its ``slip_length``, ``T_yield``, ``chi2`` and
+        the ``fraction`` of the successful resamples whose own fit is nearest
+        to it in T'_Y (NaN without a bootstrap); ``estimate_minimum``: the
+        index of the point estimate's; ``other_minimum_fraction``: the
+        fraction of resamples in another minimum; ``multimodal``: that
+        fraction reaches (1 - CI_LEVEL)/2, so another minimum lies inside
+        the 95 % interval (with one minimum, or no bootstrap, False).
+    """
+    minima = navier_minima(T, pooled["V"], pooled["V_se"], T_range=T_range)
+    estimate = int(nearest_minimum(minima, fit["T_yield"]))
+    fractions = np.full(len(minima), math.nan)
+    other = math.nan
+    if samples is not None and minima:
+        index = nearest_minimum(minima, samples["T_yield"])
+        ok = index >= 0
+        if ok.any():
+            fractions = np.bincount(index[ok], minlength=len(minima)) / ok.sum()
+            other = float(1.0 - fractions[estimate])
+    return {
+        "minima": [
+            {"slip_length": m["slip_length"], "T_yield": m["T_yield"], "chi2": m["chi2"], "fraction": float(f)}
+            for m, f in zip(minima, fractions)
+        ],
+        "estimate_minimum": estimate,
+        "other_minimum_fraction": other,
+        "multimodal": bool(len(minima) > 1 and other >= (1 - CI_LEVEL) / 2),
     }

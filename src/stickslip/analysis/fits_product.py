@@ -47,6 +47,7 @@ def curve_fit_dataset(result):
     data_vars = {
         **_constant_convention_variables(result, constants, conventions),
         **_goodness_variables(result.get("goodness", {}), conventions),
+        **_minima_variables(result.get("minima", {}), conventions),
         "primary_convention": (
             ("constant",),
             np.array([result["constants"][c]["convention"] for c in constants]),
@@ -64,6 +65,11 @@ def curve_fit_dataset(result):
         ),
     }
     coords = {
+        "minimum": (
+            "minimum",
+            np.arange(data_vars["navier_minimum_chi2"][1].size, dtype=np.int64),
+            {"long_name": "local minimum of the free-yield Navier fit, lowest chi^2 first", "units": "1"},
+        ),
         "constant": (
             "constant",
             np.array(constants),
@@ -154,6 +160,58 @@ def _goodness_variables(goodness: dict, conventions) -> dict:
         missing = math.nan if dtype is float else 0
         values = np.array([goodness.get(c, {}).get(key, missing) for c in conventions], dtype=dtype)
         out[variable] = (("convention",), values, {"long_name": long_name, "units": "1"})
+    return out
+
+
+def _minima_variables(minima: dict, conventions) -> dict:
+    """How many local minima each examined fit has, how the resamples share them, and the free-yield Navier's minima.
+
+    Only the conventions of :data:`stickslip.analysis.bootstrap.GLOBAL_START`
+    are examined (:func:`stickslip.analysis.bootstrap.multimodality`); the
+    others hold 0 minima, NaN and False.
+    """
+    one = "1"
+    examined = {c: minima[c] for c in conventions if c in minima}
+    out = {
+        "n_local_minima": (
+            ("convention",),
+            np.array([len(examined[c]["minima"]) if c in examined else 0 for c in conventions], dtype=np.int64),
+            {
+                "long_name": "local minima of the fit's objective (0: not examined)",
+                "units": one,
+                "comment": "only the free-yield Navier fit is examined: a scan of T'_Y, each minimum refined",
+            },
+        ),
+        "other_minimum_fraction": (
+            ("convention",),
+            np.array([examined[c]["other_minimum_fraction"] if c in examined else math.nan for c in conventions]),
+            {
+                "long_name": "fraction of the bootstrap resamples whose fit lies in another minimum than the estimate's",
+                "units": one,
+            },
+        ),
+        "multimodal": (
+            ("convention",),
+            np.array([bool(examined[c]["multimodal"]) if c in examined else False for c in conventions]),
+            {
+                "long_name": "another local minimum lies inside the 95 % interval (other_minimum_fraction >= 2.5 %)",
+                "units": one,
+            },
+        ),
+    }
+    navier = examined.get("navier-free-yield")
+    found = navier["minima"] if navier else []
+    for key, long_name in (
+        ("slip_length", "the paper's Navier constant k at each local minimum of the free-yield Navier fit"),
+        ("T_yield", "rescaled yield stress T'_Y at each local minimum of the free-yield Navier fit"),
+        ("chi2", "chi^2 (weighted, V' space) at each local minimum of the free-yield Navier fit"),
+        ("fraction", "fraction of the bootstrap resamples whose free-yield Navier fit lies in this minimum"),
+    ):
+        out[f"navier_minimum_{key}"] = (
+            ("minimum",),
+            np.array([m[key] for m in found], dtype=float),
+            {"long_name": long_name, "units": one},
+        )
     return out
 
 
