@@ -274,6 +274,14 @@ properties:
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
+      I0:
+        description: >-
+          I0 of the mu(I) rheology: the slip length a solver imposes, lambda/d
+          = k/I0, from the paper's Navier constant k (which it calls lambda/d).
+          null: Jop et al.'s glass beads, 0.279.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
   trace:
     description: The short trajectory of figure 2, at the first value of every grid axis but T'.
     type: object

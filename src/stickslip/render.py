@@ -61,6 +61,24 @@ def number(x, digits: int = 3) -> str:
     return ("∞" if x > 0 else "−∞") if np.isinf(x) else f"{x:.{digits}g}"
 
 
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def magnitude(x, digits: int = 2) -> str:
+    """X to ``digits`` significant digits, in powers of ten when 10^4 or more: ``"3.0·10⁵"``; else as :func:`number`."""
+    if x is None or not np.isfinite(x) or abs(x) < 1e4:
+        return number(x, digits)
+    mantissa, exponent = f"{x:.{digits - 1}e}".split("e")
+    return f"{mantissa}·10{str(int(exponent)).translate(_SUPERSCRIPTS)}"
+
+
+def signed(x, digits: int = 2) -> str:
+    """X with its sign, a true minus: ``"+15"``, ``"−6.8"``; "–" when missing."""
+    if x is None or not np.isfinite(x):
+        return "–"
+    return ("+" if x >= 0 else "−") + number(abs(x), digits)
+
+
 def interval(estimate, low, high, digits: int = 4) -> str:
     """An estimate with its interval, ``"e [low, high]"``."""
     return f"{number(estimate, digits)} [{number(low, digits)}, {number(high, digits)}]"

@@ -18,7 +18,7 @@ FIGURES = (
     "local_exponents",
     "limits_law",
 )
-CONSTANTS = ("α", "β", "c1", "c2", "λ/d")
+CONSTANTS = ("α", "β", "c1", "c2", "k")
 
 
 def test_comparison_page_shows_every_constant_beside_the_paper(tiny_run, page):
@@ -36,7 +36,7 @@ def test_comparison_page_shows_every_constant_beside_the_paper(tiny_run, page):
     assert [row[0] for row in rows] == list(CONSTANTS)
     assert all(len(row) == len(header) for row in rows)
     # The paper's values as the paper rounds them, beside finite numbers of ours.
-    assert {row[0]: row[1] for row in rows} == {"α": "0.28", "β": "1.5", "c1": "0.51", "c2": "1.8", "λ/d": "0.2"}
+    assert {row[0]: row[1] for row in rows} == {"α": "0.28", "β": "1.5", "c1": "0.51", "c2": "1.8", "k": "0.2"}
     assert all(math.isfinite(float(row[2])) for row in rows)
 
 

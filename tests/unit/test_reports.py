@@ -32,7 +32,7 @@ def test_every_table_of_constants_derives_from_the_records():
         assert convention == CONSTANTS[name].primary_convention
         assert name in fitting.CONVENTION_CONSTANTS[convention]
     assert summary.MU_SCALING == {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1}
-    assert CONSTANTS["c2"].scaled_symbol == "c2/μ^(2−β)" and CONSTANTS["slip_length"].scaled_symbol == "(λ/d)/μ"
+    assert CONSTANTS["c2"].scaled_symbol == "c2/μ^(2−β)" and CONSTANTS["slip_length"].scaled_symbol == "k/μ"
 
 
 def test_each_law_predicts_with_its_declared_parameters():

@@ -214,39 +214,75 @@ def test_the_comparison_of_a_two_mu_run_covers_both_curves_and_says_which_it_det
     assert "detail the first in the grid's order (mu=0.5)" in text
 
 
-def test_the_comparison_opens_with_what_matches_what_does_not_and_the_best_explanation(tmp_path):
+def test_the_comparison_opens_with_what_reproduces_what_does_not_and_the_best_explanation(tmp_path):
     from stickslip.reports import comparison as comparison_report
 
     compared = _compared(tmp_path, _two_mu())
     text = comparison_report.comparison_markdown(compared)
     opening = text.split("\n\n")[1]  # the paragraph after the title, before any table
-    matches, differs, explanation = comparison_report.comparison_overview(compared)
-    assert opening == f"{matches} {differs} {explanation}"
-    assert matches.startswith("What matches: the paper's α") and "on every one of this run's 2 curves" in matches
-    # c1 is 0.51 at the paper's mu only: the first curve (mu = 0.5) misses it, with its values.
-    c1 = next(r for r in compared["curves"][0]["rows"] if r["constant"] == "c1")
-    assert not c1["paper_inside_ci"]
-    assert differs.startswith("What does not on the curve mu=0.5, detailed below: ")
-    assert f"c1 = {comparison_report.number(c1['estimate'], 4)} [" in differs and "against the paper's 0.51" in differs
-    assert "c1 on mu=0.6438 only" in matches
+    sentences = comparison_report.comparison_overview(compared)
+    assert opening == " ".join(sentences)
+    reproduces, differs, explanation, inside = sentences
+    rows = {r["constant"]: r for r in compared["rows"] if r["primary"]}
+    # Each constant is placed by its own deviation, computed, in per cent and SE.
+    for name, row in rows.items():
+        assert row["relative_deviation"] == pytest.approx((row["estimate"] - row["paper"]) / row["paper"])
+        assert row["deviation_in_se"] == pytest.approx((row["estimate"] - row["paper"]) / row["se"])
+        placed = f"{row['symbol']}{' (the paper' if name == 'slip_length' else ''}"
+        where = reproduces if (row["close"] or row["paper_inside_ci"]) else differs
+        assert f"{placed}" in where and comparison_report.percent(row["relative_deviation"]) in where
+        assert row["close"] == (abs(row["estimate"] / row["paper"] - 1) <= comparison_report.CLOSE)
+    assert reproduces.startswith("What reproduces on the curve mu=0.5, detailed below: ")
+    assert differs.startswith("What does not: ")
+    # c1 is 0.51 at the paper's mu only: the first curve (mu = 0.5) misses it by more than a tenth.
+    c1 = rows["c1"]
+    assert not c1["paper_inside_ci"] and not c1["close"]
+    assert (
+        f"c1 {comparison_report.percent(c1['relative_deviation'])} ({comparison_report.number(c1['estimate'], 4)} ± "
+        in differs
+    )
+    assert "c1 on mu=0.6438 only" in inside and "on every one of this run's 2 curves" in inside
     assert explanation.startswith("Best explanation found: μ, which the paper does not state")
     assert f"c1 at μ = {comparison_report.number(c1['mu_matching_paper'], 3)}" in explanation
     assert text.index(explanation) < text.index("| constant |")
 
 
-def test_the_best_explanation_is_the_reconciliation_when_the_run_names_one(tmp_path):
+def test_the_best_explanation_is_the_reconciliation_in_words_when_the_run_names_one(tmp_path):
     from stickslip.reports import comparison as comparison_report
 
-    compared = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), HEADLINE)
-    matches, differs, explanation = comparison_report.comparison_overview(compared)
-    assert "on this run's curve" in matches and "detailed below" not in differs
+    words = "the force density as printed, not rescaled to unit mean; the motion integrated exactly, event by event"
+    headline = HEADLINE | {"best": HEADLINE["best"] | {"words": words}}
+    compared = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), headline)
+    sentences = comparison_report.comparison_overview(compared)
+    assert len(sentences) == 3  # one curve: no curve-by-curve sentence
+    reproduces, differs, explanation = sentences
+    assert "detailed below" not in reproduces
     assert explanation == (
-        "Best explanation found: the reconciliation run `reconcile`, whose best reading, **as-written, exact**, makes "
-        "4 of the five constants round to the paper's values at μ = 0.71; unexplained: " + HEADLINE["unexplained"]
+        f"Best explanation found: {words}, at μ = 0.71, which the paper does not state (the best reading of the "
+        "reconciliation run `reconcile`, **as-written, exact**): 4 of the five constants then round to the paper's "
+        "values; unexplained: " + HEADLINE["unexplained"]
     )
     text = comparison_report.comparison_markdown(compared)
     assert "## Every curve" not in text  # one curve: the table above is all of it
     assert text.index(explanation) < text.index("| constant |")
+
+
+def test_the_comparison_says_what_k_means_beside_it(tmp_path):
+    from stickslip.model import laws
+    from stickslip.reports import comparison as comparison_report
+
+    compared = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0))
+    free = compared["navier"]["navier-free-yield"]
+    assert compared["navier"]["I0"] == laws.JOP_I0
+    assert free["lambda_over_d"] == pytest.approx(free["k"] / laws.JOP_I0, rel=1e-12)
+    assert free["subgrid_min"] <= free["k"] <= free["subgrid_max"] or free["subgrid_min"] > 0
+    text = comparison_report.comparison_markdown(compared)
+    paragraph = comparison_report.navier_paragraph(compared["navier"])
+    assert paragraph in text and text.index(paragraph) < text.index("## Every convention")
+    assert f"λ/d = k/I0 = {comparison_report.number(free['lambda_over_d'], 4)}" in paragraph
+    assert f"χ²/dof = {comparison_report.magnitude(free['chi2_dof'])}" in paragraph
+    assert f"{compared['navier']['n_subgrids']} sub-grids" in paragraph
+    assert ("it is multimodal" in paragraph) == free["multimodal"]
 
 
 # ---------------------------------------------------------------------------

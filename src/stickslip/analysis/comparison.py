@@ -25,6 +25,7 @@ from ..simulation.pooling import estimator_variables, pooled_statistics
 from ..storage import none_for_nan
 from . import bootstrap, fits_product, fitting
 from .fits_product import conventions_of, curve_fit, estimate_of, fit_settings_of
+from .grid_dependence import grid_dependence
 
 
 def curve_selections(ds: xr.Dataset) -> list[dict]:
@@ -142,7 +143,9 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     -------
     dict
         ``{"settings": ..., "curves": [{"selection", "parameters", "label", "result"}]}``
-        with ``result`` as returned by :func:`stickslip.analysis.bootstrap.fit_all`.
+        with ``result`` as returned by :func:`stickslip.analysis.bootstrap.fit_all`,
+        plus its ``grid_dependence``
+        (:func:`stickslip.analysis.grid_dependence.grid_dependence`).
 
     Raises
     ------
@@ -162,6 +165,14 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
             raise ValueError(f"run {ds.attrs.get('run', '')!r}, {curve}: no T' can enter the fits: {problem}")
         parameters = curve_parameters(ds, selection)
         result = fit_curve(sub, parameters, fit_settings, estimator=estimator)
+        mean, square = estimator_variables(estimator)
+        result["grid_dependence"] = grid_dependence(
+            sub["T"].values,
+            sub[mean].values,
+            sub[square].values,
+            T_yield_fixed=result["settings"]["T_yield_fixed"],
+            T_range=result["settings"]["T_range"],
+        )
         out.append(
             {"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result}
         )
@@ -250,6 +261,7 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
         "T_range": [none_for_nan(float(fits.attrs["T_min"])), none_for_nan(float(fits.attrs["T_max"]))],
         "conventions": dict(zip(fit["convention"].values.tolist(), fit["description"].values.tolist())),
         "rows": comparison_rows(fit, parameters["mu"]),
+        "navier": navier_meaning(fit),
         "precision": comparison_precision(sub, fit, estimator, parameters),
         "curves": [_curve_comparison(fits, ds, other) for other in selections],
     }
@@ -260,6 +272,76 @@ def _curve_comparison(fits: xr.Dataset, ds: xr.Dataset, selection: dict) -> dict
     parameters = curve_parameters(ds, selection)
     rows = comparison_rows(curve_fit(fits, selection), parameters["mu"])
     return {"label": curve_label(selection), "curve": parameters, "rows": [row for row in rows if row["primary"]]}
+
+
+#: A constant within this fraction of the paper's value is *close*: the paper
+#: prints two digits of fits of laws that do not hold exactly, so agreement to
+#: a tenth is what its text can be held to, whatever our standard errors.
+CLOSE = 0.10
+
+
+def _optional(fit: xr.Dataset, variable: str, name: str, convention: str) -> float:
+    """A (constant, convention) value of fits.nc that older products lack (NaN then)."""
+    if variable not in fit.variables:
+        return math.nan
+    return float(fit[variable].sel(constant=name, convention=convention))
+
+
+def navier_meaning(fit: xr.Dataset) -> dict:
+    """What the paper's Navier constant k of a curve means: its slip length, its fit, its minima, its grid dependence.
+
+    Parameters
+    ----------
+    fit : xarray.Dataset
+        One curve's fits (:func:`stickslip.analysis.fits_product.curve_fit`).
+
+    Returns
+    -------
+    dict
+        Per Navier convention (``navier-free-yield``, ``navier-fixed-yield``):
+        ``k``, ``ci_low``, ``ci_high``, ``lambda_over_d`` = k/I0 and its
+        interval, ``chi2_dof`` of the law, ``subgrid_min``/``subgrid_max``
+        (k over sub-grids of T', :mod:`stickslip.analysis.grid_dependence`)
+        and ``multimodal``, ``other_minimum_fraction``, ``minima`` (k and
+        share of resamples of each local minimum, free yield only); and
+        ``I0``, ``n_subgrids``.
+    """
+    I0 = float(fit["I0"]) if "I0" in fit.variables else laws.JOP_I0
+    out = {"I0": I0, "n_subgrids": 0}
+    for convention in ("navier-free-yield", "navier-fixed-yield"):
+        if convention not in fit["convention"].values:
+            continue
+        k, low, high = (estimate_of(fit, "slip_length", convention, key) for key in ("estimate", "ci_low", "ci_high"))
+        entry = {
+            "k": k,
+            "ci_low": low,
+            "ci_high": high,
+            "lambda_over_d": k / I0,
+            "lambda_over_d_ci_low": low / I0,
+            "lambda_over_d_ci_high": high / I0,
+            "chi2_dof": float(fit["chi2_dof"].sel(convention=convention)),
+            "subgrid_min": _optional(fit, "subgrid_min", "slip_length", convention),
+            "subgrid_max": _optional(fit, "subgrid_max", "slip_length", convention),
+            "multimodal": False,
+            "other_minimum_fraction": math.nan,
+            "minima": [],
+        }
+        if "multimodal" in fit.variables:
+            at = fit.sel(convention=convention)
+            entry["multimodal"] = bool(at["multimodal"])
+            entry["other_minimum_fraction"] = float(at["other_minimum_fraction"])
+            if convention == "navier-free-yield":
+                entry["minima"] = [
+                    {"k": float(m), "fraction": float(f)}
+                    for m, f in zip(fit["navier_minimum_slip_length"].values, fit["navier_minimum_fraction"].values)
+                    if np.isfinite(m)
+                ]
+        if "subgrid_n" in fit.variables:
+            out["n_subgrids"] = max(
+                out["n_subgrids"], int(fit["subgrid_n"].sel(constant="slip_length", convention=convention))
+            )
+        out[convention] = entry
+    return out
 
 
 def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
@@ -277,6 +359,7 @@ def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
                 matching = math.nan  # T'_Y = mu_s/mu moves with mu: no scaling law
             else:
                 matching = _mu_matching(name, estimate, beta, mu)
+            se = estimate_of(fit, name, convention, "boot_std")
             rows.append(
                 {
                     "constant": name,
@@ -287,6 +370,12 @@ def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
                     "estimate": estimate,
                     "ci_low": low,
                     "ci_high": high,
+                    "se": se,
+                    "relative_deviation": (estimate - paper) / paper,
+                    "deviation_in_se": (estimate - paper) / se if se > 0 else math.nan,
+                    "close": bool(abs(estimate - paper) <= CLOSE * abs(paper)),
+                    "subgrid_min": _optional(fit, "subgrid_min", name, convention),
+                    "subgrid_max": _optional(fit, "subgrid_max", name, convention),
                     "paper_inside_ci": bool(low <= paper <= high),
                     "outside_primary_ci": bool(not primary and not (primary_low <= estimate <= primary_high)),
                     "n_points": int(fit["n_points"].sel(constant=name, convention=convention)),

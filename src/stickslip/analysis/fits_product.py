@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..model import laws
 from ..products.datasets import curve_dims
 from ..storage import nan_for_none
 from .fitting import CONSTANT_LONG_NAMES, LAW_OF_CONVENTION
@@ -48,6 +49,7 @@ def curve_fit_dataset(result):
         **_constant_convention_variables(result, constants, conventions),
         **_goodness_variables(result.get("goodness", {}), conventions),
         **_minima_variables(result.get("minima", {}), conventions),
+        **_grid_variables(result.get("grid_dependence"), constants, conventions),
         "primary_convention": (
             ("constant",),
             np.array([result["constants"][c]["convention"] for c in constants]),
@@ -161,6 +163,37 @@ def _goodness_variables(goodness: dict, conventions) -> dict:
         values = np.array([goodness.get(c, {}).get(key, missing) for c in conventions], dtype=dtype)
         out[variable] = (("convention",), values, {"long_name": long_name, "units": "1"})
     return out
+
+
+def _grid_variables(grids: dict | None, constants, conventions) -> dict:
+    """The range of each estimate over the sub-grids of the curve's T' (:mod:`stickslip.analysis.grid_dependence`)."""
+    shape = (len(constants), len(conventions))
+    low, high = np.full(shape, np.nan), np.full(shape, np.nan)
+    count = np.zeros(shape, dtype=np.int64)
+    span = grids["range"] if grids else {}
+    for i, name in enumerate(constants):
+        for j, convention in enumerate(conventions):
+            entry = span.get(name, {}).get(convention)
+            if entry is not None:
+                low[i, j], high[i, j], count[i, j] = entry["min"], entry["max"], entry["n"]
+    described = (
+        "point estimates refitted on every 2nd, 3rd and 4th T' of the curve from each offset "
+        f"({len(grids['grids']) if grids else 0} sub-grids)"
+    )
+    dims = ("constant", "convention")
+    return {
+        "subgrid_min": (
+            dims,
+            low,
+            {"long_name": "smallest estimate over sub-grids of T'", "units": "1", "comment": described},
+        ),
+        "subgrid_max": (
+            dims,
+            high,
+            {"long_name": "largest estimate over sub-grids of T'", "units": "1", "comment": described},
+        ),
+        "subgrid_n": (dims, count, {"long_name": "sub-grids of T' whose fit succeeded", "units": "1"}),
+    }
 
 
 def _minima_variables(minima: dict, conventions) -> dict:
@@ -277,6 +310,53 @@ def run_fit_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
         for d in dims:
             out[d].attrs = ds[d].attrs
     out.attrs.update(run=ds.attrs.get("run", ""), fit_settings=json.dumps(fits["settings"], sort_keys=True))
+    return out.assign(slip_length_variables(out, I0_of(fits["settings"])))
+
+
+def I0_of(fit_settings: dict) -> float:
+    """I0 of mu(I) for a run's fits: its ``fit.I0``, or Jop et al.'s glass beads (:data:`stickslip.model.laws.JOP_I0`)."""
+    return laws.JOP_I0 if fit_settings.get("I0") is None else float(fit_settings["I0"])
+
+
+def slip_length_variables(fits: xr.Dataset, I0: float) -> dict:
+    """The slip length lambda/d = k/I0 a solver imposes, beside the paper's Navier constant k, per convention.
+
+    Parameters
+    ----------
+    fits : xarray.Dataset
+        fits.nc (or one curve of it), with the constant ``slip_length`` (k).
+    I0 : float
+        I0 of mu(I).
+
+    Returns
+    -------
+    dict
+        ``I0`` (scalar) and ``lambda_over_d``, ``lambda_over_d_ci_low``,
+        ``lambda_over_d_ci_high`` on (convention, curve dimensions): k/I0,
+        NaN for the conventions that do not fit k.
+    """
+    k = fits.sel(constant="slip_length")
+    out = {
+        "I0": (
+            (),
+            float(I0),
+            {"long_name": "I0 of the mu(I) rheology, in lambda/d = k/I0", "units": "1"},
+        )
+    }
+    for key, what in (
+        ("estimate", "point estimate"),
+        ("ci_low", "lower bound of the 95 % interval"),
+        ("ci_high", "upper bound of the 95 % interval"),
+    ):
+        name = "lambda_over_d" if key == "estimate" else f"lambda_over_d_{key}"
+        out[name] = (k[key].where(k["applicable"]) / I0).drop_vars("constant")
+        out[name].attrs = {
+            "long_name": (
+                f"Navier slip length lambda/d = k/I0 a solver imposes (V = lambda dgamma/dt, in particle "
+                f"diameters), {what}"
+            ),
+            "units": "1",
+        }
     return out
 
 

@@ -17,8 +17,11 @@ import math
 
 import numpy as np
 
+from ..forces.distributions import NORMALISATION_WORDS
 from ..model import laws
 from ..model.constants import COMPARED, CONSTANTS, mu_factor
+from ..model.integrators import integrator_words
+from ..simulation.pooling import ESTIMATORS
 from . import bootstrap, fitting
 from .ranking import rank
 
@@ -33,6 +36,43 @@ SCALABLE = tuple(name for name in COMPARED if CONSTANTS[name].mu_power not in (0
 
 #: Reading dimensions, in the order of a reading's name.
 READING_DIMENSIONS = ("curve", "estimator", "T_grid", "window", "eq1", "eq2", "navier")
+
+
+def reading_words(choices: dict, T_grids: dict) -> str:
+    """A reading (its ``choices``, :func:`readings`) in plain words, each choice's own words joined by "; ".
+
+    Parameters
+    ----------
+    choices : dict
+        normalisation, integrator, any other axis of the curve, estimator,
+        T_grid, window, eq1, eq2, navier.
+    T_grids : dict
+        The reconciliation's named T' grids (name -> T' values); ``"all"``
+        is every T' of the run.
+
+    Returns
+    -------
+    str
+        E.g. "the force density as printed, not rescaled to unit mean; ...;
+        eq. (1) fitted as written, in T', unweighted; ...".
+    """
+    known = {"normalisation", "integrator", *READING_DIMENSIONS}
+    grid = choices["T_grid"]
+    if grid == "all":
+        on = "fitted on every T' of the run"
+    else:
+        values = T_grids[grid]
+        on = f"fitted on the T' grid “{grid}” ({len(values)} values from {min(values):g} to {max(values):g})"
+    parts = [
+        NORMALISATION_WORDS[choices["normalisation"]],
+        f"the motion {integrator_words(choices['integrator'])}",
+        *(f"{k} = {v}" for k, v in choices.items() if k not in known),
+        f"⟨V'⟩ and θ' from {ESTIMATORS[choices['estimator']][2]}",
+        f"{on}, T' in {choices['window']}",
+        *(laws.CONVENTION_WORDS[choices[law]] for law in ("eq1", "eq2", "navier")),
+    ]
+    return "; ".join(parts)
+
 
 # Estimates this close to a rounding boundary count as on it (floating point).
 _BOUNDARY = 1e-12

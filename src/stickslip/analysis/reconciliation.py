@@ -79,7 +79,7 @@ from . import comparison
 from .findings import choice_effects, headline, verdicts
 from .ranking import tied, ties
 from .reading_fits import bootstrap_record, curve_choices, curve_fits, curve_name, curve_precision
-from .readings import ROUNDING, add_intervals, readings
+from .readings import ROUNDING, add_intervals, reading_words, readings
 
 
 def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) -> dict:
@@ -182,6 +182,7 @@ def reconcile_run(
     precision = curve_precision(curve_records)
     verdict = verdicts(ranked)
     top = headline(ranked, verdict, run)
+    top["best"]["words"] = reading_words(ranked[0]["choices"], settings["T_grids"])
     choices = choice_effects(ranked, sources, mu_s)
     described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s}
     summary = {

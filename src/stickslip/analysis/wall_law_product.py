@@ -21,7 +21,7 @@ _DENSE_T = np.arange(round(1.0 / DENSE_T_STEP)) * DENSE_T_STEP
 
 
 #: Constants of the fits carried into the product, in this order.
-CONSTANT_NAMES = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield")
+CONSTANT_NAMES = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield", "lambda_over_d")
 
 
 # --------------------------------------------------------------------------
@@ -123,6 +123,15 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
             "convention": convention,
             "chi2_dof": float(sub["chi2_dof"].sel(convention=convention)),
         }
+    from ..model import laws
+
+    # The slip length a solver imposes, lambda/d = k/I0, beside the paper's constant k.
+    I0 = float(fits["I0"]) if "I0" in fits.variables else laws.JOP_I0
+    k = out["slip_length"]
+    out["lambda_over_d"] = {key: k[key] / I0 for key in ("estimate", "ci_low", "ci_high")} | {
+        "convention": k["convention"],
+        "chi2_dof": k["chi2_dof"],
+    }
     return out
 
 
@@ -382,7 +391,9 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
             np.array(CONSTANT_NAMES),
             {
                 "long_name": (
-                    "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (lambda/d), T_yield"
+                    "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (the paper's "
+                    "Navier constant k = lambda I0/d, what it calls lambda/d), T_yield; lambda_over_d = k/I0, "
+                    "the Navier slip length in particle diameters a solver imposes (V = lambda dgamma/dt)"
                 )
             },
         ),

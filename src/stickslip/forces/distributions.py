@@ -94,6 +94,11 @@ DEFAULT_SPEC = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
 #: Values of the spec key ``normalisation``; the first is the default (and is
 #: left out of the canonical spec, so that existing specs keep their identity).
 NORMALISATIONS = ("unit-mean", "as-written")
+#: Each normalisation in plain words, for the reports.
+NORMALISATION_WORDS = {
+    "unit-mean": "the force density rescaled to unit mean",
+    "as-written": "the force density as printed, not rescaled to unit mean",
+}
 
 #: A truncation window holding less probability than this is refused: the
 #: rescaling and the samplers would work on rounding noise.

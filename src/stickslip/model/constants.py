@@ -30,9 +30,9 @@ class Constant:
     name : str
         Key in the fits (``fits.nc`` coordinate ``constant``, JSON keys).
     symbol : str
-        Unicode symbol for tables and text (``"λ/d"``).
+        Unicode symbol for tables and text (``"α"``).
     latex : str
-        Matplotlib mathtext symbol for figure labels (``r"$\\lambda/d$"``).
+        Matplotlib mathtext symbol for figure labels (``r"$\\alpha$"``).
     long_name : str
         Description for datasets and reports.
     law : str
@@ -96,7 +96,8 @@ CONSTANTS: dict[str, Constant] = _records(
              paper=1.8, paper_rounding=0.05, mu_power=TWO_MINUS_BETA),
     Constant("beta", "β", r"$\beta$", "eq2 exponent beta", "eq2", "temperature-weighted",
              paper=1.5, paper_rounding=0.05, mu_power=0),
-    Constant("slip_length", "λ/d", r"$\lambda/d$", "Navier slip length k = lambda/d (particle diameters)",
+    # The paper's lambda/d, written without I0: k = lambda I0/d (laws.slip_length_over_d).
+    Constant("slip_length", "k", r"$k$", "the paper's Navier constant k = lambda I0/d (what it calls lambda/d)",
              "navier", "navier-free-yield", paper=0.2, paper_rounding=0.05, mu_power=1),
     # The free-yield T'_Y is fitted, so it moves with mu in no simple way.
     Constant("T_yield", "T'_Y", r"$T'_Y$", "Navier rescaled yield stress T'_Y", "navier", "navier-free-yield"),

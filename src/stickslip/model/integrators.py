@@ -43,6 +43,14 @@ def parse_integrator(name, key: str = "integrator"):
     )
 
 
+def integrator_words(name: str) -> str:
+    """An integrator in plain words, for the reports (``"integrated exactly, event by event"``)."""
+    dt = parse_integrator(name)
+    if dt is None:
+        return "integrated exactly, event by event"
+    return f"integrated by forward Euler at the step dt = {dt:g}"
+
+
 #: Which force carries the fluctuation: the normal force P' (the paper) or the
 #: tangential force T' (then P' = 1 and T'(t) = T' times the node value).
 FLUCTUATING_FORCES = ("P", "T")

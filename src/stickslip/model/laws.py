@@ -27,9 +27,12 @@ import numpy as np
 from .constants import COMPARED, CONSTANTS
 
 #: mu(I) of glass beads, Jop, Forterre & Pouliquen (2006): mu_s = tan 20.9 deg,
-#: mu_2 = tan 32.76 deg.
+#: mu_2 = tan 32.76 deg, I0 = 0.279. The one place of these constants: the
+#: fits, the figures and the slip length read them from here (a config's
+#: ``fit.mu_s``, ``fit.mu_2``, ``fit.I0`` override them).
 JOP_MU_S = math.tan(math.radians(20.9))
 JOP_MU_2 = math.tan(math.radians(32.76))
+JOP_I0 = 0.279
 
 #: Constants of the paper, as printed (eq1, eq2 and the Navier slip length),
 #: from :data:`stickslip.model.constants.CONSTANTS`.
@@ -129,6 +132,32 @@ def velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio):
     with np.errstate(divide="ignore", invalid="ignore"):
         V = slip_length * (T - mu_s_ratio) / (mu_2_ratio - T)
     return np.where(T <= mu_s_ratio, 0.0, np.where(T >= mu_2_ratio, np.inf, V))
+
+
+def slip_length_over_d(k, I0=JOP_I0):
+    """The slip length lambda/d a solver imposes, from the paper's Navier constant k: k/I0.
+
+    With I = gamma_dot sqrt(m d/P) and mu(I) = mu_s + (mu_2 - mu_s)/(I0/I + 1),
+    a Navier slip V = lambda gamma_dot reads V' = (lambda/d) I
+    = (lambda/d) I0 (T' - mu_s/mu)/(mu_2/mu - T'). The paper's eq. for it
+    has no I0, so the constant it fits and calls lambda/d (``k`` of
+    :func:`velocity_navier_modified`) is lambda I0/d.
+
+    Parameters
+    ----------
+    k : float or array_like
+        The paper's Navier constant (dimensionless).
+    I0 : float
+        I0 of mu(I) (dimensionless, > 0).
+
+    Returns
+    -------
+    float or ndarray
+        lambda/d, the slip length in particle diameters.
+    """
+    if not I0 > 0:
+        raise ValueError(f"I0 = {I0!r}: the mu(I) constant I0 must be > 0")
+    return np.asarray(k, dtype=float) / I0 if np.ndim(k) else float(k) / I0
 
 
 def velocity_navier_modified(T, k, T_yield):
@@ -272,11 +301,14 @@ class Convention:
     constants : tuple of str
         The constants it fits, in the order of the fit's parameters
         (a subset of its law's parameters).
+    words : str
+        What it does in plain words, for the reports' sentences.
     """
 
     name: str
     description: str
     constants: tuple[str, ...]
+    words: str = ""
 
 
 @dataclass(frozen=True)
@@ -336,6 +368,7 @@ def _limits_law(name: str, form: str, K: str) -> Law:
                 f"limits-law-{form}-velocity-weighted",
                 f"{formula}; K0 and gamma fitted in V' space weighted 1/V'_se, K1 and n fixed",
                 ("K0", "gamma"),
+                "the limits law fitted in V', weighted by its standard errors",
             ),
         ),
         {"T'->1": "V'(1 − T') → μK1 = μτσ²/2 (exact)", "T'->0": "V' → μK0 T'^n"},
@@ -364,12 +397,14 @@ LAWS: dict[str, Law] = {
                     "eq1 in V' space: residuals (V'_model(T') - V')/V'_se, "
                     "V'_model = c1 x/(1-x), x = T'^(1/alpha); weights 1/V'_se",
                     ("alpha", "c1"),
+                    "eq. (1) solved for V' and fitted in V', weighted by its standard errors",
                 ),
                 Convention(
                     "tangential-unweighted",
                     "eq1 as the paper writes it: residuals T'_model(V') - T', "
                     "T'_model = (V'/(V'+c1))^alpha; unweighted",
                     ("alpha", "c1"),
+                    "eq. (1) fitted as written, in T', unweighted",
                 ),
             ),
             {
@@ -388,11 +423,13 @@ LAWS: dict[str, Law] = {
                     "temperature-weighted",
                     "eq2 in linear theta' space: residuals (c2 V'^beta - theta')/theta'_se; weights 1/theta'_se",
                     ("c2", "beta"),
+                    "eq. (2) fitted in θ', weighted by its standard errors",
                 ),
                 Convention(
                     "loglog-unweighted",
                     "eq2 as a straight line: unweighted least squares of log theta' on log V'",
                     ("c2", "beta"),
+                    "eq. (2) fitted as a straight line of log θ' against log V', unweighted",
                 ),
             ),
             {"T'->1": "θ' → ∞ with V'", "T'->0": f"θ' → 0 as V'^{_symbol('beta')}"},
@@ -409,12 +446,14 @@ LAWS: dict[str, Law] = {
                     "modified Navier slip V' = k (T'-T'_Y)/(1-T'), k and T'_Y fitted together; "
                     "residuals in V' space weighted 1/V'_se, all points",
                     ("slip_length", "T_yield"),
+                    "the Navier law fitted with its yield T'_Y free",
                 ),
                 Convention(
                     "navier-fixed-yield",
                     "modified Navier slip with T'_Y fixed (mu_s/mu); k fitted in V' space "
                     "weighted 1/V'_se, points with T' > T'_Y only",
                     ("slip_length",),
+                    "the Navier law fitted with its yield fixed to μs/μ",
                 ),
             ),
             {
@@ -439,6 +478,10 @@ LIMITS_LAW_FORMS: dict[str, str] = {
     "limits_law_geometric": "geometric",
     "limits_law_sqrt": "sqrt",
 }
+
+
+#: Every convention's plain words (:attr:`Convention.words`), by name.
+CONVENTION_WORDS: dict[str, str] = {c.name: c.words for law in LAWS.values() for c in law.conventions}
 
 
 def law_of_convention(convention: str) -> Law:

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from .. import render
+from ..analysis.comparison import CLOSE
 from ..model import laws
 from ..model.constants import CONSTANTS
-from ..render import Bullets, Heading, Paragraph, Table, number
+from ..render import Bullets, Heading, Paragraph, Table, magnitude, number, signed
 
 #: Unicode symbols of the constants (:data:`stickslip.model.constants.CONSTANTS`), for the text of the reports.
 S = {name: constant.symbol for name, constant in CONSTANTS.items()}
@@ -32,62 +33,83 @@ def _listed(items: list[str]) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
-def comparison_overview(comparison: dict) -> list[str]:
-    """Three plain sentences: what matches the paper, what does not, and the best explanation found.
+def percent(fraction: float) -> str:
+    """A signed relative deviation in per cent, two significant digits below 10 % (``"+6.3 %"``, ``"−57 %"``)."""
+    if not np.isfinite(fraction):
+        return "–"
+    value = 100 * fraction
+    text = f"{value:+.1f}" if abs(value) < 10 else f"{value:+.0f}"
+    return text.replace("-", "−") + " %"
 
-    "Matches" is the paper's value inside our 95 % interval (primary
-    convention), on each curve of the run; what does not match is given with
-    its values on the detailed (first) curve; the explanation is the
-    reconciliation's best reading when the run names one, else the μ at
-    which each constant that scales with μ would equal the paper's.
+
+def _deviation(row: dict, navier: dict | None = None) -> str:
+    """One constant against the paper: "α +6.3 % (0.2976 ± 0.0012 SE against 0.28, 15 SE)"."""
+    symbol = row["symbol"]
+    if row["constant"] == "slip_length":
+        symbol = f"{symbol} (the paper's λ/d)"
+    se = f" ± {number(row['se'], 2)} SE" if np.isfinite(row.get("se", np.nan)) else ""
+    away = (
+        f", {number(abs(row['deviation_in_se']), 2)} SE away" if np.isfinite(row.get("deviation_in_se", np.nan)) else ""
+    )
+    text = f"{symbol} {percent(row['relative_deviation'])} ({number(row['estimate'], 4)}{se} against {row['paper']:g}{away}"
+    free = (navier or {}).get("navier-free-yield")
+    if row["constant"] == "slip_length" and free and row["convention"] == "navier-free-yield":
+        text += f", from a law that misses the data by χ²/dof = {magnitude(free['chi2_dof'])}"
+    return text + ")"
+
+
+def comparison_overview(comparison: dict) -> list[str]:
+    """Three sentences a referee would write: what reproduces and by how much, what does not, the best explanation.
+
+    On the detailed (first) curve, each compared constant's primary estimate
+    against the paper's value, in per cent and in standard errors (the
+    bootstrap's). A constant *reproduces* when the paper's value is inside
+    our 95 % interval or within :data:`stickslip.analysis.comparison.CLOSE`
+    of ours. The explanation is the reconciliation's best reading in words
+    when the run names one, else the μ at which each constant that scales
+    with μ would equal the paper's. A run of several curves adds a fourth
+    sentence: where the paper's values lie inside our intervals, curve by
+    curve.
     """
     curves = comparison.get("curves") or [{"label": "", "rows": [r for r in comparison["rows"] if r["primary"]]}]
     several = len(curves) > 1
     detailed = curves[0]["label"]
-    inside = {row["constant"]: [] for row in curves[0]["rows"]}
-    for curve in curves:
-        for row in curve["rows"]:
-            if row["paper_inside_ci"]:
-                inside[row["constant"]].append(curve["label"])
-    everywhere = [S[name] for name, labels in inside.items() if len(labels) == len(curves)]
-    somewhere = [
-        f"{S[name]} on {', '.join(labels)} only" for name, labels in inside.items() if 0 < len(labels) < len(curves)
-    ]
-    where = f"every one of this run's {len(curves)} curves" if several else "this run's curve"
-    if everywhere:
-        matches = (
-            f"What matches: the paper's {_listed(everywhere)} lie{'s' if len(everywhere) == 1 else ''} inside our "
-            f"95 % intervals (primary conventions) on {where}" + "".join(f"; {text}" for text in somewhere) + "."
-        )
-    elif somewhere:
-        matches = f"What matches: the paper's values lie inside our 95 % intervals (primary conventions) for {'; '.join(somewhere)}."
-    else:
-        matches = (
-            f"What matches: none of the paper's {len(inside)} constants lies inside our 95 % intervals on {where}."
-        )
-    missed = [row for row in curves[0]["rows"] if not row["paper_inside_ci"]]
+    rows = [r for r in comparison["rows"] if r["primary"]]
+    navier = comparison.get("navier")
     on = f" on the curve {detailed}, detailed below" if several else ""
-    if missed:
-        differs = (
-            f"What does not{on}: "
-            + "; ".join(
-                f"{row['symbol']} = {number(row['estimate'], 4)} [{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}] "
-                f"against the paper's {row['paper']:g}"
-                for row in missed
-            )
-            + "."
+    good = [r for r in rows if r["close"] or r["paper_inside_ci"]]
+    bad = [r for r in rows if not (r["close"] or r["paper_inside_ci"])]
+    if good:
+        inside = [r["symbol"] for r in good if r["paper_inside_ci"]]
+        precision = (
+            f"; the paper's {_listed(inside)} inside our 95 % intervals"
+            if inside
+            else ", though not within our statistical precision: the paper's values lie outside our 95 % intervals"
+        )
+        reproduces = (
+            f"What reproduces{on}: {_listed([_deviation(r, navier) for r in good])}, "
+            f"within {100 * CLOSE:g} % of the paper's values{precision}."
         )
     else:
-        differs = f"What does not{on}: nothing, every constant the paper gives lies inside our intervals."
+        reproduces = (
+            f"What reproduces{on}: none of the paper's {len(rows)} constants comes within {100 * CLOSE:g} % of ours."
+        )
+    if bad:
+        differs = f"What does not: {_listed([_deviation(r, navier) for r in bad])}."
+    else:
+        differs = "What does not: nothing, every constant the paper gives is within reach of ours."
     headline = comparison.get("reconciliation")
     if headline:
         best = headline["best"]
+        words = best.get("words") or best["name"]
         explanation = (
-            f"Best explanation found: the reconciliation run `{headline['run']}`, whose best reading, "
-            f"**{best['name']}**{_tied_text(best)}, makes {best['count']} of the five constants round to the paper's "
-            f"values at μ = {number(best['mu'], 3)}; unexplained: {headline['unexplained']}"
+            f"Best explanation found: {words}, at μ = {number(best['mu'], 3)}, which the paper does not state "
+            f"(the best reading of the reconciliation run `{headline['run']}`, **{best['name']}**{_tied_text(best)}): "
+            f"{best['count']} of the five constants then round to the paper's values; "
+            f"unexplained: {headline['unexplained']}"
         )
     else:
+        missed = [row for row in rows if not row["paper_inside_ci"]]
         scaling = [
             f"{row['symbol']} at μ = {number(row['mu_matching_paper'], 3)}"
             for row in missed
@@ -102,7 +124,76 @@ def comparison_overview(comparison: dict) -> list[str]:
             )
             + " (this run names no reconciliation run, compare.reconciliation)."
         )
-    return [matches, differs, explanation]
+    sentences = [reproduces, differs, explanation]
+    if several:
+        sentences.append(_inside_on_every_curve(curves))
+    return sentences
+
+
+def _inside_on_every_curve(curves: list[dict]) -> str:
+    """Where the paper's values lie inside our 95 % intervals, curve by curve."""
+    inside = {row["constant"]: [] for row in curves[0]["rows"]}
+    symbols = {row["constant"]: row["symbol"] for row in curves[0]["rows"]}
+    for curve in curves:
+        for row in curve["rows"]:
+            if row["paper_inside_ci"]:
+                inside[row["constant"]].append(curve["label"])
+    everywhere = [symbols[name] for name, labels in inside.items() if len(labels) == len(curves)]
+    somewhere = [
+        f"{symbols[name]} on {', '.join(labels)} only"
+        for name, labels in inside.items()
+        if 0 < len(labels) < len(curves)
+    ]
+    where = f"every one of this run's {len(curves)} curves"
+    if everywhere:
+        return (
+            f"Inside our 95 % intervals: the paper's {_listed(everywhere)} on {where}"
+            + "".join(f"; {text}" for text in somewhere)
+            + "."
+        )
+    if somewhere:
+        return f"Inside our 95 % intervals: {'; '.join(somewhere)}."
+    return f"Inside our 95 % intervals: none of the paper's {len(inside)} constants, on {where}."
+
+
+def navier_paragraph(navier: dict) -> str:
+    """What the paper's Navier constant k means: the slip length a solver needs, and why k itself means little."""
+    free, fixed = navier.get("navier-free-yield"), navier.get("navier-fixed-yield")
+    if not free:
+        return ""
+    text = (
+        f"{S['slip_length']} = {number(free['k'], 4)} [{number(free['ci_low'], 4)}, {number(free['ci_high'], 4)}] is "
+        "the paper's Navier constant, the one it calls λ/d: its V'(T') for Navier slip under μ(I) has no I0, so "
+        f"{S['slip_length']} = λ I0/d. The slip length a solver imposes with Navier slip V = λ γ̇ is "
+        f"λ/d = {S['slip_length']}/I0 = {number(free['lambda_over_d'], 4)} "
+        f"[{number(free['lambda_over_d_ci_low'], 4)}, {number(free['lambda_over_d_ci_high'], 4)}], with "
+        f"I0 = {number(navier['I0'], 4)} (fit.I0; Jop et al.'s glass beads by default). Neither means much: the "
+        f"Navier law misses the data by χ²/dof = {magnitude(free['chi2_dof'])}"
+    )
+    if navier.get("n_subgrids") and np.isfinite(free["subgrid_min"]):
+        text += (
+            f", and {S['slip_length']} depends on the T' grid: it takes {number(free['subgrid_min'], 3)} to "
+            f"{number(free['subgrid_max'], 3)} refitted on {navier['n_subgrids']} sub-grids of this curve's T' "
+            "(every 2nd, 3rd and 4th point)"
+        )
+    if free["minima"]:
+        shares = ", ".join(
+            f"{number(m['k'], 4)} ({number(100 * m['fraction'], 2)} % of the resamples)" for m in free["minima"]
+        )
+        state = (
+            f"multimodal: {number(100 * free['other_minimum_fraction'], 2)} % of the bootstrap resamples fall in "
+            "another minimum than the estimate's, and the interval spans them"
+            if free["multimodal"]
+            else "not multimodal: fewer than 2.5 % of the bootstrap resamples fall in another minimum"
+        )
+        text += f". The free-yield fit has {len(free['minima'])} local minima, at {S['slip_length']} = {shares}: it is {state}"
+    text += "."
+    if fixed and np.isfinite(fixed["k"]):
+        text += (
+            f" With T'_Y fixed to μs/μ, as μ(I) itself implies: {S['slip_length']} = {number(fixed['k'], 4)}, "
+            f"λ/d = {number(fixed['lambda_over_d'], 4)} (χ²/dof = {magnitude(fixed['chi2_dof'])})."
+        )
+    return text
 
 
 def comparison_document(comparison: dict) -> list:
@@ -124,13 +215,22 @@ def comparison_document(comparison: dict) -> list:
             f"seed {c['seed']}."
         ),
         Table(
-            ["constant", "paper", "ours (primary)", "95 % interval", "paper inside?", "μ at which ours = paper"],
+            [
+                "constant",
+                "paper",
+                "ours (primary)",
+                "95 % interval",
+                "ours − paper",
+                "paper inside?",
+                "μ at which ours = paper",
+            ],
             [
                 [
                     row["symbol"],
                     f"{row['paper']:g}",
                     number(row["estimate"], 4),
                     f"[{number(row['ci_low'], 4)}, {number(row['ci_high'], 4)}]",
+                    f"{percent(row['relative_deviation'])}, {signed(row['deviation_in_se'])} SE",
                     "yes" if row["paper_inside_ci"] else "no",
                     number(row["mu_matching_paper"]),
                 ]
@@ -138,6 +238,7 @@ def comparison_document(comparison: dict) -> list:
                 if row["primary"]
             ],
         ),
+        *([Paragraph(navier_paragraph(comparison["navier"]))] if comparison.get("navier") else []),
         *(_every_curve_section(curves) if len(curves) > 1 else []),
         *_conventions_section(comparison),
         *_goodness_section(comparison),
