@@ -255,7 +255,7 @@ def test_the_best_explanation_is_the_reconciliation_in_words_when_the_run_names_
     compared = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0), headline)
     sentences = comparison_report.comparison_overview(compared)
     assert len(sentences) == 3  # one curve: no curve-by-curve sentence
-    reproduces, differs, explanation = sentences
+    reproduces, _, explanation = sentences
     assert "detailed below" not in reproduces
     assert explanation == (
         f"Best explanation found: {words}, at μ = 0.71, which the paper does not state (the best reading of the "
