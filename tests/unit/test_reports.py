@@ -31,7 +31,7 @@ def test_every_table_of_constants_derives_from_the_records():
     for name, convention in fitting.PRIMARY_CONVENTION.items():
         assert convention == CONSTANTS[name].primary_convention
         assert name in fitting.CONVENTION_CONSTANTS[convention]
-    assert summary.MU_SCALING == {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1}
+    assert summary.MU_SCALING == {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1, "T_yield": 0}
     assert CONSTANTS["c2"].scaled_symbol == "c2/μ^(2−β)" and CONSTANTS["slip_length"].scaled_symbol == "k/μ"
 
 

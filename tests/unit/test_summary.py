@@ -81,6 +81,75 @@ def test_mu_scaling_holds_when_the_constants_scale_and_fails_when_not():
     assert summary.mu_scaling(_table(mu, mu).isel(mu=0, drop=True)) is None
 
 
+def _mu_tau_table(mu, tau, power_of_tau=1.0):
+    """A constants table on (mu, tau): every constant scales exactly with mu tau**power_of_tau (1: the true law)."""
+    mu, tau = np.asarray(mu, dtype=float), np.asarray(tau, dtype=float)
+    s = mu[:, None] * tau[None, :] ** power_of_tau
+    beta = 1.5
+    columns = {
+        "alpha": 0.3 + 0 * s,
+        "beta": beta + 0 * s,
+        "c1": 0.9 * s,
+        "c2": 1.2 * s ** (2 - beta),
+        "slip_length": 0.2 * s,
+        "T_yield": 0.1 + 0 * s,
+    }
+    estimate = np.stack([columns[name] for name in REPORTED], axis=-1)
+    dims = ("mu", "tau", "constant")
+    return xr.Dataset(
+        {"estimate": (dims, estimate), "ci_low": (dims, 0.98 * estimate), "ci_high": (dims, 1.02 * estimate)},
+        coords={"mu": mu, "tau": tau, "constant": list(REPORTED)},
+    )
+
+
+def test_the_scaling_is_checked_in_mu_tau_along_both_axes():
+    result = summary.mu_scaling(_mu_tau_table([0.5, 1.0], [0.5, 1.0, 2.0]))
+    assert result["axes"] == ["mu", "tau"] and result["holds"]
+    (group,) = result["groups"]
+    assert group["mu_tau"] == pytest.approx([0.25, 0.5, 1.0, 0.5, 1.0, 2.0])
+    c1 = group["quantities"]["c1"]
+    assert c1["scaled"] == pytest.approx([0.9] * 6) and all(c1["predicted_inside"])
+    assert c1["predicted"] == pytest.approx(0.9 * np.array(group["mu_tau"]))
+    c2 = group["quantities"]["c2"]
+    assert c2["scaled"] == pytest.approx([1.2] * 6)
+    # Constants that scale with mu alone, not with tau: the check fails, and says where.
+    wrong = summary.mu_scaling(_mu_tau_table([0.5, 1.0], [0.5, 1.0, 2.0], power_of_tau=0.0))
+    assert not wrong["holds"]
+    quantities = wrong["groups"][0]["quantities"]
+    assert not all(quantities["c1"]["predicted_inside"]) and all(quantities["alpha"]["predicted_inside"])
+
+
+def test_along_tau_alone_the_summary_says_the_constants_move_as_predicted():
+    from stickslip.reports import summary as report
+
+    table = _mu_tau_table([0.6438], [0.5, 1.0, 2.0]).isel(mu=0, drop=True)
+    scaling = summary.mu_scaling(table)
+    assert scaling["axes"] == ["tau"] and scaling["holds"]
+    trends = summary.axis_trends(table)
+    c1 = next(t for t in trends if t["constant"] == "c1")
+    alpha = next(t for t in trends if t["constant"] == "alpha")
+    assert c1["intervals_overlap"] is False  # it changes beyond its intervals ...
+    assert report.trend_verdict(c1, scaling) == "moves as μτ predicts (holds)"  # ... as it must
+    assert report.trend_verdict(alpha, scaling) == "yes"
+    text = "\n".join(str(block) for block in report.scaling_section(scaling))
+    assert "Scaling holds" in text and "τ = 0.5" in text and "∝ (μτ)^(2−β)" in text
+
+
+def test_the_same_seed_at_mu_tau_fixed_gives_the_same_curve_and_half_mu_half_velocity():
+    import stickslip
+
+    T = [0.3, 0.7]
+    kwargs = dict(intervals=2000, replicas=2, seed=5, burn_in=100)
+    one = stickslip.simulate(T, mu=1.0, tau=1.0, **kwargs)
+    other = stickslip.simulate(T, mu=0.5, tau=2.0, **kwargs)
+    half = stickslip.simulate(T, mu=0.5, tau=1.0, **kwargs)
+    for name in ("velocity_mean", "velocity_square_mean"):
+        np.testing.assert_array_equal(one[name].values, other[name].values)
+    # Halving mu tau halves V' and quarters <V'^2>: exact, a power of two.
+    np.testing.assert_array_equal(half["velocity_mean"].values, 0.5 * one["velocity_mean"].values)
+    np.testing.assert_array_equal(half["velocity_square_mean"].values, 0.25 * one["velocity_square_mean"].values)
+
+
 @pytest.mark.parametrize("stuck_up_to, agrees", [(0.3, True), (0.4, False)])
 def test_yield_check_measures_the_largest_T_without_sliding(stuck_up_to, agrees):
     T = np.array([0.2, 0.3, 0.4, 0.5])

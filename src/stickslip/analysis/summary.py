@@ -5,9 +5,10 @@ A run (:mod:`stickslip.simulation.grid`) with several curves is a scan. Its summ
 * the primary estimate and 95 % interval of every constant of every curve
   (:func:`constants_table`), and how each moves along each scan axis
   (:func:`axis_trends`);
-* along ``mu``: the scaling check (:func:`mu_scaling`). V'/mu does not depend
-  on mu, so alpha and beta stay, c1 and lambda/d (free yield) scale as mu and
-  c2 as mu^(2 - beta);
+* along ``mu`` and ``tau``: the exact scaling check (:func:`mu_scaling`).
+  V'/(mu tau) and theta'/(mu tau)^2 depend on neither, so alpha, beta and
+  the free-yield T'_Y stay, c1 and k scale as mu tau and c2 as
+  (mu tau)^(2 - beta);
 * for truncated forces: the yield stress (:func:`yield_check`), the measured
   largest T' without any sliding against the cut-off's prediction;
 * near T' = 1: the Coulomb limit (:func:`coulomb_limit_checks`),
@@ -34,8 +35,8 @@ from ..model import asymptotics, laws
 from ..model.constants import CONSTANTS, REPORTED, TWO_MINUS_BETA
 from . import comparison, fits_product
 
-#: Power of mu by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
-#: mu^(2 - beta) with the curve's own beta). T_yield of the free-yield fit does not scale.
+#: Power of mu tau by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
+#: (mu tau)^(2 - beta) with the curve's own beta).
 MU_SCALING = {name: CONSTANTS[name].mu_power for name in REPORTED if CONSTANTS[name].mu_power is not None}
 
 #: T' range, as 1 - T' <= COULOMB_WINDOW, of the line extrapolated to T' = 1.
@@ -184,51 +185,90 @@ def axis_trends(table: xr.Dataset) -> list[dict]:
 # -- mu scaling -----------------------------------------------------------------
 
 
+#: The scan axes of the exact scaling: V'/(mu tau) and theta'/(mu tau)^2 depend on neither.
+SCALING_AXES = ("mu", "tau")
+
+
 def mu_scaling(table: xr.Dataset) -> dict | None:
-    """Check that alpha, beta, c1/mu, c2/mu^(2-beta) and (lambda/d)/mu do not depend on mu.
+    """Check the exact scaling of the constants with mu tau, along the scan's mu and tau axes.
+
+    Substituting s = t'/tau in dV'/dt' = alpha mu (T' - P'(t')) gives
+    dV'/ds = alpha mu tau (T' - P'(s)) with the force nodes at unit spacing
+    in s: on the same forces V'(T'; mu, tau) = mu tau G(T') and
+    theta' = (mu tau)^2 H(T'), for every force distribution. So alpha, beta
+    and the free-yield T'_Y stay, c1 and k scale as mu tau, and c2 as
+    (mu tau)^(2 - beta) (theta' = c2 V'^beta with both sides rescaled).
 
     Parameters
     ----------
     table : xarray.Dataset
-        :func:`constants_table` of a run with ``mu`` among its dimensions.
+        :func:`constants_table` of a run with ``mu`` or ``tau`` (or both)
+        among its dimensions.
 
     Returns
     -------
     dict or None
-        None without a ``mu`` dimension. Otherwise ``groups``: one per
-        combination of the other axes, with ``at``, ``mu`` and per constant
-        the ``scaling`` power, the ``scaled`` estimates and intervals (each
-        divided by mu to its power, c2 by mu^(2 - beta) with the curve's
-        point estimate of beta, so c2's scaled interval leaves out beta's own
-        uncertainty), their ``relative_spread`` and ``intervals_overlap``, and
-        ``holds`` (every scaled constant is finite at every mu and its
-        relative spread is at most ``MU_SCALING_TOLERANCE``); ``holds`` of all
-        groups; ``max_relative_spread`` over all.
+        None without either dimension. Otherwise ``axes`` (those of
+        :data:`SCALING_AXES` the scan varies) and ``groups``: one per
+        combination of the other axes, with ``at``, per curve of the group
+        its ``mu`` and ``tau`` (None for an axis the scan does not vary) and
+        ``mu_tau`` (their product, each missing axis counting 1), and per
+        constant the ``scaling`` power, the ``scaled`` estimates and
+        intervals (each divided by (mu tau) to its power, c2 by
+        (mu tau)^(2 - beta) with the curve's point estimate of beta, so c2's
+        scaled interval leaves out beta's own uncertainty), their
+        ``relative_spread`` and ``intervals_overlap``, the ``predicted``
+        value at each curve (the group's first curve moved by the scaling),
+        ``predicted_inside`` (within the curve's own 95 % interval, per
+        curve) and ``holds`` (every scaled constant is finite at every curve
+        and its relative spread is at most ``MU_SCALING_TOLERANCE``);
+        ``holds`` of all groups; ``max_relative_spread`` over all.
     """
-    if "mu" not in table["estimate"].dims:
+    dims = [d for d in table["estimate"].dims if d != "constant"]
+    axes = [d for d in SCALING_AXES if d in dims]
+    if not axes:
         return None
-    others = [d for d in table["estimate"].dims if d not in ("mu", "constant")]
+    others = [d for d in dims if d not in axes]
     groups = []
     for at in _combinations(table, others):
-        sub = table.sel(at).transpose("mu", "constant")
-        mu = sub["mu"].values.astype(float)
+        sub = table.sel(at).stack(scaled_curve=axes).transpose("scaled_curve", "constant")
+        values = {a: sub[a].values.astype(float) for a in axes}
+        product = np.prod([values[a] for a in axes], axis=0)
         beta = sub["estimate"].sel(constant="beta").values
         quantities = {}
         for name, power in MU_SCALING.items():
-            exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(mu.shape, float(power))
-            factor = mu**exponent
-            scaled = {k: sub[k].sel(constant=name).values / factor for k in ("estimate", "ci_low", "ci_high")}
+            exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(product.shape, float(power))
+            factor = product**exponent
+            estimate, low, high = (sub[k].sel(constant=name).values for k in ("estimate", "ci_low", "ci_high"))
+            # The first curve moved to every other by the scaling (c2 with its beta).
+            predicted = estimate[0] * (product / product[0]) ** exponent[0]
+            with np.errstate(invalid="ignore"):
+                inside = (low <= predicted) & (predicted <= high)
             quantities[name] = {
                 "scaling": CONSTANTS[name].mu_scaling,
-                "scaled": scaled["estimate"].tolist(),
-                "ci_low": scaled["ci_low"].tolist(),
-                "ci_high": scaled["ci_high"].tolist(),
-                **_spread(scaled["estimate"], scaled["ci_low"], scaled["ci_high"]),
+                "scaled": (estimate / factor).tolist(),
+                "ci_low": (low / factor).tolist(),
+                "ci_high": (high / factor).tolist(),
+                "predicted": predicted.tolist(),
+                "predicted_inside": [bool(x) for x in inside],
+                **_spread(estimate / factor, low / factor, high / factor),
             }
-        holds = all(q["n"] == mu.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values())
-        groups.append({"at": at, "mu": mu.tolist(), "quantities": quantities, "holds": holds})
+        holds = all(
+            q["n"] == product.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values()
+        )
+        groups.append(
+            {
+                "at": at,
+                "mu": values["mu"].tolist() if "mu" in values else None,
+                "tau": values["tau"].tolist() if "tau" in values else None,
+                "mu_tau": product.tolist(),
+                "quantities": quantities,
+                "holds": holds,
+            }
+        )
     spreads = [q["relative_spread"] for g in groups for q in g["quantities"].values()]
     return {
+        "axes": axes,
         "groups": groups,
         "holds": all(g["holds"] for g in groups),
         "max_relative_spread": float(np.nanmax(spreads)) if np.any(np.isfinite(spreads)) else math.nan,
@@ -447,6 +487,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
                     for name in REPORTED
                 },
                 "goodness": fits_product.goodness_from_dataset(fit),
+                "navier": comparison.navier_meaning(fit),
             }
         )
     yields = yield_check(ds)

@@ -46,9 +46,9 @@ class Constant:
     paper_rounding : float or None
         Half a unit of the last digit the paper prints.
     mu_power : int, str or None
-        Power of mu by which the constant scales at fixed forces (V'/mu does
-        not depend on mu): 0 (does not move), 1, :data:`TWO_MINUS_BETA`, or
-        None (no scaling law).
+        Power of mu tau by which the constant scales at fixed forces
+        (V'/(mu tau) does not depend on mu or tau): 0 (does not move), 1,
+        :data:`TWO_MINUS_BETA`, or None (no scaling law).
     """
 
     name: str
@@ -99,8 +99,10 @@ CONSTANTS: dict[str, Constant] = _records(
     # The paper's lambda/d, written without I0: k = lambda I0/d (laws.slip_length_over_d).
     Constant("slip_length", "k", r"$k$", "the paper's Navier constant k = lambda I0/d (what it calls lambda/d)",
              "navier", "navier-free-yield", paper=0.2, paper_rounding=0.05, mu_power=1),
-    # The free-yield T'_Y is fitted, so it moves with mu in no simple way.
-    Constant("T_yield", "T'_Y", r"$T'_Y$", "Navier rescaled yield stress T'_Y", "navier", "navier-free-yield"),
+    # V' -> mu tau V' (and its SE with it) leaves the free-yield fit's residuals as
+    # they were with k -> mu tau k: its T'_Y does not move.
+    Constant("T_yield", "T'_Y", r"$T'_Y$", "Navier rescaled yield stress T'_Y", "navier", "navier-free-yield",
+             mu_power=0),
     Constant("K0", "K0", r"$K_0$", "limits-law small-T' prefactor K0", "limits_law",
              "limits-law-linear-velocity-weighted"),
     Constant("gamma", "γ", r"$\gamma$", "limits-law crossover exponent gamma", "limits_law",

@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from .. import render
-from ..analysis.summary import COULOMB_WINDOW, MU_SCALING_TOLERANCE, selection_label
-from ..model.constants import CONSTANTS, SYMBOLS
+from ..analysis.summary import COULOMB_WINDOW, MU_SCALING, MU_SCALING_TOLERANCE, selection_label
+from ..model.constants import SYMBOLS
 from ..render import Heading, Paragraph, Table, interval, number
 
 #: The primary convention of each law, whose goodness of fit the summary reports.
@@ -61,6 +61,56 @@ def _constants_section(summary: dict) -> list:
     ]
 
 
+def _navier_section(summary: dict) -> list:
+    """The paper's Navier constant k of each curve, with the slip length a solver needs and why k means little."""
+    curves = [c for c in summary["constants"]["curves"] if c.get("navier", {}).get("navier-free-yield")]
+    if not curves:
+        return []
+    dims = summary["curve_dims"]
+    k = SYMBOLS["slip_length"]
+    I0 = curves[0]["navier"]["I0"]
+    n_subgrids = curves[0]["navier"]["n_subgrids"]
+    rows = []
+    for c in curves:
+        free = c["navier"]["navier-free-yield"]
+        rows.append(
+            [
+                *_curve_cells(c, dims),
+                interval(free["k"], free["ci_low"], free["ci_high"]),
+                interval(free["lambda_over_d"], free["lambda_over_d_ci_low"], free["lambda_over_d_ci_high"]),
+                render.magnitude(free["chi2_dof"]),
+                f"{_cell(free['subgrid_min'], 3)} to {_cell(free['subgrid_max'], 3)}",
+                (
+                    f"yes, {_cell(100 * free['other_minimum_fraction'], 2)} % of resamples elsewhere"
+                    if free["multimodal"]
+                    else "no"
+                ),
+            ]
+        )
+    return [
+        Heading(f"The paper's Navier constant {k}"),
+        Paragraph(
+            f"{k} is the constant the paper calls λ/d: its V'(T') for Navier slip under μ(I) has no I0, so "
+            f"{k} = λ I0/d, and the slip length a solver imposes with V = λ γ̇ is λ/d = {k}/I0 "
+            f"(I0 = {_cell(I0)}, fit.I0). Neither means much where the Navier law misses the data by χ²/dof ≫ 1, "
+            f"and {k} then depends on the T' grid: the next-to-last column is {k} refitted on {n_subgrids} "
+            "sub-grids of each curve's T' (every 2nd, 3rd and 4th point). Multimodal: another local minimum of "
+            "the free-yield fit holds at least 2.5 % of the bootstrap resamples, and the interval spans it."
+        ),
+        Table(
+            [
+                *(dims or ["curve"]),
+                f"{k} (free yield)",
+                f"λ/d = {k}/I0",
+                "χ²/dof",
+                f"{k} on sub-grids of T'",
+                "multimodal?",
+            ],
+            rows,
+        ),
+    ]
+
+
 def _goodness_section(summary: dict) -> list:
     curves = summary["constants"]["curves"]
     dims = summary["curve_dims"]
@@ -85,6 +135,14 @@ def _goodness_section(summary: dict) -> list:
     ]
 
 
+def trend_verdict(t: dict, scaling: dict | None) -> str:
+    """The trend table's last cell: within intervals, or, along μ or τ, the exact scaling's verdict."""
+    power = MU_SCALING.get(t["constant"])
+    if scaling is not None and t["axis"] in scaling["axes"] and power not in (None, 0):
+        return f"moves as μτ predicts ({'holds' if scaling['holds'] else '**fails**'})"
+    return _yes(t["intervals_overlap"])
+
+
 def _trends_section(summary: dict) -> list:
     if not summary["trends"]:
         return []
@@ -93,7 +151,8 @@ def _trends_section(summary: dict) -> list:
         Paragraph(
             "Range of the estimates along one axis with the others held; relative spread = (max − min)/|mean|. "
             "**no** in the last column: the 95 % intervals do not all share a value, so the constant changes "
-            "along the axis beyond its uncertainty."
+            "along the axis beyond its uncertainty. Along μ and τ the constants that scale must change: there the "
+            "column says whether they change as the exact scaling predicts (section “Scaling with μ and τ”)."
         ),
         Table(
             ["axis", "at", "constant", "min", "max", "relative spread", "constant within intervals?"],
@@ -105,7 +164,7 @@ def _trends_section(summary: dict) -> list:
                     _cell(t["min"]),
                     _cell(t["max"]),
                     _cell(t["relative_spread"], 3),
-                    _yes(t["intervals_overlap"]),
+                    trend_verdict(t, summary.get("mu_scaling")),
                 ]
                 for t in summary["trends"]
             ],
@@ -113,7 +172,22 @@ def _trends_section(summary: dict) -> list:
     ]
 
 
-def _mu_scaling_section(scaling: dict | None) -> list:
+def _power_text(scaling: str) -> str:
+    """A constant's power of μτ in words: "stays", "∝ μτ", "∝ (μτ)^(2−β)"."""
+    if scaling == "mu^0":
+        return "stays"
+    if scaling == "mu^1":
+        return "∝ μτ"
+    return f"∝ (μτ)^(2−{SYMBOLS['beta']})"
+
+
+def _curve_of_group(group: dict, i: int) -> str:
+    parts = [f"μ = {group['mu'][i]:g}"] if group["mu"] is not None else []
+    parts += [f"τ = {group['tau'][i]:g}"] if group["tau"] is not None else []
+    return ", ".join(parts)
+
+
+def scaling_section(scaling: dict | None) -> list:
     if scaling is None:
         return []
     rows = []
@@ -122,29 +196,43 @@ def _mu_scaling_section(scaling: dict | None) -> list:
             rows.append(
                 [
                     selection_label(group["at"]),
-                    CONSTANTS[name].scaled_symbol,
+                    f"{SYMBOLS[name]} {_power_text(q['scaling'])}",
                     *(interval(e, lo, hi) for e, lo, hi in zip(q["scaled"], q["ci_low"], q["ci_high"])),
                     _cell(q["relative_spread"], 3),
-                    _yes(q["intervals_overlap"]),
+                    "yes" if all(q["predicted_inside"]) else "**no**",
                 ]
             )
-    mus = scaling["groups"][0]["mu"]
+    first = scaling["groups"][0]
     sym = SYMBOLS
+    varied = " and ".join({"mu": "μ", "tau": "τ"}[a] for a in scaling["axes"])
     return [
-        Heading("Scaling with μ"),
+        Heading("Scaling with μ and τ"),
         Paragraph(
-            f"V'/μ does not depend on μ (and a replica's forces do not either), so {sym['alpha']} and {sym['beta']} "
-            f"should stay and {sym['c1']}, {sym['slip_length']} (free yield) and {sym['c2']} scale as μ, μ and "
-            f"μ^(2−{sym['beta']}). Each constant divided by its power of μ, with its interval ({sym['c2']}'s scaled "
-            f"at the point {sym['beta']}). As the identity is exact on "
-            "common forces, the check holds when every scaled constant's relative spread along μ is at most "
-            f"{MU_SCALING_TOLERANCE:g}."
+            "The scaling is exact. Substituting s = t'/τ in dV'/dt' = αμ(T' − P'(t')) gives dV'/ds = αμτ(T' − P'(s)), "
+            "with the force nodes one unit of s apart and a replica's forces independent of μ and τ: "
+            "V'(T'; μ, τ) = μτ G(T') and θ' = (μτ)² H(T'), for every force distribution. Then "
+            f"{sym['alpha']}, {sym['beta']} and {sym['T_yield']} (free yield) stay, {sym['c1']} and "
+            f"{sym['slip_length']} scale as μτ, and {sym['c2']} as (μτ)^(2−{sym['beta']}) "
+            f"(θ' = {sym['c2']} V'^{sym['beta']} with both sides rescaled). This scan varies {varied}: along it the "
+            "constants change, as they must, and the question is whether they change as predicted."
         ),
         Paragraph(
-            f"**Scaling {'holds' if scaling['holds'] else 'FAILS'}**; largest relative spread of a scaled "
-            f"constant along μ: {_cell(scaling['max_relative_spread'], 3)}."
+            f"**Scaling {'holds' if scaling['holds'] else 'FAILS'}**: each constant divided by its power of μτ "
+            f"({sym['c2']} with the curve's point {sym['beta']}) is the same on every curve to a relative "
+            f"{_cell(scaling['max_relative_spread'], 3)} at most (the check: {MU_SCALING_TOLERANCE:g}; the identity "
+            "is exact on common forces, what is left is the fits' convergence). Last column: the first curve's "
+            "constant moved by the scaling to every other curve lies inside that curve's own 95 % interval."
         ),
-        Table(["at", "scaled constant", *(f"μ = {m:g}" for m in mus), "relative spread", "intervals overlap?"], rows),
+        Table(
+            [
+                "at",
+                "constant, divided by its power of μτ",
+                *(_curve_of_group(first, i) for i in range(len(first["mu_tau"]))),
+                "relative spread",
+                "predicted inside every interval?",
+            ],
+            rows,
+        ),
     ]
 
 
@@ -247,9 +335,10 @@ def summary_document(summary: dict) -> list:
             f"Curves: {len(summary['constants']['curves'])}; scan axes: {', '.join(summary['curve_dims']) or 'none'}."
         ),
         *_constants_section(summary),
+        *_navier_section(summary),
         *_goodness_section(summary),
         *_trends_section(summary),
-        *_mu_scaling_section(summary["mu_scaling"]),
+        *scaling_section(summary["mu_scaling"]),
         *_yield_section(summary["yield"]),
         *_coulomb_section(summary["coulomb_limit"]),
     ]
