@@ -234,3 +234,19 @@ def test_the_comparison_says_when_the_best_reading_is_tied():
     )
     assert "tied" not in alone
     assert "**as-written, exact** (tied with 2 other readings, within the bootstrap spread), has 4" in tied
+
+
+def test_the_report_says_what_k_means_and_how_far_the_T_grid_moves_it():
+    every_other = _record("time", {"slip_length": 0.05}) | {"T_grid": "every-other"}
+    curves = [_curve("exact", [_record("time"), every_other])]
+    ranked, _, sources = readings.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
+    best = ranked[0]
+    assert best["T_grid"] == "all"
+    choices = findings.choice_effects(ranked, sources, laws.JOP_MU_S)
+    text = render.markdown(reconciliation_report.navier_section(best, choices, {"I0": 0.25}))
+    k = best["at_best_mu"]["slip_length"]["estimate"]
+    shifted = k + 0.05 * best["mu"] / MU0  # k scales as mu
+    assert "## What k means" in text
+    assert f"λ/d = k/I0 = {render.number(k / 0.25, 3)} (I0 = 0.25)" in text
+    assert f"{render.number(k, 3)} on **all**, every-other: {render.number(shifted, 3)}" in text
+    assert f"χ²/dof = {render.magnitude(best['goodness']['navier'])}" in text

@@ -75,7 +75,7 @@ import xarray as xr
 from ..model import laws
 from ..model.constants import COMPARED
 from ..storage import nan_for_none
-from . import comparison
+from . import comparison, fits_product
 from .findings import choice_effects, headline, verdicts
 from .ranking import tied, ties
 from .reading_fits import bootstrap_record, curve_choices, curve_fits, curve_name, curve_precision
@@ -184,7 +184,7 @@ def reconcile_run(
     top = headline(ranked, verdict, run)
     top["best"]["words"] = reading_words(ranked[0]["choices"], settings["T_grids"])
     choices = choice_effects(ranked, sources, mu_s)
-    described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s}
+    described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s, "I0": fits_product.I0_of(fit_settings)}
     summary = {
         "headline": top,
         "verdicts": verdict,

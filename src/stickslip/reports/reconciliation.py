@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import render
@@ -178,6 +180,32 @@ def _choices_section(choices: list[dict], best: dict) -> list:
     ]
 
 
+def navier_section(best: dict, choices: list[dict], settings: dict) -> list:
+    """What the best reading's k means: the slip length a solver imposes, the Navier law's misfit, its grid dependence."""
+    k = SYMBOLS["slip_length"]
+    value = best["at_best_mu"]["slip_length"]
+    if not np.isfinite(value["estimate"]):
+        return []
+    I0 = float(settings.get("I0") or laws.JOP_I0)
+    chi2 = best.get("goodness", {}).get("navier", math.nan)
+    text = (
+        f"{k} = {_interval(value)} in the best reading at its best μ is the paper's Navier constant, the one it "
+        f"calls λ/d ({k} = λ I0/d: its V'(T') for Navier slip has no I0); the slip length a solver imposes is "
+        f"λ/d = {k}/I0 = {number(value['estimate'] / I0, 3)} (I0 = {number(I0, 3)}). It means little: in this "
+        f"reading the Navier law ({best['navier']}) misses the data by χ²/dof = {render.magnitude(chi2)}"
+    )
+    grid = next((c for c in choices if c["choice"] == "T_grid"), None)
+    if grid is not None:
+        on = [f"{v}: {number(value['estimate'] + e['change']['slip_length'], 3)}" for v, e in grid["per_value"].items()]
+        if on:
+            text += (
+                f", and {k} depends on the T' grid: {number(value['estimate'], 3)} on **{grid['best']}**, "
+                + ", ".join(on)
+                + f" (the largest change {_change(grid['largest']['slip_length'])})"
+            )
+    return [Heading(f"What {k} means"), Paragraph(text + ".")]
+
+
 def _verdict_section(verdict: dict) -> list:
     items = []
     for name in COMPARED:
@@ -245,6 +273,7 @@ def reconcile_document(
         *_ranking_text(top, settings),
         *_ranked_table(ranked, top, n_reported, groups),
         *_choices_section(choices, ranked[0]),
+        *navier_section(ranked[0], choices, settings),
         *_verdict_section(verdict),
         *_precision_section(precision),
     ]
