@@ -467,3 +467,59 @@ def test_slip_length_ci_coverage_where_the_fit_is_multimodal():
     # the test is about multimodal fits: most of these are
     assert multimodal > N_NAVIER_COVERAGE / 2
     assert covered >= MIN_NAVIER_COVERED, f"slip-length CI covered {covered}/{N_NAVIER_COVERAGE}"
+
+
+def test_fits_nc_holds_the_slip_length_the_minima_and_the_grid_range(tmp_path):
+    from stickslip.analysis import grid_dependence
+
+    rng = np.random.default_rng(9)
+    vm, vsq = synthetic(T_GRID, 10, rng)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=60, seed=1)
+    res["grid_dependence"] = grid_dependence.grid_dependence(T_GRID, vm, vsq, T_yield_fixed=0.3)
+    ds = fits_product.curve_fit_dataset(res)
+    ds = ds.assign(fits_product.slip_length_variables(ds, 0.25))
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert "long_name" in ds[name].attrs and "units" in ds[name].attrs, name
+    for convention in ("navier-free-yield", "navier-fixed-yield"):
+        k = ds["estimate"].sel(constant="slip_length", convention=convention).item()
+        assert ds["lambda_over_d"].sel(convention=convention).item() == pytest.approx(k / 0.25, rel=1e-15)
+    assert np.isnan(ds["lambda_over_d"].sel(convention="velocity-weighted"))
+    assert ds["I0"].item() == 0.25
+    assert fits_product.I0_of({}) == laws.JOP_I0 == 0.279 and fits_product.I0_of({"I0": 0.5}) == 0.5
+    found = res["minima"]["navier-free-yield"]
+    assert ds["n_local_minima"].sel(convention="navier-free-yield").item() == len(found["minima"])
+    assert ds["n_local_minima"].sel(convention="velocity-weighted").item() == 0
+    assert bool(ds["multimodal"].sel(convention="navier-free-yield")) == found["multimodal"]
+    np.testing.assert_array_equal(ds["navier_minimum_slip_length"], [m["slip_length"] for m in found["minima"]])
+    # The sub-grids: every 2nd, 3rd and 4th of 20 T' from each offset, 9 of them.
+    assert len(res["grid_dependence"]["grids"]) == 9
+    span = res["grid_dependence"]["range"]["alpha"]["velocity-weighted"]
+    assert ds["subgrid_min"].sel(constant="alpha", convention="velocity-weighted").item() == span["min"]
+    assert span["min"] <= span["max"] and span["n"] == 9
+    # each sub-grid is refitted for real: its estimate is the fit on those points alone
+    index = grid_dependence.sub_grids(T_GRID.size)[0]
+    alone = bootstrap.fit_all(T_GRID[index], vm[index], vsq[index], T_yield_fixed=0.3, n_boot=0)
+    assert span["min"] <= alone["constants"]["alpha"]["estimate"] <= span["max"]
+    path = tmp_path / "fits.nc"
+    ds.to_netcdf(path)
+
+
+def test_the_slip_length_is_k_over_I0_and_refuses_a_bad_I0():
+    assert laws.slip_length_over_d(0.2) == pytest.approx(0.2 / 0.279)
+    np.testing.assert_allclose(laws.slip_length_over_d(np.array([0.1, 0.2]), 0.5), [0.2, 0.4])
+    with pytest.raises(ValueError, match="I0"):
+        laws.slip_length_over_d(0.2, 0.0)
+
+
+def test_navier_slip_with_lambda_over_d_reproduces_the_papers_law_under_mu_of_I():
+    # V' = (lambda/d) I with I from mu(I) = mu T' is the paper's law with k = (lambda/d) I0.
+    mu, I0 = 0.6438, laws.JOP_I0
+    T = np.linspace(0.62, 0.99, 12)
+    x = mu * T
+    I = I0 * (x - laws.JOP_MU_S) / (laws.JOP_MU_2 - x)  # mu(I) solved for I
+    mu_of_I = laws.JOP_MU_S + (laws.JOP_MU_2 - laws.JOP_MU_S) / (I0 / I + 1)
+    np.testing.assert_allclose(mu_of_I, x, rtol=1e-12)
+    k = 0.2
+    navier = laws.slip_length_over_d(k, I0) * I
+    paper = laws.velocity_navier_mu_of_I(T, k, laws.JOP_MU_S / mu, laws.JOP_MU_2 / mu)
+    np.testing.assert_allclose(navier, paper, rtol=1e-12)
