@@ -258,7 +258,7 @@ def test_the_best_explanation_is_the_reconciliation_in_words_when_the_run_names_
     reproduces, _, explanation = sentences
     assert "detailed below" not in reproduces
     assert explanation == (
-        f"Best explanation found: {words}, at μ = 0.71, which the paper does not state (the best reading of the "
+        f"Best explanation found: μ = 0.71, which the paper does not state, with {words} (the best reading of the "
         "reconciliation run `reconcile`, **as-written, exact**): 4 of the five constants then round to the paper's "
         "values; unexplained: " + HEADLINE["unexplained"]
     )

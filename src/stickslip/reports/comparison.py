@@ -103,7 +103,7 @@ def comparison_overview(comparison: dict) -> list[str]:
         best = headline["best"]
         words = best.get("words") or best["name"]
         explanation = (
-            f"Best explanation found: {words}, at μ = {number(best['mu'], 3)}, which the paper does not state "
+            f"Best explanation found: μ = {number(best['mu'], 3)}, which the paper does not state, with {words} "
             f"(the best reading of the reconciliation run `{headline['run']}`, **{best['name']}**{_tied_text(best)}): "
             f"{best['count']} of the five constants then round to the paper's values; "
             f"unexplained: {headline['unexplained']}"
