@@ -151,6 +151,7 @@ def test_a_scan_writes_the_paper_products_and_its_summary(scanned):
         "How each constant moves along each axis",
         "Yield stress from a cut-off",
         "Coulomb limit",
+        "The paper's Navier constant k",
     ):
         assert f"## {section}" in text, section
 
@@ -198,7 +199,10 @@ def test_the_summary_checks_the_mu_scaling(scanned):
         ]
         assert ratio[0] == pytest.approx(ratio[1], rel=1e-6), name
         assert group["quantities"][name]["scaled"] == pytest.approx(ratio, rel=1e-9), name
-    assert "Scaling holds" in (scanned["workdir"] / "results/tiny-b/summary.md").read_text()
+    text = (scanned["workdir"] / "results/tiny-b/summary.md").read_text()
+    assert "## Scaling with μ and τ" in text and "Scaling holds" in text
+    # Along mu the constants that scale move, as predicted: the trend table says so rather than "no".
+    assert "moves as μτ predicts (holds)" in text
 
 
 def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned_copy):
