@@ -516,10 +516,10 @@ def test_navier_slip_with_lambda_over_d_reproduces_the_papers_law_under_mu_of_I(
     mu, I0 = 0.6438, laws.JOP_I0
     T = np.linspace(0.62, 0.99, 12)
     x = mu * T
-    I = I0 * (x - laws.JOP_MU_S) / (laws.JOP_MU_2 - x)  # mu(I) solved for I
-    mu_of_I = laws.JOP_MU_S + (laws.JOP_MU_2 - laws.JOP_MU_S) / (I0 / I + 1)
+    inertial = I0 * (x - laws.JOP_MU_S) / (laws.JOP_MU_2 - x)  # mu(I) solved for I
+    mu_of_I = laws.JOP_MU_S + (laws.JOP_MU_2 - laws.JOP_MU_S) / (I0 / inertial + 1)
     np.testing.assert_allclose(mu_of_I, x, rtol=1e-12)
     k = 0.2
-    navier = laws.slip_length_over_d(k, I0) * I
+    navier = laws.slip_length_over_d(k, I0) * inertial
     paper = laws.velocity_navier_mu_of_I(T, k, laws.JOP_MU_S / mu, laws.JOP_MU_2 / mu)
     np.testing.assert_allclose(navier, paper, rtol=1e-12)
