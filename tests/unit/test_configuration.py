@@ -68,6 +68,8 @@ def test_every_shipped_run_resolves_as_before(name):
     assert resolved.pop("stream") == 2
     # Added after the snapshot too: how many readings the reconciliation reports (bootstraps).
     assert resolved["reconcile"].pop("top") == 10
+    # And fit.I0 of mu(I), for the slip length k/I0: null, Jop et al.'s glass beads.
+    assert resolved["fit"].pop("I0") is None
     if name == "reconcile":
         # Forward Euler at dt = 0.01 left the default reconciliation for the opt-in reconcile-euler,
         # which is the snapshot's reconcile run (tests/unit/test_reconcile_euler_scan.py).
