@@ -250,3 +250,16 @@ def test_the_report_says_what_k_means_and_how_far_the_T_grid_moves_it():
     assert f"λ/d = k/I0 = {render.number(k / 0.25, 3)} (I0 = 0.25)" in text
     assert f"{render.number(k, 3)} on **all**, every-other: {render.number(shifted, 3)}" in text
     assert f"χ²/dof = {render.magnitude(best['goodness']['navier'])}" in text
+
+
+def test_the_report_says_when_the_best_readings_navier_fit_is_multimodal():
+    curves = [_curve("exact", [_record("time")])]
+    ranked, _, _ = readings.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
+    best = ranked[0]
+    minima = [{"slip_length": 0.09, "fraction": 0.7}, {"slip_length": 0.12, "fraction": 0.3}]
+    best["navier_minima"] = {"minima": minima, "other_minimum_fraction": 0.3, "multimodal": True}
+    text = render.markdown(reconciliation_report.navier_section(best, [], {}))
+    assert "2 local minima, at k = 0.09 (70 %), 0.12 (30 %)" in text
+    assert "multimodal, 30 % of the resamples in another minimum" in text
+    best["navier_minima"] = {"minima": minima[:1], "other_minimum_fraction": 0.0, "multimodal": False}
+    assert "local minima" not in render.markdown(reconciliation_report.navier_section(best, [], {}))

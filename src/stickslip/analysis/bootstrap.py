@@ -344,8 +344,9 @@ def multimodality(T, pooled: dict, fit: dict, samples: dict | None, T_range=None
         to it in T'_Y (NaN without a bootstrap); ``estimate_minimum``: the
         index of the point estimate's; ``other_minimum_fraction``: the
         fraction of resamples in another minimum; ``multimodal``: that
-        fraction reaches (1 - CI_LEVEL)/2, so another minimum lies inside
-        the 95 % interval (with one minimum, or no bootstrap, False).
+        fraction reaches (1 - CI_LEVEL)/2, enough to move an end of the
+        95 % percentile interval to another minimum (with one minimum, or no
+        bootstrap, False).
     """
     minima = navier_minima(T, pooled["V"], pooled["V_se"], T_range=T_range)
     estimate = int(nearest_minimum(minima, fit["T_yield"]))

@@ -227,7 +227,7 @@ def _minima_variables(minima: dict, conventions) -> dict:
             ("convention",),
             np.array([bool(examined[c]["multimodal"]) if c in examined else False for c in conventions]),
             {
-                "long_name": "another local minimum lies inside the 95 % interval (other_minimum_fraction >= 2.5 %)",
+                "long_name": "other_minimum_fraction >= 2.5 %: enough to move an end of the 95 % interval to another minimum",
                 "units": one,
             },
         ),

@@ -76,6 +76,7 @@ from ..model import laws
 from ..model.constants import COMPARED
 from ..storage import nan_for_none
 from . import comparison, fits_product
+from .bootstrap import multimodality
 from .findings import choice_effects, headline, verdicts
 from .ranking import tied, ties
 from .reading_fits import bootstrap_record, curve_choices, curve_fits, curve_name, curve_precision
@@ -105,6 +106,25 @@ def run_curves(ds: xr.Dataset, fit_settings: dict, settings: dict) -> list[dict]
 def _public(reading: dict) -> dict:
     """A reading as the JSON summary holds it (its choices are its dimensions, already there)."""
     return {k: v for k, v in reading.items() if k != "choices"}
+
+
+def _best_navier_minima(best: dict, sources: dict, samples: dict) -> dict | None:
+    """The local minima of the best reading's free-yield Navier fit, and how its resamples share them (None: not free yield)."""
+    source = sources[best["name"]]
+    if source["conventions"]["navier"] != "navier-free-yield":
+        return None
+    record = source["record"]
+    start = record["start"].get("navier-free-yield")
+    if start is None:
+        return None
+    drawn = samples.get((source["curve"], source["fit"], "navier-free-yield")) or None
+    return multimodality(
+        np.asarray(record["T"], dtype=float),
+        {"V": np.asarray(record["V"], dtype=float), "V_se": np.asarray(record["V_se"], dtype=float)},
+        {"slip_length": start[0], "T_yield": start[1]},
+        drawn,
+        tuple(record["window"]),
+    )
 
 
 def reconcile_run(
@@ -184,6 +204,7 @@ def reconcile_run(
     top = headline(ranked, verdict, run)
     top["best"]["words"] = reading_words(ranked[0]["choices"], settings["T_grids"])
     choices = choice_effects(ranked, sources, mu_s)
+    ranked[0]["navier_minima"] = _best_navier_minima(ranked[0], sources, samples)
     described = dict(settings) | {"n_mu": n_mu, "mu_s": mu_s, "I0": fits_product.I0_of(fit_settings)}
     summary = {
         "headline": top,

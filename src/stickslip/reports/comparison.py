@@ -182,7 +182,7 @@ def navier_paragraph(navier: dict) -> str:
         )
         state = (
             f"multimodal: {number(100 * free['other_minimum_fraction'], 2)} % of the bootstrap resamples fall in "
-            "another minimum than the estimate's, and the interval spans them"
+            "another minimum than the estimate's (2.5 % or more: enough to move an end of the 95 % interval)"
             if free["multimodal"]
             else "not multimodal: fewer than 2.5 % of the bootstrap resamples fall in another minimum"
         )

@@ -203,6 +203,25 @@ def navier_section(best: dict, choices: list[dict], settings: dict) -> list:
                 + ", ".join(on)
                 + f" (the largest change {_change(grid['largest']['slip_length'])})"
             )
+    found = best.get("navier_minima")
+    if found and len(found["minima"]) > 1:
+        # At the simulated mu: the minima move with mu as k does, and the shares do not move at all.
+        shares = ", ".join(
+            f"{number(m['slip_length'], 3)} ({number(100 * m['fraction'], 2)} %)"
+            if np.isfinite(m["fraction"])
+            else number(m["slip_length"], 3)
+            for m in found["minima"]
+        )
+        text += (
+            f". Its free-yield fit has {len(found['minima'])} local minima, at {k} = {shares} at the simulated μ "
+            "(share of the bootstrap resamples in each): "
+            + (
+                f"multimodal, {number(100 * found['other_minimum_fraction'], 2)} % of the resamples in another minimum "
+                "than the estimate's (2.5 % or more: enough to move an end of the 95 % interval)"
+                if found["multimodal"]
+                else "not multimodal, fewer than 2.5 % of the resamples in another minimum"
+            )
+        )
     return [Heading(f"What {k} means"), Paragraph(text + ".")]
 
 

@@ -95,7 +95,8 @@ def _navier_section(summary: dict) -> list:
             f"(I0 = {_cell(I0)}, fit.I0). Neither means much where the Navier law misses the data by χ²/dof ≫ 1, "
             f"and {k} then depends on the T' grid: the next-to-last column is {k} refitted on {n_subgrids} "
             "sub-grids of each curve's T' (every 2nd, 3rd and 4th point). Multimodal: another local minimum of "
-            "the free-yield fit holds at least 2.5 % of the bootstrap resamples, and the interval spans it."
+            "the free-yield fit holds at least 2.5 % of the bootstrap resamples, enough to move an end of the 95 % "
+            "interval."
         ),
         Table(
             [
