@@ -353,3 +353,173 @@ def test_no_interval_when_many_bootstrap_fits_fail():
     few_failed = np.where(np.arange(100) < 5, np.nan, samples)
     entry = bootstrap._summary(fit, "alpha", few_failed, 100)
     assert entry["n_boot_failed"] == 5 and entry["ci_low"] < 0.3 < entry["ci_high"]
+
+
+# --------------------------------------------------------------------------
+# the free-yield Navier fit: several local minima
+# --------------------------------------------------------------------------
+def test_navier_profile_is_the_objective_at_its_best_k():
+    rng = np.random.default_rng(8)
+    T = T_GRID
+    V = laws.velocity_force_law(T, **TRUE_EQ1) * rng.lognormal(0.0, 0.05, T.size)
+    w = 1.0 / (0.03 * V)
+    grid = np.array([-0.5, 0.0, 0.2, 0.41, 0.9])
+    k, chi2 = fitting.navier_profile(T, V, w, grid)
+    for i, ty in enumerate(grid):
+        g = laws.velocity_navier_modified(T, 1.0, ty)
+        best = np.sum(w**2 * g * V) / np.sum(w**2 * g * g)
+        assert k[i] == pytest.approx(best, rel=1e-12)
+        # the minimum over k: any other k does worse
+        for other in (0.99 * best, 1.01 * best):
+            assert np.sum((w * (other * g - V)) ** 2) > chi2[i]
+        assert chi2[i] == pytest.approx(np.sum((w * (best * g - V)) ** 2), rel=1e-9)
+    # above every point the model is 0: no k fits
+    k_top, chi2_top = fitting.navier_profile(T, V, w, [0.97])
+    assert np.isnan(k_top[0]) and np.isinf(chi2_top[0])
+
+
+def test_navier_starts_of_many_curves_are_each_curves_own_scan():
+    rng = np.random.default_rng(9)
+    vm, vsq = synthetic(T_GRID, 12, rng)
+    pooled = pooled_statistics(vm[:, rng.integers(0, 12, size=(7, 12))], vsq[:, rng.integers(0, 12, size=(7, 12))])
+    starts = fitting.navier_starts(T_GRID, pooled["V"].T, pooled["V_se"].T, (0.1, 0.9))
+    assert starts.shape == (7, 2)
+    for b in range(7):
+        mask = fitting.velocity_points(T_GRID, pooled["V"][:, b], pooled["V_se"][:, b], (0.1, 0.9))
+        Tm, Vm, wm = T_GRID[mask], pooled["V"][mask, b], 1.0 / pooled["V_se"][mask, b]
+        grid = fitting.navier_yield_grid(Tm.max())
+        k, chi2 = fitting.navier_profile(Tm, Vm, wm, grid)
+        i = int(np.argmin(chi2))
+        np.testing.assert_allclose(starts[b], (k[i], grid[i]), rtol=1e-12)
+
+
+def misspecified_curve(seed, R=30):
+    """Replicas of an eq1 curve: the Navier law does not hold, and its fit has several minima."""
+    return synthetic(T_GRID, R, np.random.default_rng(seed))
+
+
+def pseudo_true_navier():
+    """The free-yield Navier fit to the noise-free eq1 curve, weighted by the synthetic noise's own SE.
+
+    What the fit estimates when its law does not hold: the relative SE of a
+    replica mean is the factor's log-SD, sqrt(level^2 + (tilt u)^2 + point^2).
+    """
+    V = laws.velocity_force_law(T_GRID, **TRUE_EQ1)
+    u = (T_GRID - T_GRID.mean()) / (np.ptp(T_GRID) / 2)
+    relative = np.sqrt(0.05**2 + (0.08 * u) ** 2 + 0.02**2)
+    fit = fitting.fit_navier(T_GRID, V, V * relative)
+    assert fit["success"]
+    return fit
+
+
+def test_free_yield_resamples_reach_the_other_minima():
+    # Started at the point estimate, every resample stayed in its minimum
+    # (other_minimum_fraction 0); from its own global scan, 15 % of them fall
+    # in the second minimum, which the interval then reaches.
+    vm, vsq = misspecified_curve(1, R=16)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=300, seed=0, conventions=["navier-free-yield"])
+    found = res["minima"]["navier-free-yield"]
+    assert len(found["minima"]) >= 2
+    assert found["minima"][0]["chi2"] < found["minima"][1]["chi2"]
+    estimate = res["constants"]["slip_length"]
+    assert found["minima"][found["estimate_minimum"]]["slip_length"] == pytest.approx(estimate["estimate"], rel=1e-6)
+    assert found["other_minimum_fraction"] > (1 - fitting.CI_LEVEL) / 2
+    assert found["multimodal"]
+    second = found["minima"][1]["slip_length"]
+    assert estimate["ci_low"] <= second <= estimate["ci_high"]
+    assert sum(m["fraction"] for m in found["minima"]) == pytest.approx(1.0)
+
+
+def test_a_law_with_one_minimum_is_not_multimodal():
+    rng = np.random.default_rng(11)
+    vm, vsq = synthetic(T_GRID, 30, rng, law="navier")
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=100, seed=3, conventions=["navier-free-yield"])
+    found = res["minima"]["navier-free-yield"]
+    assert not found["multimodal"]
+    assert found["other_minimum_fraction"] < (1 - fitting.CI_LEVEL) / 2
+
+
+N_NAVIER_COVERAGE = 100
+MIN_NAVIER_COVERED = 88
+
+
+def test_slip_length_ci_coverage_where_the_fit_is_multimodal():
+    """95 % CI of the free-yield k covers what the fit estimates, at the nominal rate, on multimodal fits.
+
+    100 seeded eq1 datasets (R = 30), B = 100 each; the Navier law does not
+    hold, so the "truth" is the fit to the noise-free curve
+    (:func:`pseudo_true_navier`). Covering X ~ Binomial(100, 0.95) gives
+    P(X < 88) = binom.cdf(87, 100, 0.95) ~ 1.5e-3. Resamples started at the
+    point estimate stay in its minimum and covered 80 % (48 of 60 datasets
+    at B = 200): Binomial(100, 0.80) reaches 88 with probability 0.025.
+    """
+    assert binom.cdf(MIN_NAVIER_COVERED - 1, N_NAVIER_COVERAGE, 0.95) < 2e-3
+    assert binom.sf(MIN_NAVIER_COVERED - 1, N_NAVIER_COVERAGE, 0.80) < 0.05
+    truth = pseudo_true_navier()["slip_length"]
+    covered = multimodal = 0
+    for i in range(N_NAVIER_COVERAGE):
+        vm, vsq = misspecified_curve(10_000 + i)
+        res = bootstrap.fit_all(
+            T_GRID, vm, vsq, T_yield_fixed=None, n_boot=100, seed=i, conventions=["navier-free-yield"]
+        )
+        covered += in_ci(res["constants"]["slip_length"], truth)
+        multimodal += res["minima"]["navier-free-yield"]["multimodal"]
+    # the test is about multimodal fits: most of these are
+    assert multimodal > N_NAVIER_COVERAGE / 2
+    assert covered >= MIN_NAVIER_COVERED, f"slip-length CI covered {covered}/{N_NAVIER_COVERAGE}"
+
+
+def test_fits_nc_holds_the_slip_length_the_minima_and_the_grid_range(tmp_path):
+    from stickslip.analysis import grid_dependence
+
+    rng = np.random.default_rng(9)
+    vm, vsq = synthetic(T_GRID, 10, rng)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=60, seed=1)
+    res["grid_dependence"] = grid_dependence.grid_dependence(T_GRID, vm, vsq, T_yield_fixed=0.3)
+    ds = fits_product.curve_fit_dataset(res)
+    ds = ds.assign(fits_product.slip_length_variables(ds, 0.25))
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert "long_name" in ds[name].attrs and "units" in ds[name].attrs, name
+    for convention in ("navier-free-yield", "navier-fixed-yield"):
+        k = ds["estimate"].sel(constant="slip_length", convention=convention).item()
+        assert ds["lambda_over_d"].sel(convention=convention).item() == pytest.approx(k / 0.25, rel=1e-15)
+    assert np.isnan(ds["lambda_over_d"].sel(convention="velocity-weighted"))
+    assert ds["I0"].item() == 0.25
+    assert fits_product.I0_of({}) == laws.JOP_I0 == 0.279 and fits_product.I0_of({"I0": 0.5}) == 0.5
+    found = res["minima"]["navier-free-yield"]
+    assert ds["n_local_minima"].sel(convention="navier-free-yield").item() == len(found["minima"])
+    assert ds["n_local_minima"].sel(convention="velocity-weighted").item() == 0
+    assert bool(ds["multimodal"].sel(convention="navier-free-yield")) == found["multimodal"]
+    np.testing.assert_array_equal(ds["navier_minimum_slip_length"], [m["slip_length"] for m in found["minima"]])
+    # The sub-grids: every 2nd, 3rd and 4th of 20 T' from each offset, 9 of them.
+    assert len(res["grid_dependence"]["grids"]) == 9
+    span = res["grid_dependence"]["range"]["alpha"]["velocity-weighted"]
+    assert ds["subgrid_min"].sel(constant="alpha", convention="velocity-weighted").item() == span["min"]
+    assert span["min"] <= span["max"] and span["n"] == 9
+    # each sub-grid is refitted for real: its estimate is the fit on those points alone
+    index = grid_dependence.sub_grids(T_GRID.size)[0]
+    alone = bootstrap.fit_all(T_GRID[index], vm[index], vsq[index], T_yield_fixed=0.3, n_boot=0)
+    assert span["min"] <= alone["constants"]["alpha"]["estimate"] <= span["max"]
+    path = tmp_path / "fits.nc"
+    ds.to_netcdf(path)
+
+
+def test_the_slip_length_is_k_over_I0_and_refuses_a_bad_I0():
+    assert laws.slip_length_over_d(0.2) == pytest.approx(0.2 / 0.279)
+    np.testing.assert_allclose(laws.slip_length_over_d(np.array([0.1, 0.2]), 0.5), [0.2, 0.4])
+    with pytest.raises(ValueError, match="I0"):
+        laws.slip_length_over_d(0.2, 0.0)
+
+
+def test_navier_slip_with_lambda_over_d_reproduces_the_papers_law_under_mu_of_I():
+    # V' = (lambda/d) I with I from mu(I) = mu T' is the paper's law with k = (lambda/d) I0.
+    mu, I0 = 0.6438, laws.JOP_I0
+    T = np.linspace(0.62, 0.99, 12)
+    x = mu * T
+    inertial = I0 * (x - laws.JOP_MU_S) / (laws.JOP_MU_2 - x)  # mu(I) solved for I
+    mu_of_I = laws.JOP_MU_S + (laws.JOP_MU_2 - laws.JOP_MU_S) / (I0 / inertial + 1)
+    np.testing.assert_allclose(mu_of_I, x, rtol=1e-12)
+    k = 0.2
+    navier = laws.slip_length_over_d(k, I0) * inertial
+    paper = laws.velocity_navier_mu_of_I(T, k, laws.JOP_MU_S / mu, laws.JOP_MU_2 / mu)
+    np.testing.assert_allclose(navier, paper, rtol=1e-12)
