@@ -47,7 +47,8 @@ def test_round_trip_file_to_callables_to_the_dataset(tiny_run, product):
     grid = out["T_grid"].values
     np.testing.assert_array_equal(out["slip_velocity"].values[0], law.slip_velocity(grid))
     np.testing.assert_array_equal(out["wall_temperature"].values[0], law.temperature(law.slip_velocity(grid)))
-    np.testing.assert_array_equal(out["region"].values[0], law.region(grid))
+    names = [name for name, _ in REGIONS.values()]
+    assert [names[code] for code in out["region"].values[0]] == law.region(grid).tolist()
     at = [int(np.flatnonzero(np.isclose(grid, t, rtol=0, atol=1e-12))[0]) for t in T]
     np.testing.assert_allclose(out["slip_velocity_se"].values[0, at], ds["velocity_mean_se"].values, rtol=1e-10)
 

@@ -171,8 +171,7 @@ def test_coulomb_limit_beyond_the_last_point(curves, name):
     theta = law.temperature(V)
     np.testing.assert_allclose(theta / V**2, 1 + law._offset_theta / V, rtol=1e-12)
     assert abs(theta[-1] / V[-1] ** 2 - 1) < 1e-6  # theta' -> V'^2
-    codes = law.region(T)
-    assert set(codes.tolist()) == {4}
+    assert set(law.region(T).tolist()) == {"coulomb_asymptote"}
 
 
 def law_distribution_variance(spec):
@@ -204,7 +203,7 @@ def test_small_force_power_below_the_first_point(curves):
     np.testing.assert_allclose(V, pooled["V"][0] * (T / T_GRID[0]) ** 3, rtol=1e-14)
     np.testing.assert_allclose(law.temperature(V), pooled["theta"][0] * (V / pooled["V"][0]) ** (4 / 3), rtol=1e-12)
     assert law.slip_velocity(0.0) == 0 and law.tangential_force(0.0) == 0
-    assert set(law.region(T).tolist()) == {1}
+    assert set(law.region(T).tolist()) == {"small_force_power"}
 
 
 @pytest.mark.parametrize("name", ["no_slip", "no_slip_T"])
@@ -221,7 +220,7 @@ def test_no_slip_below_the_yield_of_a_cut_off(curves, name):
     assert np.all(law.slip_velocity(T) == 0) and np.all(law.temperature(np.zeros(3)) == 0)
     assert law.slip_velocity(np.nextafter(yield_T, 1.0) + 1e-3) > 0
     assert law.tangential_force(0.0) == yield_T  # the force the wall holds before it slips
-    assert set(law.region(T).tolist()) == {0}
+    assert set(law.region(T).tolist()) == {"no_slip"}
     assert np.all(pooled["V"][T_GRID <= yield_T] == 0)  # and the simulation agrees
     assert np.any(pooled["V"][T_GRID <= yield_T + 0.1] > 0)  # which slides soon above it
 
@@ -232,7 +231,7 @@ def test_interpolation_from_rest_when_no_small_force_law_is_known(curves):
     T = np.linspace(0.0, T_GRID[0], 51)
     V = law.slip_velocity(T)
     assert V[0] == 0 and np.all((V >= 0) & (V <= pooled["V"][0]))
-    assert set(law.region(T[:-1]).tolist()) == {2}
+    assert set(law.region(T[:-1]).tolist()) == {"interpolated_below_data"}
 
 
 # --------------------------------------------------------------------------

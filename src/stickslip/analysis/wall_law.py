@@ -335,6 +335,7 @@ def _checked(values, name: str, method: str, *, high: float | None, high_text: s
             "region": "the law is odd: a reversed shear -T' slips at -V'(T')",
             "tangential_force": "the law is odd: a reversed slip -V' needs -T'(V')",
             "temperature": "theta' depends on the slip's magnitude only: use theta'(|V'|)",
+            "wall_slip": "give the shear stress's magnitude: the law is odd, a reversed shear slips the other way",
         }[method]
         raise ValueError(f"{method}: {name} = {value!r} (element {i} of {x.size}) is negative: {hint}")
     if high is None:
@@ -753,10 +754,20 @@ class WallLaw:
         return self.metadata.get("constants", {})
 
     def region(self, T):
-        """Which rule gives V' at each T': the codes of :data:`REGIONS` (int array, the shape of ``T``).
+        """Which rule gives V' at each T': its name in :data:`REGIONS` (str array, the shape of ``T``).
 
-        ``T`` is checked as in :meth:`slip_velocity`.
+        The names are ``no_slip``, ``small_force_power``,
+        ``interpolated_below_data``, ``simulated`` and ``coulomb_asymptote``
+        (``no_steady_state`` is refused, as by :meth:`slip_velocity`);
+        :data:`REGION_CODES` maps them to the codes of the product's
+        ``region`` flag. ``T`` is checked as in :meth:`slip_velocity`.
         """
+        codes = self._region_codes(T)
+        names = np.array([name for name, _ in REGIONS.values()])
+        out = names[codes]
+        return out[()] if out.ndim == 0 else out
+
+    def _region_codes(self, T) -> np.ndarray:
         T = _checked(T, "T", "region", high=self.T_max, high_text=self._high_text())
         T_first = float(self.nodes["T"][0])
         out = np.full(T.shape, REGION_CODES["simulated"], dtype=np.int8)
@@ -768,6 +779,128 @@ class WallLaw:
         if self.yield_T is not None:
             out[T <= self.yield_T] = REGION_CODES["no_slip"]
         return out
+
+    @property
+    def tau(self) -> float:
+        """Rearrangement time of the curve, in relaxation times (NaN when not known)."""
+        return float(self.metadata.get("tau", math.nan))
+
+    def at(self, mu: float | None = None, tau: float | None = None) -> WallLaw:
+        """The same law at another friction coefficient and rearrangement time, by the exact scaling.
+
+        Substituting s = t'/tau in dV'/dt' = alpha mu (T' - P'(t')) (alpha the
+        stick indicator, P' piecewise linear between nodes every tau) gives
+        V'(T'; mu, tau) = mu tau G(T') and theta'(T'; mu, tau) = (mu tau)^2 H(T')
+        for every force distribution, as a replica's forces depend on neither
+        mu nor tau. So the law at (mu, tau) is this one with V' times
+        s = (mu tau)/(mu_0 tau_0) and theta' times s^2, at the same T': the
+        nodes, the Coulomb constant (mu tau sigma^2/2) and, by the same
+        factor, the interpolant and its limits. The yield T'_Y, the Coulomb
+        T'_C and the small-force powers do not move.
+
+        Parameters
+        ----------
+        mu : float, optional
+            Particle-wall friction coefficient, > 0 (default: this law's).
+        tau : float, optional
+            Rearrangement time between force nodes, in relaxation times, > 0
+            (default: this law's).
+
+        Returns
+        -------
+        WallLaw
+            A new law; its :attr:`metadata` holds the new mu and tau, and
+            its fitted constants rescaled the same way (c1 and slip_length
+            as s, c2 as s^(2 - beta), K0 as tau; alpha, beta, T_yield and
+            gamma unchanged), intervals included.
+
+        Raises
+        ------
+        ValueError
+            A mu or tau that is not a finite number > 0, or a law whose mu or tau is not known.
+        """
+        values = {}
+        for name, value, own in (("mu", mu, self.mu), ("tau", tau, self.tau)):
+            if not math.isfinite(own):
+                raise ValueError(f"at: this law's {name} is not known (metadata), so it cannot be rescaled")
+            if value is None:
+                value = own
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
+                raise ValueError(f"at: {name} = {value!r}: must be a finite number > 0")
+            values[name] = float(value)
+        s = (values["mu"] / self.mu) * (values["tau"] / self.tau)
+        beta = self.constants.get("beta", {}).get("estimate", math.nan)
+        powers = {"c1": s, "slip_length": s, "c2": s ** (2 - beta), "K0": values["tau"] / self.tau}
+        constants = {
+            name: {
+                key: (value * powers.get(name, 1.0) if key != "convention" else value) for key, value in entry.items()
+            }
+            for name, entry in self.constants.items()
+        }
+        n = self.nodes
+        return WallLaw(
+            n["T"],
+            n["velocity"] * s,
+            n["temperature"] * s**2,
+            coulomb_T=self.coulomb_T,
+            coulomb_constant=self.coulomb_constant * s,
+            yield_T=self.yield_T,
+            velocity_exponent=self.velocity_exponent,
+            beta_exponent=self.beta_exponent,
+            curve=self.curve,
+            metadata={**self.metadata, **values, "constants": constants, "rescaled_by": s},
+        )
+
+    def wall_slip(self, shear_stress, normal_stress, *, diameter: float, density: float, contact_area=None):
+        """Slip velocity and wall granular temperature in SI units, from the wall's stresses.
+
+        With the grain mass m = rho_s pi d^3/6 and the mean normal force on
+        one wall particle <P> = sigma_n A: T' = tau_w/(mu sigma_n),
+        V = V'(T') sqrt(<P> d/m) and theta = theta'(V') <P> d/m.
+
+        Parameters
+        ----------
+        shear_stress : array_like
+            Magnitude of the shear stress on the wall tau_w, Pa (>= 0).
+        normal_stress : array_like
+            Normal stress on the wall sigma_n, Pa (> 0); broadcast with ``shear_stress``.
+        diameter : float
+            Grain diameter d, m.
+        density : float
+            Density of the grains' material rho_s, kg/m^3.
+        contact_area : float, optional
+            Wall area per wall particle A, m^2 (default d^2).
+
+        Returns
+        -------
+        velocity, temperature : ndarray
+            The mean slip velocity V (m/s) and the wall temperature theta
+            (m^2/s^2), the broadcast shape.
+
+        Raises
+        ------
+        ValueError
+            A grain property or stress that is not finite and > 0 (shear
+            stress >= 0), naming it, or T' at or beyond the Coulomb limit
+            (:meth:`slip_velocity`'s message).
+        """
+        for name, value in (("diameter", diameter), ("density", density), ("contact_area", contact_area)):
+            if name == "contact_area" and value is None:
+                continue
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value <= 0:
+                raise ValueError(f"wall_slip: {name} = {value!r}: must be a finite number > 0")
+        area = diameter**2 if contact_area is None else float(contact_area)
+        tau_w = _checked(shear_stress, "shear_stress", "wall_slip", high=None)
+        sigma = _real_array(normal_stress, "normal_stress", "wall_slip")
+        if not np.all(np.isfinite(sigma) & (sigma > 0)):
+            bad = sigma[~(np.isfinite(sigma) & (sigma > 0))].ravel()[0]
+            raise ValueError(f"wall_slip: normal_stress = {float(bad)!r}: must be finite and > 0")
+        tau_w, sigma = np.broadcast_arrays(tau_w, sigma)
+        mass = density * math.pi * diameter**3 / 6
+        unit = np.sqrt(sigma * area * diameter / mass)
+        V = np.asarray(self.slip_velocity(tau_w / (self.mu * sigma)))
+        theta = np.asarray(self.temperature(V))
+        return V * unit, theta * unit**2
 
     def _high_text(self) -> str:
         if self.T_max == 1.0 and self.coulomb_T == 1.0:

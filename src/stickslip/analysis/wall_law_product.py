@@ -209,7 +209,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         se = _jackknife_se(np.array(samples))
         region = np.full(T_grid.shape, REGION_CODES["no_steady_state"], dtype=np.int8)
         ok = T_grid < law.T_max
-        region[ok] = law.region(T_grid[ok])
+        region[ok] = [REGION_CODES[name] for name in law.region(T_grid[ok])]
         constants = _curve_fits(fits, selection)
         alpha, c1 = constants["alpha"]["estimate"], constants["c1"]["estimate"]
         c2, beta = constants["c2"]["estimate"], constants["beta"]["estimate"]

@@ -1,0 +1,168 @@
+"""The grains and the bulk rheology of a flow: what turns the wall law's reduced units into SI.
+
+Two inertial numbers meet here. The bulk's mu(I) (Jop, Forterre & Pouliquen
+2006) is written with the pressure-based I = gamma_dot d / sqrt(sigma/rho_s),
+sigma the normal stress and rho_s the grains' density; its I_0 = 0.279 for
+glass beads is in that convention. The paper writes I = gamma_dot
+sqrt(m d/P) with P a normal *force*. With the force on one wall particle
+<P> = sigma A (A the wall area per contact, d^2 by default) and
+m = rho_s pi d^3/6, the two differ by a constant:
+
+    I_paper = I sqrt(pi d^2/(6 A))          (:attr:`Grains.paper_inertial_factor`)
+
+so the paper's Navier reading V' = k (T' - mu_s/mu)/(mu_2/mu - T') is a
+Navier slip V = lambda gamma_dot with
+
+    lambda/d = k / (I_0 sqrt(pi d^2/(6 A)))  (:meth:`Grains.navier_slip_length`),
+
+k the fitted constant (the paper's "lambda/d"). The solid fraction phi
+enters the weight only (the bulk density phi rho_s of the gravity-driven
+flows), not I.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.laws import JOP_MU_2, JOP_MU_S
+
+__all__ = ["JOP_I_0", "Grains", "Rheology", "checked_positive"]
+
+#: I_0 of Jop, Forterre & Pouliquen's glass beads (2006), in the pressure-based I.
+JOP_I_0 = 0.279
+
+
+def checked_positive(name: str, value) -> float:
+    """``value`` as a float, or ValueError naming ``name`` for what is not a finite number > 0."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} = {value!r}: must be a number")
+    value = float(value)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} = {value!r}: must be finite and > 0")
+    return value
+
+
+@dataclass(frozen=True)
+class Grains:
+    """The grains of a flow, in SI units.
+
+    Parameters
+    ----------
+    diameter : float
+        Grain diameter d, m.
+    density : float
+        Density of the grains' material rho_s, kg/m^3.
+    solid_fraction : float
+        Solid fraction phi in (0, 1]: the bulk density is phi rho_s.
+    gravity : float
+        Acceleration of gravity g, m/s^2.
+    contact_area : float or None
+        Wall area per wall particle A, m^2: the mean normal force on one is
+        <P> = sigma_n A. None: d^2.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter: not a finite number > 0, or phi > 1.
+    """
+
+    diameter: float = 1e-3
+    density: float = 2500.0
+    solid_fraction: float = 0.6
+    gravity: float = 9.81
+    contact_area: float | None = None
+
+    def __post_init__(self):
+        for name in ("diameter", "density", "solid_fraction", "gravity"):
+            object.__setattr__(self, name, checked_positive(name, getattr(self, name)))
+        if self.solid_fraction > 1:
+            raise ValueError(f"solid_fraction = {self.solid_fraction!r}: must be at most 1")
+        area = self.diameter**2 if self.contact_area is None else checked_positive("contact_area", self.contact_area)
+        object.__setattr__(self, "contact_area", area)
+
+    @property
+    def mass(self) -> float:
+        """Mass of one grain m = rho_s pi d^3/6, kg."""
+        return self.density * math.pi * self.diameter**3 / 6
+
+    @property
+    def bulk_density(self) -> float:
+        """phi rho_s, kg/m^3: the weight per volume of the bulk is this times g."""
+        return self.solid_fraction * self.density
+
+    @property
+    def paper_inertial_factor(self) -> float:
+        """sqrt(pi d^2/(6 A)): the paper's force-based I over the pressure-based I of mu(I)."""
+        return math.sqrt(self.mass / (self.density * self.contact_area * self.diameter))
+
+    def velocity_unit(self, normal_stress):
+        """sqrt(<P> d/m), m/s: V = V' times this at the wall of normal stress sigma_n (Pa)."""
+        return np.sqrt(np.asarray(normal_stress, dtype=float) * self.contact_area * self.diameter / self.mass)
+
+    def navier_slip_length(self, k: float, I_0: float) -> float:
+        """The slip length lambda (m) of the paper's Navier constant k under a mu(I) of constant I_0.
+
+        lambda = d k/(I_0 sqrt(pi d^2/(6 A))) (module docstring).
+        """
+        return self.diameter * k / (I_0 * self.paper_inertial_factor)
+
+    def as_dict(self) -> dict:
+        """The grains' values, contact area resolved, for a product's attributes."""
+        return {
+            "diameter": self.diameter,
+            "density": self.density,
+            "solid_fraction": self.solid_fraction,
+            "gravity": self.gravity,
+            "contact_area": self.contact_area,
+        }
+
+
+@dataclass(frozen=True)
+class Rheology:
+    """mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1) (Jop, Forterre & Pouliquen 2006), pressure-based I.
+
+    Parameters
+    ----------
+    mu_s, mu_2 : float
+        The static and the limiting friction, 0 < mu_s < mu_2 (glass beads:
+        tan 20.9 deg, tan 32.76 deg).
+    I_0 : float
+        The inertial number's constant, > 0 (glass beads 0.279).
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter: not a finite number > 0, or mu_2 <= mu_s.
+    """
+
+    mu_s: float = JOP_MU_S
+    mu_2: float = JOP_MU_2
+    I_0: float = JOP_I_0
+
+    def __post_init__(self):
+        for name in ("mu_s", "mu_2", "I_0"):
+            object.__setattr__(self, name, checked_positive(name, getattr(self, name)))
+        if self.mu_2 <= self.mu_s:
+            raise ValueError(f"mu_2 = {self.mu_2!r} must be above mu_s = {self.mu_s!r}: mu(I) rises from mu_s to mu_2")
+
+    def friction(self, I):
+        """mu(I) at inertial numbers I >= 0."""
+        I = np.asarray(I, dtype=float)
+        return self.mu_s + (self.mu_2 - self.mu_s) * I / (self.I_0 + I)
+
+    def inertial_number(self, mu):
+        """The inverse, I(mu) = I_0 (mu - mu_s)/(mu_2 - mu): 0 at and below mu_s (static), inf from mu_2 on."""
+        mu = np.asarray(mu, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            I = self.I_0 * (mu - self.mu_s) / (self.mu_2 - mu)
+        return np.where(mu <= self.mu_s, 0.0, np.where(mu >= self.mu_2, np.inf, I))
+
+    def shear_rate(self, mu, normal_stress, grains: Grains):
+        """gamma_dot = I(mu) sqrt(sigma/rho_s)/d, 1/s, at stress ratio mu and normal stress sigma (Pa)."""
+        return self.inertial_number(mu) * np.sqrt(np.asarray(normal_stress, dtype=float) / grains.density) / grains.diameter
+
+    def as_dict(self) -> dict:
+        return {"mu_s": self.mu_s, "mu_2": self.mu_2, "I_0": self.I_0}

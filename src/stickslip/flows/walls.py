@@ -1,0 +1,84 @@
+"""The four wall conditions a flow is solved with, as slip velocities in SI units.
+
+* ``no_slip``: the grains at the wall move with it.
+* ``coulomb``: the wall holds while |tau_w/sigma_w| < mu_w, and slides at
+  tau_w = mu_w sigma_w otherwise, at whatever speed the flow leaves it.
+* ``wall_law``: the simulated law of the run (:class:`stickslip.analysis.wall_law.WallLaw`),
+  rescaled to the wall's friction mu_w by the exact scaling (:meth:`WallLaw.at`):
+  V = V'(T') sqrt(<P> d/m) with T' = tau_w/(mu_w sigma_w), <P> = sigma_w A.
+* ``navier``: Navier slip V = lambda gamma_dot_w, gamma_dot_w the bulk's
+  shear rate at the wall, with the slip length of the paper's reading of
+  the same law: lambda = d k/(I_0 sqrt(pi d^2/(6 A))), k its fitted
+  ``slip_length`` constant at mu_w (:mod:`stickslip.flows.materials`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .materials import Grains, Rheology, checked_positive
+
+__all__ = ["CONDITIONS", "Walls"]
+
+#: The wall conditions, with what each says.
+CONDITIONS = {
+    "no_slip": "no slip: the grains at the wall move with it",
+    "coulomb": "Coulomb: the wall holds while |tau_w/sigma_w| < mu_w, else it slides at tau_w = mu_w sigma_w",
+    "wall_law": "the simulated wall law V'(T') of the run, at the wall's mu_w by the exact mu tau scaling",
+    "navier": "Navier slip V = lambda gamma_dot with the law's fitted slip length, lambda/d = k/I_0 (paper's I)",
+}
+
+
+class Walls:
+    """The walls of a flow: one friction coefficient, the run's wall law at it, and the Navier slip length.
+
+    Parameters
+    ----------
+    law : stickslip.analysis.wall_law.WallLaw
+        The run's wall law (its mu and tau known, as :meth:`WallLaw.from_file` gives them).
+    grains : Grains
+    rheology : Rheology
+    friction : float, optional
+        The walls' friction coefficient mu_w, > 0 (default: the law's mu).
+
+    Raises
+    ------
+    ValueError
+        ``wall_friction`` not a finite number > 0, or a law without a
+        positive fitted ``slip_length`` (the Navier condition needs it).
+    """
+
+    def __init__(self, law, grains: Grains, rheology: Rheology, friction: float | None = None):
+        self.friction = law.mu if friction is None else checked_positive("wall_friction", friction)
+        self.law = law.at(mu=self.friction)
+        self.grains, self.rheology = grains, rheology
+        k = self.law.constants.get("slip_length", {}).get("estimate", math.nan)
+        if not (math.isfinite(k) and k > 0):
+            raise ValueError(f"the wall law of curve {law.curve!r} has no positive fitted slip_length (k = {k!r})")
+        #: The paper's Navier constant k at mu_w (its "lambda/d"), dimensionless.
+        self.navier_constant = float(k)
+        #: The slip length lambda a Navier condition imposes, m.
+        self.slip_length = grains.navier_slip_length(k, rheology.I_0)
+
+    def rescaled_force(self, stress_ratio):
+        """T' = tau_w/(mu_w sigma_w) at wall stress ratios |tau_w/sigma_w|."""
+        return np.asarray(stress_ratio, dtype=float) / self.friction
+
+    def slides(self, stress_ratio) -> bool:
+        """Whether a Coulomb wall slides at this stress ratio (|tau_w/sigma_w| >= mu_w)."""
+        return bool(stress_ratio >= self.friction)
+
+    def law_holds(self, stress_ratio) -> bool:
+        """Whether the wall law has a steady slip at this stress ratio (T' below its Coulomb limit)."""
+        return bool(self.rescaled_force(stress_ratio) < self.law.T_max)
+
+    def law_slip(self, stress_ratio, normal_stress):
+        """The wall law's slip velocity (m/s) at stress ratios below its Coulomb limit and normal stress sigma_w (Pa)."""
+        V = np.asarray(self.law.slip_velocity(self.rescaled_force(stress_ratio)))
+        return V * self.grains.velocity_unit(normal_stress)
+
+    def navier_slip(self, shear_rate):
+        """lambda gamma_dot_w, m/s."""
+        return self.slip_length * np.asarray(shear_rate, dtype=float)
