@@ -49,6 +49,7 @@ localrules:
     figure_constants,
     figure_coulomb_limit,
     wall_law,
+    flows,
 
 
 rule all:
@@ -63,3 +64,4 @@ include: "rules/summary.smk"
 include: "rules/limits.smk"
 include: "rules/reconcile.smk"
 include: "rules/wall_law.smk"
+include: "rules/flows.smk"

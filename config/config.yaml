@@ -34,3 +34,6 @@ limits:
 compare:
   # The comparison names the best reading of config/scans/reconcile.yaml.
   reconciliation: reconcile
+flows:
+  # The wall law in a chute, plane shear and a vertical chute (docs/guide/flows.md).
+  enabled: true

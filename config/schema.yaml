@@ -444,3 +444,132 @@ properties:
         type: [string, "null"]
         pattern: "^[a-z0-9][a-z0-9_-]*$"
         default: null
+  flows:
+    description: >
+      The wall law at work (results/<run>/flows.{nc,md} and the figures
+      flows_*): steady flows under the mu(I) rheology of Jop, Forterre &
+      Pouliquen (2006) - an inclined chute, plane shear and a vertical chute -
+      each solved with no slip, Coulomb friction, the run's wall law and
+      Navier slip with the law's fitted slip length. SI units throughout. The
+      paper's run enables it; neither a scan nor a --configfile inherits it
+      (config/scans/flows.yaml is the scan of it).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Write the flow products (a run of one curve, or one named by curve).
+        type: boolean
+        default: false
+      curve:
+        description: >-
+          The curve of the run whose wall law the flows use (a label of
+          wall_law.nc). null: the run's only curve.
+        type: [string, "null"]
+        default: null
+      wall_friction:
+        description: >-
+          Friction coefficients mu_w of the walls. The law at each is the run's
+          rescaled by the exact scaling V' proportional to mu (no new
+          simulation). null: the run's mu alone.
+        type: [array, "null"]
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        default: null
+      profile_points:
+        description: Points of each velocity profile across the flow.
+        type: integer
+        minimum: 2
+        maximum: 1001
+        default: 101
+      grains:
+        description: >-
+          The grains, SI units. The wall law's reduced units become SI with
+          m = rho_s pi d^3/6 and the mean normal force on a wall particle
+          <P> = sigma_n A.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          diameter: {description: "Grain diameter d, m.", type: number, exclusiveMinimum: 0, default: 0.001}
+          density: {description: "Density of the grains' material rho_s, kg/m^3.", type: number, exclusiveMinimum: 0, default: 2500.0}
+          solid_fraction: {description: "Solid fraction phi: the bulk weighs phi rho_s g per volume.", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.6}
+          gravity: {description: "Acceleration of gravity g, m/s^2.", type: number, exclusiveMinimum: 0, default: 9.81}
+          contact_area:
+            description: "Wall area per wall particle A, m^2 (<P> = sigma_n A). null: d^2."
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            default: null
+      rheology:
+        description: >-
+          mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1), with the pressure-based
+          I = gamma_dot d/sqrt(sigma/rho_s). mu_2 must be above mu_s.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          mu_s:
+            description: "Static friction of the bulk. null: Jop et al.'s glass beads, tan 20.9 deg."
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            default: null
+          mu_2:
+            description: "Limiting friction of the bulk. null: Jop et al.'s glass beads, tan 32.76 deg."
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            default: null
+          I_0: {description: "The inertial number's constant I_0 (glass beads 0.279).", type: number, exclusiveMinimum: 0, default: 0.279}
+      chute:
+        description: An inclined chute on a flat frictional base.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          angles:
+            description: >-
+              Inclinations theta, degrees, each in the flowing range
+              (atan mu_s, atan mu_2): below it the layer is static, above it
+              it accelerates.
+            type: array
+            minItems: 1
+            items: {type: number}
+            default: [22.0, 24.0, 26.0, 28.0, 30.0, 32.0]
+          depths:
+            description: Depths h of the layer, m.
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0}
+            default: [0.01, 0.02, 0.04]
+      plane_shear:
+        description: Plane shear between two flat walls at an imposed relative speed, no gravity.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          gap: {description: "Distance between the walls H, m.", type: number, exclusiveMinimum: 0, default: 0.02}
+          normal_stress: {description: "Normal stress sigma, Pa.", type: number, exclusiveMinimum: 0, default: 1000.0}
+          speeds:
+            description: Relative speeds of the walls U, m/s.
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0}
+            default: [0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0]
+      vertical_chute:
+        description: >-
+          Grains falling between two flat vertical walls. Closure: the normal
+          stress is uniform across the gap and given; the weight phi rho_s g
+          is carried by a shear stress linear across it.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          width: {description: "Distance between the walls W, m.", type: number, exclusiveMinimum: 0, default: 0.02}
+          normal_stresses:
+            description: >-
+              Normal stresses sigma_w on the walls, Pa. The wall stress ratio is
+              phi rho_s g W/(2 sigma_w): shear bands above mu_s, a static bulk
+              below, no steady flow from mu_2 on.
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0}
+            default: [240.0, 260.0, 280.0, 300.0, 340.0, 380.0, 420.0, 500.0]

@@ -113,6 +113,10 @@ def run_products(name):
         products += expand(
             f"results/{name}/figures/{{figure}}.{{ext}}", figure=["local_exponents", "limits_law"], ext=["pdf", "png"]
         )
+    if config_["flows"]["enabled"]:
+        from stickslip.flows.product import flow_products
+
+        products += flow_products(name)
     return products
 
 
@@ -316,6 +320,7 @@ CONFIG_PARTS = {
     "compare": lambda w: run_config(w)["compare"],
     "summary": lambda w: run_config(w)["summary"],
     "limits": lambda w: run_config(w)["limits"],
+    "flows": lambda w: run_config(w)["flows"],
     "reconcile": lambda w: {"fit": run_config(w)["fit"], "reconcile": run_config(w)["reconcile"]},
 }
 

@@ -177,8 +177,8 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
             "regime": np.full((*head, *shape), "", dtype=object),
         }
     position = {}
-    navier_length, navier_k = [], []
-    law_V, navier_V = [], []
+    navier_length, navier_k, static_speed = [], [], []
+    law_V, navier_V, fitted_V = [], [], []
 
     def store(g, index, flow):
         a = arrays[g]
@@ -192,15 +192,22 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
 
     for j, mu_w in enumerate(frictions):
         walls = Walls(law, grains, rheology, mu_w)
+        static_speed.append(
+            2 * float(walls.law_slip(rheology.mu_s, setup["shear_normal_stress"]))
+            if walls.law_holds(rheology.mu_s)
+            else math.inf
+        )
         navier_length.append(walls.slip_length)
         navier_k.append(walls.navier_constant)
         T = LAW_T[LAW_T < walls.law.T_max]
         law_V.append(np.interp(LAW_T, T, walls.law.slip_velocity(T), right=np.nan))
-        from ..model.laws import velocity_navier_mu_of_I
+        from ..model.laws import velocity_navier_modified, velocity_navier_mu_of_I
 
         navier_V.append(
             velocity_navier_mu_of_I(LAW_T, walls.navier_constant, rheology.mu_s / mu_w, rheology.mu_2 / mu_w)
         )
+        T_yield = walls.law.constants.get("T_yield", {}).get("estimate", math.nan)
+        fitted_V.append(velocity_navier_modified(LAW_T, walls.navier_constant, T_yield))
         for i, condition in enumerate(conditions):
             for a, depth in enumerate(depths):
                 for b, angle in enumerate(angles):
@@ -257,6 +264,13 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         m,
     )
     put(
+        "shear_static_speed",
+        ("wall_friction",),
+        np.array(static_speed),
+        "plane shear with the wall law: the largest speed the two walls carry alone, the bulk static, 2 V_w(mu_s)",
+        ms,
+    )
+    put(
         "navier_slip_length",
         ("wall_friction",),
         np.array(navier_length),
@@ -282,6 +296,13 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         ("wall_friction", "law_T"),
         np.array(navier_V),
         "Navier slip in V' space under mu(I): k (T' - mu_s/mu_w)/(mu_2/mu_w - T') (inf from mu_2/mu_w on)",
+        one,
+    )
+    put(
+        "navier_fitted_velocity",
+        ("wall_friction", "law_T"),
+        np.array(fitted_V),
+        "the law's fitted modified Navier curve, k (T' - T'_Y)/(1 - T') (the fit's free yield T'_Y)",
         one,
     )
     depth_arr = np.array(depths)

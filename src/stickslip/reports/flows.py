@@ -1,0 +1,273 @@
+"""The report of the flows (flows.md): how much the wall law changes each flow against no slip and Coulomb.
+
+Read from the flows dataset (:func:`stickslip.flows.product.flows_dataset`),
+so that the report says what flows.nc holds. Flow rates and slips are shown
+at the walls' friction closest to the law's own; a flow whose bulk is
+static but whose walls slip is marked "bulk static" and kept out of the
+summary sentences' ranges, as the law was derived for a flowing bulk.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import render
+from ..render import Bullets, Heading, Paragraph, Table, number
+
+__all__ = ["flows_document", "flows_markdown"]
+
+_REGIME_TEXT = {
+    "flowing": "flowing",
+    "bulk_static": "bulk static (law extrapolated)",
+    "at_rest": "at rest",
+    "no_steady_state": "no steady state",
+}
+
+
+def _law_friction(ds) -> int:
+    return int(np.argmin(np.abs(ds["wall_friction"].values - float(ds.attrs["law_mu"]))))
+
+
+def _cell(value, regime, digits=3):
+    if regime == "no_steady_state":
+        return "no steady state"
+    text = number(float(value), digits)
+    return f"{text} (bulk static)" if regime == "bulk_static" else text
+
+
+def _span(values) -> str:
+    values = [v for v in values if math.isfinite(v)]
+    if not values:
+        return "–"
+    low, high = min(values), max(values)
+    return number(low) if math.isclose(low, high, rel_tol=1e-3) else f"{number(low)}–{number(high)}"
+
+
+def _setting_section(ds, j) -> list:
+    a = ds.attrs
+    d = float(a["grains_diameter"])
+    k = float(ds["navier_constant"].values[j])
+    lam = float(ds["navier_slip_length"].values[j])
+    factor = float(a["paper_inertial_factor"])
+    return [
+        Heading("The wall law at work: steady flows", 1),
+        Paragraph(
+            f"The wall law of curve `{a['law_curve']}` (μ = {float(a['law_mu']):.4g}, τ = {float(a['law_tau']):g}) "
+            "in three steady, fully developed flows under μ(I) = μs + (μ2 − μs)/(I₀/I + 1), "
+            f"μs = {float(a['rheology_mu_s']):.4g}, μ2 = {float(a['rheology_mu_2']):.4g}, "
+            f"I₀ = {float(a['rheology_I_0']):.4g} (I = γ̇d/√(σ/ρs)), each with four wall conditions: no slip; "
+            "Coulomb (the wall holds while |τ_w/σ_w| < μ_w, slides at μ_w otherwise); the simulated wall law "
+            "at the walls' μ_w (V' ∝ μ exactly); Navier slip V = λγ̇ with the law's fitted slip length."
+        ),
+        Paragraph(
+            f"Grains: d = {d * 1e3:g} mm, ρs = {float(a['grains_density']):g} kg/m³, "
+            f"φ = {float(a['grains_solid_fraction']):g}, g = {float(a['grains_gravity']):g} m/s², wall area per "
+            f"contact A = {float(a['grains_contact_area']) / d**2:.4g} d² (⟨P⟩ = σ_n A)."
+        ),
+        Paragraph(
+            f"Slip length: the law's fitted Navier constant (the paper's \"λ/d\") is k = {k:.4g} at "
+            f"μ_w = {float(ds['wall_friction'].values[j]):.4g}. It is λI₀/d in the paper's force-based I, which is "
+            f"√(πd²/(6A)) = {factor:.4g} times the I of μ(I): a Navier condition must impose "
+            f"λ/d = k/(I₀ · {factor:.4g}) = {lam / d:.4g}, λ = {lam * 1e3:.3g} mm. Imposing λ/d = k instead "
+            f"imposes a slip {1 / (float(a['rheology_I_0']) * factor):.3g} times too small."
+        ),
+    ]
+
+
+def _chute_section(ds, j) -> list:
+    rows, gains, slips = [], [], []
+    mu_w = ds["wall_friction"].values[j]
+    for depth in ds["chute_depth"].values:
+        for angle in ds["chute_angle"].values:
+            sel = {"wall_friction": mu_w, "chute_depth": depth, "chute_angle": angle}
+            q = {c: float(ds["chute_flow_rate"].sel({**sel, "condition": c})) for c in ds["condition"].values}
+            slip = {c: float(ds["chute_slip_velocity"].sel({**sel, "condition": c}).values[0]) for c in ds["condition"].values}
+            regime = {c: str(ds["chute_regime"].sel({**sel, "condition": c}).values) for c in ds["condition"].values}
+            gain = q["wall_law"] / q["no_slip"]
+            if regime["wall_law"] == "flowing":
+                gains.append(gain)
+                slips.append(slip["wall_law"])
+            rows.append(
+                [
+                    f"{depth * 1e3:g}",
+                    f"{angle:g}",
+                    number(float(ds["chute_wall_force"].sel({**sel, "condition": "wall_law"}))),
+                    number(q["no_slip"]),
+                    _cell(slip["wall_law"], regime["wall_law"]),
+                    _cell(gain, regime["wall_law"]),
+                    _cell(slip["coulomb"], regime["coulomb"]),
+                    _cell(q["navier"] / q["no_slip"], regime["navier"]),
+                ]
+            )
+    return [
+        Heading("Inclined chute"),
+        Paragraph(
+            f"On a flat base of friction μ_w = {float(mu_w):.4g}, the wall law makes the base slip at {_span(slips)} m/s "
+            f"and the flow rate {_span(gains)} times the no-slip one, where Coulomb's wall holds "
+            "(no slip) below tan θ = μ_w and has no steady state above. Navier slip with the fitted slip length "
+            "adds a fixed fraction, 2.5 λ/h, whatever θ: it misses how fast the law's slip grows towards the Coulomb limit."
+        ),
+        Table(
+            [
+                "h (mm)",
+                "θ (°)",
+                "T'",
+                "q, no slip (m²/s)",
+                "base slip, law (m/s)",
+                "q law / no slip",
+                "base slip, Coulomb (m/s)",
+                "q Navier / no slip",
+            ],
+            rows,
+        ),
+    ]
+
+
+def _shear_section(ds, j) -> list:
+    mu_w = ds["wall_friction"].values[j]
+    rows = []
+    for speed in ds["shear_speed"].values:
+        sel = {"wall_friction": mu_w, "shear_speed": speed}
+        cells = [f"{speed:g}"]
+        for c in ("wall_law", "coulomb", "navier"):
+            regime = str(ds["shear_regime"].sel({**sel, "condition": c}).values)
+            slip = float(ds["shear_slip_velocity"].sel({**sel, "condition": c}).values[0])
+            cells.append(_cell(2 * slip / speed, regime))
+        cells.append(number(float(ds["shear_stress_ratio"].sel({**sel, "condition": "wall_law"}))))
+        cells.append(number(float(ds["shear_stress_ratio"].sel({**sel, "condition": "no_slip"}))))
+        rows.append(cells)
+    limit = float(ds["shear_static_speed"].values[j])
+    gap = float(ds["shear_position"].values[-1]) / float(ds.attrs["grains_diameter"])
+    sigma = json_value(ds, "plane_shear", "normal_stress")
+    return [
+        Heading("Plane shear"),
+        Paragraph(
+            f"Between two walls {gap:g} d apart at σ = {sigma:g} Pa, the wall law lets the two walls alone carry any "
+            f"imposed speed up to {number(limit)} m/s with the bulk below μs: a plug sliding on its walls, flagged "
+            "bulk static, outside the flowing bulk the law was derived for (its value is reported, marked). Above it "
+            "the bulk shears and the walls' share of the speed falls. No slip puts all of it in the bulk; Coulomb "
+            "walls slip only once the bulk's stress ratio would pass μ_w."
+        ),
+        Table(
+            [
+                "U (m/s)",
+                "slip share, law",
+                "slip share, Coulomb",
+                "slip share, Navier",
+                "τ/σ, law",
+                "τ/σ, no slip",
+            ],
+            rows,
+        ),
+    ]
+
+
+def json_value(ds, *keys):
+    """A value of the flows settings recorded in the dataset's attributes."""
+    import json
+
+    value = json.loads(ds.attrs["flows_settings"])
+    for key in keys:
+        value = value[key]
+    return value
+
+
+def _vertical_section(ds, j) -> list:
+    mu_w = ds["wall_friction"].values[j]
+    rows = []
+    d = float(ds.attrs["grains_diameter"])
+    for sigma in ds["vchute_normal_stress"].values:
+        sel = {"wall_friction": mu_w, "vchute_normal_stress": sigma}
+        q = {c: float(ds["vchute_flow_rate"].sel({**sel, "condition": c})) for c in ds["condition"].values}
+        regime = {c: str(ds["vchute_regime"].sel({**sel, "condition": c}).values) for c in ds["condition"].values}
+        slip = float(ds["vchute_slip_velocity"].sel({**sel, "condition": "wall_law"}).values[0])
+        rows.append(
+            [
+                f"{sigma:g}",
+                number(float(ds["vchute_stress_ratio"].sel({**sel, "condition": "no_slip"}))),
+                _cell(float(ds["vchute_plug_width"].sel({**sel, "condition": "no_slip"})) / d, regime["no_slip"]),
+                _REGIME_TEXT[regime["no_slip"]],
+                _cell(slip, regime["wall_law"]),
+                _cell(q["wall_law"] / q["no_slip"], regime["wall_law"])
+                if q["no_slip"] > 0
+                else _REGIME_TEXT[regime["wall_law"]],
+                _REGIME_TEXT[regime["coulomb"]],
+            ]
+        )
+    width = json_value(ds, "vertical_chute", "width")
+    return [
+        Heading("Vertical chute"),
+        Paragraph(
+            f"Between two walls {width / d:g} d apart, normal stress σ_w uniform across the gap (the closure), the "
+            "weight φρs g carried by a shear stress linear across it: a plug where |τ/σ| < μs, shear bands at the "
+            "walls. Where the wall stress ratio is below μs the bulk is static: with no slip, Coulomb or Navier "
+            "nothing moves, while the law slides the plug on its walls (bulk static, reported and marked)."
+        ),
+        Table(
+            [
+                "σ_w (Pa)",
+                "τ_w/σ_w",
+                "plug width (d)",
+                "no slip",
+                "wall slip, law (m/s)",
+                "q law / no slip",
+                "Coulomb",
+            ],
+            rows,
+        ),
+    ]
+
+
+def flows_document(ds) -> list:
+    """The flows report as a document of :mod:`stickslip.render`."""
+    j = _law_friction(ds)
+    blocks = [
+        *_setting_section(ds, j),
+        *_chute_section(ds, j),
+        *_shear_section(ds, j),
+        *_vertical_section(ds, j),
+    ]
+    if ds.sizes["wall_friction"] > 1:
+        blocks += [
+            Heading("Other wall frictions"),
+            Paragraph(
+                "The law at each μ_w is the run's rescaled exactly (V' ∝ μ, θ' ∝ μ²): the flow-rate gain of the "
+                "law over no slip on the chute, at the middle depth:"
+            ),
+            _gain_table(ds),
+        ]
+    blocks.append(
+        Bullets(
+            [
+                "bulk static: the bulk below μs everywhere and the walls slipping; the law's value, outside "
+                "the flowing bulk it was derived for",
+                "no steady state: the wall slides without bound (Coulomb; the law at its Coulomb limit) or the "
+                "bulk cannot carry the stress (|τ/σ| ≥ μ2)",
+            ]
+        )
+    )
+    return blocks
+
+
+def _gain_table(ds) -> Table:
+    a = (ds.sizes["chute_depth"] - 1) // 2
+    depth = ds["chute_depth"].values[a]
+    rows = []
+    for mu_w in ds["wall_friction"].values:
+        cells = [f"{mu_w:.4g}"]
+        for angle in ds["chute_angle"].values:
+            sel = {"wall_friction": mu_w, "chute_depth": depth, "chute_angle": angle}
+            regime = str(ds["chute_regime"].sel({**sel, "condition": "wall_law"}).values)
+            gain = float(ds["chute_flow_rate"].sel({**sel, "condition": "wall_law"})) / float(
+                ds["chute_flow_rate"].sel({**sel, "condition": "no_slip"})
+            )
+            cells.append(_cell(gain, regime))
+        rows.append(cells)
+    return Table([f"μ_w \\ θ (°), h = {depth * 1e3:g} mm", *(f"{t:g}" for t in ds["chute_angle"].values)], rows)
+
+
+def flows_markdown(ds) -> str:
+    """The flows report as Markdown."""
+    return render.markdown(flows_document(ds))
