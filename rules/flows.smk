@@ -9,8 +9,6 @@ rule flows:
         law="results/{run}/wall_law.nc",
         stamp=config_stamp("flows"),
     output:
-        netcdf="results/{run}/flows.nc",
-        markdown=report("results/{run}/flows.md", caption="../report/flows.rst", category="{run}"),
         **{
             f"{name}_{ext}": report(
                 f"results/{{run}}/figures/{name}.{ext}",
@@ -21,6 +19,8 @@ rule flows:
             for name in FLOW_FIGURES
             for ext in ("pdf", "png")
         },
+        netcdf="results/{run}/flows.nc",
+        markdown=report("results/{run}/flows.md", caption="../report/flows.rst", category="{run}"),
     log:
         "results/logs/{run}/flows.log",
     benchmark:

@@ -14,7 +14,19 @@ import pytest
 from stickslip.provenance import PACKAGE_DIR, imported_modules
 
 #: The base modules first, then the stages in the data's order, then the command line.
-STAGES = ("base", "forces", "model", "simulation", "products", "analysis", "flows", "reports", "figures", "workflow", "command")
+STAGES = (
+    "base",
+    "forces",
+    "model",
+    "simulation",
+    "products",
+    "analysis",
+    "flows",
+    "reports",
+    "figures",
+    "workflow",
+    "command",
+)
 COMMAND = {"cli", "__main__"}
 
 

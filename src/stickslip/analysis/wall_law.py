@@ -765,7 +765,7 @@ class WallLaw:
         codes = self._region_codes(T)
         names = np.array([name for name, _ in REGIONS.values()])
         out = names[codes]
-        return out[()] if out.ndim == 0 else out
+        return str(out) if np.ndim(out) == 0 else out
 
     def _region_codes(self, T) -> np.ndarray:
         T = _checked(T, "T", "region", high=self.T_max, high_text=self._high_text())

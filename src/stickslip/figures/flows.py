@@ -54,7 +54,9 @@ def _profile(ax, ds, prefix, selection, position, *, across):
         if regime == "no_steady_state":
             ax.plot([], [], color=colour, label=f"{label}: no steady state")
             continue
-        style = dict(color=colour, linestyle=DASHES.get(str(condition), "-")) if regime != "bulk_static" else STATIC_STYLE
+        style = (
+            dict(color=colour, linestyle=DASHES.get(str(condition), "-")) if regime != "bulk_static" else STATIC_STYLE
+        )
         text = label if regime != "bulk_static" else f"{label}: bulk static (law extrapolated)"
         if across:
             ax.plot(position / d, u, label=text, **style)
@@ -87,7 +89,9 @@ def figure_profiles(ds):
         speed = float(ds["shear_speed"].values[static[-1]])
         u = ds["shear_velocity"].sel(condition="wall_law", shear_speed=speed, **select).values
         d = float(ds.attrs["grains_diameter"])
-        axes[1].plot(u, ds["shear_position"].values / d, label=f"wall law, U = {speed:g} m/s: bulk static", **STATIC_STYLE)
+        axes[1].plot(
+            u, ds["shear_position"].values / d, label=f"wall law, U = {speed:g} m/s: bulk static", **STATIC_STYLE
+        )
     axes[1].set(xlabel="velocity (m/s)", ylabel="distance from the lower wall y/d")
     axes[1].set_title(f"plane shear, U = {float(shear['shear_speed']):g} m/s", fontsize=7)
     e = _middle(ds.sizes["vchute_normal_stress"])

@@ -172,8 +172,8 @@ def chute(angle: float, depth: float, condition: str, walls: Walls, *, points: i
     y = np.linspace(0.0, h, _points(points))
     g_normal = grains.solid_fraction * grains.gravity * math.cos(theta)
     sigma_w = grains.density * g_normal * h
-    I = float(rheology.inertial_number(ratio))
-    scale = I * math.sqrt(g_normal) / grains.diameter  # gamma_dot = scale sqrt(h - y)
+    inertia = float(rheology.inertial_number(ratio))
+    scale = inertia * math.sqrt(g_normal) / grains.diameter  # gamma_dot = scale sqrt(h - y)
     if condition == "no_slip" or (condition == "coulomb" and not walls.slides(ratio)):
         base = 0.0
     elif condition == "navier":
@@ -230,17 +230,18 @@ def plane_shear(speed: float, gap: float, normal_stress: float, condition: str, 
     def bulk(ratio):  # the bulk's share of U
         return float(rheology.inertial_number(ratio)) * rate_unit * H
 
-    if condition == "no_slip":
-        ratio, slip = float(rheology.friction(U / (H * rate_unit))), 0.0
+    # The shear rate from the speeds where they give it, so that no round trip through mu(I) rounds it.
+    if condition == "no_slip" or (
+        condition == "coulomb" and (walls.friction >= rheology.mu_2 or U <= bulk(walls.friction))
+    ):
+        rate, slip = U / H, 0.0
+        ratio = float(rheology.friction(rate / rate_unit))
     elif condition == "navier":
         rate = U / (H + 2 * walls.slip_length)
         ratio, slip = float(rheology.friction(rate / rate_unit)), float(walls.navier_slip(rate))
     elif condition == "coulomb":
-        mu_w = walls.friction
-        if mu_w >= rheology.mu_2 or U <= bulk(mu_w):
-            ratio, slip = float(rheology.friction(U / (H * rate_unit))), 0.0
-        else:
-            ratio, slip = mu_w, 0.5 * (U - bulk(mu_w))
+        ratio, slip = walls.friction, 0.5 * (U - bulk(walls.friction))
+        rate = float(rheology.inertial_number(ratio)) * rate_unit
     else:
         top = min(rheology.mu_2, walls.friction * walls.law.T_max)
 
@@ -256,7 +257,7 @@ def plane_shear(speed: float, gap: float, normal_stress: float, condition: str, 
             raise ValueError(f"speed = {U!r} m/s: beyond any steady plane shear this wall law gives")
         ratio = brentq(excess, 0.0, high, xtol=1e-300, rtol=4 * np.finfo(float).eps, maxiter=200)
         slip = float(walls.law_slip(ratio, sigma))
-    rate = float(rheology.inertial_number(ratio)) * rate_unit
+        rate = float(rheology.inertial_number(ratio)) * rate_unit
     u = slip + rate * y
     regime = "flowing" if ratio > rheology.mu_s else "bulk_static"
     force = float(walls.rescaled_force(ratio))

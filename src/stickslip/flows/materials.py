@@ -90,7 +90,7 @@ class Grains:
 
     @property
     def bulk_density(self) -> float:
-        """phi rho_s, kg/m^3: the weight per volume of the bulk is this times g."""
+        """The bulk density phi rho_s, kg/m^3: the weight per volume of the bulk is this times g."""
         return self.solid_fraction * self.density
 
     @property
@@ -148,21 +148,25 @@ class Rheology:
         if self.mu_2 <= self.mu_s:
             raise ValueError(f"mu_2 = {self.mu_2!r} must be above mu_s = {self.mu_s!r}: mu(I) rises from mu_s to mu_2")
 
-    def friction(self, I):
+    def friction(self, inertia):
         """mu(I) at inertial numbers I >= 0."""
-        I = np.asarray(I, dtype=float)
-        return self.mu_s + (self.mu_2 - self.mu_s) * I / (self.I_0 + I)
+        inertia = np.asarray(inertia, dtype=float)
+        return self.mu_s + (self.mu_2 - self.mu_s) * inertia / (self.I_0 + inertia)
 
     def inertial_number(self, mu):
         """The inverse, I(mu) = I_0 (mu - mu_s)/(mu_2 - mu): 0 at and below mu_s (static), inf from mu_2 on."""
         mu = np.asarray(mu, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore"):
-            I = self.I_0 * (mu - self.mu_s) / (self.mu_2 - mu)
-        return np.where(mu <= self.mu_s, 0.0, np.where(mu >= self.mu_2, np.inf, I))
+            inertia = self.I_0 * (mu - self.mu_s) / (self.mu_2 - mu)
+        return np.where(mu <= self.mu_s, 0.0, np.where(mu >= self.mu_2, np.inf, inertia))
 
     def shear_rate(self, mu, normal_stress, grains: Grains):
         """gamma_dot = I(mu) sqrt(sigma/rho_s)/d, 1/s, at stress ratio mu and normal stress sigma (Pa)."""
-        return self.inertial_number(mu) * np.sqrt(np.asarray(normal_stress, dtype=float) / grains.density) / grains.diameter
+        return (
+            self.inertial_number(mu)
+            * np.sqrt(np.asarray(normal_stress, dtype=float) / grains.density)
+            / grains.diameter
+        )
 
     def as_dict(self) -> dict:
         return {"mu_s": self.mu_s, "mu_2": self.mu_2, "I_0": self.I_0}

@@ -80,5 +80,5 @@ class Walls:
         return V * self.grains.velocity_unit(normal_stress)
 
     def navier_slip(self, shear_rate):
-        """lambda gamma_dot_w, m/s."""
+        """The Navier slip velocity lambda gamma_dot_w, m/s, at wall shear rates gamma_dot_w (1/s)."""
         return self.slip_length * np.asarray(shear_rate, dtype=float)

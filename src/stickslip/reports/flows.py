@@ -83,7 +83,10 @@ def _chute_section(ds, j) -> list:
         for angle in ds["chute_angle"].values:
             sel = {"wall_friction": mu_w, "chute_depth": depth, "chute_angle": angle}
             q = {c: float(ds["chute_flow_rate"].sel({**sel, "condition": c})) for c in ds["condition"].values}
-            slip = {c: float(ds["chute_slip_velocity"].sel({**sel, "condition": c}).values[0]) for c in ds["condition"].values}
+            slip = {
+                c: float(ds["chute_slip_velocity"].sel({**sel, "condition": c}).values[0])
+                for c in ds["condition"].values
+            }
             regime = {c: str(ds["chute_regime"].sel({**sel, "condition": c}).values) for c in ds["condition"].values}
             gain = q["wall_law"] / q["no_slip"]
             if regime["wall_law"] == "flowing":
