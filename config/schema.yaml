@@ -451,20 +451,21 @@ properties:
       Pouliquen (2006) - an inclined chute, plane shear and a vertical chute -
       each solved with no slip, Coulomb friction, the run's wall law and
       Navier slip with the law's fitted slip length. SI units throughout. The
-      paper's run enables it; neither a scan nor a --configfile inherits it
-      (config/scans/flows.yaml is the scan of it).
+      paper's run enables it, and a --configfile merged onto it inherits
+      it; a scan does not (config/scans/flows.yaml is the scan of it).
     type: object
     additionalProperties: false
     default: {}
     properties:
       enabled:
-        description: Write the flow products (a run of one curve, or one named by curve).
+        description: Write the flow products.
         type: boolean
         default: false
       curve:
         description: >-
           The curve of the run whose wall law the flows use (a label of
-          wall_law.nc). null: the run's only curve.
+          wall_law.nc, or a value only it has). null: the run's first curve
+          (its only one, in a run of one curve); flows.md names it.
         type: [string, "null"]
         default: null
       wall_friction:

@@ -31,3 +31,10 @@ limits:
 compare:
   # The paper's reconciliation run is far too long for the tests (it is tested on a tiny scan).
   reconciliation: null
+flows:
+  # A few flows of each geometry, both sides of the plane shear's static bulk.
+  enabled: true
+  profile_points: 21
+  chute: {angles: [24.0, 28.0], depths: [0.02]}
+  plane_shear: {speeds: [0.1, 0.5]}
+  vertical_chute: {normal_stresses: [300.0, 500.0]}

@@ -2,16 +2,15 @@
 
 from pathlib import Path
 
-from stickslip.analysis.wall_law import WallLaw
 from stickslip.figures.flows import flow_figures
 from stickslip.figures.style import save_figures
-from stickslip.flows.product import flows_dataset
+from stickslip.flows.product import flows_dataset, run_law
 from stickslip.reports.flows import flows_markdown
 from stickslip.storage import read_dataset, start_log, write_dataset, write_text
 
 log = start_log(snakemake.log[0])
 settings = snakemake.params.settings
-law = WallLaw.from_file(snakemake.input.law, curve=settings["curve"])
+law = run_law(snakemake.input.law, settings["curve"])
 flows = flows_dataset(law, settings, source=snakemake.input.law)
 write_dataset(flows, snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/flows.py)")
 # The report and the figures show what flows.nc holds: they are made from the file just written.

@@ -66,6 +66,8 @@ def test_every_shipped_run_resolves_as_before(name):
     # now draws with (issue 11; the snapshot's runs are stream 1, the default where the key is absent).
     assert resolved.pop("max_cpu_hours") == 48 and resolved.pop("simulate") == {"threads": 1}
     assert resolved.pop("stream") == 2
+    # Added after the snapshot: the flows, which only the paper's run (and the flows scan) enables.
+    assert resolved.pop("flows")["enabled"] == (name == "paper")
     # Added after the snapshot too: how many readings the reconciliation reports (bootstraps).
     assert resolved["reconcile"].pop("top") == 10
     if name == "reconcile":

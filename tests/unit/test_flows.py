@@ -316,11 +316,35 @@ def test_bad_flows_config_is_refused_naming_the_key(edit, expected):
     assert expected in str(refused.value)
 
 
-def test_flows_of_a_run_of_several_curves_must_name_the_curve():
-    config = _flows_config(lambda f: None)
-    config["grid"]["mu"] = [0.5, 0.6438]
-    with pytest.raises(ConfigError, match=r"flows\.curve"):
-        check_runs(config, REPO / "config", REPO / "config/schema.yaml")
+def test_the_flows_use_the_curve_named_or_the_first(tmp_path):
+    from stickslip.flows.product import run_law
+
+    path = tmp_path / "wall_law.nc"
+    import xarray as xr
+
+    xr.Dataset(
+        {
+            "velocity": (("curve", "T"), [[0.1, 0.2], [0.3, 0.6]]),
+            "temperature": (("curve", "T"), [[0.01, 0.04], [0.09, 0.36]]),
+            "coulomb_T": ("curve", [1.0, 1.0]),
+            "coulomb_constant": ("curve", [0.2, 0.4]),
+            "yield_T": ("curve", [np.nan, np.nan]),
+            "small_force_velocity_exponent": ("curve", [np.nan, np.nan]),
+            "small_force_beta": ("curve", [np.nan, np.nan]),
+            "constant_estimate": (("curve", "constant"), [[0.1], [0.2]]),
+            "constant_ci_low": (("curve", "constant"), [[0.1], [0.2]]),
+            "constant_ci_high": (("curve", "constant"), [[0.1], [0.2]]),
+            "constant_convention": (("curve", "constant"), [["navier"], ["navier"]]),
+            **{
+                name: ("curve", ["x", "y"]) for name in ("fluctuating", "integrator", "distribution", "distribution_id")
+            },
+            "distribution_spec": ("curve", ["{}", "{}"]),
+            "mu": ("curve", [0.5, 1.0]),
+            "tau": ("curve", [1.0, 1.0]),
+        },
+        coords={"curve": ["mu=0.5", "mu=1.0"], "T": [0.3, 0.6], "constant": ["slip_length"]},
+    ).to_netcdf(path)
+    assert run_law(path).curve == "mu=0.5" and run_law(path, "mu=1.0").curve == "mu=1.0"
 
 
 # --------------------------------------------------------------------------

@@ -18,13 +18,33 @@ from .geometries import GEOMETRIES, REGIMES, chute, plane_shear, vertical_chute
 from .materials import Grains, Rheology
 from .walls import CONDITIONS, Walls
 
-__all__ = ["FIGURES", "flow_products", "flow_setup", "flows_dataset"]
+__all__ = ["FIGURES", "flow_products", "flow_setup", "flows_dataset", "run_law"]
 
 #: The figures of the flows (results/<run>/figures/<name>.{pdf,png}).
 FIGURES = ("flows_profiles", "flows_chute", "flows_navier", "flows_gain")
 
 #: T' of the law and Navier curves in V' space (the Navier figure).
 LAW_T = np.round(np.arange(0.0, 0.99 + 1e-9, 0.01), 10)
+
+
+def run_law(path, curve: str | None = None):
+    """The wall law the flows of a run use: the curve ``curve`` names of its wall_law.nc, or its first curve.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A ``wall_law.nc``.
+    curve : str, optional
+        A curve (as :meth:`stickslip.analysis.wall_law.WallLaw.from_file` takes it); None: the file's first.
+    """
+    from ..analysis.wall_law import WallLaw
+
+    if curve is None:
+        import netCDF4
+
+        with netCDF4.Dataset(path) as nc:
+            curve = str(nc["curve"][0])
+    return WallLaw.from_file(path, curve=curve)
 
 
 def flow_products(run: str) -> list[str]:

@@ -106,10 +106,8 @@ def call_config(config: dict, configfiles=(), config_args=None) -> dict:
     # A --configfile is a user's own run: like a scan, it does not inherit
     # the paper run's comparison (its reconciliation run would come along
     # unasked), unless a file or --config sets it.
-    # Nor its flows, which need a run of one curve.
-    for key in ("compare", "flows"):
-        if configfiles and not any(key in patch for patch in patches):
-            merged.pop(key, None)
+    if configfiles and not any("compare" in patch for patch in patches):
+        merged.pop("compare", None)
     for patch in patches:
         merged = merge_override(merged, patch)
     return merged
@@ -405,12 +403,12 @@ def check_run(config: dict, schema, source) -> RunGrid:
             f"keep {len(used)} of grid.T; the fits need at least 3"
         )
     _check_reconcile(config["reconcile"], grid, origin)
-    _check_flows(config["flows"], grid, origin)
+    _check_flows(config["flows"], origin)
     return grid
 
 
-def _check_flows(settings: dict, grid: RunGrid, origin) -> None:
-    """The flows' values that the schema cannot check (mu_2 above mu_s, angles in the flowing range), and one curve."""
+def _check_flows(settings: dict, origin) -> None:
+    """The flows' values that the schema cannot check: mu_2 above mu_s, angles in the flowing range."""
     if not settings["enabled"]:
         return
     from ..flows.product import flow_setup
@@ -420,11 +418,6 @@ def _check_flows(settings: dict, grid: RunGrid, origin) -> None:
     except ValueError as error:
         key = "flows." + str(error).split(" ", 1)[0].split("[", 1)[0]
         raise ConfigError(f"{origin(key)}: flows.{error}") from None
-    if settings["curve"] is None and grid.curve_dims:
-        raise ConfigError(
-            f"{origin('flows.curve', 'flows.enabled')}: flows.enabled with {', '.join(grid.curve_dims)} varying: "
-            "name the curve whose wall law the flows use (flows.curve), or disable them"
-        )
 
 
 # RunGrid's messages start with its key; the real file depends on the key path after it.
