@@ -76,18 +76,32 @@ def _setting_section(ds, j) -> list:
     ]
 
 
+class _Arrays:
+    """The dataset's variables as numpy arrays, indexed by condition name and position (xarray's .sel costs more)."""
+
+    def __init__(self, ds):
+        self.ds = ds
+        self.conditions = [str(c) for c in ds["condition"].values]
+        self._cache = {}
+
+    def __call__(self, name, condition, *index):
+        if name not in self._cache:
+            self._cache[name] = self.ds[name].values
+        values = self._cache[name]
+        if "condition" in self.ds[name].dims:
+            values = values[self.conditions.index(condition)]
+        return values[index]
+
+
 def _chute_section(ds, j) -> list:
+    v = _Arrays(ds)
     rows, gains, slips = [], [], []
     mu_w = ds["wall_friction"].values[j]
-    for depth in ds["chute_depth"].values:
-        for angle in ds["chute_angle"].values:
-            sel = {"wall_friction": mu_w, "chute_depth": depth, "chute_angle": angle}
-            q = {c: float(ds["chute_flow_rate"].sel({**sel, "condition": c})) for c in ds["condition"].values}
-            slip = {
-                c: float(ds["chute_slip_velocity"].sel({**sel, "condition": c}).values[0])
-                for c in ds["condition"].values
-            }
-            regime = {c: str(ds["chute_regime"].sel({**sel, "condition": c}).values) for c in ds["condition"].values}
+    for a, depth in enumerate(ds["chute_depth"].values):
+        for b, angle in enumerate(ds["chute_angle"].values):
+            q = {c: float(v("chute_flow_rate", c, j, a, b)) for c in v.conditions}
+            slip = {c: float(v("chute_slip_velocity", c, j, a, b, 0)) for c in v.conditions}
+            regime = {c: str(v("chute_regime", c, j, a, b)) for c in v.conditions}
             gain = q["wall_law"] / q["no_slip"]
             if regime["wall_law"] == "flowing":
                 gains.append(gain)
@@ -96,7 +110,7 @@ def _chute_section(ds, j) -> list:
                 [
                     f"{depth * 1e3:g}",
                     f"{angle:g}",
-                    number(float(ds["chute_wall_force"].sel({**sel, "condition": "wall_law"}))),
+                    number(float(v("chute_wall_force", "wall_law", j, a, b))),
                     number(q["no_slip"]),
                     _cell(slip["wall_law"], regime["wall_law"]),
                     _cell(gain, regime["wall_law"]),
@@ -129,17 +143,15 @@ def _chute_section(ds, j) -> list:
 
 
 def _shear_section(ds, j) -> list:
-    mu_w = ds["wall_friction"].values[j]
+    v = _Arrays(ds)
     rows = []
-    for speed in ds["shear_speed"].values:
-        sel = {"wall_friction": mu_w, "shear_speed": speed}
+    for a, speed in enumerate(ds["shear_speed"].values):
         cells = [f"{speed:g}"]
         for c in ("wall_law", "coulomb", "navier"):
-            regime = str(ds["shear_regime"].sel({**sel, "condition": c}).values)
-            slip = float(ds["shear_slip_velocity"].sel({**sel, "condition": c}).values[0])
-            cells.append(_cell(2 * slip / speed, regime))
-        cells.append(number(float(ds["shear_stress_ratio"].sel({**sel, "condition": "wall_law"}))))
-        cells.append(number(float(ds["shear_stress_ratio"].sel({**sel, "condition": "no_slip"}))))
+            regime = str(v("shear_regime", c, j, a))
+            cells.append(_cell(2 * float(v("shear_slip_velocity", c, j, a, 0)) / speed, regime))
+        cells.append(number(float(v("shear_stress_ratio", "wall_law", j, a))))
+        cells.append(number(float(v("shear_stress_ratio", "no_slip", j, a))))
         rows.append(cells)
     limit = float(ds["shear_static_speed"].values[j])
     gap = float(ds["shear_position"].values[-1]) / float(ds.attrs["grains_diameter"])
@@ -178,21 +190,19 @@ def json_value(ds, *keys):
 
 
 def _vertical_section(ds, j) -> list:
-    mu_w = ds["wall_friction"].values[j]
+    v = _Arrays(ds)
     rows = []
     d = float(ds.attrs["grains_diameter"])
-    for sigma in ds["vchute_normal_stress"].values:
-        sel = {"wall_friction": mu_w, "vchute_normal_stress": sigma}
-        q = {c: float(ds["vchute_flow_rate"].sel({**sel, "condition": c})) for c in ds["condition"].values}
-        regime = {c: str(ds["vchute_regime"].sel({**sel, "condition": c}).values) for c in ds["condition"].values}
-        slip = float(ds["vchute_slip_velocity"].sel({**sel, "condition": "wall_law"}).values[0])
+    for a, sigma in enumerate(ds["vchute_normal_stress"].values):
+        q = {c: float(v("vchute_flow_rate", c, j, a)) for c in v.conditions}
+        regime = {c: str(v("vchute_regime", c, j, a)) for c in v.conditions}
         rows.append(
             [
                 f"{sigma:g}",
-                number(float(ds["vchute_stress_ratio"].sel({**sel, "condition": "no_slip"}))),
-                _cell(float(ds["vchute_plug_width"].sel({**sel, "condition": "no_slip"})) / d, regime["no_slip"]),
+                number(float(v("vchute_stress_ratio", "no_slip", j, a))),
+                _cell(float(v("vchute_plug_width", "no_slip", j, a)) / d, regime["no_slip"]),
                 _REGIME_TEXT[regime["no_slip"]],
-                _cell(slip, regime["wall_law"]),
+                _cell(float(v("vchute_slip_velocity", "wall_law", j, a, 0)), regime["wall_law"]),
                 _cell(q["wall_law"] / q["no_slip"], regime["wall_law"])
                 if q["no_slip"] > 0
                 else _REGIME_TEXT[regime["wall_law"]],
@@ -255,18 +265,15 @@ def flows_document(ds) -> list:
 
 
 def _gain_table(ds) -> Table:
+    v = _Arrays(ds)
     a = (ds.sizes["chute_depth"] - 1) // 2
     depth = ds["chute_depth"].values[a]
     rows = []
-    for mu_w in ds["wall_friction"].values:
+    for j, mu_w in enumerate(ds["wall_friction"].values):
         cells = [f"{mu_w:.4g}"]
-        for angle in ds["chute_angle"].values:
-            sel = {"wall_friction": mu_w, "chute_depth": depth, "chute_angle": angle}
-            regime = str(ds["chute_regime"].sel({**sel, "condition": "wall_law"}).values)
-            gain = float(ds["chute_flow_rate"].sel({**sel, "condition": "wall_law"})) / float(
-                ds["chute_flow_rate"].sel({**sel, "condition": "no_slip"})
-            )
-            cells.append(_cell(gain, regime))
+        for b in range(ds.sizes["chute_angle"]):
+            gain = float(v("chute_flow_rate", "wall_law", j, a, b)) / float(v("chute_flow_rate", "no_slip", j, a, b))
+            cells.append(_cell(gain, str(v("chute_regime", "wall_law", j, a, b))))
         rows.append(cells)
     return Table([f"μ_w \\ θ (°), h = {depth * 1e3:g} mm", *(f"{t:g}" for t in ds["chute_angle"].values)], rows)
 

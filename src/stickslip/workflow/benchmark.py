@@ -12,7 +12,8 @@ uniforms the table sampler of stream 2 consumes, about one per force). The
 kernel and the simulation run one replica and :data:`stickslip.simulation.replicas.LANES`
 side by side, as a batch runs a point; the rates count intervals of every
 replica.
-``--families`` times the forces of every family and truncation instead.
+``--families`` times the forces of every family and truncation instead,
+``--flows`` the flows (:mod:`stickslip.workflow.flows_benchmark`).
 
 ``--plan`` times instead ``snakemake -n`` of synthetic scans of 10^3 and 10^4
 points, ``--replan`` the same of such a scan simulated, ``--pipeline`` the
@@ -238,7 +239,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--workflow",
         default=".",
         metavar="DIR",
-        help="the workflow folder for --plan, --replan, --pipeline and --job (default: the current directory)",
+        help="the workflow folder for --plan, --replan, --pipeline, --job and --flows (default: the current directory)",
+    )
+    parser.add_argument(
+        "--flows",
+        action="store_true",
+        help="instead, time one flow solve of each geometry and the paper run's flows job "
+        "(needs results/paper/wall_law.nc in --workflow)",
     )
     parser.add_argument(
         "--families",
@@ -260,6 +267,11 @@ def run(args: argparse.Namespace) -> None:
             pipeline_benchmark.run_pipeline(args.workflow, args.pipeline or ["default", "paper"])
         if args.job:
             pipeline_benchmark.run_job(args.workflow, args.repeat)
+        return
+    if args.flows:
+        from .flows_benchmark import run_flows
+
+        run_flows(args.workflow, args.repeat)
         return
     if args.families:
         rates = measure_families(args.intervals, repeat=args.repeat)
