@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .style import COLORS, new_figure, panel_label, styled
+from .style import COLORS, curve_style, new_figure, panel_label, styled
 
 __all__ = ["flow_figures"]
 
@@ -27,7 +27,7 @@ CONDITION_STYLE = {
     "no_slip": (COLORS[6], "no slip"),
     "coulomb": (COLORS[1], "Coulomb"),
     "wall_law": (COLORS[0], "wall law"),
-    "navier": (COLORS[2], "Navier, λ/d = k/I₀"),
+    "navier": (COLORS[2], "Navier, fitted slip length"),
 }
 STATIC_STYLE = dict(color="0.5", linestyle=(0, (4, 2)))
 #: Coulomb often coincides with no slip: dashed over it, so both show.
@@ -76,7 +76,8 @@ def figure_profiles(ds):
     axes[0].set(xlabel="velocity (m/s)", ylabel="height above the base y/d")
     axes[0].set_title(
         f"chute, θ = {float(chute['chute_angle']):g}°, h = {float(chute['chute_depth']) * 1e3:g} mm, μ_w = {mu_w:.4g}",
-        fontsize=7,
+        loc="right",
+        fontsize=6,
     )
     # A speed where the bulk shears under the law, and the fastest where it does not (drawn apart)
     regimes = ds["shear_regime"].sel(condition="wall_law", **select).values
@@ -93,12 +94,12 @@ def figure_profiles(ds):
             u, ds["shear_position"].values / d, label=f"wall law, U = {speed:g} m/s: bulk static", **STATIC_STYLE
         )
     axes[1].set(xlabel="velocity (m/s)", ylabel="distance from the lower wall y/d")
-    axes[1].set_title(f"plane shear, U = {float(shear['shear_speed']):g} m/s", fontsize=7)
+    axes[1].set_title(f"plane shear, U = {float(shear['shear_speed']):g} m/s", loc="right", fontsize=6)
     e = _middle(ds.sizes["vchute_normal_stress"])
     vertical = {**select, "vchute_normal_stress": ds["vchute_normal_stress"].values[e]}
     _profile(axes[2], ds, "vchute", vertical, ds["vchute_position"].values, across=True)
     axes[2].set(xlabel="distance from the centre line x/d", ylabel="velocity, downwards (m/s)")
-    axes[2].set_title(f"vertical chute, σ_w = {float(vertical['vchute_normal_stress']):g} Pa", fontsize=7)
+    axes[2].set_title(f"vertical chute, σ_w = {float(vertical['vchute_normal_stress']):g} Pa", loc="right", fontsize=6)
     for i, ax in enumerate(axes):
         panel_label(ax, i)
         ax.legend(loc="upper left", fontsize=5)
@@ -131,7 +132,9 @@ def figure_chute(ds):
         axes[0].plot([], [], color="0.3", linestyle=dashes[a % 4], label=f"h = {depth * 1e3:g} mm")
     axes[0].legend(fontsize=5, ncol=2, loc="upper left")
     axes[1].set_ylim(bottom=0)
-    axes[0].set_title(f"μ_w = {float(ds['wall_friction'].values[j]):.4g}; gaps: no steady state", fontsize=7)
+    axes[0].set_title(
+        f"μ_w = {float(ds['wall_friction'].values[j]):.4g}; gaps: no steady state", loc="right", fontsize=6
+    )
     for i, ax in enumerate(axes):
         panel_label(ax, i)
     return fig
@@ -175,20 +178,17 @@ def figure_gain(ds):
     a = _middle(ds.sizes["chute_depth"])
     depth = float(ds["chute_depth"].values[a])
     for j, mu_w in enumerate(ds["wall_friction"].values):
-        colour = COLORS[j % len(COLORS)]
-        axes[0].plot(theta, gain[j, a], color=colour, marker="o", markersize=2, label=f"μ_w = {mu_w:.4g}")
-    axes[0].set(
-        xlabel="inclination θ (degrees)",
-        ylabel="q(wall law)/q(no slip)",
-        yscale="log",
-        title=f"chute, h = {depth * 1e3:g} mm (gaps: the law has no steady state)",
-    )
+        colour, marker = curve_style(j)
+        axes[0].plot(theta, gain[j, a], color=colour, marker=marker, markersize=2, label=f"μ_w = {mu_w:.4g}")
+    axes[0].set(xlabel="inclination θ (degrees)", ylabel="q(wall law)/q(no slip)", yscale="log")
+    axes[0].set_title(f"chute, h = {depth * 1e3:g} mm; gaps: the law has no steady state", loc="right", fontsize=6)
     axes[0].legend(fontsize=6)
     if several:
         mu = ds["wall_friction"].values
         mesh = axes[1].pcolormesh(theta, mu, np.log10(gain[:, a]), shading="nearest", cmap="viridis")
         fig.colorbar(mesh, ax=axes[1], label="log₁₀ q(wall law)/q(no slip)")
-        axes[1].set(xlabel="inclination θ (degrees)", ylabel="wall friction μ_w", title="blank: no steady state")
+        axes[1].set(xlabel="inclination θ (degrees)", ylabel="wall friction μ_w")
+        axes[1].set_title("blank: no steady state", loc="right", fontsize=6)
     for i, ax in enumerate(axes):
         panel_label(ax, i)
     return fig
