@@ -95,11 +95,12 @@ def figure_profiles(ds):
         )
     axes[1].set(xlabel="velocity (m/s)", ylabel="distance from the lower wall y/d")
     axes[1].set_title(f"plane shear, U = {float(shear['shear_speed']):g} m/s", loc="right", fontsize=6)
-    e = _middle(ds.sizes["vchute_normal_stress"])
-    vertical = {**select, "vchute_normal_stress": ds["vchute_normal_stress"].values[e]}
+    e = _middle(ds.sizes["vchute_case"])
+    vertical = {**select, "vchute_case": e}
     _profile(axes[2], ds, "vchute", vertical, ds["vchute_position"].values, across=True)
     axes[2].set(xlabel="distance from the centre line x/d", ylabel="velocity, downwards (m/s)")
-    axes[2].set_title(f"vertical chute, σ_w = {float(vertical['vchute_normal_stress']):g} Pa", loc="right", fontsize=6)
+    sigma_w = float(ds["vchute_normal_stress"].values[e])
+    axes[2].set_title(f"vertical chute, σ_w = {sigma_w:g} Pa", loc="right", fontsize=6)
     for i, ax in enumerate(axes):
         panel_label(ax, i)
         ax.legend(loc="upper left", fontsize=5)

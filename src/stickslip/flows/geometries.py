@@ -25,8 +25,8 @@ Vertical chute (:func:`vertical_chute`)
     the user (the saturated stress of a tall silo, which Janssen's argument
     makes uniform far below the top). The weight phi rho_s g is carried by the
     shear stress, linear across the gap, tau(x) = phi rho_s g x from the
-    centre line, so the stress ratio is a |x| with a = phi rho_s g/sigma_w: a
-    plug where a |x| < mu_s (half-width mu_s/a), shear bands from there to
+    centre line, so the stress ratio is a abs(x) with a = phi rho_s g/sigma_w: a
+    plug where a abs(x) < mu_s (half-width mu_s/a), shear bands from there to
     the walls, where the ratio is a W/2, and slip at the walls. The bands'
     velocity is the integral of I(a x) in closed form (:func:`band_integrals`).
 
@@ -34,7 +34,7 @@ Where the law applies
 ---------------------
 The wall law's slip comes from the fluctuations of the forces on the wall
 particles, which need a flowing bulk. Where the bulk is static
-(|tau/sigma| <= mu_s everywhere) and a wall still slips, the solution is a
+(abs(tau/sigma) <= mu_s everywhere) and a wall still slips, the solution is a
 plug sliding on its walls, outside what the law was derived for: it is
 computed (the law's value), and flagged ``bulk_static`` so that a product
 never shows it as a flow (:data:`REGIMES`).
@@ -61,14 +61,14 @@ GEOMETRIES = {
 
 #: What a solution is, by name.
 REGIMES = {
-    "flowing": "the bulk shears (|tau/sigma| > mu_s somewhere) and the wall condition holds as derived",
+    "flowing": "the bulk shears (abs(tau/sigma) > mu_s somewhere) and the wall condition holds as derived",
     "bulk_static": (
-        "the bulk is static (|tau/sigma| <= mu_s everywhere) and slides on its walls as a plug: the wall "
+        "the bulk is static (abs(tau/sigma) <= mu_s everywhere) and slides on its walls as a plug: the wall "
         "condition's value, outside the flowing bulk the wall law was derived for"
     ),
     "at_rest": "nothing moves: the bulk is static and the walls hold it",
     "no_steady_state": "no steady flow: the wall slides without bound (Coulomb, or T' at the law's Coulomb limit) "
-    "or the bulk cannot carry the stress (|tau/sigma| >= mu_2); values NaN",
+    "or the bulk cannot carry the stress (abs(tau/sigma) >= mu_2); values NaN",
 }
 
 
@@ -91,11 +91,11 @@ class Flow:
     flow_rate : float
         Volume flux per unit width of the flow (solid and voids), m^2/s.
     stress_ratio : float
-        |tau_w/sigma_w| at the wall(s).
+        abs(tau_w/sigma_w) at the wall(s).
     wall_force : float
-        The wall law's T' = |tau_w/sigma_w|/mu_w there.
+        The wall law's T' = abs(tau_w/sigma_w)/mu_w there.
     plug_width : float
-        Width of the region where |tau/sigma| <= mu_s, m (vertical chute; 0 elsewhere
+        Width of the region where abs(tau/sigma) <= mu_s, m (vertical chute; 0 elsewhere
         unless the whole bulk is static).
     """
 
@@ -315,7 +315,7 @@ def vertical_chute(normal_stress: float, width: float, condition: str, walls: Wa
     W = checked_positive("width", width)
     _condition(condition)
     x = np.linspace(-W / 2, W / 2, _points(points))
-    a = grains.bulk_density * grains.gravity / sigma  # the stress ratio is a |x|
+    a = grains.bulk_density * grains.gravity / sigma  # the stress ratio is a abs(x)
     ratio = a * W / 2
     if ratio >= rheology.mu_2:
         return _none("vertical_chute", condition, x, 2, ratio, walls)

@@ -155,7 +155,8 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
     xarray.Dataset
         Dims ``condition`` (:data:`CONDITIONS`), ``wall_friction`` (mu_w),
         ``chute_depth``, ``chute_angle``, ``chute_point``, ``shear_speed``,
-        ``shear_point``, ``vchute_normal_stress``, ``vchute_point``, ``wall``
+        ``shear_point``, ``vchute_case`` (labelled by the coordinate
+        ``vchute_normal_stress``), ``vchute_point``, ``wall``
         (the two walls) and ``law_T``. Per geometry (prefix ``chute_``,
         ``shear_``, ``vchute_``): ``velocity`` (the profile), ``slip_velocity``,
         ``flow_rate``, ``regime`` (names of :data:`REGIMES`), ``stress_ratio``,
@@ -181,7 +182,8 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
     dims = {
         "chute": ("condition", "wall_friction", "chute_depth", "chute_angle"),
         "shear": ("condition", "wall_friction", "shear_speed"),
-        "vchute": ("condition", "wall_friction", "vchute_normal_stress"),
+        # A case index with sigma_w beside it: a pressure as a dimension would read as a vertical axis in CF.
+        "vchute": ("condition", "wall_friction", "vchute_case"),
     }
     head = (len(conditions), len(frictions))
     arrays = {}
@@ -269,8 +271,8 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
             ms,
         )
         put(f"{g}_flow_rate", d, a["rate"], f"{title}: volume flow rate per unit width", "m2 s-1")
-        put(f"{g}_stress_ratio", d, a["ratio"], f"{title}: stress ratio |tau_w/sigma_w| at the wall", one)
-        put(f"{g}_wall_force", d, a["force"], f"{title}: the wall law's T' = |tau_w/sigma_w|/mu_w at the wall", one)
+        put(f"{g}_stress_ratio", d, a["ratio"], f"{title}: stress ratio abs(tau_w/sigma_w) at the wall", one)
+        put(f"{g}_wall_force", d, a["force"], f"{title}: the wall law's T' = abs(tau_w/sigma_w)/mu_w at the wall", one)
         dv[f"{g}_regime"] = (
             d,
             a["regime"].astype(str),
@@ -280,7 +282,7 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         "vchute_plug_width",
         dims["vchute"],
         arrays["vchute"]["plug"],
-        "vertical chute: width of the plug, where |tau/sigma| <= mu_s",
+        "vertical chute: width of the plug, where abs(tau/sigma) <= mu_s",
         m,
     )
     put(
@@ -342,7 +344,9 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         "shear_point": ("shear_point", np.arange(n), {"long_name": "plane shear: profile point", "units": one}),
         "shear_position": ("shear_point", position["shear"],
                            {"long_name": "plane shear: distance from the lower wall (at rest) y", "units": m}),
-        "vchute_normal_stress": ("vchute_normal_stress", np.array(stresses, dtype=float),
+        "vchute_case": ("vchute_case", np.arange(len(stresses)),
+                        {"long_name": "vertical chute: case (one normal stress each)", "units": "1"}),
+        "vchute_normal_stress": ("vchute_case", np.array(stresses, dtype=float),
                                  {"long_name": "vertical chute: normal stress sigma_w, uniform across the gap",
                                   "units": "Pa"}),
         "vchute_point": ("vchute_point", np.arange(n), {"long_name": "vertical chute: profile point", "units": one}),

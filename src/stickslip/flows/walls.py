@@ -1,7 +1,7 @@
 """The four wall conditions a flow is solved with, as slip velocities in SI units.
 
 * ``no_slip``: the grains at the wall move with it.
-* ``coulomb``: the wall holds while |tau_w/sigma_w| < mu_w, and slides at
+* ``coulomb``: the wall holds while abs(tau_w/sigma_w) < mu_w, and slides at
   tau_w = mu_w sigma_w otherwise, at whatever speed the flow leaves it.
 * ``wall_law``: the simulated law of the run (:class:`stickslip.analysis.wall_law.WallLaw`),
   rescaled to the wall's friction mu_w by the exact scaling (:meth:`WallLaw.at`):
@@ -25,7 +25,7 @@ __all__ = ["CONDITIONS", "Walls"]
 #: The wall conditions, with what each says.
 CONDITIONS = {
     "no_slip": "no slip: the grains at the wall move with it",
-    "coulomb": "Coulomb: the wall holds while |tau_w/sigma_w| < mu_w, else it slides at tau_w = mu_w sigma_w",
+    "coulomb": "Coulomb: the wall holds while abs(tau_w/sigma_w) < mu_w, else it slides at tau_w = mu_w sigma_w",
     "wall_law": "the simulated wall law V'(T') of the run, at the wall's mu_w by the exact mu tau scaling",
     "navier": "Navier slip V = lambda gamma_dot with the law's fitted slip length, lambda/d = k/I_0 (paper's I)",
 }
@@ -63,11 +63,11 @@ class Walls:
         self.slip_length = grains.navier_slip_length(k, rheology.I_0)
 
     def rescaled_force(self, stress_ratio):
-        """T' = tau_w/(mu_w sigma_w) at wall stress ratios |tau_w/sigma_w|."""
+        """T' = tau_w/(mu_w sigma_w) at wall stress ratios abs(tau_w/sigma_w)."""
         return np.asarray(stress_ratio, dtype=float) / self.friction
 
     def slides(self, stress_ratio) -> bool:
-        """Whether a Coulomb wall slides at this stress ratio (|tau_w/sigma_w| >= mu_w)."""
+        """Whether a Coulomb wall slides at this stress ratio (abs(tau_w/sigma_w) >= mu_w)."""
         return bool(stress_ratio >= self.friction)
 
     def law_holds(self, stress_ratio) -> bool:
