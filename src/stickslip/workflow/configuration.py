@@ -39,7 +39,8 @@ BASE = "config.yaml"
 
 #: Keys of the base config a scan does not inherit: a scan is a run of its
 #: own (``name`` defaults to the scan file's name, ``description`` to ""),
-#: and what the paper run's comparison names is the paper run's business.
+#: and what the paper run's comparison names is the paper run's business, as
+#: are its flows (config/scans/flows.yaml is the scan of them).
 NOT_INHERITED = ("name", "description", "compare", "flows")
 
 #: Values that merge as one: a distribution spec is replaced whole by a scan's
