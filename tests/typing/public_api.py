@@ -34,5 +34,5 @@ def _wall_law() -> None:
     law = stickslip.WallLaw.from_file("results/paper/wall_law.nc")
     assert_type(law, stickslip.WallLaw)
     assert_type(law.mu, float)
-    assert_type(law.region([0.1, 0.5]), np.ndarray)
+    assert_type(law.region([0.1, 0.5]), np.ndarray | str)
     assert_type(stickslip.__version__, str)

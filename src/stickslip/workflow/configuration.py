@@ -39,8 +39,9 @@ BASE = "config.yaml"
 
 #: Keys of the base config a scan does not inherit: a scan is a run of its
 #: own (``name`` defaults to the scan file's name, ``description`` to ""),
-#: and what the paper run's comparison names is the paper run's business.
-NOT_INHERITED = ("name", "description", "compare")
+#: and what the paper run's comparison names is the paper run's business, as
+#: are its flows (config/scans/flows.yaml is the scan of them).
+NOT_INHERITED = ("name", "description", "compare", "flows")
 
 #: Values that merge as one: a distribution spec is replaced whole by a scan's
 #: spec under the same label (a family's parameters mean nothing to another).
@@ -403,7 +404,21 @@ def check_run(config: dict, schema, source) -> RunGrid:
             f"keep {len(used)} of grid.T; the fits need at least 3"
         )
     _check_reconcile(config["reconcile"], grid, origin)
+    _check_flows(config["flows"], origin)
     return grid
+
+
+def _check_flows(settings: dict, origin) -> None:
+    """The flows' values that the schema cannot check: mu_2 above mu_s, angles in the flowing range."""
+    if not settings["enabled"]:
+        return
+    from ..flows.product import flow_setup
+
+    try:
+        flow_setup(settings)
+    except ValueError as error:
+        key = "flows." + str(error).split(" ", 1)[0].split("[", 1)[0]
+        raise ConfigError(f"{origin(key)}: flows.{error}") from None
 
 
 # RunGrid's messages start with its key; the real file depends on the key path after it.
