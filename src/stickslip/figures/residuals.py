@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..model import laws
-from .style import PANEL_HEIGHT, SMALL_FONT_SIZE, as_array, curve_style, new_figure, panel_label, styled
+from .style import PANEL_HEIGHT, SMALL_FONT_SIZE, as_array, curve_style, legend_above, new_figure, panel_label, styled
 
 
 def _residual_panel(ax, T, data, se, model, *, color, marker, label, T_range):
@@ -77,7 +77,7 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         symmetric-log axis (residuals run from O(1) to hundreds), dotted lines
         at +-2, hollow markers outside the fitted window.
     """
-    fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + 0.3, sharex=True)
+    fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + 0.3 + 0.3 * len(curves), sharex=True)
     for index, curve in enumerate(curves):
         color, marker = curve_style(index)
         T, V, theta = as_array(curve["T"]), as_array(curve["V"]), as_array(curve["theta"])
@@ -111,7 +111,8 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
     for ax, quantity in ((ax_v, r"\langle V'\rangle"), (ax_theta, r"\theta'")):
         _residual_axis(ax)
         ax.set_ylabel(rf"$({quantity}_{{\rm fit}} - {quantity})/{{\rm SE}}$")
-        ax.legend(loc="best", fontsize=SMALL_FONT_SIZE)
+        # Above the panel: inside, the residuals (from -100 to 100 SE) and the zero line leave no free corner.
+        legend_above(ax, inset=0.08, fontsize=SMALL_FONT_SIZE)
     ax_theta.set_xlabel(r"$T'$")
     panel_label(ax_v, 0)
     panel_label(ax_theta, 1)
@@ -129,7 +130,7 @@ def figure_residuals_boundary_conditions(curve: dict) -> Figure:
         plus ``navier`` and ``navier_fixed`` (``slip_length``, ``T_yield``),
         ``T_range`` and ``goodness``.
     """
-    fig, (ax,) = new_figure(1, height=PANEL_HEIGHT + 0.4)
+    fig, (ax,) = new_figure(1, height=PANEL_HEIGHT + 0.7)
     T, V, V_se = as_array(curve["T"]), as_array(curve["V"]), as_array(curve["V_se"])
     for index, (key, convention, name) in enumerate(
         (
@@ -157,5 +158,5 @@ def figure_residuals_boundary_conditions(curve: dict) -> Figure:
     _residual_axis(ax)
     ax.set_xlabel(r"$T'$")
     ax.set_ylabel(r"$(V'_{\rm Navier} - V')/{\rm SE}$")
-    ax.legend(loc="best", fontsize=SMALL_FONT_SIZE)
+    legend_above(ax, fontsize=SMALL_FONT_SIZE)
     return fig

@@ -13,6 +13,7 @@ import textwrap
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
 from ..model import laws
@@ -352,7 +353,8 @@ def figure_reconcile(ds) -> Figure:
         Six panels sharing the rank axis: alpha, beta, c1, c2, lambda/d (estimate
         and 95 % interval at the best mu; filled where it rounds to the
         paper's value, with the paper's rounding band shaded) and the best mu
-        with the range where the best count holds.
+        with the range where the best count holds. A legend above the panels
+        names each colour, band and line.
     """
     rank = ds["reading"].values
     fig = Figure(figsize=(2 * COLUMN_WIDTH, 6 * 1.35), layout="constrained")
@@ -384,4 +386,23 @@ def figure_reconcile(ds) -> Figure:
     ax.set_ylabel(r"best $\mu$")
     ax.set_xlabel("reading, ranked (count of constants rounding to the paper's, then distance)")
     ax.tick_params(labelsize=SMALL_FONT_SIZE, direction="in")
+    fig.legend(*_reconcile_legend(), loc="outside upper center", ncol=2, fontsize=SMALL_FONT_SIZE)
     return fig
+
+
+def _reconcile_legend() -> tuple[list, list[str]]:
+    """Handles and labels of :func:`figure_reconcile`'s marks, in the order a reader meets them."""
+    marker = dict(marker="o", linestyle="none", markersize=3.5)
+    entries = [
+        (Line2D([], [], color="C3", **marker), "estimate at the best μ, rounds to the paper's value"),
+        (
+            Line2D([], [], color="C0", markerfacecolor="white", markeredgewidth=0.5, **marker),
+            "estimate at the best μ, does not round to it",
+        ),
+        (Line2D([], [], color="0.6", linewidth=0.8, marker="|", markersize=6), "95 % bootstrap interval (top readings)"),
+        (Line2D([], [], color="0.4", linewidth=0.6), "the paper's printed value"),
+        (Patch(facecolor="0.85", edgecolor="none"), "± half its last printed digit"),
+        (Line2D([], [], color="C2", **marker), "bottom: the reading's best μ"),
+        (Line2D([], [], color="0.6", linewidth=0.8), "bottom: the μ range where its best count holds"),
+    ]
+    return [handle for handle, _ in entries], [label for _, label in entries]

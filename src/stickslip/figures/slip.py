@@ -24,6 +24,7 @@ from .style import (
     as_array,
     curve_style,
     error_bars,
+    legend_above,
     loggable,
     new_figure,
     optional_array,
@@ -34,10 +35,12 @@ from .style import (
 
 # -- figure 3 -----------------------------------------------------------------
 
-#: Most curves whose legend fits inside the top panel of figure 3, and the
-#: height (in) of a legend row above the panels when there are more.
-_LEGEND_INSIDE_MAX = 5
+#: Height (in) of a legend row above the panels.
 _LEGEND_ROW_HEIGHT = 0.15
+
+#: What "paper" means in the legends: the paper's figures' data are not in the
+#: manuscript, so what is drawn of it is its fitted laws with the constants it prints.
+PAPER_LAWS_LABEL = "paper's fitted laws at its printed constants"
 
 #: T' grid of the fitted lines; stops short of 1, where eq. (1) diverges.
 _T_GRID = np.linspace(0.0, 0.998, 1000)
@@ -78,12 +81,13 @@ def figure_velocity_temperature(
         The paper's laws (``paper_laws``) are the grey dashed lines, whose
         ``gid`` is "paper"; moved from ``paper_mu``, the dash-dotted ones, whose
         ``gid`` is "paper-best-mu" (one pair per distinct mu of the curves).
-        Non-positive points are left out of log axes. With more than five
-        curves the legend goes above the panels (the figure grows to hold it).
+        Non-positive points are left out of log axes. The legend is above
+        the panels (the figure grows to hold it), where it hides no data.
     """
-    # Past a few curves a legend inside the panel hides the data: it goes above the panels instead.
-    legend_outside = len(curves) > _LEGEND_INSIDE_MAX
-    extra = _LEGEND_ROW_HEIGHT * (len(curves) + 1) if legend_outside else 0.0
+    # Above the panels, where it hides no data: inside, the curves leave no
+    # free corner (they rise across the whole panel on a log axis).
+    rows = len(curves) + 2 + (3 if paper_laws else 0) + (3 if paper_mu is not None else 0)
+    extra = _LEGEND_ROW_HEIGHT * rows
     fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + extra)
     v_low, v_high = [], []
     for index, curve in enumerate(curves):
@@ -108,17 +112,13 @@ def figure_velocity_temperature(
     if paper_laws:
         handles.append(Line2D([], [], **PAPER_STYLE))
         labels.append(
-            f"paper, eqs. (1) and (2):\n{_equals('alpha', paper_value('alpha'))}, {_equals('c1', paper_value('c1'))}, "
-            f"{_equals('c2', paper_value('c2'))}, {_equals('beta', paper_value('beta'))}"
+            f"{PAPER_LAWS_LABEL}, eqs. (1) and (2):\n{_equals('alpha', paper_value('alpha'))}, "
+            f"{_equals('c1', paper_value('c1'))}, {_equals('c2', paper_value('c2'))}, {_equals('beta', paper_value('beta'))}"
         )
         if paper_mu is not None:
             handles.append(Line2D([], [], **PAPER_AT_BEST_MU_STYLE))
             labels.append(_paper_at_best_mu_label(curves, paper_mu, ("c1", "c2")))
-    if legend_outside:
-        fig.legend(handles, labels, loc="outside upper center", ncol=1)
-    else:
-        # On a log axis the data rise from the lower left; on a linear one they hug the bottom until T' ~ 0.8.
-        ax_v.legend(handles, labels, loc="lower right" if log_velocity else "upper left")
+    fig.legend(handles, labels, loc="outside upper center", ncol=1)
     panel_label(ax_v, 0)
     panel_label(ax_theta, 1)
     return fig
@@ -171,7 +171,7 @@ def _paper_at_best_mu_label(curves: list[dict], paper_mu: float, names) -> str:
         where = rf"this run's $\mu = {mus[0]:.3g}$:" + "\n" + ", ".join(_equals(n, moved[n]) for n in names)
     else:
         where = r"each curve's $\mu$"
-    return rf"paper, read at the best reading's $\mu = {paper_mu:.3g}$" + "\n" + f"and moved to {where}"
+    return rf"paper's laws read at the best reading's $\mu = {paper_mu:.3g}$" + "\n" + f"and moved to {where}"
 
 
 def _paper_laws_velocity_temperature(ax_v, ax_theta, curves: list[dict], values: dict, style: dict) -> None:
@@ -259,7 +259,8 @@ def figure_boundary_conditions(
         Linear axes, T' in [0, 1.05]. When mu_2/mu = 1 the mu(I) and modified
         Navier curves coincide; the modified one is drawn dashed on top.
     """
-    fig, (ax,) = new_figure(1, height=2.8)
+    # The legend goes above the panel (its rows make the figure taller): inside, it would hide the curves.
+    fig, (ax,) = new_figure(1, height=2.8 + _LEGEND_ROW_HEIGHT * (16 if paper_mu is not None else 13))
     # Dense enough that the last point before an asymptote is far above V_max.
     T = np.linspace(0.0, 1.05, 4201)
 
@@ -327,13 +328,13 @@ def figure_boundary_conditions(
             below,
             laws.velocity_force_law(below, paper_value("alpha"), paper_value("c1")),
             **PAPER_STYLE,
-            label=f"paper, eq. (1): {_equals('alpha', paper_value('alpha'))}, {_equals('c1', paper_value('c1'))}",
+            label=f"{PAPER_LAWS_LABEL}:\neq. (1), {_equals('alpha', paper_value('alpha'))}, {_equals('c1', paper_value('c1'))}",
         )
         ax.plot(
             below,
             finite(laws.velocity_navier_modified(below, paper_value("slip_length"), mu_s_ratio)),
             **(PAPER_STYLE | {"linestyle": (0, (1, 1.5))}),
-            label=f"paper, modified Navier: {_equals('slip_length', paper_value('slip_length'))}, "
+            label=f"paper's modified Navier, {_equals('slip_length', paper_value('slip_length'))}, "
             f"{_equals('T_yield', mu_s_ratio)}",
         )
         if paper_mu is not None:
@@ -355,5 +356,5 @@ def figure_boundary_conditions(
     ax.set_ylim(-0.03 * V_max, V_max)
     ax.set_xlabel(r"$T'$")
     ax.set_ylabel(r"$\langle V'\rangle$")
-    ax.legend(loc="upper left", handlelength=2.2)
+    legend_above(ax, handlelength=2.2)
     return fig

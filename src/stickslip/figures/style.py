@@ -112,6 +112,35 @@ def new_figure(n_rows: int = 1, *, height: float | None = None, sharex: bool = F
     return fig, list(axes)
 
 
+def legend_above(ax, handles=None, labels=None, *, inset: float = 0.0, **kwargs):
+    """A legend of ``ax`` just above its top spine, where it hides no data.
+
+    Constrained layout counts an axes' legend as part of the axes, so it makes
+    room for it above the panel. ``inset`` (axes fraction) starts it to the
+    right of the panel's label (:func:`panel_label`), which sits on the same
+    line at the left.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The panel.
+    handles, labels : list, optional
+        As for ``Axes.legend``; by default the panel's labelled artists.
+    inset : float
+        Left edge of the legend, in axes fraction.
+    **kwargs
+        Further ``Axes.legend`` arguments (``ncol``, ``handlelength`` ...).
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+    """
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    options = dict(loc="lower left", bbox_to_anchor=(inset, 1.0), borderaxespad=0.2) | kwargs
+    return ax.legend(handles, labels, **options)
+
+
 def panel_label(ax, index: int) -> None:
     ax.set_title(f"({'abcdefghijklmnopqrstuvwxyz'[index]})", loc="left", fontsize=FONT_SIZE, pad=3)
 
