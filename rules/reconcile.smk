@@ -12,6 +12,13 @@ rule reconcile:
         stamp=config_stamp("reconcile"),
     output:
         markdown="results/{run}/reconcile.md",
+        # reconcile.md as a page of the HTML report (snakemake --report).
+        html=report(
+            "results/{run}/reconcile.html",
+            caption="../report/reconcile.rst",
+            category="{run}",
+            subcategory="reconciliation",
+        ),
         json="results/{run}/reconcile.json",
         csv="results/{run}/reconcile.csv",
         netcdf="results/{run}/reconcile.nc",

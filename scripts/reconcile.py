@@ -3,7 +3,7 @@
 from stickslip import provenance
 from stickslip.analysis.reconciliation import reconcile_run, run_curves
 from stickslip.analysis.reconciliation_product import readings_csv, readings_dataset
-from stickslip.reports.reconciliation import reconcile_report
+from stickslip.reports.reconciliation import reconcile_html, reconcile_report
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
 
 log = start_log(snakemake.log[0])
@@ -17,6 +17,7 @@ result = reconcile_run(
 log.info("best reading: %s", result["headline"]["best"])
 write_json(result["summary"] | {"provenance": provenance.attributes()}, snakemake.output.json)
 write_text(reconcile_report(result), snakemake.output.markdown)
+write_text(reconcile_html(result), snakemake.output.html)
 write_text(readings_csv(result["ranked"]), snakemake.output.csv)
 readings = readings_dataset(result["ranked"], run=snakemake.wildcards.run, settings=result["settings"])
 readings.attrs.update(provenance.attributes())

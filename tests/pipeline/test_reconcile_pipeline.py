@@ -92,5 +92,10 @@ def test_reconciliation_products_rank_every_reading(tmp_path):
     text = (out / "reconcile.md").read_text()
     assert "## How the ranking is computed" in text and "## Per constant" in text
     assert "## Which choices matter" in text
+    # The same report as a page of the HTML report (snakemake --report), its sections as headings.
+    page = (out / "reconcile.html").read_text()
+    assert page.startswith("<!DOCTYPE html>")
+    for section in ("How the ranking is computed", "Per constant", "Which choices matter"):
+        assert f">{section}</h2>" in page
     for name in ("reconcile_constants.pdf", "reconcile_constants.png"):
         assert (out / "figures" / name).stat().st_size > 0

@@ -267,3 +267,18 @@ def reconcile_report(result: dict) -> str:
         groups=result["groups"],
         choices=result["choices"],
     )
+
+
+def reconcile_html(result: dict) -> str:
+    """The same report as :func:`reconcile_report`, as a small standalone HTML page (for the Snakemake report)."""
+    document = reconcile_document(
+        result["ranked"],
+        result["verdicts"],
+        result["headline"],
+        result["settings"],
+        result["precision"],
+        n_reported=result["n_reported"],
+        groups=result["groups"],
+        choices=result["choices"],
+    )
+    return render.html(document, "Reconciliation with the paper")
