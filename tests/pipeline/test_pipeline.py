@@ -201,3 +201,16 @@ def test_a_run_interrupted_mid_batch_resumes_bit_identical_and_leaves_no_half_wr
     with xr.open_dataset(slow_run / target) as a, xr.open_dataset(killed / target) as b:
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values)
+
+
+def test_the_readme_image_step_copies_what_the_pipeline_draws(tiny_run, tmp_path):
+    # scripts/readme_image.py on the tiny run: the record's numbers, redrawn,
+    # give the run's PNG byte for byte, so a record made from the paper run
+    # describes the paper run's figure 3 (tests/unit/test_readme_image.py).
+    from stickslip.figures import readme
+
+    image, kept = readme.write_readme_image(tiny_run / "results/test", tmp_path)
+    assert image.read_bytes() == (tiny_run / "results/test/figures/fig3_velocity_temperature.png").read_bytes()
+    record = json.loads(kept.read_text())
+    assert readme.content_digest(readme.draw(record["inputs"])) == record["content_sha256"]
+    assert [curve["T"] for curve in record["inputs"]["curves"]] == [[0.2, 0.4, 0.6, 0.8]]

@@ -1,0 +1,46 @@
+"""The README's image is what the pipeline draws now: its record's numbers, redrawn by the current code, give it."""
+
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import pytest
+from runs import REPO
+
+from stickslip.figures import readme, style
+
+STATIC = REPO / "docs/_static"
+
+
+@pytest.fixture(scope="module")
+def record():
+    return json.loads((STATIC / readme.RECORD_NAME).read_text())
+
+
+def test_the_readme_shows_the_image_the_record_describes():
+    assert f"docs/_static/{readme.IMAGE_NAME}" in (REPO / "README.md").read_text()
+    assert (STATIC / readme.IMAGE_NAME).read_bytes().startswith(b"\x89PNG")
+
+
+def test_the_current_code_draws_what_the_committed_image_holds(record):
+    # A change of figure 3 (a curve added or gone, a label, a style) changes
+    # the digest: remake the image (docs/guide/development.md).
+    assert record["figure"] == readme.FIGURE
+    assert readme.content_digest(readme.draw(record["inputs"])) == record["content_sha256"]
+
+
+def test_under_the_same_matplotlib_the_committed_png_is_the_redrawn_one(record, tmp_path):
+    if record["matplotlib"] != matplotlib.__version__:
+        pytest.skip(f"drawn by matplotlib {record['matplotlib']}, here {matplotlib.__version__}: the digest checks")
+    _, png = style.save_figure(readme.draw(record["inputs"]), tmp_path / readme.FIGURE)
+    assert png.read_bytes() == (STATIC / readme.IMAGE_NAME).read_bytes()
+
+
+def test_the_digest_sees_a_missing_curve(record):
+    # The stale image the README once had: the dash-dotted curve (the paper's
+    # laws at the best reading's mu) missing.
+    assert record["inputs"]["paper_mu"] is not None
+    without = record["inputs"] | {"paper_mu": None}
+    assert readme.content_digest(readme.draw(without)) != record["content_sha256"]
