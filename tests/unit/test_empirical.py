@@ -265,3 +265,24 @@ def test_the_config_pins_the_data_to_its_content(tmp_path, samples_file):
         match=re.escape(f"run.yaml: grid.distribution.data.file = {str(samples_file)!r}: all 200 samples equal 1"),
     ):
         check_run(copy.deepcopy(config), REPO / "config/schema.yaml", "run.yaml")
+
+
+def test_the_figure_shows_the_data_as_a_histogram_of_its_own_counts(samples_file, data):
+    # The forces figure draws the data behind the law on bars of sqrt(K) of its
+    # K quantile bins: each bar's probability is the fraction of the data in it,
+    # to the one sample each of its two edges (numpy's linear quantile, between
+    # two samples) may leave on either side.
+    from stickslip.products.datasets import data_histogram, tabulate_distribution
+
+    d = make_distribution(_spec(samples_file))
+    edges, density = data_histogram(d)
+    K = N_DATA // 10
+    assert density.size == math.ceil(K / round(math.sqrt(K)))
+    counts, _ = np.histogram(data / data.mean(), bins=edges)
+    np.testing.assert_allclose(density * np.diff(edges), counts / N_DATA, rtol=0, atol=2.0 / N_DATA + 1e-12)
+    assert counts.sum() >= N_DATA - 1
+    table = tabulate_distribution(d, label="data", sample_size=1000, bins=10, f_max=5.0, seed=0)
+    assert table.attrs["data_bins"] == density.size
+    assert table["data_bin"].attrs["bounds"] == "data_bin_bounds"
+    # An analytic law has no data, and a histogram the user gave is its own data.
+    assert data_histogram(make_distribution({"family": "mueth"})) is None

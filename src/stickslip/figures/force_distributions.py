@@ -13,13 +13,13 @@ from matplotlib.lines import Line2D
 from .style import as_array, curve_style, loggable, new_figure, panel_label, styled
 
 
-def _steps(ax, table, values, **kw):
-    """``values`` over the bins of ``table`` as a step outline.
+def _steps(ax, table, values, bounds="bin_bounds", **kw):
+    """``values`` over the bins of ``table`` (edges in its variable ``bounds``) as a step outline.
 
     Drawn as a plain line rather than with ``stairs`` so that NaN values (and
     gaps between bins) break the outline instead of dropping to the axis.
     """
-    low, high = np.asarray(table["bin_bounds"].values, dtype=float).T
+    low, high = np.asarray(table[bounds].values, dtype=float).T
     x = np.column_stack((low, high)).ravel()
     y = np.repeat(values, 2)
     gaps = 2 * (np.flatnonzero(~np.isclose(low[1:], high[:-1])) + 1)
@@ -37,6 +37,11 @@ def figure_forces(tables: list) -> Figure:
         ``histogram(bin)`` (a density) with the bin edges in
         ``bin_bounds(bin, nv)``, and the attribute ``label``.
 
+        A table of an empirical density from samples also holds
+        ``data_histogram(data_bin)`` with edges ``data_bin_bounds``
+        (:func:`stickslip.products.datasets.data_histogram`): its data on bins
+        of equal probability, drawn bold over its law, which is drawn thin.
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -53,8 +58,12 @@ def figure_forces(tables: list) -> Figure:
         _steps(ax_lin, table, hist, color=color, linewidth=0.6, alpha=0.7)
         # Empty bins would drop to the bottom of a log axis; leave gaps instead.
         _steps(ax_log, table, np.where(hist > 0, hist, np.nan), color=color, linewidth=0.6, alpha=0.7)
+        data = "data_histogram" in table
         for ax in (ax_lin, ax_log):
-            ax.plot(f, pdf, color=color, linewidth=1.2, label=label)
+            # An empirical law is as noisy as its ten samples a quantile bin: drawn thin, under the data's histogram.
+            ax.plot(f, pdf, color=color, linewidth=0.5 if data else 1.2, alpha=0.4 if data else 1.0, label=label)
+            if data:
+                _steps(ax, table, as_array(table["data_histogram"].values), "data_bin_bounds", color=color, linewidth=1.4)
         positive = np.concatenate((pdf[loggable(pdf)], hist[loggable(hist)]))
         if positive.size:
             tops.append(positive.max())
@@ -82,7 +91,12 @@ def figure_forces(tables: list) -> Figure:
         Line2D([], [], color="0.3", linewidth=1.2),
         Line2D([], [], color="0.3", linewidth=0.6, drawstyle="steps-mid"),
     ]
-    labels += ["density", "sample histogram"]
+    labels += ["density the simulation samples", "histogram of a sample it draws"]
+    data_bins = sorted({int(t.attrs["data_bins"]) for t in tables if "data_histogram" in t})
+    if data_bins:
+        handles.append(Line2D([], [], color="0.3", linewidth=1.4, drawstyle="steps-mid"))
+        bars = " or ".join(str(n) for n in data_bins)
+        labels.append(f"its data, {bars} bins of equal probability")
     ax_lin.legend(handles, labels, loc="upper right")
     panel_label(ax_lin, 0)
     panel_label(ax_log, 1)

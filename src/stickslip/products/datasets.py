@@ -45,6 +45,44 @@ _POOLED = {
 }
 
 
+def data_histogram(distribution: ForceDistribution) -> tuple[np.ndarray, np.ndarray] | None:
+    """The histogram of the data behind an empirical density from samples, on bins of equal probability.
+
+    The density of family ``empirical`` from samples (:mod:`stickslip.forces.empirical`)
+    is piecewise linear on K quantile bins of the data, ten samples a bin by
+    default: exact, and as noisy as ten samples a bin make it. A reader
+    expects the data as a histogram, so its quantile bins are grouped, g =
+    round(sqrt(K)) consecutive ones a bar (about sqrt(K) bars, the last takes
+    what is left). The bars' edges are quantile edges of the data, so each
+    bar's probability is the fraction of the data inside it, exactly.
+
+    Parameters
+    ----------
+    distribution : ForceDistribution
+        Unit-mean distribution of the fluctuating force.
+
+    Returns
+    -------
+    (edges, density) or None
+        ``edges`` (M + 1,) in units of the mean force and ``density`` (M,),
+        each bar's probability over its width; None for any other density
+        (an analytic law, or a histogram the user gave, which is its own data).
+    """
+    table = distribution.table
+    if table is None or distribution.spec.get("kind", "samples") != "samples":
+        return None
+    masses = np.asarray(table["masses"], dtype=float)
+    group = max(1, round(np.sqrt(masses.size)))
+    cumulative = np.concatenate(([0.0], np.cumsum(masses)))
+    levels = cumulative[np.unique(np.append(np.arange(0, masses.size + 1, group), masses.size))]
+    levels /= levels[-1]
+    # The quantile edges in P' (the law's cdf inverted): its cdf is exact at them.
+    low, high = distribution.support
+    f = np.linspace(low, high, 200_001)
+    edges = np.interp(levels, distribution.cdf(f), f)
+    return edges, np.diff(levels) / np.diff(edges)
+
+
 def tabulate_distribution(
     distribution: ForceDistribution,
     *,
@@ -88,7 +126,22 @@ def tabulate_distribution(
     edges = np.linspace(0.0, f_max, bins + 1)
     counts, _ = np.histogram(sample, bins=edges)
     density = counts / (sample_size * np.diff(edges))
-    return xr.Dataset(
+    data = data_histogram(distribution)
+    data_variables = {}
+    if data is not None:
+        data_edges, data_density = data
+        data_variables = {
+            "data_histogram": (
+                "data_bin",
+                data_density,
+                {
+                    "long_name": "density of the data behind the empirical law, on bins of equal probability",
+                    "units": _ONE,
+                },
+            ),
+            "data_bin_bounds": (("data_bin", "nv"), np.column_stack((data_edges[:-1], data_edges[1:]))),
+        }
+    ds = xr.Dataset(
         {
             "pdf": ("f", distribution.pdf(f), {"long_name": "probability density of P'", "units": _ONE}),
             "cdf": ("f", distribution.cdf(f), {"long_name": "cumulative distribution of P'", "units": _ONE}),
@@ -96,6 +149,7 @@ def tabulate_distribution(
             # CF's form of bin edges: a bounds variable (bin, nv) that the coordinate names in
             # "bounds". It inherits the coordinate's metadata; CF asks for no attributes of its own.
             "bin_bounds": (("bin", "nv"), np.column_stack((edges[:-1], edges[1:]))),
+            **data_variables,
         },
         coords={
             "f": ("f", f, {"long_name": "force over its mean P'", "units": _ONE}),
@@ -125,6 +179,20 @@ def tabulate_distribution(
             "seed": seed,
         },
     )
+    if data is not None:
+        ds = ds.assign_coords(
+            data_bin=(
+                "data_bin",
+                0.5 * (data_edges[:-1] + data_edges[1:]),
+                {
+                    "long_name": "centre of a data bin of equal probability, force over its mean P'",
+                    "units": _ONE,
+                    "bounds": "data_bin_bounds",
+                },
+            )
+        )
+        ds.attrs["data_bins"] = int(data_density.size)
+    return ds
 
 
 def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict) -> xr.Dataset:
