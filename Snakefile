@@ -39,6 +39,7 @@ localrules:
     all,
     forces,
     trace,
+    phases,
     aggregate,
     compare,
     figures,

@@ -290,6 +290,26 @@ properties:
       burn_in: {description: "Intervals run before those shown (from rest).", type: integer, minimum: 0, default: 1000}
       replica: {description: "The replica whose forces drive it, in [0, 2**63 - 1].", type: integer, minimum: 0, maximum: 9223372036854775807, default: 0}
       samples_per_interval: {description: "Times per interval at which V'(t) is evaluated exactly (the event times are added).", type: integer, minimum: 2, maximum: 10000, default: 400}
+      phases:
+        description: >-
+          The long trajectories of the figures phase_durations and
+          sliding_velocity (results/<run>/phases.nc): at each of a few T',
+          the durations of the stuck and sliding periods, from the exact
+          stick and restart times, and V' while sliding, sampled uniformly in
+          time, on the forces of the trace's replica.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          T:
+            description: The T' values.
+            type: array
+            minItems: 1
+            maxItems: 8
+            items: {type: number, minimum: 0, exclusiveMaximum: 1}
+            default: [0.2, 0.5, 0.8]
+          intervals: {description: "Rearrangement intervals recorded at each T'.", type: integer, minimum: 100, maximum: 1000000, default: 20000}
+          samples_per_interval: {description: "Times per interval at which V' is sampled for its distribution while sliding.", type: integer, minimum: 1, maximum: 1000, default: 20}
   forces:
     description: >-
       The force tables (results/<run>/forces/<label>.nc: pdf, cdf, moments)

@@ -64,6 +64,9 @@ FIGURES = [
     "fig4_boundary_conditions",
     "fig4_residuals",
     "forces",
+    "wall_friction_mu_of_I",
+    "phase_durations",
+    "sliding_velocity",
 ]
 
 
@@ -117,8 +120,8 @@ def run_products(name):
 
 
 def intermediate_jobs(name):
-    """The jobs of a run whose files no product lists: the figures' force tables and trace."""
-    return 0 if is_reconciliation(name) else len(RUNS[name][1].distributions) + 1
+    """The jobs of a run whose files no product lists: the figures' force tables, trace and phases."""
+    return 0 if is_reconciliation(name) else len(RUNS[name][1].distributions) + 2
 
 
 # Points are the unit of identity and caching (one file each, shared by the

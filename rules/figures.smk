@@ -17,7 +17,34 @@ FIGURE_CAPTIONS = {
     "fig4_boundary_conditions": "fig4.rst",
     "fig4_residuals": "fig4_residuals.rst",
     "forces": "forces.rst",
+    "wall_friction_mu_of_I": "wall_friction_mu_of_I.rst",
+    "phase_durations": "phase_durations.rst",
+    "sliding_velocity": "sliding_velocity.rst",
 }
+
+
+rule phases:
+    """Long exact trajectories at a few T' (trace.phases): stuck and sliding durations, V' while sliding."""
+    input:
+        stamp=config_stamp("trace"),
+        tables=lambda w: table_inputs(trace_settings(w)["spec"]),
+    output:
+        "results/{run}/phases.nc",
+    log:
+        "results/logs/{run}/phases.log",
+    benchmark:
+        "results/benchmarks/{run}/phases.tsv"
+    # The figures wait for it, at the end of the longest path (dataset, fits, figures).
+    priority: 1
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        settings=trace_settings,
+        code=code_digest(SCRIPTS / "phases.py"),
+    script:
+        "../scripts/phases.py"
 
 
 rule figures:
@@ -31,6 +58,7 @@ rule figures:
         dataset="results/{run}/dataset.nc",
         fits="results/{run}/fits.nc",
         trace="results/{run}/trace.nc",
+        phases="results/{run}/phases.nc",
         forces=lambda w: expand("results/{run}/forces/{label}.nc", run=w.run, label=run_grid(w).axes["distribution"]),
         stamp=config_stamp("fit"),
     output:

@@ -1,4 +1,4 @@
-"""Rule figures: the paper's figures 1-4, the residuals beside 3 and 4, and the force distributions, in one process."""
+"""Rule figures: the paper's figures 1-4, the residuals beside 3 and 4, the force distributions and the plots the paper implies, in one process."""
 
 import json
 from pathlib import Path
@@ -18,6 +18,7 @@ figures = paper_figures(
     [read_dataset(path) for path in snakemake.input.forces],
     mu_s=mu_s_of(snakemake.params.settings),
     mu_2=mu_2_of(snakemake.params.settings),
+    phases=read_dataset(snakemake.input.phases),
     paper_mu=paper_mu,
 )
 # Each figure's PDF and PNG share a stem: the name paper_figures gives it.

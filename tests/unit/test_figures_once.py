@@ -14,6 +14,7 @@ from runs import REPO
 
 from stickslip.figures import dynamics, paper, slip, style
 from stickslip.model import laws
+from stickslip.simulation.phases import phase_statistics
 from stickslip.simulation.trajectory import trajectory
 
 
@@ -95,7 +96,8 @@ def paper_figures():
         curve["navier_fixed"] = {"slip_length": 0.25, "T_yield": 0.35}
         curves.append(curve)
     trace = trajectory(0.6, mu=0.5, intervals=20, burn_in=100, seed=1, fluctuating="P")
-    return paper.paper_figures(curves, trace, [_force_table(0)], mu_s=laws.JOP_MU_S, mu_2=laws.JOP_MU_2)
+    phases = phase_statistics([0.3, 0.7], mu=0.5, intervals=500, burn_in=100, seed=1, samples_per_interval=5)
+    return paper.paper_figures(curves, trace, [_force_table(0)], mu_s=laws.JOP_MU_S, mu_2=laws.JOP_MU_2, phases=phases)
 
 
 def test_the_paper_figures_are_those_the_rule_declares(paper_figures):

@@ -63,7 +63,9 @@ def figure_forces(tables: list) -> Figure:
             # An empirical law is as noisy as its ten samples a quantile bin: drawn thin, under the data's histogram.
             ax.plot(f, pdf, color=color, linewidth=0.5 if data else 1.2, alpha=0.4 if data else 1.0, label=label)
             if data:
-                _steps(ax, table, as_array(table["data_histogram"].values), "data_bin_bounds", color=color, linewidth=1.4)
+                _steps(
+                    ax, table, as_array(table["data_histogram"].values), "data_bin_bounds", color=color, linewidth=1.4
+                )
         positive = np.concatenate((pdf[loggable(pdf)], hist[loggable(hist)]))
         if positive.size:
             tops.append(positive.max())

@@ -1,10 +1,12 @@
-"""The paper's figures of one run: figures 1-4, the residuals beside figures 3 and 4, and the force distributions.
+"""The paper's figures of one run: figures 1-4, the residuals beside figures 3 and 4, the force distributions, and the plots the paper implies.
 
 :func:`paper_figures` names every figure of a run and how to build it. The
 figures themselves are drawn in :mod:`stickslip.figures.dynamics` (figures 1
 and 2), :mod:`stickslip.figures.slip` (figures 3 and 4),
-:mod:`stickslip.figures.residuals` and
-:mod:`stickslip.figures.force_distributions`.
+:mod:`stickslip.figures.residuals`,
+:mod:`stickslip.figures.force_distributions` and
+:mod:`stickslip.figures.stick_slip` (T'(V') beside mu(I), the stick and slip
+durations, V' while sliding).
 """
 
 from __future__ import annotations
@@ -15,10 +17,18 @@ from .dynamics import figure_dynamics, figure_schematic
 from .force_distributions import figure_forces
 from .residuals import figure_residuals_boundary_conditions, figure_residuals_velocity_temperature
 from .slip import figure_boundary_conditions, figure_velocity_temperature
+from .stick_slip import figure_mu_of_I, figure_phase_durations, figure_sliding_velocity
 
 
 def paper_figures(
-    curves: list[dict], trace, force_tables: list, *, mu_s: float, mu_2: float, paper_mu: float | None = None
+    curves: list[dict],
+    trace,
+    force_tables: list,
+    *,
+    mu_s: float,
+    mu_2: float,
+    phases,
+    paper_mu: float | None = None,
 ) -> dict:
     """The paper's figures 1-4, the residuals beside figures 3 and 4, and the force distributions of one run.
 
@@ -32,7 +42,11 @@ def paper_figures(
     force_tables : list of xarray.Dataset
         The run's force tables, for the force distributions.
     mu_s, mu_2 : float
-        mu_s and mu_2 of mu(I) (:func:`stickslip.analysis.mu_s_of`), for figure 4.
+        mu_s and mu_2 of mu(I) (:func:`stickslip.analysis.mu_s_of`), for figure 4
+        and for T'(V') beside mu(I).
+    phases : xarray.Dataset
+        The run's stick and slip phases (:func:`stickslip.simulation.phases.phase_statistics`),
+        for the distributions of their durations and of V' while sliding.
     paper_mu : float, optional
         The best reading's mu of the reconciliation the run names: figures 3
         and 4 also draw the paper's laws moved from it to the run's mu.
@@ -61,4 +75,7 @@ def paper_figures(
         ),
         "fig4_residuals": functools.partial(figure_residuals_boundary_conditions, first),
         "forces": functools.partial(figure_forces, force_tables),
+        "wall_friction_mu_of_I": functools.partial(figure_mu_of_I, curves, mu_s=mu_s, mu_2=mu_2),
+        "phase_durations": functools.partial(figure_phase_durations, phases),
+        "sliding_velocity": functools.partial(figure_sliding_velocity, phases),
     }

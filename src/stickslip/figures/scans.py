@@ -399,7 +399,10 @@ def _reconcile_legend() -> tuple[list, list[str]]:
             Line2D([], [], color="C0", markerfacecolor="white", markeredgewidth=0.5, **marker),
             "estimate at the best μ, does not round to it",
         ),
-        (Line2D([], [], color="0.6", linewidth=0.8, marker="|", markersize=6), "95 % bootstrap interval (top readings)"),
+        (
+            Line2D([], [], color="0.6", linewidth=0.8, marker="|", markersize=6),
+            "95 % bootstrap interval (top readings)",
+        ),
         (Line2D([], [], color="0.4", linewidth=0.6), "the paper's printed value"),
         (Patch(facecolor="0.85", edgecolor="none"), "± half its last printed digit"),
         (Line2D([], [], color="C2", **marker), "bottom: the reading's best μ"),

@@ -30,6 +30,8 @@ from .constants import COMPARED, CONSTANTS
 #: mu_2 = tan 32.76 deg.
 JOP_MU_S = math.tan(math.radians(20.9))
 JOP_MU_2 = math.tan(math.radians(32.76))
+#: I_0 of the same mu(I).
+JOP_I0 = 0.279
 
 #: Constants of the paper, as printed (eq1, eq2 and the Navier slip length),
 #: from :data:`stickslip.model.constants.CONSTANTS`.
@@ -108,6 +110,25 @@ def velocity_navier_bingham(T, slope, T_yield):
     """Navier slip for a Bingham fluid: V' = slope (T' - T'_Y) above T'_Y, else 0."""
     T = np.asarray(T, dtype=float)
     return np.where(T > T_yield, slope * (T - T_yield), 0.0)
+
+
+def mu_of_I(inertial, mu_s=JOP_MU_S, mu_2=JOP_MU_2, I0=JOP_I0):
+    """The bulk friction law of Pouliquen and coworkers, mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1).
+
+    Parameters
+    ----------
+    inertial : array_like
+        Inertial number I (dimensionless), >= 0.
+    mu_s, mu_2, I0 : float
+        Its constants (by default Jop et al.'s glass beads).
+
+    Returns
+    -------
+    numpy.ndarray
+        mu(I), of the shape of ``inertial``: mu_s at I = 0, tending to mu_2 as I grows.
+    """
+    inertial = np.asarray(inertial, dtype=float)
+    return mu_s + (mu_2 - mu_s) * inertial / (I0 + inertial)
 
 
 def velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio):

@@ -9,6 +9,7 @@ the grid so that no kink is cut.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -23,6 +24,104 @@ if TYPE_CHECKING:
     import xarray as xr
 
 _ONE = "1"
+
+
+@dataclass(frozen=True)
+class RecordedIntervals:
+    """One replica's intervals after its burn-in, run through the exact kernel at one T'.
+
+    Attributes
+    ----------
+    T, mu, tau : float
+        The checked parameters.
+    distribution : ForceDistribution
+        The force distribution.
+    tangential : bool
+        Whether T' fluctuates (else P').
+    intervals, burn_in, seed, replica, stream : int
+        The checked settings.
+    nodes : ndarray, shape (intervals + 1,)
+        The fluctuating force at the nodes of the recorded intervals.
+    v_start : ndarray, shape (intervals,)
+        V' at the start of each interval.
+    slides : ndarray of bool, shape (intervals,)
+        Whether it slides from the start of the interval.
+    t_stick, t_restart : ndarray, shape (intervals,)
+        Time within the interval of its stick and of its restart, t' (-1: none).
+    """
+
+    T: float
+    mu: float
+    tau: float
+    distribution: object
+    tangential: bool
+    intervals: int
+    burn_in: int
+    seed: int
+    replica: int
+    stream: int
+    nodes: np.ndarray
+    v_start: np.ndarray
+    slides: np.ndarray
+    t_stick: np.ndarray
+    t_restart: np.ndarray
+
+
+def recorded_intervals(
+    T: float,
+    *,
+    mu: float = DEFAULT_MU,
+    distribution=None,
+    intervals: int = 20,
+    burn_in: int = 100,
+    seed: int = 0,
+    replica: int = 0,
+    tau: float = 1.0,
+    fluctuating: str = "P",
+    stream: int = DEFAULT_STREAM,
+) -> RecordedIntervals:
+    """One replica's forces run through the exact kernel: each interval's start, stick and restart.
+
+    The arguments are those of :func:`trajectory` (checked the same way);
+    ``burn_in`` intervals are run first, from rest, and not recorded.
+    """
+    distribution = make_distribution(distribution)
+    T_arr, checked = check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating, seed=seed)
+    if T_arr.size != 1:
+        raise ValueError(f"T = {T!r}: must be one T' value")
+    T = float(T_arr[0])
+    mu, intervals, burn_in, tau, seed = (checked[name] for name in ("mu", "intervals", "burn_in", "tau", "seed"))
+    replica = check_integer("replica", replica, 0)
+    stream = check_stream(stream)
+    nodes = draw_nodes(
+        replica_generator(seed, distribution, replica, stream), distribution, burn_in + intervals, stream
+    )
+    tangential = fluctuating == "T"
+    velocity = np.zeros((1, 1))
+    acc = np.zeros((1, 1, dynamics.N_ACC))
+    burn = nodes[: burn_in + 1].reshape(1, -1)
+    dynamics.advance(burn, np.array([T]), float(mu), float(tau), tangential, burn_in, velocity, acc)
+    recorded = nodes[burn_in:]
+    v_start, slides, t_stick, t_restart = dynamics.record(
+        recorded, T, float(mu), float(tau), tangential, velocity[0, 0]
+    )
+    return RecordedIntervals(
+        T,
+        float(mu),
+        float(tau),
+        distribution,
+        tangential,
+        intervals,
+        burn_in,
+        seed,
+        replica,
+        stream,
+        recorded,
+        v_start,
+        slides,
+        t_stick,
+        t_restart,
+    )
 
 
 def trajectory(
@@ -59,27 +158,22 @@ def trajectory(
         ``time``: t' is dimensionless, not a CF time coordinate (whose units
         are "<unit> since <epoch>"), and CF tools take a ``time`` for one.
     """
-    distribution = make_distribution(distribution)
-    T_arr, checked = check_parameters(T, mu, intervals, burn_in, 1, tau, fluctuating, seed=seed)
-    if T_arr.size != 1:
-        raise ValueError(f"T = {T!r}: must be one T' value")
-    T = float(T_arr[0])
-    mu, intervals, burn_in, tau, seed = (checked[name] for name in ("mu", "intervals", "burn_in", "tau", "seed"))
-    replica = check_integer("replica", replica, 0)
     samples_per_interval = check_integer("samples_per_interval", samples_per_interval, 2)
-    stream = check_stream(stream)
-    nodes = draw_nodes(
-        replica_generator(seed, distribution, replica, stream), distribution, burn_in + intervals, stream
+    run = recorded_intervals(
+        T,
+        mu=mu,
+        distribution=distribution,
+        intervals=intervals,
+        burn_in=burn_in,
+        seed=seed,
+        replica=replica,
+        tau=tau,
+        fluctuating=fluctuating,
+        stream=stream,
     )
-    tangential = fluctuating == "T"
-    velocity = np.zeros((1, 1))
-    acc = np.zeros((1, 1, dynamics.N_ACC))
-    burn = nodes[: burn_in + 1].reshape(1, -1)
-    dynamics.advance(burn, np.array([T]), float(mu), float(tau), tangential, burn_in, velocity, acc)
-    recorded = nodes[burn_in:]
-    v_start, slides, t_stick, t_restart = dynamics.record(
-        recorded, T, float(mu), float(tau), tangential, velocity[0, 0]
-    )
+    T, mu, tau, distribution, tangential = run.T, run.mu, run.tau, run.distribution, run.tangential
+    intervals, burn_in, seed, replica, recorded = run.intervals, run.burn_in, run.seed, run.replica, run.nodes
+    v_start, slides, t_stick, t_restart = run.v_start, run.slides, run.t_stick, run.t_restart
 
     grid = np.linspace(0.0, tau, samples_per_interval, endpoint=False)
     times, fluctuating_values, velocities, sliding = [], [], [], []
