@@ -9,11 +9,14 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 import xarray as xr
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 from runs import REPO
 
-from stickslip.figures import dynamics, paper, slip, style
-from stickslip.model import laws
+from stickslip.figures import dynamics, paper, scans, slip, style
+from stickslip.model import constants, laws
+from stickslip.model.constants import COMPARED
 from stickslip.simulation.phases import phase_statistics
 from stickslip.simulation.trajectory import trajectory
 
@@ -123,3 +126,112 @@ def test_figures_and_their_outputs_must_name_the_same_figures_before_any_is_draw
     with pytest.raises(ValueError, match=r"\['fig5', 'forces'\]"):
         style.save_figures(paper_figures, stems)
     assert list(tmp_path.iterdir()) == []
+
+
+# -- legends where they hide no data ------------------------------------------------
+
+
+def _densified(points, steps=24):
+    """Points along a polyline (display coordinates), ``steps`` a segment, its breaks (NaN) kept as breaks."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    out = [points[np.isfinite(points).all(axis=1)]]
+    for a, b in zip(points[:-1], points[1:]):
+        if np.isfinite(a).all() and np.isfinite(b).all():
+            out.append(a + np.linspace(0.0, 1.0, steps)[:, None] * (b - a))
+    return np.concatenate(out) if out else np.empty((0, 2))
+
+
+def _data_points(ax):
+    """Every drawn line's points (densified) and every collection's segments, in display coordinates, inside the panel."""
+    points = []
+    for line in ax.get_lines():
+        if line.get_visible():
+            points.append(_densified(line.get_transform().transform(line.get_xydata())))
+    for collection in ax.collections:
+        if isinstance(collection, LineCollection) and collection.get_visible():
+            transform = collection.get_transform()
+            points += [_densified(transform.transform(path.vertices)) for path in collection.get_paths()]
+    points = np.concatenate(points) if points else np.empty((0, 2))
+    box = ax.bbox
+    inside = (points[:, 0] > box.x0) & (points[:, 0] < box.x1) & (points[:, 1] > box.y0) & (points[:, 1] < box.y1)
+    return points[inside]
+
+
+def hidden_data(fig) -> int:
+    """How many data points of ``fig`` lie under one of its legends (axes' or figure's), once laid out and drawn."""
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    points = np.concatenate([_data_points(ax) for ax in fig.axes]) if fig.axes else np.empty((0, 2))
+    hidden = 0
+    for legend in legends:
+        box = legend.get_window_extent(renderer)
+        hidden += int(
+            np.count_nonzero(
+                (points[:, 0] > box.x0) & (points[:, 0] < box.x1) & (points[:, 1] > box.y0) & (points[:, 1] < box.y1)
+            )
+        )
+    return hidden
+
+
+def test_the_legend_check_sees_a_legend_on_the_data():
+    # Figure 3's legend where it was, in the lower right of the top panel, sits on the curve.
+    fig = slip.figure_velocity_temperature([_curve(0)])
+    handles, labels = fig.legends[0].legend_handles, [t.get_text() for t in fig.legends[0].get_texts()]
+    fig.legends.clear()
+    fig.axes[0].legend(handles, labels, loc="lower right")
+    assert hidden_data(fig) > 0
+
+
+@pytest.mark.parametrize("name", ["fig2_dynamics", "fig3_velocity_temperature", "fig3_residuals",
+                                  "fig4_boundary_conditions", "fig4_residuals", "forces", "wall_friction_mu_of_I",
+                                  "phase_durations", "sliding_velocity"])  # fmt: skip
+def test_no_legend_hides_data(paper_figures, name):
+    fig = paper_figures[name]()
+    assert fig.legends or any(ax.get_legend() for ax in fig.axes)
+    assert hidden_data(fig) == 0
+
+
+def test_the_reconciliation_figure_names_its_marks_and_hides_no_data():
+    rng = np.random.default_rng(0)
+    n = 40
+    values = {}
+    for name in COMPARED:
+        estimate = constants.CONSTANTS[name].paper * (1 + 0.3 * rng.standard_normal(n))
+        values |= {
+            f"{name}_estimate_best_mu": ("reading", estimate),
+            f"{name}_ci_low_best_mu": ("reading", estimate * 0.9),
+            f"{name}_ci_high_best_mu": ("reading", estimate * 1.1),
+            f"{name}_rounds_to_paper": ("reading", rng.random(n) < 0.3),
+        }
+    best = np.exp(rng.normal(0.0, 0.3, n))
+    values |= {
+        "best_mu": ("reading", best),
+        "mu_range_low": ("reading", best / 2),
+        "mu_range_high": ("reading", best * 2),
+    }
+    fig = scans.figure_reconcile(xr.Dataset(values, coords={"reading": np.arange(n)}))
+    (legend,) = fig.legends
+    texts = " | ".join(text.get_text() for text in legend.get_texts())
+    for mark in ("rounds to the paper's value", "does not round", "95 % bootstrap interval", "printed value",
+                 "half its last printed digit", "best μ", "μ range"):  # fmt: skip
+        assert mark in texts
+    assert hidden_data(fig) == 0
+
+
+def test_every_paper_figure_has_its_caption_and_says_what_paper_means():
+    figures_rules = (REPO / "rules/figures.smk").read_text()
+    (block,) = re.findall(r"^FIGURE_CAPTIONS = \{(.*?)\}", figures_rules, flags=re.MULTILINE | re.DOTALL)
+    captions = dict(re.findall(r'"([^"]+)": "([^"]+)"', block))
+    common = (REPO / "rules/common.smk").read_text()
+    (listed,) = re.findall(r"^FIGURES = \[(.*?)\]", common, flags=re.MULTILINE | re.DOTALL)
+    assert sorted(captions) == sorted(re.findall(r'"([^"]+)"', listed))
+    for name, caption in captions.items():
+        assert len((REPO / "report" / caption).read_text().split()) > 20, caption
+    # A reader without the guide learns that "paper" is its laws at its printed constants, and what the best reading's mu is.
+    for caption in ("fig3.rst", "fig4.rst"):
+        text = (REPO / "report" / caption).read_text()
+        assert "fitted laws drawn with the constants it prints" in text and "best reading's μ" in text
+    legend = [t.get_text() for t in slip.figure_velocity_temperature([_curve(0)]).legends[0].get_texts()]
+    assert any(slip.PAPER_LAWS_LABEL in text for text in legend)

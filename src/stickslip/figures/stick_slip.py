@@ -57,7 +57,7 @@ def figure_mu_of_I(curves: list[dict], *, mu_s: float, mu_2: float, I0: float = 
         name = curve["label"] or "simulation"
         for panel in (ax, ax_shape):
             panel.plot(V[shown], T[shown], marker, color=color, markerfacecolor="white", markeredgewidth=0.8,
-                       label=f"{name}: T'(V')" if panel is ax else None)  # fmt: skip
+                       label=rf"{name}: $T'$ against $\langle V'\rangle$" if panel is ax else None)  # fmt: skip
             if curve.get("eq1") is not None:
                 fit = laws.velocity_force_law(np.linspace(0.0, 0.999, 2000), curve["eq1"]["alpha"], curve["eq1"]["c1"])
                 panel.plot(fit, np.linspace(0.0, 0.999, 2000), color=color, linewidth=1.0,
@@ -90,9 +90,15 @@ def figure_mu_of_I(curves: list[dict], *, mu_s: float, mu_2: float, I0: float = 
 
 
 def _log_steps(ax, edges, density, **kw):
-    """A density over log-spaced bins as a step outline, empty bins left out (they have no place on a log axis)."""
+    """A density over log-spaced bins as probability per decade, a step outline, empty bins left out.
+
+    Per decade (the density times the bin width over the bin's width in
+    decades) rather than per unit of the variable: on a log axis it shows
+    where the probability lies, which a density per unit, ~1/x times it, hides.
+    """
     low, high = edges[:-1], edges[1:]
-    y = np.where(density > 0, density, np.nan)
+    per_decade = density * (high - low) / np.log10(high / low)
+    y = np.where(per_decade > 0, per_decade, np.nan)
     x = np.column_stack((low, high)).ravel()
     return ax.plot(x, np.repeat(y, 2), **kw)
 
@@ -109,8 +115,9 @@ def figure_phase_durations(phases) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        Top: the density of the stuck durations; bottom: of the sliding ones;
-        log-log, one colour per T', the mean of each marked on its curve.
+        Top: the distribution of the stuck durations; bottom: of the sliding
+        ones; as probability per decade, log-log, one colour per T', the mean
+        of each marked on its curve.
     """
     fig, axes = new_figure(2, height=2 * PANEL_HEIGHT + 0.5, sharex=True)
     edges = np.append(phases["duration_bounds"].values[:, 0], phases["duration_bounds"].values[-1, 1])
@@ -124,11 +131,12 @@ def figure_phase_durations(phases) -> Figure:
                        label=rf"$T' = {T:g}$: {count} periods, mean {mean:.3g}")  # fmt: skip
             if np.isfinite(mean):
                 at = np.clip(np.searchsorted(edges, mean) - 1, 0, density.size - 1)
-                ax.plot([mean], [density[at]] if density[at] > 0 else [np.nan], marker, color=color,
+                height = density[at] * (edges[at + 1] - edges[at]) / np.log10(edges[at + 1] / edges[at])
+                ax.plot([mean], [height] if height > 0 else [np.nan], marker, color=color,
                         markerfacecolor="white", markeredgewidth=0.8)  # fmt: skip
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_ylabel(f"density of the {kind} durations")
+        ax.set_ylabel(f"{kind} periods, probability per decade")
         legend_above(ax, inset=0.08)
         panel_label(ax, panel)
     axes[-1].set_xlabel(r"duration of a period, $t'$")
@@ -147,8 +155,9 @@ def figure_sliding_velocity(phases) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        The density of V' while sliding (log-log), one colour per T', with
-        the mean V' while sliding as a vertical line of the same colour.
+        The distribution of V' over the sliding time, as probability per
+        decade of V' (log-log), one colour per T', with the mean V' while
+        sliding as a vertical line of the same colour.
     """
     fig, (ax,) = new_figure(1, height=PANEL_HEIGHT + 0.6)
     edges = np.append(phases["velocity_bounds"].values[:, 0], phases["velocity_bounds"].values[-1, 1])
@@ -163,6 +172,6 @@ def figure_sliding_velocity(phases) -> Figure:
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$V'$ while sliding")
-    ax.set_ylabel(r"density of $V'$ over the sliding time")
+    ax.set_ylabel(r"sliding time, probability per decade of $V'$")
     legend_above(ax)
     return fig
