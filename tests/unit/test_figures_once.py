@@ -12,6 +12,7 @@ import xarray as xr
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.layout_engine import ConstrainedLayoutEngine
+from matplotlib.lines import Line2D
 from runs import REPO
 
 from stickslip.figures import dynamics, paper, scans, slip, style
@@ -178,9 +179,11 @@ def hidden_data(fig) -> int:
 def test_the_legend_check_sees_a_legend_on_the_data():
     # Figure 3's legend where it was, in the lower right of the top panel, sits on the curve.
     fig = slip.figure_velocity_temperature([_curve(0)])
-    handles, labels = fig.legends[0].legend_handles, [t.get_text() for t in fig.legends[0].get_texts()]
-    fig.legends.clear()
-    fig.axes[0].legend(handles, labels, loc="lower right")
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    fig.legends[0].remove()
+    fig.axes[0].legend(
+        [Line2D([], [], color="black") for _ in labels], labels, loc="lower right", fontsize=style.SMALL_FONT_SIZE
+    )
     assert hidden_data(fig) > 0
 
 
