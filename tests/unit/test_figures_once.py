@@ -15,7 +15,7 @@ from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
 from runs import REPO
 
-from stickslip.figures import dynamics, paper, scans, slip, style
+from stickslip.figures import dynamics, force_distributions, paper, scans, slip, stick_slip, style
 from stickslip.model import constants, laws
 from stickslip.model.constants import COMPARED
 from stickslip.simulation.phases import phase_statistics
@@ -238,3 +238,36 @@ def test_every_paper_figure_has_its_caption_and_says_what_paper_means():
         assert "fitted laws drawn with the constants it prints" in text and "best reading's μ" in text
     legend = [t.get_text() for t in slip.figure_velocity_temperature([_curve(0)]).legends[0].get_texts()]
     assert any(slip.PAPER_LAWS_LABEL in text for text in legend)
+
+
+def test_an_empirical_density_is_drawn_with_its_data_as_a_histogram(tmp_path):
+    from stickslip.forces.distributions import example_samples, make_distribution
+    from stickslip.products.datasets import data_histogram, tabulate_distribution
+
+    path = tmp_path / "forces.txt"
+    path.write_text("".join(f"{float(value)!r}\n" for value in example_samples(4000, seed=3)))
+    distribution = make_distribution({"family": "empirical", "file": str(path)})
+    table = tabulate_distribution(distribution, label="data", sample_size=20_000, bins=40, f_max=5.0, seed=0)
+    fig = force_distributions.figure_forces([table])
+    edges, density = data_histogram(distribution)
+    # The bold outline is the data's histogram: its steps are the bars' densities.
+    bold = [line for line in fig.axes[0].get_lines() if line.get_linewidth() == 1.4]
+    assert bold and np.array_equal(np.unique(bold[0].get_ydata()[np.isfinite(bold[0].get_ydata())]), np.unique(density))
+    texts = [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
+    assert f"its data, {density.size} bins of equal probability" in texts
+    assert hidden_data(fig) == 0
+
+
+def test_mu_of_I_beside_the_wall_law():
+    # Jop et al.'s glass beads: mu_s at I = 0, halfway to mu_2 at I = I0, mu_2 as I grows.
+    assert laws.mu_of_I(0.0) == pytest.approx(laws.JOP_MU_S)
+    assert laws.mu_of_I(laws.JOP_I0) == pytest.approx(0.5 * (laws.JOP_MU_S + laws.JOP_MU_2))
+    assert laws.mu_of_I(1e12) == pytest.approx(laws.JOP_MU_2)
+    curve = _curve(0) | {"parameters": {"mu": 0.6438}}
+    fig = stick_slip.figure_mu_of_I([curve], mu_s=laws.JOP_MU_S, mu_2=laws.JOP_MU_2)
+    top, shape = fig.axes
+    (bulk,) = [line for line in top.get_lines() if line.get_label().startswith(r"$\mu(I)/\mu$")]
+    np.testing.assert_allclose(bulk.get_ydata(), laws.mu_of_I(bulk.get_xdata()) / 0.6438)
+    scaled = shape.get_lines()[-1]
+    np.testing.assert_allclose(scaled.get_ydata(), scaled.get_xdata() / (scaled.get_xdata() + laws.JOP_I0))
+    assert top.get_xscale() == "log" and shape.get_xscale() == "log"

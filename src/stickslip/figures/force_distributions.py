@@ -10,7 +10,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from .style import as_array, curve_style, loggable, new_figure, panel_label, styled
+from .style import PANEL_HEIGHT, as_array, curve_style, legend_above, loggable, new_figure, panel_label, styled
 
 
 def _steps(ax, table, values, bounds="bin_bounds", **kw):
@@ -47,7 +47,8 @@ def figure_forces(tables: list) -> Figure:
     matplotlib.figure.Figure
         Top: linear density. Bottom: the same on a log scale, to show the tail.
     """
-    fig, (ax_lin, ax_log) = new_figure(2, sharex=True)
+    rows = len(tables) + 2 + any("data_histogram" in table for table in tables)
+    fig, (ax_lin, ax_log) = new_figure(2, height=2 * PANEL_HEIGHT + 0.15 * rows, sharex=True)
     tops, bottoms, f_max = [], [], []
     for index, table in enumerate(tables):
         color, _ = curve_style(index)
@@ -66,7 +67,9 @@ def figure_forces(tables: list) -> Figure:
                 _steps(
                     ax, table, as_array(table["data_histogram"].values), "data_bin_bounds", color=color, linewidth=1.4
                 )
-        positive = np.concatenate((pdf[loggable(pdf)], hist[loggable(hist)]))
+        # An empirical law's spikes (ten samples a quantile bin) would set the scale: its data's histogram does.
+        shown = as_array(table["data_histogram"].values) if data else pdf
+        positive = np.concatenate((shown[loggable(shown)], hist[loggable(hist)]))
         if positive.size:
             tops.append(positive.max())
         # The histogram sets how far down the tail is worth showing; the pdf alone may go to 1e-300.
@@ -99,7 +102,8 @@ def figure_forces(tables: list) -> Figure:
         handles.append(Line2D([], [], color="0.3", linewidth=1.4, drawstyle="steps-mid"))
         bars = " or ".join(str(n) for n in data_bins)
         labels.append(f"its data, {bars} bins of equal probability")
-    ax_lin.legend(handles, labels, loc="upper right")
+    # Above the panels: an empirical law's spikes reach every corner of the linear one.
+    legend_above(ax_lin, handles, labels, inset=0.08)
     panel_label(ax_lin, 0)
     panel_label(ax_log, 1)
     return fig
