@@ -26,6 +26,7 @@ PRODUCTS = (
     "test/dataset.nc",
     "test/fits.nc",
     "test/trace.nc",
+    "test/phases.nc",
     "test/forces/",
     "test/summary.nc",
     "test/wall_law.nc",
