@@ -207,10 +207,12 @@ def test_the_readme_image_step_copies_what_the_pipeline_draws(tiny_run, tmp_path
     # scripts/readme_image.py on the tiny run: the record's numbers, redrawn,
     # give the run's PNG byte for byte, so a record made from the paper run
     # describes the paper run's figure 3 (tests/unit/test_readme_image.py).
-    from stickslip.figures import readme
+    from stickslip.figures import readme, style
 
-    image, kept = readme.write_readme_image(tiny_run / "results/test", tmp_path)
-    assert image.read_bytes() == (tiny_run / "results/test/figures/fig3_velocity_temperature.png").read_bytes()
+    image, kept = readme.write_readme_image(tiny_run / "results/test", tmp_path / "static")
     record = json.loads(kept.read_text())
+    _, png = style.save_figure(readme.draw(record["inputs"]), tmp_path / "redrawn")
+    assert png.read_bytes() == (tiny_run / "results/test/figures/fig3_velocity_temperature.png").read_bytes()
+    assert image.read_bytes().startswith(b"\x89PNG")
     assert readme.content_digest(readme.draw(record["inputs"])) == record["content_sha256"]
     assert [curve["T"] for curve in record["inputs"]["curves"]] == [[0.2, 0.4, 0.6, 0.8]]

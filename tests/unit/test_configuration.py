@@ -68,6 +68,8 @@ def test_every_shipped_run_resolves_as_before(name):
     assert resolved.pop("stream") == 2
     # Added after the snapshot too: how many readings the reconciliation reports (bootstraps).
     assert resolved["reconcile"].pop("top") == 10
+    # And the long trajectories of the figures phase_durations and sliding_velocity.
+    assert resolved["trace"].pop("phases") == {"T": [0.2, 0.5, 0.8], "intervals": 20000, "samples_per_interval": 20}
     if name == "reconcile":
         # Forward Euler at dt = 0.01 left the default reconciliation for the opt-in reconcile-euler,
         # which is the snapshot's reconcile run (tests/unit/test_reconcile_euler_scan.py).

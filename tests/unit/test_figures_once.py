@@ -1,5 +1,6 @@
 """A figure is laid out once for its two files, and the figures of a job are drawn in one process."""
 
+import itertools
 import re
 
 import matplotlib
@@ -136,7 +137,7 @@ def _densified(points, steps=24):
     """Points along a polyline (display coordinates), ``steps`` a segment, its breaks (NaN) kept as breaks."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     out = [points[np.isfinite(points).all(axis=1)]]
-    for a, b in zip(points[:-1], points[1:]):
+    for a, b in itertools.pairwise(points):
         if np.isfinite(a).all() and np.isfinite(b).all():
             out.append(a + np.linspace(0.0, 1.0, steps)[:, None] * (b - a))
     return np.concatenate(out) if out else np.empty((0, 2))
@@ -230,7 +231,7 @@ def test_every_paper_figure_has_its_caption_and_says_what_paper_means():
     common = (REPO / "rules/common.smk").read_text()
     (listed,) = re.findall(r"^FIGURES = \[(.*?)\]", common, flags=re.MULTILINE | re.DOTALL)
     assert sorted(captions) == sorted(re.findall(r'"([^"]+)"', listed))
-    for name, caption in captions.items():
+    for caption in captions.values():
         assert len((REPO / "report" / caption).read_text().split()) > 20, caption
     # A reader without the guide learns that "paper" is its laws at its printed constants, and what the best reading's mu is.
     for caption in ("fig3.rst", "fig4.rst"):
@@ -249,7 +250,7 @@ def test_an_empirical_density_is_drawn_with_its_data_as_a_histogram(tmp_path):
     distribution = make_distribution({"family": "empirical", "file": str(path)})
     table = tabulate_distribution(distribution, label="data", sample_size=20_000, bins=40, f_max=5.0, seed=0)
     fig = force_distributions.figure_forces([table])
-    edges, density = data_histogram(distribution)
+    _, density = data_histogram(distribution)
     # The bold outline is the data's histogram: its steps are the bars' densities.
     bold = [line for line in fig.axes[0].get_lines() if line.get_linewidth() == 1.4]
     assert bold and np.array_equal(np.unique(bold[0].get_ydata()[np.isfinite(bold[0].get_ydata())]), np.unique(density))

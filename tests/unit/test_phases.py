@@ -75,7 +75,7 @@ def test_durations_are_the_gaps_between_the_trajectorys_events(run):
 
 def test_time_sliding_and_sticks_are_the_exact_kernels(run):
     sums = _kernel_sums(run)
-    stuck, sliding = phases.phase_durations(run)
+    _, sliding = phases.phase_durations(run)
     times, kinds = _events(run)
     total = run.intervals * run.tau
     # The periods cut by the record's ends, sliding if the first event is a stick, the last a restart.

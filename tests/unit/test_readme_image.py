@@ -34,7 +34,7 @@ def test_the_current_code_draws_what_the_committed_image_holds(record):
 def test_under_the_same_matplotlib_the_committed_png_is_the_redrawn_one(record, tmp_path):
     if record["matplotlib"] != matplotlib.__version__:
         pytest.skip(f"drawn by matplotlib {record['matplotlib']}, here {matplotlib.__version__}: the digest checks")
-    _, png = style.save_figure(readme.draw(record["inputs"]), tmp_path / readme.FIGURE)
+    _, png = style.save_figure(readme.draw(record["inputs"]), tmp_path / readme.FIGURE, dpi=readme.README_DPI)
     assert png.read_bytes() == (STATIC / readme.IMAGE_NAME).read_bytes()
 
 

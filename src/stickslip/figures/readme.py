@@ -1,8 +1,11 @@
 """The README's image: figure 3 of the paper run, kept in ``docs/_static/`` with the numbers it was drawn from.
 
-The image is the pipeline's own PNG of figure 3
-(``results/paper/figures/fig3_velocity_temperature.png``), copied by
-:func:`write_readme_image` (``scripts/readme_image.py``). Beside it goes a
+The image is the pipeline's figure 3 of the paper run
+(``results/paper/figures/fig3_velocity_temperature.png``), drawn again by
+:func:`write_readme_image` (``scripts/readme_image.py``) from the run's
+numbers with the same code, at :data:`README_DPI` rather than the
+pipeline's 300 dpi so that the README stays light; the step first checks
+that this code draws the run's own PNG byte for byte. Beside it goes a
 JSON record (:data:`RECORD_NAME`): the curves and the reconciliation's mu the
 figure was drawn from (:func:`figure_inputs`), the matplotlib version that
 drew it, and a digest of what the figure holds (:func:`content_digest`:
@@ -35,6 +38,8 @@ from .style import save_figure
 FIGURE = "fig3_velocity_temperature"
 IMAGE_NAME = f"{FIGURE}.png"
 RECORD_NAME = f"{FIGURE}.json"
+#: Resolution of the README's image (the pipeline's figures: :data:`stickslip.figures.style.PNG_DPI`).
+README_DPI = 200
 
 #: The keys of a curve that figure 3 reads (:func:`figure_velocity_temperature`).
 _ARRAYS = ("T", "V", "V_se", "theta", "theta_se")
@@ -111,7 +116,7 @@ def content_digest(fig: Figure) -> str:
     return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()
 
 
-def record(inputs: dict) -> dict:
+def image_record(inputs: dict) -> dict:
     """The JSON record kept beside the image: ``inputs``, the matplotlib version, the content digest."""
     return {
         "figure": FIGURE,
@@ -140,7 +145,7 @@ def run_inputs(run: Path) -> dict:
 
 
 def write_readme_image(run: Path, static: Path) -> tuple[Path, Path]:
-    """Copy a run's figure 3 into ``static`` as the README's image, with its record.
+    """A run's figure 3 into ``static`` as the README's image, at :data:`README_DPI`, with its record.
 
     Parameters
     ----------
@@ -170,7 +175,9 @@ def write_readme_image(run: Path, static: Path) -> tuple[Path, Path]:
         if drawn.read_bytes() != source.read_bytes():
             raise ValueError(f"{source} is not what this code draws from the run's numbers: run the pipeline first")
     image, kept = static / IMAGE_NAME, static / RECORD_NAME
-    with atomic_path(image) as temporary:
-        shutil.copyfile(source, temporary)
-    write_json(record(inputs), kept)
+    with tempfile.TemporaryDirectory() as folder:
+        _, drawn = save_figure(draw(inputs), Path(folder) / FIGURE, dpi=README_DPI)
+        with atomic_path(image) as temporary:
+            shutil.copyfile(drawn, temporary)
+    write_json(image_record(inputs), kept)
     return image, kept

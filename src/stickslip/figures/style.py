@@ -188,8 +188,8 @@ METADATA = {
 }
 
 
-def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
-    """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (300 dpi), atomically, then close it.
+def save_figure(fig: Figure, stem, *, dpi: int = PNG_DPI) -> list[pathlib.Path]:
+    """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (``dpi``, 300 by default), atomically, then close it.
 
     Each file is written through :func:`stickslip.storage.atomic_path`, as every
     product is, so that a reader (or an interrupted pipeline) never sees a
@@ -209,6 +209,8 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     stem : str or path-like
         Output path without extension; the folder is created if needed. A dot
         in the name is kept (``fig3_mu0.5`` gives ``fig3_mu0.5.pdf``).
+    dpi : int
+        Resolution of the PNG.
 
     Returns
     -------
@@ -222,7 +224,7 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
         for fmt in ("png", "pdf"):
             target = stem.parent / f"{stem.name}.{fmt}"
             with atomic_path(target) as temporary, matplotlib.rc_context(RC):
-                fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=METADATA[fmt])
+                fig.savefig(temporary, format=fmt, dpi=dpi, metadata=METADATA[fmt])
                 # Positions stay where the layout put them. None, not "none"
                 # (a placeholder engine): the next save then skips its pre-draw.
                 fig.set_layout_engine(None)
