@@ -293,7 +293,7 @@ def test_no_script_import_loads_scipy_integrate():
 
 
 #: The scripts that draw forces or simulate: the only ones that need the compiled kernels.
-SAMPLING_SCRIPTS = {"simulate.py", "trace.py", "forces.py", "example_force_data.py"}
+SAMPLING_SCRIPTS = {"simulate.py", "trace.py", "phases.py", "forces.py", "example_force_data.py"}
 
 
 def test_the_jobs_that_draw_nothing_load_no_numba():
