@@ -15,6 +15,9 @@ FIGURES = (
     "fig4_boundary_conditions",
     "fig4_residuals",
     "forces",
+    "wall_friction_mu_of_I",
+    "phase_durations",
+    "sliding_velocity",
     "local_exponents",
     "limits_law",
 )
