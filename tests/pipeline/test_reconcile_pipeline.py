@@ -96,6 +96,6 @@ def test_reconciliation_products_rank_every_reading(tmp_path):
     page = (out / "reconcile.html").read_text()
     assert page.startswith("<!DOCTYPE html>")
     for section in ("How the ranking is computed", "Per constant", "Which choices matter"):
-        assert f">{section}</h2>" in page
+        assert f"<h2>{section}" in page
     for name in ("reconcile_constants.pdf", "reconcile_constants.png"):
         assert (out / "figures" / name).stat().st_size > 0

@@ -43,4 +43,6 @@ def test_the_digest_sees_a_missing_curve(record):
     # laws at the best reading's mu) missing.
     assert record["inputs"]["paper_mu"] is not None
     without = record["inputs"] | {"paper_mu": None}
-    assert readme.content_digest(readme.draw(without)) != record["content_sha256"]
+    fig = readme.draw(without)
+    assert not [line for ax in fig.axes for line in ax.get_lines() if line.get_gid() == "paper-best-mu"]
+    assert readme.content_digest(fig) != record["content_sha256"]

@@ -77,8 +77,9 @@ def figure_inputs(curves: list[dict], paper_mu: float | None) -> dict:
 
 def draw(inputs: dict) -> Figure:
     """Figure 3 from :func:`figure_inputs` (or a record's ``inputs``), as the pipeline's figures job draws it."""
-    inputs = nan_for_none(inputs)
-    curves = [curve | {name: np.asarray(curve[name], dtype=float) for name in _ARRAYS} for curve in inputs["curves"]]
+    # A missing number in the arrays and fits was written as null; a missing paper_mu (no reconciliation) stays None.
+    curves = [nan_for_none(curve) for curve in inputs["curves"]]
+    curves = [curve | {name: np.asarray(curve[name], dtype=float) for name in _ARRAYS} for curve in curves]
     return figure_velocity_temperature(curves, paper_mu=inputs["paper_mu"])
 
 
