@@ -255,9 +255,9 @@ def reconcile_markdown(*args, **kwargs) -> str:
     return render.markdown(reconcile_document(*args, **kwargs))
 
 
-def reconcile_report(result: dict) -> str:
-    """The Markdown report of a :func:`stickslip.analysis.reconciliation.reconcile_run` result."""
-    return reconcile_markdown(
+def _result_document(result: dict) -> list:
+    """:func:`reconcile_document` of a :func:`stickslip.analysis.reconciliation.reconcile_run` result."""
+    return reconcile_document(
         result["ranked"],
         result["verdicts"],
         result["headline"],
@@ -267,18 +267,13 @@ def reconcile_report(result: dict) -> str:
         groups=result["groups"],
         choices=result["choices"],
     )
+
+
+def reconcile_report(result: dict) -> str:
+    """The Markdown report of a :func:`stickslip.analysis.reconciliation.reconcile_run` result."""
+    return render.markdown(_result_document(result))
 
 
 def reconcile_html(result: dict) -> str:
     """The same report as :func:`reconcile_report`, as a small standalone HTML page (for the Snakemake report)."""
-    document = reconcile_document(
-        result["ranked"],
-        result["verdicts"],
-        result["headline"],
-        result["settings"],
-        result["precision"],
-        n_reported=result["n_reported"],
-        groups=result["groups"],
-        choices=result["choices"],
-    )
-    return render.html(document, "Reconciliation with the paper")
+    return render.html(_result_document(result), "Reconciliation with the paper")
