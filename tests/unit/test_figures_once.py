@@ -99,6 +99,11 @@ def paper_figures():
         curve["T_range"] = [0.05, 0.95]
         curve["navier"] = {"slip_length": 0.2, "T_yield": 0.3}
         curve["navier_fixed"] = {"slip_length": 0.25, "T_yield": 0.35}
+        # As large as the paper run's: the legends must hold them.
+        curve["goodness"] = {
+            convention: {"chi2_dof": 3.04e5, "max_relative_deviation": 0.915}
+            for convention in ("velocity-weighted", "temperature-weighted", "navier-free-yield", "navier-fixed-yield")
+        }
         curves.append(curve)
     trace = trajectory(0.6, mu=0.5, intervals=20, burn_in=100, seed=1, fluctuating="P")
     phases = phase_statistics([0.3, 0.7], mu=0.5, intervals=500, burn_in=100, seed=1, samples_per_interval=5)
@@ -160,7 +165,10 @@ def _data_points(ax):
 
 
 def hidden_data(fig) -> int:
-    """How many data points of ``fig`` lie under one of its legends (axes' or figure's), once laid out and drawn."""
+    """How many data points of ``fig`` lie under one of its legends (axes' or figure's), once laid out and drawn.
+
+    A legend that reaches past the figure's edge counts one more.
+    """
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
     renderer = canvas.get_renderer()
@@ -169,6 +177,8 @@ def hidden_data(fig) -> int:
     hidden = 0
     for legend in legends:
         box = legend.get_window_extent(renderer)
+        # A legend cut by the figure's edge hides its own words: count it as hiding.
+        hidden += int(box.x0 < 0 or box.y0 < 0 or box.x1 > fig.bbox.x1 + 0.5 or box.y1 > fig.bbox.y1 + 0.5)
         hidden += int(
             np.count_nonzero(
                 (points[:, 0] > box.x0) & (points[:, 0] < box.x1) & (points[:, 1] > box.y0) & (points[:, 1] < box.y1)

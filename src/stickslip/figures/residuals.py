@@ -56,7 +56,8 @@ def _goodness_label(curve: dict, convention: str, name: str) -> str:
     chi2_dof, deviation = (float(goodness.get(k, math.nan)) for k in ("chi2_dof", "max_relative_deviation"))
     if not np.isfinite(chi2_dof):
         return name
-    return f"{name}: χ²/dof = {chi2_dof:.3g}, max |dev| {100 * deviation:.3g} %"
+    # Two lines: on one, the legend above a one-column panel would be wider than the panel.
+    return f"{name}:\nχ²/dof = {chi2_dof:.3g}, max |dev| {100 * deviation:.3g} %"
 
 
 @styled
@@ -77,7 +78,7 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         symmetric-log axis (residuals run from O(1) to hundreds), dotted lines
         at +-2, hollow markers outside the fitted window.
     """
-    fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + 0.3 + 0.3 * len(curves), sharex=True)
+    fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + 0.3 + 0.45 * len(curves), sharex=True)
     for index, curve in enumerate(curves):
         color, marker = curve_style(index)
         T, V, theta = as_array(curve["T"]), as_array(curve["V"]), as_array(curve["theta"])
@@ -130,7 +131,7 @@ def figure_residuals_boundary_conditions(curve: dict) -> Figure:
         plus ``navier`` and ``navier_fixed`` (``slip_length``, ``T_yield``),
         ``T_range`` and ``goodness``.
     """
-    fig, (ax,) = new_figure(1, height=PANEL_HEIGHT + 0.7)
+    fig, (ax,) = new_figure(1, height=PANEL_HEIGHT + 1.0)
     T, V, V_se = as_array(curve["T"]), as_array(curve["V"]), as_array(curve["V_se"])
     for index, (key, convention, name) in enumerate(
         (
