@@ -289,7 +289,10 @@ def test_figure_3_draws_the_papers_eq1_and_eq2_beside_our_fits(tmp_path):
     np.testing.assert_allclose(eq2.get_ydata(), laws.temperature_law(eq2.get_xdata(), 1.8, 1.5))
     for line in (eq1, eq2):  # grey and dashed: not a curve of ours
         assert line.get_color() == "0.55" and line.get_linestyle() == "--"
-    assert any(text.startswith("paper, eqs. (1) and (2):") and "0.28" in text for text in _legend(fig))
+    # "Paper" says what it is: the paper's fitted laws at the constants it prints (its data are not published).
+    assert any(
+        text.startswith(f"{slip.PAPER_LAWS_LABEL}, eqs. (1) and (2):") and "0.28" in text for text in _legend(fig)
+    )
     assert not _paper_lines(slip.figure_velocity_temperature(_plot_curves(tmp_path), paper_laws=False).axes[0])
 
 
@@ -305,13 +308,13 @@ def test_figure_4_draws_the_papers_eq1_and_modified_navier_at_the_runs_mu(tmp_pa
     (ax,) = fig.axes
     lines = {line.get_label(): line for line in _paper_lines(ax)}
     assert len(lines) == 2
-    eq1 = next(line for label, line in lines.items() if label.startswith("paper, eq. (1)"))
+    eq1 = next(line for label, line in lines.items() if label.startswith(f"{slip.PAPER_LAWS_LABEL}:\neq. (1)"))
     np.testing.assert_allclose(eq1.get_ydata(), laws.velocity_force_law(eq1.get_xdata(), 0.28, 0.51))
-    navier = next(line for label, line in lines.items() if label.startswith("paper, modified Navier"))
+    navier = next(line for label, line in lines.items() if label.startswith("paper's modified Navier"))
     expected = laws.velocity_navier_modified(navier.get_xdata(), 0.2, mu_s_ratio)
     np.testing.assert_allclose(navier.get_ydata(), np.where(np.isfinite(expected), expected, np.nan))
     assert all(line.get_color() == "0.55" for line in lines.values())
-    assert sum(text.startswith("paper, ") for text in _legend(fig)) == 2
+    assert sum(text.startswith("paper's ") for text in _legend(fig)) == 2
 
 
 # ---------------------------------------------------------------------------
