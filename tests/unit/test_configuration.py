@@ -72,6 +72,8 @@ def test_every_shipped_run_resolves_as_before(name):
     assert resolved["reconcile"].pop("top") == 10
     # And fit.I0 of mu(I), for the slip length k/I0: null, Jop et al.'s glass beads.
     assert resolved["fit"].pop("I0") is None
+    # And the long trajectories of the figures phase_durations and sliding_velocity.
+    assert resolved["trace"].pop("phases") == {"T": [0.2, 0.5, 0.8], "intervals": 20000, "samples_per_interval": 20}
     if name == "reconcile":
         # Forward Euler at dt = 0.01 left the default reconciliation for the opt-in reconcile-euler,
         # which is the snapshot's reconcile run (tests/unit/test_reconcile_euler_scan.py).

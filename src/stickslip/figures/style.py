@@ -112,6 +112,35 @@ def new_figure(n_rows: int = 1, *, height: float | None = None, sharex: bool = F
     return fig, list(axes)
 
 
+def legend_above(ax, handles=None, labels=None, *, inset: float = 0.0, **kwargs):
+    """A legend of ``ax`` just above its top spine, where it hides no data.
+
+    Constrained layout counts an axes' legend as part of the axes, so it makes
+    room for it above the panel. ``inset`` (axes fraction) starts it to the
+    right of the panel's label (:func:`panel_label`), which sits on the same
+    line at the left.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The panel.
+    handles, labels : list, optional
+        As for ``Axes.legend``; by default the panel's labelled artists.
+    inset : float
+        Left edge of the legend, in axes fraction.
+    **kwargs
+        Further ``Axes.legend`` arguments (``ncol``, ``handlelength`` ...).
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+    """
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    options = dict(loc="lower left", bbox_to_anchor=(inset, 1.0), borderaxespad=0.2) | kwargs
+    return ax.legend(handles, labels, **options)
+
+
 def panel_label(ax, index: int) -> None:
     ax.set_title(f"({'abcdefghijklmnopqrstuvwxyz'[index]})", loc="left", fontsize=FONT_SIZE, pad=3)
 
@@ -159,8 +188,8 @@ METADATA = {
 }
 
 
-def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
-    """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (300 dpi), atomically, then close it.
+def save_figure(fig: Figure, stem, *, dpi: int = PNG_DPI) -> list[pathlib.Path]:
+    """Write ``fig`` as ``stem.pdf`` and ``stem.png`` (``dpi``, 300 by default), atomically, then close it.
 
     Each file is written through :func:`stickslip.storage.atomic_path`, as every
     product is, so that a reader (or an interrupted pipeline) never sees a
@@ -180,6 +209,8 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
     stem : str or path-like
         Output path without extension; the folder is created if needed. A dot
         in the name is kept (``fig3_mu0.5`` gives ``fig3_mu0.5.pdf``).
+    dpi : int
+        Resolution of the PNG.
 
     Returns
     -------
@@ -193,7 +224,7 @@ def save_figure(fig: Figure, stem) -> list[pathlib.Path]:
         for fmt in ("png", "pdf"):
             target = stem.parent / f"{stem.name}.{fmt}"
             with atomic_path(target) as temporary, matplotlib.rc_context(RC):
-                fig.savefig(temporary, format=fmt, dpi=PNG_DPI, metadata=METADATA[fmt])
+                fig.savefig(temporary, format=fmt, dpi=dpi, metadata=METADATA[fmt])
                 # Positions stay where the layout put them. None, not "none"
                 # (a placeholder engine): the next save then skips its pre-draw.
                 fig.set_layout_engine(None)
