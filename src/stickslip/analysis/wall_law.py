@@ -820,8 +820,8 @@ class WallLaw:
         -------
         WallLaw
             A new law; its :attr:`metadata` holds the new mu and tau, and
-            its fitted constants rescaled the same way (c1 and slip_length
-            as s, c2 as s^(2 - beta), K0 as tau; alpha, beta, T_yield and
+            its fitted constants rescaled the same way (c1, slip_length and
+            lambda_over_d as s, c2 as s^(2 - beta), K0 as tau; alpha, beta, T_yield and
             gamma unchanged), intervals included.
 
         Raises
@@ -829,7 +829,7 @@ class WallLaw:
         ValueError
             A mu or tau that is not a finite number > 0, or a law whose mu or tau is not known.
         """
-        values = {}
+        values: dict[str, float] = {}
         for name, value, own in (("mu", mu, self.mu), ("tau", tau, self.tau)):
             if not math.isfinite(own):
                 raise ValueError(f"at: this law's {name} is not known (metadata), so it cannot be rescaled")
@@ -840,7 +840,7 @@ class WallLaw:
             values[name] = float(value)
         s = (values["mu"] / self.mu) * (values["tau"] / self.tau)
         beta = self.constants.get("beta", {}).get("estimate", math.nan)
-        powers = {"c1": s, "slip_length": s, "c2": s ** (2 - beta), "K0": values["tau"] / self.tau}
+        powers = {"c1": s, "slip_length": s, "lambda_over_d": s, "c2": s ** (2 - beta), "K0": values["tau"] / self.tau}
         constants = {
             name: {
                 key: (value * powers.get(name, 1.0) if key != "convention" else value) for key, value in entry.items()
