@@ -332,7 +332,13 @@ def _variable_encoding(dtype, ndim: int, no_fill: bool, dimension: bool) -> dict
     return enc
 
 
-def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.storage.write_numeric_dataset") -> None:
+#: The formats :func:`write_numeric_dataset` writes: NetCDF-4 (HDF5, compressed) and CDF-5 (NetCDF classic, 64-bit).
+NUMERIC_FORMATS = ("NETCDF4", "CDF5")
+
+
+def write_numeric_dataset(
+    contents: dict, path, *, writer: str = "stickslip.storage.write_numeric_dataset", format: str = "NETCDF4"
+) -> None:
     """Write a dataset of numeric arrays as :func:`write_dataset` writes it, with netCDF4 alone.
 
     For the processes that do not otherwise load xarray (and pandas with
@@ -354,9 +360,15 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.stor
         Destination file.
     writer : str
         What wrote the file, named in the ``history`` line.
+    format : {"NETCDF4", "CDF5"}
+        NetCDF-4, its numeric arrays compressed (what the tables are: large
+        arrays); or CDF-5, the NetCDF classic format with 64-bit sizes,
+        uncompressed, which :mod:`stickslip.cdf` encodes in memory without
+        the NetCDF library: a small file (a point) costs a fraction of the
+        time, its values and attributes the same.
     """
-    import netCDF4
-
+    if format not in NUMERIC_FORMATS:
+        raise ValueError(f"write_numeric_dataset: format {format!r} is not one of {', '.join(NUMERIC_FORMATS)}")
     coords, data_vars = contents["coords"], contents["data_vars"]
     variables = {**{name: (var, True) for name, var in data_vars.items()}, **{n: (v, False) for n, v in coords.items()}}
     arrays = {name: np.asarray(var["data"]) for name, (var, _) in variables.items()}
@@ -368,6 +380,11 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.stor
     # As xarray writes them: the coordinates that are not dimensions, named on
     # the data variables they belong to.
     auxiliary = [name for name, var in coords.items() if tuple(var["dims"]) != (name,)]
+    if format == "CDF5":
+        _write_cdf5(variables, arrays, sizes, auxiliary, coords, cf_attributes(contents.get("attrs", {}), writer), path)
+        return
+    import netCDF4
+
     with atomic_path(path) as tmp, netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
         for dim, size in sizes.items():
             nc.createDimension(dim, size)
@@ -389,6 +406,27 @@ def write_numeric_dataset(contents: dict, path, *, writer: str = "stickslip.stor
         nc.setncatts(cf_attributes(contents.get("attrs", {}), writer))
 
 
+def _write_cdf5(variables, arrays, sizes, auxiliary, coords, global_attrs, path) -> None:
+    """The CDF-5 form of :func:`write_numeric_dataset`: its variables as the NetCDF-4 form has them, encoded in memory."""
+    from . import cdf
+
+    encoded = {}
+    for name, (var, is_data) in variables.items():
+        data = arrays[name]
+        attrs = dict(var.get("attrs", {}))
+        if is_data and data.dtype.kind == "f":
+            # The fill value the NetCDF-4 form records (np.nan): missing values read as NaN either way.
+            attrs = {"_FillValue": np.array(np.nan, dtype=data.dtype), **attrs}
+        if is_data:
+            mine = [c for c in auxiliary if set(coords[c]["dims"]) <= set(var["dims"])]
+            if mine:
+                attrs["coordinates"] = " ".join(mine)
+        encoded[name] = (tuple(var["dims"]), data, attrs)
+    content = cdf.encode(sizes, encoded, global_attrs)
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(content)
+
+
 def read_numeric_dataset(path) -> xr.Dataset:
     """Read a file :func:`write_numeric_dataset` wrote, opened once with netCDF4: what :func:`read_dataset` gives.
 
@@ -406,30 +444,54 @@ def read_numeric_dataset(path) -> xr.Dataset:
     OSError
         If the file does not exist or cannot be opened (the error names it).
     """
-    import netCDF4
     import xarray as xr
+
+    with open(path, "rb") as handle:
+        content = handle.read()
+    raw, global_attrs = _numeric_variables(path, content)
+    variables = {}
+    for name, (dims, data, attrs) in raw.items():
+        fill = attrs.pop("_FillValue", None)
+        decoded = {"scale_factor", "add_offset", "calendar", "missing_value"} & set(attrs)
+        if (
+            data.dtype.kind not in "iuf"
+            or decoded
+            or " since " in str(attrs.get("units", ""))
+            or not (fill is None or (data.dtype.kind == "f" and np.isnan(fill)))
+        ):
+            raise ValueError(f"{path}: variable {name!r} is not one write_numeric_dataset writes")
+        variables[name] = (dims, data, attrs)
+    # As xarray reads them: the dimension coordinates, and those the data variables name.
+    auxiliary = {name for _, _, attrs in variables.values() for name in str(attrs.pop("coordinates", "")).split()}
+    coords = {name: var for name, var in variables.items() if var[0] == (name,) or name in auxiliary}
+    data_vars = {name: var for name, var in variables.items() if name not in coords}
+    return xr.Dataset(data_vars, coords=coords, attrs=global_attrs)
+
+
+def _numeric_variables(path, content: bytes) -> tuple[dict, dict]:
+    """A NetCDF file's variables (name -> dims, values, attributes) and global attributes, from its bytes.
+
+    A CDF-5 file is decoded here (:mod:`stickslip.cdf`); any other (NetCDF-4)
+    is opened by the NetCDF library.
+    """
+    from . import cdf
+
+    if cdf.is_cdf5(content):
+        try:
+            _, variables, global_attrs = cdf.decode(content)
+        except cdf.CDFError as error:
+            raise ValueError(f"{error} while reading {path} (the file is damaged or truncated)") from error
+        return variables, global_attrs
+    import netCDF4
 
     variables = {}
     with _damage_named(path), netCDF4.Dataset(path) as nc:
         for name, var in nc.variables.items():
             var.set_auto_maskandscale(False)
             attrs = {key: var.getncattr(key) for key in var.ncattrs()}
-            fill = attrs.pop("_FillValue", None)
-            decoded = {"scale_factor", "add_offset", "calendar", "missing_value"} & set(attrs)
-            if (
-                var.dtype.kind not in "iuf"
-                or decoded
-                or " since " in str(attrs.get("units", ""))
-                or not (fill is None or (var.dtype.kind == "f" and np.isnan(fill)))
-            ):
-                raise ValueError(f"{path}: variable {name!r} is not one write_numeric_dataset writes")
             variables[name] = (var.dimensions, var[...], attrs)
         global_attrs = {key: nc.getncattr(key) for key in nc.ncattrs()}
-    # As xarray reads them: the dimension coordinates, and those the data variables name.
-    auxiliary = {name for _, _, attrs in variables.values() for name in str(attrs.pop("coordinates", "")).split()}
-    coords = {name: var for name, var in variables.items() if var[0] == (name,) or name in auxiliary}
-    data_vars = {name: var for name, var in variables.items() if name not in coords}
-    return xr.Dataset(data_vars, coords=coords, attrs=global_attrs)
+    return variables, global_attrs
 
 
 def read_dataset(path) -> xr.Dataset:

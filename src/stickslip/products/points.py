@@ -30,6 +30,12 @@ from .integrity import recorded, write_checksum
 
 log = logging.getLogger(__name__)
 
+#: The format of a point's file (:func:`stickslip.storage.write_numeric_dataset`): CDF-5, the
+#: NetCDF classic format, encoded without the NetCDF library: a point is small, and setting up
+#: a NetCDF-4 (HDF5) file costs far more than storing its bytes. Points written in NetCDF-4
+#: read the same (:func:`stickslip.storage.read_numeric_dataset`).
+POINT_FORMAT = "CDF5"
+
 
 def point_of(path) -> Point:
     """The point a file path names; ``ValueError`` naming the path if it names none."""
@@ -87,7 +93,7 @@ def simulate_curve(points, paths, distribution, *, threads: int, code: str, writ
     rate = len(points) * curve.replicas * (curve.intervals + curve.burn_in) / elapsed
     log.info("%s: %d T' in %.2f s, %.3g intervals per second", curve.curve, len(points), elapsed, rate)
     for index, path in enumerate(paths):
-        write_numeric_dataset(_one_T(dataset, index, attrs), path, writer=writer)
+        write_numeric_dataset(_one_T(dataset, index, attrs), path, writer=writer, format=POINT_FORMAT)
         write_checksum(path, code)
         log.info("point %s: written", path)
 
