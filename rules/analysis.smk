@@ -1,6 +1,11 @@
 # Fits, the comparison with the paper, and the summary of a scan.
 
 
+def curve_workers(wildcards):
+    """Cores for a job that takes a run's curves one per process: as many as curves, up to the call's."""
+    return max(1, min(len(run_grid(wildcards).curves()), workflow.cores))
+
+
 rule fit:
     """eq1, eq2 and the Navier slip law for every curve of a run, with bootstrap intervals."""
     input:
@@ -15,7 +20,8 @@ rule fit:
         "results/benchmarks/{run}/fit.tsv"
     # On the longest path (dataset, fits, figures): before the jobs beside it.
     priority: 2
-    threads: 1
+    # The curves, one per process (bit-identical to one process).
+    threads: curve_workers
     resources:
         mem_mb=1000,
         runtime=30,

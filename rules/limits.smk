@@ -44,7 +44,8 @@ rule limits:
         "results/logs/{run}/limits.log",
     benchmark:
         "results/benchmarks/{run}/limits.tsv"
-    threads: 1
+    # The curves, one per process (bit-identical to one process).
+    threads: curve_workers
     resources:
         mem_mb=2000,
         runtime=10,

@@ -7,7 +7,7 @@ from stickslip.storage import read_dataset, start_log, write_dataset, write_json
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input[0])
-fits = fit_run(ds, snakemake.params.settings)
+fits = fit_run(ds, snakemake.params.settings, workers=snakemake.threads)
 for curve in fits["curves"]:
     constants = curve["result"]["constants"]
     log.info("%s: %s", curve["label"], {name: round(c["estimate"], 4) for name, c in constants.items()})

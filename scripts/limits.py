@@ -12,7 +12,7 @@ from stickslip.storage import read_dataset, start_log, write_dataset, write_json
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input[0])
-result = analyse_run(ds, snakemake.params.settings)
+result = analyse_run(ds, snakemake.params.settings, workers=snakemake.threads)
 write_json(to_json(result) | {"provenance": attributes()}, snakemake.output.json)
 write_text(limits_markdown(result), snakemake.output.markdown)
 limits = limits_dataset(result, snakemake.params.settings)

@@ -435,3 +435,22 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
             np.testing.assert_array_equal(floats(same["z"]), floats(law["z"]))
             assert same["params"].keys() == law["params"].keys()
             np.testing.assert_array_equal(floats(list(same["params"].values())), floats(list(law["params"].values())))
+
+
+def test_the_limits_are_the_same_to_the_bit_in_one_process_or_two(tmp_path):
+    from stickslip import storage
+
+    ds = _synthetic_run(np.random.default_rng(3))
+    settings = {"window": [0.2, 0.8], "bootstrap": 50, "seed": 0}
+    one, two = limits.analyse_run(ds, settings, workers=1), limits.analyse_run(ds, settings, workers=2)
+    assert len(one["curves"]) == 2 and [c["label"] for c in two["curves"]] == [c["label"] for c in one["curves"]]
+    storage.write_json(limits_product.to_json(one), tmp_path / "one.json")
+    storage.write_json(limits_product.to_json(two), tmp_path / "two.json")
+    assert (tmp_path / "one.json").read_bytes() == (tmp_path / "two.json").read_bytes()
+    a, b = limits_product.limits_dataset(one, settings), limits_product.limits_dataset(two, settings)
+    for name in [*a.data_vars, *a.coords]:
+        # Numbers byte for byte (NaN and -0.0 as they are); labels (objects) by value.
+        if a[name].dtype.kind == "O":
+            assert a[name].values.tolist() == b[name].values.tolist(), name
+        else:
+            assert a[name].values.tobytes() == b[name].values.tobytes(), name

@@ -180,3 +180,19 @@ def test_missing_values_and_intervals_are_written_one_way():
     assert render.number(None) == render.number(math.nan) == "–"
     assert render.number(math.inf) == "∞" and render.number(-math.inf) == "−∞"
     assert render.interval(0.123456, math.nan, 0.2) == "0.1235 [–, 0.2]"
+
+
+def test_the_fits_are_the_same_to_the_bit_in_one_process_or_two(tmp_path):
+    # Three curves over two workers: one fits two of them, the other one, each with its bootstrap.
+    ds = _scan(np.random.default_rng(5), labels=("zeta", "alpha", "beta"), scales=(1.0, 2.0, 1.5))
+    one, two = comparison.fit_run(ds, FIT, workers=1), comparison.fit_run(ds, FIT, workers=2)
+    assert [curve["label"] for curve in two["curves"]] == [curve["label"] for curve in one["curves"]]
+    storage.write_json(one, tmp_path / "one.json"), storage.write_json(two, tmp_path / "two.json")
+    assert (tmp_path / "one.json").read_bytes() == (tmp_path / "two.json").read_bytes()
+    a, b = fits_product.run_fit_dataset(one, ds), fits_product.run_fit_dataset(two, ds)
+    for name in [*a.data_vars, *a.coords]:
+        # Numbers byte for byte (NaN and -0.0 as they are); labels (objects) by value.
+        if a[name].dtype.kind == "O":
+            assert a[name].values.tolist() == b[name].values.tolist(), name
+        else:
+            assert a[name].values.tobytes() == b[name].values.tobytes(), name

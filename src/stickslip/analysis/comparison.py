@@ -20,6 +20,7 @@ import xarray as xr
 
 from ..model import laws
 from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
+from ..parallel import map_ordered
 from ..products.datasets import curve_dims
 from ..simulation.pooling import estimator_variables, pooled_statistics
 from ..storage import none_for_nan
@@ -128,7 +129,7 @@ def unusable_reason(sub: xr.Dataset, fit_settings: dict, estimator: str = "time"
     )
 
 
-def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
+def fit_run(ds: xr.Dataset, fit_settings: dict, *, workers: int = 1) -> dict:
     """Fit every curve of a run.
 
     Parameters
@@ -138,6 +139,9 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     fit_settings : dict
         The run's ``fit`` config section (T_min, T_max, bootstrap, seed, mu_s,
         estimator).
+    workers : int
+        Processes to fit the curves in (:func:`stickslip.parallel.map_ordered`):
+        the results are the same, to the bit, for any number.
 
     Returns
     -------
@@ -151,10 +155,10 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
     ------
     ValueError
         If a curve has no T' the fits can use (:func:`unusable_reason`),
-        naming the run, the curve and the reason.
+        naming the run, the curve and the reason, before any curve is fitted.
     """
-    out = []
     estimator = fit_settings.get("estimator", "time")
+    tasks = []
     for selection in curve_selections(ds):
         sub = curve_data(ds, selection)
         problem = unusable_reason(sub, fit_settings, estimator)
@@ -163,20 +167,24 @@ def fit_run(ds: xr.Dataset, fit_settings: dict) -> dict:
             # result ("only 0 usable points") for a run that has none.
             curve = f"curve {curve_label(selection)}" if selection else "its curve"
             raise ValueError(f"run {ds.attrs.get('run', '')!r}, {curve}: no T' can enter the fits: {problem}")
-        parameters = curve_parameters(ds, selection)
-        result = fit_curve(sub, parameters, fit_settings, estimator=estimator)
-        mean, square = estimator_variables(estimator)
-        result["grid_dependence"] = grid_dependence(
-            sub["T"].values,
-            sub[mean].values,
-            sub[square].values,
-            T_yield_fixed=result["settings"]["T_yield_fixed"],
-            T_range=result["settings"]["T_range"],
-        )
-        out.append(
-            {"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result}
-        )
-    return {"settings": dict(fit_settings), "curves": out}
+        tasks.append((selection, sub, curve_parameters(ds, selection), fit_settings))
+    return {"settings": dict(fit_settings), "curves": map_ordered(_fit_one, tasks, workers)}
+
+
+def _fit_one(task) -> dict:
+    """One curve of :func:`fit_run`: ``(selection, its data, its parameters, the fit settings)`` -> its entry."""
+    selection, sub, parameters, fit_settings = task
+    estimator = fit_settings.get("estimator", "time")
+    result = fit_curve(sub, parameters, fit_settings, estimator=estimator)
+    mean, square = estimator_variables(estimator)
+    result["grid_dependence"] = grid_dependence(
+        sub["T"].values,
+        sub[mean].values,
+        sub[square].values,
+        T_yield_fixed=result["settings"]["T_yield_fixed"],
+        T_range=result["settings"]["T_range"],
+    )
+    return {"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result}
 
 
 def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:

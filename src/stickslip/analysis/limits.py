@@ -55,6 +55,7 @@ from ..forces.tables import distribution_of
 from ..model import laws
 from ..model.asymptotics import expected_events, predicted_exponents, small_force_exponent
 from ..model.laws import eq1_limit_report
+from ..parallel import map_ordered
 from ..simulation.pooling import pooled_statistics
 from . import comparison, fitting
 
@@ -328,7 +329,7 @@ def curve_limits(ds_curve: xr.Dataset, parameters: dict, *, window, n_boot: int,
     }
 
 
-def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
+def analyse_run(ds: xr.Dataset, settings: dict, *, workers: int = 1) -> dict:
     """The limit checks of every curve of a run.
 
     Parameters
@@ -337,6 +338,9 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
         Run dataset (:func:`stickslip.products.datasets.combine_points`).
     settings : dict
         The run's ``limits`` config section: ``window``, ``bootstrap``, ``seed``.
+    workers : int
+        Processes to analyse the curves in (:func:`stickslip.parallel.map_ordered`):
+        the results are the same, to the bit, for any number.
 
     Returns
     -------
@@ -346,13 +350,19 @@ def analyse_run(ds: xr.Dataset, settings: dict) -> dict:
         :func:`curve_limits`}; arrays as numpy arrays (see
         :func:`stickslip.analysis.limits_product.to_json`).
     """
-    out = []
-    for selection in comparison.curve_selections(ds):
-        parameters = comparison.curve_parameters(ds, selection)
-        sub = comparison.curve_data(ds, selection)
-        result = curve_limits(
-            sub, parameters, window=settings["window"], n_boot=settings["bootstrap"], seed=settings["seed"]
-        )
-        label = comparison.curve_label(selection) or str(parameters["distribution"])
-        out.append({"label": label, "selection": selection, "parameters": parameters, **result})
+    tasks = [
+        (selection, comparison.curve_data(ds, selection), comparison.curve_parameters(ds, selection), settings)
+        for selection in comparison.curve_selections(ds)
+    ]
+    out = map_ordered(_analyse_one, tasks, workers)
     return {"settings": dict(settings), "laws": dict(LAW_FORMULAS), "curves": out}
+
+
+def _analyse_one(task) -> dict:
+    """One curve of :func:`analyse_run`: ``(selection, its data, its parameters, the settings)`` -> its entry."""
+    selection, sub, parameters, settings = task
+    result = curve_limits(
+        sub, parameters, window=settings["window"], n_boot=settings["bootstrap"], seed=settings["seed"]
+    )
+    label = comparison.curve_label(selection) or str(parameters["distribution"])
+    return {"label": label, "selection": selection, "parameters": parameters, **result}
