@@ -231,6 +231,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "the reconciliation) or paper (its run alone); default both",
     )
     parser.add_argument(
+        "--scan",
+        type=positive_int,
+        nargs="+",
+        metavar="POINTS",
+        help="instead, run a scan of POINTS points (seeds x 100 T', 8 replicas x 1e5 intervals, every product) "
+        "from an empty results/ in a copy, and print each stage's wall and CPU seconds and the whole's ratio to "
+        "the simulation's CPU over the cores",
+    )
+    parser.add_argument(
+        "--cores", type=positive_int, default=None, help="cores for --scan (default: all of this machine's)"
+    )
+    parser.add_argument(
+        "--record",
+        default=None,
+        metavar="JSON",
+        help="with --scan, also write the figures to JSON, their plot beside it (.png) and print a markdown table",
+    )
+    parser.add_argument(
         "--job",
         action="store_true",
         help="instead, time a batch job of one point from process start to first interval (--repeat runs)",
@@ -239,7 +257,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--workflow",
         default=".",
         metavar="DIR",
-        help="the workflow folder for --plan, --replan, --pipeline, --job and --flows (default: the current directory)",
+        help="the workflow folder for --plan, --replan, --pipeline, --scan, --job and --flows (default: the current directory)",
     )
     parser.add_argument(
         "--flows",
@@ -256,6 +274,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> None:
     """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
+    if args.scan is not None:
+        from . import scan_benchmark
+
+        scan_benchmark.run_scan(args.workflow, args.scan, cores=args.cores, record=args.record)
+        if args.record is not None:
+            scan_benchmark.plot_scan_records(args.record, str(args.record).rsplit(".", 1)[0] + ".png")
+            print(scan_benchmark.markdown_table(args.record), end="")
+        return
     if args.plan is not None or args.replan is not None or args.pipeline is not None or args.job:
         from . import pipeline_benchmark
 

@@ -71,7 +71,7 @@ def synthetic_grid(n_points: int) -> dict:
     return {"T": PLAN_T, "mu": mu}
 
 
-def _environment(workflow: Path) -> dict:
+def workflow_environment(workflow: Path) -> dict:
     """The environment of this process, with the workflow's ``src`` first on PYTHONPATH when it has one."""
     env = dict(os.environ)
     if (workflow / "src").is_dir():
@@ -142,11 +142,13 @@ def time_plan(workflow, n_points: int, extra_args=(), simulated: bool = False) -
         target = ["--until", "aggregate"] if simulated else []
         if simulated:
             build = [sys.executable, "-m", "snakemake", "--quiet", "all", *configs, *target, *extra_args]
-            subprocess.run(build, cwd=copy, env=_environment(workflow), capture_output=True, text=True, check=True)
+            subprocess.run(
+                build, cwd=copy, env=workflow_environment(workflow), capture_output=True, text=True, check=True
+            )
         command = [sys.executable, "-m", "snakemake", "-n", "--quiet", "rules", "--cores", "1",
                    *configs, *target, *extra_args]  # fmt: skip
         start = time.perf_counter()
-        result = subprocess.run(command, cwd=copy, env=_environment(workflow), capture_output=True, text=True)
+        result = subprocess.run(command, cwd=copy, env=workflow_environment(workflow), capture_output=True, text=True)
         seconds = time.perf_counter() - start
     output = result.stdout + result.stderr
     jobs, points = job_table(output), planned_points(output)
@@ -251,7 +253,7 @@ def job_start(workflow, repeat: int = 5, intervals: int = 1000, replicas: int = 
             start = time.time()
             result = subprocess.run(
                 [sys.executable, "-c", _JOB_CHILD, repr(start), str(workflow / "scripts/simulate.py"), argument],
-                env=_environment(workflow), capture_output=True, text=True,
+                env=workflow_environment(workflow), capture_output=True, text=True,
             )  # fmt: skip
             exit_seconds = time.time() - start
             if result.returncode != 0:
@@ -308,7 +310,7 @@ def pipeline(workflow, name: str = "default") -> dict:
         start = time.perf_counter()
         result = subprocess.run(
             [sys.executable, "-m", "snakemake", "--quiet", "rules", *PIPELINES[name]],
-            cwd=copy, env=_environment(workflow), capture_output=True, text=True,
+            cwd=copy, env=workflow_environment(workflow), capture_output=True, text=True,
         )  # fmt: skip
         seconds = time.perf_counter() - start
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
