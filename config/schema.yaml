@@ -140,6 +140,51 @@ properties:
                 the same seed.
               type: string
               enum: [unit-mean, as-written]
+            a:
+              description: >-
+                mueth: the density's prefactor a (only its normalisation;
+                the normalised law does not depend on it).
+              type: number
+              exclusiveMinimum: 0
+            b:
+              description: >-
+                mueth: the depth b of the density's dip at small forces (1:
+                the density vanishes at 0).
+              type: number
+              minimum: 0
+              maximum: 1
+            beta:
+              description: >-
+                mueth: the exponential decay rate beta. Below 1e-100 the
+                law's moments overflow; above 100 their quadrature misses
+                the density's narrow peak.
+              type: number
+              minimum: 1.0e-100
+              maximum: 100
+            low:
+              description: >-
+                uniform: the lower end of the forces; the unit-mean law
+                depends only on low/high.
+              type: number
+              minimum: 0
+              maximum: 1.0e+100
+            high:
+              description: >-
+                uniform: the upper end of the forces, above low; within 1e-100
+                and 1e100 its cube, which the moments take, stays a normal
+                double.
+              type: number
+              minimum: 1.0e-100
+              maximum: 1.0e+100
+            k:
+              description: >-
+                gamma: the shape k; the unit-mean law's variance is 1/k.
+                Above 1e5 the density loses more than 1e-9 of itself to
+                rounding; below 1e-6 almost every force is below the
+                smallest double.
+              type: number
+              minimum: 1.0e-6
+              maximum: 100000
         default:
           mueth: {family: mueth, a: 3.0, b: 0.75, beta: 1.5}
       fluctuating:

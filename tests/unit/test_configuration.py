@@ -131,10 +131,11 @@ BAD_KEYS = [
         None,
         "config/scans/bad.yaml, config/config.yaml (inherited by config/scans/bad.yaml): fit.T_min = 0.97 must be below fit.T_max = 0.95",
     ),
+    # A check of the family's own, past the schema's bounds.
     (
-        {"grid": {"distribution": {"g": {"family": "gamma", "k": -1}}}},
+        {"grid": {"distribution": {"g": {"family": "uniform", "low": 1.5, "high": 1.0}}}},
         None,
-        "config/scans/bad.yaml: grid.distribution.g.k = -1: must be > 0",
+        "config/scans/bad.yaml: grid.distribution.g.high = 1: must be > low (= 1.5)",
     ),
     (
         {"grid": {"fluctuating": ["P", "P"]}},

@@ -280,7 +280,18 @@ class ForceDistribution:
         if family_class.point_mass is not None:
             self._init_point_mass(key)
         else:
-            self._init_continuous(key)
+            # Every family's bounds keep its numbers finite; a law the bounds
+            # miss (a data file's values far from 1, say) must still be
+            # refused naming its key, not crash or go on with NaN.
+            try:
+                with np.errstate(all="ignore"):
+                    self._init_continuous(key)
+            except ArithmeticError as error:  # ZeroDivisionError, OverflowError, FloatingPointError
+                raise ValueError(self._beyond_double(key, f"{type(error).__name__}: {error}")) from None
+            numbers_ = (self.raw_mean, self.scale, self.mass, self._mean, self._variance, self._support[0])
+            if not (all(math.isfinite(v) for v in numbers_) and self.scale > 0 and not math.isnan(self._support[1])):
+                found = f"raw mean {self.raw_mean:g}, mass {self.mass:g}, variance {self._variance:g}"
+                raise ValueError(self._beyond_double(key, found))
         self._spec = self._canonical_spec(self._params)
         self._table = family_class.table(self._params)
         apart = set(self._table or ()) - {"sha256"}
@@ -345,6 +356,16 @@ class ForceDistribution:
         else:
             self._sampler = self._sample_inverse
         self._table_sampler = None  # the stream-2 sampler, built on first use
+
+    def _beyond_double(self, key, found):
+        """The message refusing a law whose moments do not come out as finite doubles."""
+        label = self.family + self._family_class.describe(self._params)
+        remedy = (
+            "give the data in units that bring their values nearer 1"
+            if self.reads_data
+            else "bring its parameters nearer 1"
+        )
+        return f"{key}: the law {label} has moments that double precision cannot hold ({found}): {remedy}"
 
     def _truncate_list(self):
         lo, hi = self.truncate

@@ -111,6 +111,10 @@ class Family:
         For a degenerate family, the one raw value it takes; None otherwise.
     reads_data : bool
         Whether a spec names a data file (the law then has no defaults).
+    bounds : dict[str, tuple[float, float]]
+        Parameter name -> (lowest, highest) accepted, checked by :meth:`parse`
+        after :meth:`check`; a value outside is refused naming its key and
+        the reason (``bounds_reasons``).
     linear_between_breakpoints : bool
         Whether the pdf is exactly linear between consecutive
         :meth:`breakpoints` (and the window's ends): the table sampler then
@@ -131,6 +135,12 @@ class Family:
     point_mass: ClassVar[float | None] = None
     reads_data: ClassVar[bool] = False
     linear_between_breakpoints: ClassVar[bool] = False
+    #: Parameter name -> (lowest, highest) value accepted, both included: where
+    #: the family's moments and samplers were measured to hold in double
+    #: precision (each family says why). config/schema.yaml repeats them.
+    bounds: ClassVar[dict[str, tuple[float, float]]] = {}
+    #: Parameter name -> (why not below, why not above) its :attr:`bounds`, for the message.
+    bounds_reasons: ClassVar[dict[str, tuple[str, str]]] = {}
     lo = 0.0
     hi = math.inf
 
@@ -172,6 +182,10 @@ class Family:
             raise ValueError(f"{key}.{name} = {config_text(params[name])}: {reason}")
 
         cls.check(params, fail)
+        for name, (low, high) in cls.bounds.items():
+            if not low <= params[name] <= high:
+                below, above = cls.bounds_reasons[name]
+                fail(name, f"must be in [{low:g}, {high:g}]; {below if params[name] < low else above}")
         return params
 
     @classmethod
@@ -277,6 +291,22 @@ class Mueth(Family):
 
     name = "mueth"
     parameters = {"a": 3.0, "b": 0.75, "beta": 1.5}
+    # Below 1e-100 the second raw moment 2/beta^3 overflows (beta = 1e-300
+    # divided by zero). Above 100 the quadrature of the Gaussian factor's
+    # moments, over [0, 40], misses the peak of width 1/beta (from beta = 1e4
+    # the unit-mean law's variance came out 0 and the samples' mean 0.25,
+    # silently; beta = 1e300 overflowed), and with b near 1 the exact
+    # sampler's acceptance, about 1 - b + 12 b / beta^2, falls towards 1e-3.
+    # Measured at both bounds: the variance matches an independent
+    # quadrature and both streams' samples match the cdf.
+    bounds = {"beta": (1e-100, 100.0)}
+    bounds_reasons = {
+        "beta": (
+            "below, the law's moments overflow in double precision",
+            "above, the quadrature of the moments misses the density's narrow peak and the unit-mean "
+            "rescaling comes out wrong",
+        )
+    }
 
     @classmethod
     def check(cls, params, fail):
@@ -413,6 +443,18 @@ class Exponential(Family):
 class Uniform(Family):
     name = "uniform"
     parameters = {"low": 0.0, "high": 2.0}
+    # The second moment is (high^3 - low^3) / (3 (high - low)): high^3 must
+    # be a normal double, so high within 1e+-100 (high = 1e-300 divided by
+    # zero, 1e150 and 1e300 overflowed). The unit-mean law depends only on
+    # low/high, so the bounds cost nothing but the units.
+    bounds = {"low": (0.0, 1e100), "high": (1e-100, 1e100)}
+    bounds_reasons = dict.fromkeys(
+        ("low", "high"),
+        (
+            "the moments take high^3, which would underflow (the unit-mean law depends on low/high only)",
+            "the moments take high^3, which would overflow (the unit-mean law depends on low/high only)",
+        ),
+    )
 
     @classmethod
     def check(cls, params, fail):
@@ -457,6 +499,21 @@ class Uniform(Family):
 class Gamma(Family):
     name = "gamma"
     parameters = {"k": 2.0}
+    # Above 1e5 the pdf, exp((k-1) log y - y - log Gamma(k)), loses k log k
+    # times the rounding of its terms: 3.7e-10 of itself at k = 1e6 and 2e-8
+    # at 1e7, beyond the table sampler's slack (1e-9); at k = 1e15 the
+    # table sampler's construction did not finish. Below 1e-6 the unit-mean law's
+    # variance 1/k passes 1e6 and all but about 700 k of its forces are below
+    # 1e-300, zero in double precision; from k = 1e-200 its moments divided by
+    # zero. Measured at both bounds: the variance is 1/k and both streams'
+    # samples match the cdf.
+    bounds = {"k": (1e-6, 1e5)}
+    bounds_reasons = {
+        "k": (
+            "below, almost every force is below the smallest double and the variance 1/k passes 1e6",
+            "above, the pdf loses more than 1e-9 of itself to rounding, the table sampler's slack",
+        )
+    }
 
     @classmethod
     def check(cls, params, fail):
