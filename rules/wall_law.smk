@@ -8,6 +8,7 @@ rule wall_law:
         fits="results/{run}/fits.nc",
     output:
         netcdf="results/{run}/wall_law.nc",
+        checksum="results/{run}/wall_law.nc.sha256",
         csv="results/{run}/wall_law.csv",
     log:
         "results/logs/{run}/wall_law.log",

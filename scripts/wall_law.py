@@ -2,6 +2,7 @@
 
 from stickslip.analysis.wall_law import REGIONS
 from stickslip.analysis.wall_law_product import wall_law_csv, wall_law_dataset
+from stickslip.products.integrity import write_checksum
 from stickslip.storage import read_dataset, start_log, write_dataset, write_text
 
 log = start_log(snakemake.log[0])
@@ -11,6 +12,8 @@ law = wall_law_dataset(
     sources={"dataset": snakemake.input.dataset, "fits": snakemake.input.fits},
 )
 write_dataset(law, snakemake.output.netcdf, writer=f"Snakemake rule {snakemake.rule} (scripts/wall_law.py)")
+# Its size and sha256, so that WallLaw.from_file finds any damage before the NetCDF library opens it.
+write_checksum(snakemake.output.netcdf)
 write_text(wall_law_csv(law), snakemake.output.csv)
 for i, curve in enumerate(law["curve"].values):
     log.info(

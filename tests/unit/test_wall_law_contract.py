@@ -217,7 +217,7 @@ def test_the_law_is_c1_but_at_the_junctions_it_names():
 # ---------------------------------------------------------------------------
 
 
-def _product(path, labels, distributions):
+def product_file(path, labels, distributions):
     """A wall-law product of len(labels) curves (the same law), written as the pipeline writes it."""
     T, V, theta = _curve(np.linspace(0.1, 0.9, 9))
     limits_ = exact_limits(MUETH, mu=0.6438, tau=1.0, fluctuating="P")
@@ -261,7 +261,7 @@ def _product(path, labels, distributions):
 
 
 def test_a_curve_is_found_by_its_label_its_value_or_its_distribution(tmp_path):
-    path = _product(tmp_path / "wall_law.nc", ["distribution=mine", "distribution=mueth"], ["mine", "mueth"])
+    path = product_file(tmp_path / "wall_law.nc", ["distribution=mine", "distribution=mueth"], ["mine", "mueth"])
     assert WallLaw.from_file(path, curve="distribution=mine").curve == "distribution=mine"
     law = WallLaw.from_file(path, curve="mine")
     assert law.curve == "distribution=mine" and law.metadata["distribution_id"] == "id-mine"
@@ -271,7 +271,7 @@ def test_a_curve_is_found_by_its_label_its_value_or_its_distribution(tmp_path):
     with pytest.raises(TypeError, match=r"curve = 3: must be a curve label \(str\)"):
         WallLaw.from_file(path, curve=3)
     # Two axes: a part names the curve when no other has it, else the match is named.
-    two = _product(
+    two = product_file(
         tmp_path / "two.nc",
         ["distribution=mine, mu=0.45", "distribution=mine, mu=0.6", "distribution=mueth, mu=0.45"],
         ["mine", "mine", "mueth"],

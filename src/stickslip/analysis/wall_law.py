@@ -374,6 +374,55 @@ def _like(values, result: np.ndarray, name: str, long_name: str):
     return result[()] if result.ndim == 0 else result
 
 
+#: What the message on a damaged wall-law product tells the user to do.
+DAMAGED_REMEDY = "delete it and run snakemake, which writes it anew"
+
+# Reads every variable and attribute of the file named by argv[1], as from_file does.
+_READ_ALL = """
+import sys
+import netCDF4
+with netCDF4.Dataset(sys.argv[1]) as nc:
+    nc.set_auto_mask(False)
+    [nc.getncattr(name) for name in nc.ncattrs()]
+    for var in nc.variables.values():
+        var[...]
+        [var.getncattr(name) for name in var.ncattrs()]
+"""
+
+
+def _damage_before_opening(path: Path) -> str | None:
+    """Why ``path`` is damaged, found without opening it in this process; None if it is not.
+
+    With its checksum file (``wall_law.nc.sha256``, written with it by the
+    pipeline), the bytes are compared with the size and sha256 recorded:
+    every damage is found, and the file is read only as bytes. Without one
+    (a copy of the file alone), a child process opens it and reads all of
+    it with the NetCDF library, so that a failure or a crash of the library
+    on a damaged file stays there.
+    """
+    from ..products.integrity import checksum_path, content_damage
+
+    if checksum_path(path).is_file():
+        problem = content_damage(path, DAMAGED_REMEDY)
+        return None if problem is None else f"wall law file {str(path)!r} is damaged: {problem}"
+    import subprocess
+    import sys
+
+    try:
+        child = subprocess.run(
+            [sys.executable, "-c", _READ_ALL, str(path)], capture_output=True, text=True, timeout=300, check=False
+        )
+    except (OSError, subprocess.TimeoutExpired) as error:
+        return f"wall law file {str(path)!r} could not be checked in a child process: {error}"
+    if child.returncode == 0:
+        return None
+    if child.returncode < 0:
+        reason = f"the NetCDF library crashed on it (signal {-child.returncode})"
+    else:
+        reason = (child.stderr.strip().splitlines() or [f"exit status {child.returncode}"])[-1]
+    return f"wall law file {str(path)!r} cannot be read as NetCDF: {reason} (the file is damaged or truncated)"
+
+
 def _choose_curve(curve, labels: list[str], nc, path) -> str:
     """The label of the curve ``curve`` names: its label, or a value that only one curve has.
 
@@ -609,7 +658,12 @@ class WallLaw:
         FileNotFoundError
             No such file.
         ValueError
-            Not a wall-law product, or no such curve (the message lists the curves).
+            Not a wall-law product, no such curve (the message lists the
+            curves), or a damaged file (naming it): one that differs from the
+            checksum written beside it (``wall_law.nc.sha256``) or, without
+            one, that the NetCDF library fails to read in a child process.
+            A damaged file is never opened in this process, where the
+            library could fail on every later file or crash.
         """
         path = Path(path)
         if not path.is_file():
@@ -619,6 +673,12 @@ class WallLaw:
                 f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
                 "(wall_law.csv is the plain table for other solvers)"
             )
+        # A damaged file must never reach the NetCDF library of this process:
+        # on some damage it fails, and then fails on every file opened after
+        # it, good ones too, or crashes the process.
+        problem = _damage_before_opening(path)
+        if problem is not None:
+            raise ValueError(problem)
         # netCDF4 directly, not xarray: xarray loads pandas, time and memory
         # a solver that only reads this file should not pay.
         import netCDF4

@@ -89,7 +89,38 @@ def recorded(point) -> Recorded:
     return _parse_record(point, text)
 
 
-def _parse_record(point, text: str) -> Recorded:
+def content_damage(path, remedy: str) -> str | None:
+    """How a file differs from the size and sha256 its checksum file records (:func:`write_checksum`), or None.
+
+    For any file written with a checksum beside it, not only points: the
+    bytes are read and hashed, never opened as NetCDF, so a damaged file
+    cannot upset the NetCDF library of the process.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file; its checksum file must exist (:func:`checksum_path`).
+    remedy : str
+        What the message tells the user to do, after the problem.
+    """
+    path = Path(path)
+    try:
+        expected = _parse_record(path, checksum_path(path).read_text(), remedy)
+    except (OSError, UnicodeDecodeError) as error:
+        return f"{path}: its checksum file {checksum_path(path)} cannot be read ({error}); {remedy}"
+    except CorruptPoint as error:
+        return str(error)
+    try:
+        size = path.stat().st_size
+    except OSError as error:
+        return f"{path}: cannot be read ({error})"
+    problem = _size_problem(path, size, expected, remedy)
+    if problem is None and _sha256(path) != expected.sha256:
+        problem = f"{path}: its content differs from what was written (sha256 mismatch); {remedy}"
+    return problem
+
+
+def _parse_record(point, text: str, remedy: str = REMEDY) -> Recorded:
     """The record in the text of a point's checksum file; ``CorruptPoint`` if it is damaged."""
     target = f"{point}.sha256"
     try:
@@ -99,9 +130,9 @@ def _parse_record(point, text: str) -> Recorded:
         size = int(comments["bytes"])
         sha256, name = sum_line.split("  ", 1)
     except (ValueError, KeyError) as error:
-        raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {REMEDY}") from error
+        raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {remedy}") from error
     if name != os.path.basename(point) or len(sha256) != 64:
-        raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {REMEDY}")
+        raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {remedy}")
     return Recorded(sha256, size, comments.get("code"))
 
 
@@ -144,9 +175,9 @@ def _size_damage(point: Path, expected: Recorded) -> str | None:
     return _size_problem(point, size, expected)
 
 
-def _size_problem(point, size: int, expected: Recorded) -> str | None:
+def _size_problem(point, size: int, expected: Recorded, remedy: str = REMEDY) -> str | None:
     if size != expected.size:
-        return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {REMEDY}"
+        return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {remedy}"
     return None
 
 
