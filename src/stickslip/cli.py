@@ -306,7 +306,8 @@ def _add_verify(subparsers) -> None:
             "With --remove, delete both (damaged points with their checksums): the next snakemake run "
             "re-simulates exactly those points. A temporary file may also belong to a write under way: run "
             "--remove when no run writes into RESULTS (such a write would fail, and its job have to be rerun). "
-            "Exit status 1 when damaged points or temporary files remain."
+            "A file under RESULTS/points whose path is not a point's (points/DISTRIBUTION/CURVE/T<T'>.nc) is "
+            "listed and never removed. Exit status 1 when damaged points or temporary files remain."
         ),
     )
     parser.add_argument("results", nargs="?", default="results", help="the results folder (default: results)")
@@ -487,11 +488,15 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
 
 
 def _run_verify(args, argv: Sequence[str]) -> int:
-    from .products.integrity import checksum_path, scan
+    from .products.integrity import checksum_path, is_point_path, not_points, scan
     from .storage import leftover_temporaries
 
     if not Path(args.results, "points").is_dir():
         raise ValueError(f"results = {args.results!r}: there is no {Path(args.results, 'points')} folder")
+    # Someone else's files where the points are: named, never removed.
+    foreign = not_points(args.results)
+    for path in foreign:
+        print(f"{path}: not a point of this project (its path names none): left as it is")
     damaged = scan(args.results)
     for point, problem in damaged:
         print(problem.split("; ")[0])
@@ -505,7 +510,7 @@ def _run_verify(args, argv: Sequence[str]) -> int:
             print(f"{leftover}: temporary file of a write that did not finish ({size / 1e6:.3g} MB)")
             if args.remove:
                 leftover.unlink()
-    total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if not path.name.startswith("."))
+    total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if is_point_path(path, args.results))
     if args.remove:
         if damaged:
             print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")

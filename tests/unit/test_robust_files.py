@@ -373,3 +373,38 @@ def test_info_into_a_closed_pipe_says_nothing(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(sys, "stdout", _ClosedPipe())
     assert main(["info", str(path)]) == 1
     assert capsys.readouterr().err == ""
+
+
+# ---------------------------------------------------------------------------
+# verify --remove removes points only: anything else where the points are is named and left
+# ---------------------------------------------------------------------------
+
+
+def test_verify_remove_leaves_files_that_are_not_points(tmp_path, capsys):
+    import xarray as xr
+
+    results = tmp_path / "f"
+    station = results / "points/survey/station1.nc"
+    station.parent.mkdir(parents=True)
+    xr.Dataset().to_netcdf(station)
+    # Deeper, shallower, or the pattern's folder names but not its file name: none is a point.
+    others = [
+        results / "points/a/b/c/T0.5.nc",
+        results / "points/T0.5.nc",
+        results / "points/d/c/notes.nc",
+        results / "points/d/c/T0.5.nc.bak",
+        results / "points/readme.txt",
+    ]
+    for path in others:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text("someone else's\n")
+    point = results / _grid()[0].points()[0].path  # a point's path, its file without a checksum: damaged
+    point.parent.mkdir(parents=True)
+    point.write_text("not a point's content\n")
+
+    assert main(["verify", "--remove", str(results)]) == 0
+    out = capsys.readouterr().out
+    for path in [station, *others]:
+        assert path.exists(), path
+        assert f"{path}: not a point of this project (its path names none): left as it is" in out
+    assert not point.exists() and "removed 1 of 1 points" in out

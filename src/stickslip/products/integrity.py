@@ -371,11 +371,43 @@ def read_verified_point(point):
     return read[0] if read else read_numeric_dataset(point)
 
 
+def is_point_path(path, results) -> bool:
+    """Whether ``path`` is where a point of this project lives: ``results/points/<distribution>/<curve>/T<T'>.nc``."""
+    from ..simulation.grid import Point
+
+    try:
+        relative = Path(path).relative_to(results)
+    except ValueError:
+        return False
+    return len(relative.parts) == 4 and relative.parts[0] == "points" and Point.from_path(path) is not None
+
+
+def not_points(results) -> list[Path]:
+    """The files under ``results/points`` whose path is no point's (:func:`is_point_path`), nor a point's checksum file.
+
+    Nothing of the pipeline's: someone else's, left where the points are.
+    :func:`scan` does not look at them, and ``stickslip verify --remove``
+    never removes them.
+    """
+    found = []
+    for path in sorted(Path(results, "points").rglob("*")):
+        if path.is_dir() or path.name.startswith("."):  # a write under way (stickslip.storage.atomic_path)
+            continue
+        point = path.with_suffix("") if path.suffix == ".sha256" else path
+        if not is_point_path(point, results):
+            found.append(path)
+    return found
+
+
 def scan(results) -> list[tuple[Path, str]]:
-    """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong."""
+    """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong.
+
+    Only files at a point's path (:func:`is_point_path`): any other is not
+    a point, whatever it holds (:func:`not_points`).
+    """
     found = []
     for point in sorted(Path(results, "points").rglob("*.nc")):
-        if point.name.startswith("."):  # a write under way (stickslip.storage.atomic_path)
+        if point.name.startswith(".") or not is_point_path(point, results):
             continue
         problem = damage(point, full=True)
         if problem is not None:
