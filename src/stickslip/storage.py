@@ -228,6 +228,9 @@ def atomic_path(path):
                     tmp = None  # another write's file, not ours to remove: draw another name
                     continue
                 except OSError as error:
+                    # Not made, so not to remove: on a read-only file system the
+                    # removal would fail too, naming the temporary file.
+                    tmp = None
                     _raise_cannot_create(error, path)
                 yield tmp
                 # Again: the destination may have been made a link or a device while the data were written.

@@ -408,3 +408,25 @@ def test_verify_remove_leaves_files_that_are_not_points(tmp_path, capsys):
         assert path.exists(), path
         assert f"{path}: not a point of this project (its path names none): left as it is" in out
     assert not point.exists() and "removed 1 of 1 points" in out
+
+
+def test_on_a_read_only_file_system_a_write_names_the_output_not_its_temporary_file(tmp_path, monkeypatch, capsys):
+    def read_only(real):
+        def call(path, *args, **kwargs):  # what a read-only file system answers to a create and to an unlink
+            if str(path).startswith(str(tmp_path)):
+                raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(path))
+            return real(path, *args, **kwargs)
+
+        return call
+
+    monkeypatch.setattr(storage.os, "open", read_only(os.open))
+    monkeypatch.setattr(storage.os, "unlink", read_only(os.unlink))
+    target = tmp_path / "out.nc"
+    with pytest.raises(OSError) as error:
+        storage.write_dataset(_dataset(), target)
+    assert error.value.errno == errno.EROFS
+    assert str(target) in str(error.value) and ".tmp" not in str(error.value)
+    # The command names the output too.
+    assert main(["simulate", "0.5", "--intervals", "100", "--burn-in", "0", "--replicas", "2", "-o", str(target)]) == 1
+    err = capsys.readouterr().err
+    assert f"cannot write {target}: Read-only file system" in err and ".tmp" not in err
