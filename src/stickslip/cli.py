@@ -433,15 +433,24 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
     _print_table(["T'", "<V'>", "SE", "theta'", "SE", "sliding"], rows)
 
 
+def _printable(value) -> str:
+    """A file's text as ``info`` prints it, what a terminal would act on shown as Python escapes.
+
+    Escape sequences, other control characters and line breaks: a file cannot
+    write to the terminal, nor fake lines of the listing.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in str(value))
+
+
 def _describe_variable(name, var) -> str:
-    dims = ", ".join(var.dims) if var.dims else "scalar"
+    dims = ", ".join(map(_printable, var.dims)) if var.dims else "scalar"
     long_name = var.attrs.get("long_name", "")
     units = var.attrs.get("units")
-    text = f"  {name} ({dims}) {var.dtype}"
+    text = f"  {_printable(name)} ({dims}) {var.dtype}"
     if long_name:
-        text += f": {long_name}"
+        text += f": {_printable(long_name)}"
     if units is not None:
-        text += f" [{units}]"
+        text += f" [{_printable(units)}]"
     return text
 
 
@@ -449,13 +458,13 @@ def _run_info(args, argv: Sequence[str]) -> None:
     from .storage import read_dataset
 
     ds = read_dataset(args.file)
-    print(args.file)
+    print(_printable(args.file))
     print("attributes:")
     for key, value in ds.attrs.items():
-        print(f"  {key}: {value}")
+        print(f"  {_printable(key)}: {_printable(value)}")
     print("dimensions:")
     for dim, size in ds.sizes.items():
-        print(f"  {dim}: {size}")
+        print(f"  {_printable(dim)}: {size}")
     print("coordinates:")
     for name, var in ds.coords.items():
         print(_describe_variable(name, var))

@@ -430,3 +430,20 @@ def test_on_a_read_only_file_system_a_write_names_the_output_not_its_temporary_f
     assert main(["simulate", "0.5", "--intervals", "100", "--burn-in", "0", "--replicas", "2", "-o", str(target)]) == 1
     err = capsys.readouterr().err
     assert f"cannot write {target}: Read-only file system" in err and ".tmp" not in err
+
+
+def test_info_shows_a_files_terminal_escapes_escaped(tmp_path, capsys):
+    hostile = "\x1b[2J\x1b]0;owned\x07plain\nfake_attribute: yes\u202e"
+    ds = xr.Dataset(
+        {"v": ("x", np.zeros(2), {"long_name": f"speed{hostile}", "units": "m/s\x1b[31m"})},
+        attrs={"title": "ok é", "note": hostile},
+    )
+    path = tmp_path / "hostile.nc"
+    storage.write_dataset(ds, path)
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "\x07" not in out and "\u202e" not in out
+    assert "\\x1b[2J\\x1b]0;owned\\x07plain\\nfake_attribute: yes\\u202e" in out
+    assert "\nfake_attribute" not in out  # no line of the file's own making
+    assert "  title: ok é" in out  # printable text, accents included, as it is
+    assert "speed\\x1b[2J" in out and "[m/s\\x1b[31m]" in out
