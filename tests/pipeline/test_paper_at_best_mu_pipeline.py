@@ -14,6 +14,6 @@ def test_the_paper_runs_figures_wait_for_the_reconciliation_it_names(tmp_path):
     workdir = copy_workflow(tmp_path)
     assert jobs_planned(workdir, *TARGET)["reconcile"] == 1
     alone = workdir / "alone.yaml"
-    alone.write_text(yaml.safe_dump({"compare": {"reconciliation": None}}))
+    alone.write_text(yaml.safe_dump({"name": "paper", "compare": {"reconciliation": None}}))
     planned = jobs_planned(workdir, *TARGET, f"--configfile={alone}")
     assert planned["figures"] == 1 and "reconcile" not in planned

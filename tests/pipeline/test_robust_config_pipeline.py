@@ -25,6 +25,13 @@ def test_a_configfile_null_removes_a_curve_and_the_plan_says_which_curves_run(tm
     out = snakemake(workdir, "-n", "--configfile", "config/mine.yaml")
     assert "stickslip: 4 points, 4 to simulate in " in out.stderr
     assert "; run mine: 1 curve (distribution gamma), from --configfile config/mine.yaml\n" in out.stderr
+    # Without its name it would have been the paper's run, writing into results/paper/: refused, naming it.
+    del mine["name"]
+    (workdir / "config/mine.yaml").write_text(yaml.safe_dump(mine))
+    refused = snakemake(workdir, "-n", "--configfile", "config/mine.yaml", check=False)
+    assert refused.returncode != 0
+    assert "config/mine.yaml: sets no name: a --configfile is a run of its own" in refused.stdout + refused.stderr
+    assert not (workdir / "results/paper").exists()
 
 
 def test_a_call_refused_by_the_lock_leaves_the_stamps_alone(tmp_path):

@@ -97,12 +97,26 @@ def call_config(config: dict, configfiles=(), config_args=None) -> dict:
         The ``--configfile`` files, in the command line's order.
     config_args : mapping, optional
         The ``--config`` values, parsed (they are merged last).
-    """
-    from snakemake.common.configfile import load_configfile
 
+    Raises
+    ------
+    ConfigError
+        Naming the file: a ``--configfile`` that is not valid YAML (or JSON)
+        or gives a key twice in one mapping; or ``--configfile`` files of
+        which none, nor ``--config``, sets ``name`` (the run would write into
+        ``results/paper/``, the paper run's folder).
+    """
     merged = copy.deepcopy(config)
-    patches = [*(load_configfile(str(path)) for path in configfiles), dict(config_args or {})]
+    files = [load_config_file(path, _shown(path)) for path in configfiles]
+    patches = [*files, dict(config_args or {})]
     patches = [patch for patch in patches if isinstance(patch, dict)]  # Snakemake refuses any other earlier
+    # A --configfile is a run of its own: without a name of its own its
+    # products would go to the paper run's folder, replacing the paper's.
+    if configfiles and not any("name" in patch for patch in patches):
+        raise ConfigError(
+            f"{', '.join(_shown(path) for path in configfiles)}: sets no name: a --configfile is a run of its own, "
+            "whose products go to results/<name>/; give it a name (name: paper to change the paper's run itself)"
+        )
     # A --configfile is a user's own run: like a scan, it does not inherit
     # the paper run's comparison (its reconciliation run would come along
     # unasked), unless a file or --config sets it.
@@ -237,6 +251,65 @@ def _number_as_string_hint(error) -> str:
     )
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key given twice in one mapping (PyYAML keeps the last one, silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            seen = {}
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":  # `<<: *base` overrides by design
+                    continue
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    first = seen.setdefault(key, key_node.start_mark)
+                except TypeError:  # an unhashable key: PyYAML refuses it itself
+                    continue
+                if first is not key_node.start_mark:
+                    raise yaml.constructor.ConstructorError(
+                        None,
+                        None,
+                        f"key {key!r} is given twice in one mapping (first at line {first.line + 1}); "
+                        "only one of them can hold",
+                        key_node.start_mark,
+                    )
+        return super().construct_mapping(node, deep)
+
+
+def _duplicate_free_json(path: Path, source: str):
+    """A JSON --configfile, a key given twice in one object refused naming ``source``."""
+    import json
+
+    def pairs(items):
+        keys = [key for key, _ in items]
+        twice = next((key for key in keys if keys.count(key) > 1), None)
+        if twice is not None:
+            raise ConfigError(f"{source}: key {twice!r} is given twice in one object; only one of them can hold")
+        return dict(items)
+
+    try:
+        return json.loads(path.read_text(), object_pairs_hook=pairs)
+    except json.JSONDecodeError as error:
+        raise ConfigError(f"{source}: line {error.lineno}, column {error.colno}: not valid JSON: {error.msg}") from None
+
+
+def load_config_file(path, source: str | None = None):
+    """A config file's content (YAML, or JSON by its suffix); any error, a key given twice included, names the file.
+
+    Parameters
+    ----------
+    path : path
+        The file.
+    source : str, optional
+        How messages name it (default: the path as given).
+    """
+    path = Path(path)
+    source = str(path) if source is None else source
+    if path.suffix.lower() == ".json":
+        return _duplicate_free_json(path, source)
+    return _load_yaml(path, source)
+
+
 #: What ``scan`` may be: the name of a file in ``config/scans/`` (without
 #: ``.yaml``), so that no path, relative or absolute, reaches outside it.
 SCAN_NAME = re.compile(r"[a-z0-9][a-z0-9_-]*")
@@ -245,7 +318,11 @@ SCAN_NAME = re.compile(r"[a-z0-9][a-z0-9_-]*")
 def _load_yaml(path: Path, source: str):
     """Parse a YAML file; a syntax error names ``source``, the line and the column."""
     try:
-        return yaml.safe_load(path.read_text())
+        return yaml.load(path.read_text(), Loader=_UniqueKeyLoader)  # a SafeLoader
+    except OSError as error:
+        raise ConfigError(f"{source}: cannot be read ({error.strerror or error})") from None
+    except UnicodeDecodeError as error:
+        raise ConfigError(f"{source}: not text (byte {error.start} is not UTF-8)") from None
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         if mark is None:
@@ -279,7 +356,8 @@ def selected_runs(config: dict, config_dir) -> list[tuple[str, dict]]:
     ConfigError
         If ``scan`` is not a scan name (``[a-z0-9][a-z0-9_-]*`` or ``all``),
         names no shipped scan, or a scan file or ``config/config.yaml`` is
-        not valid YAML (file, line and column named) or not a mapping.
+        not valid YAML (file, line and column named), gives a key twice in
+        one mapping, or is not a mapping.
 
     Returns
     -------
@@ -293,6 +371,8 @@ def selected_runs(config: dict, config_dir) -> list[tuple[str, dict]]:
     config_dir = Path(config_dir)
     scan = config.get("scan")
     if scan is None or scan == "":
+        if (config_dir / BASE).is_file():
+            _load_base(config_dir)  # Snakemake read it already, but took a key given twice silently
         return [("config", dict(config))]
     if not (isinstance(scan, str) and (scan == "all" or SCAN_NAME.fullmatch(scan))):
         raise ConfigError(
@@ -499,6 +579,17 @@ def _shown(path) -> str:
         return str(path)
 
 
+def _configfile_source(configfiles, config_dir) -> RunSource:
+    """The source of a --configfile's run: its files, each key named by the file that set it or as inherited."""
+    override: dict = {}
+    for path in configfiles:
+        patch = load_config_file(path, _shown(path))
+        override = merge_override(override, patch) if isinstance(patch, dict) else override
+    return RunSource(
+        ", ".join(_shown(path) for path in configfiles), override, _load_base(config_dir), f"config/{BASE}"
+    )
+
+
 def check_runs(config: dict, config_dir, schema) -> dict[str, tuple[dict, RunGrid]]:
     """Every selected run by name, validated; two runs may not share a name.
 
@@ -537,17 +628,19 @@ def runs_and_reasons(
     reasons: dict[str, str] = {}
     for source, raw in selected_runs(config, config_dir):
         raw.pop("scan", None)
+        if source != "config":
+            reason = f"from {source}"
+        elif configfiles:
+            reason = "from --configfile " + ", ".join(_shown(path) for path in configfiles)
+            source = _configfile_source(configfiles, config_dir)
+        else:
+            reason = f"from config/{BASE}, the paper's run"
         grid = check_run(raw, schema, source)
         if grid.name in runs:
             raise ConfigError(f"{source}: name = {grid.name!r} is already the name of another run")
         runs[grid.name] = (raw, grid)
         sources[grid.name] = source
-        if source != "config":
-            reasons[grid.name] = f"from {source}"
-        elif configfiles:
-            reasons[grid.name] = "from --configfile " + ", ".join(_shown(path) for path in configfiles)
-        else:
-            reasons[grid.name] = f"from config/{BASE}, the paper's run"
+        reasons[grid.name] = reason
     for name in list(runs):
         wanted = runs[name][0]["compare"]["reconciliation"]
         if wanted is None:
