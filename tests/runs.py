@@ -44,6 +44,19 @@ def copy_workflow(destination: Path, with_sources: bool = False) -> Path:
     return destination
 
 
+def snakemake_config(*patches) -> dict:
+    """config/config.yaml with ``patches`` merged by Snakemake's own rule (its ``configfile:`` and ``--configfile``)."""
+    import copy
+
+    import yaml
+    from snakemake.utils import update_config
+
+    config = yaml.safe_load((REPO / "config/config.yaml").read_text())
+    for patch in patches:
+        update_config(config, copy.deepcopy(patch))
+    return config
+
+
 def copy_sources(workdir: Path) -> None:
     """The package's sources into ``workdir/src``: the same bytes, so code digests (and plans) do not change."""
     shutil.copytree(REPO / "src", workdir / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))

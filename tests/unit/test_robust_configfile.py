@@ -7,14 +7,13 @@ tests/pipeline/test_robust_config_pipeline.py.
 
 from __future__ import annotations
 
-import copy
 import os
 import re
 import shutil
 
 import pytest
 import yaml
-from runs import REPO
+from runs import REPO, snakemake_config
 
 from stickslip.workflow.configuration import ConfigError, call_config, runs_and_reasons, selected_runs
 
@@ -22,19 +21,9 @@ CONFIG = REPO / "config"
 SCHEMA = CONFIG / "schema.yaml"
 
 
-def _snakemake_config(*patches):
-    """config/config.yaml with ``patches`` merged by Snakemake's own rule."""
-    from snakemake.utils import update_config
-
-    config = yaml.safe_load((CONFIG / "config.yaml").read_text())
-    for patch in patches:
-        update_config(config, copy.deepcopy(patch))
-    return config
-
-
 def _call(files, args=None, config_dir=CONFIG):
     patches = [yaml.safe_load(path.read_text()) for path in files]  # what Snakemake read (a key twice: the last)
-    merged = _snakemake_config(*patches, *([args] if args else []))
+    merged = snakemake_config(*patches, *([args] if args else []))
     return runs_and_reasons(call_config(merged, files, args), config_dir, SCHEMA, files)
 
 
@@ -69,7 +58,7 @@ def test_a_configfile_without_a_name_is_refused_naming_it(here):
 
 
 def test_the_paper_run_alone_still_needs_no_name():
-    runs, reasons = runs_and_reasons(_snakemake_config(), CONFIG, SCHEMA)
+    runs, reasons = runs_and_reasons(snakemake_config(), CONFIG, SCHEMA)
     assert "paper" in runs and reasons["paper"] == "from config/config.yaml, the paper's run"
 
 
