@@ -306,7 +306,8 @@ def _add_verify(subparsers) -> None:
             "With --remove, delete both (damaged points with their checksums): the next snakemake run "
             "re-simulates exactly those points. A temporary file may also belong to a write under way: run "
             "--remove when no run writes into RESULTS (such a write would fail, and its job have to be rerun). "
-            "Exit status 1 when damaged points or temporary files remain."
+            "A file under RESULTS/points whose path is not a point's (points/DISTRIBUTION/CURVE/T<T'>.nc) is "
+            "listed and never removed. Exit status 1 when damaged points or temporary files remain."
         ),
     )
     parser.add_argument("results", nargs="?", default="results", help="the results folder (default: results)")
@@ -432,15 +433,24 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
     _print_table(["T'", "<V'>", "SE", "theta'", "SE", "sliding"], rows)
 
 
+def _printable(value) -> str:
+    """A file's text as ``info`` prints it, what a terminal would act on shown as Python escapes.
+
+    Escape sequences, other control characters and line breaks: a file cannot
+    write to the terminal, nor fake lines of the listing.
+    """
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in str(value))
+
+
 def _describe_variable(name, var) -> str:
-    dims = ", ".join(var.dims) if var.dims else "scalar"
+    dims = ", ".join(map(_printable, var.dims)) if var.dims else "scalar"
     long_name = var.attrs.get("long_name", "")
     units = var.attrs.get("units")
-    text = f"  {name} ({dims}) {var.dtype}"
+    text = f"  {_printable(name)} ({dims}) {var.dtype}"
     if long_name:
-        text += f": {long_name}"
+        text += f": {_printable(long_name)}"
     if units is not None:
-        text += f" [{units}]"
+        text += f" [{_printable(units)}]"
     return text
 
 
@@ -448,13 +458,13 @@ def _run_info(args, argv: Sequence[str]) -> None:
     from .storage import read_dataset
 
     ds = read_dataset(args.file)
-    print(args.file)
+    print(_printable(args.file))
     print("attributes:")
     for key, value in ds.attrs.items():
-        print(f"  {key}: {value}")
+        print(f"  {_printable(key)}: {_printable(value)}")
     print("dimensions:")
     for dim, size in ds.sizes.items():
-        print(f"  {dim}: {size}")
+        print(f"  {_printable(dim)}: {size}")
     print("coordinates:")
     for name, var in ds.coords.items():
         print(_describe_variable(name, var))
@@ -487,11 +497,15 @@ def _run_distributions(args, argv: Sequence[str]) -> None:
 
 
 def _run_verify(args, argv: Sequence[str]) -> int:
-    from .products.integrity import checksum_path, scan
+    from .products.integrity import checksum_path, is_point_path, not_points, scan
     from .storage import leftover_temporaries
 
     if not Path(args.results, "points").is_dir():
         raise ValueError(f"results = {args.results!r}: there is no {Path(args.results, 'points')} folder")
+    # Someone else's files where the points are: named, never removed.
+    foreign = not_points(args.results)
+    for path in foreign:
+        print(f"{path}: not a point of this project (its path names none): left as it is")
     damaged = scan(args.results)
     for point, problem in damaged:
         print(problem.split("; ")[0])
@@ -505,7 +519,7 @@ def _run_verify(args, argv: Sequence[str]) -> int:
             print(f"{leftover}: temporary file of a write that did not finish ({size / 1e6:.3g} MB)")
             if args.remove:
                 leftover.unlink()
-    total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if not path.name.startswith("."))
+    total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if is_point_path(path, args.results))
     if args.remove:
         if damaged:
             print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")

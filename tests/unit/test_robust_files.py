@@ -373,3 +373,77 @@ def test_info_into_a_closed_pipe_says_nothing(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(sys, "stdout", _ClosedPipe())
     assert main(["info", str(path)]) == 1
     assert capsys.readouterr().err == ""
+
+
+# ---------------------------------------------------------------------------
+# verify --remove removes points only: anything else where the points are is named and left
+# ---------------------------------------------------------------------------
+
+
+def test_verify_remove_leaves_files_that_are_not_points(tmp_path, capsys):
+    import xarray as xr
+
+    results = tmp_path / "f"
+    station = results / "points/survey/station1.nc"
+    station.parent.mkdir(parents=True)
+    xr.Dataset().to_netcdf(station)
+    # Deeper, shallower, or the pattern's folder names but not its file name: none is a point.
+    others = [
+        results / "points/a/b/c/T0.5.nc",
+        results / "points/T0.5.nc",
+        results / "points/d/c/notes.nc",
+        results / "points/d/c/T0.5.nc.bak",
+        results / "points/readme.txt",
+    ]
+    for path in others:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text("someone else's\n")
+    point = results / _grid()[0].points()[0].path  # a point's path, its file without a checksum: damaged
+    point.parent.mkdir(parents=True)
+    point.write_text("not a point's content\n")
+
+    assert main(["verify", "--remove", str(results)]) == 0
+    out = capsys.readouterr().out
+    for path in [station, *others]:
+        assert path.exists(), path
+        assert f"{path}: not a point of this project (its path names none): left as it is" in out
+    assert not point.exists() and "removed 1 of 1 points" in out
+
+
+def test_on_a_read_only_file_system_a_write_names_the_output_not_its_temporary_file(tmp_path, monkeypatch, capsys):
+    def read_only(real):
+        def call(path, *args, **kwargs):  # what a read-only file system answers to a create and to an unlink
+            if str(path).startswith(str(tmp_path)):
+                raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(path))
+            return real(path, *args, **kwargs)
+
+        return call
+
+    monkeypatch.setattr(storage.os, "open", read_only(os.open))
+    monkeypatch.setattr(storage.os, "unlink", read_only(os.unlink))
+    target = tmp_path / "out.nc"
+    with pytest.raises(OSError) as error:
+        storage.write_dataset(_dataset(), target)
+    assert error.value.errno == errno.EROFS
+    assert str(target) in str(error.value) and ".tmp" not in str(error.value)
+    # The command names the output too.
+    assert main(["simulate", "0.5", "--intervals", "100", "--burn-in", "0", "--replicas", "2", "-o", str(target)]) == 1
+    err = capsys.readouterr().err
+    assert f"cannot write {target}: Read-only file system" in err and ".tmp" not in err
+
+
+def test_info_shows_a_files_terminal_escapes_escaped(tmp_path, capsys):
+    hostile = "\x1b[2J\x1b]0;owned\x07plain\nfake_attribute: yes\u202e"
+    ds = xr.Dataset(
+        {"v": ("x", np.zeros(2), {"long_name": f"speed{hostile}", "units": "m/s\x1b[31m"})},
+        attrs={"title": "ok é", "note": hostile},
+    )
+    path = tmp_path / "hostile.nc"
+    storage.write_dataset(ds, path)
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "\x07" not in out and "\u202e" not in out
+    assert "\\x1b[2J\\x1b]0;owned\\x07plain\\nfake_attribute: yes\\u202e" in out
+    assert "\nfake_attribute" not in out  # no line of the file's own making
+    assert "  title: ok é" in out  # printable text, accents included, as it is
+    assert "speed\\x1b[2J" in out and "[m/s\\x1b[31m]" in out
