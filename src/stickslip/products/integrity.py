@@ -89,7 +89,38 @@ def recorded(point) -> Recorded:
     return _parse_record(point, text)
 
 
-def _parse_record(point, text: str) -> Recorded:
+def content_damage(path, remedy: str) -> str | None:
+    """How a file differs from the size and sha256 its checksum file records (:func:`write_checksum`), or None.
+
+    For any file written with a checksum beside it, not only points: the
+    bytes are read and hashed, never opened as NetCDF, so a damaged file
+    cannot upset the NetCDF library of the process.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file; its checksum file must exist (:func:`checksum_path`).
+    remedy : str
+        What the message tells the user to do, after the problem.
+    """
+    path = Path(path)
+    try:
+        expected = _parse_record(path, checksum_path(path).read_text(), remedy)
+    except (OSError, UnicodeDecodeError) as error:
+        return f"{path}: its checksum file {checksum_path(path)} cannot be read ({error}); {remedy}"
+    except CorruptPoint as error:
+        return str(error)
+    try:
+        size = path.stat().st_size
+    except OSError as error:
+        return f"{path}: cannot be read ({error})"
+    problem = _size_problem(path, size, expected, remedy)
+    if problem is None and _sha256(path) != expected.sha256:
+        problem = f"{path}: its content differs from what was written (sha256 mismatch); {remedy}"
+    return problem
+
+
+def _parse_record(point, text: str, remedy: str = REMEDY) -> Recorded:
     """The record in the text of a point's checksum file; ``CorruptPoint`` if it is damaged."""
     target = f"{point}.sha256"
     try:
@@ -99,9 +130,9 @@ def _parse_record(point, text: str) -> Recorded:
         size = int(comments["bytes"])
         sha256, name = sum_line.split("  ", 1)
     except (ValueError, KeyError) as error:
-        raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {REMEDY}") from error
+        raise CorruptPoint(f"{point}: its checksum file {target} is missing or damaged ({error}); {remedy}") from error
     if name != os.path.basename(point) or len(sha256) != 64:
-        raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {REMEDY}")
+        raise CorruptPoint(f"{point}: its checksum file {target} names another file or is damaged; {remedy}")
     return Recorded(sha256, size, comments.get("code"))
 
 
@@ -144,9 +175,9 @@ def _size_damage(point: Path, expected: Recorded) -> str | None:
     return _size_problem(point, size, expected)
 
 
-def _size_problem(point, size: int, expected: Recorded) -> str | None:
+def _size_problem(point, size: int, expected: Recorded, remedy: str = REMEDY) -> str | None:
     if size != expected.size:
-        return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {REMEDY}"
+        return f"{point}: {size} bytes, but {expected.size} were written (truncated or overwritten); {remedy}"
     return None
 
 
@@ -340,11 +371,43 @@ def read_verified_point(point):
     return read[0] if read else read_numeric_dataset(point)
 
 
+def is_point_path(path, results) -> bool:
+    """Whether ``path`` is where a point of this project lives: ``results/points/<distribution>/<curve>/T<T'>.nc``."""
+    from ..simulation.grid import Point
+
+    try:
+        relative = Path(path).relative_to(results)
+    except ValueError:
+        return False
+    return len(relative.parts) == 4 and relative.parts[0] == "points" and Point.from_path(path) is not None
+
+
+def not_points(results) -> list[Path]:
+    """The files under ``results/points`` whose path is no point's (:func:`is_point_path`), nor a point's checksum file.
+
+    Nothing of the pipeline's: someone else's, left where the points are.
+    :func:`scan` does not look at them, and ``stickslip verify --remove``
+    never removes them.
+    """
+    found = []
+    for path in sorted(Path(results, "points").rglob("*")):
+        if path.is_dir() or path.name.startswith("."):  # a write under way (stickslip.storage.atomic_path)
+            continue
+        point = path.with_suffix("") if path.suffix == ".sha256" else path
+        if not is_point_path(point, results):
+            found.append(path)
+    return found
+
+
 def scan(results) -> list[tuple[Path, str]]:
-    """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong."""
+    """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong.
+
+    Only files at a point's path (:func:`is_point_path`): any other is not
+    a point, whatever it holds (:func:`not_points`).
+    """
     found = []
     for point in sorted(Path(results, "points").rglob("*.nc")):
-        if point.name.startswith("."):  # a write under way (stickslip.storage.atomic_path)
+        if point.name.startswith(".") or not is_point_path(point, results):
             continue
         problem = damage(point, full=True)
         if problem is not None:
