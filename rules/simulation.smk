@@ -1,6 +1,16 @@
 # Force sampling, the points' simulation in batches, and the run dataset.
 
 
+def reader_workers(wildcards):
+    """Cores for reading a run's points: one per READER_POINTS points, up to the call's."""
+    grid = run_grid(wildcards)
+    return max(1, min(workflow.cores, len(grid.curves()) * len(grid.axes["T"]) // READER_POINTS))
+
+
+# Points one reading process takes at the least: below, starting it costs more than it saves.
+READER_POINTS = 2000
+
+
 rule forces:
     """Tabulate a force distribution of a run and histogram a large exact sample."""
     input:
@@ -71,7 +81,8 @@ rule aggregate:
     # The longest path (dataset, fits, figures) before the jobs beside it, which can
     # run while it does: the trace and the force tables, then the rest.
     priority: 2
-    threads: 1
+    # A large run's points are read over several processes (in order: the same dataset).
+    threads: reader_workers
     resources:
         mem_mb=2000,
         runtime=10,

@@ -1,6 +1,7 @@
 """Rule aggregate: every point of a run into one self-describing dataset."""
 
 from stickslip.forces.tables import read_tables
+from stickslip.parallel import map_ordered
 from stickslip.products.datasets import combine_points
 from stickslip.products.integrity import read_verified_point
 from stickslip.simulation.grid import RunGrid
@@ -10,6 +11,7 @@ from stickslip.workflow.free_text import restore_free_text
 log = start_log(snakemake.log[0])
 config = restore_free_text(snakemake.params.config, snakemake.input.stamp)
 grid = RunGrid(config, tables=read_tables(snakemake.input.tables))
-ds = combine_points([read_verified_point(path) for path in snakemake.params.points], grid, config)
+points = map_ordered(read_verified_point, snakemake.params.points, snakemake.threads)
+ds = combine_points(points, grid, config)
 log.info("dataset %s", dict(ds.sizes))
 write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/aggregate.py)")
