@@ -73,6 +73,7 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
     assert found["stages"]["fit"]["ms_per_point"] == 14.0
     text = scan_benchmark.report(found | {"cpu_seconds": 40.0, "jobs": {}})
     assert "= 25.0 / (20.0 / 2) = 2.50" in text and text.index("batches") < text.index("fit")
+    assert "whole CPU / simulation CPU = 40.0 / 20.0 = 2.00" in text
     with pytest.raises(ValueError, match="no batch was timed"):
         scan_benchmark.summarize({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100)
 
@@ -82,9 +83,10 @@ def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
     from stickslip.workflow import scan_benchmark
 
     costs = {"batches": {"jobs": 1, "wall": 2.0, "cpu": 2.0}, "fit": {"jobs": 1, "wall": 1.0, "cpu": 0.5}}
-    records = [scan_benchmark.summarize(costs, 3.0, 2, n) for n in (100, 1000)]
+    records = [scan_benchmark.summarize(costs, 3.0, 2, n) | {"cpu_seconds": 5.0} for n in (100, 1000)]
     write_json(records, tmp_path / "scan.json")
     table = scan_benchmark.markdown_table(tmp_path / "scan.json")
     assert "| fit | 5.00 | 0.50 |" in table and "| whole / (simulation CPU / cores) | 3.00 | 3.00 |" in table
+    assert "| whole CPU / simulation CPU | 2.50 | 2.50 |" in table
     scan_benchmark.plot_scan_records(tmp_path / "scan.json", tmp_path / "scan.png")
     assert (tmp_path / "scan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

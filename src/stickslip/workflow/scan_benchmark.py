@@ -175,6 +175,11 @@ def report(found: dict) -> str:
         f"  whole / (simulation CPU / cores) = {found['seconds']:.1f} / ({found['simulation_cpu']:.1f} / {cores}) "
         f"= {found['ratio']:.2f}   (goal <= 2 at 10000 points)"
     )
+    # CPU against CPU: what the call costs beyond its simulation, whatever else the machine runs.
+    lines.append(
+        f"  whole CPU / simulation CPU = {found['cpu_seconds']:.1f} / {found['simulation_cpu']:.1f} "
+        f"= {found['cpu_seconds'] / found['simulation_cpu']:.2f}"
+    )
     return "\n".join(lines)
 
 
@@ -234,4 +239,8 @@ def markdown_table(records) -> str:
     rows.append("| whole call, wall s | " + " | ".join(f"{e['seconds']:.1f}" for e in found) + " |")
     rows.append("| simulation CPU s | " + " | ".join(f"{e['simulation_cpu']:.1f}" for e in found) + " |")
     rows.append("| whole / (simulation CPU / cores) | " + " | ".join(f"{e['ratio']:.2f}" for e in found) + " |")
+    if all("cpu_seconds" in e for e in found):
+        rows.append("| whole call, CPU s | " + " | ".join(f"{e['cpu_seconds']:.1f}" for e in found) + " |")
+        ratios = (e["cpu_seconds"] / e["simulation_cpu"] for e in found)
+        rows.append("| whole CPU / simulation CPU | " + " | ".join(f"{r:.2f}" for r in ratios) + " |")
     return "\n".join(rows) + "\n"
