@@ -209,15 +209,17 @@ def plot_scan_records(records, png) -> None:
     found = sorted(json.loads(Path(records).read_text()), key=lambda entry: entry["points"])
     sizes = [entry["points"] for entry in found]
     stages = sorted({name for entry in found for name in entry["stages"]})
-    figure, axis = plt.subplots(figsize=(6.4, 4.2))
-    for name in sorted(stages, key=lambda s: -max(e["stages"].get(s, {}).get("ms_per_point", 0) for e in found)):
+    figure, axis = plt.subplots(figsize=(8.0, 4.2))
+    ordered = sorted(stages, key=lambda s: -max(e["stages"].get(s, {}).get("ms_per_point", 0) for e in found))
+    for n, name in enumerate(ordered):
         values = [entry["stages"].get(name, {}).get("ms_per_point", float("nan")) for entry in found]
-        axis.loglog(sizes, values, marker="o", label=name)
+        # Past the ten colours of the cycle, another line style tells the stages apart.
+        axis.loglog(sizes, values, marker="o", linestyle="-" if n < 10 else ":", label=name)
     axis.loglog(sizes, [1e3 * e["seconds"] * e["cores"] / e["points"] for e in found], "k--", marker="s",
                 label="whole call (wall x cores)")  # fmt: skip
     axis.set_xlabel("points in the scan")
     axis.set_ylabel("CPU ms per point")
-    axis.legend(fontsize=7, ncol=2, loc="upper right")
+    axis.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
     axis.set_title(f"a scan's cost per point, stage by stage ({found[-1]['cores']} cores)", fontsize=9)
     figure.tight_layout()
     with atomic_path(png) as tmp:
