@@ -263,22 +263,30 @@ properties:
         default: time
       mu_s:
         description: >
-          mu_s of the mu(I) rheology: the yield T'_Y = mu_s/mu of the
-          fixed-yield Navier fit and of figure 4. null: Jop et al.'s glass
+          mu_s of the mu(I) rheology, mu(I) = mu_s + (mu_2 - mu_s)/(I0/I + 1)
+          with the pressure-based I = gamma_dot d/sqrt(sigma/rho_s): the mu(I)
+          of the fits' Navier reading (the yield T'_Y = mu_s/mu of the
+          fixed-yield Navier fit, figure 4) and of the flows' bulk (flows.*),
+          one rheology for both. Must be below mu_2. null: Jop et al.'s glass
           beads, tan 20.9 deg.
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
       mu_2:
-        description: "mu_2 of the mu(I) rheology, for figure 4. null: Jop et al.'s glass beads, tan 32.76 deg."
+        description: >-
+          mu_2 of the mu(I) rheology (see mu_s): of the fits' Navier reading
+          (figure 4) and of the flows' bulk. Must be above mu_s. null: Jop et
+          al.'s glass beads, tan 32.76 deg.
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
       I0:
         description: >-
-          I0 of the mu(I) rheology: the slip length a solver imposes, lambda/d
-          = k/I0, from the paper's Navier constant k (which it calls lambda/d).
-          null: Jop et al.'s glass beads, 0.279.
+          I0 of the mu(I) rheology (see mu_s), in the pressure-based I: of the
+          flows' bulk and of the slip length a solver imposes, lambda/d =
+          k/(I0 sqrt(pi d^2/(6 A))), from the paper's Navier constant k (which
+          it calls lambda/d; fits.nc and wall_law.nc give it at A = d^2,
+          <P> = sigma_n d^2). null: Jop et al.'s glass beads, 0.279.
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
@@ -478,7 +486,8 @@ properties:
       flows_*): steady flows under the mu(I) rheology of Jop, Forterre &
       Pouliquen (2006) - an inclined chute, plane shear and a vertical chute -
       each solved with no slip, Coulomb friction, the run's wall law and
-      Navier slip with the law's fitted slip length. SI units throughout. The
+      Navier slip with the slip length of the law's fixed-yield Navier fit.
+      The bulk's mu(I) is fit.mu_s, fit.mu_2, fit.I0. SI units throughout. The
       paper's run enables it, and a --configfile merged onto it inherits
       it; a scan does not (config/scans/flows.yaml is the scan of it).
     type: object
@@ -529,25 +538,6 @@ properties:
             type: [number, "null"]
             exclusiveMinimum: 0
             default: null
-      rheology:
-        description: >-
-          mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1), with the pressure-based
-          I = gamma_dot d/sqrt(sigma/rho_s). mu_2 must be above mu_s.
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          mu_s:
-            description: "Static friction of the bulk. null: Jop et al.'s glass beads, tan 20.9 deg."
-            type: [number, "null"]
-            exclusiveMinimum: 0
-            default: null
-          mu_2:
-            description: "Limiting friction of the bulk. null: Jop et al.'s glass beads, tan 32.76 deg."
-            type: [number, "null"]
-            exclusiveMinimum: 0
-            default: null
-          I_0: {description: "The inertial number's constant I_0 (glass beads 0.279).", type: number, exclusiveMinimum: 0, default: 0.279}
       chute:
         description: An inclined chute on a flat frictional base.
         type: object

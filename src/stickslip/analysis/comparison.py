@@ -299,7 +299,7 @@ def navier_meaning(fit: xr.Dataset) -> dict:
     -------
     dict
         Per Navier convention (``navier-free-yield``, ``navier-fixed-yield``):
-        ``k``, ``ci_low``, ``ci_high``, ``lambda_over_d`` = k/I0 and its
+        ``k``, ``ci_low``, ``ci_high``, ``lambda_over_d`` = k/(I0 sqrt(pi/6)) and its
         interval, ``chi2_dof`` of the law, ``subgrid_min``/``subgrid_max``
         (k over sub-grids of T', :mod:`stickslip.analysis.grid_dependence`)
         and ``multimodal``, ``other_minimum_fraction``, ``minima`` (k and
@@ -316,9 +316,9 @@ def navier_meaning(fit: xr.Dataset) -> dict:
             "k": k,
             "ci_low": low,
             "ci_high": high,
-            "lambda_over_d": k / I0,
-            "lambda_over_d_ci_low": low / I0,
-            "lambda_over_d_ci_high": high / I0,
+            "lambda_over_d": laws.slip_length_over_d(k, I0),
+            "lambda_over_d_ci_low": laws.slip_length_over_d(low, I0),
+            "lambda_over_d_ci_high": laws.slip_length_over_d(high, I0),
             "chi2_dof": float(fit["chi2_dof"].sel(convention=convention)),
             "subgrid_min": _optional(fit, "subgrid_min", "slip_length", convention),
             "subgrid_max": _optional(fit, "subgrid_max", "slip_length", convention),

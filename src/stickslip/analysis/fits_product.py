@@ -319,7 +319,10 @@ def I0_of(fit_settings: dict) -> float:
 
 
 def slip_length_variables(fits: xr.Dataset, I0: float) -> dict:
-    """The slip length lambda/d = k/I0 a solver imposes, beside the paper's Navier constant k, per convention.
+    """The slip length lambda/d a solver imposes, beside the paper's Navier constant k, per convention.
+
+    lambda/d = k/(I0 sqrt(pi/6)) (:func:`stickslip.model.laws.slip_length_over_d` at
+    the project's <P> = sigma_n d^2).
 
     Parameters
     ----------
@@ -332,15 +335,18 @@ def slip_length_variables(fits: xr.Dataset, I0: float) -> dict:
     -------
     dict
         ``I0`` (scalar) and ``lambda_over_d``, ``lambda_over_d_ci_low``,
-        ``lambda_over_d_ci_high`` on (convention, curve dimensions): k/I0,
-        NaN for the conventions that do not fit k.
+        ``lambda_over_d_ci_high`` on (convention, curve dimensions):
+        k/(I0 sqrt(pi/6)), NaN for the conventions that do not fit k.
     """
     k = fits.sel(constant="slip_length")
     out = {
         "I0": (
             (),
             float(I0),
-            {"long_name": "I0 of the mu(I) rheology, in lambda/d = k/I0", "units": "1"},
+            {
+                "long_name": "I0 of the mu(I) rheology (pressure-based I), in lambda/d = k/(I0 sqrt(pi/6))",
+                "units": "1",
+            },
         )
     }
     for key, what in (
@@ -349,11 +355,12 @@ def slip_length_variables(fits: xr.Dataset, I0: float) -> dict:
         ("ci_high", "upper bound of the 95 % interval"),
     ):
         name = "lambda_over_d" if key == "estimate" else f"lambda_over_d_{key}"
-        out[name] = (k[key].where(k["applicable"]) / I0).drop_vars("constant")
+        # lambda/d is linear in k: the slip length of a unit k, times k.
+        out[name] = (k[key].where(k["applicable"]) * laws.slip_length_over_d(1.0, I0)).drop_vars("constant")
         out[name].attrs = {
             "long_name": (
-                f"Navier slip length lambda/d = k/I0 a solver imposes (V = lambda dgamma/dt, in particle "
-                f"diameters), {what}"
+                f"Navier slip length lambda/d = k/(I0 sqrt(pi/6)) a solver imposes (V = lambda dgamma/dt, in "
+                f"particle diameters; <P> = sigma_n d^2), {what}"
             ),
             "units": "1",
         }

@@ -377,6 +377,15 @@ def _like(values, result: np.ndarray, name: str, long_name: str):
     return result[()] if result.ndim == 0 else result
 
 
+def _rheology(fit_settings: str) -> dict:
+    """mu_s, mu_2 and I0 of the mu(I) a wall_law.nc's Navier constants were read under: its fits' ``fit`` settings."""
+    from ..model import laws
+
+    fit = json.loads(fit_settings or "{}")
+    defaults = {"mu_s": laws.JOP_MU_S, "mu_2": laws.JOP_MU_2, "I0": laws.JOP_I0}
+    return {key: default if fit.get(key) is None else float(fit[key]) for key, default in defaults.items()}
+
+
 def _choose_curve(curve, labels: list[str], nc, path) -> str:
     """The label of the curve ``curve`` names: its label, or a value that only one curve has.
 
@@ -604,7 +613,8 @@ class WallLaw:
         -------
         WallLaw
             With :attr:`metadata` holding mu, tau, the fluctuating force, the
-            integrator, the distribution (label, id, spec), the estimator, and
+            integrator, the distribution (label, id, spec), the estimator, the
+            ``rheology`` its Navier constants were read under ({mu_s, mu_2, I0}: the fits' ``fit``), and
             the fitted constants ({name: {estimate, ci_low, ci_high, convention}}).
 
         Raises
@@ -671,6 +681,7 @@ class WallLaw:
                     "distribution_spec": json.loads(text("distribution_spec")),
                     "estimator": nc.getncattr("estimator") if "estimator" in nc.ncattrs() else "",
                     "constants": constants,
+                    "rheology": _rheology(nc.getncattr("fit_settings") if "fit_settings" in nc.ncattrs() else "{}"),
                     "source": str(path),
                 }
                 return cls(
@@ -822,7 +833,9 @@ class WallLaw:
             A new law; its :attr:`metadata` holds the new mu and tau, and
             its fitted constants rescaled the same way (c1, slip_length and
             lambda_over_d as s, c2 as s^(2 - beta), K0 as tau; alpha, beta, T_yield and
-            gamma unchanged), intervals included.
+            gamma unchanged), intervals included. ``slip_length_fixed_yield``
+            is left out: its yield mu_s/mu moves with mu, so no scaling gives
+            it (it is the simulated mu's, in this law).
 
         Raises
         ------
@@ -846,6 +859,7 @@ class WallLaw:
                 key: (value * powers.get(name, 1.0) if key != "convention" else value) for key, value in entry.items()
             }
             for name, entry in self.constants.items()
+            if name != "slip_length_fixed_yield"
         }
         n = self.nodes
         return WallLaw(

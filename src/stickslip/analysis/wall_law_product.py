@@ -20,8 +20,14 @@ DENSE_T_STEP = 1e-3
 _DENSE_T = np.arange(round(1.0 / DENSE_T_STEP)) * DENSE_T_STEP
 
 
-#: Constants of the fits carried into the product, in this order.
-CONSTANT_NAMES = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield", "lambda_over_d")
+#: Constants of the fits carried into the product, in this order: each at its
+#: primary convention, but ``slip_length_fixed_yield``, the Navier constant k of
+#: the fit whose yield is fixed at mu_s/mu (``navier-fixed-yield``), the one
+#: that is a Navier slip under the run's mu(I) (the flows impose it).
+CONSTANT_NAMES = ("alpha", "c1", "beta", "c2", "slip_length", "T_yield", "lambda_over_d", "slip_length_fixed_yield")
+
+#: The constants of the product taken from a given convention of fits.nc, not the primary one.
+_FROM_CONVENTION = {"slip_length_fixed_yield": ("slip_length", "navier-fixed-yield")}
 
 
 # --------------------------------------------------------------------------
@@ -104,7 +110,10 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
     names = [str(c) for c in sub["constant"].values]
     out = {}
     for name in CONSTANT_NAMES:
-        if name not in names:
+        if name == "lambda_over_d":
+            continue
+        source, fixed = _FROM_CONVENTION.get(name, (name, None))
+        if source not in names or (fixed is not None and fixed not in sub["convention"].values.tolist()):
             out[name] = {
                 "estimate": math.nan,
                 "ci_low": math.nan,
@@ -113,8 +122,8 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
                 "chi2_dof": math.nan,
             }
             continue
-        entry = sub.sel(constant=name)
-        convention = str(entry["primary_convention"].values)
+        entry = sub.sel(constant=source)
+        convention = fixed or str(entry["primary_convention"].values)
         at = entry.sel(convention=convention)
         out[name] = {
             "estimate": float(at["estimate"]),
@@ -125,10 +134,10 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
         }
     from ..model import laws
 
-    # The slip length a solver imposes, lambda/d = k/I0, beside the paper's constant k.
+    # The slip length a solver imposes, lambda/d = k/(I0 sqrt(pi/6)) at <P> = sigma_n d^2, beside the paper's k.
     I0 = float(fits["I0"]) if "I0" in fits.variables else laws.JOP_I0
     k = out["slip_length"]
-    out["lambda_over_d"] = {key: k[key] / I0 for key in ("estimate", "ci_low", "ci_high")} | {
+    out["lambda_over_d"] = {key: laws.slip_length_over_d(k[key], I0) for key in ("estimate", "ci_low", "ci_high")} | {
         "convention": k["convention"],
         "chi2_dof": k["chi2_dof"],
     }
@@ -392,8 +401,11 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
             {
                 "long_name": (
                     "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (the paper's "
-                    "Navier constant k = lambda I0/d, what it calls lambda/d), T_yield; lambda_over_d = k/I0, "
-                    "the Navier slip length in particle diameters a solver imposes (V = lambda dgamma/dt)"
+                    "Navier constant k = lambda I0 sqrt(pi/6)/d, what it calls lambda/d), T_yield; lambda_over_d = "
+                    "k/(I0 sqrt(pi/6)), the Navier slip length in particle diameters a solver imposes "
+                    "(V = lambda dgamma/dt; I0 of the pressure-based mu(I), <P> = sigma_n d^2); "
+                    "slip_length_fixed_yield: k of the Navier fit with its yield fixed at mu_s/mu "
+                    "(navier-fixed-yield), the Navier slip under the run's mu(I)"
                 )
             },
         ),

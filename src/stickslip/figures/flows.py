@@ -27,7 +27,7 @@ CONDITION_STYLE = {
     "no_slip": (COLORS[6], "no slip"),
     "coulomb": (COLORS[1], "Coulomb"),
     "wall_law": (COLORS[0], "wall law"),
-    "navier": (COLORS[2], "Navier, fitted slip length"),
+    "navier": (COLORS[2], "Navier, fixed-yield slip length"),
 }
 STATIC_STYLE = dict(color="0.5", linestyle=(0, (4, 2)))
 #: Coulomb often coincides with no slip: dashed over it, so both show.
@@ -158,10 +158,10 @@ def figure_navier(ds):
         T[finite],
         navier[finite],
         color=CONDITION_STYLE["navier"][0],
-        label=f"Navier under μ(I): k = {k:.3g}, λ/d = {lam:.3g}",
+        label=f"Navier under μ(I) (fixed-yield fit): k = {k:.3g}, λ/d = {lam:.3g}",
     )
     fitted = ds["navier_fitted_velocity"].values[j]
-    ax.plot(T, fitted, color="0.55", linestyle=(0, (5, 2.5)), label="fitted modified Navier, k (T' − T'_Y)/(1 − T')")
+    ax.plot(T, fitted, color="0.55", linestyle=(0, (5, 2.5)), label="free-yield fit, k (T' − T'_Y)/(1 − T')")
     ax.axvline(float(ds.attrs["rheology_mu_s"]) / mu_w, color="0.6", linewidth=0.6, linestyle=":")
     ax.axvline(min(float(ds.attrs["rheology_mu_2"]) / mu_w, 1.0), color="0.6", linewidth=0.6, linestyle=":")
     top = 2 * float(law[np.argmin(np.abs(T - 0.9))])

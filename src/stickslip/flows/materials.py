@@ -15,7 +15,11 @@ Navier slip V = lambda gamma_dot with
 
     lambda/d = k / (I_0 sqrt(pi d^2/(6 A)))  (:meth:`Grains.navier_slip_length`),
 
-k the fitted constant (the paper's "lambda/d"). The solid fraction phi
+k the fitted constant (the paper's "lambda/d"). Both formulas, mu(I) and its
+constants are those of :mod:`stickslip.model.laws` (``mu_of_I``,
+``slip_length_over_d``, ``JOP_*``), and a run's values are its ``fit.mu_s``,
+``fit.mu_2``, ``fit.I0``: the bulk of the flows is the mu(I) the Navier
+reading of the fits assumes (:meth:`Rheology.of_fit`). The solid fraction phi
 enters the weight only (the bulk density phi rho_s of the gravity-driven
 flows), not I.
 """
@@ -27,12 +31,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.laws import JOP_MU_2, JOP_MU_S
+from ..model import laws
+from ..model.laws import JOP_I0, JOP_MU_2, JOP_MU_S
 
-__all__ = ["JOP_I_0", "Grains", "Rheology", "checked_positive"]
-
-#: I_0 of Jop, Forterre & Pouliquen's glass beads (2006), in the pressure-based I.
-JOP_I_0 = 0.279
+__all__ = ["Grains", "Rheology", "checked_positive"]
 
 
 def checked_positive(name: str, value) -> float:
@@ -96,7 +98,7 @@ class Grains:
     @property
     def paper_inertial_factor(self) -> float:
         """sqrt(pi d^2/(6 A)): the paper's force-based I over the pressure-based I of mu(I)."""
-        return math.sqrt(self.mass / (self.density * self.contact_area * self.diameter))
+        return laws.paper_inertial_factor(self.contact_area / self.diameter**2)
 
     def velocity_unit(self, normal_stress):
         """sqrt(<P> d/m), m/s: V = V' times this at the wall of normal stress sigma_n (Pa)."""
@@ -105,9 +107,10 @@ class Grains:
     def navier_slip_length(self, k: float, I_0: float) -> float:
         """The slip length lambda (m) of the paper's Navier constant k under a mu(I) of constant I_0.
 
-        lambda = d k/(I_0 sqrt(pi d^2/(6 A))) (module docstring).
+        lambda = d k/(I_0 sqrt(pi d^2/(6 A))) (module docstring;
+        :func:`stickslip.model.laws.slip_length_over_d` at A/d^2 of these grains).
         """
-        return self.diameter * k / (I_0 * self.paper_inertial_factor)
+        return self.diameter * laws.slip_length_over_d(k, I_0, self.contact_area / self.diameter**2)
 
     def as_dict(self) -> dict:
         """The grains' values, contact area resolved, for a product's attributes."""
@@ -132,6 +135,10 @@ class Rheology:
     I_0 : float
         The inertial number's constant, > 0 (glass beads 0.279).
 
+    A run's rheology is its ``fit.mu_s``, ``fit.mu_2``, ``fit.I0`` (:meth:`of_fit`),
+    the mu(I) of the fits' Navier reading; the defaults are Jop et al.'s
+    (:data:`stickslip.model.laws.JOP_MU_S`, ``JOP_MU_2``, ``JOP_I0``).
+
     Raises
     ------
     ValueError
@@ -140,7 +147,31 @@ class Rheology:
 
     mu_s: float = JOP_MU_S
     mu_2: float = JOP_MU_2
-    I_0: float = JOP_I_0
+    I_0: float = JOP_I0
+
+    @classmethod
+    def of_fit(cls, fit: dict | None) -> Rheology:
+        """The rheology of a run's ``fit`` settings (``mu_s``, ``mu_2``, ``I0``; None or absent: Jop et al.'s).
+
+        Raises
+        ------
+        ValueError
+            Naming the key (``fit.mu_s``, ``fit.mu_2``, ``fit.I0``): not a number > 0, or mu_2 <= mu_s.
+        """
+        fit = fit or {}
+        values = {}
+        for field, key, default in (("mu_s", "mu_s", JOP_MU_S), ("mu_2", "mu_2", JOP_MU_2), ("I_0", "I0", JOP_I0)):
+            value = fit.get(key)
+            try:
+                values[field] = default if value is None else checked_positive(key, value)
+            except ValueError as error:
+                raise ValueError(f"fit.{error}") from None
+        if values["mu_2"] <= values["mu_s"]:
+            raise ValueError(
+                f"fit.mu_2 = {values['mu_2']!r} must be above fit.mu_s = {values['mu_s']!r}: "
+                "mu(I) rises from mu_s to mu_2"
+            )
+        return cls(**values)
 
     def __post_init__(self):
         for name in ("mu_s", "mu_2", "I_0"):
@@ -150,8 +181,7 @@ class Rheology:
 
     def friction(self, inertia):
         """mu(I) at inertial numbers I >= 0."""
-        inertia = np.asarray(inertia, dtype=float)
-        return self.mu_s + (self.mu_2 - self.mu_s) * inertia / (self.I_0 + inertia)
+        return laws.mu_of_I(inertia, self.mu_s, self.mu_2, self.I_0)
 
     def inertial_number(self, mu):
         """The inverse, I(mu) = I_0 (mu - mu_s)/(mu_2 - mu): 0 at and below mu_s (static), inf from mu_2 on."""

@@ -18,7 +18,7 @@ from .geometries import GEOMETRIES, REGIMES, chute, plane_shear, vertical_chute
 from .materials import Grains, Rheology
 from .walls import CONDITIONS, Walls
 
-__all__ = ["FIGURES", "flow_products", "flow_setup", "flows_dataset", "run_law"]
+__all__ = ["FIGURES", "flow_products", "flow_setup", "flows_dataset", "navier_readings", "run_law"]
 
 #: The figures of the flows (results/<run>/figures/<name>.{pdf,png}).
 FIGURES = ("flows_profiles", "flows_chute", "flows_navier", "flows_gain")
@@ -47,6 +47,31 @@ def run_law(path, curve: str | None = None):
     return WallLaw.from_file(path, curve=curve)
 
 
+def navier_readings(law, grains: Grains, rheology: Rheology) -> dict:
+    """The Navier constant k and slip length lambda (m) of the law's two Navier fits, at its simulated mu.
+
+    Returns
+    -------
+    dict
+        ``navier_fixed_yield_constant``, ``navier_fixed_yield_slip_length``
+        (the Navier condition of the flows: yield at mu_s/mu, the Navier slip
+        of the bulk's mu(I)) and ``navier_free_yield_constant``,
+        ``navier_free_yield_slip_length`` (the primary fit, yield free: the
+        paper's own reading, what its constant would give as a slip length),
+        with ``navier_slip_length_comment``. NaN where the law lacks the constant.
+    """
+    out = {}
+    for reading, name in (("fixed_yield", "slip_length_fixed_yield"), ("free_yield", "slip_length")):
+        k = float(law.constants.get(name, {}).get("estimate", math.nan))
+        out[f"navier_{reading}_constant"] = k
+        out[f"navier_{reading}_slip_length"] = grains.navier_slip_length(k, rheology.I_0) if math.isfinite(k) else k
+    out["navier_slip_length_comment"] = (
+        "lambda = d k/(I_0 sqrt(pi d^2/(6 A))) in m, k at the law's simulated mu; fixed_yield is the Navier "
+        "condition of the flows (yield mu_s/mu), free_yield the primary fit's k (its yield fitted)"
+    )
+    return out
+
+
 def flow_products(run: str) -> list[str]:
     """The products of a run with flows enabled, as paths: flows.nc, flows.md and the figures' PDF and PNG."""
     return [f"results/{run}/flows.{ext}" for ext in ("nc", "md")] + [
@@ -65,13 +90,17 @@ def _listed(settings: dict, key: str, check) -> list[float]:
     return out
 
 
-def flow_setup(settings: dict) -> dict:
+def flow_setup(settings: dict, fit: dict | None = None) -> dict:
     """The flows' grains, rheology and parameters from a run's ``flows`` settings, checked.
 
     Parameters
     ----------
     settings : dict
         The run's ``flows`` section (config/schema.yaml), defaults filled in.
+    fit : dict, optional
+        The run's ``fit`` section, or its fits' settings: its ``mu_s``,
+        ``mu_2``, ``I0`` are the bulk's mu(I) (:meth:`Rheology.of_fit`), the
+        one the fits' Navier reading assumes. None: Jop et al.'s glass beads.
 
     Returns
     -------
@@ -84,8 +113,9 @@ def flow_setup(settings: dict) -> dict:
     Raises
     ------
     ValueError
-        Naming the key (relative to ``flows``): mu_2 <= mu_s, I_0 <= 0, a
-        contact area <= 0, an angle outside the flowing range, a depth <= 0, ...
+        Naming the key (``fit.mu_2`` <= ``fit.mu_s``, ``fit.I0`` <= 0; the
+        others relative to ``flows``): a contact area <= 0, an angle outside
+        the flowing range, a depth <= 0, ...
     """
     from .materials import checked_positive
 
@@ -97,11 +127,7 @@ def flow_setup(settings: dict) -> dict:
 
     g = settings["grains"]
     grains = part("grains", lambda: Grains(**{k: g[k] for k in Grains.__dataclass_fields__ if k in g}))
-    r = settings["rheology"]
-    rheology = part(
-        "rheology",
-        lambda: Rheology(**{k: v for k, v in r.items() if v is not None and k in Rheology.__dataclass_fields__}),
-    )
+    rheology = Rheology.of_fit(fit)
     low, high = (math.degrees(math.atan(m)) for m in (rheology.mu_s, rheology.mu_2))
 
     def angle(value):
@@ -136,7 +162,7 @@ def flow_setup(settings: dict) -> dict:
     }
 
 
-def flows_dataset(law, settings: dict, *, config: dict | None = None, source: str = ""):
+def flows_dataset(law, settings: dict, *, fit: dict | None = None, config: dict | None = None, source: str = ""):
     """Every flow of a run's settings under every wall condition, as a self-describing dataset.
 
     Parameters
@@ -145,6 +171,10 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         The run's wall law (mu and tau known, fitted ``slip_length`` among its constants).
     settings : dict
         The run's ``flows`` settings (:func:`flow_setup`).
+    fit : dict, optional
+        mu_s, mu_2, I0 of the bulk's mu(I) (:func:`flow_setup`). None: the
+        law's own (its ``metadata["rheology"]``, the ``fit`` settings its
+        Navier constants were fitted under), else Jop et al.'s.
     config : dict, optional
         The run's config, recorded in the provenance attributes.
     source : str
@@ -169,7 +199,7 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
 
     from .. import provenance
 
-    setup = flow_setup(settings)
+    setup = flow_setup(settings, law.metadata.get("rheology") if fit is None else fit)
     grains, rheology, n = setup["grains"], setup["rheology"], setup["points"]
     frictions = setup["wall_friction"] or [law.mu]
     conditions = list(CONDITIONS)
@@ -228,8 +258,9 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         navier_V.append(
             velocity_navier_mu_of_I(LAW_T, walls.navier_constant, rheology.mu_s / mu_w, rheology.mu_2 / mu_w)
         )
-        T_yield = walls.law.constants.get("T_yield", {}).get("estimate", math.nan)
-        fitted_V.append(velocity_navier_modified(LAW_T, walls.navier_constant, T_yield))
+        # The free-yield (primary) fit at mu_w, by the exact scaling: the paper's own reading of the law.
+        free = {name: walls.law.constants.get(name, {}).get("estimate", math.nan) for name in ("slip_length", "T_yield")}
+        fitted_V.append(velocity_navier_modified(LAW_T, free["slip_length"], free["T_yield"]))
         for i, condition in enumerate(conditions):
             for a, depth in enumerate(depths):
                 for b, angle in enumerate(angles):
@@ -296,14 +327,16 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         "navier_slip_length",
         ("wall_friction",),
         np.array(navier_length),
-        "slip length lambda of the Navier condition, d k/(I_0 sqrt(pi d^2/(6 A)))",
+        "slip length lambda of the Navier condition, d k/(I_0 sqrt(pi d^2/(6 A))), k of the fixed-yield fit "
+        "at the run's mu (one lambda for every mu_w)",
         m,
     )
     put(
         "navier_constant",
         ("wall_friction",),
         np.array(navier_k),
-        "the law's fitted Navier constant k at mu_w (the paper's lambda/d, = lambda I_0_paper/d)",
+        "the Navier constant k of the condition, lambda I_0 sqrt(pi d^2/(6 A))/d: the law's fixed-yield fit "
+        "(T'_Y = mu_s/mu) at the run's mu, the same at every mu_w",
         one,
     )
     put(
@@ -317,14 +350,16 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         "navier_velocity",
         ("wall_friction", "law_T"),
         np.array(navier_V),
-        "Navier slip in V' space under mu(I): k (T' - mu_s/mu_w)/(mu_2/mu_w - T') (inf from mu_2/mu_w on)",
+        "the Navier condition in V' space under mu(I): k (T' - mu_s/mu_w)/(mu_2/mu_w - T') "
+        "(0 up to mu_s/mu_w, inf from mu_2/mu_w on)",
         one,
     )
     put(
         "navier_fitted_velocity",
         ("wall_friction", "law_T"),
         np.array(fitted_V),
-        "the law's fitted modified Navier curve, k (T' - T'_Y)/(1 - T') (the fit's free yield T'_Y)",
+        "the law's primary modified Navier fit at mu_w, k (T' - T'_Y)/(1 - T') with its free yield T'_Y "
+        "(not the Navier condition's reading)",
         one,
     )
     depth_arr = np.array(depths)
@@ -371,9 +406,11 @@ def flows_dataset(law, settings: dict, *, config: dict | None = None, source: st
         **{f"grains_{k}": v for k, v in grains.as_dict().items()},
         "grains_units": "diameter m, density kg m-3, solid_fraction 1, gravity m s-2, contact_area m2",
         "wall_force_convention": "<P> = sigma_n contact_area; V = V' sqrt(<P> d/m), m = rho_s pi d^3/6",
+        "rheology_source": "the run's fit.mu_s, fit.mu_2, fit.I0: the mu(I) of the fits' Navier reading",
         "paper_inertial_factor": grains.paper_inertial_factor,
         "paper_inertial_factor_comment": "the paper's force-based I over the pressure-based I of mu(I), "
         "sqrt(pi d^2/(6 A)); lambda/d = k/(I_0 paper_inertial_factor)",
+        **navier_readings(law, grains, rheology),
         "law_curve": law.curve,
         "law_mu": law.mu,
         "law_tau": law.tau,

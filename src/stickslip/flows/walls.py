@@ -7,9 +7,13 @@
   rescaled to the wall's friction mu_w by the exact scaling (:meth:`WallLaw.at`):
   V = V'(T') sqrt(<P> d/m) with T' = tau_w/(mu_w sigma_w), <P> = sigma_w A.
 * ``navier``: Navier slip V = lambda gamma_dot_w, gamma_dot_w the bulk's
-  shear rate at the wall, with the slip length of the paper's reading of
-  the same law: lambda = d k/(I_0 sqrt(pi d^2/(6 A))), k its fitted
-  ``slip_length`` constant at mu_w (:mod:`stickslip.flows.materials`).
+  shear rate at the wall. Under the bulk's mu(I) this is, in the law's units,
+  V' = k (T' - mu_s/mu_w)/(mu_2/mu_w - T'), a yield at mu_s/mu_w: the Navier
+  reading of the law with its yield fixed at mu_s/mu (``navier-fixed-yield``,
+  the constant ``slip_length_fixed_yield``), not the free-yield fit. Its slip
+  length, lambda = d k/(I_0 sqrt(pi d^2/(6 A))) from the run's mu
+  (:mod:`stickslip.flows.materials`), is one length for every wall friction
+  mu_w, as a solver imposing a slip length has it.
 """
 
 from __future__ import annotations
@@ -27,7 +31,8 @@ CONDITIONS = {
     "no_slip": "no slip: the grains at the wall move with it",
     "coulomb": "Coulomb: the wall holds while abs(tau_w/sigma_w) < mu_w, else it slides at tau_w = mu_w sigma_w",
     "wall_law": "the simulated wall law V'(T') of the run, at the wall's mu_w by the exact mu tau scaling",
-    "navier": "Navier slip V = lambda gamma_dot with the law's fitted slip length, lambda/d = k/I_0 (paper's I)",
+    "navier": "Navier slip V = lambda gamma_dot, lambda = d k/(I_0 sqrt(pi d^2/(6 A))) with k of the law's "
+    "fixed-yield Navier fit (T'_Y = mu_s/mu) at the run's mu, the same lambda for every mu_w",
 }
 
 
@@ -47,20 +52,32 @@ class Walls:
     ------
     ValueError
         ``wall_friction`` not a finite number > 0, or a law without a
-        positive fitted ``slip_length`` (the Navier condition needs it).
+        positive fixed-yield Navier constant ``slip_length_fixed_yield`` (the
+        Navier condition needs it).
     """
 
     def __init__(self, law, grains: Grains, rheology: Rheology, friction: float | None = None):
         self.friction = law.mu if friction is None else checked_positive("wall_friction", friction)
         self.law = law.at(mu=self.friction)
         self.grains, self.rheology = grains, rheology
-        k = self.law.constants.get("slip_length", {}).get("estimate", math.nan)
+        k = _constant(law, "slip_length_fixed_yield")
         if not (math.isfinite(k) and k > 0):
-            raise ValueError(f"the wall law of curve {law.curve!r} has no positive fitted slip_length (k = {k!r})")
-        #: The paper's Navier constant k at mu_w (its "lambda/d"), dimensionless.
+            raise ValueError(
+                f"the wall law of curve {law.curve!r} has no positive fixed-yield Navier constant "
+                f"slip_length_fixed_yield (k = {k!r}): the Navier condition needs it"
+            )
+        #: The Navier constant k of the law's fixed-yield fit at its simulated mu, dimensionless: the
+        #: Navier slip of :attr:`slip_length` reads V' = k (T' - mu_s/mu_w)/(mu_2/mu_w - T') at every mu_w.
         self.navier_constant = float(k)
-        #: The slip length lambda a Navier condition imposes, m.
+        #: The slip length lambda a Navier condition imposes, m, one for every mu_w.
         self.slip_length = grains.navier_slip_length(k, rheology.I_0)
+        #: The free-yield (primary) fit's k at the simulated mu, and the slip length it would give, m (NaN: none).
+        self.free_yield_constant = _constant(law, "slip_length")
+        self.free_yield_slip_length = (
+            grains.navier_slip_length(self.free_yield_constant, rheology.I_0)
+            if math.isfinite(self.free_yield_constant)
+            else math.nan
+        )
 
     def rescaled_force(self, stress_ratio):
         """T' = tau_w/(mu_w sigma_w) at wall stress ratios abs(tau_w/sigma_w)."""
@@ -82,3 +99,8 @@ class Walls:
     def navier_slip(self, shear_rate):
         """The Navier slip velocity lambda gamma_dot_w, m/s, at wall shear rates gamma_dot_w (1/s)."""
         return self.slip_length * np.asarray(shear_rate, dtype=float)
+
+
+def _constant(law, name: str) -> float:
+    """A fitted constant of the law at its own mu (NaN when it has none)."""
+    return float(law.constants.get(name, {}).get("estimate", math.nan))

@@ -96,8 +96,8 @@ CONSTANTS: dict[str, Constant] = _records(
              paper=1.8, paper_rounding=0.05, mu_power=TWO_MINUS_BETA),
     Constant("beta", "β", r"$\beta$", "eq2 exponent beta", "eq2", "temperature-weighted",
              paper=1.5, paper_rounding=0.05, mu_power=0),
-    # The paper's lambda/d, written without I0: k = lambda I0/d (laws.slip_length_over_d).
-    Constant("slip_length", "k", r"$k$", "the paper's Navier constant k = lambda I0/d (what it calls lambda/d)",
+    # The paper's lambda/d, written without I0: k = lambda I0 sqrt(pi d^2/(6 A))/d (laws.slip_length_over_d).
+    Constant("slip_length", "k", r"$k$", "the paper's Navier constant k = lambda I0 sqrt(pi/6)/d at A = d^2 (what it calls lambda/d)",
              "navier", "navier-free-yield", paper=0.2, paper_rounding=0.05, mu_power=1),
     # V' -> mu tau V' (and its SE with it) leaves the free-yield fit's residuals as
     # they were with k -> mu tau k: its T'_Y does not move.

@@ -153,21 +153,51 @@ def velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio):
     return np.where(T <= mu_s_ratio, 0.0, np.where(T >= mu_2_ratio, np.inf, V))
 
 
-def slip_length_over_d(k, I0=JOP_I0):
-    """The slip length lambda/d a solver imposes, from the paper's Navier constant k: k/I0.
+def paper_inertial_factor(contact_area_over_d2=1.0) -> float:
+    """sqrt(pi d^2/(6 A)): the paper's force-based I over the pressure-based I of mu(I).
 
-    With I = gamma_dot sqrt(m d/P) and mu(I) = mu_s + (mu_2 - mu_s)/(I0/I + 1),
-    a Navier slip V = lambda gamma_dot reads V' = (lambda/d) I
-    = (lambda/d) I0 (T' - mu_s/mu)/(mu_2/mu - T'). The paper's eq. for it
-    has no I0, so the constant it fits and calls lambda/d (``k`` of
-    :func:`velocity_navier_modified`) is lambda I0/d.
+    The paper writes I = gamma_dot sqrt(m d/P) with P a normal force; Jop et
+    al.'s mu(I), and its I0 = 0.279, use I = gamma_dot d/sqrt(sigma/rho_s).
+    With the mean force on one wall particle <P> = sigma A and m = rho_s pi d^3/6,
+    I_paper = I sqrt(pi d^2/(6 A)).
+
+    Parameters
+    ----------
+    contact_area_over_d2 : float
+        A/d^2, the wall area per wall particle in squared diameters (> 0);
+        1 is the project's convention <P> = sigma_n d^2.
+
+    Returns
+    -------
+    float
+        The factor, dimensionless (0.7236 for A = d^2).
+    """
+    if not contact_area_over_d2 > 0:
+        raise ValueError(f"contact_area_over_d2 = {contact_area_over_d2!r}: the wall area per particle must be > 0")
+    return math.sqrt(math.pi / (6.0 * contact_area_over_d2))
+
+
+def slip_length_over_d(k, I0=JOP_I0, contact_area_over_d2=1.0):
+    """The slip length lambda/d a solver imposes, from the paper's Navier constant k: k/(I0 sqrt(pi d^2/(6 A))).
+
+    A Navier slip V = lambda gamma_dot, with gamma_dot the bulk's under
+    Jop et al.'s mu(I) = mu_s + (mu_2 - mu_s)/(I0/I + 1) and its pressure-based
+    I = gamma_dot d/sqrt(sigma/rho_s), reads in the paper's units
+    (V' = V sqrt(m/(<P> d)), T' = T/(mu <P>), <P> = sigma A, m = rho_s pi d^3/6)
+    V' = (lambda/d) I_paper = (lambda/d) I0 f (T' - mu_s/mu)/(mu_2/mu - T'),
+    f = sqrt(pi d^2/(6 A)) (:func:`paper_inertial_factor`). The paper's eq.
+    for it has no I0, so the constant it fits and calls lambda/d (``k`` of
+    :func:`velocity_navier_mu_of_I`) is lambda I0 f/d. For A = d^2,
+    lambda/d = k/(0.279 x 0.7236) = 4.95 k with glass beads.
 
     Parameters
     ----------
     k : float or array_like
         The paper's Navier constant (dimensionless).
     I0 : float
-        I0 of mu(I) (dimensionless, > 0).
+        I0 of mu(I), in the pressure-based I (dimensionless, > 0).
+    contact_area_over_d2 : float
+        A/d^2, the wall area per wall particle in squared diameters (> 0; 1: <P> = sigma_n d^2).
 
     Returns
     -------
@@ -176,7 +206,8 @@ def slip_length_over_d(k, I0=JOP_I0):
     """
     if not I0 > 0:
         raise ValueError(f"I0 = {I0!r}: the mu(I) constant I0 must be > 0")
-    return np.asarray(k, dtype=float) / I0 if np.ndim(k) else float(k) / I0
+    scale = I0 * paper_inertial_factor(contact_area_over_d2)
+    return np.asarray(k, dtype=float) / scale if np.ndim(k) else float(k) / scale
 
 
 def velocity_navier_modified(T, k, T_yield):

@@ -163,11 +163,13 @@ def navier_paragraph(navier: dict) -> str:
         return ""
     text = (
         f"{S['slip_length']} = {number(free['k'], 4)} [{number(free['ci_low'], 4)}, {number(free['ci_high'], 4)}] is "
-        "the paper's Navier constant, the one it calls λ/d: its V'(T') for Navier slip under μ(I) has no I0, so "
-        f"{S['slip_length']} = λ I0/d. The slip length a solver imposes with Navier slip V = λ γ̇ is "
-        f"λ/d = {S['slip_length']}/I0 = {number(free['lambda_over_d'], 4)} "
+        "the paper's Navier constant, the one it calls λ/d: its V'(T') for Navier slip under μ(I) has no I0, and "
+        "its I is force-based, √(π/6) times Jop et al.'s pressure-based one at ⟨P⟩ = σ_n d², so "
+        f"{S['slip_length']} = λ I0 √(π/6)/d. The slip length a solver imposes with Navier slip V = λ γ̇ is "
+        f"λ/d = {S['slip_length']}/(I0 √(π/6)) = {number(free['lambda_over_d'], 4)} "
         f"[{number(free['lambda_over_d_ci_low'], 4)}, {number(free['lambda_over_d_ci_high'], 4)}], with "
-        f"I0 = {number(navier['I0'], 4)} (fit.I0; Jop et al.'s glass beads by default). Neither means much: the "
+        f"I0 = {number(navier['I0'], 4)} (fit.I0; Jop et al.'s glass beads by default) and a wall area d² per "
+        "wall particle. Neither means much: the "
         f"Navier law misses the data by χ²/dof = {magnitude(free['chi2_dof'])}"
     )
     if navier.get("n_subgrids") and np.isfinite(free["subgrid_min"]):

@@ -67,11 +67,19 @@ def _setting_section(ds, j) -> list:
             f"contact A = {float(a['grains_contact_area']) / d**2:.4g} d² (⟨P⟩ = σ_n A)."
         ),
         Paragraph(
-            f"Slip length: the law's fitted Navier constant (the paper's \"λ/d\") is k = {k:.4g} at "
-            f"μ_w = {float(ds['wall_friction'].values[j]):.4g}. It is λI₀/d in the paper's force-based I, which is "
-            f"√(πd²/(6A)) = {factor:.4g} times the I of μ(I): a Navier condition must impose "
-            f"λ/d = k/(I₀ · {factor:.4g}) = {lam / d:.4g}, λ = {lam * 1e3:.3g} mm. Imposing λ/d = k instead "
-            f"imposes a slip {1 / (float(a['rheology_I_0']) * factor):.3g} times too small."
+            "Slip length: the Navier condition imposes V = λγ̇, which under the bulk's μ(I) reads "
+            "V' = k (T' − μs/μ_w)/(μ2/μ_w − T'), a yield at μs/μ_w: it is the Navier fit of the law with its "
+            f"yield fixed at μs/μ, k = {k:.4g} at the run's μ = {float(a['law_mu']):.4g}. The paper's k is λI₀/d "
+            f"in its force-based I, which is √(πd²/(6A)) = {factor:.4g} times the I of μ(I), so "
+            f"λ/d = k/(I₀ · {factor:.4g}) = {lam / d:.4g}, λ = {lam * 1e3:.3g} mm, one slip length for every "
+            f"μ_w. Imposing λ/d = k instead imposes a slip {1 / (float(a['rheology_I_0']) * factor):.3g} "
+            "times too small."
+        ),
+        Paragraph(
+            f"The free-yield fit (the paper's own reading, yield fitted) has k = "
+            f"{float(a['navier_free_yield_constant']):.4g}: as a slip length, "
+            f"λ/d = {float(a['navier_free_yield_slip_length']) / d:.4g}; its yield is not μs/μ, so it is "
+            "no Navier slip of this μ(I)."
         ),
     ]
 

@@ -190,8 +190,10 @@ def navier_section(best: dict, choices: list[dict], settings: dict) -> list:
     chi2 = best.get("goodness", {}).get("navier", math.nan)
     text = (
         f"{k} = {_interval(value)} in the best reading at its best μ is the paper's Navier constant, the one it "
-        f"calls λ/d ({k} = λ I0/d: its V'(T') for Navier slip has no I0); the slip length a solver imposes is "
-        f"λ/d = {k}/I0 = {number(value['estimate'] / I0, 3)} (I0 = {number(I0, 3)}). It means little: in this "
+        f"calls λ/d ({k} = λ I0 √(π/6)/d: its V'(T') for Navier slip has no I0, and its I is force-based); the "
+        f"slip length a solver imposes is λ/d = {k}/(I0 √(π/6)) = "
+        f"{number(laws.slip_length_over_d(value['estimate'], I0), 3)} (I0 = {number(I0, 3)}, ⟨P⟩ = σ_n d²). "
+        "It means little: in this "
         f"reading the Navier law ({best['navier']}) misses the data by χ²/dof = {render.magnitude(chi2)}"
     )
     grid = next((c for c in choices if c["choice"] == "T_grid"), None)

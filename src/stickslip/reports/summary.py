@@ -90,9 +90,10 @@ def _navier_section(summary: dict) -> list:
     return [
         Heading(f"The paper's Navier constant {k}"),
         Paragraph(
-            f"{k} is the constant the paper calls λ/d: its V'(T') for Navier slip under μ(I) has no I0, so "
-            f"{k} = λ I0/d, and the slip length a solver imposes with V = λ γ̇ is λ/d = {k}/I0 "
-            f"(I0 = {_cell(I0)}, fit.I0). Neither means much where the Navier law misses the data by χ²/dof ≫ 1, "
+            f"{k} is the constant the paper calls λ/d: its V'(T') for Navier slip under μ(I) has no I0, and its "
+            "force-based I is √(π/6) times the pressure-based I of μ(I) at ⟨P⟩ = σ_n d², so "
+            f"{k} = λ I0 √(π/6)/d, and the slip length a solver imposes with V = λ γ̇ is λ/d = {k}/(I0 √(π/6)) "
+            f"(I0 = {_cell(I0)}, fit.I0; wall area d² per wall particle). Neither means much where the Navier law misses the data by χ²/dof ≫ 1, "
             f"and {k} then depends on the T' grid: the next-to-last column is {k} refitted on {n_subgrids} "
             "sub-grids of each curve's T' (every 2nd, 3rd and 4th point). Multimodal: another local minimum of "
             "the free-yield fit holds at least 2.5 % of the bootstrap resamples, enough to move an end of the 95 % "
@@ -102,7 +103,7 @@ def _navier_section(summary: dict) -> list:
             [
                 *(dims or ["curve"]),
                 f"{k} (free yield)",
-                f"λ/d = {k}/I0",
+                f"λ/d = {k}/(I0 √(π/6))",
                 "χ²/dof",
                 f"{k} on sub-grids of T'",
                 "multimodal?",

@@ -404,18 +404,25 @@ def check_run(config: dict, schema, source) -> RunGrid:
             f"keep {len(used)} of grid.T; the fits need at least 3"
         )
     _check_reconcile(config["reconcile"], grid, origin)
-    _check_flows(config["flows"], origin)
+    _check_flows(config["flows"], config["fit"], origin)
     return grid
 
 
-def _check_flows(settings: dict, origin) -> None:
-    """The flows' values that the schema cannot check: mu_2 above mu_s, angles in the flowing range."""
-    if not settings["enabled"]:
-        return
+def _check_flows(settings: dict, fit: dict, origin) -> None:
+    """What the schema cannot check: fit.mu_2 above fit.mu_s (the mu(I) of the Navier reading and of the flows),
+    and the flows' angles in its flowing range."""
+    from ..flows.materials import Rheology
     from ..flows.product import flow_setup
 
     try:
-        flow_setup(settings)
+        Rheology.of_fit(fit)
+    except ValueError as error:
+        key = str(error).split(" ", 1)[0]
+        raise ConfigError(f"{origin(key)}: {error}") from None
+    if not settings["enabled"]:
+        return
+    try:
+        flow_setup(settings, fit)
     except ValueError as error:
         key = "flows." + str(error).split(" ", 1)[0].split("[", 1)[0]
         raise ConfigError(f"{origin(key)}: flows.{error}") from None
