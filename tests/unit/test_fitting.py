@@ -482,7 +482,9 @@ def test_fits_nc_holds_the_slip_length_the_minima_and_the_grid_range(tmp_path):
         assert "long_name" in ds[name].attrs and "units" in ds[name].attrs, name
     for convention in ("navier-free-yield", "navier-fixed-yield"):
         k = ds["estimate"].sel(constant="slip_length", convention=convention).item()
-        assert ds["lambda_over_d"].sel(convention=convention).item() == pytest.approx(k / 0.25, rel=1e-15)
+        # lambda/d = k/(I0 sqrt(pi/6)) at the project's <P> = sigma_n d^2
+        expected = k / (0.25 * math.sqrt(math.pi / 6))
+        assert ds["lambda_over_d"].sel(convention=convention).item() == pytest.approx(expected, rel=1e-15)
     assert np.isnan(ds["lambda_over_d"].sel(convention="velocity-weighted"))
     assert ds["I0"].item() == 0.25
     assert fits_product.I0_of({}) == laws.JOP_I0 == 0.279 and fits_product.I0_of({"I0": 0.5}) == 0.5
@@ -504,22 +506,33 @@ def test_fits_nc_holds_the_slip_length_the_minima_and_the_grid_range(tmp_path):
     ds.to_netcdf(path)
 
 
-def test_the_slip_length_is_k_over_I0_and_refuses_a_bad_I0():
-    assert laws.slip_length_over_d(0.2) == pytest.approx(0.2 / 0.279)
-    np.testing.assert_allclose(laws.slip_length_over_d(np.array([0.1, 0.2]), 0.5), [0.2, 0.4])
+def test_the_slip_length_is_k_over_I0_times_the_inertial_factor_and_refuses_bad_values():
+    # sqrt(pi/6) = 0.7236 at A = d^2: lambda/d = 4.95 k with glass beads, not k/I0 = 3.58 k
+    assert laws.slip_length_over_d(0.2) == pytest.approx(0.2 / (0.279 * 0.72360125455), rel=1e-10)
+    assert laws.slip_length_over_d(1.0) == pytest.approx(4.953, abs=5e-4)
+    np.testing.assert_allclose(
+        laws.slip_length_over_d(np.array([0.1, 0.2]), 0.5, 2.0), np.array([0.2, 0.4]) / math.sqrt(math.pi / 12)
+    )
     with pytest.raises(ValueError, match="I0"):
         laws.slip_length_over_d(0.2, 0.0)
+    with pytest.raises(ValueError, match="contact_area_over_d2"):
+        laws.slip_length_over_d(0.2, 0.279, 0.0)
 
 
-def test_navier_slip_with_lambda_over_d_reproduces_the_papers_law_under_mu_of_I():
-    # V' = (lambda/d) I with I from mu(I) = mu T' is the paper's law with k = (lambda/d) I0.
+@pytest.mark.parametrize("area_over_d2", [1.0, 0.5, math.pi / 6, 2.0])
+def test_navier_slip_with_lambda_over_d_reproduces_the_papers_law_under_mu_of_I(area_over_d2):
+    # Navier V = lambda gamma_dot in SI, gamma_dot from Jop et al.'s pressure-based mu(I) at the wall's
+    # stress ratio, converted to the paper's V' with <P> = sigma A, m = rho_s pi d^3/6: the paper's law in k.
     mu, I0 = 0.6438, laws.JOP_I0
+    d, rho, sigma = 1.3e-3, 2450.0, 820.0
+    A, m = area_over_d2 * d**2, rho * math.pi * d**3 / 6
     T = np.linspace(0.62, 0.99, 12)
     x = mu * T
     inertial = I0 * (x - laws.JOP_MU_S) / (laws.JOP_MU_2 - x)  # mu(I) solved for I
-    mu_of_I = laws.JOP_MU_S + (laws.JOP_MU_2 - laws.JOP_MU_S) / (I0 / inertial + 1)
-    np.testing.assert_allclose(mu_of_I, x, rtol=1e-12)
+    np.testing.assert_allclose(laws.mu_of_I(inertial), x, rtol=1e-12)
+    gamma_dot = inertial * math.sqrt(sigma / rho) / d
     k = 0.2
-    navier = laws.slip_length_over_d(k, I0) * inertial
+    V = laws.slip_length_over_d(k, I0, area_over_d2) * d * gamma_dot
+    V_paper = V * np.sqrt(m / (sigma * A * d))
     paper = laws.velocity_navier_mu_of_I(T, k, laws.JOP_MU_S / mu, laws.JOP_MU_2 / mu)
-    np.testing.assert_allclose(navier, paper, rtol=1e-12)
+    np.testing.assert_allclose(V_paper, paper, rtol=1e-12)

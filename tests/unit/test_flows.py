@@ -37,9 +37,16 @@ def _law(mu=0.6438, tau=1.0):
     ds = simulate(T_GRID, mu=mu, tau=tau, **RUN)
     pooled = pooled_statistics(ds["velocity_mean"].values, ds["velocity_square_mean"].values)
     navier = fit_navier(T_GRID, pooled["V"], pooled["V_se"])
+    fixed = fit_navier(T_GRID, pooled["V"], pooled["V_se"], laws.JOP_MU_S / mu)
+    values = {
+        "slip_length": navier["slip_length"],
+        "T_yield": navier["T_yield"],
+        "lambda_over_d": laws.slip_length_over_d(navier["slip_length"]),
+        "slip_length_fixed_yield": fixed["slip_length"],
+    }
     constants = {
-        name: {"estimate": navier[name], "ci_low": navier[name], "ci_high": navier[name], "convention": "navier"}
-        for name in ("slip_length", "T_yield")
+        name: {"estimate": value, "ci_low": value, "ci_high": value, "convention": "navier"}
+        for name, value in values.items()
     }
     limits_ = exact_limits(MUETH, mu=mu, tau=tau, fluctuating="P")
     return WallLaw.from_curve(
@@ -213,20 +220,51 @@ def test_a_static_bulk_on_slipping_walls_is_flagged_not_passed_for_a_flow(walls)
 # --------------------------------------------------------------------------
 # the slip length: lambda/d = k/(I_0 sqrt(pi d^2/(6 A)))
 # --------------------------------------------------------------------------
-@pytest.mark.parametrize("area", [None, 0.5e-6, math.pi * 1e-6 / 6])
-def test_navier_with_the_slip_length_reproduces_the_fitted_navier_curve(law, area):
-    k, T_yield = (law.constants[name]["estimate"] for name in ("slip_length", "T_yield"))
-    mu_w = law.mu
-    # mu(I) with mu_2 = mu_w and mu_s = T'_Y mu_w: the curve the modified Navier fit is in V' space
-    g, r = Grains(contact_area=area), Rheology(mu_s=T_yield * mu_w, mu_2=mu_w, I_0=0.279)
-    walls = Walls(law, g, r)
+@pytest.mark.parametrize("area", [None, 0.5e-6, 2e-6, math.pi * 1e-6 / 6])
+@pytest.mark.parametrize("mu_w", [None, 0.5, 0.8])
+def test_navier_with_the_slip_length_is_the_fixed_yield_navier_reading_under_mu_of_I(law, area, mu_w):
+    k = law.constants["slip_length_fixed_yield"]["estimate"]
+    assert k != law.constants["slip_length"]["estimate"]  # the fixed-yield fit, not the primary free-yield one
+    # the bulk's mu(I) is the fits': mu_s of the fixed yield mu_s/mu, mu_2 = mu (the modified Navier law's)
+    mu_s, mu_2, I0 = laws.JOP_MU_S, law.mu, laws.JOP_I0
+    g, r = Grains(contact_area=area), Rheology(mu_s=mu_s, mu_2=mu_2, I_0=I0)
+    walls = Walls(law, g, r, mu_w)
+    assert walls.navier_constant == k
+    d, rho, A = g.diameter, g.density, g.diameter**2 if area is None else area
+    # lambda = d k/(I0 sqrt(pi d^2/(6 A))), the same at every mu_w
+    assert math.isclose(walls.slip_length, d * k / (I0 * math.sqrt(math.pi * d**2 / (6 * A))), rel_tol=4 * EPS)
     if area is not None and math.isclose(area, math.pi * 1e-6 / 6):
-        assert math.isclose(walls.slip_length, 1e-3 * k / 0.279, rel_tol=4 * EPS)  # the paper's I is mu(I)'s
-    T = np.linspace(T_yield + 0.01, 0.98, 40)
+        assert math.isclose(walls.slip_length, d * k / I0, rel_tol=4 * EPS)  # the paper's I is mu(I)'s
+    mu_w = law.mu if mu_w is None else mu_w
+    T = np.linspace(mu_s / mu_w + 0.01, min(0.98, mu_2 / mu_w - 0.01), 40)
     sigma = 750.0
-    rate = r.shear_rate(mu_w * T, sigma, g)  # the bulk's shear rate at the wall's stress ratio
-    V = walls.navier_slip(rate) / g.velocity_unit(sigma)
-    np.testing.assert_allclose(V, laws.velocity_navier_modified(T, k, T_yield), rtol=64 * EPS)
+    # the bulk's shear rate at the wall's stress ratio, from the pressure-based mu(I) written out here
+    x = mu_w * T
+    rate = I0 * (x - mu_s) / (mu_2 - x) * math.sqrt(sigma / rho) / d
+    m = rho * math.pi * d**3 / 6
+    V = walls.navier_slip(rate) * np.sqrt(m / (sigma * A * d))  # V' with <P> = sigma A
+    np.testing.assert_allclose(V, laws.velocity_navier_mu_of_I(T, k, mu_s / mu_w, mu_2 / mu_w), rtol=64 * EPS)
+    if mu_w == law.mu:  # at the run's mu, mu_2 = mu: the fitted fixed-yield curve itself
+        np.testing.assert_allclose(V, laws.velocity_navier_modified(T, k, mu_s / mu_w), rtol=64 * EPS)
+
+
+def test_the_free_yield_reading_is_reported_beside_the_navier_condition(law):
+    from stickslip.flows.product import navier_readings
+
+    g, r = Grains(), Rheology()
+    out = navier_readings(law, g, r)
+    for reading, name in (("fixed_yield", "slip_length_fixed_yield"), ("free_yield", "slip_length")):
+        k = law.constants[name]["estimate"]
+        assert out[f"navier_{reading}_constant"] == k
+        assert math.isclose(out[f"navier_{reading}_slip_length"], 1e-3 * k / (0.279 * math.sqrt(math.pi / 6)))
+    assert math.isclose(Walls(law, g, r).free_yield_slip_length, out["navier_free_yield_slip_length"])
+
+
+def test_a_law_without_the_fixed_yield_constant_has_no_navier_condition(law):
+    rescaled = law.at(mu=0.5)
+    assert "slip_length_fixed_yield" not in rescaled.constants  # no exact scaling moves its yield mu_s/mu
+    with pytest.raises(ValueError, match="slip_length_fixed_yield"):
+        Walls(rescaled, Grains(), Rheology())
 
 
 # --------------------------------------------------------------------------
@@ -247,9 +285,10 @@ def test_a_law_rescaled_from_mu_tau_one_is_the_law_simulated_there():
         np.testing.assert_allclose(rescaled.temperature(V), simulated.temperature(V), rtol=1e-10)
         assert math.isclose(rescaled.coulomb_constant, simulated.coulomb_constant, rel_tol=1e-14)
         assert rescaled.mu == mu and rescaled.tau == tau
-        assert math.isclose(
-            rescaled.constants["slip_length"]["estimate"], s * base.constants["slip_length"]["estimate"], rel_tol=1e-14
-        )
+        for name in ("slip_length", "lambda_over_d"):  # the Navier constant and its slip length, as V'
+            for key in ("estimate", "ci_low", "ci_high"):
+                assert math.isclose(rescaled.constants[name][key], s * base.constants[name][key], rel_tol=1e-14)
+        assert rescaled.constants["T_yield"] == base.constants["T_yield"]
     exact = _law(mu=0.5, tau=2.0)
     np.testing.assert_array_equal(exact.nodes["velocity"], base.nodes["velocity"])  # mu tau = 1: bit-identical
     np.testing.assert_array_equal(exact.nodes["temperature"], base.nodes["temperature"])
@@ -301,11 +340,7 @@ def _flows_config(edit):
         (lambda f: f.update(chute={"angles": [25.0, 35.0]}), "flows.chute.angles[1] = 35.0: 35.0 degrees is outside"),
         (lambda f: f.update(chute={"angles": [15.0]}), "flows.chute.angles[0] = 15.0"),
         (lambda f: f.update(chute={"depths": [0.0]}), "flows.chute.depths.0 = 0.0"),
-        (
-            lambda f: f.update(rheology={"mu_s": 0.7}),
-            "flows.rheology.mu_2 = 0.6434683848584607 must be above mu_s = 0.7",
-        ),
-        (lambda f: f.update(rheology={"I_0": 0}), "flows.rheology.I_0 = 0"),
+        (lambda f: f.update(rheology={"mu_s": 0.5}), "flows: Additional properties are not allowed ('rheology'"),
         (lambda f: f.update(grains={"contact_area": -1e-6}), "flows.grains.contact_area = -1e-06"),
         (lambda f: f.update(wall_friction=[0.5, 0]), "flows.wall_friction.1 = 0"),
     ],
@@ -314,6 +349,44 @@ def test_bad_flows_config_is_refused_naming_the_key(edit, expected):
     with pytest.raises(ConfigError) as refused:
         check_runs(_flows_config(edit), REPO / "config", REPO / "config/schema.yaml")
     assert expected in str(refused.value)
+
+
+@pytest.mark.parametrize(
+    "fit, expected",
+    [
+        ({"mu_s": 0.7}, "fit.mu_2 = 0.6434683848584607 must be above fit.mu_s = 0.7"),
+        ({"mu_s": 0.5, "mu_2": 0.45}, "fit.mu_2 = 0.45 must be above fit.mu_s = 0.5"),
+        ({"I0": 0}, "fit.I0"),
+    ],
+)
+def test_the_flows_rheology_is_the_fits_and_a_bad_one_is_refused_naming_the_key(fit, expected):
+    config = _flows_config(lambda f: None)
+    config.setdefault("fit", {}).update(fit)
+    with pytest.raises(ConfigError) as refused:
+        check_runs(config, REPO / "config", REPO / "config/schema.yaml")
+    assert expected in str(refused.value)
+
+
+def test_the_flows_bulk_is_the_mu_of_I_of_the_fits(law):
+    fit = {"mu_s": 0.4, "mu_2": 0.7, "I0": 0.3}
+    setup = flow_setup(_checked_flows(), fit)
+    assert setup["rheology"] == Rheology(mu_s=0.4, mu_2=0.7, I_0=0.3)
+    assert flow_setup(_checked_flows(), {"mu_s": None, "mu_2": None, "I0": None})["rheology"] == Rheology()
+    fitted = WallLaw.from_curve(
+        law.nodes["T"],
+        law.nodes["velocity"],
+        law.nodes["temperature"],
+        exact_limits(MUETH, mu=law.mu, tau=1.0, fluctuating="P"),
+        metadata={**law.metadata, "rheology": fit},
+    )
+    ds = flows_dataset(fitted, _checked_flows(profile_points=5))
+    assert (ds.attrs["rheology_mu_s"], ds.attrs["rheology_mu_2"], ds.attrs["rheology_I_0"]) == (0.4, 0.7, 0.3)
+
+
+def _checked_flows(**values):
+    config = _flows_config(lambda f: f.update(values))
+    check_runs(config, REPO / "config", REPO / "config/schema.yaml")  # fills the defaults in
+    return config["flows"]
 
 
 def test_the_flows_use_the_curve_named_or_the_first(tmp_path):
