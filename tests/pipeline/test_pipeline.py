@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -67,9 +68,11 @@ def test_fits_are_finite_and_compared_with_the_paper(tiny_run):
     assert primary["alpha"]["paper"] == 0.28 and np.isfinite(primary["c1"]["mu_matching_paper"])
     text = (tiny_run / "results/test/comparison.md").read_text()
     assert "| α | 0.28 |" in text and "velocity-weighted" in text
-    assert text.split("\n\n")[1].startswith("What reproduces") and "λ/d = k/I0 = " in text
+    assert text.split("\n\n")[1].startswith("What reproduces") and "λ/d = k/(I0 √(π/6)) = " in text
     k = float(table["estimate"].sel(constant="slip_length", convention="navier-free-yield"))
-    assert float(table["lambda_over_d"].sel(convention="navier-free-yield")) == pytest.approx(k / float(table["I0"]))
+    assert float(table["lambda_over_d"].sel(convention="navier-free-yield")) == pytest.approx(
+        k / (float(table["I0"]) * math.sqrt(math.pi / 6))
+    )
 
 
 def test_every_figure_exists_as_pdf_and_png(tiny_run):

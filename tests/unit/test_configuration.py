@@ -70,7 +70,7 @@ def test_every_shipped_run_resolves_as_before(name):
     assert resolved.pop("flows")["enabled"] == (name == "paper")
     # Added after the snapshot too: how many readings the reconciliation reports (bootstraps).
     assert resolved["reconcile"].pop("top") == 10
-    # And fit.I0 of mu(I), for the slip length k/I0: null, Jop et al.'s glass beads.
+    # And fit.I0 of mu(I), for the slip length and the flows' bulk: null, Jop et al.'s glass beads.
     assert resolved["fit"].pop("I0") is None
     # And the long trajectories of the figures phase_durations and sliding_velocity.
     assert resolved["trace"].pop("phases") == {"T": [0.2, 0.5, 0.8], "intervals": 20000, "samples_per_interval": 20}

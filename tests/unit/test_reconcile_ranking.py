@@ -247,7 +247,7 @@ def test_the_report_says_what_k_means_and_how_far_the_T_grid_moves_it():
     k = best["at_best_mu"]["slip_length"]["estimate"]
     shifted = k + 0.05 * best["mu"] / MU0  # k scales as mu
     assert "## What k means" in text
-    assert f"λ/d = k/I0 = {render.number(k / 0.25, 3)} (I0 = 0.25)" in text
+    assert f"λ/d = k/(I0 √(π/6)) = {render.number(k / (0.25 * math.sqrt(math.pi / 6)), 3)} (I0 = 0.25" in text
     assert f"{render.number(k, 3)} on **all**, every-other: {render.number(shifted, 3)}" in text
     assert f"χ²/dof = {render.magnitude(best['goodness']['navier'])}" in text
 

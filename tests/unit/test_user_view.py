@@ -9,6 +9,7 @@ small synthetic dataset.
 from __future__ import annotations
 
 import copy
+import math
 from pathlib import Path
 
 import pytest
@@ -274,12 +275,13 @@ def test_the_comparison_says_what_k_means_beside_it(tmp_path):
     compared = _compared(tmp_path, _two_mu(mus=(0.6438,)).isel(mu=0))
     free = compared["navier"]["navier-free-yield"]
     assert compared["navier"]["I0"] == laws.JOP_I0
-    assert free["lambda_over_d"] == pytest.approx(free["k"] / laws.JOP_I0, rel=1e-12)
+    # lambda/d = k/(I0 sqrt(pi/6)), <P> = sigma_n d^2: 4.95 k for glass beads
+    assert free["lambda_over_d"] == pytest.approx(free["k"] / (laws.JOP_I0 * math.sqrt(math.pi / 6)), rel=1e-12)
     assert free["subgrid_min"] <= free["k"] <= free["subgrid_max"] or free["subgrid_min"] > 0
     text = comparison_report.comparison_markdown(compared)
     paragraph = comparison_report.navier_paragraph(compared["navier"])
     assert paragraph in text and text.index(paragraph) < text.index("## Every convention")
-    assert f"λ/d = k/I0 = {comparison_report.number(free['lambda_over_d'], 4)}" in paragraph
+    assert f"λ/d = k/(I0 √(π/6)) = {comparison_report.number(free['lambda_over_d'], 4)}" in paragraph
     assert f"χ²/dof = {comparison_report.magnitude(free['chi2_dof'])}" in paragraph
     assert f"{compared['navier']['n_subgrids']} sub-grids" in paragraph
     assert ("it is multimodal" in paragraph) == free["multimodal"]

@@ -259,7 +259,9 @@ def flows_dataset(law, settings: dict, *, fit: dict | None = None, config: dict 
             velocity_navier_mu_of_I(LAW_T, walls.navier_constant, rheology.mu_s / mu_w, rheology.mu_2 / mu_w)
         )
         # The free-yield (primary) fit at mu_w, by the exact scaling: the paper's own reading of the law.
-        free = {name: walls.law.constants.get(name, {}).get("estimate", math.nan) for name in ("slip_length", "T_yield")}
+        free = {
+            name: walls.law.constants.get(name, {}).get("estimate", math.nan) for name in ("slip_length", "T_yield")
+        }
         fitted_V.append(velocity_navier_modified(LAW_T, free["slip_length"], free["T_yield"]))
         for i, condition in enumerate(conditions):
             for a, depth in enumerate(depths):

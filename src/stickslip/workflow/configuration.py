@@ -409,8 +409,10 @@ def check_run(config: dict, schema, source) -> RunGrid:
 
 
 def _check_flows(settings: dict, fit: dict, origin) -> None:
-    """What the schema cannot check: fit.mu_2 above fit.mu_s (the mu(I) of the Navier reading and of the flows),
-    and the flows' angles in its flowing range."""
+    """What the schema cannot check: fit.mu_2 above fit.mu_s, and the flows' angles in its flowing range.
+
+    fit.mu_s, fit.mu_2, fit.I0 are the mu(I) of the fits' Navier reading and of the flows' bulk.
+    """
     from ..flows.materials import Rheology
     from ..flows.product import flow_setup
 
