@@ -59,7 +59,7 @@ def _setting_section(ds, j) -> list:
             f"μs = {float(a['rheology_mu_s']):.4g}, μ2 = {float(a['rheology_mu_2']):.4g}, "
             f"I₀ = {float(a['rheology_I_0']):.4g} (I = γ̇d/√(σ/ρs)), each with four wall conditions: no slip; "
             "Coulomb (the wall holds while |τ_w/σ_w| < μ_w, slides at μ_w otherwise); the simulated wall law "
-            "at the walls' μ_w (V' ∝ μ exactly); Navier slip V = λγ̇ with the law's fitted slip length."
+            "at the walls' μ_w (V' ∝ μ exactly); Navier slip V = λγ̇ with the slip length of the law's fixed-yield Navier fit."
         ),
         Paragraph(
             f"Grains: d = {d * 1e3:g} mm, ρs = {float(a['grains_density']):g} kg/m³, "
@@ -131,7 +131,7 @@ def _chute_section(ds, j) -> list:
         Paragraph(
             f"On a flat base of friction μ_w = {float(mu_w):.4g}, the wall law makes the base slip at {_span(slips)} m/s "
             f"and the flow rate {_span(gains)} times the no-slip one, where Coulomb's wall holds "
-            "(no slip) below tan θ = μ_w and has no steady state above. Navier slip with the fitted slip length "
+            "(no slip) below tan θ = μ_w and has no steady state above. Navier slip with the fixed-yield slip length "
             "adds a fixed fraction, 2.5 λ/h, whatever θ: it misses how fast the law's slip grows towards the Coulomb limit."
         ),
         Table(
