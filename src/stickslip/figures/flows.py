@@ -158,7 +158,7 @@ def figure_navier(ds):
         T[finite],
         navier[finite],
         color=CONDITION_STYLE["navier"][0],
-        label=f"Navier under μ(I) (fixed-yield fit): k = {k:.3g}, λ/d = {lam:.3g}",
+        label=f"Navier under μ(I), fixed yield: k = {k:.3g}, λ/d = {lam:.3g}",
     )
     fitted = ds["navier_fitted_velocity"].values[j]
     ax.plot(T, fitted, color="0.55", linestyle=(0, (5, 2.5)), label="free-yield fit, k (T' − T'_Y)/(1 − T')")
