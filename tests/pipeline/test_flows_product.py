@@ -26,3 +26,27 @@ def test_the_flows_rule_writes_its_products_from_the_runs_wall_law(tiny_run):
         assert (tiny_run / f"results/{folder}/test/{name}").is_file()
     report = (tiny_run / "results/test/flows.md").read_text()
     assert "## Inclined chute" in report and "bulk static" in report
+
+
+def test_the_flows_navier_wall_is_the_fixed_yield_reading_under_the_fits_rheology(tiny_run):
+    from stickslip.analysis.comparison import mu_2_of, mu_s_of
+    from stickslip.analysis.fits_product import I0_of, fit_settings_of
+    from stickslip.model import laws
+
+    flows = read_dataset(tiny_run / "results/test/flows.nc")
+    fits = read_dataset(tiny_run / "results/test/fits.nc")
+    settings = fit_settings_of(fits)
+    # one mu(I): the flows' bulk is the one the fits' Navier reading assumed
+    assert flows.attrs["rheology_mu_s"] == mu_s_of(settings) and flows.attrs["rheology_mu_2"] == mu_2_of(settings)
+    assert flows.attrs["rheology_I_0"] == I0_of(settings)
+    fixed, free = (
+        float(fits["estimate"].sel(constant="slip_length", convention=c).squeeze())
+        for c in ("navier-fixed-yield", "navier-free-yield")
+    )
+    assert fixed != free
+    np.testing.assert_array_equal(flows["navier_constant"].values, fixed)
+    d, area = flows.attrs["grains_diameter"], flows.attrs["grains_contact_area"]
+    lam = d * laws.slip_length_over_d(fixed, I0_of(settings), area / d**2)
+    np.testing.assert_allclose(flows["navier_slip_length"].values, lam, rtol=1e-15)
+    assert flows.attrs["navier_free_yield_constant"] == free
+    assert "free-yield fit" in (tiny_run / "results/test/flows.md").read_text()
