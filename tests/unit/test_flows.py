@@ -309,7 +309,7 @@ def test_region_names_the_rule(law):
         (lambda w: chute(33.0, 0.02, "no_slip", w), r"angle = 33\.0 degrees is outside the flowing range"),
         (lambda w: chute(26.0, 0.0, "no_slip", w), r"depth = 0\.0: must be finite and > 0"),
         (lambda w: chute(26.0, -1.0, "wall_law", w), r"depth = -1\.0"),
-        (lambda w: chute(26.0, 0.02, "slippy", w), r"condition = 'slippy'"),
+        (lambda w: chute(26.0, 0.02, "frictionless", w), r"condition = 'frictionless'"),
         (lambda w: plane_shear(0.0, 0.02, 1e3, "wall_law", w), r"speed = 0\.0"),
         (lambda w: vertical_chute(300.0, 0.0, "wall_law", w), r"width = 0\.0"),
         (lambda w: Rheology(mu_s=0.5, mu_2=0.5), r"mu_2 = 0\.5 must be above mu_s = 0\.5"),
