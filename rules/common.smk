@@ -18,10 +18,12 @@ from stickslip.storage import write_text
 from stickslip.workflow.planning import (
     batch_seconds,
     batches,
+    call_id,
     check_budget,
     describe,
     max_cpu_hours,
     plan,
+    request,
     run_jobs,
     time_limit_minutes,
 )
@@ -152,6 +154,8 @@ RUN_POINT_FILES = {name: [f"results/{point.path}" for point in points] for name,
 POINT_PATHS = {path: point for name in RUNS for path, point in zip(RUN_POINT_FILES[name], RUN_POINTS[name])}
 BATCHES = {}
 BATCH_OF = {}
+# This call's own name, in each batch request it writes (stickslip.workflow.planning.request).
+CALL = call_id()
 if workflow.is_main_process:
     try:
         _cores = workflow.cores
@@ -196,7 +200,7 @@ def batch_request(wildcards):
     """A batch's points (paths) and estimated seconds: planned here, or read from its request (a cluster job)."""
     if wildcards.batch in BATCHES:
         batch = BATCHES[wildcards.batch]
-        return {"points": [f"results/{point.path}" for point in batch.points], "seconds": batch.seconds}
+        return request(batch, CALL)
     return json.loads(Path(f"results/batches/{wildcards.batch}.request.json").read_text())
 
 
@@ -241,12 +245,13 @@ check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
 # (a point of theirs is missing or stale): Snakemake runs a job whose output
 # is missing only for a job that needs to run, so a run's dataset waits for
 # the request as well as the record. A record an earlier call left for the
-# same batch no longer holds.
+# same batch no longer holds. The request names this call (CALL): one an earlier
+# call wrote for the same points held other bytes, and Snakemake passes over an
+# input that is newer but holds the bytes it held when the dataset was last made.
 if workflow.is_main_process:
     for _name, _batch in BATCHES.items():
         Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
-        _request = {"points": [f"results/{point.path}" for point in _batch.points], "seconds": _batch.seconds}
-        write_text(json.dumps(_request) + "\n", Path(f"results/batches/{_name}.request.json"))
+        write_text(json.dumps(request(_batch, CALL)) + "\n", Path(f"results/batches/{_name}.request.json"))
 
 
 def simulate_minutes(wildcards):

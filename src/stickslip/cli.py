@@ -302,11 +302,12 @@ def _add_verify(subparsers) -> None:
             "Check every point file under RESULTS/points against the sha256 and size recorded when it was "
             "written (its .sha256 file), and its recorded parameters against those its path names, and list "
             "those that differ, are unreadable or lack a checksum. Also list the temporary files "
-            "(.NAME.XXXXXXXX.tmp.SUFFIX) under RESULTS that writes killed before they finished left behind. "
+            "(.NAME.XXXXXXXX.tmp.SUFFIX) under RESULTS that writes killed before they finished left behind, "
+            "and the points of each run in RESULTS (its config.yaml) that are missing. "
             "With --remove, delete both (damaged points with their checksums): the next snakemake run "
             "re-simulates exactly those points. A temporary file may also belong to a write under way: run "
             "--remove when no run writes into RESULTS (such a write would fail, and its job have to be rerun). "
-            "Exit status 1 when damaged points or temporary files remain."
+            "Exit status 1 when damaged points, temporary files or missing points remain (without --remove)."
         ),
     )
     parser.add_argument("results", nargs="?", default="results", help="the results folder (default: results)")
@@ -506,6 +507,7 @@ def _run_verify(args, argv: Sequence[str]) -> int:
             if args.remove:
                 leftover.unlink()
     total = sum(1 for path in Path(args.results, "points").rglob("*.nc") if not path.name.startswith("."))
+    missing = _report_missing_points(args.results)
     if args.remove:
         if damaged:
             print(f"removed {len(damaged)} of {total + len(damaged)} points: the next snakemake run re-simulates them")
@@ -513,13 +515,25 @@ def _run_verify(args, argv: Sequence[str]) -> int:
             print(f"removed {len(leftovers)} temporary files")
     if not damaged:
         print(f"all {total} points match their checksums and their names")
-    if args.remove or not (damaged or leftovers):
+    if args.remove or not (damaged or leftovers or missing):
         return 0
     if damaged:
         print(f"{len(damaged)} of {total} points are damaged: `{PROG} verify --remove {args.results}` deletes them")
     if leftovers:
         print(f"{len(leftovers)} temporary files: `{PROG} verify --remove {args.results}` deletes them")
     return EXIT_BAD_VALUE
+
+
+def _report_missing_points(results) -> int:
+    """Print each run's missing points (a removed point, a run interrupted before it); how many."""
+    from .products.integrity import missing_points
+
+    missing = missing_points(results)
+    for run, point in missing:
+        print(f"{point}: missing (a point of run {run}): the next snakemake run of {run} simulates it")
+    if missing:
+        print(f"{len(missing)} points of the runs in {results} are missing")
+    return len(missing)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -147,3 +147,33 @@ def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path
 def test_the_plan_is_printed_at_the_start_of_every_call(tiny_run_copy):
     out = snakemake(tiny_run_copy, "-n", DATASET, CONFIG)
     assert "stickslip: 4 points, all simulated already" in out.stderr
+
+
+def test_a_point_removed_again_and_again_is_simulated_each_time(tiny_run_copy, verify):
+    """Whether a point goes missing once or many times, the plan line and Snakemake simulate it, every time.
+
+    The batch that simulates it has the same points each time; Snakemake must
+    not take its request for one it has already seen.
+    """
+    run = tiny_run_copy
+    point = _points(run)[1]
+    original = read_dataset(point)
+    for removal in ("delete", "delete", "damage"):
+        if removal == "delete":
+            point.unlink()
+            integrity.checksum_path(point).unlink()
+        else:
+            data = bytearray(point.read_bytes())
+            data[len(data) // 2] ^= 0xFF
+            point.write_bytes(bytes(data))
+            status, printed = verify(run, "--remove")
+            assert status == 0 and not point.exists(), printed
+        status, printed = verify(run)
+        assert status == 1 and "missing" in printed and str(point.relative_to(run)) in printed, printed
+        ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
+        # What the plan line says is what Snakemake's job table runs.
+        assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}, (removal, ran.stderr[-3000:])
+        again = read_dataset(point)
+        for name in original.data_vars:
+            assert np.array_equal(original[name].values, again[name].values, equal_nan=True), name
+        assert verify(run)[0] == 0

@@ -5,6 +5,7 @@ before any job) is tested in tests/pipeline/test_stale_and_damaged.py.
 """
 
 import os
+from pathlib import Path
 
 import pytest
 
@@ -228,3 +229,39 @@ def test_the_points_record_is_dated_as_its_newest_point_and_rewritten_only_when_
     assert not integrity.write_points_record([], record)
     assert not record.exists()
     assert not integrity.write_points_record([], record)
+
+
+def test_a_batch_request_names_the_call_that_planned_it():
+    point = Point(
+        distribution="d", fluctuating="P", integrator="exact", tau=1.0, mu=0.6, T=0.4,
+        intervals=100, burn_in=10, replicas=2, seed=1, stream=2,
+    )  # fmt: skip
+    (batch,) = planning.batches([point], slots=1, batch_seconds=1.0)
+    first, again = planning.request(batch, planning.call_id()), planning.request(batch, planning.call_id())
+    # The same points planned again make another request: Snakemake must not take it for the last one.
+    assert first["points"] == again["points"] == [f"results/{point.path}"] and first != again
+
+
+def test_verify_lists_each_runs_missing_points(tmp_path, capsys):
+    import yaml
+
+    from stickslip.cli import main
+    from stickslip.workflow.configuration import check_runs, merge_override
+
+    results, config_dir = tmp_path / "results", Path(__file__).parents[2] / "config"
+    paper, test = (yaml.safe_load((config_dir / name).read_text()) for name in ("config.yaml", "test.yaml"))
+    config, grid = check_runs(merge_override(paper, test), config_dir, config_dir / "schema.yaml")["test"]
+    (results / "test").mkdir(parents=True)
+    (results / "test/config.yaml").write_text(yaml.safe_dump(config))  # as rule resolved_config writes it
+    points = [results / point.path for point in grid.points()]
+    for point in points[1:]:
+        point.parent.mkdir(parents=True, exist_ok=True)
+        point.write_bytes(b"x")
+        integrity.checksum_path(point).write_text("x")
+    integrity.checksum_path(points[2]).unlink()  # a write that never finished: missing too
+
+    assert integrity.missing_points(results) == [("test", points[0]), ("test", points[2])]
+    capsys.readouterr()
+    assert main(["verify", str(results)]) == 1
+    out = capsys.readouterr().out
+    assert f"{points[0]}: missing (a point of run test)" in out and "2 points of the runs" in out

@@ -340,6 +340,32 @@ def read_verified_point(point):
     return read[0] if read else read_numeric_dataset(point)
 
 
+def missing_points(results) -> list[tuple[str, Path]]:
+    """Each run's points whose file or checksum file is missing: (run name, point file), in grid order.
+
+    A run is a folder ``<results>/<run>`` with its resolved configuration
+    (``config.yaml``, written by every run); its grid names its points.
+    """
+    import yaml
+
+    from ..forces.tables import read_tables, table_path
+    from ..simulation.grid import RunGrid
+
+    found = []
+    for resolved in sorted(Path(results).glob("*/config.yaml")):
+        config = yaml.safe_load(resolved.read_text())
+        if not isinstance(config, dict) or not isinstance(config.get("grid"), dict):
+            continue
+        specs = config["grid"].get("distribution") or {}
+        stored = [table_path(spec, results) for spec in specs.values() if isinstance(spec, dict)]
+        grid = RunGrid(config, key=str(resolved), tables=read_tables(path for path in stored if path is not None))
+        for point in grid.points():
+            path = Path(results, point.path)
+            if not (path.exists() and checksum_path(path).exists()):
+                found.append((resolved.parent.name, path))
+    return found
+
+
 def scan(results) -> list[tuple[Path, str]]:
     """Every point file under ``results/points`` that fails :func:`damage` (checksum and name), with what is wrong."""
     found = []

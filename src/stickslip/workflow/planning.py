@@ -19,6 +19,7 @@ import bisect
 import hashlib
 import itertools
 import math
+import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -174,6 +175,23 @@ def batches(
         digest = hashlib.sha256("\n".join([code, *(point.path for point in batch)]).encode()).hexdigest()[:12]
         result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), seconds))
     return result
+
+
+def call_id() -> str:
+    """A name of one call of the pipeline that no other call has: what makes its batch requests its own."""
+    return uuid.uuid4().hex
+
+
+def request(batch: Batch, call: str) -> dict:
+    """What a batch's request file holds: its points (paths under results/), estimated seconds, and the call.
+
+    The call that planned it (:func:`call_id`) is part of it: a batch planned
+    again for the same points (the same point removed twice) then has a
+    request that differs from every earlier one, so that Snakemake, which
+    passes over an input that is newer but holds what it held when a job
+    last read it, sees it as new and reruns the datasets that wait for it.
+    """
+    return {"points": [f"results/{point.path}" for point in batch.points], "seconds": batch.seconds, "call": call}
 
 
 def time_limit_minutes(seconds: float) -> int:
