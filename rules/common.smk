@@ -13,7 +13,7 @@ from stickslip.workflow.configuration import call_config, runs_and_reasons
 from stickslip.workflow.console import finished_run
 from stickslip.workflow.console import install as install_console
 from stickslip.workflow.free_text import digest_free_text
-from stickslip.products.integrity import to_simulate, write_points_record
+from stickslip.products.integrity import point_states, redate_future, write_points_record
 from stickslip.storage import write_text
 from stickslip.workflow.planning import (
     batch_seconds,
@@ -162,7 +162,8 @@ if workflow.is_main_process:
     except Exception:  # a dry run without --cores
         _cores = os.cpu_count() or 1
     _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
-    _needed = {str(path) for path in to_simulate(POINT_PATHS, SIMULATION_CODE)}
+    _needed, FINISHED = point_states(POINT_PATHS, SIMULATION_CODE)
+    _needed = {str(path) for path in _needed}
     _local = executes_locally()
     # Each run's points in batches of their own (a point two runs share, in
     # the first's), so that a run's dataset and products can be made while
@@ -183,7 +184,7 @@ if workflow.is_main_process:
 
 
 def points_record(name):
-    """The list of a run's points that no batch of this call simulates, dated as the newest of them."""
+    """The list of a run's points that no batch of this call simulates, and their checksums."""
     return f"results/{name}/points.txt"
 
 
@@ -191,9 +192,13 @@ def points_record(name):
 RECORDED_RUNS = set()
 if workflow.is_main_process:
     for _name in RUNS:
-        _done = [path for path in RUN_POINT_FILES[_name] if path not in BATCH_OF]
-        if write_points_record(_done, points_record(_name)):
+        _done = {path: FINISHED[path] for path in RUN_POINT_FILES[_name] if path not in BATCH_OF}
+        _pending = len(_done) < len(RUN_POINT_FILES[_name])
+        if write_points_record(_done, points_record(_name), f"results/{_name}/dataset.nc", pending=_pending):
             RECORDED_RUNS.add(_name)
+        if _pending and not DRY_RUN:
+            # Its dataset is made again: dated ahead, it would look newer than this call's batch requests.
+            redate_future(f"results/{_name}/dataset.nc")
 
 
 def batch_request(wildcards):

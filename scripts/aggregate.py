@@ -2,7 +2,7 @@
 
 from stickslip.forces.tables import read_tables
 from stickslip.products.datasets import combine_points
-from stickslip.products.integrity import read_verified_point
+from stickslip.products.integrity import POINTS_ATTRIBUTE, points_digest, read_verified_point
 from stickslip.simulation.grid import RunGrid
 from stickslip.storage import start_log, write_dataset
 from stickslip.workflow.free_text import restore_free_text
@@ -11,5 +11,7 @@ log = start_log(snakemake.log[0])
 config = restore_free_text(snakemake.params.config, snakemake.input.stamp)
 grid = RunGrid(config, tables=read_tables(snakemake.input.tables))
 ds = combine_points([read_verified_point(path) for path in snakemake.params.points], grid, config)
+# Which points, as which bytes, it is made of: the plan compares it with the points' checksums.
+ds.attrs[POINTS_ATTRIBUTE] = points_digest(snakemake.params.points)
 log.info("dataset %s", dict(ds.sizes))
 write_dataset(ds, snakemake.output[0], writer=f"Snakemake rule {snakemake.rule} (scripts/aggregate.py)")

@@ -177,3 +177,22 @@ def test_a_point_removed_again_and_again_is_simulated_each_time(tiny_run_copy, v
         for name in original.data_vars:
             assert np.array_equal(original[name].values, again[name].values, equal_nan=True), name
         assert verify(run)[0] == 0
+
+
+def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothing(tiny_run_copy):
+    """A copy that kept times, or a clock ahead: a point or a dataset dated in 2030 is no reason to rerun or fail."""
+    run = tiny_run_copy
+    future = 1_893_456_000  # 2030-01-01
+    points = _points(run)
+    os.utime(points[0], (future, future))
+    assert jobs_planned(run, CONFIG) == {}
+    plan_line = snakemake(run, "--quiet", "rules", CONFIG, "--cores", "1")
+    assert job_counts(plan_line) == {} and "all simulated already, nothing else to do" in plan_line.stderr
+
+    # Another point removed, the dataset dated ahead too: that point simulated, the dataset made again.
+    os.utime(run / DATASET, (future, future))
+    points[1].unlink()
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
+    assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}
+    assert (run / DATASET).stat().st_mtime < future and points[1].exists()
+    assert jobs_planned(run, CONFIG, DATASET) == {}

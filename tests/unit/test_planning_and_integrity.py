@@ -204,31 +204,79 @@ def test_checksums_find_truncation_and_flips(tmp_path):
     assert "checksum file" in integrity.damage(point)
 
 
-def test_the_points_record_is_dated_as_its_newest_point_and_rewritten_only_when_the_list_changes(tmp_path):
+def _dataset_of(points, path):
+    """A run dataset that records being made of ``points`` (as the aggregate job writes it)."""
+    import netCDF4
+
+    with netCDF4.Dataset(path, "w") as nc:
+        nc.setncattr(integrity.POINTS_ATTRIBUTE, integrity.points_digest(points))
+
+
+def test_the_points_record_holds_the_points_checksums_and_its_date_says_whether_the_dataset_is_made_of_them(tmp_path):
+    import time
+
     points = [tmp_path / f"T0.{k}.nc" for k in (1, 2, 3)]
     for k, point in enumerate(points):
-        point.write_bytes(b"point")
-        os.utime(point, ns=(1_000_000_000 * (k + 10), 1_000_000_000 * (k + 10)))
-    record = tmp_path / "run/points.txt"
-    assert integrity.write_points_record(points, record)
-    assert record.read_text().splitlines() == [str(point) for point in points]
-    assert record.stat().st_mtime_ns == points[-1].stat().st_mtime_ns  # the newest, not the last written
+        point.write_bytes(b"point %d" % k)
+        integrity.write_checksum(point, "code")
+    missing, finished = integrity.point_states(points, "code")
+    assert missing == [] and list(finished) == [str(point) for point in points]
+    record, dataset = tmp_path / "run/points.txt", tmp_path / "run/dataset.nc"
+
+    # No dataset yet: a new record, dated now, for the dataset to be made.
+    before = time.time_ns()
+    assert integrity.write_points_record(finished, record, dataset)
+    assert record.read_text().splitlines() == [f"{finished[str(p)]}  {p}" for p in points]
+    assert record.stat().st_mtime_ns >= before - 10_000_000  # the file system's clock ticks coarser than ns
     inode = record.stat().st_ino
 
-    # A point written again (later): the record follows it, the same file.
-    os.utime(points[0], ns=(2_000_000_000_000, 2_000_000_000_000))
-    assert integrity.write_points_record(points, record)
-    assert record.stat().st_mtime_ns == 2_000_000_000_000 and record.stat().st_ino == inode
+    # A point dated in the future (a copy that kept times, a clock ahead): nothing changes.
+    os.utime(points[0], ns=(4_102_444_800 * 10**9,) * 2)  # 2100
+    stat = record.stat()
+    assert integrity.write_points_record(finished, record, dataset)
+    assert (record.stat().st_mtime_ns, record.stat().st_ino) == (stat.st_mtime_ns, inode)
 
-    # Another list: a new file, dated as the newest it lists.
-    assert integrity.write_points_record(points[1:], record)
-    assert record.read_text().splitlines() == [str(point) for point in points[1:]]
-    assert record.stat().st_mtime_ns == points[-1].stat().st_mtime_ns
+    # The dataset made of exactly these points, before the record changed (the call that simulated
+    # the last of them): the new record is dated no later than the dataset, which is not made again.
+    _dataset_of(points, dataset)
+    os.utime(dataset, ns=(10**18, 10**18))
+    fewer = dict(list(finished.items())[1:])
+    assert integrity.write_points_record(fewer, record, dataset, pending=True)  # the first point is simulated
+    assert record.stat().st_mtime_ns > dataset.stat().st_mtime_ns  # the dataset waits for it
+    assert integrity.write_points_record(finished, record, dataset)
+    assert record.stat().st_mtime_ns == dataset.stat().st_mtime_ns
+
+    # A point's bytes changed (another valid point put in its place): the dataset is not made of them.
+    points[1].write_bytes(b"another point")
+    integrity.write_checksum(points[1], "code")
+    _, changed = integrity.point_states(points, "code")
+    assert integrity.write_points_record(changed, record, dataset)
+    assert record.stat().st_mtime_ns > dataset.stat().st_mtime_ns
+
+    # A dataset dated in the future that must be made again is dated back, so that it looks older.
+    os.utime(dataset, ns=(4_102_444_800 * 10**9,) * 2)
+    assert integrity.write_points_record(fewer, record, dataset)
+    assert dataset.stat().st_mtime_ns < record.stat().st_mtime_ns <= time.time_ns()
+
+    # An unchanged record dated in the future is dated now.
+    os.utime(record, ns=(4_102_444_800 * 10**9,) * 2)
+    assert integrity.write_points_record(fewer, record, dataset)
+    assert record.stat().st_mtime_ns <= time.time_ns()
 
     # No finished point: nothing for a dataset to wait for, and no stale list left.
-    assert not integrity.write_points_record([], record)
+    assert not integrity.write_points_record({}, record, dataset)
     assert not record.exists()
-    assert not integrity.write_points_record([], record)
+    assert not integrity.write_points_record({}, record, dataset)
+
+
+def test_a_damaged_points_record_is_rewritten(tmp_path):
+    point = tmp_path / "T0.5.nc"
+    point.write_bytes(b"point")
+    integrity.write_checksum(point, "code")
+    record = tmp_path / "points.txt"
+    record.write_bytes(b"\xff\xfe not UTF-8\n")  # every call sets this file: a damaged one is rewritten
+    assert integrity.write_points_record(integrity.point_states([point], "code")[1], record, tmp_path / "dataset.nc")
+    assert record.read_text() == f"{integrity.recorded(point).sha256}  {point}\n"
 
 
 def test_a_batch_request_names_the_call_that_planned_it():

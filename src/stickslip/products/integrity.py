@@ -23,6 +23,7 @@ import functools
 import hashlib
 import json
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -251,17 +252,22 @@ def to_simulate(points, code: str) -> list[Path]:
         Listing every existing point whose size is not the recorded one: a
         damaged point is named before any job, for the user to remove.
     """
-    problems, missing = [], []
+    return point_states(points, code)[0]
+
+
+def point_states(points, code: str) -> tuple[list[Path], dict[str, str]]:
+    """:func:`to_simulate`, and the recorded sha256 of each of the other points (path as given -> hex digest)."""
+    problems, missing, finished = [], [], {}
     # One stat and one read per point, on strings: planning a scan of 10^4 points does this for each.
     for point in map(str, points):
         try:
             size = os.stat(point).st_size
-            with open(f"{point}.sha256") as handle:
-                text = handle.read()
+            with open(f"{point}.sha256", "rb") as handle:
+                text = handle.read().decode()
         except FileNotFoundError:
             missing.append(Path(point))
             continue
-        except OSError as error:
+        except (OSError, UnicodeDecodeError) as error:
             problems.append(f"{point}: cannot be read ({error})")
             continue
         try:
@@ -274,44 +280,116 @@ def to_simulate(points, code: str) -> list[Path]:
             problems.append(problem)
         elif expected.code != code:
             missing.append(Path(point))
+        else:
+            finished[point] = expected.sha256
     if problems:
         shown = "\n  ".join(problems[:10])
         more = f"\n  ... and {len(problems) - 10} more" if len(problems) > 10 else ""
         raise CorruptPoint(f"{len(problems)} damaged point file(s):\n  {shown}{more}")
-    return missing
+    return missing, finished
 
 
-def write_points_record(points, record) -> bool:
-    """List finished point files in ``record``, dated as the newest of them; without points, remove it.
+#: The attribute of a run dataset that records which points, as which bytes, it was made from (:func:`points_digest`).
+POINTS_ATTRIBUTE = "points_sha256"
+
+
+def _points_text(recorded_sha256: dict) -> str:
+    return "".join(f"{sha256}  {point}\n" for point, sha256 in recorded_sha256.items())
+
+
+def points_digest(points) -> str:
+    """sha256 of the points' paths and recorded checksums, in order: what a dataset made of them records."""
+    text = _points_text({str(point): recorded(point).sha256 for point in points})
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _dataset_points_digest(dataset: Path) -> str | None:
+    """The :data:`POINTS_ATTRIBUTE` of a run dataset, or None (no dataset, an older one, unreadable)."""
+    if not dataset.exists():
+        return None
+    try:
+        import netCDF4
+
+        with netCDF4.Dataset(dataset) as nc:
+            return str(nc.getncattr(POINTS_ATTRIBUTE)) if POINTS_ATTRIBUTE in nc.ncattrs() else None
+    except (OSError, RuntimeError, ValueError):
+        return None
+
+
+def write_points_record(finished: dict, record, dataset, *, pending: bool = False) -> bool:
+    """List a run's finished points and their checksums in ``record``, dated so that its dataset reruns when it must.
 
     A run's dataset waits for this one file instead of each of its finished
-    points: Snakemake then checks one file, not one per point, as it plans
-    (for a scan of 10^4 points, most of planning an up-to-date run), and it
-    reruns the dataset exactly when it did for the points themselves: when
-    the newest of them is newer than the dataset. The list is rewritten only
-    when it changes; the file's time is set at every call.
+    points (Snakemake then checks one file, not one per point, as it plans).
+    It holds each point's path and recorded sha256, so it changes exactly
+    when the set of finished points or the bytes of one of them do, never
+    with a point's modification time: a point dated in the future (a copy
+    that kept times, a clock ahead) changes nothing. When it changes, it is
+    dated now, so that the dataset reruns (a dataset dated in the future is
+    dated back: :func:`redate_future`), unless the dataset was made of
+    exactly these points (its :data:`POINTS_ATTRIBUTE`; the call that
+    simulated the last of them made it), then no later than the dataset. An
+    unchanged record keeps its time, unless that is in the future: then now.
+    A record whose bytes are not what this function writes (damaged, not
+    UTF-8) is rewritten.
 
     Parameters
     ----------
-    points : sequence of str or Path
-        Point files that exist and are up to date (no batch of the call simulates them).
+    finished : dict
+        Point file -> its recorded sha256, for the points that exist and are
+        up to date (no batch of the call simulates them), in grid order
+        (:func:`point_states`).
     record : str or Path
         The file to write (``results/<run>/points.txt``).
+    dataset : str or Path
+        The run's dataset (``results/<run>/dataset.nc``).
+    pending : bool
+        Whether a batch of this call simulates other points of the run (its
+        dataset reruns anyway).
 
     Returns
     -------
     bool
         Whether the record exists now (there were points to list).
     """
-    record = Path(record)
-    if not points:
+    record, dataset = Path(record), Path(dataset)
+    if not finished:
         record.unlink(missing_ok=True)
         return False
-    text = "".join(f"{point}\n" for point in points)
-    if not (record.exists() and record.read_text() == text):
-        write_text(text, record)
-    newest = max(Path(point).stat().st_mtime_ns for point in points)
-    os.utime(record, ns=(newest, newest))
+    data = _points_text({str(point): sha256 for point, sha256 in finished.items()}).encode()
+    now = time.time_ns()
+    try:
+        unchanged = record.read_bytes() == data
+    except OSError:
+        unchanged = False
+    if unchanged:
+        if record.stat().st_mtime_ns > now:
+            os.utime(record, ns=(now, now))
+        return True
+    write_text(data.decode(), record)
+    if not pending and _dataset_points_digest(dataset) == hashlib.sha256(data).hexdigest():
+        made = min(dataset.stat().st_mtime_ns, now)
+        os.utime(record, ns=(made, made))
+    else:
+        redate_future(dataset)  # else a dataset dated ahead would look newer than the record
+    return True
+
+
+def redate_future(path, now_ns: int | None = None) -> bool:
+    """Date a file that is dated in the future a second before now; whether it was.
+
+    For a product that this call makes again (its run has points to
+    simulate): Snakemake reruns a job whose inputs are newer than its
+    outputs, which no input written now is when an output is dated ahead
+    (copied with its times from a machine whose clock was ahead).
+    """
+    now_ns = time.time_ns() if now_ns is None else now_ns
+    try:
+        if os.stat(path).st_mtime_ns <= now_ns:
+            return False
+    except FileNotFoundError:
+        return False
+    os.utime(path, ns=(now_ns - 1_000_000_000, now_ns - 1_000_000_000))
     return True
 
 
