@@ -10,10 +10,11 @@ additionalProperties: false
 properties:
   max_cpu_hours:
     description: >
-      Largest estimated cost of a call, in CPU-hours: a call whose points
-      still to simulate would take more (at the rates the package assumes,
-      printed in the plan at the start of every call) is refused before any
-      job. Read from the call's config (config/config.yaml, a --configfile, or
+      Largest estimated cost of a call, in CPU-hours: a call whose jobs
+      would take more (the CPU-hours of the plan printed at the start of
+      every call, at the rates the package assumes) is refused before any
+      job. A call whose grids hold more than 100000 points is refused
+      whatever this says: cut such a study into scans. Read from the call's config (config/config.yaml, a --configfile, or
       --config max_cpu_hours=N); raise it to confirm a large run.
     type: number
     exclusiveMinimum: 0

@@ -20,6 +20,7 @@ from stickslip.workflow.planning import (
     batches,
     call_id,
     check_budget,
+    check_grid_sizes,
     describe,
     max_cpu_hours,
     plan,
@@ -147,6 +148,20 @@ def executes_locally():
     return workflow.local_exec
 
 
+if workflow.is_main_process:
+    try:
+        _cores = workflow.cores
+    except Exception:  # a dry run without --cores
+        _cores = os.cpu_count() or 1
+    _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
+    _local = executes_locally()
+    _batching = dict(
+        slots=max(1, _cores // _threads) if _local else workflow.nodes,
+        batch_seconds=batch_seconds(CALL_CONFIG, _local, "call config"),
+        strict=not _local,
+    )
+    # Before the points are listed: a grid of 10^6 points takes a minute and a gigabyte to list.
+    check_grid_sizes({name: grid for name, (_, grid) in RUNS.items()}, **_batching, source="call config")
 # Each run's points and their files, in grid order: built once, as planning a
 # scan of 10^4 points asks for them several times.
 RUN_POINTS = {name: grid.points() for name, (_, grid) in RUNS.items()}
@@ -157,28 +172,15 @@ BATCH_OF = {}
 # This call's own name, in each batch request it writes (stickslip.workflow.planning.request).
 CALL = call_id()
 if workflow.is_main_process:
-    try:
-        _cores = workflow.cores
-    except Exception:  # a dry run without --cores
-        _cores = os.cpu_count() or 1
-    _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
     _needed, FINISHED = point_states(POINT_PATHS, SIMULATION_CODE)
     _needed = {str(path) for path in _needed}
-    _local = executes_locally()
     # Each run's points in batches of their own (a point two runs share, in
     # the first's), so that a run's dataset and products can be made while
     # another run's points are still simulated.
     for _name in RUNS:
         _points = [point for point, path in zip(RUN_POINTS[_name], RUN_POINT_FILES[_name]) if path in _needed]
         _needed -= set(RUN_POINT_FILES[_name])
-        for _batch in batches(
-            _points,
-            slots=max(1, _cores // _threads) if _local else workflow.nodes,
-            batch_seconds=batch_seconds(CALL_CONFIG, _local, "call config"),
-            strict=not _local,
-            code=SIMULATION_CODE,
-            prefix=f"{_name}-",
-        ):
+        for _batch in batches(_points, **_batching, code=SIMULATION_CODE, prefix=f"{_name}-"):
             BATCHES[_batch.name] = _batch
     BATCH_OF = {f"results/{point.path}": name for name, batch in BATCHES.items() for point in batch.points}
 

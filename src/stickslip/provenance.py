@@ -267,7 +267,8 @@ def refresh_config_stamp(content, path, *, write: bool = True) -> bool:
     text = json.dumps(content, indent=2, sort_keys=True) + "\n"
     path = Path(path)
     try:
-        if path.read_text() == text:
+        # Bytes, not text: a damaged stamp (not UTF-8) differs, and is rewritten.
+        if path.read_bytes() == text.encode():
             return False
     except OSError:
         pass

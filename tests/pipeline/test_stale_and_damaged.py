@@ -196,3 +196,26 @@ def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothin
     assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}
     assert (run / DATASET).stat().st_mtime < future and points[1].exists()
     assert jobs_planned(run, CONFIG, DATASET) == {}
+
+
+def test_damaged_files_every_call_sets_are_rewritten_and_grids_too_large_to_plan_refused(tiny_run_copy):
+    run = tiny_run_copy
+    (run / "results/test/points.txt").write_bytes(b"\xff\xfe not UTF-8\n")
+    (run / "results/test/stamps/fit.json").write_bytes(b"\xff\xfe not UTF-8\n")
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "1")
+    assert job_counts(ran) == {}  # the dataset was made of the points the rewritten list holds
+    assert "not UTF-8" not in (run / "results/test/points.txt").read_text()
+
+    # A YAML alias bomb (10^9 T'), and a grid of 10^6 points: refused, naming them, before any point is listed.
+    lines = ["name: bomb", "x0: &a0 [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]"]
+    lines += [f"x{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 9)]
+    (run / "bomb.yaml").write_text("\n".join([*lines, "grid:", "  T: *a8"]) + "\n")
+    refused = snakemake(run, "-n", "--configfile=bomb.yaml", check=False, timeout=120)
+    # (x6, the first key of the file beyond the limit, is named: a bomb itself.)
+    assert refused.returncode != 0 and "x6 holds 10000000 values, more than the" in refused.stdout + refused.stderr
+    big = _config(mu=[round(0.1 + 1e-5 * k, 6) for k in range(10_000)], T=[round(0.005 * k, 3) for k in range(1, 101)])
+    (run / "big.yaml").write_text(yaml.safe_dump(big | {"name": "big"}))
+    refused = snakemake(run, "-n", "--configfile=big.yaml", check=False, timeout=120)
+    message = refused.stdout + refused.stderr
+    assert refused.returncode != 0 and "1000000 points (run big: 1000000 points), more than the 100000" in message
+    assert "CPU-hours" in message and not (run / "results/big").exists()

@@ -313,3 +313,108 @@ def test_verify_lists_each_runs_missing_points(tmp_path, capsys):
     assert main(["verify", str(results)]) == 1
     out = capsys.readouterr().out
     assert f"{points[0]}: missing (a point of run test)" in out and "2 points of the runs" in out
+
+
+def test_a_damaged_config_stamp_is_rewritten(tmp_path):
+    from stickslip.provenance import refresh_config_stamp
+
+    stamp = tmp_path / "stamps/fit.json"
+    stamp.parent.mkdir()
+    stamp.write_bytes(b"\xff\xfe{}")
+    assert refresh_config_stamp({"bootstrap": 50}, stamp)
+    assert not refresh_config_stamp({"bootstrap": 50}, stamp)
+
+
+def _grid(**axes):
+    from stickslip.simulation.grid import RunGrid
+
+    grid = {
+        "distribution": {"mueth": {"family": "mueth"}, "exp": {"family": "exponential"}},
+        "fluctuating": ["P", "both"],
+        "integrator": ["exact", "euler-0.01"],
+        "tau": [1.0, 0.001],
+        "mu": [0.5, 0.6, 0.7],
+        "intervals": [1000, 3000],
+        "burn_in": [10, 20],
+        "replicas": [2, 4],
+        "seed": [1],
+        "T": [0.1, 0.5, 0.9],
+    }
+    return RunGrid({"name": "g", "grid": grid | axes, "stream": 2})
+
+
+def test_a_grids_points_and_cost_are_counted_from_its_axes_as_listing_them_would():
+    from stickslip.simulation.grid import by_curve
+
+    grid = _grid()
+    points = grid.points()
+    assert planning.grid_points(grid) == len(points) == 2 * 2 * 2 * 2 * 3 * 2 * 2 * 2 * 3
+    listed = sum(planning.curve_cpu_seconds(curve) for curve in by_curve(points))
+    assert planning.grid_cpu_seconds(grid) == pytest.approx(listed, rel=1e-12)
+
+
+def test_a_grid_too_large_to_plan_is_refused_at_once_with_the_cost_of_simulating_it():
+    import time
+
+    mu = [round(0.1 + 1e-6 * k, 7) for k in range(10_000)]
+    T = [round(0.01 + 0.0098 * k, 4) for k in range(100)]
+    grid = _grid(
+        mu=mu, T=T, distribution={"mueth": {"family": "mueth"}}, fluctuating=["P"], integrator=["exact"],
+        tau=[1.0], intervals=[1000], burn_in=[10], replicas=[4],
+    )  # fmt: skip
+    assert planning.grid_points(grid) == 10**6
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"call config: 1000000 points \(run g: 1000000 points\), more than") as error:
+        planning.check_grid_sizes({"g": grid}, slots=2, batch_seconds=20.0, strict=False, source="call config")
+    assert time.perf_counter() - start < 1.0
+    seconds = planning.grid_cpu_seconds(grid)
+    count = planning.batch_count(seconds, 10**6, slots=2, batch_seconds=20.0)
+    hours = (seconds + count * planning.BATCH_START_SECONDS) / 3600
+    assert f"({hours:.3g} CPU-hours" in str(error.value)
+    # The batches counted are those the plan line would count: batches() cuts as many.
+    small = _grid()
+    for slots, strict in ((2, False), (64, False), (2, True)):
+        batches = planning.batches(small.points(), slots=slots, batch_seconds=20.0, strict=strict)
+        seconds = planning.grid_cpu_seconds(small)
+        counted = planning.batch_count(seconds, len(small.points()), slots=slots, batch_seconds=20.0, strict=strict)
+        assert len(batches) == counted
+    planning.check_grid_sizes({"g": small}, slots=2, batch_seconds=20.0, strict=False)  # small enough: passes
+
+
+def test_the_budget_refusal_gives_the_cpu_hours_of_the_plan_line():
+    plan = planning.Plan(points=10, to_simulate=10, cpu_hours=47.9, batches=400, largest_job_hours=0.2,
+                         largest_job="batch x", other_jobs=12)  # fmt: skip
+    line = planning.describe(plan)
+    assert f"({plan.total_cpu_hours:.3g} CPU-hours" in line and plan.total_cpu_hours > 48
+    with pytest.raises(ValueError, match=f"about {plan.total_cpu_hours:.3g} CPU-hours"):
+        planning.check_budget(plan, 48.0)
+
+
+def test_a_yaml_alias_bomb_is_refused_at_once_naming_its_key(tmp_path):
+    import time
+
+    import yaml
+
+    from stickslip.workflow.configuration import ConfigError, check_run
+
+    lines = ["name: bomb", "x0: &a0 [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]"]
+    lines += [f"x{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 9)]
+    config = yaml.safe_load("\n".join([*lines, "grid:", "  T: *a8"]))
+    del config["x0"], config["x1"], config["x2"], config["x3"], config["x4"], config["x5"], config["x6"]
+    del config["x7"], config["x8"]
+    start = time.perf_counter()
+    schema = Path(__file__).parents[2] / "config/schema.yaml"
+    with pytest.raises(ConfigError, match=r"bomb\.yaml: grid\.T holds 1000000000 values"):
+        check_run(config, schema, "bomb.yaml")
+    assert time.perf_counter() - start < 1.0
+    assert planning.config_values({"grid": {"T": [0.1] * 10}}) is None
+
+
+def test_the_schema_and_the_guide_give_the_limit_of_points_a_call_plans():
+    import yaml
+
+    root = Path(__file__).parents[2]
+    schema = yaml.safe_load((root / "config/schema.yaml").read_text())
+    assert f"more than {planning.MAX_PLANNED_POINTS} points" in schema["properties"]["max_cpu_hours"]["description"]
+    guide = " ".join((root / "docs/guide/reproducing.md").read_text().split())
+    assert f"more than {planning.MAX_PLANNED_POINTS:,} points".replace(",", " ") in guide

@@ -373,7 +373,17 @@ def check_run(config: dict, schema, source) -> RunGrid:
     """
     from snakemake.utils import validate
 
+    from .planning import MAX_CONFIG_VALUES, config_values
+
     origin = source.of if isinstance(source, RunSource) else (lambda *paths: str(source))
+    # Before the schema, whose messages print the value: a list of 10^9 values takes minutes to print.
+    oversized = config_values(config)
+    if oversized is not None:
+        path, count = oversized
+        raise ConfigError(
+            f"{origin(path)}: {'.'.join(map(str, path)) or 'the config'} holds {count} values, more than the "
+            f"{MAX_CONFIG_VALUES} a run's config may (YAML aliases nested in each other repeat a list)"
+        )
     try:
         validate(config, str(schema))
     except Exception as error:  # Snakemake wraps jsonschema's error in its own

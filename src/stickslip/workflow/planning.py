@@ -148,13 +148,7 @@ def batches(
     curves = by_curve(points)
     curve_seconds = [curve_cpu_seconds(curve) for curve in curves]
     total = sum(curve_seconds)
-    slots = max(1, int(slots))
-    per_slot = math.floor(total / (slots * batch_seconds))
-    if per_slot >= 1:
-        count = slots * per_slot
-    else:
-        count = max(1, math.floor(total / batch_seconds)) if strict else slots
-    count = min(len(points), count)
+    count = batch_count(total, len(points), slots=slots, batch_seconds=batch_seconds, strict=strict)
     # Each point carries its curve's work in equal shares; a cut goes to the
     # boundary between points nearest each multiple of total / count.
     shares = [seconds / len(curve) for curve, seconds in zip(curves, curve_seconds) for _ in curve]
@@ -175,6 +169,117 @@ def batches(
         digest = hashlib.sha256("\n".join([code, *(point.path for point in batch)]).encode()).hexdigest()[:12]
         result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), seconds))
     return result
+
+
+def batch_count(seconds: float, points: int, *, slots: int, batch_seconds: float, strict: bool = False) -> int:
+    """How many batches :func:`batches` cuts ``points`` points of ``seconds`` estimated CPU-seconds into."""
+    slots = max(1, int(slots))
+    per_slot = math.floor(seconds / (slots * batch_seconds))
+    if per_slot >= 1:
+        count = slots * per_slot
+    else:
+        count = max(1, math.floor(seconds / batch_seconds)) if strict else slots
+    return min(points, count)
+
+
+#: The most points one call plans: beyond, listing the points, their files and
+#: their batches alone would take seconds (and a grid of a million points a
+#: minute and a gigabyte) before the first job. A larger study is cut into scans.
+MAX_PLANNED_POINTS = 100_000
+#: The most values a run's config holds, a list counted as often as it appears:
+#: YAML aliases nested in each other repeat a list without its text growing.
+MAX_CONFIG_VALUES = 1_000_000
+
+
+def config_values(node, limit: int = MAX_CONFIG_VALUES) -> tuple[tuple, int] | None:
+    """The deepest key of ``node`` holding more than ``limit`` values, and how many; None if none.
+
+    Values are counted as the config would be expanded (a list that appears
+    twice counts twice), but each list or mapping is walked once, so that
+    this takes a moment whatever the count.
+    """
+    sizes: dict[int, int] = {}
+
+    def size(value) -> int:
+        if not isinstance(value, (list, dict)):
+            return 1
+        if id(value) not in sizes:
+            sizes[id(value)] = 0  # a cycle (impossible in safe YAML) counts as nothing
+            children = value.values() if isinstance(value, dict) else value
+            sizes[id(value)] = sum(size(child) for child in children)
+        return sizes[id(value)]
+
+    if size(node) <= limit:
+        return None
+    path = ()
+    while isinstance(node, dict):
+        key = next((key for key, child in node.items() if size(child) > limit), None)
+        if key is None:
+            break
+        path, node = (*path, key), node[key]
+    return path, size(node)
+
+
+def grid_points(grid) -> int:
+    """How many points a run's grid holds (:class:`stickslip.simulation.grid.RunGrid`), without listing them."""
+    return math.prod(len(values) for values in grid.axes.values())
+
+
+def grid_cpu_seconds(grid) -> float:
+    """Estimated CPU-seconds of simulating every point of a grid (:func:`curve_cpu_seconds` of each curve), without listing them.
+
+    The cost of a curve is a sum of terms, each a product of its axes'
+    values (:func:`cpu_seconds`), so the sum over the grid is a product of
+    sums over the axes.
+    """
+    axes = grid.axes
+    n_T = len(axes["T"])
+    # sum over replicas x intervals x burn_in of replicas * (intervals + burn_in)
+    lengths = sum(axes["replicas"]) * (
+        len(axes["burn_in"]) * sum(axes["intervals"]) + len(axes["intervals"]) * sum(axes["burn_in"])
+    )
+    per_T = 0.0  # sum over integrator x tau of the kernel's seconds per interval of one T'
+    for integrator in axes["integrator"]:
+        dt = parse_integrator(integrator)
+        for tau in axes["tau"]:
+            per_T += (
+                1 / EXACT_KERNEL_INTERVALS_PER_SECOND if dt is None else max(1.0, tau / dt) / EULER_STEPS_PER_SECOND
+            )
+    forces = len(axes["integrator"]) * len(axes["tau"]) / FORCE_INTERVALS_PER_SECOND[grid.stream]
+    others = math.prod(len(axes[axis]) for axis in ("distribution", "fluctuating", "mu", "seed"))
+    return others * lengths * (forces + n_T * per_T)
+
+
+def check_grid_sizes(grids: dict, *, slots: int, batch_seconds: float, strict: bool, source: str = "config") -> None:
+    """Refuse a call whose grids hold more than :data:`MAX_PLANNED_POINTS` points, before listing any.
+
+    The message gives the cost the plan line would print for simulating them
+    all (:func:`grid_cpu_seconds`, the batches' starts).
+
+    Parameters
+    ----------
+    grids : dict
+        Run name -> its :class:`stickslip.simulation.grid.RunGrid`.
+    slots, batch_seconds, strict
+        As for :func:`batches`.
+    """
+    points = {name: grid_points(grid) for name, grid in grids.items()}
+    total = sum(points.values())
+    if total <= MAX_PLANNED_POINTS:
+        return
+    seconds = sum(grid_cpu_seconds(grid) for grid in grids.values())
+    count = sum(
+        batch_count(grid_cpu_seconds(grid), points[name], slots=slots, batch_seconds=batch_seconds, strict=strict)
+        for name, grid in grids.items()
+    )
+    hours = (seconds + count * BATCH_START_SECONDS) / 3600
+    runs = ", ".join(f"run {name}: {n} points" for name, n in points.items())
+    raise ValueError(
+        f"{source}: {total} points ({runs}), more than the {MAX_PLANNED_POINTS} one call plans; simulating them "
+        f"all would take about {_duration(hours)} of CPU in {count} batches ({hours:.3g} CPU-hours at the measured "
+        "rates of stickslip.workflow.planning). Check the grid's axes (grid.T, grid.mu, ...); a larger study is "
+        "cut into scans (config/scans/), each planned by its own call"
+    )
 
 
 def call_id() -> str:
@@ -366,13 +471,14 @@ def batch_seconds(config: dict, local: bool, source: str = "config") -> float:
 
 
 def check_budget(plan: Plan, max_cpu_hours: float, source: str = "config") -> None:
-    """Refuse a plan that exceeds ``max_cpu_hours``, naming the key and how to confirm it."""
-    if plan.cpu_hours > max_cpu_hours:
+    """Refuse a plan whose CPU-hours (:attr:`Plan.total_cpu_hours`, as the plan line prints them) exceed ``max_cpu_hours``."""
+    if plan.total_cpu_hours > max_cpu_hours:
         raise ValueError(
-            f"{source}: max_cpu_hours = {max_cpu_hours:g}: the points to simulate would take about "
-            f"{plan.cpu_hours:.3g} CPU-hours ({_duration(plan.cpu_hours)} on one core; the largest job "
-            f"{_duration(plan.largest_job_hours)}). Check grid.intervals, grid.replicas and the grid's size; "
-            f"if this is meant, confirm it with --config max_cpu_hours={math.ceil(plan.cpu_hours)} or more"
+            f"{source}: max_cpu_hours = {max_cpu_hours:g}: this call would take about "
+            f"{plan.total_cpu_hours:.3g} CPU-hours ({_duration(plan.total_cpu_hours)} on one core, as its plan "
+            f"line says; the largest job {_duration(plan.largest_job_hours)}). Check grid.intervals, "
+            "grid.replicas and the grid's size; if this is meant, confirm it with "
+            f"--config max_cpu_hours={math.ceil(plan.total_cpu_hours)} or more"
         )
 
 
