@@ -6,6 +6,7 @@ rule fit:
     input:
         "results/{run}/dataset.nc",
         stamp=config_stamp("fit"),
+        code=code_stamp("fit"),
     output:
         json="results/{run}/fits.json",
         netcdf="results/{run}/fits.nc",
@@ -21,7 +22,7 @@ rule fit:
         runtime=30,
     params:
         settings=lambda w: run_config(w)["fit"],
-        code=code_digest(SCRIPTS / "fit.py"),
+        code=CODE["fit"],
     script:
         "../scripts/fit.py"
 
@@ -48,7 +49,7 @@ rule compare:
         mem_mb=1000,
         runtime=5,
     params:
-        code=code_digest(SCRIPTS / "compare.py"),
+        code=CODE["compare"],
     script:
         "../scripts/compare.py"
 
@@ -57,6 +58,7 @@ rule resolved_config:
     """The run's resolved configuration (defaults filled in), for the report."""
     input:
         stamp=config_stamp("config"),
+        code=code_stamp("resolved_config"),
     output:
         report(
             "results/{run}/config.yaml", caption="../report/config.rst", category="{run}", subcategory="configuration"
@@ -71,6 +73,6 @@ rule resolved_config:
         runtime=5,
     params:
         config=lambda w: digest_free_text(run_config(w)),
-        code=code_digest(SCRIPTS / "resolved_config.py"),
+        code=CODE["resolved_config"],
     script:
         "../scripts/resolved_config.py"

@@ -39,10 +39,30 @@ RUNS, RUN_REASONS = runs_and_reasons(
     Path(workflow.basedir) / "config/schema.yaml",
     workflow.config_settings.configfiles,
 )
-# Each script-running rule gets code=code_digest(its script) among its params,
-# so that an edit of any package module the script loads, directly or not,
-# reruns it.
+# Each script-running rule gets code=CODE[its script] among its params, so that
+# an edit of any package module the script loads, directly or not, reruns it;
+# and, but simulate (its points record their code), the stamp of its code in
+# each run (code_stamp), so that the products know what code made them even
+# without Snakemake's records (.snakemake/). A new rule's script goes here.
 SCRIPTS = Path(workflow.basedir) / "scripts"
+RULE_SCRIPTS = (
+    "forces",
+    "simulate",
+    "aggregate",
+    "trace",
+    "fit",
+    "compare",
+    "resolved_config",
+    "figures",
+    "summary",
+    "figure_constants",
+    "figure_coulomb_limit",
+    "limits",
+    "reconcile",
+    "figure_reconcile",
+    "wall_law",
+)
+CODE = {script: code_digest(SCRIPTS / f"{script}.py") for script in RULE_SCRIPTS}
 # A dry run changes nothing: Snakemake knows it is one only after reading
 # this file, so the command line tells.
 DRY_RUN = dry_run(sys.argv[1:])
@@ -131,7 +151,7 @@ def intermediate_jobs(name):
 # their checksum files tell, stickslip.products.integrity.to_simulate; a truncated one
 # is refused here, before any job) are cut into batches; each batch's request
 # (its points) is written for a cluster job, which reads this file again.
-SIMULATION_CODE = code_digest(SCRIPTS / "simulate.py")
+SIMULATION_CODE = CODE["simulate"]
 
 
 def executes_locally():
@@ -302,6 +322,7 @@ def comparison_inputs(wildcards):
         "dataset": f"results/{wildcards.run}/dataset.nc",
         "fits": f"results/{wildcards.run}/fits.nc",
         "stamp": config_stamp("compare")(wildcards),
+        "code": code_stamp("compare")(wildcards),
     } | reconciliation_input(wildcards)
 
 
@@ -332,6 +353,11 @@ CONFIG_PARTS = {
 }
 
 
+def code_stamp(script):
+    """Input function: the stamp of the code of ``script`` (RULE_SCRIPTS) in the run (refreshed below)."""
+    return lambda w: f"results/{w.run}/stamps/code/{script}.json"
+
+
 def config_stamp(part):
     """Input function: the stamp of the run's configuration of ``part`` (refreshed below)."""
     if part == "forces":  # one per force table
@@ -356,6 +382,9 @@ if workflow.is_main_process:
                 _targets = [SimpleNamespace(run=_name)]
             for _w in _targets:
                 CONFIG_STAMPS[config_stamp(_part)(_w)] = _content(_w)
+        for _script in (script for script in RULE_SCRIPTS if script != "simulate"):  # points record their code
+            _stamp = code_stamp(_script)(SimpleNamespace(run=_name))
+            CONFIG_STAMPS[_stamp] = {"script": f"scripts/{_script}.py", "code": CODE[_script]}
     for _stamp in refresh_config_stamps(CONFIG_STAMPS, dry_run=DRY_RUN, lock_dir=lock_dir_of(sys.argv[1:])):
         if DRY_RUN:
             print(f"stickslip: {_stamp} would change: a real run reruns what depends on it", file=sys.stderr)

@@ -33,6 +33,7 @@ rule figures:
         trace="results/{run}/trace.nc",
         forces=lambda w: expand("results/{run}/forces/{label}.nc", run=w.run, label=run_grid(w).axes["distribution"]),
         stamp=config_stamp("fit"),
+        code=code_stamp("figures"),
     output:
         **{
             f"{name}_{fmt}": item
@@ -48,6 +49,6 @@ rule figures:
     threads: 1
     params:
         settings=lambda w: run_config(w)["fit"],
-        code=code_digest(SCRIPTS / "figures.py"),
+        code=CODE["figures"],
     script:
         "../scripts/figures.py"

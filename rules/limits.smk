@@ -12,6 +12,7 @@ rule limits:
     input:
         "results/{run}/dataset.nc",
         stamp=config_stamp("limits"),
+        code=code_stamp("limits"),
     output:
         markdown="results/{run}/limits.md",
         json="results/{run}/limits.json",
@@ -50,6 +51,6 @@ rule limits:
         runtime=10,
     params:
         settings=lambda w: run_config(w)["limits"],
-        code=code_digest(SCRIPTS / "limits.py"),
+        code=CODE["limits"],
     script:
         "../scripts/limits.py"

@@ -10,6 +10,7 @@ rule reconcile:
     input:
         dataset="results/{run}/dataset.nc",
         stamp=config_stamp("reconcile"),
+        code=code_stamp("reconcile"),
     output:
         markdown="results/{run}/reconcile.md",
         json="results/{run}/reconcile.json",
@@ -27,7 +28,7 @@ rule reconcile:
     params:
         fit=lambda w: run_config(w)["fit"],
         settings=lambda w: run_config(w)["reconcile"],
-        code=code_digest(SCRIPTS / "reconcile.py"),
+        code=CODE["reconcile"],
     script:
         "../scripts/reconcile.py"
 
@@ -36,6 +37,7 @@ rule figure_reconcile:
     """Each constant against the readings, at each reading's best mu, with the paper's rounding."""
     input:
         "results/{run}/reconcile.nc",
+        code=code_stamp("figure_reconcile"),
     output:
         pdf=report(
             "results/{run}/figures/reconcile_constants.pdf",
@@ -58,6 +60,6 @@ rule figure_reconcile:
         mem_mb=1000,
         runtime=5,
     params:
-        code=code_digest(SCRIPTS / "figure_reconcile.py"),
+        code=CODE["figure_reconcile"],
     script:
         "../scripts/figure_reconcile.py"

@@ -6,6 +6,7 @@ rule forces:
     input:
         stamp=config_stamp("forces"),
         tables=lambda w: table_inputs(run_grid(w).distributions[w.label].compact_spec),
+        code=code_stamp("forces"),
     output:
         "results/{run}/forces/{label}.nc",
     log:
@@ -21,7 +22,7 @@ rule forces:
     params:
         spec=lambda w: run_grid(w).distributions[w.label].compact_spec,
         settings=lambda w: run_config(w)["forces"] | stream_setting(w),
-        code=code_digest(SCRIPTS / "forces.py"),
+        code=CODE["forces"],
     script:
         "../scripts/forces.py"
 
@@ -49,7 +50,7 @@ rule simulate:
         n_points=lambda w: len(batch_request(w)["points"]),
         seconds=lambda w: batch_request(w)["seconds"],
         specs=batch_specs,
-        code=code_digest(SCRIPTS / "simulate.py"),
+        code=CODE["simulate"],
     message:
         "batch {wildcards.batch}: {params.n_points} points, about {params.seconds:.0f} s of simulation"
     script:
@@ -62,6 +63,7 @@ rule aggregate:
         points=point_inputs,
         stamp=config_stamp("dataset"),
         tables=lambda w: table_inputs(*(d.compact_spec for d in run_grid(w).distributions.values())),
+        code=code_stamp("aggregate"),
     output:
         "results/{run}/dataset.nc",
     log:
@@ -78,7 +80,7 @@ rule aggregate:
     params:
         points=lambda w: RUN_POINT_FILES[w.run],
         config=lambda w: digest_free_text(dataset_config(w)),
-        code=code_digest(SCRIPTS / "aggregate.py"),
+        code=CODE["aggregate"],
     script:
         "../scripts/aggregate.py"
 
@@ -88,6 +90,7 @@ rule trace:
     input:
         stamp=config_stamp("trace"),
         tables=lambda w: table_inputs(trace_settings(w)["spec"]),
+        code=code_stamp("trace"),
     output:
         "results/{run}/trace.nc",
     log:
@@ -102,6 +105,6 @@ rule trace:
         runtime=5,
     params:
         settings=trace_settings,
-        code=code_digest(SCRIPTS / "trace.py"),
+        code=CODE["trace"],
     script:
         "../scripts/trace.py"

@@ -11,6 +11,7 @@ rule summary:
         dataset="results/{run}/dataset.nc",
         fits="results/{run}/fits.nc",
         stamp=config_stamp("summary"),
+        code=code_stamp("summary"),
     output:
         markdown="results/{run}/summary.md",
         json="results/{run}/summary.json",
@@ -31,7 +32,7 @@ rule summary:
         runtime=5,
     params:
         coulomb=lambda w: run_config(w)["summary"]["coulomb_limit"],
-        code=code_digest(SCRIPTS / "summary.py"),
+        code=CODE["summary"],
     script:
         "../scripts/summary.py"
 
@@ -40,6 +41,7 @@ rule figure_constants:
     """Each fitted constant along one scan axis, one series per value of the other axes."""
     input:
         "results/{run}/summary.nc",
+        code=code_stamp("figure_constants"),
     output:
         pdf=report(
             "results/{run}/figures/constants_{axis}.pdf",
@@ -65,7 +67,7 @@ rule figure_constants:
         mem_mb=1000,
         runtime=5,
     params:
-        code=code_digest(SCRIPTS / "figure_constants.py"),
+        code=CODE["figure_constants"],
     script:
         "../scripts/figure_constants.py"
 
@@ -74,6 +76,7 @@ rule figure_coulomb_limit:
     """<V'>(1 - T') against 1 - T' with the exact limit mu sigma^2/2."""
     input:
         "results/{run}/summary.json",
+        code=code_stamp("figure_coulomb_limit"),
     output:
         pdf=report(
             "results/{run}/figures/coulomb_limit.pdf",
@@ -96,6 +99,6 @@ rule figure_coulomb_limit:
         mem_mb=1000,
         runtime=5,
     params:
-        code=code_digest(SCRIPTS / "figure_coulomb_limit.py"),
+        code=CODE["figure_coulomb_limit"],
     script:
         "../scripts/figure_coulomb_limit.py"

@@ -6,6 +6,7 @@ rule wall_law:
     input:
         dataset="results/{run}/dataset.nc",
         fits="results/{run}/fits.nc",
+        code=code_stamp("wall_law"),
     output:
         netcdf="results/{run}/wall_law.nc",
         csv="results/{run}/wall_law.csv",
@@ -18,6 +19,6 @@ rule wall_law:
         mem_mb=1000,
         runtime=5,
     params:
-        code=code_digest(SCRIPTS / "wall_law.py"),
+        code=CODE["wall_law"],
     script:
         "../scripts/wall_law.py"

@@ -1,5 +1,6 @@
 """Stale products without Snakemake's metadata, damaged points, impossible work: what the pipeline finds."""
 
+import json
 import os
 import subprocess
 
@@ -219,3 +220,32 @@ def test_damaged_files_every_call_sets_are_rewritten_and_grids_too_large_to_plan
     message = refused.stdout + refused.stderr
     assert refused.returncode != 0 and "1000000 points (run big: 1000000 points), more than the 100000" in message
     assert "CPU-hours" in message and not (run / "results/big").exists()
+
+
+def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(tiny_run_copy):
+    """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout)."""
+    import shutil
+
+    from runs import copy_sources
+
+    from stickslip.provenance import code_digest
+
+    run = tiny_run_copy
+    copy_sources(run)
+    shutil.rmtree(run / ".snakemake")
+    scripts = sorted((run / "scripts").glob("*.py"))
+    before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
+    style = run / "src/stickslip/figures/style.py"
+    style.write_text(style.read_text() + "\n# an edit of the figures' module\n")
+    changed = {script.stem for script in scripts if code_digest(script, run / "src/stickslip") != before[script.stem]}
+    assert "figures" in changed and "fit" not in changed and "simulate" not in changed
+
+    ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
+    # Exactly the rules whose code changed (rule and script share their names), among the run's products.
+    assert set(ran) - {"all"} == changed & {"figures", "limits", "wall_law", "compare", "fit", "aggregate"}
+    stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())
+    assert stamp == {
+        "script": "scripts/figures.py",
+        "code": code_digest(run / "scripts/figures.py", run / "src/stickslip"),
+    }
+    assert jobs_planned(run, CONFIG) == {}
