@@ -4,13 +4,14 @@
 import json
 import os
 import sys
-import threading
 from types import SimpleNamespace
 
 from snakemake.logging import logger as snakemake_logger
 
 from stickslip.workflow.configuration import call_config, runs_and_reasons
 from stickslip.workflow.console import finished_run
+from stickslip.workflow.products import FIGURES, figure_inputs
+from stickslip.workflow.products import run_products as products_of_run
 from stickslip.workflow.console import install as install_console
 from stickslip.workflow.free_text import digest_free_text
 from stickslip.products.integrity import point_states, redate_future, write_points_record
@@ -28,7 +29,15 @@ from stickslip.workflow.planning import (
     run_jobs,
     time_limit_minutes,
 )
-from stickslip.provenance import check_config_stamps, code_digest, dry_run, lock_dir_of, refresh_config_stamps
+from stickslip.provenance import (
+    check_config_stamps,
+    code_digest,
+    dry_run,
+    executes_locally,
+    lock_dir_of,
+    option_values,
+    refresh_config_stamps,
+)
 from stickslip.forces.tables import store_table, table_path
 
 # A --configfile merges as a scan does: a null removes the key.
@@ -79,15 +88,6 @@ if workflow.is_main_process:
     for _, _grid in RUNS.values():
         for _distribution in _grid.distributions.values():
             store_table(_distribution, "results")
-FIGURES = [
-    "fig1_schematic",
-    "fig2_dynamics",
-    "fig3_velocity_temperature",
-    "fig3_residuals",
-    "fig4_boundary_conditions",
-    "fig4_residuals",
-    "forces",
-]
 
 
 def table_inputs(*specs):
@@ -103,45 +103,13 @@ def run_grid(wildcards):
     return RUNS[wildcards.run][1]
 
 
-def is_reconciliation(name):
-    """Whether a run is a reconciliation (reconcile.enabled): it makes its own products only, not the paper's."""
-    return RUNS[name][0]["reconcile"]["enabled"]
-
-
 def run_products(name):
-    """Every product of one run: what `rule all` asks for.
-
-    A reconciliation run's products are its dataset and its reconciliation:
-    its readings' constants, figures and wall laws would repeat, reading by
-    reading, what reconcile.md ranks (the run of the best reading gives them).
-    """
-    config_, grid = RUNS[name]
-    products = [f"results/{name}/{product}" for product in ("dataset.nc", "config.yaml")]
-    if is_reconciliation(name):
-        products += [f"results/{name}/reconcile.{ext}" for ext in ("md", "json", "csv", "nc")]
-        products += expand(f"results/{name}/figures/reconcile_constants.{{ext}}", ext=["pdf", "png"])
-        return products
-    products += [f"results/{name}/{product}" for product in ("fits.json", "comparison.md")]
-    products += [f"results/{name}/wall_law.{ext}" for ext in ("nc", "csv")]
-    products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
-    if grid.curve_dims or config_["summary"]["coulomb_limit"]:
-        products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
-        # Against the variance too when only the distribution changes (several axes would mix up the series).
-        axes = grid.curve_dims + (["distribution_variance"] if grid.curve_dims == ["distribution"] else [])
-        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
-        if config_["summary"]["coulomb_limit"]:
-            products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
-    if config_["limits"]["enabled"]:
-        products += [f"results/{name}/limits.{ext}" for ext in ("md", "json", "nc")]
-        products += expand(
-            f"results/{name}/figures/{{figure}}.{{ext}}", figure=["local_exponents", "limits_law"], ext=["pdf", "png"]
-        )
-    return products
+    """Every product of one run (stickslip.workflow.products.run_products): what `rule all` asks for."""
+    return [path for files in RUN_PRODUCTS[name].values() for path in files]
 
 
-def intermediate_jobs(name):
-    """The jobs of a run whose files no product lists: the figures' force tables and trace."""
-    return 0 if is_reconciliation(name) else len(RUNS[name][1].distributions) + 1
+# Each run's products, by the job that makes them.
+RUN_PRODUCTS = {name: products_of_run(name, config_, grid) for name, (config_, grid) in RUNS.items()}
 
 
 # Points are the unit of identity and caching (one file each, shared by the
@@ -154,27 +122,14 @@ def intermediate_jobs(name):
 SIMULATION_CODE = CODE["simulate"]
 
 
-def executes_locally():
-    """Whether this call runs its jobs where Snakemake runs, rather than through a cluster executor."""
-    # Snakemake parses the Snakefile before it sets up the executor, and until
-    # then workflow.local_exec says True whatever the executor. The command
-    # line that is parsing it has chosen the executor already (--executor, or
-    # the profile's executor:), in snakemake.cli.args_to_api.
-    frame = sys._getframe()
-    while frame is not None:
-        if frame.f_code.co_name == "args_to_api" and "executor_plugin" in frame.f_locals:
-            return frame.f_locals["executor_plugin"].common_settings.local_exec
-        frame = frame.f_back
-    return workflow.local_exec
-
-
 if workflow.is_main_process:
     try:
         _cores = workflow.cores
     except Exception:  # a dry run without --cores
         _cores = os.cpu_count() or 1
     _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
-    _local = executes_locally()
+    # Snakemake parses this file before it sets up its executor: the command line and profiles tell.
+    _local = executes_locally(sys.argv[1:], workflow_profile=str(Path(workflow.basedir) / "profiles/default"))
     _batching = dict(
         slots=max(1, _cores // _threads) if _local else workflow.nodes,
         batch_seconds=batch_seconds(CALL_CONFIG, _local, "call config"),
@@ -247,18 +202,21 @@ def point_inputs(wildcards):
 
 
 # The cost of this call, printed before any job; past max_cpu_hours it is refused.
+# Jobs are counted as Snakemake's table counts them: rule all among them, unless --until.
+_until = option_values(sys.argv[1:], "--until")
 PLAN = plan(
     len(POINT_PATHS),
     list(BATCHES.values()),
     sum(
         run_jobs(
-            run_products(name),
-            [f"results/{name}/figures/{figure}" for figure in FIGURES],
-            intermediate_jobs(name),
+            RUN_PRODUCTS[name],
+            figure_inputs(name, *RUNS[name]),
             any(path in BATCH_OF for path in RUN_POINT_FILES[name]),
+            until=_until,
         )
         for name in RUNS
     ),
+    all_job=not _until,
 )
 if workflow.is_main_process:
     print(
@@ -402,9 +360,3 @@ onsuccess:
             _line = finished_run(_name, run_products(_name))
             if _line is not None:
                 print(_line, file=sys.stderr)
-    # Snakemake looks at its queue again on a timer thread (its job rate limit,
-    # --max-jobs-per-timespan, one second by default); with nothing left to run,
-    # the last timer would only hold the finished call for up to that second.
-    for _thread in threading.enumerate():
-        if isinstance(_thread, threading.Timer):
-            _thread.cancel()

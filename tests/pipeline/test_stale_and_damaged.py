@@ -102,7 +102,8 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     assert status == 1 and str(point.relative_to(run)) in printed
     status, _ = verify(run, "--remove")
     assert status == 0 and not point.exists() and not integrity.checksum_path(point).exists()
-    assert verify(run)[0] == 0
+    status, printed = verify(run)
+    assert status == 1 and f"{point.relative_to(run)}: missing (a point of run test)" in printed
 
     # The next run that needs the point re-simulates exactly it, to the same numbers (what the run
     # executes is what it planned: the job table it prints before its first job).
@@ -111,6 +112,7 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     after = read_dataset(run / DATASET)
     for name in before.data_vars:
         assert np.array_equal(before[name].values, after[name].values, equal_nan=True), name
+    assert verify(run)[0] == 0
 
 
 def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy, verify):
@@ -249,3 +251,16 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
         "code": code_digest(run / "scripts/figures.py", run / "src/stickslip"),
     }
     assert jobs_planned(run, CONFIG) == {}
+
+
+def test_the_plan_line_counts_the_jobs_snakemakes_table_lists(tmp_path):
+    import re
+
+    from stickslip.workflow.pipeline_benchmark import job_table
+
+    workdir = copy_workflow(tmp_path)
+    for until in ((), ("--until", "aggregate")):
+        out = snakemake(workdir, "-n", "--quiet", "rules", CONFIG, *until)
+        console = out.stdout + out.stderr
+        (jobs,) = re.findall(r"^stickslip: .* for (\d+) jobs", console, re.MULTILINE)
+        assert int(jobs) == job_table(console)["total"], (until, console[-3000:])

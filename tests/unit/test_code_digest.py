@@ -79,15 +79,22 @@ def test_an_edit_changes_exactly_the_digests_of_scripts_that_load_it(tmp_path):
         assert {name for name in scripts if before[name] != after[name]} == expect_changed, edited
 
 
-def test_every_rule_with_a_script_passes_its_code_digest():
-    """No rule's script can change what it loads without the rule seeing it."""
+def test_every_rule_with_a_script_passes_its_code_digest_and_depends_on_its_code_stamp():
+    """No rule's script can change what it loads without the rule seeing it, with or without .snakemake/."""
     import re
 
+    common = (ROOT / "rules/common.smk").read_text()
+    listed = re.search(r"^RULE_SCRIPTS = \((.*?)\)", common, re.S | re.M).group(1)
     for path in [ROOT / "Snakefile", *sorted((ROOT / "rules").glob("*.smk"))]:
         for rule, body in re.findall(r"^rule (\w+):\n(.*?)(?=^rule |\Z)", path.read_text(), re.S | re.M):
             script = re.search(r'script:\s+"\.\./scripts/(\w+)\.py"', body)
             if script:
-                assert f'code=code_digest(SCRIPTS / "{script.group(1)}.py")' in body, rule
+                name = script.group(1)
+                assert f'code=CODE["{name}"]' in body and f'"{name}"' in listed, rule
+                # Its points record the simulation's code; compare's inputs are a function's (comparison_inputs).
+                stamped = f'code=code_stamp("{name}")' in body or rule in ("simulate", "compare")
+                assert stamped, rule
+    assert '"code": code_stamp("compare")(wildcards)' in common
 
 
 def _tree(root, files):

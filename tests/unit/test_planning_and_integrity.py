@@ -418,3 +418,24 @@ def test_the_schema_and_the_guide_give_the_limit_of_points_a_call_plans():
     assert f"more than {planning.MAX_PLANNED_POINTS} points" in schema["properties"]["max_cpu_hours"]["description"]
     guide = " ".join((root / "docs/guide/reproducing.md").read_text().split())
     assert f"more than {planning.MAX_PLANNED_POINTS:,} points".replace(",", " ") in guide
+
+
+def test_the_executor_comes_from_the_command_line_and_the_profiles(tmp_path, monkeypatch):
+    from stickslip.provenance import executes_locally, executor_of
+
+    root = Path(__file__).parents[2]
+    monkeypatch.chdir(tmp_path)
+    default = str(root / "profiles/default")
+    slurm = str(root / "profiles/slurm")
+    assert executor_of([], {}, default) is None and executes_locally([], {}, default)
+    assert executor_of(["--profile", slurm, "--jobs", "2", "-n"], {}, default) == "slurm"
+    assert not executes_locally([f"--profile={slurm}", "--config", "batch_seconds=5"], {}, default)
+    assert executor_of(["--profile", slurm, "--executor", "local"], {}, default) == "local"
+    assert executor_of(["-e", "slurm", "--cores", "2"], {}, default) == "slurm"
+    assert executor_of([], {"SNAKEMAKE_PROFILE": slurm}, default) == "slurm"
+    # A workflow profile overrides the global one; "none" uses none.
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine/config.yaml").write_text("executor: local\njobs: 3\n")
+    assert executor_of(["--profile", slurm, "--workflow-profile", "mine"], {}, default) == "local"
+    assert executor_of(["--profile", slurm, "--workflow-profile", "none"], {}, default) == "slurm"
+    assert executes_locally(["--profile", "mine"], {}, default)

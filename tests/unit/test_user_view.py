@@ -106,25 +106,47 @@ def test_the_plan_counts_the_jobs_beside_the_simulation():
     expected = 2 * planning.BATCH_START_SECONDS + 17 * planning.OTHER_JOB_SECONDS
     assert everything.total_cpu_hours * 3600 == pytest.approx(simulation_only.cpu_hours * 3600 + expected)
     line = planning.describe(everything)
-    assert f"4 to simulate in 2 batches: about {expected:.0f} s of CPU for 19 jobs" in line
+    assert f"4 to simulate in 2 batches: about {expected:.0f} s of CPU for 19 jobs" in line  # no rule all here
     assert "simulation 0 s, 2 batch starts at 2.5 s, 17 other jobs at 1.7 s" in line
     assert "the largest batch about 3 s (batch 1of2-" in line  # its start included, not "about 0 s"
 
 
 def test_run_jobs_counts_one_job_per_missing_product_and_all_when_a_point_is_missing(tmp_path):
-    products = [tmp_path / name for name in ("dataset.nc", "fig.pdf", "fig.png", "comparison.md", "law.nc", "law.csv")]
-    assert planning.run_jobs(products, intermediate=2) == 4 + 2  # nothing there yet
-    for product in products:
-        product.write_text("")
-    assert planning.run_jobs(products, intermediate=2) == 0
-    products[2].unlink()  # one figure's PNG
-    assert planning.run_jobs(products, intermediate=2) == 1 + 2
-    assert planning.run_jobs(products, intermediate=2, points_missing=True) == 4 + 2
-    # Products one job makes together count once: here the figure and the wall law.
-    together = [tmp_path / "fig", tmp_path / "law"]
-    assert planning.run_jobs(products, together, intermediate=2, points_missing=True) == 3 + 2
-    products[4].unlink()
-    assert planning.run_jobs(products, together, intermediate=2) == 1 + 2
+    products = {
+        "aggregate": [tmp_path / "dataset.nc"],
+        "resolved_config": [tmp_path / "config.yaml"],
+        "figures": [tmp_path / "fig.pdf", tmp_path / "fig.png"],
+        "wall_law": [tmp_path / "law.nc", tmp_path / "law.csv"],
+    }
+    inputs = {"forces mueth": [tmp_path / "forces.nc"], "trace": [tmp_path / "trace.nc"]}
+    assert planning.run_jobs(products, inputs) == 4 + 2  # nothing there yet
+    for path in [*(p for files in products.values() for p in files), *(p for files in inputs.values() for p in files)]:
+        path.write_text("")
+    assert planning.run_jobs(products, inputs) == 0
+    products["figures"][1].unlink()  # one figure's PNG: its job, not the tables and trace it reads, which are there
+    assert planning.run_jobs(products, inputs) == 1
+    inputs["trace"][0].unlink()
+    assert planning.run_jobs(products, inputs) == 1 + 1
+    # A point to simulate: every job that reads the dataset, not the resolved config.
+    assert planning.run_jobs(products, inputs, points_missing=True) == 3 + 1
+    # --until aggregate: the dataset only; --until simulate: none but the batches.
+    assert planning.run_jobs(products, inputs, points_missing=True, until=["aggregate"]) == 1
+    assert planning.run_jobs(products, inputs, points_missing=True, until=["simulate"]) == 0
+
+
+def test_the_plan_counts_the_jobs_of_a_fresh_tiny_run_as_snakemakes_table_does(tmp_path, monkeypatch):
+    from stickslip.workflow.products import figure_inputs, run_products
+
+    runs, _ = runs_and_reasons(yaml.safe_load((CONFIG / "test.yaml").read_text()), CONFIG, SCHEMA)
+    config, grid = runs["test"]
+    monkeypatch.chdir(tmp_path)
+    other = planning.run_jobs(run_products("test", config, grid), figure_inputs("test", config, grid), True)
+    # forces, resolved_config, trace, aggregate, fit, limits, compare, figures, wall_law
+    assert other == 9
+    fresh = planning.plan(4, planning.batches(grid.points(), slots=2, batch_seconds=20), other, all_job=True)
+    assert fresh.jobs == 2 + 9 + 1 and "for 12 jobs" in planning.describe(fresh)
+    assert "9 other jobs at 1.7 s, and rule all)" in planning.describe(fresh)
+    assert planning.plan(4, [], 0, all_job=True).jobs == 0  # nothing to do: not even rule all
 
 
 def test_a_call_with_nothing_to_do_says_so():

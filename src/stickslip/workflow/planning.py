@@ -328,6 +328,9 @@ class Plan:
         That batch's name, or "" when nothing is to be simulated.
     other_jobs : int
         Jobs other than the batches this call will run, about (:func:`run_jobs`).
+    all_job : bool
+        Whether rule ``all`` (no command: what the call asks for) is among
+        the jobs, as Snakemake counts it, when anything is to run.
     """
 
     points: int
@@ -337,6 +340,13 @@ class Plan:
     largest_job_hours: float
     largest_job: str
     other_jobs: int = 0
+    all_job: bool = False
+
+    @property
+    def jobs(self) -> int:
+        """The jobs of the call, as Snakemake's job table counts them: batches, the other jobs, rule all."""
+        jobs = self.batches + self.other_jobs
+        return jobs + 1 if jobs and self.all_job else jobs
 
     @property
     def total_cpu_hours(self) -> float:
@@ -345,7 +355,7 @@ class Plan:
         return self.cpu_hours + seconds / 3600
 
 
-def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
+def plan(points: int, batches_: list[Batch], other_jobs: int = 0, all_job: bool = False) -> Plan:
     """The cost of a call of ``points`` points whose points to simulate are cut into ``batches_``.
 
     ``other_jobs`` is the number of the call's other jobs (:func:`run_jobs`
@@ -360,36 +370,44 @@ def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
         largest_job_hours=0.0 if largest is None else (largest.seconds + BATCH_START_SECONDS) / 3600,
         largest_job="" if largest is None else f"batch {largest.name}, {_count(len(largest.points), 'point')}",
         other_jobs=other_jobs,
+        all_job=all_job,
     )
 
 
-def run_jobs(products, together=(), intermediate: int = 0, points_missing: bool = False) -> int:
-    """About how many jobs other than its points' one run needs for its missing products.
+def run_jobs(products: dict, figure_inputs: dict | None = None, points_missing: bool = False, until=()) -> int:
+    """How many jobs other than its points' batches one run needs for its missing products.
 
     Parameters
     ----------
-    products : sequence of path
-        The run's products (what ``rule all`` asks for). One job per product
-        name without its extension: a figure's PDF and PNG are one job.
-    together : sequence of path
-        Product names without their extensions that one job makes together
-        (the paper's figures of a run): one job for all.
-    intermediate : int
-        The run's jobs whose files no product lists (its force tables, its
-        trace, its per-curve fits): counted when any product is missing.
+    products : dict
+        Job -> the product files it makes
+        (:func:`stickslip.workflow.products.run_products`). A job runs when
+        one of its files is missing, or when the run's points change and it
+        reads the dataset.
+    figure_inputs : dict, optional
+        Job -> its files, for the jobs only the figures job reads
+        (:func:`stickslip.workflow.products.figure_inputs`): one runs when the
+        figures do and one of its files is missing.
     points_missing : bool
         Whether any of the run's points is still to simulate: then its
-        dataset changes, and every product is rebuilt.
+        dataset changes, and every job that reads it runs.
+    until : sequence of str
+        The rules of the call's ``--until``: only the dataset's job counts
+        when they are ``simulate`` or ``aggregate`` (the batches are counted
+        apart).
     """
-    together = {Path(stem) for stem in together}
-    stems = {}
-    for product in products:
-        path = Path(product)
-        stem = path.with_name(path.name.split(".")[0])
-        stem = "together" if stem in together else stem
-        stems[stem] = stems.get(stem, False) or points_missing or not path.exists()
-    missing = sum(stems.values())
-    return missing + intermediate if missing else 0
+    from .products import WITHOUT_DATASET
+
+    needed = {
+        job
+        for job, files in products.items()
+        if (points_missing and job not in WITHOUT_DATASET) or not all(Path(file).exists() for file in files)
+    }
+    if "figures" in needed:
+        needed |= {job for job, files in (figure_inputs or {}).items() if not all(Path(f).exists() for f in files)}
+    if until and set(until) <= {"simulate", "aggregate"}:
+        needed &= {"aggregate"} if "aggregate" in until else set()
+    return len(needed)
 
 
 def _count(n: int, noun: str) -> str:
@@ -419,7 +437,7 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
         Run name -> why this call runs it
         (:func:`stickslip.workflow.configuration.runs_and_reasons`).
     """
-    jobs = plan.batches + plan.other_jobs
+    jobs = plan.jobs
     if jobs == 0:
         line = f"stickslip: {plan.points} points, all simulated already, nothing else to do"
     else:
@@ -433,7 +451,8 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
             f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the measured "
             f"rates of stickslip.workflow.planning: simulation {_duration(plan.cpu_hours)}, "
             f"{plan.batches} batch starts at {BATCH_START_SECONDS:g} s, "
-            f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s)"
+            f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s"
+            f"{', and rule all' if jobs > plan.batches + plan.other_jobs else ''})"
         )
         if plan.to_simulate:
             line += f"; the largest batch about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
