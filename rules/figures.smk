@@ -8,7 +8,7 @@
 # of their own, and the limits figures, which only some runs make, are drawn by
 # the limits job.)
 
-#: The report caption of each figure in FIGURES (rules/common.smk).
+#: The report caption of each figure in FIGURES (stickslip.workflow.products).
 FIGURE_CAPTIONS = {
     "fig1_schematic": "fig1.rst",
     "fig2_dynamics": "fig2.rst",
