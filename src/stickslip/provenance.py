@@ -356,7 +356,27 @@ def refresh_config_stamps(stamps: dict, *, dry_run: bool = False, lock_dir=SNAKE
         to_write = [path for path in to_write if path not in held]
     for path in to_write:
         refresh_config_stamp(stamps[path], path)
+    if not dry_run:
+        _redate_future(path for path in stamps if path not in differing and existed[path])
     return [path for path in differing if existed[path]]
+
+
+def _redate_future(paths) -> None:
+    """Date now the files dated in the future (a copy that kept times, a clock ahead).
+
+    A stamp dated ahead is newer than what depends on it at every call, whose
+    job, once run, is older than the stamp: Snakemake then refuses the job's
+    output as a clock skew. Dated now, it reruns what depends on it once.
+    """
+    import time
+
+    now = time.time_ns()
+    for path in paths:
+        try:
+            if os.stat(path).st_mtime_ns > now:
+                os.utime(path, ns=(now, now))
+        except FileNotFoundError:
+            continue
 
 
 def check_config_stamps(stamps: dict) -> None:

@@ -200,6 +200,12 @@ def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothin
     assert (run / DATASET).stat().st_mtime < future and points[1].exists()
     assert jobs_planned(run, CONFIG, DATASET) == {}
 
+    # A stamp dated ahead: what depends on it reruns once, and is not refused as a clock skew.
+    os.utime(run / "results/test/stamps/fit.json", (future, future))
+    ran = snakemake(run, "--quiet", "rules", CONFIG, FITS, "--cores", "1")
+    assert job_counts(ran) == {"fit": 1}
+    assert jobs_planned(run, CONFIG, FITS) == {}
+
 
 def test_damaged_files_every_call_sets_are_rewritten_and_grids_too_large_to_plan_refused(tiny_run_copy):
     run = tiny_run_copy

@@ -439,3 +439,18 @@ def test_the_executor_comes_from_the_command_line_and_the_profiles(tmp_path, mon
     assert executor_of(["--profile", slurm, "--workflow-profile", "mine"], {}, default) == "local"
     assert executor_of(["--profile", slurm, "--workflow-profile", "none"], {}, default) == "slurm"
     assert executes_locally(["--profile", "mine"], {}, default)
+
+
+def test_a_config_stamp_dated_in_the_future_is_dated_now_unless_in_a_dry_run(tmp_path):
+    import time
+
+    from stickslip.provenance import refresh_config_stamps
+
+    stamp = str(tmp_path / "fit.json")
+    assert refresh_config_stamps({stamp: {"bootstrap": 50}}, lock_dir=None) == []
+    future = 4_102_444_800 * 10**9  # 2100
+    os.utime(stamp, ns=(future, future))
+    refresh_config_stamps({stamp: {"bootstrap": 50}}, dry_run=True, lock_dir=None)
+    assert os.stat(stamp).st_mtime_ns == future  # a dry run changes nothing
+    refresh_config_stamps({stamp: {"bootstrap": 50}}, lock_dir=None)
+    assert os.stat(stamp).st_mtime_ns <= time.time_ns()
