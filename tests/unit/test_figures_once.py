@@ -1,7 +1,5 @@
 """A figure is laid out once for its two files, and the figures of a job are drawn in one process."""
 
-import re
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -99,9 +97,11 @@ def paper_figures():
 
 
 def test_the_paper_figures_are_those_the_rule_declares(paper_figures):
-    common = (REPO / "rules/common.smk").read_text()
-    (listed,) = re.findall(r"^FIGURES = \[(.*?)\]", common, flags=re.MULTILINE | re.DOTALL)
-    assert list(paper_figures) == re.findall(r'"([^"]+)"', listed)
+    from stickslip.workflow.products import FIGURES
+
+    # The rule's outputs are FIGURES' (rules/figures.smk), and so is what rule all asks for.
+    assert "for name in FIGURES" in (REPO / "rules/figures.smk").read_text()
+    assert list(paper_figures) == FIGURES
 
 
 def test_figures_drawn_in_one_process_are_those_drawn_one_by_one(tmp_path, paper_figures):
