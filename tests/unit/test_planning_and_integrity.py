@@ -308,6 +308,8 @@ def test_verify_lists_each_runs_missing_points(tmp_path, capsys):
         integrity.checksum_path(point).write_text("x")
     integrity.checksum_path(points[2]).unlink()  # a write that never finished: missing too
 
+    (results / "notes").mkdir()
+    (results / "notes/config.yaml").write_text("grid: [not, a, run]\n")  # passed over
     assert integrity.missing_points(results) == [("test", points[0]), ("test", points[2])]
     capsys.readouterr()
     assert main(["verify", str(results)]) == 1

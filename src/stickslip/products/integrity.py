@@ -422,7 +422,8 @@ def missing_points(results) -> list[tuple[str, Path]]:
     """Each run's points whose file or checksum file is missing: (run name, point file), in grid order.
 
     A run is a folder ``<results>/<run>`` with its resolved configuration
-    (``config.yaml``, written by every run); its grid names its points.
+    (``config.yaml``, written by every run); its grid names its points. A
+    ``config.yaml`` that is not a run's resolved configuration is passed over.
     """
     import yaml
 
@@ -431,12 +432,13 @@ def missing_points(results) -> list[tuple[str, Path]]:
 
     found = []
     for resolved in sorted(Path(results).glob("*/config.yaml")):
-        config = yaml.safe_load(resolved.read_text())
-        if not isinstance(config, dict) or not isinstance(config.get("grid"), dict):
-            continue
-        specs = config["grid"].get("distribution") or {}
-        stored = [table_path(spec, results) for spec in specs.values() if isinstance(spec, dict)]
-        grid = RunGrid(config, key=str(resolved), tables=read_tables(path for path in stored if path is not None))
+        try:
+            config = yaml.safe_load(resolved.read_text())
+            specs = config["grid"]["distribution"]
+            stored = [table_path(spec, results) for spec in specs.values() if isinstance(spec, dict)]
+            grid = RunGrid(config, key=str(resolved), tables=read_tables(path for path in stored if path is not None))
+        except (OSError, yaml.YAMLError, KeyError, TypeError, AttributeError, ValueError):
+            continue  # not a run's resolved configuration (or its tables are gone): no points to list
         for point in grid.points():
             path = Path(results, point.path)
             if not (path.exists() and checksum_path(path).exists()):
