@@ -75,16 +75,32 @@ CODE = {script: code_digest(SCRIPTS / f"{script}.py") for script in RULE_SCRIPTS
 # A dry run changes nothing: Snakemake knows it is one only after reading
 # this file, so the command line tells.
 DRY_RUN = dry_run(sys.argv[1:])
+
+
+def kept(path):
+    """Whether an input this file writes before the jobs (a stamp, a table, a request) is an input of this call.
+
+    A dry run writes none, and leaves out one that is not there yet: what
+    depends on it is then missing too (or was made before it existed), and
+    runs anyway.
+    """
+    return not DRY_RUN or Path(path).exists()
+
+
+def written(path):
+    """``path`` as an input if :func:`kept`, else none."""
+    return path if kept(path) else []
+
+
 # Compact specs: an empirical density's table is stored apart, once, under
 # its sha256 (stickslip.forces.tables); the params, the stamps and the products
-# carry the sha256. Written even in a dry run, as a missing stamp is: the
-# name is the content, so writing it changes no product's verdict.
+# carry the sha256. The name is the content: its time tells nothing.
 SPEC_OF_ID = {
     grid.distribution_ids[label]: distribution.compact_spec
     for _, grid in RUNS.values()
     for label, distribution in grid.distributions.items()
 }
-if workflow.is_main_process:
+if workflow.is_main_process and not DRY_RUN:
     for _, _grid in RUNS.values():
         for _distribution in _grid.distributions.values():
             store_table(_distribution, "results")
@@ -92,7 +108,7 @@ if workflow.is_main_process:
 
 def table_inputs(*specs):
     """The table files the compact specs name; ancient, as their names are their content and their times tell nothing."""
-    return [ancient(path) for path in map(table_path, specs) if path is not None]
+    return [ancient(path) for path in map(table_path, specs) if path is not None and kept(path)]
 
 
 def run_config(wildcards):
@@ -197,7 +213,9 @@ def point_inputs(wildcards):
     inputs = [points_record(wildcards.run)] if wildcards.run in RECORDED_RUNS else []
     for path in RUN_POINT_FILES[wildcards.run]:
         if path in BATCH_OF:
-            inputs += [f"results/batches/{BATCH_OF[path]}.request.json", f"results/batches/{BATCH_OF[path]}.json"]
+            request_file = f"results/batches/{BATCH_OF[path]}.request.json"
+            inputs += [request_file] if kept(request_file) else []
+            inputs += [f"results/batches/{BATCH_OF[path]}.json"]
     return list(dict.fromkeys(inputs))
 
 
@@ -233,9 +251,19 @@ check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
 # same batch no longer holds. The request names this call (CALL): one an earlier
 # call wrote for the same points held other bytes, and Snakemake passes over an
 # input that is newer but holds the bytes it held when the dataset was last made.
+# A dry run writes the requests only where a dataset that waits for them is
+# there (they make it rerun); it removes no record.
 if workflow.is_main_process:
+    _waiting = {}  # batch -> the runs whose datasets wait for it
+    for _name in RUNS:
+        for _path in RUN_POINT_FILES[_name]:
+            if _path in BATCH_OF:
+                _waiting.setdefault(BATCH_OF[_path], set()).add(_name)
     for _name, _batch in BATCHES.items():
-        Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
+        if DRY_RUN and not any(Path(f"results/{run}/dataset.nc").exists() for run in _waiting[_name]):
+            continue
+        if not DRY_RUN:
+            Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
         write_text(json.dumps(request(_batch, CALL)) + "\n", Path(f"results/batches/{_name}.request.json"))
 
 
@@ -311,16 +339,26 @@ CONFIG_PARTS = {
 }
 
 
+def code_stamp_path(script, run):
+    """The stamp of the code of ``script`` (RULE_SCRIPTS) in a run."""
+    return f"results/{run}/stamps/code/{script}.json"
+
+
+def config_stamp_path(part, w):
+    """The stamp of the run's configuration of ``part``."""
+    if part == "forces":  # one per force table
+        return f"results/{w.run}/stamps/forces/{w.label}.json"
+    return f"results/{w.run}/stamps/{part}.json"
+
+
 def code_stamp(script):
-    """Input function: the stamp of the code of ``script`` (RULE_SCRIPTS) in the run (refreshed below)."""
-    return lambda w: f"results/{w.run}/stamps/code/{script}.json"
+    """Input function: the stamp of the code of ``script`` in the run (refreshed below)."""
+    return lambda w: written(code_stamp_path(script, w.run))
 
 
 def config_stamp(part):
     """Input function: the stamp of the run's configuration of ``part`` (refreshed below)."""
-    if part == "forces":  # one per force table
-        return lambda w: f"results/{w.run}/stamps/forces/{w.label}.json"
-    return lambda w: f"results/{w.run}/stamps/{part}.json"
+    return lambda w: written(config_stamp_path(part, w))
 
 
 # Only where Snakemake plans (a cluster job reads this file again, and must not
@@ -339,9 +377,9 @@ if workflow.is_main_process:
             else:
                 _targets = [SimpleNamespace(run=_name)]
             for _w in _targets:
-                CONFIG_STAMPS[config_stamp(_part)(_w)] = _content(_w)
+                CONFIG_STAMPS[config_stamp_path(_part, _w)] = _content(_w)
         for _script in (script for script in RULE_SCRIPTS if script != "simulate"):  # points record their code
-            _stamp = code_stamp(_script)(SimpleNamespace(run=_name))
+            _stamp = code_stamp_path(_script, _name)
             CONFIG_STAMPS[_stamp] = {"script": f"scripts/{_script}.py", "code": CODE[_script]}
     for _stamp in refresh_config_stamps(CONFIG_STAMPS, dry_run=DRY_RUN, lock_dir=lock_dir_of(sys.argv[1:])):
         if DRY_RUN:

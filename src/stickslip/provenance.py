@@ -320,9 +320,9 @@ def refresh_config_stamps(stamps: dict, *, dry_run: bool = False, lock_dir=SNAKE
     stamps : dict
         Stamp path -> the configuration it records.
     dry_run : bool
-        A dry run changes nothing: it writes only the missing stamps (they
-        are inputs, and change no product's verdict), and none that a
-        running call holds.
+        A dry run changes nothing: it writes no stamp (the Snakefile leaves
+        a missing one out of the inputs of a dry run: the product it stamps
+        is missing too, or was made before stamps were), and is not refused.
     lock_dir : path or None
         Snakemake's lock folder (:data:`SNAKEMAKE_LOCKS`); None: no check
         (``--nolock``, ``--unlock``; :func:`lock_dir_of`).
@@ -340,7 +340,7 @@ def refresh_config_stamps(stamps: dict, *, dry_run: bool = False, lock_dir=SNAKE
     """
     existed = {path: Path(path).exists() for path in stamps}
     differing = [path for path, content in stamps.items() if refresh_config_stamp(content, path, write=False)]
-    to_write = [path for path in differing if not (dry_run and existed[path])]
+    to_write = [] if dry_run else differing
     if lock_dir is not None and to_write:
         locked = locked_paths(lock_dir)
         held = [path for path in to_write if os.path.abspath(path) in locked]

@@ -30,7 +30,10 @@ def test_a_configfile_null_removes_a_curve_and_the_plan_says_which_curves_run(tm
 def test_a_call_refused_by_the_lock_leaves_the_stamps_alone(tmp_path):
     workdir = copy_workflow(tmp_path / "wf")
     config = ("--configfile", "config/test.yaml")
-    snakemake(workdir, "-n", *config)  # writes the missing stamps, nothing else
+    # A dry run writes nothing; a real run writes the stamps first (here its one job: the resolved config).
+    snakemake(workdir, "-n", *config)
+    assert not (workdir / "results").exists()
+    snakemake(workdir, "results/test/config.yaml", "--cores", "1", *config)
     stamp = workdir / "results/test/stamps/fit.json"
     before, stat = stamp.read_text(), stamp.stat()
     test = yaml.safe_load((workdir / "config/test.yaml").read_text())

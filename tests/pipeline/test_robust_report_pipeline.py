@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from runs import ATTACK, TINY_REPORT, built_once, copy_run, copy_workflow, jobs_planned, snakemake
+from runs import ATTACK, TINY_REPORT, built_once, copy_run, copy_workflow, jobs_planned, jobs_run, snakemake
 
 from stickslip.forces.distributions import example_samples
 
@@ -111,4 +111,6 @@ def test_a_lost_table_file_is_written_again_and_reruns_nothing(empirical_run, tm
     table.unlink()
     targets = [f"results/records/{name}" for name in ("dataset.nc", "forces/data.nc", "trace.nc")]
     assert jobs_planned(run, "--config", "scan=records", "--cores", "1", *targets) == {}
+    assert not table.exists()  # a dry run writes nothing
+    assert jobs_run(run, *targets, "--config", "scan=records") == {}
     assert table.is_file()

@@ -270,3 +270,5 @@ def test_the_plan_line_counts_the_jobs_snakemakes_table_lists(tmp_path):
         console = out.stdout + out.stderr
         (jobs,) = re.findall(r"^stickslip: .* for (\d+) jobs", console, re.MULTILINE)
         assert int(jobs) == job_table(console)["total"], (until, console[-3000:])
+    # A dry run on a fresh checkout writes nothing (no stamp, no table, no batch request).
+    assert not (workdir / "results").exists()
