@@ -4,28 +4,40 @@
 import json
 import os
 import sys
-import threading
 from types import SimpleNamespace
 
 from snakemake.logging import logger as snakemake_logger
 
 from stickslip.workflow.configuration import call_config, runs_and_reasons
 from stickslip.workflow.console import finished_run
+from stickslip.workflow.products import FIGURES, figure_inputs
+from stickslip.workflow.products import run_products as products_of_run
 from stickslip.workflow.console import install as install_console
 from stickslip.workflow.free_text import digest_free_text
-from stickslip.products.integrity import to_simulate, write_points_record
+from stickslip.products.integrity import point_states, redate_future, write_points_record
 from stickslip.storage import write_text
 from stickslip.workflow.planning import (
     batch_seconds,
     batches,
+    call_id,
     check_budget,
+    check_grid_sizes,
     describe,
     max_cpu_hours,
     plan,
+    request,
     run_jobs,
     time_limit_minutes,
 )
-from stickslip.provenance import check_config_stamps, code_digest, dry_run, lock_dir_of, refresh_config_stamps
+from stickslip.provenance import (
+    check_config_stamps,
+    code_digest,
+    dry_run,
+    executes_locally,
+    lock_dir_of,
+    option_values,
+    refresh_config_stamps,
+)
 from stickslip.forces.tables import store_table, table_path
 
 # A --configfile merges as a scan does: a null removes the key.
@@ -36,43 +48,69 @@ RUNS, RUN_REASONS = runs_and_reasons(
     Path(workflow.basedir) / "config/schema.yaml",
     workflow.config_settings.configfiles,
 )
-# Each script-running rule gets code=code_digest(its script) among its params,
-# so that an edit of any package module the script loads, directly or not,
-# reruns it.
+# Each script-running rule gets code=CODE[its script] among its params, so that
+# an edit of any package module the script loads, directly or not, reruns it;
+# and, but simulate (its points record their code), the stamp of its code in
+# each run (code_stamp), so that the products know what code made them even
+# without Snakemake's records (.snakemake/). A new rule's script goes here.
 SCRIPTS = Path(workflow.basedir) / "scripts"
+RULE_SCRIPTS = (
+    "forces",
+    "simulate",
+    "aggregate",
+    "trace",
+    "fit",
+    "compare",
+    "resolved_config",
+    "figures",
+    "summary",
+    "figure_constants",
+    "figure_coulomb_limit",
+    "limits",
+    "reconcile",
+    "figure_reconcile",
+    "wall_law",
+    "phases",
+    "flows",
+)
+CODE = {script: code_digest(SCRIPTS / f"{script}.py") for script in RULE_SCRIPTS}
 # A dry run changes nothing: Snakemake knows it is one only after reading
 # this file, so the command line tells.
 DRY_RUN = dry_run(sys.argv[1:])
+
+
+def kept(path):
+    """Whether an input this file writes before the jobs (a stamp, a table, a request) is an input of this call.
+
+    A dry run writes none, and leaves out one that is not there yet: what
+    depends on it is then missing too (or was made before it existed), and
+    runs anyway.
+    """
+    return not DRY_RUN or Path(path).exists()
+
+
+def written(path):
+    """``path`` as an input if :func:`kept`, else none."""
+    return path if kept(path) else []
+
+
 # Compact specs: an empirical density's table is stored apart, once, under
 # its sha256 (stickslip.forces.tables); the params, the stamps and the products
-# carry the sha256. Written even in a dry run, as a missing stamp is: the
-# name is the content, so writing it changes no product's verdict.
+# carry the sha256. The name is the content: its time tells nothing.
 SPEC_OF_ID = {
     grid.distribution_ids[label]: distribution.compact_spec
     for _, grid in RUNS.values()
     for label, distribution in grid.distributions.items()
 }
-if workflow.is_main_process:
+if workflow.is_main_process and not DRY_RUN:
     for _, _grid in RUNS.values():
         for _distribution in _grid.distributions.values():
             store_table(_distribution, "results")
-FIGURES = [
-    "fig1_schematic",
-    "fig2_dynamics",
-    "fig3_velocity_temperature",
-    "fig3_residuals",
-    "fig4_boundary_conditions",
-    "fig4_residuals",
-    "forces",
-    "wall_friction_mu_of_I",
-    "phase_durations",
-    "sliding_velocity",
-]
 
 
 def table_inputs(*specs):
     """The table files the compact specs name; ancient, as their names are their content and their times tell nothing."""
-    return [ancient(path) for path in map(table_path, specs) if path is not None]
+    return [ancient(path) for path in map(table_path, specs) if path is not None and kept(path)]
 
 
 def run_config(wildcards):
@@ -83,49 +121,13 @@ def run_grid(wildcards):
     return RUNS[wildcards.run][1]
 
 
-def is_reconciliation(name):
-    """Whether a run is a reconciliation (reconcile.enabled): it makes its own products only, not the paper's."""
-    return RUNS[name][0]["reconcile"]["enabled"]
-
-
 def run_products(name):
-    """Every product of one run: what `rule all` asks for.
-
-    A reconciliation run's products are its dataset and its reconciliation:
-    its readings' constants, figures and wall laws would repeat, reading by
-    reading, what reconcile.md ranks (the run of the best reading gives them).
-    """
-    config_, grid = RUNS[name]
-    products = [f"results/{name}/{product}" for product in ("dataset.nc", "config.yaml")]
-    if is_reconciliation(name):
-        products += [f"results/{name}/reconcile.{ext}" for ext in ("md", "json", "csv", "nc")]
-        products += expand(f"results/{name}/figures/reconcile_constants.{{ext}}", ext=["pdf", "png"])
-        return products
-    products += [f"results/{name}/{product}" for product in ("fits.json", "comparison.md")]
-    products += [f"results/{name}/wall_law.{ext}" for ext in ("nc", "csv")]
-    products += expand(f"results/{name}/figures/{{figure}}.{{ext}}", figure=FIGURES, ext=["pdf", "png"])
-    if grid.curve_dims or config_["summary"]["coulomb_limit"]:
-        products += [f"results/{name}/summary.{ext}" for ext in ("md", "json")]
-        # Against the variance too when only the distribution changes (several axes would mix up the series).
-        axes = grid.curve_dims + (["distribution_variance"] if grid.curve_dims == ["distribution"] else [])
-        products += expand(f"results/{name}/figures/constants_{{axis}}.{{ext}}", axis=axes, ext=["pdf", "png"])
-        if config_["summary"]["coulomb_limit"]:
-            products += expand(f"results/{name}/figures/coulomb_limit.{{ext}}", ext=["pdf", "png"])
-    if config_["limits"]["enabled"]:
-        products += [f"results/{name}/limits.{ext}" for ext in ("md", "json", "nc")]
-        products += expand(
-            f"results/{name}/figures/{{figure}}.{{ext}}", figure=["local_exponents", "limits_law"], ext=["pdf", "png"]
-        )
-    if config_["flows"]["enabled"]:
-        from stickslip.flows.product import flow_products
-
-        products += flow_products(name)
-    return products
+    """Every product of one run (stickslip.workflow.products.run_products): what `rule all` asks for."""
+    return [path for files in RUN_PRODUCTS[name].values() for path in files]
 
 
-def intermediate_jobs(name):
-    """The jobs of a run whose files no product lists: the figures' force tables, trace and phases."""
-    return 0 if is_reconciliation(name) else len(RUNS[name][1].distributions) + 2
+# Each run's products, by the job that makes them.
+RUN_PRODUCTS = {name: products_of_run(name, config_, grid) for name, (config_, grid) in RUNS.items()}
 
 
 # Points are the unit of identity and caching (one file each, shared by the
@@ -135,23 +137,24 @@ def intermediate_jobs(name):
 # their checksum files tell, stickslip.products.integrity.to_simulate; a truncated one
 # is refused here, before any job) are cut into batches; each batch's request
 # (its points) is written for a cluster job, which reads this file again.
-SIMULATION_CODE = code_digest(SCRIPTS / "simulate.py")
+SIMULATION_CODE = CODE["simulate"]
 
 
-def executes_locally():
-    """Whether this call runs its jobs where Snakemake runs, rather than through a cluster executor."""
-    # Snakemake parses the Snakefile before it sets up the executor, and until
-    # then workflow.local_exec says True whatever the executor. The command
-    # line that is parsing it has chosen the executor already (--executor, or
-    # the profile's executor:), in snakemake.cli.args_to_api.
-    frame = sys._getframe()
-    while frame is not None:
-        if frame.f_code.co_name == "args_to_api" and "executor_plugin" in frame.f_locals:
-            return frame.f_locals["executor_plugin"].common_settings.local_exec
-        frame = frame.f_back
-    return workflow.local_exec
-
-
+if workflow.is_main_process:
+    try:
+        _cores = workflow.cores
+    except Exception:  # a dry run without --cores
+        _cores = os.cpu_count() or 1
+    _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
+    # Snakemake parses this file before it sets up its executor: the command line and profiles tell.
+    _local = executes_locally(sys.argv[1:], workflow_profile=str(Path(workflow.basedir) / "profiles/default"))
+    _batching = dict(
+        slots=max(1, _cores // _threads) if _local else workflow.nodes,
+        batch_seconds=batch_seconds(CALL_CONFIG, _local, "call config"),
+        strict=not _local,
+    )
+    # Before the points are listed: a grid of 10^6 points takes a minute and a gigabyte to list.
+    check_grid_sizes({name: grid for name, (_, grid) in RUNS.items()}, **_batching, source="call config")
 # Each run's points and their files, in grid order: built once, as planning a
 # scan of 10^4 points asks for them several times.
 RUN_POINTS = {name: grid.points() for name, (_, grid) in RUNS.items()}
@@ -159,34 +162,24 @@ RUN_POINT_FILES = {name: [f"results/{point.path}" for point in points] for name,
 POINT_PATHS = {path: point for name in RUNS for path, point in zip(RUN_POINT_FILES[name], RUN_POINTS[name])}
 BATCHES = {}
 BATCH_OF = {}
+# This call's own name, in each batch request it writes (stickslip.workflow.planning.request).
+CALL = call_id()
 if workflow.is_main_process:
-    try:
-        _cores = workflow.cores
-    except Exception:  # a dry run without --cores
-        _cores = os.cpu_count() or 1
-    _threads = max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
-    _needed = {str(path) for path in to_simulate(POINT_PATHS, SIMULATION_CODE)}
-    _local = executes_locally()
+    _needed, FINISHED = point_states(POINT_PATHS, SIMULATION_CODE)
+    _needed = {str(path) for path in _needed}
     # Each run's points in batches of their own (a point two runs share, in
     # the first's), so that a run's dataset and products can be made while
     # another run's points are still simulated.
     for _name in RUNS:
         _points = [point for point, path in zip(RUN_POINTS[_name], RUN_POINT_FILES[_name]) if path in _needed]
         _needed -= set(RUN_POINT_FILES[_name])
-        for _batch in batches(
-            _points,
-            slots=max(1, _cores // _threads) if _local else workflow.nodes,
-            batch_seconds=batch_seconds(CALL_CONFIG, _local, "call config"),
-            strict=not _local,
-            code=SIMULATION_CODE,
-            prefix=f"{_name}-",
-        ):
+        for _batch in batches(_points, **_batching, code=SIMULATION_CODE, prefix=f"{_name}-"):
             BATCHES[_batch.name] = _batch
     BATCH_OF = {f"results/{point.path}": name for name, batch in BATCHES.items() for point in batch.points}
 
 
 def points_record(name):
-    """The list of a run's points that no batch of this call simulates, dated as the newest of them."""
+    """The list of a run's points that no batch of this call simulates, and their checksums."""
     return f"results/{name}/points.txt"
 
 
@@ -194,16 +187,20 @@ def points_record(name):
 RECORDED_RUNS = set()
 if workflow.is_main_process:
     for _name in RUNS:
-        _done = [path for path in RUN_POINT_FILES[_name] if path not in BATCH_OF]
-        if write_points_record(_done, points_record(_name)):
+        _done = {path: FINISHED[path] for path in RUN_POINT_FILES[_name] if path not in BATCH_OF}
+        _pending = len(_done) < len(RUN_POINT_FILES[_name])
+        if write_points_record(_done, points_record(_name), f"results/{_name}/dataset.nc", pending=_pending):
             RECORDED_RUNS.add(_name)
+        if _pending and not DRY_RUN:
+            # Its dataset is made again: dated ahead, it would look newer than this call's batch requests.
+            redate_future(f"results/{_name}/dataset.nc")
 
 
 def batch_request(wildcards):
     """A batch's points (paths) and estimated seconds: planned here, or read from its request (a cluster job)."""
     if wildcards.batch in BATCHES:
         batch = BATCHES[wildcards.batch]
-        return {"points": [f"results/{point.path}" for point in batch.points], "seconds": batch.seconds}
+        return request(batch, CALL)
     return json.loads(Path(f"results/batches/{wildcards.batch}.request.json").read_text())
 
 
@@ -218,23 +215,28 @@ def point_inputs(wildcards):
     inputs = [points_record(wildcards.run)] if wildcards.run in RECORDED_RUNS else []
     for path in RUN_POINT_FILES[wildcards.run]:
         if path in BATCH_OF:
-            inputs += [f"results/batches/{BATCH_OF[path]}.request.json", f"results/batches/{BATCH_OF[path]}.json"]
+            request_file = f"results/batches/{BATCH_OF[path]}.request.json"
+            inputs += [request_file] if kept(request_file) else []
+            inputs += [f"results/batches/{BATCH_OF[path]}.json"]
     return list(dict.fromkeys(inputs))
 
 
 # The cost of this call, printed before any job; past max_cpu_hours it is refused.
+# Jobs are counted as Snakemake's table counts them: rule all among them, unless --until.
+_until = option_values(sys.argv[1:], "--until")
 PLAN = plan(
     len(POINT_PATHS),
     list(BATCHES.values()),
     sum(
         run_jobs(
-            run_products(name),
-            [f"results/{name}/figures/{figure}" for figure in FIGURES],
-            intermediate_jobs(name),
+            RUN_PRODUCTS[name],
+            figure_inputs(name, *RUNS[name]),
             any(path in BATCH_OF for path in RUN_POINT_FILES[name]),
+            until=_until,
         )
         for name in RUNS
     ),
+    all_job=not _until,
 )
 if workflow.is_main_process:
     print(
@@ -248,12 +250,23 @@ check_budget(PLAN, max_cpu_hours(CALL_CONFIG, "call config"), "call config")
 # (a point of theirs is missing or stale): Snakemake runs a job whose output
 # is missing only for a job that needs to run, so a run's dataset waits for
 # the request as well as the record. A record an earlier call left for the
-# same batch no longer holds.
+# same batch no longer holds. The request names this call (CALL): one an earlier
+# call wrote for the same points held other bytes, and Snakemake passes over an
+# input that is newer but holds the bytes it held when the dataset was last made.
+# A dry run writes the requests only where a dataset that waits for them is
+# there (they make it rerun); it removes no record.
 if workflow.is_main_process:
+    _waiting = {}  # batch -> the runs whose datasets wait for it
+    for _name in RUNS:
+        for _path in RUN_POINT_FILES[_name]:
+            if _path in BATCH_OF:
+                _waiting.setdefault(BATCH_OF[_path], set()).add(_name)
     for _name, _batch in BATCHES.items():
-        Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
-        _request = {"points": [f"results/{point.path}" for point in _batch.points], "seconds": _batch.seconds}
-        write_text(json.dumps(_request) + "\n", Path(f"results/batches/{_name}.request.json"))
+        if DRY_RUN and not any(Path(f"results/{run}/dataset.nc").exists() for run in _waiting[_name]):
+            continue
+        if not DRY_RUN:
+            Path(f"results/batches/{_name}.json").unlink(missing_ok=True)
+        write_text(json.dumps(request(_batch, CALL)) + "\n", Path(f"results/batches/{_name}.request.json"))
 
 
 def simulate_minutes(wildcards):
@@ -297,6 +310,7 @@ def comparison_inputs(wildcards):
         "dataset": f"results/{wildcards.run}/dataset.nc",
         "fits": f"results/{wildcards.run}/fits.nc",
         "stamp": config_stamp("compare")(wildcards),
+        "code": code_stamp("compare")(wildcards),
     } | reconciliation_input(wildcards)
 
 
@@ -328,11 +342,26 @@ CONFIG_PARTS = {
 }
 
 
+def code_stamp_path(script, run):
+    """The stamp of the code of ``script`` (RULE_SCRIPTS) in a run."""
+    return f"results/{run}/stamps/code/{script}.json"
+
+
+def config_stamp_path(part, w):
+    """The stamp of the run's configuration of ``part``."""
+    if part == "forces":  # one per force table
+        return f"results/{w.run}/stamps/forces/{w.label}.json"
+    return f"results/{w.run}/stamps/{part}.json"
+
+
+def code_stamp(script):
+    """Input function: the stamp of the code of ``script`` in the run (refreshed below)."""
+    return lambda w: written(code_stamp_path(script, w.run))
+
+
 def config_stamp(part):
     """Input function: the stamp of the run's configuration of ``part`` (refreshed below)."""
-    if part == "forces":  # one per force table
-        return lambda w: f"results/{w.run}/stamps/forces/{w.label}.json"
-    return lambda w: f"results/{w.run}/stamps/{part}.json"
+    return lambda w: written(config_stamp_path(part, w))
 
 
 # Only where Snakemake plans (a cluster job reads this file again, and must not
@@ -351,7 +380,10 @@ if workflow.is_main_process:
             else:
                 _targets = [SimpleNamespace(run=_name)]
             for _w in _targets:
-                CONFIG_STAMPS[config_stamp(_part)(_w)] = _content(_w)
+                CONFIG_STAMPS[config_stamp_path(_part, _w)] = _content(_w)
+        for _script in (script for script in RULE_SCRIPTS if script != "simulate"):  # points record their code
+            _stamp = code_stamp_path(_script, _name)
+            CONFIG_STAMPS[_stamp] = {"script": f"scripts/{_script}.py", "code": CODE[_script]}
     for _stamp in refresh_config_stamps(CONFIG_STAMPS, dry_run=DRY_RUN, lock_dir=lock_dir_of(sys.argv[1:])):
         if DRY_RUN:
             print(f"stickslip: {_stamp} would change: a real run reruns what depends on it", file=sys.stderr)
@@ -369,9 +401,3 @@ onsuccess:
             _line = finished_run(_name, run_products(_name))
             if _line is not None:
                 print(_line, file=sys.stderr)
-    # Snakemake looks at its queue again on a timer thread (its job rate limit,
-    # --max-jobs-per-timespan, one second by default); with nothing left to run,
-    # the last timer would only hold the finished call for up to that second.
-    for _thread in threading.enumerate():
-        if isinstance(_thread, threading.Timer):
-            _thread.cancel()

@@ -8,6 +8,7 @@ rule flows:
     input:
         law="results/{run}/wall_law.nc",
         stamp=config_stamp("flows"),
+        code=code_stamp("flows"),
     output:
         **{
             f"{name}_{ext}": report(
@@ -31,6 +32,6 @@ rule flows:
         runtime=5,
     params:
         settings=lambda w: run_config(w)["flows"],
-        code=code_digest(SCRIPTS / "flows.py"),
+        code=CODE["flows"],
     script:
         "../scripts/flows.py"

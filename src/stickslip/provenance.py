@@ -267,7 +267,8 @@ def refresh_config_stamp(content, path, *, write: bool = True) -> bool:
     text = json.dumps(content, indent=2, sort_keys=True) + "\n"
     path = Path(path)
     try:
-        if path.read_text() == text:
+        # Bytes, not text: a damaged stamp (not UTF-8) differs, and is rewritten.
+        if path.read_bytes() == text.encode():
             return False
     except OSError:
         pass
@@ -319,9 +320,9 @@ def refresh_config_stamps(stamps: dict, *, dry_run: bool = False, lock_dir=SNAKE
     stamps : dict
         Stamp path -> the configuration it records.
     dry_run : bool
-        A dry run changes nothing: it writes only the missing stamps (they
-        are inputs, and change no product's verdict), and none that a
-        running call holds.
+        A dry run changes nothing: it writes no stamp (the Snakefile leaves
+        a missing one out of the inputs of a dry run: the product it stamps
+        is missing too, or was made before stamps were), and is not refused.
     lock_dir : path or None
         Snakemake's lock folder (:data:`SNAKEMAKE_LOCKS`); None: no check
         (``--nolock``, ``--unlock``; :func:`lock_dir_of`).
@@ -339,7 +340,7 @@ def refresh_config_stamps(stamps: dict, *, dry_run: bool = False, lock_dir=SNAKE
     """
     existed = {path: Path(path).exists() for path in stamps}
     differing = [path for path, content in stamps.items() if refresh_config_stamp(content, path, write=False)]
-    to_write = [path for path in differing if not (dry_run and existed[path])]
+    to_write = [] if dry_run else differing
     if lock_dir is not None and to_write:
         locked = locked_paths(lock_dir)
         held = [path for path in to_write if os.path.abspath(path) in locked]
@@ -355,7 +356,27 @@ def refresh_config_stamps(stamps: dict, *, dry_run: bool = False, lock_dir=SNAKE
         to_write = [path for path in to_write if path not in held]
     for path in to_write:
         refresh_config_stamp(stamps[path], path)
+    if not dry_run:
+        _redate_future(path for path in stamps if path not in differing and existed[path])
     return [path for path in differing if existed[path]]
+
+
+def _redate_future(paths) -> None:
+    """Date now the files dated in the future (a copy that kept times, a clock ahead).
+
+    A stamp dated ahead is newer than what depends on it at every call, whose
+    job, once run, is older than the stamp: Snakemake then refuses the job's
+    output as a clock skew. Dated now, it reruns what depends on it once.
+    """
+    import time
+
+    now = time.time_ns()
+    for path in paths:
+        try:
+            if os.stat(path).st_mtime_ns > now:
+                os.utime(path, ns=(now, now))
+        except FileNotFoundError:
+            continue
 
 
 def check_config_stamps(stamps: dict) -> None:
@@ -404,3 +425,76 @@ def dry_run(argv) -> bool:
         if arg.startswith("-") and not arg.startswith("--") and arg[1:].isalpha() and "n" in arg[1:]:
             return True
     return False
+
+
+#: Executors that run jobs where Snakemake runs (Snakemake's own, without a plugin).
+LOCAL_EXECUTORS = (None, "local", "dryrun", "touch")
+
+
+def option_values(argv, *names) -> list[str]:
+    """The values of a command-line option (``--name V``, ``--name=V``; several after one ``--name``), in order."""
+    values, taking = [], False
+    for arg in argv:
+        if arg in names:
+            taking = True
+            continue
+        option = next((name for name in names if name.startswith("--") and arg.startswith(f"{name}=")), None)
+        if option is not None:
+            values.append(arg[len(option) + 1 :])
+            taking = False
+        elif taking and not arg.startswith("-"):
+            values.append(arg)
+        else:
+            taking = False
+    return values
+
+
+def _profile_executor(profile) -> str | None:
+    """The ``executor`` a Snakemake profile (name or folder, found as Snakemake finds it) sets, or None."""
+    import yaml
+    from snakemake.cli import get_profile_dir
+
+    found = get_profile_dir(str(profile))
+    if found is None:
+        return None
+    settings = yaml.safe_load(Path(found[1]).read_text()) or {}
+    return settings.get("executor") if isinstance(settings, dict) else None
+
+
+def executor_of(argv, environ=None, workflow_profile="profiles/default") -> str | None:
+    """The executor a Snakemake call runs its jobs with, from its command line and profiles; None: the local one.
+
+    Snakemake reads the Snakefile before it sets up its executor, so the
+    Snakefile cannot ask it; the call's command line (``--executor``/``-e``)
+    and its profiles (``--profile``, ``$SNAKEMAKE_PROFILE``, then
+    ``--workflow-profile`` or ``profiles/default``, each a later one
+    overriding, as Snakemake applies them) tell which it chose.
+
+    Parameters
+    ----------
+    argv : sequence of str
+        Snakemake's command line, without the program.
+    environ : mapping, optional
+        The environment (``os.environ``).
+    workflow_profile : str
+        The workflow profile Snakemake uses when the command line names none.
+    """
+    environ = os.environ if environ is None else environ
+    given = option_values(argv, "--executor", "-e")
+    if given:
+        return given[-1]
+    profiles = option_values(argv, "--profile") or (
+        [environ["SNAKEMAKE_PROFILE"]] if environ.get("SNAKEMAKE_PROFILE") else []
+    )
+    named = option_values(argv, "--workflow-profile")
+    profiles += named[-1:] if named else [workflow_profile]
+    executor = None
+    for profile in profiles:
+        if profile != "none":
+            executor = _profile_executor(profile) or executor
+    return executor
+
+
+def executes_locally(argv, environ=None, workflow_profile="profiles/default") -> bool:
+    """Whether a Snakemake call runs its jobs where it runs (:func:`executor_of`), rather than on a cluster."""
+    return executor_of(argv, environ, workflow_profile) in LOCAL_EXECUTORS

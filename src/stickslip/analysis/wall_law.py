@@ -113,7 +113,7 @@ if TYPE_CHECKING:
 
     from numpy.typing import ArrayLike
 
-__all__ = ["REGIONS", "REGION_CODES", "WallLaw"]
+__all__ = ["REGIONS", "REGION_CODES", "WallLaw", "curves_in"]
 
 
 #: What the law does at a T', by code (the ``region`` flag of the product, a word in the CSV).
@@ -435,6 +435,39 @@ def _rheology(fit_settings: str) -> dict:
     return {key: default if fit.get(key) is None else float(fit[key]) for key, default in defaults.items()}
 
 
+def _sound_file(path) -> Path:
+    """``path`` as a Path, once it is known to be an undamaged wall_law.nc; else the error naming it."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"wall law file {str(path)!r} does not exist")
+    if path.suffix != ".nc":
+        raise ValueError(
+            f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
+            "(wall_law.csv is the plain table for other solvers)"
+        )
+    # A damaged file must never reach the NetCDF library of this process:
+    # on some damage it fails, and then fails on every file opened after
+    # it, good ones too, or crashes the process.
+    problem = _damage_before_opening(path)
+    if problem is not None:
+        raise ValueError(problem)
+    return path
+
+
+def curves_in(path) -> list[str]:
+    """The curve labels of a wall_law.nc, in its order, checked for damage as :meth:`WallLaw.from_file` does.
+
+    Raises
+    ------
+    FileNotFoundError, ValueError
+        As :meth:`WallLaw.from_file`, naming the file.
+    """
+    import netCDF4
+
+    with netCDF4.Dataset(_sound_file(path)) as nc:
+        return [str(label) for label in nc["curve"][:]]
+
+
 def _choose_curve(curve, labels: list[str], nc, path) -> str:
     """The label of the curve ``curve`` names: its label, or a value that only one curve has.
 
@@ -678,20 +711,7 @@ class WallLaw:
             A damaged file is never opened in this process, where the
             library could fail on every later file or crash.
         """
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"wall law file {str(path)!r} does not exist")
-        if path.suffix != ".nc":
-            raise ValueError(
-                f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
-                "(wall_law.csv is the plain table for other solvers)"
-            )
-        # A damaged file must never reach the NetCDF library of this process:
-        # on some damage it fails, and then fails on every file opened after
-        # it, good ones too, or crashes the process.
-        problem = _damage_before_opening(path)
-        if problem is not None:
-            raise ValueError(problem)
+        path = _sound_file(path)
         # netCDF4 directly, not xarray: xarray loads pandas, time and memory
         # a solver that only reads this file should not pay.
         import netCDF4

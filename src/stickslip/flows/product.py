@@ -37,14 +37,9 @@ def run_law(path, curve: str | None = None):
     curve : str, optional
         A curve (as :meth:`stickslip.analysis.wall_law.WallLaw.from_file` takes it); None: the file's first.
     """
-    from ..analysis.wall_law import WallLaw
+    from ..analysis.wall_law import WallLaw, curves_in
 
-    if curve is None:
-        import netCDF4
-
-        with netCDF4.Dataset(path) as nc:
-            curve = str(nc["curve"][0])
-    return WallLaw.from_file(path, curve=curve)
+    return WallLaw.from_file(path, curve=curves_in(path)[0] if curve is None else curve)
 
 
 def navier_readings(law, grains: Grains, rheology: Rheology) -> dict:
