@@ -8,7 +8,7 @@
 # of their own, and the limits figures, which only some runs make, are drawn by
 # the limits job.)
 
-#: The report caption of each figure in FIGURES (rules/common.smk).
+#: The report caption of each figure in FIGURES (stickslip.workflow.products).
 FIGURE_CAPTIONS = {
     "fig1_schematic": "fig1.rst",
     "fig2_dynamics": "fig2.rst",
@@ -28,6 +28,7 @@ rule phases:
     input:
         stamp=config_stamp("trace"),
         tables=lambda w: table_inputs(trace_settings(w)["spec"]),
+        code=code_stamp("phases"),
     output:
         "results/{run}/phases.nc",
     log:
@@ -42,7 +43,7 @@ rule phases:
         runtime=5,
     params:
         settings=trace_settings,
-        code=code_digest(SCRIPTS / "phases.py"),
+        code=CODE["phases"],
     script:
         "../scripts/phases.py"
 
@@ -61,6 +62,7 @@ rule figures:
         phases="results/{run}/phases.nc",
         forces=lambda w: expand("results/{run}/forces/{label}.nc", run=w.run, label=run_grid(w).axes["distribution"]),
         stamp=config_stamp("fit"),
+        code=code_stamp("figures"),
     output:
         **{
             f"{name}_{fmt}": item
@@ -76,6 +78,6 @@ rule figures:
     threads: 1
     params:
         settings=lambda w: run_config(w)["fit"],
-        code=code_digest(SCRIPTS / "figures.py"),
+        code=CODE["figures"],
     script:
         "../scripts/figures.py"

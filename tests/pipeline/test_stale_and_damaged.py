@@ -1,5 +1,6 @@
 """Stale products without Snakemake's metadata, damaged points, impossible work: what the pipeline finds."""
 
+import json
 import os
 import subprocess
 
@@ -101,7 +102,8 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     assert status == 1 and str(point.relative_to(run)) in printed
     status, _ = verify(run, "--remove")
     assert status == 0 and not point.exists() and not integrity.checksum_path(point).exists()
-    assert verify(run)[0] == 0
+    status, printed = verify(run)
+    assert status == 1 and f"{point.relative_to(run)}: missing (a point of run test)" in printed
 
     # The next run that needs the point re-simulates exactly it, to the same numbers (what the run
     # executes is what it planned: the job table it prints before its first job).
@@ -110,6 +112,7 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     after = read_dataset(run / DATASET)
     for name in before.data_vars:
         assert np.array_equal(before[name].values, after[name].values, equal_nan=True), name
+    assert verify(run)[0] == 0
 
 
 def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy, verify):
@@ -147,3 +150,125 @@ def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path
 def test_the_plan_is_printed_at_the_start_of_every_call(tiny_run_copy):
     out = snakemake(tiny_run_copy, "-n", DATASET, CONFIG)
     assert "stickslip: 4 points, all simulated already" in out.stderr
+
+
+def test_a_point_removed_again_and_again_is_simulated_each_time(tiny_run_copy, verify):
+    """Whether a point goes missing once or many times, the plan line and Snakemake simulate it, every time.
+
+    The batch that simulates it has the same points each time; Snakemake must
+    not take its request for one it has already seen.
+    """
+    run = tiny_run_copy
+    point = _points(run)[1]
+    original = read_dataset(point)
+    for removal in ("delete", "delete", "damage"):
+        if removal == "delete":
+            point.unlink()
+            integrity.checksum_path(point).unlink()
+        else:
+            data = bytearray(point.read_bytes())
+            data[len(data) // 2] ^= 0xFF
+            point.write_bytes(bytes(data))
+            status, printed = verify(run, "--remove")
+            assert status == 0 and not point.exists(), printed
+        status, printed = verify(run)
+        assert status == 1 and "missing" in printed and str(point.relative_to(run)) in printed, printed
+        ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
+        # What the plan line says is what Snakemake's job table runs.
+        assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}, (removal, ran.stderr[-3000:])
+        again = read_dataset(point)
+        for name in original.data_vars:
+            assert np.array_equal(original[name].values, again[name].values, equal_nan=True), name
+        assert verify(run)[0] == 0
+
+
+def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothing(tiny_run_copy):
+    """A copy that kept times, or a clock ahead: a point or a dataset dated in 2030 is no reason to rerun or fail."""
+    run = tiny_run_copy
+    future = 1_893_456_000  # 2030-01-01
+    points = _points(run)
+    os.utime(points[0], (future, future))
+    assert jobs_planned(run, CONFIG) == {}
+    plan_line = snakemake(run, "--quiet", "rules", CONFIG, "--cores", "1")
+    assert job_counts(plan_line) == {} and "all simulated already, nothing else to do" in plan_line.stderr
+
+    # Another point removed, the dataset dated ahead too: that point simulated, the dataset made again.
+    os.utime(run / DATASET, (future, future))
+    points[1].unlink()
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
+    assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}
+    assert (run / DATASET).stat().st_mtime < future and points[1].exists()
+    assert jobs_planned(run, CONFIG, DATASET) == {}
+
+    # A stamp dated ahead: what depends on it reruns once, and is not refused as a clock skew.
+    os.utime(run / "results/test/stamps/fit.json", (future, future))
+    ran = snakemake(run, "--quiet", "rules", CONFIG, FITS, "--cores", "1")
+    assert job_counts(ran) == {"fit": 1}
+    assert jobs_planned(run, CONFIG, FITS) == {}
+
+
+def test_damaged_files_every_call_sets_are_rewritten_and_grids_too_large_to_plan_refused(tiny_run_copy):
+    run = tiny_run_copy
+    (run / "results/test/points.txt").write_bytes(b"\xff\xfe not UTF-8\n")
+    (run / "results/test/stamps/fit.json").write_bytes(b"\xff\xfe not UTF-8\n")
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "1")
+    assert job_counts(ran) == {}  # the dataset was made of the points the rewritten list holds
+    assert "not UTF-8" not in (run / "results/test/points.txt").read_text()
+
+    # A YAML alias bomb (10^9 T'), and a grid of 10^6 points: refused, naming them, before any point is listed.
+    lines = ["name: bomb", "x0: &a0 [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]"]
+    lines += [f"x{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 9)]
+    (run / "bomb.yaml").write_text("\n".join([*lines, "grid:", "  T: *a8"]) + "\n")
+    refused = snakemake(run, "-n", "--configfile=bomb.yaml", check=False, timeout=120)
+    # (x6, the first key of the file beyond the limit, is named: a bomb itself.)
+    assert refused.returncode != 0 and "x6 holds 10000000 values, more than the" in refused.stdout + refused.stderr
+    big = _config(mu=[round(0.1 + 1e-5 * k, 6) for k in range(10_000)], T=[round(0.005 * k, 3) for k in range(1, 101)])
+    (run / "big.yaml").write_text(yaml.safe_dump(big | {"name": "big"}))
+    refused = snakemake(run, "-n", "--configfile=big.yaml", check=False, timeout=120)
+    message = refused.stdout + refused.stderr
+    assert refused.returncode != 0 and "1000000 points (run big: 1000000 points), more than the 100000" in message
+    assert "CPU-hours" in message and not (run / "results/big").exists()
+
+
+def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(tiny_run_copy):
+    """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout)."""
+    import shutil
+
+    from runs import copy_sources
+
+    from stickslip.provenance import code_digest
+
+    run = tiny_run_copy
+    copy_sources(run)
+    shutil.rmtree(run / ".snakemake")
+    scripts = sorted((run / "scripts").glob("*.py"))
+    before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
+    style = run / "src/stickslip/figures/style.py"
+    style.write_text(style.read_text() + "\n# an edit of the figures' module\n")
+    changed = {script.stem for script in scripts if code_digest(script, run / "src/stickslip") != before[script.stem]}
+    assert "figures" in changed and "fit" not in changed and "simulate" not in changed
+
+    ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
+    # Exactly the rules whose code changed (rule and script share their names), among the run's products.
+    assert set(ran) - {"all"} == changed & {"figures", "limits", "wall_law", "compare", "fit", "aggregate"}
+    stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())
+    assert stamp == {
+        "script": "scripts/figures.py",
+        "code": code_digest(run / "scripts/figures.py", run / "src/stickslip"),
+    }
+    assert jobs_planned(run, CONFIG) == {}
+
+
+def test_the_plan_line_counts_the_jobs_snakemakes_table_lists(tmp_path):
+    import re
+
+    from stickslip.workflow.pipeline_benchmark import job_table
+
+    workdir = copy_workflow(tmp_path)
+    for until in ((), ("--until", "aggregate")):
+        out = snakemake(workdir, "-n", "--quiet", "rules", CONFIG, *until)
+        console = out.stdout + out.stderr
+        (jobs,) = re.findall(r"^stickslip: .* for (\d+) jobs", console, re.MULTILINE)
+        assert int(jobs) == job_table(console)["total"], (until, console[-3000:])
+    # A dry run on a fresh checkout writes nothing (no stamp, no table, no batch request).
+    assert not (workdir / "results").exists()

@@ -5,6 +5,7 @@ before any job) is tested in tests/pipeline/test_stale_and_damaged.py.
 """
 
 import os
+from pathlib import Path
 
 import pytest
 
@@ -203,28 +204,255 @@ def test_checksums_find_truncation_and_flips(tmp_path):
     assert "checksum file" in integrity.damage(point)
 
 
-def test_the_points_record_is_dated_as_its_newest_point_and_rewritten_only_when_the_list_changes(tmp_path):
+def _dataset_of(points, path):
+    """A run dataset that records being made of ``points`` (as the aggregate job writes it)."""
+    import netCDF4
+
+    with netCDF4.Dataset(path, "w") as nc:
+        nc.setncattr(integrity.POINTS_ATTRIBUTE, integrity.points_digest(points))
+
+
+def test_the_points_record_holds_the_points_checksums_and_its_date_says_whether_the_dataset_is_made_of_them(tmp_path):
+    import time
+
     points = [tmp_path / f"T0.{k}.nc" for k in (1, 2, 3)]
     for k, point in enumerate(points):
-        point.write_bytes(b"point")
-        os.utime(point, ns=(1_000_000_000 * (k + 10), 1_000_000_000 * (k + 10)))
-    record = tmp_path / "run/points.txt"
-    assert integrity.write_points_record(points, record)
-    assert record.read_text().splitlines() == [str(point) for point in points]
-    assert record.stat().st_mtime_ns == points[-1].stat().st_mtime_ns  # the newest, not the last written
+        point.write_bytes(b"point %d" % k)
+        integrity.write_checksum(point, "code")
+    missing, finished = integrity.point_states(points, "code")
+    assert missing == [] and list(finished) == [str(point) for point in points]
+    record, dataset = tmp_path / "run/points.txt", tmp_path / "run/dataset.nc"
+
+    # No dataset yet: a new record, dated now, for the dataset to be made.
+    before = time.time_ns()
+    assert integrity.write_points_record(finished, record, dataset)
+    assert record.read_text().splitlines() == [f"{finished[str(p)]}  {p}" for p in points]
+    assert record.stat().st_mtime_ns >= before - 10_000_000  # the file system's clock ticks coarser than ns
     inode = record.stat().st_ino
 
-    # A point written again (later): the record follows it, the same file.
-    os.utime(points[0], ns=(2_000_000_000_000, 2_000_000_000_000))
-    assert integrity.write_points_record(points, record)
-    assert record.stat().st_mtime_ns == 2_000_000_000_000 and record.stat().st_ino == inode
+    # A point dated in the future (a copy that kept times, a clock ahead): nothing changes.
+    os.utime(points[0], ns=(4_102_444_800 * 10**9,) * 2)  # 2100
+    stat = record.stat()
+    assert integrity.write_points_record(finished, record, dataset)
+    assert (record.stat().st_mtime_ns, record.stat().st_ino) == (stat.st_mtime_ns, inode)
 
-    # Another list: a new file, dated as the newest it lists.
-    assert integrity.write_points_record(points[1:], record)
-    assert record.read_text().splitlines() == [str(point) for point in points[1:]]
-    assert record.stat().st_mtime_ns == points[-1].stat().st_mtime_ns
+    # The dataset made of exactly these points, before the record changed (the call that simulated
+    # the last of them): the new record is dated no later than the dataset, which is not made again.
+    _dataset_of(points, dataset)
+    os.utime(dataset, ns=(10**18, 10**18))
+    fewer = dict(list(finished.items())[1:])
+    assert integrity.write_points_record(fewer, record, dataset, pending=True)  # the first point is simulated
+    assert record.stat().st_mtime_ns > dataset.stat().st_mtime_ns  # the dataset waits for it
+    assert integrity.write_points_record(finished, record, dataset)
+    assert record.stat().st_mtime_ns == dataset.stat().st_mtime_ns
+
+    # A point's bytes changed (another valid point put in its place): the dataset is not made of them.
+    points[1].write_bytes(b"another point")
+    integrity.write_checksum(points[1], "code")
+    _, changed = integrity.point_states(points, "code")
+    assert integrity.write_points_record(changed, record, dataset)
+    assert record.stat().st_mtime_ns > dataset.stat().st_mtime_ns
+
+    # A dataset dated in the future that must be made again is dated back, so that it looks older.
+    os.utime(dataset, ns=(4_102_444_800 * 10**9,) * 2)
+    assert integrity.write_points_record(fewer, record, dataset)
+    assert dataset.stat().st_mtime_ns < record.stat().st_mtime_ns <= time.time_ns()
+
+    # An unchanged record dated in the future is dated now.
+    os.utime(record, ns=(4_102_444_800 * 10**9,) * 2)
+    assert integrity.write_points_record(fewer, record, dataset)
+    assert record.stat().st_mtime_ns <= time.time_ns()
 
     # No finished point: nothing for a dataset to wait for, and no stale list left.
-    assert not integrity.write_points_record([], record)
+    assert not integrity.write_points_record({}, record, dataset)
     assert not record.exists()
-    assert not integrity.write_points_record([], record)
+    assert not integrity.write_points_record({}, record, dataset)
+
+
+def test_a_damaged_points_record_is_rewritten(tmp_path):
+    point = tmp_path / "T0.5.nc"
+    point.write_bytes(b"point")
+    integrity.write_checksum(point, "code")
+    record = tmp_path / "points.txt"
+    record.write_bytes(b"\xff\xfe not UTF-8\n")  # every call sets this file: a damaged one is rewritten
+    assert integrity.write_points_record(integrity.point_states([point], "code")[1], record, tmp_path / "dataset.nc")
+    assert record.read_text() == f"{integrity.recorded(point).sha256}  {point}\n"
+
+
+def test_a_batch_request_names_the_call_that_planned_it():
+    point = Point(
+        distribution="d", fluctuating="P", integrator="exact", tau=1.0, mu=0.6, T=0.4,
+        intervals=100, burn_in=10, replicas=2, seed=1, stream=2,
+    )  # fmt: skip
+    (batch,) = planning.batches([point], slots=1, batch_seconds=1.0)
+    first, again = planning.request(batch, planning.call_id()), planning.request(batch, planning.call_id())
+    # The same points planned again make another request: Snakemake must not take it for the last one.
+    assert first["points"] == again["points"] == [f"results/{point.path}"] and first != again
+
+
+def test_verify_lists_each_runs_missing_points(tmp_path, capsys):
+    import yaml
+
+    from stickslip.cli import main
+    from stickslip.workflow.configuration import check_runs, merge_override
+
+    results, config_dir = tmp_path / "results", Path(__file__).parents[2] / "config"
+    paper, test = (yaml.safe_load((config_dir / name).read_text()) for name in ("config.yaml", "test.yaml"))
+    config, grid = check_runs(merge_override(paper, test), config_dir, config_dir / "schema.yaml")["test"]
+    (results / "test").mkdir(parents=True)
+    (results / "test/config.yaml").write_text(yaml.safe_dump(config))  # as rule resolved_config writes it
+    points = [results / point.path for point in grid.points()]
+    for point in points[1:]:
+        point.parent.mkdir(parents=True, exist_ok=True)
+        point.write_bytes(b"x")
+        integrity.checksum_path(point).write_text("x")
+    integrity.checksum_path(points[2]).unlink()  # a write that never finished: missing too
+
+    (results / "notes").mkdir()
+    (results / "notes/config.yaml").write_text("grid: [not, a, run]\n")  # passed over
+    assert integrity.missing_points(results) == [("test", points[0]), ("test", points[2])]
+    capsys.readouterr()
+    assert main(["verify", str(results)]) == 1
+    out = capsys.readouterr().out
+    assert f"{points[0]}: missing (a point of run test)" in out and "2 points of the runs" in out
+
+
+def test_a_damaged_config_stamp_is_rewritten(tmp_path):
+    from stickslip.provenance import refresh_config_stamp
+
+    stamp = tmp_path / "stamps/fit.json"
+    stamp.parent.mkdir()
+    stamp.write_bytes(b"\xff\xfe{}")
+    assert refresh_config_stamp({"bootstrap": 50}, stamp)
+    assert not refresh_config_stamp({"bootstrap": 50}, stamp)
+
+
+def _grid(**axes):
+    from stickslip.simulation.grid import RunGrid
+
+    grid = {
+        "distribution": {"mueth": {"family": "mueth"}, "exp": {"family": "exponential"}},
+        "fluctuating": ["P", "both"],
+        "integrator": ["exact", "euler-0.01"],
+        "tau": [1.0, 0.001],
+        "mu": [0.5, 0.6, 0.7],
+        "intervals": [1000, 3000],
+        "burn_in": [10, 20],
+        "replicas": [2, 4],
+        "seed": [1],
+        "T": [0.1, 0.5, 0.9],
+    }
+    return RunGrid({"name": "g", "grid": grid | axes, "stream": 2})
+
+
+def test_a_grids_points_and_cost_are_counted_from_its_axes_as_listing_them_would():
+    from stickslip.simulation.grid import by_curve
+
+    grid = _grid()
+    points = grid.points()
+    assert planning.grid_points(grid) == len(points) == 2 * 2 * 2 * 2 * 3 * 2 * 2 * 2 * 3
+    listed = sum(planning.curve_cpu_seconds(curve) for curve in by_curve(points))
+    assert planning.grid_cpu_seconds(grid) == pytest.approx(listed, rel=1e-12)
+
+
+def test_a_grid_too_large_to_plan_is_refused_at_once_with_the_cost_of_simulating_it():
+    import time
+
+    mu = [round(0.1 + 1e-6 * k, 7) for k in range(10_000)]
+    T = [round(0.01 + 0.0098 * k, 4) for k in range(100)]
+    grid = _grid(
+        mu=mu, T=T, distribution={"mueth": {"family": "mueth"}}, fluctuating=["P"], integrator=["exact"],
+        tau=[1.0], intervals=[1000], burn_in=[10], replicas=[4],
+    )  # fmt: skip
+    assert planning.grid_points(grid) == 10**6
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"call config: 1000000 points \(run g: 1000000 points\), more than") as error:
+        planning.check_grid_sizes({"g": grid}, slots=2, batch_seconds=20.0, strict=False, source="call config")
+    assert time.perf_counter() - start < 1.0
+    seconds = planning.grid_cpu_seconds(grid)
+    count = planning.batch_count(seconds, 10**6, slots=2, batch_seconds=20.0)
+    hours = (seconds + count * planning.BATCH_START_SECONDS) / 3600
+    assert f"({hours:.3g} CPU-hours" in str(error.value)
+    # The batches counted are those the plan line would count: batches() cuts as many.
+    small = _grid()
+    for slots, strict in ((2, False), (64, False), (2, True)):
+        batches = planning.batches(small.points(), slots=slots, batch_seconds=20.0, strict=strict)
+        seconds = planning.grid_cpu_seconds(small)
+        counted = planning.batch_count(seconds, len(small.points()), slots=slots, batch_seconds=20.0, strict=strict)
+        assert len(batches) == counted
+    planning.check_grid_sizes({"g": small}, slots=2, batch_seconds=20.0, strict=False)  # small enough: passes
+
+
+def test_the_budget_refusal_gives_the_cpu_hours_of_the_plan_line():
+    plan = planning.Plan(points=10, to_simulate=10, cpu_hours=47.9, batches=400, largest_job_hours=0.2,
+                         largest_job="batch x", other_jobs=12)  # fmt: skip
+    line = planning.describe(plan)
+    assert f"({plan.total_cpu_hours:.3g} CPU-hours" in line and plan.total_cpu_hours > 48
+    with pytest.raises(ValueError, match=f"about {plan.total_cpu_hours:.3g} CPU-hours"):
+        planning.check_budget(plan, 48.0)
+
+
+def test_a_yaml_alias_bomb_is_refused_at_once_naming_its_key(tmp_path):
+    import time
+
+    import yaml
+
+    from stickslip.workflow.configuration import ConfigError, check_run
+
+    lines = ["name: bomb", "x0: &a0 [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]"]
+    lines += [f"x{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 9)]
+    config = yaml.safe_load("\n".join([*lines, "grid:", "  T: *a8"]))
+    del config["x0"], config["x1"], config["x2"], config["x3"], config["x4"], config["x5"], config["x6"]
+    del config["x7"], config["x8"]
+    start = time.perf_counter()
+    schema = Path(__file__).parents[2] / "config/schema.yaml"
+    with pytest.raises(ConfigError, match=r"bomb\.yaml: grid\.T holds 1000000000 values"):
+        check_run(config, schema, "bomb.yaml")
+    assert time.perf_counter() - start < 1.0
+    assert planning.config_values({"grid": {"T": [0.1] * 10}}) is None
+
+
+def test_the_schema_and_the_guide_give_the_limit_of_points_a_call_plans():
+    import yaml
+
+    root = Path(__file__).parents[2]
+    schema = yaml.safe_load((root / "config/schema.yaml").read_text())
+    assert f"more than {planning.MAX_PLANNED_POINTS} points" in schema["properties"]["max_cpu_hours"]["description"]
+    guide = " ".join((root / "docs/guide/reproducing.md").read_text().split())
+    assert f"more than {planning.MAX_PLANNED_POINTS:,} points".replace(",", " ") in guide
+
+
+def test_the_executor_comes_from_the_command_line_and_the_profiles(tmp_path, monkeypatch):
+    from stickslip.provenance import executes_locally, executor_of
+
+    root = Path(__file__).parents[2]
+    monkeypatch.chdir(tmp_path)
+    default = str(root / "profiles/default")
+    slurm = str(root / "profiles/slurm")
+    assert executor_of([], {}, default) is None and executes_locally([], {}, default)
+    assert executor_of(["--profile", slurm, "--jobs", "2", "-n"], {}, default) == "slurm"
+    assert not executes_locally([f"--profile={slurm}", "--config", "batch_seconds=5"], {}, default)
+    assert executor_of(["--profile", slurm, "--executor", "local"], {}, default) == "local"
+    assert executor_of(["-e", "slurm", "--cores", "2"], {}, default) == "slurm"
+    assert executor_of([], {"SNAKEMAKE_PROFILE": slurm}, default) == "slurm"
+    # A workflow profile overrides the global one; "none" uses none.
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine/config.yaml").write_text("executor: local\njobs: 3\n")
+    assert executor_of(["--profile", slurm, "--workflow-profile", "mine"], {}, default) == "local"
+    assert executor_of(["--profile", slurm, "--workflow-profile", "none"], {}, default) == "slurm"
+    assert executes_locally(["--profile", "mine"], {}, default)
+
+
+def test_a_config_stamp_dated_in_the_future_is_dated_now_unless_in_a_dry_run(tmp_path):
+    import time
+
+    from stickslip.provenance import refresh_config_stamps
+
+    stamp = str(tmp_path / "fit.json")
+    assert refresh_config_stamps({stamp: {"bootstrap": 50}}, lock_dir=None) == []
+    future = 4_102_444_800 * 10**9  # 2100
+    os.utime(stamp, ns=(future, future))
+    refresh_config_stamps({stamp: {"bootstrap": 50}}, dry_run=True, lock_dir=None)
+    assert os.stat(stamp).st_mtime_ns == future  # a dry run changes nothing
+    refresh_config_stamps({stamp: {"bootstrap": 50}}, lock_dir=None)
+    assert os.stat(stamp).st_mtime_ns <= time.time_ns()

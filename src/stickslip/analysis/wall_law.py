@@ -113,7 +113,7 @@ if TYPE_CHECKING:
 
     from numpy.typing import ArrayLike
 
-__all__ = ["REGIONS", "REGION_CODES", "WallLaw"]
+__all__ = ["REGIONS", "REGION_CODES", "WallLaw", "curves_in"]
 
 
 #: What the law does at a T', by code (the ``region`` flag of the product, a word in the CSV).
@@ -426,6 +426,48 @@ def _damage_before_opening(path: Path) -> str | None:
     return f"wall law file {str(path)!r} cannot be read as NetCDF: {reason} (the file is damaged or truncated)"
 
 
+def _rheology(fit_settings: str) -> dict:
+    """mu_s, mu_2 and I0 of the mu(I) a wall_law.nc's Navier constants were read under: its fits' ``fit`` settings."""
+    from ..model import laws
+
+    fit = json.loads(fit_settings or "{}")
+    defaults = {"mu_s": laws.JOP_MU_S, "mu_2": laws.JOP_MU_2, "I0": laws.JOP_I0}
+    return {key: default if fit.get(key) is None else float(fit[key]) for key, default in defaults.items()}
+
+
+def _sound_file(path) -> Path:
+    """``path`` as a Path, once it is known to be an undamaged wall_law.nc; else the error naming it."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"wall law file {str(path)!r} does not exist")
+    if path.suffix != ".nc":
+        raise ValueError(
+            f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
+            "(wall_law.csv is the plain table for other solvers)"
+        )
+    # A damaged file must never reach the NetCDF library of this process:
+    # on some damage it fails, and then fails on every file opened after
+    # it, good ones too, or crashes the process.
+    problem = _damage_before_opening(path)
+    if problem is not None:
+        raise ValueError(problem)
+    return path
+
+
+def curves_in(path) -> list[str]:
+    """The curve labels of a wall_law.nc, in its order, checked for damage as :meth:`WallLaw.from_file` does.
+
+    Raises
+    ------
+    FileNotFoundError, ValueError
+        As :meth:`WallLaw.from_file`, naming the file.
+    """
+    import netCDF4
+
+    with netCDF4.Dataset(_sound_file(path)) as nc:
+        return [str(label) for label in nc["curve"][:]]
+
+
 def _choose_curve(curve, labels: list[str], nc, path) -> str:
     """The label of the curve ``curve`` names: its label, or a value that only one curve has.
 
@@ -653,7 +695,8 @@ class WallLaw:
         -------
         WallLaw
             With :attr:`metadata` holding mu, tau, the fluctuating force, the
-            integrator, the distribution (label, id, spec), the estimator, and
+            integrator, the distribution (label, id, spec), the estimator, the
+            ``rheology`` its Navier constants were read under ({mu_s, mu_2, I0}: the fits' ``fit``), and
             the fitted constants ({name: {estimate, ci_low, ci_high, convention}}).
 
         Raises
@@ -668,20 +711,7 @@ class WallLaw:
             A damaged file is never opened in this process, where the
             library could fail on every later file or crash.
         """
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"wall law file {str(path)!r} does not exist")
-        if path.suffix != ".nc":
-            raise ValueError(
-                f"wall law file {str(path)!r}: expected the NetCDF product wall_law.nc "
-                "(wall_law.csv is the plain table for other solvers)"
-            )
-        # A damaged file must never reach the NetCDF library of this process:
-        # on some damage it fails, and then fails on every file opened after
-        # it, good ones too, or crashes the process.
-        problem = _damage_before_opening(path)
-        if problem is not None:
-            raise ValueError(problem)
+        path = _sound_file(path)
         # netCDF4 directly, not xarray: xarray loads pandas, time and memory
         # a solver that only reads this file should not pay.
         import netCDF4
@@ -731,6 +761,7 @@ class WallLaw:
                     "distribution_spec": json.loads(text("distribution_spec")),
                     "estimator": nc.getncattr("estimator") if "estimator" in nc.ncattrs() else "",
                     "constants": constants,
+                    "rheology": _rheology(nc.getncattr("fit_settings") if "fit_settings" in nc.ncattrs() else "{}"),
                     "source": str(path),
                 }
                 return cls(
@@ -882,7 +913,9 @@ class WallLaw:
             A new law; its :attr:`metadata` holds the new mu and tau, and
             its fitted constants rescaled the same way (c1, slip_length and
             lambda_over_d as s, c2 as s^(2 - beta), K0 as tau; alpha, beta, T_yield and
-            gamma unchanged), intervals included.
+            gamma unchanged), intervals included. ``slip_length_fixed_yield``
+            is left out: its yield mu_s/mu moves with mu, so no scaling gives
+            it (it is the simulated mu's, in this law).
 
         Raises
         ------
@@ -906,6 +939,7 @@ class WallLaw:
                 key: (value * powers.get(name, 1.0) if key != "convention" else value) for key, value in entry.items()
             }
             for name, entry in self.constants.items()
+            if name != "slip_length_fixed_yield"
         }
         n = self.nodes
         return WallLaw(

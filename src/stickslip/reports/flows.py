@@ -59,7 +59,7 @@ def _setting_section(ds, j) -> list:
             f"μs = {float(a['rheology_mu_s']):.4g}, μ2 = {float(a['rheology_mu_2']):.4g}, "
             f"I₀ = {float(a['rheology_I_0']):.4g} (I = γ̇d/√(σ/ρs)), each with four wall conditions: no slip; "
             "Coulomb (the wall holds while |τ_w/σ_w| < μ_w, slides at μ_w otherwise); the simulated wall law "
-            "at the walls' μ_w (V' ∝ μ exactly); Navier slip V = λγ̇ with the law's fitted slip length."
+            "at the walls' μ_w (V' ∝ μ exactly); Navier slip V = λγ̇ with the slip length of the law's fixed-yield Navier fit."
         ),
         Paragraph(
             f"Grains: d = {d * 1e3:g} mm, ρs = {float(a['grains_density']):g} kg/m³, "
@@ -67,11 +67,19 @@ def _setting_section(ds, j) -> list:
             f"contact A = {float(a['grains_contact_area']) / d**2:.4g} d² (⟨P⟩ = σ_n A)."
         ),
         Paragraph(
-            f"Slip length: the law's fitted Navier constant (the paper's \"λ/d\") is k = {k:.4g} at "
-            f"μ_w = {float(ds['wall_friction'].values[j]):.4g}. It is λI₀/d in the paper's force-based I, which is "
-            f"√(πd²/(6A)) = {factor:.4g} times the I of μ(I): a Navier condition must impose "
-            f"λ/d = k/(I₀ · {factor:.4g}) = {lam / d:.4g}, λ = {lam * 1e3:.3g} mm. Imposing λ/d = k instead "
-            f"imposes a slip {1 / (float(a['rheology_I_0']) * factor):.3g} times too small."
+            "Slip length: the Navier condition imposes V = λγ̇, which under the bulk's μ(I) reads "
+            "V' = k (T' − μs/μ_w)/(μ2/μ_w − T'), a yield at μs/μ_w: it is the Navier fit of the law with its "
+            f"yield fixed at μs/μ, k = {k:.4g} at the run's μ = {float(a['law_mu']):.4g}. The paper's k is λI₀/d "
+            f"in its force-based I, which is √(πd²/(6A)) = {factor:.4g} times the I of μ(I), so "
+            f"λ/d = k/(I₀ · {factor:.4g}) = {lam / d:.4g}, λ = {lam * 1e3:.3g} mm, one slip length for every "
+            f"μ_w. Imposing λ/d = k instead imposes a slip {1 / (float(a['rheology_I_0']) * factor):.3g} "
+            "times too small."
+        ),
+        Paragraph(
+            f"The free-yield fit (the paper's own reading, yield fitted) has k = "
+            f"{float(a['navier_free_yield_constant']):.4g}: as a slip length, "
+            f"λ/d = {float(a['navier_free_yield_slip_length']) / d:.4g}; its yield is not μs/μ, so it is "
+            "no Navier slip of this μ(I)."
         ),
     ]
 
@@ -123,7 +131,7 @@ def _chute_section(ds, j) -> list:
         Paragraph(
             f"On a flat base of friction μ_w = {float(mu_w):.4g}, the wall law makes the base slip at {_span(slips)} m/s "
             f"and the flow rate {_span(gains)} times the no-slip one, where Coulomb's wall holds "
-            "(no slip) below tan θ = μ_w and has no steady state above. Navier slip with the fitted slip length "
+            "(no slip) below tan θ = μ_w and has no steady state above. Navier slip with the fixed-yield slip length "
             "adds a fixed fraction, 2.5 λ/h, whatever θ: it misses how fast the law's slip grows towards the Coulomb limit."
         ),
         Table(

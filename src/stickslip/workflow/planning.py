@@ -19,6 +19,7 @@ import bisect
 import hashlib
 import itertools
 import math
+import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -147,13 +148,7 @@ def batches(
     curves = by_curve(points)
     curve_seconds = [curve_cpu_seconds(curve) for curve in curves]
     total = sum(curve_seconds)
-    slots = max(1, int(slots))
-    per_slot = math.floor(total / (slots * batch_seconds))
-    if per_slot >= 1:
-        count = slots * per_slot
-    else:
-        count = max(1, math.floor(total / batch_seconds)) if strict else slots
-    count = min(len(points), count)
+    count = batch_count(total, len(points), slots=slots, batch_seconds=batch_seconds, strict=strict)
     # Each point carries its curve's work in equal shares; a cut goes to the
     # boundary between points nearest each multiple of total / count.
     shares = [seconds / len(curve) for curve, seconds in zip(curves, curve_seconds) for _ in curve]
@@ -174,6 +169,134 @@ def batches(
         digest = hashlib.sha256("\n".join([code, *(point.path for point in batch)]).encode()).hexdigest()[:12]
         result.append(Batch(f"{prefix}{index + 1}of{count}-{digest}", tuple(batch), seconds))
     return result
+
+
+def batch_count(seconds: float, points: int, *, slots: int, batch_seconds: float, strict: bool = False) -> int:
+    """How many batches :func:`batches` cuts ``points`` points of ``seconds`` estimated CPU-seconds into."""
+    slots = max(1, int(slots))
+    per_slot = math.floor(seconds / (slots * batch_seconds))
+    if per_slot >= 1:
+        count = slots * per_slot
+    else:
+        count = max(1, math.floor(seconds / batch_seconds)) if strict else slots
+    return min(points, count)
+
+
+#: The most points one call plans: beyond, listing the points, their files and
+#: their batches alone would take seconds (and a grid of a million points a
+#: minute and a gigabyte) before the first job. A larger study is cut into scans.
+MAX_PLANNED_POINTS = 100_000
+#: The most values a run's config holds, a list counted as often as it appears:
+#: YAML aliases nested in each other repeat a list without its text growing.
+MAX_CONFIG_VALUES = 1_000_000
+
+
+def config_values(node, limit: int = MAX_CONFIG_VALUES) -> tuple[tuple, int] | None:
+    """The deepest key of ``node`` holding more than ``limit`` values, and how many; None if none.
+
+    Values are counted as the config would be expanded (a list that appears
+    twice counts twice), but each list or mapping is walked once, so that
+    this takes a moment whatever the count.
+    """
+    sizes: dict[int, int] = {}
+
+    def size(value) -> int:
+        if not isinstance(value, (list, dict)):
+            return 1
+        if id(value) not in sizes:
+            sizes[id(value)] = 0  # a cycle (impossible in safe YAML) counts as nothing
+            children = value.values() if isinstance(value, dict) else value
+            sizes[id(value)] = sum(size(child) for child in children)
+        return sizes[id(value)]
+
+    if size(node) <= limit:
+        return None
+    path = ()
+    while isinstance(node, dict):
+        key = next((key for key, child in node.items() if size(child) > limit), None)
+        if key is None:
+            break
+        path, node = (*path, key), node[key]
+    return path, size(node)
+
+
+def grid_points(grid) -> int:
+    """How many points a run's grid holds (:class:`stickslip.simulation.grid.RunGrid`), without listing them."""
+    return math.prod(len(values) for values in grid.axes.values())
+
+
+def grid_cpu_seconds(grid) -> float:
+    """Estimated CPU-seconds of simulating every point of a grid (:func:`curve_cpu_seconds` of each curve), without listing them.
+
+    The cost of a curve is a sum of terms, each a product of its axes'
+    values (:func:`cpu_seconds`), so the sum over the grid is a product of
+    sums over the axes.
+    """
+    axes = grid.axes
+    n_T = len(axes["T"])
+    # sum over replicas x intervals x burn_in of replicas * (intervals + burn_in)
+    lengths = sum(axes["replicas"]) * (
+        len(axes["burn_in"]) * sum(axes["intervals"]) + len(axes["intervals"]) * sum(axes["burn_in"])
+    )
+    per_T = 0.0  # sum over integrator x tau of the kernel's seconds per interval of one T'
+    for integrator in axes["integrator"]:
+        dt = parse_integrator(integrator)
+        for tau in axes["tau"]:
+            per_T += (
+                1 / EXACT_KERNEL_INTERVALS_PER_SECOND if dt is None else max(1.0, tau / dt) / EULER_STEPS_PER_SECOND
+            )
+    forces = len(axes["integrator"]) * len(axes["tau"]) / FORCE_INTERVALS_PER_SECOND[grid.stream]
+    others = math.prod(len(axes[axis]) for axis in ("distribution", "fluctuating", "mu", "seed"))
+    return others * lengths * (forces + n_T * per_T)
+
+
+def check_grid_sizes(grids: dict, *, slots: int, batch_seconds: float, strict: bool, source: str = "config") -> None:
+    """Refuse a call whose grids hold more than :data:`MAX_PLANNED_POINTS` points, before listing any.
+
+    The message gives the cost the plan line would print for simulating them
+    all (:func:`grid_cpu_seconds`, the batches' starts).
+
+    Parameters
+    ----------
+    grids : dict
+        Run name -> its :class:`stickslip.simulation.grid.RunGrid`.
+    slots, batch_seconds, strict
+        As for :func:`batches`.
+    """
+    points = {name: grid_points(grid) for name, grid in grids.items()}
+    total = sum(points.values())
+    if total <= MAX_PLANNED_POINTS:
+        return
+    seconds = sum(grid_cpu_seconds(grid) for grid in grids.values())
+    count = sum(
+        batch_count(grid_cpu_seconds(grid), points[name], slots=slots, batch_seconds=batch_seconds, strict=strict)
+        for name, grid in grids.items()
+    )
+    hours = (seconds + count * BATCH_START_SECONDS) / 3600
+    runs = ", ".join(f"run {name}: {n} points" for name, n in points.items())
+    raise ValueError(
+        f"{source}: {total} points ({runs}), more than the {MAX_PLANNED_POINTS} one call plans; simulating them "
+        f"all would take about {_duration(hours)} of CPU in {count} batches ({hours:.3g} CPU-hours at the measured "
+        "rates of stickslip.workflow.planning). Check the grid's axes (grid.T, grid.mu, ...); a larger study is "
+        "cut into scans (config/scans/), each planned by its own call"
+    )
+
+
+def call_id() -> str:
+    """A name of one call of the pipeline that no other call has: what makes its batch requests its own."""
+    return uuid.uuid4().hex
+
+
+def request(batch: Batch, call: str) -> dict:
+    """What a batch's request file holds: its points (paths under results/), estimated seconds, and the call.
+
+    The call that planned it (:func:`call_id`) is part of it: a batch planned
+    again for the same points (the same point removed twice) then has a
+    request that differs from every earlier one, so that Snakemake, which
+    passes over an input that is newer but holds what it held when a job
+    last read it, sees it as new and reruns the datasets that wait for it.
+    """
+    return {"points": [f"results/{point.path}" for point in batch.points], "seconds": batch.seconds, "call": call}
 
 
 def time_limit_minutes(seconds: float) -> int:
@@ -205,6 +328,9 @@ class Plan:
         That batch's name, or "" when nothing is to be simulated.
     other_jobs : int
         Jobs other than the batches this call will run, about (:func:`run_jobs`).
+    all_job : bool
+        Whether rule ``all`` (no command: what the call asks for) is among
+        the jobs, as Snakemake counts it, when anything is to run.
     """
 
     points: int
@@ -214,6 +340,13 @@ class Plan:
     largest_job_hours: float
     largest_job: str
     other_jobs: int = 0
+    all_job: bool = False
+
+    @property
+    def jobs(self) -> int:
+        """The jobs of the call, as Snakemake's job table counts them: batches, the other jobs, rule all."""
+        jobs = self.batches + self.other_jobs
+        return jobs + 1 if jobs and self.all_job else jobs
 
     @property
     def total_cpu_hours(self) -> float:
@@ -222,7 +355,7 @@ class Plan:
         return self.cpu_hours + seconds / 3600
 
 
-def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
+def plan(points: int, batches_: list[Batch], other_jobs: int = 0, all_job: bool = False) -> Plan:
     """The cost of a call of ``points`` points whose points to simulate are cut into ``batches_``.
 
     ``other_jobs`` is the number of the call's other jobs (:func:`run_jobs`
@@ -237,36 +370,44 @@ def plan(points: int, batches_: list[Batch], other_jobs: int = 0) -> Plan:
         largest_job_hours=0.0 if largest is None else (largest.seconds + BATCH_START_SECONDS) / 3600,
         largest_job="" if largest is None else f"batch {largest.name}, {_count(len(largest.points), 'point')}",
         other_jobs=other_jobs,
+        all_job=all_job,
     )
 
 
-def run_jobs(products, together=(), intermediate: int = 0, points_missing: bool = False) -> int:
-    """About how many jobs other than its points' one run needs for its missing products.
+def run_jobs(products: dict, figure_inputs: dict | None = None, points_missing: bool = False, until=()) -> int:
+    """How many jobs other than its points' batches one run needs for its missing products.
 
     Parameters
     ----------
-    products : sequence of path
-        The run's products (what ``rule all`` asks for). One job per product
-        name without its extension: a figure's PDF and PNG are one job.
-    together : sequence of path
-        Product names without their extensions that one job makes together
-        (the paper's figures of a run): one job for all.
-    intermediate : int
-        The run's jobs whose files no product lists (its force tables, its
-        trace, its per-curve fits): counted when any product is missing.
+    products : dict
+        Job -> the product files it makes
+        (:func:`stickslip.workflow.products.run_products`). A job runs when
+        one of its files is missing, or when the run's points change and it
+        reads the dataset.
+    figure_inputs : dict, optional
+        Job -> its files, for the jobs only the figures job reads
+        (:func:`stickslip.workflow.products.figure_inputs`): one runs when the
+        figures do and one of its files is missing.
     points_missing : bool
         Whether any of the run's points is still to simulate: then its
-        dataset changes, and every product is rebuilt.
+        dataset changes, and every job that reads it runs.
+    until : sequence of str
+        The rules of the call's ``--until``: only the dataset's job counts
+        when they are ``simulate`` or ``aggregate`` (the batches are counted
+        apart).
     """
-    together = {Path(stem) for stem in together}
-    stems = {}
-    for product in products:
-        path = Path(product)
-        stem = path.with_name(path.name.split(".")[0])
-        stem = "together" if stem in together else stem
-        stems[stem] = stems.get(stem, False) or points_missing or not path.exists()
-    missing = sum(stems.values())
-    return missing + intermediate if missing else 0
+    from .products import WITHOUT_DATASET
+
+    needed = {
+        job
+        for job, files in products.items()
+        if (points_missing and job not in WITHOUT_DATASET) or not all(Path(file).exists() for file in files)
+    }
+    if "figures" in needed:
+        needed |= {job for job, files in (figure_inputs or {}).items() if not all(Path(f).exists() for f in files)}
+    if until and set(until) <= {"simulate", "aggregate"}:
+        needed &= {"aggregate"} if "aggregate" in until else set()
+    return len(needed)
 
 
 def _count(n: int, noun: str) -> str:
@@ -296,7 +437,7 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
         Run name -> why this call runs it
         (:func:`stickslip.workflow.configuration.runs_and_reasons`).
     """
-    jobs = plan.batches + plan.other_jobs
+    jobs = plan.jobs
     if jobs == 0:
         line = f"stickslip: {plan.points} points, all simulated already, nothing else to do"
     else:
@@ -310,7 +451,8 @@ def describe(plan: Plan, curves: dict[str, str] | None = None, reasons: dict[str
             f"{jobs} job{'' if jobs == 1 else 's'} ({plan.total_cpu_hours:.3g} CPU-hours at the measured "
             f"rates of stickslip.workflow.planning: simulation {_duration(plan.cpu_hours)}, "
             f"{plan.batches} batch starts at {BATCH_START_SECONDS:g} s, "
-            f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s)"
+            f"{plan.other_jobs} other jobs at {OTHER_JOB_SECONDS:g} s"
+            f"{', and rule all' if jobs > plan.batches + plan.other_jobs else ''})"
         )
         if plan.to_simulate:
             line += f"; the largest batch about {_duration(plan.largest_job_hours)} ({plan.largest_job})"
@@ -348,13 +490,14 @@ def batch_seconds(config: dict, local: bool, source: str = "config") -> float:
 
 
 def check_budget(plan: Plan, max_cpu_hours: float, source: str = "config") -> None:
-    """Refuse a plan that exceeds ``max_cpu_hours``, naming the key and how to confirm it."""
-    if plan.cpu_hours > max_cpu_hours:
+    """Refuse a plan whose CPU-hours (:attr:`Plan.total_cpu_hours`, as the plan line prints them) exceed ``max_cpu_hours``."""
+    if plan.total_cpu_hours > max_cpu_hours:
         raise ValueError(
-            f"{source}: max_cpu_hours = {max_cpu_hours:g}: the points to simulate would take about "
-            f"{plan.cpu_hours:.3g} CPU-hours ({_duration(plan.cpu_hours)} on one core; the largest job "
-            f"{_duration(plan.largest_job_hours)}). Check grid.intervals, grid.replicas and the grid's size; "
-            f"if this is meant, confirm it with --config max_cpu_hours={math.ceil(plan.cpu_hours)} or more"
+            f"{source}: max_cpu_hours = {max_cpu_hours:g}: this call would take about "
+            f"{plan.total_cpu_hours:.3g} CPU-hours ({_duration(plan.total_cpu_hours)} on one core, as its plan "
+            f"line says; the largest job {_duration(plan.largest_job_hours)}). Check grid.intervals, "
+            "grid.replicas and the grid's size; if this is meant, confirm it with "
+            f"--config max_cpu_hours={math.ceil(plan.total_cpu_hours)} or more"
         )
 
 
