@@ -67,7 +67,7 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
         "fit": {"jobs": 1, "wall": 4.0, "cpu": 7.0},
         "figure_constants": {"jobs": 2, "wall": 3.0, "cpu": 2.25},
     }
-    found = scan_benchmark.summarize(costs, seconds=25.0, cores=2, n_points=500)
+    found = scan_benchmark.scan_figures(costs, seconds=25.0, cores=2, n_points=500)
     # 25 s of wall against 20 s of simulation CPU on 2 cores: 2.5 times.
     assert found["ratio"] == 2.5 and found["simulation_cpu"] == 20.0
     assert found["stages"]["fit"]["ms_per_point"] == 14.0
@@ -75,7 +75,7 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
     assert "= 25.0 / (20.0 / 2) = 2.50" in text and text.index("batches") < text.index("fit")
     assert "whole CPU / simulation CPU = 40.0 / 20.0 = 2.00" in text
     with pytest.raises(ValueError, match="no batch was timed"):
-        scan_benchmark.summarize({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100)
+        scan_benchmark.scan_figures({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100)
 
 
 def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
@@ -83,7 +83,7 @@ def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
     from stickslip.workflow import scan_benchmark
 
     costs = {"batches": {"jobs": 1, "wall": 2.0, "cpu": 2.0}, "fit": {"jobs": 1, "wall": 1.0, "cpu": 0.5}}
-    records = [scan_benchmark.summarize(costs, 3.0, 2, n) | {"cpu_seconds": 5.0} for n in (100, 1000)]
+    records = [scan_benchmark.scan_figures(costs, 3.0, 2, n) | {"cpu_seconds": 5.0} for n in (100, 1000)]
     write_json(records, tmp_path / "scan.json")
     table = scan_benchmark.markdown_table(tmp_path / "scan.json")
     assert "| fit | 5.00 | 0.50 |" in table and "| whole / (simulation CPU / cores) | 3.00 | 3.00 |" in table

@@ -79,7 +79,7 @@ def stage_costs(benchmarks) -> dict[str, dict]:
     return dict(costs)
 
 
-def summarize(costs: dict[str, dict], seconds: float, cores: int, n_points: int) -> dict:
+def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: int) -> dict:
     """The scan's figures: per stage, the whole, and its ratio to the simulation's CPU over the cores.
 
     Parameters
@@ -132,7 +132,7 @@ def time_scan(workflow, n_points: int, *, cores: int | None = None, **grid) -> d
     Returns
     -------
     dict
-        :func:`summarize`, with ``cpu_seconds`` (user and system time of
+        :func:`scan_figures`, with ``cpu_seconds`` (user and system time of
         the call and all its jobs) and ``jobs`` (rule -> jobs run).
     """
     import yaml
@@ -153,7 +153,7 @@ def time_scan(workflow, n_points: int, *, cores: int | None = None, **grid) -> d
         if result.returncode != 0:
             raise RuntimeError(f"the scan of {n_points} points failed:\n{(result.stdout + result.stderr)[-3000:]}")
         costs = stage_costs((copy / "results/benchmarks").rglob("*.tsv"))
-    found = summarize(costs, seconds, cores, n_points)
+    found = scan_figures(costs, seconds, cores, n_points)
     found["cpu_seconds"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     found["jobs"] = job_table(result.stdout + result.stderr)
     return found
