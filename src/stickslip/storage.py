@@ -9,10 +9,11 @@ file, never a truncated one where a finished one is expected.
 conventions, version 1.10, in one place: it sets ``Conventions`` and appends
 a ``history`` line, keeps ``_FillValue`` off coordinates, and stores string
 dimension coordinates as character arrays. :func:`write_numeric_dataset` writes
-numeric datasets the same way (the same rules, from the same functions) with
-netCDF4 alone, for the processes that do not otherwise load xarray: the
+numeric datasets the same way (the same rules, from the same functions)
+without xarray, for the processes that do not otherwise load it: the
 Snakemake process that plans a call (it stores empirical tables,
-:mod:`stickslip.forces.tables`) and the batches of points.
+:mod:`stickslip.forces.tables`, as NetCDF-4 with netCDF4) and the batches of
+points (CDF-5, encoded by :mod:`stickslip.cdf`).
 """
 
 from __future__ import annotations
@@ -431,12 +432,14 @@ def _write_cdf5(variables, arrays, sizes, auxiliary, coords, global_attrs, path)
 
 
 def read_numeric_dataset(path) -> xr.Dataset:
-    """Read a file :func:`write_numeric_dataset` wrote, opened once with netCDF4: what :func:`read_dataset` gives.
+    """Read a file :func:`write_numeric_dataset` wrote, in either format, opened once: what :func:`read_dataset` gives.
 
     Such a file needs no decoding: a float's fill value is NaN, which its
     values already hold where they are missing, and nothing is scaled or a
     time. It is what a run's points are, read in thousands by the dataset of
     a large scan, where opening each through xarray costs most of the time.
+    A CDF-5 file is decoded from its bytes (:mod:`stickslip.cdf`), a
+    NetCDF-4 one (a point an earlier version wrote, a table) with netCDF4.
 
     Raises
     ------
