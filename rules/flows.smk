@@ -1,6 +1,6 @@
 # The wall law at work: steady flows under mu(I) with every wall condition (stickslip.flows).
 
-from stickslip.flows.product import FIGURES as FLOW_FIGURES
+from stickslip.flows.product import FLOW_FIGURES
 
 
 rule flows:

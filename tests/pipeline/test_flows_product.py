@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from stickslip.flows.product import FIGURES, flow_products
+from stickslip.flows.product import FLOW_FIGURES, flow_products
 from stickslip.storage import read_dataset
 
 
 def test_the_flows_rule_writes_its_products_from_the_runs_wall_law(tiny_run):
     for path in flow_products("test"):
         assert (tiny_run / path).stat().st_size > 0, path
-    assert {f"results/test/figures/{name}.png" for name in FIGURES} <= set(flow_products("test"))
+    assert {f"results/test/figures/{name}.png" for name in FLOW_FIGURES} <= set(flow_products("test"))
     ds = read_dataset(tiny_run / "results/test/flows.nc")
     assert ds.attrs["Conventions"].startswith("CF-1.10")
     assert ds.attrs["law_source"] == "results/test/wall_law.nc" and ds.attrs["law_curve"] == "mueth"

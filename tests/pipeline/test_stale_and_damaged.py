@@ -250,7 +250,16 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 
     ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
     # Exactly the rules whose code changed (rule and script share their names), among the run's products.
-    assert set(ran) - {"all"} == changed & {"figures", "limits", "wall_law", "compare", "fit", "aggregate"}
+    assert set(ran) - {"all"} == changed & {
+        "figures",
+        "limits",
+        "wall_law",
+        "compare",
+        "fit",
+        "aggregate",
+        "flows",
+        "phases",
+    }
     stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())
     assert stamp == {
         "script": "scripts/figures.py",

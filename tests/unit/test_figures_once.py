@@ -240,9 +240,9 @@ def test_every_paper_figure_has_its_caption_and_says_what_paper_means():
     figures_rules = (REPO / "rules/figures.smk").read_text()
     (block,) = re.findall(r"^FIGURE_CAPTIONS = \{(.*?)\}", figures_rules, flags=re.MULTILINE | re.DOTALL)
     captions = dict(re.findall(r'"([^"]+)": "([^"]+)"', block))
-    common = (REPO / "rules/common.smk").read_text()
-    (listed,) = re.findall(r"^FIGURES = \[(.*?)\]", common, flags=re.MULTILINE | re.DOTALL)
-    assert sorted(captions) == sorted(re.findall(r'"([^"]+)"', listed))
+    from stickslip.workflow.products import FIGURES
+
+    assert sorted(captions) == sorted(FIGURES)
     for caption in captions.values():
         assert len((REPO / "report" / caption).read_text().split()) > 20, caption
     # A reader without the guide learns that "paper" is its laws at its printed constants, and what the best reading's mu is.

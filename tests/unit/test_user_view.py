@@ -142,11 +142,11 @@ def test_the_plan_counts_the_jobs_of_a_fresh_tiny_run_as_snakemakes_table_does(t
     config, grid = runs["test"]
     monkeypatch.chdir(tmp_path)
     other = planning.run_jobs(run_products("test", config, grid), figure_inputs("test", config, grid), True)
-    # forces, resolved_config, trace, aggregate, fit, limits, compare, figures, wall_law
-    assert other == 9
+    # forces, resolved_config, trace, phases, aggregate, fit, limits, compare, figures, wall_law, flows
+    assert other == 11
     fresh = planning.plan(4, planning.batches(grid.points(), slots=2, batch_seconds=20), other, all_job=True)
-    assert fresh.jobs == 2 + 9 + 1 and "for 12 jobs" in planning.describe(fresh)
-    assert "9 other jobs at 1.7 s, and rule all)" in planning.describe(fresh)
+    assert fresh.jobs == 2 + 11 + 1 and "for 14 jobs" in planning.describe(fresh)
+    assert "11 other jobs at 1.7 s, and rule all)" in planning.describe(fresh)
     assert planning.plan(4, [], 0, all_job=True).jobs == 0  # nothing to do: not even rule all
 
 

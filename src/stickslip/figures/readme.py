@@ -7,7 +7,7 @@ numbers with the same code, at :data:`README_DPI` rather than the
 pipeline's 300 dpi so that the README stays light; the step first checks
 that this code draws the run's own PNG byte for byte. Beside it goes a
 JSON record (:data:`RECORD_NAME`): the curves and the reconciliation's mu the
-figure was drawn from (:func:`figure_inputs`), the matplotlib version that
+figure was drawn from (:func:`figure3_inputs`), the matplotlib version that
 drew it, and a digest of what the figure holds (:func:`content_digest`:
 every line's data, style and label, every text), which does not depend on
 how a matplotlib version renders it. A test redraws the figure from the
@@ -49,7 +49,7 @@ _ARRAYS = ("T", "V", "V_se", "theta", "theta_se")
 _DIGITS = 9
 
 
-def figure_inputs(curves: list[dict], paper_mu: float | None) -> dict:
+def figure3_inputs(curves: list[dict], paper_mu: float | None) -> dict:
     """What figure 3 is drawn from, as JSON-ready lists: its curves' arrays and fits, and the best reading's mu.
 
     Parameters
@@ -76,7 +76,7 @@ def figure_inputs(curves: list[dict], paper_mu: float | None) -> dict:
 
 
 def draw(inputs: dict) -> Figure:
-    """Figure 3 from :func:`figure_inputs` (or a record's ``inputs``), as the pipeline's figures job draws it."""
+    """Figure 3 from :func:`figure3_inputs` (or a record's ``inputs``), as the pipeline's figures job draws it."""
     # A missing number in the arrays and fits was written as null; a missing paper_mu (no reconciliation) stays None.
     curves = [nan_for_none(curve) for curve in inputs["curves"]]
     curves = [curve | {name: np.asarray(curve[name], dtype=float) for name in _ARRAYS} for curve in curves]
@@ -128,7 +128,7 @@ def image_record(inputs: dict) -> dict:
 
 
 def run_inputs(run: Path) -> dict:
-    """:func:`figure_inputs` of a finished run (``results/<run>``), read from its products.
+    """:func:`figure3_inputs` of a finished run (``results/<run>``), read from its products.
 
     The reconciliation is the one the run's resolved configuration names
     (``compare.reconciliation``), read beside the run (``results/<name>/reconcile.json``).
@@ -142,7 +142,7 @@ def run_inputs(run: Path) -> dict:
     if other is not None:
         paper_mu = json.loads((run.parent / other / "reconcile.json").read_text())["headline"]["best"]["mu"]
     curves = curve_plot_data(read_dataset(run / "dataset.nc"), read_dataset(run / "fits.nc"))
-    return figure_inputs(curves, paper_mu)
+    return figure3_inputs(curves, paper_mu)
 
 
 def write_readme_image(run: Path, static: Path) -> tuple[Path, Path]:

@@ -18,10 +18,10 @@ from .geometries import GEOMETRIES, REGIMES, chute, plane_shear, vertical_chute
 from .materials import Grains, Rheology
 from .walls import CONDITIONS, Walls
 
-__all__ = ["FIGURES", "flow_products", "flow_setup", "flows_dataset", "navier_readings", "run_law"]
+__all__ = ["FLOW_FIGURES", "flow_products", "flow_setup", "flows_dataset", "navier_readings", "run_law"]
 
 #: The figures of the flows (results/<run>/figures/<name>.{pdf,png}).
-FIGURES = ("flows_profiles", "flows_chute", "flows_navier", "flows_gain")
+FLOW_FIGURES = ("flows_profiles", "flows_chute", "flows_navier", "flows_gain")
 
 #: T' of the law and Navier curves in V' space (the Navier figure).
 LAW_T = np.round(np.arange(0.0, 0.99 + 1e-9, 0.01), 10)
@@ -70,7 +70,7 @@ def navier_readings(law, grains: Grains, rheology: Rheology) -> dict:
 def flow_products(run: str) -> list[str]:
     """The products of a run with flows enabled, as paths: flows.nc, flows.md and the figures' PDF and PNG."""
     return [f"results/{run}/flows.{ext}" for ext in ("nc", "md")] + [
-        f"results/{run}/figures/{name}.{ext}" for name in FIGURES for ext in ("pdf", "png")
+        f"results/{run}/figures/{name}.{ext}" for name in FLOW_FIGURES for ext in ("pdf", "png")
     ]
 
 
