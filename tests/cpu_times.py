@@ -8,16 +8,16 @@ prints the costliest at the end, with the session's total. Under
 pytest-xdist each worker measures its own tests and sends the figures to
 the controller with the test's report.
 
-Only waited-for children count (``RUSAGE_CHILDREN``, and the Snakemake calls
-that ``runs.SnakemakeServer`` forked with the jobs ``runs.JobServer`` forked
-for them, which it counts): a process the test starts and does not wait for
-is not measured.
+Only waited-for children count (``RUSAGE_CHILDREN``: every Snakemake call a
+test runs, and the jobs that call waited for, since each test's Snakemake is
+a child of the test's process): a process the test starts and does not wait
+for is not measured, nor a session build another worker did (it counts
+where it was built).
 """
 
 from __future__ import annotations
 
 import resource
-import sys
 
 import pytest
 
@@ -28,10 +28,7 @@ SHOWN = 30
 def cpu_seconds() -> float:
     """User + system CPU seconds of this process and of its waited-for children so far."""
     own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    # The Snakemake calls forked by runs.SnakemakeServer are its children, not ours: it counts them.
-    runs = sys.modules.get("runs")
-    forked = runs.SnakemakeServer.cpu_seconds if runs is not None and hasattr(runs, "SnakemakeServer") else 0.0
-    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime + forked
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 @pytest.hookimpl(wrapper=True)

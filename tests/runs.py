@@ -11,12 +11,9 @@ from __future__ import annotations
 import fcntl
 import json
 import os
-import select
 import shutil
-import signal
 import subprocess
 import sys
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -135,115 +132,21 @@ def build_hostile_report(tiny_run: Path, workdir: Path) -> None:
 
 
 def snakemake(workdir: Path, *args: str, timeout: float = 600, check: bool = True) -> subprocess.CompletedProcess:
-    """Run ``python -m snakemake ARGS`` in ``workdir`` and return the finished process.
+    """Run ``python -m snakemake ARGS`` in ``workdir``, as a user runs it, and return the finished process.
 
-    The call is forked from a process that has Snakemake and the Snakefile's
-    third-party modules imported already (:class:`SnakemakeServer`), which
-    saves most of what a call costs before its first job; it is otherwise
-    the same process. Its script jobs are forked likewise, from a process
-    that has what they import (:class:`JobServer`). ``STICKSLIP_TEST_FORK=0``,
-    or coverage measuring this process, runs new interpreters instead.
+    A new interpreter, whose script jobs are new interpreters too (Snakemake
+    starts them): what a test sees is what a user's call does. A workflow
+    copy with its own ``src`` (:func:`copy_workflow`) has it first on
+    PYTHONPATH, for the call and its jobs.
     """
     env = dict(os.environ)
     if (workdir / "src").is_dir():
         env["PYTHONPATH"] = os.pathsep.join([str(workdir / "src"), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     command = [sys.executable, "-m", "snakemake", *args]
-    if _forking():
-        env["STICKSLIP_TEST_JOB_LAUNCHER"] = str(JobServer.shared().launcher)
-        result = SnakemakeServer.shared().run(command, workdir, env, timeout)
-    else:
-        result = subprocess.run(command, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout)
+    result = subprocess.run(command, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout)
     if check and result.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout[-5000:]}\n{result.stderr[-5000:]}")
     return result
-
-
-def _forking() -> bool:
-    if os.environ.get("STICKSLIP_TEST_FORK", "1") == "0" or not hasattr(os, "fork"):
-        return False
-    # Coverage follows new interpreters (its subprocess patch), not forks of one started before it.
-    coverage = sys.modules.get("coverage")
-    return not (coverage is not None and coverage.Coverage.current() is not None)
-
-
-class SnakemakeServer:
-    """The process of tests/snakemake_server.py for this test process, and the calls forked from it."""
-
-    _shared: SnakemakeServer | None = None
-    #: CPU seconds of the calls forked so far (their own and their jobs'), which this process's rusage misses.
-    cpu_seconds = 0.0
-
-    def __init__(self) -> None:
-        self.process = subprocess.Popen(
-            [sys.executable, str(Path(__file__).with_name("snakemake_server.py"))],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            # Unbuffered: a line read is all that was taken from the pipe, so select() tells what is left.
-            bufsize=0,
-        )
-
-    @classmethod
-    def shared(cls) -> SnakemakeServer:
-        if cls._shared is None or cls._shared.process.poll() is not None:
-            cls._shared = cls()
-        return cls._shared
-
-    def _reply(self, timeout: float | None = None) -> dict:
-        ready, _, _ = select.select([self.process.stdout], [], [], timeout)
-        if not ready:
-            raise TimeoutError
-        line = self.process.stdout.readline()
-        if not line:
-            raise RuntimeError(f"the Snakemake server ended (exit code {self.process.wait()})")
-        return json.loads(line)
-
-    def run(self, command: list[str], workdir: Path, env: dict, timeout: float) -> subprocess.CompletedProcess:
-        jobs_before = JobServer.shared().cpu_seconds()
-        with tempfile.TemporaryDirectory(prefix="snakemake-call-") as folder:
-            out, err = Path(folder) / "stdout", Path(folder) / "stderr"
-            request = {"args": command[3:], "cwd": str(workdir), "env": env, "stdout": str(out), "stderr": str(err)}
-            self.process.stdin.write(json.dumps(request).encode() + b"\n")
-            pid = self._reply(timeout=timeout)["pid"]
-            try:
-                ended = self._reply(timeout=timeout)
-            except TimeoutError:
-                os.kill(pid, signal.SIGKILL)  # as subprocess.run does on a timeout
-                self._reply()
-                raise subprocess.TimeoutExpired(command, timeout, out.read_text(), err.read_text()) from None
-            SnakemakeServer.cpu_seconds += ended["cpu_seconds"] + JobServer.shared().cpu_seconds() - jobs_before
-            return subprocess.CompletedProcess(command, ended["returncode"], out.read_text(), err.read_text())
-
-
-class JobServer:
-    """The process of tests/job_server.py for this test process: the script jobs of the forked calls."""
-
-    _shared: JobServer | None = None
-
-    def __init__(self) -> None:
-        # A short folder: a Unix socket's path has a limit of about a hundred bytes.
-        self.folder = Path(tempfile.mkdtemp(prefix="sj-", dir="/tmp"))
-        self.socket = self.folder / "jobs"
-        self.launcher = self.folder / "jobs.launcher"
-        self.process = subprocess.Popen(
-            [sys.executable, str(Path(__file__).with_name("job_server.py")), str(self.socket)],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-        )
-        if self.process.stdout.readline() != b"ready\n":
-            raise RuntimeError(f"the job server did not start (exit code {self.process.wait()})")
-
-    @classmethod
-    def shared(cls) -> JobServer:
-        if cls._shared is None or cls._shared.process.poll() is not None:
-            cls._shared = cls()
-        return cls._shared
-
-    def cpu_seconds(self) -> float:
-        """CPU seconds of the jobs it has run so far."""
-        try:
-            return float((self.folder / "jobs.cpu").read_text())
-        except FileNotFoundError:
-            return 0.0
 
 
 def jobs_planned(workdir: Path, *args: str) -> dict[str, int]:

@@ -1,12 +1,10 @@
-"""Batches through Snakemake: any cut of the points gives the tiny run's numbers; a stale point is found from its own files."""
+"""Batches through Snakemake: any cut of the points, on any number of cores, gives the tiny run's numbers."""
 
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
 import pytest
-from runs import copy_sources, copy_workflow, job_counts, jobs_planned, snakemake
+from runs import copy_workflow, job_counts, snakemake
 
 from stickslip.storage import read_dataset
 
@@ -33,20 +31,3 @@ def test_the_dataset_is_the_same_however_the_points_are_batched(tiny_run, tmp_pa
     assert set(expected.data_vars) == set(found.data_vars)
     for name in expected.data_vars:
         assert np.array_equal(expected[name].values, found[name].values, equal_nan=True), name
-
-
-def test_a_point_of_older_simulation_code_is_found_without_snakemakes_metadata(tiny_run_copy):
-    run = tiny_run_copy
-    copy_sources(run)
-    shutil.rmtree(run / ".snakemake")
-    assert jobs_planned(run, CONFIG, DATASET) == {}
-    kernel = run / "src/stickslip/model/dynamics.py"
-    original = kernel.read_text()
-    kernel.write_text(original + "\n# an edit of the kernel's module\n")
-    planned = jobs_planned(run, CONFIG, DATASET)
-    assert planned["points"] == N_POINTS and planned["aggregate"] == 1, planned
-    # A figure's code is not the simulation's: its edit simulates nothing.
-    kernel.write_text(original)
-    figures = run / "src/stickslip/figures/style.py"
-    figures.write_text(figures.read_text() + "\n# an edit of the figures' module\n")
-    assert "points" not in jobs_planned(run, CONFIG, "all")

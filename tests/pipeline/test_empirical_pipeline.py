@@ -69,17 +69,14 @@ def _points(workdir, family):
 
 def test_the_run_simulates_both_distributions(finished):
     assert len(_points(finished, "mueth")) == len(_points(finished, "empirical")) == len(T_VALUES)
-    assert _plan(finished) == {}
 
 
-def test_renaming_the_data_file_reruns_nothing(workdir):
+def test_renaming_the_data_file_reruns_nothing_and_editing_it_reruns_exactly_its_points(workdir):
     (workdir / "config/data/forces.txt").rename(workdir / "config/data/renamed.txt")
     _write_scan(workdir, "config/data/renamed.txt")
-    assert _plan(workdir) == {}
+    assert _plan(workdir) == {}  # so the finished run has nothing to do either
 
-
-def test_editing_the_data_file_reruns_exactly_its_points(workdir):
-    path = workdir / "config/data/forces.txt"
+    path = workdir / "config/data/renamed.txt"
     original = path.read_text()
     lines = original.splitlines()
     lines[0] = "0.5"

@@ -15,7 +15,7 @@ import pytest
 import xarray as xr
 import yaml
 from bad_configs import BAD_CONFIGS_THROUGH_SNAKEMAKE
-from runs import REPO, TINY_REPORT, built_once, copy_workflow, job_counts, jobs_planned, snakemake
+from runs import REPO, TINY_REPORT, built_once, copy_workflow, job_counts, snakemake
 
 from stickslip.products.integrity import checksum_path
 
@@ -98,7 +98,10 @@ def test_every_job_leaves_its_log_and_its_benchmark(tiny_run):
 
 
 def test_report_and_a_second_run_with_nothing_to_do(tiny_run):
-    assert jobs_planned(tiny_run, "--configfile", "config/test.yaml") == {}
+    # The plan line opens every call, a dry run's too, and says there is nothing to simulate.
+    again = snakemake(tiny_run, "-n", "--quiet", "rules", "--configfile=config/test.yaml")
+    assert job_counts(again) == {}
+    assert "stickslip: 4 points, all simulated already" in again.stderr
     report = (tiny_run / TINY_REPORT).read_text(errors="replace")
     for name in ("fig3_velocity_temperature.png", "fig3_velocity_temperature.pdf", "comparison.html", "config.yaml"):
         assert name in report

@@ -1,6 +1,8 @@
 """The few robustness cases of the config that need Snakemake itself: --configfile merging, stamps under a lock.
 
 Dry runs (``-n``) or calls refused before any job: each takes a few seconds.
+That a dry run writes nothing is test_stale_and_damaged.py's (on a fresh
+checkout).
 """
 
 from __future__ import annotations
@@ -34,13 +36,9 @@ def test_a_configfile_null_removes_a_curve_and_the_plan_says_which_curves_run(tm
     assert not (workdir / "results/paper").exists()
 
 
-def test_a_call_refused_by_the_lock_leaves_the_stamps_alone(tmp_path):
-    workdir = copy_workflow(tmp_path / "wf")
+def test_a_call_refused_by_the_lock_leaves_the_stamps_alone(tiny_run_copy):
+    workdir = tiny_run_copy
     config = ("--configfile", "config/test.yaml")
-    # A dry run writes nothing; a real run writes the stamps first (here its one job: the resolved config).
-    snakemake(workdir, "-n", *config)
-    assert not (workdir / "results").exists()
-    snakemake(workdir, "results/test/config.yaml", "--cores", "1", *config)
     stamp = workdir / "results/test/stamps/fit.json"
     before, stat = stamp.read_text(), stamp.stat()
     test = yaml.safe_load((workdir / "config/test.yaml").read_text())
@@ -51,8 +49,9 @@ def test_a_call_refused_by_the_lock_leaves_the_stamps_alone(tmp_path):
     locks = workdir / ".snakemake/locks"
     locks.mkdir(parents=True, exist_ok=True)
     (locks / "0.input.lock").write_text("results/test/dataset.nc\nresults/test/stamps/fit.json\n")
+    fits = (workdir / "results/test/fits.json").stat().st_mtime_ns
     refused = snakemake(workdir, "--cores", "1", *changed, check=False)
     assert refused.returncode != 0
     assert stamp.read_text() == before and stamp.stat().st_mtime_ns == stat.st_mtime_ns
     assert "results/test/stamps/fit.json would change, but a running Snakemake call uses it" in refused.stderr
-    assert not (workdir / "results/points").exists()  # before any job
+    assert (workdir / "results/test/fits.json").stat().st_mtime_ns == fits  # before any job

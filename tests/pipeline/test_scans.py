@@ -168,7 +168,7 @@ def test_a_lower_cut_off_gives_the_predicted_yield(scanned):
 
 
 def test_a_run_with_nothing_changed_does_nothing(scanned):
-    assert plan(scanned["workdir"], "tiny-a") == {}
+    # tiny-a's is checked on copies of this run: after a parameter and after code put back as they were.
     assert plan(scanned["workdir"], "tiny-b", "results/tiny-b/summary.json") == {}
 
 
@@ -251,7 +251,6 @@ def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(sca
 def with_sources(scanned_copy):
     """A copy of the finished tiny-a run whose package sources a test may edit."""
     copy_sources(scanned_copy)
-    assert plan(scanned_copy, "tiny-a") == {}
     return scanned_copy
 
 

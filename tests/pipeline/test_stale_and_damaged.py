@@ -48,39 +48,32 @@ def verify(monkeypatch, capsys):
     return run
 
 
-def test_a_config_change_reruns_its_products_without_snakemakes_metadata(tiny_run_copy):
+def test_a_config_change_reruns_its_products_without_snakemakes_metadata_and_so_does_going_back(tiny_run_copy):
     run = tiny_run_copy
-    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
-    assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
-
+    original = (run / "config/test.yaml").read_text()
     config = _config()
     config["fit"]["T_max"] = 0.7  # the fit's settings only: the dataset stays
     (run / "config/test.yaml").write_text(yaml.safe_dump(config))
+    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
     # A dry run changes nothing, and says what a real run will rerun.
     stamps = {path: path.stat().st_mtime_ns for path in (run / "results/test/stamps").rglob("*.json")}
     dry = snakemake(run, "-n", CONFIG, DATASET, FITS)
     assert "results/test/stamps/fit.json would change" in dry.stderr
     assert {path: path.stat().st_mtime_ns for path in stamps} == stamps
     assert jobs_run(run, CONFIG, DATASET, FITS) == {"fit": 1}
-    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
 
+    # Back to the earlier config: fits.json now describes T_max = 0.7, and the earlier stamp must not look
+    # up to date.
+    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
+    (run / "config/test.yaml").write_text(original)
+    assert jobs_run(run, CONFIG, FITS) == {"fit": 1}
+
+    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
+    config = _config()
     config["description"] = "another description"  # part of the dataset's configuration
     (run / "config/test.yaml").write_text(yaml.safe_dump(config))
     assert jobs_run(run, CONFIG, DATASET, FITS) == {"aggregate": 1, "fit": 1}
     assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
-
-
-def test_returning_to_an_earlier_config_reruns_too(tiny_run_copy):
-    run = tiny_run_copy
-    original = (run / "config/test.yaml").read_text()
-    config = _config()
-    config["fit"]["T_max"] = 0.7
-    (run / "config/test.yaml").write_text(yaml.safe_dump(config))
-    snakemake(run, FITS, "--cores", "1", CONFIG)
-    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
-    (run / "config/test.yaml").write_text(original)
-    # fits.json now describes T_max = 0.7; the earlier config's stamp must not look up to date.
-    assert jobs_run(run, CONFIG, FITS) == {"fit": 1}
 
 
 def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_run_copy, verify):
@@ -133,6 +126,9 @@ def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy, v
     assert (
         "CorruptPoint" in message and str(point.relative_to(run)) in message and "stickslip verify --remove" in message
     )
+    # What the user sees of the failed job: its rule, its log, and the log's error (show-failed-logs).
+    assert "Error in rule aggregate:" in message and "log: results/logs/test/aggregate.log" in message
+    assert "CRITICAL CorruptPoint" in message
 
 
 def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path):
@@ -145,11 +141,6 @@ def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path
 
     confirmed = snakemake(workdir, "-n", CONFIG, "--config", "max_cpu_hours=1e9")
     assert "4 points, 4 to simulate" in confirmed.stderr
-
-
-def test_the_plan_is_printed_at_the_start_of_every_call(tiny_run_copy):
-    out = snakemake(tiny_run_copy, "-n", DATASET, CONFIG)
-    assert "stickslip: 4 points, all simulated already" in out.stderr
 
 
 def test_a_point_removed_again_and_again_is_simulated_each_time(tiny_run_copy, verify):
@@ -188,7 +179,7 @@ def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothin
     future = 1_893_456_000  # 2030-01-01
     points = _points(run)
     os.utime(points[0], (future, future))
-    assert jobs_planned(run, CONFIG) == {}
+    # A real call, with nothing to do: its plan line and its job table say so.
     plan_line = snakemake(run, "--quiet", "rules", CONFIG, "--cores", "1")
     assert job_counts(plan_line) == {} and "all simulated already, nothing else to do" in plan_line.stderr
 
@@ -231,7 +222,12 @@ def test_damaged_files_every_call_sets_are_rewritten_and_grids_too_large_to_plan
 
 
 def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(tiny_run_copy):
-    """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout)."""
+    """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout).
+
+    A point records its simulation code: an edit of the kernels' module plans
+    every point again; an edit of the figures' module reruns exactly the rules
+    whose scripts read it, and simulates nothing.
+    """
     import shutil
 
     from runs import copy_sources
@@ -241,6 +237,13 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
     run = tiny_run_copy
     copy_sources(run)
     shutil.rmtree(run / ".snakemake")
+    kernel = run / "src/stickslip/model/dynamics.py"
+    original = kernel.read_text()
+    kernel.write_text(original + "\n# an edit of the kernel's module\n")
+    planned = jobs_planned(run, CONFIG, DATASET)
+    assert planned["points"] == 4 and planned["aggregate"] == 1, planned
+    kernel.write_text(original)
+
     scripts = sorted((run / "scripts").glob("*.py"))
     before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
     style = run / "src/stickslip/figures/style.py"
@@ -249,7 +252,8 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
     assert "figures" in changed and "fit" not in changed and "simulate" not in changed
 
     ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
-    # Exactly the rules whose code changed (rule and script share their names), among the run's products.
+    # Exactly the rules whose code changed (rule and script share their names), among the run's products:
+    # no point ("points" absent), the kernel's module being back as it was.
     assert set(ran) - {"all"} == changed & {
         "figures",
         "limits",

@@ -15,9 +15,9 @@ def test_the_shipped_runs_are_stream_two_and_never_read_stream_one_points(tiny_r
     assert len(stored) == 4 and all("_stream2/" in str(p) for p in stored)
     with xr.open_dataset(tiny_run / "results/test/dataset.nc") as ds:
         assert ds.attrs["force_stream"] == 2
-    # The same run on stream 1, in the same results folder, has none of its points.
+    # The same run on stream 1, in the same results folder, has none of its points (on stream 2 it has
+    # nothing to do: test_pipeline.py's second run).
     workdir = tiny_run_copy
     target = "results/test/dataset.nc"
-    assert jobs_planned(workdir, "--configfile=config/test.yaml", target) == {}
     planned = jobs_planned(workdir, "--configfile=config/test.yaml", "--config", "stream=1", "--", target)
     assert planned["points"] == len(stored)

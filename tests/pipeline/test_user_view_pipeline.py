@@ -36,20 +36,6 @@ def test_a_users_configfile_plans_its_own_points_only(tmp_path):
     assert "reconcile" not in line
 
 
-def _damage(point):
-    """Flip one byte in the middle of a point, its size and time kept (only its checksum tells)."""
-    import os
-
-    stat = point.stat()
-    data = bytearray(point.read_bytes())
-    data[len(data) // 2] ^= 0xFF
-    point.write_bytes(bytes(data))
-    os.utime(point, ns=(stat.st_atime_ns, stat.st_mtime_ns))
-
-
-CONFIG = "--configfile=config/test.yaml"
-
-
 def test_a_successful_run_prints_a_concise_console(tiny_run):
     # The whole tiny run, as the shared fixture ran it (tests/runs.py).
     lines = (tiny_run / TINY_CONSOLE).read_text().splitlines()
@@ -58,14 +44,3 @@ def test_a_successful_run_prints_a_concise_console(tiny_run):
     progress = [line for line in lines if " jobs done (" in line]
     assert progress and re.match(r"stickslip: (\d+) of \1 jobs done \(100 %\) in ", progress[-1])
     assert not any(line.startswith(("rule ", "localrule ", "Finished jobid", "Shell command")) for line in lines)
-
-
-def test_a_failed_run_shows_the_failing_jobs_error_and_log(tiny_run_copy):
-    point = sorted((tiny_run_copy / "results/points").rglob("T*.nc"))[1]
-    _damage(point)
-    out = snakemake(tiny_run_copy, "--cores", "1", CONFIG, "--forcerun", "aggregate", check=False)
-    text = out.stdout + out.stderr
-    assert out.returncode != 0
-    assert "Error in rule aggregate:" in text and "log: results/logs/test/aggregate.log" in text
-    assert "CRITICAL CorruptPoint" in text  # the job's log, shown (show-failed-logs)
-    assert str(point.relative_to(tiny_run_copy)) in text
