@@ -19,6 +19,7 @@ import yaml
 from runs import built_once, copy_run, copy_sources, copy_workflow, job_counts, jobs_planned, snakemake
 
 from stickslip.model import laws
+from stickslip.products.integrity import checksum_path
 
 T_VALUES = [0.2, 0.4, 0.6, 0.8]
 
@@ -52,6 +53,7 @@ SCAN_A = {
 SCAN_B = copy.deepcopy(SCAN_A) | {"name": "tiny-b", "description": "Tiny mu scan for the tests.", "summary": {}}
 SCAN_B["grid"] = SCAN_A["grid"] | {"mu": [0.5, 0.6438], "distribution": {"mueth": {"family": "mueth"}}}
 
+DATASET_A = "results/tiny-a/dataset.nc"
 SIMULATION_RULES = {"simulate", "trace", "forces", "aggregate"}
 #: One job draws a run's paper figures (figures 1-4, their residuals, the forces); the scan figures have their own.
 FIGURE_RULES = {"figures", "figure_constants", "figure_coulomb_limit"}
@@ -226,13 +228,18 @@ def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned_copy)
     assert plan(workdir, "tiny-a") == {}
 
 
-def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(scanned, tmp_path):
-    # Here incrementally and on one core; the fixture ran tiny-a at once on two.
-    workdir = copy_workflow(tmp_path / "incremental")
+def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(scanned, scanned_copy):
+    # Here incrementally and on one core; the fixture ran tiny-a at once on two. The copy's run of three
+    # T' is the finished run with the points of the fourth gone: its dataset is what the fits and the
+    # summary of four are computed from.
+    workdir = scanned_copy
+    for point in (workdir / "results/points").rglob("T0.4.nc"):
+        point.unlink()
+        checksum_path(point).unlink()
     target = "results/tiny-a/summary.json"
-    # The points of three T' and their dataset: what the fits and the summary of four are computed from.
     write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.6, 0.8]))
-    run(workdir, "tiny-a", "results/tiny-a/dataset.nc", cores=1)
+    ran = job_counts(snakemake(workdir, "--quiet", "rules", "--config", "scan=tiny-a", "--cores", "1", DATASET_A))
+    assert "points" not in ran and ran["aggregate"] == 1
     write_scan(workdir, SCAN_A)
     # What the run executes is what it planned: the job table it prints before its first job.
     ran = job_counts(snakemake(workdir, "--quiet", "rules", "--config", "scan=tiny-a", "--cores", "1", target))
@@ -241,8 +248,9 @@ def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(sca
     at_once = scanned["workdir"]
     for name in ("dataset.nc", "fits.nc", "summary.nc"):
         assert_same_data(at_once / "results/tiny-a" / name, workdir / "results/tiny-a" / name)
-    for path in points(workdir):
-        assert_same_data(at_once / "results/points" / path, workdir / "results/points" / path)
+    for path in (workdir / "results/points").rglob("T0.4.nc"):
+        relative = path.relative_to(workdir / "results/points")
+        assert_same_data(at_once / "results/points" / relative, path)
     fits = [json.loads((w / "results/tiny-a/fits.json").read_text()) for w in (at_once, workdir)]
     assert [c["result"] for c in fits[0]["curves"]] == [c["result"] for c in fits[1]["curves"]]
 

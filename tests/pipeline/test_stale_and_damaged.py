@@ -189,13 +189,13 @@ def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothin
     ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
     assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}
     assert (run / DATASET).stat().st_mtime < future and points[1].exists()
-    assert jobs_planned(run, CONFIG, DATASET) == {}
 
     # A stamp dated ahead: what depends on it reruns once, and is not refused as a clock skew.
     os.utime(run / "results/test/stamps/fit.json", (future, future))
     ran = snakemake(run, "--quiet", "rules", CONFIG, FITS, "--cores", "1")
     assert job_counts(ran) == {"fit": 1}
-    assert jobs_planned(run, CONFIG, FITS) == {}
+    # Made again, nothing is planned again: neither the dataset dated ahead nor what the stamp dated ahead feeds.
+    assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
 
 
 def test_damaged_files_every_call_sets_are_rewritten_and_grids_too_large_to_plan_refused(tiny_run_copy):
@@ -225,8 +225,8 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
     """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout).
 
     A point records its simulation code: an edit of the kernels' module plans
-    every point again; an edit of the figures' module reruns exactly the rules
-    whose scripts read it, and simulates nothing.
+    every point again; an edit of the wall law's module reruns exactly the
+    rules whose scripts read it, and simulates nothing.
     """
     import shutil
 
@@ -246,10 +246,10 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 
     scripts = sorted((run / "scripts").glob("*.py"))
     before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
-    style = run / "src/stickslip/figures/style.py"
-    style.write_text(style.read_text() + "\n# an edit of the figures' module\n")
+    module = run / "src/stickslip/analysis/wall_law.py"
+    module.write_text(module.read_text() + "\n# an edit of the wall law's module\n")
     changed = {script.stem for script in scripts if code_digest(script, run / "src/stickslip") != before[script.stem]}
-    assert "figures" in changed and "fit" not in changed and "simulate" not in changed
+    assert "wall_law" in changed and "fit" not in changed and "simulate" not in changed
 
     ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
     # Exactly the rules whose code changed (rule and script share their names), among the run's products:
@@ -264,10 +264,11 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
         "flows",
         "phases",
     }
-    stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())
+    assert len(set(ran) - {"all"}) >= 2, ran  # more than one rule reads the module
+    stamp = json.loads((run / "results/test/stamps/code/wall_law.json").read_text())
     assert stamp == {
-        "script": "scripts/figures.py",
-        "code": code_digest(run / "scripts/figures.py", run / "src/stickslip"),
+        "script": "scripts/wall_law.py",
+        "code": code_digest(run / "scripts/wall_law.py", run / "src/stickslip"),
     }
     assert jobs_planned(run, CONFIG) == {}
 
