@@ -51,7 +51,7 @@ rule simulate:
     # Before every other ready job: the batches are the long work, the rest waits for them.
     priority: 3
     # Replicas in parallel, bit-identical to one thread: simulate.threads, the largest over the runs.
-    threads: max(config_["simulate"]["threads"] for config_, _ in RUNS.values())
+    threads: PLAN.threads
     resources:
         mem_mb=500,
         runtime=simulate_minutes,
@@ -89,7 +89,7 @@ rule aggregate:
         mem_mb=2000,
         runtime=10,
     params:
-        points=lambda w: RUN_POINT_FILES[w.run],
+        points=lambda w: PLAN.run_point_files[w.run],
         config=lambda w: digest_free_text(dataset_config(w)),
         code=CODE["aggregate"],
     script:

@@ -8,7 +8,7 @@ quiet: [host]
 show-failed-logs: true
 # Snakemake's default triggers but "code" and "input". Every rule's
 # code=code_digest(...) parameter covers its script and the package modules
-# it loads (stickslip.provenance.code_digest), so reruns follow what the code
+# it loads (stickslip.code_digests.code_digest), so reruns follow what the code
 # says; the code trigger would also rerun a rule whose script is merely newer
 # than its outputs (a checkout, a touch). A run's dataset waits for the
 # record of the batch that simulates a point while there is one, and for the

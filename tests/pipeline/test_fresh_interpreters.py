@@ -21,8 +21,8 @@ import pytest
 from runs import REPO
 
 import stickslip
+from stickslip.code_digests import PACKAGE_DIR, module_closure
 from stickslip.model import laws
-from stickslip.provenance import PACKAGE_DIR, module_closure
 
 SRC = REPO / "src"
 TINY = ["--intervals", "300", "--burn-in", "20", "--replicas", "3", "--seed", "7"]

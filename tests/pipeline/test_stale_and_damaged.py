@@ -236,7 +236,7 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 
     from runs import copy_sources
 
-    from stickslip.provenance import code_digest
+    from stickslip.code_digests import code_digest
 
     run = tiny_run_copy
     copy_sources(run)

@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
-from stickslip import provenance
-from stickslip.provenance import code_digest, imported_modules, module_closure
+from stickslip import code_digests
+from stickslip.code_digests import code_digest, imported_modules, module_closure
 
 ROOT = Path(__file__).resolve().parents[2]
 PIPELINE_SCRIPTS = sorted(path for path in (ROOT / "scripts").glob("*.py") if path.name != "in_venv.py")
@@ -74,7 +74,7 @@ def test_an_edit_changes_exactly_the_digests_of_scripts_that_load_it(tmp_path):
         before = digests()
         with open(package / f"{edited}.py", "a") as handle:
             handle.write("# edited\n")
-        provenance._imports_of_module.cache_clear()
+        code_digests._imports_of_module.cache_clear()
         after = digests()
         assert {name for name in scripts if before[name] != after[name]} == expect_changed, edited
 
@@ -83,14 +83,15 @@ def test_every_rule_with_a_script_passes_its_code_digest_and_depends_on_its_code
     """No rule's script can change what it loads without the rule seeing it, with or without .snakemake/."""
     import re
 
+    from stickslip.workflow.call_plan import RULE_SCRIPTS
+
     common = (ROOT / "rules/common.smk").read_text()
-    listed = re.search(r"^RULE_SCRIPTS = \((.*?)\)", common, re.S | re.M).group(1)
     for path in [ROOT / "Snakefile", *sorted((ROOT / "rules").glob("*.smk"))]:
         for rule, body in re.findall(r"^rule (\w+):\n(.*?)(?=^rule |\Z)", path.read_text(), re.S | re.M):
             script = re.search(r'script:\s+"\.\./scripts/(\w+)\.py"', body)
             if script:
                 name = script.group(1)
-                assert f'code=CODE["{name}"]' in body and f'"{name}"' in listed, rule
+                assert f'code=CODE["{name}"]' in body and name in RULE_SCRIPTS, rule
                 # Its points record the simulation's code; compare's inputs are a function's (comparison_inputs).
                 stamped = f'code=code_stamp("{name}")' in body or rule in ("simulate", "compare")
                 assert stamped, rule
@@ -173,14 +174,14 @@ def test_an_edit_in_a_subpackage_changes_the_digests_of_scripts_that_load_it(tmp
         before = digests()
         with open(package / edited, "a") as handle:
             handle.write("# edited\n")
-        provenance._imports_of_module.cache_clear()
+        code_digests._imports_of_module.cache_clear()
         after = digests()
         assert {name for name in scripts if before[name] != after[name]} == expect_changed, edited
 
 
 def test_every_module_of_the_package_is_read_by_some_closure():
     """Each module file of the installed package, subpackages included, has a name the closure can follow."""
-    from stickslip.provenance import PACKAGE_DIR, module_file
+    from stickslip.code_digests import PACKAGE_DIR, module_file
 
     for path in PACKAGE_DIR.rglob("*.py"):
         relative = path.relative_to(PACKAGE_DIR).with_suffix("")

@@ -11,7 +11,7 @@ from graphlib import CycleError, TopologicalSorter
 
 import pytest
 
-from stickslip.provenance import PACKAGE_DIR, imported_modules
+from stickslip.code_digests import PACKAGE_DIR, imported_modules
 
 #: The base modules first, then the stages in the data's order, then the command line.
 STAGES = (

@@ -16,7 +16,7 @@ from stickslip.workflow import planning
 
 
 def test_dry_run_detection():
-    from stickslip.provenance import dry_run
+    from stickslip.workflow.snakemake_call import dry_run
 
     for argv in (["-n"], ["-np"], ["--dry-run"], ["--dryrun"], ["--cores", "2", "-qn"]):
         assert dry_run(argv), argv
@@ -318,7 +318,7 @@ def test_verify_lists_each_runs_missing_points(tmp_path, capsys):
 
 
 def test_a_damaged_config_stamp_is_rewritten(tmp_path):
-    from stickslip.provenance import refresh_config_stamp
+    from stickslip.workflow.stamps import refresh_config_stamp
 
     stamp = tmp_path / "stamps/fit.json"
     stamp.parent.mkdir()
@@ -423,7 +423,7 @@ def test_the_schema_and_the_guide_give_the_limit_of_points_a_call_plans():
 
 
 def test_the_executor_comes_from_the_command_line_and_the_profiles(tmp_path, monkeypatch):
-    from stickslip.provenance import executes_locally, executor_of
+    from stickslip.workflow.snakemake_call import executes_locally, executor_of
 
     root = Path(__file__).parents[2]
     monkeypatch.chdir(tmp_path)
@@ -446,7 +446,7 @@ def test_the_executor_comes_from_the_command_line_and_the_profiles(tmp_path, mon
 def test_a_config_stamp_dated_in_the_future_is_dated_now_unless_in_a_dry_run(tmp_path):
     import time
 
-    from stickslip.provenance import refresh_config_stamps
+    from stickslip.workflow.stamps import refresh_config_stamps
 
     stamp = str(tmp_path / "fit.json")
     assert refresh_config_stamps({stamp: {"bootstrap": 50}}, lock_dir=None) == []

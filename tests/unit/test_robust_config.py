@@ -320,7 +320,7 @@ def _lock(workdir, *paths, kind="input"):
 
 
 def test_a_stamp_another_call_has_locked_is_not_rewritten(tmp_path, monkeypatch):
-    from stickslip.provenance import StampConflict, refresh_config_stamp, refresh_config_stamps
+    from stickslip.workflow.stamps import StampConflict, refresh_config_stamp, refresh_config_stamps
 
     monkeypatch.chdir(tmp_path)
     fit, other = "results/test/stamps/fit.json", "results/test/stamps/limits.json"
@@ -344,7 +344,8 @@ def test_a_stamp_another_call_has_locked_is_not_rewritten(tmp_path, monkeypatch)
 
 
 def test_locks_count_by_path_whatever_their_spelling_and_kind(tmp_path, monkeypatch):
-    from stickslip.provenance import StampConflict, lock_dir_of, refresh_config_stamps
+    from stickslip.workflow.snakemake_call import lock_dir_of
+    from stickslip.workflow.stamps import StampConflict, refresh_config_stamps
 
     monkeypatch.chdir(tmp_path)
     stamp = "results/test/stamps/fit.json"
@@ -359,7 +360,7 @@ def test_locks_count_by_path_whatever_their_spelling_and_kind(tmp_path, monkeypa
 
 
 def test_a_call_whose_stamp_was_rewritten_before_it_took_the_lock_starts_no_job(tmp_path, monkeypatch):
-    from stickslip.provenance import StampConflict, check_config_stamps, refresh_config_stamps
+    from stickslip.workflow.stamps import StampConflict, check_config_stamps, refresh_config_stamps
 
     monkeypatch.chdir(tmp_path)
     stamps = {"results/test/stamps/fit.json": {"bootstrap": 50}}
