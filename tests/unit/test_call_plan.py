@@ -195,7 +195,9 @@ def test_each_runs_products_are_those_of_run_products(workflow):
     plan = _plan(workflow)
     for name, (config, grid) in plan.runs.items():
         assert plan.products[name] == run_products(name, config, grid)
-        assert plan.product_files(name) == [path for files in run_products(name, config, grid).values() for path in files]
+        assert plan.product_files(name) == [
+            path for files in run_products(name, config, grid).values() for path in files
+        ]
     assert "results/a/dataset.nc" in plan.product_files("a") and "results/b/fits.json" in plan.product_files("b")
 
 
