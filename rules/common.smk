@@ -24,6 +24,7 @@ try:
     _cores = workflow.cores
 except Exception:  # a dry run without --cores
     _cores = os.cpu_count() or 1
+_local = executes_locally(sys.argv[1:], workflow_profile=str(Path(workflow.basedir) / "profiles/default"))
 CODE = rule_code_digests(Path(workflow.basedir) / "scripts")
 PLAN = CallPlan(
     # A --configfile merges as a scan does: a null removes the key.
@@ -32,8 +33,9 @@ PLAN = CallPlan(
     configfiles=workflow.config_settings.configfiles,
     workflow_dir=workflow.basedir,
     cores=_cores,
-    local=executes_locally(sys.argv[1:], workflow_profile=str(Path(workflow.basedir) / "profiles/default")),
-    nodes=workflow.nodes,
+    local=_local,
+    # The cluster jobs Snakemake keeps submitted: the batches that run at once.
+    nodes=1 if _local or not workflow.is_main_process else workflow.nodes,
     dry_run=DRY_RUN,
     until=option_values(sys.argv[1:], "--until"),
     # A cluster job reads this file again: it plans nothing and writes nothing.
@@ -71,24 +73,19 @@ def table_inputs(*specs):
     return [ancient(path) for path in PLAN.table_inputs(*specs)]
 
 
+def kept(path):
+    """``path`` as an input, unless a dry run leaves it out (stickslip.workflow.call_plan.CallPlan.kept)."""
+    return path if PLAN.kept(path) else []
+
+
 def config_stamp(part):
     """Input function: the stamp of the run's configuration of ``part`` (stickslip.workflow.call_plan.CONFIG_PARTS)."""
-
-    def stamp(w):
-        path = PLAN.stamp_path(part, w.run, w.label if part == "forces" else None)
-        return path if PLAN.kept(path) else []
-
-    return stamp
+    return lambda w: kept(PLAN.stamp_path(part, w.run, w.label if part == "forces" else None))
 
 
 def code_stamp(script):
     """Input function: the stamp of the code of ``script`` in the run."""
-
-    def stamp(w):
-        path = PLAN.code_stamp_path(script, w.run)
-        return path if PLAN.kept(path) else []
-
-    return stamp
+    return lambda w: kept(PLAN.code_stamp_path(script, w.run))
 
 
 def point_inputs(wildcards):
@@ -135,16 +132,6 @@ def comparison_inputs(wildcards):
         "stamp": config_stamp("compare")(wildcards),
         "code": code_stamp("compare")(wildcards),
     } | reconciliation_input(wildcards)
-
-
-def figure_outputs(name, caption):
-    """A figure's PDF and PNG, both report items."""
-    return {
-        "pdf": report(
-            f"results/{{run}}/figures/{name}.pdf", caption=caption, category="{run}", subcategory="figures (PDF)"
-        ),
-        "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
-    }
 
 
 # Under the lock, before any job: the stamps must still be this call's.

@@ -8,6 +8,17 @@
 # of their own, and the limits figures, which only some runs make, are drawn by
 # the limits job.)
 
+
+def figure_outputs(name, caption):
+    """A figure's PDF and PNG, both report items."""
+    return {
+        "pdf": report(
+            f"results/{{run}}/figures/{name}.pdf", caption=caption, category="{run}", subcategory="figures (PDF)"
+        ),
+        "png": report(f"results/{{run}}/figures/{name}.png", caption=caption, category="{run}", subcategory="figures"),
+    }
+
+
 #: The report caption of each figure in FIGURES (stickslip.workflow.products).
 FIGURE_CAPTIONS = {
     "fig1_schematic": "fig1.rst",
