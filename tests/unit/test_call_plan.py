@@ -274,3 +274,17 @@ def test_a_call_past_max_cpu_hours_is_refused_before_anything_is_written(workflo
     with pytest.raises(ValueError, match="call config: max_cpu_hours = 1e-09: this call would take about"):
         _plan(workflow, scan="a", args={"max_cpu_hours": 1e-9})
     assert not Path("results").exists()
+
+
+def test_a_call_whose_stamp_another_running_call_uses_is_refused_before_it_writes_anything(workflow):
+    from stickslip.workflow.stamps import StampConflict
+
+    _plan(workflow, scan="a").write_stamps(lock_dir=None)
+    (workflow / "config/scans/a.yaml").write_text(yaml.safe_dump(SCANS["a"] | {"fit": {"T_max": 0.7}}))
+    lock = Path(".snakemake/locks/0.input.lock")
+    lock.parent.mkdir(parents=True)
+    lock.write_text(str(Path("results/a/stamps/fit.json").resolve()) + "\n")  # a running call's input
+    before = _files()
+    with pytest.raises(StampConflict, match="results/a/stamps/fit.json"):
+        _plan(workflow, scan="a").write_before_jobs(lock_dir=lock.parent)
+    assert _files() == before  # no stamp, no batch request, no points record
