@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -285,6 +286,6 @@ def test_a_call_whose_stamp_another_running_call_uses_is_refused_before_it_write
     lock.parent.mkdir(parents=True)
     lock.write_text(str(Path("results/a/stamps/fit.json").resolve()) + "\n")  # a running call's input
     before = _files()
-    with pytest.raises(StampConflict, match="results/a/stamps/fit.json"):
+    with pytest.raises(StampConflict, match=re.escape("results/a/stamps/fit.json would change")):
         _plan(workflow, scan="a").write_before_jobs(lock_dir=lock.parent)
     assert _files() == before  # no stamp, no batch request, no points record
