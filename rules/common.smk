@@ -46,6 +46,7 @@ RUNS = PLAN.runs
 if workflow.is_main_process:
     print(PLAN.line(), file=sys.stderr)
     if DRY_RUN:
+        PLAN.write_for_dry_run()  # only where a dataset is out of date: else Snakemake lists no job
         for _note in PLAN.dry_run_notes():
             print(_note, file=sys.stderr)
     else:

@@ -209,6 +209,7 @@ def test_a_dry_run_writes_nothing_and_says_what_a_real_run_rewrites(workflow):
             write()
     with pytest.raises(RuntimeError, match="a dry run writes nothing"):
         dry.write_before_jobs()
+    dry.write_for_dry_run()  # on a fresh clone: nothing
     assert dry.dry_run_notes() == [] and not Path("results").exists()
     # What it has not written it leaves out of the inputs; a batch's record, a job's output, stays in.
     batch = dry.batch_of["results/" + dry.run_points["a"][0].path]
@@ -234,6 +235,18 @@ def test_a_dry_run_writes_nothing_and_says_what_a_real_run_rewrites(workflow):
         f"stickslip: results/batches/{batch}.json is an earlier call's: a real run simulates its points again"
     ]
     assert _files() == before
+
+    # An existing dataset out of date: the dry run writes the requests of the batches it waits for, no other file.
+    for request in Path("results/batches").glob("*.request.json"):
+        request.unlink()
+    Path("results/b/dataset.nc").write_bytes(b"an earlier dataset")
+    dry = _plan(workflow, dry_run=True)
+    before = _files()
+    dry.write_for_dry_run()
+    waited = {dry.batch_of[path] for path in dry.run_point_files["b"]}
+    assert set(_files()) - set(before) == {dry.request_path(name) for name in waited}
+    assert {path: data for path, data in _files().items() if path in before} == before
+    assert waited & {name for name in dry.batches if name.startswith("a-")}  # the shared point's batch too
 
 
 def test_a_job_reads_its_batch_from_the_request_the_planning_call_wrote(workflow):

@@ -324,14 +324,13 @@ def point_states(points, code: str) -> tuple[list[Path], dict[str, str]]:
 POINTS_ATTRIBUTE = "points_sha256"
 
 
-def points_record_text(recorded_sha256: dict) -> str:
-    """What a points record holds: one ``<sha256>  <point file>`` line per point, in order."""
+def _points_text(recorded_sha256: dict) -> str:
     return "".join(f"{sha256}  {point}\n" for point, sha256 in recorded_sha256.items())
 
 
 def points_digest(points) -> str:
     """sha256 of the points' paths and recorded checksums, in order: what a dataset made of them records."""
-    text = points_record_text({str(point): recorded(point).sha256 for point in points})
+    text = _points_text({str(point): recorded(point).sha256 for point in points})
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -388,7 +387,7 @@ def write_points_record(finished: dict, record, dataset, *, pending: bool = Fals
     if not finished:
         record.unlink(missing_ok=True)
         return False
-    data = points_record_text({str(point): sha256 for point, sha256 in finished.items()}).encode()
+    data = _points_text({str(point): sha256 for point, sha256 in finished.items()}).encode()
     now = time.time_ns()
     try:
         unchanged = record.read_bytes() == data

@@ -11,9 +11,14 @@ depends on, each run's products, and the cost line printed before any job.
 Building a plan writes nothing. A real run's main process then writes,
 before its jobs, what the rules' inputs name (:meth:`CallPlan.write_before_jobs`):
 the stamps, the force tables, the points records and the batch requests. A
-dry run writes none of them and leaves a missing one out of the inputs
-(:meth:`CallPlan.kept`); what a real run would rewrite it says instead
-(:meth:`CallPlan.dry_run_notes`).
+dry run writes no stamp and no table, and leaves a missing one out of the
+inputs (:meth:`CallPlan.kept`); what a real run would rewrite it says
+instead (:meth:`CallPlan.dry_run_notes`). Where a run's dataset is there
+and out of date, a dry run writes its points record and the requests of the
+batches it waits for (:meth:`CallPlan.write_for_dry_run`): Snakemake reruns
+an existing dataset only for an input newer than it, so without them the
+dry run would list no job that a real run runs. On a fresh clone that is
+nothing: ``results/`` is left as it was.
 
 Paths are relative to the working directory, whose ``results/`` folder
 holds every product (as :func:`stickslip.workflow.products.run_products`
@@ -28,7 +33,7 @@ from pathlib import Path
 
 from ..code_digests import code_digest
 from ..forces.tables import store_table, table_path
-from ..products.integrity import point_states, points_record_text, redate_future, write_points_record
+from ..products.integrity import point_states, redate_future, write_points_record
 from ..storage import write_text
 from .configuration import runs_and_reasons
 from .planning import (
@@ -349,7 +354,7 @@ class CallPlan:
 
     def dataset_inputs(self, run: str) -> list[str]:
         """What a run's dataset waits for: its points record, and the request and record of each batch that simulates one of its other points."""
-        inputs = [self.points_record(run)] if self.records.get(run) and self.kept(self.points_record(run)) else []
+        inputs = [self.points_record(run)] if self.records.get(run) else []
         for path in self.run_point_files[run]:
             if path in self.batch_of:
                 batch = self.batch_of[path]
@@ -407,6 +412,30 @@ class CallPlan:
             Path(self.batch_record(name)).unlink(missing_ok=True)
             write_text(json.dumps(request(batch, self.call)) + "\n", Path(self.request_path(name)))
 
+    def write_for_dry_run(self) -> None:
+        """What a dry run writes so that its job table is a real run's: points records, and requests where a dataset waits.
+
+        Each run's points record (as :meth:`write_points_records`, which
+        writes none for a run without finished points), and the request of
+        each batch whose points a run's existing dataset waits for: that
+        dataset is out of date, and Snakemake reruns an existing output only
+        for an input newer than it (a missing batch record it does not count,
+        when nothing else needs the dataset to run). No batch record is
+        removed, no stamp or table written.
+        """
+        if not self.dry_run:
+            raise RuntimeError("a real run writes what it must before its jobs: write_before_jobs")
+        for name in self.runs:
+            write_points_record(self.records[name], self.points_record(name), f"results/{name}/dataset.nc")
+        waiting: dict[str, set] = {}  # batch -> the runs whose datasets wait for it
+        for name in self.runs:
+            for path in self.run_point_files[name]:
+                if path in self.batch_of:
+                    waiting.setdefault(self.batch_of[path], set()).add(name)
+        for name, batch in self.batches.items():
+            if any(Path(f"results/{run}/dataset.nc").exists() for run in waiting[name]):
+                write_text(json.dumps(request(batch, self.call)) + "\n", Path(self.request_path(name)))
+
     def write_before_jobs(self, lock_dir=SNAKEMAKE_LOCKS) -> None:
         """Everything a real run writes before its jobs, stamps first: a call a running call's lock refuses writes nothing."""
         self.write_stamps(lock_dir)
@@ -417,19 +446,15 @@ class CallPlan:
     def dry_run_notes(self) -> list[str]:
         """What a real run would rewrite before its jobs that a dry run leaves as it is, one line each.
 
-        Stamps and points records that differ from what this call records
-        (what depends on them reruns), and the records of batches an earlier
-        call finished for the same points (they are simulated again).
+        Stamps that differ from what this call records (what depends on them
+        reruns), and the records of batches an earlier call finished for the
+        same points (they are simulated again).
         """
         notes = [
             f"stickslip: {path} would change: a real run reruns what depends on it"
             for path, content in self.stamps.items()
             if Path(path).exists() and refresh_config_stamp(content, path, write=False)
         ]
-        for name, finished in self.records.items():
-            record = Path(self.points_record(name))
-            if record.exists() and (not finished or record.read_bytes() != points_record_text(finished).encode()):
-                notes.append(f"stickslip: {record} would change: a real run reruns what depends on it")
         notes += [
             f"stickslip: {self.batch_record(name)} is an earlier call's: a real run simulates its points again"
             for name in self.batches
