@@ -1,11 +1,12 @@
 """Rule aggregate: every point of a run into one self-describing dataset."""
 
 from stickslip.forces.tables import read_tables
+from stickslip.logs import start_log
+from stickslip.netcdf import write_dataset
 from stickslip.parallel import map_ordered
 from stickslip.products.datasets import combine_points
 from stickslip.products.integrity import POINTS_ATTRIBUTE, points_digest, read_verified_point
 from stickslip.simulation.grid import RunGrid
-from stickslip.storage import start_log, write_dataset
 from stickslip.workflow.free_text import restore_free_text
 
 log = start_log(snakemake.log[0])

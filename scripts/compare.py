@@ -3,8 +3,10 @@
 import json
 
 from stickslip.analysis.comparison import compare_with_paper
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset
 from stickslip.reports.comparison import comparison_html, comparison_markdown
-from stickslip.storage import read_dataset, start_log, write_json, write_text
+from stickslip.storage import write_json, write_text
 
 log = start_log(snakemake.log[0])
 reconciliation = None

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from stickslip.figures.scans import figure_coulomb_limit
 from stickslip.figures.style import save_figure
-from stickslip.storage import start_log
+from stickslip.logs import start_log
 
 start_log(snakemake.log[0])
 curves = json.loads(Path(snakemake.input[0]).read_text())["coulomb_limit"]

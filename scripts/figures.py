@@ -6,7 +6,8 @@ from pathlib import Path
 from stickslip.analysis.comparison import curve_plot_data, mu_2_of, mu_s_of
 from stickslip.figures.paper import paper_figures
 from stickslip.figures.style import save_figures
-from stickslip.storage import read_dataset, start_log
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset
 
 log = start_log(snakemake.log[0])
 paper_mu = None

@@ -3,7 +3,9 @@
 from stickslip import provenance
 from stickslip.analysis.comparison import fit_run
 from stickslip.analysis.fits_product import run_fit_dataset
-from stickslip.storage import read_dataset, start_log, write_dataset, write_json
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
+from stickslip.storage import write_json
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input[0])

@@ -5,8 +5,10 @@ from pathlib import Path
 from stickslip.figures.flows import flow_figures
 from stickslip.figures.style import save_figures
 from stickslip.flows.product import flows_dataset, run_law
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.reports.flows import flows_markdown
-from stickslip.storage import read_dataset, start_log, write_dataset, write_text
+from stickslip.storage import write_text
 
 log = start_log(snakemake.log[0])
 settings = snakemake.params.settings

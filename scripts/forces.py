@@ -3,8 +3,9 @@
 from stickslip import provenance
 from stickslip.forces.distributions import UNMARKED_STREAM, make_distribution
 from stickslip.forces.tables import read_tables
+from stickslip.logs import start_log
+from stickslip.netcdf import write_dataset
 from stickslip.products.datasets import tabulate_distribution
-from stickslip.storage import start_log, write_dataset
 
 log = start_log(snakemake.log[0])
 settings = snakemake.params.settings

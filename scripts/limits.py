@@ -6,9 +6,11 @@ from stickslip.analysis.limits import analyse_run
 from stickslip.analysis.limits_product import figure_data, limits_dataset, to_json
 from stickslip.figures.scans import figure_limits_law, figure_local_exponents
 from stickslip.figures.style import save_figure
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.provenance import attributes
 from stickslip.reports.limits import limits_markdown
-from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
+from stickslip.storage import write_json, write_text
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input[0])

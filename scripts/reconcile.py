@@ -3,8 +3,10 @@
 from stickslip import provenance
 from stickslip.analysis.reconciliation import reconcile_run, run_curves
 from stickslip.analysis.reconciliation_product import readings_csv, readings_dataset
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.reports.reconciliation import reconcile_html, reconcile_report
-from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
+from stickslip.storage import write_json, write_text
 
 log = start_log(snakemake.log[0])
 dataset = read_dataset(snakemake.input.dataset)

@@ -2,7 +2,8 @@
 
 import yaml
 
-from stickslip.storage import start_log, write_text
+from stickslip.logs import start_log
+from stickslip.storage import write_text
 from stickslip.workflow.free_text import restore_free_text
 
 start_log(snakemake.log[0])

@@ -1,8 +1,8 @@
 """Rule simulate: a batch of points, curve by curve, each to its NetCDF file; the batch's record last."""
 
 from stickslip.forces.tables import read_tables
+from stickslip.logs import start_log
 from stickslip.products.points import simulate_batch
-from stickslip.storage import start_log
 
 log = start_log(snakemake.log[0])
 log.info("batch %s: %d points, %d threads", snakemake.wildcards.batch, len(snakemake.params.points), snakemake.threads)

@@ -2,8 +2,10 @@
 
 from stickslip import provenance
 from stickslip.analysis.summary import constants_table, summarize
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.reports.summary import summary_html, summary_markdown
-from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
+from stickslip.storage import write_json, write_text
 
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input.dataset)

@@ -2,8 +2,10 @@
 
 from stickslip.analysis.wall_law import REGIONS
 from stickslip.analysis.wall_law_product import wall_law_csv, wall_law_dataset
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.products.integrity import write_checksum
-from stickslip.storage import read_dataset, start_log, write_dataset, write_text
+from stickslip.storage import write_text
 
 log = start_log(snakemake.log[0])
 law = wall_law_dataset(

@@ -138,6 +138,121 @@ def _hours(text: str) -> float:
     return value
 
 
+#: The arguments of ``stickslip simulate``, in the order --help lists them: (names, keywords of add_argument).
+_SIMULATE_ARGUMENTS = (
+    (
+        ("T",),
+        {
+            "type": _checked(float, "T"),
+            "nargs": "+",
+            "metavar": "T'",
+            "help": "mean rescaled tangential forces, each in [0, 1)",
+        },
+    ),
+    (
+        ("--mu",),
+        {
+            "type": _checked(float, "mu"),
+            "default": DEFAULT_MU,
+            "help": f"particle-wall friction coefficient (default: {DEFAULT_MU:g}, the pipeline's paper run's; "
+            "the paper does not state it)",
+        },
+    ),
+    (
+        ("--intervals",),
+        {
+            "type": positive_int,
+            "default": 100_000,
+            "help": "rearrangement intervals averaged over per replica (default: 100000)",
+        },
+    ),
+    (
+        ("--burn-in",),
+        {
+            "type": _checked(int, "burn_in"),
+            "default": 1_000,
+            "help": "leading intervals discarded, the run starts at rest (default: 1000)",
+        },
+    ),
+    (
+        ("--replicas",),
+        {
+            "type": _replicas_argument,
+            "default": 8,
+            "help": "independent replicas, at least 2: the standard errors come from their spread (default: 8)",
+        },
+    ),
+    (
+        ("--seed",),
+        {"type": _checked(int, "seed"), "default": 0, "help": "base seed of the replicas' streams (default: 0)"},
+    ),
+    (
+        ("--distribution",),
+        {
+            "type": _distribution_argument,
+            "default": None,
+            "metavar": "SPEC",
+            "help": "distribution of the fluctuating force's nodes: a family name (see `stickslip distributions`) "
+            'or a JSON spec such as \'{"family": "mueth", "b": 0.75, "truncate": [0.2, null]}\' '
+            "(default: mueth with a=3, b=0.75, beta=1.5)",
+        },
+    ),
+    (
+        ("--fluctuating",),
+        {
+            "choices": ("P", "T"),
+            "default": "P",
+            "help": "which force fluctuates: the normal force P (the paper) or the tangential force T (default: P)",
+        },
+    ),
+    (
+        ("--integrator",),
+        {
+            "type": _checked(str, "integrator"),
+            "default": "exact",
+            "help": "exact (event-driven, the default) or euler-<dt>, forward Euler with step dt in t' (e.g. euler-0.01)",
+        },
+    ),
+    (
+        ("--tau",),
+        {"type": _checked(float, "tau"), "default": 1.0, "help": "rearrangement time in t' (default: 1, the paper's)"},
+    ),
+    (
+        ("--stream",),
+        {
+            "type": _stream_argument,
+            "default": DEFAULT_STREAM,
+            "help": f"force stream version: which exact sampler draws the forces (default: {DEFAULT_STREAM}, that of every "
+            "pipeline run, so that a point of the pipeline comes out the same; 1 reproduces points made before "
+            "version 2). " + "; ".join(f"{k}: {v}" for k, v in STREAMS.items()),
+        },
+    ),
+    (
+        ("--max-cpu-hours",),
+        {
+            "type": _hours,
+            "default": DEFAULT_MAX_CPU_HOURS,
+            "metavar": "H",
+            "help": "refuse, before it starts, a simulation estimated to take more than H CPU-hours at the "
+            "pipeline's measured rates (stickslip.workflow.planning); raise it to confirm a long one "
+            f"(default: {DEFAULT_MAX_CPU_HOURS:g}, the pipeline's max_cpu_hours)",
+        },
+    ),
+    (
+        (
+            "--output",
+            "-o",
+        ),
+        {
+            "type": _output_argument,
+            "metavar": "FILE.nc",
+            "help": "write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing; "
+            "its folder must exist; an existing FILE.nc is replaced only if it is a regular file",
+        },
+    ),
+)
+
+
 def _add_simulate(subparsers) -> None:
     parser = subparsers.add_parser(
         "simulate",
@@ -160,96 +275,8 @@ def _add_simulate(subparsers) -> None:
         ),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument(
-        "T", type=_checked(float, "T"), nargs="+", metavar="T'", help="mean rescaled tangential forces, each in [0, 1)"
-    )
-    parser.add_argument(
-        "--mu",
-        type=_checked(float, "mu"),
-        default=DEFAULT_MU,
-        help=(
-            f"particle-wall friction coefficient (default: {DEFAULT_MU:g}, the pipeline's paper run's; "
-            "the paper does not state it)"
-        ),
-    )
-    parser.add_argument(
-        "--intervals",
-        type=positive_int,
-        default=100_000,
-        help="rearrangement intervals averaged over per replica (default: 100000)",
-    )
-    parser.add_argument(
-        "--burn-in",
-        type=_checked(int, "burn_in"),
-        default=1_000,
-        help="leading intervals discarded, the run starts at rest (default: 1000)",
-    )
-    parser.add_argument(
-        "--replicas",
-        type=_replicas_argument,
-        default=8,
-        help="independent replicas, at least 2: the standard errors come from their spread (default: 8)",
-    )
-    parser.add_argument(
-        "--seed", type=_checked(int, "seed"), default=0, help="base seed of the replicas' streams (default: 0)"
-    )
-    parser.add_argument(
-        "--distribution",
-        type=_distribution_argument,
-        default=None,
-        metavar="SPEC",
-        help=(
-            "distribution of the fluctuating force's nodes: a family name (see `stickslip distributions`) "
-            'or a JSON spec such as \'{"family": "mueth", "b": 0.75, "truncate": [0.2, null]}\' '
-            "(default: mueth with a=3, b=0.75, beta=1.5)"
-        ),
-    )
-    parser.add_argument(
-        "--fluctuating",
-        choices=("P", "T"),
-        default="P",
-        help="which force fluctuates: the normal force P (the paper) or the tangential force T (default: P)",
-    )
-    parser.add_argument(
-        "--integrator",
-        type=_checked(str, "integrator"),
-        default="exact",
-        help="exact (event-driven, the default) or euler-<dt>, forward Euler with step dt in t' (e.g. euler-0.01)",
-    )
-    parser.add_argument(
-        "--tau", type=_checked(float, "tau"), default=1.0, help="rearrangement time in t' (default: 1, the paper's)"
-    )
-    parser.add_argument(
-        "--stream",
-        type=_stream_argument,
-        default=DEFAULT_STREAM,
-        help=(
-            f"force stream version: which exact sampler draws the forces (default: {DEFAULT_STREAM}, that of every "
-            "pipeline run, so that a point of the pipeline comes out the same; 1 reproduces points made before "
-            "version 2). " + "; ".join(f"{k}: {v}" for k, v in STREAMS.items())
-        ),
-    )
-    parser.add_argument(
-        "--max-cpu-hours",
-        type=_hours,
-        default=DEFAULT_MAX_CPU_HOURS,
-        metavar="H",
-        help=(
-            "refuse, before it starts, a simulation estimated to take more than H CPU-hours at the "
-            "pipeline's measured rates (stickslip.workflow.planning); raise it to confirm a long one "
-            f"(default: {DEFAULT_MAX_CPU_HOURS:g}, the pipeline's max_cpu_hours)"
-        ),
-    )
-    parser.add_argument(
-        "--output",
-        "-o",
-        type=_output_argument,
-        metavar="FILE.nc",
-        help=(
-            "write the per-replica dataset (with provenance attributes) to this NetCDF file instead of printing; "
-            "its folder must exist; an existing FILE.nc is replaced only if it is a regular file"
-        ),
-    )
+    for names, keywords in _SIMULATE_ARGUMENTS:
+        parser.add_argument(*names, **keywords)
     parser.set_defaults(run=_run_simulate)
 
 
@@ -407,7 +434,7 @@ def _run_simulate(args, argv: Sequence[str]) -> None:
     )
     if args.output is not None:
         from . import provenance
-        from .storage import write_dataset
+        from .netcdf import write_dataset
 
         ds.attrs.update(provenance.attributes())
         ds.attrs["command"] = shlex.join([PROG, *argv])
@@ -456,7 +483,7 @@ def _describe_variable(name, var) -> str:
 
 
 def _run_info(args, argv: Sequence[str]) -> None:
-    from .storage import read_dataset
+    from .netcdf import read_dataset
 
     ds = read_dataset(args.file)
     print(_printable(args.file))

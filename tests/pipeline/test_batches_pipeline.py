@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from runs import copy_sources, copy_workflow, job_counts, jobs_planned, snakemake
 
-from stickslip.storage import read_dataset
+from stickslip.netcdf import read_dataset
 
 CONFIG = "--configfile=config/test.yaml"
 DATASET = "results/test/dataset.nc"

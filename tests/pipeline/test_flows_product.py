@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from stickslip.flows.product import FLOW_FIGURES, flow_products
-from stickslip.storage import read_dataset
+from stickslip.netcdf import read_dataset
 
 
 def test_the_flows_rule_writes_its_products_from_the_runs_wall_law(tiny_run):

@@ -106,7 +106,7 @@ def test_a_point_job_of_the_default_distribution_loads_no_xarray_pandas_or_scipy
     """
     code = (
         "import sys\n"
-        "from stickslip.storage import write_numeric_dataset\n"
+        "from stickslip.netcdf import write_numeric_dataset\n"
         "from stickslip.simulation.replicas import simulate_dict\n"
         "for stream in (1, 2):\n"
         "    point = simulate_dict([0.5], mu=0.6, intervals=1000, replicas=2, stream=stream)\n"
@@ -196,7 +196,7 @@ _WRITER = textwrap.dedent(
     import sys
     import numpy as np
     import xarray as xr
-    from stickslip.storage import write_dataset
+    from stickslip.netcdf import write_dataset
 
     # Several large variables: writing takes seconds, and between variables
     # control returns to Python, where the SIGTERM handler runs (it would be

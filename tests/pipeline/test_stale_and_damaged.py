@@ -10,8 +10,8 @@ import yaml
 from runs import REPO, copy_workflow, job_counts, jobs_planned, jobs_run, snakemake
 
 from stickslip import cli
+from stickslip.netcdf import read_dataset
 from stickslip.products import integrity
-from stickslip.storage import read_dataset
 
 DATASET = "results/test/dataset.nc"
 FITS = "results/test/fits.json"

@@ -13,7 +13,7 @@ import xarray as xr
 from damaged import damaged_copy
 
 from stickslip.analysis.wall_law import REGIONS, WallLaw
-from stickslip.storage import read_dataset, write_dataset
+from stickslip.netcdf import read_dataset, write_dataset
 
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
 

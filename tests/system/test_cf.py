@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip.storage import CF_CONVENTIONS, write_dataset
+from stickslip.netcdf import CF_CONVENTIONS, write_dataset
 
 #: The checker's priorities: a finding of weight 3 (high: "must") or 2 (medium: "should") fails the test;
 #: weight 1 (low: recommendations) is reported by the checker only.

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import storage
+from stickslip import netcdf, storage
 
 
 @pytest.fixture
@@ -33,8 +33,8 @@ def test_a_really_full_device_is_named_with_the_file(tiny_filesystem, kind):
     big = 1 << 20  # four times the device
     noise = xr.Dataset({"v": ("x", np.random.default_rng(1).random(big // 8))}, attrs={"title": "t"})
     write = {
-        "netcdf": lambda path: storage.write_dataset(noise, path),
-        "numeric-netcdf": lambda path: storage.write_numeric_dataset(noise.to_dict(data="array"), path),
+        "netcdf": lambda path: netcdf.write_dataset(noise, path),
+        "numeric-netcdf": lambda path: netcdf.write_numeric_dataset(noise.to_dict(data="array"), path),
         "json": lambda path: storage.write_json({"x": "a" * big}, path),
         "text": lambda path: storage.write_text("a" * big, path),
     }[kind]

@@ -18,8 +18,8 @@ from runs import REPO
 import stickslip
 from stickslip import cli, defaults
 from stickslip.forces import distributions
+from stickslip.netcdf import read_dataset
 from stickslip.simulation import replicas, trajectory
-from stickslip.storage import read_dataset
 from stickslip.workflow.configuration import check_runs
 
 SCHEMA = REPO / "config/schema.yaml"

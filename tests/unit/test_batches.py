@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
+from stickslip.netcdf import read_dataset
 from stickslip.products import integrity
 from stickslip.products.points import simulate_batch, simulate_curve
 from stickslip.simulation.grid import Point, distribution_id
-from stickslip.storage import read_dataset
 
 DISTRIBUTION = distribution_id(make_distribution(DEFAULT_SPEC))
 SPECS = {DISTRIBUTION: DEFAULT_SPEC}

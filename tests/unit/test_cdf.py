@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import cdf, storage
+from stickslip import cdf, netcdf
 from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
 from stickslip.products import integrity
 from stickslip.products.points import POINT_FORMAT, simulate_batch
@@ -36,10 +36,10 @@ def _contents():
 
 
 def test_a_cdf5_point_reads_back_to_the_bit_and_as_the_netcdf4_form_reads(tmp_path):
-    storage.write_numeric_dataset(_contents(), tmp_path / "new.nc", writer="w", format="CDF5")
-    storage.write_numeric_dataset(_contents(), tmp_path / "old.nc", writer="w", format="NETCDF4")
+    netcdf.write_numeric_dataset(_contents(), tmp_path / "new.nc", writer="w", format="CDF5")
+    netcdf.write_numeric_dataset(_contents(), tmp_path / "old.nc", writer="w", format="NETCDF4")
     assert (tmp_path / "new.nc").read_bytes()[:4] == cdf.MAGIC
-    new, old = storage.read_numeric_dataset(tmp_path / "new.nc"), storage.read_numeric_dataset(tmp_path / "old.nc")
+    new, old = netcdf.read_numeric_dataset(tmp_path / "new.nc"), netcdf.read_numeric_dataset(tmp_path / "old.nc")
     for name, var in {**_contents()["coords"], **_contents()["data_vars"]}.items():
         expected = np.asarray(var["data"])
         assert new[name].dtype == expected.dtype and new[name].dims == tuple(var["dims"]), name
@@ -66,7 +66,7 @@ def test_a_batch_writes_its_points_in_cdf5_and_a_netcdf4_point_reads_the_same(tm
     new = integrity.read_verified_point(path)
     # The same point as an older pipeline wrote it: NetCDF-4, its checksum beside it.
     old_path = tmp_path / "old" / POINT.path
-    storage.write_numeric_dataset(new.to_dict(data="array"), old_path, format="NETCDF4")
+    netcdf.write_numeric_dataset(new.to_dict(data="array"), old_path, format="NETCDF4")
     integrity.write_checksum(old_path, "c")
     assert old_path.read_bytes()[:4] == b"\x89HDF"
     old = integrity.read_verified_point(old_path)
@@ -92,10 +92,10 @@ def test_a_damaged_cdf5_point_is_found(tmp_path):
         integrity.to_simulate([path], "c")
     # Read without its checksum, a truncated file is named, not decoded into garbage.
     with pytest.raises(ValueError, match=f"truncated.* while reading {path}"):
-        storage.read_numeric_dataset(path)
+        netcdf.read_numeric_dataset(path)
     path.write_bytes(content[:200])
     with pytest.raises(ValueError, match=f"while reading {path}"):
-        storage.read_numeric_dataset(path)
+        netcdf.read_numeric_dataset(path)
 
 
 def test_the_encoder_refuses_what_it_cannot_store():

@@ -8,9 +8,9 @@ import pytest
 from stickslip import __version__
 from stickslip.cli import main
 from stickslip.forces.distributions import FAMILIES
+from stickslip.netcdf import read_dataset
 from stickslip.simulation.pooling import pooled_statistics
 from stickslip.simulation.replicas import simulate
-from stickslip.storage import read_dataset
 
 TINY = ["--intervals", "300", "--burn-in", "20", "--replicas", "3", "--seed", "7"]
 SUBCOMMANDS = ("simulate", "info", "distributions", "benchmark", "verify", "version")

@@ -21,8 +21,8 @@ from quadrature import piecewise_integrals
 from runs import REPO
 from scipy import stats
 
+from stickslip.forces.data_files import MIN_SAMPLES
 from stickslip.forces.distributions import example_samples, make_distribution
-from stickslip.forces.empirical import MIN_SAMPLES
 from stickslip.simulation.grid import distribution_id
 from stickslip.simulation.replicas import replica_generator
 from stickslip.workflow.configuration import ConfigError, check_run

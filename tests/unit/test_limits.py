@@ -359,7 +359,7 @@ def _synthetic_run(rng):
 def test_analyse_run_report_dataset_and_figures(tmp_path):
     import json
 
-    from stickslip import storage
+    from stickslip import netcdf, storage
     from stickslip.figures import scans, style
 
     ds = _synthetic_run(np.random.default_rng(3))
@@ -375,8 +375,8 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     assert out.sizes == {"curve": 2, "T": 9, "pair": 8, "law": len(limits.LAW_FORMULAS), "fit_range": 2}
     for name, var in out.data_vars.items():
         assert var.attrs.get("long_name") and var.attrs.get("units") == "1", name
-    storage.write_dataset(out, tmp_path / "limits.nc")
-    assert storage.read_dataset(tmp_path / "limits.nc")["velocity_exponent"].dims == ("curve", "pair")
+    netcdf.write_dataset(out, tmp_path / "limits.nc")
+    assert netcdf.read_dataset(tmp_path / "limits.nc")["velocity_exponent"].dims == ("curve", "pair")
     storage.write_json(limits_product.to_json(result), tmp_path / "limits.json")
     back = json.loads((tmp_path / "limits.json").read_text())
     exponents = [
@@ -420,7 +420,7 @@ def test_analyse_run_report_dataset_and_figures(tmp_path):
     def floats(x):
         return np.asarray(x, dtype=float)
 
-    nc_exponents, nc_laws, window = limits_product.figure_data(storage.read_dataset(tmp_path / "limits.nc"))
+    nc_exponents, nc_laws, window = limits_product.figure_data(netcdf.read_dataset(tmp_path / "limits.nc"))
     assert window == [0.2, 0.8]
     for from_json, from_nc in zip(exponents, nc_exponents, strict=True):
         assert from_json["label"] == from_nc["label"]

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip import render, storage
+from stickslip import netcdf, render, storage
 from stickslip.analysis import comparison, fits_product, fitting, summary
 from stickslip.model import laws
 from stickslip.model.constants import COMPARED, CONSTANTS, REPORTED
@@ -91,8 +91,8 @@ def _scan(rng, labels=("zeta", "alpha"), scales=(1.0, 2.0), mu=0.6438):
 
 
 def _through_netcdf(fits, ds, tmp_path):
-    storage.write_dataset(fits_product.run_fit_dataset(fits, ds), tmp_path / "fits.nc")
-    return storage.read_dataset(tmp_path / "fits.nc")
+    netcdf.write_dataset(fits_product.run_fit_dataset(fits, ds), tmp_path / "fits.nc")
+    return netcdf.read_dataset(tmp_path / "fits.nc")
 
 
 def test_fits_read_back_from_netcdf_are_the_fits(tmp_path):

@@ -22,7 +22,7 @@ import yaml
 from damaged import damaged_copy
 from runs import REPO
 
-from stickslip import storage
+from stickslip import logs, netcdf, storage
 from stickslip.cli import main
 from stickslip.products import integrity
 from stickslip.products.datasets import combine_points
@@ -77,8 +77,8 @@ def test_simulate_output_refuses_a_fifo(tmp_path, capsys):
     [
         lambda path: storage.write_text("new\n", path),
         lambda path: storage.write_json({"a": 1}, path),
-        lambda path: storage.write_dataset(_dataset(), path),
-        lambda path: storage.write_numeric_dataset(_dataset().to_dict(data="array"), path),
+        lambda path: netcdf.write_dataset(_dataset(), path),
+        lambda path: netcdf.write_numeric_dataset(_dataset().to_dict(data="array"), path),
     ],
     ids=["text", "json", "dataset", "numeric_dataset"],
 )
@@ -145,10 +145,10 @@ def test_a_file_system_without_blocks_is_not_a_full_one(tmp_path, monkeypatch):
 
 def test_a_damaged_file_is_a_value_error_naming_it_in_read_wall_law_and_info(tmp_path, capsys):
     good = tmp_path / "good.nc"
-    storage.write_dataset(_dataset(), good)
+    netcdf.write_dataset(_dataset(), good)
     damaged = damaged_copy(good, tmp_path)
     with pytest.raises(ValueError, match=f"HDF error while reading {damaged}"):
-        storage.read_dataset(damaged)
+        netcdf.read_dataset(damaged)
     assert main(["info", str(damaged)]) == 1
     err = capsys.readouterr().err
     assert err.startswith("stickslip info: error: ") and str(damaged) in err and len(err.splitlines()) == 1
@@ -222,7 +222,7 @@ def _write_points(results, grid):
             **{k: getattr(point, k) for k in POINT if k != "distribution"},
         )
         path = results / point.path
-        storage.write_numeric_dataset(contents, path)
+        netcdf.write_numeric_dataset(contents, path)
         integrity.write_checksum(path)
         paths.append(path)
     return paths
@@ -269,7 +269,7 @@ def test_every_field_of_a_points_name_is_read_back():
 
 def test_the_aggregate_error_for_a_misplaced_point_names_the_remedy(tmp_path):
     grid, config = _grid()
-    low, _high = (storage.read_dataset(path) for path in _write_points(tmp_path / "results", grid))
+    low, _high = (netcdf.read_dataset(path) for path in _write_points(tmp_path / "results", grid))
     with pytest.raises(ValueError, match=r"does not match .*T0\.5\.nc.*stickslip verify --remove.*rerun"):
         combine_points([low, low], grid, config)
 
@@ -295,8 +295,8 @@ def restored_logging(monkeypatch):
 
 def test_an_uncaught_exception_of_a_job_goes_to_its_log(tmp_path, capsys, restored_logging):
     log = tmp_path / "logs/aggregate.log"
-    storage.start_log(log)
-    storage.start_log(log)  # twice, as a script that logs again: one record
+    logs.start_log(log)
+    logs.start_log(log)  # twice, as a script that logs again: one record
     try:
         raise integrity.CorruptPoint("results/points/x/T0.5.nc: it holds another point; remove it")
     except integrity.CorruptPoint:
@@ -369,7 +369,7 @@ class _ClosedPipe:
 
 def test_info_into_a_closed_pipe_says_nothing(tmp_path, capsys, monkeypatch):
     path = tmp_path / "a.nc"
-    storage.write_dataset(_dataset(), path)
+    netcdf.write_dataset(_dataset(), path)
     monkeypatch.setattr(sys, "stdout", _ClosedPipe())
     assert main(["info", str(path)]) == 1
     assert capsys.readouterr().err == ""
@@ -423,7 +423,7 @@ def test_on_a_read_only_file_system_a_write_names_the_output_not_its_temporary_f
     monkeypatch.setattr(storage.os, "unlink", read_only(os.unlink))
     target = tmp_path / "out.nc"
     with pytest.raises(OSError) as error:
-        storage.write_dataset(_dataset(), target)
+        netcdf.write_dataset(_dataset(), target)
     assert error.value.errno == errno.EROFS
     assert str(target) in str(error.value) and ".tmp" not in str(error.value)
     # The command names the output too.
@@ -439,7 +439,7 @@ def test_info_shows_a_files_terminal_escapes_escaped(tmp_path, capsys):
         attrs={"title": "ok é", "note": hostile},
     )
     path = tmp_path / "hostile.nc"
-    storage.write_dataset(ds, path)
+    netcdf.write_dataset(ds, path)
     assert main(["info", str(path)]) == 0
     out = capsys.readouterr().out
     assert "\x1b" not in out and "\x07" not in out and "\u202e" not in out

@@ -20,8 +20,8 @@ import pytest
 import yaml
 from runs import REPO
 
+from stickslip.forces.data_files import MAX_DEFAULT_BINS
 from stickslip.forces.distributions import example_samples, make_distribution
-from stickslip.forces.empirical import MAX_DEFAULT_BINS
 from stickslip.forces.tables import distribution_of, read_tables, store_table, table_path, tables_in
 from stickslip.products.datasets import combine_points
 from stickslip.render import Paragraph, markdown

@@ -203,11 +203,11 @@ def _two_mu(seed=3, mus=(0.5, 0.6438)):
 
 
 def _compared(tmp_path, ds, reconciliation=None):
-    from stickslip import storage
+    from stickslip import netcdf
     from stickslip.analysis import comparison
 
-    storage.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
-    return comparison.compare_with_paper(storage.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
+    netcdf.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return comparison.compare_with_paper(netcdf.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
 
 
 HEADLINE = {
@@ -315,12 +315,12 @@ def test_the_comparison_says_what_k_means_beside_it(tmp_path):
 
 
 def _plot_curves(tmp_path):
-    from stickslip import storage
+    from stickslip import netcdf
     from stickslip.analysis import comparison
 
     ds = _two_mu()
-    storage.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
-    return comparison.curve_plot_data(ds, storage.read_dataset(tmp_path / "fits.nc"))
+    netcdf.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    return comparison.curve_plot_data(ds, netcdf.read_dataset(tmp_path / "fits.nc"))
 
 
 def _paper_lines(ax):

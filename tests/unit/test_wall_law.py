@@ -22,9 +22,9 @@ from hypothesis import strategies as st
 from stickslip.analysis.wall_law import WallLaw
 from stickslip.analysis.wall_law_product import exact_limits
 from stickslip.model import laws
+from stickslip.netcdf import write_dataset
 from stickslip.simulation.pooling import pooled_statistics
 from stickslip.simulation.replicas import simulate
-from stickslip.storage import write_dataset
 
 EPS = np.finfo(float).eps
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}

@@ -42,27 +42,39 @@ def figure_schematic() -> Figure:
     ax.plot([-1.9, 1.9], [0.0, 0.0], color="black", linewidth=1.0)
     ax.add_patch(Circle(center, radius, facecolor="#d9d9d9", edgecolor="black", linewidth=1.0, zorder=2))
 
-    def arrow(start, end, color="black", **kw):
-        ax.add_patch(
-            FancyArrowPatch(
-                start,
-                end,
-                arrowstyle="-|>",
-                mutation_scale=9,
-                color=color,
-                linewidth=1.2,
-                shrinkA=0,
-                shrinkB=0,
-                zorder=3,
-                **kw,
-            )
-        )
+    _draw_forces(ax, center, radius)
+    _draw_diameter(ax, radius)
 
+    ax.set_xlim(-1.9, 1.9)
+    ax.set_ylim(-0.2, 1.8)
+    return fig
+
+
+def _arrow(ax, start, end, color="black", **kw):
+    """A force of figure 1: a solid arrow from ``start`` to ``end``."""
+    ax.add_patch(
+        FancyArrowPatch(
+            start,
+            end,
+            arrowstyle="-|>",
+            mutation_scale=9,
+            color=color,
+            linewidth=1.2,
+            shrinkA=0,
+            shrinkB=0,
+            zorder=3,
+            **kw,
+        )
+    )
+
+
+def _draw_forces(ax, center, radius) -> None:
+    """Figure 1's forces P, T and F and the velocity V, each with its symbol."""
     # Normal force: pushes down on the top of the particle.
-    arrow((0.0, 1.75), (0.0, 2 * radius))
+    _arrow(ax, (0.0, 1.75), (0.0, 2 * radius))
     ax.text(0.1, 1.45, "$P$", ha="left", va="center")
     # Tangential pull applied at the centre.
-    arrow(center, (1.35, radius))
+    _arrow(ax, center, (1.35, radius))
     ax.text(1.4, radius, "$T$", ha="left", va="center")
     # Velocity: a hollow, dashed arrow above the pull so it reads as a kinematic quantity, not a force.
     ax.add_patch(
@@ -82,8 +94,12 @@ def figure_schematic() -> Figure:
     )
     ax.text(1.4, 1.05, "$V$", ha="left", va="center", color="#0072B2")
     # Friction at the contact, along the plane, against the motion.
-    arrow((0.0, 0.04), (-1.0, 0.04), color="#D55E00")
+    _arrow(ax, (0.0, 0.04), (-1.0, 0.04), color="#D55E00")
     ax.text(-0.95, 0.2, "$F$", ha="left", va="center", color="#D55E00")
+
+
+def _draw_diameter(ax, radius) -> None:
+    """Figure 1's diameter d, as a dimension line left of the particle."""
     # Diameter as a dimension line on the left.
     ax.add_patch(
         FancyArrowPatch(
@@ -100,10 +116,6 @@ def figure_schematic() -> Figure:
     # The bottom of the particle is on the ground line, so only the top needs an extension line.
     ax.plot([-1.55, 0.0], [2 * radius, 2 * radius], color="0.35", linewidth=0.4, linestyle=":")
     ax.text(-1.52, radius, "$d$", ha="right", va="center", color="0.35")
-
-    ax.set_xlim(-1.9, 1.9)
-    ax.set_ylim(-0.2, 1.8)
-    return fig
 
 
 # -- figure 2 -----------------------------------------------------------------
@@ -141,6 +153,29 @@ def figure_dynamics(trace) -> Figure:
     stuck = np.asarray(trace["sliding"].values) == 0
     force, threshold, opposes, labels = _driving_force(trace)
 
+    _shade_stuck(stuck, t, ax_force, ax_velocity)
+    _fill_driving_force(ax_force, t, force, threshold, opposes)
+    ax_force.plot(t, force, color="black", linewidth=0.8, label=labels["force"])
+    ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=labels["threshold"])
+    ax_velocity.plot(t, velocity, color="black", linewidth=0.8)
+    _stick_restart_markers(trace, ax_force, ax_velocity, t, force)
+
+    ax_force.set_ylabel(labels["symbol"])
+    ax_velocity.set_ylabel(r"$V'$")
+    ax_velocity.set_xlabel(r"$t'$")
+    ax_velocity.set_xlim(t[0], t[-1])
+    v_top = float(np.nanmax(velocity)) if np.any(velocity > 0) else 1.0
+    # Leave a margin under V' = 0 so the stuck stretches and event markers are not hidden by the spine.
+    ax_velocity.set_ylim(-0.06 * v_top, 1.1 * v_top)
+    ax_force.set_ylim(bottom=min(0.0, float(np.nanmin(force))))
+    _legend_above_both(fig, ax_force, ax_velocity, labels)
+    panel_label(ax_force, 0)
+    panel_label(ax_velocity, 1)
+    return fig
+
+
+def _shade_stuck(stuck, t, ax_force, ax_velocity) -> None:
+    """Shade figure 2's stuck periods in both panels (labelled once)."""
     starts, ends = _runs(stuck)
     for ax in (ax_force, ax_velocity):
         for k, (i, j) in enumerate(zip(starts, ends)):
@@ -153,6 +188,9 @@ def figure_dynamics(trace) -> Figure:
                 label="stuck" if k == 0 and ax is ax_force else None,
             )
 
+
+def _fill_driving_force(ax_force, t, force, threshold, opposes) -> None:
+    """Fill between the force and its threshold, in one colour where it opposes motion and another where it promotes it."""
     ax_force.fill_between(
         t,
         force,
@@ -175,20 +213,10 @@ def figure_dynamics(trace) -> Figure:
         linewidth=0,
         label="promotes motion",
     )
-    ax_force.plot(t, force, color="black", linewidth=0.8, label=labels["force"])
-    ax_force.axhline(threshold, color="black", linewidth=0.8, linestyle="--", label=labels["threshold"])
-    ax_velocity.plot(t, velocity, color="black", linewidth=0.8)
-    _stick_restart_markers(trace, ax_force, ax_velocity, t, force)
 
-    ax_force.set_ylabel(labels["symbol"])
-    ax_velocity.set_ylabel(r"$V'$")
-    ax_velocity.set_xlabel(r"$t'$")
-    ax_velocity.set_xlim(t[0], t[-1])
-    v_top = float(np.nanmax(velocity)) if np.any(velocity > 0) else 1.0
-    # Leave a margin under V' = 0 so the stuck stretches and event markers are not hidden by the spine.
-    ax_velocity.set_ylim(-0.06 * v_top, 1.1 * v_top)
-    ax_force.set_ylim(bottom=min(0.0, float(np.nanmin(force))))
-    # One legend above both panels: the traces fill the panels and leave no free corner.
+
+def _legend_above_both(fig, ax_force, ax_velocity, labels) -> None:
+    """One legend above both panels of figure 2: the traces fill the panels and leave no free corner."""
     handles, names = ax_force.get_legend_handles_labels()
     more_handles, more_names = ax_velocity.get_legend_handles_labels()
     order = [labels["force"], labels["threshold"], "opposes motion", "promotes motion", "stuck", "stick", "restart"]
@@ -201,9 +229,6 @@ def figure_dynamics(trace) -> Figure:
         columnspacing=1.2,
         handlelength=1.4,
     )
-    panel_label(ax_force, 0)
-    panel_label(ax_velocity, 1)
-    return fig
 
 
 def _driving_force(trace):

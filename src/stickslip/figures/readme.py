@@ -30,7 +30,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..analysis.comparison import curve_plot_data
-from ..storage import atomic_path, nan_for_none, read_dataset, write_json
+from ..netcdf import read_dataset
+from ..storage import atomic_path, nan_for_none, write_json
 from .slip import figure_velocity_temperature
 from .style import save_figure
 

@@ -210,6 +210,103 @@ def _equals(name: str, value: float) -> str:
     return f"{CONSTANTS[name].latex.removesuffix('$')} = {value:.2g}$"
 
 
+def _finite(V):
+    """``V`` with its infinities (past an asymptote) as NaN: not drawn."""
+    return np.where(np.isfinite(V), V, np.nan)
+
+
+def _draw_boundary_conditions(ax, T, mu_s_ratio, mu_2_ratio, slip_length, T_yield, navier_slope, V_max) -> None:
+    """Figure 4's boundary conditions on ``T``: no slip, Coulomb, the Navier laws and the modified Navier law."""
+    ax.plot([0, 1.05], [0, 0], color="0.6", linewidth=3.5, solid_capstyle="butt", label="no slip", zorder=1)
+    ax.plot(
+        [0, 1, 1], [0, 0, 10 * V_max], color="black", linewidth=1.0, linestyle=(0, (4, 2)), label="Coulomb", zorder=2
+    )
+    ax.plot(T, laws.velocity_navier_newtonian(T, navier_slope), color="#56B4E9", label="Navier, Newtonian")
+    ax.plot(
+        T,
+        laws.velocity_navier_bingham(T, navier_slope, mu_s_ratio),
+        color="#009E73",
+        label=f"Navier, Bingham ({_equals('T_yield', mu_s_ratio)})",
+    )
+    ax.plot(
+        T,
+        _finite(laws.velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio)),
+        color="#CC79A7",
+        linewidth=1.6,
+        label=rf"Navier, $\mu(I)$ ({_equals('slip_length', slip_length)}, $\mu_2/\mu = {mu_2_ratio:.2g}$)",
+    )
+    if mu_2_ratio < 1.05:
+        ax.axvline(mu_2_ratio, color="#CC79A7", linewidth=0.6, linestyle=":", zorder=0)
+    T_mod = T[T < 1.0]
+    ax.plot(
+        T_mod,
+        _finite(laws.velocity_navier_modified(T_mod, slip_length, T_yield)),
+        color="#E69F00",
+        linestyle=(0, (3, 1.5)),
+        label=rf"modified Navier, $\lambda = k\,d\,\zeta(T')$, $k = {slip_length:.2g}$",
+    )
+
+
+def _draw_simulation(ax, T, curve: dict) -> None:
+    """Figure 4's simulated <V'> with its error bars, and its eq. (1) fit on ``T`` below 1 if it has one."""
+    T_sim = as_array(curve["T"])
+    V_sim = as_array(curve["V"])
+    V_se = optional_array(curve.get("V_se"), V_sim)
+    label = curve.get("label")
+    ax.errorbar(
+        T_sim,
+        V_sim,
+        yerr=error_bars(V_se),
+        color="black",
+        marker="o",
+        linestyle="none",
+        markerfacecolor="white",
+        markeredgewidth=0.8,
+        elinewidth=0.6,
+        zorder=5,
+        label=f"simulation ({label})" if label else "simulation",
+    )
+    if curve.get("eq1") is not None:
+        fit_T = T[T < 1.0]
+        ax.plot(
+            fit_T,
+            laws.velocity_force_law(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]),
+            color="black",
+            zorder=4,
+            label="eq. (1) fit",
+        )
+
+
+def _draw_paper_laws(ax, below, curve: dict, mu_s_ratio: float, paper_mu: float | None) -> None:
+    """The paper's eq. (1) and modified Navier law on ``below`` (T' < 1), and moved to the curve's mu from ``paper_mu``."""
+    ax.plot(
+        below,
+        laws.velocity_force_law(below, paper_value("alpha"), paper_value("c1")),
+        **PAPER_STYLE,
+        label=f"{PAPER_LAWS_LABEL}:\neq. (1), {_equals('alpha', paper_value('alpha'))}, {_equals('c1', paper_value('c1'))}",
+    )
+    ax.plot(
+        below,
+        _finite(laws.velocity_navier_modified(below, paper_value("slip_length"), mu_s_ratio)),
+        **(PAPER_STYLE | {"linestyle": (0, (1, 1.5))}),
+        label=f"paper's modified Navier, {_equals('slip_length', paper_value('slip_length'))}, "
+        f"{_equals('T_yield', mu_s_ratio)}",
+    )
+    if paper_mu is not None:
+        moved = paper_at_mu(float(curve["parameters"]["mu"]), paper_mu)
+        ax.plot(
+            below,
+            laws.velocity_force_law(below, moved["alpha"], moved["c1"]),
+            **PAPER_AT_BEST_MU_STYLE,
+            label=_paper_at_best_mu_label([curve], paper_mu, ("c1", "slip_length")),
+        )
+        ax.plot(
+            below,
+            _finite(laws.velocity_navier_modified(below, moved["slip_length"], mu_s_ratio)),
+            **(PAPER_AT_BEST_MU_STYLE | {"linestyle": (0, (1, 1.5, 4, 1.5))}),
+        )
+
+
 @styled
 def figure_boundary_conditions(
     curve: dict,
@@ -263,93 +360,10 @@ def figure_boundary_conditions(
     fig, (ax,) = new_figure(1, height=2.8 + _LEGEND_ROW_HEIGHT * (16 if paper_mu is not None else 13))
     # Dense enough that the last point before an asymptote is far above V_max.
     T = np.linspace(0.0, 1.05, 4201)
-
-    def finite(V):
-        return np.where(np.isfinite(V), V, np.nan)
-
-    ax.plot([0, 1.05], [0, 0], color="0.6", linewidth=3.5, solid_capstyle="butt", label="no slip", zorder=1)
-    ax.plot(
-        [0, 1, 1], [0, 0, 10 * V_max], color="black", linewidth=1.0, linestyle=(0, (4, 2)), label="Coulomb", zorder=2
-    )
-    ax.plot(T, laws.velocity_navier_newtonian(T, navier_slope), color="#56B4E9", label="Navier, Newtonian")
-    ax.plot(
-        T,
-        laws.velocity_navier_bingham(T, navier_slope, mu_s_ratio),
-        color="#009E73",
-        label=f"Navier, Bingham ({_equals('T_yield', mu_s_ratio)})",
-    )
-    ax.plot(
-        T,
-        finite(laws.velocity_navier_mu_of_I(T, slip_length, mu_s_ratio, mu_2_ratio)),
-        color="#CC79A7",
-        linewidth=1.6,
-        label=rf"Navier, $\mu(I)$ ({_equals('slip_length', slip_length)}, $\mu_2/\mu = {mu_2_ratio:.2g}$)",
-    )
-    if mu_2_ratio < 1.05:
-        ax.axvline(mu_2_ratio, color="#CC79A7", linewidth=0.6, linestyle=":", zorder=0)
-    T_mod = T[T < 1.0]
-    ax.plot(
-        T_mod,
-        finite(laws.velocity_navier_modified(T_mod, slip_length, T_yield)),
-        color="#E69F00",
-        linestyle=(0, (3, 1.5)),
-        label=rf"modified Navier, $\lambda = k\,d\,\zeta(T')$, $k = {slip_length:.2g}$",
-    )
-
-    T_sim = as_array(curve["T"])
-    V_sim = as_array(curve["V"])
-    V_se = optional_array(curve.get("V_se"), V_sim)
-    label = curve.get("label")
-    ax.errorbar(
-        T_sim,
-        V_sim,
-        yerr=error_bars(V_se),
-        color="black",
-        marker="o",
-        linestyle="none",
-        markerfacecolor="white",
-        markeredgewidth=0.8,
-        elinewidth=0.6,
-        zorder=5,
-        label=f"simulation ({label})" if label else "simulation",
-    )
-    if curve.get("eq1") is not None:
-        fit_T = T[T < 1.0]
-        ax.plot(
-            fit_T,
-            laws.velocity_force_law(fit_T, curve["eq1"]["alpha"], curve["eq1"]["c1"]),
-            color="black",
-            zorder=4,
-            label="eq. (1) fit",
-        )
+    _draw_boundary_conditions(ax, T, mu_s_ratio, mu_2_ratio, slip_length, T_yield, navier_slope, V_max)
+    _draw_simulation(ax, T, curve)
     if paper_laws:
-        below = T[T < 1.0]
-        ax.plot(
-            below,
-            laws.velocity_force_law(below, paper_value("alpha"), paper_value("c1")),
-            **PAPER_STYLE,
-            label=f"{PAPER_LAWS_LABEL}:\neq. (1), {_equals('alpha', paper_value('alpha'))}, {_equals('c1', paper_value('c1'))}",
-        )
-        ax.plot(
-            below,
-            finite(laws.velocity_navier_modified(below, paper_value("slip_length"), mu_s_ratio)),
-            **(PAPER_STYLE | {"linestyle": (0, (1, 1.5))}),
-            label=f"paper's modified Navier, {_equals('slip_length', paper_value('slip_length'))}, "
-            f"{_equals('T_yield', mu_s_ratio)}",
-        )
-        if paper_mu is not None:
-            moved = paper_at_mu(float(curve["parameters"]["mu"]), paper_mu)
-            ax.plot(
-                below,
-                laws.velocity_force_law(below, moved["alpha"], moved["c1"]),
-                **PAPER_AT_BEST_MU_STYLE,
-                label=_paper_at_best_mu_label([curve], paper_mu, ("c1", "slip_length")),
-            )
-            ax.plot(
-                below,
-                finite(laws.velocity_navier_modified(below, moved["slip_length"], mu_s_ratio)),
-                **(PAPER_AT_BEST_MU_STYLE | {"linestyle": (0, (1, 1.5, 4, 1.5))}),
-            )
+        _draw_paper_laws(ax, T[T < 1.0], curve, mu_s_ratio, paper_mu)
 
     ax.set_xlim(0, 1.05)
     # A small margin under 0 keeps the no-slip and Coulomb lines off the spine.

@@ -73,7 +73,7 @@ def store_table(distribution: ForceDistribution, results="results") -> Path | No
     The name is the content, so an existing sound file is left alone (and its
     time with it); a damaged one is written again.
     """
-    from ..storage import write_numeric_dataset
+    from ..netcdf import write_numeric_dataset
 
     table = distribution.table
     if table is None:

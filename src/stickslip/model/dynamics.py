@@ -185,7 +185,8 @@ def drive_coefficients(n0, n1, T, tau, tangential):
     return T - n0, g1, n0, -g1
 
 
-# Per-lane sums of advance, in this order; all but the two node sums map to the ACC_* column of the same name.
+# The columns advance sums per lane, by their ACC_* index: every one but the
+# node count, which is the number of kept intervals, added once at the end.
 _SUM_COLUMNS = (
     ACC_TIME,
     ACC_V,
@@ -234,9 +235,9 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         Accumulators (see the module docstring), added to in place.
     """
     lanes, n, n_T = nodes.shape[0], nodes.shape[1] - 1, T_values.shape[0]
-    # Per T': its lanes' velocities and sums, kept across the blocks.
+    # Per T': its lanes' velocities and sums (indexed by ACC_*), kept across the blocks.
     v = np.empty((n_T, lanes))
-    sums = np.zeros((n_T, len(_SUM_COLUMNS), lanes))
+    sums = np.zeros((n_T, N_ACC, lanes))
     for j in range(n_T):
         v[j, :] = velocity[:, j]
     # The lanes' nodes, interval-major, one block at a time: the vector loop
@@ -260,29 +261,32 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
                 k = i - start
                 for r in range(lanes):
                     g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
-                    v1, _, _, _, _, _, _, _, _, _ = interval_step(v_of_T[r], g0, g1, p0, dp, tau, mu)
-                    v_of_T[r] = v1
+                    v_end, _, _, _, _, _, _, _, _, _ = interval_step(v_of_T[r], g0, g1, p0, dp, tau, mu)
+                    v_of_T[r] = v_end
             for i in range(kept_from, stop):
                 k = i - start
                 for r in range(lanes):
                     g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
                     v0 = v_of_T[r]
-                    sums_of_T[7, r] += v0
-                    sums_of_T[8, r] += v0 * v0
-                    v1, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v0, g0, g1, p0, dp, tau, mu)
-                    v_of_T[r] = v1
-                    sums_of_T[0, r] += tau
-                    sums_of_T[1, r] += iv
-                    sums_of_T[2, r] += iv2
-                    sums_of_T[3, r] += sl
-                    sums_of_T[4, r] += st
-                    sums_of_T[5, r] += ip
-                    sums_of_T[6, r] += dr
+                    sums_of_T[ACC_V_NODES, r] += v0
+                    sums_of_T[ACC_V2_NODES, r] += v0 * v0
+                    v_end, int_v, int_v2, slide, sticks, int_p, drive, _, _, _ = interval_step(
+                        v0, g0, g1, p0, dp, tau, mu
+                    )
+                    v_of_T[r] = v_end
+                    sums_of_T[ACC_TIME, r] += tau
+                    sums_of_T[ACC_V, r] += int_v
+                    sums_of_T[ACC_V2, r] += int_v2
+                    sums_of_T[ACC_SLIDE_TIME, r] += slide
+                    sums_of_T[ACC_STICKS, r] += sticks
+                    sums_of_T[ACC_P_SLIDING, r] += int_p
+                    sums_of_T[ACC_DRIVE, r] += drive
     for j in range(n_T):
         for r in range(lanes):
             velocity[r, j] = v[j, r]
             for k in range(len(_SUM_COLUMNS)):
-                acc[r, j, _SUM_COLUMNS[k]] += sums[j, k, r]
+                column = _SUM_COLUMNS[k]
+                acc[r, j, column] += sums[j, column, r]
             acc[r, j, ACC_NODES] += max(n - n_skip, 0)
 
 
@@ -305,10 +309,10 @@ def record(nodes, T, mu, tau, tangential, v0):
     for i in range(n):
         g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
         v_start[i] = v
-        v, _, _, _, _, _, _, sl0, ts, tr = interval_step(v, g0, g1, p0, dp, tau, mu)
-        slides[i] = sl0
-        t_stick[i] = ts
-        t_restart[i] = tr
+        v, _, _, _, _, _, _, sliding, stick_at, restart_at = interval_step(v, g0, g1, p0, dp, tau, mu)
+        slides[i] = sliding
+        t_stick[i] = stick_at
+        t_restart[i] = restart_at
     return v_start, slides, t_stick, t_restart
 
 

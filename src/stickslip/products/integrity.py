@@ -432,7 +432,7 @@ def read_verified_point(point):
     CorruptPoint
         Naming the file and the remedy, as :func:`verify_point`.
     """
-    from ..storage import read_numeric_dataset
+    from ..netcdf import read_numeric_dataset
 
     point = Path(point)
     read = []

@@ -23,17 +23,18 @@ from pathlib import Path
 
 from .. import provenance
 from ..forces.distributions import make_distribution
+from ..netcdf import write_numeric_dataset
 from ..simulation.grid import Point, by_curve
 from ..simulation.replicas import simulate_dict
-from ..storage import write_numeric_dataset, write_text
+from ..storage import write_text
 from .integrity import recorded, write_checksum
 
 log = logging.getLogger(__name__)
 
-#: The format of a point's file (:func:`stickslip.storage.write_numeric_dataset`): CDF-5, the
+#: The format of a point's file (:func:`stickslip.netcdf.write_numeric_dataset`): CDF-5, the
 #: NetCDF classic format, encoded without the NetCDF library: a point is small, and setting up
 #: a NetCDF-4 (HDF5) file costs far more than storing its bytes. Points written in NetCDF-4
-#: read the same (:func:`stickslip.storage.read_numeric_dataset`).
+#: read the same (:func:`stickslip.netcdf.read_numeric_dataset`).
 POINT_FORMAT = "CDF5"
 
 

@@ -13,6 +13,7 @@ gathers their distributions at a few T' into one self-describing dataset
 from __future__ import annotations
 
 import json
+from typing import NamedTuple
 
 import numpy as np
 
@@ -145,116 +146,105 @@ def phase_statistics(
     import xarray as xr  # as in simulate: loaded only once the work is done
 
     T_values = [float(T) for T in np.atleast_1d(np.asarray(T_values, dtype=float))]
-    rows = []
-    for T in T_values:
-        run = recorded_intervals(
-            T,
-            mu=mu,
-            distribution=distribution,
-            intervals=intervals,
-            burn_in=burn_in,
-            seed=seed,
-            replica=replica,
-            tau=tau,
-            fluctuating=fluctuating,
-            stream=stream,
+    settings = {
+        "mu": mu,
+        "distribution": distribution,
+        "intervals": intervals,
+        "burn_in": burn_in,
+        "seed": seed,
+        "replica": replica,
+        "tau": tau,
+        "fluctuating": fluctuating,
+        "stream": stream,
+    }
+    phases = [_phases_at(T, samples_per_interval, settings) for T in T_values]
+    variables = {
+        name: (
+            ("T", bins),
+            np.array([_density(getattr(one, field), _EDGES[bins]) for one in phases]),
+            {"long_name": long_name, "units": _ONE},
         )
-        stuck, sliding = phase_durations(run)
-        velocities, fraction = sliding_velocities(run, samples_per_interval)
-        rows.append((run, stuck, sliding, velocities, fraction))
-    run = rows[0][0]
+        for name, (bins, field, long_name) in _DENSITIES.items()
+    }
+    variables |= {
+        name: ("T", np.array([value(one) for one in phases], dtype=float), {"long_name": long_name, "units": _ONE})
+        for name, (long_name, value) in _PER_T.items()
+    }
+    variables |= {f"{bins}_bounds": ((bins, "nv"), np.column_stack((e[:-1], e[1:]))) for bins, e in _EDGES.items()}
+    coords = {"T": ("T", np.array(T_values), {"long_name": "rescaled tangential force T'", "units": _ONE})}
+    coords |= {
+        bins: (
+            bins,
+            np.sqrt(e[:-1] * e[1:]),
+            {"long_name": _CENTRE_NAMES[bins], "units": _ONE, "bounds": f"{bins}_bounds"},
+        )
+        for bins, e in _EDGES.items()
+    }
+    return xr.Dataset(variables, coords=coords, attrs=_attributes(phases[0].run, fluctuating, samples_per_interval))
 
-    def per_T(function):
-        return np.array([function(*row) for row in rows], dtype=float)
 
-    def mean(values):
-        return float(values.mean()) if values.size else np.nan
+class _Phases(NamedTuple):
+    """One T' of :func:`phase_statistics`: its recorded run, the durations of its periods and V' while sliding."""
 
-    def bounds(edges):
-        return np.column_stack((edges[:-1], edges[1:]))
+    run: RecordedIntervals
+    stuck: np.ndarray
+    sliding: np.ndarray
+    velocities: np.ndarray
+    sliding_fraction: float
 
-    def centres(edges):
-        return np.sqrt(edges[:-1] * edges[1:])
 
-    return xr.Dataset(
-        {
-            "stuck_density": (
-                ("T", "duration"),
-                np.array([_density(row[1], DURATION_EDGES) for row in rows]),
-                {"long_name": "density of the durations of the stuck periods", "units": _ONE},
-            ),
-            "sliding_density": (
-                ("T", "duration"),
-                np.array([_density(row[2], DURATION_EDGES) for row in rows]),
-                {"long_name": "density of the durations of the sliding periods", "units": _ONE},
-            ),
-            "velocity_density": (
-                ("T", "velocity"),
-                np.array([_density(row[3], VELOCITY_EDGES) for row in rows]),
-                {"long_name": "density of V' over the time spent sliding", "units": _ONE},
-            ),
-            "stuck_periods": (
-                "T",
-                per_T(lambda r, stuck, *_: stuck.size),
-                {"long_name": "complete stuck periods", "units": _ONE},
-            ),
-            "sliding_periods": (
-                "T",
-                per_T(lambda r, stuck, sliding, *_: sliding.size),
-                {"long_name": "complete sliding periods", "units": _ONE},
-            ),
-            "stuck_mean": (
-                "T",
-                per_T(lambda r, stuck, *_: mean(stuck)),
-                {"long_name": "mean duration of a stuck period, t'", "units": _ONE},
-            ),
-            "sliding_mean": (
-                "T",
-                per_T(lambda r, stuck, sliding, *_: mean(sliding)),
-                {"long_name": "mean duration of a sliding period, t'", "units": _ONE},
-            ),
-            "sliding_fraction": (
-                "T",
-                per_T(lambda *row: row[4]),
-                {"long_name": "fraction of the time spent sliding", "units": _ONE},
-            ),
-            "velocity_sliding_mean": (
-                "T",
-                per_T(lambda *row: mean(row[3])),
-                {"long_name": "mean V' while sliding", "units": _ONE},
-            ),
-            "duration_bounds": (("duration", "nv"), bounds(DURATION_EDGES)),
-            "velocity_bounds": (("velocity", "nv"), bounds(VELOCITY_EDGES)),
-        },
-        coords={
-            "T": ("T", np.array(T_values), {"long_name": "rescaled tangential force T'", "units": _ONE}),
-            "duration": (
-                "duration",
-                centres(DURATION_EDGES),
-                {
-                    "long_name": "duration of a period, t' (geometric bin centre)",
-                    "units": _ONE,
-                    "bounds": "duration_bounds",
-                },
-            ),
-            "velocity": (
-                "velocity",
-                centres(VELOCITY_EDGES),
-                {"long_name": "slip velocity V' (geometric bin centre)", "units": _ONE, "bounds": "velocity_bounds"},
-            ),
-        },
-        attrs={
-            "title": "Stick-slip of one particle: durations of the stuck and sliding periods, and V' while sliding",
-            "mu": run.mu,
-            "tau": run.tau,
-            "fluctuating_force": fluctuating,
-            "distribution": json.dumps(run.distribution.compact_spec, sort_keys=True),
-            "distribution_label": run.distribution.label,
-            "intervals": run.intervals,
-            "burn_in": run.burn_in,
-            "seed": run.seed,
-            "replica": run.replica,
-            "samples_per_interval": int(samples_per_interval),
-            **({"force_stream": run.stream} if run.stream != 1 else {}),
-        },
-    )
+def _phases_at(T: float, samples_per_interval: int, settings: dict) -> _Phases:
+    """Record the run at ``T`` (:func:`stickslip.simulation.trajectory.recorded_intervals`) and read its phases."""
+    run = recorded_intervals(T, **settings)
+    stuck, sliding = phase_durations(run)
+    velocities, fraction = sliding_velocities(run, samples_per_interval)
+    return _Phases(run, stuck, sliding, velocities, fraction)
+
+
+def _mean(values: np.ndarray) -> float:
+    return float(values.mean()) if values.size else np.nan
+
+
+#: The bins of :func:`phase_statistics`' densities: their dimension -> edges.
+_EDGES = {"duration": DURATION_EDGES, "velocity": VELOCITY_EDGES}
+
+#: The long names of the bins' (geometric) centres, by dimension.
+_CENTRE_NAMES = {
+    "duration": "duration of a period, t' (geometric bin centre)",
+    "velocity": "slip velocity V' (geometric bin centre)",
+}
+
+#: The densities of :func:`phase_statistics`: name -> (bins, the field of :class:`_Phases` binned, long name).
+_DENSITIES = {
+    "stuck_density": ("duration", "stuck", "density of the durations of the stuck periods"),
+    "sliding_density": ("duration", "sliding", "density of the durations of the sliding periods"),
+    "velocity_density": ("velocity", "velocities", "density of V' over the time spent sliding"),
+}
+
+#: The numbers of :func:`phase_statistics` per T': name -> (long name, its value at one T').
+_PER_T = {
+    "stuck_periods": ("complete stuck periods", lambda one: one.stuck.size),
+    "sliding_periods": ("complete sliding periods", lambda one: one.sliding.size),
+    "stuck_mean": ("mean duration of a stuck period, t'", lambda one: _mean(one.stuck)),
+    "sliding_mean": ("mean duration of a sliding period, t'", lambda one: _mean(one.sliding)),
+    "sliding_fraction": ("fraction of the time spent sliding", lambda one: one.sliding_fraction),
+    "velocity_sliding_mean": ("mean V' while sliding", lambda one: _mean(one.velocities)),
+}
+
+
+def _attributes(run: RecordedIntervals, fluctuating: str, samples_per_interval: int) -> dict:
+    """The global attributes of :func:`phase_statistics`: the settings of its runs."""
+    return {
+        "title": "Stick-slip of one particle: durations of the stuck and sliding periods, and V' while sliding",
+        "mu": run.mu,
+        "tau": run.tau,
+        "fluctuating_force": fluctuating,
+        "distribution": json.dumps(run.distribution.compact_spec, sort_keys=True),
+        "distribution_label": run.distribution.label,
+        "intervals": run.intervals,
+        "burn_in": run.burn_in,
+        "seed": run.seed,
+        "replica": run.replica,
+        "samples_per_interval": int(samples_per_interval),
+        **({"force_stream": run.stream} if run.stream != 1 else {}),
+    }

@@ -355,8 +355,6 @@ def simulate(
     simulate_dict : the same without xarray, as a batch writes each point.
     stickslip.simulation.pooling.pooled_statistics : <V'>, theta' and their standard errors over replicas.
     """
-    import xarray as xr
-
     contents = simulate_dict(
         T,
         mu=mu,
@@ -371,6 +369,12 @@ def simulate(
         threads=threads,
         stream=stream,
     )
+    return _as_dataset(contents)
+
+
+def _as_dataset(contents: dict) -> xr.Dataset:
+    """The ``xarray.Dataset`` of :func:`simulate_dict`'s ``contents``, its variables in a point file's order."""
+    import xarray as xr
 
     def variables(kind):
         return {name: (var["dims"], var["data"], var["attrs"]) for name, var in contents[kind].items()}
@@ -397,7 +401,7 @@ def simulate_dict(
 ) -> dict:
     """Simulate every T' for every replica: per-replica time averages, in xarray's dict form.
 
-    What a batch writes for each point, with :func:`stickslip.storage.write_numeric_dataset`,
+    What a batch writes for each point, with :func:`stickslip.netcdf.write_numeric_dataset`,
     without importing xarray (and pandas with it), a sizeable part of a job's start;
     :func:`simulate` gives the same dataset as an ``xarray.Dataset``.
 
@@ -461,21 +465,9 @@ def simulate_dict(
     threads = check_integer("threads", threads, 1)
     stream = check_stream(stream)
 
-    # Groups of replicas side by side in the kernel's lanes: at most LANES,
-    # and small enough that every thread has a group.
-    size = min(LANES, -(-replicas // threads))
-    groups = [range(first, min(first + size, replicas)) for first in range(0, replicas, size)]
-
-    def run_group(group):
-        return run_replicas(T, mu, distribution, intervals, burn_in, seed, group, tau, fluctuating, integrator, stream)
-
-    if threads == 1 or len(groups) == 1:
-        per_group = [run_group(group) for group in groups]
-    else:
-        # map returns in replica order whatever order the threads finish in.
-        with ThreadPoolExecutor(max_workers=min(threads, len(groups)), thread_name_prefix="replicas") as pool:
-            per_group = list(pool.map(run_group, groups))
-    acc = np.concatenate(per_group, axis=0).transpose(1, 0, 2)
+    acc = _accumulated(
+        T, mu, distribution, intervals, burn_in, replicas, seed, tau, fluctuating, integrator, threads, stream
+    )
     stats = statistics_from_accumulators(acc)
     _check_finite_statistics(stats, T, mu=mu, tau=tau, integrator=integrator, distribution=distribution.label)
 
@@ -489,22 +481,53 @@ def simulate_dict(
             "replica": variable(("replica",), np.arange(int(replicas)), "replica index"),
             "mu": variable((), np.float64(mu), "particle-wall friction coefficient mu"),
         },
-        "attrs": {
-            "title": "Stick-slip of one particle under a fluctuating force: per-replica time averages",
-            # Compact: an empirical density's table is stored apart, once (stickslip.forces.tables).
-            "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
-            "distribution_label": distribution.label,
-            "distribution_variance": distribution.variance,
-            "fluctuating_force": fluctuating,
-            "integrator": integrator,
-            "tau": float(tau),
-            "intervals": int(intervals),
-            "burn_in": int(burn_in),
-            "replicas": int(replicas),
-            "seed": int(seed),
-            "seed_derivation": seed_derivation(stream),
-            "chunk_intervals": CHUNK_INTERVALS,
-            # Stream 1 files never had this attribute; they stay byte for byte as they were.
-            **({"force_stream": stream} if stream != 1 else {}),
-        },
+        "attrs": _point_attributes(
+            distribution, fluctuating, integrator, tau, intervals, burn_in, replicas, seed, stream
+        ),
+    }
+
+
+def _accumulated(
+    T, mu, distribution, intervals, burn_in, replicas, seed, tau, fluctuating, integrator, threads, stream
+):
+    """The accumulators of every replica, shape (n_T, replicas, N_ACC), run in groups on ``threads`` threads.
+
+    The arguments are :func:`simulate_dict`'s, checked. Groups of replicas
+    run side by side in the kernel's lanes: at most LANES, and small enough
+    that every thread has a group.
+    """
+    size = min(LANES, -(-replicas // threads))
+    groups = [range(first, min(first + size, replicas)) for first in range(0, replicas, size)]
+
+    def run_group(group):
+        return run_replicas(T, mu, distribution, intervals, burn_in, seed, group, tau, fluctuating, integrator, stream)
+
+    if threads == 1 or len(groups) == 1:
+        per_group = [run_group(group) for group in groups]
+    else:
+        # map returns in replica order whatever order the threads finish in.
+        with ThreadPoolExecutor(max_workers=min(threads, len(groups)), thread_name_prefix="replicas") as pool:
+            per_group = list(pool.map(run_group, groups))
+    return np.concatenate(per_group, axis=0).transpose(1, 0, 2)
+
+
+def _point_attributes(distribution, fluctuating, integrator, tau, intervals, burn_in, replicas, seed, stream) -> dict:
+    """The global attributes of a point (:func:`simulate_dict`): its settings, checked."""
+    return {
+        "title": "Stick-slip of one particle under a fluctuating force: per-replica time averages",
+        # Compact: an empirical density's table is stored apart, once (stickslip.forces.tables).
+        "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
+        "distribution_label": distribution.label,
+        "distribution_variance": distribution.variance,
+        "fluctuating_force": fluctuating,
+        "integrator": integrator,
+        "tau": float(tau),
+        "intervals": int(intervals),
+        "burn_in": int(burn_in),
+        "replicas": int(replicas),
+        "seed": int(seed),
+        "seed_derivation": seed_derivation(stream),
+        "chunk_intervals": CHUNK_INTERVALS,
+        # Stream 1 files never had this attribute; they stay byte for byte as they were.
+        **({"force_stream": stream} if stream != 1 else {}),
     }

@@ -171,15 +171,56 @@ def trajectory(
         fluctuating=fluctuating,
         stream=stream,
     )
-    T, mu, tau, distribution, tangential = run.T, run.mu, run.tau, run.distribution, run.tangential
-    intervals, burn_in, seed, replica, recorded = run.intervals, run.burn_in, run.seed, run.replica, run.nodes
-    v_start, slides, t_stick, t_restart = run.v_start, run.slides, run.t_stick, run.t_restart
+    sampled = _sampled(run, samples_per_interval)
+    import xarray as xr  # as in simulate: loaded only once the work is done
 
+    return xr.Dataset(
+        _variables(run, sampled, fluctuating),
+        coords={
+            "t": (
+                "t",
+                sampled.times,
+                {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE},
+            )
+        },
+        attrs={
+            "title": "Stick-slip of one particle under a fluctuating force: a recorded trajectory",
+            "T": run.T,
+            "mu": float(run.mu),
+            "tau": float(run.tau),
+            "fluctuating_force": fluctuating,
+            # Compact: an empirical density's table is stored apart, once (stickslip.forces.tables).
+            "distribution": json.dumps(run.distribution.compact_spec, sort_keys=True),
+            "distribution_label": run.distribution.label,
+            "seed": int(run.seed),
+            "replica": int(run.replica),
+            "burn_in": int(run.burn_in),
+            **({"force_stream": stream} if stream != 1 else {}),
+        },
+    )
+
+
+@dataclass(frozen=True)
+class _Sampled:
+    """A recorded run sampled in time (:func:`_sampled`): each array of shape (samples,) or (events,)."""
+
+    times: np.ndarray
+    fluctuating: np.ndarray
+    velocity: np.ndarray
+    sliding: np.ndarray
+    event_time: np.ndarray
+    event_kind: np.ndarray
+
+
+def _sampled(run: RecordedIntervals, samples_per_interval: int) -> _Sampled:
+    """V', the fluctuating force and the sliding flag on each interval's grid, its stick and restart times added."""
+    T, mu, tau, recorded = run.T, run.mu, run.tau, run.nodes
+    v_start, slides, t_stick, t_restart = run.v_start, run.slides, run.t_stick, run.t_restart
     grid = np.linspace(0.0, tau, samples_per_interval, endpoint=False)
     times, fluctuating_values, velocities, sliding = [], [], [], []
     event_time, event_kind = [], []
-    for i in range(intervals):
-        g0, g1, _, _ = dynamics.drive_coefficients(recorded[i], recorded[i + 1], T, tau, tangential)
+    for i in range(run.intervals):
+        g0, g1, _, _ = dynamics.drive_coefficients(recorded[i], recorded[i + 1], T, tau, run.tangential)
         s = np.union1d(grid, [x for x in (t_stick[i], t_restart[i]) if 0.0 <= x < tau])
         first_phase = slides[i] & (s <= (t_stick[i] if t_stick[i] >= 0 else np.inf))
         after_restart = (s >= t_restart[i]) if t_restart[i] >= 0 else np.zeros(s.size, dtype=bool)
@@ -194,57 +235,40 @@ def trajectory(
             if x >= 0:
                 event_time.append(i * tau + x)
                 event_kind.append(kind)
-    fluctuating_values = np.concatenate(fluctuating_values)
-    import xarray as xr  # as in simulate: loaded only once the work is done
-
-    normal = np.ones_like(fluctuating_values) if tangential else fluctuating_values
-    tangential_force = T * fluctuating_values if tangential else np.full_like(fluctuating_values, T)
-    return xr.Dataset(
-        {
-            "normal_force": ("t", normal, {"long_name": "normal force P'", "units": _ONE}),
-            "tangential_force": ("t", tangential_force, {"long_name": "tangential force T'", "units": _ONE}),
-            "velocity": ("t", np.concatenate(velocities), {"long_name": "slip velocity V'", "units": _ONE}),
-            "sliding": (
-                "t",
-                np.concatenate(sliding).astype(np.int8),
-                {"long_name": "1 while sliding, 0 while stuck", "units": _ONE},
-            ),
-            "event_time": (
-                "event",
-                np.asarray(event_time, dtype=float),
-                {"long_name": "time of a stick or restart, t'", "units": _ONE},
-            ),
-            "event_kind": ("event", np.asarray(event_kind, dtype=str), {"long_name": "event kind (stick or restart)"}),
-            "node_time": (
-                "node",
-                np.arange(intervals + 1) * tau,
-                {"long_name": "node time of the fluctuating force, t'", "units": _ONE},
-            ),
-            "node_force": (
-                "node",
-                recorded,
-                {"long_name": f"fluctuating force {fluctuating}' at the nodes (over its mean for T)", "units": _ONE},
-            ),
-        },
-        coords={
-            "t": (
-                "t",
-                np.concatenate(times),
-                {"long_name": "rescaled time t' (from the end of the burn-in)", "units": _ONE},
-            )
-        },
-        attrs={
-            "title": "Stick-slip of one particle under a fluctuating force: a recorded trajectory",
-            "T": T,
-            "mu": float(mu),
-            "tau": float(tau),
-            "fluctuating_force": fluctuating,
-            # Compact: an empirical density's table is stored apart, once (stickslip.forces.tables).
-            "distribution": json.dumps(distribution.compact_spec, sort_keys=True),
-            "distribution_label": distribution.label,
-            "seed": int(seed),
-            "replica": int(replica),
-            "burn_in": int(burn_in),
-            **({"force_stream": stream} if stream != 1 else {}),
-        },
+    return _Sampled(
+        np.concatenate(times),
+        np.concatenate(fluctuating_values),
+        np.concatenate(velocities),
+        np.concatenate(sliding),
+        np.asarray(event_time, dtype=float),
+        np.asarray(event_kind, dtype=str),
     )
+
+
+def _variables(run: RecordedIntervals, sampled: _Sampled, fluctuating: str) -> dict:
+    """The data variables of :func:`trajectory`: the forces, V', the sliding flag, the events and the nodes."""
+    T, values = run.T, sampled.fluctuating
+    normal = np.ones_like(values) if run.tangential else values
+    tangential_force = T * values if run.tangential else np.full_like(values, T)
+    return {
+        "normal_force": ("t", normal, {"long_name": "normal force P'", "units": _ONE}),
+        "tangential_force": ("t", tangential_force, {"long_name": "tangential force T'", "units": _ONE}),
+        "velocity": ("t", sampled.velocity, {"long_name": "slip velocity V'", "units": _ONE}),
+        "sliding": (
+            "t",
+            sampled.sliding.astype(np.int8),
+            {"long_name": "1 while sliding, 0 while stuck", "units": _ONE},
+        ),
+        "event_time": ("event", sampled.event_time, {"long_name": "time of a stick or restart, t'", "units": _ONE}),
+        "event_kind": ("event", sampled.event_kind, {"long_name": "event kind (stick or restart)"}),
+        "node_time": (
+            "node",
+            np.arange(run.intervals + 1) * run.tau,
+            {"long_name": "node time of the fluctuating force, t'", "units": _ONE},
+        ),
+        "node_force": (
+            "node",
+            run.nodes,
+            {"long_name": f"fluctuating force {fluctuating}' at the nodes (over its mean for T)", "units": _ONE},
+        ),
+    }

@@ -51,8 +51,9 @@ def measure_flows(workflow=".", repeat: int = 3) -> dict:
     from ..flows.geometries import chute, plane_shear, vertical_chute
     from ..flows.product import flow_setup, flows_dataset, run_law
     from ..flows.walls import Walls
+    from ..netcdf import read_dataset, write_dataset
     from ..reports.flows import flows_markdown
-    from ..storage import read_dataset, write_dataset, write_text
+    from ..storage import write_text
     from .configuration import check_run
 
     workflow = Path(workflow)

@@ -300,7 +300,7 @@ def pipeline(workflow, name: str = "default") -> dict:
     import numpy as np
     import yaml
 
-    from ..storage import read_dataset
+    from ..netcdf import read_dataset
 
     workflow = find_workflow(workflow)
     with tempfile.TemporaryDirectory(prefix="stickslip-pipeline-") as tmp:
