@@ -11,6 +11,8 @@
 package (:func:`stickslip.simulation.replicas.simulate`,
 :func:`stickslip.simulation.pooling.pooled_statistics`); this module only parses
 arguments and prints.
+
+Explained in docs/guide/cli.md.
 """
 
 from __future__ import annotations

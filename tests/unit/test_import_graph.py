@@ -2,7 +2,7 @@
 
 The stages, in the order the data go through them, are the subpackages of
 :data:`STAGES`; a module imports only from its own stage or earlier ones, and
-from the base modules (``storage``, ``provenance``, ...), which import no stage.
+from the base modules (``storage``, ``netcdf``, ``logs``, ``provenance``, ...), which import no stage.
 The command line (``cli``) sits above every stage.
 """
 

@@ -1,1 +1,1 @@
-"""The figures of a run."""
+"""The figures of a run (docs/guide/reproducing.md)."""

@@ -5,6 +5,8 @@ forces on it; figure 2 (:func:`figure_dynamics`) a recorded trajectory: the
 fluctuating force against the sliding threshold, and V'(t'), with the stuck
 periods and the stick and restart events. Drawn in the style of
 :mod:`stickslip.figures.style`.
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations

@@ -2,6 +2,8 @@
 
 :func:`figure_forces` draws them from the run's force tables, in the style of
 :mod:`stickslip.figures.style`.
+
+Explained in docs/guide/forces.md.
 """
 
 from __future__ import annotations

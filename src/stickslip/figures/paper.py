@@ -7,6 +7,8 @@ and 2), :mod:`stickslip.figures.slip` (figures 3 and 4),
 :mod:`stickslip.figures.force_distributions` and
 :mod:`stickslip.figures.stick_slip` (T'(V') beside mu(I), the stick and slip
 durations, V' while sliding).
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations

@@ -15,6 +15,8 @@ record with the current code: a change of what figure 3 draws (a curve
 added or gone, a label) changes the digest, and under the same matplotlib
 version the PNG's bytes too, so the committed image cannot silently fall
 behind the pipeline.
+
+Explained in docs/guide/development.md.
 """
 
 from __future__ import annotations

@@ -4,6 +4,8 @@
 (2), :func:`figure_residuals_boundary_conditions` those of the Navier fits,
 T'_Y fitted and fixed; the laws come from :mod:`stickslip.model.laws`, the
 look from :mod:`stickslip.figures.style`.
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations

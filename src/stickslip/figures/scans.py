@@ -2,6 +2,8 @@
 
 In the style of :mod:`stickslip.figures.style`; every law drawn comes from
 :mod:`stickslip.model.laws`.
+
+Explained in docs/guide/scans.md.
 """
 
 from __future__ import annotations
@@ -250,6 +252,30 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
 _LAW_STYLES = ["-", "--", ":", "-."]
 
 
+def _draw_laws(ax_v, ax_z, curve: dict, T, grid, color, marker) -> None:
+    """One curve's laws of :func:`figure_limits_law`: each law on ``grid`` in (a), its residuals at ``T`` in (b)."""
+    for j, law in enumerate(curve["laws"]):
+        style = _LAW_STYLES[j % len(_LAW_STYLES)]
+        p = {k: float(v) for k, v in law["params"].items()}
+        if all(math.isfinite(v) for v in p.values()):
+            if law["form"] is None:
+                model = laws.velocity_force_law(grid, p["alpha"], p["c1"])
+            else:
+                model = laws.velocity_limits_law(grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"])
+            ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
+        ax_z.plot(
+            T,
+            as_array(law["z"]),
+            color=color,
+            marker=marker,
+            linestyle=style,
+            linewidth=0.6,
+            markerfacecolor="white" if j else color,
+            markeredgewidth=0.6,
+            markersize=2.0,
+        )
+
+
 @styled
 def figure_limits_law(curves: list[dict], window) -> Figure:
     """<V'> against T' with eq1 and the limits laws fitted in a window, and their residuals.
@@ -295,28 +321,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
             label=curve["label"],
         )
         grid = np.geomspace(T[T > 0].min(), T.max(), 300)
-        for j, law in enumerate(curve["laws"]):
-            style = _LAW_STYLES[j % len(_LAW_STYLES)]
-            p = {k: float(v) for k, v in law["params"].items()}
-            if all(math.isfinite(v) for v in p.values()):
-                if law["form"] is None:
-                    model = laws.velocity_force_law(grid, p["alpha"], p["c1"])
-                else:
-                    model = laws.velocity_limits_law(
-                        grid, curve["mu"], p["K0"], p["K1"], p["gamma"], p["n"], law["form"]
-                    )
-                ax_v.plot(grid, model, color=color, linewidth=0.8, linestyle=style)
-            ax_z.plot(
-                T,
-                as_array(law["z"]),
-                color=color,
-                marker=marker,
-                linestyle=style,
-                linewidth=0.6,
-                markerfacecolor="white" if j else color,
-                markeredgewidth=0.6,
-                markersize=2.0,
-            )
+        _draw_laws(ax_v, ax_z, curve, T, grid, color, marker)
     ax_z.axhline(0.0, color="0.3", linewidth=0.5)
     ax_v.set_xscale("log")
     ax_v.set_yscale("log")

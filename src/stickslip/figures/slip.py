@@ -7,6 +7,8 @@ boundary conditions the paper compares. Both can draw the paper's own laws,
 as printed and moved to the run's mu from the reconciliation's best mu.
 Every law comes from :mod:`stickslip.model.laws`: this module only decides
 how it looks, in the style of :mod:`stickslip.figures.style`.
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations

@@ -6,6 +6,8 @@ the same shape; :func:`figure_phase_durations` and
 :func:`figure_sliding_velocity` draw the distributions of
 :func:`stickslip.simulation.phases.phase_statistics`. The laws come from
 :mod:`stickslip.model.laws`, the look from :mod:`stickslip.figures.style`.
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations

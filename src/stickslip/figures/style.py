@@ -7,6 +7,8 @@ parallel workers; :func:`save_figure` writes a figure as PDF and PNG. The
 style (:data:`RC`, :func:`new_figure`) is shared by the paper's figures
 (:mod:`stickslip.figures.paper`) and those of the scans
 (:mod:`stickslip.figures.scans`).
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations

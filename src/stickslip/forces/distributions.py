@@ -1,55 +1,9 @@
-"""Distributions of the normal force P' at the nodes of the force signal.
+"""Distributions of the normal force P' at the nodes of the force signal: :class:`ForceDistribution`.
 
-It is one object, :class:`ForceDistribution`, with the parsing of its spec
-and its truncation window: the canonical spec and its stream digest, the
-rescaling and the sampler all come from the same parsed spec, window and scale,
-and every family reaches the simulation through it.
-
-The normal force on the particle is piecewise linear in time; its nodes are
-independent draws of a dimensionless force f >= 0 from one of the families of
-:mod:`stickslip.forces.families` (analytic laws, or :mod:`stickslip.forces.empirical`, a
-density built from a data file). Whatever the family and its raw
-parameters, the distribution is rescaled to unit mean, <P'> = 1, so that
-T' = 1 is the Coulomb limit for every choice. :class:`ForceDistribution`
-holds what does not depend on the family: the parsing of a spec, truncation,
-rescaling (normalisation) and the choice of sampler.
-
-Every family may be truncated to [f_min, f_max] (spec key ``truncate``, either
-bound may be null for 0 / +inf). The bounds are in units of the *untruncated*
-unit-mean distribution; after truncating, the distribution is rescaled to
-unit mean again, so its final support (:attr:`ForceDistribution.support`) is
-the truncation interval divided by the truncated mean.
-
-Normalisation (spec key ``normalisation``): ``"unit-mean"`` (the default,
-above) or ``"as-written"``. The paper writes p(f) = a (1 - b e^(-f^2)) e^(-beta f)
-and divides by "P_ave" without saying whether that is the mean of p (0.97705
-for its parameters) or the unit of f. ``"as-written"`` takes the second
-reading for any family: the nodes are the raw variates, P' = f, and the
-truncation bounds are in raw units; the mean is then the raw mean, not 1.
-Both readings of a family draw the same raw variates from the same random
-numbers (:attr:`ForceDistribution.stream_spec`), so they differ by the scale
-factor only (on force stream 2, also by the rounding of the product, the
-tables being scaled once).
-
-Raw and final units: a raw variate Y (raw shape parameters, no rescaling) maps
-to the final variate P' = Y / ``scale``, where ``scale`` is the mean of Y
-restricted to the truncation window (the plain raw mean, ``raw_mean``, if
-untruncated).
-
-All samplers are exact. Which one draws the nodes is the *force stream
-version* (:data:`STREAMS`; a point's ``stream``): version 1, every result
-made before version 2 (:data:`UNMARKED_STREAM`), uses the family's own sampler (rejection for mueth),
-numpy's generator methods, or the inverse cdf; version 2 uses the
-table-driven rejection sampler of :mod:`stickslip.forces.table_sampler` for every
-family (an alias table over a piecewise-constant majorant of the true pdf,
-with the family's own exact sampler beyond the table; for a pdf linear
-between breakpoints, an alias table over the pieces and each piece's exact
-inverse cdf). The two give
-different numbers from the same generator, so a stream version is part of a
-point's identity and of its seed derivation (:mod:`stickslip.simulation.replicas`).
-Version 2 is the default (:data:`DEFAULT_STREAM`), that of every shipped run.
-
-The families' numerics are in :mod:`stickslip.forces.families`.
+One object per spec: the parsing of the spec, its truncation window, the
+rescaling to unit mean (or not: ``normalisation``) and the sampler of each
+force stream version (:data:`STREAMS`), for every family of
+:mod:`stickslip.forces.families` (docs/guide/sampling.md, docs/guide/forces.md).
 """
 
 from __future__ import annotations

@@ -26,6 +26,8 @@ Families (config name -> raw parameters):
     P' = 1 always (no fluctuation).
 ``empirical``
     A density built from a data file (:mod:`stickslip.forces.empirical`).
+
+Explained in docs/guide/forces.md.
 """
 
 from __future__ import annotations

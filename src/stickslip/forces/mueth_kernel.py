@@ -3,6 +3,8 @@
 Kept apart from :mod:`stickslip.forces.families` so that reading a force law
 (what every planned call does) does not load numba; only building a sampler
 (:meth:`stickslip.forces.families.Mueth.window_sampler`) imports it.
+
+Explained in docs/guide/sampling.md.
 """
 
 from __future__ import annotations

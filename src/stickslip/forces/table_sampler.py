@@ -1,70 +1,10 @@
 """An exact table-driven sampler for any force family: force stream version 2.
 
-It is one object, the sampler of that stream version (:class:`TableSampler`,
-and :class:`LinearPiecesSampler` for piecewise-linear densities, which
-shares its alias table): the construction of the tables and the compiled
-kernels that draw from them share one layout of those tables, and together
-they define the stream's numbers.
-
-The sampler draws from the true density p of a family on a window [lo, hi]
-(raw units), for every family through its interface only (``pdf``, ``cdf``,
-``sf`` and an exact sampler of a sub-window for the pieces the table does not
-cover), so that a new family needs nothing for it.
-
-A family whose pdf is linear between its breakpoints (the empirical
-densities) is drawn instead by :class:`LinearPiecesSampler`: an alias table
-over its pieces and the exact inverse of each piece's linear cdf, one uniform
-a force and no rejection.
-
-Construction (once per distribution, in Python)
------------------------------------------------
-1. The window is cut into about :data:`CELLS` cells of equal probability
-   (bisection on the family's cdf or sf), up to the point x_t above which the
-   window holds :data:`TAIL_FRACTION` of its mass (unbounded windows only),
-   and at the family's :meth:`~stickslip.forces.families.Family.breakpoints` (where
-   its pdf jumps or kinks).
-2. The pdf must be monotone on each cell: it is evaluated at
-   :data:`SUBPOINTS` + 1 points of each cell, and a cell where it is not is
-   split at its interior extremum (golden-section search). A cell still not
-   monotone after that, where the pdf is not finite, or whose majorant
-   (below) would hold more than twice its probability (next to a singularity
-   of the pdf, as for gamma with k < 1 at 0) is *delegated*.
-3. Cells are halved, the most probable first, until their number N is a
-   power of two.
-4. On a monotone cell [a, b] the pdf lies between its values at the ends,
-   p_min and p_max (taken one ulp inside the cell, so that a jump at an end
-   is seen from the cell's side, and widened by :data:`SLACK` against
-   rounding). The cell is the union of a rectangle [a, b] x [0, p_min],
-   always under the pdf, and a wedge [a, b] x [p_min, p_max], partly under it.
-
-Draw
-----
-The candidates are the rectangles, the wedges, and the delegated pieces (the
-tail [x_t, hi] and the delegated cells), each with its area: the areas of the
-rectangles and wedges, and the exact probabilities of the delegated pieces
-from the family's cdf and sf. A point (x, y) drawn uniformly under the
-majorant (rectangles and wedges) and kept when y <= p(x), or a draw of a
-delegated piece from the family's own exact sampler, is a draw from p
-restricted to the window: every candidate is accepted with probability
-p(x) dx / (total area) whatever its kind.
-
-A column of the Walker/Vose alias table is chosen by the top bits of one
-uniform u: column j = floor(N u) holds the rectangle of cell j with
-probability q_j (about 1 - 1/N), so that with v = N u - j the draw is, if
-v < q_j, x = a_j + (v / q_j)(b_j - a_j), accepted without evaluating the pdf:
-one uniform per force for about 99 % of them. Otherwise (v >= q_j) the draw
-comes from the rest (wedges, rectangle overflow, delegated pieces), chosen by
-a second alias table with fresh uniforms; a wedge point is kept if
-y <= p(x), the pdf being evaluated by the family (vectorised, after the
-kernel), and a rejected slot is drawn again from scratch, so each output is
-the first accepted candidate of its own independent sequence. Delegated
-slots are filled by the family's exact sampler of that piece (its
-``window_sampler``, else its inverse cdf on the piece).
-
-Uniforms come from ``rng.random`` in blocks sized from the expected use, and
-unused uniforms of a block are dropped: the output is a deterministic
-function of the generator's state and n, and no state is kept between calls
-(threads may share a sampler).
+:class:`TableSampler` (a rejection sampler over a piecewise-constant
+majorant of the family's pdf, with alias tables) and
+:class:`LinearPiecesSampler` (for densities linear between breakpoints): the
+construction of the tables and the compiled kernels that draw from them share
+one layout, and together define the stream's numbers (docs/guide/sampling.md).
 """
 
 from __future__ import annotations
@@ -142,6 +82,33 @@ def _window_mass_below(raw, window, x):
 
 def _next_power_of_two(n: int) -> int:
     return 1 << max(0, (int(n) - 1).bit_length())
+
+
+def _rest_components(a, w, p_min, p_max, wedge, overflow, pieces) -> tuple[list, ...]:
+    """The components of the rest table: the wedges, the rectangles' overflow, then the delegated pieces.
+
+    Returns
+    -------
+    tuple of list
+        Per component: its kind, its cell's left edge and width, the bottom
+        and height of its wedge, its delegated piece's index (-1 if none),
+        and its area.
+    """
+    kind, ra, rw, ylo, dy, piece, mass = [], [], [], [], [], [], []
+
+    def add(k, x0, width, y0, height, index, m):
+        kind.append(k), ra.append(x0), rw.append(width), ylo.append(y0), dy.append(height)
+        piece.append(index), mass.append(m)
+
+    for i in np.flatnonzero(wedge > 0):
+        add(_WEDGE, a[i], w[i], p_min[i], p_max[i] - p_min[i], -1, wedge[i])
+    for i in np.flatnonzero(overflow > 0):
+        add(_RECT, a[i], w[i], 0.0, 0.0, -1, overflow[i])
+    for k, (lo, _, m) in enumerate(pieces):
+        add(_DELEGATED, lo, 0.0, 0.0, 0.0, k, m)
+    if not mass:  # never reached (every q is 1), but the kernel needs a table
+        add(_RECT, a[0], w[0], 0.0, 0.0, -1, 1.0)
+    return kind, ra, rw, ylo, dy, piece, mass
 
 
 class TableSampler:
@@ -371,37 +338,14 @@ class TableSampler:
         wedge = w * (p_max - p_min)
         for i in np.flatnonzero(delegated):
             pieces.append((edges[i], edges[i + 1], float(cell_mass[i])))
-        self._pieces = [(lo, hi, mass) for lo, hi, mass in pieces]
-        self._piece_samplers = []
-        for lo, hi, _ in self._pieces:
-            sampler = piece_sampler(lo, hi)
-            if sampler is None:
-                raise ValueError(
-                    f"{self._label}: the table sampler needs the family's exact sampler on [{lo:g}, {hi:g}] "
-                    "(a ppf/isf or a window_sampler), and it has none"
-                )
-            self._piece_samplers.append(sampler)
+        self._set_pieces(pieces, piece_sampler)
 
         total = rect.sum() + wedge.sum() + sum(m for _, _, m in self._pieces)
         column = total / n
         q = np.minimum(rect / column, 1.0)
         overflow = rect - q * column
 
-        # The rest: wedges, rectangle overflow, delegated pieces.
-        kind, ra, rw, ylo, dy, piece, mass = [], [], [], [], [], [], []
-
-        def add(k, x0, width, y0, height, index, m):
-            kind.append(k), ra.append(x0), rw.append(width), ylo.append(y0), dy.append(height)
-            piece.append(index), mass.append(m)
-
-        for i in np.flatnonzero(wedge > 0):
-            add(_WEDGE, a[i], w[i], p_min[i], p_max[i] - p_min[i], -1, wedge[i])
-        for i in np.flatnonzero(overflow > 0):
-            add(_RECT, a[i], w[i], 0.0, 0.0, -1, overflow[i])
-        for k, (lo, _, m) in enumerate(self._pieces):
-            add(_DELEGATED, lo, 0.0, 0.0, 0.0, k, m)
-        if not mass:  # never reached (every q is 1), but the kernel needs a table
-            add(_RECT, a[0], w[0], 0.0, 0.0, -1, 1.0)
+        kind, ra, rw, ylo, dy, piece, mass = _rest_components(a, w, p_min, p_max, wedge, overflow, self._pieces)
         size = _next_power_of_two(len(mass))
         pad = size - len(mass)
         weights = np.concatenate((np.asarray(mass, dtype=float), np.zeros(pad)))
@@ -435,6 +379,19 @@ class TableSampler:
         self.bounds = (p_min, p_max)
         #: Cells drawn by the family's own sampler, bool, shape (cells,).
         self.delegated = delegated
+
+    def _set_pieces(self, pieces, piece_sampler) -> None:
+        """Keep the delegated pieces (lo, hi, mass) and the family's exact sampler of each."""
+        self._pieces = [(lo, hi, mass) for lo, hi, mass in pieces]
+        self._piece_samplers = []
+        for lo, hi, _ in self._pieces:
+            sampler = piece_sampler(lo, hi)
+            if sampler is None:
+                raise ValueError(
+                    f"{self._label}: the table sampler needs the family's exact sampler on [{lo:g}, {hi:g}] "
+                    "(a ppf/isf or a window_sampler), and it has none"
+                )
+            self._piece_samplers.append(sampler)
 
     # -- drawing -----------------------------------------------------------
 

@@ -18,6 +18,8 @@ The table itself is stored
   (:func:`distribution_of`).
 
 Every read checks the sha256.
+
+Explained in docs/guide/forces.md.
 """
 
 from __future__ import annotations

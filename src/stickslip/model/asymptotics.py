@@ -1,4 +1,7 @@
-"""The asymptotic theory of the model at small and large T': the yield of a cut-off force distribution, the small-force exponent of a density and the powers it predicts, and the expected events of a run."""
+"""The asymptotic theory of the model at small and large T': the yield of a cut-off force distribution, the small-force exponent of a density and the powers it predicts, and the expected events of a run.
+
+Explained in docs/guide/model.md.
+"""
 
 from __future__ import annotations
 

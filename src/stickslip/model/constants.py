@@ -9,6 +9,8 @@ with the friction coefficient mu. The tables of the other modules
 ...) are derived from these records; to change a symbol, change it here.
 
 Everything is in the paper's reduced units (dimensionless, units "1").
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations

@@ -28,9 +28,9 @@ The kernels add into ``acc``, a float64 array of shape (n_T, N_ACC) whose
 columns are named by the ``ACC_*`` constants: elapsed time, integral of V',
 integral of V'^2, time spent sliding, stick events, integral of P' while
 sliding, integral of alpha (T' - P') (whose product with mu equals the
-change of V', an exact invariant the tests check), and the number of force
-nodes with the sums of V' and V'^2 at them (V' sampled once per
-rearrangement, at the start of each interval: the "nodes" estimator).
+change of V', an exact invariant the tests check), the sums of V' and V'^2
+at the force nodes (V' sampled once per rearrangement, at the start of each
+interval: the "nodes" estimator), and the number of those nodes.
 
 Integrators
 -----------
@@ -39,6 +39,8 @@ Integrators
 names are read by :func:`stickslip.model.integrators.parse_integrator`. The
 paper does not say how it integrated; Euler at a coarse step is one of the
 readings the reconciliation with the paper tests, never the default.
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations
@@ -55,9 +57,9 @@ ACC_SLIDE_TIME = 3
 ACC_STICKS = 4
 ACC_P_SLIDING = 5
 ACC_DRIVE = 6
-ACC_NODES = 7
-ACC_V_NODES = 8
-ACC_V2_NODES = 9
+ACC_V_NODES = 7
+ACC_V2_NODES = 8
+ACC_NODES = 9
 N_ACC = 10
 
 _INF = math.inf
@@ -185,19 +187,6 @@ def drive_coefficients(n0, n1, T, tau, tangential):
     return T - n0, g1, n0, -g1
 
 
-# The columns advance sums per lane, by their ACC_* index: every one but the
-# node count, which is the number of kept intervals, added once at the end.
-_SUM_COLUMNS = (
-    ACC_TIME,
-    ACC_V,
-    ACC_V2,
-    ACC_SLIDE_TIME,
-    ACC_STICKS,
-    ACC_P_SLIDING,
-    ACC_DRIVE,
-    ACC_V_NODES,
-    ACC_V2_NODES,
-)
 # Intervals per block of advance's interval-major buffer: (257, lanes) floats, 33 kB for 16 lanes.
 _BLOCK = 256
 
@@ -235,9 +224,11 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         Accumulators (see the module docstring), added to in place.
     """
     lanes, n, n_T = nodes.shape[0], nodes.shape[1] - 1, T_values.shape[0]
-    # Per T': its lanes' velocities and sums (indexed by ACC_*), kept across the blocks.
+    # Per T': its lanes' velocities and their sums of the columns before
+    # ACC_NODES, by ACC_* column, kept across the blocks (the node count is
+    # the number of kept intervals, added at the end).
     v = np.empty((n_T, lanes))
-    sums = np.zeros((n_T, N_ACC, lanes))
+    sums = np.zeros((n_T, ACC_NODES, lanes))
     for j in range(n_T):
         v[j, :] = velocity[:, j]
     # The lanes' nodes, interval-major, one block at a time: the vector loop
@@ -261,8 +252,8 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
                 k = i - start
                 for r in range(lanes):
                     g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
-                    v_end, _, _, _, _, _, _, _, _, _ = interval_step(v_of_T[r], g0, g1, p0, dp, tau, mu)
-                    v_of_T[r] = v_end
+                    v1, _, _, _, _, _, _, _, _, _ = interval_step(v_of_T[r], g0, g1, p0, dp, tau, mu)
+                    v_of_T[r] = v1
             for i in range(kept_from, stop):
                 k = i - start
                 for r in range(lanes):
@@ -270,10 +261,8 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
                     v0 = v_of_T[r]
                     sums_of_T[ACC_V_NODES, r] += v0
                     sums_of_T[ACC_V2_NODES, r] += v0 * v0
-                    v_end, int_v, int_v2, slide, sticks, int_p, drive, _, _, _ = interval_step(
-                        v0, g0, g1, p0, dp, tau, mu
-                    )
-                    v_of_T[r] = v_end
+                    v1, int_v, int_v2, slide, sticks, int_p, drive, _, _, _ = interval_step(v0, g0, g1, p0, dp, tau, mu)
+                    v_of_T[r] = v1
                     sums_of_T[ACC_TIME, r] += tau
                     sums_of_T[ACC_V, r] += int_v
                     sums_of_T[ACC_V2, r] += int_v2
@@ -284,8 +273,7 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
     for j in range(n_T):
         for r in range(lanes):
             velocity[r, j] = v[j, r]
-            for k in range(len(_SUM_COLUMNS)):
-                column = _SUM_COLUMNS[k]
+            for column in range(ACC_NODES):
                 acc[r, j, column] += sums[j, column, r]
             acc[r, j, ACC_NODES] += max(n - n_skip, 0)
 

@@ -3,6 +3,8 @@
 The configuration checks these names when a call is planned; the kernels
 (:mod:`stickslip.model.dynamics`) are compiled by numba, which a planning
 process has no use for.
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations

@@ -14,6 +14,8 @@ Each law is also a :class:`Law` record in :data:`LAWS`: its parameters (the
 can be fitted under and its limits. The fits, the reports and the figures
 read those records; the paper's constants come from
 :data:`stickslip.model.constants.CONSTANTS`.
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations

@@ -5,6 +5,8 @@ the axes of :data:`AXES`. Every combination is a *point*, simulated once and
 stored under a name made of its parameters only, so that a point two runs
 share is one file. All points that differ only in T' form a *curve*, the unit
 of fitting.
+
+Explained in docs/guide/scans.md.
 """
 
 from __future__ import annotations

@@ -7,6 +7,8 @@ line, its cost estimate) can refuse a bad value before any work. The bounds
 on mu, tau and the seed (:data:`MIN_MU`, :data:`MAX_MU`, :data:`MIN_TAU`,
 :data:`MAX_TAU`, :data:`MAX_SEED`) say where the time integrals stay
 accurate and the results storable.
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations

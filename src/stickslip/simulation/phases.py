@@ -8,6 +8,8 @@ slides, from the exact piecewise-quadratic solution, and :func:`phase_statistics
 gathers their distributions at a few T' into one self-describing dataset
 (``results/<run>/phases.nc``, drawn by the figures ``phase_durations`` and
 ``sliding_velocity``).
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations

@@ -2,6 +2,8 @@
 
 Replicas run for equal times, so the pooled time average is the mean of the
 replica averages, and standard errors come from the spread between replicas.
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations

@@ -16,6 +16,8 @@ in replica order, so the output is bit-identical whatever the thread count.
 
 The parameters are checked in :mod:`stickslip.simulation.parameters`; a
 recorded trajectory of one replica is :mod:`stickslip.simulation.trajectory`'s.
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations

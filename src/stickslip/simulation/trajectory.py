@@ -4,6 +4,8 @@
 (:mod:`stickslip.simulation.replicas`) through the exact kernel and samples
 its piecewise-quadratic solution, with the stick and restart times added to
 the grid so that no kink is cut.
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations
