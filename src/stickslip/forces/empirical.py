@@ -25,7 +25,6 @@ __all__ = ["Empirical", "read_table", "table_from_histogram", "table_from_sample
 #: The parameters that make the table of a density, stored apart (:meth:`Empirical.table`).
 TABLE_KEYS = ("edges", "masses", "slopes")
 
-
 #: Hex digits of the content hash in file names (64 bits: no collision in practice).
 _ID_HASH_DIGITS = 16
 
@@ -133,12 +132,25 @@ def _check_table(
 def read_table(spec: dict, key: str) -> dict:
     """Read and check the data file of an empirical spec (:func:`~stickslip.forces.data_files.read_data`), and tabulate it.
 
+    Parameters
+    ----------
+    spec : dict
+        ``file`` (path, relative to the working directory), and optionally
+        ``kind``, ``column``, ``variable``, ``bins``, ``sha256``.
+    key : str
+        Config path of the spec, the prefix of error messages.
+
     Returns
     -------
     dict
         The canonical parameters: ``kind``, ``sha256``, ``column`` or
         ``variable`` if given, ``bins`` (samples), ``edges``, ``masses``,
         ``slopes``.
+
+    Raises
+    ------
+    stickslip.forces.data_files.DataError
+        Naming the file and the problem (:func:`~stickslip.forces.data_files.read_data`).
     """
     params, data = read_data(spec, key)
     if params["kind"] == "samples":
@@ -146,22 +158,6 @@ def read_table(spec: dict, key: str) -> dict:
     else:
         edges, masses, slopes = table_from_histogram(*data)
     return params | _table_params(edges, masses, slopes)
-
-
-#: What a column or variable name may not hold: it is copied into the
-#: pipeline's records (rule parameters, Snakemake's report), where a ``<``
-#: could open markup and a line break start a new line.
-_UNSAFE_NAME = re.compile(r"[<>\x00-\x1f\x7f-\x9f\u2028\u2029]")
-
-
-def _check_names(spec: dict, key: str) -> None:
-    for name in ("column", "variable"):
-        value = spec.get(name)
-        if isinstance(value, str) and _UNSAFE_NAME.search(value):
-            raise ValueError(
-                f"{key}.{name} = {value!r}: a {name} name may not hold <, > or control characters (line breaks "
-                "among them): it is copied into the pipeline's records and reports; rename it in the file"
-            )
 
 
 def _check_origin(spec: dict, key: str) -> None:
