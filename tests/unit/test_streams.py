@@ -22,7 +22,8 @@ from scipy import special, stats
 from stickslip.forces import distributions
 from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution, window_of
 from stickslip.forces.families import Family
-from stickslip.forces.table_sampler import LinearPiecesSampler, TableSampler
+from stickslip.forces.linear_pieces import LinearPiecesSampler
+from stickslip.forces.table_sampler import TableSampler
 from stickslip.simulation.grid import POINT_PATTERN, WILDCARD_CONSTRAINTS, Point, RunGrid
 from stickslip.simulation.replicas import (
     CHUNK_INTERVALS,
@@ -287,12 +288,12 @@ def test_the_run_key_sets_every_point_and_is_checked_by_name():
 
 
 def test_the_alias_table_never_draws_a_component_without_weight():
-    from stickslip.forces.table_sampler import _vose
+    from stickslip.forces.table_sampler import vose_alias_table
 
     rng = np.random.default_rng(8)
     for size in (1, 2, 7, 64, 1000):
         weights = np.concatenate((rng.random(size) ** 8, np.zeros(_next_pow2(size) - size)))
-        prob, alias = _vose(weights)
+        prob, alias = vose_alias_table(weights)
         # Column i gives i with probability prob[i], else alias[i]: the total of each component is its weight.
         total = prob.copy()
         np.add.at(total, alias, 1.0 - prob)

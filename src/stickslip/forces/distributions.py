@@ -593,7 +593,8 @@ class ForceDistribution:
         if check_stream(stream) == 1:
             return self._sampler
         if self._table_sampler is None:
-            from .table_sampler import LinearPiecesSampler, TableSampler
+            from .linear_pieces import LinearPiecesSampler
+            from .table_sampler import TableSampler
 
             assert self._raw is not None  # a point mass has its table sampler from the start
             kind = LinearPiecesSampler if self._raw.linear_between_breakpoints else TableSampler
