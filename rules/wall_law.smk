@@ -1,4 +1,4 @@
-# The wall law of every curve, exported for continuum solvers (stickslip.analysis.wall_law).
+# The wall law of every curve, exported for continuum solvers (stickslip.analysis.wall_law.law).
 
 
 rule wall_law:

@@ -2,7 +2,7 @@
 
 import json
 
-from stickslip.analysis.comparison import compare_with_paper
+from stickslip.analysis.comparison.paper import compare_with_paper
 from stickslip.reports.comparison import comparison_html, comparison_markdown
 from stickslip.storage import read_dataset, start_log, write_json, write_text
 

@@ -3,7 +3,8 @@
 import json
 from pathlib import Path
 
-from stickslip.analysis.comparison import curve_plot_data, mu_2_of, mu_s_of
+from stickslip.analysis.comparison.paper import curve_plot_data
+from stickslip.analysis.fitting.curves import mu_2_of, mu_s_of
 from stickslip.figures.paper import paper_figures
 from stickslip.figures.style import save_figures
 from stickslip.storage import read_dataset, start_log

@@ -1,8 +1,8 @@
 """Rule fit: the wall laws fitted to every curve of a run."""
 
 from stickslip import provenance
-from stickslip.analysis.comparison import fit_run
-from stickslip.analysis.fits_product import run_fit_dataset
+from stickslip.analysis.fitting.product import run_fit_dataset
+from stickslip.analysis.fitting.run_fits import fit_run
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json
 
 log = start_log(snakemake.log[0])

@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
-from stickslip.analysis.limits import analyse_run
-from stickslip.analysis.limits_product import figure_data, limits_dataset, to_json
+from stickslip.analysis.checks.limits import analyse_run
+from stickslip.analysis.checks.limits_product import figure_data, limits_dataset, to_json
 from stickslip.figures.scans import figure_limits_law, figure_local_exponents
 from stickslip.figures.style import save_figure
 from stickslip.provenance import attributes

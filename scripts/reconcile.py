@@ -1,8 +1,8 @@
 """Rule reconcile: every curve of a run under every reading, the readings ranked against the paper's constants."""
 
 from stickslip import provenance
-from stickslip.analysis.reconciliation import reconcile_run, run_curves
-from stickslip.analysis.reconciliation_product import readings_csv, readings_dataset
+from stickslip.analysis.reconciliation.product import readings_csv, readings_dataset
+from stickslip.analysis.reconciliation.reconcile import reconcile_run, run_curves
 from stickslip.reports.reconciliation import reconcile_html, reconcile_report
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
 

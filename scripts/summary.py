@@ -1,7 +1,7 @@
 """Rule summary: a scan's constants along its axes and the checks of the paper's claims."""
 
 from stickslip import provenance
-from stickslip.analysis.summary import constants_table, summarize
+from stickslip.analysis.checks.summary import constants_table, summarize
 from stickslip.reports.summary import summary_html, summary_markdown
 from stickslip.storage import read_dataset, start_log, write_dataset, write_json, write_text
 

@@ -1,7 +1,7 @@
 """Rule wall_law: the wall law of every curve of a run, as NetCDF and as a plain CSV table."""
 
-from stickslip.analysis.wall_law import REGIONS
-from stickslip.analysis.wall_law_product import wall_law_csv, wall_law_dataset
+from stickslip.analysis.wall_law.law import REGIONS
+from stickslip.analysis.wall_law.product import wall_law_csv, wall_law_dataset
 from stickslip.products.integrity import write_checksum
 from stickslip.storage import read_dataset, start_log, write_dataset, write_text
 

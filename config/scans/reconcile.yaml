@@ -1,4 +1,4 @@
-# The reconciliation with the paper (stickslip.analysis.reconciliation; docs/guide/reconciliation.md,
+# The reconciliation with the paper (stickslip.analysis.reconciliation.reconcile; docs/guide/reconciliation.md,
 # and schema.yaml, reconcile). The paper does not say how it normalised the force (by its
 # mean, 0.97705 for its Mueth parameters, or by the unit of f as written),
 # how it integrated, how it averaged, on which T' grid and window it fitted,

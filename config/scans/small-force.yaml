@@ -1,4 +1,4 @@
-# The T' -> 0 limit (stickslip.analysis.limits): for a node density p(f) ~ f^(k-1)
+# The T' -> 0 limit (stickslip.analysis.checks.limits): for a node density p(f) ~ f^(k-1)
 # at 0, pairs of consecutive nodes below T' give <V'> ~ mu T'^(2k+1) and
 # theta' ~ mu^2 T'^(2k+2); single nodes below T' give mu T'^(k+3) and
 # mu^2 T'^(k+5); the smaller power leads. Mueth and exponential (k = 1):

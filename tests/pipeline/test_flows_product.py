@@ -29,8 +29,8 @@ def test_the_flows_rule_writes_its_products_from_the_runs_wall_law(tiny_run):
 
 
 def test_the_flows_navier_wall_is_the_fixed_yield_reading_under_the_fits_rheology(tiny_run):
-    from stickslip.analysis.comparison import mu_2_of, mu_s_of
-    from stickslip.analysis.fits_product import I0_of, fit_settings_of
+    from stickslip.analysis.fitting.curves import mu_2_of, mu_s_of
+    from stickslip.analysis.fitting.product import I0_of, fit_settings_of
     from stickslip.model import laws
 
     flows = read_dataset(tiny_run / "results/test/flows.nc")

@@ -120,10 +120,10 @@ def test_a_point_job_of_the_default_distribution_loads_no_xarray_pandas_or_scipy
 
 def test_wall_law_is_the_top_level_export_whichever_module_is_imported_first():
     # The model's laws no longer re-export WallLaw (that closed an import cycle): stickslip.WallLaw is its one alias.
-    for first in ("stickslip.analysis.wall_law", "stickslip.model.laws", "stickslip"):
+    for first in ("stickslip.analysis.wall_law.law", "stickslip.model.laws", "stickslip"):
         code = (
-            f"import {first}; from stickslip import WallLaw; import stickslip.analysis.wall_law; "
-            "assert WallLaw is stickslip.analysis.wall_law.WallLaw"
+            f"import {first}; from stickslip import WallLaw; import stickslip.analysis.wall_law.law; "
+            "assert WallLaw is stickslip.analysis.wall_law.law.WallLaw"
         )
         subprocess.run([sys.executable, "-c", code], check=True, cwd=REPO)
     with pytest.raises(AttributeError, match="has no attribute 'WallLaw'"):
@@ -139,12 +139,13 @@ def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
     assert source.count(record) == 1
     (package / "model/constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
     code = """
-from stickslip.analysis import comparison, findings, summary
+from stickslip.analysis.reconciliation import verdicts
+from stickslip.analysis.checks import summary
 from stickslip.reports import comparison as comparison_report, limits
 from stickslip.model import constants, laws
 from stickslip.figures import paper
 from stickslip import render
-assert constants.SYMBOLS["alpha"] == comparison.SYMBOLS["alpha"] == findings.SYMBOLS["alpha"] == "ALPHA"
+assert constants.SYMBOLS["alpha"] == comparison.SYMBOLS["alpha"] == verdicts.SYMBOLS["alpha"] == "ALPHA"
 assert "ALPHA" in laws.LAWS["eq1"].limits["T'->1"] and constants.CONSTANTS["alpha"].latex == "$A$"
 text = render.markdown([*comparison_report._precision_section({"max_relative_se_velocity": 0.01, "T_at_max_relative_se": 0.5,
     "n_T": 3, "T_min": 0.1, "T_max": 0.9, "alpha_half_width": 0.1, "beta_half_width": 0.2}),

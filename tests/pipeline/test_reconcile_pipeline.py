@@ -9,7 +9,7 @@ import xarray as xr
 import yaml
 from runs import copy_workflow, snakemake
 
-from stickslip.analysis import readings
+from stickslip.analysis.reconciliation import mu_matching
 
 T_GRID = np.round(np.arange(0.1, 0.91, 0.1), 10)
 
@@ -66,7 +66,7 @@ def test_reconciliation_products_rank_every_reading(tmp_path):
     # Ranked on point estimates; only the reported readings (and those the verdicts name) are bootstrapped.
     reported = len(summary["top"])
     assert reported >= 4 and summary["settings"]["top"] == 4
-    names = [" | ".join(str(ds[d].values[i]) for d in readings.READING_DIMENSIONS) for i in range(count.size)]
+    names = [" | ".join(str(ds[d].values[i]) for d in mu_matching.READING_DIMENSIONS) for i in range(count.size)]
     named = {v["best"] for v in summary["verdicts"].values()}
     spread = ds["distance_spread"].values
     assert np.isfinite(spread[:reported]).any()

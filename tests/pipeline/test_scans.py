@@ -272,10 +272,10 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
     planned = _edited(with_sources, "figures/style")
     assert set(planned) - {"all"} == FIGURE_RULES
 
-    planned = _edited(with_sources, "analysis/summary")
+    planned = _edited(with_sources, "analysis/checks/summary")
     assert set(planned) - {"all"} == {"summary", "figure_constants", "figure_coulomb_limit"}
 
-    planned = _edited(with_sources, "analysis/fitting")
+    planned = _edited(with_sources, "analysis/fitting/least_squares")
     assert set(planned) - {"all"} == {
         "fit",
         "compare",

@@ -77,11 +77,11 @@ def test_import_stickslip_is_light_and_its_top_level_names_load_on_use():
         import stickslip
         before = {_loaded(("numpy", *HEAVY))}
         from stickslip import make_distribution, simulate, WallLaw
-        import stickslip.simulation.replicas, stickslip.forces.distributions, stickslip.analysis.wall_law
+        import stickslip.simulation.replicas, stickslip.forces.distributions, stickslip.analysis.wall_law.law
         print(json.dumps({{
             "before": before,
             "same": [simulate is stickslip.simulation.replicas.simulate, make_distribution is stickslip.forces.distributions.make_distribution,
-                     WallLaw is stickslip.analysis.wall_law.WallLaw],
+                     WallLaw is stickslip.analysis.wall_law.law.WallLaw],
         }}))
         """
     )

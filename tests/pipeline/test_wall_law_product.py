@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 from damaged import damaged_copy
 
-from stickslip.analysis.wall_law import REGIONS, WallLaw
+from stickslip.analysis.wall_law.law import REGIONS, WallLaw
 from stickslip.storage import read_dataset, write_dataset
 
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}

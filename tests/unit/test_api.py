@@ -124,7 +124,7 @@ def test_the_public_api_is_at_the_top_level():
 
     assert simulate is replicas.simulate
     assert make_distribution is distributions.make_distribution
-    assert WallLaw is stickslip.analysis.wall_law.WallLaw
+    assert WallLaw is stickslip.analysis.wall_law.law.WallLaw
     assert {"simulate", "WallLaw", "make_distribution"} <= set(dir(stickslip)) & set(stickslip.__all__)
     with pytest.raises(AttributeError, match="no attribute 'simulat'"):
         stickslip.simulat  # noqa: B018

@@ -19,7 +19,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.stats import binom
 
-from stickslip.analysis import bootstrap, fits_product, fitting
+from stickslip.analysis.fitting import bootstrap, eq1_eq2, least_squares, navier
+from stickslip.analysis.fitting import product as fits_product
 from stickslip.model import laws
 from stickslip.simulation.pooling import pooled_statistics
 
@@ -94,22 +95,22 @@ def test_noise_free_point_estimates_recover_parameters():
     V_se = 0.02 * V  # any positive weights: exact data has zero residual
     theta = laws.temperature_law(V, **TRUE_EQ2)
     for conv in ("velocity-weighted", "tangential-unweighted"):
-        fit = fitting.fit_eq1(T, V, V_se, conv)
+        fit = eq1_eq2.fit_eq1(T, V, V_se, conv)
         assert fit["success"], fit
         for k, v in TRUE_EQ1.items():
             assert fit[k] == pytest.approx(v, rel=1e-6), (conv, k)
     for conv in ("temperature-weighted", "loglog-unweighted"):
-        fit = fitting.fit_eq2(V, theta, 0.03 * theta, conv)
+        fit = eq1_eq2.fit_eq2(V, theta, 0.03 * theta, conv)
         assert fit["success"], fit
         for k, v in TRUE_EQ2.items():
             assert fit[k] == pytest.approx(v, rel=1e-6), (conv, k)
 
     Vn = laws.velocity_navier_modified(T, TRUE_NAVIER["slip_length"], TRUE_NAVIER["T_yield"])
-    free = fitting.fit_navier(T, Vn, 0.02 * np.maximum(Vn, 1e-3))
+    free = navier.fit_navier(T, Vn, 0.02 * np.maximum(Vn, 1e-3))
     assert free["convention"] == "navier-free-yield" and free["success"], free
     assert free["slip_length"] == pytest.approx(0.2, rel=1e-6)
     assert free["T_yield"] == pytest.approx(0.3, rel=1e-6)
-    fixed = fitting.fit_navier(T, Vn, 0.02 * np.maximum(Vn, 1e-3), T_yield=0.3)
+    fixed = navier.fit_navier(T, Vn, 0.02 * np.maximum(Vn, 1e-3), T_yield=0.3)
     assert fixed["convention"] == "navier-fixed-yield" and fixed["success"], fixed
     assert fixed["slip_length"] == pytest.approx(0.2, rel=1e-10)
     assert fixed["n_points"] == int(np.sum(T > 0.3))
@@ -120,7 +121,7 @@ def test_noise_free_point_estimates_recover_parameters():
 def test_eq1_noise_free_recovery_over_parameter_space(alpha, c1):
     # the grid start must not depend on the paper's values
     V = laws.velocity_force_law(T_GRID, alpha, c1)
-    fit = fitting.fit_eq1(T_GRID, V, 0.02 * V)
+    fit = eq1_eq2.fit_eq1(T_GRID, V, 0.02 * V)
     assert fit["success"], fit
     assert fit["alpha"] == pytest.approx(alpha, rel=1e-6)
     assert fit["c1"] == pytest.approx(c1, rel=1e-6)
@@ -241,13 +242,13 @@ def test_non_positive_and_nan_points_are_excluded():
     theta[2] = -1e-3  # pooled variance can round below zero
     V_se[3] = 0.0  # identical replicas: no weight
     theta_se[4] = np.inf
-    fit = fitting.fit_eq1(T, V, V_se)
+    fit = eq1_eq2.fit_eq1(T, V, V_se)
     assert fit["n_points"] == 17 and fit["n_input"] == 20
     assert fit["alpha"] == pytest.approx(TRUE_EQ1["alpha"], rel=1e-6)
-    assert fitting.fit_eq1(T, V, None, "tangential-unweighted")["n_points"] == 18
-    w = fitting.fit_eq2(V, theta, theta_se)
+    assert eq1_eq2.fit_eq1(T, V, None, "tangential-unweighted")["n_points"] == 18
+    w = eq1_eq2.fit_eq2(V, theta, theta_se)
     assert w["n_points"] == 16 and w["beta"] == pytest.approx(1.5, rel=1e-6)
-    u = fitting.fit_eq2(V, theta, None, "loglog-unweighted")
+    u = eq1_eq2.fit_eq2(V, theta, None, "loglog-unweighted")
     assert u["n_points"] == 17 and u["beta"] == pytest.approx(1.5, rel=1e-6)
 
 
@@ -266,7 +267,7 @@ def test_fit_all_with_nan_and_zero_replica_data_does_not_crash():
 
 def test_navier_fixed_yield_with_too_few_points_is_nan():
     V = laws.velocity_force_law(T_GRID, **TRUE_EQ1)
-    fit = fitting.fit_navier(T_GRID, V, 0.02 * V, T_yield=0.94)
+    fit = navier.fit_navier(T_GRID, V, 0.02 * V, T_yield=0.94)
     assert not fit["success"] and math.isnan(fit["slip_length"])
     assert fit["n_points"] == 1 and "above T_yield" in fit["reason"]
     assert fit["T_yield"] == 0.94
@@ -306,7 +307,7 @@ def test_T_range_restricts_every_fit():
 
 def test_unknown_convention_and_bad_shapes_raise():
     with pytest.raises(ValueError):
-        fitting.fit_eq1(T_GRID, T_GRID, T_GRID, "nope")
+        eq1_eq2.fit_eq1(T_GRID, T_GRID, T_GRID, "nope")
     with pytest.raises(ValueError):
         bootstrap.fit_all(T_GRID, np.ones((3, 2)), np.ones((3, 2)), T_yield_fixed=None)
     with pytest.raises(ValueError):
@@ -322,7 +323,7 @@ def test_curve_fit_dataset(tmp_path):
     res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=0.3, n_boot=30, seed=1)
     ds = fits_product.curve_fit_dataset(res)
     assert ds["estimate"].dims == ("constant", "convention")
-    assert list(ds["convention"].values) == list(fitting.CONVENTIONS)
+    assert list(ds["convention"].values) == list(least_squares.CONVENTIONS)
     for name in list(ds.data_vars) + list(ds.coords):
         assert "long_name" in ds[name].attrs and "units" in ds[name].attrs, name
     for name, entry in res["constants"].items():
@@ -364,7 +365,7 @@ def test_navier_profile_is_the_objective_at_its_best_k():
     V = laws.velocity_force_law(T, **TRUE_EQ1) * rng.lognormal(0.0, 0.05, T.size)
     w = 1.0 / (0.03 * V)
     grid = np.array([-0.5, 0.0, 0.2, 0.41, 0.9])
-    k, chi2 = fitting.navier_profile(T, V, w, grid)
+    k, chi2 = navier.navier_profile(T, V, w, grid)
     for i, ty in enumerate(grid):
         g = laws.velocity_navier_modified(T, 1.0, ty)
         best = np.sum(w**2 * g * V) / np.sum(w**2 * g * g)
@@ -374,7 +375,7 @@ def test_navier_profile_is_the_objective_at_its_best_k():
             assert np.sum((w * (other * g - V)) ** 2) > chi2[i]
         assert chi2[i] == pytest.approx(np.sum((w * (best * g - V)) ** 2), rel=1e-9)
     # above every point the model is 0: no k fits
-    k_top, chi2_top = fitting.navier_profile(T, V, w, [0.97])
+    k_top, chi2_top = navier.navier_profile(T, V, w, [0.97])
     assert np.isnan(k_top[0]) and np.isinf(chi2_top[0])
 
 
@@ -382,13 +383,13 @@ def test_navier_starts_of_many_curves_are_each_curves_own_scan():
     rng = np.random.default_rng(9)
     vm, vsq = synthetic(T_GRID, 12, rng)
     pooled = pooled_statistics(vm[:, rng.integers(0, 12, size=(7, 12))], vsq[:, rng.integers(0, 12, size=(7, 12))])
-    starts = fitting.navier_starts(T_GRID, pooled["V"].T, pooled["V_se"].T, (0.1, 0.9))
+    starts = navier.navier_starts(T_GRID, pooled["V"].T, pooled["V_se"].T, (0.1, 0.9))
     assert starts.shape == (7, 2)
     for b in range(7):
-        mask = fitting.velocity_points(T_GRID, pooled["V"][:, b], pooled["V_se"][:, b], (0.1, 0.9))
+        mask = least_squares.velocity_points(T_GRID, pooled["V"][:, b], pooled["V_se"][:, b], (0.1, 0.9))
         Tm, Vm, wm = T_GRID[mask], pooled["V"][mask, b], 1.0 / pooled["V_se"][mask, b]
-        grid = fitting.navier_yield_grid(Tm.max())
-        k, chi2 = fitting.navier_profile(Tm, Vm, wm, grid)
+        grid = navier.navier_yield_grid(Tm.max())
+        k, chi2 = navier.navier_profile(Tm, Vm, wm, grid)
         i = int(np.argmin(chi2))
         np.testing.assert_allclose(starts[b], (k[i], grid[i]), rtol=1e-12)
 
@@ -407,7 +408,7 @@ def pseudo_true_navier():
     V = laws.velocity_force_law(T_GRID, **TRUE_EQ1)
     u = (T_GRID - T_GRID.mean()) / (np.ptp(T_GRID) / 2)
     relative = np.sqrt(0.05**2 + (0.08 * u) ** 2 + 0.02**2)
-    fit = fitting.fit_navier(T_GRID, V, V * relative)
+    fit = navier.fit_navier(T_GRID, V, V * relative)
     assert fit["success"]
     return fit
 
@@ -423,7 +424,7 @@ def test_free_yield_resamples_reach_the_other_minima():
     assert found["minima"][0]["chi2"] < found["minima"][1]["chi2"]
     estimate = res["constants"]["slip_length"]
     assert found["minima"][found["estimate_minimum"]]["slip_length"] == pytest.approx(estimate["estimate"], rel=1e-6)
-    assert found["other_minimum_fraction"] > (1 - fitting.CI_LEVEL) / 2
+    assert found["other_minimum_fraction"] > (1 - least_squares.CI_LEVEL) / 2
     assert found["multimodal"]
     second = found["minima"][1]["slip_length"]
     assert estimate["ci_low"] <= second <= estimate["ci_high"]
@@ -436,7 +437,7 @@ def test_a_law_with_one_minimum_is_not_multimodal():
     res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, n_boot=100, seed=3, conventions=["navier-free-yield"])
     found = res["minima"]["navier-free-yield"]
     assert not found["multimodal"]
-    assert found["other_minimum_fraction"] < (1 - fitting.CI_LEVEL) / 2
+    assert found["other_minimum_fraction"] < (1 - least_squares.CI_LEVEL) / 2
 
 
 N_NAVIER_COVERAGE = 100
@@ -470,7 +471,7 @@ def test_slip_length_ci_coverage_where_the_fit_is_multimodal():
 
 
 def test_fits_nc_holds_the_slip_length_the_minima_and_the_grid_range(tmp_path):
-    from stickslip.analysis import grid_dependence
+    from stickslip.analysis.fitting import grid_dependence
 
     rng = np.random.default_rng(9)
     vm, vsq = synthetic(T_GRID, 10, rng)

@@ -15,9 +15,9 @@ import yaml
 from runs import REPO
 from scipy.integrate import quad
 
-from stickslip.analysis.fitting import fit_navier
-from stickslip.analysis.wall_law import WallLaw
-from stickslip.analysis.wall_law_product import exact_limits
+from stickslip.analysis.fitting.navier import fit_navier
+from stickslip.analysis.wall_law.law import WallLaw
+from stickslip.analysis.wall_law.product import exact_limits
 from stickslip.flows.geometries import band_integrals, chute, plane_shear, vertical_chute
 from stickslip.flows.materials import Grains, Rheology
 from stickslip.flows.product import flow_setup, flows_dataset

@@ -3,7 +3,8 @@
 The stages, in the order the data go through them, are the subpackages of
 :data:`STAGES`; a module imports only from its own stage or earlier ones, and
 from the base modules (``storage``, ``provenance``, ...), which import no stage.
-The command line (``cli``) sits above every stage.
+The command line (``cli``) sits above every stage. A stage split into rooms
+(``analysis``: the fits, the wall law, ...) orders its rooms the same way.
 """
 
 import ast
@@ -21,6 +22,11 @@ STAGES = (
     "simulation",
     "products",
     "analysis",
+    "analysis.fitting",
+    "analysis.wall_law",
+    "analysis.comparison",
+    "analysis.checks",
+    "analysis.reconciliation",
     "flows",
     "reports",
     "figures",
@@ -47,18 +53,26 @@ def import_graph() -> dict[str, set[str]]:
 
 
 def stage_of(module: str) -> str:
-    top = module.split(".")[0]
-    if top in COMMAND:
+    """The stage of a module: its room (``analysis.fitting``) where its stage has rooms, else its subpackage."""
+    parts = module.split(".")
+    if parts[0] in COMMAND:
         return "command"
-    return top if top in STAGES else "base"
+    room = ".".join(parts[:2])
+    if room in STAGES:
+        return room
+    return parts[0] if parts[0] in STAGES else "base"
 
 
 def test_the_graph_sees_every_module_and_the_stages_are_the_subpackages():
     graph = import_graph()
-    assert {"forces.distributions", "model.laws", "analysis.wall_law", "workflow.planning", "cli"} <= set(graph)
+    assert {"forces.distributions", "model.laws", "analysis.wall_law.law", "workflow.planning", "cli"} <= set(graph)
     subpackages = {path.parent.name for path in PACKAGE_DIR.glob("*/__init__.py")}
-    assert subpackages == set(STAGES) - {"base", "command"}
-    assert graph["analysis.limits"] >= {"analysis.fitting", "model.laws"}  # relative imports resolved
+    assert subpackages == {stage.split(".")[0] for stage in STAGES} - {"base", "command"}
+    rooms = {f"analysis.{path.parent.name}" for path in (PACKAGE_DIR / "analysis").glob("*/__init__.py")}
+    assert rooms == {stage for stage in STAGES if stage.startswith("analysis.")}
+    assert {path.stem for path in (PACKAGE_DIR / "analysis").glob("*.py")} == {"__init__"}  # every module in a room
+    # relative imports resolved, across rooms too
+    assert graph["analysis.checks.limits"] >= {"analysis.fitting.least_squares", "model.laws"}
 
 
 def test_the_import_graph_is_acyclic():

@@ -1,4 +1,4 @@
-"""Tests of stickslip.analysis.limits, the limits law and its fitter.
+"""Tests of stickslip.analysis.checks.limits, the limits law and its fitter.
 
 Exact answers where there is one (power laws, the law's two limits, the
 exponents of each family); a fit to synthetic data with noise at a known
@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 from scipy.stats import chi2 as chi2_dist
 
-from stickslip.analysis import fitting, limits, limits_product
+from stickslip.analysis.checks import limits, limits_product
+from stickslip.analysis.fitting import limits_law
 from stickslip.forces.distributions import make_distribution
 from stickslip.model import asymptotics, laws
 from stickslip.reports.limits import limits_markdown
@@ -174,7 +175,7 @@ def test_limits_law_small_force_power_is_n():
 def test_fit_limits_law_exact_data():
     p = TRUE_LAW
     V = laws.velocity_limits_law(T_GRID, MU, **p)
-    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"])
+    fit = limits_law.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"])
     assert fit["success"], fit["reason"]
     assert fit["K0"] == pytest.approx(p["K0"], rel=1e-6)
     assert fit["gamma"] == pytest.approx(p["gamma"], rel=1e-6)
@@ -204,7 +205,7 @@ def test_fit_limits_law_recovers_parameters_within_their_noise():
     rng = np.random.default_rng(20260101)
     for _ in range(5):
         V = V_true + se * rng.standard_normal(T_GRID.size)
-        fit = fitting.fit_limits_law(T_GRID, V, se, mu=MU, K1=p["K1"], n=p["n"])
+        fit = limits_law.fit_limits_law(T_GRID, V, se, mu=MU, K1=p["K1"], n=p["n"])
         assert fit["success"], fit["reason"]
         assert abs(math.log(fit["K0"]) - l0[0]) < 4 * sd[0]
         assert abs(math.log(fit["gamma"]) - l0[1]) < 4 * sd[1]
@@ -214,10 +215,10 @@ def test_fit_limits_law_recovers_parameters_within_their_noise():
 def test_fit_limits_law_window_and_too_few_points():
     p = TRUE_LAW
     V = laws.velocity_limits_law(T_GRID, MU, **p)
-    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], T_range=(0.2, 0.8))
+    fit = limits_law.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], T_range=(0.2, 0.8))
     assert fit["n_points"] == int(((T_GRID >= 0.2) & (T_GRID <= 0.8)).sum())
     assert fit["K0"] == pytest.approx(p["K0"], rel=1e-5)
-    few = fitting.fit_limits_law(T_GRID[:2], V[:2], 0.01 * V[:2], mu=MU, K1=p["K1"], n=p["n"])
+    few = limits_law.fit_limits_law(T_GRID[:2], V[:2], 0.01 * V[:2], mu=MU, K1=p["K1"], n=p["n"])
     assert not few["success"] and math.isnan(few["K0"])
 
 
@@ -282,7 +283,7 @@ def test_geometric_limits_law_limits_and_fit():
         MU * p["K0"] * 1e-24, rel=1e-6
     )
     V = laws.velocity_limits_law(T_GRID, MU, p["K0"], p["K1"], p["gamma"], p["n"], "geometric")
-    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="geometric")
+    fit = limits_law.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="geometric")
     assert fit["success"], fit["reason"]
     assert (fit["K0"], fit["gamma"]) == (pytest.approx(p["K0"], rel=1e-6), pytest.approx(p["gamma"], rel=1e-6))
 
@@ -306,7 +307,7 @@ def test_sqrt_limits_law_limits_and_fit():
         MU * p["K0"] * 1e-36, rel=1e-5
     )
     V = laws.velocity_limits_law(T_GRID, MU, p["K0"], p["K1"], p["gamma"], p["n"], "sqrt")
-    fit = fitting.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="sqrt")
+    fit = limits_law.fit_limits_law(T_GRID, V, 0.01 * V, mu=MU, K1=p["K1"], n=p["n"], form="sqrt")
     assert fit["success"], fit["reason"]
     assert (fit["K0"], fit["gamma"]) == (pytest.approx(p["K0"], rel=1e-6), pytest.approx(p["gamma"], rel=1e-6))
 

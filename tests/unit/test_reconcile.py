@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from stickslip.analysis import comparison, fitting, ranking, reading_fits, readings
+from stickslip.analysis.fitting import curves, eq1_eq2, goodness, navier
+from stickslip.analysis.reconciliation import choice_fits, mu_matching, ranking
 from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
 from stickslip.model import dynamics, laws
 from stickslip.simulation.pooling import ESTIMATORS
@@ -98,15 +99,15 @@ def test_constants_along_mu_equal_a_refit_at_another_mu_for_every_reading(integr
     for mu in (mu0, mu1):
         ds = simulate(T_GRID, mu=mu, integrator=integrator, **SMALL)
         parameters = {"mu": mu, "integrator": integrator}
-        records[mu] = reading_fits.curve_fits(ds, parameters, fit_settings, settings)
-    mu_s = comparison.mu_s_of(fit_settings)
+        records[mu] = choice_fits.curve_fits(ds, parameters, fit_settings, settings)
+    mu_s = curves.mu_s_of(fit_settings)
     checked = 0
     for at0, at1 in zip(records[mu0], records[mu1]):
-        for eq1, eq2, navier in itertools.product(*readings.LAW_CONVENTIONS.values()):
-            conventions = {"eq1": eq1, "eq2": eq2, "navier": navier}
-            predicted = readings.constants_along_mu(at0, conventions, mu0, np.array([mu1]), mu_s)
-            for name in readings.COMPARED:
-                refit = at1["constants"][conventions[readings._LAW_OF_CONSTANT[name]]][name]["estimate"]
+        for eq1, eq2, navier_convention in itertools.product(*mu_matching.LAW_CONVENTIONS.values()):
+            conventions = {"eq1": eq1, "eq2": eq2, "navier": navier_convention}
+            predicted = mu_matching.constants_along_mu(at0, conventions, mu0, np.array([mu1]), mu_s)
+            for name in mu_matching.COMPARED:
+                refit = at1["constants"][conventions[mu_matching._LAW_OF_CONSTANT[name]]][name]["estimate"]
                 # The identity is exact; the fits converge to ~1e-8, and c2's scaling uses the fitted beta.
                 assert predicted[name]["estimate"][0] == pytest.approx(refit, rel=2e-6), (name, conventions)
                 checked += 1
@@ -116,7 +117,7 @@ def test_constants_along_mu_equal_a_refit_at_another_mu_for_every_reading(integr
 # -- matching and ranking ---------------------------------------------------------------
 
 
-PAPER = {name: (laws.PAPER_CONSTANTS[name], readings.ROUNDING[name]) for name in readings.COMPARED}
+PAPER = {name: (laws.PAPER_CONSTANTS[name], mu_matching.ROUNDING[name]) for name in mu_matching.COMPARED}
 
 
 def test_match_counts_constants_within_rounding_and_measures_distance_in_rounding_units():
@@ -127,7 +128,7 @@ def test_match_counts_constants_within_rounding_and_measures_distance_in_roundin
         "c2": [1.8, 1.8, 1.9],
         "slip_length": [0.2, 0.2, np.nan],
     }
-    m = readings.match(values, PAPER)
+    m = mu_matching.match(values, PAPER)
     np.testing.assert_array_equal(m["count"], [5, 5, 2])
     np.testing.assert_allclose(m["distance"][:2], [0.0, 0.0049 / 0.005], rtol=1e-9)
     assert np.isinf(m["distance"][2])  # a missing constant puts a reading infinitely far
@@ -147,7 +148,7 @@ def test_best_match_and_ranking_on_a_synthetic_table():
     b = a | {"alpha": np.full_like(mu, 0.28), "c2": np.full_like(mu, 1.9)}
     # Reading C: like B but alpha off by 0.004 (still rounds): same count, larger distance.
     c = b | {"alpha": np.full_like(mu, 0.284)}
-    found = {name: readings.best_match(values, mu, PAPER) for name, values in (("A", a), ("B", b), ("C", c))}
+    found = {name: mu_matching.best_match(values, mu, PAPER) for name, values in (("A", a), ("B", b), ("C", c))}
     assert found["A"]["count"] == 3 and found["B"]["count"] == 4 and found["C"]["count"] == 4
     assert found["B"]["mu"] == pytest.approx(1.0, rel=1e-9)
     assert found["B"]["distance"] == pytest.approx(2.0, rel=1e-9)
@@ -165,8 +166,8 @@ def test_fixed_yield_slip_length_is_the_closed_form_refit():
     V_se = 0.02 * V + 1e-4
     mu0, mu_s = 0.6438, laws.JOP_MU_S
     for mu in (0.6438, 0.9, 1.5):
-        direct = fitting.fit_navier(T, V * mu / mu0, V_se * mu / mu0, mu_s / mu, T_range=(0.05, 0.95))
-        closed = readings.fixed_yield_slip_length(T, V, V_se, mu0, [mu], mu_s, (0.05, 0.95))[0]
+        direct = navier.fit_navier(T, V * mu / mu0, V_se * mu / mu0, mu_s / mu, T_range=(0.05, 0.95))
+        closed = mu_matching.fixed_yield_slip_length(T, V, V_se, mu0, [mu], mu_s, (0.05, 0.95))[0]
         assert closed == pytest.approx(direct["slip_length"], rel=1e-12)
 
 
@@ -182,8 +183,8 @@ def test_goodness_of_fit_is_near_one_for_the_right_law_with_noise_at_the_stated_
     for _ in range(40):
         V = V_true + V_se * rng.standard_normal(T.size)
         pooled = {"V": V, "V_se": V_se, "theta": np.ones_like(T), "theta_se": np.ones_like(T)}
-        fit = fitting.fit_eq1(T, V, V_se, "velocity-weighted")
-        g = fitting.goodness_of_fit("velocity-weighted", fit, T, pooled)
+        fit = eq1_eq2.fit_eq1(T, V, V_se, "velocity-weighted")
+        g = goodness.goodness_of_fit("velocity-weighted", fit, T, pooled)
         assert g["dof"] == 17 and g["max_relative_deviation"] < 0.05
         chi2_dof.append(g["chi2_dof"])
     # chi^2/dof of a correct model averages 1 with SD sqrt(2/17) ~ 0.34 per draw: the
@@ -191,14 +192,14 @@ def test_goodness_of_fit_is_near_one_for_the_right_law_with_noise_at_the_stated_
     assert abs(np.mean(chi2_dof) - 1) < 0.22
     # A wrong law (eq1 with alpha off by 30 %) is many standard errors away.
     wrong = {"success": True, "alpha": 0.39, "c1": 0.6}
-    assert fitting.goodness_of_fit("velocity-weighted", wrong, T, pooled)["chi2_dof"] > 100
+    assert goodness.goodness_of_fit("velocity-weighted", wrong, T, pooled)["chi2_dof"] > 100
 
 
 # -- the pipeline on a tiny reconciliation -----------------------------------------------
 
 
 def test_the_mu_matching_the_paper_is_nan_where_beta_makes_c2_barely_move_with_mu():
-    from stickslip.analysis.comparison import _mu_matching
+    from stickslip.analysis.comparison.paper import _mu_matching
 
     # c2 ~ mu^(2 - beta): at beta = 1.5 the paper's 1.8 from 1.2 at mu = 0.6 needs mu = 0.6 * 1.5^2.
     assert _mu_matching("c2", 1.2, 1.5, 0.6) == pytest.approx(0.6 * 1.5**2)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from stickslip import render
-from stickslip.analysis import findings, ranking, readings
+from stickslip.analysis.reconciliation import mu_matching, ranking, verdicts
 from stickslip.model import laws
 from stickslip.reports import reconciliation as reconciliation_report
 
@@ -59,12 +59,14 @@ T = np.round(np.arange(0.1, 0.91, 0.1), 10)
 def _record(estimator, shift=None):
     """A fit of :func:`reconcile.curve_fits` whose every convention gives the paper's constants at mu = 1, plus ``shift``."""
     shift = shift or {}
-    values = {name: PAPER[name] + shift.get(name, 0.0) for name in readings.COMPARED}
+    values = {name: PAPER[name] + shift.get(name, 0.0) for name in mu_matching.COMPARED}
     constants = {}
-    for law, conventions in readings.LAW_CONVENTIONS.items():
+    for law, conventions in mu_matching.LAW_CONVENTIONS.items():
         for convention in conventions:
             constants[convention] = {
-                name: {"estimate": values[name]} for name in readings.COMPARED if readings._LAW_OF_CONSTANT[name] == law
+                name: {"estimate": values[name]}
+                for name in mu_matching.COMPARED
+                if mu_matching._LAW_OF_CONSTANT[name] == law
             }
     V = laws.velocity_navier_modified(T, 0.2, 0.4)
     return {
@@ -73,7 +75,7 @@ def _record(estimator, shift=None):
         "window": [0.05, 0.95],
         "constants": constants,
         "start": {},
-        "goodness": {c: {"chi2_dof": 1.0} for cs in readings.LAW_CONVENTIONS.values() for c in cs},
+        "goodness": {c: {"chi2_dof": 1.0} for cs in mu_matching.LAW_CONVENTIONS.values() for c in cs},
         "T_yield_fixed": 0.4,
         "T": T.tolist(),
         "V": V.tolist(),
@@ -91,14 +93,14 @@ def _run(nodes_shift, euler_shift):
         _curve("exact", [_record("time"), _record("nodes", nodes_shift)]),
         _curve("euler-0.1", [_record("time", euler_shift), _record("nodes", nodes_shift)]),
     ]
-    return readings.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
+    return mu_matching.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
 
 
 def test_the_ranking_is_on_point_estimates_and_needs_no_bootstrap():
     ranked, _, sources = _run({"alpha": 0.004}, {"c2": 0.2})
     # Every reading ranked, none with an interval yet: the ranking used the estimates alone.
     assert len(ranked) == 2 * 2 * 8 == len(sources)
-    assert all(math.isnan(r["at_best_mu"][n]["ci_low"]) for r in ranked for n in readings.COMPARED)
+    assert all(math.isnan(r["at_best_mu"][n]["ci_low"]) for r in ranked for n in mu_matching.COMPARED)
     assert all(math.isnan(r["distance_spread"]) for r in ranked)
     best = ranked[0]
     assert best["count"] == 5 and best["distance"] == pytest.approx(0, abs=1e-2)
@@ -124,7 +126,7 @@ def test_which_choices_matter_gives_each_choices_largest_change_in_standard_erro
     se = {"alpha": 0.002, "beta": 0.01, "c1": 0.005, "c2": 0.05, "slip_length": 0.01}
     _with_se(ranked, se)
     best = ranked[0]
-    table = {c["choice"]: c for c in findings.choice_effects(ranked, sources, laws.JOP_MU_S)}
+    table = {c["choice"]: c for c in verdicts.choice_effects(ranked, sources, laws.JOP_MU_S)}
     # One value only: no row.
     assert set(table) == {"integrator", "estimator", "eq1", "eq2", "navier"}
     estimator = table["estimator"]
@@ -153,22 +155,22 @@ def test_which_choices_matter_gives_each_choices_largest_change_in_standard_erro
 def test_a_value_within_one_standard_error_is_named_as_such_in_the_report():
     ranked, _, sources = _run({"alpha": 0.004}, {"c2": 0.04})
     _with_se(ranked, {"alpha": 0.002, "beta": 0.01, "c1": 0.005, "c2": 0.05, "slip_length": 0.01})
-    choices = findings.choice_effects(ranked, sources, laws.JOP_MU_S)
-    quiet = {(c["choice"], value) for c, value, _ in findings.within_one_se(choices)}
+    choices = verdicts.choice_effects(ranked, sources, laws.JOP_MU_S)
+    quiet = {(c["choice"], value) for c, value, _ in verdicts.within_one_se(choices)}
     assert ("integrator", "euler-0.1") in quiet and ("estimator", "nodes") not in quiet
     text = render.markdown(reconciliation_report._choices_section(choices, ranked[0]))
     assert "## Which choices matter" in text
     euler = next(c for c in choices if c["choice"] == "integrator")["per_value"]["euler-0.1"]
-    said = f"integrator euler-0.1 against exact (at most {findings.number(euler['largest_in_se'], 2)} SE"
+    said = f"integrator euler-0.1 against exact (at most {verdicts.number(euler['largest_in_se'], 2)} SE"
     assert said in text and "estimator nodes against" not in text
 
 
 def test_without_standard_errors_the_changes_are_given_alone():
     ranked, _, sources = _run({"alpha": 0.004}, {"c2": 0.04})
-    choices = findings.choice_effects(ranked, sources, laws.JOP_MU_S)
+    choices = verdicts.choice_effects(ranked, sources, laws.JOP_MU_S)
     nodes = next(c for c in choices if c["choice"] == "estimator")["per_value"]["nodes"]
     assert nodes["change"]["alpha"] == pytest.approx(0.004) and math.isnan(nodes["in_se"]["alpha"])
-    assert findings.within_one_se(choices) == []
+    assert verdicts.within_one_se(choices) == []
 
 
 # -- intervals of a reported reading ------------------------------------------------------
@@ -181,12 +183,12 @@ def test_intervals_at_the_best_mu_scale_each_resample_and_the_distance_spread_is
     conventions = sources[reading["name"]]["conventions"]
     rng = np.random.default_rng(5)
     n = 400
-    draws = {name: PAPER[name] + 0.01 * rng.standard_normal(n) for name in readings.COMPARED}
+    draws = {name: PAPER[name] + 0.01 * rng.standard_normal(n) for name in mu_matching.COMPARED}
     draws["beta"] = PAPER["beta"] + 0.1 * rng.standard_normal(n)
     samples = {}
     for name, x in draws.items():
-        samples.setdefault(conventions[readings._LAW_OF_CONSTANT[name]], {})[name] = x
-    readings.add_intervals(reading, samples, conventions, MU0, n)
+        samples.setdefault(conventions[mu_matching._LAW_OF_CONSTANT[name]], {})[name] = x
+    mu_matching.add_intervals(reading, samples, conventions, MU0, n)
     ratio = reading["mu"] / MU0
     at_best = {
         "alpha": draws["alpha"],
@@ -200,7 +202,7 @@ def test_intervals_at_the_best_mu_scale_each_resample_and_the_distance_spread_is
         assert [entry["ci_low"], entry["ci_high"]] == pytest.approx(np.percentile(x, [2.5, 97.5]), rel=1e-12)
         assert entry["se"] == pytest.approx(x.std(ddof=1), rel=1e-12)
         assert reading["at_simulated_mu"][name]["se"] == pytest.approx(draws[name].std(ddof=1), rel=1e-12)
-    units = np.sqrt(sum(((at_best[n] - PAPER[n]) / readings.ROUNDING[n]) ** 2 for n in readings.COMPARED))
+    units = np.sqrt(sum(((at_best[n] - PAPER[n]) / mu_matching.ROUNDING[n]) ** 2 for n in mu_matching.COMPARED))
     assert reading["distance_spread"] == pytest.approx(units.std(ddof=1), rel=1e-12)
 
 
@@ -210,11 +212,11 @@ def test_too_many_failed_resamples_leave_the_interval_unknown():
     conventions = sources[reading["name"]]["conventions"]
     n = 100
     samples = {}
-    for name in readings.COMPARED:
+    for name in mu_matching.COMPARED:
         x = np.full(n, PAPER[name])
         x[: 11 if name == "c1" else 0] = np.nan  # 89 % succeeded: fewer than bootstrap.MIN_BOOT_SUCCESS
-        samples.setdefault(conventions[readings._LAW_OF_CONSTANT[name]], {})[name] = x
-    readings.add_intervals(reading, samples, conventions, MU0, n)
+        samples.setdefault(conventions[mu_matching._LAW_OF_CONSTANT[name]], {})[name] = x
+    mu_matching.add_intervals(reading, samples, conventions, MU0, n)
     assert math.isnan(reading["at_best_mu"]["c1"]["se"]) and math.isnan(reading["distance_spread"])
     assert reading["at_best_mu"]["alpha"]["se"] == pytest.approx(0, abs=1e-12)
 
@@ -239,10 +241,10 @@ def test_the_comparison_says_when_the_best_reading_is_tied():
 def test_the_report_says_what_k_means_and_how_far_the_T_grid_moves_it():
     every_other = _record("time", {"slip_length": 0.05}) | {"T_grid": "every-other"}
     curves = [_curve("exact", [_record("time"), every_other])]
-    ranked, _, sources = readings.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
+    ranked, _, sources = mu_matching.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
     best = ranked[0]
     assert best["T_grid"] == "all"
-    choices = findings.choice_effects(ranked, sources, laws.JOP_MU_S)
+    choices = verdicts.choice_effects(ranked, sources, laws.JOP_MU_S)
     text = render.markdown(reconciliation_report.navier_section(best, choices, {"I0": 0.25}))
     k = best["at_best_mu"]["slip_length"]["estimate"]
     shifted = k + 0.05 * best["mu"] / MU0  # k scales as mu
@@ -254,7 +256,7 @@ def test_the_report_says_what_k_means_and_how_far_the_T_grid_moves_it():
 
 def test_the_report_says_when_the_best_readings_navier_fit_is_multimodal():
     curves = [_curve("exact", [_record("time")])]
-    ranked, _, _ = readings.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
+    ranked, _, _ = mu_matching.readings(curves, laws.JOP_MU_S, (0.5, 2.0), n_mu=401)
     best = ranked[0]
     minima = [{"slip_length": 0.09, "fraction": 0.7}, {"slip_length": 0.12, "fraction": 0.3}]
     best["navier_minima"] = {"minima": minima, "other_minimum_fraction": 0.3, "multimodal": True}

@@ -8,7 +8,10 @@ import pytest
 import xarray as xr
 
 from stickslip import render, storage
-from stickslip.analysis import comparison, fits_product, fitting, summary
+from stickslip.analysis.checks import summary
+from stickslip.analysis.comparison import paper as comparison
+from stickslip.analysis.fitting import goodness, least_squares, run_fits
+from stickslip.analysis.fitting import product as fits_product
 from stickslip.model import laws
 from stickslip.model.constants import COMPARED, CONSTANTS, REPORTED
 from stickslip.products.datasets import add_pooled_statistics
@@ -28,9 +31,9 @@ def test_every_table_of_constants_derives_from_the_records():
         (primary,) = (c for c in law.conventions if c.name == constant.primary_convention)
         assert name in primary.constants
         assert constant.units == "1" and constant.long_name and constant.latex.startswith("$")
-    for name, convention in fitting.PRIMARY_CONVENTION.items():
+    for name, convention in least_squares.PRIMARY_CONVENTION.items():
         assert convention == CONSTANTS[name].primary_convention
-        assert name in fitting.CONVENTION_CONSTANTS[convention]
+        assert name in least_squares.CONVENTION_CONSTANTS[convention]
     assert summary.MU_SCALING == {"alpha": 0, "beta": 0, "c1": 1, "c2": "2-beta", "slip_length": 1, "T_yield": 0}
     assert CONSTANTS["c2"].scaled_symbol == "c2/μ^(2−β)" and CONSTANTS["slip_length"].scaled_symbol == "k/μ"
 
@@ -39,12 +42,12 @@ def test_each_law_predicts_with_its_declared_parameters():
     T = np.array([0.2, 0.5, 0.8])
     fit = {"alpha": 0.3, "c1": 0.5, "c2": 1.2, "beta": 1.5, "slip_length": 0.2, "T_yield": 0.1}
     V = laws.velocity_force_law(T, 0.3, 0.5)
-    np.testing.assert_array_equal(fitting.law_prediction("tangential-unweighted", fit, T, V), V)
+    np.testing.assert_array_equal(goodness.law_prediction("tangential-unweighted", fit, T, V), V)
     np.testing.assert_array_equal(
-        fitting.law_prediction("loglog-unweighted", fit, T, V), laws.temperature_law(V, 1.2, 1.5)
+        goodness.law_prediction("loglog-unweighted", fit, T, V), laws.temperature_law(V, 1.2, 1.5)
     )
     np.testing.assert_array_equal(
-        fitting.law_prediction("navier-fixed-yield", fit, T, V), laws.velocity_navier_modified(T, 0.2, 0.1)
+        goodness.law_prediction("navier-fixed-yield", fit, T, V), laws.velocity_navier_modified(T, 0.2, 0.1)
     )
     law = laws.LAWS["limits_law_sqrt"]
     np.testing.assert_array_equal(
@@ -97,7 +100,7 @@ def _through_netcdf(fits, ds, tmp_path):
 
 def test_fits_read_back_from_netcdf_are_the_fits(tmp_path):
     ds = _scan(np.random.default_rng(4))
-    fits = comparison.fit_run(ds, FIT)
+    fits = run_fits.fit_run(ds, FIT)
     table = _through_netcdf(fits, ds, tmp_path)
     assert table["distribution"].values.tolist() == ["alpha", "zeta"]  # unstacking sorts the labels
     for curve in fits["curves"]:
@@ -127,7 +130,7 @@ def test_fits_read_back_from_netcdf_are_the_fits(tmp_path):
 def test_a_failed_fit_stays_nan_downstream(tmp_path):
     # mu_s/mu above every T': the fixed-yield Navier fit has no point to use.
     ds = _scan(np.random.default_rng(5), labels=("one",), scales=(1.0,)).isel(distribution=0)
-    fits = comparison.fit_run(ds, FIT | {"mu_s": 10.0})
+    fits = run_fits.fit_run(ds, FIT | {"mu_s": 10.0})
     compared = comparison.compare_with_paper(_through_netcdf(fits, ds, tmp_path), ds)
     (fixed,) = (r for r in compared["rows"] if r["convention"] == "navier-fixed-yield")
     assert math.isnan(fixed["estimate"]) and math.isnan(fixed["ci_low"]) and fixed["paper_inside_ci"] is False
@@ -169,7 +172,7 @@ def test_html_escapes_every_text_and_keeps_the_marks():
 
 def test_reports_escape_the_values_they_show(tmp_path):
     ds = _scan(np.random.default_rng(6), labels=("<i>odd</i>",), scales=(1.0,)).isel(distribution=0)
-    fits = _through_netcdf(comparison.fit_run(ds, FIT), ds, tmp_path)
+    fits = _through_netcdf(run_fits.fit_run(ds, FIT), ds, tmp_path)
     page = comparison_report.comparison_html(comparison.compare_with_paper(fits, ds))
     assert "<i>" not in page and "&lt;i&gt;odd&lt;/i&gt; forces" in page
     run = summary.summarize(ds, fits, summary.constants_table(ds, fits), coulomb=False)
@@ -185,7 +188,7 @@ def test_missing_values_and_intervals_are_written_one_way():
 def test_the_fits_are_the_same_to_the_bit_in_one_process_or_two(tmp_path):
     # Three curves over two workers: one fits two of them, the other one, each with its bootstrap.
     ds = _scan(np.random.default_rng(5), labels=("zeta", "alpha", "beta"), scales=(1.0, 2.0, 1.5))
-    one, two = comparison.fit_run(ds, FIT, workers=1), comparison.fit_run(ds, FIT, workers=2)
+    one, two = run_fits.fit_run(ds, FIT, workers=1), run_fits.fit_run(ds, FIT, workers=2)
     assert [curve["label"] for curve in two["curves"]] == [curve["label"] for curve in one["curves"]]
     storage.write_json(one, tmp_path / "one.json"), storage.write_json(two, tmp_path / "two.json")
     assert (tmp_path / "one.json").read_bytes() == (tmp_path / "two.json").read_bytes()

@@ -18,7 +18,7 @@ import yaml
 from runs import REPO
 
 from stickslip import cli
-from stickslip.analysis import comparison
+from stickslip.analysis.fitting import run_fits
 from stickslip.products.datasets import combine_points
 from stickslip.simulation import parameters, replicas
 from stickslip.simulation.grid import LABEL_PATTERN
@@ -140,7 +140,7 @@ def test_a_fit_without_a_usable_point_fails_naming_the_run_the_curve_and_the_rea
     ds = _run_dataset(config)
     assert float(ds.velocity_mean.sel(distribution="stuck").max()) == 0.0
     with pytest.raises(ValueError) as error:
-        comparison.fit_run(ds, config["fit"] | {"T_min": 0.05, "T_max": 0.95, "bootstrap": 20, "seed": 0})
+        run_fits.fit_run(ds, config["fit"] | {"T_min": 0.05, "T_max": 0.95, "bootstrap": 20, "seed": 0})
     assert str(error.value) == (
         "run 'test', curve distribution=stuck: no T' can enter the fits: of its 3 T' in fit.T_min/T_max = "
         "[0.05, 0.95] (time estimator), 3 have <V'> = 0 (the particle never slides there)"

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from stickslip.analysis import summary
+from stickslip.analysis.checks import summary
 from stickslip.figures import scans, style
 from stickslip.model import laws
 from stickslip.model.constants import REPORTED

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from stickslip.analysis import fits_product
+from stickslip.analysis.fitting import product as fits_product
 from stickslip.model.constants import COMPARED
 from stickslip.workflow import planning
 from stickslip.workflow.configuration import call_config, runs_and_reasons
@@ -204,9 +204,10 @@ def _two_mu(seed=3, mus=(0.5, 0.6438)):
 
 def _compared(tmp_path, ds, reconciliation=None):
     from stickslip import storage
-    from stickslip.analysis import comparison
+    from stickslip.analysis.comparison import paper as comparison
+    from stickslip.analysis.fitting import run_fits
 
-    storage.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    storage.write_dataset(fits_product.run_fit_dataset(run_fits.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
     return comparison.compare_with_paper(storage.read_dataset(tmp_path / "fits.nc"), ds, reconciliation)
 
 
@@ -316,10 +317,11 @@ def test_the_comparison_says_what_k_means_beside_it(tmp_path):
 
 def _plot_curves(tmp_path):
     from stickslip import storage
-    from stickslip.analysis import comparison
+    from stickslip.analysis.comparison import paper as comparison
+    from stickslip.analysis.fitting import run_fits
 
     ds = _two_mu()
-    storage.write_dataset(fits_product.run_fit_dataset(comparison.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
+    storage.write_dataset(fits_product.run_fit_dataset(run_fits.fit_run(ds, FIT), ds), tmp_path / "fits.nc")
     return comparison.curve_plot_data(ds, storage.read_dataset(tmp_path / "fits.nc"))
 
 

@@ -1,4 +1,4 @@
-"""The wall law exported for continuum solvers (stickslip.analysis.wall_law, rule wall_law).
+"""The wall law exported for continuum solvers (stickslip.analysis.wall_law.law, rule wall_law).
 
 Unit tests use short seeded simulations of five curves, one per behaviour
 below the first simulated T' (small-force power, no slip below the yield of
@@ -19,8 +19,8 @@ import xarray as xr
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from stickslip.analysis.wall_law import WallLaw
-from stickslip.analysis.wall_law_product import exact_limits
+from stickslip.analysis.wall_law.law import WallLaw
+from stickslip.analysis.wall_law.product import exact_limits
 from stickslip.model import laws
 from stickslip.simulation.pooling import pooled_statistics
 from stickslip.simulation.replicas import simulate

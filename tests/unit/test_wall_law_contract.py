@@ -18,7 +18,7 @@ import pytest
 import xarray as xr
 
 from stickslip import WallLaw
-from stickslip.analysis.wall_law_product import CONSTANT_NAMES, exact_limits
+from stickslip.analysis.wall_law.product import CONSTANT_NAMES, exact_limits
 from stickslip.storage import write_dataset
 
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}

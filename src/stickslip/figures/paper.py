@@ -35,7 +35,7 @@ def paper_figures(
     Parameters
     ----------
     curves : list of dict
-        The run's curves (:func:`stickslip.analysis.comparison.curve_plot_data`); figure 4
+        The run's curves (:func:`stickslip.analysis.comparison.paper.curve_plot_data`); figure 4
         and its residuals show the first.
     trace : xarray.Dataset
         The run's trace, for figure 2.

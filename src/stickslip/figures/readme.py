@@ -29,7 +29,7 @@ import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..analysis.comparison import curve_plot_data
+from ..analysis.comparison.paper import curve_plot_data
 from ..storage import atomic_path, nan_for_none, read_dataset, write_json
 from .slip import figure_velocity_temperature
 from .style import save_figure
@@ -55,7 +55,7 @@ def figure3_inputs(curves: list[dict], paper_mu: float | None) -> dict:
     Parameters
     ----------
     curves : list of dict
-        :func:`stickslip.analysis.comparison.curve_plot_data` of the run.
+        :func:`stickslip.analysis.comparison.paper.curve_plot_data` of the run.
     paper_mu : float or None
         The best reading's mu of the run's reconciliation (``headline.best.mu`` of its reconcile.json).
 

@@ -169,7 +169,7 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
     return fig
 
 
-# -- the exact limits (stickslip.analysis.limits) ------------------------------------------
+# -- the exact limits (stickslip.analysis.checks.limits) ------------------------------------------
 
 
 @styled
@@ -345,7 +345,7 @@ def figure_reconcile(ds) -> Figure:
     Parameters
     ----------
     ds : xarray.Dataset
-        :func:`stickslip.analysis.reconciliation_product.readings_dataset` (dimension ``reading`` in rank order).
+        :func:`stickslip.analysis.reconciliation.product.readings_dataset` (dimension ``reading`` in rank order).
 
     Returns
     -------

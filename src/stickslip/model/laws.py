@@ -271,7 +271,7 @@ def velocity_limits_law(T, mu, K0, K1, gamma, n, form="linear"):
     With K1 = tau sigma^2/2 (:func:`coulomb_limit` over mu), V'(1 - T') -> mu K1
     as T' -> 1, the exact Coulomb limit; as T' -> 0, ``V' -> mu K0 T'**n``, the
     power n of the small-force events (n = 3 when the force density is
-    finite and non-zero at 0; :mod:`stickslip.analysis.limits`). Only K0 and gamma are
+    finite and non-zero at 0; :mod:`stickslip.analysis.checks.limits`). Only K0 and gamma are
     free, as many parameters as eq1.
 
     Parameters
@@ -432,8 +432,8 @@ def _symbol(name: str) -> str:
 
 
 #: Every wall law the fits know, by name. eq1, eq2 and navier are the paper's
-#: (:func:`stickslip.analysis.bootstrap.fit_all`), the limits laws those of
-#: :mod:`stickslip.analysis.limits` (:func:`velocity_limits_law`, by interpolation form).
+#: (:func:`stickslip.analysis.fitting.bootstrap.fit_all`), the limits laws those of
+#: :mod:`stickslip.analysis.checks.limits` (:func:`velocity_limits_law`, by interpolation form).
 LAWS: dict[str, Law] = {
     law.name: law
     for law in (
@@ -519,7 +519,7 @@ LAWS: dict[str, Law] = {
     )
 }
 
-#: The paper's laws, fitted by :func:`stickslip.analysis.bootstrap.fit_all`.
+#: The paper's laws, fitted by :func:`stickslip.analysis.fitting.bootstrap.fit_all`.
 PAPER_LAWS: tuple[str, ...] = ("eq1", "eq2", "navier")
 
 #: Interpolation form of each limits law (:func:`velocity_limits_law`).

@@ -1,11 +1,11 @@
-"""The report of the comparison with the paper (comparison.md, comparison.html): the overview in three plain sentences, the tables of every convention, the goodness of fit, the exact limit T' -> 1 and the precision, from :func:`stickslip.analysis.comparison.compare_with_paper`."""
+"""The report of the comparison with the paper (comparison.md, comparison.html): the overview in three plain sentences, the tables of every convention, the goodness of fit, the exact limit T' -> 1 and the precision, from :func:`stickslip.analysis.comparison.paper.compare_with_paper`."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from .. import render
-from ..analysis.comparison import CLOSE
+from ..analysis.comparison.paper import CLOSE
 from ..model import laws
 from ..model.constants import CONSTANTS
 from ..render import Bullets, Heading, Paragraph, Table, magnitude, number, signed
@@ -64,7 +64,7 @@ def comparison_overview(comparison: dict) -> list[str]:
     On the detailed (first) curve, each compared constant's primary estimate
     against the paper's value, in per cent and in standard errors (the
     bootstrap's). A constant *reproduces* when the paper's value is inside
-    our 95 % interval or within :data:`stickslip.analysis.comparison.CLOSE`
+    our 95 % interval or within :data:`stickslip.analysis.comparison.paper.CLOSE`
     of ours. The explanation is the reconciliation's best reading in words
     when the run names one, else the μ at which each constant that scales
     with μ would equal the paper's. A run of several curves adds a fourth
@@ -199,7 +199,7 @@ def navier_paragraph(navier: dict) -> str:
 
 
 def comparison_document(comparison: dict) -> list:
-    """The comparison (:func:`stickslip.analysis.comparison.compare_with_paper`) as a document of :mod:`stickslip.render`."""
+    """The comparison (:func:`stickslip.analysis.comparison.paper.compare_with_paper`) as a document of :mod:`stickslip.render`."""
     c = comparison["curve"]
     curves = comparison.get("curves") or []
     detailed = (
@@ -400,7 +400,7 @@ def _tied_text(best: dict) -> str:
 
 
 def reconciliation_blocks(headline: dict) -> list:
-    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.analysis.findings.headline`)."""
+    """Paragraphs naming a reconciliation's best reading (see :func:`stickslip.analysis.reconciliation.verdicts.headline`)."""
     best = headline["best"]
     return [
         Paragraph(

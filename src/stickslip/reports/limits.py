@@ -1,4 +1,4 @@
-"""The report of the limit checks (limits.md): the predicted exponents and yield, the local exponents, eq1 at T' -> 1 and eq1 against the limits laws, from :func:`stickslip.analysis.limits.analyse_run`."""
+"""The report of the limit checks (limits.md): the predicted exponents and yield, the local exponents, eq1 at T' -> 1 and eq1 against the limits laws, from :func:`stickslip.analysis.checks.limits.analyse_run`."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from .. import render
-from ..analysis.limits import EXTRAPOLATE_BELOW, LAW_FORMULAS
+from ..analysis.checks.limits import EXTRAPOLATE_BELOW, LAW_FORMULAS
 from ..model.constants import CONSTANTS
 from ..render import Bullets, Heading, Paragraph, Table, number
 

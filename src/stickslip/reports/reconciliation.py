@@ -1,4 +1,4 @@
-"""The report of the reconciliation (reconcile.md): the best readings of the simulation against the paper's constants, their ties, what each choice changes and the verdicts, from :func:`stickslip.analysis.reconciliation.reconcile_run`."""
+"""The report of the reconciliation (reconcile.md): the best readings of the simulation against the paper's constants, their ties, what each choice changes and the verdicts, from :func:`stickslip.analysis.reconciliation.reconcile.reconcile_run`."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import math
 import numpy as np
 
 from .. import render
-from ..analysis.findings import largest_finite, within_one_se
-from ..analysis.readings import ROUNDING
+from ..analysis.reconciliation.mu_matching import ROUNDING
+from ..analysis.reconciliation.verdicts import largest_finite, within_one_se
 from ..model import laws
 from ..model.constants import COMPARED, SYMBOLS
 from ..render import Bullets, Heading, Paragraph, Table, interval, number
@@ -306,7 +306,7 @@ def reconcile_markdown(*args, **kwargs) -> str:
 
 
 def _result_document(result: dict) -> list:
-    """:func:`reconcile_document` of a :func:`stickslip.analysis.reconciliation.reconcile_run` result."""
+    """:func:`reconcile_document` of a :func:`stickslip.analysis.reconciliation.reconcile.reconcile_run` result."""
     return reconcile_document(
         result["ranked"],
         result["verdicts"],
@@ -320,7 +320,7 @@ def _result_document(result: dict) -> list:
 
 
 def reconcile_report(result: dict) -> str:
-    """The Markdown report of a :func:`stickslip.analysis.reconciliation.reconcile_run` result."""
+    """The Markdown report of a :func:`stickslip.analysis.reconciliation.reconcile.reconcile_run` result."""
     return render.markdown(_result_document(result))
 
 

@@ -1,4 +1,4 @@
-"""The report of a scan's summary (summary.md, summary.html): the fitted constants along the scan, the goodness of fit, the trends, the scaling with mu, the yield stress and the Coulomb limit, one section per check of :func:`stickslip.analysis.summary.summarize`."""
+"""The report of a scan's summary (summary.md, summary.html): the fitted constants along the scan, the goodness of fit, the trends, the scaling with mu, the yield stress and the Coulomb limit, one section per check of :func:`stickslip.analysis.checks.summary.summarize`."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from .. import render
-from ..analysis.summary import COULOMB_WINDOW, MU_SCALING, MU_SCALING_TOLERANCE, selection_label
+from ..analysis.checks.summary import COULOMB_WINDOW, MU_SCALING, MU_SCALING_TOLERANCE, selection_label
 from ..model.constants import SYMBOLS
 from ..render import Heading, Paragraph, Table, interval, number
 
@@ -329,7 +329,7 @@ def _coulomb_section(coulomb: list | None) -> list:
 
 
 def summary_document(summary: dict) -> list:
-    """The summary (:func:`stickslip.analysis.summary.summarize`) as a document of :mod:`stickslip.render`."""
+    """The summary (:func:`stickslip.analysis.checks.summary.summarize`) as a document of :mod:`stickslip.render`."""
     return [
         Heading(f"Scan summary: {summary['run']}", 1),
         *([Paragraph(summary["description"].strip(), plain=True)] if summary["description"] else []),

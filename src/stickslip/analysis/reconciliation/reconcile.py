@@ -47,21 +47,21 @@ refitted estimates: exact for c1 and the free-yield lambda/d, approximate for
 the fixed-yield one), and the *spread* of their distance is the standard
 deviation of the resampled distances at the best mu. Two readings of the
 same count whose distances differ by less than the larger of their spreads
-are *tied* (:func:`stickslip.analysis.ranking.ties`): they share a rank.
+are *tied* (:func:`stickslip.analysis.reconciliation.ranking.ties`): they share a rank.
 
-Which choices matter (:func:`stickslip.analysis.findings.choice_effects`):
+Which choices matter (:func:`stickslip.analysis.reconciliation.verdicts.choice_effects`):
 each choice varied alone, the others and mu held at the best reading, and
 the change of each constant in units of its bootstrap standard error in the
 best reading.
 
 The steps live apart: the point fits of each curve and their bootstrap in
-:mod:`stickslip.analysis.reading_fits`, the readings, their matching along
-mu and their intervals in :mod:`stickslip.analysis.readings`, the ranking
-and its ties in :mod:`stickslip.analysis.ranking`, the verdicts, headline
-and choices table in :mod:`stickslip.analysis.findings`; this module runs
+:mod:`stickslip.analysis.reconciliation.choice_fits`, the readings, their matching along
+mu and their intervals in :mod:`stickslip.analysis.reconciliation.mu_matching`, the ranking
+and its ties in :mod:`stickslip.analysis.reconciliation.ranking`, the verdicts, headline
+and choices table in :mod:`stickslip.analysis.reconciliation.verdicts`; this module runs
 them for the reconcile rule (:func:`run_curves`, :func:`reconcile_run`).
 The report (:mod:`stickslip.reports.reconciliation`) and the dataset and
-CSV (:mod:`stickslip.analysis.reconciliation_product`) read what
+CSV (:mod:`stickslip.analysis.reconciliation.product`) read what
 :func:`reconcile_run` returns.
 """
 
@@ -72,22 +72,23 @@ import json
 import numpy as np
 import xarray as xr
 
-from ..model import laws
-from ..model.constants import COMPARED
-from ..storage import nan_for_none
-from . import comparison, fits_product
-from .bootstrap import multimodality
-from .findings import choice_effects, headline, verdicts
+from ...model import laws
+from ...model.constants import COMPARED
+from ...storage import nan_for_none
+from ..fitting import product as fits_product
+from ..fitting.bootstrap import multimodality
+from ..fitting.curves import curve_data, curve_parameters, curve_selections, mu_s_of
+from .choice_fits import bootstrap_record, curve_choices, curve_fits, curve_name, curve_precision
+from .mu_matching import ROUNDING, add_intervals, reading_words, readings
 from .ranking import tied, ties
-from .reading_fits import bootstrap_record, curve_choices, curve_fits, curve_name, curve_precision
-from .readings import ROUNDING, add_intervals, reading_words, readings
+from .verdicts import choice_effects, headline, verdicts
 
 
 def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) -> dict:
-    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.comparison.curve_selections` order), JSON-ready."""
-    selection = comparison.curve_selections(ds)[index]
-    sub = comparison.curve_data(ds, selection)
-    parameters = comparison.curve_parameters(ds, selection)
+    """The fits of curve ``index`` of a run (in :func:`stickslip.analysis.fitting.curves.curve_selections` order), JSON-ready."""
+    selection = curve_selections(ds)[index]
+    sub = curve_data(ds, selection)
+    parameters = curve_parameters(ds, selection)
     spec = json.loads(str(sub["distribution_spec"].values))
     return {
         "name": curve_name(spec, parameters, selection),
@@ -100,7 +101,7 @@ def run_curve(ds: xr.Dataset, index: int, fit_settings: dict, settings: dict) ->
 
 def run_curves(ds: xr.Dataset, fit_settings: dict, settings: dict) -> list[dict]:
     """The fits of every curve of a run (:func:`run_curve` of each, in order), JSON-ready."""
-    return [run_curve(ds, index, fit_settings, settings) for index in range(len(comparison.curve_selections(ds)))]
+    return [run_curve(ds, index, fit_settings, settings) for index in range(len(curve_selections(ds)))]
 
 
 def _public(reading: dict) -> dict:
@@ -140,8 +141,8 @@ def reconcile_run(
 
     The readings are ranked on point estimates; the top ``settings["top"]``
     readings are bootstrapped
-    (:func:`stickslip.analysis.reading_fits.bootstrap_record`,
-    :func:`stickslip.analysis.readings.add_intervals`), and then each next
+    (:func:`stickslip.analysis.reconciliation.choice_fits.bootstrap_record`,
+    :func:`stickslip.analysis.reconciliation.mu_matching.add_intervals`), and then each next
     reading while it ties with the group the last reported one is in, so that
     a reported tie is whole; then the readings the verdicts name. Each fit is bootstrapped once per convention whatever the
     number of readings that use it.
@@ -150,16 +151,16 @@ def reconcile_run(
     -------
     dict
         ``ranked`` (the readings), ``verdicts``, ``headline``, ``choices``
-        (:func:`stickslip.analysis.findings.choice_effects`), ``n_reported``,
+        (:func:`stickslip.analysis.reconciliation.verdicts.choice_effects`), ``n_reported``,
         ``summary`` (JSON-ready: headline, verdicts, ties, choices, settings,
         the reported readings), ``settings`` (as described in the report),
-        ``precision`` (:func:`stickslip.analysis.reading_fits.curve_precision`),
-        ``groups`` (:func:`stickslip.analysis.ranking.ties` of the reported
+        ``precision`` (:func:`stickslip.analysis.reconciliation.choice_fits.curve_precision`),
+        ``groups`` (:func:`stickslip.analysis.reconciliation.ranking.ties` of the reported
         readings); the report is
         :func:`stickslip.reports.reconciliation.reconcile_report` of it, the
-        dataset and CSV :mod:`stickslip.analysis.reconciliation_product`'s.
+        dataset and CSV :mod:`stickslip.analysis.reconciliation.product`'s.
     """
-    mu_s = comparison.mu_s_of(fit_settings)
+    mu_s = mu_s_of(fit_settings)
     # Curve records read back from JSON (reconcile/curves.json) hold a failed fit's NaN as null.
     curve_records = [curve | {"fits": nan_for_none(curve["fits"])} for curve in curve_records]
     ranked, _, sources = readings(curve_records, mu_s, settings["mu_range"], n_mu)
@@ -172,7 +173,7 @@ def reconcile_run(
         wanted = [v for v in conventions.values() if (c, f, v) not in samples]
         if wanted:
             if c not in curves:
-                curves[c] = comparison.curve_data(ds, curve_records[c]["selection"])
+                curves[c] = curve_data(ds, curve_records[c]["selection"])
             drawn = bootstrap_record(curves[c], source["record"], wanted, settings)
             samples.update({(c, f, v): drawn.get(v, {}) for v in wanted})
         add_intervals(

@@ -1,4 +1,4 @@
-"""reconcile.nc and reconcile.csv: the ranked readings of a reconciliation run (:func:`stickslip.analysis.reconciliation.reconcile_run`), as a dataset and a plain CSV table."""
+"""reconcile.nc and reconcile.csv: the ranked readings of a reconciliation run (:func:`stickslip.analysis.reconciliation.reconcile.reconcile_run`), as a dataset and a plain CSV table."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import json
 import numpy as np
 import xarray as xr
 
-from ..model.constants import COMPARED
-from .readings import LAW_CONVENTIONS, READING_DIMENSIONS, SCALABLE
+from ...model.constants import COMPARED
+from .mu_matching import LAW_CONVENTIONS, READING_DIMENSIONS, SCALABLE
 
 #: The long name of each statistic of a constant, in its variables' ``long_name``.
 _LONG_NAMES = {
@@ -22,7 +22,7 @@ _LONG_NAMES = {
 def readings_dataset(ranked: list[dict], *, run: str, settings: dict) -> xr.Dataset:
     """The ranked readings on one dimension ``reading`` (point-estimate order), self-describing.
 
-    ``rank`` is the rank of :func:`stickslip.analysis.ranking.ties`
+    ``rank`` is the rank of :func:`stickslip.analysis.reconciliation.ranking.ties`
     (tied readings share it); intervals, standard errors and the distance
     spread are NaN for the readings that were not bootstrapped (those no
     report shows). The attributes name the ``run`` and hold its

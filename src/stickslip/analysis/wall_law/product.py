@@ -1,4 +1,4 @@
-"""wall_law.nc and wall_law.csv: the wall law of every curve of a run, built from its dataset and fits for continuum solvers (read back by :class:`stickslip.analysis.wall_law.WallLaw`)."""
+"""wall_law.nc and wall_law.csv: the wall law of every curve of a run, built from its dataset and fits for continuum solvers (read back by :class:`stickslip.analysis.wall_law.law.WallLaw`)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .wall_law import REGION_CODES, REGIONS, WallLaw
+from .law import REGION_CODES, REGIONS, WallLaw
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -56,8 +56,8 @@ def exact_limits(spec, *, mu: float, tau: float, fluctuating: str) -> dict:
         :func:`stickslip.model.asymptotics.predicted_exponents`, or None), ``k`` and
         ``reason`` (:func:`stickslip.model.asymptotics.small_force_exponent`).
     """
-    from ..forces.distributions import NORMALISATIONS, make_distribution
-    from ..model import asymptotics, laws
+    from ...forces.distributions import NORMALISATIONS, make_distribution
+    from ...model import asymptotics, laws
 
     distribution = make_distribution(spec)
     variance = distribution.variance
@@ -132,7 +132,7 @@ def _curve_fits(fits: xr.Dataset, selection: dict) -> dict:
             "convention": convention,
             "chi2_dof": float(sub["chi2_dof"].sel(convention=convention)),
         }
-    from ..model import laws
+    from ...model import laws
 
     # The slip length a solver imposes, lambda/d = k/(I0 sqrt(pi/6)) at <P> = sigma_n d^2, beside the paper's k.
     I0 = float(fits["I0"]) if "I0" in fits.variables else laws.JOP_I0
@@ -152,7 +152,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     ds : xarray.Dataset
         The run dataset (``dataset.nc``, :func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (``fits.nc``, :func:`stickslip.analysis.fits_product.run_fit_dataset`);
+        The run's fits (``fits.nc``, :func:`stickslip.analysis.fitting.product.run_fit_dataset`);
         its ``fit_settings`` attribute names the estimator the law uses.
     sources : dict, optional
         {"dataset": path, "fits": path}, recorded in the attributes.
@@ -183,27 +183,26 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     """
     import xarray as xr
 
-    from .. import provenance
-    from ..forces.tables import distribution_of
-    from ..model import laws
-    from ..simulation.grid import distribution_id
-    from ..simulation.pooling import estimator_variables, pooled_statistics
-    from . import comparison
+    from ... import provenance
+    from ...forces.tables import distribution_of
+    from ...model import laws
+    from ...products.datasets import curve_dims
+    from ...simulation.grid import distribution_id
+    from ...simulation.pooling import estimator_variables, pooled_statistics
+    from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_selections
 
     settings = json.loads(fits.attrs.get("fit_settings", "{}"))
     estimator = settings.get("estimator", "time")
     mean_name, square_name = estimator_variables(estimator)
     T = ds["T"].values.astype(float)
-    if not set(comparison.curve_dims(ds)) <= set(fits.dims):
-        raise ValueError(
-            f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {comparison.curve_dims(ds)})"
-        )
+    if not set(curve_dims(ds)) <= set(fits.dims):
+        raise ValueError(f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {curve_dims(ds)})")
     T_grid = _DENSE_T
     rows = []
-    for selection in comparison.curve_selections(ds):
-        parameters = comparison.curve_parameters(ds, selection)
-        sub = comparison.curve_data(ds, selection)
-        label = comparison.curve_label(selection) or str(parameters["distribution"])
+    for selection in curve_selections(ds):
+        parameters = curve_parameters(ds, selection)
+        sub = curve_data(ds, selection)
+        label = curve_label(selection) or str(parameters["distribution"])
         spec = json.loads(str(sub["distribution_spec"].values))
         distribution = distribution_of(sub)
         lim = exact_limits(
@@ -453,7 +452,7 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "fit_settings": fits.attrs.get("fit_settings", "{}"),
         "interpolation": "PCHIP (scipy.interpolate.PchipInterpolator) of the replica-pooled <V'> against T' and of "
         "theta' against <V'>, end slopes those of the exact limits that continue it; T'(V') its "
-        "exact inverse; exact limits outside the simulated T' (stickslip.analysis.wall_law)",
+        "exact inverse; exact limits outside the simulated T' (stickslip.analysis.wall_law.law)",
         "standard_errors": "dense table: replica jackknife at fixed T'; simulated points: replica spread",
         "dense_T_step": DENSE_T_STEP,
         "source_dataset": str(sources.get("dataset", "")),

@@ -9,7 +9,7 @@ convention (:mod:`stickslip.analysis.fitting`).
 
 Result of :func:`fit_all` (plain Python; missing values are ``float('nan')``,
 which :func:`stickslip.storage.write_json` writes as ``null``: the pipeline's
-products downstream read the NetCDF form, :func:`stickslip.analysis.fits_product.curve_fit_dataset`, where
+products downstream read the NetCDF form, :func:`stickslip.analysis.fitting.product.curve_fit_dataset`, where
 they stay NaN)::
 
     {
@@ -29,7 +29,7 @@ they stay NaN)::
       },
       "fits": {convention: point-estimate dict of fit_eq1/fit_eq2/fit_navier},
       "minima": {"navier-free-yield": :func:`multimodality` dict},
-      "goodness": {convention: :func:`~stickslip.analysis.fitting.goodness_of_fit` dict: chi2_dof, ...},
+      "goodness": {convention: :func:`~stickslip.analysis.fitting.goodness.goodness_of_fit` dict: chi2_dof, ...},
       "primary": {constant: convention},
       "conventions": {convention: one-line description},
       "settings": {"T_range": [lo, hi], "T_yield_fixed": ..., "n_boot": ...,
@@ -49,8 +49,10 @@ import warnings
 
 import numpy as np
 
-from ..simulation.pooling import pooled_statistics
-from .fitting import (
+from ...simulation.pooling import pooled_statistics
+from .eq1_eq2 import fit_eq1, fit_eq2
+from .goodness import goodness_of_fit
+from .least_squares import (
     CI_LEVEL,
     CONVENTION_CONSTANTS,
     CONVENTIONS,
@@ -58,14 +60,8 @@ from .fitting import (
     EQ2_CONVENTIONS,
     PRIMARY_CONVENTION,
     failed_fit,
-    fit_eq1,
-    fit_eq2,
-    fit_navier,
-    goodness_of_fit,
-    navier_minima,
-    navier_starts,
-    nearest_minimum,
 )
+from .navier import fit_navier, navier_minima, navier_starts, nearest_minimum
 
 #: Fewest successful bootstrap fits, as a fraction of those attempted, for an
 #: interval: percentiles of the survivors of many failures would be biased.
@@ -145,13 +141,13 @@ def bootstrap(
         Seed of the :func:`numpy.random.default_rng` generator drawing the
         replica indices.
     conventions : iterable of str, optional
-        Subset of :data:`stickslip.analysis.fitting.CONVENTIONS` (default all).
+        Subset of :data:`stickslip.analysis.fitting.least_squares.CONVENTIONS` (default all).
     start : dict, optional
         convention -> starting parameters (in the order of
-        :data:`stickslip.analysis.fitting.CONVENTION_CONSTANTS`), typically the point estimate; refits
+        :data:`stickslip.analysis.fitting.least_squares.CONVENTION_CONSTANTS`), typically the point estimate; refits
         start there for speed. Missing -> each fit's default start. Ignored
         for ``"navier-free-yield"``: its objective has several local minima
-        (:func:`stickslip.analysis.fitting.navier_minima`), and a resample
+        (:func:`stickslip.analysis.fitting.navier.navier_minima`), and a resample
         started at the point estimate stays in the point estimate's, so every
         resample starts from its own global scan of T'_Y.
 
@@ -254,7 +250,7 @@ def fit_all(
     seed : int
         Seed of the bootstrap generator.
     conventions : iterable of str, optional
-        Subset of :data:`stickslip.analysis.fitting.CONVENTIONS` to fit (default all); constants fitted
+        Subset of :data:`stickslip.analysis.fitting.least_squares.CONVENTIONS` to fit (default all); constants fitted
         by none of them are absent from the result.
 
     Returns
@@ -329,7 +325,7 @@ def multimodality(T, pooled: dict, fit: dict, samples: dict | None, T_range=None
     pooled : dict
         The replica-pooled curve (``V``, ``V_se``).
     fit : dict
-        Its point fit (:func:`stickslip.analysis.fitting.fit_navier`).
+        Its point fit (:func:`stickslip.analysis.fitting.navier.fit_navier`).
     samples : dict or None
         The resamples' ``slip_length`` and ``T_yield`` (ndarray (B,), NaN
         where a refit failed); None without a bootstrap.
@@ -338,7 +334,7 @@ def multimodality(T, pooled: dict, fit: dict, samples: dict | None, T_range=None
     Returns
     -------
     dict
-        ``minima``: per local minimum (:func:`stickslip.analysis.fitting.navier_minima`,
+        ``minima``: per local minimum (:func:`stickslip.analysis.fitting.navier.navier_minima`,
         lowest chi^2 first) its ``slip_length``, ``T_yield``, ``chi2`` and
         the ``fraction`` of the successful resamples whose own fit is nearest
         to it in T'_Y (NaN without a bootstrap); ``estimate_minimum``: the

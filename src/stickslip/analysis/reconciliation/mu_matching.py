@@ -2,12 +2,12 @@
 
 A reading fixes a curve of the run, an estimator, a T' grid and window, and
 the fit convention of each law (:data:`READING_DIMENSIONS`); its constants
-come from the point fits of :mod:`stickslip.analysis.reading_fits`. Here
+come from the point fits of :mod:`stickslip.analysis.reconciliation.choice_fits`. Here
 they are moved along mu (:func:`constants_along_mu`), counted and measured
 against the paper's rounding (:func:`match`, :func:`best_match`), ranked on
 the point estimates (:func:`readings`), and given bootstrap intervals at the
 best mu (:func:`add_intervals`). The method is described in
-:mod:`stickslip.analysis.reconciliation`.
+:mod:`stickslip.analysis.reconciliation.reconcile`.
 """
 
 from __future__ import annotations
@@ -17,12 +17,13 @@ import math
 
 import numpy as np
 
-from ..forces.distributions import NORMALISATION_WORDS
-from ..model import laws
-from ..model.constants import COMPARED, CONSTANTS, mu_factor
-from ..model.integrators import integrator_words
-from ..simulation.pooling import ESTIMATORS
-from . import bootstrap, fitting
+from ...forces.distributions import NORMALISATION_WORDS
+from ...model import laws
+from ...model.constants import COMPARED, CONSTANTS, mu_factor
+from ...model.integrators import integrator_words
+from ...simulation.pooling import ESTIMATORS
+from ..fitting.bootstrap import MIN_BOOT_SUCCESS
+from ..fitting.least_squares import CI_LEVEL
 from .ranking import rank
 
 ROUNDING = laws.PAPER_ROUNDING
@@ -123,7 +124,7 @@ def constants_along_mu(record: dict, conventions: dict, mu0: float, mu, mu_s: fl
     Parameters
     ----------
     record : dict
-        One entry of :func:`stickslip.analysis.reading_fits.curve_fits`.
+        One entry of :func:`stickslip.analysis.reconciliation.choice_fits.curve_fits`.
     conventions : dict
         law -> convention of the reading (keys eq1, eq2, navier).
     mu0 : float
@@ -235,10 +236,10 @@ def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001)
     ----------
     curve_records : list of dict
         One per curve: ``name``
-        (:func:`stickslip.analysis.reading_fits.curve_name`), ``choices``
-        (:func:`stickslip.analysis.reading_fits.curve_choices`),
+        (:func:`stickslip.analysis.reconciliation.choice_fits.curve_name`), ``choices``
+        (:func:`stickslip.analysis.reconciliation.choice_fits.curve_choices`),
         ``parameters`` (mu among them) and ``fits``
-        (:func:`stickslip.analysis.reading_fits.curve_fits`).
+        (:func:`stickslip.analysis.reconciliation.choice_fits.curve_fits`).
     mu_s : float
         mu_s of mu(I), for the fixed-yield Navier law.
     mu_range : (float, float)
@@ -312,9 +313,9 @@ def readings(curve_records: list[dict], mu_s: float, mu_range, n_mu: int = 2001)
 def _summarised(samples: np.ndarray, n_boot: int) -> dict:
     """95 % percentile interval and SD of bootstrap samples (NaN when too many failed, as in fitting)."""
     ok = samples[np.isfinite(samples)]
-    if ok.size < max(2, bootstrap.MIN_BOOT_SUCCESS * n_boot):
+    if ok.size < max(2, MIN_BOOT_SUCCESS * n_boot):
         return _missing_intervals()
-    low, high = np.percentile(ok, (100 * (1 - fitting.CI_LEVEL) / 2, 100 * (1 + fitting.CI_LEVEL) / 2))
+    low, high = np.percentile(ok, (100 * (1 - CI_LEVEL) / 2, 100 * (1 + CI_LEVEL) / 2))
     return {"ci_low": float(low), "ci_high": float(high), "se": float(ok.std(ddof=1))}
 
 
@@ -327,14 +328,14 @@ def add_intervals(reading: dict, samples: dict, conventions: dict, mu0: float, n
         One of :func:`readings` (updated in place).
     samples : dict
         convention -> constant -> ndarray (n_boot,)
-        (:func:`stickslip.analysis.reading_fits.bootstrap_record`; a missing
+        (:func:`stickslip.analysis.reconciliation.choice_fits.bootstrap_record`; a missing
         convention: no intervals for its constants).
     conventions : dict
         law -> the reading's convention.
     mu0 : float
         The simulated mu.
     n_boot : int
-        Resamples drawn (a constant needs :data:`stickslip.analysis.bootstrap.MIN_BOOT_SUCCESS` of them).
+        Resamples drawn (a constant needs :data:`stickslip.analysis.fitting.MIN_BOOT_SUCCESS` of them).
     """
     missing = np.full(n_boot, np.nan)
     at_mu0 = {n: np.asarray(samples.get(conventions[_LAW_OF_CONSTANT[n]], {}).get(n, missing)) for n in COMPARED}

@@ -46,7 +46,7 @@ def grid_dependence(T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_
     velocity_mean, velocity_square_mean : array_like, shape (nT, R)
         Per-replica <V'>_r and <V'^2>_r.
     T_yield_fixed : float or None
-        As :func:`stickslip.analysis.bootstrap.fit_all`.
+        As :func:`stickslip.analysis.fitting.bootstrap.fit_all`.
     T_range : (float or None, float or None), optional
         Inclusive T' bounds of every fit.
 

@@ -9,7 +9,7 @@ for a value out of range), so they stay beside the class.
 A continuum solver needs the effective boundary condition as functions it
 can call on every wall face: the slip velocity for a given wall shear,
 V'(T'), its inverse T'(V'), and the wall granular temperature theta'(V').
-:func:`stickslip.analysis.wall_law_product.wall_law_dataset` makes them, for every curve of a run, from the
+:func:`stickslip.analysis.wall_law.product.wall_law_dataset` makes them, for every curve of a run, from the
 run's ``dataset.nc`` and ``fits.nc``; :class:`WallLaw` (also
 ``stickslip.WallLaw``) reads them back as vectorised callables.
 
@@ -57,7 +57,7 @@ Outside the simulated T' the law follows the exact limits of the package:
   exact asymptote and a constant, monotone by construction
   (dV'/dT' = mu tau sigma^2/2/(1 - T')^2 > 0). theta' -> V'^2 there (V' is a
   reflected random walk with an exponential stationary law,
-  :mod:`stickslip.analysis.limits`), so beyond V'_N, theta' = V'^2 + d V', d fixed by
+  :mod:`stickslip.analysis.checks.limits`), so beyond V'_N, theta' = V'^2 + d V', d fixed by
   continuity at V'_N (monotone: dtheta'/dV' >= V'_N + theta'_N/V'_N > 0).
 * Below the first simulated T'_1, by the curve's small-force behaviour
   (:func:`stickslip.model.asymptotics.small_force_exponent`):
@@ -103,7 +103,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..storage import none_for_nan
+from ...storage import none_for_nan
 
 # Only numpy (and netCDF4 in from_file) on the path of a solver that reads a
 # wall law: the modules that build the product (xarray, pandas, scipy, and
@@ -403,7 +403,7 @@ def _damage_before_opening(path: Path) -> str | None:
     it with the NetCDF library, so that a failure or a crash of the library
     on a damaged file stays there.
     """
-    from ..products.integrity import checksum_path, content_damage
+    from ...products.integrity import checksum_path, content_damage
 
     if checksum_path(path).is_file():
         problem = content_damage(path, DAMAGED_REMEDY)
@@ -428,7 +428,7 @@ def _damage_before_opening(path: Path) -> str | None:
 
 def _rheology(fit_settings: str) -> dict:
     """mu_s, mu_2 and I0 of the mu(I) a wall_law.nc's Navier constants were read under: its fits' ``fit`` settings."""
-    from ..model import laws
+    from ...model import laws
 
     fit = json.loads(fit_settings or "{}")
     defaults = {"mu_s": laws.JOP_MU_S, "mu_2": laws.JOP_MU_2, "I0": laws.JOP_I0}
@@ -795,7 +795,7 @@ class WallLaw:
         curve: str = "",
         metadata: dict | None = None,
     ) -> WallLaw:
-        """A wall law from arrays and the exact limits of :func:`stickslip.analysis.wall_law_product.exact_limits`."""
+        """A wall law from arrays and the exact limits of :func:`stickslip.analysis.wall_law.product.exact_limits`."""
         return cls(
             T,
             velocity,

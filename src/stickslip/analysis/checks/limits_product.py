@@ -1,4 +1,4 @@
-"""limits.nc and limits.json: the limit checks of a run (:func:`stickslip.analysis.limits.analyse_run`) on named dimensions, and as JSON.
+"""limits.nc and limits.json: the limit checks of a run (:func:`stickslip.analysis.checks.limits.analyse_run`) on named dimensions, and as JSON.
 
 :func:`limits_dataset` makes the self-describing dataset, :func:`to_json`
 the JSON form of the same result, and :func:`figure_data` reads the dataset
@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .. import provenance
-from ..storage import nan_for_none
+from ... import provenance
+from ...storage import nan_for_none
 from .limits import FIT_RANGES, LAW_FORMS, LAW_FORMULAS
 
 

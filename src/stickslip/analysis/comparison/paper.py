@@ -1,190 +1,23 @@
-"""From a run dataset to fitted constants and the comparison with the paper (its report: :mod:`stickslip.reports.comparison`).
+"""The comparison with the paper (its report: :mod:`stickslip.reports.comparison`): our constants beside the paper's, the meaning of its Navier constant, and the curves as the figures plot them.
 
-A run dataset (:func:`stickslip.products.datasets.combine_points`) holds one or more
-*curves*: every combination of its dimensions other than ``T`` and
-``replica``, each named by its *selection* ({dimension: value},
-:func:`curve_selections`). Each curve is fitted on its own
-(:func:`stickslip.analysis.bootstrap.fit_all`, :func:`fit_run`); the fits of a run are
-tabulated on its curve dimensions (:func:`stickslip.analysis.fits_product.run_fit_dataset`, the pipeline's
-``fits.nc``), which is what everything downstream reads
-(:func:`stickslip.analysis.fits_product.curve_fit`, :func:`compare_with_paper`, :func:`curve_plot_data`).
+It reads the fits of a run (``fits.nc``, :mod:`stickslip.analysis.fitting.product`)
+and the run dataset; the guide's page on reproducing the paper says what the
+comparison shows (``docs/guide/reproducing.md``).
 """
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
 import xarray as xr
 
-from ..model import laws
-from ..model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
-from ..parallel import map_ordered
-from ..products.datasets import curve_dims
-from ..simulation.pooling import estimator_variables, pooled_statistics
-from ..storage import none_for_nan
-from . import bootstrap, fits_product, fitting
-from .fits_product import conventions_of, curve_fit, estimate_of, fit_settings_of
-from .grid_dependence import grid_dependence
-
-
-def curve_selections(ds: xr.Dataset) -> list[dict]:
-    """Every curve of a run as {dimension: coordinate value} (empty dict for a single curve)."""
-    dims = curve_dims(ds)
-    values = [ds[d].values.tolist() for d in dims]
-    return [dict(zip(dims, combo)) for combo in itertools.product(*values)]
-
-
-_AXIS_BEFORE_IT_EXISTED = {"integrator": "exact"}
-
-
-def curve_parameters(ds: xr.Dataset, selection: dict) -> dict:
-    """Every axis value of a curve (scalar coordinates included), JSON-serialisable."""
-    out = {}
-    for name in ("distribution", "fluctuating", "integrator", "tau", "mu", "intervals", "burn_in", "replicas", "seed"):
-        if name not in selection and name not in ds.variables:
-            # Datasets from before an axis existed hold its only value then.
-            out[name] = _AXIS_BEFORE_IT_EXISTED[name]
-            continue
-        value = selection[name] if name in selection else ds[name].values.item()
-        out[name] = value.item() if isinstance(value, np.generic) else value
-    return out
-
-
-def curve_label(selection: dict) -> str:
-    """Short legend label of a curve, made of the values that vary in its run ("" for a single curve)."""
-    return ", ".join(f"{k}={v}" for k, v in selection.items())
-
-
-def mu_s_of(fit_settings: dict) -> float:
-    return laws.JOP_MU_S if fit_settings.get("mu_s") is None else float(fit_settings["mu_s"])
-
-
-def mu_2_of(fit_settings: dict) -> float:
-    return laws.JOP_MU_2 if fit_settings.get("mu_2") is None else float(fit_settings["mu_2"])
-
-
-def curve_data(ds: xr.Dataset, selection: dict) -> xr.Dataset:
-    """One curve, without the replicas that are padding (NaN)."""
-    sub = ds.sel(selection) if selection else ds
-    present = np.isfinite(sub["velocity_mean"].values).all(axis=0)
-    return sub.isel(replica=np.flatnonzero(present))
-
-
-def curve_pooled(sub: xr.Dataset, estimator: str = "time") -> dict:
-    """Pooled V, V_se, theta, theta_se of one curve under an estimator (arrays of shape (nT,))."""
-    mean, square = estimator_variables(estimator)
-    return pooled_statistics(sub[mean].values, sub[square].values)
-
-
-def fit_curve(
-    sub: xr.Dataset, parameters: dict, fit_settings: dict, *, estimator: str = "time", T_range=None, n_boot=None
-) -> dict:
-    """:func:`stickslip.analysis.bootstrap.fit_all` on one curve under an estimator.
-
-    ``T_range`` and ``n_boot`` default to the ``fit`` settings' T_min/T_max and bootstrap.
-    """
-    mean, square = estimator_variables(estimator)
-    return bootstrap.fit_all(
-        sub["T"].values,
-        sub[mean].values,
-        sub[square].values,
-        T_yield_fixed=mu_s_of(fit_settings) / parameters["mu"],
-        T_range=(fit_settings["T_min"], fit_settings["T_max"]) if T_range is None else T_range,
-        n_boot=fit_settings["bootstrap"] if n_boot is None else n_boot,
-        seed=fit_settings["seed"],
-    )
-
-
-def unusable_reason(sub: xr.Dataset, fit_settings: dict, estimator: str = "time") -> str | None:
-    """Why no T' of a curve (:func:`curve_data`) can enter its fits, or None if one can.
-
-    A fit uses a T' in [T_min, T_max], 0 < T' < 1, with a finite <V'> > 0 and
-    a finite standard error > 0 (:func:`stickslip.analysis.bootstrap.fit_all`); the
-    reason counts the T' that fail each condition.
-    """
-    T = sub["T"].values
-    T_range = (fit_settings["T_min"], fit_settings["T_max"])
-    in_range = (T >= T_range[0]) & (T <= T_range[1]) & (T > 0) & (T < 1)
-    if sub.sizes["replica"] == 0:
-        return "every replica's <V'> is NaN or infinite"
-    with np.errstate(all="ignore"):
-        pooled = curve_pooled(sub, estimator)
-        V, V_se = pooled["V"], pooled["V_se"]
-        if fitting.velocity_points(T, V, V_se, T_range).any():
-            return None
-        not_finite = in_range & ~np.isfinite(V)
-        zero = in_range & np.isfinite(V) & (V <= 0)
-        no_se = in_range & np.isfinite(V) & (V > 0)
-    found = [
-        (not_finite.sum(), "<V'> NaN or infinite"),
-        (zero.sum(), "<V'> = 0 (the particle never slides there)"),
-        (no_se.sum(), "no standard error > 0 (fewer than 2 replicas, or all alike)"),
-    ]
-    found = "; ".join(f"{n} have {what}" for n, what in found if n) or "there are none"
-    return (
-        f"of its {in_range.sum()} T' in fit.T_min/T_max = [{T_range[0]:g}, {T_range[1]:g}] "
-        f"({estimator} estimator), {found}"
-    )
-
-
-def fit_run(ds: xr.Dataset, fit_settings: dict, *, workers: int = 1) -> dict:
-    """Fit every curve of a run.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        Run dataset.
-    fit_settings : dict
-        The run's ``fit`` config section (T_min, T_max, bootstrap, seed, mu_s,
-        estimator).
-    workers : int
-        Processes to fit the curves in (:func:`stickslip.parallel.map_ordered`):
-        the results are the same, to the bit, for any number.
-
-    Returns
-    -------
-    dict
-        ``{"settings": ..., "curves": [{"selection", "parameters", "label", "result"}]}``
-        with ``result`` as returned by :func:`stickslip.analysis.bootstrap.fit_all`,
-        plus its ``grid_dependence``
-        (:func:`stickslip.analysis.grid_dependence.grid_dependence`).
-
-    Raises
-    ------
-    ValueError
-        If a curve has no T' the fits can use (:func:`unusable_reason`),
-        naming the run, the curve and the reason, before any curve is fitted.
-    """
-    estimator = fit_settings.get("estimator", "time")
-    tasks = []
-    for selection in curve_selections(ds):
-        sub = curve_data(ds, selection)
-        problem = unusable_reason(sub, fit_settings, estimator)
-        if problem is not None:
-            # Fits of nothing are NaN throughout: a product that reads as a
-            # result ("only 0 usable points") for a run that has none.
-            curve = f"curve {curve_label(selection)}" if selection else "its curve"
-            raise ValueError(f"run {ds.attrs.get('run', '')!r}, {curve}: no T' can enter the fits: {problem}")
-        tasks.append((selection, sub, curve_parameters(ds, selection), fit_settings))
-    return {"settings": dict(fit_settings), "curves": map_ordered(_fit_one, tasks, workers)}
-
-
-def _fit_one(task) -> dict:
-    """One curve of :func:`fit_run`: ``(selection, its data, its parameters, the fit settings)`` -> its entry."""
-    selection, sub, parameters, fit_settings = task
-    estimator = fit_settings.get("estimator", "time")
-    result = fit_curve(sub, parameters, fit_settings, estimator=estimator)
-    mean, square = estimator_variables(estimator)
-    result["grid_dependence"] = grid_dependence(
-        sub["T"].values,
-        sub[mean].values,
-        sub[square].values,
-        T_yield_fixed=result["settings"]["T_yield_fixed"],
-        T_range=result["settings"]["T_range"],
-    )
-    return {"selection": selection, "parameters": parameters, "label": curve_label(selection), "result": result}
+from ...model import laws
+from ...model.constants import COMPARED, CONSTANTS, SYMBOLS, TWO_MINUS_BETA
+from ...storage import none_for_nan
+from ..fitting import product as fits_product
+from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_pooled, curve_selections
+from ..fitting.product import conventions_of, curve_fit, estimate_of, fit_settings_of
 
 
 def _mu_matching(name: str, estimate: float, beta: float, mu: float) -> float:
@@ -223,11 +56,11 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
     Parameters
     ----------
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fitting.product.run_fit_dataset`, fits.nc).
     ds : xarray.Dataset
         The run dataset.
     reconciliation : dict, optional
-        The summary of a reconciliation run (:func:`stickslip.analysis.findings.headline`),
+        The summary of a reconciliation run (:func:`stickslip.analysis.reconciliation.verdicts.headline`),
         named in its own section; None: no such section.
 
     Returns
@@ -240,7 +73,7 @@ def compare_with_paper(fits: xr.Dataset, ds: xr.Dataset, reconciliation: dict | 
         worst relative standard error of <V'> and the interval half-widths of
         alpha and beta; ``curve``: the curve's parameters; ``goodness``: per
         convention the law's chi^2/dof and relative deviations
-        (:func:`stickslip.analysis.fitting.goodness_of_fit`); ``coulomb_limit``: eq1 at
+        (:func:`stickslip.analysis.fitting.goodness.goodness_of_fit`); ``coulomb_limit``: eq1 at
         T' -> 1 against the exact limit (:func:`stickslip.model.laws.eq1_limit_report`);
         ``curves``: per curve of the run, its ``label`` (:func:`curve_label`),
         parameters and primary ``rows``, in the grid's order.
@@ -301,7 +134,7 @@ def navier_meaning(fit: xr.Dataset) -> dict:
     Parameters
     ----------
     fit : xarray.Dataset
-        One curve's fits (:func:`stickslip.analysis.fits_product.curve_fit`).
+        One curve's fits (:func:`stickslip.analysis.fitting.product.curve_fit`).
 
     Returns
     -------
@@ -309,7 +142,7 @@ def navier_meaning(fit: xr.Dataset) -> dict:
         Per Navier convention (``navier-free-yield``, ``navier-fixed-yield``):
         ``k``, ``ci_low``, ``ci_high``, ``lambda_over_d`` = k/(I0 sqrt(pi/6)) and its
         interval, ``chi2_dof`` of the law, ``subgrid_min``/``subgrid_max``
-        (k over sub-grids of T', :mod:`stickslip.analysis.grid_dependence`)
+        (k over sub-grids of T', :mod:`stickslip.analysis.fitting.grid_dependence`)
         and ``multimodal``, ``other_minimum_fraction``, ``minima`` (k and
         share of resamples of each local minimum, free yield only); and
         ``I0``, ``n_subgrids``.
@@ -353,7 +186,7 @@ def navier_meaning(fit: xr.Dataset) -> dict:
 
 
 def comparison_rows(fit: xr.Dataset, mu: float) -> list[dict]:
-    """One row per (compared constant, convention) of a curve's fits (:func:`stickslip.analysis.fits_product.curve_fit`) against the paper."""
+    """One row per (compared constant, convention) of a curve's fits (:func:`stickslip.analysis.fitting.product.curve_fit`) against the paper."""
     beta = estimate_of(fit, "beta")
     rows = []
     for name in COMPARED:
@@ -420,7 +253,7 @@ def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
     ds : xarray.Dataset
         The run dataset.
     fits : xarray.Dataset
-        Its fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+        Its fits (:func:`stickslip.analysis.fitting.product.run_fit_dataset`, fits.nc).
 
     Returns
     -------
@@ -429,7 +262,7 @@ def curve_plot_data(ds: xr.Dataset, fits: xr.Dataset) -> list[dict]:
         ``parameters``, the pooled ``T``, ``V``, ``V_se``, ``theta``,
         ``theta_se`` (arrays over T'), ``T_range``, the primary parameters
         of ``eq1``, ``eq2`` and ``navier``, those of ``navier_fixed``, and
-        ``goodness`` (:func:`stickslip.analysis.fits_product.goodness_from_dataset`).
+        ``goodness`` (:func:`stickslip.analysis.fitting.product.goodness_from_dataset`).
     """
     out = []
     estimator = fit_settings_of(fits).get("estimator", "time")

@@ -9,19 +9,20 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..model import laws
-from ..products.datasets import curve_dims
-from ..storage import nan_for_none
-from .fitting import CONSTANT_LONG_NAMES, LAW_OF_CONVENTION
+from ...model import laws
+from ...products.datasets import curve_dims
+from ...storage import nan_for_none
+from .goodness import LAW_OF_CONVENTION
+from .least_squares import CONSTANT_LONG_NAMES
 
 
 def curve_fit_dataset(result):
-    """Tabulate a :func:`stickslip.analysis.bootstrap.fit_all` result (one curve) as an :class:`xarray.Dataset`.
+    """Tabulate a :func:`stickslip.analysis.fitting.bootstrap.fit_all` result (one curve) as an :class:`xarray.Dataset`.
 
     Parameters
     ----------
     result : dict
-        Output of :func:`stickslip.analysis.bootstrap.fit_all`.
+        Output of :func:`stickslip.analysis.fitting.bootstrap.fit_all`.
 
     Returns
     -------
@@ -33,7 +34,7 @@ def curve_fit_dataset(result):
         ``n_boot_ok``, ``n_boot_failed`` (0 there), bool ``applicable``,
         ``is_primary``, ``success``; string ``primary_convention`` (constant)
         and ``description`` (convention); the goodness of fit per convention
-        (:func:`stickslip.analysis.fitting.goodness_of_fit`: ``chi2_dof``, ``max_abs_z``,
+        (:func:`stickslip.analysis.fitting.goodness.goodness_of_fit`: ``chi2_dof``, ``max_abs_z``,
         ``max_relative_deviation``, ``rms_relative_deviation``, ``chi2``,
         ``dof``, ``goodness_n_points``, ``n_parameters``); scalar
         ``T_yield_fixed`` (NaN when unset). All numeric quantities
@@ -138,7 +139,7 @@ def _constant_convention_variables(result, constants, conventions) -> dict:
     return out
 
 
-#: Goodness of fit (:func:`stickslip.analysis.fitting.goodness_of_fit`) key -> (variable of :func:`curve_fit_dataset`, dtype, long name).
+#: Goodness of fit (:func:`stickslip.analysis.fitting.goodness.goodness_of_fit`) key -> (variable of :func:`curve_fit_dataset`, dtype, long name).
 GOODNESS_VARIABLES = {
     "chi2_dof": ("chi2_dof", float, "chi^2 per degree of freedom of the law in its data space (residual/SE)"),
     "max_abs_z": ("max_abs_z", float, "largest |model - data|/SE over the fitted points"),
@@ -166,7 +167,7 @@ def _goodness_variables(goodness: dict, conventions) -> dict:
 
 
 def _grid_variables(grids: dict | None, constants, conventions) -> dict:
-    """The range of each estimate over the sub-grids of the curve's T' (:mod:`stickslip.analysis.grid_dependence`)."""
+    """The range of each estimate over the sub-grids of the curve's T' (:mod:`stickslip.analysis.fitting.grid_dependence`)."""
     shape = (len(constants), len(conventions))
     low, high = np.full(shape, np.nan), np.full(shape, np.nan)
     count = np.zeros(shape, dtype=np.int64)
@@ -199,8 +200,8 @@ def _grid_variables(grids: dict | None, constants, conventions) -> dict:
 def _minima_variables(minima: dict, conventions) -> dict:
     """How many local minima each examined fit has, how the resamples share them, and the free-yield Navier's minima.
 
-    Only the conventions of :data:`stickslip.analysis.bootstrap.GLOBAL_START`
-    are examined (:func:`stickslip.analysis.bootstrap.multimodality`); the
+    Only the conventions of :data:`stickslip.analysis.fitting.bootstrap.GLOBAL_START`
+    are examined (:func:`stickslip.analysis.fitting.bootstrap.multimodality`); the
     others hold 0 minima, NaN and False.
     """
     one = "1"
@@ -269,7 +270,7 @@ def goodness_from_dataset(fit) -> dict:
     Returns
     -------
     dict
-        convention -> the dict of :func:`stickslip.analysis.fitting.goodness_of_fit` (``law`` first, then
+        convention -> the dict of :func:`stickslip.analysis.fitting.goodness.goodness_of_fit` (``law`` first, then
         its keys in their order), floats NaN where a fit failed.
     """
     out = {}
@@ -295,7 +296,7 @@ def goodness_from_dataset(fit) -> dict:
 def run_fit_dataset(fits: dict, ds: xr.Dataset) -> xr.Dataset:
     """The fits of every curve (:func:`fit_run`) on the run's curve dimensions plus (constant, convention).
 
-    The per-curve tables are :func:`stickslip.analysis.fits_product.curve_fit_dataset`;
+    The per-curve tables are :func:`stickslip.analysis.fitting.product.curve_fit_dataset`;
     the fit settings are the JSON attribute ``fit_settings``
     (:func:`fit_settings_of`). This is the pipeline's ``fits.nc``.
     """

@@ -1,7 +1,7 @@
 """What the ranked readings say: per constant the verdicts, the headline, and which choices matter.
 
-From the readings of :func:`stickslip.analysis.readings.readings`, ranked
-and tied (:mod:`stickslip.analysis.ranking`): how many readings reproduce
+From the readings of :func:`stickslip.analysis.reconciliation.mu_matching.readings`, ranked
+and tied (:mod:`stickslip.analysis.reconciliation.ranking`): how many readings reproduce
 each constant and along which choices (:func:`verdicts`), the best reading
 and what stays unexplained (:func:`headline`), and how far each choice
 moves each constant, in units of its bootstrap standard error
@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
-from ..model import laws
-from ..model.constants import COMPARED, SYMBOLS
-from ..render import number
-from .readings import READING_DIMENSIONS, SCALABLE, constants_along_mu
+from ...model import laws
+from ...model.constants import COMPARED, SYMBOLS
+from ...render import number
+from .mu_matching import READING_DIMENSIONS, SCALABLE, constants_along_mu
 
 
 def verdicts(ranked: list[dict]) -> dict:
@@ -30,7 +30,7 @@ def verdicts(ranked: list[dict]) -> dict:
         ``by``: dimension -> value -> fraction of the readings with that value
         that reproduce it, ``best``: the best-ranked reading that does (None
         if none), ``value``: the constant in that reading at its best mu,
-        with the intervals :func:`stickslip.analysis.readings.add_intervals`
+        with the intervals :func:`stickslip.analysis.reconciliation.mu_matching.add_intervals`
         gave it (None if none)}.
     """
     out = {}
@@ -106,10 +106,10 @@ def choice_effects(ranked: list[dict], sources: dict, mu_s: float) -> list[dict]
     For each choice with at least two values among the readings, and each of
     its values, the reading that differs from the best only in that value
     (if the run has it) is evaluated at the best reading's best mu
-    (:func:`stickslip.analysis.readings.constants_along_mu`); its change of
+    (:func:`stickslip.analysis.reconciliation.mu_matching.constants_along_mu`); its change of
     each constant against the best reading's value is also given in units of
     that constant's bootstrap standard error in the best reading (``se`` of
-    :func:`stickslip.analysis.readings.add_intervals`; NaN where it is
+    :func:`stickslip.analysis.reconciliation.mu_matching.add_intervals`; NaN where it is
     unknown).
 
     Returns

@@ -30,10 +30,13 @@ import numpy as np
 import xarray as xr
 from scipy import special
 
-from ..forces.tables import distribution_of
-from ..model import asymptotics, laws
-from ..model.constants import CONSTANTS, REPORTED, TWO_MINUS_BETA
-from . import comparison, fits_product
+from ...forces.tables import distribution_of
+from ...model import asymptotics, laws
+from ...model.constants import CONSTANTS, REPORTED, TWO_MINUS_BETA
+from ...products.datasets import curve_dims
+from ..comparison.paper import navier_meaning
+from ..fitting import product as fits_product
+from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_selections
 
 #: Power of mu tau by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
 #: (mu tau)^(2 - beta) with the curve's own beta).
@@ -61,8 +64,8 @@ def _combinations(ds, dims: list[str]) -> list[dict]:
 
 
 def selection_label(selection: dict) -> str:
-    """The label of a curve in a summary: :func:`stickslip.analysis.comparison.curve_label`, "all" for a run of one curve."""
-    return comparison.curve_label(selection) or "all"
+    """The label of a curve in a summary: :func:`stickslip.analysis.fitting.curves.curve_label`, "all" for a run of one curve."""
+    return curve_label(selection) or "all"
 
 
 # -- constants along the scan ---------------------------------------------------
@@ -76,7 +79,7 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     ds : xarray.Dataset
         Run dataset (:func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fitting.product.run_fit_dataset`, fits.nc).
 
     Returns
     -------
@@ -86,17 +89,17 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
         where a fit failed); the curve coordinates with their attributes, and
         ``distribution_variance`` when ``distribution`` is a dimension.
     """
-    dims = comparison.curve_dims(ds)
+    dims = curve_dims(ds)
     index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
     shape = [ds.sizes[d] for d in dims] + [len(REPORTED)]
     arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
-    for selection in comparison.curve_selections(ds):
+    for selection in curve_selections(ds):
         where = tuple(index[d][selection[d]] for d in dims)
         fit = fits_product.curve_fit(fits, selection)
         for j, name in enumerate(REPORTED):
             for key, array in arrays.items():
                 array[where + (j,)] = fits_product.estimate_of(fit, name, key=key)
-    first = fits_product.curve_fit(fits, comparison.curve_selections(ds)[0])
+    first = fits_product.curve_fit(fits, curve_selections(ds)[0])
     conventions = {name: str(first["primary_convention"].sel(constant=name).values) for name in REPORTED}
     long_names = {
         "estimate": "primary point estimate of the constant",
@@ -310,9 +313,9 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         ``stuck`` (per T').
     """
     rows = []
-    for selection in comparison.curve_selections(ds):
-        sub = comparison.curve_data(ds, selection)
-        parameters = comparison.curve_parameters(ds, selection)
+    for selection in curve_selections(ds):
+        sub = curve_data(ds, selection)
+        parameters = curve_parameters(ds, selection)
         distribution = _curve_distribution(sub)
         fluctuating = parameters["fluctuating"]
         T = sub["T"].values.astype(float)
@@ -392,9 +395,9 @@ def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list
         fewer than two points) and ``limit_inside_ci``.
     """
     out = []
-    for selection in comparison.curve_selections(ds):
-        sub = comparison.curve_data(ds, selection)
-        parameters = comparison.curve_parameters(ds, selection)
+    for selection in curve_selections(ds):
+        sub = curve_data(ds, selection)
+        parameters = curve_parameters(ds, selection)
         variance = float(sub["distribution_variance"])
         limit = laws.coulomb_limit(parameters["mu"], variance, parameters["tau"])
         T = sub["T"].values.astype(float)
@@ -459,7 +462,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     ds : xarray.Dataset
         Run dataset.
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fitting.product.run_fit_dataset`, fits.nc).
     table : xarray.Dataset
         :func:`constants_table` of the run.
     coulomb : bool
@@ -476,7 +479,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         (:func:`coulomb_limit_checks` or None).
     """
     curves = []
-    for selection in comparison.curve_selections(ds):
+    for selection in curve_selections(ds):
         fit = fits_product.curve_fit(fits, selection)
         curves.append(
             {
@@ -487,7 +490,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
                     for name in REPORTED
                 },
                 "goodness": fits_product.goodness_from_dataset(fit),
-                "navier": comparison.navier_meaning(fit),
+                "navier": navier_meaning(fit),
             }
         )
     yields = yield_check(ds)
@@ -496,7 +499,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     return {
         "run": ds.attrs.get("run", ""),
         "description": ds.attrs.get("description", ""),
-        "curve_dims": comparison.curve_dims(ds),
+        "curve_dims": curve_dims(ds),
         "constants": {
             "names": list(REPORTED),
             "conventions": json.loads(table.attrs["conventions"]),

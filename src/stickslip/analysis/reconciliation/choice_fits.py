@@ -1,6 +1,6 @@
 """The point fits of each curve of a run under every estimator, T' grid and window, and their replica bootstrap.
 
-What the readings (:mod:`stickslip.analysis.readings`) are built from: per
+What the readings (:mod:`stickslip.analysis.reconciliation.mu_matching`) are built from: per
 curve its reading of the simulation (:func:`curve_choices`, :func:`curve_name`),
 every point fit the readings need (:func:`curve_fits`), the bootstrap of one
 fit for some of its conventions (:func:`bootstrap_record`), and how precise
@@ -12,10 +12,13 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..forces.distributions import NORMALISATIONS
-from ..model.constants import COMPARED
-from ..simulation.pooling import estimator_variables
-from . import bootstrap, comparison, fitting
+from ...forces.distributions import NORMALISATIONS
+from ...model.constants import COMPARED
+from ...simulation.pooling import estimator_variables
+from ..fitting import bootstrap
+from ..fitting.curves import curve_pooled
+from ..fitting.least_squares import CONVENTION_CONSTANTS
+from ..fitting.run_fits import fit_curve
 
 
 def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: dict) -> list[dict]:
@@ -24,9 +27,9 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
     Parameters
     ----------
     sub : xarray.Dataset
-        One curve of a run dataset (:func:`stickslip.analysis.comparison.curve_data`).
+        One curve of a run dataset (:func:`stickslip.analysis.fitting.curves.curve_data`).
     parameters : dict
-        Its parameters (:func:`stickslip.analysis.comparison.curve_parameters`).
+        Its parameters (:func:`stickslip.analysis.fitting.curves.curve_parameters`).
     fit_settings : dict
         The run's ``fit`` section (mu_s).
     settings : dict
@@ -46,9 +49,9 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
     for estimator in settings["estimators"]:
         for grid_name, T_values in grids.items():
             on_grid = sub.sel(T=list(T_values))
-            pooled = comparison.curve_pooled(on_grid, estimator)
+            pooled = curve_pooled(on_grid, estimator)
             for window in settings["windows"]:
-                result = comparison.fit_curve(
+                result = fit_curve(
                     on_grid,
                     parameters,
                     fit_settings,
@@ -61,7 +64,7 @@ def curve_fits(sub: xr.Dataset, parameters: dict, fit_settings: dict, settings: 
                     for convention, entry in result["constants"][name]["conventions"].items():
                         constants.setdefault(convention, {})[name] = {"estimate": float(entry["estimate"])}
                 start = {
-                    c: [float(fit[k]) for k in fitting.CONVENTION_CONSTANTS[c]]
+                    c: [float(fit[k]) for k in CONVENTION_CONSTANTS[c]]
                     for c, fit in result["fits"].items()
                     if fit["success"]
                 }
@@ -92,7 +95,7 @@ def bootstrap_record(sub: xr.Dataset, record: dict, conventions, settings: dict)
     Parameters
     ----------
     sub : xarray.Dataset
-        The curve the fit was made on (:func:`stickslip.analysis.comparison.curve_data`).
+        The curve the fit was made on (:func:`stickslip.analysis.fitting.curves.curve_data`).
     record : dict
         One entry of :func:`curve_fits`.
     conventions : iterable of str
@@ -133,7 +136,7 @@ def curve_choices(spec: dict, parameters: dict, selection: dict) -> dict:
     spec : dict
         The curve's canonical distribution spec.
     parameters : dict
-        Its parameters (:func:`stickslip.analysis.comparison.curve_parameters`).
+        Its parameters (:func:`stickslip.analysis.fitting.curves.curve_parameters`).
     selection : dict
         Its coordinates on the run's curve dimensions.
 

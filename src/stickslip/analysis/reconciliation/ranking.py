@@ -4,7 +4,7 @@ Readings are ranked by best count (descending), then distance to the paper
 (ascending) (:func:`rank`); two readings of the same count whose distances
 differ by less than the larger of their bootstrap spreads are tied
 (:func:`tied`) and share a rank (:func:`ties`), as described in
-:mod:`stickslip.analysis.reconciliation`.
+:mod:`stickslip.analysis.reconciliation.reconcile`.
 """
 
 from __future__ import annotations

@@ -37,7 +37,7 @@ V' = 0 for T' <= 1/X_max (:func:`stickslip.model.asymptotics.predicted_yield`).
 Everything is dimensionless (the paper's reduced units).
 
 The theory above is :mod:`stickslip.model.asymptotics`; this module tests it
-on a run (:func:`analyse_run`). :mod:`stickslip.analysis.limits_product`
+on a run (:func:`analyse_run`). :mod:`stickslip.analysis.checks.limits_product`
 gives the result as the run's ``limits.nc`` and ``limits.json``, and
 :mod:`stickslip.reports.limits` writes its report from the same per-curve
 result dict.
@@ -51,13 +51,14 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from ..forces.tables import distribution_of
-from ..model import laws
-from ..model.asymptotics import expected_events, predicted_exponents, small_force_exponent
-from ..model.laws import eq1_limit_report
-from ..parallel import map_ordered
-from ..simulation.pooling import pooled_statistics
-from . import comparison, fitting
+from ...forces.tables import distribution_of
+from ...model import laws
+from ...model.asymptotics import expected_events, predicted_exponents, small_force_exponent
+from ...model.laws import eq1_limit_report
+from ...parallel import map_ordered
+from ...simulation.pooling import pooled_statistics
+from ..fitting import eq1_eq2, least_squares, limits_law
+from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_selections
 
 #: The laws compared by :func:`compare_laws` (:data:`stickslip.model.laws.LAWS`), and how they are labelled.
 LAW_FORMULAS = {
@@ -146,7 +147,7 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
         Increasing T'.
     velocity_mean, velocity_square_mean : array_like, shape (nT, R)
         Per-replica <V'>_r and <V'^2>_r. Whole replicas (columns) are
-        resampled, as in :func:`stickslip.analysis.bootstrap.bootstrap`: all T' of a
+        resampled, as in :func:`stickslip.analysis.fitting.bootstrap.bootstrap`: all T' of a
         replica share the forces.
     n_boot : int
         Resamples B.
@@ -212,10 +213,10 @@ def _model(law: str, fit: dict, T, mu: float):
 
 def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
     if law == "eq1":
-        return fitting.fit_eq1(T, V, V_se, "velocity-weighted", T_range=T_range)
+        return eq1_eq2.fit_eq1(T, V, V_se, "velocity-weighted", T_range=T_range)
     form = LAW_FORMS[law]
     if not np.isfinite(n):
-        out = fitting.failed_fit(
+        out = least_squares.failed_fit(
             f"limits-law-{form}-velocity-weighted",
             ("K0", "gamma"),
             0,
@@ -224,7 +225,7 @@ def _fit(law: str, T, V, V_se, *, mu, K1, n, T_range):
         )
         out.update(K1=float(K1), n=float(n), form=form)
         return out
-    return fitting.fit_limits_law(T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range, form=form)
+    return limits_law.fit_limits_law(T, V, V_se, mu=mu, K1=K1, n=n, T_range=T_range, form=form)
 
 
 def compare_laws(T, V, V_se, *, mu: float, K1: float, n: float, window) -> dict:
@@ -263,7 +264,7 @@ def compare_laws(T, V, V_se, *, mu: float, K1: float, n: float, window) -> dict:
             with np.errstate(all="ignore"):
                 z = (model - V) / V_se
                 rel = (model - V) / V
-            outside = ~fitting.range_mask(T, T_range)
+            outside = ~least_squares.range_mask(T, T_range)
             dof = fit["dof"]
             out[law][rng_name] = {
                 "fit": fit,
@@ -285,10 +286,10 @@ def curve_limits(ds_curve: xr.Dataset, parameters: dict, *, window, n_boot: int,
     Parameters
     ----------
     ds_curve : xarray.Dataset
-        One curve of a run dataset (:func:`stickslip.analysis.comparison.curve_data`),
+        One curve of a run dataset (:func:`stickslip.analysis.fitting.curves.curve_data`),
         dims (T, replica).
     parameters : dict
-        :func:`stickslip.analysis.comparison.curve_parameters` of the curve.
+        :func:`stickslip.analysis.fitting.curves.curve_parameters` of the curve.
     window : (float, float)
         T' window of the extrapolation fits.
     n_boot, seed : int
@@ -348,11 +349,11 @@ def analyse_run(ds: xr.Dataset, settings: dict, *, workers: int = 1) -> dict:
         ``settings``, ``laws`` (descriptions) and ``curves``: a list of
         {``label``, ``selection``, ``parameters``, and the keys of
         :func:`curve_limits`}; arrays as numpy arrays (see
-        :func:`stickslip.analysis.limits_product.to_json`).
+        :func:`stickslip.analysis.checks.limits_product.to_json`).
     """
     tasks = [
-        (selection, comparison.curve_data(ds, selection), comparison.curve_parameters(ds, selection), settings)
-        for selection in comparison.curve_selections(ds)
+        (selection, curve_data(ds, selection), curve_parameters(ds, selection), settings)
+        for selection in curve_selections(ds)
     ]
     out = map_ordered(_analyse_one, tasks, workers)
     return {"settings": dict(settings), "laws": dict(LAW_FORMULAS), "curves": out}
@@ -364,5 +365,5 @@ def _analyse_one(task) -> dict:
     result = curve_limits(
         sub, parameters, window=settings["window"], n_boot=settings["bootstrap"], seed=settings["seed"]
     )
-    label = comparison.curve_label(selection) or str(parameters["distribution"])
+    label = curve_label(selection) or str(parameters["distribution"])
     return {"label": label, "selection": selection, "parameters": parameters, **result}
