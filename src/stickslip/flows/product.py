@@ -37,7 +37,8 @@ def run_law(path, curve: str | None = None):
     curve : str, optional
         A curve (as :meth:`stickslip.analysis.wall_law.law.WallLaw.from_file` takes it); None: the file's first.
     """
-    from ..analysis.wall_law.law import WallLaw, curves_in
+    from ..analysis.wall_law.files import curves_in
+    from ..analysis.wall_law.law import WallLaw
 
     return WallLaw.from_file(path, curve=curves_in(path)[0] if curve is None else curve)
 
