@@ -183,276 +183,308 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
     """
     import xarray as xr
 
-    from ... import provenance
-    from ...forces.tables import distribution_of
-    from ...model import laws
     from ...products.datasets import curve_dims
-    from ...simulation.grid import distribution_id
-    from ...simulation.pooling import estimator_variables, pooled_statistics
-    from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_selections
+    from ...simulation.pooling import estimator_variables
+    from ..fitting.curves import curve_selections
 
     settings = json.loads(fits.attrs.get("fit_settings", "{}"))
     estimator = settings.get("estimator", "time")
-    mean_name, square_name = estimator_variables(estimator)
     T = ds["T"].values.astype(float)
     if not set(curve_dims(ds)) <= set(fits.dims):
         raise ValueError(f"fits (dims {dict(fits.sizes)}) do not match the run dataset (curve dims {curve_dims(ds)})")
-    T_grid = _DENSE_T
-    rows = []
-    for selection in curve_selections(ds):
-        parameters = curve_parameters(ds, selection)
-        sub = curve_data(ds, selection)
-        label = curve_label(selection) or str(parameters["distribution"])
-        spec = json.loads(str(sub["distribution_spec"].values))
-        distribution = distribution_of(sub)
-        lim = exact_limits(
-            distribution,
-            mu=float(parameters["mu"]),
-            tau=float(parameters["tau"]),
-            fluctuating=parameters["fluctuating"],
-        )
-        vm, vsq = sub[mean_name].values, sub[square_name].values
-        pooled = pooled_statistics(vm, vsq)
-        law = WallLaw.from_curve(T, pooled["V"], pooled["theta"], lim, curve=label)
-        V, theta = _dense_curve(law, T_grid)
-        R = vm.shape[1]
-        samples = []  # (R, 2, nT_grid): the law rebuilt without replica r
-        for r in range(R):
-            keep = np.arange(R) != r
-            without = pooled_statistics(vm[:, keep], vsq[:, keep])
-            samples.append(
-                _dense_curve(WallLaw.from_curve(T, without["V"], without["theta"], lim, curve=label), T_grid)
-            )
-        se = _jackknife_se(np.array(samples))
-        region = np.full(T_grid.shape, REGION_CODES["no_steady_state"], dtype=np.int8)
-        ok = T_grid < law.T_max
-        region[ok] = [REGION_CODES[name] for name in law.region(T_grid[ok])]
-        constants = _curve_fits(fits, selection)
-        alpha, c1 = constants["alpha"]["estimate"], constants["c1"]["estimate"]
-        c2, beta = constants["c2"]["estimate"], constants["beta"]["estimate"]
-        rows.append(
-            {
-                "label": label,
-                "parameters": parameters,
-                "spec": spec,
-                "distribution": distribution,
-                "limits": lim,
-                "pooled": pooled,
-                "V": V,
-                "theta": theta,
-                "V_se": se[0],
-                "theta_se": se[1],
-                "region": region,
-                "constants": constants,
-                "eq1": laws.velocity_force_law(T, alpha, c1),
-                "eq2": laws.temperature_law(pooled["V"], c2, beta),
-                "replicas_used": R,
-            }
-        )
-
-    one = "1"
-    dv = {}
-
-    def put(name, dims, values, long_name, **extra):
-        dv[name] = (dims, values, {"long_name": long_name, "units": one, **extra})
-
-    def stack(get):
-        return np.array([get(r) for r in rows])
-
+    variables = estimator_variables(estimator)
+    rows = [_curve_row(ds, fits, selection, T, variables) for selection in curve_selections(ds)]
     est = f"estimator {estimator!r}"
-    put(
-        "velocity",
-        ("curve", "T"),
-        stack(lambda r: r["pooled"]["V"]),
-        f"mean slip velocity <V'>, replica-pooled ({est})",
+    dv = {
+        name: (
+            dims,
+            np.array([value(row) for row in rows]),
+            {"long_name": long_name.format(est=est), "units": "1", **extra},
+        )
+        for name, dims, value, long_name, extra in _VARIABLES
+    }
+    return xr.Dataset(dv, coords=_coordinates(rows, T), attrs=_attributes(ds, fits, estimator, sources or {}))
+
+
+def _curve_row(ds: xr.Dataset, fits: xr.Dataset, selection: dict, T: np.ndarray, variables: tuple[str, str]) -> dict:
+    """One curve of :func:`wall_law_dataset`: its law on the dense grid with jackknife SEs, its regions, fits and limits."""
+    from ...forces.tables import distribution_of
+    from ...model import laws
+    from ...simulation.pooling import pooled_statistics
+    from ..fitting.curves import curve_data, curve_label, curve_parameters
+
+    mean_name, square_name = variables
+    T_grid = _DENSE_T
+    parameters = curve_parameters(ds, selection)
+    sub = curve_data(ds, selection)
+    label = curve_label(selection) or str(parameters["distribution"])
+    spec = json.loads(str(sub["distribution_spec"].values))
+    distribution = distribution_of(sub)
+    lim = exact_limits(
+        distribution,
+        mu=float(parameters["mu"]),
+        tau=float(parameters["tau"]),
+        fluctuating=parameters["fluctuating"],
     )
-    put(
+    vm, vsq = sub[mean_name].values, sub[square_name].values
+    pooled = pooled_statistics(vm, vsq)
+    law = WallLaw.from_curve(T, pooled["V"], pooled["theta"], lim, curve=label)
+    V, theta = _dense_curve(law, T_grid)
+    R = vm.shape[1]
+    samples = []  # (R, 2, nT_grid): the law rebuilt without replica r
+    for r in range(R):
+        keep = np.arange(R) != r
+        without = pooled_statistics(vm[:, keep], vsq[:, keep])
+        samples.append(_dense_curve(WallLaw.from_curve(T, without["V"], without["theta"], lim, curve=label), T_grid))
+    se = _jackknife_se(np.array(samples))
+    region = np.full(T_grid.shape, REGION_CODES["no_steady_state"], dtype=np.int8)
+    ok = T_grid < law.T_max
+    region[ok] = [REGION_CODES[name] for name in law.region(T_grid[ok])]
+    constants = _curve_fits(fits, selection)
+    alpha, c1 = constants["alpha"]["estimate"], constants["c1"]["estimate"]
+    c2, beta = constants["c2"]["estimate"], constants["beta"]["estimate"]
+    return {
+        "label": label,
+        "parameters": parameters,
+        "spec": spec,
+        "distribution": distribution,
+        "limits": lim,
+        "pooled": pooled,
+        "V": V,
+        "theta": theta,
+        "V_se": se[0],
+        "theta_se": se[1],
+        "region": region,
+        "constants": constants,
+        "eq1": laws.velocity_force_law(T, alpha, c1),
+        "eq2": laws.temperature_law(pooled["V"], c2, beta),
+        "replicas_used": R,
+    }
+
+
+def _number(x) -> float:
+    return math.nan if x is None else float(x)
+
+
+#: The variables of :func:`wall_law_dataset`, in their order: name, dims, the value of one
+#: curve (from its :func:`_curve_row`), long name (``{est}``: the estimator) and further attributes.
+_VARIABLES = (
+    ("velocity", ("curve", "T"), lambda r: r["pooled"]["V"], "mean slip velocity <V'>, replica-pooled ({est})", {}),
+    (
         "velocity_se",
         ("curve", "T"),
-        stack(lambda r: r["pooled"]["V_se"]),
+        lambda r: r["pooled"]["V_se"],
         "standard error of <V'> from the replica spread",
-    )
-    put(
+        {},
+    ),
+    (
         "temperature",
         ("curve", "T"),
-        stack(lambda r: r["pooled"]["theta"]),
-        f"wall granular temperature theta', replica-pooled ({est})",
-    )
-    put(
+        lambda r: r["pooled"]["theta"],
+        "wall granular temperature theta', replica-pooled ({est})",
+        {},
+    ),
+    (
         "temperature_se",
         ("curve", "T"),
-        stack(lambda r: r["pooled"]["theta_se"]),
+        lambda r: r["pooled"]["theta_se"],
         "standard error of theta' from the spread of the per-replica variances",
-    )
-    put(
+        {},
+    ),
+    (
         "velocity_eq1",
         ("curve", "T"),
-        stack(lambda r: r["eq1"]),
+        lambda r: r["eq1"],
         "<V'> of the fitted eq1, V' = c1 x/(1-x), x = T'^(1/alpha)",
-    )
-    put(
+        {},
+    ),
+    (
         "temperature_eq2",
         ("curve", "T"),
-        stack(lambda r: r["eq2"]),
+        lambda r: r["eq2"],
         "theta' of the fitted eq2, c2 <V'>^beta, at the simulated <V'>",
-    )
-    put(
+        {},
+    ),
+    (
         "slip_velocity",
         ("curve", "T_grid"),
-        stack(lambda r: r["V"]),
+        lambda r: r["V"],
         "wall law: mean slip velocity V'(T') (monotone interpolation of the simulated curve, exact limits outside it)",
-    )
-    put(
+        {},
+    ),
+    (
         "slip_velocity_se",
         ("curve", "T_grid"),
-        stack(lambda r: r["V_se"]),
+        lambda r: r["V_se"],
         "replica-jackknife standard error of V'(T') at fixed T' (statistical only)",
-    )
-    put(
+        {},
+    ),
+    (
         "wall_temperature",
         ("curve", "T_grid"),
-        stack(lambda r: r["theta"]),
+        lambda r: r["theta"],
         "wall law: granular temperature theta'(V'(T'))",
-    )
-    put(
+        {},
+    ),
+    (
         "wall_temperature_se",
         ("curve", "T_grid"),
-        stack(lambda r: r["theta_se"]),
+        lambda r: r["theta_se"],
         "replica-jackknife standard error of theta'(V'(T')) at fixed T' (statistical only)",
-    )
-    dv["region"] = (
+        {},
+    ),
+    (
+        "region",
         ("curve", "T_grid"),
-        stack(lambda r: r["region"]),
+        lambda r: r["region"],
+        "rule giving the wall law at this T'",
         {
-            "long_name": "rule giving the wall law at this T'",
-            "units": one,
             "flag_values": np.array(list(REGIONS), dtype=np.int8),
             "flag_meanings": " ".join(name for name, _ in REGIONS.values()),
             "comment": "; ".join(f"{code} {name}: {text}" for code, (name, text) in REGIONS.items()),
         },
-    )
-    for key, long in (
-        ("estimate", "fitted constant, primary convention (point fit to the replica-pooled data)"),
-        ("ci_low", "lower bound of the 95 % replica-bootstrap interval of the constant"),
-        ("ci_high", "upper bound of the 95 % replica-bootstrap interval of the constant"),
-        ("chi2_dof", "chi^2 per degree of freedom of the constant's law in its data space (residual/SE)"),
-    ):
-        put(
-            f"constant_{key}",
+    ),
+    *(
+        (
+            "constant_" + key,
             ("curve", "constant"),
-            stack(lambda r, key=key: [r["constants"][c][key] for c in CONSTANT_NAMES]),
+            lambda r, key=key: [r["constants"][c][key] for c in CONSTANT_NAMES],
             long,
+            {},
         )
-    put(
+        for key, long in (
+            ("estimate", "fitted constant, primary convention (point fit to the replica-pooled data)"),
+            ("ci_low", "lower bound of the 95 % replica-bootstrap interval of the constant"),
+            ("ci_high", "upper bound of the 95 % replica-bootstrap interval of the constant"),
+            ("chi2_dof", "chi^2 per degree of freedom of the constant's law in its data space (residual/SE)"),
+        )
+    ),
+    (
         "constant_convention",
         ("curve", "constant"),
-        stack(lambda r: [r["constants"][c]["convention"] for c in CONSTANT_NAMES]),
+        lambda r: [r["constants"][c]["convention"] for c in CONSTANT_NAMES],
         "primary fitting convention of the constant (fits.nc)",
-    )
-
-    def num(x):
-        return math.nan if x is None else float(x)
-
-    put(
+        {},
+    ),
+    (
         "coulomb_T",
         ("curve",),
-        stack(lambda r: r["limits"]["coulomb_T"]),
+        lambda r: r["limits"]["coulomb_T"],
         "Coulomb limit T'_C of the rescaled tangential force (V' -> infinity there)",
-    )
-    put(
+        {},
+    ),
+    (
         "coulomb_constant",
         ("curve",),
-        stack(lambda r: r["limits"]["coulomb_constant"]),
+        lambda r: r["limits"]["coulomb_constant"],
         "exact limit of <V'>(T'_C - T') as T' -> T'_C (mu tau sigma^2/2 for unit-mean forces)",
-    )
-    put(
+        {},
+    ),
+    (
         "yield_T",
         ("curve",),
-        stack(lambda r: num(r["limits"]["yield_T"])),
+        lambda r: _number(r["limits"]["yield_T"]),
         "T' at and below which V' = 0 exactly (the yield of a cut-off, stickslip.model.asymptotics.predicted_yield; NaN: none)",
-    )
-    put(
+        {},
+    ),
+    (
         "small_force_velocity_exponent",
         ("curve",),
-        stack(lambda r: num(r["limits"]["velocity_exponent"])),
+        lambda r: _number(r["limits"]["velocity_exponent"]),
         "predicted small-force power n_V, <V'> ~ T'^n_V as T' -> 0 (NaN: none used)",
-    )
-    put(
+        {},
+    ),
+    (
         "small_force_beta",
         ("curve",),
-        stack(lambda r: num(r["limits"]["beta_exponent"])),
+        lambda r: _number(r["limits"]["beta_exponent"]),
         "predicted small-force power of theta' ~ <V'>^(n_theta/n_V) as T' -> 0 (NaN: none used)",
-    )
-    put(
+        {},
+    ),
+    (
         "replicas_used",
         ("curve",),
-        stack(lambda r: r["replicas_used"]).astype(np.int64),
+        lambda r: np.int64(r["replicas_used"]),
         "replicas pooled (and left out in turn by the jackknife)",
-    )
+        {},
+    ),
+)
 
-    coords = {
-        "curve": ("curve", np.array([r["label"] for r in rows]), {"long_name": "curve of the run (its varying axes)"}),
+#: Long name of the ``constant`` coordinate: what each constant of the product is.
+_CONSTANT_LONG_NAME = (
+    "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (the paper's "
+    "Navier constant k = lambda I0 sqrt(pi/6)/d, what it calls lambda/d), T_yield; lambda_over_d = "
+    "k/(I0 sqrt(pi/6)), the Navier slip length in particle diameters a solver imposes "
+    "(V = lambda dgamma/dt; I0 of the pressure-based mu(I), <P> = sigma_n d^2); "
+    "slip_length_fixed_yield: k of the Navier fit with its yield fixed at mu_s/mu "
+    "(navier-fixed-yield), the Navier slip under the run's mu(I)"
+)
+
+
+def _coordinates(rows: list[dict], T: np.ndarray) -> dict:
+    """The coordinates of :func:`wall_law_dataset`: its dims, and the axis values of each curve."""
+    from ...simulation.grid import distribution_id
+
+    one = "1"
+
+    def per_curve(get):
+        return np.array([get(r) for r in rows])
+
+    return {
+        "curve": ("curve", per_curve(lambda r: r["label"]), {"long_name": "curve of the run (its varying axes)"}),
         "T": ("T", T, {"long_name": "simulated rescaled tangential force T' = T/(mu <P>)", "units": one}),
-        "T_grid": ("T_grid", T_grid, {"long_name": "rescaled tangential force T' of the dense table", "units": one}),
-        "constant": (
-            "constant",
-            np.array(CONSTANT_NAMES),
-            {
-                "long_name": (
-                    "fitted constant: eq1 alpha, c1; eq2 beta, c2; modified Navier slip_length (the paper's "
-                    "Navier constant k = lambda I0 sqrt(pi/6)/d, what it calls lambda/d), T_yield; lambda_over_d = "
-                    "k/(I0 sqrt(pi/6)), the Navier slip length in particle diameters a solver imposes "
-                    "(V = lambda dgamma/dt; I0 of the pressure-based mu(I), <P> = sigma_n d^2); "
-                    "slip_length_fixed_yield: k of the Navier fit with its yield fixed at mu_s/mu "
-                    "(navier-fixed-yield), the Navier slip under the run's mu(I)"
-                )
-            },
-        ),
+        "T_grid": ("T_grid", _DENSE_T, {"long_name": "rescaled tangential force T' of the dense table", "units": one}),
+        "constant": ("constant", np.array(CONSTANT_NAMES), {"long_name": _CONSTANT_LONG_NAME}),
         "mu": (
             "curve",
-            stack(lambda r: float(r["parameters"]["mu"])),
+            per_curve(lambda r: float(r["parameters"]["mu"])),
             {"long_name": "particle-wall friction coefficient mu", "units": one},
         ),
         "tau": (
             "curve",
-            stack(lambda r: float(r["parameters"]["tau"])),
+            per_curve(lambda r: float(r["parameters"]["tau"])),
             {"long_name": "rearrangement time between force nodes, t'", "units": one},
         ),
         "fluctuating": (
             "curve",
-            np.array([str(r["parameters"]["fluctuating"]) for r in rows]),
+            per_curve(lambda r: str(r["parameters"]["fluctuating"])),
             {"long_name": "fluctuating force (P normal, T tangential)"},
         ),
         "integrator": (
             "curve",
-            np.array([str(r["parameters"]["integrator"]) for r in rows]),
+            per_curve(lambda r: str(r["parameters"]["integrator"])),
             {"long_name": "integrator of the equation of motion"},
         ),
         "distribution": (
             "curve",
-            np.array([str(r["parameters"]["distribution"]) for r in rows]),
+            per_curve(lambda r: str(r["parameters"]["distribution"])),
             {"long_name": "force distribution (label in the run's config)"},
         ),
         "distribution_id": (
             "curve",
-            np.array([distribution_id(r["distribution"]) for r in rows]),
+            per_curve(lambda r: distribution_id(r["distribution"])),
             {"long_name": "identifier of the force distribution (as in results/points/)"},
         ),
         "distribution_spec": (
             "curve",
-            np.array([json.dumps(r["spec"], sort_keys=True) for r in rows]),
+            per_curve(lambda r: json.dumps(r["spec"], sort_keys=True)),
             {"long_name": "canonical spec of the force distribution (JSON)"},
         ),
     }
-    sources = sources or {}
-    attrs = {
+
+
+def _attributes(ds: xr.Dataset, fits: xr.Dataset, estimator: str, sources: dict) -> dict:
+    """The global attributes of :func:`wall_law_dataset`: what it is, how it is built, its sources and provenance."""
+    from ... import provenance
+
+    return {
         "title": f"wall law of run {ds.attrs.get('run', '')!r} for continuum solvers: V'(T'), T'(V'), theta'(V')",
         "run": ds.attrs.get("run", ""),
         "estimator": estimator,
         "fit_settings": fits.attrs.get("fit_settings", "{}"),
         "interpolation": "PCHIP (scipy.interpolate.PchipInterpolator) of the replica-pooled <V'> against T' and of "
         "theta' against <V'>, end slopes those of the exact limits that continue it; T'(V') its "
-        "exact inverse; exact limits outside the simulated T' (stickslip.analysis.wall_law.law)",
+        "exact inverse; exact limits outside the simulated T' (stickslip.analysis.wall_law)",
         "standard_errors": "dense table: replica jackknife at fixed T'; simulated points: replica spread",
         "dense_T_step": DENSE_T_STEP,
         "source_dataset": str(sources.get("dataset", "")),
@@ -461,7 +493,6 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
         "source_point_git_commits": ds.attrs.get("point_git_commits", ""),
         **provenance.attributes(json.loads(ds.attrs["config"]) if "config" in ds.attrs else None),
     }
-    return xr.Dataset(dv, coords=coords, attrs=attrs)
 
 
 #: Columns of :func:`wall_law_csv`, with what each holds.
