@@ -192,6 +192,30 @@ def axis_trends(table: xr.Dataset) -> list[dict]:
 SCALING_AXES = ("mu", "tau")
 
 
+def _scaled_quantities(sub: xr.Dataset, product: np.ndarray) -> dict:
+    """Per constant of one group of :func:`mu_scaling`: its estimates and intervals divided by (mu tau) to its power, and the prediction."""
+    beta = sub["estimate"].sel(constant="beta").values
+    quantities = {}
+    for name, power in MU_SCALING.items():
+        exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(product.shape, float(power))
+        factor = product**exponent
+        estimate, low, high = (sub[k].sel(constant=name).values for k in ("estimate", "ci_low", "ci_high"))
+        # The first curve moved to every other by the scaling (c2 with its beta).
+        predicted = estimate[0] * (product / product[0]) ** exponent[0]
+        with np.errstate(invalid="ignore"):
+            inside = (low <= predicted) & (predicted <= high)
+        quantities[name] = {
+            "scaling": CONSTANTS[name].mu_scaling,
+            "scaled": (estimate / factor).tolist(),
+            "ci_low": (low / factor).tolist(),
+            "ci_high": (high / factor).tolist(),
+            "predicted": predicted.tolist(),
+            "predicted_inside": [bool(x) for x in inside],
+            **_spread(estimate / factor, low / factor, high / factor),
+        }
+    return quantities
+
+
 def mu_scaling(table: xr.Dataset) -> dict | None:
     """Check the exact scaling of the constants with mu tau, along the scan's mu and tau axes.
 
@@ -237,25 +261,7 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
         sub = table.sel(at).stack(scaled_curve=axes).transpose("scaled_curve", "constant")
         values = {a: sub[a].values.astype(float) for a in axes}
         product = np.prod([values[a] for a in axes], axis=0)
-        beta = sub["estimate"].sel(constant="beta").values
-        quantities = {}
-        for name, power in MU_SCALING.items():
-            exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(product.shape, float(power))
-            factor = product**exponent
-            estimate, low, high = (sub[k].sel(constant=name).values for k in ("estimate", "ci_low", "ci_high"))
-            # The first curve moved to every other by the scaling (c2 with its beta).
-            predicted = estimate[0] * (product / product[0]) ** exponent[0]
-            with np.errstate(invalid="ignore"):
-                inside = (low <= predicted) & (predicted <= high)
-            quantities[name] = {
-                "scaling": CONSTANTS[name].mu_scaling,
-                "scaled": (estimate / factor).tolist(),
-                "ci_low": (low / factor).tolist(),
-                "ci_high": (high / factor).tolist(),
-                "predicted": predicted.tolist(),
-                "predicted_inside": [bool(x) for x in inside],
-                **_spread(estimate / factor, low / factor, high / factor),
-            }
+        quantities = _scaled_quantities(sub, product)
         holds = all(
             q["n"] == product.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values()
         )
@@ -365,6 +371,31 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
 # -- Coulomb limit ------------------------------------------------------------------
 
 
+def _extrapolated_to_one(sub: xr.Dataset, gap: np.ndarray, window: float) -> dict:
+    """<V'>(1 - T') of one curve extrapolated to T' = 1 by a line in 1 - T' per replica (:func:`coulomb_limit_checks`)."""
+    near = gap <= window + 1e-12
+    extrapolated = {
+        "estimate": math.nan,
+        "ci_low": math.nan,
+        "ci_high": math.nan,
+        "slope": math.nan,
+        "n_points": int(near.sum()),
+        "window": window,
+    }
+    if near.sum() >= 2:
+        per_replica = sub["velocity_mean"].values[near] * gap[near, None]  # (T, replica)
+        design = np.column_stack((np.ones(near.sum()), gap[near]))
+        (intercepts, slopes), *_ = np.linalg.lstsq(design, per_replica, rcond=None)
+        R = intercepts.size
+        estimate = float(intercepts.mean())
+        # Student's t quantile; scipy.special has it without the import of all of scipy.stats.
+        half = float(special.stdtrit(R - 1, 0.5 + _LEVEL / 2) * intercepts.std(ddof=1) / math.sqrt(R))
+        extrapolated.update(
+            estimate=estimate, ci_low=estimate - half, ci_high=estimate + half, slope=float(slopes.mean())
+        )
+    return extrapolated
+
+
 def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
     """<V'>(1 - T') of every curve against its exact T' -> 1 limit.
 
@@ -404,26 +435,7 @@ def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list
         gap = 1.0 - T
         V = sub["velocity_mean_pooled"].values
         V_se = sub["velocity_mean_se"].values
-        near = gap <= window + 1e-12
-        extrapolated = {
-            "estimate": math.nan,
-            "ci_low": math.nan,
-            "ci_high": math.nan,
-            "slope": math.nan,
-            "n_points": int(near.sum()),
-            "window": window,
-        }
-        if near.sum() >= 2:
-            per_replica = sub["velocity_mean"].values[near] * gap[near, None]  # (T, replica)
-            design = np.column_stack((np.ones(near.sum()), gap[near]))
-            (intercepts, slopes), *_ = np.linalg.lstsq(design, per_replica, rcond=None)
-            R = intercepts.size
-            estimate = float(intercepts.mean())
-            # Student's t quantile; scipy.special has it without the import of all of scipy.stats.
-            half = float(special.stdtrit(R - 1, 0.5 + _LEVEL / 2) * intercepts.std(ddof=1) / math.sqrt(R))
-            extrapolated.update(
-                estimate=estimate, ci_low=estimate - half, ci_high=estimate + half, slope=float(slopes.mean())
-            )
+        extrapolated = _extrapolated_to_one(sub, gap, window)
         last = int(np.argmax(T))
         out.append(
             {

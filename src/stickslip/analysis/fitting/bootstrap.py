@@ -228,6 +228,25 @@ def _constant_entries(fits: dict, boot: dict | None, conventions, n_boot: int) -
     return constants
 
 
+def _resample_the_fitted(T, vm, vsq, fits: dict, conventions, *, T_yield_fixed, T_range, n_boot: int, seed: int):
+    """:func:`bootstrap` of the conventions whose point fit succeeded, each resample started at it; None without resamples."""
+    to_boot = [c for c in conventions if fits[c]["success"]]
+    if not (n_boot > 0 and vm.shape[1] > 1 and to_boot):
+        return None
+    start = {c: tuple(fits[c][k] for k in CONVENTION_CONSTANTS[c]) for c in to_boot}
+    return bootstrap(
+        T,
+        vm,
+        vsq,
+        T_yield_fixed=T_yield_fixed,
+        T_range=T_range,
+        n_boot=n_boot,
+        seed=seed,
+        conventions=to_boot,
+        start=start,
+    )
+
+
 def fit_all(
     T, velocity_mean, velocity_square_mean, *, T_yield_fixed, T_range=None, n_boot=1000, seed=0, conventions=None
 ):
@@ -273,22 +292,10 @@ def fit_all(
         pooled = pooled_statistics(vm, vsq)
     fits = {c: _fit_one(c, T, pooled, T_yield_fixed, T_range) for c in conventions}
 
-    to_boot = [c for c in conventions if fits[c]["success"]]
-    boot = None
     R = vm.shape[1]
-    if n_boot > 0 and R > 1 and to_boot:
-        start = {c: tuple(fits[c][k] for k in CONVENTION_CONSTANTS[c]) for c in to_boot}
-        boot = bootstrap(
-            T,
-            vm,
-            vsq,
-            T_yield_fixed=T_yield_fixed,
-            T_range=T_range,
-            n_boot=n_boot,
-            seed=seed,
-            conventions=to_boot,
-            start=start,
-        )
+    boot = _resample_the_fitted(
+        T, vm, vsq, fits, conventions, T_yield_fixed=T_yield_fixed, T_range=T_range, n_boot=n_boot, seed=seed
+    )
     constants = _constant_entries(fits, boot, conventions, n_boot)
     minima = {
         c: multimodality(T, pooled, fits[c], None if boot is None else boot["estimates"].get(c), T_range)
