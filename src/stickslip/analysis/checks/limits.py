@@ -1,46 +1,11 @@
-"""The exact limits of the wall law, T' -> 1 and T' -> 0, tested on the simulation.
+"""The exact limits of the wall law, T' -> 1 and T' -> 0, tested on the simulation (:func:`analyse_run`).
 
-T' -> 1 (Coulomb). <V'>(1 - T') -> mu tau sigma^2/2 exactly
-(:func:`stickslip.model.laws.coulomb_limit`). Eq1 gives V'(1 - T') -> alpha c1
-there, so a fitted eq1 honours the limit only if alpha c1 = mu tau sigma^2/2;
-:func:`eq1_limit_report` says how far it is.
-
-T' -> 0 (small forces; P fluctuating). The particle slides only while
-P'(t) < T'. Let the node density behave as p(f) ~ f^(k-1) near 0
-(:func:`stickslip.model.asymptotics.small_force_exponent`; k = 1 when p(0) > 0). Two kinds of event:
-
-* a *pair*: two consecutive nodes below T' (probability ~ T'^(2k) per
-  interval). P' < T' for a whole interval tau, so V' ~ mu T' tau, its time
-  integral ~ mu T' tau^2 and that of V'^2 ~ mu^2 T'^2 tau^3:
-  <V'> ~ mu T'^(2k+1), theta' ~ mu^2 T'^(2k+2);
-* a *single* node f < T' between two O(1) neighbours (probability ~ T'^k).
-  With Delta = T' - f, P' stays below T' for a time ~ Delta, V' ~ mu Delta^2:
-  time integrals mu Delta^3 and mu^2 Delta^5, so <V'> ~ mu T'^(k+3) and
-  theta' ~ mu^2 T'^(k+5). A neighbour a close to f weights the event by
-  1/a^2 (V') and 1/a^3 (V'^2); integrated over a ~ a^(k-1) down to a ~ T'
-  this turns into the pair scaling when k < 2 (V') or k < 3 (theta'), and
-  gives a log(1/T') factor at k = 2 (V') and k = 3 (theta').
-
-The leading powers are the smaller ones: n_V = min(2k+1, k+3) and
-n_theta = min(2k+2, k+5), so the local beta = d ln theta'/d ln V' tends to
-n_theta/n_V: (2k+2)/(2k+1) for k <= 2 (4/3 at k = 1; 6/5 at k = 2, approached
-only logarithmically), (2k+2)/(k+3) for 2 <= k <= 3, (k+5)/(k+3) above. The
-corrections are relative O(T'^(1/2)) for k = 1: after a pair the velocity
-mu T' decays against a normal force rising at an O(1) rate, in a time
-~ (T'/F)^(1/2). At T' -> 1, V' is a reflected
-random walk whose stationary law is exponential, so theta' -> V'^2 (beta -> 2)
-and d ln V'/d ln T' -> T'/(1 - T'). A positive lower end of the support
-(truncation, uniform with low > 0) gives a yield stress instead: V' = 0 for
-T' below it, no power law. With T fluctuating an upper end X_max does:
-V' = 0 for T' <= 1/X_max (:func:`stickslip.model.asymptotics.predicted_yield`).
-
-Everything is dimensionless (the paper's reduced units).
-
-The theory above is :mod:`stickslip.model.asymptotics`; this module tests it
-on a run (:func:`analyse_run`). :mod:`stickslip.analysis.checks.limits_product`
-gives the result as the run's ``limits.nc`` and ``limits.json``, and
-:mod:`stickslip.reports.limits` writes its report from the same per-curve
-result dict.
+At T' -> 1, <V'>(1 - T') -> mu tau sigma^2/2 exactly (eq1 gives alpha c1
+there: :func:`eq1_limit_report` says how far it is); at T' -> 0 the powers
+of :mod:`stickslip.model.asymptotics`. Why, and what a run checks, is in the
+guide (``docs/guide/model.md``, "The exact limits"). The result is the run's
+``limits.nc`` and ``limits.json`` (:mod:`.limits_product`) and its report
+(:mod:`stickslip.reports.limits`), from the same per-curve result dict.
 """
 
 from __future__ import annotations
@@ -108,7 +73,7 @@ def extrapolate_to_zero(T_mid, y, *, below=EXTRAPOLATE_BELOW):
     """Intercept y0 of an unweighted least-squares line y = y0 + a T'^(1/2) over T'_mid < ``below``.
 
     For k = 1 the corrections to the leading small-force powers are relative
-    O(T'^(1/2)) (module docstring), so the local exponents approach their
+    O(T'^(1/2)) (the guide's model page, "The exact limits"), so the local exponents approach their
     limits linearly in T'^(1/2).
 
     Parameters
