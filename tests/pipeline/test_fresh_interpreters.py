@@ -139,6 +139,7 @@ def test_a_symbol_changed_in_its_record_reaches_every_report(tmp_path):
     assert source.count(record) == 1
     (package / "model/constants.py").write_text(source.replace(record, 'Constant("alpha", "ALPHA", r"$A$"'))
     code = """
+from stickslip.analysis.comparison import paper as comparison
 from stickslip.analysis.reconciliation import verdicts
 from stickslip.analysis.checks import summary
 from stickslip.reports import comparison as comparison_report, limits
