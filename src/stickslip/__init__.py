@@ -20,7 +20,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 #: solver that only reads a wall law) should not pay.
 _EXPORTS = {
     "simulate": "simulation.replicas",
-    "WallLaw": "analysis.wall_law",
+    "WallLaw": "analysis.wall_law.law",
     "make_distribution": "forces.distributions",
 }
 

@@ -3,7 +3,7 @@
 # imports cost nothing at run time and leave the package's code digests (read
 # from the `.py` files) as they are. tests/unit/test_typing.py checks that it
 # and `stickslip.__all__` name the same objects.
-from .analysis.wall_law import WallLaw as WallLaw
+from .analysis.wall_law.law import WallLaw as WallLaw
 from .forces.distributions import make_distribution as make_distribution
 from .simulation.replicas import simulate as simulate
 

@@ -42,9 +42,9 @@ def test_the_stub_names_what_the_package_exports_and_from_where():
 
 
 def test_the_stub_check_sees_a_missing_or_misplaced_name():
-    imported = _stub_imports("from .analysis.wall_law import WallLaw as WallLaw\nfrom .cli import main as main\n")
+    imported = _stub_imports("from .analysis.wall_law.law import WallLaw as WallLaw\nfrom .cli import main as main\n")
     assert set(imported) | {"__version__"} != set(stickslip.__all__)
-    assert imported == {"WallLaw": "analysis.wall_law", "main": "cli"}
+    assert imported == {"WallLaw": "analysis.wall_law.law", "main": "cli"}
 
 
 def test_the_package_ships_its_annotations():

@@ -35,9 +35,10 @@ def run_law(path, curve: str | None = None):
     path : str or pathlib.Path
         A ``wall_law.nc``.
     curve : str, optional
-        A curve (as :meth:`stickslip.analysis.wall_law.WallLaw.from_file` takes it); None: the file's first.
+        A curve (as :meth:`stickslip.analysis.wall_law.law.WallLaw.from_file` takes it); None: the file's first.
     """
-    from ..analysis.wall_law import WallLaw, curves_in
+    from ..analysis.wall_law.files import curves_in
+    from ..analysis.wall_law.law import WallLaw
 
     return WallLaw.from_file(path, curve=curves_in(path)[0] if curve is None else curve)
 
@@ -162,7 +163,7 @@ def flows_dataset(law, settings: dict, *, fit: dict | None = None, config: dict 
 
     Parameters
     ----------
-    law : stickslip.analysis.wall_law.WallLaw
+    law : stickslip.analysis.wall_law.law.WallLaw
         The run's wall law (mu and tau known, fitted ``slip_length`` among its constants).
     settings : dict
         The run's ``flows`` settings (:func:`flow_setup`).

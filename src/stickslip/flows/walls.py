@@ -3,7 +3,7 @@
 * ``no_slip``: the grains at the wall move with it.
 * ``coulomb``: the wall holds while abs(tau_w/sigma_w) < mu_w, and slides at
   tau_w = mu_w sigma_w otherwise, at whatever speed the flow leaves it.
-* ``wall_law``: the simulated law of the run (:class:`stickslip.analysis.wall_law.WallLaw`),
+* ``wall_law``: the simulated law of the run (:class:`stickslip.analysis.wall_law.law.WallLaw`),
   rescaled to the wall's friction mu_w by the exact scaling (:meth:`WallLaw.at`):
   V = V'(T') sqrt(<P> d/m) with T' = tau_w/(mu_w sigma_w), <P> = sigma_w A.
 * ``navier``: Navier slip V = lambda gamma_dot_w, gamma_dot_w the bulk's
@@ -41,7 +41,7 @@ class Walls:
 
     Parameters
     ----------
-    law : stickslip.analysis.wall_law.WallLaw
+    law : stickslip.analysis.wall_law.law.WallLaw
         The run's wall law (its mu and tau known, as :meth:`WallLaw.from_file` gives them).
     grains : Grains
     rheology : Rheology
