@@ -51,6 +51,7 @@ localrules:
     figure_coulomb_limit,
     wall_law,
     flows,
+    flows_figures,
 
 
 rule all:

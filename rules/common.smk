@@ -72,6 +72,7 @@ RULE_SCRIPTS = (
     "wall_law",
     "phases",
     "flows",
+    "flows_figures",
 )
 CODE = {script: code_digest(SCRIPTS / f"{script}.py") for script in RULE_SCRIPTS}
 # A dry run changes nothing: Snakemake knows it is one only after reading

@@ -1,17 +1,16 @@
-"""The flows as the pipeline writes them: the tiny run's ``flows`` rule, its dataset, report and figures."""
+"""The flows as the pipeline writes them: the tiny run's ``flows`` and ``flows_figures`` rules, its dataset, report and figures."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from stickslip.flows.product import FLOW_FIGURES, flow_products
 from stickslip.storage import read_dataset
+from stickslip.workflow.products import FLOW_FIGURES
 
 
 def test_the_flows_rule_writes_its_products_from_the_runs_wall_law(tiny_run):
-    for path in flow_products("test"):
-        assert (tiny_run / path).stat().st_size > 0, path
-    assert {f"results/test/figures/{name}.png" for name in FLOW_FIGURES} <= set(flow_products("test"))
+    for path in ("flows.nc", "flows.md", *(f"figures/{name}.{ext}" for name in FLOW_FIGURES for ext in ("pdf", "png"))):
+        assert (tiny_run / "results/test" / path).stat().st_size > 0, path
     ds = read_dataset(tiny_run / "results/test/flows.nc")
     assert ds.attrs["Conventions"].startswith("CF-1.10")
     assert ds.attrs["law_source"] == "results/test/wall_law.nc" and ds.attrs["law_curve"] == "mueth"
@@ -21,9 +20,11 @@ def test_the_flows_rule_writes_its_products_from_the_runs_wall_law(tiny_run):
     law = ds["chute_flow_rate"].sel(condition="wall_law")
     no_slip = ds["chute_flow_rate"].sel(condition="no_slip")
     assert np.all(law > no_slip)  # the law slips where no slip does not
-    for name in ("flows.log", "flows.tsv"):
-        folder = "logs" if name.endswith(".log") else "benchmarks"
-        assert (tiny_run / f"results/{folder}/test/{name}").is_file()
+    # The figures are a job of their own, after the flows job: each has its log and benchmark.
+    for job in ("flows", "flows_figures"):
+        assert (tiny_run / f"results/logs/test/{job}.log").is_file()
+        assert (tiny_run / f"results/benchmarks/test/{job}.tsv").is_file()
+    assert "wrote" in (tiny_run / "results/logs/test/flows_figures.log").read_text()
     report = (tiny_run / "results/test/flows.md").read_text()
     assert "## Inclined chute" in report and "bulk static" in report
 

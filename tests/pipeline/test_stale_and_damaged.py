@@ -258,6 +258,7 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
         "fit",
         "aggregate",
         "flows",
+        "flows_figures",
         "phases",
     }
     stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())

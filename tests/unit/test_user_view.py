@@ -135,6 +135,24 @@ def test_run_jobs_counts_one_job_per_missing_product_and_all_when_a_point_is_mis
     assert planning.run_jobs(products, inputs, points_missing=True, until=["simulate"]) == 0
 
 
+def test_run_jobs_counts_a_job_that_reads_what_a_job_to_run_rewrites(tmp_path):
+    # The flows' figures exist, flows.nc does not: the flows job rewrites it, and the figures are drawn again.
+    products = {
+        "flows": [tmp_path / "flows.nc", tmp_path / "flows.md"],
+        "flows_figures": [tmp_path / "flows_profiles.pdf", tmp_path / "flows_profiles.png"],
+        "figures": [tmp_path / "fig.pdf"],
+    }
+    for path in (p for files in products.values() for p in files):
+        path.write_text("")
+    assert planning.run_jobs(products) == 0
+    products["flows_figures"][0].unlink()
+    assert planning.run_jobs(products) == 1  # the figures alone: the flows job is not rerun for them
+    products["flows"][0].unlink()
+    assert planning.run_jobs(products) == 2
+    products["flows_figures"][0].write_text("")
+    assert planning.run_jobs(products) == 2
+
+
 def test_the_plan_counts_the_jobs_of_a_fresh_tiny_run_as_snakemakes_table_does(tmp_path, monkeypatch):
     from stickslip.workflow.products import figure_inputs, run_products
 
@@ -142,11 +160,11 @@ def test_the_plan_counts_the_jobs_of_a_fresh_tiny_run_as_snakemakes_table_does(t
     config, grid = runs["test"]
     monkeypatch.chdir(tmp_path)
     other = planning.run_jobs(run_products("test", config, grid), figure_inputs("test", config, grid), True)
-    # forces, resolved_config, trace, phases, aggregate, fit, limits, compare, figures, wall_law, flows
-    assert other == 11
+    # forces, resolved_config, trace, phases, aggregate, fit, limits, compare, figures, wall_law, flows, flows_figures
+    assert other == 12
     fresh = planning.plan(4, planning.batches(grid.points(), slots=2, batch_seconds=20), other, all_job=True)
-    assert fresh.jobs == 2 + 11 + 1 and "for 14 jobs" in planning.describe(fresh)
-    assert "11 other jobs at 1.7 s, and rule all)" in planning.describe(fresh)
+    assert fresh.jobs == 2 + 12 + 1 and "for 15 jobs" in planning.describe(fresh)
+    assert "12 other jobs at 1.7 s, and rule all)" in planning.describe(fresh)
     assert planning.plan(4, [], 0, all_job=True).jobs == 0  # nothing to do: not even rule all
 
 

@@ -4,7 +4,7 @@
 rheology and the solved parameters, refusing a bad value by its key before
 any work (the config check calls it too); :func:`flows_dataset` solves every
 geometry, wall condition, wall friction and parameter and puts them on named
-dimensions; :func:`flow_products` lists a run's flow products.
+dimensions.
 """
 
 from __future__ import annotations
@@ -18,10 +18,7 @@ from .geometries import GEOMETRIES, REGIMES, chute, plane_shear, vertical_chute
 from .materials import Grains, Rheology
 from .walls import CONDITIONS, Walls
 
-__all__ = ["FLOW_FIGURES", "flow_products", "flow_setup", "flows_dataset", "navier_readings", "run_law"]
-
-#: The figures of the flows (results/<run>/figures/<name>.{pdf,png}).
-FLOW_FIGURES = ("flows_profiles", "flows_chute", "flows_navier", "flows_gain")
+__all__ = ["flow_setup", "flows_dataset", "navier_readings", "run_law"]
 
 #: T' of the law and Navier curves in V' space (the Navier figure).
 LAW_T = np.round(np.arange(0.0, 0.99 + 1e-9, 0.01), 10)
@@ -65,13 +62,6 @@ def navier_readings(law, grains: Grains, rheology: Rheology) -> dict:
         "condition of the flows (yield mu_s/mu), free_yield the primary fit's k (its yield fitted)"
     )
     return out
-
-
-def flow_products(run: str) -> list[str]:
-    """The products of a run with flows enabled, as paths: flows.nc, flows.md and the figures' PDF and PNG."""
-    return [f"results/{run}/flows.{ext}" for ext in ("nc", "md")] + [
-        f"results/{run}/figures/{name}.{ext}" for name in FLOW_FIGURES for ext in ("pdf", "png")
-    ]
 
 
 def _listed(settings: dict, key: str, check) -> list[float]:

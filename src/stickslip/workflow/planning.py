@@ -382,8 +382,9 @@ def run_jobs(products: dict, figure_inputs: dict | None = None, points_missing: 
     products : dict
         Job -> the product files it makes
         (:func:`stickslip.workflow.products.run_products`). A job runs when
-        one of its files is missing, or when the run's points change and it
-        reads the dataset.
+        one of its files is missing, when the run's points change and it
+        reads the dataset, or when a job whose products it reads runs
+        (:data:`stickslip.workflow.products.READS`).
     figure_inputs : dict, optional
         Job -> its files, for the jobs only the figures job reads
         (:func:`stickslip.workflow.products.figure_inputs`): one runs when the
@@ -396,13 +397,15 @@ def run_jobs(products: dict, figure_inputs: dict | None = None, points_missing: 
         when they are ``simulate`` or ``aggregate`` (the batches are counted
         apart).
     """
-    from .products import WITHOUT_DATASET
+    from .products import READS, WITHOUT_DATASET
 
     needed = {
         job
         for job, files in products.items()
         if (points_missing and job not in WITHOUT_DATASET) or not all(Path(file).exists() for file in files)
     }
+    # A job that reads what a job to run rewrites runs too (Snakemake: its input files are updated).
+    needed |= {job for job, upstream in READS.items() if job in products and needed & set(upstream)}
     if "figures" in needed:
         needed |= {job for job, files in (figure_inputs or {}).items() if not all(Path(f).exists() for f in files)}
     if until and set(until) <= {"simulate", "aggregate"}:

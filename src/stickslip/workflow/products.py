@@ -7,8 +7,6 @@ A new kind of product is one more block in :func:`run_products`.
 
 from __future__ import annotations
 
-from ..flows.product import flow_products
-
 #: The figures one job (rule figures) draws for each run, each as PDF and PNG.
 FIGURES = [
     "fig1_schematic",
@@ -22,6 +20,10 @@ FIGURES = [
     "phase_durations",
     "sliding_velocity",
 ]
+#: The figures of the flows (rule flows_figures, from flows.nc), each as PDF and PNG.
+FLOW_FIGURES = ("flows_profiles", "flows_chute", "flows_navier", "flows_gain")
+#: Job -> the jobs whose products it reads, beside the dataset: it reruns when one of them does.
+READS = {"flows_figures": ("flows",)}
 #: Jobs that do not read the run's dataset: a change of its points does not rerun them.
 WITHOUT_DATASET = ("resolved_config",)
 
@@ -76,7 +78,8 @@ def run_products(name: str, config: dict, grid) -> dict[str, list[str]]:
         products["limits"] = [f"results/{name}/limits.{ext}" for ext in ("md", "json", "nc")]
         products["limits"] += _figures(name, "local_exponents", "limits_law")
     if config["flows"]["enabled"]:
-        products["flows"] = flow_products(name)
+        products["flows"] = [f"results/{name}/flows.{ext}" for ext in ("nc", "md")]
+        products["flows_figures"] = _figures(name, *FLOW_FIGURES)
     return products
 
 
