@@ -168,223 +168,289 @@ def flows_dataset(law, settings: dict, *, fit: dict | None = None, config: dict 
     Returns
     -------
     xarray.Dataset
-        Dims ``condition`` (:data:`CONDITIONS`), ``wall_friction`` (mu_w),
-        ``chute_depth``, ``chute_angle``, ``chute_point``, ``shear_speed``,
-        ``shear_point``, ``vchute_case`` (labelled by the coordinate
-        ``vchute_normal_stress``), ``vchute_point``, ``wall``
-        (the two walls) and ``law_T``. Per geometry (prefix ``chute_``,
-        ``shear_``, ``vchute_``): ``velocity`` (the profile), ``slip_velocity``,
-        ``flow_rate``, ``regime`` (names of :data:`REGIMES`), ``stress_ratio``,
-        ``wall_force`` (T'), and ``vchute_plug_width``; ``navier_slip_length``
-        and ``navier_constant`` per mu_w; ``law_velocity`` and
-        ``navier_velocity`` (V' against T', the law and the Navier reading).
-        SI units; attributes hold the rheology, the grains and the law's provenance.
+        The variables of :data:`VARIABLES` on their dims: ``condition``
+        (:data:`CONDITIONS`), ``wall_friction`` (mu_w), ``chute_depth``,
+        ``chute_angle``, ``chute_point``, ``shear_speed``, ``shear_point``,
+        ``vchute_case`` (labelled by the coordinate ``vchute_normal_stress``),
+        ``vchute_point``, ``wall`` (the two walls), ``base`` (the chute's
+        one) and ``law_T``; the coordinates of :data:`COORDINATES`. Per
+        geometry (prefix ``chute_``, ``shear_``, ``vchute_``): ``velocity``
+        (the profile), ``slip_velocity``, ``flow_rate``, ``regime`` (names of
+        :data:`REGIMES`), ``stress_ratio``, ``wall_force`` (T'), and
+        ``vchute_plug_width``; ``navier_slip_length`` and ``navier_constant``
+        per mu_w; ``law_velocity``, ``navier_velocity`` and
+        ``navier_fitted_velocity`` (V' against T'). SI units; attributes
+        hold the rheology, the grains and the law's provenance.
     """
     import xarray as xr
 
-    from .. import provenance
-
     setup = flow_setup(settings, law.metadata.get("rheology") if fit is None else fit)
-    grains, rheology, n = setup["grains"], setup["rheology"], setup["points"]
     frictions = setup["wall_friction"] or [law.mu]
-    conditions = list(CONDITIONS)
-    angles, depths, speeds, stresses = setup["angles"], setup["depths"], setup["speeds"], setup["normal_stresses"]
-    shapes = {
-        "chute": (len(depths), len(angles)),
-        "shear": (len(speeds),),
-        "vchute": (len(stresses),),
-    }
-    dims = {
-        "chute": ("condition", "wall_friction", "chute_depth", "chute_angle"),
-        "shear": ("condition", "wall_friction", "shear_speed"),
-        # A case index with sigma_w beside it: a pressure as a dimension would read as a vertical axis in CF.
-        "vchute": ("condition", "wall_friction", "vchute_case"),
-    }
-    head = (len(conditions), len(frictions))
-    arrays = {}
-    for g, shape in shapes.items():
-        walls_n = 1 if g == "chute" else 2
-        arrays[g] = {
-            "velocity": np.full((*head, *shape, n), np.nan),
-            "slip": np.full((*head, *shape, walls_n), np.nan),
-            "rate": np.full((*head, *shape), np.nan),
-            "ratio": np.full((*head, *shape), np.nan),
-            "force": np.full((*head, *shape), np.nan),
-            "plug": np.full((*head, *shape), np.nan),
-            "regime": np.full((*head, *shape), "", dtype=object),
-        }
-    position = {}
-    navier_length, navier_k, static_speed = [], [], []
-    law_V, navier_V, fitted_V = [], [], []
-
-    def store(g, index, flow):
-        a = arrays[g]
-        a["velocity"][index] = flow.velocity
-        a["slip"][index] = flow.slip
-        a["rate"][index] = flow.flow_rate
-        a["ratio"][index] = flow.stress_ratio
-        a["force"][index] = flow.wall_force
-        a["plug"][index] = flow.plug_width
-        a["regime"][index] = flow.regime
-
-    for j, mu_w in enumerate(frictions):
-        walls = Walls(law, grains, rheology, mu_w)
-        static_speed.append(
-            2 * float(walls.law_slip(rheology.mu_s, setup["shear_normal_stress"]))
-            if walls.law_holds(rheology.mu_s)
-            else math.inf
-        )
-        navier_length.append(walls.slip_length)
-        navier_k.append(walls.navier_constant)
-        T = LAW_T[LAW_T < walls.law.T_max]
-        law_V.append(np.interp(LAW_T, T, walls.law.slip_velocity(T), right=np.nan))
-        from ..model.laws import velocity_navier_modified, velocity_navier_mu_of_I
-
-        navier_V.append(
-            velocity_navier_mu_of_I(LAW_T, walls.navier_constant, rheology.mu_s / mu_w, rheology.mu_2 / mu_w)
-        )
-        # The free-yield (primary) fit at mu_w, by the exact scaling: the paper's own reading of the law.
-        free = {
-            name: walls.law.constants.get(name, {}).get("estimate", math.nan) for name in ("slip_length", "T_yield")
-        }
-        fitted_V.append(velocity_navier_modified(LAW_T, free["slip_length"], free["T_yield"]))
-        for i, condition in enumerate(conditions):
-            for a, depth in enumerate(depths):
-                for b, angle in enumerate(angles):
-                    flow = chute(angle, depth, condition, walls, points=n)
-                    store("chute", (i, j, a, b), flow)
-                    position.setdefault(("chute", a), flow.position)
-            for a, speed in enumerate(speeds):
-                flow = plane_shear(speed, setup["gap"], setup["shear_normal_stress"], condition, walls, points=n)
-                store("shear", (i, j, a), flow)
-                position["shear"] = flow.position
-            for a, sigma in enumerate(stresses):
-                flow = vertical_chute(sigma, setup["width"], condition, walls, points=n)
-                store("vchute", (i, j, a), flow)
-                position["vchute"] = flow.position
-
-    m, ms, one = "m", "m s-1", "1"
-    dv = {}
-
-    def put(name, dims_, values, long_name, units, **extra):
-        dv[name] = (dims_, values, {"long_name": long_name, "units": units, **extra})
-
-    regime_comment = "; ".join(f"{k}: {v}" for k, v in REGIMES.items())
-    texts = {
-        "chute": ("inclined chute", ("wall",), "base"),
-        "shear": ("plane shear", ("wall",), "lower and upper wall"),
-        "vchute": ("vertical chute", ("wall",), "left and right wall"),
-    }
-    for g, (title, _, walls_text) in texts.items():
-        d = dims[g]
-        a = arrays[g]
-        point = f"{g}_point"
-        put(f"{g}_velocity", (*d, point), a["velocity"], f"{title}: velocity profile along the flow", ms)
-        slip_dims = (*d, "base") if g == "chute" else (*d, "wall")
-        put(
-            f"{g}_slip_velocity",
-            slip_dims,
-            a["slip"],
-            f"{title}: slip velocity at the {walls_text} (grains relative to the wall)",
-            ms,
-        )
-        put(f"{g}_flow_rate", d, a["rate"], f"{title}: volume flow rate per unit width", "m2 s-1")
-        put(f"{g}_stress_ratio", d, a["ratio"], f"{title}: stress ratio abs(tau_w/sigma_w) at the wall", one)
-        put(f"{g}_wall_force", d, a["force"], f"{title}: the wall law's T' = abs(tau_w/sigma_w)/mu_w at the wall", one)
-        dv[f"{g}_regime"] = (
-            d,
-            a["regime"].astype(str),
-            {"long_name": f"{title}: what the solution is (a name of the flows' regimes)", "comment": regime_comment},
-        )
-    put(
-        "vchute_plug_width",
-        dims["vchute"],
-        arrays["vchute"]["plug"],
-        "vertical chute: width of the plug, where abs(tau/sigma) <= mu_s",
-        m,
+    values = _solve(law, setup, frictions)
+    values.update(
+        condition=np.array(list(CONDITIONS)),
+        wall_friction=np.array(frictions, dtype=float),
+        chute_depth=np.array(setup["depths"]),
+        chute_angle=np.array(setup["angles"], dtype=float),
+        shear_speed=np.array(setup["speeds"], dtype=float),
+        vchute_case=np.arange(len(setup["normal_stresses"])),
+        vchute_normal_stress=np.array(setup["normal_stresses"], dtype=float),
+        points=np.arange(setup["points"]),
+        walls=np.array(["first", "second"]),
+        base=np.array(["base"]),
+        law_T=LAW_T,
     )
-    put(
+
+    def variable(name, dims, long_name, units, key, extra):
+        return dims, values[key], {"long_name": long_name, **({} if units is None else {"units": units}), **extra}
+
+    return xr.Dataset(
+        {row[0]: variable(*row) for row in VARIABLES},
+        coords={row[0]: variable(*row) for row in COORDINATES},
+        attrs=_attributes(law, setup, settings, config, source),
+    )
+
+
+#: Wall conditions, with what each says, in the attribute of the ``condition`` coordinate.
+CONDITION_COMMENT = "; ".join(f"{k}: {v}" for k, v in CONDITIONS.items())
+#: The regimes, with what each is, in the attribute of each ``*_regime`` variable and of flows.nc.
+REGIME_COMMENT = "; ".join(f"{k}: {v}" for k, v in REGIMES.items())
+
+#: Each geometry's prefix in flows.nc: its title, the dims of its parameters, its walls' dim and what they are.
+GEOMETRY_PARTS = {
+    "chute": ("inclined chute", ("chute_depth", "chute_angle"), "base", "base"),
+    "shear": ("plane shear", ("shear_speed",), "wall", "lower and upper wall"),
+    # A case index with sigma_w beside it: a pressure as a dimension would read as a vertical axis in CF.
+    "vchute": ("vertical chute", ("vchute_case",), "wall", "left and right wall"),
+}
+
+
+def _geometry_variables(g: str) -> list[tuple]:
+    """The rows of :data:`VARIABLES` of one geometry, from the fields of its flows (:class:`Flow`)."""
+    title, parameters, wall, walls = GEOMETRY_PARTS[g]
+    d = ("condition", "wall_friction", *parameters)
+    return [
+        (f"{g}_velocity", (*d, f"{g}_point"), f"{title}: velocity profile along the flow", "m s-1"),
+        (
+            f"{g}_slip_velocity",
+            (*d, wall),
+            f"{title}: slip velocity at the {walls} (grains relative to the wall)",
+            "m s-1",
+        ),
+        (f"{g}_flow_rate", d, f"{title}: volume flow rate per unit width", "m2 s-1"),
+        (f"{g}_stress_ratio", d, f"{title}: stress ratio abs(tau_w/sigma_w) at the wall", "1"),
+        (f"{g}_wall_force", d, f"{title}: the wall law's T' = abs(tau_w/sigma_w)/mu_w at the wall", "1"),
+        (f"{g}_regime", d, f"{title}: what the solution is (a name of the flows' regimes)", None),
+    ]
+
+
+#: The data variables of flows.nc: name, dims, long_name, units (None: none, a name), the key of its values
+#: (:func:`_solve`), more attributes. The geometries' rows take their values from their flows' fields.
+VARIABLES = (
+    *(
+        (*row, row[0], {"comment": REGIME_COMMENT} if row[0].endswith("_regime") else {})
+        for g in GEOMETRY_PARTS
+        for row in _geometry_variables(g)
+    ),
+    (
+        "vchute_plug_width",
+        ("condition", "wall_friction", "vchute_case"),
+        "vertical chute: width of the plug, where abs(tau/sigma) <= mu_s",
+        "m",
+        "vchute_plug_width",
+        {},
+    ),
+    (
         "shear_static_speed",
         ("wall_friction",),
-        np.array(static_speed),
         "plane shear with the wall law: the largest speed the two walls carry alone, the bulk static, 2 V_w(mu_s)",
-        ms,
-    )
-    put(
+        "m s-1",
+        "static_speed",
+        {},
+    ),
+    (
         "navier_slip_length",
         ("wall_friction",),
-        np.array(navier_length),
         "slip length lambda of the Navier condition, d k/(I_0 sqrt(pi d^2/(6 A))), k of the fixed-yield fit "
         "at the run's mu (one lambda for every mu_w)",
-        m,
-    )
-    put(
+        "m",
+        "navier_length",
+        {},
+    ),
+    (
         "navier_constant",
         ("wall_friction",),
-        np.array(navier_k),
         "the Navier constant k of the condition, lambda I_0 sqrt(pi d^2/(6 A))/d: the law's fixed-yield fit "
         "(T'_Y = mu_s/mu) at the run's mu, the same at every mu_w",
-        one,
-    )
-    put(
+        "1",
+        "navier_k",
+        {},
+    ),
+    (
         "law_velocity",
         ("wall_friction", "law_T"),
-        np.array(law_V),
         "the wall law at mu_w: mean slip velocity V' = V sqrt(m/(<P> d)) (NaN at T' >= T'_C)",
-        one,
-    )
-    put(
+        "1",
+        "law_V",
+        {},
+    ),
+    (
         "navier_velocity",
         ("wall_friction", "law_T"),
-        np.array(navier_V),
         "the Navier condition in V' space under mu(I): k (T' - mu_s/mu_w)/(mu_2/mu_w - T') "
         "(0 up to mu_s/mu_w, inf from mu_2/mu_w on)",
-        one,
-    )
-    put(
+        "1",
+        "navier_V",
+        {},
+    ),
+    (
         "navier_fitted_velocity",
         ("wall_friction", "law_T"),
-        np.array(fitted_V),
         "the law's primary modified Navier fit at mu_w, k (T' - T'_Y)/(1 - T') with its free yield T'_Y "
         "(not the Navier condition's reading)",
-        one,
+        "1",
+        "fitted_V",
+        {},
+    ),
+)
+
+#: The coordinates of flows.nc, as the rows of :data:`VARIABLES`.
+COORDINATES = (
+    ("condition", ("condition",), "wall condition", None, "condition", {"comment": CONDITION_COMMENT}),
+    ("wall_friction", ("wall_friction",), "friction coefficient of the walls mu_w", "1", "wall_friction", {}),
+    ("chute_depth", ("chute_depth",), "inclined chute: depth of the layer h", "m", "chute_depth", {}),
+    ("chute_angle", ("chute_angle",), "inclined chute: inclination theta", "degree", "chute_angle", {}),
+    ("chute_point", ("chute_point",), "inclined chute: profile point", "1", "points", {}),
+    (
+        "chute_height",
+        ("chute_depth", "chute_point"),
+        "inclined chute: height above the base y",
+        "m",
+        "chute_position",
+        {},
+    ),
+    ("shear_speed", ("shear_speed",), "plane shear: imposed relative speed of the walls U", "m s-1", "shear_speed", {}),
+    ("shear_point", ("shear_point",), "plane shear: profile point", "1", "points", {}),
+    (
+        "shear_position",
+        ("shear_point",),
+        "plane shear: distance from the lower wall (at rest) y",
+        "m",
+        "shear_position",
+        {},
+    ),
+    ("vchute_case", ("vchute_case",), "vertical chute: case (one normal stress each)", "1", "vchute_case", {}),
+    (
+        "vchute_normal_stress",
+        ("vchute_case",),
+        "vertical chute: normal stress sigma_w, uniform across the gap",
+        "Pa",
+        "vchute_normal_stress",
+        {},
+    ),
+    ("vchute_point", ("vchute_point",), "vertical chute: profile point", "1", "points", {}),
+    (
+        "vchute_position",
+        ("vchute_point",),
+        "vertical chute: distance from the centre line x",
+        "m",
+        "vchute_position",
+        {},
+    ),
+    ("wall", ("wall",), "wall: plane shear lower, upper; vertical chute left, right", None, "walls", {}),
+    ("base", ("base",), "the inclined chute's one wall, its base", None, "base", {}),
+    ("law_T", ("law_T",), "rescaled tangential force T' = tau_w/(mu_w sigma_w)", "1", "law_T", {}),
+)
+
+#: The fields of a :class:`Flow` each geometry's variables hold, by their names' end in flows.nc.
+FLOW_FIELDS = {
+    "velocity": "velocity",
+    "slip_velocity": "slip",
+    "flow_rate": "flow_rate",
+    "stress_ratio": "stress_ratio",
+    "wall_force": "wall_force",
+    "plug_width": "plug_width",
+    "regime": "regime",
+}
+
+
+def _solve(law, setup: dict, frictions: list[float]) -> dict:
+    """Every flow and law curve of :func:`flows_dataset`: the values of :data:`VARIABLES` by their keys."""
+    rheology = setup["rheology"]
+    parameters = {
+        "chute": [(depth, angle) for depth in setup["depths"] for angle in setup["angles"]],
+        "shear": [(speed,) for speed in setup["speeds"]],
+        "vchute": [(sigma,) for sigma in setup["normal_stresses"]],
+    }
+    shapes = {
+        "chute": (len(setup["depths"]), len(setup["angles"])),
+        "shear": (len(setup["speeds"]),),
+        "vchute": (len(setup["normal_stresses"]),),
+    }
+    flows = {g: [] for g in parameters}  # wall friction first, then condition, then the parameters
+    curves = {key: [] for key in ("static_speed", "navier_length", "navier_k", "law_V", "navier_V", "fitted_V")}
+    for mu_w in frictions:
+        walls = Walls(law, setup["grains"], rheology, mu_w)
+        for key, value in _law_curves(walls, rheology, setup["shear_normal_stress"]).items():
+            curves[key].append(value)
+        for condition in CONDITIONS:
+            for g, values in parameters.items():
+                flows[g] += [_flow(g, p, condition, walls, setup) for p in values]
+    out = {key: np.array(value) for key, value in curves.items()}
+    for g, solved in flows.items():
+        for suffix, field in FLOW_FIELDS.items():
+            stacked = np.array([getattr(flow, field) for flow in solved], dtype=object if field == "regime" else float)
+            stacked = stacked.reshape(len(frictions), len(CONDITIONS), *shapes[g], *stacked.shape[1:]).swapaxes(0, 1)
+            out[f"{g}_{suffix}"] = stacked.astype(str) if field == "regime" else stacked
+    # The profiles' positions, the same under every condition and wall friction: the chute's per depth.
+    out["chute_position"] = np.array(
+        [flows["chute"][a * len(setup["angles"])].position for a in range(shapes["chute"][0])]
     )
-    depth_arr = np.array(depths)
-    coords = {
-        "condition": ("condition", np.array(conditions), {"long_name": "wall condition", "comment": "; ".join(
-            f"{k}: {v}" for k, v in CONDITIONS.items())}),
-        "wall_friction": ("wall_friction", np.array(frictions, dtype=float),
-                          {"long_name": "friction coefficient of the walls mu_w", "units": one}),
-        "chute_depth": ("chute_depth", depth_arr, {"long_name": "inclined chute: depth of the layer h", "units": m}),
-        "chute_angle": ("chute_angle", np.array(angles, dtype=float),
-                        {"long_name": "inclined chute: inclination theta", "units": "degree"}),
-        "chute_point": ("chute_point", np.arange(n), {"long_name": "inclined chute: profile point", "units": one}),
-        "chute_height": (("chute_depth", "chute_point"), np.array([position[("chute", a)] for a in range(len(depths))]),
-                         {"long_name": "inclined chute: height above the base y", "units": m}),
-        "shear_speed": ("shear_speed", np.array(speeds, dtype=float),
-                        {"long_name": "plane shear: imposed relative speed of the walls U", "units": ms}),
-        "shear_point": ("shear_point", np.arange(n), {"long_name": "plane shear: profile point", "units": one}),
-        "shear_position": ("shear_point", position["shear"],
-                           {"long_name": "plane shear: distance from the lower wall (at rest) y", "units": m}),
-        "vchute_case": ("vchute_case", np.arange(len(stresses)),
-                        {"long_name": "vertical chute: case (one normal stress each)", "units": "1"}),
-        "vchute_normal_stress": ("vchute_case", np.array(stresses, dtype=float),
-                                 {"long_name": "vertical chute: normal stress sigma_w, uniform across the gap",
-                                  "units": "Pa"}),
-        "vchute_point": ("vchute_point", np.arange(n), {"long_name": "vertical chute: profile point", "units": one}),
-        "vchute_position": ("vchute_point", position["vchute"],
-                            {"long_name": "vertical chute: distance from the centre line x", "units": m}),
-        "wall": ("wall", np.array(["first", "second"]),
-                 {"long_name": "wall: plane shear lower, upper; vertical chute left, right"}),
-        "base": ("base", np.array(["base"]), {"long_name": "the inclined chute's one wall, its base"}),
-        "law_T": ("law_T", LAW_T, {"long_name": "rescaled tangential force T' = tau_w/(mu_w sigma_w)", "units": one}),
-    }  # fmt: skip
-    meta = law.metadata
-    attrs = {
+    out["shear_position"], out["vchute_position"] = flows["shear"][0].position, flows["vchute"][0].position
+    return out
+
+
+def _flow(g: str, parameter: tuple, condition: str, walls: Walls, setup: dict):
+    """One flow of geometry ``g`` (a prefix of :data:`GEOMETRY_PARTS`) at one of its parameters."""
+    n = setup["points"]
+    if g == "chute":
+        depth, angle = parameter
+        return chute(angle, depth, condition, walls, points=n)
+    if g == "shear":
+        return plane_shear(*parameter, setup["gap"], setup["shear_normal_stress"], condition, walls, points=n)
+    return vertical_chute(*parameter, setup["width"], condition, walls, points=n)
+
+
+def _law_curves(walls: Walls, rheology: Rheology, shear_normal_stress: float) -> dict:
+    """At one wall friction: the plane shear's static speed, the Navier constants, the law and Navier in V' space."""
+    from ..model.laws import velocity_navier_modified, velocity_navier_mu_of_I
+
+    mu_w, law = walls.friction, walls.law
+    T = LAW_T[LAW_T < law.T_max]
+    # The free-yield (primary) fit at mu_w, by the exact scaling: the paper's own reading of the law.
+    free = {name: law.constants.get(name, {}).get("estimate", math.nan) for name in ("slip_length", "T_yield")}
+    return {
+        "static_speed": 2 * float(walls.law_slip(rheology.mu_s, shear_normal_stress))
+        if walls.law_holds(rheology.mu_s)
+        else math.inf,
+        "navier_length": walls.slip_length,
+        "navier_k": walls.navier_constant,
+        "law_V": np.interp(LAW_T, T, law.slip_velocity(T), right=np.nan),
+        "navier_V": velocity_navier_mu_of_I(LAW_T, walls.navier_constant, rheology.mu_s / mu_w, rheology.mu_2 / mu_w),
+        "fitted_V": velocity_navier_modified(LAW_T, free["slip_length"], free["T_yield"]),
+    }
+
+
+def _attributes(law, setup: dict, settings: dict, config: dict | None, source: str) -> dict:
+    """The attributes of flows.nc: what it holds, the rheology, the grains, the law's provenance and the run's."""
+    from .. import provenance
+
+    grains, rheology, meta = setup["grains"], setup["rheology"], law.metadata
+    return {
         "title": f"steady granular flows under mu(I) with no slip, Coulomb, the wall law and Navier slip "
         f"(wall law of curve {law.curve!r})",
         "geometries": "; ".join(f"{k}: {v}" for k, v in GEOMETRIES.items()),
-        "regimes": regime_comment,
+        "regimes": REGIME_COMMENT,
         "vertical_chute_closure": "normal stress uniform across the gap, sigma_w given; shear stress "
         "phi rho_s g x from the centre line",
         "rheology": "mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1), I = gamma_dot d/sqrt(sigma/rho_s) "
@@ -407,4 +473,3 @@ def flows_dataset(law, settings: dict, *, fit: dict | None = None, config: dict 
         "flows_settings": json.dumps(settings, sort_keys=True),
         **provenance.attributes(config),
     }
-    return xr.Dataset(dv, coords=coords, attrs=attrs)
