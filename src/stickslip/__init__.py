@@ -22,9 +22,29 @@ _EXPORTS = {
     "simulate": "simulation.replicas",
     "WallLaw": "analysis.wall_law",
     "make_distribution": "forces.distributions",
+    # A steady flow with a wall law: its grains, bulk rheology and walls, and each geometry's solve.
+    "Grains": "flows.materials",
+    "Rheology": "flows.materials",
+    "Walls": "flows.walls",
+    "Flow": "flows.geometries",
+    "chute": "flows.geometries",
+    "plane_shear": "flows.geometries",
+    "vertical_chute": "flows.geometries",
 }
 
-__all__ = ["WallLaw", "__version__", "make_distribution", "simulate"]
+__all__ = [
+    "Flow",
+    "Grains",
+    "Rheology",
+    "WallLaw",
+    "Walls",
+    "__version__",
+    "chute",
+    "make_distribution",
+    "plane_shear",
+    "simulate",
+    "vertical_chute",
+]
 
 
 def __getattr__(name: str):

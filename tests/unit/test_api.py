@@ -130,6 +130,26 @@ def test_the_public_api_is_at_the_top_level():
         stickslip.simulat  # noqa: B018
 
 
+def test_the_flows_entry_points_are_at_the_top_level():
+    from stickslip import Flow, Grains, Rheology, Walls, chute, plane_shear, vertical_chute
+    from stickslip.flows import geometries, materials, walls
+
+    assert (Grains, Rheology, Walls) == (materials.Grains, materials.Rheology, walls.Walls)
+    assert (chute, plane_shear, vertical_chute, Flow) == (
+        geometries.chute,
+        geometries.plane_shear,
+        geometries.vertical_chute,
+        geometries.Flow,
+    )
+    assert {"Grains", "Rheology", "Walls", "chute", "plane_shear", "vertical_chute", "Flow"} <= set(dir(stickslip))
+
+
+def test_the_api_page_documents_each_public_name_once():
+    page = (REPO / "docs/reference/api.md").read_text()
+    documented = re.findall(r"^\.\. auto(?:function|class):: stickslip\.(\w+)$", page, re.MULTILINE)
+    assert sorted(documented) == sorted(set(stickslip.__all__) - {"__version__"})
+
+
 def test_mu_has_one_default_the_paper_runs_for_the_function_and_the_command(tmp_path):
     config = yaml.safe_load((REPO / "config/config.yaml").read_text())
     assert config["grid"]["mu"] == [defaults.DEFAULT_MU]

@@ -46,8 +46,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .materials import checked_positive
+from .materials import Rheology, checked_positive
 from .walls import CONDITIONS, Walls
 
 __all__ = ["GEOMETRIES", "REGIMES", "Flow", "band_integrals", "chute", "plane_shear", "vertical_chute"]
@@ -104,7 +105,7 @@ class Flow:
     regime: str
     position: np.ndarray
     velocity: np.ndarray
-    slip: tuple
+    slip: tuple[float, ...]
     flow_rate: float
     stress_ratio: float
     wall_force: float
@@ -117,7 +118,7 @@ def _condition(condition: str) -> str:
     return condition
 
 
-def _points(points) -> int:
+def _points(points: object) -> int:
     if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 2:
         raise ValueError(f"profile_points = {points!r}: must be an integer >= 2")
     return int(points)
@@ -187,7 +188,9 @@ def chute(angle: float, depth: float, condition: str, walls: Walls, *, points: i
     return Flow("chute", condition, "flowing", y, u, (base,), q, ratio, float(walls.rescaled_force(ratio)))
 
 
-def plane_shear(speed: float, gap: float, normal_stress: float, condition: str, walls: Walls, *, points=41) -> Flow:
+def plane_shear(
+    speed: float, gap: float, normal_stress: float, condition: str, walls: Walls, *, points: int = 41
+) -> Flow:
     """Steady plane shear between two flat walls at imposed relative speed and normal stress (module docstring).
 
     Parameters
@@ -265,7 +268,7 @@ def plane_shear(speed: float, gap: float, normal_stress: float, condition: str, 
     return Flow("plane_shear", condition, regime, y, u, (slip, slip), 0.5 * U * H, float(ratio), force, plug)
 
 
-def band_integrals(ratio, rheology):
+def band_integrals(ratio: ArrayLike, rheology: Rheology) -> tuple[np.ndarray, np.ndarray]:
     """F(r) = int_{mu_s}^r I(s) ds and Y(r) = int_{mu_s}^r s I(s) ds, in closed form (0 for r <= mu_s).
 
     For mu_s < r < mu_2, with w = mu_2 - s:
@@ -280,7 +283,7 @@ def band_integrals(ratio, rheology):
     return F, Y
 
 
-def vertical_chute(normal_stress: float, width: float, condition: str, walls: Walls, *, points=41) -> Flow:
+def vertical_chute(normal_stress: float, width: float, condition: str, walls: Walls, *, points: int = 41) -> Flow:
     """Steady flow between two flat vertical walls, normal stress uniform across the gap (module docstring).
 
     Parameters

@@ -30,6 +30,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model import laws
 from ..model.laws import JOP_I0, JOP_MU_2, JOP_MU_S
@@ -37,7 +38,7 @@ from ..model.laws import JOP_I0, JOP_MU_2, JOP_MU_S
 __all__ = ["Grains", "Rheology", "checked_positive"]
 
 
-def checked_positive(name: str, value) -> float:
+def checked_positive(name: str, value: object) -> float:
     """``value`` as a float, or ValueError naming ``name`` for what is not a finite number > 0."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ValueError(f"{name} = {value!r}: must be a number")
@@ -95,14 +96,18 @@ class Grains:
         """The bulk density phi rho_s, kg/m^3: the weight per volume of the bulk is this times g."""
         return self.solid_fraction * self.density
 
+    def _area(self) -> float:
+        # contact_area, resolved by __post_init__ (never None after it): typed for the type checker.
+        return self.diameter**2 if self.contact_area is None else self.contact_area
+
     @property
     def paper_inertial_factor(self) -> float:
         """sqrt(pi d^2/(6 A)): the paper's force-based I over the pressure-based I of mu(I)."""
-        return laws.paper_inertial_factor(self.contact_area / self.diameter**2)
+        return laws.paper_inertial_factor(self._area() / self.diameter**2)
 
-    def velocity_unit(self, normal_stress):
+    def velocity_unit(self, normal_stress: ArrayLike) -> np.ndarray:
         """sqrt(<P> d/m), m/s: V = V' times this at the wall of normal stress sigma_n (Pa)."""
-        return np.sqrt(np.asarray(normal_stress, dtype=float) * self.contact_area * self.diameter / self.mass)
+        return np.sqrt(np.asarray(normal_stress, dtype=float) * self._area() * self.diameter / self.mass)
 
     def navier_slip_length(self, k: float, I_0: float) -> float:
         """The slip length lambda (m) of the paper's Navier constant k under a mu(I) of constant I_0.
@@ -110,16 +115,16 @@ class Grains:
         lambda = d k/(I_0 sqrt(pi d^2/(6 A))) (module docstring;
         :func:`stickslip.model.laws.slip_length_over_d` at A/d^2 of these grains).
         """
-        return self.diameter * laws.slip_length_over_d(k, I_0, self.contact_area / self.diameter**2)
+        return self.diameter * laws.slip_length_over_d(k, I_0, self._area() / self.diameter**2)
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, float]:
         """The grains' values, contact area resolved, for a product's attributes."""
         return {
             "diameter": self.diameter,
             "density": self.density,
             "solid_fraction": self.solid_fraction,
             "gravity": self.gravity,
-            "contact_area": self.contact_area,
+            "contact_area": self._area(),
         }
 
 
@@ -179,18 +184,18 @@ class Rheology:
         if self.mu_2 <= self.mu_s:
             raise ValueError(f"mu_2 = {self.mu_2!r} must be above mu_s = {self.mu_s!r}: mu(I) rises from mu_s to mu_2")
 
-    def friction(self, inertia):
+    def friction(self, inertia: ArrayLike) -> np.ndarray:
         """mu(I) at inertial numbers I >= 0."""
         return laws.mu_of_I(inertia, self.mu_s, self.mu_2, self.I_0)
 
-    def inertial_number(self, mu):
+    def inertial_number(self, mu: ArrayLike) -> np.ndarray:
         """The inverse, I(mu) = I_0 (mu - mu_s)/(mu_2 - mu): 0 at and below mu_s (static), inf from mu_2 on."""
         mu = np.asarray(mu, dtype=float)
         with np.errstate(divide="ignore", invalid="ignore"):
             inertia = self.I_0 * (mu - self.mu_s) / (self.mu_2 - mu)
         return np.where(mu <= self.mu_s, 0.0, np.where(mu >= self.mu_2, np.inf, inertia))
 
-    def shear_rate(self, mu, normal_stress, grains: Grains):
+    def shear_rate(self, mu: ArrayLike, normal_stress: ArrayLike, grains: Grains) -> np.ndarray:
         """gamma_dot = I(mu) sqrt(sigma/rho_s)/d, 1/s, at stress ratio mu and normal stress sigma (Pa)."""
         return (
             self.inertial_number(mu)
@@ -198,5 +203,6 @@ class Rheology:
             / grains.diameter
         )
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, float]:
+        """The constants, for a product's attributes."""
         return {"mu_s": self.mu_s, "mu_2": self.mu_2, "I_0": self.I_0}

@@ -19,10 +19,15 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .materials import Grains, Rheology, checked_positive
+
+if TYPE_CHECKING:
+    from ..analysis.wall_law import WallLaw
 
 __all__ = ["CONDITIONS", "Walls"]
 
@@ -56,9 +61,11 @@ class Walls:
         Navier condition needs it).
     """
 
-    def __init__(self, law, grains: Grains, rheology: Rheology, friction: float | None = None):
-        self.friction = law.mu if friction is None else checked_positive("wall_friction", friction)
-        self.law = law.at(mu=self.friction)
+    def __init__(self, law: WallLaw, grains: Grains, rheology: Rheology, friction: float | None = None):
+        #: The walls' friction coefficient mu_w.
+        self.friction: float = law.mu if friction is None else checked_positive("wall_friction", friction)
+        #: The run's wall law at mu_w (:meth:`WallLaw.at`).
+        self.law: WallLaw = law.at(mu=self.friction)
         self.grains, self.rheology = grains, rheology
         k = _constant(law, "slip_length_fixed_yield")
         if not (math.isfinite(k) and k > 0):
@@ -79,28 +86,28 @@ class Walls:
             else math.nan
         )
 
-    def rescaled_force(self, stress_ratio):
+    def rescaled_force(self, stress_ratio: ArrayLike) -> np.ndarray:
         """T' = tau_w/(mu_w sigma_w) at wall stress ratios abs(tau_w/sigma_w)."""
         return np.asarray(stress_ratio, dtype=float) / self.friction
 
-    def slides(self, stress_ratio) -> bool:
+    def slides(self, stress_ratio: float) -> bool:
         """Whether a Coulomb wall slides at this stress ratio (abs(tau_w/sigma_w) >= mu_w)."""
         return bool(stress_ratio >= self.friction)
 
-    def law_holds(self, stress_ratio) -> bool:
+    def law_holds(self, stress_ratio: float) -> bool:
         """Whether the wall law has a steady slip at this stress ratio (T' below its Coulomb limit)."""
         return bool(self.rescaled_force(stress_ratio) < self.law.T_max)
 
-    def law_slip(self, stress_ratio, normal_stress):
+    def law_slip(self, stress_ratio: ArrayLike, normal_stress: ArrayLike) -> np.ndarray:
         """The wall law's slip velocity (m/s) at stress ratios below its Coulomb limit and normal stress sigma_w (Pa)."""
         V = np.asarray(self.law.slip_velocity(self.rescaled_force(stress_ratio)))
         return V * self.grains.velocity_unit(normal_stress)
 
-    def navier_slip(self, shear_rate):
+    def navier_slip(self, shear_rate: ArrayLike) -> np.ndarray:
         """The Navier slip velocity lambda gamma_dot_w, m/s, at wall shear rates gamma_dot_w (1/s)."""
         return self.slip_length * np.asarray(shear_rate, dtype=float)
 
 
-def _constant(law, name: str) -> float:
+def _constant(law: WallLaw, name: str) -> float:
     """A fitted constant of the law at its own mu (NaN when it has none)."""
     return float(law.constants.get(name, {}).get("estimate", math.nan))

@@ -2,10 +2,11 @@
 
 The targets the flows are developed against: one flow solve (the plane
 shear with the wall law, a scalar root, the slowest of the three) in at most
-10 ms, and the work of the paper run's flows job (read the law, solve every
-flow, write flows.nc, flows.md and the figures) in at most 2 s. Each figure
-is the best of ``--repeat`` timings in this process (the job's interpreter
-start and imports are not in it, and are printed apart).
+10 ms, and the paper run's flows job (read the law, solve every flow, write
+flows.nc and flows.md) in at most 2 s; the figures are a job of their own
+(``flows_figures``), timed apart. Each figure is the best of ``--repeat``
+timings in this process (the jobs' interpreter start and imports are not in
+it, and are printed apart).
 """
 
 from __future__ import annotations
@@ -85,7 +86,7 @@ def measure_flows(workflow=".", repeat: int = 3) -> dict:
         written = read_dataset(folder / "flows.nc")
         times["job: flows.md"] = _best(lambda: write_text(flows_markdown(written), folder / "flows.md"), repeat)
         stems = {name: folder / name for name in flow_figures(written)}
-        times["job: the four figures"] = _best(lambda: save_figures(flow_figures(written), stems), repeat)
+        times["figures job: the four figures"] = _best(lambda: save_figures(flow_figures(written), stems), repeat)
     return times
 
 
@@ -99,4 +100,7 @@ def run_flows(workflow=".", repeat: int = 3) -> None:
     job = sum(v for k, v in times.items() if k.startswith("job"))
     print(f"  slowest single solve                         {slowest * 1e3:10.2f} ms   (goal <= 10 ms)")
     print(f"  the job's work, in all                       {job:10.2f} s    (goal <= 2 s)")
-    print("  (the job's own process start and imports come on top: results/benchmarks/paper/flows.tsv has it all)")
+    print(
+        "  (the job's own process start and imports come on top: results/benchmarks/paper/flows.tsv has it all,"
+        " flows_figures.tsv the figures job's)"
+    )
