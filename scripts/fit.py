@@ -1,8 +1,8 @@
 """Rule fit: the wall laws fitted to every curve of a run."""
 
 from stickslip import provenance
-from stickslip.analysis.comparison import fit_run
-from stickslip.analysis.fits_product import run_fit_dataset
+from stickslip.analysis.fitting.product import run_fit_dataset
+from stickslip.analysis.fitting.run_fits import fit_run
 from stickslip.logs import start_log
 from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.storage import write_json

@@ -171,7 +171,7 @@ def figure_coulomb_limit(curves: list[dict]) -> Figure:
     return fig
 
 
-# -- the exact limits (stickslip.analysis.limits) ------------------------------------------
+# -- the exact limits (stickslip.analysis.checks.limits) ------------------------------------------
 
 
 @styled
@@ -350,7 +350,7 @@ def figure_reconcile(ds) -> Figure:
     Parameters
     ----------
     ds : xarray.Dataset
-        :func:`stickslip.analysis.reconciliation_product.readings_dataset` (dimension ``reading`` in rank order).
+        :func:`stickslip.analysis.reconciliation.product.readings_dataset` (dimension ``reading`` in rank order).
 
     Returns
     -------
