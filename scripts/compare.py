@@ -3,6 +3,8 @@
 import json
 
 from stickslip.analysis.comparison.paper import compare_with_paper
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset
 from stickslip.reports.comparison import comparison_html, comparison_markdown
 from stickslip.storage import write_json, write_text
 

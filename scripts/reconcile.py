@@ -3,6 +3,8 @@
 from stickslip import provenance
 from stickslip.analysis.reconciliation.product import readings_csv, readings_dataset
 from stickslip.analysis.reconciliation.reconcile import reconcile_run, run_curves
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.reports.reconciliation import reconcile_html, reconcile_report
 from stickslip.storage import write_json, write_text
 

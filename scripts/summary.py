@@ -2,6 +2,8 @@
 
 from stickslip import provenance
 from stickslip.analysis.checks.summary import constants_table, summarize
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.reports.summary import summary_html, summary_markdown
 from stickslip.storage import write_json, write_text
 

@@ -2,6 +2,8 @@
 
 from stickslip.analysis.wall_law.law import REGIONS
 from stickslip.analysis.wall_law.product import wall_law_csv, wall_law_dataset
+from stickslip.logs import start_log
+from stickslip.netcdf import read_dataset, write_dataset
 from stickslip.products.integrity import write_checksum
 from stickslip.storage import write_text
 
