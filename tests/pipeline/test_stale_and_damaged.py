@@ -10,8 +10,8 @@ import yaml
 from runs import REPO, copy_workflow, job_counts, jobs_planned, jobs_run, snakemake
 
 from stickslip import cli
+from stickslip.netcdf import read_dataset
 from stickslip.products import integrity
-from stickslip.storage import read_dataset
 
 DATASET = "results/test/dataset.nc"
 FITS = "results/test/fits.json"
@@ -258,6 +258,7 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
         "fit",
         "aggregate",
         "flows",
+        "flows_figures",
         "phases",
     }
     stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())

@@ -28,9 +28,9 @@ The kernels add into ``acc``, a float64 array of shape (n_T, N_ACC) whose
 columns are named by the ``ACC_*`` constants: elapsed time, integral of V',
 integral of V'^2, time spent sliding, stick events, integral of P' while
 sliding, integral of alpha (T' - P') (whose product with mu equals the
-change of V', an exact invariant the tests check), and the number of force
-nodes with the sums of V' and V'^2 at them (V' sampled once per
-rearrangement, at the start of each interval: the "nodes" estimator).
+change of V', an exact invariant the tests check), the sums of V' and V'^2
+at the force nodes (V' sampled once per rearrangement, at the start of each
+interval: the "nodes" estimator), and the number of those nodes.
 
 Integrators
 -----------
@@ -39,6 +39,8 @@ Integrators
 names are read by :func:`stickslip.model.integrators.parse_integrator`. The
 paper does not say how it integrated; Euler at a coarse step is one of the
 readings the reconciliation with the paper tests, never the default.
+
+Explained in docs/guide/model.md.
 """
 
 from __future__ import annotations
@@ -55,9 +57,9 @@ ACC_SLIDE_TIME = 3
 ACC_STICKS = 4
 ACC_P_SLIDING = 5
 ACC_DRIVE = 6
-ACC_NODES = 7
-ACC_V_NODES = 8
-ACC_V2_NODES = 9
+ACC_V_NODES = 7
+ACC_V2_NODES = 8
+ACC_NODES = 9
 N_ACC = 10
 
 _INF = math.inf
@@ -185,18 +187,6 @@ def drive_coefficients(n0, n1, T, tau, tangential):
     return T - n0, g1, n0, -g1
 
 
-# Per-lane sums of advance, in this order; all but the two node sums map to the ACC_* column of the same name.
-_SUM_COLUMNS = (
-    ACC_TIME,
-    ACC_V,
-    ACC_V2,
-    ACC_SLIDE_TIME,
-    ACC_STICKS,
-    ACC_P_SLIDING,
-    ACC_DRIVE,
-    ACC_V_NODES,
-    ACC_V2_NODES,
-)
 # Intervals per block of advance's interval-major buffer: (257, lanes) floats, 33 kB for 16 lanes.
 _BLOCK = 256
 
@@ -234,9 +224,11 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
         Accumulators (see the module docstring), added to in place.
     """
     lanes, n, n_T = nodes.shape[0], nodes.shape[1] - 1, T_values.shape[0]
-    # Per T': its lanes' velocities and sums, kept across the blocks.
+    # Per T': its lanes' velocities and their sums of the columns before
+    # ACC_NODES, by ACC_* column, kept across the blocks (the node count is
+    # the number of kept intervals, added at the end).
     v = np.empty((n_T, lanes))
-    sums = np.zeros((n_T, len(_SUM_COLUMNS), lanes))
+    sums = np.zeros((n_T, ACC_NODES, lanes))
     for j in range(n_T):
         v[j, :] = velocity[:, j]
     # The lanes' nodes, interval-major, one block at a time: the vector loop
@@ -267,22 +259,22 @@ def advance(nodes, T_values, mu, tau, tangential, n_skip, velocity, acc):
                 for r in range(lanes):
                     g0, g1, p0, dp = drive_coefficients(block[k, r], block[k + 1, r], T, tau, tangential)
                     v0 = v_of_T[r]
-                    sums_of_T[7, r] += v0
-                    sums_of_T[8, r] += v0 * v0
-                    v1, iv, iv2, sl, st, ip, dr, _, _, _ = interval_step(v0, g0, g1, p0, dp, tau, mu)
+                    sums_of_T[ACC_V_NODES, r] += v0
+                    sums_of_T[ACC_V2_NODES, r] += v0 * v0
+                    v1, int_v, int_v2, slide, sticks, int_p, drive, _, _, _ = interval_step(v0, g0, g1, p0, dp, tau, mu)
                     v_of_T[r] = v1
-                    sums_of_T[0, r] += tau
-                    sums_of_T[1, r] += iv
-                    sums_of_T[2, r] += iv2
-                    sums_of_T[3, r] += sl
-                    sums_of_T[4, r] += st
-                    sums_of_T[5, r] += ip
-                    sums_of_T[6, r] += dr
+                    sums_of_T[ACC_TIME, r] += tau
+                    sums_of_T[ACC_V, r] += int_v
+                    sums_of_T[ACC_V2, r] += int_v2
+                    sums_of_T[ACC_SLIDE_TIME, r] += slide
+                    sums_of_T[ACC_STICKS, r] += sticks
+                    sums_of_T[ACC_P_SLIDING, r] += int_p
+                    sums_of_T[ACC_DRIVE, r] += drive
     for j in range(n_T):
         for r in range(lanes):
             velocity[r, j] = v[j, r]
-            for k in range(len(_SUM_COLUMNS)):
-                acc[r, j, _SUM_COLUMNS[k]] += sums[j, k, r]
+            for column in range(ACC_NODES):
+                acc[r, j, column] += sums[j, column, r]
             acc[r, j, ACC_NODES] += max(n - n_skip, 0)
 
 
@@ -305,10 +297,10 @@ def record(nodes, T, mu, tau, tangential, v0):
     for i in range(n):
         g0, g1, p0, dp = drive_coefficients(nodes[i], nodes[i + 1], T, tau, tangential)
         v_start[i] = v
-        v, _, _, _, _, _, _, sl0, ts, tr = interval_step(v, g0, g1, p0, dp, tau, mu)
-        slides[i] = sl0
-        t_stick[i] = ts
-        t_restart[i] = tr
+        v, _, _, _, _, _, _, sliding, stick_at, restart_at = interval_step(v, g0, g1, p0, dp, tau, mu)
+        slides[i] = sliding
+        t_stick[i] = stick_at
+        t_restart[i] = restart_at
     return v_start, slides, t_stick, t_restart
 
 

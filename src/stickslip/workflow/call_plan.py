@@ -75,6 +75,7 @@ RULE_SCRIPTS = (
     "wall_law",
     "phases",
     "flows",
+    "flows_figures",
 )
 
 #: The parts of a run's configuration a product depends on, each recorded in
