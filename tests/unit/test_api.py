@@ -18,8 +18,8 @@ from runs import REPO
 import stickslip
 from stickslip import cli, defaults
 from stickslip.forces import distributions
+from stickslip.netcdf import read_dataset
 from stickslip.simulation import replicas, trajectory
-from stickslip.storage import read_dataset
 from stickslip.workflow.configuration import check_runs
 
 SCHEMA = REPO / "config/schema.yaml"
@@ -124,10 +124,30 @@ def test_the_public_api_is_at_the_top_level():
 
     assert simulate is replicas.simulate
     assert make_distribution is distributions.make_distribution
-    assert WallLaw is stickslip.analysis.wall_law.WallLaw
+    assert WallLaw is stickslip.analysis.wall_law.law.WallLaw
     assert {"simulate", "WallLaw", "make_distribution"} <= set(dir(stickslip)) & set(stickslip.__all__)
     with pytest.raises(AttributeError, match="no attribute 'simulat'"):
         stickslip.simulat  # noqa: B018
+
+
+def test_the_flows_entry_points_are_at_the_top_level():
+    from stickslip import Flow, Grains, Rheology, Walls, chute, plane_shear, vertical_chute
+    from stickslip.flows import geometries, materials, walls
+
+    assert (Grains, Rheology, Walls) == (materials.Grains, materials.Rheology, walls.Walls)
+    assert (chute, plane_shear, vertical_chute, Flow) == (
+        geometries.chute,
+        geometries.plane_shear,
+        geometries.vertical_chute,
+        geometries.Flow,
+    )
+    assert {"Grains", "Rheology", "Walls", "chute", "plane_shear", "vertical_chute", "Flow"} <= set(dir(stickslip))
+
+
+def test_the_api_page_documents_each_public_name_once():
+    page = (REPO / "docs/reference/api.md").read_text()
+    documented = re.findall(r"^\.\. auto(?:function|class):: stickslip\.(\w+)$", page, re.MULTILINE)
+    assert sorted(documented) == sorted(set(stickslip.__all__) - {"__version__"})
 
 
 def test_mu_has_one_default_the_paper_runs_for_the_function_and_the_command(tmp_path):

@@ -7,6 +7,8 @@ and 2), :mod:`stickslip.figures.slip` (figures 3 and 4),
 :mod:`stickslip.figures.force_distributions` and
 :mod:`stickslip.figures.stick_slip` (T'(V') beside mu(I), the stick and slip
 durations, V' while sliding).
+
+Explained in docs/guide/reproducing.md.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ def paper_figures(
     Parameters
     ----------
     curves : list of dict
-        The run's curves (:func:`stickslip.analysis.comparison.curve_plot_data`); figure 4
+        The run's curves (:func:`stickslip.analysis.comparison.paper.curve_plot_data`); figure 4
         and its residuals show the first.
     trace : xarray.Dataset
         The run's trace, for figure 2.

@@ -30,10 +30,13 @@ import numpy as np
 import xarray as xr
 from scipy import special
 
-from ..forces.tables import distribution_of
-from ..model import asymptotics, laws
-from ..model.constants import CONSTANTS, REPORTED, TWO_MINUS_BETA
-from . import comparison, fits_product
+from ...forces.tables import distribution_of
+from ...model import asymptotics, laws
+from ...model.constants import CONSTANTS, REPORTED, TWO_MINUS_BETA
+from ...products.datasets import curve_dims
+from ..comparison.paper import navier_meaning
+from ..fitting import product as fits_product
+from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_selections
 
 #: Power of mu tau by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
 #: (mu tau)^(2 - beta) with the curve's own beta).
@@ -61,8 +64,8 @@ def _combinations(ds, dims: list[str]) -> list[dict]:
 
 
 def selection_label(selection: dict) -> str:
-    """The label of a curve in a summary: :func:`stickslip.analysis.comparison.curve_label`, "all" for a run of one curve."""
-    return comparison.curve_label(selection) or "all"
+    """The label of a curve in a summary: :func:`stickslip.analysis.fitting.curves.curve_label`, "all" for a run of one curve."""
+    return curve_label(selection) or "all"
 
 
 # -- constants along the scan ---------------------------------------------------
@@ -76,7 +79,7 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     ds : xarray.Dataset
         Run dataset (:func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fitting.product.run_fit_dataset`, fits.nc).
 
     Returns
     -------
@@ -86,17 +89,17 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
         where a fit failed); the curve coordinates with their attributes, and
         ``distribution_variance`` when ``distribution`` is a dimension.
     """
-    dims = comparison.curve_dims(ds)
+    dims = curve_dims(ds)
     index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
     shape = [ds.sizes[d] for d in dims] + [len(REPORTED)]
     arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
-    for selection in comparison.curve_selections(ds):
+    for selection in curve_selections(ds):
         where = tuple(index[d][selection[d]] for d in dims)
         fit = fits_product.curve_fit(fits, selection)
         for j, name in enumerate(REPORTED):
             for key, array in arrays.items():
                 array[where + (j,)] = fits_product.estimate_of(fit, name, key=key)
-    first = fits_product.curve_fit(fits, comparison.curve_selections(ds)[0])
+    first = fits_product.curve_fit(fits, curve_selections(ds)[0])
     conventions = {name: str(first["primary_convention"].sel(constant=name).values) for name in REPORTED}
     long_names = {
         "estimate": "primary point estimate of the constant",
@@ -189,6 +192,30 @@ def axis_trends(table: xr.Dataset) -> list[dict]:
 SCALING_AXES = ("mu", "tau")
 
 
+def _scaled_quantities(sub: xr.Dataset, product: np.ndarray) -> dict:
+    """Per constant of one group of :func:`mu_scaling`: its estimates and intervals divided by (mu tau) to its power, and the prediction."""
+    beta = sub["estimate"].sel(constant="beta").values
+    quantities = {}
+    for name, power in MU_SCALING.items():
+        exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(product.shape, float(power))
+        factor = product**exponent
+        estimate, low, high = (sub[k].sel(constant=name).values for k in ("estimate", "ci_low", "ci_high"))
+        # The first curve moved to every other by the scaling (c2 with its beta).
+        predicted = estimate[0] * (product / product[0]) ** exponent[0]
+        with np.errstate(invalid="ignore"):
+            inside = (low <= predicted) & (predicted <= high)
+        quantities[name] = {
+            "scaling": CONSTANTS[name].mu_scaling,
+            "scaled": (estimate / factor).tolist(),
+            "ci_low": (low / factor).tolist(),
+            "ci_high": (high / factor).tolist(),
+            "predicted": predicted.tolist(),
+            "predicted_inside": [bool(x) for x in inside],
+            **_spread(estimate / factor, low / factor, high / factor),
+        }
+    return quantities
+
+
 def mu_scaling(table: xr.Dataset) -> dict | None:
     """Check the exact scaling of the constants with mu tau, along the scan's mu and tau axes.
 
@@ -234,25 +261,7 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
         sub = table.sel(at).stack(scaled_curve=axes).transpose("scaled_curve", "constant")
         values = {a: sub[a].values.astype(float) for a in axes}
         product = np.prod([values[a] for a in axes], axis=0)
-        beta = sub["estimate"].sel(constant="beta").values
-        quantities = {}
-        for name, power in MU_SCALING.items():
-            exponent = 2.0 - beta if power == TWO_MINUS_BETA else np.full(product.shape, float(power))
-            factor = product**exponent
-            estimate, low, high = (sub[k].sel(constant=name).values for k in ("estimate", "ci_low", "ci_high"))
-            # The first curve moved to every other by the scaling (c2 with its beta).
-            predicted = estimate[0] * (product / product[0]) ** exponent[0]
-            with np.errstate(invalid="ignore"):
-                inside = (low <= predicted) & (predicted <= high)
-            quantities[name] = {
-                "scaling": CONSTANTS[name].mu_scaling,
-                "scaled": (estimate / factor).tolist(),
-                "ci_low": (low / factor).tolist(),
-                "ci_high": (high / factor).tolist(),
-                "predicted": predicted.tolist(),
-                "predicted_inside": [bool(x) for x in inside],
-                **_spread(estimate / factor, low / factor, high / factor),
-            }
+        quantities = _scaled_quantities(sub, product)
         holds = all(
             q["n"] == product.size and q["relative_spread"] <= MU_SCALING_TOLERANCE for q in quantities.values()
         )
@@ -310,9 +319,9 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
         ``stuck`` (per T').
     """
     rows = []
-    for selection in comparison.curve_selections(ds):
-        sub = comparison.curve_data(ds, selection)
-        parameters = comparison.curve_parameters(ds, selection)
+    for selection in curve_selections(ds):
+        sub = curve_data(ds, selection)
+        parameters = curve_parameters(ds, selection)
         distribution = _curve_distribution(sub)
         fluctuating = parameters["fluctuating"]
         T = sub["T"].values.astype(float)
@@ -362,6 +371,31 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
 # -- Coulomb limit ------------------------------------------------------------------
 
 
+def _extrapolated_to_one(sub: xr.Dataset, gap: np.ndarray, window: float) -> dict:
+    """<V'>(1 - T') of one curve extrapolated to T' = 1 by a line in 1 - T' per replica (:func:`coulomb_limit_checks`)."""
+    near = gap <= window + 1e-12
+    extrapolated = {
+        "estimate": math.nan,
+        "ci_low": math.nan,
+        "ci_high": math.nan,
+        "slope": math.nan,
+        "n_points": int(near.sum()),
+        "window": window,
+    }
+    if near.sum() >= 2:
+        per_replica = sub["velocity_mean"].values[near] * gap[near, None]  # (T, replica)
+        design = np.column_stack((np.ones(near.sum()), gap[near]))
+        (intercepts, slopes), *_ = np.linalg.lstsq(design, per_replica, rcond=None)
+        R = intercepts.size
+        estimate = float(intercepts.mean())
+        # Student's t quantile; scipy.special has it without the import of all of scipy.stats.
+        half = float(special.stdtrit(R - 1, 0.5 + _LEVEL / 2) * intercepts.std(ddof=1) / math.sqrt(R))
+        extrapolated.update(
+            estimate=estimate, ci_low=estimate - half, ci_high=estimate + half, slope=float(slopes.mean())
+        )
+    return extrapolated
+
+
 def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list[dict]:
     """<V'>(1 - T') of every curve against its exact T' -> 1 limit.
 
@@ -392,35 +426,16 @@ def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list
         fewer than two points) and ``limit_inside_ci``.
     """
     out = []
-    for selection in comparison.curve_selections(ds):
-        sub = comparison.curve_data(ds, selection)
-        parameters = comparison.curve_parameters(ds, selection)
+    for selection in curve_selections(ds):
+        sub = curve_data(ds, selection)
+        parameters = curve_parameters(ds, selection)
         variance = float(sub["distribution_variance"])
         limit = laws.coulomb_limit(parameters["mu"], variance, parameters["tau"])
         T = sub["T"].values.astype(float)
         gap = 1.0 - T
         V = sub["velocity_mean_pooled"].values
         V_se = sub["velocity_mean_se"].values
-        near = gap <= window + 1e-12
-        extrapolated = {
-            "estimate": math.nan,
-            "ci_low": math.nan,
-            "ci_high": math.nan,
-            "slope": math.nan,
-            "n_points": int(near.sum()),
-            "window": window,
-        }
-        if near.sum() >= 2:
-            per_replica = sub["velocity_mean"].values[near] * gap[near, None]  # (T, replica)
-            design = np.column_stack((np.ones(near.sum()), gap[near]))
-            (intercepts, slopes), *_ = np.linalg.lstsq(design, per_replica, rcond=None)
-            R = intercepts.size
-            estimate = float(intercepts.mean())
-            # Student's t quantile; scipy.special has it without the import of all of scipy.stats.
-            half = float(special.stdtrit(R - 1, 0.5 + _LEVEL / 2) * intercepts.std(ddof=1) / math.sqrt(R))
-            extrapolated.update(
-                estimate=estimate, ci_low=estimate - half, ci_high=estimate + half, slope=float(slopes.mean())
-            )
+        extrapolated = _extrapolated_to_one(sub, gap, window)
         last = int(np.argmax(T))
         out.append(
             {
@@ -459,7 +474,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     ds : xarray.Dataset
         Run dataset.
     fits : xarray.Dataset
-        The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+        The run's fits (:func:`stickslip.analysis.fitting.product.run_fit_dataset`, fits.nc).
     table : xarray.Dataset
         :func:`constants_table` of the run.
     coulomb : bool
@@ -476,7 +491,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         (:func:`coulomb_limit_checks` or None).
     """
     curves = []
-    for selection in comparison.curve_selections(ds):
+    for selection in curve_selections(ds):
         fit = fits_product.curve_fit(fits, selection)
         curves.append(
             {
@@ -487,7 +502,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
                     for name in REPORTED
                 },
                 "goodness": fits_product.goodness_from_dataset(fit),
-                "navier": comparison.navier_meaning(fit),
+                "navier": navier_meaning(fit),
             }
         )
     yields = yield_check(ds)
@@ -496,7 +511,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
     return {
         "run": ds.attrs.get("run", ""),
         "description": ds.attrs.get("description", ""),
-        "curve_dims": comparison.curve_dims(ds),
+        "curve_dims": curve_dims(ds),
         "constants": {
             "names": list(REPORTED),
             "conventions": json.loads(table.attrs["conventions"]),
