@@ -246,7 +246,7 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 
     scripts = sorted((run / "scripts").glob("*.py"))
     before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
-    module = run / "src/stickslip/analysis/wall_law.py"
+    module = run / "src/stickslip/analysis/wall_law/law.py"
     module.write_text(module.read_text() + "\n# an edit of the wall law's module\n")
     changed = {script.stem for script in scripts if code_digest(script, run / "src/stickslip") != before[script.stem]}
     assert "wall_law" in changed and "fit" not in changed and "simulate" not in changed
