@@ -225,7 +225,7 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
     """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout).
 
     A point records its simulation code: an edit of the kernels' module plans
-    every point again; an edit of the wall law's module reruns exactly the
+    every point again; an edit of the figures' module reruns exactly the
     rules whose scripts read it, and simulates nothing.
     """
     import shutil
@@ -246,10 +246,10 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 
     scripts = sorted((run / "scripts").glob("*.py"))
     before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
-    module = run / "src/stickslip/analysis/wall_law/law.py"
-    module.write_text(module.read_text() + "\n# an edit of the wall law's module\n")
+    style = run / "src/stickslip/figures/style.py"
+    style.write_text(style.read_text() + "\n# an edit of the figures' module\n")
     changed = {script.stem for script in scripts if code_digest(script, run / "src/stickslip") != before[script.stem]}
-    assert "wall_law" in changed and "fit" not in changed and "simulate" not in changed
+    assert "figures" in changed and "fit" not in changed and "simulate" not in changed
 
     ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
     # Exactly the rules whose code changed (rule and script share their names), among the run's products:
@@ -265,11 +265,10 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
         "flows_figures",
         "phases",
     }
-    assert len(set(ran) - {"all"}) >= 2, ran  # more than one rule reads the module
-    stamp = json.loads((run / "results/test/stamps/code/wall_law.json").read_text())
+    stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())
     assert stamp == {
-        "script": "scripts/wall_law.py",
-        "code": code_digest(run / "scripts/wall_law.py", run / "src/stickslip"),
+        "script": "scripts/figures.py",
+        "code": code_digest(run / "scripts/figures.py", run / "src/stickslip"),
     }
     assert jobs_planned(run, CONFIG) == {}
 
