@@ -18,6 +18,7 @@ dimension) are for the NetCDF library (:func:`is_cdf5` tells).
 
 from __future__ import annotations
 
+import math
 import struct
 
 import numpy as np
@@ -250,7 +251,7 @@ def decode(data: bytes) -> tuple[dict, dict, dict]:
             raise CDFError(f"variable {name!r}: unknown NetCDF type {code}")
         dtype = _DTYPES[code]
         shape = tuple(dimensions[dim] for dim in dims)
-        size = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+        size = math.prod(shape) * dtype.itemsize
         if begin < 0 or begin + size > len(data):
             raise CDFError(f"variable {name!r}: the file ends before its values do (truncated)")
         array = np.frombuffer(data, dtype, count=size // dtype.itemsize, offset=begin).reshape(shape)

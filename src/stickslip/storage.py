@@ -436,9 +436,7 @@ def read_numeric_dataset(path) -> xr.Dataset:
 
     Such a file needs no decoding: a float's fill value is NaN, which its
     values already hold where they are missing, and nothing is scaled or a
-    time. It is what a run's points are, read in thousands by the dataset of
-    a large scan, where opening each through xarray costs most of the time.
-    A CDF-5 file is decoded from its bytes (:mod:`stickslip.cdf`), a
+    time. A CDF-5 file is decoded from its bytes (:mod:`stickslip.cdf`), a
     NetCDF-4 one (a point an earlier version wrote, a table) with netCDF4.
 
     Raises
@@ -450,28 +448,73 @@ def read_numeric_dataset(path) -> xr.Dataset:
     OSError
         If the file does not exist or cannot be opened (the error names it).
     """
+    return dataset_from_parts(read_numeric_parts(path))
+
+
+def dataset_from_parts(parts: dict) -> xr.Dataset:
+    """The ``xarray.Dataset`` of :func:`read_numeric_parts`'s form (``xarray.Dataset.to_dict``'s, arrays as data)."""
     import xarray as xr
 
-    with open(path, "rb") as handle:
-        content = handle.read()
+    data_vars = {name: (v["dims"], v["data"], v["attrs"]) for name, v in parts["data_vars"].items()}
+    coords = {name: (v["dims"], v["data"], v["attrs"]) for name, v in parts["coords"].items()}
+    return xr.Dataset(data_vars, coords=coords, attrs=parts["attrs"])
+
+
+def read_numeric_parts(path, content: bytes | None = None) -> dict:
+    """:func:`read_numeric_dataset`'s content without building the dataset: ``xarray.Dataset.to_dict``'s form.
+
+    A run's points are read in thousands by the dataset of a large scan,
+    which needs only their arrays and attributes: building an
+    ``xarray.Dataset`` of each would cost more than reading it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (named in errors).
+    content : bytes, optional
+        Its bytes, if already read (the file is then not opened again).
+
+    Returns
+    -------
+    dict
+        ``{"data_vars": {name: {"dims", "data", "attrs"}}, "coords": {...},
+        "attrs": {...}}``: the variables as :func:`read_numeric_dataset`
+        gives them (``_FillValue`` and ``coordinates`` taken out of their
+        attributes), split into coordinates and data as xarray splits them.
+
+    Raises
+    ------
+    ValueError, OSError
+        As :func:`read_numeric_dataset`.
+    """
+    if content is None:
+        with open(path, "rb") as handle:
+            content = handle.read()
     raw, global_attrs = _numeric_variables(path, content)
     variables = {}
+    auxiliary = set()
     for name, (dims, data, attrs) in raw.items():
         fill = attrs.pop("_FillValue", None)
-        decoded = {"scale_factor", "add_offset", "calendar", "missing_value"} & set(attrs)
         if (
             data.dtype.kind not in "iuf"
-            or decoded
+            or not _NUMERIC_DECODED.isdisjoint(attrs)
             or " since " in str(attrs.get("units", ""))
             or not (fill is None or (data.dtype.kind == "f" and np.isnan(fill)))
         ):
             raise ValueError(f"{path}: variable {name!r} is not one write_numeric_dataset writes")
-        variables[name] = (dims, data, attrs)
+        named = attrs.pop("coordinates", None)
+        if named is not None:
+            auxiliary.update(str(named).split())
+        variables[name] = {"dims": tuple(dims), "data": data, "attrs": attrs}
     # As xarray reads them: the dimension coordinates, and those the data variables name.
-    auxiliary = {name for _, _, attrs in variables.values() for name in str(attrs.pop("coordinates", "")).split()}
-    coords = {name: var for name, var in variables.items() if var[0] == (name,) or name in auxiliary}
-    data_vars = {name: var for name, var in variables.items() if name not in coords}
-    return xr.Dataset(data_vars, coords=coords, attrs=global_attrs)
+    coords, data_vars = {}, {}
+    for name, variable in variables.items():
+        (coords if variable["dims"] == (name,) or name in auxiliary else data_vars)[name] = variable
+    return {"data_vars": data_vars, "coords": coords, "attrs": global_attrs}
+
+
+#: Attributes that ask a reader to decode the values (which a numeric dataset never needs).
+_NUMERIC_DECODED = frozenset({"scale_factor", "add_offset", "calendar", "missing_value"})
 
 
 def _numeric_variables(path, content: bytes) -> tuple[dict, dict]:

@@ -239,8 +239,10 @@ def test_a_point_moved_to_another_points_name_is_found_by_verify_and_removed(tmp
     problem = integrity.damage(high)
     assert "T = 0.2 where its name says 0.5" in problem and "stickslip verify --remove" in problem
     assert integrity.damage(low) is None
-    with pytest.raises(integrity.CorruptPoint, match="stickslip verify --remove"):
-        integrity.read_verified_point(high)  # what the aggregate job reads with
+    with pytest.raises(integrity.CorruptPoint, match="T = 0.2 where its name says 0.5.*stickslip verify --remove"):
+        integrity.read_verified_parts(high)  # what the aggregate job reads with
+    with pytest.raises(integrity.CorruptPoint, match="T = 0.2 where its name says 0.5.*stickslip verify --remove"):
+        integrity.read_verified_point(high)
 
     assert main(["verify", str(results)]) == 1
     out = capsys.readouterr().out
@@ -272,6 +274,45 @@ def test_the_aggregate_error_for_a_misplaced_point_names_the_remedy(tmp_path):
     low, _high = (storage.read_dataset(path) for path in _write_points(tmp_path / "results", grid))
     with pytest.raises(ValueError, match=r"does not match .*T0\.5\.nc.*stickslip verify --remove.*rerun"):
         combine_points([low, low], grid, config)
+    # As the aggregate job gives them: the points' arrays, no dataset each.
+    parts = low.to_dict(data="array")
+    with pytest.raises(ValueError, match=r"does not match .*T0\.5\.nc: it holds T' = 0\.2, mu = 0\.6438"):
+        combine_points([parts, parts], grid, config)
+
+
+def test_a_run_dataset_from_its_points_arrays_is_the_one_from_their_datasets(tmp_path):
+    grid, config = _grid(T=(0.2, 0.5, 0.8))
+    paths = _write_points(tmp_path / "results", grid)
+    from_datasets = combine_points([integrity.read_verified_point(path) for path in paths], grid, config)
+    from_parts = combine_points([integrity.read_verified_parts(path) for path in paths], grid, config)
+    for ds in (from_datasets, from_parts):
+        ds.attrs.pop("history", None)
+    xr.testing.assert_identical(from_parts, from_datasets)
+    for name in from_datasets.variables:
+        assert from_parts[name].values.tobytes() == from_datasets[name].values.tobytes(), name
+    # Each point where its name puts it: the file's own values, bit for bit.
+    for path, point in zip(paths, grid.points(), strict=True):
+        alone = storage.read_dataset(path)
+        got = from_parts["velocity_mean"].sel(T=point.T).values[: point.replicas]
+        assert got.tobytes() == alone["velocity_mean"].values[0].tobytes(), path
+
+
+def test_a_damaged_point_is_refused_by_the_aggregate_reader_naming_it(tmp_path):
+    grid, _ = _grid(T=(0.5,))
+    (path,) = _write_points(tmp_path / "results", grid)
+    content = path.read_bytes()
+    path.write_bytes(content[:-8])
+    with pytest.raises(integrity.CorruptPoint, match=f"{path}: {len(content) - 8} bytes, but {len(content)} were"):
+        integrity.read_verified_parts(path)
+    flipped = bytearray(content)
+    flipped[-5] ^= 4
+    path.write_bytes(bytes(flipped))
+    with pytest.raises(integrity.CorruptPoint, match=f"{path}: its content differs .*sha256 mismatch"):
+        integrity.read_verified_parts(path)
+    path.write_bytes(content)
+    integrity.checksum_path(path).unlink()
+    with pytest.raises(integrity.CorruptPoint, match="its checksum file .* is missing"):
+        integrity.read_verified_parts(path)
 
 
 # ---------------------------------------------------------------------------

@@ -195,35 +195,49 @@ def tabulate_distribution(
     return ds
 
 
-def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict) -> xr.Dataset:
+def combine_points(point_datasets: list, grid: RunGrid, config: dict) -> xr.Dataset:
     """The run dataset from its points, given in the order of ``grid.points()``.
 
     Points with fewer replicas than the largest replica count of the run are
     padded with NaN along ``replica`` (so ``stick_count`` is stored as float).
+
+    Parameters
+    ----------
+    point_datasets : list of xarray.Dataset or dict
+        Each point as a dataset, or in ``xarray.Dataset.to_dict``'s form with
+        arrays as data (:func:`stickslip.products.integrity.read_verified_parts`,
+        what the aggregate job reads: no dataset is built per point).
+    grid : RunGrid
+        The run's grid.
+    config : dict
+        The run's config (its description and provenance).
     """
     points = grid.points()
     if len(points) != len(point_datasets):
         raise ValueError(f"{len(point_datasets)} point datasets for {len(points)} points of run {grid.name!r}")
+    parts = [_parts(ds) for ds in point_datasets]
     dims = [*grid.curve_dims, "T", "replica"]
     shape = [len(grid.axes[a]) for a in grid.curve_dims] + [len(grid.axes["T"]), max(grid.axes["replicas"])]
-    names = list(point_datasets[0].data_vars)
+    names = list(parts[0]["data_vars"])
     arrays = {name: np.full(shape, np.nan) for name in names}
     index_of = {a: {v: i for i, v in enumerate(grid.axes[a])} for a in AXES}
     label_of = {ident: label for label, ident in grid.distribution_ids.items()}
     commits = set()
-    for point, ds in zip(points, point_datasets):
-        if float(ds["T"].values[0]) != point.T or float(ds["mu"]) != point.mu:
+    for point, part in zip(points, parts):
+        T, mu = float(_values(part, "T")[0]), float(_values(part, "mu"))
+        if T != point.T or mu != point.mu:
             raise ValueError(
-                f"point dataset does not match {point.path}: it holds T' = {float(ds['T'].values[0])!r}, "
-                f"mu = {float(ds['mu'])!r} (a point moved or copied to this name); {REMEDY}"
+                f"point dataset does not match {point.path}: it holds T' = {T!r}, "
+                f"mu = {mu!r} (a point moved or copied to this name); {REMEDY}"
             )
         values = {a: getattr(point, a) for a in AXES} | {"distribution": label_of[point.distribution]}
         where = tuple(index_of[a][values[a]] for a in grid.curve_dims) + (index_of["T"][point.T],)
         for name in names:
-            arrays[name][where + (slice(0, ds.sizes["replica"]),)] = ds[name].values[0]
-        commits.add(ds.attrs.get("git_commit", "unknown"))
+            row = part["data_vars"][name]["data"][0]
+            arrays[name][where + (slice(0, len(row)),)] = row
+        commits.add(part["attrs"].get("git_commit", "unknown"))
 
-    data_vars = {name: (dims, arrays[name], dict(point_datasets[0][name].attrs)) for name in names}
+    data_vars = {name: (dims, arrays[name], dict(parts[0]["data_vars"][name]["attrs"])) for name in names}
     coords = {a: (a, _coordinate(grid, a), _AXIS_ATTRS[a]) for a in grid.curve_dims + ["T"]}
     coords["replica"] = ("replica", np.arange(shape[-1]), {"long_name": "replica index", "units": _ONE})
     for a in AXES:
@@ -257,13 +271,26 @@ def combine_points(point_datasets: list[xr.Dataset], grid: RunGrid, config: dict
         "title": f"stickslip run {grid.name!r}: stick-slip statistics per point and replica",
         "run": grid.name,
         "description": config.get("description", ""),
-        "seed_derivation": point_datasets[0].attrs["seed_derivation"],
+        "seed_derivation": parts[0]["attrs"]["seed_derivation"],
         # As on the points: present only for a stream other than 1.
         **({"force_stream": grid.stream} if grid.stream != 1 else {}),
         "point_git_commits": ",".join(sorted(commits)),
         **provenance.attributes(config),
     }
     return ds
+
+
+def _parts(point) -> dict:
+    """A point in ``xarray.Dataset.to_dict``'s form, arrays as data (a dataset converted, a dict as it is)."""
+    if not isinstance(point, xr.Dataset):
+        return point
+    return point.to_dict(data="array")
+
+
+def _values(part: dict, name: str) -> np.ndarray:
+    """The values of a variable of a point in :func:`_parts`' form, a coordinate or not (as ``ds[name].values``)."""
+    variable = part["coords"].get(name) or part["data_vars"][name]
+    return np.asarray(variable["data"])
 
 
 def _coordinate(grid: RunGrid, axis: str) -> np.ndarray:

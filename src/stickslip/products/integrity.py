@@ -425,28 +425,62 @@ def redate_future(path, now_ns: int | None = None) -> bool:
 
 
 def read_verified_point(point):
-    """The point's dataset, once it matches its checksum and its name (:func:`verify_point`); the file opened once.
+    """The point's dataset, once it matches its checksum and its name (:func:`verify_point`); the file read once.
 
     Raises
     ------
     CorruptPoint
         Naming the file and the remedy, as :func:`verify_point`.
     """
-    from ..storage import read_numeric_dataset
+    from ..storage import dataset_from_parts
+
+    return dataset_from_parts(read_verified_parts(point))
+
+
+def read_verified_parts(point) -> dict:
+    """:func:`read_verified_point` without building the dataset: its variables and attributes as plain arrays.
+
+    What a run's dataset is made of (:func:`stickslip.products.datasets.combine_points`):
+    the file's bytes are read once, then their size, sha256 and recorded
+    parameters checked, as :func:`verify_point` checks them.
+
+    Returns
+    -------
+    dict
+        :func:`stickslip.storage.read_numeric_parts`'s form.
+
+    Raises
+    ------
+    CorruptPoint
+        Naming the file and the remedy, as :func:`verify_point`.
+    """
+    from ..storage import read_numeric_parts
 
     point = Path(point)
+    try:
+        expected = recorded(point)
+        content = point.read_bytes()
+    except CorruptPoint:
+        raise
+    except OSError as error:
+        raise CorruptPoint(f"{point}: cannot be read ({error})") from error
+    problem = _size_problem(point, len(content), expected)
+    if problem is None and hashlib.sha256(content).hexdigest() != expected.sha256:
+        problem = f"{point}: its content differs from what was written (sha256 mismatch); {REMEDY}"
     read = []
 
     def read_parameters():
-        # The name check reads the whole point: its values are what is returned.
-        read.append(read_numeric_dataset(point))
-        return _parameters(point, read[0].attrs, read[0]["T"].values, read[0]["mu"].values)
+        # The name check decodes the whole point: its values are what is returned.
+        read.append(read_numeric_parts(point, content))
+        coords = read[0]["coords"]
+        return _parameters(point, read[0]["attrs"], coords["T"]["data"], coords["mu"]["data"])
 
-    problem = _damage(point, read_parameters)
+    if problem is None:
+        problem = _misnamed(point, read_parameters)
     if problem is not None:
         raise CorruptPoint(problem)
-    # A file whose path names no point is not name-checked (misnamed), so not read yet.
-    return read[0] if read else read_numeric_dataset(point)
+    # A file whose path names no point is not name-checked (misnamed), so not decoded yet.
+    return read[0] if read else read_numeric_parts(point, content)
 
 
 def is_point_path(path, results) -> bool:
