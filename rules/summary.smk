@@ -26,7 +26,8 @@ rule summary:
         "results/logs/{run}/summary.log",
     benchmark:
         "results/benchmarks/{run}/summary.tsv"
-    threads: 1
+    # The curves, shared among processes (bit-identical to one process).
+    threads: curve_workers
     resources:
         mem_mb=1000,
         runtime=5,

@@ -8,8 +8,9 @@ from stickslip.storage import read_dataset, start_log, write_dataset, write_json
 log = start_log(snakemake.log[0])
 ds = read_dataset(snakemake.input.dataset)
 fits = read_dataset(snakemake.input.fits)
-table = constants_table(ds, fits)
-summary = summarize(ds, fits, table, coulomb=snakemake.params.coulomb)
+# The curves over the job's cores (the same summary whatever their number).
+table = constants_table(ds, fits, workers=snakemake.threads)
+summary = summarize(ds, fits, table, coulomb=snakemake.params.coulomb, workers=snakemake.threads)
 write_json(summary, snakemake.output.json)
 write_text(summary_markdown(summary), snakemake.output.markdown)
 write_text(summary_html(summary), snakemake.output.html)

@@ -182,6 +182,28 @@ def test_missing_values_and_intervals_are_written_one_way():
     assert render.interval(0.123456, math.nan, 0.2) == "0.1235 [–, 0.2]"
 
 
+def test_the_scan_summary_is_the_same_to_the_bit_in_one_process_or_two(tmp_path):
+    # Three curves over two workers: one takes two of them, the other one.
+    ds = _scan(np.random.default_rng(7), labels=("zeta", "alpha", "beta"), scales=(1.0, 2.0, 1.5))
+    fits = _through_netcdf(comparison.fit_run(ds, FIT), ds, tmp_path)
+    tables = [summary.constants_table(ds, fits, workers=workers) for workers in (1, 2, 3)]
+    assert np.isfinite(tables[0]["estimate"].values).any()
+    for table in tables[1:]:
+        xr.testing.assert_identical(table, tables[0])
+        for name in table.data_vars:
+            assert table[name].values.tobytes() == tables[0][name].values.tobytes(), name
+    runs = [summary.summarize(ds, fits, tables[0], coulomb=True, workers=workers) for workers in (1, 2)]
+    labels = [curve["selection"]["distribution"] for curve in runs[1]["constants"]["curves"]]
+    assert labels == ["zeta", "alpha", "beta"]
+    for n, run in enumerate(runs):
+        storage.write_json(run, tmp_path / f"summary{n}.json")
+    assert (tmp_path / "summary0.json").read_bytes() == (tmp_path / "summary1.json").read_bytes()
+    # Each curve's entry is its own fit's, not a neighbour's: the curves differ in scale.
+    c1 = [curve["values"]["c1"]["estimate"] for curve in runs[1]["constants"]["curves"]]
+    assert len(set(c1)) == 3 and c1 == [float(tables[0]["estimate"].sel(distribution=label, constant="c1"))
+                                        for label in ("zeta", "alpha", "beta")]  # fmt: skip
+
+
 def test_the_fits_are_the_same_to_the_bit_in_one_process_or_two(tmp_path):
     # Three curves over two workers: one fits two of them, the other one, each with its bootstrap.
     ds = _scan(np.random.default_rng(5), labels=("zeta", "alpha", "beta"), scales=(1.0, 2.0, 1.5))

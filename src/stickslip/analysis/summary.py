@@ -33,6 +33,7 @@ from scipy import special
 from ..forces.tables import distribution_of
 from ..model import asymptotics, laws
 from ..model.constants import CONSTANTS, REPORTED, TWO_MINUS_BETA
+from ..parallel import map_ordered
 from . import comparison, fits_product
 
 #: Power of mu tau by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
@@ -68,7 +69,35 @@ def selection_label(selection: dict) -> str:
 # -- constants along the scan ---------------------------------------------------
 
 
-def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
+def _over_curves(function, fits: xr.Dataset, selections: list[dict], workers: int) -> list:
+    """``[function(curve_fit(fits, s), s) for s in selections]``, the curves shared among ``workers`` processes.
+
+    Each process gets the fits once and a contiguous share of the curves
+    (:func:`stickslip.parallel.map_ordered`): the same code on the same
+    inputs, so the results are those of one process, in order.
+    """
+    workers = max(1, min(int(workers), len(selections)))
+    size = math.ceil(len(selections) / workers) if selections else 1
+    shares = [(function, fits, selections[i : i + size]) for i in range(0, len(selections), size)]
+    return [entry for share in map_ordered(_curves_of_share, shares, workers) for entry in share]
+
+
+def _curves_of_share(task) -> list:
+    function, fits, selections = task
+    return [function(fits_product.curve_fit(fits, selection), selection) for selection in selections]
+
+
+def _table_row(fit: xr.Dataset, selection: dict) -> np.ndarray:
+    """One curve's estimates and interval bounds, (3, len(REPORTED)), in the order of :func:`constants_table`'s arrays."""
+    return np.array(
+        [[fits_product.estimate_of(fit, name, key=key) for name in REPORTED] for key in _TABLE_KEYS], dtype=float
+    )
+
+
+_TABLE_KEYS = ("estimate", "ci_low", "ci_high")
+
+
+def constants_table(ds: xr.Dataset, fits: xr.Dataset, *, workers: int = 1) -> xr.Dataset:
     """Primary estimate and 95 % interval of every constant, on the run's curve dimensions.
 
     Parameters
@@ -77,6 +106,8 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
         Run dataset (:func:`stickslip.products.datasets.combine_points`).
     fits : xarray.Dataset
         The run's fits (:func:`stickslip.analysis.fits_product.run_fit_dataset`, fits.nc).
+    workers : int
+        Processes to read the curves' fits in (the same table whatever their number).
 
     Returns
     -------
@@ -89,13 +120,12 @@ def constants_table(ds: xr.Dataset, fits: xr.Dataset) -> xr.Dataset:
     dims = comparison.curve_dims(ds)
     index = {d: {v: i for i, v in enumerate(ds[d].values.tolist())} for d in dims}
     shape = [ds.sizes[d] for d in dims] + [len(REPORTED)]
-    arrays = {k: np.full(shape, np.nan) for k in ("estimate", "ci_low", "ci_high")}
-    for selection in comparison.curve_selections(ds):
+    arrays = {k: np.full(shape, np.nan) for k in _TABLE_KEYS}
+    selections = comparison.curve_selections(ds)
+    for selection, row in zip(selections, _over_curves(_table_row, fits, selections, workers), strict=True):
         where = tuple(index[d][selection[d]] for d in dims)
-        fit = fits_product.curve_fit(fits, selection)
-        for j, name in enumerate(REPORTED):
-            for key, array in arrays.items():
-                array[where + (j,)] = fits_product.estimate_of(fit, name, key=key)
+        for array, values in zip(arrays.values(), row, strict=True):
+            array[where] = values
     first = fits_product.curve_fit(fits, comparison.curve_selections(ds)[0])
     conventions = {name: str(first["primary_convention"].sel(constant=name).values) for name in REPORTED}
     long_names = {
@@ -451,7 +481,20 @@ def coulomb_limit_checks(ds: xr.Dataset, window: float = COULOMB_WINDOW) -> list
 # -- the whole summary ------------------------------------------------------------------
 
 
-def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -> dict:
+def _curve_entry(fit: xr.Dataset, selection: dict) -> dict:
+    """One curve's constants with their intervals, goodness of fit and Navier reading, as :func:`summarize` lists it."""
+    return {
+        "label": selection_label(selection),
+        "selection": selection,
+        "values": {
+            name: {k: fits_product.estimate_of(fit, name, key=k) for k in _TABLE_KEYS} for name in REPORTED
+        },
+        "goodness": fits_product.goodness_from_dataset(fit),
+        "navier": comparison.navier_meaning(fit),
+    }
+
+
+def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool, workers: int = 1) -> dict:
     """Everything the summary of a run reports, JSON-serialisable.
 
     Parameters
@@ -464,6 +507,8 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         :func:`constants_table` of the run.
     coulomb : bool
         Include the Coulomb-limit comparison (config ``summary.coulomb_limit``).
+    workers : int
+        Processes to take the curves in (the same summary whatever their number).
 
     Returns
     -------
@@ -475,21 +520,7 @@ def summarize(ds: xr.Dataset, fits: dict, table: xr.Dataset, *, coulomb: bool) -
         predicted yield or a T' without sliding) and ``coulomb_limit``
         (:func:`coulomb_limit_checks` or None).
     """
-    curves = []
-    for selection in comparison.curve_selections(ds):
-        fit = fits_product.curve_fit(fits, selection)
-        curves.append(
-            {
-                "label": selection_label(selection),
-                "selection": selection,
-                "values": {
-                    name: {k: fits_product.estimate_of(fit, name, key=k) for k in ("estimate", "ci_low", "ci_high")}
-                    for name in REPORTED
-                },
-                "goodness": fits_product.goodness_from_dataset(fit),
-                "navier": comparison.navier_meaning(fit),
-            }
-        )
+    curves = _over_curves(_curve_entry, fits, comparison.curve_selections(ds), workers)
     yields = yield_check(ds)
     if not any(r["predicted_yield"] > 0 or r["measured_yield"] is not None for r in yields):
         yields = None
