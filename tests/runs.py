@@ -262,10 +262,10 @@ def job_counts(out: subprocess.CompletedProcess) -> dict[str, int]:
     ``simulate`` counts batches; the points they simulate are under
     ``"points"``, as the plan line says them (absent when there are none).
     """
-    from stickslip.workflow.pipeline_benchmark import job_table
+    from stickslip.benchmarks.pipeline import job_table
 
     counts = {rule: n for rule, n in job_table(out.stdout + out.stderr).items() if rule != "total"}
-    from stickslip.workflow.pipeline_benchmark import planned_points
+    from stickslip.benchmarks.pipeline import planned_points
 
     points = planned_points(out.stdout + out.stderr)
     return counts | ({"points": points} if points else {})

@@ -28,7 +28,7 @@ from pathlib import Path
 
 from . import __version__
 from .defaults import DEFAULT_MU, DEFAULT_STREAM, STREAMS
-from .workflow.benchmark import positive_int
+from .benchmarks.kernel import positive_int
 from .workflow.planning import DEFAULT_MAX_CPU_HOURS
 
 PROG = "stickslip"
@@ -281,11 +281,11 @@ def _add_distributions(subparsers) -> None:
 
 
 def _add_benchmark(subparsers) -> None:
-    from .workflow import benchmark
+    from .benchmarks import kernel as benchmark
 
     parser = subparsers.add_parser(
         "benchmark",
-        help="measure the speed of the exact kernel (python -m stickslip.workflow.benchmark)",
+        help="measure the speed of the exact kernel (python -m stickslip.benchmarks)",
         # The module docstring's first paragraph says what is measured, the last what a user learns from it.
         description=benchmark.__doc__.split("\n\n")[0].replace("\n", " "),
         epilog=benchmark.__doc__.strip().split("\n\n")[-1].replace("\n", " "),

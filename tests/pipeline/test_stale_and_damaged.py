@@ -271,7 +271,7 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 def test_the_plan_line_counts_the_jobs_snakemakes_table_lists(tmp_path):
     import re
 
-    from stickslip.workflow.pipeline_benchmark import job_table
+    from stickslip.benchmarks.pipeline import job_table
 
     workdir = copy_workflow(tmp_path)
     for until in ((), ("--until", "aggregate")):

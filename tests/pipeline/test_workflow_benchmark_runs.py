@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from runs import REPO
 
-from stickslip.workflow import pipeline_benchmark
+from stickslip.benchmarks import pipeline as pipeline_benchmark
 
 
 def test_plan_builds_the_graph_of_the_synthetic_scan():

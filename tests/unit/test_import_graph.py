@@ -25,6 +25,7 @@ STAGES = (
     "reports",
     "figures",
     "workflow",
+    "benchmarks",
     "command",
 )
 COMMAND = {"cli", "__main__"}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from stickslip.cli import main
-from stickslip.workflow import pipeline_benchmark
+from stickslip.benchmarks import pipeline as pipeline_benchmark
 
 
 @pytest.mark.parametrize("n_points", [0, 19, 30, -20])
@@ -37,7 +37,7 @@ def _benchmark_file(path, wall, cpu):
 
 
 def test_the_scan_grid_differs_in_seeds_and_refuses_sizes_it_cannot_make():
-    from stickslip.workflow import scan_benchmark
+    from stickslip.benchmarks import scan as scan_benchmark
 
     grid = scan_benchmark.scan_grid(1_000)
     assert len(grid["T"]) == 100 and grid["seed"] == list(range(1, 11))
@@ -49,7 +49,7 @@ def test_the_scan_grid_differs_in_seeds_and_refuses_sizes_it_cannot_make():
 
 
 def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulation(tmp_path):
-    from stickslip.workflow import scan_benchmark
+    from stickslip.benchmarks import scan as scan_benchmark
 
     root = tmp_path / "results/benchmarks"
     files = [
@@ -80,7 +80,7 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
 
 def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
     from stickslip.storage import write_json
-    from stickslip.workflow import scan_benchmark
+    from stickslip.benchmarks import scan as scan_benchmark
 
     costs = {"batches": {"jobs": 1, "wall": 2.0, "cpu": 2.0}, "fit": {"jobs": 1, "wall": 1.0, "cpu": 0.5}}
     records = [scan_benchmark.scan_figures(costs, 3.0, 2, n) | {"cpu_seconds": 5.0} for n in (100, 1000)]

@@ -52,7 +52,7 @@ LANES = 16
 #: to LANES with idle lanes (a constant force). The compiled lane loop takes
 #: its vector path only from about 12 lanes (LLVM's choice). Below that it
 #: runs the scalar path, at well under half the rate of 16 vector lanes, so
-#: padding pays from about 7 replicas; ``python -m stickslip.workflow.benchmark``
+#: padding pays from about 7 replicas; ``python -m stickslip.benchmarks``
 #: measures both rates.
 PAD_FROM = 7
 

@@ -53,7 +53,7 @@ def measure_flows(workflow=".", repeat: int = 3) -> dict:
     from ..flows.walls import Walls
     from ..reports.flows import flows_markdown
     from ..storage import read_dataset, write_dataset, write_text
-    from .configuration import check_run
+    from ..workflow.configuration import check_run
 
     workflow = Path(workflow)
     path = workflow / "results/paper/wall_law.nc"

@@ -27,7 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from .planning import LOCAL_BATCH_SECONDS
+from ..workflow.planning import LOCAL_BATCH_SECONDS
 
 #: What a copy of the workflow needs (as tests/conftest.py copies it).
 WORKFLOW_PARTS = ("Snakefile", "rules", "scripts", "report", "config", "profiles")

@@ -1,6 +1,6 @@
 """Speed of the exact kernel against drawing the forces alone and the Euler reference.
 
-Run ``python -m stickslip.workflow.benchmark`` (``--help`` for options). Everything runs
+Run ``python -m stickslip.benchmarks`` (``--help`` for options). Everything runs
 on one core in one process; each rate is the best of ``--repeat`` timings, so
 that a busy machine's noise shows as spread, not as a lower figure.
 
@@ -13,14 +13,14 @@ kernel and the simulation run one replica and :data:`stickslip.simulation.replic
 side by side, as a batch runs a point; the rates count intervals of every
 replica.
 ``--families`` times the forces of every family and truncation instead,
-``--flows`` the flows (:mod:`stickslip.workflow.flows_benchmark`).
+``--flows`` the flows (:mod:`stickslip.benchmarks.flows`).
 
 ``--plan`` times instead ``snakemake -n`` of synthetic scans of 10^3 and 10^4
 points, ``--replan`` the same of such a scan simulated, ``--pipeline`` the
 default call and the paper's run from an empty ``results/``, and ``--job``
 the start of a batch job (process start to first interval), in a copy of
 the workflow of ``--workflow``
-(:mod:`stickslip.workflow.pipeline_benchmark`).
+(:mod:`stickslip.benchmarks.pipeline`).
 
 The targets the package is developed against (the ``goal`` columns of the
 output): the exact kernel at >= 20 million intervals per second; a whole
@@ -198,7 +198,7 @@ def positive_int(text: str) -> int:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The benchmark's options, shared by ``python -m stickslip.workflow.benchmark`` and ``stickslip benchmark``."""
+    """The benchmark's options, shared by ``python -m stickslip.benchmarks`` and ``stickslip benchmark``."""
     parser.add_argument("--intervals", type=positive_int, default=20_000_000, help="intervals per timing (default 2e7)")
     parser.add_argument(
         "--euler-intervals", type=positive_int, default=20_000, help="intervals for the Euler reference (default 2e4)"
@@ -275,27 +275,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> None:
     """Measure with the options of :func:`add_arguments` and print the rates and ratios."""
     if args.scan is not None:
-        from . import scan_benchmark
+        from . import scan
 
-        scan_benchmark.run_scan(args.workflow, args.scan, cores=args.cores, record=args.record)
+        scan.run_scan(args.workflow, args.scan, cores=args.cores, record=args.record)
         if args.record is not None:
-            scan_benchmark.plot_scan_records(args.record, str(args.record).rsplit(".", 1)[0] + ".png")
-            print(scan_benchmark.markdown_table(args.record), end="")
+            scan.plot_scan_records(args.record, str(args.record).rsplit(".", 1)[0] + ".png")
+            print(scan.markdown_table(args.record), end="")
         return
     if args.plan is not None or args.replan is not None or args.pipeline is not None or args.job:
-        from . import pipeline_benchmark
+        from . import pipeline
 
         if args.plan is not None:
-            pipeline_benchmark.run_plan(args.workflow, args.plan or [1_000, 10_000])
+            pipeline.run_plan(args.workflow, args.plan or [1_000, 10_000])
         if args.replan is not None:
-            pipeline_benchmark.run_replan(args.workflow, args.replan or [10_000])
+            pipeline.run_replan(args.workflow, args.replan or [10_000])
         if args.pipeline is not None:
-            pipeline_benchmark.run_pipeline(args.workflow, args.pipeline or ["default", "paper"])
+            pipeline.run_pipeline(args.workflow, args.pipeline or ["default", "paper"])
         if args.job:
-            pipeline_benchmark.run_job(args.workflow, args.repeat)
+            pipeline.run_job(args.workflow, args.repeat)
         return
     if args.flows:
-        from .flows_benchmark import run_flows
+        from .flows import run_flows
 
         run_flows(args.workflow, args.repeat)
         return
@@ -349,7 +349,7 @@ def run(args: argparse.Namespace) -> None:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m stickslip.benchmarks", description=__doc__.split("\n\n")[0])
     add_arguments(parser)
     run(parser.parse_args(argv))
 

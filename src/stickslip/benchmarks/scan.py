@@ -27,7 +27,7 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-from .pipeline_benchmark import copy_workflow, find_workflow, job_table, workflow_environment
+from .pipeline import copy_workflow, find_workflow, job_table, workflow_environment
 
 #: T' values of each curve of the scan.
 SCAN_T_COUNT = 100
