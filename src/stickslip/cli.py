@@ -27,8 +27,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
-from .defaults import DEFAULT_MU, DEFAULT_STREAM, STREAMS
 from .benchmarks.kernel import positive_int
+from .defaults import DEFAULT_MU, DEFAULT_STREAM, STREAMS
 from .workflow.planning import DEFAULT_MAX_CPU_HOURS
 
 PROG = "stickslip"

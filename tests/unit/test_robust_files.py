@@ -239,9 +239,9 @@ def test_a_point_moved_to_another_points_name_is_found_by_verify_and_removed(tmp
     problem = integrity.damage(high)
     assert "T = 0.2 where its name says 0.5" in problem and "stickslip verify --remove" in problem
     assert integrity.damage(low) is None
-    with pytest.raises(integrity.CorruptPoint, match="T = 0.2 where its name says 0.5.*stickslip verify --remove"):
+    with pytest.raises(integrity.CorruptPoint, match=r"T = 0\.2 where its name says 0\.5.*stickslip verify --remove"):
         integrity.read_verified_parts(high)  # what the aggregate job reads with
-    with pytest.raises(integrity.CorruptPoint, match="T = 0.2 where its name says 0.5.*stickslip verify --remove"):
+    with pytest.raises(integrity.CorruptPoint, match=r"T = 0\.2 where its name says 0\.5.*stickslip verify --remove"):
         integrity.read_verified_point(high)
 
     assert main(["verify", str(results)]) == 1
@@ -311,7 +311,7 @@ def test_a_damaged_point_is_refused_by_the_aggregate_reader_naming_it(tmp_path):
         integrity.read_verified_parts(path)
     path.write_bytes(content)
     integrity.checksum_path(path).unlink()
-    with pytest.raises(integrity.CorruptPoint, match="its checksum file .* is missing"):
+    with pytest.raises(integrity.CorruptPoint, match=r"its checksum file .* is missing"):
         integrity.read_verified_parts(path)
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from stickslip.cli import main
 from stickslip.benchmarks import pipeline as pipeline_benchmark
+from stickslip.cli import main
 
 
 @pytest.mark.parametrize("n_points", [0, 19, 30, -20])
@@ -79,8 +79,8 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
 
 
 def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
-    from stickslip.storage import write_json
     from stickslip.benchmarks import scan as scan_benchmark
+    from stickslip.storage import write_json
 
     costs = {"batches": {"jobs": 1, "wall": 2.0, "cpu": 2.0}, "fit": {"jobs": 1, "wall": 1.0, "cpu": 0.5}}
     records = [scan_benchmark.scan_figures(costs, 3.0, 2, n) | {"cpu_seconds": 5.0} for n in (100, 1000)]

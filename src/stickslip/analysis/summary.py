@@ -486,9 +486,7 @@ def _curve_entry(fit: xr.Dataset, selection: dict) -> dict:
     return {
         "label": selection_label(selection),
         "selection": selection,
-        "values": {
-            name: {k: fits_product.estimate_of(fit, name, key=k) for k in _TABLE_KEYS} for name in REPORTED
-        },
+        "values": {name: {k: fits_product.estimate_of(fit, name, key=k) for k in _TABLE_KEYS} for name in REPORTED},
         "goodness": fits_product.goodness_from_dataset(fit),
         "navier": comparison.navier_meaning(fit),
     }
