@@ -14,6 +14,9 @@ def test_plan_builds_the_graph_of_the_synthetic_scan():
     assert result["points"] == 40 and result["jobs"]["simulate"] == 1
     assert result["jobs"]["aggregate"] == 1
     assert result["seconds"] > 0
+    # Snakemake's own CPU and memory, not the test process's: it imports snakemake, so it holds more than this
+    # process before it (pytest with the package) and takes CPU of its own; a wrong usage (of no child) is zero.
+    assert 0 < result["cpu_seconds"] and 50 < result["max_rss_mb"] < 2000
 
 
 def test_job_start_times_come_in_the_order_of_the_job():

@@ -123,8 +123,10 @@ def time_plan(workflow, n_points: int, extra_args=(), simulated: bool = False) -
     -------
     dict
         ``seconds`` (wall time of the whole ``snakemake`` process, s),
-        ``jobs`` (rule -> planned job count; ``simulate`` counts batches)
-        and ``points`` (the points they simulate).
+        ``cpu_seconds`` (its user and system time, s: what other work on the
+        machine does not inflate), ``max_rss_mb`` (its peak resident memory,
+        MB), ``jobs`` (rule -> planned job count; ``simulate`` counts
+        batches) and ``points`` (the points they simulate).
 
     Raises
     ------
@@ -147,9 +149,7 @@ def time_plan(workflow, n_points: int, extra_args=(), simulated: bool = False) -
             )
         command = [sys.executable, "-m", "snakemake", "-n", "--quiet", "rules", "--cores", "1",
                    *configs, *target, *extra_args]  # fmt: skip
-        start = time.perf_counter()
-        result = subprocess.run(command, cwd=copy, env=workflow_environment(workflow), capture_output=True, text=True)
-        seconds = time.perf_counter() - start
+        result, seconds, usage = _run_measured(command, copy, workflow_environment(workflow))
     output = result.stdout + result.stderr
     jobs, points = job_table(output), planned_points(output)
     if result.returncode != 0 or points != (0 if simulated else n_points):
@@ -157,7 +157,27 @@ def time_plan(workflow, n_points: int, extra_args=(), simulated: bool = False) -
             f"snakemake -n of {n_points} points{' simulated' if simulated else ''} planned {points} points to simulate "
             f"(exit status {result.returncode}):\n{output[-3000:]}"
         )
-    return {"seconds": seconds, "jobs": jobs, "points": points}
+    return {
+        "seconds": seconds,
+        "cpu_seconds": usage.ru_utime + usage.ru_stime,
+        # Linux gives ru_maxrss in kB.
+        "max_rss_mb": usage.ru_maxrss / 1024,
+        "jobs": jobs,
+        "points": points,
+    }
+
+
+def _run_measured(command, cwd, env):
+    """Run ``command`` to its end: its completed process, wall seconds, and the resource usage of it alone."""
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        start = time.perf_counter()
+        process = subprocess.Popen(command, cwd=cwd, env=env, stdout=out, stderr=err, text=True)
+        # The usage of this child and its own children only (not of earlier calls), as it ends.
+        _, status, usage = os.wait4(process.pid, 0)
+        seconds = time.perf_counter() - start
+        process.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0), err.seek(0)
+        return subprocess.CompletedProcess(command, process.returncode, out.read(), err.read()), seconds, usage
 
 
 #: The child of :func:`job_start`: Snakemake's script preamble (its imports and
@@ -268,13 +288,18 @@ def run_plan(workflow, sizes) -> None:
     for n_points in sizes:  # every size refused before the first (slow) run
         synthetic_grid(n_points)
     print(f"snakemake -n of synthetic scans ({sys.executable} -m snakemake, workflow {find_workflow(workflow)})")
-    baseline = time_plan(workflow, len(PLAN_T))["seconds"]
-    print(f"  {len(PLAN_T):>6d} points {baseline:8.1f} s   (start-up: imports, config, one curve)")
+    print(f"  {'points':>6s} {'wall s':>8s} {'CPU s':>7s} {'peak MB':>8s}")
+    start = time_plan(workflow, len(PLAN_T))
+    print(f"  {len(PLAN_T):>6d} {_plan_figures(start)}   (start-up: imports, config, one curve)")
     for n_points in (n for n in sizes if n > len(PLAN_T)):
-        seconds = time_plan(workflow, n_points)["seconds"]
-        per_point = (seconds - baseline) / (n_points - len(PLAN_T)) * 1e3
-        goal = "   (goal <= 10 s)" if n_points == 10_000 else ""
-        print(f"  {n_points:>6d} points {seconds:8.1f} s   {per_point:6.2f} ms per point beyond start-up{goal}")
+        found = time_plan(workflow, n_points)
+        per_point = (found["cpu_seconds"] - start["cpu_seconds"]) / (n_points - len(PLAN_T)) * 1e3
+        goal = {10_000: "   (goal <= 10 s)", 100_000: "   (goal <= 10 s, <= 1000 MB)"}.get(n_points, "")
+        print(f"  {n_points:>6d} {_plan_figures(found)}   {per_point:6.3f} CPU ms per point beyond start-up{goal}")
+
+
+def _plan_figures(found: dict) -> str:
+    return f"{found['seconds']:8.1f} {found['cpu_seconds']:7.1f} {found['max_rss_mb']:8.0f}"
 
 
 #: The calls :func:`pipeline` times: the default call (the paper's run and the
@@ -351,10 +376,11 @@ def run_replan(workflow, sizes) -> None:
     for n_points in sizes:
         synthetic_grid(n_points)
     print(f"snakemake -n of simulated synthetic scans, up to their dataset (workflow {find_workflow(workflow)})")
+    print(f"  {'points':>6s} {'wall s':>8s} {'CPU s':>7s} {'peak MB':>8s}")
     for n_points in sizes:
-        seconds = time_plan(workflow, n_points, simulated=True)["seconds"]
+        found = time_plan(workflow, n_points, simulated=True)
         goal = "   (goal <= 5 s)" if n_points == 10_000 else ""
-        print(f"  {n_points:>6d} points {seconds:8.1f} s{goal}")
+        print(f"  {n_points:>6d} {_plan_figures(found)}{goal}")
 
 
 def run_job(workflow, repeat: int) -> None:
