@@ -454,3 +454,52 @@ def test_the_limits_are_the_same_to_the_bit_in_one_process_or_two(tmp_path):
             assert a[name].values.tolist() == b[name].values.tolist(), name
         else:
             assert a[name].values.tobytes() == b[name].values.tobytes(), name
+
+
+def _start_one_at_a_time(T, V, w, mu, K1, n, form):
+    """The grid start of the limits law, each candidate evaluated alone (the reference the fit's start must equal)."""
+    best = (math.inf, math.nan, math.nan)
+    for gamma in np.geomspace(0.02, 50.0, 64):
+        if form != "geometric":
+            a = laws.velocity_limits_law(T, mu, 0.0, K1, gamma, n, form)
+            b = laws.velocity_limits_law(T, mu, 1.0, K1, gamma, n, form) - a
+            wb = w * b
+            K0 = float(np.dot(wb, w * (V - a)) / np.dot(wb, wb))
+            candidates = [K0] if K0 > 0 else []
+        else:
+            candidates = K1 * np.geomspace(1e-3, 1e3, 61)
+        for K0 in candidates:
+            chi2 = float(np.sum((w * (laws.velocity_limits_law(T, mu, K0, K1, gamma, n, form) - V)) ** 2))
+            if chi2 < best[0]:
+                best = (chi2, K0, gamma)
+    return best[1], best[2]
+
+
+@pytest.mark.parametrize("form", ["linear", "geometric", "sqrt"])
+def test_the_limits_law_fit_starts_where_the_one_at_a_time_grid_does(form):
+    p = TRUE_LAW
+    rng = np.random.default_rng(11)
+    V_true = laws.velocity_limits_law(T_GRID, MU, p["K0"], p["K1"], p["gamma"], p["n"], form)
+    for _ in range(3):
+        se = 0.05 * V_true
+        V = V_true + se * rng.standard_normal(T_GRID.size)
+        start = _start_one_at_a_time(T_GRID, V, 1.0 / se, MU, p["K1"], p["n"], form)
+        own = fitting.fit_limits_law(T_GRID, V, se, mu=MU, K1=p["K1"], n=p["n"], form=form)
+        given = fitting.fit_limits_law(T_GRID, V, se, mu=MU, K1=p["K1"], n=p["n"], form=form, start=start)
+        assert own["success"] and own == given  # the same numbers to the bit: the same start
+
+
+def test_percentiles_by_column_are_numpys_nan_aware_ones_to_the_bit():
+    rng = np.random.default_rng(3)
+    samples = rng.standard_normal((137, 9)) * np.geomspace(1e-3, 1e3, 9)
+    samples[rng.random(samples.shape) < 0.02] = np.nan
+    samples[:, 2] = np.nan  # a column without any number
+    samples[:, 4] = rng.standard_normal(137)  # and one without NaN
+    for q in (2.5, 50.0, 97.5):
+        with np.errstate(all="ignore"), pytest.warns(RuntimeWarning, match="All-NaN slice"):
+            expected = np.nanpercentile(samples, q, axis=0)
+        with pytest.warns(RuntimeWarning, match="All-NaN slice"):
+            got = limits.nanpercentile_by_column(samples, q)
+        assert got.tobytes() == expected.tobytes()
+    clean = samples[:, [4]]
+    assert limits.nanpercentile_by_column(clean, 97.5).tobytes() == np.nanpercentile(clean, 97.5, axis=0).tobytes()

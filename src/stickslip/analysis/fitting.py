@@ -723,13 +723,19 @@ def _limits_law_start(T, V, w, mu, K1, n, form):
             a = laws.velocity_limits_law(T, mu, 0.0, K1, gamma, n, form)
             b = laws.velocity_limits_law(T, mu, 1.0, K1, gamma, n, form) - a
             K0 = _linear_scale(b, V - a, w)
-            candidates = [K0] if K0 > 0 else []
+            candidates = np.array([K0] if K0 > 0 else [])
         else:
             candidates = K1 * np.geomspace(1e-3, 1e3, 61)
-        for K0 in candidates:
-            chi2 = float(np.sum((w * (laws.velocity_limits_law(T, mu, K0, K1, gamma, n, form) - V)) ** 2))
-            if chi2 < best[0]:
-                best = (chi2, K0, gamma)
+        if not candidates.size:
+            continue
+        # Every candidate at once, one row each: the same operations on the same numbers as one at a time,
+        # and each row's sum over T' the same sum, so the same start is chosen.
+        model = laws.velocity_limits_law(T[None, :], mu, candidates[:, None], K1, gamma, n, form)
+        chi2 = np.sum((w * (model - V)) ** 2, axis=1)
+        # The first smallest, a NaN never chosen: as comparing them one by one with "<".
+        j = int(np.argmin(np.where(np.isnan(chi2), np.inf, chi2)))
+        if chi2[j] < best[0]:
+            best = (float(chi2[j]), float(candidates[j]), gamma)
     return best[1], best[2]
 
 

@@ -189,11 +189,26 @@ def bootstrap_local_exponents(T, velocity_mean, velocity_square_mean, *, n_boot=
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             out[f"{name}_se"] = np.nanstd(s, axis=0, ddof=1)
-            out[f"{name}_ci_low"] = np.nanpercentile(s, 2.5, axis=0)
-            out[f"{name}_ci_high"] = np.nanpercentile(s, 97.5, axis=0)
+            out[f"{name}_ci_low"] = nanpercentile_by_column(s, 2.5)
+            out[f"{name}_ci_high"] = nanpercentile_by_column(s, 97.5)
             # the same extrapolation on every resample: its SE sees the correlation along T'
             out[f"{name}_limit"] = float(extrapolate_to_zero(T_mid, value))
             out[f"{name}_limit_se"] = float(np.nanstd(extrapolate_to_zero(T_mid, s), ddof=1))
+    return out
+
+
+def nanpercentile_by_column(samples: np.ndarray, q: float) -> np.ndarray:
+    """``np.nanpercentile(samples, q, axis=0)``, the columns without NaN in one call.
+
+    numpy takes a NaN-aware percentile column by column in Python; a column
+    without NaN gives the same number from ``np.percentile``, which takes them
+    all at once.
+    """
+    out = np.empty(samples.shape[1])
+    full = ~np.isnan(samples).any(axis=0)
+    out[full] = np.percentile(samples[:, full], q, axis=0)
+    if not full.all():
+        out[~full] = np.nanpercentile(samples[:, ~full], q, axis=0)
     return out
 
 
