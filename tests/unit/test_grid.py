@@ -43,3 +43,21 @@ def test_point_path_reads_back_to_the_same_point(**values):
     match = pattern_regex().match(point.path)
     assert match is not None, point.path
     assert Point.from_wildcards(match.groupdict()) == point
+
+
+def test_a_points_path_is_kept_on_it_and_takes_no_part_in_what_the_point_is():
+    import dataclasses
+    import pickle
+
+    from stickslip.simulation.grid import Point, point_fields
+
+    point = Point("mueth_a=3.0", "P", "exact", 1.0, 0.6438, 1000, 20, 4, 7, 0.25, stream=2)
+    fresh = Point("mueth_a=3.0", "P", "exact", 1.0, 0.6438, 1000, 20, 4, 7, 0.25, stream=2)
+    assert point.path is point.path and point.curve == point.path.rsplit("/", 1)[0]
+    assert point == fresh and hash(point) == hash(fresh) and {point: 1}[fresh] == 1
+    assert list(point_fields(point)) == [f.name for f in dataclasses.fields(Point)]
+    assert point_fields(point) == dataclasses.asdict(fresh)
+    # A copy made from its fields, or through pickle, names the same file.
+    assert Point(**point_fields(point)).path == point.path == pickle.loads(pickle.dumps(point)).path
+    assert dataclasses.replace(point, T=0.5).path == point.path.replace("T0.25.nc", "T0.5.nc")
+    assert Point.from_path(f"/x/results/{point.path}") == point

@@ -330,7 +330,9 @@ def pipeline(workflow, name: str = "default") -> dict:
     workflow = find_workflow(workflow)
     with tempfile.TemporaryDirectory(prefix="stickslip-pipeline-") as tmp:
         copy = copy_workflow(workflow, Path(tmp))
-        (copy / "config/paper-alone.yaml").write_text(yaml.safe_dump({"compare": {"reconciliation": None}}))
+        # The paper's run (its name), without the reconciliation its comparison names.
+        paper_alone = {"name": "paper", "compare": {"reconciliation": None}}
+        (copy / "config/paper-alone.yaml").write_text(yaml.safe_dump(paper_alone))
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         result = subprocess.run(

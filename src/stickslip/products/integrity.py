@@ -235,7 +235,7 @@ def misnamed(point) -> str | None:
 
 def _misnamed(point: Path, read_parameters) -> str | None:
     """:func:`misnamed`, with the point's recorded parameters from ``read_parameters()``."""
-    from ..simulation.grid import Point
+    from ..simulation.grid import Point, point_fields
 
     named = Point.from_path(point)
     if named is None:
@@ -246,7 +246,7 @@ def _misnamed(point: Path, read_parameters) -> str | None:
         return f"{point}: its parameters cannot be read ({type(error).__name__}: {error}); {REMEDY}"
     differ = [
         f"{name} = {found[name]!r} where its name says {value!r}"
-        for name, value in vars(named).items()
+        for name, value in point_fields(named).items()
         if found[name] != value
     ]
     if not differ:

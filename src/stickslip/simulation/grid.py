@@ -134,11 +134,15 @@ class Point:
     T: float
     stream: int = UNMARKED_STREAM
 
-    @property
+    # Planning asks for each point's path and curve many times (the files of a call, its batches, a
+    # dataset's inputs and parameters): each is built once, then kept on the point (not a field: it
+    # takes no part in equality, hashing or the point's fields, :func:`point_fields`).
+    @functools.cached_property
     def path(self) -> str:
+        """Its file under the results folder, ``points/<distribution>/<curve>/T<T'>.nc`` (:data:`POINT_PATTERN`)."""
         return _point_path(self)
 
-    @property
+    @functools.cached_property
     def curve(self) -> str:
         """The folder of its curve, ``points/<distribution>/<curve>``: one for the points that differ in T' only."""
         return self.path.rsplit("/", 1)[0]
@@ -256,11 +260,15 @@ def by_curve(points) -> list[list[Point]]:
     return list(curves.values())
 
 
-# Planning asks for each point's path several times (the files of a call, its
-# batches, a dataset's inputs and parameters): built once per point.
-@functools.lru_cache(maxsize=1 << 17)
+def point_fields(point: Point) -> dict:
+    """A point's fields, name -> value, in their order (``dataclasses.asdict`` without its deep copies)."""
+    return {name: getattr(point, name) for name in _POINT_FIELDS}
+
+
 def _point_path(point: Point) -> str:
-    # vars(), not dataclasses.asdict, which deep-copies every field.
-    values = {k: exact_text(v) for k, v in vars(point).items()}
+    values = {name: exact_text(value) for name, value in point_fields(point).items()}
     values["stream"] = stream_suffix(point.stream)
     return POINT_PATTERN.format(**values)
+
+
+_POINT_FIELDS = tuple(f.name for f in fields(Point))
