@@ -1,70 +1,11 @@
 """An exact table-driven sampler for any force family: force stream version 2.
 
-It is one object, the sampler of that stream version (:class:`TableSampler`,
-and :class:`LinearPiecesSampler` for piecewise-linear densities, which
-shares its alias table): the construction of the tables and the compiled
-kernels that draw from them share one layout of those tables, and together
-they define the stream's numbers.
-
-The sampler draws from the true density p of a family on a window [lo, hi]
-(raw units), for every family through its interface only (``pdf``, ``cdf``,
-``sf`` and an exact sampler of a sub-window for the pieces the table does not
-cover), so that a new family needs nothing for it.
-
-A family whose pdf is linear between its breakpoints (the empirical
-densities) is drawn instead by :class:`LinearPiecesSampler`: an alias table
-over its pieces and the exact inverse of each piece's linear cdf, one uniform
-a force and no rejection.
-
-Construction (once per distribution, in Python)
------------------------------------------------
-1. The window is cut into about :data:`CELLS` cells of equal probability
-   (bisection on the family's cdf or sf), up to the point x_t above which the
-   window holds :data:`TAIL_FRACTION` of its mass (unbounded windows only),
-   and at the family's :meth:`~stickslip.forces.families.Family.breakpoints` (where
-   its pdf jumps or kinks).
-2. The pdf must be monotone on each cell: it is evaluated at
-   :data:`SUBPOINTS` + 1 points of each cell, and a cell where it is not is
-   split at its interior extremum (golden-section search). A cell still not
-   monotone after that, where the pdf is not finite, or whose majorant
-   (below) would hold more than twice its probability (next to a singularity
-   of the pdf, as for gamma with k < 1 at 0) is *delegated*.
-3. Cells are halved, the most probable first, until their number N is a
-   power of two.
-4. On a monotone cell [a, b] the pdf lies between its values at the ends,
-   p_min and p_max (taken one ulp inside the cell, so that a jump at an end
-   is seen from the cell's side, and widened by :data:`SLACK` against
-   rounding). The cell is the union of a rectangle [a, b] x [0, p_min],
-   always under the pdf, and a wedge [a, b] x [p_min, p_max], partly under it.
-
-Draw
-----
-The candidates are the rectangles, the wedges, and the delegated pieces (the
-tail [x_t, hi] and the delegated cells), each with its area: the areas of the
-rectangles and wedges, and the exact probabilities of the delegated pieces
-from the family's cdf and sf. A point (x, y) drawn uniformly under the
-majorant (rectangles and wedges) and kept when y <= p(x), or a draw of a
-delegated piece from the family's own exact sampler, is a draw from p
-restricted to the window: every candidate is accepted with probability
-p(x) dx / (total area) whatever its kind.
-
-A column of the Walker/Vose alias table is chosen by the top bits of one
-uniform u: column j = floor(N u) holds the rectangle of cell j with
-probability q_j (about 1 - 1/N), so that with v = N u - j the draw is, if
-v < q_j, x = a_j + (v / q_j)(b_j - a_j), accepted without evaluating the pdf:
-one uniform per force for about 99 % of them. Otherwise (v >= q_j) the draw
-comes from the rest (wedges, rectangle overflow, delegated pieces), chosen by
-a second alias table with fresh uniforms; a wedge point is kept if
-y <= p(x), the pdf being evaluated by the family (vectorised, after the
-kernel), and a rejected slot is drawn again from scratch, so each output is
-the first accepted candidate of its own independent sequence. Delegated
-slots are filled by the family's exact sampler of that piece (its
-``window_sampler``, else its inverse cdf on the piece).
-
-Uniforms come from ``rng.random`` in blocks sized from the expected use, and
-unused uniforms of a block are dropped: the output is a deterministic
-function of the generator's state and n, and no state is kept between calls
-(threads may share a sampler).
+:class:`TableSampler`, a rejection sampler over a piecewise-constant
+majorant of the family's pdf drawn through alias tables: the construction of
+the tables and the compiled kernels that draw from them share one layout,
+and together define the stream's numbers. A density linear between its
+breakpoints is drawn by :class:`stickslip.forces.linear_pieces.LinearPiecesSampler`
+instead, with this module's alias table (docs/guide/sampling.md).
 """
 
 from __future__ import annotations
@@ -74,7 +15,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["CELLS", "SLACK", "SUBPOINTS", "TAIL_FRACTION", "LinearPiecesSampler", "TableSampler"]
+__all__ = ["CELLS", "SLACK", "SUBPOINTS", "TAIL_FRACTION", "TableSampler", "vose_alias_table", "window_mass_below"]
 
 #: Equal-probability cells the window is cut into (before splitting at
 #: extrema and breakpoints). 2048 keeps the tables (32 bytes a column) in L2
@@ -96,7 +37,7 @@ SLACK = 1e-9
 _RECT, _WEDGE, _DELEGATED = 0, 1, 2
 
 
-def _vose(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def vose_alias_table(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Walker/Vose alias table (threshold, alias) for probabilities proportional to ``weights``.
 
     Parameters
@@ -133,7 +74,7 @@ def _vose(weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return prob, alias
 
 
-def _window_mass_below(raw, window, x):
+def window_mass_below(raw, window, x):
     """Raw probability of [window.lo, x] (x in the window), from the side that keeps precision (sf in the upper tail)."""
     if window.upper:
         return window.s_lo - raw.sf(x)
@@ -142,6 +83,33 @@ def _window_mass_below(raw, window, x):
 
 def _next_power_of_two(n: int) -> int:
     return 1 << max(0, (int(n) - 1).bit_length())
+
+
+def _rest_components(a, w, p_min, p_max, wedge, overflow, pieces) -> tuple[list, ...]:
+    """The components of the rest table: the wedges, the rectangles' overflow, then the delegated pieces.
+
+    Returns
+    -------
+    tuple of list
+        Per component: its kind, its cell's left edge and width, the bottom
+        and height of its wedge, its delegated piece's index (-1 if none),
+        and its area.
+    """
+    kind, ra, rw, ylo, dy, piece, mass = [], [], [], [], [], [], []
+
+    def add(k, x0, width, y0, height, index, m):
+        kind.append(k), ra.append(x0), rw.append(width), ylo.append(y0), dy.append(height)
+        piece.append(index), mass.append(m)
+
+    for i in np.flatnonzero(wedge > 0):
+        add(_WEDGE, a[i], w[i], p_min[i], p_max[i] - p_min[i], -1, wedge[i])
+    for i in np.flatnonzero(overflow > 0):
+        add(_RECT, a[i], w[i], 0.0, 0.0, -1, overflow[i])
+    for k, (lo, _, m) in enumerate(pieces):
+        add(_DELEGATED, lo, 0.0, 0.0, 0.0, k, m)
+    if not mass:  # never reached (every q is 1), but the kernel needs a table
+        add(_RECT, a[0], w[0], 0.0, 0.0, -1, 1.0)
+    return kind, ra, rw, ylo, dy, piece, mass
 
 
 class TableSampler:
@@ -207,7 +175,7 @@ class TableSampler:
 
     def _mass_below(self, x):
         """Raw probability of [lo, x] (x in the window), from the side that keeps precision."""
-        return _window_mass_below(self._raw, self._window, x)
+        return window_mass_below(self._raw, self._window, x)
 
     def _mass_above(self, x):
         """Raw probability of [x, hi]."""
@@ -371,41 +339,18 @@ class TableSampler:
         wedge = w * (p_max - p_min)
         for i in np.flatnonzero(delegated):
             pieces.append((edges[i], edges[i + 1], float(cell_mass[i])))
-        self._pieces = [(lo, hi, mass) for lo, hi, mass in pieces]
-        self._piece_samplers = []
-        for lo, hi, _ in self._pieces:
-            sampler = piece_sampler(lo, hi)
-            if sampler is None:
-                raise ValueError(
-                    f"{self._label}: the table sampler needs the family's exact sampler on [{lo:g}, {hi:g}] "
-                    "(a ppf/isf or a window_sampler), and it has none"
-                )
-            self._piece_samplers.append(sampler)
+        self._set_pieces(pieces, piece_sampler)
 
         total = rect.sum() + wedge.sum() + sum(m for _, _, m in self._pieces)
         column = total / n
         q = np.minimum(rect / column, 1.0)
         overflow = rect - q * column
 
-        # The rest: wedges, rectangle overflow, delegated pieces.
-        kind, ra, rw, ylo, dy, piece, mass = [], [], [], [], [], [], []
-
-        def add(k, x0, width, y0, height, index, m):
-            kind.append(k), ra.append(x0), rw.append(width), ylo.append(y0), dy.append(height)
-            piece.append(index), mass.append(m)
-
-        for i in np.flatnonzero(wedge > 0):
-            add(_WEDGE, a[i], w[i], p_min[i], p_max[i] - p_min[i], -1, wedge[i])
-        for i in np.flatnonzero(overflow > 0):
-            add(_RECT, a[i], w[i], 0.0, 0.0, -1, overflow[i])
-        for k, (lo, _, m) in enumerate(self._pieces):
-            add(_DELEGATED, lo, 0.0, 0.0, 0.0, k, m)
-        if not mass:  # never reached (every q is 1), but the kernel needs a table
-            add(_RECT, a[0], w[0], 0.0, 0.0, -1, 1.0)
+        kind, ra, rw, ylo, dy, piece, mass = _rest_components(a, w, p_min, p_max, wedge, overflow, self._pieces)
         size = _next_power_of_two(len(mass))
         pad = size - len(mass)
         weights = np.concatenate((np.asarray(mass, dtype=float), np.zeros(pad)))
-        prob, alias = _vose(weights)
+        prob, alias = vose_alias_table(weights)
 
         def padded(values, fill, dtype):
             return np.concatenate((np.asarray(values, dtype=dtype), np.full(pad, fill, dtype=dtype)))
@@ -435,6 +380,19 @@ class TableSampler:
         self.bounds = (p_min, p_max)
         #: Cells drawn by the family's own sampler, bool, shape (cells,).
         self.delegated = delegated
+
+    def _set_pieces(self, pieces, piece_sampler) -> None:
+        """Keep the delegated pieces (lo, hi, mass) and the family's exact sampler of each."""
+        self._pieces = [(lo, hi, mass) for lo, hi, mass in pieces]
+        self._piece_samplers = []
+        for lo, hi, _ in self._pieces:
+            sampler = piece_sampler(lo, hi)
+            if sampler is None:
+                raise ValueError(
+                    f"{self._label}: the table sampler needs the family's exact sampler on [{lo:g}, {hi:g}] "
+                    "(a ppf/isf or a window_sampler), and it has none"
+                )
+            self._piece_samplers.append(sampler)
 
     # -- drawing -----------------------------------------------------------
 
@@ -591,93 +549,3 @@ def _rest(
         pos += 1
         n_pend += 1
     return i, n_pend, n_piece
-
-
-class LinearPiecesSampler:
-    """Exact sampler of a law whose pdf is linear between its breakpoints, on a bounded window.
-
-    The window [lo, hi] is cut at the family's breakpoints into pieces; on
-    piece i, of width w_i and probability m_i, the pdf rises or falls
-    linearly, p proportional to (1 - s_i) + 2 s_i t at the fraction t of the
-    way through it (s_i in [-1, 1], from the pdf one ulp inside its ends).
-    One uniform u picks the piece by a Walker/Vose alias table over the m_i
-    (column j = floor(K u), kept with probability q_j, else its alias) and
-    its remaining fraction v, rescaled to [0, 1), places the force: t solves
-    (1 - s) t + s t^2 = v, t = 2 v / ((1 - s) + sqrt((1 - s)^2 + 4 s v)),
-    the exact inverse of the piece's cdf in a form without cancellation.
-    No rejection and no evaluation of the pdf: one uniform a force.
-
-    Parameters are those of :class:`TableSampler` (``piece_sampler`` is not
-    needed: there is no tail).
-
-    Raises
-    ------
-    ValueError
-        If the window is unbounded (a density linear on unbounded pieces has
-        no probability).
-    """
-
-    def __init__(self, raw, window, inv_scale: float, support, piece_sampler=None, label: str = ""):
-        lo, hi = float(window.lo), float(window.hi)
-        label = label or raw.name
-        if not (math.isfinite(lo) and math.isfinite(hi)):
-            raise ValueError(f"{label}: a density linear between breakpoints needs a bounded window, got [{lo}, {hi}]")
-        inner = np.asarray(raw.breakpoints(lo, hi), dtype=float)
-        edges = np.unique(np.concatenate(([lo], inner[(inner > lo) & (inner < hi)], [hi])))
-        masses = np.maximum(np.diff(np.asarray(_window_mass_below(raw, window, edges), dtype=float)), 0.0)
-        with np.errstate(all="ignore"):
-            p0 = np.asarray(raw.pdf(np.nextafter(edges[:-1], edges[1:])), dtype=float)
-            p1 = np.asarray(raw.pdf(np.nextafter(edges[1:], edges[:-1])), dtype=float)
-            slopes = np.where(p0 + p1 > 0, (p1 - p0) / (p0 + p1), 0.0)
-        prob, alias = _vose(masses)
-        start, width, slope = edges[:-1] * inv_scale, np.diff(edges) * inv_scale, np.clip(slopes, -1.0, 1.0)
-        # One row a column: q; 1/q and the piece's start, width, 1 - s and 4 s;
-        # then 1/(1 - q) and the same four of its alias (columns 1-5 and 6-10).
-        with np.errstate(divide="ignore"):
-            keep_scale = np.where(prob > 0, 1.0 / np.where(prob > 0, prob, 1.0), 0.0)
-            alias_scale = np.where(prob < 1, 1.0 / np.where(prob < 1, 1.0 - prob, 1.0), 0.0)
-        self._columns = np.column_stack(
-            (prob, keep_scale, start, width, 1.0 - slope, 4.0 * slope)
-            + (alias_scale, start[alias], width[alias], 1.0 - slope[alias], 4.0 * slope[alias])
-        )
-        self._lo_final, self._hi_final = float(support[0]), float(support[1])
-        #: The pieces and their raw edges, shape (pieces + 1,).
-        self.cells = masses.size
-        self.edges = edges
-        #: Each piece's pdf at its ends, raw units, shape (pieces,) each.
-        self.bounds = (np.minimum(p0, p1), np.maximum(p0, p1))
-        self.delegated = np.zeros(masses.size, dtype=bool)
-        self.rest_probability = 0.0
-        self.acceptance = 1.0
-
-    def __call__(self, rng, n: int) -> np.ndarray:
-        out = np.empty(n)
-        self.fill(rng, out)
-        return out
-
-    def fill(self, rng, out: np.ndarray) -> None:
-        """Overwrite ``out`` (float64, 1-D, contiguous) with independent draws, final units: one uniform each."""
-        # The uniforms go into ``out`` itself: the kernel reads u[r] before it writes out[r].
-        rng.random(out=out)
-        _linear_pieces(out, self._columns, self._lo_final, self._hi_final, out)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _linear_pieces(u, columns, lo, hi, out):
-    """Force r from u[r]: the piece by the alias table, then the inverse of its linear cdf at the rest of u[r]."""
-    k = columns.shape[0]
-    for r in range(u.size):
-        x = u[r] * k
-        j = int(x)
-        v = x - j
-        q = columns[j, 0]
-        # The column's own piece or its alias, by an offset rather than a
-        # branch: a table of near-equal masses with a light piece at an end
-        # (a truncated bin) has a chain of columns with q far from 0 and 1.
-        to_alias = v >= q
-        o = 5 * to_alias
-        v = (v - q * to_alias) * columns[j, 1 + o]
-        a, w, c, s4 = columns[j, 2 + o], columns[j, 3 + o], columns[j, 4 + o], columns[j, 5 + o]
-        denominator = c + math.sqrt(c * c + s4 * v)
-        t = 2.0 * v / denominator if denominator > 0.0 else 0.0
-        out[r] = min(max(a + min(t, 1.0) * w, lo), hi)

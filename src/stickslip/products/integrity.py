@@ -61,7 +61,7 @@ def write_checksum(point, code: str | None = None) -> Path:
         The point file, written and closed.
     code : str, optional
         The code digest of what simulated it
-        (:func:`stickslip.provenance.code_digest` of the simulate script): a
+        (:func:`stickslip.code_digests.code_digest` of the simulate script): a
         point whose recorded digest is not the current one is stale.
     """
     point = Path(point)
@@ -432,7 +432,7 @@ def read_verified_point(point):
     CorruptPoint
         Naming the file and the remedy, as :func:`verify_point`.
     """
-    from ..storage import dataset_from_parts
+    from ..netcdf import dataset_from_parts
 
     return dataset_from_parts(read_verified_parts(point))
 
@@ -447,14 +447,14 @@ def read_verified_parts(point) -> dict:
     Returns
     -------
     dict
-        :func:`stickslip.storage.read_numeric_parts`'s form.
+        :func:`stickslip.netcdf.read_numeric_parts`'s form.
 
     Raises
     ------
     CorruptPoint
         Naming the file and the remedy, as :func:`verify_point`.
     """
-    from ..storage import read_numeric_parts
+    from ..netcdf import read_numeric_parts
 
     point = Path(point)
     try:
