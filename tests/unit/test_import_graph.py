@@ -31,6 +31,7 @@ STAGES = (
     "reports",
     "figures",
     "workflow",
+    "benchmarks",
     "command",
 )
 COMMAND = {"cli", "__main__"}

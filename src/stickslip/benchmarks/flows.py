@@ -55,7 +55,7 @@ def measure_flows(workflow=".", repeat: int = 3) -> dict:
     from ..netcdf import read_dataset, write_dataset
     from ..reports.flows import flows_markdown
     from ..storage import write_text
-    from .configuration import check_run
+    from ..workflow.configuration import check_run
 
     workflow = Path(workflow)
     path = workflow / "results/paper/wall_law.nc"
