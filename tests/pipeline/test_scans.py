@@ -92,20 +92,32 @@ def assert_same_data(path_a: Path, path_b: Path) -> None:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=f"{path_a.name}: {name}")
 
 
-def _scan_a_then_b(workdir: Path) -> None:
+def _scan_a(workdir: Path) -> None:
     copy_workflow(workdir)
     write_scan(workdir, SCAN_A)
     write_scan(workdir, SCAN_B)
     run(workdir, "tiny-a")
     (workdir / "points_after_a.json").write_text(json.dumps(points(workdir)))
+
+
+def _scan_b_after_a(scanned_a: Path, workdir: Path) -> None:
+    copy_run(scanned_a, workdir)
     (workdir / "planned_b.json").write_text(json.dumps(plan(workdir, "tiny-b")))
     run(workdir, "tiny-b", "results/tiny-b/summary.json")
 
 
+# Two builds rather than one, each a test's setup of its own (no test past the
+# suite's time limit); the second continues a copy of the first.
 @pytest.fixture(scope="session")
 def scanned(tmp_path_factory):
-    """tiny-a run whole (--cores 2), then tiny-b up to its summary; with what tiny-b planned first. Read only."""
-    workdir = built_once(tmp_path_factory, "scans", _scan_a_then_b)
+    """tiny-a run whole (--cores 2). Read only."""
+    return {"workdir": built_once(tmp_path_factory, "scans-a", _scan_a)}
+
+
+@pytest.fixture(scope="session")
+def scanned_b(scanned, tmp_path_factory):
+    """A copy of :func:`scanned` with tiny-b run up to its summary; with what tiny-b planned first. Read only."""
+    workdir = built_once(tmp_path_factory, "scans-b", lambda folder: _scan_b_after_a(scanned["workdir"], folder))
     return {
         "workdir": workdir,
         "points_after_a": json.loads((workdir / "points_after_a.json").read_text()),
@@ -115,7 +127,7 @@ def scanned(tmp_path_factory):
 
 @pytest.fixture
 def scanned_copy(scanned, tmp_path):
-    """A copy of the finished scans for one test to change."""
+    """A copy of the finished tiny-a scan for one test to change."""
     return copy_run(scanned["workdir"], tmp_path / "scans")
 
 
@@ -169,21 +181,21 @@ def test_a_lower_cut_off_gives_the_predicted_yield(scanned):
     assert limits["distribution=mueth"] == pytest.approx(laws.coulomb_limit(0.6438, 0.63882), rel=1e-4)
 
 
-def test_a_run_with_nothing_changed_does_nothing(scanned):
+def test_a_run_with_nothing_changed_does_nothing(scanned_b):
     # tiny-a's is checked on copies of this run: after a parameter and after code put back as they were.
-    assert plan(scanned["workdir"], "tiny-b", "results/tiny-b/summary.json") == {}
+    assert plan(scanned_b["workdir"], "tiny-b", "results/tiny-b/summary.json") == {}
 
 
-def test_points_two_scans_share_are_simulated_once(scanned):
+def test_points_two_scans_share_are_simulated_once(scanned_b):
     # tiny-b's mu = 0.6438 curve is tiny-a's default curve: only mu = 0.5 is new.
-    assert scanned["planned_b"]["points"] == len(T_VALUES)
-    after = points(scanned["workdir"])
-    assert len(after) == len(scanned["points_after_a"]) + len(T_VALUES)
-    assert all(after[path] == mtime for path, mtime in scanned["points_after_a"].items())
+    assert scanned_b["planned_b"]["points"] == len(T_VALUES)
+    after = points(scanned_b["workdir"])
+    assert len(after) == len(scanned_b["points_after_a"]) + len(T_VALUES)
+    assert all(after[path] == mtime for path, mtime in scanned_b["points_after_a"].items())
 
 
-def test_the_summary_checks_the_mu_scaling(scanned):
-    summary = json.loads((scanned["workdir"] / "results/tiny-b/summary.json").read_text())
+def test_the_summary_checks_the_mu_scaling(scanned_b):
+    summary = json.loads((scanned_b["workdir"] / "results/tiny-b/summary.json").read_text())
     scaling = summary["mu_scaling"]
     assert scaling["holds"] and scaling["max_relative_spread"] < 1e-6
     (group,) = scaling["groups"]
@@ -191,7 +203,7 @@ def test_the_summary_checks_the_mu_scaling(scanned):
     # Independently of the summary: V'/mu does not depend on mu, with the same forces.
     curves = {
         c["parameters"]["mu"]: c["result"]["constants"]
-        for c in json.loads((scanned["workdir"] / "results/tiny-b/fits.json").read_text())["curves"]
+        for c in json.loads((scanned_b["workdir"] / "results/tiny-b/fits.json").read_text())["curves"]
     }
     # The identity is exact; what is left is the fits' convergence (~1e-9), hence 1e-6.
     for name, power in (("alpha", 0), ("beta", 0), ("c1", 1), ("slip_length", 1), ("c2", "2-beta")):
@@ -201,7 +213,7 @@ def test_the_summary_checks_the_mu_scaling(scanned):
         ]
         assert ratio[0] == pytest.approx(ratio[1], rel=1e-6), name
         assert group["quantities"][name]["scaled"] == pytest.approx(ratio, rel=1e-9), name
-    text = (scanned["workdir"] / "results/tiny-b/summary.md").read_text()
+    text = (scanned_b["workdir"] / "results/tiny-b/summary.md").read_text()
     assert "## Scaling with μ and τ" in text and "Scaling holds" in text
     # Along mu the constants that scale move, as predicted: the trend table says so rather than "no".
     assert "moves as μτ predicts (holds)" in text
