@@ -14,7 +14,7 @@ from pathlib import Path
 import kernels
 import pytest
 from hypothesis import HealthCheck, settings
-from runs import REPO, build_hostile_report, build_tiny_run, built_once, copy_run
+from runs import REPO, build_hostile_report, build_tiny_run, build_tiny_simulation, built_once, copy_run
 
 # Property tests explore new examples on every local run, but CI must not fail
 # at random: there they draw the same examples every time (derandomize) and
@@ -56,9 +56,20 @@ def pytest_collection_modifyitems(items):
 
 
 @pytest.fixture(scope="session")
-def tiny_run(tmp_path_factory):
-    """The workflow run once on config/test.yaml, with its report: read only (``tiny_run_copy`` to change it)."""
-    return built_once(tmp_path_factory, "tiny", build_tiny_run)
+def tiny_simulation(tmp_path_factory):
+    """The workflow run once on config/test.yaml up to its simulation's products (runs.TINY_SIMULATION): read only."""
+    return built_once(tmp_path_factory, "tiny-simulation", build_tiny_simulation)
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tiny_simulation, tmp_path_factory):
+    """The workflow run once on config/test.yaml, with its report: read only (``tiny_run_copy`` to change it).
+
+    A copy of :func:`tiny_simulation` run to its end. Under CI the SLURM
+    test, which goes first and reads the simulation only, builds that part
+    alone, and the next test to ask for the whole run builds the rest.
+    """
+    return built_once(tmp_path_factory, "tiny", lambda workdir: build_tiny_run(tiny_simulation, workdir))
 
 
 @pytest.fixture

@@ -85,14 +85,33 @@ def built_once(tmp_path_factory, name: str, build: Callable[[Path], None]) -> Pa
     return folder
 
 
-#: The Snakemake report of the tiny run, and what its run printed (stdout, then stderr), beside its results.
+#: The Snakemake report of the tiny run, and what each of its two calls printed (stdout, then stderr), beside
+#: its results: the call that simulates, then the one that makes the rest.
 TINY_REPORT = "report.html"
+TINY_SIMULATION_CONSOLE = "console-simulation.txt"
 TINY_CONSOLE = "console.txt"
 
+#: The simulation's products of the tiny run: its points (in batches), the force table and the trace, and the
+#: run dataset they make. The SLURM test compares its cluster run with these.
+TINY_SIMULATION = ("results/test/dataset.nc", "results/test/trace.nc", "results/test/forces/mueth.nc")
 
-def build_tiny_run(workdir: Path) -> None:
-    """The workflow run on config/test.yaml in ``workdir``, what it printed, and its report."""
+
+def build_tiny_simulation(workdir: Path) -> None:
+    """The workflow run on config/test.yaml in ``workdir`` up to :data:`TINY_SIMULATION`, and what it printed."""
     copy_workflow(workdir)
+    ran = snakemake(workdir, "--cores", "2", "--configfile=config/test.yaml", *TINY_SIMULATION)
+    (workdir / TINY_SIMULATION_CONSOLE).write_text(ran.stdout + ran.stderr)
+
+
+def build_tiny_run(tiny_simulation: Path, workdir: Path) -> None:
+    """A copy of :func:`build_tiny_simulation`'s run in ``workdir`` run to its end, what it printed, and its report.
+
+    Two calls, as a user who first simulates and then asks for the rest
+    makes them (each a test's setup of its own: no test past the suite's
+    time limit); the second finds the points, the tables and the dataset
+    done, as any call after the first does.
+    """
+    copy_run(tiny_simulation, workdir)
     # Every product, and the scan summary (not a product of a one-curve run) that the CF test checks.
     ran = snakemake(workdir, "--cores", "2", "--configfile=config/test.yaml", "all", "results/test/summary.nc")
     (workdir / TINY_CONSOLE).write_text(ran.stdout + ran.stderr)

@@ -6,8 +6,9 @@ import re
 import subprocess
 import sys
 
+import pytest
 import yaml
-from runs import REPO, TINY_CONSOLE, copy_workflow, snakemake
+from runs import REPO, TINY_CONSOLE, TINY_SIMULATION_CONSOLE, copy_workflow, snakemake
 
 
 def test_in_venv_keeps_the_callers_working_folder(tmp_path):
@@ -36,9 +37,11 @@ def test_a_users_configfile_plans_its_own_points_only(tmp_path):
     assert "reconcile" not in line
 
 
-def test_a_successful_run_prints_a_concise_console(tiny_run):
-    # The whole tiny run, as the shared fixture ran it (tests/runs.py).
-    lines = (tiny_run / TINY_CONSOLE).read_text().splitlines()
+@pytest.mark.parametrize("console", [TINY_SIMULATION_CONSOLE, TINY_CONSOLE])
+def test_a_successful_run_prints_a_concise_console(tiny_run, console):
+    # The tiny run's two calls, as the shared fixtures ran them (tests/runs.py): the one that simulates
+    # and the one that makes everything else.
+    lines = (tiny_run / console).read_text().splitlines()
     assert len(lines) <= 40, "\n".join(lines)
     assert sum(line.startswith("stickslip: ") and " points" in line for line in lines) == 1  # the plan
     progress = [line for line in lines if " jobs done (" in line]

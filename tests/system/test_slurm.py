@@ -11,7 +11,7 @@ import subprocess
 import numpy as np
 import pytest
 import xarray as xr
-from runs import copy_workflow, snakemake
+from runs import TINY_SIMULATION, copy_workflow, snakemake
 
 from stickslip.simulation.grid import Point
 from stickslip.workflow.planning import curve_cpu_seconds
@@ -81,18 +81,18 @@ FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "6", "--seconds-bet
 
 #: What the cluster run makes and the test compares with the local run: the
 #: simulation's products (its points in SLURM jobs; the force tables and the
-#: trace where Snakemake runs, localrules).
-COMPARED = ("results/test/dataset.nc", "results/test/trace.nc", "results/test/forces/mueth.nc")
+#: trace where Snakemake runs, localrules), as the local tiny run's first call made them.
+COMPARED = TINY_SIMULATION
 
 
-def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, tiny_run, tmp_path):
+def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, tiny_simulation, tmp_path):
     # The tiny run's 4 points, with 2 cluster jobs at once and batch_seconds
     # a little below half their estimated work: 2 batches
     # (stickslip.workflow.planning.batches), so 2 SLURM jobs of 2 points each, whose
     # cluster-side Snakemake reads its batch from the request the planning
     # call wrote; the products bit-identical to the local run's.
     n_points, slots = 4, 2
-    points = [Point.from_path(path) for path in (tiny_run / "results/points").rglob("T*.nc")]
+    points = [Point.from_path(path) for path in (tiny_simulation / "results/points").rglob("T*.nc")]
     assert len(points) == n_points
     batch_seconds = 0.9 * curve_cpu_seconds(points) / slots  # one curve
     workdir = copy_workflow(tmp_path)
@@ -119,7 +119,7 @@ def test_pipeline_through_slurm_batches_the_points_and_matches_local_run(slurm, 
     with xr.open_dataset(workdir / "results/test/dataset.nc") as ds:
         assert ds.sizes["T"] == n_points  # one curve
     for name in COMPARED:
-        with xr.open_dataset(tiny_run / name) as local, xr.open_dataset(workdir / name) as cluster:
+        with xr.open_dataset(tiny_simulation / name) as local, xr.open_dataset(workdir / name) as cluster:
             assert set(local.data_vars) == set(cluster.data_vars)
             for var in local.data_vars:
                 np.testing.assert_array_equal(local[var].values, cluster[var].values, err_msg=f"{name}:{var}")
