@@ -92,32 +92,49 @@ def assert_same_data(path_a: Path, path_b: Path) -> None:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=f"{path_a.name}: {name}")
 
 
-def _scan_a(workdir: Path) -> None:
+#: What the first build of tiny-a makes: its points (in batches), force tables and trace, and the scan's dataset.
+SIMULATION_A = (DATASET_A, "results/tiny-a/trace.nc", "results/tiny-a/forces/mueth.nc", "results/tiny-a/forces/cut.nc")
+
+
+def _scan_a_simulated(workdir: Path) -> None:
     copy_workflow(workdir)
     write_scan(workdir, SCAN_A)
     write_scan(workdir, SCAN_B)
-    run(workdir, "tiny-a")
+    run(workdir, "tiny-a", *SIMULATION_A)
     (workdir / "points_after_a.json").write_text(json.dumps(points(workdir)))
 
 
-def _scan_b_after_a(scanned_a: Path, workdir: Path) -> None:
-    copy_run(scanned_a, workdir)
+def _scan_a(simulated_a: Path, workdir: Path) -> None:
+    copy_run(simulated_a, workdir)
+    run(workdir, "tiny-a")
+
+
+def _scan_b_after_a(simulated_a: Path, workdir: Path) -> None:
+    copy_run(simulated_a, workdir)
     (workdir / "planned_b.json").write_text(json.dumps(plan(workdir, "tiny-b")))
     run(workdir, "tiny-b", "results/tiny-b/summary.json")
 
 
-# Two builds rather than one, each a test's setup of its own (no test past the
-# suite's time limit); the second continues a copy of the first.
+# Three builds rather than one, each a test's setup of its own (no test past
+# the suite's time limit): tiny-a's simulation, then on copies of it tiny-b
+# and the rest of tiny-a. The file's first test asks for tiny-b, its second
+# for tiny-a: each of the two workers builds one.
 @pytest.fixture(scope="session")
-def scanned(tmp_path_factory):
-    """tiny-a run whole (--cores 2). Read only."""
-    return {"workdir": built_once(tmp_path_factory, "scans-a", _scan_a)}
+def simulated_a(tmp_path_factory):
+    """tiny-a's points, force tables, trace and dataset (SIMULATION_A, --cores 2). Read only."""
+    return built_once(tmp_path_factory, "scans-a-simulated", _scan_a_simulated)
 
 
 @pytest.fixture(scope="session")
-def scanned_b(scanned, tmp_path_factory):
-    """A copy of :func:`scanned` with tiny-b run up to its summary; with what tiny-b planned first. Read only."""
-    workdir = built_once(tmp_path_factory, "scans-b", lambda folder: _scan_b_after_a(scanned["workdir"], folder))
+def scanned(simulated_a, tmp_path_factory):
+    """tiny-a run whole (--cores 2): a copy of :func:`simulated_a` run to its end. Read only."""
+    return {"workdir": built_once(tmp_path_factory, "scans-a", lambda folder: _scan_a(simulated_a, folder))}
+
+
+@pytest.fixture(scope="session")
+def scanned_b(simulated_a, tmp_path_factory):
+    """A copy of :func:`simulated_a` with tiny-b run up to its summary; with what tiny-b planned first. Read only."""
+    workdir = built_once(tmp_path_factory, "scans-b", lambda folder: _scan_b_after_a(simulated_a, folder))
     return {
         "workdir": workdir,
         "points_after_a": json.loads((workdir / "points_after_a.json").read_text()),
@@ -129,6 +146,11 @@ def scanned_b(scanned, tmp_path_factory):
 def scanned_copy(scanned, tmp_path):
     """A copy of the finished tiny-a scan for one test to change."""
     return copy_run(scanned["workdir"], tmp_path / "scans")
+
+
+def test_a_run_with_nothing_changed_does_nothing(scanned_b):
+    # tiny-a's is checked on copies of this run: after a parameter and after code put back as they were.
+    assert plan(scanned_b["workdir"], "tiny-b", "results/tiny-b/summary.json") == {}
 
 
 def test_a_scan_writes_the_paper_products_and_its_summary(scanned):
@@ -170,22 +192,6 @@ def test_a_scan_writes_the_paper_products_and_its_summary(scanned):
         assert f"## {section}" in text, section
 
 
-def test_a_lower_cut_off_gives_the_predicted_yield(scanned):
-    summary = json.loads((scanned["workdir"] / "results/tiny-a/summary.json").read_text())
-    by_label = {row["label"]: row for row in summary["yield"]}
-    cut, default = by_label["distribution=cut"], by_label["distribution=mueth"]
-    assert cut["predicted_yield"] == pytest.approx(0.3725, abs=1e-4)
-    assert cut["measured_yield"] == 0.2 and cut["first_sliding"] == 0.4 and cut["agrees"]
-    assert default["predicted_yield"] == 0 and default["measured_yield"] is None and default["agrees"]
-    limits = {c["label"]: c["limit"] for c in summary["coulomb_limit"]}
-    assert limits["distribution=mueth"] == pytest.approx(laws.coulomb_limit(0.6438, 0.63882), rel=1e-4)
-
-
-def test_a_run_with_nothing_changed_does_nothing(scanned_b):
-    # tiny-a's is checked on copies of this run: after a parameter and after code put back as they were.
-    assert plan(scanned_b["workdir"], "tiny-b", "results/tiny-b/summary.json") == {}
-
-
 def test_points_two_scans_share_are_simulated_once(scanned_b):
     # tiny-b's mu = 0.6438 curve is tiny-a's default curve: only mu = 0.5 is new.
     assert scanned_b["planned_b"]["points"] == len(T_VALUES)
@@ -217,6 +223,17 @@ def test_the_summary_checks_the_mu_scaling(scanned_b):
     assert "## Scaling with μ and τ" in text and "Scaling holds" in text
     # Along mu the constants that scale move, as predicted: the trend table says so rather than "no".
     assert "moves as μτ predicts (holds)" in text
+
+
+def test_a_lower_cut_off_gives_the_predicted_yield(scanned):
+    summary = json.loads((scanned["workdir"] / "results/tiny-a/summary.json").read_text())
+    by_label = {row["label"]: row for row in summary["yield"]}
+    cut, default = by_label["distribution=cut"], by_label["distribution=mueth"]
+    assert cut["predicted_yield"] == pytest.approx(0.3725, abs=1e-4)
+    assert cut["measured_yield"] == 0.2 and cut["first_sliding"] == 0.4 and cut["agrees"]
+    assert default["predicted_yield"] == 0 and default["measured_yield"] is None and default["agrees"]
+    limits = {c["label"]: c["limit"] for c in summary["coulomb_limit"]}
+    assert limits["distribution=mueth"] == pytest.approx(laws.coulomb_limit(0.6438, 0.63882), rel=1e-4)
 
 
 def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned_copy):
