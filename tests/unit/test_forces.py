@@ -122,9 +122,25 @@ def test_sample_shape_and_support(case):
     assert x.min() >= lo and x.max() <= hi
 
 
+def _ks_pvalue(x, cdf):
+    """scipy.stats.kstest(x, cdf).pvalue, to the bit: the two-sided statistic, then the exact law of it (kstwo).
+
+    kstest's own bookkeeping costs more than the statistic on 10^6 values, for every case of the file.
+    """
+    y = cdf(np.sort(x))
+    n = y.size
+    statistic = max((np.arange(1, n + 1) / n - y).max(), (y - np.arange(n) / n).max())
+    return stats.kstwo.sf(statistic, n)
+
+
+def test_ks_pvalue_is_kstests():
+    x = np.random.default_rng(5).exponential(size=20_000) * 1.01  # a little off: a p-value well inside (0, 1)
+    assert _ks_pvalue(x, stats.expon.cdf) == stats.kstest(x, stats.expon.cdf).pvalue
+
+
 def test_kstest_against_cdf(case):
     d, x = case
-    assert stats.kstest(x, d.cdf).pvalue > 1e-3
+    assert _ks_pvalue(x, d.cdf) > 1e-3
 
 
 def test_sample_mean_and_variance(case):

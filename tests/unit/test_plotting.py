@@ -219,10 +219,9 @@ def test_velocity_temperature(tmp_path, curves, log_velocity):
     eq2 = curves[0]["eq2"]
     fit = next(line for line in bottom.get_lines() if len(line.get_xdata()) > 100)
     np.testing.assert_allclose(fit.get_ydata(), laws.temperature_law(fit.get_xdata(), eq2["c2"], eq2["beta"]))
-    saved = check_saved(fig, tmp_path / "velocity_temperature")
-    if log_velocity:
-        # The busiest figure (log axes, mathtext, legends) saves to the same bytes twice.
-        check_deterministic(lambda: slip.figure_velocity_temperature(curves, log_velocity=True), tmp_path, saved)
+    # That the busiest figure (log axes, mathtext, legends) saves to the same bytes twice is
+    # test_figures_once's: drawn alone, it gives the bytes it had after every other figure.
+    check_saved(fig, tmp_path / "velocity_temperature")
 
 
 def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves):
@@ -267,8 +266,8 @@ def test_forces(tmp_path, tables):
     assert fig.axes[1].get_yscale() == "log"
     texts = legend_texts(fig)
     assert all(t.attrs["label"] in texts for t in tables)
-    saved = check_saved(fig, tmp_path / "forces")
-    check_deterministic(lambda: force_distributions.figure_forces(tables), tmp_path, saved)
+    # Its bytes the same drawn twice: test_figures_once (drawn alone and after the other figures).
+    check_saved(fig, tmp_path / "forces")
 
 
 def test_forces_single_table_with_empty_bins(tmp_path):

@@ -54,9 +54,11 @@ def test_with_its_checksum_every_flipped_byte_is_named_and_never_opened(tmp_path
         with pytest.raises(ValueError, match=f"wall law file '{path}' is damaged: .*delete it and run snakemake"):
             WallLaw.from_file(path)
         assert opened == []
-        path.write_bytes(good)  # the same path, good again: it loads in this process
-        assert WallLaw.from_file(path).curve == "distribution=mine"
-        opened.clear()
+    # The same path, good again after every refusal: it loads in this process (nothing of the refused
+    # files was kept, and none of them reached the library to leave it failing).
+    path.write_bytes(good)
+    assert WallLaw.from_file(path).curve == "distribution=mine"
+    assert opened == [str(path)]
 
 
 def test_without_a_checksum_a_file_the_library_fails_on_is_named_and_only_a_child_opens_it(tmp_path, good, monkeypatch):
