@@ -18,7 +18,9 @@ N_POINTS = 4
     [("1", "20", 1), ("2", "1e-9", N_POINTS)],
     ids=["one-batch", "one-point-per-batch"],
 )
-def test_the_dataset_is_the_same_however_the_points_are_batched(tiny_run, tmp_path, cores, batch_seconds, batches):
+def test_the_dataset_is_the_same_however_the_points_are_batched(
+    tiny_simulation, tmp_path, cores, batch_seconds, batches
+):
     # The tiny run itself was simulated in 2 batches of 2 points, on 2 cores.
     workdir = copy_workflow(tmp_path)
     # One value each for --config and --configfile, which take several and would swallow the target.
@@ -27,7 +29,7 @@ def test_the_dataset_is_the_same_however_the_points_are_batched(tiny_run, tmp_pa
     ran = job_counts(snakemake(workdir, "--quiet", "rules", *args))
     assert (ran["simulate"], ran["points"]) == (batches, N_POINTS)
     assert len(list((workdir / "results/logs/batches").glob("*.log"))) == batches
-    expected, found = read_dataset(tiny_run / DATASET), read_dataset(workdir / DATASET)
+    expected, found = read_dataset(tiny_simulation / DATASET), read_dataset(workdir / DATASET)
     assert set(expected.data_vars) == set(found.data_vars)
     for name in expected.data_vars:
         assert np.array_equal(expected[name].values, found[name].values, equal_nan=True), name

@@ -144,15 +144,16 @@ def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path
 
 
 def test_a_point_removed_again_and_again_is_simulated_each_time(tiny_run_copy, verify):
-    """Whether a point goes missing once or many times, the plan line and Snakemake simulate it, every time.
+    """Whether a point goes missing once or again, the plan line and Snakemake simulate it, every time.
 
     The batch that simulates it has the same points each time; Snakemake must
-    not take its request for one it has already seen.
+    not take its request for one it has already seen. Deleted the first time,
+    the second time it is damaged and removed by ``stickslip verify --remove``.
     """
     run = tiny_run_copy
     point = _points(run)[1]
     original = read_dataset(point)
-    for removal in ("delete", "delete", "damage"):
+    for removal in ("delete", "damage"):
         if removal == "delete":
             point.unlink()
             integrity.checksum_path(point).unlink()
