@@ -33,6 +33,15 @@ settings.load_profile("ci" if os.environ.get("CI", "").lower() in ("1", "true", 
 #: overlaps the other worker's work.
 FIRST = ("tests/system/test_slurm.py", "tests/pipeline/test_scans.py", "tests/system/", "tests/pipeline/")
 
+#: The shared runs (runs.built_once) that take a test's setup each, in the order their first tests are
+#: handed out, after the SLURM test where it runs (it builds the tiny run's simulation, then mostly
+#: waits), else first. xdist deals two tests to each worker at first (the first two to one, the next two to
+#: the other) and one more to a worker whenever it starts its next: so the SLURM test's worker goes on
+#: to the rest of the tiny run, the other worker builds tiny-a's simulation with tiny-b and then the rest
+#: of tiny-a, each on what the earlier builds left, and no test waits on another's build with its worker
+#: idle.
+BUILDS = ("tiny_run", "scanned_b", "scanned")
+
 
 def pytest_configure(config):
     # In xdist's controller (or a run without workers), before the workers start: see kernels.py.
@@ -53,6 +62,16 @@ def pytest_collection_modifyitems(items):
         return next((i for i, prefix in enumerate(FIRST) if path.startswith(prefix)), len(FIRST))
 
     items.sort(key=rank)  # stable: in file order within a rank
+    firsts = []
+    for build in BUILDS:
+        first = next(
+            (item for item in items if build in getattr(item, "fixturenames", ()) and item not in firsts), None
+        )
+        if first is not None:
+            firsts.append(first)
+    rest = [item for item in items if item not in firsts]
+    lead = rest[:1] if rest and rest[0].nodeid.startswith(FIRST[0]) else []
+    items[:] = lead + firsts + rest[len(lead) :]
 
 
 @pytest.fixture(scope="session")
