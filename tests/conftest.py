@@ -37,7 +37,7 @@ FIRST = ("tests/system/test_slurm.py", "tests/pipeline/test_scans.py", "tests/sy
 #: handed out, after the SLURM test where it runs (it builds the tiny run's simulation, then mostly
 #: waits), else first. xdist deals two tests to each worker at first (the first two to one, the next two to
 #: the other) and one more to a worker whenever it starts its next: so the SLURM test's worker goes on
-#: to the rest of the tiny run, the other worker builds tiny-a's simulation with tiny-b and then the rest
+#: to the rest of the tiny run, the other worker builds tiny-a's points with tiny-b and then the rest
 #: of tiny-a, each on what the earlier builds left, and no test waits on another's build with its worker
 #: idle.
 BUILDS = ("tiny_run", "scanned_b", "scanned")

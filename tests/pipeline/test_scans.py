@@ -92,15 +92,11 @@ def assert_same_data(path_a: Path, path_b: Path) -> None:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=f"{path_a.name}: {name}")
 
 
-#: What the first build of tiny-a makes: its points (in batches), force tables and trace, and the scan's dataset.
-SIMULATION_A = (DATASET_A, "results/tiny-a/trace.nc", "results/tiny-a/forces/mueth.nc", "results/tiny-a/forces/cut.nc")
-
-
 def _scan_a_simulated(workdir: Path) -> None:
     copy_workflow(workdir)
     write_scan(workdir, SCAN_A)
     write_scan(workdir, SCAN_B)
-    run(workdir, "tiny-a", *SIMULATION_A)
+    run(workdir, "tiny-a", DATASET_A)
     (workdir / "points_after_a.json").write_text(json.dumps(points(workdir)))
 
 
@@ -116,12 +112,12 @@ def _scan_b_after_a(simulated_a: Path, workdir: Path) -> None:
 
 
 # Three builds rather than one, each a test's setup of its own (no test past
-# the suite's time limit): tiny-a's simulation, then on copies of it tiny-b
-# and the rest of tiny-a. The file's first test asks for tiny-b, its second
-# for tiny-a: each of the two workers builds one.
+# the suite's time limit): tiny-a's points, then on copies of them tiny-b
+# and the rest of tiny-a (tests/conftest.py hands the first test of each out
+# early: BUILDS).
 @pytest.fixture(scope="session")
 def simulated_a(tmp_path_factory):
-    """tiny-a's points, force tables, trace and dataset (SIMULATION_A, --cores 2). Read only."""
+    """tiny-a's points and the dataset of them (--cores 2): what tiny-b finds done. Read only."""
     return built_once(tmp_path_factory, "scans-a-simulated", _scan_a_simulated)
 
 
