@@ -16,7 +16,7 @@ from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
 from runs import REPO
 
-from stickslip.figures import dynamics, force_distributions, paper, scans, slip, stick_slip, style
+from stickslip.figures import dynamics, force_distributions, paper, residuals, scans, slip, stick_slip, style
 from stickslip.model import constants, laws
 from stickslip.model.constants import COMPARED
 from stickslip.simulation.phases import phase_statistics
@@ -284,3 +284,28 @@ def test_mu_of_I_beside_the_wall_law():
     scaled = shape.get_lines()[-1]
     np.testing.assert_allclose(scaled.get_ydata(), scaled.get_xdata() / (scaled.get_xdata() + laws.JOP_I0))
     assert top.get_xscale() == "log" and shape.get_xscale() == "log"
+
+
+# -- a scan of many curves ------------------------------------------------------------
+
+
+def test_a_figure_of_many_curves_draws_an_even_selection_and_says_so():
+    few = [_curve(seed) | {"label": f"seed={seed}"} for seed in range(style.CURVES_DRAWN)]
+    assert style.drawn_curves(few) == (few, None)
+    many = [_curve(seed) | {"label": f"seed={seed}", "parameters": {"mu": 0.6438}} for seed in range(1, 32)]
+    drawn, note = style.drawn_curves(many)
+    seeds = [int(curve["label"].removeprefix("seed=")) for curve in drawn]
+    assert len(drawn) == style.CURVES_DRAWN and seeds[0] == 1 and seeds[-1] == 31
+    assert max(np.diff(seeds)) - min(np.diff(seeds)) <= 1  # evenly spread, to rounding
+    assert note == f"{style.CURVES_DRAWN} of the 31 curves, evenly spread"
+    figures = [
+        slip.figure_velocity_temperature(many),
+        stick_slip.figure_mu_of_I(many, mu_s=laws.JOP_MU_S, mu_2=laws.JOP_MU_2),
+        residuals.figure_residuals_velocity_temperature(many),
+    ]
+    for fig in figures:
+        legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+        texts = [text.get_text() for legend in legends for text in legend.get_texts()]
+        assert note in texts
+        assert sorted({int(m) for t in texts for m in re.findall(r"seed=(\d+)", t)}) == seeds
+        assert hidden_data(fig) == 0

@@ -17,7 +17,17 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..model import laws
-from .style import PANEL_HEIGHT, SMALL_FONT_SIZE, as_array, curve_style, legend_above, new_figure, panel_label, styled
+from .style import (
+    PANEL_HEIGHT,
+    SMALL_FONT_SIZE,
+    as_array,
+    curve_style,
+    drawn_curves,
+    legend_above,
+    new_figure,
+    panel_label,
+    styled,
+)
 
 
 def _residual_panel(ax, T, data, se, model, *, color, marker, label, T_range):
@@ -80,7 +90,10 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         symmetric-log axis (residuals run from O(1) to hundreds), dotted lines
         at +-2, hollow markers outside the fitted window.
     """
-    fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + 0.3 + 0.45 * len(curves), sharex=True)
+    curves, note = drawn_curves(curves)
+    fig, (ax_v, ax_theta) = new_figure(
+        2, height=2 * PANEL_HEIGHT + 0.3 + 0.45 * len(curves) + 0.15 * (note is not None), sharex=True
+    )
     for index, curve in enumerate(curves):
         color, marker = curve_style(index)
         T, V, theta = as_array(curve["T"]), as_array(curve["V"]), as_array(curve["theta"])
@@ -115,7 +128,7 @@ def figure_residuals_velocity_temperature(curves: list[dict]) -> Figure:
         _residual_axis(ax)
         ax.set_ylabel(rf"$({quantity}_{{\rm fit}} - {quantity})/{{\rm SE}}$")
         # Above the panel: inside, the residuals (from -100 to 100 SE) and the zero line leave no free corner.
-        legend_above(ax, inset=0.08, fontsize=SMALL_FONT_SIZE)
+        legend_above(ax, inset=0.08, fontsize=SMALL_FONT_SIZE, note=note)
     ax_theta.set_xlabel(r"$T'$")
     panel_label(ax_v, 0)
     panel_label(ax_theta, 1)

@@ -27,12 +27,14 @@ from .style import (
     SMALL_FONT_SIZE,
     as_array,
     curve_style,
+    drawn_curves,
     error_bars,
     loggable,
     new_figure,
     optional_array,
     panel_label,
     styled,
+    with_note,
 )
 
 # -- fitted constants along a scan ---------------------------------------------
@@ -195,6 +197,7 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
         dashed); (b) d ln theta'/d ln V' with the predicted small-T' beta
         (dotted) and the T' -> 1 value 2 (grey dashed).
     """
+    curves, note = drawn_curves(curves)
     fig, (ax_v, ax_b) = new_figure(2, sharex=True)
     T_all = np.concatenate([as_array(c["T_mid"]) for c in curves])
     grid = np.geomspace(np.nanmin(T_all), np.nanmax(T_all), 200)
@@ -235,7 +238,7 @@ def figure_local_exponents(curves: list[dict]) -> Figure:
         Line2D([], [], color="0.5", linewidth=0.8, linestyle="--"),
     ]
     labels += ["small-$T'$ prediction", r"$T'/(1-T')$ (Coulomb)"]
-    ax_v.legend(handles, labels, loc="upper left")
+    ax_v.legend(*with_note(handles, labels, note), loc="upper left")
     handles, labels = ax_b.get_legend_handles_labels()
     handles += [
         Line2D([], [], color="0.3", linewidth=0.8, linestyle=":"),
@@ -299,6 +302,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
         :mod:`stickslip.model.laws`); (b) (model - data)/SE on a symlog axis
         (linear within +-1), same styles.
     """
+    curves, note = drawn_curves(curves)
     fig, (ax_v, ax_z) = new_figure(2, sharex=True, height=1.3 * PANEL_HEIGHT * 2)
     for ax in (ax_v, ax_z):
         ax.axvspan(window[0], window[1], color="0.92", zorder=0, linewidth=0)
@@ -334,6 +338,7 @@ def figure_limits_law(curves: list[dict], window) -> Figure:
     for j, law in enumerate(curves[0]["laws"] if curves else []):
         handles.append(Line2D([], [], color="0.3", linewidth=0.8, linestyle=_LAW_STYLES[j % len(_LAW_STYLES)]))
         labels.append(law["name"].replace("_", " "))
+    handles, labels = with_note(handles, labels, note)
     ax_v.legend(handles, labels, loc="lower right", title="window fits", title_fontsize=SMALL_FONT_SIZE)
     for i, ax in enumerate((ax_v, ax_z)):
         panel_label(ax, i)

@@ -25,6 +25,7 @@ from .style import (
     PAPER_STYLE,
     as_array,
     curve_style,
+    drawn_curves,
     error_bars,
     legend_above,
     loggable,
@@ -33,6 +34,7 @@ from .style import (
     panel_label,
     paper_value,
     styled,
+    with_note,
 )
 
 # -- figure 3 -----------------------------------------------------------------
@@ -86,9 +88,10 @@ def figure_velocity_temperature(
         Non-positive points are left out of log axes. The legend is above
         the panels (the figure grows to hold it), where it hides no data.
     """
+    curves, note = drawn_curves(curves)
     # Above the panels, where it hides no data: inside, the curves leave no
     # free corner (they rise across the whole panel on a log axis).
-    rows = len(curves) + 2 + (3 if paper_laws else 0) + (3 if paper_mu is not None else 0)
+    rows = len(curves) + (note is not None) + 2 + (3 if paper_laws else 0) + (3 if paper_mu is not None else 0)
     extra = _LEGEND_ROW_HEIGHT * rows
     fig, (ax_v, ax_theta) = new_figure(2, height=2 * PANEL_HEIGHT + extra)
     v_low, v_high = [], []
@@ -120,7 +123,7 @@ def figure_velocity_temperature(
         if paper_mu is not None:
             handles.append(Line2D([], [], **PAPER_AT_BEST_MU_STYLE))
             labels.append(_paper_at_best_mu_label(curves, paper_mu, ("c1", "c2")))
-    fig.legend(handles, labels, loc="outside upper center", ncol=1)
+    fig.legend(*with_note(handles, labels, note), loc="outside upper center", ncol=1)
     panel_label(ax_v, 0)
     panel_label(ax_theta, 1)
     return fig

@@ -20,6 +20,7 @@ from .style import (
     PANEL_HEIGHT,
     as_array,
     curve_style,
+    drawn_curves,
     legend_above,
     loggable,
     new_figure,
@@ -51,6 +52,7 @@ def figure_mu_of_I(curves: list[dict], *, mu_s: float, mu_2: float, I0: float = 
         over its range (T' itself; (mu(I) - mu_s)/(mu_2 - mu_s) = I/(I + I_0)),
         so that only their shapes differ.
     """
+    curves, note = drawn_curves(curves)
     fig, (ax, ax_shape) = new_figure(2, height=2 * PANEL_HEIGHT + 0.8, sharex=True)
     for index, curve in enumerate(curves):
         color, marker = curve_style(index)
@@ -85,7 +87,7 @@ def figure_mu_of_I(curves: list[dict], *, mu_s: float, mu_2: float, I0: float = 
     ax.set_ylabel(r"$T'$, $\mu(I)/\mu$")
     ax_shape.set_ylabel(r"$T'$, $(\mu(I) - \mu_s)/(\mu_2 - \mu_s)$")
     ax_shape.set_xlabel(r"$\langle V'\rangle$ (wall), $I$ (bulk)")
-    legend_above(ax, inset=0.08)
+    legend_above(ax, inset=0.08, note=note)
     panel_label(ax, 0)
     panel_label(ax_shape, 1)
     return fig

@@ -19,6 +19,7 @@ import pathlib
 import matplotlib
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from ..model.constants import CONSTANTS
 from ..storage import atomic_path
@@ -114,7 +115,7 @@ def new_figure(n_rows: int = 1, *, height: float | None = None, sharex: bool = F
     return fig, list(axes)
 
 
-def legend_above(ax, handles=None, labels=None, *, inset: float = 0.0, **kwargs):
+def legend_above(ax, handles=None, labels=None, *, inset: float = 0.0, note: str | None = None, **kwargs):
     """A legend of ``ax`` just above its top spine, where it hides no data.
 
     Constrained layout counts an axes' legend as part of the axes, so it makes
@@ -130,6 +131,8 @@ def legend_above(ax, handles=None, labels=None, *, inset: float = 0.0, **kwargs)
         As for ``Axes.legend``; by default the panel's labelled artists.
     inset : float
         Left edge of the legend, in axes fraction.
+    note : str, optional
+        A last entry with no symbol (:func:`drawn_curves`'s note).
     **kwargs
         Further ``Axes.legend`` arguments (``ncol``, ``handlelength`` ...).
 
@@ -139,6 +142,7 @@ def legend_above(ax, handles=None, labels=None, *, inset: float = 0.0, **kwargs)
     """
     if handles is None:
         handles, labels = ax.get_legend_handles_labels()
+    handles, labels = with_note(handles, labels, note)
     options = dict(loc="lower left", bbox_to_anchor=(inset, 1.0), borderaxespad=0.2) | kwargs
     return ax.legend(handles, labels, **options)
 
@@ -154,6 +158,37 @@ def curve_style(index: int) -> tuple[str, str]:
     no two of the first 49 curves look the same.
     """
     return COLORS[index % len(COLORS)], MARKERS[(index + index // len(COLORS)) % len(MARKERS)]
+
+
+#: The most curves a figure of a run draws one by one. A scan has as many
+#: curves as it likes (one per seed, mu, distribution ...), but a figure with a
+#: hundred overlaid curves and a legend entry each shows none of them, and
+#: costs more to draw than the fits it shows. Beyond, a figure draws this many,
+#: evenly spread over the run's curves, and its legend says so; every curve's
+#: numbers are in the run's NetCDF products.
+CURVES_DRAWN = 10
+
+
+def drawn_curves(curves: list) -> tuple[list, str | None]:
+    """The curves a figure draws, and the legend's note saying they are a selection (None if they are all).
+
+    Up to :data:`CURVES_DRAWN` curves, all of them, in their order. Beyond,
+    :data:`CURVES_DRAWN` of them at evenly spread positions in the run's
+    order, the first and the last among them.
+    """
+    total = len(curves)
+    if total <= CURVES_DRAWN:
+        return list(curves), None
+    picks = np.unique(np.round(np.linspace(0, total - 1, CURVES_DRAWN)).astype(int))
+    note = f"{picks.size} of the {total} curves, evenly spread"
+    return [curves[int(k)] for k in picks], note
+
+
+def with_note(handles: list, labels: list, note: str | None) -> tuple[list, list]:
+    """A legend's ``handles`` and ``labels`` with ``note`` (if any) last, as an entry with no symbol."""
+    if note is None:
+        return handles, labels
+    return [*handles, Line2D([], [], linestyle="none")], [*labels, note]
 
 
 def as_array(values) -> np.ndarray:
