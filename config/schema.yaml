@@ -26,7 +26,7 @@ properties:
       cluster jobs) times the largest k that leaves each batch this much,
       never more batches than points; with less work, one batch per core
       locally, and on a cluster as many as hold this much each (at least
-      one). Unset: 20 on a local executor, 600 on a cluster. Read from the
+      one). Unset: 60 on a local executor, 600 on a cluster. Read from the
       call's config (a --configfile, or --config batch_seconds=N). It changes
       no result.
     type: number

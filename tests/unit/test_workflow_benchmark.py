@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import logging
+import re
+
 import pytest
 
 from stickslip.benchmarks import pipeline as pipeline_benchmark
@@ -67,15 +70,39 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
         "fit": {"jobs": 1, "wall": 4.0, "cpu": 7.0},
         "figure_constants": {"jobs": 2, "wall": 3.0, "cpu": 2.25},
     }
-    found = scan_benchmark.scan_figures(costs, seconds=25.0, cores=2, n_points=500)
-    # 25 s of wall against 20 s of simulation CPU on 2 cores: 2.5 times.
-    assert found["ratio"] == 2.5 and found["simulation_cpu"] == 20.0
+    found = scan_benchmark.scan_figures(costs, seconds=25.0, cores=2, n_points=500, simulation=20.0)
+    # 25 s of wall against 20 s of simulation on 2 cores: 2.5 times.
+    assert found["ratio"] == 2.5 and found["simulation_seconds"] == 20.0
     assert found["stages"]["fit"]["ms_per_point"] == 14.0
     text = scan_benchmark.report(found | {"cpu_seconds": 40.0, "jobs": {}})
     assert "= 25.0 / (20.0 / 2) = 2.50" in text and text.index("batches") < text.index("fit")
-    assert "whole CPU / simulation CPU = 40.0 / 20.0 = 2.00" in text
+    assert "whole CPU / simulation = 40.0 / 20.0 = 2.00" in text
     with pytest.raises(ValueError, match="no batch was timed"):
-        scan_benchmark.scan_figures({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100)
+        scan_benchmark.scan_figures({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100, simulation=1.0)
+    with pytest.raises(ValueError, match="no batch was timed"):
+        scan_benchmark.scan_figures(costs, seconds=1.0, cores=1, n_points=100, simulation=0.0)
+
+
+def test_the_simulation_s_time_is_read_from_the_curves_a_batch_logs(tmp_path, caplog):
+    from stickslip.benchmarks import scan as scan_benchmark
+    from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
+    from stickslip.products.points import simulate_batch
+    from stickslip.simulation.grid import Point, distribution_id
+
+    distribution = distribution_id(make_distribution(DEFAULT_SPEC))
+    points = [
+        Point(distribution, "P", "exact", 1.0, 0.6438, 200, 10, 2, seed, T) for seed in (1, 2) for T in (0.3, 0.6)
+    ]
+    caplog.set_level(logging.INFO, logger="stickslip")
+    paths = [str(tmp_path / "results" / point.path) for point in points]
+    simulate_batch(
+        paths, {distribution: DEFAULT_SPEC}, {}, threads=1, code="code", record=tmp_path / "b.json", writer="t"
+    )
+    log = tmp_path / "batch.log"
+    log.write_text(caplog.text)  # the records, as the batch's log file holds them
+    timed = [float(m) for m in re.findall(r": 2 T' in ([0-9.]+) s, [0-9.e+]+ intervals per second", log.read_text())]
+    assert len(timed) == 2  # a line per curve, each curve's two T' simulated together
+    assert scan_benchmark.simulation_seconds([log, log]) == pytest.approx(2 * sum(timed))
 
 
 def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
@@ -83,10 +110,10 @@ def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
     from stickslip.storage import write_json
 
     costs = {"batches": {"jobs": 1, "wall": 2.0, "cpu": 2.0}, "fit": {"jobs": 1, "wall": 1.0, "cpu": 0.5}}
-    records = [scan_benchmark.scan_figures(costs, 3.0, 2, n) | {"cpu_seconds": 5.0} for n in (100, 1000)]
+    records = [scan_benchmark.scan_figures(costs, 3.0, 2, n, 2.0) | {"cpu_seconds": 5.0} for n in (100, 1000)]
     write_json(records, tmp_path / "scan.json")
     table = scan_benchmark.markdown_table(tmp_path / "scan.json")
-    assert "| fit | 5.00 | 0.50 |" in table and "| whole / (simulation CPU / cores) | 3.00 | 3.00 |" in table
-    assert "| whole CPU / simulation CPU | 2.50 | 2.50 |" in table
+    assert "| fit | 5.00 | 0.50 |" in table and "| whole / (simulation / cores) | 3.00 | 3.00 |" in table
+    assert "| whole CPU / simulation | 2.50 | 2.50 |" in table
     scan_benchmark.plot_scan_records(tmp_path / "scan.json", tmp_path / "scan.png")
     assert (tmp_path / "scan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

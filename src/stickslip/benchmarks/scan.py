@@ -10,8 +10,12 @@ cores given, and reads what each job cost from the ``results/benchmarks``
 files every rule writes (Snakemake's wall and CPU seconds of the job).
 
 The figure it aims at is the ratio of the whole call's wall time to the
-simulation's CPU time over the cores: what a scan costs beyond integrating
-its points, with the cores kept busy.
+simulation's time over the cores: what a scan costs beyond integrating its
+points, with the cores kept busy. The simulation's time is what the batches
+spent simulating, each curve timed in its batch's log (drawing its forces
+and integrating every T' over them): the batches' own CPU also holds their
+starts and their writing, and Snakemake samples a job's CPU too rarely to
+see all of a long one.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import re
 import resource
 import subprocess
 import sys
@@ -79,8 +84,20 @@ def stage_costs(benchmarks) -> dict[str, dict]:
     return dict(costs)
 
 
-def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: int) -> dict:
-    """The scan's figures: per stage, the whole, and its ratio to the simulation's CPU over the cores.
+#: A batch's log line for a curve it simulated (:func:`stickslip.products.points.simulate_curve`).
+_CURVE_LINE = re.compile(r": (\d+) T' in ([0-9.]+) s, ")
+
+
+def simulation_seconds(logs) -> float:
+    """Seconds the batches spent simulating, summed over the curves their logs (``results/logs/batches``) time."""
+    total = 0.0
+    for path in logs:
+        total += sum(float(match.group(2)) for match in _CURVE_LINE.finditer(Path(path).read_text()))
+    return total
+
+
+def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: int, simulation: float) -> dict:
+    """The scan's figures: per stage, the whole, and its ratio to the simulation's time over the cores.
 
     Parameters
     ----------
@@ -92,26 +109,26 @@ def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: i
         Cores the call had.
     n_points : int
         Points of the scan.
+    simulation : float
+        Seconds the batches spent simulating (:func:`simulation_seconds`).
 
     Returns
     -------
     dict
         ``points``, ``cores``, ``seconds``, ``stages`` (``costs``, each with
-        ``ms_per_point`` of CPU), ``simulation_cpu`` (s), ``ratio``
-        (``seconds`` / (``simulation_cpu`` / ``cores``)).
+        ``ms_per_point`` of CPU), ``simulation_seconds``, ``ratio``
+        (``seconds`` / (``simulation_seconds`` / ``cores``)).
     """
-    if SIMULATION not in costs:
+    if SIMULATION not in costs or simulation <= 0:
         raise ValueError("no batch was timed: the scan simulated nothing (was results/ empty?)")
-    simulation = costs[SIMULATION]["cpu"]
     stages = {name: cost | {"ms_per_point": 1e3 * cost["cpu"] / n_points} for name, cost in costs.items()}
-    ratio = seconds / (simulation / cores) if simulation > 0 else float("inf")
     return {
         "points": n_points,
         "cores": cores,
         "seconds": seconds,
         "stages": stages,
-        "simulation_cpu": simulation,
-        "ratio": ratio,
+        "simulation_seconds": simulation,
+        "ratio": seconds / (simulation / cores),
     }
 
 
@@ -153,7 +170,8 @@ def time_scan(workflow, n_points: int, *, cores: int | None = None, **grid) -> d
         if result.returncode != 0:
             raise RuntimeError(f"the scan of {n_points} points failed:\n{(result.stdout + result.stderr)[-3000:]}")
         costs = stage_costs((copy / "results/benchmarks").rglob("*.tsv"))
-    found = scan_figures(costs, seconds, cores, n_points)
+        simulation = simulation_seconds((copy / "results/logs/batches").glob("*.log"))
+    found = scan_figures(costs, seconds, cores, n_points, simulation)
     found["cpu_seconds"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     found["jobs"] = job_table(result.stdout + result.stderr)
     return found
@@ -171,14 +189,15 @@ def report(found: dict) -> str:
         lines.append(
             f"  {name:<22s} {cost['jobs']:5d} {cost['wall']:8.1f} {cost['cpu']:8.1f} {cost['ms_per_point']:13.2f}"
         )
+    simulation = found["simulation_seconds"]
     lines.append(
-        f"  whole / (simulation CPU / cores) = {found['seconds']:.1f} / ({found['simulation_cpu']:.1f} / {cores}) "
+        f"  whole / (simulation / cores) = {found['seconds']:.1f} / ({simulation:.1f} / {cores}) "
         f"= {found['ratio']:.2f}   (goal <= 2 at 10000 points)"
     )
-    # CPU against CPU: what the call costs beyond its simulation, whatever else the machine runs.
+    # CPU against the simulation: what the call costs beyond it, on any number of cores.
     lines.append(
-        f"  whole CPU / simulation CPU = {found['cpu_seconds']:.1f} / {found['simulation_cpu']:.1f} "
-        f"= {found['cpu_seconds'] / found['simulation_cpu']:.2f}"
+        f"  whole CPU / simulation = {found['cpu_seconds']:.1f} / {simulation:.1f} "
+        f"= {found['cpu_seconds'] / simulation:.2f}"
     )
     return "\n".join(lines)
 
@@ -239,10 +258,10 @@ def markdown_table(records) -> str:
         cells = [f"{e['stages'][name]['ms_per_point']:.2f}" if name in e["stages"] else "" for e in found]
         rows.append(f"| {name} | " + " | ".join(cells) + " |")
     rows.append("| whole call, wall s | " + " | ".join(f"{e['seconds']:.1f}" for e in found) + " |")
-    rows.append("| simulation CPU s | " + " | ".join(f"{e['simulation_cpu']:.1f}" for e in found) + " |")
-    rows.append("| whole / (simulation CPU / cores) | " + " | ".join(f"{e['ratio']:.2f}" for e in found) + " |")
+    rows.append("| simulation s | " + " | ".join(f"{e['simulation_seconds']:.1f}" for e in found) + " |")
+    rows.append("| whole / (simulation / cores) | " + " | ".join(f"{e['ratio']:.2f}" for e in found) + " |")
     if all("cpu_seconds" in e for e in found):
         rows.append("| whole call, CPU s | " + " | ".join(f"{e['cpu_seconds']:.1f}" for e in found) + " |")
-        ratios = (e["cpu_seconds"] / e["simulation_cpu"] for e in found)
-        rows.append("| whole CPU / simulation CPU | " + " | ".join(f"{r:.2f}" for r in ratios) + " |")
+        ratios = (e["cpu_seconds"] / e["simulation_seconds"] for e in found)
+        rows.append("| whole CPU / simulation | " + " | ".join(f"{r:.2f}" for r in ratios) + " |")
     return "\n".join(rows) + "\n"

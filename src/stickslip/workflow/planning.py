@@ -46,10 +46,13 @@ EULER_STEPS_PER_SECOND = 2.0e8
 BATCH_START_SECONDS = 2.5
 OTHER_JOB_SECONDS = 1.7
 #: Estimated seconds of simulation a batch carries at least, where nothing
-#: sets ``batch_seconds``: with a local executor, enough for a
-#: batch's start to be a small part of it; on a cluster (any other
-#: executor), the ten minutes and more that administrators expect of a job.
-LOCAL_BATCH_SECONDS = 20.0
+#: sets ``batch_seconds``: with a local executor, a minute, for a batch's
+#: start (an interpreter, the imports, the compiled kernels loaded) to be a
+#: few per cent of it; a call with less work than one such batch per core
+#: still has one batch per core, and an interrupted batch loses only the
+#: curve it was on, so larger batches cost nothing else. On a cluster (any
+#: other executor), the ten minutes and more that administrators expect of a job.
+LOCAL_BATCH_SECONDS = 60.0
 CLUSTER_BATCH_SECONDS = 600.0
 #: The SLURM time limit is this many times the estimate: a node may be twice
 #: as slow as the machine the rates were measured on, and then a margin of three.
