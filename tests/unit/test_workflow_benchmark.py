@@ -76,7 +76,7 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
     assert found["stages"]["fit"]["ms_per_point"] == 14.0
     text = scan_benchmark.report(found | {"cpu_seconds": 40.0, "jobs": {}})
     assert "= 25.0 / (20.0 / 2) = 2.50" in text and text.index("batches") < text.index("fit")
-    assert "whole CPU / simulation = 40.0 / 20.0 = 2.00" in text
+    assert "whole CPU / simulation CPU = 40.0 / 20.0 = 2.00" in text
     with pytest.raises(ValueError, match="no batch was timed"):
         scan_benchmark.scan_figures({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100, simulation=1.0)
     with pytest.raises(ValueError, match="no batch was timed"):
@@ -100,7 +100,8 @@ def test_the_simulation_s_time_is_read_from_the_curves_a_batch_logs(tmp_path, ca
     )
     log = tmp_path / "batch.log"
     log.write_text(caplog.text)  # the records, as the batch's log file holds them
-    timed = [float(m) for m in re.findall(r": 2 T' in ([0-9.]+) s, [0-9.e+]+ intervals per second", log.read_text())]
+    found = re.findall(r": 2 T' in ([0-9.]+) s \(([0-9.]+) s of CPU\), [0-9.e+]+ intervals per second", log.read_text())
+    timed = [float(cpu) for _, cpu in found]
     assert len(timed) == 2  # a line per curve, each curve's two T' simulated together
     assert scan_benchmark.simulation_seconds([log, log]) == pytest.approx(2 * sum(timed))
 
@@ -113,7 +114,7 @@ def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
     records = [scan_benchmark.scan_figures(costs, 3.0, 2, n, 2.0) | {"cpu_seconds": 5.0} for n in (100, 1000)]
     write_json(records, tmp_path / "scan.json")
     table = scan_benchmark.markdown_table(tmp_path / "scan.json")
-    assert "| fit | 5.00 | 0.50 |" in table and "| whole / (simulation / cores) | 3.00 | 3.00 |" in table
-    assert "| whole CPU / simulation | 2.50 | 2.50 |" in table
+    assert "| fit | 5.00 | 0.50 |" in table and "| whole / (simulation CPU / cores) | 3.00 | 3.00 |" in table
+    assert "| whole CPU / simulation CPU | 2.50 | 2.50 |" in table
     scan_benchmark.plot_scan_records(tmp_path / "scan.json", tmp_path / "scan.png")
     assert (tmp_path / "scan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -10,12 +10,13 @@ cores given, and reads what each job cost from the ``results/benchmarks``
 files every rule writes (Snakemake's wall and CPU seconds of the job).
 
 The figure it aims at is the ratio of the whole call's wall time to the
-simulation's time over the cores: what a scan costs beyond integrating its
-points, with the cores kept busy. The simulation's time is what the batches
-spent simulating, each curve timed in its batch's log (drawing its forces
+simulation's CPU time over the cores: what a scan costs beyond integrating
+its points, with the cores kept busy. The simulation's CPU time is what the
+batches spent simulating, each curve's in its batch's log (drawing its forces
 and integrating every T' over them): the batches' own CPU also holds their
 starts and their writing, and Snakemake samples a job's CPU too rarely to
-see all of a long one.
+see all of a long one. Other work on the machine lengthens the call's wall
+time but not that CPU time, so it can only make the ratio worse.
 """
 
 from __future__ import annotations
@@ -85,11 +86,11 @@ def stage_costs(benchmarks) -> dict[str, dict]:
 
 
 #: A batch's log line for a curve it simulated (:func:`stickslip.products.points.simulate_curve`).
-_CURVE_LINE = re.compile(r": (\d+) T' in ([0-9.]+) s, ")
+_CURVE_LINE = re.compile(r": (\d+) T' in [0-9.]+ s \(([0-9.]+) s of CPU\), ")
 
 
 def simulation_seconds(logs) -> float:
-    """Seconds the batches spent simulating, summed over the curves their logs (``results/logs/batches``) time."""
+    """CPU seconds the batches spent simulating, summed over the curves their logs (``results/logs/batches``) time."""
     total = 0.0
     for path in logs:
         total += sum(float(match.group(2)) for match in _CURVE_LINE.finditer(Path(path).read_text()))
@@ -97,7 +98,7 @@ def simulation_seconds(logs) -> float:
 
 
 def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: int, simulation: float) -> dict:
-    """The scan's figures: per stage, the whole, and its ratio to the simulation's time over the cores.
+    """The scan's figures: per stage, the whole, and its ratio to the simulation's CPU time over the cores.
 
     Parameters
     ----------
@@ -110,7 +111,7 @@ def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: i
     n_points : int
         Points of the scan.
     simulation : float
-        Seconds the batches spent simulating (:func:`simulation_seconds`).
+        CPU seconds the batches spent simulating (:func:`simulation_seconds`).
 
     Returns
     -------
@@ -191,12 +192,12 @@ def report(found: dict) -> str:
         )
     simulation = found["simulation_seconds"]
     lines.append(
-        f"  whole / (simulation / cores) = {found['seconds']:.1f} / ({simulation:.1f} / {cores}) "
+        f"  whole / (simulation CPU / cores) = {found['seconds']:.1f} / ({simulation:.1f} / {cores}) "
         f"= {found['ratio']:.2f}   (goal <= 2 at 10000 points)"
     )
     # CPU against the simulation: what the call costs beyond it, on any number of cores.
     lines.append(
-        f"  whole CPU / simulation = {found['cpu_seconds']:.1f} / {simulation:.1f} "
+        f"  whole CPU / simulation CPU = {found['cpu_seconds']:.1f} / {simulation:.1f} "
         f"= {found['cpu_seconds'] / simulation:.2f}"
     )
     return "\n".join(lines)
@@ -258,10 +259,10 @@ def markdown_table(records) -> str:
         cells = [f"{e['stages'][name]['ms_per_point']:.2f}" if name in e["stages"] else "" for e in found]
         rows.append(f"| {name} | " + " | ".join(cells) + " |")
     rows.append("| whole call, wall s | " + " | ".join(f"{e['seconds']:.1f}" for e in found) + " |")
-    rows.append("| simulation s | " + " | ".join(f"{e['simulation_seconds']:.1f}" for e in found) + " |")
-    rows.append("| whole / (simulation / cores) | " + " | ".join(f"{e['ratio']:.2f}" for e in found) + " |")
+    rows.append("| simulation CPU s | " + " | ".join(f"{e['simulation_seconds']:.1f}" for e in found) + " |")
+    rows.append("| whole / (simulation CPU / cores) | " + " | ".join(f"{e['ratio']:.2f}" for e in found) + " |")
     if all("cpu_seconds" in e for e in found):
         rows.append("| whole call, CPU s | " + " | ".join(f"{e['cpu_seconds']:.1f}" for e in found) + " |")
         ratios = (e["cpu_seconds"] / e["simulation_seconds"] for e in found)
-        rows.append("| whole CPU / simulation | " + " | ".join(f"{r:.2f}" for r in ratios) + " |")
+        rows.append("| whole CPU / simulation CPU | " + " | ".join(f"{r:.2f}" for r in ratios) + " |")
     return "\n".join(rows) + "\n"
