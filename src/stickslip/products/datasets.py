@@ -18,9 +18,10 @@ import xarray as xr
 from .. import provenance
 from ..forces.distributions import DEFAULT_STREAM, ForceDistribution
 from ..forces.tables import table_variables
+from ..parallel import map_ordered
 from ..simulation.grid import AXES, RunGrid
 from ..simulation.pooling import pooled_statistics
-from .integrity import REMEDY
+from .integrity import REMEDY, read_verified_parts
 
 _ONE = "1"
 
@@ -278,6 +279,44 @@ def combine_points(point_datasets: list, grid: RunGrid, config: dict) -> xr.Data
         **provenance.attributes(config),
     }
     return ds
+
+
+def read_run_points(paths, workers: int = 1) -> list[dict]:
+    """A run's points, read and verified over ``workers`` processes, in the form :func:`combine_points` takes.
+
+    Each point's file is read and checked whole
+    (:func:`stickslip.products.integrity.read_verified_parts`). The first
+    point is returned whole; of the others only what :func:`combine_points`
+    reads of every point (the values, and the commit that simulated it), so
+    that the workers send back a fraction of what they read.
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        The point files, in the order of the run's grid (``grid.points()``).
+    workers : int
+        Processes that read them.
+
+    Raises
+    ------
+    stickslip.products.integrity.CorruptPoint
+        For a damaged or misnamed point, naming it.
+    """
+    paths = list(paths)
+    if not paths:
+        return []
+    return [read_verified_parts(paths[0]), *map_ordered(_point_values, paths[1:], workers)]
+
+
+def _point_values(path) -> dict:
+    """A point read and verified, reduced to what :func:`combine_points` reads of every point but the first."""
+    part = read_verified_parts(path)
+    commit = {"git_commit": part["attrs"]["git_commit"]} if "git_commit" in part["attrs"] else {}
+    return {
+        "coords": {name: {"data": variable["data"]} for name, variable in part["coords"].items()},
+        "data_vars": {name: {"data": variable["data"]} for name, variable in part["data_vars"].items()},
+        "attrs": commit,
+    }
 
 
 def _parts(point) -> dict:

@@ -383,9 +383,15 @@ def estimate_of(fit: xr.Dataset, name: str, convention: str | None = None, key: 
 
     ``key`` of constant ``name`` under ``convention`` (default its primary one).
     """
+    # By position rather than .sel: the reports and the wall law read thousands of these, and
+    # each .sel builds a DataArray and its indexes (KeyError for an unknown name, as .sel).
+    at = {"constant": fit.indexes["constant"].get_loc(name)}
     if convention is None:
-        convention = str(fit["primary_convention"].sel(constant=name).values)
-    return float(fit[key].sel(constant=name, convention=convention))
+        primary = fit.variables["primary_convention"]
+        convention = str(primary.values[tuple(at[dim] for dim in primary.dims)])
+    at["convention"] = fit.indexes["convention"].get_loc(convention)
+    variable = fit.variables[key]
+    return float(variable.values[tuple(at[dim] for dim in variable.dims)])
 
 
 def conventions_of(fit: xr.Dataset, name: str) -> list[str]:
