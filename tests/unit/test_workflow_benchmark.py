@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-import logging
-import re
+import itertools
+import json
 
 import pytest
+import xarray as xr
 
 from stickslip.benchmarks import pipeline as pipeline_benchmark
 from stickslip.cli import main
@@ -83,27 +84,39 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
         scan_benchmark.scan_figures(costs, seconds=1.0, cores=1, n_points=100, simulation=0.0)
 
 
-def test_the_simulation_s_time_is_read_from_the_curves_a_batch_logs(tmp_path, caplog):
+def test_the_simulation_s_cpu_is_that_of_its_first_curves_simulated_again_times_the_curves(tmp_path, monkeypatch):
     from stickslip.benchmarks import scan as scan_benchmark
     from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
     from stickslip.products.points import simulate_batch
+    from stickslip.simulation import replicas
     from stickslip.simulation.grid import Point, distribution_id
 
-    distribution = distribution_id(make_distribution(DEFAULT_SPEC))
-    points = [
-        Point(distribution, "P", "exact", 1.0, 0.6438, 200, 10, 2, seed, T) for seed in (1, 2) for T in (0.3, 0.6)
-    ]
-    caplog.set_level(logging.INFO, logger="stickslip")
-    paths = [str(tmp_path / "results" / point.path) for point in points]
-    simulate_batch(
-        paths, {distribution: DEFAULT_SPEC}, {}, threads=1, code="code", record=tmp_path / "b.json", writer="t"
+    distribution = make_distribution(DEFAULT_SPEC)
+    ident = distribution_id(distribution)
+    points = [Point(ident, "P", "exact", 1.0, 0.6438, 200, 10, 2, seed, T) for seed in (1, 2, 3) for T in (0.3, 0.6)]
+    results = tmp_path / "results"
+    paths = [str(results / point.path) for point in points]
+    simulate_batch(paths, {ident: DEFAULT_SPEC}, {}, threads=1, code="code", record=tmp_path / "b.json", writer="t")
+    (results / "scan").mkdir()
+    xr.Dataset(coords={"distribution_spec": json.dumps(distribution.compact_spec)}).to_netcdf(
+        results / "scan/dataset.nc"
     )
-    log = tmp_path / "batch.log"
-    log.write_text(caplog.text)  # the records, as the batch's log file holds them
-    found = re.findall(r": 2 T' in ([0-9.]+) s \(([0-9.]+) s of CPU\), [0-9.e+]+ intervals per second", log.read_text())
-    timed = [float(cpu) for _, cpu in found]
-    assert len(timed) == 2  # a line per curve, each curve's two T' simulated together
-    assert scan_benchmark.simulation_seconds([log, log]) == pytest.approx(2 * sum(timed))
+    calls = []
+    simulate_dict = replicas.simulate_dict
+
+    def counted(T, **kwargs):
+        calls.append((list(T), kwargs["seed"], kwargs["threads"]))
+        return simulate_dict(T, **kwargs)
+
+    monkeypatch.setattr(replicas, "simulate_dict", counted)
+    clock = itertools.count()  # each simulation then takes one second of CPU
+    monkeypatch.setattr(scan_benchmark.time, "process_time", lambda: float(next(clock)))
+    seconds = scan_benchmark.simulation_cpu(results, sample=2)
+    # A point to load the kernels, then the first two curves whole, as their batch ran them; three curves in all.
+    assert calls == [([0.3], 1, 1), ([0.3, 0.6], 1, 1), ([0.3, 0.6], 2, 1)]
+    assert seconds == 3.0
+    with pytest.raises(ValueError, match="no point under"):
+        scan_benchmark.simulation_cpu(tmp_path / "empty")
 
 
 def test_the_scan_records_give_a_table_and_a_plot(tmp_path):

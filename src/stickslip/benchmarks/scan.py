@@ -11,12 +11,15 @@ files every rule writes (Snakemake's wall and CPU seconds of the job).
 
 The figure it aims at is the ratio of the whole call's wall time to the
 simulation's CPU time over the cores: what a scan costs beyond integrating
-its points, with the cores kept busy. The simulation's CPU time is what the
-batches spent simulating, each curve's in its batch's log (drawing its forces
-and integrating every T' over them): the batches' own CPU also holds their
-starts and their writing, and Snakemake samples a job's CPU too rarely to
-see all of a long one. Other work on the machine lengthens the call's wall
-time but not that CPU time, so it can only make the ratio worse.
+its points, with the cores kept busy. The simulation's CPU time is that of
+:func:`stickslip.simulation.replicas.simulate_dict`, as a batch calls it, for
+the scan's first curves (forces drawn once a curve, every T' integrated over
+them) run again in this process after the scan, times the number of curves:
+the curves differ in their seed only, and the kernel has no branch, so they
+cost the same. The batches' own CPU also holds their starts and their
+writing, and Snakemake samples a job's CPU too rarely to see all of a long
+one. Other work on the machine lengthens the call's wall time but not that
+CPU time, so it can only make the ratio worse.
 """
 
 from __future__ import annotations
@@ -24,7 +27,6 @@ from __future__ import annotations
 import csv
 import json
 import os
-import re
 import resource
 import subprocess
 import sys
@@ -85,16 +87,55 @@ def stage_costs(benchmarks) -> dict[str, dict]:
     return dict(costs)
 
 
-#: A batch's log line for a curve it simulated (:func:`stickslip.products.points.simulate_curve`).
-_CURVE_LINE = re.compile(r": (\d+) T' in [0-9.]+ s \(([0-9.]+) s of CPU\), ")
+def simulation_cpu(results: Path, *, sample: int = 2) -> float:
+    """CPU seconds of simulating every curve of a scan's points, from ``sample`` of them simulated again here.
 
+    Parameters
+    ----------
+    results : Path
+        The scan's ``results/``: its points (``points/``) and its run's
+        dataset (``<run>/dataset.nc``, for the distribution's spec).
+    sample : int
+        Curves simulated (the first ones, in path order), each as its batch
+        did: all its T' together, one thread.
 
-def simulation_seconds(logs) -> float:
-    """CPU seconds the batches spent simulating, summed over the curves their logs (``results/logs/batches``) time."""
-    total = 0.0
-    for path in logs:
-        total += sum(float(match.group(2)) for match in _CURVE_LINE.finditer(Path(path).read_text()))
-    return total
+    Returns
+    -------
+    float
+        Their mean CPU seconds (``time.process_time``) times the number of curves.
+    """
+    from ..forces.distributions import make_distribution
+    from ..netcdf import read_dataset
+    from ..simulation.grid import Point, by_curve, distribution_id
+    from ..simulation.replicas import simulate_dict
+
+    curves = by_curve([Point.from_path(path) for path in sorted((results / "points").rglob("T*.nc"))])
+    if not curves:
+        raise ValueError(f"no point under {results / 'points'}: the scan simulated nothing")
+    (dataset,) = results.glob("*/dataset.nc")
+    distribution = make_distribution(json.loads(str(read_dataset(dataset)["distribution_spec"].values)))
+    seconds = []
+    for curve in [curves[0][:1], *curves[:sample]]:  # a point first, for the compiled kernels to be loaded
+        point = curve[0]
+        if distribution_id(distribution) != point.distribution:
+            raise ValueError(f"{point.path}: not the distribution of {dataset}")
+        start = time.process_time()
+        simulate_dict(
+            [member.T for member in curve],
+            mu=point.mu,
+            distribution=distribution,
+            intervals=point.intervals,
+            burn_in=point.burn_in,
+            replicas=point.replicas,
+            seed=point.seed,
+            tau=point.tau,
+            fluctuating=point.fluctuating,
+            integrator=point.integrator,
+            threads=1,
+            stream=point.stream,
+        )
+        seconds.append(time.process_time() - start)
+    return sum(seconds[1:]) / len(seconds[1:]) * len(curves)
 
 
 def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: int, simulation: float) -> dict:
@@ -111,7 +152,7 @@ def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: i
     n_points : int
         Points of the scan.
     simulation : float
-        CPU seconds the batches spent simulating (:func:`simulation_seconds`).
+        CPU seconds of simulating the scan's curves (:func:`simulation_cpu`).
 
     Returns
     -------
@@ -171,7 +212,7 @@ def time_scan(workflow, n_points: int, *, cores: int | None = None, **grid) -> d
         if result.returncode != 0:
             raise RuntimeError(f"the scan of {n_points} points failed:\n{(result.stdout + result.stderr)[-3000:]}")
         costs = stage_costs((copy / "results/benchmarks").rglob("*.tsv"))
-        simulation = simulation_seconds((copy / "results/logs/batches").glob("*.log"))
+        simulation = simulation_cpu(copy / "results")
     found = scan_figures(costs, seconds, cores, n_points, simulation)
     found["cpu_seconds"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     found["jobs"] = job_table(result.stdout + result.stderr)

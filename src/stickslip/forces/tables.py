@@ -24,7 +24,6 @@ Explained in docs/guide/forces.md.
 
 from __future__ import annotations
 
-import functools
 import json
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -176,14 +175,4 @@ def tables_in(ds) -> dict[str, dict]:
 
 def distribution_of(ds) -> ForceDistribution:
     """The force distribution of one curve of a run dataset: its ``distribution_spec``, with the dataset's tables."""
-    spec = str(ds["distribution_spec"].values)
-    if "table_sha256" in ds.variables:
-        return make_distribution(json.loads(spec), "distribution_spec", tables_in(ds))
-    return _parametric_distribution(spec)
-
-
-@functools.lru_cache(maxsize=64)
-def _parametric_distribution(spec: str) -> ForceDistribution:
-    # Every curve of a scan along mu, tau or the seed has the same distribution: made once per
-    # process, as its normalisation (moments by quadrature) costs more than a curve's analysis.
-    return make_distribution(json.loads(spec), "distribution_spec", {})
+    return make_distribution(json.loads(str(ds["distribution_spec"].values)), "distribution_spec", tables_in(ds))

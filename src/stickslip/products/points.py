@@ -73,7 +73,7 @@ def simulate_curve(points, paths, distribution, *, threads: int, code: str, writ
     curve = points[0]
     if any(point.curve != curve.curve for point in points):
         raise ValueError(f"simulate_curve: the points {[point.path for point in points]} are not one curve")
-    start, start_cpu = time.perf_counter(), time.process_time()
+    start = time.perf_counter()
     dataset = simulate_dict(
         [point.T for point in points],
         mu=curve.mu,
@@ -88,13 +88,11 @@ def simulate_curve(points, paths, distribution, *, threads: int, code: str, writ
         threads=threads,
         stream=curve.stream,
     )
-    elapsed, cpu = time.perf_counter() - start, time.process_time() - start_cpu
+    elapsed = time.perf_counter() - start
     attrs = {**dataset["attrs"], **provenance.attributes()}
     # Integrated intervals per second, each T' counted: what planning's rates estimate.
     rate = len(points) * curve.replicas * (curve.intervals + curve.burn_in) / elapsed
-    log.info(
-        "%s: %d T' in %.2f s (%.2f s of CPU), %.3g intervals per second", curve.curve, len(points), elapsed, cpu, rate
-    )
+    log.info("%s: %d T' in %.2f s, %.3g intervals per second", curve.curve, len(points), elapsed, rate)
     for index, path in enumerate(paths):
         write_numeric_dataset(_one_T(dataset, index, attrs), path, writer=writer, format=POINT_FORMAT)
         write_checksum(path, code)

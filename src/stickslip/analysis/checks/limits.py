@@ -16,14 +16,13 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from ...forces.tables import distribution_of
 from ...model import laws
 from ...model.asymptotics import expected_events, predicted_exponents, small_force_exponent
 from ...model.laws import eq1_limit_report
 from ...parallel import map_ordered
 from ...simulation.pooling import pooled_statistics
 from ..fitting import eq1_eq2, least_squares, limits_law
-from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_selections
+from ..fitting.curves import curve_data, curve_distribution, curve_label, curve_parameters, curve_selections
 
 #: The laws compared by :func:`compare_laws` (:data:`stickslip.model.laws.LAWS`), and how they are labelled.
 LAW_FORMULAS = {
@@ -285,7 +284,7 @@ def curve_limits(ds_curve: xr.Dataset, parameters: dict, *, window, n_boot: int,
         (:func:`eq1_limit_report` of the all-points eq1 fit), ``laws``
         (:func:`compare_laws`), ``K1``.
     """
-    distribution = distribution_of(ds_curve)
+    distribution = curve_distribution(ds_curve)
     T = ds_curve["T"].values.astype(float)
     vm = ds_curve["velocity_mean"].values
     vsq = ds_curve["velocity_square_mean"].values

@@ -30,14 +30,13 @@ import numpy as np
 import xarray as xr
 from scipy import special
 
-from ...forces.tables import distribution_of
 from ...model import asymptotics, laws
 from ...model.constants import CONSTANTS, REPORTED, TWO_MINUS_BETA
 from ...parallel import map_ordered
 from ...products.datasets import curve_dims
 from ..comparison.paper import navier_meaning
 from ..fitting import product as fits_product
-from ..fitting.curves import curve_data, curve_label, curve_parameters, curve_selections
+from ..fitting.curves import curve_data, curve_distribution, curve_label, curve_parameters, curve_selections
 
 #: Power of mu tau by which each summarised constant scales (:data:`TWO_MINUS_BETA`:
 #: (mu tau)^(2 - beta) with the curve's own beta).
@@ -318,7 +317,7 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
 
 
 def _curve_distribution(sub: xr.Dataset):
-    return distribution_of(sub)
+    return curve_distribution(sub)
 
 
 def yield_check(ds: xr.Dataset) -> list[dict]:

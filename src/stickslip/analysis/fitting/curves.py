@@ -7,11 +7,15 @@ more curves: every combination of its dimensions other than ``T`` and
 
 from __future__ import annotations
 
+import functools
 import itertools
+import json
 
 import numpy as np
 import xarray as xr
 
+from ...forces.distributions import make_distribution
+from ...forces.tables import distribution_of
 from ...model import laws
 from ...products.datasets import curve_dims
 from ...simulation.pooling import estimator_variables, pooled_statistics
@@ -51,6 +55,25 @@ def mu_s_of(fit_settings: dict) -> float:
 
 def mu_2_of(fit_settings: dict) -> float:
     return laws.JOP_MU_2 if fit_settings.get("mu_2") is None else float(fit_settings["mu_2"])
+
+
+def curve_distribution(sub: xr.Dataset):
+    """The force distribution of one curve of a run dataset (:func:`stickslip.forces.tables.distribution_of`).
+
+    A parametric one is made once per process: every curve of a scan along
+    mu, tau or the seed has the same, and its normalisation (moments by
+    quadrature) costs more than a curve's analysis. One with stored tables
+    is made from them each time.
+    """
+    spec = str(sub["distribution_spec"].values)
+    if "table_sha256" in sub.variables:
+        return distribution_of(sub)
+    return _parametric_distribution(spec)
+
+
+@functools.lru_cache(maxsize=64)
+def _parametric_distribution(spec: str):
+    return make_distribution(json.loads(spec), "distribution_spec")
 
 
 def curve_data(ds: xr.Dataset, selection: dict) -> xr.Dataset:

@@ -208,10 +208,9 @@ def wall_law_dataset(ds: xr.Dataset, fits: xr.Dataset, *, sources: dict | None =
 
 def _curve_row(ds: xr.Dataset, fits: xr.Dataset, selection: dict, T: np.ndarray, variables: tuple[str, str]) -> dict:
     """One curve of :func:`wall_law_dataset`: its law on the dense grid with jackknife SEs, its regions, fits and limits."""
-    from ...forces.tables import distribution_of
     from ...model import laws
     from ...simulation.pooling import pooled_statistics
-    from ..fitting.curves import curve_data, curve_label, curve_parameters
+    from ..fitting.curves import curve_data, curve_distribution, curve_label, curve_parameters
 
     mean_name, square_name = variables
     T_grid = _DENSE_T
@@ -219,7 +218,7 @@ def _curve_row(ds: xr.Dataset, fits: xr.Dataset, selection: dict, T: np.ndarray,
     sub = curve_data(ds, selection)
     label = curve_label(selection) or str(parameters["distribution"])
     spec = json.loads(str(sub["distribution_spec"].values))
-    distribution = distribution_of(sub)
+    distribution = curve_distribution(sub)
     lim = exact_limits(
         distribution,
         mu=float(parameters["mu"]),
