@@ -273,22 +273,28 @@ def goodness_from_dataset(fit) -> dict:
         convention -> the dict of :func:`stickslip.analysis.fitting.goodness.goodness_of_fit` (``law`` first, then
         its keys in their order), floats NaN where a fit failed.
     """
+    # The variables' values once, by position along ``convention``: a .sel per convention costs more than the rest.
+    keys = (
+        "n_points",
+        "n_parameters",
+        "chi2",
+        "dof",
+        "chi2_dof",
+        "max_abs_z",
+        "max_relative_deviation",
+        "rms_relative_deviation",
+    )
+    columns = {name: fit.variables[name] for name in ["law", *(GOODNESS_VARIABLES[key][0] for key in keys)]}
+    for name, variable in columns.items():
+        if variable.dims != ("convention",):
+            raise ValueError(f"goodness of fit: {name} has dims {variable.dims}, not one curve's (convention,)")
     out = {}
-    for convention in fit["convention"].values.tolist():
-        at = fit.sel(convention=convention)
-        entry = {"law": str(at["law"].values)}
-        for key in (
-            "n_points",
-            "n_parameters",
-            "chi2",
-            "dof",
-            "chi2_dof",
-            "max_abs_z",
-            "max_relative_deviation",
-            "rms_relative_deviation",
-        ):
+    for index, convention in enumerate(fit["convention"].values.tolist()):
+        entry = {"law": str(columns["law"].values[index])}
+        for key in keys:
             variable, dtype, _ = GOODNESS_VARIABLES[key]
-            entry[key] = dtype(at[variable].values.item()) if dtype is float else int(at[variable].values)
+            value = columns[variable].values[index]
+            entry[key] = dtype(value.item()) if dtype is float else int(value)
         out[convention] = entry
     return out
 
