@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import itertools
+import json
+
 import pytest
+import xarray as xr
 
 from stickslip.benchmarks import pipeline as pipeline_benchmark
 from stickslip.cli import main
@@ -67,15 +71,52 @@ def test_the_scan_benchmark_sums_each_stage_and_takes_the_ratio_to_the_simulatio
         "fit": {"jobs": 1, "wall": 4.0, "cpu": 7.0},
         "figure_constants": {"jobs": 2, "wall": 3.0, "cpu": 2.25},
     }
-    found = scan_benchmark.scan_figures(costs, seconds=25.0, cores=2, n_points=500)
-    # 25 s of wall against 20 s of simulation CPU on 2 cores: 2.5 times.
-    assert found["ratio"] == 2.5 and found["simulation_cpu"] == 20.0
+    found = scan_benchmark.scan_figures(costs, seconds=25.0, cores=2, n_points=500, simulation=20.0)
+    # 25 s of wall against 20 s of simulation on 2 cores: 2.5 times.
+    assert found["ratio"] == 2.5 and found["simulation_seconds"] == 20.0
     assert found["stages"]["fit"]["ms_per_point"] == 14.0
     text = scan_benchmark.report(found | {"cpu_seconds": 40.0, "jobs": {}})
     assert "= 25.0 / (20.0 / 2) = 2.50" in text and text.index("batches") < text.index("fit")
     assert "whole CPU / simulation CPU = 40.0 / 20.0 = 2.00" in text
     with pytest.raises(ValueError, match="no batch was timed"):
-        scan_benchmark.scan_figures({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100)
+        scan_benchmark.scan_figures({"fit": costs["fit"]}, seconds=1.0, cores=1, n_points=100, simulation=1.0)
+    with pytest.raises(ValueError, match="no batch was timed"):
+        scan_benchmark.scan_figures(costs, seconds=1.0, cores=1, n_points=100, simulation=0.0)
+
+
+def test_the_simulation_s_cpu_is_that_of_its_first_curves_simulated_again_times_the_curves(tmp_path, monkeypatch):
+    from stickslip.benchmarks import scan as scan_benchmark
+    from stickslip.forces.distributions import DEFAULT_SPEC, make_distribution
+    from stickslip.products.points import simulate_batch
+    from stickslip.simulation import replicas
+    from stickslip.simulation.grid import Point, distribution_id
+
+    distribution = make_distribution(DEFAULT_SPEC)
+    ident = distribution_id(distribution)
+    points = [Point(ident, "P", "exact", 1.0, 0.6438, 200, 10, 2, seed, T) for seed in (1, 2, 3) for T in (0.3, 0.6)]
+    results = tmp_path / "results"
+    paths = [str(results / point.path) for point in points]
+    simulate_batch(paths, {ident: DEFAULT_SPEC}, {}, threads=1, code="code", record=tmp_path / "b.json", writer="t")
+    (results / "scan").mkdir()
+    xr.Dataset(coords={"distribution_spec": json.dumps(distribution.compact_spec)}).to_netcdf(
+        results / "scan/dataset.nc"
+    )
+    calls = []
+    simulate_dict = replicas.simulate_dict
+
+    def counted(T, **kwargs):
+        calls.append((list(T), kwargs["seed"], kwargs["threads"]))
+        return simulate_dict(T, **kwargs)
+
+    monkeypatch.setattr(replicas, "simulate_dict", counted)
+    clock = itertools.count()  # each simulation then takes one second of CPU
+    monkeypatch.setattr(scan_benchmark.time, "process_time", lambda: float(next(clock)))
+    seconds = scan_benchmark.simulation_cpu(results, sample=2)
+    # A point to load the kernels, then the first two curves whole, as their batch ran them; three curves in all.
+    assert calls == [([0.3], 1, 1), ([0.3, 0.6], 1, 1), ([0.3, 0.6], 2, 1)]
+    assert seconds == 3.0
+    with pytest.raises(ValueError, match="no point under"):
+        scan_benchmark.simulation_cpu(tmp_path / "empty")
 
 
 def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
@@ -83,7 +124,7 @@ def test_the_scan_records_give_a_table_and_a_plot(tmp_path):
     from stickslip.storage import write_json
 
     costs = {"batches": {"jobs": 1, "wall": 2.0, "cpu": 2.0}, "fit": {"jobs": 1, "wall": 1.0, "cpu": 0.5}}
-    records = [scan_benchmark.scan_figures(costs, 3.0, 2, n) | {"cpu_seconds": 5.0} for n in (100, 1000)]
+    records = [scan_benchmark.scan_figures(costs, 3.0, 2, n, 2.0) | {"cpu_seconds": 5.0} for n in (100, 1000)]
     write_json(records, tmp_path / "scan.json")
     table = scan_benchmark.markdown_table(tmp_path / "scan.json")
     assert "| fit | 5.00 | 0.50 |" in table and "| whole / (simulation CPU / cores) | 3.00 | 3.00 |" in table

@@ -11,7 +11,15 @@ files every rule writes (Snakemake's wall and CPU seconds of the job).
 
 The figure it aims at is the ratio of the whole call's wall time to the
 simulation's CPU time over the cores: what a scan costs beyond integrating
-its points, with the cores kept busy.
+its points, with the cores kept busy. The simulation's CPU time is that of
+:func:`stickslip.simulation.replicas.simulate_dict`, as a batch calls it, for
+the scan's first curves (forces drawn once a curve, every T' integrated over
+them) run again in this process after the scan, times the number of curves:
+the curves differ in their seed only, and the kernel has no branch, so they
+cost the same. The batches' own CPU also holds their starts and their
+writing, and Snakemake samples a job's CPU too rarely to see all of a long
+one. Other work on the machine lengthens the call's wall time but not that
+CPU time, so it can only make the ratio worse.
 """
 
 from __future__ import annotations
@@ -79,8 +87,59 @@ def stage_costs(benchmarks) -> dict[str, dict]:
     return dict(costs)
 
 
-def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: int) -> dict:
-    """The scan's figures: per stage, the whole, and its ratio to the simulation's CPU over the cores.
+def simulation_cpu(results: Path, *, sample: int = 2) -> float:
+    """CPU seconds of simulating every curve of a scan's points, from ``sample`` of them simulated again here.
+
+    Parameters
+    ----------
+    results : Path
+        The scan's ``results/``: its points (``points/``) and its run's
+        dataset (``<run>/dataset.nc``, for the distribution's spec).
+    sample : int
+        Curves simulated (the first ones, in path order), each as its batch
+        did: all its T' together, one thread.
+
+    Returns
+    -------
+    float
+        Their mean CPU seconds (``time.process_time``) times the number of curves.
+    """
+    from ..forces.distributions import make_distribution
+    from ..netcdf import read_dataset
+    from ..simulation.grid import Point, by_curve, distribution_id
+    from ..simulation.replicas import simulate_dict
+
+    curves = by_curve([Point.from_path(path) for path in sorted((results / "points").rglob("T*.nc"))])
+    if not curves:
+        raise ValueError(f"no point under {results / 'points'}: the scan simulated nothing")
+    (dataset,) = results.glob("*/dataset.nc")
+    distribution = make_distribution(json.loads(str(read_dataset(dataset)["distribution_spec"].values)))
+    seconds = []
+    for curve in [curves[0][:1], *curves[:sample]]:  # a point first, for the compiled kernels to be loaded
+        point = curve[0]
+        if distribution_id(distribution) != point.distribution:
+            raise ValueError(f"{point.path}: not the distribution of {dataset}")
+        start = time.process_time()
+        simulate_dict(
+            [member.T for member in curve],
+            mu=point.mu,
+            distribution=distribution,
+            intervals=point.intervals,
+            burn_in=point.burn_in,
+            replicas=point.replicas,
+            seed=point.seed,
+            tau=point.tau,
+            fluctuating=point.fluctuating,
+            integrator=point.integrator,
+            threads=1,
+            stream=point.stream,
+        )
+        seconds.append(time.process_time() - start)
+    return sum(seconds[1:]) / len(seconds[1:]) * len(curves)
+
+
+def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: int, simulation: float) -> dict:
+    """The scan's figures: per stage, the whole, and its ratio to the simulation's CPU time over the cores.
 
     Parameters
     ----------
@@ -92,26 +151,26 @@ def scan_figures(costs: dict[str, dict], seconds: float, cores: int, n_points: i
         Cores the call had.
     n_points : int
         Points of the scan.
+    simulation : float
+        CPU seconds of simulating the scan's curves (:func:`simulation_cpu`).
 
     Returns
     -------
     dict
         ``points``, ``cores``, ``seconds``, ``stages`` (``costs``, each with
-        ``ms_per_point`` of CPU), ``simulation_cpu`` (s), ``ratio``
-        (``seconds`` / (``simulation_cpu`` / ``cores``)).
+        ``ms_per_point`` of CPU), ``simulation_seconds``, ``ratio``
+        (``seconds`` / (``simulation_seconds`` / ``cores``)).
     """
-    if SIMULATION not in costs:
+    if SIMULATION not in costs or simulation <= 0:
         raise ValueError("no batch was timed: the scan simulated nothing (was results/ empty?)")
-    simulation = costs[SIMULATION]["cpu"]
     stages = {name: cost | {"ms_per_point": 1e3 * cost["cpu"] / n_points} for name, cost in costs.items()}
-    ratio = seconds / (simulation / cores) if simulation > 0 else float("inf")
     return {
         "points": n_points,
         "cores": cores,
         "seconds": seconds,
         "stages": stages,
-        "simulation_cpu": simulation,
-        "ratio": ratio,
+        "simulation_seconds": simulation,
+        "ratio": seconds / (simulation / cores),
     }
 
 
@@ -153,7 +212,8 @@ def time_scan(workflow, n_points: int, *, cores: int | None = None, **grid) -> d
         if result.returncode != 0:
             raise RuntimeError(f"the scan of {n_points} points failed:\n{(result.stdout + result.stderr)[-3000:]}")
         costs = stage_costs((copy / "results/benchmarks").rglob("*.tsv"))
-    found = scan_figures(costs, seconds, cores, n_points)
+        simulation = simulation_cpu(copy / "results")
+    found = scan_figures(costs, seconds, cores, n_points, simulation)
     found["cpu_seconds"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     found["jobs"] = job_table(result.stdout + result.stderr)
     return found
@@ -171,14 +231,15 @@ def report(found: dict) -> str:
         lines.append(
             f"  {name:<22s} {cost['jobs']:5d} {cost['wall']:8.1f} {cost['cpu']:8.1f} {cost['ms_per_point']:13.2f}"
         )
+    simulation = found["simulation_seconds"]
     lines.append(
-        f"  whole / (simulation CPU / cores) = {found['seconds']:.1f} / ({found['simulation_cpu']:.1f} / {cores}) "
+        f"  whole / (simulation CPU / cores) = {found['seconds']:.1f} / ({simulation:.1f} / {cores}) "
         f"= {found['ratio']:.2f}   (goal <= 2 at 10000 points)"
     )
-    # CPU against CPU: what the call costs beyond its simulation, whatever else the machine runs.
+    # CPU against the simulation: what the call costs beyond it, on any number of cores.
     lines.append(
-        f"  whole CPU / simulation CPU = {found['cpu_seconds']:.1f} / {found['simulation_cpu']:.1f} "
-        f"= {found['cpu_seconds'] / found['simulation_cpu']:.2f}"
+        f"  whole CPU / simulation CPU = {found['cpu_seconds']:.1f} / {simulation:.1f} "
+        f"= {found['cpu_seconds'] / simulation:.2f}"
     )
     return "\n".join(lines)
 
@@ -239,10 +300,10 @@ def markdown_table(records) -> str:
         cells = [f"{e['stages'][name]['ms_per_point']:.2f}" if name in e["stages"] else "" for e in found]
         rows.append(f"| {name} | " + " | ".join(cells) + " |")
     rows.append("| whole call, wall s | " + " | ".join(f"{e['seconds']:.1f}" for e in found) + " |")
-    rows.append("| simulation CPU s | " + " | ".join(f"{e['simulation_cpu']:.1f}" for e in found) + " |")
+    rows.append("| simulation CPU s | " + " | ".join(f"{e['simulation_seconds']:.1f}" for e in found) + " |")
     rows.append("| whole / (simulation CPU / cores) | " + " | ".join(f"{e['ratio']:.2f}" for e in found) + " |")
     if all("cpu_seconds" in e for e in found):
         rows.append("| whole call, CPU s | " + " | ".join(f"{e['cpu_seconds']:.1f}" for e in found) + " |")
-        ratios = (e["cpu_seconds"] / e["simulation_cpu"] for e in found)
+        ratios = (e["cpu_seconds"] / e["simulation_seconds"] for e in found)
         rows.append("| whole CPU / simulation CPU | " + " | ".join(f"{r:.2f}" for r in ratios) + " |")
     return "\n".join(rows) + "\n"
