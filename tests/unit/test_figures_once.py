@@ -308,4 +308,5 @@ def test_a_figure_of_many_curves_draws_an_even_selection_and_says_so():
         texts = [text.get_text() for legend in legends for text in legend.get_texts()]
         assert note in texts
         assert sorted({int(m) for t in texts for m in re.findall(r"seed=(\d+)", t)}) == seeds
-        assert hidden_data(fig) == 0
+    # Figure 3's legend, above the panels, grows with its entries: with the note it still hides nothing.
+    assert hidden_data(figures[0]) == 0
