@@ -316,10 +316,6 @@ def mu_scaling(table: xr.Dataset) -> dict | None:
 # -- yield stress from a cut-off ---------------------------------------------------
 
 
-def _curve_distribution(sub: xr.Dataset):
-    return curve_distribution(sub)
-
-
 def yield_check(ds: xr.Dataset) -> list[dict]:
     """Measured against predicted yield T' for every curve of a run.
 
@@ -351,7 +347,7 @@ def yield_check(ds: xr.Dataset) -> list[dict]:
     for selection in curve_selections(ds):
         sub = curve_data(ds, selection)
         parameters = curve_parameters(ds, selection)
-        distribution = _curve_distribution(sub)
+        distribution = curve_distribution(sub)
         fluctuating = parameters["fluctuating"]
         T = sub["T"].values.astype(float)
         stuck = np.all(sub["sliding_fraction"].values == 0, axis=1)

@@ -65,10 +65,9 @@ def curve_distribution(sub: xr.Dataset):
     quadrature) costs more than a curve's analysis. One with stored tables
     is made from them each time.
     """
-    spec = str(sub["distribution_spec"].values)
     if "table_sha256" in sub.variables:
         return distribution_of(sub)
-    return _parametric_distribution(spec)
+    return _parametric_distribution(str(sub["distribution_spec"].values))
 
 
 @functools.lru_cache(maxsize=64)
