@@ -1,4 +1,4 @@
-"""Reading a config file: YAML (a key given twice refused) or JSON, and the words of a schema's refusal.
+"""Reading a config file: YAML (a key given twice refused) or JSON, the schema's check, and the words of its refusal.
 
 Every message names the file it came from, the line and the key, so that a
 user finds the offending value at once (:doc:`/guide/scans`).
@@ -6,6 +6,8 @@ user finds the offending value at once (:doc:`/guide/scans`).
 
 from __future__ import annotations
 
+import copy
+import functools
 import re
 from pathlib import Path
 
@@ -14,6 +16,62 @@ import yaml
 
 class ConfigError(ValueError):
     """A run's config is invalid; the message names the file, the key and the reason."""
+
+
+def config_schema(path) -> dict:
+    """The schema at ``path`` (``config/schema.yaml``) as a mapping, read once per process while the file is unchanged.
+
+    Every run of a call is checked against it and ordered by it: read each
+    time, the file takes longer than the check. The mapping is shared: do
+    not change it.
+    """
+    return _schema_and_validator(*_file_state(path))[0]
+
+
+def validate_config(config: dict, schema) -> None:
+    """Check ``config`` against the schema file ``schema``, filling the defaults it gives in place, as Snakemake does.
+
+    The check of ``snakemake.utils.validate`` (JSON Schema 2020-12, a
+    default set wherever a mapping lacks the key, before its properties are
+    checked), with the schema read once (:func:`config_schema`); each
+    default is a copy, so that a change to the config never reaches the
+    schema.
+
+    Raises
+    ------
+    jsonschema.ValidationError
+        The first refusal (:func:`describe_schema_error` words it).
+    """
+    _schema_and_validator(*_file_state(schema))[1].validate(config)
+
+
+def _file_state(path) -> tuple[str, int, int]:
+    """A file's absolute path, modification time and size: what names its content for a cache."""
+    path = Path(path).resolve()
+    stat = path.stat()
+    return str(path), stat.st_mtime_ns, stat.st_size
+
+
+@functools.lru_cache(maxsize=8)
+def _schema_and_validator(path: str, mtime_ns: int, size: int):
+    """The schema file ``path`` parsed, and its validator that fills defaults (as ``snakemake.utils.validate``)."""
+    import jsonschema
+    from referencing import Registry, Resource
+
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    schema = yaml.load(Path(path).read_text(encoding="utf-8"), Loader=loader)
+    checked = {**schema, "$id": Path(path).as_uri()}  # relative references resolve beside the file
+    registry = Registry().with_resource(uri=path, resource=Resource.from_contents(checked))
+    properties = jsonschema.Draft202012Validator.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties_schema, instance, subschema):
+        for name, property_schema in properties_schema.items():
+            if "default" in property_schema:
+                instance.setdefault(name, copy.deepcopy(property_schema["default"]))
+        yield from properties(validator, properties_schema, instance, subschema)
+
+    with_defaults = jsonschema.validators.extend(jsonschema.Draft202012Validator, {"properties": set_defaults})
+    return schema, with_defaults(checked, registry=registry)
 
 
 def _description_along(schema: dict, schema_path) -> str:
@@ -29,7 +87,7 @@ def _description_along(schema: dict, schema_path) -> str:
 
 
 def describe_schema_error(error: Exception, schema: dict) -> tuple[tuple, str]:
-    """(key path, 'key.path = value: reason (what the key is)') from the jsonschema error in Snakemake's wrapper."""
+    """(key path, 'key.path = value: reason (what the key is)') from a jsonschema error, or one in Snakemake's wrapper."""
     import jsonschema
 
     # Snakemake formats the jsonschema error into its own message; the

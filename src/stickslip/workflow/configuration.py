@@ -24,11 +24,16 @@ import math
 import re
 from pathlib import Path
 
-import yaml
-
 from ..forces.distributions import make_distribution
 from ..simulation.grid import RunGrid
-from .config_files import ConfigError, describe_schema_error, load_config_file, load_yaml
+from .config_files import (
+    ConfigError,
+    config_schema,
+    describe_schema_error,
+    load_config_file,
+    load_yaml,
+    validate_config,
+)
 
 #: The base config of every scan, relative to the config folder.
 BASE = "config.yaml"
@@ -263,7 +268,7 @@ def _in_schema_order(raw: dict, config_dir: Path) -> dict:
     shows: a scan's grid written in full used to be in this order, so its
     points and datasets keep their parameters.
     """
-    schema = yaml.safe_load((config_dir / "schema.yaml").read_text())["properties"]
+    schema = config_schema(config_dir / "schema.yaml")["properties"]
 
     def ordered(mapping, order):
         return {key: mapping[key] for key in order if key in mapping} | mapping
@@ -301,8 +306,6 @@ def check_run(config: dict, schema, source) -> RunGrid:
         Where the config came from, for messages; a :class:`RunSource`
         names, for each key, the file it came from.
     """
-    from snakemake.utils import validate
-
     from .planning import MAX_CONFIG_VALUES, config_values
 
     origin = source.of if isinstance(source, RunSource) else (lambda *paths: str(source))
@@ -315,9 +318,9 @@ def check_run(config: dict, schema, source) -> RunGrid:
             f"{MAX_CONFIG_VALUES} a run's config may (YAML aliases nested in each other repeat a list)"
         )
     try:
-        validate(config, str(schema))
-    except Exception as error:  # Snakemake wraps jsonschema's error in its own
-        path, described = describe_schema_error(error, yaml.safe_load(Path(schema).read_text()))
+        validate_config(config, schema)
+    except Exception as error:
+        path, described = describe_schema_error(error, config_schema(schema))
         raise ConfigError(f"{origin(path)}: {described}") from None
     _check_finite(config, origin)
     _check_description(config, origin)
