@@ -48,6 +48,9 @@ def pytest_configure(config):
     if "PYTEST_XDIST_WORKER" not in os.environ:
         package = Path(importlib.util.find_spec("stickslip").submodule_search_locations[0])
         kernels.start_compiling(package, REPO / "config/data/mueth-samples.txt")
+    # In every process that runs tests (not xdist's controller): their simulations load what it compiles.
+    if "PYTEST_XDIST_WORKER" in os.environ or not config.getoption("numprocesses", None):
+        kernels.wait_before_compiling()
 
 
 def pytest_unconfigure(config):

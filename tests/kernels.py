@@ -6,8 +6,10 @@ each with several jobs, would all compile the same kernels at once. Instead
 the controller compiles them in two processes side by side (stream 1, and
 stream 2 with the other kernels) while the workers collect; a run built for
 the session (:func:`runs.built_once`) waits for them and then loads every
-kernel from the cache. Nothing here is checked: a kernel left out is
-compiled where it is first used, as without this.
+kernel from the cache, and so does a test that simulates in its own process
+(:func:`wait_before_compiling`): it would compile the kernels the controller
+is compiling, on the same cores, at the same time. Nothing here is checked:
+a kernel left out is compiled where it is first used, as without this.
 """
 
 from __future__ import annotations
@@ -94,6 +96,32 @@ def wait_for_kernels() -> None:
     if path and os.path.exists(path):
         with open(path) as lock:
             fcntl.flock(lock, fcntl.LOCK_SH)
+
+
+def wait_before_compiling() -> None:
+    """While the controller compiles, have this process wait for it before numba compiles a kernel of the package.
+
+    numba compiles a function when it is first called with new argument
+    types (``Dispatcher.compile``), after looking in the cache: so the first
+    kernel a test calls waits for the controller's processes to end, and is
+    then loaded from the cache they filled, as every later one is. A process
+    that calls no kernel never waits. Nothing changes once the kernels are
+    in the cache, or when the controller compiles none.
+    """
+    path = os.environ.get(LOCK_VARIABLE)
+    if not path or not os.path.exists(path):
+        return
+    from numba.core.dispatcher import Dispatcher
+
+    compile_ = Dispatcher.compile
+
+    def compile_after_the_controller(self, sig):
+        if getattr(self.py_func, "__module__", "").startswith("stickslip."):
+            wait_for_kernels()
+            Dispatcher.compile = compile_  # the lock is free from now on
+        return compile_(self, sig)
+
+    Dispatcher.compile = compile_after_the_controller
 
 
 def stop_compiling() -> None:

@@ -8,6 +8,7 @@ The command line (``cli``) sits above every stage. A stage split into rooms
 """
 
 import ast
+import functools
 from graphlib import CycleError, TopologicalSorter
 
 import pytest
@@ -45,12 +46,22 @@ def _module_names():
         yield ".".join(parts) or "__init__", path
 
 
+@functools.cache
 def import_graph() -> dict[str, set[str]]:
-    """Module -> the package modules it can import, in functions and a module-level ``__getattr__`` too."""
+    """Module -> the package modules it can import, in functions and a module-level ``__getattr__`` too.
+
+    Built once per process, as each module's tree (:func:`_tree`), for the tests that read them: do not change it.
+    """
     return {
         name: imported_modules(path.read_text(), PACKAGE_DIR, name, getattr_imports=True) - {name}
         for name, path in _module_names()
     }
+
+
+@functools.cache
+def _tree(path) -> ast.Module:
+    """The syntax tree of a source file, parsed once per process: do not change it."""
+    return ast.parse(path.read_text())
 
 
 def stage_of(module: str) -> str:
@@ -98,7 +109,7 @@ def test_no_module_imports_a_private_name_of_another():
     sources = [path for _, path in _module_names()] + sorted((PACKAGE_DIR.parents[1] / "scripts").glob("*.py"))
     found = []
     for path in sources:
-        tree = ast.parse(path.read_text())
+        tree = _tree(path)
         modules = set()
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("stickslip")):
@@ -120,7 +131,7 @@ def test_no_module_imports_a_private_name_of_another():
 
 def _module_level_names(path) -> set[str]:
     names = set()
-    for node in ast.parse(path.read_text()).body:
+    for node in _tree(path).body:
         if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
             names.add(node.name)
         elif isinstance(node, ast.Assign):
@@ -153,7 +164,7 @@ def test_missing_numbers_are_converted_in_one_place():
     converters = re.compile(r"^_?(nan|none)_(for|to|if)_(nan|none|null)$")
     found = []
     for module, path in _module_names():
-        for node in ast.walk(ast.parse(path.read_text())):
+        for node in ast.walk(_tree(path)):
             if isinstance(node, ast.FunctionDef) and converters.match(node.name):
                 found.append(f"{module}.{node.name}")
     assert sorted(found) == ["storage.nan_for_none", "storage.none_for_nan"]
