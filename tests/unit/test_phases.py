@@ -17,6 +17,12 @@ def run(request):
     return recorded_intervals(request.param, mu=MU, intervals=3000, burn_in=200, seed=7, tau=TAU)
 
 
+@pytest.fixture(scope="module")
+def events(run):
+    """The run's events from its trajectory (:func:`_events`), computed once for the tests that compare with them."""
+    return _events(run)
+
+
 def _kernel_sums(run):
     """The exact kernel's accumulators over the recorded intervals, started from the record's first velocity."""
     velocity = np.array([[run.v_start[0]]])
@@ -65,18 +71,18 @@ def test_a_restart_at_a_node_counts_and_events_must_alternate():
         phases.phase_durations(broken)
 
 
-def test_durations_are_the_gaps_between_the_trajectorys_events(run):
+def test_durations_are_the_gaps_between_the_trajectorys_events(run, events):
     stuck, sliding = phases.phase_durations(run)
-    times, kinds = _events(run)
+    times, kinds = events
     gaps = np.diff(times)
     np.testing.assert_allclose(stuck, gaps[kinds[:-1] == "stick"], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(sliding, gaps[kinds[:-1] == "restart"], rtol=1e-12, atol=1e-12)
 
 
-def test_time_sliding_and_sticks_are_the_exact_kernels(run):
+def test_time_sliding_and_sticks_are_the_exact_kernels(run, events):
     sums = _kernel_sums(run)
     _, sliding = phases.phase_durations(run)
-    times, kinds = _events(run)
+    times, kinds = events
     total = run.intervals * run.tau
     # The periods cut by the record's ends, sliding if the first event is a stick, the last a restart.
     ends = (times[0] if kinds[0] == "stick" else 0.0) + (total - times[-1] if kinds[-1] == "restart" else 0.0)
