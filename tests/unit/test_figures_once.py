@@ -1,6 +1,5 @@
 """A figure is laid out once for its two files, and the figures of a job are drawn in one process."""
 
-import itertools
 import re
 
 import matplotlib
@@ -15,8 +14,9 @@ from matplotlib.collections import LineCollection
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
 from runs import REPO
+from saved_figures import check_figure_files
 
-from stickslip.figures import dynamics, force_distributions, paper, residuals, scans, slip, stick_slip, style
+from stickslip.figures import force_distributions, paper, residuals, scans, slip, stick_slip, style
 from stickslip.model import constants, laws
 from stickslip.model.constants import COMPARED
 from stickslip.simulation.phases import phase_statistics
@@ -52,14 +52,6 @@ def layouts(monkeypatch):
 
     monkeypatch.setattr(ConstrainedLayoutEngine, "execute", counted)
     return figures
-
-
-@pytest.mark.parametrize("make", [dynamics.figure_schematic, lambda: slip.figure_velocity_temperature([_curve(0)])])
-def test_a_figure_is_laid_out_once_for_its_pdf_and_its_png(tmp_path, layouts, make):
-    fig = make()
-    pdf, png = style.save_figure(fig, tmp_path / "figure")
-    assert layouts == [fig]
-    assert pdf.read_bytes().startswith(b"%PDF") and png.read_bytes().startswith(b"\x89PNG")
 
 
 # -- one job, all its figures ------------------------------------------------------
@@ -118,13 +110,42 @@ def test_the_paper_figures_are_those_the_rule_declares(paper_figures):
     assert list(paper_figures) == FIGURES
 
 
-def test_figures_drawn_in_one_process_are_those_drawn_one_by_one(tmp_path, paper_figures):
-    # No state of one figure reaches the next: the last of the sequence and
-    # figure 3 (mathtext, legends, log axes), drawn alone and in the opposite
-    # order, give the bytes they had in the job's sequence.
-    together = style.save_figures(paper_figures, {name: tmp_path / "together" / name for name in paper_figures})
+#: The paper figures with a legend, which must hide none of their data.
+WITH_LEGENDS = ["fig2_dynamics", "fig3_velocity_temperature", "fig3_residuals", "fig4_boundary_conditions",
+                "fig4_residuals", "forces", "wall_friction_mu_of_I", "phase_durations", "sliding_velocity"]  # fmt: skip
+
+
+def test_the_figures_of_a_job_saved_in_one_process(tmp_path, layouts, paper_figures):
+    # One test, not one a property: every check reads the one save of the job's
+    # figures (the costly part), which a test apiece would repeat.
+    drawn = {}
+
+    def kept(name):
+        def build():
+            drawn[name] = paper_figures[name]()
+            return drawn[name]
+
+        return build
+
+    stems = {name: tmp_path / "together" / name for name in paper_figures}
+    together = style.save_figures({name: kept(name) for name in paper_figures}, stems)
     assert [path.name for path in together] == [f"{name}.{ext}" for name in paper_figures for ext in ("pdf", "png")]
-    for name in ("forces", "fig3_velocity_temperature"):
+    # Each is laid out once, for its PNG, and its PDF drawn with the same positions.
+    assert layouts == list(drawn.values())
+    for index, name in enumerate(paper_figures):
+        check_figure_files(together[2 * index : 2 * index + 2], stems[name], drawn[name].get_size_inches())
+
+    # No legend hides data, where the save laid the figure out, measured as its PNG is drawn.
+    for name in WITH_LEGENDS:
+        fig = drawn[name]
+        assert fig.legends or any(ax.get_legend() for ax in fig.axes), name
+        fig.dpi = style.PNG_DPI
+        assert hidden_data(fig) == 0, name
+
+    # No state of one figure reaches the next: the force distributions, figure 2
+    # (test_plotting's trace) and figure 3 (mathtext, legends, log axes), drawn
+    # alone and in another order, give the bytes they had in the job's sequence.
+    for name in ("forces", "fig2_dynamics", "fig3_velocity_temperature"):
         for path in style.save_figure(paper_figures[name](), tmp_path / "alone" / name):
             assert (tmp_path / "together" / path.name).read_bytes() == path.read_bytes(), path.name
 
@@ -143,11 +164,11 @@ def test_figures_and_their_outputs_must_name_the_same_figures_before_any_is_draw
 def _densified(points, steps=24):
     """Points along a polyline (display coordinates), ``steps`` a segment, its breaks (NaN) kept as breaks."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
-    out = [points[np.isfinite(points).all(axis=1)]]
-    for a, b in itertools.pairwise(points):
-        if np.isfinite(a).all() and np.isfinite(b).all():
-            out.append(a + np.linspace(0.0, 1.0, steps)[:, None] * (b - a))
-    return np.concatenate(out) if out else np.empty((0, 2))
+    finite = np.isfinite(points).all(axis=1)
+    joined = finite[:-1] & finite[1:]  # a segment whose two ends are drawn
+    a, b = points[:-1][joined, None, :], points[1:][joined, None, :]
+    along = a + np.linspace(0.0, 1.0, steps)[None, :, None] * (b - a)
+    return np.concatenate([points[finite], along.reshape(-1, 2)])
 
 
 def _data_points(ax):
@@ -167,12 +188,15 @@ def _data_points(ax):
 
 
 def hidden_data(fig) -> int:
-    """How many data points of ``fig`` lie under one of its legends (axes' or figure's), once laid out and drawn.
+    """How many data points of ``fig`` lie under one of its legends (axes' or figure's), once laid out.
 
-    A legend that reaches past the figure's edge counts one more.
+    A figure not laid out yet is drawn first; a saved one (its layout done
+    and fixed, :func:`stickslip.figures.style.save_figure`) is measured as it
+    is, at its ``dpi``. A legend that reaches past the figure's edge counts one more.
     """
     canvas = FigureCanvasAgg(fig)
-    canvas.draw()
+    if fig.get_layout_engine() is not None:
+        canvas.draw()
     renderer = canvas.get_renderer()
     legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
     points = np.concatenate([_data_points(ax) for ax in fig.axes]) if fig.axes else np.empty((0, 2))
@@ -198,15 +222,10 @@ def test_the_legend_check_sees_a_legend_on_the_data():
         [Line2D([], [], color="black") for _ in labels], labels, loc="lower right", fontsize=style.SMALL_FONT_SIZE
     )
     assert hidden_data(fig) > 0
-
-
-@pytest.mark.parametrize("name", ["fig2_dynamics", "fig3_velocity_temperature", "fig3_residuals",
-                                  "fig4_boundary_conditions", "fig4_residuals", "forces", "wall_friction_mu_of_I",
-                                  "phase_durations", "sliding_velocity"])  # fmt: skip
-def test_no_legend_hides_data(paper_figures, name):
-    fig = paper_figures[name]()
-    assert fig.legends or any(ax.get_legend() for ax in fig.axes)
-    assert hidden_data(fig) == 0
+    # And measured without a new draw, as a saved figure is: its layout fixed, at the PNG's resolution.
+    fig.set_layout_engine(None)
+    fig.dpi = style.PNG_DPI
+    assert hidden_data(fig) > 0
 
 
 def test_the_reconciliation_figure_names_its_marks_and_hides_no_data():

@@ -1,15 +1,13 @@
 """The figures: they build from realistic inputs, save atomically and reproducibly, and are labelled."""
 
-import os
-
 import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.image as mpimg
 import numpy as np
 import pytest
 import xarray as xr
+from saved_figures import check_figure_files
 from scipy import stats
 
 from stickslip.figures import dynamics, force_distributions, scans, slip, style
@@ -115,21 +113,15 @@ def _coulomb_curves():
 
 
 def check_saved(fig, stem):
-    """Save ``fig`` and check both files; returns the paths."""
-    width, height = fig.get_size_inches()
+    """Save ``fig`` and check both files (:func:`saved_figures.check_figure_files`); returns the paths.
+
+    The paper's figures of a run are saved and checked so in test_figures_once,
+    all together as the figures job saves them: a figure of that set drawn the
+    same way here (same function, same options) is not saved again.
+    """
+    size = fig.get_size_inches()
     paths = style.save_figure(fig, stem)
-    pdf, png = paths
-    assert [p.name for p in paths] == [f"{os.path.basename(stem)}.pdf", f"{os.path.basename(stem)}.png"]
-    for path in paths:
-        assert path.is_file() and path.stat().st_size > 0
-    assert pdf.read_bytes().startswith(b"%PDF")
-    image = mpimg.imread(png)
-    assert image.ndim == 3 and image.shape[2] in (3, 4)
-    assert abs(image.shape[0] - height * style.PNG_DPI) <= 1
-    assert abs(image.shape[1] - width * style.PNG_DPI) <= 1
-    # Not blank: a figure with content has dark pixels.
-    assert image[..., :3].min() < 0.5
-    assert not [p for p in pdf.parent.iterdir() if ".tmp" in p.name]
+    check_figure_files(paths, stem, size)
     return paths
 
 
@@ -159,9 +151,11 @@ def test_save_figure_writes_both_formats_atomically(tmp_path):
     stem = tmp_path / "sub" / "fig1_mu0.5"  # missing folder, dot in the name
     paths = check_saved(dynamics.figure_schematic(), stem)
     assert paths[0].parent == tmp_path / "sub"
-    # Overwriting an existing figure goes through the same path.
+    first = [path.read_bytes() for path in paths]
+    # Overwriting an existing figure goes through the same path, and the same figure gives the same bytes.
     check_saved(dynamics.figure_schematic(), str(stem))
     assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["fig1_mu0.5.pdf", "fig1_mu0.5.png"]
+    assert [path.read_bytes() for path in paths] == first
 
 
 def test_save_figure_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
@@ -179,12 +173,11 @@ def test_save_figure_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
 # -- the figures ---------------------------------------------------------------------
 
 
-def test_schematic(tmp_path):
+def test_schematic():
+    # Saved, twice to the same bytes: test_save_figure_writes_both_formats_atomically.
     fig = dynamics.figure_schematic()
     texts = {t.get_text() for t in fig.axes[0].texts}
     assert {"$P$", "$T$", "$V$", "$F$", "$d$"} <= texts
-    saved = check_saved(fig, tmp_path / "schematic")
-    check_deterministic(dynamics.figure_schematic, tmp_path, saved)
 
 
 @pytest.mark.parametrize("which", ["P", "T"])
@@ -199,6 +192,10 @@ def test_dynamics(tmp_path, trace, trace_T, which):
         assert expected in texts
     threshold = data.attrs["T"] if which == "P" else 1.0
     assert any(np.allclose(line.get_ydata(), threshold) for line in top.get_lines())
+    if which == "P":
+        # The paper run's figure 2, of this very trace: test_figures_once saves it
+        # with the job's figures, and again alone, to the same bytes.
+        return
     saved = check_saved(fig, tmp_path / f"dynamics_{which}")
     check_deterministic(lambda: dynamics.figure_dynamics(data), tmp_path, saved)
 
@@ -221,7 +218,9 @@ def test_velocity_temperature(tmp_path, curves, log_velocity):
     np.testing.assert_allclose(fit.get_ydata(), laws.temperature_law(fit.get_xdata(), eq2["c2"], eq2["beta"]))
     # That the busiest figure (log axes, mathtext, legends) saves to the same bytes twice is
     # test_figures_once's: drawn alone, it gives the bytes it had after every other figure.
-    check_saved(fig, tmp_path / "velocity_temperature")
+    # Saved with a log velocity axis there (the paper run's figure 3); the linear one here.
+    if not log_velocity:
+        check_saved(fig, tmp_path / "velocity_temperature")
 
 
 def test_velocity_temperature_skips_bad_points_and_missing_fits(tmp_path, curves):
@@ -260,14 +259,14 @@ def test_boundary_conditions(tmp_path, curves, mu_2_ratio):
     check_saved(fig, tmp_path / f"boundary_conditions_{mu_2_ratio}")
 
 
-def test_forces(tmp_path, tables):
+def test_forces(tables):
     fig = force_distributions.figure_forces(tables)
     check_labels(fig)
     assert fig.axes[1].get_yscale() == "log"
     texts = legend_texts(fig)
     assert all(t.attrs["label"] in texts for t in tables)
-    # Its bytes the same drawn twice: test_figures_once (drawn alone and after the other figures).
-    check_saved(fig, tmp_path / "forces")
+    # Saved, and its bytes the same drawn twice: test_figures_once (the paper run's
+    # force distributions, drawn alone and after the other figures).
 
 
 def test_forces_single_table_with_empty_bins(tmp_path):
