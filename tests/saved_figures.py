@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pathlib
 
-import matplotlib.image as mpimg
+from PIL import Image
 
 from stickslip.figures import style
 
@@ -18,16 +18,17 @@ def check_figure_files(paths, stem, size_inches, dpi: int = style.PNG_DPI) -> No
     """
     stem = pathlib.Path(stem)
     pdf, png = paths
+    width, height = size_inches
     assert [p.name for p in paths] == [f"{stem.name}.pdf", f"{stem.name}.png"]
     assert pdf.parent == stem.parent
     for path in paths:
         assert path.is_file() and path.stat().st_size > 0, path
     assert pdf.read_bytes().startswith(b"%PDF"), pdf
     assert png.read_bytes().startswith(b"\x89PNG"), png
-    image = mpimg.imread(png)
-    width, height = size_inches
-    assert image.ndim == 3 and image.shape[2] in (3, 4), png
-    assert abs(image.shape[0] - height * dpi) <= 1, png
-    assert abs(image.shape[1] - width * dpi) <= 1, png
-    assert image[..., :3].min() < 0.5, png
+    with Image.open(png) as image:
+        assert image.mode in ("RGB", "RGBA"), png
+        assert abs(image.height - height * dpi) <= 1, png
+        assert abs(image.width - width * dpi) <= 1, png
+        darkest = min(low for low, _ in image.convert("RGB").getextrema())
+    assert darkest < 128, png  # of 255: a pixel darker than mid-grey
     assert not [p for p in pdf.parent.iterdir() if ".tmp" in p.name]
