@@ -1,6 +1,7 @@
 """The README's image is what the pipeline draws now: its record's numbers, redrawn by the current code, give it."""
 
 import json
+import warnings
 
 import matplotlib
 
@@ -24,18 +25,23 @@ def test_the_readme_shows_the_image_the_record_describes():
     assert (STATIC / readme.IMAGE_NAME).read_bytes().startswith(b"\x89PNG")
 
 
-def test_the_current_code_draws_what_the_committed_image_holds(record):
+def test_the_current_code_draws_what_the_committed_image_holds(record, tmp_path):
     # A change of figure 3 (a curve added or gone, a label, a style) changes
     # the digest: remake the image (docs/guide/development.md).
     assert record["figure"] == readme.FIGURE
-    assert readme.content_digest(readme.draw(record["inputs"])) == record["content_sha256"]
-
-
-def test_under_the_same_matplotlib_the_committed_png_is_the_redrawn_one(record, tmp_path):
-    if record["matplotlib"] != matplotlib.__version__:
-        pytest.skip(f"drawn by matplotlib {record['matplotlib']}, here {matplotlib.__version__}: the digest checks")
-    _, png = style.save_figure(readme.draw(record["inputs"]), tmp_path / readme.FIGURE, dpi=readme.README_DPI)
-    assert png.read_bytes() == (STATIC / readme.IMAGE_NAME).read_bytes()
+    fig = readme.draw(record["inputs"])
+    if record["matplotlib"] == matplotlib.__version__:
+        # Under the same matplotlib, the committed PNG is the redrawn one, byte for byte.
+        _, png = style.save_figure(fig, tmp_path / readme.FIGURE, dpi=readme.README_DPI)
+        assert png.read_bytes() == (STATIC / readme.IMAGE_NAME).read_bytes()
+    else:
+        warnings.warn(
+            f"the README's image was drawn by matplotlib {record['matplotlib']}, here {matplotlib.__version__}: "
+            "its bytes are not compared, only its digest",
+            stacklevel=1,
+        )
+    # Saved or not, the figure holds the same (the digest draws it first, as a save does).
+    assert readme.content_digest(fig) == record["content_sha256"]
 
 
 def test_the_digest_sees_a_missing_curve(record):
