@@ -9,6 +9,7 @@ the tilt is what makes the correlation along T' matter for alpha and beta.
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 
@@ -130,17 +131,34 @@ def test_eq1_noise_free_recovery_over_parameter_space(alpha, c1):
 # --------------------------------------------------------------------------
 # bootstrap CIs on noisy data (fixed seeds)
 # --------------------------------------------------------------------------
+# Resamples of the fixed-seed CI checks below, fewer than fit_all's default of 1000: at B = 250 an
+# interval's ends are the 2.5 and 97.5 % points of the bootstrap law to within sqrt(p (1 - p) / B) ~ 0.01
+# in probability, and boot_std is within 1/sqrt(2 (B - 1)) ~ 4.5 % of its value, far finer than the
+# errors these checks look for (a constant outside its interval, an estimate 4 boot_std away). How
+# often the intervals cover the truth is test_alpha_ci_coverage's and the multimodal coverage test's.
+N_BOOT_CHECK = 250
+
+
+def test_fit_all_draws_1000_resamples_by_default():
+    assert inspect.signature(bootstrap.fit_all).parameters["n_boot"].default == 1000
+    rng = np.random.default_rng(3)
+    vm, vsq = synthetic(T_GRID, 4, rng)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=None, seed=1, conventions=["loglog-unweighted"])
+    # loglog-unweighted is solved in closed form: the default's 1000 refits cost little
+    assert res["settings"]["n_boot"] == 1000 and res["constants"]["beta"]["n_boot_failed"] == 0
+
+
 def test_fit_all_eq1_truth_within_bootstrap_ci():
     rng = np.random.default_rng(20240601)
     vm, vsq = synthetic(T_GRID, 30, rng)
-    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=laws.JOP_MU_S / 0.5, seed=7)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=laws.JOP_MU_S / 0.5, n_boot=N_BOOT_CHECK, seed=7)
     json.dumps(res)  # plain Python all the way down
     consts = res["constants"]
     assert set(consts) == {"alpha", "c1", "c2", "beta", "slip_length", "T_yield"}
     assert consts["alpha"]["convention"] == "velocity-weighted"
     assert set(consts["alpha"]["conventions"]) == {"velocity-weighted", "tangential-unweighted"}
     assert set(consts["slip_length"]["conventions"]) == {"navier-free-yield", "navier-fixed-yield"}
-    assert res["settings"]["n_boot"] == 1000
+    assert res["settings"]["n_boot"] == N_BOOT_CHECK
     # primary of every constant: the truth inside the 95 % CI (a 5 % miss per
     # constant at a fixed seed is possible; the coverage test is the real check)
     for name, truth in {**TRUE_EQ1, **TRUE_EQ2}.items():
@@ -156,7 +174,7 @@ def test_fit_all_eq1_truth_within_bootstrap_ci():
 def test_fit_all_navier_truth_within_bootstrap_ci():
     rng = np.random.default_rng(11)
     vm, vsq = synthetic(T_GRID, 30, rng, law="navier")
-    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=TRUE_NAVIER["T_yield"], seed=3)
+    res = bootstrap.fit_all(T_GRID, vm, vsq, T_yield_fixed=TRUE_NAVIER["T_yield"], n_boot=N_BOOT_CHECK, seed=3)
     consts = res["constants"]
     n_above = int(np.sum(T_GRID > TRUE_NAVIER["T_yield"]))
     # V' = 0 exactly below T'_Y: those points are excluded from every fit

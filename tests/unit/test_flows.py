@@ -23,6 +23,7 @@ from stickslip.flows.materials import Grains, Rheology
 from stickslip.flows.product import flow_setup, flows_dataset
 from stickslip.flows.walls import Walls
 from stickslip.model import laws
+from stickslip.products.integrity import write_checksum
 from stickslip.simulation.pooling import pooled_statistics
 from stickslip.simulation.replicas import simulate
 from stickslip.workflow.configuration import ConfigError, check_runs
@@ -417,6 +418,8 @@ def test_the_flows_use_the_curve_named_or_the_first(tmp_path):
         },
         coords={"curve": ["mu=0.5", "mu=1.0"], "T": [0.3, 0.6], "constant": ["slip_length"]},
     ).to_netcdf(path)
+    # Beside its checksum, as the pipeline writes it: from_file then reads no child process's check.
+    write_checksum(path)
     assert run_law(path).curve == "mu=0.5" and run_law(path, "mu=1.0").curve == "mu=1.0"
 
 

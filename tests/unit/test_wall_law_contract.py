@@ -20,6 +20,7 @@ import xarray as xr
 from stickslip import WallLaw
 from stickslip.analysis.wall_law.product import CONSTANT_NAMES, exact_limits
 from stickslip.netcdf import write_dataset
+from stickslip.products.integrity import write_checksum
 
 MUETH = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5}
 CUT = {"family": "mueth", "a": 3.0, "b": 0.75, "beta": 1.5, "truncate": [0.3, None]}
@@ -218,7 +219,11 @@ def test_the_law_is_c1_but_at_the_junctions_it_names():
 
 
 def product_file(path, labels, distributions):
-    """A wall-law product of len(labels) curves (the same law), written as the pipeline writes it."""
+    """A wall-law product of len(labels) curves (the same law), written as the pipeline writes it.
+
+    With its checksum beside it, as the pipeline writes it too: opening it compares bytes, where a copy
+    without one is read by a child process first (tests/unit/test_robust_wall_law_file.py tests that path).
+    """
     T, V, theta = _curve(np.linspace(0.1, 0.9, 9))
     limits_ = exact_limits(MUETH, mu=0.6438, tau=1.0, fluctuating="P")
     n, c = len(labels), len(CONSTANT_NAMES)
@@ -257,6 +262,7 @@ def product_file(path, labels, distributions):
         attrs={"title": "a wall-law product", "estimator": "time"},
     )
     write_dataset(ds, path)
+    write_checksum(path)
     return path
 
 
