@@ -9,6 +9,7 @@ seed, so it is deterministic.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import json
 import math
@@ -94,6 +95,12 @@ def _central_moment(d, k):
 _STREAM_CASES = [(name, stream) for stream in STREAMS for name in CASES]
 
 
+@functools.cache
+def _sampled(name):
+    """The one distribution of a case that the sampling tests draw from: its tables are built once, then reused."""
+    return make_distribution(CASES[name])
+
+
 @pytest.fixture(scope="module", params=list(CASES))
 def law(request):
     """A case's distribution: for what its pdf and cdf say, the same on every stream."""
@@ -103,7 +110,7 @@ def law(request):
 @pytest.fixture(scope="module", params=_STREAM_CASES, ids=[f"{n}-stream{s}" for n, s in _STREAM_CASES])
 def case(request):
     name, stream = request.param
-    d = make_distribution(CASES[name])
+    d = _sampled(name)
     # A seed per case keeps cases independent of each other's order.
     seed = [ord(c) for c in name]
     x = d.sample(np.random.default_rng(seed), N, stream=stream)
@@ -312,7 +319,8 @@ def test_labels():
 @pytest.mark.parametrize("stream", list(STREAMS))
 @pytest.mark.parametrize("name", list(CASES))
 def test_bit_reproducible(name, stream):
-    d = make_distribution(CASES[name])
+    # The object the other sampling tests drew from: what it built or kept then changes no draw.
+    d = _sampled(name)
     a = d.sample(np.random.default_rng(12345), 50_001, stream)
     b = d.sample(np.random.default_rng(12345), 50_001, stream)
     np.testing.assert_array_equal(a, b)
