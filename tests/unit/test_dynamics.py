@@ -373,13 +373,22 @@ def test_mean_velocity_approaches_the_coulomb_limit():
     # -mu (1 - T') reflected at 0, so <V'>(1 - T') -> mu tau sigma^2 / 2. Each
     # replica's three points (a whole curve, same forces) are extrapolated
     # linearly to T' = 1; the mean intercept must match within 4 standard
-    # errors of the replica spread (about 1 % of the limit here).
+    # errors of the replica spread (about 1.4 % of the limit here).
+    #
+    # Where the points sit: V' relaxes in sigma^2/(1 - T')^2 intervals, so a
+    # point's variance grows as 1/((1 - T')^2 n). From T' = 0.95-0.97 the
+    # intercept's variance is sum_i w_i^2/(1 - T'_i)^2 = 7.2e3/n (w: the
+    # extrapolation's weights, 7/3, 1/3, -5/3), against 1.9e4/n from
+    # 0.97-0.99: 3.2e6 intervals here are as precise as 8e6 there (measured:
+    # more precise still, the points being correlated). The longer
+    # extrapolation leaves of a term c2 (1 - T')^2 an error -1.5e-3 c2: for
+    # the c2 = 0.4 (+- 2) these points show, a seventh of a standard error.
     from stickslip.model import laws
 
-    T = np.array([0.97, 0.98, 0.99])
+    T = np.array([0.95, 0.96, 0.97])
     replicas = 8
-    # burn-in: several relaxation times sigma^2/(1 - T')^2 ~ 6e3 intervals
-    ds = simulate(T, mu=1.0, intervals=8_000_000, burn_in=50_000, replicas=replicas, seed=3)
+    # burn-in: many relaxation times sigma^2/(1 - T')^2 < 1e3 intervals
+    ds = simulate(T, mu=1.0, intervals=3_200_000, burn_in=50_000, replicas=replicas, seed=3)
     product = ds.velocity_mean.values * (1 - T)[:, None]
     intercept = np.linalg.lstsq(np.column_stack((np.ones(T.size), 1 - T)), product, rcond=None)[0][0]
     se = intercept.std(ddof=1) / np.sqrt(replicas)
