@@ -64,6 +64,12 @@ def _tree(path) -> ast.Module:
     return ast.parse(path.read_text())
 
 
+@functools.cache
+def _nodes(path) -> tuple[ast.AST, ...]:
+    """Every node of a source file's tree (``ast.walk``), listed once per process."""
+    return tuple(ast.walk(_tree(path)))
+
+
 def stage_of(module: str) -> str:
     """The stage of a module: its room (``analysis.fitting``) where its stage has rooms, else its subpackage."""
     parts = module.split(".")
@@ -109,15 +115,14 @@ def test_no_module_imports_a_private_name_of_another():
     sources = [path for _, path in _module_names()] + sorted((PACKAGE_DIR.parents[1] / "scripts").glob("*.py"))
     found = []
     for path in sources:
-        tree = _tree(path)
         modules = set()
-        for node in ast.walk(tree):
+        for node in _nodes(path):
             if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("stickslip")):
                 for alias in node.names:
                     if alias.name.startswith("_") and not alias.name.startswith("__"):
                         found.append(f"{path.name}:{node.lineno} imports {alias.name}")
                     modules.add(alias.asname or alias.name)
-        for node in ast.walk(tree):
+        for node in _nodes(path):
             if (
                 isinstance(node, ast.Attribute)
                 and isinstance(node.value, ast.Name)
@@ -164,7 +169,7 @@ def test_missing_numbers_are_converted_in_one_place():
     converters = re.compile(r"^_?(nan|none)_(for|to|if)_(nan|none|null)$")
     found = []
     for module, path in _module_names():
-        for node in ast.walk(_tree(path)):
+        for node in _nodes(path):
             if isinstance(node, ast.FunctionDef) and converters.match(node.name):
                 found.append(f"{module}.{node.name}")
     assert sorted(found) == ["storage.nan_for_none", "storage.none_for_nan"]
