@@ -74,14 +74,14 @@ def test_the_run_simulates_both_distributions(finished):
 def test_renaming_the_data_file_reruns_nothing_and_editing_it_reruns_exactly_its_points(workdir):
     (workdir / "config/data/forces.txt").rename(workdir / "config/data/renamed.txt")
     _write_scan(workdir, "config/data/renamed.txt")
-    assert _plan(workdir) == {}  # so the finished run has nothing to do either
-
     path = workdir / "config/data/renamed.txt"
     original = path.read_text()
     lines = original.splitlines()
     lines[0] = "0.5"
     path.write_text("\n".join(lines) + "\n")
     assert _plan(workdir) == {"simulate": 1, "points": len(T_VALUES), "aggregate": 1}
+    # Renamed, and its samples back as they were (the file newer than every point): nothing to do, so the
+    # finished run has nothing to do either.
     path.write_text(original)
     assert _plan(workdir) == {}
 

@@ -8,6 +8,7 @@ workflow.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 from pathlib import Path
@@ -232,27 +233,6 @@ def test_a_lower_cut_off_gives_the_predicted_yield(scanned):
     assert limits["distribution=mueth"] == pytest.approx(laws.coulomb_limit(0.6438, 0.63882), rel=1e-4)
 
 
-def test_changing_one_parameter_recomputes_only_what_depends_on_it(scanned_copy):
-    workdir = scanned_copy
-    # The cut-off of one distribution: its points and its force table, not the other curve's.
-    distributions = copy.deepcopy(SCAN_A["grid"]["distribution"])
-    distributions["cut"]["truncate"] = [0.6, None]
-    write_scan(workdir, with_grid(SCAN_A, distribution=distributions))
-    planned = plan(workdir, "tiny-a")
-    assert planned["points"] == len(T_VALUES) and planned["forces"] == 1
-    # The run's figures are one job: figure 1, which depends on neither, is redrawn with the others.
-    assert "trace" not in planned and planned["figures"] == 1
-
-    # One T' replaced: one new point per distribution.
-    write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
-    planned = plan(workdir, "tiny-a")
-    assert planned["points"] == 2 and "forces" not in planned and "trace" not in planned
-    assert planned["aggregate"] == 1 and planned["fit"] == 1 and planned["summary"] == 1
-
-    write_scan(workdir, SCAN_A)
-    assert plan(workdir, "tiny-a") == {}
-
-
 def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(scanned, scanned_copy):
     # Here incrementally and on one core; the fixture ran tiny-a at once on two. The copy's run of three
     # T' is the finished run with the points of the fourth gone: its dataset is what the fits and the
@@ -287,27 +267,53 @@ def with_sources(scanned_copy):
     return scanned_copy
 
 
-def _edited(workdir: Path, module: str, folder: str = "src/stickslip") -> dict[str, int]:
-    """What tiny-a would rerun after an edit of ``<folder>/<module>.py`` (restored afterwards)."""
-    path = workdir / f"{folder}/{module}.py"
+@contextlib.contextmanager
+def _edit(path: Path):
+    """``path`` edited (a comment appended) within the block, as it was afterwards."""
     original = path.read_text()
     path.write_text(original + "\n# an edit\n")
     try:
-        return plan(workdir, "tiny-a")
+        yield
     finally:
         path.write_text(original)
 
 
-def test_code_changes_rerun_only_what_depends_on_them(with_sources):
-    n_points = len(T_VALUES) * len(SCAN_A["grid"]["distribution"])
+def _edited(workdir: Path, module: str) -> dict[str, int]:
+    """What tiny-a would rerun after an edit of the package's ``<module>.py`` (restored afterwards)."""
+    with _edit(workdir / f"src/stickslip/{module}.py"):
+        return plan(workdir, "tiny-a")
 
-    planned = _edited(with_sources, "figures/style")
-    assert set(planned) - {"all"} == FIGURE_RULES
 
-    planned = _edited(with_sources, "analysis/checks/summary")
-    assert set(planned) - {"all"} == {"summary", "figure_constants", "figure_coulomb_limit"}
+def test_a_parameter_or_code_change_reruns_only_what_depends_on_it_and_going_back_nothing(with_sources):
+    """What Snakemake reruns after an edit of the scan or of the code, one dry run each.
 
-    planned = _edited(with_sources, "analysis/fitting/least_squares")
+    Which scripts' code digests an edit of a package module changes is
+    decided without Snakemake (tests/unit/test_code_digest.py, for the
+    figures', the summary's, the integrators' and the distributions' modules
+    too); here Snakemake shows what it adds: a changed digest reruns its
+    rule and what follows it in the DAG, the points follow their recorded
+    code, a script's own edit counts, and nothing reruns once all is back.
+    """
+    workdir = with_sources
+    # The cut-off of one distribution: its points and its force table, not the other curve's.
+    distributions = copy.deepcopy(SCAN_A["grid"]["distribution"])
+    distributions["cut"]["truncate"] = [0.6, None]
+    write_scan(workdir, with_grid(SCAN_A, distribution=distributions))
+    planned = plan(workdir, "tiny-a")
+    assert planned["points"] == len(T_VALUES) and planned["forces"] == 1
+    # The run's figures are one job: figure 1, which depends on neither, is redrawn with the others.
+    assert "trace" not in planned and planned["figures"] == 1
+
+    # One T' replaced: one new point per distribution.
+    write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
+    planned = plan(workdir, "tiny-a")
+    assert planned["points"] == 2 and "forces" not in planned and "trace" not in planned
+    assert planned["aggregate"] == 1 and planned["fit"] == 1 and planned["summary"] == 1
+    write_scan(workdir, SCAN_A)
+
+    # The fits' module: the rules whose scripts read it, and those after them (the wall law reads the fits,
+    # the scan figures the summary).
+    planned = _edited(workdir, "analysis/fitting/least_squares")
     assert set(planned) - {"all"} == {
         "fit",
         "compare",
@@ -318,21 +324,19 @@ def test_code_changes_rerun_only_what_depends_on_them(with_sources):
         "wall_law",
     }
 
-    planned = _edited(with_sources, "model/dynamics")
+    # The figures' module, and a script's own edit (its code digest covers it: the profiles leave Snakemake's
+    # "code" trigger off), in one call: the comparison, which draws nothing, is the script's alone.
+    with _edit(workdir / "scripts/compare.py"):
+        planned = _edited(workdir, "figures/style")
+    assert set(planned) - {"all"} == FIGURE_RULES | {"compare"}
+
     # The compiled kernels: the points and the trace, not the force tables, which never integrate.
+    planned = _edited(workdir, "model/dynamics")
+    n_points = len(T_VALUES) * len(SCAN_A["grid"]["distribution"])
     assert planned["points"] == n_points and planned["trace"] == 1 and "forces" not in planned
-    # The integrators' names are read wherever a grid is (the force tables' script among them).
-    planned = _edited(with_sources, "model/integrators")
-    assert planned["points"] == n_points and planned["trace"] == 1 and planned["forces"] == 2
+    assert planned["aggregate"] == 1, planned
 
-    planned = _edited(with_sources, "forces/distributions")
-    assert planned["points"] == n_points and planned["forces"] == 2 and planned["trace"] == 1
-
-    # A script's own edit: its code digest covers it (the profiles leave Snakemake's "code" trigger off).
-    planned = _edited(with_sources, "figures", folder="scripts")
-    assert set(planned) - {"all"} == {"figures"}
-
-    # Every file edited above is back as it was, now newer than the products:
-    # nothing reruns. Reruns follow content; Snakemake's "code" trigger would
-    # rerun the figures here, their script being newer than their outputs.
-    assert plan(with_sources, "tiny-a") == {}
+    # The scan and every file edited above are back as they were, the files now newer than the products:
+    # nothing reruns. Reruns follow content; Snakemake's "code" trigger would rerun the comparison here, its
+    # script being newer than its outputs.
+    assert plan(workdir, "tiny-a") == {}

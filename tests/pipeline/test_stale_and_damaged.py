@@ -49,18 +49,22 @@ def verify(monkeypatch, capsys):
 
 
 def test_a_config_change_reruns_its_products_without_snakemakes_metadata_and_so_does_going_back(tiny_run_copy):
+    """Exactly the products of a changed part of the config rerun, with .snakemake/ gone; damaged records are rewritten.
+
+    (What a dry run says of a changed stamp, writing nothing: test_robust_config_pipeline.py.)
+    """
     run = tiny_run_copy
     original = (run / "config/test.yaml").read_text()
     config = _config()
     config["fit"]["T_max"] = 0.7  # the fit's settings only: the dataset stays
     (run / "config/test.yaml").write_text(yaml.safe_dump(config))
     subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
-    # A dry run changes nothing, and says what a real run will rerun.
-    stamps = {path: path.stat().st_mtime_ns for path in (run / "results/test/stamps").rglob("*.json")}
-    dry = snakemake(run, "-n", CONFIG, DATASET, FITS)
-    assert "results/test/stamps/fit.json would change" in dry.stderr
-    assert {path: path.stat().st_mtime_ns for path in stamps} == stamps
+    # Files every call sets, damaged: rewritten. The dataset was made of the points the rewritten list holds
+    # (no aggregate), and the fit, which reruns, finds its stamp made again.
+    (run / "results/test/points.txt").write_bytes(b"\xff\xfe not UTF-8\n")
+    (run / "results/test/stamps/fit.json").write_bytes(b"\xff\xfe not UTF-8\n")
     assert jobs_run(run, CONFIG, DATASET, FITS) == {"fit": 1}
+    assert "not UTF-8" not in (run / "results/test/points.txt").read_text()
 
     # Back to the earlier config: fits.json now describes T_max = 0.7, and the earlier stamp must not look
     # up to date.
@@ -76,10 +80,19 @@ def test_a_config_change_reruns_its_products_without_snakemakes_metadata_and_so_
     assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
 
 
-def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_run_copy, verify):
+def test_a_truncated_point_is_named_before_any_job_verify_removes_it_and_it_is_simulated_again_each_time(
+    tiny_run_copy, verify
+):
+    """A damaged point is named before any job; removed, whether once or again, it is simulated, every time.
+
+    The batch that simulates it has the same points each time; Snakemake must
+    not take its request for one it has already seen. Truncated and removed
+    by ``stickslip verify --remove`` the first time, the second time it is
+    deleted.
+    """
     run = tiny_run_copy
     point = _points(run)[0]
-    before = read_dataset(run / DATASET)
+    before, original = read_dataset(run / DATASET), read_dataset(point)
     stat = point.stat()
     with open(point, "r+b") as handle:
         handle.truncate(stat.st_size // 2)
@@ -95,17 +108,23 @@ def test_a_truncated_point_is_named_before_any_job_and_verify_removes_it(tiny_ru
     assert status == 1 and str(point.relative_to(run)) in printed
     status, _ = verify(run, "--remove")
     assert status == 0 and not point.exists() and not integrity.checksum_path(point).exists()
-    status, printed = verify(run)
-    assert status == 1 and f"{point.relative_to(run)}: missing (a point of run test)" in printed
+    for removal in ("verify --remove", "delete"):
+        if removal == "delete":
+            point.unlink()
+            integrity.checksum_path(point).unlink()
+        status, printed = verify(run)
+        assert status == 1 and f"{point.relative_to(run)}: missing (a point of run test)" in printed, removal
 
-    # The next run that needs the point re-simulates exactly it, to the same numbers (what the run
-    # executes is what it planned: the job table it prints before its first job).
-    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2", "--forcerun", "aggregate")
-    assert job_counts(ran) == {"aggregate": 1, "simulate": 1, "points": 1}
-    after = read_dataset(run / DATASET)
-    for name in before.data_vars:
-        assert np.array_equal(before[name].values, after[name].values, equal_nan=True), name
-    assert verify(run)[0] == 0
+        # The next run that needs the point re-simulates exactly it, to the same numbers (what the run
+        # executes is what it planned: the job table it prints before its first job).
+        ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
+        assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}, (removal, ran.stderr[-3000:])
+        again, after = read_dataset(point), read_dataset(run / DATASET)
+        for name in original.data_vars:
+            assert np.array_equal(original[name].values, again[name].values, equal_nan=True), (removal, name)
+        for name in before.data_vars:
+            assert np.array_equal(before[name].values, after[name].values, equal_nan=True), (removal, name)
+        assert verify(run)[0] == 0
 
 
 def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy, verify):
@@ -117,11 +136,12 @@ def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy, v
     point.write_bytes(bytes(data))
     os.utime(point, ns=(stat.st_atime_ns, stat.st_mtime_ns))
 
-    assert jobs_planned(run, CONFIG, DATASET) == {}  # the size check passes
     status, printed = verify(run)
     assert status == 1 and "sha256 mismatch" in printed
     result = snakemake(run, DATASET, "--cores", "1", CONFIG, "--forcerun", "aggregate", check=False)
     assert result.returncode != 0
+    # The size check passes: the job table printed before the first job simulates nothing, aggregate alone runs.
+    assert job_counts(result) == {"aggregate": 1}
     message = result.stdout + result.stderr
     assert (
         "CorruptPoint" in message and str(point.relative_to(run)) in message and "stickslip verify --remove" in message
@@ -129,6 +149,9 @@ def test_damage_of_the_same_size_is_found_where_points_are_read(tiny_run_copy, v
     # What the user sees of the failed job: its rule, its log, and the log's error (show-failed-logs).
     assert "Error in rule aggregate:" in message and "log: results/logs/test/aggregate.log" in message
     assert "CRITICAL CorruptPoint" in message
+    # Removed by verify as a truncated point is (which is then simulated again: the test above).
+    status, printed = verify(run, "--remove")
+    assert status == 0 and not point.exists() and not integrity.checksum_path(point).exists(), printed
 
 
 def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path):
@@ -139,39 +162,22 @@ def test_impossible_work_is_refused_before_any_job_and_can_be_confirmed(tmp_path
     assert "max_cpu_hours = 48" in message and "--config max_cpu_hours=" in message and "days" in message
     assert not (workdir / "results").exists()
 
-    confirmed = snakemake(workdir, "-n", CONFIG, "--config", "max_cpu_hours=1e9")
+    confirmed = snakemake(workdir, "-n", "--quiet", "rules", CONFIG, "--config", "max_cpu_hours=1e9")
     assert "4 points, 4 to simulate" in confirmed.stderr
+    # The plan line counts the jobs Snakemake's table lists (with --until: the next test), and a dry run on a
+    # fresh checkout writes nothing (no stamp, no table, no batch request).
+    _assert_plan_line_counts_the_table(confirmed)
+    assert not (workdir / "results").exists()
 
 
-def test_a_point_removed_again_and_again_is_simulated_each_time(tiny_run_copy, verify):
-    """Whether a point goes missing once or again, the plan line and Snakemake simulate it, every time.
+def _assert_plan_line_counts_the_table(out):
+    import re
 
-    The batch that simulates it has the same points each time; Snakemake must
-    not take its request for one it has already seen. Deleted the first time,
-    the second time it is damaged and removed by ``stickslip verify --remove``.
-    """
-    run = tiny_run_copy
-    point = _points(run)[1]
-    original = read_dataset(point)
-    for removal in ("delete", "damage"):
-        if removal == "delete":
-            point.unlink()
-            integrity.checksum_path(point).unlink()
-        else:
-            data = bytearray(point.read_bytes())
-            data[len(data) // 2] ^= 0xFF
-            point.write_bytes(bytes(data))
-            status, printed = verify(run, "--remove")
-            assert status == 0 and not point.exists(), printed
-        status, printed = verify(run)
-        assert status == 1 and "missing" in printed and str(point.relative_to(run)) in printed, printed
-        ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
-        # What the plan line says is what Snakemake's job table runs.
-        assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}, (removal, ran.stderr[-3000:])
-        again = read_dataset(point)
-        for name in original.data_vars:
-            assert np.array_equal(original[name].values, again[name].values, equal_nan=True), name
-        assert verify(run)[0] == 0
+    from stickslip.benchmarks.pipeline import job_table
+
+    console = out.stdout + out.stderr
+    (jobs,) = re.findall(r"^stickslip: .* for (\d+) jobs", console, re.MULTILINE)
+    assert int(jobs) == job_table(console)["total"], console[-3000:]
 
 
 def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothing(tiny_run_copy):
@@ -184,29 +190,21 @@ def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothin
     plan_line = snakemake(run, "--quiet", "rules", CONFIG, "--cores", "1")
     assert job_counts(plan_line) == {} and "all simulated already, nothing else to do" in plan_line.stderr
 
-    # Another point removed, the dataset dated ahead too: that point simulated, the dataset made again.
+    # Another point removed, the dataset and a stamp dated ahead too: that point simulated, the dataset made
+    # again, and what the stamp feeds rerun, not refused as a clock skew.
     os.utime(run / DATASET, (future, future))
-    points[1].unlink()
-    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "2")
-    assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1}
-    assert (run / DATASET).stat().st_mtime < future and points[1].exists()
-
-    # A stamp dated ahead: what depends on it reruns once, and is not refused as a clock skew.
     os.utime(run / "results/test/stamps/fit.json", (future, future))
-    ran = snakemake(run, "--quiet", "rules", CONFIG, FITS, "--cores", "1")
-    assert job_counts(ran) == {"fit": 1}
+    points[1].unlink()
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, FITS, "--cores", "2")
+    assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1, "fit": 1}
+    assert (run / DATASET).stat().st_mtime < future and points[1].exists()
     # Made again, nothing is planned again: neither the dataset dated ahead nor what the stamp dated ahead feeds.
     assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
 
 
-def test_damaged_files_every_call_sets_are_rewritten_and_grids_too_large_to_plan_refused(tiny_run_copy):
-    run = tiny_run_copy
-    (run / "results/test/points.txt").write_bytes(b"\xff\xfe not UTF-8\n")
-    (run / "results/test/stamps/fit.json").write_bytes(b"\xff\xfe not UTF-8\n")
-    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, "--cores", "1")
-    assert job_counts(ran) == {}  # the dataset was made of the points the rewritten list holds
-    assert "not UTF-8" not in (run / "results/test/points.txt").read_text()
-
+def test_grids_too_large_to_plan_are_refused(tmp_path):
+    # (Damaged files every call sets are rewritten: test_a_config_change_reruns_its_products_....)
+    run = copy_workflow(tmp_path)
     # A YAML alias bomb (10^9 T'), and a grid of 10^6 points: refused, naming them, before any point is listed.
     lines = ["name: bomb", "x0: &a0 [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]"]
     lines += [f"x{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 9)]
@@ -226,8 +224,10 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
     """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout).
 
     A point records its simulation code: an edit of the kernels' module plans
-    every point again; an edit of the figures' module reruns exactly the
-    rules whose scripts read it, and simulates nothing.
+    every point again; an edit of the comparison's report and of the limits'
+    module reruns exactly the rules whose scripts read them, and simulates
+    nothing. (Which scripts read which module: tests/unit/test_code_digest.py;
+    an edit of the figures' module, through Snakemake: test_scans.py.)
     """
     import shutil
 
@@ -247,10 +247,12 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 
     scripts = sorted((run / "scripts").glob("*.py"))
     before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
-    style = run / "src/stickslip/figures/style.py"
-    style.write_text(style.read_text() + "\n# an edit of the figures' module\n")
+    # Modules of jobs that are cheap and whose products no other job reads: no figure drawn again for nothing.
+    for module in ("reports/comparison", "analysis/checks/limits"):
+        edited = run / f"src/stickslip/{module}.py"
+        edited.write_text(edited.read_text() + "\n# an edit\n")
     changed = {script.stem for script in scripts if code_digest(script, run / "src/stickslip") != before[script.stem]}
-    assert "figures" in changed and "fit" not in changed and "simulate" not in changed
+    assert {"compare", "limits"} <= changed and "fit" not in changed and "simulate" not in changed
 
     ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
     # Exactly the rules whose code changed (rule and script share their names), among the run's products:
@@ -266,24 +268,17 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
         "flows_figures",
         "phases",
     }
-    stamp = json.loads((run / "results/test/stamps/code/figures.json").read_text())
+    stamp = json.loads((run / "results/test/stamps/code/limits.json").read_text())
     assert stamp == {
-        "script": "scripts/figures.py",
-        "code": code_digest(run / "scripts/figures.py", run / "src/stickslip"),
+        "script": "scripts/limits.py",
+        "code": code_digest(run / "scripts/limits.py", run / "src/stickslip"),
     }
     assert jobs_planned(run, CONFIG) == {}
 
 
-def test_the_plan_line_counts_the_jobs_snakemakes_table_lists(tmp_path):
-    import re
-
-    from stickslip.benchmarks.pipeline import job_table
-
+def test_the_plan_line_counts_the_jobs_snakemakes_table_lists_until_a_rule(tmp_path):
+    # (Without --until: test_impossible_work_is_refused_before_any_job_and_can_be_confirmed.)
     workdir = copy_workflow(tmp_path)
-    for until in ((), ("--until", "aggregate")):
-        out = snakemake(workdir, "-n", "--quiet", "rules", CONFIG, *until)
-        console = out.stdout + out.stderr
-        (jobs,) = re.findall(r"^stickslip: .* for (\d+) jobs", console, re.MULTILINE)
-        assert int(jobs) == job_table(console)["total"], (until, console[-3000:])
+    _assert_plan_line_counts_the_table(snakemake(workdir, "-n", "--quiet", "rules", CONFIG, "--until", "aggregate"))
     # A dry run on a fresh checkout writes nothing (no stamp, no table, no batch request).
     assert not (workdir / "results").exists()

@@ -188,3 +188,67 @@ def test_every_module_of_the_package_is_read_by_some_closure():
         parts = relative.parts[:-1] if relative.name == "__init__" else relative.parts
         name = ".".join(parts) or "__init__"
         assert module_file(name, PACKAGE_DIR) == path, name
+
+
+#: The pipeline's scripts that read a grid (every one but those that only draw or copy a product).
+GRID_SCRIPTS = {
+    "forces",
+    "simulate",
+    "aggregate",
+    "trace",
+    "fit",
+    "compare",
+    "figures",
+    "summary",
+    "limits",
+    "reconcile",
+    "wall_law",
+    "phases",
+    "flows",
+}
+
+
+def test_an_edit_of_one_of_the_packages_modules_changes_the_digests_of_exactly_the_scripts_that_read_it(tmp_path):
+    """Which rules an edit reruns, decided on the package itself (the pipeline tier checks a few through Snakemake)."""
+    import shutil
+
+    from stickslip.code_digests import PACKAGE_DIR
+    from stickslip.workflow.call_plan import RULE_SCRIPTS, rule_code_digests
+
+    package = Path(shutil.copytree(PACKAGE_DIR, tmp_path / "stickslip", ignore=shutil.ignore_patterns("__pycache__")))
+
+    def digests():
+        # A comment changes no module's imports: the closures read once stay right.
+        return {script: code_digest(ROOT / "scripts" / f"{script}.py", package) for script in RULE_SCRIPTS}
+
+    figures = {"figures", "figure_constants", "figure_coulomb_limit", "figure_reconcile", "flows_figures", "limits"}
+    before = digests()
+    for module, expect_changed in {
+        "figures/style": figures,
+        "analysis/checks/summary": {"summary"},
+        # The fits' module: what reruns after them in the DAG (the wall law, the scan figures) reads it not.
+        "analysis/fitting/least_squares": {"fit", "compare", "summary", "figures", "limits", "reconcile"},
+        # The compiled kernels: the points, the trace and the phases, not the force tables, which never integrate.
+        "model/dynamics": {"simulate", "trace", "phases"},
+        # The integrators' names and the distributions are read wherever a grid is, the force tables' script among them.
+        "model/integrators": GRID_SCRIPTS,
+        "forces/distributions": GRID_SCRIPTS,
+        "model/asymptotics": {"limits", "summary", "wall_law"},
+    }.items():
+        path = package / f"{module}.py"
+        original = path.read_text()
+        path.write_text(original + "\n# an edit\n")
+        try:
+            changed = {script for script, digest in digests().items() if digest != before[script]}
+        finally:
+            path.write_text(original)
+        assert changed == expect_changed, module
+    assert digests() == before  # every module back as it was: no digest changed
+
+    # A script's own edit changes its digest only.
+    scripts = Path(shutil.copytree(ROOT / "scripts", tmp_path / "scripts"))
+    unedited = rule_code_digests(scripts)
+    with open(scripts / "figures.py", "a") as handle:
+        handle.write("\n# an edit\n")
+    edited = rule_code_digests(scripts)
+    assert {script for script in RULE_SCRIPTS if edited[script] != unedited[script]} == {"figures"}
