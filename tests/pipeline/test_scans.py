@@ -289,10 +289,10 @@ def test_a_parameter_or_code_change_reruns_only_what_depends_on_it_and_going_bac
 
     Which scripts' code digests an edit of a package module changes is
     decided without Snakemake (tests/unit/test_code_digest.py, for the
-    figures', the summary's, the integrators' and the distributions' modules
-    too); here Snakemake shows what it adds: a changed digest reruns its
-    rule and what follows it in the DAG, the points follow their recorded
-    code, a script's own edit counts, and nothing reruns once all is back.
+    summary's, the integrators' and the distributions' modules too); here
+    Snakemake shows what it adds: a changed digest reruns its rule and what
+    follows it in the DAG, the points follow their recorded code, a script's
+    own edit counts, and nothing reruns once all is back.
     """
     workdir = with_sources
     # The cut-off of one distribution: its points and its force table, not the other curve's.
