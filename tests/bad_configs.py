@@ -51,6 +51,7 @@ BAD_CONFIGS = [
 ]
 
 
-#: Through Snakemake: a schema error, a distribution that cannot be built, a
-#: NaN (YAML's .nan) through Snakemake's own YAML loader.
-BAD_CONFIGS_THROUGH_SNAKEMAKE = [BAD_CONFIGS[0], BAD_CONFIGS[7], BAD_CONFIGS[-1]]
+#: Through Snakemake: a schema error, and a NaN (YAML's .nan) through
+#: Snakemake's own YAML loader. (Whatever the Snakefile's check refuses, a
+#: distribution that cannot be built among them, it refuses the same way.)
+BAD_CONFIGS_THROUGH_SNAKEMAKE = [BAD_CONFIGS[0], BAD_CONFIGS[-1]]

@@ -248,7 +248,9 @@ def test_adding_T_values_simulates_only_them_and_gives_bit_identical_results(sca
     write_scan(workdir, SCAN_A)
     # What the run executes is what it planned: the job table it prints before its first job.
     ran = job_counts(snakemake(workdir, "--quiet", "rules", "--config", "scan=tiny-a", "--cores", "1", target))
-    assert ran["points"] == 2  # T' = 0.4 for each of the two distributions
+    # T' = 0.4 for each of the two distributions; neither a force table nor the trace, which no T' changes.
+    assert ran["points"] == 2 and "forces" not in ran and "trace" not in ran
+    assert ran["aggregate"] == 1 and ran["fit"] == 1 and ran["summary"] == 1
 
     at_once = scanned["workdir"]
     for name in ("dataset.nc", "fits.nc", "summary.nc"):
@@ -304,12 +306,7 @@ def test_a_parameter_or_code_change_reruns_only_what_depends_on_it_and_going_bac
     # The run's figures are one job: figure 1, which depends on neither, is redrawn with the others.
     assert "trace" not in planned and planned["figures"] == 1
 
-    # One T' replaced: one new point per distribution.
-    write_scan(workdir, with_grid(SCAN_A, T=[0.2, 0.4, 0.6, 0.7]))
-    planned = plan(workdir, "tiny-a")
-    assert planned["points"] == 2 and "forces" not in planned and "trace" not in planned
-    assert planned["aggregate"] == 1 and planned["fit"] == 1 and planned["summary"] == 1
-    write_scan(workdir, SCAN_A)
+    write_scan(workdir, SCAN_A)  # (a T' more, its points only: test_adding_T_values_simulates_only_them_...)
 
     # The fits' module: the rules whose scripts read it, and those after them (the wall law reads the fits,
     # the scan figures the summary).

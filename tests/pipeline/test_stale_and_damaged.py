@@ -48,35 +48,49 @@ def verify(monkeypatch, capsys):
     return run
 
 
-def test_a_config_change_reruns_its_products_without_snakemakes_metadata_and_so_does_going_back(tiny_run_copy):
-    """Exactly the products of a changed part of the config rerun, with .snakemake/ gone; damaged records are rewritten.
+def test_a_config_change_reruns_its_products_without_snakemakes_metadata_and_files_dated_ahead_break_nothing(
+    tiny_run_copy,
+):
+    """Exactly the products of a changed part of the config rerun, with .snakemake/ gone; nothing else does.
 
-    (What a dry run says of a changed stamp, writing nothing: test_robust_config_pipeline.py.)
+    Neither damaged records every call sets (rewritten) nor files dated in
+    2030 (a copy that kept times, a clock ahead) are a reason to rerun or
+    fail. (What a dry run says of a changed stamp, writing nothing:
+    test_robust_config_pipeline.py; going back to the earlier config rewrites
+    the same stamps again: tests/unit/test_call_plan.py.)
     """
     run = tiny_run_copy
-    original = (run / "config/test.yaml").read_text()
+    future = 1_893_456_000  # 2030-01-01
+    points = _points(run)
     config = _config()
     config["fit"]["T_max"] = 0.7  # the fit's settings only: the dataset stays
     (run / "config/test.yaml").write_text(yaml.safe_dump(config))
     subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
-    # Files every call sets, damaged: rewritten. The dataset was made of the points the rewritten list holds
-    # (no aggregate), and the fit, which reruns, finds its stamp made again.
+    # Damaged, the list of the points and a stamp of a rule not asked for: rewritten. The dataset was made of
+    # the points the rewritten list holds, one of them dated ahead: no aggregate.
     (run / "results/test/points.txt").write_bytes(b"\xff\xfe not UTF-8\n")
-    (run / "results/test/stamps/fit.json").write_bytes(b"\xff\xfe not UTF-8\n")
-    assert jobs_run(run, CONFIG, DATASET, FITS) == {"fit": 1}
+    (run / "results/test/stamps/limits.json").write_bytes(b"\xff\xfe not UTF-8\n")
+    os.utime(points[0], (future, future))
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, FITS, "--cores", "1")
+    assert job_counts(ran) == {"fit": 1} and "stickslip: 4 points, all simulated already" in ran.stderr
     assert "not UTF-8" not in (run / "results/test/points.txt").read_text()
-
-    # Back to the earlier config: fits.json now describes T_max = 0.7, and the earlier stamp must not look
-    # up to date.
-    subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
-    (run / "config/test.yaml").write_text(original)
-    assert jobs_run(run, CONFIG, FITS) == {"fit": 1}
+    assert "not UTF-8" not in (run / "results/test/stamps/limits.json").read_text()
 
     subprocess.run(["rm", "-rf", str(run / ".snakemake")], check=True)
     config = _config()
     config["description"] = "another description"  # part of the dataset's configuration
     (run / "config/test.yaml").write_text(yaml.safe_dump(config))
     assert jobs_run(run, CONFIG, DATASET, FITS) == {"aggregate": 1, "fit": 1}
+
+    # Another point removed, the dataset and a stamp dated ahead: that point simulated, the dataset made
+    # again, and what the stamp feeds rerun, not refused as a clock skew.
+    os.utime(run / DATASET, (future, future))
+    os.utime(run / "results/test/stamps/fit.json", (future, future))
+    points[1].unlink()
+    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, FITS, "--cores", "2")
+    assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1, "fit": 1}
+    assert (run / DATASET).stat().st_mtime < future and points[1].exists()
+    # Made again, nothing is planned again: neither the dataset dated ahead nor what the stamp dated ahead feeds.
     assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
 
 
@@ -180,28 +194,6 @@ def _assert_plan_line_counts_the_table(out):
     assert int(jobs) == job_table(console)["total"], console[-3000:]
 
 
-def test_points_and_datasets_dated_in_the_future_change_nothing_and_break_nothing(tiny_run_copy):
-    """A copy that kept times, or a clock ahead: a point or a dataset dated in 2030 is no reason to rerun or fail."""
-    run = tiny_run_copy
-    future = 1_893_456_000  # 2030-01-01
-    points = _points(run)
-    os.utime(points[0], (future, future))
-    # A real call, with nothing to do: its plan line and its job table say so.
-    plan_line = snakemake(run, "--quiet", "rules", CONFIG, "--cores", "1")
-    assert job_counts(plan_line) == {} and "all simulated already, nothing else to do" in plan_line.stderr
-
-    # Another point removed, the dataset and a stamp dated ahead too: that point simulated, the dataset made
-    # again, and what the stamp feeds rerun, not refused as a clock skew.
-    os.utime(run / DATASET, (future, future))
-    os.utime(run / "results/test/stamps/fit.json", (future, future))
-    points[1].unlink()
-    ran = snakemake(run, "--quiet", "rules", CONFIG, DATASET, FITS, "--cores", "2")
-    assert job_counts(ran) == {"simulate": 1, "points": 1, "aggregate": 1, "fit": 1}
-    assert (run / DATASET).stat().st_mtime < future and points[1].exists()
-    # Made again, nothing is planned again: neither the dataset dated ahead nor what the stamp dated ahead feeds.
-    assert jobs_planned(run, CONFIG, DATASET, FITS) == {}
-
-
 def test_grids_too_large_to_plan_are_refused(tmp_path):
     # (Damaged files every call sets are rewritten: test_a_config_change_reruns_its_products_....)
     run = copy_workflow(tmp_path)
@@ -224,10 +216,11 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
     """A code change reruns what depends on it with .snakemake/ gone (or results/ copied to a fresh checkout).
 
     A point records its simulation code: an edit of the kernels' module plans
-    every point again; an edit of the comparison's report and of the limits'
-    module reruns exactly the rules whose scripts read them, and simulates
-    nothing. (Which scripts read which module: tests/unit/test_code_digest.py;
-    an edit of the figures' module, through Snakemake: test_scans.py.)
+    every point again; an edit of the comparison's report and of the
+    summary's checks reruns exactly the rules whose scripts read them, among
+    the run's products, and simulates nothing. (Which scripts read which
+    module: tests/unit/test_code_digest.py; an edit of the figures' module,
+    through Snakemake: test_scans.py.)
     """
     import shutil
 
@@ -247,12 +240,13 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
 
     scripts = sorted((run / "scripts").glob("*.py"))
     before = {script.stem: code_digest(script, run / "src/stickslip") for script in scripts}
-    # Modules of jobs that are cheap and whose products no other job reads: no figure drawn again for nothing.
-    for module in ("reports/comparison", "analysis/checks/limits"):
+    # The comparison's report, read by a cheap job whose products no other job reads (no figure drawn again
+    # for nothing), and the summary's checks, read by a job that is not among this run's products.
+    for module in ("reports/comparison", "analysis/checks/summary"):
         edited = run / f"src/stickslip/{module}.py"
         edited.write_text(edited.read_text() + "\n# an edit\n")
     changed = {script.stem for script in scripts if code_digest(script, run / "src/stickslip") != before[script.stem]}
-    assert {"compare", "limits"} <= changed and "fit" not in changed and "simulate" not in changed
+    assert {"compare", "summary"} <= changed and "fit" not in changed and "simulate" not in changed
 
     ran = job_counts(snakemake(run, "--quiet", "rules", CONFIG, "--cores", "2"))
     # Exactly the rules whose code changed (rule and script share their names), among the run's products:
@@ -268,10 +262,10 @@ def test_every_product_knows_the_code_that_made_it_without_snakemakes_metadata(t
         "flows_figures",
         "phases",
     }
-    stamp = json.loads((run / "results/test/stamps/code/limits.json").read_text())
+    stamp = json.loads((run / "results/test/stamps/code/compare.json").read_text())
     assert stamp == {
-        "script": "scripts/limits.py",
-        "code": code_digest(run / "scripts/limits.py", run / "src/stickslip"),
+        "script": "scripts/compare.py",
+        "code": code_digest(run / "scripts/compare.py", run / "src/stickslip"),
     }
     assert jobs_planned(run, CONFIG) == {}
 

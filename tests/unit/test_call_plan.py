@@ -191,6 +191,15 @@ def test_the_stamps_record_each_part_and_a_change_changes_exactly_its_stamps(wor
     assert sorted(new.write_stamps(lock_dir=None)) == sorted(fit)
     assert {path for path in plan.stamps if Path(path).stat().st_mtime_ns != times[path]} == fit
 
+    # Back to the earlier config: the products now describe T_max = 0.7, so the same stamps are rewritten
+    # again (a stamp records what the config says, whichever config it said before).
+    (workflow / "config/scans/a.yaml").write_text(yaml.safe_dump(SCANS["a"]))
+    times = {path: Path(path).stat().st_mtime_ns for path in plan.stamps}
+    back = _plan(workflow, scan="a")
+    assert back.stamps == plan.stamps
+    assert sorted(back.write_stamps(lock_dir=None)) == sorted(fit)
+    assert {path for path in plan.stamps if Path(path).stat().st_mtime_ns != times[path]} == fit
+
 
 def test_each_runs_products_are_those_of_run_products(workflow):
     plan = _plan(workflow)
