@@ -11,7 +11,7 @@ root; the package is installed into it (editable, with the pipeline and test
 extras, plus the extras named in ``STICKSLIP_EXTRAS``, comma-separated), and
 the developers' tools of the ``dev`` dependency group with it, on first use
 and again whenever ``pyproject.toml`` changes or ``STICKSLIP_EXTRAS`` names an
-extra not installed yet. An extra once installed stays installed (pip never removes it).
+extra not installed yet. An extra once installed stays installed (an install never removes one).
 The command runs in the caller's working folder, so that relative paths mean
 what they do there (the README's commands are run from the repository root).
 """
@@ -34,8 +34,10 @@ STAMP = VENV / ".stickslip-installed"
 BASE_EXTRAS = ("pipeline", "test")
 #: The dependency groups (PEP 735) installed beside them: the lint, format and
 #: type-check tools that .ci/run and the developers run through this script.
-#: Groups need pip >= 25.1, which the upgrade below brings.
+#: Groups need uv, or pip >= 25.1, which install() brings.
 GROUPS = ("dev",)
+#: The extra whose requirements are resolved first (see install).
+ENGINE_EXTRA = "pipeline"
 
 
 def requested_extras() -> list[str]:
@@ -66,13 +68,34 @@ def ensure_environment() -> Path:
             f"installing stickslip[{','.join(extras)}], the {', '.join(GROUPS)} group and their dependencies into .venv",
             file=sys.stderr,
         )
-        subprocess.run([python, "-m", "pip", "install", "--quiet", "--upgrade", "pip"], check=True)
-        groups = [f"--group={ROOT / 'pyproject.toml'}:{group}" for group in GROUPS]
-        subprocess.run(
-            [python, "-m", "pip", "install", "--quiet", "-e", f"{ROOT}[{','.join(extras)}]", *groups], check=True
-        )
+        install(python, extras)
         STAMP.write_text(f"{digest} {','.join(extras)}")
     return VENV / "bin"
+
+
+def install(python: Path, extras: list[str]) -> None:
+    """The package (editable) with ``extras`` and the dependency groups, into the environment of ``python``.
+
+    By uv, installed first into the environment by its pip: the same packages as pip
+    resolves, in a fraction of its time (downloads and compiles in parallel). Where uv
+    cannot be had or fails, pip does it all.
+    """
+    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    package = f"{ROOT}[{','.join(extras)}]"
+    groups = [f"--group={ROOT / 'pyproject.toml'}:{group}" for group in GROUPS]
+    if subprocess.run([python, "-m", "pip", "install", "--quiet", "uv"], check=False).returncode == 0:
+        # uv settles packages in the order it meets them: the workflow engine's requirement
+        # named first, it takes Snakemake's newest release, as pip does, and not an older
+        # one that leaves a common dependency unbounded.
+        engine = declared[ENGINE_EXTRA]
+        # Bytecode compiled at install, as pip does: else every process compiles what it imports, and
+        # where PYTHONDONTWRITEBYTECODE is set it does so again each time.
+        uv = [python.parent / "uv", "pip", "install", "--quiet", "--compile-bytecode", "--python", python]
+        if subprocess.run([*uv, *engine, "-e", package, *groups], check=False).returncode == 0:
+            return
+        print("uv could not install the environment: installing with pip", file=sys.stderr)
+    subprocess.run([python, "-m", "pip", "install", "--quiet", "--upgrade", "pip"], check=True)
+    subprocess.run([python, "-m", "pip", "install", "--quiet", "-e", package, *groups], check=True)
 
 
 def main() -> None:
