@@ -77,8 +77,8 @@ def install(python: Path, extras: list[str]) -> None:
     """The package (editable) with ``extras`` and the dependency groups, into the environment of ``python``.
 
     By uv, installed first into the environment by its pip: the same packages as pip
-    resolves, in a fraction of its time (downloads and compiles in parallel). Where uv
-    cannot be had or fails, pip does it all.
+    resolves, in a fraction of its time (in parallel, and compiling bytecode only where
+    Python cannot cache it itself). Where uv cannot be had or fails, pip does it all.
     """
     declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
     package = f"{ROOT}[{','.join(extras)}]"
@@ -88,9 +88,11 @@ def install(python: Path, extras: list[str]) -> None:
         # named first, it takes Snakemake's newest release, as pip does, and not an older
         # one that leaves a common dependency unbounded.
         engine = declared[ENGINE_EXTRA]
-        # Bytecode compiled at install, as pip does: else every process compiles what it imports, and
-        # where PYTHONDONTWRITEBYTECODE is set it does so again each time.
-        uv = [python.parent / "uv", "pip", "install", "--quiet", "--compile-bytecode", "--python", python]
+        # Where PYTHONDONTWRITEBYTECODE forbids Python to cache the bytecode of what it imports,
+        # every process would compile it all again: compiled here, once, as pip always does.
+        # Elsewhere Python caches what is imported at its first import, and nothing else is compiled.
+        compiled = ["--compile-bytecode"] if os.environ.get("PYTHONDONTWRITEBYTECODE") else []
+        uv = [python.parent / "uv", "pip", "install", "--quiet", *compiled, "--python", python]
         if subprocess.run([*uv, *engine, "-e", package, *groups], check=False).returncode == 0:
             return
         print("uv could not install the environment: installing with pip", file=sys.stderr)
