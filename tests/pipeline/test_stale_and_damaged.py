@@ -83,7 +83,7 @@ def test_a_config_change_reruns_its_products_without_snakemakes_metadata_and_fil
     assert jobs_run(run, CONFIG, DATASET, FITS) == {"aggregate": 1, "fit": 1}
 
     # Another point removed, the dataset and a stamp dated ahead: that point simulated, the dataset made
-    # again, and what the stamp feeds rerun, not refused as a clock skew.
+    # again, and the fit, which the stamp feeds, run after it, not refused as a clock skew.
     os.utime(run / DATASET, (future, future))
     os.utime(run / "results/test/stamps/fit.json", (future, future))
     points[1].unlink()
