@@ -53,6 +53,17 @@ def pytest_configure(config):
         kernels.wait_before_compiling()
 
 
+def pytest_collection_finish(session):
+    # A worker that will build the shared runs waits for the kernels before its first test, not inside
+    # the setup of whichever test first builds one: the compile is the session's start-up, not that
+    # test's time. Runs with no pipeline or system test (tests/unit) do not wait: their tests run while
+    # the kernels compile, and the few that simulate wait at their first kernel (wait_before_compiling).
+    if "PYTEST_XDIST_WORKER" in os.environ and any(
+        item.nodeid.startswith(("tests/pipeline/", "tests/system/")) for item in session.items
+    ):
+        kernels.wait_for_kernels()
+
+
 def pytest_unconfigure(config):
     if "PYTEST_XDIST_WORKER" not in os.environ:
         kernels.wait_for_kernels()
