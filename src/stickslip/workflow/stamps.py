@@ -144,7 +144,9 @@ def _redate_future(paths) -> None:
 
     A stamp dated ahead is newer than what depends on it at every call, whose
     job, once run, is older than the stamp: Snakemake then refuses the job's
-    output as a clock skew. Dated now, it reruns what depends on it once.
+    output as a clock skew. Dated now, it is older than what is made after it:
+    what depends on it reruns at most once (not at all where Snakemake's
+    records show the stamp's content unchanged).
     """
     import time
 
